@@ -1,0 +1,213 @@
+/*
+ * fja_app.h - the application step that the 1 kHz control interrupt calls.
+ *
+ * One tick, in order:
+ *   1. read both encoders through the HAL; unwrap the raw counters; reject
+ *      an invalid reading, or one whose sequence number has not moved for
+ *      cfg.stale_ticks ticks (stale), as a sensor fault;
+ *   2. convert counts to angles at the output, at the middle of the count
+ *      (a truncating encoder otherwise biases the angle by half a count);
+ *   3. take every waiting CAN command frame (fja_can_proto.h), validate it
+ *      and apply it through fja_app_command(); reply with an error frame
+ *      naming the reason when a frame is rejected;
+ *   4. run the controller (firmware/control/fja_ctrl.h);
+ *   5. write the motor current and the fault output; send telemetry every
+ *      cfg.telemetry_div ticks.
+ *
+ * Unwrapping (step 1).  Each raw reading lies in [0, modulus).  The first
+ * good reading of an encoder sets its count to the integer nearest to it
+ * modulo the modulus in [-modulus/2, modulus/2) about zero_counts: for the
+ * absolute joint encoder that is the joint's position within +-half a turn
+ * of its zero; for the free-running motor counter it is the counter read as
+ * a signed number about zero_counts (aligning the incremental counter with
+ * the spring's rest position is the board's calibration, through
+ * zero_counts).  Every later good reading adds the modular difference to
+ * the previous raw value, taken in the same signed range, to a 64-bit count,
+ * so the count is exact for any number of turns as long as the encoder
+ * moves less than half its modulus per tick.
+ *
+ * Angles (step 2).  angle = direction * (count + 1/2) * 2 pi / counts_per_rev,
+ * evaluated in float32 from the integer count each tick as
+ * (float)(2 count + 1) * (direction pi / counts_per_rev): nothing is
+ * accumulated in floating point, so the angle carries one rounding of the
+ * count and one of the product whatever the history, and returning to a
+ * count returns bit-for-bit to its angle.
+ *
+ * Sensor faults.  A reading is bad when the HAL readout failed, when the
+ * backend marks it invalid, when its raw value is not below the modulus, or
+ * when its seq has been unchanged for cfg.stale_ticks consecutive ticks.
+ * A bad reading latches FJA_FAULT_SENSOR in the controller (zero current,
+ * fault output on) and is never fed to it: the controller gets that
+ * encoder's last good angle with sensors_ok = false.  The unwrapping resumes
+ * from the last good raw value.  FJA_CMD_CLEAR_FAULT clears the latch; a
+ * reading that is still bad latches it again on the next tick.
+ *
+ * Commands.  fja_app_command() is the single entry for the CAN frames and
+ * for the host simulator.  Each accepted command restarts the command
+ * timeout: with cfg.command_timeout_ticks = T > 0, T consecutive ticks
+ * without an accepted command while the controller is in an active mode
+ * (not DISABLED) latch FJA_FAULT_EXTERNAL.
+ *
+ * CAN (step 3).  A frame for another node is ordinary bus traffic: dropped
+ * silently and counted in can_rx_ignored.  A frame for this node (or the
+ * broadcast node 0) that does not decode, or whose command the application
+ * refuses, changes nothing, is counted in can_rx_rejected and is answered
+ * by an ERROR frame naming the reason (fja_can_err_t).  A STATUS frame goes
+ * out every cfg.telemetry_div ticks.  A transmit queue that is full drops
+ * the frame (can_tx_dropped); it is not a fault.
+ *
+ * HAL failures.  A failed current write latches FJA_FAULT_EXTERNAL and
+ * turns the fault output on the same tick; any HAL error other than an
+ * empty receive queue is counted in hal_errors.
+ *
+ * The application owns one controller instance; several fja_app_t run side
+ * by side (one per joint), each with its own HAL context.  No globals, no
+ * allocation.  fja_app_step is interrupt-safe and bounded: at most
+ * FJA_APP_MAX_RX_PER_TICK frames are taken per tick; its cost is that of
+ * fja_ctrl_step plus two 64-bit integer-to-float conversions and at most
+ * FJA_APP_MAX_RX_PER_TICK + 1 frame decodes or encodes.
+ */
+#ifndef FJA_APP_H
+#define FJA_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_ctrl.h"
+#include "fja_hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FJA_APP_MAX_RX_PER_TICK 4u
+
+/** One encoder: raw counter modulus, counts per output revolution, sign, zero. */
+typedef struct {
+    uint64_t modulus;            /**< raw counter wraps at this value (2^32 or 16384), 2..2^32 */
+    float counts_per_rev;        /**< counts per output revolution, > 0, finite */
+    int8_t direction;            /**< +1 or -1: sign of the angle for increasing counts */
+    int32_t zero_counts;         /**< count that reads as angle 0 (taken modulo the modulus) */
+} fja_app_encoder_cfg_t;
+
+/** Application configuration (may live in flash; must outlive the instance). */
+typedef struct {
+    fja_ctrl_cfg_t ctrl;
+    fja_app_encoder_cfg_t motor_enc;
+    fja_app_encoder_cfg_t joint_enc;
+    uint16_t stale_ticks;        /**< sensor fault when seq is unchanged this long, >= 1 */
+    uint8_t can_node_id;         /**< 1..63 (fja_can_proto.h) */
+    uint16_t telemetry_div;      /**< send telemetry every N ticks, 0 = never */
+    uint16_t command_timeout_ticks; /**< fault when no command frame arrives this long in an active mode, 0 = off */
+} fja_app_cfg_t;
+
+/**
+ * Fill cfg with the reference actuator of EVALUATION.md: the motor counter
+ * (modulus 2^32, 409 600 counts per output rev), the 14-bit joint encoder
+ * (16 384 counts), both +1 and zero at count 0; stale after 3 ticks; node 1;
+ * telemetry every 10 ticks (100 Hz); command timeout off (the simulator
+ * commands once per experiment; on a real bus set it, e.g. 100 ticks); the
+ * controller from fja_ctrl_cfg_default().
+ */
+void fja_app_cfg_default(fja_app_cfg_t *cfg);
+
+/** A command, from CAN or from the simulator; the one entry both use. */
+typedef enum {
+    FJA_CMD_SET_MODE = 1,        /**< arg: mode */
+    FJA_CMD_SET_TORQUE = 2,      /**< arg: tau_des_nm */
+    FJA_CMD_SET_IMPEDANCE = 3,   /**< arg: setpoint, stiffness, damping */
+    FJA_CMD_CLEAR_FAULT = 4,
+    FJA_CMD_SET_STRUCTURE = 5    /**< arg: structure (comparison rows) */
+} fja_cmd_kind_t;
+
+typedef struct {
+    fja_cmd_kind_t kind;
+    fja_mode_t mode;
+    fja_structure_t structure;
+    float tau_des_nm;
+    float imp_setpoint_rad;
+    float imp_stiffness_nm_rad;
+    float imp_damping_nms;
+    float imp_tau_offset_nm;     /**< IMPEDANCE: torque added to the virtual spring */
+} fja_cmd_t;
+
+/** Counters and last tick's figures (telemetry). */
+typedef struct {
+    fja_ctrl_out_t ctrl;         /**< last controller output */
+    float theta_m_rad;           /**< motor angle fed to the controller (last good) */
+    float theta_h_rad;           /**< joint angle fed to the controller (last good) */
+    int64_t motor_count;         /**< unwrapped motor count about zero_counts */
+    int64_t joint_count;         /**< unwrapped joint count about zero_counts */
+    bool sensors_ok;             /**< both readings were good this tick */
+    uint32_t ticks;
+    uint32_t sensor_bad_ticks;   /**< ticks with at least one bad reading */
+    uint32_t can_rx_ok;          /**< command frames applied */
+    uint32_t can_rx_rejected;    /**< frames for this node rejected (ERROR frame sent) */
+    uint32_t can_rx_ignored;     /**< frames for other nodes */
+    uint32_t can_tx_dropped;     /**< frames the transmit queue refused */
+    int32_t last_reject_reason;  /**< fja_can_err_t of the last rejected frame */
+    int32_t last_reject_app_err; /**< fja_err_t when that reason was FJA_CAN_ERR_REJECTED */
+    uint32_t hal_errors;
+} fja_app_telemetry_t;
+
+/** Per-encoder state (part of fja_app_t). */
+typedef struct {
+    uint64_t modulus;            /* from the configuration */
+    uint64_t zero;               /* zero_counts reduced to [0, modulus) */
+    float half_count_rad;        /* direction * pi / counts_per_rev */
+    int64_t count;               /* unwrapped count about zero */
+    uint32_t raw_prev;           /* last good raw reading */
+    uint16_t seq_prev;
+    uint16_t stale;              /* consecutive ticks with an unchanged seq */
+    bool have_prev;              /* a good reading has set the reference */
+    float angle_rad;             /* angle of the last good reading */
+} fja_app_enc_t;
+
+/** Instance (RAM); treat as opaque. */
+typedef struct {
+    const fja_app_cfg_t *cfg;
+    fja_ctrl_t ctrl;
+    fja_ctrl_setpoint_t sp;      /**< last setpoint the controller accepted */
+    fja_app_enc_t motor;
+    fja_app_enc_t joint;
+    uint32_t since_command;      /**< ticks since the last accepted command (saturates) */
+    uint16_t telemetry_countdown;
+    uint8_t telemetry_counter;
+    fja_app_telemetry_t tel;
+} fja_app_t;
+
+/**
+ * Validate cfg (and, through fja_ctrl_init, the controller's) and
+ * initialise: mode DISABLED, structure FULL, zero setpoints, no reference
+ * reading yet.  Returns 0, FJA_ERR_NULL, FJA_ERR_RANGE (modulus outside
+ * 2..2^32, counts_per_rev <= 0, direction not +-1, node id outside 1..63,
+ * stale_ticks 0), FJA_ERR_NONFINITE (counts_per_rev), or the controller's
+ * error; *app is untouched on error.  Thread context (solves the design).
+ */
+int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg);
+
+/**
+ * One control tick (interrupt context; see the header comment).  Never
+ * fails.  With app NULL or not initialised it commands zero current and the
+ * fault output on hal, if hal is not NULL.
+ */
+void fja_app_step(fja_app_t *app, fja_hal_t *hal);
+
+/**
+ * Apply a command; returns 0 or a fja_err_t, state unchanged on error:
+ * FJA_ERR_NULL, FJA_ERR_STATE (app not initialised; a mode other than
+ * DISABLED while a fault is latched), FJA_ERR_RANGE (unknown kind, mode or
+ * structure; negative stiffness or damping), FJA_ERR_NONFINITE (a NaN or
+ * infinite value).  Call it from the control interrupt or with it masked:
+ * it is not reentrant with fja_app_step on the same instance.
+ */
+int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
+
+/** Last tick's telemetry. */
+const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_APP_H */

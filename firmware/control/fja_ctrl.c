@@ -1,0 +1,345 @@
+/*
+ * fja_ctrl.c - the per-tick torque controller (see fja_ctrl.h).
+ */
+#include "fja_ctrl.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define TWO_PI_F 6.28318530718f
+
+static float clampf(float x, float lim, bool *clipped)
+{
+    if (x > lim) {
+        *clipped = true;
+        return lim;
+    }
+    if (x < -lim) {
+        *clipped = true;
+        return -lim;
+    }
+    return x;
+}
+
+static int check_cfg(const fja_ctrl_cfg_t *cfg)
+{
+    const float v[] = {cfg->gear_ratio,          cfg->torque_constant_nm_a,
+                       cfg->current_max_a,       cfg->tau_des_max_nm,
+                       cfg->deflection_max_rad,  cfg->velocity_max_rad_s,
+                       cfg->imp_stiffness_max_nm_rad, cfg->imp_damping_max_nms,
+                       cfg->blend_s,             cfg->velocity_filter_hz};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i) {
+        if (!isfinite(v[i])) {
+            return FJA_ERR_NONFINITE;
+        }
+    }
+    if (!(cfg->gear_ratio > 0.0f) || !(cfg->torque_constant_nm_a > 0.0f) ||
+        !(cfg->current_max_a > 0.0f) || !(cfg->tau_des_max_nm > 0.0f) ||
+        !(cfg->deflection_max_rad > 0.0f) || !(cfg->velocity_max_rad_s > 0.0f) ||
+        !(cfg->imp_stiffness_max_nm_rad > 0.0f) || cfg->imp_damping_max_nms < 0.0f ||
+        cfg->blend_s < 0.0f || !(cfg->velocity_filter_hz > 0.0f)) {
+        return FJA_ERR_RANGE;
+    }
+    /* A rendered spring stiffer than the physical one makes the actuator
+     * active (non-passive) towards the wearer. */
+    if (cfg->imp_stiffness_max_nm_rad > cfg->design.stiffness_nm_rad) {
+        return FJA_ERR_RANGE;
+    }
+    if (cfg->velocity_filter_hz * cfg->design.period_s > 0.25f) {
+        return FJA_ERR_RANGE;
+    }
+    return FJA_OK;
+}
+
+int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
+{
+    if (c == NULL || cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    fja_design_t d;
+    int err = fja_design_solve(&cfg->design, &d);
+    if (err != FJA_OK) {
+        return err;
+    }
+    err = check_cfg(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    c->cfg = cfg;
+    c->design = d;
+    c->tau_max_nm = cfg->gear_ratio * cfg->torque_constant_nm_a * cfg->current_max_a;
+    c->vel_alpha = -expm1f(-TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
+    c->sp = (fja_ctrl_setpoint_t){0};
+    c->structure = FJA_STRUCT_FULL;
+    fja_ctrl_reset(c);
+    return FJA_OK;
+}
+
+void fja_ctrl_reset(fja_ctrl_t *c)
+{
+    c->mode = FJA_MODE_DISABLED;
+    c->blend_from_nm = 0.0f;
+    c->blend_t_s = c->cfg->blend_s; /* not blending */
+    c->tau_des_prev_nm = 0.0f;
+    fja_zl_reset(&c->pr_st, 0.0f);
+    fja_zl_reset(&c->ph_st, 0.0f);
+    fja_zl_reset(&c->q_meas_st, 0.0f);
+    fja_zl_reset(&c->q_cmd_st, 0.0f);
+    c->u_prev_nm = 0.0f;
+    c->dob_nm = 0.0f;
+    c->err_prev_rad = 0.0f;
+    c->err_valid = false;
+    c->theta_m_prev_rad = 0.0f;
+    c->theta_h_prev_rad = 0.0f;
+    c->omega_h_rad_s = 0.0f;
+    c->have_prev = false;
+    c->fault = 0u;
+    c->pending_status = 0u;
+}
+
+static void start_blend(fja_ctrl_t *c)
+{
+    c->blend_from_nm = c->tau_des_prev_nm;
+    c->blend_t_s = 0.0f;
+}
+
+int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
+{
+    if (c == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if ((unsigned)mode >= (unsigned)FJA_MODE_COUNT_) {
+        return FJA_ERR_RANGE;
+    }
+    if (c->fault != 0u && mode != FJA_MODE_DISABLED) {
+        return FJA_ERR_STATE;
+    }
+    if (mode != c->mode) {
+        c->mode = mode;
+        start_blend(c);
+    }
+    return FJA_OK;
+}
+
+int fja_ctrl_set_structure(fja_ctrl_t *c, fja_structure_t s)
+{
+    if (c == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if ((unsigned)s >= (unsigned)FJA_STRUCT_COUNT_) {
+        return FJA_ERR_RANGE;
+    }
+    if (s != c->structure) {
+        c->structure = s;
+        c->err_valid = false; /* the PD error changes meaning: no derivative kick */
+        start_blend(c);
+    }
+    return FJA_OK;
+}
+
+int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp)
+{
+    if (c == NULL || sp == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (!isfinite(sp->tau_des_nm) || !isfinite(sp->imp_setpoint_rad) ||
+        !isfinite(sp->imp_stiffness_nm_rad) || !isfinite(sp->imp_damping_nms) ||
+        !isfinite(sp->imp_tau_offset_nm)) {
+        c->pending_status |= FJA_STATUS_INPUT_REJECTED;
+        return FJA_ERR_NONFINITE;
+    }
+    if (sp->imp_stiffness_nm_rad < 0.0f || sp->imp_damping_nms < 0.0f) {
+        c->pending_status |= FJA_STATUS_INPUT_REJECTED;
+        return FJA_ERR_RANGE;
+    }
+    fja_ctrl_setpoint_t v = *sp;
+    if (v.imp_stiffness_nm_rad > c->cfg->imp_stiffness_max_nm_rad) {
+        v.imp_stiffness_nm_rad = c->cfg->imp_stiffness_max_nm_rad;
+        c->pending_status |= FJA_STATUS_IMP_CLIPPED;
+    }
+    if (v.imp_damping_nms > c->cfg->imp_damping_max_nms) {
+        v.imp_damping_nms = c->cfg->imp_damping_max_nms;
+        c->pending_status |= FJA_STATUS_IMP_CLIPPED;
+    }
+    c->sp = v;
+    return FJA_OK;
+}
+
+void fja_ctrl_raise_fault(fja_ctrl_t *c, uint32_t fault_bits)
+{
+    if (c != NULL && fault_bits != 0u) {
+        c->fault |= fault_bits;
+    }
+}
+
+int fja_ctrl_clear_fault(fja_ctrl_t *c)
+{
+    if (c == NULL) {
+        return FJA_ERR_NULL;
+    }
+    c->fault = 0u;
+    if (c->mode != FJA_MODE_DISABLED) {
+        c->mode = FJA_MODE_DISABLED;
+        start_blend(c);
+    }
+    return FJA_OK;
+}
+
+/* The torque the mode asks for, before blending and limiting. */
+static float mode_target_nm(const fja_ctrl_t *c, float theta_h, float tau_a)
+{
+    switch (c->mode) {
+    case FJA_MODE_ZERO_TORQUE:
+        return 0.0f;
+    case FJA_MODE_TORQUE:
+        return c->sp.tau_des_nm;
+    case FJA_MODE_IMPEDANCE:
+        return c->sp.imp_stiffness_nm_rad * (c->sp.imp_setpoint_rad - theta_h) -
+               c->sp.imp_damping_nms * c->omega_h_rad_s + c->sp.imp_tau_offset_nm;
+    case FJA_MODE_DISABLED:
+    default:
+        /* Track what the spring holds now, so enabling starts from it. */
+        return tau_a;
+    }
+}
+
+void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
+{
+    const fja_ctrl_cfg_t *cfg = c->cfg;
+    const fja_design_t *d = &c->design;
+    const float period = cfg->design.period_s;
+    const float k = cfg->design.stiffness_nm_rad;
+    uint32_t status = c->pending_status;
+    c->pending_status = 0u;
+
+    /* Sensors: a bad reading never enters a filter; the last good one is used. */
+    const bool finite_in = isfinite(in->theta_m_rad) && isfinite(in->theta_h_rad);
+    const bool sensors_ok = in->sensors_ok && finite_in;
+    float th_m = c->theta_m_prev_rad;
+    float th_h = c->theta_h_prev_rad;
+    if (sensors_ok) {
+        th_m = in->theta_m_rad;
+        th_h = in->theta_h_rad;
+    } else {
+        c->fault |= FJA_FAULT_SENSOR;
+    }
+    if (!c->have_prev) {
+        /* First tick: start every filter in steady state at the present pose. */
+        fja_zl_reset(&c->pr_st, th_m - th_h);
+        fja_zl_reset(&c->ph_st, th_h);
+        fja_zl_reset(&c->q_meas_st, th_m);
+        fja_zl_reset(&c->q_cmd_st, 0.0f);
+        c->u_prev_nm = 0.0f;
+        /* The DOB starts at its own steady estimate (zero command applied). */
+        c->theta_m_prev_rad = th_m;
+        c->theta_h_prev_rad = th_h;
+        c->tau_des_prev_nm = k * (th_m - th_h);
+        c->have_prev = sensors_ok;
+    }
+    const float tau_a = k * (th_m - th_h);
+    const float vel_m = (th_m - c->theta_m_prev_rad) / period;
+    const float vel_h = (th_h - c->theta_h_prev_rad) / period;
+    c->omega_h_rad_s += c->vel_alpha * (vel_h - c->omega_h_rad_s);
+    c->theta_m_prev_rad = th_m;
+    c->theta_h_prev_rad = th_h;
+
+    if (sensors_ok) {
+        if (fabsf(th_m - th_h) > cfg->deflection_max_rad) {
+            c->fault |= FJA_FAULT_DEFLECTION;
+        }
+        if (fabsf(vel_m) > cfg->velocity_max_rad_s) {
+            c->fault |= FJA_FAULT_VELOCITY;
+        }
+    }
+    if (c->fault != 0u && c->mode != FJA_MODE_DISABLED) {
+        c->mode = FJA_MODE_DISABLED;
+        start_blend(c);
+    }
+    const bool active = (c->mode != FJA_MODE_DISABLED);
+
+    /* Desired torque: mode target, limited, then blended after a change. */
+    bool clipped = false;
+    float target = mode_target_nm(c, th_h, tau_a);
+    if (active) {
+        target = clampf(target, cfg->tau_des_max_nm, &clipped);
+        if (clipped) {
+            status |= FJA_STATUS_TAU_DES_CLIPPED;
+        }
+    }
+    float tau_des = target;
+    if (c->blend_t_s < cfg->blend_s) {
+        c->blend_t_s += period;
+        const float w = c->blend_t_s >= cfg->blend_s ? 1.0f : c->blend_t_s / cfg->blend_s;
+        tau_des = c->blend_from_nm + w * (target - c->blend_from_nm);
+        status |= FJA_STATUS_BLENDING;
+    }
+    c->tau_des_prev_nm = tau_des;
+
+    /* Step 2-3: desired motor angle, reference model and nominal inverse. */
+    const float theta_des = th_h + tau_des / k;
+    fja_zl_step(&d->pr, &c->pr_st, tau_des / k);
+    fja_zl_step(&d->ph, &c->ph_st, th_h);
+    const float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
+    const float tau_ff =
+        fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);
+
+    /* Step 5: DOB, from the motor angle and the command applied last tick. */
+    fja_zl_step(&d->q, &c->q_meas_st, th_m);
+    fja_zl_step(&d->q, &c->q_cmd_st, c->u_prev_nm);
+    c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) -
+                fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
+
+    /* Step 4: PD, and the structure's sum. */
+    float u;
+    float err;
+    if (c->structure == FJA_STRUCT_PD_ONLY) {
+        err = theta_des - th_m;
+    } else {
+        err = theta_ref - th_m;
+    }
+    const float derr = c->err_valid ? (err - c->err_prev_rad) / period : 0.0f;
+    c->err_prev_rad = err;
+    c->err_valid = true;
+    const float tau_pd = d->kp_nm_rad * err + d->kd_nms_rad * derr;
+    switch (c->structure) {
+    case FJA_STRUCT_PD_ONLY:
+        u = tau_pd;
+        break;
+    case FJA_STRUCT_NO_DOB:
+        u = tau_ff + tau_pd;
+        break;
+    case FJA_STRUCT_FULL:
+    default:
+        u = tau_ff + tau_pd - c->dob_nm;
+        break;
+    }
+
+    /* Step 6: limits. */
+    clipped = false;
+    u = clampf(u, c->tau_max_nm, &clipped);
+    if (clipped) {
+        status |= FJA_STATUS_TORQUE_CLIPPED;
+    }
+    if (!isfinite(u)) {
+        /* Cannot happen with finite inputs and a validated design; if it
+         * does, fail safe rather than pass NaN to the current loop. */
+        c->fault |= FJA_FAULT_SENSOR;
+        u = 0.0f;
+    }
+    if (!active || c->fault != 0u) {
+        u = 0.0f;
+    }
+    c->u_prev_nm = u;
+    if (c->fault != 0u) {
+        status |= FJA_STATUS_FAULTED;
+    }
+
+    out->tau_m_nm = u;
+    out->current_a = u / (cfg->gear_ratio * cfg->torque_constant_nm_a);
+    out->tau_a_nm = tau_a;
+    out->tau_des_nm = tau_des;
+    out->dob_nm = c->dob_nm;
+    out->status = status;
+    out->fault = c->fault;
+    out->mode = c->mode;
+}

@@ -1,0 +1,215 @@
+/*
+ * fja_ctrl.h - torque controller of one flexible joint actuator (series
+ * elastic actuator), after Kong, Bae and Tomizuka, "Impedance compensation of
+ * flexible joint actuator for ideal force mode control".
+ *
+ * Signals (all at the output side of the gearbox):
+ *   theta_m_rad  motor angle            (motor encoder / gear ratio)
+ *   theta_h_rad  joint (human) angle    (joint encoder)
+ *   tau_a_nm     spring torque k (theta_m - theta_h), positive drives the
+ *                joint positive; this is the torque the actuator produces
+ *   tau_m_nm     motor torque command at the output, i = tau_m / (N K_t)
+ *
+ * Algorithm, once per tick (fig. 6 of the paper):
+ *   1. desired torque: from the mode (zero, torque, impedance), blended over
+ *      cfg.blend_s after a mode change so the output has no step;
+ *   2. desired motor angle  theta_des = theta_h + tau_des / k     (sec. 2.3)
+ *   3. feedforward P_F = P_n,closed^-1 P_R                         (18)
+ *      realised as  theta_ref = P_R theta_des   (the reference model) and
+ *                   tau_ff    = P_n^-1 theta_ref (the nominal inverse),
+ *      P_R applied to the two terms of theta_des with its own corner each
+ *      (fja_design.h says why),
+ *      which is the same transfer as P_F feeding the PD loop because
+ *      C P_n,closed^-1 = P_n^-1 + C;
+ *   4. LQ-optimal PD  tau_pd = K_P (theta_ref - theta_m) + K_D d/dt(...)
+ *      with [K_D K_P] from the Riccati equation (9)-(12);
+ *   5. DOB on the motor angle only (13)-(17): the equivalent input
+ *      disturbance d = P_n^-1 theta_m - u_applied is estimated through Q and
+ *      subtracted; u_applied is the command after saturation, so the
+ *      observer cannot wind up;
+ *   6. limits: the command is clipped to the torque (current) limit (status
+ *      flag); a deflection, velocity or sensor violation latches a fault
+ *      and the output drops to zero current.
+ *
+ * Discretisation: P_n is the exact zero-order-hold model of
+ * 1/(I_M s^2 + C_M s + k) at the tick.  Its numerator B(z) is never
+ * inverted: P_R and Q both carry B(z)/B(1) as a factor, times a low-pass
+ * whose numerator is chosen so that 1 - P_R and 1 - Q have a double zero at
+ * z = 1.  So the whole loop follows a joint moving at constant velocity with
+ * zero steady error (no velocity-proportional lag), which is what makes the
+ * zero-torque damping vanish (Table I).
+ *
+ * Instances: the caller owns fja_ctrl_t and its configuration; there are no
+ * globals, so one instance per joint runs side by side.
+ *
+ * Who may call: fja_ctrl_init / fja_ctrl_reset from thread context (init
+ * solves the design; a few microseconds); fja_ctrl_step from the control
+ * interrupt: it never fails, never blocks, has no loop that depends on data,
+ * and costs a few hundred floating-point operations.
+ */
+#ifndef FJA_CTRL_H
+#define FJA_CTRL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_design.h"
+#include "fja_filter.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Every error code the control core returns (0 is success). */
+typedef enum {
+    FJA_OK = 0,
+    FJA_ERR_NULL = -1,        /**< a NULL pointer */
+    FJA_ERR_RANGE = -2,       /**< a parameter outside its documented range */
+    FJA_ERR_NONFINITE = -3,   /**< a parameter or input that is NaN or infinite */
+    FJA_ERR_DESIGN = -4,      /**< the design has no stable solution for these parameters */
+    FJA_ERR_STATE = -5        /**< not allowed in the present state (e.g. latched fault) */
+} fja_err_t;
+
+/** Operating modes.  Every change is bumpless (blended over cfg.blend_s). */
+typedef enum {
+    FJA_MODE_DISABLED = 0,    /**< zero current; observers keep tracking */
+    FJA_MODE_ZERO_TORQUE = 1, /**< transparent: follow the human, tau_des = 0 */
+    FJA_MODE_TORQUE = 2,      /**< produce tau_des */
+    FJA_MODE_IMPEDANCE = 3,   /**< virtual spring and damper about a set point */
+    FJA_MODE_COUNT_ = 4
+} fja_mode_t;
+
+/**
+ * Control structure; FULL is the product.  PD_ONLY is fig. 4 (PD on the
+ * deflection error, no feedforward, no DOB); NO_DOB is PD plus feedforward.
+ * The two reduced structures exist for the paper's comparison rows.
+ */
+typedef enum {
+    FJA_STRUCT_FULL = 0,
+    FJA_STRUCT_PD_ONLY = 1,
+    FJA_STRUCT_NO_DOB = 2,
+    FJA_STRUCT_COUNT_ = 3
+} fja_structure_t;
+
+/** Status flags: informational, the output is still produced. */
+enum {
+    FJA_STATUS_TORQUE_CLIPPED = 1u << 0,  /**< motor command hit the current limit */
+    FJA_STATUS_TAU_DES_CLIPPED = 1u << 1, /**< desired torque hit cfg.tau_des_max_nm */
+    FJA_STATUS_INPUT_REJECTED = 1u << 2,  /**< a non-finite setpoint was ignored, last good kept */
+    FJA_STATUS_IMP_CLIPPED = 1u << 3,     /**< impedance gains were bounded for passivity */
+    FJA_STATUS_BLENDING = 1u << 4,        /**< a mode change is being blended */
+    FJA_STATUS_FAULTED = 1u << 5          /**< a fault is latched (see fault bits) */
+};
+
+/** Fault bits: latched until fja_ctrl_clear_fault; output is zero current. */
+enum {
+    FJA_FAULT_DEFLECTION = 1u << 0,  /**< |theta_m - theta_h| above cfg.deflection_max_rad */
+    FJA_FAULT_VELOCITY = 1u << 1,    /**< |motor velocity| above cfg.velocity_max_rad_s */
+    FJA_FAULT_SENSOR = 1u << 2,      /**< non-finite angle, or the caller flagged a bad encoder */
+    FJA_FAULT_EXTERNAL = 1u << 3     /**< raised by the application (fja_ctrl_raise_fault) */
+};
+
+/** Configuration: may live in flash; validated by fja_ctrl_init. */
+typedef struct {
+    fja_design_cfg_t design;      /**< physical model, weights, cut-offs, period */
+    float gear_ratio;             /**< N, motor rev per output rev, > 0 */
+    float torque_constant_nm_a;   /**< K_t at the motor, > 0 */
+    float current_max_a;          /**< |i| limit, > 0; sets the torque limit N K_t i_max */
+    float tau_des_max_nm;         /**< |tau_des| limit, > 0 */
+    float deflection_max_rad;     /**< fault above this spring deflection, > 0 */
+    float velocity_max_rad_s;     /**< fault above this motor speed, > 0 */
+    float imp_stiffness_max_nm_rad; /**< rendered stiffness bound, 0 < . <= k (passivity) */
+    float imp_damping_max_nms;    /**< rendered damping bound, >= 0 */
+    float blend_s;                /**< mode-change blend time, >= 0 */
+    float velocity_filter_hz;     /**< joint velocity estimate cut-off (impedance damping), > 0 */
+} fja_ctrl_cfg_t;
+
+/** Per-tick inputs. */
+typedef struct {
+    float theta_m_rad;   /**< motor angle at the output */
+    float theta_h_rad;   /**< joint angle */
+    bool sensors_ok;     /**< false: the application saw a bad or stale encoder */
+} fja_ctrl_in_t;
+
+/** Per-tick outputs. */
+typedef struct {
+    float tau_m_nm;      /**< motor torque command at the output (after limits) */
+    float current_a;     /**< tau_m / (N K_t) */
+    float tau_a_nm;      /**< measured spring torque k (theta_m - theta_h) */
+    float tau_des_nm;    /**< desired torque actually used this tick */
+    float dob_nm;        /**< DOB disturbance estimate (diagnostic) */
+    uint32_t status;     /**< FJA_STATUS_* */
+    uint32_t fault;      /**< FJA_FAULT_* (latched) */
+    fja_mode_t mode;
+} fja_ctrl_out_t;
+
+/** Setpoints; written by the application from CAN or the simulator. */
+typedef struct {
+    float tau_des_nm;              /**< TORQUE mode */
+    float imp_setpoint_rad;        /**< IMPEDANCE mode: spring rest angle of the joint */
+    float imp_stiffness_nm_rad;    /**< IMPEDANCE mode: K_v */
+    float imp_damping_nms;         /**< IMPEDANCE mode: B_v */
+    float imp_tau_offset_nm;       /**< IMPEDANCE mode: added torque */
+} fja_ctrl_setpoint_t;
+
+/** Instance state (RAM).  Treat as opaque. */
+typedef struct {
+    const fja_ctrl_cfg_t *cfg;
+    fja_design_t design;
+    float tau_max_nm;              /* N K_t i_max */
+    float vel_alpha;               /* joint velocity low-pass coefficient */
+    fja_structure_t structure;
+    fja_mode_t mode;
+    fja_ctrl_setpoint_t sp;        /* last good setpoint */
+    float blend_from_nm;           /* desired torque when the blend started */
+    float blend_t_s;               /* time since; >= cfg.blend_s: not blending */
+    float tau_des_prev_nm;         /* desired torque used last tick */
+    fja_zl_state_t pr_st;          /* P_R on tau_des / k (gives theta_ref and tau_ff) */
+    fja_zl_state_t ph_st;          /* P_R on theta_h */
+    fja_zl_state_t q_meas_st;      /* Q on theta_m (gives Q P_n^-1 theta_m) */
+    fja_zl_state_t q_cmd_st;       /* Q on the applied command */
+    float u_prev_nm;               /* command applied last tick (after saturation) */
+    float dob_nm;                  /* disturbance estimate */
+    float err_prev_rad;            /* PD error last tick */
+    bool err_valid;
+    float theta_m_prev_rad;        /* last good angles */
+    float theta_h_prev_rad;
+    float omega_h_rad_s;           /* filtered joint velocity */
+    bool have_prev;
+    uint32_t fault;                /* latched FJA_FAULT_* */
+    uint32_t pending_status;       /* status raised between ticks (setpoint rejected) */
+} fja_ctrl_t;
+
+/** Validate cfg, solve the design, clear state.  Mode DISABLED, structure FULL. */
+int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg);
+
+/** Clear filter state and faults; keeps cfg and design.  Mode DISABLED. */
+void fja_ctrl_reset(fja_ctrl_t *c);
+
+/** Change mode; bumpless.  FJA_ERR_STATE while a fault is latched (except DISABLED). */
+int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode);
+
+/** Select the control structure (comparison rows); bumpless like a mode change. */
+int fja_ctrl_set_structure(fja_ctrl_t *c, fja_structure_t s);
+
+/**
+ * Update setpoints.  Rejects (FJA_ERR_NONFINITE / FJA_ERR_RANGE, state
+ * unchanged) a non-finite value or a negative stiffness or damping; bounds
+ * stiffness and damping to the configured maxima (status IMP_CLIPPED).
+ */
+int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp);
+
+/** Latch an application fault (e.g. lost CAN heartbeat); zero current. */
+void fja_ctrl_raise_fault(fja_ctrl_t *c, uint32_t fault_bits);
+
+/** Clear latched faults; mode becomes DISABLED.  FJA_ERR_STATE if c is NULL-state. */
+int fja_ctrl_clear_fault(fja_ctrl_t *c);
+
+/** One control tick; see the header comment.  Never fails. */
+void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_CTRL_H */

@@ -1,0 +1,47 @@
+/*
+ * fja_defaults.c - reference actuator (EVALUATION.md) and default tuning.
+ */
+#include "fja_defaults.h"
+
+void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
+{
+    *cfg = (fja_ctrl_cfg_t){
+        .design =
+            {
+                .inertia_kgm2 = 0.134f,     /* RE40-class rotor through 100:1 */
+                .damping_nms_rad = 0.1414f, /* Table I, no-control a3 */
+                .stiffness_nm_rad = 200.0f,
+                .lq_r = 1.0e-7f,            /* PD closed loop near 24 Hz */
+                /* torque path: exact setpoint, so no roll-off poles; a wide
+                 * pair keeps the zero-lag overshoot under 1 dB */
+                .pr_order = 2u,
+                .pr_hz = 70.0f,
+                .pr_zeta = 3.0f,
+                .pr_extra_poles = 0u,
+                .pr_extra_hz = 200.0f,
+                /* joint-angle path: the 14-bit encoder's steps must not
+                 * reach the current loop, hence the roll-off at 200 Hz */
+                .ph_order = 2u,
+                .ph_hz = 60.0f,
+                .ph_zeta = 2.0f,
+                .ph_extra_poles = 2u,
+                .ph_extra_hz = 200.0f,
+                .q_order = 2u,
+                .q_hz = 40.0f,
+                .q_zeta = 1.0f,
+                .q_extra_poles = 2u,
+                .q_extra_hz = 150.0f,
+                .period_s = 1.0e-3f,
+            },
+        .gear_ratio = 100.0f,
+        .torque_constant_nm_a = 0.0603f,
+        .current_max_a = 6.0f,
+        .tau_des_max_nm = 30.0f,
+        .deflection_max_rad = 0.25f,    /* 50 N m of spring torque */
+        .velocity_max_rad_s = 12.0f,    /* about 11 500 rpm at the motor */
+        .imp_stiffness_max_nm_rad = 100.0f,
+        .imp_damping_max_nms = 5.0f,
+        .blend_s = 0.05f,
+        .velocity_filter_hz = 20.0f,
+    };
+}

@@ -1,0 +1,88 @@
+/*
+ * fja_design.h - the controller design, computed on the device at init from
+ * physical parameters and cut-off frequencies (no desktop tool needed).
+ *
+ * LQ-optimal PD (9)-(12).  State x = [theta_dot, theta] of the nominal model
+ * (8); output matrix C = [0 1] (the motor angle is penalised, which is the
+ * reading of (9)-(10) that gives a controller able to hold a position):
+ *     A = [-C_M/I_M  -k/I_M; 1  0],  B = [1/I_M; 0],
+ *     0 = A'P + PA - P B R^-1 B'P + C'C,   [K_D K_P] = R^-1 B'P.
+ * For this 2x2 structure the stabilising solution has a closed form,
+ * evaluated in cancellation-free float32:
+ *     beta  = sqrt(b^2 + 1/(R I^2)),    b = k/I,  a = C_M/I
+ *     alpha = sqrt(a^2 + 2 (beta - b))
+ *     K_P = I (beta - b),  K_D = I (alpha - a)
+ *     p12 = R I K_P,  p11 = R I K_D,  p22 = b p11 + a p12 + p11 p12 / (R I^2)
+ * so the closed loop is I s^2 + (C_M + K_D) s + (k + K_P) with
+ * poles s^2 + alpha s + beta.
+ *
+ * Filters: the ZOH model of P_n, the reference model P_R and the DOB filter Q
+ * (fja_filter.h), from their corner frequencies.
+ *
+ * Who may call: thread context, at init.  Bounded: no iteration.
+ */
+#ifndef FJA_DESIGN_H
+#define FJA_DESIGN_H
+
+#include "fja_filter.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Design parameters; units in the names. */
+typedef struct {
+    float inertia_kgm2;        /**< I_M (reflected to the output), > 0 */
+    float damping_nms_rad;     /**< C_M, >= 0 */
+    float stiffness_nm_rad;    /**< k, > 0 */
+    float lq_r;                /**< R, input weight in (10), > 0 */
+    /* P_R acts on theta_des = theta_h + tau_des / k.  It is realised as two
+     * filters of the same form, one per term, because the terms differ in
+     * noise by orders of magnitude: the joint angle carries the 14-bit
+     * encoder's quantisation, which the nominal inverse (~ I s^2) would
+     * amplify, while the setpoint is exact.  pr_* shapes the torque path
+     * (Z_tau on a grounded joint), ph_* the joint-angle path (impedance). */
+    uint8_t pr_order;          /**< zero-lag order, torque path: 2 (ramps) or 3 (parabolas) */
+    float pr_hz;               /**< corner, torque path, > 0 */
+    float pr_zeta;             /**< pole damping, >= 1 (real poles) */
+    uint8_t pr_extra_poles;    /**< roll-off poles, 0..2 */
+    float pr_extra_hz;         /**< their corner, > 0 when used */
+    uint8_t ph_order;          /**< the same four for the joint-angle path */
+    float ph_hz;
+    float ph_zeta;
+    uint8_t ph_extra_poles;
+    float ph_extra_hz;
+    uint8_t q_order;           /**< Q zero-lag order: 2 or 3 */
+    float q_hz;                /**< DOB filter Q corner, > 0 */
+    float q_zeta;              /**< Q pole damping, >= 1 */
+    uint8_t q_extra_poles;     /**< Q roll-off poles, 0..2 */
+    float q_extra_hz;          /**< their corner, > 0 when used */
+    float period_s;            /**< control period, > 0 */
+} fja_design_cfg_t;
+
+/** Everything derived from the parameters. */
+typedef struct {
+    float kp_nm_rad;           /**< K_P */
+    float kd_nms_rad;          /**< K_D */
+    float riccati_p[3];        /**< p11, p12, p22 of the Riccati solution */
+    fja_zoh2_t plant;          /**< ZOH model of P_n */
+    fja_zl_coef_t pr;          /**< reference model P_R, torque path */
+    fja_zl_coef_t ph;          /**< reference model P_R, joint-angle path */
+    fja_zl_coef_t q;           /**< DOB filter Q */
+} fja_design_t;
+
+/**
+ * LQ gains of the nominal model for weight r.  Returns 0, FJA_ERR_RANGE or
+ * FJA_ERR_NONFINITE.  p may be NULL.
+ */
+int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
+                    float *kp, float *kd, float p[3]);
+
+/** Validate cfg and compute the whole design. */
+int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_DESIGN_H */

@@ -1,0 +1,130 @@
+/*
+ * fja_filter.h - the discrete filters of the controller.
+ *
+ * 1. fja_zoh2: the exact zero-order-hold model of the nominal plant (8)
+ *        P_n(s) = 1 / (I s^2 + C s + k)
+ *    at period T, as
+ *        P_n(z) = B(z) / A(z),  A(z) = 1 + a1 z^-1 + a2 z^-2,
+ *                               B(z) = b1 z^-1 + b2 z^-2.
+ *    A is stored as  A(z) = (1 - z^-1)^2 + e1 z^-1 + e2 z^-2  (e1 = a1 + 2,
+ *    e2 = a2 - 1, both small) so that A applied to an angle does not cancel
+ *    large numbers in float32.  Phi = e^{AT} and Gamma are summed as a fixed
+ *    12-term Taylor series, which needs ||A|| T <= 0.5 (checked).
+ *
+ * 2. fja_zl (zero-lag low-pass): the filter
+ *        X(z) = [B(z)/B(1)] G(z),   G(z) = (c0 + c1 z^-1 + c2 z^-2) / prod_i (1 - p_i z^-1)
+ *    whose numerator is chosen so that 1 - X(z) has a zero of order 2
+ *    (c2 = 0: X(1) = 1, X'(1) = 0, a ramp passes with no lag) or 3 (a
+ *    parabola passes too) at z = 1.  Seen as a signed distribution, the
+ *    impulse response of X must then have mean 0 (and variance 0): the
+ *    cumulants of the factors add, so c is solved in closed form from those
+ *    of B(z)/B(1) (mean beta1 + 2 beta2) and of each pole (mean p/(1-p),
+ *    variance p/(1-p)^2).
+ *    Both the reference model P_R (18) and the DOB's Q (16)-(17) have this
+ *    form; carrying B(z) as a factor means P_n^-1 is never inverted through
+ *    the ZOH zero near z = -1 and Q P_n^-1 is causal:
+ *        X P_n^-1 = A(z) G(z) / B(1).
+ *    G is run in increment form  g = x + H(z) (x - x[-1]),
+ *    H = (G - 1) / (1 - z^-1),  so a large angle never enters a recursion.
+ *    Poles p_i = exp(-w_i T) from continuous poles s = -w_i: a real pair
+ *    w = w0 (zeta +- sqrt(zeta^2 - 1)) (zeta >= 1), plus n_extra poles at
+ *    w_extra that give the roll-off (so the nominal inverse X P_n^-1 does not
+ *    amplify encoder quantisation up to Nyquist).  The continuous analogue is
+ *    (a s + 1) / ((s^2/w0^2 + 2 zeta s/w0 + 1)(s/w_extra + 1)^n_extra), with
+ *    a chosen to remove the DC lag.
+ *
+ * State is owned by the caller; the step functions never fail, never block
+ * and cost a fixed handful of multiply-adds.
+ */
+#ifndef FJA_FILTER_H
+#define FJA_FILTER_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Exact ZOH model of 1 / (I s^2 + C s + k). */
+typedef struct {
+    float e1, e2;        /**< A(z) = (1 - z^-1)^2 + e1 z^-1 + e2 z^-2 */
+    float b1, b2;        /**< B(z) = b1 z^-1 + b2 z^-2 */
+    float b_sum;         /**< B(1) = b1 + b2 */
+    float beta1, beta2;  /**< b1 / B(1), b2 / B(1) (sum to 1) */
+    float delay_samples; /**< DC group delay of B(z)/B(1): beta1 + 2 beta2 */
+    float delay_var;     /**< its variance: beta1 + 4 beta2 - delay_samples^2 */
+} fja_zoh2_t;
+
+/**
+ * Discretise.  inertia > 0, damping >= 0, stiffness >= 0, period > 0,
+ * max(C/I, sqrt(k/I), 1) * T <= 0.5.  Returns 0 or FJA_ERR_RANGE /
+ * FJA_ERR_NONFINITE (fja_ctrl.h), m untouched on error.
+ */
+int fja_zoh2_design(float inertia, float damping, float stiffness, float period_s, fja_zoh2_t *m);
+
+/**
+ * The state-space ZOH model of x = [theta_dot, theta]: writes Phi - I
+ * (row-major 2x2; the identity is left out to keep the small entries exact)
+ * and Gamma (2x1).  For cross-checks against an independent discretisation.
+ */
+void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s,
+                        float phi[4], float gamma[2]);
+
+#define FJA_ZL_MAX_POLES 4
+
+/** Coefficients of one zero-lag low-pass X(z) = [B(z)/B(1)] G(z). */
+typedef struct {
+    uint8_t n_poles;                 /**< 2 + n_extra */
+    float p[FJA_ZL_MAX_POLES];       /**< discrete poles, 0 <= p < 1 */
+    uint8_t order;                   /**< 1 - X has a zero of this order at z = 1 (2 or 3) */
+    float c[3];                      /**< G numerator c0 + c1 z^-1 + c2 z^-2 */
+    float den[FJA_ZL_MAX_POLES + 1]; /**< G denominator, den[0] = 1 */
+    float h[FJA_ZL_MAX_POLES];       /**< H numerator (H = (G - 1)/(1 - z^-1)) */
+} fja_zl_coef_t;
+
+/**
+ * Design X for a model m: a pole pair at corner w0 (rad/s) with zeta >= 1,
+ * and n_extra (0 to FJA_ZL_MAX_POLES - 2) further poles at w_extra (rad/s).
+ * Returns 0 or FJA_ERR_RANGE (a pole with w T outside (0, 3], zeta < 1,
+ * n_extra too large, order not 2 or 3), FJA_ERR_NONFINITE.
+ */
+int fja_zl_design(const fja_zoh2_t *m, uint8_t order, float w0_rad_s, float zeta,
+                  uint8_t n_extra, float w_extra_rad_s, float period_s, fja_zl_coef_t *c);
+
+/** Running state of G in increment form. */
+typedef struct {
+    float x_prev;                     /**< last input */
+    float s[FJA_ZL_MAX_POLES];        /**< DF2T state of H */
+    float g[3];                       /**< g[n], g[n-1], g[n-2] */
+} fja_zl_state_t;
+
+/** Start in steady state at a constant input x0 (so the output is x0, no transient). */
+void fja_zl_reset(fja_zl_state_t *st, float x0);
+
+/** Advance G one sample with input x; returns g[n]. */
+float fja_zl_step(const fja_zl_coef_t *c, fja_zl_state_t *st, float x);
+
+/** X applied: B(z)/B(1) G x, from the state after fja_zl_step. */
+float fja_zl_out(const fja_zoh2_t *m, const fja_zl_state_t *st);
+
+/**
+ * X applied to an input that is itself one sample late (the command applied
+ * last tick, stepped into st at the start of this tick).
+ */
+float fja_zl_out_delayed(const fja_zoh2_t *m, const fja_zl_state_t *st);
+
+/** X P_n^-1 applied: A(z) G x / B(1), from the state after fja_zl_step. */
+float fja_zl_out_inverse(const fja_zoh2_t *m, const fja_zl_state_t *st);
+
+/**
+ * Frequency response of X at f_hz (for tests and the design report):
+ * writes re, im of X(e^{j w T}).
+ */
+void fja_zl_response(const fja_zoh2_t *m, const fja_zl_coef_t *c, float f_hz, float period_s,
+                     float *re, float *im);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_FILTER_H */

@@ -1,0 +1,6 @@
+# The hardware contract (include/fja_hal.h) and one static library per backend.
+add_library(fja_hal_api INTERFACE)
+target_include_directories(fja_hal_api INTERFACE include)
+
+add_subdirectory(sim)
+add_subdirectory(fake)

@@ -1,0 +1,6 @@
+# All tests run through ctest.  Labels: unit, integration (closed loop against
+# the plant simulator; one label per protocol as well), build (cross build,
+# sanitizers, static analysis).
+add_subdirectory(unit)
+add_subdirectory(integration)
+add_subdirectory(build)

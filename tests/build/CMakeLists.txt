@@ -1,0 +1,50 @@
+# Build checks, label `build`: they run with the normal ctest.
+#
+#   build.cross_arm    fresh arm-none-eabi build of firmware/ in <build>/cross-arm,
+#                      then check_arm_libs.sh on libfja_control.a and libfja_app.a
+#   build.sanitizers   fresh ASan+UBSan build of the host tree in <build>/asan-tree,
+#                      then its ctest, labels unit and integration
+#   build.cppcheck     cppcheck (warning, performance, portability) on firmware/ and hal/
+#
+# In the cross build itself (the `arm` preset) only build.arm_libs is defined:
+# the same library check on that tree's own libraries.
+#
+# None of them is ever skipped: a missing tool fails the test and names the
+# Debian package to install (tools/setup.sh --deps-only installs them all).
+# The nested trees are configured with FJA_BUILD_CHECKS=OFF so that they do
+# not define these tests again.
+
+option(FJA_BUILD_CHECKS "Define the build.* tests (cross build, sanitizers, cppcheck)" ON)
+if(NOT FJA_BUILD_CHECKS)
+  return()
+endif()
+
+set(_scripts ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(CMAKE_CROSSCOMPILING)
+  if(NOT DEFINED FJA_ARM_PREFIX)
+    set(FJA_ARM_PREFIX arm-none-eabi-)  # set by cmake/arm-none-eabi.cmake
+  endif()
+  add_test(NAME build.arm_libs
+    COMMAND bash ${_scripts}/check_arm_libs.sh ${FJA_ARM_PREFIX} ${CMAKE_BINARY_DIR}
+            fja_control fja_app)
+  set_tests_properties(build.arm_libs PROPERTIES LABELS build TIMEOUT 120)
+  return()
+endif()
+
+add_test(NAME build.cross_arm
+  COMMAND bash ${_scripts}/cross_arm.sh
+          ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/cross-arm)
+set_tests_properties(build.cross_arm PROPERTIES LABELS build TIMEOUT 900)
+
+add_test(NAME build.sanitizers
+  COMMAND bash ${_scripts}/sanitizers.sh
+          ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND} ${CMAKE_GENERATOR} ${CMAKE_C_COMPILER}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/asan-tree)
+# It builds the whole tree on every core: run it alone.
+set_tests_properties(build.sanitizers PROPERTIES LABELS build TIMEOUT 3000 RUN_SERIAL TRUE)
+
+add_test(NAME build.cppcheck
+  COMMAND bash ${_scripts}/cppcheck.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cppcheck)
+set_tests_properties(build.cppcheck PROPERTIES LABELS build TIMEOUT 900)

@@ -1,0 +1,380 @@
+/*
+ * test_ctrl.c - the per-tick controller: modes, limits, faults, bad input,
+ * and the closed-loop properties that define it (DOB rejects a load torque,
+ * zero torque follows a moving joint without lag), on a small plant written
+ * here: the motor on the spring, integrated by RK4 with a held command.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "fja_ctrl.h"
+#include "fja_defaults.h"
+
+#define T_TICK 1.0e-3
+
+/* Motor side of equation (1) with a constant load torque; the joint angle is
+ * imposed (grounded or a velocity source).  No friction, no quantisation:
+ * the properties tested here are those of the linear design. */
+typedef struct {
+    double th, om;   /* motor angle and speed at the output */
+    double load_nm;  /* constant torque opposing the motor */
+    double inertia, damping, stiffness;
+} plant_t;
+
+static void plant_init(plant_t *p, double load_nm)
+{
+    *p = (plant_t){.th = 0.0, .om = 0.0, .load_nm = load_nm,
+                   .inertia = 0.134, .damping = 0.1414, .stiffness = 200.0};
+}
+
+static double plant_acc(const plant_t *p, double th, double om, double tau, double th_h)
+{
+    return (tau - p->damping * om - p->load_nm - p->stiffness * (th - th_h)) / p->inertia;
+}
+
+/* Advance one tick; the joint angle moves at omega_h from th_h0. */
+static void plant_tick(plant_t *p, double tau, double th_h0, double omega_h)
+{
+    const int sub = 10;
+    const double h = T_TICK / sub;
+    for (int i = 0; i < sub; ++i) {
+        const double t0 = i * h;
+        const double a1 = plant_acc(p, p->th, p->om, tau, th_h0 + omega_h * t0);
+        const double a2 = plant_acc(p, p->th + 0.5 * h * p->om, p->om + 0.5 * h * a1, tau,
+                                    th_h0 + omega_h * (t0 + 0.5 * h));
+        const double a3 = plant_acc(p, p->th + 0.5 * h * (p->om + 0.5 * h * a1),
+                                    p->om + 0.5 * h * a2, tau, th_h0 + omega_h * (t0 + 0.5 * h));
+        const double a4 = plant_acc(p, p->th + h * (p->om + 0.5 * h * a2), p->om + h * a3, tau,
+                                    th_h0 + omega_h * (t0 + h));
+        p->th += h * p->om + h * h / 6.0 * (a1 + a2 + a3);
+        p->om += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    }
+}
+
+typedef struct {
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_t ctrl;
+} fixture_t;
+
+static int setup(void **state)
+{
+    static fixture_t f;
+    fja_ctrl_cfg_default(&f.cfg);
+    if (fja_ctrl_init(&f.ctrl, &f.cfg) != FJA_OK) {
+        return -1;
+    }
+    *state = &f;
+    return 0;
+}
+
+static fja_ctrl_out_t step(fja_ctrl_t *c, float th_m, float th_h)
+{
+    const fja_ctrl_in_t in = {.theta_m_rad = th_m, .theta_h_rad = th_h, .sensors_ok = true};
+    fja_ctrl_out_t out;
+    fja_ctrl_step(c, &in, &out);
+    return out;
+}
+
+static void set_torque(fja_ctrl_t *c, float tau_nm)
+{
+    const fja_ctrl_setpoint_t sp = {.tau_des_nm = tau_nm};
+    assert_int_equal(fja_ctrl_set_setpoint(c, &sp), FJA_OK);
+}
+
+/* Run the closed loop for n ticks on a grounded joint; returns the last output. */
+static fja_ctrl_out_t run_grounded(fja_ctrl_t *c, plant_t *p, int n)
+{
+    fja_ctrl_out_t out = {0};
+    for (int i = 0; i < n; ++i) {
+        out = step(c, (float)p->th, 0.0f);
+        plant_tick(p, (double)out.tau_m_nm, 0.0, 0.0);
+    }
+    return out;
+}
+
+static void test_init_rejects_bad_configuration(void **state)
+{
+    fixture_t *f = *state;
+    fja_ctrl_t c;
+    fja_ctrl_cfg_t cfg = f->cfg;
+    cfg.current_max_a = -1.0f;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    cfg = f->cfg;
+    cfg.tau_des_max_nm = NAN;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
+    cfg = f->cfg;
+    cfg.imp_stiffness_max_nm_rad = 2.0f * cfg.design.stiffness_nm_rad; /* not passive */
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    cfg = f->cfg;
+    cfg.design.lq_r = 0.0f;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(fja_ctrl_init(NULL, &cfg), FJA_ERR_NULL);
+}
+
+static void test_disabled_mode_commands_zero_current(void **state)
+{
+    fixture_t *f = *state;
+    for (int i = 0; i < 20; ++i) {
+        const fja_ctrl_out_t out = step(&f->ctrl, 0.01f * (float)i, 0.0f);
+        assert_true(out.tau_m_nm == 0.0f);
+        assert_true(out.current_a == 0.0f);
+        assert_int_equal(out.mode, FJA_MODE_DISABLED);
+    }
+}
+
+static void test_dob_rejects_constant_load_torque(void **state)
+{
+    fixture_t *f = *state;
+    plant_t p;
+    plant_init(&p, 1.5);
+    set_torque(&f->ctrl, 5.0f);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    run_grounded(&f->ctrl, &p, 1000);
+    const double tau_a = p.stiffness * p.th;
+    assert_true(fabs(tau_a - 5.0) < 1e-4);
+}
+
+static void test_without_dob_the_load_torque_remains_as_error(void **state)
+{
+    fixture_t *f = *state;
+    plant_t p;
+    plant_init(&p, 1.5);
+    set_torque(&f->ctrl, 5.0f);
+    assert_int_equal(fja_ctrl_set_structure(&f->ctrl, FJA_STRUCT_NO_DOB), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    run_grounded(&f->ctrl, &p, 1000);
+    /* PD alone leaves k d / (k + K_P) */
+    const double kp = (double)f->ctrl.design.kp_nm_rad;
+    const double expect = 5.0 - 1.5 * p.stiffness / (p.stiffness + kp);
+    assert_true(fabs(p.stiffness * p.th - expect) < 1e-3);
+}
+
+static void test_zero_torque_follows_a_moving_joint_without_lag(void **state)
+{
+    fixture_t *f = *state;
+    plant_t p;
+    plant_init(&p, -1.0);
+    const double omega = 1.5;
+    p.om = omega;
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    double sum = 0.0;
+    int n = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const double th_h = omega * i * T_TICK;
+        const fja_ctrl_out_t out = step(&f->ctrl, (float)p.th, (float)th_h);
+        plant_tick(&p, (double)out.tau_m_nm, th_h, omega);
+        if (i >= 2000) {
+            sum += p.stiffness * (p.th - omega * (i + 1) * T_TICK);
+            ++n;
+        }
+    }
+    /* a plain low-pass reference would leave ~ k 2/w_R omega = 1.6 N m;
+     * a ZOH half-tick lag k T/2 omega = 0.15 N m */
+    assert_true(fabs(sum / n) < 1e-4);
+}
+
+static void test_motor_command_is_clipped_to_the_current_limit(void **state)
+{
+    fixture_t *f = *state;
+    plant_t p;
+    plant_init(&p, 0.0);
+    set_torque(&f->ctrl, 25.0f);
+    f->cfg.blend_s = 0.0f; /* a step, so the feedforward asks for more than the limit */
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    f->ctrl.blend_t_s = 0.0f;
+    bool seen = false;
+    const float lim = f->cfg.gear_ratio * f->cfg.torque_constant_nm_a * f->cfg.current_max_a;
+    for (int i = 0; i < 50; ++i) {
+        const fja_ctrl_out_t out = run_grounded(&f->ctrl, &p, 1);
+        assert_true(fabsf(out.tau_m_nm) <= lim);
+        assert_true(fabsf(out.current_a) <= f->cfg.current_max_a * (1.0f + 1e-6f));
+        seen = seen || (out.status & FJA_STATUS_TORQUE_CLIPPED) != 0u;
+    }
+    assert_true(seen);
+    fja_ctrl_cfg_default(&f->cfg);
+}
+
+static void test_desired_torque_is_clipped_with_a_flag(void **state)
+{
+    fixture_t *f = *state;
+    set_torque(&f->ctrl, 1000.0f);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    fja_ctrl_out_t out = {0};
+    for (int i = 0; i < 100; ++i) {
+        out = step(&f->ctrl, 0.0f, 0.0f);
+    }
+    assert_true(out.status & FJA_STATUS_TAU_DES_CLIPPED);
+    assert_float_equal(out.tau_des_nm, f->cfg.tau_des_max_nm, 1e-4f);
+}
+
+static void test_non_finite_setpoint_is_rejected_and_last_good_kept(void **state)
+{
+    fixture_t *f = *state;
+    set_torque(&f->ctrl, 3.0f);
+    const fja_ctrl_setpoint_t bad = {.tau_des_nm = NAN};
+    assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &bad), FJA_ERR_NONFINITE);
+    const fja_ctrl_setpoint_t bad2 = {.tau_des_nm = 1.0f, .imp_damping_nms = INFINITY};
+    assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &bad2), FJA_ERR_NONFINITE);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    fja_ctrl_out_t out = step(&f->ctrl, 0.0f, 0.0f);
+    assert_true(out.status & FJA_STATUS_INPUT_REJECTED);
+    for (int i = 0; i < 100; ++i) {
+        out = step(&f->ctrl, 0.0f, 0.0f);
+    }
+    assert_float_equal(out.tau_des_nm, 3.0f, 1e-5f);
+    assert_int_equal(out.fault, 0u);
+}
+
+static void test_non_finite_angle_faults_and_keeps_state_finite(void **state)
+{
+    fixture_t *f = *state;
+    plant_t p;
+    plant_init(&p, 0.0);
+    set_torque(&f->ctrl, 2.0f);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    run_grounded(&f->ctrl, &p, 200);
+    fja_ctrl_out_t out = step(&f->ctrl, NAN, 0.0f);
+    assert_true(out.fault & FJA_FAULT_SENSOR);
+    assert_true(out.tau_m_nm == 0.0f);
+    assert_int_equal(out.mode, FJA_MODE_DISABLED);
+    /* the bad sample never entered a filter */
+    assert_true(isfinite(f->ctrl.dob_nm));
+    assert_true(isfinite(f->ctrl.pr_st.g[0]) && isfinite(f->ctrl.q_meas_st.g[0]));
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_ERR_STATE);
+    out = step(&f->ctrl, (float)p.th, 0.0f);
+    assert_true(out.fault & FJA_FAULT_SENSOR); /* latched */
+    assert_int_equal(fja_ctrl_clear_fault(&f->ctrl), FJA_OK);
+    out = step(&f->ctrl, (float)p.th, 0.0f);
+    assert_int_equal(out.fault, 0u);
+    assert_int_equal(out.mode, FJA_MODE_DISABLED);
+}
+
+static void test_flagged_bad_encoder_faults(void **state)
+{
+    fixture_t *f = *state;
+    const fja_ctrl_in_t in = {.theta_m_rad = 0.0f, .theta_h_rad = 0.0f, .sensors_ok = false};
+    fja_ctrl_out_t out;
+    fja_ctrl_step(&f->ctrl, &in, &out);
+    assert_true(out.fault & FJA_FAULT_SENSOR);
+    assert_true(out.current_a == 0.0f);
+}
+
+static void test_excess_deflection_latches_a_fault_and_drops_current(void **state)
+{
+    fixture_t *f = *state;
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    step(&f->ctrl, 0.0f, 0.0f);
+    const float too_far = f->cfg.deflection_max_rad * 1.01f;
+    fja_ctrl_out_t out = step(&f->ctrl, too_far, 0.0f);
+    assert_true(out.fault & FJA_FAULT_DEFLECTION);
+    assert_true(out.tau_m_nm == 0.0f);
+    out = step(&f->ctrl, 0.0f, 0.0f);
+    assert_true(out.fault & FJA_FAULT_DEFLECTION);
+    assert_true(out.status & FJA_STATUS_FAULTED);
+}
+
+static void test_excess_velocity_latches_a_fault(void **state)
+{
+    fixture_t *f = *state;
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    step(&f->ctrl, 0.0f, 0.0f);
+    const float jump = f->cfg.velocity_max_rad_s * 1.1f * (float)T_TICK;
+    const fja_ctrl_out_t out = step(&f->ctrl, jump, jump);
+    assert_true(out.fault & FJA_FAULT_VELOCITY);
+    assert_true(out.tau_m_nm == 0.0f);
+}
+
+static void test_impedance_gains_are_bounded_for_passivity(void **state)
+{
+    fixture_t *f = *state;
+    const fja_ctrl_setpoint_t sp = {.imp_setpoint_rad = 0.1f,
+                                    .imp_stiffness_nm_rad = 10.0f * f->cfg.design.stiffness_nm_rad,
+                                    .imp_damping_nms = 100.0f};
+    assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &sp), FJA_OK);
+    assert_float_equal(f->ctrl.sp.imp_stiffness_nm_rad, f->cfg.imp_stiffness_max_nm_rad, 0.0f);
+    assert_float_equal(f->ctrl.sp.imp_damping_nms, f->cfg.imp_damping_max_nms, 0.0f);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_IMPEDANCE), FJA_OK);
+    fja_ctrl_out_t out = step(&f->ctrl, 0.0f, 0.0f);
+    assert_true(out.status & FJA_STATUS_IMP_CLIPPED);
+    for (int i = 0; i < 100; ++i) {
+        out = step(&f->ctrl, 0.0f, 0.0f);
+    }
+    /* joint at rest at 0: a spring of K_max about 0.1 rad */
+    assert_float_equal(out.tau_des_nm, 0.1f * f->cfg.imp_stiffness_max_nm_rad, 1e-3f);
+    const fja_ctrl_setpoint_t neg = {.imp_stiffness_nm_rad = -1.0f};
+    assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &neg), FJA_ERR_RANGE);
+}
+
+static void test_mode_changes_are_bumpless(void **state)
+{
+    fixture_t *f = *state;
+    plant_t p;
+    plant_init(&p, 0.5);
+    set_torque(&f->ctrl, 8.0f);
+    run_grounded(&f->ctrl, &p, 100); /* disabled: the spring holds the load */
+    /* every target below lies within 9 N m of every other and of the
+     * starting spring torque, so no tick may move by more than 9 N m over
+     * the blend time */
+    const fja_mode_t seq[] = {FJA_MODE_TORQUE, FJA_MODE_ZERO_TORQUE, FJA_MODE_IMPEDANCE,
+                              FJA_MODE_TORQUE};
+    float prev = f->ctrl.tau_des_prev_nm;
+    const float max_step = 9.0f / f->cfg.blend_s * (float)T_TICK * 1.01f;
+    for (size_t m = 0; m < sizeof seq / sizeof seq[0]; ++m) {
+        assert_int_equal(fja_ctrl_set_mode(&f->ctrl, seq[m]), FJA_OK);
+        for (int i = 0; i < 200; ++i) {
+            const fja_ctrl_out_t out = run_grounded(&f->ctrl, &p, 1);
+            assert_true(fabsf(out.tau_des_nm - prev) <= max_step);
+            prev = out.tau_des_nm;
+        }
+    }
+}
+
+static void test_two_instances_do_not_share_state(void **state)
+{
+    fixture_t *f = *state;
+    fja_ctrl_t a, b;
+    assert_int_equal(fja_ctrl_init(&a, &f->cfg), FJA_OK);
+    assert_int_equal(fja_ctrl_init(&b, &f->cfg), FJA_OK);
+    fja_ctrl_t b_alone;
+    assert_int_equal(fja_ctrl_init(&b_alone, &f->cfg), FJA_OK);
+    set_torque(&a, 4.0f);
+    assert_int_equal(fja_ctrl_set_mode(&a, FJA_MODE_TORQUE), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&b, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&b_alone, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    for (int i = 0; i < 300; ++i) {
+        const float th = 0.001f * (float)i;
+        step(&a, 0.5f * th, th);
+        const fja_ctrl_out_t ob = step(&b, th, 0.2f * th);
+        const fja_ctrl_out_t oc = step(&b_alone, th, 0.2f * th);
+        assert_true(ob.tau_m_nm == oc.tau_m_nm);
+    }
+    fja_ctrl_raise_fault(&a, FJA_FAULT_EXTERNAL);
+    assert_int_equal(step(&b, 0.3f, 0.06f).fault, 0u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_init_rejects_bad_configuration, setup),
+        cmocka_unit_test_setup(test_disabled_mode_commands_zero_current, setup),
+        cmocka_unit_test_setup(test_dob_rejects_constant_load_torque, setup),
+        cmocka_unit_test_setup(test_without_dob_the_load_torque_remains_as_error, setup),
+        cmocka_unit_test_setup(test_zero_torque_follows_a_moving_joint_without_lag, setup),
+        cmocka_unit_test_setup(test_motor_command_is_clipped_to_the_current_limit, setup),
+        cmocka_unit_test_setup(test_desired_torque_is_clipped_with_a_flag, setup),
+        cmocka_unit_test_setup(test_non_finite_setpoint_is_rejected_and_last_good_kept, setup),
+        cmocka_unit_test_setup(test_non_finite_angle_faults_and_keeps_state_finite, setup),
+        cmocka_unit_test_setup(test_flagged_bad_encoder_faults, setup),
+        cmocka_unit_test_setup(test_excess_deflection_latches_a_fault_and_drops_current, setup),
+        cmocka_unit_test_setup(test_excess_velocity_latches_a_fault, setup),
+        cmocka_unit_test_setup(test_impedance_gains_are_bounded_for_passivity, setup),
+        cmocka_unit_test_setup(test_mode_changes_are_bumpless, setup),
+        cmocka_unit_test_setup(test_two_instances_do_not_share_state, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
