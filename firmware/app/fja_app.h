@@ -84,10 +84,10 @@ extern "C" {
 
 /** One encoder: raw counter modulus, counts per output revolution, sign, zero. */
 typedef struct {
-    uint64_t modulus;            /**< raw counter wraps at this value (2^32 or 16384), 2..2^32 */
-    float counts_per_rev;        /**< counts per output revolution, > 0, finite */
-    int8_t direction;            /**< +1 or -1: sign of the angle for increasing counts */
-    int32_t zero_counts;         /**< count that reads as angle 0 (taken modulo the modulus) */
+    uint64_t modulus;     /**< raw counter wraps at this value (2^32 or 16384), 2..2^32 */
+    float counts_per_rev; /**< counts per output revolution, > 0, finite */
+    int8_t direction;     /**< +1 or -1: sign of the angle for increasing counts */
+    int32_t zero_counts;  /**< count that reads as angle 0 (taken modulo the modulus) */
 } fja_app_encoder_cfg_t;
 
 /** Application configuration (may live in flash; must outlive the instance). */
@@ -95,10 +95,11 @@ typedef struct {
     fja_ctrl_cfg_t ctrl;
     fja_app_encoder_cfg_t motor_enc;
     fja_app_encoder_cfg_t joint_enc;
-    uint16_t stale_ticks;        /**< sensor fault when seq is unchanged this long, >= 1 */
-    uint8_t can_node_id;         /**< 1..63 (fja_can_proto.h) */
-    uint16_t telemetry_div;      /**< send telemetry every N ticks, 0 = never */
-    uint16_t command_timeout_ticks; /**< fault when no command frame arrives this long in an active mode, 0 = off */
+    uint16_t stale_ticks;           /**< sensor fault when seq is unchanged this long, >= 1 */
+    uint8_t can_node_id;            /**< 1..63 (fja_can_proto.h) */
+    uint16_t telemetry_div;         /**< send telemetry every N ticks, 0 = never */
+    uint16_t command_timeout_ticks; /**< fault when no command frame arrives this long in an active
+                                       mode, 0 = off */
 } fja_app_cfg_t;
 
 /**
@@ -113,11 +114,11 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg);
 
 /** A command, from CAN or from the simulator; the one entry both use. */
 typedef enum {
-    FJA_CMD_SET_MODE = 1,        /**< arg: mode */
-    FJA_CMD_SET_TORQUE = 2,      /**< arg: tau_des_nm */
-    FJA_CMD_SET_IMPEDANCE = 3,   /**< arg: setpoint, stiffness, damping */
+    FJA_CMD_SET_MODE = 1,      /**< arg: mode */
+    FJA_CMD_SET_TORQUE = 2,    /**< arg: tau_des_nm */
+    FJA_CMD_SET_IMPEDANCE = 3, /**< arg: setpoint, stiffness, damping */
     FJA_CMD_CLEAR_FAULT = 4,
-    FJA_CMD_SET_STRUCTURE = 5    /**< arg: structure (comparison rows) */
+    FJA_CMD_SET_STRUCTURE = 5 /**< arg: structure (comparison rows) */
 } fja_cmd_kind_t;
 
 typedef struct {
@@ -128,17 +129,17 @@ typedef struct {
     float imp_setpoint_rad;
     float imp_stiffness_nm_rad;
     float imp_damping_nms;
-    float imp_tau_offset_nm;     /**< IMPEDANCE: torque added to the virtual spring */
+    float imp_tau_offset_nm; /**< IMPEDANCE: torque added to the virtual spring */
 } fja_cmd_t;
 
 /** Counters and last tick's figures (telemetry). */
 typedef struct {
-    fja_ctrl_out_t ctrl;         /**< last controller output */
-    float theta_m_rad;           /**< motor angle fed to the controller (last good) */
-    float theta_h_rad;           /**< joint angle fed to the controller (last good) */
-    int64_t motor_count;         /**< unwrapped motor count about zero_counts */
-    int64_t joint_count;         /**< unwrapped joint count about zero_counts */
-    bool sensors_ok;             /**< both readings were good this tick */
+    fja_ctrl_out_t ctrl; /**< last controller output */
+    float theta_m_rad;   /**< motor angle fed to the controller (last good) */
+    float theta_h_rad;   /**< joint angle fed to the controller (last good) */
+    int64_t motor_count; /**< unwrapped motor count about zero_counts */
+    int64_t joint_count; /**< unwrapped joint count about zero_counts */
+    bool sensors_ok;     /**< both readings were good this tick */
     uint32_t ticks;
     uint32_t sensor_bad_ticks;   /**< ticks with at least one bad reading */
     uint32_t can_rx_ok;          /**< command frames applied */
@@ -152,25 +153,25 @@ typedef struct {
 
 /** Per-encoder state (part of fja_app_t). */
 typedef struct {
-    uint64_t modulus;            /* from the configuration */
-    uint64_t zero;               /* zero_counts reduced to [0, modulus) */
-    float half_count_rad;        /* direction * pi / counts_per_rev */
-    int64_t count;               /* unwrapped count about zero */
-    uint32_t raw_prev;           /* last good raw reading */
+    uint64_t modulus;     /* from the configuration */
+    uint64_t zero;        /* zero_counts reduced to [0, modulus) */
+    float half_count_rad; /* direction * pi / counts_per_rev */
+    int64_t count;        /* unwrapped count about zero */
+    uint32_t raw_prev;    /* last good raw reading */
     uint16_t seq_prev;
-    uint16_t stale;              /* consecutive ticks with an unchanged seq */
-    bool have_prev;              /* a good reading has set the reference */
-    float angle_rad;             /* angle of the last good reading */
+    uint16_t stale;  /* consecutive ticks with an unchanged seq */
+    bool have_prev;  /* a good reading has set the reference */
+    float angle_rad; /* angle of the last good reading */
 } fja_app_enc_t;
 
 /** Instance (RAM); treat as opaque. */
 typedef struct {
     const fja_app_cfg_t *cfg;
     fja_ctrl_t ctrl;
-    fja_ctrl_setpoint_t sp;      /**< last setpoint the controller accepted */
+    fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
     fja_app_enc_t motor;
     fja_app_enc_t joint;
-    uint32_t since_command;      /**< ticks since the last accepted command (saturates) */
+    uint32_t since_command; /**< ticks since the last accepted command (saturates) */
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;
     fja_app_telemetry_t tel;

@@ -1,0 +1,404 @@
+/*
+ * fja_can_proto.c - encode and decode the frames of fja_can_proto.h.
+ *
+ * Byte order is fixed by shifts, not by the host's endianness, and floats
+ * travel through memcpy so no pointer is type-punned.
+ */
+#include "fja_can_proto.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <string.h>
+
+/* ---- little-endian fields ---------------------------------------------- */
+
+static void put_u16(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)(v >> 8);
+}
+
+static uint16_t get_u16(const uint8_t *p)
+{
+    return (uint16_t)((uint16_t)p[0] | (uint16_t)((uint16_t)p[1] << 8));
+}
+
+static void put_i16(uint8_t *p, int16_t v)
+{
+    put_u16(p, (uint16_t)v);
+}
+
+static int16_t get_i16(const uint8_t *p)
+{
+    return (int16_t)get_u16(p);
+}
+
+static void put_f32(uint8_t *p, float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    p[0] = (uint8_t)(u & 0xFFu);
+    p[1] = (uint8_t)((u >> 8) & 0xFFu);
+    p[2] = (uint8_t)((u >> 16) & 0xFFu);
+    p[3] = (uint8_t)(u >> 24);
+}
+
+static uint32_t get_u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+/* binary32 with all exponent bits set is an infinity or a NaN.  Tested on
+ * the wire bits rather than with isfinite(), which a -ffinite-math-only
+ * build would be free to fold to true. */
+static bool f32_bits_finite(uint32_t u)
+{
+    return (u & 0x7F800000u) != 0x7F800000u;
+}
+
+static float f32_from_bits(uint32_t u)
+{
+    float v;
+    memcpy(&v, &u, sizeof v);
+    return v;
+}
+
+/*
+ * x / lsb rounded to the nearest integer (half away from zero), if it lies
+ * in [lo, hi].  The bounds are checked on the float before the conversion,
+ * because converting an out-of-range float to an integer is undefined.
+ */
+static bool to_fixed(float x, float inv_lsb, int32_t lo, int32_t hi, int32_t *out)
+{
+    float r = x * inv_lsb;
+    r = (r >= 0.0f) ? r + 0.5f : r - 0.5f;
+    if (!(r > (float)lo - 1.0f && r < (float)hi + 1.0f)) {
+        return false;
+    }
+    *out = (int32_t)r; /* truncation after the +-0.5 is the rounding */
+    return true;
+}
+
+/* Saturating torque field of STATUS. */
+static int16_t torque_field(float tau_nm)
+{
+    if (!isfinite(tau_nm)) {
+        return FJA_CAN_TORQUE_NA;
+    }
+    const float r = tau_nm * (1.0f / FJA_CAN_TORQUE_LSB_NM);
+    if (r >= 32767.0f) {
+        return INT16_MAX;
+    }
+    if (r <= -32767.0f) {
+        return -INT16_MAX; /* INT16_MIN is reserved for "not available" */
+    }
+    return (int16_t)((r >= 0.0f) ? r + 0.5f : r - 0.5f);
+}
+
+static float torque_value(int16_t raw)
+{
+    if (raw == FJA_CAN_TORQUE_NA) {
+        return NAN;
+    }
+    return (float)raw * FJA_CAN_TORQUE_LSB_NM;
+}
+
+static void frame_start(fja_hal_can_frame_t *f, uint32_t function, uint8_t node, uint8_t dlc)
+{
+    memset(f, 0, sizeof *f);
+    f->id = fja_can_id(function, node);
+    f->dlc = dlc;
+}
+
+/* The check shared by every decoder: an 11-bit identifier. */
+static int check_frame(const fja_hal_can_frame_t *f)
+{
+    if (f->extended || f->id > FJA_CAN_ID_MAX) {
+        return FJA_CAN_ERR_EXTENDED;
+    }
+    return FJA_CAN_OK;
+}
+
+/* ---- public --------------------------------------------------------------- */
+
+uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame)
+{
+    if (frame == NULL || check_frame(frame) != FJA_CAN_OK) {
+        return FJA_CAN_FN_NONE;
+    }
+    return (uint8_t)((frame->id >> 6) & 0x1Fu);
+}
+
+int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cmd_t *cmd)
+{
+    if (frame == NULL || cmd == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    int rc = check_frame(frame);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    if (my_node == FJA_CAN_NODE_BROADCAST || my_node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    /* The node is checked before anything else about the frame: whatever
+     * another node's traffic looks like is none of this node's business. */
+    const uint32_t node = frame->id & 0x3Fu;
+    if (node != my_node && node != FJA_CAN_NODE_BROADCAST) {
+        return FJA_CAN_ERR_NODE;
+    }
+    if (frame->rtr) {
+        return FJA_CAN_ERR_RTR;
+    }
+
+    const uint32_t fn = (frame->id >> 6) & 0x1Fu;
+    uint8_t dlc_want;
+    switch (fn) {
+    case FJA_CAN_FN_SET_MODE:
+        dlc_want = 1u;
+        break;
+    case FJA_CAN_FN_SET_TORQUE:
+        dlc_want = 4u;
+        break;
+    case FJA_CAN_FN_SET_IMPEDANCE:
+        dlc_want = 8u;
+        break;
+    case FJA_CAN_FN_CLEAR_FAULT:
+        dlc_want = 0u;
+        break;
+    case FJA_CAN_FN_SET_STRUCTURE:
+        dlc_want = 1u;
+        break;
+    default:
+        return FJA_CAN_ERR_FUNCTION;
+    }
+    if (frame->dlc != dlc_want) {
+        return FJA_CAN_ERR_DLC;
+    }
+
+    fja_cmd_t c;
+    memset(&c, 0, sizeof c);
+    const uint8_t *d = frame->data;
+    switch (fn) {
+    case FJA_CAN_FN_SET_MODE:
+        if (d[0] >= (uint8_t)FJA_MODE_COUNT_) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        c.kind = FJA_CMD_SET_MODE;
+        c.mode = (fja_mode_t)d[0];
+        break;
+    case FJA_CAN_FN_SET_TORQUE:
+        c.kind = FJA_CMD_SET_TORQUE;
+        if (!f32_bits_finite(get_u32(d))) {
+            return FJA_CAN_ERR_NONFINITE;
+        }
+        c.tau_des_nm = f32_from_bits(get_u32(d));
+        break;
+    case FJA_CAN_FN_SET_IMPEDANCE:
+        /* Fixed point: every bit pattern is a finite, in-range value, and
+         * the unsigned gains cannot be negative. */
+        c.kind = FJA_CMD_SET_IMPEDANCE;
+        c.imp_setpoint_rad = (float)get_i16(&d[0]) * FJA_CAN_IMP_SETPOINT_LSB_RAD;
+        c.imp_stiffness_nm_rad = (float)get_u16(&d[2]) * FJA_CAN_IMP_STIFFNESS_LSB_NM_RAD;
+        c.imp_damping_nms = (float)get_u16(&d[4]) * FJA_CAN_IMP_DAMPING_LSB_NMS;
+        c.imp_tau_offset_nm = (float)get_i16(&d[6]) * FJA_CAN_TORQUE_LSB_NM;
+        break;
+    case FJA_CAN_FN_CLEAR_FAULT:
+        c.kind = FJA_CMD_CLEAR_FAULT;
+        break;
+    default: /* FJA_CAN_FN_SET_STRUCTURE */
+        if (d[0] >= (uint8_t)FJA_STRUCT_COUNT_) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        c.kind = FJA_CMD_SET_STRUCTURE;
+        c.structure = (fja_structure_t)d[0];
+        break;
+    }
+    *cmd = c;
+    return FJA_CAN_OK;
+}
+
+int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *frame)
+{
+    if (cmd == NULL || frame == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    fja_hal_can_frame_t f;
+    switch (cmd->kind) {
+    case FJA_CMD_SET_MODE:
+        if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        frame_start(&f, FJA_CAN_FN_SET_MODE, node, 1u);
+        f.data[0] = (uint8_t)cmd->mode;
+        break;
+    case FJA_CMD_SET_TORQUE:
+        if (!isfinite(cmd->tau_des_nm)) {
+            return FJA_CAN_ERR_NONFINITE;
+        }
+        frame_start(&f, FJA_CAN_FN_SET_TORQUE, node, 4u);
+        put_f32(f.data, cmd->tau_des_nm);
+        break;
+    case FJA_CMD_SET_IMPEDANCE: {
+        if (!isfinite(cmd->imp_setpoint_rad) || !isfinite(cmd->imp_stiffness_nm_rad) ||
+            !isfinite(cmd->imp_damping_nms) || !isfinite(cmd->imp_tau_offset_nm)) {
+            return FJA_CAN_ERR_NONFINITE;
+        }
+        int32_t sp, k, b, off;
+        if (!to_fixed(cmd->imp_setpoint_rad, 1.0f / FJA_CAN_IMP_SETPOINT_LSB_RAD, INT16_MIN,
+                      INT16_MAX, &sp) ||
+            !to_fixed(cmd->imp_stiffness_nm_rad, 1.0f / FJA_CAN_IMP_STIFFNESS_LSB_NM_RAD, 0,
+                      UINT16_MAX, &k) ||
+            !to_fixed(cmd->imp_damping_nms, 1.0f / FJA_CAN_IMP_DAMPING_LSB_NMS, 0, UINT16_MAX,
+                      &b) ||
+            !to_fixed(cmd->imp_tau_offset_nm, 1.0f / FJA_CAN_TORQUE_LSB_NM, INT16_MIN, INT16_MAX,
+                      &off)) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        frame_start(&f, FJA_CAN_FN_SET_IMPEDANCE, node, 8u);
+        put_i16(&f.data[0], (int16_t)sp);
+        put_u16(&f.data[2], (uint16_t)k);
+        put_u16(&f.data[4], (uint16_t)b);
+        put_i16(&f.data[6], (int16_t)off);
+        break;
+    }
+    case FJA_CMD_CLEAR_FAULT:
+        frame_start(&f, FJA_CAN_FN_CLEAR_FAULT, node, 0u);
+        break;
+    case FJA_CMD_SET_STRUCTURE:
+        if ((unsigned)cmd->structure >= (unsigned)FJA_STRUCT_COUNT_) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        frame_start(&f, FJA_CAN_FN_SET_STRUCTURE, node, 1u);
+        f.data[0] = (uint8_t)cmd->structure;
+        break;
+    default:
+        return FJA_CAN_ERR_RANGE;
+    }
+    *frame = f;
+    return FJA_CAN_OK;
+}
+
+int fja_can_encode_status(uint8_t node, const fja_can_status_t *st, fja_hal_can_frame_t *frame)
+{
+    if (st == NULL || frame == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    frame_start(frame, FJA_CAN_FN_STATUS, node, 8u);
+    frame->data[0] = (uint8_t)st->mode;
+    frame->data[1] = st->status;
+    frame->data[2] = st->fault;
+    frame->data[3] = st->counter;
+    put_i16(&frame->data[4], torque_field(st->tau_a_nm));
+    put_i16(&frame->data[6], torque_field(st->tau_des_nm));
+    return FJA_CAN_OK;
+}
+
+/* Shared front of the reply decoders. */
+static int check_reply(const fja_hal_can_frame_t *frame, uint32_t function, uint8_t dlc,
+                       uint8_t *node)
+{
+    int rc = check_frame(frame);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    if (frame->rtr) {
+        return FJA_CAN_ERR_RTR;
+    }
+    if (((frame->id >> 6) & 0x1Fu) != function) {
+        return FJA_CAN_ERR_FUNCTION;
+    }
+    if (frame->dlc != dlc) {
+        return FJA_CAN_ERR_DLC;
+    }
+    if (node != NULL) {
+        *node = (uint8_t)(frame->id & 0x3Fu);
+    }
+    return FJA_CAN_OK;
+}
+
+int fja_can_decode_status(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_status_t *st)
+{
+    if (frame == NULL || st == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    int rc = check_reply(frame, FJA_CAN_FN_STATUS, 8u, node);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    st->mode = (fja_mode_t)frame->data[0];
+    st->status = frame->data[1];
+    st->fault = frame->data[2];
+    st->counter = frame->data[3];
+    st->tau_a_nm = torque_value(get_i16(&frame->data[4]));
+    st->tau_des_nm = torque_value(get_i16(&frame->data[6]));
+    return FJA_CAN_OK;
+}
+
+int fja_can_encode_error(uint8_t node, const fja_can_error_info_t *e, fja_hal_can_frame_t *frame)
+{
+    if (e == NULL || frame == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    frame_start(frame, FJA_CAN_FN_ERROR, node, 4u);
+    /* On the wire the reason is the positive code, so a bus dump reads 06
+     * for "wrong DLC" rather than FA. */
+    frame->data[0] = (uint8_t)(-(int)e->reason);
+    frame->data[1] = e->function;
+    frame->data[2] = (uint8_t)e->app_err;
+    frame->data[3] = e->reject_count;
+    return FJA_CAN_OK;
+}
+
+int fja_can_decode_error(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_error_info_t *e)
+{
+    if (frame == NULL || e == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    int rc = check_reply(frame, FJA_CAN_FN_ERROR, 4u, node);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    e->reason = (int8_t)(-(int)frame->data[0]);
+    e->function = frame->data[1];
+    e->app_err = (int8_t)frame->data[2];
+    e->reject_count = frame->data[3];
+    return FJA_CAN_OK;
+}
+
+const char *fja_can_err_name(int err)
+{
+    switch (err) {
+    case FJA_CAN_OK:
+        return "ok";
+    case FJA_CAN_ERR_NULL:
+        return "NULL argument";
+    case FJA_CAN_ERR_EXTENDED:
+        return "not an 11-bit identifier";
+    case FJA_CAN_ERR_RTR:
+        return "remote request";
+    case FJA_CAN_ERR_NODE:
+        return "wrong node";
+    case FJA_CAN_ERR_FUNCTION:
+        return "unknown function";
+    case FJA_CAN_ERR_DLC:
+        return "wrong DLC";
+    case FJA_CAN_ERR_NONFINITE:
+        return "non-finite value";
+    case FJA_CAN_ERR_RANGE:
+        return "value out of range";
+    case FJA_CAN_ERR_REJECTED:
+        return "refused by the application";
+    default:
+        return "unknown";
+    }
+}

@@ -1,0 +1,179 @@
+/*
+ * fja_can_proto.h - the CAN protocol of one joint (classical CAN, 11-bit ids).
+ *
+ * Identifiers are CANopen-like: the function code sits above a 6-bit node id,
+ *
+ *     id = function << 6 | node          function 0..31, node 0..63
+ *
+ * so a lower id (higher bus priority) means a more urgent function, and each
+ * joint owns ids FUNCTION*64 + node.  Node 0 is the broadcast address: every
+ * joint accepts a command sent to node 0 (e.g. one SET_MODE DISABLED stops
+ * the whole limb).  A joint's own node id is 1..63.
+ *
+ * All multi-byte fields are little-endian; floats are IEEE-754 binary32.
+ *
+ *  function  id            dir    DLC  payload
+ *  --------  ------------  -----  ---  ------------------------------------------
+ *  0x01      0x040 + node  host>  1    SET_MODE      [0] mode, fja_mode_t 0..3
+ *  0x02      0x080 + node  host>  4    SET_TORQUE    [0..3] tau_des float32, N m
+ *  0x03      0x0C0 + node  host>  8    SET_IMPEDANCE [0..1] setpoint  int16, 1e-4 rad/LSB
+ *                                                    [2..3] stiffness uint16, 0.01 N m/rad/LSB
+ *                                                    [4..5] damping  uint16, 1e-3 N m s/rad/LSB
+ *                                                    [6..7] tau offset int16, 0.01 N m/LSB
+ *  0x04      0x100 + node  host>  0    CLEAR_FAULT   (no payload)
+ *  0x05      0x140 + node  host>  1    SET_STRUCTURE [0] fja_structure_t 0..2
+ *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
+ *                                                        2..9 (e.g. 06 = wrong DLC)
+ *                                                    [1] function code of the rejected
+ *                                                        frame, 0xFF if it had none
+ *                                                    [2] fja_err_t of the application
+ *                                                        as int8 (REJECTED only, else 0)
+ *                                                    [3] rejected-frame counter, mod 256
+ *  0x11      0x440 + node  >host  8    STATUS        [0] mode (fja_mode_t)
+ *                                                    [1] FJA_STATUS_* bits 0..7
+ *                                                    [2] FJA_FAULT_* bits 0..7
+ *                                                    [3] telemetry counter, mod 256
+ *                                                    [4..5] tau_a  int16, 0.01 N m/LSB
+ *                                                    [6..7] tau_des int16, 0.01 N m/LSB
+ *
+ * Function codes 0x00, 0x06..0x0F and 0x12..0x1F are unassigned (0x00 is
+ * left free for a CANopen NMT master).  The impedance fields range over
+ * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
+ * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
+ * and damping further (fja_ctrl_set_setpoint, status IMP_CLIPPED).  In
+ * STATUS, a torque outside +-327.67 N m saturates and a non-finite one
+ * reads 0x8000 (FJA_CAN_TORQUE_NA).
+ *
+ * Error handling: a command frame addressed to this joint that fails a
+ * check below is rejected: it changes nothing, it is counted, and the joint
+ * answers with an ERROR frame naming the reason.  A frame for another node
+ * is not an error (it is ordinary bus traffic): fja_can_decode_cmd reports
+ * FJA_CAN_ERR_NODE and the application drops it silently.  A command that
+ * decodes but that the controller refuses (a mode change while a fault is
+ * latched) is answered with reason FJA_CAN_ERR_REJECTED and the fja_err_t.
+ *
+ * Everything here is a pure function of its arguments: no state, no HAL
+ * calls, bounded, safe in interrupt context and on the host (tools).
+ */
+#ifndef FJA_CAN_PROTO_H
+#define FJA_CAN_PROTO_H
+
+#include <stdint.h>
+
+#include "fja_app.h"
+#include "fja_hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Function codes (bits 10..6 of the identifier). */
+enum {
+    FJA_CAN_FN_SET_MODE = 0x01,
+    FJA_CAN_FN_SET_TORQUE = 0x02,
+    FJA_CAN_FN_SET_IMPEDANCE = 0x03,
+    FJA_CAN_FN_CLEAR_FAULT = 0x04,
+    FJA_CAN_FN_SET_STRUCTURE = 0x05,
+    FJA_CAN_FN_ERROR = 0x10,
+    FJA_CAN_FN_STATUS = 0x11
+};
+
+#define FJA_CAN_NODE_BROADCAST 0u
+#define FJA_CAN_NODE_MAX       63u
+#define FJA_CAN_ID_MAX         0x7FFu
+#define FJA_CAN_FN_NONE        0xFFu     /**< ERROR byte 1 when the frame had no function code */
+#define FJA_CAN_TORQUE_NA      INT16_MIN /**< STATUS torque field: value not finite */
+
+/** Scalings of the fixed-point fields (value = raw * LSB). */
+#define FJA_CAN_IMP_SETPOINT_LSB_RAD     1.0e-4f
+#define FJA_CAN_IMP_STIFFNESS_LSB_NM_RAD 0.01f
+#define FJA_CAN_IMP_DAMPING_LSB_NMS      1.0e-3f
+#define FJA_CAN_TORQUE_LSB_NM            0.01f
+
+/** Every code a function of this module returns (0 is success). */
+typedef enum {
+    FJA_CAN_OK = 0,
+    FJA_CAN_ERR_NULL = -1,     /**< a NULL pointer argument (never on the wire) */
+    FJA_CAN_ERR_EXTENDED = -2, /**< not an 11-bit identifier: 29-bit frame, or id > 0x7FF */
+    FJA_CAN_ERR_RTR = -3,      /**< a remote request; the protocol uses none */
+    FJA_CAN_ERR_NODE = -4, /**< addressed to another node (decode); node id out of range (encode) */
+    FJA_CAN_ERR_FUNCTION = -5,  /**< function code is not a command (unassigned, or a reply code) */
+    FJA_CAN_ERR_DLC = -6,       /**< data length differs from the one the function defines */
+    FJA_CAN_ERR_NONFINITE = -7, /**< a float field is NaN or infinite */
+    FJA_CAN_ERR_RANGE =
+        -8, /**< a field is out of range (mode, structure; on encode: not representable) */
+    FJA_CAN_ERR_REJECTED = -9 /**< decoded, but the application refused it (see the fja_err_t) */
+} fja_can_err_t;
+
+/** Telemetry carried by a STATUS frame. */
+typedef struct {
+    fja_mode_t mode;
+    uint8_t status;   /**< FJA_STATUS_* bits 0..7 */
+    uint8_t fault;    /**< FJA_FAULT_* bits 0..7 */
+    uint8_t counter;  /**< telemetry frame counter, wraps */
+    float tau_a_nm;   /**< measured spring torque, 0.01 N m resolution */
+    float tau_des_nm; /**< desired torque used, 0.01 N m resolution */
+} fja_can_status_t;
+
+/** What an ERROR frame reports. */
+typedef struct {
+    int8_t reason;        /**< fja_can_err_t, negative (FJA_CAN_ERR_EXTENDED..REJECTED) */
+    uint8_t function;     /**< function code of the rejected frame, FJA_CAN_FN_NONE if none */
+    int8_t app_err;       /**< fja_err_t when reason is REJECTED, else 0 */
+    uint8_t reject_count; /**< rejected frames so far, mod 256 */
+} fja_can_error_info_t;
+
+/** Identifier of (function, node); no range check. */
+static inline uint32_t fja_can_id(uint32_t function, uint32_t node)
+{
+    return ((function & 0x1Fu) << 6) | (node & 0x3Fu);
+}
+
+/** Function code of a frame: bits 10..6 of an 11-bit id, FJA_CAN_FN_NONE otherwise. */
+uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame);
+
+/**
+ * Decode a command frame for node my_node (1..63).  Checks, in this order:
+ * NULL (FJA_CAN_ERR_NULL), 11-bit id (EXTENDED), node is my_node or
+ * broadcast (NODE), not RTR (RTR), function is a command (FUNCTION), DLC
+ * (DLC), floats finite (NONFINITE), enums in range (RANGE).  Returns 0 and
+ * fills *cmd, or a negative fja_can_err_t with *cmd untouched.  Fields of
+ * *cmd that the command does not use are zero.  A my_node outside 1..63
+ * returns FJA_CAN_ERR_NODE.
+ */
+int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cmd_t *cmd);
+
+/**
+ * Encode a command for node (0..63; 0 broadcasts), for the host and the
+ * tests.  Returns 0, FJA_CAN_ERR_NULL, FJA_CAN_ERR_NODE, FJA_CAN_ERR_NONFINITE,
+ * or FJA_CAN_ERR_RANGE (unknown kind, mode or structure; an impedance field
+ * outside its representable range - rounded to the nearest LSB otherwise).
+ * *frame is untouched on error.
+ */
+int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *frame);
+
+/** Encode a STATUS frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE. */
+int fja_can_encode_status(uint8_t node, const fja_can_status_t *st, fja_hal_can_frame_t *frame);
+
+/**
+ * Decode a STATUS frame (any node; *node receives it, may be NULL).  Returns
+ * 0, FJA_CAN_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.  A torque field of
+ * FJA_CAN_TORQUE_NA decodes as NaN.
+ */
+int fja_can_decode_status(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_status_t *st);
+
+/** Encode an ERROR frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE. */
+int fja_can_encode_error(uint8_t node, const fja_can_error_info_t *e, fja_hal_can_frame_t *frame);
+
+/** Decode an ERROR frame (any node).  Returns 0, FJA_CAN_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.
+ */
+int fja_can_decode_error(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_error_info_t *e);
+
+/** Short name of a fja_can_err_t ("wrong DLC"), "unknown" for other values. */
+const char *fja_can_err_name(int err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_CAN_PROTO_H */

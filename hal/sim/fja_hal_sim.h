@@ -1,0 +1,115 @@
+/*
+ * fja_hal_sim.h - the HAL backend of the host plant simulator.
+ *
+ * Implements every function of fja_hal.h against a sim_plant_t
+ * (host_sim/sim_plant.h), for closed-loop runs of the real application step
+ * on the host.  One tick of the simulation loop is:
+ *
+ *   fja_hal_sim_latch(hal);              encoders latched, seq++, time += tick
+ *   fja_app_step(app, hal);              the firmware, through this HAL
+ *   i = fja_hal_sim_applied_current(hal);
+ *   sim_plant_step(plant, i);            plant integrates one tick (ZOH)
+ *
+ * State (all in struct fja_hal, owned by the caller, no allocation):
+ *   - the plant pointer, the latched encoder readings and their seq;
+ *   - the last commanded current (fja_hal_set_current) and the fault output;
+ *     while the fault output is active the applied current is zero, as a
+ *     driver-disable line would make it;
+ *   - time in microseconds, advanced by tick_us at every latch;
+ *   - two CAN rings of FJA_HAL_SIM_CAN_QUEUE_LEN frames: rx (a test injects,
+ *     the firmware receives) and tx (the firmware sends, a test takes);
+ *   - fault injection for tests: an encoder reported invalid, an encoder
+ *     frozen (raw and seq stop moving), or the whole readout failing (IO).
+ *
+ * The HAL functions themselves are cheap and never block.  The sim-side
+ * functions below are for the host loop and tests only (thread context).
+ */
+#ifndef FJA_HAL_SIM_H
+#define FJA_HAL_SIM_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_hal.h"
+#include "sim_plant.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FJA_HAL_SIM_CAN_QUEUE_LEN 32u
+
+/** Which encoder a fault injection refers to. */
+typedef enum { FJA_HAL_SIM_ENC_MOTOR = 0, FJA_HAL_SIM_ENC_JOINT = 1 } fja_hal_sim_enc_t;
+
+/** Injected encoder behaviour. */
+typedef enum {
+    FJA_HAL_SIM_ENC_OK = 0,      /**< normal: latched plant reading, valid */
+    FJA_HAL_SIM_ENC_INVALID = 1, /**< reading delivered with valid = false */
+    FJA_HAL_SIM_ENC_FROZEN = 2   /**< raw and seq stop at their last values (stale) */
+} fja_hal_sim_enc_fault_t;
+
+/** A ring of CAN frames. */
+typedef struct {
+    fja_hal_can_frame_t frames[FJA_HAL_SIM_CAN_QUEUE_LEN];
+    uint32_t head;    /**< index of the oldest frame */
+    uint32_t count;   /**< frames waiting */
+    uint32_t dropped; /**< frames refused because the ring was full */
+} fja_hal_sim_queue_t;
+
+/** The simulator's HAL context (fja_hal_t). */
+struct fja_hal {
+    sim_plant_t *plant;
+    bool ready;
+    uint32_t tick_us;
+    uint64_t time_us;
+    fja_hal_encoder_t motor; /**< latched at the last fja_hal_sim_latch */
+    fja_hal_encoder_t joint;
+    fja_hal_sim_enc_fault_t motor_fault;
+    fja_hal_sim_enc_fault_t joint_fault;
+    bool read_error;     /**< fja_hal_read_encoders returns FJA_HAL_ERR_IO */
+    float current_cmd_a; /**< last fja_hal_set_current (0 after a rejected value) */
+    uint32_t set_current_calls;
+    uint32_t set_current_rejected;
+    bool fault_output;
+    fja_hal_sim_queue_t rx;
+    fja_hal_sim_queue_t tx;
+};
+
+/**
+ * Bind the HAL to a plant; tick_us > 0 is the control period.  Latches the
+ * encoders once (seq 0) so a reading is available before the first tick.
+ * Returns FJA_HAL_OK or FJA_HAL_ERR_ARG.
+ */
+int fja_hal_sim_init(fja_hal_t *hal, sim_plant_t *plant, uint32_t tick_us);
+
+/**
+ * Tick boundary: latch both encoders from the plant's present state, advance
+ * seq (unless frozen) and time.  Call once per tick, before fja_app_step.
+ */
+void fja_hal_sim_latch(fja_hal_t *hal);
+
+/** Current the power stage applies now: the command, or 0 while the fault output is active. */
+float fja_hal_sim_applied_current(const fja_hal_t *hal);
+
+/** Put a frame in the receive ring (as if it came off the bus); FJA_HAL_ERR_FULL when full. */
+int fja_hal_sim_inject_rx(fja_hal_t *hal, const fja_hal_can_frame_t *frame);
+
+/** Take the oldest frame the firmware sent; FJA_HAL_ERR_EMPTY when none. */
+int fja_hal_sim_take_tx(fja_hal_t *hal, fja_hal_can_frame_t *frame);
+
+/** Drop every frame waiting in the transmit ring; returns how many. */
+uint32_t fja_hal_sim_drain_tx(fja_hal_t *hal);
+
+/** Inject (or clear, with FJA_HAL_SIM_ENC_OK) an encoder fault. */
+void fja_hal_sim_set_encoder_fault(fja_hal_t *hal, fja_hal_sim_enc_t which,
+                                   fja_hal_sim_enc_fault_t fault);
+
+/** Make fja_hal_read_encoders fail with FJA_HAL_ERR_IO (or stop failing). */
+void fja_hal_sim_set_read_error(fja_hal_t *hal, bool fail);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_HAL_SIM_H */

@@ -1,0 +1,35 @@
+# Host simulation: the plant, the protocols of EVALUATION.md and fja_sim.
+#
+#   fja_sim_plant  the plant model alone (double precision, no firmware);
+#                  the simulator HAL backend (hal/sim) links it
+#   fja_sim_core   closed loop (plant + hal/sim + the real fja_app) and the
+#                  protocols P1-P5 with their reports; fja_sim, the
+#                  integration tests and the benchmark all link this
+#   fja_sim        the command-line runner
+
+add_library(fja_sim_plant STATIC
+  sim_plant.c
+  sim_rng.c)
+target_include_directories(fja_sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_sim_plant PUBLIC m)
+fja_warnings(fja_sim_plant)
+
+add_library(fja_sim_core STATIC
+  sim_params.c
+  sim_loop.c
+  sim_analysis.c
+  sim_proto_util.c
+  sim_p1.c
+  sim_p2.c
+  sim_p3.c
+  sim_p4.c
+  sim_p5.c
+  sim_report.c)
+# fja_app before fja_hal_sim: the application's HAL calls resolve against the
+# backend that follows it on the link line.
+target_link_libraries(fja_sim_core PUBLIC fja_app fja_hal_sim fja_sim_plant m)
+fja_warnings(fja_sim_core)
+
+add_executable(fja_sim main.c)
+target_link_libraries(fja_sim PRIVATE fja_sim_core)
+fja_warnings(fja_sim)

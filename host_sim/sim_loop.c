@@ -1,0 +1,141 @@
+/*
+ * sim_loop.c - plant + simulator HAL + firmware application step (see sim_loop.h).
+ */
+#include "sim_loop.h"
+
+#include <math.h>
+#include <stddef.h>
+
+static void override_f(float *dst, double v)
+{
+    if (!isnan(v)) {
+        *dst = (float)v;
+    }
+}
+
+int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
+{
+    fja_app_cfg_default(cfg);
+    cfg->motor_enc.counts_per_rev = (float)prm->plant_motor_counts_per_rev;
+    cfg->joint_enc.counts_per_rev = (float)prm->plant_joint_counts_per_rev;
+    cfg->joint_enc.modulus = prm->plant_joint_counts_per_rev;
+    cfg->command_timeout_ticks = 0u;
+    fja_design_cfg_t *d = &cfg->ctrl.design;
+    override_f(&d->inertia_kgm2, prm->ctrl_inertia_kgm2);
+    override_f(&d->damping_nms_rad, prm->ctrl_damping_nms_rad);
+    override_f(&d->stiffness_nm_rad, prm->ctrl_stiffness_nm_rad);
+    override_f(&d->lq_r, prm->ctrl_lq_r);
+    override_f(&d->pr_hz, prm->ctrl_pr_hz);
+    override_f(&d->pr_zeta, prm->ctrl_pr_zeta);
+    override_f(&d->q_hz, prm->ctrl_q_hz);
+    override_f(&d->q_zeta, prm->ctrl_q_zeta);
+    override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
+    return SIM_OK;
+}
+
+int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *human)
+{
+    if (l == NULL || prm == NULL || human == NULL) {
+        return SIM_ERR_NULL;
+    }
+    if (prm->delay_ticks > SIM_LOOP_MAX_DELAY) {
+        return SIM_ERR_RANGE;
+    }
+    *l = (sim_loop_t){.delay_ticks = prm->delay_ticks};
+    sim_plant_cfg_t pc;
+    sim_params_plant_cfg(prm, human, &pc);
+    int rc = sim_plant_init(&l->plant, &pc);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    const double tick_us = pc.tick_s * 1.0e6;
+    if (fja_hal_sim_init(&l->hal, &l->plant, (uint32_t)lround(tick_us)) != FJA_HAL_OK) {
+        return SIM_ERR_RANGE;
+    }
+    (void)sim_loop_app_cfg(prm, &l->app_cfg);
+    rc = fja_app_init(&l->app, &l->app_cfg);
+    if (rc != 0) {
+        l->fw_err = rc;
+        return SIM_ERR_FIRMWARE;
+    }
+    return SIM_OK;
+}
+
+static int command(sim_loop_t *l, const fja_cmd_t *cmd)
+{
+    const int rc = fja_app_command(&l->app, cmd);
+    if (rc != 0) {
+        l->fw_err = rc;
+        return SIM_ERR_FIRMWARE;
+    }
+    return SIM_OK;
+}
+
+int sim_loop_enable(sim_loop_t *l, sim_control_t control, fja_mode_t mode)
+{
+    if (control == SIM_CONTROL_NONE) {
+        return command(l, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
+    }
+    const fja_structure_t s = control == SIM_CONTROL_PD ? FJA_STRUCT_PD_ONLY : FJA_STRUCT_FULL;
+    const int rc = command(l, &(fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = s});
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    return command(l, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = mode});
+}
+
+int sim_loop_set_torque(sim_loop_t *l, double tau_des_nm)
+{
+    return command(l, &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = (float)tau_des_nm});
+}
+
+void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
+{
+    sim_plant_t *p = &l->plant;
+    if (s != NULL) {
+        s->t_s = p->t_s;
+        s->tau_a_nm = sim_plant_spring_torque_nm(p);
+        s->theta_m_rad = p->theta_m_rad;
+        s->theta_h_rad = p->theta_h_rad;
+    }
+    fja_hal_sim_latch(&l->hal);
+    fja_app_step(&l->app, &l->hal);
+    if (!l->keep_tx) {
+        (void)fja_hal_sim_drain_tx(&l->hal);
+    }
+    float i_cmd = fja_hal_sim_applied_current(&l->hal);
+    float i_apply = i_cmd;
+    if (l->delay_ticks > 0u) {
+        i_apply = l->delay_line[l->delay_pos];
+        l->delay_line[l->delay_pos] = i_cmd;
+        l->delay_pos = (l->delay_pos + 1u) % l->delay_ticks;
+    }
+    sim_plant_step(p, (double)i_apply);
+    l->ticks++;
+    if (s != NULL) {
+        const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
+        s->current_cmd_a = (double)i_cmd;
+        s->current_applied_a = p->current_cmd_a;
+        s->status = tel->ctrl.status;
+        s->fault = tel->ctrl.fault;
+    }
+}
+
+double sim_loop_time_s(const sim_loop_t *l)
+{
+    return l->plant.t_s;
+}
+
+const char *sim_control_name(sim_control_t c)
+{
+    switch (c) {
+    case SIM_CONTROL_NONE:
+        return "none";
+    case SIM_CONTROL_PD:
+        return "pd";
+    case SIM_CONTROL_FULL:
+        return "full";
+    default:
+        return "?";
+    }
+}

@@ -1,0 +1,111 @@
+/*
+ * sim_loop.h - one closed loop: the plant, the simulator HAL and the real
+ * firmware application step (fja_app_step), ticked at 1 kHz.
+ *
+ * One tick (sim_loop_tick), in the order of EVALUATION.md's timing row:
+ *   1. sample: the plant's true state at t_n (true spring torque
+ *      k (th_m - th_h) is what the protocols report as tau_A and tau_r);
+ *   2. fja_hal_sim_latch: both encoders latched at t_n, quantised;
+ *   3. fja_app_step: the firmware reads them, runs the controller, writes the
+ *      current command through the HAL; the frames it sent (telemetry) are
+ *      dropped unless keep_tx is set, so a test can read them from the HAL;
+ *   4. the command enters a delay line of delay_ticks ticks (0: none), and
+ *      the plant integrates [t_n, t_n+1] with it held (zero-order hold).
+ *
+ * Setpoints go through fja_app_command(), the entry the CAN protocol uses.
+ *
+ * Firmware configuration: fja_app_cfg_default(), with the encoder
+ * resolutions set to the plant's (the firmware is configured for the
+ * sensors fitted) and the ctrl_* overrides of sim_params_t applied.  The
+ * command timeout stays off: the simulator commands once per experiment.
+ *
+ * sim_loop_t holds pointers into itself (app -> app_cfg, hal -> plant):
+ * initialise it where it will stay and never copy it.
+ */
+#ifndef SIM_LOOP_H
+#define SIM_LOOP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_app.h"
+#include "fja_hal_sim.h"
+#include "sim_err.h"
+#include "sim_params.h"
+#include "sim_plant.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SIM_LOOP_MAX_DELAY 100u
+
+/** Which controller a protocol row runs. */
+typedef enum {
+    SIM_CONTROL_NONE = 0, /**< mode DISABLED: zero current (the "no control" rows) */
+    SIM_CONTROL_PD = 1,   /**< FJA_STRUCT_PD_ONLY (fig. 4) */
+    SIM_CONTROL_FULL = 2  /**< FJA_STRUCT_FULL (fig. 6) */
+} sim_control_t;
+
+/** What one tick saw, at t_n (before the plant moved on). */
+typedef struct {
+    double t_s;
+    double tau_a_nm;          /**< true spring torque k (th_m - th_h) of the plant */
+    double theta_m_rad;       /**< true motor angle */
+    double theta_h_rad;       /**< true joint angle */
+    double current_cmd_a;     /**< current the firmware commanded at this tick */
+    double current_applied_a; /**< current that entered the plant (after the delay line) */
+    uint32_t status;          /**< controller status flags (FJA_STATUS_*) of this tick */
+    uint32_t fault;           /**< latched controller faults (FJA_FAULT_*) */
+} sim_sample_t;
+
+typedef struct {
+    sim_plant_t plant;
+    fja_hal_t hal;
+    fja_app_cfg_t app_cfg;
+    fja_app_t app;
+    float delay_line[SIM_LOOP_MAX_DELAY];
+    uint32_t delay_ticks;
+    uint32_t delay_pos;
+    uint64_t ticks;
+    bool keep_tx; /**< leave the firmware's frames in the HAL's tx ring (tests read them) */
+    int fw_err;   /**< fja_err_t of the last failed firmware call, 0 if none */
+} sim_loop_t;
+
+/**
+ * Build the firmware configuration a run uses (see the header comment).
+ * Returns SIM_OK.
+ */
+int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg);
+
+/**
+ * Initialise plant (from prm and human), HAL and firmware.  Returns SIM_OK,
+ * SIM_ERR_RANGE (plant parameters, delay) or SIM_ERR_FIRMWARE (fja_app_init
+ * refused; its code in l->fw_err).
+ */
+int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *human);
+
+/**
+ * Select the controller and mode through fja_app_command: NONE keeps mode
+ * DISABLED; PD and FULL set the structure, then the mode.  Returns SIM_OK or
+ * SIM_ERR_FIRMWARE.
+ */
+int sim_loop_enable(sim_loop_t *l, sim_control_t control, fja_mode_t mode);
+
+/** Send FJA_CMD_SET_TORQUE.  Returns SIM_OK or SIM_ERR_FIRMWARE. */
+int sim_loop_set_torque(sim_loop_t *l, double tau_des_nm);
+
+/** One tick (see the header comment); s may be NULL. */
+void sim_loop_tick(sim_loop_t *l, sim_sample_t *s);
+
+/** Present simulated time, s. */
+double sim_loop_time_s(const sim_loop_t *l);
+
+/** Name of a control row: "none", "pd", "full". */
+const char *sim_control_name(sim_control_t c);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SIM_LOOP_H */

@@ -1,0 +1,87 @@
+/*
+ * sim_p1.c - P1, impedance at zero desired torque (Table I, Fig. 7).
+ */
+#include <stddef.h>
+
+#include "sim_analysis.h"
+#include "sim_proto_util.h"
+#include "sim_protocols.h"
+
+static const double k_velocities[SIM_P1_POINTS] = {-2.0, -1.0, -0.5, -0.2, -0.1,
+                                                   0.1,  0.2,  0.5,  1.0,  2.0};
+
+double sim_p1_velocity(size_t i)
+{
+    return i < SIM_P1_POINTS ? k_velocities[i] : 0.0;
+}
+
+/* Mean resistive torque at one velocity. */
+static int run_velocity(const sim_params_t *prm, sim_control_t control, double omega,
+                        double *tau_r_mean, sim_health_t *health)
+{
+    const sim_human_t human = {
+        .kind = SIM_HUMAN_VELOCITY, .theta0_rad = 0.0, .velocity_rad_s = omega};
+    sim_loop_t l;
+    int rc = sim_loop_init(&l, prm, &human);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    sim_start_steady_motion(&l, control, 0.0, omega);
+    rc = sim_loop_enable(&l, control, FJA_MODE_ZERO_TORQUE);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    const uint64_t n_discard = sim_ticks_for(&l, prm->p1_discard_s);
+    const uint64_t n_avg = sim_ticks_for(&l, prm->p1_average_s);
+    double sum = 0.0;
+    sim_sample_t s;
+    for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
+        sim_loop_tick(&l, &s);
+        sim_health_add(health, &s);
+        if (n >= n_discard) {
+            sum += -s.tau_a_nm;
+        }
+    }
+    *tau_r_mean = n_avg > 0u ? sum / (double)n_avg : 0.0;
+    return SIM_OK;
+}
+
+int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row)
+{
+    if (prm == NULL || row == NULL) {
+        return SIM_ERR_NULL;
+    }
+    *row = (sim_p1_row_t){.control = control};
+    sim_health_start(&row->health);
+    for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
+        row->omega_rad_s[i] = k_velocities[i];
+        const int rc = run_velocity(prm, control, k_velocities[i], &row->tau_r_nm[i], &row->health);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+    }
+    double a[3];
+    const int rc = sim_fit_impedance(row->omega_rad_s, row->tau_r_nm, SIM_P1_POINTS, a);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    row->a1 = a[0];
+    row->a2 = a[1];
+    row->a3 = a[2];
+    return SIM_OK;
+}
+
+int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res)
+{
+    if (prm == NULL || res == NULL) {
+        return SIM_ERR_NULL;
+    }
+    const sim_control_t rows[3] = {SIM_CONTROL_NONE, SIM_CONTROL_PD, SIM_CONTROL_FULL};
+    for (size_t r = 0; r < 3u; ++r) {
+        const int rc = sim_p1_run_row(prm, rows[r], &res->rows[r]);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+    }
+    return SIM_OK;
+}

@@ -1,0 +1,502 @@
+/*
+ * sim_params.c - parameter table, parser and help (see sim_params.h).
+ */
+#include "sim_params.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SIM_PI 3.14159265358979323846264338328
+
+typedef enum { PT_F64, PT_U32, PT_U64, PT_OPT_F64 } param_type_t;
+
+/* One key.  PT_OPT_F64 is a double that may be "unset" (NAN, the default). */
+typedef struct {
+    const char *key;
+    param_type_t type;
+    size_t offset;
+    double min;
+    double max;
+    bool min_open; /* value must be > min rather than >= min */
+    const char *unit;
+    const char *help;
+} param_desc_t;
+
+#define F64(k, lo, hi, open, unit, help)                                \
+    {                                                                   \
+#k, PT_F64, offsetof(sim_params_t, k), lo, hi, open, unit, help \
+    }
+#define U32(k, lo, hi, unit, help)                                       \
+    {                                                                    \
+#k, PT_U32, offsetof(sim_params_t, k), lo, hi, false, unit, help \
+    }
+#define U64(k, lo, hi, unit, help)                                       \
+    {                                                                    \
+#k, PT_U64, offsetof(sim_params_t, k), lo, hi, false, unit, help \
+    }
+#define OPT(k, lo, hi, open, unit, help)                                    \
+    {                                                                       \
+#k, PT_OPT_F64, offsetof(sim_params_t, k), lo, hi, open, unit, help \
+    }
+
+static const param_desc_t k_params[] = {
+    F64(plant_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "I_M, motor + gear inertia at the output"),
+    F64(plant_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "C_M, viscous damping"),
+    F64(plant_coulomb_nm, 0.0, 100.0, false, "N m", "F_c, Coulomb friction"),
+    F64(plant_stiction_ratio, 1.0, 5.0, false, "-", "F_s / F_c, breakaway over sliding friction"),
+    F64(plant_load_torque_nm, -100.0, 100.0, false, "N m",
+        "d_0, constant load torque (subtracted like friction)"),
+    F64(plant_stiffness_nm_rad, 0.0, 1.0e5, true, "N m/rad", "k, spring stiffness"),
+    F64(plant_gear_ratio, 1.0, 1000.0, false, "-", "N, gear ratio"),
+    F64(plant_torque_constant_nm_a, 0.0, 10.0, true, "N m/A", "K_t, at the motor"),
+    F64(plant_current_limit_a, 0.0, 100.0, true, "A", "current limit of the power stage"),
+    F64(plant_current_tau_s, 0.0, 0.1, false, "s", "current loop time constant (0: ideal)"),
+    U32(plant_motor_counts_per_rev, 2.0, 2147483648.0, "counts",
+        "motor encoder counts per output revolution"),
+    U32(plant_joint_counts_per_rev, 2.0, 16777216.0, "counts",
+        "joint encoder counts per revolution (also its raw modulus)"),
+    U32(plant_substeps, 1.0, (double)SIM_PLANT_MAX_SUBSTEPS, "-",
+        "integration substeps per 1 ms tick"),
+    U32(plant_integrator, 0.0, 1.0, "0/1",
+        "0: exact substep transitions where the plant is linear, RK4 elsewhere; 1: RK4 everywhere"),
+    F64(perturb_inertia, -0.9, 2.0, false, "-", "relative error of the plant's I_M"),
+    F64(perturb_damping, -1.0, 10.0, false, "-", "relative error of the plant's C_M"),
+    F64(perturb_coulomb, -1.0, 10.0, false, "-", "relative error of the plant's F_c"),
+    F64(perturb_stiffness, -0.9, 2.0, false, "-", "relative error of the plant's k"),
+    U32(delay_ticks, 0.0, 100.0, "ticks", "extra delay of the current command"),
+    F64(noise_motor_rad, 0.0, 0.1, false, "rad", "std dev of noise on the motor angle"),
+    F64(noise_joint_rad, 0.0, 0.1, false, "rad", "std dev of noise on the joint angle"),
+    U64(noise_seed, 0.0, 1.8446744073709552e19, "-", "seed of the noise generator"),
+    F64(ground_offset_counts, -1.0e6, 1.0e6, false, "counts",
+        "grounded joint angle in joint-encoder counts (0.5: centre of count 0)"),
+    F64(human_torque_nm, -100.0, 100.0, false, "N m",
+        "constant muscle torque on the swinging joints (P3)"),
+    F64(p1_discard_s, 0.0, 100.0, false, "s", "P1: time discarded before averaging"),
+    F64(p1_average_s, 0.0, 100.0, true, "s", "P1: averaging time"),
+    F64(p2_preroll_s, 0.0, 100.0, false, "s", "P2: zero-torque settling before the first hold"),
+    F64(p2_hold_s, 0.0, 100.0, true, "s", "P2: duration of each hold"),
+    F64(p2_average_s, 0.0, 100.0, true, "s", "P2: averaged at the end of each hold"),
+    F64(p3_amplitude_nm, 0.0, 30.0, true, "N m", "P3: amplitude of the desired torque"),
+    F64(p3_f_min_hz, 0.0, 500.0, true, "Hz", "P3: lowest frequency"),
+    F64(p3_f_max_hz, 0.0, 500.0, true, "Hz", "P3: highest frequency"),
+    U32(p3_points_per_octave, 1.0, 48.0, "-", "P3: grid density (at least)"),
+    F64(p3_settle_s, 0.0, 100.0, false, "s", "P3: settling before the DFT window"),
+    U32(p3_min_periods, 1.0, 10000.0, "-", "P3: DFT window, whole periods (at least)"),
+    F64(p3_min_window_s, 0.0, 100.0, false, "s", "P3: DFT window length (at least)"),
+    F64(p4_amplitude_rad, 0.0, 3.0, false, "rad", "P4: amplitude of the position source"),
+    F64(p4_freq_hz, 0.0, 100.0, true, "Hz", "P4: frequency of the position source"),
+    F64(p4_discard_s, 0.0, 100.0, false, "s", "P4: time discarded"),
+    F64(p4_average_s, 0.0, 100.0, true, "s", "P4: RMS window"),
+    F64(p5_inertia_frac, 0.0, 0.9, false, "-", "P5: +- relative error of I_M"),
+    F64(p5_damping_frac, 0.0, 1.0, false, "-", "P5: +- relative error of C_M"),
+    F64(p5_coulomb_frac, 0.0, 1.0, false, "-", "P5: +- relative error of F_c"),
+    F64(p5_stiffness_frac, 0.0, 0.9, false, "-", "P5: +- relative error of k"),
+    U32(p5_delay_ticks, 0.0, 100.0, "ticks", "P5: extra command delay of the delay run"),
+    U32(p5_all_cases, 0.0, 1.0, "0/1", "P5: run P3 on all four cases (1) or grounded only (0)"),
+    F64(stable_tau_bound_nm, 0.0, 1000.0, true, "N m",
+        "stability verdict: |tau_A| must stay below this"),
+    OPT(ctrl_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "controller nominal I_M"),
+    OPT(ctrl_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "controller nominal C_M"),
+    OPT(ctrl_stiffness_nm_rad, 0.0, 1.0e5, true, "N m/rad", "controller nominal k"),
+    OPT(ctrl_lq_r, 0.0, 1.0e6, true, "-", "LQ input weight R"),
+    OPT(ctrl_pr_hz, 0.0, 500.0, true, "Hz", "reference model P_R corner"),
+    OPT(ctrl_pr_zeta, 1.0, 100.0, false, "-", "P_R damping"),
+    OPT(ctrl_q_hz, 0.0, 500.0, true, "Hz", "DOB filter Q corner"),
+    OPT(ctrl_q_zeta, 1.0, 100.0, false, "-", "Q damping"),
+    OPT(ctrl_blend_s, 0.0, 10.0, false, "s", "mode-change blend time"),
+};
+
+#define N_PARAMS (sizeof k_params / sizeof k_params[0])
+
+void sim_params_default(sim_params_t *p)
+{
+    sim_plant_cfg_t pc;
+    sim_plant_cfg_default(&pc);
+    *p = (sim_params_t){
+        .plant_inertia_kgm2 = pc.inertia_kgm2,
+        .plant_damping_nms_rad = pc.damping_nms_rad,
+        .plant_coulomb_nm = pc.coulomb_nm,
+        .plant_stiction_ratio = pc.stiction_ratio,
+        .plant_load_torque_nm = pc.load_torque_nm,
+        .plant_stiffness_nm_rad = pc.stiffness_nm_rad,
+        .plant_gear_ratio = pc.gear_ratio,
+        .plant_torque_constant_nm_a = pc.torque_constant_nm_a,
+        .plant_current_limit_a = pc.current_limit_a,
+        .plant_current_tau_s = pc.current_tau_s,
+        .plant_motor_counts_per_rev = pc.motor_counts_per_rev,
+        .plant_joint_counts_per_rev = pc.joint_counts_per_rev,
+        .plant_substeps = pc.substeps,
+        .plant_integrator = (uint32_t)pc.integrator,
+        .noise_seed = 1u,
+        /* The centre of joint count 0: the joint encoder truncates, and the
+         * firmware reads the middle of the count, so a joint held here reads
+         * without bias.  At a count edge (0.0) the half-count error is
+         * 0.5 * 2 pi / 16384 rad * k = 0.038 N m of torque offset. */
+        .ground_offset_counts = 0.5,
+        .p1_discard_s = 2.0,
+        .p1_average_s = 2.0,
+        .p2_preroll_s = 0.5,
+        .p2_hold_s = 1.0,
+        .p2_average_s = 0.5,
+        .p3_amplitude_nm = 1.0,
+        .p3_f_min_hz = 0.5,
+        .p3_f_max_hz = 50.0,
+        .p3_points_per_octave = 6u,
+        .p3_settle_s = 1.0,
+        .p3_min_periods = 10u,
+        .p3_min_window_s = 1.0,
+        .p4_amplitude_rad = 0.5,
+        .p4_freq_hz = 1.0,
+        .p4_discard_s = 2.0,
+        .p4_average_s = 4.0,
+        .p5_inertia_frac = 0.3,
+        .p5_damping_frac = 0.3,
+        .p5_coulomb_frac = 0.3,
+        .p5_stiffness_frac = 0.1,
+        .p5_delay_ticks = 1u,
+        .p5_all_cases = 0u,
+        .stable_tau_bound_nm = 5.0,
+        .ctrl_inertia_kgm2 = NAN,
+        .ctrl_damping_nms_rad = NAN,
+        .ctrl_stiffness_nm_rad = NAN,
+        .ctrl_lq_r = NAN,
+        .ctrl_pr_hz = NAN,
+        .ctrl_pr_zeta = NAN,
+        .ctrl_q_hz = NAN,
+        .ctrl_q_zeta = NAN,
+        .ctrl_blend_s = NAN,
+    };
+}
+
+static void set_err(char *err, size_t len, const char *fmt, ...)
+{
+    if (err == NULL || len == 0u) {
+        return;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+static const param_desc_t *find_param(const char *key)
+{
+    for (size_t i = 0; i < N_PARAMS; ++i) {
+        if (strcmp(k_params[i].key, key) == 0) {
+            return &k_params[i];
+        }
+    }
+    return NULL;
+}
+
+bool sim_params_has_key(const char *key)
+{
+    return key != NULL && find_param(key) != NULL;
+}
+
+static bool in_range(const param_desc_t *d, double v)
+{
+    const bool lo_ok = d->min_open ? v > d->min : v >= d->min;
+    return lo_ok && v <= d->max;
+}
+
+static void describe_range(const param_desc_t *d, char *buf, size_t len)
+{
+    (void)snprintf(buf, len, "%s%.9g, %.9g]", d->min_open ? "(" : "[", d->min, d->max);
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const double v = strtod(s, &end);
+    if (end == s || *end != '\0') {
+        return SIM_ERR_SYNTAX;
+    }
+    if (errno == ERANGE || !isfinite(v)) {
+        return SIM_ERR_RANGE;
+    }
+    *out = v;
+    return SIM_OK;
+}
+
+static int parse_uint(const char *s, uint64_t *out)
+{
+    if (*s == '-' || *s == '+' || !isdigit((unsigned char)*s)) {
+        return SIM_ERR_SYNTAX;
+    }
+    char *end = NULL;
+    errno = 0;
+    const unsigned long long v = strtoull(s, &end, 10);
+    if (*end != '\0') {
+        return SIM_ERR_SYNTAX;
+    }
+    if (errno == ERANGE) {
+        return SIM_ERR_RANGE;
+    }
+    *out = (uint64_t)v;
+    return SIM_OK;
+}
+
+static int set_double(sim_params_t *p, const param_desc_t *d, const char *value, char *err,
+                      size_t err_len)
+{
+    if (d->type == PT_OPT_F64 && strcmp(value, "unset") == 0) {
+        *(double *)(void *)((char *)p + d->offset) = NAN;
+        return SIM_OK;
+    }
+    double v = 0.0;
+    const int rc = parse_double(value, &v);
+    char range[64];
+    describe_range(d, range, sizeof range);
+    if (rc == SIM_ERR_SYNTAX) {
+        set_err(err, err_len, "key '%s': '%s' is not a number", d->key, value);
+        return rc;
+    }
+    if (rc != SIM_OK || !in_range(d, v)) {
+        set_err(err, err_len, "key '%s': value '%s' is not finite or outside %s", d->key, value,
+                range);
+        return SIM_ERR_RANGE;
+    }
+    *(double *)(void *)((char *)p + d->offset) = v;
+    return SIM_OK;
+}
+
+static int set_uint(sim_params_t *p, const param_desc_t *d, const char *value, char *err,
+                    size_t err_len)
+{
+    uint64_t v = 0u;
+    const int rc = parse_uint(value, &v);
+    char range[64];
+    describe_range(d, range, sizeof range);
+    if (rc == SIM_ERR_SYNTAX) {
+        set_err(err, err_len, "key '%s': '%s' is not a non-negative integer", d->key, value);
+        return rc;
+    }
+    if (rc != SIM_OK || (double)v < d->min || (double)v > d->max) {
+        set_err(err, err_len, "key '%s': value '%s' is outside %s", d->key, value, range);
+        return SIM_ERR_RANGE;
+    }
+    if (d->type == PT_U32) {
+        *(uint32_t *)(void *)((char *)p + d->offset) = (uint32_t)v;
+    } else {
+        *(uint64_t *)(void *)((char *)p + d->offset) = v;
+    }
+    return SIM_OK;
+}
+
+int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len)
+{
+    if (p == NULL || key == NULL || value == NULL) {
+        set_err(err, err_len, "internal: NULL argument");
+        return SIM_ERR_NULL;
+    }
+    const param_desc_t *d = find_param(key);
+    if (d == NULL) {
+        set_err(err, err_len, "unknown key '%s' (fja_sim --help lists the keys)", key);
+        return SIM_ERR_SYNTAX;
+    }
+    if (*value == '\0') {
+        set_err(err, err_len, "key '%s': missing value", key);
+        return SIM_ERR_SYNTAX;
+    }
+    if (d->type == PT_U32 || d->type == PT_U64) {
+        return set_uint(p, d, value, err, err_len);
+    }
+    return set_double(p, d, value, err, err_len);
+}
+
+/* Trim leading and trailing white space in place; returns the new start. */
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s)) {
+        ++s;
+    }
+    size_t n = strlen(s);
+    while (n > 0u && isspace((unsigned char)s[n - 1u])) {
+        s[--n] = '\0';
+    }
+    return s;
+}
+
+static int parse_line(sim_params_t *p, char *line, const char *name, unsigned lineno, char *err,
+                      size_t err_len)
+{
+    char *hash = strchr(line, '#');
+    if (hash != NULL) {
+        *hash = '\0';
+    }
+    char *s = trim(line);
+    if (*s == '\0') {
+        return SIM_OK;
+    }
+    char *eq = strchr(s, '=');
+    if (eq == NULL) {
+        set_err(err, err_len, "%s:%u: expected 'key = value', got '%s'", name, lineno, s);
+        return SIM_ERR_SYNTAX;
+    }
+    *eq = '\0';
+    char *key = trim(s);
+    char *value = trim(eq + 1);
+    char msg[256];
+    const int rc = sim_params_set(p, key, value, msg, sizeof msg);
+    if (rc != SIM_OK) {
+        set_err(err, err_len, "%s:%u: %s", name, lineno, msg);
+    }
+    return rc;
+}
+
+int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *err, size_t err_len)
+{
+    if (p == NULL || in == NULL || name == NULL) {
+        set_err(err, err_len, "internal: NULL argument");
+        return SIM_ERR_NULL;
+    }
+    char line[512];
+    unsigned lineno = 0u;
+    while (fgets(line, sizeof line, in) != NULL) {
+        ++lineno;
+        const size_t n = strlen(line);
+        if (n == sizeof line - 1u && line[n - 1u] != '\n' && !feof(in)) {
+            set_err(err, err_len, "%s:%u: line longer than %zu characters", name, lineno,
+                    sizeof line - 2u);
+            return SIM_ERR_SYNTAX;
+        }
+        const int rc = parse_line(p, line, name, lineno, err, err_len);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+    }
+    if (ferror(in)) {
+        set_err(err, err_len, "%s: read error", name);
+        return SIM_ERR_IO;
+    }
+    return SIM_OK;
+}
+
+int sim_params_load_file(sim_params_t *p, const char *path, char *err, size_t err_len)
+{
+    if (path == NULL) {
+        set_err(err, err_len, "internal: NULL path");
+        return SIM_ERR_NULL;
+    }
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        set_err(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return SIM_ERR_IO;
+    }
+    const int rc = sim_params_load_stream(p, f, path, err, err_len);
+    (void)fclose(f);
+    return rc;
+}
+
+int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
+{
+    if (!(p->p3_f_min_hz < p->p3_f_max_hz)) {
+        set_err(err, err_len, "p3_f_min_hz (%g) must be below p3_f_max_hz (%g)", p->p3_f_min_hz,
+                p->p3_f_max_hz);
+        return SIM_ERR_RANGE;
+    }
+    if (p->p2_average_s > p->p2_hold_s) {
+        set_err(err, err_len, "p2_average_s (%g) must not exceed p2_hold_s (%g)", p->p2_average_s,
+                p->p2_hold_s);
+        return SIM_ERR_RANGE;
+    }
+    /* The grid is bounded (SIM_P3_MAX_POINTS in sim_protocols.h: 256). */
+    const double n = ceil((double)p->p3_points_per_octave * log2(p->p3_f_max_hz / p->p3_f_min_hz));
+    if (n + 1.0 > 256.0) {
+        set_err(err, err_len, "P3 grid of %.0f points is too long (at most 256)", n + 1.0);
+        return SIM_ERR_RANGE;
+    }
+    /* The P3 sine must stay below the Nyquist frequency of the 1 kHz loop. */
+    if (p->p3_f_max_hz > 250.0) {
+        set_err(err, err_len,
+                "p3_f_max_hz (%g) must not exceed 250 Hz (a quarter of the tick rate)",
+                p->p3_f_max_hz);
+        return SIM_ERR_RANGE;
+    }
+    return SIM_OK;
+}
+
+static void print_value(FILE *out, const sim_params_t *p, const param_desc_t *d)
+{
+    const char *base = (const char *)p + d->offset;
+    switch (d->type) {
+    case PT_U32:
+        fprintf(out, "%u", (unsigned)*(const uint32_t *)(const void *)base);
+        break;
+    case PT_U64:
+        fprintf(out, "%llu", (unsigned long long)*(const uint64_t *)(const void *)base);
+        break;
+    case PT_OPT_F64:
+    case PT_F64:
+    default: {
+        const double v = *(const double *)(const void *)base;
+        if (isnan(v)) {
+            fputs("unset", out);
+        } else {
+            fprintf(out, "%.9g", v);
+        }
+        break;
+    }
+    }
+}
+
+void sim_params_print_help(FILE *out)
+{
+    sim_params_t def;
+    sim_params_default(&def);
+    fputs("Parameter keys (file: 'key = value' lines, '#' comments; command line: --key value,\n"
+          "--key=value or --set key=value; dashes and underscores are interchangeable):\n",
+          out);
+    for (size_t i = 0; i < N_PARAMS; ++i) {
+        const param_desc_t *d = &k_params[i];
+        char range[64];
+        describe_range(d, range, sizeof range);
+        fprintf(out, "  %-28s %s [%s] range %s%s, default ", d->key, d->help, d->unit, range,
+                d->type == PT_OPT_F64 ? " or 'unset' (firmware default)" : "");
+        print_value(out, &def, d);
+        fputc('\n', out);
+    }
+}
+
+void sim_params_dump(const sim_params_t *p, FILE *out)
+{
+    for (size_t i = 0; i < N_PARAMS; ++i) {
+        fprintf(out, "%s = ", k_params[i].key);
+        print_value(out, p, &k_params[i]);
+        fputc('\n', out);
+    }
+}
+
+double sim_params_ground_angle_rad(const sim_params_t *p)
+{
+    return p->ground_offset_counts * 2.0 * SIM_PI / (double)p->plant_joint_counts_per_rev;
+}
+
+void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_plant_cfg_t *cfg)
+{
+    sim_plant_cfg_default(cfg);
+    cfg->inertia_kgm2 = p->plant_inertia_kgm2 * (1.0 + p->perturb_inertia);
+    cfg->damping_nms_rad = p->plant_damping_nms_rad * (1.0 + p->perturb_damping);
+    cfg->coulomb_nm = p->plant_coulomb_nm * (1.0 + p->perturb_coulomb);
+    cfg->stiction_ratio = p->plant_stiction_ratio;
+    cfg->load_torque_nm = p->plant_load_torque_nm;
+    cfg->stiffness_nm_rad = p->plant_stiffness_nm_rad * (1.0 + p->perturb_stiffness);
+    cfg->gear_ratio = p->plant_gear_ratio;
+    cfg->torque_constant_nm_a = p->plant_torque_constant_nm_a;
+    cfg->current_limit_a = p->plant_current_limit_a;
+    cfg->current_tau_s = p->plant_current_tau_s;
+    cfg->motor_counts_per_rev = p->plant_motor_counts_per_rev;
+    cfg->joint_counts_per_rev = p->plant_joint_counts_per_rev;
+    cfg->motor_noise_rad = p->noise_motor_rad;
+    cfg->joint_noise_rad = p->noise_joint_rad;
+    cfg->noise_seed = p->noise_seed;
+    cfg->substeps = p->plant_substeps;
+    cfg->integrator = p->plant_integrator != 0u ? SIM_INTEGRATOR_RK4 : SIM_INTEGRATOR_EXACT;
+    cfg->human = *human;
+}

@@ -1,0 +1,156 @@
+/*
+ * sim_params.h - every setting of the simulation runner, from defaults, a
+ * plain-text parameter file and the command line.
+ *
+ * File format: one `key = value` per line; `#` starts a comment (to the end
+ * of the line); blank lines are ignored; keys are case-sensitive.  Integer
+ * keys take a decimal integer, the others a floating-point number.  Each key
+ * is listed, with its unit, range and default, by sim_params_print_help
+ * (`fja_sim --help`) and in the table of sim_params.c.  An unknown key, a
+ * value that does not parse, a non-finite value or one outside its range is
+ * rejected with a message naming the key (and the file and line).
+ *
+ * Groups of keys:
+ *   plant_*      the true plant (defaults: the reference actuator of
+ *                EVALUATION.md); the controller is NOT changed by these
+ *   perturb_*    relative errors of the plant against the controller's
+ *                nominal values: plant I_M = plant_inertia (1 + perturb_inertia)
+ *   delay_ticks  extra transport delay of the current command, in ticks
+ *   noise_*      Gaussian noise (std dev, rad) on the latched encoder angles
+ *   ground_*     where the grounded joint is held
+ *   human_*      constant muscle torque on the swinging human joints
+ *   p1_ .. p5_   protocol settings (EVALUATION.md values by default)
+ *   ctrl_*       overrides of the firmware's default controller design
+ *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
+ */
+#ifndef SIM_PARAMS_H
+#define SIM_PARAMS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "sim_err.h"
+#include "sim_plant.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    /* the true plant */
+    double plant_inertia_kgm2;
+    double plant_damping_nms_rad;
+    double plant_coulomb_nm;
+    double plant_stiction_ratio;
+    double plant_load_torque_nm;
+    double plant_stiffness_nm_rad;
+    double plant_gear_ratio;
+    double plant_torque_constant_nm_a;
+    double plant_current_limit_a;
+    double plant_current_tau_s;
+    uint32_t plant_motor_counts_per_rev;
+    uint32_t plant_joint_counts_per_rev;
+    uint32_t plant_substeps;
+    uint32_t plant_integrator; /* sim_integrator_t: 0 exact where linear, 1 RK4 */
+    /* perturbations and delay */
+    double perturb_inertia;
+    double perturb_damping;
+    double perturb_coulomb;
+    double perturb_stiffness;
+    uint32_t delay_ticks;
+    /* sensor noise */
+    double noise_motor_rad;
+    double noise_joint_rad;
+    uint64_t noise_seed;
+    /* human side */
+    double ground_offset_counts;
+    double human_torque_nm;
+    /* P1 */
+    double p1_discard_s;
+    double p1_average_s;
+    /* P2 */
+    double p2_preroll_s;
+    double p2_hold_s;
+    double p2_average_s;
+    /* P3 */
+    double p3_amplitude_nm;
+    double p3_f_min_hz;
+    double p3_f_max_hz;
+    uint32_t p3_points_per_octave;
+    double p3_settle_s;
+    uint32_t p3_min_periods;
+    double p3_min_window_s;
+    /* P4 */
+    double p4_amplitude_rad;
+    double p4_freq_hz;
+    double p4_discard_s;
+    double p4_average_s;
+    /* P5 */
+    double p5_inertia_frac;
+    double p5_damping_frac;
+    double p5_coulomb_frac;
+    double p5_stiffness_frac;
+    uint32_t p5_delay_ticks;
+    uint32_t p5_all_cases;
+    /* stability verdict (P5, and the flags printed by every protocol) */
+    double stable_tau_bound_nm;
+    /* controller overrides; NAN = keep the firmware default */
+    double ctrl_inertia_kgm2;
+    double ctrl_damping_nms_rad;
+    double ctrl_stiffness_nm_rad;
+    double ctrl_lq_r;
+    double ctrl_pr_hz;
+    double ctrl_pr_zeta;
+    double ctrl_q_hz;
+    double ctrl_q_zeta;
+    double ctrl_blend_s;
+} sim_params_t;
+
+/** The defaults (reference actuator, EVALUATION.md protocols). */
+void sim_params_default(sim_params_t *p);
+
+/**
+ * Set one key from its text value.  Returns SIM_OK, or SIM_ERR_SYNTAX
+ * (unknown key, unparsable value) / SIM_ERR_RANGE (non-finite or out of
+ * range) with a message in err (which may be NULL).  p is unchanged on error.
+ */
+int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len);
+
+/** Whether key names a parameter. */
+bool sim_params_has_key(const char *key);
+
+/**
+ * Read `key = value` lines from a stream; name is used in messages
+ * ("name:line: ...").  Stops at the first bad line; the keys before it stay
+ * applied.  Returns SIM_OK, SIM_ERR_SYNTAX or SIM_ERR_RANGE.
+ */
+int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *err, size_t err_len);
+
+/** Open path and load it; SIM_ERR_IO when it cannot be opened. */
+int sim_params_load_file(sim_params_t *p, const char *path, char *err, size_t err_len);
+
+/** Checks across keys (e.g. p3_f_min_hz < p3_f_max_hz). */
+int sim_params_validate(const sim_params_t *p, char *err, size_t err_len);
+
+/** List every key with its unit, range, default and meaning. */
+void sim_params_print_help(FILE *out);
+
+/** Write the present values in parameter-file format. */
+void sim_params_dump(const sim_params_t *p, FILE *out);
+
+/**
+ * The true plant for a protocol run: the plant_* values with the perturb_*
+ * factors applied, noise and substeps from p, and the given human side.
+ */
+void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_plant_cfg_t *cfg);
+
+/** The grounded joint's angle: ground_offset_counts joint counts. */
+double sim_params_ground_angle_rad(const sim_params_t *p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SIM_PARAMS_H */

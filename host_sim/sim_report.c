@@ -1,0 +1,282 @@
+/*
+ * sim_report.c - text, JSON and CSV output of the protocol results.
+ */
+#include "sim_report.h"
+
+#include <math.h>
+
+/* Paper, Table I: none, PD, proposed. */
+static const double k_paper_p1[3][3] = {
+    {-1.509, 0.9572, 0.1414}, {-9.534e-2, 1.040e-1, 1.614e-2}, {1.311e-2, 1.464e-3, -2.941e-4}};
+
+static void json_num(FILE *out, double v)
+{
+    if (isfinite(v)) {
+        fprintf(out, "%.9g", v);
+    } else {
+        fputs("null", out);
+    }
+}
+
+static void json_key_num(FILE *out, const char *key, double v, bool comma)
+{
+    fprintf(out, "\"%s\": ", key);
+    json_num(out, v);
+    if (comma) {
+        fputs(", ", out);
+    }
+}
+
+static const char *yes_no(bool b)
+{
+    return b ? "yes" : "NO";
+}
+
+static void health_text(FILE *out, const sim_health_t *h, double bound)
+{
+    fprintf(out, "stable %s (fault 0x%x, max |tau_A| %.3g N m)",
+            yes_no(sim_health_stable(h, bound)), (unsigned)h->fault, h->max_abs_tau_nm);
+}
+
+/* ---- text ---- */
+
+void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
+{
+    fputs("P1 impedance at zero desired torque (Table I): tau_r = a1 + a2 sgn(w) + a3 w\n", out);
+    fputs("  control   a1 [N m]      a2 [N m]      a3 [N m s/rad] |  paper a1     paper a2     "
+          "paper a3\n",
+          out);
+    for (size_t i = 0; i < 3u; ++i) {
+        const sim_p1_row_t *row = &r->rows[i];
+        fprintf(out, "  %-8s % .4e  % .4e  % .4e    | % .4e  % .4e  % .4e  fault 0x%x\n",
+                sim_control_name(row->control), row->a1, row->a2, row->a3, k_paper_p1[i][0],
+                k_paper_p1[i][1], k_paper_p1[i][2], (unsigned)row->health.fault);
+    }
+    fputs("  mean tau_r [N m] per omega [rad/s]:\n   omega  ", out);
+    for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
+        fprintf(out, " % 10.2f", r->rows[0].omega_rad_s[k]);
+    }
+    fputc('\n', out);
+    for (size_t i = 0; i < 3u; ++i) {
+        fprintf(out, "   %-6s ", sim_control_name(r->rows[i].control));
+        for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
+            fprintf(out, " % 10.3e", r->rows[i].tau_r_nm[k]);
+        }
+        fputc('\n', out);
+    }
+}
+
+void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
+{
+    fputs("P2 linearity, grounded joint (Fig. 8): tau_A against tau_des\n", out);
+    fprintf(out, "  slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f  fault 0x%x\n",
+            r->slope, r->offset, r->max_dev, r->r2, (unsigned)r->health.fault);
+    fputs("  tau_des:", out);
+    for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
+        fprintf(out, " % 9.1f", r->tau_des_nm[i]);
+    }
+    fputs("\n  tau_A:  ", out);
+    for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
+        fprintf(out, " % 9.4f", r->tau_a_nm[i]);
+    }
+    fputs("\n  paper: 'linearity achieved and the bias removed' (no figures given)\n", out);
+}
+
+static void p3_case_text(FILE *out, const sim_p3_case_t *c)
+{
+    fprintf(out, "  %-9s % 8.3f  % 8.2f  %7.2f%s  % 7.2f  ", c->name, c->max_gain_db_8hz,
+            c->max_lag_deg_8hz, c->bw_3db_hz, c->bw_beyond_grid ? "+" : " ", c->peak_db);
+    if (isnan(c->sat_limit_hz)) {
+        fputs("   none ", out);
+    } else {
+        fprintf(out, "%7.2f", c->sat_limit_hz);
+    }
+    fprintf(out, "  %7.2f   fault 0x%x\n", c->sat_formula_hz, (unsigned)c->health.fault);
+}
+
+void sim_report_p3_text(FILE *out, const sim_p3_result_t *r)
+{
+    fputs("P3 frequency response of tau_A / tau_des (Fig. 9; paper: 'proper up to about 10 Hz')\n",
+          out);
+    fputs("  case      |g|<=8Hz  lag<=8Hz   bw-3dB    peak    sat_lim  sat_formula\n"
+          "            [dB]      [deg]      [Hz]      [dB]    [Hz]     [Hz]\n",
+          out);
+    for (size_t i = 0; i < r->n_cases; ++i) {
+        p3_case_text(out, &r->cases[i]);
+    }
+    fputs("  ('+' after the bandwidth: gain never fell below -3 dB on the grid)\n", out);
+}
+
+void sim_report_p4_text(FILE *out, const sim_p4_result_t *r)
+{
+    fputs("P4 transparency, joint following 0.5 rad sin(2 pi 1 Hz t): RMS of tau_A\n", out);
+    fprintf(out, "  none %.4e N m   full %.4e N m   ratio %.3e   fault 0x%x/0x%x\n", r->rms_none,
+            r->rms_full, r->rms_none > 0.0 ? r->rms_full / r->rms_none : (double)NAN,
+            (unsigned)r->health_none.fault, (unsigned)r->health_full.fault);
+}
+
+void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
+{
+    fputs("P5 robustness: P1 (full) and P3 grounded with a perturbed plant\n", out);
+    fputs("  perturbation   a2 [N m]      a3 [N m s/rad]  bw grounded [Hz]  verdict\n", out);
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p5_run_t *run = &r->runs[i];
+        fprintf(out, "  %-13s % .4e  % .4e     %8.2f%s         ", run->perturbation, run->a2,
+                run->a3, run->bw_3db_hz, run->bw_beyond_grid ? "+" : " ");
+        health_text(out, &run->health, prm->stable_tau_bound_nm);
+        fputc('\n', out);
+    }
+    fprintf(
+        out,
+        "  (stable: no fault, tau_A finite and below %.3g N m; '+': bandwidth beyond the grid)\n",
+        prm->stable_tau_bound_nm);
+}
+
+/* ---- JSON ---- */
+
+static void json_health(FILE *out, const sim_health_t *h, double bound)
+{
+    fprintf(out, "\"stable\": %s, \"fault\": %u, ", sim_health_stable(h, bound) ? "true" : "false",
+            (unsigned)h->fault);
+    json_key_num(out, "max_abs_tau", h->max_abs_tau_nm, false);
+}
+
+void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
+{
+    fputs("{\"protocol\": \"P1\", \"rows\": [", out);
+    for (size_t i = 0; i < 3u; ++i) {
+        const sim_p1_row_t *row = &r->rows[i];
+        fprintf(out, "%s{\"control\": \"%s\", ", i ? ", " : "", sim_control_name(row->control));
+        json_key_num(out, "a1", row->a1, true);
+        json_key_num(out, "a2", row->a2, true);
+        json_key_num(out, "a3", row->a3, true);
+        fprintf(out, "\"fault\": %u, \"points\": [", (unsigned)row->health.fault);
+        for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
+            fputs(k ? ", {" : "{", out);
+            json_key_num(out, "omega", row->omega_rad_s[k], true);
+            json_key_num(out, "tau_r", row->tau_r_nm[k], false);
+            fputc('}', out);
+        }
+        fputs("]}", out);
+    }
+    fputs("]}\n", out);
+}
+
+void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
+{
+    fputs("{\"protocol\": \"P2\", ", out);
+    json_key_num(out, "slope", r->slope, true);
+    json_key_num(out, "offset", r->offset, true);
+    json_key_num(out, "max_dev", r->max_dev, true);
+    json_key_num(out, "r2", r->r2, true);
+    fprintf(out, "\"fault\": %u, \"holds\": [", (unsigned)r->health.fault);
+    for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
+        fputs(i ? ", {" : "{", out);
+        json_key_num(out, "tau_des", r->tau_des_nm[i], true);
+        json_key_num(out, "tau_a", r->tau_a_nm[i], false);
+        fputc('}', out);
+    }
+    fputs("]}\n", out);
+}
+
+static void p3_case_json(FILE *out, const sim_p3_case_t *c)
+{
+    fprintf(out, "{\"case\": \"%s\", ", c->name);
+    json_key_num(out, "max_gain_db_8hz", c->max_gain_db_8hz, true);
+    json_key_num(out, "max_lag_deg_8hz", c->max_lag_deg_8hz, true);
+    json_key_num(out, "bw_3db_hz", c->bw_3db_hz, true);
+    fprintf(out, "\"bw_3db_beyond_grid\": %s, ", c->bw_beyond_grid ? "true" : "false");
+    json_key_num(out, "peak_db", c->peak_db, true);
+    json_key_num(out, "sat_limit_hz", c->sat_limit_hz, true);
+    json_key_num(out, "sat_formula_hz", c->sat_formula_hz, true);
+    fprintf(out, "\"fault\": %u, \"points\": [", (unsigned)c->health.fault);
+    for (size_t i = 0; i < c->n_points; ++i) {
+        const sim_p3_point_t *p = &c->points[i];
+        fputs(i ? ", {" : "{", out);
+        json_key_num(out, "f", p->f_hz, true);
+        json_key_num(out, "gain_db", p->gain_db, true);
+        json_key_num(out, "phase_deg", p->phase_deg, true);
+        json_key_num(out, "tau_a_amp", p->tau_a_amp_nm, true);
+        fprintf(out, "\"clipped\": %s}", p->clipped ? "true" : "false");
+    }
+    fputs("]}", out);
+}
+
+void sim_report_p3_json(FILE *out, const sim_p3_result_t *r)
+{
+    fputs("{\"protocol\": \"P3\", \"cases\": [", out);
+    for (size_t i = 0; i < r->n_cases; ++i) {
+        if (i) {
+            fputs(", ", out);
+        }
+        p3_case_json(out, &r->cases[i]);
+    }
+    fputs("]}\n", out);
+}
+
+void sim_report_p4_json(FILE *out, const sim_p4_result_t *r)
+{
+    fputs("{\"protocol\": \"P4\", ", out);
+    json_key_num(out, "rms_none", r->rms_none, true);
+    json_key_num(out, "rms_full", r->rms_full, true);
+    fprintf(out, "\"fault_none\": %u, \"fault_full\": %u}\n", (unsigned)r->health_none.fault,
+            (unsigned)r->health_full.fault);
+}
+
+void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
+{
+    fputs("{\"protocol\": \"P5\", \"runs\": [", out);
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p5_run_t *run = &r->runs[i];
+        fprintf(out, "%s{\"perturbation\": \"%s\", ", i ? ", " : "", run->perturbation);
+        json_health(out, &run->health, prm->stable_tau_bound_nm);
+        fputs(", ", out);
+        json_key_num(out, "a2", run->a2, true);
+        json_key_num(out, "a3", run->a3, true);
+        json_key_num(out, "bw_3db_hz", run->bw_3db_hz, true);
+        fprintf(out, "\"bw_3db_beyond_grid\": %s", run->bw_beyond_grid ? "true" : "false");
+        if (prm->p5_all_cases != 0u) {
+            static const char *const names[SIM_P3_CASES] = {"grounded", "ankle_f", "knee_f",
+                                                            "knee_m"};
+            fputs(", \"bw_3db_hz_cases\": {", out);
+            for (size_t k = 0; k < SIM_P3_CASES; ++k) {
+                fprintf(out, "%s\"%s\": ", k ? ", " : "", names[k]);
+                json_num(out, run->bw_case_hz[k]);
+            }
+            fputc('}', out);
+        }
+        fputc('}', out);
+    }
+    fputs("]}\n", out);
+}
+
+/* ---- CSV ---- */
+
+void sim_report_p1_csv(FILE *out, const sim_p1_result_t *r)
+{
+    fputs("control,omega_rad_s,tau_r_nm\n", out);
+    for (size_t i = 0; i < 3u; ++i) {
+        for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
+            fprintf(out, "%s,%.6g,%.9g\n", sim_control_name(r->rows[i].control),
+                    r->rows[i].omega_rad_s[k], r->rows[i].tau_r_nm[k]);
+        }
+    }
+}
+
+void sim_report_p2_csv(FILE *out, const sim_p2_result_t *r)
+{
+    fputs("tau_des_nm,tau_a_nm\n", out);
+    for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
+        fprintf(out, "%.6g,%.9g\n", r->tau_des_nm[i], r->tau_a_nm[i]);
+    }
+}
+
+void sim_report_p3_csv(FILE *out, const sim_p3_case_t *c)
+{
+    fputs("f_hz,gain_db,phase_deg,tau_a_amp_nm,clipped\n", out);
+    for (size_t i = 0; i < c->n_points; ++i) {
+        const sim_p3_point_t *p = &c->points[i];
+        fprintf(out, "%.9g,%.9g,%.9g,%.9g,%d\n", p->f_hz, p->gain_db, p->phase_deg, p->tau_a_amp_nm,
+                p->clipped ? 1 : 0);
+    }
+}

@@ -1,0 +1,47 @@
+/*
+ * sim_report.h - printing the protocol results: a readable table with the
+ * paper's figures beside ours, one JSON object per protocol per line (keys
+ * of EVALUATION.md, plus extra keys), and CSV for plotting.
+ *
+ * JSON: numbers with 9 significant digits; a non-finite number is written as
+ * null (e.g. sat_limit_hz when the current limit was never reached).  Extra
+ * keys: "stable"/"fault" per row or case, "bw_3db_beyond_grid" (the gain
+ * never fell below -3 dB on the grid, so bw_3db_hz is the grid's top),
+ * "sat_formula_hz", per-point "clipped" and "tau_a_amp", P2 "holds".
+ */
+#ifndef SIM_REPORT_H
+#define SIM_REPORT_H
+
+#include <stdio.h>
+
+#include "sim_params.h"
+#include "sim_protocols.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+void sim_report_p1_text(FILE *out, const sim_p1_result_t *r);
+void sim_report_p2_text(FILE *out, const sim_p2_result_t *r);
+void sim_report_p3_text(FILE *out, const sim_p3_result_t *r);
+void sim_report_p4_text(FILE *out, const sim_p4_result_t *r);
+void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm);
+
+void sim_report_p1_json(FILE *out, const sim_p1_result_t *r);
+void sim_report_p2_json(FILE *out, const sim_p2_result_t *r);
+void sim_report_p3_json(FILE *out, const sim_p3_result_t *r);
+void sim_report_p4_json(FILE *out, const sim_p4_result_t *r);
+void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm);
+
+/** CSV: control,omega_rad_s,tau_r_nm (one line per row and velocity). */
+void sim_report_p1_csv(FILE *out, const sim_p1_result_t *r);
+/** CSV: tau_des_nm,tau_a_nm. */
+void sim_report_p2_csv(FILE *out, const sim_p2_result_t *r);
+/** CSV: f_hz,gain_db,phase_deg,tau_a_amp_nm,clipped for one case. */
+void sim_report_p3_csv(FILE *out, const sim_p3_case_t *c);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SIM_REPORT_H */

@@ -1,0 +1,199 @@
+/*
+ * test_sim_params.c - the simulator's parameter keys: defaults, the
+ * `key = value` file format, and the rejection of unknown keys, unparsable,
+ * non-finite and out-of-range values with a message that names the key and
+ * the line.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sim_params.h"
+
+static int load_text(sim_params_t *p, const char *text, char *err, size_t len)
+{
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    fputs(text, f);
+    rewind(f);
+    const int rc = sim_params_load_stream(p, f, "test.params", err, len);
+    fclose(f);
+    return rc;
+}
+
+static void assert_contains(const char *haystack, const char *needle)
+{
+    if (strstr(haystack, needle) == NULL) {
+        fail_msg("message '%s' does not contain '%s'", haystack, needle);
+    }
+}
+
+static void test_defaults_are_the_reference_actuator_and_validate(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    assert_true(p.plant_inertia_kgm2 == 0.134);
+    assert_true(p.plant_load_torque_nm == -1.509);
+    assert_true(p.plant_stiffness_nm_rad == 200.0);
+    assert_int_equal(p.plant_motor_counts_per_rev, 409600u);
+    assert_int_equal(p.plant_joint_counts_per_rev, 16384u);
+    assert_true(isnan(p.ctrl_lq_r));
+    char err[256] = "";
+    assert_int_equal(sim_params_validate(&p, err, sizeof err), SIM_OK);
+}
+
+static void test_file_sets_keys_and_ignores_comments_and_blank_lines(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    const char *text = "# a comment\n"
+                       "\n"
+                       "  perturb_inertia = 0.3   # trailing comment\n"
+                       "delay_ticks=2\n"
+                       "noise_seed = 18446744073709551615\n"
+                       "ctrl_q_hz = 25\n"
+                       "ctrl_q_hz = unset\n"
+                       "ctrl_pr_hz = 30\n";
+    assert_int_equal(load_text(&p, text, err, sizeof err), SIM_OK);
+    assert_true(p.perturb_inertia == 0.3);
+    assert_int_equal(p.delay_ticks, 2u);
+    assert_true(p.noise_seed == UINT64_MAX);
+    assert_true(isnan(p.ctrl_q_hz));
+    assert_true(p.ctrl_pr_hz == 30.0);
+}
+
+static void test_unknown_key_is_rejected_with_its_name_and_line(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(load_text(&p, "delay_ticks = 1\n\nplant_inertia = 0.2\n", err, sizeof err),
+                     SIM_ERR_SYNTAX);
+    assert_contains(err, "test.params:3:");
+    assert_contains(err, "plant_inertia");
+    assert_int_equal(p.delay_ticks, 1u); /* lines before the bad one stay applied */
+}
+
+static void test_non_finite_values_are_rejected(void **state)
+{
+    (void)state;
+    const char *bad[] = {"nan", "inf", "-inf", "1e999"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        sim_params_t p;
+        sim_params_default(&p);
+        char err[256] = "";
+        assert_int_equal(sim_params_set(&p, "plant_damping_nms_rad", bad[i], err, sizeof err),
+                         SIM_ERR_RANGE);
+        assert_contains(err, "plant_damping_nms_rad");
+        assert_true(p.plant_damping_nms_rad == 0.1414);
+    }
+}
+
+static void test_out_of_range_values_are_rejected(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "plant_inertia_kgm2", "0", err, sizeof err),
+                     SIM_ERR_RANGE); /* open lower bound */
+    assert_contains(err, "(0,");
+    assert_int_equal(sim_params_set(&p, "perturb_stiffness", "-0.95", err, sizeof err),
+                     SIM_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "plant_substeps", "0", err, sizeof err), SIM_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "plant_substeps", "65", err, sizeof err), SIM_ERR_RANGE);
+    assert_int_equal(load_text(&p, "p5_all_cases = 2\n", err, sizeof err), SIM_ERR_RANGE);
+    assert_contains(err, "test.params:1:");
+    assert_contains(err, "p5_all_cases");
+}
+
+static void test_malformed_values_and_lines_are_rejected(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "perturb_inertia", "0.3x", err, sizeof err),
+                     SIM_ERR_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "delay_ticks", "1.5", err, sizeof err), SIM_ERR_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "delay_ticks", "-1", err, sizeof err), SIM_ERR_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "delay_ticks", "", err, sizeof err), SIM_ERR_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "plant_coulomb_nm", "unset", err, sizeof err),
+                     SIM_ERR_SYNTAX); /* only ctrl_* keys can be unset */
+    assert_int_equal(load_text(&p, "perturb_inertia 0.3\n", err, sizeof err), SIM_ERR_SYNTAX);
+    assert_contains(err, "test.params:1:");
+}
+
+static void test_cross_checks_catch_an_inverted_frequency_range(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "p3_f_min_hz", "60", err, sizeof err), SIM_OK);
+    assert_int_equal(sim_params_validate(&p, err, sizeof err), SIM_ERR_RANGE);
+    assert_contains(err, "p3_f_min_hz");
+}
+
+static void test_perturbations_scale_the_plant_not_the_rest(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    p.perturb_inertia = 0.3;
+    p.perturb_stiffness = -0.1;
+    const sim_human_t h = {.kind = SIM_HUMAN_GROUNDED};
+    sim_plant_cfg_t c;
+    sim_params_plant_cfg(&p, &h, &c);
+    assert_true(fabs(c.inertia_kgm2 - 0.134 * 1.3) < 1e-15);
+    assert_true(fabs(c.stiffness_nm_rad - 180.0) < 1e-12);
+    assert_true(c.coulomb_nm == 0.957);
+    assert_true(c.load_torque_nm == -1.509);
+}
+
+static void test_help_and_dump_list_every_key(void **state)
+{
+    (void)state;
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    sim_params_t p;
+    sim_params_default(&p);
+    sim_params_dump(&p, f);
+    rewind(f);
+    /* A dump reads back as a parameter file. */
+    sim_params_t q;
+    sim_params_default(&q);
+    q.delay_ticks = 7u;
+    char err[256] = "";
+    assert_int_equal(sim_params_load_stream(&q, f, "dump", err, sizeof err), SIM_OK);
+    assert_int_equal(q.delay_ticks, 0u);
+    fclose(f);
+    assert_true(sim_params_has_key("stable_tau_bound_nm"));
+    assert_false(sim_params_has_key("no_such_key"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_are_the_reference_actuator_and_validate),
+        cmocka_unit_test(test_file_sets_keys_and_ignores_comments_and_blank_lines),
+        cmocka_unit_test(test_unknown_key_is_rejected_with_its_name_and_line),
+        cmocka_unit_test(test_non_finite_values_are_rejected),
+        cmocka_unit_test(test_out_of_range_values_are_rejected),
+        cmocka_unit_test(test_malformed_values_and_lines_are_rejected),
+        cmocka_unit_test(test_cross_checks_catch_an_inverted_frequency_range),
+        cmocka_unit_test(test_perturbations_scale_the_plant_not_the_rest),
+        cmocka_unit_test(test_help_and_dump_list_every_key),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,361 @@
+/*
+ * test_sim_plant.c - the plant model alone (host_sim/sim_plant.h), against
+ * closed-form solutions: free vibration of the motor on the spring, steady
+ * state under a constant torque, energy of the lossless swinging joint,
+ * stick and breakaway, encoder quantisation and wrap, the current lag and
+ * limit, seeded noise, and the exact integrator against RK4.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "sim_plant.h"
+
+#define PI 3.14159265358979323846264338328
+
+#define ASSERT_NEAR(a, b, tol)                                                           \
+    do {                                                                                 \
+        const double a_ = (a), b_ = (b), t_ = (tol);                                     \
+        if (!(fabs(a_ - b_) <= t_)) {                                                    \
+            fail_msg("%s = %.12g, expected %s = %.12g within %.3g", #a, a_, #b, b_, t_); \
+        }                                                                                \
+    } while (0)
+
+/* Reference actuator with the losses and the load removed. */
+static sim_plant_cfg_t lossless(sim_integrator_t integ)
+{
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.damping_nms_rad = 0.0;
+    c.coulomb_nm = 0.0;
+    c.load_torque_nm = 0.0;
+    c.integrator = integ;
+    return c;
+}
+
+static void init_ok(sim_plant_t *p, const sim_plant_cfg_t *c)
+{
+    assert_int_equal(sim_plant_init(p, c), SIM_OK);
+}
+
+/* Damped free vibration th(t) = th0 e^{-z wn t} (cos wd t + z / sqrt(1 - z^2) sin wd t). */
+static void check_free_vibration(sim_integrator_t integ, double damping)
+{
+    sim_plant_cfg_t c = lossless(integ);
+    c.damping_nms_rad = damping;
+    sim_plant_t p;
+    init_ok(&p, &c);
+    const double th0 = 0.01;
+    sim_plant_set_motor(&p, th0, 0.0);
+    const double wn = sqrt(c.stiffness_nm_rad / c.inertia_kgm2);
+    const double z = damping / (2.0 * sqrt(c.stiffness_nm_rad * c.inertia_kgm2));
+    const double wd = wn * sqrt(1.0 - z * z);
+    double max_err = 0.0;
+    for (int n = 1; n <= 2000; ++n) {
+        sim_plant_step(&p, 0.0);
+        const double t = (double)n * c.tick_s;
+        const double ref =
+            th0 * exp(-z * wn * t) * (cos(wd * t) + z / sqrt(1.0 - z * z) * sin(wd * t));
+        max_err = fmax(max_err, fabs(p.theta_m_rad - ref));
+    }
+    if (!(max_err < 1e-10)) {
+        fail_msg("free vibration: max error %.3g rad (integrator %d, C_M %.3g)", max_err,
+                 (int)integ, damping);
+    }
+}
+
+static void test_plant_motor_on_spring_rings_at_sqrt_k_over_i(void **state)
+{
+    (void)state;
+    check_free_vibration(SIM_INTEGRATOR_EXACT, 0.0);
+    check_free_vibration(SIM_INTEGRATOR_RK4, 0.0);
+}
+
+static void test_plant_damped_vibration_matches_closed_form(void **state)
+{
+    (void)state;
+    check_free_vibration(SIM_INTEGRATOR_EXACT, 0.1414);
+    check_free_vibration(SIM_INTEGRATOR_RK4, 0.1414);
+    check_free_vibration(SIM_INTEGRATOR_EXACT, 2.0);
+}
+
+static void test_plant_constant_torque_settles_at_static_deflection(void **state)
+{
+    (void)state;
+    for (int integ = 0; integ < 2; ++integ) {
+        sim_plant_cfg_t c = lossless((sim_integrator_t)integ);
+        c.damping_nms_rad = 5.0; /* zeta about 0.5: settles in well under a second */
+        c.load_torque_nm = -1.509;
+        sim_plant_t p;
+        init_ok(&p, &c);
+        for (int n = 0; n < 3000; ++n) {
+            sim_plant_step(&p, 1.0);
+        }
+        const double tau_m = c.gear_ratio * c.torque_constant_nm_a * 1.0;
+        ASSERT_NEAR(sim_plant_spring_torque_nm(&p), tau_m - c.load_torque_nm, 1e-9);
+        ASSERT_NEAR(p.current_a, 1.0, 1e-12);
+    }
+}
+
+static void test_plant_lossless_swing_conserves_energy(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c = lossless(SIM_INTEGRATOR_EXACT); /* swing always runs RK4 */
+    c.human = (sim_human_t){.kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.376, .mgl_nm = 10.5};
+    sim_plant_t p;
+    init_ok(&p, &c);
+    sim_plant_set_human(&p, 0.8, 0.0); /* large swing: sin(0.8) is far from 0.8 */
+    const double e0 = sim_plant_energy_j(&p);
+    double max_rel = 0.0;
+    for (int n = 0; n < 5000; ++n) {
+        sim_plant_step(&p, 0.0);
+        max_rel = fmax(max_rel, fabs(sim_plant_energy_j(&p) - e0) / e0);
+    }
+    if (!(max_rel < 1e-9)) {
+        fail_msg("energy drift %.3g relative", max_rel);
+    }
+    assert_true(fabs(p.theta_h_rad) < 0.81);
+}
+
+static void test_plant_sticks_while_net_torque_is_below_stiction(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.load_torque_nm = -0.5; /* |d_0| < F_c: friction holds the motor */
+    sim_plant_t p;
+    init_ok(&p, &c);
+    for (int n = 0; n < 1000; ++n) {
+        sim_plant_step(&p, 0.0);
+    }
+    assert_true(p.stuck);
+    assert_true(p.theta_m_rad == 0.0);
+    assert_true(p.omega_m_rad_s == 0.0);
+}
+
+static void test_plant_breaks_away_and_stops_within_the_friction_band(void **state)
+{
+    (void)state;
+    for (int integ = 0; integ < 2; ++integ) {
+        sim_plant_cfg_t c;
+        sim_plant_cfg_default(&c); /* d_0 = -1.509 exceeds F_c = 0.957 */
+        c.integrator = (sim_integrator_t)integ;
+        sim_plant_t p;
+        init_ok(&p, &c);
+        sim_plant_step(&p, 0.0);
+        assert_false(p.stuck);
+        assert_true(p.omega_m_rad_s > 0.0);
+        for (int n = 0; n < 3000; ++n) {
+            sim_plant_step(&p, 0.0);
+        }
+        /* Coulomb friction takes 4 F_c / k off the amplitude per cycle: it stops. */
+        assert_true(p.stuck);
+        assert_true(p.omega_m_rad_s == 0.0);
+        const double net = -c.load_torque_nm - sim_plant_spring_torque_nm(&p);
+        assert_true(fabs(net) <= c.coulomb_nm);
+        assert_true(p.stick_events >= 1u);
+    }
+}
+
+static void test_plant_sliding_at_constant_velocity_gives_the_no_control_row(void **state)
+{
+    (void)state;
+    const double omegas[4] = {-2.0, -0.1, 0.1, 2.0};
+    for (int integ = 0; integ < 2; ++integ) {
+        for (int i = 0; i < 4; ++i) {
+            sim_plant_cfg_t c;
+            sim_plant_cfg_default(&c);
+            c.integrator = (sim_integrator_t)integ;
+            const double w = omegas[i];
+            c.human = (sim_human_t){.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = w};
+            sim_plant_t p;
+            init_ok(&p, &c);
+            const double tau_r =
+                c.load_torque_nm + c.damping_nms_rad * w + c.coulomb_nm * (w > 0.0 ? 1.0 : -1.0);
+            sim_plant_set_motor(&p, -tau_r / c.stiffness_nm_rad, w);
+            for (int n = 0; n < 1000; ++n) {
+                sim_plant_step(&p, 0.0);
+                ASSERT_NEAR(-sim_plant_spring_torque_nm(&p), tau_r, 1e-9);
+            }
+        }
+    }
+}
+
+static void test_encoders_truncate_and_wrap(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.human.theta0_rad = -1e-9;
+    sim_plant_t p;
+    init_ok(&p, &c);
+    uint32_t m = 0;
+    uint32_t j = 0;
+    sim_plant_set_motor(&p, -1e-9, 0.0);
+    sim_plant_encoders(&p, &m, &j);
+    assert_int_equal(m, 0xFFFFFFFFu); /* count -1 of the free-running counter */
+    assert_int_equal(j, 16383u);      /* 14-bit absolute: -1 mod 16384 */
+    sim_plant_set_motor(&p, 2.0 * PI * 5.7 / 409600.0, 0.0);
+    sim_plant_encoders(&p, &m, &j);
+    assert_int_equal(m, 5u);
+    sim_plant_set_motor(&p, -2.0 * PI * 5.3 / 409600.0, 0.0);
+    sim_plant_encoders(&p, &m, &j);
+    assert_int_equal(m, (uint32_t)(0u - 6u));
+
+    sim_plant_cfg_t g = c;
+    g.human.theta0_rad = 2.0 * PI + 2.0 * PI * 100.7 / 16384.0; /* more than a turn */
+    init_ok(&p, &g);
+    sim_plant_encoders(&p, &m, &j);
+    assert_int_equal(j, 100u);
+    assert_int_equal(m, 409600u + 2517u); /* floor(100.7 * 25) */
+}
+
+static void test_current_follows_a_first_order_lag_and_is_clamped(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    sim_plant_t p;
+    init_ok(&p, &c);
+    sim_plant_step(&p, 1.0);
+    ASSERT_NEAR(p.current_a, 1.0 - exp(-c.tick_s / c.current_tau_s), 1e-12);
+    sim_plant_step(&p, 100.0);
+    ASSERT_NEAR(p.current_cmd_a, c.current_limit_a, 0.0);
+    for (int n = 0; n < 20; ++n) {
+        sim_plant_step(&p, -100.0);
+    }
+    ASSERT_NEAR(p.current_a, -c.current_limit_a, 1e-9);
+    sim_plant_step(&p, NAN);
+    ASSERT_NEAR(p.current_cmd_a, 0.0, 0.0);
+}
+
+static void test_noise_is_seeded_and_has_the_set_spread(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.human.theta0_rad = 0.1;
+    c.joint_noise_rad = 1e-3; /* about 2.6 joint counts */
+    c.noise_seed = 42u;
+    sim_plant_t a;
+    sim_plant_t b;
+    init_ok(&a, &c);
+    init_ok(&b, &c);
+    c.noise_seed = 43u;
+    sim_plant_t d;
+    init_ok(&d, &c);
+    const double lsb = 2.0 * PI / 16384.0;
+    double sum = 0.0;
+    double sum_sq = 0.0;
+    int differ = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+        uint32_t ma, ja, mb, jb, md, jd;
+        sim_plant_encoders(&a, &ma, &ja);
+        sim_plant_encoders(&b, &mb, &jb);
+        sim_plant_encoders(&d, &md, &jd);
+        assert_int_equal(ja, jb);
+        differ += (ja != jd);
+        const double e = ((double)ja + 0.5) * lsb - 0.1;
+        sum += e;
+        sum_sq += e * e;
+    }
+    assert_true(differ > n / 2);
+    const double mean = sum / n;
+    const double sd = sqrt(sum_sq / n - mean * mean);
+    /* quantisation adds lsb^2 / 12 to the variance */
+    ASSERT_NEAR(sd, sqrt(1e-6 + lsb * lsb / 12.0), 0.05 * 1e-3);
+    ASSERT_NEAR(mean, 0.0, 5e-5);
+}
+
+static void test_init_rejects_bad_parameters(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t good;
+    sim_plant_cfg_default(&good);
+    sim_plant_t p;
+    assert_int_equal(sim_plant_init(NULL, &good), SIM_ERR_NULL);
+    sim_plant_cfg_t c = good;
+    c.inertia_kgm2 = -1.0;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    c = good;
+    c.substeps = 0u;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    c = good;
+    c.substeps = SIM_PLANT_MAX_SUBSTEPS + 1u;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    c = good;
+    c.stiffness_nm_rad = NAN;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    c = good;
+    c.stiction_ratio = 0.9;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    c = good;
+    c.human = (sim_human_t){.kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.0};
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+}
+
+/* Run the same command through the exact integrator and fine RK4; largest
+ * difference of the motor angle. */
+static double exact_vs_rk4(const sim_human_t *h, double amp_a, double f_hz)
+{
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.human = *h;
+    sim_plant_t e;
+    sim_plant_t r;
+    c.integrator = SIM_INTEGRATOR_EXACT;
+    init_ok(&e, &c);
+    /* RK4's error on the 0.2 ms current lag is ~1e-8 rad at 10 substeps;
+     * at 40 it is below 1e-10, so the comparison tests the exact path. */
+    c.integrator = SIM_INTEGRATOR_RK4;
+    c.substeps = 40u;
+    init_ok(&r, &c);
+    double max_d = 0.0;
+    for (int n = 0; n < 2000; ++n) {
+        const double i = amp_a * sin(2.0 * PI * f_hz * (double)n * c.tick_s) + 0.1;
+        sim_plant_step(&e, i);
+        sim_plant_step(&r, i);
+        max_d = fmax(max_d, fabs(e.theta_m_rad - r.theta_m_rad));
+    }
+    return max_d;
+}
+
+static void test_exact_integrator_matches_rk4(void **state)
+{
+    (void)state;
+    const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED, .theta0_rad = 1e-4};
+    const sim_human_t vel = {.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = 0.3};
+    const sim_human_t pos = {.kind = SIM_HUMAN_POSITION, .amplitude_rad = 0.5, .freq_hz = 1.0};
+    /* Small currents: the motor sticks and slips; large: it swings. */
+    const double d1 = exact_vs_rk4(&ground, 0.3, 2.0);
+    const double d2 = exact_vs_rk4(&ground, 3.0, 17.0);
+    const double d3 = exact_vs_rk4(&vel, 1.0, 5.0);
+    const double d4 = exact_vs_rk4(&pos, 1.0, 3.0);
+    if (!(d1 < 1e-9 && d2 < 1e-9 && d3 < 1e-9 && d4 < 1e-9)) {
+        fail_msg("exact vs RK4: %.3g %.3g %.3g %.3g rad", d1, d2, d3, d4);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plant_motor_on_spring_rings_at_sqrt_k_over_i),
+        cmocka_unit_test(test_plant_damped_vibration_matches_closed_form),
+        cmocka_unit_test(test_plant_constant_torque_settles_at_static_deflection),
+        cmocka_unit_test(test_plant_lossless_swing_conserves_energy),
+        cmocka_unit_test(test_plant_sticks_while_net_torque_is_below_stiction),
+        cmocka_unit_test(test_plant_breaks_away_and_stops_within_the_friction_band),
+        cmocka_unit_test(test_plant_sliding_at_constant_velocity_gives_the_no_control_row),
+        cmocka_unit_test(test_encoders_truncate_and_wrap),
+        cmocka_unit_test(test_current_follows_a_first_order_lag_and_is_clamped),
+        cmocka_unit_test(test_noise_is_seeded_and_has_the_set_spread),
+        cmocka_unit_test(test_init_rejects_bad_parameters),
+        cmocka_unit_test(test_exact_integrator_matches_rk4),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

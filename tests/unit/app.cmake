@@ -1,0 +1,3 @@
+# The application step against the recording HAL fake, and the CAN protocol.
+fja_unit_test(app LIBS fja_app fja_hal_fake)
+fja_unit_test(can_proto LIBS fja_app)

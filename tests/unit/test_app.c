@@ -1,0 +1,1086 @@
+/*
+ * test_app.c - the application step (fja_app.h) with the real controller,
+ * against the recording HAL fake (hal/fake): encoder unwrapping and angle
+ * conversion, sensor faults, commands and their validation, the CAN path
+ * with every rejection reason, the command timeout, telemetry, outputs and
+ * the independence of two instances.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_app.h"
+#include "fja_can_proto.h"
+#include "fja_hal_fake.h"
+
+#define PI_D      3.14159265358979323846
+#define MOTOR_CPR 409600.0
+#define JOINT_CPR 16384.0
+
+/* Fixture: one joint.  Static because the fake's logs are large. */
+static fja_app_cfg_t cfg;
+static fja_app_t app;
+static fja_hal_t hal;
+
+static int setup(void **state)
+{
+    (void)state;
+    fja_app_cfg_default(&cfg);
+    fja_hal_fake_init(&hal);
+    return fja_app_init(&app, &cfg) == FJA_OK ? 0 : -1;
+}
+
+static void reinit(void)
+{
+    assert_int_equal(fja_app_init(&app, &cfg), FJA_OK);
+}
+
+/* One tick with fresh samples at the given raw values. */
+static void tick_at(uint32_t motor_raw, uint32_t joint_raw)
+{
+    fja_hal_fake_set_encoders(&hal, motor_raw, joint_raw);
+    fja_app_step(&app, &hal);
+}
+
+/* n ticks with fresh samples (both seqs move); raw and valid stay as set. */
+static void ticks(uint32_t n)
+{
+    for (uint32_t i = 0; i < n; ++i) {
+        hal.motor.seq++;
+        hal.joint.seq++;
+        fja_app_step(&app, &hal);
+    }
+}
+
+static const fja_app_telemetry_t *tel(void)
+{
+    return fja_app_telemetry(&app);
+}
+
+static double angle(int64_t count, double cpr, int dir)
+{
+    return dir * ((double)count + 0.5) * 2.0 * PI_D / cpr;
+}
+
+static void assert_angle(float got, double want)
+{
+    /* float32 of the exact value: one rounding of the count, one of the
+     * product, and the float pi/cpr constant: a few ulp. */
+    const double tol = fabs(want) * 4.0e-7 + 1e-12;
+    if (fabs((double)got - want) > tol) {
+        fail_msg("angle %.9g, want %.9g", (double)got, want);
+    }
+}
+
+static void command_ok(fja_cmd_t c)
+{
+    assert_int_equal(fja_app_command(&app, &c), FJA_OK);
+}
+
+static void queue_cmd(fja_hal_t *h, uint8_t node, fja_cmd_t c)
+{
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_cmd(node, &c, &f), FJA_CAN_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
+}
+
+static void queue_frame(const fja_hal_can_frame_t *f)
+{
+    assert_int_equal(fja_hal_fake_queue_rx(&hal, f), FJA_HAL_OK);
+}
+
+static fja_hal_can_frame_t raw_frame(uint32_t function, uint32_t node, uint8_t dlc)
+{
+    fja_hal_can_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = fja_can_id(function, node);
+    f.dlc = dlc;
+    return f;
+}
+
+/* Recorded tx frames with this function code. */
+static uint32_t count_tx(const fja_hal_t *h, uint32_t function)
+{
+    uint32_t n = 0;
+    for (uint32_t i = 0; fja_hal_fake_tx(h, i) != NULL; ++i) {
+        if (fja_can_function_of(fja_hal_fake_tx(h, i)) == function) {
+            n++;
+        }
+    }
+    return n;
+}
+
+static const fja_hal_can_frame_t *last_tx(const fja_hal_t *h, uint32_t function)
+{
+    const fja_hal_can_frame_t *found = NULL;
+    for (uint32_t i = 0; fja_hal_fake_tx(h, i) != NULL; ++i) {
+        if (fja_can_function_of(fja_hal_fake_tx(h, i)) == function) {
+            found = fja_hal_fake_tx(h, i);
+        }
+    }
+    return found;
+}
+
+/* Torque mode at 4 N m, settled, current flowing. */
+static void run_torque_mode(void)
+{
+    ticks(1);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 4.0f});
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    ticks(100);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+    assert_float_equal(tel()->ctrl.tau_des_nm, 4.0f, 1e-5f);
+    assert_true(fabsf(hal.last_current_a) > 0.0f);
+    assert_false(hal.last_fault_output);
+}
+
+static void assert_faulted_safe(uint32_t fault_bit)
+{
+    assert_true((tel()->ctrl.fault & fault_bit) != 0u);
+    assert_true(hal.last_current_a == 0.0f);
+    assert_true(hal.last_fault_output);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+}
+
+/* ---- init -------------------------------------------------------------------- */
+
+static void test_app_init_accepts_the_reference_configuration(void **state)
+{
+    (void)state;
+    assert_int_equal(cfg.motor_enc.modulus, UINT64_C(1) << 32);
+    assert_float_equal(cfg.motor_enc.counts_per_rev, 409600.0f, 0.0f);
+    assert_int_equal(cfg.joint_enc.modulus, 16384u);
+    assert_int_equal(cfg.can_node_id, 1);
+    assert_float_equal(cfg.ctrl.torque_constant_nm_a, 0.0603f, 0.0f);
+    assert_float_equal(cfg.ctrl.current_max_a, 6.0f, 0.0f);
+    assert_int_equal(fja_app_init(&app, &cfg), FJA_OK);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+    assert_int_equal(tel()->ticks, 0);
+}
+
+static void test_app_init_rejects_bad_configuration_and_leaves_app_untouched(void **state)
+{
+    (void)state;
+    static fja_app_t before;
+    size_t n = 0;
+#define CASE(body, err)                                  \
+    do {                                                 \
+        fja_app_cfg_t c;                                 \
+        fja_app_cfg_default(&c);                         \
+        body;                                            \
+        memcpy(&before, &app, sizeof app);               \
+        assert_int_equal(fja_app_init(&app, &c), (err)); \
+        assert_memory_equal(&before, &app, sizeof app);  \
+        n++;                                             \
+    } while (0)
+    CASE(c.motor_enc.modulus = 1u, FJA_ERR_RANGE);
+    CASE(c.joint_enc.modulus = (UINT64_C(1) << 32) + 1u, FJA_ERR_RANGE);
+    CASE(c.joint_enc.counts_per_rev = 0.0f, FJA_ERR_RANGE);
+    CASE(c.motor_enc.counts_per_rev = -409600.0f, FJA_ERR_RANGE);
+    CASE(c.motor_enc.counts_per_rev = NAN, FJA_ERR_NONFINITE);
+    CASE(c.joint_enc.counts_per_rev = INFINITY, FJA_ERR_NONFINITE);
+    CASE(c.motor_enc.direction = 0, FJA_ERR_RANGE);
+    CASE(c.joint_enc.direction = 2, FJA_ERR_RANGE);
+    CASE(c.can_node_id = 0u, FJA_ERR_RANGE);
+    CASE(c.can_node_id = 64u, FJA_ERR_RANGE);
+    CASE(c.stale_ticks = 0u, FJA_ERR_RANGE);
+    CASE(c.ctrl.gear_ratio = -1.0f, FJA_ERR_RANGE); /* the controller's own check */
+#undef CASE
+    assert_int_equal(n, 12);
+    assert_int_equal(fja_app_init(NULL, &cfg), FJA_ERR_NULL);
+    assert_int_equal(fja_app_init(&app, NULL), FJA_ERR_NULL);
+}
+
+static void test_app_init_accepts_smallest_modulus_and_negative_zero(void **state)
+{
+    (void)state;
+    cfg.joint_enc.modulus = 2u;
+    cfg.joint_enc.counts_per_rev = 2.0f;
+    cfg.motor_enc.zero_counts = -5; /* same as 2^32 - 5 */
+    reinit();
+    tick_at(UINT32_MAX - 4u, 1u);
+    assert_int_equal(tel()->motor_count, 0);
+    assert_int_equal(tel()->joint_count, -1); /* 1 - 0 in [-1, 0] */
+}
+
+/* ---- unwrapping and angles ------------------------------------------------------ */
+
+static void test_app_first_reading_sets_reference_at_middle_of_count(void **state)
+{
+    (void)state;
+    tick_at(0u, 0u);
+    assert_int_equal(tel()->motor_count, 0);
+    assert_int_equal(tel()->joint_count, 0);
+    assert_angle(tel()->theta_m_rad, PI_D / MOTOR_CPR);
+    assert_angle(tel()->theta_h_rad, PI_D / JOINT_CPR);
+    assert_true(tel()->sensors_ok);
+}
+
+static void test_app_count_just_below_zero_reads_minus_half_a_count(void **state)
+{
+    (void)state;
+    cfg.joint_enc.zero_counts = 100;
+    reinit();
+    tick_at(UINT32_MAX, 99u);
+    assert_int_equal(tel()->motor_count, -1);
+    assert_int_equal(tel()->joint_count, -1);
+    assert_angle(tel()->theta_m_rad, -PI_D / MOTOR_CPR);
+    assert_angle(tel()->theta_h_rad, -PI_D / JOINT_CPR);
+}
+
+static void test_app_maps_absolute_joint_position_to_signed_half_turn_around_zero(void **state)
+{
+    (void)state;
+    cfg.joint_enc.zero_counts = 1000;
+    reinit();
+    tick_at(0u, 1000u + 8191u);
+    assert_int_equal(tel()->joint_count, 8191);
+    assert_angle(tel()->theta_h_rad, angle(8191, JOINT_CPR, 1));
+
+    fja_hal_fake_init(&hal);
+    reinit();
+    tick_at(0u, 1000u + 8192u);
+    assert_int_equal(tel()->joint_count, -8192);
+    assert_angle(tel()->theta_h_rad, angle(-8192, JOINT_CPR, 1));
+
+    fja_hal_fake_init(&hal);
+    reinit();
+    tick_at(0u, 500u); /* wraps below zero_counts */
+    assert_int_equal(tel()->joint_count, -500);
+}
+
+static void test_app_negative_direction_flips_the_angle(void **state)
+{
+    (void)state;
+    cfg.joint_enc.direction = -1;
+    cfg.motor_enc.direction = -1;
+    reinit();
+    tick_at(1u, 1u);
+    assert_angle(tel()->theta_m_rad, angle(1, MOTOR_CPR, -1));
+    assert_angle(tel()->theta_h_rad, angle(1, JOINT_CPR, -1));
+}
+
+static void test_app_unwraps_motor_counter_forward_across_2_32(void **state)
+{
+    (void)state;
+    tick_at(0xFFFFFF00u, 0u);
+    assert_int_equal(tel()->motor_count, -256);
+    tick_at(0x00000100u, 0u);
+    assert_int_equal(tel()->motor_count, 256);
+    assert_angle(tel()->theta_m_rad, angle(256, MOTOR_CPR, 1));
+}
+
+static void test_app_unwraps_motor_counter_backward_across_2_32(void **state)
+{
+    (void)state;
+    tick_at(0x00000100u, 0u);
+    tick_at(0xFFFFFF00u, 0u);
+    assert_int_equal(tel()->motor_count, -256);
+    assert_angle(tel()->theta_m_rad, angle(-256, MOTOR_CPR, 1));
+}
+
+static void test_app_unwraps_motor_counter_beyond_one_counter_period(void **state)
+{
+    (void)state;
+    /* 2^32 counts is 10 486 output turns; go three counter periods round. */
+    uint32_t raw = 0u;
+    int64_t want = 0;
+    tick_at(raw, 0u);
+    for (int i = 0; i < 12; ++i) {
+        raw += 0x40000000u; /* a quarter of the modulus per tick */
+        want += 0x40000000;
+        tick_at(raw, 0u);
+        assert_int_equal(tel()->motor_count, want);
+    }
+    assert_int_equal(tel()->motor_count, INT64_C(3) << 32);
+}
+
+static void test_app_unwraps_joint_encoder_across_16384_for_several_turns_both_ways(void **state)
+{
+    (void)state;
+    uint32_t raw = 16000u;
+    tick_at(0u, raw);
+    const int64_t start = tel()->joint_count;
+    const float start_angle = tel()->theta_h_rad;
+    assert_int_equal(start, -384);
+    int64_t want = start;
+    for (int i = 0; i < 20; ++i) { /* +60 000 counts: 3.7 turns */
+        raw = (raw + 3000u) % 16384u;
+        want += 3000;
+        tick_at(0u, raw);
+        assert_int_equal(tel()->joint_count, want);
+        assert_angle(tel()->theta_h_rad, angle(want, JOINT_CPR, 1));
+    }
+    for (int i = 0; i < 20; ++i) {
+        raw = (raw + 16384u - 3000u) % 16384u;
+        want -= 3000;
+        tick_at(0u, raw);
+        assert_int_equal(tel()->joint_count, want);
+    }
+    assert_int_equal(tel()->joint_count, start);
+    assert_true(tel()->theta_h_rad == start_angle); /* bit for bit */
+}
+
+static void test_app_angle_comes_from_the_count_so_it_does_not_drift(void **state)
+{
+    (void)state;
+    uint32_t raw = 12345u;
+    tick_at(raw, 0u);
+    const float start_angle = tel()->theta_m_rad;
+    for (int i = 0; i < 1000; ++i) {
+        raw += 1000003u;
+        tick_at(raw, 0u);
+    }
+    const int64_t far = tel()->motor_count;
+    assert_int_equal(far, 12345 + INT64_C(1000) * 1000003);
+    assert_angle(tel()->theta_m_rad, angle(far, MOTOR_CPR, 1));
+    for (int i = 0; i < 1000; ++i) {
+        raw -= 1000003u;
+        tick_at(raw, 0u);
+    }
+    assert_int_equal(tel()->motor_count, 12345);
+    assert_true(tel()->theta_m_rad == start_angle);
+}
+
+/* ---- sensor faults --------------------------------------------------------------- */
+
+static void test_app_stale_motor_encoder_faults_and_commands_zero_current(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    /* Only the joint delivers new samples from now on. */
+    for (uint16_t i = 1; i < cfg.stale_ticks; ++i) {
+        hal.joint.seq++;
+        fja_app_step(&app, &hal);
+        assert_int_equal(tel()->ctrl.fault, 0);
+    }
+    hal.joint.seq++;
+    fja_app_step(&app, &hal);
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_false(tel()->sensors_ok);
+}
+
+static void test_app_stale_joint_encoder_faults_and_commands_zero_current(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    for (uint16_t i = 0; i < cfg.stale_ticks; ++i) {
+        hal.motor.seq++;
+        fja_app_step(&app, &hal);
+    }
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+}
+
+static void test_app_stale_limit_of_one_faults_on_first_repeated_seq(void **state)
+{
+    (void)state;
+    cfg.stale_ticks = 1u;
+    reinit();
+    ticks(5);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    fja_app_step(&app, &hal); /* same seq as last tick */
+    assert_true((tel()->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+}
+
+static void test_app_invalid_encoder_faults_and_keeps_last_good_angle(void **state)
+{
+    (void)state;
+    tick_at(1000u, 200u);
+    run_torque_mode();
+    const float good_m = tel()->theta_m_rad;
+    const float good_h = tel()->theta_h_rad;
+
+    hal.motor.raw = 123456789u; /* garbage that must not enter */
+    hal.motor.seq++;
+    hal.motor.valid = false;
+    hal.joint.seq++;
+    fja_app_step(&app, &hal);
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_true(tel()->theta_m_rad == good_m);
+    assert_true(tel()->theta_h_rad == good_h);
+    assert_int_equal(tel()->motor_count, 1000);
+    assert_int_equal(tel()->sensor_bad_ticks, 1);
+
+    /* Unwrapping resumes from the last good raw value. */
+    tick_at(1010u, 200u);
+    assert_int_equal(tel()->motor_count, 1010);
+    assert_true(tel()->sensors_ok);
+}
+
+static void test_app_invalid_joint_encoder_faults(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    hal.motor.seq++;
+    hal.joint.seq++;
+    hal.joint.valid = false;
+    fja_app_step(&app, &hal);
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+}
+
+static void test_app_reading_outside_the_modulus_is_a_sensor_fault(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    const int64_t before = tel()->joint_count;
+    tick_at(hal.motor.raw, 16384u);
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_int_equal(tel()->joint_count, before);
+}
+
+static void test_app_failed_encoder_readout_faults_and_counts_hal_error(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    const float good_m = tel()->theta_m_rad;
+    hal.read_rc = FJA_HAL_ERR_IO;
+    fja_app_step(&app, &hal);
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_int_equal(tel()->hal_errors, 1);
+    assert_true(tel()->theta_m_rad == good_m);
+}
+
+static void test_app_invalid_first_reading_faults_without_setting_reference(void **state)
+{
+    (void)state;
+    hal.motor.valid = false;
+    hal.motor.raw = 777u;
+    fja_app_step(&app, &hal);
+    assert_true((tel()->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_true(hal.last_current_a == 0.0f);
+    tick_at(5u, 0u); /* the first good reading is the reference */
+    assert_int_equal(tel()->motor_count, 5);
+}
+
+static void test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    for (uint16_t i = 0; i < cfg.stale_ticks; ++i) {
+        hal.joint.seq++;
+        fja_app_step(&app, &hal);
+    }
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+
+    /* Clearing while the motor encoder is still stale: latched again. */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    hal.joint.seq++;
+    fja_app_step(&app, &hal);
+    assert_faulted_safe(FJA_FAULT_SENSOR);
+
+    ticks(1); /* fresh samples again */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    ticks(1);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_false(hal.last_fault_output);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+}
+
+/* ---- commands ---------------------------------------------------------------------- */
+
+static void test_app_rejects_non_finite_torque_and_keeps_last_good(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 3.0f});
+    fja_cmd_t bad = {.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = NAN};
+    assert_int_equal(fja_app_command(&app, &bad), FJA_ERR_NONFINITE);
+    bad.tau_des_nm = -INFINITY;
+    assert_int_equal(fja_app_command(&app, &bad), FJA_ERR_NONFINITE);
+    assert_true(app.sp.tau_des_nm == 3.0f);
+    ticks(20);
+    assert_float_equal(tel()->ctrl.tau_des_nm, 3.0f, 1e-5f);
+    assert_int_equal(tel()->ctrl.fault, 0);
+}
+
+static void test_app_rejects_bad_commands_with_state_unchanged(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    static fja_app_t before;
+    const fja_cmd_t bad[] = {
+        {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_COUNT_},
+        {.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_COUNT_},
+        {.kind = (fja_cmd_kind_t)0},
+        {.kind = (fja_cmd_kind_t)99},
+        {.kind = FJA_CMD_SET_IMPEDANCE, .imp_stiffness_nm_rad = -1.0f},
+        {.kind = FJA_CMD_SET_IMPEDANCE, .imp_damping_nms = -0.1f},
+        {.kind = FJA_CMD_SET_IMPEDANCE, .imp_setpoint_rad = NAN},
+        {.kind = FJA_CMD_SET_IMPEDANCE, .imp_tau_offset_nm = INFINITY},
+    };
+    const int want[] = {FJA_ERR_RANGE, FJA_ERR_RANGE, FJA_ERR_RANGE,     FJA_ERR_RANGE,
+                        FJA_ERR_RANGE, FJA_ERR_RANGE, FJA_ERR_NONFINITE, FJA_ERR_NONFINITE};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        memcpy(&before, &app, sizeof app);
+        assert_int_equal(fja_app_command(&app, &bad[i]), want[i]);
+        assert_memory_equal(&before, &app, sizeof app);
+    }
+    assert_int_equal(fja_app_command(&app, NULL), FJA_ERR_NULL);
+    assert_int_equal(fja_app_command(NULL, &bad[0]), FJA_ERR_NULL);
+}
+
+static void test_app_refuses_to_leave_disabled_while_a_fault_is_latched(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    hal.read_rc = FJA_HAL_ERR_IO;
+    fja_app_step(&app, &hal);
+    hal.read_rc = 0;
+    ticks(1);
+    const fja_cmd_t torque = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
+    assert_int_equal(fja_app_command(&app, &torque), FJA_ERR_STATE);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
+}
+
+static void test_app_command_before_init_is_refused(void **state)
+{
+    (void)state;
+    static fja_app_t blank;
+    memset(&blank, 0, sizeof blank);
+    const fja_cmd_t c = {.kind = FJA_CMD_CLEAR_FAULT};
+    assert_int_equal(fja_app_command(&blank, &c), FJA_ERR_STATE);
+}
+
+/* ---- CAN: rejected frames ------------------------------------------------------------- */
+
+/*
+ * In torque mode at 4 N m, feed one frame: it must be rejected for `reason`
+ * with an ERROR frame naming it and the function `fn`, and change nothing.
+ */
+static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint8_t fn)
+{
+    run_torque_mode();
+    fja_hal_fake_clear_tx(&hal);
+    const fja_ctrl_setpoint_t sp = app.sp;
+    const fja_structure_t structure = app.ctrl.structure;
+    queue_frame(f);
+    ticks(1);
+    assert_int_equal(tel()->can_rx_rejected, 1);
+    assert_int_equal(tel()->can_rx_ok, 0);
+    assert_int_equal(tel()->last_reject_reason, reason);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_ERROR), 1);
+
+    const fja_hal_can_frame_t *e = last_tx(&hal, FJA_CAN_FN_ERROR);
+    assert_int_equal(e->id, 0x400u + cfg.can_node_id);
+    fja_can_error_info_t info;
+    assert_int_equal(fja_can_decode_error(e, NULL, &info), FJA_CAN_OK);
+    assert_int_equal(info.reason, reason);
+    assert_int_equal(info.function, fn);
+    assert_int_equal(info.reject_count, 1);
+
+    assert_memory_equal(&app.sp, &sp, sizeof sp);
+    assert_int_equal(app.ctrl.structure, structure);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    ticks(10);
+    assert_float_equal(tel()->ctrl.tau_des_nm, 4.0f, 1e-5f);
+}
+
+static void test_app_rejects_frame_with_wrong_dlc_and_keeps_torque(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 3);
+    f.data[2] = 0x20; /* would be a plausible torque with one more byte */
+    expect_frame_rejected(&f, FJA_CAN_ERR_DLC, FJA_CAN_FN_SET_TORQUE);
+}
+
+static void test_app_rejects_extended_frame_and_keeps_torque(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 4);
+    f.extended = true;
+    expect_frame_rejected(&f, FJA_CAN_ERR_EXTENDED, FJA_CAN_FN_NONE);
+}
+
+static void test_app_rejects_remote_request_and_keeps_torque(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 4);
+    f.rtr = true;
+    expect_frame_rejected(&f, FJA_CAN_ERR_RTR, FJA_CAN_FN_SET_TORQUE);
+}
+
+static void test_app_rejects_unknown_function_and_keeps_torque(void **state)
+{
+    (void)state;
+    const fja_hal_can_frame_t f = raw_frame(0x07, 1, 4);
+    expect_frame_rejected(&f, FJA_CAN_ERR_FUNCTION, 0x07);
+}
+
+static void test_app_rejects_nan_torque_frame_and_keeps_torque(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 4);
+    const uint8_t nan_le[] = {0x01, 0x00, 0xC0, 0x7F};
+    memcpy(f.data, nan_le, 4);
+    expect_frame_rejected(&f, FJA_CAN_ERR_NONFINITE, FJA_CAN_FN_SET_TORQUE);
+}
+
+static void test_app_rejects_mode_out_of_range_and_keeps_mode(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_MODE, 1, 1);
+    f.data[0] = 4;
+    expect_frame_rejected(&f, FJA_CAN_ERR_RANGE, FJA_CAN_FN_SET_MODE);
+}
+
+static void test_app_rejects_structure_out_of_range_and_keeps_structure(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_STRUCTURE, 1, 1);
+    f.data[0] = 3;
+    expect_frame_rejected(&f, FJA_CAN_ERR_RANGE, FJA_CAN_FN_SET_STRUCTURE);
+}
+
+static void test_app_answers_mode_change_while_faulted_with_rejected_error(void **state)
+{
+    (void)state;
+    ticks(1);
+    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
+    ticks(1);
+    fja_hal_fake_clear_tx(&hal);
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    ticks(1);
+    assert_int_equal(tel()->can_rx_rejected, 1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(tel()->last_reject_app_err, FJA_ERR_STATE);
+    fja_can_error_info_t info;
+    assert_int_equal(fja_can_decode_error(last_tx(&hal, FJA_CAN_FN_ERROR), NULL, &info),
+                     FJA_CAN_OK);
+    assert_int_equal(info.reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(info.app_err, FJA_ERR_STATE);
+    assert_int_equal(info.function, FJA_CAN_FN_SET_MODE);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+}
+
+static void test_app_ignores_frame_for_another_node_without_reply(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    fja_hal_fake_clear_tx(&hal);
+    queue_cmd(&hal, 2, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = -9.0f});
+    fja_hal_can_frame_t junk = raw_frame(0x1E, 3, 8); /* someone else's protocol */
+    queue_frame(&junk);
+    ticks(1);
+    assert_int_equal(tel()->can_rx_ignored, 2);
+    assert_int_equal(tel()->can_rx_rejected, 0);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_ERROR), 0);
+    assert_true(app.sp.tau_des_nm == 4.0f);
+}
+
+/* ---- CAN: applied frames ---------------------------------------------------------------- */
+
+static void test_app_applies_mode_and_torque_frames(void **state)
+{
+    (void)state;
+    ticks(1);
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 7.5f});
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    ticks(100);
+    assert_int_equal(tel()->can_rx_ok, 2);
+    assert_int_equal(tel()->can_rx_rejected, 0);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+    assert_float_equal(tel()->ctrl.tau_des_nm, 7.5f, 1e-5f);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_ERROR), 0);
+}
+
+static void test_app_applies_broadcast_disable_frame(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    queue_cmd(&hal, FJA_CAN_NODE_BROADCAST,
+              (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
+    ticks(1);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+    ticks(100);
+    assert_true(hal.last_current_a == 0.0f);
+}
+
+static void test_app_applies_impedance_frame(void **state)
+{
+    (void)state;
+    ticks(1);
+    queue_cmd(&hal, 1,
+              (fja_cmd_t){.kind = FJA_CMD_SET_IMPEDANCE,
+                          .imp_setpoint_rad = 0.25f,
+                          .imp_stiffness_nm_rad = 40.0f,
+                          .imp_damping_nms = 1.5f,
+                          .imp_tau_offset_nm = -2.0f});
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_IMPEDANCE});
+    ticks(100);
+    assert_int_equal(tel()->can_rx_ok, 2);
+    assert_float_equal(app.sp.imp_setpoint_rad, 0.25f, 1e-4f);
+    assert_float_equal(app.sp.imp_stiffness_nm_rad, 40.0f, 1e-3f);
+    assert_float_equal(app.sp.imp_damping_nms, 1.5f, 1e-3f);
+    assert_float_equal(app.sp.imp_tau_offset_nm, -2.0f, 1e-3f);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_IMPEDANCE);
+    /* The joint stands at ~0: K (0.25 - theta_h) - 2 = 8 N m. */
+    assert_float_equal(tel()->ctrl.tau_des_nm, 8.0f, 0.02f);
+}
+
+static void test_app_applies_structure_frame(void **state)
+{
+    (void)state;
+    ticks(1);
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
+    ticks(1);
+    assert_int_equal(tel()->can_rx_ok, 1);
+    assert_int_equal(app.ctrl.structure, FJA_STRUCT_PD_ONLY);
+}
+
+static void test_app_clear_fault_frame_clears_a_latched_fault(void **state)
+{
+    (void)state;
+    ticks(1);
+    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
+    ticks(1);
+    assert_true(hal.last_fault_output);
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    ticks(1);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_false(hal.last_fault_output);
+}
+
+static void test_app_takes_at_most_four_frames_per_tick(void **state)
+{
+    (void)state;
+    ticks(1);
+    for (int i = 1; i <= 6; ++i) {
+        queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = (float)i});
+    }
+    ticks(1);
+    assert_int_equal(tel()->can_rx_ok, FJA_APP_MAX_RX_PER_TICK);
+    assert_int_equal(hal.rx_count, 6 - FJA_APP_MAX_RX_PER_TICK);
+    assert_true(app.sp.tau_des_nm == 4.0f);
+    ticks(1);
+    assert_int_equal(hal.rx_count, 0);
+    assert_true(app.sp.tau_des_nm == 6.0f);
+}
+
+static void test_app_counts_receive_error_and_stops_reading(void **state)
+{
+    (void)state;
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    hal.receive_rc = FJA_HAL_ERR_IO;
+    ticks(1);
+    assert_int_equal(tel()->hal_errors, 1);
+    assert_int_equal(hal.receive_calls, 1);
+    assert_int_equal(hal.rx_count, 1);
+}
+
+/* ---- command timeout ----------------------------------------------------------------- */
+
+static void test_app_command_timeout_faults_an_active_mode(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 10u;
+    reinit();
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
+    ticks(1);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_ZERO_TORQUE);
+    ticks(9);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_false(hal.last_fault_output);
+    ticks(1); /* the tenth tick without a command */
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+}
+
+static void test_app_command_frames_keep_the_timeout_from_expiring(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 10u;
+    reinit();
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    for (int i = 0; i < 50; ++i) {
+        queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f});
+        ticks(9);
+    }
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+}
+
+static void test_app_rejected_frames_do_not_restart_the_timeout(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 10u;
+    reinit();
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    ticks(1);
+    for (int i = 0; i < 10; ++i) {
+        const fja_hal_can_frame_t bad = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 2);
+        queue_frame(&bad);
+        ticks(1);
+    }
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+}
+
+static void test_app_command_timeout_is_not_armed_while_disabled(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 10u;
+    reinit();
+    ticks(1000);
+    assert_int_equal(tel()->ctrl.fault, 0);
+}
+
+static void test_app_command_timeout_of_zero_is_off(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    ticks(2000);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+}
+
+/* ---- outputs and telemetry -------------------------------------------------------------- */
+
+static void test_app_writes_current_and_fault_output_once_per_tick(void **state)
+{
+    (void)state;
+    ticks(25);
+    assert_int_equal(hal.current_calls, 25);
+    assert_int_equal(hal.fault_output_calls, 25);
+    assert_int_equal(hal.read_calls, 25);
+    for (uint32_t i = 0; i < 25; ++i) {
+        assert_true(hal.current_a[i] == 0.0f); /* DISABLED */
+        assert_false(hal.fault_output[i]);
+    }
+}
+
+static void test_app_drives_fault_output_only_while_faulted(void **state)
+{
+    (void)state;
+    ticks(10);
+    hal.joint.valid = false;
+    ticks(5);
+    hal.joint.valid = true;
+    ticks(5);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    ticks(10);
+    assert_int_equal(hal.fault_output_calls, 30);
+    for (uint32_t i = 0; i < 30; ++i) {
+        const bool want = (i >= 10 && i < 20);
+        assert_int_equal(hal.fault_output[i], want);
+    }
+}
+
+static void test_app_follows_the_controller_current_in_torque_mode(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    assert_true(hal.last_current_a == tel()->ctrl.current_a);
+    assert_true(fabsf(hal.last_current_a) <= cfg.ctrl.current_max_a + 1e-4f);
+}
+
+static void
+test_app_failed_current_write_latches_fault_and_drives_fault_output_at_once(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    hal.set_current_rc = FJA_HAL_ERR_IO;
+    ticks(1);
+    assert_true(hal.last_fault_output);
+    assert_true((tel()->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
+    assert_int_equal(tel()->hal_errors, 1);
+    hal.set_current_rc = 0;
+    ticks(1);
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+}
+
+static void test_app_sends_status_every_telemetry_div_ticks(void **state)
+{
+    (void)state;
+    cfg.telemetry_div = 5u;
+    reinit();
+    ticks(4);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_STATUS), 0);
+    ticks(16);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_STATUS), 4);
+    for (uint32_t i = 0; i < 4; ++i) {
+        const fja_hal_can_frame_t *f = fja_hal_fake_tx(&hal, i);
+        assert_int_equal(f->id, 0x440u + 1u);
+        fja_can_status_t st;
+        assert_int_equal(fja_can_decode_status(f, NULL, &st), FJA_CAN_OK);
+        assert_int_equal(st.counter, i);
+        assert_int_equal(st.mode, FJA_MODE_DISABLED);
+    }
+}
+
+static void test_app_status_frame_reports_mode_fault_and_torque(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    fja_hal_fake_clear_tx(&hal);
+    ticks(cfg.telemetry_div);
+    fja_can_status_t st;
+    assert_int_equal(fja_can_decode_status(last_tx(&hal, FJA_CAN_FN_STATUS), NULL, &st),
+                     FJA_CAN_OK);
+    assert_int_equal(st.mode, FJA_MODE_TORQUE);
+    assert_int_equal(st.fault, 0);
+    assert_float_equal(st.tau_des_nm, 4.0f, 0.005f);
+    assert_float_equal(st.tau_a_nm, tel()->ctrl.tau_a_nm, 0.005f);
+
+    hal.joint.valid = false;
+    fja_hal_fake_clear_tx(&hal);
+    ticks(cfg.telemetry_div);
+    assert_int_equal(fja_can_decode_status(last_tx(&hal, FJA_CAN_FN_STATUS), NULL, &st),
+                     FJA_CAN_OK);
+    assert_int_equal(st.fault, FJA_FAULT_SENSOR);
+    assert_true((st.status & FJA_STATUS_FAULTED) != 0u);
+}
+
+static void test_app_telemetry_div_zero_sends_nothing(void **state)
+{
+    (void)state;
+    cfg.telemetry_div = 0u;
+    reinit();
+    ticks(100);
+    assert_int_equal(hal.tx_count, 0);
+}
+
+static void test_app_counts_frames_the_tx_queue_refuses_without_faulting(void **state)
+{
+    (void)state;
+    hal.send_rc = FJA_HAL_ERR_FULL;
+    ticks(30);
+    assert_int_equal(tel()->can_tx_dropped, 3);
+    assert_int_equal(hal.tx_dropped, 3);
+    assert_int_equal(tel()->ctrl.fault, 0);
+}
+
+static void test_app_step_without_initialised_app_goes_to_safe_state(void **state)
+{
+    (void)state;
+    static fja_app_t blank;
+    memset(&blank, 0, sizeof blank);
+    fja_app_step(&blank, &hal);
+    assert_int_equal(hal.current_calls, 1);
+    assert_true(hal.last_current_a == 0.0f);
+    assert_true(hal.last_fault_output);
+    fja_app_step(NULL, &hal);
+    assert_int_equal(hal.fault_output_calls, 2);
+    fja_app_step(&app, NULL); /* nothing to drive; must not crash */
+    assert_null(fja_app_telemetry(NULL));
+}
+
+/* ---- two joints ----------------------------------------------------------------------- */
+
+static void test_app_two_instances_with_two_fakes_do_not_share_state(void **state)
+{
+    (void)state;
+    static fja_app_cfg_t cfg_b;
+    static fja_app_t app_b;
+    static fja_hal_t hal_b;
+    fja_app_cfg_default(&cfg_b);
+    cfg_b.can_node_id = 2u;
+    cfg_b.joint_enc.zero_counts = 4096;
+    fja_hal_fake_init(&hal_b);
+    assert_int_equal(fja_app_init(&app_b, &cfg_b), FJA_OK);
+
+    /* Joint A is commanded into torque mode; joint B (spring at rest:
+     * 904 joint counts = 22 600 motor counts) loses its joint encoder. */
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 4.0f});
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    for (int i = 0; i < 100; ++i) {
+        fja_hal_fake_set_encoders(&hal, 1000u, 100u);
+        fja_hal_fake_set_encoders(&hal_b, 22600u, 5000u);
+        if (i == 50) {
+            hal_b.joint.valid = false;
+        }
+        fja_app_step(&app, &hal);
+        fja_app_step(&app_b, &hal_b);
+    }
+    const fja_app_telemetry_t *ta = fja_app_telemetry(&app);
+    const fja_app_telemetry_t *tb = fja_app_telemetry(&app_b);
+
+    assert_int_equal(ta->ctrl.mode, FJA_MODE_TORQUE);
+    assert_int_equal(ta->ctrl.fault, 0);
+    assert_int_equal(ta->can_rx_ok, 2);
+    assert_int_equal(ta->motor_count, 1000);
+    assert_int_equal(ta->joint_count, 100);
+    assert_false(hal.last_fault_output);
+    assert_true(fabsf(hal.last_current_a) > 0.0f);
+
+    assert_int_equal(tb->ctrl.mode, FJA_MODE_DISABLED);
+    assert_true((tb->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_int_equal(tb->can_rx_ok, 0);
+    assert_int_equal(tb->motor_count, 22600);
+    assert_int_equal(tb->joint_count, 5000 - 4096);
+    assert_true(hal_b.last_fault_output);
+    assert_true(hal_b.last_current_a == 0.0f);
+
+    /* Each talks on its own node id. */
+    assert_int_equal(last_tx(&hal, FJA_CAN_FN_STATUS)->id, 0x441u);
+    assert_int_equal(last_tx(&hal_b, FJA_CAN_FN_STATUS)->id, 0x442u);
+}
+
+int main(void)
+{
+#define T(name) cmocka_unit_test_setup(name, setup)
+    const struct CMUnitTest tests[] = {
+        T(test_app_init_accepts_the_reference_configuration),
+        T(test_app_init_rejects_bad_configuration_and_leaves_app_untouched),
+        T(test_app_init_accepts_smallest_modulus_and_negative_zero),
+        T(test_app_first_reading_sets_reference_at_middle_of_count),
+        T(test_app_count_just_below_zero_reads_minus_half_a_count),
+        T(test_app_maps_absolute_joint_position_to_signed_half_turn_around_zero),
+        T(test_app_negative_direction_flips_the_angle),
+        T(test_app_unwraps_motor_counter_forward_across_2_32),
+        T(test_app_unwraps_motor_counter_backward_across_2_32),
+        T(test_app_unwraps_motor_counter_beyond_one_counter_period),
+        T(test_app_unwraps_joint_encoder_across_16384_for_several_turns_both_ways),
+        T(test_app_angle_comes_from_the_count_so_it_does_not_drift),
+        T(test_app_stale_motor_encoder_faults_and_commands_zero_current),
+        T(test_app_stale_joint_encoder_faults_and_commands_zero_current),
+        T(test_app_stale_limit_of_one_faults_on_first_repeated_seq),
+        T(test_app_invalid_encoder_faults_and_keeps_last_good_angle),
+        T(test_app_invalid_joint_encoder_faults),
+        T(test_app_reading_outside_the_modulus_is_a_sensor_fault),
+        T(test_app_failed_encoder_readout_faults_and_counts_hal_error),
+        T(test_app_invalid_first_reading_faults_without_setting_reference),
+        T(test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again),
+        T(test_app_rejects_non_finite_torque_and_keeps_last_good),
+        T(test_app_rejects_bad_commands_with_state_unchanged),
+        T(test_app_refuses_to_leave_disabled_while_a_fault_is_latched),
+        T(test_app_command_before_init_is_refused),
+        T(test_app_rejects_frame_with_wrong_dlc_and_keeps_torque),
+        T(test_app_rejects_extended_frame_and_keeps_torque),
+        T(test_app_rejects_remote_request_and_keeps_torque),
+        T(test_app_rejects_unknown_function_and_keeps_torque),
+        T(test_app_rejects_nan_torque_frame_and_keeps_torque),
+        T(test_app_rejects_mode_out_of_range_and_keeps_mode),
+        T(test_app_rejects_structure_out_of_range_and_keeps_structure),
+        T(test_app_answers_mode_change_while_faulted_with_rejected_error),
+        T(test_app_ignores_frame_for_another_node_without_reply),
+        T(test_app_applies_mode_and_torque_frames),
+        T(test_app_applies_broadcast_disable_frame),
+        T(test_app_applies_impedance_frame),
+        T(test_app_applies_structure_frame),
+        T(test_app_clear_fault_frame_clears_a_latched_fault),
+        T(test_app_takes_at_most_four_frames_per_tick),
+        T(test_app_counts_receive_error_and_stops_reading),
+        T(test_app_command_timeout_faults_an_active_mode),
+        T(test_app_command_frames_keep_the_timeout_from_expiring),
+        T(test_app_rejected_frames_do_not_restart_the_timeout),
+        T(test_app_command_timeout_is_not_armed_while_disabled),
+        T(test_app_command_timeout_of_zero_is_off),
+        T(test_app_writes_current_and_fault_output_once_per_tick),
+        T(test_app_drives_fault_output_only_while_faulted),
+        T(test_app_follows_the_controller_current_in_torque_mode),
+        T(test_app_failed_current_write_latches_fault_and_drives_fault_output_at_once),
+        T(test_app_sends_status_every_telemetry_div_ticks),
+        T(test_app_status_frame_reports_mode_fault_and_torque),
+        T(test_app_telemetry_div_zero_sends_nothing),
+        T(test_app_counts_frames_the_tx_queue_refuses_without_faulting),
+        T(test_app_step_without_initialised_app_goes_to_safe_state),
+        T(test_app_two_instances_with_two_fakes_do_not_share_state),
+    };
+#undef T
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,481 @@
+/*
+ * test_can_proto.c - the CAN protocol of fja_can_proto.h: byte layouts
+ * against hand-written frames, every rejection reason, round trips.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_can_proto.h"
+
+#define NODE 5u
+
+static fja_hal_can_frame_t frame(uint32_t function, uint32_t node, uint8_t dlc, const uint8_t *data)
+{
+    fja_hal_can_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = fja_can_id(function, node);
+    f.dlc = dlc;
+    if (data != NULL) {
+        memcpy(f.data, data, dlc <= 8u ? dlc : 8u);
+    }
+    return f;
+}
+
+/* A cmd filled with a pattern, to prove a failed decode leaves it alone. */
+static fja_cmd_t poisoned_cmd(void)
+{
+    fja_cmd_t c;
+    memset(&c, 0xA5, sizeof c);
+    return c;
+}
+
+static void assert_cmd_untouched(const fja_cmd_t *c)
+{
+    const fja_cmd_t p = poisoned_cmd();
+    assert_memory_equal(c, &p, sizeof p);
+}
+
+static void assert_decode_fails(const fja_hal_can_frame_t *f, int want)
+{
+    fja_cmd_t c = poisoned_cmd();
+    assert_int_equal(fja_can_decode_cmd(f, NODE, &c), want);
+    assert_cmd_untouched(&c);
+}
+
+/* ---- identifiers ----------------------------------------------------------- */
+
+static void test_can_id_puts_function_above_six_bit_node(void **state)
+{
+    (void)state;
+    assert_int_equal(fja_can_id(FJA_CAN_FN_SET_MODE, 1), 0x041);
+    assert_int_equal(fja_can_id(FJA_CAN_FN_SET_TORQUE, 5), 0x085);
+    assert_int_equal(fja_can_id(FJA_CAN_FN_SET_IMPEDANCE, 63), 0x0FF);
+    assert_int_equal(fja_can_id(FJA_CAN_FN_CLEAR_FAULT, 2), 0x102);
+    assert_int_equal(fja_can_id(FJA_CAN_FN_SET_STRUCTURE, 2), 0x142);
+    assert_int_equal(fja_can_id(FJA_CAN_FN_ERROR, 1), 0x401);
+    assert_int_equal(fja_can_id(FJA_CAN_FN_STATUS, 1), 0x441);
+    assert_int_equal(fja_can_id(0x1F, 63), 0x7FF);
+}
+
+static void test_can_function_of_names_none_for_extended_frame(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_TORQUE, NODE, 4, NULL);
+    assert_int_equal(fja_can_function_of(&f), FJA_CAN_FN_SET_TORQUE);
+    f.extended = true;
+    assert_int_equal(fja_can_function_of(&f), FJA_CAN_FN_NONE);
+    assert_int_equal(fja_can_function_of(NULL), FJA_CAN_FN_NONE);
+}
+
+/* ---- valid commands, byte by byte ------------------------------------------ */
+
+static void test_can_decodes_set_mode(void **state)
+{
+    (void)state;
+    const uint8_t d[] = {FJA_MODE_IMPEDANCE};
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_MODE, NODE, 1, d);
+    fja_cmd_t c = poisoned_cmd();
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_SET_MODE);
+    assert_int_equal(c.mode, FJA_MODE_IMPEDANCE);
+    assert_true(c.tau_des_nm == 0.0f); /* unused fields are zero */
+}
+
+static void test_can_decodes_torque_as_little_endian_float32(void **state)
+{
+    (void)state;
+    /* -1.5f = 0xBFC00000 */
+    const uint8_t d[] = {0x00, 0x00, 0xC0, 0xBF};
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_TORQUE, NODE, 4, d);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_SET_TORQUE);
+    assert_true(c.tau_des_nm == -1.5f);
+}
+
+static void test_can_decodes_impedance_with_documented_scaling(void **state)
+{
+    (void)state;
+    /* setpoint -5000 * 1e-4 = -0.5 rad; stiffness 5000 * 0.01 = 50 N m/rad;
+     * damping 1500 * 1e-3 = 1.5 N m s/rad; offset -250 * 0.01 = -2.5 N m. */
+    const uint8_t d[] = {0x78, 0xEC, 0x88, 0x13, 0xDC, 0x05, 0x06, 0xFF};
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_IMPEDANCE, NODE, 8, d);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_SET_IMPEDANCE);
+    assert_float_equal(c.imp_setpoint_rad, -0.5f, 1e-6f);
+    assert_float_equal(c.imp_stiffness_nm_rad, 50.0f, 1e-4f);
+    assert_float_equal(c.imp_damping_nms, 1.5f, 1e-6f);
+    assert_float_equal(c.imp_tau_offset_nm, -2.5f, 1e-5f);
+}
+
+static void test_can_impedance_gains_are_unsigned_so_never_negative(void **state)
+{
+    (void)state;
+    const uint8_t d[] = {0, 0, 0xFF, 0xFF, 0xFF, 0xFF, 0, 0};
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_IMPEDANCE, NODE, 8, d);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_float_equal(c.imp_stiffness_nm_rad, 655.35f, 1e-3f);
+    assert_float_equal(c.imp_damping_nms, 65.535f, 1e-4f);
+}
+
+static void test_can_decodes_clear_fault_and_structure(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, NODE, 0, NULL);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_CLEAR_FAULT);
+
+    const uint8_t d[] = {FJA_STRUCT_NO_DOB};
+    f = frame(FJA_CAN_FN_SET_STRUCTURE, NODE, 1, d);
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_SET_STRUCTURE);
+    assert_int_equal(c.structure, FJA_STRUCT_NO_DOB);
+}
+
+static void test_can_accepts_commands_sent_to_broadcast_node(void **state)
+{
+    (void)state;
+    const uint8_t d[] = {FJA_MODE_DISABLED};
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_MODE, FJA_CAN_NODE_BROADCAST, 1, d);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_cmd(&f, 63, &c), FJA_CAN_OK);
+}
+
+/* ---- every rejection reason ------------------------------------------------- */
+
+static void test_can_rejects_null_arguments(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, NODE, 0, NULL);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(NULL, NODE, &c), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, NULL), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_encode_cmd(NODE, NULL, &f), FJA_CAN_ERR_NULL);
+    fja_can_status_t st = {0};
+    fja_can_error_info_t e = {0};
+    assert_int_equal(fja_can_encode_status(NODE, NULL, &f), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_encode_status(NODE, &st, NULL), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_encode_error(NODE, NULL, &f), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_decode_status(NULL, NULL, &st), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_decode_error(&f, NULL, NULL), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_encode_error(NODE, &e, NULL), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_decode_error(NULL, NULL, &e), FJA_CAN_ERR_NULL);
+}
+
+static void test_can_rejects_extended_identifier(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, NODE, 0, NULL);
+    f.extended = true;
+    assert_decode_fails(&f, FJA_CAN_ERR_EXTENDED);
+}
+
+static void test_can_rejects_standard_frame_with_id_above_11_bits(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, NODE, 0, NULL);
+    f.id |= 0x800u;
+    assert_decode_fails(&f, FJA_CAN_ERR_EXTENDED);
+}
+
+static void test_can_rejects_remote_request(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_MODE, NODE, 1, NULL);
+    f.rtr = true;
+    assert_decode_fails(&f, FJA_CAN_ERR_RTR);
+}
+
+static void test_can_reports_frame_for_another_node_before_anything_else(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = frame(0x1E, NODE + 1u, 7, NULL); /* bad fn, bad dlc, too */
+    f.rtr = true;
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE);
+}
+
+static void test_can_rejects_own_node_id_outside_1_to_63(void **state)
+{
+    (void)state;
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, 0, 0, NULL);
+    fja_cmd_t c = poisoned_cmd();
+    assert_int_equal(fja_can_decode_cmd(&f, 0, &c), FJA_CAN_ERR_NODE);
+    assert_int_equal(fja_can_decode_cmd(&f, 64, &c), FJA_CAN_ERR_NODE);
+    assert_cmd_untouched(&c);
+}
+
+static void test_can_rejects_unassigned_and_reply_function_codes(void **state)
+{
+    (void)state;
+    const uint32_t bad[] = {0x00, 0x06, 0x0F, FJA_CAN_FN_ERROR, FJA_CAN_FN_STATUS, 0x1F};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const fja_hal_can_frame_t f = frame(bad[i], NODE, 0, NULL);
+        assert_decode_fails(&f, FJA_CAN_ERR_FUNCTION);
+    }
+}
+
+static void test_can_rejects_each_command_with_wrong_dlc(void **state)
+{
+    (void)state;
+    const struct {
+        uint32_t fn;
+        uint8_t dlc;
+    } bad[] = {
+        {FJA_CAN_FN_SET_MODE, 0},      {FJA_CAN_FN_SET_MODE, 2},      {FJA_CAN_FN_SET_TORQUE, 3},
+        {FJA_CAN_FN_SET_TORQUE, 8},    {FJA_CAN_FN_SET_IMPEDANCE, 7}, {FJA_CAN_FN_CLEAR_FAULT, 1},
+        {FJA_CAN_FN_SET_STRUCTURE, 4}, {FJA_CAN_FN_SET_IMPEDANCE, 9}, {FJA_CAN_FN_SET_TORQUE, 15},
+    };
+    const uint8_t zeros[8] = {0};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const fja_hal_can_frame_t f = frame(bad[i].fn, NODE, bad[i].dlc, zeros);
+        assert_decode_fails(&f, FJA_CAN_ERR_DLC);
+    }
+}
+
+static void test_can_rejects_nan_and_infinite_torque(void **state)
+{
+    (void)state;
+    const uint8_t nan_le[] = {0x00, 0x00, 0xC0, 0x7F}; /* quiet NaN */
+    const uint8_t inf_le[] = {0x00, 0x00, 0x80, 0xFF}; /* -inf */
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_TORQUE, NODE, 4, nan_le);
+    assert_decode_fails(&f, FJA_CAN_ERR_NONFINITE);
+    f = frame(FJA_CAN_FN_SET_TORQUE, NODE, 4, inf_le);
+    assert_decode_fails(&f, FJA_CAN_ERR_NONFINITE);
+}
+
+static void test_can_rejects_mode_and_structure_out_of_range(void **state)
+{
+    (void)state;
+    const uint8_t mode[] = {FJA_MODE_COUNT_};
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_SET_MODE, NODE, 1, mode);
+    assert_decode_fails(&f, FJA_CAN_ERR_RANGE);
+    const uint8_t big[] = {0xFF};
+    f = frame(FJA_CAN_FN_SET_MODE, NODE, 1, big);
+    assert_decode_fails(&f, FJA_CAN_ERR_RANGE);
+    const uint8_t st[] = {FJA_STRUCT_COUNT_};
+    f = frame(FJA_CAN_FN_SET_STRUCTURE, NODE, 1, st);
+    assert_decode_fails(&f, FJA_CAN_ERR_RANGE);
+}
+
+/* ---- encoding commands ------------------------------------------------------- */
+
+static void test_can_command_round_trips_through_encode_and_decode(void **state)
+{
+    (void)state;
+    const fja_cmd_t cmds[] = {
+        {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE},
+        {.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 12.345f},
+        {.kind = FJA_CMD_SET_IMPEDANCE,
+         .imp_setpoint_rad = 0.7854f,
+         .imp_stiffness_nm_rad = 80.0f,
+         .imp_damping_nms = 2.5f,
+         .imp_tau_offset_nm = -3.0f},
+        {.kind = FJA_CMD_CLEAR_FAULT},
+        {.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY},
+    };
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; ++i) {
+        fja_hal_can_frame_t f;
+        fja_cmd_t back;
+        assert_int_equal(fja_can_encode_cmd(NODE, &cmds[i], &f), FJA_CAN_OK);
+        assert_false(f.extended);
+        assert_false(f.rtr);
+        assert_int_equal(fja_can_decode_cmd(&f, NODE, &back), FJA_CAN_OK);
+        assert_int_equal(back.kind, cmds[i].kind);
+        assert_int_equal(back.mode, cmds[i].mode);
+        assert_int_equal(back.structure, cmds[i].structure);
+        assert_true(back.tau_des_nm == cmds[i].tau_des_nm); /* float32 is exact */
+        assert_float_equal(back.imp_setpoint_rad, cmds[i].imp_setpoint_rad, 0.5e-4f);
+        assert_float_equal(back.imp_stiffness_nm_rad, cmds[i].imp_stiffness_nm_rad, 0.005f);
+        assert_float_equal(back.imp_damping_nms, cmds[i].imp_damping_nms, 0.5e-3f);
+        assert_float_equal(back.imp_tau_offset_nm, cmds[i].imp_tau_offset_nm, 0.005f);
+    }
+}
+
+static void test_can_encode_refuses_values_it_cannot_represent(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    memset(&f, 0x5A, sizeof f);
+    const fja_hal_can_frame_t before = f;
+    fja_cmd_t c = {.kind = FJA_CMD_SET_IMPEDANCE, .imp_setpoint_rad = 3.5f};
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c.imp_setpoint_rad = 0.0f;
+    c.imp_stiffness_nm_rad = -1.0f;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c.imp_stiffness_nm_rad = 0.0f;
+    c.imp_damping_nms = NAN;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_NONFINITE);
+    c = (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = INFINITY};
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_NONFINITE);
+    c = (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = (fja_mode_t)9};
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = (fja_cmd_t){.kind = (fja_cmd_kind_t)42};
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT};
+    assert_int_equal(fja_can_encode_cmd(64, &c, &f), FJA_CAN_ERR_NODE);
+    assert_memory_equal(&f, &before, sizeof f);
+}
+
+static void test_can_encode_rounds_impedance_to_nearest_lsb(void **state)
+{
+    (void)state;
+    const fja_cmd_t c = {.kind = FJA_CMD_SET_IMPEDANCE,
+                         .imp_setpoint_rad = -0.00006f,  /* -0.6 LSB -> -1 */
+                         .imp_stiffness_nm_rad = 0.004f, /* 0.4 LSB -> 0 */
+                         .imp_damping_nms = 0.0016f,     /* 1.6 LSB -> 2 */
+                         .imp_tau_offset_nm = 327.67f};  /* INT16_MAX */
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_OK);
+    const uint8_t want[] = {0xFF, 0xFF, 0x00, 0x00, 0x02, 0x00, 0xFF, 0x7F};
+    assert_int_equal(f.dlc, 8);
+    assert_memory_equal(f.data, want, 8);
+}
+
+/* ---- replies ------------------------------------------------------------------- */
+
+static void test_can_status_frame_has_documented_layout(void **state)
+{
+    (void)state;
+    const fja_can_status_t st = {.mode = FJA_MODE_TORQUE,
+                                 .status = FJA_STATUS_TORQUE_CLIPPED,
+                                 .fault = FJA_FAULT_SENSOR,
+                                 .counter = 7,
+                                 .tau_a_nm = 12.34f,
+                                 .tau_des_nm = -1.0f};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_status(NODE, &st, &f), FJA_CAN_OK);
+    assert_int_equal(f.id, 0x440u + NODE);
+    assert_int_equal(f.dlc, 8);
+    const uint8_t want[] = {2, 0x01, 0x04, 7, 0xD2, 0x04, 0x9C, 0xFF};
+    assert_memory_equal(f.data, want, 8);
+
+    uint8_t node = 0;
+    fja_can_status_t back;
+    assert_int_equal(fja_can_decode_status(&f, &node, &back), FJA_CAN_OK);
+    assert_int_equal(node, NODE);
+    assert_int_equal(back.mode, FJA_MODE_TORQUE);
+    assert_int_equal(back.counter, 7);
+    assert_float_equal(back.tau_a_nm, 12.34f, 1e-4f);
+    assert_float_equal(back.tau_des_nm, -1.0f, 1e-6f);
+}
+
+static void test_can_status_saturates_torque_and_marks_nan_not_available(void **state)
+{
+    (void)state;
+    const fja_can_status_t st = {.tau_a_nm = 1000.0f, .tau_des_nm = NAN};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_status(NODE, &st, &f), FJA_CAN_OK);
+    fja_can_status_t back;
+    assert_int_equal(fja_can_decode_status(&f, NULL, &back), FJA_CAN_OK);
+    assert_float_equal(back.tau_a_nm, 327.67f, 1e-3f);
+    assert_true(isnan(back.tau_des_nm));
+    const fja_can_status_t neg = {.tau_a_nm = -1000.0f};
+    assert_int_equal(fja_can_encode_status(NODE, &neg, &f), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_status(&f, NULL, &back), FJA_CAN_OK);
+    assert_float_equal(back.tau_a_nm, -327.67f, 1e-3f);
+}
+
+static void test_can_error_frame_carries_positive_reason_on_the_wire(void **state)
+{
+    (void)state;
+    const fja_can_error_info_t e = {.reason = FJA_CAN_ERR_DLC,
+                                    .function = FJA_CAN_FN_SET_TORQUE,
+                                    .app_err = 0,
+                                    .reject_count = 3};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_error(NODE, &e, &f), FJA_CAN_OK);
+    assert_int_equal(f.id, 0x400u + NODE);
+    assert_int_equal(f.dlc, 4);
+    const uint8_t want[] = {6, FJA_CAN_FN_SET_TORQUE, 0, 3};
+    assert_memory_equal(f.data, want, 4);
+
+    fja_can_error_info_t back;
+    uint8_t node = 0;
+    assert_int_equal(fja_can_decode_error(&f, &node, &back), FJA_CAN_OK);
+    assert_int_equal(node, NODE);
+    assert_int_equal(back.reason, FJA_CAN_ERR_DLC);
+    assert_int_equal(back.function, FJA_CAN_FN_SET_TORQUE);
+    assert_int_equal(back.reject_count, 3);
+}
+
+static void test_can_reply_decoders_reject_wrong_function_dlc_and_format(void **state)
+{
+    (void)state;
+    fja_can_status_t st;
+    fja_can_error_info_t e;
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_STATUS, NODE, 8, NULL);
+    assert_int_equal(fja_can_decode_error(&f, NULL, &e), FJA_CAN_ERR_FUNCTION);
+    f.dlc = 7;
+    assert_int_equal(fja_can_decode_status(&f, NULL, &st), FJA_CAN_ERR_DLC);
+    f.dlc = 8;
+    f.rtr = true;
+    assert_int_equal(fja_can_decode_status(&f, NULL, &st), FJA_CAN_ERR_RTR);
+    f.rtr = false;
+    f.extended = true;
+    assert_int_equal(fja_can_decode_status(&f, NULL, &st), FJA_CAN_ERR_EXTENDED);
+}
+
+static void test_can_reply_encoders_refuse_broadcast_and_out_of_range_node(void **state)
+{
+    (void)state;
+    const fja_can_status_t st = {0};
+    const fja_can_error_info_t e = {0};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_status(0, &st, &f), FJA_CAN_ERR_NODE);
+    assert_int_equal(fja_can_encode_status(64, &st, &f), FJA_CAN_ERR_NODE);
+    assert_int_equal(fja_can_encode_error(0, &e, &f), FJA_CAN_ERR_NODE);
+}
+
+static void test_can_names_every_error_code(void **state)
+{
+    (void)state;
+    for (int err = FJA_CAN_OK; err >= FJA_CAN_ERR_REJECTED; --err) {
+        assert_string_not_equal(fja_can_err_name(err), "unknown");
+    }
+    assert_string_equal(fja_can_err_name(FJA_CAN_ERR_DLC), "wrong DLC");
+    assert_string_equal(fja_can_err_name(-100), "unknown");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_can_id_puts_function_above_six_bit_node),
+        cmocka_unit_test(test_can_function_of_names_none_for_extended_frame),
+        cmocka_unit_test(test_can_decodes_set_mode),
+        cmocka_unit_test(test_can_decodes_torque_as_little_endian_float32),
+        cmocka_unit_test(test_can_decodes_impedance_with_documented_scaling),
+        cmocka_unit_test(test_can_impedance_gains_are_unsigned_so_never_negative),
+        cmocka_unit_test(test_can_decodes_clear_fault_and_structure),
+        cmocka_unit_test(test_can_accepts_commands_sent_to_broadcast_node),
+        cmocka_unit_test(test_can_rejects_null_arguments),
+        cmocka_unit_test(test_can_rejects_extended_identifier),
+        cmocka_unit_test(test_can_rejects_standard_frame_with_id_above_11_bits),
+        cmocka_unit_test(test_can_rejects_remote_request),
+        cmocka_unit_test(test_can_reports_frame_for_another_node_before_anything_else),
+        cmocka_unit_test(test_can_rejects_own_node_id_outside_1_to_63),
+        cmocka_unit_test(test_can_rejects_unassigned_and_reply_function_codes),
+        cmocka_unit_test(test_can_rejects_each_command_with_wrong_dlc),
+        cmocka_unit_test(test_can_rejects_nan_and_infinite_torque),
+        cmocka_unit_test(test_can_rejects_mode_and_structure_out_of_range),
+        cmocka_unit_test(test_can_command_round_trips_through_encode_and_decode),
+        cmocka_unit_test(test_can_encode_refuses_values_it_cannot_represent),
+        cmocka_unit_test(test_can_encode_rounds_impedance_to_nearest_lsb),
+        cmocka_unit_test(test_can_status_frame_has_documented_layout),
+        cmocka_unit_test(test_can_status_saturates_torque_and_marks_nan_not_available),
+        cmocka_unit_test(test_can_error_frame_carries_positive_reason_on_the_wire),
+        cmocka_unit_test(test_can_reply_decoders_reject_wrong_function_dlc_and_format),
+        cmocka_unit_test(test_can_reply_encoders_refuse_broadcast_and_out_of_range_node),
+        cmocka_unit_test(test_can_names_every_error_code),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,2 @@
+# Host programs.
+add_subdirectory(bench)

@@ -1,0 +1,131 @@
+/*
+ * bench_sim.c - speed of the closed-loop simulation: the plant (RK4,
+ * plant_substeps per tick) plus the real firmware application step, ticked
+ * for a fixed simulated time.  Prints simulated seconds per wall-clock
+ * second (target >= 5000 on one core), then one JSON line.  Not a test.
+ *
+ *   bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]
+ *
+ * The workload is P3's: mode TORQUE, structure FULL, desired torque
+ * 1 N m sin(2 pi 5 Hz t), a new setpoint through fja_app_command every tick.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim_loop.h"
+#include "sim_protocols.h"
+
+#define SIM_PI 3.14159265358979323846264338328
+
+typedef struct {
+    double seconds;
+    const char *case_name;
+    long substeps;
+} bench_opts_t;
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int parse(int argc, char **argv, bench_opts_t *o)
+{
+    *o = (bench_opts_t){.seconds = 200.0, .case_name = NULL, .substeps = 10};
+    for (int i = 1; i < argc; i += 2) {
+        if (i + 1 >= argc) {
+            fprintf(stderr, "bench_sim: %s needs a value\n", argv[i]);
+            return 2;
+        }
+        char *end = NULL;
+        if (strcmp(argv[i], "--seconds") == 0) {
+            o->seconds = strtod(argv[i + 1], &end);
+            if (*end != '\0' || !(o->seconds > 0.0 && o->seconds < 1e6)) {
+                fprintf(stderr, "bench_sim: --seconds: bad value '%s'\n", argv[i + 1]);
+                return 2;
+            }
+        } else if (strcmp(argv[i], "--case") == 0) {
+            o->case_name = argv[i + 1];
+        } else if (strcmp(argv[i], "--substeps") == 0) {
+            o->substeps = strtol(argv[i + 1], &end, 10);
+            if (*end != '\0' || o->substeps < 1 || o->substeps > (long)SIM_PLANT_MAX_SUBSTEPS) {
+                fprintf(stderr, "bench_sim: --substeps: bad value '%s'\n", argv[i + 1]);
+                return 2;
+            }
+        } else {
+            fprintf(stderr,
+                    "usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] "
+                    "[--substeps N]\n");
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* One timed run; returns 0, or 1 when the loop does not initialise. */
+static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_case_t *c)
+{
+    static sim_loop_t loop; /* a program's own state, not library code */
+    if (sim_loop_init(&loop, prm, &c->human) != SIM_OK ||
+        sim_loop_enable(&loop, SIM_CONTROL_FULL, FJA_MODE_TORQUE) != SIM_OK) {
+        fprintf(stderr, "bench_sim: initialisation failed (firmware error %d)\n", loop.fw_err);
+        return 1;
+    }
+    const uint64_t n = (uint64_t)llround(o->seconds / loop.plant.cfg.tick_s);
+    const double w = 2.0 * SIM_PI * 5.0;
+    double checksum = 0.0;
+    sim_sample_t s;
+    const double t0 = wall_s();
+    for (uint64_t k = 0; k < n; ++k) {
+        (void)sim_loop_set_torque(&loop, sin(w * (double)k * loop.plant.cfg.tick_s));
+        sim_loop_tick(&loop, &s);
+        checksum += s.tau_a_nm;
+    }
+    const double elapsed = wall_s() - t0;
+    const double rate = elapsed > 0.0 ? o->seconds / elapsed : (double)INFINITY;
+    const double ns = 1e9 * elapsed / (double)n;
+    printf("bench_sim: %s, %ld substeps: %.1f s simulated in %.3f s wall: %.0f simulated s per "
+           "wall s (%.0f ns per tick; target >= 5000)\n",
+           c->name, o->substeps, o->seconds, elapsed, rate, ns);
+    printf("{\"bench\": \"sim\", \"case\": \"%s\", \"substeps\": %ld, \"sim_s\": %.3f, "
+           "\"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, \"ns_per_tick\": %.1f, "
+           "\"checksum\": %.9g}\n",
+           c->name, o->substeps, o->seconds, elapsed, rate, ns, checksum);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    bench_opts_t o;
+    if (parse(argc, argv, &o) != 0) {
+        return 2;
+    }
+    sim_params_t prm;
+    sim_params_default(&prm);
+    prm.plant_substeps = (uint32_t)o.substeps;
+    sim_case_t cases[SIM_P3_CASES];
+    const size_t n_cases = sim_p3_cases(&prm, cases);
+    int status = 0;
+    bool found = false;
+    for (size_t i = 0; i < n_cases; ++i) {
+        const bool wanted = o.case_name != NULL ? strcmp(cases[i].name, o.case_name) == 0
+                                                : (strcmp(cases[i].name, "grounded") == 0 ||
+                                                   strcmp(cases[i].name, "knee_f") == 0);
+        if (wanted) {
+            found = true;
+            status |= bench_case(&o, &prm, &cases[i]);
+        }
+    }
+    if (!found) {
+        fprintf(stderr, "bench_sim: unknown case '%s'\n", o.case_name);
+        return 2;
+    }
+    return status;
+}
