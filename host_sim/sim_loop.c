@@ -29,6 +29,8 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     override_f(&d->pr_zeta, prm->ctrl_pr_zeta);
     override_f(&d->q_hz, prm->ctrl_q_hz);
     override_f(&d->q_zeta, prm->ctrl_q_zeta);
+    override_f(&d->ph_hz, prm->ctrl_ph_hz);
+    override_f(&d->ph_zeta, prm->ctrl_ph_zeta);
     override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
     return SIM_OK;
 }

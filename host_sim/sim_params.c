@@ -107,6 +107,8 @@ static const param_desc_t k_params[] = {
     OPT(ctrl_pr_zeta, 1.0, 100.0, false, "-", "P_R damping"),
     OPT(ctrl_q_hz, 0.0, 500.0, true, "Hz", "DOB filter Q corner"),
     OPT(ctrl_q_zeta, 1.0, 100.0, false, "-", "Q damping"),
+    OPT(ctrl_ph_hz, 0.0, 500.0, true, "Hz", "reference model P_R corner, joint-angle path"),
+    OPT(ctrl_ph_zeta, 1.0, 100.0, false, "-", "P_R damping, joint-angle path"),
     OPT(ctrl_blend_s, 0.0, 10.0, false, "s", "mode-change blend time"),
 };
 
@@ -168,6 +170,8 @@ void sim_params_default(sim_params_t *p)
         .ctrl_pr_zeta = NAN,
         .ctrl_q_hz = NAN,
         .ctrl_q_zeta = NAN,
+        .ctrl_ph_hz = NAN,
+        .ctrl_ph_zeta = NAN,
         .ctrl_blend_s = NAN,
     };
 }

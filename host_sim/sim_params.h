@@ -105,6 +105,8 @@ typedef struct {
     double ctrl_pr_zeta;
     double ctrl_q_hz;
     double ctrl_q_zeta;
+    double ctrl_ph_hz;
+    double ctrl_ph_zeta;
     double ctrl_blend_s;
 } sim_params_t;
 

@@ -22,8 +22,8 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 /* joint-angle path: the 14-bit encoder's steps must not
                  * reach the current loop, hence the roll-off at 200 Hz */
                 .ph_order = 2u,
-                .ph_hz = 60.0f,
-                .ph_zeta = 2.0f,
+                .ph_hz = 90.0f,
+                .ph_zeta = 1.0f,
                 .ph_extra_poles = 2u,
                 .ph_extra_hz = 200.0f,
                 .q_order = 2u,

@@ -12,6 +12,7 @@
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <string.h>
 
 /* cmocka.h (fail_msg) must be included before this header. */
 
@@ -62,5 +63,36 @@ static void expect_done(void)
         fail_msg("at least one figure missed its target (MISS lines above)");
     }
 }
+
+/*
+ * Run the group, or only the test named by argv[1] (ctest gives each target
+ * its own entry that way).  A name that is not in the group is an error, so
+ * a typo cannot turn into a test that runs nothing and passes.
+ */
+static int run_protocol_tests_(const char *group, const struct CMUnitTest *tests, size_t n,
+                               int argc, char **argv, CMFixtureFunction setup,
+                               CMFixtureFunction teardown)
+{
+    if (argc > 2) {
+        fprintf(stderr, "usage: %s [test name]\n", argv[0]);
+        return 2;
+    }
+    if (argc == 2) {
+        bool found = false;
+        for (size_t i = 0; i < n; ++i) {
+            found = found || strcmp(tests[i].name, argv[1]) == 0;
+        }
+        if (!found) {
+            fprintf(stderr, "%s: no test named '%s' in %s\n", argv[0], argv[1], group);
+            return 2;
+        }
+        cmocka_set_test_filter(argv[1]);
+    }
+    return _cmocka_run_group_tests(group, tests, n, setup, teardown);
+}
+
+#define RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown)                                  \
+    run_protocol_tests_(#tests, tests, sizeof(tests) / sizeof((tests)[0]), argc, argv, setup, \
+                        teardown)
 
 #endif /* SIM_TEST_UTIL_H */

@@ -41,22 +41,42 @@ static void test_p1_no_control_reproduces_table_one(void **state)
     expect_done();
 }
 
-static void test_p1_full_controller_has_near_zero_impedance(void **state)
+/* One test per coefficient, so that each target has its own verdict in
+ * ctest (tests/integration/CMakeLists.txt lists the ones known short). */
+static void test_p1_full_controller_has_near_zero_bias(void **state)
 {
     (void)state;
     const sim_p1_row_t r = run_row(SIM_CONTROL_FULL);
     EXPECT_ABS_LE("a1 [N m]", r.a1, 1.3e-3);
+    EXPECT_LE("fault bits", (double)r.health.fault, 0.0);
+    expect_done();
+}
+
+static void test_p1_full_controller_has_near_zero_friction(void **state)
+{
+    (void)state;
+    const sim_p1_row_t r = run_row(SIM_CONTROL_FULL);
     EXPECT_ABS_LE("a2 [N m]", r.a2, 1.5e-4);
+    EXPECT_LE("fault bits", (double)r.health.fault, 0.0);
+    expect_done();
+}
+
+static void test_p1_full_controller_has_near_zero_damping(void **state)
+{
+    (void)state;
+    const sim_p1_row_t r = run_row(SIM_CONTROL_FULL);
     EXPECT_ABS_LE("a3 [N m s/rad]", r.a3, 3e-5);
     EXPECT_LE("fault bits", (double)r.health.fault, 0.0);
     expect_done();
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p1_no_control_reproduces_table_one),
-        cmocka_unit_test(test_p1_full_controller_has_near_zero_impedance),
+        cmocka_unit_test(test_p1_full_controller_has_near_zero_bias),
+        cmocka_unit_test(test_p1_full_controller_has_near_zero_friction),
+        cmocka_unit_test(test_p1_full_controller_has_near_zero_damping),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, NULL, NULL);
 }

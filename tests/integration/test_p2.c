@@ -35,10 +35,10 @@ static void test_p2_torque_is_linear_in_the_desired_torque(void **state)
     expect_done();
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p2_torque_is_linear_in_the_desired_torque),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, NULL, NULL);
 }

@@ -78,9 +78,19 @@ static void test_p3_grounded_bandwidth_is_at_least_30hz(void **state)
     expect_done();
 }
 
-static void test_p3_female_ankle_is_flat_to_8hz_within_1db(void **state)
+static void test_p3_female_ankle_gain_is_within_1db_to_8hz(void **state)
 {
-    check_flat(find_case(state, "ankle_f"), 1.0, 10.0, false);
+    const sim_p3_case_t *c = find_case(state, "ankle_f");
+    EXPECT_LE("max |gain| up to 8 Hz [dB]", c->max_gain_db_8hz, 1.0);
+    EXPECT_LE("fault bits", (double)c->health.fault, 0.0);
+    expect_done();
+}
+
+static void test_p3_female_ankle_lags_at_most_10deg_to_8hz(void **state)
+{
+    const sim_p3_case_t *c = find_case(state, "ankle_f");
+    EXPECT_LE("max lag up to 8 Hz [deg]", c->max_lag_deg_8hz, 10.0);
+    EXPECT_LE("fault bits", (double)c->health.fault, 0.0);
     expect_done();
 }
 
@@ -96,14 +106,15 @@ static void test_p3_male_knee_is_flat_to_8hz(void **state)
     expect_done();
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p3_grounded_is_flat_to_8hz),
         cmocka_unit_test(test_p3_grounded_bandwidth_is_at_least_30hz),
-        cmocka_unit_test(test_p3_female_ankle_is_flat_to_8hz_within_1db),
+        cmocka_unit_test(test_p3_female_ankle_gain_is_within_1db_to_8hz),
+        cmocka_unit_test(test_p3_female_ankle_lags_at_most_10deg_to_8hz),
         cmocka_unit_test(test_p3_female_knee_is_flat_to_8hz),
         cmocka_unit_test(test_p3_male_knee_is_flat_to_8hz),
     };
-    return cmocka_run_group_tests(tests, run_all, free_all);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_all);
 }

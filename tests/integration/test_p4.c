@@ -30,10 +30,10 @@ static void test_p4_full_controller_removes_99_percent_of_the_torque(void **stat
     expect_done();
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p4_full_controller_removes_99_percent_of_the_torque),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, NULL, NULL);
 }

@@ -83,12 +83,12 @@ static void test_p5_grounded_bandwidth_stays_above_20hz(void **state)
     expect_done();
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p5_every_run_is_stable),
         cmocka_unit_test(test_p5_impedance_stays_within_10x_of_nominal),
         cmocka_unit_test(test_p5_grounded_bandwidth_stays_above_20hz),
     };
-    return cmocka_run_group_tests(tests, run_all, free_all);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_all);
 }
