@@ -3,7 +3,8 @@ add_library(fja_control STATIC
   control/fja_filter.c
   control/fja_design.c
   control/fja_ctrl.c
-  control/fja_defaults.c)
+  control/fja_defaults.c
+  control/fja_ident.c)
 target_include_directories(fja_control PUBLIC control)
 fja_warnings(fja_control)
 if(NOT CMAKE_CROSSCOMPILING)

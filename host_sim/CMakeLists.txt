@@ -24,7 +24,8 @@ add_library(fja_sim_core STATIC
   sim_p3.c
   sim_p4.c
   sim_p5.c
-  sim_report.c)
+  sim_report.c
+  sim_ident.c)
 # fja_app before fja_hal_sim: the application's HAL calls resolve against the
 # backend that follows it on the link line.
 target_link_libraries(fja_sim_core PUBLIC fja_app fja_hal_sim fja_sim_plant m)

@@ -4,3 +4,5 @@
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(build)
+add_subdirectory(ident)
+add_subdirectory(design)

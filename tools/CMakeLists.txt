@@ -1,2 +1,4 @@
 # Host programs.
 add_subdirectory(bench)
+add_subdirectory(ident)
+add_subdirectory(design)

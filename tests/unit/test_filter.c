@@ -10,10 +10,14 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include <cmocka.h>
 
 #include "fja_ctrl.h"
+#include "fja_design.h"
 #include "fja_defaults.h"
 #include "fja_filter.h"
 
@@ -210,6 +214,59 @@ static void test_frequency_response_matches_the_time_domain(void **state)
     }
 }
 
+/* One filter's rows of the design tool's CSV (filter,f_hz,re,im). */
+static size_t load_reference(const char *filter, double f[], double re[], double im[], size_t max)
+{
+    const char *path = getenv("FJA_FILTER_REFERENCE");
+    assert_non_null(path); /* set by tests/unit/control.cmake */
+    FILE *in = fopen(path, "r");
+    assert_non_null(in);
+    char line[256];
+    size_t n = 0;
+    while (fgets(line, sizeof line, in) != NULL) {
+        char name[32];
+        double a, b, c;
+        if (sscanf(line, "%31[^,],%lf,%lf,%lf", name, &a, &b, &c) == 4 &&
+            strcmp(name, filter) == 0 && n < max) {
+            f[n] = a;
+            re[n] = b;
+            im[n] = c;
+            ++n;
+        }
+    }
+    (void)fclose(in);
+    return n;
+}
+
+static void test_filters_match_the_design_tool_reference_responses(void **state)
+{
+    (void)state;
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_cfg_default(&cfg);
+    fja_design_t d;
+    assert_int_equal(fja_design_solve(&cfg.design, &d), FJA_OK);
+    const struct {
+        const char *name;
+        const fja_zl_coef_t *coef;
+    } filters[] = {{"pr", &d.pr}, {"ph", &d.ph}, {"q", &d.q}};
+    for (size_t k = 0; k < sizeof filters / sizeof filters[0]; ++k) {
+        double f[256], re[256], im[256];
+        const size_t n = load_reference(filters[k].name, f, re, im, 256);
+        assert_true(n >= 50); /* the tool gives 0 to 500 Hz */
+        for (size_t i = 0; i < n; ++i) {
+            float dr, di;
+            fja_zl_response(&d.plant, filters[k].coef, (float)f[i], cfg.design.period_s, &dr,
+                            &di);
+            const double err = hypot((double)dr - re[i], (double)di - im[i]);
+            if (err > 1e-3) {
+                print_error("%s at %g Hz: device %g%+gj, tool %g%+gj\n", filters[k].name, f[i],
+                            (double)dr, (double)di, re[i], im[i]);
+            }
+            assert_true(err <= 1e-3);
+        }
+    }
+}
+
 static void test_zero_lag_design_rejects_bad_arguments(void **state)
 {
     (void)state;
@@ -236,6 +293,7 @@ int main(void)
         cmocka_unit_test(test_nominal_inverse_drives_the_model_onto_the_filtered_reference),
         cmocka_unit_test(test_reset_starts_the_filter_in_steady_state),
         cmocka_unit_test(test_frequency_response_matches_the_time_domain),
+        cmocka_unit_test(test_filters_match_the_design_tool_reference_responses),
         cmocka_unit_test(test_zero_lag_design_rejects_bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,0 +1,90 @@
+/*
+ * sim_ident.h - the identification experiment on the simulated actuator:
+ * the application's IDENT use of firmware/control/fja_ident.h, simulated.
+ *
+ * The joint is grounded (held at sim_params_ground_angle_rad).  One tick:
+ *   1. fja_hal_sim_latch: both encoders latched at t_n, quantised (plus the
+ *      noise_* options);
+ *   2. fja_app_step: the real application reads them (mid-count angles,
+ *      sensor checks) and runs the controller in FJA_MODE_DISABLED, so its
+ *      deflection, velocity and sensor limits stay active;
+ *   3. the current sent to the plant is fja_ident_step()'s value instead of
+ *      the controller's (zero) output; when a controller fault latches, or
+ *      the HAL's fault output is on, the generator is aborted and the
+ *      current is zero from that tick on;
+ *   4. the command goes through the delay line (delay_ticks) and the plant
+ *      integrates the tick with it held (zero-order hold).
+ * The log row of the tick: t_n, the motor and joint angles the firmware
+ * read at t_n (fja_app telemetry), and the command of step 3.
+ *
+ * CSV (sim_ident_write_csv): comment lines `# key = value` give the
+ * experiment (gear_ratio, torque_constant_nm_a, current_tau_s, period_s,
+ * the excitation), then the header
+ *   t_s,theta_m_rad,theta_h_rad,current_cmd_a,fault
+ * and one row per tick.  tools/ident/fja_ident_fit reads it.
+ *
+ * Host only, thread context; no globals.
+ */
+#ifndef SIM_IDENT_H
+#define SIM_IDENT_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "fja_ident.h"
+#include "sim_err.h"
+#include "sim_params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** One logged tick. */
+typedef struct {
+    double t_s;
+    float theta_m_rad;   /**< motor angle as the firmware read it */
+    float theta_h_rad;   /**< joint angle as the firmware read it */
+    float current_cmd_a; /**< generator output sent to the drive at this tick */
+    uint32_t fault;      /**< latched controller faults (FJA_FAULT_*) */
+} sim_ident_sample_t;
+
+/** Called once per tick with its row; return nonzero to stop the run. */
+typedef int (*sim_ident_sink_t)(void *user, const sim_ident_sample_t *s);
+
+typedef struct {
+    uint32_t ticks;       /**< rows produced */
+    uint32_t fault;       /**< faults latched during the run (0: clean) */
+    double max_abs_current_a;
+    double max_abs_deflection_rad; /**< true |th_m - th_h| of the plant */
+} sim_ident_result_t;
+
+/**
+ * Run the experiment: the generator's whole sequence plus tail_s seconds of
+ * zero current (ringing out), one sink call per tick (sink may be NULL).
+ * Returns SIM_OK, SIM_ERR_NULL, SIM_ERR_RANGE (tail_s, plant), or
+ * SIM_ERR_FIRMWARE (fja_ident_init or fja_app_init refused; a sink that
+ * stopped the run also gives SIM_ERR_IO).  A fault during the run is not
+ * an error: it is reported in res->fault, and the log stops being excited.
+ */
+int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
+                  sim_ident_sink_t sink, void *user, sim_ident_result_t *res);
+
+/**
+ * The same run, written to out as CSV (see the header comment).  Returns as
+ * sim_ident_run; SIM_ERR_IO when writing fails.
+ */
+int sim_ident_write_csv(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
+                        FILE *out, sim_ident_result_t *res);
+
+/**
+ * The excitation the identification test and fja_ident_run use by default:
+ * PRBS, order 11, 25 ticks per bit, 1.0 A (17 % of the 6 A limit), no
+ * bias, 20 s, seed 1, period from the firmware default (1 ms).
+ */
+void sim_ident_cfg_default(fja_ident_cfg_t *cfg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SIM_IDENT_H */

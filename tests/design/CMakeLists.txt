@@ -1,0 +1,21 @@
+# Cross-checks of the host design tool (tools/design), label `design`:
+#   test_design_device   the device's float32 design (fja_design_solve) against
+#                        the tool's double design: gains, Riccati solution and
+#                        residual, ZOH model, filter responses 0..500 Hz
+#   test_design_sim_p3   the tool's predicted Z_tau against the simulator's P3
+#                        on linear plant settings (0.1 dB, 1 degree, to 50 Hz)
+enable_language(CXX)
+
+function(fja_design_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE fja_design_model)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Werror -Wshadow)
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                           CXX_EXTENSIONS OFF)
+  string(REPLACE "test_" "" _short ${name})
+  add_test(NAME design.${_short} COMMAND ${name})
+  set_tests_properties(design.${_short} PROPERTIES LABELS design TIMEOUT 300)
+endfunction()
+
+fja_design_test(test_design_device)
+fja_design_test(test_design_sim_p3)

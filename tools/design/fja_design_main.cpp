@@ -1,0 +1,519 @@
+/*
+ * fja_design_main.cpp - the design report (README.md in this folder).
+ *
+ *   fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json]
+ *              [--sweep N] [--responses] [--help]
+ *
+ * Exit status: 0 every case stable and (17) holds; 3 every case stable but
+ * (17) fails for one at least (stability then rests on the exact test
+ * alone); 4 a case is unstable; 1 no design (the device or the tool refuses
+ * the parameters); 2 bad arguments or parameters.
+ */
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fja_design_analysis.hpp"
+#include "fja_design_model.hpp"
+
+extern "C" {
+#include "fja_design.h"
+#include "sim_params.h"
+#include "sim_protocols.h"
+}
+
+namespace
+{
+
+using fjad::cd;
+
+struct Args {
+    sim_params_t prm;
+    bool json = false;
+    bool responses = false;
+    int sweep = 13;
+};
+
+void usage(FILE *out)
+{
+    std::fputs(
+        "usage: fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json] [--sweep N]\n"
+        "                  [--responses]\n"
+        "\n"
+        "Design report of the torque controller for one parameter set (the simulator's\n"
+        "file format: 'key = value' lines, '#' comments; `fja_sim --help` lists the keys).\n"
+        "ctrl_* keys set the controller's design, plant_* (and perturb_*, delay_ticks) the\n"
+        "true plant the loop is analysed on.\n"
+        "\n"
+        "  --params FILE  read parameters\n"
+        "  --set K=V      set one parameter; --K V and --K=V also work\n"
+        "  --json         one JSON object instead of the text report\n"
+        "  --sweep N      points of the I_H sweep (Fig. 5), default 13, 0 to skip\n"
+        "  --responses    instead of the report: CSV reference responses of the filters\n"
+        "                 (filter,f_hz,re,im for pr, ph, q, and q_pn_inv = Q P_n^-1), 0..500 Hz\n"
+        "\n"
+        "exit: 0 stable and (17) holds for every case; 3 stable but (17) fails somewhere;\n"
+        "4 a case is unstable; 1 no design; 2 bad arguments.\n",
+        out);
+}
+
+int set_kv(sim_params_t *p, const std::string &key, const std::string &val)
+{
+    std::string k = key;
+    for (char &c : k) {
+        if (c == '-')
+            c = '_';
+    }
+    char err[320];
+    if (sim_params_set(p, k.c_str(), val.c_str(), err, sizeof err) != SIM_OK) {
+        std::fprintf(stderr, "fja_design: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
+/* 0 run, 1 help printed, 2 error */
+int parse(int argc, char **argv, Args &a)
+{
+    sim_params_default(&a.prm);
+    for (int i = 1; i < argc; ++i) {
+        const std::string s = argv[i];
+        if (s == "--help" || s == "-h") {
+            usage(stdout);
+            return 1;
+        }
+        if (s == "--json") {
+            a.json = true;
+            continue;
+        }
+        if (s == "--responses") {
+            a.responses = true;
+            continue;
+        }
+        const bool has_next = i + 1 < argc;
+        if (s == "--params" || s == "--sweep" || s == "--set") {
+            if (!has_next) {
+                std::fprintf(stderr, "fja_design: %s needs a value\n", s.c_str());
+                return 2;
+            }
+            const std::string v = argv[++i];
+            if (s == "--params") {
+                char err[400];
+                if (sim_params_load_file(&a.prm, v.c_str(), err, sizeof err) != SIM_OK) {
+                    std::fprintf(stderr, "fja_design: %s\n", err);
+                    return 2;
+                }
+            } else if (s == "--sweep") {
+                char *end = nullptr;
+                const long n = std::strtol(v.c_str(), &end, 10);
+                if (end == v.c_str() || *end != '\0' || n < 0 || n > 1000 || n == 1) {
+                    std::fprintf(stderr, "fja_design: --sweep takes 0 or 2..1000\n");
+                    return 2;
+                }
+                a.sweep = static_cast<int>(n);
+            } else {
+                const size_t eq = v.find('=');
+                if (eq == std::string::npos ||
+                    set_kv(&a.prm, v.substr(0, eq), v.substr(eq + 1)) != 0) {
+                    if (eq == std::string::npos) {
+                        std::fprintf(stderr, "fja_design: --set takes KEY=VALUE\n");
+                    }
+                    return 2;
+                }
+            }
+            continue;
+        }
+        if (s.rfind("--", 0) == 0 && s.size() > 2) {
+            const std::string kv = s.substr(2);
+            const size_t eq = kv.find('=');
+            if (eq != std::string::npos) {
+                if (set_kv(&a.prm, kv.substr(0, eq), kv.substr(eq + 1)) != 0)
+                    return 2;
+                continue;
+            }
+            if (!has_next) {
+                std::fprintf(stderr, "fja_design: unknown option or missing value '%s'\n",
+                             s.c_str());
+                return 2;
+            }
+            if (set_kv(&a.prm, kv, argv[++i]) != 0)
+                return 2;
+            continue;
+        }
+        std::fprintf(stderr, "fja_design: unexpected argument '%s' (try --help)\n", s.c_str());
+        return 2;
+    }
+    char err[320];
+    if (sim_params_validate(&a.prm, err, sizeof err) != SIM_OK) {
+        std::fprintf(stderr, "fja_design: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
+/* ---- a small JSON writer ---- */
+std::string num(double v)
+{
+    if (!std::isfinite(v))
+        return "null";
+    char b[40];
+    std::snprintf(b, sizeof b, "%.10g", v);
+    return b;
+}
+
+std::string arr(const std::vector<double> &v)
+{
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i)
+        s += (i ? ", " : "") + num(v[i]);
+    return s + "]";
+}
+
+std::string carr(const std::vector<cd> &v)
+{
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) {
+        s += (i ? ", " : "") + std::string("[") + num(v[i].real()) + ", " + num(v[i].imag()) + "]";
+    }
+    return s + "]";
+}
+
+std::string str(const std::string &v)
+{
+    std::string s = "\"";
+    for (char c : v) {
+        if (c == '"' || c == '\\')
+            s += '\\';
+        s += c;
+    }
+    return s + "\"";
+}
+
+std::string filter_json(const fjad::Zoh2 &m, const fjad::ZlFilter &f, double T)
+{
+    std::ostringstream o;
+    o << "{\"order\": " << f.spec.order << ", \"hz\": " << num(f.spec.hz)
+      << ", \"zeta\": " << num(f.spec.zeta) << ", \"extra_poles\": " << f.spec.n_extra
+      << ", \"extra_hz\": " << num(f.spec.extra_hz) << ", \"poles\": " << arr(f.p)
+      << ", \"c\": " << arr({f.c[0], f.c[1], f.c[2]}) << ", \"den\": " << arr(f.den)
+      << ", \"h\": " << arr(f.h) << ", \"x_num\": " << arr(fjad::poly_mul(m.Bn(), f.C()));
+    const double fs[] = {1.0, 8.0, 50.0};
+    o << ", \"response\": [";
+    for (size_t i = 0; i < 3; ++i) {
+        const cd x = fjad::zl_response(m, f, fs[i], T);
+        o << (i ? ", " : "") << "{\"f\": " << num(fs[i]) << ", \"re\": " << num(x.real())
+          << ", \"im\": " << num(x.imag()) << "}";
+    }
+    o << "]}";
+    return o.str();
+}
+
+std::vector<cd> top(const std::vector<cd> &v, size_t n)
+{
+    return std::vector<cd>(v.begin(), v.begin() + static_cast<long>(std::min(n, v.size())));
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    Args a;
+    const int pr = parse(argc, argv, a);
+    if (pr != 0)
+        return pr == 1 ? 0 : 2;
+
+    const fjad::Setup su = fjad::setup_from_params(a.prm);
+    fja_design_t dev;
+    const int dev_rc = fja_design_solve(&su.dev_cfg, &dev);
+    fjad::Design d;
+    try {
+        d = fjad::design_solve(fjad::design_cfg_from(su.dev_cfg));
+    } catch (const std::exception &e) {
+        if (a.json) {
+            std::printf("{\"tool\": \"fja_design\", \"verdict\": \"no_design\", \"reason\": %s}\n",
+                        str(e.what()).c_str());
+        } else {
+            std::printf("VERDICT: NO DESIGN - %s\n", e.what());
+        }
+        return 1;
+    }
+    const double T = d.cfg.period_s;
+
+    if (a.responses) {
+        /* Reference data for the filter unit tests, from the double design. */
+        std::printf("filter,f_hz,re,im\n");
+        const struct {
+            const char *name;
+            const fjad::ZlFilter *f;
+        } fl[] = {{"pr", &d.pr}, {"ph", &d.ph}, {"q", &d.q}};
+        for (const auto &e : fl) {
+            for (int i = 0; i <= 100; ++i) {
+                const double f = 5.0 * i;
+                const cd x = fjad::zl_response(d.plant, *e.f, f, T);
+                std::printf("%s,%.17g,%.17g,%.17g\n", e.name, f, x.real(), x.imag());
+            }
+        }
+        for (int i = 0; i <= 100; ++i) {
+            const double f = 5.0 * i;
+            const cd x = fjad::zl_inverse_response(d.plant, d.q, f, T);
+            std::printf("q_pn_inv,%.17g,%.17g,%.17g\n", f, x.real(), x.imag());
+        }
+        return 0;
+    }
+
+    std::vector<double> grid(SIM_P3_MAX_POINTS);
+    grid.resize(sim_p3_grid(&a.prm, grid.data()));
+    std::vector<fjad::CaseResult> res;
+    for (size_t i = 0; i < su.cases.size(); ++i) {
+        res.push_back(fjad::analyse_case(d, su.plants[i], su.cases[i], su.tau_max_nm,
+                                         a.prm.p3_amplitude_nm, grid));
+    }
+    const fjad::JointPathResult jp = fjad::analyse_joint_path(d, su.plants[0]);
+    std::vector<fjad::SweepPoint> sweep;
+    if (a.sweep > 0) {
+        /* C_H and m g l of knee_f held, I_H swept: alpha(s) -> 1 as I_H grows */
+        sweep = fjad::sweep_inertia(d, su.plants[0], su.cases[2], 1e-3, 1e3, a.sweep);
+    }
+
+    /* verdict */
+    bool all_stable = jp.stable, all_17 = true;
+    std::string reason;
+    if (dev_rc != 0) {
+        const char *why = dev_rc == -2   ? "FJA_ERR_RANGE: a parameter outside its documented range"
+                          : dev_rc == -3 ? "FJA_ERR_NONFINITE"
+                          : dev_rc == -4 ? "FJA_ERR_DESIGN: no stable LQ solution"
+                                         : "error";
+        reason += "the device's fja_design_solve refuses these parameters (" +
+                  std::to_string(dev_rc) + ", " + why +
+                  "), so the firmware would not start; the figures are the tool's "
+                  "design of them; ";
+    }
+    for (const fjad::CaseResult &r : res) {
+        if (!r.stable) {
+            all_stable = false;
+            reason += "case " + r.name +
+                      " is UNSTABLE: closed-loop pole |z| = " + num(r.max_pole_mag) + " >= 1; ";
+        }
+        if (!(r.qdelta_inf < 1.0) || !r.pd_loop_stable) {
+            all_17 = false;
+            reason += "case " + r.name + " fails (17): ||Q Delta||_inf = " + num(r.qdelta_inf) +
+                      " at " + num(r.qdelta_f_hz) + " Hz" +
+                      (r.pd_loop_stable ? "" : " (and the PD loop alone is unstable)") + "; ";
+        }
+    }
+    if (!jp.stable) {
+        reason += "the joint-angle path (theta_h prescribed) is UNSTABLE; ";
+    }
+    std::string verdict = "ok";
+    int rc = 0;
+    if (dev_rc != 0) {
+        verdict = "device_refuses";
+        rc = 1;
+    } else if (!all_stable) {
+        verdict = "unstable";
+        rc = 4;
+    } else if (!all_17) {
+        verdict = "stable_but_17_fails";
+        rc = 3;
+    }
+    if (reason.empty()) {
+        reason = "every case stable (exact test) and (17) holds with margin";
+    } else {
+        reason.erase(reason.size() - 2); /* the last "; " */
+    }
+
+    const double dkp =
+        dev_rc == 0 ? std::fabs(static_cast<double>(dev.kp_nm_rad) / d.kp - 1.0) : NAN;
+    const double dkd =
+        dev_rc == 0 ? std::fabs(static_cast<double>(dev.kd_nms_rad) / d.kd - 1.0) : NAN;
+
+    if (a.json) {
+        std::ostringstream o;
+        o << "{\"tool\": \"fja_design\", \"verdict\": " << str(verdict)
+          << ", \"reason\": " << str(reason) << ", \"note_17\": "
+          << str("(17) is sufficient, not necessary: with the PD loop on the true plant stable it "
+                 "guarantees stability; the exact test is max_pole_mag < 1")
+          << ", \"period_s\": " << num(T);
+        o << ", \"nominal\": {\"inertia\": " << num(d.cfg.inertia)
+          << ", \"damping\": " << num(d.cfg.damping) << ", \"stiffness\": " << num(d.cfg.stiffness)
+          << ", \"lq_r\": " << num(d.cfg.lq_r) << "}";
+        o << ", \"lq\": {\"kp\": " << num(d.kp) << ", \"kd\": " << num(d.kd)
+          << ", \"p\": " << arr({d.lq.P(0, 0), d.lq.P(0, 1), d.lq.P(1, 1)})
+          << ", \"residual_rel\": " << num(d.lq.residual_rel)
+          << ", \"newton_steps\": " << d.lq.newton_steps << ", \"closed_loop_poles\": "
+          << carr({d.lq.closed_loop_eigs(0), d.lq.closed_loop_eigs(1)})
+          << ", \"device_kp_rel_err\": " << num(dkp) << ", \"device_kd_rel_err\": " << num(dkd)
+          << "}";
+        o << ", \"plant_zoh\": {\"a\": " << arr(d.plant.A()) << ", \"e1\": " << num(d.plant.e1)
+          << ", \"e2\": " << num(d.plant.e2) << ", \"b\": " << arr({0.0, d.plant.b1, d.plant.b2})
+          << ", \"b_sum\": " << num(d.plant.b_sum) << "}";
+        o << ", \"filters\": {\"pr\": " << filter_json(d.plant, d.pr, T)
+          << ", \"ph\": " << filter_json(d.plant, d.ph, T)
+          << ", \"q\": " << filter_json(d.plant, d.q, T) << ", \"q_pn_inv\": {\"num\": "
+          << arr(fjad::poly_scale(fjad::poly_mul(d.plant.A(), d.q.C()), 1.0 / d.plant.b_sum))
+          << ", \"den\": " << arr(d.q.den) << "}}";
+        o << ", \"cases\": [";
+        for (size_t i = 0; i < res.size(); ++i) {
+            const fjad::CaseResult &r = res[i];
+            o << (i ? ", " : "") << "{\"case\": " << str(r.name)
+              << ", \"stable\": " << (r.stable ? "true" : "false")
+              << ", \"max_pole_mag\": " << num(r.max_pole_mag)
+              << ", \"poles_top\": " << carr(top(r.poles, 6))
+              << ", \"pd_loop_stable\": " << (r.pd_loop_stable ? "true" : "false")
+              << ", \"qdelta_inf\": " << num(r.qdelta_inf)
+              << ", \"qdelta_f_hz\": " << num(r.qdelta_f_hz)
+              << ", \"margin_17\": " << num(1.0 - r.qdelta_inf)
+              << ", \"max_gain_db_8hz\": " << num(r.max_gain_db_8hz)
+              << ", \"max_lag_deg_8hz\": " << num(r.max_lag_deg_8hz)
+              << ", \"gain_db_8hz\": " << num(r.gain_db_8hz)
+              << ", \"phase_deg_8hz\": " << num(r.phase_deg_8hz)
+              << ", \"bw_3db_hz\": " << num(r.bw_3db_hz)
+              << ", \"bw_beyond_nyquist\": " << (r.bw_beyond ? "true" : "false")
+              << ", \"peak_db\": " << num(r.peak_db) << ", \"peak_hz\": " << num(r.peak_hz)
+              << ", \"zd_max_8hz\": " << num(r.zd_max_8hz)
+              << ", \"sat_formula_hz\": " << num(r.sat_formula_hz)
+              << ", \"sat_pred_hz\": " << num(r.sat_pred_hz) << ", \"points\": [";
+            for (size_t j = 0; j < r.points.size(); ++j) {
+                const fjad::FreqPoint &p = r.points[j];
+                o << (j ? ", " : "") << "{\"f\": " << num(p.f_hz)
+                  << ", \"gain_db\": " << num(p.gain_db) << ", \"phase_deg\": " << num(p.phase_deg)
+                  << ", \"zd_mag\": " << num(p.zd_mag)
+                  << ", \"zd_phase_deg\": " << num(p.zd_phase_deg) << "}";
+            }
+            o << "]}";
+        }
+        o << "], \"joint_path\": {\"stable\": " << (jp.stable ? "true" : "false")
+          << ", \"max_pole_mag\": " << num(jp.max_pole_mag)
+          << ", \"zh_max_8hz\": " << num(jp.zh_max_8hz) << ", \"zh_1hz\": [" << num(jp.zh_1hz_re)
+          << ", " << num(jp.zh_1hz_im) << "], \"damping_equiv_nms\": " << num(jp.damping_equiv_nms)
+          << "}";
+        o << ", \"sweep\": [";
+        for (size_t i = 0; i < sweep.size(); ++i) {
+            o << (i ? ", " : "") << "{\"ih\": " << num(sweep[i].ih)
+              << ", \"poles\": " << carr(sweep[i].pz.poles)
+              << ", \"zeros\": " << carr(sweep[i].pz.zeros)
+              << ", \"max_pole_mag\": " << num(sweep[i].max_pole_mag)
+              << ", \"qdelta_inf\": " << num(sweep[i].qdelta_inf) << "}";
+        }
+        o << "]}";
+        std::printf("%s\n", o.str().c_str());
+        return rc;
+    }
+
+    std::printf(
+        "fja_design: design report (double precision; device = firmware float32 design)\n\n");
+    std::printf(
+        "Nominal model P_n (8): I_M = %g kg m^2, C_M = %g N m s/rad, k = %g N m/rad, T = %g s\n",
+        d.cfg.inertia, d.cfg.damping, d.cfg.stiffness, T);
+    std::printf("LQ PD (9)-(12), R = %g, Hamiltonian eigenvectors + %d Newton-Kleinman steps:\n",
+                d.cfg.lq_r, d.lq.newton_steps);
+    std::printf("  K_P = %.9g N m/rad   K_D = %.9g N m s/rad   (device: rel. err %.2e, %.2e)\n",
+                d.kp, d.kd, dkp, dkd);
+    std::printf("  P = [%.6e %.6e; . %.6e]   residual (rel) %.2e\n", d.lq.P(0, 0), d.lq.P(0, 1),
+                d.lq.P(1, 1), d.lq.residual_rel);
+    const cd s1 = d.lq.closed_loop_eigs(0);
+    std::printf("  PD closed loop poles %.2f %+.2fj rad/s (|s| = %.2f Hz)\n", s1.real(),
+                std::fabs(s1.imag()), std::abs(s1) / (2.0 * 3.14159265358979));
+    std::printf("ZOH model: A(z) = 1 %+.12f z^-1 %+.12f z^-2 (e1 = %.6e, e2 = %.6e)\n", d.plant.a1,
+                d.plant.a2, d.plant.e1, d.plant.e2);
+    std::printf("           B(z) = %.9e z^-1 + %.9e z^-2, B(1) = %.9e\n", d.plant.b1, d.plant.b2,
+                d.plant.b_sum);
+    const struct {
+        const char *name;
+        const fjad::ZlFilter *f;
+    } fl[] = {{"P_R torque path (pr)", &d.pr}, {"P_R joint path (ph)", &d.ph}, {"Q (q)", &d.q}};
+    for (const auto &e : fl) {
+        const fjad::ZlFilter &f = *e.f;
+        std::printf("%s: order %d, %g Hz, zeta %g, %d extra poles at %g Hz\n", e.name, f.spec.order,
+                    f.spec.hz, f.spec.zeta, f.spec.n_extra, f.spec.extra_hz);
+        std::printf("  poles");
+        for (double p : f.p)
+            std::printf(" %.9f", p);
+        std::printf("\n  G num c = [%.9g %.9g %.9g]\n  G den  =", f.c[0], f.c[1], f.c[2]);
+        for (double x : f.den)
+            std::printf(" %.9g", x);
+        std::printf("\n  X(8 Hz) = %s, X(50 Hz) = %s\n",
+                    (num(std::abs(fjad::zl_response(d.plant, f, 8.0, T))) + " /_ " +
+                     num(std::arg(fjad::zl_response(d.plant, f, 8.0, T)) * 57.29577951))
+                        .c_str(),
+                    (num(std::abs(fjad::zl_response(d.plant, f, 50.0, T))) + " /_ " +
+                     num(std::arg(fjad::zl_response(d.plant, f, 50.0, T)) * 57.29577951))
+                        .c_str());
+    }
+    {
+        const fjad::Poly qn =
+            fjad::poly_scale(fjad::poly_mul(d.plant.A(), d.q.C()), 1.0 / d.plant.b_sum);
+        std::printf("Q P_n^-1 = (A(z) G_Q(z) / B(1)): num =");
+        for (double x : qn)
+            std::printf(" %.9g", x);
+        std::printf("  / G_Q den; |.|(8 Hz) = %.6g N m/rad\n",
+                    std::abs(fjad::zl_inverse_response(d.plant, d.q, 8.0, T)));
+    }
+    std::printf("\nTrue plant: I_M = %g, C_M = %g, k = %g, current lag %g s, extra delay %u ticks; "
+                "torque limit %.4g N m\n",
+                su.plants[0].inertia, su.plants[0].damping, su.plants[0].stiffness,
+                su.plants[0].current_tau_s, su.plants[0].delay_ticks, su.tau_max_nm);
+    std::printf(
+        "\nPer case, Z_tau = tau_A/tau_des of the complete discrete loop (tau_A at the tick):\n");
+    std::printf("  case      max|z|     stable ||QDelta||inf (at Hz)  (17)   |g|<=8Hz lag<=8Hz  "
+                "bw-3dB   peak(at Hz)     |Zd|<=8Hz sat_pred sat_formula\n");
+    std::printf("                                                           [dB]     [deg]     "
+                "[Hz]     [dB]            [Nm/Nm]   [Hz]     [Hz]\n");
+    for (const fjad::CaseResult &r : res) {
+        std::printf("  %-9s %.6f  %-6s %8.4f (%6.1f)     %-5s  %7.3f  %7.2f  %7.2f%s %6.2f (%5.1f) "
+                    " %8.4f  %7.2f  %7.2f\n",
+                    r.name.c_str(), r.max_pole_mag, r.stable ? "yes" : "NO", r.qdelta_inf,
+                    r.qdelta_f_hz, (r.qdelta_inf < 1.0 && r.pd_loop_stable) ? "holds" : "FAILS",
+                    r.max_gain_db_8hz, r.max_lag_deg_8hz, r.bw_3db_hz, r.bw_beyond ? "+" : " ",
+                    r.peak_db, r.peak_hz, r.zd_max_8hz, r.sat_pred_hz, r.sat_formula_hz);
+    }
+    std::printf(
+        "  (Linear: the bandwidth ignores the current limit; sat_pred is where the command for a\n"
+        "   %g N m sine first reaches the %.4g N m limit, sat_formula sqrt(tau_max k/(I_M "
+        "A))/2pi.)\n",
+        a.prm.p3_amplitude_nm, su.tau_max_nm);
+    std::printf(
+        "  ('+': gain never below -3 dB up to Nyquist.  (17) is SUFFICIENT, not necessary: it\n"
+        "   needs the PD loop on the true plant stable and then guarantees stability; the\n"
+        "   exact test is max|z| of the complete closed loop < 1.  margin = 1 - ||Q Delta||.)\n");
+    for (const fjad::CaseResult &r : res) {
+        std::printf("  %-9s largest poles:", r.name.c_str());
+        for (const cd &p : top(r.poles, 4)) {
+            std::printf(" %.6f%+.6fj", p.real(), p.imag());
+        }
+        std::printf("\n");
+    }
+    std::printf(
+        "\nJoint-angle path (theta_h prescribed, tau_des = 0): Z_H max up to 8 Hz %.4g N m/rad, "
+        "Z_H(1 Hz) = %.4g %+.4gj, felt damping at 0.5 Hz %.4g N m s/rad, max|z| %.6f\n",
+        jp.zh_max_8hz, jp.zh_1hz_re, jp.zh_1hz_im, jp.damping_equiv_nms, jp.max_pole_mag);
+    if (!sweep.empty()) {
+        std::printf(
+            "\nI_H sweep (Fig. 5; C_H = %g, m g l = %g held): open loop tau_M -> E (continuous)\n",
+            su.cases[2].damping, su.cases[2].mgl);
+        std::printf("  I_H [kg m^2]  lightly damped pole pair        zero pair                   "
+                    "max|z| closed  ||QDelta||\n");
+        for (const fjad::SweepPoint &p : sweep) {
+            /* the pole pair nearest the zeros: the weakly damped pair of Fig. 5 */
+            cd pz = p.pz.poles.empty() ? cd() : p.pz.poles.back();
+            cd zz = p.pz.zeros.empty() ? cd() : p.pz.zeros.back();
+            if (!p.pz.zeros.empty()) {
+                double best = 1e300;
+                for (const cd &q : p.pz.poles) {
+                    if (std::abs(q - zz) < best && q.imag() >= 0) {
+                        best = std::abs(q - zz);
+                        pz = q;
+                    }
+                }
+            }
+            std::printf("  %10.4g    %10.4f %+10.4fj          %10.4f %+10.4fj     %.9f    %.4f\n",
+                        p.ih, pz.real(), pz.imag(), zz.real(), zz.imag(), p.max_pole_mag,
+                        p.qdelta_inf);
+        }
+    }
+    std::printf("\nVERDICT: %s - %s\n", verdict.c_str(), reason.c_str());
+    return rc;
+}
