@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plot the simulator's protocol results (P1-P5 of EVALUATION.md) as PNG figures.
 
-Runs build/dev/host_sim/fja_sim --json --csv <tmp> (or reads a saved run with
+Runs build/host/host_sim/fja_sim (build/dev/... when build/host does not exist)
+--json --csv <tmp> (or reads a saved run with
 --json FILE --csv DIR) and writes into the output directory (default
 docs/figures of the repository):
 
@@ -11,11 +12,19 @@ docs/figures of the repository):
   p4_transparency.png  tau_A during the 1 Hz knee swing, no control and full controller
   p5_robustness.png    a2, a3 and grounded bandwidth per plant perturbation
 
+and, from the design tool's report (build/.../tools/design/fja_design --json, run here with the
+same parameters, or read with --design-json FILE; see plot_design.py):
+
+  fig5_poles_zeros.png    Fig. 5: open-loop poles and zeros of tau_M -> E as I_H grows
+  p3_bode_prediction.png  Fig. 9: the tool's linear Z_tau overlaid on the simulator's P3
+
 Needs Debian's python3-matplotlib, hence /usr/bin/python3 in the shebang.
 
 Exit status: 0 all figures written; 1 the simulator failed, its output could
 not be read, or a figure could not be made (the others are still written);
 2 bad arguments, simulator or input files missing; 3 matplotlib missing.
+The design tool's exit statuses 3 ((17) fails) and 4 (a case unstable) are verdicts, not
+failures: the report is plotted.
 """
 
 import argparse
@@ -32,10 +41,14 @@ EXIT_FAIL = 1
 EXIT_USAGE = 2
 EXIT_NO_MPL = 3
 
-REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-# build/dev is where the project's working build lives; build/host is the "host" CMake preset's.
-SIM_CANDIDATES = [os.path.join(REPO, "build", d, "host_sim", "fja_sim") for d in ("dev", "host")]
-DEFAULT_SIM = next((p for p in SIM_CANDIDATES if os.path.isfile(p)), SIM_CANDIDATES[0])
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import plot_design  # noqa: E402  (the design tool's figures; shares PlotError and the case styles)
+
+REPO = plot_design.REPO
+# build/host is the "host" CMake preset's (the README's quick start); build/dev the working build.
+DEFAULT_SIM = plot_design.default_binary("host_sim", "fja_sim")
 DEFAULT_OUT = os.path.join(REPO, "docs", "figures")
 DPI = 150
 
@@ -47,21 +60,12 @@ PAPER_P1 = {
 }
 ROW_LABEL = {"none": "no control", "pd": "PD only (Fig. 4)", "full": "full controller (Fig. 6)"}
 ROW_COLOR = {"none": "tab:red", "pd": "tab:orange", "full": "tab:blue"}
-P3_CASES = ["grounded", "ankle_f", "knee_f", "knee_m"]
-CASE_LABEL = {
-    "grounded": "grounded joint",
-    "ankle_f": "ankle, 50th pct. female",
-    "knee_f": "knee, 50th pct. female",
-    "knee_m": "knee, 50th pct. male",
-}
-CASE_COLOR = {"grounded": "tab:blue", "ankle_f": "tab:green", "knee_f": "tab:orange",
-              "knee_m": "tab:purple"}
-CASE_MARKER = {"grounded": "o", "ankle_f": "s", "knee_f": "^", "knee_m": "D"}
-HUMAN_BAND_HZ = 8.0
-
-
-class PlotError(Exception):
-    """A figure could not be made from the data at hand."""
+P3_CASES = plot_design.P3_CASES
+CASE_LABEL = plot_design.CASE_LABEL
+CASE_COLOR = plot_design.CASE_COLOR
+CASE_MARKER = plot_design.CASE_MARKER
+HUMAN_BAND_HZ = plot_design.HUMAN_BAND_HZ
+PlotError = plot_design.PlotError
 
 
 def err(msg):
@@ -623,6 +627,46 @@ def fig_p5(plt, np, res, csv_dir, out_dir, source):
     return save(fig, plt, out_dir, "p5_robustness.png")
 
 
+def design_figures(plt, np, args, sim_args, res, csv_dir, sim_source):
+    """Fig. 5 and the Fig. 9 prediction overlay from the design tool's report."""
+    try:
+        if args.design_json is not None:
+            rep = plot_design.read_design_json(args.design_json)
+            dsrc = "design: %s" % args.design_json
+        else:
+            dargs = plot_design.design_args_from_sim_args(sim_args)
+            rep = plot_design.run_design(args.design, dargs, args.sweep)
+            dsrc = "design: %s --json --sweep %d%s" % (
+                os.path.relpath(args.design, REPO) if args.design.startswith(REPO)
+                else args.design, args.sweep, (" " + " ".join(dargs)) if dargs else "")
+    except PlotError as e:
+        err("design figures: %s" % e)
+        return EXIT_FAIL
+    status = EXIT_OK
+    jobs = [("Fig. 5", lambda: plot_design.fig_fig5(plt, np, rep, args.out, dsrc))]
+    if "P3" in res:
+        cases = {c["case"]: c for c in res["P3"].get("cases", [])}
+        jobs.append(("Fig. 9 overlay", lambda: plot_design.fig_p3_prediction(
+            plt, np, rep, cases, {n: p3_points(c, csv_dir) for n, c in cases.items()},
+            args.out, dsrc + "; " + sim_source)))
+    else:
+        err("Fig. 9 overlay: no P3 result in the simulator's JSON")
+        status = EXIT_FAIL
+    for what, job in jobs:
+        try:
+            print(job())
+        except PlotError as e:
+            err("%s: %s" % (what, e))
+            status = EXIT_FAIL
+        except (KeyError, ValueError, TypeError, IndexError) as e:
+            err("%s: unexpected data (%s: %s)" % (what, type(e).__name__, e))
+            status = EXIT_FAIL
+        except OSError as e:
+            err("%s: cannot write: %s" % (what, e))
+            status = EXIT_FAIL
+    return status
+
+
 FIGURES = [("P1", fig_p1), ("P2", fig_p2), ("P3", fig_p3), ("P4", fig_p4), ("P5", fig_p5)]
 
 
@@ -637,8 +681,10 @@ def main(argv):
         prog="plot_results.py",
         description="Plot the fja_sim protocol results (P1-P5) as PNG figures.",
         epilog="Arguments after '--' are passed to the simulator, e.g. "
-               "'plot_results.py --out /tmp/f -- --delay 1'. Exit status: 0 ok, 1 simulator "
-               "or figure failed, 2 bad arguments / missing files, 3 matplotlib missing.")
+               "'plot_results.py --out /tmp/f -- --delay 1'; they are also given to the design "
+               "tool (parameter keys are common; --delay N becomes --delay_ticks N; --protocol, "
+               "noise and seed are dropped). Exit status: 0 ok, 1 simulator, design tool or "
+               "figure failed, 2 bad arguments / missing files, 3 matplotlib missing.")
     ap.add_argument("--sim", default=DEFAULT_SIM,
                     help="simulator binary (default: %(default)s)")
     ap.add_argument("--out", default=DEFAULT_OUT,
@@ -648,7 +694,27 @@ def main(argv):
                          "('-' for stdin); needs --csv")
     ap.add_argument("--csv", metavar="DIR",
                     help="directory written by 'fja_sim --csv DIR' (with --json)")
+    ap.add_argument("--design", default=plot_design.DEFAULT_DESIGN,
+                    help="design tool binary for Fig. 5 and the Fig. 9 prediction "
+                         "(default: %(default)s)")
+    ap.add_argument("--design-json", metavar="FILE",
+                    help="read a saved 'fja_design --json --sweep N' report instead of running "
+                         "the design tool")
+    ap.add_argument("--sweep", type=int, default=plot_design.DEFAULT_SWEEP,
+                    help="I_H sweep points asked of the design tool (default: %(default)s)")
+    ap.add_argument("--no-design", action="store_true",
+                    help="only the simulator's five figures (no design tool)")
     args = ap.parse_args(argv)
+    if args.sweep < 2:
+        err("--sweep must be at least 2")
+        return EXIT_USAGE
+    if args.design_json is not None and not os.path.isfile(args.design_json):
+        err("design report not found: %s" % args.design_json)
+        return EXIT_USAGE
+    if args.design_json is None and not args.no_design and not os.path.isfile(args.design):
+        err("design tool not found: %s\n  build it (cmake --build --preset host), pass --design "
+            "PATH or --design-json FILE, or use --no-design" % args.design)
+        return EXIT_USAGE
 
     if (args.json is None) != (args.csv is None):
         ap.print_usage(sys.stderr)
@@ -711,6 +777,9 @@ def main(argv):
                 status = EXIT_FAIL
             except OSError as e:
                 err("%s figure: cannot write: %s" % (proto, e))
+                status = EXIT_FAIL
+        if not args.no_design:
+            if design_figures(plt, np, args, sim_args, res, csv_dir, source) != EXIT_OK:
                 status = EXIT_FAIL
     finally:
         if tmp is not None:
