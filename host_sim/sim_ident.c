@@ -28,6 +28,24 @@ void sim_ident_cfg_default(fja_ident_cfg_t *cfg)
     };
 }
 
+/* The START_IDENT command for icfg (period and current limit are the
+ * firmware's own: checked by the caller). */
+static fja_cmd_t start_cmd(const fja_ident_cfg_t *icfg)
+{
+    return (fja_cmd_t){
+        .kind = FJA_CMD_START_IDENT,
+        .ident_kind = icfg->kind,
+        .ident_amplitude_a = icfg->amplitude_a,
+        .ident_duration_s = icfg->duration_s,
+        .ident_bias_a = icfg->bias_a,
+        .ident_prbs_order = icfg->prbs_order,
+        .ident_prbs_hold_ticks = icfg->prbs_hold_ticks,
+        .ident_prbs_seed = icfg->prbs_seed,
+        .ident_chirp_f0_hz = icfg->chirp_f0_hz,
+        .ident_chirp_f1_hz = icfg->chirp_f1_hz,
+    };
+}
+
 int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
                   sim_ident_sink_t sink, void *user, sim_ident_result_t *res)
 {
@@ -38,10 +56,6 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
         return SIM_ERR_RANGE;
     }
     *res = (sim_ident_result_t){0};
-    fja_ident_t gen;
-    if (fja_ident_init(&gen, icfg) != FJA_OK) {
-        return SIM_ERR_FIRMWARE;
-    }
     sim_loop_t loop; /* points into itself: never copied */
     const sim_human_t human = {.kind = SIM_HUMAN_GROUNDED,
                                .theta0_rad = sim_params_ground_angle_rad(prm)};
@@ -49,42 +63,37 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
     if (rc != SIM_OK) {
         return rc;
     }
-    if (fabs((double)icfg->period_s - loop.plant.cfg.tick_s) > 1.0e-9) {
-        return SIM_ERR_RANGE; /* the generator must tick with the loop */
+    /* The application runs the generator with its own tick and current
+     * limit; icfg must agree with them (sim_ident_cfg_default does). */
+    const fja_ctrl_cfg_t *cc = &loop.app_cfg.ctrl;
+    if (fabs((double)icfg->period_s - loop.plant.cfg.tick_s) > 1.0e-9 ||
+        icfg->period_s != cc->design.period_s || icfg->current_limit_a != cc->current_max_a) {
+        return SIM_ERR_RANGE;
     }
-    /* Controller DISABLED (its default): zero output, limits still checked. */
+    /* The controller is DISABLED (its default): the firmware's IDENT
+     * operation, started as a host would, through fja_app_command. */
+    const fja_cmd_t start = start_cmd(icfg);
+    if (fja_app_command(&loop.app, &start) != FJA_OK) {
+        return SIM_ERR_FIRMWARE;
+    }
+    const fja_app_telemetry_t *tel = fja_app_telemetry(&loop.app);
     const uint32_t total =
-        fja_ident_length_ticks(&gen) + (uint32_t)lround(tail_s / loop.plant.cfg.tick_s);
-    sim_plant_t *p = &loop.plant;
+        tel->ident_length_ticks + (uint32_t)lround(tail_s / loop.plant.cfg.tick_s);
     for (uint32_t n = 0u; n < total; n++) {
-        const double t_s = p->t_s;
-        fja_hal_sim_latch(&loop.hal);
-        fja_app_step(&loop.app, &loop.hal);
-        (void)fja_hal_sim_drain_tx(&loop.hal);
-        const fja_app_telemetry_t *tel = fja_app_telemetry(&loop.app);
-        /* The IDENT hook: the generator's current replaces the controller's,
-         * unless a limit of the controller tripped. */
-        float i_cmd = fja_ident_step(&gen);
-        if (tel->ctrl.fault != 0u || loop.hal.fault_output) {
-            fja_ident_abort(&gen);
-            i_cmd = 0.0f;
-        }
-        float i_apply = i_cmd;
-        if (loop.delay_ticks > 0u) {
-            i_apply = loop.delay_line[loop.delay_pos];
-            loop.delay_line[loop.delay_pos] = i_cmd;
-            loop.delay_pos = (loop.delay_pos + 1u) % loop.delay_ticks;
-        }
-        const sim_ident_sample_t s = {.t_s = t_s,
+        sim_sample_t ss;
+        sim_loop_tick(&loop, &ss); /* latch, fja_app_step, delay line, plant */
+        /* The log row: what the firmware read and wrote this tick, from its
+         * telemetry (the figures of its IDENT_LOG frame, unquantised). */
+        const sim_ident_sample_t s = {.t_s = ss.t_s,
                                       .theta_m_rad = tel->theta_m_rad,
                                       .theta_h_rad = tel->theta_h_rad,
-                                      .current_cmd_a = i_cmd,
+                                      .current_cmd_a = tel->current_cmd_a,
                                       .fault = tel->ctrl.fault};
         res->fault |= tel->ctrl.fault;
-        if (fabs((double)i_cmd) > res->max_abs_current_a) {
-            res->max_abs_current_a = fabs((double)i_cmd);
+        if (fabs((double)s.current_cmd_a) > res->max_abs_current_a) {
+            res->max_abs_current_a = fabs((double)s.current_cmd_a);
         }
-        const double defl = fabs(p->theta_m_rad - p->theta_h_rad);
+        const double defl = fabs(ss.theta_m_rad - ss.theta_h_rad);
         if (defl > res->max_abs_deflection_rad) {
             res->max_abs_deflection_rad = defl;
         }
@@ -92,8 +101,6 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
         if (sink != NULL && sink(user, &s) != 0) {
             return SIM_ERR_IO;
         }
-        sim_plant_step(p, (double)i_apply);
-        loop.ticks++;
     }
     return SIM_OK;
 }
@@ -112,7 +119,8 @@ int sim_ident_write_csv(const sim_params_t *prm, const fja_ident_cfg_t *icfg, do
         return SIM_ERR_NULL;
     }
     int bad = 0;
-    bad |= fprintf(out, "# fja_ident log: grounded joint, current from fja_ident\n") < 0;
+    bad |= fprintf(out, "# fja_ident log: grounded joint, current from the firmware's IDENT "
+                        "operation\n") < 0;
     bad |= fprintf(out, "# gear_ratio = %.9g\n", prm->plant_gear_ratio) < 0;
     bad |= fprintf(out, "# torque_constant_nm_a = %.9g\n", prm->plant_torque_constant_nm_a) < 0;
     bad |= fprintf(out, "# current_tau_s = %.9g\n", prm->plant_current_tau_s) < 0;

@@ -2,20 +2,25 @@
  * sim_ident.h - the identification experiment on the simulated actuator:
  * the application's IDENT use of firmware/control/fja_ident.h, simulated.
  *
- * The joint is grounded (held at sim_params_ground_angle_rad).  One tick:
+ * The joint is grounded (held at sim_params_ground_angle_rad).  The
+ * experiment is the firmware's own IDENT operation (firmware/app/fja_app.h):
+ * the run sends FJA_CMD_START_IDENT through fja_app_command (the entry the
+ * CAN frame START_IDENT uses), then ticks the closed loop (sim_loop_tick):
  *   1. fja_hal_sim_latch: both encoders latched at t_n, quantised (plus the
  *      noise_* options);
  *   2. fja_app_step: the real application reads them (mid-count angles,
- *      sensor checks) and runs the controller in FJA_MODE_DISABLED, so its
- *      deflection, velocity and sensor limits stay active;
- *   3. the current sent to the plant is fja_ident_step()'s value instead of
- *      the controller's (zero) output; when a controller fault latches, or
- *      the HAL's fault output is on, the generator is aborted and the
- *      current is zero from that tick on;
- *   4. the command goes through the delay line (delay_ticks) and the plant
- *      integrates the tick with it held (zero-order hold).
- * The log row of the tick: t_n, the motor and joint angles the firmware
- * read at t_n (fja_app telemetry), and the command of step 3.
+ *      sensor checks), runs the controller in FJA_MODE_DISABLED (its
+ *      deflection, velocity and sensor limits active) and writes the
+ *      generator's current to the HAL; a fault aborts the identification
+ *      and gives zero current in the same tick; the generator's end gives
+ *      zero current (DISABLED) from the next tick;
+ *   3. the current written goes through the delay line (delay_ticks) and the
+ *      plant integrates the tick with it held (zero-order hold).
+ * The log row of the tick is read from the application's telemetry: t_n,
+ * the motor and joint angles the firmware read at t_n, the current it
+ * wrote (current_cmd_a; the IDENT_LOG frame carries the same figures,
+ * quantised to counts and 1 mA), and the latched faults.  The run lasts the
+ * sequence's length plus the tail, whatever ends the identification.
  *
  * CSV (sim_ident_write_csv): comment lines `# key = value` give the
  * experiment (gear_ratio, torque_constant_nm_a, current_tau_s, period_s,
@@ -61,9 +66,13 @@ typedef struct {
 /**
  * Run the experiment: the generator's whole sequence plus tail_s seconds of
  * zero current (ringing out), one sink call per tick (sink may be NULL).
- * Returns SIM_OK, SIM_ERR_NULL, SIM_ERR_RANGE (tail_s, plant), or
- * SIM_ERR_FIRMWARE (fja_ident_init or fja_app_init refused; a sink that
- * stopped the run also gives SIM_ERR_IO).  A fault during the run is not
+ * icfg's period_s and current_limit_a must be the firmware's (the
+ * application uses its own; sim_ident_cfg_default gives them), its other
+ * fields become the START_IDENT command.  Returns SIM_OK, SIM_ERR_NULL,
+ * SIM_ERR_RANGE (tail_s, plant, period or current limit), or
+ * SIM_ERR_FIRMWARE (fja_app_init or the START_IDENT command refused, e.g.
+ * an amplitude above 50 % of the limit); a sink that stopped the run gives
+ * SIM_ERR_IO.  A fault during the run is not
  * an error: it is reported in res->fault, and the log stops being excited.
  */
 int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,

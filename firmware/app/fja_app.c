@@ -152,6 +152,73 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     return FJA_OK;
 }
 
+/* ---- identification -------------------------------------------------------- */
+
+static bool ident_running(const fja_app_t *app)
+{
+    return app->tel.ident_state == FJA_APP_IDENT_RUNNING;
+}
+
+/* The generator's configuration for a START_IDENT: the command's fields,
+ * zero meaning the default, with the controller's tick and current limit
+ * (so fja_ident_init applies its 50 %-of-the-limit rule to this drive). */
+static void ident_cfg_of(const fja_app_cfg_t *cfg, const fja_cmd_t *cmd, fja_ident_cfg_t *ic)
+{
+    *ic = (fja_ident_cfg_t){
+        .kind = cmd->ident_kind,
+        .period_s = cfg->ctrl.design.period_s,
+        .current_limit_a = cfg->ctrl.current_max_a,
+        .amplitude_a = cmd->ident_amplitude_a,
+        .bias_a = cmd->ident_bias_a,
+        .duration_s = cmd->ident_duration_s,
+        .prbs_order =
+            cmd->ident_prbs_order != 0u ? cmd->ident_prbs_order : (uint8_t)FJA_APP_IDENT_PRBS_ORDER,
+        .prbs_hold_ticks = cmd->ident_prbs_hold_ticks != 0u
+                               ? cmd->ident_prbs_hold_ticks
+                               : (uint16_t)FJA_APP_IDENT_PRBS_HOLD_TICKS,
+        .prbs_seed = cmd->ident_prbs_seed != 0u ? cmd->ident_prbs_seed : FJA_APP_IDENT_PRBS_SEED,
+        .chirp_f0_hz = cmd->ident_chirp_f0_hz,
+        .chirp_f1_hz = cmd->ident_chirp_f1_hz,
+    };
+    /* f1 = 0 is never valid (f1 > f0 >= 0): it selects the default band,
+     * and only with f0 = 0 too, so that a half-given band is refused. */
+    if (cmd->ident_chirp_f1_hz == 0.0f && cmd->ident_chirp_f0_hz == 0.0f) {
+        ic->chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ;
+        ic->chirp_f1_hz = FJA_APP_IDENT_CHIRP_F1_HZ;
+    }
+}
+
+static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
+{
+    if (fja_ctrl_mode(&app->ctrl) != FJA_MODE_DISABLED || fja_ctrl_fault(&app->ctrl) != 0u ||
+        ident_running(app)) {
+        return FJA_ERR_STATE;
+    }
+    /* Validate on copies: fja_ident_init leaves its instance alone on error,
+     * but the configuration it would point at lives in *app. */
+    fja_ident_cfg_t ic;
+    ident_cfg_of(app->cfg, cmd, &ic);
+    fja_ident_t probe;
+    const int err = fja_ident_init(&probe, &ic);
+    if (err != FJA_OK) {
+        return err;
+    }
+    app->ident_cfg = ic;
+    (void)fja_ident_init(&app->ident, &app->ident_cfg); /* same values: cannot fail */
+    app->tel.ident_state = FJA_APP_IDENT_RUNNING;
+    app->tel.ident_tick = 0u;
+    app->tel.ident_length_ticks = fja_ident_length_ticks(&app->ident);
+    return FJA_OK;
+}
+
+static void end_ident(fja_app_t *app, fja_app_ident_state_t how)
+{
+    if (ident_running(app)) {
+        fja_ident_abort(&app->ident);
+        app->tel.ident_state = how;
+    }
+}
+
 static bool finite_imp(const fja_cmd_t *cmd)
 {
     return isfinite(cmd->imp_setpoint_rad) && isfinite(cmd->imp_stiffness_nm_rad) &&
@@ -175,7 +242,13 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
             return FJA_ERR_RANGE;
         }
+        if (ident_running(app) && cmd->mode != FJA_MODE_DISABLED) {
+            return FJA_ERR_STATE; /* stop the identification first */
+        }
         err = fja_ctrl_set_mode(&app->ctrl, cmd->mode);
+        if (err == FJA_OK && cmd->mode == FJA_MODE_DISABLED) {
+            end_ident(app, FJA_APP_IDENT_STOPPED); /* the bus-wide stop stops it too */
+        }
         break;
     case FJA_CMD_SET_TORQUE:
         if (!isfinite(cmd->tau_des_nm)) {
@@ -205,6 +278,13 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
             return FJA_ERR_RANGE;
         }
         err = fja_ctrl_set_structure(&app->ctrl, cmd->structure);
+        break;
+    case FJA_CMD_START_IDENT:
+        err = start_ident(app, cmd);
+        break;
+    case FJA_CMD_STOP_IDENT:
+        end_ident(app, FJA_APP_IDENT_STOPPED);
+        err = FJA_OK;
         break;
     default:
         return FJA_ERR_RANGE;
@@ -296,7 +376,7 @@ static void send_status(fja_app_t *app, fja_hal_t *hal)
     const fja_ctrl_out_t *o = &app->tel.ctrl;
     const fja_can_status_t st = {
         .mode = o->mode,
-        .status = (uint8_t)(o->status & 0xFFu),
+        .status = (uint8_t)((o->status & 0x7Fu) | (ident_running(app) ? FJA_CAN_STATUS_IDENT : 0u)),
         .fault = (uint8_t)(o->fault & 0xFFu),
         .counter = app->telemetry_counter,
         .tau_a_nm = o->tau_a_nm,
@@ -305,6 +385,33 @@ static void send_status(fja_app_t *app, fja_hal_t *hal)
     app->telemetry_counter++;
     fja_hal_can_frame_t f;
     if (fja_can_encode_status(app->cfg->can_node_id, &st, &f) == FJA_CAN_OK) {
+        send_frame(app, hal, &f);
+    }
+}
+
+/* Low 32 / 16 bits of a count, as the signed value of those bits (the
+ * conversion of an out-of-range value to a signed type is not portable). */
+static int32_t low32(int64_t v)
+{
+    const uint32_t u = (uint32_t)((uint64_t)v & 0xFFFFFFFFu);
+    return u <= (uint32_t)INT32_MAX ? (int32_t)u : (int32_t)(u - 0x80000000u) + INT32_MIN;
+}
+
+static int16_t low16(int64_t v)
+{
+    const uint16_t u = (uint16_t)((uint64_t)v & 0xFFFFu);
+    return u <= (uint16_t)INT16_MAX ? (int16_t)u : (int16_t)((int32_t)u - 65536);
+}
+
+static void send_ident_log(fja_app_t *app, fja_hal_t *hal)
+{
+    const fja_can_ident_log_t lg = {
+        .motor_count = low32(app->tel.motor_count),
+        .joint_count = low16(app->tel.joint_count),
+        .current_a = app->tel.ident_current_a,
+    };
+    fja_hal_can_frame_t f;
+    if (fja_can_encode_ident_log(app->cfg->can_node_id, &lg, &f) == FJA_CAN_OK) {
         send_frame(app, hal, &f);
     }
 }
@@ -352,7 +459,7 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     /* The mode of the last tick's output: one tick late, which a timeout of
      * many ticks does not notice, and it leaves the controller opaque. */
     if (cfg->command_timeout_ticks != 0u && app->since_command >= cfg->command_timeout_ticks &&
-        tel->ctrl.mode != FJA_MODE_DISABLED) {
+        (tel->ctrl.mode != FJA_MODE_DISABLED || ident_running(app))) {
         fja_ctrl_raise_fault(&app->ctrl, FJA_FAULT_EXTERNAL);
     }
 
@@ -372,6 +479,18 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         current_a = 0.0f;
     }
     bool fault_active = (out.fault != 0u);
+    /* Identification: the generator's current replaces the controller's
+     * (zero, DISABLED), unless a fault latched this tick or before, which
+     * ends it with zero current now. */
+    const bool ident_tick = ident_running(app);
+    if (ident_tick) {
+        if (out.fault != 0u) {
+            end_ident(app, FJA_APP_IDENT_ABORTED);
+        } else {
+            current_a = fja_ident_step(&app->ident);
+            tel->ident_tick++;
+        }
+    }
     if (fja_hal_set_current(hal, current_a) != FJA_HAL_OK) {
         tel->hal_errors++;
         /* The power stage may not follow the command: latch, and disable it
@@ -382,6 +501,27 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         fault_active = true;
     }
     fja_hal_set_fault_output(hal, fault_active);
+    if (fault_active) {
+        current_a = 0.0f; /* the drive is disabled: nothing was applied */
+    }
+    if (ident_tick) {
+        if (fault_active) {
+            end_ident(app, FJA_APP_IDENT_ABORTED);
+        } else if (fja_ident_done(&app->ident)) {
+            tel->ident_state = FJA_APP_IDENT_COMPLETED; /* this tick had the last sample */
+        }
+        /* The controller is DISABLED, so its step assumed a zero command for
+         * its DOB.  Telling it the applied one keeps the observer on the real
+         * plant input: its estimate stays meaningful during the run, and the
+         * controller leaves identification with its DOB in the state of the
+         * real plant.  Resetting the controller at the end would also do for
+         * the DOB, but it would clear a latched fault (which must stay until
+         * CLEAR_FAULT) and leave the estimate wrong during the whole run.
+         * After the last IDENT tick the controller's own zero is both what
+         * it assumes and what is written. */
+        fja_ctrl_note_applied(&app->ctrl,
+                              current_a * cfg->ctrl.gear_ratio * cfg->ctrl.torque_constant_nm_a);
+    }
 
     tel->ctrl = out;
     tel->theta_m_rad = in.theta_m_rad;
@@ -389,6 +529,12 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     tel->motor_count = app->motor.count;
     tel->joint_count = app->joint.count;
     tel->sensors_ok = sensors_ok;
+    tel->current_cmd_a = current_a;
+    tel->ident_logged = ident_tick;
+    tel->ident_current_a = ident_tick ? current_a : 0.0f;
+    if (ident_tick) {
+        send_ident_log(app, hal);
+    }
 
     if (cfg->telemetry_div != 0u) {
         if (app->telemetry_countdown <= 1u) {

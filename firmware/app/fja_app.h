@@ -11,8 +11,9 @@
  *      and apply it through fja_app_command(); reply with an error frame
  *      naming the reason when a frame is rejected;
  *   4. run the controller (firmware/control/fja_ctrl.h);
- *   5. write the motor current and the fault output; send telemetry every
- *      cfg.telemetry_div ticks.
+ *   5. write the motor current (the identification generator's while one
+ *      runs, see below) and the fault output; send IDENT_LOG while
+ *      identifying, and telemetry every cfg.telemetry_div ticks.
  *
  * Unwrapping (step 1).  Each raw reading lies in [0, modulus).  The first
  * good reading of an encoder sets its count to the integer nearest to it
@@ -46,7 +47,7 @@
  * for the host simulator.  Each accepted command restarts the command
  * timeout: with cfg.command_timeout_ticks = T > 0, T consecutive ticks
  * without an accepted command while the controller is in an active mode
- * (not DISABLED) latch FJA_FAULT_EXTERNAL.
+ * (not DISABLED), or while an identification runs, latch FJA_FAULT_EXTERNAL.
  *
  * CAN (step 3).  A frame for another node is ordinary bus traffic: dropped
  * silently and counted in can_rx_ignored.  A frame for this node (or the
@@ -56,6 +57,31 @@
  * out every cfg.telemetry_div ticks.  A transmit queue that is full drops
  * the frame (can_tx_dropped); it is not a fault.
  *
+ * Identification (IDENT).  FJA_CMD_START_IDENT starts the excitation of
+ * firmware/control/fja_ident.h on a GROUNDED joint (never with a person on
+ * it).  It is accepted only while the controller is DISABLED, no fault is
+ * latched and no identification runs (else FJA_ERR_STATE); its parameters
+ * go through fja_ident_init with the tick period and the current limit of
+ * cfg.ctrl, so |bias| + amplitude <= 50 % of cfg.ctrl.current_max_a (else
+ * FJA_ERR_RANGE / FJA_ERR_NONFINITE, state unchanged).  While it runs,
+ * every tick still reads and checks the encoders and runs the controller
+ * (DISABLED: its deflection, velocity and sensor faults stay active,
+ * computed from the real encoders), but the current written to the HAL is
+ * the generator's, and the controller is told that command
+ * (fja_ctrl_note_applied) so that its DOB keeps tracking the real plant
+ * input.  Any latched fault (controller limit, sensor, command timeout,
+ * failed current write) aborts it and the current is zero in the same
+ * tick.  It ends by itself after its duration (the last tick carries the
+ * last sample; the next is the controller's zero), on FJA_CMD_STOP_IDENT,
+ * and on SET_MODE DISABLED (the bus-wide stop); a SET_MODE to an active
+ * mode is refused with FJA_ERR_STATE while it runs.  The command timeout
+ * (when configured) is armed while it runs, as in an active mode.  Every
+ * tick that started with the identification running sends one IDENT_LOG
+ * frame (fja_can_proto.h: low bits of both counts, the current written)
+ * and fills the ident_* fields of the telemetry with the same figures.
+ * While it runs fja_app_t points into itself (the generator at its
+ * configuration): do not copy an instance.
+ *
  * HAL failures.  A failed current write latches FJA_FAULT_EXTERNAL and
  * turns the fault output on the same tick; any HAL error other than an
  * empty receive queue is counted in hal_errors.
@@ -64,8 +90,10 @@
  * by side (one per joint), each with its own HAL context.  No globals, no
  * allocation.  fja_app_step is interrupt-safe and bounded: at most
  * FJA_APP_MAX_RX_PER_TICK frames are taken per tick; its cost is that of
- * fja_ctrl_step plus two 64-bit integer-to-float conversions and at most
- * FJA_APP_MAX_RX_PER_TICK + 1 frame decodes or encodes.
+ * fja_ctrl_step plus two 64-bit integer-to-float conversions, one
+ * fja_ident_step while identifying, and at most FJA_APP_MAX_RX_PER_TICK + 2
+ * frame decodes or encodes besides the ERROR replies.  (fja_app_command's
+ * START_IDENT runs fja_ident_init twice: a few dozen operations.)
  */
 #ifndef FJA_APP_H
 #define FJA_APP_H
@@ -75,6 +103,7 @@
 
 #include "fja_ctrl.h"
 #include "fja_hal.h"
+#include "fja_ident.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -118,8 +147,17 @@ typedef enum {
     FJA_CMD_SET_TORQUE = 2,    /**< arg: tau_des_nm */
     FJA_CMD_SET_IMPEDANCE = 3, /**< arg: setpoint, stiffness, damping */
     FJA_CMD_CLEAR_FAULT = 4,
-    FJA_CMD_SET_STRUCTURE = 5 /**< arg: structure (comparison rows) */
+    FJA_CMD_SET_STRUCTURE = 5, /**< arg: structure (comparison rows) */
+    FJA_CMD_START_IDENT = 6,   /**< arg: ident_* (grounded joint only; see the header comment) */
+    FJA_CMD_STOP_IDENT = 7     /**< end an identification now (no-op when none runs) */
 } fja_cmd_kind_t;
+
+/** Defaults of START_IDENT for the fields given as 0. */
+#define FJA_APP_IDENT_PRBS_ORDER      11u
+#define FJA_APP_IDENT_PRBS_HOLD_TICKS 25u
+#define FJA_APP_IDENT_PRBS_SEED       1u
+#define FJA_APP_IDENT_CHIRP_F0_HZ     0.5f
+#define FJA_APP_IDENT_CHIRP_F1_HZ     40.0f
 
 typedef struct {
     fja_cmd_kind_t kind;
@@ -130,7 +168,27 @@ typedef struct {
     float imp_stiffness_nm_rad;
     float imp_damping_nms;
     float imp_tau_offset_nm; /**< IMPEDANCE: torque added to the virtual spring */
+    /* START_IDENT: the fja_ident_cfg_t fields; period and current limit come
+     * from cfg.ctrl.  A field marked "0: default" takes FJA_APP_IDENT_*. */
+    fja_ident_kind_t ident_kind;    /**< FJA_IDENT_PRBS or FJA_IDENT_CHIRP */
+    float ident_amplitude_a;        /**< > 0; |bias| + amplitude <= 50 % of the current limit */
+    float ident_duration_s;         /**< one tick .. 3600 s */
+    float ident_bias_a;             /**< constant offset (0: none) */
+    uint8_t ident_prbs_order;       /**< PRBS register bits 3..31 (0: default 11) */
+    uint16_t ident_prbs_hold_ticks; /**< PRBS ticks per bit (0: default 25) */
+    uint32_t ident_prbs_seed;       /**< PRBS initial register (0: default 1) */
+    float ident_chirp_f0_hz;        /**< CHIRP start; with f1 = 0 it must be 0 too */
+    float ident_chirp_f1_hz;        /**< CHIRP end, <= Nyquist (0: the band 0.5..40 Hz) */
 } fja_cmd_t;
+
+/** Where an identification stands (telemetry). */
+typedef enum {
+    FJA_APP_IDENT_IDLE = 0,      /**< none since init */
+    FJA_APP_IDENT_RUNNING = 1,   /**< the generator drives the current */
+    FJA_APP_IDENT_COMPLETED = 2, /**< the last one ran its whole duration */
+    FJA_APP_IDENT_STOPPED = 3,   /**< the last one was stopped by STOP_IDENT or SET_MODE DISABLED */
+    FJA_APP_IDENT_ABORTED = 4    /**< the last one was aborted by a fault */
+} fja_app_ident_state_t;
 
 /** Counters and last tick's figures (telemetry). */
 typedef struct {
@@ -149,6 +207,13 @@ typedef struct {
     int32_t last_reject_reason;  /**< fja_can_err_t of the last rejected frame */
     int32_t last_reject_app_err; /**< fja_err_t when that reason was FJA_CAN_ERR_REJECTED */
     uint32_t hal_errors;
+    float current_cmd_a; /**< current written to the HAL this tick (0 when faulted) */
+    /* Identification (also updated when START_IDENT / STOP_IDENT is accepted). */
+    fja_app_ident_state_t ident_state;
+    bool ident_logged;           /**< this tick was an IDENT tick (an IDENT_LOG frame was due) */
+    float ident_current_a;       /**< the IDENT tick's current written (current_cmd_a), else 0 */
+    uint32_t ident_tick;         /**< IDENT ticks run so far in the present/last sequence */
+    uint32_t ident_length_ticks; /**< length of the present/last sequence */
 } fja_app_telemetry_t;
 
 /** Per-encoder state (part of fja_app_t). */
@@ -174,6 +239,8 @@ typedef struct {
     uint32_t since_command; /**< ticks since the last accepted command (saturates) */
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;
+    fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */
+    fja_ident_t ident;         /**< its generator (points at ident_cfg) */
     fja_app_telemetry_t tel;
 } fja_app_t;
 
@@ -197,9 +264,11 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal);
 /**
  * Apply a command; returns 0 or a fja_err_t, state unchanged on error:
  * FJA_ERR_NULL, FJA_ERR_STATE (app not initialised; a mode other than
- * DISABLED while a fault is latched), FJA_ERR_RANGE (unknown kind, mode or
- * structure; negative stiffness or damping), FJA_ERR_NONFINITE (a NaN or
- * infinite value).  Call it from the control interrupt or with it masked:
+ * DISABLED while a fault is latched; START_IDENT unless DISABLED, fault-free
+ * and not identifying; an active mode while identifying), FJA_ERR_RANGE
+ * (unknown kind, mode or structure; negative stiffness or damping; an
+ * identification parameter fja_ident_init refuses), FJA_ERR_NONFINITE (a
+ * NaN or infinite value).  Call it from the control interrupt or with it masked:
  * it is not reentrant with fja_app_step on the same instance.
  */
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);

@@ -95,6 +95,36 @@ static int16_t torque_field(float tau_nm)
     return (int16_t)((r >= 0.0f) ? r + 0.5f : r - 0.5f);
 }
 
+/* Saturating current field of IDENT_LOG, 1 mA. */
+static int16_t current_field(float i_a)
+{
+    if (!isfinite(i_a)) {
+        return FJA_CAN_CURRENT_NA;
+    }
+    const float r = i_a * (1.0f / FJA_CAN_IDENT_CURRENT_LSB_A);
+    if (r >= 32767.0f) {
+        return INT16_MAX;
+    }
+    if (r <= -32767.0f) {
+        return -INT16_MAX;
+    }
+    return (int16_t)((r >= 0.0f) ? r + 0.5f : r - 0.5f);
+}
+
+static void put_u32(uint8_t *p, uint32_t u)
+{
+    p[0] = (uint8_t)(u & 0xFFu);
+    p[1] = (uint8_t)((u >> 8) & 0xFFu);
+    p[2] = (uint8_t)((u >> 16) & 0xFFu);
+    p[3] = (uint8_t)(u >> 24);
+}
+
+/* The int32 whose two's-complement bits are u (portable). */
+static int32_t i32_of_bits(uint32_t u)
+{
+    return u <= (uint32_t)INT32_MAX ? (int32_t)u : (int32_t)(u - 0x80000000u) + INT32_MIN;
+}
+
 static float torque_value(int16_t raw)
 {
     if (raw == FJA_CAN_TORQUE_NA) {
@@ -169,6 +199,12 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     case FJA_CAN_FN_SET_STRUCTURE:
         dlc_want = 1u;
         break;
+    case FJA_CAN_FN_STOP_IDENT:
+        dlc_want = 0u;
+        break;
+    case FJA_CAN_FN_START_IDENT:
+        dlc_want = 8u;
+        break;
     default:
         return FJA_CAN_ERR_FUNCTION;
     }
@@ -205,6 +241,27 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         break;
     case FJA_CAN_FN_CLEAR_FAULT:
         c.kind = FJA_CMD_CLEAR_FAULT;
+        break;
+    case FJA_CAN_FN_STOP_IDENT:
+        c.kind = FJA_CMD_STOP_IDENT;
+        break;
+    case FJA_CAN_FN_START_IDENT:
+        /* Fixed point again: every value is finite; the application judges
+         * the range (amplitude 0, duration 0 or too long: REJECTED). */
+        if (d[0] >= (uint8_t)FJA_IDENT_KIND_COUNT_) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        c.kind = FJA_CMD_START_IDENT;
+        c.ident_kind = (fja_ident_kind_t)d[0];
+        c.ident_amplitude_a = (float)get_u16(&d[1]) * FJA_CAN_IDENT_CURRENT_LSB_A;
+        c.ident_duration_s = (float)get_u16(&d[3]) * FJA_CAN_IDENT_DURATION_LSB_S;
+        c.ident_bias_a = (float)get_i16(&d[5]) * FJA_CAN_IDENT_CURRENT_LSB_A;
+        if (c.ident_kind == FJA_IDENT_PRBS) {
+            c.ident_prbs_hold_ticks = d[7]; /* 0: the application's default */
+        } else if (d[7] != 0u) {
+            c.ident_chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ;
+            c.ident_chirp_f1_hz = (float)d[7];
+        }
         break;
     default: /* FJA_CAN_FN_SET_STRUCTURE */
         if (d[0] >= (uint8_t)FJA_STRUCT_COUNT_) {
@@ -275,6 +332,51 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         frame_start(&f, FJA_CAN_FN_SET_STRUCTURE, node, 1u);
         f.data[0] = (uint8_t)cmd->structure;
         break;
+    case FJA_CMD_STOP_IDENT:
+        frame_start(&f, FJA_CAN_FN_STOP_IDENT, node, 0u);
+        break;
+    case FJA_CMD_START_IDENT: {
+        if (!isfinite(cmd->ident_amplitude_a) || !isfinite(cmd->ident_duration_s) ||
+            !isfinite(cmd->ident_bias_a) || !isfinite(cmd->ident_chirp_f0_hz) ||
+            !isfinite(cmd->ident_chirp_f1_hz)) {
+            return FJA_CAN_ERR_NONFINITE;
+        }
+        if ((unsigned)cmd->ident_kind >= (unsigned)FJA_IDENT_KIND_COUNT_) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        int32_t amp, dur, bias, shape;
+        if (!to_fixed(cmd->ident_amplitude_a, 1.0f / FJA_CAN_IDENT_CURRENT_LSB_A, 0, UINT16_MAX,
+                      &amp) ||
+            !to_fixed(cmd->ident_duration_s, 1.0f / FJA_CAN_IDENT_DURATION_LSB_S, 0, UINT16_MAX,
+                      &dur) ||
+            !to_fixed(cmd->ident_bias_a, 1.0f / FJA_CAN_IDENT_CURRENT_LSB_A, INT16_MIN, INT16_MAX,
+                      &bias)) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        if (cmd->ident_kind == FJA_IDENT_PRBS) {
+            if ((cmd->ident_prbs_order != 0u &&
+                 cmd->ident_prbs_order != FJA_APP_IDENT_PRBS_ORDER) ||
+                (cmd->ident_prbs_seed != 0u && cmd->ident_prbs_seed != FJA_APP_IDENT_PRBS_SEED) ||
+                cmd->ident_prbs_hold_ticks > 255u) {
+                return FJA_CAN_ERR_RANGE;
+            }
+            shape = (int32_t)cmd->ident_prbs_hold_ticks;
+        } else if (cmd->ident_chirp_f0_hz == 0.0f && cmd->ident_chirp_f1_hz == 0.0f) {
+            shape = 0; /* the default band */
+        } else {
+            if (cmd->ident_chirp_f0_hz != FJA_APP_IDENT_CHIRP_F0_HZ ||
+                !to_fixed(cmd->ident_chirp_f1_hz, 1.0f, 1, 255, &shape)) {
+                return FJA_CAN_ERR_RANGE;
+            }
+        }
+        frame_start(&f, FJA_CAN_FN_START_IDENT, node, 8u);
+        f.data[0] = (uint8_t)cmd->ident_kind;
+        put_u16(&f.data[1], (uint16_t)amp);
+        put_u16(&f.data[3], (uint16_t)dur);
+        put_i16(&f.data[5], (int16_t)bias);
+        f.data[7] = (uint8_t)shape;
+        break;
+    }
     default:
         return FJA_CAN_ERR_RANGE;
     }
@@ -372,6 +474,39 @@ int fja_can_decode_error(const fja_hal_can_frame_t *frame, uint8_t *node, fja_ca
     e->function = frame->data[1];
     e->app_err = (int8_t)frame->data[2];
     e->reject_count = frame->data[3];
+    return FJA_CAN_OK;
+}
+
+int fja_can_encode_ident_log(uint8_t node, const fja_can_ident_log_t *lg,
+                             fja_hal_can_frame_t *frame)
+{
+    if (lg == NULL || frame == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    frame_start(frame, FJA_CAN_FN_IDENT_LOG, node, 8u);
+    put_u32(&frame->data[0], (uint32_t)lg->motor_count);
+    put_i16(&frame->data[4], lg->joint_count);
+    put_i16(&frame->data[6], current_field(lg->current_a));
+    return FJA_CAN_OK;
+}
+
+int fja_can_decode_ident_log(const fja_hal_can_frame_t *frame, uint8_t *node,
+                             fja_can_ident_log_t *lg)
+{
+    if (frame == NULL || lg == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    int rc = check_reply(frame, FJA_CAN_FN_IDENT_LOG, 8u, node);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    lg->motor_count = i32_of_bits(get_u32(&frame->data[0]));
+    lg->joint_count = get_i16(&frame->data[4]);
+    const int16_t i_raw = get_i16(&frame->data[6]);
+    lg->current_a = i_raw == FJA_CAN_CURRENT_NA ? NAN : (float)i_raw * FJA_CAN_IDENT_CURRENT_LSB_A;
     return FJA_CAN_OK;
 }
 

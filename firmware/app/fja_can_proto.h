@@ -22,6 +22,14 @@
  *                                                    [6..7] tau offset int16, 0.01 N m/LSB
  *  0x04      0x100 + node  host>  0    CLEAR_FAULT   (no payload)
  *  0x05      0x140 + node  host>  1    SET_STRUCTURE [0] fja_structure_t 0..2
+ *  0x08      0x200 + node  host>  0    STOP_IDENT    (no payload; accepted also when idle)
+ *  0x09      0x240 + node  host>  8    START_IDENT   [0] fja_ident_kind_t: 0 PRBS, 1 chirp
+ *                                                    [1..2] amplitude uint16, 1 mA/LSB
+ *                                                    [3..4] duration uint16, 0.1 s/LSB
+ *                                                    [5..6] bias int16, 1 mA/LSB
+ *                                                    [7] PRBS: ticks per bit, 0 = 25;
+ *                                                        chirp: f1 in Hz, 0 = 40 (f0 is
+ *                                                        0.5 Hz either way)
  *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
  *                                                        2..9 (e.g. 06 = wrong DLC)
  *                                                    [1] function code of the rejected
@@ -30,19 +38,43 @@
  *                                                        as int8 (REJECTED only, else 0)
  *                                                    [3] rejected-frame counter, mod 256
  *  0x11      0x440 + node  >host  8    STATUS        [0] mode (fja_mode_t)
- *                                                    [1] FJA_STATUS_* bits 0..7
+ *                                                    [1] FJA_STATUS_* bits 0..6, bit 7 IDENT
  *                                                    [2] FJA_FAULT_* bits 0..7
  *                                                    [3] telemetry counter, mod 256
  *                                                    [4..5] tau_a  int16, 0.01 N m/LSB
  *                                                    [6..7] tau_des int16, 0.01 N m/LSB
+ *  0x12      0x480 + node  >host  8    IDENT_LOG     [0..3] motor count int32: low 32 bits
+ *                                                           of the unwrapped count
+ *                                                    [4..5] joint count int16: low 16 bits
+ *                                                    [6..7] current written int16, 1 mA/LSB
  *
- * Function codes 0x00, 0x06..0x0F and 0x12..0x1F are unassigned (0x00 is
- * left free for a CANopen NMT master).  The impedance fields range over
+ * Function codes 0x00, 0x06, 0x07, 0x0A..0x0F and 0x13..0x1F are
+ * unassigned (0x00 is left free for a CANopen NMT master).  The impedance fields range over
  * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
  * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
  * and damping further (fja_ctrl_set_setpoint, status IMP_CLIPPED).  In
  * STATUS, a torque outside +-327.67 N m saturates and a non-finite one
- * reads 0x8000 (FJA_CAN_TORQUE_NA).
+ * reads 0x8000 (FJA_CAN_TORQUE_NA).  STATUS byte 1 bit 7
+ * (FJA_CAN_STATUS_IDENT) is set while an identification runs; bits 0..6 are
+ * the controller's FJA_STATUS_*.
+ *
+ * Identification (fja_app.h, grounded joint only).  START_IDENT carries the
+ * excitation of firmware/control/fja_ident.h; its order (11) and seed (1)
+ * take their defaults, and the application validates the rest (amplitude
+ * plus |bias| at most 50 % of the current limit, duration one tick to
+ * 3600 s): a refused one is answered with REJECTED and the fja_err_t
+ * (STATE: not DISABLED, faulted or already running; RANGE: a parameter).
+ * While it runs the joint sends one IDENT_LOG frame per tick (1 kHz: about
+ * 13 % of a 1 Mbit/s bus), low in priority.  The counts are those the
+ * firmware read that tick, about zero_counts; the host unwraps them (the
+ * motor moves far less than 2^31 counts, the joint less than 2^15, per
+ * tick) and converts them to angles as fja_app.h does, at mid-count:
+ * angle = direction (count + 1/2) 2 pi / counts_per_rev.  The current is
+ * the command written that tick (held until the next), 0 on the tick a
+ * fault aborted the run.  A frame the transmit queue drops is lost; there
+ * is no sequence number in the frame, so a host that needs every tick
+ * checks that consecutive motor counts move plausibly, or logs on the host
+ * side of fja_app (fja_app_telemetry_t carries the same figures).
  *
  * Error handling: a command frame addressed to this joint that fails a
  * check below is rejected: it changes nothing, it is counted, and the joint
@@ -74,9 +106,15 @@ enum {
     FJA_CAN_FN_SET_IMPEDANCE = 0x03,
     FJA_CAN_FN_CLEAR_FAULT = 0x04,
     FJA_CAN_FN_SET_STRUCTURE = 0x05,
+    FJA_CAN_FN_STOP_IDENT = 0x08,
+    FJA_CAN_FN_START_IDENT = 0x09,
     FJA_CAN_FN_ERROR = 0x10,
-    FJA_CAN_FN_STATUS = 0x11
+    FJA_CAN_FN_STATUS = 0x11,
+    FJA_CAN_FN_IDENT_LOG = 0x12
 };
+
+/** STATUS byte 1, bit 7: an identification runs. */
+#define FJA_CAN_STATUS_IDENT 0x80u
 
 #define FJA_CAN_NODE_BROADCAST 0u
 #define FJA_CAN_NODE_MAX       63u
@@ -89,6 +127,9 @@ enum {
 #define FJA_CAN_IMP_STIFFNESS_LSB_NM_RAD 0.01f
 #define FJA_CAN_IMP_DAMPING_LSB_NMS      1.0e-3f
 #define FJA_CAN_TORQUE_LSB_NM            0.01f
+#define FJA_CAN_IDENT_CURRENT_LSB_A      1.0e-3f
+#define FJA_CAN_IDENT_DURATION_LSB_S     0.1f
+#define FJA_CAN_CURRENT_NA               INT16_MIN /**< IDENT_LOG current: not finite */
 
 /** Every code a function of this module returns (0 is success). */
 typedef enum {
@@ -123,6 +164,13 @@ typedef struct {
     uint8_t reject_count; /**< rejected frames so far, mod 256 */
 } fja_can_error_info_t;
 
+/** What an IDENT_LOG frame carries (one identification tick). */
+typedef struct {
+    int32_t motor_count; /**< low 32 bits of the unwrapped motor count */
+    int16_t joint_count; /**< low 16 bits of the unwrapped joint count */
+    float current_a;     /**< current written that tick, 1 mA resolution, saturates at +-32.767 A */
+} fja_can_ident_log_t;
+
 /** Identifier of (function, node); no range check. */
 static inline uint32_t fja_can_id(uint32_t function, uint32_t node)
 {
@@ -147,7 +195,9 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
  * Encode a command for node (0..63; 0 broadcasts), for the host and the
  * tests.  Returns 0, FJA_CAN_ERR_NULL, FJA_CAN_ERR_NODE, FJA_CAN_ERR_NONFINITE,
  * or FJA_CAN_ERR_RANGE (unknown kind, mode or structure; an impedance field
- * outside its representable range - rounded to the nearest LSB otherwise).
+ * outside its representable range - rounded to the nearest LSB otherwise;
+ * for START_IDENT, a field the frame cannot carry with a value other than
+ * its default: PRBS order and seed, chirp f0, hold ticks or f1 above 255).
  * *frame is untouched on error.
  */
 int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *frame);
@@ -168,6 +218,19 @@ int fja_can_encode_error(uint8_t node, const fja_can_error_info_t *e, fja_hal_ca
 /** Decode an ERROR frame (any node).  Returns 0, FJA_CAN_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.
  */
 int fja_can_decode_error(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_error_info_t *e);
+
+/** Encode an IDENT_LOG frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE.
+ */
+int fja_can_encode_ident_log(uint8_t node, const fja_can_ident_log_t *lg,
+                             fja_hal_can_frame_t *frame);
+
+/**
+ * Decode an IDENT_LOG frame (any node).  Returns 0, FJA_CAN_ERR_NULL,
+ * EXTENDED, RTR, FUNCTION or DLC; *lg untouched on error.  A current field
+ * of FJA_CAN_CURRENT_NA decodes as NaN.
+ */
+int fja_can_decode_ident_log(const fja_hal_can_frame_t *frame, uint8_t *node,
+                             fja_can_ident_log_t *lg);
 
 /** Short name of a fja_can_err_t ("wrong DLC"), "unknown" for other values. */
 const char *fja_can_err_name(int err);

@@ -343,3 +343,26 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
     out->fault = c->fault;
     out->mode = c->mode;
 }
+
+void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm)
+{
+    if (c == NULL || c->cfg == NULL) {
+        return;
+    }
+    float u = tau_nm;
+    if (!isfinite(u) || c->fault != 0u) {
+        u = 0.0f;
+    }
+    bool clipped = false;
+    c->u_prev_nm = clampf(u, c->tau_max_nm, &clipped);
+}
+
+fja_mode_t fja_ctrl_mode(const fja_ctrl_t *c)
+{
+    return c == NULL ? FJA_MODE_DISABLED : c->mode;
+}
+
+uint32_t fja_ctrl_fault(const fja_ctrl_t *c)
+{
+    return c == NULL ? 0u : c->fault;
+}

@@ -208,6 +208,24 @@ int fja_ctrl_clear_fault(fja_ctrl_t *c);
 /** One control tick; see the header comment.  Never fails. */
 void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out);
 
+/**
+ * Tell the controller which motor torque (at the output, N m) was actually
+ * applied after its last step, when the application wrote a command other
+ * than out->tau_m_nm (the identification current, fja_app.h).  The next
+ * step's DOB takes it as u_applied, so the observer keeps tracking the real
+ * plant input instead of the zero it assumes in DISABLED.  The value is
+ * bounded to the torque limit; a non-finite value, or any value while a
+ * fault is latched (zero current), is taken as 0.  Call it after
+ * fja_ctrl_step and before the next one (interrupt context; a store).
+ */
+void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm);
+
+/** Present mode (after the last command or step); DISABLED for c NULL. */
+fja_mode_t fja_ctrl_mode(const fja_ctrl_t *c);
+
+/** Latched FJA_FAULT_* bits; 0 for c NULL. */
+uint32_t fja_ctrl_fault(const fja_ctrl_t *c);
+
 #ifdef __cplusplus
 }
 #endif

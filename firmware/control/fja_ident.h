@@ -44,10 +44,11 @@
  * current written to the drive is fja_ident_step()'s value instead of the
  * controller's zero, and it drops to zero (and the generator is aborted)
  * the tick a controller fault latches.  Every tick it logs the time, the
- * motor and joint angles as the firmware read them, and the command.  For
- * now this hook exists in the host simulator only (host_sim/sim_ident.h,
- * tools/ident/fja_ident_run); the firmware application has no IDENT mode
- * yet.
+ * motor and joint angles as the firmware read them, and the command.  This
+ * is the application's IDENT operation (firmware/app/fja_app.h,
+ * FJA_CMD_START_IDENT / FJA_CMD_STOP_IDENT, CAN frames START_IDENT,
+ * STOP_IDENT and IDENT_LOG); the host simulator runs it through the
+ * application (host_sim/sim_ident.h, tools/ident/fja_ident_run).
  *
  * Instances: the caller owns fja_ident_t and its configuration (which must
  * outlive it); no globals, no allocation.  fja_ident_init / fja_ident_reset

@@ -127,9 +127,66 @@ static void test_invalid_joint_encoder_latches_a_sensor_fault(void **state)
     check_sensor_fault(*state, FJA_HAL_SIM_ENC_JOINT, FJA_HAL_SIM_ENC_INVALID);
 }
 
+/* The identification over CAN on the grounded simulated actuator: one
+ * IDENT_LOG frame per tick, carrying the counts the firmware read and the
+ * current it wrote; the angles reconstructed from the frames at mid-count
+ * are the firmware's; the spring rings and the run ends by itself. */
+static void test_identification_over_can_logs_every_tick(void **state)
+{
+    sim_loop_t *l = *state;
+    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT,
+                             .ident_kind = FJA_IDENT_PRBS,
+                             .ident_amplitude_a = 1.0f,
+                             .ident_duration_s = 2.0f,
+                             .ident_prbs_hold_ticks = 25u};
+    send_cmd(l, &start);
+    const double motor_rad_per_count =
+        2.0 * 3.14159265358979323846 / (double)l->app_cfg.motor_enc.counts_per_rev;
+    uint32_t logs = 0u;
+    double max_defl = 0.0;
+    int64_t motor = 0;
+    int32_t motor_lo_prev = 0;
+    for (uint32_t n = 0; n < 2100u; ++n) {
+        sim_loop_tick(l, NULL);
+        const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
+        uint32_t here = 0u;
+        fja_hal_can_frame_t f;
+        while (fja_hal_sim_take_tx(&l->hal, &f) == FJA_HAL_OK) {
+            if (fja_can_function_of(&f) != FJA_CAN_FN_IDENT_LOG) {
+                continue;
+            }
+            fja_can_ident_log_t lg;
+            assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_CAN_OK);
+            /* The host's unwrapping: modular differences of the low word. */
+            motor = (logs == 0u)
+                        ? lg.motor_count
+                        : motor + (int32_t)((uint32_t)lg.motor_count - (uint32_t)motor_lo_prev);
+            motor_lo_prev = lg.motor_count;
+            assert_int_equal(motor, tel->motor_count);
+            assert_int_equal(lg.joint_count, (int16_t)tel->joint_count);
+            assert_float_equal(lg.current_a, tel->current_cmd_a, 0.5e-3f);
+            const double th_m = ((double)motor + 0.5) * motor_rad_per_count;
+            assert_float_equal(th_m, (double)tel->theta_m_rad, 1e-6);
+            ++here;
+            ++logs;
+        }
+        assert_int_equal(here, n < 2000u ? 1u : 0u);
+        const double defl = fabs(l->plant.theta_m_rad - l->plant.theta_h_rad);
+        max_defl = defl > max_defl ? defl : max_defl;
+    }
+    const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
+    assert_int_equal(logs, 2000u);
+    assert_int_equal(tel->ident_state, FJA_APP_IDENT_COMPLETED);
+    assert_int_equal(tel->ctrl.fault, 0u);
+    assert_true(tel->current_cmd_a == 0.0f);
+    assert_true(max_defl > 0.05); /* it was excited */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_identification_over_can_logs_every_tick, setup,
+                                        teardown),
         cmocka_unit_test_setup_teardown(test_torque_commanded_over_can_appears_at_the_spring, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_malformed_frame_is_answered_with_an_error_frame, setup,

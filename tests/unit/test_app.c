@@ -17,6 +17,7 @@
 #include "fja_app.h"
 #include "fja_can_proto.h"
 #include "fja_hal_fake.h"
+#include "fja_ident.h"
 
 #define PI_D      3.14159265358979323846
 #define MOTOR_CPR 409600.0
@@ -969,6 +970,381 @@ static void test_app_step_without_initialised_app_goes_to_safe_state(void **stat
     assert_null(fja_app_telemetry(NULL));
 }
 
+/* ---- identification (IDENT) ----------------------------------------------------------- */
+
+/* PRBS, 3 ticks per bit, +-1 A about +0.5 A: never zero, so a zero current
+ * can only be the application's. */
+static fja_cmd_t ident_prbs(float duration_s)
+{
+    return (fja_cmd_t){.kind = FJA_CMD_START_IDENT,
+                       .ident_kind = FJA_IDENT_PRBS,
+                       .ident_amplitude_a = 1.0f,
+                       .ident_bias_a = 0.5f,
+                       .ident_duration_s = duration_s,
+                       .ident_prbs_hold_ticks = 3u};
+}
+
+/* The generator the application must reproduce, for the same command. */
+static void ident_reference(fja_ident_t *g, fja_ident_cfg_t *gc, const fja_cmd_t *c)
+{
+    *gc = (fja_ident_cfg_t){
+        .kind = c->ident_kind,
+        .period_s = cfg.ctrl.design.period_s,
+        .current_limit_a = cfg.ctrl.current_max_a,
+        .amplitude_a = c->ident_amplitude_a,
+        .bias_a = c->ident_bias_a,
+        .duration_s = c->ident_duration_s,
+        .prbs_order = c->ident_prbs_order != 0u ? c->ident_prbs_order : 11u,
+        .prbs_hold_ticks = c->ident_prbs_hold_ticks != 0u ? c->ident_prbs_hold_ticks : 25u,
+        .prbs_seed = c->ident_prbs_seed != 0u ? c->ident_prbs_seed : 1u,
+        .chirp_f0_hz = c->ident_chirp_f0_hz,
+        .chirp_f1_hz = c->ident_chirp_f1_hz,
+    };
+    assert_int_equal(fja_ident_init(g, gc), FJA_OK);
+}
+
+static void expect_ident_refused(const fja_cmd_t *c, int err)
+{
+    static fja_app_t before;
+    memcpy(&before, &app, sizeof app);
+    assert_int_equal(fja_app_command(&app, c), err);
+    assert_memory_equal(&before, &app, sizeof app);
+}
+
+static void test_app_ident_is_refused_unless_disabled_and_fault_free(void **state)
+{
+    (void)state;
+    const fja_cmd_t start = ident_prbs(1.0f);
+    /* An active mode. */
+    run_torque_mode();
+    expect_ident_refused(&start, FJA_ERR_STATE);
+    /* A latched fault, even once the controller is DISABLED again. */
+    hal.joint.valid = false;
+    ticks(1);
+    hal.joint.valid = true;
+    ticks(3);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+    assert_true(tel()->ctrl.fault != 0u);
+    expect_ident_refused(&start, FJA_ERR_STATE);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    ticks(1);
+    command_ok(start);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+    /* Already running: neither a second start nor an active mode. */
+    expect_ident_refused(&start, FJA_ERR_STATE);
+    const fja_cmd_t torque = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
+    expect_ident_refused(&torque, FJA_ERR_STATE);
+    ticks(5);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+}
+
+static void test_app_ident_rejects_bad_parameters_with_state_unchanged(void **state)
+{
+    (void)state;
+    ticks(2);
+    const fja_cmd_t ok = ident_prbs(1.0f);
+    struct {
+        fja_cmd_t c;
+        int err;
+    } bad[16];
+    size_t n = 0;
+#define BAD(field, value, e)      \
+    do {                          \
+        bad[n].c = ok;            \
+        bad[n].c.field = (value); \
+        bad[n].err = (e);         \
+        n++;                      \
+    } while (0)
+    BAD(ident_amplitude_a, 2.51f, FJA_ERR_RANGE); /* 2.51 + 0.5 > 50 % of 6 A */
+    BAD(ident_amplitude_a, 0.0f, FJA_ERR_RANGE);
+    BAD(ident_amplitude_a, -1.0f, FJA_ERR_RANGE);
+    BAD(ident_bias_a, -2.1f, FJA_ERR_RANGE);
+    BAD(ident_duration_s, 0.0f, FJA_ERR_RANGE);
+    BAD(ident_duration_s, 3601.0f, FJA_ERR_RANGE);
+    BAD(ident_duration_s, NAN, FJA_ERR_NONFINITE);
+    BAD(ident_amplitude_a, INFINITY, FJA_ERR_NONFINITE);
+    BAD(ident_kind, (fja_ident_kind_t)7, FJA_ERR_RANGE);
+    BAD(ident_prbs_order, 2u, FJA_ERR_RANGE);
+    BAD(ident_prbs_order, 32u, FJA_ERR_RANGE);
+#undef BAD
+    fja_cmd_t chirp = ok;
+    chirp.ident_kind = FJA_IDENT_CHIRP;
+    chirp.ident_chirp_f0_hz = 1.0f;
+    chirp.ident_chirp_f1_hz = 600.0f; /* above Nyquist */
+    bad[n].c = chirp;
+    bad[n++].err = FJA_ERR_RANGE;
+    chirp.ident_chirp_f1_hz = 0.0f; /* a half-given band */
+    bad[n].c = chirp;
+    bad[n++].err = FJA_ERR_RANGE;
+    for (size_t i = 0; i < n; ++i) {
+        expect_ident_refused(&bad[i].c, bad[i].err);
+    }
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
+    ticks(10);
+    assert_int_equal(hal.tx_count, count_tx(&hal, FJA_CAN_FN_STATUS)); /* no IDENT_LOG */
+    for (uint32_t i = 0; i < hal.current_calls; ++i) {
+        assert_true(hal.current_a[i] == 0.0f);
+    }
+    /* The bound is the application's current limit: 50 % of 2 A here. */
+    cfg.ctrl.current_max_a = 2.0f;
+    reinit();
+    fja_cmd_t c = ok;
+    c.ident_bias_a = 0.0f;
+    c.ident_amplitude_a = 1.01f;
+    expect_ident_refused(&c, FJA_ERR_RANGE);
+    c.ident_amplitude_a = 1.0f;
+    command_ok(c);
+}
+
+static void test_app_ident_writes_the_generators_current_within_its_bound(void **state)
+{
+    (void)state;
+    fja_cmd_t cmds[2] = {ident_prbs(0.3f), ident_prbs(0.3f)};
+    cmds[1].ident_kind = FJA_IDENT_CHIRP;
+    cmds[1].ident_amplitude_a = 2.0f;
+    cmds[1].ident_bias_a = -1.0f;
+    cmds[1].ident_chirp_f0_hz = 1.0f;
+    cmds[1].ident_chirp_f1_hz = 200.0f;
+    const float tau_per_a = cfg.ctrl.gear_ratio * cfg.ctrl.torque_constant_nm_a;
+    for (size_t k = 0; k < 2; ++k) {
+        reinit();
+        fja_hal_fake_init(&hal);
+        static fja_ident_t ref;
+        static fja_ident_cfg_t ref_cfg;
+        ident_reference(&ref, &ref_cfg, &cmds[k]);
+        const float bound = fabsf(cmds[k].ident_bias_a) + cmds[k].ident_amplitude_a;
+        command_ok(cmds[k]);
+        assert_int_equal(tel()->ident_length_ticks, 300);
+        for (uint32_t n = 0; n < 300u; ++n) {
+            ticks(1);
+            const float want = fja_ident_step(&ref);
+            assert_true(hal.last_current_a == want); /* bit for bit */
+            assert_true(fabsf(hal.last_current_a) <= bound);
+            assert_true(fabsf(hal.last_current_a) <= 0.5f * cfg.ctrl.current_max_a);
+            assert_false(hal.last_fault_output);
+            assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+            assert_int_equal(tel()->ctrl.fault, 0);
+            assert_true(tel()->current_cmd_a == want);
+            assert_true(tel()->ident_current_a == want);
+            assert_true(tel()->ctrl.current_a == 0.0f); /* the controller's own: DISABLED */
+            /* The controller's DOB is told the command actually applied. */
+            assert_float_equal(app.ctrl.u_prev_nm, want * tau_per_a, 1e-6f);
+        }
+        assert_int_equal(hal.current_calls, 300);
+    }
+}
+
+static void test_app_ident_deflection_fault_aborts_with_zero_current_the_same_tick(void **state)
+{
+    (void)state;
+    command_ok(ident_prbs(10.0f));
+    /* The motor winds the spring up at 3 rad/s (under the velocity limit)
+     * against the grounded joint, until the deflection limit trips. */
+    uint32_t n = 0;
+    uint32_t motor = 0;
+    for (;;) {
+        motor += 200u;
+        tick_at(motor, 0u);
+        n++;
+        if (tel()->ctrl.fault != 0u) {
+            break;
+        }
+        assert_true(hal.last_current_a != 0.0f);
+        assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+        assert_true(n < 200u);
+    }
+    assert_int_equal(tel()->ctrl.fault, FJA_FAULT_DEFLECTION);
+    assert_true(hal.last_current_a == 0.0f); /* this very tick */
+    assert_true(hal.last_fault_output);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
+    assert_true(tel()->ident_logged); /* the abort tick is logged, with 0 A */
+    assert_true(tel()->ident_current_a == 0.0f);
+    assert_true(app.ctrl.u_prev_nm == 0.0f);
+    const double defl = (motor + 0.5) * 2.0 * PI_D / MOTOR_CPR - 0.5 * 2.0 * PI_D / JOINT_CPR;
+    assert_true(defl > (double)cfg.ctrl.deflection_max_rad);
+    fja_hal_fake_clear_tx(&hal);
+    ticks(20);
+    for (uint32_t i = hal.current_calls - 20u; i < hal.current_calls; ++i) {
+        assert_true(hal.current_a[i] == 0.0f);
+    }
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
+}
+
+static void test_app_ident_sensor_fault_and_failed_write_abort_it(void **state)
+{
+    (void)state;
+    command_ok(ident_prbs(10.0f));
+    ticks(10);
+    hal.motor.valid = false;
+    ticks(1);
+    assert_true(hal.last_current_a == 0.0f);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
+    hal.motor.valid = true;
+    ticks(3);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    ticks(1);
+    command_ok(ident_prbs(10.0f));
+    ticks(10);
+    hal.set_current_rc = FJA_HAL_ERR_IO;
+    ticks(1);
+    assert_true(hal.last_fault_output);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
+    assert_true(tel()->current_cmd_a == 0.0f);
+    hal.set_current_rc = 0;
+    ticks(1);
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+}
+
+static void test_app_ident_ends_by_itself_and_returns_to_zero_current(void **state)
+{
+    (void)state;
+    ticks(3);
+    command_ok(ident_prbs(0.1f));
+    ticks(100);
+    for (uint32_t i = 3; i < 103u; ++i) {
+        assert_true(hal.current_a[i] != 0.0f);
+    }
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_COMPLETED);
+    assert_int_equal(tel()->ident_tick, 100);
+    assert_true(tel()->ident_logged); /* the last sample's tick */
+    fja_hal_fake_clear_tx(&hal);
+    ticks(50);
+    for (uint32_t i = 103; i < 153u; ++i) {
+        assert_true(hal.current_a[i] == 0.0f);
+        assert_false(hal.fault_output[i]);
+    }
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_false(tel()->ident_logged);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+    assert_int_equal(tel()->ctrl.fault, 0);
+    /* It can be run again, and the controller can be enabled. */
+    command_ok(ident_prbs(0.1f));
+    ticks(100);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_COMPLETED);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
+    ticks(10);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_ZERO_TORQUE);
+}
+
+static void test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current(void **state)
+{
+    (void)state;
+    cfg.telemetry_div = 1u; /* a STATUS every tick too, to see the IDENT bit */
+    reinit();
+    /* The motor just below the 2^32 wrap (count -256 + n) and the joint
+     * near its own (count -3): both low words are negative. */
+    tick_at(0xFFFFFF00u, 16381u);
+    fja_cmd_t c = ident_prbs(0.05f);
+    command_ok(c);
+    static fja_ident_t ref;
+    static fja_ident_cfg_t ref_cfg;
+    ident_reference(&ref, &ref_cfg, &c);
+    for (uint32_t n = 0; n < 50u; ++n) {
+        fja_hal_fake_clear_tx(&hal);
+        tick_at(0xFFFFFF00u + 7u * n, 16381u);
+        assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 1);
+        const fja_hal_can_frame_t *f = last_tx(&hal, FJA_CAN_FN_IDENT_LOG);
+        assert_int_equal(f->id, 0x480u + cfg.can_node_id);
+        uint8_t node = 0;
+        fja_can_ident_log_t lg;
+        assert_int_equal(fja_can_decode_ident_log(f, &node, &lg), FJA_CAN_OK);
+        assert_int_equal(node, cfg.can_node_id);
+        assert_int_equal(tel()->motor_count, -256 + 7 * (int64_t)n);
+        assert_int_equal(lg.motor_count, -256 + 7 * (int32_t)n);
+        assert_int_equal(tel()->joint_count, -3);
+        assert_int_equal(lg.joint_count, -3);
+        const float want = fja_ident_step(&ref);
+        assert_true(tel()->ident_current_a == want);
+        assert_true(tel()->ident_logged);
+        assert_float_equal(lg.current_a, want, 0.5e-3f);
+        assert_int_equal(tel()->ident_tick, n + 1u);
+        fja_can_status_t st;
+        assert_int_equal(fja_can_decode_status(last_tx(&hal, FJA_CAN_FN_STATUS), NULL, &st),
+                         FJA_CAN_OK);
+        assert_int_equal((st.status & FJA_CAN_STATUS_IDENT) != 0u, n + 1u < 50u);
+    }
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_COMPLETED);
+    fja_hal_fake_clear_tx(&hal);
+    ticks(5);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_STATUS), 5);
+}
+
+static void test_app_stop_ident_stops_it(void **state)
+{
+    (void)state;
+    command_ok(ident_prbs(10.0f));
+    ticks(20);
+    assert_true(hal.last_current_a != 0.0f);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
+    fja_hal_fake_clear_tx(&hal);
+    ticks(10);
+    for (uint32_t i = 20; i < 30u; ++i) {
+        assert_true(hal.current_a[i] == 0.0f);
+    }
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(tel()->ident_tick, 20);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT}); /* idle: a no-op, not an error */
+    assert_int_equal(tel()->ctrl.fault, 0);
+    assert_false(hal.last_fault_output);
+}
+
+static void test_app_ident_runs_and_stops_through_can_frames(void **state)
+{
+    (void)state;
+    ticks(1);
+    /* Refused through CAN: amplitude above 50 % of the limit. */
+    fja_cmd_t big = ident_prbs(1.0f);
+    big.ident_amplitude_a = 3.0f;
+    queue_cmd(&hal, 1, big);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(tel()->last_reject_app_err, FJA_ERR_RANGE);
+    fja_can_error_info_t e;
+    assert_int_equal(fja_can_decode_error(last_tx(&hal, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
+    /* Accepted: it runs from the tick the frame arrives. */
+    queue_cmd(&hal, 1, ident_prbs(1.0f));
+    fja_hal_fake_clear_tx(&hal);
+    ticks(10);
+    assert_int_equal(tel()->can_rx_ok, 1);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 10);
+    assert_true(hal.last_current_a != 0.0f);
+    /* STOP_IDENT stops it in the tick it arrives. */
+    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
+    fja_hal_fake_clear_tx(&hal);
+    ticks(1);
+    assert_true(hal.last_current_a == 0.0f);
+    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
+    /* The broadcast SET_MODE DISABLED stops it too. */
+    queue_cmd(&hal, 1, ident_prbs(1.0f));
+    ticks(5);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+    queue_cmd(&hal, 0, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
+    ticks(1);
+    assert_true(hal.last_current_a == 0.0f);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
+    assert_int_equal(tel()->ctrl.fault, 0);
+}
+
+static void test_app_command_timeout_aborts_an_identification(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 20u;
+    reinit();
+    command_ok(ident_prbs(10.0f));
+    ticks(19);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+    ticks(1);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+}
+
 /* ---- two joints ----------------------------------------------------------------------- */
 
 static void test_app_two_instances_with_two_fakes_do_not_share_state(void **state)
@@ -1080,6 +1456,16 @@ int main(void)
         T(test_app_counts_frames_the_tx_queue_refuses_without_faulting),
         T(test_app_step_without_initialised_app_goes_to_safe_state),
         T(test_app_two_instances_with_two_fakes_do_not_share_state),
+        T(test_app_ident_is_refused_unless_disabled_and_fault_free),
+        T(test_app_ident_rejects_bad_parameters_with_state_unchanged),
+        T(test_app_ident_writes_the_generators_current_within_its_bound),
+        T(test_app_ident_deflection_fault_aborts_with_zero_current_the_same_tick),
+        T(test_app_ident_sensor_fault_and_failed_write_abort_it),
+        T(test_app_ident_ends_by_itself_and_returns_to_zero_current),
+        T(test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current),
+        T(test_app_stop_ident_stops_it),
+        T(test_app_ident_runs_and_stops_through_can_frames),
+        T(test_app_command_timeout_aborts_an_identification),
     };
 #undef T
     return cmocka_run_group_tests(tests, NULL, NULL);

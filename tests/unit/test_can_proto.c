@@ -436,6 +436,230 @@ static void test_can_reply_encoders_refuse_broadcast_and_out_of_range_node(void 
     assert_int_equal(fja_can_encode_error(0, &e, &f), FJA_CAN_ERR_NODE);
 }
 
+/* ---- identification frames ---------------------------------------------------- */
+
+static void test_can_decodes_start_ident_with_documented_scaling(void **state)
+{
+    (void)state;
+    /* PRBS, 1.234 A, 20.0 s, bias -0.25 A, 7 ticks per bit. */
+    const uint8_t d[] = {0x00, 0xD2, 0x04, 0xC8, 0x00, 0x06, 0xFF, 0x07};
+    const fja_hal_can_frame_t f = frame(FJA_CAN_FN_START_IDENT, NODE, 8, d);
+    assert_int_equal(f.id, 0x240u + NODE);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_START_IDENT);
+    assert_int_equal(c.ident_kind, FJA_IDENT_PRBS);
+    assert_float_equal(c.ident_amplitude_a, 1.234f, 1e-6f);
+    assert_float_equal(c.ident_duration_s, 20.0f, 1e-5f);
+    assert_float_equal(c.ident_bias_a, -0.25f, 1e-6f);
+    assert_int_equal(c.ident_prbs_hold_ticks, 7);
+    assert_int_equal(c.ident_prbs_order, 0); /* the application's default */
+    assert_int_equal(c.ident_prbs_seed, 0);
+
+    /* Chirp to 30 Hz from the default 0.5 Hz; byte 7 = 0 is the default band. */
+    const uint8_t dc[] = {0x01, 0xF4, 0x01, 0x64, 0x00, 0x00, 0x00, 30};
+    const fja_hal_can_frame_t fc = frame(FJA_CAN_FN_START_IDENT, NODE, 8, dc);
+    assert_int_equal(fja_can_decode_cmd(&fc, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.ident_kind, FJA_IDENT_CHIRP);
+    assert_float_equal(c.ident_amplitude_a, 0.5f, 1e-6f);
+    assert_float_equal(c.ident_duration_s, 10.0f, 1e-5f);
+    assert_true(c.ident_chirp_f0_hz == FJA_APP_IDENT_CHIRP_F0_HZ);
+    assert_true(c.ident_chirp_f1_hz == 30.0f);
+    const uint8_t dd[] = {0x01, 0xF4, 0x01, 0x64, 0x00, 0x00, 0x00, 0};
+    const fja_hal_can_frame_t fd = frame(FJA_CAN_FN_START_IDENT, NODE, 8, dd);
+    assert_int_equal(fja_can_decode_cmd(&fd, NODE, &c), FJA_CAN_OK);
+    assert_true(c.ident_chirp_f0_hz == 0.0f && c.ident_chirp_f1_hz == 0.0f);
+
+    /* The default experiment of tools/ident/README.md, byte for byte. */
+    const fja_cmd_t def = {.kind = FJA_CMD_START_IDENT,
+                           .ident_kind = FJA_IDENT_PRBS,
+                           .ident_amplitude_a = 1.0f,
+                           .ident_duration_s = 20.0f,
+                           .ident_prbs_hold_ticks = 25u};
+    fja_hal_can_frame_t fe;
+    assert_int_equal(fja_can_encode_cmd(NODE, &def, &fe), FJA_CAN_OK);
+    const uint8_t want_def[] = {0x00, 0xE8, 0x03, 0xC8, 0x00, 0x00, 0x00, 0x19};
+    assert_int_equal(fe.dlc, 8);
+    assert_memory_equal(fe.data, want_def, 8);
+
+    const fja_hal_can_frame_t fs = frame(FJA_CAN_FN_STOP_IDENT, NODE, 0, NULL);
+    assert_int_equal(fs.id, 0x200u + NODE);
+    assert_int_equal(fja_can_decode_cmd(&fs, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_STOP_IDENT);
+}
+
+static void test_can_rejects_malformed_ident_commands(void **state)
+{
+    (void)state;
+    const uint8_t d[8] = {0x00, 0xE8, 0x03, 0xC8, 0x00, 0x00, 0x00, 0x00};
+    for (uint8_t dlc = 0; dlc <= 9; ++dlc) {
+        if (dlc != 8) {
+            const fja_hal_can_frame_t f = frame(FJA_CAN_FN_START_IDENT, NODE, dlc, d);
+            assert_decode_fails(&f, FJA_CAN_ERR_DLC);
+        }
+    }
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_STOP_IDENT, NODE, 1, d);
+    assert_decode_fails(&f, FJA_CAN_ERR_DLC);
+    const uint8_t kinds[] = {FJA_IDENT_KIND_COUNT_, 0xFF};
+    for (size_t i = 0; i < sizeof kinds; ++i) {
+        uint8_t b[8];
+        memcpy(b, d, 8);
+        b[0] = kinds[i];
+        f = frame(FJA_CAN_FN_START_IDENT, NODE, 8, b);
+        assert_decode_fails(&f, FJA_CAN_ERR_RANGE);
+    }
+    f = frame(FJA_CAN_FN_START_IDENT, NODE, 8, d);
+    f.rtr = true;
+    assert_decode_fails(&f, FJA_CAN_ERR_RTR);
+    f.rtr = false;
+    f.extended = true;
+    assert_decode_fails(&f, FJA_CAN_ERR_EXTENDED);
+    /* The log is a reply: never a command. */
+    f = frame(FJA_CAN_FN_IDENT_LOG, NODE, 8, d);
+    assert_decode_fails(&f, FJA_CAN_ERR_FUNCTION);
+    /* Another node's identification frames are not ours to judge. */
+    f = frame(FJA_CAN_FN_START_IDENT, NODE + 1u, 3, d);
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE);
+}
+
+static void test_can_ident_commands_round_trip_and_refuse_what_they_cannot_carry(void **state)
+{
+    (void)state;
+    const fja_cmd_t ok[] = {
+        {.kind = FJA_CMD_START_IDENT,
+         .ident_kind = FJA_IDENT_PRBS,
+         .ident_amplitude_a = 1.0f,
+         .ident_duration_s = 20.0f,
+         .ident_bias_a = -0.3f,
+         .ident_prbs_hold_ticks = 25u},
+        {.kind = FJA_CMD_START_IDENT,
+         .ident_kind = FJA_IDENT_PRBS,
+         .ident_amplitude_a = 0.5f,
+         .ident_duration_s = 3600.0f,
+         .ident_prbs_order = FJA_APP_IDENT_PRBS_ORDER,
+         .ident_prbs_seed = FJA_APP_IDENT_PRBS_SEED},
+        {.kind = FJA_CMD_START_IDENT,
+         .ident_kind = FJA_IDENT_CHIRP,
+         .ident_amplitude_a = 0.5f,
+         .ident_duration_s = 5.0f,
+         .ident_chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ,
+         .ident_chirp_f1_hz = 30.0f},
+        {.kind = FJA_CMD_START_IDENT,
+         .ident_kind = FJA_IDENT_CHIRP,
+         .ident_amplitude_a = 2.0f,
+         .ident_duration_s = 0.1f},
+        {.kind = FJA_CMD_STOP_IDENT},
+    };
+    for (size_t i = 0; i < sizeof ok / sizeof ok[0]; ++i) {
+        fja_hal_can_frame_t f;
+        fja_cmd_t back;
+        assert_int_equal(fja_can_encode_cmd(NODE, &ok[i], &f), FJA_CAN_OK);
+        assert_int_equal(fja_can_decode_cmd(&f, NODE, &back), FJA_CAN_OK);
+        assert_int_equal(back.kind, ok[i].kind);
+        assert_int_equal(back.ident_kind, ok[i].ident_kind);
+        assert_float_equal(back.ident_amplitude_a, ok[i].ident_amplitude_a, 0.5e-3f);
+        assert_float_equal(back.ident_duration_s, ok[i].ident_duration_s, 0.05f);
+        assert_float_equal(back.ident_bias_a, ok[i].ident_bias_a, 0.5e-3f);
+        assert_float_equal(back.ident_chirp_f0_hz, ok[i].ident_chirp_f0_hz, 0.0f);
+        assert_float_equal(back.ident_chirp_f1_hz, ok[i].ident_chirp_f1_hz, 0.0f);
+        assert_int_equal(back.ident_prbs_hold_ticks, ok[i].ident_prbs_hold_ticks);
+    }
+    fja_hal_can_frame_t f;
+    memset(&f, 0x5A, sizeof f);
+    const fja_hal_can_frame_t before = f;
+    const fja_cmd_t base = ok[0];
+    fja_cmd_t c = base;
+    c.ident_amplitude_a = 66.0f; /* above 65.535 A */
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = base;
+    c.ident_duration_s = 7000.0f; /* above 6553.5 s */
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = base;
+    c.ident_amplitude_a = NAN;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_NONFINITE);
+    c = base;
+    c.ident_prbs_order = 9u; /* not the default: the frame has no room for it */
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = base;
+    c.ident_prbs_seed = 77u;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = base;
+    c.ident_prbs_hold_ticks = 256u;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = ok[2];
+    c.ident_chirp_f0_hz = 1.0f;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = ok[2];
+    c.ident_chirp_f1_hz = 300.0f;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    c = base;
+    c.ident_kind = FJA_IDENT_KIND_COUNT_;
+    assert_int_equal(fja_can_encode_cmd(NODE, &c, &f), FJA_CAN_ERR_RANGE);
+    assert_memory_equal(&f, &before, sizeof f);
+}
+
+static void test_can_ident_log_frame_has_documented_layout(void **state)
+{
+    (void)state;
+    const fja_can_ident_log_t lg = {.motor_count = -2, .joint_count = 0x1234, .current_a = -1.5f};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_ident_log(NODE, &lg, &f), FJA_CAN_OK);
+    assert_int_equal(f.id, 0x480u + NODE);
+    assert_int_equal(f.dlc, 8);
+    assert_false(f.rtr);
+    assert_false(f.extended);
+    const uint8_t want[] = {0xFE, 0xFF, 0xFF, 0xFF, 0x34, 0x12, 0x24, 0xFA};
+    assert_memory_equal(f.data, want, 8);
+
+    uint8_t node = 0;
+    fja_can_ident_log_t back;
+    assert_int_equal(fja_can_decode_ident_log(&f, &node, &back), FJA_CAN_OK);
+    assert_int_equal(node, NODE);
+    assert_int_equal(back.motor_count, -2);
+    assert_int_equal(back.joint_count, 0x1234);
+    assert_float_equal(back.current_a, -1.5f, 1e-6f);
+
+    /* Extremes: every int32 and int16 passes; the current saturates; NaN is marked. */
+    const fja_can_ident_log_t ext = {
+        .motor_count = INT32_MIN, .joint_count = INT16_MIN, .current_a = 40.0f};
+    assert_int_equal(fja_can_encode_ident_log(NODE, &ext, &f), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, &back), FJA_CAN_OK);
+    assert_int_equal(back.motor_count, INT32_MIN);
+    assert_int_equal(back.joint_count, INT16_MIN);
+    assert_float_equal(back.current_a, 32.767f, 1e-4f);
+    const fja_can_ident_log_t bad = {.motor_count = INT32_MAX, .current_a = NAN};
+    assert_int_equal(fja_can_encode_ident_log(NODE, &bad, &f), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, &back), FJA_CAN_OK);
+    assert_int_equal(back.motor_count, INT32_MAX);
+    assert_true(isnan(back.current_a));
+}
+
+static void test_can_ident_log_decoder_rejects_malformed_frames(void **state)
+{
+    (void)state;
+    fja_can_ident_log_t lg;
+    memset(&lg, 0xA5, sizeof lg);
+    fja_can_ident_log_t before;
+    memcpy(&before, &lg, sizeof lg);
+    fja_hal_can_frame_t f = frame(FJA_CAN_FN_IDENT_LOG, NODE, 7, NULL);
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_CAN_ERR_DLC);
+    f.dlc = 8;
+    f.rtr = true;
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_CAN_ERR_RTR);
+    f.rtr = false;
+    f.extended = true;
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_CAN_ERR_EXTENDED);
+    f = frame(FJA_CAN_FN_STATUS, NODE, 8, NULL);
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_CAN_ERR_FUNCTION);
+    assert_int_equal(fja_can_decode_ident_log(NULL, NULL, &lg), FJA_CAN_ERR_NULL);
+    assert_int_equal(fja_can_decode_ident_log(&f, NULL, NULL), FJA_CAN_ERR_NULL);
+    assert_memory_equal(&lg, &before, sizeof lg);
+    const fja_can_ident_log_t z = {0};
+    assert_int_equal(fja_can_encode_ident_log(0, &z, &f), FJA_CAN_ERR_NODE);
+    assert_int_equal(fja_can_encode_ident_log(64, &z, &f), FJA_CAN_ERR_NODE);
+    assert_int_equal(fja_can_encode_ident_log(NODE, NULL, &f), FJA_CAN_ERR_NULL);
+}
+
 static void test_can_names_every_error_code(void **state)
 {
     (void)state;
@@ -476,6 +700,11 @@ int main(void)
         cmocka_unit_test(test_can_reply_decoders_reject_wrong_function_dlc_and_format),
         cmocka_unit_test(test_can_reply_encoders_refuse_broadcast_and_out_of_range_node),
         cmocka_unit_test(test_can_names_every_error_code),
+        cmocka_unit_test(test_can_decodes_start_ident_with_documented_scaling),
+        cmocka_unit_test(test_can_rejects_malformed_ident_commands),
+        cmocka_unit_test(test_can_ident_commands_round_trip_and_refuse_what_they_cannot_carry),
+        cmocka_unit_test(test_can_ident_log_frame_has_documented_layout),
+        cmocka_unit_test(test_can_ident_log_decoder_rejects_malformed_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -127,6 +127,49 @@ static void test_disabled_mode_commands_zero_current(void **state)
     }
 }
 
+/* In DISABLED the controller assumes a zero command for its DOB; an
+ * application that drives the motor itself (identification) tells it the
+ * applied torque, and the DOB then estimates the true disturbance (the load)
+ * instead of reading the whole drive torque as one. */
+static void test_note_applied_keeps_the_dob_on_the_real_plant_input(void **state)
+{
+    fixture_t *f = *state;
+    static fja_ctrl_t blind;
+    assert_int_equal(fja_ctrl_init(&blind, &f->cfg), FJA_OK);
+    plant_t p;
+    plant_t q;
+    plant_init(&p, 1.5);
+    plant_init(&q, 1.5);
+    fja_ctrl_out_t out = {0};
+    fja_ctrl_out_t out_blind = {0};
+    for (int i = 0; i < 1000; ++i) {
+        out = step(&f->ctrl, (float)p.th, 0.0f);
+        out_blind = step(&blind, (float)q.th, 0.0f);
+        assert_true(out.tau_m_nm == 0.0f);
+        fja_ctrl_note_applied(&f->ctrl, 5.0f);
+        plant_tick(&p, 5.0, 0.0, 0.0);
+        plant_tick(&q, 5.0, 0.0, 0.0);
+    }
+    assert_int_equal(out.mode, FJA_MODE_DISABLED);
+    assert_true(fabs(fabs((double)out.dob_nm) - 1.5) < 0.02);       /* the load */
+    assert_true(fabs(fabs((double)out_blind.dob_nm) - 3.5) < 0.02); /* drive minus load */
+
+    /* Bounded to the torque limit; NaN and a latched fault mean nothing applied. */
+    const float tau_max = f->cfg.gear_ratio * f->cfg.torque_constant_nm_a * f->cfg.current_max_a;
+    fja_ctrl_note_applied(&f->ctrl, 1.0e6f);
+    assert_true(f->ctrl.u_prev_nm == tau_max);
+    fja_ctrl_note_applied(&f->ctrl, NAN);
+    assert_true(f->ctrl.u_prev_nm == 0.0f);
+    fja_ctrl_raise_fault(&f->ctrl, FJA_FAULT_EXTERNAL);
+    fja_ctrl_note_applied(&f->ctrl, 2.0f);
+    assert_true(f->ctrl.u_prev_nm == 0.0f);
+    assert_int_equal(fja_ctrl_fault(&f->ctrl), FJA_FAULT_EXTERNAL);
+    assert_int_equal(fja_ctrl_mode(&f->ctrl), FJA_MODE_DISABLED);
+    fja_ctrl_note_applied(NULL, 1.0f); /* no effect, no crash */
+    assert_int_equal(fja_ctrl_fault(NULL), 0);
+    assert_int_equal(fja_ctrl_mode(NULL), FJA_MODE_DISABLED);
+}
+
 static void test_dob_rejects_constant_load_torque(void **state)
 {
     fixture_t *f = *state;
@@ -375,6 +418,7 @@ int main(void)
         cmocka_unit_test_setup(test_impedance_gains_are_bounded_for_passivity, setup),
         cmocka_unit_test_setup(test_mode_changes_are_bumpless, setup),
         cmocka_unit_test_setup(test_two_instances_do_not_share_state, setup),
+        cmocka_unit_test_setup(test_note_applied_keeps_the_dob_on_the_real_plant_input, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
