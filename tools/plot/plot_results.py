@@ -176,21 +176,10 @@ def run_simulator(sim, sim_args, csv_dir):
 
 # ----------------------------------------------------------------------------- helpers
 
-def fmt(v, digits=4):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "n/a"
-    return "%.*g" % (digits, v)
-
-
-def footer(fig, source):
-    fig.text(0.995, 0.003, source, ha="right", va="bottom", fontsize=7, color="0.45")
-
-
-def save(fig, plt, out_dir, name):
-    path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+# One definition of the small helpers, shared with the design figures.
+fmt = plot_design.fmt
+footer = plot_design.footer
+save = plot_design.save
 
 
 def fit_curve(np, a, w_max):
