@@ -3,7 +3,8 @@
  * closed-form solutions: free vibration of the motor on the spring, steady
  * state under a constant torque, energy of the lossless swinging joint,
  * stick and breakaway, encoder quantisation and wrap, the current lag and
- * limit, seeded noise, and the exact integrator against RK4.
+ * limit, seeded noise, and the exact integrator against RK4 (the ideal
+ * sources and the grounded joint, and the swinging joints).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -104,7 +105,7 @@ static void test_plant_constant_torque_settles_at_static_deflection(void **state
 static void test_plant_lossless_swing_conserves_energy(void **state)
 {
     (void)state;
-    sim_plant_cfg_t c = lossless(SIM_INTEGRATOR_EXACT); /* swing always runs RK4 */
+    sim_plant_cfg_t c = lossless(SIM_INTEGRATOR_EXACT);
     c.human = (sim_human_t){.kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.376, .mgl_nm = 10.5};
     sim_plant_t p;
     init_ok(&p, &c);
@@ -341,6 +342,111 @@ static void test_exact_integrator_matches_rk4(void **state)
     }
 }
 
+/* The P3 swinging joints (sim_p3.c) */
+static const sim_human_t knee_f = {
+    .kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.376, .damping_nms_rad = 0.30, .mgl_nm = 10.5};
+static const sim_human_t knee_m = {
+    .kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.512, .damping_nms_rad = 0.35, .mgl_nm = 13.2};
+static const sim_human_t ankle_f = {
+    .kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.0089, .damping_nms_rad = 0.20, .mgl_nm = 0.69};
+
+/*
+ * The swinging joint through the exact integrator (substeps_e) and RK4 at
+ * 64 substeps, the same current command: i = amp sin(2 pi f t) + bias, plus
+ * (steps) a +-0.8 A step every 13th tick, like the controller's; largest
+ * difference of the two angles over 5000 ticks.
+ */
+static double swing_vs_rk4(const sim_human_t *h, double amp_a, double f_hz, double bias_a,
+                           bool steps, uint32_t substeps_e, uint64_t *stick_events)
+{
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.human = *h;
+    static sim_plant_t e;
+    static sim_plant_t r;
+    c.substeps = substeps_e;
+    init_ok(&e, &c);
+    c.integrator = SIM_INTEGRATOR_RK4;
+    c.substeps = 64u;
+    init_ok(&r, &c);
+    double max_d = 0.0;
+    for (int n = 0; n < 5000; ++n) {
+        double i = amp_a * sin(2.0 * PI * f_hz * (double)n * c.tick_s) + bias_a;
+        if (steps && n % 13 == 0) {
+            i += n % 26 == 0 ? -0.8 : 0.8;
+        }
+        sim_plant_step(&e, i);
+        sim_plant_step(&r, i);
+        max_d = fmax(max_d, fmax(fabs(e.theta_m_rad - r.theta_m_rad),
+                                 fabs(e.theta_h_rad - r.theta_h_rad)));
+    }
+    *stick_events = e.stick_events;
+    assert_int_equal(e.stick_events, r.stick_events);
+    return max_d;
+}
+
+/*
+ * The swinging joints with their default 10 substeps against RK4 at 64
+ * (RK4 at 10 is ~1e-8 off: its 0.1 ms step resolves the 0.2 ms current lag
+ * only so far), under torques of the size of P3's and a few times it, with
+ * the motor reversing, sticking and breaking away.  Agreement ~1e-11 rad,
+ * the RK4 reference's own error (RK4 at 32 vs 64 substeps differs as much).
+ */
+static void test_swing_exact_matches_fine_rk4(void **state)
+{
+    (void)state;
+    struct {
+        const sim_human_t *h;
+        double amp, f, bias;
+    } runs[] = {
+        {&knee_f, 0.17, 5.0, 0.0},  /* 1 N m at 5 Hz, the bench's */
+        {&knee_f, 1.0, 5.0, 0.1},   /* a few times that */
+        {&knee_f, 3.0, 17.0, 0.1},  /* near the current limit, fast */
+        {&knee_f, 3.0, 1.0, 0.0},   /* a large swing: th_h to 2.3 rad */
+        {&knee_m, 1.0, 5.0, 0.1},   /* */
+        {&ankle_f, 0.17, 5.0, 0.0}, /* the ankle tips over: th_h to 1.5 rad */
+        {&ankle_f, 0.5, 2.0, -0.2}, /* */
+        {&ankle_f, 0.3, 0.7, -0.25},
+    };
+    double worst = 0.0;
+    uint64_t sticks = 0;
+    for (size_t k = 0; k < sizeof runs / sizeof runs[0]; ++k) {
+        uint64_t st = 0;
+        const double d = swing_vs_rk4(runs[k].h, runs[k].amp, runs[k].f, runs[k].bias, false, 10u, &st);
+        if (!(d < 1e-9)) {
+            fail_msg("swing run %zu: exact (10 substeps) vs RK4 (64): %.3g rad", k, d);
+        }
+        worst = fmax(worst, d);
+        sticks += st;
+    }
+    assert_true(sticks > 0u); /* the friction events were exercised */
+    print_message("swing, exact (10 substeps) vs RK4 (64): largest difference %.2g rad\n", worst);
+}
+
+/*
+ * Current steps like the controller's (reversals inside the tick, at a
+ * current step): friction events are placed at the substep boundaries, so
+ * the comparison is at the same 64 substeps for both (at 10 substeps the
+ * events fall differently, by ~5e-9 rad, for every integrator alike).
+ */
+static void test_swing_exact_matches_rk4_under_current_steps(void **state)
+{
+    (void)state;
+    const sim_human_t *hs[3] = {&knee_f, &knee_m, &ankle_f};
+    double worst = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        uint64_t st = 0;
+        const double d = swing_vs_rk4(hs[k], 1.0, 5.0, 0.1, true, 64u, &st);
+        if (!(d < 1e-9)) {
+            fail_msg("swing %d with current steps: exact vs RK4 (64 substeps): %.3g rad", k, d);
+        }
+        assert_true(st > 0u);
+        worst = fmax(worst, d);
+    }
+    print_message("swing with current steps, exact vs RK4 (64 substeps): largest %.2g rad\n",
+                  worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +462,8 @@ int main(void)
         cmocka_unit_test(test_noise_is_seeded_and_has_the_set_spread),
         cmocka_unit_test(test_init_rejects_bad_parameters),
         cmocka_unit_test(test_exact_integrator_matches_rk4),
+        cmocka_unit_test(test_swing_exact_matches_fine_rk4),
+        cmocka_unit_test(test_swing_exact_matches_rk4_under_current_steps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,10 +1,12 @@
 /*
- * bench_sim.c - speed of the closed-loop simulation: the plant (RK4,
- * plant_substeps per tick) plus the real firmware application step, ticked
- * for a fixed simulated time.  Prints simulated seconds per wall-clock
- * second (target >= 5000 on one core), then one JSON line.  Not a test.
+ * bench_sim.c - speed of the closed-loop simulation: the plant (the exact
+ * integrator by default, plant_substeps per tick) plus the real firmware
+ * application step, ticked for a fixed simulated time.  Prints simulated
+ * seconds per wall-clock second (target >= 5000 on one core), then one JSON
+ * line.  Not a test.
  *
  *   bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]
+ *             [--integrator exact|rk4]
  *
  * The workload is P3's: mode TORQUE, structure FULL, desired torque
  * 1 N m sin(2 pi 5 Hz t), a new setpoint through fja_app_command every tick.
@@ -27,6 +29,7 @@ typedef struct {
     double seconds;
     const char *case_name;
     long substeps;
+    uint32_t integrator; /* plant_integrator: 0 exact, 1 RK4 */
 } bench_opts_t;
 
 static double wall_s(void)
@@ -38,7 +41,7 @@ static double wall_s(void)
 
 static int parse(int argc, char **argv, bench_opts_t *o)
 {
-    *o = (bench_opts_t){.seconds = 200.0, .case_name = NULL, .substeps = 10};
+    *o = (bench_opts_t){.seconds = 200.0, .case_name = NULL, .substeps = 10, .integrator = 0u};
     for (int i = 1; i < argc; i += 2) {
         if (i + 1 >= argc) {
             fprintf(stderr, "bench_sim: %s needs a value\n", argv[i]);
@@ -59,10 +62,19 @@ static int parse(int argc, char **argv, bench_opts_t *o)
                 fprintf(stderr, "bench_sim: --substeps: bad value '%s'\n", argv[i + 1]);
                 return 2;
             }
+        } else if (strcmp(argv[i], "--integrator") == 0) {
+            if (strcmp(argv[i + 1], "exact") == 0) {
+                o->integrator = 0u;
+            } else if (strcmp(argv[i + 1], "rk4") == 0) {
+                o->integrator = 1u;
+            } else {
+                fprintf(stderr, "bench_sim: --integrator: exact or rk4, not '%s'\n", argv[i + 1]);
+                return 2;
+            }
         } else {
             fprintf(stderr,
                     "usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] "
-                    "[--substeps N]\n");
+                    "[--substeps N] [--integrator exact|rk4]\n");
             return 2;
         }
     }
@@ -91,13 +103,14 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
     const double elapsed = wall_s() - t0;
     const double rate = elapsed > 0.0 ? o->seconds / elapsed : (double)INFINITY;
     const double ns = 1e9 * elapsed / (double)n;
-    printf("bench_sim: %s, %ld substeps: %.1f s simulated in %.3f s wall: %.0f simulated s per "
-           "wall s (%.0f ns per tick; target >= 5000)\n",
-           c->name, o->substeps, o->seconds, elapsed, rate, ns);
-    printf("{\"bench\": \"sim\", \"case\": \"%s\", \"substeps\": %ld, \"sim_s\": %.3f, "
-           "\"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, \"ns_per_tick\": %.1f, "
+    const char *integ = o->integrator != 0u ? "rk4" : "exact";
+    printf("bench_sim: %s, %ld substeps, %s: %.1f s simulated in %.3f s wall: %.0f simulated s "
+           "per wall s (%.0f ns per tick; target >= 5000)\n",
+           c->name, o->substeps, integ, o->seconds, elapsed, rate, ns);
+    printf("{\"bench\": \"sim\", \"case\": \"%s\", \"substeps\": %ld, \"integrator\": \"%s\", "
+           "\"sim_s\": %.3f, \"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, \"ns_per_tick\": %.1f, "
            "\"checksum\": %.9g}\n",
-           c->name, o->substeps, o->seconds, elapsed, rate, ns, checksum);
+           c->name, o->substeps, integ, o->seconds, elapsed, rate, ns, checksum);
     return 0;
 }
 
@@ -110,6 +123,7 @@ int main(int argc, char **argv)
     sim_params_t prm;
     sim_params_default(&prm);
     prm.plant_substeps = (uint32_t)o.substeps;
+    prm.plant_integrator = o.integrator;
     sim_case_t cases[SIM_P3_CASES];
     const size_t n_cases = sim_p3_cases(&prm, cases);
     int status = 0;
