@@ -21,28 +21,14 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double o
 {
     const sim_human_t human = {
         .kind = SIM_HUMAN_VELOCITY, .theta0_rad = 0.0, .velocity_rad_s = omega};
-    sim_loop_t l;
-    int rc = sim_loop_init(&l, prm, &human);
+    double mean_tau_a, mean_sq;
+    const int rc = sim_run_zero_torque_window(prm, control, &human, prm->p1_discard_s,
+                                              prm->p1_average_s, NULL, &mean_tau_a, &mean_sq,
+                                              health);
     if (rc != SIM_OK) {
         return rc;
     }
-    sim_start_steady_motion(&l, control, 0.0, omega);
-    rc = sim_loop_enable(&l, control, FJA_MODE_ZERO_TORQUE);
-    if (rc != SIM_OK) {
-        return rc;
-    }
-    const uint64_t n_discard = sim_ticks_for(&l, prm->p1_discard_s);
-    const uint64_t n_avg = sim_ticks_for(&l, prm->p1_average_s);
-    double sum = 0.0;
-    sim_sample_t s;
-    for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
-        sim_loop_tick(&l, &s);
-        sim_health_add(health, &s);
-        if (n >= n_discard) {
-            sum += -s.tau_a_nm;
-        }
-    }
-    *tau_r_mean = n_avg > 0u ? sum / (double)n_avg : 0.0;
+    *tau_r_mean = -mean_tau_a;
     return SIM_OK;
 }
 

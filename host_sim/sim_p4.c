@@ -14,33 +14,13 @@ static int run_row(const sim_params_t *prm, sim_control_t control, double *rms,
                                .theta0_rad = 0.0,
                                .amplitude_rad = prm->p4_amplitude_rad,
                                .freq_hz = prm->p4_freq_hz};
-    sim_loop_t l;
-    int rc = sim_loop_init(&l, prm, &human);
+    double mean, mean_sq;
+    const int rc = sim_run_zero_torque_window(prm, control, &human, prm->p4_discard_s,
+                                              prm->p4_average_s, csv, &mean, &mean_sq, health);
     if (rc != SIM_OK) {
         return rc;
     }
-    sim_start_steady_motion(&l, control, sim_plant_source_theta_rad(&human, 0.0),
-                            sim_plant_source_omega_rad_s(&human, 0.0));
-    rc = sim_loop_enable(&l, control, FJA_MODE_ZERO_TORQUE);
-    if (rc != SIM_OK) {
-        return rc;
-    }
-    const uint64_t n_discard = sim_ticks_for(&l, prm->p4_discard_s);
-    const uint64_t n_avg = sim_ticks_for(&l, prm->p4_average_s);
-    double sum_sq = 0.0;
-    sim_sample_t s;
-    for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
-        sim_loop_tick(&l, &s);
-        sim_health_add(health, &s);
-        if (n >= n_discard) {
-            sum_sq += s.tau_a_nm * s.tau_a_nm;
-            if (csv != NULL) {
-                fprintf(csv, "%s,%.6f,%.9g,%.9g\n", sim_control_name(control), s.t_s, s.theta_h_rad,
-                        s.tau_a_nm);
-            }
-        }
-    }
-    *rms = n_avg > 0u ? sqrt(sum_sq / (double)n_avg) : 0.0;
+    *rms = sqrt(mean_sq);
     return SIM_OK;
 }
 

@@ -50,3 +50,39 @@ void sim_start_steady_motion(sim_loop_t *l, sim_control_t control, double theta_
     }
     sim_plant_set_motor(&l->plant, theta_h_rad + defl, omega_rad_s);
 }
+
+int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
+                               const sim_human_t *human, double discard_s, double average_s,
+                               FILE *csv, double *mean, double *mean_sq, sim_health_t *health)
+{
+    sim_loop_t l;
+    int rc = sim_loop_init(&l, prm, human);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    sim_start_steady_motion(&l, control, sim_plant_source_theta_rad(human, 0.0),
+                            sim_plant_source_omega_rad_s(human, 0.0));
+    rc = sim_loop_enable(&l, control, FJA_MODE_ZERO_TORQUE);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    const uint64_t n_discard = sim_ticks_for(&l, discard_s);
+    const uint64_t n_avg = sim_ticks_for(&l, average_s);
+    double sum = 0.0, sum_sq = 0.0;
+    sim_sample_t s;
+    for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
+        sim_loop_tick(&l, &s);
+        sim_health_add(health, &s);
+        if (n >= n_discard) {
+            sum += s.tau_a_nm;
+            sum_sq += s.tau_a_nm * s.tau_a_nm;
+            if (csv != NULL) {
+                fprintf(csv, "%s,%.6f,%.9g,%.9g\n", sim_control_name(control), s.t_s,
+                        s.theta_h_rad, s.tau_a_nm);
+            }
+        }
+    }
+    *mean = n_avg > 0u ? sum / (double)n_avg : 0.0;
+    *mean_sq = n_avg > 0u ? sum_sq / (double)n_avg : 0.0;
+    return SIM_OK;
+}

@@ -13,11 +13,6 @@
  * 13th term is below 1e-13 of the first, far under float32 resolution. */
 #define ZOH_SERIES_TERMS 12
 
-static int finite3(float a, float b, float c)
-{
-    return isfinite(a) && isfinite(b) && isfinite(c);
-}
-
 void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s,
                         float phi[4], float gamma[2])
 {
@@ -64,7 +59,7 @@ int fja_zoh2_design(float inertia, float damping, float stiffness, float period_
     if (m == NULL) {
         return FJA_ERR_NULL;
     }
-    if (!finite3(inertia, damping, stiffness) || !isfinite(period_s)) {
+    if (!isfinite(inertia) || !isfinite(damping) || !isfinite(stiffness) || !isfinite(period_s)) {
         return FJA_ERR_NONFINITE;
     }
     if (!(inertia > 0.0f) || damping < 0.0f || stiffness < 0.0f || !(period_s > 0.0f)) {
