@@ -21,6 +21,7 @@ endif()
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
+include(cmake/host_speed.cmake)
 
 add_subdirectory(firmware)
 

@@ -13,6 +13,20 @@ static void override_f(float *dst, double v)
     }
 }
 
+/* An integer-valued override (filter order, pole count); false when v is
+ * set but not a whole number that fits. */
+static bool override_u8(uint8_t *dst, double v)
+{
+    if (isnan(v)) {
+        return true;
+    }
+    if (!(v >= 0.0 && v <= 255.0) || v != floor(v)) {
+        return false;
+    }
+    *dst = (uint8_t)v;
+    return true;
+}
+
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
 {
     fja_app_cfg_default(cfg);
@@ -31,8 +45,17 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     override_f(&d->q_zeta, prm->ctrl_q_zeta);
     override_f(&d->ph_hz, prm->ctrl_ph_hz);
     override_f(&d->ph_zeta, prm->ctrl_ph_zeta);
+    override_f(&d->pr_extra_hz, prm->ctrl_pr_extra_hz);
+    override_f(&d->ph_extra_hz, prm->ctrl_ph_extra_hz);
+    override_f(&d->q_extra_hz, prm->ctrl_q_extra_hz);
     override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
-    return SIM_OK;
+    const bool whole = override_u8(&d->pr_order, prm->ctrl_pr_order) &&
+                       override_u8(&d->ph_order, prm->ctrl_ph_order) &&
+                       override_u8(&d->q_order, prm->ctrl_q_order) &&
+                       override_u8(&d->pr_extra_poles, prm->ctrl_pr_extra_poles) &&
+                       override_u8(&d->ph_extra_poles, prm->ctrl_ph_extra_poles) &&
+                       override_u8(&d->q_extra_poles, prm->ctrl_q_extra_poles);
+    return whole ? SIM_OK : SIM_ERR_RANGE;
 }
 
 int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *human)
@@ -54,7 +77,10 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
     if (fja_hal_sim_init(&l->hal, &l->plant, (uint32_t)lround(tick_us)) != FJA_HAL_OK) {
         return SIM_ERR_RANGE;
     }
-    (void)sim_loop_app_cfg(prm, &l->app_cfg);
+    rc = sim_loop_app_cfg(prm, &l->app_cfg);
+    if (rc != SIM_OK) {
+        return rc;
+    }
     rc = fja_app_init(&l->app, &l->app_cfg);
     if (rc != 0) {
         l->fw_err = rc;

@@ -74,7 +74,8 @@ typedef struct {
 
 /**
  * Build the firmware configuration a run uses (see the header comment).
- * Returns SIM_OK.
+ * Returns SIM_OK, or SIM_ERR_RANGE when an integer override (a filter order
+ * or pole count) is not a whole number.
  */
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg);
 

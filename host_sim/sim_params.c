@@ -109,6 +109,15 @@ static const param_desc_t k_params[] = {
     OPT(ctrl_q_zeta, 1.0, 100.0, false, "-", "Q damping"),
     OPT(ctrl_ph_hz, 0.0, 500.0, true, "Hz", "reference model P_R corner, joint-angle path"),
     OPT(ctrl_ph_zeta, 1.0, 100.0, false, "-", "P_R damping, joint-angle path"),
+    OPT(ctrl_pr_order, 2.0, 3.0, false, "-", "P_R, torque path: order of the zero of 1 - X at z = 1 (2 or 3)"),
+    OPT(ctrl_pr_extra_poles, 0.0, 2.0, false, "-", "P_R, torque path: number of roll-off poles"),
+    OPT(ctrl_pr_extra_hz, 0.0, 500.0, true, "Hz", "P_R, torque path: roll-off pole frequency"),
+    OPT(ctrl_ph_order, 2.0, 3.0, false, "-", "P_R, joint-angle path: order of the zero of 1 - X at z = 1 (2 or 3)"),
+    OPT(ctrl_ph_extra_poles, 0.0, 2.0, false, "-", "P_R, joint-angle path: number of roll-off poles"),
+    OPT(ctrl_ph_extra_hz, 0.0, 500.0, true, "Hz", "P_R, joint-angle path: roll-off pole frequency"),
+    OPT(ctrl_q_order, 2.0, 3.0, false, "-", "Q: order of the zero of 1 - X at z = 1 (2 or 3)"),
+    OPT(ctrl_q_extra_poles, 0.0, 2.0, false, "-", "Q: number of roll-off poles"),
+    OPT(ctrl_q_extra_hz, 0.0, 500.0, true, "Hz", "Q: roll-off pole frequency"),
     OPT(ctrl_blend_s, 0.0, 10.0, false, "s", "mode-change blend time"),
 };
 
@@ -172,6 +181,15 @@ void sim_params_default(sim_params_t *p)
         .ctrl_q_zeta = NAN,
         .ctrl_ph_hz = NAN,
         .ctrl_ph_zeta = NAN,
+        .ctrl_pr_order = NAN,
+        .ctrl_pr_extra_poles = NAN,
+        .ctrl_pr_extra_hz = NAN,
+        .ctrl_ph_order = NAN,
+        .ctrl_ph_extra_poles = NAN,
+        .ctrl_ph_extra_hz = NAN,
+        .ctrl_q_order = NAN,
+        .ctrl_q_extra_poles = NAN,
+        .ctrl_q_extra_hz = NAN,
         .ctrl_blend_s = NAN,
     };
 }

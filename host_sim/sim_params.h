@@ -107,6 +107,15 @@ typedef struct {
     double ctrl_q_zeta;
     double ctrl_ph_hz;
     double ctrl_ph_zeta;
+    double ctrl_pr_order;
+    double ctrl_pr_extra_poles;
+    double ctrl_pr_extra_hz;
+    double ctrl_ph_order;
+    double ctrl_ph_extra_poles;
+    double ctrl_ph_extra_hz;
+    double ctrl_q_order;
+    double ctrl_q_extra_poles;
+    double ctrl_q_extra_hz;
     double ctrl_blend_s;
 } sim_params_t;
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 extern "C" {
 #include "sim_loop.h"
@@ -38,7 +39,10 @@ Setup setup_from_params(const sim_params_t &prm)
     Setup s;
     s.prm = prm;
     fja_app_cfg_t app;
-    (void)sim_loop_app_cfg(&prm, &app);
+    if (sim_loop_app_cfg(&prm, &app) != SIM_OK) {
+        throw std::runtime_error("controller override out of range (filter orders and pole "
+                                 "counts must be whole numbers)");
+    }
     s.dev_cfg = app.ctrl.design;
     const double fw_tau_max = static_cast<double>(app.ctrl.gear_ratio) *
                               static_cast<double>(app.ctrl.torque_constant_nm_a) *
