@@ -52,6 +52,9 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     const bool whole = override_u8(&d->pr_order, prm->ctrl_pr_order) &&
                        override_u8(&d->ph_order, prm->ctrl_ph_order) &&
                        override_u8(&d->q_order, prm->ctrl_q_order) &&
+                       override_u8(&d->pr_taps, prm->ctrl_pr_taps) &&
+                       override_u8(&d->ph_taps, prm->ctrl_ph_taps) &&
+                       override_u8(&d->q_taps, prm->ctrl_q_taps) &&
                        override_u8(&d->pr_extra_poles, prm->ctrl_pr_extra_poles) &&
                        override_u8(&d->ph_extra_poles, prm->ctrl_ph_extra_poles) &&
                        override_u8(&d->q_extra_poles, prm->ctrl_q_extra_poles);
@@ -125,6 +128,7 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         s->tau_a_nm = sim_plant_spring_torque_nm(p);
         s->theta_m_rad = p->theta_m_rad;
         s->theta_h_rad = p->theta_h_rad;
+        s->joint_read_err_rad = sim_plant_joint_reading_error_rad(p);
     }
     fja_hal_sim_latch(&l->hal);
     fja_app_step(&l->app, &l->hal);

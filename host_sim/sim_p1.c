@@ -15,20 +15,23 @@ double sim_p1_velocity(size_t i)
     return i < SIM_P1_POINTS ? k_velocities[i] : 0.0;
 }
 
-/* Mean resistive torque at one velocity. */
+/* Mean resistive torque at one velocity, and the part of it the joint
+ * reading's own error would give a motor that followed the reading:
+ * -k times the mean reading error over the same window. */
 static int run_velocity(const sim_params_t *prm, sim_control_t control, double omega,
-                        double *tau_r_mean, sim_health_t *health)
+                        double *tau_r_mean, double *floor_tau_r, sim_health_t *health)
 {
     const sim_human_t human = {
         .kind = SIM_HUMAN_VELOCITY, .theta0_rad = 0.0, .velocity_rad_s = omega};
-    double mean_tau_a, mean_sq;
+    sim_window_t w;
     const int rc = sim_run_zero_torque_window(prm, control, &human, prm->p1_discard_s,
-                                              prm->p1_average_s, NULL, &mean_tau_a, &mean_sq,
-                                              health);
+                                              prm->p1_average_s, NULL, &w, health);
     if (rc != SIM_OK) {
         return rc;
     }
-    *tau_r_mean = -mean_tau_a;
+    *tau_r_mean = -w.tau_a_mean;
+    *floor_tau_r = -prm->plant_stiffness_nm_rad * (1.0 + prm->perturb_stiffness) *
+                   w.read_err_mean_rad;
     return SIM_OK;
 }
 
@@ -41,7 +44,8 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     sim_health_start(&row->health);
     for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
         row->omega_rad_s[i] = k_velocities[i];
-        const int rc = run_velocity(prm, control, k_velocities[i], &row->tau_r_nm[i], &row->health);
+        const int rc = run_velocity(prm, control, k_velocities[i], &row->tau_r_nm[i],
+                                    &row->floor_tau_r_nm[i], &row->health);
         if (rc != SIM_OK) {
             return rc;
         }
@@ -54,6 +58,13 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     row->a1 = a[0];
     row->a2 = a[1];
     row->a3 = a[2];
+    const int rc_floor = sim_fit_impedance(row->omega_rad_s, row->floor_tau_r_nm, SIM_P1_POINTS, a);
+    if (rc_floor != SIM_OK) {
+        return rc_floor;
+    }
+    row->floor_a1 = a[0];
+    row->floor_a2 = a[1];
+    row->floor_a3 = a[2];
     return SIM_OK;
 }
 

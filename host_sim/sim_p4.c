@@ -14,13 +14,13 @@ static int run_row(const sim_params_t *prm, sim_control_t control, double *rms,
                                .theta0_rad = 0.0,
                                .amplitude_rad = prm->p4_amplitude_rad,
                                .freq_hz = prm->p4_freq_hz};
-    double mean, mean_sq;
+    sim_window_t w;
     const int rc = sim_run_zero_torque_window(prm, control, &human, prm->p4_discard_s,
-                                              prm->p4_average_s, csv, &mean, &mean_sq, health);
+                                              prm->p4_average_s, csv, &w, health);
     if (rc != SIM_OK) {
         return rc;
     }
-    *rms = sqrt(mean_sq);
+    *rms = sqrt(w.tau_a_mean_sq);
     return SIM_OK;
 }
 

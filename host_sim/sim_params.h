@@ -108,12 +108,15 @@ typedef struct {
     double ctrl_ph_hz;
     double ctrl_ph_zeta;
     double ctrl_pr_order;
+    double ctrl_pr_taps;
     double ctrl_pr_extra_poles;
     double ctrl_pr_extra_hz;
     double ctrl_ph_order;
+    double ctrl_ph_taps;
     double ctrl_ph_extra_poles;
     double ctrl_ph_extra_hz;
     double ctrl_q_order;
+    double ctrl_q_taps;
     double ctrl_q_extra_poles;
     double ctrl_q_extra_hz;
     double ctrl_blend_s;

@@ -2412,6 +2412,13 @@ void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw
     *joint_raw = (uint32_t)jc;
 }
 
+double sim_plant_joint_reading_error_rad(const sim_plant_t *p)
+{
+    const uint32_t n = p->cfg.joint_counts_per_rev;
+    const double count = (double)quantise(p->theta_h_rad, n);
+    return (count + 0.5) * (SIM_TWO_PI / (double)n) - p->theta_h_rad;
+}
+
 double sim_plant_spring_torque_nm(const sim_plant_t *p)
 {
     return p->cfg.stiffness_nm_rad * (p->theta_m_rad - p->theta_h_rad);

@@ -300,6 +300,13 @@ void sim_plant_step(sim_plant_t *p, double current_cmd_a);
 /** Latch both encoders now (quantised raw counters; draws noise if enabled). */
 void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw);
 
+/**
+ * The error of the joint angle the firmware forms from the count the joint
+ * encoder gives now, centre of the count (fja_app's conversion) minus the
+ * true angle, in rad, noise left out: within +- half a count.
+ */
+double sim_plant_joint_reading_error_rad(const sim_plant_t *p);
+
 /** True spring torque k (th_m - th_h) now, N m. */
 double sim_plant_spring_torque_nm(const sim_plant_t *p);
 

@@ -53,7 +53,7 @@ void sim_start_steady_motion(sim_loop_t *l, sim_control_t control, double theta_
 
 int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
                                const sim_human_t *human, double discard_s, double average_s,
-                               FILE *csv, double *mean, double *mean_sq, sim_health_t *health)
+                               FILE *csv, sim_window_t *w, sim_health_t *health)
 {
     sim_loop_t l;
     int rc = sim_loop_init(&l, prm, human);
@@ -68,7 +68,7 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
     }
     const uint64_t n_discard = sim_ticks_for(&l, discard_s);
     const uint64_t n_avg = sim_ticks_for(&l, average_s);
-    double sum = 0.0, sum_sq = 0.0;
+    double sum = 0.0, sum_sq = 0.0, sum_err = 0.0;
     sim_sample_t s;
     for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
         sim_loop_tick(&l, &s);
@@ -76,13 +76,15 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
         if (n >= n_discard) {
             sum += s.tau_a_nm;
             sum_sq += s.tau_a_nm * s.tau_a_nm;
+            sum_err += s.joint_read_err_rad;
             if (csv != NULL) {
                 fprintf(csv, "%s,%.6f,%.9g,%.9g\n", sim_control_name(control), s.t_s,
                         s.theta_h_rad, s.tau_a_nm);
             }
         }
     }
-    *mean = n_avg > 0u ? sum / (double)n_avg : 0.0;
-    *mean_sq = n_avg > 0u ? sum_sq / (double)n_avg : 0.0;
+    const double inv = n_avg > 0u ? 1.0 / (double)n_avg : 0.0;
+    *w = (sim_window_t){
+        .tau_a_mean = sum * inv, .tau_a_mean_sq = sum_sq * inv, .read_err_mean_rad = sum_err * inv};
     return SIM_OK;
 }

@@ -30,15 +30,22 @@ void sim_health_merge(sim_health_t *a, const sim_health_t *b);
 void sim_start_steady_motion(sim_loop_t *l, sim_control_t control, double theta_h_rad,
                              double omega_rad_s);
 
+/** Averages over the window of sim_run_zero_torque_window (0 when it is empty). */
+typedef struct {
+    double tau_a_mean;        /**< mean of tau_A */
+    double tau_a_mean_sq;     /**< mean of tau_A^2 */
+    double read_err_mean_rad; /**< mean of the joint reading's quantisation error */
+} sim_window_t;
+
 /**
  * The run P1 and P4 share: the joint follows the ideal source `human` from
  * steady motion, the firmware is in zero-torque mode with `control`; after
- * discard_s, tau_A is accumulated over average_s: *mean and *mean_sq are its
- * mean and mean square (0 for an empty window).  With csv set, each sample
- * of the window is written as `control,t_s,theta_h_rad,tau_a_nm`.
+ * discard_s, the samples of the next average_s are averaged into *w.  With
+ * csv set, each sample of the window is written as
+ * `control,t_s,theta_h_rad,tau_a_nm`.
  */
 int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
                                const sim_human_t *human, double discard_s, double average_s,
-                               FILE *csv, double *mean, double *mean_sq, sim_health_t *health);
+                               FILE *csv, sim_window_t *w, sim_health_t *health);
 
 #endif /* SIM_PROTO_UTIL_H */

@@ -85,6 +85,12 @@ typedef struct {
     double omega_rad_s[SIM_P1_POINTS];
     double tau_r_nm[SIM_P1_POINTS]; /**< mean resistive torque -tau_A */
     double a1, a2, a3;
+    /* The encoder floor: -k times the mean error of the joint reading over
+     * each window, and its fit.  A motor that followed the reading exactly
+     * (any controller whose joint path is a linear filter of unit DC gain)
+     * would show this row: it is the joint encoder's, not the controller's. */
+    double floor_tau_r_nm[SIM_P1_POINTS];
+    double floor_a1, floor_a2, floor_a3;
     sim_health_t health;
 } sim_p1_row_t;
 

@@ -52,6 +52,11 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
                 sim_control_name(row->control), row->a1, row->a2, row->a3, k_paper_p1[i][0],
                 k_paper_p1[i][1], k_paper_p1[i][2], (unsigned)row->health.fault);
     }
+    const sim_p1_row_t *full = &r->rows[2];
+    fprintf(out, "  %-8s % .4e  % .4e  % .4e    | the joint reading's own mean error, -k <th_read - th_h>:\n",
+            "floor", full->floor_a1, full->floor_a2, full->floor_a3);
+    fputs("                                                  | a motor that followed the reading exactly shows this row\n",
+          out);
     fputs("  mean tau_r [N m] per omega [rad/s]:\n   omega  ", out);
     for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
         fprintf(out, " % 10.2f", r->rows[0].omega_rad_s[k]);
@@ -64,6 +69,11 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
         }
         fputc('\n', out);
     }
+    fputs("   floor  ", out);
+    for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
+        fprintf(out, " % 10.3e", full->floor_tau_r_nm[k]);
+    }
+    fputc('\n', out);
 }
 
 void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
@@ -159,7 +169,12 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
         }
         fputs("]}", out);
     }
-    fputs("]}\n", out);
+    const sim_p1_row_t *full = &r->rows[2];
+    fputs("], \"encoder_floor\": {", out);
+    json_key_num(out, "a1", full->floor_a1, true);
+    json_key_num(out, "a2", full->floor_a2, true);
+    json_key_num(out, "a3", full->floor_a3, false);
+    fputs("}}\n", out);
 }
 
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)

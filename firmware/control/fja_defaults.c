@@ -15,18 +15,25 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 /* torque path: exact setpoint, so no roll-off poles; a wide
                  * pair keeps the zero-lag overshoot under 1 dB */
                 .pr_order = 2u,
+                .pr_taps = 0u, /* as many as the order */
                 .pr_hz = 70.0f,
                 .pr_zeta = 3.0f,
                 .pr_extra_poles = 0u,
                 .pr_extra_hz = 200.0f,
-                /* joint-angle path: the 14-bit encoder's steps must not
-                 * reach the current loop, hence the roll-off at 200 Hz */
-                .ph_order = 2u,
-                .ph_hz = 90.0f,
+                /* joint-angle path: order 3, so that no inertia is left
+                 * over (1 - X ~ s^3: the ankle keeps its gain to 8 Hz); the
+                 * 14-bit encoder's steps pass through the nominal inverse,
+                 * so the corner is low and the lead is spread over six
+                 * numerator taps (fewer taps: larger, alternating ones that
+                 * saturate the current on every count) */
+                .ph_order = 3u,
+                .ph_taps = 6u,
+                .ph_hz = 50.0f,
                 .ph_zeta = 1.0f,
-                .ph_extra_poles = 2u,
-                .ph_extra_hz = 200.0f,
+                .ph_extra_poles = 1u,
+                .ph_extra_hz = 150.0f,
                 .q_order = 2u,
+                .q_taps = 0u,
                 .q_hz = 40.0f,
                 .q_zeta = 1.0f,
                 .q_extra_poles = 2u,

@@ -43,16 +43,19 @@ typedef struct {
      * amplify, while the setpoint is exact.  pr_* shapes the torque path
      * (Z_tau on a grounded joint), ph_* the joint-angle path (impedance). */
     uint8_t pr_order;          /**< zero-lag order, torque path: 2 (ramps) or 3 (parabolas) */
+    uint8_t pr_taps;           /**< numerator taps, order .. FJA_ZL_MAX_TAPS (0: = order) */
     float pr_hz;               /**< corner, torque path, > 0 */
     float pr_zeta;             /**< pole damping, >= 1 (real poles) */
     uint8_t pr_extra_poles;    /**< roll-off poles, 0..2 */
     float pr_extra_hz;         /**< their corner, > 0 when used */
-    uint8_t ph_order;          /**< the same four for the joint-angle path */
+    uint8_t ph_order;          /**< the same five for the joint-angle path */
+    uint8_t ph_taps;
     float ph_hz;
     float ph_zeta;
     uint8_t ph_extra_poles;
     float ph_extra_hz;
     uint8_t q_order;           /**< Q zero-lag order: 2 or 3 */
+    uint8_t q_taps;            /**< Q numerator taps, order .. FJA_ZL_MAX_TAPS (0: = order) */
     float q_hz;                /**< DOB filter Q corner, > 0 */
     float q_zeta;              /**< Q pole damping, >= 1 */
     uint8_t q_extra_poles;     /**< Q roll-off poles, 0..2 */

@@ -13,6 +13,9 @@
  * 13th term is below 1e-13 of the first, far under float32 resolution. */
 #define ZOH_SERIES_TERMS 12
 
+_Static_assert(FJA_ZL_H_TAPS >= FJA_ZL_MAX_POLES && FJA_ZL_H_TAPS == FJA_ZL_MAX_TAPS - 1,
+               "H holds (N - D)/(1 - z^-1) for the longest numerator and denominator");
+
 void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s,
                         float phi[4], float gamma[2])
 {
@@ -89,7 +92,7 @@ int fja_zoh2_design(float inertia, float damping, float stiffness, float period_
     return FJA_OK;
 }
 
-int fja_zl_design(const fja_zoh2_t *m, uint8_t order, float w0_rad_s, float zeta,
+int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_rad_s, float zeta,
                   uint8_t n_extra, float w_extra_rad_s, float period_s, fja_zl_coef_t *c)
 {
     if (m == NULL || c == NULL) {
@@ -99,8 +102,11 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, float w0_rad_s, float zeta
         !isfinite(w_extra_rad_s)) {
         return FJA_ERR_NONFINITE;
     }
+    if (n_taps == 0u) {
+        n_taps = order;
+    }
     if (n_extra > FJA_ZL_MAX_POLES - 2 || !(period_s > 0.0f) || zeta < 1.0f ||
-        (order != 2u && order != 3u)) {
+        (order != 2u && order != 3u) || n_taps < order || n_taps > FJA_ZL_MAX_TAPS) {
         return FJA_ERR_RANGE;
     }
     float w[FJA_ZL_MAX_POLES];
@@ -132,27 +138,42 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, float w0_rad_s, float zeta
             res.den[j] -= p * res.den[j - 1u];
         }
     }
-    /* Numerator as a signed distribution w = c / D(1) (sum 1) whose mean
-     * (and variance, for order 3) cancel those of B/B(1) and of 1/D. */
+    /* Numerator as a signed distribution w = c / D(1) over taps 0 .. M-1
+     * (sum 1) whose mean (and variance, for order 3) cancel those of B/B(1)
+     * and of 1/D.  Least sum w_j^2 under those two or three constraints is
+     * w = sum_a r_a P_a / |P_a|^2 in the discrete orthogonal polynomials
+     * P0 = 1, P1 = j - mu, P2 = (j - mu)^2 - s2 of the taps (mu, s2 their
+     * mean and variance), r_a the constraint each imposes; with M = order
+     * this is the unique solution. */
     res.order = order;
+    res.n_taps = n_taps;
     const float mean = -(m->delay_samples + mean_den);
-    float w1 = mean, w2 = 0.0f;
+    const float nt = (float)n_taps;
+    const float mu = 0.5f * (nt - 1.0f);
+    const float s2 = (nt * nt - 1.0f) / 12.0f;
+    const float r1 = (mean - mu) / (nt * s2);
+    float r2 = 0.0f;
     if (order == 3u) {
+        /* E_w[(j - mu)^2] - s2, from the variance the numerator must carry */
         const float var = -(m->delay_var + var_den);
-        w2 = 0.5f * (var + mean * mean - mean);
-        w1 = mean - 2.0f * w2;
+        const float m4 = (nt * nt - 1.0f) * (3.0f * nt * nt - 7.0f) / 240.0f;
+        r2 = (var + (mean - mu) * (mean - mu) - s2) / (nt * (m4 - s2 * s2));
     }
-    res.c[1] = dc * w1;
-    res.c[2] = dc * w2;
-    res.c[0] = dc - res.c[1] - res.c[2];
+    float sum_rest = 0.0f;
+    for (uint8_t j = 1; j < n_taps; ++j) {
+        const float d = (float)j - mu;
+        res.c[j] = dc * (1.0f / nt + r1 * d + r2 * (d * d - s2));
+        sum_rest += res.c[j];
+    }
+    res.c[0] = dc - sum_rest; /* G(1) = 1 exactly */
     /* H = (G - 1) / (1 - z^-1) = h(z) / D(z): divide N - D by (1 - z^-1);
      * the remainder is zero because N(1) = D(1). */
     float q = 0.0f;
-    for (uint8_t j = 0; j < n; ++j) {
-        const float nj = (j < 3u) ? res.c[j] : 0.0f;
-        q += nj - res.den[j];
+    for (uint8_t j = 0; j < FJA_ZL_H_TAPS; ++j) {
+        q += res.c[j] - res.den[j]; /* FJA_ZL_H_TAPS < FJA_ZL_MAX_TAPS */
         res.h[j] = q;
     }
+    res.n_h = (uint8_t)((n_taps - 1u > n) ? n_taps - 1u : n);
     *c = res;
     return FJA_OK;
 }
@@ -160,7 +181,7 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, float w0_rad_s, float zeta
 void fja_zl_reset(fja_zl_state_t *st, float x0)
 {
     st->x_prev = x0;
-    for (int i = 0; i < FJA_ZL_MAX_POLES; ++i) {
+    for (int i = 0; i < FJA_ZL_H_TAPS; ++i) {
         st->s[i] = 0.0f;
     }
     st->g[0] = x0;
@@ -172,12 +193,14 @@ float fja_zl_step(const fja_zl_coef_t *c, fja_zl_state_t *st, float x)
 {
     const float u = x - st->x_prev;
     st->x_prev = x;
-    /* H in transposed direct form II; taps past n_poles are zero */
+    /* H in transposed direct form II over its n_h taps (at most
+     * FJA_ZL_H_TAPS: bounded time); h and den are zero past their lengths */
+    const int nh = c->n_h;
     const float y = c->h[0] * u + st->s[0];
-    for (int i = 0; i < FJA_ZL_MAX_POLES - 1; ++i) {
+    for (int i = 0; i < nh - 1; ++i) {
         st->s[i] = c->h[i + 1] * u - c->den[i + 1] * y + st->s[i + 1];
     }
-    st->s[FJA_ZL_MAX_POLES - 1] = -c->den[FJA_ZL_MAX_POLES] * y;
+    st->s[nh - 1] = -c->den[nh] * y;
     st->g[2] = st->g[1];
     st->g[1] = st->g[0];
     st->g[0] = x + y;
@@ -203,16 +226,17 @@ float fja_zl_out_inverse(const fja_zoh2_t *m, const fja_zl_state_t *st)
 void fja_zl_response(const fja_zoh2_t *m, const fja_zl_coef_t *c, float f_hz, float period_s,
                      float *re, float *im)
 {
-    /* X(z) = (beta1 z^-1 + beta2 z^-2)(c0 + c1 z^-1 + c2 z^-2) / D(z^-1) */
+    /* X(z) = (beta1 z^-1 + beta2 z^-2) C(z^-1) / D(z^-1) */
     const float wt = 6.28318530718f * f_hz * period_s;
     float nr = 0.0f, ni = 0.0f, dr = 0.0f, di = 0.0f;
-    const float num[5] = {0.0f, m->beta1 * c->c[0], m->beta1 * c->c[1] + m->beta2 * c->c[0],
-                          m->beta1 * c->c[2] + m->beta2 * c->c[1], m->beta2 * c->c[2]};
-    for (int j = 0; j < 5; ++j) {
-        nr += num[j] * cosf((float)j * wt);
-        ni -= num[j] * sinf((float)j * wt);
+    for (int j = 1; j <= FJA_ZL_MAX_TAPS + 1; ++j) {
+        const float cj1 = (j - 1 < FJA_ZL_MAX_TAPS) ? c->c[j - 1] : 0.0f;
+        const float cj2 = (j >= 2) ? c->c[j - 2] : 0.0f;
+        const float num = m->beta1 * cj1 + m->beta2 * cj2;
+        nr += num * cosf((float)j * wt);
+        ni -= num * sinf((float)j * wt);
     }
-    for (int j = 0; j <= FJA_ZL_MAX_POLES; ++j) {
+    for (int j = 0; j <= FJA_ZL_H_TAPS; ++j) {
         dr += c->den[j] * cosf((float)j * wt);
         di -= c->den[j] * sinf((float)j * wt);
     }

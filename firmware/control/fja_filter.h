@@ -12,14 +12,21 @@
  *    12-term Taylor series, which needs ||A|| T <= 0.5 (checked).
  *
  * 2. fja_zl (zero-lag low-pass): the filter
- *        X(z) = [B(z)/B(1)] G(z),   G(z) = (c0 + c1 z^-1 + c2 z^-2) / prod_i (1 - p_i z^-1)
+ *        X(z) = [B(z)/B(1)] G(z),   G(z) = (c0 + c1 z^-1 + ... + c_{M-1} z^-(M-1))
+ *                                          / prod_i (1 - p_i z^-1)
  *    whose numerator is chosen so that 1 - X(z) has a zero of order 2
- *    (c2 = 0: X(1) = 1, X'(1) = 0, a ramp passes with no lag) or 3 (a
- *    parabola passes too) at z = 1.  Seen as a signed distribution, the
- *    impulse response of X must then have mean 0 (and variance 0): the
- *    cumulants of the factors add, so c is solved in closed form from those
- *    of B(z)/B(1) (mean beta1 + 2 beta2) and of each pole (mean p/(1-p),
- *    variance p/(1-p)^2).
+ *    (X(1) = 1, X'(1) = 0: a ramp passes with no lag) or 3 (a parabola
+ *    passes too) at z = 1.  Seen as a signed distribution, the impulse
+ *    response of X must then have mean 0 (and variance 0): the cumulants of
+ *    the factors add, so c is solved in closed form from those of B(z)/B(1)
+ *    (mean beta1 + 2 beta2) and of each pole (mean p/(1-p), variance
+ *    p/(1-p)^2).  With M = order taps the solution is unique; with more taps
+ *    (up to FJA_ZL_MAX_TAPS) it is the one of least sum c_j^2.  The lead the
+ *    numerator must supply (the poles' and the ZOH's delay, 3-5 samples) is
+ *    then spread over M taps instead of crowded into two or three, which
+ *    cuts the large alternating coefficients that make an order-3 filter
+ *    amplify encoder quantisation; the price is more overshoot of |X| above
+ *    the corner.
  *    Both the reference model P_R (18) and the DOB's Q (16)-(17) have this
  *    form; carrying B(z) as a factor means P_n^-1 is never inverted through
  *    the ZOH zero near z = -1 and Q P_n^-1 is causal:
@@ -71,31 +78,38 @@ void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float per
                         float phi[4], float gamma[2]);
 
 #define FJA_ZL_MAX_POLES 4
+#define FJA_ZL_MAX_TAPS 8
+/** Taps of H = (G - 1)/(1 - z^-1): max(FJA_ZL_MAX_TAPS - 1, FJA_ZL_MAX_POLES). */
+#define FJA_ZL_H_TAPS 7
 
 /** Coefficients of one zero-lag low-pass X(z) = [B(z)/B(1)] G(z). */
 typedef struct {
-    uint8_t n_poles;                 /**< 2 + n_extra */
-    float p[FJA_ZL_MAX_POLES];       /**< discrete poles, 0 <= p < 1 */
-    uint8_t order;                   /**< 1 - X has a zero of this order at z = 1 (2 or 3) */
-    float c[3];                      /**< G numerator c0 + c1 z^-1 + c2 z^-2 */
-    float den[FJA_ZL_MAX_POLES + 1]; /**< G denominator, den[0] = 1 */
-    float h[FJA_ZL_MAX_POLES];       /**< H numerator (H = (G - 1)/(1 - z^-1)) */
+    uint8_t n_poles;              /**< 2 + n_extra */
+    float p[FJA_ZL_MAX_POLES];    /**< discrete poles, 0 <= p < 1 */
+    uint8_t order;                /**< 1 - X has a zero of this order at z = 1 (2 or 3) */
+    uint8_t n_taps;               /**< numerator taps M, order .. FJA_ZL_MAX_TAPS */
+    uint8_t n_h;                  /**< taps of H in use: max(M - 1, n_poles) <= FJA_ZL_H_TAPS */
+    float c[FJA_ZL_MAX_TAPS];     /**< G numerator c0 + c1 z^-1 + ..., zero past n_taps */
+    float den[FJA_ZL_H_TAPS + 1]; /**< G denominator, den[0] = 1, zero past n_poles */
+    float h[FJA_ZL_H_TAPS];       /**< H numerator (H = (G - 1)/(1 - z^-1)) */
 } fja_zl_coef_t;
 
 /**
  * Design X for a model m: a pole pair at corner w0 (rad/s) with zeta >= 1,
- * and n_extra (0 to FJA_ZL_MAX_POLES - 2) further poles at w_extra (rad/s).
+ * and n_extra (0 to FJA_ZL_MAX_POLES - 2) further poles at w_extra (rad/s);
+ * a numerator of n_taps taps (0: as many as the order, the shortest).
  * Returns 0 or FJA_ERR_RANGE (a pole with w T outside (0, 3], zeta < 1,
- * n_extra too large, order not 2 or 3), FJA_ERR_NONFINITE.
+ * n_extra too large, order not 2 or 3, n_taps outside order ..
+ * FJA_ZL_MAX_TAPS), FJA_ERR_NONFINITE.
  */
-int fja_zl_design(const fja_zoh2_t *m, uint8_t order, float w0_rad_s, float zeta,
+int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_rad_s, float zeta,
                   uint8_t n_extra, float w_extra_rad_s, float period_s, fja_zl_coef_t *c);
 
 /** Running state of G in increment form. */
 typedef struct {
-    float x_prev;                     /**< last input */
-    float s[FJA_ZL_MAX_POLES];        /**< DF2T state of H */
-    float g[3];                       /**< g[n], g[n-1], g[n-2] */
+    float x_prev;            /**< last input */
+    float s[FJA_ZL_H_TAPS];  /**< DF2T state of H */
+    float g[3];              /**< g[n], g[n-1], g[n-2] */
 } fja_zl_state_t;
 
 /** Start in steady state at a constant input x0 (so the output is x0, no transient). */

@@ -55,7 +55,9 @@ fjad::cd device_inverse(const fja_zoh2_t &m, const fja_zl_coef_t &c, double f_hz
 {
     const fjad::cd zi = std::exp(fjad::cd(0.0, -6.283185307179586 * f_hz * T));
     const fjad::Poly A = {1.0, f64(m.e1) - 2.0, 1.0 + f64(m.e2)};
-    const fjad::Poly C = {f64(c.c[0]), f64(c.c[1]), f64(c.c[2])};
+    fjad::Poly C;
+    for (int j = 0; j < c.n_taps; ++j)
+        C.push_back(f64(c.c[j]));
     fjad::Poly den;
     for (int j = 0; j <= c.n_poles; ++j)
         den.push_back(f64(c.den[j]));
@@ -139,7 +141,9 @@ void compare(const char *label, const fja_design_cfg_t &cfg)
             einv = std::fmax(einv,
                              std::abs(device_inverse(dev.plant, *e.dc, f, T) - xi) / std::abs(xi));
         }
-        for (int j = 0; j < 3; ++j)
+        check(static_cast<size_t>(e.dc->n_taps) == e.tf->c.size(),
+              std::string(e.name) + " numerator has the tool's number of taps");
+        for (size_t j = 0; j < e.tf->c.size(); ++j)
             ec = std::fmax(ec, std::fabs(f64(e.dc->c[j]) - e.tf->c[j]));
         std::printf("  %-2s: |X_dev - X_tool| max %.2e (at %.2f Hz); X P_n^-1 rel err max %.2e; "
                     "|c_dev - c_tool| max %.2e\n",
@@ -256,6 +260,14 @@ int main()
     c3.q_extra_poles = 1u;
     c3.lq_r = 1.0e-6f;
     compare("order-3 filters, other corners, R = 1e-6", c3);
+
+    fja_design_cfg_t cl = su.dev_cfg;
+    cl.pr_taps = 5u;
+    cl.ph_order = 3u;
+    cl.ph_taps = 8u;
+    cl.q_order = 3u;
+    cl.q_taps = 6u;
+    compare("longer numerators (minimum-norm taps)", cl);
 
     fja_design_cfg_t ca = su.dev_cfg;
     ca.inertia_kgm2 = 0.05f;

@@ -77,6 +77,8 @@ fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 300
         test_p1_full_controller_has_near_zero_bias
         test_p1_full_controller_has_near_zero_friction
         test_p1_full_controller_has_near_zero_damping
+        test_p1_encoder_floor_is_above_the_friction_and_damping_targets
+        test_p1_full_controller_adds_less_than_the_targets_to_the_floor
   SHORTFALL test_p1_full_controller_has_near_zero_friction
             test_p1_full_controller_has_near_zero_damping)
 fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300
@@ -87,11 +89,9 @@ fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900
         test_p3_female_ankle_gain_is_within_1db_to_8hz
         test_p3_female_ankle_lags_at_most_10deg_to_8hz
         test_p3_female_knee_is_flat_to_8hz
-        test_p3_male_knee_is_flat_to_8hz
-  SHORTFALL test_p3_female_ankle_gain_is_within_1db_to_8hz)
+        test_p3_male_knee_is_flat_to_8hz)
 fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
-  TESTS test_p4_full_controller_removes_99_percent_of_the_torque
-  SHORTFALL test_p4_full_controller_removes_99_percent_of_the_torque)
+  TESTS test_p4_full_controller_removes_99_percent_of_the_torque)
 fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800
   TESTS test_p5_every_run_is_stable
         test_p5_impedance_stays_within_10x_of_nominal

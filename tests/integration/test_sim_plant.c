@@ -215,6 +215,26 @@ static void test_encoders_truncate_and_wrap(void **state)
     assert_int_equal(m, 409600u + 2517u); /* floor(100.7 * 25) */
 }
 
+static void test_joint_reading_error_is_centre_of_count_minus_angle(void **state)
+{
+    (void)state;
+    const double cnt = 2.0 * PI / 16384.0;
+    const struct {
+        double counts; /* true angle in counts */
+        double err;    /* expected error in counts */
+    } cases[] = {{0.25, 0.25}, {0.75, -0.25}, {0.5, 0.0}, {-0.25, -0.25}, {-1.9, 0.4},
+                 {16384.0 + 100.3, 0.2}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        sim_plant_cfg_t c;
+        sim_plant_cfg_default(&c);
+        c.human.theta0_rad = cases[i].counts * cnt;
+        sim_plant_t p;
+        init_ok(&p, &c);
+        const double e = sim_plant_joint_reading_error_rad(&p) / cnt;
+        assert_true(fabs(e - cases[i].err) < 1e-6);
+    }
+}
+
 static void test_current_follows_a_first_order_lag_and_is_clamped(void **state)
 {
     (void)state;
@@ -458,6 +478,7 @@ int main(void)
         cmocka_unit_test(test_plant_breaks_away_and_stops_within_the_friction_band),
         cmocka_unit_test(test_plant_sliding_at_constant_velocity_gives_the_no_control_row),
         cmocka_unit_test(test_encoders_truncate_and_wrap),
+        cmocka_unit_test(test_joint_reading_error_is_centre_of_count_minus_angle),
         cmocka_unit_test(test_current_follows_a_first_order_lag_and_is_clamped),
         cmocka_unit_test(test_noise_is_seeded_and_has_the_set_spread),
         cmocka_unit_test(test_init_rejects_bad_parameters),

@@ -93,14 +93,20 @@ static void test_zoh_rejects_a_spring_resonance_beyond_the_tick(void **state)
     assert_true(m.b_sum == 42.0f); /* untouched */
 }
 
-static fja_zl_coef_t design(const fja_zoh2_t *m, uint8_t order, float hz, float zeta,
-                            uint8_t extra, float extra_hz)
+static fja_zl_coef_t design_taps(const fja_zoh2_t *m, uint8_t order, uint8_t taps, float hz,
+                                 float zeta, uint8_t extra, float extra_hz)
 {
     fja_zl_coef_t c;
-    assert_int_equal(fja_zl_design(m, order, (float)TWO_PI * hz, zeta, extra,
+    assert_int_equal(fja_zl_design(m, order, taps, (float)TWO_PI * hz, zeta, extra,
                                    (float)TWO_PI * extra_hz, (float)T_REF, &c),
                      FJA_OK);
     return c;
+}
+
+static fja_zl_coef_t design(const fja_zoh2_t *m, uint8_t order, float hz, float zeta,
+                            uint8_t extra, float extra_hz)
+{
+    return design_taps(m, order, 0u, hz, zeta, extra, extra_hz);
 }
 
 /* Run x through X; return the worst |X x - x| over the last samples. */
@@ -140,6 +146,44 @@ static void test_third_order_zero_lag_filter_passes_a_parabola(void **state)
     /* order 2 lags a parabola by a constant; order 3 does not */
     assert_true(worst_tracking_error(&m, &c2, 2) > 1e-5);
     assert_true(worst_tracking_error(&m, &c3, 2) < 4e-6);
+}
+
+static double sum_sq(const fja_zl_coef_t *c)
+{
+    double s = 0.0;
+    for (int j = 0; j < FJA_ZL_MAX_TAPS; ++j) {
+        s += (double)c->c[j] * (double)c->c[j];
+    }
+    return s;
+}
+
+static void test_longer_numerators_keep_the_zero_lag_with_smaller_taps(void **state)
+{
+    (void)state;
+    const fja_zoh2_t m = reference_model();
+    /* taps = order is the unique solution the default (0) gives */
+    const fja_zl_coef_t c3 = design(&m, 3u, 60.0f, 1.0f, 2u, 200.0f);
+    const fja_zl_coef_t c3e = design_taps(&m, 3u, 3u, 60.0f, 1.0f, 2u, 200.0f);
+    assert_int_equal(c3.n_taps, 3u);
+    assert_memory_equal(c3.c, c3e.c, sizeof c3.c);
+    double prev = sum_sq(&c3);
+    for (uint8_t taps = 4u; taps <= FJA_ZL_MAX_TAPS; ++taps) {
+        const fja_zl_coef_t c = design_taps(&m, 3u, taps, 60.0f, 1.0f, 2u, 200.0f);
+        assert_int_equal(c.n_taps, taps);
+        for (int j = taps; j < FJA_ZL_MAX_TAPS; ++j) {
+            assert_true(c.c[j] == 0.0f);
+        }
+        /* least squares over a growing set: the norm can only fall (it
+         * falls a lot: the lead is no longer crowded into three taps) */
+        const double ss = sum_sq(&c);
+        assert_true(ss < prev);
+        prev = ss;
+        /* and the zero of order 3 is still there */
+        assert_true(worst_tracking_error(&m, &c, 2) < 4e-6);
+    }
+    assert_true(prev < 0.05 * sum_sq(&c3));
+    const fja_zl_coef_t c2 = design_taps(&m, 2u, FJA_ZL_MAX_TAPS, 90.0f, 1.0f, 2u, 200.0f);
+    assert_true(worst_tracking_error(&m, &c2, 1) < 2e-6);
 }
 
 static void test_nominal_inverse_drives_the_model_onto_the_filtered_reference(void **state)
@@ -273,12 +317,15 @@ static void test_zero_lag_design_rejects_bad_arguments(void **state)
     const fja_zoh2_t m = reference_model();
     fja_zl_coef_t c;
     c.n_poles = 9u;
-    assert_int_equal(fja_zl_design(&m, 1u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
-    assert_int_equal(fja_zl_design(&m, 2u, 100.0f, 0.7f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
-    assert_int_equal(fja_zl_design(&m, 2u, 100.0f, 1.0f, 3u, 1000.0f, 1e-3f, &c), FJA_ERR_RANGE);
-    assert_int_equal(fja_zl_design(&m, 2u, 100.0f, 1.0f, 1u, -5.0f, 1e-3f, &c), FJA_ERR_RANGE);
-    assert_int_equal(fja_zl_design(&m, 2u, NAN, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_NONFINITE);
-    assert_int_equal(fja_zl_design(NULL, 2u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_NULL);
+    assert_int_equal(fja_zl_design(&m, 1u, 0u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
+    assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 0.7f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
+    assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 1.0f, 3u, 1000.0f, 1e-3f, &c), FJA_ERR_RANGE);
+    assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 1.0f, 1u, -5.0f, 1e-3f, &c), FJA_ERR_RANGE);
+    assert_int_equal(fja_zl_design(&m, 2u, 0u, NAN, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_NONFINITE);
+    assert_int_equal(fja_zl_design(NULL, 2u, 0u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_NULL);
+    assert_int_equal(fja_zl_design(&m, 3u, 2u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
+    assert_int_equal(fja_zl_design(&m, 2u, FJA_ZL_MAX_TAPS + 1u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c),
+                     FJA_ERR_RANGE);
     assert_int_equal(c.n_poles, 9u);
 }
 
@@ -290,6 +337,7 @@ int main(void)
         cmocka_unit_test(test_zoh_rejects_a_spring_resonance_beyond_the_tick),
         cmocka_unit_test(test_zero_lag_filter_passes_a_ramp_without_lag),
         cmocka_unit_test(test_third_order_zero_lag_filter_passes_a_parabola),
+        cmocka_unit_test(test_longer_numerators_keep_the_zero_lag_with_smaller_taps),
         cmocka_unit_test(test_nominal_inverse_drives_the_model_onto_the_filtered_reference),
         cmocka_unit_test(test_reset_starts_the_filter_in_steady_state),
         cmocka_unit_test(test_frequency_response_matches_the_time_domain),

@@ -6,7 +6,12 @@
  * line.  Not a test.
  *
  *   bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]
- *             [--integrator exact|rk4]
+ *             [--integrator exact|rk4] [--repeat N]
+ *
+ * Each case runs N times (default 5) from a fresh start; the figure is the
+ * fastest run (the least disturbed by other load on a shared machine), the
+ * median is printed beside it.  Every run must give the same checksum (the
+ * simulation is deterministic), or the program fails.
  *
  * The workload is P3's: mode TORQUE, structure FULL, desired torque
  * 1 N m sin(2 pi 5 Hz t), a new setpoint through fja_app_command every tick.
@@ -15,6 +20,7 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,7 +36,10 @@ typedef struct {
     const char *case_name;
     long substeps;
     uint32_t integrator; /* plant_integrator: 0 exact, 1 RK4 */
+    long repeat;
 } bench_opts_t;
+
+#define BENCH_MAX_REPEAT 50
 
 static double wall_s(void)
 {
@@ -41,7 +50,8 @@ static double wall_s(void)
 
 static int parse(int argc, char **argv, bench_opts_t *o)
 {
-    *o = (bench_opts_t){.seconds = 200.0, .case_name = NULL, .substeps = 10, .integrator = 0u};
+    *o = (bench_opts_t){
+        .seconds = 2000.0, .case_name = NULL, .substeps = 10, .integrator = 0u, .repeat = 5};
     for (int i = 1; i < argc; i += 2) {
         if (i + 1 >= argc) {
             fprintf(stderr, "bench_sim: %s needs a value\n", argv[i]);
@@ -62,6 +72,13 @@ static int parse(int argc, char **argv, bench_opts_t *o)
                 fprintf(stderr, "bench_sim: --substeps: bad value '%s'\n", argv[i + 1]);
                 return 2;
             }
+        } else if (strcmp(argv[i], "--repeat") == 0) {
+            o->repeat = strtol(argv[i + 1], &end, 10);
+            if (*end != '\0' || o->repeat < 1 || o->repeat > BENCH_MAX_REPEAT) {
+                fprintf(stderr, "bench_sim: --repeat: 1 to %d, not '%s'\n", BENCH_MAX_REPEAT,
+                        argv[i + 1]);
+                return 2;
+            }
         } else if (strcmp(argv[i], "--integrator") == 0) {
             if (strcmp(argv[i + 1], "exact") == 0) {
                 o->integrator = 0u;
@@ -74,7 +91,7 @@ static int parse(int argc, char **argv, bench_opts_t *o)
         } else {
             fprintf(stderr,
                     "usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] "
-                    "[--substeps N] [--integrator exact|rk4]\n");
+                    "[--substeps N] [--integrator exact|rk4] [--repeat N]\n");
             return 2;
         }
     }
@@ -82,7 +99,10 @@ static int parse(int argc, char **argv, bench_opts_t *o)
 }
 
 /* One timed run; returns 0, or 1 when the loop does not initialise. */
-static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_case_t *c)
+/* One timed run from a fresh start: wall seconds and the checksum of tau_A;
+ * returns 0, or 1 when the loop does not initialise. */
+static int timed_run(const bench_opts_t *o, const sim_params_t *prm, const sim_case_t *c,
+                     double *elapsed, double *checksum, uint64_t *ticks)
 {
     static sim_loop_t loop; /* a program's own state, not library code */
     if (sim_loop_init(&loop, prm, &c->human) != SIM_OK ||
@@ -92,25 +112,59 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
     }
     const uint64_t n = (uint64_t)llround(o->seconds / loop.plant.cfg.tick_s);
     const double w = 2.0 * SIM_PI * 5.0;
-    double checksum = 0.0;
+    double sum = 0.0;
     sim_sample_t s;
     const double t0 = wall_s();
     for (uint64_t k = 0; k < n; ++k) {
         (void)sim_loop_set_torque(&loop, sin(w * (double)k * loop.plant.cfg.tick_s));
         sim_loop_tick(&loop, &s);
-        checksum += s.tau_a_nm;
+        sum += s.tau_a_nm;
     }
-    const double elapsed = wall_s() - t0;
-    const double rate = elapsed > 0.0 ? o->seconds / elapsed : (double)INFINITY;
-    const double ns = 1e9 * elapsed / (double)n;
+    *elapsed = wall_s() - t0;
+    *checksum = sum;
+    *ticks = n;
+    return 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_case_t *c)
+{
+    double wall[BENCH_MAX_REPEAT];
+    double checksum = 0.0;
+    uint64_t ticks = 0u;
+    for (long r = 0; r < o->repeat; ++r) {
+        double sum = 0.0;
+        if (timed_run(o, prm, c, &wall[r], &sum, &ticks) != 0) {
+            return 1;
+        }
+        if (r > 0 && sum != checksum) {
+            fprintf(stderr, "bench_sim: %s: run %ld gave checksum %.17g, run 0 %.17g\n", c->name,
+                    r, sum, checksum);
+            return 1;
+        }
+        checksum = sum;
+    }
+    qsort(wall, (size_t)o->repeat, sizeof wall[0], cmp_double);
+    const double best = wall[0];
+    const double median = wall[o->repeat / 2];
+    const double rate = best > 0.0 ? o->seconds / best : (double)INFINITY;
+    const double rate_median = median > 0.0 ? o->seconds / median : (double)INFINITY;
+    const double ns = ticks > 0u ? 1e9 * best / (double)ticks : 0.0;
     const char *integ = o->integrator != 0u ? "rk4" : "exact";
-    printf("bench_sim: %s, %ld substeps, %s: %.1f s simulated in %.3f s wall: %.0f simulated s "
-           "per wall s (%.0f ns per tick; target >= 5000)\n",
-           c->name, o->substeps, integ, o->seconds, elapsed, rate, ns);
+    printf("bench_sim: %s, %ld substeps, %s: %.1f s simulated in %.3f s wall (best of %ld): "
+           "%.0f simulated s per wall s, median %.0f (%.0f ns per tick; target >= 5000)\n",
+           c->name, o->substeps, integ, o->seconds, best, o->repeat, rate, rate_median, ns);
     printf("{\"bench\": \"sim\", \"case\": \"%s\", \"substeps\": %ld, \"integrator\": \"%s\", "
-           "\"sim_s\": %.3f, \"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, \"ns_per_tick\": %.1f, "
+           "\"sim_s\": %.3f, \"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, "
+           "\"median_sim_s_per_wall_s\": %.1f, \"repeats\": %ld, \"ns_per_tick\": %.1f, "
            "\"checksum\": %.9g}\n",
-           c->name, o->substeps, integ, o->seconds, elapsed, rate, ns, checksum);
+           c->name, o->substeps, integ, o->seconds, best, rate, rate_median, o->repeat, ns,
+           checksum);
     return 0;
 }
 

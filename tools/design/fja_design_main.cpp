@@ -195,10 +195,10 @@ std::string str(const std::string &v)
 std::string filter_json(const fjad::Zoh2 &m, const fjad::ZlFilter &f, double T)
 {
     std::ostringstream o;
-    o << "{\"order\": " << f.spec.order << ", \"hz\": " << num(f.spec.hz)
+    o << "{\"order\": " << f.spec.order << ", \"taps\": " << f.c.size() << ", \"hz\": " << num(f.spec.hz)
       << ", \"zeta\": " << num(f.spec.zeta) << ", \"extra_poles\": " << f.spec.n_extra
       << ", \"extra_hz\": " << num(f.spec.extra_hz) << ", \"poles\": " << arr(f.p)
-      << ", \"c\": " << arr({f.c[0], f.c[1], f.c[2]}) << ", \"den\": " << arr(f.den)
+      << ", \"c\": " << arr(f.c) << ", \"den\": " << arr(f.den)
       << ", \"h\": " << arr(f.h) << ", \"x_num\": " << arr(fjad::poly_mul(m.Bn(), f.C()));
     const double fs[] = {1.0, 8.0, 50.0};
     o << ", \"response\": [";
@@ -427,12 +427,16 @@ int main(int argc, char **argv)
     } fl[] = {{"P_R torque path (pr)", &d.pr}, {"P_R joint path (ph)", &d.ph}, {"Q (q)", &d.q}};
     for (const auto &e : fl) {
         const fjad::ZlFilter &f = *e.f;
-        std::printf("%s: order %d, %g Hz, zeta %g, %d extra poles at %g Hz\n", e.name, f.spec.order,
-                    f.spec.hz, f.spec.zeta, f.spec.n_extra, f.spec.extra_hz);
+        std::printf("%s: order %d, %zu numerator taps, %g Hz, zeta %g, %d extra poles at %g Hz\n",
+                    e.name, f.spec.order, f.c.size(), f.spec.hz, f.spec.zeta, f.spec.n_extra,
+                    f.spec.extra_hz);
         std::printf("  poles");
         for (double p : f.p)
             std::printf(" %.9f", p);
-        std::printf("\n  G num c = [%.9g %.9g %.9g]\n  G den  =", f.c[0], f.c[1], f.c[2]);
+        std::printf("\n  G num c =");
+        for (double c : f.c)
+            std::printf(" %.9g", c);
+        std::printf("\n  G den  =");
         for (double x : f.den)
             std::printf(" %.9g", x);
         std::printf("\n  X(8 Hz) = %s, X(50 Hz) = %s\n",

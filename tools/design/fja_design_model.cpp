@@ -297,6 +297,10 @@ ZlFilter zl_design(const Zoh2 &m, const FilterSpec &s, double period_s)
     if (s.zeta < 1.0 || s.n_extra < 0 || s.n_extra > 2 || !(s.hz > 0.0)) {
         throw std::runtime_error("zero-lag filter: corner > 0, zeta >= 1, 0..2 extra poles");
     }
+    const int taps = s.taps == 0 ? s.order : s.taps;
+    if (taps < s.order || taps > 8) {
+        throw std::runtime_error("zero-lag filter: numerator taps from the order to 8");
+    }
     ZlFilter f;
     f.spec = s;
     const double w0 = kTwoPi * s.hz;
@@ -315,13 +319,16 @@ ZlFilter zl_design(const Zoh2 &m, const FilterSpec &s, double period_s)
         f.den = poly_mul(f.den, {1.0, -p});
     }
     /* 1 - X = (D - Bn C) / D: the derivatives 0 .. order-1 of D - Bn C at
-     * z^-1 = 1 vanish.  Bn C = sum_j c_j w^j Bn(w), linear in c. */
+     * z^-1 = 1 vanish.  Bn C = sum_j c_j w^j Bn(w), linear in c: order
+     * equations in taps unknowns, of which the minimum-norm solution (the
+     * device's choice, reached there by another route). */
     const size_t n = static_cast<size_t>(s.order);
+    const size_t nt = static_cast<size_t>(taps);
     const Poly bn = m.Bn();
-    Eigen::MatrixXd M(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    Eigen::MatrixXd M(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(nt));
     Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
     for (size_t d = 0; d < n; ++d) {
-        for (size_t j = 0; j < n; ++j) {
+        for (size_t j = 0; j < nt; ++j) {
             Poly basis(j, 0.0);
             basis.push_back(1.0);
             M(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(j)) =
@@ -329,14 +336,16 @@ ZlFilter zl_design(const Zoh2 &m, const FilterSpec &s, double period_s)
         }
         rhs(static_cast<Eigen::Index>(d)) = deriv_at_one(f.den, d);
     }
-    const Eigen::VectorXd c = M.fullPivLu().solve(rhs);
-    for (size_t j = 0; j < n; ++j) {
+    const Eigen::VectorXd c = M.completeOrthogonalDecomposition().solve(rhs);
+    f.c.assign(nt, 0.0);
+    for (size_t j = 0; j < nt; ++j) {
         f.c[j] = c(static_cast<Eigen::Index>(j));
     }
-    /* H = (G - 1)/(1 - z^-1): running sums of (C - D) */
+    /* H = (G - 1)/(1 - z^-1): running sums of (C - D), max(taps - 1, poles) of them */
     double q = 0.0;
-    for (size_t j = 0; j + 1 < f.den.size(); ++j) {
-        q += (j < 3 ? f.c[j] : 0.0) - f.den[j];
+    const size_t nh = std::max(nt - 1, f.den.size() - 1);
+    for (size_t j = 0; j < nh; ++j) {
+        q += (j < nt ? f.c[j] : 0.0) - (j < f.den.size() ? f.den[j] : 0.0);
         f.h.push_back(q);
     }
     return f;
@@ -362,11 +371,11 @@ DesignCfg design_cfg_from(const fja_design_cfg_t &c)
     d.stiffness = static_cast<double>(c.stiffness_nm_rad);
     d.lq_r = static_cast<double>(c.lq_r);
     d.period_s = static_cast<double>(c.period_s);
-    d.pr = {c.pr_order, static_cast<double>(c.pr_hz), static_cast<double>(c.pr_zeta),
+    d.pr = {c.pr_order, c.pr_taps, static_cast<double>(c.pr_hz), static_cast<double>(c.pr_zeta),
             c.pr_extra_poles, static_cast<double>(c.pr_extra_hz)};
-    d.ph = {c.ph_order, static_cast<double>(c.ph_hz), static_cast<double>(c.ph_zeta),
+    d.ph = {c.ph_order, c.ph_taps, static_cast<double>(c.ph_hz), static_cast<double>(c.ph_zeta),
             c.ph_extra_poles, static_cast<double>(c.ph_extra_hz)};
-    d.q = {c.q_order, static_cast<double>(c.q_hz), static_cast<double>(c.q_zeta), c.q_extra_poles,
+    d.q = {c.q_order, c.q_taps, static_cast<double>(c.q_hz), static_cast<double>(c.q_zeta), c.q_extra_poles,
            static_cast<double>(c.q_extra_hz)};
     return d;
 }

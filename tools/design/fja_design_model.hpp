@@ -98,6 +98,7 @@ Zoh2 zoh2_design(double inertia, double damping, double stiffness, double period
 
 struct FilterSpec {
     int order = 2;
+    int taps = 0; /**< numerator taps; 0: = order */
     double hz = 0, zeta = 1;
     int n_extra = 0;
     double extra_hz = 0;
@@ -107,12 +108,12 @@ struct ZlFilter {
     FilterSpec spec;
     std::vector<double> w_rad_s; /**< continuous pole frequencies */
     std::vector<double> p;       /**< discrete poles exp(-w T) */
-    double c[3] = {0, 0, 0};     /**< G numerator */
+    Poly c;                      /**< G numerator (taps coefficients) */
     Poly den;                    /**< G denominator, den[0] = 1 */
     Poly h;                      /**< H = (G - 1)/(1 - z^-1) numerator */
     Poly C() const
     {
-        return {c[0], c[1], c[2]};
+        return c;
     }
 };
 
