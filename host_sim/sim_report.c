@@ -173,8 +173,15 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
     fputs("], \"encoder_floor\": {", out);
     json_key_num(out, "a1", full->floor_a1, true);
     json_key_num(out, "a2", full->floor_a2, true);
-    json_key_num(out, "a3", full->floor_a3, false);
-    fputs("}}\n", out);
+    json_key_num(out, "a3", full->floor_a3, true);
+    fputs("\"points\": [", out);
+    for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
+        fputs(k ? ", {" : "{", out);
+        json_key_num(out, "omega", full->omega_rad_s[k], true);
+        json_key_num(out, "tau_r", full->floor_tau_r_nm[k], false);
+        fputc('}', out);
+    }
+    fputs("]}}\n", out);
 }
 
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)

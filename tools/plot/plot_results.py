@@ -267,6 +267,16 @@ def fig_p1(plt, np, res, csv_dir, out_dir, source):
         for i, (x, y) in enumerate(fit_curve(np, fits[c], w_max)):
             ax2.plot(x, 1e3 * y, "-", color=col, lw=1.8,
                      label="fit (this work)" if i == 0 else None)
+    floor = data.get("encoder_floor")
+    if floor:
+        fp = floor.get("points", [])
+        ax2.plot([num(q["omega"]) for q in fp], [1e3 * num(q["tau_r"]) for q in fp], ls="none",
+                 marker="x", ms=8, color="0.35",
+                 label=r"encoder floor: $-k\,\langle\theta_{read} - \theta_h\rangle$")
+        fa = (num(floor["a1"]), num(floor["a2"]), num(floor["a3"]))
+        for i, (x, y) in enumerate(fit_curve(np, fa, w_max)):
+            ax2.plot(x, 1e3 * y, "--", color="0.35", lw=1.4,
+                     label="its fit (the 14-bit reading alone)" if i == 0 else None)
     ax2.axhline(0, color="0.3", lw=0.8)
     ax2.axvline(0, color="0.3", lw=0.8)
     ax2.set_xlabel(r"joint velocity $\omega$ [rad/s]")
@@ -276,11 +286,14 @@ def fig_p1(plt, np, res, csv_dir, out_dir, source):
     if c in fits:
         a = fits[c]
         p = PAPER_P1[c]
+        fl = "" if not floor else ("floor    % .3e  % .3e  % .3e\n"
+                                   % (num(floor["a1"]), num(floor["a2"]), num(floor["a3"])))
         txt = ("          a1 [N m]    a2 [N m]    a3 [N m s/rad]\n"
                "full     % .3e  % .3e  % .3e\n"
+               "%s"
                "paper    % .3e  % .3e  % .3e\n"
                "|a2| vs paper: %s x smaller;  |a3|: %s x smaller%s"
-               % (a[0], a[1], a[2], p[0], p[1], p[2],
+               % (a[0], a[1], a[2], fl, p[0], p[1], p[2],
                   fmt(abs(p[1] / a[1]) if a[1] else math.nan, 2),
                   fmt(abs(p[2] / a[2]) if a[2] else math.nan, 2),
                   "" if not faults.get(c) else "\nFAULT 0x%x" % faults[c]))
