@@ -128,7 +128,6 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         s->tau_a_nm = sim_plant_spring_torque_nm(p);
         s->theta_m_rad = p->theta_m_rad;
         s->theta_h_rad = p->theta_h_rad;
-        s->joint_read_err_rad = sim_plant_joint_reading_error_rad(p);
     }
     fja_hal_sim_latch(&l->hal);
     fja_app_step(&l->app, &l->hal);

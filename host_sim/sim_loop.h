@@ -53,7 +53,6 @@ typedef struct {
     double tau_a_nm;          /**< true spring torque k (th_m - th_h) of the plant */
     double theta_m_rad;       /**< true motor angle */
     double theta_h_rad;       /**< true joint angle */
-    double joint_read_err_rad; /**< the firmware's joint reading minus theta_h (quantisation) */
     double current_cmd_a;     /**< current the firmware commanded at this tick */
     double current_applied_a; /**< current that entered the plant (after the delay line) */
     uint32_t status;          /**< controller status flags (FJA_STATUS_*) of this tick */

@@ -71,12 +71,14 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
     double sum = 0.0, sum_sq = 0.0, sum_err = 0.0;
     sim_sample_t s;
     for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
+        /* the reading the firmware is about to latch, at the sample's instant */
+        const double read_err = n >= n_discard ? sim_plant_joint_reading_error_rad(&l.plant) : 0.0;
         sim_loop_tick(&l, &s);
         sim_health_add(health, &s);
         if (n >= n_discard) {
             sum += s.tau_a_nm;
             sum_sq += s.tau_a_nm * s.tau_a_nm;
-            sum_err += s.joint_read_err_rad;
+            sum_err += read_err;
             if (csv != NULL) {
                 fprintf(csv, "%s,%.6f,%.9g,%.9g\n", sim_control_name(control), s.t_s,
                         s.theta_h_rad, s.tau_a_nm);
