@@ -35,6 +35,18 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double o
     return SIM_OK;
 }
 
+/* The fit a1 + a2 sgn(w) + a3 w of tau over the ten velocities. */
+static int fit(const double omega[SIM_P1_POINTS], const double tau[SIM_P1_POINTS], double *a1,
+               double *a2, double *a3)
+{
+    double a[3] = {0.0, 0.0, 0.0}; /* what a failed fit leaves in the row */
+    const int rc = sim_fit_impedance(omega, tau, SIM_P1_POINTS, a);
+    *a1 = a[0];
+    *a2 = a[1];
+    *a3 = a[2];
+    return rc;
+}
+
 int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row)
 {
     if (prm == NULL || row == NULL) {
@@ -50,22 +62,12 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
             return rc;
         }
     }
-    double a[3];
-    const int rc = sim_fit_impedance(row->omega_rad_s, row->tau_r_nm, SIM_P1_POINTS, a);
+    const int rc = fit(row->omega_rad_s, row->tau_r_nm, &row->a1, &row->a2, &row->a3);
     if (rc != SIM_OK) {
         return rc;
     }
-    row->a1 = a[0];
-    row->a2 = a[1];
-    row->a3 = a[2];
-    const int rc_floor = sim_fit_impedance(row->omega_rad_s, row->floor_tau_r_nm, SIM_P1_POINTS, a);
-    if (rc_floor != SIM_OK) {
-        return rc_floor;
-    }
-    row->floor_a1 = a[0];
-    row->floor_a2 = a[1];
-    row->floor_a3 = a[2];
-    return SIM_OK;
+    return fit(row->omega_rad_s, row->floor_tau_r_nm, &row->floor_a1, &row->floor_a2,
+               &row->floor_a3);
 }
 
 int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res)

@@ -27,6 +27,20 @@ static void json_key_num(FILE *out, const char *key, double v, bool comma)
     }
 }
 
+/* A JSON array of n objects {"<kx>": x[i], "<ky>": y[i]}. */
+static void json_pairs(FILE *out, const char *kx, const double *x, const char *ky,
+                       const double *y, size_t n)
+{
+    fputc('[', out);
+    for (size_t i = 0; i < n; ++i) {
+        fputs(i ? ", {" : "{", out);
+        json_key_num(out, kx, x[i], true);
+        json_key_num(out, ky, y[i], false);
+        fputc('}', out);
+    }
+    fputc(']', out);
+}
+
 static const char *yes_no(bool b)
 {
     return b ? "yes" : "NO";
@@ -62,18 +76,15 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
         fprintf(out, " % 10.2f", r->rows[0].omega_rad_s[k]);
     }
     fputc('\n', out);
-    for (size_t i = 0; i < 3u; ++i) {
-        fprintf(out, "   %-6s ", sim_control_name(r->rows[i].control));
+    for (size_t i = 0; i < 4u; ++i) {
+        const bool floor = i == 3u;
+        const double *tau = floor ? full->floor_tau_r_nm : r->rows[i].tau_r_nm;
+        fprintf(out, "   %-6s ", floor ? "floor" : sim_control_name(r->rows[i].control));
         for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
-            fprintf(out, " % 10.3e", r->rows[i].tau_r_nm[k]);
+            fprintf(out, " % 10.3e", tau[k]);
         }
         fputc('\n', out);
     }
-    fputs("   floor  ", out);
-    for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
-        fprintf(out, " % 10.3e", full->floor_tau_r_nm[k]);
-    }
-    fputc('\n', out);
 }
 
 void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
@@ -160,28 +171,18 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
         json_key_num(out, "a1", row->a1, true);
         json_key_num(out, "a2", row->a2, true);
         json_key_num(out, "a3", row->a3, true);
-        fprintf(out, "\"fault\": %u, \"points\": [", (unsigned)row->health.fault);
-        for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
-            fputs(k ? ", {" : "{", out);
-            json_key_num(out, "omega", row->omega_rad_s[k], true);
-            json_key_num(out, "tau_r", row->tau_r_nm[k], false);
-            fputc('}', out);
-        }
-        fputs("]}", out);
+        fprintf(out, "\"fault\": %u, \"points\": ", (unsigned)row->health.fault);
+        json_pairs(out, "omega", row->omega_rad_s, "tau_r", row->tau_r_nm, SIM_P1_POINTS);
+        fputc('}', out);
     }
     const sim_p1_row_t *full = &r->rows[2];
     fputs("], \"encoder_floor\": {", out);
     json_key_num(out, "a1", full->floor_a1, true);
     json_key_num(out, "a2", full->floor_a2, true);
     json_key_num(out, "a3", full->floor_a3, true);
-    fputs("\"points\": [", out);
-    for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
-        fputs(k ? ", {" : "{", out);
-        json_key_num(out, "omega", full->omega_rad_s[k], true);
-        json_key_num(out, "tau_r", full->floor_tau_r_nm[k], false);
-        fputc('}', out);
-    }
-    fputs("]}}\n", out);
+    fputs("\"points\": ", out);
+    json_pairs(out, "omega", full->omega_rad_s, "tau_r", full->floor_tau_r_nm, SIM_P1_POINTS);
+    fputs("}}\n", out);
 }
 
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
@@ -191,14 +192,9 @@ void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
     json_key_num(out, "offset", r->offset, true);
     json_key_num(out, "max_dev", r->max_dev, true);
     json_key_num(out, "r2", r->r2, true);
-    fprintf(out, "\"fault\": %u, \"holds\": [", (unsigned)r->health.fault);
-    for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
-        fputs(i ? ", {" : "{", out);
-        json_key_num(out, "tau_des", r->tau_des_nm[i], true);
-        json_key_num(out, "tau_a", r->tau_a_nm[i], false);
-        fputc('}', out);
-    }
-    fputs("]}\n", out);
+    fprintf(out, "\"fault\": %u, \"holds\": ", (unsigned)r->health.fault);
+    json_pairs(out, "tau_des", r->tau_des_nm, "tau_a", r->tau_a_nm, SIM_P2_HOLDS);
+    fputs("}\n", out);
 }
 
 static void p3_case_json(FILE *out, const sim_p3_case_t *c)
