@@ -629,6 +629,20 @@ def fig_p5(plt, np, res, csv_dir, out_dir, source):
     return save(fig, plt, out_dir, "p5_robustness.png")
 
 
+def run_figure(what, job):
+    """Run one figure job and print the path it wrote; False, after saying why, if it failed."""
+    try:
+        print(job())
+        return True
+    except PlotError as e:
+        err("%s: %s" % (what, e))
+    except (KeyError, ValueError, TypeError, IndexError) as e:
+        err("%s: unexpected data (%s: %s)" % (what, type(e).__name__, e))
+    except OSError as e:
+        err("%s: cannot write: %s" % (what, e))
+    return False
+
+
 def design_figures(plt, np, args, sim_args, res, csv_dir, sim_source):
     """Fig. 5 and the Fig. 9 prediction overlay from the design tool's report."""
     try:
@@ -655,16 +669,7 @@ def design_figures(plt, np, args, sim_args, res, csv_dir, sim_source):
         err("Fig. 9 overlay: no P3 result in the simulator's JSON")
         status = EXIT_FAIL
     for what, job in jobs:
-        try:
-            print(job())
-        except PlotError as e:
-            err("%s: %s" % (what, e))
-            status = EXIT_FAIL
-        except (KeyError, ValueError, TypeError, IndexError) as e:
-            err("%s: unexpected data (%s: %s)" % (what, type(e).__name__, e))
-            status = EXIT_FAIL
-        except OSError as e:
-            err("%s: cannot write: %s" % (what, e))
+        if not run_figure(what, job):
             status = EXIT_FAIL
     return status
 
@@ -768,17 +773,8 @@ def main(argv):
             return EXIT_FAIL
 
         for proto, fn in FIGURES:
-            try:
-                path = fn(plt, np, res, csv_dir, args.out, source)
-                print(path)
-            except PlotError as e:
-                err("%s figure: %s" % (proto, e))
-                status = EXIT_FAIL
-            except (KeyError, ValueError, TypeError, IndexError) as e:
-                err("%s figure: unexpected data (%s: %s)" % (proto, type(e).__name__, e))
-                status = EXIT_FAIL
-            except OSError as e:
-                err("%s figure: cannot write: %s" % (proto, e))
+            if not run_figure("%s figure" % proto,
+                              lambda: fn(plt, np, res, csv_dir, args.out, source)):
                 status = EXIT_FAIL
         if not args.no_design:
             if design_figures(plt, np, args, sim_args, res, csv_dir, source) != EXIT_OK:
