@@ -77,9 +77,10 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
         return rc;
     }
     const double tick_us = pc.tick_s * 1.0e6;
-    if (fja_hal_sim_init(&l->hal, &l->plant, (uint32_t)lround(tick_us)) != FJA_HAL_OK) {
+    if (fja_hal_sim_init(&l->backend, &l->plant, (uint32_t)lround(tick_us)) != FJA_HAL_OK) {
         return SIM_ERR_RANGE;
     }
+    fja_hal_sim_bind(&l->backend, &l->hal);
     rc = sim_loop_app_cfg(prm, &l->app_cfg);
     if (rc != SIM_OK) {
         return rc;
@@ -129,12 +130,12 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         s->theta_m_rad = p->theta_m_rad;
         s->theta_h_rad = p->theta_h_rad;
     }
-    fja_hal_sim_latch(&l->hal);
+    fja_hal_sim_latch(&l->backend);
     fja_app_step(&l->app, &l->hal);
     if (!l->keep_tx) {
-        (void)fja_hal_sim_drain_tx(&l->hal);
+        (void)fja_hal_sim_drain_tx(&l->backend);
     }
-    float i_cmd = fja_hal_sim_applied_current(&l->hal);
+    float i_cmd = fja_hal_sim_applied_current(&l->backend);
     float i_apply = i_cmd;
     if (l->delay_ticks > 0u) {
         i_apply = l->delay_line[l->delay_pos];

@@ -19,7 +19,8 @@
  * sensors fitted) and the ctrl_* overrides of sim_params_t applied.  The
  * command timeout stays off: the simulator commands once per experiment.
  *
- * sim_loop_t holds pointers into itself (app -> app_cfg, hal -> plant):
+ * sim_loop_t holds pointers into itself (app -> app_cfg, backend -> plant,
+ * hal -> backend):
  * initialise it where it will stay and never copy it.
  */
 #ifndef SIM_LOOP_H
@@ -61,7 +62,8 @@ typedef struct {
 
 typedef struct {
     sim_plant_t plant;
-    fja_hal_t hal;
+    fja_hal_sim_t backend; /* the simulated hardware */
+    fja_hal_t hal;         /* its three parts, bound for the application */
     fja_app_cfg_t app_cfg;
     fja_app_t app;
     float delay_line[SIM_LOOP_MAX_DELAY];

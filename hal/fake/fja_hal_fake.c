@@ -6,7 +6,7 @@
 #include <math.h>
 #include <string.h>
 
-void fja_hal_fake_init(fja_hal_t *hal)
+void fja_hal_fake_init(fja_hal_fake_t *hal)
 {
     if (hal == NULL) {
         return;
@@ -14,10 +14,11 @@ void fja_hal_fake_init(fja_hal_t *hal)
     memset(hal, 0, sizeof *hal);
     hal->motor.valid = true;
     hal->joint.valid = true;
+    hal->can_status.state = FJA_HAL_CAN_ERROR_ACTIVE;
     hal->ready = true;
 }
 
-void fja_hal_fake_set_encoders(fja_hal_t *hal, uint32_t motor_raw, uint32_t joint_raw)
+void fja_hal_fake_set_encoders(fja_hal_fake_t *hal, uint32_t motor_raw, uint32_t joint_raw)
 {
     if (hal == NULL) {
         return;
@@ -30,7 +31,7 @@ void fja_hal_fake_set_encoders(fja_hal_t *hal, uint32_t motor_raw, uint32_t join
     hal->joint.seq++;
 }
 
-int fja_hal_fake_queue_rx(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
+int fja_hal_fake_queue_rx(fja_hal_fake_t *hal, const fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL) {
         return FJA_HAL_ERR_ARG;
@@ -43,7 +44,7 @@ int fja_hal_fake_queue_rx(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
     return FJA_HAL_OK;
 }
 
-void fja_hal_fake_clear_tx(fja_hal_t *hal)
+void fja_hal_fake_clear_tx(fja_hal_fake_t *hal)
 {
     if (hal == NULL) {
         return;
@@ -52,7 +53,7 @@ void fja_hal_fake_clear_tx(fja_hal_t *hal)
     hal->tx_dropped = 0;
 }
 
-const fja_hal_can_frame_t *fja_hal_fake_tx(const fja_hal_t *hal, uint32_t i)
+const fja_hal_can_frame_t *fja_hal_fake_tx(const fja_hal_fake_t *hal, uint32_t i)
 {
     if (hal == NULL || i >= hal->tx_count || i >= FJA_HAL_FAKE_TX_MAX) {
         return NULL;
@@ -60,10 +61,11 @@ const fja_hal_can_frame_t *fja_hal_fake_tx(const fja_hal_t *hal, uint32_t i)
     return &hal->tx[i];
 }
 
-/* ---- fja_hal.h ------------------------------------------------------------ */
+/* ---- the three parts ------------------------------------------------------ */
 
-int fja_hal_read_encoders(fja_hal_t *hal, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
+static int fake_read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
 {
+    fja_hal_fake_t *hal = ctx;
     if (hal == NULL || motor == NULL || joint == NULL) {
         return FJA_HAL_ERR_ARG;
     }
@@ -82,8 +84,9 @@ int fja_hal_read_encoders(fja_hal_t *hal, fja_hal_encoder_t *motor, fja_hal_enco
     return FJA_HAL_OK;
 }
 
-int fja_hal_set_current(fja_hal_t *hal, float current_a)
+static int fake_set_current(void *ctx, float current_a)
 {
+    fja_hal_fake_t *hal = ctx;
     if (hal == NULL) {
         return FJA_HAL_ERR_ARG;
     }
@@ -108,8 +111,9 @@ int fja_hal_set_current(fja_hal_t *hal, float current_a)
     return rc;
 }
 
-uint64_t fja_hal_time_us(fja_hal_t *hal)
+static uint64_t fake_now_us(void *ctx)
 {
+    fja_hal_fake_t *hal = ctx;
     if (hal == NULL) {
         return 0u;
     }
@@ -117,8 +121,9 @@ uint64_t fja_hal_time_us(fja_hal_t *hal)
     return hal->time_us;
 }
 
-int fja_hal_can_send(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
+static int fake_can_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
+    fja_hal_fake_t *hal = ctx;
     if (hal == NULL || frame == NULL || frame->dlc > 8u) {
         return FJA_HAL_ERR_ARG;
     }
@@ -136,8 +141,9 @@ int fja_hal_can_send(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
     return FJA_HAL_OK;
 }
 
-int fja_hal_can_receive(fja_hal_t *hal, fja_hal_can_frame_t *frame)
+static int fake_can_receive(void *ctx, fja_hal_can_frame_t *frame)
 {
+    fja_hal_fake_t *hal = ctx;
     if (hal == NULL || frame == NULL) {
         return FJA_HAL_ERR_ARG;
     }
@@ -157,8 +163,9 @@ int fja_hal_can_receive(fja_hal_t *hal, fja_hal_can_frame_t *frame)
     return FJA_HAL_OK;
 }
 
-void fja_hal_set_fault_output(fja_hal_t *hal, bool active)
+static void fake_set_fault_output(void *ctx, bool active)
 {
+    fja_hal_fake_t *hal = ctx;
     if (hal == NULL) {
         return;
     }
@@ -167,4 +174,39 @@ void fja_hal_set_fault_output(fja_hal_t *hal, bool active)
     }
     hal->fault_output_calls++;
     hal->last_fault_output = active;
+}
+
+static int fake_can_status(void *ctx, fja_hal_can_status_t *status)
+{
+    fja_hal_fake_t *hal = ctx;
+    if (hal == NULL || status == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    hal->status_calls++;
+    if (hal->status_rc != 0) {
+        return hal->status_rc;
+    }
+    *status = hal->can_status;
+    return FJA_HAL_OK;
+}
+
+static const fja_hal_sense_api_t sense_api = {
+    .read_encoders = fake_read_encoders,
+    .set_current = fake_set_current,
+    .set_fault_output = fake_set_fault_output,
+};
+static const fja_hal_can_api_t can_api = {
+    .send = fake_can_send,
+    .receive = fake_can_receive,
+    .status = fake_can_status,
+};
+static const fja_hal_clock_api_t clock_api = {.now_us = fake_now_us};
+
+void fja_hal_fake_bind(fja_hal_fake_t *fake, fja_hal_t *hal)
+{
+    *hal = (fja_hal_t){
+        .sense = {.api = &sense_api, .ctx = fake},
+        .can = {.api = &can_api, .ctx = fake},
+        .clock = {.api = &clock_api, .ctx = fake},
+    };
 }

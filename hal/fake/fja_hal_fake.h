@@ -1,6 +1,9 @@
 /*
  * fja_hal_fake.h - a recording fake of fja_hal.h for unit tests.
  *
+ * Provides all three parts (sensing/actuation, CAN port, clock) against one
+ * fja_hal_fake_t; fja_hal_fake_bind() composes them into an fja_hal_t.
+ *
  * The test sets what the hardware would report (encoder readings, their
  * validity and sequence numbers, received CAN frames, injected return
  * codes) by writing the fields of struct fja_hal or through the helpers
@@ -33,7 +36,7 @@ extern "C" {
 #define FJA_HAL_FAKE_TX_MAX  512u
 #define FJA_HAL_FAKE_RX_MAX  64u
 
-struct fja_hal {
+typedef struct fja_hal_fake {
     bool ready; /**< set by fja_hal_fake_init; NOT_READY otherwise */
 
     /* What the encoders report (the test writes these). */
@@ -70,22 +73,30 @@ struct fja_hal {
     fja_hal_can_frame_t tx[FJA_HAL_FAKE_TX_MAX];
     uint32_t tx_count;   /**< frames accepted (logged while < FJA_HAL_FAKE_TX_MAX) */
     uint32_t tx_dropped; /**< frames refused because send_rc was set */
-};
 
-/** Clear everything; both encoders valid at raw 0, seq 0. */
-void fja_hal_fake_init(fja_hal_t *hal);
+    /* Bus state (the test sets it). */
+    fja_hal_can_status_t can_status; /**< what the status call reports */
+    int status_rc;                   /**< != 0: the status call returns it */
+    uint32_t status_calls;
+} fja_hal_fake_t;
+
+/** Clear everything; both encoders valid at raw 0, seq 0; bus error-active. */
+void fja_hal_fake_init(fja_hal_fake_t *fake);
+
+/** Bind all three parts of fake into *hal. */
+void fja_hal_fake_bind(fja_hal_fake_t *fake, fja_hal_t *hal);
 
 /** Report new samples: set both raws, mark them valid and advance both seqs. */
-void fja_hal_fake_set_encoders(fja_hal_t *hal, uint32_t motor_raw, uint32_t joint_raw);
+void fja_hal_fake_set_encoders(fja_hal_fake_t *fake, uint32_t motor_raw, uint32_t joint_raw);
 
 /** Queue one received frame; 0 or FJA_HAL_ERR_FULL. */
-int fja_hal_fake_queue_rx(fja_hal_t *hal, const fja_hal_can_frame_t *frame);
+int fja_hal_fake_queue_rx(fja_hal_fake_t *fake, const fja_hal_can_frame_t *frame);
 
 /** Forget the recorded tx frames (keeps everything else). */
-void fja_hal_fake_clear_tx(fja_hal_t *hal);
+void fja_hal_fake_clear_tx(fja_hal_fake_t *fake);
 
 /** The i-th recorded tx frame, or NULL past the end of the log. */
-const fja_hal_can_frame_t *fja_hal_fake_tx(const fja_hal_t *hal, uint32_t i);
+const fja_hal_can_frame_t *fja_hal_fake_tx(const fja_hal_fake_t *fake, uint32_t i);
 
 #ifdef __cplusplus
 }

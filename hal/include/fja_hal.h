@@ -1,109 +1,136 @@
 /*
- * fja_hal.h - the one contract between the actuator firmware and the world.
+ * fja_hal.h - the contract between the actuator firmware and the world.
  *
- * The application step (firmware/app/fja_app.h) needs exactly this from the
- * hardware: the two encoders, the motor current command, a monotonic time
- * base, CAN send/receive and a fault output.  Each backend implements every
- * function below in one file and is built as its own static library:
+ * The hardware comes in three parts that real hardware really separates,
+ * each a const table of functions plus the backend's context (Zephyr's
+ * device-API shape), composed at run time:
  *
- *   hal/sim   the host plant simulator (host_sim/), for closed-loop tests
- *   hal/fake  a recording fake for unit tests of the application step
- *   (later)   the MCU peripherals, and Linux SocketCAN
+ *   fja_hal_sense.h  sensing and actuation: the two encoders (each reading
+ *                    with its latch time), the current command, the
+ *                    driver enable line (fault output)
+ *   fja_hal_can.h    a CAN port: send, receive, bus state and error counters
+ *   fja_hal_clock.h  a monotonic microsecond clock
  *
- * The backend is chosen at link time (CMake cache variable FJA_HAL_BACKEND);
- * nothing outside hal/ tests which backend is present.
+ * A program binds one of each into an fja_hal_t and hands it to the
+ * application step (firmware/app/fja_app.h).  So the simulated plant can be
+ * combined with a real SocketCAN command port, or a SocketCAN drive with a
+ * second interface for commands.  Backends, one folder each:
  *
- * Context: every function takes the backend's own context, so several joints
- * run side by side.  The context type is defined by each backend; the
- * firmware only ever holds a pointer to it.
+ *   hal/sim        the host plant simulator (host_sim/): all three parts
+ *   hal/fake       a recording fake for unit tests: all three parts
  *
- * Calling rules: all functions are non-blocking, bounded in time and safe to
- * call from the 1 kHz control interrupt.  None allocates memory.
+ * Nothing in firmware/ knows which backend a part comes from: it calls the
+ * inline dispatchers below.  A part whose api is NULL is absent: its
+ * functions return FJA_HAL_ERR_NOT_READY (reads mark the encoders invalid,
+ * the clock reads 0).
  *
+ * Calling rules: every function is non-blocking, bounded in time and safe
+ * to call from the 1 kHz control interrupt.  None allocates memory.
  * Return codes: 0 on success or one of the negative fja_hal_err_t values.
  */
 #ifndef FJA_HAL_H
 #define FJA_HAL_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
+
+#include "fja_hal_can.h"
+#include "fja_hal_clock.h"
+#include "fja_hal_err.h"
+#include "fja_hal_sense.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/** Every code a HAL function may return. */
-typedef enum {
-    FJA_HAL_OK = 0,
-    FJA_HAL_ERR_ARG = -1,     /**< a NULL pointer or a value out of range */
-    FJA_HAL_ERR_EMPTY = -2,   /**< hal_can_receive: no frame waiting */
-    FJA_HAL_ERR_FULL = -3,    /**< hal_can_send: transmit queue full, frame dropped */
-    FJA_HAL_ERR_IO = -4,      /**< the peripheral or the bus reported an error */
-    FJA_HAL_ERR_NOT_READY = -5 /**< the backend was not initialised */
-} fja_hal_err_t;
-
-/** Backend context; each backend defines the struct. */
-typedef struct fja_hal fja_hal_t;
-
-/**
- * One encoder reading, latched at the start of the control tick.
- *
- * raw: the counter as the encoder delivers it, in [0, modulus) where the
- *      modulus is a property of the encoder (fja_app_cfg_t says it: 2^32 for
- *      the motor's free-running quadrature counter, 16384 for the 14-bit
- *      absolute joint encoder).  The application unwraps it.
- * seq: incremented by the backend each time the encoder delivers a new
- *      sample.  A seq that stops moving means a stale encoder.
- * valid: false when the backend knows the reading is bad (CRC error, magnet
- *      out of range, bus error).  The application faults on it.
- */
+/** One joint's hardware: the three parts, bound by the program. */
 typedef struct {
-    uint32_t raw;
-    uint16_t seq;
-    bool valid;
-} fja_hal_encoder_t;
+    fja_hal_sense_t sense;
+    fja_hal_can_t can;
+    fja_hal_clock_t clock;
+} fja_hal_t;
 
-/** A classical CAN frame (11-bit or 29-bit identifier, up to 8 data bytes). */
-typedef struct {
-    uint32_t id;      /**< identifier, without flag bits */
-    bool extended;    /**< 29-bit identifier */
-    bool rtr;         /**< remote transmission request */
-    uint8_t dlc;      /**< data length code, 0..8 */
-    uint8_t data[8];
-} fja_hal_can_frame_t;
+/** Read both encoders (fja_hal_sense_api_t.read_encoders). */
+static inline int fja_hal_read_encoders(const fja_hal_t *hal, fja_hal_encoder_t *motor,
+                                        fja_hal_encoder_t *joint)
+{
+    if (hal == NULL || motor == NULL || joint == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    if (hal->sense.api == NULL) {
+        motor->valid = false;
+        joint->valid = false;
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    return hal->sense.api->read_encoders(hal->sense.ctx, motor, joint);
+}
 
-/**
- * Read both encoders as latched at this tick.  Returns FJA_HAL_OK, or
- * FJA_HAL_ERR_IO when the readout itself failed (both readings are then
- * marked invalid).  Cost: a few register reads.
- */
-int fja_hal_read_encoders(fja_hal_t *hal, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint);
+/** Command the motor current (fja_hal_sense_api_t.set_current). */
+static inline int fja_hal_set_current(const fja_hal_t *hal, float current_a)
+{
+    if (hal == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    if (hal->sense.api == NULL) {
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    return hal->sense.api->set_current(hal->sense.ctx, current_a);
+}
 
-/**
- * Command the motor current in amperes (motor side, positive drives the
- * output angle positive).  The value is applied when the step ends and held
- * until the next call (zero-order hold).  The backend clamps to its own
- * hardware limit; the firmware has already clamped to its configured limit.
- * A non-finite value is rejected with FJA_HAL_ERR_ARG and the backend applies
- * zero current.
- */
-int fja_hal_set_current(fja_hal_t *hal, float current_a);
+/** Drive the fault output (fja_hal_sense_api_t.set_fault_output). */
+static inline void fja_hal_set_fault_output(const fja_hal_t *hal, bool active)
+{
+    if (hal != NULL && hal->sense.api != NULL) {
+        hal->sense.api->set_fault_output(hal->sense.ctx, active);
+    }
+}
 
-/** Monotonic time in microseconds since the backend started.  Wraps after 584 000 years. */
-uint64_t fja_hal_time_us(fja_hal_t *hal);
+/** Monotonic time in microseconds (fja_hal_clock_api_t.now_us); 0 without a clock. */
+static inline uint64_t fja_hal_time_us(const fja_hal_t *hal)
+{
+    if (hal == NULL || hal->clock.api == NULL) {
+        return 0u;
+    }
+    return hal->clock.api->now_us(hal->clock.ctx);
+}
 
-/** Queue one frame for transmission; FJA_HAL_ERR_FULL when the queue is full. */
-int fja_hal_can_send(fja_hal_t *hal, const fja_hal_can_frame_t *frame);
+/** Queue one frame (fja_hal_can_api_t.send). */
+static inline int fja_hal_can_send(const fja_hal_t *hal, const fja_hal_can_frame_t *frame)
+{
+    if (hal == NULL || frame == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    if (hal->can.api == NULL) {
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    return hal->can.api->send(hal->can.ctx, frame);
+}
 
-/** Take one received frame, or FJA_HAL_ERR_EMPTY when none is waiting. */
-int fja_hal_can_receive(fja_hal_t *hal, fja_hal_can_frame_t *frame);
+/** Take one received frame (fja_hal_can_api_t.receive). */
+static inline int fja_hal_can_receive(const fja_hal_t *hal, fja_hal_can_frame_t *frame)
+{
+    if (hal == NULL || frame == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    if (hal->can.api == NULL) {
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    return hal->can.api->receive(hal->can.ctx, frame);
+}
 
-/**
- * Drive the fault output (a driver-disable line and an indicator on the MCU).
- * active = true disables the power stage independently of the current
- * command.
- */
-void fja_hal_set_fault_output(fja_hal_t *hal, bool active);
+/** Bus state and error counters (fja_hal_can_api_t.status). */
+static inline int fja_hal_can_status(const fja_hal_t *hal, fja_hal_can_status_t *status)
+{
+    if (hal == NULL || status == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    if (hal->can.api == NULL) {
+        status->state = FJA_HAL_CAN_STOPPED;
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    return hal->can.api->status(hal->can.ctx, status);
+}
 
 #ifdef __cplusplus
 }

@@ -41,12 +41,13 @@ static bool frame_ok(const fja_hal_can_frame_t *f)
     return f->dlc <= 8u && f->id <= id_max;
 }
 
-int fja_hal_sim_init(fja_hal_t *hal, sim_plant_t *plant, uint32_t tick_us)
+int fja_hal_sim_init(fja_hal_sim_t *hal, sim_plant_t *plant, uint32_t tick_us)
 {
     if (hal == NULL || plant == NULL || tick_us == 0u) {
         return FJA_HAL_ERR_ARG;
     }
-    *hal = (struct fja_hal){.plant = plant, .tick_us = tick_us};
+    *hal = (fja_hal_sim_t){.plant = plant, .tick_us = tick_us};
+    hal->can_status = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE};
     queue_clear(&hal->rx);
     queue_clear(&hal->tx);
     uint32_t m_raw;
@@ -58,33 +59,35 @@ int fja_hal_sim_init(fja_hal_t *hal, sim_plant_t *plant, uint32_t tick_us)
     return FJA_HAL_OK;
 }
 
-static void latch_one(fja_hal_encoder_t *e, fja_hal_sim_enc_fault_t fault, uint32_t raw)
+static void latch_one(fja_hal_encoder_t *e, fja_hal_sim_enc_fault_t fault, uint32_t raw,
+                      uint64_t time_us)
 {
     if (fault == FJA_HAL_SIM_ENC_FROZEN) {
-        return; /* raw and seq keep their last values */
+        return; /* raw, seq and latch time keep their last values */
     }
     e->raw = raw;
+    e->latch_us = time_us;
     e->seq = (uint16_t)(e->seq + 1u);
     e->valid = (fault != FJA_HAL_SIM_ENC_INVALID);
 }
 
-void fja_hal_sim_latch(fja_hal_t *hal)
+void fja_hal_sim_latch(fja_hal_sim_t *hal)
 {
     uint32_t m_raw;
     uint32_t j_raw;
     /* Always draw the plant's reading, so noise sequences do not depend on faults. */
     sim_plant_encoders(hal->plant, &m_raw, &j_raw);
-    latch_one(&hal->motor, hal->motor_fault, m_raw);
-    latch_one(&hal->joint, hal->joint_fault, j_raw);
     hal->time_us += hal->tick_us;
+    latch_one(&hal->motor, hal->motor_fault, m_raw, hal->time_us);
+    latch_one(&hal->joint, hal->joint_fault, j_raw, hal->time_us);
 }
 
-float fja_hal_sim_applied_current(const fja_hal_t *hal)
+float fja_hal_sim_applied_current(const fja_hal_sim_t *hal)
 {
     return hal->fault_output ? 0.0f : hal->current_cmd_a;
 }
 
-int fja_hal_sim_inject_rx(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
+int fja_hal_sim_inject_rx(fja_hal_sim_t *hal, const fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL || !frame_ok(frame)) {
         return FJA_HAL_ERR_ARG;
@@ -92,7 +95,7 @@ int fja_hal_sim_inject_rx(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
     return queue_push(&hal->rx, frame);
 }
 
-int fja_hal_sim_take_tx(fja_hal_t *hal, fja_hal_can_frame_t *frame)
+int fja_hal_sim_take_tx(fja_hal_sim_t *hal, fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL) {
         return FJA_HAL_ERR_ARG;
@@ -100,7 +103,7 @@ int fja_hal_sim_take_tx(fja_hal_t *hal, fja_hal_can_frame_t *frame)
     return queue_pop(&hal->tx, frame);
 }
 
-uint32_t fja_hal_sim_drain_tx(fja_hal_t *hal)
+uint32_t fja_hal_sim_drain_tx(fja_hal_sim_t *hal)
 {
     const uint32_t n = hal->tx.count;
     hal->tx.head = 0u;
@@ -108,7 +111,7 @@ uint32_t fja_hal_sim_drain_tx(fja_hal_t *hal)
     return n;
 }
 
-void fja_hal_sim_set_encoder_fault(fja_hal_t *hal, fja_hal_sim_enc_t which,
+void fja_hal_sim_set_encoder_fault(fja_hal_sim_t *hal, fja_hal_sim_enc_t which,
                                    fja_hal_sim_enc_fault_t fault)
 {
     if (which == FJA_HAL_SIM_ENC_MOTOR) {
@@ -118,15 +121,21 @@ void fja_hal_sim_set_encoder_fault(fja_hal_t *hal, fja_hal_sim_enc_t which,
     }
 }
 
-void fja_hal_sim_set_read_error(fja_hal_t *hal, bool fail)
+void fja_hal_sim_set_read_error(fja_hal_sim_t *hal, bool fail)
 {
     hal->read_error = fail;
 }
 
-/* ---- fja_hal.h ---------------------------------------------------------- */
-
-int fja_hal_read_encoders(fja_hal_t *hal, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
+void fja_hal_sim_set_can_status(fja_hal_sim_t *hal, const fja_hal_can_status_t *status)
 {
+    hal->can_status = *status;
+}
+
+/* ---- the three parts (fja_hal_sense.h, fja_hal_can.h, fja_hal_clock.h) ---- */
+
+static int sim_read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
+{
+    fja_hal_sim_t *hal = ctx;
     if (hal == NULL || motor == NULL || joint == NULL) {
         return FJA_HAL_ERR_ARG;
     }
@@ -143,8 +152,9 @@ int fja_hal_read_encoders(fja_hal_t *hal, fja_hal_encoder_t *motor, fja_hal_enco
     return FJA_HAL_OK;
 }
 
-int fja_hal_set_current(fja_hal_t *hal, float current_a)
+static int sim_set_current(void *ctx, float current_a)
 {
+    fja_hal_sim_t *hal = ctx;
     if (hal == NULL) {
         return FJA_HAL_ERR_ARG;
     }
@@ -162,13 +172,15 @@ int fja_hal_set_current(fja_hal_t *hal, float current_a)
     return FJA_HAL_OK;
 }
 
-uint64_t fja_hal_time_us(fja_hal_t *hal)
+static uint64_t sim_now_us(void *ctx)
 {
+    const fja_hal_sim_t *hal = ctx;
     return hal == NULL ? 0u : hal->time_us;
 }
 
-int fja_hal_can_send(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
+static int sim_can_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
+    fja_hal_sim_t *hal = ctx;
     if (hal == NULL || frame == NULL || !frame_ok(frame)) {
         return FJA_HAL_ERR_ARG;
     }
@@ -178,8 +190,9 @@ int fja_hal_can_send(fja_hal_t *hal, const fja_hal_can_frame_t *frame)
     return queue_push(&hal->tx, frame);
 }
 
-int fja_hal_can_receive(fja_hal_t *hal, fja_hal_can_frame_t *frame)
+static int sim_can_receive(void *ctx, fja_hal_can_frame_t *frame)
 {
+    fja_hal_sim_t *hal = ctx;
     if (hal == NULL || frame == NULL) {
         return FJA_HAL_ERR_ARG;
     }
@@ -189,9 +202,56 @@ int fja_hal_can_receive(fja_hal_t *hal, fja_hal_can_frame_t *frame)
     return queue_pop(&hal->rx, frame);
 }
 
-void fja_hal_set_fault_output(fja_hal_t *hal, bool active)
+static void sim_set_fault_output(void *ctx, bool active)
 {
+    fja_hal_sim_t *hal = ctx;
     if (hal != NULL) {
         hal->fault_output = active;
     }
+}
+
+static int sim_can_status(void *ctx, fja_hal_can_status_t *status)
+{
+    const fja_hal_sim_t *hal = ctx;
+    if (hal == NULL || status == NULL) {
+        return FJA_HAL_ERR_ARG;
+    }
+    *status = hal->can_status;
+    return FJA_HAL_OK;
+}
+
+static const fja_hal_sense_api_t sense_api = {
+    .read_encoders = sim_read_encoders,
+    .set_current = sim_set_current,
+    .set_fault_output = sim_set_fault_output,
+};
+static const fja_hal_can_api_t can_api = {
+    .send = sim_can_send,
+    .receive = sim_can_receive,
+    .status = sim_can_status,
+};
+static const fja_hal_clock_api_t clock_api = {.now_us = sim_now_us};
+
+fja_hal_sense_t fja_hal_sim_sense(fja_hal_sim_t *sim)
+{
+    return (fja_hal_sense_t){.api = &sense_api, .ctx = sim};
+}
+
+fja_hal_can_t fja_hal_sim_can(fja_hal_sim_t *sim)
+{
+    return (fja_hal_can_t){.api = &can_api, .ctx = sim};
+}
+
+fja_hal_clock_t fja_hal_sim_clock(fja_hal_sim_t *sim)
+{
+    return (fja_hal_clock_t){.api = &clock_api, .ctx = sim};
+}
+
+void fja_hal_sim_bind(fja_hal_sim_t *sim, fja_hal_t *hal)
+{
+    *hal = (fja_hal_t){
+        .sense = fja_hal_sim_sense(sim),
+        .can = fja_hal_sim_can(sim),
+        .clock = fja_hal_sim_clock(sim),
+    };
 }

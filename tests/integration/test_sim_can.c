@@ -43,7 +43,7 @@ static void send_cmd(sim_loop_t *l, const fja_cmd_t *cmd)
 {
     fja_hal_can_frame_t f;
     assert_int_equal(fja_can_encode_cmd(l->app_cfg.can_node_id, cmd, &f), FJA_CAN_OK);
-    assert_int_equal(fja_hal_sim_inject_rx(&l->hal, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_sim_inject_rx(&l->backend, &f), FJA_HAL_OK);
 }
 
 /* Run n ticks; count the frames of one function code, keep the last one. */
@@ -53,7 +53,7 @@ static uint32_t run(sim_loop_t *l, uint32_t n, uint8_t function, fja_hal_can_fra
     for (uint32_t i = 0; i < n; ++i) {
         sim_loop_tick(l, NULL);
         fja_hal_can_frame_t f;
-        while (fja_hal_sim_take_tx(&l->hal, &f) == FJA_HAL_OK) {
+        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_HAL_OK) {
             if (fja_can_function_of(&f) == function) {
                 ++count;
                 if (last != NULL) {
@@ -95,7 +95,7 @@ static void test_malformed_frame_is_answered_with_an_error_frame(void **state)
                            &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0f}, &f),
         FJA_CAN_OK);
     f.dlc = (uint8_t)(f.dlc == 8u ? 7u : f.dlc + 1u); /* wrong length for the function */
-    assert_int_equal(fja_hal_sim_inject_rx(&l->hal, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_sim_inject_rx(&l->backend, &f), FJA_HAL_OK);
     fja_hal_can_frame_t err_frame;
     assert_int_equal(run(l, 5u, FJA_CAN_FN_ERROR, &err_frame), 1u);
     fja_can_error_info_t e;
@@ -108,13 +108,13 @@ static void check_sensor_fault(sim_loop_t *l, fja_hal_sim_enc_t which, fja_hal_s
     send_cmd(l, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     send_cmd(l, &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 3.0f});
     (void)run(l, 300u, FJA_CAN_FN_STATUS, NULL);
-    assert_true(fabsf(fja_hal_sim_applied_current(&l->hal)) > 0.0f);
-    fja_hal_sim_set_encoder_fault(&l->hal, which, kind);
+    assert_true(fabsf(fja_hal_sim_applied_current(&l->backend)) > 0.0f);
+    fja_hal_sim_set_encoder_fault(&l->backend, which, kind);
     (void)run(l, (uint32_t)l->app_cfg.stale_ticks + 2u, FJA_CAN_FN_STATUS, NULL);
     const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
     assert_true((tel->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
-    assert_true(l->hal.fault_output);
-    assert_true(fja_hal_sim_applied_current(&l->hal) == 0.0f);
+    assert_true(l->backend.fault_output);
+    assert_true(fja_hal_sim_applied_current(&l->backend) == 0.0f);
 }
 
 static void test_frozen_motor_encoder_latches_a_sensor_fault(void **state)
@@ -151,7 +151,7 @@ static void test_identification_over_can_logs_every_tick(void **state)
         const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
         uint32_t here = 0u;
         fja_hal_can_frame_t f;
-        while (fja_hal_sim_take_tx(&l->hal, &f) == FJA_HAL_OK) {
+        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_HAL_OK) {
             if (fja_can_function_of(&f) != FJA_CAN_FN_IDENT_LOG) {
                 continue;
             }

@@ -26,13 +26,21 @@
 /* Fixture: one joint.  Static because the fake's logs are large. */
 static fja_app_cfg_t cfg;
 static fja_app_t app;
-static fja_hal_t hal;
+static fja_hal_fake_t fake; /* what the hardware reports and what the code did */
+static fja_hal_t hal;       /* its three parts, as the application sees them */
+
+/* A fresh fake, bound into hal. */
+static void fake_reset(void)
+{
+    fja_hal_fake_init(&fake);
+    fja_hal_fake_bind(&fake, &hal);
+}
 
 static int setup(void **state)
 {
     (void)state;
     fja_app_cfg_default(&cfg);
-    fja_hal_fake_init(&hal);
+    fake_reset();
     return fja_app_init(&app, &cfg) == FJA_OK ? 0 : -1;
 }
 
@@ -44,7 +52,7 @@ static void reinit(void)
 /* One tick with fresh samples at the given raw values. */
 static void tick_at(uint32_t motor_raw, uint32_t joint_raw)
 {
-    fja_hal_fake_set_encoders(&hal, motor_raw, joint_raw);
+    fja_hal_fake_set_encoders(&fake, motor_raw, joint_raw);
     fja_app_step(&app, &hal);
 }
 
@@ -52,8 +60,8 @@ static void tick_at(uint32_t motor_raw, uint32_t joint_raw)
 static void ticks(uint32_t n)
 {
     for (uint32_t i = 0; i < n; ++i) {
-        hal.motor.seq++;
-        hal.joint.seq++;
+        fake.motor.seq++;
+        fake.joint.seq++;
         fja_app_step(&app, &hal);
     }
 }
@@ -83,7 +91,7 @@ static void command_ok(fja_cmd_t c)
     assert_int_equal(fja_app_command(&app, &c), FJA_OK);
 }
 
-static void queue_cmd(fja_hal_t *h, uint8_t node, fja_cmd_t c)
+static void queue_cmd(fja_hal_fake_t *h, uint8_t node, fja_cmd_t c)
 {
     fja_hal_can_frame_t f;
     assert_int_equal(fja_can_encode_cmd(node, &c, &f), FJA_CAN_OK);
@@ -92,7 +100,7 @@ static void queue_cmd(fja_hal_t *h, uint8_t node, fja_cmd_t c)
 
 static void queue_frame(const fja_hal_can_frame_t *f)
 {
-    assert_int_equal(fja_hal_fake_queue_rx(&hal, f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(&fake, f), FJA_HAL_OK);
 }
 
 static fja_hal_can_frame_t raw_frame(uint32_t function, uint32_t node, uint8_t dlc)
@@ -105,7 +113,7 @@ static fja_hal_can_frame_t raw_frame(uint32_t function, uint32_t node, uint8_t d
 }
 
 /* Recorded tx frames with this function code. */
-static uint32_t count_tx(const fja_hal_t *h, uint32_t function)
+static uint32_t count_tx(const fja_hal_fake_t *h, uint32_t function)
 {
     uint32_t n = 0;
     for (uint32_t i = 0; fja_hal_fake_tx(h, i) != NULL; ++i) {
@@ -116,7 +124,7 @@ static uint32_t count_tx(const fja_hal_t *h, uint32_t function)
     return n;
 }
 
-static const fja_hal_can_frame_t *last_tx(const fja_hal_t *h, uint32_t function)
+static const fja_hal_can_frame_t *last_tx(const fja_hal_fake_t *h, uint32_t function)
 {
     const fja_hal_can_frame_t *found = NULL;
     for (uint32_t i = 0; fja_hal_fake_tx(h, i) != NULL; ++i) {
@@ -137,15 +145,15 @@ static void run_torque_mode(void)
     assert_int_equal(tel()->ctrl.fault, 0);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
     assert_float_equal(tel()->ctrl.tau_des_nm, 4.0f, 1e-5f);
-    assert_true(fabsf(hal.last_current_a) > 0.0f);
-    assert_false(hal.last_fault_output);
+    assert_true(fabsf(fake.last_current_a) > 0.0f);
+    assert_false(fake.last_fault_output);
 }
 
 static void assert_faulted_safe(uint32_t fault_bit)
 {
     assert_true((tel()->ctrl.fault & fault_bit) != 0u);
-    assert_true(hal.last_current_a == 0.0f);
-    assert_true(hal.last_fault_output);
+    assert_true(fake.last_current_a == 0.0f);
+    assert_true(fake.last_fault_output);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
 }
 
@@ -244,13 +252,13 @@ static void test_app_maps_absolute_joint_position_to_signed_half_turn_around_zer
     assert_int_equal(tel()->joint_count, 8191);
     assert_angle(tel()->theta_h_rad, angle(8191, JOINT_CPR, 1));
 
-    fja_hal_fake_init(&hal);
+    fake_reset();
     reinit();
     tick_at(0u, 1000u + 8192u);
     assert_int_equal(tel()->joint_count, -8192);
     assert_angle(tel()->theta_h_rad, angle(-8192, JOINT_CPR, 1));
 
-    fja_hal_fake_init(&hal);
+    fake_reset();
     reinit();
     tick_at(0u, 500u); /* wraps below zero_counts */
     assert_int_equal(tel()->joint_count, -500);
@@ -357,11 +365,11 @@ static void test_app_stale_motor_encoder_faults_and_commands_zero_current(void *
     run_torque_mode();
     /* Only the joint delivers new samples from now on. */
     for (uint16_t i = 1; i < cfg.stale_ticks; ++i) {
-        hal.joint.seq++;
+        fake.joint.seq++;
         fja_app_step(&app, &hal);
         assert_int_equal(tel()->ctrl.fault, 0);
     }
-    hal.joint.seq++;
+    fake.joint.seq++;
     fja_app_step(&app, &hal);
     assert_faulted_safe(FJA_FAULT_SENSOR);
     assert_false(tel()->sensors_ok);
@@ -372,7 +380,7 @@ static void test_app_stale_joint_encoder_faults_and_commands_zero_current(void *
     (void)state;
     run_torque_mode();
     for (uint16_t i = 0; i < cfg.stale_ticks; ++i) {
-        hal.motor.seq++;
+        fake.motor.seq++;
         fja_app_step(&app, &hal);
     }
     assert_faulted_safe(FJA_FAULT_SENSOR);
@@ -397,10 +405,10 @@ static void test_app_invalid_encoder_faults_and_keeps_last_good_angle(void **sta
     const float good_m = tel()->theta_m_rad;
     const float good_h = tel()->theta_h_rad;
 
-    hal.motor.raw = 123456789u; /* garbage that must not enter */
-    hal.motor.seq++;
-    hal.motor.valid = false;
-    hal.joint.seq++;
+    fake.motor.raw = 123456789u; /* garbage that must not enter */
+    fake.motor.seq++;
+    fake.motor.valid = false;
+    fake.joint.seq++;
     fja_app_step(&app, &hal);
     assert_faulted_safe(FJA_FAULT_SENSOR);
     assert_true(tel()->theta_m_rad == good_m);
@@ -418,9 +426,9 @@ static void test_app_invalid_joint_encoder_faults(void **state)
 {
     (void)state;
     run_torque_mode();
-    hal.motor.seq++;
-    hal.joint.seq++;
-    hal.joint.valid = false;
+    fake.motor.seq++;
+    fake.joint.seq++;
+    fake.joint.valid = false;
     fja_app_step(&app, &hal);
     assert_faulted_safe(FJA_FAULT_SENSOR);
 }
@@ -430,7 +438,7 @@ static void test_app_reading_outside_the_modulus_is_a_sensor_fault(void **state)
     (void)state;
     run_torque_mode();
     const int64_t before = tel()->joint_count;
-    tick_at(hal.motor.raw, 16384u);
+    tick_at(fake.motor.raw, 16384u);
     assert_faulted_safe(FJA_FAULT_SENSOR);
     assert_int_equal(tel()->joint_count, before);
 }
@@ -440,7 +448,7 @@ static void test_app_failed_encoder_readout_faults_and_counts_hal_error(void **s
     (void)state;
     run_torque_mode();
     const float good_m = tel()->theta_m_rad;
-    hal.read_rc = FJA_HAL_ERR_IO;
+    fake.read_rc = FJA_HAL_ERR_IO;
     fja_app_step(&app, &hal);
     assert_faulted_safe(FJA_FAULT_SENSOR);
     assert_int_equal(tel()->hal_errors, 1);
@@ -450,11 +458,11 @@ static void test_app_failed_encoder_readout_faults_and_counts_hal_error(void **s
 static void test_app_invalid_first_reading_faults_without_setting_reference(void **state)
 {
     (void)state;
-    hal.motor.valid = false;
-    hal.motor.raw = 777u;
+    fake.motor.valid = false;
+    fake.motor.raw = 777u;
     fja_app_step(&app, &hal);
     assert_true((tel()->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
-    assert_true(hal.last_current_a == 0.0f);
+    assert_true(fake.last_current_a == 0.0f);
     tick_at(5u, 0u); /* the first good reading is the reference */
     assert_int_equal(tel()->motor_count, 5);
 }
@@ -464,14 +472,14 @@ static void test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again(vo
     (void)state;
     run_torque_mode();
     for (uint16_t i = 0; i < cfg.stale_ticks; ++i) {
-        hal.joint.seq++;
+        fake.joint.seq++;
         fja_app_step(&app, &hal);
     }
     assert_faulted_safe(FJA_FAULT_SENSOR);
 
     /* Clearing while the motor encoder is still stale: latched again. */
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
-    hal.joint.seq++;
+    fake.joint.seq++;
     fja_app_step(&app, &hal);
     assert_faulted_safe(FJA_FAULT_SENSOR);
 
@@ -479,7 +487,7 @@ static void test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again(vo
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     ticks(1);
     assert_int_equal(tel()->ctrl.fault, 0);
-    assert_false(hal.last_fault_output);
+    assert_false(fake.last_fault_output);
     command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
 }
 
@@ -530,9 +538,9 @@ static void test_app_refuses_to_leave_disabled_while_a_fault_is_latched(void **s
 {
     (void)state;
     run_torque_mode();
-    hal.read_rc = FJA_HAL_ERR_IO;
+    fake.read_rc = FJA_HAL_ERR_IO;
     fja_app_step(&app, &hal);
-    hal.read_rc = 0;
+    fake.read_rc = 0;
     ticks(1);
     const fja_cmd_t torque = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
     assert_int_equal(fja_app_command(&app, &torque), FJA_ERR_STATE);
@@ -557,7 +565,7 @@ static void test_app_command_before_init_is_refused(void **state)
 static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint8_t fn)
 {
     run_torque_mode();
-    fja_hal_fake_clear_tx(&hal);
+    fja_hal_fake_clear_tx(&fake);
     const fja_ctrl_setpoint_t sp = app.sp;
     const fja_structure_t structure = app.ctrl.structure;
     queue_frame(f);
@@ -565,9 +573,9 @@ static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint
     assert_int_equal(tel()->can_rx_rejected, 1);
     assert_int_equal(tel()->can_rx_ok, 0);
     assert_int_equal(tel()->last_reject_reason, reason);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_ERROR), 1);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_ERROR), 1);
 
-    const fja_hal_can_frame_t *e = last_tx(&hal, FJA_CAN_FN_ERROR);
+    const fja_hal_can_frame_t *e = last_tx(&fake, FJA_CAN_FN_ERROR);
     assert_int_equal(e->id, 0x400u + cfg.can_node_id);
     fja_can_error_info_t info;
     assert_int_equal(fja_can_decode_error(e, NULL, &info), FJA_CAN_OK);
@@ -645,14 +653,14 @@ static void test_app_answers_mode_change_while_faulted_with_rejected_error(void 
     ticks(1);
     fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
     ticks(1);
-    fja_hal_fake_clear_tx(&hal);
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    fja_hal_fake_clear_tx(&fake);
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(1);
     assert_int_equal(tel()->can_rx_rejected, 1);
     assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_REJECTED);
     assert_int_equal(tel()->last_reject_app_err, FJA_ERR_STATE);
     fja_can_error_info_t info;
-    assert_int_equal(fja_can_decode_error(last_tx(&hal, FJA_CAN_FN_ERROR), NULL, &info),
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &info),
                      FJA_CAN_OK);
     assert_int_equal(info.reason, FJA_CAN_ERR_REJECTED);
     assert_int_equal(info.app_err, FJA_ERR_STATE);
@@ -664,14 +672,14 @@ static void test_app_ignores_frame_for_another_node_without_reply(void **state)
 {
     (void)state;
     run_torque_mode();
-    fja_hal_fake_clear_tx(&hal);
-    queue_cmd(&hal, 2, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = -9.0f});
+    fja_hal_fake_clear_tx(&fake);
+    queue_cmd(&fake, 2, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = -9.0f});
     fja_hal_can_frame_t junk = raw_frame(0x1E, 3, 8); /* someone else's protocol */
     queue_frame(&junk);
     ticks(1);
     assert_int_equal(tel()->can_rx_ignored, 2);
     assert_int_equal(tel()->can_rx_rejected, 0);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_ERROR), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_ERROR), 0);
     assert_true(app.sp.tau_des_nm == 4.0f);
 }
 
@@ -681,39 +689,39 @@ static void test_app_applies_mode_and_torque_frames(void **state)
 {
     (void)state;
     ticks(1);
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 7.5f});
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 7.5f});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(100);
     assert_int_equal(tel()->can_rx_ok, 2);
     assert_int_equal(tel()->can_rx_rejected, 0);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
     assert_float_equal(tel()->ctrl.tau_des_nm, 7.5f, 1e-5f);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_ERROR), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_ERROR), 0);
 }
 
 static void test_app_applies_broadcast_disable_frame(void **state)
 {
     (void)state;
     run_torque_mode();
-    queue_cmd(&hal, FJA_CAN_NODE_BROADCAST,
+    queue_cmd(&fake, FJA_CAN_NODE_BROADCAST,
               (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
     ticks(1);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
     ticks(100);
-    assert_true(hal.last_current_a == 0.0f);
+    assert_true(fake.last_current_a == 0.0f);
 }
 
 static void test_app_applies_impedance_frame(void **state)
 {
     (void)state;
     ticks(1);
-    queue_cmd(&hal, 1,
+    queue_cmd(&fake, 1,
               (fja_cmd_t){.kind = FJA_CMD_SET_IMPEDANCE,
                           .imp_setpoint_rad = 0.25f,
                           .imp_stiffness_nm_rad = 40.0f,
                           .imp_damping_nms = 1.5f,
                           .imp_tau_offset_nm = -2.0f});
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_IMPEDANCE});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_IMPEDANCE});
     ticks(100);
     assert_int_equal(tel()->can_rx_ok, 2);
     assert_float_equal(app.sp.imp_setpoint_rad, 0.25f, 1e-4f);
@@ -729,7 +737,7 @@ static void test_app_applies_structure_frame(void **state)
 {
     (void)state;
     ticks(1);
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
     ticks(1);
     assert_int_equal(tel()->can_rx_ok, 1);
     assert_int_equal(app.ctrl.structure, FJA_STRUCT_PD_ONLY);
@@ -741,11 +749,11 @@ static void test_app_clear_fault_frame_clears_a_latched_fault(void **state)
     ticks(1);
     fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
     ticks(1);
-    assert_true(hal.last_fault_output);
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    assert_true(fake.last_fault_output);
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     ticks(1);
     assert_int_equal(tel()->ctrl.fault, 0);
-    assert_false(hal.last_fault_output);
+    assert_false(fake.last_fault_output);
 }
 
 static void test_app_takes_at_most_four_frames_per_tick(void **state)
@@ -753,26 +761,26 @@ static void test_app_takes_at_most_four_frames_per_tick(void **state)
     (void)state;
     ticks(1);
     for (int i = 1; i <= 6; ++i) {
-        queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = (float)i});
+        queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = (float)i});
     }
     ticks(1);
     assert_int_equal(tel()->can_rx_ok, FJA_APP_MAX_RX_PER_TICK);
-    assert_int_equal(hal.rx_count, 6 - FJA_APP_MAX_RX_PER_TICK);
+    assert_int_equal(fake.rx_count, 6 - FJA_APP_MAX_RX_PER_TICK);
     assert_true(app.sp.tau_des_nm == 4.0f);
     ticks(1);
-    assert_int_equal(hal.rx_count, 0);
+    assert_int_equal(fake.rx_count, 0);
     assert_true(app.sp.tau_des_nm == 6.0f);
 }
 
 static void test_app_counts_receive_error_and_stops_reading(void **state)
 {
     (void)state;
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
-    hal.receive_rc = FJA_HAL_ERR_IO;
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    fake.receive_rc = FJA_HAL_ERR_IO;
     ticks(1);
     assert_int_equal(tel()->hal_errors, 1);
-    assert_int_equal(hal.receive_calls, 1);
-    assert_int_equal(hal.rx_count, 1);
+    assert_int_equal(fake.receive_calls, 1);
+    assert_int_equal(fake.rx_count, 1);
 }
 
 /* ---- command timeout ----------------------------------------------------------------- */
@@ -782,12 +790,12 @@ static void test_app_command_timeout_faults_an_active_mode(void **state)
     (void)state;
     cfg.command_timeout_ticks = 10u;
     reinit();
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
     ticks(1);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_ZERO_TORQUE);
     ticks(9);
     assert_int_equal(tel()->ctrl.fault, 0);
-    assert_false(hal.last_fault_output);
+    assert_false(fake.last_fault_output);
     ticks(1); /* the tenth tick without a command */
     assert_faulted_safe(FJA_FAULT_EXTERNAL);
 }
@@ -797,9 +805,9 @@ static void test_app_command_frames_keep_the_timeout_from_expiring(void **state)
     (void)state;
     cfg.command_timeout_ticks = 10u;
     reinit();
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     for (int i = 0; i < 50; ++i) {
-        queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f});
+        queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f});
         ticks(9);
     }
     assert_int_equal(tel()->ctrl.fault, 0);
@@ -811,7 +819,7 @@ static void test_app_rejected_frames_do_not_restart_the_timeout(void **state)
     (void)state;
     cfg.command_timeout_ticks = 10u;
     reinit();
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(1);
     for (int i = 0; i < 10; ++i) {
         const fja_hal_can_frame_t bad = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 2);
@@ -845,12 +853,12 @@ static void test_app_writes_current_and_fault_output_once_per_tick(void **state)
 {
     (void)state;
     ticks(25);
-    assert_int_equal(hal.current_calls, 25);
-    assert_int_equal(hal.fault_output_calls, 25);
-    assert_int_equal(hal.read_calls, 25);
+    assert_int_equal(fake.current_calls, 25);
+    assert_int_equal(fake.fault_output_calls, 25);
+    assert_int_equal(fake.read_calls, 25);
     for (uint32_t i = 0; i < 25; ++i) {
-        assert_true(hal.current_a[i] == 0.0f); /* DISABLED */
-        assert_false(hal.fault_output[i]);
+        assert_true(fake.current_a[i] == 0.0f); /* DISABLED */
+        assert_false(fake.fault_output[i]);
     }
 }
 
@@ -858,16 +866,16 @@ static void test_app_drives_fault_output_only_while_faulted(void **state)
 {
     (void)state;
     ticks(10);
-    hal.joint.valid = false;
+    fake.joint.valid = false;
     ticks(5);
-    hal.joint.valid = true;
+    fake.joint.valid = true;
     ticks(5);
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     ticks(10);
-    assert_int_equal(hal.fault_output_calls, 30);
+    assert_int_equal(fake.fault_output_calls, 30);
     for (uint32_t i = 0; i < 30; ++i) {
         const bool want = (i >= 10 && i < 20);
-        assert_int_equal(hal.fault_output[i], want);
+        assert_int_equal(fake.fault_output[i], want);
     }
 }
 
@@ -875,8 +883,8 @@ static void test_app_follows_the_controller_current_in_torque_mode(void **state)
 {
     (void)state;
     run_torque_mode();
-    assert_true(hal.last_current_a == tel()->ctrl.current_a);
-    assert_true(fabsf(hal.last_current_a) <= cfg.ctrl.current_max_a + 1e-4f);
+    assert_true(fake.last_current_a == tel()->ctrl.current_a);
+    assert_true(fabsf(fake.last_current_a) <= cfg.ctrl.current_max_a + 1e-4f);
 }
 
 static void
@@ -884,12 +892,12 @@ test_app_failed_current_write_latches_fault_and_drives_fault_output_at_once(void
 {
     (void)state;
     run_torque_mode();
-    hal.set_current_rc = FJA_HAL_ERR_IO;
+    fake.set_current_rc = FJA_HAL_ERR_IO;
     ticks(1);
-    assert_true(hal.last_fault_output);
+    assert_true(fake.last_fault_output);
     assert_true((tel()->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
     assert_int_equal(tel()->hal_errors, 1);
-    hal.set_current_rc = 0;
+    fake.set_current_rc = 0;
     ticks(1);
     assert_faulted_safe(FJA_FAULT_EXTERNAL);
 }
@@ -900,11 +908,11 @@ static void test_app_sends_status_every_telemetry_div_ticks(void **state)
     cfg.telemetry_div = 5u;
     reinit();
     ticks(4);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_STATUS), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_STATUS), 0);
     ticks(16);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_STATUS), 4);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_STATUS), 4);
     for (uint32_t i = 0; i < 4; ++i) {
-        const fja_hal_can_frame_t *f = fja_hal_fake_tx(&hal, i);
+        const fja_hal_can_frame_t *f = fja_hal_fake_tx(&fake, i);
         assert_int_equal(f->id, 0x440u + 1u);
         fja_can_status_t st;
         assert_int_equal(fja_can_decode_status(f, NULL, &st), FJA_CAN_OK);
@@ -917,20 +925,20 @@ static void test_app_status_frame_reports_mode_fault_and_torque(void **state)
 {
     (void)state;
     run_torque_mode();
-    fja_hal_fake_clear_tx(&hal);
+    fja_hal_fake_clear_tx(&fake);
     ticks(cfg.telemetry_div);
     fja_can_status_t st;
-    assert_int_equal(fja_can_decode_status(last_tx(&hal, FJA_CAN_FN_STATUS), NULL, &st),
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
                      FJA_CAN_OK);
     assert_int_equal(st.mode, FJA_MODE_TORQUE);
     assert_int_equal(st.fault, 0);
     assert_float_equal(st.tau_des_nm, 4.0f, 0.005f);
     assert_float_equal(st.tau_a_nm, tel()->ctrl.tau_a_nm, 0.005f);
 
-    hal.joint.valid = false;
-    fja_hal_fake_clear_tx(&hal);
+    fake.joint.valid = false;
+    fja_hal_fake_clear_tx(&fake);
     ticks(cfg.telemetry_div);
-    assert_int_equal(fja_can_decode_status(last_tx(&hal, FJA_CAN_FN_STATUS), NULL, &st),
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
                      FJA_CAN_OK);
     assert_int_equal(st.fault, FJA_FAULT_SENSOR);
     assert_true((st.status & FJA_STATUS_FAULTED) != 0u);
@@ -942,16 +950,16 @@ static void test_app_telemetry_div_zero_sends_nothing(void **state)
     cfg.telemetry_div = 0u;
     reinit();
     ticks(100);
-    assert_int_equal(hal.tx_count, 0);
+    assert_int_equal(fake.tx_count, 0);
 }
 
 static void test_app_counts_frames_the_tx_queue_refuses_without_faulting(void **state)
 {
     (void)state;
-    hal.send_rc = FJA_HAL_ERR_FULL;
+    fake.send_rc = FJA_HAL_ERR_FULL;
     ticks(30);
     assert_int_equal(tel()->can_tx_dropped, 3);
-    assert_int_equal(hal.tx_dropped, 3);
+    assert_int_equal(fake.tx_dropped, 3);
     assert_int_equal(tel()->ctrl.fault, 0);
 }
 
@@ -961,11 +969,11 @@ static void test_app_step_without_initialised_app_goes_to_safe_state(void **stat
     static fja_app_t blank;
     memset(&blank, 0, sizeof blank);
     fja_app_step(&blank, &hal);
-    assert_int_equal(hal.current_calls, 1);
-    assert_true(hal.last_current_a == 0.0f);
-    assert_true(hal.last_fault_output);
+    assert_int_equal(fake.current_calls, 1);
+    assert_true(fake.last_current_a == 0.0f);
+    assert_true(fake.last_fault_output);
     fja_app_step(NULL, &hal);
-    assert_int_equal(hal.fault_output_calls, 2);
+    assert_int_equal(fake.fault_output_calls, 2);
     fja_app_step(&app, NULL); /* nothing to drive; must not crash */
     assert_null(fja_app_telemetry(NULL));
 }
@@ -1019,9 +1027,9 @@ static void test_app_ident_is_refused_unless_disabled_and_fault_free(void **stat
     run_torque_mode();
     expect_ident_refused(&start, FJA_ERR_STATE);
     /* A latched fault, even once the controller is DISABLED again. */
-    hal.joint.valid = false;
+    fake.joint.valid = false;
     ticks(1);
-    hal.joint.valid = true;
+    fake.joint.valid = true;
     ticks(3);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
     assert_true(tel()->ctrl.fault != 0u);
@@ -1082,9 +1090,9 @@ static void test_app_ident_rejects_bad_parameters_with_state_unchanged(void **st
     }
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
     ticks(10);
-    assert_int_equal(hal.tx_count, count_tx(&hal, FJA_CAN_FN_STATUS)); /* no IDENT_LOG */
-    for (uint32_t i = 0; i < hal.current_calls; ++i) {
-        assert_true(hal.current_a[i] == 0.0f);
+    assert_int_equal(fake.tx_count, count_tx(&fake, FJA_CAN_FN_STATUS)); /* no IDENT_LOG */
+    for (uint32_t i = 0; i < fake.current_calls; ++i) {
+        assert_true(fake.current_a[i] == 0.0f);
     }
     /* The bound is the application's current limit: 50 % of 2 A here. */
     cfg.ctrl.current_max_a = 2.0f;
@@ -1109,7 +1117,7 @@ static void test_app_ident_writes_the_generators_current_within_its_bound(void *
     const float tau_per_a = cfg.ctrl.gear_ratio * cfg.ctrl.torque_constant_nm_a;
     for (size_t k = 0; k < 2; ++k) {
         reinit();
-        fja_hal_fake_init(&hal);
+        fake_reset();
         static fja_ident_t ref;
         static fja_ident_cfg_t ref_cfg;
         ident_reference(&ref, &ref_cfg, &cmds[k]);
@@ -1119,10 +1127,10 @@ static void test_app_ident_writes_the_generators_current_within_its_bound(void *
         for (uint32_t n = 0; n < 300u; ++n) {
             ticks(1);
             const float want = fja_ident_step(&ref);
-            assert_true(hal.last_current_a == want); /* bit for bit */
-            assert_true(fabsf(hal.last_current_a) <= bound);
-            assert_true(fabsf(hal.last_current_a) <= 0.5f * cfg.ctrl.current_max_a);
-            assert_false(hal.last_fault_output);
+            assert_true(fake.last_current_a == want); /* bit for bit */
+            assert_true(fabsf(fake.last_current_a) <= bound);
+            assert_true(fabsf(fake.last_current_a) <= 0.5f * cfg.ctrl.current_max_a);
+            assert_false(fake.last_fault_output);
             assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
             assert_int_equal(tel()->ctrl.fault, 0);
             assert_true(tel()->current_cmd_a == want);
@@ -1131,7 +1139,7 @@ static void test_app_ident_writes_the_generators_current_within_its_bound(void *
             /* The controller's DOB is told the command actually applied. */
             assert_float_equal(app.ctrl.u_prev_nm, want * tau_per_a, 1e-6f);
         }
-        assert_int_equal(hal.current_calls, 300);
+        assert_int_equal(fake.current_calls, 300);
     }
 }
 
@@ -1150,25 +1158,25 @@ static void test_app_ident_deflection_fault_aborts_with_zero_current_the_same_ti
         if (tel()->ctrl.fault != 0u) {
             break;
         }
-        assert_true(hal.last_current_a != 0.0f);
+        assert_true(fake.last_current_a != 0.0f);
         assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
         assert_true(n < 200u);
     }
     assert_int_equal(tel()->ctrl.fault, FJA_FAULT_DEFLECTION);
-    assert_true(hal.last_current_a == 0.0f); /* this very tick */
-    assert_true(hal.last_fault_output);
+    assert_true(fake.last_current_a == 0.0f); /* this very tick */
+    assert_true(fake.last_fault_output);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
     assert_true(tel()->ident_logged); /* the abort tick is logged, with 0 A */
     assert_true(tel()->ident_current_a == 0.0f);
     assert_true(app.ctrl.u_prev_nm == 0.0f);
     const double defl = (motor + 0.5) * 2.0 * PI_D / MOTOR_CPR - 0.5 * 2.0 * PI_D / JOINT_CPR;
     assert_true(defl > (double)cfg.ctrl.deflection_max_rad);
-    fja_hal_fake_clear_tx(&hal);
+    fja_hal_fake_clear_tx(&fake);
     ticks(20);
-    for (uint32_t i = hal.current_calls - 20u; i < hal.current_calls; ++i) {
-        assert_true(hal.current_a[i] == 0.0f);
+    for (uint32_t i = fake.current_calls - 20u; i < fake.current_calls; ++i) {
+        assert_true(fake.current_a[i] == 0.0f);
     }
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 0);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
 }
 
@@ -1177,22 +1185,22 @@ static void test_app_ident_sensor_fault_and_failed_write_abort_it(void **state)
     (void)state;
     command_ok(ident_prbs(10.0f));
     ticks(10);
-    hal.motor.valid = false;
+    fake.motor.valid = false;
     ticks(1);
-    assert_true(hal.last_current_a == 0.0f);
+    assert_true(fake.last_current_a == 0.0f);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
-    hal.motor.valid = true;
+    fake.motor.valid = true;
     ticks(3);
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     ticks(1);
     command_ok(ident_prbs(10.0f));
     ticks(10);
-    hal.set_current_rc = FJA_HAL_ERR_IO;
+    fake.set_current_rc = FJA_HAL_ERR_IO;
     ticks(1);
-    assert_true(hal.last_fault_output);
+    assert_true(fake.last_fault_output);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
     assert_true(tel()->current_cmd_a == 0.0f);
-    hal.set_current_rc = 0;
+    fake.set_current_rc = 0;
     ticks(1);
     assert_faulted_safe(FJA_FAULT_EXTERNAL);
 }
@@ -1204,18 +1212,18 @@ static void test_app_ident_ends_by_itself_and_returns_to_zero_current(void **sta
     command_ok(ident_prbs(0.1f));
     ticks(100);
     for (uint32_t i = 3; i < 103u; ++i) {
-        assert_true(hal.current_a[i] != 0.0f);
+        assert_true(fake.current_a[i] != 0.0f);
     }
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_COMPLETED);
     assert_int_equal(tel()->ident_tick, 100);
     assert_true(tel()->ident_logged); /* the last sample's tick */
-    fja_hal_fake_clear_tx(&hal);
+    fja_hal_fake_clear_tx(&fake);
     ticks(50);
     for (uint32_t i = 103; i < 153u; ++i) {
-        assert_true(hal.current_a[i] == 0.0f);
-        assert_false(hal.fault_output[i]);
+        assert_true(fake.current_a[i] == 0.0f);
+        assert_false(fake.fault_output[i]);
     }
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 0);
     assert_false(tel()->ident_logged);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
     assert_int_equal(tel()->ctrl.fault, 0);
@@ -1242,10 +1250,10 @@ static void test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current(
     static fja_ident_cfg_t ref_cfg;
     ident_reference(&ref, &ref_cfg, &c);
     for (uint32_t n = 0; n < 50u; ++n) {
-        fja_hal_fake_clear_tx(&hal);
+        fja_hal_fake_clear_tx(&fake);
         tick_at(0xFFFFFF00u + 7u * n, 16381u);
-        assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 1);
-        const fja_hal_can_frame_t *f = last_tx(&hal, FJA_CAN_FN_IDENT_LOG);
+        assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 1);
+        const fja_hal_can_frame_t *f = last_tx(&fake, FJA_CAN_FN_IDENT_LOG);
         assert_int_equal(f->id, 0x480u + cfg.can_node_id);
         uint8_t node = 0;
         fja_can_ident_log_t lg;
@@ -1261,15 +1269,15 @@ static void test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current(
         assert_float_equal(lg.current_a, want, 0.5e-3f);
         assert_int_equal(tel()->ident_tick, n + 1u);
         fja_can_status_t st;
-        assert_int_equal(fja_can_decode_status(last_tx(&hal, FJA_CAN_FN_STATUS), NULL, &st),
+        assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
                          FJA_CAN_OK);
         assert_int_equal((st.status & FJA_CAN_STATUS_IDENT) != 0u, n + 1u < 50u);
     }
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_COMPLETED);
-    fja_hal_fake_clear_tx(&hal);
+    fja_hal_fake_clear_tx(&fake);
     ticks(5);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_STATUS), 5);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_STATUS), 5);
 }
 
 static void test_app_stop_ident_stops_it(void **state)
@@ -1277,19 +1285,19 @@ static void test_app_stop_ident_stops_it(void **state)
     (void)state;
     command_ok(ident_prbs(10.0f));
     ticks(20);
-    assert_true(hal.last_current_a != 0.0f);
+    assert_true(fake.last_current_a != 0.0f);
     command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
-    fja_hal_fake_clear_tx(&hal);
+    fja_hal_fake_clear_tx(&fake);
     ticks(10);
     for (uint32_t i = 20; i < 30u; ++i) {
-        assert_true(hal.current_a[i] == 0.0f);
+        assert_true(fake.current_a[i] == 0.0f);
     }
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 0);
     assert_int_equal(tel()->ident_tick, 20);
     command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT}); /* idle: a no-op, not an error */
     assert_int_equal(tel()->ctrl.fault, 0);
-    assert_false(hal.last_fault_output);
+    assert_false(fake.last_fault_output);
 }
 
 static void test_app_ident_runs_and_stops_through_can_frames(void **state)
@@ -1299,35 +1307,35 @@ static void test_app_ident_runs_and_stops_through_can_frames(void **state)
     /* Refused through CAN: amplitude above 50 % of the limit. */
     fja_cmd_t big = ident_prbs(1.0f);
     big.ident_amplitude_a = 3.0f;
-    queue_cmd(&hal, 1, big);
+    queue_cmd(&fake, 1, big);
     ticks(1);
     assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_REJECTED);
     assert_int_equal(tel()->last_reject_app_err, FJA_ERR_RANGE);
     fja_can_error_info_t e;
-    assert_int_equal(fja_can_decode_error(last_tx(&hal, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
     assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
     /* Accepted: it runs from the tick the frame arrives. */
-    queue_cmd(&hal, 1, ident_prbs(1.0f));
-    fja_hal_fake_clear_tx(&hal);
+    queue_cmd(&fake, 1, ident_prbs(1.0f));
+    fja_hal_fake_clear_tx(&fake);
     ticks(10);
     assert_int_equal(tel()->can_rx_ok, 1);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 10);
-    assert_true(hal.last_current_a != 0.0f);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 10);
+    assert_true(fake.last_current_a != 0.0f);
     /* STOP_IDENT stops it in the tick it arrives. */
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
-    fja_hal_fake_clear_tx(&hal);
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
+    fja_hal_fake_clear_tx(&fake);
     ticks(1);
-    assert_true(hal.last_current_a == 0.0f);
-    assert_int_equal(count_tx(&hal, FJA_CAN_FN_IDENT_LOG), 0);
+    assert_true(fake.last_current_a == 0.0f);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 0);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
     /* The broadcast SET_MODE DISABLED stops it too. */
-    queue_cmd(&hal, 1, ident_prbs(1.0f));
+    queue_cmd(&fake, 1, ident_prbs(1.0f));
     ticks(5);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
-    queue_cmd(&hal, 0, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
+    queue_cmd(&fake, 0, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED});
     ticks(1);
-    assert_true(hal.last_current_a == 0.0f);
+    assert_true(fake.last_current_a == 0.0f);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
     assert_int_equal(tel()->ctrl.fault, 0);
 }
@@ -1352,22 +1360,24 @@ static void test_app_two_instances_with_two_fakes_do_not_share_state(void **stat
     (void)state;
     static fja_app_cfg_t cfg_b;
     static fja_app_t app_b;
+    static fja_hal_fake_t fake_b;
     static fja_hal_t hal_b;
     fja_app_cfg_default(&cfg_b);
     cfg_b.can_node_id = 2u;
     cfg_b.joint_enc.zero_counts = 4096;
-    fja_hal_fake_init(&hal_b);
+    fja_hal_fake_init(&fake_b);
+    fja_hal_fake_bind(&fake_b, &hal_b);
     assert_int_equal(fja_app_init(&app_b, &cfg_b), FJA_OK);
 
     /* Joint A is commanded into torque mode; joint B (spring at rest:
      * 904 joint counts = 22 600 motor counts) loses its joint encoder. */
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 4.0f});
-    queue_cmd(&hal, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 4.0f});
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     for (int i = 0; i < 100; ++i) {
-        fja_hal_fake_set_encoders(&hal, 1000u, 100u);
-        fja_hal_fake_set_encoders(&hal_b, 22600u, 5000u);
+        fja_hal_fake_set_encoders(&fake, 1000u, 100u);
+        fja_hal_fake_set_encoders(&fake_b, 22600u, 5000u);
         if (i == 50) {
-            hal_b.joint.valid = false;
+            fake_b.joint.valid = false;
         }
         fja_app_step(&app, &hal);
         fja_app_step(&app_b, &hal_b);
@@ -1380,20 +1390,20 @@ static void test_app_two_instances_with_two_fakes_do_not_share_state(void **stat
     assert_int_equal(ta->can_rx_ok, 2);
     assert_int_equal(ta->motor_count, 1000);
     assert_int_equal(ta->joint_count, 100);
-    assert_false(hal.last_fault_output);
-    assert_true(fabsf(hal.last_current_a) > 0.0f);
+    assert_false(fake.last_fault_output);
+    assert_true(fabsf(fake.last_current_a) > 0.0f);
 
     assert_int_equal(tb->ctrl.mode, FJA_MODE_DISABLED);
     assert_true((tb->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
     assert_int_equal(tb->can_rx_ok, 0);
     assert_int_equal(tb->motor_count, 22600);
     assert_int_equal(tb->joint_count, 5000 - 4096);
-    assert_true(hal_b.last_fault_output);
-    assert_true(hal_b.last_current_a == 0.0f);
+    assert_true(fake_b.last_fault_output);
+    assert_true(fake_b.last_current_a == 0.0f);
 
     /* Each talks on its own node id. */
-    assert_int_equal(last_tx(&hal, FJA_CAN_FN_STATUS)->id, 0x441u);
-    assert_int_equal(last_tx(&hal_b, FJA_CAN_FN_STATUS)->id, 0x442u);
+    assert_int_equal(last_tx(&fake, FJA_CAN_FN_STATUS)->id, 0x441u);
+    assert_int_equal(last_tx(&fake_b, FJA_CAN_FN_STATUS)->id, 0x442u);
 }
 
 int main(void)

@@ -1,0 +1,84 @@
+/*
+ * fja_hal_sense.h - HAL part: sensing and actuation.
+ *
+ * What the power stage and its sensors give the controller: the two
+ * encoders (motor and joint), the motor current command, and the driver's
+ * enable line, which the firmware drives as a fault output.  On the MCU
+ * these are timers, SPI and a DAC/PWM on one board; over CAN they are a
+ * dual-encoder drive reached through the drive link; on the host they are
+ * the plant simulator or a recording fake.
+ *
+ * Shape: a const table of functions (fja_hal_sense_api_t, one per backend,
+ * may live in flash) and the backend's context, bound together in
+ * fja_hal_sense_t.  Every function takes the context first.  All functions
+ * are non-blocking, bounded and safe from the 1 kHz control interrupt; none
+ * allocates.  Return codes are fja_hal_err_t.
+ */
+#ifndef FJA_HAL_SENSE_H
+#define FJA_HAL_SENSE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_hal_err.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * One encoder reading, latched at the start of the control tick.
+ *
+ * raw: the counter as the encoder delivers it, in [0, modulus) where the
+ *      modulus is a property of the encoder (fja_app_cfg_t says it: 2^32 for
+ *      the motor's free-running quadrature counter, 16384 for the 14-bit
+ *      absolute joint encoder).  The application unwraps it.
+ * seq: incremented by the backend each time the encoder delivers a new
+ *      sample.  A seq that stops moving means a stale encoder.
+ * valid: false when the backend knows the reading is bad (CRC or parity
+ *      error, magnet out of range, bus error).  The application faults on it.
+ * latch_us: when the sample was latched, on the clock part's time base
+ *      (fja_hal_clock.h), so a latency from latch to command can be seen.
+ *      A backend whose sample comes from elsewhere (a drive over CAN)
+ *      reports the time its frame arrived.
+ */
+typedef struct {
+    uint32_t raw;
+    uint16_t seq;
+    bool valid;
+    uint64_t latch_us;
+} fja_hal_encoder_t;
+
+typedef struct {
+    /**
+     * Both encoders as latched at this tick.  FJA_HAL_OK, or FJA_HAL_ERR_IO
+     * when the readout itself failed (both readings are then marked
+     * invalid).  Cost: a few register reads or a copy.
+     */
+    int (*read_encoders)(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint);
+    /**
+     * Motor current in amperes (motor side, positive drives the output angle
+     * positive), applied when the step ends and held until the next call
+     * (zero-order hold).  The backend clamps to its own hardware limit; the
+     * firmware has already clamped to its configured limit.  A non-finite
+     * value is rejected with FJA_HAL_ERR_ARG and the backend applies zero.
+     */
+    int (*set_current)(void *ctx, float current_a);
+    /**
+     * The driver's enable line, driven as a fault output: active = true
+     * disables the power stage independently of the current command.
+     */
+    void (*set_fault_output)(void *ctx, bool active);
+} fja_hal_sense_api_t;
+
+/** A bound sensing/actuation part: its functions and its context. */
+typedef struct {
+    const fja_hal_sense_api_t *api;
+    void *ctx;
+} fja_hal_sense_t;
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_HAL_SENSE_H */
