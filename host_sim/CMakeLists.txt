@@ -14,10 +14,8 @@ add_library(fja_sim_plant STATIC
   sim_plant_motor.c
   sim_plant_friction.c
   sim_plant_rk4.c
+  sim_plant_swing.c
   sim_plant_swing_init.c
-  sim_plant_swing_span.c
-  sim_plant_swing_event.c
-  sim_plant_swing_tick.c
   sim_plant_encoders.c
   sim_rng.c)
 target_include_directories(fja_sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

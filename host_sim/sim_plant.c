@@ -2,9 +2,8 @@
  * sim_plant.c - flexible joint actuator plant (see sim_plant.h): init, the set calls and the tick.
  */
 #include <stddef.h>
-#include <string.h>
 
-#include "sim_plant_swing.h"
+#include "sim_plant_internal.h"
 
 int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg)
 {
@@ -30,66 +29,10 @@ int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg)
     if (p->exact) {
         plant_compute_zoh(p);
     }
-    p->swing_exact =
-        cfg->integrator == SIM_INTEGRATOR_EXACT && cfg->human.kind == SIM_HUMAN_SWING;
-    if (p->swing_exact) {
-        plant_compute_swing_zoh(p, false, &p->swing_slip);
-        if (cfg->coulomb_nm > 0.0) {
-            plant_compute_swing_zoh(p, true, &p->swing_stuck);
-        }
-        plant_compute_swing_series(p);
-        p->swing_psi_max = 0.0;
-        p->swing_psi_pos = true;
-        for (uint32_t j = 0; j < cfg->substeps; ++j) {
-            p->swing_psi[j] = p->swing_slip.bnd[1][j][SIM_SW_U_ME];
-            p->swing_psi_max = fmax(p->swing_psi_max, p->swing_psi[j]);
-            p->swing_psi_pos = p->swing_psi_pos && p->swing_psi[j] >= 0.0;
-        }
-        const sim_swing_span_t *te = &p->swing_slip.tick;
-        p->swing_psi_end[0] = te->end[1][SIM_SW_U_ME];
-        p->swing_psi_end[1] = te->end[0][SIM_SW_U_ME] - te->end[2][SIM_SW_U_ME];
-        p->swing_psi_end[2] = te->end[3][SIM_SW_U_ME];
-        p->swing_rate = plant_swing_rate_bound(p);
-        /* R_w((m + 1) h), the slipping motor's velocity response to a unit
-         * torque step (the U_MC column at the substep ends); positive and
-         * increasing over the tick, and the series over the first substep
-         * below its end value, or the bound of tick_swing_reversals is off */
-        p->swing_step_mono = true;
-        for (uint32_t m = 0; m < cfg->substeps; ++m) {
-            p->swing_step_w[m] = p->swing_slip.bnd[1][m][SIM_SW_U_MC];
-            p->swing_step_mono = p->swing_step_mono && p->swing_step_w[m] > 0.0 &&
-                                 (m == 0u || p->swing_step_w[m] > p->swing_step_w[m - 1u]);
-        }
-        for (int q = 1; q <= 16; ++q) { /* the first substep, from its series */
-            const double sg = (double)q / 16.0;
-            double r = p->swing_step[p->swing_step_deg][1];
-            for (int m = p->swing_step_deg - 1; m >= 0; --m) {
-                r = r * sg + p->swing_step[m][1];
-            }
-            p->swing_step_mono =
-                p->swing_step_mono && r > 0.0 && r <= p->swing_step_w[0] * (1.0 + 1e-12);
-        }
-        /* the dense output's cells short enough for the Hermites of
-         * plant_sw_turning_point (their error goes as the 4th power of this) */
-        p->swing_fine_ok = p->h_s / (double)SIM_SW_FINE *
-                               fmax(p->swing_rate, cfg->current_tau_s > 0.0
-                                                       ? 1.0 / cfg->current_tau_s
-                                                       : 0.0) <=
-                           0.05;
-        p->swing_superpose = p->swing_superpose && p->swing_fine_ok;
-        p->swing_inv_sub = 1.0 / (double)cfg->substeps;
-        for (uint32_t j = 0; j < cfg->substeps; ++j) {
-            for (int i = 0; i < 4; ++i) {
-                const double y = ((double)j + plant_sw_node[i]) / (double)cfg->substeps;
-                for (int k = 0; k < 4; ++k) {
-                    const double *l = p->swing_lag[k];
-                    p->swing_subn[j][i][k] = l[0] + y * (l[1] + y * (l[2] + y * l[3]));
-                }
-            }
-        }
-        p->swing_gref_ok = false;
-        p->swing_th_end = NAN;
-    }
+    /* the swinging joint's exact integrator where its conditions hold
+     * (sim_plant_swing.c), else RK4 */
+    p->swing_exact = cfg->integrator == SIM_INTEGRATOR_EXACT &&
+                     cfg->human.kind == SIM_HUMAN_SWING && plant_swing_init(p);
     p->theta_h_rad = sim_plant_source_theta_rad(&cfg->human, 0.0);
     p->omega_h_rad_s = sim_plant_source_omega_rad_s(&cfg->human, 0.0);
     p->theta_m_rad = p->theta_h_rad;

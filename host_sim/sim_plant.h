@@ -52,27 +52,16 @@
  *     its exact transition  x(h) = Phi x(0) + sum_k Gamma_k u_k,  Phi and
  *     Gamma_k computed once at init by integrating the linear model over h
  *     with 256 RK4 steps (exact to rounding).
- *     The swinging joint: the model with the gravity linearised about 0,
- *         I_H th_h'' + C_H th_h' + mgl th_h = k (th_m - th_h) + tau_H + n(s),
- *         n = mgl (th_h - sin th_h)   (the correction, ~ mgl th_h^3 / 6),
- *     is linear (4 states, motor torque constant + exp(-s/T_i)), and n is
- *     taken as the cubic through its values at the four Lobatto nodes of the
- *     span; the transitions of a tick and of a substep to the nodes and the
- *     ends, for the state and every input, are exp(M s) of an augmented
- *     linear system (scaling and squaring, at init).  The node values solve
- *     the fixed point n_i = mgl (th_h(s_i) - sin th_h(s_i)) (a contraction by
- *     < 3e-4 per round for the P3 joints; one round from the last tick's
- *     cubic extrapolated, to 1e-15 rad); sin is a Taylor series about a
- *     reference angle.  Order 6 in the span for the gravity, exact for the
- *     rest.  Friction events as above, at the substep boundaries: a tick
- *     without one is a single step (the boundary velocities, or the
- *     stuck motor's net torques, from tables; a screen clears most without
- *     them); a velocity reversal slip -> slip is a step of -2 F_c dir_new
- *     in the motor torque, superposed as the tabulated step response (its
- *     instant from an exact dense output of the substep); a stick at a
- *     turning point continues with the motor held; anything else runs the
- *     substep loop (the same transitions per substep, events from the
- *     substep's Taylor series).
+ *     The swinging joint (sim_plant_swing.c): with the gravity linearised
+ *     about 0 and the rest of it, n = mgl (th_h - sin th_h), taken as the
+ *     cubic through its values at the four Lobatto nodes of the tick
+ *     (found by fixed-point iteration, Lobatto IIIA collocation of order 6),
+ *     the model is linear with known inputs; the tick and one substep are
+ *     tables of its response, made at init by RK4 at 256 steps per
+ *     substep.  A tick without a friction event at its substep ends is one
+ *     table look-up; from the first substep with an event on, substep by
+ *     substep, the event located inside its substep on the state's Taylor
+ *     series.  Exact for the linear part, order 6 for the gravity.
  *   Both agree to ~1e-10 relative (tests/integration/test_sim_plant.c); for
  *   the swinging joint exact and RK4 at 64 substeps to ~1e-11 rad.
  *
@@ -98,6 +87,7 @@ extern "C" {
 #endif
 
 #define SIM_PLANT_MAX_SUBSTEPS 64u
+#define SIM_SW_STEP_MAX        16 /**< highest degree of the swinging joint's step response */
 
 /** What the human side of the spring does. */
 typedef enum {
@@ -130,54 +120,41 @@ typedef struct {
 } sim_motor_zoh_t;
 
 /**
- * Swinging joint, exact integrator: every output of a span (a tick or one
- * substep) is a fixed linear combination of these columns, taken at the
- * span start.  n_i is the gravity correction mgl (th_h - sin th_h) at the
- * Lobatto node i of the span (fractions 0, (5 - sqrt 5) / 10,
- * (5 + sqrt 5) / 10, 1); between the nodes it is the cubic through them.
+ * Swinging joint, exact integrator (sim_plant_swing.c): the state at an
+ * instant of a span (the tick, or one substep) is a fixed linear
+ * combination of these columns, taken at the span start.  The human torque
+ * tau_H + n(s) enters as its coefficients of sigma^0 .. sigma^3, sigma =
+ * s / span.
  */
 typedef enum {
     SIM_SW_TH_M = 0, /**< th_m */
     SIM_SW_W_M = 1,  /**< w_m */
     SIM_SW_TH_H = 2, /**< th_h */
     SIM_SW_W_H = 3,  /**< w_h */
-    SIM_SW_U_MC = 4, /**< constant motor-side torque N K_t i_cmd - d_0 - friction */
+    SIM_SW_U_MC = 4, /**< constant motor torque N K_t i_cmd - d_0 - friction */
     SIM_SW_U_ME = 5, /**< amplitude of the motor torque N K_t (i_0 - i_cmd) exp(-s / T_i) */
-    SIM_SW_U_HC = 6, /**< constant human torque tau_H */
-    SIM_SW_N0 = 7,   /**< n_0 .. n_3: gravity correction at the four nodes */
-    SIM_SW_COLS = 11
+    SIM_SW_H0 = 6,   /**< human torque coefficients of sigma^0 .. sigma^3 (6 .. 9) */
+    SIM_SW_COLS = 10
 } sim_swing_col_t;
 
-#define SIM_SW_ROW 12 /**< a row of columns, padded with zero to an even length */
-
-/** Transition of one span of the swinging joint (see sim_swing_col_t). */
+/** [th_m, w_m, th_h, w_h] at one instant: sum over the columns of c[col] times the column. */
 typedef struct {
-    double th_node[2][SIM_SW_ROW]; /**< th_h at the two interior nodes */
-    double end[4][SIM_SW_ROW];     /**< [th_m, w_m, th_h, w_h] at the span end */
-    /** Lipschitz bound of the gravity fixed point: 2 mgl times the largest
-     *  row sum of the node rows over the columns n_1..n_3 */
-    double rho;
-    double tol_scale; /**< (1 - rho) / rho, or 1 when rho >= 1/2 */
-    double tol_dn;    /**< SW_TOL_RAD tol_scale / gsum: the gravity fixed point's stopping change */
-    double gsum;      /**< the largest row sum itself (rho / (2 mgl)) */
-} sim_swing_span_t;
+    double c[SIM_SW_COLS][4];
+} sim_swing_rows_t;
 
 /** Swinging joint, one friction regime (motor slipping, or held by stiction). */
 typedef struct {
-    sim_swing_span_t tick; /**< the whole tick */
-    sim_swing_span_t sub;  /**< one substep */
-    /** [th_m, w_m, th_h, w_h] at the end of substep j, from the tick start */
-    double bnd[4][SIM_PLANT_MAX_SUBSTEPS][SIM_SW_ROW];
-} sim_swing_zoh_t;
-
-/** Reference of the swinging joint's gravity series (see sim_plant.c). */
-typedef struct {
-    double th, s, c; /**< the angle, its sine and cosine */
-    double t[12];    /**< Taylor coefficients of th - sin th about it */
-} sim_swing_ref_t;
-
-#define SIM_SW_SERIES_MAX 40 /**< highest degree of the swinging joint's Taylor series */
-#define SIM_SW_FINE       32 /**< points per substep of the swinging joint's dense output */
+    sim_swing_rows_t bnd[SIM_PLANT_MAX_SUBSTEPS]; /**< the tick, at the end of substep j */
+    sim_swing_rows_t node[2]; /**< the tick, at its two interior Lobatto nodes */
+    sim_swing_rows_t sub;     /**< one substep (sigma = s / h) */
+    double w_bnd[SIM_SW_COLS][SIM_PLANT_MAX_SUBSTEPS];  /**< w_m of bnd[j], by column */
+    double th_bnd[SIM_SW_COLS][SIM_PLANT_MAX_SUBSTEPS]; /**< th_h of bnd[j], by column */
+    double th_node[SIM_SW_COLS][3]; /**< th_h at nodes 1, 2 and the tick end, by column */
+    double w_chord[SIM_SW_COLS]; /**< largest distance of w_bnd[col][j] from its chord */
+    double dth[3][4]; /**< d th_h / d n_j at nodes 1, 2 and the tick end (n_j: node values) */
+    double gsum;      /**< largest row sum of |dth| over n_1 .. n_3 */
+    double rho;       /**< 2 mgl gsum: contraction bound of the gravity fixed point */
+} sim_swing_table_t;
 
 typedef struct {
     sim_human_kind_t kind;
@@ -237,40 +214,18 @@ typedef struct {
     bool exact;          /**< the exact substep transition applies to this human case */
     sim_motor_zoh_t zoh; /**< one substep */
     sim_motor_zoh_t zoh_tick[SIM_PLANT_MAX_SUBSTEPS]; /**< tick start to the end of substep j */
-    bool swing_exact;     /**< SWING with SIM_INTEGRATOR_EXACT */
-    bool swing_superpose; /**< reversals within a tick by superposing step responses */
-    bool swing_fine_ok;   /**< substeps short enough for the dense output swing_fine */
-    int swing_series_deg; /**< degree of the Taylor series over one substep */
-    int swing_step_deg;   /**< degree of swing_step */
-    double swing_lag[4][4]; /**< Lagrange polynomials of the nodes, by power */
-    /** slipping motor, response to a unit motor torque switched on at s = 0, in (s / h)^k */
-    double swing_step[SIM_SW_SERIES_MAX + 1][4];
-    /** slipping motor, one substep: [w_m, th_m - th_h, w_h, th_h] at (q + 1) / SIM_SW_FINE
-     *  of it (columns as swing_slip.sub) */
-    double swing_fine[SIM_SW_FINE][4][SIM_SW_ROW];
-    double swing_fine_decay[SIM_SW_FINE + 1]; /**< exp(-q h / (SIM_SW_FINE T_i)) */
-    double swing_fine_lag[SIM_SW_FINE + 1][4]; /**< the substep's node polynomials at q / SIM_SW_FINE */
-    /** slipping motor: w_m at the end of substep j and of the tick, th_h and w_h at the
-     *  end of the tick, for a unit exp(-s / T_i) motor torque from rest (the screen of
-     *  the boundary checks) */
-    double swing_psi[SIM_PLANT_MAX_SUBSTEPS];
-    double swing_psi_end[3]; /**< w_m, th_m - th_h, w_h */
-    double swing_psi_max;    /**< largest swing_psi */
-    bool swing_psi_pos;      /**< all swing_psi >= 0 */
-    double swing_rate;       /**< bound of the fastest rate of the slipping model, 1/s */
-    double swing_inv_sub;    /**< 1 / substeps */
-    double swing_step_w[SIM_PLANT_MAX_SUBSTEPS]; /**< w_m of the unit step response at (m + 1) h */
-    bool swing_step_mono;    /**< it is positive and increasing over the tick */
-    /** gravity correction at the nodes of substep j from the tick's node values */
-    double swing_subn[SIM_PLANT_MAX_SUBSTEPS][4][4];
-    sim_swing_ref_t swing_gref; /**< the gravity series' reference (kept while th_h stays near) */
-    bool swing_gref_ok;
-    double swing_th_end;         /**< th_h at the end of the last tick */
-    double swing_nodes[4];       /**< gravity correction at the nodes of the last tick */
-    bool swing_nodes_ok;         /**< swing_nodes hold the last tick's (a prediction for this one) */
-    double swing_extrap[3][4];   /**< the last tick's node values to this tick's nodes 1..3 */
-    sim_swing_zoh_t swing_slip;  /**< motor slipping */
-    sim_swing_zoh_t swing_stuck; /**< motor held (only with F_c > 0) */
+    bool swing_exact; /**< SWING with SIM_INTEGRATOR_EXACT (and its conditions met) */
+    double swing_lag[4][4];    /**< Lagrange polynomials of the nodes: coefficient of sigma^k */
+    double swing_extrap[3][4]; /**< the same at 1 + node 1..3 (the last tick's cubic carried on) */
+    bool swing_nodes_ok;       /**< swing_nodes hold the last tick's gravity correction */
+    double swing_nodes[4];     /**< the gravity correction at the last tick's nodes */
+    double swing_th_end;       /**< th_h at the end of the last tick */
+    int swing_series_deg;      /**< degree of the event series over a substep */
+    /** slipping motor: response to a unit motor torque from rest, coefficients of (s / h)^k */
+    double swing_step[SIM_SW_STEP_MAX + 1][4];
+    int swing_step_deg;
+    sim_swing_table_t swing_slip; /**< motor slipping */
+    sim_swing_table_t swing_held; /**< motor held (only with F_c > 0) */
 } sim_plant_t;
 
 /** The reference actuator of EVALUATION.md, grounded at angle 0, no noise, 10 substeps. */

@@ -8,7 +8,8 @@
  *   sim_plant_motor.c     motor + current loop: exact substep transitions
  *   sim_plant_friction.c  stick / slip, reversal and breakaway events
  *   sim_plant_rk4.c       the RK4 integrator (the reference method)
- *   sim_plant_swing_*.c   the swinging joint's exact integrator
+ *   sim_plant_swing.c     the swinging joint's exact integrator (the tick)
+ *   sim_plant_swing_init.c   its tables, made at init
  *   sim_plant_encoders.c  the two encoders
  */
 #ifndef SIM_PLANT_INTERNAL_H
@@ -76,5 +77,12 @@ void plant_update_stick(sim_plant_t *p, const sim_x_t *x, double tau_m, double t
 double plant_friction(const sim_plant_t *p);
 void plant_end_substep(sim_plant_t *p, const sim_tick_in_t *in, const sim_x_t *x0, uint32_t j,
                         sim_x_t *x1);
+#define PLANT_SW_SERIES_MAX 40 /* highest degree of the swinging joint's event series */
+
+/** Tables of the swinging joint's exact integrator; false when its
+ *  conditions do not hold for cfg (then RK4 integrates the joint). */
+bool plant_swing_init(sim_plant_t *p);
+/** One tick of the swinging joint, exact integrator, from x (in place). */
+void plant_step_swing(sim_plant_t *p, double i_cmd, sim_x_t *x);
 
 #endif /* SIM_PLANT_INTERNAL_H */

@@ -1,129 +1,169 @@
 /*
- * sim_plant_swing_init.c - swinging joint, exact integrator: the transitions computed at init.
+ * sim_plant_swing_init.c - the swinging human joint, exact integrator: the
+ * tables made at init (step 1 of sim_plant_swing.c's header comment) and
+ * the conditions of the exact path.
  */
-#include "sim_plant_swing.h"
+#include "sim_plant_internal.h"
 
-/* ---- swinging joint: exact linear part, collocated gravity correction --- */
+#define SW_FINE 256u /* RK4 steps per substep for the tables */
 
-/*
- * One span of length L (a tick or a substep) in scaled time sg = s / L, as
- * an augmented linear system dz/dsg = M z with
- *   z = [th_m, L w_m, th_h, L w_h, e, c_m, c_h, y_0, y_1, y_2, y_3]:
- *   e   = u_me exp(-s / T_i)   the decaying part of the motor torque
- *   c_m, c_h                   the constant motor-side and human torques
- *   y_0 = n(sg), y_k' = y_{k+1}, y_3' = 0, so n = sum_k y_k(0) sg^k / k!
- * n is the gravity correction mgl (th_h - sin th_h): the gravity linearised
- * about th_h = 0, -mgl th_h, is part of the linear model.  With the motor
- * held the motor rows are zero.  Scaling the velocities by L keeps every
- * entry of M near unit size, so exp(M sg) by scaling and squaring is exact
- * to rounding.  Its rows, recombined into the columns of sim_swing_col_t,
- * are the transitions of sim_swing_zoh_t.
- */
+/* Lobatto nodes of the tick, as fractions of it. */
+static const double sw_node[4] = {0.0, 0.27639320225002103036, 0.72360679774997896964, 1.0};
 
-/* Lobatto nodes of the gravity correction, as fractions of the span. */
-const double plant_sw_node[4] = {0.0, 0.27639320225002103036, 0.72360679774997896964, 1.0};
+/* ---- tables -------------------------------------------------------------- */
 
-typedef struct {
-    double a[SW_AUG][SW_AUG];
-} sw_mat_t;
-
-static void mat_mul(const sw_mat_t *a, const sw_mat_t *b, sw_mat_t *c)
-{
-    for (int i = 0; i < SW_AUG; ++i) {
-        for (int j = 0; j < SW_AUG; ++j) {
-            double s = 0.0;
-            for (int k = 0; k < SW_AUG; ++k) {
-                s += a->a[i][k] * b->a[k][j];
-            }
-            c->a[i][j] = s;
-        }
-    }
-}
-
-/* e = exp(m t): scaling and squaring with a degree-16 Taylor polynomial. */
-static void mat_expm(const sw_mat_t *m, double t, sw_mat_t *e)
-{
-    double norm = 0.0;
-    for (int j = 0; j < SW_AUG; ++j) {
-        double col = 0.0;
-        for (int i = 0; i < SW_AUG; ++i) {
-            col += fabs(m->a[i][j]);
-        }
-        norm = fmax(norm, col);
-    }
-    double scale = t;
-    int squarings = 0;
-    while (norm * fabs(scale) > 0.25 && squarings < 60) {
-        scale *= 0.5;
-        ++squarings;
-    }
-    sw_mat_t b;
-    sw_mat_t tmp;
-    for (int i = 0; i < SW_AUG; ++i) {
-        for (int j = 0; j < SW_AUG; ++j) {
-            b.a[i][j] = m->a[i][j] * scale;
-            e->a[i][j] = i == j ? 1.0 : 0.0;
-        }
-    }
-    /* Horner: I + B (I + B / 2 (I + ... (I + B / 16))); truncation < 1e-25 */
-    for (int k = 16; k >= 1; --k) {
-        mat_mul(&b, e, &tmp);
-        for (int i = 0; i < SW_AUG; ++i) {
-            for (int j = 0; j < SW_AUG; ++j) {
-                e->a[i][j] = (i == j ? 1.0 : 0.0) + tmp.a[i][j] / (double)k;
-            }
-        }
-    }
-    for (; squarings > 0; --squarings) {
-        mat_mul(e, e, &tmp);
-        *e = tmp;
-    }
-}
-
-static void swing_model(const sim_plant_t *p, double len, bool held, sw_mat_t *m)
+/* The linear model: x' for motor torque um and human torque uh. */
+static void lin_rhs(const sim_plant_t *p, bool held, const double x[4], double um, double uh,
+                    double dx[4])
 {
     const sim_plant_cfg_t *c = &p->cfg;
     const sim_human_t *h = &c->human;
-    const double k = c->stiffness_nm_rad;
-    *m = (sw_mat_t){{{0.0}}};
-    if (!held) {
-        const double gm = len * len / c->inertia_kgm2;
-        m->a[0][1] = 1.0;
-        m->a[1][0] = -k * gm;
-        m->a[1][1] = -c->damping_nms_rad * len / c->inertia_kgm2;
-        m->a[1][2] = k * gm;
-        m->a[1][SW_Z_CM] = gm;
-        if (c->current_tau_s > 0.0) { /* ideal current loop: no decaying part */
-            m->a[1][SW_Z_E] = gm;
-            m->a[SW_Z_E][SW_Z_E] = -len / c->current_tau_s;
+    const double tau_s = c->stiffness_nm_rad * (x[0] - x[2]);
+    dx[0] = held ? 0.0 : x[1];
+    dx[1] = held ? 0.0 : (um - c->damping_nms_rad * x[1] - tau_s) * p->inv_inertia;
+    dx[2] = x[3];
+    dx[3] = (tau_s - h->damping_nms_rad * x[3] - h->mgl_nm * x[2] + uh) * p->inv_inertia_h;
+}
+
+/* The unit input of column col at time s of a span of length len. */
+static void col_input(const sim_plant_t *p, int col, double s, double len, double *um, double *uh)
+{
+    const double tau = p->cfg.current_tau_s;
+    *um = 0.0;
+    *uh = 0.0;
+    if (col == SIM_SW_U_MC) {
+        *um = 1.0;
+    } else if (col == SIM_SW_U_ME) {
+        *um = tau > 0.0 ? exp(-s / tau) : 0.0; /* ideal current loop: no decaying part */
+    } else if (col >= SIM_SW_H0) {
+        *uh = 1.0;
+        for (int k = SIM_SW_H0; k < col; ++k) {
+            *uh *= s / len;
         }
-    }
-    const double gh = len * len / h->inertia_kgm2;
-    m->a[2][3] = 1.0;
-    m->a[3][0] = k * gh;
-    m->a[3][2] = -(k + h->mgl_nm) * gh;
-    m->a[3][3] = -h->damping_nms_rad * len / h->inertia_kgm2;
-    m->a[3][SW_Z_CH] = gh;
-    m->a[3][SW_Z_Y0] = gh;
-    for (int i = SW_Z_Y0; i < SW_AUG - 1; ++i) {
-        m->a[i][i + 1] = 1.0;
     }
 }
 
-/* lag[i][k]: coefficient of sg^k in the Lagrange polynomial of node i. */
+/* Column col from time s0, n RK4 steps of dt, x in place. */
+static void col_integrate(const sim_plant_t *p, bool held, int col, double len, double s0,
+                          double dt, uint32_t n, double x[4])
+{
+    for (uint32_t i = 0; i < n; ++i) {
+        const double s = s0 + (double)i * dt;
+        double um[3], uh[3];
+        col_input(p, col, s, len, &um[0], &uh[0]);
+        col_input(p, col, s + 0.5 * dt, len, &um[1], &uh[1]);
+        col_input(p, col, s + dt, len, &um[2], &uh[2]);
+        double k1[4], k2[4], k3[4], k4[4], t[4];
+        lin_rhs(p, held, x, um[0], uh[0], k1);
+        for (int r = 0; r < 4; ++r) {
+            t[r] = x[r] + 0.5 * dt * k1[r];
+        }
+        lin_rhs(p, held, t, um[1], uh[1], k2);
+        for (int r = 0; r < 4; ++r) {
+            t[r] = x[r] + 0.5 * dt * k2[r];
+        }
+        lin_rhs(p, held, t, um[1], uh[1], k3);
+        for (int r = 0; r < 4; ++r) {
+            t[r] = x[r] + dt * k3[r];
+        }
+        lin_rhs(p, held, t, um[2], uh[2], k4);
+        for (int r = 0; r < 4; ++r) {
+            x[r] += dt / 6.0 * (k1[r] + 2.0 * (k2[r] + k3[r]) + k4[r]);
+        }
+    }
+}
+
+static void set_col(sim_swing_rows_t *out, int col, const double x[4])
+{
+    for (int r = 0; r < 4; ++r) {
+        out->c[col][r] = x[r];
+    }
+}
+
+static void build_table(sim_plant_t *p, bool held, sim_swing_table_t *z)
+{
+    const uint32_t n_sub = p->cfg.substeps;
+    const double tick = p->cfg.tick_s;
+    const double h = p->h_s;
+    const double dt = h / (double)SW_FINE;
+    for (int col = 0; col < (int)SIM_SW_COLS; ++col) {
+        const double x0[4] = {col == 0 ? 1.0 : 0.0, col == 1 ? 1.0 : 0.0, col == 2 ? 1.0 : 0.0,
+                              col == 3 ? 1.0 : 0.0};
+        /* the tick in one pass, through the substep ends and the interior
+         * nodes in time order, about SW_FINE steps per substep */
+        double x[4] = {x0[0], x0[1], x0[2], x0[3]};
+        double t = 0.0;
+        uint32_t j = 0;
+        int i = 0;
+        while (j < n_sub) {
+            const double t_node = i < 2 ? sw_node[1 + i] * tick : (double)INFINITY;
+            const double t_next = fmin((double)(j + 1u) * h, t_node);
+            const uint32_t n = (uint32_t)ceil((t_next - t) / dt - 1e-9);
+            if (n > 0u) {
+                col_integrate(p, held, col, tick, t, (t_next - t) / (double)n, n, x);
+            }
+            t = t_next;
+            if (t_next == t_node) {
+                set_col(&z->node[i++], col, x);
+            } else {
+                set_col(&z->bnd[j], col, x);
+                z->w_bnd[col][j] = x[1];
+                z->th_bnd[col][j] = x[2];
+                ++j;
+            }
+        }
+        double xs[4] = {x0[0], x0[1], x0[2], x0[3]}; /* one substep */
+        col_integrate(p, held, col, h, 0.0, dt, SW_FINE, xs);
+        set_col(&z->sub, col, xs);
+    }
+    /* th_h at nodes 1, 2 and the tick end as functions of n_0 .. n_3 */
+    const sim_swing_rows_t *rows[3] = {&z->node[0], &z->node[1], &z->bnd[n_sub - 1u]};
+    for (int i = 0; i < 3; ++i) {
+        for (int col = 0; col < (int)SIM_SW_COLS; ++col) {
+            z->th_node[col][i] = rows[i]->c[col][2];
+        }
+    }
+    z->gsum = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        double sum = 0.0;
+        for (int j = 0; j < 4; ++j) {
+            double d = 0.0;
+            for (int k = 0; k < 4; ++k) {
+                d += rows[i]->c[SIM_SW_H0 + k][2] * p->swing_lag[j][k];
+            }
+            z->dth[i][j] = d;
+            sum += j > 0 ? fabs(d) : 0.0;
+        }
+        z->gsum = fmax(z->gsum, sum);
+    }
+    z->rho = 2.0 * p->cfg.human.mgl_nm * z->gsum; /* |d/dth mgl (th - sin th)| <= 2 mgl */
+    /* each column's w_m at the substep ends: its largest distance from the
+     * chord between the tick start and end (the screen of first_event) */
+    for (int col = 0; col < (int)SIM_SW_COLS; ++col) {
+        const double w0 = col == SIM_SW_W_M ? 1.0 : 0.0;
+        const double w1 = z->w_bnd[col][n_sub - 1u];
+        double e = 0.0;
+        for (uint32_t j = 0; j < n_sub; ++j) {
+            const double f = (double)(j + 1u) / (double)n_sub;
+            e = fmax(e, fabs(z->w_bnd[col][j] - (w0 + f * (w1 - w0))));
+        }
+        z->w_chord[col] = e;
+    }
+}
+
+/* swing_lag[i][k]: coefficient of sigma^k in the Lagrange polynomial of node i. */
 static void lagrange_coeffs(double lag[4][4])
 {
     for (int i = 0; i < 4; ++i) {
         double poly[4] = {1.0, 0.0, 0.0, 0.0};
         double denom = 1.0;
         for (int j = 0; j < 4; ++j) {
-            if (j == i) {
-                continue;
+            if (j != i) {
+                for (int k = 3; k >= 0; --k) { /* poly *= (sigma - node_j) */
+                    poly[k] = (k > 0 ? poly[k - 1] : 0.0) - sw_node[j] * poly[k];
+                }
+                denom *= sw_node[i] - sw_node[j];
             }
-            for (int k = 3; k >= 0; --k) { /* poly *= (sg - node_j) */
-                poly[k] = (k > 0 ? poly[k - 1] : 0.0) - plant_sw_node[j] * poly[k];
-            }
-            denom *= plant_sw_node[i] - plant_sw_node[j];
         }
         for (int k = 0; k < 4; ++k) {
             lag[i][k] = poly[k] / denom;
@@ -131,205 +171,71 @@ static void lagrange_coeffs(double lag[4][4])
     }
 }
 
-/* Row r of e (an output of z) as the columns of sim_swing_col_t, physical units. */
-static void swing_row(const sw_mat_t *e, int r, double len, const double lag[4][4],
-                      double out[SIM_SW_COLS])
-{
-    const double *row = e->a[r];
-    const double sc = (r == 1 || r == 3) ? 1.0 / len : 1.0; /* rows of L w */
-    out[SIM_SW_TH_M] = sc * row[0];
-    out[SIM_SW_W_M] = sc * row[1] * len;
-    out[SIM_SW_TH_H] = sc * row[2];
-    out[SIM_SW_W_H] = sc * row[3] * len;
-    out[SIM_SW_U_MC] = sc * row[SW_Z_CM];
-    out[SIM_SW_U_ME] = sc * row[SW_Z_E];
-    out[SIM_SW_U_HC] = sc * row[SW_Z_CH];
-    for (int i = 0; i < 4; ++i) {
-        /* n = sum_i n_i l_i(sg) = sum_k y_k(0) sg^k / k!: y_k(0) = k! sum_i lag[i][k] n_i */
-        double s = 0.0;
-        double fact = 1.0;
-        for (int k = 0; k < 4; ++k) {
-            s += row[SW_Z_Y0 + k] * fact * lag[i][k];
-            fact *= (double)(k + 1);
-        }
-        out[SIM_SW_N0 + i] = sc * s;
-    }
-}
-
-/* The span transition (interior nodes and end) of a span of length len. */
-static void swing_span_of(const sw_mat_t *m, const sw_mat_t *e_end, double len,
-                          const double lag[4][4], double mgl, sim_swing_span_t *sp)
-{
-    for (int r = 0; r < 4; ++r) {
-        swing_row(e_end, r, len, lag, sp->end[r]);
-    }
-    for (int i = 0; i < 2; ++i) {
-        sw_mat_t e;
-        mat_expm(m, plant_sw_node[1 + i], &e);
-        swing_row(&e, 2, len, lag, sp->th_node[i]);
-    }
-    const double *rows[3] = {sp->th_node[0], sp->th_node[1], sp->end[2]};
-    double g = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        const double *r = rows[i];
-        g = fmax(g, fabs(r[SIM_SW_N0 + 1]) + fabs(r[SIM_SW_N0 + 2]) + fabs(r[SIM_SW_N0 + 3]));
-    }
-    sp->gsum = g;
-    sp->rho = 2.0 * mgl * g; /* |d/dth (mgl (th - sin th))| <= 2 mgl */
-    sp->tol_scale = sp->rho < 0.5 ? (1.0 - sp->rho) / fmax(sp->rho, 1e-300) : 1.0;
-    sp->tol_dn = SW_TOL_RAD * sp->tol_scale / (sp->gsum > 0.0 ? sp->gsum : 1.0);
-}
-
-void plant_compute_swing_zoh(sim_plant_t *p, bool held, sim_swing_zoh_t *z)
-{
-    const uint32_t n_sub = p->cfg.substeps;
-    double lag[4][4];
-    lagrange_coeffs(lag);
-    sw_mat_t m;
-    sw_mat_t e_sub;
-    sw_mat_t e_j;
-    sw_mat_t tmp;
-    /* The tick: substep ends at sg = j / n by powers of exp(M / n). */
-    const double tick = p->cfg.tick_s;
-    swing_model(p, tick, held, &m);
-    mat_expm(&m, 1.0 / (double)n_sub, &e_sub);
-    e_j = e_sub;
-    for (uint32_t j = 0; j < n_sub; ++j) {
-        if (j > 0u) {
-            mat_mul(&e_j, &e_sub, &tmp);
-            e_j = tmp;
-        }
-        for (int r = 0; r < 4; ++r) {
-            double col[SIM_SW_COLS];
-            swing_row(&e_j, r, tick, lag, col);
-            for (int k = 0; k < (int)SIM_SW_COLS; ++k) {
-                z->bnd[r][j][k] = col[k];
-            }
-        }
-    }
-    swing_span_of(&m, &e_j, tick, lag, p->cfg.human.mgl_nm, &z->tick);
-    /* One substep. */
-    swing_model(p, p->h_s, held, &m);
-    mat_expm(&m, 1.0, &e_sub);
-    swing_span_of(&m, &e_sub, p->h_s, lag, p->cfg.human.mgl_nm, &z->sub);
-    if (held) {
-        return;
-    }
-    /* Dense output of the slipping substep, by powers of exp(M / SIM_SW_FINE). */
-    sw_mat_t e_f;
-    mat_expm(&m, 1.0 / (double)SIM_SW_FINE, &e_f);
-    e_j = e_f;
-    for (int q = 0; q < SIM_SW_FINE; ++q) {
-        if (q > 0) {
-            mat_mul(&e_j, &e_f, &tmp);
-            e_j = tmp;
-        }
-        double th_m[SIM_SW_COLS];
-        double th_h[SIM_SW_COLS];
-        swing_row(&e_j, 1, p->h_s, lag, p->swing_fine[q][0]);
-        swing_row(&e_j, 0, p->h_s, lag, th_m);
-        swing_row(&e_j, 2, p->h_s, lag, th_h);
-        swing_row(&e_j, 3, p->h_s, lag, p->swing_fine[q][2]);
-        for (int k = 0; k < (int)SIM_SW_COLS; ++k) {
-            p->swing_fine[q][1][k] = th_m[k] - th_h[k];
-            p->swing_fine[q][3][k] = th_h[k];
-        }
-    }
-    for (int q = 0; q <= SIM_SW_FINE; ++q) {
-        const double y = (double)q / (double)SIM_SW_FINE;
-        for (int i = 0; i < 4; ++i) {
-            const double *l = lag[i];
-            p->swing_fine_lag[q][i] = l[0] + y * (l[1] + y * (l[2] + y * l[3]));
-        }
-        p->swing_fine_decay[q] =
-            p->cfg.current_tau_s > 0.0
-                ? exp(-(double)q * p->h_s / ((double)SIM_SW_FINE * p->cfg.current_tau_s))
-                : 0.0;
-    }
-}
-
-/* A rough bound of the fastest rate of the slipping model, 1/s. */
-double plant_swing_rate_bound(const sim_plant_t *p)
-{
-    const sim_plant_cfg_t *c = &p->cfg;
-    const sim_human_t *h = &c->human;
-    const double k = c->stiffness_nm_rad;
-    return sqrt(k * p->inv_inertia + (k + h->mgl_nm) * p->inv_inertia_h) +
-           c->damping_nms_rad * p->inv_inertia + h->damping_nms_rad * p->inv_inertia_h;
-}
-
-/* Smallest degree d with x^(d+1) / (d+1)! <= 1e-18 (x = rate * span), at most the cap. */
-static int series_degree(double x)
-{
-    double term = 1.0;
-    for (int m = 1; m <= SIM_SW_SERIES_MAX; ++m) {
-        term *= x / (double)m;
-        if (term <= 1e-18 && m >= 4) {
-            return m - 1;
-        }
-    }
-    return SIM_SW_SERIES_MAX;
-}
-
-/*
- * The Lagrange polynomials of the nodes, the degree of the local Taylor
- * series over a substep (sw_series), and the response of the slipping model
- * to a unit step of motor torque over a substep as a power series in s / h:
- * c_0 = 0, c_{k+1} = h / (k + 1) (A c_k + b_m [k = 0]).  It converges
- * fast (rates of a few hundred 1/s over 0.1 ms); when it would not,
- * superposition is off and reversals take the substep loop.
- */
-void plant_compute_swing_series(sim_plant_t *p)
+bool plant_swing_init(sim_plant_t *p)
 {
     const sim_plant_cfg_t *c = &p->cfg;
     const sim_human_t *hu = &c->human;
     lagrange_coeffs(p->swing_lag);
-    for (int i = 0; i < 3; ++i) { /* Lagrange basis of the last tick at 1 + node */
-        const double y = 1.0 + plant_sw_node[i + 1];
+    for (int i = 0; i < 3; ++i) { /* the last tick's Lagrange polynomials at 1 + node */
+        const double y = 1.0 + sw_node[i + 1];
         for (int k = 0; k < 4; ++k) {
             const double *l = p->swing_lag[k];
             p->swing_extrap[i][k] = l[0] + y * (l[1] + y * (l[2] + y * l[3]));
         }
     }
-    const double rate = plant_swing_rate_bound(p);
-    const double exp_rate = c->current_tau_s > 0.0 ? 1.0 / c->current_tau_s : 0.0;
-    p->swing_series_deg = series_degree(fmax(rate, exp_rate) * p->h_s);
-    const double len = p->h_s;
+    build_table(p, false, &p->swing_slip);
+    bool ok = p->swing_slip.rho < 0.5;
+    if (c->coulomb_nm > 0.0) {
+        build_table(p, true, &p->swing_held);
+        ok = ok && p->swing_held.rho < 0.5;
+    }
+    /* the degree of the event series: its truncation x^(d+1) / (d+1)! below
+     * 1e-15, x the fastest rate times the substep */
     const double k = c->stiffness_nm_rad;
-    double scale[4] = {0.0, 0.0, 0.0, 0.0};
-    int quiet = 0;
-    p->swing_superpose = false;
-    p->swing_step_deg = SIM_SW_SERIES_MAX;
+    const double rate = sqrt(k * p->inv_inertia + (k + hu->mgl_nm) * p->inv_inertia_h) +
+                        c->damping_nms_rad * p->inv_inertia +
+                        hu->damping_nms_rad * p->inv_inertia_h;
+    const double exp_rate = c->current_tau_s > 0.0 ? 1.0 / c->current_tau_s : 0.0;
+    const double x = fmax(rate, exp_rate) * p->h_s;
+    double term = 1.0; /* x^d / d! */
+    p->swing_series_deg = 0;
+    for (int d = 1; d <= PLANT_SW_SERIES_MAX && p->swing_series_deg == 0; ++d) {
+        term *= x / (double)d;
+        if (d >= 4 && term <= 1e-15) {
+            p->swing_series_deg = d;
+        }
+    }
+    /* (x at most 6: the largest term, x^6 / 6!, costs two digits of 16) */
+    ok = ok && p->swing_series_deg > 0 && x <= 6.0;
+    /* the slipping model's response to a unit motor torque switched on at
+     * s = 0, from rest, as a power series in s / h (no fast input: a few terms) */
+    const sim_human_t *h = hu;
     for (int i = 0; i < 4; ++i) {
         p->swing_step[0][i] = 0.0;
     }
-    for (int n = 0; n < SIM_SW_SERIES_MAX; ++n) {
-        const double *ck = p->swing_step[n];
-        double *cn = p->swing_step[n + 1];
-        const double g = len / (double)(n + 1);
-        const double defl = ck[0] - ck[2];
-        cn[0] = g * ck[1];
-        cn[1] = g * p->inv_inertia *
-                ((n == 0 ? 1.0 : 0.0) - c->damping_nms_rad * ck[1] - k * defl);
-        cn[2] = g * ck[3];
-        cn[3] = g * p->inv_inertia_h *
-                (k * defl - hu->damping_nms_rad * ck[3] - hu->mgl_nm * ck[2]);
-        /* negligible against the largest angle (rad) and velocity (rad/s
-         * times h) coefficients so far: 1e-13 of a step response that is
-         * itself ~1e-7 rad per N m */
-        bool small = n + 1 >= 4;
+    p->swing_step_deg = SIM_SW_STEP_MAX;
+    double scale = 0.0;
+    for (int n = 0; n < SIM_SW_STEP_MAX; ++n) {
+        const double *r = p->swing_step[n];
+        double *q = p->swing_step[n + 1];
+        const double g = p->h_s / (double)(n + 1);
+        const double defl = r[0] - r[2];
+        q[0] = g * r[1];
+        q[1] = g * ((n == 0 ? 1.0 : 0.0) - c->damping_nms_rad * r[1] - k * defl) * p->inv_inertia;
+        q[2] = g * r[3];
+        q[3] = g * (k * defl - h->damping_nms_rad * r[3] - h->mgl_nm * r[2]) * p->inv_inertia_h;
+        double big = 0.0;
         for (int i = 0; i < 4; ++i) {
-            scale[i] = fmax(scale[i], fabs(cn[i]));
+            big = fmax(big, fabs(q[i]));
         }
-        const double th_scale = fmax(scale[0], scale[2]);
-        const double w_scale = fmax(scale[1], scale[3]);
-        small = small && fabs(cn[0]) <= 1e-13 * th_scale && fabs(cn[2]) <= 1e-13 * th_scale &&
-                fabs(cn[1]) <= 1e-13 * w_scale && fabs(cn[3]) <= 1e-13 * w_scale;
-        quiet = small ? quiet + 1 : 0;
-        if (quiet == 2) {
+        scale = fmax(scale, big);
+        if (n >= 2 && big <= 1e-17 * scale) {
             p->swing_step_deg = n + 1;
-            p->swing_superpose = rate * len < 4.0;
             break;
         }
     }
+    ok = ok && p->swing_step_deg < SIM_SW_STEP_MAX;
+    p->swing_nodes_ok = false;
+    p->swing_th_end = NAN;
+    return ok;
 }

@@ -467,6 +467,60 @@ static void test_swing_exact_matches_rk4_under_current_steps(void **state)
                   worst);
 }
 
+/*
+ * The exact path under other configurations: an ideal current loop (no
+ * decaying current), an odd number of substeps (the Lobatto nodes between
+ * the substep ends), a slow current loop, one substep per tick (without
+ * friction: with it, one substep is a different model, its events at the
+ * tick boundaries); against RK4 at 64 substeps.
+ * And a joint so light for its gravity that the gravity fixed point would
+ * not contract: the plant says so and integrates it with RK4.
+ */
+static void test_swing_exact_other_configurations(void **state)
+{
+    (void)state;
+    const struct {
+        double tau_s;
+        uint32_t substeps;
+        bool friction;
+    } cfgs[] = {{0.0, 10u, true}, {0.2e-3, 3u, true}, {0.2e-3, 1u, false}, {1e-3, 7u, true}};
+    for (size_t k = 0; k < sizeof cfgs / sizeof cfgs[0]; ++k) {
+        sim_plant_cfg_t c;
+        sim_plant_cfg_default(&c);
+        c.human = knee_f;
+        c.current_tau_s = cfgs[k].tau_s;
+        c.substeps = cfgs[k].substeps;
+        if (!cfgs[k].friction) {
+            c.coulomb_nm = 0.0;
+        }
+        static sim_plant_t e;
+        static sim_plant_t r;
+        init_ok(&e, &c);
+        assert_true(e.swing_exact);
+        c.integrator = SIM_INTEGRATOR_RK4;
+        c.substeps = 64u;
+        init_ok(&r, &c);
+        double max_d = 0.0;
+        for (int n = 0; n < 3000; ++n) {
+            const double i = 1.0 * sin(2.0 * PI * 5.0 * (double)n * c.tick_s) + 0.1;
+            sim_plant_step(&e, i);
+            sim_plant_step(&r, i);
+            max_d = fmax(max_d, fmax(fabs(e.theta_m_rad - r.theta_m_rad),
+                                     fabs(e.theta_h_rad - r.theta_h_rad)));
+        }
+        if (!(max_d < 1e-9)) {
+            fail_msg("config %zu: exact vs RK4 (64): %.3g rad", k, max_d);
+        }
+        assert_true(e.stick_events > 0u || !cfgs[k].friction);
+    }
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.human = (sim_human_t){.kind = SIM_HUMAN_SWING, .inertia_kgm2 = 1e-6, .mgl_nm = 10.0};
+    sim_plant_t p;
+    init_ok(&p, &c);
+    assert_false(p.swing_exact);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -485,6 +539,7 @@ int main(void)
         cmocka_unit_test(test_exact_integrator_matches_rk4),
         cmocka_unit_test(test_swing_exact_matches_fine_rk4),
         cmocka_unit_test(test_swing_exact_matches_rk4_under_current_steps),
+        cmocka_unit_test(test_swing_exact_other_configurations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
