@@ -1,3 +1,8 @@
+# Below every layer: the result codes (fja_err.h) and the constants
+# (fja_math.h), headers only; the simulator and tools use them too.
+add_library(fja_common INTERFACE)
+target_include_directories(fja_common INTERFACE common)
+
 # The control core: pure C, float32, no hardware includes, no allocation.
 add_library(fja_control STATIC
   control/fja_filter.c
@@ -7,6 +12,7 @@ add_library(fja_control STATIC
   control/fja_ident.c)
 target_include_directories(fja_control PUBLIC control)
 fja_warnings(fja_control)
+target_link_libraries(fja_control PUBLIC fja_common)
 if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(fja_control PUBLIC m)
 endif()

@@ -19,7 +19,7 @@ add_library(fja_sim_plant STATIC
   sim_plant_encoders.c
   sim_rng.c)
 target_include_directories(fja_sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_sim_plant PUBLIC m)
+target_link_libraries(fja_sim_plant PUBLIC fja_common m)
 fja_warnings(fja_sim_plant)
 
 add_library(fja_sim_core STATIC

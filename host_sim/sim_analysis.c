@@ -5,7 +5,7 @@
 
 #include <math.h>
 
-#define SIM_PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 static double sgn(double x)
 {
@@ -118,7 +118,7 @@ int sim_fit_line(const double *x, const double *y, size_t n, double *slope, doub
 
 void sim_dft_start(sim_dft_t *d, double f_hz)
 {
-    *d = (sim_dft_t){.w_rad_s = 2.0 * SIM_PI * f_hz};
+    *d = (sim_dft_t){.w_rad_s = FJA_TWO_PI * f_hz};
 }
 
 void sim_dft_add(sim_dft_t *d, double t_s, double out, double ref)
@@ -139,7 +139,7 @@ void sim_dft_result(const sim_dft_t *d, double *gain_db, double *phase_deg)
     const double re = (d->out_re * d->ref_re + d->out_im * d->ref_im) / den;
     const double im = (d->out_im * d->ref_re - d->out_re * d->ref_im) / den;
     *gain_db = 20.0 * log10(hypot(re, im));
-    *phase_deg = atan2(im, re) * 180.0 / SIM_PI;
+    *phase_deg = atan2(im, re) * 180.0 / FJA_PI;
 }
 
 double sim_dft_out_amplitude(const sim_dft_t *d)

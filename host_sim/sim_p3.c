@@ -8,32 +8,33 @@
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
 
-#define SIM_PI          3.14159265358979323846264338328
+#include "fja_math.h"
+
 #define HUMAN_MOTION_HZ 8.0
 
 size_t sim_p3_cases(const sim_params_t *prm, sim_case_t cases[SIM_P3_CASES])
 {
-    /* EVALUATION.md: Winter 1990 fractions, NHANES 2017-2020 medians. */
+    /* the human joints are parameters (sim_params.h, human_*) */
     const double tau_h = prm->human_torque_nm;
     cases[0] = (sim_case_t){
         "grounded", {.kind = SIM_HUMAN_GROUNDED, .theta0_rad = sim_params_ground_angle_rad(prm)}};
     cases[1] = (sim_case_t){"ankle_f",
                             {.kind = SIM_HUMAN_SWING,
-                             .inertia_kgm2 = 0.0089,
-                             .damping_nms_rad = 0.20,
-                             .mgl_nm = 0.69,
+                             .inertia_kgm2 = prm->human_ankle_f_inertia_kgm2,
+                             .damping_nms_rad = prm->human_ankle_f_damping_nms_rad,
+                             .mgl_nm = prm->human_ankle_f_mgl_nm,
                              .torque_nm = tau_h}};
     cases[2] = (sim_case_t){"knee_f",
                             {.kind = SIM_HUMAN_SWING,
-                             .inertia_kgm2 = 0.376,
-                             .damping_nms_rad = 0.30,
-                             .mgl_nm = 10.5,
+                             .inertia_kgm2 = prm->human_knee_f_inertia_kgm2,
+                             .damping_nms_rad = prm->human_knee_f_damping_nms_rad,
+                             .mgl_nm = prm->human_knee_f_mgl_nm,
                              .torque_nm = tau_h}};
     cases[3] = (sim_case_t){"knee_m",
                             {.kind = SIM_HUMAN_SWING,
-                             .inertia_kgm2 = 0.512,
-                             .damping_nms_rad = 0.35,
-                             .mgl_nm = 13.2,
+                             .inertia_kgm2 = prm->human_knee_m_inertia_kgm2,
+                             .damping_nms_rad = prm->human_knee_m_damping_nms_rad,
+                             .mgl_nm = prm->human_knee_m_mgl_nm,
                              .torque_nm = tau_h}};
     return SIM_P3_CASES;
 }
@@ -75,7 +76,7 @@ static int run_point(const sim_params_t *prm, const sim_case_t *c, double f_nom,
     const uint64_t n_settle = sim_ticks_for(&l, prm->p3_settle_s);
     const double amp = prm->p3_amplitude_nm;
     const double i_lim = l.plant.cfg.current_limit_a;
-    const double w = 2.0 * SIM_PI * f;
+    const double w = FJA_TWO_PI * f;
     sim_dft_t dft;
     sim_dft_start(&dft, f);
     bool clipped = false;
@@ -134,7 +135,7 @@ static void summarise(const sim_params_t *prm, const sim_plant_cfg_t *pc, sim_p3
     const double tau_max = pc->gear_ratio * pc->torque_constant_nm_a * pc->current_limit_a;
     out->sat_formula_hz =
         sqrt(tau_max * pc->stiffness_nm_rad / (pc->inertia_kgm2 * prm->p3_amplitude_nm)) /
-        (2.0 * SIM_PI);
+        (FJA_TWO_PI);
 }
 
 int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t *out)

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SIM_PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 typedef enum { PT_F64, PT_U32, PT_U64, PT_OPT_F64 } param_type_t;
 
@@ -75,6 +75,18 @@ static const param_desc_t k_params[] = {
         "grounded joint angle in joint-encoder counts (0.5: centre of count 0)"),
     F64(human_torque_nm, -100.0, 100.0, false, "N m",
         "constant muscle torque on the swinging joints (P3)"),
+    F64(human_ankle_f_inertia_kgm2, 0.0, 100.0, true, "kg m^2",
+        "P3 ankle_f (female ankle and foot): I_H about the joint"),
+    F64(human_ankle_f_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "P3 ankle_f: C_H"),
+    F64(human_ankle_f_mgl_nm, 0.0, 1000.0, false, "N m", "P3 ankle_f: m g l of the foot"),
+    F64(human_knee_f_inertia_kgm2, 0.0, 100.0, true, "kg m^2",
+        "P3 knee_f (female shank and foot): I_H about the knee"),
+    F64(human_knee_f_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "P3 knee_f: C_H"),
+    F64(human_knee_f_mgl_nm, 0.0, 1000.0, false, "N m", "P3 knee_f: m g l of shank and foot"),
+    F64(human_knee_m_inertia_kgm2, 0.0, 100.0, true, "kg m^2",
+        "P3 knee_m (male shank and foot): I_H about the knee"),
+    F64(human_knee_m_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "P3 knee_m: C_H"),
+    F64(human_knee_m_mgl_nm, 0.0, 1000.0, false, "N m", "P3 knee_m: m g l of shank and foot"),
     F64(p1_discard_s, 0.0, 100.0, false, "s", "P1: time discarded before averaging"),
     F64(p1_average_s, 0.0, 100.0, true, "s", "P1: averaging time"),
     F64(p2_preroll_s, 0.0, 100.0, false, "s", "P2: zero-torque settling before the first hold"),
@@ -151,6 +163,17 @@ void sim_params_default(sim_params_t *p)
          * without bias.  At a count edge (0.0) the half-count error is
          * 0.5 * 2 pi / 16384 rad * k = 0.038 N m of torque offset. */
         .ground_offset_counts = 0.5,
+        /* Winter 1990 segment fractions, NHANES 2017-2020 median body size
+         * (docs/protocols.md) */
+        .human_ankle_f_inertia_kgm2 = 0.0089,
+        .human_ankle_f_damping_nms_rad = 0.20,
+        .human_ankle_f_mgl_nm = 0.69,
+        .human_knee_f_inertia_kgm2 = 0.376,
+        .human_knee_f_damping_nms_rad = 0.30,
+        .human_knee_f_mgl_nm = 10.5,
+        .human_knee_m_inertia_kgm2 = 0.512,
+        .human_knee_m_damping_nms_rad = 0.35,
+        .human_knee_m_mgl_nm = 13.2,
         .p1_discard_s = 2.0,
         .p1_average_s = 2.0,
         .p2_preroll_s = 0.5,
@@ -503,7 +526,7 @@ void sim_params_dump(const sim_params_t *p, FILE *out)
 
 double sim_params_ground_angle_rad(const sim_params_t *p)
 {
-    return p->ground_offset_counts * 2.0 * SIM_PI / (double)p->plant_joint_counts_per_rev;
+    return p->ground_offset_counts * FJA_TWO_PI / (double)p->plant_joint_counts_per_rev;
 }
 
 void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_plant_cfg_t *cfg)

@@ -18,7 +18,8 @@
  *   delay_ticks  extra transport delay of the current command, in ticks
  *   noise_*      Gaussian noise (std dev, rad) on the latched encoder angles
  *   ground_*     where the grounded joint is held
- *   human_*      constant muscle torque on the swinging human joints
+ *   human_*      the swinging human joints of P3 (ankle_f, knee_f, knee_m:
+ *                inertia, damping, m g l) and their constant muscle torque
  *   p1_ .. p5_   protocol settings (EVALUATION.md values by default)
  *   ctrl_*       overrides of the firmware's default controller design
  *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
@@ -67,6 +68,16 @@ typedef struct {
     /* human side */
     double ground_offset_counts;
     double human_torque_nm;
+    /* the swinging human joints of P3 (docs/protocols.md): I_H, C_H, m g l */
+    double human_ankle_f_inertia_kgm2;
+    double human_ankle_f_damping_nms_rad;
+    double human_ankle_f_mgl_nm;
+    double human_knee_f_inertia_kgm2;
+    double human_knee_f_damping_nms_rad;
+    double human_knee_f_mgl_nm;
+    double human_knee_m_inertia_kgm2;
+    double human_knee_m_damping_nms_rad;
+    double human_knee_m_mgl_nm;
     /* P1 */
     double p1_discard_s;
     double p1_average_s;

@@ -5,7 +5,7 @@
 
 static int64_t quantise(double angle_rad, uint32_t counts_per_rev)
 {
-    return (int64_t)floor(angle_rad * ((double)counts_per_rev / SIM_TWO_PI));
+    return (int64_t)floor(angle_rad * ((double)counts_per_rev / FJA_TWO_PI));
 }
 
 void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw)
@@ -33,5 +33,5 @@ double sim_plant_joint_reading_error_rad(const sim_plant_t *p)
 {
     const uint32_t n = p->cfg.joint_counts_per_rev;
     const double count = (double)quantise(p->theta_h_rad, n);
-    return (count + 0.5) * (SIM_TWO_PI / (double)n) - p->theta_h_rad;
+    return (count + 0.5) * (FJA_TWO_PI / (double)n) - p->theta_h_rad;
 }

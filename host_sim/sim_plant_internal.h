@@ -21,8 +21,7 @@
 
 #include "sim_plant.h"
 
-#define SIM_PI     3.14159265358979323846264338328
-#define SIM_TWO_PI (2.0 * SIM_PI)
+#include "fja_math.h"
 
 /* The event handlers run a few times per reversal of the motion; keeping
  * them out of line keeps the per-substep path small (host code only). */

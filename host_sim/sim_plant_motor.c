@@ -10,7 +10,7 @@
 /* Time profile k of the inputs at time s within a substep. */
 static double profile(const sim_plant_t *p, sim_profile_t k, double s)
 {
-    const double w = SIM_TWO_PI * p->cfg.human.freq_hz;
+    const double w = FJA_TWO_PI * p->cfg.human.freq_hz;
     switch (k) {
     case SIM_PROFILE_CONST:
         return 1.0;
@@ -122,7 +122,7 @@ void plant_fill_exact_inputs(const sim_plant_t *p, sim_tick_in_t *in)
     const sim_plant_cfg_t *c = &p->cfg;
     const sim_human_t *hu = &c->human;
     const double k = c->stiffness_nm_rad;
-    const double w = SIM_TWO_PI * hu->freq_hz;
+    const double w = FJA_TWO_PI * hu->freq_hz;
     for (uint32_t j = 0; j < c->substeps; ++j) {
         double *u = in->u[j];
         const double t_j = p->t_s + (double)j * p->h_s;
@@ -202,7 +202,7 @@ bool plant_tick_exact_fast(sim_plant_t *p, const sim_tick_in_t *in, sim_x_t *x)
     }
     const sim_human_t *hu = &c->human;
     const double k = c->stiffness_nm_rad;
-    const double w_src = SIM_TWO_PI * hu->freq_hz;
+    const double w_src = FJA_TWO_PI * hu->freq_hz;
     double u[SIM_PROFILE_COUNT_] = {0.0};
     double th_const = hu->theta0_rad;
     if (hu->kind == SIM_HUMAN_VELOCITY) {

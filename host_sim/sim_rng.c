@@ -5,7 +5,7 @@
 
 #include <math.h>
 
-#define SIM_TWO_PI 6.283185307179586476925286766559
+#include "fja_math.h"
 
 static uint64_t splitmix64(uint64_t x)
 {
@@ -51,7 +51,7 @@ double sim_rng_gauss(sim_rng_t *r)
     const double u1 = sim_rng_uniform(r);
     const double u2 = sim_rng_uniform(r);
     const double rad = sqrt(-2.0 * log(u1));
-    r->spare = rad * sin(SIM_TWO_PI * u2);
+    r->spare = rad * sin(FJA_TWO_PI * u2);
     r->has_spare = true;
-    return rad * cos(SIM_TWO_PI * u2);
+    return rad * cos(FJA_TWO_PI * u2);
 }

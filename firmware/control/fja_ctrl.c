@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#define TWO_PI_F 6.28318530718f
+#include "fja_math.h"
 
 static float clampf(float x, float lim, bool *clipped)
 {
@@ -68,7 +68,7 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     c->cfg = cfg;
     c->design = d;
     c->tau_max_nm = cfg->gear_ratio * cfg->torque_constant_nm_a * cfg->current_max_a;
-    c->vel_alpha = -expm1f(-TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
+    c->vel_alpha = -expm1f(-FJA_TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
     c->sp = (fja_ctrl_setpoint_t){0};
     c->structure = FJA_STRUCT_FULL;
     fja_ctrl_reset(c);

@@ -54,21 +54,12 @@
 #include <stdint.h>
 
 #include "fja_design.h"
+#include "fja_err.h" /* fja_err_t, re-exported */
 #include "fja_filter.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Every error code the control core returns (0 is success). */
-typedef enum {
-    FJA_OK = 0,
-    FJA_ERR_NULL = -1,        /**< a NULL pointer */
-    FJA_ERR_RANGE = -2,       /**< a parameter outside its documented range */
-    FJA_ERR_NONFINITE = -3,   /**< a parameter or input that is NaN or infinite */
-    FJA_ERR_DESIGN = -4,      /**< the design has no stable solution for these parameters */
-    FJA_ERR_STATE = -5        /**< not allowed in the present state (e.g. latched fault) */
-} fja_err_t;
 
 /** Operating modes.  Every change is bumpless (blended over cfg.blend_s). */
 typedef enum {

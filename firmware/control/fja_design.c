@@ -6,9 +6,8 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "fja_ctrl.h"
-
-#define TWO_PI_F 6.28318530718f
+#include "fja_err.h"
+#include "fja_math.h"
 
 int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
                     float *kp, float *kd, float p[3])
@@ -86,20 +85,20 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
         return err;
     }
     err = fja_zl_design(&r.plant, cfg->pr_order, cfg->pr_taps,
-                        TWO_PI_F * cfg->pr_hz, cfg->pr_zeta, cfg->pr_extra_poles,
-                        TWO_PI_F * cfg->pr_extra_hz, cfg->period_s, &r.pr);
+                        FJA_TWO_PI_F * cfg->pr_hz, cfg->pr_zeta, cfg->pr_extra_poles,
+                        FJA_TWO_PI_F * cfg->pr_extra_hz, cfg->period_s, &r.pr);
     if (err != FJA_OK) {
         return err;
     }
     err = fja_zl_design(&r.plant, cfg->ph_order, cfg->ph_taps,
-                        TWO_PI_F * cfg->ph_hz, cfg->ph_zeta,
-                        cfg->ph_extra_poles, TWO_PI_F * cfg->ph_extra_hz, cfg->period_s, &r.ph);
+                        FJA_TWO_PI_F * cfg->ph_hz, cfg->ph_zeta,
+                        cfg->ph_extra_poles, FJA_TWO_PI_F * cfg->ph_extra_hz, cfg->period_s, &r.ph);
     if (err != FJA_OK) {
         return err;
     }
     err = fja_zl_design(&r.plant, cfg->q_order, cfg->q_taps,
-                        TWO_PI_F * cfg->q_hz, cfg->q_zeta, cfg->q_extra_poles,
-                        TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r.q);
+                        FJA_TWO_PI_F * cfg->q_hz, cfg->q_zeta, cfg->q_extra_poles,
+                        FJA_TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r.q);
     if (err != FJA_OK) {
         return err;
     }

@@ -7,7 +7,8 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "fja_ctrl.h"
+#include "fja_err.h"
+#include "fja_math.h"
 
 /* Terms of the Taylor series of e^{AT}; with ||A|| T <= 0.5 (balanced) the
  * 13th term is below 1e-13 of the first, far under float32 resolution. */
@@ -227,7 +228,7 @@ void fja_zl_response(const fja_zoh2_t *m, const fja_zl_coef_t *c, float f_hz, fl
                      float *re, float *im)
 {
     /* X(z) = (beta1 z^-1 + beta2 z^-2) C(z^-1) / D(z^-1) */
-    const float wt = 6.28318530718f * f_hz * period_s;
+    const float wt = FJA_TWO_PI_F * f_hz * period_s;
     float nr = 0.0f, ni = 0.0f, dr = 0.0f, di = 0.0f;
     for (int j = 1; j <= FJA_ZL_MAX_TAPS + 1; ++j) {
         const float cj1 = (j - 1 < FJA_ZL_MAX_TAPS) ? c->c[j - 1] : 0.0f;

@@ -62,7 +62,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "fja_ctrl.h" /* fja_err_t */
+#include "fja_err.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -22,7 +22,7 @@ function(fja_sim_test name)
 endfunction()
 
 # The simulator's own parts.
-fja_sim_test(test_sim_plant LIBS fja_sim_plant LABELS unit)
+fja_sim_test(test_sim_plant LIBS fja_sim_core LABELS unit)
 fja_sim_test(test_sim_params LIBS fja_sim_core LABELS unit)
 fja_sim_test(test_sim_analysis LIBS fja_sim_core LABELS unit)
 fja_sim_test(test_hal_sim LIBS fja_hal_sim LABELS unit)

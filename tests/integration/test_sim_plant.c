@@ -14,9 +14,11 @@
 
 #include <cmocka.h>
 
+#include "fja_math.h"
 #include "sim_plant.h"
+#include "sim_protocols.h"
 
-#define PI 3.14159265358979323846264338328
+#define PI FJA_PI
 
 #define ASSERT_NEAR(a, b, tol)                                                           \
     do {                                                                                 \
@@ -362,13 +364,27 @@ static void test_exact_integrator_matches_rk4(void **state)
     }
 }
 
-/* The P3 swinging joints (sim_p3.c) */
-static const sim_human_t knee_f = {
-    .kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.376, .damping_nms_rad = 0.30, .mgl_nm = 10.5};
-static const sim_human_t knee_m = {
-    .kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.512, .damping_nms_rad = 0.35, .mgl_nm = 13.2};
-static const sim_human_t ankle_f = {
-    .kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.0089, .damping_nms_rad = 0.20, .mgl_nm = 0.69};
+/* The P3 swinging joints, from the default parameter set (P3's cases 1..3,
+ * without the constant muscle torque); set by load_joints. */
+static sim_human_t ankle_f, knee_f, knee_m;
+
+static int load_joints(void **state)
+{
+    (void)state;
+    sim_params_t prm;
+    sim_params_default(&prm);
+    sim_case_t cases[SIM_P3_CASES];
+    (void)sim_p3_cases(&prm, cases);
+    sim_human_t *out[3] = {&ankle_f, &knee_f, &knee_m};
+    for (size_t i = 0; i < 3; ++i) {
+        if (cases[i + 1u].human.kind != SIM_HUMAN_SWING) {
+            return -1;
+        }
+        *out[i] = cases[i + 1u].human;
+        out[i]->torque_nm = 0.0;
+    }
+    return 0;
+}
 
 /*
  * The swinging joint through the exact integrator (substeps_e) and RK4 at
@@ -541,5 +557,5 @@ int main(void)
         cmocka_unit_test(test_swing_exact_matches_rk4_under_current_steps),
         cmocka_unit_test(test_swing_exact_other_configurations),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, load_joints, NULL);
 }

@@ -29,7 +29,7 @@
 #include "sim_loop.h"
 #include "sim_protocols.h"
 
-#define SIM_PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 typedef struct {
     double seconds;
@@ -111,7 +111,7 @@ static int timed_run(const bench_opts_t *o, const sim_params_t *prm, const sim_c
         return 1;
     }
     const uint64_t n = (uint64_t)llround(o->seconds / loop.plant.cfg.tick_s);
-    const double w = 2.0 * SIM_PI * 5.0;
+    const double w = FJA_TWO_PI * 5.0;
     double sum = 0.0;
     sim_sample_t s;
     const double t0 = wall_s();
