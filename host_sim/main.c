@@ -65,7 +65,11 @@ static void usage(FILE *out)
           "  --set KEY=VALUE set one parameter; --KEY VALUE and --KEY=VALUE also work\n"
           "  --delay N, --noise-motor RAD, --noise-joint RAD, --seed N: short forms\n"
           "  --dump-params   print the effective parameters (file format) and exit\n"
-          "  --help          this text\n\n",
+          "  -h, --help      this text\n"
+          "\n"
+          "Exit status: 0 done; 1 a protocol run failed or a CSV file could not be\n"
+          "written; 2 usage error (unknown option, missing or bad value, bad or\n"
+          "unreadable parameter file, a key given twice in one file).\n\n",
           out);
     sim_params_print_help(out);
 }

@@ -374,8 +374,9 @@ static char *trim(char *s)
     return s;
 }
 
-static int parse_line(sim_params_t *p, char *line, const char *name, unsigned lineno, char *err,
-                      size_t err_len)
+/* One line of a parameter file; seen[i]: the line that set key i (0: none yet). */
+static int parse_line(sim_params_t *p, char *line, const char *name, unsigned lineno,
+                      unsigned seen[N_PARAMS], char *err, size_t err_len)
 {
     char *hash = strchr(line, '#');
     if (hash != NULL) {
@@ -393,10 +394,18 @@ static int parse_line(sim_params_t *p, char *line, const char *name, unsigned li
     *eq = '\0';
     char *key = trim(s);
     char *value = trim(eq + 1);
+    const param_desc_t *d = find_param(key);
+    if (d != NULL && seen[d - k_params] != 0u) {
+        set_err(err, err_len, "%s:%u: key '%s' given again (first at line %u)", name, lineno, key,
+                seen[d - k_params]);
+        return SIM_ERR_SYNTAX;
+    }
     char msg[256];
     const int rc = sim_params_set(p, key, value, msg, sizeof msg);
     if (rc != SIM_OK) {
         set_err(err, err_len, "%s:%u: %s", name, lineno, msg);
+    } else {
+        seen[d - k_params] = lineno;
     }
     return rc;
 }
@@ -409,6 +418,7 @@ int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *er
     }
     char line[512];
     unsigned lineno = 0u;
+    unsigned seen[N_PARAMS] = {0u};
     while (fgets(line, sizeof line, in) != NULL) {
         ++lineno;
         const size_t n = strlen(line);
@@ -417,7 +427,7 @@ int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *er
                     sizeof line - 2u);
             return SIM_ERR_SYNTAX;
         }
-        const int rc = parse_line(p, line, name, lineno, err, err_len);
+        const int rc = parse_line(p, line, name, lineno, seen, err, err_len);
         if (rc != SIM_OK) {
             return rc;
         }

@@ -8,7 +8,8 @@
  * is listed, with its unit, range and default, by sim_params_print_help
  * (`fja_sim --help`) and in the table of sim_params.c.  An unknown key, a
  * value that does not parse, a non-finite value or one outside its range is
- * rejected with a message naming the key (and the file and line).
+ * rejected with a message naming the key (and the file and line); so is a
+ * key given twice in one file (naming both lines).
  *
  * Groups of keys:
  *   plant_*      the true plant (defaults: the reference actuator of

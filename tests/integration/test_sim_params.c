@@ -61,14 +61,31 @@ static void test_file_sets_keys_and_ignores_comments_and_blank_lines(void **stat
                        "delay_ticks=2\n"
                        "noise_seed = 18446744073709551615\n"
                        "ctrl_q_hz = 25\n"
-                       "ctrl_q_hz = unset\n"
                        "ctrl_pr_hz = 30\n";
     assert_int_equal(load_text(&p, text, err, sizeof err), SIM_OK);
     assert_true(p.perturb_inertia == 0.3);
     assert_int_equal(p.delay_ticks, 2u);
     assert_true(p.noise_seed == UINT64_MAX);
-    assert_true(isnan(p.ctrl_q_hz));
+    assert_true(p.ctrl_q_hz == 25.0);
     assert_true(p.ctrl_pr_hz == 30.0);
+    /* a later file may unset what an earlier one set */
+    assert_int_equal(load_text(&p, "ctrl_q_hz = unset\n", err, sizeof err), SIM_OK);
+    assert_true(isnan(p.ctrl_q_hz));
+}
+
+static void test_key_given_twice_in_one_file_names_both_lines(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    const char *text = "delay_ticks = 1\n"
+                       "# the same key again\n"
+                       "perturb_inertia = 0.1\n"
+                       "delay_ticks = 3\n";
+    assert_int_equal(load_text(&p, text, err, sizeof err), SIM_ERR_SYNTAX);
+    assert_non_null(strstr(err, ":4: key 'delay_ticks' given again (first at line 1)"));
+    assert_int_equal(p.delay_ticks, 1u); /* the second value was not taken */
 }
 
 static void test_unknown_key_is_rejected_with_its_name_and_line(void **state)
@@ -187,6 +204,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_are_the_reference_actuator_and_validate),
         cmocka_unit_test(test_file_sets_keys_and_ignores_comments_and_blank_lines),
+        cmocka_unit_test(test_key_given_twice_in_one_file_names_both_lines),
         cmocka_unit_test(test_unknown_key_is_rejected_with_its_name_and_line),
         cmocka_unit_test(test_non_finite_values_are_rejected),
         cmocka_unit_test(test_out_of_range_values_are_rejected),

@@ -48,13 +48,40 @@ static double wall_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static void usage(FILE *out)
+{
+    fputs("usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]\n"
+          "                 [--integrator exact|rk4] [--repeat N]\n"
+          "Speed of the closed-loop simulation (plant + real firmware step), P3's\n"
+          "workload; prints simulated seconds per wall second (best and median of\n"
+          "the repeats) and one JSON line per case.  Default: grounded and knee_f.\n"
+          "Exit status: 0 done; 1 a run failed to initialise or was not\n"
+          "deterministic; 2 usage error (unknown option, missing or bad value).\n",
+          out);
+}
+
+/* Returns 0 to run, 1 after --help, 2 on a usage error. */
 static int parse(int argc, char **argv, bench_opts_t *o)
 {
     *o = (bench_opts_t){
         .seconds = 2000.0, .case_name = NULL, .substeps = 10, .integrator = 0u, .repeat = 5};
+    static const char *const opts[] = {"--seconds", "--case", "--substeps", "--integrator",
+                                       "--repeat"};
     for (int i = 1; i < argc; i += 2) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 1;
+        }
+        bool known = false;
+        for (size_t k = 0; k < sizeof opts / sizeof opts[0]; ++k) {
+            known = known || strcmp(argv[i], opts[k]) == 0;
+        }
+        if (!known) {
+            fprintf(stderr, "bench_sim: unknown option '%s' (try --help)\n", argv[i]);
+            return 2;
+        }
         if (i + 1 >= argc) {
-            fprintf(stderr, "bench_sim: %s needs a value\n", argv[i]);
+            fprintf(stderr, "bench_sim: option %s needs a value\n", argv[i]);
             return 2;
         }
         char *end = NULL;
@@ -88,11 +115,6 @@ static int parse(int argc, char **argv, bench_opts_t *o)
                 fprintf(stderr, "bench_sim: --integrator: exact or rk4, not '%s'\n", argv[i + 1]);
                 return 2;
             }
-        } else {
-            fprintf(stderr,
-                    "usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] "
-                    "[--substeps N] [--integrator exact|rk4] [--repeat N]\n");
-            return 2;
         }
     }
     return 0;
@@ -171,8 +193,9 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
 int main(int argc, char **argv)
 {
     bench_opts_t o;
-    if (parse(argc, argv, &o) != 0) {
-        return 2;
+    const int prc = parse(argc, argv, &o);
+    if (prc != 0) {
+        return prc == 1 ? 0 : 2;
     }
     sim_params_t prm;
     sim_params_default(&prm);

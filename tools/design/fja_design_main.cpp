@@ -56,7 +56,8 @@ void usage(FILE *out)
         "                 (filter,f_hz,re,im for pr, ph, q, and q_pn_inv = Q P_n^-1), 0..500 Hz\n"
         "\n"
         "exit: 0 stable and (17) holds for every case; 3 stable but (17) fails somewhere;\n"
-        "4 a case is unstable; 1 no design; 2 bad arguments.\n",
+        "4 a case is unstable; 1 no design; 2 usage error (unknown option, missing or bad\n"
+        "value, bad parameter file).\n",
         out);
 }
 
@@ -135,7 +136,14 @@ int parse(int argc, char **argv, Args &a)
                 continue;
             }
             if (!has_next) {
-                std::fprintf(stderr, "fja_design: unknown option or missing value '%s'\n",
+                std::string k = kv;
+                for (char &c : k) {
+                    c = c == '-' ? '_' : c;
+                }
+                std::fprintf(stderr,
+                             sim_params_has_key(k.c_str())
+                                 ? "fja_design: option %s needs a value\n"
+                                 : "fja_design: unknown option '%s' (try --help)\n",
                              s.c_str());
                 return 2;
             }

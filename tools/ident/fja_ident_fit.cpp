@@ -3,6 +3,11 @@
 //
 //   fja_ident_fit LOG.csv [--out PARAMS] [--gear-ratio N] [--kt NM_PER_A]
 //                 [--current-tau S] [--delay TICKS] [--kernel TICKS] [--vmin RAD_S]
+//                 [--skip-faulted]
+//
+// A log with faulted rows (fault column non-zero: a controller limit
+// latched) is refused; with --skip-faulted the fit uses the rows before the
+// first faulted one (a latched fault stays set) and says how many it left.
 //
 // N, K_t, T_i and the delay come from the log's comment lines when present,
 // else from the defaults of the reference actuator; the options override both.
@@ -22,9 +27,15 @@ void usage(std::ostream &out)
 {
     out << "usage: fja_ident_fit LOG.csv [--out PARAMS] [--gear-ratio N] [--kt NM_PER_A]\n"
            "                     [--current-tau S] [--delay TICKS] [--kernel TICKS] [--vmin RAD_S]\n"
+           "                     [--skip-faulted]\n"
            "Fits I th'' + C th' + F_c sgn(th') + d_0 + k (th - th_h) = N K_t i to a\n"
            "grounded-joint log; prints each parameter with its 95 % interval and\n"
-           "writes a parameter file (ctrl_* keys) with --out.\n";
+           "writes a parameter file (ctrl_* keys) with --out.  A log with faulted rows\n"
+           "(fault column non-zero) is refused; --skip-faulted fits the rows before\n"
+           "the first faulted one instead, with a warning.\n"
+           "Exit status: 0 done; 1 the log or the fit failed (unreadable or malformed\n"
+           "log, faulted rows, too short or singular), or --out could not be written;\n"
+           "2 usage error (unknown option, missing or bad value, no log).\n";
 }
 
 bool number(const char *s, double &v)
@@ -40,6 +51,7 @@ int main(int argc, char **argv)
 {
     std::string log_path;
     std::string out_path;
+    bool skip_faulted = false;
     struct Override {
         const char *name;
         bool set;
@@ -60,8 +72,20 @@ int main(int argc, char **argv)
             log_path = a;
             continue;
         }
+        if (a == "--skip-faulted") {
+            skip_faulted = true;
+            continue;
+        }
+        bool takes = a == "--out";
+        for (const auto &o : ov) {
+            takes = takes || a == o.name;
+        }
+        if (!takes) {
+            std::cerr << "fja_ident_fit: unknown option " << a << " (try --help)\n";
+            return 2;
+        }
         if (i + 1 >= argc) {
-            std::cerr << "fja_ident_fit: " << a << " needs a value\n";
+            std::cerr << "fja_ident_fit: option " << a << " needs a value\n";
             return 2;
         }
         const char *v = argv[++i];
@@ -90,7 +114,21 @@ int main(int argc, char **argv)
         return 2;
     }
     try {
-        const fja_ident::Log log = fja_ident::read_csv_file(log_path);
+        fja_ident::Log log = fja_ident::read_csv_file(log_path);
+        const std::size_t first = fja_ident::first_faulted_row(log);
+        if (first < log.t_s.size()) {
+            if (!skip_faulted) {
+                std::cerr << "fja_ident_fit: " << log_path << ": " << fja_ident::faulted_rows(log)
+                          << " of " << log.t_s.size() << " rows are faulted (first at t = "
+                          << log.t_s[first]
+                          << " s); refusing to fit (--skip-faulted fits the rows before it)\n";
+                return 1;
+            }
+            std::cerr << "fja_ident_fit: warning: " << log_path << ": fitting the " << first
+                      << " rows before the first faulted one (t = " << log.t_s[first]
+                      << " s), leaving " << log.t_s.size() - first << "\n";
+            fja_ident::truncate(log, first);
+        }
         fja_ident::Options opt;
         opt.from_meta(log);
         if (ov[0].set) opt.gear_ratio = ov[0].value;

@@ -29,8 +29,28 @@ static void usage(FILE *out)
           "                     [--prbs-seed N] [--f0 HZ] [--f1 HZ]\n"
           "                     [--params FILE] [--KEY VALUE]...\n"
           "Grounded-joint identification run on the simulated actuator; writes the\n"
-          "log for fja_ident_fit.  Simulator keys: fja_sim --help.\n",
+          "log for fja_ident_fit.  Simulator keys: fja_sim --help.\n"
+          "Exit status: 0 done; 1 the run failed, a controller limit tripped or the\n"
+          "log could not be written; 2 usage error (unknown option, missing or bad\n"
+          "value, bad parameter file).\n",
           out);
+}
+
+static const char *const ident_keys[] = {"amplitude", "bias", "duration", "tail",
+                                         "order", "hold", "prbs-seed", "f0", "f1"};
+
+/* An option of this tool (without its "--"), or a simulator key. */
+static bool known_option(const char *o)
+{
+    if (strcmp(o, "out") == 0 || strcmp(o, "params") == 0 || strcmp(o, "kind") == 0) {
+        return true;
+    }
+    for (size_t k = 0; k < sizeof ident_keys / sizeof ident_keys[0]; k++) {
+        if (strcmp(o, ident_keys[k]) == 0) {
+            return true;
+        }
+    }
+    return sim_params_has_key(o);
 }
 
 static int num(const char *s, double *v)
@@ -57,13 +77,21 @@ int main(int argc, char **argv)
             usage(stdout);
             return 0;
         }
-        if (strncmp(a, "--", 2) != 0 || i + 1 >= argc) {
-            fprintf(stderr, "fja_ident_run: '%s' needs a value (try --help)\n", a);
+        if (strncmp(a, "--", 2) != 0) {
+            fprintf(stderr, "fja_ident_run: unexpected argument '%s' (try --help)\n", a);
+            return 2;
+        }
+        const char *o = a + 2;
+        if (!known_option(o)) {
+            fprintf(stderr, "fja_ident_run: unknown option '%s' (try --help)\n", a);
+            return 2;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "fja_ident_run: option %s needs a value\n", a);
             return 2;
         }
         const char *v = argv[++i];
         double x = 0.0;
-        const char *o = a + 2;
         if (strcmp(o, "out") == 0) {
             out_path = v;
             continue;
@@ -86,8 +114,6 @@ int main(int argc, char **argv)
             }
             continue;
         }
-        static const char *const ident_keys[] = {"amplitude", "bias", "duration", "tail",
-                                                 "order", "hold", "prbs-seed", "f0", "f1"};
         int which = -1;
         for (int k = 0; k < (int)(sizeof ident_keys / sizeof ident_keys[0]); k++) {
             if (strcmp(o, ident_keys[k]) == 0) {

@@ -118,7 +118,7 @@ Log read_csv(std::istream &in, const std::string &name)
     std::string line;
     int lineno = 0;
     bool header = false;
-    int col_t = -1, col_m = -1, col_h = -1, col_i = -1;
+    int col_t = -1, col_m = -1, col_h = -1, col_i = -1, col_f = -1;
     std::size_t ncols = 0;
     while (std::getline(in, line)) {
         ++lineno;
@@ -147,6 +147,7 @@ Log read_csv(std::istream &in, const std::string &name)
                 if (f[c] == "theta_m_rad") col_m = ci;
                 if (f[c] == "theta_h_rad") col_h = ci;
                 if (f[c] == "current_cmd_a") col_i = ci;
+                if (f[c] == "fault") col_f = ci;
             }
             if (col_t < 0 || col_m < 0 || col_h < 0 || col_i < 0) {
                 throw std::runtime_error(
@@ -164,11 +165,46 @@ Log read_csv(std::istream &in, const std::string &name)
         log.theta_m_rad.push_back(parse_double(f[static_cast<std::size_t>(col_m)], where));
         log.theta_h_rad.push_back(parse_double(f[static_cast<std::size_t>(col_h)], where));
         log.current_cmd_a.push_back(parse_double(f[static_cast<std::size_t>(col_i)], where));
+        double fault = 0.0;
+        if (col_f >= 0) {
+            fault = parse_double(f[static_cast<std::size_t>(col_f)], where);
+            if (!(fault >= 0.0 && fault <= 4294967295.0 && fault == std::floor(fault))) {
+                throw std::runtime_error(where + ": fault is not a bit mask");
+            }
+        }
+        log.fault.push_back(static_cast<std::uint32_t>(fault));
     }
     if (!header) {
         throw std::runtime_error(name + ": no header line");
     }
     return log;
+}
+
+std::size_t first_faulted_row(const Log &log)
+{
+    for (std::size_t n = 0; n < log.fault.size(); ++n) {
+        if (log.fault[n] != 0u) {
+            return n;
+        }
+    }
+    return log.t_s.size();
+}
+
+std::size_t faulted_rows(const Log &log)
+{
+    std::size_t k = 0;
+    for (const std::uint32_t f : log.fault) {
+        k += f != 0u ? 1u : 0u;
+    }
+    return k;
+}
+
+void truncate(Log &log, std::size_t n)
+{
+    for (auto *v : {&log.t_s, &log.theta_m_rad, &log.theta_h_rad, &log.current_cmd_a}) {
+        v->resize(std::min(n, v->size()));
+    }
+    log.fault.resize(std::min(n, log.fault.size()));
 }
 
 Log read_csv_file(const std::string &path)

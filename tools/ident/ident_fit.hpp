@@ -64,8 +64,15 @@ struct Log {
     std::vector<double> theta_m_rad;
     std::vector<double> theta_h_rad;
     std::vector<double> current_cmd_a;
+    std::vector<std::uint32_t> fault;         // latched fault bits (0 if no fault column)
     std::map<std::string, std::string> meta;  // the "# key = value" lines
 };
+
+// The first row with a fault bit set (the log's length if none), how many
+// rows have one, and the log cut to its first n rows.
+std::size_t first_faulted_row(const Log &log);
+std::size_t faulted_rows(const Log &log);
+void truncate(Log &log, std::size_t n);
 
 // Read the CSV of sim_ident_write_csv.  Throws std::runtime_error naming
 // the line on a malformed file.

@@ -1,0 +1,17 @@
+# Every tool's command line behaves the same way (check_cli.sh): help exits
+# 0, an unknown option names itself, usage errors exit 2, run-time
+# failures 1.  Label cli; a few seconds in all.
+set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.sh)
+foreach(_tool fja_sim bench_sim fja_design fja_ident_run)
+  add_test(NAME cli.${_tool} COMMAND sh ${_check} ${_tool} $<TARGET_FILE:${_tool}>)
+endforeach()
+add_test(NAME cli.fja_ident_fit COMMAND sh ${_check} fja_ident_fit $<TARGET_FILE:fja_ident_fit>)
+set_tests_properties(cli.fja_ident_fit PROPERTIES
+  ENVIRONMENT "IDENT_RUN=$<TARGET_FILE:fja_ident_run>")
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.plot_results COMMAND sh ${_check} plot_results
+           ${PROJECT_SOURCE_DIR}/tools/plot/plot_results.py ${Python3_EXECUTABLE})
+endif()
+get_property(_cli_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${_cli_tests} PROPERTIES LABELS cli TIMEOUT 120)
