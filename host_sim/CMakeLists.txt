@@ -1,4 +1,4 @@
-# Host simulation: the plant, the protocols of EVALUATION.md and fja_sim.
+# Host simulation: the plant, the protocols of docs/protocols.md and fja_sim.
 #
 #   fja_sim_plant  the plant model alone (double precision, no firmware);
 #                  the simulator HAL backend (hal/sim) links it

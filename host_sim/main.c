@@ -1,5 +1,5 @@
 /*
- * main.c - fja_sim: the paper's experiments (EVALUATION.md P1-P5) run
+ * main.c - fja_sim: the paper's experiments (docs/protocols.md P1-P5) run
  * against the plant simulator with the real firmware application step.
  *
  *   fja_sim                      all protocols, readable summary tables
@@ -53,7 +53,7 @@ static void usage(FILE *out)
     fputs("usage: fja_sim [--protocol P1|P2|P3|P4|P5|all] [--json] [--csv DIR]\n"
           "               [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--dump-params]\n"
           "\n"
-          "Runs the evaluation protocols of EVALUATION.md against the plant simulator\n"
+          "Runs the evaluation protocols of docs/protocols.md against the plant simulator\n"
           "with the real firmware: P1 impedance (Table I), P2 linearity (Fig. 8),\n"
           "P3 frequency response (Fig. 9), P4 transparency, P5 robustness.\n"
           "tau_A and tau_r are the plant's true spring torque k (th_m - th_h).\n"

@@ -2,7 +2,7 @@
  * sim_loop.h - one closed loop: the plant, the simulator HAL and the real
  * firmware application step (fja_app_step), ticked at 1 kHz.
  *
- * One tick (sim_loop_tick), in the order of EVALUATION.md's timing row:
+ * One tick (sim_loop_tick), in the order of docs/protocols.md's timing row:
  *   1. sample: the plant's true state at t_n (true spring torque
  *      k (th_m - th_h) is what the protocols report as tau_A and tau_r);
  *   2. fja_hal_sim_latch: both encoders latched at t_n, quantised;

@@ -13,7 +13,7 @@
  *
  * Groups of keys:
  *   plant_*      the true plant (defaults: the reference actuator of
- *                EVALUATION.md); the controller is NOT changed by these
+ *                docs/protocols.md); the controller is NOT changed by these
  *   perturb_*    relative errors of the plant against the controller's
  *                nominal values: plant I_M = plant_inertia (1 + perturb_inertia)
  *   delay_ticks  extra transport delay of the current command, in ticks
@@ -21,7 +21,7 @@
  *   ground_*     where the grounded joint is held
  *   human_*      the swinging human joints of P3 (ankle_f, knee_f, knee_m:
  *                inertia, damping, m g l) and their constant muscle torque
- *   p1_ .. p5_   protocol settings (EVALUATION.md values by default)
+ *   p1_ .. p5_   protocol settings (docs/protocols.md values by default)
  *   ctrl_*       overrides of the firmware's default controller design
  *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
  */
@@ -134,7 +134,7 @@ typedef struct {
     double ctrl_blend_s;
 } sim_params_t;
 
-/** The defaults (reference actuator, EVALUATION.md protocols). */
+/** The defaults (reference actuator, docs/protocols.md protocols). */
 void sim_params_default(sim_params_t *p);
 
 /**

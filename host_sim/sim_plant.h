@@ -2,7 +2,7 @@
  * sim_plant.h - the flexible joint actuator and the human joint it drives,
  * in double precision, for closed-loop simulation on the host.
  *
- * Model (EVALUATION.md, equation (1) of the paper with sin(theta_H) kept), all
+ * Model (docs/protocols.md, equation (1) of the paper with sin(theta_H) kept), all
  * at the output side of the gearbox:
  *
  *   motor  I_M th_m'' + C_M th_m' + F(th_m') + d_0 + k (th_m - th_h) = tau_m
@@ -228,7 +228,7 @@ typedef struct {
     sim_swing_table_t swing_held; /**< motor held (only with F_c > 0) */
 } sim_plant_t;
 
-/** The reference actuator of EVALUATION.md, grounded at angle 0, no noise, 10 substeps. */
+/** The reference actuator of docs/protocols.md, grounded at angle 0, no noise, 10 substeps. */
 void sim_plant_cfg_default(sim_plant_cfg_t *cfg);
 
 /**

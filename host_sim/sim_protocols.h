@@ -1,5 +1,5 @@
 /*
- * sim_protocols.h - the evaluation protocols P1-P5 of EVALUATION.md, run
+ * sim_protocols.h - the evaluation protocols P1-P5 of docs/protocols.md, run
  * against the plant with the real firmware (sim_loop.h).
  *
  * Measured signals: tau_A and tau_r = -tau_A are the plant's TRUE spring
@@ -26,7 +26,7 @@
  *    ticks; f is then moved to M / (N T) (a relative change below 1/(2N))
  *    so the window holds exactly M periods of the sampled sine.  Settle
  *    p3_settle_s, then the single-bin DFT of tau_A against tau_des.
- *    Cases: grounded, ankle_f, knee_f, knee_m (EVALUATION.md), the human
+ *    Cases: grounded, ankle_f, knee_f, knee_m (docs/protocols.md), the human
  *    joints starting at rest at th_h = 0 and swinging under gravity.
  *    Per case: max |gain dB| and max lag up to 8 Hz, -3 dB bandwidth
  *    (sim_bw_3db_hz), peak gain, the first frequency whose window saw the
@@ -120,7 +120,7 @@ typedef struct {
     sim_human_t human;
 } sim_case_t;
 
-/** Fill the four cases of EVALUATION.md for prm; returns SIM_P3_CASES. */
+/** Fill the four cases of docs/protocols.md for prm; returns SIM_P3_CASES. */
 size_t sim_p3_cases(const sim_params_t *prm, sim_case_t cases[SIM_P3_CASES]);
 
 /** Fill the nominal frequency grid; returns the number of points. */

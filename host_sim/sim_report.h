@@ -1,7 +1,7 @@
 /*
  * sim_report.h - printing the protocol results: a readable table with the
  * paper's figures beside ours, one JSON object per protocol per line (keys
- * of EVALUATION.md, plus extra keys), and CSV for plotting.
+ * of docs/protocols.md, plus extra keys), and CSV for plotting.
  *
  * JSON: numbers with 9 significant digits; a non-finite number is written as
  * null (e.g. sat_limit_hz when the current limit was never reached).  Extra

@@ -1,5 +1,5 @@
 /*
- * fja_defaults.c - reference actuator (EVALUATION.md) and default tuning.
+ * fja_defaults.c - reference actuator (docs/protocols.md) and default tuning.
  */
 #include "fja_defaults.h"
 

@@ -1,5 +1,5 @@
 /*
- * fja_defaults.h - the reference actuator of EVALUATION.md and the tuned
+ * fja_defaults.h - the reference actuator of docs/protocols.md and the tuned
  * controller for it.  One place for the numbers; the simulator and the
  * application start from here and override what a parameter file sets.
  */

@@ -1,5 +1,5 @@
 // test_ident_fit.cpp - identification of the simulated reference actuator
-// (EVALUATION.md): the grounded-joint experiment (host_sim/sim_ident.h,
+// (docs/protocols.md): the grounded-joint experiment (host_sim/sim_ident.h,
 // the real application reading the encoders, the current from fja_ident),
 // its CSV log, and the least-squares fit (tools/ident/ident_fit.hpp).
 //

@@ -1,5 +1,5 @@
 # Closed-loop tests of the real firmware against the plant simulator, one
-# executable per protocol of EVALUATION.md (labels integration and P1..P5),
+# executable per protocol of docs/protocols.md (labels integration and P1..P5),
 # and unit tests of the simulator itself (label unit).  They link
 # fja_sim_core, the same library code fja_sim runs, so a figure the tests
 # check is the figure fja_sim prints.

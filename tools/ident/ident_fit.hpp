@@ -2,7 +2,7 @@
 // actuator from a grounded-joint log (host_sim/sim_ident.h writes one;
 // a board's IDENT log has the same columns).
 //
-// Model (EVALUATION.md; joint locked, th_h constant):
+// Model (docs/protocols.md; joint locked, th_h constant):
 //
 //   I th'' + C th' + F_c sgn(th') + d_0 + k (th - th_h) = N K_t i(t)
 //

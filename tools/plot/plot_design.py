@@ -51,7 +51,7 @@ CASE_LABEL = {
 CASE_COLOR = {"grounded": "tab:blue", "ankle_f": "tab:green", "knee_f": "tab:orange",
               "knee_m": "tab:purple"}
 CASE_MARKER = {"grounded": "o", "ankle_f": "s", "knee_f": "^", "knee_m": "D"}
-# EVALUATION.md, human joint models (the same values as host_sim/sim_p3.c): I_H, C_H, m g l.
+# docs/protocols.md, human joint models (the same values as host_sim/sim_params.c): I_H, C_H, m g l.
 HUMAN_CASES = [("a", "ankle_f", 0.0089, 0.20, 0.69),
                ("b", "knee_f", 0.376, 0.30, 10.5),
                ("c", "knee_m", 0.512, 0.35, 13.2),
@@ -374,7 +374,7 @@ def fig_fig5(plt, np, rep, out_dir, source):
                        if math.isfinite(cih) else r" ($I_H \to \infty$): $P_n$ (8), no zeros")
         for tag, name, cih, cch, cmgl in HUMAN_CASES)
     ax_o.legend(handles=handles, loc="upper left", fontsize=8.5, framealpha=0.93)
-    ax_h.text(0.97, 0.97, "cases (EVALUATION.md), in kg m$^2$, N m s/rad, N m:\n" + case_txt,
+    ax_h.text(0.97, 0.97, "cases (docs/protocols.md), in kg m$^2$, N m s/rad, N m:\n" + case_txt,
               transform=ax_h.transAxes, ha="right", va="top", fontsize=8.3,
               bbox=dict(boxstyle="round", fc="white", ec="0.6", alpha=0.93))
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plot the simulator's protocol results (P1-P5 of EVALUATION.md) as PNG figures.
+"""Plot the simulator's protocol results (P1-P5 of docs/protocols.md) as PNG figures.
 
 Runs build/host/host_sim/fja_sim (build/dev/... when build/host does not exist)
 --json --csv <tmp> (or reads a saved run with
