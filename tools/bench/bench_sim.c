@@ -2,7 +2,7 @@
  * bench_sim.c - speed of the closed-loop simulation: the plant (the exact
  * integrator by default, plant_substeps per tick) plus the real firmware
  * application step, ticked for a fixed simulated time.  Prints simulated
- * seconds per wall-clock second (target >= 5000 on one core), then one JSON
+ * seconds per wall-clock second (target >= 2000 on one core, issue 11), then one JSON
  * line.  Not a test.
  *
  *   bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]
@@ -179,7 +179,7 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
     const double ns = ticks > 0u ? 1e9 * best / (double)ticks : 0.0;
     const char *integ = o->integrator != 0u ? "rk4" : "exact";
     printf("bench_sim: %s, %ld substeps, %s: %.1f s simulated in %.3f s wall (best of %ld): "
-           "%.0f simulated s per wall s, median %.0f (%.0f ns per tick; target >= 5000)\n",
+           "%.0f simulated s per wall s, median %.0f (%.0f ns per tick; target >= 2000)\n",
            c->name, o->substeps, integ, o->seconds, best, o->repeat, rate, rate_median, ns);
     printf("{\"bench\": \"sim\", \"case\": \"%s\", \"substeps\": %ld, \"integrator\": \"%s\", "
            "\"sim_s\": %.3f, \"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, "
