@@ -1,4 +1,4 @@
-# Host simulation: the plant, the protocols of EVALUATION.md and fja_sim.
+# Host simulation: the plant, the protocols of docs/protocols.md and fja_sim.
 #
 #   fja_sim_plant  the plant model alone (double precision, no firmware);
 #                  the simulator HAL backend (hal/sim) links it
@@ -9,9 +9,17 @@
 
 add_library(fja_sim_plant STATIC
   sim_plant.c
+  sim_plant_cfg.c
+  sim_plant_human.c
+  sim_plant_motor.c
+  sim_plant_friction.c
+  sim_plant_rk4.c
+  sim_plant_swing.c
+  sim_plant_swing_init.c
+  sim_plant_encoders.c
   sim_rng.c)
 target_include_directories(fja_sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_sim_plant PUBLIC m)
+target_link_libraries(fja_sim_plant PUBLIC fja_common m)
 fja_warnings(fja_sim_plant)
 
 add_library(fja_sim_core STATIC

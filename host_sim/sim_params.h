@@ -8,18 +8,20 @@
  * is listed, with its unit, range and default, by sim_params_print_help
  * (`fja_sim --help`) and in the table of sim_params.c.  An unknown key, a
  * value that does not parse, a non-finite value or one outside its range is
- * rejected with a message naming the key (and the file and line).
+ * rejected with a message naming the key (and the file and line); so is a
+ * key given twice in one file (naming both lines).
  *
  * Groups of keys:
  *   plant_*      the true plant (defaults: the reference actuator of
- *                EVALUATION.md); the controller is NOT changed by these
+ *                docs/protocols.md); the controller is NOT changed by these
  *   perturb_*    relative errors of the plant against the controller's
  *                nominal values: plant I_M = plant_inertia (1 + perturb_inertia)
  *   delay_ticks  extra transport delay of the current command, in ticks
  *   noise_*      Gaussian noise (std dev, rad) on the latched encoder angles
  *   ground_*     where the grounded joint is held
- *   human_*      constant muscle torque on the swinging human joints
- *   p1_ .. p5_   protocol settings (EVALUATION.md values by default)
+ *   human_*      the swinging human joints of P3 (ankle_f, knee_f, knee_m:
+ *                inertia, damping, m g l) and their constant muscle torque
+ *   p1_ .. p5_   protocol settings (docs/protocols.md values by default)
  *   ctrl_*       overrides of the firmware's default controller design
  *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
  */
@@ -67,6 +69,16 @@ typedef struct {
     /* human side */
     double ground_offset_counts;
     double human_torque_nm;
+    /* the swinging human joints of P3 (docs/protocols.md): I_H, C_H, m g l */
+    double human_ankle_f_inertia_kgm2;
+    double human_ankle_f_damping_nms_rad;
+    double human_ankle_f_mgl_nm;
+    double human_knee_f_inertia_kgm2;
+    double human_knee_f_damping_nms_rad;
+    double human_knee_f_mgl_nm;
+    double human_knee_m_inertia_kgm2;
+    double human_knee_m_damping_nms_rad;
+    double human_knee_m_mgl_nm;
     /* P1 */
     double p1_discard_s;
     double p1_average_s;
@@ -122,7 +134,7 @@ typedef struct {
     double ctrl_blend_s;
 } sim_params_t;
 
-/** The defaults (reference actuator, EVALUATION.md protocols). */
+/** The defaults (reference actuator, docs/protocols.md protocols). */
 void sim_params_default(sim_params_t *p);
 
 /**

@@ -1,5 +1,5 @@
 # Closed-loop tests of the real firmware against the plant simulator, one
-# executable per protocol of EVALUATION.md (labels integration and P1..P5),
+# executable per protocol of docs/protocols.md (labels integration and P1..P5),
 # and unit tests of the simulator itself (label unit).  They link
 # fja_sim_core, the same library code fja_sim runs, so a figure the tests
 # check is the figure fja_sim prints.
@@ -22,7 +22,7 @@ function(fja_sim_test name)
 endfunction()
 
 # The simulator's own parts.
-fja_sim_test(test_sim_plant LIBS fja_sim_plant LABELS unit)
+fja_sim_test(test_sim_plant LIBS fja_sim_core LABELS unit)
 fja_sim_test(test_sim_params LIBS fja_sim_core LABELS unit)
 fja_sim_test(test_sim_analysis LIBS fja_sim_core LABELS unit)
 fja_sim_test(test_hal_sim LIBS fja_hal_sim LABELS unit)

@@ -2,7 +2,7 @@
  * bench_sim.c - speed of the closed-loop simulation: the plant (the exact
  * integrator by default, plant_substeps per tick) plus the real firmware
  * application step, ticked for a fixed simulated time.  Prints simulated
- * seconds per wall-clock second (target >= 5000 on one core), then one JSON
+ * seconds per wall-clock second (target >= 2000 on one core, issue 11), then one JSON
  * line.  Not a test.
  *
  *   bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]
@@ -29,7 +29,7 @@
 #include "sim_loop.h"
 #include "sim_protocols.h"
 
-#define SIM_PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 typedef struct {
     double seconds;
@@ -48,13 +48,40 @@ static double wall_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static void usage(FILE *out)
+{
+    fputs("usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]\n"
+          "                 [--integrator exact|rk4] [--repeat N]\n"
+          "Speed of the closed-loop simulation (plant + real firmware step), P3's\n"
+          "workload; prints simulated seconds per wall second (best and median of\n"
+          "the repeats) and one JSON line per case.  Default: grounded and knee_f.\n"
+          "Exit status: 0 done; 1 a run failed to initialise or was not\n"
+          "deterministic; 2 usage error (unknown option, missing or bad value).\n",
+          out);
+}
+
+/* Returns 0 to run, 1 after --help, 2 on a usage error. */
 static int parse(int argc, char **argv, bench_opts_t *o)
 {
     *o = (bench_opts_t){
         .seconds = 2000.0, .case_name = NULL, .substeps = 10, .integrator = 0u, .repeat = 5};
+    static const char *const opts[] = {"--seconds", "--case", "--substeps", "--integrator",
+                                       "--repeat"};
     for (int i = 1; i < argc; i += 2) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 1;
+        }
+        bool known = false;
+        for (size_t k = 0; k < sizeof opts / sizeof opts[0]; ++k) {
+            known = known || strcmp(argv[i], opts[k]) == 0;
+        }
+        if (!known) {
+            fprintf(stderr, "bench_sim: unknown option '%s' (try --help)\n", argv[i]);
+            return 2;
+        }
         if (i + 1 >= argc) {
-            fprintf(stderr, "bench_sim: %s needs a value\n", argv[i]);
+            fprintf(stderr, "bench_sim: option %s needs a value\n", argv[i]);
             return 2;
         }
         char *end = NULL;
@@ -88,11 +115,6 @@ static int parse(int argc, char **argv, bench_opts_t *o)
                 fprintf(stderr, "bench_sim: --integrator: exact or rk4, not '%s'\n", argv[i + 1]);
                 return 2;
             }
-        } else {
-            fprintf(stderr,
-                    "usage: bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] "
-                    "[--substeps N] [--integrator exact|rk4] [--repeat N]\n");
-            return 2;
         }
     }
     return 0;
@@ -111,7 +133,7 @@ static int timed_run(const bench_opts_t *o, const sim_params_t *prm, const sim_c
         return 1;
     }
     const uint64_t n = (uint64_t)llround(o->seconds / loop.plant.cfg.tick_s);
-    const double w = 2.0 * SIM_PI * 5.0;
+    const double w = FJA_TWO_PI * 5.0;
     double sum = 0.0;
     sim_sample_t s;
     const double t0 = wall_s();
@@ -157,7 +179,7 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
     const double ns = ticks > 0u ? 1e9 * best / (double)ticks : 0.0;
     const char *integ = o->integrator != 0u ? "rk4" : "exact";
     printf("bench_sim: %s, %ld substeps, %s: %.1f s simulated in %.3f s wall (best of %ld): "
-           "%.0f simulated s per wall s, median %.0f (%.0f ns per tick; target >= 5000)\n",
+           "%.0f simulated s per wall s, median %.0f (%.0f ns per tick; target >= 2000)\n",
            c->name, o->substeps, integ, o->seconds, best, o->repeat, rate, rate_median, ns);
     printf("{\"bench\": \"sim\", \"case\": \"%s\", \"substeps\": %ld, \"integrator\": \"%s\", "
            "\"sim_s\": %.3f, \"wall_s\": %.6f, \"sim_s_per_wall_s\": %.1f, "
@@ -171,8 +193,9 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
 int main(int argc, char **argv)
 {
     bench_opts_t o;
-    if (parse(argc, argv, &o) != 0) {
-        return 2;
+    const int prc = parse(argc, argv, &o);
+    if (prc != 0) {
+        return prc == 1 ? 0 : 2;
     }
     sim_params_t prm;
     sim_params_default(&prm);
