@@ -15,6 +15,8 @@ endif()
 # through hal/include/fja_hal.h.
 add_library(fja_app STATIC
   app/fja_app.c
+  app/fja_app_cmd.c
+  app/fja_enc.c
   app/fja_can_proto.c)
 target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)

@@ -2,11 +2,12 @@
  * fja_app.h - the application step that the 1 kHz control interrupt calls.
  *
  * One tick, in order:
- *   1. read both encoders through the HAL; unwrap the raw counters; reject
- *      an invalid reading, or one whose sequence number has not moved for
- *      cfg.stale_ticks ticks (stale), as a sensor fault;
- *   2. convert counts to angles at the output, at the middle of the count
- *      (a truncating encoder otherwise biases the angle by half a count);
+ *   1. read both encoders through the HAL and pass each reading to its
+ *      encoder front end (fja_enc.h), which unwraps the raw counter and
+ *      rejects an invalid reading, or one whose sequence number has not
+ *      moved for cfg.stale_ticks ticks (stale), as a sensor fault;
+ *   2. the front end converts counts to angles at the output, at the middle
+ *      of the count (fja_enc.h states the unwrapping and the conversion);
  *   3. take every waiting CAN command frame (fja_can_proto.h), validate it
  *      and apply it through fja_app_command(); reply with an error frame
  *      naming the reason when a frame is rejected;
@@ -15,24 +16,9 @@
  *      runs, see below) and the fault output; send IDENT_LOG while
  *      identifying, and telemetry every cfg.telemetry_div ticks.
  *
- * Unwrapping (step 1).  Each raw reading lies in [0, modulus).  The first
- * good reading of an encoder sets its count to the integer nearest to it
- * modulo the modulus in [-modulus/2, modulus/2) about zero_counts: for the
- * absolute joint encoder that is the joint's position within +-half a turn
- * of its zero; for the free-running motor counter it is the counter read as
- * a signed number about zero_counts (aligning the incremental counter with
- * the spring's rest position is the board's calibration, through
- * zero_counts).  Every later good reading adds the modular difference to
- * the previous raw value, taken in the same signed range, to a 64-bit count,
- * so the count is exact for any number of turns as long as the encoder
- * moves less than half its modulus per tick.
- *
- * Angles (step 2).  angle = direction * (count + 1/2) * 2 pi / counts_per_rev,
- * evaluated in float32 from the integer count each tick as
- * (float)(2 count + 1) * (direction pi / counts_per_rev): nothing is
- * accumulated in floating point, so the angle carries one rounding of the
- * count and one of the product whatever the history, and returning to a
- * count returns bit-for-bit to its angle.
+ * Files: fja_enc.c (the encoder front end), fja_app_cmd.c (commands, the
+ * CAN receive path, the start and end of an identification), fja_app.c
+ * (configuration, init, and the tick that ties them).
  *
  * Sensor faults.  A reading is bad when the HAL readout failed, when the
  * backend marks it invalid, when its raw value is not below the modulus, or
@@ -102,6 +88,7 @@
 #include <stdint.h>
 
 #include "fja_ctrl.h"
+#include "fja_enc.h"
 #include "fja_hal.h"
 #include "fja_ident.h"
 
@@ -111,13 +98,8 @@ extern "C" {
 
 #define FJA_APP_MAX_RX_PER_TICK 4u
 
-/** One encoder: raw counter modulus, counts per output revolution, sign, zero. */
-typedef struct {
-    uint64_t modulus;     /**< raw counter wraps at this value (2^32 or 16384), 2..2^32 */
-    float counts_per_rev; /**< counts per output revolution, > 0, finite */
-    int8_t direction;     /**< +1 or -1: sign of the angle for increasing counts */
-    int32_t zero_counts;  /**< count that reads as angle 0 (taken modulo the modulus) */
-} fja_app_encoder_cfg_t;
+/** One encoder (fja_enc.h); the name the application has always used. */
+typedef fja_enc_cfg_t fja_app_encoder_cfg_t;
 
 /** Application configuration (may live in flash; must outlive the instance). */
 typedef struct {
@@ -216,26 +198,13 @@ typedef struct {
     uint32_t ident_length_ticks; /**< length of the present/last sequence */
 } fja_app_telemetry_t;
 
-/** Per-encoder state (part of fja_app_t). */
-typedef struct {
-    uint64_t modulus;     /* from the configuration */
-    uint64_t zero;        /* zero_counts reduced to [0, modulus) */
-    float half_count_rad; /* direction * pi / counts_per_rev */
-    int64_t count;        /* unwrapped count about zero */
-    uint32_t raw_prev;    /* last good raw reading */
-    uint16_t seq_prev;
-    uint16_t stale;  /* consecutive ticks with an unchanged seq */
-    bool have_prev;  /* a good reading has set the reference */
-    float angle_rad; /* angle of the last good reading */
-} fja_app_enc_t;
-
 /** Instance (RAM); treat as opaque. */
 typedef struct {
     const fja_app_cfg_t *cfg;
     fja_ctrl_t ctrl;
     fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
-    fja_app_enc_t motor;
-    fja_app_enc_t joint;
+    fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
+    fja_enc_t joint;
     uint32_t since_command; /**< ticks since the last accepted command (saturates) */
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;

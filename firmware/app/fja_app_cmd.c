@@ -1,0 +1,216 @@
+/*
+ * fja_app_cmd.c - the application's command handling (see fja_app.h):
+ * fja_app_command, the CAN receive path and its ERROR replies, and the
+ * start and end of an identification.
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "fja_app.h"
+#include "fja_app_internal.h"
+#include "fja_can_proto.h"
+
+/* ---- identification -------------------------------------------------------- */
+
+bool fja_app_ident_running(const fja_app_t *app)
+{
+    return app->tel.ident_state == FJA_APP_IDENT_RUNNING;
+}
+
+/* The generator's configuration for a START_IDENT: the command's fields,
+ * zero meaning the default, with the controller's tick and current limit
+ * (so fja_ident_init applies its 50 %-of-the-limit rule to this drive). */
+static void ident_cfg_of(const fja_app_cfg_t *cfg, const fja_cmd_t *cmd, fja_ident_cfg_t *ic)
+{
+    *ic = (fja_ident_cfg_t){
+        .kind = cmd->ident_kind,
+        .period_s = cfg->ctrl.design.period_s,
+        .current_limit_a = cfg->ctrl.current_max_a,
+        .amplitude_a = cmd->ident_amplitude_a,
+        .bias_a = cmd->ident_bias_a,
+        .duration_s = cmd->ident_duration_s,
+        .prbs_order =
+            cmd->ident_prbs_order != 0u ? cmd->ident_prbs_order : (uint8_t)FJA_APP_IDENT_PRBS_ORDER,
+        .prbs_hold_ticks = cmd->ident_prbs_hold_ticks != 0u
+                               ? cmd->ident_prbs_hold_ticks
+                               : (uint16_t)FJA_APP_IDENT_PRBS_HOLD_TICKS,
+        .prbs_seed = cmd->ident_prbs_seed != 0u ? cmd->ident_prbs_seed : FJA_APP_IDENT_PRBS_SEED,
+        .chirp_f0_hz = cmd->ident_chirp_f0_hz,
+        .chirp_f1_hz = cmd->ident_chirp_f1_hz,
+    };
+    /* f1 = 0 is never valid (f1 > f0 >= 0): it selects the default band,
+     * and only with f0 = 0 too, so that a half-given band is refused. */
+    if (cmd->ident_chirp_f1_hz == 0.0f && cmd->ident_chirp_f0_hz == 0.0f) {
+        ic->chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ;
+        ic->chirp_f1_hz = FJA_APP_IDENT_CHIRP_F1_HZ;
+    }
+}
+
+static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
+{
+    if (fja_ctrl_mode(&app->ctrl) != FJA_MODE_DISABLED || fja_ctrl_fault(&app->ctrl) != 0u ||
+        fja_app_ident_running(app)) {
+        return FJA_ERR_STATE;
+    }
+    /* Validate on copies: fja_ident_init leaves its instance alone on error,
+     * but the configuration it would point at lives in *app. */
+    fja_ident_cfg_t ic;
+    ident_cfg_of(app->cfg, cmd, &ic);
+    fja_ident_t probe;
+    const int err = fja_ident_init(&probe, &ic);
+    if (err != FJA_OK) {
+        return err;
+    }
+    app->ident_cfg = ic;
+    (void)fja_ident_init(&app->ident, &app->ident_cfg); /* same values: cannot fail */
+    app->tel.ident_state = FJA_APP_IDENT_RUNNING;
+    app->tel.ident_tick = 0u;
+    app->tel.ident_length_ticks = fja_ident_length_ticks(&app->ident);
+    return FJA_OK;
+}
+
+void fja_app_end_ident(fja_app_t *app, fja_app_ident_state_t how)
+{
+    if (fja_app_ident_running(app)) {
+        fja_ident_abort(&app->ident);
+        app->tel.ident_state = how;
+    }
+}
+
+/* ---- commands ---------------------------------------------------------------- */
+
+static bool finite_imp(const fja_cmd_t *cmd)
+{
+    return isfinite(cmd->imp_setpoint_rad) && isfinite(cmd->imp_stiffness_nm_rad) &&
+           isfinite(cmd->imp_damping_nms) && isfinite(cmd->imp_tau_offset_nm);
+}
+
+int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
+{
+    if (app == NULL || cmd == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (app->cfg == NULL) {
+        return FJA_ERR_STATE;
+    }
+    /* Validate here as well as in the controller: the application promises
+     * "state unchanged on error" whatever the controller does. */
+    int err;
+    fja_ctrl_setpoint_t sp = app->sp;
+    switch (cmd->kind) {
+    case FJA_CMD_SET_MODE:
+        if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
+            return FJA_ERR_RANGE;
+        }
+        if (fja_app_ident_running(app) && cmd->mode != FJA_MODE_DISABLED) {
+            return FJA_ERR_STATE; /* stop the identification first */
+        }
+        err = fja_ctrl_set_mode(&app->ctrl, cmd->mode);
+        if (err == FJA_OK && cmd->mode == FJA_MODE_DISABLED) {
+            fja_app_end_ident(app, FJA_APP_IDENT_STOPPED); /* the bus-wide stop stops it too */
+        }
+        break;
+    case FJA_CMD_SET_TORQUE:
+        if (!isfinite(cmd->tau_des_nm)) {
+            return FJA_ERR_NONFINITE;
+        }
+        sp.tau_des_nm = cmd->tau_des_nm;
+        err = fja_ctrl_set_setpoint(&app->ctrl, &sp);
+        break;
+    case FJA_CMD_SET_IMPEDANCE:
+        if (!finite_imp(cmd)) {
+            return FJA_ERR_NONFINITE;
+        }
+        if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f) {
+            return FJA_ERR_RANGE;
+        }
+        sp.imp_setpoint_rad = cmd->imp_setpoint_rad;
+        sp.imp_stiffness_nm_rad = cmd->imp_stiffness_nm_rad;
+        sp.imp_damping_nms = cmd->imp_damping_nms;
+        sp.imp_tau_offset_nm = cmd->imp_tau_offset_nm;
+        err = fja_ctrl_set_setpoint(&app->ctrl, &sp);
+        break;
+    case FJA_CMD_CLEAR_FAULT:
+        err = fja_ctrl_clear_fault(&app->ctrl);
+        break;
+    case FJA_CMD_SET_STRUCTURE:
+        if ((unsigned)cmd->structure >= (unsigned)FJA_STRUCT_COUNT_) {
+            return FJA_ERR_RANGE;
+        }
+        err = fja_ctrl_set_structure(&app->ctrl, cmd->structure);
+        break;
+    case FJA_CMD_START_IDENT:
+        err = start_ident(app, cmd);
+        break;
+    case FJA_CMD_STOP_IDENT:
+        fja_app_end_ident(app, FJA_APP_IDENT_STOPPED);
+        err = FJA_OK;
+        break;
+    default:
+        return FJA_ERR_RANGE;
+    }
+    if (err != FJA_OK) {
+        return err;
+    }
+    if (cmd->kind == FJA_CMD_SET_TORQUE || cmd->kind == FJA_CMD_SET_IMPEDANCE) {
+        app->sp = sp;
+    }
+    app->since_command = 0u;
+    return FJA_OK;
+}
+
+/* ---- CAN receive ------------------------------------------------------------- */
+
+static void reject_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f, int reason,
+                         int app_err)
+{
+    app->tel.can_rx_rejected++;
+    app->tel.last_reject_reason = reason;
+    app->tel.last_reject_app_err = app_err;
+    const fja_can_error_info_t e = {
+        .reason = (int8_t)reason,
+        .function = fja_can_function_of(f),
+        .app_err = (int8_t)app_err,
+        .reject_count = (uint8_t)(app->tel.can_rx_rejected & 0xFFu),
+    };
+    fja_hal_can_frame_t reply;
+    if (fja_can_encode_error(app->cfg->can_node_id, &e, &reply) == FJA_CAN_OK) {
+        fja_app_send_frame(app, hal, &reply);
+    }
+}
+
+static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f)
+{
+    fja_cmd_t cmd;
+    const int rc = fja_can_decode_cmd(f, app->cfg->can_node_id, &cmd);
+    if (rc == FJA_CAN_ERR_NODE) {
+        app->tel.can_rx_ignored++;
+        return;
+    }
+    if (rc != FJA_CAN_OK) {
+        reject_frame(app, hal, f, rc, FJA_OK);
+        return;
+    }
+    const int err = fja_app_command(app, &cmd);
+    if (err != FJA_OK) {
+        reject_frame(app, hal, f, FJA_CAN_ERR_REJECTED, err);
+        return;
+    }
+    app->tel.can_rx_ok++;
+}
+
+void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal)
+{
+    for (uint32_t n = 0; n < FJA_APP_MAX_RX_PER_TICK; ++n) {
+        fja_hal_can_frame_t f;
+        const int rc = fja_hal_can_receive(hal, &f);
+        if (rc == FJA_HAL_ERR_EMPTY) {
+            break;
+        }
+        if (rc != FJA_HAL_OK) {
+            app->tel.hal_errors++;
+            break;
+        }
+        handle_frame(app, hal, &f);
+    }
+}

@@ -1,0 +1,94 @@
+/*
+ * fja_enc.c - the encoder front end (see fja_enc.h).
+ */
+#include "fja_enc.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "fja_ctrl.h" /* fja_err_t */
+
+#define PI_F 3.14159265358979f
+
+int fja_enc_check_cfg(const fja_enc_cfg_t *cfg)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (cfg->modulus < 2u || cfg->modulus > FJA_ENC_MODULUS_MAX) {
+        return FJA_ERR_RANGE;
+    }
+    if (!isfinite(cfg->counts_per_rev)) {
+        return FJA_ERR_NONFINITE;
+    }
+    if (!(cfg->counts_per_rev > 0.0f)) {
+        return FJA_ERR_RANGE;
+    }
+    if (cfg->direction != 1 && cfg->direction != -1) {
+        return FJA_ERR_RANGE;
+    }
+    return FJA_OK;
+}
+
+int fja_enc_init(fja_enc_t *enc, const fja_enc_cfg_t *cfg)
+{
+    if (enc == NULL) {
+        return FJA_ERR_NULL;
+    }
+    const int err = fja_enc_check_cfg(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    memset(enc, 0, sizeof *enc);
+    enc->modulus = cfg->modulus;
+    const int64_t m = (int64_t)cfg->modulus;
+    enc->zero = (uint64_t)((((int64_t)cfg->zero_counts % m) + m) % m);
+    enc->half_count_rad = (float)cfg->direction * PI_F / cfg->counts_per_rev;
+    return FJA_OK;
+}
+
+/*
+ * (a - b) modulo m, as the representative in [-(m/2), m - m/2 - 1]:
+ * the shortest way round from b to a.  a, b < m.  No division, so it is
+ * cheap on the target for any modulus.
+ */
+static int64_t wrap_delta(uint64_t a, uint64_t b, uint64_t m)
+{
+    const uint64_t d = (a >= b) ? a - b : a + m - b; /* in [0, m) */
+    return (d >= m - m / 2u) ? (int64_t)d - (int64_t)m : (int64_t)d;
+}
+
+/* Middle of the count: (count + 1/2) 2 pi / cpr = (2 count + 1) pi / cpr. */
+static float count_to_angle(const fja_enc_t *s)
+{
+    return (float)(2 * s->count + 1) * s->half_count_rad;
+}
+
+bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks)
+{
+    if (!r->valid || (uint64_t)r->raw >= s->modulus) {
+        return false;
+    }
+    if (!s->have_prev) {
+        s->count = wrap_delta(r->raw, s->zero, s->modulus);
+        s->have_prev = true;
+        s->stale = 0u;
+    } else {
+        if (r->seq == s->seq_prev) {
+            if (s->stale < UINT16_MAX) {
+                s->stale++;
+            }
+            if (s->stale >= stale_ticks) {
+                return false;
+            }
+        } else {
+            s->stale = 0u;
+        }
+        s->count += wrap_delta(r->raw, s->raw_prev, s->modulus);
+    }
+    s->raw_prev = r->raw;
+    s->seq_prev = r->seq;
+    s->angle_rad = count_to_angle(s);
+    return true;
+}

@@ -1,0 +1,115 @@
+/*
+ * fja_enc.h - the encoder front end: one encoder's raw counter to an angle.
+ *
+ * One instance per encoder (the application runs two: motor and joint).
+ * Each tick, fja_enc_step takes the HAL's reading (fja_hal_sense.h) and
+ *   1. rejects it as bad when the backend marks it invalid, when its raw
+ *      value is not below the modulus, or when its seq has been unchanged
+ *      for stale_ticks consecutive ticks (stale);
+ *   2. unwraps a good raw counter into a 64-bit count;
+ *   3. converts the count to an angle at the output, at the middle of the
+ *      count (a truncating encoder otherwise biases the angle by half a
+ *      count).
+ *
+ * Unwrapping.  Each raw reading lies in [0, modulus).  The first good
+ * reading sets the count to the integer nearest to it modulo the modulus in
+ * [-modulus/2, modulus/2) about zero_counts: for the absolute joint encoder
+ * that is the joint's position within +-half a turn of its zero; for the
+ * free-running motor counter it is the counter read as a signed number
+ * about zero_counts (aligning the incremental counter with the spring's
+ * rest position is the board's calibration, through zero_counts).  Every
+ * later good reading adds the modular difference to the previous raw value,
+ * taken in the same signed range, to the count, so the count is exact for
+ * any number of turns as long as the encoder moves less than half its
+ * modulus per tick.
+ *
+ * Angle.  angle = direction * (count + 1/2) * 2 pi / counts_per_rev,
+ * evaluated in float32 from the integer count each tick as
+ * (float)(2 count + 1) * (direction pi / counts_per_rev): nothing is
+ * accumulated in floating point, so the angle carries one rounding of the
+ * count and one of the product whatever the history, and returning to a
+ * count returns bit-for-bit to its angle.
+ *
+ * A bad reading changes nothing but the staleness counter: the count, the
+ * angle and the unwrapping reference stay those of the last good reading,
+ * so the next good one continues from the last good raw value.
+ *
+ * No globals, no allocation.  fja_enc_step is interrupt-safe; its cost is
+ * a few 64-bit integer operations and one integer-to-float conversion.
+ */
+#ifndef FJA_ENC_H
+#define FJA_ENC_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_hal_sense.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Largest modulus: raw readings are uint32_t. */
+#define FJA_ENC_MODULUS_MAX (UINT64_C(1) << 32)
+
+/** One encoder: raw counter modulus, counts per output revolution, sign, zero. */
+typedef struct {
+    uint64_t modulus;     /**< raw counter wraps at this value (2^32 or 16384), 2..2^32 */
+    float counts_per_rev; /**< counts per output revolution, > 0, finite */
+    int8_t direction;     /**< +1 or -1: sign of the angle for increasing counts */
+    int32_t zero_counts;  /**< count that reads as angle 0 (taken modulo the modulus) */
+} fja_enc_cfg_t;
+
+/** Instance (RAM); read it through the accessors below. */
+typedef struct {
+    uint64_t modulus;     /* from the configuration */
+    uint64_t zero;        /* zero_counts reduced to [0, modulus) */
+    float half_count_rad; /* direction * pi / counts_per_rev */
+    int64_t count;        /* unwrapped count about zero */
+    uint32_t raw_prev;    /* last good raw reading */
+    uint16_t seq_prev;
+    uint16_t stale;  /* consecutive ticks with an unchanged seq */
+    bool have_prev;  /* a good reading has set the reference */
+    float angle_rad; /* angle of the last good reading */
+} fja_enc_t;
+
+/**
+ * Check an encoder configuration: 0, FJA_ERR_NULL, FJA_ERR_RANGE (modulus
+ * outside 2..2^32, counts_per_rev <= 0, direction not +-1) or
+ * FJA_ERR_NONFINITE (counts_per_rev).  (Codes of fja_err_t, fja_ctrl.h.)
+ */
+int fja_enc_check_cfg(const fja_enc_cfg_t *cfg);
+
+/**
+ * Check cfg and initialise: no reference reading yet, count 0, angle 0.
+ * Returns as fja_enc_check_cfg; *enc is untouched on error.  The
+ * configuration is copied: it need not outlive the instance.
+ */
+int fja_enc_init(fja_enc_t *enc, const fja_enc_cfg_t *cfg);
+
+/**
+ * Take this tick's reading; returns true when it is good (count and angle
+ * updated), false when it is bad (see the header comment; nothing but the
+ * staleness counter changes).  stale_ticks >= 1: the reading is stale when
+ * its seq has been unchanged for that many consecutive ticks.  Interrupt
+ * context.
+ */
+bool fja_enc_step(fja_enc_t *enc, const fja_hal_encoder_t *reading, uint16_t stale_ticks);
+
+/** Unwrapped count about zero_counts of the last good reading. */
+static inline int64_t fja_enc_count(const fja_enc_t *enc)
+{
+    return enc->count;
+}
+
+/** Angle of the last good reading [rad] (0 before the first). */
+static inline float fja_enc_angle_rad(const fja_enc_t *enc)
+{
+    return enc->angle_rad;
+}
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_ENC_H */

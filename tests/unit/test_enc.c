@@ -1,0 +1,256 @@
+/*
+ * test_enc.c - the encoder front end (fja_enc.h) on its own: configuration
+ * checks, the first reading's reference, unwrapping across the modulus both
+ * ways and at the half-modulus boundary, the angle at the middle of the
+ * count, bad readings (invalid, out of range, stale) that change nothing,
+ * and recovery from them.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_ctrl.h" /* fja_err_t */
+#include "fja_enc.h"
+
+#define PI_D 3.14159265358979323846
+
+static const fja_enc_cfg_t JOINT = {
+    .modulus = 16384u, .counts_per_rev = 16384.0f, .direction = 1, .zero_counts = 0};
+static const fja_enc_cfg_t MOTOR = {
+    .modulus = FJA_ENC_MODULUS_MAX, .counts_per_rev = 409600.0f, .direction = 1, .zero_counts = 0};
+
+static fja_hal_encoder_t rd(uint32_t raw, uint16_t seq)
+{
+    fja_hal_encoder_t r;
+    memset(&r, 0, sizeof r);
+    r.raw = raw;
+    r.seq = seq;
+    r.valid = true;
+    return r;
+}
+
+static fja_enc_t make(const fja_enc_cfg_t *c)
+{
+    fja_enc_t e;
+    assert_int_equal(fja_enc_init(&e, c), FJA_OK);
+    return e;
+}
+
+static void assert_angle(float got, double want)
+{
+    const double tol = fabs(want) * 4.0e-7 + 1e-12;
+    if (fabs((double)got - want) > tol) {
+        fail_msg("angle %.9g, want %.9g", (double)got, want);
+    }
+}
+
+static void test_enc_check_cfg_refuses_each_bad_field(void **state)
+{
+    (void)state;
+    fja_enc_cfg_t c = JOINT;
+    assert_int_equal(fja_enc_check_cfg(&c), FJA_OK);
+    c.modulus = 1u;
+    assert_int_equal(fja_enc_check_cfg(&c), FJA_ERR_RANGE);
+    c = JOINT;
+    c.modulus = FJA_ENC_MODULUS_MAX + 1u;
+    assert_int_equal(fja_enc_check_cfg(&c), FJA_ERR_RANGE);
+    c = JOINT;
+    c.counts_per_rev = NAN;
+    assert_int_equal(fja_enc_check_cfg(&c), FJA_ERR_NONFINITE);
+    c.counts_per_rev = 0.0f;
+    assert_int_equal(fja_enc_check_cfg(&c), FJA_ERR_RANGE);
+    c = JOINT;
+    c.direction = 0;
+    assert_int_equal(fja_enc_check_cfg(&c), FJA_ERR_RANGE);
+    assert_int_equal(fja_enc_check_cfg(NULL), FJA_ERR_NULL);
+}
+
+static void test_enc_init_leaves_the_instance_alone_on_error(void **state)
+{
+    (void)state;
+    fja_enc_t e;
+    memset(&e, 0xA5, sizeof e);
+    fja_enc_t before = e;
+    fja_enc_cfg_t c = JOINT;
+    c.direction = 2;
+    assert_int_equal(fja_enc_init(&e, &c), FJA_ERR_RANGE);
+    assert_memory_equal(&e, &before, sizeof e);
+    assert_int_equal(fja_enc_init(NULL, &JOINT), FJA_ERR_NULL);
+}
+
+static void test_enc_first_reading_is_taken_within_half_a_turn_of_zero(void **state)
+{
+    (void)state;
+    fja_enc_cfg_t c = JOINT;
+    c.zero_counts = -16384 + 1000; /* the same as 1000 modulo the modulus */
+    fja_enc_t e = make(&c);
+    fja_hal_encoder_t r = rd(1000u + 8191u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 8191);
+    e = make(&c);
+    r = rd(1000u + 8192u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), -8192);
+    assert_angle(fja_enc_angle_rad(&e), (-8192.0 + 0.5) * 2.0 * PI_D / 16384.0);
+}
+
+static void test_enc_unwraps_the_32_bit_counter_both_ways(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&MOTOR);
+    fja_hal_encoder_t r = rd(0xFFFFFFF0u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), -16);
+    r = rd(0x10u, 2u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 16);
+    r = rd(0xFFFFFFF0u, 3u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), -16);
+}
+
+static void test_enc_a_step_of_half_the_modulus_is_taken_backwards(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&JOINT);
+    fja_hal_encoder_t r = rd(0u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    r = rd(8191u, 2u); /* just under half: forward */
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 8191);
+    r = rd(16383u, 3u); /* +8192 is exactly half: the shortest way is taken as -8192 */
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 8191 - 8192);
+}
+
+static void test_enc_returning_to_a_count_returns_bit_for_bit_to_its_angle(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&JOINT);
+    fja_hal_encoder_t r = rd(123u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    const float a0 = fja_enc_angle_rad(&e);
+    uint32_t raw = 123u;
+    for (uint16_t s = 2u; s < 200u; ++s) { /* 198 steps of 5001: 60 turns, and back */
+        raw = (raw + 5001u) % 16384u;
+        r = rd(raw, s);
+        assert_true(fja_enc_step(&e, &r, 3u));
+    }
+    for (uint16_t s = 200u; s < 398u; ++s) {
+        raw = (raw + 16384u - 5001u) % 16384u;
+        r = rd(raw, s);
+        assert_true(fja_enc_step(&e, &r, 3u));
+    }
+    assert_int_equal(raw, 123u);
+    assert_int_equal(fja_enc_count(&e), 123);
+    assert_memory_equal(&a0, &e.angle_rad, sizeof a0);
+}
+
+static void test_enc_negative_direction_negates_the_angle(void **state)
+{
+    (void)state;
+    fja_enc_cfg_t c = MOTOR;
+    c.direction = -1;
+    fja_enc_t e = make(&c);
+    fja_hal_encoder_t r = rd(10u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_angle(fja_enc_angle_rad(&e), -(10.5) * 2.0 * PI_D / 409600.0);
+}
+
+static void test_enc_invalid_and_out_of_range_readings_change_nothing(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&JOINT);
+    fja_hal_encoder_t r = rd(100u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    const fja_enc_t good = e;
+    r = rd(9000u, 2u);
+    r.valid = false;
+    assert_false(fja_enc_step(&e, &r, 3u));
+    assert_memory_equal(&e, &good, sizeof e);
+    r = rd(16384u, 3u); /* not below the modulus */
+    assert_false(fja_enc_step(&e, &r, 3u));
+    assert_memory_equal(&e, &good, sizeof e);
+    /* The next good reading continues from the last good raw value. */
+    r = rd(90u, 4u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 90);
+}
+
+static void test_enc_a_reading_before_the_first_good_one_sets_nothing(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&JOINT);
+    fja_hal_encoder_t r = rd(500u, 1u);
+    r.valid = false;
+    assert_false(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 0);
+    assert_true(fja_enc_angle_rad(&e) == 0.0f);
+    r = rd(700u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 700);
+}
+
+static void test_enc_unchanged_seq_goes_stale_after_stale_ticks_and_recovers(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&JOINT);
+    fja_hal_encoder_t r = rd(100u, 7u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_true(fja_enc_step(&e, &r, 3u));  /* unchanged once */
+    assert_true(fja_enc_step(&e, &r, 3u));  /* twice */
+    assert_false(fja_enc_step(&e, &r, 3u)); /* the third unchanged tick is stale */
+    r = rd(120u, 7u);                       /* a new raw value under the old seq is still stale */
+    assert_false(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 100);
+    r = rd(120u, 8u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_count(&e), 120);
+    assert_true(fja_enc_step(&e, &r, 3u)); /* the count of unchanged ticks restarted */
+}
+
+static void test_enc_stale_ticks_of_one_refuses_any_repeat(void **state)
+{
+    (void)state;
+    fja_enc_t e = make(&JOINT);
+    fja_hal_encoder_t r = rd(1u, 1u);
+    assert_true(fja_enc_step(&e, &r, 1u));
+    assert_false(fja_enc_step(&e, &r, 1u));
+}
+
+static void test_enc_two_instances_are_independent(void **state)
+{
+    (void)state;
+    fja_enc_t a = make(&JOINT);
+    fja_enc_t b = make(&JOINT);
+    fja_hal_encoder_t r = rd(10u, 1u);
+    assert_true(fja_enc_step(&a, &r, 3u));
+    r = rd(20u, 1u);
+    assert_true(fja_enc_step(&b, &r, 3u));
+    assert_int_equal(fja_enc_count(&a), 10);
+    assert_int_equal(fja_enc_count(&b), 20);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_enc_check_cfg_refuses_each_bad_field),
+        cmocka_unit_test(test_enc_init_leaves_the_instance_alone_on_error),
+        cmocka_unit_test(test_enc_first_reading_is_taken_within_half_a_turn_of_zero),
+        cmocka_unit_test(test_enc_unwraps_the_32_bit_counter_both_ways),
+        cmocka_unit_test(test_enc_a_step_of_half_the_modulus_is_taken_backwards),
+        cmocka_unit_test(test_enc_returning_to_a_count_returns_bit_for_bit_to_its_angle),
+        cmocka_unit_test(test_enc_negative_direction_negates_the_angle),
+        cmocka_unit_test(test_enc_invalid_and_out_of_range_readings_change_nothing),
+        cmocka_unit_test(test_enc_a_reading_before_the_first_good_one_sets_nothing),
+        cmocka_unit_test(test_enc_unchanged_seq_goes_stale_after_stale_ticks_and_recovers),
+        cmocka_unit_test(test_enc_stale_ticks_of_one_refuses_any_repeat),
+        cmocka_unit_test(test_enc_two_instances_are_independent),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
