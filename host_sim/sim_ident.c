@@ -73,7 +73,8 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
     /* The controller is DISABLED (its default): the firmware's IDENT
      * operation, started as a host would, through fja_app_command. */
     const fja_cmd_t start = start_cmd(icfg);
-    if (fja_app_command(&loop.app, &start) != FJA_OK) {
+    if (fja_app_command(&loop.app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}) != FJA_OK ||
+        fja_app_command(&loop.app, &start) != FJA_OK) {
         return SIM_ERR_FIRMWARE;
     }
     const fja_app_telemetry_t *tel = fja_app_telemetry(&loop.app);

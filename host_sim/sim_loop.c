@@ -33,7 +33,6 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     cfg->motor_enc.counts_per_rev = (float)prm->plant_motor_counts_per_rev;
     cfg->joint_enc.counts_per_rev = (float)prm->plant_joint_counts_per_rev;
     cfg->joint_enc.modulus = prm->plant_joint_counts_per_rev;
-    cfg->command_timeout_ticks = 0u;
     fja_design_cfg_t *d = &cfg->ctrl.design;
     override_f(&d->inertia_kgm2, prm->ctrl_inertia_kgm2);
     override_f(&d->damping_nms_rad, prm->ctrl_damping_nms_rad);
@@ -85,6 +84,8 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
     if (rc != SIM_OK) {
         return rc;
     }
+    /* The simulated bench: identification may be armed on a held joint. */
+    l->app_cfg.joint_grounded = (human->kind == SIM_HUMAN_GROUNDED);
     rc = fja_app_init(&l->app, &l->app_cfg);
     if (rc != 0) {
         l->fw_err = rc;
@@ -131,6 +132,9 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         s->theta_h_rad = p->theta_h_rad;
     }
     fja_hal_sim_latch(&l->backend);
+    /* The host's heartbeat: the protocols set a mode once and hold it,
+     * so without it the command watchdog would stop them. */
+    (void)fja_app_command(&l->app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
     fja_app_step(&l->app, &l->hal);
     if (!l->keep_tx) {
         (void)fja_hal_sim_drain_tx(&l->backend);

@@ -35,7 +35,12 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
     cfg->stale_ticks = 3u;
     cfg->can_node_id = 1u;
     cfg->telemetry_div = 10u;
-    cfg->command_timeout_ticks = 0u;
+    cfg->command_timeout_ticks = 100u;
+    cfg->joint_speed_max_rad_s = 20.0f;
+    cfg->dob_max_nm = 35.0f;
+    cfg->deadline_miss_limit = 3u;
+    cfg->arm_window_ticks = 2000u;
+    cfg->joint_grounded = false;
 }
 
 /* ---- init ------------------------------------------------------------------ */
@@ -52,8 +57,19 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     if (err != FJA_OK) {
         return err;
     }
-    if (cfg->can_node_id < 1u || cfg->can_node_id > FJA_CAN_NODE_MAX || cfg->stale_ticks < 1u) {
+    if (cfg->can_node_id < 1u || cfg->can_node_id > FJA_CAN_NODE_MAX || cfg->stale_ticks < 1u ||
+        cfg->deadline_miss_limit > 32u || cfg->arm_window_ticks < 1u) {
         return FJA_ERR_RANGE;
+    }
+    if (!isfinite(cfg->joint_speed_max_rad_s) || !isfinite(cfg->dob_max_nm)) {
+        return FJA_ERR_NONFINITE;
+    }
+    if (!(cfg->joint_speed_max_rad_s > 0.0f) || !(cfg->dob_max_nm > 0.0f)) {
+        return FJA_ERR_RANGE;
+    }
+    const float period_us = cfg->ctrl.design.period_s * 1.0e6f;
+    if (!(period_us >= 1.0f && period_us <= 1.0e6f)) {
+        return isfinite(period_us) ? FJA_ERR_RANGE : FJA_ERR_NONFINITE;
     }
     /* Initialise the controller aside, so that *app stays untouched if its
      * configuration is refused.  (Copying is safe: fja_ctrl_t points only at
@@ -71,6 +87,9 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     app->telemetry_countdown = cfg->telemetry_div;
     app->tel.last_reject_reason = FJA_CAN_OK;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
+    app->period_us = (uint32_t)(period_us + 0.5f);
+    app->tel.warnings = (cfg->command_timeout_ticks == 0u ? FJA_APP_WARN_WATCHDOG_OFF : 0u) |
+                        (cfg->deadline_miss_limit == 0u ? FJA_APP_WARN_DEADLINE_OFF : 0u);
     return FJA_OK;
 }
 
@@ -97,8 +116,9 @@ static void send_status(fja_app_t *app, fja_hal_t *hal)
     const fja_ctrl_out_t *o = &app->tel.ctrl;
     const fja_can_status_t st = {
         .mode = o->mode,
-        .status = (uint8_t)((o->status & 0x7Fu) |
-                            (fja_app_ident_running(app) ? FJA_CAN_STATUS_IDENT : 0u)),
+        .status =
+            (uint8_t)((o->status & 0x3Fu) | (app->tel.warnings != 0u ? FJA_CAN_STATUS_WARN : 0u) |
+                      (fja_app_ident_running(app) ? FJA_CAN_STATUS_IDENT : 0u)),
         .fault = (uint8_t)(o->fault & 0xFFu),
         .counter = app->telemetry_counter,
         .tau_a_nm = o->tau_a_nm,
@@ -153,13 +173,18 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     fja_app_telemetry_t *tel = &app->tel;
     tel->ticks++;
 
+    /* 0. Timing and the bus, before anything depends on them. */
+    fja_app_sup_timing(app, hal);
+    fja_app_sup_bus(app, hal);
+
     /* 1-2. Encoders.  A failed readout marks both readings invalid (HAL
      * contract); force it here too rather than trust the backend. */
     fja_hal_encoder_t rm;
     fja_hal_encoder_t rj;
     memset(&rm, 0, sizeof rm);
     memset(&rj, 0, sizeof rj);
-    if (fja_hal_read_encoders(hal, &rm, &rj) != FJA_HAL_OK) {
+    const bool readout_ok = fja_hal_read_encoders(hal, &rm, &rj) == FJA_HAL_OK;
+    if (!readout_ok) {
         tel->hal_errors++;
         rm.valid = false;
         rj.valid = false;
@@ -169,8 +194,8 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     const bool sensors_ok = motor_ok && joint_ok;
     if (!sensors_ok) {
         tel->sensor_bad_ticks++;
-        fja_ctrl_raise_fault(&app->ctrl, FJA_FAULT_SENSOR);
     }
+    fja_app_sup_encoders(app, hal, readout_ok, motor_ok, joint_ok);
 
     /* 3. Commands.  The timeout counts first, so a command taken this tick
      * restarts it at zero. */
@@ -182,7 +207,10 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
      * many ticks does not notice, and it leaves the controller opaque. */
     if (cfg->command_timeout_ticks != 0u && app->since_command >= cfg->command_timeout_ticks &&
         (tel->ctrl.mode != FJA_MODE_DISABLED || fja_app_ident_running(app))) {
-        fja_ctrl_raise_fault(&app->ctrl, FJA_FAULT_EXTERNAL);
+        fja_app_trip(app, hal, FJA_APP_FAULT_WATCHDOG, (float)app->since_command);
+    }
+    if (app->arm_left > 0u) {
+        app->arm_left--;
     }
 
     /* 4. Control, on the last good angles when a reading is bad. */
@@ -192,7 +220,9 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         .sensors_ok = sensors_ok,
     };
     fja_ctrl_out_t out;
+    const uint32_t fault_before = fja_ctrl_fault(&app->ctrl);
     fja_ctrl_step(&app->ctrl, &in, &out);
+    fja_app_sup_ctrl(app, hal, &out, fault_before);
 
     /* 5. Outputs.  The controller already gives zero current on a fault;
      * enforcing it here keeps the safe state independent of it. */
@@ -213,11 +243,12 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
             tel->ident_tick++;
         }
     }
-    if (fja_hal_set_current(hal, current_a) != FJA_HAL_OK) {
+    const int rc_current = fja_hal_set_current(hal, current_a);
+    if (rc_current != FJA_HAL_OK) {
         tel->hal_errors++;
         /* The power stage may not follow the command: latch, and disable it
          * now rather than at the next tick. */
-        fja_ctrl_raise_fault(&app->ctrl, FJA_FAULT_EXTERNAL);
+        fja_app_trip(app, hal, FJA_APP_FAULT_CURRENT_WRITE, (float)rc_current);
         out.fault |= FJA_FAULT_EXTERNAL;
         out.status |= FJA_STATUS_FAULTED;
         fault_active = true;

@@ -98,6 +98,12 @@ extern "C" {
 
 #define FJA_APP_MAX_RX_PER_TICK 4u
 
+/** START_IDENT: how far (counts) the joint may have moved since ARM_IDENT. */
+#define FJA_APP_ARM_STILL_COUNTS 2
+
+/** The DOB bound applies after this many consecutive good ticks (Q settles in ~16 ms). */
+#define FJA_APP_DOB_SETTLE_TICKS 50u
+
 /** One encoder (fja_enc.h); the name the application has always used. */
 typedef fja_enc_cfg_t fja_app_encoder_cfg_t;
 
@@ -109,9 +115,52 @@ typedef struct {
     uint16_t stale_ticks;           /**< sensor fault when seq is unchanged this long, >= 1 */
     uint8_t can_node_id;            /**< 1..63 (fja_can_proto.h) */
     uint16_t telemetry_div;         /**< send telemetry every N ticks, 0 = never */
-    uint16_t command_timeout_ticks; /**< fault when no command frame arrives this long in an active
-                                       mode, 0 = off */
+    uint16_t command_timeout_ticks; /**< command watchdog: fault when no command arrives this long
+                                       in an active mode or while identifying (default 100);
+                                       0 = off, reported as FJA_APP_WARN_WATCHDOG_OFF */
+    /* Supervision (see "Supervision" above). */
+    float joint_speed_max_rad_s; /**< joint-jump and deflection-rate bound, > 0, finite */
+    float dob_max_nm;            /**< |DOB estimate| bound, > 0, finite */
+    uint8_t deadline_miss_limit; /**< DEADLINE fault when this many of the last 32 tick intervals
+                                      were off by more than 50 %; 1..32, 0 = off
+                                      (FJA_APP_WARN_DEADLINE_OFF) */
+    uint16_t arm_window_ticks;   /**< START_IDENT must follow ARM_IDENT within this, >= 1 */
+    bool joint_grounded;         /**< the joint is on a test bench (no person): identification may
+                                      be armed */
 } fja_app_cfg_t;
+
+/**
+ * Fault causes (one code each; FAULT frame byte 0, fja_app_telemetry_t).
+ * "value" is what the FAULT frame carries for the cause.
+ */
+typedef enum {
+    FJA_APP_FAULT_NONE = 0,
+    FJA_APP_FAULT_DEFLECTION = 1,      /**< controller: spring deflection limit; value: rad */
+    FJA_APP_FAULT_VELOCITY = 2,        /**< controller: motor speed limit; value: motor step per
+                                            tick / period, rad/s */
+    FJA_APP_FAULT_SENSOR = 3,          /**< controller: a non-finite angle or output; value: 0 */
+    FJA_APP_FAULT_ENC_MOTOR = 4,       /**< motor encoder bad; value: fja_enc_bad_t (4: readout) */
+    FJA_APP_FAULT_ENC_JOINT = 5,       /**< joint encoder bad; value: as ENC_MOTOR */
+    FJA_APP_FAULT_WATCHDOG = 6,        /**< no command for command_timeout_ticks; value: ticks */
+    FJA_APP_FAULT_JOINT_JUMP = 7,      /**< joint moved faster than joint_speed_max; value: rad/s */
+    FJA_APP_FAULT_DEFLECTION_RATE = 8, /**< deflection changed faster than both encoders allow;
+                                            value: rad/s */
+    FJA_APP_FAULT_DOB = 9,       /**< |DOB estimate - k theta_h| above dob_max_nm; value: N m */
+    FJA_APP_FAULT_DEADLINE = 10, /**< repeated late or doubled ticks; value: last interval,
+                                      us */
+    FJA_APP_FAULT_CURRENT_WRITE = 11, /**< the HAL refused the current command; value: its code */
+    FJA_APP_FAULT_BUS_OFF = 12,       /**< the CAN port is bus-off or stopped; value: TEC */
+    FJA_APP_FAULT_PARAMS = 13,        /**< booted on defaults: no valid stored parameters;
+                                           value: fja_params_boot_t */
+    FJA_APP_FAULT_COUNT_ = 14
+} fja_app_fault_t;
+
+/** Warnings (STATUS byte 1 bit 6 while any is set; fja_app_telemetry_t.warnings). */
+enum {
+    FJA_APP_WARN_WATCHDOG_OFF = 1u << 0,  /**< command_timeout_ticks is 0 */
+    FJA_APP_WARN_DEADLINE_OFF = 1u << 1,  /**< deadline_miss_limit is 0 */
+    FJA_APP_WARN_PARAMS_DEFAULT = 1u << 2 /**< running on defaults, not stored parameters */
+};
 
 /**
  * Fill cfg with the reference actuator of EVALUATION.md: the motor counter
@@ -131,7 +180,9 @@ typedef enum {
     FJA_CMD_CLEAR_FAULT = 4,
     FJA_CMD_SET_STRUCTURE = 5, /**< arg: structure (comparison rows) */
     FJA_CMD_START_IDENT = 6,   /**< arg: ident_* (grounded joint only; see the header comment) */
-    FJA_CMD_STOP_IDENT = 7     /**< end an identification now (no-op when none runs) */
+    FJA_CMD_STOP_IDENT = 7,    /**< end an identification now (no-op when none runs) */
+    FJA_CMD_HEARTBEAT = 8,     /**< restarts the command watchdog, changes nothing else */
+    FJA_CMD_ARM_IDENT = 9      /**< allow one START_IDENT within cfg.arm_window_ticks */
 } fja_cmd_kind_t;
 
 /** Defaults of START_IDENT for the fields given as 0. */
@@ -196,6 +247,18 @@ typedef struct {
     float ident_current_a;       /**< the IDENT tick's current written (current_cmd_a), else 0 */
     uint32_t ident_tick;         /**< IDENT ticks run so far in the present/last sequence */
     uint32_t ident_length_ticks; /**< length of the present/last sequence */
+    /* Supervision. */
+    uint32_t fault_causes;      /**< latched causes, bit (1 << fja_app_fault_t) */
+    fja_app_fault_t fault_code; /**< first cause latched since the last clear, NONE if none */
+    uint32_t fault_tick;        /**< ticks at which it latched */
+    float fault_value;          /**< its value (see fja_app_fault_t) */
+    uint32_t fault_count[FJA_APP_FAULT_COUNT_]; /**< latchings per cause since init */
+    uint32_t warnings;                          /**< FJA_APP_WARN_* */
+    uint32_t deadline_misses;         /**< tick intervals off by more than 50 % since init */
+    uint32_t last_interval_us;        /**< time since the previous step */
+    float peak_joint_rate_rad_s;      /**< largest joint-jump figure since init (margins) */
+    float peak_deflection_rate_rad_s; /**< largest deflection-rate figure since init */
+    float peak_dob_nm;                /**< largest |DOB estimate - k theta_h| checked since init */
 } fja_app_telemetry_t;
 
 /** Instance (RAM); treat as opaque. */
@@ -205,7 +268,20 @@ typedef struct {
     fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
     fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
     fja_enc_t joint;
-    uint32_t since_command; /**< ticks since the last accepted command (saturates) */
+    uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
+    uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
+    int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */
+    uint64_t prev_time_us;   /**< clock at the previous step */
+    uint32_t miss_history;   /**< bit i: the interval i ticks ago was off by more than 50 % */
+    bool have_time;
+    int64_t prev_motor_count; /**< counts of the previous tick with both readings good */
+    int64_t prev_joint_count;
+    uint32_t ticks_since_good; /**< ticks since that tick */
+    bool have_prev_counts;
+    float motor_rate_rad_s;    /**< motor speed from the last two good ticks (FAULT value) */
+    uint32_t period_us;        /**< the tick, for the deadline check */
+    fja_structure_t structure; /**< the controller's structure (the DOB bound applies to FULL) */
+    uint16_t dob_settle;       /**< consecutive ticks with both readings good (saturates) */
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;
     fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */

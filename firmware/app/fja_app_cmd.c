@@ -46,10 +46,32 @@ static void ident_cfg_of(const fja_app_cfg_t *cfg, const fja_cmd_t *cmd, fja_ide
     }
 }
 
+/* Identification may be armed only on a joint configured as grounded (a
+ * test bench: no person), while it may be started anyway (DISABLED, no
+ * fault, none running), with both encoders read good at least once. */
+static bool ident_allowed(const fja_app_t *app)
+{
+    return app->cfg->joint_grounded && fja_ctrl_mode(&app->ctrl) == FJA_MODE_DISABLED &&
+           fja_ctrl_fault(&app->ctrl) == 0u && !fja_app_ident_running(app);
+}
+
+static int arm_ident(fja_app_t *app)
+{
+    if (!ident_allowed(app)) {
+        return FJA_ERR_STATE;
+    }
+    app->arm_left = app->cfg->arm_window_ticks;
+    app->arm_joint_count = fja_enc_count(&app->joint);
+    return FJA_OK;
+}
+
 static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
 {
-    if (fja_ctrl_mode(&app->ctrl) != FJA_MODE_DISABLED || fja_ctrl_fault(&app->ctrl) != 0u ||
-        fja_app_ident_running(app)) {
+    /* Armed, within the window, and the joint has not moved since (by more
+     * than the encoder's own count of jitter): a grounded joint stays put. */
+    const int64_t moved = fja_enc_count(&app->joint) - app->arm_joint_count;
+    if (!ident_allowed(app) || app->arm_left == 0u || moved > FJA_APP_ARM_STILL_COUNTS ||
+        moved < -FJA_APP_ARM_STILL_COUNTS) {
         return FJA_ERR_STATE;
     }
     /* Validate on copies: fja_ident_init leaves its instance alone on error,
@@ -61,6 +83,7 @@ static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
     if (err != FJA_OK) {
         return err;
     }
+    app->arm_left = 0u; /* one start per arming */
     app->ident_cfg = ic;
     (void)fja_ident_init(&app->ident, &app->ident_cfg); /* same values: cannot fail */
     app->tel.ident_state = FJA_APP_IDENT_RUNNING;
@@ -132,12 +155,18 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         break;
     case FJA_CMD_CLEAR_FAULT:
         err = fja_ctrl_clear_fault(&app->ctrl);
+        if (err == FJA_OK) {
+            fja_app_sup_clear(app);
+        }
         break;
     case FJA_CMD_SET_STRUCTURE:
         if ((unsigned)cmd->structure >= (unsigned)FJA_STRUCT_COUNT_) {
             return FJA_ERR_RANGE;
         }
         err = fja_ctrl_set_structure(&app->ctrl, cmd->structure);
+        if (err == FJA_OK) {
+            app->structure = cmd->structure;
+        }
         break;
     case FJA_CMD_START_IDENT:
         err = start_ident(app, cmd);
@@ -145,6 +174,12 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     case FJA_CMD_STOP_IDENT:
         fja_app_end_ident(app, FJA_APP_IDENT_STOPPED);
         err = FJA_OK;
+        break;
+    case FJA_CMD_HEARTBEAT:
+        err = FJA_OK;
+        break;
+    case FJA_CMD_ARM_IDENT:
+        err = arm_ident(app);
         break;
     default:
         return FJA_ERR_RANGE;
@@ -189,6 +224,12 @@ static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
     }
     if (rc != FJA_CAN_OK) {
         reject_frame(app, hal, f, rc, FJA_OK);
+        return;
+    }
+    /* Identification drives a joint by itself: never from a broadcast. */
+    if ((cmd.kind == FJA_CMD_ARM_IDENT || cmd.kind == FJA_CMD_START_IDENT) &&
+        (f->id & 0x3Fu) == FJA_CAN_NODE_BROADCAST) {
+        reject_frame(app, hal, f, FJA_CAN_ERR_BROADCAST, FJA_OK);
         return;
     }
     const int err = fja_app_command(app, &cmd);

@@ -22,4 +22,33 @@ void fja_app_send_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_
 /** Take at most FJA_APP_MAX_RX_PER_TICK waiting frames and apply them. */
 void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal);
 
+/* ---- supervision (fja_app_sup.c) ---- */
+
+/**
+ * Latch a cause: the controller's matching fault bit (zero current from its
+ * next step; the caller zeroes this tick's output when the step has run),
+ * and, the first time since the last clear, the counter, the first-cause
+ * record and a FAULT frame.
+ */
+void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float value);
+
+/** Forget the latched causes (CLEAR_FAULT); the counters stay. */
+void fja_app_sup_clear(fja_app_t *app);
+
+/** The interval since the previous step, from the HAL clock. */
+void fja_app_sup_timing(fja_app_t *app, fja_hal_t *hal);
+
+/** The CAN port's state: bus-off or stopped is a fault. */
+void fja_app_sup_bus(fja_app_t *app, fja_hal_t *hal);
+
+/** Encoder faults, then the joint-jump and deflection-rate bounds. */
+void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool motor_ok,
+                          bool joint_ok);
+
+/**
+ * After the controller's step: its own new faults as causes, a non-finite
+ * command, the DOB bound; out is made to show what latched.
+ */
+void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint32_t fault_before);
+
 #endif /* FJA_APP_INTERNAL_H */

@@ -205,6 +205,12 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     case FJA_CAN_FN_START_IDENT:
         dlc_want = 8u;
         break;
+    case FJA_CAN_FN_HEARTBEAT:
+        dlc_want = 0u;
+        break;
+    case FJA_CAN_FN_ARM_IDENT:
+        dlc_want = 2u;
+        break;
     default:
         return FJA_CAN_ERR_FUNCTION;
     }
@@ -245,6 +251,17 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     case FJA_CAN_FN_STOP_IDENT:
         c.kind = FJA_CMD_STOP_IDENT;
         break;
+    case FJA_CAN_FN_HEARTBEAT:
+        c.kind = FJA_CMD_HEARTBEAT;
+        break;
+    case FJA_CAN_FN_ARM_IDENT:
+        /* The key and this node's own id: a frame that arms by accident
+         * (a stray DLC-2 frame, one meant for another node) is refused. */
+        if (d[0] != FJA_CAN_ARM_KEY || d[1] != my_node) {
+            return FJA_CAN_ERR_RANGE;
+        }
+        c.kind = FJA_CMD_ARM_IDENT;
+        break;
     case FJA_CAN_FN_START_IDENT:
         /* Fixed point again: every value is finite; the application judges
          * the range (amplitude 0, duration 0 or too long: REJECTED). */
@@ -253,9 +270,13 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         }
         c.kind = FJA_CMD_START_IDENT;
         c.ident_kind = (fja_ident_kind_t)d[0];
-        c.ident_amplitude_a = (float)get_u16(&d[1]) * FJA_CAN_IDENT_CURRENT_LSB_A;
+        /* Divided, not multiplied by the LSB (1e-3f is not exact): n mA
+         * decodes to the float nearest n / 1000, the same float a host
+         * gets from the literal, so the application's 50 % rule judges the
+         * value the frame was made from. */
+        c.ident_amplitude_a = (float)get_u16(&d[1]) / FJA_CAN_IDENT_COUNTS_PER_A;
         c.ident_duration_s = (float)get_u16(&d[3]) * FJA_CAN_IDENT_DURATION_LSB_S;
-        c.ident_bias_a = (float)get_i16(&d[5]) * FJA_CAN_IDENT_CURRENT_LSB_A;
+        c.ident_bias_a = (float)get_i16(&d[5]) / FJA_CAN_IDENT_COUNTS_PER_A;
         if (c.ident_kind == FJA_IDENT_PRBS) {
             c.ident_prbs_hold_ticks = d[7]; /* 0: the application's default */
         } else if (d[7] != 0u) {
@@ -335,6 +356,14 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
     case FJA_CMD_STOP_IDENT:
         frame_start(&f, FJA_CAN_FN_STOP_IDENT, node, 0u);
         break;
+    case FJA_CMD_HEARTBEAT:
+        frame_start(&f, FJA_CAN_FN_HEARTBEAT, node, 0u);
+        break;
+    case FJA_CMD_ARM_IDENT:
+        frame_start(&f, FJA_CAN_FN_ARM_IDENT, node, 2u);
+        f.data[0] = FJA_CAN_ARM_KEY;
+        f.data[1] = node;
+        break;
     case FJA_CMD_START_IDENT: {
         if (!isfinite(cmd->ident_amplitude_a) || !isfinite(cmd->ident_duration_s) ||
             !isfinite(cmd->ident_bias_a) || !isfinite(cmd->ident_chirp_f0_hz) ||
@@ -345,12 +374,10 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
             return FJA_CAN_ERR_RANGE;
         }
         int32_t amp, dur, bias, shape;
-        if (!to_fixed(cmd->ident_amplitude_a, 1.0f / FJA_CAN_IDENT_CURRENT_LSB_A, 0, UINT16_MAX,
-                      &amp) ||
+        if (!to_fixed(cmd->ident_amplitude_a, FJA_CAN_IDENT_COUNTS_PER_A, 0, UINT16_MAX, &amp) ||
             !to_fixed(cmd->ident_duration_s, 1.0f / FJA_CAN_IDENT_DURATION_LSB_S, 0, UINT16_MAX,
                       &dur) ||
-            !to_fixed(cmd->ident_bias_a, 1.0f / FJA_CAN_IDENT_CURRENT_LSB_A, INT16_MIN, INT16_MAX,
-                      &bias)) {
+            !to_fixed(cmd->ident_bias_a, FJA_CAN_IDENT_COUNTS_PER_A, INT16_MIN, INT16_MAX, &bias)) {
             return FJA_CAN_ERR_RANGE;
         }
         if (cmd->ident_kind == FJA_IDENT_PRBS) {
@@ -533,7 +560,42 @@ const char *fja_can_err_name(int err)
         return "value out of range";
     case FJA_CAN_ERR_REJECTED:
         return "refused by the application";
+    case FJA_CAN_ERR_BROADCAST:
+        return "not allowed by broadcast";
     default:
         return "unknown";
     }
+}
+
+int fja_can_encode_fault(uint8_t node, const fja_can_fault_t *ev, fja_hal_can_frame_t *frame)
+{
+    if (ev == NULL || frame == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    frame_start(frame, FJA_CAN_FN_FAULT, node, 8u);
+    frame->data[0] = ev->code;
+    frame->data[1] = (uint8_t)(ev->tick & 0xFFu);
+    frame->data[2] = (uint8_t)((ev->tick >> 8) & 0xFFu);
+    frame->data[3] = (uint8_t)((ev->tick >> 16) & 0xFFu);
+    put_f32(&frame->data[4], ev->value);
+    return FJA_CAN_OK;
+}
+
+int fja_can_decode_fault(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_fault_t *ev)
+{
+    if (frame == NULL || ev == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    const int rc = check_reply(frame, FJA_CAN_FN_FAULT, 8u, node);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    ev->code = frame->data[0];
+    ev->tick = (uint32_t)frame->data[1] | ((uint32_t)frame->data[2] << 8) |
+               ((uint32_t)frame->data[3] << 16);
+    ev->value = f32_from_bits(get_u32(&frame->data[4]));
+    return FJA_CAN_OK;
 }

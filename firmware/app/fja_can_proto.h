@@ -30,15 +30,23 @@
  *                                                    [7] PRBS: ticks per bit, 0 = 25;
  *                                                        chirp: f1 in Hz, 0 = 40 (f0 is
  *                                                        0.5 Hz either way)
+ *  0x0C      0x300 + node  host>  0    HEARTBEAT     (no payload): restarts the command
+ *                                                    watchdog, changes nothing else
+ *  0x0D      0x340 + node  host>  2    ARM_IDENT     [0] 0xA5 (FJA_CAN_ARM_KEY)
+ *                                                    [1] the node id again (never 0)
+ *  0x0B      0x2C0 + node  >host  8    FAULT         [0] cause, fja_app_fault_t (fja_app.h)
+ *                                                    [1..3] tick counter, low 24 bits
+ *                                                    [4..7] value float32 (per cause)
  *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
- *                                                        2..9 (e.g. 06 = wrong DLC)
+ *                                                        2..10 (e.g. 06 = wrong DLC)
  *                                                    [1] function code of the rejected
  *                                                        frame, 0xFF if it had none
  *                                                    [2] fja_err_t of the application
  *                                                        as int8 (REJECTED only, else 0)
  *                                                    [3] rejected-frame counter, mod 256
  *  0x11      0x440 + node  >host  8    STATUS        [0] mode (fja_mode_t)
- *                                                    [1] FJA_STATUS_* bits 0..6, bit 7 IDENT
+ *                                                    [1] FJA_STATUS_* bits 0..5, bit 6 WARN,
+ *                                                        bit 7 IDENT
  *                                                    [2] FJA_FAULT_* bits 0..7
  *                                                    [3] telemetry counter, mod 256
  *                                                    [4..5] tau_a  int16, 0.01 N m/LSB
@@ -48,17 +56,33 @@
  *                                                    [4..5] joint count int16: low 16 bits
  *                                                    [6..7] current written int16, 1 mA/LSB
  *
- * Function codes 0x00, 0x06, 0x07, 0x0A..0x0F and 0x13..0x1F are
+ * Function codes 0x00, 0x06, 0x07, 0x0A, 0x0E, 0x0F and 0x13..0x1F are
  * unassigned (0x00 is left free for a CANopen NMT master).  The impedance fields range over
  * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
  * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
  * and damping further (fja_ctrl_set_setpoint, status IMP_CLIPPED).  In
  * STATUS, a torque outside +-327.67 N m saturates and a non-finite one
  * reads 0x8000 (FJA_CAN_TORQUE_NA).  STATUS byte 1 bit 7
- * (FJA_CAN_STATUS_IDENT) is set while an identification runs; bits 0..6 are
- * the controller's FJA_STATUS_*.
+ * (FJA_CAN_STATUS_IDENT) is set while an identification runs; bit 6
+ * (FJA_CAN_STATUS_WARN) while a configuration warning stands (the command
+ * watchdog or the deadline check configured off, parameters on their
+ * defaults: fja_app.h FJA_APP_WARN_*); bits 0..5 are the controller's
+ * FJA_STATUS_*.
  *
- * Identification (fja_app.h, grounded joint only).  START_IDENT carries the
+ * FAULT (fja_app.h, "Supervision") is sent once on the tick a cause
+ * latches, for every cause that latches (a persistent cause sends no more
+ * until CLEAR_FAULT); its function code sits below the other replies, so it
+ * wins arbitration over STATUS and ERROR.  STATUS byte 2 keeps the
+ * controller's fault bits (the application's causes show as EXTERNAL or
+ * SENSOR there).
+ *
+ * HEARTBEAT keeps the command watchdog (fja_app_cfg_t.command_timeout_ticks,
+ * 100 ms by default) from expiring while a host holds a mode with no other
+ * command to send.  ARM_IDENT and START_IDENT are refused from the
+ * broadcast node (FJA_CAN_ERR_BROADCAST).
+ *
+ * Identification (fja_app.h, grounded joint only; START_IDENT must follow an
+ * ARM_IDENT addressed to the node within the arming window).  START_IDENT carries the
  * excitation of firmware/control/fja_ident.h; its order (11) and seed (1)
  * take their defaults, and the application validates the rest (amplitude
  * plus |bias| at most 50 % of the current limit, duration one tick to
@@ -108,6 +132,9 @@ enum {
     FJA_CAN_FN_SET_STRUCTURE = 0x05,
     FJA_CAN_FN_STOP_IDENT = 0x08,
     FJA_CAN_FN_START_IDENT = 0x09,
+    FJA_CAN_FN_FAULT = 0x0B,
+    FJA_CAN_FN_HEARTBEAT = 0x0C,
+    FJA_CAN_FN_ARM_IDENT = 0x0D,
     FJA_CAN_FN_ERROR = 0x10,
     FJA_CAN_FN_STATUS = 0x11,
     FJA_CAN_FN_IDENT_LOG = 0x12
@@ -115,6 +142,10 @@ enum {
 
 /** STATUS byte 1, bit 7: an identification runs. */
 #define FJA_CAN_STATUS_IDENT 0x80u
+/** STATUS byte 1, bit 6: a configuration warning stands (fja_app.h FJA_APP_WARN_*). */
+#define FJA_CAN_STATUS_WARN 0x40u
+/** ARM_IDENT byte 0. */
+#define FJA_CAN_ARM_KEY 0xA5u
 
 #define FJA_CAN_NODE_BROADCAST 0u
 #define FJA_CAN_NODE_MAX       63u
@@ -128,6 +159,7 @@ enum {
 #define FJA_CAN_IMP_DAMPING_LSB_NMS      1.0e-3f
 #define FJA_CAN_TORQUE_LSB_NM            0.01f
 #define FJA_CAN_IDENT_CURRENT_LSB_A      1.0e-3f
+#define FJA_CAN_IDENT_COUNTS_PER_A       1000.0f /**< 1 / the LSB, exact: fields are divided by it */
 #define FJA_CAN_IDENT_DURATION_LSB_S     0.1f
 #define FJA_CAN_CURRENT_NA               INT16_MIN /**< IDENT_LOG current: not finite */
 
@@ -143,7 +175,8 @@ typedef enum {
     FJA_CAN_ERR_NONFINITE = -7, /**< a float field is NaN or infinite */
     FJA_CAN_ERR_RANGE =
         -8, /**< a field is out of range (mode, structure; on encode: not representable) */
-    FJA_CAN_ERR_REJECTED = -9 /**< decoded, but the application refused it (see the fja_err_t) */
+    FJA_CAN_ERR_REJECTED = -9,  /**< decoded, but the application refused it (see the fja_err_t) */
+    FJA_CAN_ERR_BROADCAST = -10 /**< ARM_IDENT or START_IDENT sent to the broadcast node */
 } fja_can_err_t;
 
 /** Telemetry carried by a STATUS frame. */
@@ -170,6 +203,13 @@ typedef struct {
     int16_t joint_count; /**< low 16 bits of the unwrapped joint count */
     float current_a;     /**< current written that tick, 1 mA resolution, saturates at +-32.767 A */
 } fja_can_ident_log_t;
+
+/** What a FAULT frame carries (one latching cause). */
+typedef struct {
+    uint8_t code;  /**< fja_app_fault_t */
+    uint32_t tick; /**< the application's tick counter when it latched (24 bits on the wire) */
+    float value;   /**< the figure that tripped it (fja_app_fault_t says which) */
+} fja_can_fault_t;
 
 /** Identifier of (function, node); no range check. */
 static inline uint32_t fja_can_id(uint32_t function, uint32_t node)
@@ -231,6 +271,15 @@ int fja_can_encode_ident_log(uint8_t node, const fja_can_ident_log_t *lg,
  */
 int fja_can_decode_ident_log(const fja_hal_can_frame_t *frame, uint8_t *node,
                              fja_can_ident_log_t *lg);
+
+/** Encode a FAULT frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE. */
+int fja_can_encode_fault(uint8_t node, const fja_can_fault_t *ev, fja_hal_can_frame_t *frame);
+
+/**
+ * Decode a FAULT frame (any node).  Returns 0, FJA_CAN_ERR_NULL, EXTENDED,
+ * RTR, FUNCTION or DLC; *ev untouched on error.  tick has its low 24 bits.
+ */
+int fja_can_decode_fault(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_fault_t *ev);
 
 /** Short name of a fja_can_err_t ("wrong DLC"), "unknown" for other values. */
 const char *fja_can_err_name(int err);

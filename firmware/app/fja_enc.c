@@ -67,7 +67,12 @@ static float count_to_angle(const fja_enc_t *s)
 
 bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks)
 {
-    if (!r->valid || (uint64_t)r->raw >= s->modulus) {
+    if (!r->valid) {
+        s->bad = (uint8_t)FJA_ENC_BAD_INVALID;
+        return false;
+    }
+    if ((uint64_t)r->raw >= s->modulus) {
+        s->bad = (uint8_t)FJA_ENC_BAD_RANGE;
         return false;
     }
     if (!s->have_prev) {
@@ -80,6 +85,7 @@ bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks
                 s->stale++;
             }
             if (s->stale >= stale_ticks) {
+                s->bad = (uint8_t)FJA_ENC_BAD_STALE;
                 return false;
             }
         } else {
@@ -90,5 +96,6 @@ bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks
     s->raw_prev = r->raw;
     s->seq_prev = r->seq;
     s->angle_rad = count_to_angle(s);
+    s->bad = (uint8_t)FJA_ENC_GOOD;
     return true;
 }

@@ -71,7 +71,16 @@ typedef struct {
     uint16_t stale;  /* consecutive ticks with an unchanged seq */
     bool have_prev;  /* a good reading has set the reference */
     float angle_rad; /* angle of the last good reading */
+    uint8_t bad;     /* fja_enc_bad_t of the last reading */
 } fja_enc_t;
+
+/** Why the last reading was bad (fja_enc_bad_reason). */
+typedef enum {
+    FJA_ENC_GOOD = 0,
+    FJA_ENC_BAD_INVALID = 1, /**< the backend marked it invalid (or the readout failed) */
+    FJA_ENC_BAD_RANGE = 2,   /**< raw value not below the modulus */
+    FJA_ENC_BAD_STALE = 3    /**< seq unchanged for stale_ticks ticks */
+} fja_enc_bad_t;
 
 /**
  * Check an encoder configuration: 0, FJA_ERR_NULL, FJA_ERR_RANGE (modulus
@@ -100,6 +109,12 @@ bool fja_enc_step(fja_enc_t *enc, const fja_hal_encoder_t *reading, uint16_t sta
 static inline int64_t fja_enc_count(const fja_enc_t *enc)
 {
     return enc->count;
+}
+
+/** Why the last reading was bad, FJA_ENC_GOOD when it was good. */
+static inline fja_enc_bad_t fja_enc_bad_reason(const fja_enc_t *enc)
+{
+    return (fja_enc_bad_t)enc->bad;
 }
 
 /** Angle of the last good reading [rad] (0 before the first). */

@@ -12,6 +12,7 @@ void fja_hal_fake_init(fja_hal_fake_t *hal)
         return;
     }
     memset(hal, 0, sizeof *hal);
+    hal->time_step_us = 1000u;
     hal->motor.valid = true;
     hal->joint.valid = true;
     hal->can_status.state = FJA_HAL_CAN_ERROR_ACTIVE;
@@ -118,7 +119,9 @@ static uint64_t fake_now_us(void *ctx)
         return 0u;
     }
     hal->time_calls++;
-    return hal->time_us;
+    const uint64_t now = hal->time_us;
+    hal->time_us += hal->time_step_us;
+    return now;
 }
 
 static int fake_can_send(void *ctx, const fja_hal_can_frame_t *frame)

@@ -57,8 +57,12 @@ typedef struct fja_hal_fake {
     uint32_t fault_output_calls;
     bool last_fault_output;
 
-    /* Time (the test sets it). */
+    /* Time (the test sets it).  Each read returns time_us and then adds
+     * time_step_us to it (init: 1000, one 1 kHz tick per read; 0 freezes
+     * the clock), so code that reads the clock once per tick sees ticks on
+     * time unless the test says otherwise. */
     uint64_t time_us;
+    uint32_t time_step_us;
     uint32_t time_calls;
 
     /* Received frames, FIFO (the test queues them). */

@@ -139,6 +139,7 @@ static void test_identification_over_can_logs_every_tick(void **state)
                              .ident_amplitude_a = 1.0f,
                              .ident_duration_s = 2.0f,
                              .ident_prbs_hold_ticks = 25u};
+    send_cmd(l, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}); /* addressed to the node, then START */
     send_cmd(l, &start);
     const double motor_rad_per_count =
         2.0 * 3.14159265358979323846 / (double)l->app_cfg.motor_enc.counts_per_rev;

@@ -28,6 +28,16 @@ static fja_app_cfg_t cfg;
 static fja_app_t app;
 static fja_hal_fake_t fake; /* what the hardware reports and what the code did */
 static fja_hal_t hal;       /* its three parts, as the application sees them */
+/* The fixture's host sends a HEARTBEAT before every tick, as a host holding
+ * a mode does; the watchdog tests turn it off. */
+static bool heartbeat;
+
+static void beat(void)
+{
+    if (heartbeat) {
+        assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}), FJA_OK);
+    }
+}
 
 /* A fresh fake, bound into hal. */
 static void fake_reset(void)
@@ -40,6 +50,13 @@ static int setup(void **state)
 {
     (void)state;
     fja_app_cfg_default(&cfg);
+    cfg.joint_grounded = true; /* the identification tests run on a bench */
+    /* The fake's encoders stand still whatever current flows: to the DOB a
+     * jammed motor, whose estimate reaches the torque limit and trips the
+     * DOB bound (tested in test_fault_matrix.c against the plant).  These
+     * tests are about other things. */
+    cfg.dob_max_nm = 1000.0f;
+    heartbeat = true;
     fake_reset();
     return fja_app_init(&app, &cfg) == FJA_OK ? 0 : -1;
 }
@@ -53,6 +70,7 @@ static void reinit(void)
 static void tick_at(uint32_t motor_raw, uint32_t joint_raw)
 {
     fja_hal_fake_set_encoders(&fake, motor_raw, joint_raw);
+    beat();
     fja_app_step(&app, &hal);
 }
 
@@ -62,6 +80,7 @@ static void ticks(uint32_t n)
     for (uint32_t i = 0; i < n; ++i) {
         fake.motor.seq++;
         fake.joint.seq++;
+        beat();
         fja_app_step(&app, &hal);
     }
 }
@@ -86,14 +105,23 @@ static void assert_angle(float got, double want)
     }
 }
 
+/* A START_IDENT is armed first, as a host must (ARM_IDENT). */
 static void command_ok(fja_cmd_t c)
 {
+    if (c.kind == FJA_CMD_START_IDENT) {
+        assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    }
     assert_int_equal(fja_app_command(&app, &c), FJA_OK);
 }
 
 static void queue_cmd(fja_hal_fake_t *h, uint8_t node, fja_cmd_t c)
 {
     fja_hal_can_frame_t f;
+    if (c.kind == FJA_CMD_START_IDENT) { /* armed first, as a host must */
+        const fja_cmd_t arm = {.kind = FJA_CMD_ARM_IDENT};
+        assert_int_equal(fja_can_encode_cmd(node, &arm, &f), FJA_CAN_OK);
+        assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
+    }
     assert_int_equal(fja_can_encode_cmd(node, &c, &f), FJA_CAN_OK);
     assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
 }
@@ -737,7 +765,8 @@ static void test_app_applies_structure_frame(void **state)
 {
     (void)state;
     ticks(1);
-    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
+    queue_cmd(&fake, 1,
+              (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
     ticks(1);
     assert_int_equal(tel()->can_rx_ok, 1);
     assert_int_equal(app.ctrl.structure, FJA_STRUCT_PD_ONLY);
@@ -789,6 +818,7 @@ static void test_app_command_timeout_faults_an_active_mode(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
     ticks(1);
@@ -804,6 +834,7 @@ static void test_app_command_frames_keep_the_timeout_from_expiring(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     for (int i = 0; i < 50; ++i) {
@@ -818,6 +849,7 @@ static void test_app_rejected_frames_do_not_restart_the_timeout(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(1);
@@ -833,6 +865,7 @@ static void test_app_command_timeout_is_not_armed_while_disabled(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     ticks(1000);
     assert_int_equal(tel()->ctrl.fault, 0);
@@ -1011,9 +1044,11 @@ static void ident_reference(fja_ident_t *g, fja_ident_cfg_t *gc, const fja_cmd_t
     assert_int_equal(fja_ident_init(g, gc), FJA_OK);
 }
 
+/* Refused for its own reason: armed first where arming is allowed. */
 static void expect_ident_refused(const fja_cmd_t *c, int err)
 {
     static fja_app_t before;
+    (void)fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
     memcpy(&before, &app, sizeof app);
     assert_int_equal(fja_app_command(&app, c), err);
     assert_memory_equal(&before, &app, sizeof app);
@@ -1319,7 +1354,7 @@ static void test_app_ident_runs_and_stops_through_can_frames(void **state)
     queue_cmd(&fake, 1, ident_prbs(1.0f));
     fja_hal_fake_clear_tx(&fake);
     ticks(10);
-    assert_int_equal(tel()->can_rx_ok, 1);
+    assert_int_equal(tel()->can_rx_ok, 3); /* two ARM_IDENT and this START_IDENT */
     assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 10);
     assert_true(fake.last_current_a != 0.0f);
     /* STOP_IDENT stops it in the tick it arrives. */
@@ -1344,6 +1379,7 @@ static void test_app_command_timeout_aborts_an_identification(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 20u;
+    heartbeat = false;
     reinit();
     command_ok(ident_prbs(10.0f));
     ticks(19);

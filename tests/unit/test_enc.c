@@ -168,13 +168,17 @@ static void test_enc_invalid_and_out_of_range_readings_change_nothing(void **sta
     fja_enc_t e = make(&JOINT);
     fja_hal_encoder_t r = rd(100u, 1u);
     assert_true(fja_enc_step(&e, &r, 3u));
-    const fja_enc_t good = e;
+    fja_enc_t good = e;
     r = rd(9000u, 2u);
     r.valid = false;
     assert_false(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_BAD_INVALID);
+    good.bad = e.bad; /* the reason is the one thing that changes */
     assert_memory_equal(&e, &good, sizeof e);
     r = rd(16384u, 3u); /* not below the modulus */
     assert_false(fja_enc_step(&e, &r, 3u));
+    assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_BAD_RANGE);
+    good.bad = e.bad;
     assert_memory_equal(&e, &good, sizeof e);
     /* The next good reading continues from the last good raw value. */
     r = rd(90u, 4u);
@@ -205,13 +209,15 @@ static void test_enc_unchanged_seq_goes_stale_after_stale_ticks_and_recovers(voi
     assert_true(fja_enc_step(&e, &r, 3u));  /* unchanged once */
     assert_true(fja_enc_step(&e, &r, 3u));  /* twice */
     assert_false(fja_enc_step(&e, &r, 3u)); /* the third unchanged tick is stale */
-    r = rd(120u, 7u);                       /* a new raw value under the old seq is still stale */
+    assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_BAD_STALE);
+    r = rd(120u, 7u); /* a new raw value under the old seq is still stale */
     assert_false(fja_enc_step(&e, &r, 3u));
     assert_int_equal(fja_enc_count(&e), 100);
     r = rd(120u, 8u);
     assert_true(fja_enc_step(&e, &r, 3u));
     assert_int_equal(fja_enc_count(&e), 120);
     assert_true(fja_enc_step(&e, &r, 3u)); /* the count of unchanged ticks restarted */
+    assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_GOOD);
 }
 
 static void test_enc_stale_ticks_of_one_refuses_any_repeat(void **state)

@@ -1,0 +1,216 @@
+/*
+ * fja_app_sup.c - the application's supervision (see fja_app.h,
+ * "Supervision"): the fault latch with its codes, counters and FAULT
+ * events, the deadline check, the bus state, the encoder faults and the
+ * plausibility of the two encoders, and the checks on the controller's
+ * output (its own faults, the DOB bound, a non-finite command).
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "fja_app.h"
+#include "fja_app_internal.h"
+#include "fja_can_proto.h"
+
+/* Controller fault bit that stands for a cause: the encoder faults are
+ * sensor faults, the controller's own are latched by it already, every
+ * other cause is the application's (EXTERNAL). */
+static uint32_t ctrl_bit_of(fja_app_fault_t code)
+{
+    switch (code) {
+    case FJA_APP_FAULT_ENC_MOTOR:
+    case FJA_APP_FAULT_ENC_JOINT:
+    case FJA_APP_FAULT_SENSOR:
+        return FJA_FAULT_SENSOR;
+    case FJA_APP_FAULT_DEFLECTION:
+        return FJA_FAULT_DEFLECTION;
+    case FJA_APP_FAULT_VELOCITY:
+        return FJA_FAULT_VELOCITY;
+    default:
+        return FJA_FAULT_EXTERNAL;
+    }
+}
+
+void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float value)
+{
+    fja_app_telemetry_t *tel = &app->tel;
+    fja_ctrl_raise_fault(&app->ctrl, ctrl_bit_of(code));
+    const uint32_t bit = 1u << (uint32_t)code;
+    if ((tel->fault_causes & bit) != 0u) {
+        return; /* latched already: one event per latching */
+    }
+    tel->fault_causes |= bit;
+    tel->fault_count[code]++;
+    if (tel->fault_code == FJA_APP_FAULT_NONE) {
+        tel->fault_code = code;
+        tel->fault_tick = tel->ticks;
+        tel->fault_value = value;
+    }
+    const fja_can_fault_t ev = {
+        .code = (uint8_t)code,
+        .tick = tel->ticks,
+        .value = value,
+    };
+    fja_hal_can_frame_t f;
+    if (hal != NULL && fja_can_encode_fault(app->cfg->can_node_id, &ev, &f) == FJA_CAN_OK) {
+        fja_app_send_frame(app, hal, &f);
+    }
+}
+
+void fja_app_sup_clear(fja_app_t *app)
+{
+    app->tel.fault_causes = 0u;
+    app->tel.fault_code = FJA_APP_FAULT_NONE;
+    app->tel.fault_tick = 0u;
+    app->tel.fault_value = 0.0f;
+}
+
+static uint32_t popcount32(uint32_t v)
+{
+    v = v - ((v >> 1) & 0x55555555u);
+    v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+    v = (v + (v >> 4)) & 0x0F0F0F0Fu;
+    return (v * 0x01010101u) >> 24;
+}
+
+void fja_app_sup_timing(fja_app_t *app, fja_hal_t *hal)
+{
+    const uint64_t now_us = fja_hal_time_us(hal);
+    if (app->have_time) {
+        /* A clock that went backwards reads as a huge interval: late. */
+        const uint64_t dt_us = now_us - app->prev_time_us;
+        const uint64_t p = app->period_us;
+        const bool miss = (2u * dt_us > 3u * p) || (2u * dt_us < p);
+        app->tel.last_interval_us = dt_us > UINT32_MAX ? UINT32_MAX : (uint32_t)dt_us;
+        app->miss_history = (app->miss_history << 1) | (miss ? 1u : 0u);
+        if (miss) {
+            app->tel.deadline_misses++;
+        }
+        const uint8_t limit = app->cfg->deadline_miss_limit;
+        if (limit != 0u && popcount32(app->miss_history) >= limit) {
+            fja_app_trip(app, hal, FJA_APP_FAULT_DEADLINE, (float)app->tel.last_interval_us);
+        }
+    }
+    app->prev_time_us = now_us;
+    app->have_time = true;
+}
+
+void fja_app_sup_bus(fja_app_t *app, fja_hal_t *hal)
+{
+    fja_hal_can_status_t st;
+    const int rc = fja_hal_can_status(hal, &st);
+    if (rc != FJA_HAL_OK) {
+        app->tel.hal_errors++;
+        return; /* no state to judge; the watchdog covers a port that hears nothing */
+    }
+    if (st.state == FJA_HAL_CAN_BUS_OFF || st.state == FJA_HAL_CAN_STOPPED) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_BUS_OFF, (float)st.tx_errors);
+    }
+}
+
+/* rad per tick of one count of an encoder (signed like the angle). */
+static float rad_per_count(const fja_enc_t *e)
+{
+    return 2.0f * e->half_count_rad;
+}
+
+void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool motor_ok,
+                          bool joint_ok)
+{
+    const fja_app_cfg_t *cfg = app->cfg;
+    if (!motor_ok) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_ENC_MOTOR,
+                     readout_ok ? (float)fja_enc_bad_reason(&app->motor) : 4.0f);
+    }
+    if (!joint_ok) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_ENC_JOINT,
+                     readout_ok ? (float)fja_enc_bad_reason(&app->joint) : 4.0f);
+    }
+    if (app->ticks_since_good < UINT32_MAX) {
+        app->ticks_since_good++;
+    }
+    if (!(motor_ok && joint_ok)) {
+        app->dob_settle = 0u;
+        return;
+    }
+    if (app->dob_settle < FJA_APP_DOB_SETTLE_TICKS) {
+        app->dob_settle++;
+    }
+    const int64_t m = fja_enc_count(&app->motor);
+    const int64_t j = fja_enc_count(&app->joint);
+    if (app->have_prev_counts) {
+        /* Over n ticks since the last tick with both readings good, the
+         * joint moves at most joint_speed_max n T, plus one count of
+         * quantisation; the deflection changes at most by what both
+         * encoders may move (the motor bounded by the controller's
+         * velocity limit). */
+        const float t_s = (float)app->ticks_since_good * cfg->ctrl.design.period_s;
+        const float qj = fabsf(rad_per_count(&app->joint));
+        const float qm = fabsf(rad_per_count(&app->motor));
+        const float dj = (float)(j - app->prev_joint_count) * rad_per_count(&app->joint);
+        const float dm = (float)(m - app->prev_motor_count) * rad_per_count(&app->motor);
+        const float ddefl = dm - dj;
+        const float j_rate = fabsf(dj) / t_s;
+        app->motor_rate_rad_s = dm / t_s;
+        const float d_rate = fabsf(ddefl) / t_s;
+        if (j_rate > app->tel.peak_joint_rate_rad_s) {
+            app->tel.peak_joint_rate_rad_s = j_rate;
+        }
+        if (d_rate > app->tel.peak_deflection_rate_rad_s) {
+            app->tel.peak_deflection_rate_rad_s = d_rate;
+        }
+        if (fabsf(dj) > cfg->joint_speed_max_rad_s * t_s + qj) {
+            fja_app_trip(app, hal, FJA_APP_FAULT_JOINT_JUMP, j_rate);
+        }
+        if (fabsf(ddefl) >
+            (cfg->joint_speed_max_rad_s + cfg->ctrl.velocity_max_rad_s) * t_s + qj + qm) {
+            fja_app_trip(app, hal, FJA_APP_FAULT_DEFLECTION_RATE, d_rate);
+        }
+    }
+    app->prev_motor_count = m;
+    app->prev_joint_count = j;
+    app->ticks_since_good = 0u;
+    app->have_prev_counts = true;
+}
+
+void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint32_t fault_before)
+{
+    const fja_app_cfg_t *cfg = app->cfg;
+    const uint32_t fresh = out->fault & ~fault_before;
+    if ((fresh & FJA_FAULT_DEFLECTION) != 0u) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_DEFLECTION,
+                     out->tau_a_nm / cfg->ctrl.design.stiffness_nm_rad);
+    }
+    if ((fresh & FJA_FAULT_VELOCITY) != 0u) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_VELOCITY, app->motor_rate_rad_s);
+    }
+    if ((fresh & FJA_FAULT_SENSOR) != 0u) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_SENSOR, 0.0f);
+    }
+    if (out->fault == 0u && !isfinite(out->current_a)) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_SENSOR, 0.0f);
+    }
+    /* The DOB's equivalent disturbance d = P_n^-1 theta_m - u holds the
+     * spring's pull towards the joint, k theta_h (P_n springs the motor to
+     * zero), besides friction, load and model error: the bound applies to
+     * the rest.  It acts on the current only in an active mode with the
+     * full structure, and only once the observer has tracked good readings
+     * for FJA_APP_DOB_SETTLE_TICKS (its start-up transient is no fault). */
+    const float dob_rest =
+        fabsf(out->dob_nm - cfg->ctrl.design.stiffness_nm_rad * fja_enc_angle_rad(&app->joint));
+    const bool dob_acts = out->mode != FJA_MODE_DISABLED && app->structure == FJA_STRUCT_FULL &&
+                          app->dob_settle >= FJA_APP_DOB_SETTLE_TICKS;
+    if (dob_acts && isfinite(dob_rest) && dob_rest > app->tel.peak_dob_nm) {
+        app->tel.peak_dob_nm = dob_rest;
+    }
+    if (dob_acts && !(dob_rest <= cfg->dob_max_nm)) {
+        fja_app_trip(app, hal, FJA_APP_FAULT_DOB, dob_rest);
+    }
+    /* A cause latched after the controller's step: the output of this
+     * tick is already the safe one. */
+    const uint32_t now = fja_ctrl_fault(&app->ctrl);
+    if (now != out->fault) {
+        out->fault = now;
+        out->status |= FJA_STATUS_FAULTED;
+    }
+}
