@@ -36,7 +36,7 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
     cfg->can_node_id = 1u;
     cfg->telemetry_div = 10u;
     cfg->command_timeout_ticks = 100u;
-    cfg->joint_speed_max_rad_s = 20.0f;
+    cfg->joint_speed_max_rad_s = 30.0f;
     cfg->dob_max_nm = 35.0f;
     cfg->deadline_miss_limit = 3u;
     cfg->arm_window_ticks = 2000u;

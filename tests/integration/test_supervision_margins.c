@@ -1,0 +1,103 @@
+/*
+ * test_supervision_margins.c - the supervision's bounds against the
+ * protocols and the human cases: no protocol P1-P5 latches any fault with
+ * the default bounds, and the figures the bounds judge stay well inside
+ * them on every human case of P3 driven as P3 drives it at its hardest
+ * (a 10 N m torque sine at 8 Hz) and on a joint moved at P1's top speed.
+ * Prints each case's peak joint speed, deflection rate and DOB residual
+ * beside its bound ("MARGIN ..."): the README's justification of the bounds.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <cmocka.h>
+
+#include "sim_loop.h"
+#include "sim_params.h"
+#include "sim_protocols.h"
+
+static void run_case(const char *name, const sim_params_t *prm, const sim_human_t *h)
+{
+    sim_loop_t *l = calloc(1u, sizeof *l);
+    assert_non_null(l);
+    assert_int_equal(sim_loop_init(l, prm, h), SIM_OK);
+    assert_int_equal(sim_loop_enable(l, SIM_CONTROL_FULL, FJA_MODE_TORQUE), SIM_OK);
+    for (uint32_t n = 0; n < 3000u; ++n) {
+        const double t = (double)n * 1.0e-3;
+        assert_int_equal(sim_loop_set_torque(l, 10.0 * sin(2.0 * 3.14159265358979 * 8.0 * t)),
+                         SIM_OK);
+        sim_loop_tick(l, NULL);
+    }
+    const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
+    const fja_app_cfg_t *c = &l->app_cfg;
+    printf("MARGIN %-16s joint %.2f of %.0f rad/s, deflection rate %.2f of %.0f rad/s, DOB rest "
+           "%.2f of %.0f N m\n",
+           name, (double)tel->peak_joint_rate_rad_s, (double)c->joint_speed_max_rad_s,
+           (double)tel->peak_deflection_rate_rad_s,
+           (double)(c->joint_speed_max_rad_s + c->ctrl.velocity_max_rad_s),
+           (double)tel->peak_dob_nm, (double)c->dob_max_nm);
+    assert_int_equal(tel->fault_causes, 0u);
+    /* Half the bound at most: a margin of two on the hardest drive. */
+    assert_true(tel->peak_joint_rate_rad_s < 0.5f * c->joint_speed_max_rad_s);
+    assert_true(tel->peak_deflection_rate_rad_s <
+                0.5f * (c->joint_speed_max_rad_s + c->ctrl.velocity_max_rad_s));
+    assert_true(tel->peak_dob_nm < 0.5f * c->dob_max_nm);
+    free(l);
+}
+
+static void test_human_cases_stay_within_half_of_every_bound(void **state)
+{
+    (void)state;
+    sim_params_t prm;
+    sim_params_default(&prm);
+    sim_case_t cases[SIM_P3_CASES];
+    const size_t n = sim_p3_cases(&prm, cases);
+    for (size_t i = 0; i < n; ++i) {
+        run_case(cases[i].name, &prm, &cases[i].human);
+    }
+    const sim_human_t moving = {.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = 4.0};
+    run_case("velocity 4 rad/s", &prm, &moving);
+}
+
+static void test_no_protocol_latches_a_fault(void **state)
+{
+    (void)state;
+    sim_params_t prm;
+    sim_params_default(&prm);
+    static sim_p1_result_t p1;
+    static sim_p2_result_t p2;
+    static sim_p3_result_t p3;
+    static sim_p4_result_t p4;
+    static sim_p5_result_t p5;
+    assert_int_equal(sim_p1_run(&prm, &p1), SIM_OK);
+    for (size_t i = 0; i < 3u; ++i) {
+        assert_int_equal(p1.rows[i].health.fault, 0u);
+    }
+    assert_int_equal(sim_p2_run(&prm, &p2), SIM_OK);
+    assert_int_equal(p2.health.fault, 0u);
+    assert_int_equal(sim_p3_run(&prm, &p3), SIM_OK);
+    for (size_t i = 0; i < p3.n_cases; ++i) {
+        assert_int_equal(p3.cases[i].health.fault, 0u);
+    }
+    assert_int_equal(sim_p4_run(&prm, &p4, NULL), SIM_OK);
+    assert_int_equal(p4.health_none.fault, 0u);
+    assert_int_equal(p4.health_full.fault, 0u);
+    assert_int_equal(sim_p5_run(&prm, &p5), SIM_OK);
+    for (size_t i = 0; i < p5.n_runs; ++i) {
+        assert_int_equal(p5.runs[i].health.fault, 0u);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_human_cases_stay_within_half_of_every_bound),
+        cmocka_unit_test(test_no_protocol_latches_a_fault),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
