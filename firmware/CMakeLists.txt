@@ -17,6 +17,7 @@ add_library(fja_app STATIC
   app/fja_app.c
   app/fja_app_cmd.c
   app/fja_app_sup.c
+  app/fja_params.c
   app/fja_enc.c
   app/fja_can_proto.c)
 target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)

@@ -93,6 +93,15 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     return FJA_OK;
 }
 
+void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot)
+{
+    if (app == NULL || app->cfg == NULL || boot == 0) {
+        return;
+    }
+    app->tel.warnings |= FJA_APP_WARN_PARAMS_DEFAULT;
+    fja_app_trip(app, hal, FJA_APP_FAULT_PARAMS, (float)boot);
+}
+
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app)
 {
     return (app == NULL) ? NULL : &app->tel;

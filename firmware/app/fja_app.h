@@ -318,6 +318,18 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal);
  */
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
 
+/**
+ * Tell the application what the parameter store found at boot
+ * (fja_params_boot_t of fja_params.h, 0 = stored).  Anything but a stored
+ * record latches FJA_APP_FAULT_PARAMS (value: the boot code; a FAULT frame
+ * goes out through hal when it is not NULL) and sets
+ * FJA_APP_WARN_PARAMS_DEFAULT: a joint running on defaults instead of its
+ * calibration does not drive until a host has seen that and sent
+ * CLEAR_FAULT (the warning stays).  Call after fja_app_init, before the
+ * first step.
+ */
+void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot);
+
 /** Last tick's telemetry. */
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);
 

@@ -5,3 +5,5 @@ fja_unit_test(enc LIBS fja_app)
 fja_unit_test(can_proto LIBS fja_app)
 # The composed HAL contract (dispatchers, parts from two backends).
 fja_unit_test(hal LIBS fja_hal_fake)
+# The parameter store on the host flash model (power cuts).
+fja_unit_test(params LIBS fja_app fja_hal_fake)

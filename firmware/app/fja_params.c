@@ -1,0 +1,353 @@
+/*
+ * fja_params.c - configuration records in two flash pages (see fja_params.h).
+ */
+#include "fja_params.h"
+
+#include <stdbool.h>
+#include <string.h>
+
+typedef enum { P_F32, P_U8, P_U16, P_I8, P_I32, P_MOD, P_BOOL } ptype_t;
+
+typedef struct {
+    uint16_t offset; /* in fja_app_cfg_t */
+    uint8_t type;
+} pdesc_t;
+
+#define F(field)                                         \
+    {                                                    \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_F32 \
+    }
+#define U8(field)                                       \
+    {                                                   \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_U8 \
+    }
+#define U16(field)                                       \
+    {                                                    \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_U16 \
+    }
+#define I8(field)                                       \
+    {                                                   \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_I8 \
+    }
+#define I32(field)                                       \
+    {                                                    \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_I32 \
+    }
+#define MOD(field)                                       \
+    {                                                    \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_MOD \
+    }
+#define BOOL(field)                                       \
+    {                                                     \
+        (uint16_t) offsetof(fja_app_cfg_t, field), P_BOOL \
+    }
+#define PATH(p)                                                                 \
+    U8(ctrl.design.p##_order), U8(ctrl.design.p##_taps), F(ctrl.design.p##_hz), \
+        F(ctrl.design.p##_zeta), U8(ctrl.design.p##_extra_poles), F(ctrl.design.p##_extra_hz)
+#define ENC(e) MOD(e.modulus), F(e.counts_per_rev), I8(e.direction), I32(e.zero_counts)
+
+/* The record's payload, in order.  Append only, and bump FJA_PARAMS_VERSION. */
+static const pdesc_t table[] = {
+    F(ctrl.design.inertia_kgm2),
+    F(ctrl.design.damping_nms_rad),
+    F(ctrl.design.stiffness_nm_rad),
+    F(ctrl.design.lq_r),
+    PATH(pr),
+    PATH(ph),
+    PATH(q),
+    F(ctrl.design.period_s),
+    F(ctrl.gear_ratio),
+    F(ctrl.torque_constant_nm_a),
+    F(ctrl.current_max_a),
+    F(ctrl.tau_des_max_nm),
+    F(ctrl.deflection_max_rad),
+    F(ctrl.velocity_max_rad_s),
+    F(ctrl.imp_stiffness_max_nm_rad),
+    F(ctrl.imp_damping_max_nms),
+    F(ctrl.blend_s),
+    F(ctrl.velocity_filter_hz),
+    ENC(motor_enc),
+    ENC(joint_enc),
+    U16(stale_ticks),
+    U8(can_node_id),
+    U16(telemetry_div),
+    U16(command_timeout_ticks),
+    F(joint_speed_max_rad_s),
+    F(dob_max_nm),
+    U8(deadline_miss_limit),
+    U16(arm_window_ticks),
+    BOOL(joint_grounded),
+};
+
+_Static_assert(sizeof table / sizeof table[0] == FJA_PARAMS_COUNT, "FJA_PARAMS_COUNT");
+
+static void put_u32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+    p[2] = (uint8_t)((v >> 16) & 0xFFu);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+static uint32_t get_u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+uint32_t fja_params_crc32(uint32_t crc, const uint8_t *data, size_t len)
+{
+    crc = ~crc;
+    for (size_t i = 0; i < len; ++i) {
+        crc ^= data[i];
+        for (int b = 0; b < 8; ++b) {
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+    }
+    return ~crc;
+}
+
+/* The field's value as the 4 bytes of the record. */
+static uint32_t field_get(const fja_app_cfg_t *cfg, const pdesc_t *d)
+{
+    const uint8_t *p = (const uint8_t *)cfg + d->offset;
+    switch ((ptype_t)d->type) {
+    case P_F32: {
+        float f;
+        memcpy(&f, p, sizeof f);
+        uint32_t u;
+        memcpy(&u, &f, sizeof u);
+        return u;
+    }
+    case P_U8:
+        return *p;
+    case P_U16: {
+        uint16_t v;
+        memcpy(&v, p, sizeof v);
+        return v;
+    }
+    case P_I8: {
+        int8_t v;
+        memcpy(&v, p, sizeof v);
+        return (uint32_t)(int32_t)v;
+    }
+    case P_I32: {
+        int32_t v;
+        memcpy(&v, p, sizeof v);
+        return (uint32_t)v;
+    }
+    case P_MOD: {
+        uint64_t v;
+        memcpy(&v, p, sizeof v);
+        return (uint32_t)(v - 1u); /* 2..2^32 stored as modulus - 1 */
+    }
+    case P_BOOL:
+    default: {
+        bool v;
+        memcpy(&v, p, sizeof v);
+        return v ? 1u : 0u;
+    }
+    }
+}
+
+/* Store the record's 4 bytes in the field; false when they do not fit it. */
+static bool field_set(fja_app_cfg_t *cfg, const pdesc_t *d, uint32_t u)
+{
+    uint8_t *p = (uint8_t *)cfg + d->offset;
+    switch ((ptype_t)d->type) {
+    case P_F32: {
+        float f;
+        memcpy(&f, &u, sizeof f);
+        memcpy(p, &f, sizeof f);
+        return true;
+    }
+    case P_U8:
+        if (u > UINT8_MAX) {
+            return false;
+        }
+        *p = (uint8_t)u;
+        return true;
+    case P_U16: {
+        if (u > UINT16_MAX) {
+            return false;
+        }
+        const uint16_t v = (uint16_t)u;
+        memcpy(p, &v, sizeof v);
+        return true;
+    }
+    case P_I8: {
+        const int32_t s = (int32_t)u;
+        if (s < INT8_MIN || s > INT8_MAX) {
+            return false;
+        }
+        const int8_t v = (int8_t)s;
+        memcpy(p, &v, sizeof v);
+        return true;
+    }
+    case P_I32: {
+        const int32_t v = (int32_t)u;
+        memcpy(p, &v, sizeof v);
+        return true;
+    }
+    case P_MOD: {
+        const uint64_t v = (uint64_t)u + 1u;
+        memcpy(p, &v, sizeof v);
+        return true;
+    }
+    case P_BOOL:
+    default: {
+        if (u > 1u) {
+            return false;
+        }
+        const bool v = (u == 1u);
+        memcpy(p, &v, sizeof v);
+        return true;
+    }
+    }
+}
+
+int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size_t cap)
+{
+    if (cfg == NULL || buf == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (cap < FJA_PARAMS_RECORD) {
+        return FJA_ERR_RANGE;
+    }
+    put_u32(&buf[0], FJA_PARAMS_MAGIC);
+    buf[4] = (uint8_t)(FJA_PARAMS_VERSION & 0xFFu);
+    buf[5] = (uint8_t)(FJA_PARAMS_VERSION >> 8);
+    buf[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
+    buf[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
+    put_u32(&buf[8], seq);
+    for (size_t i = 0; i < FJA_PARAMS_COUNT; ++i) {
+        put_u32(&buf[FJA_PARAMS_HEADER + 4u * i], field_get(cfg, &table[i]));
+    }
+    uint32_t crc = fja_params_crc32(0u, buf, 12u);
+    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], 4u * FJA_PARAMS_COUNT);
+    put_u32(&buf[12], crc);
+    return (int)FJA_PARAMS_RECORD;
+}
+
+int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq)
+{
+    if (buf == NULL || cfg == NULL || seq == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (len < FJA_PARAMS_RECORD || get_u32(&buf[0]) != FJA_PARAMS_MAGIC ||
+        (buf[4] | (buf[5] << 8)) != (int)FJA_PARAMS_VERSION ||
+        (buf[6] | (buf[7] << 8)) != (int)(4u * FJA_PARAMS_COUNT)) {
+        return FJA_PARAMS_ERR_FORMAT;
+    }
+    uint32_t crc = fja_params_crc32(0u, buf, 12u);
+    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], 4u * FJA_PARAMS_COUNT);
+    if (crc != get_u32(&buf[12])) {
+        return FJA_PARAMS_ERR_FORMAT;
+    }
+    fja_app_cfg_t c;
+    fja_app_cfg_default(&c); /* padding and anything not in the table */
+    for (size_t i = 0; i < FJA_PARAMS_COUNT; ++i) {
+        if (!field_set(&c, &table[i], get_u32(&buf[FJA_PARAMS_HEADER + 4u * i]))) {
+            return FJA_ERR_RANGE;
+        }
+    }
+    /* The values must be a configuration the application accepts. */
+    fja_app_t probe;
+    const int err = fja_app_init(&probe, &c);
+    if (err != FJA_OK) {
+        return err;
+    }
+    *cfg = c;
+    *seq = get_u32(&buf[8]);
+    return FJA_OK;
+}
+
+int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_t page_a,
+                          uint32_t page_b)
+{
+    if (st == NULL || flash.api == NULL) {
+        return FJA_ERR_NULL;
+    }
+    fja_hal_flash_geometry_t g;
+    if (flash.api->geometry(flash.ctx, &g) != FJA_HAL_OK || page_a == page_b ||
+        page_a >= g.page_count || page_b >= g.page_count || g.page_size < FJA_PARAMS_RECORD ||
+        g.word_size == 0u || FJA_PARAMS_RECORD % g.word_size != 0u) {
+        return FJA_ERR_RANGE;
+    }
+    *st =
+        (fja_params_store_t){.flash = flash, .page_a = page_a, .page_b = page_b, .newest_page = -1};
+    return FJA_OK;
+}
+
+/* Read a page's record; 0 (valid), 1 (blank), 2 (corrupt). */
+static int read_page(const fja_params_store_t *st, uint32_t page, fja_app_cfg_t *cfg, uint32_t *seq)
+{
+    uint8_t rec[FJA_PARAMS_RECORD];
+    if (st->flash.api->read(st->flash.ctx, page, 0u, rec, sizeof rec) != FJA_HAL_OK) {
+        return 2;
+    }
+    bool blank = true;
+    for (size_t i = 0; i < sizeof rec; ++i) {
+        blank = blank && rec[i] == 0xFFu;
+    }
+    if (blank) {
+        return 1;
+    }
+    return fja_params_decode(rec, sizeof rec, cfg, seq) == FJA_OK ? 0 : 2;
+}
+
+fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg)
+{
+    fja_app_cfg_t ca;
+    fja_app_cfg_t cb;
+    uint32_t sa = 0u;
+    uint32_t sb = 0u;
+    const int ra = read_page(st, st->page_a, &ca, &sa);
+    const int rb = read_page(st, st->page_b, &cb, &sb);
+    /* Newer modulo 2^32: b is newer when b - a, as a signed number, > 0. */
+    const bool b_newer = (int32_t)(sb - sa) > 0;
+    if (ra == 0 && (rb != 0 || !b_newer)) {
+        *cfg = ca;
+        st->seq = sa;
+        st->newest_page = (int32_t)st->page_a;
+        return FJA_PARAMS_BOOT_STORED;
+    }
+    if (rb == 0) {
+        *cfg = cb;
+        st->seq = sb;
+        st->newest_page = (int32_t)st->page_b;
+        return FJA_PARAMS_BOOT_STORED;
+    }
+    fja_app_cfg_default(cfg);
+    st->seq = 0u;
+    st->newest_page = -1;
+    return (ra == 1 && rb == 1) ? FJA_PARAMS_BOOT_DEFAULTS_BLANK : FJA_PARAMS_BOOT_DEFAULTS_CORRUPT;
+}
+
+int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cfg)
+{
+    if (st == NULL || cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    uint8_t rec[FJA_PARAMS_RECORD];
+    (void)fja_params_encode(cfg, st->seq + 1u, rec, sizeof rec);
+    fja_app_cfg_t check;
+    uint32_t seq;
+    const int err = fja_params_decode(rec, sizeof rec, &check, &seq);
+    if (err != FJA_OK) {
+        return err; /* a configuration the device would refuse at boot */
+    }
+    const uint32_t target = (st->newest_page == (int32_t)st->page_a) ? st->page_b : st->page_a;
+    const fja_hal_flash_t *f = &st->flash;
+    if (f->api->erase(f->ctx, target) != FJA_HAL_OK ||
+        f->api->program(f->ctx, target, 0u, rec, sizeof rec) != FJA_HAL_OK) {
+        return FJA_PARAMS_ERR_FLASH;
+    }
+    uint8_t back[FJA_PARAMS_RECORD];
+    if (f->api->read(f->ctx, target, 0u, back, sizeof back) != FJA_HAL_OK ||
+        memcmp(back, rec, sizeof rec) != 0) {
+        return FJA_PARAMS_ERR_FLASH;
+    }
+    st->seq = seq;
+    st->newest_page = (int32_t)target;
+    return FJA_OK;
+}

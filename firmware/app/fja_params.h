@@ -1,0 +1,106 @@
+/*
+ * fja_params.h - the application's configuration in flash: two pages (A/B),
+ * each holding at most one record, the newest valid one wins.
+ *
+ * Record (little-endian):
+ *   [0..3]   magic 0x50414A46 ("FJAP")
+ *   [4..5]   format version (FJA_PARAMS_VERSION)
+ *   [6..7]   payload length in bytes (4 per parameter, FJA_PARAMS_COUNT of them)
+ *   [8..11]  sequence number: each save writes the previous one + 1
+ *   [12..15] CRC-32 (IEEE 802.3, reflected, init and final XOR 0xFFFFFFFF)
+ *            of bytes 0..11 and the payload
+ *   [16..]   payload: every parameter of the table in fja_params.c, in its
+ *            order, as 4 bytes (float32 bits, or the integer zero-extended)
+ * A record is valid when magic, version, length and CRC match and the
+ * configuration it decodes to passes fja_app_init's checks.
+ *
+ * Saving writes the page that does NOT hold the newest valid record: erase,
+ * program the record, read it back.  The page with the old record is not
+ * touched, so a power cut at any byte of a save leaves either the old
+ * record (the new one is torn: its CRC fails) or the new one; loading takes
+ * the valid record with the higher sequence number (compared modulo 2^32),
+ * and defaults only when neither page holds a valid record.
+ *
+ * What is stored: the whole fja_app_cfg_t (actuator model and design,
+ * gains' inputs, limits, encoder calibration, node id, supervision bounds).
+ * Thread context only (flash erase); no globals, no allocation; the caller
+ * owns fja_params_store_t.
+ */
+#ifndef FJA_PARAMS_H
+#define FJA_PARAMS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fja_app.h"
+#include "fja_hal_flash.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FJA_PARAMS_MAGIC   0x50414A46u
+#define FJA_PARAMS_VERSION 1u
+#define FJA_PARAMS_HEADER  16u
+#define FJA_PARAMS_COUNT   50u
+#define FJA_PARAMS_RECORD  (FJA_PARAMS_HEADER + 4u * FJA_PARAMS_COUNT)
+
+/** What the boot found (fja_params_load; FAULT value of FJA_APP_FAULT_PARAMS). */
+typedef enum {
+    FJA_PARAMS_BOOT_STORED = 0,          /**< a valid record was loaded */
+    FJA_PARAMS_BOOT_DEFAULTS_BLANK = 1,  /**< both pages erased: defaults */
+    FJA_PARAMS_BOOT_DEFAULTS_CORRUPT = 2 /**< no valid record, something written: defaults */
+} fja_params_boot_t;
+
+/** Error codes of this module besides fja_err_t. */
+enum {
+    FJA_PARAMS_ERR_FLASH = -20, /**< the flash part failed (or a save did not verify) */
+    FJA_PARAMS_ERR_FORMAT = -21 /**< not a valid record (magic, version, length, CRC) */
+};
+
+typedef struct {
+    fja_hal_flash_t flash;
+    uint32_t page_a; /**< page numbers of the two copies */
+    uint32_t page_b;
+    uint32_t seq;        /**< sequence number of the newest valid record (0: none) */
+    int32_t newest_page; /**< page holding it, -1: none */
+} fja_params_store_t;
+
+/** CRC-32 (IEEE) of len bytes, continuing from crc (start with 0). */
+uint32_t fja_params_crc32(uint32_t crc, const uint8_t *data, size_t len);
+
+/**
+ * Encode cfg as a record with sequence seq into buf (cap >= FJA_PARAMS_RECORD).
+ * Returns the length, or FJA_ERR_NULL / FJA_ERR_RANGE (cap too small).
+ */
+int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size_t cap);
+
+/**
+ * Decode a record of len bytes: 0 with *cfg and *seq set, or
+ * FJA_PARAMS_ERR_FORMAT, or the fja_err_t of fja_app_init's checks of the
+ * decoded values (*cfg untouched on any error).  Any bytes are safe input.
+ */
+int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq);
+
+/** Bind a store to two pages of a flash part; 0 or FJA_ERR_NULL / FJA_ERR_RANGE. */
+int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_t page_a,
+                          uint32_t page_b);
+
+/**
+ * Boot: *cfg = the newest valid record, else fja_app_cfg_default(); returns
+ * the fja_params_boot_t.  A page that cannot be read counts as corrupt.
+ */
+fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg);
+
+/**
+ * Save cfg as the next record (see the header comment): 0, or the fja_err_t
+ * of its checks (nothing written), or FJA_PARAMS_ERR_FLASH (the old record
+ * stands).
+ */
+int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cfg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_PARAMS_H */

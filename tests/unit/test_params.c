@@ -1,0 +1,279 @@
+/*
+ * test_params.c - the parameter store (fja_params.h) on the host flash
+ * model (hal/fake/fja_flash_model.h): the record round trip, the CRC,
+ * refusal of every corrupted or out-of-range record, the newest of A/B at
+ * boot, defaults with a latched PARAMS fault when neither page holds a
+ * record, and the power cut after every byte of a save.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_can_proto.h"
+#include "fja_flash_model.h"
+#include "fja_hal_fake.h"
+#include "fja_params.h"
+
+#define PAGE 1024u
+
+static uint8_t mem[2u * PAGE];
+static fja_flash_model_t model;
+static fja_params_store_t store;
+
+static int setup(void **state)
+{
+    (void)state;
+    if (fja_flash_model_init(&model, mem, PAGE, 2u, 4u) != FJA_HAL_OK) {
+        return -1;
+    }
+    return fja_params_store_init(&store, fja_flash_model_part(&model), 0u, 1u);
+}
+
+/* A configuration other than the default (a calibrated joint). */
+static fja_app_cfg_t calibrated(int32_t zero)
+{
+    fja_app_cfg_t c;
+    fja_app_cfg_default(&c);
+    c.joint_enc.zero_counts = zero;
+    c.can_node_id = 7u;
+    c.ctrl.current_max_a = 5.5f;
+    c.joint_grounded = true;
+    return c;
+}
+
+/* Equal as stored (the record's payload). */
+static void assert_cfg_equal(const fja_app_cfg_t *a, const fja_app_cfg_t *b)
+{
+    uint8_t ra[FJA_PARAMS_RECORD];
+    uint8_t rb[FJA_PARAMS_RECORD];
+    assert_int_equal(fja_params_encode(a, 0u, ra, sizeof ra), (int)FJA_PARAMS_RECORD);
+    assert_int_equal(fja_params_encode(b, 0u, rb, sizeof rb), (int)FJA_PARAMS_RECORD);
+    assert_memory_equal(ra, rb, sizeof ra);
+}
+
+static fja_params_store_t reboot(fja_app_cfg_t *cfg, fja_params_boot_t *boot)
+{
+    fja_flash_model_power_on(&model, FJA_FLASH_MODEL_NO_CUT);
+    fja_params_store_t st;
+    assert_int_equal(fja_params_store_init(&st, fja_flash_model_part(&model), 0u, 1u), FJA_OK);
+    *boot = fja_params_load(&st, cfg);
+    return st;
+}
+
+static void test_params_crc32_is_the_ieee_crc(void **state)
+{
+    (void)state;
+    assert_int_equal(fja_params_crc32(0u, (const uint8_t *)"123456789", 9u), 0xCBF43926u);
+}
+
+static void test_params_record_round_trips_every_field(void **state)
+{
+    (void)state;
+    const fja_app_cfg_t c = calibrated(-1234);
+    uint8_t rec[FJA_PARAMS_RECORD];
+    assert_int_equal(fja_params_encode(&c, 42u, rec, sizeof rec), (int)FJA_PARAMS_RECORD);
+    fja_app_cfg_t d;
+    uint32_t seq = 0u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    assert_int_equal(seq, 42u);
+    assert_int_equal(d.joint_enc.zero_counts, -1234);
+    assert_int_equal(d.can_node_id, 7u);
+    assert_true(d.ctrl.current_max_a == 5.5f);
+    assert_true(d.joint_grounded);
+    assert_true(d.motor_enc.modulus == (UINT64_C(1) << 32));
+    assert_cfg_equal(&c, &d);
+}
+
+static void test_params_decode_refuses_every_single_bit_flip(void **state)
+{
+    (void)state;
+    const fja_app_cfg_t c = calibrated(5);
+    uint8_t rec[FJA_PARAMS_RECORD];
+    (void)fja_params_encode(&c, 1u, rec, sizeof rec);
+    fja_app_cfg_t d = calibrated(99);
+    const fja_app_cfg_t before = d;
+    uint32_t seq = 77u;
+    for (size_t bit = 0; bit < 8u * sizeof rec; ++bit) {
+        rec[bit / 8u] ^= (uint8_t)(1u << (bit % 8u));
+        assert_int_not_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+        rec[bit / 8u] ^= (uint8_t)(1u << (bit % 8u));
+    }
+    assert_memory_equal(&d, &before, sizeof d);
+    assert_int_equal(seq, 77u);
+    assert_int_equal(fja_params_decode(rec, sizeof rec - 1u, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+}
+
+static void test_params_decode_refuses_a_valid_record_of_bad_values(void **state)
+{
+    (void)state;
+    fja_app_cfg_t c = calibrated(0);
+    c.can_node_id = 64u; /* out of range: the CRC is right, the value is not */
+    uint8_t rec[FJA_PARAMS_RECORD];
+    (void)fja_params_encode(&c, 1u, rec, sizeof rec);
+    fja_app_cfg_t d;
+    uint32_t seq;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+    c = calibrated(0);
+    c.ctrl.current_max_a = NAN;
+    (void)fja_params_encode(&c, 1u, rec, sizeof rec);
+    assert_int_not_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    /* And save refuses it without writing. */
+    assert_int_not_equal(fja_params_save(&store, &c), FJA_OK);
+    assert_int_equal(model.erases, 0u);
+}
+
+static void test_params_boot_loads_the_newest_of_two_pages(void **state)
+{
+    (void)state;
+    fja_app_cfg_t cfg;
+    fja_params_boot_t boot;
+    (void)reboot(&cfg, &boot);
+    assert_int_equal(boot, FJA_PARAMS_BOOT_DEFAULTS_BLANK);
+    for (int32_t k = 1; k <= 5; ++k) {
+        const fja_app_cfg_t c = calibrated(k);
+        assert_int_equal(fja_params_save(&store, &c), FJA_OK);
+        const fja_params_store_t st = reboot(&cfg, &boot);
+        assert_int_equal(boot, FJA_PARAMS_BOOT_STORED);
+        assert_int_equal(cfg.joint_enc.zero_counts, k);
+        assert_int_equal(st.seq, (uint32_t)k);
+        assert_int_equal(st.newest_page, (k % 2 == 1) ? 0 : 1); /* A, B, A, ... */
+    }
+}
+
+/* Neither page valid: defaults, a clear status, and a latched PARAMS fault
+ * in the application (the matrix's "corrupt parameters" row). */
+static void test_params_corrupt_pages_boot_on_defaults_with_a_latched_fault(void **state)
+{
+    (void)state;
+    const fja_app_cfg_t c = calibrated(3);
+    assert_int_equal(fja_params_save(&store, &c), FJA_OK);
+    assert_int_equal(fja_params_save(&store, &c), FJA_OK);
+    mem[20] ^= 0x01u;       /* a bit of page A's payload */
+    mem[PAGE + 9] ^= 0x80u; /* a bit of page B's sequence number */
+    fja_app_cfg_t cfg;
+    fja_params_boot_t boot;
+    (void)reboot(&cfg, &boot);
+    assert_int_equal(boot, FJA_PARAMS_BOOT_DEFAULTS_CORRUPT);
+    fja_app_cfg_t def;
+    fja_app_cfg_default(&def);
+    assert_cfg_equal(&cfg, &def);
+
+    static fja_app_t app;
+    static fja_hal_fake_t fake;
+    fja_hal_t hal;
+    fja_hal_fake_init(&fake);
+    fja_hal_fake_bind(&fake, &hal);
+    assert_int_equal(fja_app_init(&app, &cfg), FJA_OK);
+    fja_app_params_status(&app, &hal, (int)boot);
+    const fja_app_telemetry_t *tel = fja_app_telemetry(&app);
+    assert_int_equal(tel->fault_code, FJA_APP_FAULT_PARAMS);
+    assert_true(tel->fault_value == (float)FJA_PARAMS_BOOT_DEFAULTS_CORRUPT);
+    assert_true((tel->warnings & FJA_APP_WARN_PARAMS_DEFAULT) != 0u);
+    /* The FAULT frame went out before the first tick. */
+    fja_can_fault_t ev;
+    assert_int_equal(fja_can_decode_fault(fja_hal_fake_tx(&fake, 0u), NULL, &ev), FJA_CAN_OK);
+    assert_int_equal(ev.code, FJA_APP_FAULT_PARAMS);
+    /* Zero current from the first tick, and no active mode until cleared. */
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    assert_true(fake.last_current_a == 0.0f && fake.last_fault_output);
+    assert_int_equal(
+        fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}),
+        FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT}), FJA_OK);
+    assert_int_equal(tel->fault_causes, 0u);
+    assert_true((tel->warnings & FJA_APP_WARN_PARAMS_DEFAULT) != 0u); /* the warning stays */
+}
+
+/* Cut the power after every byte of a save (the erase's and the
+ * program's), reboot, and look: the old configuration or the new one,
+ * never a mix, never defaults.  Twice: old record in A (new into B) and
+ * old record in B (new into A). */
+static void power_cut_series(int32_t old_zero, int32_t new_zero, uint32_t *olds, uint32_t *news)
+{
+    const uint32_t work = PAGE + FJA_PARAMS_RECORD; /* bytes of one save */
+    static uint8_t snapshot[sizeof mem];
+    static fja_params_store_t st_snap;
+    memcpy(snapshot, mem, sizeof mem);
+    st_snap = store;
+    const fja_app_cfg_t old_cfg = calibrated(old_zero);
+    const fja_app_cfg_t new_cfg = calibrated(new_zero);
+    for (uint32_t cut = 0; cut <= work; ++cut) {
+        memcpy(mem, snapshot, sizeof mem);
+        store = st_snap;
+        fja_flash_model_power_on(&model, cut);
+        const int rc = fja_params_save(&store, &new_cfg);
+        assert_true(cut >= work || rc == FJA_PARAMS_ERR_FLASH);
+        fja_app_cfg_t got;
+        fja_params_boot_t boot;
+        (void)reboot(&got, &boot);
+        assert_int_equal(boot, FJA_PARAMS_BOOT_STORED);
+        if (got.joint_enc.zero_counts == old_zero) {
+            assert_cfg_equal(&got, &old_cfg);
+            (*olds)++;
+        } else {
+            assert_cfg_equal(&got, &new_cfg);
+            (*news)++;
+        }
+        if (cut >= work) {
+            assert_int_equal(rc, FJA_OK);
+            assert_int_equal(got.joint_enc.zero_counts, new_zero);
+        }
+    }
+}
+
+static void test_params_power_cut_after_every_byte_keeps_old_or_new(void **state)
+{
+    (void)state;
+    const fja_app_cfg_t first = calibrated(11);
+    assert_int_equal(fja_params_save(&store, &first), FJA_OK); /* in A */
+    uint32_t olds = 0u;
+    uint32_t news = 0u;
+    power_cut_series(11, 22, &olds, &news); /* new into B */
+    const fja_app_cfg_t second = calibrated(22);
+    assert_int_equal(fja_params_save(&store, &second), FJA_OK); /* in B */
+    power_cut_series(22, 33, &olds, &news);                     /* new into A */
+    printf("POWERCUT %u cuts (every byte of two saves of %u bytes): %u booted the old "
+           "configuration, %u the new, 0 a mix, 0 defaults\n",
+           olds + news, PAGE + FJA_PARAMS_RECORD, olds, news);
+    assert_int_equal(olds + news, 2u * (PAGE + FJA_PARAMS_RECORD + 1u));
+    assert_true(news >= 2u);
+}
+
+static void test_params_flash_model_tears_the_cut_word(void **state)
+{
+    (void)state;
+    const fja_hal_flash_t f = fja_flash_model_part(&model);
+    const uint8_t zeros[4] = {0u, 0u, 0u, 0u};
+    fja_flash_model_power_on(&model, 2u);
+    assert_int_equal(f.api->program(f.ctx, 0u, 0u, zeros, 4u), FJA_HAL_ERR_IO);
+    assert_int_equal(mem[0], 0x00u);
+    assert_int_equal(mem[1], 0x00u);
+    assert_int_equal(mem[2], 0xF0u); /* torn */
+    assert_int_equal(mem[3], 0xFFu);
+    assert_int_equal(f.api->erase(f.ctx, 0u), FJA_HAL_ERR_IO); /* off until power on */
+    assert_int_equal(f.api->program(f.ctx, 0u, 2u, zeros, 4u), FJA_HAL_ERR_ARG); /* misaligned */
+}
+
+int main(void)
+{
+#define T(f) cmocka_unit_test_setup(f, setup)
+    const struct CMUnitTest tests[] = {
+        T(test_params_crc32_is_the_ieee_crc),
+        T(test_params_record_round_trips_every_field),
+        T(test_params_decode_refuses_every_single_bit_flip),
+        T(test_params_decode_refuses_a_valid_record_of_bad_values),
+        T(test_params_boot_loads_the_newest_of_two_pages),
+        T(test_params_corrupt_pages_boot_on_defaults_with_a_latched_fault),
+        T(test_params_power_cut_after_every_byte_keeps_old_or_new),
+        T(test_params_flash_model_tears_the_cut_word),
+    };
+#undef T
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
