@@ -2,6 +2,18 @@
 # and UndefinedBehaviorSanitizer; any report aborts the program, so a test that
 # triggers one fails.  Used by the `asan` preset and the build.sanitizers test.
 option(FJA_SANITIZE "Build with -fsanitize=address,undefined (host only)" OFF)
+# FJA_FUZZ=ON (clang only) adds libFuzzer's instrumentation to the sanitizer
+# build and defines the targets of tests/fuzz.
+option(FJA_FUZZ "Sanitizer build with libFuzzer instrumentation and the fuzz targets (clang)" OFF)
+if(FJA_FUZZ)
+  set(FJA_SANITIZE ON)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FJA_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang")
+  endif()
+  # glibc's NAN and INFINITY are floats under clang, so double code that
+  # assigns them trips -Wdouble-promotion; gcc's build keeps it an error.
+  add_compile_options(-fsanitize=fuzzer-no-link -Wno-error=double-promotion)
+endif()
 
 if(FJA_SANITIZE)
   if(CMAKE_CROSSCOMPILING)

@@ -19,6 +19,9 @@ packages=(
     binutils-arm-none-eabi   # arm-none-eabi-nm/size/readelf for the target library check
     libnewlib-arm-none-eabi  # target C library
     cppcheck                 # static analysis (build.cppcheck)
+    clang                    # libFuzzer targets (build.fuzz, tools/bench/fuzz_long.sh)
+    libclang-rt-14-dev       # libFuzzer and the sanitizer runtimes for clang
+    clang-tidy               # static analysis (build.clang_tidy)
     libeigen3-dev            # design and reference-data tool
     python3                  # plotting
     python3-matplotlib

@@ -5,6 +5,8 @@
 #   build.sanitizers   fresh ASan+UBSan build of the host tree in <build>/asan-tree,
 #                      then its ctest, labels unit and integration
 #   build.cppcheck     cppcheck (warning, performance, portability) on firmware/ and hal/
+#   build.fuzz         fresh clang tree with libFuzzer + ASan + UBSan (FJA_FUZZ=ON),
+#                      each target of tests/fuzz run 5000 times from its corpus
 #
 # In the cross build itself (the `arm` preset) only build.arm_libs is defined:
 # the same library check on that tree's own libraries.
@@ -48,3 +50,8 @@ set_tests_properties(build.sanitizers PROPERTIES LABELS build TIMEOUT 3000 RUN_S
 add_test(NAME build.cppcheck
   COMMAND bash ${_scripts}/cppcheck.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cppcheck)
 set_tests_properties(build.cppcheck PROPERTIES LABELS build TIMEOUT 900)
+
+add_test(NAME build.fuzz
+  COMMAND bash ${_scripts}/fuzz.sh ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/fuzz-tree 5000)
+set_tests_properties(build.fuzz PROPERTIES LABELS build TIMEOUT 900)

@@ -1,0 +1,143 @@
+/*
+ * fuzz_can_app.c - libFuzzer target: the CAN receive path through the
+ * application step.  The input is a script of operations between ticks on
+ * one joint (the real fja_app against the recording HAL fake):
+ *   op & 7 == 0..3  a CAN frame: 2 bytes id (11 bits; low bit of the first
+ *                   byte set: addressed to this node or broadcast), 1 byte
+ *                   flags (dlc in bits 0..3, bit 4 RTR, bit 5 extended),
+ *                   then dlc data bytes
+ *   op & 7 == 4     a tick, the encoders moved by the next two bytes
+ *                   (signed counts)
+ *   op & 7 == 5     an encoder reading made invalid or frozen for a tick
+ *   op & 7 == 6     a tick with the clock off by the next byte (x 100 us)
+ *   op & 7 == 7     a tick with the bus state set from the next byte
+ * The first byte chooses the configuration (grounded joint, watchdog on or
+ * off).  After every tick, whatever came before:
+ *   - the current written is finite and within the configured limit;
+ *   - it is zero, with the fault output on, while a fault is latched.
+ * A violation aborts (a finding).
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fja_app.h"
+#include "fja_can_proto.h"
+#include "fja_hal_fake.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static fja_app_cfg_t cfg;
+static fja_app_t app;
+static fja_hal_fake_t fake;
+static fja_hal_t hal;
+
+static void check(void)
+{
+    const fja_app_telemetry_t *tel = fja_app_telemetry(&app);
+    const float i = fake.last_current_a;
+    if (!isfinite(i) || fabsf(i) > cfg.ctrl.current_max_a) {
+        abort();
+    }
+    if ((tel->ctrl.fault != 0u || tel->fault_causes != 0u) &&
+        (i != 0.0f || !fake.last_fault_output)) {
+        abort();
+    }
+}
+
+static void tick(void)
+{
+    fake.motor.seq++;
+    fake.joint.seq++;
+    fja_app_step(&app, &hal);
+    check();
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (size < 1u) {
+        return 0;
+    }
+    fja_app_cfg_default(&cfg);
+    cfg.joint_grounded = (data[0] & 1u) != 0u;
+    cfg.command_timeout_ticks = (data[0] & 2u) != 0u ? 0u : 100u;
+    cfg.telemetry_div = (data[0] & 4u) != 0u ? 1u : 10u;
+    fja_hal_fake_init(&fake);
+    fja_hal_fake_bind(&fake, &hal);
+    if (fja_app_init(&app, &cfg) != FJA_OK) {
+        abort();
+    }
+    size_t p = 1u;
+    uint32_t ticks = 0u;
+    while (p < size && ticks < 2000u) {
+        const uint8_t op = data[p++];
+        switch (op & 7u) {
+        case 4: {
+            if (p + 2u > size) {
+                return 0;
+            }
+            fake.motor.raw += (uint32_t)(int32_t)(int8_t)data[p] * 64u;
+            fake.joint.raw = (fake.joint.raw + 16384u + (uint32_t)(int8_t)data[p + 1u]) % 16384u;
+            p += 2u;
+            tick();
+            ticks++;
+            break;
+        }
+        case 5:
+            if ((op & 8u) != 0u) {
+                fake.joint.valid = false;
+            } else {
+                fake.motor.valid = false;
+            }
+            tick();
+            fake.motor.valid = true;
+            fake.joint.valid = true;
+            ticks++;
+            break;
+        case 6:
+            if (p >= size) {
+                return 0;
+            }
+            fake.time_us += (uint64_t)data[p++] * 100u;
+            tick();
+            ticks++;
+            break;
+        case 7:
+            if (p >= size) {
+                return 0;
+            }
+            fake.can_status.state = (fja_hal_can_state_t)(data[p++] % 5u);
+            tick();
+            fake.can_status.state = FJA_HAL_CAN_ERROR_ACTIVE;
+            ticks++;
+            break;
+        default: {
+            if (p + 3u > size) {
+                return 0;
+            }
+            fja_hal_can_frame_t f;
+            memset(&f, 0, sizeof f);
+            f.id = (uint32_t)data[p] | ((uint32_t)data[p + 1u] << 8);
+            if ((data[p] & 1u) != 0u) {
+                f.id = (f.id & 0x7C0u) | ((data[p] & 2u) != 0u ? 0u : 1u);
+            }
+            f.id &= (data[p + 2u] & 0x20u) != 0u ? 0x1FFFFFFFu : 0x7FFu;
+            f.dlc = (uint8_t)(data[p + 2u] & 0x0Fu);
+            f.rtr = (data[p + 2u] & 0x10u) != 0u;
+            f.extended = (data[p + 2u] & 0x20u) != 0u;
+            p += 3u;
+            const size_t n = f.dlc > 8u ? 8u : f.dlc;
+            if (p + n > size) {
+                return 0;
+            }
+            memcpy(f.data, &data[p], n);
+            p += n;
+            (void)fja_hal_fake_queue_rx(&fake, &f);
+            break;
+        }
+        }
+    }
+    return 0;
+}

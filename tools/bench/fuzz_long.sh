@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# fuzz_long.sh [<runs> [<seconds>]] - the fuzz targets run long (a benchmark,
+# not a test): builds the clang fuzz tree in build/fuzz-long and runs each
+# target for <runs> executions (default 10^7), or for <seconds> each when
+# given, from a copy of its checked-in corpus.  Prints executions and time
+# per target; a finding stops it with the reproducer in
+# build/fuzz-long/artifacts.  CI runs the same targets short (build.fuzz).
+set -euo pipefail
+src=$(cd "$(dirname "$0")/../.." && pwd)
+runs=${1:-10000000}
+seconds=${2:-0}
+exec nice -n 10 bash "$src/tests/build/fuzz.sh" cmake Ninja "$src" "$src/build/fuzz-long" \
+    "$runs" "$seconds"
