@@ -151,7 +151,10 @@ static int32_t low32(int64_t v)
 static int16_t low16(int64_t v)
 {
     const uint16_t u = (uint16_t)((uint64_t)v & 0xFFFFu);
-    return u <= (uint16_t)INT16_MAX ? (int16_t)u : (int16_t)((int32_t)u - 65536);
+    if (u <= (uint16_t)INT16_MAX) {
+        return (int16_t)u;
+    }
+    return (int16_t)((int32_t)u - 65536);
 }
 
 static void send_ident_log(fja_app_t *app, fja_hal_t *hal)

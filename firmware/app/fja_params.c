@@ -6,6 +6,8 @@
 #include <stdbool.h>
 #include <string.h>
 
+#define PAYLOAD_BYTES ((size_t)4u * FJA_PARAMS_COUNT)
+
 typedef enum { P_F32, P_U8, P_U16, P_I8, P_I32, P_MOD, P_BOOL } ptype_t;
 
 typedef struct {
@@ -44,6 +46,8 @@ typedef struct {
 #define PATH(p)                                                                 \
     U8(ctrl.design.p##_order), U8(ctrl.design.p##_taps), F(ctrl.design.p##_hz), \
         F(ctrl.design.p##_zeta), U8(ctrl.design.p##_extra_poles), F(ctrl.design.p##_extra_hz)
+/* e names a member, which offsetof cannot take parenthesised. */
+/* NOLINTNEXTLINE(bugprone-macro-parentheses) */
 #define ENC(e) MOD(e.modulus), F(e.counts_per_rev), I8(e.direction), I32(e.zero_counts)
 
 /* The record's payload, in order.  Append only, and bump FJA_PARAMS_VERSION. */
@@ -223,7 +227,7 @@ int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size
         put_u32(&buf[FJA_PARAMS_HEADER + 4u * i], field_get(cfg, &table[i]));
     }
     uint32_t crc = fja_params_crc32(0u, buf, 12u);
-    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], 4u * FJA_PARAMS_COUNT);
+    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], PAYLOAD_BYTES);
     put_u32(&buf[12], crc);
     return (int)FJA_PARAMS_RECORD;
 }
@@ -239,7 +243,7 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
         return FJA_PARAMS_ERR_FORMAT;
     }
     uint32_t crc = fja_params_crc32(0u, buf, 12u);
-    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], 4u * FJA_PARAMS_COUNT);
+    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], PAYLOAD_BYTES);
     if (crc != get_u32(&buf[12])) {
         return FJA_PARAMS_ERR_FORMAT;
     }

@@ -5,6 +5,8 @@
 #   build.sanitizers   fresh ASan+UBSan build of the host tree in <build>/asan-tree,
 #                      then its ctest, labels unit and integration
 #   build.cppcheck     cppcheck (warning, performance, portability) on firmware/ and hal/
+#   build.clang_tidy   clang-tidy (.clang-tidy: bugprone-*, clang-analyzer-*, cert-*) on
+#                      firmware/ and hal/, with this tree's compile commands
 #   build.fuzz         fresh clang tree with libFuzzer + ASan + UBSan (FJA_FUZZ=ON),
 #                      each target of tests/fuzz run 5000 times from its corpus
 #
@@ -55,3 +57,7 @@ add_test(NAME build.fuzz
   COMMAND bash ${_scripts}/fuzz.sh ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/fuzz-tree 5000)
 set_tests_properties(build.fuzz PROPERTIES LABELS build TIMEOUT 900)
+
+add_test(NAME build.clang_tidy
+  COMMAND bash ${_scripts}/clang_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(build.clang_tidy PROPERTIES LABELS build TIMEOUT 900)
