@@ -871,13 +871,55 @@ static void test_app_command_timeout_is_not_armed_while_disabled(void **state)
     assert_int_equal(tel()->ctrl.fault, 0);
 }
 
-static void test_app_command_timeout_of_zero_is_off(void **state)
+static void test_app_command_watchdog_is_on_by_default_at_100_ticks(void **state)
 {
     (void)state;
+    assert_int_equal(cfg.command_timeout_ticks, 100u);
+    assert_int_equal(tel()->warnings, 0u);
+    run_torque_mode(); /* its commands, then heartbeats */
+    heartbeat = false;
+    fja_hal_fake_clear_tx(&fake);
+    /* The last heartbeat came with the last tick: that tick is the first
+     * of the 100. */
+    ticks(98);
+    assert_int_equal(tel()->fault_causes, 0u);
+    ticks(1);
+    assert_int_equal(tel()->fault_code, FJA_APP_FAULT_WATCHDOG);
+    assert_true(tel()->fault_value == 100.0f);
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    fja_can_fault_t ev;
+    assert_int_equal(fja_can_decode_fault(last_tx(&fake, FJA_CAN_FN_FAULT), NULL, &ev), FJA_CAN_OK);
+    assert_int_equal(ev.code, FJA_APP_FAULT_WATCHDOG);
+    assert_int_equal(ev.tick, tel()->ticks);
+    assert_int_equal(tel()->fault_count[FJA_APP_FAULT_WATCHDOG], 1u);
+    /* A HEARTBEAT frame is a command like any other. */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    assert_int_equal(tel()->fault_causes, 0u);
+    run_torque_mode();
+    heartbeat = false;
+    for (int i = 0; i < 10; ++i) {
+        ticks(90);
+        queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
+    }
+    assert_int_equal(tel()->fault_causes, 0u);
+    assert_int_equal(tel()->fault_count[FJA_APP_FAULT_WATCHDOG], 1u);
+}
+
+static void test_app_command_timeout_of_zero_is_off_with_a_status_warning(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 0u;
+    heartbeat = false;
+    reinit();
+    assert_int_equal(tel()->warnings, FJA_APP_WARN_WATCHDOG_OFF);
     run_torque_mode();
     ticks(2000);
     assert_int_equal(tel()->ctrl.fault, 0);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+    fja_can_status_t st;
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
+                     FJA_CAN_OK);
+    assert_true((st.status & FJA_CAN_STATUS_WARN) != 0u);
 }
 
 /* ---- outputs and telemetry -------------------------------------------------------------- */
@@ -1375,6 +1417,113 @@ static void test_app_ident_runs_and_stops_through_can_frames(void **state)
     assert_int_equal(tel()->ctrl.fault, 0);
 }
 
+static void test_app_ident_needs_arm_to_the_node_within_the_window(void **state)
+{
+    (void)state;
+    ticks(1);
+    const fja_cmd_t start = ident_prbs(1.0f);
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE); /* not armed */
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    ticks(cfg.arm_window_ticks); /* the window runs out */
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    ticks(cfg.arm_window_ticks - 1u); /* still inside */
+    assert_int_equal(fja_app_command(&app, &start), FJA_OK);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
+    /* One start per arming. */
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE);
+    /* Over CAN: the key and the node's own id, or RANGE. */
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_ARM_IDENT, 1u, 2u);
+    f.data[0] = FJA_CAN_ARM_KEY;
+    f.data[1] = 2u; /* another node's id */
+    queue_frame(&f);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_RANGE);
+    assert_int_equal(app.arm_left, 0u);
+}
+
+static void test_app_ident_is_never_armed_or_started_by_broadcast(void **state)
+{
+    (void)state;
+    ticks(1);
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_ARM_IDENT, FJA_CAN_NODE_BROADCAST, 2u);
+    f.data[0] = FJA_CAN_ARM_KEY;
+    f.data[1] = 1u;
+    queue_frame(&f);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(app.arm_left, 0u);
+    /* Armed properly, a broadcast START is still refused. */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
+    fja_hal_can_frame_t s;
+    const fja_cmd_t start = ident_prbs(1.0f);
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &start, &s), FJA_CAN_OK);
+    queue_frame(&s);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
+    fja_can_error_info_t e;
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
+}
+
+static void test_app_ident_is_refused_on_a_joint_not_configured_grounded_or_moving(void **state)
+{
+    (void)state;
+    cfg.joint_grounded = false; /* a person may wear it */
+    reinit();
+    ticks(1);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_ERR_STATE);
+    cfg.joint_grounded = true;
+    reinit();
+    tick_at(0u, 100u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    tick_at(0u, 100u + FJA_APP_ARM_STILL_COUNTS + 1u); /* the joint moved since */
+    const fja_cmd_t start = ident_prbs(1.0f);
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE);
+    tick_at(0u, 100u + FJA_APP_ARM_STILL_COUNTS); /* back within the jitter */
+    assert_int_equal(fja_app_command(&app, &start), FJA_OK);
+}
+
+/* Exactly 50 % of the limit, and the mA on either side, bias or not: the
+ * frame's decoding gives the application the value the API would get. */
+static void test_app_ident_limit_is_the_same_through_the_api_and_can(void **state)
+{
+    (void)state;
+    ticks(1);
+    const float limits[] = {6.0f, 5.5f, 1.0f, 0.3f};
+    for (size_t k = 0; k < sizeof limits / sizeof limits[0]; ++k) {
+        cfg.ctrl.current_max_a = limits[k];
+        const int32_t half_ma = (int32_t)(limits[k] * 500.0f + 0.5f);
+        for (int32_t bias_ma = 0; bias_ma <= 100; bias_ma += 50) {
+            for (int32_t d = -3; d <= 3; ++d) {
+                reinit();
+                ticks(1);
+                fja_cmd_t c = ident_prbs(1.0f);
+                c.ident_amplitude_a = (float)(half_ma - bias_ma + d) / 1000.0f;
+                c.ident_bias_a = (float)bias_ma / 1000.0f;
+                assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+                                 FJA_OK);
+                const int api = fja_app_command(&app, &c);
+                reinit();
+                ticks(1);
+                queue_cmd(&fake, 1, c);
+                ticks(1);
+                const bool can_ok = tel()->ident_state == FJA_APP_IDENT_RUNNING;
+                assert_int_equal(api == FJA_OK, can_ok);
+                if (d == 0) {
+                    assert_int_equal(api, FJA_OK); /* exactly 50 % is accepted */
+                }
+                if (d > 0) {
+                    assert_int_equal(api, FJA_ERR_RANGE);
+                }
+            }
+        }
+    }
+}
+
 static void test_app_command_timeout_aborts_an_identification(void **state)
 {
     (void)state;
@@ -1491,7 +1640,12 @@ int main(void)
         T(test_app_command_frames_keep_the_timeout_from_expiring),
         T(test_app_rejected_frames_do_not_restart_the_timeout),
         T(test_app_command_timeout_is_not_armed_while_disabled),
-        T(test_app_command_timeout_of_zero_is_off),
+        T(test_app_command_watchdog_is_on_by_default_at_100_ticks),
+        T(test_app_command_timeout_of_zero_is_off_with_a_status_warning),
+        T(test_app_ident_needs_arm_to_the_node_within_the_window),
+        T(test_app_ident_is_never_armed_or_started_by_broadcast),
+        T(test_app_ident_is_refused_on_a_joint_not_configured_grounded_or_moving),
+        T(test_app_ident_limit_is_the_same_through_the_api_and_can),
         T(test_app_writes_current_and_fault_output_once_per_tick),
         T(test_app_drives_fault_output_only_while_faulted),
         T(test_app_follows_the_controller_current_in_torque_mode),

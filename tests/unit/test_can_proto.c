@@ -217,11 +217,56 @@ static void test_can_rejects_own_node_id_outside_1_to_63(void **state)
 static void test_can_rejects_unassigned_and_reply_function_codes(void **state)
 {
     (void)state;
-    const uint32_t bad[] = {0x00, 0x06, 0x0F, FJA_CAN_FN_ERROR, FJA_CAN_FN_STATUS, 0x1F};
+    const uint32_t bad[] = {0x00, 0x06, FJA_CAN_FN_FAULT, FJA_CAN_FN_ERROR, FJA_CAN_FN_STATUS,
+                            0x1F};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         const fja_hal_can_frame_t f = frame(bad[i], NODE, 0, NULL);
         assert_decode_fails(&f, FJA_CAN_ERR_FUNCTION);
     }
+}
+
+static void test_can_fault_frame_round_trips_code_tick_and_value(void **state)
+{
+    (void)state;
+    const fja_can_fault_t ev = {
+        .code = FJA_APP_FAULT_JOINT_JUMP, .tick = 0x12345678u, .value = 191.5f};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_fault(NODE, &ev, &f), FJA_CAN_OK);
+    assert_int_equal(f.id, fja_can_id(FJA_CAN_FN_FAULT, NODE));
+    assert_int_equal(f.dlc, 8u);
+    assert_int_equal(f.data[0], FJA_APP_FAULT_JOINT_JUMP);
+    fja_can_fault_t got;
+    uint8_t node = 0u;
+    assert_int_equal(fja_can_decode_fault(&f, &node, &got), FJA_CAN_OK);
+    assert_int_equal(node, NODE);
+    assert_int_equal(got.code, ev.code);
+    assert_int_equal(got.tick, 0x345678u); /* 24 bits on the wire */
+    assert_true(got.value == 191.5f);
+    f.dlc = 7u;
+    assert_int_equal(fja_can_decode_fault(&f, NULL, &got), FJA_CAN_ERR_DLC);
+    assert_int_equal(fja_can_encode_fault(0u, &ev, &f), FJA_CAN_ERR_NODE);
+}
+
+static void test_can_heartbeat_and_arm_frames_round_trip(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    fja_cmd_t c;
+    assert_int_equal(fja_can_encode_cmd(NODE, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &f),
+                     FJA_CAN_OK);
+    assert_int_equal(f.dlc, 0u);
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_HEARTBEAT);
+    assert_int_equal(fja_can_encode_cmd(NODE, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f),
+                     FJA_CAN_OK);
+    assert_int_equal(f.dlc, 2u);
+    assert_int_equal(f.data[0], FJA_CAN_ARM_KEY);
+    assert_int_equal(f.data[1], NODE);
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+    assert_int_equal(c.kind, FJA_CMD_ARM_IDENT);
+    f.data[0] = 0x5Au; /* wrong key */
+    assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_ERR_RANGE);
+    assert_string_equal(fja_can_err_name(FJA_CAN_ERR_BROADCAST), "not allowed by broadcast");
 }
 
 static void test_can_rejects_each_command_with_wrong_dlc(void **state)
@@ -688,6 +733,8 @@ int main(void)
         cmocka_unit_test(test_can_reports_frame_for_another_node_before_anything_else),
         cmocka_unit_test(test_can_rejects_own_node_id_outside_1_to_63),
         cmocka_unit_test(test_can_rejects_unassigned_and_reply_function_codes),
+        cmocka_unit_test(test_can_fault_frame_round_trips_code_tick_and_value),
+        cmocka_unit_test(test_can_heartbeat_and_arm_frames_round_trip),
         cmocka_unit_test(test_can_rejects_each_command_with_wrong_dlc),
         cmocka_unit_test(test_can_rejects_nan_and_infinite_torque),
         cmocka_unit_test(test_can_rejects_mode_and_structure_out_of_range),
