@@ -895,6 +895,7 @@ static void test_app_command_watchdog_is_on_by_default_at_100_ticks(void **state
     /* A HEARTBEAT frame is a command like any other. */
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     assert_int_equal(tel()->fault_causes, 0u);
+    heartbeat = true;
     run_torque_mode();
     heartbeat = false;
     for (int i = 0; i < 10; ++i) {
