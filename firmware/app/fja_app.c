@@ -98,6 +98,7 @@ void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot)
     if (app == NULL || app->cfg == NULL || boot == 0) {
         return;
     }
+    app->boot_status = boot;
     app->tel.warnings |= FJA_APP_WARN_PARAMS_DEFAULT;
     fja_app_trip(app, hal, FJA_APP_FAULT_PARAMS, (float)boot);
 }
@@ -299,6 +300,14 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     tel->ident_current_a = ident_tick ? current_a : 0.0f;
     if (ident_tick) {
         send_ident_log(app, hal);
+    }
+
+    if (app->save_done) {
+        app->save_done = false;
+        const fja_can_param_value_t pv = {.index = FJA_CAN_PARAM_NO_INDEX,
+                                          .op = FJA_CAN_PARAM_OP_SAVE,
+                                          .result = (int8_t)app->save_result};
+        fja_app_send_param_value(app, hal, &pv);
     }
 
     if (cfg->telemetry_div != 0u) {

@@ -178,11 +178,16 @@ typedef enum {
     FJA_CMD_SET_TORQUE = 2,    /**< arg: tau_des_nm */
     FJA_CMD_SET_IMPEDANCE = 3, /**< arg: setpoint, stiffness, damping */
     FJA_CMD_CLEAR_FAULT = 4,
-    FJA_CMD_SET_STRUCTURE = 5, /**< arg: structure (comparison rows) */
-    FJA_CMD_START_IDENT = 6,   /**< arg: ident_* (grounded joint only; see the header comment) */
-    FJA_CMD_STOP_IDENT = 7,    /**< end an identification now (no-op when none runs) */
-    FJA_CMD_HEARTBEAT = 8,     /**< restarts the command watchdog, changes nothing else */
-    FJA_CMD_ARM_IDENT = 9      /**< allow one START_IDENT within cfg.arm_window_ticks */
+    FJA_CMD_SET_STRUCTURE = 5,  /**< arg: structure (comparison rows) */
+    FJA_CMD_START_IDENT = 6,    /**< arg: ident_* (grounded joint only; see the header comment) */
+    FJA_CMD_STOP_IDENT = 7,     /**< end an identification now (no-op when none runs) */
+    FJA_CMD_HEARTBEAT = 8,      /**< restarts the command watchdog, changes nothing else */
+    FJA_CMD_ARM_IDENT = 9,      /**< allow one START_IDENT within cfg.arm_window_ticks */
+    FJA_CMD_PARAM_READ = 10,    /**< param_index: read a staged parameter or a counter */
+    FJA_CMD_PARAM_WRITE = 11,   /**< param_index, param_value: write a staged parameter */
+    FJA_CMD_PARAM_SAVE = 12,    /**< store the staged configuration (done by fja_app_service) */
+    FJA_CMD_PARAM_RESTORE = 13, /**< staged configuration := defaults */
+    FJA_CMD_PARAM_REVERT = 14   /**< staged configuration := the running one */
 } fja_cmd_kind_t;
 
 /** Defaults of START_IDENT for the fields given as 0. */
@@ -212,6 +217,8 @@ typedef struct {
     uint32_t ident_prbs_seed;       /**< PRBS initial register (0: default 1) */
     float ident_chirp_f0_hz;        /**< CHIRP start; with f1 = 0 it must be 0 too */
     float ident_chirp_f1_hz;        /**< CHIRP end, <= Nyquist (0: the band 0.5..40 Hz) */
+    uint16_t param_index;           /**< PARAM_READ / PARAM_WRITE (fja_params.h indices) */
+    uint32_t param_value;           /**< PARAM_WRITE: the record bits; PARAM_READ: the answer */
 } fja_cmd_t;
 
 /** Where an identification stands (telemetry). */
@@ -261,6 +268,8 @@ typedef struct {
     float peak_dob_nm;                /**< largest |DOB estimate - k theta_h| checked since init */
 } fja_app_telemetry_t;
 
+struct fja_params_store;
+
 /** Instance (RAM); treat as opaque. */
 typedef struct {
     const fja_app_cfg_t *cfg;
@@ -282,6 +291,12 @@ typedef struct {
     uint32_t period_us;        /**< the tick, for the deadline check */
     fja_structure_t structure; /**< the controller's structure (the DOB bound applies to FULL) */
     uint16_t dob_settle;       /**< consecutive ticks with both readings good (saturates) */
+    struct fja_params_store *store; /**< parameter store (fja_app_attach_params), or NULL */
+    fja_app_cfg_t *staged;          /**< the configuration PARAM_WRITE edits */
+    int boot_status;                /**< fja_params_boot_t given to fja_app_params_status */
+    volatile bool save_pending;     /**< PARAM_SAVE accepted, fja_app_service to run it */
+    volatile bool save_done;        /**< fja_app_service ran it; the step replies */
+    int save_result;
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;
     fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */
@@ -329,6 +344,32 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
  * first step.
  */
 void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot);
+
+/**
+ * Give the application its parameter store and a configuration to stage
+ * edits in (both owned by the caller, outliving app); *staged starts as a
+ * copy of the running configuration.  PARAM_* commands are refused
+ * (FJA_ERR_STATE) without it.  Edits apply at the next boot: the running
+ * configuration never changes under the controller.  Thread context.
+ */
+int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_app_cfg_t *staged);
+
+/**
+ * Read a parameter by index (fja_params.h): the staged configuration's
+ * 0 .. FJA_PARAMS_COUNT - 1 (FJA_ERR_STATE without a store), the fault
+ * counters, the boot status and the warnings.  0 or FJA_ERR_RANGE / NULL.
+ */
+int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value);
+
+/**
+ * Thread context (the main loop): run a pending PARAM_SAVE (flash erase and
+ * program: milliseconds to seconds, never in the control interrupt).  The
+ * next fja_app_step sends its PARAM_VALUE answer.  Returns true when it ran
+ * one.  It must not run concurrently with itself; it may run between or
+ * during ticks (it touches only the staged configuration and the store,
+ * which the step does not, and the two flags).
+ */
+bool fja_app_service(fja_app_t *app);
 
 /** Last tick's telemetry. */
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);

@@ -9,6 +9,7 @@
 #include "fja_app.h"
 #include "fja_app_internal.h"
 #include "fja_can_proto.h"
+#include "fja_params.h"
 
 /* ---- identification -------------------------------------------------------- */
 
@@ -100,6 +101,82 @@ void fja_app_end_ident(fja_app_t *app, fja_app_ident_state_t how)
     }
 }
 
+/* ---- parameters ------------------------------------------------------------ */
+
+int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value)
+{
+    if (app == NULL || value == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (index >= FJA_PARAMS_INDEX_FAULT_COUNT &&
+        index < FJA_PARAMS_INDEX_FAULT_COUNT + (uint16_t)FJA_APP_FAULT_COUNT_) {
+        *value = app->tel.fault_count[index - FJA_PARAMS_INDEX_FAULT_COUNT];
+        return FJA_OK;
+    }
+    if (index == FJA_PARAMS_INDEX_BOOT) {
+        *value = (uint32_t)app->boot_status;
+        return FJA_OK;
+    }
+    if (index == FJA_PARAMS_INDEX_WARNINGS) {
+        *value = app->tel.warnings;
+        return FJA_OK;
+    }
+    if (app->staged == NULL) {
+        return FJA_ERR_STATE;
+    }
+    return fja_params_get(app->staged, index, value);
+}
+
+int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_app_cfg_t *staged)
+{
+    if (app == NULL || store == NULL || staged == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (app->cfg == NULL) {
+        return FJA_ERR_STATE;
+    }
+    *staged = *app->cfg;
+    app->store = store;
+    app->staged = staged;
+    return FJA_OK;
+}
+
+bool fja_app_service(fja_app_t *app)
+{
+    if (app == NULL || !app->save_pending || app->store == NULL) {
+        return false;
+    }
+    app->save_result = fja_params_save(app->store, app->staged);
+    app->save_pending = false;
+    app->save_done = true;
+    return true;
+}
+
+/* The staged configuration may change unless a save is reading it. */
+static int param_cmd(fja_app_t *app, const fja_cmd_t *cmd)
+{
+    uint32_t v;
+    if (cmd->kind == FJA_CMD_PARAM_READ) {
+        return fja_app_param_read(app, cmd->param_index, &v);
+    }
+    if (app->staged == NULL || app->store == NULL || app->save_pending) {
+        return FJA_ERR_STATE;
+    }
+    switch (cmd->kind) {
+    case FJA_CMD_PARAM_WRITE:
+        return fja_params_set(app->staged, cmd->param_index, cmd->param_value);
+    case FJA_CMD_PARAM_SAVE:
+        app->save_pending = true;
+        return FJA_OK;
+    case FJA_CMD_PARAM_RESTORE:
+        fja_app_cfg_default(app->staged);
+        return FJA_OK;
+    default: /* FJA_CMD_PARAM_REVERT */
+        *app->staged = *app->cfg;
+        return FJA_OK;
+    }
+}
+
 /* ---- commands ---------------------------------------------------------------- */
 
 static bool finite_imp(const fja_cmd_t *cmd)
@@ -181,6 +258,13 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     case FJA_CMD_ARM_IDENT:
         err = arm_ident(app);
         break;
+    case FJA_CMD_PARAM_READ:
+    case FJA_CMD_PARAM_WRITE:
+    case FJA_CMD_PARAM_SAVE:
+    case FJA_CMD_PARAM_RESTORE:
+    case FJA_CMD_PARAM_REVERT:
+        err = param_cmd(app, cmd);
+        break;
     default:
         return FJA_ERR_RANGE;
     }
@@ -238,6 +322,28 @@ static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
         return;
     }
     app->tel.can_rx_ok++;
+    fja_can_param_value_t pv = {.index = FJA_CAN_PARAM_NO_INDEX};
+    switch (cmd.kind) {
+    case FJA_CMD_PARAM_READ:
+        pv.index = cmd.param_index;
+        pv.op = FJA_CAN_PARAM_OP_READ;
+        (void)fja_app_param_read(app, cmd.param_index, &pv.value);
+        break;
+    case FJA_CMD_PARAM_WRITE:
+        pv.index = cmd.param_index;
+        pv.op = FJA_CAN_PARAM_OP_WRITE;
+        pv.value = cmd.param_value;
+        break;
+    case FJA_CMD_PARAM_RESTORE:
+        pv.op = FJA_CAN_PARAM_OP_RESTORE;
+        break;
+    case FJA_CMD_PARAM_REVERT:
+        pv.op = FJA_CAN_PARAM_OP_REVERT;
+        break;
+    default:
+        return; /* SAVE answers when it is done (fja_app_service, then a step) */
+    }
+    fja_app_send_param_value(app, hal, &pv);
 }
 
 void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal)
@@ -253,5 +359,13 @@ void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal)
             break;
         }
         handle_frame(app, hal, &f);
+    }
+}
+
+void fja_app_send_param_value(fja_app_t *app, fja_hal_t *hal, const fja_can_param_value_t *pv)
+{
+    fja_hal_can_frame_t r;
+    if (fja_can_encode_param_value(app->cfg->can_node_id, pv, &r) == FJA_CAN_OK) {
+        fja_app_send_frame(app, hal, &r);
     }
 }

@@ -9,6 +9,7 @@
 #include <stdbool.h>
 
 #include "fja_app.h"
+#include "fja_can_proto.h"
 
 /** An identification is running (the generator drives the current). */
 bool fja_app_ident_running(const fja_app_t *app);
@@ -21,6 +22,9 @@ void fja_app_send_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_
 
 /** Take at most FJA_APP_MAX_RX_PER_TICK waiting frames and apply them. */
 void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal);
+
+/** Send a PARAM_VALUE answer. */
+void fja_app_send_param_value(fja_app_t *app, fja_hal_t *hal, const fja_can_param_value_t *pv);
 
 /* ---- supervision (fja_app_sup.c) ---- */
 

@@ -211,6 +211,15 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     case FJA_CAN_FN_ARM_IDENT:
         dlc_want = 2u;
         break;
+    case FJA_CAN_FN_PARAM_READ:
+        dlc_want = 2u;
+        break;
+    case FJA_CAN_FN_PARAM_WRITE:
+        dlc_want = 6u;
+        break;
+    case FJA_CAN_FN_PARAM_CMD:
+        dlc_want = 1u;
+        break;
     default:
         return FJA_CAN_ERR_FUNCTION;
     }
@@ -261,6 +270,26 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
             return FJA_CAN_ERR_RANGE;
         }
         c.kind = FJA_CMD_ARM_IDENT;
+        break;
+    case FJA_CAN_FN_PARAM_READ:
+        c.kind = FJA_CMD_PARAM_READ;
+        c.param_index = get_u16(d);
+        break;
+    case FJA_CAN_FN_PARAM_WRITE:
+        c.kind = FJA_CMD_PARAM_WRITE;
+        c.param_index = get_u16(d);
+        c.param_value = get_u32(&d[2]);
+        break;
+    case FJA_CAN_FN_PARAM_CMD:
+        if (d[0] == 1u) {
+            c.kind = FJA_CMD_PARAM_SAVE;
+        } else if (d[0] == 2u) {
+            c.kind = FJA_CMD_PARAM_RESTORE;
+        } else if (d[0] == 3u) {
+            c.kind = FJA_CMD_PARAM_REVERT;
+        } else {
+            return FJA_CAN_ERR_RANGE;
+        }
         break;
     case FJA_CAN_FN_START_IDENT:
         /* Fixed point again: every value is finite; the application judges
@@ -363,6 +392,23 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         frame_start(&f, FJA_CAN_FN_ARM_IDENT, node, 2u);
         f.data[0] = FJA_CAN_ARM_KEY;
         f.data[1] = node;
+        break;
+    case FJA_CMD_PARAM_READ:
+        frame_start(&f, FJA_CAN_FN_PARAM_READ, node, 2u);
+        put_u16(f.data, cmd->param_index);
+        break;
+    case FJA_CMD_PARAM_WRITE:
+        frame_start(&f, FJA_CAN_FN_PARAM_WRITE, node, 6u);
+        put_u16(f.data, cmd->param_index);
+        put_u32(&f.data[2], cmd->param_value);
+        break;
+    case FJA_CMD_PARAM_SAVE:
+    case FJA_CMD_PARAM_RESTORE:
+    case FJA_CMD_PARAM_REVERT:
+        frame_start(&f, FJA_CAN_FN_PARAM_CMD, node, 1u);
+        f.data[0] = (uint8_t)(cmd->kind == FJA_CMD_PARAM_SAVE      ? 1u
+                              : cmd->kind == FJA_CMD_PARAM_RESTORE ? 2u
+                                                                   : 3u);
         break;
     case FJA_CMD_START_IDENT: {
         if (!isfinite(cmd->ident_amplitude_a) || !isfinite(cmd->ident_duration_s) ||
@@ -597,5 +643,39 @@ int fja_can_decode_fault(const fja_hal_can_frame_t *frame, uint8_t *node, fja_ca
     ev->tick = (uint32_t)frame->data[1] | ((uint32_t)frame->data[2] << 8) |
                ((uint32_t)frame->data[3] << 16);
     ev->value = f32_from_bits(get_u32(&frame->data[4]));
+    return FJA_CAN_OK;
+}
+
+int fja_can_encode_param_value(uint8_t node, const fja_can_param_value_t *pv,
+                               fja_hal_can_frame_t *frame)
+{
+    if (pv == NULL || frame == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
+        return FJA_CAN_ERR_NODE;
+    }
+    frame_start(frame, FJA_CAN_FN_PARAM_VALUE, node, 8u);
+    put_u16(frame->data, pv->index);
+    frame->data[2] = pv->op;
+    frame->data[3] = (uint8_t)pv->result;
+    put_u32(&frame->data[4], pv->value);
+    return FJA_CAN_OK;
+}
+
+int fja_can_decode_param_value(const fja_hal_can_frame_t *frame, uint8_t *node,
+                               fja_can_param_value_t *pv)
+{
+    if (frame == NULL || pv == NULL) {
+        return FJA_CAN_ERR_NULL;
+    }
+    const int rc = check_reply(frame, FJA_CAN_FN_PARAM_VALUE, 8u, node);
+    if (rc != FJA_CAN_OK) {
+        return rc;
+    }
+    pv->index = get_u16(frame->data);
+    pv->op = frame->data[2];
+    pv->result = (int8_t)frame->data[3];
+    pv->value = get_u32(&frame->data[4]);
     return FJA_CAN_OK;
 }

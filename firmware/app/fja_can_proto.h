@@ -34,7 +34,7 @@
  *                                                    watchdog, changes nothing else
  *  0x0D      0x340 + node  host>  2    ARM_IDENT     [0] 0xA5 (FJA_CAN_ARM_KEY)
  *                                                    [1] the node id again (never 0)
- *  0x0B      0x2C0 + node  >host  8    FAULT         [0] cause, fja_app_fault_t (fja_app.h)
+ *  0x0E      0x380 + node  >host  8    FAULT         [0] cause, fja_app_fault_t (fja_app.h)
  *                                                    [1..3] tick counter, low 24 bits
  *                                                    [4..7] value float32 (per cause)
  *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
@@ -56,7 +56,17 @@
  *                                                    [4..5] joint count int16: low 16 bits
  *                                                    [6..7] current written int16, 1 mA/LSB
  *
- * Function codes 0x00, 0x06, 0x07, 0x0A, 0x0E, 0x0F and 0x13..0x1F are
+ *  0x14      0x500 + node  host>  2    PARAM_READ    [0..1] index uint16 (see fja_params.h)
+ *  0x15      0x540 + node  host>  6    PARAM_WRITE   [0..1] index, [2..5] value (record bits)
+ *  0x16      0x580 + node  host>  1    PARAM_CMD     [0] 1 SAVE, 2 RESTORE defaults, 3 REVERT
+ *  0x17      0x5C0 + node  >host  8    PARAM_VALUE   [0..1] index (0xFFFF for PARAM_CMD)
+ *                                                    [2] op: 1 read, 2 write, 3 save,
+ *                                                        4 restore, 5 revert
+ *                                                    [3] result, int8: 0 or the fja_err_t
+ *                                                        / FJA_PARAMS_ERR_* code
+ *                                                    [4..7] value (record bits)
+ *
+ * Function codes 0x00, 0x06, 0x07, 0x0A, 0x0B, 0x0F, 0x13 and 0x18..0x1F are
  * unassigned (0x00 is left free for a CANopen NMT master).  The impedance fields range over
  * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
  * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
@@ -132,7 +142,11 @@ enum {
     FJA_CAN_FN_SET_STRUCTURE = 0x05,
     FJA_CAN_FN_STOP_IDENT = 0x08,
     FJA_CAN_FN_START_IDENT = 0x09,
-    FJA_CAN_FN_FAULT = 0x0B,
+    FJA_CAN_FN_FAULT = 0x0E,
+    FJA_CAN_FN_PARAM_READ = 0x14,
+    FJA_CAN_FN_PARAM_WRITE = 0x15,
+    FJA_CAN_FN_PARAM_CMD = 0x16,
+    FJA_CAN_FN_PARAM_VALUE = 0x17,
     FJA_CAN_FN_HEARTBEAT = 0x0C,
     FJA_CAN_FN_ARM_IDENT = 0x0D,
     FJA_CAN_FN_ERROR = 0x10,
@@ -203,6 +217,29 @@ typedef struct {
     int16_t joint_count; /**< low 16 bits of the unwrapped joint count */
     float current_a;     /**< current written that tick, 1 mA resolution, saturates at +-32.767 A */
 } fja_can_ident_log_t;
+
+/** What a PARAM_VALUE frame carries (the answer to a PARAM_* command). */
+typedef struct {
+    uint16_t index; /**< parameter index, FJA_CAN_PARAM_NO_INDEX for PARAM_CMD */
+    uint8_t op;     /**< FJA_CAN_PARAM_OP_* */
+    int8_t result;  /**< 0 or a negative error code */
+    uint32_t value; /**< the parameter's record bits (0 when result != 0) */
+} fja_can_param_value_t;
+
+enum {
+    FJA_CAN_PARAM_OP_READ = 1,
+    FJA_CAN_PARAM_OP_WRITE = 2,
+    FJA_CAN_PARAM_OP_SAVE = 3,
+    FJA_CAN_PARAM_OP_RESTORE = 4,
+    FJA_CAN_PARAM_OP_REVERT = 5
+};
+#define FJA_CAN_PARAM_NO_INDEX 0xFFFFu
+
+/** Encode / decode a PARAM_VALUE frame (node 1..63); codes as the other replies. */
+int fja_can_encode_param_value(uint8_t node, const fja_can_param_value_t *pv,
+                               fja_hal_can_frame_t *frame);
+int fja_can_decode_param_value(const fja_hal_can_frame_t *frame, uint8_t *node,
+                               fja_can_param_value_t *pv);
 
 /** What a FAULT frame carries (one latching cause). */
 typedef struct {

@@ -209,6 +209,29 @@ static bool field_set(fja_app_cfg_t *cfg, const pdesc_t *d, uint32_t u)
     }
 }
 
+int fja_params_get(const fja_app_cfg_t *cfg, uint16_t index, uint32_t *value)
+{
+    if (cfg == NULL || value == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (index >= FJA_PARAMS_COUNT) {
+        return FJA_ERR_RANGE;
+    }
+    *value = field_get(cfg, &table[index]);
+    return FJA_OK;
+}
+
+int fja_params_set(fja_app_cfg_t *cfg, uint16_t index, uint32_t value)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (index >= FJA_PARAMS_COUNT) {
+        return FJA_ERR_RANGE;
+    }
+    return field_set(cfg, &table[index], value) ? FJA_OK : FJA_ERR_RANGE;
+}
+
 int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size_t cap)
 {
     if (cfg == NULL || buf == NULL) {

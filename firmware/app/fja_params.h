@@ -58,7 +58,7 @@ enum {
     FJA_PARAMS_ERR_FORMAT = -21 /**< not a valid record (magic, version, length, CRC) */
 };
 
-typedef struct {
+typedef struct fja_params_store {
     fja_hal_flash_t flash;
     uint32_t page_a; /**< page numbers of the two copies */
     uint32_t page_b;
@@ -81,6 +81,22 @@ int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size
  * decoded values (*cfg untouched on any error).  Any bytes are safe input.
  */
 int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq);
+
+/** Parameter indices beyond the record's 0 .. FJA_PARAMS_COUNT - 1 (read only). */
+#define FJA_PARAMS_INDEX_JOINT_ZERO  40u    /**< joint_enc.zero_counts (the calibration) */
+#define FJA_PARAMS_INDEX_NODE_ID     42u    /**< can_node_id */
+#define FJA_PARAMS_INDEX_FAULT_COUNT 0x100u /**< + fja_app_fault_t: latchings since boot */
+#define FJA_PARAMS_INDEX_BOOT        0x200u /**< fja_params_boot_t of this boot */
+#define FJA_PARAMS_INDEX_WARNINGS    0x201u /**< FJA_APP_WARN_* */
+
+/** A parameter's record bits; 0 or FJA_ERR_RANGE (index past the record). */
+int fja_params_get(const fja_app_cfg_t *cfg, uint16_t index, uint32_t *value);
+
+/**
+ * Set a parameter from its record bits: 0, FJA_ERR_RANGE (index, or a value
+ * the field cannot hold); the configuration as a whole is checked on save.
+ */
+int fja_params_set(fja_app_cfg_t *cfg, uint16_t index, uint32_t value);
 
 /** Bind a store to two pages of a flash part; 0 or FJA_ERR_NULL / FJA_ERR_RANGE. */
 int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_t page_a,

@@ -6,6 +6,7 @@
  * record, and the power cut after every byte of a save.
  */
 #include <math.h>
+#include <stdbool.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -246,6 +247,111 @@ static void test_params_power_cut_after_every_byte_keeps_old_or_new(void **state
     assert_true(news >= 2u);
 }
 
+static void test_params_named_indices_are_the_fields(void **state)
+{
+    (void)state;
+    const fja_app_cfg_t c = calibrated(-321);
+    uint32_t v;
+    assert_int_equal(fja_params_get(&c, FJA_PARAMS_INDEX_JOINT_ZERO, &v), FJA_OK);
+    assert_int_equal((int32_t)v, -321);
+    assert_int_equal(fja_params_get(&c, FJA_PARAMS_INDEX_NODE_ID, &v), FJA_OK);
+    assert_int_equal(v, 7u);
+    assert_int_equal(fja_params_get(&c, FJA_PARAMS_COUNT, &v), FJA_ERR_RANGE);
+}
+
+/* Read, write and save over CAN, from a blank flash to a stored record. */
+static void test_params_read_write_and_save_over_can(void **state)
+{
+    (void)state;
+    static fja_app_t app;
+    static fja_app_cfg_t running;
+    static fja_app_cfg_t staged;
+    static fja_hal_fake_t fake;
+    fja_hal_t hal;
+    fja_hal_fake_init(&fake);
+    fja_hal_fake_bind(&fake, &hal);
+    const fja_params_boot_t boot = fja_params_load(&store, &running);
+    assert_int_equal(boot, FJA_PARAMS_BOOT_DEFAULTS_BLANK);
+    assert_int_equal(fja_app_init(&app, &running), FJA_OK);
+    fja_app_params_status(&app, &hal, (int)boot);
+    assert_int_equal(fja_app_attach_params(&app, &store, &staged), FJA_OK);
+    const uint8_t node = running.can_node_id;
+#define SEND(c)                                                           \
+    do {                                                                  \
+        fja_hal_can_frame_t f_;                                           \
+        const fja_cmd_t c_ = c;                                           \
+        assert_int_equal(fja_can_encode_cmd(node, &c_, &f_), FJA_CAN_OK); \
+        assert_int_equal(fja_hal_fake_queue_rx(&fake, &f_), FJA_HAL_OK);  \
+    } while (0)
+    /* Answers come as PARAM_VALUE; the last one is what we look at. */
+    fja_can_param_value_t pv;
+#define STEP_AND_ANSWER()                                                                          \
+    do {                                                                                           \
+        fja_hal_fake_clear_tx(&fake);                                                              \
+        fja_hal_fake_set_encoders(&fake, 0u, 0u);                                                  \
+        fja_app_step(&app, &hal);                                                                  \
+        bool found_ = false;                                                                       \
+        for (uint32_t i_ = 0; fja_hal_fake_tx(&fake, i_) != NULL; ++i_) {                          \
+            if (fja_can_decode_param_value(fja_hal_fake_tx(&fake, i_), NULL, &pv) == FJA_CAN_OK) { \
+                found_ = true;                                                                     \
+            }                                                                                      \
+        }                                                                                          \
+        assert_true(found_);                                                                       \
+    } while (0)
+    SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_READ,
+                      .param_index = FJA_PARAMS_INDEX_FAULT_COUNT + FJA_APP_FAULT_PARAMS}));
+    STEP_AND_ANSWER();
+    assert_int_equal(pv.result, 0);
+    assert_int_equal(pv.value, 1u); /* the boot's PARAMS fault */
+    SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE,
+                      .param_index = FJA_PARAMS_INDEX_JOINT_ZERO,
+                      .param_value = 1234u}));
+    STEP_AND_ANSWER();
+    assert_int_equal(pv.op, FJA_CAN_PARAM_OP_WRITE);
+    assert_int_equal(pv.result, 0);
+    SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE,
+                      .param_index = FJA_PARAMS_INDEX_NODE_ID,
+                      .param_value = 99u})); /* fits a byte, not the node range */
+    STEP_AND_ANSWER();
+    SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_SAVE}));
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    assert_true(fja_app_service(&app));
+    STEP_AND_ANSWER();
+    assert_int_equal(pv.op, FJA_CAN_PARAM_OP_SAVE);
+    assert_int_equal(pv.result, FJA_ERR_RANGE); /* refused, nothing written */
+    assert_int_equal(model.erases, 0u);
+    SEND(((fja_cmd_t){
+        .kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_NODE_ID, .param_value = 7u}));
+    SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_SAVE}));
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    /* While the save is pending the staged configuration is not edited. */
+    assert_int_equal(
+        fja_app_command(
+            &app, &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 0u, .param_value = 0u}),
+        FJA_ERR_STATE);
+    assert_true(fja_app_service(&app));
+    assert_false(fja_app_service(&app));
+    STEP_AND_ANSWER();
+    assert_int_equal(pv.result, 0);
+    /* The running configuration is untouched; the next boot has the new one. */
+    assert_int_equal(running.joint_enc.zero_counts, 0);
+    fja_app_cfg_t next;
+    fja_params_boot_t b2;
+    (void)reboot(&next, &b2);
+    assert_int_equal(b2, FJA_PARAMS_BOOT_STORED);
+    assert_int_equal(next.joint_enc.zero_counts, 1234);
+    assert_int_equal(next.can_node_id, 7u);
+    /* An index past the table is refused with an ERROR frame. */
+    SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0x0FFFu}));
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    assert_int_equal(fja_app_telemetry(&app)->last_reject_app_err, FJA_ERR_RANGE);
+#undef SEND
+#undef STEP_AND_ANSWER
+}
+
 static void test_params_flash_model_tears_the_cut_word(void **state)
 {
     (void)state;
@@ -272,6 +378,8 @@ int main(void)
         T(test_params_boot_loads_the_newest_of_two_pages),
         T(test_params_corrupt_pages_boot_on_defaults_with_a_latched_fault),
         T(test_params_power_cut_after_every_byte_keeps_old_or_new),
+        T(test_params_named_indices_are_the_fields),
+        T(test_params_read_write_and_save_over_can),
         T(test_params_flash_model_tears_the_cut_word),
     };
 #undef T
