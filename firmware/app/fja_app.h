@@ -30,10 +30,43 @@
  * reading that is still bad latches it again on the next tick.
  *
  * Commands.  fja_app_command() is the single entry for the CAN frames and
- * for the host simulator.  Each accepted command restarts the command
- * timeout: with cfg.command_timeout_ticks = T > 0, T consecutive ticks
- * without an accepted command while the controller is in an active mode
- * (not DISABLED), or while an identification runs, latch FJA_FAULT_EXTERNAL.
+ * for the host simulator.  Each accepted command (HEARTBEAT included)
+ * restarts the command watchdog: with cfg.command_timeout_ticks = T > 0
+ * (default 100, 100 ms), T consecutive ticks without an accepted command
+ * while the controller is in an active mode (not DISABLED), or while an
+ * identification runs, latch FJA_APP_FAULT_WATCHDOG.  T = 0 turns it off,
+ * and that stands as FJA_APP_WARN_WATCHDOG_OFF in every STATUS frame.
+ *
+ * Supervision (fja_app_sup.c).  Every cause has its own code
+ * (fja_app_fault_t), latched on the tick it is detected, with zero current
+ * and the fault output on in that same tick (the controller's matching
+ * fault bit: SENSOR for the encoders, EXTERNAL for the application's own
+ * causes); one FAULT frame per cause goes out on its latching tick, the
+ * first cause since the last clear is kept with its tick and value, and a
+ * counter per cause counts latchings since init.  CLEAR_FAULT clears the
+ * causes (a cause still present latches again on the next tick).  The
+ * checks, each tick:
+ *   - deadline: the interval since the previous step, from the HAL clock,
+ *     more than 50 % off the period (late, or a doubled step) is a miss;
+ *     cfg.deadline_miss_limit misses within the last 32 intervals latch
+ *     DEADLINE (0 = off, FJA_APP_WARN_DEADLINE_OFF);
+ *   - bus: a CAN port bus-off or stopped latches BUS_OFF;
+ *   - encoders: a bad reading latches ENC_MOTOR / ENC_JOINT (value: why);
+ *   - joint jump: over the n ticks since the last tick with both readings
+ *     good, |delta theta_h| > joint_speed_max_rad_s n T + one count latches
+ *     JOINT_JUMP;
+ *   - deflection rate: |delta (theta_m - theta_h)| > (joint_speed_max_rad_s
+ *     + ctrl.velocity_max_rad_s) n T + one count of each latches
+ *     DEFLECTION_RATE (what both encoders can move);
+ *   - DOB: |dob_nm - k theta_h| > dob_max_nm latches DOB, in an active mode
+ *     with the FULL structure once both encoders have been good for
+ *     FJA_APP_DOB_SETTLE_TICKS (the estimate includes the spring's pull
+ *     k theta_h; the rest is friction, load and model error);
+ *   - the controller's own faults (DEFLECTION, VELOCITY, SENSOR) and a
+ *     non-finite command become causes with their codes;
+ *   - a failed current write latches CURRENT_WRITE;
+ *   - fja_app_params_status: booting on defaults latches PARAMS.
+ * How the default bounds were chosen: README.md, "Safety behaviour".
  *
  * CAN (step 3).  A frame for another node is ordinary bus traffic: dropped
  * silently and counted in can_rx_ignored.  A frame for this node (or the
@@ -45,8 +78,13 @@
  *
  * Identification (IDENT).  FJA_CMD_START_IDENT starts the excitation of
  * firmware/control/fja_ident.h on a GROUNDED joint (never with a person on
- * it).  It is accepted only while the controller is DISABLED, no fault is
- * latched and no identification runs (else FJA_ERR_STATE); its parameters
+ * it).  It is accepted only on a joint configured as grounded
+ * (cfg.joint_grounded), after an ARM_IDENT within cfg.arm_window_ticks (one
+ * start per arming), with the joint moved by at most
+ * FJA_APP_ARM_STILL_COUNTS since the arming, never from the broadcast node
+ * (both frames: FJA_CAN_ERR_BROADCAST), and only while the controller is
+ * DISABLED, no fault is latched and no identification runs (else
+ * FJA_ERR_STATE); its parameters
  * go through fja_ident_init with the tick period and the current limit of
  * cfg.ctrl, so |bias| + amplitude <= 50 % of cfg.ctrl.current_max_a (else
  * FJA_ERR_RANGE / FJA_ERR_NONFINITE, state unchanged).  While it runs,
