@@ -209,8 +209,6 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         dlc_want = 0u;
         break;
     case FJA_CAN_FN_ARM_IDENT:
-        dlc_want = 2u;
-        break;
     case FJA_CAN_FN_PARAM_READ:
         dlc_want = 2u;
         break;

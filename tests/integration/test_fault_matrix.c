@@ -197,6 +197,28 @@ static void run_up(void)
     assert_true(fabsf(rig->loop.backend.current_cmd_a) > 0.1f);
 }
 
+/* Print a row and check it: latched on or after the first injected tick
+ * (ticks count from 1), zero current with the fault output on at most one
+ * tick later, this cause first, still latched, and the current never above
+ * the limit. */
+static void check_row(const char *name, fja_app_fault_t code)
+{
+    const uint32_t first_injected = INJECT + 1u;
+    printf("MATRIX %-28s code %2d injected %u latched %u zero %u (%u ticks to detect, %u to zero "
+           "current) max |i| %.3f A\n",
+           name, (int)code, first_injected, rig->latched_tick, rig->zero_tick,
+           rig->latched_tick - first_injected, rig->zero_tick - rig->latched_tick,
+           (double)rig->max_abs_current_a);
+    assert_true(rig->latched_tick >= first_injected);
+    assert_true(rig->zero_tick != 0u);
+    assert_true(rig->zero_tick - rig->latched_tick <= 1u);
+    assert_true((tel()->fault_causes & (1u << (uint32_t)code)) != 0u);
+    assert_int_equal(tel()->fault_code, code);
+    assert_true(rig->loop.backend.current_cmd_a == 0.0f);
+    assert_true(rig->loop.backend.fault_output);
+    assert_true(rig->max_abs_current_a <= rig->loop.app_cfg.ctrl.current_max_a);
+}
+
 /* Inject for `len` ticks, then run clean to HORIZON; check the row. */
 static void row(const char *name, const inj_t *inj, uint32_t len, fja_app_fault_t code)
 {
@@ -212,22 +234,8 @@ static void row(const char *name, const inj_t *inj, uint32_t len, fja_app_fault_
     for (uint32_t n = INJECT; n < HORIZON; ++n) {
         tick(n < INJECT + len ? inj : NULL, n, (uint8_t)code);
     }
-    const uint32_t first_injected = INJECT + 1u; /* ticks count from 1 */
-    printf("MATRIX %-28s code %2d injected %u latched %u zero %u (%u ticks to detect, %u to zero "
-           "current) max |i| %.3f A\n",
-           name, (int)code, first_injected, rig->latched_tick, rig->zero_tick,
-           rig->latched_tick - first_injected, rig->zero_tick - rig->latched_tick,
-           (double)rig->max_abs_current_a);
-    assert_true(rig->latched_tick >= first_injected);
-    assert_true(rig->zero_tick != 0u);
-    assert_true(rig->zero_tick - rig->latched_tick <= 1u);
-    /* Latched after the injection ended; the first cause is this one. */
-    assert_true((tel()->fault_causes & (1u << (uint32_t)code)) != 0u);
-    assert_int_equal(tel()->fault_code, code);
+    check_row(name, code);
     assert_int_equal(tel()->fault_count[code], 1u);
-    assert_true(rig->loop.backend.current_cmd_a == 0.0f);
-    assert_true(rig->loop.backend.fault_output);
-    assert_true(rig->max_abs_current_a <= rig->loop.app_cfg.ctrl.current_max_a);
     /* CLEAR_FAULT clears it once the injection is over (its end may itself
      * trip a cause: an offset that goes away is a jump back). */
     tick(NULL, HORIZON, 0u);
@@ -255,46 +263,25 @@ static void with_enc_fault(fja_hal_sim_enc_t which, fja_hal_sim_enc_fault_t f, f
                                       n < INJECT + 20u ? f : FJA_HAL_SIM_ENC_OK);
         tick(NULL, n, (uint8_t)code);
     }
-    const uint32_t first_injected = INJECT + 1u;
-    printf("MATRIX %-28s code %2d injected %u latched %u zero %u (%u ticks to detect, %u to zero "
-           "current) max |i| %.3f A\n",
-           name, (int)code, first_injected, rig->latched_tick, rig->zero_tick,
-           rig->latched_tick - first_injected, rig->zero_tick - rig->latched_tick,
-           (double)rig->max_abs_current_a);
-    assert_true(rig->latched_tick >= first_injected);
-    assert_true(rig->zero_tick != 0u && rig->zero_tick - rig->latched_tick <= 1u);
-    assert_int_equal(tel()->fault_code, code);
-    assert_true(rig->loop.backend.current_cmd_a == 0.0f && rig->loop.backend.fault_output);
-    assert_true(rig->max_abs_current_a <= rig->loop.app_cfg.ctrl.current_max_a);
+    check_row(name, code);
 }
 
-static void test_matrix_motor_encoder_frozen(void **state)
-{
-    (void)state;
-    with_enc_fault(FJA_HAL_SIM_ENC_MOTOR, FJA_HAL_SIM_ENC_FROZEN, FJA_APP_FAULT_ENC_MOTOR,
-                   "motor_encoder_frozen");
-}
+/* An encoder fault injected in the simulator's HAL for 20 ticks. */
+#define ENC_ROW(fn, which, fault, code)                                                        \
+    static void test_matrix_##fn(void **state)                                                 \
+    {                                                                                          \
+        (void)state;                                                                           \
+        with_enc_fault(FJA_HAL_SIM_ENC_##which, FJA_HAL_SIM_ENC_##fault, FJA_APP_FAULT_##code, \
+                       #fn);                                                                   \
+    }
 
-static void test_matrix_joint_encoder_frozen(void **state)
-{
-    (void)state;
-    with_enc_fault(FJA_HAL_SIM_ENC_JOINT, FJA_HAL_SIM_ENC_FROZEN, FJA_APP_FAULT_ENC_JOINT,
-                   "joint_encoder_frozen");
-}
+ENC_ROW(motor_encoder_frozen, MOTOR, FROZEN, ENC_MOTOR)
 
-static void test_matrix_motor_encoder_invalid(void **state)
-{
-    (void)state;
-    with_enc_fault(FJA_HAL_SIM_ENC_MOTOR, FJA_HAL_SIM_ENC_INVALID, FJA_APP_FAULT_ENC_MOTOR,
-                   "motor_encoder_invalid");
-}
+ENC_ROW(joint_encoder_frozen, JOINT, FROZEN, ENC_JOINT)
 
-static void test_matrix_joint_encoder_invalid(void **state)
-{
-    (void)state;
-    with_enc_fault(FJA_HAL_SIM_ENC_JOINT, FJA_HAL_SIM_ENC_INVALID, FJA_APP_FAULT_ENC_JOINT,
-                   "joint_encoder_invalid");
-}
+ENC_ROW(motor_encoder_invalid, MOTOR, INVALID, ENC_MOTOR)
+
+ENC_ROW(joint_encoder_invalid, JOINT, INVALID, ENC_JOINT)
 
 /* The case: 500 counts and stays there (below the deflection limit). */
 ROW(joint_encoder_jumps_500_counts, FJA_APP_FAULT_JOINT_JUMP, HORIZON, .joint_offset_counts = 500)
@@ -328,17 +315,10 @@ static void test_matrix_can_bus_off(void **state)
         fja_hal_sim_set_can_status(&rig->loop.backend, n < INJECT + 5u ? &off : &ok);
         tick(NULL, n, (uint8_t)FJA_APP_FAULT_BUS_OFF);
     }
-    printf("MATRIX %-28s code %2d injected %u latched %u zero %u (%u ticks to detect, %u to zero "
-           "current) max |i| %.3f A\n",
-           "can_bus_off", (int)FJA_APP_FAULT_BUS_OFF, INJECT + 1u, rig->latched_tick,
-           rig->zero_tick, rig->latched_tick - INJECT - 1u, rig->zero_tick - rig->latched_tick,
-           (double)rig->max_abs_current_a);
     /* The FAULT frame of the latching tick is queued while bus-off; it
      * leaves when the port recovers (the simulated ring keeps it). */
+    check_row("can_bus_off", FJA_APP_FAULT_BUS_OFF);
     assert_true(rig->latched_tick == INJECT + 1u);
-    assert_true(rig->zero_tick - rig->latched_tick <= 1u);
-    assert_int_equal(tel()->fault_code, FJA_APP_FAULT_BUS_OFF);
-    assert_true(rig->loop.backend.current_cmd_a == 0.0f && rig->loop.backend.fault_output);
 }
 
 /* Bad commands are refused (non-finite) or clipped (out of range): never a
