@@ -2,11 +2,12 @@
  * fja_app.h - the application step that the 1 kHz control interrupt calls.
  *
  * One tick, in order:
- *   1. read both encoders through the HAL; unwrap the raw counters; reject
- *      an invalid reading, or one whose sequence number has not moved for
- *      cfg.stale_ticks ticks (stale), as a sensor fault;
- *   2. convert counts to angles at the output, at the middle of the count
- *      (a truncating encoder otherwise biases the angle by half a count);
+ *   1. read both encoders through the HAL and pass each reading to its
+ *      encoder front end (fja_enc.h), which unwraps the raw counter and
+ *      rejects an invalid reading, or one whose sequence number has not
+ *      moved for cfg.stale_ticks ticks (stale), as a sensor fault;
+ *   2. the front end converts counts to angles at the output, at the middle
+ *      of the count (fja_enc.h states the unwrapping and the conversion);
  *   3. take every waiting CAN command frame (fja_can_proto.h), validate it
  *      and apply it through fja_app_command(); reply with an error frame
  *      naming the reason when a frame is rejected;
@@ -15,24 +16,9 @@
  *      runs, see below) and the fault output; send IDENT_LOG while
  *      identifying, and telemetry every cfg.telemetry_div ticks.
  *
- * Unwrapping (step 1).  Each raw reading lies in [0, modulus).  The first
- * good reading of an encoder sets its count to the integer nearest to it
- * modulo the modulus in [-modulus/2, modulus/2) about zero_counts: for the
- * absolute joint encoder that is the joint's position within +-half a turn
- * of its zero; for the free-running motor counter it is the counter read as
- * a signed number about zero_counts (aligning the incremental counter with
- * the spring's rest position is the board's calibration, through
- * zero_counts).  Every later good reading adds the modular difference to
- * the previous raw value, taken in the same signed range, to a 64-bit count,
- * so the count is exact for any number of turns as long as the encoder
- * moves less than half its modulus per tick.
- *
- * Angles (step 2).  angle = direction * (count + 1/2) * 2 pi / counts_per_rev,
- * evaluated in float32 from the integer count each tick as
- * (float)(2 count + 1) * (direction pi / counts_per_rev): nothing is
- * accumulated in floating point, so the angle carries one rounding of the
- * count and one of the product whatever the history, and returning to a
- * count returns bit-for-bit to its angle.
+ * Files: fja_enc.c (the encoder front end), fja_app_cmd.c (commands, the
+ * CAN receive path, the start and end of an identification), fja_app.c
+ * (configuration, init, and the tick that ties them).
  *
  * Sensor faults.  A reading is bad when the HAL readout failed, when the
  * backend marks it invalid, when its raw value is not below the modulus, or
@@ -44,10 +30,43 @@
  * reading that is still bad latches it again on the next tick.
  *
  * Commands.  fja_app_command() is the single entry for the CAN frames and
- * for the host simulator.  Each accepted command restarts the command
- * timeout: with cfg.command_timeout_ticks = T > 0, T consecutive ticks
- * without an accepted command while the controller is in an active mode
- * (not DISABLED), or while an identification runs, latch FJA_FAULT_EXTERNAL.
+ * for the host simulator.  Each accepted command (HEARTBEAT included)
+ * restarts the command watchdog: with cfg.command_timeout_ticks = T > 0
+ * (default 100, 100 ms), T consecutive ticks without an accepted command
+ * while the controller is in an active mode (not DISABLED), or while an
+ * identification runs, latch FJA_APP_FAULT_WATCHDOG.  T = 0 turns it off,
+ * and that stands as FJA_APP_WARN_WATCHDOG_OFF in every STATUS frame.
+ *
+ * Supervision (fja_app_sup.c).  Every cause has its own code
+ * (fja_app_fault_t), latched on the tick it is detected, with zero current
+ * and the fault output on in that same tick (the controller's matching
+ * fault bit: SENSOR for the encoders, EXTERNAL for the application's own
+ * causes); one FAULT frame per cause goes out on its latching tick, the
+ * first cause since the last clear is kept with its tick and value, and a
+ * counter per cause counts latchings since init.  CLEAR_FAULT clears the
+ * causes (a cause still present latches again on the next tick).  The
+ * checks, each tick:
+ *   - deadline: the interval since the previous step, from the HAL clock,
+ *     more than 50 % off the period (late, or a doubled step) is a miss;
+ *     cfg.deadline_miss_limit misses within the last 32 intervals latch
+ *     DEADLINE (0 = off, FJA_APP_WARN_DEADLINE_OFF);
+ *   - bus: a CAN port bus-off or stopped latches BUS_OFF;
+ *   - encoders: a bad reading latches ENC_MOTOR / ENC_JOINT (value: why);
+ *   - joint jump: over the n ticks since the last tick with both readings
+ *     good, |delta theta_h| > joint_speed_max_rad_s n T + one count latches
+ *     JOINT_JUMP;
+ *   - deflection rate: |delta (theta_m - theta_h)| > (joint_speed_max_rad_s
+ *     + ctrl.velocity_max_rad_s) n T + one count of each latches
+ *     DEFLECTION_RATE (what both encoders can move);
+ *   - DOB: |dob_nm - k theta_h| > dob_max_nm latches DOB, in an active mode
+ *     with the FULL structure once both encoders have been good for
+ *     FJA_APP_DOB_SETTLE_TICKS (the estimate includes the spring's pull
+ *     k theta_h; the rest is friction, load and model error);
+ *   - the controller's own faults (DEFLECTION, VELOCITY, SENSOR) and a
+ *     non-finite command become causes with their codes;
+ *   - a failed current write latches CURRENT_WRITE;
+ *   - fja_app_params_status: booting on defaults latches PARAMS.
+ * How the default bounds were chosen: README.md, "Safety behaviour".
  *
  * CAN (step 3).  A frame for another node is ordinary bus traffic: dropped
  * silently and counted in can_rx_ignored.  A frame for this node (or the
@@ -59,8 +78,13 @@
  *
  * Identification (IDENT).  FJA_CMD_START_IDENT starts the excitation of
  * firmware/control/fja_ident.h on a GROUNDED joint (never with a person on
- * it).  It is accepted only while the controller is DISABLED, no fault is
- * latched and no identification runs (else FJA_ERR_STATE); its parameters
+ * it).  It is accepted only on a joint configured as grounded
+ * (cfg.joint_grounded), after an ARM_IDENT within cfg.arm_window_ticks (one
+ * start per arming), with the joint moved by at most
+ * FJA_APP_ARM_STILL_COUNTS since the arming, never from the broadcast node
+ * (both frames: FJA_CAN_ERR_BROADCAST), and only while the controller is
+ * DISABLED, no fault is latched and no identification runs (else
+ * FJA_ERR_STATE); its parameters
  * go through fja_ident_init with the tick period and the current limit of
  * cfg.ctrl, so |bias| + amplitude <= 50 % of cfg.ctrl.current_max_a (else
  * FJA_ERR_RANGE / FJA_ERR_NONFINITE, state unchanged).  While it runs,
@@ -102,6 +126,7 @@
 #include <stdint.h>
 
 #include "fja_ctrl.h"
+#include "fja_enc.h"
 #include "fja_hal.h"
 #include "fja_ident.h"
 
@@ -111,13 +136,14 @@ extern "C" {
 
 #define FJA_APP_MAX_RX_PER_TICK 4u
 
-/** One encoder: raw counter modulus, counts per output revolution, sign, zero. */
-typedef struct {
-    uint64_t modulus;     /**< raw counter wraps at this value (2^32 or 16384), 2..2^32 */
-    float counts_per_rev; /**< counts per output revolution, > 0, finite */
-    int8_t direction;     /**< +1 or -1: sign of the angle for increasing counts */
-    int32_t zero_counts;  /**< count that reads as angle 0 (taken modulo the modulus) */
-} fja_app_encoder_cfg_t;
+/** START_IDENT: how far (counts) the joint may have moved since ARM_IDENT. */
+#define FJA_APP_ARM_STILL_COUNTS 2
+
+/** The DOB bound applies after this many consecutive good ticks (Q settles in ~16 ms). */
+#define FJA_APP_DOB_SETTLE_TICKS 50u
+
+/** One encoder (fja_enc.h); the name the application has always used. */
+typedef fja_enc_cfg_t fja_app_encoder_cfg_t;
 
 /** Application configuration (may live in flash; must outlive the instance). */
 typedef struct {
@@ -127,9 +153,52 @@ typedef struct {
     uint16_t stale_ticks;           /**< sensor fault when seq is unchanged this long, >= 1 */
     uint8_t can_node_id;            /**< 1..63 (fja_can_proto.h) */
     uint16_t telemetry_div;         /**< send telemetry every N ticks, 0 = never */
-    uint16_t command_timeout_ticks; /**< fault when no command frame arrives this long in an active
-                                       mode, 0 = off */
+    uint16_t command_timeout_ticks; /**< command watchdog: fault when no command arrives this long
+                                       in an active mode or while identifying (default 100);
+                                       0 = off, reported as FJA_APP_WARN_WATCHDOG_OFF */
+    /* Supervision (see "Supervision" above). */
+    float joint_speed_max_rad_s; /**< joint-jump and deflection-rate bound, > 0, finite */
+    float dob_max_nm;            /**< |DOB estimate| bound, > 0, finite */
+    uint8_t deadline_miss_limit; /**< DEADLINE fault when this many of the last 32 tick intervals
+                                      were off by more than 50 %; 1..32, 0 = off
+                                      (FJA_APP_WARN_DEADLINE_OFF) */
+    uint16_t arm_window_ticks;   /**< START_IDENT must follow ARM_IDENT within this, >= 1 */
+    bool joint_grounded;         /**< the joint is on a test bench (no person): identification may
+                                      be armed */
 } fja_app_cfg_t;
+
+/**
+ * Fault causes (one code each; FAULT frame byte 0, fja_app_telemetry_t).
+ * "value" is what the FAULT frame carries for the cause.
+ */
+typedef enum {
+    FJA_APP_FAULT_NONE = 0,
+    FJA_APP_FAULT_DEFLECTION = 1,      /**< controller: spring deflection limit; value: rad */
+    FJA_APP_FAULT_VELOCITY = 2,        /**< controller: motor speed limit; value: motor step per
+                                            tick / period, rad/s */
+    FJA_APP_FAULT_SENSOR = 3,          /**< controller: a non-finite angle or output; value: 0 */
+    FJA_APP_FAULT_ENC_MOTOR = 4,       /**< motor encoder bad; value: fja_enc_bad_t (4: readout) */
+    FJA_APP_FAULT_ENC_JOINT = 5,       /**< joint encoder bad; value: as ENC_MOTOR */
+    FJA_APP_FAULT_WATCHDOG = 6,        /**< no command for command_timeout_ticks; value: ticks */
+    FJA_APP_FAULT_JOINT_JUMP = 7,      /**< joint moved faster than joint_speed_max; value: rad/s */
+    FJA_APP_FAULT_DEFLECTION_RATE = 8, /**< deflection changed faster than both encoders allow;
+                                            value: rad/s */
+    FJA_APP_FAULT_DOB = 9,       /**< |DOB estimate - k theta_h| above dob_max_nm; value: N m */
+    FJA_APP_FAULT_DEADLINE = 10, /**< repeated late or doubled ticks; value: last interval,
+                                      us */
+    FJA_APP_FAULT_CURRENT_WRITE = 11, /**< the HAL refused the current command; value: its code */
+    FJA_APP_FAULT_BUS_OFF = 12,       /**< the CAN port is bus-off or stopped; value: TEC */
+    FJA_APP_FAULT_PARAMS = 13,        /**< booted on defaults: no valid stored parameters;
+                                           value: fja_params_boot_t */
+    FJA_APP_FAULT_COUNT_ = 14
+} fja_app_fault_t;
+
+/** Warnings (STATUS byte 1 bit 6 while any is set; fja_app_telemetry_t.warnings). */
+enum {
+    FJA_APP_WARN_WATCHDOG_OFF = 1u << 0,  /**< command_timeout_ticks is 0 */
+    FJA_APP_WARN_DEADLINE_OFF = 1u << 1,  /**< deadline_miss_limit is 0 */
+    FJA_APP_WARN_PARAMS_DEFAULT = 1u << 2 /**< running on defaults, not stored parameters */
+};
 
 /**
  * Fill cfg with the reference actuator of EVALUATION.md: the motor counter
@@ -147,9 +216,16 @@ typedef enum {
     FJA_CMD_SET_TORQUE = 2,    /**< arg: tau_des_nm */
     FJA_CMD_SET_IMPEDANCE = 3, /**< arg: setpoint, stiffness, damping */
     FJA_CMD_CLEAR_FAULT = 4,
-    FJA_CMD_SET_STRUCTURE = 5, /**< arg: structure (comparison rows) */
-    FJA_CMD_START_IDENT = 6,   /**< arg: ident_* (grounded joint only; see the header comment) */
-    FJA_CMD_STOP_IDENT = 7     /**< end an identification now (no-op when none runs) */
+    FJA_CMD_SET_STRUCTURE = 5,  /**< arg: structure (comparison rows) */
+    FJA_CMD_START_IDENT = 6,    /**< arg: ident_* (grounded joint only; see the header comment) */
+    FJA_CMD_STOP_IDENT = 7,     /**< end an identification now (no-op when none runs) */
+    FJA_CMD_HEARTBEAT = 8,      /**< restarts the command watchdog, changes nothing else */
+    FJA_CMD_ARM_IDENT = 9,      /**< allow one START_IDENT within cfg.arm_window_ticks */
+    FJA_CMD_PARAM_READ = 10,    /**< param_index: read a staged parameter or a counter */
+    FJA_CMD_PARAM_WRITE = 11,   /**< param_index, param_value: write a staged parameter */
+    FJA_CMD_PARAM_SAVE = 12,    /**< store the staged configuration (done by fja_app_service) */
+    FJA_CMD_PARAM_RESTORE = 13, /**< staged configuration := defaults */
+    FJA_CMD_PARAM_REVERT = 14   /**< staged configuration := the running one */
 } fja_cmd_kind_t;
 
 /** Defaults of START_IDENT for the fields given as 0. */
@@ -179,6 +255,8 @@ typedef struct {
     uint32_t ident_prbs_seed;       /**< PRBS initial register (0: default 1) */
     float ident_chirp_f0_hz;        /**< CHIRP start; with f1 = 0 it must be 0 too */
     float ident_chirp_f1_hz;        /**< CHIRP end, <= Nyquist (0: the band 0.5..40 Hz) */
+    uint16_t param_index;           /**< PARAM_READ / PARAM_WRITE (fja_params.h indices) */
+    uint32_t param_value;           /**< PARAM_WRITE: the record bits; PARAM_READ: the answer */
 } fja_cmd_t;
 
 /** Where an identification stands (telemetry). */
@@ -214,29 +292,49 @@ typedef struct {
     float ident_current_a;       /**< the IDENT tick's current written (current_cmd_a), else 0 */
     uint32_t ident_tick;         /**< IDENT ticks run so far in the present/last sequence */
     uint32_t ident_length_ticks; /**< length of the present/last sequence */
+    /* Supervision. */
+    uint32_t fault_causes;      /**< latched causes, bit (1 << fja_app_fault_t) */
+    fja_app_fault_t fault_code; /**< first cause latched since the last clear, NONE if none */
+    uint32_t fault_tick;        /**< ticks at which it latched */
+    float fault_value;          /**< its value (see fja_app_fault_t) */
+    uint32_t fault_count[FJA_APP_FAULT_COUNT_]; /**< latchings per cause since init */
+    uint32_t warnings;                          /**< FJA_APP_WARN_* */
+    uint32_t deadline_misses;         /**< tick intervals off by more than 50 % since init */
+    uint32_t last_interval_us;        /**< time since the previous step */
+    float peak_joint_rate_rad_s;      /**< largest joint-jump figure since init (margins) */
+    float peak_deflection_rate_rad_s; /**< largest deflection-rate figure since init */
+    float peak_dob_nm;                /**< largest |DOB estimate - k theta_h| checked since init */
 } fja_app_telemetry_t;
 
-/** Per-encoder state (part of fja_app_t). */
-typedef struct {
-    uint64_t modulus;     /* from the configuration */
-    uint64_t zero;        /* zero_counts reduced to [0, modulus) */
-    float half_count_rad; /* direction * pi / counts_per_rev */
-    int64_t count;        /* unwrapped count about zero */
-    uint32_t raw_prev;    /* last good raw reading */
-    uint16_t seq_prev;
-    uint16_t stale;  /* consecutive ticks with an unchanged seq */
-    bool have_prev;  /* a good reading has set the reference */
-    float angle_rad; /* angle of the last good reading */
-} fja_app_enc_t;
+struct fja_params_store;
 
 /** Instance (RAM); treat as opaque. */
 typedef struct {
     const fja_app_cfg_t *cfg;
     fja_ctrl_t ctrl;
     fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
-    fja_app_enc_t motor;
-    fja_app_enc_t joint;
-    uint32_t since_command; /**< ticks since the last accepted command (saturates) */
+    fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
+    fja_enc_t joint;
+    uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
+    uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
+    int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */
+    uint64_t prev_time_us;   /**< clock at the previous step */
+    uint32_t miss_history;   /**< bit i: the interval i ticks ago was off by more than 50 % */
+    bool have_time;
+    int64_t prev_motor_count; /**< counts of the previous tick with both readings good */
+    int64_t prev_joint_count;
+    uint32_t ticks_since_good; /**< ticks since that tick */
+    bool have_prev_counts;
+    float motor_rate_rad_s;    /**< motor speed from the last two good ticks (FAULT value) */
+    uint32_t period_us;        /**< the tick, for the deadline check */
+    fja_structure_t structure; /**< the controller's structure (the DOB bound applies to FULL) */
+    uint16_t dob_settle;       /**< consecutive ticks with both readings good (saturates) */
+    struct fja_params_store *store; /**< parameter store (fja_app_attach_params), or NULL */
+    fja_app_cfg_t *staged;          /**< the configuration PARAM_WRITE edits */
+    int boot_status;                /**< fja_params_boot_t given to fja_app_params_status */
+    volatile bool save_pending;     /**< PARAM_SAVE accepted, fja_app_service to run it */
+    volatile bool save_done;        /**< fja_app_service ran it; the step replies */
+    int save_result;
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;
     fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */
@@ -272,6 +370,44 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal);
  * it is not reentrant with fja_app_step on the same instance.
  */
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
+
+/**
+ * Tell the application what the parameter store found at boot
+ * (fja_params_boot_t of fja_params.h, 0 = stored).  Anything but a stored
+ * record latches FJA_APP_FAULT_PARAMS (value: the boot code; a FAULT frame
+ * goes out through hal when it is not NULL) and sets
+ * FJA_APP_WARN_PARAMS_DEFAULT: a joint running on defaults instead of its
+ * calibration does not drive until a host has seen that and sent
+ * CLEAR_FAULT (the warning stays).  Call after fja_app_init, before the
+ * first step.
+ */
+void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot);
+
+/**
+ * Give the application its parameter store and a configuration to stage
+ * edits in (both owned by the caller, outliving app); *staged starts as a
+ * copy of the running configuration.  PARAM_* commands are refused
+ * (FJA_ERR_STATE) without it.  Edits apply at the next boot: the running
+ * configuration never changes under the controller.  Thread context.
+ */
+int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_app_cfg_t *staged);
+
+/**
+ * Read a parameter by index (fja_params.h): the staged configuration's
+ * 0 .. FJA_PARAMS_COUNT - 1 (FJA_ERR_STATE without a store), the fault
+ * counters, the boot status and the warnings.  0 or FJA_ERR_RANGE / NULL.
+ */
+int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value);
+
+/**
+ * Thread context (the main loop): run a pending PARAM_SAVE (flash erase and
+ * program: milliseconds to seconds, never in the control interrupt).  The
+ * next fja_app_step sends its PARAM_VALUE answer.  Returns true when it ran
+ * one.  It must not run concurrently with itself; it may run between or
+ * during ticks (it touches only the staged configuration and the store,
+ * which the step does not, and the two flags).
+ */
+bool fja_app_service(fja_app_t *app);
 
 /** Last tick's telemetry. */
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);
