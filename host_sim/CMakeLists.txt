@@ -3,7 +3,7 @@
 #   fja_sim_plant  the plant model alone (double precision, no firmware);
 #                  the simulator HAL backend (hal/sim) links it
 #   fja_sim_core   closed loop (plant + hal/sim + the real fja_app) and the
-#                  protocols P1-P5 with their reports; fja_sim, the
+#                  protocols P1-P6 with their reports; fja_sim, the
 #                  integration tests and the benchmark all link this
 #   fja_sim        the command-line runner
 
@@ -24,6 +24,7 @@ add_library(fja_sim_core STATIC
   sim_p3.c
   sim_p4.c
   sim_p5.c
+  sim_p6.c
   sim_report.c
   sim_ident.c)
 # fja_app before fja_hal_sim: the application's HAL calls resolve against the

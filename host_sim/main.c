@@ -1,9 +1,9 @@
 /*
- * main.c - fja_sim: the paper's experiments (EVALUATION.md P1-P5) run
+ * main.c - fja_sim: the paper's experiments (EVALUATION.md P1-P6) run
  * against the plant simulator with the real firmware application step.
  *
  *   fja_sim                      all protocols, readable summary tables
- *   fja_sim --protocol P3        one protocol (P1..P5 or all)
+ *   fja_sim --protocol P3        one protocol (P1..P6 or all)
  *   fja_sim --json               one JSON object per protocol per line
  *   fja_sim --csv DIR            CSV series for plotting, written into DIR
  *   fja_sim --params FILE        parameter file (key = value lines)
@@ -28,7 +28,7 @@
 #include "sim_protocols.h"
 #include "sim_report.h"
 
-#define N_PROTOCOLS 5
+#define N_PROTOCOLS 6
 
 typedef struct {
     bool run[N_PROTOCOLS];
@@ -50,12 +50,13 @@ static const struct {
 
 static void usage(FILE *out)
 {
-    fputs("usage: fja_sim [--protocol P1|P2|P3|P4|P5|all] [--json] [--csv DIR]\n"
+    fputs("usage: fja_sim [--protocol P1|P2|P3|P4|P5|P6|all] [--json] [--csv DIR]\n"
           "               [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--dump-params]\n"
           "\n"
           "Runs the evaluation protocols of EVALUATION.md against the plant simulator\n"
           "with the real firmware: P1 impedance (Table I), P2 linearity (Fig. 8),\n"
-          "P3 frequency response (Fig. 9), P4 transparency, P5 robustness.\n"
+          "P3 frequency response (Fig. 9), P4 transparency, P5 robustness,\n"
+          "P6 declared transport delay.\n"
           "tau_A and tau_r are the plant's true spring torque k (th_m - th_h).\n"
           "\n"
           "  --protocol X    run one protocol (default: all)\n"
@@ -97,11 +98,11 @@ static int set_protocols(cli_t *cli, const char *v)
         }
         return 0;
     }
-    if ((v[0] == 'P' || v[0] == 'p') && v[1] >= '1' && v[1] <= '5' && v[2] == '\0') {
+    if ((v[0] == 'P' || v[0] == 'p') && v[1] >= '1' && v[1] <= '6' && v[2] == '\0') {
         cli->run[v[1] - '1'] = true;
         return 0;
     }
-    fprintf(stderr, "fja_sim: --protocol: '%s' is not one of P1, P2, P3, P4, P5, all\n", v);
+    fprintf(stderr, "fja_sim: --protocol: '%s' is not one of P1, P2, P3, P4, P5, P6, all\n", v);
     return 2;
 }
 
@@ -364,17 +365,34 @@ static int run_p4(const cli_t *cli)
 
 static int run_p5(const cli_t *cli)
 {
-    sim_p5_result_t r;
-    const int rc = sim_p5_run(&cli->prm, &r);
-    if (rc != SIM_OK) {
-        return report_error("P5", rc);
+    sim_p5_result_t *r = calloc(1u, sizeof *r);
+    if (r == NULL) {
+        return report_error("P5 (out of memory)", SIM_ERR_IO);
     }
-    if (cli->json) {
-        sim_report_p5_json(stdout, &r, &cli->prm);
-    } else {
-        sim_report_p5_text(stdout, &r, &cli->prm);
+    const int rc = sim_p5_run(&cli->prm, r);
+    if (rc == SIM_OK && cli->json) {
+        sim_report_p5_json(stdout, r, &cli->prm);
+    } else if (rc == SIM_OK) {
+        sim_report_p5_text(stdout, r, &cli->prm);
     }
-    return 0;
+    free(r);
+    return rc == SIM_OK ? 0 : report_error("P5", rc);
+}
+
+static int run_p6(const cli_t *cli)
+{
+    sim_p6_result_t *r = calloc(1u, sizeof *r);
+    if (r == NULL) {
+        return report_error("P6 (out of memory)", SIM_ERR_IO);
+    }
+    const int rc = sim_p6_run(&cli->prm, r);
+    if (rc == SIM_OK && cli->json) {
+        sim_report_p6_json(stdout, r);
+    } else if (rc == SIM_OK) {
+        sim_report_p6_text(stdout, r);
+    }
+    free(r);
+    return rc == SIM_OK ? 0 : report_error("P6", rc);
 }
 
 typedef int (*runner_fn)(const cli_t *cli);
@@ -405,7 +423,7 @@ int main(int argc, char **argv)
     if (cli.csv_dir != NULL && make_dir(cli.csv_dir) != 0) {
         return 1;
     }
-    const runner_fn runners[N_PROTOCOLS] = {run_p1, run_p2, run_p3, run_p4, run_p5};
+    const runner_fn runners[N_PROTOCOLS] = {run_p1, run_p2, run_p3, run_p4, run_p5, run_p6};
     int status = 0;
     for (int i = 0; i < N_PROTOCOLS; ++i) {
         if (cli.run[i]) {

@@ -66,10 +66,12 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
     if (l == NULL || prm == NULL || human == NULL) {
         return SIM_ERR_NULL;
     }
-    if (prm->delay_ticks > SIM_LOOP_MAX_DELAY) {
+    /* the plant applies the declared delay and any undeclared one */
+    const uint32_t delay = prm->delay_ticks + prm->ctrl_delay_ticks;
+    if (prm->delay_ticks > SIM_LOOP_MAX_DELAY || delay > SIM_LOOP_MAX_DELAY) {
         return SIM_ERR_RANGE;
     }
-    *l = (sim_loop_t){.delay_ticks = prm->delay_ticks};
+    *l = (sim_loop_t){.delay_ticks = delay};
     sim_plant_cfg_t pc;
     sim_params_plant_cfg(prm, human, &pc);
     int rc = sim_plant_init(&l->plant, &pc);

@@ -1,11 +1,15 @@
 /*
- * sim_p1.c - P1, impedance at zero desired torque (Table I, Fig. 7).
+ * sim_p1.c - P1, impedance at zero desired torque (Table I, Fig. 7), over
+ * the start phases within one joint count.
  */
+#include <math.h>
 #include <stddef.h>
 
 #include "sim_analysis.h"
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
+
+#define SIM_PI 3.14159265358979323846264338328
 
 static const double k_velocities[SIM_P1_POINTS] = {-2.0, -1.0, -0.5, -0.2, -0.1,
                                                    0.1,  0.2,  0.5,  1.0,  2.0};
@@ -15,14 +19,15 @@ double sim_p1_velocity(size_t i)
     return i < SIM_P1_POINTS ? k_velocities[i] : 0.0;
 }
 
-/* Mean resistive torque at one velocity, and the part of it the joint
- * reading's own error would give a motor that followed the reading:
+/* Mean resistive torque at one velocity from theta0, and the part of it the
+ * joint reading's own error would give a motor that followed the reading:
  * -k times the mean reading error over the same window. */
-static int run_velocity(const sim_params_t *prm, sim_control_t control, double omega,
-                        double *tau_r_mean, double *floor_tau_r, sim_health_t *health)
+static int run_velocity(const sim_params_t *prm, sim_control_t control, double theta0,
+                        double omega, double *tau_r_mean, double *floor_tau_r,
+                        sim_effort_t *effort, sim_health_t *health)
 {
     const sim_human_t human = {
-        .kind = SIM_HUMAN_VELOCITY, .theta0_rad = 0.0, .velocity_rad_s = omega};
+        .kind = SIM_HUMAN_VELOCITY, .theta0_rad = theta0, .velocity_rad_s = omega};
     sim_window_t w;
     const int rc = sim_run_zero_torque_window(prm, control, &human, prm->p1_discard_s,
                                               prm->p1_average_s, NULL, &w, health);
@@ -32,19 +37,37 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double o
     *tau_r_mean = -w.tau_a_mean;
     *floor_tau_r = -prm->plant_stiffness_nm_rad * (1.0 + prm->perturb_stiffness) *
                    w.read_err_mean_rad;
+    sim_effort_merge(effort, &w.effort);
     return SIM_OK;
 }
 
-/* The fit a1 + a2 sgn(w) + a3 w of tau over the ten velocities. */
-static int fit(const double omega[SIM_P1_POINTS], const double tau[SIM_P1_POINTS], double *a1,
-               double *a2, double *a3)
+/* The fit a1 + a2 sgn(w) + a3 w of tau over the ten velocities; a failed
+ * fit leaves NAN, which no target accepts. */
+static int fit(const double tau[SIM_P1_POINTS], double a[3])
 {
-    double a[3] = {0.0, 0.0, 0.0}; /* what a failed fit leaves in the row */
-    const int rc = sim_fit_impedance(omega, tau, SIM_P1_POINTS, a);
-    *a1 = a[0];
-    *a2 = a[1];
-    *a3 = a[2];
+    const int rc = sim_fit_impedance(k_velocities, tau, SIM_P1_POINTS, a);
+    if (rc != SIM_OK) {
+        a[0] = a[1] = a[2] = NAN;
+    }
     return rc;
+}
+
+/* Mean and worst magnitude of a[.][k] over n fits. */
+static void summarise(const double (*a)[3], size_t n, double mean[3], double *a2_worst,
+                      double *a3_worst)
+{
+    mean[0] = mean[1] = mean[2] = 0.0;
+    *a2_worst = *a3_worst = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        for (size_t k = 0; k < 3u; ++k) {
+            mean[k] += a[j][k] / (double)n;
+        }
+        *a2_worst = fmax(*a2_worst, fabs(a[j][1]));
+        *a3_worst = fmax(*a3_worst, fabs(a[j][2]));
+        if (!isfinite(a[j][1]) || !isfinite(a[j][2])) {
+            *a2_worst = *a3_worst = NAN;
+        }
+    }
 }
 
 int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row)
@@ -52,22 +75,50 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     if (prm == NULL || row == NULL) {
         return SIM_ERR_NULL;
     }
-    *row = (sim_p1_row_t){.control = control};
+    *row = (sim_p1_row_t){.control = control, .n_phases = prm->p1_phases};
+    if (row->n_phases == 0u || row->n_phases > SIM_P1_MAX_PHASES) {
+        return SIM_ERR_RANGE;
+    }
     sim_health_start(&row->health);
+    sim_effort_start(&row->effort);
+    const double count_rad = 2.0 * SIM_PI / (double)prm->plant_joint_counts_per_rev;
+    double floor_a[SIM_P1_MAX_PHASES][3];
     for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
         row->omega_rad_s[i] = k_velocities[i];
-        const int rc = run_velocity(prm, control, k_velocities[i], &row->tau_r_nm[i],
-                                    &row->floor_tau_r_nm[i], &row->health);
+    }
+    for (size_t j = 0; j < row->n_phases; ++j) {
+        const double theta0 = ((double)j + 0.5) / (double)row->n_phases * count_rad;
+        row->theta0_rad[j] = theta0;
+        double tau[SIM_P1_POINTS];
+        double tau_floor[SIM_P1_POINTS];
+        for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
+            const int rc = run_velocity(prm, control, theta0, k_velocities[i], &tau[i],
+                                        &tau_floor[i], &row->effort, &row->health);
+            if (rc != SIM_OK) {
+                return rc;
+            }
+            row->tau_r_nm[i] += tau[i] / (double)row->n_phases;
+            row->floor_tau_r_nm[i] += tau_floor[i] / (double)row->n_phases;
+        }
+        int rc = fit(tau, row->phase_a[j]);
+        if (rc == SIM_OK) {
+            rc = fit(tau_floor, floor_a[j]);
+        }
         if (rc != SIM_OK) {
             return rc;
         }
     }
-    const int rc = fit(row->omega_rad_s, row->tau_r_nm, &row->a1, &row->a2, &row->a3);
-    if (rc != SIM_OK) {
-        return rc;
-    }
-    return fit(row->omega_rad_s, row->floor_tau_r_nm, &row->floor_a1, &row->floor_a2,
-               &row->floor_a3);
+    double m[3];
+    summarise((const double(*)[3])row->phase_a, row->n_phases, m, &row->a2_worst, &row->a3_worst);
+    row->a1 = m[0];
+    row->a2 = m[1];
+    row->a3 = m[2];
+    summarise((const double(*)[3])floor_a, row->n_phases, m, &row->floor_a2_worst,
+              &row->floor_a3_worst);
+    row->floor_a1 = m[0];
+    row->floor_a2 = m[1];
+    row->floor_a3 = m[2];
+    return SIM_OK;
 }
 
 int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res)

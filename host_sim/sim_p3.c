@@ -3,6 +3,7 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "sim_analysis.h"
 #include "sim_proto_util.h"
@@ -142,7 +143,8 @@ int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t 
     if (prm == NULL || c == NULL || out == NULL) {
         return SIM_ERR_NULL;
     }
-    *out = (sim_p3_case_t){.name = c->name};
+    *out = (sim_p3_case_t){.n_points = 0u};
+    (void)snprintf(out->name, sizeof out->name, "%s", c->name);
     sim_health_start(&out->health);
     double f_nom[SIM_P3_MAX_POINTS];
     out->n_points = sim_p3_grid(prm, f_nom);

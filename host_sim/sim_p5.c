@@ -1,5 +1,7 @@
 /*
- * sim_p5.c - P5, robustness: P1 (full) and P3 against a perturbed plant.
+ * sim_p5.c - P5, robustness: P1 (full), P3, the stability hold and P4
+ * against a perturbed plant, a slow current loop, undeclared delay and
+ * sensor noise.
  */
 #include <math.h>
 #include <stdio.h>
@@ -9,9 +11,11 @@
 #include "sim_protocols.h"
 
 typedef struct {
-    char name[24];
+    char name[32];
     double d_inertia, d_damping, d_coulomb, d_stiffness;
     uint32_t d_delay;
+    double current_tau_s; /**< > 0: replaces the plant's current-loop time constant */
+    bool noise;           /**< the noise run over the seeds */
 } perturbation_t;
 
 static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SIM_P5_MAX_RUNS])
@@ -38,11 +42,136 @@ static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SI
             p->d_stiffness = axes[a].which == 3 ? d : 0.0;
         }
     }
-    perturbation_t *p = &out[n++];
-    *p = (perturbation_t){.d_delay = 0u};
-    (void)snprintf(p->name, sizeof p->name, "delay+%u", (unsigned)prm->p5_delay_ticks);
-    p->d_delay = prm->p5_delay_ticks;
+    /* 9 runs so far; at most 8 delays, 2 lags and the noise run follow */
+    for (uint32_t d = 1u; d <= prm->p5_delay_ticks; ++d) {
+        perturbation_t *p = &out[n++];
+        *p = (perturbation_t){.d_delay = d};
+        (void)snprintf(p->name, sizeof p->name, "delay+%u", (unsigned)d);
+    }
+    const double lags[2] = {prm->p5_current_tau_1_s, prm->p5_current_tau_2_s};
+    for (size_t i = 0; i < 2u; ++i) {
+        if (lags[i] > 0.0) {
+            perturbation_t *p = &out[n++];
+            *p = (perturbation_t){.current_tau_s = lags[i]};
+            (void)snprintf(p->name, sizeof p->name, "current_tau=%gms", 1e3 * lags[i]);
+        }
+    }
+    if (prm->p5_noise_seeds > 0u) {
+        perturbation_t *p = &out[n++];
+        *p = (perturbation_t){.noise = true};
+        (void)snprintf(p->name, sizeof p->name, "noise(%u seeds)", (unsigned)prm->p5_noise_seeds);
+    }
     return n;
+}
+
+/* One plant: P1 full, P3 (all cases or grounded), the hold and P4. */
+static int run_plant(const sim_params_t *prm, sim_p5_run_t *run)
+{
+    sim_p1_row_t row;
+    int rc = sim_p1_run_row(prm, SIM_CONTROL_FULL, &row);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    run->a2 = row.a2;
+    run->a3 = row.a3;
+    run->a2_worst = row.a2_worst;
+    run->a3_worst = row.a3_worst;
+    run->cmd_rms_nm = row.effort.cmd_rms_nm;
+    sim_health_merge(&run->health, &row.health);
+    sim_case_t cases[SIM_P3_CASES];
+    const size_t n_all = sim_p3_cases(prm, cases);
+    const size_t n_cases = prm->p5_all_cases != 0u ? n_all : 1u; /* case 0 is grounded */
+    for (size_t i = 0; i < n_cases; ++i) {
+        sim_p3_case_t pc;
+        rc = sim_p3_run_case(prm, &cases[i], &pc);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+        run->bw_case_hz[i] = pc.bw_3db_hz;
+        run->max_gain_db_8hz_case[i] = pc.max_gain_db_8hz;
+        run->max_lag_deg_8hz_case[i] = pc.max_lag_deg_8hz;
+        if (i == 0u) {
+            run->bw_beyond_grid = pc.bw_beyond_grid;
+        }
+        sim_health_merge(&run->health, &pc.health);
+    }
+    run->bw_3db_hz = run->bw_case_hz[0];
+    rc = sim_stability_run(prm, &run->stab);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    sim_health_merge(&run->stab.health, &run->health);
+    sim_stability_judge(prm, &run->stab);
+    run->health = run->stab.health;
+    run->stable = run->stab.stable;
+    run->p4_ratio = run->p4_ratio_worst = run->stab.p4_ratio;
+    return SIM_OK;
+}
+
+static void run_start(sim_p5_run_t *run, const char *name)
+{
+    *run = (sim_p5_run_t){.a2 = NAN, .a3 = NAN, .bw_3db_hz = NAN, .n_seeds = 1u};
+    (void)snprintf(run->perturbation, sizeof run->perturbation, "%s", name);
+    sim_health_start(&run->health);
+    for (size_t i = 0; i < SIM_P3_CASES; ++i) {
+        run->bw_case_hz[i] = NAN;
+        run->max_gain_db_8hz_case[i] = NAN;
+        run->max_lag_deg_8hz_case[i] = NAN;
+    }
+}
+
+/* The noise run: the mean of each figure over the seeds; worst of the
+ * worst figures; the lowest bandwidth; stable only if every seed is. */
+static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
+{
+    sim_params_t prm = *base;
+    prm.noise_motor_rad = base->p5_noise_motor_rad;
+    prm.noise_joint_rad = base->p5_noise_joint_rad;
+    const uint32_t n = base->p5_noise_seeds;
+    run->n_seeds = n;
+    run->stable = true;
+    run->a2 = run->a3 = run->cmd_rms_nm = run->p4_ratio = 0.0;
+    run->a2_worst = run->a3_worst = run->p4_ratio_worst = 0.0;
+    run->stab = (sim_stability_t){.stable = true};
+    sim_health_start(&run->stab.health);
+    for (uint32_t k = 0; k < n; ++k) {
+        prm.noise_seed = base->noise_seed + 1u + k;
+        sim_p5_run_t one;
+        run_start(&one, run->perturbation);
+        const int rc = run_plant(&prm, &one);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+        const double inv = 1.0 / (double)n;
+        run->a2 += one.a2 * inv;
+        run->a3 += one.a3 * inv;
+        run->cmd_rms_nm += one.cmd_rms_nm * inv;
+        run->p4_ratio += one.p4_ratio * inv;
+        run->a2_worst = fmax(run->a2_worst, one.a2_worst);
+        run->a3_worst = fmax(run->a3_worst, one.a3_worst);
+        run->p4_ratio_worst = fmax(run->p4_ratio_worst, one.p4_ratio);
+        for (size_t i = 0; i < SIM_P3_CASES; ++i) {
+            run->bw_case_hz[i] = k == 0u ? one.bw_case_hz[i] : fmin(run->bw_case_hz[i], one.bw_case_hz[i]);
+            run->max_gain_db_8hz_case[i] =
+                k == 0u ? one.max_gain_db_8hz_case[i]
+                        : fmax(run->max_gain_db_8hz_case[i], one.max_gain_db_8hz_case[i]);
+            run->max_lag_deg_8hz_case[i] =
+                k == 0u ? one.max_lag_deg_8hz_case[i]
+                        : fmax(run->max_lag_deg_8hz_case[i], one.max_lag_deg_8hz_case[i]);
+        }
+        run->bw_beyond_grid = k == 0u ? one.bw_beyond_grid : run->bw_beyond_grid && one.bw_beyond_grid;
+        run->stable = run->stable && one.stable;
+        sim_health_merge(&run->stab.health, &one.stab.health);
+        run->stab.hold_ac_rms_nm = fmax(run->stab.hold_ac_rms_nm, one.stab.hold_ac_rms_nm);
+        run->stab.hold_clip_ticks += one.stab.hold_clip_ticks;
+        run->stab.p4_clip_frac = fmax(run->stab.p4_clip_frac, one.stab.p4_clip_frac);
+        run->stab.p4_cmd_rms_nm = fmax(run->stab.p4_cmd_rms_nm, one.stab.p4_cmd_rms_nm);
+    }
+    run->bw_3db_hz = run->bw_case_hz[0];
+    run->stab.p4_ratio = run->p4_ratio_worst;
+    run->stab.stable = run->stable;
+    run->health = run->stab.health;
+    return SIM_OK;
 }
 
 static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_run_t *run)
@@ -53,38 +182,11 @@ static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_
     prm.perturb_coulomb += pert->d_coulomb;
     prm.perturb_stiffness += pert->d_stiffness;
     prm.delay_ticks += pert->d_delay;
-    *run = (sim_p5_run_t){.a2 = NAN, .a3 = NAN, .bw_3db_hz = NAN};
-    (void)snprintf(run->perturbation, sizeof run->perturbation, "%s", pert->name);
-    sim_health_start(&run->health);
-    for (size_t i = 0; i < SIM_P3_CASES; ++i) {
-        run->bw_case_hz[i] = NAN;
+    if (pert->current_tau_s > 0.0) {
+        prm.plant_current_tau_s = pert->current_tau_s;
     }
-    sim_p1_row_t row;
-    int rc = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &row);
-    if (rc != SIM_OK) {
-        return rc;
-    }
-    run->a2 = row.a2;
-    run->a3 = row.a3;
-    sim_health_merge(&run->health, &row.health);
-    sim_case_t cases[SIM_P3_CASES];
-    const size_t n_all = sim_p3_cases(&prm, cases);
-    const size_t n_cases = prm.p5_all_cases != 0u ? n_all : 1u; /* case 0 is grounded */
-    for (size_t i = 0; i < n_cases; ++i) {
-        sim_p3_case_t pc;
-        rc = sim_p3_run_case(&prm, &cases[i], &pc);
-        if (rc != SIM_OK) {
-            return rc;
-        }
-        run->bw_case_hz[i] = pc.bw_3db_hz;
-        if (i == 0u) {
-            run->bw_beyond_grid = pc.bw_beyond_grid;
-        }
-        sim_health_merge(&run->health, &pc.health);
-    }
-    run->bw_3db_hz = run->bw_case_hz[0];
-    run->stable = sim_health_stable(&run->health, prm.stable_tau_bound_nm);
-    return SIM_OK;
+    run_start(run, pert->name);
+    return pert->noise ? run_noise(&prm, run) : run_plant(&prm, run);
 }
 
 int sim_p5_run(const sim_params_t *prm, sim_p5_result_t *res)

@@ -2,6 +2,7 @@
  * sim_params.c - parameter table, parser and help (see sim_params.h).
  */
 #include "sim_params.h"
+#include "sim_protocols.h" /* the protocols' array bounds */
 
 #include <ctype.h>
 #include <errno.h>
@@ -67,7 +68,10 @@ static const param_desc_t k_params[] = {
     F64(perturb_damping, -1.0, 10.0, false, "-", "relative error of the plant's C_M"),
     F64(perturb_coulomb, -1.0, 10.0, false, "-", "relative error of the plant's F_c"),
     F64(perturb_stiffness, -0.9, 2.0, false, "-", "relative error of the plant's k"),
-    U32(delay_ticks, 0.0, 100.0, "ticks", "extra delay of the current command"),
+    U32(delay_ticks, 0.0, 100.0, "ticks",
+        "transport delay of the current command the configuration does not declare"),
+    U32(ctrl_delay_ticks, 0.0, 8.0, "ticks",
+        "transport delay declared in the configuration (the plant applies it as well)"),
     F64(noise_motor_rad, 0.0, 0.1, false, "rad", "std dev of noise on the motor angle"),
     F64(noise_joint_rad, 0.0, 0.1, false, "rad", "std dev of noise on the joint angle"),
     U64(noise_seed, 0.0, 1.8446744073709552e19, "-", "seed of the noise generator"),
@@ -75,11 +79,15 @@ static const param_desc_t k_params[] = {
         "grounded joint angle in joint-encoder counts (0.5: centre of count 0)"),
     F64(human_torque_nm, -100.0, 100.0, false, "N m",
         "constant muscle torque on the swinging joints (P3)"),
+    U32(p1_phases, 1.0, (double)SIM_P1_MAX_PHASES, "-",
+        "P1: start angles (j + 1/2) / p1_phases joint counts, j = 0 .."),
     F64(p1_discard_s, 0.0, 100.0, false, "s", "P1: time discarded before averaging"),
     F64(p1_average_s, 0.0, 100.0, true, "s", "P1: averaging time"),
     F64(p2_preroll_s, 0.0, 100.0, false, "s", "P2: zero-torque settling before the first hold"),
     F64(p2_hold_s, 0.0, 100.0, true, "s", "P2: duration of each hold"),
     F64(p2_average_s, 0.0, 100.0, true, "s", "P2: averaged at the end of each hold"),
+    U32(p2_places, 1.0, (double)SIM_P2_MAX_PLACES, "-",
+        "P2: places (2 j + 1) / (2 p2_places) within one joint count; the worst is reported"),
     F64(p3_amplitude_nm, 0.0, 30.0, true, "N m", "P3: amplitude of the desired torque"),
     F64(p3_f_min_hz, 0.0, 500.0, true, "Hz", "P3: lowest frequency"),
     F64(p3_f_max_hz, 0.0, 500.0, true, "Hz", "P3: highest frequency"),
@@ -95,10 +103,27 @@ static const param_desc_t k_params[] = {
     F64(p5_damping_frac, 0.0, 1.0, false, "-", "P5: +- relative error of C_M"),
     F64(p5_coulomb_frac, 0.0, 1.0, false, "-", "P5: +- relative error of F_c"),
     F64(p5_stiffness_frac, 0.0, 0.9, false, "-", "P5: +- relative error of k"),
-    U32(p5_delay_ticks, 0.0, 100.0, "ticks", "P5: extra command delay of the delay run"),
+    U32(p5_delay_ticks, 0.0, 8.0, "ticks",
+        "P5: undeclared delay runs of 1 .. p5_delay_ticks ticks"),
     U32(p5_all_cases, 0.0, 1.0, "0/1", "P5: run P3 on all four cases (1) or grounded only (0)"),
+    F64(p5_current_tau_1_s, 0.0, 0.1, false, "s", "P5: first slow current loop (0: no run)"),
+    F64(p5_current_tau_2_s, 0.0, 0.1, false, "s", "P5: second slow current loop (0: no run)"),
+    F64(p5_noise_motor_rad, 0.0, 0.1, false, "rad", "P5: noise run, motor angle noise"),
+    F64(p5_noise_joint_rad, 0.0, 0.1, false, "rad", "P5: noise run, joint angle noise"),
+    U32(p5_noise_seeds, 0.0, (double)SIM_P5_MAX_SEEDS, "-",
+        "P5: seeds of the noise run (0: no noise run)"),
+    U32(p6_max_delay_ticks, 0.0, (double)SIM_P6_MAX_DELAY, "ticks",
+        "P6: declared delays 1 .. p6_max_delay_ticks"),
     F64(stable_tau_bound_nm, 0.0, 1000.0, true, "N m",
         "stability verdict: |tau_A| must stay below this"),
+    F64(stable_hold_s, 0.0, 100.0, true, "s",
+        "stability verdict: zero-torque hold on the grounded joint"),
+    F64(stable_hold_window_s, 0.0, 100.0, true, "s",
+        "stability verdict: the hold's last part, where tau_A's AC RMS is taken"),
+    F64(stable_ring_rms_nm, 0.0, 100.0, true, "N m",
+        "stability verdict: largest AC RMS of tau_A in the hold"),
+    F64(stable_p4_clip_frac, 0.0, 1.0, false, "-",
+        "stability verdict: largest fraction of P4 ticks at the current limit"),
     OPT(ctrl_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "controller nominal I_M"),
     OPT(ctrl_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "controller nominal C_M"),
     OPT(ctrl_stiffness_nm_rad, 0.0, 1.0e5, true, "N m/rad", "controller nominal k"),
@@ -151,11 +176,13 @@ void sim_params_default(sim_params_t *p)
          * without bias.  At a count edge (0.0) the half-count error is
          * 0.5 * 2 pi / 16384 rad * k = 0.038 N m of torque offset. */
         .ground_offset_counts = 0.5,
+        .p1_phases = 8u,
         .p1_discard_s = 2.0,
         .p1_average_s = 2.0,
         .p2_preroll_s = 0.5,
         .p2_hold_s = 1.0,
         .p2_average_s = 0.5,
+        .p2_places = 4u,
         .p3_amplitude_nm = 1.0,
         .p3_f_min_hz = 0.5,
         .p3_f_max_hz = 50.0,
@@ -171,9 +198,19 @@ void sim_params_default(sim_params_t *p)
         .p5_damping_frac = 0.3,
         .p5_coulomb_frac = 0.3,
         .p5_stiffness_frac = 0.1,
-        .p5_delay_ticks = 1u,
-        .p5_all_cases = 0u,
+        .p5_delay_ticks = 2u,
+        .p5_all_cases = 1u,
+        .p5_current_tau_1_s = 1.0e-3,
+        .p5_current_tau_2_s = 2.0e-3,
+        .p5_noise_motor_rad = 2.0e-5,
+        .p5_noise_joint_rad = 1.0e-4,
+        .p5_noise_seeds = 8u,
+        .p6_max_delay_ticks = 3u,
         .stable_tau_bound_nm = 5.0,
+        .stable_hold_s = 5.0,
+        .stable_hold_window_s = 3.0,
+        .stable_ring_rms_nm = 0.05,
+        .stable_p4_clip_frac = 0.01,
         .ctrl_inertia_kgm2 = NAN,
         .ctrl_damping_nms_rad = NAN,
         .ctrl_stiffness_nm_rad = NAN,
@@ -432,6 +469,20 @@ int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
     if (p->p2_average_s > p->p2_hold_s) {
         set_err(err, err_len, "p2_average_s (%g) must not exceed p2_hold_s (%g)", p->p2_average_s,
                 p->p2_hold_s);
+        return SIM_ERR_RANGE;
+    }
+    if (p->stable_hold_window_s > p->stable_hold_s) {
+        set_err(err, err_len, "stable_hold_window_s (%g) must not exceed stable_hold_s (%g)",
+                p->stable_hold_window_s, p->stable_hold_s);
+        return SIM_ERR_RANGE;
+    }
+    const uint32_t extra = p->p5_delay_ticks > p->p6_max_delay_ticks ? p->p5_delay_ticks
+                                                                     : p->p6_max_delay_ticks;
+    if (p->delay_ticks + p->ctrl_delay_ticks + extra > SIM_LOOP_MAX_DELAY) {
+        set_err(err, err_len,
+                "delay_ticks + ctrl_delay_ticks + the P5/P6 delays (%u) exceed %u ticks",
+                (unsigned)(p->delay_ticks + p->ctrl_delay_ticks + extra),
+                (unsigned)SIM_LOOP_MAX_DELAY);
         return SIM_ERR_RANGE;
     }
     /* The grid is bounded (SIM_P3_MAX_POINTS in sim_protocols.h: 256). */

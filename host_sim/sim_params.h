@@ -15,11 +15,14 @@
  *                EVALUATION.md); the controller is NOT changed by these
  *   perturb_*    relative errors of the plant against the controller's
  *                nominal values: plant I_M = plant_inertia (1 + perturb_inertia)
- *   delay_ticks  extra transport delay of the current command, in ticks
+ *   delay_ticks  extra transport delay of the current command, in ticks,
+ *                that the controller's configuration does not declare
+ *   ctrl_delay_ticks  transport delay declared in the configuration; the
+ *                plant applies ctrl_delay_ticks + delay_ticks
  *   noise_*      Gaussian noise (std dev, rad) on the latched encoder angles
  *   ground_*     where the grounded joint is held
  *   human_*      constant muscle torque on the swinging human joints
- *   p1_ .. p5_   protocol settings (EVALUATION.md values by default)
+ *   p1_ .. p6_   protocol settings (EVALUATION.md values by default)
  *   ctrl_*       overrides of the firmware's default controller design
  *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
  */
@@ -59,7 +62,8 @@ typedef struct {
     double perturb_damping;
     double perturb_coulomb;
     double perturb_stiffness;
-    uint32_t delay_ticks;
+    uint32_t delay_ticks;      /* undeclared: the controller does not know of it */
+    uint32_t ctrl_delay_ticks; /* declared in the configuration; the plant applies it too */
     /* sensor noise */
     double noise_motor_rad;
     double noise_joint_rad;
@@ -68,12 +72,14 @@ typedef struct {
     double ground_offset_counts;
     double human_torque_nm;
     /* P1 */
+    uint32_t p1_phases;
     double p1_discard_s;
     double p1_average_s;
     /* P2 */
     double p2_preroll_s;
     double p2_hold_s;
     double p2_average_s;
+    uint32_t p2_places;
     /* P3 */
     double p3_amplitude_nm;
     double p3_f_min_hz;
@@ -94,8 +100,19 @@ typedef struct {
     double p5_stiffness_frac;
     uint32_t p5_delay_ticks;
     uint32_t p5_all_cases;
-    /* stability verdict (P5, and the flags printed by every protocol) */
+    double p5_current_tau_1_s;
+    double p5_current_tau_2_s;
+    double p5_noise_motor_rad;
+    double p5_noise_joint_rad;
+    uint32_t p5_noise_seeds;
+    /* P6 */
+    uint32_t p6_max_delay_ticks;
+    /* stability verdict (P5, P6, and the flags printed by every protocol) */
     double stable_tau_bound_nm;
+    double stable_hold_s;
+    double stable_hold_window_s;
+    double stable_ring_rms_nm;
+    double stable_p4_clip_frac;
     /* controller overrides; NAN = keep the firmware default */
     double ctrl_inertia_kgm2;
     double ctrl_damping_nms_rad;

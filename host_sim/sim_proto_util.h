@@ -5,6 +5,7 @@
 #ifndef SIM_PROTO_UTIL_H
 #define SIM_PROTO_UTIL_H
 
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -34,15 +35,20 @@ void sim_start_steady_motion(sim_loop_t *l, sim_control_t control, double theta_
 typedef struct {
     double tau_a_mean;        /**< mean of tau_A */
     double tau_a_mean_sq;     /**< mean of tau_A^2 */
+    double tau_a_ac_rms;      /**< RMS of tau_A about its mean */
     double read_err_mean_rad; /**< mean of the joint reading's quantisation error */
+    sim_effort_t effort;      /**< the motor torque command over the window */
 } sim_window_t;
+
+/** Whether the tick of s was at the current limit (see sim_protocols.h). */
+bool sim_sample_at_limit(const sim_loop_t *l, const sim_sample_t *s);
 
 /**
  * The run P1 and P4 share: the joint follows the ideal source `human` from
  * steady motion, the firmware is in zero-torque mode with `control`; after
  * discard_s, the samples of the next average_s are averaged into *w.  With
  * csv set, each sample of the window is written as
- * `control,t_s,theta_h_rad,tau_a_nm`.
+ * `control,t_s,theta_h_rad,tau_a_nm,cmd_nm`.
  */
 int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
                                const sim_human_t *human, double discard_s, double average_s,

@@ -1,24 +1,40 @@
 /*
- * sim_protocols.h - the evaluation protocols P1-P5 of EVALUATION.md, run
+ * sim_protocols.h - the evaluation protocols P1-P6 of EVALUATION.md, run
  * against the plant with the real firmware (sim_loop.h).
  *
  * Measured signals: tau_A and tau_r = -tau_A are the plant's TRUE spring
  * torque k (th_m - th_h) at each tick (the firmware's own estimate, from the
- * quantised encoders, is not used for the figures).  Each run starts a fresh
+ * quantised encoders, is not used for the figures).  The motor torque
+ * command is the current the firmware commanded, times N K_t of the plant
+ * (N m at the output).  A tick is "at the current limit" when the
+ * controller clipped its command (FJA_STATUS_TORQUE_CLIPPED) or the current
+ * entering the plant is at the plant's limit.  Each run starts a fresh
  * plant and firmware instance.
  *
  * P1 impedance (Table I): desired torque zero (mode ZERO_TORQUE; row "none"
  *    stays DISABLED).  The joint is an ideal velocity source at
- *    omega = +-0.1, +-0.2, +-0.5, +-1, +-2 rad/s from th_h = 0, and the plant
- *    starts in steady motion: motor at omega, deflection at the passive
- *    equilibrium -(d_0 + C_M omega + F_c sgn omega) / k for "none" and zero
- *    (the ideal) for the controlled rows.  Discard p1_discard_s, average
- *    tau_r over p1_average_s, fit a1 + a2 sgn + a3 omega.
+ *    omega = +-0.1, +-0.2, +-0.5, +-1, +-2 rad/s, and the plant starts in
+ *    steady motion: motor at omega, deflection at the passive equilibrium
+ *    -(d_0 + C_M omega + F_c sgn omega) / k for "none" and zero (the ideal)
+ *    for the controlled rows.  Discard p1_discard_s, average tau_r over
+ *    p1_average_s, fit a1 + a2 sgn + a3 omega.  Every row is run from the
+ *    p1_phases start angles theta_0 = (j + 1/2) / p1_phases joint counts
+ *    (j = 0 .. p1_phases - 1); a1, a2, a3 are the means of the per-phase
+ *    fits, a2_worst and a3_worst the largest magnitudes.  The encoder floor
+ *    (the same fit of -k (reading - theta_h)) is reported the same way.
+ *    Effort (every row, the issue's figure is the full row's): cmd_rms is
+ *    sqrt of the mean over all windows of the command's variance about the
+ *    window's own mean, cmd_rms_worst the largest window's; clip_frac is
+ *    the fraction of window ticks at the current limit.
  * P2 linearity (Fig. 8): grounded joint, mode TORQUE, structure FULL;
  *    p2_preroll_s at 0 N m (settling from power-up), then holds at
  *    -20, -15, ..., +20 N m of p2_hold_s each; tau_A averaged over the last
  *    p2_average_s of each hold; line fit (slope, offset, R^2) and the largest
- *    deviation from tau_A = tau_des.
+ *    deviation from tau_A = tau_des.  Run at p2_places places within one
+ *    joint count, (2 j + 1) / (2 p2_places) of a count above the lower edge
+ *    of the count that holds ground_offset_counts; the result is the worst
+ *    of each figure (slope farthest from 1, largest |offset|, largest
+ *    max_dev, smallest R^2), with every place's figures kept.
  * P3 frequency response (Fig. 9): mode TORQUE, structure FULL, desired torque
  *    A sin(2 pi f t) from t = 0.  Grid: n = ceil(ppo log2(f_max/f_min)) + 1
  *    log-spaced points (at least ppo per octave).  Window: M = max(min
@@ -30,17 +46,33 @@
  *    joints starting at rest at th_h = 0 and swinging under gravity.
  *    Per case: max |gain dB| and max lag up to 8 Hz, -3 dB bandwidth
  *    (sim_bw_3db_hz), peak gain, the first frequency whose window saw the
- *    current limit (status TORQUE_CLIPPED or |i| at the plant limit), and
- *    the physical estimate sqrt(tau_max k / (I_M A)) / (2 pi).
+ *    current limit, and the physical estimate sqrt(tau_max k / (I_M A)) /
+ *    (2 pi).
  * P4 transparency: zero torque, joint an ideal position source
  *    th_h = A sin(2 pi f t); plant starts moving with the joint (as P1);
- *    discard p4_discard_s, RMS of tau_A over p4_average_s; rows none, full.
- * P5 robustness: P1 (full row) and P3 (grounded; all cases with
- *    p5_all_cases = 1) with the plant's I_M, C_M, F_c off by +-p5_*_frac, k
- *    by +-p5_stiffness_frac, and p5_delay_ticks extra command delay, one
- *    at a time, plus the nominal run.  The perturbations add to any perturb_*
- *    already set.  A run is stable when no fault latched, every tau_A sample
- *    was finite and |tau_A| < stable_tau_bound_nm throughout.
+ *    discard p4_discard_s, RMS of tau_A over p4_average_s; rows none, full;
+ *    the full row's command effort as in P1.
+ * P5 robustness: P1 (full row, every phase), P3 (every case; grounded only
+ *    with p5_all_cases = 0), the stability hold and P4 (full) with the
+ *    plant's I_M, C_M, F_c off by +-p5_*_frac and k by +-p5_stiffness_frac,
+ *    with 1 .. p5_delay_ticks ticks of undeclared transport delay, with the
+ *    current-loop time constants p5_current_tau_1_s and p5_current_tau_2_s,
+ *    one at a time, plus the nominal run, and with sensor noise
+ *    (p5_noise_motor_rad, p5_noise_joint_rad) over p5_noise_seeds seeds
+ *    (seeds noise_seed + 1 ..): its figures are the means over the seeds,
+ *    its *_worst the worst seed, and it is stable only if every seed is.
+ *    The perturbations add to any perturb_* already set.
+ *    Stable (sim_stability_t): no fault latched, every tau_A finite and
+ *    |tau_A| < stable_tau_bound_nm throughout, and no ringing: in a
+ *    stable_hold_s zero-torque hold on the grounded joint, the AC RMS of
+ *    tau_A over its last stable_hold_window_s is at most
+ *    stable_ring_rms_nm and no tick is at the current limit, and in P4 at
+ *    most stable_p4_clip_frac of the ticks are.
+ * P6 declared transport delay: for d = 1 .. p6_max_delay_ticks, the
+ *    configuration declares d ticks (ctrl_delay_ticks) and the plant
+ *    applies each command d ticks late (plus any undeclared delay_ticks);
+ *    P3 for the grounded joint and the male knee, P4 (p4_ratio =
+ *    rms_full / rms_none) and the stability verdict of P5.
  *
  * Every function returns SIM_OK or a sim_err_t (SIM_ERR_FIRMWARE: the
  * firmware refused its configuration or a command).  A latched fault during
@@ -64,10 +96,15 @@ extern "C" {
 #endif
 
 #define SIM_P1_POINTS     10u
+#define SIM_P1_MAX_PHASES 16u
 #define SIM_P2_HOLDS      9u
+#define SIM_P2_MAX_PLACES 8u
 #define SIM_P3_MAX_POINTS 256u
 #define SIM_P3_CASES      4u
-#define SIM_P5_MAX_RUNS   10u
+#define SIM_P5_MAX_RUNS   24u
+#define SIM_P5_MAX_SEEDS  16u
+#define SIM_P6_MAX_DELAY  8u
+#define SIM_P6_CASES      2u
 
 /** How a run went, for the stability verdict. */
 typedef struct {
@@ -76,21 +113,43 @@ typedef struct {
     bool finite;           /**< every tau_A sample finite */
 } sim_health_t;
 
-/** Whether h is stable against bound_nm (see P5 above). */
+/** Whether h is stable against bound_nm (no fault, finite, bounded). */
 bool sim_health_stable(const sim_health_t *h, double bound_nm);
+
+/** The motor torque command over one or more windows (see the header comment). */
+typedef struct {
+    double cmd_rms_nm;       /**< sqrt(mean over windows of the command's variance) */
+    double cmd_rms_worst_nm; /**< largest window's AC RMS */
+    double clip_frac;        /**< ticks at the current limit / window ticks */
+    uint64_t clip_ticks;
+    uint64_t ticks;
+    double var_sum;  /**< sum over windows of variance x ticks (for merging) */
+} sim_effort_t;
+
+/** Start an effort record (all zero). */
+void sim_effort_start(sim_effort_t *e);
+
+/** Fold record b into a. */
+void sim_effort_merge(sim_effort_t *a, const sim_effort_t *b);
 
 /* ---- P1 ---- */
 typedef struct {
     sim_control_t control;
+    size_t n_phases;
+    double theta0_rad[SIM_P1_MAX_PHASES];   /**< start angle of each phase */
     double omega_rad_s[SIM_P1_POINTS];
-    double tau_r_nm[SIM_P1_POINTS]; /**< mean resistive torque -tau_A */
-    double a1, a2, a3;
+    double tau_r_nm[SIM_P1_POINTS];         /**< mean resistive torque -tau_A, mean over phases */
+    double a1, a2, a3;                      /**< means of the per-phase fits */
+    double a2_worst, a3_worst;              /**< largest |a2|, |a3| over the phases (>= 0) */
+    double phase_a[SIM_P1_MAX_PHASES][3];   /**< each phase's fit */
     /* The encoder floor: -k times the mean error of the joint reading over
      * each window, and its fit.  A motor that followed the reading exactly
      * (any controller whose joint path is a linear filter of unit DC gain)
      * would show this row: it is the joint encoder's, not the controller's. */
     double floor_tau_r_nm[SIM_P1_POINTS];
     double floor_a1, floor_a2, floor_a3;
+    double floor_a2_worst, floor_a3_worst;
+    sim_effort_t effort;
     sim_health_t health;
 } sim_p1_row_t;
 
@@ -106,9 +165,19 @@ int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res);
 
 /* ---- P2 ---- */
 typedef struct {
+    double place_counts; /**< where the joint is held, in joint counts */
     double tau_des_nm[SIM_P2_HOLDS];
     double tau_a_nm[SIM_P2_HOLDS]; /**< mean over the end of the hold */
     double slope, offset, max_dev, r2;
+} sim_p2_place_t;
+
+typedef struct {
+    size_t n_places;
+    sim_p2_place_t places[SIM_P2_MAX_PLACES];
+    /* the worst of each figure over the places */
+    double slope, offset, max_dev, r2;
+    double tau_des_nm[SIM_P2_HOLDS];
+    double tau_a_nm[SIM_P2_HOLDS]; /**< of the place with the largest max_dev */
     sim_health_t health;
 } sim_p2_result_t;
 
@@ -135,7 +204,7 @@ typedef struct {
 } sim_p3_point_t;
 
 typedef struct {
-    const char *name;
+    char name[16]; /**< the case's name (a copy: the result holds no pointers) */
     size_t n_points;
     sim_p3_point_t points[SIM_P3_MAX_POINTS];
     double max_gain_db_8hz; /**< largest |gain dB| for f <= 8 Hz */
@@ -160,21 +229,50 @@ int sim_p3_run(const sim_params_t *prm, sim_p3_result_t *res);
 typedef struct {
     double rms_none;
     double rms_full;
+    sim_effort_t effort_full; /**< cmd_rms_full, clip_frac_full */
     sim_health_t health_none;
     sim_health_t health_full;
 } sim_p4_result_t;
 
-/** csv may be NULL; else rows "control,t_s,theta_h_rad,tau_a_nm" of the RMS windows. */
+/** csv may be NULL; else rows "control,t_s,theta_h_rad,tau_a_nm,cmd_nm" of the RMS windows. */
 int sim_p4_run(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv);
+
+/* ---- the stability verdict of P5 and P6 ---- */
+typedef struct {
+    sim_health_t health;    /**< of every run the verdict covers */
+    double hold_ac_rms_nm;  /**< AC RMS of tau_A, last part of the grounded zero-torque hold */
+    uint64_t hold_clip_ticks; /**< ticks at the current limit in that window */
+    double p4_clip_frac;    /**< fraction of P4 (full) ticks at the current limit */
+    double p4_ratio;        /**< P4 rms_full / rms_none */
+    double p4_cmd_rms_nm;   /**< P4 (full) command AC RMS */
+    bool stable;
+} sim_stability_t;
+
+/**
+ * The hold and P4 of the verdict, for prm; stab->health starts from the
+ * hold's and P4's own; the caller merges the health of any other run and
+ * calls sim_stability_judge.
+ */
+int sim_stability_run(const sim_params_t *prm, sim_stability_t *stab);
+
+/** Set stab->stable from its figures and prm's thresholds. */
+void sim_stability_judge(const sim_params_t *prm, sim_stability_t *stab);
 
 /* ---- P5 ---- */
 typedef struct {
-    char perturbation[24];
+    char perturbation[32];
     bool stable;
-    double a2, a3;
+    size_t n_seeds;                  /**< 1, or the noise run's seeds */
+    double a2, a3;                   /**< P1 full (mean over phases; over seeds for noise) */
+    double a2_worst, a3_worst;       /**< worst phase (and seed) */
+    double cmd_rms_nm;               /**< P1 full command AC RMS */
     double bw_3db_hz;                /**< grounded */
     bool bw_beyond_grid;             /**< grounded gain never fell below -3 dB on the grid */
     double bw_case_hz[SIM_P3_CASES]; /**< per case (NAN when not run) */
+    double max_gain_db_8hz_case[SIM_P3_CASES];
+    double max_lag_deg_8hz_case[SIM_P3_CASES];
+    double p4_ratio, p4_ratio_worst; /**< P4 rms_full / rms_none (mean, worst seed) */
+    sim_stability_t stab;            /**< worst seed's figures for noise */
     sim_health_t health;
 } sim_p5_run_t;
 
@@ -184,6 +282,22 @@ typedef struct {
 } sim_p5_result_t;
 
 int sim_p5_run(const sim_params_t *prm, sim_p5_result_t *res);
+
+/* ---- P6 ---- */
+typedef struct {
+    uint32_t delay_ticks;
+    bool stable;
+    sim_p3_case_t cases[SIM_P6_CASES]; /**< grounded, knee_m */
+    double p4_ratio;
+    sim_stability_t stab;
+} sim_p6_run_t;
+
+typedef struct {
+    size_t n_runs;
+    sim_p6_run_t runs[SIM_P6_MAX_DELAY];
+} sim_p6_result_t;
+
+int sim_p6_run(const sim_params_t *prm, sim_p6_result_t *res);
 
 #ifdef __cplusplus
 }

@@ -41,37 +41,37 @@ static void json_pairs(FILE *out, const char *kx, const double *x, const char *k
     fputc(']', out);
 }
 
-static const char *yes_no(bool b)
-{
-    return b ? "yes" : "NO";
-}
-
-static void health_text(FILE *out, const sim_health_t *h, double bound)
-{
-    fprintf(out, "stable %s (fault 0x%x, max |tau_A| %.3g N m)",
-            yes_no(sim_health_stable(h, bound)), (unsigned)h->fault, h->max_abs_tau_nm);
-}
-
 /* ---- text ---- */
 
 void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
 {
-    fputs("P1 impedance at zero desired torque (Table I): tau_r = a1 + a2 sgn(w) + a3 w\n", out);
-    fputs("  control   a1 [N m]      a2 [N m]      a3 [N m s/rad] |  paper a1     paper a2     "
-          "paper a3\n",
+    const sim_p1_row_t *full = &r->rows[2];
+    fprintf(out,
+            "P1 impedance at zero desired torque (Table I): tau_r = a1 + a2 sgn(w) + a3 w,\n"
+            "   mean over %zu start phases within a joint count (worst: largest |.|)\n",
+            full->n_phases);
+    fputs("  control   a1 [N m]      a2 [N m]      a3 [N m s/rad]  a2 worst    a3 worst   |"
+          "  paper a1     paper a2     paper a3\n",
           out);
     for (size_t i = 0; i < 3u; ++i) {
         const sim_p1_row_t *row = &r->rows[i];
-        fprintf(out, "  %-8s % .4e  % .4e  % .4e    | % .4e  % .4e  % .4e  fault 0x%x\n",
-                sim_control_name(row->control), row->a1, row->a2, row->a3, k_paper_p1[i][0],
-                k_paper_p1[i][1], k_paper_p1[i][2], (unsigned)row->health.fault);
+        fprintf(out,
+                "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | % .4e  % .4e  % .4e  fault 0x%x\n",
+                sim_control_name(row->control), row->a1, row->a2, row->a3, row->a2_worst,
+                row->a3_worst, k_paper_p1[i][0], k_paper_p1[i][1], k_paper_p1[i][2],
+                (unsigned)row->health.fault);
     }
-    const sim_p1_row_t *full = &r->rows[2];
-    fprintf(out, "  %-8s % .4e  % .4e  % .4e    | the joint reading's own mean error, -k <th_read - th_h>:\n",
-            "floor", full->floor_a1, full->floor_a2, full->floor_a3);
-    fputs("                                                  | a motor that followed the reading exactly shows this row\n",
+    fprintf(out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | the joint reading's own mean error,\n",
+            "floor", full->floor_a1, full->floor_a2, full->floor_a3, full->floor_a2_worst,
+            full->floor_a3_worst);
+    fputs("                                                                               | "
+          "-k <th_read - th_h>: a motor that followed the reading exactly shows this row\n",
           out);
-    fputs("  mean tau_r [N m] per omega [rad/s]:\n   omega  ", out);
+    fprintf(out,
+            "  full controller's motor torque command: AC RMS %.3f N m (worst window %.3f N m), "
+            "at the current limit %.4f %% of the ticks\n",
+            full->effort.cmd_rms_nm, full->effort.cmd_rms_worst_nm, 100.0 * full->effort.clip_frac);
+    fputs("  mean tau_r [N m] per omega [rad/s] (mean over the phases):\n   omega  ", out);
     for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
         fprintf(out, " % 10.2f", r->rows[0].omega_rad_s[k]);
     }
@@ -89,8 +89,16 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
 
 void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
 {
-    fputs("P2 linearity, grounded joint (Fig. 8): tau_A against tau_des\n", out);
-    fprintf(out, "  slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f  fault 0x%x\n",
+    fprintf(out, "P2 linearity, grounded joint (Fig. 8): tau_A against tau_des, at %zu places "
+                 "within a joint count\n",
+            r->n_places);
+    for (size_t j = 0; j < r->n_places; ++j) {
+        const sim_p2_place_t *pl = &r->places[j];
+        fprintf(out, "  at %6.3f counts: slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f\n",
+                pl->place_counts, pl->slope, pl->offset, pl->max_dev, pl->r2);
+    }
+    fprintf(out, "  worst:           slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f  "
+                 "fault 0x%x\n",
             r->slope, r->offset, r->max_dev, r->r2, (unsigned)r->health.fault);
     fputs("  tau_des:", out);
     for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
@@ -100,7 +108,9 @@ void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
     for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
         fprintf(out, " % 9.4f", r->tau_a_nm[i]);
     }
-    fputs("\n  paper: 'linearity achieved and the bias removed' (no figures given)\n", out);
+    fputs("   (the place of the largest max_dev)\n"
+          "  paper: 'linearity achieved and the bias removed' (no figures given)\n",
+          out);
 }
 
 static void p3_case_text(FILE *out, const sim_p3_case_t *c)
@@ -115,13 +125,18 @@ static void p3_case_text(FILE *out, const sim_p3_case_t *c)
     fprintf(out, "  %7.2f   fault 0x%x\n", c->sat_formula_hz, (unsigned)c->health.fault);
 }
 
+static void p3_header_text(FILE *out)
+{
+    fputs("  case      |g|<=8Hz  lag<=8Hz   bw-3dB    peak    sat_lim  sat_formula\n"
+          "            [dB]      [deg]      [Hz]      [dB]    [Hz]     [Hz]\n",
+          out);
+}
+
 void sim_report_p3_text(FILE *out, const sim_p3_result_t *r)
 {
     fputs("P3 frequency response of tau_A / tau_des (Fig. 9; paper: 'proper up to about 10 Hz')\n",
           out);
-    fputs("  case      |g|<=8Hz  lag<=8Hz   bw-3dB    peak    sat_lim  sat_formula\n"
-          "            [dB]      [deg]      [Hz]      [dB]    [Hz]     [Hz]\n",
-          out);
+    p3_header_text(out);
     for (size_t i = 0; i < r->n_cases; ++i) {
         p3_case_text(out, &r->cases[i]);
     }
@@ -134,32 +149,75 @@ void sim_report_p4_text(FILE *out, const sim_p4_result_t *r)
     fprintf(out, "  none %.4e N m   full %.4e N m   ratio %.3e   fault 0x%x/0x%x\n", r->rms_none,
             r->rms_full, r->rms_none > 0.0 ? r->rms_full / r->rms_none : (double)NAN,
             (unsigned)r->health_none.fault, (unsigned)r->health_full.fault);
+    fprintf(out, "  full controller's motor torque command: AC RMS %.3f N m, at the current limit "
+                 "%.4f %% of the ticks\n",
+            r->effort_full.cmd_rms_nm, 100.0 * r->effort_full.clip_frac);
+}
+
+static void stability_text(FILE *out, const sim_stability_t *st)
+{
+    fprintf(out, "%-3s hold %.3g N m%s  P4 clip %.2f %%  fault 0x%x  max|tau| %.3g",
+            st->stable ? "yes" : "NO", st->hold_ac_rms_nm,
+            st->hold_clip_ticks > 0u ? " clipped" : "", 100.0 * st->p4_clip_frac,
+            (unsigned)st->health.fault, st->health.max_abs_tau_nm);
 }
 
 void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
 {
-    fputs("P5 robustness: P1 (full) and P3 grounded with a perturbed plant\n", out);
-    fputs("  perturbation   a2 [N m]      a3 [N m s/rad]  bw grounded [Hz]  verdict\n", out);
+    fputs("P5 robustness: P1 (full), P3, a zero-torque hold and P4 with a perturbed plant\n", out);
+    fputs("  perturbation        a2 [N m]     a3 [N m s/rad]  cmd_rms  P4 ratio  bw grounded  "
+          "bw ankle/knee_f/knee_m [Hz]  stable\n",
+          out);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
-        fprintf(out, "  %-13s % .4e  % .4e     %8.2f%s         ", run->perturbation, run->a2,
-                run->a3, run->bw_3db_hz, run->bw_beyond_grid ? "+" : " ");
-        health_text(out, &run->health, prm->stable_tau_bound_nm);
+        fprintf(out, "  %-18s % .3e  % .3e     %6.2f  %7.3f %%  %7.2f%s    %6.2f %6.2f %6.2f       ",
+                run->perturbation, run->a2, run->a3, run->cmd_rms_nm, 100.0 * run->p4_ratio,
+                run->bw_3db_hz, run->bw_beyond_grid ? "+" : " ", run->bw_case_hz[1],
+                run->bw_case_hz[2], run->bw_case_hz[3]);
+        stability_text(out, &run->stab);
         fputc('\n', out);
+        if (run->n_seeds > 1u) {
+            fprintf(out, "  %-18s worst seed: |a2| %.3e  |a3| %.3e  P4 ratio %.3f %%\n", "",
+                    run->a2_worst, run->a3_worst, 100.0 * run->p4_ratio_worst);
+        }
     }
-    fprintf(
-        out,
-        "  (stable: no fault, tau_A finite and below %.3g N m; '+': bandwidth beyond the grid)\n",
-        prm->stable_tau_bound_nm);
+    fprintf(out,
+            "  (stable: no fault, tau_A finite and below %.3g N m, zero-torque hold on the grounded "
+            "joint:\n   AC RMS of tau_A over its last %.3g s <= %.3g N m with no tick at the "
+            "current limit, P4 at the limit <= %.3g %%;\n   noise: mean over the seeds, stable if "
+            "every seed is; '+': bandwidth beyond the grid)\n",
+            prm->stable_tau_bound_nm, prm->stable_hold_window_s, prm->stable_ring_rms_nm,
+            100.0 * prm->stable_p4_clip_frac);
+}
+
+void sim_report_p6_text(FILE *out, const sim_p6_result_t *r)
+{
+    fputs("P6 declared transport delay: P3 (grounded, male knee), P4, stability verdict of P5\n",
+          out);
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p6_run_t *run = &r->runs[i];
+        fprintf(out, " d = %u ticks: P4 ratio %.3f %%, stable ", (unsigned)run->delay_ticks,
+                100.0 * run->p4_ratio);
+        stability_text(out, &run->stab);
+        fputc('\n', out);
+        p3_header_text(out);
+        for (size_t k = 0; k < SIM_P6_CASES; ++k) {
+            p3_case_text(out, &run->cases[k]);
+        }
+    }
 }
 
 /* ---- JSON ---- */
 
-static void json_health(FILE *out, const sim_health_t *h, double bound)
+static void json_effort(FILE *out, const char *suffix, const sim_effort_t *e)
 {
-    fprintf(out, "\"stable\": %s, \"fault\": %u, ", sim_health_stable(h, bound) ? "true" : "false",
-            (unsigned)h->fault);
-    json_key_num(out, "max_abs_tau", h->max_abs_tau_nm, false);
+    char key[48];
+    (void)snprintf(key, sizeof key, "cmd_rms%s", suffix);
+    json_key_num(out, key, e->cmd_rms_nm, true);
+    (void)snprintf(key, sizeof key, "cmd_rms_worst%s", suffix);
+    json_key_num(out, key, e->cmd_rms_worst_nm, true);
+    (void)snprintf(key, sizeof key, "clip_frac%s", suffix);
+    json_key_num(out, key, e->clip_frac, false);
 }
 
 void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
@@ -171,7 +229,19 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
         json_key_num(out, "a1", row->a1, true);
         json_key_num(out, "a2", row->a2, true);
         json_key_num(out, "a3", row->a3, true);
-        fprintf(out, "\"fault\": %u, \"points\": ", (unsigned)row->health.fault);
+        json_key_num(out, "a2_worst", row->a2_worst, true);
+        json_key_num(out, "a3_worst", row->a3_worst, true);
+        json_effort(out, "", &row->effort);
+        fprintf(out, ", \"fault\": %u, \"phases\": [", (unsigned)row->health.fault);
+        for (size_t j = 0; j < row->n_phases; ++j) {
+            fputs(j ? ", {" : "{", out);
+            json_key_num(out, "theta0", row->theta0_rad[j], true);
+            json_key_num(out, "a1", row->phase_a[j][0], true);
+            json_key_num(out, "a2", row->phase_a[j][1], true);
+            json_key_num(out, "a3", row->phase_a[j][2], false);
+            fputc('}', out);
+        }
+        fputs("], \"points\": ", out);
         json_pairs(out, "omega", row->omega_rad_s, "tau_r", row->tau_r_nm, SIM_P1_POINTS);
         fputc('}', out);
     }
@@ -180,9 +250,13 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
     json_key_num(out, "a1", full->floor_a1, true);
     json_key_num(out, "a2", full->floor_a2, true);
     json_key_num(out, "a3", full->floor_a3, true);
+    json_key_num(out, "a2_worst", full->floor_a2_worst, true);
+    json_key_num(out, "a3_worst", full->floor_a3_worst, true);
     fputs("\"points\": ", out);
     json_pairs(out, "omega", full->omega_rad_s, "tau_r", full->floor_tau_r_nm, SIM_P1_POINTS);
-    fputs("}}\n", out);
+    fputs("}, ", out);
+    json_effort(out, "", &full->effort);
+    fputs("}\n", out);
 }
 
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
@@ -192,7 +266,20 @@ void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
     json_key_num(out, "offset", r->offset, true);
     json_key_num(out, "max_dev", r->max_dev, true);
     json_key_num(out, "r2", r->r2, true);
-    fprintf(out, "\"fault\": %u, \"holds\": ", (unsigned)r->health.fault);
+    fprintf(out, "\"fault\": %u, \"places\": [", (unsigned)r->health.fault);
+    for (size_t j = 0; j < r->n_places; ++j) {
+        const sim_p2_place_t *pl = &r->places[j];
+        fputs(j ? ", {" : "{", out);
+        json_key_num(out, "place_counts", pl->place_counts, true);
+        json_key_num(out, "slope", pl->slope, true);
+        json_key_num(out, "offset", pl->offset, true);
+        json_key_num(out, "max_dev", pl->max_dev, true);
+        json_key_num(out, "r2", pl->r2, true);
+        fputs("\"holds\": ", out);
+        json_pairs(out, "tau_des", pl->tau_des_nm, "tau_a", pl->tau_a_nm, SIM_P2_HOLDS);
+        fputc('}', out);
+    }
+    fputs("], \"holds\": ", out);
     json_pairs(out, "tau_des", r->tau_des_nm, "tau_a", r->tau_a_nm, SIM_P2_HOLDS);
     fputs("}\n", out);
 }
@@ -237,33 +324,78 @@ void sim_report_p4_json(FILE *out, const sim_p4_result_t *r)
     fputs("{\"protocol\": \"P4\", ", out);
     json_key_num(out, "rms_none", r->rms_none, true);
     json_key_num(out, "rms_full", r->rms_full, true);
-    fprintf(out, "\"fault_none\": %u, \"fault_full\": %u}\n", (unsigned)r->health_none.fault,
+    json_effort(out, "_full", &r->effort_full);
+    fprintf(out, ", \"fault_none\": %u, \"fault_full\": %u}\n", (unsigned)r->health_none.fault,
             (unsigned)r->health_full.fault);
+}
+
+static void json_stability(FILE *out, const sim_stability_t *st)
+{
+    fprintf(out, "\"stable\": %s, \"fault\": %u, ", st->stable ? "true" : "false",
+            (unsigned)st->health.fault);
+    json_key_num(out, "max_abs_tau", st->health.max_abs_tau_nm, true);
+    json_key_num(out, "hold_ac_rms", st->hold_ac_rms_nm, true);
+    fprintf(out, "\"hold_clip_ticks\": %llu, ", (unsigned long long)st->hold_clip_ticks);
+    json_key_num(out, "p4_clip_frac", st->p4_clip_frac, true);
+    json_key_num(out, "p4_cmd_rms", st->p4_cmd_rms_nm, false);
 }
 
 void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
 {
+    static const char *const names[SIM_P3_CASES] = {"grounded", "ankle_f", "knee_f", "knee_m"};
     fputs("{\"protocol\": \"P5\", \"runs\": [", out);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         fprintf(out, "%s{\"perturbation\": \"%s\", ", i ? ", " : "", run->perturbation);
-        json_health(out, &run->health, prm->stable_tau_bound_nm);
-        fputs(", ", out);
+        json_stability(out, &run->stab);
+        fprintf(out, ", \"seeds\": %zu, ", run->n_seeds);
         json_key_num(out, "a2", run->a2, true);
         json_key_num(out, "a3", run->a3, true);
+        json_key_num(out, "a2_worst", run->a2_worst, true);
+        json_key_num(out, "a3_worst", run->a3_worst, true);
+        json_key_num(out, "cmd_rms", run->cmd_rms_nm, true);
+        json_key_num(out, "p4_ratio", run->p4_ratio, true);
+        json_key_num(out, "p4_ratio_worst", run->p4_ratio_worst, true);
         json_key_num(out, "bw_3db_hz", run->bw_3db_hz, true);
         fprintf(out, "\"bw_3db_beyond_grid\": %s", run->bw_beyond_grid ? "true" : "false");
         if (prm->p5_all_cases != 0u) {
-            static const char *const names[SIM_P3_CASES] = {"grounded", "ankle_f", "knee_f",
-                                                            "knee_m"};
-            fputs(", \"bw_3db_hz_cases\": {", out);
-            for (size_t k = 0; k < SIM_P3_CASES; ++k) {
-                fprintf(out, "%s\"%s\": ", k ? ", " : "", names[k]);
-                json_num(out, run->bw_case_hz[k]);
+            const struct {
+                const char *key;
+                const double *v;
+            } per_case[3] = {{"bw_3db_hz_cases", run->bw_case_hz},
+                             {"max_gain_db_8hz_cases", run->max_gain_db_8hz_case},
+                             {"max_lag_deg_8hz_cases", run->max_lag_deg_8hz_case}};
+            for (size_t m = 0; m < 3u; ++m) {
+                fprintf(out, ", \"%s\": {", per_case[m].key);
+                for (size_t k = 0; k < SIM_P3_CASES; ++k) {
+                    fprintf(out, "%s\"%s\": ", k ? ", " : "", names[k]);
+                    json_num(out, per_case[m].v[k]);
+                }
+                fputc('}', out);
             }
-            fputc('}', out);
         }
         fputc('}', out);
+    }
+    fputs("]}\n", out);
+}
+
+void sim_report_p6_json(FILE *out, const sim_p6_result_t *r)
+{
+    fputs("{\"protocol\": \"P6\", \"runs\": [", out);
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p6_run_t *run = &r->runs[i];
+        fprintf(out, "%s{\"delay_ticks\": %u, ", i ? ", " : "", (unsigned)run->delay_ticks);
+        json_stability(out, &run->stab);
+        fputs(", ", out);
+        json_key_num(out, "p4_ratio", run->p4_ratio, true);
+        fputs("\"cases\": [", out);
+        for (size_t k = 0; k < SIM_P6_CASES; ++k) {
+            if (k) {
+                fputs(", ", out);
+            }
+            p3_case_json(out, &run->cases[k]);
+        }
+        fputs("]}", out);
     }
     fputs("]}\n", out);
 }

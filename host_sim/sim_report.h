@@ -7,7 +7,11 @@
  * null (e.g. sat_limit_hz when the current limit was never reached).  Extra
  * keys: "stable"/"fault" per row or case, "bw_3db_beyond_grid" (the gain
  * never fell below -3 dB on the grid, so bw_3db_hz is the grid's top),
- * "sat_formula_hz", per-point "clipped" and "tau_a_amp", P2 "holds".
+ * "sat_formula_hz", per-point "clipped" and "tau_a_amp", P2 "holds" and
+ * "places" (each place's figures), P1 per-row "phases" (each phase's fit),
+ * "cmd_rms"/"cmd_rms_worst"/"clip_frac" on every P1 row, P5 "a2_worst",
+ * "a3_worst", "cmd_rms", "p4_ratio", the hold's "hold_ac_rms" and
+ * "hold_clip_ticks", "p4_clip_frac", and per-case 8 Hz figures.
  */
 #ifndef SIM_REPORT_H
 #define SIM_REPORT_H
@@ -26,12 +30,14 @@ void sim_report_p2_text(FILE *out, const sim_p2_result_t *r);
 void sim_report_p3_text(FILE *out, const sim_p3_result_t *r);
 void sim_report_p4_text(FILE *out, const sim_p4_result_t *r);
 void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm);
+void sim_report_p6_text(FILE *out, const sim_p6_result_t *r);
 
 void sim_report_p1_json(FILE *out, const sim_p1_result_t *r);
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r);
 void sim_report_p3_json(FILE *out, const sim_p3_result_t *r);
 void sim_report_p4_json(FILE *out, const sim_p4_result_t *r);
 void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm);
+void sim_report_p6_json(FILE *out, const sim_p6_result_t *r);
 
 /** CSV: control,omega_rad_s,tau_r_nm (one line per row and velocity). */
 void sim_report_p1_csv(FILE *out, const sim_p1_result_t *r);

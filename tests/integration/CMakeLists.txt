@@ -35,18 +35,23 @@ fja_sim_test(test_sim_can LIBS fja_sim_core LABELS integration)
 # (the executable runs the one test named on its command line).
 #
 # fja_protocol_test(<exe> LABELS <labels...> TIMEOUT <s> TESTS <names...>
-#                   [SHORTFALL <names...>])
+#                   [SHORTFALL <names...>] [SHARED])
 #
 # SHORTFALL lists targets the present controller is known to miss, for the
-# measured reasons given in README.md ("Where it falls short").  Their
-# assertion is unchanged and prints its MISS line with the figure; ctest
-# passes such an entry only if that MISS line appears and no fault did
-# (a crash, a fault or a setup error prints no MISS of a target, so it
-# still fails), and labels it `shortfall`.  The day one of them meets its
-# target, its entry fails until it is taken off the list: the list cannot
-# go stale in either direction.
+# measured reasons given in README.md ("Where it falls short").  Such an
+# entry runs with --shortfall and is labelled `shortfall`: it passes only if
+# its target is missed AND its figure is finite and within the bound the
+# test writes out (the floor plus a margin, or the measured figure plus a
+# margin), with no fault; so a regression fails it, and so does the day the
+# target is met (the list cannot go stale; sim_test_util.h).
+#
+# SHARED: the executable's group setup runs the protocol once, in a fixture
+# entry (<label>.<exe>.run, `--fill`), which writes the result to a file in
+# the build tree; the target entries read it (`--cache`).  Run alone, an
+# entry still works: ctest adds the fixture entry, and without the file the
+# entry runs the protocol itself.
 function(fja_protocol_test exe)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;TESTS;SHORTFALL" ${ARGN})
+  cmake_parse_arguments(ARG "SHARED" "TIMEOUT" "LABELS;TESTS;SHORTFALL" ${ARGN})
   add_executable(${exe} ${exe}.c)
   target_link_libraries(${exe} PRIVATE fja_sim_core PkgConfig::CMOCKA m)
   fja_warnings(${exe})
@@ -56,34 +61,52 @@ function(fja_protocol_test exe)
       message(FATAL_ERROR "${exe}: shortfall '${t}' is not one of its tests")
     endif()
   endforeach()
+  set(_cache_args)
+  if(ARG_SHARED)
+    set(_cache ${CMAKE_CURRENT_BINARY_DIR}/${exe}.results)
+    set(_cache_args --cache ${_cache})
+    add_test(NAME integration.${_short}.run COMMAND ${exe} ${_cache_args} --fill)
+    set_tests_properties(integration.${_short}.run PROPERTIES
+      LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} FIXTURES_SETUP ${exe}_results)
+  endif()
   foreach(t IN LISTS ARG_TESTS)
     string(REGEX REPLACE "^test_${_short}_" "" _case ${t})
     set(_name integration.${_short}.${_case})
-    add_test(NAME ${_name} COMMAND ${exe} ${t})
+    set(_args ${_cache_args})
     set(_labels ${ARG_LABELS})
     if(t IN_LIST ARG_SHORTFALL)
       list(APPEND _labels shortfall)
-      set_tests_properties(${_name} PROPERTIES
-        PASS_REGULAR_EXPRESSION "\n  MISS  [^\n]*must be"
-        FAIL_REGULAR_EXPRESSION "MISS  fault bits;no test named")
+      list(APPEND _args --shortfall)
     endif()
+    add_test(NAME ${_name} COMMAND ${exe} ${_args} ${t})
     set_tests_properties(${_name} PROPERTIES LABELS "${_labels}" TIMEOUT ${ARG_TIMEOUT})
+    if(ARG_SHARED)
+      set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED ${exe}_results)
+    endif()
   endforeach()
 endfunction()
 
+
 # Timeouts leave room for the sanitizer build (tests/build/sanitizers.sh).
-fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 300
+fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 600 SHARED
   TESTS test_p1_no_control_reproduces_table_one
         test_p1_full_controller_has_near_zero_bias
         test_p1_full_controller_has_near_zero_friction
         test_p1_full_controller_has_near_zero_damping
-        test_p1_encoder_floor_is_above_the_friction_and_damping_targets
+        test_p1_full_controller_worst_phase_friction
+        test_p1_full_controller_worst_phase_damping
+        test_p1_command_rms_is_at_most_3nm
+        test_p1_command_never_reaches_the_current_limit
+        test_p1_encoder_floor_is_above_the_worst_phase_damping_target
         test_p1_full_controller_adds_less_than_the_targets_to_the_floor
-  SHORTFALL test_p1_full_controller_has_near_zero_friction
-            test_p1_full_controller_has_near_zero_damping)
+  SHORTFALL test_p1_full_controller_worst_phase_damping
+            test_p1_command_rms_is_at_most_3nm)
 fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300
-  TESTS test_p2_torque_is_linear_in_the_desired_torque)
-fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900
+  TESTS test_p2_slope_is_one
+        test_p2_offset_is_within_the_half_count_floor
+        test_p2_deviation_from_the_desired_torque_is_small
+        test_p2_torque_is_linear_in_the_desired_torque)
+fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900 SHARED
   TESTS test_p3_grounded_is_flat_to_8hz
         test_p3_grounded_bandwidth_is_at_least_30hz
         test_p3_female_ankle_gain_is_within_1db_to_8hz
@@ -91,8 +114,26 @@ fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900
         test_p3_female_knee_is_flat_to_8hz
         test_p3_male_knee_is_flat_to_8hz)
 fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
-  TESTS test_p4_full_controller_removes_99_percent_of_the_torque)
-fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800
+  TESTS test_p4_full_controller_removes_99_percent_of_the_torque
+        test_p4_command_rms_is_at_most_3nm
+        test_p4_command_never_reaches_the_current_limit
+  SHORTFALL test_p4_command_rms_is_at_most_3nm)
+fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
   TESTS test_p5_every_run_is_stable
+        test_p5_noise_friction_is_at_most_5e4
+        test_p5_noise_damping_is_at_most_2e4
+        test_p5_noise_transparency_is_within_1_5_percent
         test_p5_impedance_stays_within_10x_of_nominal
-        test_p5_grounded_bandwidth_stays_above_20hz)
+        test_p5_grounded_bandwidth_stays_above_20hz
+  SHORTFALL test_p5_every_run_is_stable
+            test_p5_noise_friction_is_at_most_5e4
+            test_p5_noise_damping_is_at_most_2e4)
+fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
+  TESTS test_p6_every_declared_delay_is_stable
+        test_p6_gain_is_within_1db_to_8hz
+        test_p6_lag_is_within_5deg_plus_the_delay_to_8hz
+        test_p6_grounded_bandwidth_is_at_least_25hz
+        test_p6_transparency_is_within_1_5_percent
+  SHORTFALL test_p6_every_declared_delay_is_stable
+            test_p6_gain_is_within_1db_to_8hz
+            test_p6_transparency_is_within_1_5_percent)

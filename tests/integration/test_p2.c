@@ -1,44 +1,92 @@
 /*
  * test_p2.c - P2, linearity of the generated torque on a grounded joint
- * (Fig. 8), through sim_p2_run.
+ * (Fig. 8), at the four places within a joint count of EVALUATION.md,
+ * through sim_p2_run (once, in the group setup).
  *
- * Targets (issues): slope within 1 +- 1e-3, |offset| <= 1e-3 N m,
- * largest deviation from tau_A = tau_des <= 0.02 N m, R^2 >= 0.99999,
- * and no latched fault.
+ * Targets (issue 9), the worst of the four places:
+ *   slope 1 +- 1e-3; |offset| <= 0.04 N m (the half-count floor is
+ *   k pi / 16384 = 0.038 N m: a grounded joint's angle is known only to
+ *   within a count); max deviation from tau_A = tau_des <= 0.05 N m;
+ *   R^2 >= 0.99999.  No fault.
  */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #include <cmocka.h>
 
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
-static void test_p2_torque_is_linear_in_the_desired_torque(void **state)
+static int setup(void **state)
 {
-    (void)state;
     sim_params_t prm;
     sim_params_default(&prm);
-    sim_p2_result_t r;
-    assert_int_equal(sim_p2_run(&prm, &r), SIM_OK);
-    for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
-        printf("  tau_des %6.1f  tau_A %.6f\n", r.tau_des_nm[i], r.tau_a_nm[i]);
+    sim_p2_result_t *r = calloc(1u, sizeof *r);
+    if (r == NULL || sim_p2_run(&prm, r) != SIM_OK) {
+        free(r);
+        return -1;
     }
-    EXPECT_ABS_LE("slope - 1", r.slope - 1.0, 1e-3);
-    EXPECT_ABS_LE("offset [N m]", r.offset, 1e-3);
-    EXPECT_LE("max_dev [N m]", r.max_dev, 0.02);
-    EXPECT_GE("r2", r.r2, 0.99999);
-    EXPECT_LE("fault bits", (double)r.health.fault, 0.0);
+    for (size_t j = 0; j < r->n_places; ++j) {
+        const sim_p2_place_t *pl = &r->places[j];
+        printf("  at %.3f counts: slope %.7f  offset % .4e  max_dev %.4e  R^2 %.8f\n",
+               pl->place_counts, pl->slope, pl->offset, pl->max_dev, pl->r2);
+    }
+    *state = r;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    free(*state);
+    return 0;
+}
+
+static const sim_p2_result_t *result(void **state)
+{
+    const sim_p2_result_t *r = *state;
+    EXPECT_NO_FAULT("P2", r->health.fault);
+    return r;
+}
+
+static void test_p2_slope_is_one(void **state)
+{
+    const sim_p2_result_t *r = result(state);
+    EXPECT_ABS_LE("worst slope - 1", r->slope - 1.0, 1e-3);
+    expect_done();
+}
+
+static void test_p2_offset_is_within_the_half_count_floor(void **state)
+{
+    const sim_p2_result_t *r = result(state);
+    EXPECT_ABS_LE("worst offset [N m]", r->offset, 0.04);
+    expect_done();
+}
+
+static void test_p2_deviation_from_the_desired_torque_is_small(void **state)
+{
+    const sim_p2_result_t *r = result(state);
+    EXPECT_LE("worst max_dev [N m]", r->max_dev, 0.05);
+    expect_done();
+}
+
+static void test_p2_torque_is_linear_in_the_desired_torque(void **state)
+{
+    const sim_p2_result_t *r = result(state);
+    EXPECT_GE("worst R^2", r->r2, 0.99999);
     expect_done();
 }
 
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_p2_slope_is_one),
+        cmocka_unit_test(test_p2_offset_is_within_the_half_count_floor),
+        cmocka_unit_test(test_p2_deviation_from_the_desired_torque_is_small),
         cmocka_unit_test(test_p2_torque_is_linear_in_the_desired_torque),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, NULL, NULL);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown);
 }

@@ -21,12 +21,17 @@
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
-static int run_all(void **state)
+static int run_p3(void *buf)
 {
     sim_params_t prm;
     sim_params_default(&prm);
+    return sim_p3_run(&prm, buf) == SIM_OK ? 0 : -1;
+}
+
+static int run_all(void **state)
+{
     sim_p3_result_t *r = calloc(1u, sizeof *r);
-    if (r == NULL || sim_p3_run(&prm, r) != SIM_OK) {
+    if (r == NULL || cached_run_(r, sizeof *r, run_p3) != 0) {
         free(r);
         return -1;
     }
@@ -63,7 +68,7 @@ static void check_flat(const sim_p3_case_t *c, double gain_db, double lag_deg, b
     if (check_peak) {
         EXPECT_LE("peak gain [dB]", c->peak_db, 1.0);
     }
-    EXPECT_LE("fault bits", (double)c->health.fault, 0.0);
+    EXPECT_NO_FAULT(c->name, c->health.fault);
 }
 
 static void test_p3_grounded_is_flat_to_8hz(void **state)
@@ -82,7 +87,7 @@ static void test_p3_female_ankle_gain_is_within_1db_to_8hz(void **state)
 {
     const sim_p3_case_t *c = find_case(state, "ankle_f");
     EXPECT_LE("max |gain| up to 8 Hz [dB]", c->max_gain_db_8hz, 1.0);
-    EXPECT_LE("fault bits", (double)c->health.fault, 0.0);
+    EXPECT_NO_FAULT(c->name, c->health.fault);
     expect_done();
 }
 
@@ -90,7 +95,7 @@ static void test_p3_female_ankle_lags_at_most_10deg_to_8hz(void **state)
 {
     const sim_p3_case_t *c = find_case(state, "ankle_f");
     EXPECT_LE("max lag up to 8 Hz [deg]", c->max_lag_deg_8hz, 10.0);
-    EXPECT_LE("fault bits", (double)c->health.fault, 0.0);
+    EXPECT_NO_FAULT(c->name, c->health.fault);
     expect_done();
 }
 

@@ -1,32 +1,73 @@
 /*
- * test_p4.c - P4, transparency while the joint follows a 0.5 rad, 1 Hz
- * position source, through sim_p4_run.
+ * test_p4.c - P4, transparency during a 1 Hz, 0.5 rad knee swing from an ideal
+ * position source, through sim_p4_run (once, in the group setup).
  *
- * Target (issues): RMS of tau_A with the full controller <= 1 % of the RMS
- * without control; no latched fault.
+ * Targets (issues 1 and 9): rms_full <= 1 % of rms_none; the full
+ * controller's motor torque command: cmd_rms_full <= 3 N m, clip_frac_full
+ * = 0.  No fault.
  */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #include <cmocka.h>
 
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
-static void test_p4_full_controller_removes_99_percent_of_the_torque(void **state)
+static int setup(void **state)
 {
-    (void)state;
     sim_params_t prm;
     sim_params_default(&prm);
-    sim_p4_result_t r;
-    assert_int_equal(sim_p4_run(&prm, &r, NULL), SIM_OK);
-    printf("  rms_none %.6g N m, rms_full %.6g N m\n", r.rms_none, r.rms_full);
-    EXPECT_GE("rms_none [N m] (the plant resists)", r.rms_none, 0.1);
-    EXPECT_LE("rms_full / rms_none", r.rms_full / r.rms_none, 0.01);
-    EXPECT_LE("fault bits (full)", (double)r.health_full.fault, 0.0);
+    sim_p4_result_t *r = calloc(1u, sizeof *r);
+    if (r == NULL || sim_p4_run(&prm, r, NULL) != SIM_OK) {
+        free(r);
+        return -1;
+    }
+    printf("  rms_none %.6g N m, rms_full %.6g N m, cmd_rms_full %.4f N m, clip_frac_full %.5f\n",
+           r->rms_none, r->rms_full, r->effort_full.cmd_rms_nm, r->effort_full.clip_frac);
+    *state = r;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    free(*state);
+    return 0;
+}
+
+static const sim_p4_result_t *result(void **state)
+{
+    const sim_p4_result_t *r = *state;
+    EXPECT_NO_FAULT("full", r->health_full.fault);
+    return r;
+}
+
+static void test_p4_full_controller_removes_99_percent_of_the_torque(void **state)
+{
+    const sim_p4_result_t *r = result(state);
+    EXPECT_GE("rms_none [N m] (the plant resists)", r->rms_none, 0.1);
+    EXPECT_LE("rms_full / rms_none", r->rms_full / r->rms_none, 0.01);
+    expect_done();
+}
+
+static void test_p4_command_rms_is_at_most_3nm(void **state)
+{
+    const sim_p4_result_t *r = result(state);
+    EXPECT_LE("cmd_rms_full [N m]", r->effort_full.cmd_rms_nm, 3.0);
+    /* bound while short: 12.1 N m measured on the controller of issue 9's start */
+    BOUND_LE("cmd_rms_full [N m]", r->effort_full.cmd_rms_nm, 14.0);
+    expect_done();
+}
+
+static void test_p4_command_never_reaches_the_current_limit(void **state)
+{
+    const sim_p4_result_t *r = result(state);
+    EXPECT_LE("clip_frac_full", r->effort_full.clip_frac, 0.0);
+    BOUND_LE("clip_frac_full", r->effort_full.clip_frac, 1e-3);
     expect_done();
 }
 
@@ -34,6 +75,8 @@ int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p4_full_controller_removes_99_percent_of_the_torque),
+        cmocka_unit_test(test_p4_command_rms_is_at_most_3nm),
+        cmocka_unit_test(test_p4_command_never_reaches_the_current_limit),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, NULL, NULL);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown);
 }

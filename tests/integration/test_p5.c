@@ -1,15 +1,20 @@
 /*
- * test_p5.c - P5, robustness: P1 (full) and P3 grounded with the plant's
- * I_M, C_M, F_c off by +-30 %, k by +-10 %, and one extra tick of command
- * delay, through sim_p5_run (all runs once, in the group setup).
+ * test_p5.c - P5, robustness (EVALUATION.md, revised by issue 9): P1 (full,
+ * eight phases), P3 on every case, a zero-torque hold on the grounded joint
+ * and P4, with the plant's I_M, C_M, F_c off by +-30 %, k by +-10 %, one and
+ * two ticks of undeclared transport delay, current-loop time constants of
+ * 1 ms and 2 ms, and sensor noise (2e-5 rad motor, 1e-4 rad joint, eight
+ * seeds), through sim_p5_run (once, in the fixture entry; shared).
  *
- * Targets (issues), for every run:
- *   stable: no latched fault, tau_A finite and below stable_tau_bound_nm;
- *   a2 and a3 within 10x of the nominal full-controller values, read as
- *   10x the P1 full-controller targets: |a2| <= 1.5e-3 N m,
- *   |a3| <= 3e-4 N m s/rad (the paper's proposed row is 1.464e-3 and
- *   -2.941e-4: a perturbed plant must still do as well as the paper);
- *   grounded -3 dB bandwidth >= 20 Hz.
+ * Targets:
+ *   issue 9: every run stable by the revised test (no fault, bounded, the
+ *     hold's AC RMS <= 0.05 N m with no tick at the current limit, P4 at
+ *     the limit on at most 1 % of the ticks); with sensor noise (mean over
+ *     the eight seeds) P1 |a2| <= 5e-4 N m, |a3| <= 2e-4 N m s/rad and
+ *     P4 <= 1.5 %;
+ *   issue 1, on the runs of its protocol (nominal, the parameter errors and
+ *     one tick of delay): |a2| <= 1.5e-3 N m, |a3| <= 3e-4 N m s/rad (10x
+ *     the P1 targets) and grounded bandwidth >= 20 Hz.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -17,6 +22,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -26,19 +32,27 @@
 #define P1_FULL_A2_NM  1.5e-4
 #define P1_FULL_A3_NMS 3e-5
 
-static int run_all(void **state)
+static int run_p5(void *buf)
 {
     sim_params_t prm;
     sim_params_default(&prm);
+    return sim_p5_run(&prm, buf) == SIM_OK ? 0 : -1;
+}
+
+static int run_all(void **state)
+{
     sim_p5_result_t *r = calloc(1u, sizeof *r);
-    if (r == NULL || sim_p5_run(&prm, r) != SIM_OK) {
+    if (r == NULL || cached_run_(r, sizeof *r, run_p5) != 0) {
         free(r);
         return -1;
     }
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
-        printf("  %-12s stable %d  a2 % .4e  a3 % .4e  bw %.2f Hz  fault 0x%x  max|tau| %.3g\n",
+        printf("  %-18s stable %d  a2 % .4e  a3 % .4e  bw %.2f Hz  P4 %.3f %%  hold %.4f N m "
+               "(%llu clipped)  P4 clip %.4f  fault 0x%x  max|tau| %.3g\n",
                run->perturbation, run->stable, run->a2, run->a3, run->bw_3db_hz,
+               100.0 * run->p4_ratio, run->stab.hold_ac_rms_nm,
+               (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac,
                (unsigned)run->health.fault, run->health.max_abs_tau_nm);
     }
     *state = r;
@@ -51,12 +65,73 @@ static int free_all(void **state)
     return 0;
 }
 
+/* The runs of issue 1's P5: nominal, the parameter errors, one tick of delay. */
+static bool in_issue1_protocol(const sim_p5_run_t *run)
+{
+    const char *p = run->perturbation;
+    if (strncmp(p, "delay+", 6) == 0) {
+        return strcmp(p, "delay+1") == 0;
+    }
+    return strncmp(p, "current", 7) != 0 && strncmp(p, "noise", 5) != 0;
+}
+
+static const sim_p5_run_t *noise_run(void **state)
+{
+    const sim_p5_result_t *r = *state;
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        if (r->runs[i].n_seeds > 1u) {
+            return &r->runs[i];
+        }
+    }
+    fail_msg("no noise run");
+    return NULL;
+}
+
+/* Known unstable on the controller of issue 9's start (two ticks of
+ * undeclared delay, a 2 ms current loop, sensor noise clipping in the hold):
+ * the bound is that every other run stays stable and none faults. */
+static bool known_short(const sim_p5_run_t *run)
+{
+    return strcmp(run->perturbation, "delay+2") == 0 ||
+           strcmp(run->perturbation, "current_tau=2ms") == 0 || run->n_seeds > 1u;
+}
+
 static void test_p5_every_run_is_stable(void **state)
 {
     const sim_p5_result_t *r = *state;
     for (size_t i = 0; i < r->n_runs; ++i) {
-        expect_true_(r->runs[i].stable, "%s: stable", r->runs[i].perturbation);
+        const sim_p5_run_t *run = &r->runs[i];
+        expect_true_(EXPECT_TARGET_, run->stable, "%s: stable (hold %.4g N m, %llu ticks clipped, "
+                     "P4 clip %.4g)", run->perturbation, run->stab.hold_ac_rms_nm,
+                     (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac);
+        EXPECT_NO_FAULT(run->perturbation, run->health.fault);
+        if (!known_short(run)) {
+            expect_true_(EXPECT_BOUND_, run->stable, "bound: %s stays stable", run->perturbation);
+        }
     }
+    expect_done();
+}
+
+static void test_p5_noise_friction_is_at_most_5e4(void **state)
+{
+    const sim_p5_run_t *run = noise_run(state);
+    EXPECT_ABS_LE("noise: mean a2 [N m]", run->a2, 5e-4);
+    BOUND_LE("noise: mean |a2| [N m]", fabs(run->a2), 1.5e-3);
+    expect_done();
+}
+
+static void test_p5_noise_damping_is_at_most_2e4(void **state)
+{
+    const sim_p5_run_t *run = noise_run(state);
+    EXPECT_ABS_LE("noise: mean a3 [N m s/rad]", run->a3, 2e-4);
+    BOUND_LE("noise: mean |a3| [N m s/rad]", fabs(run->a3), 6e-4);
+    expect_done();
+}
+
+static void test_p5_noise_transparency_is_within_1_5_percent(void **state)
+{
+    const sim_p5_run_t *run = noise_run(state);
+    EXPECT_LE("noise: mean P4 rms_full / rms_none", run->p4_ratio, 0.015);
     expect_done();
 }
 
@@ -65,10 +140,11 @@ static void test_p5_impedance_stays_within_10x_of_nominal(void **state)
     const sim_p5_result_t *r = *state;
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
-        expect_true_(fabs(run->a2) <= 10.0 * P1_FULL_A2_NM, "%s: |a2| = %.4g <= %.4g",
-                     run->perturbation, fabs(run->a2), 10.0 * P1_FULL_A2_NM);
-        expect_true_(fabs(run->a3) <= 10.0 * P1_FULL_A3_NMS, "%s: |a3| = %.4g <= %.4g",
-                     run->perturbation, fabs(run->a3), 10.0 * P1_FULL_A3_NMS);
+        if (!in_issue1_protocol(run)) {
+            continue;
+        }
+        EXPECT_ABS_LE(run->perturbation, run->a2, 10.0 * P1_FULL_A2_NM);
+        EXPECT_ABS_LE(run->perturbation, run->a3, 10.0 * P1_FULL_A3_NMS);
     }
     expect_done();
 }
@@ -77,8 +153,9 @@ static void test_p5_grounded_bandwidth_stays_above_20hz(void **state)
 {
     const sim_p5_result_t *r = *state;
     for (size_t i = 0; i < r->n_runs; ++i) {
-        expect_true_(r->runs[i].bw_3db_hz >= 20.0, "%s: bw %.3g Hz >= 20", r->runs[i].perturbation,
-                     r->runs[i].bw_3db_hz);
+        if (in_issue1_protocol(&r->runs[i])) {
+            EXPECT_GE(r->runs[i].perturbation, r->runs[i].bw_3db_hz, 20.0);
+        }
     }
     expect_done();
 }
@@ -87,6 +164,9 @@ int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p5_every_run_is_stable),
+        cmocka_unit_test(test_p5_noise_friction_is_at_most_5e4),
+        cmocka_unit_test(test_p5_noise_damping_is_at_most_2e4),
+        cmocka_unit_test(test_p5_noise_transparency_is_within_1_5_percent),
         cmocka_unit_test(test_p5_impedance_stays_within_10x_of_nominal),
         cmocka_unit_test(test_p5_grounded_bandwidth_stays_above_20hz),
     };

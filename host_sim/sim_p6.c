@@ -1,0 +1,52 @@
+/*
+ * sim_p6.c - P6, declared transport delay: P3 (grounded, male knee), P4 and
+ * the stability verdict of P5 with d = 1 .. p6_max_delay_ticks ticks
+ * declared in the configuration and applied by the plant.
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "sim_proto_util.h"
+#include "sim_protocols.h"
+
+static int run_delay(const sim_params_t *base, uint32_t d, sim_p6_run_t *run)
+{
+    sim_params_t prm = *base;
+    prm.ctrl_delay_ticks = base->ctrl_delay_ticks + d;
+    *run = (sim_p6_run_t){.delay_ticks = prm.ctrl_delay_ticks, .p4_ratio = NAN};
+    sim_case_t all[SIM_P3_CASES];
+    (void)sim_p3_cases(&prm, all);
+    const sim_case_t *cases[SIM_P6_CASES] = {&all[0], &all[3]}; /* grounded, knee_m */
+    int rc = sim_stability_run(&prm, &run->stab);
+    for (size_t i = 0; i < SIM_P6_CASES && rc == SIM_OK; ++i) {
+        rc = sim_p3_run_case(&prm, cases[i], &run->cases[i]);
+        if (rc == SIM_OK) {
+            sim_health_merge(&run->stab.health, &run->cases[i].health);
+        }
+    }
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    sim_stability_judge(&prm, &run->stab);
+    run->stable = run->stab.stable;
+    run->p4_ratio = run->stab.p4_ratio;
+    return SIM_OK;
+}
+
+int sim_p6_run(const sim_params_t *prm, sim_p6_result_t *res)
+{
+    if (prm == NULL || res == NULL) {
+        return SIM_ERR_NULL;
+    }
+    res->n_runs = prm->p6_max_delay_ticks;
+    if (res->n_runs > SIM_P6_MAX_DELAY) {
+        return SIM_ERR_RANGE;
+    }
+    for (size_t i = 0; i < res->n_runs; ++i) {
+        const int rc = run_delay(prm, (uint32_t)i + 1u, &res->runs[i]);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+    }
+    return SIM_OK;
+}
