@@ -70,7 +70,7 @@ static const param_desc_t k_params[] = {
     F64(perturb_stiffness, -0.9, 2.0, false, "-", "relative error of the plant's k"),
     U32(delay_ticks, 0.0, 100.0, "ticks",
         "transport delay of the current command the configuration does not declare"),
-    U32(ctrl_delay_ticks, 0.0, 8.0, "ticks",
+    U32(ctrl_delay_ticks, 0.0, 4.0, "ticks",
         "transport delay declared in the configuration (the plant applies it as well)"),
     F64(noise_motor_rad, 0.0, 0.1, false, "rad", "std dev of noise on the motor angle"),
     F64(noise_joint_rad, 0.0, 0.1, false, "rad", "std dev of noise on the joint angle"),

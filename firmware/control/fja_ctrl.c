@@ -75,6 +75,22 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     return FJA_OK;
 }
 
+/* The command history of the DOB: all zero. */
+static void clear_history(fja_ctrl_t *c)
+{
+    for (size_t i = 0; i < FJA_DESIGN_MAX_DELAY + 1u; ++i) {
+        c->u_hist_nm[i] = 0.0f;
+    }
+    c->u_pos = 0u;
+}
+
+/* The command computed `age` ticks before the newest one (age 0: u[n-1]). */
+static float command_aged(const fja_ctrl_t *c, uint8_t age)
+{
+    const unsigned n = FJA_DESIGN_MAX_DELAY + 1u;
+    return c->u_hist_nm[(c->u_pos + n - age) % n];
+}
+
 void fja_ctrl_reset(fja_ctrl_t *c)
 {
     c->mode = FJA_MODE_DISABLED;
@@ -86,6 +102,7 @@ void fja_ctrl_reset(fja_ctrl_t *c)
     fja_zl_reset(&c->q_meas_st, 0.0f);
     fja_zl_reset(&c->q_cmd_st, 0.0f);
     c->u_prev_nm = 0.0f;
+    clear_history(c);
     c->dob_nm = 0.0f;
     c->err_prev_rad = 0.0f;
     c->err_valid = false;
@@ -230,6 +247,7 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
         fja_zl_reset(&c->q_meas_st, th_m);
         fja_zl_reset(&c->q_cmd_st, 0.0f);
         c->u_prev_nm = 0.0f;
+        clear_history(c);
         /* The DOB starts at its own steady estimate (zero command applied). */
         c->theta_m_prev_rad = th_m;
         c->theta_h_prev_rad = th_h;
@@ -283,9 +301,11 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
     const float tau_ff =
         fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);
 
-    /* Step 5: DOB, from the motor angle and the command applied last tick. */
+    /* Step 5: DOB, from the motor angle and the command that acted over the
+     * last tick: computed 1 + delay_ticks ticks ago. */
+    const uint8_t delay = cfg->design.delay_ticks;
     fja_zl_step(&d->q, &c->q_meas_st, th_m);
-    fja_zl_step(&d->q, &c->q_cmd_st, c->u_prev_nm);
+    fja_zl_step(&d->q, &c->q_cmd_st, command_aged(c, delay));
     c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) -
                 fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
 
@@ -330,6 +350,8 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
         u = 0.0f;
     }
     c->u_prev_nm = u;
+    c->u_pos = (uint8_t)((c->u_pos + 1u) % (FJA_DESIGN_MAX_DELAY + 1u));
+    c->u_hist_nm[c->u_pos] = u;
     if (c->fault != 0u) {
         status |= FJA_STATUS_FAULTED;
     }
@@ -355,6 +377,7 @@ void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm)
     }
     bool clipped = false;
     c->u_prev_nm = clampf(u, c->tau_max_nm, &clipped);
+    c->u_hist_nm[c->u_pos] = c->u_prev_nm;
 }
 
 fja_mode_t fja_ctrl_mode(const fja_ctrl_t *c)

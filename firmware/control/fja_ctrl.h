@@ -169,6 +169,8 @@ typedef struct {
     fja_zl_state_t q_meas_st;      /* Q on theta_m (gives Q P_n^-1 theta_m) */
     fja_zl_state_t q_cmd_st;       /* Q on the applied command */
     float u_prev_nm;               /* command applied last tick (after saturation) */
+    float u_hist_nm[FJA_DESIGN_MAX_DELAY + 1u]; /* the last commands, u_hist_nm[u_pos] newest */
+    uint8_t u_pos;
     float dob_nm;                  /* disturbance estimate */
     float err_prev_rad;            /* PD error last tick */
     bool err_valid;

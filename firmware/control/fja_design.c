@@ -65,7 +65,7 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
         }
     }
     if (!(cfg->period_s > 0.0f) || !(cfg->pr_hz > 0.0f) || !(cfg->q_hz > 0.0f) ||
-        !(cfg->ph_hz > 0.0f)) {
+        !(cfg->ph_hz > 0.0f) || cfg->delay_ticks > FJA_DESIGN_MAX_DELAY) {
         return FJA_ERR_RANGE;
     }
     /* Both corners below a third of Nyquist: above that the zero-lag

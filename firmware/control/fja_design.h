@@ -61,7 +61,20 @@ typedef struct {
     uint8_t q_extra_poles;     /**< Q roll-off poles, 0..2 */
     float q_extra_hz;          /**< their corner, > 0 when used */
     float period_s;            /**< control period, > 0 */
+    /* Declared transport delay (EVALUATION.md's timing row): the command is
+     * applied delay_ticks ticks after the encoders it was computed from
+     * were latched (a drive reached over a bus).  The DOB then compares the
+     * motor angle with the command that really acted over the last tick
+     * (delay_ticks + 1 ticks old), so that on the nominal plant its
+     * estimate no longer feeds the command back: a DOB that compares with
+     * the newest command closes a loop with the delay inside it (two
+     * undeclared ticks ring near 54 Hz).  The current loop's lag is not
+     * part of the design (README, "Declared delay"). */
+    uint8_t delay_ticks;       /**< declared transport delay, 0 .. FJA_DESIGN_MAX_DELAY */
 } fja_design_cfg_t;
+
+/** Largest declared transport delay, ticks. */
+#define FJA_DESIGN_MAX_DELAY 4u
 
 /** Everything derived from the parameters. */
 typedef struct {

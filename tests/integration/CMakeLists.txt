@@ -134,6 +134,4 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
         test_p6_lag_is_within_5deg_plus_the_delay_to_8hz
         test_p6_grounded_bandwidth_is_at_least_25hz
         test_p6_transparency_is_within_1_5_percent
-  SHORTFALL test_p6_every_declared_delay_is_stable
-            test_p6_gain_is_within_1db_to_8hz
-            test_p6_transparency_is_within_1_5_percent)
+  SHORTFALL test_p6_transparency_is_within_1_5_percent)

@@ -78,8 +78,6 @@ static void test_p6_every_declared_delay_is_stable(void **state)
                      (unsigned)run->delay_ticks, run->stab.hold_ac_rms_nm,
                      (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac);
     }
-    /* bound while short: one declared tick stays stable */
-    expect_true_(EXPECT_BOUND_, r->runs[0].stable, "bound: d = 1 stays stable");
     expect_done();
 }
 
@@ -90,7 +88,6 @@ static void test_p6_gain_is_within_1db_to_8hz(void **state)
         for (size_t k = 0; k < SIM_P6_CASES; ++k) {
             const sim_p3_case_t *c = &r->runs[i].cases[k];
             EXPECT_LE(c->name, c->max_gain_db_8hz, 1.0);
-            BOUND_LE(c->name, c->max_gain_db_8hz, 3.5);
         }
     }
     expect_done();
@@ -123,7 +120,9 @@ static void test_p6_transparency_is_within_1_5_percent(void **state)
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         EXPECT_LE("P4 rms_full / rms_none", r->runs[i].p4_ratio, 0.015);
-        BOUND_LE("P4 rms_full / rms_none", r->runs[i].p4_ratio, 0.30);
+        /* bound while short: 1.02, 1.11 and 1.81 % measured with the DOB
+         * aligned to the declared delay (issue 9) */
+        BOUND_LE("P4 rms_full / rms_none", r->runs[i].p4_ratio, 0.025);
     }
     expect_done();
 }

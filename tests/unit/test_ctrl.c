@@ -182,6 +182,45 @@ static void test_dob_rejects_constant_load_torque(void **state)
     assert_true(fabs(tau_a - 5.0) < 1e-4);
 }
 
+/* A drive that applies each command two ticks late, declared in the
+ * configuration: the DOB compares the motor angle with the command that
+ * really acted, so the loop settles at the desired torque with the load
+ * rejected, and does not ring (last 200 ticks within 1e-3 N m).  With the
+ * same delay undeclared the DOB's estimate feeds the command back through
+ * the delay, and this loop rings: the test checks that too. */
+static double delayed_loop_worst_dev(bool declared)
+{
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_cfg_default(&cfg);
+    cfg.design.delay_ticks = declared ? 2u : 0u;
+    fja_ctrl_t c;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
+    plant_t p;
+    plant_init(&p, 1.5);
+    set_torque(&c, 5.0f);
+    assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_TORQUE), FJA_OK);
+    double line[2] = {0.0, 0.0}; /* commands in flight */
+    double worst = 0.0;
+    for (int i = 0; i < 3000; ++i) {
+        const fja_ctrl_out_t out = step(&c, (float)p.th, 0.0f);
+        const double applied = line[1];
+        line[1] = line[0];
+        line[0] = (double)out.tau_m_nm;
+        plant_tick(&p, applied, 0.0, 0.0);
+        if (i >= 2800) {
+            worst = fmax(worst, fabs(p.stiffness * p.th - 5.0));
+        }
+    }
+    return worst;
+}
+
+static void test_declared_delay_keeps_the_dob_on_the_applied_command(void **state)
+{
+    (void)state;
+    assert_true(delayed_loop_worst_dev(true) < 1e-3);
+    assert_true(delayed_loop_worst_dev(false) > 1e-2);
+}
+
 static void test_without_dob_the_load_torque_remains_as_error(void **state)
 {
     fixture_t *f = *state;
@@ -405,6 +444,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_init_rejects_bad_configuration, setup),
         cmocka_unit_test_setup(test_disabled_mode_commands_zero_current, setup),
+        cmocka_unit_test(test_declared_delay_keeps_the_dob_on_the_applied_command),
         cmocka_unit_test_setup(test_dob_rejects_constant_load_torque, setup),
         cmocka_unit_test_setup(test_without_dob_the_load_torque_remains_as_error, setup),
         cmocka_unit_test_setup(test_zero_torque_follows_a_moving_joint_without_lag, setup),

@@ -205,6 +205,11 @@ static void test_design_rejects_each_bad_field(void **state)
     c = base.design;
     c.stiffness_nm_rad = 1.0e6f; /* spring resonance beyond the tick */
     assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_RANGE);
+    c = base.design;
+    c.delay_ticks = FJA_DESIGN_MAX_DELAY + 1u;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_RANGE);
+    c.delay_ticks = FJA_DESIGN_MAX_DELAY;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
     assert_int_equal(fja_design_solve(NULL, &d), FJA_ERR_NULL);
 }
 

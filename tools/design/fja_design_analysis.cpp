@@ -64,7 +64,7 @@ Setup setup_from_params(const sim_params_t &prm)
         tp.damping = pc.damping_nms_rad;
         tp.stiffness = pc.stiffness_nm_rad;
         tp.current_tau_s = pc.current_tau_s;
-        tp.delay_ticks = prm.delay_ticks;
+        tp.delay_ticks = prm.delay_ticks + prm.ctrl_delay_ticks; /* the plant applies both */
         s.tau_max_nm =
             std::fmin(s.tau_max_nm, pc.gear_ratio * pc.torque_constant_nm_a * pc.current_limit_a);
         s.cases.push_back(h);
@@ -131,6 +131,46 @@ double qdelta_norm(const Design &d, const TruePlant &tp, const Human &h, double 
     return best;
 }
 
+namespace
+{
+bool loop_stable(const Design &d, const TruePlant &tp, const Human &h)
+{
+    return std::abs(loop_poles(build_loop(d, tp, h, Structure::Full)).front()) < 1.0;
+}
+
+/* The extra undeclared delay and the slowest current loop the loop tolerates. */
+void margins(const Design &d, const TruePlant &tp, const Human &h, CaseResult &r)
+{
+    r.delay_margin_ticks = -1;
+    for (unsigned extra = 0; extra <= 8u; ++extra) {
+        TruePlant t = tp;
+        t.delay_ticks += extra;
+        if (!loop_stable(d, t, h)) {
+            break;
+        }
+        r.delay_margin_ticks = static_cast<int>(extra);
+    }
+    r.current_tau_max_s = 0.0;
+    if (!loop_stable(d, tp, h)) {
+        return;
+    }
+    /* bisection on a log scale between the plant's (stable) and 20 ms */
+    double lo = std::fmax(tp.current_tau_s, 1e-6), hi = 20e-3;
+    TruePlant t = tp;
+    t.current_tau_s = hi;
+    if (loop_stable(d, t, h)) {
+        r.current_tau_max_s = hi;
+        return;
+    }
+    while (hi / lo > 1.01) {
+        const double mid = std::sqrt(lo * hi);
+        t.current_tau_s = mid;
+        (loop_stable(d, t, h) ? lo : hi) = mid;
+    }
+    r.current_tau_max_s = lo;
+}
+} // namespace
+
 CaseResult analyse_case(const Design &d, const TruePlant &tp, const Human &h, double tau_max_nm,
                         double amplitude_nm, const std::vector<double> &grid_hz)
 {
@@ -143,6 +183,7 @@ CaseResult analyse_case(const Design &d, const TruePlant &tp, const Human &h, do
     const Loop lpd = build_loop(d, tp, h, Structure::PdOnly);
     r.pd_loop_stable = std::abs(loop_poles(lpd).front()) < 1.0;
     r.qdelta_inf = qdelta_norm(d, tp, h, &r.qdelta_f_hz);
+    margins(d, tp, h, r);
 
     /* 8 Hz band, on the P3 range 0.5 .. 8 Hz */
     double ph_prev = 0.0;

@@ -58,6 +58,12 @@ struct CaseResult {
     double sat_formula_hz = 0;
     double sat_pred_hz = 0; /**< first f where amplitude |u / tau_des| reaches the torque
                                  limit (linear prediction); NAN: not below Nyquist */
+    /* Margins (linear loop): the extra undeclared ticks of delay the loop
+     * stays stable with (-1: unstable as it is; 8: at least 8), and the
+     * largest current-loop time constant it stays stable with, to 1 % (0:
+     * unstable as it is; the search stops at 20 ms). */
+    int delay_margin_ticks = 0;
+    double current_tau_max_s = 0;
 };
 
 struct JointPathResult { /**< Z_H: theta_h prescribed (the human as a position source) */

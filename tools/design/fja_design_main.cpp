@@ -366,6 +366,8 @@ int main(int argc, char **argv)
               << ", \"qdelta_inf\": " << num(r.qdelta_inf)
               << ", \"qdelta_f_hz\": " << num(r.qdelta_f_hz)
               << ", \"margin_17\": " << num(1.0 - r.qdelta_inf)
+              << ", \"delay_margin_ticks\": " << r.delay_margin_ticks
+              << ", \"current_tau_max_s\": " << num(r.current_tau_max_s)
               << ", \"max_gain_db_8hz\": " << num(r.max_gain_db_8hz)
               << ", \"max_lag_deg_8hz\": " << num(r.max_lag_deg_8hz)
               << ", \"gain_db_8hz\": " << num(r.gain_db_8hz)
@@ -473,6 +475,13 @@ int main(int argc, char **argv)
                     r.qdelta_f_hz, (r.qdelta_inf < 1.0 && r.pd_loop_stable) ? "holds" : "FAILS",
                     r.max_gain_db_8hz, r.max_lag_deg_8hz, r.bw_3db_hz, r.bw_beyond ? "+" : " ",
                     r.peak_db, r.peak_hz, r.zd_max_8hz, r.sat_pred_hz, r.sat_formula_hz);
+    }
+    std::printf("\nMargins per case (linear loop): extra undeclared delay and the slowest current "
+                "loop that stay stable\n");
+    for (const fjad::CaseResult &r : res) {
+        std::printf("  %-9s undeclared delay: %s%d ticks   current-loop time constant: up to %s%.3g ms\n",
+                    r.name.c_str(), r.delay_margin_ticks >= 8 ? ">= " : "", r.delay_margin_ticks,
+                    r.current_tau_max_s >= 20e-3 ? ">= " : "", 1e3 * r.current_tau_max_s);
     }
     std::printf(
         "  (Linear: the bandwidth ignores the current limit; sat_pred is where the command for a\n"

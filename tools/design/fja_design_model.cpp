@@ -377,6 +377,7 @@ DesignCfg design_cfg_from(const fja_design_cfg_t &c)
             c.ph_extra_poles, static_cast<double>(c.ph_extra_hz)};
     d.q = {c.q_order, c.q_taps, static_cast<double>(c.q_hz), static_cast<double>(c.q_zeta), c.q_extra_poles,
            static_cast<double>(c.q_extra_hz)};
+    d.delay_ticks = c.delay_ticks;
     return d;
 }
 
@@ -472,7 +473,10 @@ Loop build_loop(const Design &d, const TruePlant &tp, const Human &h, Structure 
             poly_add(poly_scale(poly_mul(A, ch), 1.0 / bs), poly_mul(pd, poly_mul(Bn, ch)));
         const Poly nm = poly_scale(
             poly_add(poly_mul(pd, d.q.den), poly_scale(poly_mul(A, cq), 1.0 / bs)), -1.0);
-        const Poly nu = poly_mul(Bn, cq);
+        /* the command that acted over the last tick: d declared ticks older */
+        Poly nu(d.cfg.delay_ticks, 0.0);
+        const Poly bq = poly_mul(Bn, cq);
+        nu.insert(nu.end(), bq.begin(), bq.end());
         blocks.push_back(realise(d.pr.den, {nr, {}, {}, {}}));
         blocks.push_back(realise(d.ph.den, {{}, nh, {}, {}}));
         blocks.push_back(realise(d.q.den, {{}, {}, nm, nu}));

@@ -21,8 +21,9 @@
  *        xr      = tau_des[n] / k_nominal
  *        theta_ref = X_R xr + X_H theta_h,   tau_ff = (A G_R xr + A G_H theta_h) / B(1)
  *        err     = theta_ref - theta_m,      tau_pd = K_P err + K_D (err - err[n-1]) / T
- *        dob     = A G_Q theta_m / B(1) - X_Q u        (X_Q applied to u[n-1]: the
- *                                                       command applied last tick)
+ *        dob     = A G_Q theta_m / B(1) - X_Q u        (X_Q applied to u[n-1-d]: the
+ *                                                       command that acted over the
+ *                                                       last tick, d the declared delay)
  *        u[n]    = tau_ff + tau_pd - dob
  *    against the true plant (plant_* keys, perturbations applied) with the
  *    human case, discretised exactly: u[n] held over [t_n, t_n+1] through the
@@ -126,6 +127,7 @@ cd zl_inverse_response(const Zoh2 &m, const ZlFilter &f, double f_hz, double per
 struct DesignCfg {
     double inertia = 0, damping = 0, stiffness = 0, lq_r = 0, period_s = 0;
     FilterSpec pr, ph, q;
+    unsigned delay_ticks = 0; /**< declared transport delay: the DOB's command is this much older */
 };
 
 DesignCfg design_cfg_from(const fja_design_cfg_t &c);
@@ -151,7 +153,7 @@ Design design_solve(const DesignCfg &cfg);
 struct TruePlant {
     double inertia = 0, damping = 0, stiffness = 0;
     double current_tau_s = 0; /**< first-order current lag (0: none) */
-    unsigned delay_ticks = 0; /**< extra command delay */
+    unsigned delay_ticks = 0; /**< command delay of the plant (declared + undeclared) */
 };
 
 enum class HumanKind { Grounded, Swing, Prescribed };
