@@ -53,13 +53,13 @@ static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SI
         if (lags[i] > 0.0) {
             perturbation_t *p = &out[n++];
             *p = (perturbation_t){.current_tau_s = lags[i]};
-            (void)snprintf(p->name, sizeof p->name, "current_tau=%gms", 1e3 * lags[i]);
+            (void)snprintf(p->name, sizeof p->name, "i_lag %gms", 1e3 * lags[i]);
         }
     }
     if (prm->p5_noise_seeds > 0u) {
         perturbation_t *p = &out[n++];
         *p = (perturbation_t){.noise = true};
-        (void)snprintf(p->name, sizeof p->name, "noise(%u seeds)", (unsigned)prm->p5_noise_seeds);
+        (void)snprintf(p->name, sizeof p->name, "noise x%u", (unsigned)prm->p5_noise_seeds);
     }
     return n;
 }

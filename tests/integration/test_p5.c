@@ -72,7 +72,7 @@ static bool in_issue1_protocol(const sim_p5_run_t *run)
     if (strncmp(p, "delay+", 6) == 0) {
         return strcmp(p, "delay+1") == 0;
     }
-    return strncmp(p, "current", 7) != 0 && strncmp(p, "noise", 5) != 0;
+    return strncmp(p, "i_lag", 5) != 0 && strncmp(p, "noise", 5) != 0;
 }
 
 static const sim_p5_run_t *noise_run(void **state)
@@ -93,7 +93,7 @@ static const sim_p5_run_t *noise_run(void **state)
 static bool known_short(const sim_p5_run_t *run)
 {
     return strcmp(run->perturbation, "delay+2") == 0 ||
-           strcmp(run->perturbation, "current_tau=2ms") == 0 || run->n_seeds > 1u;
+           strcmp(run->perturbation, "i_lag 2ms") == 0 || run->n_seeds > 1u;
 }
 
 static void test_p5_every_run_is_stable(void **state)
