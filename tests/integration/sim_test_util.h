@@ -12,6 +12,7 @@
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* cmocka.h (fail_msg) must be included before this header. */
@@ -164,6 +165,14 @@ __attribute__((unused)) static int cached_run_(void *buf, size_t size, int (*run
     const bool ok = fwrite(&magic, sizeof magic, 1u, f) == 1u &&
                     fwrite(&size, sizeof size, 1u, f) == 1u && fwrite(buf, size, 1u, f) == 1u;
     return (fclose(f) == 0 && ok) ? 0 : -1;
+}
+
+/* The group teardown of a setup that calloc'ed its results into *state. */
+__attribute__((unused)) static int free_state_(void **state)
+{
+    free(*state);
+    *state = NULL;
+    return 0;
 }
 
 /*

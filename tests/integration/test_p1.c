@@ -75,12 +75,6 @@ static int setup(void **state)
     return 0;
 }
 
-static int teardown(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 static const sim_p1_row_t *full(void **state)
 {
     const p1_runs_t *r = *state;
@@ -193,5 +187,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p1_encoder_floor_is_above_the_worst_phase_damping_target),
         cmocka_unit_test(test_p1_full_controller_adds_less_than_the_targets_to_the_floor),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }

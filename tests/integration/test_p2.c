@@ -39,12 +39,6 @@ static int setup(void **state)
     return 0;
 }
 
-static int teardown(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 static const sim_p2_result_t *result(void **state)
 {
     const sim_p2_result_t *r = *state;
@@ -88,5 +82,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p2_deviation_from_the_desired_torque_is_small),
         cmocka_unit_test(test_p2_torque_is_linear_in_the_desired_torque),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }

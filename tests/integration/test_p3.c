@@ -39,12 +39,6 @@ static int run_all(void **state)
     return 0;
 }
 
-static int free_all(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 static const sim_p3_case_t *find_case(void **state, const char *name)
 {
     const sim_p3_result_t *r = *state;
@@ -121,5 +115,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p3_female_knee_is_flat_to_8hz),
         cmocka_unit_test(test_p3_male_knee_is_flat_to_8hz),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_all);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_state_);
 }

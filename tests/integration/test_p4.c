@@ -33,12 +33,6 @@ static int setup(void **state)
     return 0;
 }
 
-static int teardown(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 static const sim_p4_result_t *result(void **state)
 {
     const sim_p4_result_t *r = *state;
@@ -78,5 +72,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p4_command_rms_is_at_most_3nm),
         cmocka_unit_test(test_p4_command_never_reaches_the_current_limit),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }

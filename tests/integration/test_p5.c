@@ -59,12 +59,6 @@ static int run_all(void **state)
     return 0;
 }
 
-static int free_all(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 /* The runs of issue 1's P5: nominal, the parameter errors, one tick of delay. */
 static bool in_issue1_protocol(const sim_p5_run_t *run)
 {
@@ -170,5 +164,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p5_impedance_stays_within_10x_of_nominal),
         cmocka_unit_test(test_p5_grounded_bandwidth_stays_above_20hz),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_all);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_state_);
 }

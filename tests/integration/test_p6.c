@@ -50,12 +50,6 @@ static int run_all(void **state)
     return 0;
 }
 
-static int free_all(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 static const sim_p6_result_t *result(void **state)
 {
     const sim_p6_result_t *r = *state;
@@ -136,5 +130,5 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p6_grounded_bandwidth_is_at_least_25hz),
         cmocka_unit_test(test_p6_transparency_is_within_1_5_percent),
     };
-    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_all);
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_state_);
 }
