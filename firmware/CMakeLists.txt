@@ -19,6 +19,7 @@ add_library(fja_app STATIC
   app/fja_app_sup.c
   app/fja_params.c
   app/fja_enc.c
+  app/fja_defl.c
   app/fja_can_proto.c)
 target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)

@@ -84,6 +84,7 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     app->ctrl = ctrl;
     (void)fja_enc_init(&app->motor, &cfg->motor_enc); /* checked above */
     (void)fja_enc_init(&app->joint, &cfg->joint_enc);
+    fja_defl_init(&app->defl, &cfg->motor_enc, &cfg->joint_enc);
     app->telemetry_countdown = cfg->telemetry_div;
     app->tel.last_reject_reason = FJA_CAN_OK;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
@@ -227,7 +228,9 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
 
     /* 4. Control, on the last good angles when a reading is bad. */
     const fja_ctrl_in_t in = {
-        .theta_m_rad = fja_enc_angle_rad(&app->motor),
+        /* the joint angle plus the deflection formed in whole counts, so
+         * theta_m - theta_h carries no rounding of the angle (fja_defl.h) */
+        .theta_m_rad = fja_defl_motor_angle(&app->defl, &app->motor, &app->joint),
         .theta_h_rad = fja_enc_angle_rad(&app->joint),
         .sensors_ok = sensors_ok,
     };
@@ -289,7 +292,7 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     }
 
     tel->ctrl = out;
-    tel->theta_m_rad = in.theta_m_rad;
+    tel->theta_m_rad = fja_enc_angle_rad(&app->motor); /* the encoder's own angle */
     tel->theta_h_rad = in.theta_h_rad;
     tel->motor_count = fja_enc_count(&app->motor);
     tel->joint_count = fja_enc_count(&app->joint);

@@ -88,6 +88,7 @@
 #include <stdint.h>
 
 #include "fja_ctrl.h"
+#include "fja_defl.h"
 #include "fja_enc.h"
 #include "fja_hal.h"
 #include "fja_ident.h"
@@ -268,6 +269,7 @@ typedef struct {
     fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
     fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
     fja_enc_t joint;
+    fja_defl_t defl;        /**< exact deflection from the two counts (fja_defl.h) */
     uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
     uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
     int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */

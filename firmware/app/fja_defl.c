@@ -1,0 +1,60 @@
+/*
+ * fja_defl.c - exact spring deflection from whole counts (fja_defl.h).
+ */
+#include "fja_defl.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define PI_F 3.14159265358979f
+
+/* cpr as a whole number in 1 .. 2^32, or 0 when it is not one. */
+static uint64_t whole_cpr(float cpr)
+{
+    if (!(cpr >= 1.0f && cpr <= 4294967296.0f) || floorf(cpr) != cpr) {
+        return 0u;
+    }
+    return (uint64_t)cpr;
+}
+
+static uint64_t gcd_u64(uint64_t a, uint64_t b)
+{
+    while (b != 0u) { /* at most ~93 steps for 64-bit operands */
+        const uint64_t t = a % b;
+        a = b;
+        b = t;
+    }
+    return a;
+}
+
+void fja_defl_init(fja_defl_t *d, const fja_enc_cfg_t *motor, const fja_enc_cfg_t *joint)
+{
+    *d = (fja_defl_t){.exact = false};
+    const uint64_t cm = whole_cpr(motor->counts_per_rev);
+    const uint64_t ch = whole_cpr(joint->counts_per_rev);
+    if (cm == 0u || ch == 0u) {
+        return;
+    }
+    const uint64_t l = cm / gcd_u64(cm, ch) * ch; /* < 2^64: cm / gcd <= 2^32, ch <= 2^32 */
+    if (l > FJA_DEFL_MAX_L) {
+        return;
+    }
+    d->exact = true;
+    d->mult_m = (int64_t)(l / cm) * (int64_t)motor->direction;
+    d->mult_h = (int64_t)(l / ch) * (int64_t)joint->direction;
+    d->scale_rad = PI_F / (float)l;
+}
+
+float fja_defl_motor_angle(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint)
+{
+    const int64_t cm = fja_enc_count(motor);
+    const int64_t ch = fja_enc_count(joint);
+    /* |2 c + 1| <= 2^31 + 1 times a multiplier <= 2^31: within int64 */
+    const int64_t lim = INT64_C(1) << 30;
+    if (!d->exact || cm >= lim || cm <= -lim || ch >= lim || ch <= -lim) {
+        return fja_enc_angle_rad(motor);
+    }
+    const int64_t num = (2 * cm + 1) * d->mult_m -
+                        (2 * ch + 1) * d->mult_h;
+    return fja_enc_angle_rad(joint) + (float)num * d->scale_rad;
+}
