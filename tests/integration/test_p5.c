@@ -83,7 +83,8 @@ static const sim_p5_run_t *noise_run(void **state)
 
 /* Known unstable on the controller of issue 9's start (two ticks of
  * undeclared delay, a 2 ms current loop, sensor noise clipping in the hold):
- * the bound is that every other run stays stable and none faults. */
+ * the bound is that every other run stays stable and does not fault (the
+ * supervision of issue 8 faults the ringing delay+2 loop, which is right). */
 static bool known_short(const sim_p5_run_t *run)
 {
     return strcmp(run->perturbation, "delay+2") == 0 ||
@@ -98,8 +99,9 @@ static void test_p5_every_run_is_stable(void **state)
         expect_true_(EXPECT_TARGET_, run->stable, "%s: stable (hold %.4g N m, %llu ticks clipped, "
                      "P4 clip %.4g)", run->perturbation, run->stab.hold_ac_rms_nm,
                      (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac);
-        EXPECT_NO_FAULT(run->perturbation, run->health.fault);
         if (!known_short(run)) {
+            /* supervision may fault a loop that rings: only these must not */
+            EXPECT_NO_FAULT(run->perturbation, run->health.fault);
             expect_true_(EXPECT_BOUND_, run->stable, "bound: %s stays stable", run->perturbation);
         }
     }

@@ -87,9 +87,17 @@ static void test_no_protocol_latches_a_fault(void **state)
     assert_int_equal(sim_p4_run(&prm, &p4, NULL), SIM_OK);
     assert_int_equal(p4.health_none.fault, 0u);
     assert_int_equal(p4.health_full.fault, 0u);
+    /* P5 as revised by issue 9 also runs loops that are meant to fail its
+     * stability test (two ticks of undeclared delay, a 2 ms current loop);
+     * supervision may and should fault a loop that rings, so the stable runs
+     * are the ones that must not fault.  One noise seed instead of eight
+     * keeps this test's cost (the eight are P5's own entries). */
+    prm.p5_noise_seeds = 1u;
     assert_int_equal(sim_p5_run(&prm, &p5), SIM_OK);
     for (size_t i = 0; i < p5.n_runs; ++i) {
-        assert_int_equal(p5.runs[i].health.fault, 0u);
+        if (p5.runs[i].stable) {
+            assert_int_equal(p5.runs[i].health.fault, 0u);
+        }
     }
 }
 
