@@ -48,6 +48,7 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     override_f(&d->ph_extra_hz, prm->ctrl_ph_extra_hz);
     override_f(&d->q_extra_hz, prm->ctrl_q_extra_hz);
     override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
+    d->delay_ticks = (uint8_t)prm->ctrl_delay_ticks; /* <= 8 (sim_params); the design checks */
     const bool whole = override_u8(&d->pr_order, prm->ctrl_pr_order) &&
                        override_u8(&d->ph_order, prm->ctrl_ph_order) &&
                        override_u8(&d->q_order, prm->ctrl_q_order) &&
@@ -65,10 +66,12 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
     if (l == NULL || prm == NULL || human == NULL) {
         return SIM_ERR_NULL;
     }
-    if (prm->delay_ticks > SIM_LOOP_MAX_DELAY) {
+    /* the plant applies the declared delay and any undeclared one */
+    const uint32_t delay = prm->delay_ticks + prm->ctrl_delay_ticks;
+    if (prm->delay_ticks > SIM_LOOP_MAX_DELAY || delay > SIM_LOOP_MAX_DELAY) {
         return SIM_ERR_RANGE;
     }
-    *l = (sim_loop_t){.delay_ticks = prm->delay_ticks};
+    *l = (sim_loop_t){.delay_ticks = delay};
     sim_plant_cfg_t pc;
     sim_params_plant_cfg(prm, human, &pc);
     int rc = sim_plant_init(&l->plant, &pc);

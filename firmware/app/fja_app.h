@@ -126,6 +126,7 @@
 #include <stdint.h>
 
 #include "fja_ctrl.h"
+#include "fja_defl.h"
 #include "fja_enc.h"
 #include "fja_hal.h"
 #include "fja_ident.h"
@@ -201,7 +202,7 @@ enum {
 };
 
 /**
- * Fill cfg with the reference actuator of EVALUATION.md: the motor counter
+ * Fill cfg with the reference actuator of docs/protocols.md: the motor counter
  * (modulus 2^32, 409 600 counts per output rev), the 14-bit joint encoder
  * (16 384 counts), both +1 and zero at count 0; stale after 3 ticks; node 1;
  * telemetry every 10 ticks (100 Hz); command timeout off (the simulator
@@ -315,6 +316,7 @@ typedef struct {
     fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
     fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
     fja_enc_t joint;
+    fja_defl_t defl;        /**< exact deflection from the two counts (fja_defl.h) */
     uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
     uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
     int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */
