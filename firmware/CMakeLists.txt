@@ -15,7 +15,8 @@ endif()
 # through hal/include/fja_hal.h.
 add_library(fja_app STATIC
   app/fja_app.c
-  app/fja_can_proto.c)
+  app/fja_can_proto.c
+  app/fja_drive_link.c)
 target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)
 fja_warnings(fja_app)

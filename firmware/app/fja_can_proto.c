@@ -149,6 +149,22 @@ static int check_frame(const fja_hal_can_frame_t *f)
     return FJA_CAN_OK;
 }
 
+static bool is_command_function(uint32_t fn)
+{
+    switch (fn) {
+    case FJA_CAN_FN_SET_MODE:
+    case FJA_CAN_FN_SET_TORQUE:
+    case FJA_CAN_FN_SET_IMPEDANCE:
+    case FJA_CAN_FN_CLEAR_FAULT:
+    case FJA_CAN_FN_SET_STRUCTURE:
+    case FJA_CAN_FN_STOP_IDENT:
+    case FJA_CAN_FN_START_IDENT:
+        return true;
+    default:
+        return false;
+    }
+}
+
 /* ---- public --------------------------------------------------------------- */
 
 uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame)
@@ -164,24 +180,28 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     if (frame == NULL || cmd == NULL) {
         return FJA_CAN_ERR_NULL;
     }
-    int rc = check_frame(frame);
-    if (rc != FJA_CAN_OK) {
-        return rc;
-    }
     if (my_node == FJA_CAN_NODE_BROADCAST || my_node > FJA_CAN_NODE_MAX) {
         return FJA_CAN_ERR_NODE;
     }
-    /* The node is checked before anything else about the frame: whatever
-     * another node's traffic looks like is none of this node's business. */
+    /* What is not one of this joint's commands is other devices' traffic
+     * (a 29-bit frame, CANopen NMT, another node, a reply or drive-link
+     * frame, an unassigned function): none of this node's business, so it
+     * is reported as NODE, which the application drops silently. */
+    if (check_frame(frame) != FJA_CAN_OK) {
+        return FJA_CAN_ERR_NODE;
+    }
     const uint32_t node = frame->id & 0x3Fu;
     if (node != my_node && node != FJA_CAN_NODE_BROADCAST) {
+        return FJA_CAN_ERR_NODE;
+    }
+    const uint32_t fn = (frame->id >> 6) & 0x1Fu;
+    if (!is_command_function(fn)) {
         return FJA_CAN_ERR_NODE;
     }
     if (frame->rtr) {
         return FJA_CAN_ERR_RTR;
     }
 
-    const uint32_t fn = (frame->id >> 6) & 0x1Fu;
     uint8_t dlc_want;
     switch (fn) {
     case FJA_CAN_FN_SET_MODE:

@@ -78,9 +78,12 @@
  *
  * Error handling: a command frame addressed to this joint that fails a
  * check below is rejected: it changes nothing, it is counted, and the joint
- * answers with an ERROR frame naming the reason.  A frame for another node
- * is not an error (it is ordinary bus traffic): fja_can_decode_cmd reports
- * FJA_CAN_ERR_NODE and the application drops it silently.  A command that
+ * answers with an ERROR frame naming the reason.  A frame for another
+ * device is not an error (it is ordinary bus traffic): a 29-bit frame, a
+ * CANopen NMT frame (id 0), a frame for another node, and a frame whose
+ * function is not a command (replies of other joints, the drive link of
+ * fja_drive_link.h, unassigned codes) make fja_can_decode_cmd report
+ * FJA_CAN_ERR_NODE, and the application drops them silently.  A command that
  * decodes but that the controller refuses (a mode change while a fault is
  * latched) is answered with reason FJA_CAN_ERR_REJECTED and the fja_err_t.
  *
@@ -135,10 +138,13 @@ enum {
 typedef enum {
     FJA_CAN_OK = 0,
     FJA_CAN_ERR_NULL = -1,     /**< a NULL pointer argument (never on the wire) */
-    FJA_CAN_ERR_EXTENDED = -2, /**< not an 11-bit identifier: 29-bit frame, or id > 0x7FF */
+    FJA_CAN_ERR_EXTENDED = -2, /**< not an 11-bit identifier: 29-bit frame, or id > 0x7FF
+                                    (reply decoders; decode_cmd reports NODE) */
     FJA_CAN_ERR_RTR = -3,      /**< a remote request; the protocol uses none */
-    FJA_CAN_ERR_NODE = -4, /**< addressed to another node (decode); node id out of range (encode) */
-    FJA_CAN_ERR_FUNCTION = -5,  /**< function code is not a command (unassigned, or a reply code) */
+    FJA_CAN_ERR_NODE = -4, /**< decode_cmd: not this node's command (another node or device,
+                                see above), dropped silently; encode: node id out of range */
+    FJA_CAN_ERR_FUNCTION = -5,  /**< not the function decoded (reply decoders; decode_cmd
+                                     reports NODE) */
     FJA_CAN_ERR_DLC = -6,       /**< data length differs from the one the function defines */
     FJA_CAN_ERR_NONFINITE = -7, /**< a float field is NaN or infinite */
     FJA_CAN_ERR_RANGE =
@@ -182,9 +188,10 @@ uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame);
 
 /**
  * Decode a command frame for node my_node (1..63).  Checks, in this order:
- * NULL (FJA_CAN_ERR_NULL), 11-bit id (EXTENDED), node is my_node or
- * broadcast (NODE), not RTR (RTR), function is a command (FUNCTION), DLC
- * (DLC), floats finite (NONFINITE), enums in range (RANGE).  Returns 0 and
+ * NULL (FJA_CAN_ERR_NULL); other devices' traffic (NODE): a 29-bit or
+ * over-long id, a node that is neither my_node nor broadcast, a function
+ * that is not a command; then not RTR (RTR), DLC (DLC), floats finite
+ * (NONFINITE), enums in range (RANGE).  Returns 0 and
  * fills *cmd, or a negative fja_can_err_t with *cmd untouched.  Fields of
  * *cmd that the command does not use are zero.  A my_node outside 1..63
  * returns FJA_CAN_ERR_NODE.

@@ -3,3 +3,4 @@ fja_unit_test(app LIBS fja_app fja_hal_fake)
 fja_unit_test(can_proto LIBS fja_app)
 # The composed HAL contract (dispatchers, parts from two backends).
 fja_unit_test(hal LIBS fja_hal_fake)
+fja_unit_test(drive_link LIBS fja_app)

@@ -599,12 +599,36 @@ static void test_app_rejects_frame_with_wrong_dlc_and_keeps_torque(void **state)
     expect_frame_rejected(&f, FJA_CAN_ERR_DLC, FJA_CAN_FN_SET_TORQUE);
 }
 
-static void test_app_rejects_extended_frame_and_keeps_torque(void **state)
+/* In torque mode at 4 N m, feed one frame of another device's traffic: no
+ * ERROR frame, nothing changes, it is counted as ignored. */
+static void expect_frame_ignored(const fja_hal_can_frame_t *f)
+{
+    run_torque_mode();
+    fja_hal_fake_clear_tx(&fake);
+    const uint32_t ignored = tel()->can_rx_ignored;
+    queue_frame(f);
+    ticks(1);
+    assert_int_equal(tel()->can_rx_ignored, ignored + 1u);
+    assert_int_equal(tel()->can_rx_rejected, 0);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_ERROR), 0);
+    assert_true(app.sp.tau_des_nm == 4.0f);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+}
+
+static void test_app_stays_silent_on_extended_frame(void **state)
 {
     (void)state;
     fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 4);
     f.extended = true;
-    expect_frame_rejected(&f, FJA_CAN_ERR_EXTENDED, FJA_CAN_FN_NONE);
+    expect_frame_ignored(&f);
+}
+
+static void test_app_stays_silent_on_canopen_nmt(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = raw_frame(0x00, 0, 2);
+    f.data[0] = 0x81; /* NMT reset node, all nodes */
+    expect_frame_ignored(&f);
 }
 
 static void test_app_rejects_remote_request_and_keeps_torque(void **state)
@@ -615,11 +639,14 @@ static void test_app_rejects_remote_request_and_keeps_torque(void **state)
     expect_frame_rejected(&f, FJA_CAN_ERR_RTR, FJA_CAN_FN_SET_TORQUE);
 }
 
-static void test_app_rejects_unknown_function_and_keeps_torque(void **state)
+static void test_app_stays_silent_on_drive_link_and_unassigned_functions(void **state)
 {
     (void)state;
-    const fja_hal_can_frame_t f = raw_frame(0x07, 1, 4);
-    expect_frame_rejected(&f, FJA_CAN_ERR_FUNCTION, 0x07);
+    const uint32_t fns[] = {0x06, 0x07, 0x0A, 0x0F};
+    for (size_t i = 0; i < sizeof fns / sizeof fns[0]; ++i) {
+        const fja_hal_can_frame_t f = raw_frame(fns[i], 1, 4);
+        expect_frame_ignored(&f);
+    }
 }
 
 static void test_app_rejects_nan_torque_frame_and_keeps_torque(void **state)
@@ -1436,9 +1463,10 @@ int main(void)
         T(test_app_refuses_to_leave_disabled_while_a_fault_is_latched),
         T(test_app_command_before_init_is_refused),
         T(test_app_rejects_frame_with_wrong_dlc_and_keeps_torque),
-        T(test_app_rejects_extended_frame_and_keeps_torque),
+        T(test_app_stays_silent_on_extended_frame),
+        T(test_app_stays_silent_on_canopen_nmt),
         T(test_app_rejects_remote_request_and_keeps_torque),
-        T(test_app_rejects_unknown_function_and_keeps_torque),
+        T(test_app_stays_silent_on_drive_link_and_unassigned_functions),
         T(test_app_rejects_nan_torque_frame_and_keeps_torque),
         T(test_app_rejects_mode_out_of_range_and_keeps_mode),
         T(test_app_rejects_structure_out_of_range_and_keeps_structure),

@@ -172,20 +172,28 @@ static void test_can_rejects_null_arguments(void **state)
     assert_int_equal(fja_can_decode_error(NULL, NULL, &e), FJA_CAN_ERR_NULL);
 }
 
-static void test_can_rejects_extended_identifier(void **state)
+static void test_can_takes_extended_identifier_for_another_device(void **state)
 {
     (void)state;
     fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, NODE, 0, NULL);
     f.extended = true;
-    assert_decode_fails(&f, FJA_CAN_ERR_EXTENDED);
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE);
 }
 
-static void test_can_rejects_standard_frame_with_id_above_11_bits(void **state)
+static void test_can_takes_id_above_11_bits_for_another_device(void **state)
 {
     (void)state;
     fja_hal_can_frame_t f = frame(FJA_CAN_FN_CLEAR_FAULT, NODE, 0, NULL);
     f.id |= 0x800u;
-    assert_decode_fails(&f, FJA_CAN_ERR_EXTENDED);
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE);
+}
+
+static void test_can_takes_canopen_nmt_for_another_device(void **state)
+{
+    (void)state;
+    const uint8_t start_all[] = {0x01, 0x00}; /* NMT "start remote node", all nodes */
+    const fja_hal_can_frame_t f = frame(0x00, 0, 2, start_all);
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE);
 }
 
 static void test_can_rejects_remote_request(void **state)
@@ -214,13 +222,16 @@ static void test_can_rejects_own_node_id_outside_1_to_63(void **state)
     assert_cmd_untouched(&c);
 }
 
-static void test_can_rejects_unassigned_and_reply_function_codes(void **state)
+static void test_can_takes_unassigned_reply_and_drive_link_codes_for_another_device(void **state)
 {
     (void)state;
-    const uint32_t bad[] = {0x00, 0x06, 0x0F, FJA_CAN_FN_ERROR, FJA_CAN_FN_STATUS, 0x1F};
-    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
-        const fja_hal_can_frame_t f = frame(bad[i], NODE, 0, NULL);
-        assert_decode_fails(&f, FJA_CAN_ERR_FUNCTION);
+    const uint32_t other[] = {0x00, 0x06, 0x07, 0x0A, 0x0F, FJA_CAN_FN_ERROR, FJA_CAN_FN_STATUS,
+                              FJA_CAN_FN_IDENT_LOG, 0x1F};
+    for (size_t i = 0; i < sizeof other / sizeof other[0]; ++i) {
+        fja_hal_can_frame_t f = frame(other[i], NODE, 0, NULL);
+        assert_decode_fails(&f, FJA_CAN_ERR_NODE);
+        f.rtr = true; /* a remote request for another device's function is not ours either */
+        assert_decode_fails(&f, FJA_CAN_ERR_NODE);
     }
 }
 
@@ -513,10 +524,10 @@ static void test_can_rejects_malformed_ident_commands(void **state)
     assert_decode_fails(&f, FJA_CAN_ERR_RTR);
     f.rtr = false;
     f.extended = true;
-    assert_decode_fails(&f, FJA_CAN_ERR_EXTENDED);
-    /* The log is a reply: never a command. */
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE); /* another device's 29-bit frame */
+    /* The log is a reply: never a command, another joint's traffic. */
     f = frame(FJA_CAN_FN_IDENT_LOG, NODE, 8, d);
-    assert_decode_fails(&f, FJA_CAN_ERR_FUNCTION);
+    assert_decode_fails(&f, FJA_CAN_ERR_NODE);
     /* Another node's identification frames are not ours to judge. */
     f = frame(FJA_CAN_FN_START_IDENT, NODE + 1u, 3, d);
     assert_decode_fails(&f, FJA_CAN_ERR_NODE);
@@ -682,12 +693,13 @@ int main(void)
         cmocka_unit_test(test_can_decodes_clear_fault_and_structure),
         cmocka_unit_test(test_can_accepts_commands_sent_to_broadcast_node),
         cmocka_unit_test(test_can_rejects_null_arguments),
-        cmocka_unit_test(test_can_rejects_extended_identifier),
-        cmocka_unit_test(test_can_rejects_standard_frame_with_id_above_11_bits),
+        cmocka_unit_test(test_can_takes_extended_identifier_for_another_device),
+        cmocka_unit_test(test_can_takes_id_above_11_bits_for_another_device),
+        cmocka_unit_test(test_can_takes_canopen_nmt_for_another_device),
         cmocka_unit_test(test_can_rejects_remote_request),
         cmocka_unit_test(test_can_reports_frame_for_another_node_before_anything_else),
         cmocka_unit_test(test_can_rejects_own_node_id_outside_1_to_63),
-        cmocka_unit_test(test_can_rejects_unassigned_and_reply_function_codes),
+        cmocka_unit_test(test_can_takes_unassigned_reply_and_drive_link_codes_for_another_device),
         cmocka_unit_test(test_can_rejects_each_command_with_wrong_dlc),
         cmocka_unit_test(test_can_rejects_nan_and_infinite_torque),
         cmocka_unit_test(test_can_rejects_mode_and_structure_out_of_range),

@@ -1,0 +1,215 @@
+/*
+ * fja_drive_link.c - encode and decode the frames of fja_drive_link.h.
+ *
+ * Byte order by shifts; the float through memcpy, finiteness tested on its
+ * bits (a -ffinite-math-only build may fold isfinite()).
+ */
+#include "fja_drive_link.h"
+
+#include <string.h>
+
+#define NODE_MAX 63u
+
+static uint32_t get_u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+static void put_u32(uint8_t *p, uint32_t u)
+{
+    p[0] = (uint8_t)(u & 0xFFu);
+    p[1] = (uint8_t)((u >> 8) & 0xFFu);
+    p[2] = (uint8_t)((u >> 16) & 0xFFu);
+    p[3] = (uint8_t)(u >> 24);
+}
+
+static void start_frame(fja_hal_can_frame_t *f, uint32_t fn, uint8_t node, uint8_t dlc)
+{
+    memset(f, 0, sizeof *f);
+    f->id = (fn << 6) | node;
+    f->dlc = dlc;
+}
+
+uint8_t fja_dl_kind(const fja_hal_can_frame_t *frame, uint8_t *node)
+{
+    if (frame == NULL || frame->extended || frame->id > 0x7FFu) {
+        return 0u;
+    }
+    const uint32_t fn = frame->id >> 6;
+    if (fn != FJA_DL_FN_ENC && fn != FJA_DL_FN_CUR && fn != FJA_DL_FN_START) {
+        return 0u;
+    }
+    if (node != NULL) {
+        *node = (uint8_t)(frame->id & 0x3Fu);
+    }
+    return (uint8_t)fn;
+}
+
+/* The checks every decoder shares, up to the payload. */
+static int check(const fja_hal_can_frame_t *frame, uint8_t node, uint32_t fn, uint8_t dlc)
+{
+    uint8_t n = 0u;
+    if (fja_dl_kind(frame, &n) != fn) {
+        return FJA_DL_ERR_NOT_LINK;
+    }
+    if (node == 0u || node > NODE_MAX || n != node) {
+        return FJA_DL_ERR_NODE;
+    }
+    if (frame->rtr || frame->dlc != dlc) {
+        return FJA_DL_ERR_FORMAT;
+    }
+    return FJA_DL_OK;
+}
+
+int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t *frame)
+{
+    if (enc == NULL || frame == NULL) {
+        return FJA_DL_ERR_NULL;
+    }
+    if (node == 0u || node > NODE_MAX) {
+        return FJA_DL_ERR_NODE;
+    }
+    start_frame(frame, FJA_DL_FN_ENC, node, FJA_DL_ENC_DLC);
+    put_u32(frame->data, enc->motor_raw);
+    frame->data[4] = (uint8_t)(enc->joint_raw & 0xFFu);
+    frame->data[5] = (uint8_t)(enc->joint_raw >> 8);
+    frame->data[6] = enc->seq;
+    frame->data[7] = (uint8_t)((enc->motor_valid ? FJA_DL_ENC_MOTOR_OK : 0u) |
+                               (enc->joint_valid ? FJA_DL_ENC_JOINT_OK : 0u) |
+                               (enc->watchdog_fault ? FJA_DL_ENC_WATCHDOG : 0u));
+    return FJA_DL_OK;
+}
+
+int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc_t *enc)
+{
+    if (frame == NULL || enc == NULL) {
+        return FJA_DL_ERR_NULL;
+    }
+    const int rc = check(frame, node, FJA_DL_FN_ENC, FJA_DL_ENC_DLC);
+    if (rc != FJA_DL_OK) {
+        return rc;
+    }
+    const uint8_t *d = frame->data;
+    const uint8_t known = FJA_DL_ENC_MOTOR_OK | FJA_DL_ENC_JOINT_OK | FJA_DL_ENC_WATCHDOG;
+    if ((d[7] & (uint8_t)~known) != 0u) {
+        return FJA_DL_ERR_FORMAT;
+    }
+    enc->motor_raw = get_u32(d);
+    enc->joint_raw = (uint16_t)(d[4] | (uint16_t)(d[5] << 8));
+    enc->seq = d[6];
+    enc->motor_valid = (d[7] & FJA_DL_ENC_MOTOR_OK) != 0u;
+    enc->joint_valid = (d[7] & FJA_DL_ENC_JOINT_OK) != 0u;
+    enc->watchdog_fault = (d[7] & FJA_DL_ENC_WATCHDOG) != 0u;
+    return FJA_DL_OK;
+}
+
+int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t *frame)
+{
+    if (cur == NULL || frame == NULL) {
+        return FJA_DL_ERR_NULL;
+    }
+    if (node == 0u || node > NODE_MAX) {
+        return FJA_DL_ERR_NODE;
+    }
+    uint32_t u;
+    memcpy(&u, &cur->current_a, sizeof u);
+    if ((u & 0x7F800000u) == 0x7F800000u) {
+        return FJA_DL_ERR_NONFINITE;
+    }
+    start_frame(frame, FJA_DL_FN_CUR, node, FJA_DL_CUR_DLC);
+    put_u32(frame->data, u);
+    frame->data[4] = cur->seq;
+    frame->data[5] = cur->enable ? FJA_DL_CUR_ENABLE : 0u;
+    return FJA_DL_OK;
+}
+
+int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur_t *cur)
+{
+    if (frame == NULL || cur == NULL) {
+        return FJA_DL_ERR_NULL;
+    }
+    const int rc = check(frame, node, FJA_DL_FN_CUR, FJA_DL_CUR_DLC);
+    if (rc != FJA_DL_OK) {
+        return rc;
+    }
+    const uint8_t *d = frame->data;
+    if ((d[5] & (uint8_t)~FJA_DL_CUR_ENABLE) != 0u) {
+        return FJA_DL_ERR_FORMAT;
+    }
+    const uint32_t u = get_u32(d);
+    if ((u & 0x7F800000u) == 0x7F800000u) {
+        return FJA_DL_ERR_NONFINITE;
+    }
+    memcpy(&cur->current_a, &u, sizeof u);
+    cur->seq = d[4];
+    cur->enable = (d[5] & FJA_DL_CUR_ENABLE) != 0u;
+    return FJA_DL_OK;
+}
+
+static bool start_in_range(const fja_dl_start_t *st)
+{
+    return st->watchdog_ticks >= 1u && st->delay_ticks <= FJA_DL_MAX_DELAY;
+}
+
+int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_frame_t *frame)
+{
+    if (st == NULL || frame == NULL) {
+        return FJA_DL_ERR_NULL;
+    }
+    if (node == 0u || node > NODE_MAX) {
+        return FJA_DL_ERR_NODE;
+    }
+    if (!start_in_range(st)) {
+        return FJA_DL_ERR_RANGE;
+    }
+    start_frame(frame, FJA_DL_FN_START, node, FJA_DL_START_DLC);
+    frame->data[0] = FJA_DL_VERSION;
+    frame->data[1] = st->watchdog_ticks;
+    frame->data[2] = st->delay_ticks;
+    frame->data[3] = st->lockstep ? FJA_DL_START_LOCKSTEP : 0u;
+    return FJA_DL_OK;
+}
+
+int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_start_t *st)
+{
+    if (frame == NULL || st == NULL) {
+        return FJA_DL_ERR_NULL;
+    }
+    const int rc = check(frame, node, FJA_DL_FN_START, FJA_DL_START_DLC);
+    if (rc != FJA_DL_OK) {
+        return rc;
+    }
+    const uint8_t *d = frame->data;
+    if ((d[3] & (uint8_t)~FJA_DL_START_LOCKSTEP) != 0u) {
+        return FJA_DL_ERR_FORMAT;
+    }
+    const fja_dl_start_t s = {.watchdog_ticks = d[1], .delay_ticks = d[2],
+                              .lockstep = (d[3] & FJA_DL_START_LOCKSTEP) != 0u};
+    if (d[0] != FJA_DL_VERSION || !start_in_range(&s)) {
+        return FJA_DL_ERR_RANGE;
+    }
+    *st = s;
+    return FJA_DL_OK;
+}
+
+const char *fja_dl_err_name(int err)
+{
+    switch (err) {
+    case FJA_DL_OK:
+        return "ok";
+    case FJA_DL_ERR_NULL:
+        return "NULL argument";
+    case FJA_DL_ERR_NOT_LINK:
+        return "not a drive-link frame of this kind";
+    case FJA_DL_ERR_NODE:
+        return "other node";
+    case FJA_DL_ERR_FORMAT:
+        return "malformed (RTR, DLC or reserved bit)";
+    case FJA_DL_ERR_NONFINITE:
+        return "non-finite current";
+    case FJA_DL_ERR_RANGE:
+        return "field out of range";
+    default:
+        return "unknown";
+    }
+}

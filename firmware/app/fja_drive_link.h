@@ -1,0 +1,152 @@
+/*
+ * fja_drive_link.h - the drive link: the frames between a controller and a
+ * dual-encoder drive (classical CAN, 11-bit ids, beside fja_can_proto.h).
+ *
+ * The drive is the time master.  Each tick it latches both encoders and
+ * sends them in one ENC frame with a sequence number; the controller runs
+ * its step on that reading and answers with one CUR frame carrying the
+ * current for that sequence number.  The drive applies a CUR as soon as it
+ * arrives, or, when it has declared a delay of D ticks (START frame), at
+ * the tick D after the one it answers.  Its own watchdog: no valid CUR for
+ * watchdog_ticks consecutive ticks means zero current and a latched
+ * WATCHDOG fault, reported in every later ENC frame; the drive clears it
+ * only on a valid CUR whose ENABLE bit is clear (the controller has seen
+ * the fault and holds its own output off), so it never resumes on its own.
+ *
+ * Identifiers use the command protocol's scheme, id = function << 6 | node,
+ * with three of its unassigned function codes.  A drive's node id is the
+ * node id of the joint it serves (1..63): joint 3's drive sends ENC on
+ * 0x183 and listens for CUR on 0x1C3.  All fields little-endian.
+ *
+ *  function  id            dir      DLC  payload
+ *  --------  ------------  -------  ---  ----------------------------------------
+ *  0x06      0x180 + node  drive>   8    ENC    [0..3] motor counter raw, uint32
+ *                                                [4..5] joint encoder raw, uint16
+ *                                                [6] sequence number, uint8 (wraps)
+ *                                                [7] flags: bit 0 motor valid,
+ *                                                    bit 1 joint valid, bit 2 WATCHDOG
+ *                                                    fault latched (current is zero),
+ *                                                    bits 3..7 zero
+ *  0x07      0x1C0 + node  >drive   6    CUR    [0..3] current, float32, A (motor side)
+ *                                                [4] sequence number of the ENC answered
+ *                                                [5] flags: bit 0 ENABLE (power stage
+ *                                                    on; clear = the controller's
+ *                                                    fault output), bits 1..7 zero
+ *  0x0A      0x280 + node  drive>   4    START  [0] link version (1)
+ *                                                [1] watchdog_ticks, 1..255
+ *                                                [2] declared delay D, ticks, 0..100
+ *                                                [3] flags: bit 0 LOCKSTEP (the drive
+ *                                                    waits for each CUR), bits 1..7 zero
+ *
+ * START is sent once when the drive starts (and again whenever it restarts
+ * its tick count): the controller starts that joint afresh (its encoders
+ * are unwrapped from the next reading, the application is re-initialised:
+ * mode DISABLED).  The first ENC after START carries sequence number 1.
+ *
+ * Validity.  A frame with the right id but another DLC, an RTR, a non-zero
+ * reserved bit, a non-finite current, or (START) a version, watchdog or
+ * delay out of range does not decode; the receiver ignores it and counts
+ * it.  The drive link never answers with an ERROR frame: its frames are
+ * not commands of the command protocol, and a command-protocol node stays
+ * silent on them (fja_can_proto.h).  A CUR whose sequence number is not
+ * that of the drive's latest ENC is late (the controller overran): the
+ * drive ignores it and counts it.
+ *
+ * The joint field carries encoders of up to 16 bits (modulus <= 65536);
+ * the motor field a 32-bit free-running counter.
+ *
+ * Everything here is a pure function of its arguments (no state, no HAL
+ * calls), bounded and safe in interrupt context, on the MCU and the host.
+ */
+#ifndef FJA_DRIVE_LINK_H
+#define FJA_DRIVE_LINK_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_hal_can.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Function codes (bits 10..6 of the identifier). */
+enum {
+    FJA_DL_FN_ENC = 0x06,
+    FJA_DL_FN_CUR = 0x07,
+    FJA_DL_FN_START = 0x0A
+};
+
+#define FJA_DL_ENC_DLC   8u
+#define FJA_DL_CUR_DLC   6u
+#define FJA_DL_START_DLC 4u
+
+#define FJA_DL_VERSION       1u
+#define FJA_DL_MAX_DELAY     100u /**< largest declared delay, ticks */
+#define FJA_DL_ENC_MOTOR_OK  0x01u
+#define FJA_DL_ENC_JOINT_OK  0x02u
+#define FJA_DL_ENC_WATCHDOG  0x04u
+#define FJA_DL_CUR_ENABLE    0x01u
+#define FJA_DL_START_LOCKSTEP 0x01u
+
+/** Every code a function of this module returns (0 is success). */
+typedef enum {
+    FJA_DL_OK = 0,
+    FJA_DL_ERR_NULL = -1,     /**< a NULL pointer argument */
+    FJA_DL_ERR_NOT_LINK = -2, /**< not a drive-link frame of this kind (29-bit, other function) */
+    FJA_DL_ERR_NODE = -3,     /**< another node (decode), node outside 1..63 (encode) */
+    FJA_DL_ERR_FORMAT = -4,   /**< RTR, wrong DLC, or a reserved bit set */
+    FJA_DL_ERR_NONFINITE = -5,/**< CUR: the current is NaN or infinite */
+    FJA_DL_ERR_RANGE = -6     /**< START: version, watchdog or delay out of range; encode: a
+                                   field that does not fit */
+} fja_dl_err_t;
+
+/** ENC: both encoders as the drive latched them. */
+typedef struct {
+    uint32_t motor_raw;
+    uint16_t joint_raw;
+    uint8_t seq;
+    bool motor_valid;
+    bool joint_valid;
+    bool watchdog_fault; /**< the drive's watchdog fault is latched: its current is zero */
+} fja_dl_enc_t;
+
+/** CUR: the controller's answer to one ENC. */
+typedef struct {
+    float current_a;
+    uint8_t seq;  /**< sequence number of the ENC answered */
+    bool enable;  /**< false: the controller's fault output is active */
+} fja_dl_cur_t;
+
+/** START: the drive (re)starts its tick count. */
+typedef struct {
+    uint8_t watchdog_ticks; /**< 1..255 */
+    uint8_t delay_ticks;    /**< 0..FJA_DL_MAX_DELAY */
+    bool lockstep;
+} fja_dl_start_t;
+
+/** Which drive-link frame a frame is, and from/to which node: FJA_DL_FN_* or 0 (none). */
+uint8_t fja_dl_kind(const fja_hal_can_frame_t *frame, uint8_t *node);
+
+int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t *frame);
+int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t *frame);
+int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_frame_t *frame);
+
+/**
+ * Decoders for node (1..63).  Checks in this order: NULL, 11-bit id and the
+ * function (NOT_LINK), node (NODE), RTR / DLC / reserved bits (FORMAT),
+ * then the values (NONFINITE, RANGE).  0 and *out filled, or a negative
+ * fja_dl_err_t with *out untouched.
+ */
+int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc_t *enc);
+int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur_t *cur);
+int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_start_t *st);
+
+/** Short name of a fja_dl_err_t, "unknown" for other values. */
+const char *fja_dl_err_name(int err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_DRIVE_LINK_H */

@@ -1,0 +1,182 @@
+/*
+ * test_drive_link.c - the drive link of fja_drive_link.h: byte layouts
+ * against hand-written frames, every rejection, round trips.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_drive_link.h"
+
+#define NODE 3u
+
+static fja_hal_can_frame_t raw(uint32_t id, uint8_t dlc, const uint8_t *data)
+{
+    fja_hal_can_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = id;
+    f.dlc = dlc;
+    memcpy(f.data, data, dlc);
+    return f;
+}
+
+static void test_dl_enc_layout_matches_the_table(void **state)
+{
+    (void)state;
+    const fja_dl_enc_t e = {.motor_raw = 0x89ABCDEFu, .joint_raw = 0x3FFEu, .seq = 200u,
+                            .motor_valid = true, .joint_valid = false, .watchdog_fault = true};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_DL_OK);
+    const uint8_t want[] = {0xEF, 0xCD, 0xAB, 0x89, 0xFE, 0x3F, 200, 0x05};
+    assert_int_equal(f.id, 0x183u);
+    assert_false(f.extended);
+    assert_false(f.rtr);
+    assert_int_equal(f.dlc, 8);
+    assert_memory_equal(f.data, want, 8);
+    fja_dl_enc_t back;
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &back), FJA_DL_OK);
+    assert_int_equal(back.motor_raw, e.motor_raw);
+    assert_int_equal(back.joint_raw, e.joint_raw);
+    assert_int_equal(back.seq, 200);
+    assert_true(back.motor_valid);
+    assert_false(back.joint_valid);
+    assert_true(back.watchdog_fault);
+}
+
+static void test_dl_cur_layout_carries_the_float_bit_for_bit(void **state)
+{
+    (void)state;
+    const fja_dl_cur_t c = {.current_a = -1.5f, .seq = 7u, .enable = true};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_dl_encode_cur(NODE, &c, &f), FJA_DL_OK);
+    const uint8_t want[] = {0x00, 0x00, 0xC0, 0xBF, 7, 0x01};
+    assert_int_equal(f.id, 0x1C3u);
+    assert_int_equal(f.dlc, 6);
+    assert_memory_equal(f.data, want, 6);
+    const float odd = 0.1234567f; /* a value with all mantissa bits in use */
+    fja_dl_cur_t back;
+    assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = odd}, &f), FJA_DL_OK);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &back), FJA_DL_OK);
+    assert_memory_equal(&back.current_a, &odd, sizeof odd);
+    assert_false(back.enable);
+}
+
+static void test_dl_start_layout_and_range(void **state)
+{
+    (void)state;
+    const fja_dl_start_t s = {.watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true};
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_dl_encode_start(NODE, &s, &f), FJA_DL_OK);
+    const uint8_t want[] = {1, 3, 1, 1};
+    assert_int_equal(f.id, 0x283u);
+    assert_int_equal(f.dlc, 4);
+    assert_memory_equal(f.data, want, 4);
+    fja_dl_start_t back;
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_OK);
+    assert_int_equal(back.watchdog_ticks, 3);
+    assert_int_equal(back.delay_ticks, 1);
+    assert_true(back.lockstep);
+
+    assert_int_equal(fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 0u}, &f),
+                     FJA_DL_ERR_RANGE);
+    assert_int_equal(
+        fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .delay_ticks = 101u}, &f),
+        FJA_DL_ERR_RANGE);
+    const uint8_t v2[] = {2, 3, 0, 0};
+    f = raw(0x283u, 4, v2);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+    const uint8_t wd0[] = {1, 0, 0, 0};
+    f = raw(0x283u, 4, wd0);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+}
+
+static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void **state)
+{
+    (void)state;
+    const uint8_t d[8] = {0};
+    fja_dl_enc_t e;
+    memset(&e, 0xA5, sizeof e);
+    const fja_dl_enc_t poison = e;
+    fja_hal_can_frame_t f = raw(0x183u, 7, d);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_FORMAT);
+    f = raw(0x183u, 8, d);
+    f.rtr = true;
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_FORMAT);
+    f = raw(0x183u, 8, d);
+    f.data[7] = 0x08; /* reserved bit */
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_FORMAT);
+    f = raw(0x184u, 8, d);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_NODE);
+    f = raw(0x183u, 8, d);
+    f.extended = true;
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_NOT_LINK);
+    f = raw(0x1C3u, 6, d); /* a CUR is not an ENC */
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_NOT_LINK);
+    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d)}, 0u, &e), FJA_DL_ERR_NODE);
+    assert_memory_equal(&e, &poison, sizeof e);
+
+    fja_dl_cur_t c;
+    memset(&c, 0xA5, sizeof c);
+    const fja_dl_cur_t cpoison = c;
+    const uint8_t nan_cur[] = {0x00, 0x00, 0xC0, 0x7F, 1, 1};
+    f = raw(0x1C3u, 6, nan_cur);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_NONFINITE);
+    const uint8_t inf_cur[] = {0x00, 0x00, 0x80, 0xFF, 1, 1};
+    f = raw(0x1C3u, 6, inf_cur);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_NONFINITE);
+    const uint8_t bad_flags[] = {0, 0, 0, 0, 1, 0x02};
+    f = raw(0x1C3u, 6, bad_flags);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_FORMAT);
+    f = raw(0x1C3u, 5, bad_flags);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_FORMAT);
+    assert_memory_equal(&c, &cpoison, sizeof c);
+    assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = NAN}, &f),
+                     FJA_DL_ERR_NONFINITE);
+}
+
+static void test_dl_kind_names_only_link_frames(void **state)
+{
+    (void)state;
+    const uint8_t d[8] = {0};
+    uint8_t node = 0;
+    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x18Au, 8, d)}, &node), FJA_DL_FN_ENC);
+    assert_int_equal(node, 10);
+    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x1C1u, 6, d)}, NULL), FJA_DL_FN_CUR);
+    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x281u, 4, d)}, NULL), FJA_DL_FN_START);
+    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x441u, 8, d)}, NULL), 0); /* STATUS */
+    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x000u, 2, d)}, NULL), 0); /* NMT */
+    fja_hal_can_frame_t x = raw(0x183u, 8, d);
+    x.extended = true;
+    assert_int_equal(fja_dl_kind(&x, NULL), 0);
+    assert_int_equal(fja_dl_kind(NULL, NULL), 0);
+}
+
+static void test_dl_encoders_refuse_bad_nodes_and_nulls(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    const fja_dl_enc_t e = {0};
+    assert_int_equal(fja_dl_encode_enc(0u, &e, &f), FJA_DL_ERR_NODE);
+    assert_int_equal(fja_dl_encode_enc(64u, &e, &f), FJA_DL_ERR_NODE);
+    assert_int_equal(fja_dl_encode_enc(NODE, NULL, &f), FJA_DL_ERR_NULL);
+    assert_int_equal(fja_dl_decode_cur(NULL, NODE, &(fja_dl_cur_t){0}), FJA_DL_ERR_NULL);
+    assert_string_equal(fja_dl_err_name(FJA_DL_ERR_NONFINITE), "non-finite current");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dl_enc_layout_matches_the_table),
+        cmocka_unit_test(test_dl_cur_layout_carries_the_float_bit_for_bit),
+        cmocka_unit_test(test_dl_start_layout_and_range),
+        cmocka_unit_test(test_dl_decoders_reject_malformed_frames_and_leave_output_alone),
+        cmocka_unit_test(test_dl_kind_names_only_link_frames),
+        cmocka_unit_test(test_dl_encoders_refuse_bad_nodes_and_nulls),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
