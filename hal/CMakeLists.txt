@@ -4,3 +4,5 @@ target_include_directories(fja_hal_api INTERFACE include)
 
 add_subdirectory(sim)
 add_subdirectory(fake)
+add_subdirectory(drive)
+add_subdirectory(socketcan)

@@ -85,6 +85,14 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
     if (rc != SIM_OK) {
         return rc;
     }
+    l->remote = prm->remote;
+    if (l->remote != NULL) {
+        rc = l->remote->start(l->remote->ctx);
+        if (rc != 0) {
+            l->fw_err = rc;
+            return SIM_ERR_FIRMWARE;
+        }
+    }
     rc = fja_app_init(&l->app, &l->app_cfg);
     if (rc != 0) {
         l->fw_err = rc;
@@ -95,7 +103,8 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
 
 static int command(sim_loop_t *l, const fja_cmd_t *cmd)
 {
-    const int rc = fja_app_command(&l->app, cmd);
+    const int rc = l->remote != NULL ? l->remote->command(l->remote->ctx, cmd)
+                                     : fja_app_command(&l->app, cmd);
     if (rc != 0) {
         l->fw_err = rc;
         return SIM_ERR_FIRMWARE;
@@ -131,7 +140,17 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         s->theta_h_rad = p->theta_h_rad;
     }
     fja_hal_sim_latch(&l->backend);
-    fja_app_step(&l->app, &l->hal);
+    if (l->remote != NULL) {
+        /* The firmware's writes, as the sim HAL would have taken them. */
+        sim_remote_answer_t *a = &l->remote_ans;
+        if (l->remote->tick(l->remote->ctx, &l->backend.motor, &l->backend.joint, a) != 0) {
+            *a = (sim_remote_answer_t){.current_a = 0.0f, .enable = false};
+        }
+        l->backend.current_cmd_a = a->current_a;
+        l->backend.fault_output = !a->enable;
+    } else {
+        fja_app_step(&l->app, &l->hal);
+    }
     if (!l->keep_tx) {
         (void)fja_hal_sim_drain_tx(&l->backend);
     }
@@ -148,8 +167,8 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
         s->current_cmd_a = (double)i_cmd;
         s->current_applied_a = p->current_cmd_a;
-        s->status = tel->ctrl.status;
-        s->fault = tel->ctrl.fault;
+        s->status = l->remote != NULL ? l->remote_ans.status : tel->ctrl.status;
+        s->fault = l->remote != NULL ? l->remote_ans.fault : tel->ctrl.fault;
     }
 }
 

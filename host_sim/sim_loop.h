@@ -19,6 +19,16 @@
  * sensors fitted) and the ctrl_* overrides of sim_params_t applied.  The
  * command timeout stays off: the simulator commands once per experiment.
  *
+ * Remote firmware (prm->remote, sim_remote_t): the same loop with the
+ * firmware elsewhere, e.g. fja_node over CAN with fja_vdrive holding the
+ * plant.  sim_loop_init calls start (a fresh firmware), the setpoints go
+ * through command, and step 3 becomes tick: the latched readings go out,
+ * the answer (current, enable, status and fault bits) comes back and is
+ * applied as the simulator HAL applies fja_app_step's writes.  Everything
+ * else (sampling, the delay line, the plant) is the same code, so a remote
+ * firmware that computes what fja_app_step computes gives the same run,
+ * bit for bit.
+ *
  * sim_loop_t holds pointers into itself (app -> app_cfg, backend -> plant,
  * hal -> backend):
  * initialise it where it will stay and never copy it.
@@ -60,6 +70,23 @@ typedef struct {
     uint32_t fault;           /**< latched controller faults (FJA_FAULT_*) */
 } sim_sample_t;
 
+/** What a remote firmware answered for one tick. */
+typedef struct {
+    float current_a;  /**< the current it wrote */
+    bool enable;      /**< false: its fault output is active */
+    uint32_t status;  /**< FJA_STATUS_* of the tick */
+    uint32_t fault;   /**< latched FJA_FAULT_* */
+} sim_remote_answer_t;
+
+/** A firmware elsewhere (see the header comment).  Each function returns 0 or a negative code. */
+typedef struct sim_remote {
+    int (*start)(void *ctx);
+    int (*command)(void *ctx, const fja_cmd_t *cmd);
+    int (*tick)(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_encoder_t *joint,
+                sim_remote_answer_t *ans);
+    void *ctx;
+} sim_remote_t;
+
 typedef struct {
     sim_plant_t plant;
     fja_hal_sim_t backend; /* the simulated hardware */
@@ -72,6 +99,8 @@ typedef struct {
     uint64_t ticks;
     bool keep_tx; /**< leave the firmware's frames in the HAL's tx ring (tests read them) */
     int fw_err;   /**< fja_err_t of the last failed firmware call, 0 if none */
+    const sim_remote_t *remote;     /**< prm->remote: the firmware elsewhere, or NULL */
+    sim_remote_answer_t remote_ans; /**< its last answer */
 } sim_loop_t;
 
 /**

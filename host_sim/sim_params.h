@@ -38,6 +38,8 @@
 extern "C" {
 #endif
 
+struct sim_remote; /* sim_loop.h */
+
 typedef struct {
     /* the true plant */
     double plant_inertia_kgm2;
@@ -120,6 +122,9 @@ typedef struct {
     double ctrl_q_extra_poles;
     double ctrl_q_extra_hz;
     double ctrl_blend_s;
+    /* not a key: when set, every run's firmware is elsewhere (sim_loop.h,
+     * sim_remote_t; fja_vdrive over CAN); NULL runs it in process */
+    const struct sim_remote *remote;
 } sim_params_t;
 
 /** The defaults (reference actuator, EVALUATION.md protocols). */

@@ -2,3 +2,6 @@
 add_subdirectory(bench)
 add_subdirectory(ident)
 add_subdirectory(design)
+add_subdirectory(can)
+add_subdirectory(vdrive)
+add_subdirectory(node)

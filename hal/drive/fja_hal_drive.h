@@ -1,0 +1,105 @@
+/*
+ * fja_hal_drive.h - HAL backend: sensing and actuation over the drive link.
+ *
+ * The controller's side of firmware/app/fja_drive_link.h.  A sensing /
+ * actuation part (fja_hal_sense.h) whose encoder readings come from the
+ * drive's ENC frames and whose current goes back in a CUR frame through any
+ * bound CAN port (SocketCAN on Linux, bxCAN on an MCU).  No operating
+ * system or hardware include: the program feeds it the frames it receives.
+ *
+ * One tick of a program that serves a joint through a drive:
+ *
+ *   rc = fja_hal_drive_on_frame(&drv, &frame, now_us);  for every frame received
+ *   if (rc == FJA_HAL_DRIVE_TICK) {                     an ENC frame: tick due
+ *       fja_app_step(&app, &hal);                       reads ENC, writes current
+ *       fja_hal_drive_send_cur(&drv);                   answers its seq
+ *   }
+ *   rc == FJA_HAL_DRIVE_START: the drive (re)started: fja_app_init again.
+ *
+ * Readings.  read_encoders delivers the last ENC frame's raw counts and
+ * validity bits once; a read with no new ENC frame since the last one (the
+ * program stepped because a frame was missing) delivers both encoders
+ * invalid with their seq unchanged, so the application latches a sensor
+ * fault.  seq is the frame's 8-bit sequence number unwrapped to 16 bits;
+ * latch_us is the frame's arrival time (the drive latched it a bus transfer
+ * earlier).  A joint raw value is at most 16 bits.
+ *
+ * Current.  set_current stores the value for send_cur; it returns
+ * FJA_HAL_ERR_IO (the application latches FJA_FAULT_EXTERNAL) while the
+ * drive reports its watchdog fault, or after fja_hal_drive_raise_conflict;
+ * a non-finite value is refused (FJA_HAL_ERR_ARG) and 0 stored.
+ * set_fault_output stores the ENABLE bit of the next CUR (clear = active).
+ *
+ * State in fja_hal_drive_t, owned by the caller; no allocation, no
+ * globals; every function bounded and interrupt-safe.
+ */
+#ifndef FJA_HAL_DRIVE_H
+#define FJA_HAL_DRIVE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_drive_link.h"
+#include "fja_hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** What fja_hal_drive_on_frame made of a frame (>= 0), or an fja_dl_err_t (< 0). */
+enum {
+    FJA_HAL_DRIVE_OTHER = 0, /**< not this drive's ENC or START (left to the caller) */
+    FJA_HAL_DRIVE_TICK = 1,  /**< a valid ENC frame: step the joint */
+    FJA_HAL_DRIVE_START = 2, /**< a valid START: re-initialise the joint */
+    FJA_HAL_DRIVE_FOREIGN_CUR = 3 /**< a CUR for this drive from another controller: conflict */
+};
+
+typedef struct {
+    uint8_t node;           /**< the drive's (and the joint's) node id, 1..63 */
+    fja_hal_can_t port;     /**< where CUR frames go */
+    fja_dl_enc_t enc;       /**< last valid ENC */
+    fja_dl_start_t start;   /**< last START (lockstep, delay, watchdog) */
+    bool started;           /**< a START or an ENC has been seen */
+    bool fresh;             /**< enc not yet read by read_encoders */
+    bool pending;           /**< an ENC arrived that has not been answered */
+    uint16_t seq16;         /**< enc.seq unwrapped */
+    uint8_t seq_prev;
+    uint64_t enc_arrival_us;
+    float current_a;        /**< last set_current (0 after a refused value) */
+    bool fault_output;
+    bool conflict;          /**< another controller answers this drive */
+    /* counters */
+    uint32_t enc_ok;        /**< valid ENC frames */
+    uint32_t frames_bad;    /**< ENC / START frames for this drive that did not decode */
+    uint32_t overruns;      /**< an ENC arrived before the previous one was answered */
+    uint32_t missed_reads;  /**< reads with no new ENC (deadline steps) */
+    uint32_t cur_sent;
+    uint32_t cur_send_errors;
+    int last_send_rc;       /**< fja_hal_err_t of the last failed send */
+} fja_hal_drive_t;
+
+/** Initialise for drive node (1..63) answering through port.  FJA_HAL_OK or FJA_HAL_ERR_ARG. */
+int fja_hal_drive_init(fja_hal_drive_t *d, uint8_t node, fja_hal_can_t port);
+
+/**
+ * Take one received frame; now_us on the program's clock.  Returns one of
+ * the FJA_HAL_DRIVE_* values, or a negative fja_dl_err_t for an ENC/START
+ * of this drive that did not decode (ignored and counted in frames_bad).
+ * An ENC that finds the previous one unanswered counts an overrun.
+ */
+int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame, uint64_t now_us);
+
+/** Send the CUR frame that answers the last ENC; the port's fja_hal_err_t. */
+int fja_hal_drive_send_cur(fja_hal_drive_t *d);
+
+/** From now on refuse currents (node id conflict found by the program). */
+void fja_hal_drive_raise_conflict(fja_hal_drive_t *d);
+
+/** The sensing / actuation part bound to d. */
+fja_hal_sense_t fja_hal_drive_sense(fja_hal_drive_t *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_HAL_DRIVE_H */

@@ -1,0 +1,5 @@
+# The CAN programs' shared helpers, and fja_can, the host tool.
+add_library(fja_can_util STATIC can_util.c)
+target_include_directories(fja_can_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_can_util PUBLIC fja_hal_socketcan m)
+fja_warnings(fja_can_util)

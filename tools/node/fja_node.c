@@ -1,0 +1,317 @@
+/*
+ * fja_node.c - the application as a Linux process: one or more joints,
+ * each with its own dual-encoder drive on the drive link and its own node
+ * id, on one SocketCAN interface.
+ *
+ *   fja_node --iface can0 [--joint N ...] [--telemetry-div N]
+ *            [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]
+ *            [--rt-priority P]
+ *
+ * Each joint's tick starts when its drive's ENC frame arrives: the frame is
+ * read, fja_app_step runs (commands that arrived before it are applied in
+ * its step 3), and the CUR answer goes out.  A drive that has sent no ENC
+ * for --timeout-ticks ticks (default 2, i.e. 2 ms) is a fault: the joint
+ * steps without a reading, so the application latches its sensor fault
+ * (zero current, fault output), and keeps stepping every tick (STATUS keeps
+ * reporting) until frames come back.  A drive that declared the lock-step
+ * clock in its START frame waits for the controller, so its deadline is
+ * off.  An ENC that arrives before the previous one was answered is an
+ * overrun, counted and reported at exit.
+ *
+ * Frames that are not a joint's drive link go to every joint's receive
+ * ring; the application takes its commands and stays silent on the rest.
+ * GET_VERSION (fja_can_version.h) is answered here.  A STATUS, ERROR or
+ * VERSION frame carrying a joint's node id, or a CUR for its drive, that
+ * this process did not send is a node id conflict: the joint faults
+ * (EXTERNAL) and the message names it.
+ *
+ * Real time: SCHED_FIFO at --rt-priority (default 80) and mlockall when
+ * permitted; it says which it got.  The bus state is checked every 100 ms
+ * and every change is reported (bus-off, error-passive, interface down).
+ *
+ * Exit: 0 after --duration-s or SIGINT/SIGTERM, 2 usage, 3 no such
+ * interface, 4 interface down, 1 other failure.
+ */
+#define _GNU_SOURCE
+
+#include <errno.h>
+#include <poll.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include "can_util.h"
+#include "fja_can_proto.h"
+#include "fja_can_version.h"
+#include "fja_drive_link.h"
+#include "fja_hal_socketcan.h"
+#include "node_joint.h"
+
+#define MAX_JOINTS 8
+#define TICK_US    1000u
+
+static const char *k_prog = "fja_node";
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void usage(FILE *out)
+{
+    fputs("usage: fja_node --iface IF [--joint N ...] [--telemetry-div N]\n"
+          "                [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]\n"
+          "                [--rt-priority P]\n",
+          out);
+}
+
+static void realtime(uint32_t prio)
+{
+    struct sched_param sp = {.sched_priority = (int)prio};
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+        printf("%s: real-time: SCHED_FIFO priority %u\n", k_prog, (unsigned)prio);
+    } else {
+        printf("%s: real-time: SCHED_FIFO not permitted (%s): running SCHED_OTHER\n", k_prog,
+               strerror(errno));
+    }
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+        printf("%s: memory: locked (mlockall)\n", k_prog);
+    } else {
+        printf("%s: memory: mlockall not permitted (%s): pages may fault\n", k_prog,
+               strerror(errno));
+    }
+}
+
+static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (!fja_can_is_get_version(f, j->node)) {
+        return;
+    }
+    const fja_can_version_t v = {.major = FJA_VERSION_MAJOR, .minor = FJA_VERSION_MINOR,
+                                 .patch = FJA_VERSION_PATCH, .link_version = FJA_DL_VERSION};
+    fja_hal_can_frame_t out;
+    if (fja_can_encode_version(j->node, &v, &out) == FJA_CAN_OK) {
+        (void)bus.api->send(bus.ctx, &out);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *iface = NULL;
+    uint32_t nodes[MAX_JOINTS];
+    size_t n_joints = 0;
+    uint32_t telemetry_div = 10u, cmd_timeout = 0u, timeout_ticks = 2u, prio = 80u;
+    double duration_s = 0.0;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        bool ok = val != NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (!ok) {
+        } else if (strcmp(a, "--iface") == 0) {
+            iface = val;
+        } else if (strcmp(a, "--joint") == 0) {
+            ok = n_joints < MAX_JOINTS && cu_parse_u32(val, 1u, 63u, &nodes[n_joints]);
+            for (size_t k = 0; ok && k < n_joints; ++k) {
+                ok = nodes[k] != nodes[n_joints];
+            }
+            n_joints += ok ? 1u : 0u;
+        } else if (strcmp(a, "--telemetry-div") == 0) {
+            ok = cu_parse_u32(val, 0u, 65535u, &telemetry_div);
+        } else if (strcmp(a, "--command-timeout-ticks") == 0) {
+            ok = cu_parse_u32(val, 0u, 65535u, &cmd_timeout);
+        } else if (strcmp(a, "--timeout-ticks") == 0) {
+            ok = cu_parse_u32(val, 1u, 10000u, &timeout_ticks);
+        } else if (strcmp(a, "--duration-s") == 0) {
+            ok = cu_parse_f64(val, 0.0, 1.0e7, &duration_s);
+        } else if (strcmp(a, "--rt-priority") == 0) {
+            ok = cu_parse_u32(val, 1u, 99u, &prio);
+        } else {
+            ok = false;
+        }
+        if (!ok) {
+            fprintf(stderr, "%s: bad or incomplete option '%s%s%s' (joint ids 1..63, distinct)\n",
+                    k_prog, a, val != NULL ? " " : "", val != NULL ? val : "");
+            usage(stderr);
+            return CU_EXIT_USAGE;
+        }
+        ++i;
+    }
+    if (iface == NULL) {
+        fprintf(stderr, "%s: --iface is required\n", k_prog);
+        usage(stderr);
+        return CU_EXIT_USAGE;
+    }
+    if (n_joints == 0u) {
+        nodes[n_joints++] = 1u;
+    }
+
+    static fja_hal_sc_t sc;
+    int rc = cu_open(&sc, iface, k_prog);
+    if (rc != 0) {
+        return rc;
+    }
+    const fja_hal_can_t bus = fja_hal_sc_port(&sc);
+    static node_joint_t joints[MAX_JOINTS];
+    fja_app_cfg_t cfg;
+    fja_app_cfg_default(&cfg);
+    cfg.telemetry_div = (uint16_t)telemetry_div;
+    cfg.command_timeout_ticks = (uint16_t)cmd_timeout;
+    for (size_t k = 0; k < n_joints; ++k) {
+        rc = node_joint_init(&joints[k], (uint8_t)nodes[k], &cfg, bus, fja_hal_sc_clock());
+        if (rc != 0) {
+            fprintf(stderr, "%s: joint %u: the application refused its configuration (%d)\n",
+                    k_prog, (unsigned)nodes[k], rc);
+            return CU_EXIT_FAIL;
+        }
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    realtime(prio);
+    printf("%s: %s, %zu joint(s):", k_prog, iface, n_joints);
+    for (size_t k = 0; k < n_joints; ++k) {
+        printf(" %u", (unsigned)nodes[k]);
+    }
+    printf(", encoder deadline %u ticks\n", (unsigned)timeout_ticks);
+    fflush(stdout);
+
+    const uint64_t t0 = fja_hal_sc_now_us();
+    const uint64_t deadline_us = (uint64_t)timeout_ticks * TICK_US;
+    uint64_t next_status_us = t0;
+    fja_hal_can_state_t state = FJA_HAL_CAN_ERROR_ACTIVE;
+    bool rx_failing = false;
+    bool missing[MAX_JOINTS] = {false};
+    uint64_t frames = 0;
+    while (!g_stop && (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
+        /* Sleep until a frame or the nearest deadline. */
+        uint64_t now = fja_hal_sc_now_us();
+        uint64_t wake = now + 100000u;
+        for (size_t k = 0; k < n_joints; ++k) {
+            const node_joint_t *j = &joints[k];
+            if (j->drv.started && !j->drv.start.lockstep) {
+                const uint64_t d = missing[k] ? j->last_enc_us + TICK_US : j->last_enc_us + deadline_us;
+                wake = d < wake ? d : wake;
+            }
+        }
+        if (wake > now) {
+            const uint64_t dt = wake - now;
+            struct timespec ts = {.tv_sec = (time_t)(dt / 1000000u),
+                                  .tv_nsec = (long)(dt % 1000000u) * 1000L};
+            struct pollfd p = {.fd = fja_hal_sc_fd(&sc), .events = POLLIN};
+            (void)ppoll(&p, 1, &ts, NULL);
+        }
+        /* Everything that waits, in order. */
+        fja_hal_can_frame_t f;
+        for (;;) {
+            rc = bus.api->receive(bus.ctx, &f);
+            if (rc != FJA_HAL_OK) {
+                break;
+            }
+            rx_failing = false;
+            frames++;
+            now = fja_hal_sc_now_us();
+            for (size_t k = 0; k < n_joints; ++k) {
+                node_joint_t *j = &joints[k];
+                answer_version(bus, j, &f);
+                switch (node_joint_frame(j, &f, now)) {
+                case NODE_JOINT_TICK:
+                    if (missing[k]) {
+                        printf("%s: joint %u: encoder frames again (fault stays latched until "
+                               "CLEAR_FAULT)\n", k_prog, (unsigned)j->node);
+                        missing[k] = false;
+                    }
+                    break;
+                case NODE_JOINT_START:
+                    printf("%s: joint %u: drive started (%s clock, delay %u, watchdog %u ticks): "
+                           "application re-initialised\n",
+                           k_prog, (unsigned)j->node, j->drv.start.lockstep ? "lock-step" : "real-time",
+                           (unsigned)j->drv.start.delay_ticks, (unsigned)j->drv.start.watchdog_ticks);
+                    missing[k] = false;
+                    break;
+                case NODE_JOINT_CONFLICT:
+                    printf("%s: joint %u: node id conflict: another controller uses node id %u "
+                           "(frame 0x%03X): joint faulted\n",
+                           k_prog, (unsigned)j->node, (unsigned)j->node, (unsigned)f.id);
+                    break;
+                default:
+                    break;
+                }
+            }
+        }
+        if (rc != FJA_HAL_ERR_EMPTY && !rx_failing) {
+            printf("%s: receive failed: %s\n", k_prog, sc.last_error);
+            rx_failing = true;
+        }
+        /* Answer the joints whose ENC came. */
+        for (size_t k = 0; k < n_joints; ++k) {
+            if (node_joint_pending(&joints[k])) {
+                (void)node_joint_step(&joints[k]);
+            }
+        }
+        /* Deadlines. */
+        now = fja_hal_sc_now_us();
+        for (size_t k = 0; k < n_joints; ++k) {
+            node_joint_t *j = &joints[k];
+            if (!j->drv.started || j->drv.start.lockstep) {
+                continue;
+            }
+            if (!missing[k] && now >= j->last_enc_us + deadline_us) {
+                missing[k] = true;
+                printf("%s: joint %u: no encoder frame for %llu us (deadline %u ticks): sensor "
+                       "fault, current zero\n",
+                       k_prog, (unsigned)j->node, (unsigned long long)(now - j->last_enc_us),
+                       (unsigned)timeout_ticks);
+                node_joint_step_missed(j);
+                j->last_enc_us = now; /* from here one step per tick */
+            } else if (missing[k] && now >= j->last_enc_us + TICK_US) {
+                node_joint_step_missed(j);
+                j->last_enc_us += TICK_US;
+            }
+        }
+        fflush(stdout);
+        if (now >= next_status_us) {
+            next_status_us = now + 100000u;
+            fja_hal_can_status_t st;
+            if (bus.api->status(bus.ctx, &st) != FJA_HAL_OK) {
+                st.state = FJA_HAL_CAN_STOPPED;
+            }
+            if (st.state != state) {
+                printf("%s: %s: bus state %s (tx errors %u, rx errors %u)\n", k_prog, iface,
+                       fja_hal_can_state_name(st.state), (unsigned)st.tx_errors,
+                       (unsigned)st.rx_errors);
+                state = st.state;
+            }
+            if (rx_failing) {
+                struct timespec ts = {.tv_sec = 0, .tv_nsec = 1000000};
+                nanosleep(&ts, NULL); /* a dead interface does not spin the CPU */
+            }
+        }
+    }
+    for (size_t k = 0; k < n_joints; ++k) {
+        const node_joint_t *j = &joints[k];
+        const fja_app_telemetry_t *t = fja_app_telemetry(&j->app);
+        printf("node joint %u steps %llu enc_ok %u overruns %u deadline_steps %llu frames_bad %u "
+               "cur_sent %u cur_send_errors %u conflict %d mode %d fault 0x%02X can_rx_ok %u "
+               "can_rx_rejected %u can_rx_ignored %u ring_dropped %u\n",
+               (unsigned)j->node, (unsigned long long)j->steps, (unsigned)j->drv.enc_ok,
+               (unsigned)j->drv.overruns, (unsigned long long)j->deadline_steps,
+               (unsigned)j->drv.frames_bad, (unsigned)j->drv.cur_sent,
+               (unsigned)j->drv.cur_send_errors, j->conflict ? 1 : 0, (int)t->ctrl.mode,
+               (unsigned)t->ctrl.fault, (unsigned)t->can_rx_ok, (unsigned)t->can_rx_rejected,
+               (unsigned)t->can_rx_ignored, (unsigned)j->rx.dropped);
+    }
+    printf("node frames %llu\n", (unsigned long long)frames);
+    fja_hal_sc_close(&sc);
+    return 0;
+}

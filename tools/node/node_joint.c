@@ -1,0 +1,138 @@
+/*
+ * node_joint.c - see node_joint.h.
+ */
+#include "node_joint.h"
+
+#include <string.h>
+
+#include "fja_can_proto.h"
+#include "fja_can_version.h"
+
+static int ring_send(void *ctx, const fja_hal_can_frame_t *frame)
+{
+    node_joint_t *j = ctx;
+    return j->bus.api != NULL ? j->bus.api->send(j->bus.ctx, frame) : FJA_HAL_ERR_NOT_READY;
+}
+
+static int ring_receive(void *ctx, fja_hal_can_frame_t *frame)
+{
+    node_joint_t *j = ctx;
+    node_ring_t *r = &j->rx;
+    if (r->count == 0u) {
+        return FJA_HAL_ERR_EMPTY;
+    }
+    *frame = r->frames[r->head];
+    r->head = (r->head + 1u) % NODE_JOINT_RING;
+    r->count--;
+    return FJA_HAL_OK;
+}
+
+static int ring_status(void *ctx, fja_hal_can_status_t *status)
+{
+    node_joint_t *j = ctx;
+    if (j->bus.api == NULL) {
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    const int rc = j->bus.api->status(j->bus.ctx, status);
+    status->rx_overruns += j->rx.dropped;
+    return rc;
+}
+
+static const fja_hal_can_api_t k_ring_api = {
+    .send = ring_send, .receive = ring_receive, .status = ring_status};
+
+static void ring_put(node_ring_t *r, const fja_hal_can_frame_t *f)
+{
+    if (r->count == NODE_JOINT_RING) {
+        r->dropped++;
+        return;
+    }
+    r->frames[(r->head + r->count) % NODE_JOINT_RING] = *f;
+    r->count++;
+}
+
+int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja_hal_can_t bus,
+                    fja_hal_clock_t clock)
+{
+    memset(j, 0, sizeof *j);
+    j->node = node;
+    j->cfg = *cfg;
+    j->cfg.can_node_id = node;
+    j->bus = bus;
+    j->init_err = fja_hal_drive_init(&j->drv, node, bus);
+    if (j->init_err != 0) {
+        return j->init_err;
+    }
+    j->hal.sense = fja_hal_drive_sense(&j->drv);
+    j->hal.can = (fja_hal_can_t){.api = &k_ring_api, .ctx = j};
+    j->hal.clock = clock;
+    j->init_err = fja_app_init(&j->app, &j->cfg);
+    return j->init_err;
+}
+
+/* A reply-type frame carrying this joint's node id that this program did
+ * not send (its own frames are not looped back to it). */
+static bool from_same_node(const node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (f->extended || f->id > FJA_CAN_ID_MAX || (f->id & 0x3Fu) != j->node) {
+        return false;
+    }
+    const uint32_t fn = f->id >> 6;
+    return fn == FJA_CAN_FN_STATUS || fn == FJA_CAN_FN_ERROR || fn == FJA_CAN_FN_IDENT_LOG ||
+           fn == FJA_CAN_FN_VERSION;
+}
+
+node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f,
+                                    uint64_t now_us)
+{
+    const int rc = fja_hal_drive_on_frame(&j->drv, f, now_us);
+    switch (rc) {
+    case FJA_HAL_DRIVE_TICK:
+        j->last_enc_us = now_us;
+        return NODE_JOINT_TICK;
+    case FJA_HAL_DRIVE_START:
+        /* A drive that restarted is a new plant: start the joint afresh. */
+        j->init_err = fja_app_init(&j->app, &j->cfg);
+        j->last_enc_us = now_us;
+        if (j->conflict) {
+            fja_hal_drive_raise_conflict(&j->drv);
+        }
+        return NODE_JOINT_START;
+    case FJA_HAL_DRIVE_FOREIGN_CUR:
+        break;
+    case FJA_HAL_DRIVE_OTHER:
+        if (!from_same_node(j, f)) {
+            ring_put(&j->rx, f);
+            return NODE_JOINT_NONE;
+        }
+        break;
+    default:
+        return NODE_JOINT_BAD;
+    }
+    /* Another controller answers this drive, or reports with this node id. */
+    fja_hal_drive_raise_conflict(&j->drv);
+    if (j->conflict) {
+        return NODE_JOINT_NONE;
+    }
+    j->conflict = true;
+    return NODE_JOINT_CONFLICT;
+}
+
+bool node_joint_pending(const node_joint_t *j)
+{
+    return j->drv.pending;
+}
+
+int node_joint_step(node_joint_t *j)
+{
+    fja_app_step(&j->app, &j->hal);
+    j->steps++;
+    return fja_hal_drive_send_cur(&j->drv);
+}
+
+void node_joint_step_missed(node_joint_t *j)
+{
+    fja_app_step(&j->app, &j->hal);
+    j->steps++;
+    j->deadline_steps++;
+}

@@ -1,0 +1,88 @@
+/*
+ * node_joint.h - one joint served by fja_node: the application, its drive
+ * on the drive link, and a command port fed from the shared bus.
+ *
+ * The program reads every frame off the bus and hands it to each joint
+ * (node_joint_frame): the joint's drive link frames go to its drive part
+ * (hal/drive), the rest, which may be commands, into its receive ring, from
+ * which fja_app_step takes them.  When the drive's ENC frame has arrived,
+ * node_joint_step runs fja_app_step and answers with the CUR frame.  No
+ * Linux include: the benchmark runs it against a counting port.
+ *
+ * The composed HAL of a joint: sensing from the drive part, the CAN port a
+ * ring (receive) in front of the bus port (send), the program's clock.
+ */
+#ifndef NODE_JOINT_H
+#define NODE_JOINT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_app.h"
+#include "fja_hal.h"
+#include "fja_hal_drive.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define NODE_JOINT_RING 32u
+
+/** What a frame meant to a joint. */
+typedef enum {
+    NODE_JOINT_NONE = 0,     /**< queued (possible command) or not this joint's */
+    NODE_JOINT_TICK = 1,     /**< its ENC: a step is due */
+    NODE_JOINT_START = 2,    /**< its drive (re)started: the application was re-initialised */
+    NODE_JOINT_CONFLICT = 3, /**< another controller serves this node id (first time) */
+    NODE_JOINT_BAD = 4       /**< its ENC/START did not decode (counted, ignored) */
+} node_joint_event_t;
+
+typedef struct {
+    fja_hal_can_frame_t frames[NODE_JOINT_RING];
+    uint32_t head, count, dropped;
+} node_ring_t;
+
+typedef struct {
+    uint8_t node;
+    fja_app_cfg_t cfg;
+    fja_app_t app;
+    fja_hal_drive_t drv;
+    node_ring_t rx;
+    fja_hal_can_t bus;   /**< the program's bus port: sends go straight there */
+    fja_hal_t hal;
+    bool conflict;
+    uint64_t last_enc_us; /**< arrival of the last ENC, or of START */
+    uint64_t steps;
+    uint64_t deadline_steps; /**< steps run because no ENC came within the deadline */
+    int init_err;
+} node_joint_t;
+
+/**
+ * Set up joint j for node id (1..63) with cfg (can_node_id is set to node),
+ * sending through bus and timing with clock.  Returns 0 or the fja_err_t of
+ * fja_app_init.  j holds pointers into itself: do not copy it.
+ */
+int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja_hal_can_t bus,
+                    fja_hal_clock_t clock);
+
+/** Hand one bus frame to the joint (see the header comment). */
+node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f,
+                                    uint64_t now_us);
+
+/** Whether an ENC waits to be answered. */
+bool node_joint_pending(const node_joint_t *j);
+
+/** One application step and the CUR answer; returns the send's fja_hal_err_t. */
+int node_joint_step(node_joint_t *j);
+
+/**
+ * A step without an ENC (the drive missed its deadline): the application
+ * reads both encoders invalid and latches a sensor fault; no CUR is sent.
+ */
+void node_joint_step_missed(node_joint_t *j);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* NODE_JOINT_H */

@@ -1,0 +1,28 @@
+#!/bin/sh
+# /init of the qemu tests' initramfs (tools/qemu/build_image.sh): load the
+# CAN and 9p modules, mount the host's root read-only at /host and the job
+# directory (read-write) inside it, run the job's run.sh there, report its
+# exit status on the console and power off.
+mount -t proc proc /proc
+mount -t sysfs sys /sys
+mount -t devtmpfs dev /dev
+for m in $(cat /lib/modules/order); do
+    insmod /lib/modules/$m || echo "FJA_QEMU: insmod $m failed"
+done
+if ! mount -t 9p -o trans=virtio,version=9p2000.L,ro hostroot /host; then
+    echo "FJA_QEMU_EXIT=90 (cannot mount the host root over 9p)"
+    poweroff -f
+fi
+mount -t proc proc /host/proc
+mount -t sysfs sys /host/sys
+mount -t devtmpfs dev /host/dev
+mount -t tmpfs tmp /host/tmp
+mount -t tmpfs run /host/run
+mkdir -p /host/tmp/job
+if ! mount -t 9p -o trans=virtio,version=9p2000.L job /host/tmp/job; then
+    echo "FJA_QEMU_EXIT=91 (cannot mount the job directory)"
+    poweroff -f
+fi
+chroot /host /bin/sh -c 'cd /tmp/job && PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/tmp sh ./run.sh' </dev/console >/dev/console 2>&1
+echo "FJA_QEMU_EXIT=$?"
+poweroff -f

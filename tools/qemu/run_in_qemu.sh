@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# tools/qemu/run_in_qemu.sh CACHE_DIR JOB_DIR SCRIPT [ARGS...]
+#
+# Boot Debian's kernel (build_image.sh) under qemu-system-x86_64 with TCG:
+# two emulated Kvaser PCI cards (SJA1000 controllers, the kernel's real
+# sja1000/kvaser_pci drivers) on one virtual CAN bus, so the guest has can0
+# and can1 on one bus; the host's root read-only over 9p; JOB_DIR read-write
+# at /tmp/job.  SCRIPT runs in the guest from JOB_DIR (as run.sh, with ARGS
+# in JOB_DIR/args).  The guest's console goes to JOB_DIR/console.log and to
+# stdout; the exit status is the script's.
+set -euo pipefail
+cache=${1:?}; job=${2:?}; script=${3:?}; shift 3
+die() { printf 'qemu: error: %s\n' "$*" >&2; exit 1; }
+[ -f "$cache/vmlinuz" ] && [ -f "$cache/initramfs.img" ] ||
+    die "no kernel image in $cache: the qemu.image step (tools/qemu/build_image.sh) failed or did not run"
+command -v qemu-system-x86_64 >/dev/null || die "qemu-system-x86_64 not found (package qemu-system-x86)"
+mkdir -p "$job"
+job=$(cd "$job" && pwd)
+rm -f "$job/console.log" "$job/result"
+{ printf '#!/bin/sh\n'; printf 'set -- '; printf '%q ' "$@"; printf '\n'; cat "$script"; } >"$job/run.sh"
+timeout_s=${FJA_QEMU_TIMEOUT_S:-240}
+set +e
+timeout --foreground "$timeout_s" qemu-system-x86_64 \
+    -machine pc -accel tcg -m 768 -smp 1 -nographic -no-reboot \
+    -kernel "$cache/vmlinuz" -initrd "$cache/initramfs.img" \
+    -append "console=ttyS0 quiet loglevel=3 panic=-1" \
+    -object can-bus,id=bus0 \
+    -device kvaser_pci,canbus=bus0 -device kvaser_pci,canbus=bus0 \
+    -fsdev local,id=hostroot,path=/,security_model=none,readonly=on \
+    -device virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot \
+    -fsdev local,id=job,path="$job",security_model=none \
+    -device virtio-9p-pci,fsdev=job,mount_tag=job \
+    </dev/null 2>&1 | tee "$job/console.log"
+qrc=${PIPESTATUS[0]}
+set -e
+[ "$qrc" -eq 124 ] && die "the guest did not finish within ${timeout_s} s (FJA_QEMU_TIMEOUT_S)"
+rc=$(sed -n 's/.*FJA_QEMU_EXIT=\([0-9]*\).*/\1/p' "$job/console.log" | tail -n 1)
+[ -n "$rc" ] || die "the guest ended without reporting an exit status (qemu exit $qrc)"
+exit "$rc"

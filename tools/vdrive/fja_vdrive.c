@@ -1,0 +1,526 @@
+/*
+ * fja_vdrive.c - a virtual dual-encoder drive on SocketCAN, backed by the
+ * project's plant simulator (host_sim).
+ *
+ *   fja_vdrive --iface can1 [--node N] [--clock realtime|lockstep]
+ *              [--human grounded|velocity:W|position:A:F] [--duration-s S]
+ *              [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]
+ *              [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]
+ *
+ * It is the drive side of the drive link (firmware/app/fja_drive_link.h):
+ * it sends START, then each tick latches both encoders of the simulated
+ * actuator and sends them in an ENC frame, takes the controller's CUR
+ * answer and applies it to the plant, and runs the drive's watchdog.
+ * Underneath it is host_sim's closed loop (sim_loop.h) with the firmware
+ * replaced by the link (sim_remote_t), so the plant, the sampling and the
+ * delay line are the in-process simulator's own code.
+ *
+ * Clocks.  realtime: a tick every 1 ms of CLOCK_MONOTONIC (absolute
+ * sleeps); the CUR that answers tick n, if it arrives before tick n + 1
+ * starts, is applied over [t_n, t_n+1] (the simulated power stage takes it
+ * at the tick; its arrival time within the tick is not modelled); a tick
+ * without one holds the last current, and watchdog_ticks such ticks in a
+ * row zero the current and latch the WATCHDOG fault, reported in every ENC
+ * until a valid CUR with ENABLE clear.  lockstep: tick n + 1 starts only
+ * once the CUR for tick n has arrived, so a run is deterministic; no CUR
+ * within --timeout-ms is the watchdog (message, exit 5).
+ *
+ * Protocols (lock-step).  --protocol p1 runs P1's full row (ten
+ * velocities), --protocol p3 P3's grounded case on the grid of the p3_*
+ * keys, with the controller on the bus (fja_node), sending the setpoints
+ * as command frames to the node before the tick's ENC; each run starts
+ * with a START, which re-initialises the node's joint.  --in-process runs
+ * the same with the firmware in this process (no CAN), for comparison.
+ * Every figure is printed with 17 significant digits, so two outputs are
+ * equal exactly when the runs were bit-identical.
+ *
+ * Exit: 0 done, 1 failure, 2 usage, 3 no such interface, 4 interface
+ * down, 5 the controller went silent (lock-step), 7 the node answered a
+ * command with an ERROR frame.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "can_util.h"
+#include "fja_can_proto.h"
+#include "fja_drive_link.h"
+#include "fja_hal_socketcan.h"
+#include "sim_loop.h"
+#include "sim_params.h"
+#include "sim_proto_util.h"
+#include "sim_protocols.h"
+
+static const char *k_prog = "fja_vdrive";
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+typedef struct {
+    fja_hal_sc_t sc;
+    fja_hal_can_t port;
+    uint8_t node;
+    bool lockstep;
+    uint8_t watchdog_ticks;
+    uint8_t delay_ticks;
+    int timeout_ms;
+    uint32_t tick_us;
+    uint64_t next_us;       /* real time: start of the next tick */
+    uint8_t seq;            /* of the ENC sent last */
+    bool watchdog;          /* latched */
+    uint32_t missing;       /* consecutive ticks without a valid CUR */
+    sim_remote_answer_t held; /* the command applied (held between CURs) */
+    uint32_t status, fault;   /* from the node's last STATUS */
+    /* counters */
+    uint64_t ticks, cur_ok, cur_late, cur_bad, cur_dup, watchdog_trips, send_errors, foreign_enc;
+    bool send_failing;
+} vdrive_t;
+
+static void vlog(const vdrive_t *v, const char *fmt, const char *a, uint64_t b)
+{
+    printf("%s: node %u: ", k_prog, (unsigned)v->node);
+    printf(fmt, a, (unsigned long long)b);
+    printf("\n");
+    fflush(stdout);
+}
+
+static int send_frame(vdrive_t *v, const fja_hal_can_frame_t *f)
+{
+    const int rc = v->port.api->send(v->port.ctx, f);
+    if (rc != FJA_HAL_OK) {
+        v->send_errors++;
+        if (!v->send_failing) {
+            vlog(v, "send failed: %s (tick %llu)",
+                 rc == FJA_HAL_ERR_FULL ? "transmit queue full" : v->sc.last_error, v->ticks);
+        }
+        v->send_failing = true;
+    } else if (v->send_failing) {
+        vlog(v, "%ssending again (tick %llu)", "", v->ticks);
+        v->send_failing = false;
+    }
+    return rc;
+}
+
+static int vd_start(void *ctx)
+{
+    vdrive_t *v = ctx;
+    const fja_dl_start_t st = {.watchdog_ticks = v->watchdog_ticks, .delay_ticks = v->delay_ticks,
+                               .lockstep = v->lockstep};
+    fja_hal_can_frame_t f;
+    if (fja_dl_encode_start(v->node, &st, &f) != FJA_DL_OK) {
+        return -1;
+    }
+    v->seq = 0u;
+    v->watchdog = false;
+    v->missing = 0u;
+    v->held = (sim_remote_answer_t){.current_a = 0.0f, .enable = true};
+    v->status = 0u;
+    v->fault = 0u;
+    return send_frame(v, &f) == FJA_HAL_OK ? 0 : -1;
+}
+
+static int vd_command(void *ctx, const fja_cmd_t *cmd)
+{
+    vdrive_t *v = ctx;
+    fja_hal_can_frame_t f;
+    const int rc = fja_can_encode_cmd(v->node, cmd, &f);
+    if (rc != FJA_CAN_OK) {
+        fprintf(stderr, "%s: cannot encode a command: %s\n", k_prog, fja_can_err_name(rc));
+        return -1;
+    }
+    return send_frame(v, &f) == FJA_HAL_OK ? 0 : -1;
+}
+
+/* One received frame.  Returns 1 when it was the CUR answering this tick. */
+static int take_frame(vdrive_t *v, const fja_hal_can_frame_t *f, fja_dl_cur_t *cur)
+{
+    uint8_t node = 0u;
+    const uint8_t kind = fja_dl_kind(f, &node);
+    if (kind == FJA_DL_FN_CUR && node == v->node) {
+        fja_dl_cur_t c;
+        const int rc = fja_dl_decode_cur(f, v->node, &c);
+        if (rc != FJA_DL_OK) {
+            v->cur_bad++;
+            return 0;
+        }
+        if (c.seq != v->seq) {
+            v->cur_late++;
+            return 0;
+        }
+        *cur = c;
+        return 1;
+    }
+    if (kind == FJA_DL_FN_ENC && node == v->node) {
+        if (v->foreign_enc++ == 0u) {
+            vlog(v, "%snode id conflict: another drive sends ENC frames as node %llu", "",
+                 v->node);
+        }
+        return 0;
+    }
+    fja_can_status_t st;
+    uint8_t from = 0u;
+    if (fja_can_decode_status(f, &from, &st) == FJA_CAN_OK && from == v->node) {
+        v->status = st.status & (uint8_t)~FJA_CAN_STATUS_IDENT;
+        v->fault = st.fault;
+        return 0;
+    }
+    fja_can_error_info_t e;
+    if (fja_can_decode_error(f, &from, &e) == FJA_CAN_OK && from == v->node) {
+        fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X)\n",
+                k_prog, (unsigned)from, fja_can_err_name(e.reason), (unsigned)e.function);
+        if (v->lockstep) {
+            exit(CU_EXIT_ERROR_FRAME);
+        }
+    }
+    return 0;
+}
+
+/* Apply a valid CUR (watchdog rules of fja_drive_link.h). */
+static void accept_cur(vdrive_t *v, const fja_dl_cur_t *c)
+{
+    v->cur_ok++;
+    v->missing = 0u;
+    if (v->watchdog) {
+        if (!c->enable) {
+            v->watchdog = false;
+            vlog(v, "%swatchdog fault cleared by the controller (tick %llu)", "", v->ticks);
+        }
+        v->held = (sim_remote_answer_t){.current_a = 0.0f, .enable = false};
+        return;
+    }
+    v->held.current_a = c->current_a;
+    v->held.enable = c->enable;
+}
+
+static void miss_tick(vdrive_t *v)
+{
+    if (v->watchdog) {
+        return;
+    }
+    if (++v->missing >= v->watchdog_ticks) {
+        v->watchdog = true;
+        v->watchdog_trips++;
+        v->held = (sim_remote_answer_t){.current_a = 0.0f, .enable = false};
+        printf("%s: node %u: watchdog: no valid command for %u ticks (tick %llu): current zero, "
+               "fault latched\n",
+               k_prog, (unsigned)v->node, (unsigned)v->missing, (unsigned long long)v->ticks);
+        fflush(stdout);
+    }
+}
+
+static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_encoder_t *joint,
+                   sim_remote_answer_t *ans)
+{
+    vdrive_t *v = ctx;
+    v->ticks++;
+    v->seq = (uint8_t)(v->seq + 1u);
+    const fja_dl_enc_t enc = {.motor_raw = motor->raw, .joint_raw = (uint16_t)joint->raw,
+                              .seq = v->seq, .motor_valid = motor->valid,
+                              .joint_valid = joint->valid, .watchdog_fault = v->watchdog};
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_enc(v->node, &enc, &f);
+    (void)send_frame(v, &f);
+
+    bool got = false;
+    fja_dl_cur_t cur;
+    if (v->lockstep) {
+        const uint64_t end = fja_hal_sc_now_us() + (uint64_t)v->timeout_ms * 1000u;
+        while (!got && !g_stop) {
+            const uint64_t now = fja_hal_sc_now_us();
+            if (now >= end) {
+                fprintf(stderr,
+                        "%s: node %u: watchdog: no CUR for tick %llu within %d ms: the controller "
+                        "is silent\n",
+                        k_prog, (unsigned)v->node, (unsigned long long)v->ticks, v->timeout_ms);
+                exit(CU_EXIT_SILENT);
+            }
+            const int rc = cu_wait(&v->sc, &f, (int)((end - now) / 1000u) + 1);
+            if (rc < 0) {
+                fprintf(stderr, "%s: %s\n", k_prog, v->sc.last_error);
+                exit(CU_EXIT_FAIL);
+            }
+            if (rc == 1 && take_frame(v, &f, &cur) == 1) {
+                got = true;
+            }
+        }
+        /* The STATUS of this tick was sent before its CUR: take what else waits. */
+        while (cu_wait(&v->sc, &f, 0) == 1) {
+            (void)take_frame(v, &f, &cur);
+        }
+    } else {
+        v->next_us += v->tick_us;
+        for (;;) {
+            const uint64_t now = fja_hal_sc_now_us();
+            if (now >= v->next_us || g_stop) {
+                break;
+            }
+            const int rc = cu_wait(&v->sc, &f, (int)((v->next_us - now + 999u) / 1000u));
+            if (rc == 1) {
+                fja_dl_cur_t c;
+                if (take_frame(v, &f, &c) == 1) {
+                    if (got) {
+                        v->cur_dup++; /* two controllers answer: a node id conflict */
+                        if (v->cur_dup == 1u) {
+                            vlog(v, "%snode id conflict: two CUR frames answer tick %llu", "",
+                                 v->ticks);
+                        }
+                    }
+                    cur = c;
+                    got = true;
+                }
+            } else if (rc < 0) {
+                /* The interface went down: the watchdog will act. */
+                struct timespec ts = {.tv_sec = 0, .tv_nsec = 200000};
+                nanosleep(&ts, NULL);
+            }
+        }
+    }
+    if (got) {
+        accept_cur(v, &cur);
+    } else {
+        miss_tick(v);
+    }
+    *ans = v->held;
+    if (v->watchdog) {
+        *ans = (sim_remote_answer_t){.current_a = 0.0f, .enable = false};
+    }
+    ans->status = v->status;
+    ans->fault = v->fault;
+    return 0;
+}
+
+static void usage(FILE *out)
+{
+    fputs("usage: fja_vdrive --iface IF [--node N] [--clock realtime|lockstep]\n"
+          "                  [--human grounded|velocity:W|position:A:F] [--duration-s S]\n"
+          "                  [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]\n"
+          "                  [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]\n",
+          out);
+}
+
+static bool parse_human(const char *s, const sim_params_t *prm, sim_human_t *h)
+{
+    *h = (sim_human_t){.kind = SIM_HUMAN_GROUNDED,
+                       .theta0_rad = sim_params_ground_angle_rad(prm)};
+    if (strcmp(s, "grounded") == 0) {
+        return true;
+    }
+    if (strncmp(s, "velocity:", 9) == 0) {
+        h->kind = SIM_HUMAN_VELOCITY;
+        h->theta0_rad = 0.0;
+        return cu_parse_f64(s + 9, -50.0, 50.0, &h->velocity_rad_s);
+    }
+    if (strncmp(s, "position:", 9) == 0) {
+        char a[32];
+        const char *colon = strchr(s + 9, ':');
+        if (colon == NULL || (size_t)(colon - (s + 9)) >= sizeof a) {
+            return false;
+        }
+        memcpy(a, s + 9, (size_t)(colon - (s + 9)));
+        a[colon - (s + 9)] = '\0';
+        h->kind = SIM_HUMAN_POSITION;
+        h->theta0_rad = 0.0;
+        return cu_parse_f64(a, 0.0, 3.0, &h->amplitude_rad) &&
+               cu_parse_f64(colon + 1, 0.0, 100.0, &h->freq_hz);
+    }
+    return false;
+}
+
+static void print_p1(const sim_p1_row_t *row)
+{
+    for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
+        printf("p1 %s omega %.17g tau_r %.17g\n", sim_control_name(row->control),
+               row->omega_rad_s[i], row->tau_r_nm[i]);
+    }
+    printf("p1 %s a1 %.17g a2 %.17g a3 %.17g fault %u\n", sim_control_name(row->control), row->a1,
+           row->a2, row->a3, (unsigned)row->health.fault);
+}
+
+static void print_p3(const sim_p3_case_t *c)
+{
+    for (size_t i = 0; i < c->n_points; ++i) {
+        const sim_p3_point_t *p = &c->points[i];
+        printf("p3 %s f %.17g gain_db %.17g phase_deg %.17g clipped %d\n", c->name, p->f_hz,
+               p->gain_db, p->phase_deg, p->clipped ? 1 : 0);
+    }
+    printf("p3 %s max_gain_db_8hz %.17g max_lag_deg_8hz %.17g peak_db %.17g fault %u\n", c->name,
+           c->max_gain_db_8hz, c->max_lag_deg_8hz, c->peak_db, (unsigned)c->health.fault);
+}
+
+int main(int argc, char **argv)
+{
+    sim_params_t prm;
+    sim_params_default(&prm);
+    const char *iface = NULL;
+    const char *protocol = NULL;
+    const char *human_s = "grounded";
+    bool in_process = false;
+    double duration_s = 0.0;
+    uint32_t node = 1u, wd = 3u, delay = 0u, timeout_ms = 2000u;
+    bool lockstep = false;
+    char err[256];
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        bool ok = true;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--in-process") == 0) {
+            in_process = true;
+            continue;
+        } else if (val == NULL) {
+            ok = false;
+        } else if (strcmp(a, "--iface") == 0) {
+            iface = val;
+        } else if (strcmp(a, "--node") == 0) {
+            ok = cu_parse_u32(val, 1u, 63u, &node);
+        } else if (strcmp(a, "--clock") == 0) {
+            ok = strcmp(val, "lockstep") == 0 || strcmp(val, "realtime") == 0;
+            lockstep = strcmp(val, "lockstep") == 0;
+        } else if (strcmp(a, "--human") == 0) {
+            human_s = val;
+        } else if (strcmp(a, "--duration-s") == 0) {
+            ok = cu_parse_f64(val, 0.0, 1.0e6, &duration_s);
+        } else if (strcmp(a, "--watchdog-ticks") == 0) {
+            ok = cu_parse_u32(val, 1u, 255u, &wd);
+        } else if (strcmp(a, "--delay-ticks") == 0) {
+            ok = cu_parse_u32(val, 0u, FJA_DL_MAX_DELAY, &delay);
+        } else if (strcmp(a, "--timeout-ms") == 0) {
+            ok = cu_parse_u32(val, 1u, 600000u, &timeout_ms);
+        } else if (strcmp(a, "--protocol") == 0) {
+            protocol = val;
+            ok = strcmp(val, "p1") == 0 || strcmp(val, "p3") == 0;
+        } else if (strcmp(a, "--set") == 0) {
+            char key[64];
+            const char *eq = strchr(val, '=');
+            ok = eq != NULL && (size_t)(eq - val) < sizeof key;
+            if (ok) {
+                memcpy(key, val, (size_t)(eq - val));
+                key[eq - val] = '\0';
+                if (sim_params_set(&prm, key, eq + 1, err, sizeof err) != SIM_OK) {
+                    fprintf(stderr, "%s: %s\n", k_prog, err);
+                    return CU_EXIT_USAGE;
+                }
+            }
+        } else {
+            ok = false;
+        }
+        if (!ok) {
+            fprintf(stderr, "%s: bad or incomplete option '%s%s%s'\n", k_prog, a,
+                    val != NULL ? " " : "", val != NULL ? val : "");
+            usage(stderr);
+            return CU_EXIT_USAGE;
+        }
+        ++i;
+    }
+    prm.delay_ticks = delay;
+    if (sim_params_validate(&prm, err, sizeof err) != SIM_OK) {
+        fprintf(stderr, "%s: %s\n", k_prog, err);
+        return CU_EXIT_USAGE;
+    }
+    if (protocol != NULL && !lockstep && !in_process) {
+        fprintf(stderr, "%s: --protocol needs --clock lockstep (or --in-process)\n", k_prog);
+        return CU_EXIT_USAGE;
+    }
+
+    static vdrive_t v;
+    sim_remote_t remote = {.start = vd_start, .command = vd_command, .tick = vd_tick, .ctx = &v};
+    if (!in_process) {
+        if (iface == NULL) {
+            fprintf(stderr, "%s: --iface is required\n", k_prog);
+            usage(stderr);
+            return CU_EXIT_USAGE;
+        }
+        const int rc = cu_open(&v.sc, iface, k_prog);
+        if (rc != 0) {
+            return rc;
+        }
+        v.port = fja_hal_sc_port(&v.sc);
+        v.node = (uint8_t)node;
+        v.lockstep = lockstep;
+        v.watchdog_ticks = (uint8_t)wd;
+        v.delay_ticks = (uint8_t)delay;
+        v.timeout_ms = (int)timeout_ms;
+        v.tick_us = 1000u;
+        prm.remote = &remote;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    if (protocol != NULL) {
+        int rc;
+        if (strcmp(protocol, "p1") == 0) {
+            static sim_p1_row_t row;
+            rc = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &row);
+            if (rc == SIM_OK) {
+                print_p1(&row);
+            }
+        } else {
+            sim_case_t cases[SIM_P3_CASES];
+            (void)sim_p3_cases(&prm, cases);
+            static sim_p3_case_t out;
+            rc = sim_p3_run_case(&prm, &cases[0], &out);
+            if (rc == SIM_OK) {
+                print_p3(&out);
+            }
+        }
+        if (rc != SIM_OK) {
+            fprintf(stderr, "%s: the run failed (sim_err_t %d)\n", k_prog, rc);
+            return CU_EXIT_FAIL;
+        }
+        printf("vdrive ticks %llu cur_late %llu cur_bad %llu\n", (unsigned long long)v.ticks,
+               (unsigned long long)v.cur_late, (unsigned long long)v.cur_bad);
+        return 0;
+    }
+
+    /* Free run: the drive alone; commands come from the bus (fja_can). */
+    sim_human_t human;
+    if (!parse_human(human_s, &prm, &human)) {
+        fprintf(stderr, "%s: bad --human '%s'\n", k_prog, human_s);
+        return CU_EXIT_USAGE;
+    }
+    static sim_loop_t loop;
+    v.next_us = fja_hal_sc_now_us();
+    if (sim_loop_init(&loop, &prm, &human) != SIM_OK) {
+        fprintf(stderr, "%s: cannot start the drive (START not sent: %s)\n", k_prog,
+                v.sc.last_error);
+        return CU_EXIT_FAIL;
+    }
+    sim_start_steady_motion(&loop, SIM_CONTROL_FULL, sim_plant_source_theta_rad(&human, 0.0),
+                            sim_plant_source_omega_rad_s(&human, 0.0));
+    printf("%s: node %u on %s, %s clock, watchdog %u ticks, delay %u ticks\n", k_prog,
+           (unsigned)node, iface, lockstep ? "lock-step" : "real-time", (unsigned)wd,
+           (unsigned)delay);
+    fflush(stdout);
+    v.next_us = fja_hal_sc_now_us();
+    const uint64_t n_ticks = (uint64_t)llround(duration_s * 1000.0);
+    sim_sample_t s;
+    while (!g_stop && (n_ticks == 0u || loop.ticks < n_ticks)) {
+        sim_loop_tick(&loop, &s);
+    }
+    printf("vdrive node %u ticks %llu cur_ok %llu cur_late %llu cur_bad %llu cur_dup %llu "
+           "watchdog_trips %llu watchdog %d send_errors %llu applied_current_a %.6g "
+           "tau_a_nm %.6g\n",
+           (unsigned)node, (unsigned long long)v.ticks, (unsigned long long)v.cur_ok,
+           (unsigned long long)v.cur_late, (unsigned long long)v.cur_bad,
+           (unsigned long long)v.cur_dup, (unsigned long long)v.watchdog_trips,
+           v.watchdog ? 1 : 0, (unsigned long long)v.send_errors,
+           (double)fja_hal_sim_applied_current(&loop.backend), s.tau_a_nm);
+    fja_hal_sc_close(&v.sc);
+    return 0;
+}
