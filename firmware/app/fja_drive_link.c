@@ -148,7 +148,8 @@ int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur
 
 static bool start_in_range(const fja_dl_start_t *st)
 {
-    return st->watchdog_ticks >= 1u && st->delay_ticks <= FJA_DL_MAX_DELAY;
+    return st->watchdog_ticks >= 1u && st->delay_ticks <= FJA_DL_MAX_DELAY &&
+           st->tick_us >= FJA_DL_MIN_TICK_US && st->tick_us <= FJA_DL_MAX_TICK_US;
 }
 
 int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_frame_t *frame)
@@ -167,6 +168,8 @@ int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_fram
     frame->data[1] = st->watchdog_ticks;
     frame->data[2] = st->delay_ticks;
     frame->data[3] = st->lockstep ? FJA_DL_START_LOCKSTEP : 0u;
+    frame->data[4] = (uint8_t)(st->tick_us & 0xFFu);
+    frame->data[5] = (uint8_t)(st->tick_us >> 8);
     return FJA_DL_OK;
 }
 
@@ -184,7 +187,8 @@ int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_s
         return FJA_DL_ERR_FORMAT;
     }
     const fja_dl_start_t s = {.watchdog_ticks = d[1], .delay_ticks = d[2],
-                              .lockstep = (d[3] & FJA_DL_START_LOCKSTEP) != 0u};
+                              .lockstep = (d[3] & FJA_DL_START_LOCKSTEP) != 0u,
+                              .tick_us = (uint16_t)(d[4] | (uint16_t)(d[5] << 8))};
     if (d[0] != FJA_DL_VERSION || !start_in_range(&s)) {
         return FJA_DL_ERR_RANGE;
     }

@@ -32,16 +32,22 @@
  *                                                [5] flags: bit 0 ENABLE (power stage
  *                                                    on; clear = the controller's
  *                                                    fault output), bits 1..7 zero
- *  0x0A      0x280 + node  drive>   4    START  [0] link version (1)
+ *  0x0A      0x280 + node  drive>   6    START  [0] link version (1)
  *                                                [1] watchdog_ticks, 1..255
  *                                                [2] declared delay D, ticks, 0..100
  *                                                [3] flags: bit 0 LOCKSTEP (the drive
  *                                                    waits for each CUR), bits 1..7 zero
+ *                                                [4..5] tick period, uint16, us,
+ *                                                    100..60000 (1000: 1 kHz)
  *
  * START is sent once when the drive starts (and again whenever it restarts
  * its tick count): the controller starts that joint afresh (its encoders
  * are unwrapped from the next reading, the application is re-initialised:
  * mode DISABLED).  The first ENC after START carries sequence number 1.
+ * The tick period is the drive's wall-clock period: the controller's
+ * missing-frame deadline counts in it.  A real drive declares 1000 us (the
+ * controller's design period); a virtual drive slowed down for an emulator
+ * declares its slower period (its plant still advances 1 ms per tick).
  *
  * Validity.  A frame with the right id but another DLC, an RTR, a non-zero
  * reserved bit, a non-finite current, or (START) a version, watchdog or
@@ -79,10 +85,12 @@ enum {
 
 #define FJA_DL_ENC_DLC   8u
 #define FJA_DL_CUR_DLC   6u
-#define FJA_DL_START_DLC 4u
+#define FJA_DL_START_DLC 6u
 
 #define FJA_DL_VERSION       1u
 #define FJA_DL_MAX_DELAY     100u /**< largest declared delay, ticks */
+#define FJA_DL_MIN_TICK_US   100u
+#define FJA_DL_MAX_TICK_US   60000u
 #define FJA_DL_ENC_MOTOR_OK  0x01u
 #define FJA_DL_ENC_JOINT_OK  0x02u
 #define FJA_DL_ENC_WATCHDOG  0x04u
@@ -97,7 +105,7 @@ typedef enum {
     FJA_DL_ERR_NODE = -3,     /**< another node (decode), node outside 1..63 (encode) */
     FJA_DL_ERR_FORMAT = -4,   /**< RTR, wrong DLC, or a reserved bit set */
     FJA_DL_ERR_NONFINITE = -5,/**< CUR: the current is NaN or infinite */
-    FJA_DL_ERR_RANGE = -6     /**< START: version, watchdog or delay out of range; encode: a
+    FJA_DL_ERR_RANGE = -6     /**< START: version, watchdog, delay or tick out of range; encode: a
                                    field that does not fit */
 } fja_dl_err_t;
 
@@ -123,6 +131,7 @@ typedef struct {
     uint8_t watchdog_ticks; /**< 1..255 */
     uint8_t delay_ticks;    /**< 0..FJA_DL_MAX_DELAY */
     bool lockstep;
+    uint16_t tick_us;       /**< FJA_DL_MIN_TICK_US..FJA_DL_MAX_TICK_US */
 } fja_dl_start_t;
 
 /** Which drive-link frame a frame is, and from/to which node: FJA_DL_FN_* or 0 (none). */

@@ -69,30 +69,43 @@ static void test_dl_cur_layout_carries_the_float_bit_for_bit(void **state)
 static void test_dl_start_layout_and_range(void **state)
 {
     (void)state;
-    const fja_dl_start_t s = {.watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true};
+    const fja_dl_start_t s = {.watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true,
+                              .tick_us = 1000u};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_dl_encode_start(NODE, &s, &f), FJA_DL_OK);
-    const uint8_t want[] = {1, 3, 1, 1};
+    const uint8_t want[] = {1, 3, 1, 1, 0xE8, 0x03};
     assert_int_equal(f.id, 0x283u);
-    assert_int_equal(f.dlc, 4);
-    assert_memory_equal(f.data, want, 4);
+    assert_int_equal(f.dlc, 6);
+    assert_memory_equal(f.data, want, 6);
     fja_dl_start_t back;
     assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_OK);
     assert_int_equal(back.watchdog_ticks, 3);
     assert_int_equal(back.delay_ticks, 1);
     assert_true(back.lockstep);
+    assert_int_equal(back.tick_us, 1000);
 
-    assert_int_equal(fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 0u}, &f),
+    assert_int_equal(
+        fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 0u, .tick_us = 1000u}, &f),
+        FJA_DL_ERR_RANGE);
+    assert_int_equal(fja_dl_encode_start(NODE,
+                                         &(fja_dl_start_t){.watchdog_ticks = 1u,
+                                                           .delay_ticks = 101u, .tick_us = 1000u},
+                                         &f),
                      FJA_DL_ERR_RANGE);
     assert_int_equal(
-        fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .delay_ticks = 101u}, &f),
+        fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .tick_us = 99u}, &f),
         FJA_DL_ERR_RANGE);
-    const uint8_t v2[] = {2, 3, 0, 0};
-    f = raw(0x283u, 4, v2);
+    const uint8_t v2[] = {2, 3, 0, 0, 0xE8, 0x03};
+    f = raw(0x283u, 6, v2);
     assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
-    const uint8_t wd0[] = {1, 0, 0, 0};
-    f = raw(0x283u, 4, wd0);
+    const uint8_t wd0[] = {1, 0, 0, 0, 0xE8, 0x03};
+    f = raw(0x283u, 6, wd0);
     assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+    const uint8_t slow[] = {1, 3, 0, 0, 0x61, 0xEA}; /* 60001 us */
+    f = raw(0x283u, 6, slow);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+    f = raw(0x283u, 4, want);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_FORMAT);
 }
 
 static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void **state)

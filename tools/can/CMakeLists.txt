@@ -3,3 +3,7 @@ add_library(fja_can_util STATIC can_util.c)
 target_include_directories(fja_can_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_can_util PUBLIC fja_hal_socketcan m)
 fja_warnings(fja_can_util)
+
+add_executable(fja_can fja_can.c)
+target_link_libraries(fja_can PRIVATE fja_can_util fja_app)
+fja_warnings(fja_can)

@@ -10,7 +10,8 @@
  * Each joint's tick starts when its drive's ENC frame arrives: the frame is
  * read, fja_app_step runs (commands that arrived before it are applied in
  * its step 3), and the CUR answer goes out.  A drive that has sent no ENC
- * for --timeout-ticks ticks (default 2, i.e. 2 ms) is a fault: the joint
+ * for --timeout-ticks ticks (default 2; ticks of the period its START
+ * declared, 1 ms on a real drive) is a fault: the joint
  * steps without a reading, so the application latches its sensor fault
  * (zero current, fault output), and keeps stepping every tick (STATUS keeps
  * reporting) until frames come back.  A drive that declared the lock-step
@@ -86,6 +87,12 @@ static void realtime(uint32_t prio)
         printf("%s: memory: mlockall not permitted (%s): pages may fault\n", k_prog,
                strerror(errno));
     }
+}
+
+/* The drive's declared tick period (1 ms until its START says otherwise). */
+static uint64_t tick_of(const node_joint_t *j)
+{
+    return j->drv.start.tick_us != 0u ? j->drv.start.tick_us : TICK_US;
 }
 
 static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_hal_can_frame_t *f)
@@ -187,7 +194,6 @@ int main(int argc, char **argv)
     fflush(stdout);
 
     const uint64_t t0 = fja_hal_sc_now_us();
-    const uint64_t deadline_us = (uint64_t)timeout_ticks * TICK_US;
     uint64_t next_status_us = t0;
     fja_hal_can_state_t state = FJA_HAL_CAN_ERROR_ACTIVE;
     bool rx_failing = false;
@@ -200,7 +206,8 @@ int main(int argc, char **argv)
         for (size_t k = 0; k < n_joints; ++k) {
             const node_joint_t *j = &joints[k];
             if (j->drv.started && !j->drv.start.lockstep) {
-                const uint64_t d = missing[k] ? j->last_enc_us + TICK_US : j->last_enc_us + deadline_us;
+                const uint64_t tick = tick_of(j);
+                const uint64_t d = j->last_enc_us + (missing[k] ? tick : timeout_ticks * tick);
                 wake = d < wake ? d : wake;
             }
         }
@@ -233,10 +240,11 @@ int main(int argc, char **argv)
                     }
                     break;
                 case NODE_JOINT_START:
-                    printf("%s: joint %u: drive started (%s clock, delay %u, watchdog %u ticks): "
-                           "application re-initialised\n",
+                    printf("%s: joint %u: drive started (%s clock, tick %u us, delay %u, watchdog %u "
+                           "ticks): application re-initialised\n",
                            k_prog, (unsigned)j->node, j->drv.start.lockstep ? "lock-step" : "real-time",
-                           (unsigned)j->drv.start.delay_ticks, (unsigned)j->drv.start.watchdog_ticks);
+                           (unsigned)j->drv.start.tick_us, (unsigned)j->drv.start.delay_ticks,
+                           (unsigned)j->drv.start.watchdog_ticks);
                     missing[k] = false;
                     break;
                 case NODE_JOINT_CONFLICT:
@@ -266,7 +274,8 @@ int main(int argc, char **argv)
             if (!j->drv.started || j->drv.start.lockstep) {
                 continue;
             }
-            if (!missing[k] && now >= j->last_enc_us + deadline_us) {
+            const uint64_t tick = tick_of(j);
+            if (!missing[k] && now >= j->last_enc_us + timeout_ticks * tick) {
                 missing[k] = true;
                 printf("%s: joint %u: no encoder frame for %llu us (deadline %u ticks): sensor "
                        "fault, current zero\n",
@@ -274,9 +283,9 @@ int main(int argc, char **argv)
                        (unsigned)timeout_ticks);
                 node_joint_step_missed(j);
                 j->last_enc_us = now; /* from here one step per tick */
-            } else if (missing[k] && now >= j->last_enc_us + TICK_US) {
+            } else if (missing[k] && now >= j->last_enc_us + tick) {
                 node_joint_step_missed(j);
-                j->last_enc_us += TICK_US;
+                j->last_enc_us += tick;
             }
         }
         fflush(stdout);

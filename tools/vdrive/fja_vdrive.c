@@ -21,7 +21,11 @@
  * at the tick; its arrival time within the tick is not modelled); a tick
  * without one holds the last current, and watchdog_ticks such ticks in a
  * row zero the current and latch the WATCHDOG fault, reported in every ENC
- * until a valid CUR with ENABLE clear.  lockstep: tick n + 1 starts only
+ * until a valid CUR with ENABLE clear.  --tick-us slows the real-time
+ * clock (wall period per tick; the plant still advances 1 ms per tick),
+ * declared in START, for emulators that cannot keep 1 kHz (QEMU TCG); a
+ * tick started more than a period late is started at once and counted
+ * (behind_ticks), not made up in a burst.  lockstep: tick n + 1 starts only
  * once the CUR for tick n has arrived, so a run is deterministic; no CUR
  * within --timeout-ms is the watchdog (message, exit 5).
  *
@@ -84,6 +88,7 @@ typedef struct {
     uint32_t status, fault;   /* from the node's last STATUS */
     /* counters */
     uint64_t ticks, cur_ok, cur_late, cur_bad, cur_dup, watchdog_trips, send_errors, foreign_enc;
+    uint64_t behind_ticks; /* real time: ticks started late by more than a period */
     bool send_failing;
 } vdrive_t;
 
@@ -116,7 +121,7 @@ static int vd_start(void *ctx)
 {
     vdrive_t *v = ctx;
     const fja_dl_start_t st = {.watchdog_ticks = v->watchdog_ticks, .delay_ticks = v->delay_ticks,
-                               .lockstep = v->lockstep};
+                               .lockstep = v->lockstep, .tick_us = (uint16_t)v->tick_us};
     fja_hal_can_frame_t f;
     if (fja_dl_encode_start(v->node, &st, &f) != FJA_DL_OK) {
         return -1;
@@ -260,12 +265,19 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
         }
     } else {
         v->next_us += v->tick_us;
+        const uint64_t start = fja_hal_sc_now_us();
+        if (start > v->next_us + v->tick_us) {
+            /* More than a tick behind (the machine stalled us): start the
+             * next tick now rather than firing a burst of ENC frames. */
+            v->behind_ticks++;
+            v->next_us = start;
+        }
         for (;;) {
+            /* Whatever waits first, then sleep until a frame or the tick's end. */
             const uint64_t now = fja_hal_sc_now_us();
-            if (now >= v->next_us || g_stop) {
-                break;
-            }
-            const int rc = cu_wait(&v->sc, &f, (int)((v->next_us - now + 999u) / 1000u));
+            const int wait_ms =
+                now >= v->next_us || g_stop ? 0 : (int)((v->next_us - now + 999u) / 1000u);
+            const int rc = cu_wait(&v->sc, &f, wait_ms);
             if (rc == 1) {
                 fja_dl_cur_t c;
                 if (take_frame(v, &f, &c) == 1) {
@@ -279,10 +291,15 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
                     cur = c;
                     got = true;
                 }
-            } else if (rc < 0) {
+                continue;
+            }
+            if (rc < 0) {
                 /* The interface went down: the watchdog will act. */
                 struct timespec ts = {.tv_sec = 0, .tv_nsec = 200000};
                 nanosleep(&ts, NULL);
+            }
+            if (fja_hal_sc_now_us() >= v->next_us || g_stop) {
+                break;
             }
         }
     }
@@ -305,6 +322,7 @@ static void usage(FILE *out)
     fputs("usage: fja_vdrive --iface IF [--node N] [--clock realtime|lockstep]\n"
           "                  [--human grounded|velocity:W|position:A:F] [--duration-s S]\n"
           "                  [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]\n"
+          "                  [--tick-us US]\n"
           "                  [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]\n",
           out);
 }
@@ -367,7 +385,7 @@ int main(int argc, char **argv)
     const char *human_s = "grounded";
     bool in_process = false;
     double duration_s = 0.0;
-    uint32_t node = 1u, wd = 3u, delay = 0u, timeout_ms = 2000u;
+    uint32_t node = 1u, wd = 3u, delay = 0u, timeout_ms = 2000u, tick_us = 1000u;
     bool lockstep = false;
     char err[256];
     for (int i = 1; i < argc; ++i) {
@@ -397,6 +415,8 @@ int main(int argc, char **argv)
             ok = cu_parse_u32(val, 1u, 255u, &wd);
         } else if (strcmp(a, "--delay-ticks") == 0) {
             ok = cu_parse_u32(val, 0u, FJA_DL_MAX_DELAY, &delay);
+        } else if (strcmp(a, "--tick-us") == 0) {
+            ok = cu_parse_u32(val, FJA_DL_MIN_TICK_US, FJA_DL_MAX_TICK_US, &tick_us);
         } else if (strcmp(a, "--timeout-ms") == 0) {
             ok = cu_parse_u32(val, 1u, 600000u, &timeout_ms);
         } else if (strcmp(a, "--protocol") == 0) {
@@ -453,7 +473,7 @@ int main(int argc, char **argv)
         v.watchdog_ticks = (uint8_t)wd;
         v.delay_ticks = (uint8_t)delay;
         v.timeout_ms = (int)timeout_ms;
-        v.tick_us = 1000u;
+        v.tick_us = tick_us;
         prm.remote = &remote;
     }
     struct sigaction sa;
@@ -503,9 +523,9 @@ int main(int argc, char **argv)
     }
     sim_start_steady_motion(&loop, SIM_CONTROL_FULL, sim_plant_source_theta_rad(&human, 0.0),
                             sim_plant_source_omega_rad_s(&human, 0.0));
-    printf("%s: node %u on %s, %s clock, watchdog %u ticks, delay %u ticks\n", k_prog,
-           (unsigned)node, iface, lockstep ? "lock-step" : "real-time", (unsigned)wd,
-           (unsigned)delay);
+    printf("%s: node %u on %s, %s clock, tick %u us, watchdog %u ticks, delay %u ticks\n", k_prog,
+           (unsigned)node, iface, lockstep ? "lock-step" : "real-time", (unsigned)tick_us,
+           (unsigned)wd, (unsigned)delay);
     fflush(stdout);
     v.next_us = fja_hal_sc_now_us();
     const uint64_t n_ticks = (uint64_t)llround(duration_s * 1000.0);
@@ -513,10 +533,11 @@ int main(int argc, char **argv)
     while (!g_stop && (n_ticks == 0u || loop.ticks < n_ticks)) {
         sim_loop_tick(&loop, &s);
     }
-    printf("vdrive node %u ticks %llu cur_ok %llu cur_late %llu cur_bad %llu cur_dup %llu "
-           "watchdog_trips %llu watchdog %d send_errors %llu applied_current_a %.6g "
+    printf("vdrive node %u ticks %llu behind_ticks %llu cur_ok %llu cur_late %llu cur_bad %llu "
+           "cur_dup %llu watchdog_trips %llu watchdog %d send_errors %llu applied_current_a %.6g "
            "tau_a_nm %.6g\n",
-           (unsigned)node, (unsigned long long)v.ticks, (unsigned long long)v.cur_ok,
+           (unsigned)node, (unsigned long long)v.ticks, (unsigned long long)v.behind_ticks,
+           (unsigned long long)v.cur_ok,
            (unsigned long long)v.cur_late, (unsigned long long)v.cur_bad,
            (unsigned long long)v.cur_dup, (unsigned long long)v.watchdog_trips,
            v.watchdog ? 1 : 0, (unsigned long long)v.send_errors,

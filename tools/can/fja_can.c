@@ -1,0 +1,647 @@
+/*
+ * fja_can.c - the host tool: command and watch joints over SocketCAN with
+ * the project's own frame encoders and decoders (fja_can_proto.h,
+ * fja_can_version.h).
+ *
+ *   fja_can [--iface IF] [--timeout-ms T] COMMAND ...
+ *     scan                         which node ids answer, with their version
+ *     status NODE [--watch] [--count N]   decoded STATUS frames
+ *     mode NODE disabled|zero|torque|impedance
+ *     torque NODE TAU_NM
+ *     impedance NODE SETPOINT_RAD STIFFNESS_NM_RAD DAMPING_NMS [OFFSET_NM]
+ *     clear NODE                   CLEAR_FAULT
+ *     stop                         SET_MODE DISABLED to every node (broadcast)
+ *     capture --duration-s S --out FILE.csv [NODE]
+ *                                  STATUS and IDENT_LOG to CSV, with the count of
+ *                                  frames lost
+ *     ident NODE --out PARAMS [--duration-s S] [--amplitude-a A] [--kind prbs|chirp]
+ *                                  identification: START_IDENT, its log captured,
+ *                                  fja_ident_fit run on it, the parameter file written
+ *
+ * A command (mode, torque, impedance, clear) is sent once and confirmed by
+ * the node's next STATUS frame; an ERROR frame from that node in the
+ * meantime is reported.  Exit codes (can_util.h): 0 done, 1 failure, 2
+ * usage, 3 no such interface, 4 interface down, 5 node silent (timeout), 6
+ * bus-off or error-passive, 7 the node answered with an ERROR frame.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "can_util.h"
+#include "fja_can_proto.h"
+#include "fja_can_version.h"
+
+static const char *k_prog = "fja_can";
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+typedef struct {
+    fja_hal_sc_t sc;
+    fja_hal_can_t port;
+    int timeout_ms;
+} tool_t;
+
+static void usage(FILE *out)
+{
+    fputs("usage: fja_can [--iface IF] [--timeout-ms T] COMMAND ...\n"
+          "  scan | status NODE [--watch] [--count N] | mode NODE disabled|zero|torque|impedance\n"
+          "  torque NODE TAU_NM | impedance NODE SETPOINT_RAD STIFFNESS DAMPING [OFFSET_NM]\n"
+          "  clear NODE | stop | capture --duration-s S --out FILE.csv [NODE]\n"
+          "  ident NODE --out PARAMS [--duration-s S] [--amplitude-a A] [--kind prbs|chirp]\n"
+          "exit: 0 ok, 1 failure, 2 usage, 3 no such interface, 4 interface down,\n"
+          "      5 node silent, 6 bus-off/error-passive, 7 ERROR frame answered\n",
+          out);
+}
+
+static const char *mode_name(int m)
+{
+    static const char *const names[] = {"DISABLED", "ZERO_TORQUE", "TORQUE", "IMPEDANCE"};
+    return m >= 0 && m < 4 ? names[m] : "?";
+}
+
+static void flag_names(char *buf, size_t len, uint8_t bits, const char *const *names, size_t n)
+{
+    buf[0] = '\0';
+    size_t used = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if ((bits & (1u << i)) != 0u) {
+            used += (size_t)snprintf(buf + used, len - used, "%s%s", used > 0 ? "," : "", names[i]);
+        }
+    }
+    if (used == 0u) {
+        snprintf(buf, len, "none");
+    }
+}
+
+static void print_status(uint8_t node, const fja_can_status_t *st)
+{
+    static const char *const sn[] = {"TORQUE_CLIPPED", "TAU_DES_CLIPPED", "INPUT_REJECTED",
+                                     "IMP_CLIPPED", "BLENDING", "FAULTED", "bit6", "IDENT"};
+    static const char *const fn[] = {"DEFLECTION", "VELOCITY", "SENSOR", "EXTERNAL",
+                                     "bit4", "bit5", "bit6", "bit7"};
+    char s[160], f[96];
+    flag_names(s, sizeof s, st->status, sn, 8);
+    flag_names(f, sizeof f, st->fault, fn, 8);
+    printf("node %u: mode %s, faults %s, status %s, tau_a %.2f N m, tau_des %.2f N m, counter %u\n",
+           (unsigned)node, mode_name((int)st->mode), f, s, (double)st->tau_a_nm,
+           (double)st->tau_des_nm, (unsigned)st->counter);
+    fflush(stdout);
+}
+
+/* Refuse to talk on a bus the controller is off (or passive on). */
+static int check_bus(tool_t *t)
+{
+    fja_hal_can_status_t st;
+    if (t->port.api->status(t->port.ctx, &st) != FJA_HAL_OK) {
+        fprintf(stderr, "%s: %s\n", k_prog, t->sc.last_error);
+        return CU_EXIT_FAIL;
+    }
+    if (st.state == FJA_HAL_CAN_STOPPED) {
+        fprintf(stderr, "%s: %s: interface is down\n", k_prog, t->sc.ifname);
+        return CU_EXIT_DOWN;
+    }
+    if (st.state == FJA_HAL_CAN_BUS_OFF || st.state == FJA_HAL_CAN_ERROR_PASSIVE) {
+        fprintf(stderr, "%s: %s: controller is %s (tx errors %u, rx errors %u): no node can be "
+                "reached\n", k_prog, t->sc.ifname, fja_hal_can_state_name(st.state),
+                (unsigned)st.tx_errors, (unsigned)st.rx_errors);
+        return CU_EXIT_BUS_OFF;
+    }
+    return 0;
+}
+
+static int send(tool_t *t, const fja_hal_can_frame_t *f)
+{
+    const int rc = t->port.api->send(t->port.ctx, f);
+    if (rc == FJA_HAL_OK) {
+        return 0;
+    }
+    fprintf(stderr, "%s: send failed: %s\n", k_prog,
+            rc == FJA_HAL_ERR_FULL ? "transmit queue full (is anything acknowledging frames?)"
+                                   : t->sc.last_error);
+    const int bus = check_bus(t);
+    return bus != 0 ? bus : CU_EXIT_FAIL;
+}
+
+/* Wait for node's STATUS (and catch its ERROR frames).  0 with *st, or an exit code. */
+static int wait_status(tool_t *t, uint8_t node, int timeout_ms, fja_can_status_t *st)
+{
+    const uint64_t end = fja_hal_sc_now_us() + (uint64_t)timeout_ms * 1000u;
+    for (;;) {
+        const uint64_t now = fja_hal_sc_now_us();
+        if (now >= end || g_stop) {
+            if (!g_stop) {
+                fprintf(stderr, "%s: node %u is silent: no STATUS within %d ms\n", k_prog,
+                        (unsigned)node, timeout_ms);
+            }
+            const int bus = check_bus(t);
+            return bus != 0 ? bus : CU_EXIT_SILENT;
+        }
+        fja_hal_can_frame_t f;
+        const int rc = cu_wait(&t->sc, &f, (int)((end - now) / 1000u) + 1);
+        if (rc < 0) {
+            fprintf(stderr, "%s: %s\n", k_prog, t->sc.last_error);
+            const int bus = check_bus(t);
+            return bus != 0 ? bus : CU_EXIT_FAIL;
+        }
+        if (rc == 0) {
+            continue;
+        }
+        uint8_t from = 0u;
+        fja_can_error_info_t e;
+        if (fja_can_decode_error(&f, &from, &e) == FJA_CAN_OK && from == node) {
+            fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X",
+                    k_prog, (unsigned)node, fja_can_err_name(e.reason), (unsigned)e.function);
+            if (e.reason == FJA_CAN_ERR_REJECTED) {
+                fprintf(stderr, ", application error %d", (int)e.app_err);
+            }
+            fprintf(stderr, ")\n");
+            return CU_EXIT_ERROR_FRAME;
+        }
+        if (fja_can_decode_status(&f, &from, st) == FJA_CAN_OK && from == node) {
+            return 0;
+        }
+    }
+}
+
+static bool parse_node(const char *s, uint32_t *node)
+{
+    if (!cu_parse_u32(s, 1u, 63u, node)) {
+        fprintf(stderr, "%s: node id '%s' is not 1..63\n", k_prog, s != NULL ? s : "");
+        return false;
+    }
+    return true;
+}
+
+/* Send a command and confirm it with the node's next STATUS. */
+static int command(tool_t *t, uint8_t node, const fja_cmd_t *cmd)
+{
+    fja_hal_can_frame_t f;
+    const int erc = fja_can_encode_cmd(node, cmd, &f);
+    if (erc != FJA_CAN_OK) {
+        fprintf(stderr, "%s: the command cannot be sent: %s\n", k_prog, fja_can_err_name(erc));
+        return CU_EXIT_USAGE;
+    }
+    int rc = check_bus(t);
+    if (rc == 0) {
+        rc = send(t, &f);
+    }
+    if (rc != 0) {
+        return rc;
+    }
+    /* The STATUS after the command shows its effect (the first may have
+     * been on its way already: take two). */
+    fja_can_status_t st;
+    rc = wait_status(t, node, t->timeout_ms, &st);
+    if (rc == 0) {
+        rc = wait_status(t, node, t->timeout_ms, &st);
+    }
+    if (rc == 0) {
+        print_status(node, &st);
+    }
+    return rc;
+}
+
+static int cmd_scan(tool_t *t)
+{
+    int rc = check_bus(t);
+    fja_hal_can_frame_t f;
+    (void)fja_can_encode_get_version(FJA_CAN_NODE_BROADCAST, &f);
+    if (rc == 0) {
+        rc = send(t, &f);
+    }
+    if (rc != 0) {
+        return rc;
+    }
+    bool seen[64] = {false};
+    unsigned found = 0;
+    const uint64_t end = fja_hal_sc_now_us() + (uint64_t)t->timeout_ms * 1000u;
+    while (!g_stop) {
+        const uint64_t now = fja_hal_sc_now_us();
+        if (now >= end) {
+            break;
+        }
+        const int w = cu_wait(&t->sc, &f, (int)((end - now) / 1000u) + 1);
+        if (w < 0) {
+            fprintf(stderr, "%s: %s\n", k_prog, t->sc.last_error);
+            return CU_EXIT_FAIL;
+        }
+        uint8_t node = 0u;
+        fja_can_version_t v;
+        if (w == 1 && fja_can_decode_version(&f, &node, &v) == FJA_CAN_OK && node >= 1u &&
+            !seen[node]) {
+            seen[node] = true;
+            found++;
+            printf("node %u: firmware %u.%u.%u, drive link %u\n", (unsigned)node,
+                   (unsigned)v.major, (unsigned)v.minor, (unsigned)v.patch,
+                   (unsigned)v.link_version);
+        }
+    }
+    if (found == 0u) {
+        fprintf(stderr, "%s: no node answered on %s within %d ms\n", k_prog, t->sc.ifname,
+                t->timeout_ms);
+        return CU_EXIT_SILENT;
+    }
+    return 0;
+}
+
+static int cmd_status(tool_t *t, uint8_t node, bool watch, uint32_t count)
+{
+    const int rc = check_bus(t);
+    if (rc != 0) {
+        return rc;
+    }
+    uint32_t n = 0;
+    do {
+        fja_can_status_t st;
+        const int w = wait_status(t, node, t->timeout_ms, &st);
+        if (w != 0) {
+            return g_stop ? 0 : w;
+        }
+        print_status(node, &st);
+        ++n;
+    } while (watch && !g_stop && (count == 0u || n < count));
+    return 0;
+}
+
+typedef struct {
+    uint32_t status, ident, lost;
+    bool have_counter[64];
+    uint8_t counter[64];
+} capture_stats_t;
+
+/* Capture STATUS and IDENT_LOG of node (0: all) to out for duration_s. */
+static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
+                   capture_stats_t *cs, FILE *ident_csv, double motor_cpr, double joint_cpr)
+{
+    memset(cs, 0, sizeof *cs);
+    if (out != NULL) {
+        fprintf(out, "t_s,node,frame,mode,status,fault,counter,tau_a_nm,tau_des_nm,"
+                     "motor_count,joint_count,current_a\n");
+    }
+    const uint32_t drops0 = t->sc.rx_dropped;
+    const uint64_t t0 = fja_hal_sc_now_us();
+    const uint64_t end = t0 + (uint64_t)(duration_s * 1e6);
+    int64_t motor = 0, joint = 0;
+    bool have_ident = false;
+    int32_t m_prev = 0;
+    int16_t j_prev = 0;
+    uint32_t ident_ticks = 0;
+    while (!g_stop) {
+        const uint64_t now = fja_hal_sc_now_us();
+        if (now >= end) {
+            break;
+        }
+        fja_hal_can_frame_t f;
+        const int w = cu_wait(&t->sc, &f, (int)((end - now) / 1000u) + 1);
+        if (w < 0) {
+            fprintf(stderr, "%s: %s\n", k_prog, t->sc.last_error);
+            const int bus = check_bus(t);
+            return bus != 0 ? bus : CU_EXIT_FAIL;
+        }
+        if (w == 0) {
+            continue;
+        }
+        const double ts = (double)(fja_hal_sc_now_us() - t0) * 1e-6;
+        uint8_t node = 0u;
+        fja_can_status_t st;
+        fja_can_ident_log_t lg;
+        if (fja_can_decode_status(&f, &node, &st) == FJA_CAN_OK &&
+            (node_filter == 0u || node == node_filter)) {
+            cs->status++;
+            if (cs->have_counter[node]) {
+                cs->lost += (uint8_t)(st.counter - cs->counter[node] - 1u);
+            }
+            cs->have_counter[node] = true;
+            cs->counter[node] = st.counter;
+            if (out != NULL) {
+                fprintf(out, "%.6f,%u,STATUS,%d,%u,%u,%u,%.2f,%.2f,,,\n", ts, (unsigned)node,
+                        (int)st.mode, (unsigned)st.status, (unsigned)st.fault,
+                        (unsigned)st.counter, (double)st.tau_a_nm, (double)st.tau_des_nm);
+            }
+        } else if (fja_can_decode_ident_log(&f, &node, &lg) == FJA_CAN_OK &&
+                   (node_filter == 0u || node == node_filter)) {
+            cs->ident++;
+            /* Unwrap the low bits (fja_can_proto.h: less than half their range per tick). */
+            if (have_ident) {
+                motor += (int32_t)((uint32_t)lg.motor_count - (uint32_t)m_prev);
+                joint += (int16_t)(uint16_t)((uint16_t)lg.joint_count - (uint16_t)j_prev);
+            } else {
+                motor = lg.motor_count;
+                joint = lg.joint_count;
+            }
+            have_ident = true;
+            m_prev = lg.motor_count;
+            j_prev = lg.joint_count;
+            if (out != NULL) {
+                fprintf(out, "%.6f,%u,IDENT_LOG,,,,,,,%lld,%lld,%.3f\n", ts, (unsigned)node,
+                        (long long)motor, (long long)joint, (double)lg.current_a);
+            }
+            if (ident_csv != NULL) {
+                const double two_pi = 6.283185307179586;
+                fprintf(ident_csv, "%.6f,%.12g,%.12g,%.6g,0\n", (double)ident_ticks * 1e-3,
+                        ((double)motor + 0.5) * two_pi / motor_cpr,
+                        ((double)joint + 0.5) * two_pi / joint_cpr, (double)lg.current_a);
+                ident_ticks++;
+            }
+        }
+    }
+    cs->lost += t->sc.rx_dropped - drops0;
+    return 0;
+}
+
+static int cmd_capture(tool_t *t, int argc, char **argv)
+{
+    double duration = 0.0;
+    const char *path = NULL;
+    uint32_t node = 0u;
+    for (int i = 0; i < argc; ++i) {
+        if (strcmp(argv[i], "--duration-s") == 0 && i + 1 < argc &&
+            cu_parse_f64(argv[i + 1], 0.001, 1.0e6, &duration)) {
+            ++i;
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            path = argv[++i];
+        } else if (!parse_node(argv[i], &node)) {
+            return CU_EXIT_USAGE;
+        }
+    }
+    if (duration <= 0.0 || path == NULL) {
+        fprintf(stderr, "%s: capture needs --duration-s S (> 0) and --out FILE\n", k_prog);
+        return CU_EXIT_USAGE;
+    }
+    int rc = check_bus(t);
+    if (rc != 0) {
+        return rc;
+    }
+    FILE *out = fopen(path, "w");
+    if (out == NULL) {
+        fprintf(stderr, "%s: %s: %s\n", k_prog, path, strerror(errno));
+        return CU_EXIT_FAIL;
+    }
+    capture_stats_t cs;
+    rc = capture(t, (uint8_t)node, duration, out, &cs, NULL, 1.0, 1.0);
+    if (fclose(out) != 0 && rc == 0) {
+        fprintf(stderr, "%s: %s: %s\n", k_prog, path, strerror(errno));
+        rc = CU_EXIT_FAIL;
+    }
+    printf("captured %u STATUS and %u IDENT_LOG frames in %.3f s to %s; lost %u\n",
+           (unsigned)cs.status, (unsigned)cs.ident, duration, path, (unsigned)cs.lost);
+    if (rc == 0 && cs.status + cs.ident == 0u) {
+        fprintf(stderr, "%s: no STATUS or IDENT_LOG frame arrived\n", k_prog);
+        rc = CU_EXIT_SILENT;
+    }
+    return rc;
+}
+
+/* The fja_ident_fit beside this program's build (tools/ident), else from PATH. */
+static void fit_path(const char *argv0, char *buf, size_t len)
+{
+    const char *slash = strrchr(argv0, '/');
+    if (slash != NULL) {
+        snprintf(buf, len, "%.*s/../ident/fja_ident_fit", (int)(slash - argv0), argv0);
+        if (access(buf, X_OK) == 0) {
+            return;
+        }
+    }
+    snprintf(buf, len, "fja_ident_fit");
+}
+
+static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
+{
+    uint32_t node = 0u;
+    double duration = 20.0, amplitude = 1.0;
+    const char *out_path = NULL;
+    fja_ident_kind_t kind = FJA_IDENT_PRBS;
+    if (argc < 1 || !parse_node(argv[0], &node)) {
+        return CU_EXIT_USAGE;
+    }
+    for (int i = 1; i < argc; ++i) {
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        bool ok = v != NULL;
+        if (ok && strcmp(argv[i], "--duration-s") == 0) {
+            ok = cu_parse_f64(v, 0.1, 3600.0, &duration);
+        } else if (ok && strcmp(argv[i], "--amplitude-a") == 0) {
+            ok = cu_parse_f64(v, 0.001, 30.0, &amplitude);
+        } else if (ok && strcmp(argv[i], "--out") == 0) {
+            out_path = v;
+        } else if (ok && strcmp(argv[i], "--kind") == 0) {
+            ok = strcmp(v, "prbs") == 0 || strcmp(v, "chirp") == 0;
+            kind = strcmp(v, "chirp") == 0 ? FJA_IDENT_CHIRP : FJA_IDENT_PRBS;
+        } else {
+            ok = false;
+        }
+        if (!ok) {
+            fprintf(stderr, "%s: ident: bad or incomplete option '%s'\n", k_prog, argv[i]);
+            return CU_EXIT_USAGE;
+        }
+        ++i;
+    }
+    if (out_path == NULL) {
+        fprintf(stderr, "%s: ident needs --out PARAMS\n", k_prog);
+        return CU_EXIT_USAGE;
+    }
+    char log_path[512];
+    snprintf(log_path, sizeof log_path, "%s.log.csv", out_path);
+    FILE *log = fopen(log_path, "w");
+    if (log == NULL) {
+        fprintf(stderr, "%s: %s: %s\n", k_prog, log_path, strerror(errno));
+        return CU_EXIT_FAIL;
+    }
+    /* The firmware's own figures of the reference actuator (fja_app_cfg_default),
+     * which fja_ident_fit reads from the log's comment lines. */
+    fja_app_cfg_t acfg;
+    fja_app_cfg_default(&acfg);
+    fprintf(log, "# fja_ident log: grounded joint, captured over CAN by fja_can (IDENT_LOG)\n"
+                 "# gear_ratio = %.9g\n# torque_constant_nm_a = %.9g\n# period_s = %.9g\n"
+                 "t_s,theta_m_rad,theta_h_rad,current_cmd_a,fault\n",
+            (double)acfg.ctrl.gear_ratio, (double)acfg.ctrl.torque_constant_nm_a,
+            (double)acfg.ctrl.period_s);
+    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT, .ident_kind = kind,
+                             .ident_amplitude_a = (float)amplitude,
+                             .ident_duration_s = (float)duration};
+    int rc = command(t, (uint8_t)node, &start);
+    capture_stats_t cs;
+    if (rc == 0) {
+        rc = capture(t, (uint8_t)node, duration + 0.5, NULL, &cs, log,
+                     (double)acfg.motor_enc.counts_per_rev, (double)acfg.joint_enc.counts_per_rev);
+    }
+    fclose(log);
+    if (rc != 0) {
+        return rc;
+    }
+    printf("identification: %u IDENT_LOG frames, lost %u; log %s\n", (unsigned)cs.ident,
+           (unsigned)cs.lost, log_path);
+    if (cs.ident == 0u) {
+        fprintf(stderr, "%s: no IDENT_LOG frame arrived\n", k_prog);
+        return CU_EXIT_SILENT;
+    }
+    if (cs.lost > 0u) {
+        fprintf(stderr, "%s: %u frames were lost: the log has gaps, refusing to fit it\n", k_prog,
+                (unsigned)cs.lost);
+        return CU_EXIT_FAIL;
+    }
+    char fit[512];
+    fit_path(argv0, fit, sizeof fit);
+    fflush(stdout);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        execlp(fit, fit, log_path, "--out", out_path, (char *)NULL);
+        fprintf(stderr, "%s: cannot run %s: %s\n", k_prog, fit, strerror(errno));
+        _exit(127);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0) {
+        fprintf(stderr, "%s: fja_ident_fit failed on %s\n", k_prog, log_path);
+        return CU_EXIT_FAIL;
+    }
+    printf("parameter file %s written\n", out_path);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    tool_t t = {.timeout_ms = 500};
+    const char *iface = "can0";
+    int i = 1;
+    for (; i < argc && argv[i][0] == '-'; ++i) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 0;
+        }
+        uint32_t ms = 0;
+        if (strcmp(argv[i], "--iface") == 0 && i + 1 < argc) {
+            iface = argv[++i];
+        } else if (strcmp(argv[i], "--timeout-ms") == 0 && i + 1 < argc &&
+                   cu_parse_u32(argv[i + 1], 1u, 600000u, &ms)) {
+            t.timeout_ms = (int)ms;
+            ++i;
+        } else {
+            fprintf(stderr, "%s: bad option '%s'\n", k_prog, argv[i]);
+            usage(stderr);
+            return CU_EXIT_USAGE;
+        }
+    }
+    if (i >= argc) {
+        usage(stderr);
+        return CU_EXIT_USAGE;
+    }
+    const char *cmd = argv[i++];
+    const int nargs = argc - i;
+    char **args = argv + i;
+    static const char *const known[] = {"scan", "status", "mode", "torque", "impedance",
+                                        "clear", "stop", "capture", "ident"};
+    bool is_known = false;
+    for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) {
+        is_known = is_known || strcmp(cmd, known[k]) == 0;
+    }
+    if (!is_known) {
+        fprintf(stderr, "%s: unknown command '%s'\n", k_prog, cmd);
+        usage(stderr);
+        return CU_EXIT_USAGE;
+    }
+    int rc = cu_open(&t.sc, iface, k_prog);
+    if (rc != 0) {
+        return rc;
+    }
+    t.port = fja_hal_sc_port(&t.sc);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    uint32_t node = 0u;
+    if (strcmp(cmd, "scan") == 0) {
+        rc = cmd_scan(&t);
+    } else if (strcmp(cmd, "stop") == 0) {
+        fja_hal_can_frame_t f;
+        (void)fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST,
+                                 &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED},
+                                 &f);
+        rc = check_bus(&t);
+        rc = rc != 0 ? rc : send(&t, &f);
+        if (rc == 0) {
+            printf("sent SET_MODE DISABLED to every node (broadcast)\n");
+        }
+    } else if (strcmp(cmd, "capture") == 0) {
+        rc = cmd_capture(&t, nargs, args);
+    } else if (strcmp(cmd, "ident") == 0) {
+        rc = cmd_ident(&t, argv[0], nargs, args);
+    } else if (nargs < 1 || !parse_node(args[0], &node)) {
+        rc = CU_EXIT_USAGE;
+    } else if (strcmp(cmd, "status") == 0) {
+        bool watch = false;
+        uint32_t count = 0;
+        rc = 0;
+        for (int k = 1; k < nargs && rc == 0; ++k) {
+            if (strcmp(args[k], "--watch") == 0) {
+                watch = true;
+            } else if (strcmp(args[k], "--count") == 0 && k + 1 < nargs &&
+                       cu_parse_u32(args[k + 1], 1u, 1000000u, &count)) {
+                watch = true;
+                ++k;
+            } else {
+                fprintf(stderr, "%s: status: bad option '%s'\n", k_prog, args[k]);
+                rc = CU_EXIT_USAGE;
+            }
+        }
+        rc = rc != 0 ? rc : cmd_status(&t, (uint8_t)node, watch, count);
+    } else if (strcmp(cmd, "clear") == 0) {
+        rc = command(&t, (uint8_t)node, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    } else if (strcmp(cmd, "mode") == 0) {
+        static const char *const modes[] = {"disabled", "zero", "torque", "impedance"};
+        int m = -1;
+        for (int k = 0; nargs >= 2 && k < 4; ++k) {
+            m = strcmp(args[1], modes[k]) == 0 ? k : m;
+        }
+        if (m < 0) {
+            fprintf(stderr, "%s: mode must be disabled, zero, torque or impedance\n", k_prog);
+            rc = CU_EXIT_USAGE;
+        } else {
+            rc = command(&t, (uint8_t)node,
+                         &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = (fja_mode_t)m});
+        }
+    } else if (strcmp(cmd, "torque") == 0) {
+        double tau = 0.0;
+        if (nargs != 2 || !cu_parse_f64(args[1], -1000.0, 1000.0, &tau)) {
+            fprintf(stderr, "%s: torque NODE TAU_NM (a finite number)\n", k_prog);
+            rc = CU_EXIT_USAGE;
+        } else {
+            rc = command(&t, (uint8_t)node,
+                         &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = (float)tau});
+        }
+    } else { /* impedance */
+        double v[4] = {0.0, 0.0, 0.0, 0.0};
+        bool ok = nargs == 4 || nargs == 5;
+        for (int k = 1; ok && k < nargs; ++k) {
+            ok = cu_parse_f64(args[k], -1000.0, 1000.0, &v[k - 1]);
+        }
+        if (!ok) {
+            fprintf(stderr, "%s: impedance NODE SETPOINT_RAD STIFFNESS DAMPING [OFFSET_NM]\n",
+                    k_prog);
+            rc = CU_EXIT_USAGE;
+        } else {
+            rc = command(&t, (uint8_t)node,
+                         &(fja_cmd_t){.kind = FJA_CMD_SET_IMPEDANCE,
+                                      .imp_setpoint_rad = (float)v[0],
+                                      .imp_stiffness_nm_rad = (float)v[1],
+                                      .imp_damping_nms = (float)v[2],
+                                      .imp_tau_offset_nm = (float)v[3]});
+        }
+    }
+    fja_hal_sc_close(&t.sc);
+    return rc;
+}
