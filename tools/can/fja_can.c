@@ -467,7 +467,7 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
                  "# gear_ratio = %.9g\n# torque_constant_nm_a = %.9g\n# period_s = %.9g\n"
                  "t_s,theta_m_rad,theta_h_rad,current_cmd_a,fault\n",
             (double)acfg.ctrl.gear_ratio, (double)acfg.ctrl.torque_constant_nm_a,
-            (double)acfg.ctrl.period_s);
+            (double)acfg.ctrl.design.period_s);
     const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT, .ident_kind = kind,
                              .ident_amplitude_a = (float)amplitude,
                              .ident_duration_s = (float)duration};
