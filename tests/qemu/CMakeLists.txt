@@ -1,0 +1,27 @@
+# Tests on a real Linux CAN stack: Debian's kernel under qemu-system-x86_64
+# (TCG), two emulated SJA1000 controllers (kvaser_pci) on one virtual bus,
+# the guest running the programs of this build from the host's root.
+#
+# qemu.image builds (once; cached in ${FJA_QEMU_CACHE}) the kernel and the
+# initramfs; every scenario requires it, so when the kernel package cannot
+# be had qemu.image fails with the reason and the scenarios do not run
+# (ctest counts them as failed).  The target `qemu_image` does the same
+# step by hand.
+set(FJA_QEMU_CACHE ${CMAKE_BINARY_DIR}/qemu-cache CACHE PATH "kernel and initramfs of the qemu tests")
+set(_qemu ${PROJECT_SOURCE_DIR}/tools/qemu)
+add_custom_target(qemu_image COMMAND ${_qemu}/build_image.sh ${FJA_QEMU_CACHE} VERBATIM)
+
+add_test(NAME qemu.image COMMAND ${_qemu}/build_image.sh ${FJA_QEMU_CACHE})
+set_tests_properties(qemu.image PROPERTIES LABELS qemu FIXTURES_SETUP qemu_image TIMEOUT 600)
+
+foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool
+                 fault_vdrive_killed fault_node_killed fault_iface_down fault_node_conflict)
+  add_test(NAME qemu.${scenario}
+           COMMAND ${_qemu}/run_in_qemu.sh ${FJA_QEMU_CACHE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/${scenario}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/${scenario}.sh
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(qemu.${scenario} PROPERTIES
+    LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "FAIL: ")
+endforeach()

@@ -1,0 +1,30 @@
+# The node's interface taken down mid-run: the node reports the interface
+# down and faults the joint (no encoder frames); the drive's watchdog trips;
+# up again, frames flow and the fault stays latched until cleared.
+. "$1/tests/qemu/lib.sh"
+can_up
+$NODE --iface can0 >node.log 2>&1 &
+np=$!
+sleep 0.3
+$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
+vp=$!
+wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+$FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
+sleep 1
+ip link set can0 down
+wait_for node.log "bus state stopped (interface down)" 5 || fail "the node did not report can0 down"
+wait_for node.log "no encoder frame" 5 || fail "the joint did not fault"
+wait_for vd.log "watchdog: no valid command" 5 || fail "the drive's watchdog did not trip"
+ip link set can0 up
+wait_for node.log "encoder frames again" 5 || fail "frames did not resume after can0 came up"
+$FJA_CAN --iface can0 --timeout-ms 3000 status 1 >st.txt || fail "status after the outage"
+cat st.txt
+grep -q 'faults SENSOR' st.txt || fail "the sensor fault is not latched"
+$FJA_CAN --iface can0 --timeout-ms 3000 clear 1 >cl.txt || fail "clear"
+cat cl.txt
+kill $vp $np
+wait $vp
+wait $np
+cat node.log
+tail -n 1 vd.log
+ok "interface down: reported, joint faulted, drive watchdog tripped, recovered after clear"

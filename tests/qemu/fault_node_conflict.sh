@@ -1,0 +1,27 @@
+# A second node starts with joint id 1, already served: both see the other's
+# frames with their own id, report the conflict and fault the joint.
+. "$1/tests/qemu/lib.sh"
+can_up
+$NODE --iface can0 --joint 1 >node_a.log 2>&1 &
+na=$!
+sleep 0.3
+$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
+vp=$!
+wait_for node_a.log "drive started" 10 || fail "the node never saw the drive's START"
+sleep 0.5
+grep -q "conflict" node_a.log && fail "a conflict before the second node started"
+$NODE --iface can0 --joint 1 >node_b.log 2>&1 &
+nb=$!
+wait_for node_a.log "node id conflict" 5 || fail "the first node did not notice the conflict"
+wait_for node_b.log "node id conflict" 5 || fail "the second node did not notice the conflict"
+sleep 0.3
+kill $nb
+wait $nb
+$FJA_CAN --iface can0 --timeout-ms 3000 status 1 >st.txt || fail "status"
+cat st.txt
+grep -q 'EXTERNAL' st.txt || fail "the joint does not report the conflict as a fault"
+kill $vp $na
+wait $vp
+wait $na
+grep conflict node_a.log node_b.log vd.log
+ok "node id conflict: both nodes reported it, the joint faulted"

@@ -1,0 +1,34 @@
+# tests/qemu/lib.sh - sourced by every qemu scenario, in the guest.
+# $1 = source dir, $2 = build dir (both on the host root, read-only).
+SRC=$1
+BLD=$2
+NODE=$BLD/tools/node/fja_node
+VDRIVE_BIN=$BLD/tools/vdrive/fja_vdrive
+# The drive at a real-time priority below the node's, as a drive would be.
+VDRIVE="chrt -f 70 $VDRIVE_BIN"
+FJA_CAN=$BLD/tools/can/fja_can
+# The slowed real-time clock of the virtual drive (its START declares it):
+# TCG on a busy machine cannot keep 1 kHz, nor 10 ms without 20 ms stalls.
+TICK_US=${TICK_US:-40000}
+fail() {
+    echo "FAIL: $*"
+    exit 1
+}
+ok() { echo "ok: $*"; }
+can_up() {
+    for i in can0 can1; do
+        ip link set "$i" type can bitrate 1000000 || fail "ip link set $i type can bitrate 1000000"
+        ip link set "$i" up || fail "ip link set $i up"
+    done
+    ip -details link show can0 | grep -q "bitrate 1000000" || fail "can0 has not the bit rate set"
+}
+# wait_for FILE PATTERN SECONDS
+wait_for() {
+    n=0
+    while ! grep -q "$2" "$1" 2>/dev/null; do
+        n=$((n + 1))
+        [ "$n" -gt $(($3 * 10)) ] && return 1
+        sleep 0.1
+    done
+    return 0
+}

@@ -1,0 +1,29 @@
+# candump shows the frames; Debian's python3-can reads the candump log and
+# tests/qemu/decode_status.py decodes STATUS as docs/can-protocol.md says.
+. "$1/tests/qemu/lib.sh"
+can_up
+$NODE --iface can0 >node.log 2>&1 &
+np=$!
+sleep 0.3
+$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
+vp=$!
+wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+$FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
+$FJA_CAN --iface can0 --timeout-ms 3000 torque 1.25 || fail "fja_can torque"
+candump -L -n 400 can1 >candump.log &
+cp=$!
+sleep 3
+kill $cp 2>/dev/null
+wait $cp
+kill $vp $np
+wait $vp
+wait $np
+echo "candump: $(wc -l <candump.log) frames, e.g.:"
+grep -m 3 ' 441#' candump.log
+grep -m 1 ' 181#' candump.log
+grep -m 1 ' 1C1#' candump.log
+/usr/bin/python3 "$SRC/tests/qemu/decode_status.py" candump.log 1 >decoded.txt || fail "decode_status.py"
+tail -n 3 decoded.txt
+grep -q 'mode TORQUE' decoded.txt || fail "no STATUS in TORQUE mode decoded"
+grep -q 'tau_des 1.25' decoded.txt || fail "the decoded tau_des is not the commanded 1.25 N m"
+ok "STATUS decoded by python3-can as the protocol document says"
