@@ -205,7 +205,7 @@ int main(int argc, char **argv)
         uint64_t wake = now + 100000u;
         for (size_t k = 0; k < n_joints; ++k) {
             const node_joint_t *j = &joints[k];
-            if (j->drv.started && !j->drv.start.lockstep) {
+            if (j->armed && !j->drv.start.lockstep) {
                 const uint64_t tick = tick_of(j);
                 const uint64_t d = j->last_enc_us + (missing[k] ? tick : timeout_ticks * tick);
                 wake = d < wake ? d : wake;
@@ -271,7 +271,7 @@ int main(int argc, char **argv)
         now = fja_hal_sc_now_us();
         for (size_t k = 0; k < n_joints; ++k) {
             node_joint_t *j = &joints[k];
-            if (!j->drv.started || j->drv.start.lockstep) {
+            if (!j->armed || j->drv.start.lockstep) {
                 continue;
             }
             const uint64_t tick = tick_of(j);

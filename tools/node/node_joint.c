@@ -89,11 +89,14 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
     switch (rc) {
     case FJA_HAL_DRIVE_TICK:
         j->last_enc_us = now_us;
+        j->armed = true;
         return NODE_JOINT_TICK;
     case FJA_HAL_DRIVE_START:
         /* A drive that restarted is a new plant: start the joint afresh. */
         j->init_err = fja_app_init(&j->app, &j->cfg);
-        j->last_enc_us = now_us;
+        /* The deadline starts with the first ENC: a drive may take its time
+         * between START and its first tick (it sets up its plant). */
+        j->armed = false;
         if (j->conflict) {
             fja_hal_drive_raise_conflict(&j->drv);
         }

@@ -51,7 +51,8 @@ typedef struct {
     fja_hal_can_t bus;   /**< the program's bus port: sends go straight there */
     fja_hal_t hal;
     bool conflict;
-    uint64_t last_enc_us; /**< arrival of the last ENC, or of START */
+    bool armed;           /**< an ENC came since the last START: the deadline runs */
+    uint64_t last_enc_us; /**< arrival of the last ENC */
     uint64_t steps;
     uint64_t deadline_steps; /**< steps run because no ENC came within the deadline */
     int init_err;
