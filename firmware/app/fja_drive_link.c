@@ -118,8 +118,8 @@ int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t
     }
     start_frame(frame, FJA_DL_FN_CUR, node, FJA_DL_CUR_DLC);
     put_u32(frame->data, u);
-    frame->data[4] = cur->seq;
-    frame->data[5] = cur->enable ? FJA_DL_CUR_ENABLE : 0u;
+    frame->data[4] = (uint8_t)((cur->seq & FJA_DL_CUR_SEQ_MASK) |
+                               (cur->enable ? FJA_DL_CUR_ENABLE : 0u));
     return FJA_DL_OK;
 }
 
@@ -133,16 +133,13 @@ int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur
         return rc;
     }
     const uint8_t *d = frame->data;
-    if ((d[5] & (uint8_t)~FJA_DL_CUR_ENABLE) != 0u) {
-        return FJA_DL_ERR_FORMAT;
-    }
     const uint32_t u = get_u32(d);
     if ((u & 0x7F800000u) == 0x7F800000u) {
         return FJA_DL_ERR_NONFINITE;
     }
     memcpy(&cur->current_a, &u, sizeof u);
-    cur->seq = d[4];
-    cur->enable = (d[5] & FJA_DL_CUR_ENABLE) != 0u;
+    cur->seq = (uint8_t)(d[4] & FJA_DL_CUR_SEQ_MASK);
+    cur->enable = (d[4] & FJA_DL_CUR_ENABLE) != 0u;
     return FJA_DL_OK;
 }
 

@@ -27,11 +27,11 @@
  *                                                    bit 1 joint valid, bit 2 WATCHDOG
  *                                                    fault latched (current is zero),
  *                                                    bits 3..7 zero
- *  0x07      0x1C0 + node  >drive   6    CUR    [0..3] current, float32, A (motor side)
- *                                                [4] sequence number of the ENC answered
- *                                                [5] flags: bit 0 ENABLE (power stage
- *                                                    on; clear = the controller's
- *                                                    fault output), bits 1..7 zero
+ *  0x07      0x1C0 + node  >drive   5    CUR    [0..3] current, float32, A (motor side)
+ *                                                [4] bits 0..6: sequence number of the
+ *                                                    ENC answered, mod 128; bit 7
+ *                                                    ENABLE (power stage on; clear =
+ *                                                    the controller's fault output)
  *  0x0A      0x280 + node  drive>   6    START  [0] link version (1)
  *                                                [1] watchdog_ticks, 1..255
  *                                                [2] declared delay D, ticks, 0..100
@@ -49,13 +49,16 @@
  * controller's design period); a virtual drive slowed down for an emulator
  * declares its slower period (its plant still advances 1 ms per tick).
  *
+ * Bus load (docs/can-protocol.md): ENC 135 bits and CUR 105 bits worst
+ * case, so one joint's drive link takes 24 % of a 1 Mbit/s bus at 1 kHz.
+ *
  * Validity.  A frame with the right id but another DLC, an RTR, a non-zero
  * reserved bit, a non-finite current, or (START) a version, watchdog or
  * delay out of range does not decode; the receiver ignores it and counts
  * it.  The drive link never answers with an ERROR frame: its frames are
  * not commands of the command protocol, and a command-protocol node stays
  * silent on them (fja_can_proto.h).  A CUR whose sequence number is not
- * that of the drive's latest ENC is late (the controller overran): the
+ * that of the drive's latest ENC (compared mod 128) is late (the controller overran): the
  * drive ignores it and counts it.
  *
  * The joint field carries encoders of up to 16 bits (modulus <= 65536);
@@ -84,7 +87,7 @@ enum {
 };
 
 #define FJA_DL_ENC_DLC   8u
-#define FJA_DL_CUR_DLC   6u
+#define FJA_DL_CUR_DLC   5u
 #define FJA_DL_START_DLC 6u
 
 #define FJA_DL_VERSION       1u
@@ -94,7 +97,8 @@ enum {
 #define FJA_DL_ENC_MOTOR_OK  0x01u
 #define FJA_DL_ENC_JOINT_OK  0x02u
 #define FJA_DL_ENC_WATCHDOG  0x04u
-#define FJA_DL_CUR_ENABLE    0x01u
+#define FJA_DL_CUR_ENABLE    0x80u
+#define FJA_DL_CUR_SEQ_MASK  0x7Fu
 #define FJA_DL_START_LOCKSTEP 0x01u
 
 /** Every code a function of this module returns (0 is success). */
@@ -122,7 +126,7 @@ typedef struct {
 /** CUR: the controller's answer to one ENC. */
 typedef struct {
     float current_a;
-    uint8_t seq;  /**< sequence number of the ENC answered */
+    uint8_t seq;  /**< sequence number of the ENC answered (sent and decoded mod 128) */
     bool enable;  /**< false: the controller's fault output is active */
 } fja_dl_cur_t;
 

@@ -18,6 +18,8 @@ ok() { echo "ok: $*"; }
 can_up() {
     for i in can0 can1; do
         ip link set "$i" type can bitrate 1000000 || fail "ip link set $i type can bitrate 1000000"
+        # The default queue of 10 frames overflows when three joints answer at once.
+        ip link set "$i" txqueuelen 100 || fail "ip link set $i txqueuelen 100"
         ip link set "$i" up || fail "ip link set $i up"
     done
     ip -details link show can0 | grep -q "bitrate 1000000" || fail "can0 has not the bit rate set"

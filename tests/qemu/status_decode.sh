@@ -9,7 +9,7 @@ $VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
 vp=$!
 wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
-$FJA_CAN --iface can0 --timeout-ms 3000 torque 1.25 || fail "fja_can torque"
+$FJA_CAN --iface can0 --timeout-ms 3000 torque 1 1.25 || fail "fja_can torque"
 candump -L -n 400 can1 >candump.log &
 cp=$!
 sleep 3

@@ -51,19 +51,23 @@ static void test_dl_enc_layout_matches_the_table(void **state)
 static void test_dl_cur_layout_carries_the_float_bit_for_bit(void **state)
 {
     (void)state;
-    const fja_dl_cur_t c = {.current_a = -1.5f, .seq = 7u, .enable = true};
+    const fja_dl_cur_t c = {.current_a = -1.5f, .seq = 135u, .enable = true};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_dl_encode_cur(NODE, &c, &f), FJA_DL_OK);
-    const uint8_t want[] = {0x00, 0x00, 0xC0, 0xBF, 7, 0x01};
+    const uint8_t want[] = {0x00, 0x00, 0xC0, 0xBF, 0x87}; /* seq 135 mod 128 = 7, ENABLE */
     assert_int_equal(f.id, 0x1C3u);
-    assert_int_equal(f.dlc, 6);
-    assert_memory_equal(f.data, want, 6);
+    assert_int_equal(f.dlc, 5);
+    assert_memory_equal(f.data, want, 5);
     const float odd = 0.1234567f; /* a value with all mantissa bits in use */
     fja_dl_cur_t back;
     assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = odd}, &f), FJA_DL_OK);
     assert_int_equal(fja_dl_decode_cur(&f, NODE, &back), FJA_DL_OK);
     assert_memory_equal(&back.current_a, &odd, sizeof odd);
     assert_false(back.enable);
+    assert_int_equal(fja_dl_decode_cur((fja_hal_can_frame_t[]){raw(0x1C3u, 5, want)}, NODE, &back),
+                     FJA_DL_OK);
+    assert_int_equal(back.seq, 7);
+    assert_true(back.enable);
 }
 
 static void test_dl_start_layout_and_range(void **state)
@@ -136,16 +140,15 @@ static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void
     fja_dl_cur_t c;
     memset(&c, 0xA5, sizeof c);
     const fja_dl_cur_t cpoison = c;
-    const uint8_t nan_cur[] = {0x00, 0x00, 0xC0, 0x7F, 1, 1};
-    f = raw(0x1C3u, 6, nan_cur);
+    const uint8_t nan_cur[] = {0x00, 0x00, 0xC0, 0x7F, 0x81, 0};
+    f = raw(0x1C3u, 5, nan_cur);
     assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_NONFINITE);
-    const uint8_t inf_cur[] = {0x00, 0x00, 0x80, 0xFF, 1, 1};
-    f = raw(0x1C3u, 6, inf_cur);
+    const uint8_t inf_cur[] = {0x00, 0x00, 0x80, 0xFF, 0x81, 0};
+    f = raw(0x1C3u, 5, inf_cur);
     assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_NONFINITE);
-    const uint8_t bad_flags[] = {0, 0, 0, 0, 1, 0x02};
-    f = raw(0x1C3u, 6, bad_flags);
+    f = raw(0x1C3u, 6, nan_cur); /* a sixth byte: not a CUR */
     assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_FORMAT);
-    f = raw(0x1C3u, 5, bad_flags);
+    f = raw(0x1C3u, 4, nan_cur);
     assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_FORMAT);
     assert_memory_equal(&c, &cpoison, sizeof c);
     assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = NAN}, &f),

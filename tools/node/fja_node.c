@@ -263,8 +263,13 @@ int main(int argc, char **argv)
         }
         /* Answer the joints whose ENC came. */
         for (size_t k = 0; k < n_joints; ++k) {
-            if (node_joint_pending(&joints[k])) {
-                (void)node_joint_step(&joints[k]);
+            if (node_joint_pending(&joints[k]) && node_joint_step(&joints[k]) != FJA_HAL_OK &&
+                joints[k].drv.cur_send_errors == 1u) {
+                printf("%s: joint %u: a CUR frame could not be sent (%s); counted from here\n",
+                       k_prog, (unsigned)joints[k].node,
+                       joints[k].drv.last_send_rc == FJA_HAL_ERR_FULL
+                           ? "transmit queue full: raise txqueuelen"
+                           : sc.last_error);
             }
         }
         /* Deadlines. */

@@ -102,7 +102,14 @@ static void vlog(const vdrive_t *v, const char *fmt, const char *a, uint64_t b)
 
 static int send_frame(vdrive_t *v, const fja_hal_can_frame_t *f)
 {
-    const int rc = v->port.api->send(v->port.ctx, f);
+    int rc = v->port.api->send(v->port.ctx, f);
+    /* Lock-step has no deadline: a full transmit queue is waited out
+     * (up to 100 ms) rather than losing a frame the run depends on. */
+    for (int tries = 0; v->lockstep && rc == FJA_HAL_ERR_FULL && tries < 1000; ++tries) {
+        struct timespec ts = {.tv_sec = 0, .tv_nsec = 100000};
+        nanosleep(&ts, NULL);
+        rc = v->port.api->send(v->port.ctx, f);
+    }
     if (rc != FJA_HAL_OK) {
         v->send_errors++;
         if (!v->send_failing) {
@@ -159,7 +166,7 @@ static int take_frame(vdrive_t *v, const fja_hal_can_frame_t *f, fja_dl_cur_t *c
             v->cur_bad++;
             return 0;
         }
-        if (c.seq != v->seq) {
+        if (c.seq != (v->seq & FJA_DL_CUR_SEQ_MASK)) {
             v->cur_late++;
             return 0;
         }
