@@ -4,3 +4,4 @@ fja_unit_test(can_proto LIBS fja_app)
 # The composed HAL contract (dispatchers, parts from two backends).
 fja_unit_test(hal LIBS fja_hal_fake)
 fja_unit_test(drive_link LIBS fja_app)
+fja_unit_test(bus_load LIBS fja_can_bus_load)

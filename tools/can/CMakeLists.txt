@@ -7,3 +7,12 @@ fja_warnings(fja_can_util)
 add_executable(fja_can fja_can.c)
 target_link_libraries(fja_can PRIVATE fja_can_util fja_app)
 fja_warnings(fja_can)
+
+# Worst-case bus load from the frame lengths (no Linux needed).
+add_library(fja_can_bus_load STATIC can_bus_load.c)
+target_include_directories(fja_can_bus_load PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_can_bus_load PUBLIC fja_app)
+fja_warnings(fja_can_bus_load)
+add_executable(fja_can_busload fja_can_busload.c)
+target_link_libraries(fja_can_busload PRIVATE fja_can_bus_load)
+fja_warnings(fja_can_busload)

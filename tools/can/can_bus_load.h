@@ -1,0 +1,55 @@
+/*
+ * can_bus_load.h - worst-case bus load of the joints' traffic, from the
+ * frame lengths of fja_drive_link.h and fja_can_proto.h.
+ *
+ * Classical CAN, 11-bit identifier, n data bytes, worst-case bit stuffing
+ * (one stuff bit per four bits of the 34 + 8 n stuffed bits after the
+ * first; Davis et al., "CAN schedulability analysis refuted, revisited"):
+ *
+ *     bits = 34 + 8 n + floor((33 + 8 n) / 4) + 13
+ *
+ * (13: CRC delimiter, ACK slot and delimiter, 7 EOF, 3 intermission).
+ *
+ * CAN FD, 11-bit identifier, bit-rate switch, n <= 16 bytes: at the
+ * nominal rate the arbitration field (SOF, id, RRS, IDE, FDF, res, BRS:
+ * 17 bits, with floor(16 / 4) = 4 stuff bits) and the tail from the CRC
+ * delimiter (13 bits as above); at the data rate ESI and DLC (5 bits), the
+ * data, their dynamic stuff bits floor((5 + 8 n - 1) / 4), the stuff count
+ * (4 bits), the 17-bit CRC and its fixed stuff bits (6: one per four bits
+ * of the 21-bit stuff count + CRC):
+ *
+ *     t = (21 + 13) / f_nominal + (5 + 8 n + floor((4 + 8 n) / 4) + 27) / f_data
+ */
+#ifndef CAN_BUS_LOAD_H
+#define CAN_BUS_LOAD_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Worst-case length of a classical frame with n (0..8) data bytes, in bits. */
+uint32_t cbl_classical_bits(uint32_t n);
+
+/** Worst-case duration of a CAN FD frame with n (0..16) data bytes, in seconds. */
+double cbl_fd_time_s(uint32_t n, double nominal_bit_s, double data_bit_s);
+
+/** Load of `joints` joints: ENC + CUR every tick, STATUS at status_hz, commands at cmd_hz. */
+typedef struct {
+    double classical;   /**< fraction of a 1 Mbit/s classical bus */
+    double fd_2m;       /**< CAN FD, 1 Mbit/s nominal, 2 Mbit/s data */
+    double fd_5m;       /**< CAN FD, 1 Mbit/s nominal, 5 Mbit/s data */
+} cbl_load_t;
+
+cbl_load_t cbl_joints_load(uint32_t joints, double tick_hz, double status_hz, double cmd_hz);
+
+/** Print the table of docs/can-protocol.md (markdown). */
+void cbl_print_table(FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CAN_BUS_LOAD_H */
