@@ -19,8 +19,10 @@
  * off.  An ENC that arrives before the previous one was answered is an
  * overrun, counted and reported at exit.
  *
- * Frames that are not a joint's drive link go to every joint's receive
- * ring; the application takes its commands and stays silent on the rest.
+ * Frames for a joint's node id or the broadcast id that are not drive
+ * link frames go to that joint's receive ring (node_joint.h: an
+ * acceptance filter); the application takes its commands from there and
+ * stays silent on the rest.
  * GET_VERSION (fja_can_version.h) is answered here.  A STATUS, ERROR or
  * VERSION frame carrying a joint's node id, or a CUR for its drive, that
  * this process did not send is a node id conflict: the joint faults

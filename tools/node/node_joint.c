@@ -82,6 +82,20 @@ static bool from_same_node(const node_joint_t *j, const fja_hal_can_frame_t *f)
            fn == FJA_CAN_FN_VERSION;
 }
 
+/* The acceptance filter a CAN controller would apply: 11-bit frames for
+ * this node or the broadcast node that are not drive-link frames.  The rest
+ * (other nodes, other drives, 29-bit traffic) never reaches the
+ * application, which would drop it silently anyway; so it cannot crowd the
+ * FJA_APP_MAX_RX_PER_TICK frames a tick takes. */
+static bool may_be_command(const node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (f->extended || f->id > FJA_CAN_ID_MAX || fja_dl_kind(f, NULL) != 0u) {
+        return false;
+    }
+    const uint32_t to = f->id & 0x3Fu;
+    return to == j->node || to == FJA_CAN_NODE_BROADCAST;
+}
+
 node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f,
                                     uint64_t now_us)
 {
@@ -105,7 +119,9 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
         break;
     case FJA_HAL_DRIVE_OTHER:
         if (!from_same_node(j, f)) {
-            ring_put(&j->rx, f);
+            if (may_be_command(j, f)) {
+                ring_put(&j->rx, f);
+            }
             return NODE_JOINT_NONE;
         }
         break;

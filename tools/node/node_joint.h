@@ -4,8 +4,10 @@
  *
  * The program reads every frame off the bus and hands it to each joint
  * (node_joint_frame): the joint's drive link frames go to its drive part
- * (hal/drive), the rest, which may be commands, into its receive ring, from
- * which fja_app_step takes them.  When the drive's ENC frame has arrived,
+ * (hal/drive); 11-bit frames for its node id or the broadcast id, which may
+ * be commands, into its receive ring, from which fja_app_step takes them
+ * (an acceptance filter, as a CAN controller's: other nodes' and other
+ * drives' traffic never reaches the application).  When the drive's ENC frame has arrived,
  * node_joint_step runs fja_app_step and answers with the CUR frame.  No
  * Linux include: the benchmark runs it against a counting port.
  *
