@@ -22,6 +22,14 @@ packages=(
     libeigen3-dev            # design and reference-data tool
     python3                  # plotting
     python3-matplotlib
+    libsocketcan-dev         # hal/socketcan: bus state and bit rate over netlink
+    can-utils                # candump in the qemu tests
+    python3-can              # the qemu tests' STATUS decoder (tests/qemu/decode_status.py)
+    iproute2                 # ip link set canX type can bitrate ... (busybox ip cannot)
+    qemu-system-x86          # the qemu tests: Debian's kernel, emulated SJA1000 CAN (kvaser_pci)
+    busybox-static           # the qemu tests' initramfs
+    cpio                     # packs it
+    kmod                     # depmod for the kernel's modules
 )
 
 usage() {
