@@ -122,10 +122,11 @@ static int set_current(void *ctx, float current_a)
         d->current_a = 0.0f;
         return FJA_HAL_ERR_ARG;
     }
-    d->current_a = current_a;
     if (d->enc.watchdog_fault || d->conflict) {
+        d->current_a = 0.0f; /* a refused command is not passed on */
         return FJA_HAL_ERR_IO;
     }
+    d->current_a = current_a;
     return FJA_HAL_OK;
 }
 

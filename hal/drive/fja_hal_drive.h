@@ -24,9 +24,10 @@
  * latch_us is the frame's arrival time (the drive latched it a bus transfer
  * earlier).  A joint raw value is at most 16 bits.
  *
- * Current.  set_current stores the value for send_cur; it returns
- * FJA_HAL_ERR_IO (the application latches FJA_FAULT_EXTERNAL) while the
- * drive reports its watchdog fault, or after fja_hal_drive_raise_conflict;
+ * Current.  set_current stores the value for send_cur; it refuses it
+ * (stores 0 and returns FJA_HAL_ERR_IO: the application latches
+ * FJA_FAULT_EXTERNAL) while the drive reports its watchdog fault, or after
+ * fja_hal_drive_raise_conflict;
  * a non-finite value is refused (FJA_HAL_ERR_ARG) and 0 stored.
  * set_fault_output stores the ENABLE bit of the next CUR (clear = active).
  *

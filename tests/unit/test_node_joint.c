@@ -1,0 +1,216 @@
+/*
+ * test_node_joint.c - one joint of fja_node (tools/node/node_joint.h) and
+ * the drive-link sensing part under it (hal/drive): frames in, steps, the
+ * CUR answer, the acceptance filter, START, conflicts, the drive's fault,
+ * a missing ENC.  Against a port that records what is sent.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_can_proto.h"
+#include "fja_drive_link.h"
+#include "node_joint.h"
+
+#define NODE 2u
+
+static fja_hal_can_frame_t g_sent[64];
+static unsigned g_n_sent;
+
+static int rec_send(void *ctx, const fja_hal_can_frame_t *f)
+{
+    (void)ctx;
+    g_sent[g_n_sent++ % 64u] = *f; /* the last 64 */
+    return FJA_HAL_OK;
+}
+
+static int rec_receive(void *ctx, fja_hal_can_frame_t *f)
+{
+    (void)ctx;
+    (void)f;
+    return FJA_HAL_ERR_EMPTY;
+}
+
+static int rec_status(void *ctx, fja_hal_can_status_t *st)
+{
+    (void)ctx;
+    *st = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE};
+    return FJA_HAL_OK;
+}
+
+static const fja_hal_can_api_t k_rec = {.send = rec_send, .receive = rec_receive,
+                                        .status = rec_status};
+static node_joint_t j;
+static uint8_t g_seq;
+
+static int setup(void **state)
+{
+    (void)state;
+    g_n_sent = 0;
+    g_seq = 0;
+    fja_app_cfg_t cfg;
+    fja_app_cfg_default(&cfg);
+    cfg.telemetry_div = 0u;
+    return node_joint_init(&j, NODE, &cfg, (fja_hal_can_t){.api = &k_rec}, (fja_hal_clock_t){0});
+}
+
+static node_joint_event_t give(const fja_hal_can_frame_t *f)
+{
+    return node_joint_frame(&j, f, 1000u * g_seq);
+}
+
+/* One tick: ENC (optionally with the drive's watchdog flag), step. */
+static void tick(bool watchdog)
+{
+    fja_hal_can_frame_t f;
+    const fja_dl_enc_t e = {.motor_raw = 100u, .joint_raw = 100u, .seq = ++g_seq,
+                            .motor_valid = true, .joint_valid = true, .watchdog_fault = watchdog};
+    assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_DL_OK);
+    assert_int_equal(give(&f), NODE_JOINT_TICK);
+    assert_true(node_joint_pending(&j));
+    assert_int_equal(node_joint_step(&j), FJA_HAL_OK);
+    assert_false(node_joint_pending(&j));
+}
+
+static fja_dl_cur_t last_cur(void)
+{
+    for (unsigned i = g_n_sent; i-- > 0u && i + 64u >= g_n_sent;) {
+        fja_dl_cur_t c;
+        if (fja_dl_decode_cur(&g_sent[i % 64u], NODE, &c) == FJA_DL_OK) {
+            return c;
+        }
+    }
+    fail_msg("no CUR sent");
+    return (fja_dl_cur_t){0};
+}
+
+static void command(fja_cmd_t c, uint8_t to)
+{
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_cmd(to, &c, &f), FJA_CAN_OK);
+    assert_int_equal(give(&f), NODE_JOINT_NONE);
+}
+
+static void test_node_joint_answers_each_enc_with_a_cur_for_its_seq(void **state)
+{
+    (void)state;
+    command((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f}, NODE);
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+    for (int i = 0; i < 100; ++i) {
+        tick(false);
+        const fja_dl_cur_t c = last_cur();
+        assert_int_equal(c.seq, g_seq & FJA_DL_CUR_SEQ_MASK);
+        assert_true(c.enable);
+        assert_true(c.current_a == fja_app_telemetry(&j.app)->current_cmd_a);
+    }
+    assert_int_equal(fja_app_telemetry(&j.app)->ctrl.mode, FJA_MODE_TORQUE);
+    assert_true(fabsf(last_cur().current_a) > 0.0f);
+    assert_int_equal(j.drv.overruns, 0);
+}
+
+static void test_node_joint_filters_other_nodes_and_drive_traffic(void **state)
+{
+    (void)state;
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE + 1u);
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_enc(NODE + 1u, &(fja_dl_enc_t){.seq = 1}, &f); /* another drive */
+    assert_int_equal(give(&f), NODE_JOINT_NONE);
+    f.extended = true;
+    assert_int_equal(give(&f), NODE_JOINT_NONE);
+    assert_int_equal(j.rx.count, 0); /* none of it reached the application's ring */
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE}, 0u); /* broadcast */
+    assert_int_equal(j.rx.count, 1);
+    tick(false);
+    assert_int_equal(fja_app_telemetry(&j.app)->ctrl.mode, FJA_MODE_ZERO_TORQUE);
+}
+
+static void test_node_joint_start_reinitialises_the_application(void **state)
+{
+    (void)state;
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+    tick(false);
+    assert_int_equal(fja_app_telemetry(&j.app)->ctrl.mode, FJA_MODE_TORQUE);
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_START);
+    assert_false(j.armed);
+    assert_int_equal(fja_app_telemetry(&j.app)->ctrl.mode, FJA_MODE_DISABLED);
+    g_seq = 0;
+    tick(false);
+    assert_true(j.armed);
+    assert_int_equal(j.drv.seq16, 1);
+}
+
+static void test_node_joint_faults_on_a_foreign_controller(void **state)
+{
+    (void)state;
+    tick(false);
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = 1.0f, .seq = g_seq}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
+    assert_int_equal(give(&f), NODE_JOINT_NONE); /* reported once */
+    tick(false);
+    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
+    assert_false(last_cur().enable);
+    /* a STATUS with our id that we did not send is the same conflict */
+    setup(NULL);
+    (void)fja_can_encode_status(NODE, &(fja_can_status_t){0}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
+}
+
+static void test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog(void **state)
+{
+    (void)state;
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+    tick(false);
+    tick(true);
+    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
+    const fja_dl_cur_t c = last_cur();
+    assert_false(c.enable); /* this clears the drive's latch (fja_drive_link.h) */
+    assert_true(c.current_a == 0.0f);
+}
+
+static void test_node_joint_missed_step_latches_a_sensor_fault(void **state)
+{
+    (void)state;
+    tick(false);
+    const unsigned sent = g_n_sent;
+    node_joint_step_missed(&j);
+    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_int_equal(j.drv.missed_reads, 1);
+    assert_int_equal(g_n_sent, sent); /* no CUR for a tick the drive did not start */
+}
+
+static void test_node_joint_counts_an_overrun(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_enc(NODE, &(fja_dl_enc_t){.seq = 1, .motor_valid = true}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_TICK);
+    (void)fja_dl_encode_enc(NODE, &(fja_dl_enc_t){.seq = 2, .motor_valid = true}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_TICK);
+    assert_int_equal(j.drv.overruns, 1);
+    f.dlc = 7u;
+    assert_int_equal(give(&f), NODE_JOINT_BAD);
+    assert_int_equal(j.drv.frames_bad, 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_node_joint_answers_each_enc_with_a_cur_for_its_seq, setup),
+        cmocka_unit_test_setup(test_node_joint_filters_other_nodes_and_drive_traffic, setup),
+        cmocka_unit_test_setup(test_node_joint_start_reinitialises_the_application, setup),
+        cmocka_unit_test_setup(test_node_joint_faults_on_a_foreign_controller, setup),
+        cmocka_unit_test_setup(
+            test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog, setup),
+        cmocka_unit_test_setup(test_node_joint_missed_step_latches_a_sensor_fault, setup),
+        cmocka_unit_test_setup(test_node_joint_counts_an_overrun, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
