@@ -31,7 +31,7 @@
  *                                                        chirp: f1 in Hz, 0 = 40 (f0 is
  *                                                        0.5 Hz either way)
  *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
- *                                                        2..9 (e.g. 06 = wrong DLC)
+ *                                                        3 or 6..9 (e.g. 06 = wrong DLC)
  *                                                    [1] function code of the rejected
  *                                                        frame, 0xFF if it had none
  *                                                    [2] fja_err_t of the application
@@ -48,8 +48,10 @@
  *                                                    [4..5] joint count int16: low 16 bits
  *                                                    [6..7] current written int16, 1 mA/LSB
  *
- * Function codes 0x00, 0x06, 0x07, 0x0A..0x0F and 0x13..0x1F are
- * unassigned (0x00 is left free for a CANopen NMT master).  The impedance fields range over
+ * Function codes 0x06, 0x07 and 0x0A are the drive link's
+ * (fja_drive_link.h), 0x0B and 0x13 the version query's
+ * (fja_can_version.h); 0x00, 0x0C..0x0F and 0x14..0x1F are unassigned
+ * (0x00 is left free for a CANopen NMT master).  The impedance fields range over
  * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
  * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
  * and damping further (fja_ctrl_set_setpoint, status IMP_CLIPPED).  In
