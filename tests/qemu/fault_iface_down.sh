@@ -2,13 +2,7 @@
 # down and faults the joint (no encoder frames); the drive's watchdog trips;
 # up again, frames flow and the fault stays latched until cleared.
 . "$1/tests/qemu/lib.sh"
-can_up
-$NODE --iface can0 >node.log 2>&1 &
-np=$!
-sleep 0.3
-$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
-vp=$!
-wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+start_rig
 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
 sleep 1
 ip link set can0 down

@@ -1,13 +1,8 @@
 # A second node starts with joint id 1, already served: both see the other's
 # frames with their own id, report the conflict and fault the joint.
 . "$1/tests/qemu/lib.sh"
-can_up
-$NODE --iface can0 --joint 1 >node_a.log 2>&1 &
-na=$!
-sleep 0.3
-$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
-vp=$!
-wait_for node_a.log "drive started" 10 || fail "the node never saw the drive's START"
+NODE_LOG=node_a.log start_rig
+na=$np
 sleep 0.5
 grep -q "conflict" node_a.log && fail "a conflict before the second node started"
 $NODE --iface can0 --joint 1 >node_b.log 2>&1 &

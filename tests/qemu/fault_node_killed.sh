@@ -1,13 +1,7 @@
 # The node killed mid-run: the drive's watchdog zeroes the current and
 # latches its fault after watchdog_ticks ticks without a command.
 . "$1/tests/qemu/lib.sh"
-can_up
-$NODE --iface can0 >node.log 2>&1 &
-np=$!
-sleep 0.3
-$VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks 3 >vd.log 2>&1 &
-vp=$!
-wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+start_rig --watchdog-ticks 3
 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 2.0 || fail "fja_can torque"
 sleep 1

@@ -1,13 +1,7 @@
 # The virtual drive killed mid-run: the node declares the missing encoder
 # frame within its deadline of 2 drive ticks and faults (zero current).
 . "$1/tests/qemu/lib.sh"
-can_up
-$NODE --iface can0 >node.log 2>&1 &
-np=$!
-sleep 0.3
-$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
-vp=$!
-wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+start_rig
 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 1.0 || fail "fja_can torque"
 sleep 1

@@ -2,13 +2,7 @@
 # error exits (no such interface 3, interface down 4, node silent 5,
 # usage 2, ERROR frame answered 7).
 . "$1/tests/qemu/lib.sh"
-can_up
-$NODE --iface can0 >node.log 2>&1 &
-np=$!
-sleep 0.3
-$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
-vp=$!
-wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+start_rig
 expect() { # expect RC COMMAND...
     want=$1
     shift

@@ -34,3 +34,16 @@ wait_for() {
     done
     return 0
 }
+# start_rig [VDRIVE OPTIONS...]: both interfaces up, fja_node on can0
+# (its output in $NODE_LOG, default node.log; pid $np), the virtual drive
+# in real time on can1 (vd.log; pid $vp), and wait for the drive's START.
+start_rig() {
+    can_up
+    log=${NODE_LOG:-node.log}
+    $NODE --iface can0 >"$log" 2>&1 &
+    np=$!
+    sleep 0.3
+    $VDRIVE --iface can1 --tick-us $TICK_US "$@" >vd.log 2>&1 &
+    vp=$!
+    wait_for "$log" "drive started" 10 || fail "the node never saw the drive's START"
+}

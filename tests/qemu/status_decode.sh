@@ -1,13 +1,7 @@
 # candump shows the frames; Debian's python3-can reads the candump log and
 # tests/qemu/decode_status.py decodes STATUS as docs/can-protocol.md says.
 . "$1/tests/qemu/lib.sh"
-can_up
-$NODE --iface can0 >node.log 2>&1 &
-np=$!
-sleep 0.3
-$VDRIVE --iface can1 --tick-us $TICK_US >vd.log 2>&1 &
-vp=$!
-wait_for node.log "drive started" 10 || fail "the node never saw the drive's START"
+start_rig
 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 1.25 || fail "fja_can torque"
 candump -L -n 400 can1 >candump.log &

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <math.h>
 #include <poll.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,4 +103,26 @@ void cu_frame_text(const fja_hal_can_frame_t *f, char *buf, uint32_t len)
     for (uint8_t i = 0; i < f->dlc && n + 3 < (int)len; ++i) {
         n += snprintf(buf + n, len - (uint32_t)n, "%02X", f->data[i]);
     }
+}
+
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+void cu_catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    (void)sigaction(SIGINT, &sa, NULL);
+    (void)sigaction(SIGTERM, &sa, NULL);
+}
+
+bool cu_stopping(void)
+{
+    return g_stop != 0;
 }

@@ -45,6 +45,12 @@ bool cu_parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out);
 /** Finite number in [lo, hi]; false on anything else. */
 bool cu_parse_f64(const char *s, double lo, double hi, double *out);
 
+/** Catch SIGINT and SIGTERM: from then on cu_stopping() turns true when one arrives. */
+void cu_catch_signals(void);
+
+/** Whether SIGINT or SIGTERM has arrived since cu_catch_signals. */
+bool cu_stopping(void);
+
 /** "123#DEADBEEF"-style text of a frame, as candump prints it. */
 void cu_frame_text(const fja_hal_can_frame_t *f, char *buf, uint32_t len);
 

@@ -28,7 +28,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,13 +39,6 @@
 #include "fja_can_version.h"
 
 static const char *k_prog = "fja_can";
-static volatile sig_atomic_t g_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
 
 typedef struct {
     fja_hal_sc_t sc;
@@ -141,8 +133,8 @@ static int wait_status(tool_t *t, uint8_t node, int timeout_ms, fja_can_status_t
     const uint64_t end = fja_hal_sc_now_us() + (uint64_t)timeout_ms * 1000u;
     for (;;) {
         const uint64_t now = fja_hal_sc_now_us();
-        if (now >= end || g_stop) {
-            if (!g_stop) {
+        if (now >= end || cu_stopping()) {
+            if (!cu_stopping()) {
                 fprintf(stderr, "%s: node %u is silent: no STATUS within %d ms\n", k_prog,
                         (unsigned)node, timeout_ms);
             }
@@ -228,7 +220,7 @@ static int cmd_scan(tool_t *t)
     bool seen[64] = {false};
     unsigned found = 0;
     const uint64_t end = fja_hal_sc_now_us() + (uint64_t)t->timeout_ms * 1000u;
-    while (!g_stop) {
+    while (!cu_stopping()) {
         const uint64_t now = fja_hal_sc_now_us();
         if (now >= end) {
             break;
@@ -268,11 +260,11 @@ static int cmd_status(tool_t *t, uint8_t node, bool watch, uint32_t count)
         fja_can_status_t st;
         const int w = wait_status(t, node, t->timeout_ms, &st);
         if (w != 0) {
-            return g_stop ? 0 : w;
+            return cu_stopping() ? 0 : w;
         }
         print_status(node, &st);
         ++n;
-    } while (watch && !g_stop && (count == 0u || n < count));
+    } while (watch && !cu_stopping() && (count == 0u || n < count));
     return 0;
 }
 
@@ -299,7 +291,7 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
     int32_t m_prev = 0;
     int16_t j_prev = 0;
     uint32_t ident_ticks = 0;
-    while (!g_stop) {
+    while (!cu_stopping()) {
         const uint64_t now = fja_hal_sc_now_us();
         if (now >= end) {
             break;
@@ -557,11 +549,7 @@ int main(int argc, char **argv)
         return rc;
     }
     t.port = fja_hal_sc_port(&t.sc);
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    cu_catch_signals();
 
     uint32_t node = 0u;
     if (strcmp(cmd, "scan") == 0) {

@@ -40,7 +40,6 @@
 #include <errno.h>
 #include <poll.h>
 #include <sched.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,13 +57,6 @@
 #define TICK_US    1000u
 
 static const char *k_prog = "fja_node";
-static volatile sig_atomic_t g_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
 
 static void usage(FILE *out)
 {
@@ -182,11 +174,7 @@ int main(int argc, char **argv)
             return CU_EXIT_FAIL;
         }
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    cu_catch_signals();
     realtime(prio);
     printf("%s: %s, %zu joint(s):", k_prog, iface, n_joints);
     for (size_t k = 0; k < n_joints; ++k) {
@@ -201,7 +189,7 @@ int main(int argc, char **argv)
     bool rx_failing = false;
     bool missing[MAX_JOINTS] = {false};
     uint64_t frames = 0;
-    while (!g_stop && (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
+    while (!cu_stopping() && (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
         /* Sleep until a frame or the nearest deadline. */
         uint64_t now = fja_hal_sc_now_us();
         uint64_t wake = now + 100000u;

@@ -47,7 +47,6 @@
 #include <errno.h>
 #include <math.h>
 #include <poll.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -63,13 +62,6 @@
 #include "sim_protocols.h"
 
 static const char *k_prog = "fja_vdrive";
-static volatile sig_atomic_t g_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
 
 typedef struct {
     fja_hal_sc_t sc;
@@ -248,7 +240,7 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     fja_dl_cur_t cur;
     if (v->lockstep) {
         const uint64_t end = fja_hal_sc_now_us() + (uint64_t)v->timeout_ms * 1000u;
-        while (!got && !g_stop) {
+        while (!got && !cu_stopping()) {
             const uint64_t now = fja_hal_sc_now_us();
             if (now >= end) {
                 fprintf(stderr,
@@ -283,7 +275,7 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
             /* Whatever waits first, then sleep until a frame or the tick's end. */
             const uint64_t now = fja_hal_sc_now_us();
             const int wait_ms =
-                now >= v->next_us || g_stop ? 0 : (int)((v->next_us - now + 999u) / 1000u);
+                now >= v->next_us || cu_stopping() ? 0 : (int)((v->next_us - now + 999u) / 1000u);
             const int rc = cu_wait(&v->sc, &f, wait_ms);
             if (rc == 1) {
                 fja_dl_cur_t c;
@@ -305,7 +297,7 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
                 struct timespec ts = {.tv_sec = 0, .tv_nsec = 200000};
                 nanosleep(&ts, NULL);
             }
-            if (fja_hal_sc_now_us() >= v->next_us || g_stop) {
+            if (fja_hal_sc_now_us() >= v->next_us || cu_stopping()) {
                 break;
             }
         }
@@ -483,11 +475,7 @@ int main(int argc, char **argv)
         v.tick_us = tick_us;
         prm.remote = &remote;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    cu_catch_signals();
 
     if (protocol != NULL) {
         int rc;
@@ -537,7 +525,7 @@ int main(int argc, char **argv)
     v.next_us = fja_hal_sc_now_us();
     const uint64_t n_ticks = (uint64_t)llround(duration_s * 1000.0);
     sim_sample_t s;
-    while (!g_stop && (n_ticks == 0u || loop.ticks < n_ticks)) {
+    while (!cu_stopping() && (n_ticks == 0u || loop.ticks < n_ticks)) {
         sim_loop_tick(&loop, &s);
     }
     printf("vdrive node %u ticks %llu behind_ticks %llu cur_ok %llu cur_late %llu cur_bad %llu "
