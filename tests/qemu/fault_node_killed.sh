@@ -1,7 +1,7 @@
 # The node killed mid-run: the drive's watchdog zeroes the current and
 # latches its fault after watchdog_ticks ticks without a command.
 . "$1/tests/qemu/lib.sh"
-start_rig --watchdog-ticks 3
+start_rig
 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 2.0 || fail "fja_can torque"
 sleep 1

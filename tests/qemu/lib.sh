@@ -8,8 +8,9 @@ VDRIVE_BIN=$BLD/tools/vdrive/fja_vdrive
 VDRIVE="chrt -f 70 $VDRIVE_BIN"
 FJA_CAN=$BLD/tools/can/fja_can
 # The slowed real-time clock of the virtual drive (its START declares it):
-# TCG on a busy machine cannot keep 1 kHz, nor 10 ms without 20 ms stalls.
-TICK_US=${TICK_US:-40000}
+# TCG on a busy machine cannot keep 1 kHz: it stalls the guest for tens of
+# milliseconds (at a load average of 18 on 2 cores, over 120 ms at times).
+TICK_US=${TICK_US:-60000}
 fail() {
     echo "FAIL: $*"
     exit 1
@@ -43,7 +44,7 @@ start_rig() {
     $NODE --iface can0 >"$log" 2>&1 &
     np=$!
     sleep 0.3
-    $VDRIVE --iface can1 --tick-us $TICK_US "$@" >vd.log 2>&1 &
+    $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks ${WATCHDOG_TICKS:-5} "$@" >vd.log 2>&1 &
     vp=$!
     wait_for "$log" "drive started" 10 || fail "the node never saw the drive's START"
 }
