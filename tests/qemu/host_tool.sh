@@ -18,7 +18,7 @@ grep -q 'mode DISABLED' out.txt || fail "status: not DISABLED at start"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 2.5
 grep -q 'mode TORQUE, faults none' out.txt || fail "torque not confirmed"
-sleep 4 # the 50 ms blend is 50 drive ticks: 3 s at the slowed clock
+sleep 1 # past the 50 ms blend
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1
 grep -q 'mode TORQUE, faults none, status none, .*tau_des 2.50' out.txt || fail "tau_des not 2.5 N m"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1 --watch --count 3

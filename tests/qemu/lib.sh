@@ -7,10 +7,10 @@ VDRIVE_BIN=$BLD/tools/vdrive/fja_vdrive
 # The drive at a real-time priority below the node's, as a drive would be.
 VDRIVE="chrt -f 70 $VDRIVE_BIN"
 FJA_CAN=$BLD/tools/can/fja_can
-# The slowed real-time clock of the virtual drive (its START declares it):
-# TCG on a busy machine cannot keep 1 kHz: it stalls the guest for tens of
-# milliseconds (at a load average of 18 on 2 cores, over 120 ms at times).
-TICK_US=${TICK_US:-60000}
+# The virtual drive's real-time clock, declared in its START: 1 ms.  The
+# guest runs with QEMU's -icount (tools/qemu/run_in_qemu.sh), so its clock
+# is the instruction count's and a busy host does not stall it.
+TICK_US=${TICK_US:-1000}
 fail() {
     echo "FAIL: $*"
     exit 1
@@ -44,7 +44,7 @@ start_rig() {
     $NODE --iface can0 >"$log" 2>&1 &
     np=$!
     sleep 0.3
-    $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks ${WATCHDOG_TICKS:-5} "$@" >vd.log 2>&1 &
+    $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks ${WATCHDOG_TICKS:-3} "$@" >vd.log 2>&1 &
     vp=$!
     wait_for "$log" "drive started" 10 || fail "the node never saw the drive's START"
 }

@@ -6,7 +6,7 @@ $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque || fail "fja_can mode"
 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 1.25 || fail "fja_can torque"
 candump -L -n 400 can1 >candump.log &
 cp=$!
-sleep 5 # past the 50 ms blend (50 ticks of the slowed clock)
+sleep 2
 kill $cp 2>/dev/null
 wait $cp
 kill $vp $np

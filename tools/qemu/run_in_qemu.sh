@@ -17,11 +17,21 @@ command -v qemu-system-x86_64 >/dev/null || die "qemu-system-x86_64 not found (p
 mkdir -p "$job"
 job=$(cd "$job" && pwd)
 rm -f "$job/console.log" "$job/result"
-{ printf '#!/bin/sh\n'; printf 'set -- '; printf '%q ' "$@"; printf '\n'; cat "$script"; } >"$job/run.sh"
+{
+    printf '#!/bin/sh\n'
+    [ -n "${TICK_US:-}" ] && printf 'TICK_US=%s\n' "$TICK_US"
+    printf 'set -- '; printf '%q ' "$@"; printf '\n'
+    cat "$script"
+} >"$job/run.sh"
 timeout_s=${FJA_QEMU_TIMEOUT_S:-240}
+# Guest time from the instruction count (1 ns each), idle time skipped: the
+# guest sees its own clock advance only as it executes, so a busy host does
+# not stall its 1 kHz loops; its timing is that of a 1 GIPS machine.
+icount=${FJA_QEMU_ICOUNT-shift=0,sleep=off}
 set +e
 timeout --foreground "$timeout_s" qemu-system-x86_64 \
     -machine pc -accel tcg -m 768 -smp 1 -nographic -no-reboot \
+    ${icount:+-icount "$icount"} \
     -kernel "$cache/vmlinuz" -initrd "$cache/initramfs.img" \
     -append "console=ttyS0 quiet loglevel=3 panic=-1" \
     -object can-bus,id=bus0 \
