@@ -24,4 +24,8 @@ foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool
   set_tests_properties(qemu.${scenario} PROPERTIES
     LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "FAIL: ")
+  if(scenario MATCHES "^lockstep|^three_joints")
+    # Lock-step runs keep no time: plain TCG, which is faster than -icount.
+    set_tests_properties(qemu.${scenario} PROPERTIES ENVIRONMENT "FJA_QEMU_ICOUNT=")
+  endif()
 endforeach()
