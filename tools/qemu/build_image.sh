@@ -26,8 +26,10 @@ command -v apt-cache >/dev/null || die "apt-cache not found: cannot resolve Debi
 pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
 [ -n "$pkg" ] || die "apt-cache cannot resolve linux-image-amd64 (no Debian package lists? run apt-get update)"
 kver=${pkg#linux-image-}
+here=$(dirname "${BASH_SOURCE[0]}")
+stamp="$kver $(cat "$here/init.sh" "$here/build_image.sh" | md5sum | cut -c1-12)"
 
-if [ -f "$cache/kernel.version" ] && [ "$(cat "$cache/kernel.version")" = "$kver" ] &&
+if [ -f "$cache/kernel.version" ] && [ "$(cat "$cache/kernel.version")" = "$stamp" ] &&
     [ -f "$cache/vmlinuz" ] && [ -f "$cache/initramfs.img" ]; then
     echo "qemu image: cached ($kver)"
     exit 0
@@ -89,10 +91,10 @@ for p in "${order[@]}"; do
     esac
     echo "$f" >>"$root/lib/modules/order"
 done
-cp "$(dirname "${BASH_SOURCE[0]}")/init.sh" "$root/init"
+cp "$here/init.sh" "$root/init"
 chmod +x "$root/init"
 (cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) >"$cache/initramfs.img.tmp"
 mv "$cache/initramfs.img.tmp" "$cache/initramfs.img"
 cp "$cache/kernel/boot/vmlinuz-$kver" "$cache/vmlinuz"
-echo "$kver" >"$cache/kernel.version"
+echo "$stamp" >"$cache/kernel.version"
 echo "qemu image: built ($kver, ${#order[@]} modules)"

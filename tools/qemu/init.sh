@@ -6,10 +6,13 @@
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
+# cache=loose: the host root is read-only for the run, so the guest may keep
+# its pages (every program start would otherwise read through 9p, seconds of
+# guest time that stall the 1 kHz loops).
 for m in $(cat /lib/modules/order); do
     insmod /lib/modules/$m || echo "FJA_QEMU: insmod $m failed"
 done
-if ! mount -t 9p -o trans=virtio,version=9p2000.L,ro hostroot /host; then
+if ! mount -t 9p -o trans=virtio,version=9p2000.L,ro,cache=loose hostroot /host; then
     echo "FJA_QEMU_EXIT=90 (cannot mount the host root over 9p)"
     poweroff -f
 fi
