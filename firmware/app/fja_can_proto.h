@@ -38,7 +38,7 @@
  *                                                    [1..3] tick counter, low 24 bits
  *                                                    [4..7] value float32 (per cause)
  *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
- *                                                        2..10 (e.g. 06 = wrong DLC)
+ *                                                        3 or 6..10 (e.g. 06 = wrong DLC)
  *                                                    [1] function code of the rejected
  *                                                        frame, 0xFF if it had none
  *                                                    [2] fja_err_t of the application
@@ -56,18 +56,10 @@
  *                                                    [4..5] joint count int16: low 16 bits
  *                                                    [6..7] current written int16, 1 mA/LSB
  *
- *  0x14      0x500 + node  host>  2    PARAM_READ    [0..1] index uint16 (see fja_params.h)
- *  0x15      0x540 + node  host>  6    PARAM_WRITE   [0..1] index, [2..5] value (record bits)
- *  0x16      0x580 + node  host>  1    PARAM_CMD     [0] 1 SAVE, 2 RESTORE defaults, 3 REVERT
- *  0x17      0x5C0 + node  >host  8    PARAM_VALUE   [0..1] index (0xFFFF for PARAM_CMD)
- *                                                    [2] op: 1 read, 2 write, 3 save,
- *                                                        4 restore, 5 revert
- *                                                    [3] result, int8: 0 or the fja_err_t
- *                                                        / FJA_PARAMS_ERR_* code
- *                                                    [4..7] value (record bits)
- *
- * Function codes 0x00, 0x06, 0x07, 0x0A, 0x0B, 0x0F, 0x13 and 0x18..0x1F are
- * unassigned (0x00 is left free for a CANopen NMT master).  The impedance fields range over
+ * Function codes 0x06, 0x07 and 0x0A are the drive link's
+ * (fja_drive_link.h), 0x0B and 0x13 the version query's
+ * (fja_can_version.h); 0x00, 0x0F and 0x18..0x1F are unassigned
+ * (0x00 is left free for a CANopen NMT master).  The impedance fields range over
  * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
  * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
  * and damping further (fja_ctrl_set_setpoint, status IMP_CLIPPED).  In
@@ -112,9 +104,12 @@
  *
  * Error handling: a command frame addressed to this joint that fails a
  * check below is rejected: it changes nothing, it is counted, and the joint
- * answers with an ERROR frame naming the reason.  A frame for another node
- * is not an error (it is ordinary bus traffic): fja_can_decode_cmd reports
- * FJA_CAN_ERR_NODE and the application drops it silently.  A command that
+ * answers with an ERROR frame naming the reason.  A frame for another
+ * device is not an error (it is ordinary bus traffic): a 29-bit frame, a
+ * CANopen NMT frame (id 0), a frame for another node, and a frame whose
+ * function is not a command (replies of other joints, the drive link of
+ * fja_drive_link.h, unassigned codes) make fja_can_decode_cmd report
+ * FJA_CAN_ERR_NODE, and the application drops them silently.  A command that
  * decodes but that the controller refuses (a mode change while a fault is
  * latched) is answered with reason FJA_CAN_ERR_REJECTED and the fja_err_t.
  *
@@ -181,10 +176,13 @@ enum {
 typedef enum {
     FJA_CAN_OK = 0,
     FJA_CAN_ERR_NULL = -1,     /**< a NULL pointer argument (never on the wire) */
-    FJA_CAN_ERR_EXTENDED = -2, /**< not an 11-bit identifier: 29-bit frame, or id > 0x7FF */
+    FJA_CAN_ERR_EXTENDED = -2, /**< not an 11-bit identifier: 29-bit frame, or id > 0x7FF
+                                    (reply decoders; decode_cmd reports NODE) */
     FJA_CAN_ERR_RTR = -3,      /**< a remote request; the protocol uses none */
-    FJA_CAN_ERR_NODE = -4, /**< addressed to another node (decode); node id out of range (encode) */
-    FJA_CAN_ERR_FUNCTION = -5,  /**< function code is not a command (unassigned, or a reply code) */
+    FJA_CAN_ERR_NODE = -4, /**< decode_cmd: not this node's command (another node or device,
+                                see above), dropped silently; encode: node id out of range */
+    FJA_CAN_ERR_FUNCTION = -5,  /**< not the function decoded (reply decoders; decode_cmd
+                                     reports NODE) */
     FJA_CAN_ERR_DLC = -6,       /**< data length differs from the one the function defines */
     FJA_CAN_ERR_NONFINITE = -7, /**< a float field is NaN or infinite */
     FJA_CAN_ERR_RANGE =
@@ -259,9 +257,10 @@ uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame);
 
 /**
  * Decode a command frame for node my_node (1..63).  Checks, in this order:
- * NULL (FJA_CAN_ERR_NULL), 11-bit id (EXTENDED), node is my_node or
- * broadcast (NODE), not RTR (RTR), function is a command (FUNCTION), DLC
- * (DLC), floats finite (NONFINITE), enums in range (RANGE).  Returns 0 and
+ * NULL (FJA_CAN_ERR_NULL); other devices' traffic (NODE): a 29-bit or
+ * over-long id, a node that is neither my_node nor broadcast, a function
+ * that is not a command; then not RTR (RTR), DLC (DLC), floats finite
+ * (NONFINITE), enums in range (RANGE).  Returns 0 and
  * fills *cmd, or a negative fja_can_err_t with *cmd untouched.  Fields of
  * *cmd that the command does not use are zero.  A my_node outside 1..63
  * returns FJA_CAN_ERR_NODE.

@@ -9,3 +9,6 @@ fja_unit_test(can_proto LIBS fja_app)
 fja_unit_test(hal LIBS fja_hal_fake)
 # The parameter store on the host flash model (power cuts).
 fja_unit_test(params LIBS fja_app fja_hal_fake)
+fja_unit_test(drive_link LIBS fja_app)
+fja_unit_test(bus_load LIBS fja_can_bus_load)
+fja_unit_test(node_joint LIBS fja_node_joint)
