@@ -24,10 +24,13 @@ include(cmake/sanitizers.cmake)
 include(cmake/host_speed.cmake)
 
 add_subdirectory(firmware)
+add_subdirectory(hal)
+# The STM32F405 board: its tick logic and clock tree build everywhere (unit
+# tests); the images (.elf/.bin/.hex) only in the cross build.
+add_subdirectory(firmware/board/stm32f405)
 
 if(NOT CMAKE_CROSSCOMPILING)
   enable_testing()
-  add_subdirectory(hal)
   add_subdirectory(host_sim)
   add_subdirectory(tools)
   add_subdirectory(tests)

@@ -2,5 +2,10 @@
 add_library(fja_hal_api INTERFACE)
 target_include_directories(fja_hal_api INTERFACE include)
 
-add_subdirectory(sim)
-add_subdirectory(fake)
+add_subdirectory(common)
+add_subdirectory(pil)
+add_subdirectory(stm32f405)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(sim)
+  add_subdirectory(fake)
+endif()

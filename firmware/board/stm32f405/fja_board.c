@@ -1,0 +1,79 @@
+/*
+ * fja_board.c - the board's control tick: guard, deadline, watchdog (see fja_board.h).
+ */
+#include "fja_board.h"
+
+#include <stddef.h>
+
+#define SCORE_MISS 1000u
+
+static int guard_read(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
+{
+    const fja_board_t *b = ctx;
+    return b->inner.api->read_encoders(b->inner.ctx, motor, joint);
+}
+
+static int guard_set_current(void *ctx, float current_a)
+{
+    const fja_board_t *b = ctx;
+    if (b->overrun_fault) {
+        (void)b->inner.api->set_current(b->inner.ctx, 0.0f);
+        b->inner.api->set_fault_output(b->inner.ctx, true);
+        return FJA_HAL_ERR_IO;
+    }
+    return b->inner.api->set_current(b->inner.ctx, current_a);
+}
+
+static void guard_set_fault_output(void *ctx, bool active)
+{
+    const fja_board_t *b = ctx;
+    b->inner.api->set_fault_output(b->inner.ctx, active || b->overrun_fault);
+}
+
+static const fja_hal_sense_api_t guard_api = {
+    .read_encoders = guard_read,
+    .set_current = guard_set_current,
+    .set_fault_output = guard_set_fault_output,
+};
+
+int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app,
+                   const fja_hal_t *hw)
+{
+    if (b == NULL || cfg == NULL || app == NULL || hw == NULL || hw->sense.api == NULL ||
+        cfg->cycles == NULL || cfg->budget_cycles == 0u || cfg->overrun_limit == 0u) {
+        return FJA_HAL_ERR_ARG;
+    }
+    *b = (fja_board_t){.cfg = *cfg, .app = app, .inner = hw->sense};
+    b->hal = *hw;
+    b->hal.sense = (fja_hal_sense_t){.api = &guard_api, .ctx = b};
+    return FJA_HAL_OK;
+}
+
+void fja_board_tick(fja_board_t *b, uint32_t t_entry)
+{
+    fja_app_step(b->app, &b->hal);
+
+    const uint32_t d = b->cfg.cycles(b->cfg.cycles_arg) - t_entry; /* modulo 2^32 */
+    b->last_cycles = d;
+    if (d > b->max_cycles) {
+        b->max_cycles = d;
+    }
+    b->ticks++;
+    if (d > b->cfg.budget_cycles) {
+        b->overruns++;
+        b->score += SCORE_MISS;
+        if (b->score > (uint32_t)(b->cfg.overrun_limit - 1u) * SCORE_MISS) {
+            b->overrun_fault = true;
+        }
+    } else if (b->score > 0u) {
+        b->score--;
+    }
+    if (b->overrun_fault) {
+        /* Safe state now, not only at the next current write. */
+        (void)b->inner.api->set_current(b->inner.ctx, 0.0f);
+        b->inner.api->set_fault_output(b->inner.ctx, true);
+    }
+    if (b->cfg.watchdog_refresh != NULL) {
+        b->cfg.watchdog_refresh(b->cfg.watchdog_arg);
+    }
+}

@@ -1,0 +1,76 @@
+/*
+ * fja_board.h - the control tick of the board, around fja_app_step.
+ *
+ * One tick, called from the 1 kHz timer interrupt with the cycle counter
+ * read at interrupt entry:
+ *   1. fja_app_step through a guarded sensing/actuation part (below);
+ *   2. the tick measures its own duration, from interrupt entry to the end
+ *      of the step, on a free-running cycle counter, against the budget of
+ *      one tick.  A tick over budget is a missed deadline: counted, and
+ *      scored in a leaky bucket (+1000 per miss, -1 per tick on time); at
+ *      more than (overrun_limit - 1) x 1000, i.e. overrun_limit misses
+ *      within about a second, the board latches an overrun fault;
+ *   3. the watchdog is refreshed: the tick reaches this point only when
+ *      the step completed, so a step that hangs (or an interrupt that stops)
+ *      lets the IWDG reset the MCU.
+ *
+ * The guard.  The application sees the board's sensing/actuation part
+ * through a wrapper: readings pass through; once the overrun fault is
+ * latched every current write puts 0 A on the amplifier, drives the
+ * enable line to its fault state and returns FJA_HAL_ERR_IO, which latches
+ * FJA_FAULT_EXTERNAL in the application (fja_app.h: a failed current write),
+ * so the fault shows in STATUS frames.  Only a reset clears the overrun
+ * latch: a board that misses its deadlines is not fit to drive a person's
+ * joint.
+ *
+ * No hardware includes: the cycle counter and the watchdog come as
+ * functions, so this runs in the host unit tests as well.
+ */
+#ifndef FJA_BOARD_H
+#define FJA_BOARD_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_app.h"
+#include "fja_hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    uint32_t (*cycles)(void *arg);        /**< free-running 32-bit cycle counter */
+    void *cycles_arg;
+    uint32_t budget_cycles;               /**< one tick, > 0 */
+    void (*watchdog_refresh)(void *arg);  /**< may be NULL (no watchdog) */
+    void *watchdog_arg;
+    uint16_t overrun_limit;               /**< misses within ~1 s that latch the fault, >= 1 */
+} fja_board_cfg_t;
+
+typedef struct {
+    fja_board_cfg_t cfg;
+    fja_app_t *app;
+    fja_hal_sense_t inner; /* the board's real sensing/actuation part */
+    fja_hal_t hal;         /* what the application sees: guard + CAN + clock */
+    bool overrun_fault;
+    uint32_t score;
+    uint32_t overruns;     /**< missed deadlines since init */
+    uint32_t ticks;
+    uint32_t last_cycles;  /**< duration of the last tick */
+    uint32_t max_cycles;   /**< longest tick since init */
+} fja_board_t;
+
+/** Bind the board around an initialised application and the board's HAL parts.
+ *  Returns 0 or FJA_HAL_ERR_ARG. */
+int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app,
+                   const fja_hal_t *hw);
+
+/** One tick (interrupt context); t_entry is cfg.cycles() read at interrupt entry. */
+void fja_board_tick(fja_board_t *b, uint32_t t_entry);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_BOARD_H */

@@ -1,0 +1,61 @@
+/*
+ * fja_board_hw.h - the board's peripherals outside the HAL parts (target
+ * only): pins, the tick timer, the cycle counter, the watchdog, the safe
+ * park, and the shared tick interrupt.  Pin map and clock tree:
+ * README.md of this folder.
+ */
+#ifndef FJA_BOARD_HW_H
+#define FJA_BOARD_HW_H
+
+#include <stdint.h>
+
+#include "fja_board.h"
+#include "stm32f405_regs.h"
+
+/** Why the board parked in its safe state (fja_board_fail_reason, kept in RAM). */
+typedef enum {
+    FJA_BOARD_FAIL_NONE = 0,
+    FJA_BOARD_FAIL_HSE = 1,      /**< the 8 MHz crystal did not start */
+    FJA_BOARD_FAIL_PLL = 2,      /**< the PLL did not lock or SYSCLK did not switch */
+    FJA_BOARD_FAIL_HSE_LOST = 3, /**< clock security system: the crystal stopped later */
+    FJA_BOARD_FAIL_APP = 4,      /**< fja_app_init refused the configuration */
+    FJA_BOARD_FAIL_CAN = 5,      /**< bxCAN did not leave initialisation mode */
+    FJA_BOARD_FAIL_HARDFAULT = 6,
+    FJA_BOARD_FAIL_SENSE = 7
+} fja_board_fail_t;
+
+extern volatile uint32_t fja_board_fail_reason;
+extern volatile int32_t fja_board_fail_code;
+
+/** Enable line low, interrupts off, the reason kept; never returns. */
+void fja_board_park(fja_board_fail_t reason, int32_t code) __attribute__((noreturn));
+
+/** GPIO clocks and alternate functions of the pin map. */
+void fja_board_pins_init(void);
+
+/** TIM5 free-running at PSC = 0 (the cycle counter; 84 MHz on the board,
+ *  one count per instruction under QEMU -icount shift=0). */
+void fja_board_cycles_init(void);
+uint32_t fja_board_cycles(void *arg);
+
+/** TIM4 update interrupt every tick_us microseconds, from a timer clock of tim_clk_hz. */
+void fja_board_tick_timer_init(uint32_t tim_clk_hz, uint32_t tick_us);
+void fja_board_tick_timer_start(void);
+
+/** IWDG: about 10 ms (LSI 32 kHz / 8, reload 40), frozen while the core is halted. */
+void fja_board_watchdog_start(void);
+void fja_board_watchdog_refresh(void *arg);
+
+/** USART1 (PA9 TX, PA10 RX): the PIL link and the cost report's output. */
+void fja_board_usart_init(uint32_t pclk_hz, uint32_t baud);
+void fja_board_usart_put(uint8_t byte);
+int fja_board_usart_get(void); /* -1 when nothing waits */
+void fja_board_usart_write(const char *s);
+
+void fja_board_irq_enable(int irq, uint8_t priority);
+void fja_board_irq_pend(int irq);
+
+/** The board the TIM4 interrupt ticks (set before the interrupt is enabled). */
+extern fja_board_t *volatile fja_board_active;
+
+#endif /* FJA_BOARD_HW_H */

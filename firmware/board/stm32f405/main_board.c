@@ -1,0 +1,121 @@
+/*
+ * main_board.c - the flashed image of the reference board.
+ *
+ * Boot: clock tree (HSE -> 168 MHz; a crystal that does not start parks
+ * the board, fja_board_fail_reason = FJA_BOARD_FAIL_HSE), pins, the
+ * application with its configuration, the HAL parts (TIM3 + SPI1 encoders,
+ * TIM1 PWM current set value, PB0 enable line, bxCAN at 1 Mbit/s, TIM2
+ * microsecond clock), the board tick, the watchdog, then the 1 kHz TIM4
+ * interrupt.  Interrupt priorities: CAN1 RX0 (0) above the error
+ * interrupt (1) above the tick (2), so frames are taken off the 3-deep FIFO
+ * even while a tick runs.  Thread mode only sleeps.
+ */
+#include <stddef.h>
+
+#include "fja_app.h"
+#include "fja_board.h"
+#include "fja_board_clock.h"
+#include "fja_board_hw.h"
+#include "fja_board_params.h"
+#include "fja_bxcan.h"
+#include "fja_hal_stm32_sense.h"
+
+static fja_app_cfg_t app_cfg;
+static fja_app_t app;
+static fja_bxcan_t can;
+static fja_stm32_sense_t sense;
+static fja_stm32_clock_t clock_us;
+static fja_board_t board;
+
+void CAN1_RX0_IRQHandler(void);
+void CAN1_RX0_IRQHandler(void)
+{
+    fja_bxcan_rx_isr(&can);
+}
+
+void CAN1_SCE_IRQHandler(void);
+void CAN1_SCE_IRQHandler(void)
+{
+    fja_bxcan_sce_isr(&can);
+}
+
+void NMI_Handler(void);
+void NMI_Handler(void)
+{
+    /* The clock security system: the crystal stopped, the core runs on the
+     * HSI.  Acknowledge and park. */
+    STM32_RCC->CIR = STM32_RCC_CIR_CSSC;
+    fja_board_park(FJA_BOARD_FAIL_HSE_LOST, 0);
+}
+
+int main(void)
+{
+    const fja_board_clock_cfg_t clk = {.rcc = STM32_RCC,
+                                       .flash = STM32_FLASHIF,
+                                       .pwr = STM32_PWR,
+                                       .wait_loops = 200000u};
+    const int crc = fja_board_clock_init(&clk);
+    if (crc == FJA_BOARD_CLK_ERR_HSE) {
+        fja_board_park(FJA_BOARD_FAIL_HSE, crc);
+    } else if (crc != FJA_BOARD_CLK_OK) {
+        fja_board_park(FJA_BOARD_FAIL_PLL, crc);
+    }
+    fja_board_pins_init();
+    fja_board_cycles_init();
+
+    fja_board_params(&app_cfg);
+    const int arc = fja_app_init(&app, &app_cfg);
+    if (arc != 0) {
+        fja_board_park(FJA_BOARD_FAIL_APP, arc);
+    }
+
+    fja_hal_t hw;
+    fja_stm32_clock_init(&clock_us, STM32_TIM2, FJA_BOARD_TIM_APB1_HZ);
+    fja_stm32_clock_bind(&clock_us, &hw.clock);
+    const fja_stm32_sense_cfg_t scfg = {
+        .enc_tim = STM32_TIM3,
+        .spi = STM32_SPI1,
+        .cs_port = STM32_GPIOA,
+        .cs_pin = 4u,
+        .pwm_tim = STM32_TIM1,
+        .pwm_period = FJA_BOARD_TIM_APB2_HZ / 20000u,
+        .en_port = STM32_GPIOB,
+        .en_pin = 0u,
+        .current_full_scale_a = FJA_BOARD_AMP_FULL_SCALE_A,
+        .spi_wait_loops = 1000u,
+        .clock = &clock_us,
+    };
+    const int src = fja_stm32_sense_init(&sense, &scfg);
+    if (src != FJA_HAL_OK) {
+        fja_board_park(FJA_BOARD_FAIL_SENSE, src);
+    }
+    fja_stm32_sense_bind(&sense, &hw.sense);
+    const fja_bxcan_cfg_t ccfg = {.regs = STM32_CAN1,
+                                  .pclk_hz = FJA_BOARD_APB1_HZ,
+                                  .bitrate_bps = FJA_BOARD_CAN_BPS,
+                                  .node_id = app_cfg.can_node_id,
+                                  .wait_loops = 100000u};
+    const int brc = fja_bxcan_init(&can, &ccfg);
+    if (brc != FJA_HAL_OK) {
+        fja_board_park(FJA_BOARD_FAIL_CAN, brc);
+    }
+    fja_bxcan_bind(&can, &hw.can);
+
+    const fja_board_cfg_t bcfg = {.cycles = fja_board_cycles,
+                                  .budget_cycles = FJA_BOARD_TIM_APB1_HZ / 1000u,
+                                  .watchdog_refresh = fja_board_watchdog_refresh,
+                                  .overrun_limit = 3u};
+    if (fja_board_init(&board, &bcfg, &app, &hw) != FJA_HAL_OK) {
+        fja_board_park(FJA_BOARD_FAIL_APP, -1);
+    }
+    fja_board_active = &board;
+    fja_board_watchdog_start();
+    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
+    fja_board_irq_enable(STM32_IRQ_CAN1_RX0, 0u);
+    fja_board_irq_enable(STM32_IRQ_CAN1_SCE, 1u);
+    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
+    fja_board_tick_timer_start();
+    for (;;) {
+        __asm__ volatile("wfi");
+    }
+}

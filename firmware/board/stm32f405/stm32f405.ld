@@ -1,0 +1,64 @@
+/*
+ * stm32f405.ld - memory layout of the STM32F405RG/VG/ZG (RM0090 2.3):
+ * 1 MiB flash at 0x08000000; 128 KiB SRAM (SRAM1 112 KiB + SRAM2 16 KiB,
+ * contiguous) at 0x20000000; 64 KiB CCM data RAM at 0x10000000 (no DMA).
+ *
+ * Everything the firmware keeps lives in SRAM1: .data, .bss and the main
+ * stack (FJA_STACK_SIZE below the top of the used area, not the top of RAM,
+ * so the image's RAM figure includes it).  CCM is left free.  No heap.
+ */
+ENTRY(Reset_Handler)
+
+FJA_STACK_SIZE = 4K;
+
+MEMORY
+{
+    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
+    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+    CCM   (rw)  : ORIGIN = 0x10000000, LENGTH = 64K
+}
+
+SECTIONS
+{
+    .isr_vector : { KEEP(*(.isr_vector)) } > FLASH
+
+    .text :
+    {
+        *(.text .text.*)
+        *(.rodata .rodata.*)
+        KEEP(*(.init)) KEEP(*(.fini))
+        . = ALIGN(4);
+    } > FLASH
+
+    .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+
+    .init_array : { KEEP(*(SORT(.init_array.*))) KEEP(*(.init_array)) } > FLASH
+    .fini_array : { KEEP(*(SORT(.fini_array.*))) KEEP(*(.fini_array)) } > FLASH
+
+    _sidata = LOADADDR(.data);
+    .data : ALIGN(4)
+    {
+        _sdata = .;
+        *(.data .data.*)
+        . = ALIGN(4);
+        _edata = .;
+    } > RAM AT > FLASH
+
+    .bss (NOLOAD) : ALIGN(4)
+    {
+        _sbss = .;
+        *(.bss .bss.*) *(COMMON)
+        . = ALIGN(4);
+        _ebss = .;
+    } > RAM
+
+    .stack (NOLOAD) : ALIGN(8)
+    {
+        _sstack = .;
+        . += FJA_STACK_SIZE;
+        . = ALIGN(8);
+        _estack = .;
+    } > RAM
+
+    /DISCARD/ : { *(.ARM.attributes.discard) }
+}

@@ -1,0 +1,284 @@
+/*
+ * fja_bxcan.c - bxCAN driver behind the HAL CAN part (see fja_bxcan.h).
+ */
+#include "fja_bxcan.h"
+
+#include <stddef.h>
+
+#include "fja_can_proto.h"
+
+#define TQ_MIN 8u
+#define TQ_MAX 25u
+#define BS1_MAX 16u
+#define BS2_MAX 8u
+#define SJW_TQ 1u
+
+int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_permille,
+                     fja_bxcan_timing_t *t)
+{
+    if (t == NULL || pclk_hz == 0u || bitrate_bps == 0u || sample_permille == 0u ||
+        sample_permille >= 1000u) {
+        return FJA_HAL_ERR_ARG;
+    }
+    bool found = false;
+    uint32_t best_err = UINT32_MAX;
+    /* More quanta per bit first: finer placement of the sample point. */
+    for (uint32_t tq = TQ_MAX; tq >= TQ_MIN; tq--) {
+        const uint64_t per_bit = (uint64_t)bitrate_bps * tq;
+        if ((uint64_t)pclk_hz % per_bit != 0u) {
+            continue;
+        }
+        const uint64_t brp = (uint64_t)pclk_hz / per_bit;
+        if (brp < 1u || brp > 1024u) {
+            continue;
+        }
+        /* sample point = (1 + bs1) / tq; bs2 = tq - 1 - bs1 */
+        for (uint32_t bs2 = 1u; bs2 <= BS2_MAX; bs2++) {
+            if (tq < 1u + bs2 + 1u) {
+                break;
+            }
+            const uint32_t bs1 = tq - 1u - bs2;
+            if (bs1 > BS1_MAX || bs1 < 1u) {
+                continue;
+            }
+            const uint32_t sp = (1000u * (1u + bs1) + tq / 2u) / tq;
+            const uint32_t err = sp > sample_permille ? sp - sample_permille : sample_permille - sp;
+            if (err < best_err) {
+                best_err = err;
+                found = true;
+                *t = (fja_bxcan_timing_t){.prescaler = (uint16_t)brp,
+                                          .bs1_tq = (uint8_t)bs1,
+                                          .bs2_tq = (uint8_t)bs2,
+                                          .sjw_tq = (uint8_t)SJW_TQ};
+            }
+        }
+    }
+    return found ? FJA_HAL_OK : FJA_HAL_ERR_ARG;
+}
+
+uint32_t fja_bxcan_btr(const fja_bxcan_timing_t *t)
+{
+    return ((uint32_t)(t->sjw_tq - 1u) << 24) | ((uint32_t)(t->bs2_tq - 1u) << 20) |
+           ((uint32_t)(t->bs1_tq - 1u) << 16) | (uint32_t)(t->prescaler - 1u);
+}
+
+uint32_t fja_bxcan_sample_permille(const fja_bxcan_timing_t *t)
+{
+    const uint32_t tq = 1u + t->bs1_tq + t->bs2_tq;
+    return (1000u * (1u + t->bs1_tq) + tq / 2u) / tq;
+}
+
+static void hook(const fja_bxcan_t *c)
+{
+    if (c->cfg.reg_hook != NULL) {
+        c->cfg.reg_hook(c->cfg.hook_arg);
+    }
+}
+
+/* Wait until (MSR & mask) == want, at most cfg.wait_loops polls. */
+static int wait_msr(const fja_bxcan_t *c, uint32_t mask, uint32_t want)
+{
+    for (uint32_t i = 0u; i < c->cfg.wait_loops; i++) {
+        hook(c);
+        if ((c->cfg.regs->MSR & mask) == want) {
+            return FJA_HAL_OK;
+        }
+    }
+    return FJA_HAL_ERR_IO;
+}
+
+/* Command frames of one node (fja_can_proto.h): standard data frames whose id
+ * has bit 10 clear (function < 0x10) and the node in bits 0..5. */
+#define FILTER_ID_MASK 0x43Fu
+
+static void set_filters(stm32_can_t *r, uint8_t node)
+{
+    r->FMR = (r->FMR & ~STM32_CAN_FMR_CAN2SB_MASK) | STM32_CAN_FMR_CAN2SB(14u) |
+             STM32_CAN_FMR_FINIT;
+    r->FA1R &= ~3u;   /* banks 0 and 1 off while they change */
+    r->FM1R &= ~3u;   /* mask mode */
+    r->FS1R |= 3u;    /* single 32-bit scale */
+    r->FFA1R &= ~3u;  /* both to FIFO 0 */
+    const uint32_t mask =
+        (FILTER_ID_MASK << STM32_CAN_IR_STID_SHIFT) | STM32_CAN_IR_IDE | STM32_CAN_IR_RTR;
+    r->FB[0].FR1 = (uint32_t)node << STM32_CAN_IR_STID_SHIFT;
+    r->FB[0].FR2 = mask;
+    r->FB[1].FR1 = (uint32_t)FJA_CAN_NODE_BROADCAST << STM32_CAN_IR_STID_SHIFT;
+    r->FB[1].FR2 = mask;
+    r->FA1R |= 3u;
+    r->FMR &= ~STM32_CAN_FMR_FINIT;
+}
+
+int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
+{
+    if (c == NULL || cfg == NULL || cfg->regs == NULL || cfg->wait_loops == 0u ||
+        cfg->node_id == 0u || cfg->node_id > FJA_CAN_NODE_MAX) {
+        return FJA_HAL_ERR_ARG;
+    }
+    fja_bxcan_timing_t t;
+    if (fja_bxcan_timing(cfg->pclk_hz, cfg->bitrate_bps, 875u, &t) != FJA_HAL_OK) {
+        return FJA_HAL_ERR_ARG;
+    }
+    c->cfg = *cfg;
+    c->timing = t;
+    c->fifo_overruns = 0u;
+    c->bus_off_events = 0u;
+    c->started = false;
+    fja_can_ring_reset(&c->rx);
+    stm32_can_t *r = cfg->regs;
+
+    /* Leave sleep mode (its reset state), enter initialisation mode. */
+    r->MCR = STM32_CAN_MCR_INRQ;
+    if (wait_msr(c, STM32_CAN_MSR_INAK | STM32_CAN_MSR_SLAK, STM32_CAN_MSR_INAK) != FJA_HAL_OK) {
+        return FJA_HAL_ERR_IO;
+    }
+    /* Automatic bus-off recovery, automatic retransmission, FIFO overrun
+     * keeps the old frames (RFLM = 0 would overwrite: the oldest command
+     * matters as much as the newest), transmit by identifier. */
+    r->MCR = STM32_CAN_MCR_INRQ | STM32_CAN_MCR_ABOM | STM32_CAN_MCR_RFLM;
+    r->BTR = fja_bxcan_btr(&t);
+    set_filters(r, cfg->node_id);
+    r->IER = STM32_CAN_IER_FMPIE0 | STM32_CAN_IER_FOVIE0 | STM32_CAN_IER_BOFIE |
+             STM32_CAN_IER_ERRIE;
+    r->MCR &= ~STM32_CAN_MCR_INRQ;
+    if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_HAL_OK) {
+        return FJA_HAL_ERR_IO;
+    }
+    c->started = true;
+    return FJA_HAL_OK;
+}
+
+int fja_bxcan_restart(fja_bxcan_t *c)
+{
+    stm32_can_t *r = c->cfg.regs;
+    r->MCR |= STM32_CAN_MCR_INRQ;
+    if (wait_msr(c, STM32_CAN_MSR_INAK, STM32_CAN_MSR_INAK) != FJA_HAL_OK) {
+        c->started = false;
+        return FJA_HAL_ERR_IO;
+    }
+    r->MCR &= ~STM32_CAN_MCR_INRQ;
+    if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_HAL_OK) {
+        c->started = false;
+        return FJA_HAL_ERR_IO;
+    }
+    c->started = true;
+    return FJA_HAL_OK;
+}
+
+void fja_bxcan_rx_isr(fja_bxcan_t *c)
+{
+    stm32_can_t *r = c->cfg.regs;
+    /* At most the FIFO's depth per call: bounded even if the register
+     * misbehaves. */
+    for (uint32_t n = 0u; n < 3u && (r->RF0R & STM32_CAN_RFR_FMP_MASK) != 0u; n++) {
+        const uint32_t ir = r->RX[0].RIR;
+        const uint32_t dt = r->RX[0].RDTR;
+        const uint32_t lo = r->RX[0].RDLR;
+        const uint32_t hi = r->RX[0].RDHR;
+        r->RF0R = STM32_CAN_RFR_RFOM; /* release the mailbox (FULL/FOVR: write 0 keeps) */
+        hook(c);
+        fja_hal_can_frame_t f;
+        f.extended = (ir & STM32_CAN_IR_IDE) != 0u;
+        f.rtr = (ir & STM32_CAN_IR_RTR) != 0u;
+        f.id = f.extended ? (ir >> STM32_CAN_IR_EXID_SHIFT) & 0x1FFFFFFFu
+                          : (ir >> STM32_CAN_IR_STID_SHIFT) & 0x7FFu;
+        f.dlc = (uint8_t)(dt & 0xFu);
+        for (unsigned i = 0u; i < 4u; i++) {
+            f.data[i] = (uint8_t)(lo >> (8u * i));
+            f.data[4u + i] = (uint8_t)(hi >> (8u * i));
+        }
+        (void)fja_can_ring_push(&c->rx, &f); /* a full ring counts the loss */
+    }
+    if ((r->RF0R & STM32_CAN_RFR_FOVR) != 0u) {
+        c->fifo_overruns = c->fifo_overruns + 1u;
+        r->RF0R = STM32_CAN_RFR_FOVR; /* rc_w1 */
+        hook(c);
+    }
+}
+
+void fja_bxcan_sce_isr(fja_bxcan_t *c)
+{
+    stm32_can_t *r = c->cfg.regs;
+    if ((r->ESR & STM32_CAN_ESR_BOFF) != 0u) {
+        c->bus_off_events = c->bus_off_events + 1u;
+    }
+    r->MSR = 1u << 2; /* ERRI, rc_w1 */
+    hook(c);
+}
+
+static int can_send(void *ctx, const fja_hal_can_frame_t *f)
+{
+    fja_bxcan_t *c = ctx;
+    stm32_can_t *r = c->cfg.regs;
+    if (!c->started) {
+        return FJA_HAL_ERR_NOT_READY;
+    }
+    if (f->dlc > 8u || (!f->extended && f->id > 0x7FFu) || f->id > 0x1FFFFFFFu) {
+        return FJA_HAL_ERR_ARG;
+    }
+    if ((r->ESR & STM32_CAN_ESR_BOFF) != 0u) {
+        return FJA_HAL_ERR_IO;
+    }
+    const uint32_t tsr = r->TSR;
+    if ((tsr & STM32_CAN_TSR_TME_MASK) == 0u) {
+        return FJA_HAL_ERR_FULL;
+    }
+    const uint32_t mb = (tsr >> STM32_CAN_TSR_CODE_SHIFT) & 3u; /* the next empty mailbox */
+    if (mb > 2u) {
+        return FJA_HAL_ERR_IO;
+    }
+    stm32_can_txmb_t *m = &r->TX[mb];
+    uint32_t lo = 0u, hi = 0u;
+    for (unsigned i = 0u; i < 4u; i++) {
+        lo |= (uint32_t)f->data[i] << (8u * i);
+        hi |= (uint32_t)f->data[4u + i] << (8u * i);
+    }
+    m->TDTR = f->dlc;
+    m->TDLR = lo;
+    m->TDHR = hi;
+    const uint32_t ir = (f->extended ? (f->id << STM32_CAN_IR_EXID_SHIFT) | STM32_CAN_IR_IDE
+                                     : f->id << STM32_CAN_IR_STID_SHIFT) |
+                        (f->rtr ? STM32_CAN_IR_RTR : 0u);
+    m->TIR = ir | STM32_CAN_TIR_TXRQ;
+    hook(c);
+    return FJA_HAL_OK;
+}
+
+static int can_receive(void *ctx, fja_hal_can_frame_t *f)
+{
+    fja_bxcan_t *c = ctx;
+    return fja_can_ring_pop(&c->rx, f) ? FJA_HAL_OK : FJA_HAL_ERR_EMPTY;
+}
+
+static int can_status(void *ctx, fja_hal_can_status_t *st)
+{
+    const fja_bxcan_t *c = ctx;
+    const uint32_t esr = c->cfg.regs->ESR;
+    st->tx_errors = (uint16_t)STM32_CAN_ESR_TEC(esr);
+    st->rx_errors = (uint16_t)STM32_CAN_ESR_REC(esr);
+    st->rx_overruns = c->rx.overruns + c->fifo_overruns;
+    if (!c->started) {
+        st->state = FJA_HAL_CAN_STOPPED;
+    } else if ((esr & STM32_CAN_ESR_BOFF) != 0u) {
+        st->state = FJA_HAL_CAN_BUS_OFF;
+    } else if ((esr & STM32_CAN_ESR_EPVF) != 0u) {
+        st->state = FJA_HAL_CAN_ERROR_PASSIVE;
+    } else if ((esr & STM32_CAN_ESR_EWGF) != 0u) {
+        st->state = FJA_HAL_CAN_ERROR_WARNING;
+    } else {
+        st->state = FJA_HAL_CAN_ERROR_ACTIVE;
+    }
+    return FJA_HAL_OK;
+}
+
+static const fja_hal_can_api_t bxcan_api = {
+    .send = can_send,
+    .receive = can_receive,
+    .status = can_status,
+};
+
+void fja_bxcan_bind(fja_bxcan_t *c, fja_hal_can_t *part)
+{
+    part->api = &bxcan_api;
+    part->ctx = c;
+}

@@ -1,0 +1,116 @@
+/*
+ * fja_bxcan.h - HAL CAN part (fja_hal_can.h) on the STM32F405's bxCAN (CAN1).
+ *
+ * Reception.  Two 32-bit mask filters in FIFO 0 accept only the command
+ * frames of this node and of the broadcast node 0 (fja_can_proto.h: data
+ * frames, 11-bit id, function < 0x10, node = own or 0); every other frame
+ * on the bus is dropped by the hardware and costs the CPU nothing.  The
+ * FIFO-0 interrupt (fja_bxcan_rx_isr, from CAN1_RX0) empties the 3-deep
+ * hardware FIFO into a 32-frame ring (fja_can_ring.h), which the control
+ * tick drains through receive().  Frames lost because the ring was full,
+ * and FIFO overruns the hardware reports (FOVR0), are both counted in
+ * fja_hal_can_status_t.rx_overruns.
+ *
+ * Transmission: into any of the three mailboxes that is empty, lowest id
+ * first on the bus (TXFP = 0); none empty: FJA_HAL_ERR_FULL; bus-off:
+ * FJA_HAL_ERR_IO.
+ *
+ * Bus state: from ESR (BOFF, EPVF, EWGF, TEC, REC).  Bus-off recovery is
+ * automatic (MCR.ABOM): the controller rejoins after 128 x 11 recessive
+ * bits, as ISO 11898-1 allows; fja_bxcan_restart() forces the same through
+ * initialisation mode.
+ *
+ * Bit timing (fja_bxcan_timing): from the APB1 clock, the bit rate and a
+ * sample point, the prescaler and segments that give the exact bit rate
+ * with 8..25 time quanta per bit and the sample point nearest the wish.
+ * At 42 MHz: 1 Mbit/s = prescaler 3, 14 tq (1 + 11 + 2), sample point
+ * 85.7 %; 500 kbit/s = prescaler 6, same segments.
+ *
+ * Every busy-wait on the peripheral (entering or leaving initialisation
+ * or sleep mode) is bounded by cfg.wait_loops and ends in FJA_HAL_ERR_IO.
+ * cfg.reg_hook, when not NULL, is called after each register write that
+ * the hardware answers (mode requests, FIFO release, transmit request) and
+ * in every wait: it lets a register-level model on the host react
+ * (tests/unit/test_bxcan.c).  On the target it is NULL.
+ */
+#ifndef FJA_BXCAN_H
+#define FJA_BXCAN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_can_ring.h"
+#include "fja_hal_can.h"
+#include "stm32f405_regs.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Bit timing of bxCAN: BTR's fields, in their natural units. */
+typedef struct {
+    uint16_t prescaler; /**< BRP + 1, 1..1024 */
+    uint8_t bs1_tq;     /**< TS1 + 1, 1..16 (propagation + phase 1) */
+    uint8_t bs2_tq;     /**< TS2 + 1, 1..8 */
+    uint8_t sjw_tq;     /**< SJW + 1, 1..4 */
+} fja_bxcan_timing_t;
+
+/**
+ * Prescaler and segments for bitrate_bps from pclk_hz with the sample point
+ * nearest sample_permille (e.g. 875).  Returns 0, or FJA_HAL_ERR_ARG when no
+ * setting gives the bit rate exactly (or an argument is 0 or NULL).
+ */
+int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_permille,
+                     fja_bxcan_timing_t *t);
+
+/** The BTR value of a timing (normal mode, no loop-back, no silent mode). */
+uint32_t fja_bxcan_btr(const fja_bxcan_timing_t *t);
+
+/** Sample point of a timing, in per mille of the bit. */
+uint32_t fja_bxcan_sample_permille(const fja_bxcan_timing_t *t);
+
+typedef struct {
+    stm32_can_t *regs;  /**< STM32_CAN1 on the target, a model on the host */
+    uint32_t pclk_hz;   /**< APB1 clock, 42 MHz on the board */
+    uint32_t bitrate_bps;
+    uint8_t node_id;    /**< 1..63: the filters accept this node and node 0 */
+    uint32_t wait_loops; /**< bound of every busy-wait, > 0 */
+    void (*reg_hook)(void *arg); /**< NULL on the target (see the header comment) */
+    void *hook_arg;
+} fja_bxcan_cfg_t;
+
+typedef struct {
+    fja_bxcan_cfg_t cfg;
+    fja_bxcan_timing_t timing;
+    fja_can_ring_t rx;
+    volatile uint32_t fifo_overruns; /* FOVR0 events reported by the hardware */
+    volatile uint32_t bus_off_events;
+    bool started;
+} fja_bxcan_t;
+
+/**
+ * Reset the controller, set bit timing, filters, automatic bus-off
+ * recovery and the FIFO-0 interrupt enables, and join the bus.  Returns 0,
+ * FJA_HAL_ERR_ARG (cfg, node id, bit rate), or FJA_HAL_ERR_IO (the
+ * controller did not acknowledge a mode change within cfg.wait_loops).
+ * Thread context, interrupts of CAN1 not yet enabled in the NVIC.
+ */
+int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg);
+
+/** CAN1_RX0 interrupt: move every frame of FIFO 0 into the ring. */
+void fja_bxcan_rx_isr(fja_bxcan_t *c);
+
+/** CAN1_SCE interrupt: count bus-off entries, acknowledge the error interrupt. */
+void fja_bxcan_sce_isr(fja_bxcan_t *c);
+
+/** Leave and re-enter normal mode (bus-off recovery by software); 0 or FJA_HAL_ERR_IO. */
+int fja_bxcan_restart(fja_bxcan_t *c);
+
+/** Bind the CAN part. */
+void fja_bxcan_bind(fja_bxcan_t *c, fja_hal_can_t *part);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_BXCAN_H */

@@ -1,0 +1,232 @@
+/*
+ * fja_hal_stm32_sense.c - encoders, current set value, enable line and the
+ * microsecond clock on the STM32F405 board (see fja_hal_stm32_sense.h).
+ */
+#include "fja_hal_stm32_sense.h"
+
+#include <math.h>
+#include <stddef.h>
+
+bool fja_as5047p_decode(uint16_t frame, uint16_t *angle)
+{
+    uint32_t v = frame;
+    v ^= v >> 8;
+    v ^= v >> 4;
+    v ^= v >> 2;
+    v ^= v >> 1;
+    const bool even = (v & 1u) == 0u;
+    const bool error_flag = (frame & 0x4000u) != 0u;
+    if (!even || error_flag) {
+        return false;
+    }
+    *angle = (uint16_t)(frame & 0x3FFFu);
+    return true;
+}
+
+/* ---- clock part -------------------------------------------------------- */
+
+void fja_stm32_clock_init(fja_stm32_clock_t *c, stm32_tim_t *tim, uint32_t timer_clk_hz)
+{
+    c->tim = tim;
+    c->last = 0u;
+    c->high = 0u;
+    tim->CR1 = 0u;
+    tim->PSC = timer_clk_hz / 1000000u - 1u;
+    tim->ARR = 0xFFFFFFFFu;
+    tim->CNT = 0u;
+    tim->EGR = STM32_TIM_EGR_UG; /* load the prescaler now */
+    tim->SR = 0u;
+    tim->CR1 = STM32_TIM_CR1_CEN;
+}
+
+uint64_t fja_stm32_clock_now_us(fja_stm32_clock_t *c)
+{
+    const uint32_t cnt = c->tim->CNT;
+    if (cnt < c->last) {
+        c->high += 1ull << 32;
+    }
+    c->last = cnt;
+    return c->high | cnt;
+}
+
+static uint64_t clock_now(void *ctx)
+{
+    return fja_stm32_clock_now_us(ctx);
+}
+
+static const fja_hal_clock_api_t clock_api = {.now_us = clock_now};
+
+void fja_stm32_clock_bind(fja_stm32_clock_t *c, fja_hal_clock_t *part)
+{
+    part->api = &clock_api;
+    part->ctx = c;
+}
+
+/* ---- sensing and actuation --------------------------------------------- */
+
+static void hook(const fja_stm32_sense_t *s)
+{
+    if (s->cfg.reg_hook != NULL) {
+        s->cfg.reg_hook(s->cfg.hook_arg);
+    }
+}
+
+static void pin(stm32_gpio_t *port, uint8_t n, bool high)
+{
+    port->BSRR = high ? (1u << n) : (1u << (n + 16u));
+}
+
+/* One 16-bit frame; false when the peripheral does not answer in time. */
+static bool spi_frame(const fja_stm32_sense_t *s, uint16_t out, uint16_t *in)
+{
+    stm32_spi_t *spi = s->cfg.spi;
+    uint32_t i = 0u;
+    while ((spi->SR & STM32_SPI_SR_TXE) == 0u) {
+        if (++i > s->cfg.spi_wait_loops) {
+            return false;
+        }
+        hook(s);
+    }
+    spi->DR = out;
+    hook(s);
+    i = 0u;
+    while ((spi->SR & STM32_SPI_SR_RXNE) == 0u) {
+        if (++i > s->cfg.spi_wait_loops) {
+            return false;
+        }
+        hook(s);
+    }
+    *in = (uint16_t)spi->DR;
+    return true;
+}
+
+static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
+{
+    fja_stm32_sense_t *s = ctx;
+    const uint64_t t_us = s->cfg.clock != NULL ? fja_stm32_clock_now_us(s->cfg.clock) : 0u;
+
+    /* Joint: two frames, chip select released between them (t_CSn >= 350 ns:
+     * the GPIO writes and the SR polls take longer). */
+    uint16_t ignored = 0u, answer = 0u;
+    pin(s->cfg.cs_port, s->cfg.cs_pin, false);
+    bool ok = spi_frame(s, FJA_AS5047P_CMD_READ_ANGLE, &ignored);
+    pin(s->cfg.cs_port, s->cfg.cs_pin, true);
+    if (ok) {
+        pin(s->cfg.cs_port, s->cfg.cs_pin, false);
+        ok = spi_frame(s, FJA_AS5047P_CMD_NOP, &answer);
+        pin(s->cfg.cs_port, s->cfg.cs_pin, true);
+    }
+
+    /* Motor: counter sampled right after the joint's first frame. */
+    const uint16_t cnt = (uint16_t)s->cfg.enc_tim->CNT;
+    s->motor_raw += (uint32_t)(int32_t)(int16_t)(uint16_t)(cnt - s->enc_last);
+    s->enc_last = cnt;
+    s->motor_seq++;
+    *motor = (fja_hal_encoder_t){.raw = s->motor_raw, .seq = s->motor_seq, .valid = true,
+                                 .latch_us = t_us};
+
+    uint16_t angle = s->joint_last;
+    const bool valid = ok && fja_as5047p_decode(answer, &angle);
+    if (valid) {
+        s->joint_last = angle;
+        s->joint_seq++;
+    } else {
+        s->spi_errors++;
+    }
+    *joint = (fja_hal_encoder_t){.raw = angle, .seq = s->joint_seq, .valid = valid,
+                                 .latch_us = t_us};
+    return ok ? FJA_HAL_OK : FJA_HAL_ERR_IO;
+}
+
+uint32_t fja_stm32_pwm_compare(const fja_stm32_sense_cfg_t *cfg, float current_a)
+{
+    float x = current_a / cfg->current_full_scale_a;
+    if (isnan(x)) {
+        x = 0.0f;
+    } else if (x > 1.0f) {
+        x = 1.0f;
+    } else if (x < -1.0f) {
+        x = -1.0f;
+    }
+    const float duty = 0.5f + 0.4f * x;
+    return (uint32_t)(duty * (float)cfg->pwm_period + 0.5f);
+}
+
+static int set_current(void *ctx, float current_a)
+{
+    fja_stm32_sense_t *s = ctx;
+    int rc = FJA_HAL_OK;
+    if (!isfinite(current_a)) {
+        current_a = 0.0f;
+        rc = FJA_HAL_ERR_ARG;
+    }
+    s->cfg.pwm_tim->CCR1 = fja_stm32_pwm_compare(&s->cfg, current_a);
+    s->current_a = current_a;
+    return rc;
+}
+
+static void set_fault_output(void *ctx, bool active)
+{
+    fja_stm32_sense_t *s = ctx;
+    s->fault_output = active;
+    pin(s->cfg.en_port, s->cfg.en_pin, !active);
+}
+
+static const fja_hal_sense_api_t sense_api = {
+    .read_encoders = read_encoders,
+    .set_current = set_current,
+    .set_fault_output = set_fault_output,
+};
+
+int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg)
+{
+    if (s == NULL || cfg == NULL || cfg->enc_tim == NULL || cfg->spi == NULL ||
+        cfg->cs_port == NULL || cfg->pwm_tim == NULL || cfg->en_port == NULL ||
+        cfg->cs_pin > 15u || cfg->en_pin > 15u || cfg->pwm_period < 100u ||
+        cfg->pwm_period > 65536u || !(cfg->current_full_scale_a > 0.0f) ||
+        !isfinite(cfg->current_full_scale_a) || cfg->spi_wait_loops == 0u) {
+        return FJA_HAL_ERR_ARG;
+    }
+    *s = (fja_stm32_sense_t){.cfg = *cfg};
+
+    /* Amplifier off first. */
+    set_fault_output(s, true);
+
+    stm32_tim_t *e = cfg->enc_tim;
+    e->CR1 = 0u;
+    e->SMCR = STM32_TIM_SMCR_SMS_ENC3;
+    /* TI1/TI2 on IC1/IC2, input filter 3: 8 equal samples at f_CK_INT (84 MHz) */
+    e->CCMR1 = STM32_TIM_CCMR1_CC1S_TI1 | STM32_TIM_CCMR1_CC2S_TI2 | STM32_TIM_CCMR1_IC1F(3u) |
+               STM32_TIM_CCMR1_IC2F(3u);
+    e->CCER = 0u; /* both inputs non-inverted */
+    e->PSC = 0u;
+    e->ARR = 0xFFFFu;
+    e->CNT = 0u;
+    e->CR1 = STM32_TIM_CR1_CEN;
+    s->enc_last = (uint16_t)e->CNT;
+
+    stm32_spi_t *spi = cfg->spi;
+    pin(cfg->cs_port, cfg->cs_pin, true);
+    spi->CR1 = 0u;
+    spi->CR1 = STM32_SPI_CR1_CPHA | STM32_SPI_CR1_MSTR | STM32_SPI_CR1_BR(3u) |
+               STM32_SPI_CR1_SSM | STM32_SPI_CR1_SSI | STM32_SPI_CR1_DFF;
+    spi->CR1 |= STM32_SPI_CR1_SPE;
+
+    stm32_tim_t *p = cfg->pwm_tim;
+    p->CR1 = 0u;
+    p->PSC = 0u;
+    p->ARR = cfg->pwm_period - 1u;
+    p->CCMR1 = STM32_TIM_CCMR1_OC1M_PWM1 | STM32_TIM_CCMR1_OC1PE;
+    p->CCR1 = fja_stm32_pwm_compare(cfg, 0.0f);
+    p->CCER = STM32_TIM_CCER_CC1E;
+    p->BDTR = STM32_TIM_BDTR_MOE;
+    p->EGR = STM32_TIM_EGR_UG;
+    p->CR1 = STM32_TIM_CR1_ARPE | STM32_TIM_CR1_CEN;
+    return FJA_HAL_OK;
+}
+
+void fja_stm32_sense_bind(fja_stm32_sense_t *s, fja_hal_sense_t *part)
+{
+    part->api = &sense_api;
+    part->ctx = s;
+}

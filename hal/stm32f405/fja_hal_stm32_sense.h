@@ -1,0 +1,116 @@
+/*
+ * fja_hal_stm32_sense.h - HAL sensing/actuation and clock parts on the
+ * STM32F405 board (pin map and clock tree: firmware/board/stm32f405/README.md).
+ *
+ * Motor encoder: quadrature on TIM3 in encoder mode 3 (x4), a 16-bit counter
+ * extended in software to the 32-bit free-running count the application
+ * expects (modulus 2^32): each read adds the signed 16-bit difference since
+ * the last, exact while the motor moves less than 32 767 counts per tick.
+ * seq advances on every read (the counter is always current); valid is
+ * always true (a quadrature counter cannot tell a bad reading).
+ *
+ * Joint encoder: AS5047P-style 14-bit absolute encoder on SPI1 (mode 1,
+ * 16-bit frames, 5.25 MHz).  The sensor answers each command in the next
+ * frame, so one read is two frames: READ ANGLECOM (0xFFFF), then NOP
+ * (0xC000) whose answer is the angle sampled at the first frame.  The
+ * answer is valid when its even parity (bit 15 over bits 0..14) holds and
+ * the error flag (bit 14) is clear; raw is bits 0..13.  seq advances only
+ * on a valid frame, so a sensor that keeps answering badly is also stale.
+ * A frame that does not complete within cfg.spi_wait_loops marks the
+ * reading invalid and read_encoders returns FJA_HAL_ERR_IO.
+ *
+ * latch_us: the clock part's time when the first SPI frame started (both
+ * encoders are read within a few microseconds of it).
+ *
+ * Current command: PWM set value to the external current amplifier on TIM1
+ * CH1, 20 kHz, duty 50 % = 0 A, 10 % / 90 % = -/+ cfg.current_full_scale_a
+ * (the amplifier's scaling); clamped there.  A non-finite value gives 0 A
+ * and FJA_HAL_ERR_ARG.  Enable line (the fault output): a GPIO high enables
+ * the amplifier; set_fault_output(true) drives it low.
+ *
+ * Clock part: TIM2, 32-bit, counting microseconds (PSC = 83 at the 84 MHz
+ * APB1 timer clock), extended to 64 bits in software; call it at least once
+ * per 71 minutes (the tick does, every millisecond).  Same context rules as
+ * the tick: call it from one context only.
+ *
+ * All register blocks come from the configuration, so the parts run against
+ * register models on the host; cfg.reg_hook (NULL on the target) is called
+ * after every SPI data write and in each SPI wait, for such a model.
+ */
+#ifndef FJA_HAL_STM32_SENSE_H
+#define FJA_HAL_STM32_SENSE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_hal.h"
+#include "stm32f405_regs.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FJA_AS5047P_CMD_READ_ANGLE 0xFFFFu /* read, ANGLECOM 0x3FFF, parity */
+#define FJA_AS5047P_CMD_NOP        0xC000u /* read, address 0, parity */
+
+/** Decode an AS5047P answer: true (and *angle, 0..16383) when parity and error flag are good. */
+bool fja_as5047p_decode(uint16_t frame, uint16_t *angle);
+
+/** Microsecond clock on a 32-bit timer (the clock part). */
+typedef struct {
+    stm32_tim_t *tim; /**< STM32_TIM2 on the board */
+    uint32_t last;
+    uint64_t high;
+} fja_stm32_clock_t;
+
+/** Start the timer (PSC = timer_clk_hz / 1 MHz - 1) and zero the extension. */
+void fja_stm32_clock_init(fja_stm32_clock_t *c, stm32_tim_t *tim, uint32_t timer_clk_hz);
+void fja_stm32_clock_bind(fja_stm32_clock_t *c, fja_hal_clock_t *part);
+uint64_t fja_stm32_clock_now_us(fja_stm32_clock_t *c);
+
+typedef struct {
+    stm32_tim_t *enc_tim;   /**< STM32_TIM3: motor quadrature (encoder mode) */
+    stm32_spi_t *spi;       /**< STM32_SPI1: joint encoder */
+    stm32_gpio_t *cs_port;  /**< STM32_GPIOA: chip select */
+    uint8_t cs_pin;         /**< 4 */
+    stm32_tim_t *pwm_tim;   /**< STM32_TIM1: current set value, CH1 */
+    uint32_t pwm_period;    /**< ARR + 1 of the PWM timer (8 400 at 168 MHz, 20 kHz) */
+    stm32_gpio_t *en_port;  /**< STM32_GPIOB: amplifier enable */
+    uint8_t en_pin;         /**< 0 */
+    float current_full_scale_a; /**< amplifier current at 90 % duty, > 0 */
+    uint32_t spi_wait_loops;    /**< bound of each SPI wait, > 0 */
+    fja_stm32_clock_t *clock;   /**< latch times; may be NULL (latch_us = 0) */
+    void (*reg_hook)(void *arg);
+    void *hook_arg;
+} fja_stm32_sense_cfg_t;
+
+typedef struct {
+    fja_stm32_sense_cfg_t cfg;
+    uint16_t enc_last;   /* last 16-bit counter value */
+    uint32_t motor_raw;  /* extended 32-bit count */
+    uint16_t motor_seq;
+    uint16_t joint_seq;
+    uint16_t joint_last; /* last valid angle */
+    uint32_t spi_errors;
+    float current_a;     /* last applied set value */
+    bool fault_output;
+} fja_stm32_sense_t;
+
+/**
+ * Configure the encoder timer (encoder mode 3, input filter), SPI1 (master,
+ * mode 1, 16 bit, /16, software chip select), the PWM timer at 0 A with its
+ * output enabled, and the enable line in the fault state (amplifier off):
+ * the application turns it on.  GPIO modes and clocks are the board's
+ * (firmware/board/stm32f405).  Returns 0 or FJA_HAL_ERR_ARG.
+ */
+int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg);
+void fja_stm32_sense_bind(fja_stm32_sense_t *s, fja_hal_sense_t *part);
+
+/** PWM compare value for a current (clamped), the mapping set_current uses. */
+uint32_t fja_stm32_pwm_compare(const fja_stm32_sense_cfg_t *cfg, float current_a);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_HAL_STM32_SENSE_H */
