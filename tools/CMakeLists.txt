@@ -2,3 +2,4 @@
 add_subdirectory(bench)
 add_subdirectory(ident)
 add_subdirectory(design)
+add_subdirectory(pil)

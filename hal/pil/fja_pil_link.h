@@ -16,6 +16,8 @@
  *   bits 4..6 number of CAN frames n (0..FJA_PIL_MAX_CAN)
  *   [2..5] motor raw u32  [6..9] joint raw u32  [10..11] motor seq
  *   [12..13] joint seq  then n x (id u16, dlc u8, 8 data bytes)  then CRC-8.
+ * The firmware sends one UP frame (ticks = 0) when it is ready, before any
+ * DOWN frame; the host waits for it.
  * UP (firmware -> host):
  *   [0] 0x5A  [1] flags: bit 0 fault output, bit 1 board overrun fault,
  *   bit 2 the current write was refused  [2..5] current float32 bits

@@ -38,3 +38,5 @@ endfunction()
 
 fja_image(fja_stm32f405 SOURCES main_board.c LIBS fja_hal_stm32)
 fja_image(fja_stm32f405_pil SOURCES main_pil.c LIBS fja_hal_pil)
+fja_image(fja_stm32f405_cost SOURCES main_cost.c LIBS fja_hal_pil
+          LINK_OPTIONS -Wl,--wrap=fja_app_step -Wl,--wrap=fja_ctrl_step)

@@ -55,6 +55,7 @@ void SysTick_Handler(void) WEAK_ALIAS;
 void CAN1_RX0_IRQHandler(void) WEAK_ALIAS;
 void CAN1_SCE_IRQHandler(void) WEAK_ALIAS;
 void TIM4_IRQHandler(void) WEAK_ALIAS;
+void USART1_IRQHandler(void) WEAK_ALIAS;
 
 typedef void (*vector_t)(void);
 
@@ -112,7 +113,7 @@ __attribute__((section(".isr_vector"), used)) static const vector_t vectors[16 +
     Default_Handler, /* IRQ 34 */
     Default_Handler, /* IRQ 35 */
     Default_Handler, /* IRQ 36 */
-    Default_Handler, /* IRQ 37 */
+    USART1_IRQHandler, /* IRQ 37 */
     Default_Handler, /* IRQ 38 */
     Default_Handler, /* IRQ 39 */
     Default_Handler, /* IRQ 40 */

@@ -1,0 +1,25 @@
+# fja_pil: the processor-in-the-loop runner (tests/pil runs it against the
+# PIL image built by the cross build).  The protocols are host_sim's own; the
+# application entries are wrapped at link time (see fja_pil.c).  --wrap only
+# redirects calls between object files, so the runner links its own copy of
+# the simulator, the application and the controller built without
+# link-time optimisation (which would inline fja_app_step into the loop).
+set(_pil_sources)
+foreach(lib fja_sim_core fja_sim_plant fja_hal_sim fja_app fja_control)
+  get_target_property(_src ${lib} SOURCES)
+  get_target_property(_dir ${lib} SOURCE_DIR)
+  foreach(s ${_src})
+    list(APPEND _pil_sources ${_dir}/${s})
+  endforeach()
+endforeach()
+add_executable(fja_pil fja_pil.c ${_pil_sources})
+target_include_directories(fja_pil PRIVATE
+  $<TARGET_PROPERTY:fja_sim_core,INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:fja_hal_sim,INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:fja_app,INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:fja_sim_plant,INCLUDE_DIRECTORIES>)
+target_link_libraries(fja_pil PRIVATE fja_hal_pil m)
+set_target_properties(fja_pil PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+target_link_options(fja_pil PRIVATE -Wl,--wrap=fja_app_init -Wl,--wrap=fja_app_command
+                    -Wl,--wrap=fja_app_step)
+fja_warnings(fja_pil)
