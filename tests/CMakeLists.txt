@@ -1,8 +1,10 @@
 # All tests run through ctest.  Labels: unit, integration (closed loop against
 # the plant simulator; one label per protocol as well), build (cross build,
-# sanitizers, static analysis).
+# sanitizers, static analysis), pil (the firmware image on the emulated
+# STM32F405: processor-in-the-loop runs and the cost report).
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(build)
 add_subdirectory(ident)
 add_subdirectory(design)
+add_subdirectory(pil)

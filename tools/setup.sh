@@ -20,6 +20,7 @@ packages=(
     libnewlib-arm-none-eabi  # target C library
     cppcheck                 # static analysis (build.cppcheck)
     libeigen3-dev            # design and reference-data tool
+    qemu-system-arm          # the STM32F405 image in emulation (ctest -L pil)
     python3                  # plotting
     python3-matplotlib
 )

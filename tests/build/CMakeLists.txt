@@ -36,7 +36,8 @@ add_test(NAME build.cross_arm
   COMMAND bash ${_scripts}/cross_arm.sh
           ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/cross-arm)
-set_tests_properties(build.cross_arm PROPERTIES LABELS build TIMEOUT 900)
+set_tests_properties(build.cross_arm PROPERTIES LABELS build TIMEOUT 900
+                     FIXTURES_SETUP fja_arm_images)
 
 add_test(NAME build.sanitizers
   COMMAND bash ${_scripts}/sanitizers.sh

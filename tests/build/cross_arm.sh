@@ -3,7 +3,8 @@
 #
 # Configures and builds a fresh cross build of the repository with
 # cmake/arm-none-eabi.cmake (the same settings as the `arm` preset), then
-# checks the target libraries with check_arm_libs.sh.
+# checks the target libraries with check_arm_libs.sh and that every STM32F405
+# image (board, PIL, cost report) came out as .elf, .bin and .hex.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source-path=SCRIPTDIR source=lib.sh
@@ -28,3 +29,11 @@ fja_step "configure the cross build" "$cmake" -G "$generator" -S "$src" -B "$tre
 fja_step "build the cross build" "$cmake" --build "$tree" --parallel "$(fja_jobs)"
 fja_step "check the target libraries" bash "$here/check_arm_libs.sh" arm-none-eabi- "$tree" \
     fja_control fja_app
+
+img="$tree/firmware/board/stm32f405"
+for name in fja_stm32f405 fja_stm32f405_pil fja_stm32f405_cost; do
+    for ext in elf bin hex map; do
+        [ -s "$img/$name.$ext" ] || fja_fail "image $img/$name.$ext missing or empty"
+    done
+    echo "== image $name: $(arm-none-eabi-size "$img/$name.elf" | tail -1)"
+done

@@ -14,3 +14,4 @@ endfunction()
 
 include(control.cmake)
 include(app.cmake)
+include(board.cmake)

@@ -301,13 +301,14 @@ static void stop_qemu(void)
 /* ---- comparison ----------------------------------------------------------- */
 
 static double tol_rel = 1e-3;
-static double tol_abs = 0.0;
 static int mismatches;
 
-static void compare(const char *what, double host, double pil, double scale)
+/* |pil - host| <= tol_rel * max(|host|, floor): relative, with a floor for
+ * figures near zero. */
+static void compare(const char *what, double host, double pil, double floor_)
 {
     const double d = fabs(pil - host);
-    const double lim = tol_rel * fabs(scale) + tol_abs;
+    const double lim = tol_rel * fmax(fabs(host), floor_);
     const bool ok = isfinite(host) && isfinite(pil) && d <= lim;
     printf("  %-28s in-process %14.7g   PIL %14.7g   |diff| %9.3g  (limit %8.3g) %s\n", what,
            host, pil, d, lim, ok ? "ok" : "DIFFERS");
@@ -406,11 +407,11 @@ int main(int argc, char **argv)
         for (unsigned i = 0u; i < SIM_P1_POINTS; i++) {
             char name[64];
             snprintf(name, sizeof name, "tau_r at %+.3f rad/s [N m]", host.omega_rad_s[i]);
-            compare(name, host.tau_r_nm[i], pil.tau_r_nm[i], 1.0e-2);
+            compare(name, host.tau_r_nm[i], pil.tau_r_nm[i], 1.0e-4);
         }
-        compare("a1 [N m]", host.a1, pil.a1, 1.0e-2);
-        compare("a2 [N m]", host.a2, pil.a2, 1.0e-2);
-        compare("a3 [N m s/rad]", host.a3, pil.a3, 1.0e-2);
+        compare("a1 [N m]", host.a1, pil.a1, 1.0e-5);
+        compare("a2 [N m]", host.a2, pil.a2, 1.0e-5);
+        compare("a3 [N m s/rad]", host.a3, pil.a3, 1.0e-5);
         print_counts("P1");
     }
     if (p3) {
@@ -434,9 +435,9 @@ int main(int argc, char **argv)
         for (size_t i = 0u; i < host.n_points && i < pil.n_points; i++) {
             char name[64];
             snprintf(name, sizeof name, "gain at %.2f Hz [dB]", host.points[i].f_hz);
-            compare(name, host.points[i].gain_db, pil.points[i].gain_db, 1.0);
+            compare(name, host.points[i].gain_db, pil.points[i].gain_db, 0.1);
             snprintf(name, sizeof name, "phase at %.2f Hz [deg]", host.points[i].f_hz);
-            compare(name, host.points[i].phase_deg, pil.points[i].phase_deg, 10.0);
+            compare(name, host.points[i].phase_deg, pil.points[i].phase_deg, 1.0);
         }
         print_counts("P3");
     }

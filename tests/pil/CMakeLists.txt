@@ -1,0 +1,32 @@
+# Processor-in-the-loop, label `pil`: the firmware images of the cross build
+# (build.cross_arm, which these tests require as a fixture) on QEMU's
+# netduinoplus2 (STM32F405) with -icount.
+#
+#   pil.p1_p3_p4     tools/pil/fja_pil --short: P1 (ten velocities), P3 on the
+#                    grounded joint (2, 4, 8 Hz) and P4, in-process against
+#                    PIL; fails when a figure differs by more than the
+#                    tolerance or the link breaks
+#   pil.cost_report  tools/pil/cost_report.py: instructions per tick, init,
+#                    stacks, flash/RAM split, helpers on the tick path.  A
+#                    report: it fails only when the image does not run.
+find_program(FJA_QEMU_ARM qemu-system-arm)
+find_package(Python3 COMPONENTS Interpreter)
+set(_img ${CMAKE_BINARY_DIR}/cross-arm/firmware/board/stm32f405)
+if(NOT FJA_QEMU_ARM OR NOT Python3_FOUND)
+  message(STATUS "pil tests: qemu-system-arm or python3 missing (tools/setup.sh installs them)")
+  set(FJA_QEMU_ARM qemu-system-arm)
+endif()
+
+add_test(NAME pil.p1_p3_p4
+  COMMAND fja_pil --qemu ${FJA_QEMU_ARM} --image ${_img}/fja_stm32f405_pil.elf
+          --short --p1 --p3 --p4)
+set_tests_properties(pil.p1_p3_p4 PROPERTIES LABELS pil TIMEOUT 900
+                     FIXTURES_REQUIRED fja_arm_images)
+
+add_test(NAME pil.cost_report
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --cost-image ${_img}/fja_stm32f405_cost.elf
+          --board-image ${_img}/fja_stm32f405.elf)
+set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 600
+                     FIXTURES_REQUIRED fja_arm_images)

@@ -1,0 +1,8 @@
+# The STM32F405 board: register definitions against RM0090, the drivers
+# against register-level models (what QEMU does not emulate), the board tick,
+# the clock tree, the PIL link.
+fja_unit_test(stm32f405_regs LIBS fja_hal_stm32)
+fja_unit_test(bxcan LIBS fja_hal_stm32)
+fja_unit_test(stm32_sense LIBS fja_hal_stm32)
+fja_unit_test(board LIBS fja_board fja_hal_fake)
+fja_unit_test(pil_link LIBS fja_hal_pil)

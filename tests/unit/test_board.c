@@ -1,0 +1,242 @@
+/*
+ * test_board.c - the board's control tick (firmware/board/stm32f405/
+ * fja_board.c: deadline, overrun fault, guard, watchdog) on the recording
+ * HAL fake, and the clock tree (fja_board_clock.c) against an RCC model:
+ * QEMU's netduinoplus2 does not model the RCC, so this is where the HSE
+ * fault and the PLL settings are proven.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_board.h"
+#include "fja_board_clock.h"
+#include "fja_hal_fake.h"
+
+/* ---- the tick -------------------------------------------------------------- */
+
+static uint32_t cycle_now;
+static uint32_t step_cost; /* cycles one tick takes */
+static uint32_t refreshes;
+
+static uint32_t cycles(void *arg)
+{
+    (void)arg;
+    return cycle_now + step_cost;
+}
+
+static void refresh(void *arg)
+{
+    (void)arg;
+    refreshes++;
+}
+
+typedef struct {
+    fja_app_cfg_t cfg;
+    fja_app_t app;
+    fja_hal_fake_t fake;
+    fja_hal_t hw;
+    fja_board_t board;
+} rig_t;
+
+static rig_t r;
+
+static void tick(void)
+{
+    fja_hal_fake_set_encoders(&r.fake, r.fake.motor.raw, r.fake.joint.raw);
+    fja_board_tick(&r.board, cycle_now);
+    cycle_now += 84000u;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    memset(&r, 0, sizeof r);
+    cycle_now = 0xFFFF0000u; /* the counter wraps during the run */
+    step_cost = 1000u;
+    refreshes = 0u;
+    fja_app_cfg_default(&r.cfg);
+    assert_int_equal(fja_app_init(&r.app, &r.cfg), 0);
+    fja_hal_fake_init(&r.fake);
+    fja_hal_fake_bind(&r.fake, &r.hw);
+    const fja_board_cfg_t bc = {.cycles = cycles, .budget_cycles = 84000u,
+                                .watchdog_refresh = refresh, .overrun_limit = 3u};
+    assert_int_equal(fja_board_init(&r.board, &bc, &r.app, &r.hw), FJA_HAL_OK);
+    assert_int_equal(fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
+                                                          .mode = FJA_MODE_ZERO_TORQUE}),
+                     0);
+    return 0;
+}
+
+static void test_ticks_on_time_refresh_the_watchdog_and_count_nothing(void **state)
+{
+    (void)state;
+    for (int i = 0; i < 100; i++) {
+        tick();
+    }
+    assert_int_equal(refreshes, 100u);
+    assert_int_equal(r.board.overruns, 0u);
+    assert_false(r.board.overrun_fault);
+    assert_int_equal(r.board.last_cycles, 1000u);
+    assert_false(r.fake.last_fault_output);
+}
+
+static void test_isolated_misses_are_counted_but_do_not_fault(void **state)
+{
+    (void)state;
+    for (int i = 0; i < 5000; i++) {
+        step_cost = (i % 1500 == 0) ? 90000u : 1000u; /* one miss every 1.5 s */
+        tick();
+    }
+    assert_int_equal(r.board.overruns, 4u);
+    assert_false(r.board.overrun_fault);
+    assert_int_equal(r.board.max_cycles, 90000u);
+}
+
+static void test_repeated_misses_latch_the_fault_and_zero_the_current(void **state)
+{
+    (void)state;
+    for (int i = 0; i < 10; i++) {
+        tick();
+    }
+    step_cost = 90000u;
+    tick();
+    tick();
+    assert_false(r.board.overrun_fault);
+    tick(); /* the third miss in a row */
+    assert_true(r.board.overrun_fault);
+    assert_true(r.fake.last_fault_output);
+    assert_true(r.fake.last_current_a == 0.0f);
+    /* The application learns it through the failed current write. */
+    step_cost = 1000u;
+    tick();
+    assert_true(fja_app_telemetry(&r.app)->ctrl.fault & FJA_FAULT_EXTERNAL);
+    assert_true(r.fake.last_fault_output);
+    /* A clear-fault command does not clear the board's latch. */
+    (void)fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    for (int i = 0; i < 2000; i++) {
+        tick();
+    }
+    assert_true(r.board.overrun_fault);
+    assert_true(r.fake.last_fault_output);
+    assert_true(r.fake.last_current_a == 0.0f);
+    assert_int_equal(refreshes, 2014u); /* the steps still complete */
+}
+
+static void test_board_init_rejects_bad_configuration(void **state)
+{
+    (void)state;
+    fja_board_t b;
+    fja_board_cfg_t bc = {.cycles = cycles, .budget_cycles = 0u, .overrun_limit = 3u};
+    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_HAL_ERR_ARG);
+    bc.budget_cycles = 1u;
+    bc.overrun_limit = 0u;
+    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_HAL_ERR_ARG);
+    bc.overrun_limit = 1u;
+    bc.cycles = NULL;
+    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_HAL_ERR_ARG);
+}
+
+/* ---- the clock tree against an RCC model ---------------------------------- */
+
+typedef struct {
+    stm32_rcc_t rcc;
+    stm32_flash_t flash;
+    stm32_pwr_t pwr;
+    bool crystal; /* the HSE oscillates */
+    bool pll_locks;
+} clk_model_t;
+
+static clk_model_t cm;
+
+static void clk_hook(void *arg)
+{
+    clk_model_t *x = arg;
+    if ((x->rcc.CR & STM32_RCC_CR_HSEON) && x->crystal) {
+        x->rcc.CR |= STM32_RCC_CR_HSERDY;
+    }
+    if ((x->rcc.CR & STM32_RCC_CR_PLLON) && x->pll_locks) {
+        x->rcc.CR |= STM32_RCC_CR_PLLRDY;
+    }
+    x->rcc.CFGR = (x->rcc.CFGR & ~STM32_RCC_CFGR_SWS_MASK) | ((x->rcc.CFGR & 3u) << 2);
+}
+
+static int clk_setup(void **state)
+{
+    (void)state;
+    memset(&cm, 0, sizeof cm);
+    cm.rcc.CR = STM32_RCC_CR_RESET;
+    cm.rcc.PLLCFGR = STM32_RCC_PLLCFGR_RESET;
+    cm.pwr.CR = STM32_PWR_CR_RESET;
+    cm.crystal = true;
+    cm.pll_locks = true;
+    return 0;
+}
+
+static fja_board_clock_cfg_t clk_cfg(void)
+{
+    return (fja_board_clock_cfg_t){.rcc = &cm.rcc, .flash = &cm.flash, .pwr = &cm.pwr,
+                                   .wait_loops = 50u, .reg_hook = clk_hook, .hook_arg = &cm};
+}
+
+static void test_clock_tree_gives_168_42_84_mhz(void **state)
+{
+    (void)state;
+    const fja_board_clock_cfg_t c = clk_cfg();
+    assert_int_equal(fja_board_clock_init(&c), FJA_BOARD_CLK_OK);
+    const uint32_t p = cm.rcc.PLLCFGR;
+    const uint32_t pllm = p & 0x3Fu, plln = (p >> 6) & 0x1FFu;
+    const uint32_t pllp = 2u * (((p >> 16) & 3u) + 1u), pllq = (p >> 24) & 0xFu;
+    assert_true(p & STM32_RCC_PLLCFGR_PLLSRC_HSE);
+    const uint32_t vco_in = FJA_BOARD_HSE_HZ / pllm;
+    assert_in_range(vco_in, 1000000u, 2000000u);        /* RM0090: 1..2 MHz advised */
+    assert_in_range(vco_in * plln, 100000000u, 432000000u);
+    assert_int_equal(vco_in * plln / pllp, FJA_BOARD_SYSCLK_HZ);
+    assert_int_equal(vco_in * plln / pllq, 48000000u);
+    const uint32_t ppre1 = (cm.rcc.CFGR >> 10) & 7u, ppre2 = (cm.rcc.CFGR >> 13) & 7u;
+    assert_int_equal(FJA_BOARD_SYSCLK_HZ >> (ppre1 - 3u), FJA_BOARD_APB1_HZ); /* 0b101: /4 */
+    assert_int_equal(FJA_BOARD_SYSCLK_HZ >> (ppre2 - 3u), FJA_BOARD_APB2_HZ); /* 0b100: /2 */
+    assert_int_equal((cm.rcc.CFGR >> 4) & 0xFu, 0u);                          /* AHB /1 */
+    assert_int_equal(cm.flash.ACR & 7u, 5u); /* 5 wait states at 168 MHz, 3.3 V */
+    assert_int_equal(cm.rcc.CFGR & STM32_RCC_CFGR_SWS_MASK, STM32_RCC_CFGR_SWS_PLL);
+    assert_true(cm.rcc.CR & STM32_RCC_CR_CSSON);
+    assert_true(cm.pwr.CR & STM32_PWR_CR_VOS);
+}
+
+static void test_a_crystal_that_does_not_start_is_the_hse_fault(void **state)
+{
+    (void)state;
+    cm.crystal = false;
+    const fja_board_clock_cfg_t c = clk_cfg();
+    assert_int_equal(fja_board_clock_init(&c), FJA_BOARD_CLK_ERR_HSE);
+    assert_false(cm.rcc.CR & STM32_RCC_CR_HSEON);   /* switched off again */
+    assert_int_equal(cm.rcc.CFGR & 3u, 0u);          /* SYSCLK stays on the HSI */
+    assert_int_equal(cm.rcc.PLLCFGR, STM32_RCC_PLLCFGR_RESET);
+}
+
+static void test_a_pll_that_does_not_lock_is_reported(void **state)
+{
+    (void)state;
+    cm.pll_locks = false;
+    const fja_board_clock_cfg_t c = clk_cfg();
+    assert_int_equal(fja_board_clock_init(&c), FJA_BOARD_CLK_ERR_PLL);
+    assert_int_equal(cm.rcc.CFGR & 3u, 0u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_ticks_on_time_refresh_the_watchdog_and_count_nothing, setup),
+        cmocka_unit_test_setup(test_isolated_misses_are_counted_but_do_not_fault, setup),
+        cmocka_unit_test_setup(test_repeated_misses_latch_the_fault_and_zero_the_current, setup),
+        cmocka_unit_test_setup(test_board_init_rejects_bad_configuration, setup),
+        cmocka_unit_test_setup(test_clock_tree_gives_168_42_84_mhz, clk_setup),
+        cmocka_unit_test_setup(test_a_crystal_that_does_not_start_is_the_hse_fault, clk_setup),
+        cmocka_unit_test_setup(test_a_pll_that_does_not_lock_is_reported, clk_setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

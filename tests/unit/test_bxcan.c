@@ -1,0 +1,343 @@
+/*
+ * test_bxcan.c - the bxCAN driver (hal/stm32f405/fja_bxcan.c) against a
+ * register-level model of the peripheral, for what QEMU's STM32F405 does not
+ * emulate at all: bit timing, filter banks, the 3-deep receive FIFO feeding
+ * the interrupt ring, overflow, bus state and bus-off recovery.
+ *
+ * The model: a stm32_can_t in RAM plus the hardware's reactions, run by the
+ * driver's register hook (INRQ -> INAK, SLEEP -> SLAK, RFOM0 releases the
+ * FIFO's head mailbox, TXRQ sends and frees a mailbox), the acceptance
+ * filter applied as RM0090 32.7.4 describes (32-bit mask mode), and
+ * fault confinement set from the test (TEC/REC, BOFF; with ABOM the
+ * hardware leaves bus-off after 128 x 11 recessive bits: model_idle_bus).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_bxcan.h"
+#include "fja_can_proto.h"
+
+typedef struct {
+    stm32_can_t r;
+    bool ack_init; /* the controller answers mode requests */
+    /* the FIFO 0 behind RX[0] */
+    uint32_t fifo[3][4];
+    unsigned fifo_n;
+    bool fovr;
+    bool init_seen; /* initialisation mode entered since the last exit */
+    unsigned sent;
+    uint32_t sent_tir[16];
+} model_t;
+
+static model_t m;
+
+static void hook(void *arg)
+{
+    model_t *x = arg;
+    if (x->ack_init) {
+        x->r.MSR = (x->r.MSR & ~(STM32_CAN_MSR_INAK | STM32_CAN_MSR_SLAK)) |
+                   ((x->r.MCR & STM32_CAN_MCR_INRQ) ? STM32_CAN_MSR_INAK : 0u) |
+                   ((x->r.MCR & STM32_CAN_MCR_SLEEP) ? STM32_CAN_MSR_SLAK : 0u);
+        /* Passing through initialisation mode recovers from bus-off
+         * (RM0090 32.7.6; the 128 x 11 recessive bits are taken as seen). */
+        if (x->r.MCR & STM32_CAN_MCR_INRQ) {
+            x->init_seen = true;
+        } else if (x->init_seen) {
+            x->init_seen = false;
+            x->r.ESR = 0u;
+        }
+    }
+    /* RF0R as the model last set it carries a marker in reserved bit 31; a
+     * value without it was written by the driver: RFOM releases the head
+     * mailbox, FOVR (rc_w1) clears the overrun flag. */
+    const uint32_t marker = 1u << 31;
+    if ((x->r.RF0R & marker) == 0u) {
+        const uint32_t w = x->r.RF0R;
+        if ((w & STM32_CAN_RFR_RFOM) && x->fifo_n > 0u) {
+            memmove(x->fifo[0], x->fifo[1], sizeof x->fifo[0] * 2u);
+            x->fifo_n--;
+        }
+        if (w & STM32_CAN_RFR_FOVR) {
+            x->fovr = false;
+        }
+    }
+    x->r.RF0R = marker | x->fifo_n | (x->fifo_n == 3u ? STM32_CAN_RFR_FULL : 0u) |
+                (x->fovr ? STM32_CAN_RFR_FOVR : 0u);
+    if (x->fifo_n > 0u) {
+        x->r.RX[0].RIR = x->fifo[0][0];
+        x->r.RX[0].RDTR = x->fifo[0][1];
+        x->r.RX[0].RDLR = x->fifo[0][2];
+        x->r.RX[0].RDHR = x->fifo[0][3];
+    }
+    for (unsigned i = 0u; i < 3u; i++) {
+        if (x->r.TX[i].TIR & STM32_CAN_TIR_TXRQ) {
+            x->sent_tir[x->sent++ % 16u] = x->r.TX[i].TIR;
+            x->r.TX[i].TIR &= ~STM32_CAN_TIR_TXRQ;
+        }
+    }
+}
+
+/* Does a frame pass the filters the driver set (32-bit mask mode)? */
+static bool model_accepts(uint32_t rir)
+{
+    for (unsigned b = 0u; b < STM32_CAN_FILTER_BANKS; b++) {
+        if (!(m.r.FA1R & (1u << b))) {
+            continue;
+        }
+        assert_true(m.r.FS1R & (1u << b));    /* 32-bit */
+        assert_false(m.r.FM1R & (1u << b));   /* mask mode */
+        assert_false(m.r.FFA1R & (1u << b));  /* FIFO 0 */
+        if (((rir ^ m.r.FB[b].FR1) & m.r.FB[b].FR2 & ~1u) == 0u) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* A frame arrives from the bus: filtered, then into the FIFO (or lost:
+ * overrun, with RFLM the new frame is discarded). */
+static void model_arrive(uint32_t id, uint8_t dlc, uint32_t lo)
+{
+    const uint32_t rir = id << STM32_CAN_IR_STID_SHIFT;
+    if (!model_accepts(rir)) {
+        return;
+    }
+    if (m.fifo_n == 3u) {
+        m.fovr = true;
+        hook(&m);
+        return;
+    }
+    m.fifo[m.fifo_n][0] = rir;
+    m.fifo[m.fifo_n][1] = dlc;
+    m.fifo[m.fifo_n][2] = lo;
+    m.fifo[m.fifo_n][3] = 0u;
+    m.fifo_n++;
+    hook(&m);
+}
+
+static fja_bxcan_t can;
+static fja_hal_can_t part;
+
+static int setup(void **state)
+{
+    (void)state;
+    memset(&m, 0, sizeof m);
+    m.r.MCR = STM32_CAN_MCR_RESET;
+    m.r.MSR = STM32_CAN_MSR_RESET;
+    m.r.TSR = STM32_CAN_TSR_RESET;
+    m.r.BTR = STM32_CAN_BTR_RESET;
+    m.r.FMR = STM32_CAN_FMR_RESET;
+    m.ack_init = true;
+    hook(&m);
+    const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
+                                 .node_id = 5u, .wait_loops = 100u, .reg_hook = hook,
+                                 .hook_arg = &m};
+    assert_int_equal(fja_bxcan_init(&can, &cfg), FJA_HAL_OK);
+    fja_bxcan_bind(&can, &part);
+    return 0;
+}
+
+static void test_bit_timing_1_mbit_at_42_mhz(void **state)
+{
+    (void)state;
+    fja_bxcan_timing_t t;
+    assert_int_equal(fja_bxcan_timing(42000000u, 1000000u, 875u, &t), FJA_HAL_OK);
+    const uint32_t tq = 1u + t.bs1_tq + t.bs2_tq;
+    assert_int_equal(42000000u / (t.prescaler * tq), 1000000u);
+    assert_int_equal(42000000u % (t.prescaler * tq), 0u);
+    assert_int_equal(t.prescaler, 3u);
+    assert_int_equal(tq, 14u);
+    assert_int_equal(fja_bxcan_sample_permille(&t), 857u); /* 12 / 14 */
+    assert_int_equal(fja_bxcan_btr(&t), (0u << 24) | (1u << 20) | (10u << 16) | 2u);
+    assert_int_equal(m.r.BTR, fja_bxcan_btr(&t)); /* what init wrote */
+}
+
+static void test_bit_timing_500_kbit_and_impossible_rates(void **state)
+{
+    (void)state;
+    fja_bxcan_timing_t t;
+    assert_int_equal(fja_bxcan_timing(42000000u, 500000u, 875u, &t), FJA_HAL_OK);
+    const uint32_t tq = 1u + t.bs1_tq + t.bs2_tq;
+    assert_int_equal((uint64_t)t.prescaler * tq * 500000u, 42000000u);
+    assert_in_range(fja_bxcan_sample_permille(&t), 850u, 880u);
+    assert_true(t.bs1_tq <= 16u && t.bs2_tq <= 8u && t.bs2_tq >= 1u);
+    /* 42 MHz / 1.1 Mbit/s has no exact setting; neither has 0. */
+    assert_int_equal(fja_bxcan_timing(42000000u, 1100000u, 875u, &t), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_bxcan_timing(42000000u, 0u, 875u, &t), FJA_HAL_ERR_ARG);
+}
+
+static void test_init_sets_filters_abom_and_leaves_init_mode(void **state)
+{
+    (void)state;
+    assert_true(m.r.MCR & STM32_CAN_MCR_ABOM);
+    assert_false(m.r.MCR & (STM32_CAN_MCR_INRQ | STM32_CAN_MCR_SLEEP));
+    assert_false(m.r.FMR & STM32_CAN_FMR_FINIT);
+    assert_int_equal(m.r.FA1R, 3u);
+    assert_true(m.r.IER & STM32_CAN_IER_FMPIE0);
+    fja_hal_can_status_t st;
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.state, FJA_HAL_CAN_ERROR_ACTIVE);
+}
+
+static void test_filters_pass_own_node_and_broadcast_commands_only(void **state)
+{
+    (void)state;
+    assert_true(model_accepts(0x085u << 21));  /* SET_TORQUE, node 5 */
+    assert_true(model_accepts(0x080u << 21));  /* SET_TORQUE, broadcast */
+    assert_true(model_accepts(0x245u << 21));  /* START_IDENT, node 5 */
+    assert_false(model_accepts(0x086u << 21)); /* node 6 */
+    assert_false(model_accepts(0x445u << 21)); /* a STATUS frame of node 5 (function 0x11) */
+    assert_false(model_accepts((0x085u << 21) | STM32_CAN_IR_RTR));
+    assert_false(model_accepts((0x085u << 21) | STM32_CAN_IR_IDE));
+}
+
+static void test_interrupt_moves_frames_into_the_ring(void **state)
+{
+    (void)state;
+    model_arrive(0x085u, 4u, 0x3F800000u); /* 1.0f */
+    model_arrive(0x040u, 1u, 2u);
+    model_arrive(0x099u, 1u, 0u); /* another node: filtered */
+    fja_bxcan_rx_isr(&can);
+    assert_int_equal(m.fifo_n, 0u);
+    fja_hal_can_frame_t f;
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(f.id, 0x085u);
+    assert_int_equal(f.dlc, 4u);
+    assert_int_equal(f.data[3], 0x3Fu);
+    assert_false(f.extended);
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(f.id, 0x040u);
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_ERR_EMPTY);
+}
+
+static void test_a_burst_longer_than_the_fifo_is_kept_by_the_ring(void **state)
+{
+    (void)state;
+    /* 30 frames, the interrupt running after every third: nothing lost,
+     * though the FIFO holds 3. */
+    for (uint32_t i = 0u; i < 30u; i++) {
+        model_arrive(0x085u, 4u, i);
+        if (i % 3u == 2u) {
+            fja_bxcan_rx_isr(&can);
+        }
+    }
+    fja_hal_can_status_t st;
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.rx_overruns, 0u);
+    for (uint32_t i = 0u; i < 30u; i++) {
+        fja_hal_can_frame_t f;
+        assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+        assert_int_equal(f.data[0], i);
+    }
+}
+
+static void test_ring_and_fifo_overruns_are_counted(void **state)
+{
+    (void)state;
+    /* 40 frames with nobody draining the ring: 32 kept, 8 lost in the ring. */
+    for (uint32_t i = 0u; i < 40u; i++) {
+        model_arrive(0x085u, 4u, i);
+        fja_bxcan_rx_isr(&can);
+    }
+    fja_hal_can_status_t st;
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.rx_overruns, 8u);
+    /* A fourth frame before the interrupt runs: the FIFO overruns (FOVR0). */
+    for (uint32_t i = 0u; i < 4u; i++) {
+        model_arrive(0x085u, 4u, i);
+    }
+    fja_bxcan_rx_isr(&can);
+    assert_int_equal(can.fifo_overruns, 1u);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.rx_overruns, 8u + 3u + 1u); /* the 3 fresh ones hit the full ring too */
+    fja_hal_can_frame_t f;
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(f.data[0], 0u); /* the oldest are the ones kept */
+}
+
+static void test_send_fills_mailboxes_then_reports_full(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = {.id = 0x445u, .dlc = 8u, .data = {1, 2, 3, 4, 5, 6, 7, 8}};
+    m.r.TSR = STM32_CAN_TSR_TME0 | (0u << 24);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(m.sent, 1u);
+    assert_int_equal(m.sent_tir[0] >> 21, 0x445u);
+    assert_int_equal(m.r.TX[0].TDTR, 8u);
+    assert_int_equal(m.r.TX[0].TDLR, 0x04030201u);
+    assert_int_equal(m.r.TX[0].TDHR, 0x08070605u);
+    m.r.TSR = 0u; /* no mailbox empty */
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_ERR_FULL);
+    f.dlc = 9u;
+    m.r.TSR = STM32_CAN_TSR_TME0;
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_ERR_ARG);
+}
+
+static void test_bus_states_and_bus_off_recovery(void **state)
+{
+    (void)state;
+    fja_hal_can_status_t st;
+    m.r.ESR = (100u << 16) | STM32_CAN_ESR_EWGF;
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.state, FJA_HAL_CAN_ERROR_WARNING);
+    assert_int_equal(st.tx_errors, 100u);
+    m.r.ESR = (130u << 24) | STM32_CAN_ESR_EPVF | STM32_CAN_ESR_EWGF;
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.state, FJA_HAL_CAN_ERROR_PASSIVE);
+    assert_int_equal(st.rx_errors, 130u);
+    m.r.ESR = (255u << 16) | STM32_CAN_ESR_BOFF | STM32_CAN_ESR_EPVF | STM32_CAN_ESR_EWGF;
+    fja_bxcan_sce_isr(&can);
+    assert_int_equal(can.bus_off_events, 1u);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.state, FJA_HAL_CAN_BUS_OFF);
+    fja_hal_can_frame_t f = {.id = 0x445u, .dlc = 0u};
+    m.r.TSR = STM32_CAN_TSR_TME0;
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_ERR_IO);
+    /* Recovery by software: through initialisation mode. */
+    assert_int_equal(fja_bxcan_restart(&can), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.state, FJA_HAL_CAN_ERROR_ACTIVE);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_OK);
+}
+
+static void test_a_controller_that_never_acknowledges_is_an_io_error(void **state)
+{
+    (void)state;
+    m.ack_init = false;
+    m.r.MSR = STM32_CAN_MSR_SLAK; /* still asleep */
+    fja_bxcan_t c2;
+    const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
+                                 .node_id = 5u, .wait_loops = 10u, .reg_hook = hook,
+                                 .hook_arg = &m};
+    assert_int_equal(fja_bxcan_init(&c2, &cfg), FJA_HAL_ERR_IO);
+    fja_hal_can_t p2;
+    fja_bxcan_bind(&c2, &p2);
+    fja_hal_can_status_t st;
+    assert_int_equal(p2.api->status(p2.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(st.state, FJA_HAL_CAN_STOPPED);
+    fja_bxcan_cfg_t bad = cfg;
+    bad.node_id = 0u;
+    assert_int_equal(fja_bxcan_init(&c2, &bad), FJA_HAL_ERR_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_bit_timing_1_mbit_at_42_mhz, setup),
+        cmocka_unit_test_setup(test_bit_timing_500_kbit_and_impossible_rates, setup),
+        cmocka_unit_test_setup(test_init_sets_filters_abom_and_leaves_init_mode, setup),
+        cmocka_unit_test_setup(test_filters_pass_own_node_and_broadcast_commands_only, setup),
+        cmocka_unit_test_setup(test_interrupt_moves_frames_into_the_ring, setup),
+        cmocka_unit_test_setup(test_a_burst_longer_than_the_fifo_is_kept_by_the_ring, setup),
+        cmocka_unit_test_setup(test_ring_and_fifo_overruns_are_counted, setup),
+        cmocka_unit_test_setup(test_send_fills_mailboxes_then_reports_full, setup),
+        cmocka_unit_test_setup(test_bus_states_and_bus_off_recovery, setup),
+        cmocka_unit_test_setup(test_a_controller_that_never_acknowledges_is_an_io_error, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

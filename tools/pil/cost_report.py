@@ -1,0 +1,235 @@
+#!/usr/bin/env python3
+"""cost_report.py - the firmware's cost on the emulated STM32F405 (a report, not a timed test).
+
+    cost_report.py --qemu qemu-system-arm --tools arm-none-eabi- \
+        --cost-image fja_stm32f405_cost.elf --board-image fja_stm32f405.elf
+
+Prints, each with the issue's target beside it:
+  * instructions per tick (min/mean/max) of the whole application step, of
+    the controller step alone and of the interrupt (entry to end of the board
+    tick), per scenario, from the cost image under QEMU -icount shift=0,
+    where TIM5 at PSC=0 counts instructions (the image checks this on a loop
+    of known length: "loop_2000_instr");
+  * the cost of fja_app_init, and the deepest stack of the interrupt path;
+  * flash and RAM of the board image, from its link map, split into project
+    code (firmware/, hal/, board) and library code (newlib, libgcc);
+  * the helpers reachable from the board image's interrupt handlers and HAL
+    parts (static call graph of the linked image, indirect HAL calls taken as
+    reaching every function of the HAL part objects): no double-precision or
+    soft-float helper may be among them.
+Exit status: 0 when the report was produced (targets missed are printed as
+SHORT, they do not fail it), 1 when the image did not run or the output did
+not parse.
+"""
+import argparse
+import re
+import subprocess
+import sys
+
+TARGETS = {"app_mean": 800, "app_max": 1000, "ctrl_max": 400, "flash_project": 32 * 1024,
+           "ram_total": 8 * 1024, "isr_stack": 512}
+
+FORBIDDEN = re.compile(r"^(__aeabi_(d\w*|\w+2d|l2f|ul2f|f2lz|f2ulz|l2d|ul2d)|"
+                       r"__(add|sub|mul|div|neg)(s|d)f3|__float(un)?(di|si)(s|d)f|__fix(uns)?(s|d)fdi|"
+                       r"__(extend|trunc)\w+|"
+                       r"(sin|cos|tan|exp|log|pow|sqrt|fabs|floor|ceil|atan2?|fmod)$)")
+SOFT_FLOAT_SINGLE = re.compile(r"^__aeabi_f\w+|^__(add|sub|mul|div)sf3$")
+
+
+def verdict(value, limit):
+    return "met" if value <= limit else "SHORT"
+
+
+def run_cost(qemu, image):
+    cmd = [qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none",
+           "-icount", "shift=0,align=off,sleep=off", "-serial", "stdio",
+           "-semihosting-config", "enable=on,target=native", "-kernel", image]
+    print("$ " + " ".join(cmd))
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    if p.returncode != 0 or "fja_cost: end" not in p.stdout:
+        sys.stderr.write(p.stdout + p.stderr)
+        raise SystemExit("cost_report: the cost image did not run to its end")
+    return p.stdout
+
+
+def kv(line):
+    return dict(re.findall(r"(\w+)=([0-9/]+)", line))
+
+
+def report_cost(out):
+    lines = out.splitlines()
+    cal = kv(next(l for l in lines if "loop_2000_instr" in l))
+    print("\nInstruction counter: a loop of 2000 instructions reads %s (counter read pair: %s)"
+          % (cal["loop_2000_instr"], cal["overhead"]))
+    if int(cal["loop_2000_instr"]) != 2001:
+        # 2000 + the first read's own instruction
+        raise SystemExit("cost_report: TIM5 does not count instructions (run with -icount shift=0)")
+    init = kv(next(l for l in lines if l.startswith("init:")))
+    print("fja_app_init: %s instructions" % init["fja_app_init_instr"])
+    print("\nInstructions per tick, min / mean / max (STATUS frame every tick; one command "
+          "frame per tick, four in burst)")
+    print("  %-12s %-18s %-18s %-18s" % ("scenario", "app step", "controller step",
+                                         "interrupt"))
+    worst = {"app_mean": 0, "app_max": 0, "ctrl_max": 0}
+    for l in lines:
+        if not l.startswith("scenario "):
+            continue
+        name = l.split()[1]
+        d = kv(l)
+        a = [int(x) for x in d["app_step"].split("/")]
+        c = [int(x) for x in d["ctrl_step"].split("/")]
+        t = [int(x) for x in d["tick_isr"].split("/")]
+        print("  %-12s %-18s %-18s %-18s fault=%s rx_ok=%s rx_rejected=%s" % (
+            name, "/".join(map(str, a)), "/".join(map(str, c)), "/".join(map(str, t)),
+            d["fault"], d["rx_ok"], d["rx_rejected"]))
+        worst["app_mean"] = max(worst["app_mean"], a[1])
+        worst["app_max"] = max(worst["app_max"], a[2])
+        worst["ctrl_max"] = max(worst["ctrl_max"], c[2])
+    st = kv(next(l for l in lines if l.startswith("stack:")))
+    isr = int(st["handler_msp_bytes"]) + int(st["exception_frame_bytes"])
+    print("\nInterrupt stack: %s B in the handlers + %s B exception frame (FP context reserved) "
+          "= %d B; thread stack (boot, fja_app_init) %s B" % (
+              st["handler_msp_bytes"], st["exception_frame_bytes"], isr, st["thread_max_bytes"]))
+    return worst, isr, int(st["thread_max_bytes"])
+
+
+def parse_map(path):
+    """Sizes of the input sections per output section, split project / library."""
+    sizes = {}
+    section = None
+    pending = None
+    rx_in = re.compile(r"^ (\S+)\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$")
+    rx_cont = re.compile(r"^\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$")
+    rx_fill = re.compile(r"^ \*fill\*\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)")
+    with open(path) as f:
+        for line in f:
+            line = line.rstrip("\n")
+            if line.startswith("Linker script and memory map"):
+                section = None
+            m = re.match(r"^(\.[\w.]+)\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)", line) or \
+                re.match(r"^(\.[\w.]+)$", line)
+            if m and not line.startswith(" "):
+                section = m.group(1)
+                pending = None
+                continue
+            if section is None:
+                continue
+            m = rx_fill.match(line)
+            if m:
+                kind = "stack" if section == ".stack" else "padding"
+                sizes.setdefault((section, kind), 0)
+                sizes[(section, kind)] += int(m.group(2), 16)
+                continue
+            m = rx_in.match(line)
+            obj = None
+            if m and int(m.group(2), 16) != 0:
+                size, obj = int(m.group(3), 16), m.group(4)
+            elif re.match(r"^ \S+$", line):
+                pending = line
+                continue
+            elif pending is not None:
+                m = rx_cont.match(line)
+                if m and int(m.group(1), 16) != 0:
+                    size, obj = int(m.group(2), 16), m.group(3)
+                pending = None
+            if obj is None or size == 0:
+                continue
+            kind = "library" if obj.startswith("/usr/") else "project"
+            sizes.setdefault((section, kind), 0)
+            sizes[(section, kind)] += size
+    return sizes
+
+
+def report_memory(map_path):
+    s = parse_map(map_path)
+    flash_sections = (".isr_vector", ".text", ".ARM.exidx", ".init_array", ".fini_array", ".data")
+    ram_sections = (".data", ".bss", ".stack")
+
+    def total(secs, kind):
+        return sum(v for (sec, k), v in s.items() if sec in secs and k == kind)
+    fp, fl, fpad = (total(flash_sections, k) for k in ("project", "library", "padding"))
+    rp, rl, rpad, stack = (total(ram_sections, k)
+                           for k in ("project", "library", "padding", "stack"))
+    print("\nBoard image (%s)" % map_path)
+    print("  flash: project %d B, library %d B, padding %d B, total %d B" % (fp, fl, fpad,
+                                                                         fp + fl + fpad))
+    print("  RAM:   project %d B, library %d B, main stack (reserved) %d B, padding %d B, "
+          "total %d B" % (rp, rl, stack, rpad, rp + rl + stack + rpad))
+    return fp, rp + rl + stack + rpad
+
+
+def call_graph_check(tools, image, map_path):
+    dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
+                         capture_output=True, text=True, check=True).stdout
+    calls, cur = {}, None
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
+        if m:
+            cur = m.group(1)
+            calls.setdefault(cur, set())
+            continue
+        m = re.search(r"\s(bl|b\.w|b|bne\.w|beq\.w|bne|beq|bgt|blt|bge|ble|bhi|bls|bcs|bcc)"
+                      r"(\.n|\.w)?\s+[0-9a-f]+ <([^>+]+)(\+0x[0-9a-f]+)?>", line)
+        if m and cur and m.group(3) != cur:
+            calls[cur].add(m.group(3))
+    # Roots: the interrupt handlers and every function of the objects whose
+    # functions the application reaches through the HAL's function tables.
+    roots = {"TIM4_IRQHandler", "CAN1_RX0_IRQHandler", "CAN1_SCE_IRQHandler"}
+    hal_objs = ("fja_board.c.obj", "fja_bxcan.c.obj", "fja_hal_stm32_sense.c.obj",
+                "fja_can_ring.c.obj", "fja_hal_pil.c.obj")
+    with open(map_path) as f:
+        text = f.read()
+    for m in re.finditer(r"^ \.text\.(\S+)\s*\n?\s+0x[0-9a-f]+\s+0x[0-9a-f]+\s+(\S+)$", text,
+                         re.M):
+        if m.group(2).endswith(hal_objs):
+            roots.add(m.group(1))
+    seen, todo = set(), [r for r in roots if r in calls]
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        todo.extend(calls.get(f, ()))
+    bad = sorted(f for f in seen if FORBIDDEN.match(f))
+    helpers = sorted(f for f in seen if f.startswith("__") and f not in bad)
+    print("\nTick path of the board image: %d functions reachable from the interrupt handlers "
+          "and the HAL parts" % len(seen))
+    print("  other helpers reached: %s" % (", ".join(helpers) or "none"))
+    if bad:
+        print("  double-precision or soft-float helpers: %s  SHORT" % ", ".join(bad))
+        for f in sorted(seen):
+            hit = sorted(c for c in calls.get(f, ()) if c in bad)
+            if hit:
+                print("    %s calls %s" % (f, ", ".join(hit)))
+    else:
+        print("  double-precision or soft-float helpers: none  met")
+    return bad
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--tools", default="arm-none-eabi-")
+    ap.add_argument("--cost-image", required=True)
+    ap.add_argument("--board-image", required=True)
+    a = ap.parse_args()
+    worst, isr, _ = report_cost(run_cost(a.qemu, a.cost_image))
+    board_map = re.sub(r"\.elf$", ".map", a.board_image)
+    flash_project, ram_total = report_memory(board_map)
+    bad = call_graph_check(a.tools, a.board_image, board_map)
+    print("\nTargets (issue 7)")
+    rows = [("whole step, mean of the worst scenario", worst["app_mean"], TARGETS["app_mean"], ""),
+            ("whole step, worst tick", worst["app_max"], TARGETS["app_max"], ""),
+            ("controller step, worst tick", worst["ctrl_max"], TARGETS["ctrl_max"], ""),
+            ("project code in flash [B]", flash_project, TARGETS["flash_project"], ""),
+            ("RAM in total with the stack [B]", ram_total, TARGETS["ram_total"], ""),
+            ("interrupt stack with the frame [B]", isr, TARGETS["isr_stack"], "")]
+    for name, v, lim, _ in rows:
+        print("  %-40s %8d  (target <= %d)  %s" % (name, v, lim, verdict(v, lim)))
+    print("  %-40s %8s  (target none)  %s" % ("soft-float / double helpers in the tick",
+                                               len(bad), "met" if not bad else "SHORT"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
