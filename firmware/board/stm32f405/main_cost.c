@@ -45,7 +45,7 @@
 #define FJA_COST_TICKS 2000u
 #define PAINT 0xC5C5C5C5u
 
-extern uint32_t _sstack, _estack;
+extern uint32_t _sstack[], _estack[]; /* stm32f405.ld */
 
 static fja_app_cfg_t app_cfg;
 static fja_app_t app;
@@ -157,8 +157,12 @@ static void semihost_exit(uint32_t ok) __attribute__((noreturn));
 static void semihost_exit(uint32_t ok)
 {
     /* SYS_EXIT (0x18) with ADP_Stopped_ApplicationExit (0x20026) */
+    uint32_t reason = 0x20024u; /* ADP_Stopped_InternalError */
+    if (ok != 0u) {
+        reason = 0x20026u;
+    }
     register uint32_t r0 __asm__("r0") = 0x18u;
-    register uint32_t r1 __asm__("r1") = ok ? 0x20026u : 0x20024u;
+    register uint32_t r1 __asm__("r1") = reason;
     __asm__ volatile("bkpt #0xAB" : : "r"(r0), "r"(r1) : "memory");
     for (;;) {
     }
@@ -326,16 +330,18 @@ static void cost_main(void)
     }
 
     /* Deepest use of the main (handler) stack. */
-    const uint32_t *p = &_sstack;
-    while (p < &_estack && *p == PAINT) {
-        p++;
+    const uint32_t *base = _sstack;
+    const uintptr_t words = ((uintptr_t)_estack - (uintptr_t)_sstack) / 4u;
+    uintptr_t k = 0u;
+    while (k < words && base[k] == PAINT) {
+        k++;
     }
     register uint32_t msp;
     __asm__ volatile("mrs %0, msp" : "=r"(msp));
     fja_board_usart_write("stack:");
-    put_kv("handler_msp_bytes", msp - (uint32_t)(uintptr_t)p);
+    put_kv("handler_msp_bytes", msp - (uint32_t)((uintptr_t)_sstack + 4u * k));
     put_kv("exception_frame_bytes", 26u * 4u);
-    put_kv("stack_reserved_bytes", (uint32_t)((uintptr_t)&_estack - (uintptr_t)&_sstack));
+    put_kv("stack_reserved_bytes", (uint32_t)((uintptr_t)_estack - (uintptr_t)_sstack));
     /* Deepest use of the thread stack: boot, fja_app_init (the design solve)
      * and this report. */
     uint32_t i = 0u;
@@ -363,8 +369,10 @@ int main(void)
      * handlers: the thread continues on thread_stack (CONTROL.SPSEL = 1). */
     register uint32_t msp;
     __asm__ volatile("mrs %0, msp" : "=r"(msp));
-    for (uint32_t *q = &_sstack; (uint32_t)(uintptr_t)q < msp - 64u; q++) {
-        *q = PAINT;
+    uint32_t *q = _sstack;
+    const uintptr_t paint_words = (msp - 64u - (uintptr_t)_sstack) / 4u;
+    for (uintptr_t k = 0u; k < paint_words; k++) {
+        q[k] = PAINT;
     }
     for (uint32_t i = 0u; i < THREAD_STACK_WORDS; i++) {
         thread_stack[i] = PAINT;

@@ -13,7 +13,8 @@
 
 #include "stm32f405_regs.h"
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+/* Linker-script symbols (stm32f405.ld): addresses only, declared as arrays. */
+extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _estack[];
 int main(void);
 void Reset_Handler(void);
 void Default_Handler(void);
@@ -22,12 +23,18 @@ void Reset_Handler(void)
 {
     STM32_CPACR |= STM32_CPACR_CP10_CP11_FULL;
     __asm__ volatile("dsb\n\tisb" ::: "memory");
-    const uint32_t *src = &_sidata;
-    for (uint32_t *dst = &_sdata; dst < &_edata;) {
-        *dst++ = *src++;
+    /* The linker symbols are addresses of distinct objects: compare them as
+     * integers. */
+    const uint32_t *src = _sidata;
+    uint32_t *dst = _sdata;
+    const uintptr_t data_words = ((uintptr_t)_edata - (uintptr_t)_sdata) / 4u;
+    for (uintptr_t i = 0u; i < data_words; i++) {
+        dst[i] = src[i];
     }
-    for (uint32_t *dst = &_sbss; dst < &_ebss;) {
-        *dst++ = 0u;
+    uint32_t *bss = _sbss;
+    const uintptr_t bss_words = ((uintptr_t)_ebss - (uintptr_t)_sbss) / 4u;
+    for (uintptr_t i = 0u; i < bss_words; i++) {
+        bss[i] = 0u;
     }
     (void)main();
     for (;;) {
@@ -60,7 +67,7 @@ void USART1_IRQHandler(void) WEAK_ALIAS;
 typedef void (*vector_t)(void);
 
 __attribute__((section(".isr_vector"), used)) static const vector_t vectors[16 + STM32_IRQ_COUNT] = {
-    (vector_t)(uintptr_t)&_estack,
+    (vector_t)(uintptr_t)_estack,
     Reset_Handler,
     NMI_Handler,
     HardFault_Handler,
