@@ -6,6 +6,8 @@
 
 #include <stddef.h>
 
+#include "fja_board_clock.h"
+
 volatile uint32_t fja_board_fail_reason;
 volatile int32_t fja_board_fail_code;
 fja_board_t *volatile fja_board_active;
@@ -171,6 +173,19 @@ void fja_board_irq_pend(int irq)
 {
     STM32_NVIC->ISPR[irq / 32] = 1u << (irq % 32);
     __asm__ volatile("dsb\n\tisb" ::: "memory");
+}
+
+void fja_board_bind_tick(fja_board_t *b, fja_app_t *app, const fja_hal_t *hw, bool watchdog)
+{
+    fja_board_active = NULL;
+    const fja_board_cfg_t cfg = {.cycles = fja_board_cycles,
+                                 .budget_cycles = FJA_BOARD_TIM_APB1_HZ / 1000u,
+                                 .watchdog_refresh = watchdog ? fja_board_watchdog_refresh : NULL,
+                                 .overrun_limit = 3u};
+    if (fja_board_init(b, &cfg, app, hw) != FJA_HAL_OK) {
+        fja_board_park(FJA_BOARD_FAIL_APP, -1);
+    }
+    fja_board_active = b;
 }
 
 /* The control tick: the cycle counter first, so the measured duration

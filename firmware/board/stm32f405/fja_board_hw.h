@@ -7,6 +7,7 @@
 #ifndef FJA_BOARD_HW_H
 #define FJA_BOARD_HW_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "fja_board.h"
@@ -54,6 +55,14 @@ void fja_board_usart_write(const char *s);
 
 void fja_board_irq_enable(int irq, uint8_t priority);
 void fja_board_irq_pend(int irq);
+
+/**
+ * Bind the board tick around app and the board's parts (fja_board_init: TIM5
+ * cycles, a budget of one 1 ms tick, fault after 3 misses, the IWDG refreshed
+ * when watchdog is true) and make it the one the TIM4 interrupt ticks; parks
+ * the board on failure.
+ */
+void fja_board_bind_tick(fja_board_t *b, fja_app_t *app, const fja_hal_t *hw, bool watchdog);
 
 /** The board the TIM4 interrupt ticks (set before the interrupt is enabled). */
 extern fja_board_t *volatile fja_board_active;

@@ -101,14 +101,7 @@ int main(void)
     }
     fja_bxcan_bind(&can, &hw.can);
 
-    const fja_board_cfg_t bcfg = {.cycles = fja_board_cycles,
-                                  .budget_cycles = FJA_BOARD_TIM_APB1_HZ / 1000u,
-                                  .watchdog_refresh = fja_board_watchdog_refresh,
-                                  .overrun_limit = 3u};
-    if (fja_board_init(&board, &bcfg, &app, &hw) != FJA_HAL_OK) {
-        fja_board_park(FJA_BOARD_FAIL_APP, -1);
-    }
-    fja_board_active = &board;
+    fja_board_bind_tick(&board, &app, &hw, true);
     fja_board_watchdog_start();
     fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
     fja_board_irq_enable(STM32_IRQ_CAN1_RX0, 0u);

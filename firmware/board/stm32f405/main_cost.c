@@ -188,11 +188,7 @@ static void restart(void)
     fja_hal_pil_init(&pil, 1000u);
     fja_hal_t hw;
     fja_hal_pil_bind(&pil, &hw);
-    const fja_board_cfg_t bcfg = {.cycles = fja_board_cycles,
-                                  .budget_cycles = FJA_BOARD_TIM_APB1_HZ / 1000u,
-                                  .overrun_limit = 3u};
-    (void)fja_board_init(&board, &bcfg, &app, &hw);
-    fja_board_active = &board;
+    fja_board_bind_tick(&board, &app, &hw, false);
 }
 
 /* A sine from a table-free recurrence (no libm in the generator). */

@@ -78,14 +78,7 @@ static void start(void)
     fja_hal_pil_init(&pil, 1000u);
     fja_hal_t hw;
     fja_hal_pil_bind(&pil, &hw);
-    const fja_board_cfg_t bcfg = {.cycles = fja_board_cycles,
-                                  .budget_cycles = FJA_BOARD_TIM_APB1_HZ / 1000u,
-                                  .watchdog_refresh = fja_board_watchdog_refresh,
-                                  .overrun_limit = 3u};
-    if (fja_board_init(&board, &bcfg, &app, &hw) != FJA_HAL_OK) {
-        fja_board_park(FJA_BOARD_FAIL_APP, -1);
-    }
-    fja_board_active = &board;
+    fja_board_bind_tick(&board, &app, &hw, true);
 }
 
 static void reply(void)
