@@ -210,11 +210,18 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--tools", default="arm-none-eabi-")
-    ap.add_argument("--cost-image", required=True)
+    ap.add_argument("--cost-image")
     ap.add_argument("--board-image", required=True)
+    ap.add_argument("--check-tick-path", action="store_true",
+                    help="only the helper check of the board image's tick path; exit 1 when a "
+                         "double-precision or soft-float helper is on it")
     a = ap.parse_args()
-    worst, isr, _ = report_cost(run_cost(a.qemu, a.cost_image))
     board_map = re.sub(r"\.elf$", ".map", a.board_image)
+    if a.check_tick_path:
+        return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
+    if a.cost_image is None:
+        ap.error("--cost-image is required for the report")
+    worst, isr, _ = report_cost(run_cost(a.qemu, a.cost_image))
     flash_project, ram_total = report_memory(board_map)
     bad = call_graph_check(a.tools, a.board_image, board_map)
     print("\nTargets (issue 7)")

@@ -42,7 +42,9 @@
 #include "fja_can_proto.h"
 #include "fja_hal_pil.h"
 
+#ifndef FJA_COST_TICKS
 #define FJA_COST_TICKS 2000u
+#endif
 #define PAINT 0xC5C5C5C5u
 
 extern uint32_t _sstack[], _estack[]; /* stm32f405.ld */
