@@ -87,9 +87,11 @@ static int wait_msr(const fja_bxcan_t *c, uint32_t mask, uint32_t want)
     return FJA_HAL_ERR_IO;
 }
 
-/* Command frames of one node (fja_can_proto.h): standard data frames whose id
- * has bit 10 clear (function < 0x10) and the node in bits 0..5. */
-#define FILTER_ID_MASK 0x43Fu
+/* Frames of one node (fja_can_proto.h: id = function << 6 | node): standard
+ * data frames with the node in bits 0..5, any function (the application
+ * decides which functions are commands; a joint's own STATUS frames never
+ * come back, bxCAN does not receive what it sends). */
+#define FILTER_ID_MASK 0x03Fu
 
 static void set_filters(stm32_can_t *r, uint8_t node)
 {

@@ -1,10 +1,11 @@
 /*
  * fja_bxcan.h - HAL CAN part (fja_hal_can.h) on the STM32F405's bxCAN (CAN1).
  *
- * Reception.  Two 32-bit mask filters in FIFO 0 accept only the command
- * frames of this node and of the broadcast node 0 (fja_can_proto.h: data
- * frames, 11-bit id, function < 0x10, node = own or 0); every other frame
- * on the bus is dropped by the hardware and costs the CPU nothing.  The
+ * Reception.  Two 32-bit mask filters in FIFO 0 accept only the frames of
+ * this node and of the broadcast node 0 (fja_can_proto.h: data frames,
+ * 11-bit id, node bits = own or 0, any function); every other frame on the
+ * bus (the other joints' traffic) is dropped by the hardware and costs the
+ * CPU nothing.  The
  * FIFO-0 interrupt (fja_bxcan_rx_isr, from CAN1_RX0) empties the 3-deep
  * hardware FIFO into a 32-frame ring (fja_can_ring.h), which the control
  * tick drains through receive().  Frames lost because the ring was full,

@@ -184,14 +184,16 @@ static void test_init_sets_filters_abom_and_leaves_init_mode(void **state)
     assert_int_equal(st.state, FJA_HAL_CAN_ERROR_ACTIVE);
 }
 
-static void test_filters_pass_own_node_and_broadcast_commands_only(void **state)
+static void test_filters_pass_own_node_and_broadcast_only(void **state)
 {
     (void)state;
     assert_true(model_accepts(0x085u << 21));  /* SET_TORQUE, node 5 */
     assert_true(model_accepts(0x080u << 21));  /* SET_TORQUE, broadcast */
     assert_true(model_accepts(0x245u << 21));  /* START_IDENT, node 5 */
+    assert_true(model_accepts(0x385u << 21));  /* any function of node 5 (0x0E) */
     assert_false(model_accepts(0x086u << 21)); /* node 6 */
-    assert_false(model_accepts(0x445u << 21)); /* a STATUS frame of node 5 (function 0x11) */
+    assert_false(model_accepts(0x446u << 21)); /* node 6's STATUS */
+    assert_false(model_accepts(0x07Fu << 21)); /* node 63 */
     assert_false(model_accepts((0x085u << 21) | STM32_CAN_IR_RTR));
     assert_false(model_accepts((0x085u << 21) | STM32_CAN_IR_IDE));
 }
@@ -331,7 +333,7 @@ int main(void)
         cmocka_unit_test_setup(test_bit_timing_1_mbit_at_42_mhz, setup),
         cmocka_unit_test_setup(test_bit_timing_500_kbit_and_impossible_rates, setup),
         cmocka_unit_test_setup(test_init_sets_filters_abom_and_leaves_init_mode, setup),
-        cmocka_unit_test_setup(test_filters_pass_own_node_and_broadcast_commands_only, setup),
+        cmocka_unit_test_setup(test_filters_pass_own_node_and_broadcast_only, setup),
         cmocka_unit_test_setup(test_interrupt_moves_frames_into_the_ring, setup),
         cmocka_unit_test_setup(test_a_burst_longer_than_the_fifo_is_kept_by_the_ring, setup),
         cmocka_unit_test_setup(test_ring_and_fifo_overruns_are_counted, setup),
