@@ -28,6 +28,16 @@ static fja_app_cfg_t cfg;
 static fja_app_t app;
 static fja_hal_fake_t fake; /* what the hardware reports and what the code did */
 static fja_hal_t hal;       /* its three parts, as the application sees them */
+/* The fixture's host sends a HEARTBEAT before every tick, as a host holding
+ * a mode does; the watchdog tests turn it off. */
+static bool heartbeat;
+
+static void beat(void)
+{
+    if (heartbeat) {
+        assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}), FJA_OK);
+    }
+}
 
 /* A fresh fake, bound into hal. */
 static void fake_reset(void)
@@ -40,6 +50,13 @@ static int setup(void **state)
 {
     (void)state;
     fja_app_cfg_default(&cfg);
+    cfg.joint_grounded = true; /* the identification tests run on a bench */
+    /* The fake's encoders stand still whatever current flows: to the DOB a
+     * jammed motor, whose estimate reaches the torque limit and trips the
+     * DOB bound (tested in test_fault_matrix.c against the plant).  These
+     * tests are about other things. */
+    cfg.dob_max_nm = 1000.0f;
+    heartbeat = true;
     fake_reset();
     return fja_app_init(&app, &cfg) == FJA_OK ? 0 : -1;
 }
@@ -53,6 +70,7 @@ static void reinit(void)
 static void tick_at(uint32_t motor_raw, uint32_t joint_raw)
 {
     fja_hal_fake_set_encoders(&fake, motor_raw, joint_raw);
+    beat();
     fja_app_step(&app, &hal);
 }
 
@@ -62,6 +80,7 @@ static void ticks(uint32_t n)
     for (uint32_t i = 0; i < n; ++i) {
         fake.motor.seq++;
         fake.joint.seq++;
+        beat();
         fja_app_step(&app, &hal);
     }
 }
@@ -86,14 +105,23 @@ static void assert_angle(float got, double want)
     }
 }
 
+/* A START_IDENT is armed first, as a host must (ARM_IDENT). */
 static void command_ok(fja_cmd_t c)
 {
+    if (c.kind == FJA_CMD_START_IDENT) {
+        assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    }
     assert_int_equal(fja_app_command(&app, &c), FJA_OK);
 }
 
 static void queue_cmd(fja_hal_fake_t *h, uint8_t node, fja_cmd_t c)
 {
     fja_hal_can_frame_t f;
+    if (c.kind == FJA_CMD_START_IDENT) { /* armed first, as a host must */
+        const fja_cmd_t arm = {.kind = FJA_CMD_ARM_IDENT};
+        assert_int_equal(fja_can_encode_cmd(node, &arm, &f), FJA_CAN_OK);
+        assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
+    }
     assert_int_equal(fja_can_encode_cmd(node, &c, &f), FJA_CAN_OK);
     assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
 }
@@ -737,7 +765,8 @@ static void test_app_applies_structure_frame(void **state)
 {
     (void)state;
     ticks(1);
-    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
+    queue_cmd(&fake, 1,
+              (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
     ticks(1);
     assert_int_equal(tel()->can_rx_ok, 1);
     assert_int_equal(app.ctrl.structure, FJA_STRUCT_PD_ONLY);
@@ -789,6 +818,7 @@ static void test_app_command_timeout_faults_an_active_mode(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
     ticks(1);
@@ -804,6 +834,7 @@ static void test_app_command_frames_keep_the_timeout_from_expiring(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     for (int i = 0; i < 50; ++i) {
@@ -818,6 +849,7 @@ static void test_app_rejected_frames_do_not_restart_the_timeout(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(1);
@@ -833,18 +865,62 @@ static void test_app_command_timeout_is_not_armed_while_disabled(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 10u;
+    heartbeat = false;
     reinit();
     ticks(1000);
     assert_int_equal(tel()->ctrl.fault, 0);
 }
 
-static void test_app_command_timeout_of_zero_is_off(void **state)
+static void test_app_command_watchdog_is_on_by_default_at_100_ticks(void **state)
 {
     (void)state;
+    assert_int_equal(cfg.command_timeout_ticks, 100u);
+    assert_int_equal(tel()->warnings, 0u);
+    run_torque_mode(); /* its commands, then heartbeats */
+    heartbeat = false;
+    fja_hal_fake_clear_tx(&fake);
+    /* The last heartbeat came with the last tick: that tick is the first
+     * of the 100. */
+    ticks(98);
+    assert_int_equal(tel()->fault_causes, 0u);
+    ticks(1);
+    assert_int_equal(tel()->fault_code, FJA_APP_FAULT_WATCHDOG);
+    assert_true(tel()->fault_value == 100.0f);
+    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    fja_can_fault_t ev;
+    assert_int_equal(fja_can_decode_fault(last_tx(&fake, FJA_CAN_FN_FAULT), NULL, &ev), FJA_CAN_OK);
+    assert_int_equal(ev.code, FJA_APP_FAULT_WATCHDOG);
+    assert_int_equal(ev.tick, tel()->ticks);
+    assert_int_equal(tel()->fault_count[FJA_APP_FAULT_WATCHDOG], 1u);
+    /* A HEARTBEAT frame is a command like any other. */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    assert_int_equal(tel()->fault_causes, 0u);
+    heartbeat = true;
+    run_torque_mode();
+    heartbeat = false;
+    for (int i = 0; i < 10; ++i) {
+        ticks(90);
+        queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
+    }
+    assert_int_equal(tel()->fault_causes, 0u);
+    assert_int_equal(tel()->fault_count[FJA_APP_FAULT_WATCHDOG], 1u);
+}
+
+static void test_app_command_timeout_of_zero_is_off_with_a_status_warning(void **state)
+{
+    (void)state;
+    cfg.command_timeout_ticks = 0u;
+    heartbeat = false;
+    reinit();
+    assert_int_equal(tel()->warnings, FJA_APP_WARN_WATCHDOG_OFF);
     run_torque_mode();
     ticks(2000);
     assert_int_equal(tel()->ctrl.fault, 0);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+    fja_can_status_t st;
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
+                     FJA_CAN_OK);
+    assert_true((st.status & FJA_CAN_STATUS_WARN) != 0u);
 }
 
 /* ---- outputs and telemetry -------------------------------------------------------------- */
@@ -1011,9 +1087,11 @@ static void ident_reference(fja_ident_t *g, fja_ident_cfg_t *gc, const fja_cmd_t
     assert_int_equal(fja_ident_init(g, gc), FJA_OK);
 }
 
+/* Refused for its own reason: armed first where arming is allowed. */
 static void expect_ident_refused(const fja_cmd_t *c, int err)
 {
     static fja_app_t before;
+    (void)fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
     memcpy(&before, &app, sizeof app);
     assert_int_equal(fja_app_command(&app, c), err);
     assert_memory_equal(&before, &app, sizeof app);
@@ -1319,7 +1397,7 @@ static void test_app_ident_runs_and_stops_through_can_frames(void **state)
     queue_cmd(&fake, 1, ident_prbs(1.0f));
     fja_hal_fake_clear_tx(&fake);
     ticks(10);
-    assert_int_equal(tel()->can_rx_ok, 1);
+    assert_int_equal(tel()->can_rx_ok, 3); /* two ARM_IDENT and this START_IDENT */
     assert_int_equal(count_tx(&fake, FJA_CAN_FN_IDENT_LOG), 10);
     assert_true(fake.last_current_a != 0.0f);
     /* STOP_IDENT stops it in the tick it arrives. */
@@ -1340,10 +1418,118 @@ static void test_app_ident_runs_and_stops_through_can_frames(void **state)
     assert_int_equal(tel()->ctrl.fault, 0);
 }
 
+static void test_app_ident_needs_arm_to_the_node_within_the_window(void **state)
+{
+    (void)state;
+    ticks(1);
+    const fja_cmd_t start = ident_prbs(1.0f);
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE); /* not armed */
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    ticks(cfg.arm_window_ticks); /* the window runs out */
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    ticks(cfg.arm_window_ticks - 1u); /* still inside */
+    assert_int_equal(fja_app_command(&app, &start), FJA_OK);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
+    /* One start per arming. */
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE);
+    /* Over CAN: the key and the node's own id, or RANGE. */
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_ARM_IDENT, 1u, 2u);
+    f.data[0] = FJA_CAN_ARM_KEY;
+    f.data[1] = 2u; /* another node's id */
+    queue_frame(&f);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_RANGE);
+    assert_int_equal(app.arm_left, 0u);
+}
+
+static void test_app_ident_is_never_armed_or_started_by_broadcast(void **state)
+{
+    (void)state;
+    ticks(1);
+    fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_ARM_IDENT, FJA_CAN_NODE_BROADCAST, 2u);
+    f.data[0] = FJA_CAN_ARM_KEY;
+    f.data[1] = 1u;
+    queue_frame(&f);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(app.arm_left, 0u);
+    /* Armed properly, a broadcast START is still refused. */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
+    fja_hal_can_frame_t s;
+    const fja_cmd_t start = ident_prbs(1.0f);
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &start, &s), FJA_CAN_OK);
+    queue_frame(&s);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
+    fja_can_error_info_t e;
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
+}
+
+static void test_app_ident_is_refused_on_a_joint_not_configured_grounded_or_moving(void **state)
+{
+    (void)state;
+    cfg.joint_grounded = false; /* a person may wear it */
+    reinit();
+    ticks(1);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_ERR_STATE);
+    cfg.joint_grounded = true;
+    reinit();
+    tick_at(0u, 100u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    tick_at(0u, 100u + FJA_APP_ARM_STILL_COUNTS + 1u); /* the joint moved since */
+    const fja_cmd_t start = ident_prbs(1.0f);
+    assert_int_equal(fja_app_command(&app, &start), FJA_ERR_STATE);
+    tick_at(0u, 100u + FJA_APP_ARM_STILL_COUNTS); /* back within the jitter */
+    assert_int_equal(fja_app_command(&app, &start), FJA_OK);
+}
+
+/* Exactly 50 % of the limit, and the mA on either side, bias or not: the
+ * frame's decoding gives the application the value the API would get. */
+static void test_app_ident_limit_is_the_same_through_the_api_and_can(void **state)
+{
+    (void)state;
+    ticks(1);
+    const float limits[] = {6.0f, 5.5f, 1.0f, 0.3f};
+    for (size_t k = 0; k < sizeof limits / sizeof limits[0]; ++k) {
+        cfg.ctrl.current_max_a = limits[k];
+        const int32_t half_ma = (int32_t)(limits[k] * 500.0f + 0.5f);
+        for (int32_t bias_ma = 0; bias_ma <= 100; bias_ma += 50) {
+            for (int32_t d = -3; d <= 3; ++d) {
+                reinit();
+                ticks(1);
+                fja_cmd_t c = ident_prbs(1.0f);
+                c.ident_amplitude_a = (float)(half_ma - bias_ma + d) / 1000.0f;
+                c.ident_bias_a = (float)bias_ma / 1000.0f;
+                assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+                                 FJA_OK);
+                const int api = fja_app_command(&app, &c);
+                reinit();
+                ticks(1);
+                queue_cmd(&fake, 1, c);
+                ticks(1);
+                const bool can_ok = tel()->ident_state == FJA_APP_IDENT_RUNNING;
+                assert_int_equal(api == FJA_OK, can_ok);
+                if (d == 0) {
+                    assert_int_equal(api, FJA_OK); /* exactly 50 % is accepted */
+                }
+                if (d > 0) {
+                    assert_int_equal(api, FJA_ERR_RANGE);
+                }
+            }
+        }
+    }
+}
+
 static void test_app_command_timeout_aborts_an_identification(void **state)
 {
     (void)state;
     cfg.command_timeout_ticks = 20u;
+    heartbeat = false;
     reinit();
     command_ok(ident_prbs(10.0f));
     ticks(19);
@@ -1455,7 +1641,12 @@ int main(void)
         T(test_app_command_frames_keep_the_timeout_from_expiring),
         T(test_app_rejected_frames_do_not_restart_the_timeout),
         T(test_app_command_timeout_is_not_armed_while_disabled),
-        T(test_app_command_timeout_of_zero_is_off),
+        T(test_app_command_watchdog_is_on_by_default_at_100_ticks),
+        T(test_app_command_timeout_of_zero_is_off_with_a_status_warning),
+        T(test_app_ident_needs_arm_to_the_node_within_the_window),
+        T(test_app_ident_is_never_armed_or_started_by_broadcast),
+        T(test_app_ident_is_refused_on_a_joint_not_configured_grounded_or_moving),
+        T(test_app_ident_limit_is_the_same_through_the_api_and_can),
         T(test_app_writes_current_and_fault_output_once_per_tick),
         T(test_app_drives_fault_output_only_while_faulted),
         T(test_app_follows_the_controller_current_in_torque_mode),
