@@ -45,7 +45,7 @@ size_t fja_pil_encode_down(const fja_pil_down_t *d, uint8_t out[FJA_PIL_DOWN_MAX
         return 0u;
     }
     out[0] = FJA_PIL_SYNC_DOWN;
-    out[1] = (uint8_t)((d->flags & 0x07u) | (uint8_t)(d->n_can << 4));
+    out[1] = (uint8_t)((d->flags & 0x0Fu) | (uint8_t)(d->n_can << 4));
     put32(out + 2, d->motor_raw);
     put32(out + 6, d->joint_raw);
     put16(out + 10, d->motor_seq);
@@ -102,7 +102,7 @@ bool fja_pil_rx_feed(fja_pil_rx_t *rx, uint8_t byte)
     rx->buf[rx->len++] = byte;
     if (rx->sync == FJA_PIL_SYNC_DOWN && rx->len == 2u) {
         const size_t n_can = (size_t)(byte >> 4) & 7u;
-        if (n_can > FJA_PIL_MAX_CAN || (byte & 0x88u) != 0u) {
+        if (n_can > FJA_PIL_MAX_CAN || (byte & 0x80u) != 0u) {
             rx->crc_errors++;
             rx->len = 0u;
             return false;
@@ -128,7 +128,7 @@ bool fja_pil_decode_down(const uint8_t *p, size_t n, fja_pil_down_t *d)
     if (n < 15u || p[0] != FJA_PIL_SYNC_DOWN) {
         return false;
     }
-    d->flags = p[1] & 0x07u;
+    d->flags = p[1] & 0x0Fu;
     d->n_can = (uint8_t)((p[1] >> 4) & 7u);
     if (d->n_can > FJA_PIL_MAX_CAN || n != 14u + d->n_can * 11u + 1u) {
         return false;

@@ -12,7 +12,8 @@
  *
  * DOWN (host -> firmware), little-endian:
  *   [0] 0xA5  [1] flags: bit 0 motor valid, bit 1 joint valid, bit 2 RESET
- *   (re-initialise the application before this tick; no tick is run),
+ *   (re-initialise the application; no tick is run), bit 3 with RESET: the
+ *   joint is grounded (fja_app_cfg_t.joint_grounded),
  *   bits 4..6 number of CAN frames n (0..FJA_PIL_MAX_CAN)
  *   [2..5] motor raw u32  [6..9] joint raw u32  [10..11] motor seq
  *   [12..13] joint seq  then n x (id u16, dlc u8, 8 data bytes)  then CRC-8.
@@ -50,6 +51,7 @@ extern "C" {
 #define FJA_PIL_DOWN_MOTOR_VALID 0x01u
 #define FJA_PIL_DOWN_JOINT_VALID 0x02u
 #define FJA_PIL_DOWN_RESET       0x04u
+#define FJA_PIL_DOWN_GROUNDED    0x08u
 
 #define FJA_PIL_UP_FAULT_OUTPUT  0x01u
 #define FJA_PIL_UP_OVERRUN_FAULT 0x02u

@@ -47,6 +47,7 @@ static rig_t r;
 
 static void tick(void)
 {
+    (void)fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
     fja_hal_fake_set_encoders(&r.fake, r.fake.motor.raw, r.fake.joint.raw);
     fja_board_tick(&r.board, cycle_now);
     cycle_now += 84000u;
@@ -60,6 +61,10 @@ static int setup(void **state)
     step_cost = 1000u;
     refreshes = 0u;
     fja_app_cfg_default(&r.cfg);
+    /* The fake's encoders stand still whatever the current: the DOB's
+     * plausibility bound is raised out of reach so that only the board's
+     * own faults appear here. */
+    r.cfg.dob_max_nm = 1.0e6f;
     assert_int_equal(fja_app_init(&r.app, &r.cfg), 0);
     fja_hal_fake_init(&r.fake);
     fja_hal_fake_bind(&r.fake, &r.hw);
@@ -79,6 +84,7 @@ static void test_ticks_on_time_refresh_the_watchdog_and_count_nothing(void **sta
         tick();
     }
     assert_int_equal(refreshes, 100u);
+    assert_int_equal(fja_app_telemetry(&r.app)->fault_code, FJA_APP_FAULT_NONE);
     assert_int_equal(r.board.overruns, 0u);
     assert_false(r.board.overrun_fault);
     assert_int_equal(r.board.last_cycles, 1000u);

@@ -12,12 +12,14 @@ foreach(lib fja_sim_core fja_sim_plant fja_hal_sim fja_app fja_control)
     list(APPEND _pil_sources ${_dir}/${s})
   endforeach()
 endforeach()
-add_executable(fja_pil fja_pil.c ${_pil_sources})
+add_executable(fja_pil fja_pil.c ${_pil_sources}
+  ${PROJECT_SOURCE_DIR}/firmware/board/stm32f405/fja_board_params.c)
 target_include_directories(fja_pil PRIVATE
   $<TARGET_PROPERTY:fja_sim_core,INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:fja_hal_sim,INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:fja_app,INCLUDE_DIRECTORIES>
-  $<TARGET_PROPERTY:fja_sim_plant,INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:fja_sim_plant,INCLUDE_DIRECTORIES>
+  ${PROJECT_SOURCE_DIR}/firmware/board/stm32f405)
 target_link_libraries(fja_pil PRIVATE fja_hal_pil m)
 set_target_properties(fja_pil PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 target_link_options(fja_pil PRIVATE -Wl,--wrap=fja_app_init -Wl,--wrap=fja_app_command

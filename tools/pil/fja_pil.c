@@ -45,6 +45,7 @@
 #include <unistd.h>
 
 #include "fja_app.h"
+#include "fja_board_params.h"
 #include "fja_can_proto.h"
 #include "fja_pil_link.h"
 #include "sim_params.h"
@@ -157,21 +158,18 @@ int __wrap_fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     if (rc != 0 || !g.remote) {
         return rc;
     }
+    /* The image boots with fja_board_params_pil (the firmware's defaults and
+     * the grounded flag, which the RESET frame carries): a run that needs any
+     * other configuration cannot run in PIL. */
     fja_app_cfg_t fw;
-    fja_app_cfg_default(&fw);
-    fw.command_timeout_ticks = 0u;
-    /* The image is built with the firmware's defaults: a run that needs
-     * anything else cannot be run in PIL. */
-    if (cfg->motor_enc.counts_per_rev != fw.motor_enc.counts_per_rev ||
-        cfg->joint_enc.counts_per_rev != fw.joint_enc.counts_per_rev ||
-        cfg->joint_enc.modulus != fw.joint_enc.modulus ||
-        cfg->command_timeout_ticks != 0u || cfg->telemetry_div != fw.telemetry_div ||
-        memcmp(&cfg->ctrl, &fw.ctrl, sizeof fw.ctrl) != 0) {
-        fail("the run's firmware configuration differs from the image's defaults");
+    fja_board_params_pil(&fw, cfg->joint_grounded);
+    if (memcmp(cfg, &fw, sizeof fw) != 0) {
+        fail("the run's firmware configuration differs from the PIL image's");
     }
     g.n_pending = 0u;
     g.seq = 0u;
-    fja_pil_down_t d = {.flags = FJA_PIL_DOWN_RESET};
+    fja_pil_down_t d = {.flags = (uint8_t)(FJA_PIL_DOWN_RESET |
+                                           (cfg->joint_grounded ? FJA_PIL_DOWN_GROUNDED : 0u))};
     fja_pil_up_t u;
     if (exchange(&d, &u) && u.ticks != 0u) {
         fail("the firmware did not reset");

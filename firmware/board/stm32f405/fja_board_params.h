@@ -11,6 +11,8 @@
 #ifndef FJA_BOARD_PARAMS_H
 #define FJA_BOARD_PARAMS_H
 
+#include <stdbool.h>
+
 #include "fja_app.h"
 
 #define FJA_BOARD_CAN_BPS          1000000u
@@ -19,7 +21,11 @@
 /** The board's configuration: defaults, node 1, command timeout 100 ms on the bus. */
 void fja_board_params(fja_app_cfg_t *cfg);
 
-/** The PIL variant's: defaults with the command timeout off, as the simulator runs. */
-void fja_board_params_pil(fja_app_cfg_t *cfg);
+/**
+ * The PIL and cost variants': the defaults, as the simulator's loop runs them
+ * (host_sim/sim_loop.c), with joint_grounded as the run says (the simulated
+ * bench: identification may be armed on a held joint).
+ */
+void fja_board_params_pil(fja_app_cfg_t *cfg, bool joint_grounded);
 
 #endif /* FJA_BOARD_PARAMS_H */

@@ -227,6 +227,7 @@ static void run(scenario_t sc, bool ctrl_pass)
         if (t == 0u) {
             command(&d, &(fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_FULL});
             if (sc == SC_PRBS || sc == SC_CHIRP) {
+                command(&d, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
                 command(&d, &(fja_cmd_t){.kind = FJA_CMD_START_IDENT,
                                          .ident_kind = sc == SC_PRBS ? FJA_IDENT_PRBS
                                                                      : FJA_IDENT_CHIRP,
@@ -290,7 +291,11 @@ static void cost_main(void)
     put_kv("loop_2000_instr", calibrate_loop() - overhead);
     fja_board_usart_write("\n");
 
-    fja_board_params_pil(&app_cfg);
+    fja_board_params_pil(&app_cfg, true); /* a test bench: identification may run */
+    /* No plant answers the current here, so the DOB estimate drifts: its
+     * plausibility bound is raised out of reach (the check still runs every
+     * tick, at the same cost). */
+    app_cfg.dob_max_nm = 1.0e6f;
     app_cfg.telemetry_div = 1u; /* a STATUS frame every tick */
     uint32_t t0 = now();
     const int rc = fja_app_init(&app, &app_cfg);
@@ -307,6 +312,7 @@ static void cost_main(void)
         stat_reset(&st_tick);
         run((scenario_t)sc, false);
         const uint32_t faults = fja_app_telemetry(&app)->ctrl.fault;
+        const uint32_t cause = (uint32_t)fja_app_telemetry(&app)->fault_code;
         const uint32_t rx_ok = fja_app_telemetry(&app)->can_rx_ok;
         const uint32_t rx_rej = fja_app_telemetry(&app)->can_rx_rejected;
         const uint32_t tx = pil.tx_frames;
@@ -321,6 +327,7 @@ static void cost_main(void)
         put_kv("rx_rejected", rx_rej);
         put_kv("tx_frames", tx);
         put_kv("fault", faults);
+        put_kv("fault_code", cause);
         fja_board_usart_write("\n");
         if (st_tick.max > all_max) {
             all_max = st_tick.max;

@@ -67,10 +67,10 @@ static uint8_t next_byte(void)
     return c;
 }
 
-static void start(void)
+static void start(bool grounded)
 {
     fja_board_active = NULL;
-    fja_board_params_pil(&app_cfg);
+    fja_board_params_pil(&app_cfg, grounded);
     const int rc = fja_app_init(&app, &app_cfg);
     if (rc != 0) {
         fja_board_park(FJA_BOARD_FAIL_APP, rc);
@@ -108,7 +108,7 @@ int main(void)
     fja_board_usart_init(FJA_BOARD_APB2_HZ, 115200u);
     fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
     fja_pil_rx_init(&rx, FJA_PIL_SYNC_DOWN);
-    start();
+    start(false);
     fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
     STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
     fja_board_irq_enable(STM32_IRQ_USART1, 3u);
@@ -124,7 +124,7 @@ int main(void)
             continue;
         }
         if ((d.flags & FJA_PIL_DOWN_RESET) != 0u) {
-            start();
+            start((d.flags & FJA_PIL_DOWN_GROUNDED) != 0u);
         } else {
             fja_hal_pil_load(&pil, &d);
             fja_board_irq_pend(STM32_IRQ_TIM4); /* the tick runs here, in the handler */
