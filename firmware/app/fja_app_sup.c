@@ -147,8 +147,10 @@ void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool 
         const float t_s = (float)app->ticks_since_good * cfg->ctrl.design.period_s;
         const float qj = fabsf(rad_per_count(&app->joint));
         const float qm = fabsf(rad_per_count(&app->motor));
-        const float dj = (float)(j - app->prev_joint_count) * rad_per_count(&app->joint);
-        const float dm = (float)(m - app->prev_motor_count) * rad_per_count(&app->motor);
+        const float dj =
+            fja_enc_count_to_float(j - app->prev_joint_count) * rad_per_count(&app->joint);
+        const float dm =
+            fja_enc_count_to_float(m - app->prev_motor_count) * rad_per_count(&app->motor);
         const float ddefl = dm - dj;
         const float j_rate = fabsf(dj) / t_s;
         app->motor_rate_rad_s = dm / t_s;

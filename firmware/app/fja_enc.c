@@ -60,9 +60,24 @@ static int64_t wrap_delta(uint64_t a, uint64_t b, uint64_t m)
 }
 
 /* Middle of the count: (count + 1/2) 2 pi / cpr = (2 count + 1) pi / cpr. */
+/* (float) of an int64_t is a soft-float library call (__aeabi_l2f) on the
+ * Cortex-M4F, every tick.  Within +-2^31 the VFP's 32-bit conversion gives
+ * the same float (one rounding of the same value); beyond it, far more than
+ * any joint travels, the two words are converted separately (one extra
+ * rounding), still without a library call. */
+float fja_enc_count_to_float(int64_t v)
+{
+    if (v >= INT32_MIN && v <= INT32_MAX) {
+        return (float)(int32_t)v;
+    }
+    const int32_t hi = (int32_t)(v / 4294967296LL - (v % 4294967296LL < 0 ? 1 : 0));
+    const uint32_t lo = (uint32_t)((uint64_t)v & 0xFFFFFFFFu);
+    return (float)hi * 4294967296.0f + (float)lo;
+}
+
 static float count_to_angle(const fja_enc_t *s)
 {
-    return (float)(2 * s->count + 1) * s->half_count_rad;
+    return fja_enc_count_to_float(2 * s->count + 1) * s->half_count_rad;
 }
 
 bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks)

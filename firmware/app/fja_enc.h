@@ -123,6 +123,13 @@ static inline float fja_enc_angle_rad(const fja_enc_t *enc)
     return enc->angle_rad;
 }
 
+/**
+ * (float)v without the soft-float library: exact-as-(float) within +-2^31,
+ * one extra rounding beyond (see fja_enc.c).  Interrupt-safe, a few
+ * instructions.
+ */
+float fja_enc_count_to_float(int64_t v);
+
 #ifdef __cplusplus
 }
 #endif

@@ -6,6 +6,7 @@
 #                    grounded joint (2, 4, 8 Hz) and P4, in-process against
 #                    PIL; fails when a figure differs by more than the
 #                    tolerance or the link breaks
+#   build.arm_tick_path  no double/soft-float helper on the board image's tick path
 #   pil.cost_report  tools/pil/cost_report.py: instructions per tick, init,
 #                    stacks, flash/RAM split, helpers on the tick path.  A
 #                    report: it fails only when the image does not run.
@@ -29,4 +30,12 @@ add_test(NAME pil.cost_report
           --cost-image ${_img}/fja_stm32f405_cost.elf
           --board-image ${_img}/fja_stm32f405.elf)
 set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 600
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The board image's tick path (interrupt handlers and HAL parts, static call
+# graph of the linked image) calls no double-precision or soft-float helper.
+add_test(NAME build.arm_tick_path
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-tick-path)
+set_tests_properties(build.arm_tick_path PROPERTIES LABELS build TIMEOUT 120
                      FIXTURES_REQUIRED fja_arm_images)

@@ -242,6 +242,25 @@ static void test_enc_two_instances_are_independent(void **state)
     assert_int_equal(fja_enc_count(&b), 20);
 }
 
+/* The 64-bit count to float without the soft-float helper: the same float as
+ * the plain conversion within +-2^31, within one extra rounding beyond. */
+static void test_enc_count_to_float_matches_the_plain_conversion(void **state)
+{
+    (void)state;
+    const int64_t exact[] = {0, 1, -1, 16777217, -16777217, 409601, INT32_MAX, INT32_MIN,
+                             123456789, -987654321};
+    for (size_t i = 0u; i < sizeof exact / sizeof exact[0]; i++) {
+        assert_true(fja_enc_count_to_float(exact[i]) == (float)exact[i]);
+    }
+    const int64_t big[] = {(int64_t)INT32_MAX + 1, (int64_t)INT32_MIN - 1, 1099511627777LL,
+                           -1099511627777LL, 4294967295LL * 3, -4294967297LL * 5};
+    for (size_t i = 0u; i < sizeof big / sizeof big[0]; i++) {
+        const float ref = (float)big[i];
+        const float got = fja_enc_count_to_float(big[i]);
+        assert_true(fabsf(got - ref) <= fabsf(ref) * 2.0f * 1.1920929e-7f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -257,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_enc_unchanged_seq_goes_stale_after_stale_ticks_and_recovers),
         cmocka_unit_test(test_enc_stale_ticks_of_one_refuses_any_repeat),
         cmocka_unit_test(test_enc_two_instances_are_independent),
+        cmocka_unit_test(test_enc_count_to_float_matches_the_plain_conversion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
