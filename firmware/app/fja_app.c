@@ -192,10 +192,8 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
 
     /* 1-2. Encoders.  A failed readout marks both readings invalid (HAL
      * contract); force it here too rather than trust the backend. */
-    fja_hal_encoder_t rm;
-    fja_hal_encoder_t rj;
-    memset(&rm, 0, sizeof rm);
-    memset(&rj, 0, sizeof rj);
+    fja_hal_encoder_t rm = {0}; /* initialisers, not newlib-nano's byte-wise memset */
+    fja_hal_encoder_t rj = {0};
     const bool readout_ok = fja_hal_read_encoders(hal, &rm, &rj) == FJA_HAL_OK;
     if (!readout_ok) {
         tel->hal_errors++;

@@ -135,9 +135,9 @@ static float torque_value(int16_t raw)
 
 static void frame_start(fja_hal_can_frame_t *f, uint32_t function, uint8_t node, uint8_t dlc)
 {
-    memset(f, 0, sizeof *f);
-    f->id = fja_can_id(function, node);
-    f->dlc = dlc;
+    /* An initialiser, not memset: newlib-nano's memset goes byte by byte,
+     * and this runs for every frame of every tick. */
+    *f = (fja_hal_can_frame_t){.id = fja_can_id(function, node), .dlc = dlc};
 }
 
 /* The check shared by every decoder: an 11-bit identifier. */
@@ -225,8 +225,7 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         return FJA_CAN_ERR_DLC;
     }
 
-    fja_cmd_t c;
-    memset(&c, 0, sizeof c);
+    fja_cmd_t c = {0}; /* not memset: see frame_start */
     const uint8_t *d = frame->data;
     switch (fn) {
     case FJA_CAN_FN_SET_MODE:
