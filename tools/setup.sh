@@ -23,6 +23,7 @@ packages=(
     libclang-rt-14-dev       # libFuzzer and the sanitizer runtimes for clang
     clang-tidy               # static analysis (build.clang_tidy)
     libeigen3-dev            # design and reference-data tool
+    qemu-system-arm          # the STM32F405 image in emulation (ctest -L pil)
     python3                  # plotting
     python3-matplotlib
     libsocketcan-dev         # hal/socketcan: bus state and bit rate over netlink
