@@ -111,7 +111,9 @@ static int run_plant(const sim_params_t *prm, sim_p5_run_t *run)
 static void run_start(sim_p5_run_t *run, const char *name)
 {
     *run = (sim_p5_run_t){.a2 = NAN, .a3 = NAN, .bw_3db_hz = NAN, .n_seeds = 1u};
-    (void)snprintf(run->perturbation, sizeof run->perturbation, "%s", name);
+    /* Bounded: a longer name is cut, never overrun. */
+    (void)snprintf(run->perturbation, sizeof run->perturbation, "%.*s",
+                   (int)(sizeof run->perturbation - 1u), name);
     sim_health_start(&run->health);
     for (size_t i = 0; i < SIM_P3_CASES; ++i) {
         run->bw_case_hz[i] = NAN;
