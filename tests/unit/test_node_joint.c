@@ -48,6 +48,16 @@ static const fja_hal_can_api_t k_rec = {.send = rec_send, .receive = rec_receive
 static node_joint_t j;
 static uint8_t g_seq;
 
+/* The node's clock: the tick of the last ENC given, 1 ms apart (the
+ * application's deadline check reads it every step). */
+static uint64_t rec_now_us(void *ctx)
+{
+    (void)ctx;
+    return 1000u * (uint64_t)g_seq;
+}
+
+static const fja_hal_clock_api_t k_clock = {.now_us = rec_now_us};
+
 static int setup(void **state)
 {
     (void)state;
@@ -56,7 +66,13 @@ static int setup(void **state)
     fja_app_cfg_t cfg;
     fja_app_cfg_default(&cfg);
     cfg.telemetry_div = 0u;
-    return node_joint_init(&j, NODE, &cfg, (fja_hal_can_t){.api = &k_rec}, (fja_hal_clock_t){0});
+    /* No plant answers these fixed encoder readings: to the disturbance
+     * observer a commanded torque looks like a jammed motor, and the DOB
+     * plausibility fault (tested in test_fault_matrix) would end the run.
+     * These tests are about the node's frames, so that bound is out of reach. */
+    cfg.dob_max_nm = 1.0e6f;
+    return node_joint_init(&j, NODE, &cfg, (fja_hal_can_t){.api = &k_rec},
+                           (fja_hal_clock_t){.api = &k_clock});
 }
 
 static node_joint_event_t give(const fja_hal_can_frame_t *f)
@@ -102,10 +118,13 @@ static void test_node_joint_answers_each_enc_with_a_cur_for_its_seq(void **state
     command((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f}, NODE);
     command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
     for (int i = 0; i < 100; ++i) {
+        command((fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, NODE); /* the host keeps the watchdog fed */
         tick(false);
         const fja_dl_cur_t c = last_cur();
         assert_int_equal(c.seq, g_seq & FJA_DL_CUR_SEQ_MASK);
-        assert_true(c.enable);
+        if (!c.enable) {
+            fail_msg("tick %d: fault code %d", i, (int)fja_app_telemetry(&j.app)->fault_code);
+        }
         assert_true(c.current_a == fja_app_telemetry(&j.app)->current_cmd_a);
     }
     assert_int_equal(fja_app_telemetry(&j.app)->ctrl.mode, FJA_MODE_TORQUE);
@@ -183,7 +202,14 @@ static void test_node_joint_missed_step_latches_a_sensor_fault(void **state)
     node_joint_step_missed(&j);
     assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
     assert_int_equal(j.drv.missed_reads, 1);
-    assert_int_equal(g_n_sent, sent); /* no CUR for a tick the drive did not start */
+    /* No CUR for a tick the drive did not start; the frames it did send are
+     * the application's FAULT event (and nothing else). */
+    assert_true(g_n_sent > sent);
+    for (unsigned i = sent; i < g_n_sent; ++i) {
+        fja_dl_cur_t c;
+        assert_int_not_equal(fja_dl_decode_cur(&g_sent[i % 64u], NODE, &c), FJA_DL_OK);
+        assert_int_equal(fja_can_function_of(&g_sent[i % 64u]), FJA_CAN_FN_FAULT);
+    }
 }
 
 static void test_node_joint_counts_an_overrun(void **state)
