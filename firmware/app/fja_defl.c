@@ -56,5 +56,7 @@ float fja_defl_motor_angle(const fja_defl_t *d, const fja_enc_t *motor, const fj
     }
     const int64_t num = (2 * cm + 1) * d->mult_m -
                         (2 * ch + 1) * d->mult_h;
-    return fja_enc_angle_rad(joint) + (float)num * d->scale_rad;
+    /* Not (float)num: that is the soft-float __aeabi_l2f on the M4F, which
+     * the tick path avoids (build.arm_tick_path); exact within +-2^31. */
+    return fja_enc_angle_rad(joint) + fja_enc_count_to_float(num) * d->scale_rad;
 }

@@ -3,8 +3,6 @@
  * clock (see fja_hal_socketcan.h).  The only file that includes Linux
  * headers.  Every system call is checked and its failure named.
  */
-#define _GNU_SOURCE
-
 #include "fja_hal_socketcan.h"
 
 #include <errno.h>
