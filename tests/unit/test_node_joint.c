@@ -50,10 +50,12 @@ static uint8_t g_seq;
 
 /* The node's clock: the tick of the last ENC given, 1 ms apart (the
  * application's deadline check reads it every step). */
+static uint64_t g_wall_extra_us; /* added per tick: a slow host (an emulator) */
+
 static uint64_t rec_now_us(void *ctx)
 {
     (void)ctx;
-    return 1000u * (uint64_t)g_seq;
+    return (1000u + g_wall_extra_us) * (uint64_t)g_seq;
 }
 
 static const fja_hal_clock_api_t k_clock = {.now_us = rec_now_us};
@@ -63,6 +65,7 @@ static int setup(void **state)
     (void)state;
     g_n_sent = 0;
     g_seq = 0;
+    g_wall_extra_us = 0;
     fja_app_cfg_t cfg;
     fja_app_cfg_default(&cfg);
     cfg.telemetry_div = 0u;
@@ -226,6 +229,37 @@ static void test_node_joint_counts_an_overrun(void **state)
     assert_int_equal(j.drv.frames_bad, 1);
 }
 
+/* The drive is the time master: in lock-step its ticks are the time, however
+ * slowly the host runs them; in real time the program's clock is. */
+static void run_slow_ticks(bool lockstep)
+{
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000,
+                                                      .lockstep = lockstep}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_START);
+    g_seq = 0;
+    g_wall_extra_us = 6000u; /* each tick takes 7 ms of the host's time */
+    for (int i = 0; i < 40; ++i) {
+        command((fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, NODE);
+        tick(false);
+    }
+}
+
+static void test_node_joint_lockstep_deadline_runs_on_the_drive_ticks(void **state)
+{
+    (void)state;
+    run_slow_ticks(true);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_NONE);
+    assert_int_equal(fja_app_telemetry(&j.app)->last_interval_us, 1000u);
+}
+
+static void test_node_joint_realtime_deadline_runs_on_the_program_clock(void **state)
+{
+    (void)state;
+    run_slow_ticks(false);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_DEADLINE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -236,6 +270,8 @@ int main(void)
         cmocka_unit_test_setup(
             test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog, setup),
         cmocka_unit_test_setup(test_node_joint_missed_step_latches_a_sensor_fault, setup),
+        cmocka_unit_test_setup(test_node_joint_lockstep_deadline_runs_on_the_drive_ticks, setup),
+        cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_program_clock, setup),
         cmocka_unit_test_setup(test_node_joint_counts_an_overrun, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

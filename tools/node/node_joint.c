@@ -51,6 +51,22 @@ static void ring_put(node_ring_t *r, const fja_hal_can_frame_t *f)
     r->count++;
 }
 
+/* The application's clock.  The drive is the time master: in lock-step
+ * (declared in its START) a tick lasts as long as the plant takes, so the
+ * time is the drive's, ENCs since START times its declared tick period, and
+ * the deadline check sees the ticks the drive counted.  In real time it is
+ * the program's clock, read when the tick's ENC has arrived. */
+static uint64_t joint_now_us(void *ctx)
+{
+    const node_joint_t *j = ctx;
+    if (j->drv.start.lockstep) {
+        return j->drive_ticks * (uint64_t)j->drv.start.tick_us;
+    }
+    return j->clock.api != NULL ? j->clock.api->now_us(j->clock.ctx) : 0u;
+}
+
+static const fja_hal_clock_api_t k_joint_clock = {.now_us = joint_now_us};
+
 int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja_hal_can_t bus,
                     fja_hal_clock_t clock)
 {
@@ -65,7 +81,8 @@ int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja
     }
     j->hal.sense = fja_hal_drive_sense(&j->drv);
     j->hal.can = (fja_hal_can_t){.api = &k_ring_api, .ctx = j};
-    j->hal.clock = clock;
+    j->clock = clock;
+    j->hal.clock = (fja_hal_clock_t){.api = &k_joint_clock, .ctx = j};
     j->init_err = fja_app_init(&j->app, &j->cfg);
     return j->init_err;
 }
@@ -103,11 +120,13 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
     switch (rc) {
     case FJA_HAL_DRIVE_TICK:
         j->last_enc_us = now_us;
+        j->drive_ticks++;
         j->armed = true;
         return NODE_JOINT_TICK;
     case FJA_HAL_DRIVE_START:
         /* A drive that restarted is a new plant: start the joint afresh. */
         j->init_err = fja_app_init(&j->app, &j->cfg);
+        j->drive_ticks = 0u;
         /* The deadline starts with the first ENC: a drive may take its time
          * between START and its first tick (it sets up its plant). */
         j->armed = false;
