@@ -22,7 +22,7 @@ foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool
                    ${CMAKE_CURRENT_SOURCE_DIR}/${scenario}.sh
                    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(qemu.${scenario} PROPERTIES
-    LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 300
+    LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 700
     FAIL_REGULAR_EXPRESSION "FAIL: ")
   if(scenario MATCHES "^lockstep|^three_joints")
     # Lock-step runs keep no time: plain TCG, which is faster than -icount.

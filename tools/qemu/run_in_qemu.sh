@@ -23,7 +23,9 @@ rm -f "$job/console.log" "$job/result"
     printf 'set -- '; printf '%q ' "$@"; printf '\n'
     cat "$script"
 } >"$job/run.sh"
-timeout_s=${FJA_QEMU_TIMEOUT_S:-240}
+# A wall-clock bound for the whole guest run: under TCG on a loaded two-core
+# machine (a sanitizer build beside it) a lock-step scenario took over 240 s.
+timeout_s=${FJA_QEMU_TIMEOUT_S:-600}
 # Guest time from the instruction count (1 ns each), idle time skipped: the
 # guest sees its own clock advance only as it executes, so a busy host does
 # not stall its 1 kHz loops; its timing is that of a 1 GIPS machine.
