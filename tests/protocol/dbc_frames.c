@@ -58,6 +58,20 @@ int main(void)
                                            .ident_prbs_hold_ticks = 30u},
                               &f);
     put("START_IDENT", &f, "kind=0 amplitude=1.5 duration=20 bias=-0.25 hold_or_f1=30");
+    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &f);
+    put("HEARTBEAT", &f, "");
+    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f);
+    put("ARM_IDENT", &f, "key=165 node=1");
+    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0x201u},
+                              &f);
+    put("PARAM_READ", &f, "index=513");
+    bad |= fja_can_encode_cmd(1,
+                              &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 42u,
+                                           .param_value = 0xC0DE0007u},
+                              &f);
+    put("PARAM_WRITE", &f, "index=42 value=3235774471");
+    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_PARAM_RESTORE}, &f);
+    put("PARAM_CMD", &f, "op=2");
     bad |= fja_can_encode_get_version(1, &f);
     put("GET_VERSION", &f, "");
     bad |= fja_can_encode_error(1,
@@ -78,6 +92,18 @@ int main(void)
                                                            .current_a = 2.345f},
                                     &f);
     put("IDENT_LOG", &f, "motor_count=-123456 joint_count=-321 current=2.345");
+    bad |= fja_can_encode_fault(1,
+                                &(fja_can_fault_t){.code = FJA_APP_FAULT_JOINT_JUMP,
+                                                   .tick = 0x00ABCDEFu, .value = -41.5f},
+                                &f);
+    put("FAULT", &f, "code=7 tick=11259375 value=-41.5");
+    bad |= fja_can_encode_param_value(1,
+                                      &(fja_can_param_value_t){.index = 0x106u,
+                                                               .op = FJA_CAN_PARAM_OP_READ,
+                                                               .result = -8,
+                                                               .value = 0x87654321u},
+                                      &f);
+    put("PARAM_VALUE", &f, "index=262 op=1 result=-8 value=2271560481");
     bad |= fja_can_encode_version(1, &(fja_can_version_t){0, 1, 0, 1}, &f);
     put("VERSION", &f, "major=0 minor=1 patch=0 link_version=1");
     bad |= fja_dl_encode_enc(1,
