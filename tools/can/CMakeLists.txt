@@ -4,8 +4,14 @@ target_include_directories(fja_can_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_can_util PUBLIC fja_hal_socketcan m)
 fja_warnings(fja_can_util)
 
+# fja_can's parameter table and argument parsing (no interface needed: unit-tested).
+add_library(fja_can_cli STATIC fja_can_cli.c)
+target_include_directories(fja_can_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_can_cli PUBLIC fja_can_util fja_app m)
+fja_warnings(fja_can_cli)
+
 add_executable(fja_can fja_can.c)
-target_link_libraries(fja_can PRIVATE fja_can_util fja_app)
+target_link_libraries(fja_can PRIVATE fja_can_cli fja_can_util fja_app)
 fja_warnings(fja_can)
 
 # Worst-case bus load from the frame lengths (no Linux needed).

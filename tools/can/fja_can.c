@@ -14,13 +14,22 @@
  *     capture --duration-s S --out FILE.csv [NODE]
  *                                  STATUS and IDENT_LOG to CSV, with the count of
  *                                  frames lost
+ *     arm NODE                     ARM_IDENT (grounded joint; START_IDENT must follow
+ *                                  within the node's arming window, 2 s by default)
  *     ident NODE --out PARAMS [--duration-s S] [--amplitude-a A] [--kind prbs|chirp]
- *                                  identification: START_IDENT, its log captured,
- *                                  fja_ident_fit run on it, the parameter file written
+ *                                  identification: ARM_IDENT, START_IDENT, its log
+ *                                  captured, fja_ident_fit run on it, the parameter
+ *                                  file written
+ *     params NODE get INDEX | set INDEX VALUE | save | dump | restore
+ *                                  the node's staged parameters (fja_params.h): INDEX
+ *                                  is a number or a name (as dump prints them); save
+ *                                  stores them in flash, restore stages the defaults
  *
  * A command (mode, torque, impedance, clear) is sent once and confirmed by
  * the node's next STATUS frame; an ERROR frame from that node in the
- * meantime is reported.  Exit codes (can_util.h): 0 done, 1 failure, 2
+ * meantime is reported.  A params command waits for its PARAM_VALUE answer
+ * instead (a save's answer comes when the flash write is done: give it
+ * --timeout-ms).  Exit codes (can_util.h): 0 done, 1 failure, 2
  * usage, 3 no such interface, 4 interface down, 5 node silent (timeout), 6
  * bus-off or error-passive, 7 the node answered with an ERROR frame.
  */
@@ -35,6 +44,7 @@
 #include <unistd.h>
 
 #include "can_util.h"
+#include "fja_can_cli.h"
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
 
@@ -52,7 +62,11 @@ static void usage(FILE *out)
           "  scan | status NODE [--watch] [--count N] | mode NODE disabled|zero|torque|impedance\n"
           "  torque NODE TAU_NM | impedance NODE SETPOINT_RAD STIFFNESS DAMPING [OFFSET_NM]\n"
           "  clear NODE | stop | capture --duration-s S --out FILE.csv [NODE]\n"
-          "  ident NODE --out PARAMS [--duration-s S] [--amplitude-a A] [--kind prbs|chirp]\n"
+          "  arm NODE | ident NODE --out PARAMS [--duration-s S] [--amplitude-a A]\n"
+          "    [--kind prbs|chirp]   (ident sends ARM_IDENT, then START_IDENT)\n"
+          "  params NODE get INDEX | params NODE set INDEX VALUE | params NODE save\n"
+          "  params NODE dump | params NODE restore   (INDEX: number or name, see dump;\n"
+          "    save stores the staged parameters in flash, restore stages the defaults)\n"
           "exit: 0 ok, 1 failure, 2 usage, 3 no such interface, 4 interface down,\n"
           "      5 node silent, 6 bus-off/error-passive, 7 ERROR frame answered\n",
           out);
@@ -127,16 +141,20 @@ static int send(tool_t *t, const fja_hal_can_frame_t *f)
     return bus != 0 ? bus : CU_EXIT_FAIL;
 }
 
-/* Wait for node's STATUS (and catch its ERROR frames).  0 with *st, or an exit code. */
-static int wait_status(tool_t *t, uint8_t node, int timeout_ms, fja_can_status_t *st)
+/* A reply the caller waits for: true when f is it (decoded into ctx). */
+typedef bool (*reply_match_t)(const fja_hal_can_frame_t *f, uint8_t node, void *ctx);
+
+/* Wait for node's reply `what` (and catch its ERROR frames).  0, or an exit code. */
+static int wait_reply(tool_t *t, uint8_t node, int timeout_ms, const char *what,
+                      reply_match_t match, void *ctx)
 {
     const uint64_t end = fja_hal_sc_now_us() + (uint64_t)timeout_ms * 1000u;
     for (;;) {
         const uint64_t now = fja_hal_sc_now_us();
         if (now >= end || cu_stopping()) {
             if (!cu_stopping()) {
-                fprintf(stderr, "%s: node %u is silent: no STATUS within %d ms\n", k_prog,
-                        (unsigned)node, timeout_ms);
+                fprintf(stderr, "%s: node %u is silent: no %s within %d ms\n", k_prog,
+                        (unsigned)node, what, timeout_ms);
             }
             const int bus = check_bus(t);
             return bus != 0 ? bus : CU_EXIT_SILENT;
@@ -162,10 +180,22 @@ static int wait_status(tool_t *t, uint8_t node, int timeout_ms, fja_can_status_t
             fprintf(stderr, ")\n");
             return CU_EXIT_ERROR_FRAME;
         }
-        if (fja_can_decode_status(&f, &from, st) == FJA_CAN_OK && from == node) {
+        if (match(&f, node, ctx)) {
             return 0;
         }
     }
+}
+
+static bool match_status(const fja_hal_can_frame_t *f, uint8_t node, void *ctx)
+{
+    uint8_t from = 0u;
+    return fja_can_decode_status(f, &from, ctx) == FJA_CAN_OK && from == node;
+}
+
+/* Wait for node's STATUS (and catch its ERROR frames).  0 with *st, or an exit code. */
+static int wait_status(tool_t *t, uint8_t node, int timeout_ms, fja_can_status_t *st)
+{
+    return wait_reply(t, node, timeout_ms, "STATUS", match_status, st);
 }
 
 static bool parse_node(const char *s, uint32_t *node)
@@ -177,18 +207,12 @@ static bool parse_node(const char *s, uint32_t *node)
     return true;
 }
 
-/* Send a command and confirm it with the node's next STATUS. */
-static int command(tool_t *t, uint8_t node, const fja_cmd_t *cmd)
+/* Send an encoded command and confirm it with the node's next STATUS. */
+static int command_frame(tool_t *t, uint8_t node, const fja_hal_can_frame_t *f)
 {
-    fja_hal_can_frame_t f;
-    const int erc = fja_can_encode_cmd(node, cmd, &f);
-    if (erc != FJA_CAN_OK) {
-        fprintf(stderr, "%s: the command cannot be sent: %s\n", k_prog, fja_can_err_name(erc));
-        return CU_EXIT_USAGE;
-    }
     int rc = check_bus(t);
     if (rc == 0) {
-        rc = send(t, &f);
+        rc = send(t, f);
     }
     if (rc != 0) {
         return rc;
@@ -204,6 +228,132 @@ static int command(tool_t *t, uint8_t node, const fja_cmd_t *cmd)
         print_status(node, &st);
     }
     return rc;
+}
+
+static int encode_failed(int erc)
+{
+    fprintf(stderr, "%s: the command cannot be sent: %s\n", k_prog, fja_can_err_name(erc));
+    return CU_EXIT_USAGE;
+}
+
+/* Send a command and confirm it with the node's next STATUS. */
+static int command(tool_t *t, uint8_t node, const fja_cmd_t *cmd)
+{
+    fja_hal_can_frame_t f;
+    const int erc = fja_can_encode_cmd(node, cmd, &f);
+    return erc != FJA_CAN_OK ? encode_failed(erc) : command_frame(t, node, &f);
+}
+
+/* ---- params ---------------------------------------------------------------- */
+
+typedef struct {
+    uint8_t op;     /* FJA_CAN_PARAM_OP_* awaited */
+    uint16_t index; /* its index (FJA_CAN_PARAM_NO_INDEX for PARAM_CMD) */
+    fja_can_param_value_t pv;
+} param_wait_t;
+
+static bool match_param_value(const fja_hal_can_frame_t *f, uint8_t node, void *ctx)
+{
+    param_wait_t *w = ctx;
+    uint8_t from = 0u;
+    fja_can_param_value_t pv;
+    if (fja_can_decode_param_value(f, &from, &pv) != FJA_CAN_OK || from != node ||
+        pv.op != w->op || pv.index != w->index) {
+        return false;
+    }
+    w->pv = pv;
+    return true;
+}
+
+/* Send one PARAM_* command and wait for its PARAM_VALUE: 0 with *pv, or an exit code. */
+static int param_exchange(tool_t *t, uint8_t node, const fja_cmd_t *cmd,
+                          fja_can_param_value_t *pv)
+{
+    fja_hal_can_frame_t f;
+    const int erc = fja_can_encode_cmd(node, cmd, &f);
+    if (erc != FJA_CAN_OK) {
+        return encode_failed(erc);
+    }
+    param_wait_t w = {.index = FJA_CAN_PARAM_NO_INDEX};
+    switch (cmd->kind) {
+    case FJA_CMD_PARAM_READ:
+        w.op = FJA_CAN_PARAM_OP_READ;
+        w.index = cmd->param_index;
+        break;
+    case FJA_CMD_PARAM_WRITE:
+        w.op = FJA_CAN_PARAM_OP_WRITE;
+        w.index = cmd->param_index;
+        break;
+    case FJA_CMD_PARAM_SAVE:
+        w.op = FJA_CAN_PARAM_OP_SAVE;
+        break;
+    default:
+        w.op = FJA_CAN_PARAM_OP_RESTORE;
+        break;
+    }
+    int rc = check_bus(t);
+    rc = rc != 0 ? rc : send(t, &f);
+    rc = rc != 0 ? rc : wait_reply(t, node, t->timeout_ms, "PARAM_VALUE", match_param_value, &w);
+    if (rc != 0) {
+        return rc;
+    }
+    if (w.pv.result != 0) {
+        fprintf(stderr, "%s: node %u: parameter %s failed with code %d\n", k_prog,
+                (unsigned)node, cmd->kind == FJA_CMD_PARAM_SAVE ? "save" : "command",
+                (int)w.pv.result);
+        return CU_EXIT_FAIL;
+    }
+    *pv = w.pv;
+    return 0;
+}
+
+static void print_param(const fjc_param_t *p, uint32_t bits)
+{
+    char buf[48];
+    fjc_param_format(p, bits, buf, sizeof buf);
+    printf("%-6u %-34s %s\n", (unsigned)p->index, p->name, buf);
+}
+
+static int cmd_params(tool_t *t, const fjc_params_req_t *req)
+{
+    fja_can_param_value_t pv;
+    int rc = 0;
+    switch (req->op) {
+    case FJC_PARAMS_GET:
+    case FJC_PARAMS_SET:
+        rc = param_exchange(t, req->node, &req->cmd, &pv);
+        if (rc == 0) {
+            print_param(req->param, req->op == FJC_PARAMS_GET ? pv.value : req->cmd.param_value);
+        }
+        return rc;
+    case FJC_PARAMS_SAVE:
+        rc = param_exchange(t, req->node, &req->cmd, &pv);
+        if (rc == 0) {
+            printf("node %u: staged parameters saved to flash (in effect at the next boot)\n",
+                   (unsigned)req->node);
+        }
+        return rc;
+    case FJC_PARAMS_RESTORE:
+        rc = param_exchange(t, req->node, &req->cmd, &pv);
+        if (rc == 0) {
+            printf("node %u: staged parameters set to the defaults (params save stores them)\n",
+                   (unsigned)req->node);
+        }
+        return rc;
+    default: { /* dump: every index, one question at a time */
+        size_t n = 0;
+        const fjc_param_t *all = fjc_params(&n);
+        for (size_t i = 0; i < n && rc == 0; ++i) {
+            fja_cmd_t c = req->cmd;
+            c.param_index = all[i].index;
+            rc = param_exchange(t, req->node, &c, &pv);
+            if (rc == 0) {
+                print_param(&all[i], pv.value);
+            }
+        }
+        return rc;
+    }
+    }
 }
 
 static int cmd_scan(tool_t *t)
@@ -463,7 +613,13 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
     const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT, .ident_kind = kind,
                              .ident_amplitude_a = (float)amplitude,
                              .ident_duration_s = (float)duration};
-    int rc = command(t, (uint8_t)node, &start);
+    /* The node refuses START_IDENT without an ARM_IDENT just before it. */
+    fja_hal_can_frame_t frames[2];
+    const int erc = fjc_ident_frames((uint8_t)node, &start, frames);
+    int rc = erc != FJA_CAN_OK ? encode_failed(erc) : command_frame(t, (uint8_t)node, &frames[0]);
+    if (rc == 0) {
+        rc = command_frame(t, (uint8_t)node, &frames[1]);
+    }
     capture_stats_t cs;
     if (rc == 0) {
         rc = capture(t, (uint8_t)node, duration + 0.5, NULL, &cs, log,
@@ -534,7 +690,7 @@ int main(int argc, char **argv)
     const int nargs = argc - i;
     char **args = argv + i;
     static const char *const known[] = {"scan", "status", "mode", "torque", "impedance",
-                                        "clear", "stop", "capture", "ident"};
+                                        "clear", "stop", "capture", "ident", "arm", "params"};
     bool is_known = false;
     for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) {
         is_known = is_known || strcmp(cmd, known[k]) == 0;
@@ -544,6 +700,15 @@ int main(int argc, char **argv)
         usage(stderr);
         return CU_EXIT_USAGE;
     }
+    /* params: its arguments are checked before the interface is opened. */
+    fjc_params_req_t preq;
+    if (strcmp(cmd, "params") == 0) {
+        char err[160];
+        if (!fjc_params_args(nargs, args, &preq, err, sizeof err)) {
+            fprintf(stderr, "%s: %s\n", k_prog, err);
+            return CU_EXIT_USAGE;
+        }
+    }
     int rc = cu_open(&t.sc, iface, k_prog);
     if (rc != 0) {
         return rc;
@@ -552,7 +717,9 @@ int main(int argc, char **argv)
     cu_catch_signals();
 
     uint32_t node = 0u;
-    if (strcmp(cmd, "scan") == 0) {
+    if (strcmp(cmd, "params") == 0) {
+        rc = cmd_params(&t, &preq);
+    } else if (strcmp(cmd, "scan") == 0) {
         rc = cmd_scan(&t);
     } else if (strcmp(cmd, "stop") == 0) {
         fja_hal_can_frame_t f;
@@ -589,6 +756,13 @@ int main(int argc, char **argv)
         rc = rc != 0 ? rc : cmd_status(&t, (uint8_t)node, watch, count);
     } else if (strcmp(cmd, "clear") == 0) {
         rc = command(&t, (uint8_t)node, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    } else if (strcmp(cmd, "arm") == 0) {
+        if (nargs != 1) {
+            fprintf(stderr, "%s: arm NODE (nothing else)\n", k_prog);
+            rc = CU_EXIT_USAGE;
+        } else {
+            rc = command(&t, (uint8_t)node, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
+        }
     } else if (strcmp(cmd, "mode") == 0) {
         static const char *const modes[] = {"disabled", "zero", "torque", "impedance"};
         int m = -1;

@@ -1,0 +1,305 @@
+/*
+ * fja_can_cli.c - fja_can's parameter table, value text and argument
+ * parsing (fja_can_cli.h).  The table follows fja_params.c's record order;
+ * tests/unit/test_fja_can_cli.c checks every entry against the firmware's
+ * own fja_params_set (which member each index writes).
+ */
+#include "fja_can_cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "can_util.h"
+#include "fja_can_proto.h"
+#include "fja_params.h"
+
+#define MEMBER_SIZE(m) ((uint8_t)sizeof(((fja_app_cfg_t *)0)->m))
+#define P(m, t) {0u, #m, (t), (uint16_t)offsetof(fja_app_cfg_t, m), MEMBER_SIZE(m)}
+#define PF(m)   P(m, FJC_T_F32)
+#define PU(m)   P(m, FJC_T_UINT)
+#define PATH(p)                                                                          \
+    PU(ctrl.design.p##_order), PU(ctrl.design.p##_taps), PF(ctrl.design.p##_hz),         \
+        PF(ctrl.design.p##_zeta), PU(ctrl.design.p##_extra_poles),                       \
+        PF(ctrl.design.p##_extra_hz)
+/* NOLINTNEXTLINE(bugprone-macro-parentheses) */
+#define ENC(e)                                                                            \
+    P(e.modulus, FJC_T_MOD), PF(e.counts_per_rev), P(e.direction, FJC_T_INT),             \
+        P(e.zero_counts, FJC_T_INT)
+#define RO(i, n) {(i), (n), FJC_T_RO, 0u, 0u}
+#define FC(code, n) RO(FJA_PARAMS_INDEX_FAULT_COUNT + (code), "fault_count." n)
+
+/* Indices 0.. of the record are the position in this table; the read-only
+ * entries carry their own. */
+static const fjc_param_t table[] = {
+    PF(ctrl.design.inertia_kgm2),
+    PF(ctrl.design.damping_nms_rad),
+    PF(ctrl.design.stiffness_nm_rad),
+    PF(ctrl.design.lq_r),
+    PATH(pr),
+    PATH(ph),
+    PATH(q),
+    PF(ctrl.design.period_s),
+    PF(ctrl.gear_ratio),
+    PF(ctrl.torque_constant_nm_a),
+    PF(ctrl.current_max_a),
+    PF(ctrl.tau_des_max_nm),
+    PF(ctrl.deflection_max_rad),
+    PF(ctrl.velocity_max_rad_s),
+    PF(ctrl.imp_stiffness_max_nm_rad),
+    PF(ctrl.imp_damping_max_nms),
+    PF(ctrl.blend_s),
+    PF(ctrl.velocity_filter_hz),
+    ENC(motor_enc),
+    ENC(joint_enc),
+    PU(stale_ticks),
+    PU(can_node_id),
+    PU(telemetry_div),
+    PU(command_timeout_ticks),
+    PF(joint_speed_max_rad_s),
+    PF(dob_max_nm),
+    PU(deadline_miss_limit),
+    PU(arm_window_ticks),
+    P(joint_grounded, FJC_T_BOOL),
+    FC(FJA_APP_FAULT_DEFLECTION, "deflection"),
+    FC(FJA_APP_FAULT_VELOCITY, "velocity"),
+    FC(FJA_APP_FAULT_SENSOR, "sensor"),
+    FC(FJA_APP_FAULT_ENC_MOTOR, "enc_motor"),
+    FC(FJA_APP_FAULT_ENC_JOINT, "enc_joint"),
+    FC(FJA_APP_FAULT_WATCHDOG, "watchdog"),
+    FC(FJA_APP_FAULT_JOINT_JUMP, "joint_jump"),
+    FC(FJA_APP_FAULT_DEFLECTION_RATE, "deflection_rate"),
+    FC(FJA_APP_FAULT_DOB, "dob"),
+    FC(FJA_APP_FAULT_DEADLINE, "deadline"),
+    FC(FJA_APP_FAULT_CURRENT_WRITE, "current_write"),
+    FC(FJA_APP_FAULT_BUS_OFF, "bus_off"),
+    FC(FJA_APP_FAULT_PARAMS, "params"),
+    RO(FJA_PARAMS_INDEX_BOOT, "boot"),
+    RO(FJA_PARAMS_INDEX_WARNINGS, "warnings"),
+};
+
+#define TABLE_LEN (sizeof table / sizeof table[0])
+_Static_assert(TABLE_LEN == FJA_PARAMS_COUNT + 15u, "the record's parameters and 15 read-only");
+
+/* The record's entries get their index from their position. */
+static fjc_param_t indexed[TABLE_LEN];
+static bool indexed_done;
+
+const fjc_param_t *fjc_params(size_t *count)
+{
+    if (!indexed_done) {
+        for (size_t i = 0; i < TABLE_LEN; ++i) {
+            indexed[i] = table[i];
+            if (i < FJA_PARAMS_COUNT) {
+                indexed[i].index = (uint16_t)i;
+            }
+        }
+        indexed_done = true;
+    }
+    if (count != NULL) {
+        *count = TABLE_LEN;
+    }
+    return indexed;
+}
+
+const fjc_param_t *fjc_param_by_index(uint32_t index)
+{
+    size_t n = 0;
+    const fjc_param_t *t = fjc_params(&n);
+    for (size_t i = 0; i < n; ++i) {
+        if (t[i].index == index) {
+            return &t[i];
+        }
+    }
+    return NULL;
+}
+
+const fjc_param_t *fjc_param_lookup(const char *text)
+{
+    if (text == NULL) {
+        return NULL;
+    }
+    uint32_t index = 0;
+    if (cu_parse_u32(text, 0u, 0xFFFFu, &index)) {
+        return fjc_param_by_index(index);
+    }
+    size_t n = 0;
+    const fjc_param_t *t = fjc_params(&n);
+    for (size_t i = 0; i < n; ++i) {
+        if (strcmp(t[i].name, text) == 0) {
+            return &t[i];
+        }
+    }
+    return NULL;
+}
+
+void fjc_param_format(const fjc_param_t *p, uint32_t bits, char *buf, size_t len)
+{
+    if (p == NULL) {
+        snprintf(buf, len, "0x%08X", (unsigned)bits);
+        return;
+    }
+    switch (p->type) {
+    case FJC_T_F32: {
+        float f;
+        memcpy(&f, &bits, sizeof f);
+        snprintf(buf, len, "%.9g", (double)f);
+        break;
+    }
+    case FJC_T_INT:
+        snprintf(buf, len, "%ld", (long)(int32_t)bits);
+        break;
+    case FJC_T_MOD:
+        snprintf(buf, len, "%llu", (unsigned long long)bits + 1ull);
+        break;
+    default:
+        snprintf(buf, len, "%lu", (unsigned long)bits);
+        break;
+    }
+}
+
+/* An integer in [lo, hi] (decimal, or for non-negative values also 0x...). */
+static bool parse_int(const char *text, double lo, double hi, double *out)
+{
+    uint32_t u = 0;
+    if (lo >= 0.0 && hi <= 4294967295.0 && cu_parse_u32(text, (uint32_t)lo, (uint32_t)hi, &u)) {
+        *out = u;
+        return true;
+    }
+    double v = 0.0;
+    if (!cu_parse_f64(text, lo, hi, &v) || floor(v) != v) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+bool fjc_param_parse(const fjc_param_t *p, const char *text, uint32_t *bits)
+{
+    if (p == NULL || text == NULL || bits == NULL) {
+        return false;
+    }
+    double v = 0.0;
+    switch (p->type) {
+    case FJC_T_F32: {
+        if (!cu_parse_f64(text, -3.4028234663852886e38, 3.4028234663852886e38, &v)) {
+            return false;
+        }
+        const float f = (float)v;
+        memcpy(bits, &f, sizeof f);
+        return true;
+    }
+    case FJC_T_UINT: {
+        const double hi = p->size == 1u ? 255.0 : p->size == 2u ? 65535.0 : 4294967295.0;
+        if (!parse_int(text, 0.0, hi, &v)) {
+            return false;
+        }
+        *bits = (uint32_t)v;
+        return true;
+    }
+    case FJC_T_INT: {
+        const double lim = p->size == 1u ? 128.0 : 2147483648.0;
+        if (!parse_int(text, -lim, lim - 1.0, &v)) {
+            return false;
+        }
+        *bits = (uint32_t)(int32_t)v;
+        return true;
+    }
+    case FJC_T_MOD:
+        if (!parse_int(text, 2.0, 4294967296.0, &v)) {
+            return false;
+        }
+        *bits = (uint32_t)(v - 1.0);
+        return true;
+    case FJC_T_BOOL:
+        if (!parse_int(text, 0.0, 1.0, &v)) {
+            return false;
+        }
+        *bits = (uint32_t)v;
+        return true;
+    default: /* read only */
+        return false;
+    }
+}
+
+bool fjc_params_args(int argc, char **argv, fjc_params_req_t *req, char *err, size_t errlen)
+{
+    static const char *const ops[] = {"get", "set", "save", "dump", "restore"};
+    static const int nargs[] = {3, 4, 2, 2, 2};
+    *req = (fjc_params_req_t){0};
+    uint32_t node = 0;
+    if (argc < 2 || !cu_parse_u32(argv[0], 1u, 63u, &node)) {
+        snprintf(err, errlen, "params NODE get|set|save|dump|restore (NODE 1..63)");
+        return false;
+    }
+    int op = -1;
+    for (int k = 0; k < 5; ++k) {
+        op = strcmp(argv[1], ops[k]) == 0 ? k : op;
+    }
+    if (op < 0 || argc != nargs[op]) {
+        snprintf(err, errlen,
+                 "params NODE get INDEX | set INDEX VALUE | save | dump | restore");
+        return false;
+    }
+    req->node = (uint8_t)node;
+    req->op = (fjc_params_op_t)op;
+    switch (req->op) {
+    case FJC_PARAMS_GET:
+    case FJC_PARAMS_SET:
+        req->param = fjc_param_lookup(argv[2]);
+        if (req->param == NULL) {
+            snprintf(err, errlen, "params: '%s' is not a parameter index or name (see dump)",
+                     argv[2]);
+            return false;
+        }
+        req->cmd.param_index = req->param->index;
+        if (req->op == FJC_PARAMS_GET) {
+            req->cmd.kind = FJA_CMD_PARAM_READ;
+            return true;
+        }
+        req->cmd.kind = FJA_CMD_PARAM_WRITE;
+        if (req->param->type == FJC_T_RO) {
+            snprintf(err, errlen, "params: %s is read only", req->param->name);
+            return false;
+        }
+        if (!fjc_param_parse(req->param, argv[3], &req->cmd.param_value)) {
+            snprintf(err, errlen, "params: '%s' is not a value of %s (%s)", argv[3],
+                     req->param->name,
+                     req->param->type == FJC_T_F32    ? "a finite number"
+                     : req->param->type == FJC_T_BOOL ? "0 or 1"
+                     : req->param->type == FJC_T_MOD  ? "an integer 2..4294967296"
+                                                      : "an integer the field can hold");
+            return false;
+        }
+        return true;
+    case FJC_PARAMS_SAVE:
+        req->cmd.kind = FJA_CMD_PARAM_SAVE;
+        return true;
+    case FJC_PARAMS_RESTORE:
+        req->cmd.kind = FJA_CMD_PARAM_RESTORE;
+        return true;
+    default: /* dump */
+        req->cmd.kind = FJA_CMD_PARAM_READ;
+        return true;
+    }
+}
+
+int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2])
+{
+    if (start == NULL || frames == NULL || start->kind != FJA_CMD_START_IDENT) {
+        return FJA_CAN_ERR_NULL;
+    }
+    if (node == FJA_CAN_NODE_BROADCAST) {
+        return FJA_CAN_ERR_NODE; /* identification is never broadcast */
+    }
+    fja_hal_can_frame_t f[2];
+    int rc = fja_can_encode_cmd(node, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f[0]);
+    if (rc == FJA_CAN_OK) {
+        rc = fja_can_encode_cmd(node, start, &f[1]);
+    }
+    if (rc == FJA_CAN_OK) {
+        frames[0] = f[0];
+        frames[1] = f[1];
+    }
+    return rc;
+}

@@ -1,0 +1,89 @@
+/*
+ * fja_can_cli.h - the parts of fja_can that need no CAN interface, so the
+ * unit tests can reach them: the parameter table by name (fja_params.h's
+ * indices, in the order of fja_params.c's record), the text of a value and
+ * its parsing, the `params` subcommand's arguments, and the frames of
+ * `arm` / `ident`.
+ */
+#ifndef FJA_CAN_CLI_H
+#define FJA_CAN_CLI_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fja_app.h"
+#include "fja_hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** How a parameter's 4 record bits read (fja_params.c's types). */
+typedef enum {
+    FJC_T_F32 = 'f',  /**< float32 bits */
+    FJC_T_UINT = 'u', /**< unsigned integer of `size` bytes, zero-extended */
+    FJC_T_INT = 'i',  /**< signed integer of `size` bytes, sign-extended */
+    FJC_T_MOD = 'm',  /**< encoder modulus 2..2^32, stored as modulus - 1 */
+    FJC_T_BOOL = 'b', /**< 0 or 1 */
+    FJC_T_RO = 'r'    /**< read only (a counter or a status word): unsigned */
+} fjc_type_t;
+
+typedef struct {
+    uint16_t index;
+    const char *name; /**< the fja_app_cfg_t member ("ctrl.current_max_a") */
+    fjc_type_t type;
+    uint16_t offset; /**< offsetof(fja_app_cfg_t, member); 0 for read-only entries */
+    uint8_t size;    /**< sizeof the member; 0 for read-only entries */
+} fjc_param_t;
+
+/** Every parameter fja_can knows: the record's 0..FJA_PARAMS_COUNT-1, then the read-only ones. */
+const fjc_param_t *fjc_params(size_t *count);
+
+/** The entry of an index, or NULL. */
+const fjc_param_t *fjc_param_by_index(uint32_t index);
+
+/** An index given as a number (decimal or 0x...) or a name; NULL if neither. */
+const fjc_param_t *fjc_param_lookup(const char *text);
+
+/** The value of record bits as text ("7.5", "-1", "4096"); an unknown index prints hex. */
+void fjc_param_format(const fjc_param_t *p, uint32_t bits, char *buf, size_t len);
+
+/** Parse a value for p into record bits; false when it is not a value p can hold. */
+bool fjc_param_parse(const fjc_param_t *p, const char *text, uint32_t *bits);
+
+/** What `fja_can params ...` asks for. */
+typedef enum {
+    FJC_PARAMS_GET,
+    FJC_PARAMS_SET,
+    FJC_PARAMS_SAVE,
+    FJC_PARAMS_DUMP,
+    FJC_PARAMS_RESTORE
+} fjc_params_op_t;
+
+typedef struct {
+    fjc_params_op_t op;
+    uint8_t node;
+    const fjc_param_t *param; /**< GET, SET */
+    fja_cmd_t cmd;            /**< the command to send (DUMP: a PARAM_READ, index filled per read) */
+} fjc_params_req_t;
+
+/**
+ * Parse `NODE get INDEX | NODE set INDEX VALUE | NODE save | NODE dump |
+ * NODE restore` (argv after "params").  True with *req filled; false with
+ * a one-line reason in err.
+ */
+bool fjc_params_args(int argc, char **argv, fjc_params_req_t *req, char *err, size_t errlen);
+
+/**
+ * The frames `fja_can ident` sends, in order: ARM_IDENT then START_IDENT
+ * (the node refuses START_IDENT without an arming).  0, or the
+ * fja_can_err_t of the encoder (node 0 is refused: FJA_CAN_ERR_NODE).
+ */
+int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_CAN_CLI_H */
