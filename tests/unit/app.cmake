@@ -12,3 +12,5 @@ fja_unit_test(params LIBS fja_app fja_hal_fake)
 fja_unit_test(drive_link LIBS fja_app)
 fja_unit_test(bus_load LIBS fja_can_bus_load)
 fja_unit_test(node_joint LIBS fja_node_joint)
+# fja_can's parameter table, argument parsing and frames (no CAN interface).
+fja_unit_test(fja_can_cli LIBS fja_can_cli fja_app)

@@ -1,0 +1,235 @@
+/*
+ * test_fja_can_cli.c - fja_can's parts that need no CAN interface: its
+ * parameter table against the firmware's own record (which member each
+ * index writes, through fja_params_set), the value text both ways, the
+ * `params` arguments to the frame the firmware decodes, and `ident`'s
+ * ARM_IDENT before START_IDENT.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "fja_can_cli.h"
+#include "fja_can_proto.h"
+#include "fja_params.h"
+
+static uint32_t f32_bits(float f)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+/* Record bits other than b that the member still holds. */
+static uint32_t other_bits(const fjc_param_t *p, uint32_t b)
+{
+    switch (p->type) {
+    case FJC_T_F32: {
+        float f;
+        memcpy(&f, &b, sizeof f);
+        return f32_bits(f + 1.0f);
+    }
+    case FJC_T_INT:
+        return (uint32_t)((int32_t)b > 0 ? (int32_t)b - 1 : (int32_t)b + 1);
+    default:
+        return b ^ 1u;
+    }
+}
+
+static void test_every_record_index_names_the_member_the_firmware_writes(void **state)
+{
+    (void)state;
+    size_t n = 0;
+    const fjc_param_t *t = fjc_params(&n);
+    assert_true(n > FJA_PARAMS_COUNT);
+    for (uint16_t i = 0; i < FJA_PARAMS_COUNT; ++i) {
+        const fjc_param_t *p = &t[i];
+        assert_int_equal(p->index, i);
+        assert_ptr_equal(fjc_param_by_index(i), p);
+        assert_ptr_equal(fjc_param_lookup(p->name), p);
+        assert_true(p->type != FJC_T_RO && p->size > 0u);
+        fja_app_cfg_t a;
+        fja_app_cfg_t b;
+        memset(&a, 0, sizeof a);
+        fja_app_cfg_default(&a);
+        memcpy(&b, &a, sizeof b);
+        uint32_t bits = 0;
+        assert_int_equal(fja_params_get(&a, i, &bits), 0);
+        const uint32_t nb = other_bits(p, bits);
+        assert_int_equal(fja_params_set(&b, i, nb), 0);
+        /* The bytes the firmware changed lie inside the member the table names. */
+        const uint8_t *pa = (const uint8_t *)&a;
+        const uint8_t *pb = (const uint8_t *)&b;
+        unsigned changed = 0;
+        for (size_t k = 0; k < sizeof a; ++k) {
+            if (pa[k] != pb[k]) {
+                ++changed;
+                if (k < p->offset || k >= (size_t)p->offset + p->size) {
+                    fail_msg("index %u (%s): byte %zu changed, outside the member", (unsigned)i,
+                             p->name, k);
+                }
+            }
+        }
+        assert_true(changed > 0u);
+        /* The value's text reads back to the same bits, as the firmware holds them. */
+        char text[48];
+        fjc_param_format(p, nb, text, sizeof text);
+        uint32_t parsed = 0;
+        if (!fjc_param_parse(p, text, &parsed)) {
+            fail_msg("index %u (%s): '%s' does not parse", (unsigned)i, p->name, text);
+        }
+        assert_int_equal(parsed, nb);
+        uint32_t back = 0;
+        assert_int_equal(fja_params_get(&b, i, &back), 0);
+        assert_int_equal(back, nb);
+    }
+}
+
+static void test_known_indices_and_read_only_entries(void **state)
+{
+    (void)state;
+    assert_string_equal(fjc_param_by_index(FJA_PARAMS_INDEX_JOINT_ZERO)->name,
+                        "joint_enc.zero_counts");
+    assert_string_equal(fjc_param_by_index(FJA_PARAMS_INDEX_NODE_ID)->name, "can_node_id");
+    assert_string_equal(fjc_param_by_index(FJA_PARAMS_INDEX_BOOT)->name, "boot");
+    assert_string_equal(fjc_param_by_index(FJA_PARAMS_INDEX_WARNINGS)->name, "warnings");
+    const fjc_param_t *wd =
+        fjc_param_by_index(FJA_PARAMS_INDEX_FAULT_COUNT + (uint32_t)FJA_APP_FAULT_WATCHDOG);
+    assert_non_null(wd);
+    assert_string_equal(wd->name, "fault_count.watchdog");
+    assert_int_equal(wd->type, FJC_T_RO);
+    assert_ptr_equal(fjc_param_lookup("0x106"), wd);
+    assert_null(fjc_param_by_index(FJA_PARAMS_COUNT));
+    assert_null(fjc_param_lookup("ctrl.no_such_gain"));
+    assert_null(fjc_param_lookup("-1"));
+    uint32_t bits = 0;
+    assert_false(fjc_param_parse(wd, "0", &bits));
+}
+
+/* Parse argv, encode the command, decode it as the node does: the same command. */
+static void check_frame(int argc, char **argv, uint32_t id, uint8_t dlc, const uint8_t *data)
+{
+    fjc_params_req_t req;
+    char err[160];
+    if (!fjc_params_args(argc, argv, &req, err, sizeof err)) {
+        fail_msg("refused: %s", err);
+    }
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_cmd(req.node, &req.cmd, &f), 0);
+    assert_int_equal(f.id, id);
+    assert_int_equal(f.dlc, dlc);
+    assert_memory_equal(f.data, data, dlc);
+    fja_cmd_t back;
+    assert_int_equal(fja_can_decode_cmd(&f, req.node, &back), 0);
+    assert_int_equal(back.kind, req.cmd.kind);
+    assert_int_equal(back.param_index, req.cmd.param_index);
+    assert_int_equal(back.param_value, req.cmd.param_value);
+}
+
+static void test_params_arguments_build_the_frames_the_node_decodes(void **state)
+{
+    (void)state;
+    char *get[] = {"2", "get", "42"};
+    check_frame(3, get, 0x502u, 2u, (const uint8_t[]){0x2A, 0x00});
+    char *get_name[] = {"2", "get", "warnings"};
+    check_frame(3, get_name, 0x502u, 2u, (const uint8_t[]){0x01, 0x02});
+    const uint32_t b = f32_bits(7.5f);
+    const uint16_t imax = fjc_param_lookup("ctrl.current_max_a")->index;
+    char *set_f[] = {"1", "set", "ctrl.current_max_a", "7.5"};
+    check_frame(4, set_f, 0x541u, 6u,
+                (const uint8_t[]){(uint8_t)imax, 0x00, (uint8_t)b, (uint8_t)(b >> 8),
+                                  (uint8_t)(b >> 16), (uint8_t)(b >> 24)});
+    char *set_i8[] = {"1", "set", "joint_enc.direction", "-1"};
+    check_frame(4, set_i8, 0x541u, 6u,
+                (const uint8_t[]){(uint8_t)fjc_param_lookup("joint_enc.direction")->index, 0x00,
+                                  0xFF, 0xFF, 0xFF, 0xFF});
+    char *set_mod[] = {"1", "set", "motor_enc.modulus", "4294967296"};
+    check_frame(4, set_mod, 0x541u, 6u,
+                (const uint8_t[]){(uint8_t)fjc_param_lookup("motor_enc.modulus")->index, 0x00,
+                                  0xFF, 0xFF, 0xFF, 0xFF});
+    char *save[] = {"63", "save"};
+    check_frame(2, save, 0x5BFu, 1u, (const uint8_t[]){1});
+    char *restore[] = {"1", "restore"};
+    check_frame(2, restore, 0x581u, 1u, (const uint8_t[]){2});
+    char *dump[] = {"1", "dump"};
+    fjc_params_req_t req;
+    char err[160];
+    assert_true(fjc_params_args(2, dump, &req, err, sizeof err));
+    assert_int_equal(req.op, FJC_PARAMS_DUMP);
+    assert_int_equal(req.cmd.kind, FJA_CMD_PARAM_READ);
+}
+
+static void test_params_arguments_refused_with_a_reason(void **state)
+{
+    (void)state;
+    static char *bad[][4] = {
+        {"0", "get", "1", NULL},                      /* broadcast: never */
+        {"64", "get", "1", NULL},                     /* node out of range */
+        {"1", "get", NULL, NULL},                     /* no index */
+        {"1", "get", "50", NULL},                     /* past the record */
+        {"1", "frob", NULL, NULL},                    /* no such operation */
+        {"1", "save", "now", NULL},                   /* extra argument */
+        {"1", "set", "42", NULL},                     /* no value */
+        {"1", "set", "42", "256"},                    /* uint8 */
+        {"1", "set", "42", "-1"},                     /* unsigned */
+        {"1", "set", "42", "1.5"},                    /* integer */
+        {"1", "set", "joint_enc.direction", "-129"},  /* int8 */
+        {"1", "set", "ctrl.gear_ratio", "nan"},       /* not finite */
+        {"1", "set", "ctrl.gear_ratio", "1e39"},      /* beyond float32 */
+        {"1", "set", "ctrl.gear_ratio", "7x"},        /* not a number */
+        {"1", "set", "joint_grounded", "2"},          /* bool */
+        {"1", "set", "motor_enc.modulus", "1"},       /* modulus >= 2 */
+        {"1", "set", "warnings", "0"},                /* read only */
+        {"1", "set", "fault_count.watchdog", "0"},    /* read only */
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        int argc = 0;
+        while (argc < 4 && bad[i][argc] != NULL) {
+            ++argc;
+        }
+        fjc_params_req_t req;
+        char err[160] = "";
+        if (fjc_params_args(argc, bad[i], &req, err, sizeof err)) {
+            fail_msg("case %zu accepted", i);
+        }
+        assert_true(strlen(err) > 0u);
+    }
+}
+
+static void test_ident_sends_arm_ident_then_start_ident_addressed(void **state)
+{
+    (void)state;
+    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT, .ident_kind = FJA_IDENT_PRBS,
+                             .ident_amplitude_a = 1.0f, .ident_duration_s = 20.0f};
+    fja_hal_can_frame_t f[2];
+    assert_int_equal(fjc_ident_frames(3u, &start, f), 0);
+    fja_cmd_t c;
+    assert_int_equal(fja_can_decode_cmd(&f[0], 3u, &c), 0);
+    assert_int_equal(c.kind, FJA_CMD_ARM_IDENT);
+    assert_int_equal(f[0].id, 0x343u);
+    assert_int_equal(fja_can_decode_cmd(&f[1], 3u, &c), 0);
+    assert_int_equal(c.kind, FJA_CMD_START_IDENT);
+    assert_true(fabsf(c.ident_amplitude_a - 1.0f) < 1e-6f);
+    /* Another node does not take them as its own. */
+    assert_int_equal(fja_can_decode_cmd(&f[0], 4u, &c), FJA_CAN_ERR_NODE);
+    /* Never broadcast, and only a START_IDENT. */
+    assert_int_equal(fjc_ident_frames(0u, &start, f), FJA_CAN_ERR_NODE);
+    assert_int_not_equal(fjc_ident_frames(3u, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, f), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_record_index_names_the_member_the_firmware_writes),
+        cmocka_unit_test(test_known_indices_and_read_only_entries),
+        cmocka_unit_test(test_params_arguments_build_the_frames_the_node_decodes),
+        cmocka_unit_test(test_params_arguments_refused_with_a_reason),
+        cmocka_unit_test(test_ident_sends_arm_ident_then_start_ident_addressed),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
