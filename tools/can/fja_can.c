@@ -341,17 +341,25 @@ static int cmd_params(tool_t *t, const fjc_params_req_t *req)
         }
         return rc;
     default: { /* dump: every index, one question at a time */
+        /* A refused index (a node without a parameter store refuses the
+         * record's, and still answers the counters) is listed and skipped;
+         * the exit code then says an ERROR frame came.  Anything else stops. */
         size_t n = 0;
         const fjc_param_t *all = fjc_params(&n);
+        int refused = 0;
         for (size_t i = 0; i < n && rc == 0; ++i) {
             fja_cmd_t c = req->cmd;
             c.param_index = all[i].index;
             rc = param_exchange(t, req->node, &c, &pv);
             if (rc == 0) {
                 print_param(&all[i], pv.value);
+            } else if (rc == CU_EXIT_ERROR_FRAME) {
+                printf("%-6u %-34s (refused)\n", (unsigned)all[i].index, all[i].name);
+                refused = rc;
+                rc = 0;
             }
         }
-        return rc;
+        return rc != 0 ? rc : refused;
     }
     }
 }
