@@ -3,6 +3,8 @@
  */
 #include "fja_params.h"
 
+#include "fja_params_table.h"
+
 #include <stdbool.h>
 #include <string.h>
 
@@ -15,73 +17,11 @@ typedef struct {
     uint8_t type;
 } pdesc_t;
 
-#define F(field)                                         \
-    {                                                    \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_F32 \
-    }
-#define U8(field)                                       \
-    {                                                   \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_U8 \
-    }
-#define U16(field)                                       \
-    {                                                    \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_U16 \
-    }
-#define I8(field)                                       \
-    {                                                   \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_I8 \
-    }
-#define I32(field)                                       \
-    {                                                    \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_I32 \
-    }
-#define MOD(field)                                       \
-    {                                                    \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_MOD \
-    }
-#define BOOL(field)                                       \
-    {                                                     \
-        (uint16_t) offsetof(fja_app_cfg_t, field), P_BOOL \
-    }
-#define PATH(p)                                                                 \
-    U8(ctrl.design.p##_order), U8(ctrl.design.p##_taps), F(ctrl.design.p##_hz), \
-        F(ctrl.design.p##_zeta), U8(ctrl.design.p##_extra_poles), F(ctrl.design.p##_extra_hz)
-/* e names a member, which offsetof cannot take parenthesised. */
-/* NOLINTNEXTLINE(bugprone-macro-parentheses) */
-#define ENC(e) MOD(e.modulus), F(e.counts_per_rev), I8(e.direction), I32(e.zero_counts)
+/* One row per parameter of fja_params_table.h, in its order. */
+#define ROW(t, m) {(uint16_t)offsetof(fja_app_cfg_t, m), P_##t},
 
-/* The record's payload, in order.  Append only, and bump FJA_PARAMS_VERSION. */
-static const pdesc_t table[] = {
-    F(ctrl.design.inertia_kgm2),
-    F(ctrl.design.damping_nms_rad),
-    F(ctrl.design.stiffness_nm_rad),
-    F(ctrl.design.lq_r),
-    PATH(pr),
-    PATH(ph),
-    PATH(q),
-    F(ctrl.design.period_s),
-    F(ctrl.gear_ratio),
-    F(ctrl.torque_constant_nm_a),
-    F(ctrl.current_max_a),
-    F(ctrl.tau_des_max_nm),
-    F(ctrl.deflection_max_rad),
-    F(ctrl.velocity_max_rad_s),
-    F(ctrl.imp_stiffness_max_nm_rad),
-    F(ctrl.imp_damping_max_nms),
-    F(ctrl.blend_s),
-    F(ctrl.velocity_filter_hz),
-    ENC(motor_enc),
-    ENC(joint_enc),
-    U16(stale_ticks),
-    U8(can_node_id),
-    U16(telemetry_div),
-    U16(command_timeout_ticks),
-    F(joint_speed_max_rad_s),
-    F(dob_max_nm),
-    U8(deadline_miss_limit),
-    U16(arm_window_ticks),
-    BOOL(joint_grounded),
-};
+/* The record's payload, in order. */
+static const pdesc_t table[] = {FJA_PARAMS_TABLE(ROW)};
 
 _Static_assert(sizeof table / sizeof table[0] == FJA_PARAMS_COUNT, "FJA_PARAMS_COUNT");
 

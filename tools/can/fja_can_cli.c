@@ -1,8 +1,9 @@
 /*
  * fja_can_cli.c - fja_can's parameter table, value text and argument
- * parsing (fja_can_cli.h).  The table follows fja_params.c's record order;
- * tests/unit/test_fja_can_cli.c checks every entry against the firmware's
- * own fja_params_set (which member each index writes).
+ * parsing (fja_can_cli.h).  The table is fja_params_table.h's, the one the
+ * firmware's record is built from, with names; tests/unit/test_fja_can_cli.c
+ * checks every entry against the firmware's own fja_params_set (which member
+ * each index writes).
  */
 #include "fja_can_cli.h"
 
@@ -14,53 +15,25 @@
 #include "fja_can_proto.h"
 #include "fja_params.h"
 
+#include "fja_params_table.h"
+
 #define MEMBER_SIZE(m) ((uint8_t)sizeof(((fja_app_cfg_t *)0)->m))
-#define P(m, t) {0u, #m, (t), (uint16_t)offsetof(fja_app_cfg_t, m), MEMBER_SIZE(m)}
-#define PF(m)   P(m, FJC_T_F32)
-#define PU(m)   P(m, FJC_T_UINT)
-#define PATH(p)                                                                          \
-    PU(ctrl.design.p##_order), PU(ctrl.design.p##_taps), PF(ctrl.design.p##_hz),         \
-        PF(ctrl.design.p##_zeta), PU(ctrl.design.p##_extra_poles),                       \
-        PF(ctrl.design.p##_extra_hz)
-/* NOLINTNEXTLINE(bugprone-macro-parentheses) */
-#define ENC(e)                                                                            \
-    P(e.modulus, FJC_T_MOD), PF(e.counts_per_rev), P(e.direction, FJC_T_INT),             \
-        P(e.zero_counts, FJC_T_INT)
+/* fja_params_table.h's types as fja_can reads them. */
+#define FJC_TYPE_F32  FJC_T_F32
+#define FJC_TYPE_U8   FJC_T_UINT
+#define FJC_TYPE_U16  FJC_T_UINT
+#define FJC_TYPE_I8   FJC_T_INT
+#define FJC_TYPE_I32  FJC_T_INT
+#define FJC_TYPE_MOD  FJC_T_MOD
+#define FJC_TYPE_BOOL FJC_T_BOOL
+#define ROW(t, m)     {0u, #m, FJC_TYPE_##t, (uint16_t)offsetof(fja_app_cfg_t, m), MEMBER_SIZE(m)},
 #define RO(i, n) {(i), (n), FJC_T_RO, 0u, 0u}
 #define FC(code, n) RO(FJA_PARAMS_INDEX_FAULT_COUNT + (code), "fault_count." n)
 
 /* Indices 0.. of the record are the position in this table; the read-only
  * entries carry their own. */
 static const fjc_param_t table[] = {
-    PF(ctrl.design.inertia_kgm2),
-    PF(ctrl.design.damping_nms_rad),
-    PF(ctrl.design.stiffness_nm_rad),
-    PF(ctrl.design.lq_r),
-    PATH(pr),
-    PATH(ph),
-    PATH(q),
-    PF(ctrl.design.period_s),
-    PF(ctrl.gear_ratio),
-    PF(ctrl.torque_constant_nm_a),
-    PF(ctrl.current_max_a),
-    PF(ctrl.tau_des_max_nm),
-    PF(ctrl.deflection_max_rad),
-    PF(ctrl.velocity_max_rad_s),
-    PF(ctrl.imp_stiffness_max_nm_rad),
-    PF(ctrl.imp_damping_max_nms),
-    PF(ctrl.blend_s),
-    PF(ctrl.velocity_filter_hz),
-    ENC(motor_enc),
-    ENC(joint_enc),
-    PU(stale_ticks),
-    PU(can_node_id),
-    PU(telemetry_div),
-    PU(command_timeout_ticks),
-    PF(joint_speed_max_rad_s),
-    PF(dob_max_nm),
-    PU(deadline_miss_limit),
-    PU(arm_window_ticks),
-    P(joint_grounded, FJC_T_BOOL),
+    FJA_PARAMS_TABLE(ROW)
     FC(FJA_APP_FAULT_DEFLECTION, "deflection"),
     FC(FJA_APP_FAULT_VELOCITY, "velocity"),
     FC(FJA_APP_FAULT_SENSOR, "sensor"),
