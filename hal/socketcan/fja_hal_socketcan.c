@@ -3,7 +3,7 @@
  * clock (see fja_hal_socketcan.h).  The only file that includes Linux
  * headers.  Every system call is checked and its failure named.
  */
-#define _GNU_SOURCE
+#define _GNU_SOURCE /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): glibc feature macro */
 
 #include "fja_hal_socketcan.h"
 
