@@ -19,7 +19,17 @@ fi
 mount -t proc proc /host/proc
 mount -t sysfs sys /host/sys
 mount -t devtmpfs dev /host/dev
+# The guest's /tmp is a fresh tmpfs (the host root is read-only), but the
+# project or its build tree may live under the host's /tmp (a clone there):
+# keep every directory of the host's /tmp visible, read-only, at its path.
+mkdir -p /hosttmp
+mount -o bind /host/tmp /hosttmp
 mount -t tmpfs tmp /host/tmp
+for d in /hosttmp/*/; do
+    [ -d "$d" ] || continue
+    n=$(basename "$d")
+    mkdir -p "/host/tmp/$n" && mount -o bind "$d" "/host/tmp/$n"
+done
 mount -t tmpfs run /host/run
 mkdir -p /host/tmp/job
 if ! mount -t 9p -o trans=virtio,version=9p2000.L job /host/tmp/job; then
