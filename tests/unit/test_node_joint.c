@@ -229,8 +229,8 @@ static void test_node_joint_counts_an_overrun(void **state)
     assert_int_equal(j.drv.frames_bad, 1);
 }
 
-/* The drive is the time master: in lock-step its ticks are the time, however
- * slowly the host runs them; in real time the program's clock is. */
+/* The drive is the time master: its ticks are the application's time,
+ * however slowly the host runs them. */
 static void run_slow_ticks(bool lockstep)
 {
     fja_hal_can_frame_t f;
@@ -253,11 +253,18 @@ static void test_node_joint_lockstep_deadline_runs_on_the_drive_ticks(void **sta
     assert_int_equal(fja_app_telemetry(&j.app)->last_interval_us, 1000u);
 }
 
-static void test_node_joint_realtime_deadline_runs_on_the_program_clock(void **state)
+static void test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too(void **state)
 {
     (void)state;
     run_slow_ticks(false);
-    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_DEADLINE);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_NONE);
+    assert_int_equal(fja_app_telemetry(&j.app)->deadline_misses, 0u);
+    /* A lost ENC is a tick the drive counted: a late step for the check. */
+    g_seq++;
+    command((fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, NODE);
+    tick(false);
+    assert_int_equal(fja_app_telemetry(&j.app)->last_interval_us, 2000u);
+    assert_int_equal(fja_app_telemetry(&j.app)->deadline_misses, 1u);
 }
 
 int main(void)
@@ -271,7 +278,7 @@ int main(void)
             test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog, setup),
         cmocka_unit_test_setup(test_node_joint_missed_step_latches_a_sensor_fault, setup),
         cmocka_unit_test_setup(test_node_joint_lockstep_deadline_runs_on_the_drive_ticks, setup),
-        cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_program_clock, setup),
+        cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too, setup),
         cmocka_unit_test_setup(test_node_joint_counts_an_overrun, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -51,18 +51,20 @@ static void ring_put(node_ring_t *r, const fja_hal_can_frame_t *f)
     r->count++;
 }
 
-/* The application's clock.  The drive is the time master: in lock-step
- * (declared in its START) a tick lasts as long as the plant takes, so the
- * time is the drive's, ENCs since START times its declared tick period, and
- * the deadline check sees the ticks the drive counted.  In real time it is
- * the program's clock, read when the tick's ENC has arrived. */
+/* The application's clock.  The drive is the time master: the time is the
+ * drive's, its ticks since START (counted from the ENC sequence numbers, so
+ * a lost ENC still counts) times its declared tick period.  So the deadline
+ * check sees the ticks the drive counted, not when this process got to
+ * them: a slow host (QEMU, or lock-step) or a burst of queued ENCs after a
+ * re-initialisation does not read as late or doubled steps.  Real-time
+ * lateness is this program's own check: a missing ENC within --timeout-ticks
+ * is a fault, and a CUR sent after the next ENC is an overrun.  Before any
+ * START the period is the application's own. */
 static uint64_t joint_now_us(void *ctx)
 {
     const node_joint_t *j = ctx;
-    if (j->drv.start.lockstep) {
-        return j->drive_ticks * (uint64_t)j->drv.start.tick_us;
-    }
-    return j->clock.api != NULL ? j->clock.api->now_us(j->clock.ctx) : 0u;
+    const uint32_t tick_us = j->drv.start.tick_us != 0u ? j->drv.start.tick_us : j->app.period_us;
+    return j->drive_ticks * (uint64_t)tick_us;
 }
 
 static const fja_hal_clock_api_t k_joint_clock = {.now_us = joint_now_us};
@@ -120,13 +122,15 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
     switch (rc) {
     case FJA_HAL_DRIVE_TICK:
         j->last_enc_us = now_us;
-        j->drive_ticks++;
+        j->drive_ticks += (uint16_t)(j->drv.seq16 - j->drive_seq16);
+        j->drive_seq16 = j->drv.seq16;
         j->armed = true;
         return NODE_JOINT_TICK;
     case FJA_HAL_DRIVE_START:
         /* A drive that restarted is a new plant: start the joint afresh. */
         j->init_err = fja_app_init(&j->app, &j->cfg);
         j->drive_ticks = 0u;
+        j->drive_seq16 = j->drv.seq16;
         /* The deadline starts with the first ENC: a drive may take its time
          * between START and its first tick (it sets up its plant). */
         j->armed = false;

@@ -56,7 +56,8 @@ typedef struct {
     bool armed;           /**< an ENC came since the last START: the deadline runs */
     uint64_t last_enc_us; /**< arrival of the last ENC */
     fja_hal_clock_t clock; /**< the program's clock (CLOCK_MONOTONIC) */
-    uint64_t drive_ticks;  /**< ENCs since the last START: the drive's own time */
+    uint64_t drive_ticks;  /**< drive ticks since the last START (from ENC seq): its time */
+    uint16_t drive_seq16;  /**< the drive's seq at the last ENC */
     uint64_t steps;
     uint64_t deadline_steps; /**< steps run because no ENC came within the deadline */
     int init_err;
