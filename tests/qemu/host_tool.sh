@@ -20,7 +20,8 @@ expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 torque 1 2.5
 grep -q 'mode TORQUE, faults none' out.txt || fail "torque not confirmed"
 sleep 1 # past the 50 ms blend
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1
-grep -q 'mode TORQUE, faults none, status none, .*tau_des 2.50' out.txt || fail "tau_des not 2.5 N m"
+# WARN: fja_node runs with its command watchdog explicitly off (STATUS says so)
+grep -q 'mode TORQUE, faults none, status WARN, .*tau_des 2.50' out.txt || fail "tau_des not 2.5 N m"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1 --watch --count 3
 [ "$(grep -c '^node 1:' out.txt)" -eq 3 ] || fail "status --watch --count 3"
 expect 0 $FJA_CAN --iface can0 capture --duration-s 2 --out cap.csv 1

@@ -95,7 +95,7 @@ static void flag_names(char *buf, size_t len, uint8_t bits, const char *const *n
 static void print_status(uint8_t node, const fja_can_status_t *st)
 {
     static const char *const sn[] = {"TORQUE_CLIPPED", "TAU_DES_CLIPPED", "INPUT_REJECTED",
-                                     "IMP_CLIPPED", "BLENDING", "FAULTED", "bit6", "IDENT"};
+                                     "IMP_CLIPPED", "BLENDING", "FAULTED", "WARN", "IDENT"};
     static const char *const fn[] = {"DEFLECTION", "VELOCITY", "SENSOR", "EXTERNAL",
                                      "bit4", "bit5", "bit6", "bit7"};
     char s[160], f[96];
