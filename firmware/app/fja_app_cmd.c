@@ -298,6 +298,21 @@ static void reject_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
     }
 }
 
+static bool broadcast_allowed(fja_cmd_kind_t kind)
+{
+    switch (kind) {
+    case FJA_CMD_ARM_IDENT:
+    case FJA_CMD_START_IDENT:
+    case FJA_CMD_PARAM_WRITE:
+    case FJA_CMD_PARAM_SAVE:
+    case FJA_CMD_PARAM_RESTORE:
+    case FJA_CMD_PARAM_REVERT:
+        return false;
+    default:
+        return true;
+    }
+}
+
 static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f)
 {
     fja_cmd_t cmd;
@@ -310,9 +325,9 @@ static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
         reject_frame(app, hal, f, rc, FJA_OK);
         return;
     }
-    /* Identification drives a joint by itself: never from a broadcast. */
-    if ((cmd.kind == FJA_CMD_ARM_IDENT || cmd.kind == FJA_CMD_START_IDENT) &&
-        (f->id & 0x3Fu) == FJA_CAN_NODE_BROADCAST) {
+    /* Identification drives a joint by itself, and a parameter write or
+     * save changes one joint's configuration: never from a broadcast. */
+    if (!broadcast_allowed(cmd.kind) && (f->id & 0x3Fu) == FJA_CAN_NODE_BROADCAST) {
         reject_frame(app, hal, f, FJA_CAN_ERR_BROADCAST, FJA_OK);
         return;
     }

@@ -80,8 +80,9 @@
  *
  * HEARTBEAT keeps the command watchdog (fja_app_cfg_t.command_timeout_ticks,
  * 100 ms by default) from expiring while a host holds a mode with no other
- * command to send.  ARM_IDENT and START_IDENT are refused from the
- * broadcast node (FJA_CAN_ERR_BROADCAST).
+ * command to send.  ARM_IDENT, START_IDENT, PARAM_WRITE and PARAM_CMD are
+ * refused from the broadcast node (FJA_CAN_ERR_BROADCAST); PARAM_READ is
+ * answered, each node with its own VALUE frame.
  *
  * Identification (fja_app.h, grounded joint only; START_IDENT must follow an
  * ARM_IDENT addressed to the node within the arming window).  START_IDENT carries the
@@ -188,7 +189,7 @@ typedef enum {
     FJA_CAN_ERR_RANGE =
         -8, /**< a field is out of range (mode, structure; on encode: not representable) */
     FJA_CAN_ERR_REJECTED = -9,  /**< decoded, but the application refused it (see the fja_err_t) */
-    FJA_CAN_ERR_BROADCAST = -10 /**< ARM_IDENT or START_IDENT sent to the broadcast node */
+    FJA_CAN_ERR_BROADCAST = -10 /**< ARM_IDENT, START_IDENT, PARAM_WRITE or PARAM_CMD sent to the broadcast node */
 } fja_can_err_t;
 
 /** Telemetry carried by a STATUS frame. */

@@ -352,6 +352,66 @@ static void test_params_read_write_and_save_over_can(void **state)
 #undef STEP_AND_ANSWER
 }
 
+static void test_params_write_and_save_are_refused_from_broadcast(void **state)
+{
+    (void)state;
+    static fja_app_t app;
+    static fja_app_cfg_t running;
+    static fja_app_cfg_t staged;
+    static fja_hal_fake_t fake;
+    fja_hal_t hal;
+    fja_hal_fake_init(&fake);
+    fja_hal_fake_bind(&fake, &hal);
+    const fja_params_boot_t boot = fja_params_load(&store, &running);
+    assert_int_equal(fja_app_init(&app, &running), FJA_OK);
+    fja_app_params_status(&app, &hal, (int)boot);
+    assert_int_equal(fja_app_attach_params(&app, &store, &staged), FJA_OK);
+    const fja_cmd_t cmds[] = {
+        {.kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO, .param_value = 99u},
+        {.kind = FJA_CMD_PARAM_SAVE},
+        {.kind = FJA_CMD_PARAM_RESTORE},
+        {.kind = FJA_CMD_PARAM_REVERT},
+    };
+    const int32_t zero_before = staged.joint_enc.zero_counts;
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; ++i) {
+        fja_hal_can_frame_t f;
+        assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cmds[i], &f), FJA_CAN_OK);
+        fja_hal_fake_clear_tx(&fake);
+        assert_int_equal(fja_hal_fake_queue_rx(&fake, &f), FJA_HAL_OK);
+        fja_hal_fake_set_encoders(&fake, 0u, 0u);
+        fja_app_step(&app, &hal);
+        assert_false(fja_app_service(&app)); /* no save was started */
+        assert_int_equal(fja_app_telemetry(&app)->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+        bool error_sent = false;
+        for (uint32_t k = 0; fja_hal_fake_tx(&fake, k) != NULL; ++k) {
+            fja_can_error_info_t e;
+            if (fja_can_decode_error(fja_hal_fake_tx(&fake, k), NULL, &e) == FJA_CAN_OK) {
+                assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
+                error_sent = true;
+            }
+        }
+        assert_true(error_sent);
+    }
+    assert_int_equal(staged.joint_enc.zero_counts, zero_before);
+    assert_int_equal(model.erases, 0u);
+    /* A broadcast read is answered. */
+    fja_hal_can_frame_t f;
+    const fja_cmd_t rd = {.kind = FJA_CMD_PARAM_READ, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO};
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &rd, &f), FJA_CAN_OK);
+    fja_hal_fake_clear_tx(&fake);
+    assert_int_equal(fja_hal_fake_queue_rx(&fake, &f), FJA_HAL_OK);
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    bool answered = false;
+    for (uint32_t k = 0; fja_hal_fake_tx(&fake, k) != NULL; ++k) {
+        fja_can_param_value_t pv;
+        if (fja_can_decode_param_value(fja_hal_fake_tx(&fake, k), NULL, &pv) == FJA_CAN_OK) {
+            answered = pv.op == FJA_CAN_PARAM_OP_READ && pv.result == 0;
+        }
+    }
+    assert_true(answered);
+}
+
 static void test_params_flash_model_tears_the_cut_word(void **state)
 {
     (void)state;
@@ -380,6 +440,7 @@ int main(void)
         T(test_params_power_cut_after_every_byte_keeps_old_or_new),
         T(test_params_named_indices_are_the_fields),
         T(test_params_read_write_and_save_over_can),
+        T(test_params_write_and_save_are_refused_from_broadcast),
         T(test_params_flash_model_tears_the_cut_word),
     };
 #undef T
