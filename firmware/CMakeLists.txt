@@ -16,6 +16,13 @@ target_link_libraries(fja_control PUBLIC fja_common)
 if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(fja_control PUBLIC m)
 endif()
+if(FJA_FUZZ)
+  # The fuzz targets drive the application's input paths; the control core's
+  # filter loops are numerical, and tracing their every comparison (libFuzzer's
+  # trace-cmp, for guessing magic values) was two thirds of fuzz_can_app's
+  # time.  Edge coverage and the sanitizers stay on.
+  target_compile_options(fja_control PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 
 # The application step the 1 kHz interrupt calls; talks to the world only
 # through hal/include/fja_hal.h.
