@@ -48,6 +48,7 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     override_f(&d->ph_extra_hz, prm->ctrl_ph_extra_hz);
     override_f(&d->q_extra_hz, prm->ctrl_q_extra_hz);
     override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
+    override_f(&cfg->ctrl.joint_fuse_hz, prm->ctrl_joint_fuse_hz);
     d->delay_ticks = (uint8_t)prm->ctrl_delay_ticks; /* <= 8 (sim_params); the design checks */
     const bool whole = override_u8(&d->pr_order, prm->ctrl_pr_order) &&
                        override_u8(&d->ph_order, prm->ctrl_ph_order) &&

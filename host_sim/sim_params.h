@@ -151,6 +151,7 @@ typedef struct {
     double ctrl_q_extra_poles;
     double ctrl_q_extra_hz;
     double ctrl_blend_s;
+    double ctrl_joint_fuse_hz;
     /* not a key: when set, every run's firmware is elsewhere (sim_loop.h,
      * sim_remote_t; fja_vdrive over CAN); NULL runs it in process */
     const struct sim_remote *remote;

@@ -40,9 +40,9 @@ extern "C" {
 #endif
 
 #define FJA_PARAMS_MAGIC   0x50414A46u
-#define FJA_PARAMS_VERSION 1u
+#define FJA_PARAMS_VERSION 2u
 #define FJA_PARAMS_HEADER  16u
-#define FJA_PARAMS_COUNT   50u
+#define FJA_PARAMS_COUNT   52u
 #define FJA_PARAMS_RECORD  (FJA_PARAMS_HEADER + 4u * FJA_PARAMS_COUNT)
 
 /** What the boot found (fja_params_load; FAULT value of FJA_APP_FAULT_PARAMS). */

@@ -55,6 +55,8 @@
     X(F32, dob_max_nm)                                                                     \
     X(U8, deadline_miss_limit)                                                             \
     X(U16, arm_window_ticks)                                                               \
-    X(BOOL, joint_grounded)
+    X(BOOL, joint_grounded)                                                                \
+    X(U8, ctrl.design.delay_ticks)                                                         \
+    X(F32, ctrl.joint_fuse_hz)
 
 #endif /* FJA_PARAMS_TABLE_H */

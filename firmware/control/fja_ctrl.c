@@ -27,7 +27,8 @@ static int check_cfg(const fja_ctrl_cfg_t *cfg)
                        cfg->current_max_a,       cfg->tau_des_max_nm,
                        cfg->deflection_max_rad,  cfg->velocity_max_rad_s,
                        cfg->imp_stiffness_max_nm_rad, cfg->imp_damping_max_nms,
-                       cfg->blend_s,             cfg->velocity_filter_hz};
+                       cfg->blend_s,             cfg->velocity_filter_hz,
+                       cfg->joint_fuse_hz};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i) {
         if (!isfinite(v[i])) {
             return FJA_ERR_NONFINITE;
@@ -37,7 +38,7 @@ static int check_cfg(const fja_ctrl_cfg_t *cfg)
         !(cfg->current_max_a > 0.0f) || !(cfg->tau_des_max_nm > 0.0f) ||
         !(cfg->deflection_max_rad > 0.0f) || !(cfg->velocity_max_rad_s > 0.0f) ||
         !(cfg->imp_stiffness_max_nm_rad > 0.0f) || cfg->imp_damping_max_nms < 0.0f ||
-        cfg->blend_s < 0.0f || !(cfg->velocity_filter_hz > 0.0f)) {
+        cfg->blend_s < 0.0f || !(cfg->velocity_filter_hz > 0.0f) || cfg->joint_fuse_hz < 0.0f) {
         return FJA_ERR_RANGE;
     }
     /* A rendered spring stiffer than the physical one makes the actuator
@@ -45,7 +46,8 @@ static int check_cfg(const fja_ctrl_cfg_t *cfg)
     if (cfg->imp_stiffness_max_nm_rad > cfg->design.stiffness_nm_rad) {
         return FJA_ERR_RANGE;
     }
-    if (cfg->velocity_filter_hz * cfg->design.period_s > 0.25f) {
+    if (cfg->velocity_filter_hz * cfg->design.period_s > 0.25f ||
+        cfg->joint_fuse_hz * cfg->design.period_s > 0.25f) {
         return FJA_ERR_RANGE;
     }
     return FJA_OK;
@@ -69,6 +71,7 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     c->design = d;
     c->tau_max_nm = cfg->gear_ratio * cfg->torque_constant_nm_a * cfg->current_max_a;
     c->vel_alpha = -expm1f(-FJA_TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
+    c->fuse_alpha = -expm1f(-FJA_TWO_PI_F * cfg->joint_fuse_hz * cfg->design.period_s);
     c->sp = (fja_ctrl_setpoint_t){0};
     c->structure = FJA_STRUCT_FULL;
     fja_ctrl_reset(c);
@@ -109,6 +112,7 @@ void fja_ctrl_reset(fja_ctrl_t *c)
     c->theta_m_prev_rad = 0.0f;
     c->theta_h_prev_rad = 0.0f;
     c->omega_h_rad_s = 0.0f;
+    c->defl_lp_rad = 0.0f;
     c->have_prev = false;
     c->fault = 0u;
     c->pending_status = 0u;
@@ -244,6 +248,7 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
         /* First tick: start every filter in steady state at the present pose. */
         fja_zl_reset(&c->pr_st, th_m - th_h);
         fja_zl_reset(&c->ph_st, th_h);
+        c->defl_lp_rad = th_m - th_h;
         fja_zl_reset(&c->q_meas_st, th_m);
         fja_zl_reset(&c->q_cmd_st, 0.0f);
         c->u_prev_nm = 0.0f;
@@ -296,7 +301,14 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
     /* Step 2-3: desired motor angle, reference model and nominal inverse. */
     const float theta_des = th_h + tau_des / k;
     fja_zl_step(&d->pr, &c->pr_st, tau_des / k);
-    fja_zl_step(&d->ph, &c->ph_st, th_h);
+    float th_h_path = th_h;
+    if (c->fuse_alpha > 0.0f) {
+        /* Quiet joint path (cfg.joint_fuse_hz): the motor angle less the
+         * slow part of the deflection. */
+        c->defl_lp_rad += c->fuse_alpha * ((th_m - th_h) - c->defl_lp_rad);
+        th_h_path = th_m - c->defl_lp_rad;
+    }
+    fja_zl_step(&d->ph, &c->ph_st, th_h_path);
     const float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
     const float tau_ff =
         fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);

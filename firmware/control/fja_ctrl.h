@@ -113,6 +113,17 @@ typedef struct {
     float imp_damping_max_nms;    /**< rendered damping bound, >= 0 */
     float blend_s;                /**< mode-change blend time, >= 0 */
     float velocity_filter_hz;     /**< joint velocity estimate cut-off (impedance damping), > 0 */
+    /**
+     * Quiet joint-angle path: > 0 feeds the joint-angle path of P_R with
+     * theta_m - LPF(theta_m - theta_h), a first-order low-pass of this
+     * corner on the deflection, so that the fast part of the joint's motion
+     * comes from the 25 times finer motor encoder; 0: the joint encoder
+     * alone (the default).  At most 0.25 / period.  The trade-off (command
+     * noise against transparency and delay robustness) is measured in the
+     * README; it is off by default because it narrows the margin to
+     * undeclared delay and current-loop lag.
+     */
+    float joint_fuse_hz;
 } fja_ctrl_cfg_t;
 
 /** Per-tick inputs. */
@@ -168,6 +179,8 @@ typedef struct {
     float theta_m_prev_rad;        /* last good angles */
     float theta_h_prev_rad;
     float omega_h_rad_s;           /* filtered joint velocity */
+    float fuse_alpha;              /* quiet joint path: low-pass coefficient (0: off) */
+    float defl_lp_rad;             /* quiet joint path: low-passed deflection */
     bool have_prev;
     uint32_t fault;                /* latched FJA_FAULT_* */
     uint32_t pending_status;       /* status raised between ticks (setpoint rejected) */

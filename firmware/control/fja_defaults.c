@@ -51,5 +51,6 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
         .imp_damping_max_nms = 5.0f,
         .blend_s = 0.05f,
         .velocity_filter_hz = 20.0f,
+        .joint_fuse_hz = 0.0f,
     };
 }

@@ -113,6 +113,13 @@ static void test_init_rejects_bad_configuration(void **state)
     cfg = f->cfg;
     cfg.design.lq_r = 0.0f;
     assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    cfg = f->cfg;
+    cfg.joint_fuse_hz = -1.0f;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    cfg.joint_fuse_hz = 0.26f / cfg.design.period_s; /* beyond a quarter of the tick rate */
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    cfg.joint_fuse_hz = NAN;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
     assert_int_equal(fja_ctrl_init(NULL, &cfg), FJA_ERR_NULL);
 }
 
@@ -258,6 +265,60 @@ static void test_zero_torque_follows_a_moving_joint_without_lag(void **state)
     /* a plain low-pass reference would leave ~ k 2/w_R omega = 1.6 N m;
      * a ZOH half-tick lag k T/2 omega = 0.15 N m */
     assert_true(fabs(sum / n) < 1e-4);
+}
+
+/* Zero torque on a joint at constant speed read through a 14-bit encoder:
+ * returns the AC RMS of the motor command over the last second, and the
+ * mean spring torque there in *tau_mean. */
+static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, double *tau_mean)
+{
+    static fja_ctrl_cfg_t cfg;
+    static fja_ctrl_t c;
+    fja_ctrl_cfg_default(&cfg);
+    cfg.design.ph_hz = ph_hz;
+    cfg.joint_fuse_hz = fuse_hz;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    plant_t p;
+    plant_init(&p, 0.0);
+    const double omega = 0.5;
+    const double q = 2.0 * 3.14159265358979 / 16384.0;
+    p.om = omega;
+    double sum = 0.0, sum2 = 0.0, tau = 0.0;
+    int n = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const double th_h = omega * i * T_TICK;
+        const double reading = q * (floor(th_h / q) + 0.5);
+        const fja_ctrl_out_t out = step(&c, (float)p.th, (float)reading);
+        plant_tick(&p, (double)out.tau_m_nm, th_h, omega);
+        if (i >= 2000) {
+            sum += (double)out.tau_m_nm;
+            sum2 += (double)out.tau_m_nm * (double)out.tau_m_nm;
+            tau += p.stiffness * (p.th - omega * (i + 1) * T_TICK);
+            ++n;
+        }
+    }
+    *tau_mean = tau / n;
+    const double mean = sum / n;
+    return sqrt(sum2 / n - mean * mean);
+}
+
+static void test_quiet_joint_path_cuts_the_staircase_noise(void **state)
+{
+    (void)state;
+    double tau_off, tau_on;
+    const double off = quantised_joint_cmd_rms(30.0f, 0.0f, &tau_off);
+    const double on = quantised_joint_cmd_rms(30.0f, 120.0f, &tau_on);
+    print_message("QUIET cmd_rms off %.3f N m, fuse 120 Hz %.3f N m; mean tau %.2e / %.2e N m\n",
+                  off, on, tau_off, tau_on);
+    /* The motor encoder carries the fast part (measured here 5.04 -> 3.19
+     * N m; in the simulator's P1, with motor counts and friction, 7.20 ->
+     * 3.75 at this corner). */
+    assert_true(on < 0.75 * off);
+    /* and the joint is still followed: the spring torque's mean stays at
+     * the quantisation floor (a count is k q = 0.077 N m). */
+    assert_true(fabs(tau_on) < 0.02);
+    assert_true(fabs(tau_off) < 0.02);
 }
 
 static void test_motor_command_is_clipped_to_the_current_limit(void **state)
@@ -448,6 +509,7 @@ int main(void)
         cmocka_unit_test_setup(test_dob_rejects_constant_load_torque, setup),
         cmocka_unit_test_setup(test_without_dob_the_load_torque_remains_as_error, setup),
         cmocka_unit_test_setup(test_zero_torque_follows_a_moving_joint_without_lag, setup),
+        cmocka_unit_test(test_quiet_joint_path_cuts_the_staircase_noise),
         cmocka_unit_test_setup(test_motor_command_is_clipped_to_the_current_limit, setup),
         cmocka_unit_test_setup(test_desired_torque_is_clipped_with_a_flag, setup),
         cmocka_unit_test_setup(test_non_finite_setpoint_is_rejected_and_last_good_kept, setup),

@@ -10,6 +10,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -171,7 +172,7 @@ static void test_params_arguments_refused_with_a_reason(void **state)
         {"0", "get", "1", NULL},                      /* broadcast: never */
         {"64", "get", "1", NULL},                     /* node out of range */
         {"1", "get", NULL, NULL},                     /* no index */
-        {"1", "get", "50", NULL},                     /* past the record */
+        {"1", "get", NULL, NULL},                     /* past the record: set below */
         {"1", "frob", NULL, NULL},                    /* no such operation */
         {"1", "save", "now", NULL},                   /* extra argument */
         {"1", "set", "42", NULL},                     /* no value */
@@ -187,6 +188,9 @@ static void test_params_arguments_refused_with_a_reason(void **state)
         {"1", "set", "warnings", "0"},                /* read only */
         {"1", "set", "fault_count.watchdog", "0"},    /* read only */
     };
+    static char past[12];
+    (void)snprintf(past, sizeof past, "%u", (unsigned)FJA_PARAMS_COUNT);
+    bad[3][2] = past;
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         int argc = 0;
         while (argc < 4 && bad[i][argc] != NULL) {
