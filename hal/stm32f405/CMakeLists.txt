@@ -1,8 +1,8 @@
 # The STM32F405 board's HAL parts: bxCAN, encoders / current / enable line,
-# the microsecond clock.  The register blocks are passed in, so the same
+# the microsecond clock, the flash (parameter store).  The register blocks are passed in, so the same
 # objects build for the host, where tests/unit runs them against register
-# models (tests/unit/test_bxcan.c, test_stm32_sense.c).
-add_library(fja_hal_stm32 STATIC fja_bxcan.c fja_hal_stm32_sense.c)
+# models (tests/unit/test_bxcan.c, test_stm32_sense.c, test_stm32_flash.c).
+add_library(fja_hal_stm32 STATIC fja_bxcan.c fja_hal_stm32_sense.c fja_stm32_flash.c)
 target_include_directories(fja_hal_stm32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_hal_stm32 PUBLIC fja_can_ring fja_app)
 fja_warnings(fja_hal_stm32)

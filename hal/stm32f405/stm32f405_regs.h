@@ -147,6 +147,45 @@ typedef struct {
 #define STM32_FLASH_ACR_PRFTEN (1u << 8)
 #define STM32_FLASH_ACR_ICEN   (1u << 9)
 #define STM32_FLASH_ACR_DCEN   (1u << 10)
+#define STM32_FLASH_ACR_ICRST  (1u << 11) /* write only while ICEN = 0 */
+#define STM32_FLASH_ACR_DCRST  (1u << 12) /* write only while DCEN = 0 */
+/* Program / erase (RM0090 3.6, 3.9.3-3.9.5). */
+#define STM32_FLASH_SR_RESET   0x00000000u
+#define STM32_FLASH_KEY1       0x45670123u /* KEYR: KEY1 then KEY2 clears CR.LOCK */
+#define STM32_FLASH_KEY2       0xCDEF89ABu /* any other write locks CR until reset */
+#define STM32_FLASH_SR_EOP     (1u << 0)   /* rc_w1, set only with CR.EOPIE */
+#define STM32_FLASH_SR_OPERR   (1u << 1)   /* rc_w1, set only with CR.ERRIE */
+#define STM32_FLASH_SR_WRPERR  (1u << 4)   /* rc_w1: write-protected sector */
+#define STM32_FLASH_SR_PGAERR  (1u << 5)   /* rc_w1: alignment */
+#define STM32_FLASH_SR_PGPERR  (1u << 6)   /* rc_w1: access size differs from PSIZE */
+#define STM32_FLASH_SR_PGSERR  (1u << 7)   /* rc_w1: sequence (a write without PG) */
+#define STM32_FLASH_SR_BSY     (1u << 16)  /* read only */
+#define STM32_FLASH_SR_ERRORS                                                             \
+    (STM32_FLASH_SR_OPERR | STM32_FLASH_SR_WRPERR | STM32_FLASH_SR_PGAERR |               \
+     STM32_FLASH_SR_PGPERR | STM32_FLASH_SR_PGSERR)
+#define STM32_FLASH_CR_PG      (1u << 0)
+#define STM32_FLASH_CR_SER     (1u << 1)
+#define STM32_FLASH_CR_MER     (1u << 2)
+#define STM32_FLASH_CR_SNB(n)  (((uint32_t)(n) & 0xFu) << 3)
+#define STM32_FLASH_CR_SNB_MASK (0xFu << 3)
+#define STM32_FLASH_CR_PSIZE_X8  (0u << 8)
+#define STM32_FLASH_CR_PSIZE_X16 (1u << 8)
+#define STM32_FLASH_CR_PSIZE_X32 (2u << 8) /* 2.7 .. 3.6 V supply */
+#define STM32_FLASH_CR_PSIZE_X64 (3u << 8) /* needs VPP */
+#define STM32_FLASH_CR_PSIZE_MASK (3u << 8)
+#define STM32_FLASH_CR_STRT    (1u << 16)
+#define STM32_FLASH_CR_EOPIE   (1u << 24)
+#define STM32_FLASH_CR_ERRIE   (1u << 25)
+#define STM32_FLASH_CR_LOCK    (1u << 31)
+/* Main memory organisation (RM0090 3.3, Table 5): sectors 0-3 of 16 KiB,
+ * 4 of 64 KiB, 5-11 of 128 KiB. */
+#define STM32_FLASH_SECTOR1_BASE 0x08004000u
+#define STM32_FLASH_SECTOR2_BASE 0x08008000u
+#define STM32_FLASH_SECTOR3_BASE 0x0800C000u
+#define STM32_FLASH_SECTOR4_BASE 0x08010000u
+#define STM32_FLASH_SECTOR5_BASE 0x08020000u
+#define STM32_FLASH_SECTOR_16K   0x4000u
+#define STM32_FLASH_SECTORS      12u
 
 /* ---- PWR (RM0090 5.4) ------------------------------------------------- */
 typedef struct {

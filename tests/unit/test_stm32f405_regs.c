@@ -85,6 +85,49 @@ static void test_rcc_reset_values_and_pll_fields(void **state)
     assert_int_equal(STM32_RCC_APB2ENR_USART1EN, 1u << 4);
 }
 
+/* RM0090 3.9.2-3.9.5 (KEYR, SR, CR bit fields) and 3.3 Table 5 (sectors). */
+static void test_flash_program_erase_fields_match_rm0090_3_9(void **state)
+{
+    (void)state;
+    assert_int_equal(offsetof(stm32_flash_t, KEYR), 0x04);
+    assert_int_equal(offsetof(stm32_flash_t, OPTKEYR), 0x08);
+    assert_int_equal(STM32_FLASH_KEY1, 0x45670123u);
+    assert_int_equal(STM32_FLASH_KEY2, 0xCDEF89ABu);
+    assert_int_equal(STM32_FLASH_ACR_ICRST, 0x00000800u);
+    assert_int_equal(STM32_FLASH_ACR_DCRST, 0x00001000u);
+    assert_int_equal(STM32_FLASH_SR_EOP, 0x00000001u);
+    assert_int_equal(STM32_FLASH_SR_OPERR, 0x00000002u);
+    assert_int_equal(STM32_FLASH_SR_WRPERR, 0x00000010u);
+    assert_int_equal(STM32_FLASH_SR_PGAERR, 0x00000020u);
+    assert_int_equal(STM32_FLASH_SR_PGPERR, 0x00000040u);
+    assert_int_equal(STM32_FLASH_SR_PGSERR, 0x00000080u);
+    assert_int_equal(STM32_FLASH_SR_BSY, 0x00010000u);
+    assert_int_equal(STM32_FLASH_SR_ERRORS, 0x000000F2u);
+    assert_int_equal(STM32_FLASH_CR_PG, 0x00000001u);
+    assert_int_equal(STM32_FLASH_CR_SER, 0x00000002u);
+    assert_int_equal(STM32_FLASH_CR_MER, 0x00000004u);
+    assert_int_equal(STM32_FLASH_CR_SNB(1u), 0x00000008u);
+    assert_int_equal(STM32_FLASH_CR_SNB(11u), 0x00000058u);
+    assert_int_equal(STM32_FLASH_CR_SNB_MASK, 0x00000078u);
+    assert_int_equal(STM32_FLASH_CR_PSIZE_X8, 0x00000000u);
+    assert_int_equal(STM32_FLASH_CR_PSIZE_X16, 0x00000100u);
+    assert_int_equal(STM32_FLASH_CR_PSIZE_X32, 0x00000200u);
+    assert_int_equal(STM32_FLASH_CR_PSIZE_X64, 0x00000300u);
+    assert_int_equal(STM32_FLASH_CR_PSIZE_MASK, 0x00000300u);
+    assert_int_equal(STM32_FLASH_CR_STRT, 0x00010000u);
+    assert_int_equal(STM32_FLASH_CR_EOPIE, 0x01000000u);
+    assert_int_equal(STM32_FLASH_CR_ERRIE, 0x02000000u);
+    assert_int_equal(STM32_FLASH_CR_LOCK, 0x80000000u);
+    assert_int_equal(STM32_FLASH_CR_RESET, STM32_FLASH_CR_LOCK);
+    assert_int_equal(STM32_FLASH_SECTOR1_BASE, 0x08004000u);
+    assert_int_equal(STM32_FLASH_SECTOR2_BASE, 0x08008000u);
+    assert_int_equal(STM32_FLASH_SECTOR3_BASE, 0x0800C000u);
+    assert_int_equal(STM32_FLASH_SECTOR4_BASE, 0x08010000u);
+    assert_int_equal(STM32_FLASH_SECTOR5_BASE, 0x08020000u);
+    assert_int_equal(STM32_FLASH_SECTOR_16K, 16384u);
+    assert_int_equal(STM32_FLASH_SECTORS, 12u);
+}
+
 static void test_flash_pwr_iwdg_match_rm0090(void **state)
 {
     (void)state;
@@ -94,6 +137,8 @@ static void test_flash_pwr_iwdg_match_rm0090(void **state)
     assert_int_equal(offsetof(stm32_flash_t, OPTCR), 0x14);
     assert_int_equal(STM32_FLASH_CR_RESET, 0x80000000u);
     assert_int_equal(STM32_FLASH_OPTCR_RESET, 0x0FFFAAEDu);
+    assert_int_equal(STM32_FLASH_ACR_RESET, 0x00000000u);
+    assert_int_equal(STM32_FLASH_SR_RESET, 0x00000000u);
     assert_int_equal(STM32_PWR_CR_RESET, 0x00004000u);
     assert_int_equal(offsetof(stm32_iwdg_t, KR), 0x00);
     assert_int_equal(offsetof(stm32_iwdg_t, PR), 0x04);
@@ -213,6 +258,7 @@ int main(void)
         cmocka_unit_test(test_rcc_offsets_match_rm0090_7_3_24),
         cmocka_unit_test(test_rcc_reset_values_and_pll_fields),
         cmocka_unit_test(test_flash_pwr_iwdg_match_rm0090),
+        cmocka_unit_test(test_flash_program_erase_fields_match_rm0090_3_9),
         cmocka_unit_test(test_gpio_tim_spi_usart_match_rm0090),
         cmocka_unit_test(test_bxcan_map_matches_rm0090_32_9_5),
         cmocka_unit_test(test_core_registers_and_irq_numbers),
