@@ -224,7 +224,8 @@ typedef enum {
     FJA_CMD_ARM_IDENT = 9,      /**< allow one START_IDENT within cfg.arm_window_ticks */
     FJA_CMD_PARAM_READ = 10,    /**< param_index: read a staged parameter or a counter */
     FJA_CMD_PARAM_WRITE = 11,   /**< param_index, param_value: write a staged parameter */
-    FJA_CMD_PARAM_SAVE = 12,    /**< store the staged configuration (done by fja_app_service) */
+    FJA_CMD_PARAM_SAVE = 12,    /**< store the staged configuration (done by fja_app_service);
+                                     only in DISABLED with no identification (FJA_ERR_STATE) */
     FJA_CMD_PARAM_RESTORE = 13, /**< staged configuration := defaults */
     FJA_CMD_PARAM_REVERT = 14   /**< staged configuration := the running one */
 } fja_cmd_kind_t;
@@ -405,11 +406,20 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value);
  * Thread context (the main loop): run a pending PARAM_SAVE (flash erase and
  * program: milliseconds to seconds, never in the control interrupt).  The
  * next fja_app_step sends its PARAM_VALUE answer.  Returns true when it ran
- * one.  It must not run concurrently with itself; it may run between or
+ * one.  PARAM_SAVE is accepted only in DISABLED with no identification
+ * running, and while it is pending SET_MODE to an active mode, ARM_IDENT and
+ * START_IDENT are refused (FJA_ERR_STATE): on a single-bank flash (the
+ * STM32F405) an erase stalls every instruction fetch, the control interrupt's
+ * too, so the drive must be off for its whole length.  The interval after a
+ * save is not checked against the deadline (the core may have stalled).  It must not run concurrently with itself; it may run between or
  * during ticks (it touches only the staged configuration and the store,
  * which the step does not, and the two flags).
  */
 bool fja_app_service(fja_app_t *app);
+
+/** A PARAM_SAVE waits for fja_app_service (a board prepares the flash
+ *  window before calling it: firmware/board/stm32f405/fja_board_params.h). */
+bool fja_app_save_pending(const fja_app_t *app);
 
 /** Last tick's telemetry. */
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);

@@ -53,7 +53,7 @@ static void ident_cfg_of(const fja_app_cfg_t *cfg, const fja_cmd_t *cmd, fja_ide
 static bool ident_allowed(const fja_app_t *app)
 {
     return app->cfg->joint_grounded && fja_ctrl_mode(&app->ctrl) == FJA_MODE_DISABLED &&
-           fja_ctrl_fault(&app->ctrl) == 0u && !fja_app_ident_running(app);
+           fja_ctrl_fault(&app->ctrl) == 0u && !fja_app_ident_running(app) && !app->save_pending;
 }
 
 static int arm_ident(fja_app_t *app)
@@ -147,9 +147,17 @@ bool fja_app_service(fja_app_t *app)
         return false;
     }
     app->save_result = fja_params_save(app->store, app->staged);
+    /* A save may stall the core (a flash erase on a single-bank part): the
+     * next interval is not a tick's and is not checked. */
+    app->have_time = false;
     app->save_pending = false;
     app->save_done = true;
     return true;
+}
+
+bool fja_app_save_pending(const fja_app_t *app)
+{
+    return app != NULL && app->save_pending;
 }
 
 /* The staged configuration may change unless a save is reading it. */
@@ -166,6 +174,10 @@ static int param_cmd(fja_app_t *app, const fja_cmd_t *cmd)
     case FJA_CMD_PARAM_WRITE:
         return fja_params_set(app->staged, cmd->param_index, cmd->param_value);
     case FJA_CMD_PARAM_SAVE:
+        /* Only with the drive off: the save may stall the core (fja_app.h). */
+        if (fja_ctrl_mode(&app->ctrl) != FJA_MODE_DISABLED || fja_app_ident_running(app)) {
+            return FJA_ERR_STATE;
+        }
         app->save_pending = true;
         return FJA_OK;
     case FJA_CMD_PARAM_RESTORE:
@@ -202,8 +214,8 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
             return FJA_ERR_RANGE;
         }
-        if (fja_app_ident_running(app) && cmd->mode != FJA_MODE_DISABLED) {
-            return FJA_ERR_STATE; /* stop the identification first */
+        if ((fja_app_ident_running(app) || app->save_pending) && cmd->mode != FJA_MODE_DISABLED) {
+            return FJA_ERR_STATE; /* stop the identification first; a save keeps the drive off */
         }
         err = fja_ctrl_set_mode(&app->ctrl, cmd->mode);
         if (err == FJA_OK && cmd->mode == FJA_MODE_DISABLED) {

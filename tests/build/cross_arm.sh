@@ -4,7 +4,8 @@
 # Configures and builds a fresh cross build of the repository with
 # cmake/arm-none-eabi.cmake (the same settings as the `arm` preset), then
 # checks the target libraries with check_arm_libs.sh and that every STM32F405
-# image (board, PIL, cost report) came out as .elf, .bin and .hex.
+# image (board, PIL, cost report) came out as .elf, .bin and .hex, with
+# nothing in the parameter sectors 1 and 2 (check_flash_layout.py).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source-path=SCRIPTDIR source=lib.sh
@@ -18,6 +19,8 @@ tree=$4
 
 fja_need arm-none-eabi-gcc gcc-arm-none-eabi
 fja_need arm-none-eabi-ar binutils-arm-none-eabi
+fja_need arm-none-eabi-readelf binutils-arm-none-eabi
+fja_need python3 python3
 libc=$(arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard \
     -print-file-name=libc.a)
 [ -f "$libc" ] || fja_fail "newlib for Cortex-M4F not found; install the Debian package" \
@@ -36,4 +39,6 @@ for name in fja_stm32f405 fja_stm32f405_pil fja_stm32f405_cost; do
         [ -s "$img/$name.$ext" ] || fja_fail "image $img/$name.$ext missing or empty"
     done
     echo "== image $name: $(arm-none-eabi-size "$img/$name.elf" | tail -1)"
+    fja_step "parameter sectors of $name empty" python3 "$here/check_flash_layout.py" \
+        arm-none-eabi-readelf "$img/$name"
 done

@@ -3,7 +3,9 @@
  * fja_board.c: deadline, overrun fault, guard, watchdog) on the recording
  * HAL fake, and the clock tree (fja_board_clock.c) against an RCC model:
  * QEMU's netduinoplus2 does not model the RCC, so this is where the HSE
- * fault and the PLL settings are proven.
+ * fault and the PLL settings are proven; and where the board's parameters
+ * come from at boot and the window a save runs in (fja_board_params.c), on
+ * the host flash model.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +17,8 @@
 
 #include "fja_board.h"
 #include "fja_board_clock.h"
+#include "fja_board_params.h"
+#include "fja_flash_model.h"
 #include "fja_hal_fake.h"
 
 /* ---- the tick -------------------------------------------------------------- */
@@ -233,6 +237,92 @@ static void test_a_pll_that_does_not_lock_is_reported(void **state)
     assert_int_equal(cm.rcc.CFGR & 3u, 0u);
 }
 
+/* ---- the parameters: boot and the save window ------------------------------ */
+
+#define PPAGE 1024u
+static uint8_t pmem[2u * PPAGE];
+static fja_flash_model_t pmodel;
+
+typedef struct {
+    char op;          /* 'M' mask, 'U' unmask, 'D' drive off, 'W' watchdog long, 'w' short */
+    uint32_t erases;  /* the flash's erases when it happened */
+} save_log_t;
+static save_log_t save_log[8];
+static unsigned save_n;
+
+static void log_op(char op)
+{
+    assert_true(save_n < 8u);
+    save_log[save_n++] = (save_log_t){.op = op, .erases = pmodel.erases};
+}
+static void op_mask(void *arg, bool masked)
+{
+    (void)arg;
+    log_op(masked ? 'M' : 'U');
+}
+static void op_drive_off(void *arg)
+{
+    (void)arg;
+    log_op('D');
+}
+static void op_watchdog(void *arg, bool save)
+{
+    (void)arg;
+    log_op(save ? 'W' : 'w');
+}
+
+static void test_board_params_boot_on_defaults_then_on_the_stored_record(void **state)
+{
+    (void)state;
+    assert_int_equal(fja_flash_model_init(&pmodel, pmem, PPAGE, 2u, 4u), FJA_HAL_OK);
+    static fja_params_store_t st;
+    static fja_app_cfg_t cfg;
+    assert_int_equal(fja_board_params_load(&st, fja_flash_model_part(&pmodel), &cfg),
+                     FJA_PARAMS_BOOT_DEFAULTS_BLANK);
+    fja_app_cfg_t def;
+    fja_board_params(&def);
+    assert_int_equal(cfg.can_node_id, 1u); /* the board's defaults, not the firmware's */
+    assert_int_equal(cfg.command_timeout_ticks, 100u);
+    assert_memory_equal(&cfg, &def, sizeof cfg);
+    cfg.can_node_id = 9u;
+    assert_int_equal(fja_params_save(&st, &cfg), FJA_OK);
+    static fja_app_cfg_t again;
+    assert_int_equal(fja_board_params_load(&st, fja_flash_model_part(&pmodel), &again),
+                     FJA_PARAMS_BOOT_STORED);
+    assert_int_equal(again.can_node_id, 9u);
+    /* A part the store refuses: defaults, reported as corrupt, store unbound. */
+    assert_int_equal(fja_board_params_load(&st, (fja_hal_flash_t){0}, &again),
+                     FJA_PARAMS_BOOT_DEFAULTS_CORRUPT);
+    assert_null(st.flash.api);
+    assert_int_equal(again.can_node_id, 1u);
+}
+
+static void test_board_params_save_runs_masked_with_the_drive_off(void **state)
+{
+    (void)state;
+    assert_int_equal(fja_flash_model_init(&pmodel, pmem, PPAGE, 2u, 4u), FJA_HAL_OK);
+    static fja_params_store_t st;
+    static fja_app_cfg_t staged;
+    (void)fja_board_params_load(&st, fja_flash_model_part(&pmodel), &r.cfg);
+    assert_int_equal(fja_app_init(&r.app, &r.cfg), FJA_OK);
+    assert_int_equal(fja_app_attach_params(&r.app, &st, &staged), FJA_OK);
+    const fja_board_save_ops_t ops = {
+        .tick_mask = op_mask, .drive_off = op_drive_off, .watchdog_window = op_watchdog};
+    save_n = 0u;
+    assert_false(fja_board_params_service(&r.app, &ops)); /* nothing pending: nothing done */
+    assert_int_equal(save_n, 0u);
+    assert_int_equal(fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_PARAM_SAVE}), FJA_OK);
+    assert_true(fja_board_params_service(&r.app, &ops));
+    const char *order = "MDWwU";
+    assert_int_equal(save_n, 5u);
+    for (unsigned i = 0u; i < save_n; ++i) {
+        assert_int_equal(save_log[i].op, order[i]);
+        assert_int_equal(save_log[i].erases, i < 3u ? 0u : 1u); /* the erase inside the window */
+    }
+    assert_false(fja_app_save_pending(&r.app));
+    assert_false(fja_board_params_service(&r.app, &ops));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +333,9 @@ int main(void)
         cmocka_unit_test_setup(test_clock_tree_gives_168_42_84_mhz, clk_setup),
         cmocka_unit_test_setup(test_a_crystal_that_does_not_start_is_the_hse_fault, clk_setup),
         cmocka_unit_test_setup(test_a_pll_that_does_not_lock_is_reported, clk_setup),
+        cmocka_unit_test_setup(test_board_params_boot_on_defaults_then_on_the_stored_record,
+                               setup),
+        cmocka_unit_test_setup(test_board_params_save_runs_masked_with_the_drive_off, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

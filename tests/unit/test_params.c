@@ -412,6 +412,61 @@ static void test_params_write_and_save_are_refused_from_broadcast(void **state)
     assert_true(answered);
 }
 
+/* A save only with the drive off (on the STM32F405 an erase stalls the
+ * core, the control interrupt too), the drive kept off while it is
+ * pending, and the stalled interval not counted as a late tick. */
+static void test_params_save_only_while_disabled(void **state)
+{
+    (void)state;
+    static fja_app_t app;
+    static fja_app_cfg_t running;
+    static fja_app_cfg_t staged;
+    static fja_hal_fake_t fake;
+    fja_hal_t hal;
+    fja_hal_fake_init(&fake);
+    fja_hal_fake_bind(&fake, &hal);
+    (void)fja_params_load(&store, &running);
+    assert_int_equal(fja_app_init(&app, &running), FJA_OK);
+    assert_int_equal(fja_app_attach_params(&app, &store, &staged), FJA_OK);
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    const fja_cmd_t torque = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
+    const fja_cmd_t disabled = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED};
+    const fja_cmd_t save = {.kind = FJA_CMD_PARAM_SAVE};
+    assert_int_equal(fja_app_command(&app, &torque), FJA_OK);
+    assert_int_equal(fja_app_command(&app, &save), FJA_ERR_STATE);
+    assert_false(fja_app_service(&app));
+    assert_int_equal(model.erases, 0u);
+    /* Over CAN the refusal is an ERROR frame naming the state. */
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_cmd(running.can_node_id, &save, &f), FJA_CAN_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(&fake, &f), FJA_HAL_OK);
+    fja_hal_fake_clear_tx(&fake);
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    assert_int_equal(fja_app_telemetry(&app)->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(fja_app_telemetry(&app)->last_reject_app_err, FJA_ERR_STATE);
+
+    assert_int_equal(fja_app_command(&app, &disabled), FJA_OK);
+    assert_int_equal(fja_app_command(&app, &save), FJA_OK);
+    assert_int_equal(fja_app_command(&app, &torque), FJA_ERR_STATE); /* pending */
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+                     FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &disabled), FJA_OK); /* off stays allowed */
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    const uint32_t misses = fja_app_telemetry(&app)->deadline_misses;
+    assert_true(fja_app_service(&app));
+    assert_int_equal(model.erases, 1u);
+    fake.time_us += 600000u; /* the core stalled 0.6 s in the erase */
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    fja_hal_fake_set_encoders(&fake, 0u, 0u);
+    fja_app_step(&app, &hal);
+    assert_int_equal(fja_app_telemetry(&app)->deadline_misses, misses);
+    assert_int_equal(fja_app_command(&app, &torque), FJA_OK);
+}
+
 static void test_params_flash_model_tears_the_cut_word(void **state)
 {
     (void)state;
@@ -441,6 +496,7 @@ int main(void)
         T(test_params_named_indices_are_the_fields),
         T(test_params_read_write_and_save_over_can),
         T(test_params_write_and_save_are_refused_from_broadcast),
+        T(test_params_save_only_while_disabled),
         T(test_params_flash_model_tears_the_cut_word),
     };
 #undef T

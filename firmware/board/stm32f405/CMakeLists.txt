@@ -6,7 +6,10 @@
 #   fja_stm32f405        the board image                       (cross build)
 #   fja_stm32f405_pil    the processor-in-the-loop variant     (cross build)
 #   fja_stm32f405_cost   the cost-report variant               (cross build)
-# Each image comes as .elf, .bin and .hex, with a link map.
+# Each image comes as .elf, .bin and .hex, with a link map.  Flash sectors 1
+# and 2 hold the parameters (stm32f405.ld): the .elf and .hex have nothing
+# there (a tool that flashes them leaves the parameters alone); the .bin
+# spans them, filled with 0xFF (flashing it erases the stored parameters).
 
 add_library(fja_board STATIC fja_board.c fja_board_clock.c fja_board_params.c)
 target_include_directories(fja_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
@@ -30,7 +33,7 @@ function(fja_image name)
                       -Wl,--print-memory-usage ${ARG_LINK_OPTIONS})
   fja_warnings(${name})
   add_custom_command(TARGET ${name} POST_BUILD
-    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}> $<TARGET_FILE_DIR:${name}>/${name}.bin
+    COMMAND ${CMAKE_OBJCOPY} -O binary --gap-fill 0xFF $<TARGET_FILE:${name}> $<TARGET_FILE_DIR:${name}>/${name}.bin
     COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${name}> $<TARGET_FILE_DIR:${name}>/${name}.hex
     COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}>
     VERBATIM)

@@ -111,18 +111,51 @@ void fja_board_tick_timer_start(void)
     STM32_TIM4->CR1 = STM32_TIM_CR1_URS | STM32_TIM_CR1_CEN;
 }
 
-void fja_board_watchdog_start(void)
+/* New prescaler and reload, applied by the refresh that follows once the
+ * watchdog's own clock domain has taken them (PVU, RVU clear; bounded). */
+static void watchdog_set(uint32_t pr, uint32_t rlr)
 {
-    STM32_DBGMCU->APB1_FZ |= STM32_DBGMCU_APB1_FZ_IWDG_STOP;
     stm32_iwdg_t *w = STM32_IWDG;
-    w->KR = STM32_IWDG_KEY_START; /* starts the LSI as well */
     w->KR = STM32_IWDG_KEY_UNLOCK;
-    w->PR = 1u;   /* /8: 4 kHz */
-    w->RLR = 40u; /* 10 ms */
+    w->PR = pr;
+    w->RLR = rlr;
     for (uint32_t i = 0u; i < 100000u && (w->SR & (STM32_IWDG_SR_PVU | STM32_IWDG_SR_RVU)) != 0u;
          i++) {
     }
     w->KR = STM32_IWDG_KEY_REFRESH;
+}
+
+void fja_board_watchdog_start(void)
+{
+    STM32_DBGMCU->APB1_FZ |= STM32_DBGMCU_APB1_FZ_IWDG_STOP;
+    STM32_IWDG->KR = STM32_IWDG_KEY_START; /* starts the LSI as well */
+    watchdog_set(1u, 40u);                 /* /8: 4 kHz, 10 ms */
+}
+
+void fja_board_watchdog_window(void *arg, bool save)
+{
+    (void)arg;
+    if (save) {
+        watchdog_set(3u, 4095u); /* /32, 4096 counts: 4.1 s at 32 kHz, 2.8 s at the LSI's 47 kHz */
+    } else {
+        watchdog_set(1u, 40u);
+    }
+}
+
+void fja_board_tick_mask(void *arg, bool masked)
+{
+    (void)arg;
+    const uint32_t bit = 1u << (STM32_IRQ_TIM4 % 32);
+    if (masked) {
+        STM32_NVIC->ICER[STM32_IRQ_TIM4 / 32] = bit;
+        __asm__ volatile("dsb\n\tisb" ::: "memory");
+        return;
+    }
+    /* A tick that came due while masked is dropped: the next one comes on
+     * the timer's period, not at once (which would read as an early tick). */
+    STM32_TIM4->SR = ~STM32_TIM_SR_UIF; /* rc_w0 */
+    STM32_NVIC->ICPR[STM32_IRQ_TIM4 / 32] = bit;
+    STM32_NVIC->ISER[STM32_IRQ_TIM4 / 32] = bit;
 }
 
 void fja_board_watchdog_refresh(void *arg)

@@ -47,6 +47,14 @@ void fja_board_tick_timer_start(void);
 void fja_board_watchdog_start(void);
 void fja_board_watchdog_refresh(void *arg);
 
+/** The watchdog over a flash save (fja_board_params.h): save true sets about
+ *  4 s (at least 2.8 s at the LSI's highest 47 kHz), false the 10 ms again;
+ *  either way it is refreshed. */
+void fja_board_watchdog_window(void *arg, bool save);
+
+/** Mask the TIM4 control tick; unmasking drops a tick that came due meanwhile. */
+void fja_board_tick_mask(void *arg, bool masked);
+
 /** USART1 (PA9 TX, PA10 RX): the PIL link and the cost report's output. */
 void fja_board_usart_init(uint32_t pclk_hz, uint32_t baud);
 void fja_board_usart_put(uint8_t byte);

@@ -3,12 +3,16 @@
  *
  * Boot: clock tree (HSE -> 168 MHz; a crystal that does not start parks
  * the board, fja_board_fail_reason = FJA_BOARD_FAIL_HSE), pins, the
- * application with its configuration, the HAL parts (TIM3 + SPI1 encoders,
+ * configuration from flash sectors 1 and 2 (fja_board_params.h: the newest
+ * valid A/B record, else the board's defaults and a latched PARAMS fault),
+ * the application, the HAL parts (TIM3 + SPI1 encoders,
  * TIM1 PWM current set value, PB0 enable line, bxCAN at 1 Mbit/s, TIM2
  * microsecond clock), the board tick, the watchdog, then the 1 kHz TIM4
  * interrupt.  Interrupt priorities: CAN1 RX0 (0) above the error
  * interrupt (1) above the tick (2), so frames are taken off the 3-deep FIFO
- * even while a tick runs.  Thread mode only sleeps.
+ * even while a tick runs.  Thread mode sleeps, and runs a pending
+ * PARAM_SAVE in the save window of fja_board_params_service (tick masked,
+ * drive off, watchdog stretched).
  */
 #include <stddef.h>
 
@@ -19,6 +23,11 @@
 #include "fja_board_params.h"
 #include "fja_bxcan.h"
 #include "fja_hal_stm32_sense.h"
+#include "fja_params.h"
+#include "fja_stm32_flash.h"
+
+/* Linker-script symbols (stm32f405.ld): the parameter sectors. */
+extern const uint32_t _fja_params_start[], _fja_params_end[];
 
 static fja_app_cfg_t app_cfg;
 static fja_app_t app;
@@ -26,6 +35,18 @@ static fja_bxcan_t can;
 static fja_stm32_sense_t sense;
 static fja_stm32_clock_t clock_us;
 static fja_board_t board;
+static fja_stm32_flash_t flash;
+static fja_params_store_t store;
+static fja_app_cfg_t staged;
+
+/* The save window's power stage: the board's own sensing/actuation part,
+ * under the guard (fja_board.h). */
+static void drive_off(void *arg)
+{
+    const fja_hal_sense_t *s = arg;
+    (void)s->api->set_current(s->ctx, 0.0f);
+    s->api->set_fault_output(s->ctx, true);
+}
 
 void CAN1_RX0_IRQHandler(void);
 void CAN1_RX0_IRQHandler(void)
@@ -63,7 +84,25 @@ int main(void)
     fja_board_pins_init();
     fja_board_cycles_init();
 
-    fja_board_params(&app_cfg);
+    /* A program or an erase waits on BSY for at most this many polls: the
+     * poll loop may run from the ART cache while an erase proceeds, so it
+     * must outlast the 16 KiB erase (datasheet: up to 0.5 s at x32, 3.3 V);
+     * 24e6 polls of at least 8 cycles are at least 1.1 s at 168 MHz, within
+     * the save window's watchdog (at least 2.8 s). */
+    const fja_stm32_flash_cfg_t fcfg = {
+        .regs = STM32_FLASHIF,
+        .base = (uintptr_t)_fja_params_start,
+        .first_sector = 1u,
+        .sector_count = 2u,
+        .sector_size = STM32_FLASH_SECTOR_16K,
+        .wait_loops = 24000000u,
+    };
+    const bool flash_ok = fja_stm32_flash_init(&flash, &fcfg) == FJA_HAL_OK &&
+                          (uintptr_t)_fja_params_end - (uintptr_t)_fja_params_start ==
+                              2u * STM32_FLASH_SECTOR_16K;
+    const fja_params_boot_t boot =
+        flash_ok ? fja_board_params_load(&store, fja_stm32_flash_part(&flash), &app_cfg)
+                 : fja_board_params_load(&store, (fja_hal_flash_t){0}, &app_cfg);
     const int arc = fja_app_init(&app, &app_cfg);
     if (arc != 0) {
         fja_board_park(FJA_BOARD_FAIL_APP, arc);
@@ -102,6 +141,14 @@ int main(void)
     fja_bxcan_bind(&can, &hw.can);
 
     fja_board_bind_tick(&board, &app, &hw, true);
+    fja_app_params_status(&app, &board.hal, (int)boot); /* FAULT frame when on defaults */
+    if (store.flash.api != NULL && fja_app_attach_params(&app, &store, &staged) != FJA_OK) {
+        fja_board_park(FJA_BOARD_FAIL_APP, -2);
+    }
+    const fja_board_save_ops_t save_ops = {.tick_mask = fja_board_tick_mask,
+                                           .drive_off = drive_off,
+                                           .watchdog_window = fja_board_watchdog_window,
+                                           .arg = &board.inner};
     fja_board_watchdog_start();
     fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
     fja_board_irq_enable(STM32_IRQ_CAN1_RX0, 0u);
@@ -109,6 +156,8 @@ int main(void)
     fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
     fja_board_tick_timer_start();
     for (;;) {
-        __asm__ volatile("wfi");
+        if (!fja_board_params_service(&app, &save_ops)) {
+            __asm__ volatile("wfi"); /* a SAVE accepted meanwhile waits for the next tick */
+        }
     }
 }

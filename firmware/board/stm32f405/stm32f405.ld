@@ -3,6 +3,16 @@
  * 1 MiB flash at 0x08000000; 128 KiB SRAM (SRAM1 112 KiB + SRAM2 16 KiB,
  * contiguous) at 0x20000000; 64 KiB CCM data RAM at 0x10000000 (no DMA).
  *
+ * Flash (sectors: RM0090 3.3, Table 5):
+ *   sector 0      0x08000000  16 KiB  the vector table, nothing else (the
+ *                                     core fetches it from 0x08000000)
+ *   sectors 1, 2  0x08004000  32 KiB  PARAMS: the parameter store's A/B
+ *                                     pages (fja_board_params.h); no section
+ *                                     is placed there, so .elf and .hex
+ *                                     hold nothing in it and the .bin
+ *                                     (objcopy --gap-fill 0xFF) reads erased
+ *   sectors 3-11  0x0800C000  976 KiB code, read-only data, .data's image
+ *
  * Everything the firmware keeps lives in SRAM1: .data, .bss and the main
  * stack (FJA_STACK_SIZE below the top of the used area, not the top of RAM,
  * so the image's RAM figure includes it).  CCM is left free.  No heap.
@@ -13,14 +23,20 @@ FJA_STACK_SIZE = 4K;
 
 MEMORY
 {
-    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
-    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
-    CCM   (rw)  : ORIGIN = 0x10000000, LENGTH = 64K
+    VECTORS (rx) : ORIGIN = 0x08000000, LENGTH = 16K
+    PARAMS  (r)  : ORIGIN = 0x08004000, LENGTH = 32K
+    FLASH   (rx) : ORIGIN = 0x0800C000, LENGTH = 976K
+    RAM    (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+    CCM     (rw) : ORIGIN = 0x10000000, LENGTH = 64K
 }
+
+/* The parameter sectors, for the board's flash part. */
+_fja_params_start = ORIGIN(PARAMS);
+_fja_params_end = ORIGIN(PARAMS) + LENGTH(PARAMS);
 
 SECTIONS
 {
-    .isr_vector : { KEEP(*(.isr_vector)) } > FLASH
+    .isr_vector : { KEEP(*(.isr_vector)) } > VECTORS
 
     .text :
     {
@@ -62,3 +78,7 @@ SECTIONS
 
     /DISCARD/ : { *(.ARM.attributes.discard) }
 }
+
+ASSERT(ORIGIN(PARAMS) == 0x08004000 && LENGTH(PARAMS) == 0x8000,
+       "the parameter store is flash sectors 1 and 2")
+ASSERT(ORIGIN(FLASH) == 0x0800C000, "code starts at sector 3")
