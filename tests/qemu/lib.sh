@@ -35,16 +35,31 @@ wait_for() {
     done
     return 0
 }
-# start_rig [VDRIVE OPTIONS...]: both interfaces up, fja_node on can0
-# (its output in $NODE_LOG, default node.log; pid $np), the virtual drive
-# in real time on can1 (vd.log; pid $vp), and wait for the drive's START.
+# hb_start [NODE]: the host's HEARTBEAT to NODE (default 1) every 20 ms in
+# the background (pid $hbp, output hb.log): fja_node's command watchdog is on
+# (100 ticks), so a mode set with fja_can holds only while this runs.
+hb_start() {
+    $FJA_CAN --iface can0 heartbeat "${1:-1}" >hb.log 2>&1 &
+    hbp=$!
+}
+hb_stop() {
+    kill "$hbp" 2>/dev/null
+    wait "$hbp" 2>/dev/null
+    hbp=
+}
+# start_rig [VDRIVE OPTIONS...]: both interfaces up, fja_node on can0 with
+# $NODE_ARGS (its output in $NODE_LOG, default node.log; pid $np), the
+# virtual drive in real time on can1 (vd.log; pid $vp), wait for the drive's
+# START, and the host's heartbeat to node 1 (hb_start).
 start_rig() {
     can_up
     log=${NODE_LOG:-node.log}
-    $NODE --iface can0 >"$log" 2>&1 &
+    # shellcheck disable=SC2086
+    $NODE --iface can0 ${NODE_ARGS:-} >"$log" 2>&1 &
     np=$!
     sleep 0.3
     $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks ${WATCHDOG_TICKS:-3} "$@" >vd.log 2>&1 &
     vp=$!
     wait_for "$log" "drive started" 10 || fail "the node never saw the drive's START"
+    hb_start 1
 }

@@ -11,6 +11,8 @@ fja_unit_test(hal LIBS fja_hal_fake)
 fja_unit_test(params LIBS fja_app fja_hal_fake)
 fja_unit_test(drive_link LIBS fja_app)
 fja_unit_test(bus_load LIBS fja_can_bus_load)
-fja_unit_test(node_joint LIBS fja_node_joint)
+fja_unit_test(node_joint LIBS fja_node_joint fja_file_flash)
+# The file behind fja_node --params, as a flash.
+fja_unit_test(file_flash LIBS fja_file_flash)
 # fja_can's parameter table, argument parsing and frames (no CAN interface).
 fja_unit_test(fja_can_cli LIBS fja_can_cli fja_app)

@@ -2,8 +2,11 @@
  * test_node_joint.c - one joint of fja_node (tools/node/node_joint.h) and
  * the drive-link sensing part under it (hal/drive): frames in, steps, the
  * CUR answer, the acceptance filter, START, conflicts, the drive's fault,
- * a missing ENC.  Against a port that records what is sent.
+ * a missing ENC, the parameter store kept across a START (on the file
+ * flash of fja_node --params).  Against a port that records what is sent.
  */
+#define _POSIX_C_SOURCE 200809L
+
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,7 +18,13 @@
 
 #include "fja_can_proto.h"
 #include "fja_drive_link.h"
+#include "fja_params.h"
+#include "file_flash.h"
 #include "node_joint.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #define NODE 2u
 
@@ -267,6 +276,70 @@ static void test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too(void *
     assert_int_equal(fja_app_telemetry(&j.app)->deadline_misses, 1u);
 }
 
+/* The last PARAM_VALUE sent (op and result), or false. */
+static bool last_param_value(fja_can_param_value_t *pv)
+{
+    for (unsigned i = g_n_sent; i-- > 0u && i + 64u >= g_n_sent;) {
+        if (fja_can_decode_param_value(&g_sent[i % 64u], NULL, pv) == FJA_CAN_OK) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static void test_node_joint_keeps_its_parameter_store_across_a_start(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/fja_node_params_XXXXXX";
+    const int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    (void)close(fd); /* empty: file_flash_open makes it an erased flash */
+    static file_flash_t ff;
+    assert_int_equal(file_flash_open(&ff, path, 1024u, 128u), FJA_HAL_OK);
+    static fja_params_store_t st;
+    assert_int_equal(fja_params_store_init(&st, file_flash_part(&ff), 2u * NODE, 2u * NODE + 1u),
+                     FJA_OK);
+    fja_app_cfg_t cfg;
+    const fja_params_boot_t boot = fja_params_load(&st, &cfg);
+    assert_int_equal(boot, FJA_PARAMS_BOOT_DEFAULTS_BLANK);
+    assert_int_equal(node_joint_use_params(&j, &st, (int)boot), FJA_OK);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_PARAMS);
+    /* A drive START re-initialises the application: the store is attached again
+     * and the boot status given again (the joint starts afresh, as after a reboot). */
+    fja_hal_can_frame_t f;
+    (void)fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000}, &f);
+    assert_int_equal(give(&f), NODE_JOINT_START);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_PARAMS);
+    command((fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO,
+                        .param_value = 4321u},
+            NODE);
+    tick(false);
+    fja_can_param_value_t pv;
+    assert_true(last_param_value(&pv));
+    assert_int_equal(pv.op, FJA_CAN_PARAM_OP_WRITE);
+    assert_int_equal(pv.result, 0);
+    command((fja_cmd_t){.kind = FJA_CMD_PARAM_SAVE}, NODE);
+    tick(false);
+    assert_true(fja_app_service(&j.app));
+    tick(false);
+    assert_true(last_param_value(&pv));
+    assert_int_equal(pv.op, FJA_CAN_PARAM_OP_SAVE);
+    assert_int_equal(pv.result, 0);
+    file_flash_close(&ff);
+    /* The next start of the program finds it. */
+    assert_int_equal(file_flash_open(&ff, path, 1024u, 128u), FJA_HAL_OK);
+    assert_int_equal(fja_params_store_init(&st, file_flash_part(&ff), 2u * NODE, 2u * NODE + 1u),
+                     FJA_OK);
+    assert_int_equal(fja_params_load(&st, &cfg), FJA_PARAMS_BOOT_STORED);
+    assert_int_equal(cfg.joint_enc.zero_counts, 4321);
+    /* Another node's pages are untouched. */
+    static fja_params_store_t other;
+    assert_int_equal(fja_params_store_init(&other, file_flash_part(&ff), 2u, 3u), FJA_OK);
+    assert_int_equal(fja_params_load(&other, &cfg), FJA_PARAMS_BOOT_DEFAULTS_BLANK);
+    file_flash_close(&ff);
+    (void)unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -280,6 +353,7 @@ int main(void)
         cmocka_unit_test_setup(test_node_joint_lockstep_deadline_runs_on_the_drive_ticks, setup),
         cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too, setup),
         cmocka_unit_test_setup(test_node_joint_counts_an_overrun, setup),
+        cmocka_unit_test_setup(test_node_joint_keeps_its_parameter_store_across_a_start, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

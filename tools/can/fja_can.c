@@ -11,9 +11,14 @@
  *     impedance NODE SETPOINT_RAD STIFFNESS_NM_RAD DAMPING_NMS [OFFSET_NM]
  *     clear NODE                   CLEAR_FAULT
  *     stop                         SET_MODE DISABLED to every node (broadcast)
+ *     heartbeat NODE [--period-ms P] [--duration-s S]
+ *                                  HEARTBEAT every P ms (default 20) until S s pass
+ *                                  (default: until SIGINT/SIGTERM): keeps the node's
+ *                                  mode alive under its command watchdog (100 ms by
+ *                                  default); run it beside the other commands
  *     capture --duration-s S --out FILE.csv [NODE]
- *                                  STATUS and IDENT_LOG to CSV, with the count of
- *                                  frames lost
+ *                                  STATUS, IDENT_LOG and FAULT to CSV, with the count
+ *                                  of frames lost; each FAULT is printed too
  *     arm NODE                     ARM_IDENT (grounded joint; START_IDENT must follow
  *                                  within the node's arming window, 2 s by default)
  *     ident NODE --out PARAMS [--duration-s S] [--amplitude-a A] [--kind prbs|chirp]
@@ -25,6 +30,9 @@
  *                                  is a number or a name (as dump prints them); save
  *                                  stores them in flash, restore stages the defaults
  *
+ * A node's command watchdog latches a fault when no command comes for its
+ * timeout (fja_node: 100 ticks by default): a mode or setpoint set here is
+ * held only while `heartbeat` runs (ident sends its own heartbeats).
  * A command (mode, torque, impedance, clear) is sent once and confirmed by
  * the node's next STATUS frame; an ERROR frame from that node in the
  * meantime is reported.  A params command waits for its PARAM_VALUE answer
@@ -41,12 +49,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "can_util.h"
 #include "fja_can_cli.h"
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
+#include "fja_params.h"
 
 static const char *k_prog = "fja_can";
 
@@ -62,6 +72,7 @@ static void usage(FILE *out)
           "  scan | status NODE [--watch] [--count N] | mode NODE disabled|zero|torque|impedance\n"
           "  torque NODE TAU_NM | impedance NODE SETPOINT_RAD STIFFNESS DAMPING [OFFSET_NM]\n"
           "  clear NODE | stop | capture --duration-s S --out FILE.csv [NODE]\n"
+          "  heartbeat NODE [--period-ms P] [--duration-s S]   (holds a mode: run beside)\n"
           "  arm NODE | ident NODE --out PARAMS [--duration-s S] [--amplitude-a A]\n"
           "    [--kind prbs|chirp]   (ident sends ARM_IDENT, then START_IDENT)\n"
           "  params NODE get INDEX | params NODE set INDEX VALUE | params NODE save\n"
@@ -427,15 +438,51 @@ static int cmd_status(tool_t *t, uint8_t node, bool watch, uint32_t count)
 }
 
 typedef struct {
-    uint32_t status, ident, lost;
+    uint32_t status, ident, faults, lost;
     bool have_counter[64];
     uint8_t counter[64];
 } capture_stats_t;
 
-/* Capture STATUS and IDENT_LOG of node (0: all) to out for duration_s. */
-static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
-                   capture_stats_t *cs, FILE *ident_csv, double motor_cpr, double joint_cpr)
+/* A fault code's name, as the fault_count.<name> parameters spell it. */
+static const char *fault_name(uint8_t code)
 {
+    const fjc_param_t *p = fjc_param_by_index(FJA_PARAMS_INDEX_FAULT_COUNT + (uint32_t)code);
+    const char *dot = p != NULL ? strchr(p->name, '.') : NULL;
+    return dot != NULL ? dot + 1 : "unknown";
+}
+
+#define HEARTBEAT_MS 20u /* the default period: five per 100 ms command timeout */
+
+/* Send HEARTBEAT to node when *next_us has come; the next one period_ms later. */
+static void heartbeat_due(tool_t *t, uint8_t node, uint64_t *next_us, uint32_t period_ms,
+                          bool *failing)
+{
+    const uint64_t now = fja_hal_sc_now_us();
+    if (node == 0u || now < *next_us) {
+        return;
+    }
+    *next_us = now + (uint64_t)period_ms * 1000u;
+    fja_hal_can_frame_t f;
+    (void)fja_can_encode_cmd(node, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &f);
+    const int rc = t->port.api->send(t->port.ctx, &f);
+    if (rc != FJA_HAL_OK && !*failing) {
+        fprintf(stderr, "%s: heartbeat to node %u: send failed (%s); retrying\n", k_prog,
+                (unsigned)node,
+                rc == FJA_HAL_ERR_FULL ? "transmit queue full" : t->sc.last_error);
+    } else if (rc == FJA_HAL_OK && *failing) {
+        fprintf(stderr, "%s: heartbeat to node %u: sending again\n", k_prog, (unsigned)node);
+    }
+    *failing = rc != FJA_HAL_OK;
+}
+
+/* Capture STATUS, IDENT_LOG and FAULT of node (0: all) to out for
+ * duration_s, sending HEARTBEAT to hb_node (0: none) meanwhile. */
+static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
+                   capture_stats_t *cs, FILE *ident_csv, double motor_cpr, double joint_cpr,
+                   uint8_t hb_node)
+{
+    uint64_t hb_next = 0u;
+    bool hb_failing = false;
     memset(cs, 0, sizeof *cs);
     if (out != NULL) {
         fprintf(out, "t_s,node,frame,mode,status,fault,counter,tau_a_nm,tau_des_nm,"
@@ -450,12 +497,17 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
     int16_t j_prev = 0;
     uint32_t ident_ticks = 0;
     while (!cu_stopping()) {
+        heartbeat_due(t, hb_node, &hb_next, HEARTBEAT_MS, &hb_failing);
         const uint64_t now = fja_hal_sc_now_us();
         if (now >= end) {
             break;
         }
+        uint64_t until = end;
+        if (hb_node != 0u && hb_next < until) {
+            until = hb_next > now ? hb_next : now;
+        }
         fja_hal_can_frame_t f;
-        const int w = cu_wait(&t->sc, &f, (int)((end - now) / 1000u) + 1);
+        const int w = cu_wait(&t->sc, &f, (int)((until - now) / 1000u) + 1);
         if (w < 0) {
             fprintf(stderr, "%s: %s\n", k_prog, t->sc.last_error);
             const int bus = check_bus(t);
@@ -468,7 +520,19 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
         uint8_t node = 0u;
         fja_can_status_t st;
         fja_can_ident_log_t lg;
-        if (fja_can_decode_status(&f, &node, &st) == FJA_CAN_OK &&
+        fja_can_fault_t ev;
+        if (fja_can_decode_fault(&f, &node, &ev) == FJA_CAN_OK &&
+            (node_filter == 0u || node == node_filter)) {
+            cs->faults++;
+            printf("node %u: FAULT code %u (%s) at tick %u, value %.6g\n", (unsigned)node,
+                   (unsigned)ev.code, fault_name(ev.code), (unsigned)ev.tick,
+                   (double)ev.value);
+            fflush(stdout);
+            if (out != NULL) {
+                fprintf(out, "%.6f,%u,FAULT,,,%u,%u,,,,,%.6g\n", ts, (unsigned)node,
+                        (unsigned)ev.code, (unsigned)ev.tick, (double)ev.value);
+            }
+        } else if (fja_can_decode_status(&f, &node, &st) == FJA_CAN_OK &&
             (node_filter == 0u || node == node_filter)) {
             cs->status++;
             if (cs->have_counter[node]) {
@@ -541,18 +605,70 @@ static int cmd_capture(tool_t *t, int argc, char **argv)
         return CU_EXIT_FAIL;
     }
     capture_stats_t cs;
-    rc = capture(t, (uint8_t)node, duration, out, &cs, NULL, 1.0, 1.0);
+    rc = capture(t, (uint8_t)node, duration, out, &cs, NULL, 1.0, 1.0, 0u);
     if (fclose(out) != 0 && rc == 0) {
         fprintf(stderr, "%s: %s: %s\n", k_prog, path, strerror(errno));
         rc = CU_EXIT_FAIL;
     }
-    printf("captured %u STATUS and %u IDENT_LOG frames in %.3f s to %s; lost %u\n",
-           (unsigned)cs.status, (unsigned)cs.ident, duration, path, (unsigned)cs.lost);
+    printf("captured %u STATUS, %u IDENT_LOG and %u FAULT frames in %.3f s to %s; lost %u\n",
+           (unsigned)cs.status, (unsigned)cs.ident, (unsigned)cs.faults, duration, path,
+           (unsigned)cs.lost);
     if (rc == 0 && cs.status + cs.ident == 0u) {
         fprintf(stderr, "%s: no STATUS or IDENT_LOG frame arrived\n", k_prog);
         rc = CU_EXIT_SILENT;
     }
     return rc;
+}
+
+/* heartbeat NODE [--period-ms P] [--duration-s S] */
+static int cmd_heartbeat(tool_t *t, int argc, char **argv)
+{
+    uint32_t node = 0u, period_ms = HEARTBEAT_MS;
+    double duration = 0.0;
+    if (argc < 1 || !parse_node(argv[0], &node)) {
+        return CU_EXIT_USAGE;
+    }
+    for (int i = 1; i < argc; ++i) {
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        bool ok = v != NULL;
+        if (ok && strcmp(argv[i], "--period-ms") == 0) {
+            ok = cu_parse_u32(v, 1u, 60000u, &period_ms);
+        } else if (ok && strcmp(argv[i], "--duration-s") == 0) {
+            ok = cu_parse_f64(v, 0.001, 1.0e7, &duration);
+        } else {
+            ok = false;
+        }
+        if (!ok) {
+            fprintf(stderr, "%s: heartbeat: bad or incomplete option '%s'\n", k_prog, argv[i]);
+            return CU_EXIT_USAGE;
+        }
+        ++i;
+    }
+    const int rc = check_bus(t);
+    if (rc != 0) {
+        return rc;
+    }
+    printf("heartbeat to node %u every %u ms%s\n", (unsigned)node, (unsigned)period_ms,
+           duration > 0.0 ? "" : " until stopped");
+    fflush(stdout);
+    const uint64_t t0 = fja_hal_sc_now_us();
+    uint64_t next = t0;
+    bool failing = false;
+    uint64_t sent = 0u;
+    while (!cu_stopping() && (duration <= 0.0 || fja_hal_sc_now_us() - t0 < duration * 1e6)) {
+        const uint64_t before = next;
+        heartbeat_due(t, (uint8_t)node, &next, period_ms, &failing);
+        sent += (next != before && !failing) ? 1u : 0u;
+        const uint64_t now = fja_hal_sc_now_us();
+        if (next > now) {
+            const uint64_t dt = next - now;
+            struct timespec ts = {.tv_sec = (time_t)(dt / 1000000u),
+                                  .tv_nsec = (long)(dt % 1000000u) * 1000L};
+            nanosleep(&ts, NULL); /* a signal ends it early: the loop checks */
+        }
+    }
+    printf("heartbeat to node %u: %llu sent\n", (unsigned)node, (unsigned long long)sent);
+    return 0;
 }
 
 /* The fja_ident_fit beside this program's build (tools/ident), else from PATH. */
@@ -630,8 +746,10 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
     }
     capture_stats_t cs;
     if (rc == 0) {
+        /* With heartbeats: the identification would stop on the command watchdog. */
         rc = capture(t, (uint8_t)node, duration + 0.5, NULL, &cs, log,
-                     (double)acfg.motor_enc.counts_per_rev, (double)acfg.joint_enc.counts_per_rev);
+                     (double)acfg.motor_enc.counts_per_rev, (double)acfg.joint_enc.counts_per_rev,
+                     (uint8_t)node);
     }
     fclose(log);
     if (rc != 0) {
@@ -698,7 +816,8 @@ int main(int argc, char **argv)
     const int nargs = argc - i;
     char **args = argv + i;
     static const char *const known[] = {"scan", "status", "mode", "torque", "impedance",
-                                        "clear", "stop", "capture", "ident", "arm", "params"};
+                                        "clear", "stop", "capture", "ident", "arm", "params",
+                                        "heartbeat"};
     bool is_known = false;
     for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) {
         is_known = is_known || strcmp(cmd, known[k]) == 0;
@@ -741,6 +860,8 @@ int main(int argc, char **argv)
         }
     } else if (strcmp(cmd, "capture") == 0) {
         rc = cmd_capture(&t, nargs, args);
+    } else if (strcmp(cmd, "heartbeat") == 0) {
+        rc = cmd_heartbeat(&t, nargs, args);
     } else if (strcmp(cmd, "ident") == 0) {
         rc = cmd_ident(&t, argv[0], nargs, args);
     } else if (nargs < 1 || !parse_node(args[0], &node)) {

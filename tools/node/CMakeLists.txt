@@ -4,8 +4,14 @@ target_include_directories(fja_node_joint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_node_joint PUBLIC fja_app fja_hal_drive)
 fja_warnings(fja_node_joint)
 
+# The file-backed flash of --params (Linux).
+add_library(fja_file_flash STATIC file_flash.c)
+target_include_directories(fja_file_flash PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_file_flash PUBLIC fja_hal_api)
+fja_warnings(fja_file_flash)
+
 add_executable(fja_node fja_node.c)
-target_link_libraries(fja_node PRIVATE fja_node_joint fja_can_util)
+target_link_libraries(fja_node PRIVATE fja_node_joint fja_file_flash fja_can_util)
 target_compile_definitions(fja_node PRIVATE
   FJA_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
   FJA_VERSION_MINOR=${PROJECT_VERSION_MINOR}

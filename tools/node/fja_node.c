@@ -5,7 +5,28 @@
  *
  *   fja_node --iface can0 [--joint N ...] [--telemetry-div N]
  *            [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]
- *            [--rt-priority P]
+ *            [--rt-priority P] [--params FILE]
+ *
+ * Command watchdog: on by default, 100 ticks (the application's default):
+ * a host keeps a mode alive with HEARTBEAT (fja_can heartbeat), and a
+ * torque or impedance command followed by silence latches the WATCHDOG
+ * fault (code 6: zero current, FAULT frame).  --command-timeout-ticks 0
+ * turns it off, explicitly: the program says so and every STATUS carries
+ * WARN.
+ *
+ * Parameters (--params FILE): each joint's configuration is stored in FILE
+ * as the firmware stores it in flash (fja_params.h: A/B records, CRC,
+ * newest valid wins), FILE behaving as a flash (file_flash.h: page erase,
+ * word program, fsync); joint N uses pages 2N and 2N + 1.  At start the
+ * newest valid record is loaded; without one the joint runs on the
+ * defaults (with --telemetry-div and --command-timeout-ticks applied) and
+ * latches the PARAMS fault until CLEAR_FAULT.  A stored record is used as
+ * stored (those two options then apply to the defaults only), except its
+ * node id, which --joint gives.  PARAM_READ / WRITE / SAVE over CAN
+ * (fja_can params) work on it; a save runs between steps, only with the
+ * joint DISABLED, and takes effect at the next start of this program.
+ * Without --params the PARAM_* commands other than the counters' reads
+ * are refused (no store).
  *
  * Each joint's tick starts when its drive's ENC frame arrives: the frame is
  * read, fja_app_step runs (commands that arrived before it are applied in
@@ -51,10 +72,14 @@
 #include "fja_can_version.h"
 #include "fja_drive_link.h"
 #include "fja_hal_socketcan.h"
+#include "fja_params.h"
+#include "file_flash.h"
 #include "node_joint.h"
 
-#define MAX_JOINTS 8
-#define TICK_US    1000u
+#define MAX_JOINTS  8
+#define TICK_US     1000u
+#define PARAMS_PAGE 1024u /* bytes per page of the parameter file (a record is 216) */
+#define PARAMS_PAGES 128u /* two per node id 0..63 */
 
 static const char *k_prog = "fja_node";
 
@@ -62,7 +87,9 @@ static void usage(FILE *out)
 {
     fputs("usage: fja_node --iface IF [--joint N ...] [--telemetry-div N]\n"
           "                [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]\n"
-          "                [--rt-priority P]\n",
+          "                [--rt-priority P] [--params FILE]\n"
+          "  --command-timeout-ticks N  command watchdog (default 100; 0 = off, STATUS WARN)\n"
+          "  --params FILE              parameter store in FILE (created erased if missing)\n",
           out);
 }
 
@@ -107,8 +134,9 @@ int main(int argc, char **argv)
     const char *iface = NULL;
     uint32_t nodes[MAX_JOINTS];
     size_t n_joints = 0;
-    uint32_t telemetry_div = 10u, cmd_timeout = 0u, timeout_ticks = 2u, prio = 80u;
+    uint32_t telemetry_div = 10u, cmd_timeout = 100u, timeout_ticks = 2u, prio = 80u;
     double duration_s = 0.0;
+    const char *params_path = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -135,6 +163,8 @@ int main(int argc, char **argv)
             ok = cu_parse_f64(val, 0.0, 1.0e7, &duration_s);
         } else if (strcmp(a, "--rt-priority") == 0) {
             ok = cu_parse_u32(val, 1u, 99u, &prio);
+        } else if (strcmp(a, "--params") == 0) {
+            params_path = val;
         } else {
             ok = false;
         }
@@ -155,6 +185,12 @@ int main(int argc, char **argv)
         nodes[n_joints++] = 1u;
     }
 
+    static file_flash_t pfile;
+    if (params_path != NULL &&
+        file_flash_open(&pfile, params_path, PARAMS_PAGE, PARAMS_PAGES) != FJA_HAL_OK) {
+        fprintf(stderr, "%s: --params: %s\n", k_prog, pfile.last_error);
+        return CU_EXIT_FAIL;
+    }
     static fja_hal_sc_t sc;
     int rc = cu_open(&sc, iface, k_prog);
     if (rc != 0) {
@@ -162,16 +198,47 @@ int main(int argc, char **argv)
     }
     const fja_hal_can_t bus = fja_hal_sc_port(&sc);
     static node_joint_t joints[MAX_JOINTS];
-    fja_app_cfg_t cfg;
-    fja_app_cfg_default(&cfg);
-    cfg.telemetry_div = (uint16_t)telemetry_div;
-    cfg.command_timeout_ticks = (uint16_t)cmd_timeout;
+    static fja_params_store_t stores[MAX_JOINTS];
+    fja_app_cfg_t defaults;
+    fja_app_cfg_default(&defaults);
+    defaults.telemetry_div = (uint16_t)telemetry_div;
+    defaults.command_timeout_ticks = (uint16_t)cmd_timeout;
     for (size_t k = 0; k < n_joints; ++k) {
-        rc = node_joint_init(&joints[k], (uint8_t)nodes[k], &cfg, bus, fja_hal_sc_clock());
+        const unsigned node = (unsigned)nodes[k];
+        fja_app_cfg_t cfg = defaults;
+        fja_params_boot_t boot = FJA_PARAMS_BOOT_STORED;
+        if (params_path != NULL) {
+            (void)fja_params_store_init(&stores[k], file_flash_part(&pfile), 2u * node,
+                                        2u * node + 1u); /* the file's geometry: cannot fail */
+            boot = fja_params_load(&stores[k], &cfg);
+            if (boot == FJA_PARAMS_BOOT_STORED) {
+                printf("%s: joint %u: parameters: stored record %u (page %d of %s)%s\n", k_prog,
+                       node, (unsigned)stores[k].seq, (int)stores[k].newest_page, params_path,
+                       cfg.can_node_id != node ? "; its node id is replaced by --joint's" : "");
+            } else {
+                cfg = defaults;
+                printf("%s: joint %u: parameters: no valid record in %s (%s): defaults, PARAMS "
+                       "fault latched until CLEAR_FAULT\n",
+                       k_prog, node, params_path,
+                       boot == FJA_PARAMS_BOOT_DEFAULTS_BLANK ? "blank" : "corrupt");
+            }
+        }
+        rc = node_joint_init(&joints[k], (uint8_t)node, &cfg, bus, fja_hal_sc_clock());
+        if (rc == 0 && params_path != NULL) {
+            rc = node_joint_use_params(&joints[k], &stores[k], (int)boot);
+        }
         if (rc != 0) {
             fprintf(stderr, "%s: joint %u: the application refused its configuration (%d)\n",
-                    k_prog, (unsigned)nodes[k], rc);
+                    k_prog, node, rc);
             return CU_EXIT_FAIL;
+        }
+        if (joints[k].cfg.command_timeout_ticks == 0u) {
+            printf("%s: joint %u: command watchdog OFF (--command-timeout-ticks 0): a host that "
+                   "goes silent leaves its last command applied; STATUS reports WARN\n",
+                   k_prog, node);
+        } else {
+            printf("%s: joint %u: command watchdog %u ticks: keep a mode alive with HEARTBEAT\n",
+                   k_prog, node, (unsigned)joints[k].cfg.command_timeout_ticks);
         }
     }
     cu_catch_signals();
@@ -262,6 +329,22 @@ int main(int argc, char **argv)
                            : sc.last_error);
             }
         }
+        /* Pending parameter saves, between steps (file writes and fsync). */
+        for (size_t k = 0; k < n_joints; ++k) {
+            const uint32_t seq = stores[k].seq;
+            pfile.last_error[0] = '\0';
+            if (fja_app_service(&joints[k].app)) {
+                if (stores[k].seq != seq) {
+                    printf("%s: joint %u: parameters stored as record %u (page %d; in effect at "
+                           "the next start)\n", k_prog, (unsigned)joints[k].node,
+                           (unsigned)stores[k].seq, (int)stores[k].newest_page);
+                } else {
+                    printf("%s: joint %u: parameter save refused or failed%s%s\n", k_prog,
+                           (unsigned)joints[k].node, pfile.last_error[0] != '\0' ? ": " : "",
+                           pfile.last_error);
+                }
+            }
+        }
         /* Deadlines. */
         now = fja_hal_sc_now_us();
         for (size_t k = 0; k < n_joints; ++k) {
@@ -317,5 +400,8 @@ int main(int argc, char **argv)
     }
     printf("node frames %llu\n", (unsigned long long)frames);
     fja_hal_sc_close(&sc);
+    if (params_path != NULL) {
+        file_flash_close(&pfile);
+    }
     return 0;
 }

@@ -89,6 +89,25 @@ int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja
     return j->init_err;
 }
 
+static int attach_params(node_joint_t *j)
+{
+    if (j->store == NULL || j->init_err != 0) {
+        return 0;
+    }
+    const int rc = fja_app_attach_params(&j->app, j->store, &j->staged);
+    if (rc == 0) {
+        fja_app_params_status(&j->app, &j->hal, j->params_boot);
+    }
+    return rc;
+}
+
+int node_joint_use_params(node_joint_t *j, struct fja_params_store *store, int boot)
+{
+    j->store = store;
+    j->params_boot = boot;
+    return attach_params(j);
+}
+
 /* A reply-type frame carrying this joint's node id that this program did
  * not send (its own frames are not looped back to it). */
 static bool from_same_node(const node_joint_t *j, const fja_hal_can_frame_t *f)
@@ -129,6 +148,7 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
     case FJA_HAL_DRIVE_START:
         /* A drive that restarted is a new plant: start the joint afresh. */
         j->init_err = fja_app_init(&j->app, &j->cfg);
+        (void)attach_params(j); /* the same store and staging area: cannot fail */
         j->drive_ticks = 0u;
         j->drive_seq16 = j->drv.seq16;
         /* The deadline starts with the first ENC: a drive may take its time

@@ -61,6 +61,9 @@ typedef struct {
     uint64_t steps;
     uint64_t deadline_steps; /**< steps run because no ENC came within the deadline */
     int init_err;
+    struct fja_params_store *store; /**< node_joint_use_params, or NULL */
+    int params_boot;                /**< its fja_params_boot_t */
+    fja_app_cfg_t staged;           /**< what PARAM_WRITE edits */
 } node_joint_t;
 
 /**
@@ -70,6 +73,17 @@ typedef struct {
  */
 int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja_hal_can_t bus,
                     fja_hal_clock_t clock);
+
+/**
+ * Give the joint a parameter store (fja_params.h) and what its load found
+ * (fja_params_boot_t): attached now and again after every drive START
+ * (fja_app_init starts the application afresh, as a reboot would), each
+ * time with fja_app_params_status (a boot on defaults latches the PARAMS
+ * fault and sends its FAULT frame).  The program runs pending saves with
+ * fja_app_service between steps.  Returns 0 or the fja_err_t of
+ * fja_app_attach_params.
+ */
+int node_joint_use_params(node_joint_t *j, struct fja_params_store *store, int boot);
 
 /** Hand one bus frame to the joint (see the header comment). */
 node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f,

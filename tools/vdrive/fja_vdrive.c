@@ -35,6 +35,8 @@
  * as command frames to the node before the tick's ENC; each run starts
  * with a START, which re-initialises the node's joint.  --in-process runs
  * the same with the firmware in this process (no CAN), for comparison.
+ * As the protocols' host it sends a HEARTBEAT every 10 ticks, before the
+ * tick's ENC (the node's command watchdog is on by default).
  * Every figure is printed with 17 significant digits, so two outputs are
  * equal exactly when the runs were bit-identical.
  *
@@ -63,11 +65,14 @@
 
 static const char *k_prog = "fja_vdrive";
 
+#define HEARTBEAT_TICKS 10u /* a protocol run's HEARTBEAT period, in drive ticks */
+
 typedef struct {
     fja_hal_sc_t sc;
     fja_hal_can_t port;
     uint8_t node;
     bool lockstep;
+    bool host;              /* running a protocol: the host too, so it sends HEARTBEAT */
     uint8_t watchdog_ticks;
     uint8_t delay_ticks;
     int timeout_ms;
@@ -229,6 +234,13 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     vdrive_t *v = ctx;
     v->ticks++;
     v->seq = (uint8_t)(v->seq + 1u);
+    /* The protocols set a mode once and hold it: as their host, keep the
+     * node's command watchdog (100 ticks by default) fed, as the in-process
+     * loop does every tick.  HEARTBEAT changes nothing else, so the run
+     * stays bit-identical to the in-process one. */
+    if (v->host && v->ticks % HEARTBEAT_TICKS == 1u) {
+        (void)vd_command(v, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
+    }
     const fja_dl_enc_t enc = {.motor_raw = motor->raw, .joint_raw = (uint16_t)joint->raw,
                               .seq = v->seq, .motor_valid = motor->valid,
                               .joint_valid = joint->valid, .watchdog_fault = v->watchdog};
@@ -473,6 +485,7 @@ int main(int argc, char **argv)
         v.delay_ticks = (uint8_t)delay;
         v.timeout_ms = (int)timeout_ms;
         v.tick_us = tick_us;
+        v.host = protocol != NULL;
         prm.remote = &remote;
     }
     cu_catch_signals();
