@@ -25,8 +25,8 @@ grep -q 'mode DISABLED' out.txt || fail "status: not DISABLED at start"
 grep -q 'FAULTED' out.txt || fail "a boot on defaults did not latch the PARAMS fault"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get boot
 grep -Eq '^512 +boot +1$' out.txt || fail "the boot status is not 1 (blank)"
-# Parameters: stage a calibration, save it, restart node and drive: it is there.
-expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 set joint_enc.zero_counts 1234
+# Parameters: stage a lower current limit, save it, restart node and drive: it is there.
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 set ctrl.current_max_a 5.5
 expect 0 $FJA_CAN --iface can0 --timeout-ms 5000 params 1 save
 grep -q 'saved to flash' out.txt || fail "params save"
 wait_for node.log "parameters stored as record 1" 5 || fail "the node did not store record 1"
@@ -36,14 +36,14 @@ wait $vp
 wait $np
 $NODE --iface can0 --params "$PWD/params.bin" >node2.log 2>&1 &
 np=$!
-sleep 0.3
+wait_for node2.log "joint(s):" 10 || fail "the restarted node did not start"
 $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks 3 >vd.log 2>&1 &
 vp=$!
 wait_for node2.log "drive started" 10 || fail "the restarted node never saw the drive's START"
 cat node2.log
 grep -q 'parameters: stored record 1' node2.log || fail "the restarted node did not load record 1"
-expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get joint_enc.zero_counts
-grep -Eq ' 1234$' out.txt || fail "joint_enc.zero_counts is not 1234 after the restart"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get ctrl.current_max_a
+grep -Eq ' 5.5$' out.txt || fail "ctrl.current_max_a is not 5.5 after the restart"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get boot
 grep -Eq '^512 +boot +0$' out.txt || fail "the restarted node did not boot on the stored record"
 ok "params set/save over the bus, node restarted: the stored value is loaded"

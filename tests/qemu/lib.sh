@@ -57,7 +57,8 @@ start_rig() {
     # shellcheck disable=SC2086
     $NODE --iface can0 ${NODE_ARGS:-} >"$log" 2>&1 &
     np=$!
-    sleep 0.3
+    # The drive's START goes out once: the node must be listening first.
+    wait_for "$log" "joint(s):" 10 || fail "the node did not start"
     $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks ${WATCHDOG_TICKS:-3} "$@" >vd.log 2>&1 &
     vp=$!
     wait_for "$log" "drive started" 10 || fail "the node never saw the drive's START"

@@ -259,40 +259,54 @@ static void test_params_named_indices_are_the_fields(void **state)
     assert_int_equal(fja_params_get(&c, FJA_PARAMS_COUNT, &v), FJA_ERR_RANGE);
 }
 
+/* An application on the store's configuration with the store attached
+ * (ar: its configuration, staging area and HAL fake); with_status: told
+ * what the boot found, as a board does. */
+typedef struct {
+    fja_app_t app;
+    fja_app_cfg_t running;
+    fja_app_cfg_t staged;
+    fja_hal_fake_t fake;
+    fja_hal_t hal;
+} app_rig_t;
+static app_rig_t ar;
+
+static fja_params_boot_t app_up(bool with_status)
+{
+    fja_hal_fake_init(&ar.fake);
+    fja_hal_fake_bind(&ar.fake, &ar.hal);
+    const fja_params_boot_t boot = fja_params_load(&store, &ar.running);
+    assert_int_equal(fja_app_init(&ar.app, &ar.running), FJA_OK);
+    if (with_status) {
+        fja_app_params_status(&ar.app, &ar.hal, (int)boot);
+    }
+    assert_int_equal(fja_app_attach_params(&ar.app, &store, &ar.staged), FJA_OK);
+    return boot;
+}
+
 /* Read, write and save over CAN, from a blank flash to a stored record. */
 static void test_params_read_write_and_save_over_can(void **state)
 {
     (void)state;
-    static fja_app_t app;
-    static fja_app_cfg_t running;
-    static fja_app_cfg_t staged;
-    static fja_hal_fake_t fake;
-    fja_hal_t hal;
-    fja_hal_fake_init(&fake);
-    fja_hal_fake_bind(&fake, &hal);
-    const fja_params_boot_t boot = fja_params_load(&store, &running);
-    assert_int_equal(boot, FJA_PARAMS_BOOT_DEFAULTS_BLANK);
-    assert_int_equal(fja_app_init(&app, &running), FJA_OK);
-    fja_app_params_status(&app, &hal, (int)boot);
-    assert_int_equal(fja_app_attach_params(&app, &store, &staged), FJA_OK);
-    const uint8_t node = running.can_node_id;
+    assert_int_equal(app_up(true), FJA_PARAMS_BOOT_DEFAULTS_BLANK);
+    const uint8_t node = ar.running.can_node_id;
 #define SEND(c)                                                           \
     do {                                                                  \
         fja_hal_can_frame_t f_;                                           \
         const fja_cmd_t c_ = c;                                           \
         assert_int_equal(fja_can_encode_cmd(node, &c_, &f_), FJA_CAN_OK); \
-        assert_int_equal(fja_hal_fake_queue_rx(&fake, &f_), FJA_HAL_OK);  \
+        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f_), FJA_HAL_OK);  \
     } while (0)
     /* Answers come as PARAM_VALUE; the last one is what we look at. */
     fja_can_param_value_t pv;
 #define STEP_AND_ANSWER()                                                                          \
     do {                                                                                           \
-        fja_hal_fake_clear_tx(&fake);                                                              \
-        fja_hal_fake_set_encoders(&fake, 0u, 0u);                                                  \
-        fja_app_step(&app, &hal);                                                                  \
+        fja_hal_fake_clear_tx(&ar.fake);                                                              \
+        fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);                                                  \
+        fja_app_step(&ar.app, &ar.hal);                                                                  \
         bool found_ = false;                                                                       \
-        for (uint32_t i_ = 0; fja_hal_fake_tx(&fake, i_) != NULL; ++i_) {                          \
-            if (fja_can_decode_param_value(fja_hal_fake_tx(&fake, i_), NULL, &pv) == FJA_CAN_OK) { \
+        for (uint32_t i_ = 0; fja_hal_fake_tx(&ar.fake, i_) != NULL; ++i_) {                          \
+            if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, i_), NULL, &pv) == FJA_CAN_OK) { \
                 found_ = true;                                                                     \
             }                                                                                      \
         }                                                                                          \
@@ -314,9 +328,9 @@ static void test_params_read_write_and_save_over_can(void **state)
                       .param_value = 99u})); /* fits a byte, not the node range */
     STEP_AND_ANSWER();
     SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_SAVE}));
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    assert_true(fja_app_service(&app));
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    assert_true(fja_app_service(&ar.app));
     STEP_AND_ANSWER();
     assert_int_equal(pv.op, FJA_CAN_PARAM_OP_SAVE);
     assert_int_equal(pv.result, FJA_ERR_RANGE); /* refused, nothing written */
@@ -324,19 +338,19 @@ static void test_params_read_write_and_save_over_can(void **state)
     SEND(((fja_cmd_t){
         .kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_NODE_ID, .param_value = 7u}));
     SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_SAVE}));
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    /* While the save is pending the staged configuration is not edited. */
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    /* While the save is pending the ar.staged configuration is not edited. */
     assert_int_equal(
         fja_app_command(
-            &app, &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 0u, .param_value = 0u}),
+            &ar.app, &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 0u, .param_value = 0u}),
         FJA_ERR_STATE);
-    assert_true(fja_app_service(&app));
-    assert_false(fja_app_service(&app));
+    assert_true(fja_app_service(&ar.app));
+    assert_false(fja_app_service(&ar.app));
     STEP_AND_ANSWER();
     assert_int_equal(pv.result, 0);
-    /* The running configuration is untouched; the next boot has the new one. */
-    assert_int_equal(running.joint_enc.zero_counts, 0);
+    /* The ar.running configuration is untouched; the next boot has the new one. */
+    assert_int_equal(ar.running.joint_enc.zero_counts, 0);
     fja_app_cfg_t next;
     fja_params_boot_t b2;
     (void)reboot(&next, &b2);
@@ -345,9 +359,9 @@ static void test_params_read_write_and_save_over_can(void **state)
     assert_int_equal(next.can_node_id, 7u);
     /* An index past the table is refused with an ERROR frame. */
     SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0x0FFFu}));
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    assert_int_equal(fja_app_telemetry(&app)->last_reject_app_err, FJA_ERR_RANGE);
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_app_err, FJA_ERR_RANGE);
 #undef SEND
 #undef STEP_AND_ANSWER
 }
@@ -355,57 +369,47 @@ static void test_params_read_write_and_save_over_can(void **state)
 static void test_params_write_and_save_are_refused_from_broadcast(void **state)
 {
     (void)state;
-    static fja_app_t app;
-    static fja_app_cfg_t running;
-    static fja_app_cfg_t staged;
-    static fja_hal_fake_t fake;
-    fja_hal_t hal;
-    fja_hal_fake_init(&fake);
-    fja_hal_fake_bind(&fake, &hal);
-    const fja_params_boot_t boot = fja_params_load(&store, &running);
-    assert_int_equal(fja_app_init(&app, &running), FJA_OK);
-    fja_app_params_status(&app, &hal, (int)boot);
-    assert_int_equal(fja_app_attach_params(&app, &store, &staged), FJA_OK);
+    (void)app_up(true);
     const fja_cmd_t cmds[] = {
         {.kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO, .param_value = 99u},
         {.kind = FJA_CMD_PARAM_SAVE},
         {.kind = FJA_CMD_PARAM_RESTORE},
         {.kind = FJA_CMD_PARAM_REVERT},
     };
-    const int32_t zero_before = staged.joint_enc.zero_counts;
+    const int32_t zero_before = ar.staged.joint_enc.zero_counts;
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; ++i) {
         fja_hal_can_frame_t f;
         assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cmds[i], &f), FJA_CAN_OK);
-        fja_hal_fake_clear_tx(&fake);
-        assert_int_equal(fja_hal_fake_queue_rx(&fake, &f), FJA_HAL_OK);
-        fja_hal_fake_set_encoders(&fake, 0u, 0u);
-        fja_app_step(&app, &hal);
-        assert_false(fja_app_service(&app)); /* no save was started */
-        assert_int_equal(fja_app_telemetry(&app)->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+        fja_hal_fake_clear_tx(&ar.fake);
+        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_HAL_OK);
+        fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+        fja_app_step(&ar.app, &ar.hal);
+        assert_false(fja_app_service(&ar.app)); /* no save was started */
+        assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_reason, FJA_CAN_ERR_BROADCAST);
         bool error_sent = false;
-        for (uint32_t k = 0; fja_hal_fake_tx(&fake, k) != NULL; ++k) {
+        for (uint32_t k = 0; fja_hal_fake_tx(&ar.fake, k) != NULL; ++k) {
             fja_can_error_info_t e;
-            if (fja_can_decode_error(fja_hal_fake_tx(&fake, k), NULL, &e) == FJA_CAN_OK) {
+            if (fja_can_decode_error(fja_hal_fake_tx(&ar.fake, k), NULL, &e) == FJA_CAN_OK) {
                 assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
                 error_sent = true;
             }
         }
         assert_true(error_sent);
     }
-    assert_int_equal(staged.joint_enc.zero_counts, zero_before);
+    assert_int_equal(ar.staged.joint_enc.zero_counts, zero_before);
     assert_int_equal(model.erases, 0u);
     /* A broadcast read is answered. */
     fja_hal_can_frame_t f;
     const fja_cmd_t rd = {.kind = FJA_CMD_PARAM_READ, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO};
     assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &rd, &f), FJA_CAN_OK);
-    fja_hal_fake_clear_tx(&fake);
-    assert_int_equal(fja_hal_fake_queue_rx(&fake, &f), FJA_HAL_OK);
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
+    fja_hal_fake_clear_tx(&ar.fake);
+    assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_HAL_OK);
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
     bool answered = false;
-    for (uint32_t k = 0; fja_hal_fake_tx(&fake, k) != NULL; ++k) {
+    for (uint32_t k = 0; fja_hal_fake_tx(&ar.fake, k) != NULL; ++k) {
         fja_can_param_value_t pv;
-        if (fja_can_decode_param_value(fja_hal_fake_tx(&fake, k), NULL, &pv) == FJA_CAN_OK) {
+        if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, k), NULL, &pv) == FJA_CAN_OK) {
             answered = pv.op == FJA_CAN_PARAM_OP_READ && pv.result == 0;
         }
     }
@@ -418,53 +422,44 @@ static void test_params_write_and_save_are_refused_from_broadcast(void **state)
 static void test_params_save_only_while_disabled(void **state)
 {
     (void)state;
-    static fja_app_t app;
-    static fja_app_cfg_t running;
-    static fja_app_cfg_t staged;
-    static fja_hal_fake_t fake;
-    fja_hal_t hal;
-    fja_hal_fake_init(&fake);
-    fja_hal_fake_bind(&fake, &hal);
-    (void)fja_params_load(&store, &running);
-    assert_int_equal(fja_app_init(&app, &running), FJA_OK);
-    assert_int_equal(fja_app_attach_params(&app, &store, &staged), FJA_OK);
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
+    (void)app_up(false);
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
     const fja_cmd_t torque = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
     const fja_cmd_t disabled = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED};
     const fja_cmd_t save = {.kind = FJA_CMD_PARAM_SAVE};
-    assert_int_equal(fja_app_command(&app, &torque), FJA_OK);
-    assert_int_equal(fja_app_command(&app, &save), FJA_ERR_STATE);
-    assert_false(fja_app_service(&app));
+    assert_int_equal(fja_app_command(&ar.app, &torque), FJA_OK);
+    assert_int_equal(fja_app_command(&ar.app, &save), FJA_ERR_STATE);
+    assert_false(fja_app_service(&ar.app));
     assert_int_equal(model.erases, 0u);
     /* Over CAN the refusal is an ERROR frame naming the state. */
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_can_encode_cmd(running.can_node_id, &save, &f), FJA_CAN_OK);
-    assert_int_equal(fja_hal_fake_queue_rx(&fake, &f), FJA_HAL_OK);
-    fja_hal_fake_clear_tx(&fake);
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    assert_int_equal(fja_app_telemetry(&app)->last_reject_reason, FJA_CAN_ERR_REJECTED);
-    assert_int_equal(fja_app_telemetry(&app)->last_reject_app_err, FJA_ERR_STATE);
+    assert_int_equal(fja_can_encode_cmd(ar.running.can_node_id, &save, &f), FJA_CAN_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_HAL_OK);
+    fja_hal_fake_clear_tx(&ar.fake);
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_app_err, FJA_ERR_STATE);
 
-    assert_int_equal(fja_app_command(&app, &disabled), FJA_OK);
-    assert_int_equal(fja_app_command(&app, &save), FJA_OK);
-    assert_int_equal(fja_app_command(&app, &torque), FJA_ERR_STATE); /* pending */
-    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+    assert_int_equal(fja_app_command(&ar.app, &disabled), FJA_OK);
+    assert_int_equal(fja_app_command(&ar.app, &save), FJA_OK);
+    assert_int_equal(fja_app_command(&ar.app, &torque), FJA_ERR_STATE); /* pending */
+    assert_int_equal(fja_app_command(&ar.app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
                      FJA_ERR_STATE);
-    assert_int_equal(fja_app_command(&app, &disabled), FJA_OK); /* off stays allowed */
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    const uint32_t misses = fja_app_telemetry(&app)->deadline_misses;
-    assert_true(fja_app_service(&app));
+    assert_int_equal(fja_app_command(&ar.app, &disabled), FJA_OK); /* off stays allowed */
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    const uint32_t misses = fja_app_telemetry(&ar.app)->deadline_misses;
+    assert_true(fja_app_service(&ar.app));
     assert_int_equal(model.erases, 1u);
-    fake.time_us += 600000u; /* the core stalled 0.6 s in the erase */
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    fja_hal_fake_set_encoders(&fake, 0u, 0u);
-    fja_app_step(&app, &hal);
-    assert_int_equal(fja_app_telemetry(&app)->deadline_misses, misses);
-    assert_int_equal(fja_app_command(&app, &torque), FJA_OK);
+    ar.fake.time_us += 600000u; /* the core stalled 0.6 s in the erase */
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
+    fja_app_step(&ar.app, &ar.hal);
+    assert_int_equal(fja_app_telemetry(&ar.app)->deadline_misses, misses);
+    assert_int_equal(fja_app_command(&ar.app, &torque), FJA_OK);
 }
 
 static void test_params_flash_model_tears_the_cut_word(void **state)

@@ -153,11 +153,18 @@ int file_flash_open(file_flash_t *f, const char *path, uint32_t page_size, uint3
         return io_error(f, path);
     }
     if (st.st_size == 0) {
-        for (uint32_t p = 0u; p < page_count; p++) {
-            const int rc = ff_erase(f, p);
-            if (rc != FJA_HAL_OK) {
-                return rc;
+        /* Erased in one pass and one fsync (an fsync per page costs seconds
+         * on a slow file system). */
+        uint8_t ff[4096];
+        memset(ff, 0xFF, sizeof ff);
+        for (off_t o = 0; o < size; o += (off_t)sizeof ff) {
+            const size_t n = size - o < (off_t)sizeof ff ? (size_t)(size - o) : sizeof ff;
+            if (!full_pwrite(f->fd, ff, n, o)) {
+                return io_error(f, path);
             }
+        }
+        if (fsync(f->fd) != 0) {
+            return io_error(f, path);
         }
     } else if (st.st_size != size) {
         snprintf(f->last_error, sizeof f->last_error,
