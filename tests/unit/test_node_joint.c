@@ -276,6 +276,34 @@ static void test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too(void *
     assert_int_equal(fja_app_telemetry(&j.app)->deadline_misses, 1u);
 }
 
+/* fja_node's --command-timeout-ticks 0: the watchdog off shows as WARN in
+ * every STATUS; its default (100 ticks) does not. */
+static void test_node_joint_watchdog_off_is_reported_as_warn(void **state)
+{
+    (void)state;
+    for (unsigned timeout = 0u; timeout <= 100u; timeout += 100u) {
+        fja_app_cfg_t cfg;
+        fja_app_cfg_default(&cfg);
+        cfg.telemetry_div = 1u;
+        cfg.command_timeout_ticks = (uint16_t)timeout;
+        assert_int_equal(node_joint_init(&j, NODE, &cfg, (fja_hal_can_t){.api = &k_rec},
+                                         (fja_hal_clock_t){.api = &k_clock}),
+                         FJA_OK);
+        g_n_sent = 0u;
+        tick(false);
+        bool seen = false;
+        for (unsigned i = 0u; i < g_n_sent; ++i) {
+            fja_can_status_t st;
+            uint8_t from = 0u;
+            if (fja_can_decode_status(&g_sent[i], &from, &st) == FJA_CAN_OK) {
+                seen = true;
+                assert_int_equal((st.status & FJA_CAN_STATUS_WARN) != 0u, timeout == 0u);
+            }
+        }
+        assert_true(seen);
+    }
+}
+
 /* The last PARAM_VALUE sent (op and result), or false. */
 static bool last_param_value(fja_can_param_value_t *pv)
 {
@@ -354,6 +382,7 @@ int main(void)
         cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too, setup),
         cmocka_unit_test_setup(test_node_joint_counts_an_overrun, setup),
         cmocka_unit_test_setup(test_node_joint_keeps_its_parameter_store_across_a_start, setup),
+        cmocka_unit_test_setup(test_node_joint_watchdog_off_is_reported_as_warn, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
