@@ -34,14 +34,27 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 set(FJA_ARM_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
 
+# Link-time optimisation: an image is optimised as a whole, so the tick's
+# many small calls across files (the application, its supervision, the
+# controller and its filters, the HAL parts) are inlined; that takes about a
+# fifth of the instructions of a tick and a third of its stack (the cost
+# report, README.md of firmware/board/stm32f405).  -ffat-lto-objects keeps
+# machine code in every object too, so the static libraries stay ordinary
+# Cortex-M4F libraries (tests/build/check_arm_libs.sh reads them).  Floating
+# point is unchanged by it: -std=c11 keeps -ffp-contract=off, so no
+# multiply-add is fused across the inlined calls either.
+set(FJA_ARM_LTO_FLAGS "-flto -ffat-lto-objects")
+
 # _INIT variables seed CMAKE_<LANG>_FLAGS once, in the first configure;
 # the per-configuration flags (-O2 -g ...) come from CMAKE_BUILD_TYPE.
-set(CMAKE_C_FLAGS_INIT   "${FJA_ARM_CPU_FLAGS} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${FJA_ARM_CPU_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_C_FLAGS_INIT
+    "${FJA_ARM_CPU_FLAGS} ${FJA_ARM_LTO_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_CXX_FLAGS_INIT
+    "${FJA_ARM_CPU_FLAGS} ${FJA_ARM_LTO_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${FJA_ARM_CPU_FLAGS}")
 # For a board image linked later: newlib-nano, no OS stubs, drop unused sections.
 set(CMAKE_EXE_LINKER_FLAGS_INIT
-    "${FJA_ARM_CPU_FLAGS} --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")
+    "${FJA_ARM_CPU_FLAGS} -flto --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")
 
 # Look for libraries and headers in the target sysroot only, programs on the host.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fja_app_internal.h"
+#include "fja_compiler.h"
 #include "fja_can_proto.h"
 #include "fja_defaults.h"
 
@@ -172,7 +173,7 @@ static void send_ident_log(fja_app_t *app, fja_hal_t *hal)
     }
 }
 
-void fja_app_step(fja_app_t *app, fja_hal_t *hal)
+FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
 {
     if (hal == NULL) {
         return;

@@ -196,7 +196,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     /* Validate here as well as in the controller: the application promises
      * "state unchanged on error" whatever the controller does. */
     int err;
-    fja_ctrl_setpoint_t sp = app->sp;
+    fja_ctrl_setpoint_t sp;
     switch (cmd->kind) {
     case FJA_CMD_SET_MODE:
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
@@ -214,8 +214,13 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if (!isfinite(cmd->tau_des_nm)) {
             return FJA_ERR_NONFINITE;
         }
-        sp.tau_des_nm = cmd->tau_des_nm;
-        err = fja_ctrl_set_setpoint(&app->ctrl, &sp);
+        /* In place (the most frequent command: no copies), put back on error */
+        sp.tau_des_nm = app->sp.tau_des_nm;
+        app->sp.tau_des_nm = cmd->tau_des_nm;
+        err = fja_ctrl_set_setpoint(&app->ctrl, &app->sp);
+        if (err != FJA_OK) {
+            app->sp.tau_des_nm = sp.tau_des_nm;
+        }
         break;
     case FJA_CMD_SET_IMPEDANCE:
         if (!finite_imp(cmd)) {
@@ -224,6 +229,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f) {
             return FJA_ERR_RANGE;
         }
+        sp = app->sp;
         sp.imp_setpoint_rad = cmd->imp_setpoint_rad;
         sp.imp_stiffness_nm_rad = cmd->imp_stiffness_nm_rad;
         sp.imp_damping_nms = cmd->imp_damping_nms;
@@ -271,7 +277,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     if (err != FJA_OK) {
         return err;
     }
-    if (cmd->kind == FJA_CMD_SET_TORQUE || cmd->kind == FJA_CMD_SET_IMPEDANCE) {
+    if (cmd->kind == FJA_CMD_SET_IMPEDANCE) {
         app->sp = sp;
     }
     app->since_command = 0u;

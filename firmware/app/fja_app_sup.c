@@ -79,15 +79,25 @@ void fja_app_sup_timing(fja_app_t *app, fja_hal_t *hal)
     if (app->have_time) {
         /* A clock that went backwards reads as a huge interval: late. */
         const uint64_t dt_us = now_us - app->prev_time_us;
-        const uint64_t p = app->period_us;
-        const bool miss = (2u * dt_us > 3u * p) || (2u * dt_us < p);
-        app->tel.last_interval_us = dt_us > UINT32_MAX ? UINT32_MAX : (uint32_t)dt_us;
+        /* In 32 bits while the interval is below 2^31 us (period_us <= 1e6,
+         * so 2 dt and 3 p fit); a longer one is late in any case. */
+        bool miss = true;
+        uint32_t dt32 = UINT32_MAX;
+        if ((dt_us >> 31) == 0u) {
+            const uint32_t p = app->period_us;
+            dt32 = (uint32_t)dt_us;
+            miss = (2u * dt32 > 3u * p) || (2u * dt32 < p);
+        } else if (dt_us <= UINT32_MAX) {
+            dt32 = (uint32_t)dt_us;
+        }
+        app->tel.last_interval_us = dt32;
         app->miss_history = (app->miss_history << 1) | (miss ? 1u : 0u);
         if (miss) {
             app->tel.deadline_misses++;
         }
         const uint8_t limit = app->cfg->deadline_miss_limit;
-        if (limit != 0u && popcount32(app->miss_history) >= limit) {
+        /* popcount >= limit >= 1 needs a bit set: most ticks skip the count */
+        if (limit != 0u && app->miss_history != 0u && popcount32(app->miss_history) >= limit) {
             fja_app_trip(app, hal, FJA_APP_FAULT_DEADLINE, (float)app->tel.last_interval_us);
         }
     }

@@ -79,36 +79,34 @@ static bool to_fixed(float x, float inv_lsb, int32_t lo, int32_t hi, int32_t *ou
     return true;
 }
 
+/*
+ * x / lsb (x times inv_lsb) rounded half away from zero, saturated to
+ * +-INT16_MAX (INT16_MIN is reserved for "not available", na, which a
+ * non-finite x gives).  The usual case, a finite value in range, is the
+ * first test; NaN and infinities fail it too and are sorted out after.
+ */
+static int16_t sat_field(float x, float inv_lsb, int16_t na)
+{
+    const float r = x * inv_lsb;
+    if (fabsf(r) < 32767.0f) {
+        return (int16_t)((r >= 0.0f) ? r + 0.5f : r - 0.5f);
+    }
+    if (!isfinite(x)) {
+        return na;
+    }
+    return r > 0.0f ? INT16_MAX : -INT16_MAX;
+}
+
 /* Saturating torque field of STATUS. */
 static int16_t torque_field(float tau_nm)
 {
-    if (!isfinite(tau_nm)) {
-        return FJA_CAN_TORQUE_NA;
-    }
-    const float r = tau_nm * (1.0f / FJA_CAN_TORQUE_LSB_NM);
-    if (r >= 32767.0f) {
-        return INT16_MAX;
-    }
-    if (r <= -32767.0f) {
-        return -INT16_MAX; /* INT16_MIN is reserved for "not available" */
-    }
-    return (int16_t)((r >= 0.0f) ? r + 0.5f : r - 0.5f);
+    return sat_field(tau_nm, 1.0f / FJA_CAN_TORQUE_LSB_NM, FJA_CAN_TORQUE_NA);
 }
 
 /* Saturating current field of IDENT_LOG, 1 mA. */
 static int16_t current_field(float i_a)
 {
-    if (!isfinite(i_a)) {
-        return FJA_CAN_CURRENT_NA;
-    }
-    const float r = i_a * (1.0f / FJA_CAN_IDENT_CURRENT_LSB_A);
-    if (r >= 32767.0f) {
-        return INT16_MAX;
-    }
-    if (r <= -32767.0f) {
-        return -INT16_MAX;
-    }
-    return (int16_t)((r >= 0.0f) ? r + 0.5f : r - 0.5f);
+    return sat_field(i_a, 1.0f / FJA_CAN_IDENT_CURRENT_LSB_A, FJA_CAN_CURRENT_NA);
 }
 
 static void put_u32(uint8_t *p, uint32_t u)
@@ -149,26 +147,23 @@ static int check_frame(const fja_hal_can_frame_t *f)
     return FJA_CAN_OK;
 }
 
-static bool is_command_function(uint32_t fn)
-{
-    switch (fn) {
-    case FJA_CAN_FN_SET_MODE:
-    case FJA_CAN_FN_SET_TORQUE:
-    case FJA_CAN_FN_SET_IMPEDANCE:
-    case FJA_CAN_FN_CLEAR_FAULT:
-    case FJA_CAN_FN_SET_STRUCTURE:
-    case FJA_CAN_FN_STOP_IDENT:
-    case FJA_CAN_FN_START_IDENT:
-    case FJA_CAN_FN_HEARTBEAT:
-    case FJA_CAN_FN_ARM_IDENT:
-    case FJA_CAN_FN_PARAM_READ:
-    case FJA_CAN_FN_PARAM_WRITE:
-    case FJA_CAN_FN_PARAM_CMD:
-        return true;
-    default:
-        return false;
-    }
-}
+/* 1 + the DLC of each command function; 0 for every other code (replies,
+ * drive-link frames, unassigned): one table look-up per received frame
+ * instead of two switches. */
+static const uint8_t command_dlc_plus1[32] = {
+    [FJA_CAN_FN_SET_MODE] = 1u + 1u,
+    [FJA_CAN_FN_SET_TORQUE] = 1u + 4u,
+    [FJA_CAN_FN_SET_IMPEDANCE] = 1u + 8u,
+    [FJA_CAN_FN_CLEAR_FAULT] = 1u + 0u,
+    [FJA_CAN_FN_SET_STRUCTURE] = 1u + 1u,
+    [FJA_CAN_FN_STOP_IDENT] = 1u + 0u,
+    [FJA_CAN_FN_START_IDENT] = 1u + 8u,
+    [FJA_CAN_FN_HEARTBEAT] = 1u + 0u,
+    [FJA_CAN_FN_ARM_IDENT] = 1u + 2u,
+    [FJA_CAN_FN_PARAM_READ] = 1u + 2u,
+    [FJA_CAN_FN_PARAM_WRITE] = 1u + 6u,
+    [FJA_CAN_FN_PARAM_CMD] = 1u + 1u,
+};
 
 /* ---- public --------------------------------------------------------------- */
 
@@ -200,52 +195,14 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         return FJA_CAN_ERR_NODE;
     }
     const uint32_t fn = (frame->id >> 6) & 0x1Fu;
-    if (!is_command_function(fn)) {
+    const uint8_t dlc_plus1 = command_dlc_plus1[fn];
+    if (dlc_plus1 == 0u) {
         return FJA_CAN_ERR_NODE;
     }
     if (frame->rtr) {
         return FJA_CAN_ERR_RTR;
     }
-
-    uint8_t dlc_want;
-    switch (fn) {
-    case FJA_CAN_FN_SET_MODE:
-        dlc_want = 1u;
-        break;
-    case FJA_CAN_FN_SET_TORQUE:
-        dlc_want = 4u;
-        break;
-    case FJA_CAN_FN_SET_IMPEDANCE:
-        dlc_want = 8u;
-        break;
-    case FJA_CAN_FN_CLEAR_FAULT:
-        dlc_want = 0u;
-        break;
-    case FJA_CAN_FN_SET_STRUCTURE:
-        dlc_want = 1u;
-        break;
-    case FJA_CAN_FN_STOP_IDENT:
-        dlc_want = 0u;
-        break;
-    case FJA_CAN_FN_START_IDENT:
-        dlc_want = 8u;
-        break;
-    case FJA_CAN_FN_HEARTBEAT:
-        dlc_want = 0u;
-        break;
-    case FJA_CAN_FN_ARM_IDENT:
-    case FJA_CAN_FN_PARAM_READ:
-        dlc_want = 2u;
-        break;
-    case FJA_CAN_FN_PARAM_WRITE:
-        dlc_want = 6u;
-        break;
-    case FJA_CAN_FN_PARAM_CMD:
-        dlc_want = 1u;
-        break;
-    default:
-        return FJA_CAN_ERR_FUNCTION;
-    }
+    const uint8_t dlc_want = (uint8_t)(dlc_plus1 - 1u);
     if (frame->dlc != dlc_want) {
         return FJA_CAN_ERR_DLC;
     }

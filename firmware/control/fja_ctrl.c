@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "fja_compiler.h"
 #include "fja_math.h"
 
 static float clampf(float x, float lim, bool *clipped)
@@ -87,8 +88,10 @@ static void clear_history(fja_ctrl_t *c)
 /* The command computed `age` ticks before the newest one (age 0: u[n-1]). */
 static float command_aged(const fja_ctrl_t *c, uint8_t age)
 {
+    /* (u_pos - age) modulo n without a division: u_pos < n, age < n */
     const unsigned n = FJA_DESIGN_MAX_DELAY + 1u;
-    return c->u_hist_nm[(c->u_pos + n - age) % n];
+    const unsigned i = c->u_pos + n - age;
+    return c->u_hist_nm[i >= n ? i - n : i];
 }
 
 void fja_ctrl_reset(fja_ctrl_t *c)
@@ -169,16 +172,23 @@ int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp)
         c->pending_status |= FJA_STATUS_INPUT_REJECTED;
         return FJA_ERR_RANGE;
     }
-    fja_ctrl_setpoint_t v = *sp;
-    if (v.imp_stiffness_nm_rad > c->cfg->imp_stiffness_max_nm_rad) {
-        v.imp_stiffness_nm_rad = c->cfg->imp_stiffness_max_nm_rad;
+    /* Field by field, not through a copy on the stack: this runs for every
+     * SET_TORQUE frame. */
+    float stiffness = sp->imp_stiffness_nm_rad;
+    float damping = sp->imp_damping_nms;
+    if (stiffness > c->cfg->imp_stiffness_max_nm_rad) {
+        stiffness = c->cfg->imp_stiffness_max_nm_rad;
         c->pending_status |= FJA_STATUS_IMP_CLIPPED;
     }
-    if (v.imp_damping_nms > c->cfg->imp_damping_max_nms) {
-        v.imp_damping_nms = c->cfg->imp_damping_max_nms;
+    if (damping > c->cfg->imp_damping_max_nms) {
+        damping = c->cfg->imp_damping_max_nms;
         c->pending_status |= FJA_STATUS_IMP_CLIPPED;
     }
-    c->sp = v;
+    c->sp.tau_des_nm = sp->tau_des_nm;
+    c->sp.imp_setpoint_rad = sp->imp_setpoint_rad;
+    c->sp.imp_tau_offset_nm = sp->imp_tau_offset_nm;
+    c->sp.imp_stiffness_nm_rad = stiffness;
+    c->sp.imp_damping_nms = damping;
     return FJA_OK;
 }
 
@@ -220,7 +230,7 @@ static float mode_target_nm(const fja_ctrl_t *c, float theta_h, float tau_a)
     }
 }
 
-void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
+FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
 {
     const fja_ctrl_cfg_t *cfg = c->cfg;
     const fja_design_t *d = &c->design;
@@ -304,8 +314,7 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
     /* Step 5: DOB, from the motor angle and the command that acted over the
      * last tick: computed 1 + delay_ticks ticks ago. */
     const uint8_t delay = cfg->design.delay_ticks;
-    fja_zl_step(&d->q, &c->q_meas_st, th_m);
-    fja_zl_step(&d->q, &c->q_cmd_st, command_aged(c, delay));
+    fja_zl_step2(&d->q, &c->q_meas_st, th_m, &c->q_cmd_st, command_aged(c, delay));
     c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) -
                 fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
 
@@ -350,7 +359,7 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
         u = 0.0f;
     }
     c->u_prev_nm = u;
-    c->u_pos = (uint8_t)((c->u_pos + 1u) % (FJA_DESIGN_MAX_DELAY + 1u));
+    c->u_pos = (uint8_t)(c->u_pos >= FJA_DESIGN_MAX_DELAY ? 0u : c->u_pos + 1u);
     c->u_hist_nm[c->u_pos] = u;
     if (c->fault != 0u) {
         status |= FJA_STATUS_FAULTED;

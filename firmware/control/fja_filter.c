@@ -179,51 +179,6 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_r
     return FJA_OK;
 }
 
-void fja_zl_reset(fja_zl_state_t *st, float x0)
-{
-    st->x_prev = x0;
-    for (int i = 0; i < FJA_ZL_H_TAPS; ++i) {
-        st->s[i] = 0.0f;
-    }
-    st->g[0] = x0;
-    st->g[1] = x0;
-    st->g[2] = x0;
-}
-
-float fja_zl_step(const fja_zl_coef_t *c, fja_zl_state_t *st, float x)
-{
-    const float u = x - st->x_prev;
-    st->x_prev = x;
-    /* H in transposed direct form II over its n_h taps (at most
-     * FJA_ZL_H_TAPS: bounded time); h and den are zero past their lengths */
-    const int nh = c->n_h;
-    const float y = c->h[0] * u + st->s[0];
-    for (int i = 0; i < nh - 1; ++i) {
-        st->s[i] = c->h[i + 1] * u - c->den[i + 1] * y + st->s[i + 1];
-    }
-    st->s[nh - 1] = -c->den[nh] * y;
-    st->g[2] = st->g[1];
-    st->g[1] = st->g[0];
-    st->g[0] = x + y;
-    return st->g[0];
-}
-
-float fja_zl_out(const fja_zoh2_t *m, const fja_zl_state_t *st)
-{
-    return m->beta1 * st->g[1] + m->beta2 * st->g[2];
-}
-
-float fja_zl_out_delayed(const fja_zoh2_t *m, const fja_zl_state_t *st)
-{
-    return m->beta1 * st->g[0] + m->beta2 * st->g[1];
-}
-
-float fja_zl_out_inverse(const fja_zoh2_t *m, const fja_zl_state_t *st)
-{
-    const float d2 = (st->g[0] - st->g[1]) - (st->g[1] - st->g[2]);
-    return (d2 + m->e1 * st->g[1] + m->e2 * st->g[2]) / m->b_sum;
-}
-
 void fja_zl_response(const fja_zoh2_t *m, const fja_zl_coef_t *c, float f_hz, float period_s,
                      float *re, float *im)
 {

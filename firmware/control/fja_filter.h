@@ -41,7 +41,9 @@
  *    a chosen to remove the DC lag.
  *
  * State is owned by the caller; the step functions never fail, never block
- * and cost a fixed handful of multiply-adds.
+ * and cost a fixed handful of multiply-adds.  They are inline functions of
+ * this header, because the controller calls them ten times a tick and a
+ * call costs about as much as their body.
  */
 #ifndef FJA_FILTER_H
 #define FJA_FILTER_H
@@ -113,22 +115,90 @@ typedef struct {
 } fja_zl_state_t;
 
 /** Start in steady state at a constant input x0 (so the output is x0, no transient). */
-void fja_zl_reset(fja_zl_state_t *st, float x0);
+static inline void fja_zl_reset(fja_zl_state_t *st, float x0)
+{
+    st->x_prev = x0;
+    for (int i = 0; i < FJA_ZL_H_TAPS; ++i) {
+        st->s[i] = 0.0f;
+    }
+    st->g[0] = x0;
+    st->g[1] = x0;
+    st->g[2] = x0;
+}
 
 /** Advance G one sample with input x; returns g[n]. */
-float fja_zl_step(const fja_zl_coef_t *c, fja_zl_state_t *st, float x);
+static inline float fja_zl_step(const fja_zl_coef_t *c, fja_zl_state_t *st, float x)
+{
+    const float u = x - st->x_prev;
+    st->x_prev = x;
+    /* H in transposed direct form II over its n_h taps (at most
+     * FJA_ZL_H_TAPS: bounded time); h and den are zero past their lengths */
+    const int nh = c->n_h;
+    const float y = c->h[0] * u + st->s[0];
+    /* unrolled, so that the few taps in use cost no loop control */
+#pragma GCC unroll 7
+    for (int i = 0; i < nh - 1; ++i) {
+        st->s[i] = c->h[i + 1] * u - c->den[i + 1] * y + st->s[i + 1];
+    }
+    st->s[nh - 1] = -c->den[nh] * y;
+    st->g[2] = st->g[1];
+    st->g[1] = st->g[0];
+    st->g[0] = x + y;
+    return st->g[0];
+}
+
+/**
+ * Advance two states of the same filter c one sample, with inputs xa and xb:
+ * the same arithmetic as fja_zl_step on each (the same results, bit for
+ * bit), in one pass over the coefficients.
+ */
+static inline void fja_zl_step2(const fja_zl_coef_t *c, fja_zl_state_t *a, float xa,
+                                fja_zl_state_t *b, float xb)
+{
+    const float ua = xa - a->x_prev;
+    const float ub = xb - b->x_prev;
+    a->x_prev = xa;
+    b->x_prev = xb;
+    const int nh = c->n_h;
+    const float ya = c->h[0] * ua + a->s[0];
+    const float yb = c->h[0] * ub + b->s[0];
+#pragma GCC unroll 7
+    for (int i = 0; i < nh - 1; ++i) {
+        const float hi = c->h[i + 1], di = c->den[i + 1];
+        a->s[i] = hi * ua - di * ya + a->s[i + 1];
+        b->s[i] = hi * ub - di * yb + b->s[i + 1];
+    }
+    a->s[nh - 1] = -c->den[nh] * ya;
+    b->s[nh - 1] = -c->den[nh] * yb;
+    a->g[2] = a->g[1];
+    a->g[1] = a->g[0];
+    a->g[0] = xa + ya;
+    b->g[2] = b->g[1];
+    b->g[1] = b->g[0];
+    b->g[0] = xb + yb;
+}
 
 /** X applied: B(z)/B(1) G x, from the state after fja_zl_step. */
-float fja_zl_out(const fja_zoh2_t *m, const fja_zl_state_t *st);
+static inline float fja_zl_out(const fja_zoh2_t *m, const fja_zl_state_t *st)
+{
+    return m->beta1 * st->g[1] + m->beta2 * st->g[2];
+}
 
 /**
  * X applied to an input that is itself one sample late (the command applied
  * last tick, stepped into st at the start of this tick).
  */
-float fja_zl_out_delayed(const fja_zoh2_t *m, const fja_zl_state_t *st);
+static inline float fja_zl_out_delayed(const fja_zoh2_t *m, const fja_zl_state_t *st)
+{
+    return m->beta1 * st->g[0] + m->beta2 * st->g[1];
+}
 
 /** X P_n^-1 applied: A(z) G x / B(1), from the state after fja_zl_step. */
-float fja_zl_out_inverse(const fja_zoh2_t *m, const fja_zl_state_t *st);
+static inline float fja_zl_out_inverse(const fja_zoh2_t *m, const fja_zl_state_t *st)
+{
+    const float d2 = (st->g[0] - st->g[1]) - (st->g[1] - st->g[2]);
+    return (d2 + m->e1 * st->g[1] + m->e2 * st->g[2]) / m->b_sum;
+}
 
 /**
  * Frequency response of X at f_hz (for tests and the design report):

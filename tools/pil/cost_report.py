@@ -71,6 +71,7 @@ def report_cost(out):
     print("  %-12s %-18s %-18s %-18s" % ("scenario", "app step", "controller step",
                                          "interrupt"))
     worst = {"app_mean": 0, "app_max": 0, "ctrl_max": 0}
+    first = []
     for l in lines:
         if not l.startswith("scenario "):
             continue
@@ -82,9 +83,18 @@ def report_cost(out):
         print("  %-12s %-18s %-18s %-18s fault=%s rx_ok=%s rx_rejected=%s" % (
             name, "/".join(map(str, a)), "/".join(map(str, c)), "/".join(map(str, t)),
             d["fault"], d["rx_ok"], d["rx_rejected"]))
+        if "ctrl_after_first" in d:
+            r = [int(x) for x in d["ctrl_after_first"].split("/")]
+            first.append("  %-12s first %-6s after it %s" % (name, d["ctrl_first"],
+                                                         "/".join(map(str, r))))
+            worst["ctrl_run_max"] = max(worst.get("ctrl_run_max", 0), r[2])
         worst["app_mean"] = max(worst["app_mean"], a[1])
         worst["app_max"] = max(worst["app_max"], a[2])
         worst["ctrl_max"] = max(worst["ctrl_max"], c[2])
+    if first:
+        print("\nController step: its first call of a run (which starts every filter at the "
+              "present pose) and the calls after it, min / mean / max")
+        print("\n".join(first))
     st = kv(next(l for l in lines if l.startswith("stack:")))
     isr = int(st["handler_msp_bytes"]) + int(st["exception_frame_bytes"])
     print("\nInterrupt stack: %s B in the handlers + %s B exception frame (FP context reserved) "
@@ -158,6 +168,32 @@ def report_memory(map_path):
     return fp, rp + rl + stack + rpad
 
 
+def address_taken_functions(tools, image):
+    """Functions whose (Thumb) address appears as a word in .text or .data."""
+    syms = subprocess.run([tools + "nm", "--defined-only", image], capture_output=True,
+                          text=True, check=True).stdout
+    funcs = {}
+    for line in syms.splitlines():
+        f = line.split()
+        if len(f) == 3 and f[1] in "Tt":
+            funcs[int(f[0], 16) | 1] = f[2]
+    dump = subprocess.run([tools + "objdump", "-s", "-j", ".text", "-j", ".data", image],
+                          capture_output=True, text=True, check=True).stdout
+    data = bytearray()
+    for line in dump.splitlines():
+        m = re.match(r"^ ([0-9a-f]+) ((?:[0-9a-f]{2,8} ){1,4})", line)
+        if m:
+            data += bytes.fromhex(m.group(2).replace(" ", ""))
+        elif line.startswith("Contents of section"):
+            data += b"\0\0\0\0"  # keep sections apart
+    found = set()
+    for i in range(0, len(data) - 3, 2):  # halfword-aligned literals and tables
+        w = int.from_bytes(data[i:i + 4], "little")
+        if w in funcs:
+            found.add(funcs[w])
+    return found
+
+
 def call_graph_check(tools, image, map_path):
     dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
                          capture_output=True, text=True, check=True).stdout
@@ -183,6 +219,11 @@ def call_graph_check(tools, image, map_path):
                          re.M):
         if m.group(2).endswith(hal_objs):
             roots.add(m.group(1))
+    # Under link-time optimisation those objects' functions are merged into
+    # others (or renamed), so the map no longer names them: every function
+    # whose address is stored in the image outside the vector table (a HAL
+    # part's table, a callback set at boot, a literal address) is a root too.
+    roots |= address_taken_functions(tools, image)
     seen, todo = set(), [r for r in roots if r in calls]
     while todo:
         f = todo.pop()
@@ -228,6 +269,8 @@ def main():
     rows = [("whole step, mean of the worst scenario", worst["app_mean"], TARGETS["app_mean"], ""),
             ("whole step, worst tick", worst["app_max"], TARGETS["app_max"], ""),
             ("controller step, worst tick", worst["ctrl_max"], TARGETS["ctrl_max"], ""),
+            ("  the same after its first step", worst.get("ctrl_run_max", 0),
+             TARGETS["ctrl_max"], ""),
             ("project code in flash [B]", flash_project, TARGETS["flash_project"], ""),
             ("RAM in total with the stack [B]", ram_total, TARGETS["ram_total"], ""),
             ("interrupt stack with the frame [B]", isr, TARGETS["isr_stack"], "")]

@@ -23,7 +23,9 @@
  *                one command, one for another node, one malformed (answered
  *                by an ERROR frame), one STOP_IDENT
  * Measured per tick: the whole application step (fja_app_step, through
- * --wrap), the controller step alone (fja_ctrl_step, through --wrap), and
+ * --wrap), the controller step alone (fja_ctrl_step, through --wrap; also
+ * apart: its first call of the run, which starts every filter at the present
+ * pose, and the calls after it), and
  * the interrupt from entry to the end of the board tick; each minus the
  * cost of reading the counter twice.  Also: fja_app_init, and the deepest
  * stack of the interrupt path (thread mode runs on the process stack, so
@@ -65,7 +67,9 @@ typedef struct {
     uint64_t sum;
 } stat_t;
 
-static stat_t st_app, st_ctrl, st_tick;
+static stat_t st_app, st_ctrl, st_ctrl_run, st_tick;
+static uint32_t ctrl_first; /* the first controller step of a run (start-up), also in st_ctrl */
+static bool ctrl_started;
 
 static void stat_reset(stat_t *s)
 {
@@ -117,7 +121,14 @@ void __wrap_fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t
     }
     const uint32_t t0 = now();
     __real_fja_ctrl_step(c, in, out);
-    stat_add(&st_ctrl, now() - t0 - overhead);
+    const uint32_t n = now() - t0 - overhead;
+    stat_add(&st_ctrl, n);
+    if (ctrl_started) {
+        stat_add(&st_ctrl_run, n);
+    } else {
+        ctrl_first = n;
+        ctrl_started = true;
+    }
 }
 
 /* ---- output ------------------------------------------------------------ */
@@ -216,6 +227,7 @@ static void run(scenario_t sc, bool ctrl_pass)
 {
     restart();
     measure_ctrl = ctrl_pass;
+    ctrl_started = false;
     const float two_pi = 6.2831853f;
     osc_t osc;
     osc_init(&osc, two_pi * (sc == SC_TORQUE ? 5.0f : 1.0f) / 1000.0f);
@@ -309,6 +321,7 @@ static void cost_main(void)
     for (int sc = 0; sc < SC_COUNT; sc++) {
         stat_reset(&st_app);
         stat_reset(&st_ctrl);
+        stat_reset(&st_ctrl_run);
         stat_reset(&st_tick);
         run((scenario_t)sc, false);
         const uint32_t faults = fja_app_telemetry(&app)->ctrl.fault;
@@ -322,6 +335,8 @@ static void cost_main(void)
         put_kv("ticks", st_app.n);
         put_stat("app_step", &st_app);
         put_stat("ctrl_step", &st_ctrl);
+        put_stat("ctrl_after_first", &st_ctrl_run);
+        put_kv("ctrl_first", ctrl_first);
         put_stat("tick_isr", &st_tick);
         put_kv("rx_ok", rx_ok);
         put_kv("rx_rejected", rx_rej);
