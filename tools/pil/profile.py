@@ -15,8 +15,16 @@ step), ticks + 1 steps each, so a function of the step is divided by
 motion, fja_can_encode_cmd, fja_hal_pil_load, the statistics) appear in the
 list too; they are not part of the step.
 
+With --within fja_app_step only the instructions from an entry of that
+function until control is back in its caller are counted (the step and its
+callees, without the harness), and "per step" divides by its calls.
+--by-file and --lines F sum the counts by source file or by source line of F
+(addr2line: inlined code counts where it was written), --annotate F prints
+F's disassembly with the executions of each instruction, and --callers F
+who calls F.
+
 fja_stm32f405_prof is main_cost.c built with FJA_COST_TICKS=50, so the trace
-stays a few million lines (about 20 s).
+stays about a million lines (10 to 20 s).
 """
 import argparse
 import collections
