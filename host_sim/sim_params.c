@@ -75,6 +75,35 @@ static const param_desc_t k_params[] = {
     F64(noise_motor_rad, 0.0, 0.1, false, "rad", "std dev of noise on the motor angle"),
     F64(noise_joint_rad, 0.0, 0.1, false, "rad", "std dev of noise on the joint angle"),
     U64(noise_seed, 0.0, 1.8446744073709552e19, "-", "seed of the noise generator"),
+    F64(enc_err_h1_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 1 per revolution"),
+    F64(enc_err_h2_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 2 per revolution"),
+    F64(enc_err_h3_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 3 per revolution"),
+    F64(enc_err_h4_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 4 per revolution"),
+    F64(enc_err_h5_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 5 per revolution"),
+    F64(enc_err_h6_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 6 per revolution"),
+    F64(enc_err_h7_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 7 per revolution"),
+    F64(enc_err_h8_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
+        "joint encoder error: amplitude of harmonic 8 per revolution"),
+    F64(enc_err_h1_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 1"),
+    F64(enc_err_h2_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 2"),
+    F64(enc_err_h3_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 3"),
+    F64(enc_err_h4_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 4"),
+    F64(enc_err_h5_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 5"),
+    F64(enc_err_h6_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 6"),
+    F64(enc_err_h7_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 7"),
+    F64(enc_err_h8_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 8"),
+    U32(cal_oracle, 0.0, 1.0, "0/1",
+        "1: the firmware's joint-encoder calibration is the simulator's true error (enc_err_*)"),
+    F64(cal_speed_rad_s, 0.0, 2.0, true, "rad/s", "CAL: rotation speed of the calibration run"),
+    F64(cal_link_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "CAL: inertia of the bare output link"),
+    F64(cal_link_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "CAL: damping of the bare output link"),
     F64(ground_offset_counts, -1.0e6, 1.0e6, false, "counts",
         "grounded joint angle in joint-encoder counts (0.5: centre of count 0)"),
     F64(human_torque_nm, -100.0, 100.0, false, "N m",
@@ -183,6 +212,9 @@ void sim_params_default(sim_params_t *p)
         .plant_substeps = pc.substeps,
         .plant_integrator = (uint32_t)pc.integrator,
         .noise_seed = 1u,
+        .cal_speed_rad_s = 0.1,
+        .cal_link_inertia_kgm2 = 0.01,
+        .cal_link_damping_nms_rad = 0.01,
         /* The centre of joint count 0: the joint encoder truncates, and the
          * firmware reads the middle of the count, so a joint held here reads
          * without bias.  At a count edge (0.0) the half-count error is
@@ -608,6 +640,17 @@ void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_p
     cfg->motor_noise_rad = p->noise_motor_rad;
     cfg->joint_noise_rad = p->noise_joint_rad;
     cfg->noise_seed = p->noise_seed;
+    const double amp[SIM_PLANT_ENC_HARMONICS] = {
+        p->enc_err_h1_counts, p->enc_err_h2_counts, p->enc_err_h3_counts, p->enc_err_h4_counts,
+        p->enc_err_h5_counts, p->enc_err_h6_counts, p->enc_err_h7_counts, p->enc_err_h8_counts};
+    const double ph[SIM_PLANT_ENC_HARMONICS] = {
+        p->enc_err_h1_phase_deg, p->enc_err_h2_phase_deg, p->enc_err_h3_phase_deg,
+        p->enc_err_h4_phase_deg, p->enc_err_h5_phase_deg, p->enc_err_h6_phase_deg,
+        p->enc_err_h7_phase_deg, p->enc_err_h8_phase_deg};
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        cfg->joint_err_counts[k] = amp[k];
+        cfg->joint_err_phase_rad[k] = ph[k] * (FJA_TWO_PI / 360.0);
+    }
     cfg->substeps = p->plant_substeps;
     cfg->integrator = p->plant_integrator != 0u ? SIM_INTEGRATOR_RK4 : SIM_INTEGRATOR_EXACT;
     cfg->human = *human;

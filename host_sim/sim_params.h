@@ -21,6 +21,9 @@
  *   ctrl_delay_ticks  transport delay declared in the configuration; the
  *                plant applies ctrl_delay_ticks + delay_ticks
  *   noise_*      Gaussian noise (std dev, rad) on the latched encoder angles
+ *   enc_err_*    periodic error of the joint encoder, harmonics 1..8
+ *   cal_*        the firmware's joint-encoder calibration (oracle, and the
+ *                calibration run of protocol CAL)
  *   ground_*     where the grounded joint is held
  *   human_*      the swinging human joints of P3 (ankle_f, knee_f, knee_m:
  *                inertia, damping, m g l) and their constant muscle torque
@@ -72,6 +75,22 @@ typedef struct {
     double noise_motor_rad;
     double noise_joint_rad;
     uint64_t noise_seed;
+    /* periodic joint-encoder error (sim_plant.h "Encoders"): amplitude of
+     * harmonic k in joint counts and its phase in degrees */
+    double enc_err_h1_counts, enc_err_h2_counts, enc_err_h3_counts, enc_err_h4_counts;
+    double enc_err_h5_counts, enc_err_h6_counts, enc_err_h7_counts, enc_err_h8_counts;
+    double enc_err_h1_phase_deg, enc_err_h2_phase_deg, enc_err_h3_phase_deg, enc_err_h4_phase_deg;
+    double enc_err_h5_phase_deg, enc_err_h6_phase_deg, enc_err_h7_phase_deg, enc_err_h8_phase_deg;
+    /* joint-encoder calibration of the firmware (README "Joint-encoder calibration") */
+    uint32_t cal_oracle;   /* 1: the firmware is given the simulator's true error */
+    double cal_speed_rad_s; /* the calibration run's rotation speed (protocol CAL) */
+    double cal_link_inertia_kgm2;   /* the bare output link of the calibration run */
+    double cal_link_damping_nms_rad;
+    /* not keys: a calibration for the firmware (the CAL protocol's fitted
+     * one); used when fw_cal_given, else cal_oracle decides */
+    bool fw_cal_given;
+    double fw_cal_cos_counts[SIM_PLANT_ENC_HARMONICS];
+    double fw_cal_sin_counts[SIM_PLANT_ENC_HARMONICS];
     /* human side */
     double ground_offset_counts;
     double human_torque_nm;

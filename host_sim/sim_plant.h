@@ -69,7 +69,15 @@
  * tick, before the step).  Angle plus optional Gaussian noise, then
  * truncating quantisation count = floor(angle * cpr / 2 pi).  The motor
  * counter is free-running: raw = count mod 2^32.  The joint encoder is
- * absolute: raw = count mod cpr_joint (14 bit: 16384).
+ * absolute: raw = count mod cpr_joint (14 bit: 16384).  The joint encoder
+ * may have a periodic error (eccentricity, disc and read-head harmonics):
+ * it quantises th_h + e(th_h) 2 pi / cpr_joint with
+ *     e(th) = sum_k joint_err_counts[k-1] sin(k th + joint_err_phase_rad[k-1])
+ * in counts, k = 1 .. SIM_PLANT_ENC_HARMONICS (th_h = 0 is raw count 0, so
+ * th is the angle of the encoder's disc).  As coefficients of the reading's
+ * error, e = sum_k c_k cos(k th) + s_k sin(k th) with c_k = A_k sin(phi_k),
+ * s_k = A_k cos(phi_k) (sim_plant_joint_err_coeffs: what an exact
+ * calibration holds).
  *
  * All state is in the caller's sim_plant_t; no globals, no allocation.
  */
@@ -168,6 +176,12 @@ typedef struct {
     double freq_hz;         /**< POSITION: f >= 0 */
 } sim_human_t;
 
+/** Harmonics of the joint encoder's periodic error (1 .. 8 per revolution). */
+#define SIM_PLANT_ENC_HARMONICS 8u
+
+/** Largest |amplitude| of one harmonic of that error, joint counts. */
+#define SIM_PLANT_ENC_ERR_MAX_COUNTS 50.0
+
 /** Physical parameters of one plant (not changed by sim_plant_step). */
 typedef struct {
     double inertia_kgm2;           /**< I_M reflected to the output, > 0 */
@@ -185,6 +199,11 @@ typedef struct {
     double motor_noise_rad; /**< std dev of Gaussian noise on the latched motor angle, >= 0 */
     double joint_noise_rad; /**< same for the joint angle, >= 0 */
     uint64_t noise_seed;    /**< seed of the noise generator */
+    /** Periodic error of the joint encoder (see "Encoders" above): amplitude of
+     * harmonic k = 1 .. SIM_PLANT_ENC_HARMONICS, in joint counts, |.| <= 50
+     * (all zero: an ideal encoder, and the reading is not touched) */
+    double joint_err_counts[SIM_PLANT_ENC_HARMONICS];
+    double joint_err_phase_rad[SIM_PLANT_ENC_HARMONICS]; /**< its phase, finite */
     uint32_t substeps;      /**< substeps per tick, 1..SIM_PLANT_MAX_SUBSTEPS */
     sim_integrator_t integrator;
     double tick_s; /**< control period, > 0 */
@@ -258,9 +277,19 @@ void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw
 /**
  * The error of the joint angle the firmware forms from the count the joint
  * encoder gives now, centre of the count (fja_app's conversion) minus the
- * true angle, in rad, noise left out: within +- half a count.
+ * true angle, in rad, noise and the periodic error left out (the floor of
+ * an ideal encoder of the same resolution): within +- half a count.
  */
 double sim_plant_joint_reading_error_rad(const sim_plant_t *p);
+
+/**
+ * The joint encoder's periodic error as cosine and sine coefficients per
+ * harmonic, in counts (see "Encoders" above): cos_counts[k-1], sin_counts[k-1].
+ */
+void sim_plant_joint_err_coeffs(const sim_plant_cfg_t *cfg, double *cos_counts, double *sin_counts);
+
+/** The joint encoder's periodic error at the disc angle th_rad, counts. */
+double sim_plant_joint_err_counts(const sim_plant_cfg_t *cfg, double th_rad);
 
 /** True spring torque k (th_m - th_h) now, N m. */
 double sim_plant_spring_torque_nm(const sim_plant_t *p);

@@ -60,6 +60,18 @@ static int check_human(const sim_human_t *h)
     }
 }
 
+static bool joint_err_ok(const sim_plant_cfg_t *c)
+{
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        if (!isfinite(c->joint_err_counts[k]) || !isfinite(c->joint_err_phase_rad[k]) ||
+            fabs(c->joint_err_counts[k]) > SIM_PLANT_ENC_ERR_MAX_COUNTS ||
+            fabs(c->joint_err_phase_rad[k]) > 1.0e3) {
+            return false;
+        }
+    }
+    return true;
+}
+
 int plant_check_cfg(const sim_plant_cfg_t *c)
 {
     const bool ok =
@@ -70,7 +82,7 @@ int plant_check_cfg(const sim_plant_cfg_t *c)
         finite_gt(c->current_limit_a, 0.0) && finite_ge(c->current_tau_s, 0.0) &&
         c->motor_counts_per_rev >= 2u && c->joint_counts_per_rev >= 2u &&
         finite_ge(c->motor_noise_rad, 0.0) && finite_ge(c->joint_noise_rad, 0.0) &&
-        c->substeps >= 1u && c->substeps <= SIM_PLANT_MAX_SUBSTEPS &&
+        joint_err_ok(c) && c->substeps >= 1u && c->substeps <= SIM_PLANT_MAX_SUBSTEPS &&
         (c->integrator == SIM_INTEGRATOR_EXACT || c->integrator == SIM_INTEGRATOR_RK4) &&
         finite_gt(c->tick_s, 0.0);
     return ok ? check_human(&c->human) : SIM_ERR_RANGE;

@@ -8,11 +8,44 @@ static int64_t quantise(double angle_rad, uint32_t counts_per_rev)
     return (int64_t)floor(angle_rad * ((double)counts_per_rev / FJA_TWO_PI));
 }
 
+void sim_plant_joint_err_coeffs(const sim_plant_cfg_t *cfg, double *cos_counts, double *sin_counts)
+{
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        cos_counts[k] = cfg->joint_err_counts[k] * sin(cfg->joint_err_phase_rad[k]);
+        sin_counts[k] = cfg->joint_err_counts[k] * cos(cfg->joint_err_phase_rad[k]);
+    }
+}
+
+double sim_plant_joint_err_counts(const sim_plant_cfg_t *cfg, double th_rad)
+{
+    double e = 0.0;
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        if (cfg->joint_err_counts[k] != 0.0) {
+            e += cfg->joint_err_counts[k] * sin((double)(k + 1u) * th_rad + cfg->joint_err_phase_rad[k]);
+        }
+    }
+    return e;
+}
+
+static bool has_joint_err(const sim_plant_cfg_t *cfg)
+{
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        if (cfg->joint_err_counts[k] != 0.0) {
+            return true;
+        }
+    }
+    return false;
+}
+
 void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw)
 {
     const sim_plant_cfg_t *c = &p->cfg;
     double th_m = p->theta_m_rad;
     double th_h = p->theta_h_rad;
+    if (has_joint_err(c)) { /* skipped when ideal: the reading stays bit for bit */
+        th_h += sim_plant_joint_err_counts(c, p->theta_h_rad) *
+                (FJA_TWO_PI / (double)c->joint_counts_per_rev);
+    }
     if (c->motor_noise_rad > 0.0) {
         th_m += c->motor_noise_rad * sim_rng_gauss(&p->rng);
     }

@@ -16,6 +16,7 @@
 #define SIM_PLANT_INTERNAL_H
 
 #include <math.h>
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 

@@ -178,6 +178,33 @@ static void test_perturbations_scale_the_plant_not_the_rest(void **state)
     assert_true(c.load_torque_nm == -1.509);
 }
 
+static void test_joint_encoder_error_keys_are_bounded_and_reach_the_plant(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "enc_err_h3_counts", "50.5", err, sizeof err),
+                     SIM_ERR_RANGE);
+    assert_contains(err, "enc_err_h3_counts");
+    assert_int_equal(sim_params_set(&p, "enc_err_h8_counts", "nan", err, sizeof err),
+                     SIM_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "enc_err_h9_counts", "1", err, sizeof err),
+                     SIM_ERR_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "enc_err_h2_counts", "-1.5", err, sizeof err), SIM_OK);
+    assert_int_equal(sim_params_set(&p, "enc_err_h2_phase_deg", "90", err, sizeof err), SIM_OK);
+    const sim_human_t h = {.kind = SIM_HUMAN_GROUNDED};
+    sim_plant_cfg_t c;
+    sim_params_plant_cfg(&p, &h, &c);
+    assert_true(c.joint_err_counts[1] == -1.5);
+    assert_true(fabs(c.joint_err_phase_rad[1] - 1.5707963267948966) < 1e-15);
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        if (k != 1u) {
+            assert_true(c.joint_err_counts[k] == 0.0);
+        }
+    }
+}
+
 static void test_help_and_dump_list_every_key(void **state)
 {
     (void)state;
@@ -211,6 +238,7 @@ int main(void)
         cmocka_unit_test(test_malformed_values_and_lines_are_rejected),
         cmocka_unit_test(test_cross_checks_catch_an_inverted_frequency_range),
         cmocka_unit_test(test_perturbations_scale_the_plant_not_the_rest),
+        cmocka_unit_test(test_joint_encoder_error_keys_are_bounded_and_reach_the_plant),
         cmocka_unit_test(test_help_and_dump_list_every_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

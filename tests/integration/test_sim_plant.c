@@ -237,6 +237,45 @@ static void test_joint_reading_error_is_centre_of_count_minus_angle(void **state
     }
 }
 
+/* The periodic error moves the quantised reading by e(th_h) counts, and an
+ * out-of-range or non-finite amplitude is refused. */
+static void test_joint_encoder_error_shifts_the_reading_by_its_harmonics(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.joint_err_counts[0] = 3.0;
+    c.joint_err_phase_rad[0] = 0.5;
+    c.joint_err_counts[7] = -0.3;
+    c.joint_err_phase_rad[7] = 2.0;
+    const double cnt = 2.0 * PI / 16384.0;
+    const double angles_counts[] = {0.5, 1000.25, 5000.75, 12000.5, -300.5};
+    for (size_t i = 0; i < sizeof angles_counts / sizeof angles_counts[0]; ++i) {
+        const double th = angles_counts[i] * cnt;
+        c.human.theta0_rad = th;
+        sim_plant_t p;
+        init_ok(&p, &c);
+        uint32_t m;
+        uint32_t j;
+        sim_plant_encoders(&p, &m, &j);
+        const double e = 3.0 * sin(th + 0.5) - 0.3 * sin(8.0 * th + 2.0);
+        ASSERT_NEAR(sim_plant_joint_err_counts(&c, th), e, 1e-12);
+        const double expect = fmod(floor(angles_counts[i] + e) + 16384.0, 16384.0);
+        assert_int_equal(j, (uint32_t)expect);
+    }
+    double cc[SIM_PLANT_ENC_HARMONICS];
+    double sc[SIM_PLANT_ENC_HARMONICS];
+    sim_plant_joint_err_coeffs(&c, cc, sc);
+    ASSERT_NEAR(cc[0], 3.0 * sin(0.5), 1e-15);
+    ASSERT_NEAR(sc[0], 3.0 * cos(0.5), 1e-15);
+    ASSERT_NEAR(cc[1], 0.0, 0.0);
+    sim_plant_t p;
+    c.joint_err_counts[3] = 50.5;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    c.joint_err_counts[3] = NAN;
+    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+}
+
 static void test_current_follows_a_first_order_lag_and_is_clamped(void **state)
 {
     (void)state;
@@ -549,6 +588,7 @@ int main(void)
         cmocka_unit_test(test_plant_sliding_at_constant_velocity_gives_the_no_control_row),
         cmocka_unit_test(test_encoders_truncate_and_wrap),
         cmocka_unit_test(test_joint_reading_error_is_centre_of_count_minus_angle),
+        cmocka_unit_test(test_joint_encoder_error_shifts_the_reading_by_its_harmonics),
         cmocka_unit_test(test_current_follows_a_first_order_lag_and_is_clamped),
         cmocka_unit_test(test_noise_is_seeded_and_has_the_set_spread),
         cmocka_unit_test(test_init_rejects_bad_parameters),
