@@ -26,6 +26,8 @@ add_library(fja_app STATIC
   app/fja_params.c
   app/fja_enc.c
   app/fja_defl.c
+  app/fja_cal.c
+  app/fja_app_cal.c
   app/fja_can_proto.c
   app/fja_drive_link.c
   app/fja_can_version.c)

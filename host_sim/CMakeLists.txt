@@ -33,6 +33,7 @@ add_library(fja_sim_core STATIC
   sim_p4.c
   sim_p5.c
   sim_p6.c
+  sim_cal.c
   sim_report.c
   sim_ident.c)
 # fja_app before fja_hal_sim: the application's HAL calls resolve against the

@@ -4,6 +4,8 @@
  *
  *   fja_sim                      all protocols, readable summary tables
  *   fja_sim --protocol P3        one protocol (P1..P6 or all)
+ *   fja_sim --protocol CAL       the joint-encoder calibration run, then P1/P4
+ *                                with and without it (sim_cal.h; not in all)
  *   fja_sim --json               one JSON object per protocol per line
  *   fja_sim --csv DIR            CSV series for plotting, written into DIR
  *   fja_sim --params FILE        parameter file (key = value lines)
@@ -24,6 +26,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "sim_cal.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
 #include "sim_report.h"
@@ -32,6 +35,7 @@
 
 typedef struct {
     bool run[N_PROTOCOLS];
+    bool run_cal; /* CAL: only when named */
     bool json;
     bool dump;
     const char *csv_dir;
@@ -50,7 +54,7 @@ static const struct {
 
 static void usage(FILE *out)
 {
-    fputs("usage: fja_sim [--protocol P1|P2|P3|P4|P5|P6|all] [--json] [--csv DIR]\n"
+    fputs("usage: fja_sim [--protocol P1|P2|P3|P4|P5|P6|all|CAL] [--json] [--csv DIR]\n"
           "               [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--dump-params]\n"
           "\n"
           "Runs the evaluation protocols of docs/protocols.md against the plant simulator\n"
@@ -59,7 +63,8 @@ static void usage(FILE *out)
           "P6 declared transport delay.\n"
           "tau_A and tau_r are the plant's true spring torque k (th_m - th_h).\n"
           "\n"
-          "  --protocol X    run one protocol (default: all)\n"
+          "  --protocol X    run one protocol (default: all; CAL: the joint-encoder\n"
+          "                  calibration run and P1/P4 with and without it, not in all)\n"
           "  --json          print one JSON object per protocol per line instead of tables\n"
           "  --csv DIR       write p1.csv, p2.csv, p3_<case>.csv, p4.csv into DIR\n"
           "  --params FILE   read parameters ('key = value' lines, '#' comments)\n"
@@ -96,6 +101,11 @@ static int set_protocols(cli_t *cli, const char *v)
     for (int i = 0; i < N_PROTOCOLS; ++i) {
         cli->run[i] = false;
     }
+    cli->run_cal = false;
+    if (strcmp(v, "CAL") == 0 || strcmp(v, "cal") == 0) {
+        cli->run_cal = true;
+        return 0;
+    }
     if (strcmp(v, "all") == 0 || strcmp(v, "ALL") == 0) {
         for (int i = 0; i < N_PROTOCOLS; ++i) {
             cli->run[i] = true;
@@ -106,7 +116,8 @@ static int set_protocols(cli_t *cli, const char *v)
         cli->run[v[1] - '1'] = true;
         return 0;
     }
-    fprintf(stderr, "fja_sim: --protocol: '%s' is not one of P1, P2, P3, P4, P5, P6, all\n", v);
+    fprintf(stderr, "fja_sim: --protocol: '%s' is not one of P1, P2, P3, P4, P5, P6, all, CAL\n",
+            v);
     return 2;
 }
 
@@ -399,6 +410,22 @@ static int run_p6(const cli_t *cli)
     return rc == SIM_OK ? 0 : report_error("P6", rc);
 }
 
+static int run_cal(const cli_t *cli)
+{
+    sim_cal_result_t *r = calloc(1u, sizeof *r);
+    if (r == NULL) {
+        return report_error("CAL (out of memory)", SIM_ERR_IO);
+    }
+    const int rc = sim_cal_run(&cli->prm, r);
+    if (rc == SIM_OK && cli->json) {
+        sim_report_cal_json(stdout, r);
+    } else if (rc == SIM_OK) {
+        sim_report_cal_text(stdout, r);
+    }
+    free(r);
+    return rc == SIM_OK ? 0 : report_error("CAL", rc);
+}
+
 typedef int (*runner_fn)(const cli_t *cli);
 
 static int make_dir(const char *dir)
@@ -437,6 +464,9 @@ int main(int argc, char **argv)
             }
             (void)fflush(stdout);
         }
+    }
+    if (cli.run_cal) {
+        status |= run_cal(&cli);
     }
     return status;
 }

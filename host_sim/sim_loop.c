@@ -27,6 +27,8 @@ static bool override_u8(uint8_t *dst, double v)
     return true;
 }
 
+_Static_assert(FJA_CAL_HARMONICS == SIM_PLANT_ENC_HARMONICS, "one harmonic count");
+
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
 {
     fja_app_cfg_default(cfg);
@@ -49,6 +51,27 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     override_f(&d->q_extra_hz, prm->ctrl_q_extra_hz);
     override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
     d->delay_ticks = (uint8_t)prm->ctrl_delay_ticks; /* <= 8 (sim_params); the design checks */
+    /* The joint-encoder calibration: a given one (protocol CAL's fit), or
+     * with cal_oracle the plant's true error, else none. */
+    if (prm->fw_cal_given || prm->cal_oracle != 0u) {
+        double cc[SIM_PLANT_ENC_HARMONICS];
+        double sc[SIM_PLANT_ENC_HARMONICS];
+        if (prm->fw_cal_given) {
+            for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+                cc[k] = prm->fw_cal_cos_counts[k];
+                sc[k] = prm->fw_cal_sin_counts[k];
+            }
+        } else {
+            const sim_human_t none = {.kind = SIM_HUMAN_GROUNDED};
+            sim_plant_cfg_t pc;
+            sim_params_plant_cfg(prm, &none, &pc);
+            sim_plant_joint_err_reading_coeffs(&pc, cc, sc);
+        }
+        for (size_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+            cfg->joint_cal.cos_counts[k] = (float)cc[k];
+            cfg->joint_cal.sin_counts[k] = (float)sc[k];
+        }
+    }
     const bool whole = override_u8(&d->pr_order, prm->ctrl_pr_order) &&
                        override_u8(&d->ph_order, prm->ctrl_ph_order) &&
                        override_u8(&d->q_order, prm->ctrl_q_order) &&
@@ -87,8 +110,10 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
     if (rc != SIM_OK) {
         return rc;
     }
-    /* The simulated bench: identification may be armed on a held joint. */
-    l->app_cfg.joint_grounded = (human->kind == SIM_HUMAN_GROUNDED);
+    /* The simulated bench: identification may be armed on a held joint, and
+     * the joint-encoder calibration on a bare link (swinging, no m g l). */
+    l->app_cfg.joint_grounded = (human->kind == SIM_HUMAN_GROUNDED) ||
+                                (human->kind == SIM_HUMAN_SWING && human->mgl_nm == 0.0);
     l->remote = prm->remote;
     if (l->remote != NULL) {
         rc = l->remote->start(l->remote->ctx);

@@ -102,6 +102,7 @@ static const param_desc_t k_params[] = {
     U32(cal_oracle, 0.0, 1.0, "0/1",
         "1: the firmware's joint-encoder calibration is the simulator's true error (enc_err_*)"),
     F64(cal_speed_rad_s, 0.0, 2.0, true, "rad/s", "CAL: rotation speed of the calibration run"),
+    U32(cal_revolutions, 0.0, 16.0, "-", "CAL: revolutions measured (0: the firmware's default)"),
     F64(cal_link_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "CAL: inertia of the bare output link"),
     F64(cal_link_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "CAL: damping of the bare output link"),
     F64(ground_offset_counts, -1.0e6, 1.0e6, false, "counts",

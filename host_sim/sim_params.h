@@ -84,6 +84,7 @@ typedef struct {
     /* joint-encoder calibration of the firmware (README "Joint-encoder calibration") */
     uint32_t cal_oracle;   /* 1: the firmware is given the simulator's true error */
     double cal_speed_rad_s; /* the calibration run's rotation speed (protocol CAL) */
+    uint32_t cal_revolutions; /* its measured revolutions (0: the firmware's default) */
     double cal_link_inertia_kgm2;   /* the bare output link of the calibration run */
     double cal_link_damping_nms_rad;
     /* not keys: a calibration for the firmware (the CAL protocol's fitted

@@ -288,6 +288,15 @@ double sim_plant_joint_reading_error_rad(const sim_plant_t *p);
  */
 void sim_plant_joint_err_coeffs(const sim_plant_cfg_t *cfg, double *cos_counts, double *sin_counts);
 
+/**
+ * The same error as a function of the angle the encoder READS, phi = th +
+ * e(th) 2 pi / cpr (what a calibration applied to the reading must hold;
+ * it differs from sim_plant_joint_err_coeffs by terms of order e e', a few
+ * thousandths of a count for errors of a few counts).
+ */
+void sim_plant_joint_err_reading_coeffs(const sim_plant_cfg_t *cfg, double *cos_counts,
+                                        double *sin_counts);
+
 /** The joint encoder's periodic error at the disc angle th_rad, counts. */
 double sim_plant_joint_err_counts(const sim_plant_cfg_t *cfg, double th_rad);
 

@@ -27,6 +27,32 @@ double sim_plant_joint_err_counts(const sim_plant_cfg_t *cfg, double th_rad)
     return e;
 }
 
+void sim_plant_joint_err_reading_coeffs(const sim_plant_cfg_t *cfg, double *cos_counts,
+                                        double *sin_counts)
+{
+    /* e as a function of the reading's angle phi = th + e(th) 2 pi / cpr:
+     * th by fixed-point iteration (|de/dth| 2 pi / cpr << 1), then the DFT
+     * of e(th(phi)) on a fine grid. */
+    enum { N = 4096 };
+    const double cnt = FJA_TWO_PI / (double)cfg->joint_counts_per_rev;
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        cos_counts[k] = 0.0;
+        sin_counts[k] = 0.0;
+    }
+    for (int j = 0; j < N; ++j) {
+        const double phi = FJA_TWO_PI * (double)j / (double)N;
+        double th = phi;
+        for (int it = 0; it < 20; ++it) {
+            th = phi - sim_plant_joint_err_counts(cfg, th) * cnt;
+        }
+        const double e = sim_plant_joint_err_counts(cfg, th);
+        for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+            cos_counts[k] += e * cos((double)(k + 1u) * phi) * (2.0 / (double)N);
+            sin_counts[k] += e * sin((double)(k + 1u) * phi) * (2.0 / (double)N);
+        }
+    }
+}
+
 static bool has_joint_err(const sim_plant_cfg_t *cfg)
 {
     for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {

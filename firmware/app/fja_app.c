@@ -61,6 +61,10 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
         cfg->deadline_miss_limit > 32u || cfg->arm_window_ticks < 1u) {
         return FJA_ERR_RANGE;
     }
+    err = fja_app_check_joint_cal(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
     if (!isfinite(cfg->joint_speed_max_rad_s) || !isfinite(cfg->dob_max_nm)) {
         return FJA_ERR_NONFINITE;
     }
@@ -85,6 +89,8 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     (void)fja_enc_init(&app->motor, &cfg->motor_enc); /* checked above */
     (void)fja_enc_init(&app->joint, &cfg->joint_enc);
     fja_defl_init(&app->defl, &cfg->motor_enc, &cfg->joint_enc);
+    (void)fja_cal_init(&app->joint_cal, &cfg->joint_cal, cfg->joint_enc.modulus); /* checked */
+    fja_enc_set_cal(&app->joint, &app->joint_cal);
     app->telemetry_countdown = cfg->telemetry_div;
     app->tel.last_reject_reason = FJA_CAN_OK;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
@@ -226,6 +232,7 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     }
 
     /* 4. Control, on the last good angles when a reading is bad. */
+    fja_app_cal_before_ctrl(app, rj.raw, sensors_ok); /* a calibration run's set point, sample */
     const fja_ctrl_in_t in = {
         /* the joint angle plus the deflection formed in whole counts, so
          * theta_m - theta_h carries no rounding of the angle (fja_defl.h) */
@@ -237,6 +244,7 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     const uint32_t fault_before = fja_ctrl_fault(&app->ctrl);
     fja_ctrl_step(&app->ctrl, &in, &out);
     fja_app_sup_ctrl(app, hal, &out, fault_before);
+    fja_app_cal_after_ctrl(app, &out);
 
     /* 5. Outputs.  The controller already gives zero current on a fault;
      * enforcing it here keeps the safe state independent of it. */

@@ -106,6 +106,37 @@
  * While it runs fja_app_t points into itself (the generator at its
  * configuration): do not copy an instance.
  *
+ * Joint-encoder calibration (fja_cal.h, fja_app_cal.c).  FJA_CMD_START_CAL
+ * measures the joint encoder's periodic error against the motor encoder
+ * during one slow revolution of a joint with NOTHING attached.  It is armed
+ * and refused exactly as START_IDENT (cfg.joint_grounded: a bench joint,
+ * never with a person on it; an ARM_IDENT within cfg.arm_window_ticks, one
+ * start per arming, the joint still since the arming, never from the
+ * broadcast node; DISABLED, no fault, no identification or calibration
+ * running: FJA_ERR_STATE), and it needs the exact deflection path
+ * (fja_defl.h) and a joint encoder whose modulus is its counts per
+ * revolution (FJA_ERR_RANGE), |cal_speed_rad_s| (0: default) within
+ * [FJA_APP_CAL_SPEED_MIN_RAD_S, FJA_APP_CAL_SPEED_MAX_RAD_S] (FJA_ERR_RANGE,
+ * FJA_ERR_NONFINITE), and cal_revolutions at most
+ * FJA_APP_CAL_REVOLUTIONS_MAX (FJA_ERR_RANGE).  The run is the controller in IMPEDANCE mode (a
+ * virtual spring FJA_APP_CAL_STIFFNESS_NM_RAD and damper
+ * FJA_APP_CAL_DAMPING_NMS) whose set point, from the joint's angle at the
+ * start, holds FJA_APP_CAL_HOLD_S, ramps at the speed through
+ * FJA_APP_CAL_LEAD_RAD, cal_revolutions revolutions (measured) and
+ * FJA_APP_CAL_LEAD_RAD again, and holds FJA_APP_CAL_HOLD_S; about 257 s at
+ * the default speed and revolutions.
+ * Every measured tick with both readings good adds the joint reading
+ * minus the motor angle, from the two counts, to the measurement
+ * (fja_cal_acc_add).  At the end the mode returns to DISABLED and the fit
+ * (fja_cal_acc_fit) decides: FJA_CAL_DONE (the coefficients in
+ * fja_app_cal_result and, with a parameter store attached and no save
+ * pending, written to the staged configuration's joint_cal: a PARAM_SAVE
+ * stores them and they apply from the next boot) or a refusal.  Any
+ * latched fault aborts it (FJA_CAL_ABORTED, zero current that tick, mode
+ * DISABLED); SET_MODE DISABLED stops it (FJA_CAL_STOPPED); any other
+ * SET_MODE is refused while it runs; the command timeout applies (the
+ * mode is active).  Progress and outcome: tel.cal_*.
+ *
  * HAL failures.  A failed current write latches FJA_FAULT_EXTERNAL and
  * turns the fault output on the same tick; any HAL error other than an
  * empty receive queue is counted in hal_errors.
@@ -125,6 +156,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "fja_cal.h"
 #include "fja_ctrl.h"
 #include "fja_defl.h"
 #include "fja_enc.h"
@@ -164,8 +196,11 @@ typedef struct {
                                       were off by more than 50 %; 1..32, 0 = off
                                       (FJA_APP_WARN_DEADLINE_OFF) */
     uint16_t arm_window_ticks;   /**< START_IDENT must follow ARM_IDENT within this, >= 1 */
-    bool joint_grounded;         /**< the joint is on a test bench (no person): identification may
-                                      be armed */
+    bool joint_grounded;         /**< the joint is on a test bench (no person): identification and
+                                      the joint-encoder calibration may be armed */
+    fja_cal_cfg_t joint_cal;     /**< the joint encoder's periodic error (fja_cal.h; all zero:
+                                      none); non-zero needs joint_enc.modulus ==
+                                      joint_enc.counts_per_rev */
 } fja_app_cfg_t;
 
 /**
@@ -226,7 +261,9 @@ typedef enum {
     FJA_CMD_PARAM_WRITE = 11,   /**< param_index, param_value: write a staged parameter */
     FJA_CMD_PARAM_SAVE = 12,    /**< store the staged configuration (done by fja_app_service) */
     FJA_CMD_PARAM_RESTORE = 13, /**< staged configuration := defaults */
-    FJA_CMD_PARAM_REVERT = 14   /**< staged configuration := the running one */
+    FJA_CMD_PARAM_REVERT = 14,  /**< staged configuration := the running one */
+    FJA_CMD_START_CAL = 15      /**< arg: cal_speed_rad_s (bench joint, nothing attached;
+                                     see "Joint-encoder calibration" above) */
 } fja_cmd_kind_t;
 
 /** Defaults of START_IDENT for the fields given as 0. */
@@ -235,6 +272,21 @@ typedef enum {
 #define FJA_APP_IDENT_PRBS_SEED       1u
 #define FJA_APP_IDENT_CHIRP_F0_HZ     0.5f
 #define FJA_APP_IDENT_CHIRP_F1_HZ     40.0f
+
+/** START_CAL: the rotation speed for cal_speed_rad_s = 0, and the bounds of |speed|. */
+#define FJA_APP_CAL_SPEED_RAD_S     0.1f
+#define FJA_APP_CAL_SPEED_MIN_RAD_S 0.01f
+#define FJA_APP_CAL_SPEED_MAX_RAD_S 1.0f
+/** START_CAL: measured revolutions for cal_revolutions = 0, and the largest. */
+#define FJA_APP_CAL_REVOLUTIONS     4u
+#define FJA_APP_CAL_REVOLUTIONS_MAX 16u
+/** START_CAL: the virtual spring and damper that turn the joint. */
+#define FJA_APP_CAL_STIFFNESS_NM_RAD 10.0f
+#define FJA_APP_CAL_DAMPING_NMS      0.5f
+/** START_CAL: hold before and after the rotation, s; set-point travel before and after the
+ * measured revolution, rad. */
+#define FJA_APP_CAL_HOLD_S     0.5f
+#define FJA_APP_CAL_LEAD_RAD   0.25f
 
 typedef struct {
     fja_cmd_kind_t kind;
@@ -258,6 +310,10 @@ typedef struct {
     float ident_chirp_f1_hz;        /**< CHIRP end, <= Nyquist (0: the band 0.5..40 Hz) */
     uint16_t param_index;           /**< PARAM_READ / PARAM_WRITE (fja_params.h indices) */
     uint32_t param_value;           /**< PARAM_WRITE: the record bits; PARAM_READ: the answer */
+    float cal_speed_rad_s;          /**< START_CAL: rotation speed, sign = direction, 0: default
+                                         (FJA_APP_CAL_SPEED_RAD_S); |.| in [0.01, 1] rad/s */
+    uint8_t cal_revolutions;        /**< START_CAL: revolutions measured, 0: default
+                                         (FJA_APP_CAL_REVOLUTIONS), at most 16 */
 } fja_cmd_t;
 
 /** Where an identification stands (telemetry). */
@@ -305,6 +361,13 @@ typedef struct {
     float peak_joint_rate_rad_s;      /**< largest joint-jump figure since init (margins) */
     float peak_deflection_rate_rad_s; /**< largest deflection-rate figure since init */
     float peak_dob_nm;                /**< largest |DOB estimate - k theta_h| checked since init */
+    /* Joint-encoder calibration (fja_app_cal_result has the coefficients). */
+    fja_cal_state_t cal_state;  /**< where the last START_CAL stands */
+    uint32_t cal_tick;          /**< ticks of the present/last run so far */
+    uint32_t cal_length_ticks;  /**< its planned length */
+    float cal_residual_counts;  /**< RMS of the bin means about the fit (FJA_CAL_DONE/REJ_FIT) */
+    float cal_max_dev_counts;   /**< largest sample's distance from the first */
+    bool cal_staged;            /**< the result was written to the staged configuration */
 } fja_app_telemetry_t;
 
 struct fja_params_store;
@@ -317,6 +380,7 @@ typedef struct {
     fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
     fja_enc_t joint;
     fja_defl_t defl;        /**< exact deflection from the two counts (fja_defl.h) */
+    fja_cal_t joint_cal;    /**< the joint encoder's correction table (cfg.joint_cal) */
     uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
     uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
     int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */
@@ -341,6 +405,16 @@ typedef struct {
     uint8_t telemetry_counter;
     fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */
     fja_ident_t ident;         /**< its generator (points at ident_cfg) */
+    /* A joint-encoder calibration run (fja_app_cal.c). */
+    fja_cal_acc_t cal_acc;     /**< its measurement */
+    fja_cal_cfg_t cal_result;  /**< the last accepted fit */
+    float cal_theta0_rad;      /**< set point at the start */
+    float cal_step_rad;        /**< set-point travel per tick, signed */
+    float cal_err_scale;       /**< deflection numerator to joint counts: -1 / (2 mult_h) */
+    uint32_t cal_ramp_start;   /**< run ticks: the ramp starts, the measurement starts, */
+    uint32_t cal_meas_start;   /**<   ends, the ramp ends */
+    uint32_t cal_meas_end;
+    uint32_t cal_ramp_end;
     fja_app_telemetry_t tel;
 } fja_app_t;
 
@@ -410,6 +484,12 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value);
  * which the step does not, and the two flags).
  */
 bool fja_app_service(fja_app_t *app);
+
+/**
+ * The last accepted calibration run's coefficients: 0 with *out set,
+ * FJA_ERR_STATE when no run has been accepted since init, FJA_ERR_NULL.
+ */
+int fja_app_cal_result(const fja_app_t *app, fja_cal_cfg_t *out);
 
 /** Last tick's telemetry. */
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);

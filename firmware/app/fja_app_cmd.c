@@ -53,7 +53,8 @@ static void ident_cfg_of(const fja_app_cfg_t *cfg, const fja_cmd_t *cmd, fja_ide
 static bool ident_allowed(const fja_app_t *app)
 {
     return app->cfg->joint_grounded && fja_ctrl_mode(&app->ctrl) == FJA_MODE_DISABLED &&
-           fja_ctrl_fault(&app->ctrl) == 0u && !fja_app_ident_running(app);
+           fja_ctrl_fault(&app->ctrl) == 0u && !fja_app_ident_running(app) &&
+           !fja_app_cal_running(app);
 }
 
 static int arm_ident(fja_app_t *app)
@@ -66,13 +67,18 @@ static int arm_ident(fja_app_t *app)
     return FJA_OK;
 }
 
-static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
+bool fja_app_armed(const fja_app_t *app)
 {
     /* Armed, within the window, and the joint has not moved since (by more
      * than the encoder's own count of jitter): a grounded joint stays put. */
     const int64_t moved = fja_enc_count(&app->joint) - app->arm_joint_count;
-    if (!ident_allowed(app) || app->arm_left == 0u || moved > FJA_APP_ARM_STILL_COUNTS ||
-        moved < -FJA_APP_ARM_STILL_COUNTS) {
+    return ident_allowed(app) && app->arm_left != 0u && moved <= FJA_APP_ARM_STILL_COUNTS &&
+           moved >= -FJA_APP_ARM_STILL_COUNTS;
+}
+
+static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
+{
+    if (!fja_app_armed(app)) {
         return FJA_ERR_STATE;
     }
     /* Validate on copies: fja_ident_init leaves its instance alone on error,
@@ -119,6 +125,10 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value)
     }
     if (index == FJA_PARAMS_INDEX_WARNINGS) {
         *value = app->tel.warnings;
+        return FJA_OK;
+    }
+    if (index == FJA_PARAMS_INDEX_CAL_STATE) {
+        *value = (uint32_t)app->tel.cal_state;
         return FJA_OK;
     }
     if (app->staged == NULL) {
@@ -202,12 +212,14 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
             return FJA_ERR_RANGE;
         }
-        if (fja_app_ident_running(app) && cmd->mode != FJA_MODE_DISABLED) {
-            return FJA_ERR_STATE; /* stop the identification first */
+        if ((fja_app_ident_running(app) || fja_app_cal_running(app)) &&
+            cmd->mode != FJA_MODE_DISABLED) {
+            return FJA_ERR_STATE; /* stop the identification or calibration first */
         }
         err = fja_ctrl_set_mode(&app->ctrl, cmd->mode);
         if (err == FJA_OK && cmd->mode == FJA_MODE_DISABLED) {
             fja_app_end_ident(app, FJA_APP_IDENT_STOPPED); /* the bus-wide stop stops it too */
+            fja_app_end_cal(app, FJA_CAL_STOPPED);
         }
         break;
     case FJA_CMD_SET_TORQUE:
@@ -258,6 +270,9 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     case FJA_CMD_ARM_IDENT:
         err = arm_ident(app);
         break;
+    case FJA_CMD_START_CAL:
+        err = fja_app_start_cal(app, cmd);
+        break;
     case FJA_CMD_PARAM_READ:
     case FJA_CMD_PARAM_WRITE:
     case FJA_CMD_PARAM_SAVE:
@@ -303,6 +318,7 @@ static bool broadcast_allowed(fja_cmd_kind_t kind)
     switch (kind) {
     case FJA_CMD_ARM_IDENT:
     case FJA_CMD_START_IDENT:
+    case FJA_CMD_START_CAL:
     case FJA_CMD_PARAM_WRITE:
     case FJA_CMD_PARAM_SAVE:
     case FJA_CMD_PARAM_RESTORE:

@@ -26,6 +26,36 @@ void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal);
 /** Send a PARAM_VALUE answer. */
 void fja_app_send_param_value(fja_app_t *app, fja_hal_t *hal, const fja_can_param_value_t *pv);
 
+/* ---- joint-encoder calibration (fja_app_cal.c) ---- */
+
+/** The configuration's joint_cal against its joint encoder: 0 or a fja_err_t. */
+int fja_app_check_joint_cal(const fja_app_cfg_t *cfg);
+
+/**
+ * An ARM_IDENT window is open for a start: the joint is a bench joint, the
+ * controller DISABLED without a fault, nothing runs, and the joint has not
+ * moved since the arming (START_IDENT and START_CAL).
+ */
+bool fja_app_armed(const fja_app_t *app);
+
+/** A calibration run is in progress. */
+bool fja_app_cal_running(const fja_app_t *app);
+
+/** START_CAL (see fja_app.h): 0 or a fja_err_t, state unchanged on error. */
+int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd);
+
+/** End a running calibration, recording how (STOPPED, ABORTED); no-op when none runs. */
+void fja_app_end_cal(fja_app_t *app, fja_cal_state_t how);
+
+/**
+ * Before the controller's step: this tick's set point, and the sample of
+ * this tick's readings (joint raw reading; both good) when measuring.
+ */
+void fja_app_cal_before_ctrl(fja_app_t *app, uint32_t joint_raw, bool sensors_ok);
+
+/** After it: abort on a fault; at the end, the fit. */
+void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out);
+
 /* ---- supervision (fja_app_sup.c) ---- */
 
 /**

@@ -45,18 +45,37 @@ void fja_defl_init(fja_defl_t *d, const fja_enc_cfg_t *motor, const fja_enc_cfg_
     d->scale_rad = PI_F / (float)l;
 }
 
-float fja_defl_motor_angle(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint)
+/* Inline for the tick path; fja_defl_numerator gives it to the calibration. */
+static inline bool numerator(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint,
+                             int64_t *num)
 {
     const int64_t cm = fja_enc_count(motor);
     const int64_t ch = fja_enc_count(joint);
     /* |2 c + 1| <= 2^31 + 1 times a multiplier <= 2^31: within int64 */
     const int64_t lim = INT64_C(1) << 30;
     if (!d->exact || cm >= lim || cm <= -lim || ch >= lim || ch <= -lim) {
+        return false;
+    }
+    *num = (2 * cm + 1) * d->mult_m - (2 * ch + 1) * d->mult_h;
+    return true;
+}
+
+bool fja_defl_numerator(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint,
+                        int64_t *num)
+{
+    return numerator(d, motor, joint, num);
+}
+
+float fja_defl_motor_angle(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint)
+{
+    int64_t num;
+    if (!numerator(d, motor, joint, &num)) {
         return fja_enc_angle_rad(motor);
     }
-    const int64_t num = (2 * cm + 1) * d->mult_m -
-                        (2 * ch + 1) * d->mult_h;
     /* Not (float)num: that is the soft-float __aeabi_l2f on the M4F, which
-     * the tick path avoids (build.arm_tick_path); exact within +-2^31. */
-    return fja_enc_angle_rad(joint) + fja_enc_count_to_float(num) * d->scale_rad;
+     * the tick path avoids (build.arm_tick_path); exact within +-2^31.
+     * The joint angle is corrected by the calibration (fja_enc_corr_rad), the
+     * motor angle is not: the deflection gets the correction back. */
+    return fja_enc_angle_rad(joint) +
+           (fja_enc_count_to_float(num) * d->scale_rad + fja_enc_corr_rad(joint));
 }

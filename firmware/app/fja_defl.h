@@ -13,7 +13,10 @@
  * exactly in integers,
  *     delta = [dir_m (2 c_m + 1) (L / cpr_m) - dir_h (2 c_h + 1) (L / cpr_h)] * pi / L,
  * rounded once (relative to the deflection, not to the angle), and the
- * motor angle handed to the controller is theta_h + delta.  Otherwise the
+ * motor angle handed to the controller is theta_h + delta.  With a joint
+ * calibration (fja_enc.h, fja_cal.h) theta_h is the corrected joint angle,
+ * theta_h(count) - corr, and delta is the integer part plus corr: the motor
+ * angle is the motor encoder's own, as it should be.  Otherwise the
  * motor encoder's own angle is used.  409,600 = 25 x 16,384 gives L =
  * 409,600; a 24-bit joint encoder gives L = 25 x 2^24.
  *
@@ -45,6 +48,15 @@ typedef struct {
 
 /** Set up from the two encoder configurations (already checked); never fails. */
 void fja_defl_init(fja_defl_t *d, const fja_enc_cfg_t *motor, const fja_enc_cfg_t *joint);
+
+/**
+ * The deflection's integer numerator num = dir_m (2 c_m + 1) (L / cpr_m) -
+ * dir_h (2 c_h + 1) (L / cpr_h), in units of pi / L, of the two
+ * encoders' last good counts: true with *num set when the exact path
+ * applies (and the counts are in its range), else false.
+ */
+bool fja_defl_numerator(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint,
+                        int64_t *num);
 
 /** Motor angle for the controller: theta_h + exact deflection, or the motor's own angle. */
 float fja_defl_motor_angle(const fja_defl_t *d, const fja_enc_t *motor, const fja_enc_t *joint);

@@ -80,6 +80,14 @@ static float count_to_angle(const fja_enc_t *s)
     return fja_enc_count_to_float(2 * s->count + 1) * s->half_count_rad;
 }
 
+void fja_enc_set_cal(fja_enc_t *s, const fja_cal_t *cal)
+{
+    s->cal = (cal != NULL && cal->active) ? cal : NULL;
+    if (s->cal == NULL) {
+        s->corr_rad = 0.0f;
+    }
+}
+
 bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks)
 {
     if (!r->valid) {
@@ -110,7 +118,13 @@ bool fja_enc_step(fja_enc_t *s, const fja_hal_encoder_t *r, uint16_t stale_ticks
     }
     s->raw_prev = r->raw;
     s->seq_prev = r->seq;
-    s->angle_rad = count_to_angle(s);
+    if (s->cal != NULL) {
+        /* e(raw) counts of 2 pi / cpr = 2 half counts each */
+        s->corr_rad = 2.0f * fja_cal_error_counts(s->cal, r->raw) * s->half_count_rad;
+        s->angle_rad = count_to_angle(s) - s->corr_rad;
+    } else {
+        s->angle_rad = count_to_angle(s);
+    }
     s->bad = (uint8_t)FJA_ENC_GOOD;
     return true;
 }

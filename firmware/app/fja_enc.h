@@ -30,12 +30,24 @@
  * count and one of the product whatever the history, and returning to a
  * count returns bit-for-bit to its angle.
  *
+ * Calibration (optional, fja_enc_set_cal; the joint encoder's periodic
+ * error, fja_cal.h).  With a calibration attached the angle is that of the
+ * count's centre minus the error at the reading,
+ *     angle = direction * (count + 1/2 - e(raw)) * 2 pi / counts_per_rev,
+ * formed as the uncorrected angle minus corr_rad = e(raw) * direction *
+ * 2 pi / counts_per_rev, and corr_rad is kept (fja_enc_corr_rad) so that
+ * the exact deflection (fja_defl.h) can add it back to a difference formed
+ * from whole counts.  The calibration is a function of the raw reading over
+ * one revolution of the modulus, so it applies to an absolute encoder whose
+ * modulus is its counts per revolution.
+ *
  * A bad reading changes nothing but the staleness counter: the count, the
  * angle and the unwrapping reference stay those of the last good reading,
  * so the next good one continues from the last good raw value.
  *
  * No globals, no allocation.  fja_enc_step is interrupt-safe; its cost is
- * a few 64-bit integer operations and one integer-to-float conversion.
+ * a few 64-bit integer operations and one integer-to-float conversion,
+ * plus with a calibration one table interpolation (fja_cal_error_counts).
  */
 #ifndef FJA_ENC_H
 #define FJA_ENC_H
@@ -43,6 +55,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "fja_cal.h"
 #include "fja_hal_sense.h"
 
 #ifdef __cplusplus
@@ -71,6 +84,8 @@ typedef struct {
     uint16_t stale;  /* consecutive ticks with an unchanged seq */
     bool have_prev;  /* a good reading has set the reference */
     float angle_rad; /* angle of the last good reading */
+    float corr_rad;  /* the calibration's part of it (0 without one) */
+    const fja_cal_t *cal; /* periodic-error correction, or NULL */
     uint8_t bad;     /* fja_enc_bad_t of the last reading */
 } fja_enc_t;
 
@@ -104,6 +119,19 @@ int fja_enc_init(fja_enc_t *enc, const fja_enc_cfg_t *cfg);
  * context.
  */
 bool fja_enc_step(fja_enc_t *enc, const fja_hal_encoder_t *reading, uint16_t stale_ticks);
+
+/**
+ * Attach a periodic-error correction (fja_cal.h; NULL or an inactive one:
+ * none) from the next reading on.  cal must outlive the instance.  Thread
+ * context, or with the tick masked.
+ */
+void fja_enc_set_cal(fja_enc_t *enc, const fja_cal_t *cal);
+
+/** The calibration's correction subtracted from the last good angle [rad] (0 without one). */
+static inline float fja_enc_corr_rad(const fja_enc_t *enc)
+{
+    return enc->corr_rad;
+}
 
 /** Unwrapped count about zero_counts of the last good reading. */
 static inline int64_t fja_enc_count(const fja_enc_t *enc)

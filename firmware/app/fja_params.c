@@ -195,24 +195,37 @@ int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size
     return (int)FJA_PARAMS_RECORD;
 }
 
+_Static_assert(FJA_PARAMS_V1_COUNT <= FJA_PARAMS_COUNT, "version 1 is a prefix");
+
 int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq)
 {
     if (buf == NULL || cfg == NULL || seq == NULL) {
         return FJA_ERR_NULL;
     }
-    if (len < FJA_PARAMS_RECORD || get_u32(&buf[0]) != FJA_PARAMS_MAGIC ||
-        (buf[4] | (buf[5] << 8)) != (int)FJA_PARAMS_VERSION ||
-        (buf[6] | (buf[7] << 8)) != (int)(4u * FJA_PARAMS_COUNT)) {
+    if (len < FJA_PARAMS_HEADER || get_u32(&buf[0]) != FJA_PARAMS_MAGIC) {
+        return FJA_PARAMS_ERR_FORMAT;
+    }
+    /* The version decides how many parameters the payload holds. */
+    const int version = buf[4] | (buf[5] << 8);
+    size_t count;
+    if (version == (int)FJA_PARAMS_VERSION) {
+        count = FJA_PARAMS_COUNT;
+    } else if (version == 1) {
+        count = FJA_PARAMS_V1_COUNT;
+    } else {
+        return FJA_PARAMS_ERR_FORMAT;
+    }
+    if ((buf[6] | (buf[7] << 8)) != (int)(4u * count) || len < FJA_PARAMS_HEADER + 4u * count) {
         return FJA_PARAMS_ERR_FORMAT;
     }
     uint32_t crc = fja_params_crc32(0u, buf, 12u);
-    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], PAYLOAD_BYTES);
+    crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], 4u * count);
     if (crc != get_u32(&buf[12])) {
         return FJA_PARAMS_ERR_FORMAT;
     }
     fja_app_cfg_t c;
-    fja_app_cfg_default(&c); /* padding and anything not in the table */
-    for (size_t i = 0; i < FJA_PARAMS_COUNT; ++i) {
+    fja_app_cfg_default(&c); /* padding and anything not in the table (v1: the calibration) */
+    for (size_t i = 0; i < count; ++i) {
         if (!field_set(&c, &table[i], get_u32(&buf[FJA_PARAMS_HEADER + 4u * i]))) {
             return FJA_ERR_RANGE;
         }

@@ -12,7 +12,14 @@
  *   [16..]   payload: every parameter of the table in fja_params.c, in its
  *            order, as 4 bytes (float32 bits, or the integer zero-extended)
  * A record is valid when magic, version, length and CRC match and the
- * configuration it decodes to passes fja_app_init's checks.
+ * configuration it decodes to passes fja_app_init's checks.  Versions:
+ *   2  66 parameters: version 1's, then the joint encoder's calibration
+ *      (joint_cal.cos_counts[0..7], joint_cal.sin_counts[0..7], fja_cal.h)
+ *   1  the first 50 (length 200).  Still decoded (migrated): every field as
+ *      stored, the calibration zero (none), so a joint keeps its zero and
+ *      its tuning across the update; the next save writes version 2.
+ * Any other version or a length that is not its version's is refused
+ * (FJA_PARAMS_ERR_FORMAT).
  *
  * Saving writes the page that does NOT hold the newest valid record: erase,
  * program the record, read it back.  The page with the old record is not
@@ -40,9 +47,12 @@ extern "C" {
 #endif
 
 #define FJA_PARAMS_MAGIC   0x50414A46u
-#define FJA_PARAMS_VERSION 1u
+#define FJA_PARAMS_VERSION 2u
 #define FJA_PARAMS_HEADER  16u
-#define FJA_PARAMS_COUNT   50u
+#define FJA_PARAMS_COUNT   66u
+/** Version 1 records (before the joint-encoder calibration) held the first
+ * 50 parameters; they are still read, the calibration taken as none. */
+#define FJA_PARAMS_V1_COUNT 50u
 #define FJA_PARAMS_RECORD  (FJA_PARAMS_HEADER + 4u * FJA_PARAMS_COUNT)
 
 /** What the boot found (fja_params_load; FAULT value of FJA_APP_FAULT_PARAMS). */
@@ -88,6 +98,7 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
 #define FJA_PARAMS_INDEX_FAULT_COUNT 0x100u /**< + fja_app_fault_t: latchings since boot */
 #define FJA_PARAMS_INDEX_BOOT        0x200u /**< fja_params_boot_t of this boot */
 #define FJA_PARAMS_INDEX_WARNINGS    0x201u /**< FJA_APP_WARN_* */
+#define FJA_PARAMS_INDEX_CAL_STATE   0x202u /**< fja_cal_state_t of the last START_CAL */
 
 /** A parameter's record bits; 0 or FJA_ERR_RANGE (index past the record). */
 int fja_params_get(const fja_app_cfg_t *cfg, uint16_t index, uint32_t *value);

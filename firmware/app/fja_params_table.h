@@ -26,6 +26,15 @@
     X(MOD, e.modulus) X(F32, e.counts_per_rev) X(I8, e.direction) X(I32, e.zero_counts)
 /* NOLINTEND(bugprone-macro-parentheses) */
 
+/* The joint encoder's periodic-error calibration (fja_cal.h): one array of
+ * its coefficients (a: cos_counts, sin_counts), harmonics 1..8.  (Version 2.) */
+/* NOLINTBEGIN(bugprone-macro-parentheses) */
+#define FJA_PARAMS_CAL_(X, a)                                                              \
+    X(F32, joint_cal.a[0]) X(F32, joint_cal.a[1]) X(F32, joint_cal.a[2])                   \
+        X(F32, joint_cal.a[3]) X(F32, joint_cal.a[4]) X(F32, joint_cal.a[5])               \
+            X(F32, joint_cal.a[6]) X(F32, joint_cal.a[7])
+/* NOLINTEND(bugprone-macro-parentheses) */
+
 #define FJA_PARAMS_TABLE(X)                                                                \
     X(F32, ctrl.design.inertia_kgm2)                                                       \
     X(F32, ctrl.design.damping_nms_rad)                                                    \
@@ -55,6 +64,8 @@
     X(F32, dob_max_nm)                                                                     \
     X(U8, deadline_miss_limit)                                                             \
     X(U16, arm_window_ticks)                                                               \
-    X(BOOL, joint_grounded)
+    X(BOOL, joint_grounded)                                                                \
+    FJA_PARAMS_CAL_(X, cos_counts)                                                         \
+    FJA_PARAMS_CAL_(X, sin_counts)
 
 #endif /* FJA_PARAMS_TABLE_H */

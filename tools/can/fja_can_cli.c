@@ -49,10 +49,11 @@ static const fjc_param_t table[] = {
     FC(FJA_APP_FAULT_PARAMS, "params"),
     RO(FJA_PARAMS_INDEX_BOOT, "boot"),
     RO(FJA_PARAMS_INDEX_WARNINGS, "warnings"),
+    RO(FJA_PARAMS_INDEX_CAL_STATE, "cal_state"),
 };
 
 #define TABLE_LEN (sizeof table / sizeof table[0])
-_Static_assert(TABLE_LEN == FJA_PARAMS_COUNT + 15u, "the record's parameters and 15 read-only");
+_Static_assert(TABLE_LEN == FJA_PARAMS_COUNT + 16u, "the record's parameters and 16 read-only");
 
 /* The record's entries get their index from their position. */
 static fjc_param_t indexed[TABLE_LEN];

@@ -1,0 +1,184 @@
+/*
+ * fja_cal.c - joint-encoder calibration: the correction table and the
+ * measurement's fit (see fja_cal.h).
+ */
+#include "fja_cal.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "fja_ctrl.h" /* fja_err_t */
+
+#define TWO_PI_F 6.28318530717959f
+
+int fja_cal_check_cfg(const fja_cal_cfg_t *cfg)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    for (size_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        if (!isfinite(cfg->cos_counts[k]) || !isfinite(cfg->sin_counts[k])) {
+            return FJA_ERR_NONFINITE;
+        }
+    }
+    for (size_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        if (fabsf(cfg->cos_counts[k]) > FJA_CAL_MAX_COUNTS ||
+            fabsf(cfg->sin_counts[k]) > FJA_CAL_MAX_COUNTS) {
+            return FJA_ERR_RANGE;
+        }
+    }
+    return FJA_OK;
+}
+
+bool fja_cal_cfg_is_zero(const fja_cal_cfg_t *cfg)
+{
+    for (size_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        if (cfg->cos_counts[k] != 0.0f || cfg->sin_counts[k] != 0.0f) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* sum_k g_k (c_k cos(k th_i) + s_k sin(k th_i)) at th_i = 2 pi i / N; the
+ * angle k i is reduced modulo N in integers, so every point is exact. */
+static float table_point(const fja_cal_cfg_t *cfg, uint32_t i)
+{
+    const float h = TWO_PI_F / (float)FJA_CAL_TABLE_N;
+    float v = 0.0f;
+    for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
+        const float th = TWO_PI_F * (float)((k * i) % FJA_CAL_TABLE_N) / (float)FJA_CAL_TABLE_N;
+        const float kh = (float)k * h;
+        const float gain = 1.0f / (1.0f - kh * kh / 12.0f); /* the interpolant's cell mean */
+        v += gain * (cfg->cos_counts[k - 1u] * cosf(th) + cfg->sin_counts[k - 1u] * sinf(th));
+    }
+    return v;
+}
+
+int fja_cal_init(fja_cal_t *cal, const fja_cal_cfg_t *cfg, uint64_t modulus)
+{
+    if (cal == NULL) {
+        return FJA_ERR_NULL;
+    }
+    const int err = fja_cal_check_cfg(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    if (modulus < 2u || modulus > (UINT64_C(1) << 32)) {
+        return FJA_ERR_RANGE;
+    }
+    memset(cal, 0, sizeof *cal);
+    cal->idx_scale = (float)FJA_CAL_TABLE_N / (float)modulus;
+    if (fja_cal_cfg_is_zero(cfg)) {
+        return FJA_OK; /* inactive: the front end does not call it */
+    }
+    float peak = 0.0f;
+    for (uint32_t i = 0; i < FJA_CAL_TABLE_N; ++i) {
+        peak = fmaxf(peak, fabsf(table_point(cfg, i)));
+    }
+    if (!(peak > 0.0f)) {
+        return FJA_OK; /* coefficients that cancel everywhere (denormals) */
+    }
+    cal->lsb_counts = peak / 32000.0f;
+    for (uint32_t i = 0; i < FJA_CAL_TABLE_N; ++i) {
+        const float q = table_point(cfg, i) / cal->lsb_counts; /* |q| <= 32000 */
+        cal->table[i] = (int16_t)(q >= 0.0f ? q + 0.5f : q - 0.5f);
+    }
+    cal->table[FJA_CAL_TABLE_N] = cal->table[0]; /* the revolution closes */
+    cal->active = true;
+    return FJA_OK;
+}
+
+void fja_cal_acc_start(fja_cal_acc_t *acc, uint64_t modulus)
+{
+    memset(acc, 0, sizeof *acc);
+    acc->bin_scale = (float)FJA_CAL_BINS / (float)modulus;
+}
+
+void fja_cal_acc_add(fja_cal_acc_t *acc, uint32_t raw, float err_counts)
+{
+    if (!acc->have_ref) {
+        acc->ref_counts = err_counts;
+        acc->have_ref = true;
+    }
+    const float d = err_counts - acc->ref_counts;
+    const float ad = fabsf(d);
+    if (ad > acc->max_dev_counts) {
+        acc->max_dev_counts = ad;
+    }
+    if (!(ad <= FJA_CAL_MAX_DEV_COUNTS)) {
+        acc->strayed = true;
+        return;
+    }
+    uint32_t b = (uint32_t)(((float)raw + 0.5f) * acc->bin_scale);
+    if (b >= FJA_CAL_BINS) {
+        b = FJA_CAL_BINS - 1u;
+    }
+    if (acc->n[b] == 0u) {
+        acc->bin_ref[b] = d;
+    }
+    if (acc->n[b] < UINT32_MAX) {
+        acc->sum[b] += d - acc->bin_ref[b];
+        acc->n[b]++;
+    }
+}
+
+fja_cal_state_t fja_cal_acc_fit(const fja_cal_acc_t *acc, fja_cal_cfg_t *out,
+                                float *residual_rms_counts)
+{
+    if (acc->strayed) {
+        return FJA_CAL_REJ_DEFLECTION;
+    }
+    float mean[FJA_CAL_BINS];
+    float dc = 0.0f;
+    for (size_t b = 0; b < FJA_CAL_BINS; ++b) {
+        if (acc->n[b] < FJA_CAL_MIN_SAMPLES) {
+            return FJA_CAL_REJ_COVERAGE;
+        }
+        mean[b] = acc->bin_ref[b] + acc->sum[b] / (float)acc->n[b];
+        dc += mean[b];
+    }
+    dc /= (float)FJA_CAL_BINS;
+    /* Bin b's samples lie over [b, b + 1) of the revolution in bins: its
+     * mean of cos(k th) is cos(k th_b) sin(k pi / B) / (k pi / B) at the
+     * bin's centre th_b = 2 pi (b + 1/2) / B. */
+    fja_cal_cfg_t c;
+    for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
+        float sc = 0.0f;
+        float ss = 0.0f;
+        for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
+            const uint32_t ph2 = (k * (2u * b + 1u)) % (2u * FJA_CAL_BINS); /* in half bins */
+            const float th = TWO_PI_F * (float)ph2 / (float)(2u * FJA_CAL_BINS);
+            sc += (mean[b] - dc) * cosf(th);
+            ss += (mean[b] - dc) * sinf(th);
+        }
+        const float x = (float)k * (TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
+        const float g = (2.0f / (float)FJA_CAL_BINS) * x / sinf(x);
+        c.cos_counts[k - 1u] = sc * g;
+        c.sin_counts[k - 1u] = ss * g;
+    }
+    /* The residual: bin means against the fitted curve's bin means. */
+    float r2 = 0.0f;
+    for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
+        float fit = dc;
+        for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
+            const uint32_t ph2 = (k * (2u * b + 1u)) % (2u * FJA_CAL_BINS);
+            const float th = TWO_PI_F * (float)ph2 / (float)(2u * FJA_CAL_BINS);
+            const float x = (float)k * (TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
+            const float att = sinf(x) / x;
+            fit += att * (c.cos_counts[k - 1u] * cosf(th) + c.sin_counts[k - 1u] * sinf(th));
+        }
+        const float r = mean[b] - fit;
+        r2 += r * r;
+    }
+    const float rms = sqrtf(r2 / (float)FJA_CAL_BINS);
+    if (residual_rms_counts != NULL) {
+        *residual_rms_counts = rms;
+    }
+    if (!(rms <= FJA_CAL_MAX_RESIDUAL_COUNTS) || fja_cal_check_cfg(&c) != FJA_OK) {
+        return FJA_CAL_REJ_FIT;
+    }
+    *out = c;
+    return FJA_CAL_DONE;
+}

@@ -1,0 +1,98 @@
+/*
+ * sim_cal.h - protocol CAL: the firmware's joint-encoder calibration run
+ * (fja_app.h, "Joint-encoder calibration") against a plant whose joint
+ * encoder has the periodic error of the enc_err_* keys, then P1 (full row)
+ * and P4 with and without the fitted calibration.
+ *
+ * The run: a bare output link (SIM_HUMAN_SWING, cal_link_inertia_kgm2,
+ * cal_link_damping_nms_rad, no gravity: the simulated bench with nothing
+ * attached) starting at rest at CAL_START_RAD; 50 ticks DISABLED so both
+ * encoders are read, then ARM_IDENT and START_CAL at cal_speed_rad_s
+ * through fja_app_command, ticked until the run ends.  The fit is read
+ * with fja_app_cal_result and compared with the plant's true coefficients
+ * (sim_plant_joint_err_coeffs).
+ *
+ * The comparison, each a fresh firmware (a reboot after the SAVE): the
+ * error-free encoder (enc_err_* zero), the encoder with its error and no
+ * calibration, with the oracle calibration (the plant's true
+ * coefficients), and with the fitted one.  Figures: P1's full row (a1, a2,
+ * a3 means, a2_worst, a3_worst, cmd_rms) and P4's rms_full and
+ * cmd_rms_full.  The ratio of a calibrated figure to the error-free one is
+ * formed for |a2|, a2_worst, a3_worst and P4 rms_full (the figures the
+ * issue's targets bound); |a1| and |a3|, means over the phases that are
+ * near zero for an ideal encoder, are reported beside their absolute
+ * targets instead.
+ *
+ * In process only (the firmware's calibration state is read directly):
+ * SIM_ERR_RANGE with prm->remote set.
+ */
+#ifndef SIM_CAL_H
+#define SIM_CAL_H
+
+#include <stdio.h>
+
+#include "sim_err.h"
+#include "sim_params.h"
+#include "sim_plant.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Where the calibration run's link starts, rad (any angle will do; not a round one). */
+#define CAL_START_RAD 0.3
+
+/** The encoder cases of the comparison. */
+typedef enum {
+    SIM_CAL_IDEAL = 0,     /**< no error */
+    SIM_CAL_UNCAL = 1,     /**< the error, no calibration */
+    SIM_CAL_ORACLE = 2,    /**< the error, the plant's true coefficients */
+    SIM_CAL_FITTED = 3,    /**< the error, the run's fit */
+    SIM_CAL_CASES = 4
+} sim_cal_case_t;
+
+typedef struct {
+    double a1, a2, a3, a2_worst, a3_worst, cmd_rms;
+    double p4_rms_full, p4_cmd_rms_full;
+    uint32_t fault; /**< faults latched in any of the runs */
+} sim_cal_figures_t;
+
+typedef struct {
+    /* the calibration run */
+    int state;                 /**< fja_cal_state_t at its end */
+    double duration_s;         /**< simulated time of the run */
+    double residual_counts;    /**< RMS of the bin means about the fit */
+    double max_dev_counts;     /**< largest sample's distance from the first */
+    double max_abs_tau_nm;     /**< largest |true spring torque| during the run */
+    double true_cos[SIM_PLANT_ENC_HARMONICS], true_sin[SIM_PLANT_ENC_HARMONICS];
+    double fit_cos[SIM_PLANT_ENC_HARMONICS], fit_sin[SIM_PLANT_ENC_HARMONICS];
+    double coef_err_max_counts; /**< largest |fit - true| of any coefficient */
+    /* the comparison */
+    sim_cal_figures_t fig[SIM_CAL_CASES];
+    double ratio_a2, ratio_a2_worst, ratio_a3_worst, ratio_p4; /**< fitted / ideal */
+    double ratio_worst; /**< the largest of the four */
+} sim_cal_result_t;
+
+/** Name of a case: "ideal", "uncalibrated", "oracle", "calibrated". */
+const char *sim_cal_case_name(sim_cal_case_t c);
+
+/** Name of a fja_cal_state_t: "done", "rejected_coverage", ... */
+const char *sim_cal_state_name(int state);
+
+/**
+ * The calibration run alone (see the header comment): fills the run's part
+ * of *res.  SIM_OK (whatever the run's outcome: res->state), or a sim_err_t.
+ */
+int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
+
+/** The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused). */
+int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res);
+
+void sim_report_cal_text(FILE *out, const sim_cal_result_t *r);
+void sim_report_cal_json(FILE *out, const sim_cal_result_t *r);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SIM_CAL_H */
