@@ -4,6 +4,8 @@ fja_unit_test(app LIBS fja_app fja_hal_fake)
 fja_unit_test(enc LIBS fja_app)
 # The exact spring deflection from the two counts.
 fja_unit_test(defl LIBS fja_app)
+# The joint encoder's periodic-error calibration: table, front end, fit.
+fja_unit_test(cal LIBS fja_app)
 fja_unit_test(can_proto LIBS fja_app)
 # The composed HAL contract (dispatchers, parts from two backends).
 fja_unit_test(hal LIBS fja_hal_fake)

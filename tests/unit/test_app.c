@@ -17,6 +17,7 @@
 #include "fja_app.h"
 #include "fja_can_proto.h"
 #include "fja_hal_fake.h"
+#include "fja_params.h"
 #include "fja_ident.h"
 
 #define PI_D      3.14159265358979323846
@@ -534,6 +535,114 @@ static void test_app_rejects_non_finite_torque_and_keeps_last_good(void **state)
     ticks(20);
     assert_float_equal(tel()->ctrl.tau_des_nm, 3.0f, 1e-5f);
     assert_int_equal(tel()->ctrl.fault, 0);
+}
+
+/* ---- joint-encoder calibration (START_CAL) ---- */
+
+static int start_cal(float speed, uint8_t revs)
+{
+    return fja_app_command(
+        &app, &(fja_cmd_t){.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = speed,
+                           .cal_revolutions = revs});
+}
+
+static void test_app_cal_is_armed_like_identification(void **state)
+{
+    (void)state;
+    tick_at(1000u, 40u);
+    assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE); /* not armed */
+    assert_int_equal(tel()->cal_state, FJA_CAL_IDLE);
+    cfg.joint_grounded = false; /* a worn joint: never */
+    reinit();
+    tick_at(1000u, 40u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+                     FJA_ERR_STATE);
+    assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE);
+    cfg.joint_grounded = true;
+    reinit();
+    tick_at(1000u, 40u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    assert_int_equal(start_cal(NAN, 0u), FJA_ERR_NONFINITE);
+    assert_int_equal(start_cal(0.005f, 0u), FJA_ERR_RANGE);
+    assert_int_equal(start_cal(-1.5f, 0u), FJA_ERR_RANGE);
+    assert_int_equal(start_cal(0.0f, 17u), FJA_ERR_RANGE);
+    assert_int_equal(tel()->cal_state, FJA_CAL_IDLE); /* refusals changed nothing */
+    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_DISABLED);
+    assert_int_equal(start_cal(-0.5f, 1u), FJA_OK);
+    assert_int_equal(tel()->cal_state, FJA_CAL_RUNNING);
+    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_IMPEDANCE);
+    /* one start per arming; no other mode while it runs; DISABLED stops it */
+    assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
+                                                        .mode = FJA_MODE_TORQUE}),
+                     FJA_ERR_STATE);
+    ticks(10u);
+    assert_int_equal(tel()->cal_tick, 10u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
+                                                        .mode = FJA_MODE_DISABLED}),
+                     FJA_OK);
+    assert_int_equal(tel()->cal_state, FJA_CAL_STOPPED);
+    fja_cal_cfg_t out;
+    assert_int_equal(fja_app_cal_result(&app, &out), FJA_ERR_STATE);
+}
+
+/* A joint that does not turn (the fake's encoders stand still) never covers
+ * the revolution: the run ends refused, DISABLED, nothing staged. */
+static void test_app_cal_of_a_joint_that_does_not_turn_is_refused(void **state)
+{
+    (void)state;
+    tick_at(1000u, 40u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    assert_int_equal(start_cal(1.0f, 1u), FJA_OK);
+    const uint32_t n = tel()->cal_length_ticks;
+    assert_true(n > 6283u && n < 9000u); /* hold, lead, 2 pi at 1 rad/s, lead, hold */
+    float sp_mid = 0.0f;
+    for (uint32_t i = 0; i < n && tel()->cal_state == FJA_CAL_RUNNING; ++i) {
+        ticks(1u);
+        if (i == n / 2u) {
+            sp_mid = app.sp.imp_setpoint_rad;
+        }
+    }
+    assert_true(sp_mid > 2.0f && sp_mid < 4.5f); /* the set point ramped forward */
+    assert_int_equal(tel()->cal_state, FJA_CAL_REJ_COVERAGE);
+    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_DISABLED);
+    assert_false(tel()->cal_staged);
+    uint32_t v = 99u;
+    assert_int_equal(fja_app_param_read(&app, FJA_PARAMS_INDEX_CAL_STATE, &v), FJA_OK);
+    assert_int_equal(v, (uint32_t)FJA_CAL_REJ_COVERAGE);
+}
+
+/* A fault latched during the run aborts it with zero current that tick. */
+static void test_app_cal_aborts_on_a_fault(void **state)
+{
+    (void)state;
+    tick_at(1000u, 40u);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    assert_int_equal(start_cal(0.0f, 0u), FJA_OK);
+    ticks(5u);
+    fake.joint.valid = false;
+    ticks(1u);
+    assert_int_equal(tel()->cal_state, FJA_CAL_ABORTED);
+    assert_true(tel()->current_cmd_a == 0.0f);
+    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_DISABLED);
+}
+
+/* The configuration's calibration: refused when bad, or when the joint
+ * encoder's modulus is not one revolution. */
+static void test_app_init_checks_the_joint_calibration(void **state)
+{
+    (void)state;
+    static fja_app_t other;
+    cfg.joint_cal.cos_counts[2] = 51.0f;
+    assert_int_equal(fja_app_init(&other, &cfg), FJA_ERR_RANGE);
+    cfg.joint_cal.cos_counts[2] = INFINITY;
+    assert_int_equal(fja_app_init(&other, &cfg), FJA_ERR_NONFINITE);
+    cfg.joint_cal.cos_counts[2] = 2.0f;
+    cfg.joint_enc.counts_per_rev = 8192.0f; /* two revolutions per modulus */
+    assert_int_equal(fja_app_init(&other, &cfg), FJA_ERR_RANGE);
+    cfg.joint_enc.counts_per_rev = 16384.0f;
+    assert_int_equal(fja_app_init(&other, &cfg), FJA_OK);
+    assert_true(other.joint_cal.active);
 }
 
 static void test_app_rejects_bad_commands_with_state_unchanged(void **state)
@@ -1645,6 +1754,10 @@ int main(void)
         T(test_app_invalid_first_reading_faults_without_setting_reference),
         T(test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again),
         T(test_app_rejects_non_finite_torque_and_keeps_last_good),
+        T(test_app_cal_is_armed_like_identification),
+        T(test_app_cal_of_a_joint_that_does_not_turn_is_refused),
+        T(test_app_cal_aborts_on_a_fault),
+        T(test_app_init_checks_the_joint_calibration),
         T(test_app_rejects_bad_commands_with_state_unchanged),
         T(test_app_refuses_to_leave_disabled_while_a_fault_is_latched),
         T(test_app_command_before_init_is_refused),

@@ -171,7 +171,7 @@ static void test_params_arguments_refused_with_a_reason(void **state)
         {"0", "get", "1", NULL},                      /* broadcast: never */
         {"64", "get", "1", NULL},                     /* node out of range */
         {"1", "get", NULL, NULL},                     /* no index */
-        {"1", "get", "50", NULL},                     /* past the record */
+        {"1", "get", "66", NULL},                     /* past the record */
         {"1", "frob", NULL, NULL},                    /* no such operation */
         {"1", "save", "now", NULL},                   /* extra argument */
         {"1", "set", "42", NULL},                     /* no value */

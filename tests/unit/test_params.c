@@ -91,6 +91,51 @@ static void test_params_record_round_trips_every_field(void **state)
     assert_cfg_equal(&c, &d);
 }
 
+/* A version-1 record (before the joint-encoder calibration: 50 parameters)
+ * still boots: every field as stored, no calibration.  Version 2 carries the
+ * calibration; any other version is refused. */
+static void test_params_version_1_records_migrate_and_unknown_versions_are_refused(void **state)
+{
+    (void)state;
+    fja_app_cfg_t c = calibrated(-77);
+    c.joint_cal.sin_counts[0] = 2.5f;
+    c.joint_cal.cos_counts[7] = -0.25f;
+    uint8_t rec[FJA_PARAMS_RECORD];
+    (void)fja_params_encode(&c, 5u, rec, sizeof rec);
+    fja_app_cfg_t d;
+    uint32_t seq = 0u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    assert_true(d.joint_cal.sin_counts[0] == 2.5f && d.joint_cal.cos_counts[7] == -0.25f);
+    /* the same as version 1: 50 parameters, its own length and CRC */
+    uint8_t v1[FJA_PARAMS_HEADER + 4u * FJA_PARAMS_V1_COUNT];
+    memcpy(v1, rec, sizeof v1);
+    v1[4] = 1u;
+    v1[5] = 0u;
+    v1[6] = (uint8_t)(4u * FJA_PARAMS_V1_COUNT);
+    v1[7] = 0u;
+    uint32_t crc = fja_params_crc32(0u, v1, 12u);
+    crc = fja_params_crc32(crc, &v1[FJA_PARAMS_HEADER], 4u * FJA_PARAMS_V1_COUNT);
+    for (int i = 0; i < 4; ++i) {
+        v1[12 + i] = (uint8_t)(crc >> (8 * i));
+    }
+    assert_int_equal(fja_params_decode(v1, sizeof v1, &d, &seq), FJA_OK);
+    assert_int_equal(seq, 5u);
+    assert_int_equal(d.joint_enc.zero_counts, -77);
+    for (size_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        assert_true(d.joint_cal.cos_counts[k] == 0.0f && d.joint_cal.sin_counts[k] == 0.0f);
+    }
+    /* a version-1 header with version 2's length, and an unknown version */
+    v1[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
+    v1[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
+    assert_int_equal(fja_params_decode(v1, sizeof v1, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    rec[4] = 3u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    /* a calibration out of range is a record the device refuses */
+    c.joint_cal.sin_counts[3] = 60.0f;
+    (void)fja_params_encode(&c, 6u, rec, sizeof rec);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+}
+
 static void test_params_decode_refuses_every_single_bit_flip(void **state)
 {
     (void)state;
@@ -433,6 +478,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         T(test_params_crc32_is_the_ieee_crc),
         T(test_params_record_round_trips_every_field),
+        T(test_params_version_1_records_migrate_and_unknown_versions_are_refused),
         T(test_params_decode_refuses_every_single_bit_flip),
         T(test_params_decode_refuses_a_valid_record_of_bad_values),
         T(test_params_boot_loads_the_newest_of_two_pages),
