@@ -164,6 +164,7 @@ static bool is_command_function(uint32_t fn)
     case FJA_CAN_FN_PARAM_READ:
     case FJA_CAN_FN_PARAM_WRITE:
     case FJA_CAN_FN_PARAM_CMD:
+    case FJA_CAN_FN_START_CAL:
         return true;
     default:
         return false;
@@ -243,6 +244,9 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     case FJA_CAN_FN_PARAM_CMD:
         dlc_want = 1u;
         break;
+    case FJA_CAN_FN_START_CAL:
+        dlc_want = 5u;
+        break;
     default:
         return FJA_CAN_ERR_FUNCTION;
     }
@@ -312,6 +316,16 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         } else {
             return FJA_CAN_ERR_RANGE;
         }
+        break;
+    case FJA_CAN_FN_START_CAL:
+        /* The speed as float32 (0: default); the application judges the
+         * ranges of both. */
+        if (!f32_bits_finite(get_u32(d))) {
+            return FJA_CAN_ERR_NONFINITE;
+        }
+        c.kind = FJA_CMD_START_CAL;
+        c.cal_speed_rad_s = f32_from_bits(get_u32(d));
+        c.cal_revolutions = d[4];
         break;
     case FJA_CAN_FN_START_IDENT:
         /* Fixed point again: every value is finite; the application judges
@@ -414,6 +428,14 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         frame_start(&f, FJA_CAN_FN_ARM_IDENT, node, 2u);
         f.data[0] = FJA_CAN_ARM_KEY;
         f.data[1] = node;
+        break;
+    case FJA_CMD_START_CAL:
+        if (!isfinite(cmd->cal_speed_rad_s)) {
+            return FJA_CAN_ERR_NONFINITE;
+        }
+        frame_start(&f, FJA_CAN_FN_START_CAL, node, 5u);
+        put_f32(f.data, cmd->cal_speed_rad_s);
+        f.data[4] = cmd->cal_revolutions;
         break;
     case FJA_CMD_PARAM_READ:
         frame_start(&f, FJA_CAN_FN_PARAM_READ, node, 2u);

@@ -55,10 +55,13 @@
  *                                                           of the unwrapped count
  *                                                    [4..5] joint count int16: low 16 bits
  *                                                    [6..7] current written int16, 1 mA/LSB
+ *  0x18      0x600 + node  host>  5    START_CAL     [0..3] speed float32, rad/s, sign =
+ *                                                           direction, 0 = 0.1 rad/s
+ *                                                    [4] revolutions, 0 = 4 (at most 16)
  *
  * Function codes 0x06, 0x07 and 0x0A are the drive link's
  * (fja_drive_link.h), 0x0B and 0x13 the version query's
- * (fja_can_version.h); 0x00, 0x0F and 0x18..0x1F are unassigned
+ * (fja_can_version.h); 0x00, 0x0F and 0x19..0x1F are unassigned
  * (0x00 is left free for a CANopen NMT master).  The impedance fields range over
  * setpoint +-3.2767 rad, stiffness 0..655.35 N m/rad, damping
  * 0..65.535 N m s/rad, offset +-327.67 N m; the controller bounds stiffness
@@ -80,9 +83,16 @@
  *
  * HEARTBEAT keeps the command watchdog (fja_app_cfg_t.command_timeout_ticks,
  * 100 ms by default) from expiring while a host holds a mode with no other
- * command to send.  ARM_IDENT, START_IDENT, PARAM_WRITE and PARAM_CMD are
- * refused from the broadcast node (FJA_CAN_ERR_BROADCAST); PARAM_READ is
- * answered, each node with its own VALUE frame.
+ * command to send.  ARM_IDENT, START_IDENT, START_CAL, PARAM_WRITE and
+ * PARAM_CMD are refused from the broadcast node (FJA_CAN_ERR_BROADCAST);
+ * PARAM_READ is answered, each node with its own VALUE frame.
+ *
+ * Joint-encoder calibration (fja_app.h, "Joint-encoder calibration"): a
+ * bench joint with nothing attached, START_CAL after an ARM_IDENT addressed
+ * to the node within the arming window; a refused one is answered with
+ * REJECTED and the fja_err_t.  Its progress and outcome are read with
+ * PARAM_READ of FJA_PARAMS_INDEX_CAL_STATE (fja_cal_state_t), its
+ * coefficients with PARAM_READ of the staged joint_cal.* parameters.
  *
  * Identification (fja_app.h, grounded joint only; START_IDENT must follow an
  * ARM_IDENT addressed to the node within the arming window).  START_IDENT carries the
@@ -147,7 +157,8 @@ enum {
     FJA_CAN_FN_ARM_IDENT = 0x0D,
     FJA_CAN_FN_ERROR = 0x10,
     FJA_CAN_FN_STATUS = 0x11,
-    FJA_CAN_FN_IDENT_LOG = 0x12
+    FJA_CAN_FN_IDENT_LOG = 0x12,
+    FJA_CAN_FN_START_CAL = 0x18
 };
 
 /** STATUS byte 1, bit 7: an identification runs. */
@@ -189,7 +200,7 @@ typedef enum {
     FJA_CAN_ERR_RANGE =
         -8, /**< a field is out of range (mode, structure; on encode: not representable) */
     FJA_CAN_ERR_REJECTED = -9,  /**< decoded, but the application refused it (see the fja_err_t) */
-    FJA_CAN_ERR_BROADCAST = -10 /**< ARM_IDENT, START_IDENT, PARAM_WRITE or PARAM_CMD sent to the broadcast node */
+    FJA_CAN_ERR_BROADCAST = -10 /**< ARM_IDENT, START_IDENT, START_CAL, PARAM_WRITE or PARAM_CMD sent to the broadcast node */
 } fja_can_err_t;
 
 /** Telemetry carried by a STATUS frame. */

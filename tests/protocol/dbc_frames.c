@@ -62,6 +62,12 @@ int main(void)
     put("HEARTBEAT", &f, "");
     bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f);
     put("ARM_IDENT", &f, "key=165 node=1");
+    bad |= fja_can_encode_cmd(1,
+                              &(fja_cmd_t){.kind = FJA_CMD_START_CAL,
+                                           .cal_speed_rad_s = -0.125f,
+                                           .cal_revolutions = 3u},
+                              &f);
+    put("START_CAL", &f, "speed=-0.125 revolutions=3");
     bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0x201u},
                               &f);
     put("PARAM_READ", &f, "index=513");
