@@ -1604,6 +1604,20 @@ static void test_app_ident_is_never_armed_or_started_by_broadcast(void **state)
     assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
     assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
     assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
+    /* nor a START_CAL (the arming still stands) */
+    const fja_cmd_t cal = {.kind = FJA_CMD_START_CAL};
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cal, &s), FJA_CAN_OK);
+    queue_frame(&s);
+    ticks(1);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(tel()->cal_state, FJA_CAL_IDLE);
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(e.function, FJA_CAN_FN_START_CAL);
+    /* addressed, it starts */
+    assert_int_equal(fja_can_encode_cmd(1u, &cal, &s), FJA_CAN_OK);
+    queue_frame(&s);
+    ticks(1);
+    assert_int_equal(tel()->cal_state, FJA_CAL_RUNNING);
 }
 
 static void test_app_ident_is_refused_on_a_joint_not_configured_grounded_or_moving(void **state)

@@ -716,6 +716,28 @@ static void test_can_ident_log_decoder_rejects_malformed_frames(void **state)
     assert_int_equal(fja_can_encode_ident_log(NODE, NULL, &f), FJA_CAN_ERR_NULL);
 }
 
+static void test_can_start_cal_round_trips_and_refuses_what_is_not_finite(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    const fja_cmd_t c = {.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = -0.2f, .cal_revolutions = 7u};
+    assert_int_equal(fja_can_encode_cmd(5u, &c, &f), FJA_CAN_OK);
+    assert_int_equal(f.id, (uint32_t)((FJA_CAN_FN_START_CAL << 6) | 5u));
+    assert_int_equal(f.dlc, 5u);
+    fja_cmd_t d;
+    assert_int_equal(fja_can_decode_cmd(&f, 5u, &d), FJA_CAN_OK);
+    assert_int_equal(d.kind, FJA_CMD_START_CAL);
+    assert_true(d.cal_speed_rad_s == -0.2f);
+    assert_int_equal(d.cal_revolutions, 7u);
+    const fja_cmd_t nan_speed = {.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = NAN};
+    assert_int_equal(fja_can_encode_cmd(5u, &nan_speed, &f), FJA_CAN_ERR_NONFINITE);
+    const uint8_t inf[5] = {0x00, 0x00, 0x80, 0x7F, 1u};
+    f = frame(FJA_CAN_FN_START_CAL, 5u, 5u, inf);
+    assert_decode_fails(&f, FJA_CAN_ERR_NONFINITE);
+    f = frame(FJA_CAN_FN_START_CAL, 5u, 4u, inf);
+    assert_decode_fails(&f, FJA_CAN_ERR_DLC);
+}
+
 static void test_can_names_every_error_code(void **state)
 {
     (void)state;
@@ -758,6 +780,7 @@ int main(void)
         cmocka_unit_test(test_can_error_frame_carries_positive_reason_on_the_wire),
         cmocka_unit_test(test_can_reply_decoders_reject_wrong_function_dlc_and_format),
         cmocka_unit_test(test_can_reply_encoders_refuse_broadcast_and_out_of_range_node),
+        cmocka_unit_test(test_can_start_cal_round_trips_and_refuses_what_is_not_finite),
         cmocka_unit_test(test_can_names_every_error_code),
         cmocka_unit_test(test_can_decodes_start_ident_with_documented_scaling),
         cmocka_unit_test(test_can_rejects_malformed_ident_commands),
