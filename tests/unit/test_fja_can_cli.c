@@ -201,6 +201,48 @@ static void test_params_arguments_refused_with_a_reason(void **state)
     }
 }
 
+/* calibrate NODE [SPEED [REVOLUTIONS]]: ARM_IDENT then START_CAL to the
+ * node, with the firmware's own bounds on the arguments. */
+static void test_calibrate_arguments_and_frames(void **state)
+{
+    (void)state;
+    static char *ok_args[] = {"3", "-0.25", "2"};
+    uint8_t node = 0u;
+    fja_cmd_t start;
+    char err[160] = "";
+    assert_true(fjc_cal_args(3, ok_args, &node, &start, err, sizeof err));
+    assert_int_equal(node, 3u);
+    assert_int_equal(start.kind, FJA_CMD_START_CAL);
+    assert_true(start.cal_speed_rad_s == -0.25f);
+    assert_int_equal(start.cal_revolutions, 2u);
+    /* 2 holds of 0.5 s, 2 leads of 0.25 rad and 2 revolutions at 0.25 rad/s */
+    assert_true(fabs(fjc_cal_duration_s(&start) - (1.0 + (0.5 + 4.0 * 3.141592653589793) / 0.25)) <
+                1e-6);
+    fja_hal_can_frame_t f[2];
+    assert_int_equal(fjc_ident_frames(node, &start, f), FJA_CAN_OK);
+    fja_cmd_t d;
+    assert_int_equal(fja_can_decode_cmd(&f[0], 3u, &d), FJA_CAN_OK);
+    assert_int_equal(d.kind, FJA_CMD_ARM_IDENT);
+    assert_int_equal(fja_can_decode_cmd(&f[1], 3u, &d), FJA_CAN_OK);
+    assert_int_equal(d.kind, FJA_CMD_START_CAL);
+    assert_int_equal(fjc_ident_frames(0u, &start, f), FJA_CAN_ERR_NODE); /* never broadcast */
+    static char *defaults[] = {"1"};
+    assert_true(fjc_cal_args(1, defaults, &node, &start, err, sizeof err));
+    assert_true(start.cal_speed_rad_s == 0.0f && start.cal_revolutions == 0u);
+    static char *bad[][3] = {{"0", NULL, NULL},     {"64", NULL, NULL},  {"1", "0.001", NULL},
+                             {"1", "1.5", NULL},    {"1", "nan", NULL},  {"1", "0.1", "17"},
+                             {"1", "0.1", "-1"}};
+    const int argcs[] = {1, 1, 2, 2, 2, 3, 3};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        err[0] = '\0';
+        if (fjc_cal_args(argcs[i], bad[i], &node, &start, err, sizeof err)) {
+            fail_msg("case %zu accepted", i);
+        }
+        assert_true(strlen(err) > 0u);
+    }
+    assert_string_equal(fjc_cal_state_name(2u), "done");
+}
+
 static void test_ident_sends_arm_ident_then_start_ident_addressed(void **state)
 {
     (void)state;
@@ -230,6 +272,7 @@ int main(void)
         cmocka_unit_test(test_params_arguments_build_the_frames_the_node_decodes),
         cmocka_unit_test(test_params_arguments_refused_with_a_reason),
         cmocka_unit_test(test_ident_sends_arm_ident_then_start_ident_addressed),
+        cmocka_unit_test(test_calibrate_arguments_and_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -20,6 +20,12 @@
  *                                  identification: ARM_IDENT, START_IDENT, its log
  *                                  captured, fja_ident_fit run on it, the parameter
  *                                  file written
+ *     calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]
+ *                                  joint-encoder calibration of a bench joint with
+ *                                  NOTHING attached: ARM_IDENT, START_CAL, HEARTBEATs
+ *                                  while it runs (about 4 min at the defaults), then
+ *                                  the outcome and the fitted coefficients; they are
+ *                                  staged: `params NODE save` stores them
  *     params NODE get INDEX | set INDEX VALUE | save | dump | restore
  *                                  the node's staged parameters (fja_params.h): INDEX
  *                                  is a number or a name (as dump prints them); save
@@ -47,6 +53,7 @@
 #include "fja_can_cli.h"
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
+#include "fja_params.h"
 
 static const char *k_prog = "fja_can";
 
@@ -64,6 +71,8 @@ static void usage(FILE *out)
           "  clear NODE | stop | capture --duration-s S --out FILE.csv [NODE]\n"
           "  arm NODE | ident NODE --out PARAMS [--duration-s S] [--amplitude-a A]\n"
           "    [--kind prbs|chirp]   (ident sends ARM_IDENT, then START_IDENT)\n"
+          "  calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]   (joint-encoder calibration: bench\n"
+          "    joint, nothing attached; the result is staged, params NODE save stores it)\n"
           "  params NODE get INDEX | params NODE set INDEX VALUE | params NODE save\n"
           "  params NODE dump | params NODE restore   (INDEX: number or name, see dump;\n"
           "    save stores the staged parameters in flash, restore stages the defaults)\n"
@@ -667,6 +676,87 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
     return 0;
 }
 
+/* ---- calibrate ------------------------------------------------------------- */
+
+/* Read one parameter (record bits). */
+static int read_param(tool_t *t, uint8_t node, uint16_t index, uint32_t *value)
+{
+    fja_can_param_value_t pv;
+    const fja_cmd_t c = {.kind = FJA_CMD_PARAM_READ, .param_index = index};
+    const int rc = param_exchange(t, node, &c, &pv);
+    if (rc == 0) {
+        *value = pv.value;
+    }
+    return rc;
+}
+
+static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start)
+{
+    fja_hal_can_frame_t frames[2];
+    const int erc = fjc_ident_frames(node, start, frames);
+    int rc = erc != FJA_CAN_OK ? encode_failed(erc) : command_frame(t, node, &frames[0]);
+    rc = rc != 0 ? rc : command_frame(t, node, &frames[1]);
+    if (rc != 0) {
+        return rc;
+    }
+    const double dur = fjc_cal_duration_s(start);
+    printf("node %u: calibrating, about %.0f s; Ctrl-C stops the joint\n", (unsigned)node, dur);
+    fflush(stdout);
+    fja_hal_can_frame_t beat;
+    (void)fja_can_encode_cmd(node, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &beat);
+    const uint64_t t0 = fja_hal_sc_now_us();
+    const uint64_t end = t0 + (uint64_t)((dur + 10.0) * 1e6);
+    uint64_t next_poll = t0 + 500000u;
+    uint32_t state = 1u; /* FJA_CAL_RUNNING */
+    while (rc == 0 && state == 1u) {
+        if (cu_stopping() || fja_hal_sc_now_us() > end) {
+            const bool late = !cu_stopping();
+            fja_hal_can_frame_t f;
+            (void)fja_can_encode_cmd(
+                node, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED}, &f);
+            (void)send(t, &f);
+            fprintf(stderr, "%s: node %u: calibration %s; sent SET_MODE DISABLED\n", k_prog,
+                    (unsigned)node, late ? "did not end in time" : "interrupted");
+            return CU_EXIT_FAIL;
+        }
+        rc = send(t, &beat); /* 50 Hz: the watchdog applies while it runs */
+        fja_hal_can_frame_t f;
+        (void)cu_wait(&t->sc, &f, 20);
+        if (rc == 0 && fja_hal_sc_now_us() >= next_poll) {
+            next_poll += 500000u;
+            rc = read_param(t, node, FJA_PARAMS_INDEX_CAL_STATE, &state);
+        }
+    }
+    if (rc != 0) {
+        return rc;
+    }
+    printf("node %u: calibration %s\n", (unsigned)node, fjc_cal_state_name(state));
+    if (state != 2u) { /* FJA_CAL_DONE */
+        return CU_EXIT_FAIL;
+    }
+    /* The staged coefficients: the record's joint_cal.* (the last 16). */
+    printf("  k    cos_counts    sin_counts\n");
+    for (uint16_t k = 0; k < FJA_CAL_HARMONICS && rc == 0; ++k) {
+        uint32_t c = 0u;
+        uint32_t s = 0u;
+        const uint16_t base = (uint16_t)(FJA_PARAMS_COUNT - 2u * FJA_CAL_HARMONICS);
+        rc = read_param(t, node, (uint16_t)(base + k), &c);
+        rc = rc != 0 ? rc : read_param(t, node, (uint16_t)(base + FJA_CAL_HARMONICS + k), &s);
+        float fc;
+        float fs;
+        memcpy(&fc, &c, sizeof fc);
+        memcpy(&fs, &s, sizeof fs);
+        if (rc == 0) {
+            printf("  %u %13.5f %13.5f\n", (unsigned)(k + 1u), (double)fc, (double)fs);
+        }
+    }
+    if (rc == 0) {
+        printf("staged; `fja_can params %u save` stores them (in effect at the next boot)\n",
+               (unsigned)node);
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     tool_t t = {.timeout_ms = 500};
@@ -698,7 +788,8 @@ int main(int argc, char **argv)
     const int nargs = argc - i;
     char **args = argv + i;
     static const char *const known[] = {"scan", "status", "mode", "torque", "impedance",
-                                        "clear", "stop", "capture", "ident", "arm", "params"};
+                                        "clear", "stop", "capture", "ident", "arm", "params",
+                                        "calibrate"};
     bool is_known = false;
     for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) {
         is_known = is_known || strcmp(cmd, known[k]) == 0;
@@ -708,7 +799,16 @@ int main(int argc, char **argv)
         usage(stderr);
         return CU_EXIT_USAGE;
     }
-    /* params: its arguments are checked before the interface is opened. */
+    /* params, calibrate: arguments checked before the interface is opened. */
+    fja_cmd_t cal_start;
+    uint8_t cal_node = 0u;
+    if (strcmp(cmd, "calibrate") == 0) {
+        char err[160];
+        if (!fjc_cal_args(nargs, args, &cal_node, &cal_start, err, sizeof err)) {
+            fprintf(stderr, "%s: %s\n", k_prog, err);
+            return CU_EXIT_USAGE;
+        }
+    }
     fjc_params_req_t preq;
     if (strcmp(cmd, "params") == 0) {
         char err[160];
@@ -727,6 +827,8 @@ int main(int argc, char **argv)
     uint32_t node = 0u;
     if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(&t, &preq);
+    } else if (strcmp(cmd, "calibrate") == 0) {
+        rc = cmd_calibrate(&t, cal_node, &cal_start);
     } else if (strcmp(cmd, "scan") == 0) {
         rc = cmd_scan(&t);
     } else if (strcmp(cmd, "stop") == 0) {

@@ -260,7 +260,8 @@ bool fjc_params_args(int argc, char **argv, fjc_params_req_t *req, char *err, si
 
 int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2])
 {
-    if (start == NULL || frames == NULL || start->kind != FJA_CMD_START_IDENT) {
+    if (start == NULL || frames == NULL ||
+        (start->kind != FJA_CMD_START_IDENT && start->kind != FJA_CMD_START_CAL)) {
         return FJA_CAN_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST) {
@@ -276,4 +277,56 @@ int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t f
         frames[1] = f[1];
     }
     return rc;
+}
+
+bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *err,
+                  size_t errlen)
+{
+    uint32_t n = 0u;
+    double speed = 0.0;
+    uint32_t revs = 0u;
+    if (argc < 1 || argc > 3 || !cu_parse_u32(argv[0], 1u, 63u, &n)) {
+        (void)snprintf(err, errlen, "calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]: NODE 1..63");
+        return false;
+    }
+    if (argc >= 2 &&
+        (!cu_parse_f64(argv[1], -(double)FJA_APP_CAL_SPEED_MAX_RAD_S,
+                       (double)FJA_APP_CAL_SPEED_MAX_RAD_S, &speed) ||
+         (speed != 0.0 && fabs(speed) < (double)FJA_APP_CAL_SPEED_MIN_RAD_S))) {
+        (void)snprintf(err, errlen, "calibrate: speed '%s' is not 0 (default) or %g..%g rad/s",
+                       argv[1], (double)FJA_APP_CAL_SPEED_MIN_RAD_S,
+                       (double)FJA_APP_CAL_SPEED_MAX_RAD_S);
+        return false;
+    }
+    if (argc == 3 && !cu_parse_u32(argv[2], 0u, FJA_APP_CAL_REVOLUTIONS_MAX, &revs)) {
+        (void)snprintf(err, errlen, "calibrate: revolutions '%s' is not 0 (default) .. %u",
+                       argv[2], (unsigned)FJA_APP_CAL_REVOLUTIONS_MAX);
+        return false;
+    }
+    *node = (uint8_t)n;
+    *start = (fja_cmd_t){.kind = FJA_CMD_START_CAL,
+                         .cal_speed_rad_s = (float)speed,
+                         .cal_revolutions = (uint8_t)revs};
+    return true;
+}
+
+double fjc_cal_duration_s(const fja_cmd_t *start)
+{
+    const double v = start->cal_speed_rad_s != 0.0f ? fabs((double)start->cal_speed_rad_s)
+                                                    : (double)FJA_APP_CAL_SPEED_RAD_S;
+    const double revs = start->cal_revolutions != 0u ? (double)start->cal_revolutions
+                                                     : (double)FJA_APP_CAL_REVOLUTIONS;
+    return 2.0 * (double)FJA_APP_CAL_HOLD_S +
+           (2.0 * (double)FJA_APP_CAL_LEAD_RAD + revs * 6.283185307179586) / v;
+}
+
+const char *fjc_cal_state_name(uint32_t state)
+{
+    static const char *const names[] = {
+        "idle", "running", "done",
+        "refused: the revolution was not covered",
+        "refused: too much deflection (something attached or held)",
+        "refused: not a periodic error of harmonics 1..8",
+        "stopped", "aborted by a fault"};
+    return state < sizeof names / sizeof names[0] ? names[state] : "?";
 }

@@ -82,6 +82,20 @@ bool fjc_params_args(int argc, char **argv, fjc_params_req_t *req, char *err, si
  */
 int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2]);
 
+/**
+ * `calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]`: the node and the START_CAL
+ * command (0 = the firmware's default for either); false with a message in
+ * err when an argument is out of its range.
+ */
+bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *err,
+                  size_t errlen);
+
+/** How long the run of START_CAL start takes, s (the firmware's plan, fja_app.h). */
+double fjc_cal_duration_s(const fja_cmd_t *start);
+
+/** A fja_cal_state_t as the tool prints it. */
+const char *fjc_cal_state_name(uint32_t state);
+
 #ifdef __cplusplus
 }
 #endif
