@@ -83,6 +83,21 @@ int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
     return SIM_OK;
 }
 
+void sim_cal_default_error(sim_params_t *prm)
+{
+    /* A 14-bit magnetic encoder a little off-centre: eccentricity 3 counts,
+     * ellipticity 1.5, and smaller 4th and 8th harmonics of the magnet and
+     * the read head: the few counts the issue names. */
+    prm->enc_err_h1_counts = 3.0;
+    prm->enc_err_h1_phase_deg = 30.0;
+    prm->enc_err_h2_counts = 1.5;
+    prm->enc_err_h2_phase_deg = 100.0;
+    prm->enc_err_h4_counts = 0.7;
+    prm->enc_err_h4_phase_deg = 200.0;
+    prm->enc_err_h8_counts = 0.3;
+    prm->enc_err_h8_phase_deg = 300.0;
+}
+
 static int figures(const sim_params_t *prm, sim_cal_figures_t *f)
 {
     sim_p1_row_t *row = calloc(1u, sizeof *row);
@@ -98,6 +113,7 @@ static int figures(const sim_params_t *prm, sim_cal_figures_t *f)
                                  .a3_worst = row->a3_worst,
                                  .cmd_rms = row->effort.cmd_rms_nm,
                                  .fault = row->health.fault};
+        f->floor_a3 = row->floor_a3;
         sim_p4_result_t p4;
         rc = sim_p4_run(prm, &p4, NULL);
         f->p4_rms_full = p4.rms_full;
@@ -121,7 +137,7 @@ int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res)
     *res = (sim_cal_result_t){0};
     int rc = sim_cal_procedure(prm, res);
     for (int c = 0; c < (int)SIM_CAL_CASES; ++c) {
-        res->fig[c] = (sim_cal_figures_t){NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, 0u};
+        res->fig[c] = (sim_cal_figures_t){NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, 0u};
     }
     res->ratio_a2 = res->ratio_a2_worst = res->ratio_a3_worst = res->ratio_p4 = NAN;
     res->ratio_worst = NAN;

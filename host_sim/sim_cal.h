@@ -53,6 +53,7 @@ typedef enum {
 
 typedef struct {
     double a1, a2, a3, a2_worst, a3_worst, cmd_rms;
+    double floor_a3; /**< P1's encoder floor: a3, mean over the phases (test_p1's target) */
     double p4_rms_full, p4_cmd_rms_full;
     uint32_t fault; /**< faults latched in any of the runs */
 } sim_cal_figures_t;
@@ -84,6 +85,9 @@ const char *sim_cal_state_name(int state);
  * of *res.  SIM_OK (whatever the run's outcome: res->state), or a sim_err_t.
  */
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
+
+/** The error the CAL protocol runs with unless given (README, "Joint-encoder calibration"). */
+void sim_cal_default_error(sim_params_t *prm);
 
 /** The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused). */
 int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res);

@@ -139,3 +139,17 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
         test_p6_grounded_bandwidth_is_at_least_25hz
         test_p6_transparency_is_within_1_5_percent
   SHORTFALL test_p6_transparency_is_within_1_5_percent)
+# Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
+# then P1 and P4 against the error-free encoder).
+fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
+  TESTS test_encoder_cal_run_is_accepted
+        test_encoder_cal_fit_matches_the_true_error
+        test_encoder_cal_uncalibrated_encoder_is_far_off
+        test_encoder_cal_p1_friction_within_1_5x
+        test_encoder_cal_p1_worst_phase_friction_within_1_5x
+        test_encoder_cal_p1_worst_phase_damping_within_1_5x
+        test_encoder_cal_p4_within_1_5x
+        test_encoder_cal_p1_bias_within_1_5x
+        test_encoder_cal_p1_damping_within_1_5x
+  SHORTFALL test_encoder_cal_p1_bias_within_1_5x
+            test_encoder_cal_p1_damping_within_1_5x)

@@ -1,0 +1,152 @@
+/*
+ * test_encoder_cal.c - protocol CAL (host_sim/sim_cal.h): the firmware's
+ * joint-encoder calibration run against a plant whose 14-bit joint encoder
+ * has a periodic error of a few counts (sim_cal_default_error: 3, 1.5, 0.7
+ * and 0.3 counts at 1, 2, 4 and 8 per revolution), then P1 (full row) and
+ * P4 with the fitted calibration against the error-free encoder.  Run once
+ * (the fixture entry), shared by the entries.
+ *
+ * Targets (issue 9): the calibrated P1 and P4 within 1.5 times the figures
+ * of an error-free encoder.  Read as the ratio of the calibrated figure to
+ * the error-free one for P1's mean |a2|, worst |a2|, worst |a3| and P4's
+ * rms_full; P1's mean a1 and a3, whose error-free values (2e-6 N m,
+ * 4.5e-6 N m s/rad) are cancellations over the eight start phases, are
+ * checked against 1.5 times as well, and also against P1's own targets.
+ * The fit's tolerance: every coefficient within 3e-3 counts of the true
+ * error as a function of the reading (sim_plant_joint_err_reading_coeffs).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include <cmocka.h>
+
+#include "fja_cal.h"
+#include "sim_cal.h"
+#include "sim_test_util.h"
+
+static int run_cal(void *buf)
+{
+    sim_params_t prm;
+    sim_params_default(&prm);
+    sim_cal_default_error(&prm);
+    return sim_cal_run(&prm, buf) == SIM_OK ? 0 : -1;
+}
+
+static int setup(void **state)
+{
+    sim_cal_result_t *r = calloc(1u, sizeof *r);
+    if (r == NULL || cached_run_(r, sizeof *r, run_cal) != 0) {
+        free(r);
+        return -1;
+    }
+    sim_report_cal_text(stdout, r);
+    *state = r;
+    return 0;
+}
+
+static const sim_cal_result_t *result(void **state)
+{
+    const sim_cal_result_t *r = *state;
+    for (int c = 0; c < (int)SIM_CAL_CASES; ++c) {
+        EXPECT_NO_FAULT(sim_cal_case_name((sim_cal_case_t)c), r->fig[c].fault);
+    }
+    return r;
+}
+
+static void test_encoder_cal_run_is_accepted(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    EXPECT_LE("state (2: done)", fabs((double)r->state - (double)FJA_CAL_DONE), 0.0);
+    EXPECT_LE("residual [counts RMS]", r->residual_counts, 0.02);
+    /* nothing attached: the spring carried almost nothing */
+    EXPECT_LE("largest |tau_A| during the run [N m]", r->max_abs_tau_nm, 0.5);
+    expect_done();
+}
+
+static void test_encoder_cal_fit_matches_the_true_error(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    EXPECT_LE("largest |fit - true| [counts]", r->coef_err_max_counts, 3e-3);
+    expect_done();
+}
+
+/* The error matters: without the calibration P1 and P4 are far off. */
+static void test_encoder_cal_uncalibrated_encoder_is_far_off(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    const sim_cal_figures_t *u = &r->fig[SIM_CAL_UNCAL];
+    const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
+    EXPECT_GE("uncalibrated / ideal P4 rms_full", u->p4_rms_full / i->p4_rms_full, 5.0);
+    EXPECT_GE("uncalibrated worst |a2| [N m]", u->a2_worst, 10.0 * i->a2_worst);
+    expect_done();
+}
+
+static void test_encoder_cal_p1_friction_within_1_5x(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    EXPECT_LE("calibrated / ideal mean |a2|", r->ratio_a2, 1.5);
+    expect_done();
+}
+
+static void test_encoder_cal_p1_worst_phase_friction_within_1_5x(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    EXPECT_LE("calibrated / ideal worst |a2|", r->ratio_a2_worst, 1.5);
+    expect_done();
+}
+
+static void test_encoder_cal_p1_worst_phase_damping_within_1_5x(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    EXPECT_LE("calibrated / ideal worst |a3|", r->ratio_a3_worst, 1.5);
+    expect_done();
+}
+
+static void test_encoder_cal_p4_within_1_5x(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    EXPECT_LE("calibrated / ideal P4 rms_full", r->ratio_p4, 1.5);
+    expect_done();
+}
+
+static void test_encoder_cal_p1_bias_within_1_5x(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
+    const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
+    EXPECT_LE("calibrated / ideal mean |a1|", fabs(c->a1) / fabs(i->a1), 1.5);
+    /* bound while short: P1's own target on |a1|, and a tenth of it */
+    BOUND_LE("calibrated mean |a1| [N m]", fabs(c->a1), 1.3e-4);
+    expect_done();
+}
+
+static void test_encoder_cal_p1_damping_within_1_5x(void **state)
+{
+    const sim_cal_result_t *r = result(state);
+    const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
+    const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
+    EXPECT_LE("calibrated / ideal mean |a3|", fabs(c->a3) / fabs(i->a3), 1.5);
+    /* bound while short: P1's own target, |a3| <= |floor a3| + 2e-5 */
+    BOUND_LE("calibrated mean |a3| [N m s/rad]", fabs(c->a3), fabs(i->floor_a3) + 2e-5);
+    expect_done();
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_encoder_cal_run_is_accepted),
+        cmocka_unit_test(test_encoder_cal_fit_matches_the_true_error),
+        cmocka_unit_test(test_encoder_cal_uncalibrated_encoder_is_far_off),
+        cmocka_unit_test(test_encoder_cal_p1_friction_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p1_worst_phase_friction_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p1_worst_phase_damping_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p4_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p1_bias_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p1_damping_within_1_5x),
+    };
+    return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
+}
