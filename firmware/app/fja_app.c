@@ -45,11 +45,9 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
 
 /* ---- init ------------------------------------------------------------------ */
 
-int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
+/* Every check of fja_app_init but the controller's (fja_ctrl_init). */
+static int check_app_fields(const fja_app_cfg_t *cfg)
 {
-    if (app == NULL || cfg == NULL) {
-        return FJA_ERR_NULL;
-    }
     int err = fja_enc_check_cfg(&cfg->motor_enc);
     if (err == FJA_OK) {
         err = fja_enc_check_cfg(&cfg->joint_enc);
@@ -75,6 +73,32 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     if (!(period_us >= 1.0f && period_us <= 1.0e6f)) {
         return isfinite(period_us) ? FJA_ERR_RANGE : FJA_ERR_NONFINITE;
     }
+    return FJA_OK;
+}
+
+int fja_app_check_cfg(const fja_app_cfg_t *cfg)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    const int err = check_app_fields(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    fja_ctrl_t ctrl; /* 0.7 KiB: far less stack than a whole fja_app_t */
+    return fja_ctrl_init(&ctrl, &cfg->ctrl);
+}
+
+int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
+{
+    if (app == NULL || cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    int err = check_app_fields(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    const float period_us = cfg->ctrl.design.period_s * 1.0e6f;
     /* Initialise the controller aside, so that *app stays untouched if its
      * configuration is refused.  (Copying is safe: fja_ctrl_t points only at
      * its configuration, never into itself.) */

@@ -429,6 +429,14 @@ typedef struct {
 int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg);
 
 /**
+ * The checks of fja_app_init alone (the controller's design included), with
+ * no instance: 0 or its error.  For validating a stored configuration
+ * without a whole fja_app_t on the stack (fja_params_decode).  Thread
+ * context.
+ */
+int fja_app_check_cfg(const fja_app_cfg_t *cfg);
+
+/**
  * One control tick (interrupt context; see the header comment).  Never
  * fails.  With app NULL or not initialised it commands zero current and the
  * fault output on hal, if hal is not NULL.

@@ -231,8 +231,7 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
         }
     }
     /* The values must be a configuration the application accepts. */
-    fja_app_t probe;
-    const int err = fja_app_init(&probe, &c);
+    const int err = fja_app_check_cfg(&c);
     if (err != FJA_OK) {
         return err;
     }
