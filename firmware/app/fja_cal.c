@@ -124,52 +124,104 @@ void fja_cal_acc_add(fja_cal_acc_t *acc, uint32_t raw, float err_counts)
     }
 }
 
-fja_cal_state_t fja_cal_acc_fit(const fja_cal_acc_t *acc, fja_cal_cfg_t *out,
-                                float *residual_rms_counts)
+/* x / sin x and sin x / x for |x| <= 8 pi / 64 (series to x^6: error < 1e-6). */
+static float x_over_sin(float x)
+{
+    const float x2 = x * x;
+    return 1.0f + x2 * (1.0f / 6.0f + x2 * (7.0f / 360.0f + x2 * (31.0f / 15120.0f)));
+}
+
+static float sin_over_x(float x)
+{
+    const float x2 = x * x;
+    return 1.0f - x2 * (1.0f / 6.0f - x2 * (1.0f / 120.0f - x2 * (1.0f / 5040.0f)));
+}
+
+/* cos and sin of pi / 64, the half-bin angle of FJA_CAL_BINS = 64. */
+#define COS_HALF_BIN 0.998795456205172f
+#define SIN_HALF_BIN 0.049067674327418f
+_Static_assert(FJA_CAL_BINS == 64u, "the half-bin rotation is pi / 64");
+
+/*
+ * c_k, s_k of the bin means m_b (mean removed) at the bin centres
+ * th_b = (2 b + 1) pi / 64, divided by the bin's averaging gain, and (with
+ * fit != NULL) the fitted curve's bin means added into fit[].  The angles
+ * come from rotations (no sin or cos: this runs in the tick that ends a
+ * run); 64 rotations lose about 64 float32 roundings, 4e-6 relative.
+ */
+static void harmonic(const float *m, uint32_t k, float *ck, float *sk, float *fit)
+{
+    /* e^{i k pi / 64} by k rotations of pi / 64, and its square: the step */
+    float c0 = 1.0f;
+    float s0 = 0.0f;
+    for (uint32_t j = 0; j < k; ++j) {
+        const float c = c0 * COS_HALF_BIN - s0 * SIN_HALF_BIN;
+        s0 = s0 * COS_HALF_BIN + c0 * SIN_HALF_BIN;
+        c0 = c;
+    }
+    const float cd = c0 * c0 - s0 * s0;
+    const float sd = 2.0f * s0 * c0;
+    const float x = (float)k * (TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
+    if (fit == NULL) {
+        float sc = 0.0f;
+        float ss = 0.0f;
+        float c = c0;
+        float s = s0;
+        for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
+            sc += m[b] * c;
+            ss += m[b] * s;
+            const float cn = c * cd - s * sd;
+            s = s * cd + c * sd;
+            c = cn;
+        }
+        const float g = (2.0f / (float)FJA_CAL_BINS) * x_over_sin(x);
+        *ck = sc * g;
+        *sk = ss * g;
+        return;
+    }
+    const float att = sin_over_x(x);
+    float c = c0;
+    float s = s0;
+    for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
+        fit[b] += att * (*ck * c + *sk * s);
+        const float cn = c * cd - s * sd;
+        s = s * cd + c * sd;
+        c = cn;
+    }
+}
+
+fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *out, float *residual_rms_counts)
 {
     if (acc->strayed) {
         return FJA_CAL_REJ_DEFLECTION;
     }
-    float mean[FJA_CAL_BINS];
+    /* The bin means, in place of the sums (the measurement is used up), less
+     * their mean; then bin_ref holds the fitted curve's bin means. */
+    float *mean = acc->sum;
+    float *fit = acc->bin_ref;
     float dc = 0.0f;
     for (size_t b = 0; b < FJA_CAL_BINS; ++b) {
         if (acc->n[b] < FJA_CAL_MIN_SAMPLES) {
             return FJA_CAL_REJ_COVERAGE;
         }
+    }
+    for (size_t b = 0; b < FJA_CAL_BINS; ++b) {
         mean[b] = acc->bin_ref[b] + acc->sum[b] / (float)acc->n[b];
         dc += mean[b];
     }
     dc /= (float)FJA_CAL_BINS;
-    /* Bin b's samples lie over [b, b + 1) of the revolution in bins: its
-     * mean of cos(k th) is cos(k th_b) sin(k pi / B) / (k pi / B) at the
-     * bin's centre th_b = 2 pi (b + 1/2) / B. */
+    for (size_t b = 0; b < FJA_CAL_BINS; ++b) {
+        mean[b] -= dc;
+        fit[b] = 0.0f;
+    }
     fja_cal_cfg_t c;
     for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
-        float sc = 0.0f;
-        float ss = 0.0f;
-        for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
-            const uint32_t ph2 = (k * (2u * b + 1u)) % (2u * FJA_CAL_BINS); /* in half bins */
-            const float th = TWO_PI_F * (float)ph2 / (float)(2u * FJA_CAL_BINS);
-            sc += (mean[b] - dc) * cosf(th);
-            ss += (mean[b] - dc) * sinf(th);
-        }
-        const float x = (float)k * (TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
-        const float g = (2.0f / (float)FJA_CAL_BINS) * x / sinf(x);
-        c.cos_counts[k - 1u] = sc * g;
-        c.sin_counts[k - 1u] = ss * g;
+        harmonic(mean, k, &c.cos_counts[k - 1u], &c.sin_counts[k - 1u], NULL);
+        harmonic(mean, k, &c.cos_counts[k - 1u], &c.sin_counts[k - 1u], fit);
     }
-    /* The residual: bin means against the fitted curve's bin means. */
     float r2 = 0.0f;
     for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
-        float fit = dc;
-        for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
-            const uint32_t ph2 = (k * (2u * b + 1u)) % (2u * FJA_CAL_BINS);
-            const float th = TWO_PI_F * (float)ph2 / (float)(2u * FJA_CAL_BINS);
-            const float x = (float)k * (TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
-            const float att = sinf(x) / x;
-            fit += att * (c.cos_counts[k - 1u] * cosf(th) + c.sin_counts[k - 1u] * sinf(th));
-        }
-        const float r = mean[b] - fit;
+        const float r = mean[b] - fit[b];
         r2 += r * r;
     }
     const float rms = sqrtf(r2 / (float)FJA_CAL_BINS);

@@ -161,9 +161,11 @@ void fja_cal_acc_add(fja_cal_acc_t *acc, uint32_t raw, float err_counts);
  * Fit harmonics 1..8 to a finished measurement: FJA_CAL_DONE with *out set,
  * or the refusal (FJA_CAL_REJ_*; *out untouched).  *residual_rms_counts
  * (may be NULL) is the RMS of the bin means about the fitted curve, when
- * every bin was covered.
+ * every bin was covered.  It uses the measurement up (its arrays hold the
+ * bin means and the fitted curve afterwards).  Interrupt-safe: no sin or
+ * cos (rotations), about 3,000 float operations, no large locals.
  */
-fja_cal_state_t fja_cal_acc_fit(const fja_cal_acc_t *acc, fja_cal_cfg_t *out,
+fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *out,
                                 float *residual_rms_counts);
 
 #ifdef __cplusplus
