@@ -33,7 +33,7 @@ int fja_app_check_joint_cal(const fja_app_cfg_t *cfg)
     }
     /* The table is over one revolution of the raw reading. */
     if (!fja_cal_cfg_is_zero(&cfg->joint_cal) &&
-        (float)cfg->joint_enc.modulus != cfg->joint_enc.counts_per_rev) {
+        fja_cal_u64_to_float(cfg->joint_enc.modulus) != cfg->joint_enc.counts_per_rev) {
         return FJA_ERR_RANGE;
     }
     return FJA_OK;
@@ -77,7 +77,7 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
     if (av < FJA_APP_CAL_SPEED_MIN_RAD_S || av > FJA_APP_CAL_SPEED_MAX_RAD_S ||
         revs > FJA_APP_CAL_REVOLUTIONS_MAX ||
         !app->defl.exact ||
-        (float)cfg->joint_enc.modulus != cfg->joint_enc.counts_per_rev) {
+        fja_cal_u64_to_float(cfg->joint_enc.modulus) != cfg->joint_enc.counts_per_rev) {
         return FJA_ERR_RANGE;
     }
     const float period_s = cfg->ctrl.design.period_s;
@@ -102,7 +102,7 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
     app->cal_step_rad = v * period_s;
     /* mult_h = dir_h L / cpr_h: a joint count is 2 mult_h units of pi / L,
      * and reading - motor is minus the deflection */
-    app->cal_err_scale = -0.5f / (float)app->defl.mult_h;
+    app->cal_err_scale = -0.5f / fja_enc_count_to_float(app->defl.mult_h);
     const uint32_t hold = ticks_of(FJA_APP_CAL_HOLD_S, period_s);
     const uint32_t lead = ticks_of(FJA_APP_CAL_LEAD_RAD / av, period_s);
     const uint32_t rev = ticks_of((float)revs * TWO_PI_F / av, period_s);

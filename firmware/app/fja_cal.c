@@ -69,7 +69,7 @@ int fja_cal_init(fja_cal_t *cal, const fja_cal_cfg_t *cfg, uint64_t modulus)
         return FJA_ERR_RANGE;
     }
     memset(cal, 0, sizeof *cal);
-    cal->idx_scale = (float)FJA_CAL_TABLE_N / (float)modulus;
+    cal->idx_scale = (float)FJA_CAL_TABLE_N / fja_cal_u64_to_float(modulus);
     if (fja_cal_cfg_is_zero(cfg)) {
         return FJA_OK; /* inactive: the front end does not call it */
     }
@@ -93,7 +93,7 @@ int fja_cal_init(fja_cal_t *cal, const fja_cal_cfg_t *cfg, uint64_t modulus)
 void fja_cal_acc_start(fja_cal_acc_t *acc, uint64_t modulus)
 {
     memset(acc, 0, sizeof *acc);
-    acc->bin_scale = (float)FJA_CAL_BINS / (float)modulus;
+    acc->bin_scale = (float)FJA_CAL_BINS / fja_cal_u64_to_float(modulus);
 }
 
 void fja_cal_acc_add(fja_cal_acc_t *acc, uint32_t raw, float err_counts)

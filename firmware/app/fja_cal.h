@@ -82,6 +82,15 @@ typedef struct {
     float sin_counts[FJA_CAL_HARMONICS]; /**< of sin(k th) */
 } fja_cal_cfg_t;
 
+/**
+ * (float)m for 0 <= m <= 2^32 without the soft-float 64-bit conversion
+ * (__aeabi_ul2f, which the tick path must not reach).
+ */
+static inline float fja_cal_u64_to_float(uint64_t m)
+{
+    return m > UINT32_MAX ? 4294967296.0f : (float)(uint32_t)m;
+}
+
 /** The correction table (RAM, ~530 bytes). */
 typedef struct {
     bool active;      /**< some coefficient is non-zero */
