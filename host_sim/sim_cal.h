@@ -92,8 +92,7 @@ void sim_cal_default_error(sim_params_t *prm);
 /** The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused). */
 int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res);
 
-void sim_report_cal_text(FILE *out, const sim_cal_result_t *r);
-void sim_report_cal_json(FILE *out, const sim_cal_result_t *r);
+/* Its reports: sim_report.h. */
 
 #ifdef __cplusplus
 }

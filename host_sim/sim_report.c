@@ -430,3 +430,71 @@ void sim_report_p3_csv(FILE *out, const sim_p3_case_t *c)
                 p->clipped ? 1 : 0);
     }
 }
+
+/* ---- CAL (sim_cal.h) ---- */
+
+void sim_report_cal_text(FILE *out, const sim_cal_result_t *r)
+{
+    fprintf(out, "CAL  joint-encoder calibration: %s after %.1f s, residual %.4f counts RMS, "
+                 "largest coefficient error %.2e counts, largest |tau_A| %.3f N m\n",
+            sim_cal_state_name(r->state), r->duration_s, r->residual_counts,
+            r->coef_err_max_counts, r->max_abs_tau_nm);
+    fputs("  k   true cos   true sin    fit cos    fit sin  (counts)\n", out);
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        fprintf(out, "  %zu %10.5f %10.5f %10.5f %10.5f\n", k + 1u, r->true_cos[k], r->true_sin[k],
+                r->fit_cos[k], r->fit_sin[k]);
+    }
+    fputs("  encoder           a1          a2          a3    a2_worst    a3_worst  cmd_rms"
+          "  P4 rms_full\n",
+          out);
+    for (int c = 0; c < (int)SIM_CAL_CASES; ++c) {
+        const sim_cal_figures_t *f = &r->fig[c];
+        fprintf(out, "  %-12s %11.3e %11.3e %11.3e %11.3e %11.3e %8.3f %12.5f\n",
+                sim_cal_case_name((sim_cal_case_t)c), f->a1, f->a2, f->a3, f->a2_worst,
+                f->a3_worst, f->cmd_rms, f->p4_rms_full);
+    }
+    fprintf(out, "  calibrated / ideal: |a2| %.3f, a2_worst %.3f, a3_worst %.3f, P4 %.3f "
+                 "(target <= 1.5)\n",
+            r->ratio_a2, r->ratio_a2_worst, r->ratio_a3_worst, r->ratio_p4);
+}
+
+void sim_report_cal_json(FILE *out, const sim_cal_result_t *r)
+{
+    fprintf(out, "{\"protocol\": \"CAL\", \"state\": \"%s\", ", sim_cal_state_name(r->state));
+    json_key_num(out, "duration_s", r->duration_s, true);
+    json_key_num(out, "residual_counts", r->residual_counts, true);
+    json_key_num(out, "max_dev_counts", r->max_dev_counts, true);
+    json_key_num(out, "max_abs_tau_nm", r->max_abs_tau_nm, true);
+    json_key_num(out, "coef_err_max_counts", r->coef_err_max_counts, true);
+    fputs("\"harmonics\": [", out);
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        fprintf(out, "%s{\"k\": %zu, ", k == 0u ? "" : ", ", k + 1u);
+        json_key_num(out, "true_cos", r->true_cos[k], true);
+        json_key_num(out, "true_sin", r->true_sin[k], true);
+        json_key_num(out, "fit_cos", r->fit_cos[k], true);
+        json_key_num(out, "fit_sin", r->fit_sin[k], false);
+        fputc('}', out);
+    }
+    fputs("], \"runs\": [", out);
+    for (int c = 0; c < (int)SIM_CAL_CASES; ++c) {
+        const sim_cal_figures_t *f = &r->fig[c];
+        fprintf(out, "%s{\"encoder\": \"%s\", ", c == 0 ? "" : ", ",
+                sim_cal_case_name((sim_cal_case_t)c));
+        json_key_num(out, "a1", f->a1, true);
+        json_key_num(out, "a2", f->a2, true);
+        json_key_num(out, "a3", f->a3, true);
+        json_key_num(out, "a2_worst", f->a2_worst, true);
+        json_key_num(out, "a3_worst", f->a3_worst, true);
+        json_key_num(out, "cmd_rms", f->cmd_rms, true);
+        json_key_num(out, "p4_rms_full", f->p4_rms_full, true);
+        json_key_num(out, "p4_cmd_rms_full", f->p4_cmd_rms_full, true);
+        fprintf(out, "\"fault\": %u}", (unsigned)f->fault);
+    }
+    fputs("], ", out);
+    json_key_num(out, "ratio_a2", r->ratio_a2, true);
+    json_key_num(out, "ratio_a2_worst", r->ratio_a2_worst, true);
+    json_key_num(out, "ratio_a3_worst", r->ratio_a3_worst, true);
+    json_key_num(out, "ratio_p4", r->ratio_p4, true);
+    json_key_num(out, "ratio_worst", r->ratio_worst, false);
+    fputs("}\n", out);
+}

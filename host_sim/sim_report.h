@@ -18,6 +18,7 @@
 
 #include <stdio.h>
 
+#include "sim_cal.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
 
@@ -33,6 +34,9 @@ void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t 
 void sim_report_p6_text(FILE *out, const sim_p6_result_t *r);
 
 void sim_report_p1_json(FILE *out, const sim_p1_result_t *r);
+/** Protocol CAL (sim_cal.h): a table, or one JSON object with the keys of README.md. */
+void sim_report_cal_text(FILE *out, const sim_cal_result_t *r);
+void sim_report_cal_json(FILE *out, const sim_cal_result_t *r);
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r);
 void sim_report_p3_json(FILE *out, const sim_p3_result_t *r);
 void sim_report_p4_json(FILE *out, const sim_p4_result_t *r);

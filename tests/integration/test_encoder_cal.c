@@ -26,6 +26,7 @@
 
 #include "fja_cal.h"
 #include "sim_cal.h"
+#include "sim_report.h"
 #include "sim_test_util.h"
 
 static int run_cal(void *buf)
