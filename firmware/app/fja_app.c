@@ -256,7 +256,10 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     }
 
     /* 4. Control, on the last good angles when a reading is bad. */
-    fja_app_cal_before_ctrl(app, rj.raw, sensors_ok); /* a calibration run's set point, sample */
+    const bool cal_tick = (tel->cal_state == FJA_CAL_RUNNING); /* no call when none runs */
+    if (cal_tick) {
+        fja_app_cal_before_ctrl(app, rj.raw, sensors_ok); /* the run's set point, sample */
+    }
     const fja_ctrl_in_t in = {
         /* the joint angle plus the deflection formed in whole counts, so
          * theta_m - theta_h carries no rounding of the angle (fja_defl.h) */
@@ -268,7 +271,9 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     const uint32_t fault_before = fja_ctrl_fault(&app->ctrl);
     fja_ctrl_step(&app->ctrl, &in, &out);
     fja_app_sup_ctrl(app, hal, &out, fault_before);
-    fja_app_cal_after_ctrl(app, &out);
+    if (cal_tick) {
+        fja_app_cal_after_ctrl(app, &out);
+    }
 
     /* 5. Outputs.  The controller already gives zero current on a fault;
      * enforcing it here keeps the safe state independent of it. */

@@ -299,21 +299,30 @@ typedef struct {
     float imp_tau_offset_nm; /**< IMPEDANCE: torque added to the virtual spring */
     /* START_IDENT: the fja_ident_cfg_t fields; period and current limit come
      * from cfg.ctrl.  A field marked "0: default" takes FJA_APP_IDENT_*. */
-    fja_ident_kind_t ident_kind;    /**< FJA_IDENT_PRBS or FJA_IDENT_CHIRP */
-    float ident_amplitude_a;        /**< > 0; |bias| + amplitude <= 50 % of the current limit */
-    float ident_duration_s;         /**< one tick .. 3600 s */
-    float ident_bias_a;             /**< constant offset (0: none) */
-    uint8_t ident_prbs_order;       /**< PRBS register bits 3..31 (0: default 11) */
-    uint16_t ident_prbs_hold_ticks; /**< PRBS ticks per bit (0: default 25) */
-    uint32_t ident_prbs_seed;       /**< PRBS initial register (0: default 1) */
-    float ident_chirp_f0_hz;        /**< CHIRP start; with f1 = 0 it must be 0 too */
-    float ident_chirp_f1_hz;        /**< CHIRP end, <= Nyquist (0: the band 0.5..40 Hz) */
+    /* START_IDENT's and START_CAL's arguments share their bytes (one command
+     * has one kind): fja_cmd_t is zeroed per decoded frame on the tick. */
+    union {
+        struct {
+            fja_ident_kind_t ident_kind;    /**< FJA_IDENT_PRBS or FJA_IDENT_CHIRP */
+            float ident_amplitude_a;        /**< > 0; |bias| + amplitude <= 50 % of the current limit */
+            float ident_duration_s;         /**< one tick .. 3600 s */
+            float ident_bias_a;             /**< constant offset (0: none) */
+            uint8_t ident_prbs_order;       /**< PRBS register bits 3..31 (0: default 11) */
+            uint16_t ident_prbs_hold_ticks; /**< PRBS ticks per bit (0: default 25) */
+            uint32_t ident_prbs_seed;       /**< PRBS initial register (0: default 1) */
+            float ident_chirp_f0_hz;        /**< CHIRP start; with f1 = 0 it must be 0 too */
+            float ident_chirp_f1_hz;        /**< CHIRP end, <= Nyquist (0: the band 0.5..40 Hz) */
+        };
+        struct {
+            float cal_speed_rad_s;   /**< START_CAL: rotation speed, sign = direction, 0:
+                                          default (FJA_APP_CAL_SPEED_RAD_S); |.| in
+                                          [0.01, 1] rad/s */
+            uint8_t cal_revolutions; /**< START_CAL: revolutions measured, 0: default
+                                          (FJA_APP_CAL_REVOLUTIONS), at most 16 */
+        };
+    };
     uint16_t param_index;           /**< PARAM_READ / PARAM_WRITE (fja_params.h indices) */
     uint32_t param_value;           /**< PARAM_WRITE: the record bits; PARAM_READ: the answer */
-    float cal_speed_rad_s;          /**< START_CAL: rotation speed, sign = direction, 0: default
-                                         (FJA_APP_CAL_SPEED_RAD_S); |.| in [0.01, 1] rad/s */
-    uint8_t cal_revolutions;        /**< START_CAL: revolutions measured, 0: default
-                                         (FJA_APP_CAL_REVOLUTIONS), at most 16 */
 } fja_cmd_t;
 
 /** Where an identification stands (telemetry). */
@@ -380,7 +389,6 @@ typedef struct {
     fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
     fja_enc_t joint;
     fja_defl_t defl;        /**< exact deflection from the two counts (fja_defl.h) */
-    fja_cal_t joint_cal;    /**< the joint encoder's correction table (cfg.joint_cal) */
     uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
     uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
     int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */
@@ -405,9 +413,10 @@ typedef struct {
     uint8_t telemetry_counter;
     fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */
     fja_ident_t ident;         /**< its generator (points at ident_cfg) */
+    fja_app_telemetry_t tel;
+    /* Last, the calibration's large parts: the fields above stay within the
+     * short load offsets of the target (VLDR reaches 1020 bytes). */
     /* A joint-encoder calibration run (fja_app_cal.c). */
-    fja_cal_acc_t cal_acc;     /**< its measurement */
-    fja_cal_cfg_t cal_result;  /**< the last accepted fit */
     float cal_theta0_rad;      /**< set point at the start */
     float cal_step_rad;        /**< set-point travel per tick, signed */
     float cal_err_scale;       /**< deflection numerator to joint counts: -1 / (2 mult_h) */
@@ -415,7 +424,9 @@ typedef struct {
     uint32_t cal_meas_start;   /**<   ends, the ramp ends */
     uint32_t cal_meas_end;
     uint32_t cal_ramp_end;
-    fja_app_telemetry_t tel;
+    fja_cal_cfg_t cal_result;  /**< the last accepted fit */
+    fja_cal_t joint_cal;       /**< the joint encoder's correction table (cfg.joint_cal) */
+    fja_cal_acc_t cal_acc;     /**< the run's measurement */
 } fja_app_t;
 
 /**
