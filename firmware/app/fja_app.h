@@ -145,7 +145,9 @@
  * by side (one per joint), each with its own HAL context.  No globals, no
  * allocation.  fja_app_step is interrupt-safe and bounded: at most
  * FJA_APP_MAX_RX_PER_TICK frames are taken per tick; its cost is that of
- * fja_ctrl_step plus two 64-bit integer-to-float conversions, one
+ * fja_ctrl_step plus two 64-bit integer-to-float conversions, one table
+ * interpolation with a joint calibration, one fja_cal_acc_add while
+ * calibrating (and fja_cal_acc_fit on the run's last tick), one
  * fja_ident_step while identifying, and at most FJA_APP_MAX_RX_PER_TICK + 2
  * frame decodes or encodes besides the ERROR replies.  (fja_app_command's
  * START_IDENT runs fja_ident_init twice: a few dozen operations.)
