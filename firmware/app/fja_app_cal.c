@@ -24,6 +24,7 @@
  * anything in the plan). */
 #define FJA_APP_CAL_DITHER       0.25f
 #define FJA_APP_CAL_DITHER_TICKS 1732u
+_Static_assert(FJA_APP_CAL_DITHER_TICKS % 4u == 0u, "whole half and quarter periods");
 
 int fja_app_check_joint_cal(const fja_app_cfg_t *cfg)
 {
@@ -147,10 +148,10 @@ void fja_app_cal_before_ctrl(fja_app_t *app, uint32_t joint_raw, bool sensors_ok
      * monotonic (|dither| < 1). */
     const uint32_t p = FJA_APP_CAL_DITHER_TICKS;
     const float ph = (float)(m % p);
-    const float half = (float)(p / 2u);
+    const float half = 0.5f * (float)p;
     const float q_int = (ph < half) ? 0.5f * ph * (ph - half)              /* <= 0 */
                                     : 0.5f * (ph - half) * ((float)p - ph); /* >= 0 */
-    const float dither = FJA_APP_CAL_DITHER * q_int / (float)(p / 4u);
+    const float dither = FJA_APP_CAL_DITHER * q_int / (0.25f * (float)p);
     app->sp.imp_setpoint_rad =
         app->cal_theta0_rad + ((float)m + dither) * app->cal_step_rad;
     (void)fja_ctrl_set_setpoint(&app->ctrl, &app->sp); /* finite: cannot be refused */
