@@ -46,11 +46,9 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
 
 /* ---- init ------------------------------------------------------------------ */
 
-int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
+/* Every check of fja_app_init but the controller's (fja_ctrl_init). */
+static int check_app_fields(const fja_app_cfg_t *cfg)
 {
-    if (app == NULL || cfg == NULL) {
-        return FJA_ERR_NULL;
-    }
     int err = fja_enc_check_cfg(&cfg->motor_enc);
     if (err == FJA_OK) {
         err = fja_enc_check_cfg(&cfg->joint_enc);
@@ -62,6 +60,10 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
         cfg->deadline_miss_limit > 32u || cfg->arm_window_ticks < 1u) {
         return FJA_ERR_RANGE;
     }
+    err = fja_app_check_joint_cal(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
     if (!isfinite(cfg->joint_speed_max_rad_s) || !isfinite(cfg->dob_max_nm)) {
         return FJA_ERR_NONFINITE;
     }
@@ -72,6 +74,32 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     if (!(period_us >= 1.0f && period_us <= 1.0e6f)) {
         return isfinite(period_us) ? FJA_ERR_RANGE : FJA_ERR_NONFINITE;
     }
+    return FJA_OK;
+}
+
+int fja_app_check_cfg(const fja_app_cfg_t *cfg)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    const int err = check_app_fields(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    fja_ctrl_t ctrl; /* 0.7 KiB: far less stack than a whole fja_app_t */
+    return fja_ctrl_init(&ctrl, &cfg->ctrl);
+}
+
+int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
+{
+    if (app == NULL || cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    int err = check_app_fields(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    const float period_us = cfg->ctrl.design.period_s * 1.0e6f;
     /* Initialise the controller aside, so that *app stays untouched if its
      * configuration is refused.  (Copying is safe: fja_ctrl_t points only at
      * its configuration, never into itself.) */
@@ -86,6 +114,8 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     (void)fja_enc_init(&app->motor, &cfg->motor_enc); /* checked above */
     (void)fja_enc_init(&app->joint, &cfg->joint_enc);
     fja_defl_init(&app->defl, &cfg->motor_enc, &cfg->joint_enc);
+    (void)fja_cal_init(&app->joint_cal, &cfg->joint_cal, cfg->joint_enc.modulus); /* checked */
+    fja_enc_set_cal(&app->joint, &app->joint_cal);
     app->telemetry_countdown = cfg->telemetry_div;
     app->tel.last_reject_reason = FJA_CAN_OK;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
@@ -227,6 +257,10 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     }
 
     /* 4. Control, on the last good angles when a reading is bad. */
+    const bool cal_tick = (tel->cal_state == FJA_CAL_RUNNING); /* no call when none runs */
+    if (cal_tick) {
+        fja_app_cal_before_ctrl(app, rj.raw, sensors_ok); /* the run's set point, sample */
+    }
     const fja_ctrl_in_t in = {
         /* the joint angle plus the deflection formed in whole counts, so
          * theta_m - theta_h carries no rounding of the angle (fja_defl.h) */
@@ -238,6 +272,9 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     const uint32_t fault_before = fja_ctrl_fault(&app->ctrl);
     fja_ctrl_step(&app->ctrl, &in, &out);
     fja_app_sup_ctrl(app, hal, &out, fault_before);
+    if (cal_tick) {
+        fja_app_cal_after_ctrl(app, &out);
+    }
 
     /* 5. Outputs.  The controller already gives zero current on a fault;
      * enforcing it here keeps the safe state independent of it. */
