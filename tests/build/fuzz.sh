@@ -7,7 +7,8 @@
 # corpus tests/fuzz/corpus/<target>.  A finding (crash, sanitizer report,
 # broken invariant, leak, timeout) fails the run; the reproducer is left in
 # <build-tree>/artifacts.  Prints "FUZZ <target> <executions> execs <seconds> s"
-# per target.
+# per target.  FJA_FUZZ_TIMEOUT_S (default 10) is libFuzzer's per-input
+# wall-clock limit.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source-path=SCRIPTDIR source=lib.sh
@@ -46,7 +47,7 @@ for t in "${targets[@]}"; do
         limit=(-max_total_time="$seconds")
     fi
     start=$(date +%s.%N)
-    if ! "$tree/tests/fuzz/fuzz_$t" "${limit[@]}" -print_final_stats=1 -timeout=10 \
+    if ! "$tree/tests/fuzz/fuzz_$t" "${limit[@]}" -print_final_stats=1 -timeout="${FJA_FUZZ_TIMEOUT_S:-10}" \
         -rss_limit_mb=1024 -artifact_prefix="$tree/artifacts/$t-" "$work" >"$log" 2>&1; then
         tail -n 40 "$log" >&2
         fja_fail "fuzz_$t found a problem (reproducer in $tree/artifacts, log $log)"

@@ -9,5 +9,8 @@ set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
 runs=${1:-10000000}
 seconds=${2:-0}
+# Long runs share the machine: a 10 s wall-clock limit per input reported a
+# descheduled process as a timeout (a 0.05 s input), so the limit is 60 s here.
+export FJA_FUZZ_TIMEOUT_S=${FJA_FUZZ_TIMEOUT_S:-60}
 exec nice -n 10 bash "$src/tests/build/fuzz.sh" cmake Ninja "$src" "$src/build/fuzz-long" \
     "$runs" "$seconds"
