@@ -77,8 +77,11 @@ int fja_cal_init(fja_cal_t *cal, const fja_cal_cfg_t *cfg, uint64_t modulus)
     for (uint32_t i = 0; i < FJA_CAL_TABLE_N; ++i) {
         peak = fmaxf(peak, fabsf(table_point(cfg, i)));
     }
-    if (!(peak > 0.0f)) {
-        return FJA_OK; /* coefficients that cancel everywhere (denormals) */
+    /* Below a millionth of a count the correction is none: coefficients
+     * that cancel everywhere, or denormals, whose peak / 32000 would make
+     * the table's scale underflow to zero (found by fuzz_params). */
+    if (!(peak > 1.0e-6f)) {
+        return FJA_OK;
     }
     cal->lsb_counts = peak / 32000.0f;
     for (uint32_t i = 0; i < FJA_CAL_TABLE_N; ++i) {

@@ -40,7 +40,7 @@ PY
 [ ${#files[@]} -gt 0 ] || fja_fail "no C file of ${dirs[*]} in $db"
 for d in "${dirs[@]}"; do
     while IFS= read -r f; do
-        printf '%s\n' "${files[@]}" | grep -qxF "$(realpath "$f")" ||
+        printf '%s\n' "${files[@]}" | grep -xF "$(realpath "$f")" >/dev/null ||
             echo "not checked (no host compile command): ${f#"$src"/}"
     done < <(find "$src/$d" -name '*.c' 2>/dev/null)
 done

@@ -2,9 +2,11 @@
  * fuzz_params.c - libFuzzer target: the parameter record decoder
  * (fja_params_decode).  The first byte says whether to patch the CRC of
  * the rest (so that the fuzzer reaches the value checks, not only the
- * CRC); the rest is the record.  Invariants: a record that decodes encodes
- * back to the same bytes, and its configuration initialises an
- * application; one that does not decode leaves the output untouched.
+ * CRC); the rest is the record.  Invariants: a record of the current
+ * version that decodes encodes back to the same bytes (an older one, to a
+ * current record of the same configuration), and its configuration
+ * initialises an application; one that does not decode leaves the output
+ * untouched.  Seeds: default_record (version 1, migrated), default_record_v2.
  */
 #include <stddef.h>
 #include <stdint.h>
@@ -43,10 +45,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         return 0;
     }
+    /* A record of this version encodes back to itself; an older one (a
+     * migrated version 1) encodes to a current record that decodes to the
+     * same configuration and sequence. */
     uint8_t again[FJA_PARAMS_RECORD];
-    if (fja_params_encode(&cfg, seq, again, sizeof again) != (int)FJA_PARAMS_RECORD ||
-        memcmp(again, rec, FJA_PARAMS_RECORD) != 0) {
+    if (fja_params_encode(&cfg, seq, again, sizeof again) != (int)FJA_PARAMS_RECORD) {
         abort();
+    }
+    if ((rec[4] | (rec[5] << 8)) == (int)FJA_PARAMS_VERSION) {
+        if (memcmp(again, rec, FJA_PARAMS_RECORD) != 0) {
+            abort();
+        }
+    } else {
+        static fja_app_cfg_t migrated;
+        uint32_t seq2 = 0u;
+        uint8_t twice[FJA_PARAMS_RECORD];
+        if (fja_params_decode(again, sizeof again, &migrated, &seq2) != FJA_OK || seq2 != seq ||
+            fja_params_encode(&migrated, seq2, twice, sizeof twice) != (int)FJA_PARAMS_RECORD ||
+            memcmp(twice, again, FJA_PARAMS_RECORD) != 0) {
+            abort();
+        }
     }
     static fja_app_t app;
     if (fja_app_init(&app, &cfg) != FJA_OK) {

@@ -23,7 +23,7 @@ can_up() {
         ip link set "$i" txqueuelen 100 || fail "ip link set $i txqueuelen 100"
         ip link set "$i" up || fail "ip link set $i up"
     done
-    ip -details link show can0 | grep -q "bitrate 1000000" || fail "can0 has not the bit rate set"
+    ip -details link show can0 | grep "bitrate 1000000" >/dev/null || fail "can0 has not the bit rate set"
 }
 # wait_for FILE PATTERN SECONDS
 wait_for() {

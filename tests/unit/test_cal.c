@@ -71,6 +71,12 @@ static void test_zero_calibration_is_inactive_and_bad_ones_are_refused(void **st
     const fja_cal_cfg_t zero = {{0}, {0}};
     assert_int_equal(fja_cal_init(&cal, &zero, CPR), FJA_OK);
     assert_false(cal.active);
+    /* A denormal coefficient is no correction (its table scale would
+     * underflow to zero and the table fill NaN: found by fuzz_params). */
+    fja_cal_cfg_t tiny = {{0}, {0}};
+    tiny.sin_counts[6] = 5.5e-40f;
+    assert_int_equal(fja_cal_init(&cal, &tiny, CPR), FJA_OK);
+    assert_false(cal.active);
     fja_cal_cfg_t bad = SOME;
     bad.sin_counts[5] = NAN;
     assert_int_equal(fja_cal_check_cfg(&bad), FJA_ERR_NONFINITE);

@@ -49,7 +49,9 @@ moddir=$cache/kernel/lib/modules/$kver
 depmod -b "$cache/kernel" "$kver" || die "depmod failed (package kmod)"
 
 bb=/bin/busybox
-[ -x "$bb" ] && "$bb" --list | grep -qx sh || die "busybox-static is needed (/bin/busybox)"
+# grep without -q reads the whole list: with pipefail, grep -q leaving early
+# killed busybox with SIGPIPE now and then, and the check failed.
+[ -x "$bb" ] && "$bb" --list | grep -x sh >/dev/null || die "busybox-static is needed (/bin/busybox)"
 
 root=$cache/initramfs.d
 rm -rf "$root"
