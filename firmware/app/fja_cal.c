@@ -121,7 +121,7 @@ void fja_cal_acc_add(fja_cal_acc_t *acc, uint32_t raw, float err_counts)
     if (acc->n[b] == 0u) {
         acc->bin_ref[b] = d;
     }
-    if (acc->n[b] < UINT32_MAX) {
+    if (acc->n[b] < UINT16_MAX) {
         acc->sum[b] += d - acc->bin_ref[b];
         acc->n[b]++;
     }

@@ -176,6 +176,23 @@ static void test_fit_recovers_the_harmonics(void **state)
     assert_true(rms >= 0.0f && rms < 0.02f);
 }
 
+static void test_a_full_bin_takes_no_more_and_the_fit_holds(void **state)
+{
+    (void)state;
+    /* 0.0004 rad/s: 256 samples per count, 65,536 per bin, one more than
+     * a bin holds; the last samples of every bin are left out */
+    feed(&acc, &SOME, 1.0, 1.0 / 256.0, 0.0);
+    for (size_t b = 0; b < FJA_CAL_BINS; ++b) {
+        assert_int_equal(acc.n[b], UINT16_MAX);
+    }
+    fja_cal_cfg_t fit;
+    assert_int_equal(fja_cal_acc_fit(&acc, &fit, NULL), FJA_CAL_DONE);
+    for (size_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        assert_true(fabsf(fit.cos_counts[k] - SOME.cos_counts[k]) < 2e-3f);
+        assert_true(fabsf(fit.sin_counts[k] - SOME.sin_counts[k]) < 2e-3f);
+    }
+}
+
 static void test_partial_revolution_is_refused(void **state)
 {
     (void)state;
@@ -225,6 +242,7 @@ int main(void)
         cmocka_unit_test(test_zero_calibration_is_inactive_and_bad_ones_are_refused),
         cmocka_unit_test(test_front_end_subtracts_the_error_and_the_deflection_adds_it_back),
         cmocka_unit_test(test_fit_recovers_the_harmonics),
+        cmocka_unit_test(test_a_full_bin_takes_no_more_and_the_fit_holds),
         cmocka_unit_test(test_partial_revolution_is_refused),
         cmocka_unit_test(test_a_stray_sample_is_refused),
         cmocka_unit_test(test_an_error_beyond_the_model_is_refused),
