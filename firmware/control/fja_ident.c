@@ -180,7 +180,7 @@ float fja_ident_step(fja_ident_t *g)
         g->hold_left--;
         x = g->level;
     } else {
-        x = sinf(FJA_TWO_PI_F * g->phase);
+        x = fja_sin_turn(g->phase);
         /* f * period <= 0.5 (validated), so one wrap keeps phase in [0, 1). */
         g->phase += g->f_hz * cfg->period_s;
         if (g->phase >= 1.0f) {

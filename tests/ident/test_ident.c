@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "fja_ident.h"
+#include "fja_math.h"
 
 static fja_ident_cfg_t prbs_cfg(void)
 {
@@ -333,6 +334,32 @@ static void test_ident_chirp_sweeps_from_f0_to_f1(void **state)
     assert_true(fabs(f_last - (40.0 - 0.05 * df)) < 0.5);
 }
 
+/* The chirp's sine: within 2e-7 of sin(2 pi p) over the turn, bounded by 1. */
+static void test_sin_turn_matches_the_sine_over_a_turn(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (uint32_t k = 0u; k < 400000u; ++k) {
+        const float p = (float)k / 400000.0f;
+        const float v = fja_sin_turn(p);
+        assert_true(v >= -1.0f && v <= 1.0f);
+        const double e = fabs((double)v - sin(2.0 * 3.14159265358979323846 * (double)p));
+        worst = e > worst ? e : worst;
+    }
+    /* the quarter-turn boundaries, where the branch changes */
+    for (uint32_t q = 0u; q < 4u; ++q) {
+        const float b = 0.125f + 0.25f * (float)q;
+        const float around[3] = {nextafterf(b, 0.0f), b, nextafterf(b, 1.0f)};
+        for (size_t i = 0u; i < 3u; ++i) {
+            const float p = around[i];
+            const double e = fabs((double)fja_sin_turn(p) - sin(2.0 * 3.14159265358979323846 * (double)p));
+            worst = e > worst ? e : worst;
+        }
+    }
+    assert_true(worst < 2e-7);
+    assert_true(fja_sin_turn(0.25f) == 1.0f && fja_sin_turn(0.75f) == -1.0f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -345,6 +372,7 @@ int main(void)
         cmocka_unit_test(test_ident_prbs_is_maximal_length),
         cmocka_unit_test(test_ident_prbs_holds_each_bit_for_its_ticks),
         cmocka_unit_test(test_ident_chirp_sweeps_from_f0_to_f1),
+        cmocka_unit_test(test_sin_turn_matches_the_sine_over_a_turn),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
