@@ -90,7 +90,7 @@ int fja_app_check_cfg(const fja_app_cfg_t *cfg)
     return fja_ctrl_init(&ctrl, &cfg->ctrl);
 }
 
-int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
+FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
 {
     if (app == NULL || cfg == NULL) {
         return FJA_ERR_NULL;
@@ -268,27 +268,29 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         .theta_h_rad = fja_enc_angle_rad(&app->joint),
         .sensors_ok = sensors_ok,
     };
-    fja_ctrl_out_t out;
+    /* The step writes its output straight into the telemetry (nothing reads
+     * the last tick's there between here and the end of the step). */
+    fja_ctrl_out_t *const out = &tel->ctrl;
     const uint32_t fault_before = fja_ctrl_fault(&app->ctrl);
-    fja_ctrl_step(&app->ctrl, &in, &out);
-    fja_app_sup_ctrl(app, hal, &out, fault_before);
+    fja_ctrl_step(&app->ctrl, &in, out);
+    fja_app_sup_ctrl(app, hal, out, fault_before);
     if (cal_tick) {
-        fja_app_cal_after_ctrl(app, &out);
+        fja_app_cal_after_ctrl(app, out);
     }
 
     /* 5. Outputs.  The controller already gives zero current on a fault;
      * enforcing it here keeps the safe state independent of it. */
-    float current_a = out.current_a;
-    if (out.fault != 0u || !isfinite(current_a)) {
+    float current_a = out->current_a;
+    if (out->fault != 0u || !isfinite(current_a)) {
         current_a = 0.0f;
     }
-    bool fault_active = (out.fault != 0u);
+    bool fault_active = (out->fault != 0u);
     /* Identification: the generator's current replaces the controller's
      * (zero, DISABLED), unless a fault latched this tick or before, which
      * ends it with zero current now. */
     const bool ident_tick = fja_app_ident_running(app);
     if (ident_tick) {
-        if (out.fault != 0u) {
+        if (out->fault != 0u) {
             fja_app_end_ident(app, FJA_APP_IDENT_ABORTED);
         } else {
             current_a = fja_ident_step(&app->ident);
@@ -301,8 +303,8 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         /* The power stage may not follow the command: latch, and disable it
          * now rather than at the next tick. */
         fja_app_trip(app, hal, FJA_APP_FAULT_CURRENT_WRITE, (float)rc_current);
-        out.fault |= FJA_FAULT_EXTERNAL;
-        out.status |= FJA_STATUS_FAULTED;
+        out->fault |= FJA_FAULT_EXTERNAL;
+        out->status |= FJA_STATUS_FAULTED;
         fault_active = true;
     }
     fja_hal_set_fault_output(hal, fault_active);
@@ -328,7 +330,6 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
                               current_a * cfg->ctrl.gear_ratio * cfg->ctrl.torque_constant_nm_a);
     }
 
-    tel->ctrl = out;
     tel->theta_m_rad = fja_enc_angle_rad(&app->motor); /* the encoder's own angle */
     tel->theta_h_rad = in.theta_h_rad;
     tel->motor_count = fja_enc_count(&app->motor);
