@@ -3,6 +3,7 @@
  */
 #include "fja_params.h"
 
+#include "fja_compiler.h"
 #include "fja_params_table.h"
 
 #include <stdbool.h>
@@ -276,16 +277,19 @@ static int read_page(const fja_params_store_t *st, uint32_t page, fja_app_cfg_t 
 
 fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg)
 {
-    fja_app_cfg_t ca;
+    /* Page A decodes straight into *cfg (a decode writes it only when the
+     * record is valid); page B into one copy aside, taken when it is the
+     * newer.  One configuration on the stack, not two: this runs at boot
+     * under a controller's trial initialisation per record (the thread
+     * stack's deepest path). */
     fja_app_cfg_t cb;
     uint32_t sa = 0u;
     uint32_t sb = 0u;
-    const int ra = read_page(st, st->page_a, &ca, &sa);
+    const int ra = read_page(st, st->page_a, cfg, &sa);
     const int rb = read_page(st, st->page_b, &cb, &sb);
     /* Newer modulo 2^32: b is newer when b - a, as a signed number, > 0. */
     const bool b_newer = (int32_t)(sb - sa) > 0;
     if (ra == 0 && (rb != 0 || !b_newer)) {
-        *cfg = ca;
         st->seq = sa;
         st->newest_page = (int32_t)st->page_a;
         return FJA_PARAMS_BOOT_STORED;
@@ -302,7 +306,7 @@ fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg)
     return (ra == 1 && rb == 1) ? FJA_PARAMS_BOOT_DEFAULTS_BLANK : FJA_PARAMS_BOOT_DEFAULTS_CORRUPT;
 }
 
-int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cfg)
+FJA_NOINLINE int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cfg)
 {
     if (st == NULL || cfg == NULL) {
         return FJA_ERR_NULL;

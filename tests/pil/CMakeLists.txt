@@ -7,6 +7,9 @@
 #                    PIL; fails when a figure differs by more than the
 #                    tolerance or the link breaks
 #   build.arm_tick_path  no double/soft-float helper on the board image's tick path
+#   build.arm_stack  the board image's thread stack (static bound of main's
+#                    deepest path, both CAN interrupts nested on it) fits in
+#                    the stack the linker script reserves
 #   pil.cost_report  tools/pil/cost_report.py: instructions per tick, init,
 #                    stacks, flash/RAM split, helpers on the tick path.  A
 #                    report: it fails only when the image does not run.
@@ -38,4 +41,13 @@ add_test(NAME build.arm_tick_path
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-tick-path)
 set_tests_properties(build.arm_tick_path PROPERTIES LABELS build TIMEOUT 120
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The board image's deepest thread path (the boot's parameter load, a save)
+# with the CAN interrupts nested on it fits in its reserved stack (static
+# bound from the linked image's frames and call graph).
+add_test(NAME build.arm_stack
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack)
+set_tests_properties(build.arm_stack PROPERTIES LABELS build TIMEOUT 120
                      FIXTURES_REQUIRED fja_arm_images)

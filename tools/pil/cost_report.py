@@ -10,7 +10,20 @@ Prints, each with the issue's target beside it:
     tick), per scenario, from the cost image under QEMU -icount shift=0,
     where TIM5 at PSC=0 counts instructions (the image checks this on a loop
     of known length: "loop_2000_instr");
-  * the cost of fja_app_init, and the deepest stack of the interrupt path;
+  * the cost of fja_app_init, and the deepest stack of the interrupt path
+    measured by stack painting on the cost image (the paths its scenarios
+    take, with its measuring wrappers);
+  * a static bound of the interrupt stack of the board image: each
+    function's frame from its prologue (push, vpush, sub sp) and the
+    deepest path of the linked call graph, an indirect call taken as
+    reaching every address-taken function (the HAL parts' tables), each
+    exception frame 108 B (104 B with the FP context, 4 B of alignment);
+    this holds for every path, those no scenario takes included (the tick
+    that ends a calibration, a FAULT frame), but over-estimates where an
+    indirect call cannot reach a function (a flash driver from the tick);
+  * the same static bound of the thread stack (main: the boot's parameter
+    load, the application's init, a parameter save) against the stack the
+    linker script reserves;
   * flash and RAM of the board image, from its link map, split into project
     code (firmware/, hal/, board) and library code (newlib, libgcc);
   * the helpers reachable from the board image's interrupt handlers and HAL
@@ -165,7 +178,7 @@ def report_memory(map_path):
                                                                          fp + fl + fpad))
     print("  RAM:   project %d B, library %d B, main stack (reserved) %d B, padding %d B, "
           "total %d B" % (rp, rl, stack, rpad, rp + rl + stack + rpad))
-    return fp, rp + rl + stack + rpad
+    return fp, rp + rl + stack + rpad, stack
 
 
 def address_taken_functions(tools, image):
@@ -247,24 +260,129 @@ def call_graph_check(tools, image, map_path):
     return bad
 
 
+EXC_FRAME_BYTES = 104 + 4  # 26 words with the FP context, 4 B of 8-byte alignment
+HANDLERS = (("TIM4_IRQHandler", 2), ("CAN1_SCE_IRQHandler", 1), ("CAN1_RX0_IRQHandler", 0))
+THREAD = "main"
+
+
+def _count_regs(reglist):
+    n = 0
+    for part in reglist.split(","):
+        m = re.match(r"\s*[a-z]+(\d+)-[a-z]+(\d+)", part)
+        n += int(m.group(2)) - int(m.group(1)) + 1 if m else 1
+    return n
+
+
+def stack_bound(tools, image):
+    """Static worst-case stack of each interrupt handler of the image, in bytes
+    without the exception frame: {handler: (bytes, path)}.  A function's frame
+    is the sum of every stack-lowering instruction in it (push, stmdb sp!,
+    vpush, sub sp, str lr pre-indexed), an over-estimate where a function
+    pushes on two paths.  Calls are bl and branches to another function; an
+    indirect call (blx/bx through a register) may reach any address-taken
+    function, to two levels (the board's guard calls the sense part); a cycle
+    closed only through such an assumed call is not followed (no HAL part
+    calls back into itself), a cycle of direct calls is an error."""
+    dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
+                         capture_output=True, text=True, check=True).stdout
+    frames, calls, indirect, cur = {}, {}, set(), None
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
+        if m:
+            cur = m.group(1)
+            frames[cur], calls[cur] = 0, set()
+            continue
+        f = line.split("\t")
+        if cur is None or len(f) < 2:
+            continue
+        op, args = f[1].strip(), (f[2] if len(f) > 2 else "")
+        regs = re.search(r"\{([^}]*)\}", args)
+        if op.startswith("push") or (op.startswith("stmdb") and args.startswith("sp!")):
+            frames[cur] += 4 * _count_regs(regs.group(1))
+        elif op.startswith("vpush"):
+            frames[cur] += (8 if "d" in regs.group(1) else 4) * _count_regs(regs.group(1))
+        elif re.match(r"sub(w|\.w)?$", op) and re.match(r"sp, (sp, )?#\d+", args):
+            frames[cur] += int(re.search(r"#(\d+)", args).group(1))
+        elif op.startswith("str") and re.match(r"\w+, \[sp, #-\d+\]!", args):
+            frames[cur] += int(re.search(r"#-(\d+)", args).group(1))
+        m = re.match(r"(bl|b|b[a-z]{2})(\.n|\.w)?$", op)
+        t = re.search(r"<([^>+]+)(\+0x[0-9a-f]+)?>", args)
+        if m and t and t.group(1) != cur:
+            calls[cur].add(t.group(1))
+        if (op.startswith("blx") or (op.startswith("bx") and not args.startswith("lr"))) \
+                and "<" not in args:
+            indirect.add(cur)
+    taken = sorted(address_taken_functions(tools, image))
+
+    def deepest(fn, level, path):
+        # path: ((caller, its call was indirect), ...) from the handler down
+        names = [f for f, _ in path]
+        if fn in names:
+            if any(ind for _, ind in path[names.index(fn):]):
+                return 0, []  # a cycle only through the indirect approximation
+            raise SystemExit("cost_report: recursion through %s: no static stack bound" % fn)
+        best, trail = 0, []
+        for c in calls.get(fn, ()):
+            d, p = deepest(c, level, path + ((fn, False),))
+            if d > best:
+                best, trail = d, p
+        if fn in indirect and level < 2:
+            for c in taken:
+                d, p = deepest(c, level + 1, path + ((fn, True),))
+                if d > best:
+                    best, trail = d, ["*"] + p
+        return frames.get(fn, 0) + best, ["%s %d" % (fn, frames.get(fn, 0))] + trail
+
+    return {h: deepest(h, 0, ()) for h in [h for h, _ in HANDLERS] + [THREAD]}
+
+
+def report_stack_bound(tools, image):
+    b = stack_bound(tools, image)
+    print("\nInterrupt stack of the board image, static bound (every path; an exception "
+          "frame is %d B):" % EXC_FRAME_BYTES)
+    for h, prio in HANDLERS:
+        print("  %-20s priority %d: %4d B  %s" % (h, prio, b[h][0], " > ".join(b[h][1])))
+    tick = b["TIM4_IRQHandler"][0] + EXC_FRAME_BYTES
+    nested = sum(b[h][0] + EXC_FRAME_BYTES for h, _ in HANDLERS)
+    print("  the control interrupt with its frame: %d B; with both CAN interrupts nested on "
+          "it (each preempts the lower priorities): %d B" % (tick, nested))
+    print("  thread (%s): %d B  %s" % (THREAD, b[THREAD][0], " > ".join(b[THREAD][1])))
+    return tick, nested, b[THREAD][0]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--tools", default="arm-none-eabi-")
     ap.add_argument("--cost-image")
     ap.add_argument("--board-image", required=True)
+    ap.add_argument("--check-stack", action="store_true",
+                    help="only the static stack bounds of the board image; exit 1 when the "
+                         "thread's deepest path with both CAN interrupts nested on it (the "
+                         "tick is masked in a parameter save and not started at boot) does "
+                         "not fit in the stack the linker script reserves")
     ap.add_argument("--check-tick-path", action="store_true",
                     help="only the helper check of the board image's tick path; exit 1 when a "
                          "double-precision or soft-float helper is on it")
     a = ap.parse_args()
     board_map = re.sub(r"\.elf$", ".map", a.board_image)
+    if a.check_stack:
+        _, _, stack_reserved = report_memory(board_map)
+        _, _, thread = report_stack_bound(a.tools, a.board_image)
+        b = stack_bound(a.tools, a.board_image)
+        can = sum(b[h][0] + EXC_FRAME_BYTES for h, _ in HANDLERS if h != "TIM4_IRQHandler")
+        print("thread %d B + CAN interrupts nested %d B = %d B, reserved %d B: %s" % (
+            thread, can, thread + can, stack_reserved,
+            "fits" if thread + can <= stack_reserved else "DOES NOT FIT"))
+        return 0 if thread + can <= stack_reserved else 1
     if a.check_tick_path:
         return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
     if a.cost_image is None:
         ap.error("--cost-image is required for the report")
     worst, isr, _ = report_cost(run_cost(a.qemu, a.cost_image))
-    flash_project, ram_total = report_memory(board_map)
+    flash_project, ram_total, stack_reserved = report_memory(board_map)
     bad = call_graph_check(a.tools, a.board_image, board_map)
+    isr_bound, isr_nested, thread_bound = report_stack_bound(a.tools, a.board_image)
     print("\nTargets (issue 7)")
     rows = [("whole step, mean of the worst scenario", worst["app_mean"], TARGETS["app_mean"], ""),
             ("whole step, worst tick", worst["app_max"], TARGETS["app_max"], ""),
@@ -273,7 +391,10 @@ def main():
              TARGETS["ctrl_max"], ""),
             ("project code in flash [B]", flash_project, TARGETS["flash_project"], ""),
             ("RAM in total with the stack [B]", ram_total, TARGETS["ram_total"], ""),
-            ("interrupt stack with the frame [B]", isr, TARGETS["isr_stack"], "")]
+            ("interrupt stack with the frame [B]", isr, TARGETS["isr_stack"], ""),
+            ("  static bound, board image", isr_bound, TARGETS["isr_stack"], ""),
+            ("  the same, CAN interrupts nested on it", isr_nested, TARGETS["isr_stack"], ""),
+            ("thread stack, static bound [B]", thread_bound, stack_reserved, "")]
     for name, v, lim, _ in rows:
         print("  %-40s %8d  (target <= %d)  %s" % (name, v, lim, verdict(v, lim)))
     print("  %-40s %8s  (target none)  %s" % ("soft-float / double helpers in the tick",
