@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stddef.h>
 #include <string.h>
 
 /* ---- little-endian fields ---------------------------------------------- */
@@ -138,6 +139,36 @@ static void frame_start(fja_hal_can_frame_t *f, uint32_t function, uint8_t node,
     *f = (fja_hal_can_frame_t){.id = fja_can_id(function, node), .dlc = dlc};
 }
 
+/* Every field of a command zero, field by field: `fja_cmd_t c = {0}` is 64
+ * bytes, which GCC turns into a call of newlib-nano's memset (about 60
+ * instructions, once per received frame); these are 16 stores.  The union's
+ * START_CAL fields lie within the START_IDENT ones it zeroes (checked). */
+static void cmd_clear(fja_cmd_t *c)
+{
+    c->kind = (fja_cmd_kind_t)0;
+    c->mode = (fja_mode_t)0;
+    c->structure = (fja_structure_t)0;
+    c->tau_des_nm = 0.0f;
+    c->imp_setpoint_rad = 0.0f;
+    c->imp_stiffness_nm_rad = 0.0f;
+    c->imp_damping_nms = 0.0f;
+    c->imp_tau_offset_nm = 0.0f;
+    c->ident_kind = (fja_ident_kind_t)0;
+    c->ident_amplitude_a = 0.0f;
+    c->ident_duration_s = 0.0f;
+    c->ident_bias_a = 0.0f;
+    c->ident_prbs_order = 0u;
+    c->ident_prbs_hold_ticks = 0u;
+    c->ident_prbs_seed = 0u;
+    c->ident_chirp_f0_hz = 0.0f;
+    c->ident_chirp_f1_hz = 0.0f;
+    c->param_index = 0u;
+    c->param_value = 0u;
+}
+_Static_assert(offsetof(fja_cmd_t, cal_speed_rad_s) == offsetof(fja_cmd_t, ident_kind) &&
+                   offsetof(fja_cmd_t, cal_revolutions) == offsetof(fja_cmd_t, ident_amplitude_a),
+               "cmd_clear zeroes START_CAL's fields through START_IDENT's");
+
 /* The check shared by every decoder: an 11-bit identifier. */
 static int check_frame(const fja_hal_can_frame_t *f)
 {
@@ -176,6 +207,31 @@ uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame)
     return (uint8_t)((frame->id >> 6) & 0x1Fu);
 }
 
+/* The payload checks of a command frame of the right DLC (RANGE,
+ * NONFINITE), all made before anything is written. */
+static int check_payload(uint32_t fn, const uint8_t *d, uint8_t my_node)
+{
+    switch (fn) {
+    case FJA_CAN_FN_SET_MODE:
+        return d[0] < (uint8_t)FJA_MODE_COUNT_ ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+    case FJA_CAN_FN_SET_TORQUE:
+    case FJA_CAN_FN_START_CAL:
+        return f32_bits_finite(get_u32(d)) ? FJA_CAN_OK : FJA_CAN_ERR_NONFINITE;
+    case FJA_CAN_FN_ARM_IDENT:
+        /* The key and this node's own id: a frame that arms by accident
+         * (a stray DLC-2 frame, one meant for another node) is refused. */
+        return (d[0] == FJA_CAN_ARM_KEY && d[1] == my_node) ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+    case FJA_CAN_FN_PARAM_CMD:
+        return (d[0] >= 1u && d[0] <= 3u) ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+    case FJA_CAN_FN_START_IDENT:
+        return d[0] < (uint8_t)FJA_IDENT_KIND_COUNT_ ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+    case FJA_CAN_FN_SET_STRUCTURE:
+        return d[0] < (uint8_t)FJA_STRUCT_COUNT_ ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+    default: /* every bit pattern is valid */
+        return FJA_CAN_OK;
+    }
+}
+
 int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cmd_t *cmd)
 {
     if (frame == NULL || cmd == NULL) {
@@ -208,110 +264,90 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         return FJA_CAN_ERR_DLC;
     }
 
-    fja_cmd_t c = {0}; /* not memset: see frame_start */
     const uint8_t *d = frame->data;
+    const int prc = check_payload(fn, d, my_node);
+    if (prc != FJA_CAN_OK) {
+        return prc; /* *cmd untouched */
+    }
+    /* Nothing can fail from here: the command is written in place (a copy
+     * of the 64-byte fja_cmd_t per frame cost 40 instructions). */
+    fja_cmd_t *c = cmd;
+    cmd_clear(c);
     switch (fn) {
     case FJA_CAN_FN_SET_MODE:
-        if (d[0] >= (uint8_t)FJA_MODE_COUNT_) {
-            return FJA_CAN_ERR_RANGE;
-        }
-        c.kind = FJA_CMD_SET_MODE;
-        c.mode = (fja_mode_t)d[0];
+        c->kind = FJA_CMD_SET_MODE;
+        c->mode = (fja_mode_t)d[0];
         break;
     case FJA_CAN_FN_SET_TORQUE:
-        c.kind = FJA_CMD_SET_TORQUE;
-        if (!f32_bits_finite(get_u32(d))) {
-            return FJA_CAN_ERR_NONFINITE;
-        }
-        c.tau_des_nm = f32_from_bits(get_u32(d));
+        c->kind = FJA_CMD_SET_TORQUE;
+        c->tau_des_nm = f32_from_bits(get_u32(d));
         break;
     case FJA_CAN_FN_SET_IMPEDANCE:
         /* Fixed point: every bit pattern is a finite, in-range value, and
          * the unsigned gains cannot be negative. */
-        c.kind = FJA_CMD_SET_IMPEDANCE;
-        c.imp_setpoint_rad = (float)get_i16(&d[0]) * FJA_CAN_IMP_SETPOINT_LSB_RAD;
-        c.imp_stiffness_nm_rad = (float)get_u16(&d[2]) * FJA_CAN_IMP_STIFFNESS_LSB_NM_RAD;
-        c.imp_damping_nms = (float)get_u16(&d[4]) * FJA_CAN_IMP_DAMPING_LSB_NMS;
-        c.imp_tau_offset_nm = (float)get_i16(&d[6]) * FJA_CAN_TORQUE_LSB_NM;
+        c->kind = FJA_CMD_SET_IMPEDANCE;
+        c->imp_setpoint_rad = (float)get_i16(&d[0]) * FJA_CAN_IMP_SETPOINT_LSB_RAD;
+        c->imp_stiffness_nm_rad = (float)get_u16(&d[2]) * FJA_CAN_IMP_STIFFNESS_LSB_NM_RAD;
+        c->imp_damping_nms = (float)get_u16(&d[4]) * FJA_CAN_IMP_DAMPING_LSB_NMS;
+        c->imp_tau_offset_nm = (float)get_i16(&d[6]) * FJA_CAN_TORQUE_LSB_NM;
         break;
     case FJA_CAN_FN_CLEAR_FAULT:
-        c.kind = FJA_CMD_CLEAR_FAULT;
+        c->kind = FJA_CMD_CLEAR_FAULT;
         break;
     case FJA_CAN_FN_STOP_IDENT:
-        c.kind = FJA_CMD_STOP_IDENT;
+        c->kind = FJA_CMD_STOP_IDENT;
         break;
     case FJA_CAN_FN_HEARTBEAT:
-        c.kind = FJA_CMD_HEARTBEAT;
+        c->kind = FJA_CMD_HEARTBEAT;
         break;
     case FJA_CAN_FN_ARM_IDENT:
-        /* The key and this node's own id: a frame that arms by accident
-         * (a stray DLC-2 frame, one meant for another node) is refused. */
-        if (d[0] != FJA_CAN_ARM_KEY || d[1] != my_node) {
-            return FJA_CAN_ERR_RANGE;
-        }
-        c.kind = FJA_CMD_ARM_IDENT;
+        c->kind = FJA_CMD_ARM_IDENT;
         break;
     case FJA_CAN_FN_PARAM_READ:
-        c.kind = FJA_CMD_PARAM_READ;
-        c.param_index = get_u16(d);
+        c->kind = FJA_CMD_PARAM_READ;
+        c->param_index = get_u16(d);
         break;
     case FJA_CAN_FN_PARAM_WRITE:
-        c.kind = FJA_CMD_PARAM_WRITE;
-        c.param_index = get_u16(d);
-        c.param_value = get_u32(&d[2]);
+        c->kind = FJA_CMD_PARAM_WRITE;
+        c->param_index = get_u16(d);
+        c->param_value = get_u32(&d[2]);
         break;
     case FJA_CAN_FN_PARAM_CMD:
-        if (d[0] == 1u) {
-            c.kind = FJA_CMD_PARAM_SAVE;
-        } else if (d[0] == 2u) {
-            c.kind = FJA_CMD_PARAM_RESTORE;
-        } else if (d[0] == 3u) {
-            c.kind = FJA_CMD_PARAM_REVERT;
-        } else {
-            return FJA_CAN_ERR_RANGE;
-        }
+        c->kind = d[0] == 1u   ? FJA_CMD_PARAM_SAVE
+                  : d[0] == 2u ? FJA_CMD_PARAM_RESTORE
+                               : FJA_CMD_PARAM_REVERT; /* 3 (check_payload) */
         break;
     case FJA_CAN_FN_START_CAL:
         /* The speed as float32 (0: default); the application judges the
          * ranges of both. */
-        if (!f32_bits_finite(get_u32(d))) {
-            return FJA_CAN_ERR_NONFINITE;
-        }
-        c.kind = FJA_CMD_START_CAL;
-        c.cal_speed_rad_s = f32_from_bits(get_u32(d));
-        c.cal_revolutions = d[4];
+        c->kind = FJA_CMD_START_CAL;
+        c->cal_speed_rad_s = f32_from_bits(get_u32(d));
+        c->cal_revolutions = d[4];
         break;
     case FJA_CAN_FN_START_IDENT:
         /* Fixed point again: every value is finite; the application judges
          * the range (amplitude 0, duration 0 or too long: REJECTED). */
-        if (d[0] >= (uint8_t)FJA_IDENT_KIND_COUNT_) {
-            return FJA_CAN_ERR_RANGE;
-        }
-        c.kind = FJA_CMD_START_IDENT;
-        c.ident_kind = (fja_ident_kind_t)d[0];
+        c->kind = FJA_CMD_START_IDENT;
+        c->ident_kind = (fja_ident_kind_t)d[0];
         /* Divided, not multiplied by the LSB (1e-3f is not exact): n mA
          * decodes to the float nearest n / 1000, the same float a host
          * gets from the literal, so the application's 50 % rule judges the
          * value the frame was made from. */
-        c.ident_amplitude_a = (float)get_u16(&d[1]) / FJA_CAN_IDENT_COUNTS_PER_A;
-        c.ident_duration_s = (float)get_u16(&d[3]) * FJA_CAN_IDENT_DURATION_LSB_S;
-        c.ident_bias_a = (float)get_i16(&d[5]) / FJA_CAN_IDENT_COUNTS_PER_A;
-        if (c.ident_kind == FJA_IDENT_PRBS) {
-            c.ident_prbs_hold_ticks = d[7]; /* 0: the application's default */
+        c->ident_amplitude_a = (float)get_u16(&d[1]) / FJA_CAN_IDENT_COUNTS_PER_A;
+        c->ident_duration_s = (float)get_u16(&d[3]) * FJA_CAN_IDENT_DURATION_LSB_S;
+        c->ident_bias_a = (float)get_i16(&d[5]) / FJA_CAN_IDENT_COUNTS_PER_A;
+        if (c->ident_kind == FJA_IDENT_PRBS) {
+            c->ident_prbs_hold_ticks = d[7]; /* 0: the application's default */
         } else if (d[7] != 0u) {
-            c.ident_chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ;
-            c.ident_chirp_f1_hz = (float)d[7];
+            c->ident_chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ;
+            c->ident_chirp_f1_hz = (float)d[7];
         }
         break;
     default: /* FJA_CAN_FN_SET_STRUCTURE */
-        if (d[0] >= (uint8_t)FJA_STRUCT_COUNT_) {
-            return FJA_CAN_ERR_RANGE;
-        }
-        c.kind = FJA_CMD_SET_STRUCTURE;
-        c.structure = (fja_structure_t)d[0];
+        c->kind = FJA_CMD_SET_STRUCTURE;
+        c->structure = (fja_structure_t)d[0];
         break;
     }
-    *cmd = c;
     return FJA_CAN_OK;
 }
 

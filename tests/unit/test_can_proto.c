@@ -87,6 +87,40 @@ static void test_can_decodes_set_mode(void **state)
     assert_true(c.tau_des_nm == 0.0f); /* unused fields are zero */
 }
 
+/* Every field but the kind zero (the decoder clears field by field). */
+static void assert_cmd_zero_but_kind(const fja_cmd_t *c)
+{
+    assert_int_equal(c->mode, 0);
+    assert_int_equal(c->structure, 0);
+    assert_true(c->tau_des_nm == 0.0f && c->imp_setpoint_rad == 0.0f);
+    assert_true(c->imp_stiffness_nm_rad == 0.0f && c->imp_damping_nms == 0.0f);
+    assert_true(c->imp_tau_offset_nm == 0.0f);
+    assert_int_equal(c->ident_kind, 0);
+    assert_true(c->ident_amplitude_a == 0.0f && c->ident_duration_s == 0.0f);
+    assert_true(c->ident_bias_a == 0.0f);
+    assert_int_equal(c->ident_prbs_order, 0);
+    assert_int_equal(c->ident_prbs_hold_ticks, 0);
+    assert_int_equal(c->ident_prbs_seed, 0);
+    assert_true(c->ident_chirp_f0_hz == 0.0f && c->ident_chirp_f1_hz == 0.0f);
+    assert_true(c->cal_speed_rad_s == 0.0f);
+    assert_int_equal(c->cal_revolutions, 0);
+    assert_int_equal(c->param_index, 0);
+    assert_int_equal(c->param_value, 0);
+}
+
+static void test_can_decode_clears_every_field_the_command_does_not_use(void **state)
+{
+    (void)state;
+    const uint8_t none[1] = {0};
+    const uint32_t fns[] = {FJA_CAN_FN_HEARTBEAT, FJA_CAN_FN_CLEAR_FAULT, FJA_CAN_FN_STOP_IDENT};
+    for (size_t i = 0; i < sizeof fns / sizeof fns[0]; ++i) {
+        const fja_hal_can_frame_t f = frame(fns[i], NODE, 0, none);
+        fja_cmd_t c = poisoned_cmd();
+        assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_CAN_OK);
+        assert_cmd_zero_but_kind(&c);
+    }
+}
+
 static void test_can_decodes_torque_as_little_endian_float32(void **state)
 {
     (void)state;
@@ -754,6 +788,7 @@ int main(void)
         cmocka_unit_test(test_can_id_puts_function_above_six_bit_node),
         cmocka_unit_test(test_can_function_of_names_none_for_extended_frame),
         cmocka_unit_test(test_can_decodes_set_mode),
+        cmocka_unit_test(test_can_decode_clears_every_field_the_command_does_not_use),
         cmocka_unit_test(test_can_decodes_torque_as_little_endian_float32),
         cmocka_unit_test(test_can_decodes_impedance_with_documented_scaling),
         cmocka_unit_test(test_can_impedance_gains_are_unsigned_so_never_negative),
