@@ -19,12 +19,13 @@ double sim_p1_velocity(size_t i)
     return i < SIM_P1_POINTS ? k_velocities[i] : 0.0;
 }
 
-/* Mean resistive torque at one velocity from theta0, and the part of it the
- * joint reading's own error would give a motor that followed the reading:
- * -k times the mean reading error over the same window. */
+/* Mean resistive torque at one velocity from theta0, the part of it the
+ * joint reading's own error would give a motor that followed the reading
+ * (-k times the mean reading error over the same window), and the part the
+ * motor reading's error gives (+k times its mean error). */
 static int run_velocity(const sim_params_t *prm, sim_control_t control, double theta0,
                         double omega, double *tau_r_mean, double *floor_tau_r,
-                        sim_effort_t *effort, sim_health_t *health)
+                        double *motor_floor_tau_r, sim_effort_t *effort, sim_health_t *health)
 {
     const sim_human_t human = {
         .kind = SIM_HUMAN_VELOCITY, .theta0_rad = theta0, .velocity_rad_s = omega};
@@ -35,8 +36,9 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double t
         return rc;
     }
     *tau_r_mean = -w.tau_a_mean;
-    *floor_tau_r = -prm->plant_stiffness_nm_rad * (1.0 + prm->perturb_stiffness) *
-                   w.read_err_mean_rad;
+    const double k = prm->plant_stiffness_nm_rad * (1.0 + prm->perturb_stiffness);
+    *floor_tau_r = -k * w.read_err_mean_rad;
+    *motor_floor_tau_r = k * w.motor_read_err_mean_rad;
     sim_effort_merge(effort, &w.effort);
     return SIM_OK;
 }
@@ -70,6 +72,15 @@ static void summarise(const double (*a)[3], size_t n, double mean[3], double *a2
     }
 }
 
+static void summarise_fit(const double (*a)[3], size_t n, sim_p1_fit_t *f)
+{
+    double m[3];
+    summarise(a, n, m, &f->a2_worst, &f->a3_worst);
+    f->a1 = m[0];
+    f->a2 = m[1];
+    f->a3 = m[2];
+}
+
 int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row)
 {
     if (prm == NULL || row == NULL) {
@@ -83,6 +94,8 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     sim_effort_start(&row->effort);
     const double count_rad = 2.0 * SIM_PI / (double)prm->plant_joint_counts_per_rev;
     double floor_a[SIM_P1_MAX_PHASES][3];
+    double motor_floor_a[SIM_P1_MAX_PHASES][3];
+    double own_a[SIM_P1_MAX_PHASES][3];
     for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
         row->omega_rad_s[i] = k_velocities[i];
     }
@@ -91,18 +104,31 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
         row->theta0_rad[j] = theta0;
         double tau[SIM_P1_POINTS];
         double tau_floor[SIM_P1_POINTS];
+        double tau_motor_floor[SIM_P1_POINTS];
+        double tau_own[SIM_P1_POINTS];
         for (size_t i = 0; i < SIM_P1_POINTS; ++i) {
-            const int rc = run_velocity(prm, control, theta0, k_velocities[i], &tau[i],
-                                        &tau_floor[i], &row->effort, &row->health);
+            const int rc =
+                run_velocity(prm, control, theta0, k_velocities[i], &tau[i], &tau_floor[i],
+                             &tau_motor_floor[i], &row->effort, &row->health);
             if (rc != SIM_OK) {
                 return rc;
             }
-            row->tau_r_nm[i] += tau[i] / (double)row->n_phases;
-            row->floor_tau_r_nm[i] += tau_floor[i] / (double)row->n_phases;
+            tau_own[i] = tau[i] - tau_floor[i] - tau_motor_floor[i];
+            const double n = (double)row->n_phases;
+            row->tau_r_nm[i] += tau[i] / n;
+            row->floor_tau_r_nm[i] += tau_floor[i] / n;
+            row->motor_floor.tau_r_nm[i] += tau_motor_floor[i] / n;
+            row->own.tau_r_nm[i] += tau_own[i] / n;
         }
         int rc = fit(tau, row->phase_a[j]);
         if (rc == SIM_OK) {
             rc = fit(tau_floor, floor_a[j]);
+        }
+        if (rc == SIM_OK) {
+            rc = fit(tau_motor_floor, motor_floor_a[j]);
+        }
+        if (rc == SIM_OK) {
+            rc = fit(tau_own, own_a[j]);
         }
         if (rc != SIM_OK) {
             return rc;
@@ -118,6 +144,8 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     row->floor_a1 = m[0];
     row->floor_a2 = m[1];
     row->floor_a3 = m[2];
+    summarise_fit((const double(*)[3])motor_floor_a, row->n_phases, &row->motor_floor);
+    summarise_fit((const double(*)[3])own_a, row->n_phases, &row->own);
     return SIM_OK;
 }
 

@@ -283,6 +283,13 @@ void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw
 double sim_plant_joint_reading_error_rad(const sim_plant_t *p);
 
 /**
+ * The same for the motor encoder: the centre of the count it gives now
+ * (fja_app's conversion, zero_counts 0) minus the true motor angle at the
+ * output, in rad, noise left out: within +- half a motor count.
+ */
+double sim_plant_motor_reading_error_rad(const sim_plant_t *p);
+
+/**
  * The joint encoder's periodic error as cosine and sine coefficients per
  * harmonic, in counts (see "Encoders" above): cos_counts[k-1], sin_counts[k-1].
  */

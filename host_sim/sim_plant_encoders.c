@@ -88,9 +88,20 @@ void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw
     *joint_raw = (uint32_t)jc;
 }
 
+/* The centre of the count an ideal encoder of n counts per revolution gives
+ * at angle_rad, minus angle_rad. */
+static double reading_error_rad(double angle_rad, uint32_t n)
+{
+    const double count = (double)quantise(angle_rad, n);
+    return (count + 0.5) * (FJA_TWO_PI / (double)n) - angle_rad;
+}
+
 double sim_plant_joint_reading_error_rad(const sim_plant_t *p)
 {
-    const uint32_t n = p->cfg.joint_counts_per_rev;
-    const double count = (double)quantise(p->theta_h_rad, n);
-    return (count + 0.5) * (FJA_TWO_PI / (double)n) - p->theta_h_rad;
+    return reading_error_rad(p->theta_h_rad, p->cfg.joint_counts_per_rev);
+}
+
+double sim_plant_motor_reading_error_rad(const sim_plant_t *p)
+{
+    return reading_error_rad(p->theta_m_rad, p->cfg.motor_counts_per_rev);
 }

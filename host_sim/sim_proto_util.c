@@ -119,13 +119,15 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
     const uint64_t n_avg = sim_ticks_for(&l, average_s);
     /* motor torque at the output per ampere */
     const double nm_per_a = l.plant.cfg.gear_ratio * l.plant.cfg.torque_constant_nm_a;
-    double sum = 0.0, sum_sq = 0.0, sum_err = 0.0;
+    double sum = 0.0, sum_sq = 0.0, sum_err = 0.0, sum_err_m = 0.0;
     shifted_sum_t tau = {0}, cmd = {0};
     uint64_t clip = 0u;
     sim_sample_t s;
     for (uint64_t n = 0; n < n_discard + n_avg; ++n) {
         /* the reading the firmware is about to latch, at the sample's instant */
         const double read_err = n >= n_discard ? sim_plant_joint_reading_error_rad(&l.plant) : 0.0;
+        const double read_err_m =
+            n >= n_discard ? sim_plant_motor_reading_error_rad(&l.plant) : 0.0;
         sim_loop_tick(&l, &s);
         sim_health_add(health, &s);
         if (n >= n_discard) {
@@ -133,6 +135,7 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
             sum += s.tau_a_nm;
             sum_sq += s.tau_a_nm * s.tau_a_nm;
             sum_err += read_err;
+            sum_err_m += read_err_m;
             shifted_add(&tau, s.tau_a_nm);
             shifted_add(&cmd, cmd_nm);
             clip += sim_sample_at_limit(&l, &s) ? 1u : 0u;
@@ -146,7 +149,8 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
     *w = (sim_window_t){.tau_a_mean = sum * inv,
                         .tau_a_mean_sq = sum_sq * inv,
                         .tau_a_ac_rms = sqrt(shifted_var(&tau)),
-                        .read_err_mean_rad = sum_err * inv};
+                        .read_err_mean_rad = sum_err * inv,
+                        .motor_read_err_mean_rad = sum_err_m * inv};
     const double var = shifted_var(&cmd);
     const sim_effort_t one = {.cmd_rms_worst_nm = sqrt(var),
                               .clip_ticks = clip,

@@ -37,6 +37,7 @@ typedef struct {
     double tau_a_mean_sq;     /**< mean of tau_A^2 */
     double tau_a_ac_rms;      /**< RMS of tau_A about its mean */
     double read_err_mean_rad; /**< mean of the joint reading's quantisation error */
+    double motor_read_err_mean_rad; /**< mean of the motor reading's quantisation error */
     sim_effort_t effort;      /**< the motor torque command over the window */
 } sim_window_t;
 

@@ -21,7 +21,9 @@
  *    p1_phases start angles theta_0 = (j + 1/2) / p1_phases joint counts
  *    (j = 0 .. p1_phases - 1); a1, a2, a3 are the means of the per-phase
  *    fits, a2_worst and a3_worst the largest magnitudes.  The encoder floor
- *    (the same fit of -k (reading - theta_h)) is reported the same way.
+ *    (the same fit of -k (reading - theta_h)) is reported the same way, and
+ *    so are the motor encoder's floor (k (motor reading - theta_m)) and the
+ *    controller's own part (tau_r less both floors, fitted per phase).
  *    Effort (every row, the issue's figure is the full row's): cmd_rms is
  *    sqrt of the mean over all windows of the command's variance about the
  *    window's own mean, cmd_rms_worst the largest window's; clip_frac is
@@ -133,6 +135,13 @@ void sim_effort_start(sim_effort_t *e);
 void sim_effort_merge(sim_effort_t *a, const sim_effort_t *b);
 
 /* ---- P1 ---- */
+/** One fitted quantity of a P1 row, over the phases. */
+typedef struct {
+    double tau_r_nm[SIM_P1_POINTS]; /**< per velocity, mean over the phases */
+    double a1, a2, a3;              /**< means of the per-phase fits */
+    double a2_worst, a3_worst;      /**< largest |a2|, |a3| over the phases (>= 0) */
+} sim_p1_fit_t;
+
 typedef struct {
     sim_control_t control;
     size_t n_phases;
@@ -149,6 +158,16 @@ typedef struct {
     double floor_tau_r_nm[SIM_P1_POINTS];
     double floor_a1, floor_a2, floor_a3;
     double floor_a2_worst, floor_a3_worst;
+    /* The motor encoder's floor: +k times the mean error of the motor
+     * reading over each window.  A controller that holds the measured
+     * deflection (motor reading - joint reading) at zero on average leaves
+     * the true torque k (<e_h> - <e_m>), so tau_r carries -k <e_h> (the
+     * floor above) plus k <e_m> (this one).  With a fine joint encoder the
+     * 409,600-count motor encoder is the coarser of the two. */
+    sim_p1_fit_t motor_floor;
+    /* The controller's own part: the same fit of tau_r minus both floors,
+     * per phase (what is left for the control law and its arithmetic). */
+    sim_p1_fit_t own;
     sim_effort_t effort;
     sim_health_t health;
 } sim_p1_row_t;

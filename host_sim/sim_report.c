@@ -4,6 +4,7 @@
 #include "sim_report.h"
 
 #include <math.h>
+#include <string.h>
 
 /* Paper, Table I: none, PD, proposed. */
 static const double k_paper_p1[3][3] = {
@@ -67,6 +68,12 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
     fputs("                                                                               | "
           "-k <th_read - th_h>: a motor that followed the reading exactly shows this row\n",
           out);
+    const sim_p1_fit_t *mf = &full->motor_floor, *own = &full->own;
+    fprintf(out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | the motor reading's, k <th_m,read - th_m>\n",
+            "mfloor", mf->a1, mf->a2, mf->a3, mf->a2_worst, mf->a3_worst);
+    fprintf(out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | full less both floors, per phase: "
+                 "the controller's own part\n",
+            "own", own->a1, own->a2, own->a3, own->a2_worst, own->a3_worst);
     fprintf(out,
             "  full controller's motor torque command: AC RMS %.3f N m (worst window %.3f N m), "
             "at the current limit %.4f %% of the ticks\n",
@@ -76,10 +83,11 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
         fprintf(out, " % 10.2f", r->rows[0].omega_rad_s[k]);
     }
     fputc('\n', out);
-    for (size_t i = 0; i < 4u; ++i) {
-        const bool floor = i == 3u;
-        const double *tau = floor ? full->floor_tau_r_nm : r->rows[i].tau_r_nm;
-        fprintf(out, "   %-6s ", floor ? "floor" : sim_control_name(r->rows[i].control));
+    for (size_t i = 0; i < 6u; ++i) {
+        static const char *const extra[3] = {"floor", "mfloor", "own"};
+        const double *const extra_tau[3] = {full->floor_tau_r_nm, mf->tau_r_nm, own->tau_r_nm};
+        const double *tau = i >= 3u ? extra_tau[i - 3u] : r->rows[i].tau_r_nm;
+        fprintf(out, "   %-6s ", i >= 3u ? extra[i - 3u] : sim_control_name(r->rows[i].control));
         for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
             fprintf(out, " % 10.3e", tau[k]);
         }
@@ -220,6 +228,20 @@ static void json_effort(FILE *out, const char *suffix, const sim_effort_t *e)
     json_key_num(out, key, e->clip_frac, false);
 }
 
+/* "key": {a1, a2, a3, a2_worst, a3_worst, points}, and a comma. */
+static void json_p1_fit(FILE *out, const char *key, const double *omega, const sim_p1_fit_t *f)
+{
+    fprintf(out, "\"%s\": {", key);
+    json_key_num(out, "a1", f->a1, true);
+    json_key_num(out, "a2", f->a2, true);
+    json_key_num(out, "a3", f->a3, true);
+    json_key_num(out, "a2_worst", f->a2_worst, true);
+    json_key_num(out, "a3_worst", f->a3_worst, true);
+    fputs("\"points\": ", out);
+    json_pairs(out, "omega", omega, "tau_r", f->tau_r_nm, SIM_P1_POINTS);
+    fputs("}, ", out);
+}
+
 void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
 {
     fputs("{\"protocol\": \"P1\", \"rows\": [", out);
@@ -246,15 +268,16 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
         fputc('}', out);
     }
     const sim_p1_row_t *full = &r->rows[2];
-    fputs("], \"encoder_floor\": {", out);
-    json_key_num(out, "a1", full->floor_a1, true);
-    json_key_num(out, "a2", full->floor_a2, true);
-    json_key_num(out, "a3", full->floor_a3, true);
-    json_key_num(out, "a2_worst", full->floor_a2_worst, true);
-    json_key_num(out, "a3_worst", full->floor_a3_worst, true);
-    fputs("\"points\": ", out);
-    json_pairs(out, "omega", full->omega_rad_s, "tau_r", full->floor_tau_r_nm, SIM_P1_POINTS);
-    fputs("}, ", out);
+    sim_p1_fit_t floor = {.a1 = full->floor_a1,
+                          .a2 = full->floor_a2,
+                          .a3 = full->floor_a3,
+                          .a2_worst = full->floor_a2_worst,
+                          .a3_worst = full->floor_a3_worst};
+    memcpy(floor.tau_r_nm, full->floor_tau_r_nm, sizeof floor.tau_r_nm);
+    fputs("], ", out);
+    json_p1_fit(out, "encoder_floor", full->omega_rad_s, &floor);
+    json_p1_fit(out, "motor_encoder_floor", full->omega_rad_s, &full->motor_floor);
+    json_p1_fit(out, "controller_own", full->omega_rad_s, &full->own);
     json_effort(out, "", &full->effort);
     fputs("}\n", out);
 }

@@ -103,6 +103,8 @@ fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 600 SHARED
         test_p1_command_never_reaches_the_current_limit
         test_p1_encoder_floor_is_above_the_worst_phase_damping_target
         test_p1_full_controller_adds_less_than_the_targets_to_the_floor
+        test_p1_24bit_joint_controller_adds_little_to_the_two_floors
+        test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder
   SHORTFALL test_p1_full_controller_worst_phase_damping
             test_p1_command_rms_is_at_most_3nm)
 fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300

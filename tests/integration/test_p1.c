@@ -18,6 +18,14 @@
  * |a3| 2.06e-4, above the worst-phase target: a motor that followed the
  * reading exactly would miss it.  One test states that fact, and that the
  * floor vanishes with a 24-bit joint encoder.
+ *
+ * With a 24-bit joint encoder (issue 9, "exact angles") the full row is
+ * still about 7e-5 N m in a2 and 5e-5 in a3.  That is the 409,600-count
+ * motor encoder's floor (sim_p1_row_t.motor_floor), 41 times coarser than a
+ * 24-bit joint count; the controller's own part (the row less both floors,
+ * per phase) is 2e-6 to 5e-6, the float32 arithmetic of the controller.
+ * Two tests pin this: the own part is small, and the whole residual goes
+ * when only the motor encoder is made 64 times finer.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -35,7 +43,12 @@ typedef struct {
     sim_p1_row_t none;
     sim_p1_row_t full;
     sim_p1_row_t full_24bit; /**< the full row with a 24-bit joint encoder */
+    sim_p1_row_t full_24bit_fine_motor; /**< and a 64 times finer motor encoder */
 } p1_runs_t;
+
+/* 409,600 x 64 counts per output turn: 25 x 2^20, so that the exact
+ * deflection (fja_defl.h) still applies with the 24-bit joint encoder. */
+#define FINE_MOTOR_COUNTS_PER_REV 26214400u
 
 static void print_row(const sim_p1_row_t *row, const char *what)
 {
@@ -44,6 +57,11 @@ static void print_row(const sim_p1_row_t *row, const char *what)
            what, row->a1, row->a2, row->a3, row->a2_worst, row->a3_worst, row->floor_a2,
            row->floor_a3, row->floor_a2_worst, row->floor_a3_worst, row->effort.cmd_rms_nm,
            row->effort.clip_frac, (unsigned)row->health.fault);
+    printf("  P1 %-12s motor floor a2 % .3e a3 % .3e (worst %.3e %.3e)  own a2 % .3e a3 % .3e "
+           "(worst %.3e %.3e)\n",
+           what, row->motor_floor.a2, row->motor_floor.a3, row->motor_floor.a2_worst,
+           row->motor_floor.a3_worst, row->own.a2, row->own.a3, row->own.a2_worst,
+           row->own.a3_worst);
 }
 
 static int run_rows(void *buf)
@@ -53,9 +71,12 @@ static int run_rows(void *buf)
     sim_params_default(&prm);
     sim_params_t fine = prm;
     fine.plant_joint_counts_per_rev = 16777216u;
+    sim_params_t both_fine = fine;
+    both_fine.plant_motor_counts_per_rev = FINE_MOTOR_COUNTS_PER_REV;
     if (sim_p1_run_row(&prm, SIM_CONTROL_NONE, &r->none) != SIM_OK ||
         sim_p1_run_row(&prm, SIM_CONTROL_FULL, &r->full) != SIM_OK ||
-        sim_p1_run_row(&fine, SIM_CONTROL_FULL, &r->full_24bit) != SIM_OK) {
+        sim_p1_run_row(&fine, SIM_CONTROL_FULL, &r->full_24bit) != SIM_OK ||
+        sim_p1_run_row(&both_fine, SIM_CONTROL_FULL, &r->full_24bit_fine_motor) != SIM_OK) {
         return -1;
     }
     return 0;
@@ -71,6 +92,7 @@ static int setup(void **state)
     print_row(&r->none, "none");
     print_row(&r->full, "full");
     print_row(&r->full_24bit, "full, 24-bit");
+    print_row(&r->full_24bit_fine_motor, "24-bit, fine motor");
     *state = r;
     return 0;
 }
@@ -173,6 +195,40 @@ static void test_p1_full_controller_adds_less_than_the_targets_to_the_floor(void
     expect_done();
 }
 
+/* With a 24-bit joint encoder the joint floor vanishes (above); what the
+ * full row keeps is the motor encoder's floor.  Less both floors, phase by
+ * phase, the controller adds at most 1e-5 (measured: mean 2.2e-6 in a2 and
+ * -4.1e-6 in a3, worst phase 3.0e-6 and 5.4e-6; against the joint floor
+ * alone it was 7.4e-5 and 8.9e-5). */
+static void test_p1_24bit_joint_controller_adds_little_to_the_two_floors(void **state)
+{
+    const p1_runs_t *r = *state;
+    const sim_p1_row_t *f = &r->full_24bit;
+    EXPECT_NO_FAULT("full row, 24-bit", f->health.fault);
+    EXPECT_ABS_LE("own mean a2 [N m]", f->own.a2, 1e-5);
+    EXPECT_ABS_LE("own mean a3 [N m s/rad]", f->own.a3, 1e-5);
+    EXPECT_LE("own worst |a2| [N m]", f->own.a2_worst, 1e-5);
+    EXPECT_LE("own worst |a3| [N m s/rad]", f->own.a3_worst, 1e-5);
+    /* the motor floor is not negligible here: it is what is left */
+    EXPECT_GE("motor floor worst |a2| [N m]", f->motor_floor.a2_worst, 3e-5);
+    expect_done();
+}
+
+/* The same, without any floor accounting: only the motor encoder is made
+ * 64 times finer, and the full row itself falls from 7e-5 to a few 1e-6
+ * (measured: worst phase 2.6e-6 in a2, 4.6e-6 in a3). */
+static void test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder(void **state)
+{
+    const p1_runs_t *r = *state;
+    const sim_p1_row_t *f = &r->full_24bit_fine_motor;
+    EXPECT_NO_FAULT("full row, 24-bit, fine motor", f->health.fault);
+    EXPECT_LE("worst |a2| [N m]", f->a2_worst, 1e-5);
+    EXPECT_LE("worst |a3| [N m s/rad]", f->a3_worst, 1e-5);
+    EXPECT_LE("motor floor worst |a2| [N m]", f->motor_floor.a2_worst, 2e-6);
+    EXPECT_LE("motor floor worst |a3| [N m s/rad]", f->motor_floor.a3_worst, 2e-6);
+    expect_done();
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -186,6 +242,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p1_command_never_reaches_the_current_limit),
         cmocka_unit_test(test_p1_encoder_floor_is_above_the_worst_phase_damping_target),
         cmocka_unit_test(test_p1_full_controller_adds_less_than_the_targets_to_the_floor),
+        cmocka_unit_test(test_p1_24bit_joint_controller_adds_little_to_the_two_floors),
+        cmocka_unit_test(test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }

@@ -237,6 +237,37 @@ static void test_joint_reading_error_is_centre_of_count_minus_angle(void **state
     }
 }
 
+/* The motor's: the centre of the motor count its encoder gives now minus the
+ * motor angle, in the motor encoder's own counts; the joint's is apart. */
+static void test_motor_reading_error_is_centre_of_count_minus_angle(void **state)
+{
+    (void)state;
+    const double cnt = 2.0 * PI / 409600.0;
+    const struct {
+        double counts; /* true motor angle in motor counts */
+        double err;    /* expected error in counts */
+    } cases[] = {{0.25, 0.25}, {0.75, -0.25}, {0.5, 0.0}, {-0.25, -0.25}, {-1.9, 0.4},
+                 {409600.0 * 3.0 + 100.3, 0.2}, {-409600.0 * 2.0 - 7.6, 0.1}};
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.human.theta0_rad = 0.25 * 2.0 * PI / 16384.0; /* a quarter joint count */
+    sim_plant_t p;
+    init_ok(&p, &c);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        sim_plant_set_motor(&p, cases[i].counts * cnt, 0.0);
+        const double e = sim_plant_motor_reading_error_rad(&p) / cnt;
+        assert_true(fabs(e - cases[i].err) < 1e-6);
+        /* the joint reading's error is its own: the joint did not move */
+        ASSERT_NEAR(sim_plant_joint_reading_error_rad(&p) / (2.0 * PI / 16384.0), 0.25, 1e-6);
+    }
+    /* another resolution: the error stays within half of its count */
+    c.motor_counts_per_rev = 26214400u;
+    init_ok(&p, &c);
+    const double fine = 2.0 * PI / 26214400.0;
+    sim_plant_set_motor(&p, 12345.9 * fine, 0.0);
+    ASSERT_NEAR(sim_plant_motor_reading_error_rad(&p) / fine, -0.4, 1e-6);
+}
+
 /* The periodic error moves the quantised reading by e(th_h) counts, and an
  * out-of-range or non-finite amplitude is refused. */
 static void test_joint_encoder_error_shifts_the_reading_by_its_harmonics(void **state)
@@ -588,6 +619,7 @@ int main(void)
         cmocka_unit_test(test_plant_sliding_at_constant_velocity_gives_the_no_control_row),
         cmocka_unit_test(test_encoders_truncate_and_wrap),
         cmocka_unit_test(test_joint_reading_error_is_centre_of_count_minus_angle),
+        cmocka_unit_test(test_motor_reading_error_is_centre_of_count_minus_angle),
         cmocka_unit_test(test_joint_encoder_error_shifts_the_reading_by_its_harmonics),
         cmocka_unit_test(test_current_follows_a_first_order_lag_and_is_clamped),
         cmocka_unit_test(test_noise_is_seeded_and_has_the_set_spread),
