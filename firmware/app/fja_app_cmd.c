@@ -239,12 +239,11 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if (!isfinite(cmd->tau_des_nm)) {
             return FJA_ERR_NONFINITE;
         }
-        /* In place (the most frequent command: no copies), put back on error */
-        sp.tau_des_nm = app->sp.tau_des_nm;
-        app->sp.tau_des_nm = cmd->tau_des_nm;
-        err = fja_ctrl_set_setpoint(&app->ctrl, &app->sp);
-        if (err != FJA_OK) {
-            app->sp.tau_des_nm = sp.tau_des_nm;
+        /* The most frequent command: the torque alone (the other set points
+         * were checked when they were set) */
+        err = fja_ctrl_set_torque(&app->ctrl, cmd->tau_des_nm);
+        if (err == FJA_OK) {
+            app->sp.tau_des_nm = cmd->tau_des_nm;
         }
         break;
     case FJA_CMD_SET_IMPEDANCE:

@@ -196,6 +196,19 @@ int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp)
     return FJA_OK;
 }
 
+int fja_ctrl_set_torque(fja_ctrl_t *c, float tau_des_nm)
+{
+    if (c == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (!isfinite(tau_des_nm)) {
+        c->pending_status |= FJA_STATUS_INPUT_REJECTED;
+        return FJA_ERR_NONFINITE;
+    }
+    c->sp.tau_des_nm = tau_des_nm;
+    return FJA_OK;
+}
+
 void fja_ctrl_raise_fault(fja_ctrl_t *c, uint32_t fault_bits)
 {
     if (c != NULL && fault_bits != 0u) {

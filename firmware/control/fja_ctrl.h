@@ -205,6 +205,14 @@ int fja_ctrl_set_structure(fja_ctrl_t *c, fja_structure_t s);
  */
 int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp);
 
+/**
+ * Update the torque set point alone (the other set points unchanged): the
+ * same as fja_ctrl_set_setpoint with only tau_des_nm changed, without
+ * re-checking the rest.  Rejects a non-finite value (FJA_ERR_NONFINITE,
+ * status INPUT_REJECTED, state unchanged).
+ */
+int fja_ctrl_set_torque(fja_ctrl_t *c, float tau_des_nm);
+
 /** Latch an application fault (e.g. lost CAN heartbeat); zero current. */
 void fja_ctrl_raise_fault(fja_ctrl_t *c, uint32_t fault_bits);
 

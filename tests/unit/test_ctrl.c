@@ -373,6 +373,32 @@ static void test_non_finite_setpoint_is_rejected_and_last_good_kept(void **state
     assert_int_equal(out.fault, 0u);
 }
 
+/* fja_ctrl_set_torque: the torque alone, the impedance set points kept;
+ * a non-finite torque is refused with the last good one kept. */
+static void test_set_torque_changes_the_torque_alone_and_refuses_non_finite(void **state)
+{
+    fixture_t *f = *state;
+    const fja_ctrl_setpoint_t sp = {.tau_des_nm = 1.0f, .imp_setpoint_rad = 0.2f,
+                                    .imp_stiffness_nm_rad = 5.0f, .imp_damping_nms = 0.1f,
+                                    .imp_tau_offset_nm = 0.5f};
+    assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &sp), FJA_OK);
+    assert_int_equal(fja_ctrl_set_torque(&f->ctrl, 2.5f), FJA_OK);
+    assert_true(f->ctrl.sp.tau_des_nm == 2.5f && f->ctrl.sp.imp_setpoint_rad == 0.2f);
+    assert_true(f->ctrl.sp.imp_stiffness_nm_rad == 5.0f && f->ctrl.sp.imp_damping_nms == 0.1f);
+    assert_true(f->ctrl.sp.imp_tau_offset_nm == 0.5f);
+    assert_int_equal(fja_ctrl_set_torque(&f->ctrl, NAN), FJA_ERR_NONFINITE);
+    assert_int_equal(fja_ctrl_set_torque(&f->ctrl, -INFINITY), FJA_ERR_NONFINITE);
+    assert_int_equal(fja_ctrl_set_torque(NULL, 1.0f), FJA_ERR_NULL);
+    assert_true(f->ctrl.sp.tau_des_nm == 2.5f);
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
+    fja_ctrl_out_t out = step(&f->ctrl, 0.0f, 0.0f);
+    assert_true(out.status & FJA_STATUS_INPUT_REJECTED);
+    for (int i = 0; i < 100; ++i) {
+        out = step(&f->ctrl, 0.0f, 0.0f);
+    }
+    assert_float_equal(out.tau_des_nm, 2.5f, 1e-5f);
+}
+
 static void test_non_finite_angle_faults_and_keeps_state_finite(void **state)
 {
     fixture_t *f = *state;
@@ -513,6 +539,7 @@ int main(void)
         cmocka_unit_test_setup(test_motor_command_is_clipped_to_the_current_limit, setup),
         cmocka_unit_test_setup(test_desired_torque_is_clipped_with_a_flag, setup),
         cmocka_unit_test_setup(test_non_finite_setpoint_is_rejected_and_last_good_kept, setup),
+        cmocka_unit_test_setup(test_set_torque_changes_the_torque_alone_and_refuses_non_finite, setup),
         cmocka_unit_test_setup(test_non_finite_angle_faults_and_keeps_state_finite, setup),
         cmocka_unit_test_setup(test_flagged_bad_encoder_faults, setup),
         cmocka_unit_test_setup(test_excess_deflection_latches_a_fault_and_drops_current, setup),
