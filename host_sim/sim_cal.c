@@ -26,6 +26,15 @@ const char *sim_cal_state_name(int state)
     return (state >= 0 && state < (int)(sizeof names / sizeof names[0])) ? names[state] : "?";
 }
 
+sim_human_t sim_cal_bench_link(const sim_params_t *prm)
+{
+    return (sim_human_t){.kind = SIM_HUMAN_SWING,
+                         .theta0_rad = CAL_START_RAD,
+                         .inertia_kgm2 = prm->cal_link_inertia_kgm2,
+                         .damping_nms_rad = prm->cal_link_damping_nms_rad,
+                         .mgl_nm = 0.0};
+}
+
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
 {
     if (prm == NULL || res == NULL) {
@@ -34,11 +43,7 @@ int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
     if (prm->remote != NULL) {
         return SIM_ERR_RANGE;
     }
-    const sim_human_t link = {.kind = SIM_HUMAN_SWING,
-                              .theta0_rad = CAL_START_RAD,
-                              .inertia_kgm2 = prm->cal_link_inertia_kgm2,
-                              .damping_nms_rad = prm->cal_link_damping_nms_rad,
-                              .mgl_nm = 0.0};
+    const sim_human_t link = sim_cal_bench_link(prm);
     static sim_loop_t l; /* large; the protocol is not reentrant */
     int rc = sim_loop_init(&l, prm, &link);
     if (rc != SIM_OK) {

@@ -42,6 +42,13 @@ extern "C" {
 /** Where the calibration run's link starts, rad (any angle will do; not a round one). */
 #define CAL_START_RAD 0.3
 
+/**
+ * The calibration bench: a bare output link (SIM_HUMAN_SWING with the
+ * cal_link_* keys, no gravity) at rest at CAL_START_RAD.  Protocol CAL runs
+ * on it, and so does fja_vdrive --human free.
+ */
+sim_human_t sim_cal_bench_link(const sim_params_t *prm);
+
 /** The encoder cases of the comparison. */
 typedef enum {
     SIM_CAL_IDEAL = 0,     /**< no error */

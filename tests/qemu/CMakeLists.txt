@@ -14,7 +14,7 @@ add_custom_target(qemu_image COMMAND ${_qemu}/build_image.sh ${FJA_QEMU_CACHE} V
 add_test(NAME qemu.image COMMAND ${_qemu}/build_image.sh ${FJA_QEMU_CACHE})
 set_tests_properties(qemu.image PROPERTIES LABELS qemu FIXTURES_SETUP qemu_image TIMEOUT 600)
 
-foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool
+foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool calibrate
                  fault_vdrive_killed fault_node_killed fault_iface_down fault_node_conflict)
   add_test(NAME qemu.${scenario}
            COMMAND ${_qemu}/run_in_qemu.sh ${FJA_QEMU_CACHE}
@@ -29,3 +29,9 @@ foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool
     set_tests_properties(qemu.${scenario} PROPERTIES ENVIRONMENT "FJA_QEMU_ICOUNT=")
   endif()
 endforeach()
+# fja_can calibrate end to end: the drive with a bare link (--human free)
+# and a joint-encoder error of 3 counts at 1/rev, 1.5 at 2/rev; the refusals
+# (a bad error value, broadcast, too fast: exit 2; not a bench joint, and in
+# TORQUE: ERROR frame, exit 7); a run at 1 rad/s over 2 revolutions: done,
+# harmonics 1 and 2 within 0.1 counts of the simulated ones, the fit staged,
+# saved and loaded at the next start.

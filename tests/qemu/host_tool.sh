@@ -8,14 +8,6 @@
 . "$1/tests/qemu/lib.sh"
 rm -f params.bin
 NODE_ARGS="--params $PWD/params.bin" start_rig
-expect() { # expect RC COMMAND...
-    want=$1
-    shift
-    "$@" >out.txt 2>&1
-    rc=$?
-    cat out.txt
-    [ "$rc" -eq "$want" ] || fail "'$*' exited $rc, expected $want"
-}
 grep -q 'command watchdog 100 ticks' node.log || fail "the command watchdog is not on by default"
 grep -q 'parameters: no valid record in .* (blank)' node.log || fail "no blank-store message"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 1000 scan
@@ -31,15 +23,8 @@ expect 0 $FJA_CAN --iface can0 --timeout-ms 5000 params 1 save
 grep -q 'saved to flash' out.txt || fail "params save"
 wait_for node.log "parameters stored as record 1" 5 || fail "the node did not store record 1"
 od -A x -t x1 -j 2048 -N 16 params.bin | head -n 1 # joint 1, page A: the record's header
-kill $vp $np
-wait $vp
-wait $np
-$NODE --iface can0 --params "$PWD/params.bin" >node2.log 2>&1 &
-np=$!
-wait_for node2.log "joint(s):" 10 || fail "the restarted node did not start"
-$VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks 3 >vd.log 2>&1 &
-vp=$!
-wait_for node2.log "drive started" 10 || fail "the restarted node never saw the drive's START"
+stop_node_drive
+NODE_ARGS="--params $PWD/params.bin" NODE_LOG=node2.log start_node_drive
 cat node2.log
 grep -q 'parameters: stored record 1' node2.log || fail "the restarted node did not load record 1"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get ctrl.current_max_a

@@ -16,6 +16,16 @@ fail() {
     exit 1
 }
 ok() { echo "ok: $*"; }
+# expect RC COMMAND...: run COMMAND, its output (stdout and stderr) in
+# out.txt and printed; fail unless it exits RC.
+expect() {
+    want=$1
+    shift
+    "$@" >out.txt 2>&1
+    rc=$?
+    cat out.txt
+    [ "$rc" -eq "$want" ] || fail "'$*' exited $rc, expected $want"
+}
 can_up() {
     for i in can0 can1; do
         ip link set "$i" type can bitrate 1000000 || fail "ip link set $i type can bitrate 1000000"
@@ -53,6 +63,12 @@ hb_stop() {
 # START, and the host's heartbeat to node 1 (hb_start).
 start_rig() {
     can_up
+    start_node_drive "$@"
+    hb_start 1
+}
+# start_node_drive [VDRIVE OPTIONS...]: start_rig without can_up and the
+# heartbeat (a restart: stop_node_drive, then this, with another NODE_LOG).
+start_node_drive() {
     log=${NODE_LOG:-node.log}
     # shellcheck disable=SC2086
     $NODE --iface can0 ${NODE_ARGS:-} >"$log" 2>&1 &
@@ -62,5 +78,9 @@ start_rig() {
     $VDRIVE --iface can1 --tick-us $TICK_US --watchdog-ticks ${WATCHDOG_TICKS:-3} "$@" >vd.log 2>&1 &
     vp=$!
     wait_for "$log" "drive started" 10 || fail "the node never saw the drive's START"
-    hb_start 1
+}
+stop_node_drive() {
+    kill $vp $np
+    wait $vp
+    wait $np
 }

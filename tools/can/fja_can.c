@@ -851,14 +851,20 @@ static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start)
     if (state != 2u) { /* FJA_CAL_DONE */
         return CU_EXIT_FAIL;
     }
-    /* The staged coefficients: the record's joint_cal.* (the last 16). */
+    /* The staged coefficients: the record's joint_cal.cos_counts[0..7] and
+     * sin_counts[0..7], found by name (they are not the record's last). */
+    const fjc_param_t *pc = fjc_param_lookup("joint_cal.cos_counts[0]");
+    const fjc_param_t *ps = fjc_param_lookup("joint_cal.sin_counts[0]");
+    if (pc == NULL || ps == NULL) {
+        fprintf(stderr, "%s: no joint_cal parameters in the table\n", k_prog);
+        return CU_EXIT_FAIL;
+    }
     printf("  k    cos_counts    sin_counts\n");
     for (uint16_t k = 0; k < FJA_CAL_HARMONICS && rc == 0; ++k) {
         uint32_t c = 0u;
         uint32_t s = 0u;
-        const uint16_t base = (uint16_t)(FJA_PARAMS_COUNT - 2u * FJA_CAL_HARMONICS);
-        rc = read_param(t, node, (uint16_t)(base + k), &c);
-        rc = rc != 0 ? rc : read_param(t, node, (uint16_t)(base + FJA_CAL_HARMONICS + k), &s);
+        rc = read_param(t, node, (uint16_t)(pc->index + k), &c);
+        rc = rc != 0 ? rc : read_param(t, node, (uint16_t)(ps->index + k), &s);
         float fc;
         float fs;
         memcpy(&fc, &c, sizeof fc);

@@ -3,7 +3,7 @@
  * project's plant simulator (host_sim).
  *
  *   fja_vdrive --iface can1 [--node N] [--clock realtime|lockstep]
- *              [--human grounded|velocity:W|position:A:F] [--duration-s S]
+ *              [--human grounded|free|velocity:W|position:A:F] [--duration-s S]
  *              [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]
  *              [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]
  *
@@ -28,6 +28,14 @@
  * (behind_ticks), not made up in a burst.  lockstep: tick n + 1 starts only
  * once the CUR for tick n has arrived, so a run is deterministic; no CUR
  * within --timeout-ms is the watchdog (message, exit 5).
+ *
+ * The plant is the simulator's (host_sim/sim_params.h), any key of which
+ * --set gives; a bad key or value is a usage error (exit 2) with the
+ * simulator's message.  Among them the joint encoder's periodic error,
+ * enc_err_h1_counts .. enc_err_h8_counts (|A| <= 50 counts) and
+ * enc_err_h*_phase_deg, which the joint-encoder calibration measures.
+ * --human free is the calibration's bench: a bare output link (the
+ * cal_link_* keys, no gravity) at rest, nothing attached (sim_cal.h).
  *
  * Protocols (lock-step).  --protocol p1 runs P1's full row (ten
  * velocities), --protocol p3 P3's grounded case on the grid of the p3_*
@@ -58,6 +66,7 @@
 #include "fja_can_proto.h"
 #include "fja_drive_link.h"
 #include "fja_hal_socketcan.h"
+#include "sim_cal.h"
 #include "sim_loop.h"
 #include "sim_params.h"
 #include "sim_proto_util.h"
@@ -331,10 +340,15 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
 static void usage(FILE *out)
 {
     fputs("usage: fja_vdrive --iface IF [--node N] [--clock realtime|lockstep]\n"
-          "                  [--human grounded|velocity:W|position:A:F] [--duration-s S]\n"
+          "                  [--human grounded|free|velocity:W|position:A:F] [--duration-s S]\n"
           "                  [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]\n"
           "                  [--tick-us US]\n"
-          "                  [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]\n",
+          "                  [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]\n"
+          "  --human free     a bare output link, nothing attached (cal_link_* keys, no\n"
+          "                   gravity): the bench of the joint-encoder calibration\n"
+          "  --set KEY=VALUE  a simulator parameter (host_sim/sim_params.h), e.g. the joint\n"
+          "                   encoder's periodic error: enc_err_hK_counts=A (K 1..8,\n"
+          "                   |A| <= 50 counts) and enc_err_hK_phase_deg=P\n",
           out);
 }
 
@@ -343,6 +357,10 @@ static bool parse_human(const char *s, const sim_params_t *prm, sim_human_t *h)
     *h = (sim_human_t){.kind = SIM_HUMAN_GROUNDED,
                        .theta0_rad = sim_params_ground_angle_rad(prm)};
     if (strcmp(s, "grounded") == 0) {
+        return true;
+    }
+    if (strcmp(s, "free") == 0) {
+        *h = sim_cal_bench_link(prm);
         return true;
     }
     if (strncmp(s, "velocity:", 9) == 0) {

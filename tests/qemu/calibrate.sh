@@ -1,0 +1,106 @@
+# The joint-encoder calibration end to end: `fja_can calibrate` against
+# fja_node on can0, the virtual drive on can1 running the plant with a bare
+# output link (--human free) and a joint encoder with a periodic error of
+# 3 counts at 1/rev (phase 30 deg) and 1.5 counts at 2/rev (100 deg).
+# First the refusals: the drive's bad error value (usage, exit 2), the
+# tool's own (broadcast node, speed over 1 rad/s: exit 2), and the node's
+# (ERROR frame to ARM_IDENT, exit 7) on a joint that is not a bench joint
+# and (at the end) in TORQUE mode.  Then a run at 1 rad/s over 2
+# revolutions (about 14 s of guest time): the outcome "done", cal_state 2,
+# the fitted harmonics 1 and 2 within TOL counts of the simulated ones in
+# amplitude and in each coefficient (so in phase too), harmonics 3..8 below
+# TOL; the staged values read back with `params get`, saved, and loaded at
+# the next start.
+. "$1/tests/qemu/lib.sh"
+TOL=0.1 # counts; the in-process run of the same (fja_sim --protocol CAL) is within 0.024
+ERR="--set plant_load_torque_nm=0 --set enc_err_h1_counts=3 --set enc_err_h1_phase_deg=30 --set enc_err_h2_counts=1.5 --set enc_err_h2_phase_deg=100"
+rm -f params.bin
+
+expect 2 $VDRIVE_BIN --iface can1 --human free --set enc_err_h1_counts=60
+grep -q "key 'enc_err_h1_counts': value '60' is not finite or outside \[-50, 50\]" out.txt ||
+    fail "no bad-value message for enc_err_h1_counts=60"
+expect 2 $VDRIVE_BIN --iface can1 --human free --set enc_err_h2_phase_deg=nan
+grep -q "key 'enc_err_h2_phase_deg': value 'nan' is not finite" out.txt ||
+    fail "no bad-value message for enc_err_h2_phase_deg=nan"
+expect 2 $FJA_CAN --iface can0 calibrate 0
+grep -q 'calibrate NODE \[SPEED_RAD_S \[REVOLUTIONS\]\]: NODE 1..63' out.txt || fail "broadcast calibrate not refused"
+expect 2 $FJA_CAN --iface can0 calibrate 1 1.5
+grep -q "calibrate: speed '1.5' is not 0 (default) or 0.01..1 rad/s" out.txt || fail "1.5 rad/s not refused"
+ok "bad error value, broadcast and too fast refused (exit 2)"
+
+# shellcheck disable=SC2086
+NODE_ARGS="--params $PWD/params.bin" start_rig --human free $ERR
+# A first start: defaults (joint_grounded 0) and the PARAMS fault.
+expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 2
+grep -q 'node 1 answered with an ERROR frame: .*(function 0x0D, application error' out.txt ||
+    fail "calibrate on a joint that is not a bench joint: no ERROR frame to ARM_IDENT"
+grep -q 'calibrating' out.txt && fail "calibrate went on after the refusal"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 set joint_grounded 1
+expect 0 $FJA_CAN --iface can0 --timeout-ms 5000 params 1 save
+wait_for node.log "parameters stored as record 1" 5 || fail "the node did not store record 1"
+stop_node_drive
+# shellcheck disable=SC2086
+NODE_ARGS="--params $PWD/params.bin" NODE_LOG=node2.log start_node_drive --human free $ERR
+cat vd.log
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1
+grep -q 'mode DISABLED, faults none' out.txt || fail "the bench joint is not DISABLED without faults"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get cal_state
+grep -Eq '^514 +cal_state +0$' out.txt || fail "cal_state is not 0 (idle) before any run"
+ok "calibrate refused off the bench (ERROR frame to ARM_IDENT, exit 7)"
+# The link is at rest (the drive started it so): the arming wants a still joint.
+t0=$(date +%s)
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 2
+t1=$(date +%s)
+echo "calibrate: $((t1 - t0)) s of guest time"
+grep -q '^node 1: calibrating, about 14 s' out.txt || fail "no start message"
+grep -q '^node 1: calibration done$' out.txt || fail "the calibration did not report done"
+cp out.txt cal.txt
+# The table: "  k cos_counts sin_counts".  The simulated error as the
+# firmware's coefficients: c_k = A_k sin(phi_k), s_k = A_k cos(phi_k).
+awk -v tol=$TOL '
+    function abs(x) { return x < 0 ? -x : x }
+    BEGIN { a[1] = 3; p[1] = 30; a[2] = 1.5; p[2] = 100; pi = atan2(0, -1) }
+    $1 ~ /^[1-8]$/ && NF == 3 {
+        k = $1; n++
+        ec = a[k] * sin(p[k] * pi / 180); es = a[k] * cos(p[k] * pi / 180)
+        amp = sqrt($2 * $2 + $3 * $3)
+        printf "harmonic %d: fit amplitude %.4f counts (simulated %.4f), cos %.4f (%.4f), sin %.4f (%.4f)\n",
+               k, amp, a[k], $2, ec, $3, es
+        if (abs(amp - a[k]) > tol || abs($2 - ec) > tol || abs($3 - es) > tol) {
+            printf "harmonic %d off by more than %s counts\n", k, tol; bad = 1
+        }
+    }
+    END { if (n != 8) { print "not 8 harmonics in the table"; bad = 1 }; exit bad }' cal.txt ||
+    fail "the fitted harmonics are not within $TOL counts of the simulated error"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get cal_state
+grep -Eq '^514 +cal_state +2$' out.txt || fail "cal_state is not 2 (done)"
+# The staged parameters are the table's (the tool prints 5 decimals).
+near() { awk -v v="$1" -v w="$2" 'BEGIN { d = v - w; exit !(v != "" && w != "" && d < 1e-4 && d > -1e-4) }'; }
+fit_of() { awk -v k="$1" -v c="$2" '$1 == k && NF == 3 {print $c}' cal.txt; }
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.cos_counts[0]'
+near "$(awk '{print $3}' out.txt)" "$(fit_of 1 2)" || fail "staged joint_cal.cos_counts[0] is not the printed fit"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.sin_counts[1]'
+near "$(awk '{print $3}' out.txt)" "$(fit_of 2 3)" || fail "staged joint_cal.sin_counts[1] is not the printed fit"
+ok "fja_can calibrate: done, harmonics 1 and 2 within $TOL counts, 3..8 below it, staged"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 5000 params 1 save
+wait_for node2.log "parameters stored as record 2" 5 || fail "the node did not store the calibration"
+stop_node_drive
+cat vd.log
+# shellcheck disable=SC2086
+NODE_ARGS="--params $PWD/params.bin" NODE_LOG=node3.log start_node_drive --human free $ERR
+grep -q 'parameters: stored record 2' node3.log || fail "the restarted node did not load record 2"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.cos_counts[0]'
+near "$(awk '{print $3}' out.txt)" "$(fit_of 1 2)" || fail "joint_cal.cos_counts[0] after the restart is not the fit"
+ok "the calibration saved and loaded at the next start"
+# Not DISABLED: refused, and the last outcome stays.  (Last: a torque
+# command sets the free link turning for seconds, and the arming needs it still.)
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque
+expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 2
+grep -q 'node 1 answered with an ERROR frame: .*(function 0x0D, application error' out.txt ||
+    fail "calibrate in TORQUE: no ERROR frame to ARM_IDENT"
+grep -q 'calibrating' out.txt && fail "calibrate went on in TORQUE"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1
+grep -q 'mode TORQUE' out.txt || fail "the refused calibrate changed the mode"
+ok "calibrate refused in TORQUE (ERROR frame to ARM_IDENT, exit 7)"
+hb_stop
+stop_node_drive
