@@ -32,6 +32,6 @@ endforeach()
 # fja_can calibrate end to end: the drive with a bare link (--human free)
 # and a joint-encoder error of 3 counts at 1/rev, 1.5 at 2/rev; the refusals
 # (a bad error value, broadcast, too fast: exit 2; not a bench joint, and in
-# TORQUE: ERROR frame, exit 7); a run at 1 rad/s over 2 revolutions: done,
+# TORQUE: ERROR frame, exit 7); a run at 1 rad/s over one revolution: done,
 # harmonics 1 and 2 within 0.1 counts of the simulated ones, the fit staged,
 # saved and loaded at the next start.

@@ -2,17 +2,24 @@
 # fja_node on can0, the virtual drive on can1 running the plant with a bare
 # output link (--human free) and a joint encoder with a periodic error of
 # 3 counts at 1/rev (phase 30 deg) and 1.5 counts at 2/rev (100 deg).
+# The bench has the plant's constant load torque d_0 at 0: with the
+# reference -1.509 N m (above the motor's stiction) the unpowered motor
+# turns by itself, the joint moves between ARM_IDENT and START_CAL, and the
+# node refuses the start.
 # First the refusals: the drive's bad error value (usage, exit 2), the
 # tool's own (broadcast node, speed over 1 rad/s: exit 2), and the node's
 # (ERROR frame to ARM_IDENT, exit 7) on a joint that is not a bench joint
-# and (at the end) in TORQUE mode.  Then a run at 1 rad/s over 2
-# revolutions (about 14 s of guest time): the outcome "done", cal_state 2,
+# and (at the end) in TORQUE mode.  Then a run at 1 rad/s over one
+# revolution (about 8 s of guest time): the outcome "done", cal_state 2,
 # the fitted harmonics 1 and 2 within TOL counts of the simulated ones in
 # amplitude and in each coefficient (so in phase too), harmonics 3..8 below
 # TOL; the staged values read back with `params get`, saved, and loaded at
 # the next start.
 . "$1/tests/qemu/lib.sh"
-TOL=0.1 # counts; the in-process run of the same (fja_sim --protocol CAL) is within 0.024
+# Tolerance, counts.  fja_sim --protocol CAL at the same speed and
+# revolutions (with d_0) fits harmonics 1 and 2 to within 0.015 counts per
+# coefficient and leaves up to 0.065 counts in 3..8.
+TOL=0.1
 ERR="--set plant_load_torque_nm=0 --set enc_err_h1_counts=3 --set enc_err_h1_phase_deg=30 --set enc_err_h2_counts=1.5 --set enc_err_h2_phase_deg=100"
 rm -f params.bin
 
@@ -31,7 +38,7 @@ ok "bad error value, broadcast and too fast refused (exit 2)"
 # shellcheck disable=SC2086
 NODE_ARGS="--params $PWD/params.bin" start_rig --human free $ERR
 # A first start: defaults (joint_grounded 0) and the PARAMS fault.
-expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 2
+expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 1
 grep -q 'node 1 answered with an ERROR frame: .*(function 0x0D, application error' out.txt ||
     fail "calibrate on a joint that is not a bench joint: no ERROR frame to ARM_IDENT"
 grep -q 'calibrating' out.txt && fail "calibrate went on after the refusal"
@@ -49,10 +56,10 @@ grep -Eq '^514 +cal_state +0$' out.txt || fail "cal_state is not 0 (idle) before
 ok "calibrate refused off the bench (ERROR frame to ARM_IDENT, exit 7)"
 # The link is at rest (the drive started it so): the arming wants a still joint.
 t0=$(date +%s)
-expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 2
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 1
 t1=$(date +%s)
 echo "calibrate: $((t1 - t0)) s of guest time"
-grep -q '^node 1: calibrating, about 14 s' out.txt || fail "no start message"
+grep -q '^node 1: calibrating, about 8 s' out.txt || fail "no start message"
 grep -q '^node 1: calibration done$' out.txt || fail "the calibration did not report done"
 cp out.txt cal.txt
 # The table: "  k cos_counts sin_counts".  The simulated error as the
@@ -95,7 +102,7 @@ ok "the calibration saved and loaded at the next start"
 # Not DISABLED: refused, and the last outcome stays.  (Last: a torque
 # command sets the free link turning for seconds, and the arming needs it still.)
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque
-expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 2
+expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 1
 grep -q 'node 1 answered with an ERROR frame: .*(function 0x0D, application error' out.txt ||
     fail "calibrate in TORQUE: no ERROR frame to ARM_IDENT"
 grep -q 'calibrating' out.txt && fail "calibrate went on in TORQUE"

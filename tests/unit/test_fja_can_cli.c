@@ -110,6 +110,18 @@ static void test_known_indices_and_read_only_entries(void **state)
     assert_null(fjc_param_lookup("-1"));
     uint32_t bits = 0;
     assert_false(fjc_param_parse(wd, "0", &bits));
+    /* fja_can calibrate reads the fit as cos_counts[0] + k and sin_counts[0] + k. */
+    const fjc_param_t *c0 = fjc_param_lookup("joint_cal.cos_counts[0]");
+    const fjc_param_t *s0 = fjc_param_lookup("joint_cal.sin_counts[0]");
+    assert_non_null(c0);
+    assert_non_null(s0);
+    for (uint32_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        char name[40];
+        (void)snprintf(name, sizeof name, "joint_cal.cos_counts[%u]", (unsigned)k);
+        assert_ptr_equal(fjc_param_by_index(c0->index + k), fjc_param_lookup(name));
+        (void)snprintf(name, sizeof name, "joint_cal.sin_counts[%u]", (unsigned)k);
+        assert_ptr_equal(fjc_param_by_index(s0->index + k), fjc_param_lookup(name));
+    }
 }
 
 /* Parse argv, encode the command, decode it as the node does: the same command. */
