@@ -355,6 +355,20 @@ static void test_desired_torque_is_clipped_with_a_flag(void **state)
     assert_float_equal(out.tau_des_nm, f->cfg.tau_des_max_nm, 1e-4f);
 }
 
+/* After refused set points: in TORQUE the first step reports the refusal
+ * and the controller settles on the last good torque, without a fault. */
+static void assert_refusal_reported_and_torque_kept(fja_ctrl_t *c, float tau_nm)
+{
+    assert_int_equal(fja_ctrl_set_mode(c, FJA_MODE_TORQUE), FJA_OK);
+    fja_ctrl_out_t out = step(c, 0.0f, 0.0f);
+    assert_true(out.status & FJA_STATUS_INPUT_REJECTED);
+    for (int i = 0; i < 100; ++i) {
+        out = step(c, 0.0f, 0.0f);
+    }
+    assert_float_equal(out.tau_des_nm, tau_nm, 1e-5f);
+    assert_int_equal(out.fault, 0u);
+}
+
 static void test_non_finite_setpoint_is_rejected_and_last_good_kept(void **state)
 {
     fixture_t *f = *state;
@@ -363,14 +377,7 @@ static void test_non_finite_setpoint_is_rejected_and_last_good_kept(void **state
     assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &bad), FJA_ERR_NONFINITE);
     const fja_ctrl_setpoint_t bad2 = {.tau_des_nm = 1.0f, .imp_damping_nms = INFINITY};
     assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &bad2), FJA_ERR_NONFINITE);
-    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
-    fja_ctrl_out_t out = step(&f->ctrl, 0.0f, 0.0f);
-    assert_true(out.status & FJA_STATUS_INPUT_REJECTED);
-    for (int i = 0; i < 100; ++i) {
-        out = step(&f->ctrl, 0.0f, 0.0f);
-    }
-    assert_float_equal(out.tau_des_nm, 3.0f, 1e-5f);
-    assert_int_equal(out.fault, 0u);
+    assert_refusal_reported_and_torque_kept(&f->ctrl, 3.0f);
 }
 
 /* fja_ctrl_set_torque: the torque alone, the impedance set points kept;
@@ -390,13 +397,7 @@ static void test_set_torque_changes_the_torque_alone_and_refuses_non_finite(void
     assert_int_equal(fja_ctrl_set_torque(&f->ctrl, -INFINITY), FJA_ERR_NONFINITE);
     assert_int_equal(fja_ctrl_set_torque(NULL, 1.0f), FJA_ERR_NULL);
     assert_true(f->ctrl.sp.tau_des_nm == 2.5f);
-    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
-    fja_ctrl_out_t out = step(&f->ctrl, 0.0f, 0.0f);
-    assert_true(out.status & FJA_STATUS_INPUT_REJECTED);
-    for (int i = 0; i < 100; ++i) {
-        out = step(&f->ctrl, 0.0f, 0.0f);
-    }
-    assert_float_equal(out.tau_des_nm, 2.5f, 1e-5f);
+    assert_refusal_reported_and_torque_kept(&f->ctrl, 2.5f);
 }
 
 static void test_non_finite_angle_faults_and_keeps_state_finite(void **state)
