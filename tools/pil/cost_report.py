@@ -35,6 +35,7 @@ SHORT, they do not fail it), 1 when the image did not run or the output did
 not parse.
 """
 import argparse
+import functools
 import re
 import subprocess
 import sys
@@ -181,6 +182,7 @@ def report_memory(map_path):
     return fp, rp + rl + stack + rpad, stack
 
 
+@functools.lru_cache(maxsize=None)
 def address_taken_functions(tools, image):
     """Functions whose (Thumb) address appears as a word in .text or .data."""
     syms = subprocess.run([tools + "nm", "--defined-only", image], capture_output=True,
@@ -207,20 +209,47 @@ def address_taken_functions(tools, image):
     return found
 
 
-def call_graph_check(tools, image, map_path):
+@functools.lru_cache(maxsize=None)
+def disassembly(tools, image):
+    """The linked image's functions, parsed once: (frames, calls, indirect).
+    frames: bytes each function's stack-lowering instructions take (push,
+    stmdb sp!, vpush, sub sp, str pre-indexed); calls: the functions each one
+    reaches by bl or a branch to another function; indirect: the functions
+    that call through a register (blx/bx other than bx lr)."""
     dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
                          capture_output=True, text=True, check=True).stdout
-    calls, cur = {}, None
+    frames, calls, indirect, cur = {}, {}, set(), None
     for line in dis.splitlines():
         m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
         if m:
             cur = m.group(1)
-            calls.setdefault(cur, set())
+            frames[cur], calls[cur] = 0, set()
             continue
-        m = re.search(r"\s(bl|b\.w|b|bne\.w|beq\.w|bne|beq|bgt|blt|bge|ble|bhi|bls|bcs|bcc)"
-                      r"(\.n|\.w)?\s+[0-9a-f]+ <([^>+]+)(\+0x[0-9a-f]+)?>", line)
-        if m and cur and m.group(3) != cur:
-            calls[cur].add(m.group(3))
+        f = line.split("\t")
+        if cur is None or len(f) < 2:
+            continue
+        op, args = f[1].strip(), (f[2] if len(f) > 2 else "")
+        regs = re.search(r"\{([^}]*)\}", args)
+        if op.startswith("push") or (op.startswith("stmdb") and args.startswith("sp!")):
+            frames[cur] += 4 * _count_regs(regs.group(1))
+        elif op.startswith("vpush"):
+            frames[cur] += (8 if "d" in regs.group(1) else 4) * _count_regs(regs.group(1))
+        elif re.match(r"sub(w|\.w)?$", op) and re.match(r"sp, (sp, )?#\d+", args):
+            frames[cur] += int(re.search(r"#(\d+)", args).group(1))
+        elif op.startswith("str") and re.match(r"\w+, \[sp, #-\d+\]!", args):
+            frames[cur] += int(re.search(r"#-(\d+)", args).group(1))
+        m = re.match(r"(bl|b|b[a-z]{2})(\.n|\.w)?$", op)
+        t = re.search(r"<([^>+]+)(\+0x[0-9a-f]+)?>", args)
+        if m and t and t.group(1) != cur:
+            calls[cur].add(t.group(1))
+        if (op.startswith("blx") or (op.startswith("bx") and not args.startswith("lr"))) \
+                and "<" not in args:
+            indirect.add(cur)
+    return frames, calls, indirect
+
+
+def call_graph_check(tools, image, map_path):
+    calls = disassembly(tools, image)[1]
     # Roots: the interrupt handlers and every function of the objects whose
     # functions the application reaches through the HAL's function tables.
     roots = {"TIM4_IRQHandler", "CAN1_RX0_IRQHandler", "CAN1_SCE_IRQHandler"}
@@ -273,6 +302,7 @@ def _count_regs(reglist):
     return n
 
 
+@functools.lru_cache(maxsize=None)
 def stack_bound(tools, image):
     """Static worst-case stack of each interrupt handler of the image, in bytes
     without the exception frame: {handler: (bytes, path)}.  A function's frame
@@ -283,35 +313,7 @@ def stack_bound(tools, image):
     function, to two levels (the board's guard calls the sense part); a cycle
     closed only through such an assumed call is not followed (no HAL part
     calls back into itself), a cycle of direct calls is an error."""
-    dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
-                         capture_output=True, text=True, check=True).stdout
-    frames, calls, indirect, cur = {}, {}, set(), None
-    for line in dis.splitlines():
-        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
-        if m:
-            cur = m.group(1)
-            frames[cur], calls[cur] = 0, set()
-            continue
-        f = line.split("\t")
-        if cur is None or len(f) < 2:
-            continue
-        op, args = f[1].strip(), (f[2] if len(f) > 2 else "")
-        regs = re.search(r"\{([^}]*)\}", args)
-        if op.startswith("push") or (op.startswith("stmdb") and args.startswith("sp!")):
-            frames[cur] += 4 * _count_regs(regs.group(1))
-        elif op.startswith("vpush"):
-            frames[cur] += (8 if "d" in regs.group(1) else 4) * _count_regs(regs.group(1))
-        elif re.match(r"sub(w|\.w)?$", op) and re.match(r"sp, (sp, )?#\d+", args):
-            frames[cur] += int(re.search(r"#(\d+)", args).group(1))
-        elif op.startswith("str") and re.match(r"\w+, \[sp, #-\d+\]!", args):
-            frames[cur] += int(re.search(r"#-(\d+)", args).group(1))
-        m = re.match(r"(bl|b|b[a-z]{2})(\.n|\.w)?$", op)
-        t = re.search(r"<([^>+]+)(\+0x[0-9a-f]+)?>", args)
-        if m and t and t.group(1) != cur:
-            calls[cur].add(t.group(1))
-        if (op.startswith("blx") or (op.startswith("bx") and not args.startswith("lr"))) \
-                and "<" not in args:
-            indirect.add(cur)
+    frames, calls, indirect = disassembly(tools, image)
     taken = sorted(address_taken_functions(tools, image))
 
     def deepest(fn, level, path):
@@ -369,7 +371,7 @@ def main():
     if a.check_stack:
         _, _, stack_reserved = report_memory(board_map)
         _, _, thread = report_stack_bound(a.tools, a.board_image)
-        b = stack_bound(a.tools, a.board_image)
+        b = stack_bound(a.tools, a.board_image)  # cached: computed once
         can = sum(b[h][0] + EXC_FRAME_BYTES for h, _ in HANDLERS if h != "TIM4_IRQHandler")
         print("thread %d B + CAN interrupts nested %d B = %d B, reserved %d B: %s" % (
             thread, can, thread + can, stack_reserved,
