@@ -71,6 +71,7 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     c->cfg = cfg;
     c->design = d;
     c->tau_max_nm = cfg->gear_ratio * cfg->torque_constant_nm_a * cfg->current_max_a;
+    c->step_max_rad = cfg->velocity_max_rad_s * cfg->design.period_s;
     c->vel_alpha = -expm1f(-FJA_TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
     c->fuse_alpha = -expm1f(-FJA_TWO_PI_F * cfg->joint_fuse_hz * cfg->design.period_s);
     c->sp = (fja_ctrl_setpoint_t){0};
@@ -247,6 +248,28 @@ static float mode_target_nm(const fja_ctrl_t *c, float theta_h, float tau_a)
     }
 }
 
+/*
+ * A first tick (since fja_ctrl_reset) without good angles: fja_ctrl_step has
+ * latched FJA_FAULT_SENSOR.  There is no pose to start the filters at, so
+ * none is stepped (the first good tick's fja_zl_restart_before_step relies
+ * on it): zero current, DISABLED, the fault reported.
+ */
+static void first_tick_without_angles(fja_ctrl_t *c, uint32_t status, fja_ctrl_out_t *out)
+{
+    if (c->mode != FJA_MODE_DISABLED) {
+        c->mode = FJA_MODE_DISABLED;
+        start_blend(c);
+    }
+    out->tau_m_nm = 0.0f;
+    out->current_a = 0.0f;
+    out->tau_a_nm = c->cfg->design.stiffness_nm_rad * (c->theta_m_prev_rad - c->theta_h_prev_rad);
+    out->tau_des_nm = c->tau_des_prev_nm;
+    out->dob_nm = c->dob_nm;
+    out->status = status | FJA_STATUS_FAULTED;
+    out->fault = c->fault;
+    out->mode = c->mode;
+}
+
 FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
 {
     const fja_ctrl_cfg_t *cfg = c->cfg;
@@ -268,22 +291,28 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         c->fault |= FJA_FAULT_SENSOR;
     }
     if (!c->have_prev) {
-        /* First tick: start every filter in steady state at the present pose. */
-        fja_zl_reset(&c->pr_st, th_m - th_h);
-        fja_zl_reset(&c->ph_st, th_h);
+        if (!sensors_ok) {
+            first_tick_without_angles(c, status, out);
+            return;
+        }
+        /* First good tick: start every filter in steady state at the
+         * present pose.  None has been stepped since fja_ctrl_reset (a first
+         * tick without good angles returns above), so their H parts and the
+         * DOB's command state are still zero and only their inputs move. */
+        fja_zl_restart_before_step(&c->pr_st, th_m - th_h);
+        fja_zl_restart_before_step(&c->ph_st, th_h);
         c->defl_lp_rad = th_m - th_h;
-        fja_zl_reset(&c->q_meas_st, th_m);
-        fja_zl_reset(&c->q_cmd_st, 0.0f);
-        c->u_prev_nm = 0.0f;
-        clear_history(c);
-        /* The DOB starts at its own steady estimate (zero command applied). */
+        fja_zl_restart_before_step(&c->q_meas_st, th_m);
+        /* The command history is still zero too (fja_ctrl_note_applied
+         * writes it only after a good tick): the DOB starts at its own
+         * steady estimate, zero command applied. */
         c->theta_m_prev_rad = th_m;
         c->theta_h_prev_rad = th_h;
         c->tau_des_prev_nm = k * (th_m - th_h);
-        c->have_prev = sensors_ok;
+        c->have_prev = true;
     }
     const float tau_a = k * (th_m - th_h);
-    const float vel_m = (th_m - c->theta_m_prev_rad) / period;
+    const float step_m = th_m - c->theta_m_prev_rad;
     const float vel_h = (th_h - c->theta_h_prev_rad) / period;
     c->omega_h_rad_s += c->vel_alpha * (vel_h - c->omega_h_rad_s);
     c->theta_m_prev_rad = th_m;
@@ -293,7 +322,7 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         if (fabsf(th_m - th_h) > cfg->deflection_max_rad) {
             c->fault |= FJA_FAULT_DEFLECTION;
         }
-        if (fabsf(vel_m) > cfg->velocity_max_rad_s) {
+        if (fabsf(step_m) > c->step_max_rad) { /* the velocity limit, over a tick */
             c->fault |= FJA_FAULT_VELOCITY;
         }
     }
@@ -402,8 +431,8 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
 
 void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm)
 {
-    if (c == NULL || c->cfg == NULL) {
-        return;
+    if (c == NULL || c->cfg == NULL || !c->have_prev) {
+        return; /* no good tick yet: nothing was computed to apply */
     }
     float u = tau_nm;
     if (!isfinite(u) || c->fault != 0u) {

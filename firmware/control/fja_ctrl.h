@@ -159,6 +159,7 @@ typedef struct {
     const fja_ctrl_cfg_t *cfg;
     fja_design_t design;
     float tau_max_nm;              /* N K_t i_max */
+    float step_max_rad;            /* velocity_max_rad_s * period: a larger motor step faults */
     float vel_alpha;               /* joint velocity low-pass coefficient */
     fja_structure_t structure;
     fja_mode_t mode;
@@ -231,6 +232,8 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out);
  * bounded to the torque limit; a non-finite value, or any value while a
  * fault is latched (zero current), is taken as 0.  Call it after
  * fja_ctrl_step and before the next one (interrupt context; a store).
+ * Before the first step with good angles since fja_ctrl_init or
+ * fja_ctrl_reset it has no effect: no command was computed to apply.
  */
 void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm);
 

@@ -126,6 +126,21 @@ static inline void fja_zl_reset(fja_zl_state_t *st, float x0)
     st->g[2] = x0;
 }
 
+/**
+ * Start a state whose H part is already zero (fresh from fja_zl_reset and
+ * not stepped since) in steady state at x0, right before its step of the
+ * same tick: fja_zl_reset without clearing s, which is the costly part of
+ * the controller's first tick.  g[n-2] is left as it is, because that step
+ * shifts it out before anything reads it; call fja_zl_step (or
+ * fja_zl_step2) on st before any fja_zl_out*.
+ */
+static inline void fja_zl_restart_before_step(fja_zl_state_t *st, float x0)
+{
+    st->x_prev = x0;
+    st->g[0] = x0;
+    st->g[1] = x0;
+}
+
 /** Advance G one sample with input x; returns g[n]. */
 static inline float fja_zl_step(const fja_zl_coef_t *c, fja_zl_state_t *st, float x)
 {

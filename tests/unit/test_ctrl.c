@@ -504,6 +504,39 @@ static void test_mode_changes_are_bumpless(void **state)
     }
 }
 
+/* A first tick without good angles, and a fja_ctrl_note_applied before any
+ * good tick, leave the controller as a fresh one: its first good tick starts
+ * every filter at that pose (fja_zl_restart_before_step relies on nothing
+ * having been stepped) and the DOB at zero command, bit for bit as without
+ * them. */
+static void test_ticks_before_the_first_good_angles_leave_no_trace(void **state)
+{
+    fixture_t *f = *state;
+    fja_ctrl_t fresh;
+    assert_int_equal(fja_ctrl_init(&fresh, &f->cfg), FJA_OK);
+    fja_ctrl_note_applied(&f->ctrl, 5.0f); /* nothing computed yet: ignored */
+    const fja_ctrl_in_t bad = {.theta_m_rad = 0.3f, .theta_h_rad = 0.1f, .sensors_ok = false};
+    fja_ctrl_out_t out;
+    fja_ctrl_step(&f->ctrl, &bad, &out);
+    assert_true(out.fault & FJA_FAULT_SENSOR);
+    assert_true(out.status & FJA_STATUS_FAULTED);
+    assert_true(out.tau_m_nm == 0.0f && out.current_a == 0.0f);
+    assert_int_equal(out.mode, FJA_MODE_DISABLED);
+    assert_int_equal(fja_ctrl_clear_fault(&f->ctrl), FJA_OK);
+    fja_ctrl_note_applied(&f->ctrl, 5.0f); /* still no good tick: ignored */
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&fresh, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    for (int i = 0; i < 200; ++i) {
+        const float th_h = 0.4f + 0.002f * (float)i;
+        const float th_m = th_h + 0.01f * sinf(0.05f * (float)i);
+        const fja_ctrl_out_t a = step(&f->ctrl, th_m, th_h);
+        const fja_ctrl_out_t b = step(&fresh, th_m, th_h);
+        assert_true(a.tau_m_nm == b.tau_m_nm);
+        assert_true(a.dob_nm == b.dob_nm);
+        assert_int_equal(a.fault, 0u);
+    }
+}
+
 static void test_two_instances_do_not_share_state(void **state)
 {
     fixture_t *f = *state;
@@ -548,6 +581,7 @@ int main(void)
         cmocka_unit_test_setup(test_impedance_gains_are_bounded_for_passivity, setup),
         cmocka_unit_test_setup(test_mode_changes_are_bumpless, setup),
         cmocka_unit_test_setup(test_two_instances_do_not_share_state, setup),
+        cmocka_unit_test_setup(test_ticks_before_the_first_good_angles_leave_no_trace, setup),
         cmocka_unit_test_setup(test_note_applied_keeps_the_dob_on_the_real_plant_input, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
