@@ -17,6 +17,7 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
+#include "fja_compiler.h"
 
 #define TWO_PI_F 6.28318530717959f
 

@@ -8,6 +8,7 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
+#include "fja_compiler.h"
 #include "fja_can_proto.h"
 #include "fja_params.h"
 
@@ -81,12 +82,14 @@ static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
     if (!fja_app_armed(app)) {
         return FJA_ERR_STATE;
     }
-    /* Validate on copies: fja_ident_init leaves its instance alone on error,
-     * but the configuration it would point at lives in *app. */
+    /* Validate on a copy of the configuration: fja_ident_init leaves its
+     * instance alone on error, but the configuration it points at lives in
+     * *app.  The generator itself needs no copy (a probe instance cost the
+     * control interrupt 52 B of stack): on success it is started again on
+     * the configuration's home. */
     fja_ident_cfg_t ic;
     ident_cfg_of(app->cfg, cmd, &ic);
-    fja_ident_t probe;
-    const int err = fja_ident_init(&probe, &ic);
+    const int err = fja_ident_init(&app->ident, &ic);
     if (err != FJA_OK) {
         return err;
     }

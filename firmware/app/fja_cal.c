@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "fja_compiler.h"
 #include "fja_ctrl.h" /* fja_err_t */
 
 #define TWO_PI_F 6.28318530717959f
@@ -193,7 +194,11 @@ static void harmonic(const float *m, uint32_t k, float *ck, float *sk, float *fi
     }
 }
 
-fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *out, float *residual_rms_counts)
+/* Out of line: it runs once, at the end of a calibration, from the control
+ * interrupt; inlined by link-time optimisation, its locals sat in the
+ * application step's frame on every tick's stack. */
+FJA_NOINLINE fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *out,
+                                             float *residual_rms_counts)
 {
     if (acc->strayed) {
         return FJA_CAL_REJ_DEFLECTION;
