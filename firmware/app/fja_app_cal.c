@@ -17,7 +17,6 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
-#include "fja_compiler.h"
 
 #define TWO_PI_F 6.28318530717959f
 

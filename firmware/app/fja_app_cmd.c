@@ -8,7 +8,6 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
-#include "fja_compiler.h"
 #include "fja_can_proto.h"
 #include "fja_params.h"
 
