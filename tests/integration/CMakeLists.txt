@@ -141,6 +141,12 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
         test_p6_grounded_bandwidth_is_at_least_25hz
         test_p6_transparency_is_within_1_5_percent
   SHORTFALL test_p6_transparency_is_within_1_5_percent)
+# Issue 9's quiet joint path: eight numerator taps on the joint-angle path
+# against the default's six (the command noise falls, P3's ankle and P4 hold).
+fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
+  TESTS test_joint_taps_eight_cut_the_command_noise
+        test_joint_taps_eight_keep_the_transparency
+        test_joint_taps_eight_keep_the_friction_targets)
 # Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
 # then P1 and P4 against the error-free encoder).
 fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED

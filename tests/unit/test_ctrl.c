@@ -270,13 +270,17 @@ static void test_zero_torque_follows_a_moving_joint_without_lag(void **state)
 /* Zero torque on a joint at constant speed read through a 14-bit encoder:
  * returns the AC RMS of the motor command over the last second, and the
  * mean spring torque there in *tau_mean. */
-static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, double *tau_mean)
+static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, uint8_t ph_taps,
+                                      double *tau_mean)
 {
     static fja_ctrl_cfg_t cfg;
     static fja_ctrl_t c;
     fja_ctrl_cfg_default(&cfg);
     cfg.design.ph_hz = ph_hz;
     cfg.joint_fuse_hz = fuse_hz;
+    if (ph_taps != 0u) {
+        cfg.design.ph_taps = ph_taps;
+    }
     assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
     assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_ZERO_TORQUE), FJA_OK);
     plant_t p;
@@ -303,22 +307,40 @@ static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, double *tau_me
     return sqrt(sum2 / n - mean * mean);
 }
 
+/* One joint path against another on the quantised joint (both at ph_hz):
+ * the second's command RMS must be below max_ratio times the first's, and
+ * both must still follow the joint: the spring torque's mean stays at the
+ * quantisation floor (a count is k q = 0.077 N m). */
+static void assert_quieter(const char *what, float ph_hz, float fuse_a_hz, uint8_t taps_a,
+                           float fuse_b_hz, uint8_t taps_b, double max_ratio)
+{
+    double tau_a, tau_b;
+    const double a = quantised_joint_cmd_rms(ph_hz, fuse_a_hz, taps_a, &tau_a);
+    const double b = quantised_joint_cmd_rms(ph_hz, fuse_b_hz, taps_b, &tau_b);
+    print_message("%s cmd_rms %.3f -> %.3f N m; mean tau %.2e / %.2e N m\n", what, a, b, tau_a,
+                  tau_b);
+    assert_true(b < max_ratio * a);
+    assert_true(fabs(tau_a) < 0.02);
+    assert_true(fabs(tau_b) < 0.02);
+}
+
 static void test_quiet_joint_path_cuts_the_staircase_noise(void **state)
 {
     (void)state;
-    double tau_off, tau_on;
-    const double off = quantised_joint_cmd_rms(30.0f, 0.0f, &tau_off);
-    const double on = quantised_joint_cmd_rms(30.0f, 120.0f, &tau_on);
-    print_message("QUIET cmd_rms off %.3f N m, fuse 120 Hz %.3f N m; mean tau %.2e / %.2e N m\n",
-                  off, on, tau_off, tau_on);
     /* The motor encoder carries the fast part (measured here 5.04 -> 3.19
      * N m; in the simulator's P1, with motor counts and friction, 7.20 ->
      * 3.75 at this corner). */
-    assert_true(on < 0.75 * off);
-    /* and the joint is still followed: the spring torque's mean stays at
-     * the quantisation floor (a count is k q = 0.077 N m). */
-    assert_true(fabs(tau_on) < 0.02);
-    assert_true(fabs(tau_off) < 0.02);
+    assert_quieter("QUIET, fuse off -> 120 Hz:", 30.0f, 0.0f, 0u, 120.0f, 0u, 0.75);
+}
+
+static void test_joint_path_taps_cut_the_staircase_noise(void **state)
+{
+    (void)state;
+    /* The lead spread over eight taps instead of six: smaller alternating
+     * coefficients on the staircase (measured here 7.18 -> 5.88 N m at one
+     * speed and an exact motor angle; in the simulator's P1, over its ten
+     * speeds with the motor's counts and friction, 10.35 -> 4.87) */
+    assert_quieter("TAPS, 6 -> 8:", 50.0f, 0.0f, 6u, 0.0f, 8u, 0.9);
 }
 
 static void test_motor_command_is_clipped_to_the_current_limit(void **state)
@@ -537,6 +559,7 @@ int main(void)
         cmocka_unit_test_setup(test_without_dob_the_load_torque_remains_as_error, setup),
         cmocka_unit_test_setup(test_zero_torque_follows_a_moving_joint_without_lag, setup),
         cmocka_unit_test(test_quiet_joint_path_cuts_the_staircase_noise),
+        cmocka_unit_test(test_joint_path_taps_cut_the_staircase_noise),
         cmocka_unit_test_setup(test_motor_command_is_clipped_to_the_current_limit, setup),
         cmocka_unit_test_setup(test_desired_torque_is_clipped_with_a_flag, setup),
         cmocka_unit_test_setup(test_non_finite_setpoint_is_rejected_and_last_good_kept, setup),
