@@ -51,6 +51,7 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     override_f(&d->q_extra_hz, prm->ctrl_q_extra_hz);
     override_f(&cfg->ctrl.blend_s, prm->ctrl_blend_s);
     override_f(&cfg->ctrl.joint_fuse_hz, prm->ctrl_joint_fuse_hz);
+    override_f(&d->current_tau_s, prm->ctrl_current_tau_s);
     d->delay_ticks = (uint8_t)prm->ctrl_delay_ticks; /* <= 8 (sim_params); the design checks */
     /* The joint-encoder calibration: a given one (protocol CAL's fit), or
      * with cal_oracle the plant's true error, else none. */

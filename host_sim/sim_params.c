@@ -190,6 +190,8 @@ static const param_desc_t k_params[] = {
     OPT(ctrl_q_extra_hz, 0.0, 500.0, true, "Hz", "Q: roll-off pole frequency"),
     OPT(ctrl_blend_s, 0.0, 10.0, false, "s", "mode-change blend time"),
     OPT(ctrl_joint_fuse_hz, 0.0, 250.0, false, "Hz", "quiet joint-angle path: deflection low-pass corner (0: off)"),
+    OPT(ctrl_current_tau_s, 0.0, 0.01, false, "s",
+        "current-loop time constant declared in the configuration (0: ideal; the plant's is plant_current_tau_s)"),
 };
 
 #define N_PARAMS (sizeof k_params / sizeof k_params[0])
@@ -292,6 +294,7 @@ void sim_params_default(sim_params_t *p)
         .ctrl_q_extra_hz = NAN,
         .ctrl_blend_s = NAN,
         .ctrl_joint_fuse_hz = NAN,
+        .ctrl_current_tau_s = NAN,
     };
 }
 

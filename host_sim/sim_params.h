@@ -20,6 +20,9 @@
  *                that the controller's configuration does not declare
  *   ctrl_delay_ticks  transport delay declared in the configuration; the
  *                plant applies ctrl_delay_ticks + delay_ticks
+ *   ctrl_current_tau_s  current-loop time constant declared in the
+ *                configuration (unset: the firmware default); the plant's
+ *                own is plant_current_tau_s, whatever is declared
  *   noise_*      Gaussian noise (std dev, rad) on the latched encoder angles
  *   enc_err_*    periodic error of the joint encoder, harmonics 1..8
  *   cal_*        the firmware's joint-encoder calibration (oracle, and the
@@ -172,6 +175,7 @@ typedef struct {
     double ctrl_q_extra_hz;
     double ctrl_blend_s;
     double ctrl_joint_fuse_hz;
+    double ctrl_current_tau_s; /* declared current-loop lag; the plant's is plant_current_tau_s */
     /* not a key: when set, every run's firmware is elsewhere (sim_loop.h,
      * sim_remote_t; fja_vdrive over CAN); NULL runs it in process */
     const struct sim_remote *remote;

@@ -86,6 +86,7 @@ static void clear_history(fja_ctrl_t *c)
         c->u_hist_nm[i] = 0.0f;
     }
     c->u_pos = 0u;
+    c->q_lag_w = 0.0f;
 }
 
 /* The command computed `age` ticks before the newest one (age 0: u[n-1]). */
@@ -336,12 +337,18 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
     const float tau_ff =
         fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);
 
-    /* Step 5: DOB, from the motor angle and the command that acted over the
-     * last tick: computed 1 + delay_ticks ticks ago. */
+    /* Step 5: DOB, from the motor angle and the torque that acted over the
+     * last tick: the command computed 1 + delay_ticks ticks ago, through
+     * the declared current lag (fja_lag_t). */
     const uint8_t delay = cfg->design.delay_ticks;
     fja_zl_step2(&d->q, &c->q_meas_st, th_m, &c->q_cmd_st, command_aged(c, delay));
-    c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) -
-                fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
+    float q_cmd = fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
+    if (d->lag.on != 0u) {
+        const float w = d->lag.a * c->q_lag_w + (c->q_cmd_st.g[0] - c->q_cmd_st.g[1]);
+        q_cmd -= d->lag.nu1 * w + d->lag.nu2 * c->q_lag_w;
+        c->q_lag_w = w;
+    }
+    c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) - q_cmd;
 
     /* Step 4: PD, and the structure's sum. */
     float u;

@@ -40,6 +40,7 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 .q_extra_hz = 150.0f,
                 .period_s = 1.0e-3f,
                 .delay_ticks = 0u, /* a drive on the board: no transport delay */
+                .current_tau_s = 0.0f,
             },
         .gear_ratio = 100.0f,
         .torque_constant_nm_a = 0.0603f,

@@ -49,6 +49,45 @@ int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
     return FJA_OK;
 }
 
+int fja_lag_design(const fja_zoh2_t *m, float inertia, float damping, float stiffness,
+                   float period_s, float tau_s, fja_lag_t *lag)
+{
+    if (m == NULL || lag == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (!isfinite(tau_s)) {
+        return FJA_ERR_NONFINITE;
+    }
+    if (tau_s < 0.0f || tau_s > FJA_DESIGN_MAX_CURRENT_TAU_S) {
+        return FJA_ERR_RANGE;
+    }
+    if (tau_s == 0.0f) {
+        *lag = (fja_lag_t){0};
+        return FJA_OK;
+    }
+    float pm[4], g[2];
+    fja_zoh2_phi_gamma(inertia, damping, stiffness, period_s, pm, g);
+    const float one_minus_a = -expm1f(-period_s / tau_s);
+    /* v = (Phi - a I) b, b = [1/I; 0]; M = I + tau A = [1 - tau C/I, -tau k/I; tau, 1] */
+    const float v1 = (one_minus_a + pm[0]) / inertia;
+    const float v2 = pm[2] / inertia;
+    const float det = 1.0f + tau_s * (tau_s * stiffness - damping) / inertia;
+    if (!(det >= 0.5f)) {
+        return FJA_ERR_DESIGN;
+    }
+    const float s = tau_s / det;
+    const float phi_w = s * (v1 + tau_s * stiffness / inertia * v2);
+    const float phi_t = s * ((1.0f - tau_s * damping / inertia) * v2 - tau_s * v1);
+    const float n1 = phi_t;
+    const float n2 = pm[2] * phi_w - (1.0f + pm[0]) * phi_t;
+    fja_lag_t r = {.on = 1u, .a = expf(-period_s / tau_s), .nu1 = n1 / m->b_sum, .nu2 = n2 / m->b_sum};
+    if (!isfinite(r.nu1) || !isfinite(r.nu2)) {
+        return FJA_ERR_DESIGN;
+    }
+    *lag = r;
+    return FJA_OK;
+}
+
 int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
 {
     if (cfg == NULL || d == NULL) {
@@ -57,7 +96,8 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
     const float v[] = {cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad, cfg->lq_r,
                        cfg->pr_hz,        cfg->pr_zeta,         cfg->q_hz,             cfg->q_zeta,
                        cfg->period_s,     cfg->pr_extra_hz,     cfg->q_extra_hz,
-                       cfg->ph_hz,        cfg->ph_zeta,         cfg->ph_extra_hz};
+                       cfg->ph_hz,        cfg->ph_zeta,         cfg->ph_extra_hz,
+                       cfg->current_tau_s};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i) {
         if (!isfinite(v[i])) {
             return FJA_ERR_NONFINITE;
@@ -99,6 +139,11 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
     err = fja_zl_design(&r.plant, cfg->q_order, cfg->q_taps,
                         FJA_TWO_PI_F * cfg->q_hz, cfg->q_zeta, cfg->q_extra_poles,
                         FJA_TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r.q);
+    if (err != FJA_OK) {
+        return err;
+    }
+    err = fja_lag_design(&r.plant, cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad,
+                         cfg->period_s, cfg->current_tau_s, &r.lag);
     if (err != FJA_OK) {
         return err;
     }

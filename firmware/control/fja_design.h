@@ -68,13 +68,44 @@ typedef struct {
      * (delay_ticks + 1 ticks old), so that on the nominal plant its
      * estimate no longer feeds the command back: a DOB that compares with
      * the newest command closes a loop with the delay inside it (two
-     * undeclared ticks ring near 54 Hz).  The current loop's lag is not
-     * part of the design (README, "Declared delay"). */
+     * undeclared ticks ring near 54 Hz). */
     uint8_t delay_ticks;       /**< declared transport delay, 0 .. FJA_DESIGN_MAX_DELAY */
+    /* Declared current-loop time constant: the torque that acts is the held
+     * command through the first-order lag 1 / (tau s + 1).  The DOB then
+     * compares the motor angle with that torque (fja_lag_t below), not with
+     * the held command.  0: an ideal current loop, the design without it
+     * (bit for bit).  Finite (FJA_ERR_NONFINITE), 0 .. 
+     * FJA_DESIGN_MAX_CURRENT_TAU_S (FJA_ERR_RANGE); FJA_ERR_DESIGN when the
+     * lag's pole nearly meets a real pole of the nominal model (only an
+     * over-damped one, C_M^2 > 2 k I_M, can: det(I + tau A) < 1/2). */
+    float current_tau_s;       /**< declared current-loop time constant, s */
 } fja_design_cfg_t;
 
 /** Largest declared transport delay, ticks. */
 #define FJA_DESIGN_MAX_DELAY 4u
+/** Largest declared current-loop time constant, s (ten ticks at 1 kHz). */
+#define FJA_DESIGN_MAX_CURRENT_TAU_S 0.01f
+
+/**
+ * The declared current-loop lag in the DOB.  With the command held over a
+ * tick and the torque lagging it by 1 / (tau s + 1), the exact ZOH model of
+ * the nominal plant is (a = exp(-T / tau))
+ *     P_L(z) = [(1 - a z^-1) B(z) - (1 - z^-1) N(z)] / [(1 - a z^-1) A(z)],
+ *     N(z) = n1 z^-1 + n2 z^-2,  [n1 n2] from phi = int_0^T e^{A (T-s)} b e^{-s/tau} ds
+ *          = tau (I + tau A)^-1 (Phi - a I) b:  n1 = phi_theta,
+ *            n2 = Phi21 phi_omega - Phi11 phi_theta,
+ * so Q P_L P_n^-1 = [B/B(1)] G - G (1 - z^-1) N / ((1 - a z^-1) B(1)): the
+ * DOB's command term less nu1 w[n] + nu2 w[n-1] with
+ *     w[n] = a w[n-1] + g[n] - g[n-1],  nu_i = n_i / B(1),
+ * g the state of Q's G on the (aged) command.  Causal: B(z) is never
+ * inverted.  At low frequency the term is a delay of about tau.
+ */
+typedef struct {
+    uint8_t on;    /**< 0: no declared lag (current_tau_s = 0) */
+    float a;       /**< exp(-T / tau) */
+    float nu1;     /**< n1 / B(1) */
+    float nu2;     /**< n2 / B(1) */
+} fja_lag_t;
 
 /** Everything derived from the parameters. */
 typedef struct {
@@ -85,6 +116,7 @@ typedef struct {
     fja_zl_coef_t pr;          /**< reference model P_R, torque path */
     fja_zl_coef_t ph;          /**< reference model P_R, joint-angle path */
     fja_zl_coef_t q;           /**< DOB filter Q */
+    fja_lag_t lag;             /**< the declared current-loop lag in the DOB */
 } fja_design_t;
 
 /**
@@ -93,6 +125,15 @@ typedef struct {
  */
 int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
                     float *kp, float *kd, float p[3]);
+
+/**
+ * The DOB's lag term for the ZOH model m of the nominal plant (inertia,
+ * damping, stiffness, period as m was made) and tau_s >= 0 (0: off).
+ * Returns 0, FJA_ERR_NONFINITE, FJA_ERR_RANGE or FJA_ERR_DESIGN (see
+ * fja_design_cfg_t.current_tau_s); lag untouched on error.
+ */
+int fja_lag_design(const fja_zoh2_t *m, float inertia, float damping, float stiffness,
+                   float period_s, float tau_s, fja_lag_t *lag);
 
 /** Validate cfg and compute the whole design. */
 int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d);

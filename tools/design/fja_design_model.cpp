@@ -378,6 +378,7 @@ DesignCfg design_cfg_from(const fja_design_cfg_t &c)
     d.q = {c.q_order, c.q_taps, static_cast<double>(c.q_hz), static_cast<double>(c.q_zeta), c.q_extra_poles,
            static_cast<double>(c.q_extra_hz)};
     d.delay_ticks = c.delay_ticks;
+    d.current_tau_s = static_cast<double>(c.current_tau_s);
     return d;
 }
 
@@ -404,6 +405,38 @@ Design design_solve(const DesignCfg &cfg)
     d.pr = zl_design(d.plant, cfg.pr, cfg.period_s);
     d.ph = zl_design(d.plant, cfg.ph, cfg.period_s);
     d.q = zl_design(d.plant, cfg.q, cfg.period_s);
+    if (cfg.current_tau_s < 0.0) {
+        throw std::runtime_error("design: current-loop time constant >= 0 required");
+    }
+    if (cfg.current_tau_s > 0.0) {
+        /* x = [torque, theta_dot, theta], the torque lagging the held command */
+        const double tau = cfg.current_tau_s;
+        Eigen::MatrixXd A3 = Eigen::MatrixXd::Zero(3, 3);
+        A3(0, 0) = -1.0 / tau;
+        A3(1, 0) = 1.0 / cfg.inertia;
+        A3.block(1, 1, 2, 2) = A;
+        Eigen::VectorXd b3 = Eigen::VectorXd::Zero(3);
+        b3(0) = 1.0 / tau;
+        Eigen::MatrixXd phi;
+        Eigen::VectorXd gam;
+        zoh(A3, b3, cfg.period_s, phi, gam);
+        d.lag_a = std::exp(-cfg.period_s / tau);
+        /* numerator = den * impulse response, den = A(z) (1 - a z^-1) of degree 3 */
+        const Poly den = poly_mul(d.plant.A(), {1.0, -d.lag_a});
+        std::vector<double> h(4, 0.0);
+        Eigen::VectorXd x = gam;
+        for (size_t n = 1; n < h.size(); ++n) {
+            h[n] = x(2);
+            x = phi * x;
+        }
+        d.lag_b3.assign(4, 0.0);
+        for (size_t j = 1; j < 4; ++j) {
+            for (size_t i = 0; i <= j; ++i) {
+                d.lag_b3[j] += den[i] * h[j - i];
+            }
+            d.lag_b3[j] /= d.plant.b_sum;
+        }
+    }
     return d;
 }
 
@@ -473,13 +506,17 @@ Loop build_loop(const Design &d, const TruePlant &tp, const Human &h, Structure 
             poly_add(poly_scale(poly_mul(A, ch), 1.0 / bs), poly_mul(pd, poly_mul(Bn, ch)));
         const Poly nm = poly_scale(
             poly_add(poly_mul(pd, d.q.den), poly_scale(poly_mul(A, cq), 1.0 / bs)), -1.0);
-        /* the command that acted over the last tick: d declared ticks older */
+        /* the command that acted over the last tick: d declared ticks older
+         * (and through the declared current lag: one more pole) */
+        const bool lag = !d.lag_b3.empty();
+        const Poly lag_den = lag ? Poly{1.0, -d.lag_a} : Poly{1.0};
         Poly nu(d.cfg.delay_ticks, 0.0);
-        const Poly bq = poly_mul(Bn, cq);
+        const Poly bq = poly_mul(lag ? d.lag_b3 : Bn, cq);
         nu.insert(nu.end(), bq.begin(), bq.end());
         blocks.push_back(realise(d.pr.den, {nr, {}, {}, {}}));
         blocks.push_back(realise(d.ph.den, {{}, nh, {}, {}}));
-        blocks.push_back(realise(d.q.den, {{}, {}, nm, nu}));
+        blocks.push_back(
+            realise(poly_mul(d.q.den, lag_den), {{}, {}, poly_mul(nm, lag_den), nu}));
     } else {
         blocks.push_back(realise({1.0}, {{}, {}, poly_scale(pd, -1.0), {}}));
     }

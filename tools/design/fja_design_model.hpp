@@ -23,7 +23,10 @@
  *        err     = theta_ref - theta_m,      tau_pd = K_P err + K_D (err - err[n-1]) / T
  *        dob     = A G_Q theta_m / B(1) - X_Q u        (X_Q applied to u[n-1-d]: the
  *                                                       command that acted over the
- *                                                       last tick, d the declared delay)
+ *                                                       last tick, d the declared delay;
+ *                                                       with a declared current lag,
+ *                                                       G_Q B3 / ((1 - a z^-1) B(1)) instead,
+ *                                                       the torque that acted)
  *        u[n]    = tau_ff + tau_pd - dob
  *    against the true plant (plant_* keys, perturbations applied) with the
  *    human case, discretised exactly: u[n] held over [t_n, t_n+1] through the
@@ -128,6 +131,7 @@ struct DesignCfg {
     double inertia = 0, damping = 0, stiffness = 0, lq_r = 0, period_s = 0;
     FilterSpec pr, ph, q;
     unsigned delay_ticks = 0; /**< declared transport delay: the DOB's command is this much older */
+    double current_tau_s = 0; /**< declared current-loop lag: the DOB's command goes through it */
 };
 
 DesignCfg design_cfg_from(const fja_design_cfg_t &c);
@@ -139,6 +143,12 @@ struct Design {
     double kp = 0, kd = 0;
     Zoh2 plant;
     ZlFilter pr, ph, q;
+    /** Declared current lag (cfg.current_tau_s > 0): the exact ZOH model of
+     *  P_n(s) / (tau s + 1) is lag_b3 B(1) / ((1 - lag_a z^-1) A(z)); lag_b3
+     *  is found from the impulse response of the 3-state model (not the
+     *  device's closed form).  Empty when no lag is declared. */
+    double lag_a = 0;
+    Poly lag_b3;
     /** C(z) = K_P + K_D (1 - z^-1) / T */
     Poly pd() const
     {
