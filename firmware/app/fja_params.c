@@ -196,7 +196,9 @@ int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size
     return (int)FJA_PARAMS_RECORD;
 }
 
-_Static_assert(FJA_PARAMS_V1_COUNT <= FJA_PARAMS_COUNT, "version 1 is a prefix");
+_Static_assert(FJA_PARAMS_V1_COUNT <= FJA_PARAMS_V2_COUNT &&
+                   FJA_PARAMS_V2_COUNT <= FJA_PARAMS_COUNT,
+               "each older version is a prefix");
 
 int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq)
 {
@@ -211,6 +213,8 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
     size_t count;
     if (version == (int)FJA_PARAMS_VERSION) {
         count = FJA_PARAMS_COUNT;
+    } else if (version == 2) {
+        count = FJA_PARAMS_V2_COUNT;
     } else if (version == 1) {
         count = FJA_PARAMS_V1_COUNT;
     } else {
@@ -225,7 +229,7 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
         return FJA_PARAMS_ERR_FORMAT;
     }
     fja_app_cfg_t c;
-    fja_app_cfg_default(&c); /* padding and anything not in the table (v1: the calibration) */
+    fja_app_cfg_default(&c); /* padding and anything not in the table or the version */
     for (size_t i = 0; i < count; ++i) {
         if (!field_set(&c, &table[i], get_u32(&buf[FJA_PARAMS_HEADER + 4u * i]))) {
             return FJA_ERR_RANGE;

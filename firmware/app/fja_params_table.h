@@ -68,6 +68,7 @@
     FJA_PARAMS_CAL_(X, cos_counts)                                                         \
     FJA_PARAMS_CAL_(X, sin_counts)                                                         \
     X(U8, ctrl.design.delay_ticks)                                                         \
-    X(F32, ctrl.joint_fuse_hz)
+    X(F32, ctrl.joint_fuse_hz)                                                             \
+    X(F32, ctrl.design.current_tau_s) /* version 3 */
 
 #endif /* FJA_PARAMS_TABLE_H */

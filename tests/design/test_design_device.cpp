@@ -151,6 +151,36 @@ void compare(const char *label, const fja_design_cfg_t &cfg)
         check(emax <= 1e-3, std::string(e.name) + " response within 1e-3, 0..500 Hz");
         check(einv <= 1e-3, std::string(e.name) + " X P_n^-1 within 1e-3 relative, 0..500 Hz");
     }
+
+    /* The declared current lag: the device's closed form (a, nu1, nu2)
+     * rebuilds the numerator of the exact ZOH model of P_n / (tau s + 1),
+     * (1 - a z^-1) B/B(1) - (1 - z^-1)(nu1 z^-1 + nu2 z^-2), which the tool
+     * finds from the 3-state model's impulse response. */
+    check((dev.lag.on != 0u) == !d.lag_b3.empty(), "lag declared on both sides or neither");
+    if (dev.lag.on != 0u && !d.lag_b3.empty()) {
+        const double a = f64(dev.lag.a), n1 = f64(dev.lag.nu1), n2 = f64(dev.lag.nu2);
+        const double b1 = f64(dev.plant.beta1), b2 = f64(dev.plant.beta2);
+        const double b3[4] = {0.0, b1 - n1, b2 - a * b1 + n1 - n2, -a * b2 + n2};
+        /* the scale is that of the coefficients the device stores and sums
+         * (B3 is their difference: at long lags b1 - nu1 cancels 30 times) */
+        const double scale = std::fmax(std::fmax(std::fabs(b1), std::fabs(b2)),
+                                       std::fmax(std::fabs(n1), std::fabs(n2)));
+        double eb3 = 0.0;
+        for (int j = 0; j < 4; ++j) {
+            eb3 = std::fmax(eb3, std::fabs(b3[j] - d.lag_b3[static_cast<size_t>(j)]));
+        }
+        const double ea = std::fabs(a - d.lag_a) / std::fmax(d.lag_a, 1e-30);
+        /* at low frequency the lag is a delay of about tau */
+        const double tau_eq = T * (n1 + n2) / (1.0 - a);
+        std::printf("  lag tau %.3g s: a %.9g (rel err %.2e); B3/B(1) %.6g %.6g %.6g, "
+                    "max err %.2e of %.3g; DC delay %.4g s\n",
+                    d.cfg.current_tau_s, d.lag_a, ea, d.lag_b3[1], d.lag_b3[2], d.lag_b3[3], eb3,
+                    scale, tau_eq);
+        check(ea <= 1e-5 || std::fabs(a - d.lag_a) < 1e-30, "lag pole within 1e-5 relative");
+        check(eb3 <= 1e-5 * scale, "lag numerator within 1e-5 of the largest stored coefficient");
+        check(std::fabs(tau_eq - d.cfg.current_tau_s) <= 1e-3 * d.cfg.current_tau_s,
+              "the lag is a delay of tau at DC (within 0.1 %)");
+    }
 }
 
 /* The loop assembly and (17) against transfer-function algebra:
@@ -276,6 +306,16 @@ int main()
     ca.lq_r = 3.0e-8f;
     ca.q_hz = 25.0f;
     compare("another actuator: I 0.05, C 0.3, k 120, R 3e-8", ca);
+
+    /* declared current-loop lags: the reference actuator's 0.2 ms, P5's
+     * 1 and 2 ms, the shortest and longest allowed, and another actuator */
+    for (const float tau : {2.0e-4f, 1.0e-3f, 2.0e-3f, 1.0e-5f, FJA_DESIGN_MAX_CURRENT_TAU_S}) {
+        fja_design_cfg_t cd = su.dev_cfg;
+        cd.current_tau_s = tau;
+        compare(("declared current lag " + std::to_string(tau) + " s").c_str(), cd);
+    }
+    ca.current_tau_s = 1.0e-3f;
+    compare("another actuator with a declared 1 ms current lag", ca);
 
     loop_algebra();
     riccati_textbook();

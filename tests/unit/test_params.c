@@ -94,6 +94,60 @@ static void test_params_record_round_trips_every_field(void **state)
 /* A version-1 record (before the joint-encoder calibration: 50 parameters)
  * still boots: every field as stored, no calibration.  Version 2 carries the
  * calibration; any other version is refused. */
+/* rec (a current record) cut to its first count parameters, as the given
+ * older version: its own version, length and CRC. */
+static void as_older_version(const uint8_t *rec, unsigned version, size_t count, uint8_t *out)
+{
+    memcpy(out, rec, FJA_PARAMS_HEADER + 4u * count);
+    out[4] = (uint8_t)version;
+    out[5] = 0u;
+    out[6] = (uint8_t)((4u * count) & 0xFFu);
+    out[7] = (uint8_t)((4u * count) >> 8);
+    uint32_t crc = fja_params_crc32(0u, out, 12u);
+    crc = fja_params_crc32(crc, &out[FJA_PARAMS_HEADER], 4u * count);
+    for (int i = 0; i < 4; ++i) {
+        out[12 + i] = (uint8_t)(crc >> (8 * i));
+    }
+}
+
+/* Version 3 adds the declared current-loop time constant: a record carries
+ * it, a version-2 record (before it) boots with it at its default and
+ * everything else as stored, and a value the design refuses is refused. */
+static void test_params_current_tau_is_stored_and_version_2_records_migrate(void **state)
+{
+    (void)state;
+    fja_app_cfg_t c = calibrated(-31);
+    c.ctrl.design.current_tau_s = 0.5e-3f;
+    c.ctrl.design.delay_ticks = 2u;
+    uint8_t rec[FJA_PARAMS_RECORD];
+    assert_int_equal(fja_params_encode(&c, 9u, rec, sizeof rec), (int)FJA_PARAMS_RECORD);
+    fja_app_cfg_t d;
+    uint32_t seq = 0u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    assert_true(d.ctrl.design.current_tau_s == 0.5e-3f);
+    uint8_t v2[FJA_PARAMS_HEADER + 4u * FJA_PARAMS_V2_COUNT];
+    as_older_version(rec, 2u, FJA_PARAMS_V2_COUNT, v2);
+    assert_int_equal(fja_params_decode(v2, sizeof v2, &d, &seq), FJA_OK);
+    assert_int_equal(seq, 9u);
+    fja_app_cfg_t def;
+    fja_app_cfg_default(&def);
+    assert_true(d.ctrl.design.current_tau_s == def.ctrl.design.current_tau_s);
+    assert_int_equal(d.ctrl.design.delay_ticks, 2u);
+    assert_int_equal(d.joint_enc.zero_counts, -31);
+    /* a version-2 header with version 3's length */
+    v2[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
+    v2[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
+    assert_int_equal(fja_params_decode(v2, sizeof v2, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    /* beyond the design's bound, and negative: refused */
+    c.ctrl.design.current_tau_s = 2.0f * FJA_DESIGN_MAX_CURRENT_TAU_S;
+    (void)fja_params_encode(&c, 10u, rec, sizeof rec);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+    c.ctrl.design.current_tau_s = -1e-4f;
+    (void)fja_params_encode(&c, 10u, rec, sizeof rec);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+    assert_int_equal(seq, 9u);
+}
+
 static void test_params_version_1_records_migrate_and_unknown_versions_are_refused(void **state)
 {
     (void)state;
@@ -108,16 +162,7 @@ static void test_params_version_1_records_migrate_and_unknown_versions_are_refus
     assert_true(d.joint_cal.sin_counts[0] == 2.5f && d.joint_cal.cos_counts[7] == -0.25f);
     /* the same as version 1: 50 parameters, its own length and CRC */
     uint8_t v1[FJA_PARAMS_HEADER + 4u * FJA_PARAMS_V1_COUNT];
-    memcpy(v1, rec, sizeof v1);
-    v1[4] = 1u;
-    v1[5] = 0u;
-    v1[6] = (uint8_t)(4u * FJA_PARAMS_V1_COUNT);
-    v1[7] = 0u;
-    uint32_t crc = fja_params_crc32(0u, v1, 12u);
-    crc = fja_params_crc32(crc, &v1[FJA_PARAMS_HEADER], 4u * FJA_PARAMS_V1_COUNT);
-    for (int i = 0; i < 4; ++i) {
-        v1[12 + i] = (uint8_t)(crc >> (8 * i));
-    }
+    as_older_version(rec, 1u, FJA_PARAMS_V1_COUNT, v1);
     assert_int_equal(fja_params_decode(v1, sizeof v1, &d, &seq), FJA_OK);
     assert_int_equal(seq, 5u);
     assert_int_equal(d.joint_enc.zero_counts, -77);
@@ -128,7 +173,7 @@ static void test_params_version_1_records_migrate_and_unknown_versions_are_refus
     v1[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
     v1[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
     assert_int_equal(fja_params_decode(v1, sizeof v1, &d, &seq), FJA_PARAMS_ERR_FORMAT);
-    rec[4] = 3u;
+    rec[4] = (uint8_t)(FJA_PARAMS_VERSION + 1u);
     assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_PARAMS_ERR_FORMAT);
     /* a calibration out of range is a record the device refuses */
     c.joint_cal.sin_counts[3] = 60.0f;
@@ -529,6 +574,7 @@ int main(void)
         T(test_params_crc32_is_the_ieee_crc),
         T(test_params_record_round_trips_every_field),
         T(test_params_version_1_records_migrate_and_unknown_versions_are_refused),
+        T(test_params_current_tau_is_stored_and_version_2_records_migrate),
         T(test_params_decode_refuses_every_single_bit_flip),
         T(test_params_decode_refuses_a_valid_record_of_bad_values),
         T(test_params_boot_loads_the_newest_of_two_pages),
