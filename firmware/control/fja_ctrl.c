@@ -87,6 +87,8 @@ static void clear_history(fja_ctrl_t *c)
     }
     c->u_pos = 0u;
     c->q_lag_w = 0.0f;
+    c->ref_lag_w[0] = 0.0f;
+    c->ref_lag_w[1] = 0.0f;
 }
 
 /* The command computed `age` ticks before the newest one (age 0: u[n-1]). */
@@ -333,7 +335,12 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         th_h_path = th_m - c->defl_lp_rad;
     }
     fja_zl_step(&d->ph, &c->ph_st, th_h_path);
-    const float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
+    float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
+    if (d->lag.on != 0u) {
+        theta_ref -= d->lag.nu1 * c->ref_lag_w[0] + d->lag.nu2 * c->ref_lag_w[1];
+        c->ref_lag_w[1] = c->ref_lag_w[0];
+        c->ref_lag_w[0] = d->lag.a * c->ref_lag_w[0] + (c->pr_st.g[0] - c->pr_st.g[1]);
+    }
     const float tau_ff =
         fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);
 

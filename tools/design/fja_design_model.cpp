@@ -500,20 +500,22 @@ Loop build_loop(const Design &d, const TruePlant &tp, const Human &h, Structure 
     const double bs = d.plant.b_sum;
     if (s == Structure::Full) {
         const Poly cr = d.pr.C(), ch = d.ph.C(), cq = d.q.C();
-        const Poly nr =
-            poly_add(poly_scale(poly_mul(A, cr), 1.0 / bs), poly_mul(pd, poly_mul(Bn, cr)));
+        /* the torque path's reference is what the motor does under its
+         * feedforward: X_R, through the declared current lag if any */
+        const bool lag = !d.lag_b3.empty();
+        const Poly lag_den = lag ? Poly{1.0, -d.lag_a} : Poly{1.0};
+        const Poly nr = poly_add(poly_scale(poly_mul(poly_mul(A, cr), lag_den), 1.0 / bs),
+                                 poly_mul(pd, poly_mul(lag ? d.lag_b3 : Bn, cr)));
         const Poly nh =
             poly_add(poly_scale(poly_mul(A, ch), 1.0 / bs), poly_mul(pd, poly_mul(Bn, ch)));
         const Poly nm = poly_scale(
             poly_add(poly_mul(pd, d.q.den), poly_scale(poly_mul(A, cq), 1.0 / bs)), -1.0);
         /* the command that acted over the last tick: d declared ticks older
          * (and through the declared current lag: one more pole) */
-        const bool lag = !d.lag_b3.empty();
-        const Poly lag_den = lag ? Poly{1.0, -d.lag_a} : Poly{1.0};
         Poly nu(d.cfg.delay_ticks, 0.0);
         const Poly bq = poly_mul(lag ? d.lag_b3 : Bn, cq);
         nu.insert(nu.end(), bq.begin(), bq.end());
-        blocks.push_back(realise(d.pr.den, {nr, {}, {}, {}}));
+        blocks.push_back(realise(poly_mul(d.pr.den, lag_den), {nr, {}, {}, {}}));
         blocks.push_back(realise(d.ph.den, {{}, nh, {}, {}}));
         blocks.push_back(
             realise(poly_mul(d.q.den, lag_den), {{}, {}, poly_mul(nm, lag_den), nu}));

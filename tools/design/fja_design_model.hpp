@@ -20,6 +20,8 @@
  *    saturation), per tick n:
  *        xr      = tau_des[n] / k_nominal
  *        theta_ref = X_R xr + X_H theta_h,   tau_ff = (A G_R xr + A G_H theta_h) / B(1)
+ *                    (with a declared current lag, X_R becomes G_R B3 / ((1 - a z^-1) B(1)):
+ *                     what the motor does under the torque path's feedforward)
  *        err     = theta_ref - theta_m,      tau_pd = K_P err + K_D (err - err[n-1]) / T
  *        dob     = A G_Q theta_m / B(1) - X_Q u        (X_Q applied to u[n-1-d]: the
  *                                                       command that acted over the
