@@ -24,12 +24,21 @@ typedef struct {
     double th, om;   /* motor angle and speed at the output */
     double load_nm;  /* constant torque opposing the motor */
     double inertia, damping, stiffness;
+    double lag_s;    /* current-loop time constant (0: the held command acts) */
+    double v_nm;     /* the torque acting, through that lag */
 } plant_t;
 
 static void plant_init(plant_t *p, double load_nm)
 {
     *p = (plant_t){.th = 0.0, .om = 0.0, .load_nm = load_nm,
                    .inertia = 0.134, .damping = 0.1414, .stiffness = 200.0};
+}
+
+/* The torque acting at time t of the tick with the command tau held: the
+ * first-order current lag solved exactly. */
+static double plant_torque(const plant_t *p, double tau, double t)
+{
+    return p->lag_s > 0.0 ? tau + (p->v_nm - tau) * exp(-t / p->lag_s) : tau;
 }
 
 static double plant_acc(const plant_t *p, double th, double om, double tau, double th_h)
@@ -44,16 +53,20 @@ static void plant_tick(plant_t *p, double tau, double th_h0, double omega_h)
     const double h = T_TICK / sub;
     for (int i = 0; i < sub; ++i) {
         const double t0 = i * h;
-        const double a1 = plant_acc(p, p->th, p->om, tau, th_h0 + omega_h * t0);
-        const double a2 = plant_acc(p, p->th + 0.5 * h * p->om, p->om + 0.5 * h * a1, tau,
+        const double u0 = plant_torque(p, tau, t0);
+        const double um = plant_torque(p, tau, t0 + 0.5 * h);
+        const double u1 = plant_torque(p, tau, t0 + h);
+        const double a1 = plant_acc(p, p->th, p->om, u0, th_h0 + omega_h * t0);
+        const double a2 = plant_acc(p, p->th + 0.5 * h * p->om, p->om + 0.5 * h * a1, um,
                                     th_h0 + omega_h * (t0 + 0.5 * h));
         const double a3 = plant_acc(p, p->th + 0.5 * h * (p->om + 0.5 * h * a1),
-                                    p->om + 0.5 * h * a2, tau, th_h0 + omega_h * (t0 + 0.5 * h));
-        const double a4 = plant_acc(p, p->th + h * (p->om + 0.5 * h * a2), p->om + h * a3, tau,
+                                    p->om + 0.5 * h * a2, um, th_h0 + omega_h * (t0 + 0.5 * h));
+        const double a4 = plant_acc(p, p->th + h * (p->om + 0.5 * h * a2), p->om + h * a3, u1,
                                     th_h0 + omega_h * (t0 + h));
         p->th += h * p->om + h * h / 6.0 * (a1 + a2 + a3);
         p->om += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
     }
+    p->v_nm = plant_torque(p, tau, T_TICK);
 }
 
 typedef struct {
@@ -119,6 +132,11 @@ static void test_init_rejects_bad_configuration(void **state)
     cfg.joint_fuse_hz = 0.26f / cfg.design.period_s; /* beyond a quarter of the tick rate */
     assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
     cfg.joint_fuse_hz = NAN;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
+    cfg = f->cfg;
+    cfg.design.current_tau_s = -1e-4f;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    cfg.design.current_tau_s = NAN;
     assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
     assert_int_equal(fja_ctrl_init(NULL, &cfg), FJA_ERR_NULL);
 }
@@ -226,6 +244,112 @@ static void test_declared_delay_keeps_the_dob_on_the_applied_command(void **stat
     (void)state;
     assert_true(delayed_loop_worst_dev(true) < 1e-3);
     assert_true(delayed_loop_worst_dev(false) > 1e-2);
+}
+
+/* A current loop of time constant lag_s in the plant, declared_s in the
+ * configuration.  Zero torque for 0.5 s (the DOB settles on the load), then
+ * a 5 N m step.  Returns the largest |DOB estimate + load| over the step's
+ * first 0.5 s (on the nominal plant with the lag declared, the estimate is
+ * the load alone) and, in *ring, the largest torque error of the last 0.2 s. */
+static double lagged_loop(double lag_s, float declared_s, double *ring)
+{
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_cfg_default(&cfg);
+    cfg.design.current_tau_s = declared_s;
+    fja_ctrl_t c;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
+    plant_t p;
+    plant_init(&p, 1.5);
+    p.lag_s = lag_s;
+    assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    double dob_dev = 0.0;
+    *ring = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+        if (i == 500) {
+            set_torque(&c, 5.0f);
+            assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_TORQUE), FJA_OK);
+        }
+        const fja_ctrl_out_t out = step(&c, (float)p.th, 0.0f);
+        plant_tick(&p, (double)out.tau_m_nm, 0.0, 0.0);
+        if (i >= 500 && i < 1000) {
+            dob_dev = fmax(dob_dev, fabs((double)out.dob_nm + p.load_nm));
+        }
+        if (i >= 1800) {
+            *ring = fmax(*ring, fabs(p.stiffness * p.th - 5.0));
+        }
+    }
+    return dob_dev;
+}
+
+/* The DOB compares the motor angle with the torque that acted through the
+ * declared current lag: with the plant's lag declared, its estimate during
+ * a torque step stays on the load (the model is exact up to float32 and the
+ * test plant's RK4), where an undeclared lag of the same size shows up in
+ * it as a disturbance, 50 times larger.  A 2 ms current loop, beyond the
+ * undeclared design's margin (the design tool: 1.6 ms), rings undeclared
+ * and settles declared. */
+static void test_declared_current_lag_keeps_the_dob_on_the_torque_that_acted(void **state)
+{
+    (void)state;
+    double ring_decl = 0.0, ring_undecl = 0.0;
+    const double dev_decl = lagged_loop(1.0e-3, 1.0e-3f, &ring_decl);
+    const double dev_undecl = lagged_loop(1.0e-3, 0.0f, &ring_undecl);
+    print_message("1 ms lag: |dob + load| during the step %.3g declared, %.3g undeclared\n",
+                  dev_decl, dev_undecl);
+    assert_true(dev_decl < 2e-3);
+    assert_true(dev_undecl > 50.0 * dev_decl);
+    assert_true(ring_decl < 1e-3 && ring_undecl < 1e-3); /* both settle at 1 ms */
+    (void)lagged_loop(2.0e-3, 2.0e-3f, &ring_decl);
+    (void)lagged_loop(2.0e-3, 0.0f, &ring_undecl);
+    print_message("2 ms lag: torque error of the last 0.2 s %.3g declared, %.3g undeclared\n",
+                  ring_decl, ring_undecl);
+    assert_true(ring_decl < 1e-3);
+    assert_true(!(ring_undecl < 1e-2)); /* rings (or diverges: NaN counts) */
+}
+
+/* With no lag declared (current_tau_s = 0, the default) the DOB is exactly
+ * the one without the lag term, bit for bit: Q P_n^-1 theta_m less Q's
+ * delayed output on the command of the tick before, rebuilt here from the
+ * filter primitives of fja_filter.h.  With a lag declared the same rebuild
+ * no longer matches, so the comparison can tell them apart. */
+static int dob_mismatches(float declared_s)
+{
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_cfg_default(&cfg);
+    cfg.design.current_tau_s = declared_s;
+    fja_ctrl_t c;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
+    assert_int_equal(c.design.lag.on != 0u, declared_s > 0.0f);
+    plant_t p;
+    plant_init(&p, 1.5);
+    p.lag_s = 0.2e-3;
+    fja_zl_state_t meas, cmd;
+    float u_prev = 0.0f;
+    int mismatches = 0;
+    assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_TORQUE), FJA_OK);
+    for (int i = 0; i < 600; ++i) {
+        set_torque(&c, (i / 100) % 2 == 0 ? 3.0f : -2.0f);
+        const float th_m = (float)p.th;
+        const fja_ctrl_out_t out = step(&c, th_m, 0.0f);
+        if (i == 0) {
+            fja_zl_reset(&meas, th_m);
+            fja_zl_reset(&cmd, 0.0f);
+        }
+        fja_zl_step2(&c.design.q, &meas, th_m, &cmd, u_prev);
+        const float ref = fja_zl_out_inverse(&c.design.plant, &meas) -
+                          fja_zl_out_delayed(&c.design.plant, &cmd);
+        mismatches += (out.dob_nm != ref);
+        u_prev = out.tau_m_nm;
+        plant_tick(&p, (double)out.tau_m_nm, 0.0, 0.0);
+    }
+    return mismatches;
+}
+
+static void test_zero_current_tau_is_the_dob_without_the_lag_bit_for_bit(void **state)
+{
+    (void)state;
+    assert_int_equal(dob_mismatches(0.0f), 0);
+    assert_true(dob_mismatches(0.2e-3f) > 100);
 }
 
 static void test_without_dob_the_load_torque_remains_as_error(void **state)
@@ -533,6 +657,8 @@ int main(void)
         cmocka_unit_test_setup(test_init_rejects_bad_configuration, setup),
         cmocka_unit_test_setup(test_disabled_mode_commands_zero_current, setup),
         cmocka_unit_test(test_declared_delay_keeps_the_dob_on_the_applied_command),
+        cmocka_unit_test(test_declared_current_lag_keeps_the_dob_on_the_torque_that_acted),
+        cmocka_unit_test(test_zero_current_tau_is_the_dob_without_the_lag_bit_for_bit),
         cmocka_unit_test_setup(test_dob_rejects_constant_load_torque, setup),
         cmocka_unit_test_setup(test_without_dob_the_load_torque_remains_as_error, setup),
         cmocka_unit_test_setup(test_zero_torque_follows_a_moving_joint_without_lag, setup),

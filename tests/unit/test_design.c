@@ -181,6 +181,26 @@ static void test_design_solves_the_reference_actuator(void **state)
     assert_true(fabs(wn2 - beta) <= 1e-4 * beta);
 }
 
+/* No lag declared: the lag term is off and zero; the reference actuator's
+ * 0.2 ms: a = exp(-5), and at low frequency the term is a delay of tau,
+ * T (nu1 + nu2) / (1 - a) (the design tool checks the whole numerator). */
+static void test_design_current_lag_term(void **state)
+{
+    (void)state;
+    fja_ctrl_cfg_t base;
+    fja_ctrl_cfg_default(&base);
+    fja_design_t d;
+    assert_int_equal(fja_design_solve(&base.design, &d), FJA_OK);
+    assert_true(d.lag.on == 0u && d.lag.a == 0.0f && d.lag.nu1 == 0.0f && d.lag.nu2 == 0.0f);
+    fja_design_cfg_t c = base.design;
+    c.current_tau_s = 0.2e-3f;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
+    assert_true(d.lag.on == 1u);
+    assert_true(fabsf(d.lag.a - expf(-5.0f)) < 1e-7f);
+    const float tau_eq = c.period_s * (d.lag.nu1 + d.lag.nu2) / (1.0f - d.lag.a);
+    assert_true(fabsf(tau_eq - 0.2e-3f) < 1e-3f * 0.2e-3f);
+}
+
 static void test_design_rejects_each_bad_field(void **state)
 {
     (void)state;
@@ -210,6 +230,25 @@ static void test_design_rejects_each_bad_field(void **state)
     assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_RANGE);
     c.delay_ticks = FJA_DESIGN_MAX_DELAY;
     assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
+    /* the declared current-loop time constant: finite, 0 .. the bound */
+    c = base.design;
+    c.current_tau_s = NAN;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_NONFINITE);
+    c.current_tau_s = INFINITY;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_NONFINITE);
+    c.current_tau_s = -1e-6f;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_RANGE);
+    c.current_tau_s = FJA_DESIGN_MAX_CURRENT_TAU_S * 1.001f;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_RANGE);
+    c.current_tau_s = FJA_DESIGN_MAX_CURRENT_TAU_S;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
+    assert_true(d.lag.on == 1u && d.lag.a > 0.9f && d.lag.a < 0.91f); /* exp(-0.1) */
+    /* an over-damped nominal model whose real pole the lag's nearly meets */
+    c.damping_nms_rad = 15.0f;
+    c.current_tau_s = 5e-3f; /* det(I + tau A) = 1 + tau (tau k - C) / I = 0.48 */
+    assert_int_equal(fja_design_solve(&c, &d), FJA_ERR_DESIGN);
+    c.current_tau_s = 0.2e-3f;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
     assert_int_equal(fja_design_solve(NULL, &d), FJA_ERR_NULL);
 }
 
@@ -223,6 +262,7 @@ int main(void)
         cmocka_unit_test(test_lq_rejects_bad_parameters),
         cmocka_unit_test(test_design_solves_the_reference_actuator),
         cmocka_unit_test(test_design_rejects_each_bad_field),
+        cmocka_unit_test(test_design_current_lag_term),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
