@@ -141,6 +141,11 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
         test_p6_grounded_bandwidth_is_at_least_25hz
         test_p6_transparency_is_within_1_5_percent
   SHORTFALL test_p6_transparency_is_within_1_5_percent)
+# Issue 9's declared current-loop time constant: P5's stability verdict on
+# a 2 ms current loop, declared and undeclared.
+fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
+  TESTS test_current_lag_declared_2ms_loop_is_stable
+        test_current_lag_undeclared_2ms_loop_is_not_stable)
 # Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
 # then P1 and P4 against the error-free encoder).
 fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
