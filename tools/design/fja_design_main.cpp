@@ -466,6 +466,15 @@ int main(int argc, char **argv)
         std::printf("  / G_Q den; |.|(8 Hz) = %.6g N m/rad\n",
                     std::abs(fjad::zl_inverse_response(d.plant, d.q, 8.0, T)));
     }
+    std::printf("Declared: transport delay %u ticks, current-loop time constant %g s",
+                d.cfg.delay_ticks, d.cfg.current_tau_s);
+    if (!d.lag_b3.empty()) {
+        std::printf(" (a = %.9g; the torque that acts: B3(z)/B(1) =", d.lag_a);
+        for (size_t j = 1; j < d.lag_b3.size(); ++j)
+            std::printf(" %.9g z^-%zu", d.lag_b3[j], j);
+        std::printf(", over (1 - a z^-1) A(z))");
+    }
+    std::printf("\n");
     std::printf("\nTrue plant: I_M = %g, C_M = %g, k = %g, current lag %g s, extra delay %u ticks; "
                 "torque limit %.4g N m\n",
                 su.plants[0].inertia, su.plants[0].damping, su.plants[0].stiffness,
