@@ -170,8 +170,8 @@ typedef struct {
     fja_zl_state_t ph_st;          /* P_R on theta_h */
     fja_zl_state_t q_meas_st;      /* Q on theta_m (gives Q P_n^-1 theta_m) */
     fja_zl_state_t q_cmd_st;       /* Q on the applied command */
-    float q_lag_w;                 /* declared current lag: w[n-1] of fja_lag_t */
-    float ref_lag_w[2];            /* EXPERIMENT */
+    float q_lag_w;                 /* declared current lag, DOB: w[n-1] of fja_lag_t */
+    float ref_lag_w[2];            /* and the torque path's reference: w[n-1], w[n-2] */
     float u_prev_nm;               /* command applied last tick (after saturation) */
     float u_hist_nm[FJA_DESIGN_MAX_DELAY + 1u]; /* the last commands, u_hist_nm[u_pos] newest */
     uint8_t u_pos;

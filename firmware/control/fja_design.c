@@ -80,7 +80,8 @@ int fja_lag_design(const fja_zoh2_t *m, float inertia, float damping, float stif
     const float phi_t = s * ((1.0f - tau_s * damping / inertia) * v2 - tau_s * v1);
     const float n1 = phi_t;
     const float n2 = pm[2] * phi_w - (1.0f + pm[0]) * phi_t;
-    fja_lag_t r = {.on = 1u, .a = expf(-period_s / tau_s), .nu1 = n1 / m->b_sum, .nu2 = n2 / m->b_sum};
+    fja_lag_t r = {
+        .on = 1u, .a = expf(-period_s / tau_s), .nu1 = n1 / m->b_sum, .nu2 = n2 / m->b_sum};
     if (!isfinite(r.nu1) || !isfinite(r.nu2)) {
         return FJA_ERR_DESIGN;
     }

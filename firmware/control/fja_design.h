@@ -73,8 +73,11 @@ typedef struct {
     /* Declared current-loop time constant: the torque that acts is the held
      * command through the first-order lag 1 / (tau s + 1).  The DOB then
      * compares the motor angle with that torque (fja_lag_t below), not with
-     * the held command.  0: an ideal current loop, the design without it
-     * (bit for bit).  Finite (FJA_ERR_NONFINITE), 0 .. 
+     * the held command, and the torque path's reference is P_R's output
+     * through the same lag (what the motor does under that feedforward, so
+     * the PD does not fight the lag); the joint-angle path is unchanged.
+     * 0: an ideal current loop, the design without it (bit for bit).
+     * Finite (FJA_ERR_NONFINITE), 0 ..
      * FJA_DESIGN_MAX_CURRENT_TAU_S (FJA_ERR_RANGE); FJA_ERR_DESIGN when the
      * lag's pole nearly meets a real pole of the nominal model (only an
      * over-damped one, C_M^2 > 2 k I_M, can: det(I + tau A) < 1/2). */
@@ -97,8 +100,10 @@ typedef struct {
  * so Q P_L P_n^-1 = [B/B(1)] G - G (1 - z^-1) N / ((1 - a z^-1) B(1)): the
  * DOB's command term less nu1 w[n] + nu2 w[n-1] with
  *     w[n] = a w[n-1] + g[n] - g[n-1],  nu_i = n_i / B(1),
- * g the state of Q's G on the (aged) command.  Causal: B(z) is never
- * inverted.  At low frequency the term is a delay of about tau.
+ * g the state of Q's G on the (aged) command.  The torque path's reference
+ * P_L P_n^-1 P_R x is likewise [B/B(1)] G_R x less nu1 w[n-1] + nu2 w[n-2]
+ * (w on G_R's state; one tick later, as fja_zl_out is).  Causal: B(z) is
+ * never inverted.  At low frequency the term is a delay of tau.
  */
 typedef struct {
     uint8_t on;    /**< 0: no declared lag (current_tau_s = 0) */
