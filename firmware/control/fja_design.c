@@ -114,40 +114,42 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
     if (cfg->pr_hz > f_max || cfg->q_hz > f_max || cfg->ph_hz > f_max) {
         return FJA_ERR_RANGE;
     }
-    fja_design_t r;
+    /* Written in place, not through a copy: the whole design is ~430 B, and
+     * the boot's parameter check runs this at the bottom of the thread's
+     * deepest stack path (build.arm_stack). */
+    fja_design_t *const r = d;
     int err = fja_lq_pd_gains(cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad,
-                              cfg->lq_r, &r.kp_nm_rad, &r.kd_nms_rad, r.riccati_p);
+                              cfg->lq_r, &r->kp_nm_rad, &r->kd_nms_rad, r->riccati_p);
     if (err != FJA_OK) {
         return err;
     }
     err = fja_zoh2_design(cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad,
-                          cfg->period_s, &r.plant);
+                          cfg->period_s, &r->plant);
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_zl_design(&r.plant, cfg->pr_order, cfg->pr_taps,
+    err = fja_zl_design(&r->plant, cfg->pr_order, cfg->pr_taps,
                         FJA_TWO_PI_F * cfg->pr_hz, cfg->pr_zeta, cfg->pr_extra_poles,
-                        FJA_TWO_PI_F * cfg->pr_extra_hz, cfg->period_s, &r.pr);
+                        FJA_TWO_PI_F * cfg->pr_extra_hz, cfg->period_s, &r->pr);
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_zl_design(&r.plant, cfg->ph_order, cfg->ph_taps,
+    err = fja_zl_design(&r->plant, cfg->ph_order, cfg->ph_taps,
                         FJA_TWO_PI_F * cfg->ph_hz, cfg->ph_zeta,
-                        cfg->ph_extra_poles, FJA_TWO_PI_F * cfg->ph_extra_hz, cfg->period_s, &r.ph);
+                        cfg->ph_extra_poles, FJA_TWO_PI_F * cfg->ph_extra_hz, cfg->period_s, &r->ph);
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_zl_design(&r.plant, cfg->q_order, cfg->q_taps,
+    err = fja_zl_design(&r->plant, cfg->q_order, cfg->q_taps,
                         FJA_TWO_PI_F * cfg->q_hz, cfg->q_zeta, cfg->q_extra_poles,
-                        FJA_TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r.q);
+                        FJA_TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r->q);
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_lag_design(&r.plant, cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad,
-                         cfg->period_s, cfg->current_tau_s, &r.lag);
+    err = fja_lag_design(&r->plant, cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad,
+                         cfg->period_s, cfg->current_tau_s, &r->lag);
     if (err != FJA_OK) {
         return err;
     }
-    *d = r;
     return FJA_OK;
 }

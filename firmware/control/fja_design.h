@@ -140,7 +140,8 @@ int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
 int fja_lag_design(const fja_zoh2_t *m, float inertia, float damping, float stiffness,
                    float period_s, float tau_s, fja_lag_t *lag);
 
-/** Validate cfg and compute the whole design. */
+/** Validate cfg and compute the whole design into d (on error d is left
+ * partly written: pass a scratch design, as fja_ctrl_init does). */
 int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d);
 
 #ifdef __cplusplus
