@@ -87,6 +87,9 @@ static void clear_history(fja_ctrl_t *c)
         c->u_hist_nm[i] = 0.0f;
     }
     c->u_pos = 0u;
+    c->q_lag_w = 0.0f;
+    c->ref_lag_w[0] = 0.0f;
+    c->ref_lag_w[1] = 0.0f;
 }
 
 /* The command computed `age` ticks before the newest one (age 0: u[n-1]). */
@@ -297,8 +300,9 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         }
         /* First good tick: start every filter in steady state at the
          * present pose.  None has been stepped since fja_ctrl_reset (a first
-         * tick without good angles returns above), so their H parts and the
-         * DOB's command state are still zero and only their inputs move. */
+         * tick without good angles returns above), so their H parts, the
+         * DOB's command state and the declared lag's states are still zero,
+         * and only their inputs move. */
         fja_zl_restart_before_step(&c->pr_st, th_m - th_h);
         fja_zl_restart_before_step(&c->ph_st, th_h);
         c->defl_lp_rad = th_m - th_h;
@@ -361,16 +365,27 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         th_h_path = th_m - c->defl_lp_rad;
     }
     fja_zl_step(&d->ph, &c->ph_st, th_h_path);
-    const float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
+    float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
+    if (d->lag.on != 0u) {
+        theta_ref -= d->lag.nu1 * c->ref_lag_w[0] + d->lag.nu2 * c->ref_lag_w[1];
+        c->ref_lag_w[1] = c->ref_lag_w[0];
+        c->ref_lag_w[0] = d->lag.a * c->ref_lag_w[0] + (c->pr_st.g[0] - c->pr_st.g[1]);
+    }
     const float tau_ff =
         fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);
 
-    /* Step 5: DOB, from the motor angle and the command that acted over the
-     * last tick: computed 1 + delay_ticks ticks ago. */
+    /* Step 5: DOB, from the motor angle and the torque that acted over the
+     * last tick: the command computed 1 + delay_ticks ticks ago, through
+     * the declared current lag (fja_lag_t). */
     const uint8_t delay = cfg->design.delay_ticks;
     fja_zl_step2(&d->q, &c->q_meas_st, th_m, &c->q_cmd_st, command_aged(c, delay));
-    c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) -
-                fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
+    float q_cmd = fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
+    if (d->lag.on != 0u) {
+        const float w = d->lag.a * c->q_lag_w + (c->q_cmd_st.g[0] - c->q_cmd_st.g[1]);
+        q_cmd -= d->lag.nu1 * w + d->lag.nu2 * c->q_lag_w;
+        c->q_lag_w = w;
+    }
+    c->dob_nm = fja_zl_out_inverse(&d->plant, &c->q_meas_st) - q_cmd;
 
     /* Step 4: PD, and the structure's sum. */
     float u;

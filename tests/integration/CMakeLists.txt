@@ -147,6 +147,11 @@ fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
   TESTS test_joint_taps_eight_cut_the_command_noise
         test_joint_taps_eight_keep_the_transparency
         test_joint_taps_eight_keep_the_friction_targets)
+# Issue 9's declared current-loop time constant: P5's stability verdict on
+# a 2 ms current loop, declared and undeclared.
+fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
+  TESTS test_current_lag_declared_2ms_loop_is_stable
+        test_current_lag_undeclared_2ms_loop_is_not_stable)
 # Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
 # then P1 and P4 against the error-free encoder).
 fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
