@@ -70,7 +70,8 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     }
     c->cfg = cfg;
     c->design = d;
-    c->tau_max_nm = cfg->gear_ratio * cfg->torque_constant_nm_a * cfg->current_max_a;
+    c->nm_per_a = cfg->gear_ratio * cfg->torque_constant_nm_a;
+    c->tau_max_nm = c->nm_per_a * cfg->current_max_a;
     c->step_max_rad = cfg->velocity_max_rad_s * cfg->design.period_s;
     c->vel_alpha = -expm1f(-FJA_TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
     c->fuse_alpha = -expm1f(-FJA_TWO_PI_F * cfg->joint_fuse_hz * cfg->design.period_s);
@@ -366,11 +367,6 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
     }
     fja_zl_step(&d->ph, &c->ph_st, th_h_path);
     float theta_ref = fja_zl_out(&d->plant, &c->pr_st) + fja_zl_out(&d->plant, &c->ph_st);
-    if (d->lag.on != 0u) {
-        theta_ref -= d->lag.nu1 * c->ref_lag_w[0] + d->lag.nu2 * c->ref_lag_w[1];
-        c->ref_lag_w[1] = c->ref_lag_w[0];
-        c->ref_lag_w[0] = d->lag.a * c->ref_lag_w[0] + (c->pr_st.g[0] - c->pr_st.g[1]);
-    }
     const float tau_ff =
         fja_zl_out_inverse(&d->plant, &c->pr_st) + fja_zl_out_inverse(&d->plant, &c->ph_st);
 
@@ -381,6 +377,12 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
     fja_zl_step2(&d->q, &c->q_meas_st, th_m, &c->q_cmd_st, command_aged(c, delay));
     float q_cmd = fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
     if (d->lag.on != 0u) {
+        /* One test of the flag for both paths (each test costs the tick
+         * three instructions): the torque path's reference, as the motor
+         * follows it through the lag, and the DOB's command. */
+        theta_ref -= d->lag.nu1 * c->ref_lag_w[0] + d->lag.nu2 * c->ref_lag_w[1];
+        c->ref_lag_w[1] = c->ref_lag_w[0];
+        c->ref_lag_w[0] = d->lag.a * c->ref_lag_w[0] + (c->pr_st.g[0] - c->pr_st.g[1]);
         const float w = d->lag.a * c->q_lag_w + (c->q_cmd_st.g[0] - c->q_cmd_st.g[1]);
         q_cmd -= d->lag.nu1 * w + d->lag.nu2 * c->q_lag_w;
         c->q_lag_w = w;
@@ -435,7 +437,7 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
     }
 
     out->tau_m_nm = u;
-    out->current_a = u / (cfg->gear_ratio * cfg->torque_constant_nm_a);
+    out->current_a = u / c->nm_per_a;
     out->tau_a_nm = tau_a;
     out->tau_des_nm = tau_des;
     out->dob_nm = c->dob_nm;

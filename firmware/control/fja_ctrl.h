@@ -158,6 +158,7 @@ typedef struct {
 typedef struct {
     const fja_ctrl_cfg_t *cfg;
     fja_design_t design;
+    float nm_per_a;                /* N K_t: output torque per motor ampere */
     float tau_max_nm;              /* N K_t i_max */
     float step_max_rad;            /* velocity_max_rad_s * period: a larger motor step faults */
     float vel_alpha;               /* joint velocity low-pass coefficient */
