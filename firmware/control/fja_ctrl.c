@@ -75,6 +75,7 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     c->step_max_rad = cfg->velocity_max_rad_s * cfg->design.period_s;
     c->vel_alpha = -expm1f(-FJA_TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
     c->fuse_alpha = -expm1f(-FJA_TWO_PI_F * cfg->joint_fuse_hz * cfg->design.period_s);
+    c->fuse_on = c->fuse_alpha > 0.0f; /* a byte's test in the tick, not a float compare */
     c->sp = (fja_ctrl_setpoint_t){0};
     c->structure = FJA_STRUCT_FULL;
     fja_ctrl_reset(c);
@@ -359,7 +360,7 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
     const float theta_des = th_h + tau_des / k;
     fja_zl_step(&d->pr, &c->pr_st, tau_des / k);
     float th_h_path = th_h;
-    if (c->fuse_alpha > 0.0f) {
+    if (c->fuse_on) {
         /* Quiet joint path (cfg.joint_fuse_hz): the motor angle less the
          * slow part of the deflection. */
         c->defl_lp_rad += c->fuse_alpha * ((th_m - th_h) - c->defl_lp_rad);

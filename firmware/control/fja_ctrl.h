@@ -186,6 +186,7 @@ typedef struct {
     float fuse_alpha;              /* quiet joint path: low-pass coefficient (0: off) */
     float defl_lp_rad;             /* quiet joint path: low-passed deflection */
     bool have_prev;
+    bool fuse_on;                  /* fuse_alpha > 0 (quiet joint path on) */
     uint32_t fault;                /* latched FJA_FAULT_* */
     uint32_t pending_status;       /* status raised between ticks (setpoint rejected) */
 } fja_ctrl_t;
