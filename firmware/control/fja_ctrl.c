@@ -259,20 +259,29 @@ static float mode_target_nm(const fja_ctrl_t *c, float theta_h, float tau_a)
  * none is stepped (the first good tick's fja_zl_restart_before_step relies
  * on it): zero current, DISABLED, the fault reported.
  */
+/* The step's outputs, from the command u (after limits) and the state. */
+static inline void write_out(const fja_ctrl_t *c, float u, float tau_a, float tau_des,
+                             uint32_t status, fja_ctrl_out_t *out)
+{
+    out->tau_m_nm = u;
+    out->current_a = u / c->nm_per_a;
+    out->tau_a_nm = tau_a;
+    out->tau_des_nm = tau_des;
+    out->dob_nm = c->dob_nm;
+    out->status = status;
+    out->fault = c->fault;
+    out->mode = c->mode;
+}
+
 static void first_tick_without_angles(fja_ctrl_t *c, uint32_t status, fja_ctrl_out_t *out)
 {
     if (c->mode != FJA_MODE_DISABLED) {
         c->mode = FJA_MODE_DISABLED;
         start_blend(c);
     }
-    out->tau_m_nm = 0.0f;
-    out->current_a = 0.0f;
-    out->tau_a_nm = c->cfg->design.stiffness_nm_rad * (c->theta_m_prev_rad - c->theta_h_prev_rad);
-    out->tau_des_nm = c->tau_des_prev_nm;
-    out->dob_nm = c->dob_nm;
-    out->status = status | FJA_STATUS_FAULTED;
-    out->fault = c->fault;
-    out->mode = c->mode;
+    const float tau_a =
+        c->cfg->design.stiffness_nm_rad * (c->theta_m_prev_rad - c->theta_h_prev_rad);
+    write_out(c, 0.0f, tau_a, c->tau_des_prev_nm, status | FJA_STATUS_FAULTED, out);
 }
 
 FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
@@ -437,14 +446,7 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         status |= FJA_STATUS_FAULTED;
     }
 
-    out->tau_m_nm = u;
-    out->current_a = u / c->nm_per_a;
-    out->tau_a_nm = tau_a;
-    out->tau_des_nm = tau_des;
-    out->dob_nm = c->dob_nm;
-    out->status = status;
-    out->fault = c->fault;
-    out->mode = c->mode;
+    write_out(c, u, tau_a, tau_des, status, out);
 }
 
 void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm)
