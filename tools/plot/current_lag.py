@@ -28,6 +28,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+from plot_results import PlotError, parse_json_lines  # noqa: E402  (the simulator's JSON lines)
 
 
 def keys(plant_ms, decl_ms):
@@ -37,11 +40,10 @@ def keys(plant_ms, decl_ms):
 def run_sim(sim, extra):
     r = subprocess.run([sim, "--protocol", "all", "--json"] + extra,
                        capture_output=True, text=True, check=False)
-    out = {}
-    for line in r.stdout.splitlines():
-        if line.startswith("{"):
-            o = json.loads(line)
-            out[o["protocol"]] = o
+    try:
+        out = parse_json_lines(r.stdout, "fja_sim")
+    except PlotError:
+        out = {}
     if r.returncode not in (0, 1) or not all(p in out for p in ("P1", "P2", "P3", "P4", "P5", "P6")):
         sys.stderr.write(r.stderr)
         raise RuntimeError(f"fja_sim --protocol all {' '.join(extra)} failed")
