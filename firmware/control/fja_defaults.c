@@ -23,12 +23,13 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 /* joint-angle path: order 3, so that no inertia is left
                  * over (1 - X ~ s^3: the ankle keeps its gain to 8 Hz); the
                  * 14-bit encoder's steps pass through the nominal inverse,
-                 * so the corner is low and the lead is spread over six
+                 * so the corner is low and the lead is spread over seven
                  * numerator taps (fewer taps: larger, alternating ones that
-                 * saturate the current on every count) */
+                 * saturate the current on every count; more: the ankle
+                 * lags).  Seven at 54 Hz: README, "Defaults of issue 9" */
                 .ph_order = 3u,
-                .ph_taps = 6u,
-                .ph_hz = 50.0f,
+                .ph_taps = 7u,
+                .ph_hz = 54.0f,
                 .ph_zeta = 1.0f,
                 .ph_extra_poles = 1u,
                 .ph_extra_hz = 150.0f,
@@ -40,7 +41,7 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 .q_extra_hz = 150.0f,
                 .period_s = 1.0e-3f,
                 .delay_ticks = 0u, /* a drive on the board: no transport delay */
-                .current_tau_s = 0.0f,
+                .current_tau_s = 0.2e-3f, /* the reference drive's current loop */
             },
         .gear_ratio = 100.0f,
         .torque_constant_nm_a = 0.0603f,

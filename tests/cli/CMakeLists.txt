@@ -12,6 +12,10 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.plot_results COMMAND sh ${_check} plot_results
            ${PROJECT_SOURCE_DIR}/tools/plot/plot_results.py ${Python3_EXECUTABLE})
+  add_test(NAME cli.trade_space COMMAND sh ${_check} trade_space
+           ${PROJECT_SOURCE_DIR}/tools/plot/trade_space.py ${Python3_EXECUTABLE})
+  set_tests_properties(cli.trade_space PROPERTIES
+    ENVIRONMENT "DESIGN=$<TARGET_FILE:fja_design>")
 endif()
 get_property(_cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_cli_tests} PROPERTIES LABELS cli TIMEOUT 120)

@@ -4,7 +4,8 @@
 # itself, usage errors exit 2 and run-time failures 1 (each --help says so).
 # TOOL: fja_sim, bench_sim, fja_design, fja_ident_fit (PATH: the fit; the
 # log comes from fja_ident_run next to it in IDENT_RUN), fja_ident_run,
-# plot_results (PATH: the script, PYTHON: the interpreter).
+# plot_results and trade_space (PATH: the script, PYTHON: the interpreter;
+# trade_space's design tool in DESIGN).
 set -u
 tool=$1
 exe=$2
@@ -103,6 +104,20 @@ plot_results)
     expect 0 "usage: plot_results.py" "$py" "$exe" --help
     expect 0 "Exit status" "$py" "$exe" --help
     expect 2 "--bogus" "$py" "$exe" --bogus
+    ;;
+trade_space)
+    design=${DESIGN:?DESIGN names fja_design}
+    expect 0 "usage: trade_space.py" "$py" "$exe" --help
+    expect 0 "Exit status" "$py" "$exe" --help
+    expect 2 "unknown option '--bogus'" "$py" "$exe" margins --design "$design" --bogus 1
+    expect 2 "invalid choice" "$py" "$exe" sideways
+    expect 2 "--grid takes" "$py" "$exe" margins --design "$design" --grid '[1]'
+    expect 2 "--grid takes" "$py" "$exe" margins --design "$design" --grid '{"ctrl_q_hz": []}'
+    expect 2 "no $tmp/none" "$py" "$exe" margins --design "$tmp/none"
+    expect 2 "'q' is not KEY=VALUE" "$py" "$exe" targets --sim "$design" --point q
+    expect 2 "unknown key 'bogus'" "$py" "$exe" margins --design "$design" --grid '{"bogus": [1]}'
+    # two points, each tolerating one undeclared tick (the design tool's margins)
+    expect 0 "| >= 1 ticks | 2 |" "$py" "$exe" margins --design "$design" --grid '{"ctrl_q_hz": [30, 40]}'
     ;;
 *)
     echo "check_cli.sh: unknown tool '$tool'"; exit 2 ;;

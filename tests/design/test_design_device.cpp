@@ -186,7 +186,9 @@ void compare(const char *label, const fja_design_cfg_t &cfg)
 /* The loop assembly and (17) against transfer-function algebra:
  *  - grounded: Z_tau of the state-space loop equals the closed form of the
  *    device's structure, k P (P_n^-1 + C) X_R / k_n / (1 - Q + Q P/P_n + P C)
- *    (u (1 - Q) = tau_ff + C (theta_ref - theta_m) - Q P_n^-1 theta_m);
+ *    (u (1 - Q) = tau_ff + C (theta_ref - theta_m) - Q P_n^-1 theta_m), with
+ *    no current-loop lag declared (the declared lag's numerator is checked
+ *    above);
  *  - the discrete Delta_closed agrees with the continuous (15) at low
  *    frequency (0.2 .. 2 Hz, within 1 %) for each swinging case. */
 void loop_algebra()
@@ -194,6 +196,7 @@ void loop_algebra()
     std::printf("[loop assembly and Delta_closed]\n");
     sim_params_t prm;
     sim_params_default(&prm);
+    prm.ctrl_current_tau_s = 0.0;
     const fjad::Setup su = fjad::setup_from_params(prm);
     const fjad::Design d = fjad::design_solve(fjad::design_cfg_from(su.dev_cfg));
     const double T = d.cfg.period_s;

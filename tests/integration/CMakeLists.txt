@@ -131,22 +131,18 @@ fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
         test_p5_noise_transparency_is_within_1_5_percent
         test_p5_impedance_stays_within_10x_of_nominal
         test_p5_grounded_bandwidth_stays_above_20hz
-  SHORTFALL test_p5_every_run_is_stable
-            test_p5_noise_friction_is_at_most_5e4
-            test_p5_noise_damping_is_at_most_2e4)
+  SHORTFALL test_p5_every_run_is_stable)
 fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
   TESTS test_p6_every_declared_delay_is_stable
         test_p6_gain_is_within_1db_to_8hz
         test_p6_lag_is_within_5deg_plus_the_delay_to_8hz
         test_p6_grounded_bandwidth_is_at_least_25hz
-        test_p6_transparency_is_within_1_5_percent
-  SHORTFALL test_p6_transparency_is_within_1_5_percent)
-# Issue 9's quiet joint path: eight numerator taps on the joint-angle path
-# against the default's six (the command noise falls, P3's ankle and P4 hold).
+        test_p6_transparency_is_within_1_5_percent)
+# Issue 9's joint-angle path: the default's seven numerator taps against six
+# (the command noise falls) and eight (less noise, but the ankle lags).
 fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
-  TESTS test_joint_taps_eight_cut_the_command_noise
-        test_joint_taps_eight_keep_the_transparency
-        test_joint_taps_eight_keep_the_friction_targets)
+  TESTS test_joint_taps_seven_cut_the_command_noise
+        test_joint_taps_eight_cut_more_but_the_ankle_lags)
 # Issue 9's declared current-loop time constant: P5's stability verdict on
 # a 2 ms current loop, declared and undeclared.
 fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
@@ -164,5 +160,4 @@ fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
         test_encoder_cal_p4_within_1_5x
         test_encoder_cal_p1_bias_within_1_5x
         test_encoder_cal_p1_damping_within_1_5x
-  SHORTFALL test_encoder_cal_p1_bias_within_1_5x
-            test_encoder_cal_p1_damping_within_1_5x)
+  SHORTFALL test_encoder_cal_p1_bias_within_1_5x)

@@ -131,8 +131,6 @@ static void test_encoder_cal_p1_damping_within_1_5x(void **state)
     const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
     const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
     EXPECT_LE("calibrated / ideal mean |a3|", fabs(c->a3) / fabs(i->a3), 1.5);
-    /* bound while short: P1's own target, |a3| <= |floor a3| + 2e-5 */
-    BOUND_LE("calibrated mean |a3| [N m s/rad]", fabs(c->a3), fabs(i->floor_a3) + 2e-5);
     expect_done();
 }
 

@@ -1,21 +1,21 @@
 /*
  * test_joint_taps.c - the joint-angle path's numerator taps against the
- * command noise (issue 9, "Command noise against transparency" in README.md),
- * through the same code fja_sim runs: P1's full row, P3's female ankle and P4,
- * once with the firmware default (six taps) and once with eight
- * (ctrl_ph_taps = 8; ctrl.design.ph_taps in the stored record).  The runs
- * happen once, in the group setup (a SHARED fixture).
+ * command noise (issue 9, "Command noise against transparency" and
+ * "Defaults of issue 9's third pass" in README.md), through the same code
+ * fja_sim runs: P1's full row, P3's female ankle and P4, with the firmware
+ * default (seven taps at 54 Hz), with six taps at 50 Hz (the joint path of
+ * the earlier default) and with eight taps at 54 Hz (ctrl_ph_taps,
+ * ctrl_ph_hz; ctrl.design.ph_taps and ph_hz in the stored record), each with
+ * the default's declared 0.2 ms current loop.  The runs happen once, in the
+ * group setup (a SHARED fixture).
  *
- * What is claimed for eight taps (measured: P1 cmd_rms 10.35 -> 4.87 N m,
- * P4 12.10 -> 8.09 N m; ankle 0.74 dB, 9.57 deg; P4 0.87 %):
- *   the command noise falls: P1 cmd_rms <= 0.6 x the default's, P4
- *   cmd_rms_full <= 0.75 x, neither at the current limit;
- *   the transparency targets of P3 (ankle within 1 dB and 10 deg to 8 Hz)
- *   and P4 (<= 1 %) still hold;
- *   P1's friction targets (mean |a2| <= 1.5e-4, worst |a2| <= 3e-4) hold.
- * What is not claimed: P1's mean |a3| (3.0e-5 here, against the floor's
- * 4.6e-6 + 2e-5): it scatters by +-5e-5 between neighbouring corners for
- * six taps as for eight (README), so it is not pinned here.
+ * Measured: P1 cmd_rms 10.49 (six) -> 7.19 (seven) -> 5.10 N m (eight), P4
+ * 12.02 -> 9.99 -> 8.28 N m; ankle lag 8.43 -> 8.96 -> 10.17 deg.  Claimed:
+ *   seven taps cut the command noise: P1 cmd_rms <= 0.75 x six's, P4
+ *   cmd_rms_full <= 0.9 x, neither at the current limit;
+ *   eight cut it further (P1 <= 0.8 x seven's) but the ankle then lags
+ *   beyond P3's 10 degrees, which is why seven is the default.
+ * The default's own targets are the P1, P3 and P4 entries.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -37,7 +37,8 @@ typedef struct {
 } taps_run_t;
 
 typedef struct {
-    taps_run_t def;   /**< the firmware default (six taps) */
+    taps_run_t def;   /**< the firmware default (seven taps at 54 Hz) */
+    taps_run_t six;   /**< ctrl_ph_taps = 6, ctrl_ph_hz = 50 */
     taps_run_t eight; /**< ctrl_ph_taps = 8 */
 } taps_runs_t;
 
@@ -64,9 +65,15 @@ static int run_all(void *buf)
     taps_runs_t *r = buf;
     sim_params_t prm;
     sim_params_default(&prm);
+    sim_params_t six = prm;
+    six.ctrl_ph_taps = 6.0;
+    six.ctrl_ph_hz = 50.0;
     sim_params_t eight = prm;
     eight.ctrl_ph_taps = 8.0;
-    return (run_one(&prm, &r->def) == 0 && run_one(&eight, &r->eight) == 0) ? 0 : -1;
+    return (run_one(&prm, &r->def) == 0 && run_one(&six, &r->six) == 0 &&
+            run_one(&eight, &r->eight) == 0)
+               ? 0
+               : -1;
 }
 
 static void print_run(const taps_run_t *r, const char *what)
@@ -87,6 +94,7 @@ static int setup(void **state)
         return -1;
     }
     print_run(&r->def, "default");
+    print_run(&r->six, "6 taps");
     print_run(&r->eight, "8 taps");
     *state = r;
     return 0;
@@ -96,47 +104,42 @@ static const taps_runs_t *runs(void **state)
 {
     const taps_runs_t *r = *state;
     EXPECT_NO_FAULT("default P1", r->def.p1.health.fault);
+    EXPECT_NO_FAULT("default P4", r->def.p4.health_full.fault);
+    EXPECT_NO_FAULT("6 taps P1", r->six.p1.health.fault);
     EXPECT_NO_FAULT("8 taps P1", r->eight.p1.health.fault);
     EXPECT_NO_FAULT("8 taps ankle", r->eight.ankle.health.fault);
     EXPECT_NO_FAULT("8 taps P4", r->eight.p4.health_full.fault);
     return r;
 }
 
-static void test_joint_taps_eight_cut_the_command_noise(void **state)
+static void test_joint_taps_seven_cut_the_command_noise(void **state)
+{
+    const taps_runs_t *r = runs(state);
+    EXPECT_LE("P1 cmd_rms, default / 6 taps", r->def.p1.effort.cmd_rms_nm /
+              r->six.p1.effort.cmd_rms_nm, 0.75);
+    EXPECT_LE("P4 cmd_rms_full, default / 6 taps", r->def.p4.effort_full.cmd_rms_nm /
+              r->six.p4.effort_full.cmd_rms_nm, 0.9);
+    EXPECT_LE("P1 clip_frac, default", r->def.p1.effort.clip_frac, 0.0);
+    EXPECT_LE("P4 clip_frac_full, default", r->def.p4.effort_full.clip_frac, 0.0);
+    expect_done();
+}
+
+static void test_joint_taps_eight_cut_more_but_the_ankle_lags(void **state)
 {
     const taps_runs_t *r = runs(state);
     EXPECT_LE("P1 cmd_rms, 8 taps / default", r->eight.p1.effort.cmd_rms_nm /
-              r->def.p1.effort.cmd_rms_nm, 0.6);
-    EXPECT_LE("P4 cmd_rms_full, 8 taps / default", r->eight.p4.effort_full.cmd_rms_nm /
-              r->def.p4.effort_full.cmd_rms_nm, 0.75);
-    EXPECT_LE("P1 clip_frac, 8 taps", r->eight.p1.effort.clip_frac, 0.0);
-    EXPECT_LE("P4 clip_frac_full, 8 taps", r->eight.p4.effort_full.clip_frac, 0.0);
-    expect_done();
-}
-
-static void test_joint_taps_eight_keep_the_transparency(void **state)
-{
-    const taps_runs_t *r = runs(state);
-    EXPECT_ABS_LE("ankle_f max |gain| to 8 Hz [dB], 8 taps", r->eight.ankle.max_gain_db_8hz, 1.0);
-    EXPECT_LE("ankle_f lag to 8 Hz [deg], 8 taps", r->eight.ankle.max_lag_deg_8hz, 10.0);
-    EXPECT_LE("P4 rms_full / rms_none, 8 taps", r->eight.p4.rms_full / r->eight.p4.rms_none, 0.01);
-    expect_done();
-}
-
-static void test_joint_taps_eight_keep_the_friction_targets(void **state)
-{
-    const taps_runs_t *r = runs(state);
-    EXPECT_ABS_LE("P1 mean a2 [N m], 8 taps", r->eight.p1.a2, 1.5e-4);
-    EXPECT_LE("P1 worst |a2| [N m], 8 taps", r->eight.p1.a2_worst, 3e-4);
+              r->def.p1.effort.cmd_rms_nm, 0.8);
+    EXPECT_LE("ankle_f lag to 8 Hz [deg], default", r->def.ankle.max_lag_deg_8hz, 10.0);
+    EXPECT_GE("ankle_f lag to 8 Hz [deg], 8 taps (beyond P3's target)",
+              r->eight.ankle.max_lag_deg_8hz, 10.0);
     expect_done();
 }
 
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_joint_taps_eight_cut_the_command_noise),
-        cmocka_unit_test(test_joint_taps_eight_keep_the_transparency),
-        cmocka_unit_test(test_joint_taps_eight_keep_the_friction_targets),
+        cmocka_unit_test(test_joint_taps_seven_cut_the_command_noise),
+        cmocka_unit_test(test_joint_taps_eight_cut_more_but_the_ankle_lags),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }

@@ -112,7 +112,6 @@ static void test_p5_noise_friction_is_at_most_5e4(void **state)
 {
     const sim_p5_run_t *run = noise_run(state);
     EXPECT_ABS_LE("noise: mean a2 [N m]", run->a2, 5e-4);
-    BOUND_LE("noise: mean |a2| [N m]", fabs(run->a2), 1.5e-3);
     expect_done();
 }
 
@@ -120,7 +119,6 @@ static void test_p5_noise_damping_is_at_most_2e4(void **state)
 {
     const sim_p5_run_t *run = noise_run(state);
     EXPECT_ABS_LE("noise: mean a3 [N m s/rad]", run->a3, 2e-4);
-    BOUND_LE("noise: mean |a3| [N m s/rad]", fabs(run->a3), 6e-4);
     expect_done();
 }
 

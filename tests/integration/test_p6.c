@@ -114,9 +114,6 @@ static void test_p6_transparency_is_within_1_5_percent(void **state)
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         EXPECT_LE("P4 rms_full / rms_none", r->runs[i].p4_ratio, 0.015);
-        /* bound while short: 1.02, 1.11 and 1.81 % measured with the DOB
-         * aligned to the declared delay (issue 9) */
-        BOUND_LE("P4 rms_full / rms_none", r->runs[i].p4_ratio, 0.025);
     }
     expect_done();
 }

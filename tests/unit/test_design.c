@@ -182,17 +182,20 @@ static void test_design_solves_the_reference_actuator(void **state)
 }
 
 /* No lag declared: the lag term is off and zero; the reference actuator's
- * 0.2 ms: a = exp(-5), and at low frequency the term is a delay of tau,
- * T (nu1 + nu2) / (1 - a) (the design tool checks the whole numerator). */
+ * 0.2 ms (the default): a = exp(-5), and at low frequency the term is a
+ * delay of tau, T (nu1 + nu2) / (1 - a) (the design tool checks the whole
+ * numerator). */
 static void test_design_current_lag_term(void **state)
 {
     (void)state;
     fja_ctrl_cfg_t base;
     fja_ctrl_cfg_default(&base);
-    fja_design_t d;
-    assert_int_equal(fja_design_solve(&base.design, &d), FJA_OK);
-    assert_true(d.lag.on == 0u && d.lag.a == 0.0f && d.lag.nu1 == 0.0f && d.lag.nu2 == 0.0f);
+    assert_true(base.design.current_tau_s == 0.2e-3f);
     fja_design_cfg_t c = base.design;
+    c.current_tau_s = 0.0f;
+    fja_design_t d;
+    assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
+    assert_true(d.lag.on == 0u && d.lag.a == 0.0f && d.lag.nu1 == 0.0f && d.lag.nu2 == 0.0f);
     c.current_tau_s = 0.2e-3f;
     assert_int_equal(fja_design_solve(&c, &d), FJA_OK);
     assert_true(d.lag.on == 1u);
