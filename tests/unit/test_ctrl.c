@@ -307,7 +307,7 @@ static void test_declared_current_lag_keeps_the_dob_on_the_torque_that_acted(voi
     assert_true(!(ring_undecl < 1e-2)); /* rings (or diverges: NaN counts) */
 }
 
-/* With no lag declared (current_tau_s = 0, the default) the DOB is exactly
+/* With no lag declared (current_tau_s = 0) the DOB is exactly
  * the one without the lag term, bit for bit: Q P_n^-1 theta_m less Q's
  * delayed output on the command of the tick before, rebuilt here from the
  * filter primitives of fja_filter.h.  With a lag declared the same rebuild
