@@ -37,16 +37,19 @@ def keys(plant_ms, decl_ms):
     return ["--plant_current_tau_s", repr(plant_ms * 1e-3), "--ctrl_current_tau_s", repr(decl_ms * 1e-3)]
 
 
-def run_sim(sim, extra):
-    r = subprocess.run([sim, "--protocol", "all", "--json"] + extra,
+def run_sim(sim, extra, protocol="all"):
+    """fja_sim --protocol PROTOCOL --json: its objects by protocol, every
+    one that PROTOCOL names present (all: P1 to P6)."""
+    r = subprocess.run([sim, "--protocol", protocol, "--json"] + extra,
                        capture_output=True, text=True, check=False)
     try:
         out = parse_json_lines(r.stdout, "fja_sim")
     except PlotError:
         out = {}
-    if r.returncode not in (0, 1) or not all(p in out for p in ("P1", "P2", "P3", "P4", "P5", "P6")):
+    need = ("P1", "P2", "P3", "P4", "P5", "P6") if protocol == "all" else (protocol,)
+    if r.returncode not in (0, 1) or not all(p in out for p in need):
         sys.stderr.write(r.stderr)
-        raise RuntimeError(f"fja_sim --protocol all {' '.join(extra)} failed")
+        raise RuntimeError(f"fja_sim --protocol {protocol} {' '.join(extra)} failed")
     return out
 
 

@@ -41,7 +41,6 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
 from current_lag import run_design, run_sim  # noqa: E402  (the tools' JSON readers)
-from plot_results import PlotError, parse_json_lines  # noqa: E402
 
 DEFAULT_GRID = {
     "ctrl_lq_r": [1e-7, 2e-7, 4e-7],
@@ -218,19 +217,6 @@ def missed_targets(o, cal):
     return miss
 
 
-def run_cal(sim, extra):
-    r = subprocess.run([sim, "--protocol", "CAL", "--json"] + CAL_ERROR + extra,
-                       capture_output=True, text=True, check=False)
-    try:
-        out = parse_json_lines(r.stdout, "fja_sim")
-    except PlotError:
-        out = {}
-    if r.returncode not in (0, 1) or "CAL" not in out:
-        sys.stderr.write(r.stderr)
-        raise RuntimeError(f"fja_sim --protocol CAL {' '.join(extra)} failed")
-    return out["CAL"]
-
-
 def targets(a):
     points = a.point if a.point else [""]
     parsed = []
@@ -247,7 +233,7 @@ def targets(a):
     print("|---|---|")
     for name, extra in parsed:
         o = run_sim(a.sim, extra)
-        cal = run_cal(a.sim, extra) if a.cal else None
+        cal = run_sim(a.sim, CAL_ERROR + extra, "CAL")["CAL"] if a.cal else None
         miss = missed_targets(o, cal)
         print(f"| {name} | {len(miss)}: " + ("; ".join(miss) if miss else "none") + " |", flush=True)
     return 0
