@@ -24,6 +24,10 @@ include(cmake/sanitizers.cmake)
 include(cmake/host_speed.cmake)
 
 add_subdirectory(firmware)
+if(NOT CMAKE_CROSSCOMPILING)
+  # The plant model sits below hal/sim, the backend that drives it.
+  add_subdirectory(host_sim/plant)
+endif()
 add_subdirectory(hal)
 # The STM32F405 board: its tick logic and clock tree build everywhere (unit
 # tests); the images (.elf/.bin/.hex) only in the cross build.

@@ -42,7 +42,6 @@ add_library(fja_app STATIC
   app/fja_cal.c
   app/fja_app_cal.c
   app/fja_can_proto.c
-  app/fja_drive_link.c
   app/fja_can_version.c)
 target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)

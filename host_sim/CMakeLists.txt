@@ -1,26 +1,12 @@
 # Host simulation: the plant, the protocols of docs/protocols.md and fja_sim.
 #
-#   fja_sim_plant  the plant model alone (double precision, no firmware);
-#                  the simulator HAL backend (hal/sim) links it
+#   fja_sim_plant  the plant model alone (plant/: double precision, no
+#                  firmware, no HAL); the simulator HAL backend (hal/sim)
+#                  links it, so it is added before hal/ (top CMakeLists.txt)
 #   fja_sim_core   closed loop (plant + hal/sim + the real fja_app) and the
 #                  protocols P1-P6 with their reports; fja_sim, the
 #                  integration tests and the benchmark all link this
 #   fja_sim        the command-line runner
-
-add_library(fja_sim_plant STATIC
-  sim_plant.c
-  sim_plant_cfg.c
-  sim_plant_human.c
-  sim_plant_motor.c
-  sim_plant_friction.c
-  sim_plant_rk4.c
-  sim_plant_swing.c
-  sim_plant_swing_init.c
-  sim_plant_encoders.c
-  sim_rng.c)
-target_include_directories(fja_sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_sim_plant PUBLIC fja_common m)
-fja_warnings(fja_sim_plant)
 
 add_library(fja_sim_core STATIC
   sim_params.c
@@ -38,6 +24,7 @@ add_library(fja_sim_core STATIC
   sim_ident.c)
 # fja_app before fja_hal_sim: the application's HAL calls resolve against the
 # backend that follows it on the link line.
+target_include_directories(fja_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_sim_core PUBLIC fja_app fja_hal_sim fja_sim_plant m)
 fja_warnings(fja_sim_core)
 

@@ -170,6 +170,7 @@ enum {
 
 #define FJA_CAN_NODE_BROADCAST 0u
 #define FJA_CAN_NODE_MAX       63u
+#define FJA_CAN_NODE_MASK      0x03Fu /**< the node bits of an identifier */
 #define FJA_CAN_ID_MAX         0x7FFu
 #define FJA_CAN_FN_NONE        0xFFu     /**< ERROR byte 1 when the frame had no function code */
 #define FJA_CAN_TORQUE_NA      INT16_MIN /**< STATUS torque field: value not finite */

@@ -20,7 +20,7 @@
  *   hal/fake       a recording fake for unit tests: all three parts
  *   hal/socketcan  Linux: a SocketCAN CAN port and a CLOCK_MONOTONIC clock
  *   hal/drive      sensing and actuation over the drive link
- *                  (firmware/app/fja_drive_link.h) through any bound CAN port
+ *                  (hal/drive/fja_drive_link.h) through any bound CAN port
  *
  * Nothing in firmware/ knows which backend a part comes from: it calls the
  * inline dispatchers below.  A part whose api is NULL is absent: its

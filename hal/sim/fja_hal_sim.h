@@ -2,7 +2,7 @@
  * fja_hal_sim.h - the HAL backend of the host plant simulator.
  *
  * Provides all three parts of fja_hal.h (sensing/actuation, a CAN port, a
- * clock) against a sim_plant_t (host_sim/sim_plant.h), for closed-loop runs
+ * clock) against a sim_plant_t (host_sim/plant/sim_plant.h), for closed-loop runs
  * of the real application step on the host.  Each part can also be bound
  * alone (fja_hal_sim_sense() etc.), e.g. the simulated plant with a real
  * SocketCAN command port.  One tick of the simulation loop is:

@@ -5,7 +5,6 @@
 
 #include <stddef.h>
 
-#include "fja_can_proto.h"
 
 #define TQ_MIN 8u
 #define TQ_MAX 25u
@@ -87,34 +86,43 @@ static int wait_msr(const fja_bxcan_t *c, uint32_t mask, uint32_t want)
     return FJA_HAL_ERR_IO;
 }
 
-/* Frames of one node (fja_can_proto.h: id = function << 6 | node): standard
- * data frames with the node in bits 0..5, any function (the application
- * decides which functions are commands; a joint's own STATUS frames never
- * come back, bxCAN does not receive what it sends). */
-#define FILTER_ID_MASK 0x03Fu
-
-static void set_filters(stm32_can_t *r, uint8_t node)
+/* The caller's filters, one bank each in 32-bit mask mode: standard data
+ * frames only (IDE and RTR are always compared, and must be 0). */
+static void set_filters(stm32_can_t *r, const fja_bxcan_filter_t *flt, uint8_t n)
 {
+    const uint32_t banks = (1u << n) - 1u;
     r->FMR = (r->FMR & ~STM32_CAN_FMR_CAN2SB_MASK) | STM32_CAN_FMR_CAN2SB(14u) |
              STM32_CAN_FMR_FINIT;
-    r->FA1R &= ~3u;   /* banks 0 and 1 off while they change */
-    r->FM1R &= ~3u;   /* mask mode */
-    r->FS1R |= 3u;    /* single 32-bit scale */
-    r->FFA1R &= ~3u;  /* both to FIFO 0 */
-    const uint32_t mask =
-        (FILTER_ID_MASK << STM32_CAN_IR_STID_SHIFT) | STM32_CAN_IR_IDE | STM32_CAN_IR_RTR;
-    r->FB[0].FR1 = (uint32_t)node << STM32_CAN_IR_STID_SHIFT;
-    r->FB[0].FR2 = mask;
-    r->FB[1].FR1 = (uint32_t)FJA_CAN_NODE_BROADCAST << STM32_CAN_IR_STID_SHIFT;
-    r->FB[1].FR2 = mask;
-    r->FA1R |= 3u;
+    r->FA1R &= ~0x3FFFu;  /* CAN1's banks off while they change */
+    r->FM1R &= ~banks;    /* mask mode */
+    r->FS1R |= banks;     /* single 32-bit scale */
+    r->FFA1R &= ~banks;   /* all to FIFO 0 */
+    for (uint8_t b = 0u; b < n; b++) {
+        r->FB[b].FR1 = (uint32_t)flt[b].id << STM32_CAN_IR_STID_SHIFT;
+        r->FB[b].FR2 = ((uint32_t)flt[b].mask << STM32_CAN_IR_STID_SHIFT) | STM32_CAN_IR_IDE |
+                       STM32_CAN_IR_RTR;
+    }
+    r->FA1R |= banks;
     r->FMR &= ~STM32_CAN_FMR_FINIT;
+}
+
+static bool filters_valid(const fja_bxcan_cfg_t *cfg)
+{
+    if (cfg->n_filters == 0u || cfg->n_filters > FJA_BXCAN_MAX_FILTERS) {
+        return false;
+    }
+    for (uint8_t b = 0u; b < cfg->n_filters; b++) {
+        if (cfg->filters[b].id > 0x7FFu || cfg->filters[b].mask > 0x7FFu) {
+            return false;
+        }
+    }
+    return true;
 }
 
 int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
 {
     if (c == NULL || cfg == NULL || cfg->regs == NULL || cfg->wait_loops == 0u ||
-        cfg->node_id == 0u || cfg->node_id > FJA_CAN_NODE_MAX) {
+        !filters_valid(cfg)) {
         return FJA_HAL_ERR_ARG;
     }
     fja_bxcan_timing_t t;
@@ -139,7 +147,7 @@ int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
      * matters as much as the newest), transmit by identifier. */
     r->MCR = STM32_CAN_MCR_INRQ | STM32_CAN_MCR_ABOM | STM32_CAN_MCR_RFLM;
     r->BTR = fja_bxcan_btr(&t);
-    set_filters(r, cfg->node_id);
+    set_filters(r, cfg->filters, cfg->n_filters);
     r->IER = STM32_CAN_IER_FMPIE0 | STM32_CAN_IER_FOVIE0 | STM32_CAN_IER_BOFIE |
              STM32_CAN_IER_ERRIE;
     r->MCR &= ~STM32_CAN_MCR_INRQ;

@@ -1,11 +1,12 @@
 /*
  * fja_bxcan.h - HAL CAN part (fja_hal_can.h) on the STM32F405's bxCAN (CAN1).
  *
- * Reception.  Two 32-bit mask filters in FIFO 0 accept only the frames of
- * this node and of the broadcast node 0 (fja_can_proto.h: data frames,
- * 11-bit id, node bits = own or 0, any function); every other frame on the
- * bus (the other joints' traffic) is dropped by the hardware and costs the
- * CPU nothing.  The
+ * Reception.  The caller's acceptance filters (cfg.filters: id and mask of
+ * standard data frames, one 32-bit mask-mode bank each, all into FIFO 0)
+ * decide what the hardware keeps; this driver knows no protocol.  The board
+ * sets them to the frames of its node and of the broadcast node.  Every
+ * other frame on the bus (the other joints' traffic) is dropped by the
+ * hardware and costs the CPU nothing.  The
  * FIFO-0 interrupt (fja_bxcan_rx_isr, from CAN1_RX0) empties the 3-deep
  * hardware FIFO into a 32-frame ring (fja_can_ring.h), which the control
  * tick drains through receive().  Frames lost because the ring was full,
@@ -70,11 +71,22 @@ uint32_t fja_bxcan_btr(const fja_bxcan_timing_t *t);
 /** Sample point of a timing, in per mille of the bit. */
 uint32_t fja_bxcan_sample_permille(const fja_bxcan_timing_t *t);
 
+/** Most acceptance filters one instance sets (CAN1's banks 0..13). */
+#define FJA_BXCAN_MAX_FILTERS 14u
+
+/** One acceptance filter: a standard data frame with identifier `id_rx`
+ * passes when ((id_rx ^ id) & mask) == 0; extended and remote frames never. */
+typedef struct {
+    uint16_t id;   /**< 11-bit identifier, 0..0x7FF */
+    uint16_t mask; /**< the identifier bits that must match, 0..0x7FF */
+} fja_bxcan_filter_t;
+
 typedef struct {
     stm32_can_t *regs;  /**< STM32_CAN1 on the target, a model on the host */
     uint32_t pclk_hz;   /**< APB1 clock, 42 MHz on the board */
     uint32_t bitrate_bps;
-    uint8_t node_id;    /**< 1..63: the filters accept this node and node 0 */
+    fja_bxcan_filter_t filters[FJA_BXCAN_MAX_FILTERS]; /**< the first n_filters are used */
+    uint8_t n_filters;  /**< 1..FJA_BXCAN_MAX_FILTERS */
     uint32_t wait_loops; /**< bound of every busy-wait, > 0 */
     void (*reg_hook)(void *arg); /**< NULL on the target (see the header comment) */
     void *hook_arg;
@@ -92,7 +104,7 @@ typedef struct {
 /**
  * Reset the controller, set bit timing, filters, automatic bus-off
  * recovery and the FIFO-0 interrupt enables, and join the bus.  Returns 0,
- * FJA_HAL_ERR_ARG (cfg, node id, bit rate), or FJA_HAL_ERR_IO (the
+ * FJA_HAL_ERR_ARG (cfg, filters, bit rate), or FJA_HAL_ERR_IO (the
  * controller did not acknowledge a mode change within cfg.wait_loops).
  * Thread context, interrupts of CAN1 not yet enabled in the NVIC.
  */

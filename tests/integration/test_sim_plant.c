@@ -1,5 +1,5 @@
 /*
- * test_sim_plant.c - the plant model alone (host_sim/sim_plant.h), against
+ * test_sim_plant.c - the plant model alone (host_sim/plant/sim_plant.h), against
  * closed-form solutions: free vibration of the motor on the spring, steady
  * state under a constant torque, energy of the lossless swinging joint,
  * stick and breakaway, encoder quantisation and wrap, the current lag and

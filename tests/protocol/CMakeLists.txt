@@ -1,6 +1,6 @@
 # docs/fja.dbc against the C frame encoders: ids, lengths, field positions, scales.
 add_executable(dbc_frames dbc_frames.c)
-target_link_libraries(dbc_frames PRIVATE fja_app)
+target_link_libraries(dbc_frames PRIVATE fja_app fja_drive_link)
 fja_warnings(dbc_frames)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME protocol.dbc

@@ -11,7 +11,7 @@ fja_unit_test(can_proto LIBS fja_app)
 fja_unit_test(hal LIBS fja_hal_fake)
 # The parameter store on the host flash model (power cuts).
 fja_unit_test(params LIBS fja_app fja_hal_fake)
-fja_unit_test(drive_link LIBS fja_app)
+fja_unit_test(drive_link LIBS fja_drive_link)
 fja_unit_test(bus_load LIBS fja_can_bus_load)
 fja_unit_test(node_joint LIBS fja_node_joint fja_file_flash)
 # The file behind fja_node --params, as a flash.

@@ -135,7 +135,8 @@ static int setup(void **state)
     m.ack_init = true;
     hook(&m);
     const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
-                                 .node_id = 5u, .wait_loops = 100u, .reg_hook = hook,
+                                 .filters = {{.id = 5u, .mask = 0x03Fu}, {.id = 0u, .mask = 0x03Fu}},
+                                 .n_filters = 2u, .wait_loops = 100u, .reg_hook = hook,
                                  .hook_arg = &m};
     assert_int_equal(fja_bxcan_init(&can, &cfg), FJA_HAL_OK);
     fja_bxcan_bind(&can, &part);
@@ -314,7 +315,8 @@ static void test_a_controller_that_never_acknowledges_is_an_io_error(void **stat
     m.r.MSR = STM32_CAN_MSR_SLAK; /* still asleep */
     fja_bxcan_t c2;
     const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
-                                 .node_id = 5u, .wait_loops = 10u, .reg_hook = hook,
+                                 .filters = {{.id = 5u, .mask = 0x03Fu}}, .n_filters = 1u,
+                                 .wait_loops = 10u, .reg_hook = hook,
                                  .hook_arg = &m};
     assert_int_equal(fja_bxcan_init(&c2, &cfg), FJA_HAL_ERR_IO);
     fja_hal_can_t p2;
@@ -323,7 +325,12 @@ static void test_a_controller_that_never_acknowledges_is_an_io_error(void **stat
     assert_int_equal(p2.api->status(p2.ctx, &st), FJA_HAL_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_STOPPED);
     fja_bxcan_cfg_t bad = cfg;
-    bad.node_id = 0u;
+    bad.n_filters = 0u;
+    assert_int_equal(fja_bxcan_init(&c2, &bad), FJA_HAL_ERR_ARG);
+    bad.n_filters = FJA_BXCAN_MAX_FILTERS + 1u;
+    assert_int_equal(fja_bxcan_init(&c2, &bad), FJA_HAL_ERR_ARG);
+    bad.n_filters = 1u;
+    bad.filters[0].id = 0x800u; /* not an 11-bit identifier */
     assert_int_equal(fja_bxcan_init(&c2, &bad), FJA_HAL_ERR_ARG);
 }
 

@@ -17,7 +17,7 @@ fja_warnings(fja_can)
 # Worst-case bus load from the frame lengths (no Linux needed).
 add_library(fja_can_bus_load STATIC can_bus_load.c)
 target_include_directories(fja_can_bus_load PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_can_bus_load PUBLIC fja_app)
+target_link_libraries(fja_can_bus_load PUBLIC fja_app fja_drive_link)
 fja_warnings(fja_can_bus_load)
 add_executable(fja_can_busload fja_can_busload.c)
 target_link_libraries(fja_can_busload PRIVATE fja_can_bus_load)

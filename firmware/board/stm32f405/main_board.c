@@ -21,6 +21,7 @@
 #include "fja_board_clock.h"
 #include "fja_board_hw.h"
 #include "fja_board_params.h"
+#include "fja_can_proto.h"
 #include "fja_bxcan.h"
 #include "fja_hal_stm32_sense.h"
 #include "fja_params.h"
@@ -132,7 +133,13 @@ int main(void)
     const fja_bxcan_cfg_t ccfg = {.regs = STM32_CAN1,
                                   .pclk_hz = FJA_BOARD_APB1_HZ,
                                   .bitrate_bps = FJA_BOARD_CAN_BPS,
-                                  .node_id = app_cfg.can_node_id,
+                                  /* this node's frames and the broadcast node's,
+                                   * any function (fja_can_proto.h) */
+                                  .filters = {{.id = app_cfg.can_node_id,
+                                               .mask = FJA_CAN_NODE_MASK},
+                                              {.id = FJA_CAN_NODE_BROADCAST,
+                                               .mask = FJA_CAN_NODE_MASK}},
+                                  .n_filters = 2u,
                                   .wait_loops = 100000u};
     const int brc = fja_bxcan_init(&can, &ccfg);
     if (brc != FJA_HAL_OK) {

@@ -1,6 +1,6 @@
 /*
  * sim_plant_internal.h - what the files of the plant model share (not an
- * API: only host_sim/sim_plant*.c include it).  The model and the public
+ * API: only host_sim/plant/sim_plant*.c include it).  The model and the public
  * calls are in sim_plant.h; the files are
  *   sim_plant.c           init, the set calls, the tick (sim_plant_step)
  *   sim_plant_cfg.c       the default configuration and its checks
