@@ -19,6 +19,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# The layering check (tests/build/check_layering.py) reads the link graph
+# from CMake's file API; this query makes every configure write it.
+file(WRITE "${CMAKE_BINARY_DIR}/.cmake/api/v1/query/codemodel-v2" "")
+
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
 include(cmake/host_speed.cmake)

@@ -4,5 +4,5 @@
 # models (tests/unit/test_bxcan.c, test_stm32_sense.c, test_stm32_flash.c).
 add_library(fja_hal_stm32 STATIC fja_bxcan.c fja_hal_stm32_sense.c fja_stm32_flash.c)
 target_include_directories(fja_hal_stm32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_hal_stm32 PUBLIC fja_can_ring fja_app)
+target_link_libraries(fja_hal_stm32 PUBLIC fja_can_ring fja_hal_api)
 fja_warnings(fja_hal_stm32)

@@ -62,3 +62,15 @@ set_tests_properties(build.fuzz PROPERTIES LABELS build TIMEOUT 900)
 add_test(NAME build.clang_tidy
   COMMAND bash ${_scripts}/clang_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(build.clang_tidy PROPERTIES LABELS build TIMEOUT 900)
+
+# Layering: includes and link dependencies point down only
+# (check_layering.py states the layers), and the check fails on an upward
+# include added to a copy of the sources.
+add_test(NAME build.layering
+  COMMAND python3 ${_scripts}/check_layering.py --cmake=${CMAKE_COMMAND}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME build.layering_catches_upward
+  COMMAND bash ${_scripts}/check_layering_catches.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/layering-upward)
+set_tests_properties(build.layering build.layering_catches_upward PROPERTIES
+                     LABELS build TIMEOUT 120)

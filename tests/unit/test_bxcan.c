@@ -20,7 +20,6 @@
 #include <cmocka.h>
 
 #include "fja_bxcan.h"
-#include "fja_can_proto.h"
 
 typedef struct {
     stm32_can_t r;
