@@ -74,3 +74,7 @@ add_test(NAME build.layering_catches_upward
           ${CMAKE_BINARY_DIR}/layering-upward)
 set_tests_properties(build.layering build.layering_catches_upward PROPERTIES
                      LABELS build TIMEOUT 120)
+
+# Every source file names its license (SPDX, Apache-2.0: LICENSE).
+add_test(NAME build.spdx COMMAND bash ${_scripts}/check_spdx.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(build.spdx PROPERTIES LABELS build TIMEOUT 60)
