@@ -7,7 +7,15 @@ For every frame the C program encodes: the DBC has a message of that name
 with the same identifier and DLC, and decoding the bytes with the DBC's
 signals (start bit, length, byte order, sign, scale, offset, float type)
 gives the field values the C program put in, to half a scale step.  And the
-DBC has no message the C program does not make.  Exit 0 or 1 with a list.
+DBC has no message the C program does not make.
+
+Value tables: for every enumerated field that `DBC_FRAMES_EXE --values`
+lists (the wire value an encoder writes for each C enum constant, and its
+name), the DBC's VAL_ table of that signal has exactly those values with
+those names; every value lies in the signal's [min|max], and where the C
+program says SPAN the range is exactly the values' span.  Every
+fja_can_err_t code is either an ERROR reason on the wire or named as never
+sent.  Exit 0 or 1 with a list.
 """
 import re
 import struct
@@ -17,11 +25,20 @@ import sys
 SG = re.compile(r'^\s*SG_\s+(\w+)\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*\(([^,]+),([^)]+)\)')
 BO = re.compile(r'^BO_\s+(\d+)\s+(\w+)\s*:\s*(\d+)\s+\w+')
 VT = re.compile(r'^SIG_VALTYPE_\s+(\d+)\s+(\w+)\s*:\s*([12])\s*;')
+VAL = re.compile(r'^VAL_\s+(\d+)\s+(\w+)\s+(.*);\s*$')
+VAL_PAIR = re.compile(r'(-?\d+)\s+"([^"]*)"')
+RANGE = re.compile(r'\[([^|\]]+)\|([^\]]+)\]')
 
 
 def parse(path):
     msgs, cur, floats = {}, None, set()
+    parse.vals, parse.ranges = {}, {}
     for line in open(path, encoding="ascii"):
+        m = VAL.match(line)
+        if m:
+            parse.vals[(int(m.group(1)), m.group(2))] = {
+                int(v): n for v, n in VAL_PAIR.findall(m.group(3))}
+            continue
         m = BO.match(line)
         if m:
             cur = {"id": int(m.group(1)), "dlc": int(m.group(3)), "signals": {}}
@@ -34,6 +51,9 @@ def parse(path):
                 raise SystemExit(f"{name}: only little-endian (@1) signals are used")
             cur["signals"][name] = (int(start), int(length), sign == "-", float(scale),
                                     float(offset))
+            r = RANGE.search(line)
+            if r:
+                parse.ranges[(cur["id"], name)] = (float(r.group(1)), float(r.group(2)))
             continue
         m = VT.match(line)
         if m:
@@ -78,9 +98,51 @@ def main():
         print(f"ok {name} 0x{int(ident, 16):03X} DLC {dlc}: {' '.join(fields)}")
     for name in sorted(set(msgs) - seen):
         errors.append(f"{name}: in the DBC but not a frame of the C protocol")
+    errors += check_values(msgs, sys.argv[2])
     for e in errors:
         print("FAIL:", e)
     return 1 if errors else 0
+
+
+def check_values(msgs, exe):
+    """The DBC's VAL_ tables and ranges against the C enums' wire values."""
+    res = subprocess.run([exe, "--values"], capture_output=True, text=True)
+    errors = [] if res.returncode == 0 else [f"{exe} --values exited {res.returncode}"]
+    want, spans = {}, set()
+    for line in res.stdout.splitlines():
+        f = line.split()
+        if f[0] == "VAL":
+            want.setdefault((f[1], f[2]), {})[int(f[3])] = f[4]
+        elif f[0] == "SPAN":
+            spans.add((f[1], f[2]))
+        elif f[0] == "CANERR" and f[2] not in ("wire", "internal"):
+            errors.append(f"fja_can_err_t {f[1]} ({f[3]}): {f[2]}, neither an ERROR reason "
+                          "on the wire nor named as never sent (dbc_frames.c)")
+    have_keys = set()
+    for (msg, sig), values in sorted(want.items()):
+        m = msgs.get(msg)
+        if m is None or sig not in m["signals"]:
+            errors.append(f"{msg}.{sig}: no such signal in the DBC")
+            continue
+        key = (m["id"], sig)
+        have_keys.add(key)
+        have = parse.vals.get(key)
+        if have is None:
+            errors.append(f"{msg}.{sig}: no VAL_ table in the DBC (C: {values})")
+            continue
+        if have != values:
+            errors.append(f"{msg}.{sig}: DBC VAL_ {have}, C {values}")
+        lo, hi = parse.ranges.get(key, (None, None))
+        if lo is None or min(values) < lo or max(values) > hi:
+            errors.append(f"{msg}.{sig}: range [{lo}|{hi}] does not hold C values "
+                          f"{min(values)}..{max(values)}")
+        if (msg, sig) in spans and (lo, hi) != (min(values), max(values)):
+            errors.append(f"{msg}.{sig}: range [{lo}|{hi}], C values span "
+                          f"{min(values)}..{max(values)}")
+        print(f"ok {msg}.{sig}: VAL_ {len(values)} values, range [{lo:g}|{hi:g}]")
+    for key in sorted(set(parse.vals) - have_keys):
+        errors.append(f"VAL_ {key[0]} {key[1]}: a table with no C enum behind it")
+    return errors
 
 
 if __name__ == "__main__":

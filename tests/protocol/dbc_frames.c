@@ -1,17 +1,37 @@
 /*
- * dbc_frames.c - every frame of the two protocols, encoded by the
- * project's own C encoders with known field values, for check_dbc.py:
+ * dbc_frames.c - what the C code puts on the wire, for the checkers of
+ * tests/protocol:
  *
- *     NAME ID DLC HEXDATA field=value ...
- *
- * The values are what a DBC decoder must read back from the bytes.
+ *   (no argument)  every frame of the two protocols, encoded by the
+ *                  project's own C encoders with known field values
+ *                  (check_dbc.py, check_frame_table.py):
+ *                      NAME ID DLC HEXDATA field=value ...
+ *                  The values are what a DBC decoder must read back.
+ *   --values       the enumerated fields' wire values, each taken from the
+ *                  bytes an encoder writes for a C enum constant, named by
+ *                  the constant without its prefix (check_dbc.py against
+ *                  the DBC's VAL_ tables):
+ *                      VAL MESSAGE SIGNAL VALUE NAME
+ *                      SPAN MESSAGE SIGNAL   (its range is exactly the values')
+ *                      CANERR CODE wire|internal NAME   (every fja_can_err_t)
+ *   --params       the parameter record (fja_params_table.h) with each
+ *                  parameter's default and the interval around it that
+ *                  fja_app_check_cfg accepts, the others at their defaults
+ *                  (params_doc.py):
+ *                      COUNT N
+ *                      PARAM INDEX NAME TYPE DEFAULT MIN MAX [ONLY v,v..]
+ *                  values as record bits in hex; ONLY when the accepted
+ *                  values of an 8-bit field do not form one interval.
  */
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
 #include "fja_drive_link.h"
+#include "fja_params.h"
+#include "fja_params_table.h"
 
 static void put(const char *name, const fja_hal_can_frame_t *f, const char *fields)
 {
@@ -22,7 +42,7 @@ static void put(const char *name, const fja_hal_can_frame_t *f, const char *fiel
     printf("%s %s\n", f->dlc == 0u ? "-" : "", fields);
 }
 
-int main(void)
+static int frames(void)
 {
     fja_hal_can_frame_t f;
     int bad = 0;
@@ -128,4 +148,356 @@ int main(void)
                                &f);
     put("DRIVE_START", &f, "version=1 watchdog_ticks=3 delay_ticks=1 lockstep=1 tick_us=40000");
     return bad != 0 ? 1 : 0;
+}
+
+/* ---- --values ---------------------------------------------------------------- */
+
+typedef struct {
+    long value;
+    const char *name;
+} named_t;
+
+/* A C constant and its name without the prefix. */
+#define NAMED(c, prefix) {(long)(c), #c + sizeof(prefix) - 1u}
+#define COUNT(a)         (sizeof(a) / sizeof((a)[0]))
+
+static const named_t k_modes[] = {
+    NAMED(FJA_MODE_DISABLED, "FJA_MODE_"),
+    NAMED(FJA_MODE_ZERO_TORQUE, "FJA_MODE_"),
+    NAMED(FJA_MODE_TORQUE, "FJA_MODE_"),
+    NAMED(FJA_MODE_IMPEDANCE, "FJA_MODE_"),
+};
+_Static_assert(COUNT(k_modes) == FJA_MODE_COUNT_, "a mode is missing here");
+
+static const named_t k_structs[] = {
+    NAMED(FJA_STRUCT_FULL, "FJA_STRUCT_"),
+    NAMED(FJA_STRUCT_PD_ONLY, "FJA_STRUCT_"),
+    NAMED(FJA_STRUCT_NO_DOB, "FJA_STRUCT_"),
+};
+_Static_assert(COUNT(k_structs) == FJA_STRUCT_COUNT_, "a structure is missing here");
+
+static const named_t k_kinds[] = {
+    NAMED(FJA_IDENT_PRBS, "FJA_IDENT_"),
+    NAMED(FJA_IDENT_CHIRP, "FJA_IDENT_"),
+};
+_Static_assert(COUNT(k_kinds) == FJA_IDENT_KIND_COUNT_, "an excitation is missing here");
+
+/* FAULT frames carry every cause but NONE. */
+static const named_t k_faults[] = {
+    NAMED(FJA_APP_FAULT_DEFLECTION, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_VELOCITY, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_SENSOR, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_ENC_MOTOR, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_ENC_JOINT, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_WATCHDOG, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_JOINT_JUMP, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_DEFLECTION_RATE, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_DOB, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_DEADLINE, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_CURRENT_WRITE, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_BUS_OFF, "FJA_APP_FAULT_"),
+    NAMED(FJA_APP_FAULT_PARAMS, "FJA_APP_FAULT_"),
+};
+_Static_assert(COUNT(k_faults) == FJA_APP_FAULT_COUNT_ - 1, "a fault cause is missing here");
+
+/* The ERROR reasons a joint sends: fja_app_cmd.c rejects a frame with what
+ * fja_can_decode_cmd returns (other than NODE), BROADCAST or REJECTED. */
+static const named_t k_reasons[] = {
+    NAMED(FJA_CAN_ERR_RTR, "FJA_CAN_ERR_"),       NAMED(FJA_CAN_ERR_DLC, "FJA_CAN_ERR_"),
+    NAMED(FJA_CAN_ERR_NONFINITE, "FJA_CAN_ERR_"), NAMED(FJA_CAN_ERR_RANGE, "FJA_CAN_ERR_"),
+    NAMED(FJA_CAN_ERR_REJECTED, "FJA_CAN_ERR_"),  NAMED(FJA_CAN_ERR_BROADCAST, "FJA_CAN_ERR_"),
+};
+/* The fja_can_err_t codes that never reach the wire: a NULL argument, and
+ * what decode_cmd folds into NODE (another device's traffic, dropped). */
+static const named_t k_reasons_internal[] = {
+    NAMED(FJA_CAN_ERR_NULL, "FJA_CAN_ERR_"),
+    NAMED(FJA_CAN_ERR_EXTENDED, "FJA_CAN_ERR_"),
+    NAMED(FJA_CAN_ERR_NODE, "FJA_CAN_ERR_"),
+    NAMED(FJA_CAN_ERR_FUNCTION, "FJA_CAN_ERR_"),
+};
+
+/* ERROR byte 2 (the application's refusal) and PARAM_VALUE's result: 0 or
+ * an fja_err_t; a save's result may also be an fja_params code. */
+static const named_t k_app_errs[] = {
+    NAMED(FJA_OK, "FJA_"),
+    NAMED(FJA_ERR_NULL, "FJA_ERR_"),
+    NAMED(FJA_ERR_RANGE, "FJA_ERR_"),
+    NAMED(FJA_ERR_NONFINITE, "FJA_ERR_"),
+    NAMED(FJA_ERR_DESIGN, "FJA_ERR_"),
+    NAMED(FJA_ERR_STATE, "FJA_ERR_"),
+};
+static const named_t k_params_errs[] = {
+    NAMED(FJA_PARAMS_ERR_FLASH, "FJA_PARAMS_ERR_"),
+    NAMED(FJA_PARAMS_ERR_FORMAT, "FJA_PARAMS_ERR_"),
+};
+
+static const named_t k_value_ops[] = {
+    NAMED(FJA_CAN_PARAM_OP_READ, "FJA_CAN_PARAM_OP_"),
+    NAMED(FJA_CAN_PARAM_OP_WRITE, "FJA_CAN_PARAM_OP_"),
+    NAMED(FJA_CAN_PARAM_OP_SAVE, "FJA_CAN_PARAM_OP_"),
+    NAMED(FJA_CAN_PARAM_OP_RESTORE, "FJA_CAN_PARAM_OP_"),
+    NAMED(FJA_CAN_PARAM_OP_REVERT, "FJA_CAN_PARAM_OP_"),
+};
+
+static const named_t k_cmd_ops[] = {
+    NAMED(FJA_CMD_PARAM_SAVE, "FJA_CMD_PARAM_"),
+    NAMED(FJA_CMD_PARAM_RESTORE, "FJA_CMD_PARAM_"),
+    NAMED(FJA_CMD_PARAM_REVERT, "FJA_CMD_PARAM_"),
+};
+
+static void val(const char *msg, const char *sig, long wire, const char *name)
+{
+    printf("VAL %s %s %ld %s\n", msg, sig, wire, name);
+}
+
+static int values(void)
+{
+    fja_hal_can_frame_t f;
+    int bad = 0;
+    for (size_t i = 0; i < COUNT(k_modes); ++i) {
+        bad |= fja_can_encode_cmd(
+            1, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = (fja_mode_t)k_modes[i].value}, &f);
+        val("SET_MODE", "mode", f.data[0], k_modes[i].name);
+        bad |= fja_can_encode_status(1, &(fja_can_status_t){.mode = (fja_mode_t)k_modes[i].value},
+                                     &f);
+        val("STATUS", "mode", f.data[0], k_modes[i].name);
+    }
+    printf("SPAN SET_MODE mode\nSPAN STATUS mode\n");
+    for (size_t i = 0; i < COUNT(k_structs); ++i) {
+        bad |= fja_can_encode_cmd(1,
+                                  &(fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE,
+                                               .structure = (fja_structure_t)k_structs[i].value},
+                                  &f);
+        val("SET_STRUCTURE", "structure", f.data[0], k_structs[i].name);
+    }
+    printf("SPAN SET_STRUCTURE structure\n");
+    for (size_t i = 0; i < COUNT(k_kinds); ++i) {
+        bad |= fja_can_encode_cmd(1,
+                                  &(fja_cmd_t){.kind = FJA_CMD_START_IDENT,
+                                               .ident_kind = (fja_ident_kind_t)k_kinds[i].value,
+                                               .ident_amplitude_a = 1.0f,
+                                               .ident_duration_s = 1.0f,
+                                               .ident_prbs_order = FJA_APP_IDENT_PRBS_ORDER,
+                                               .ident_prbs_seed = FJA_APP_IDENT_PRBS_SEED,
+                                               .ident_chirp_f0_hz = FJA_APP_IDENT_CHIRP_F0_HZ},
+                                  &f);
+        val("START_IDENT", "kind", f.data[0], k_kinds[i].name);
+    }
+    printf("SPAN START_IDENT kind\n");
+    for (size_t i = 0; i < COUNT(k_cmd_ops); ++i) {
+        bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = (fja_cmd_kind_t)k_cmd_ops[i].value}, &f);
+        val("PARAM_CMD", "op", f.data[0], k_cmd_ops[i].name);
+    }
+    printf("SPAN PARAM_CMD op\n");
+    for (size_t i = 0; i < COUNT(k_value_ops); ++i) {
+        bad |= fja_can_encode_param_value(
+            1, &(fja_can_param_value_t){.op = (uint8_t)k_value_ops[i].value}, &f);
+        val("PARAM_VALUE", "op", f.data[2], k_value_ops[i].name);
+    }
+    printf("SPAN PARAM_VALUE op\n");
+    for (size_t i = 0; i < COUNT(k_faults); ++i) {
+        bad |= fja_can_encode_fault(1, &(fja_can_fault_t){.code = (uint8_t)k_faults[i].value},
+                                    &f);
+        val("FAULT", "code", f.data[0], k_faults[i].name);
+    }
+    printf("SPAN FAULT code\n");
+    for (size_t i = 0; i < COUNT(k_reasons); ++i) {
+        bad |= fja_can_encode_error(
+            1, &(fja_can_error_info_t){.reason = (int8_t)k_reasons[i].value}, &f);
+        val("ERROR", "reason", f.data[0], k_reasons[i].name);
+    }
+    printf("SPAN ERROR reason\n");
+    for (size_t i = 0; i < COUNT(k_app_errs); ++i) {
+        bad |= fja_can_encode_error(
+            1, &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
+                                       .app_err = (int8_t)k_app_errs[i].value},
+            &f);
+        val("ERROR", "app_err", (int8_t)f.data[2], k_app_errs[i].name);
+        bad |= fja_can_encode_param_value(
+            1, &(fja_can_param_value_t){.result = (int8_t)k_app_errs[i].value}, &f);
+        val("PARAM_VALUE", "result", (int8_t)f.data[3], k_app_errs[i].name);
+    }
+    for (size_t i = 0; i < COUNT(k_params_errs); ++i) {
+        bad |= fja_can_encode_param_value(
+            1, &(fja_can_param_value_t){.result = (int8_t)k_params_errs[i].value}, &f);
+        val("PARAM_VALUE", "result", (int8_t)f.data[3], k_params_errs[i].name);
+    }
+    /* Every code fja_can_err_name knows is classified above, once. */
+    for (int code = -1; code >= -127; --code) {
+        if (strcmp(fja_can_err_name(code), "unknown") == 0) {
+            continue;
+        }
+        const char *where = NULL, *name = NULL;
+        for (size_t i = 0; i < COUNT(k_reasons); ++i) {
+            if (k_reasons[i].value == code) {
+                where = "wire";
+                name = k_reasons[i].name;
+            }
+        }
+        for (size_t i = 0; i < COUNT(k_reasons_internal); ++i) {
+            if (k_reasons_internal[i].value == code) {
+                where = where == NULL ? "internal" : "both";
+                name = k_reasons_internal[i].name;
+            }
+        }
+        printf("CANERR %d %s %s\n", -code, where == NULL ? "unclassified" : where,
+               name == NULL ? "-" : name);
+    }
+    return bad != 0 ? 1 : 0;
+}
+
+/* ---- --params ---------------------------------------------------------------- */
+
+typedef enum { T_F32, T_U8, T_U16, T_I8, T_I32, T_MOD, T_BOOL } ptype_t;
+
+typedef struct {
+    const char *name;
+    const char *type;
+    ptype_t t;
+} param_t;
+
+#define PARAM_ROW(t, m) {#m, #t, T_##t},
+static const param_t k_params[] = {FJA_PARAMS_TABLE(PARAM_ROW)};
+_Static_assert(COUNT(k_params) == FJA_PARAMS_COUNT, "fja_params_table.h and FJA_PARAMS_COUNT");
+
+/* The record's 4 bytes of a parameter, as an ordered key and back: the
+ * accepted values are searched in this order. */
+static int64_t key_of(ptype_t t, uint32_t u)
+{
+    switch (t) {
+    case T_F32:
+        /* IEEE-754 bits, ordered: negative floats reversed below the positive. */
+        return (u & 0x80000000u) != 0u ? -(int64_t)(u & 0x7FFFFFFFu) : (int64_t)u;
+    case T_I8:
+    case T_I32:
+        return (int64_t)(int32_t)u;
+    default:
+        return (int64_t)u;
+    }
+}
+
+static uint32_t bits_of(ptype_t t, int64_t k)
+{
+    if (t == T_F32 && k < 0) {
+        return 0x80000000u | (uint32_t)(-k);
+    }
+    return (uint32_t)k;
+}
+
+static void key_span(ptype_t t, int64_t *lo, int64_t *hi)
+{
+    switch (t) {
+    case T_F32: /* finite floats only */
+        *lo = -(int64_t)0x7F7FFFFFu;
+        *hi = 0x7F7FFFFF;
+        return;
+    case T_U8:
+        *lo = 0;
+        *hi = UINT8_MAX;
+        return;
+    case T_U16:
+        *lo = 0;
+        *hi = UINT16_MAX;
+        return;
+    case T_I8:
+        *lo = INT8_MIN;
+        *hi = INT8_MAX;
+        return;
+    case T_I32:
+        *lo = INT32_MIN;
+        *hi = INT32_MAX;
+        return;
+    case T_MOD: /* the record holds modulus - 1 */
+        *lo = 0;
+        *hi = UINT32_MAX;
+        return;
+    case T_BOOL:
+    default:
+        *lo = 0;
+        *hi = 1;
+        return;
+    }
+}
+
+static bool accepted(const fja_app_cfg_t *def, uint16_t index, ptype_t t, int64_t k)
+{
+    fja_app_cfg_t cfg = *def;
+    return fja_params_set(&cfg, index, bits_of(t, k)) == FJA_OK && fja_app_check_cfg(&cfg) == 0;
+}
+
+/* The last accepted key from `from` (accepted) towards `to`, by bisection. */
+static int64_t edge(const fja_app_cfg_t *def, uint16_t index, ptype_t t, int64_t from, int64_t to)
+{
+    if (accepted(def, index, t, to)) {
+        return to;
+    }
+    while (from - to > 1 || to - from > 1) {
+        const int64_t mid = from + (to - from) / 2;
+        if (accepted(def, index, t, mid)) {
+            from = mid;
+        } else {
+            to = mid;
+        }
+    }
+    return from;
+}
+
+static int params(void)
+{
+    fja_app_cfg_t def;
+    fja_app_cfg_default(&def);
+    if (fja_app_check_cfg(&def) != 0) {
+        fprintf(stderr, "dbc_frames: the default configuration fails its own check\n");
+        return 1;
+    }
+    printf("COUNT %u\n", (unsigned)FJA_PARAMS_COUNT);
+    for (uint16_t i = 0; i < FJA_PARAMS_COUNT; ++i) {
+        const param_t *p = &k_params[i];
+        uint32_t u0;
+        if (fja_params_get(&def, i, &u0) != FJA_OK) {
+            fprintf(stderr, "dbc_frames: parameter %u has no value\n", (unsigned)i);
+            return 1;
+        }
+        int64_t lo, hi;
+        key_span(p->t, &lo, &hi);
+        const int64_t k0 = key_of(p->t, u0);
+        const int64_t kmin = edge(&def, i, p->t, k0, lo);
+        const int64_t kmax = edge(&def, i, p->t, k0, hi);
+        printf("PARAM %u %s %s %08X %08X %08X", (unsigned)i, p->name, p->type, (unsigned)u0,
+               (unsigned)bits_of(p->t, kmin), (unsigned)bits_of(p->t, kmax));
+        if (hi - lo <= 255) {
+            /* Small fields: every value, to show an accepted set with holes. */
+            bool holes = false;
+            for (int64_t k = kmin; k <= kmax; ++k) {
+                holes |= !accepted(&def, i, p->t, k);
+            }
+            if (holes) {
+                printf(" ONLY");
+                const char *sep = " ";
+                for (int64_t k = kmin; k <= kmax; ++k) {
+                    if (accepted(&def, i, p->t, k)) {
+                        printf("%s%08X", sep, (unsigned)bits_of(p->t, k));
+                        sep = ",";
+                    }
+                }
+            }
+        }
+        printf("\n");
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc == 1) {
+        return frames();
+    }
+    if (argc == 2 && strcmp(argv[1], "--values") == 0) {
+        return values();
+    }
+    if (argc == 2 && strcmp(argv[1], "--params") == 0) {
+        return params();
+    }
+    fprintf(stderr, "usage: dbc_frames [--values | --params]\n");
+    return 2;
 }
