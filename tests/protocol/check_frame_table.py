@@ -10,7 +10,9 @@ document's table must list every function once, with the C name (the
 drive link's without its FJA_DL_FN_ prefix), the identifier
 function * 0x40 + n and the encoders' DLC, and nothing else; the codes it
 calls unassigned, and those the headers call unassigned, must be assigned
-to nothing.  Exit 0, or 1 with a list.
+to nothing.  The FAULT events table names every cause the C code sends
+(code and name), and the ERROR row lists exactly the reasons a joint
+sends (both from DBC_FRAMES_EXE --values).  Exit 0, or 1 with a list.
 """
 import os
 import re
@@ -23,6 +25,8 @@ ROW = re.compile(r'^\|\s*(0x[0-9A-Fa-f]{2})\s*\|\s*(0x[0-9A-Fa-f]{3})\s*\+\s*n\s
 UNASSIGNED = re.compile(r'[Ff]unction\s+codes\s+(.*?)\s+are\s+unassigned', re.S)
 CODE = re.compile(r'(0x[0-9A-Fa-f]{2})(?:\s*\.\.\s*(0x[0-9A-Fa-f]{2}))?')
 HEADERS = ("fja_can_proto.h", "fja_can_version.h", "fja_drive_link.h")
+FAULT_ROW = re.compile(r'^\|\s*(\d+)\s*\|\s*([A-Z_]+):')
+REASONS = re.compile(r'\[0\] reason \(([^;]*?)\);')
 
 
 def c_functions(app_dir):
@@ -46,6 +50,37 @@ def unassigned(text):
             lo = int(a, 16)
             codes.update(range(lo, int(b, 16) + 1) if b else [lo])
     return codes
+
+
+def check_values(doc, exe):
+    """The FAULT cause table and the ERROR row's reasons against the C code."""
+    out = subprocess.run([exe, "--values"], check=True, capture_output=True, text=True).stdout
+    faults, reasons = {}, set()
+    for line in out.splitlines():
+        f = line.split()
+        if f[:3] == ["VAL", "FAULT", "code"]:
+            faults[int(f[3])] = f[4]
+        elif f[:3] == ["VAL", "ERROR", "reason"]:
+            reasons.add(int(f[3]))
+    errors = []
+    section = doc.split("## FAULT events", 1)
+    rows = {}
+    if len(section) == 2:
+        for line in section[1].split("\n## ", 1)[0].splitlines():
+            m = FAULT_ROW.match(line)
+            if m:
+                rows[int(m.group(1))] = m.group(2)
+    if rows != faults:
+        errors.append(f"FAULT events table {rows}, C causes {faults}")
+    else:
+        print(f"ok FAULT causes 1..{max(faults)}")
+    m = REASONS.search(doc)
+    listed = {int(n) for n in re.findall(r'(?<![0-9x])(\d+) [a-zA-Z]', m.group(1))} if m else set()
+    if listed != reasons:
+        errors.append(f"ERROR row lists reasons {sorted(listed)}, the C code sends {sorted(reasons)}")
+    else:
+        print(f"ok ERROR reasons {sorted(reasons)}")
+    return errors
 
 
 def main():
@@ -93,6 +128,7 @@ def main():
             errors.append(f"{where} calls 0x{code:02X} unassigned; it is {fns[code]}")
     for code in sorted(set(range(0x20)) - set(fns) - free_doc):
         errors.append(f"0x{code:02X}: neither assigned nor listed as unassigned in the document")
+    errors += check_values(doc, exe)
     for e in errors:
         print("FAIL:", e)
     return 1 if errors else 0
