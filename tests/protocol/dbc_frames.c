@@ -46,11 +46,11 @@ static int frames(void)
 {
     fja_hal_can_frame_t f;
     int bad = 0;
-    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE},
-                              &f);
+    bad |=
+        fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, &f);
     put("SET_MODE", &f, "mode=2");
-    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = -3.75f},
-                              &f);
+    bad |=
+        fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = -3.75f}, &f);
     put("SET_TORQUE", &f, "tau_des=-3.75");
     bad |= fja_can_encode_cmd(1,
                               &(fja_cmd_t){.kind = FJA_CMD_SET_IMPEDANCE,
@@ -62,10 +62,8 @@ static int frames(void)
     put("SET_IMPEDANCE", &f, "setpoint=-0.5 stiffness=120.25 damping=1.5 tau_offset=-2.5");
     bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT}, &f);
     put("CLEAR_FAULT", &f, "");
-    bad |= fja_can_encode_cmd(1,
-                              &(fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE,
-                                           .structure = FJA_STRUCT_NO_DOB},
-                              &f);
+    bad |= fja_can_encode_cmd(
+        1, &(fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_NO_DOB}, &f);
     put("SET_STRUCTURE", &f, "structure=2");
     bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_STOP_IDENT}, &f);
     put("STOP_IDENT", &f, "");
@@ -82,19 +80,18 @@ static int frames(void)
     put("HEARTBEAT", &f, "");
     bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f);
     put("ARM_IDENT", &f, "key=165 node=1");
-    bad |= fja_can_encode_cmd(1,
-                              &(fja_cmd_t){.kind = FJA_CMD_START_CAL,
-                                           .cal_speed_rad_s = -0.125f,
-                                           .cal_revolutions = 3u},
-                              &f);
+    bad |= fja_can_encode_cmd(
+        1,
+        &(fja_cmd_t){.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = -0.125f, .cal_revolutions = 3u},
+        &f);
     put("START_CAL", &f, "speed=-0.125 revolutions=3");
-    bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0x201u},
-                              &f);
+    bad |=
+        fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0x201u}, &f);
     put("PARAM_READ", &f, "index=513");
-    bad |= fja_can_encode_cmd(1,
-                              &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 42u,
-                                           .param_value = 0xC0DE0007u},
-                              &f);
+    bad |= fja_can_encode_cmd(
+        1,
+        &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 42u, .param_value = 0xC0DE0007u},
+        &f);
     put("PARAM_WRITE", &f, "index=42 value=3235774471");
     bad |= fja_can_encode_cmd(1, &(fja_cmd_t){.kind = FJA_CMD_PARAM_RESTORE}, &f);
     put("PARAM_CMD", &f, "op=2");
@@ -103,49 +100,54 @@ static int frames(void)
     bad |= fja_can_encode_error(1,
                                 &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
                                                         .function = FJA_CAN_FN_SET_MODE,
-                                                        .app_err = -5, .reject_count = 17},
+                                                        .app_err = -5,
+                                                        .reject_count = 17},
                                 &f);
     put("ERROR", &f, "reason=9 function=1 app_err=-5 reject_count=17");
     bad |= fja_can_encode_status(1,
-                                 &(fja_can_status_t){.mode = FJA_MODE_IMPEDANCE, .status = 0x21,
-                                                     .fault = 0x0C, .counter = 200,
-                                                     .tau_a_nm = -12.34f, .tau_des_nm = 5.67f},
+                                 &(fja_can_status_t){.mode = FJA_MODE_IMPEDANCE,
+                                                     .status = 0x21,
+                                                     .fault = 0x0C,
+                                                     .counter = 200,
+                                                     .tau_a_nm = -12.34f,
+                                                     .tau_des_nm = 5.67f},
                                  &f);
     put("STATUS", &f, "mode=3 status=33 fault=12 counter=200 tau_a=-12.34 tau_des=5.67");
-    bad |= fja_can_encode_ident_log(1,
-                                    &(fja_can_ident_log_t){.motor_count = -123456,
-                                                           .joint_count = -321,
-                                                           .current_a = 2.345f},
-                                    &f);
+    bad |= fja_can_encode_ident_log(
+        1, &(fja_can_ident_log_t){.motor_count = -123456, .joint_count = -321, .current_a = 2.345f},
+        &f);
     put("IDENT_LOG", &f, "motor_count=-123456 joint_count=-321 current=2.345");
-    bad |= fja_can_encode_fault(1,
-                                &(fja_can_fault_t){.code = FJA_APP_FAULT_JOINT_JUMP,
-                                                   .tick = 0x00ABCDEFu, .value = -41.5f},
-                                &f);
+    bad |= fja_can_encode_fault(
+        1,
+        &(fja_can_fault_t){.code = FJA_APP_FAULT_JOINT_JUMP, .tick = 0x00ABCDEFu, .value = -41.5f},
+        &f);
     put("FAULT", &f, "code=7 tick=11259375 value=-41.5");
-    bad |= fja_can_encode_param_value(1,
-                                      &(fja_can_param_value_t){.index = 0x106u,
-                                                               .op = FJA_CAN_PARAM_OP_READ,
-                                                               .result = -8,
-                                                               .value = 0x87654321u},
-                                      &f);
+    bad |= fja_can_encode_param_value(
+        1,
+        &(fja_can_param_value_t){
+            .index = 0x106u, .op = FJA_CAN_PARAM_OP_READ, .result = -8, .value = 0x87654321u},
+        &f);
     put("PARAM_VALUE", &f, "index=262 op=1 result=-8 value=2271560481");
     bad |= fja_can_encode_version(1, &(fja_can_version_t){0, 1, 0, 1}, &f);
     put("VERSION", &f, "major=0 minor=1 patch=0 link_version=1");
     bad |= fja_dl_encode_enc(1,
-                             &(fja_dl_enc_t){.motor_raw = 4000000000u, .joint_raw = 16383u,
-                                             .seq = 77u, .motor_valid = true,
-                                             .joint_valid = false, .watchdog_fault = true},
+                             &(fja_dl_enc_t){.motor_raw = 4000000000u,
+                                             .joint_raw = 16383u,
+                                             .seq = 77u,
+                                             .motor_valid = true,
+                                             .joint_valid = false,
+                                             .watchdog_fault = true},
                              &f);
     put("DRIVE_ENC", &f,
         "motor_raw=4000000000 joint_raw=16383 seq=77 motor_valid=1 joint_valid=0 watchdog=1");
-    bad |= fja_dl_encode_cur(1, &(fja_dl_cur_t){.current_a = -7.125f, .seq = 99u, .enable = true},
-                             &f);
+    bad |=
+        fja_dl_encode_cur(1, &(fja_dl_cur_t){.current_a = -7.125f, .seq = 99u, .enable = true}, &f);
     put("DRIVE_CUR", &f, "current=-7.125 seq=99 enable=1");
-    bad |= fja_dl_encode_start(1,
-                               &(fja_dl_start_t){.watchdog_ticks = 3u, .delay_ticks = 1u,
-                                                 .lockstep = true, .tick_us = 40000u},
-                               &f);
+    bad |= fja_dl_encode_start(
+        1,
+        &(fja_dl_start_t){
+            .watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true, .tick_us = 40000u},
+        &f);
     put("DRIVE_START", &f, "version=1 watchdog_ticks=3 delay_ticks=1 lockstep=1 tick_us=40000");
     return bad != 0 ? 1 : 0;
 }
@@ -158,8 +160,11 @@ typedef struct {
 } named_t;
 
 /* A C constant and its name without the prefix. */
-#define NAMED(c, prefix) {(long)(c), #c + sizeof(prefix) - 1u}
-#define COUNT(a)         (sizeof(a) / sizeof((a)[0]))
+#define NAMED(c, prefix)                    \
+    {                                       \
+        (long)(c), #c + sizeof(prefix) - 1u \
+    }
+#define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
 static const named_t k_modes[] = {
     NAMED(FJA_MODE_DISABLED, "FJA_MODE_"),
@@ -258,8 +263,8 @@ static int values(void)
         bad |= fja_can_encode_cmd(
             1, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = (fja_mode_t)k_modes[i].value}, &f);
         val("SET_MODE", "mode", f.data[0], k_modes[i].name);
-        bad |= fja_can_encode_status(1, &(fja_can_status_t){.mode = (fja_mode_t)k_modes[i].value},
-                                     &f);
+        bad |=
+            fja_can_encode_status(1, &(fja_can_status_t){.mode = (fja_mode_t)k_modes[i].value}, &f);
         val("STATUS", "mode", f.data[0], k_modes[i].name);
     }
     printf("SPAN SET_MODE mode\nSPAN STATUS mode\n");
@@ -296,8 +301,7 @@ static int values(void)
     }
     printf("SPAN PARAM_VALUE op\n");
     for (size_t i = 0; i < COUNT(k_faults); ++i) {
-        bad |= fja_can_encode_fault(1, &(fja_can_fault_t){.code = (uint8_t)k_faults[i].value},
-                                    &f);
+        bad |= fja_can_encode_fault(1, &(fja_can_fault_t){.code = (uint8_t)k_faults[i].value}, &f);
         val("FAULT", "code", f.data[0], k_faults[i].name);
     }
     printf("SPAN FAULT code\n");
@@ -308,10 +312,10 @@ static int values(void)
     }
     printf("SPAN ERROR reason\n");
     for (size_t i = 0; i < COUNT(k_app_errs); ++i) {
-        bad |= fja_can_encode_error(
-            1, &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
-                                       .app_err = (int8_t)k_app_errs[i].value},
-            &f);
+        bad |= fja_can_encode_error(1,
+                                    &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
+                                                            .app_err = (int8_t)k_app_errs[i].value},
+                                    &f);
         val("ERROR", "app_err", (int8_t)f.data[2], k_app_errs[i].name);
         bad |= fja_can_encode_param_value(
             1, &(fja_can_param_value_t){.result = (int8_t)k_app_errs[i].value}, &f);
