@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""Check the frame table of docs/can-protocol.md against the C headers.
+
+usage: check_frame_table.py CAN-PROTOCOL.md DBC_FRAMES_EXE APP_DIR
+
+The function codes are the C enums (FJA_CAN_FN_* in fja_can_proto.h and
+fja_can_version.h, FJA_DL_FN_* in fja_drive_link.h, under APP_DIR); the
+lengths are those the C encoders write (DBC_FRAMES_EXE, node 1).  The
+document's table must list every function once, with the C name (the
+drive link's without its FJA_DL_FN_ prefix), the identifier
+function * 0x40 + n and the encoders' DLC, and nothing else; the codes it
+calls unassigned, and those the headers call unassigned, must be assigned
+to nothing.  The FAULT events table names every cause the C code sends
+(code and name), and the ERROR row lists exactly the reasons a joint
+sends (both from DBC_FRAMES_EXE --values).  Exit 0, or 1 with a list.
+"""
+import os
+import re
+import subprocess
+import sys
+
+ENUM = re.compile(r'\b(FJA_CAN_FN|FJA_DL_FN)_(\w+)\s*=\s*(0x[0-9A-Fa-f]+|\d+)')
+ROW = re.compile(r'^\|\s*(0x[0-9A-Fa-f]{2})\s*\|\s*(0x[0-9A-Fa-f]{3})\s*\+\s*n\s*\|([^|]*)\|'
+                 r'\s*(\d+)\s*\|\s*(\w+)\s*\|')
+UNASSIGNED = re.compile(r'[Ff]unction\s+codes\s+(.*?)\s+are\s+unassigned', re.S)
+CODE = re.compile(r'(0x[0-9A-Fa-f]{2})(?:\s*\.\.\s*(0x[0-9A-Fa-f]{2}))?')
+HEADERS = ("fja_can_proto.h", "fja_can_version.h", "fja_drive_link.h")
+FAULT_ROW = re.compile(r'^\|\s*(\d+)\s*\|\s*([A-Z_]+):')
+REASONS = re.compile(r'\[0\] reason \(([^;]*?)\);')
+
+
+def c_functions(app_dir):
+    fns = {}
+    for h in HEADERS:
+        with open(os.path.join(app_dir, h), encoding="utf-8") as fh:
+            for prefix, name, code in ENUM.findall(fh.read()):
+                fns[int(code, 0)] = name
+    return fns
+
+
+def unassigned(text):
+    codes = set()
+    for m in UNASSIGNED.finditer(text):
+        # The sentence may be broken over comment lines: drop " * " prefixes;
+        # its last clause (after a ';') names the free codes; a parenthesis
+        # explains one.
+        phrase = re.sub(r'\n\s*\*?', ' ', m.group(1)).split(";")[-1]
+        phrase = re.sub(r'\([^)]*\)', '', phrase)
+        for a, b in CODE.findall(phrase):
+            lo = int(a, 16)
+            codes.update(range(lo, int(b, 16) + 1) if b else [lo])
+    return codes
+
+
+def check_values(doc, exe):
+    """The FAULT cause table and the ERROR row's reasons against the C code."""
+    out = subprocess.run([exe, "--values"], check=True, capture_output=True, text=True).stdout
+    faults, reasons = {}, set()
+    for line in out.splitlines():
+        f = line.split()
+        if f[:3] == ["VAL", "FAULT", "code"]:
+            faults[int(f[3])] = f[4]
+        elif f[:3] == ["VAL", "ERROR", "reason"]:
+            reasons.add(int(f[3]))
+    errors = []
+    section = doc.split("## FAULT events", 1)
+    rows = {}
+    if len(section) == 2:
+        for line in section[1].split("\n## ", 1)[0].splitlines():
+            m = FAULT_ROW.match(line)
+            if m:
+                rows[int(m.group(1))] = m.group(2)
+    if rows != faults:
+        errors.append(f"FAULT events table {rows}, C causes {faults}")
+    else:
+        print(f"ok FAULT causes 1..{max(faults)}")
+    m = REASONS.search(doc)
+    listed = {int(n) for n in re.findall(r'(?<![0-9x])(\d+) [a-zA-Z]', m.group(1))} if m else set()
+    if listed != reasons:
+        errors.append(f"ERROR row lists reasons {sorted(listed)}, the C code sends {sorted(reasons)}")
+    else:
+        print(f"ok ERROR reasons {sorted(reasons)}")
+    return errors
+
+
+def main():
+    doc_path, exe, app_dir = sys.argv[1:4]
+    fns = c_functions(app_dir)
+    out = subprocess.run([exe], check=True, capture_output=True, text=True).stdout
+    dlc = {}
+    for line in out.splitlines():
+        name, ident, length = line.split()[:3]
+        dlc[int(ident, 16) >> 6] = int(length)
+    with open(doc_path, encoding="utf-8") as fh:
+        doc = fh.read()
+    errors, rows = [], {}
+    for line in doc.splitlines():
+        m = ROW.match(line)
+        if not m:
+            continue
+        fn, base, _, length, name = m.groups()
+        code = int(fn, 16)
+        if code in rows:
+            errors.append(f"{fn}: listed twice")
+        rows[code] = name
+        if code not in fns:
+            errors.append(f"{fn} {name}: in the document, not a function of the C headers")
+            continue
+        if name != fns[code]:
+            errors.append(f"{fn}: the document names it {name}, the C headers {fns[code]}")
+        if int(base, 16) != code << 6:
+            errors.append(f"{fn} {name}: id {base} + n, the function gives 0x{code << 6:03X} + n")
+        if code not in dlc:
+            errors.append(f"{fn} {name}: no encoder of dbc_frames makes it")
+        elif int(length) != dlc[code]:
+            errors.append(f"{fn} {name}: DLC {length} in the document, {dlc[code]} encoded")
+        else:
+            print(f"ok {fn} {name} DLC {length}")
+    for code in sorted(set(fns) - set(rows)):
+        errors.append(f"0x{code:02X} {fns[code]}: a C function the document's table lacks")
+    free_doc = unassigned(doc)
+    if not free_doc:
+        errors.append("the document does not say which function codes are unassigned")
+    for where, free in (("the document", free_doc),
+                        ("fja_can_proto.h", unassigned(open(os.path.join(app_dir, HEADERS[0]),
+                                                            encoding="utf-8").read()))):
+        for code in sorted(free & set(fns)):
+            errors.append(f"{where} calls 0x{code:02X} unassigned; it is {fns[code]}")
+    for code in sorted(set(range(0x20)) - set(fns) - free_doc):
+        errors.append(f"0x{code:02X}: neither assigned nor listed as unassigned in the document")
+    errors += check_values(doc, exe)
+    for e in errors:
+        print("FAIL:", e)
+    return 1 if errors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
