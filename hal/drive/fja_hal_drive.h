@@ -1,7 +1,7 @@
 /*
  * fja_hal_drive.h - HAL backend: sensing and actuation over the drive link.
  *
- * The controller's side of firmware/app/fja_drive_link.h.  A sensing /
+ * The controller's side of hal/drive/fja_drive_link.h.  A sensing /
  * actuation part (fja_hal_sense.h) whose encoder readings come from the
  * drive's ENC frames and whose current goes back in a CUR frame through any
  * bound CAN port (SocketCAN on Linux, bxCAN on an MCU).  No operating

@@ -7,7 +7,7 @@
  *              [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]
  *              [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]
  *
- * It is the drive side of the drive link (firmware/app/fja_drive_link.h):
+ * It is the drive side of the drive link (hal/drive/fja_drive_link.h):
  * it sends START, then each tick latches both encoders of the simulated
  * actuator and sends them in an ENC frame, takes the controller's CUR
  * answer and applies it to the plant, and runs the drive's watchdog.
