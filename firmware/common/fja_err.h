@@ -22,7 +22,14 @@ typedef enum {
     FJA_ERR_RANGE = -2,     /**< a parameter outside its documented range */
     FJA_ERR_NONFINITE = -3, /**< a parameter or input that is NaN or infinite */
     FJA_ERR_DESIGN = -4,    /**< the design has no stable solution for these parameters */
-    FJA_ERR_STATE = -5      /**< not allowed in the present state (e.g. latched fault) */
+    FJA_ERR_STATE = -5,     /**< not allowed in the present state (e.g. latched fault) */
+    /* -80..-99: the CANopen master (firmware/canopen/). */
+    FJA_ERR_CO_TIMEOUT = -80,  /**< CANopen: no answer within the configured time */
+    FJA_ERR_CO_ABORT = -81,    /**< CANopen: the SDO server aborted (its abort code is kept) */
+    FJA_ERR_CO_PROTOCOL = -82, /**< CANopen: a malformed or unexpected answer (wrong command,
+                                    length, toggle bit, index or subindex) */
+    FJA_ERR_CO_BUSY = -83,     /**< CANopen: an SDO transfer is already in progress */
+    FJA_ERR_CO_OVERFLOW = -84  /**< CANopen: the data do not fit the caller's buffer */
 } fja_err_t;
 
 #ifdef __cplusplus
