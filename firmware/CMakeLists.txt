@@ -47,3 +47,17 @@ add_library(fja_app STATIC
 target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)
 fja_warnings(fja_app)
+
+# The CANopen master subset (CiA 301 NMT, SDO client, SYNC, heartbeat, EMCY;
+# the CiA 402 power state machine): pure C, no OS or HAL includes, no
+# allocation, no floating point.  The caller moves frames in and out.
+add_library(fja_canopen STATIC
+  canopen/fja_co_nmt.c
+  canopen/fja_co_hb.c
+  canopen/fja_co_sync.c
+  canopen/fja_co_emcy.c
+  canopen/fja_co_sdo.c
+  canopen/fja_co_402.c)
+target_include_directories(fja_canopen PUBLIC canopen)
+target_link_libraries(fja_canopen PUBLIC fja_common)
+fja_warnings(fja_canopen)
