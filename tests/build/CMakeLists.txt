@@ -1,7 +1,7 @@
 # Build checks, label `build`: they run with the normal ctest.
 #
 #   build.cross_arm    fresh arm-none-eabi build of firmware/ in <build>/cross-arm,
-#                      then check_arm_libs.sh on libfja_control.a and libfja_app.a
+#                      then check_arm_libs.sh on libfja_control.a, libfja_app.a, libfja_canopen.a
 #   build.sanitizers   fresh ASan+UBSan build of the host tree in <build>/asan-tree,
 #                      then its ctest, labels unit and integration
 #   build.cppcheck     cppcheck (warning, performance, portability) on firmware/ and hal/
@@ -31,7 +31,7 @@ if(CMAKE_CROSSCOMPILING)
   endif()
   add_test(NAME build.arm_libs
     COMMAND bash ${_scripts}/check_arm_libs.sh ${FJA_ARM_PREFIX} ${CMAKE_BINARY_DIR}
-            fja_control fja_app)
+            fja_control fja_app fja_canopen)
   set_tests_properties(build.arm_libs PROPERTIES LABELS build TIMEOUT 120)
   return()
 endif()

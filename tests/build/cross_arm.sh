@@ -31,7 +31,7 @@ fja_step "configure the cross build" "$cmake" -G "$generator" -S "$src" -B "$tre
     -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fja_step "build the cross build" "$cmake" --build "$tree" --parallel "$(fja_jobs)"
 fja_step "check the target libraries" bash "$here/check_arm_libs.sh" arm-none-eabi- "$tree" \
-    fja_control fja_app
+    fja_control fja_app fja_canopen
 
 img="$tree/firmware/board/stm32f405"
 for name in fja_stm32f405 fja_stm32f405_pil fja_stm32f405_cost; do
