@@ -170,10 +170,15 @@ int fja_co_sdo_download_start(fja_co_sdo_t *s, uint16_t index, uint8_t subindex,
     if (s->status == FJA_CO_SDO_BUSY) {
         return FJA_ERR_CO_BUSY;
     }
-    if (len == 0u || (uint64_t)len > UINT32_MAX ||
-        (mode != FJA_CO_SDO_AUTO && mode != FJA_CO_SDO_SEGMENTED)) {
+    if (len == 0u || (mode != FJA_CO_SDO_AUTO && mode != FJA_CO_SDO_SEGMENTED)) {
         return FJA_ERR_RANGE;
     }
+#if SIZE_MAX > UINT32_MAX
+    /* The size indication is 32 bits (only where size_t is wider). */
+    if (len > UINT32_MAX) {
+        return FJA_ERR_RANGE;
+    }
+#endif
     begin(s, false, index, subindex);
     s->tx_data = data;
     s->rx_data = NULL;
