@@ -5,9 +5,10 @@
  * The master never touches a CAN controller: the caller moves frames between
  * its CAN port and the parts (fja_co_nmt.h, fja_co_sdo.h, fja_co_sync.h,
  * fja_co_hb.h, fja_co_emcy.h).  CANopen (CiA 301) uses 11-bit identifiers
- * only; the caller passes no extended or remote frame to a part (a part that
- * is given one ignores it).  The fields mirror the HAL's fja_hal_can_frame_t,
- * so a caller copies id, rtr, dlc and data across.
+ * only and the struct has no extended flag: the caller drops extended frames
+ * before they reach a part.  Remote (RTR) frames are ignored by every part.
+ * The fields mirror the HAL's fja_hal_can_frame_t (without its extended
+ * flag), so a caller copies id, rtr, dlc and data across.
  *
  * The parts of the master include no OS, HAL or application header, allocate
  * nothing and use no floating point.
