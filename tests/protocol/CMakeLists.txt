@@ -11,7 +11,7 @@ add_test(NAME protocol.dbc
 add_test(NAME protocol.frame_table_doc
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_frame_table.py
                  ${PROJECT_SOURCE_DIR}/docs/can-protocol.md $<TARGET_FILE:dbc_frames>
-                 ${PROJECT_SOURCE_DIR}/firmware/app)
+                 ${PROJECT_SOURCE_DIR})
 add_test(NAME protocol.parameters_doc
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/params_doc.py --check
                  ${PROJECT_SOURCE_DIR}/docs/parameters.md $<TARGET_FILE:dbc_frames>)

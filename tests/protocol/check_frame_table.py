@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Check the frame table of docs/can-protocol.md against the C headers.
 
-usage: check_frame_table.py CAN-PROTOCOL.md DBC_FRAMES_EXE APP_DIR
+usage: check_frame_table.py CAN-PROTOCOL.md DBC_FRAMES_EXE SOURCE_DIR
 
 The function codes are the C enums (FJA_CAN_FN_* in fja_can_proto.h and
-fja_can_version.h, FJA_DL_FN_* in fja_drive_link.h, under APP_DIR); the
+fja_can_version.h, FJA_DL_FN_* in hal/drive/fja_drive_link.h); the
 lengths are those the C encoders write (DBC_FRAMES_EXE, node 1).  The
 document's table must list every function once, with the C name (the
 drive link's without its FJA_DL_FN_ prefix), the identifier
@@ -24,15 +24,17 @@ ROW = re.compile(r'^\|\s*(0x[0-9A-Fa-f]{2})\s*\|\s*(0x[0-9A-Fa-f]{3})\s*\+\s*n\s
                  r'\s*(\d+)\s*\|\s*(\w+)\s*\|')
 UNASSIGNED = re.compile(r'[Ff]unction\s+codes\s+(.*?)\s+are\s+unassigned', re.S)
 CODE = re.compile(r'(0x[0-9A-Fa-f]{2})(?:\s*\.\.\s*(0x[0-9A-Fa-f]{2}))?')
-HEADERS = ("fja_can_proto.h", "fja_can_version.h", "fja_drive_link.h")
+# Relative to the source tree.
+HEADERS = ("firmware/app/fja_can_proto.h", "firmware/app/fja_can_version.h",
+           "hal/drive/fja_drive_link.h")
 FAULT_ROW = re.compile(r'^\|\s*(\d+)\s*\|\s*([A-Z_]+):')
 REASONS = re.compile(r'\[0\] reason \(([^;]*?)\);')
 
 
-def c_functions(app_dir):
+def c_functions(src_dir):
     fns = {}
     for h in HEADERS:
-        with open(os.path.join(app_dir, h), encoding="utf-8") as fh:
+        with open(os.path.join(src_dir, h), encoding="utf-8") as fh:
             for prefix, name, code in ENUM.findall(fh.read()):
                 fns[int(code, 0)] = name
     return fns
@@ -84,8 +86,8 @@ def check_values(doc, exe):
 
 
 def main():
-    doc_path, exe, app_dir = sys.argv[1:4]
-    fns = c_functions(app_dir)
+    doc_path, exe, src_dir = sys.argv[1:4]
+    fns = c_functions(src_dir)
     out = subprocess.run([exe], check=True, capture_output=True, text=True).stdout
     dlc = {}
     for line in out.splitlines():
@@ -122,7 +124,7 @@ def main():
     if not free_doc:
         errors.append("the document does not say which function codes are unassigned")
     for where, free in (("the document", free_doc),
-                        ("fja_can_proto.h", unassigned(open(os.path.join(app_dir, HEADERS[0]),
+                        ("fja_can_proto.h", unassigned(open(os.path.join(src_dir, HEADERS[0]),
                                                             encoding="utf-8").read()))):
         for code in sorted(free & set(fns)):
             errors.append(f"{where} calls 0x{code:02X} unassigned; it is {fns[code]}")
