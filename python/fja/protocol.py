@@ -1,0 +1,258 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The command protocol of a joint (firmware/app/fja_can_proto.h) over the DBC codec.
+
+Frame layouts come from ``docs/fja.dbc`` (:mod:`fja.dbc`), loaded when this
+module is imported; the environment variable ``FJA_DBC`` names another file.
+This module adds what a DBC cannot say: the names of the enumerations (each
+checked against the C headers by ``python/tests/test_names.py``), the
+"not available" torque and current value, and the identifiers per node.
+"""
+from __future__ import annotations
+
+import enum
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, Optional, Tuple, Union
+
+import can
+
+from . import dbc
+
+__all__ = [
+    "Mode", "Structure", "FaultCause", "CanError", "AppError", "CalState", "IdentKind",
+    "StatusBit", "FaultBit", "ParamOp", "REPO_ROOT", "database", "encode", "decode",
+    "BROADCAST", "TORQUE_NA_RAW",
+]
+
+#: The clone this package sits in (python/fja/ -> the repository root).
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+BROADCAST = 0
+#: STATUS torque / IDENT_LOG current raw value meaning "not finite" (FJA_CAN_TORQUE_NA).
+TORQUE_NA_RAW = -32768
+#: ARM_IDENT byte 0 (FJA_CAN_ARM_KEY).
+ARM_KEY = 0xA5
+
+
+class Mode(enum.IntEnum):
+    """fja_mode_t (firmware/control/fja_ctrl.h): SET_MODE byte 0, STATUS byte 0."""
+
+    DISABLED = 0
+    ZERO_TORQUE = 1
+    TORQUE = 2
+    IMPEDANCE = 3
+
+
+class Structure(enum.IntEnum):
+    """fja_structure_t: SET_STRUCTURE byte 0."""
+
+    FULL = 0
+    PD_ONLY = 1
+    NO_DOB = 2
+
+
+class IdentKind(enum.IntEnum):
+    """fja_ident_kind_t: START_IDENT byte 0."""
+
+    PRBS = 0
+    CHIRP = 1
+
+
+class FaultCause(enum.IntEnum):
+    """fja_app_fault_t (firmware/app/fja_app.h): FAULT byte 0."""
+
+    DEFLECTION = 1
+    VELOCITY = 2
+    SENSOR = 3
+    ENC_MOTOR = 4
+    ENC_JOINT = 5
+    WATCHDOG = 6
+    JOINT_JUMP = 7
+    DEFLECTION_RATE = 8
+    DOB = 9
+    DEADLINE = 10
+    CURRENT_WRITE = 11
+    BUS_OFF = 12
+    PARAMS = 13
+
+
+#: The unit of a FAULT frame's value, per cause (fja_app.h).
+FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
+    FaultCause.DEFLECTION: "rad", FaultCause.VELOCITY: "rad/s", FaultCause.SENSOR: "",
+    FaultCause.ENC_MOTOR: "fja_enc_bad_t", FaultCause.ENC_JOINT: "fja_enc_bad_t",
+    FaultCause.WATCHDOG: "ticks", FaultCause.JOINT_JUMP: "rad/s",
+    FaultCause.DEFLECTION_RATE: "rad/s", FaultCause.DOB: "N m", FaultCause.DEADLINE: "us",
+    FaultCause.CURRENT_WRITE: "HAL code", FaultCause.BUS_OFF: "TEC",
+    FaultCause.PARAMS: "fja_params_boot_t",
+}
+
+
+class CanError(enum.IntEnum):
+    """fja_can_err_t, negated as ERROR byte 0 carries it (6 = wrong DLC)."""
+
+    NULL = 1
+    EXTENDED = 2
+    RTR = 3
+    NODE = 4
+    FUNCTION = 5
+    DLC = 6
+    NONFINITE = 7
+    RANGE = 8
+    REJECTED = 9
+    BROADCAST = 10
+
+
+class AppError(enum.IntEnum):
+    """Result codes: fja_err_t (fja_err.h) and fja_params.h's (ERROR byte 2, PARAM_VALUE byte 3)."""
+
+    OK = 0
+    NULL = -1
+    RANGE = -2
+    NONFINITE = -3
+    DESIGN = -4
+    STATE = -5
+    PARAMS_FLASH = -20
+    PARAMS_FORMAT = -21
+
+
+class CalState(enum.IntEnum):
+    """fja_cal_state_t (firmware/app/fja_cal.h): PARAM_READ of ``cal_state``."""
+
+    IDLE = 0
+    RUNNING = 1
+    DONE = 2
+    REJ_COVERAGE = 3
+    REJ_DEFLECTION = 4
+    REJ_FIT = 5
+    STOPPED = 6
+    ABORTED = 7
+
+
+class ParamOp(enum.IntEnum):
+    """PARAM_VALUE byte 2 (FJA_CAN_PARAM_OP_*)."""
+
+    READ = 1
+    WRITE = 2
+    SAVE = 3
+    RESTORE = 4
+    REVERT = 5
+
+
+#: PARAM_CMD byte 0 for each operation (fja_can_encode_cmd).
+PARAM_CMD_CODE = {ParamOp.SAVE: 1, ParamOp.RESTORE: 2, ParamOp.REVERT: 3}
+#: PARAM_VALUE index of the answer to a PARAM_CMD.
+PARAM_NO_INDEX = 0xFFFF
+
+
+class StatusBit(enum.IntFlag):
+    """STATUS byte 1: FJA_STATUS_* bits 0..5, then WARN and IDENT."""
+
+    TORQUE_CLIPPED = 1 << 0
+    TAU_DES_CLIPPED = 1 << 1
+    INPUT_REJECTED = 1 << 2
+    IMP_CLIPPED = 1 << 3
+    BLENDING = 1 << 4
+    FAULTED = 1 << 5
+    WARN = 1 << 6
+    IDENT = 1 << 7
+
+
+class FaultBit(enum.IntFlag):
+    """STATUS byte 2: FJA_FAULT_* (the controller's latched fault bits)."""
+
+    DEFLECTION = 1 << 0
+    VELOCITY = 1 << 1
+    SENSOR = 1 << 2
+    EXTERNAL = 1 << 3
+
+
+def name_of(enum_cls: type, value: int) -> str:
+    """The member name of value in enum_cls, or "unknown(value)"."""
+    try:
+        return enum_cls(value).name
+    except ValueError:
+        return f"unknown({value})"
+
+
+def _dbc_path() -> Path:
+    env = os.environ.get("FJA_DBC")
+    return Path(env) if env else REPO_ROOT / "docs" / "fja.dbc"
+
+
+def _load_database() -> dbc.Database:
+    path = _dbc_path()
+    if not path.is_file():
+        raise ImportError(f"fja: the frame description {path} is missing: use the package from a "
+                          "clone of the repository (python/ beside docs/), or set FJA_DBC")
+    return dbc.load(path)
+
+
+#: The codec of docs/fja.dbc (node 1's identifiers; any node through encode/decode).
+database: dbc.Database = _load_database()
+
+#: Messages that are the drive link's (fja_drive_link.h): never the host's business.
+DRIVE_LINK = frozenset(n for n, m in database.messages.items() if m.sender == "DRIVE"
+                       or n.startswith("DRIVE_"))
+
+
+def encode(name: str, node: int, /, **values: float) -> can.Message:
+    """A python-can frame of message `name` for node 0..63 (0 broadcasts).
+
+    Raises dbc.EncodeError for a value the field cannot carry.
+    """
+    msg = database[name]
+    return can.Message(arbitration_id=database.frame_id(name, node), is_extended_id=False,
+                       dlc=msg.dlc, data=msg.encode(values))
+
+
+@dataclass(frozen=True)
+class Decoded:
+    """A received frame, decoded."""
+
+    name: str
+    node: int
+    fields: Dict[str, Union[int, float]]
+
+
+def decode(frame: can.Message) -> Optional[Decoded]:
+    """The frame as a message of the DBC, or None when it is none of them.
+
+    None for a 29-bit or remote frame, an unknown function code, and a length
+    other than the message's (the C decoders' EXTENDED, RTR, FUNCTION, DLC).
+    STATUS torques and the IDENT_LOG current of raw -32768 decode as NaN.
+    """
+    if frame.is_extended_id or frame.is_remote_frame or frame.arbitration_id > 0x7FF:
+        return None
+    msg = database.by_function(frame.arbitration_id >> 6)
+    if msg is None:
+        return None
+    data = bytes(frame.data)[: frame.dlc]
+    try:
+        fields = msg.decode(data)
+    except dbc.DecodeError:
+        return None
+    for sig in _NA_FIELDS.get(msg.name, ()):
+        raw = int.from_bytes(data, "little") >> msg.signals[sig].start & 0xFFFF
+        if raw == (TORQUE_NA_RAW & 0xFFFF):
+            fields[sig] = math.nan
+    return Decoded(msg.name, frame.arbitration_id & 0x3F, fields)
+
+
+#: Fields whose raw INT16_MIN means "not finite" (fja_can_proto.h).
+_NA_FIELDS: Dict[str, Tuple[str, ...]] = {"STATUS": ("tau_a", "tau_des"),
+                                          "IDENT_LOG": ("current",)}
+
+
+def saturate_i16_field(name: str, sig: str, value: float) -> float:
+    """A STATUS / IDENT_LOG value as the firmware encodes it: saturated, NaN as "not available".
+
+    Returns the physical value to give encode(); NaN cannot be encoded, so a
+    non-finite value maps to the raw -32768 (decoded back as NaN).
+    """
+    s = database[name].signals[sig]
+    if not math.isfinite(value):
+        return TORQUE_NA_RAW * s.scale
+    lim = s.raw_max * s.scale
+    return max(-lim, min(lim, value))
