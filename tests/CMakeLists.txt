@@ -3,7 +3,8 @@
 # sanitizers, static analysis), cli (every tool's command line), qemu (a real
 # Linux CAN stack in a QEMU-booted Debian kernel), protocol (the DBC against
 # the C definitions), pil (the firmware image on the emulated STM32F405:
-# processor-in-the-loop runs and the cost report).
+# processor-in-the-loop runs and the cost report), python (the Python package's
+# pytest suite; labelled protocol too).
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(build)
@@ -13,4 +14,5 @@ add_subdirectory(cli)
 add_subdirectory(fuzz)
 add_subdirectory(qemu)
 add_subdirectory(protocol)
+add_subdirectory(python)
 add_subdirectory(pil)

@@ -28,7 +28,9 @@ packages=(
     python3-matplotlib
     libsocketcan-dev         # hal/socketcan: bus state and bit rate over netlink
     can-utils                # candump in the qemu tests
-    python3-can              # the qemu tests' STATUS decoder (tests/qemu/decode_status.py)
+    python3-can              # the qemu tests' STATUS decoder (tests/qemu/decode_status.py), python/fja
+    python3-pytest           # python/tests (ctest python.unit)
+    python3-numpy            # python/fja: capture to NumPy arrays (Recorder.to_numpy)
     iproute2                 # ip link set canX type can bitrate ... (busybox ip cannot)
     qemu-system-x86          # the qemu tests: Debian's kernel, emulated SJA1000 CAN (kvaser_pci)
     busybox-static           # the qemu tests' initramfs

@@ -1,0 +1,93 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The enumerations of fja.protocol against the C headers they name.
+
+Every member must be the C enumerator of the same name and value, and every
+C enumerator must have its member (so a cause added in C fails here until
+Python names it).  Where docs/fja.dbc has VAL_ tables, they must give the
+same set of values.
+"""
+import os
+import re
+
+import pytest
+
+from conftest import REPO
+from fja import protocol as P
+
+
+def c_enum(path, prefix, negate=False, shift=False):
+    text = open(os.path.join(REPO, path), encoding="ascii").read()
+    if shift:
+        pat = rf"\b{prefix}(\w+)\s*=\s*1u\s*<<\s*(\d+)"
+    else:
+        pat = rf"\b{prefix}(\w+)\s*=\s*(-?\s*\d+)"
+    out = {}
+    for name, value in re.findall(pat, text):
+        if name.endswith("_") or name in ("NONE",):
+            continue
+        v = int(value.replace(" ", ""))
+        out[name] = (1 << v) if shift else (-v if negate else v)
+    assert out, f"no {prefix}* in {path}"
+    return out
+
+
+CASES = [
+    (P.Mode, "firmware/control/fja_ctrl.h", "FJA_MODE_", {}),
+    (P.Structure, "firmware/control/fja_ctrl.h", "FJA_STRUCT_", {}),
+    (P.IdentKind, "firmware/control/fja_ident.h", "FJA_IDENT_", {}),
+    (P.FaultCause, "firmware/app/fja_app.h", "FJA_APP_FAULT_", {}),
+    (P.CalState, "firmware/app/fja_cal.h", "FJA_CAL_", {}),
+    (P.ParamOp, "firmware/app/fja_can_proto.h", "FJA_CAN_PARAM_OP_", {}),
+]
+
+
+@pytest.mark.parametrize("enum_cls,path,prefix,_", CASES, ids=[c[0].__name__ for c in CASES])
+def test_enum_matches_c(enum_cls, path, prefix, _):
+    c = c_enum(path, prefix)
+    if enum_cls is P.IdentKind:
+        c = {k: v for k, v in c.items() if k in ("PRBS", "CHIRP")}
+    if enum_cls is P.CalState:
+        c = {k: v for k, v in c.items() if not k.startswith("HARMONIC") and k.isupper()
+             and v < 16}
+    assert {m.name: m.value for m in enum_cls} == c
+
+
+def test_can_errors_are_the_negated_fja_can_err_t():
+    c = c_enum("firmware/app/fja_can_proto.h", "FJA_CAN_ERR_", negate=True)
+    assert {m.name: m.value for m in P.CanError} == c
+
+
+def test_app_errors_are_fja_err_t_and_the_params_codes():
+    c = {"OK": 0}
+    c.update(c_enum("firmware/common/fja_err.h", "FJA_ERR_"))
+    c.update({"PARAMS_" + k: v for k, v in
+              c_enum("firmware/app/fja_params.h", "FJA_PARAMS_ERR_").items()})
+    assert {m.name: m.value for m in P.AppError} == c
+
+
+def test_status_and_fault_bits_match_c():
+    s = c_enum("firmware/control/fja_ctrl.h", "FJA_STATUS_", shift=True)
+    s["WARN"], s["IDENT"] = 0x40, 0x80  # fja_can_proto.h FJA_CAN_STATUS_WARN / _IDENT
+    text = open(os.path.join(REPO, "firmware/app/fja_can_proto.h"), encoding="ascii").read()
+    assert re.search(r"FJA_CAN_STATUS_IDENT 0x80u", text)
+    assert re.search(r"FJA_CAN_STATUS_WARN 0x40u", text)
+    assert {m.name: m.value for m in P.StatusBit} == s
+    f = c_enum("firmware/control/fja_ctrl.h", "FJA_FAULT_", shift=True)
+    assert {m.name: m.value for m in P.FaultBit} == f
+
+
+@pytest.mark.parametrize("msg,sig,enum_cls", [
+    ("SET_MODE", "mode", P.Mode), ("STATUS", "mode", P.Mode), ("FAULT", "code", P.FaultCause),
+    ("ERROR", "reason", P.CanError), ("ERROR", "app_err", P.AppError),
+    ("PARAM_VALUE", "result", P.AppError), ("PARAM_VALUE", "op", P.ParamOp),
+])
+def test_dbc_value_tables_agree_when_present(msg, sig, enum_cls):
+    choices = P.database[msg].signals[sig].choices
+    if not choices:
+        pytest.skip(f"docs/fja.dbc has no VAL_ table for {msg}.{sig}")
+    values = {m.value for m in enum_cls}
+    if enum_cls is P.CanError:  # on the wire: only the reasons a joint sends
+        assert set(choices) <= values
+    else:
+        assert set(choices) - {0} <= values | {0}
+        assert values - {0} <= set(choices) | {0}
