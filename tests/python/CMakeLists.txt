@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # python/tests: the fja package (python/fja) under pytest, against python-can's
 # virtual bus and the fake joint, and its codec against the C encoders
 # (dbc_frames).  Debian's /usr/bin/python3 has python3-can, python3-pytest
