@@ -13,13 +13,12 @@ or hangs.
 """
 from __future__ import annotations
 
-import collections
-import math
+import logging
 import queue
 import threading
 import time
-from dataclasses import dataclass, field, replace
-from typing import Callable, Deque, Dict, Iterator, List, Optional, Tuple, Union
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable, Dict, Iterator, List, Optional, Tuple, Union
 
 import can
 
@@ -28,7 +27,20 @@ from .errors import BusError, JointFault, NodeError, NodeSilent, ParamError
 from .protocol import (ARM_KEY, BROADCAST, PARAM_CMD_CODE, PARAM_NO_INDEX, CalState, Decoded,
                        FaultBit, IdentKind, Mode, ParamOp, StatusBit, Structure, name_of)
 
+if TYPE_CHECKING:
+    from .ident import CalResult, IdentLog
+
 __all__ = ["Bus", "Joint", "State", "NodeInfo", "FaultEvent"]
+
+_log = logging.getLogger("fja")
+
+
+def _call(fn: Callable, *args) -> None:
+    """A user callback in the receive thread: an exception is logged, never kills the thread."""
+    try:
+        fn(*args)
+    except Exception:  # noqa: BLE001 - the receive thread must survive any callback
+        _log.exception("fja: callback %r raised", fn)
 
 
 @dataclass(frozen=True)
@@ -155,7 +167,7 @@ class Bus:
             if j is not None:
                 j._on_frame(dec, msg, t)
             for fn in listeners:
-                fn(dec, msg, t)
+                _call(fn, dec, msg, t)
 
     def send(self, frame: can.Message) -> None:
         """Send one frame (thread-safe)."""
@@ -328,10 +340,10 @@ class Joint:
                 except queue.Full:
                     s.dropped += 1
             for cb in callbacks:
-                cb(state)
+                _call(cb, state)
         if fault_event is not None:
             for cb in fcallbacks:
-                cb(fault_event)
+                _call(cb, fault_event)
 
     # -- state -------------------------------------------------------------------------
     @property
@@ -606,12 +618,21 @@ class Joint:
         self._closed = True
 
     def __enter__(self) -> "Joint":
-        self._closed = False
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, exc_type, exc, tb) -> None:
+        """SET_MODE DISABLED and no heartbeat, however the block is left.
+
+        A failure to send it is raised as BusError when the block ended
+        normally; after an exception the original one propagates (and the
+        node's watchdog, no longer fed, drops the mode within its timeout).
+        """
         self._stop_heartbeat()
-        self._send("SET_MODE", mode=Mode.DISABLED)
+        try:
+            self._send("SET_MODE", mode=Mode.DISABLED)
+        except (can.CanError, OSError) as e:
+            if exc_type is None:
+                raise BusError(f"node {self.node}: SET_MODE DISABLED not sent: {e}") from e
 
     # -- identification and calibration ------------------------------------------------
     def arm(self, *, timeout_s: Optional[float] = None) -> State:

@@ -34,7 +34,6 @@ defaults except those listed in FAKE_DEFAULTS (the others read 0).
 from __future__ import annotations
 
 import math
-import struct
 import threading
 import time
 from typing import Callable, Dict, List, Optional

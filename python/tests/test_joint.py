@@ -358,3 +358,24 @@ def test_broadcast_stop_disables_every_joint(channel, bus):
         time.sleep(0.05)
         assert a.mode == b.mode == fja.Mode.DISABLED
         assert not ja.heartbeat_running and not jb.heartbeat_running
+
+
+def test_a_streaming_host_sends_no_heartbeats(joint, fake):
+    joint.set_mode("torque")
+    n0 = joint.heartbeats_sent
+    for _ in range(30):  # SET_TORQUE every 10 ms: each one feeds the watchdog already
+        joint.torque(1.0)
+        time.sleep(0.01)
+    assert joint.heartbeats_sent - n0 <= 2 and not fake.faulted
+    time.sleep(0.2)  # commands stop: the heartbeat takes over
+    assert joint.heartbeats_sent - n0 >= 5 and not fake.faulted
+
+
+def test_a_failing_callback_does_not_stop_the_receive_thread(joint):
+    def bad(state):
+        raise ValueError("user code")
+    remove = joint.on_state(bad)
+    time.sleep(0.05)
+    remove()
+    n = joint.wait_state().counter
+    assert joint.wait_state().counter == (n + 1) % 256
