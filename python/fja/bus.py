@@ -795,7 +795,7 @@ class Params:
         """PARAM_CMD SAVE: store the staged configuration in flash (joint DISABLED).
 
         The answer comes when the flash write is done; ParamError carries a
-        failure (PARAMS_FLASH, or the configuration check's code).
+        failure (FLASH, or the configuration check's code).
         """
         self._cmd(ParamOp.SAVE, timeout_s)
 

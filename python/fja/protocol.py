@@ -113,8 +113,8 @@ class AppError(enum.IntEnum):
     NONFINITE = -3
     DESIGN = -4
     STATE = -5
-    PARAMS_FLASH = -20
-    PARAMS_FORMAT = -21
+    FLASH = -20  #: fja_params.h FJA_PARAMS_ERR_FLASH
+    FORMAT = -21  #: FJA_PARAMS_ERR_FORMAT
 
 
 class CalState(enum.IntEnum):

@@ -60,7 +60,7 @@ def test_can_errors_are_the_negated_fja_can_err_t():
 def test_app_errors_are_fja_err_t_and_the_params_codes():
     c = {"OK": 0}
     c.update(c_enum("firmware/common/fja_err.h", "FJA_ERR_"))
-    c.update({"PARAMS_" + k: v for k, v in
+    c.update({k: v for k, v in
               c_enum("firmware/app/fja_params.h", "FJA_PARAMS_ERR_").items()})
     assert {m.name: m.value for m in P.AppError} == c
 
@@ -78,16 +78,20 @@ def test_status_and_fault_bits_match_c():
 
 @pytest.mark.parametrize("msg,sig,enum_cls", [
     ("SET_MODE", "mode", P.Mode), ("STATUS", "mode", P.Mode), ("FAULT", "code", P.FaultCause),
+    ("SET_STRUCTURE", "structure", P.Structure), ("START_IDENT", "kind", P.IdentKind),
     ("ERROR", "reason", P.CanError), ("ERROR", "app_err", P.AppError),
     ("PARAM_VALUE", "result", P.AppError), ("PARAM_VALUE", "op", P.ParamOp),
 ])
 def test_dbc_value_tables_agree_when_present(msg, sig, enum_cls):
+    """A VAL_ table names each value as the enum does; the values a frame can carry match."""
     choices = P.database[msg].signals[sig].choices
     if not choices:
         pytest.skip(f"docs/fja.dbc has no VAL_ table for {msg}.{sig}")
-    values = {m.value for m in enum_cls}
-    if enum_cls is P.CanError:  # on the wire: only the reasons a joint sends
-        assert set(choices) <= values
-    else:
-        assert set(choices) - {0} <= values | {0}
-        assert values - {0} <= set(choices) | {0}
+    for value, label in choices.items():
+        assert enum_cls(value).name == label, f"{msg}.{sig} {value}"
+    members = {m.value for m in enum_cls}
+    if (msg, sig) == ("ERROR", "reason"):  # what a joint sends: not NULL, NODE, ...
+        members -= {P.CanError.NULL, P.CanError.EXTENDED, P.CanError.NODE, P.CanError.FUNCTION}
+    if (msg, sig) == ("ERROR", "app_err"):  # fja_app_command's codes: fja_err_t
+        members = {m.value for m in P.AppError if m.name not in ("FLASH", "FORMAT")}
+    assert set(choices) == members
