@@ -663,7 +663,7 @@ class Joint:
             self._command_confirmed(
                 "START_IDENT", {"kind": k, "amplitude": amplitude_a, "duration": duration_s,
                                 "bias": bias_a, "hold_or_f1": shape},
-                lambda s: s.identifying, timeout_s)
+                lambda s: s.identifying or len(log) > 0, timeout_s)
             self._start_heartbeat()
             end = time.monotonic() + duration_s + 2.0
             while time.monotonic() < end:
