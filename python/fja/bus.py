@@ -14,6 +14,7 @@ or hangs.
 from __future__ import annotations
 
 import logging
+import os
 import queue
 import threading
 import time
@@ -807,7 +808,8 @@ class Params:
         """PARAM_CMD REVERT: staged configuration := the running one."""
         self._cmd(ParamOp.REVERT, timeout_s)
 
-    def dump(self, path=None, *, read_only: bool = False) -> Dict[str, Union[int, float]]:
+    def dump(self, path: Union[str, "os.PathLike[str]", None] = None, *,
+             read_only: bool = False) -> Dict[str, Union[int, float]]:
         """Read every record parameter (and with read_only the counters and status
         words), in index order; write them to path as a parameter file if given."""
         from . import params
@@ -822,7 +824,8 @@ class Params:
                                      "read with fja Params.dump; load with Params.load")
         return out
 
-    def load(self, path, *, save: bool = False) -> Dict[str, int]:
+    def load(self, path: Union[str, "os.PathLike[str]"], *, save: bool = False
+             ) -> Dict[str, int]:
         """Stage every parameter of a parameter file (PARAM_WRITE each), then save if asked.
 
         The whole file is parsed and checked first (ParamFileError names the
