@@ -302,7 +302,8 @@ class Joint:
             if dec.name == "STATUS":
                 prev = self._state
                 state = State(node=self.node, mode=_mode(f["mode"]), status=StatusBit(f["status"]),
-                              faults=FaultBit(f["fault"]), counter=f["counter"], tau_a_nm=f["tau_a"],
+                              faults=FaultBit(f["fault"]), counter=f["counter"],
+                              tau_a_nm=f["tau_a"],
                               tau_des_nm=f["tau_des"], host_time_s=t,
                               rx_time_s=float(msg.timestamp or 0.0))
                 if prev is not None:

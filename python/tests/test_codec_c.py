@@ -47,7 +47,8 @@ def test_every_c_frame_encodes_to_the_same_bytes():
     for name, ident, dlc, data, want in c_frames():
         msg = protocol.database[name]
         values = {k: int(v) if msg.signals[k].is_integer() else v for k, v in want.items()}
-        assert msg.encode(values) == data, f"{name}: Python {msg.encode(values).hex()} C {data.hex()}"
+        got = msg.encode(values)
+        assert got == data, f"{name}: Python {got.hex()}, C {data.hex()}"
 
 
 def test_frames_of_other_nodes_decode_with_their_node():
