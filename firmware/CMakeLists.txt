@@ -1,7 +1,9 @@
-# Below every layer: the result codes (fja_err.h) and the constants
-# (fja_math.h), headers only; the simulator and tools use them too.
-add_library(fja_common INTERFACE)
-target_include_directories(fja_common INTERFACE common)
+# Below every layer: the result codes (fja_err.h, with their names in
+# fja_err.c) and the constants (fja_math.h); the HAL, the simulator and the
+# tools use them too.
+add_library(fja_common STATIC common/fja_err.c)
+target_include_directories(fja_common PUBLIC common)
+fja_warnings(fja_common)
 
 # The control core: pure C, float32, no hardware includes, no allocation.
 add_library(fja_control STATIC

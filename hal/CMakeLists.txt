@@ -1,6 +1,7 @@
 # The hardware contract (include/fja_hal.h) and one static library per backend.
 add_library(fja_hal_api INTERFACE)
 target_include_directories(fja_hal_api INTERFACE include)
+target_link_libraries(fja_hal_api INTERFACE fja_common)
 
 add_subdirectory(common)
 add_subdirectory(pil)

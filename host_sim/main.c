@@ -124,7 +124,7 @@ static int set_protocols(cli_t *cli, const char *v)
 static int set_param(cli_t *cli, const char *key, const char *value, const char *where)
 {
     char err[320];
-    if (sim_params_set(&cli->prm, key, value, err, sizeof err) != SIM_OK) {
+    if (sim_params_set(&cli->prm, key, value, err, sizeof err) != FJA_OK) {
         fprintf(stderr, "fja_sim: %s: %s\n", where, err);
         return 2;
     }
@@ -196,7 +196,7 @@ static int parse_fixed(cli_t *cli, int argc, char **argv, int i, int *used)
         return set_assignment(cli, v, "--set");
     }
     char err[400];
-    if (sim_params_load_file(&cli->prm, v, err, sizeof err) != SIM_OK) {
+    if (sim_params_load_file(&cli->prm, v, err, sizeof err) != FJA_OK) {
         fprintf(stderr, "fja_sim: %s\n", err);
         return 2;
     }
@@ -251,7 +251,7 @@ static int parse_args(int argc, char **argv, cli_t *cli)
         i += used;
     }
     char err[320];
-    if (sim_params_validate(&cli->prm, err, sizeof err) != SIM_OK) {
+    if (sim_params_validate(&cli->prm, err, sizeof err) != FJA_OK) {
         fprintf(stderr, "fja_sim: %s\n", err);
         return 2;
     }
@@ -283,8 +283,8 @@ static int close_csv(FILE *f, const char *name)
 
 static int report_error(const char *what, int rc)
 {
-    fprintf(stderr, "fja_sim: %s failed (error %d%s)\n", what, rc,
-            rc == SIM_ERR_FIRMWARE ? ": the firmware refused its configuration or a command" : "");
+    fprintf(stderr, "fja_sim: %s failed (error %d, %s%s)\n", what, rc, fja_err_name(rc),
+            rc == FJA_ERR_SIM_FIRMWARE ? ": the firmware refused its configuration or a command" : "");
     return 1;
 }
 
@@ -292,7 +292,7 @@ static int run_p1(const cli_t *cli)
 {
     sim_p1_result_t r;
     const int rc = sim_p1_run(&cli->prm, &r);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return report_error("P1", rc);
     }
     if (cli->json) {
@@ -311,7 +311,7 @@ static int run_p2(const cli_t *cli)
 {
     sim_p2_result_t r;
     const int rc = sim_p2_run(&cli->prm, &r);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return report_error("P2", rc);
     }
     if (cli->json) {
@@ -330,10 +330,10 @@ static int run_p3(const cli_t *cli)
 {
     sim_p3_result_t *r = calloc(1u, sizeof *r);
     if (r == NULL) {
-        return report_error("P3 (out of memory)", SIM_ERR_IO);
+        return report_error("P3 (out of memory)", FJA_ERR_SIM_IO);
     }
     int rc = sim_p3_run(&cli->prm, r);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         free(r);
         return report_error("P3", rc);
     }
@@ -367,7 +367,7 @@ static int run_p4(const cli_t *cli)
     sim_p4_result_t r;
     const int rc = sim_p4_run(&cli->prm, &r, f);
     const int csv_status = close_csv(f, "p4.csv");
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return report_error("P4", rc);
     }
     if (cli->json) {
@@ -382,48 +382,48 @@ static int run_p5(const cli_t *cli)
 {
     sim_p5_result_t *r = calloc(1u, sizeof *r);
     if (r == NULL) {
-        return report_error("P5 (out of memory)", SIM_ERR_IO);
+        return report_error("P5 (out of memory)", FJA_ERR_SIM_IO);
     }
     const int rc = sim_p5_run(&cli->prm, r);
-    if (rc == SIM_OK && cli->json) {
+    if (rc == FJA_OK && cli->json) {
         sim_report_p5_json(stdout, r, &cli->prm);
-    } else if (rc == SIM_OK) {
+    } else if (rc == FJA_OK) {
         sim_report_p5_text(stdout, r, &cli->prm);
     }
     free(r);
-    return rc == SIM_OK ? 0 : report_error("P5", rc);
+    return rc == FJA_OK ? 0 : report_error("P5", rc);
 }
 
 static int run_p6(const cli_t *cli)
 {
     sim_p6_result_t *r = calloc(1u, sizeof *r);
     if (r == NULL) {
-        return report_error("P6 (out of memory)", SIM_ERR_IO);
+        return report_error("P6 (out of memory)", FJA_ERR_SIM_IO);
     }
     const int rc = sim_p6_run(&cli->prm, r);
-    if (rc == SIM_OK && cli->json) {
+    if (rc == FJA_OK && cli->json) {
         sim_report_p6_json(stdout, r);
-    } else if (rc == SIM_OK) {
+    } else if (rc == FJA_OK) {
         sim_report_p6_text(stdout, r);
     }
     free(r);
-    return rc == SIM_OK ? 0 : report_error("P6", rc);
+    return rc == FJA_OK ? 0 : report_error("P6", rc);
 }
 
 static int run_cal(const cli_t *cli)
 {
     sim_cal_result_t *r = calloc(1u, sizeof *r);
     if (r == NULL) {
-        return report_error("CAL (out of memory)", SIM_ERR_IO);
+        return report_error("CAL (out of memory)", FJA_ERR_SIM_IO);
     }
     const int rc = sim_cal_run(&cli->prm, r);
-    if (rc == SIM_OK && cli->json) {
+    if (rc == FJA_OK && cli->json) {
         sim_report_cal_json(stdout, r);
-    } else if (rc == SIM_OK) {
+    } else if (rc == FJA_OK) {
         sim_report_cal_text(stdout, r);
     }
     free(r);
-    return rc == SIM_OK ? 0 : report_error("CAL", rc);
+    return rc == FJA_OK ? 0 : report_error("CAL", rc);
 }
 
 typedef int (*runner_fn)(const cli_t *cli);

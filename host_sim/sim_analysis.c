@@ -12,7 +12,7 @@ static double sgn(double x)
     return (x > 0.0) - (x < 0.0);
 }
 
-/* Solve the 3x3 system m x = b in place; SIM_ERR_RANGE when singular. */
+/* Solve the 3x3 system m x = b in place; FJA_ERR_RANGE when singular. */
 static int solve3(double m[3][3], double b[3], double x[3])
 {
     double scale = 0.0;
@@ -29,7 +29,7 @@ static int solve3(double m[3][3], double b[3], double x[3])
             }
         }
         if (!(fabs(m[piv][col]) > 1e-12 * scale)) {
-            return SIM_ERR_RANGE;
+            return FJA_ERR_RANGE;
         }
         for (int c = 0; c < 3; ++c) {
             const double t = m[col][c];
@@ -54,13 +54,13 @@ static int solve3(double m[3][3], double b[3], double x[3])
         }
         x[r] = s / m[r][r];
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_fit_impedance(const double *omega, const double *tau, size_t n, double a[3])
 {
     if (n < 3u) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     double m[3][3] = {{0.0}};
     double b[3] = {0.0};
@@ -82,7 +82,7 @@ int sim_fit_line(const double *x, const double *y, size_t n, double *slope, doub
                  double *r2)
 {
     if (n < 2u) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     double mx = 0.0;
     double my = 0.0;
@@ -101,7 +101,7 @@ int sim_fit_line(const double *x, const double *y, size_t n, double *slope, doub
         syy += (y[i] - my) * (y[i] - my);
     }
     if (!(sxx > 0.0)) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *slope = sxy / sxx;
     *offset = my - *slope * mx;
@@ -113,7 +113,7 @@ int sim_fit_line(const double *x, const double *y, size_t n, double *slope, doub
         }
         *r2 = syy > 0.0 ? 1.0 - ss_res / syy : 1.0;
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 void sim_dft_start(sim_dft_t *d, double f_hz)

@@ -38,15 +38,15 @@ sim_human_t sim_cal_bench_link(const sim_params_t *prm)
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (prm->remote != NULL) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     const sim_human_t link = sim_cal_bench_link(prm);
     static sim_loop_t l; /* large; the protocol is not reentrant */
     int rc = sim_loop_init(&l, prm, &link);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     sim_plant_set_motor(&l.plant, CAL_START_RAD, 0.0);
@@ -59,7 +59,7 @@ int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
     const fja_cmd_t start = {.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = (float)prm->cal_speed_rad_s,
                            .cal_revolutions = (uint8_t)prm->cal_revolutions};
     if (fja_app_command(&l.app, &arm) != 0 || fja_app_command(&l.app, &start) != 0) {
-        return SIM_ERR_FIRMWARE;
+        return FJA_ERR_SIM_FIRMWARE;
     }
     const fja_app_telemetry_t *tel = fja_app_telemetry(&l.app);
     const uint64_t limit = (uint64_t)tel->cal_length_ticks + 10u;
@@ -85,7 +85,7 @@ int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
                                                     fabs(res->fit_sin[k] - res->true_sin[k])));
         }
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 void sim_cal_default_error(sim_params_t *prm)
@@ -107,10 +107,10 @@ static int figures(const sim_params_t *prm, sim_cal_figures_t *f)
 {
     sim_p1_row_t *row = calloc(1u, sizeof *row);
     if (row == NULL) {
-        return SIM_ERR_IO;
+        return FJA_ERR_SIM_IO;
     }
     int rc = sim_p1_run_row(prm, SIM_CONTROL_FULL, row);
-    if (rc == SIM_OK) {
+    if (rc == FJA_OK) {
         *f = (sim_cal_figures_t){.a1 = row->a1,
                                  .a2 = row->a2,
                                  .a3 = row->a3,
@@ -137,7 +137,7 @@ static double ratio(double x, double ideal)
 int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     *res = (sim_cal_result_t){0};
     int rc = sim_cal_procedure(prm, res);
@@ -146,7 +146,7 @@ int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res)
     }
     res->ratio_a2 = res->ratio_a2_worst = res->ratio_a3_worst = res->ratio_p4 = NAN;
     res->ratio_worst = NAN;
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     sim_params_t p = *prm;
@@ -158,14 +158,14 @@ int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res)
     p = *prm;
     p.cal_oracle = 0u;
     p.fw_cal_given = false;
-    if (rc == SIM_OK) {
+    if (rc == FJA_OK) {
         rc = figures(&p, &res->fig[SIM_CAL_UNCAL]);
     }
     p.cal_oracle = 1u;
-    if (rc == SIM_OK) {
+    if (rc == FJA_OK) {
         rc = figures(&p, &res->fig[SIM_CAL_ORACLE]);
     }
-    if (rc != SIM_OK || res->state != (int)FJA_CAL_DONE) {
+    if (rc != FJA_OK || res->state != (int)FJA_CAL_DONE) {
         return rc;
     }
     p.cal_oracle = 0u;

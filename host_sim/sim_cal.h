@@ -24,14 +24,14 @@
  * targets instead.
  *
  * In process only (the firmware's calibration state is read directly):
- * SIM_ERR_RANGE with prm->remote set.
+ * FJA_ERR_RANGE with prm->remote set.
  */
 #ifndef SIM_CAL_H
 #define SIM_CAL_H
 
 #include <stdio.h>
 
-#include "sim_err.h"
+#include "fja_err.h"
 #include "sim_params.h"
 #include "sim_plant.h"
 
@@ -89,7 +89,7 @@ const char *sim_cal_state_name(int state);
 
 /**
  * The calibration run alone (see the header comment): fills the run's part
- * of *res.  SIM_OK (whatever the run's outcome: res->state), or a sim_err_t.
+ * of *res.  FJA_OK (whatever the run's outcome: res->state), or a fja_err_t.
  */
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
 

@@ -50,17 +50,17 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
                   sim_ident_sink_t sink, void *user, sim_ident_result_t *res)
 {
     if (prm == NULL || icfg == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (!isfinite(tail_s) || tail_s < 0.0 || tail_s > 3600.0) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *res = (sim_ident_result_t){0};
     sim_loop_t loop; /* points into itself: never copied */
     const sim_human_t human = {.kind = SIM_HUMAN_GROUNDED,
                                .theta0_rad = sim_params_ground_angle_rad(prm)};
     int rc = sim_loop_init(&loop, prm, &human);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     /* The application runs the generator with its own tick and current
@@ -68,14 +68,14 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
     const fja_ctrl_cfg_t *cc = &loop.app_cfg.ctrl;
     if (fabs((double)icfg->period_s - loop.plant.cfg.tick_s) > 1.0e-9 ||
         icfg->period_s != cc->design.period_s || icfg->current_limit_a != cc->current_max_a) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     /* The controller is DISABLED (its default): the firmware's IDENT
      * operation, started as a host would, through fja_app_command. */
     const fja_cmd_t start = start_cmd(icfg);
     if (fja_app_command(&loop.app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}) != FJA_OK ||
         fja_app_command(&loop.app, &start) != FJA_OK) {
-        return SIM_ERR_FIRMWARE;
+        return FJA_ERR_SIM_FIRMWARE;
     }
     const fja_app_telemetry_t *tel = fja_app_telemetry(&loop.app);
     const uint32_t total =
@@ -100,10 +100,10 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
         }
         res->ticks++;
         if (sink != NULL && sink(user, &s) != 0) {
-            return SIM_ERR_IO;
+            return FJA_ERR_SIM_IO;
         }
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static int csv_row(void *user, const sim_ident_sample_t *s)
@@ -117,7 +117,7 @@ int sim_ident_write_csv(const sim_params_t *prm, const fja_ident_cfg_t *icfg, do
                         FILE *out, sim_ident_result_t *res)
 {
     if (prm == NULL || icfg == NULL || out == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     int bad = 0;
     bad |= fprintf(out, "# fja_ident log: grounded joint, current from the firmware's IDENT "
@@ -143,11 +143,11 @@ int sim_ident_write_csv(const sim_params_t *prm, const fja_ident_cfg_t *icfg, do
                    prm->noise_motor_rad, prm->noise_joint_rad) < 0;
     bad |= fprintf(out, "t_s,theta_m_rad,theta_h_rad,current_cmd_a,fault\n") < 0;
     if (bad) {
-        return SIM_ERR_IO;
+        return FJA_ERR_SIM_IO;
     }
     const int rc = sim_ident_run(prm, icfg, tail_s, csv_row, out, res);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
-    return fflush(out) == 0 && !ferror(out) ? SIM_OK : SIM_ERR_IO;
+    return fflush(out) == 0 && !ferror(out) ? FJA_OK : FJA_ERR_SIM_IO;
 }

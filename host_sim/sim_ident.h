@@ -37,7 +37,7 @@
 #include <stdio.h>
 
 #include "fja_ident.h"
-#include "sim_err.h"
+#include "fja_err.h"
 #include "sim_params.h"
 
 #ifdef __cplusplus
@@ -68,11 +68,11 @@ typedef struct {
  * zero current (ringing out), one sink call per tick (sink may be NULL).
  * icfg's period_s and current_limit_a must be the firmware's (the
  * application uses its own; sim_ident_cfg_default gives them), its other
- * fields become the START_IDENT command.  Returns SIM_OK, SIM_ERR_NULL,
- * SIM_ERR_RANGE (tail_s, plant, period or current limit), or
- * SIM_ERR_FIRMWARE (fja_app_init or the START_IDENT command refused, e.g.
+ * fields become the START_IDENT command.  Returns FJA_OK, FJA_ERR_NULL,
+ * FJA_ERR_RANGE (tail_s, plant, period or current limit), or
+ * FJA_ERR_SIM_FIRMWARE (fja_app_init or the START_IDENT command refused, e.g.
  * an amplitude above 50 % of the limit); a sink that stopped the run gives
- * SIM_ERR_IO.  A fault during the run is not
+ * FJA_ERR_SIM_IO.  A fault during the run is not
  * an error: it is reported in res->fault, and the log stops being excited.
  */
 int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
@@ -80,7 +80,7 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
 
 /**
  * The same run, written to out as CSV (see the header comment).  Returns as
- * sim_ident_run; SIM_ERR_IO when writing fails.
+ * sim_ident_run; FJA_ERR_SIM_IO when writing fails.
  */
 int sim_ident_write_csv(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
                         FILE *out, sim_ident_result_t *res);

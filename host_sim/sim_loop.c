@@ -83,33 +83,33 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
                        override_u8(&d->pr_extra_poles, prm->ctrl_pr_extra_poles) &&
                        override_u8(&d->ph_extra_poles, prm->ctrl_ph_extra_poles) &&
                        override_u8(&d->q_extra_poles, prm->ctrl_q_extra_poles);
-    return whole ? SIM_OK : SIM_ERR_RANGE;
+    return whole ? FJA_OK : FJA_ERR_RANGE;
 }
 
 int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *human)
 {
     if (l == NULL || prm == NULL || human == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     /* the plant applies the declared delay and any undeclared one */
     const uint32_t delay = prm->delay_ticks + prm->ctrl_delay_ticks;
     if (prm->delay_ticks > SIM_LOOP_MAX_DELAY || delay > SIM_LOOP_MAX_DELAY) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *l = (sim_loop_t){.delay_ticks = delay};
     sim_plant_cfg_t pc;
     sim_params_plant_cfg(prm, human, &pc);
     int rc = sim_plant_init(&l->plant, &pc);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const double tick_us = pc.tick_s * 1.0e6;
-    if (fja_hal_sim_init(&l->backend, &l->plant, (uint32_t)lround(tick_us)) != FJA_HAL_OK) {
-        return SIM_ERR_RANGE;
+    if (fja_hal_sim_init(&l->backend, &l->plant, (uint32_t)lround(tick_us)) != FJA_OK) {
+        return FJA_ERR_RANGE;
     }
     fja_hal_sim_bind(&l->backend, &l->hal);
     rc = sim_loop_app_cfg(prm, &l->app_cfg);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     /* The simulated bench: identification may be armed on a held joint, and
@@ -121,15 +121,15 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
         rc = l->remote->start(l->remote->ctx);
         if (rc != 0) {
             l->fw_err = rc;
-            return SIM_ERR_FIRMWARE;
+            return FJA_ERR_SIM_FIRMWARE;
         }
     }
     rc = fja_app_init(&l->app, &l->app_cfg);
     if (rc != 0) {
         l->fw_err = rc;
-        return SIM_ERR_FIRMWARE;
+        return FJA_ERR_SIM_FIRMWARE;
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static int command(sim_loop_t *l, const fja_cmd_t *cmd)
@@ -138,9 +138,9 @@ static int command(sim_loop_t *l, const fja_cmd_t *cmd)
                                      : fja_app_command(&l->app, cmd);
     if (rc != 0) {
         l->fw_err = rc;
-        return SIM_ERR_FIRMWARE;
+        return FJA_ERR_SIM_FIRMWARE;
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_loop_enable(sim_loop_t *l, sim_control_t control, fja_mode_t mode)
@@ -150,7 +150,7 @@ int sim_loop_enable(sim_loop_t *l, sim_control_t control, fja_mode_t mode)
     }
     const fja_structure_t s = control == SIM_CONTROL_PD ? FJA_STRUCT_PD_ONLY : FJA_STRUCT_FULL;
     const int rc = command(l, &(fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = s});
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     return command(l, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = mode});

@@ -41,7 +41,7 @@
 
 #include "fja_app.h"
 #include "fja_hal_sim.h"
-#include "sim_err.h"
+#include "fja_err.h"
 #include "sim_params.h"
 #include "sim_plant.h"
 
@@ -105,26 +105,26 @@ typedef struct {
 
 /**
  * Build the firmware configuration a run uses (see the header comment).
- * Returns SIM_OK, or SIM_ERR_RANGE when an integer override (a filter order
+ * Returns FJA_OK, or FJA_ERR_RANGE when an integer override (a filter order
  * or pole count) is not a whole number.
  */
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg);
 
 /**
- * Initialise plant (from prm and human), HAL and firmware.  Returns SIM_OK,
- * SIM_ERR_RANGE (plant parameters, delay) or SIM_ERR_FIRMWARE (fja_app_init
+ * Initialise plant (from prm and human), HAL and firmware.  Returns FJA_OK,
+ * FJA_ERR_RANGE (plant parameters, delay) or FJA_ERR_SIM_FIRMWARE (fja_app_init
  * refused; its code in l->fw_err).
  */
 int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *human);
 
 /**
  * Select the controller and mode through fja_app_command: NONE keeps mode
- * DISABLED; PD and FULL set the structure, then the mode.  Returns SIM_OK or
- * SIM_ERR_FIRMWARE.
+ * DISABLED; PD and FULL set the structure, then the mode.  Returns FJA_OK or
+ * FJA_ERR_SIM_FIRMWARE.
  */
 int sim_loop_enable(sim_loop_t *l, sim_control_t control, fja_mode_t mode);
 
-/** Send FJA_CMD_SET_TORQUE.  Returns SIM_OK or SIM_ERR_FIRMWARE. */
+/** Send FJA_CMD_SET_TORQUE.  Returns FJA_OK or FJA_ERR_SIM_FIRMWARE. */
 int sim_loop_set_torque(sim_loop_t *l, double tau_des_nm);
 
 /** One tick (see the header comment); s may be NULL. */

@@ -32,7 +32,7 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double t
     sim_window_t w;
     const int rc = sim_run_zero_torque_window(prm, control, &human, prm->p1_discard_s,
                                               prm->p1_average_s, NULL, &w, health);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     *tau_r_mean = -w.tau_a_mean;
@@ -40,7 +40,7 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double t
     *floor_tau_r = -k * w.read_err_mean_rad;
     *motor_floor_tau_r = k * w.motor_read_err_mean_rad;
     sim_effort_merge(effort, &w.effort);
-    return SIM_OK;
+    return FJA_OK;
 }
 
 /* The fit a1 + a2 sgn(w) + a3 w of tau over the ten velocities; a failed
@@ -48,7 +48,7 @@ static int run_velocity(const sim_params_t *prm, sim_control_t control, double t
 static int fit(const double tau[SIM_P1_POINTS], double a[3])
 {
     const int rc = sim_fit_impedance(k_velocities, tau, SIM_P1_POINTS, a);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         a[0] = a[1] = a[2] = NAN;
     }
     return rc;
@@ -84,11 +84,11 @@ static void summarise_fit(const double (*a)[3], size_t n, sim_p1_fit_t *f)
 int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row)
 {
     if (prm == NULL || row == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     *row = (sim_p1_row_t){.control = control, .n_phases = prm->p1_phases};
     if (row->n_phases == 0u || row->n_phases > SIM_P1_MAX_PHASES) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     sim_health_start(&row->health);
     sim_effort_start(&row->effort);
@@ -110,7 +110,7 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
             const int rc =
                 run_velocity(prm, control, theta0, k_velocities[i], &tau[i], &tau_floor[i],
                              &tau_motor_floor[i], &row->effort, &row->health);
-            if (rc != SIM_OK) {
+            if (rc != FJA_OK) {
                 return rc;
             }
             tau_own[i] = tau[i] - tau_floor[i] - tau_motor_floor[i];
@@ -121,16 +121,16 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
             row->own.tau_r_nm[i] += tau_own[i] / n;
         }
         int rc = fit(tau, row->phase_a[j]);
-        if (rc == SIM_OK) {
+        if (rc == FJA_OK) {
             rc = fit(tau_floor, floor_a[j]);
         }
-        if (rc == SIM_OK) {
+        if (rc == FJA_OK) {
             rc = fit(tau_motor_floor, motor_floor_a[j]);
         }
-        if (rc == SIM_OK) {
+        if (rc == FJA_OK) {
             rc = fit(tau_own, own_a[j]);
         }
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
@@ -146,20 +146,20 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     row->floor_a3 = m[2];
     summarise_fit((const double(*)[3])motor_floor_a, row->n_phases, &row->motor_floor);
     summarise_fit((const double(*)[3])own_a, row->n_phases, &row->own);
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const sim_control_t rows[3] = {SIM_CONTROL_NONE, SIM_CONTROL_PD, SIM_CONTROL_FULL};
     for (size_t r = 0; r < 3u; ++r) {
         const int rc = sim_p1_run_row(prm, rows[r], &res->rows[r]);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
-    return SIM_OK;
+    return FJA_OK;
 }

@@ -14,7 +14,7 @@ static int hold(sim_loop_t *l, double tau_des, uint64_t n_hold, uint64_t n_avg, 
                 sim_health_t *health)
 {
     const int rc = sim_loop_set_torque(l, tau_des);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     double sum = 0.0;
@@ -27,7 +27,7 @@ static int hold(sim_loop_t *l, double tau_des, uint64_t n_hold, uint64_t n_avg, 
         }
     }
     *mean = n_avg > 0u ? sum / (double)n_avg : 0.0;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static void summarise(sim_p2_place_t *pl)
@@ -36,7 +36,7 @@ static void summarise(sim_p2_place_t *pl)
     double offset = NAN;
     double r2 = NAN;
     if (sim_fit_line(pl->tau_des_nm, pl->tau_a_nm, SIM_P2_HOLDS, &slope, &offset, &r2) !=
-        SIM_OK) {
+        FJA_OK) {
         slope = offset = r2 = NAN;
     }
     pl->slope = slope;
@@ -59,21 +59,21 @@ static int run_place(const sim_params_t *prm, double place_counts, sim_p2_place_
                                .theta0_rad = sim_params_ground_angle_rad(&at)};
     sim_loop_t l;
     int rc = sim_loop_init(&l, prm, &human);
-    if (rc == SIM_OK) {
+    if (rc == FJA_OK) {
         rc = sim_loop_enable(&l, SIM_CONTROL_FULL, FJA_MODE_TORQUE);
     }
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const uint64_t n_hold = sim_ticks_for(&l, prm->p2_hold_s);
     const uint64_t n_avg = sim_ticks_for(&l, prm->p2_average_s);
     double ignored;
     rc = hold(&l, 0.0, sim_ticks_for(&l, prm->p2_preroll_s), 0u, &ignored, health);
-    for (size_t i = 0; i < SIM_P2_HOLDS && rc == SIM_OK; ++i) {
+    for (size_t i = 0; i < SIM_P2_HOLDS && rc == FJA_OK; ++i) {
         pl->tau_des_nm[i] = -20.0 + 5.0 * (double)i;
         rc = hold(&l, pl->tau_des_nm[i], n_hold, n_avg, &pl->tau_a_nm[i], health);
     }
-    if (rc == SIM_OK) {
+    if (rc == FJA_OK) {
         summarise(pl);
     }
     return rc;
@@ -91,11 +91,11 @@ static bool worse(double a, double b, bool larger_is_worse)
 int sim_p2_run(const sim_params_t *prm, sim_p2_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     *res = (sim_p2_result_t){.n_places = prm->p2_places};
     if (res->n_places == 0u || res->n_places > SIM_P2_MAX_PLACES) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     sim_health_start(&res->health);
     /* the count that holds ground_offset_counts, and places within it */
@@ -105,7 +105,7 @@ int sim_p2_run(const sim_params_t *prm, sim_p2_result_t *res)
         const double place = edge + (2.0 * (double)j + 1.0) / (2.0 * (double)res->n_places);
         sim_p2_place_t *pl = &res->places[j];
         const int rc = run_place(prm, place, pl, &res->health);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
         if (j == 0u) {
@@ -133,5 +133,5 @@ int sim_p2_run(const sim_params_t *prm, sim_p2_result_t *res)
         res->tau_des_nm[i] = res->places[worst_dev].tau_des_nm[i];
         res->tau_a_nm[i] = res->places[worst_dev].tau_a_nm[i];
     }
-    return SIM_OK;
+    return FJA_OK;
 }

@@ -64,10 +64,10 @@ static int run_point(const sim_params_t *prm, const sim_case_t *c, double f_nom,
 {
     sim_loop_t l;
     int rc = sim_loop_init(&l, prm, &c->human);
-    if (rc == SIM_OK) {
+    if (rc == FJA_OK) {
         rc = sim_loop_enable(&l, SIM_CONTROL_FULL, FJA_MODE_TORQUE);
     }
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const double tick = l.plant.cfg.tick_s;
@@ -86,7 +86,7 @@ static int run_point(const sim_params_t *prm, const sim_case_t *c, double f_nom,
         const double t = (double)n * tick;
         const double tau_des = amp * sin(w * t);
         rc = sim_loop_set_torque(&l, tau_des);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
         sim_loop_tick(&l, &s);
@@ -101,7 +101,7 @@ static int run_point(const sim_params_t *prm, const sim_case_t *c, double f_nom,
     sim_dft_result(&dft, &pt->gain_db, &pt->phase_deg);
     pt->tau_a_amp_nm = sim_dft_out_amplitude(&dft);
     pt->clipped = clipped;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static void summarise(const sim_params_t *prm, const sim_plant_cfg_t *pc, sim_p3_case_t *out)
@@ -142,7 +142,7 @@ static void summarise(const sim_params_t *prm, const sim_plant_cfg_t *pc, sim_p3
 int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t *out)
 {
     if (prm == NULL || c == NULL || out == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     *out = (sim_p3_case_t){.n_points = 0u};
     (void)snprintf(out->name, sizeof out->name, "%s", c->name);
@@ -151,28 +151,28 @@ int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t 
     out->n_points = sim_p3_grid(prm, f_nom);
     for (size_t i = 0; i < out->n_points; ++i) {
         const int rc = run_point(prm, c, f_nom[i], &out->points[i], &out->health);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
     sim_plant_cfg_t pc;
     sim_params_plant_cfg(prm, &c->human, &pc);
     summarise(prm, &pc, out);
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_p3_run(const sim_params_t *prm, sim_p3_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     sim_case_t cases[SIM_P3_CASES];
     res->n_cases = sim_p3_cases(prm, cases);
     for (size_t i = 0; i < res->n_cases; ++i) {
         const int rc = sim_p3_run_case(prm, &cases[i], &res->cases[i]);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
-    return SIM_OK;
+    return FJA_OK;
 }

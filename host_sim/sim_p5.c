@@ -69,7 +69,7 @@ static int run_plant(const sim_params_t *prm, sim_p5_run_t *run)
 {
     sim_p1_row_t row;
     int rc = sim_p1_run_row(prm, SIM_CONTROL_FULL, &row);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     run->a2 = row.a2;
@@ -84,7 +84,7 @@ static int run_plant(const sim_params_t *prm, sim_p5_run_t *run)
     for (size_t i = 0; i < n_cases; ++i) {
         sim_p3_case_t pc;
         rc = sim_p3_run_case(prm, &cases[i], &pc);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
         run->bw_case_hz[i] = pc.bw_3db_hz;
@@ -97,7 +97,7 @@ static int run_plant(const sim_params_t *prm, sim_p5_run_t *run)
     }
     run->bw_3db_hz = run->bw_case_hz[0];
     rc = sim_stability_run(prm, &run->stab);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     sim_health_merge(&run->stab.health, &run->health);
@@ -105,7 +105,7 @@ static int run_plant(const sim_params_t *prm, sim_p5_run_t *run)
     run->health = run->stab.health;
     run->stable = run->stab.stable;
     run->p4_ratio = run->p4_ratio_worst = run->stab.p4_ratio;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static void run_start(sim_p5_run_t *run, const char *name)
@@ -141,7 +141,7 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
         sim_p5_run_t one;
         run_start(&one, run->perturbation);
         const int rc = run_plant(&prm, &one);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
         const double inv = 1.0 / (double)n;
@@ -173,7 +173,7 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
     run->stab.p4_ratio = run->p4_ratio_worst;
     run->stab.stable = run->stable;
     run->health = run->stab.health;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_run_t *run)
@@ -194,15 +194,15 @@ static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_
 int sim_p5_run(const sim_params_t *prm, sim_p5_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     perturbation_t perts[SIM_P5_MAX_RUNS];
     res->n_runs = build_perturbations(prm, perts);
     for (size_t i = 0; i < res->n_runs; ++i) {
         const int rc = run_one(prm, &perts[i], &res->runs[i]);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
-    return SIM_OK;
+    return FJA_OK;
 }

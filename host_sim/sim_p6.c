@@ -18,35 +18,35 @@ static int run_delay(const sim_params_t *base, uint32_t d, sim_p6_run_t *run)
     (void)sim_p3_cases(&prm, all);
     const sim_case_t *cases[SIM_P6_CASES] = {&all[0], &all[3]}; /* grounded, knee_m */
     int rc = sim_stability_run(&prm, &run->stab);
-    for (size_t i = 0; i < SIM_P6_CASES && rc == SIM_OK; ++i) {
+    for (size_t i = 0; i < SIM_P6_CASES && rc == FJA_OK; ++i) {
         rc = sim_p3_run_case(&prm, cases[i], &run->cases[i]);
-        if (rc == SIM_OK) {
+        if (rc == FJA_OK) {
             sim_health_merge(&run->stab.health, &run->cases[i].health);
         }
     }
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     sim_stability_judge(&prm, &run->stab);
     run->stable = run->stab.stable;
     run->p4_ratio = run->stab.p4_ratio;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_p6_run(const sim_params_t *prm, sim_p6_result_t *res)
 {
     if (prm == NULL || res == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     res->n_runs = prm->p6_max_delay_ticks;
     if (res->n_runs > SIM_P6_MAX_DELAY) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     for (size_t i = 0; i < res->n_runs; ++i) {
         const int rc = run_delay(prm, (uint32_t)i + 1u, &res->runs[i]);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
-    return SIM_OK;
+    return FJA_OK;
 }

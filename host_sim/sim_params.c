@@ -341,31 +341,31 @@ static int parse_double(const char *s, double *out)
     errno = 0;
     const double v = strtod(s, &end);
     if (end == s || *end != '\0') {
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     if (errno == ERANGE || !isfinite(v)) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *out = v;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static int parse_uint(const char *s, uint64_t *out)
 {
     if (*s == '-' || *s == '+' || !isdigit((unsigned char)*s)) {
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     char *end = NULL;
     errno = 0;
     const unsigned long long v = strtoull(s, &end, 10);
     if (*end != '\0') {
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     if (errno == ERANGE) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *out = (uint64_t)v;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static int set_double(sim_params_t *p, const param_desc_t *d, const char *value, char *err,
@@ -373,23 +373,23 @@ static int set_double(sim_params_t *p, const param_desc_t *d, const char *value,
 {
     if (d->type == PT_OPT_F64 && strcmp(value, "unset") == 0) {
         *(double *)(void *)((char *)p + d->offset) = NAN;
-        return SIM_OK;
+        return FJA_OK;
     }
     double v = 0.0;
     const int rc = parse_double(value, &v);
     char range[64];
     describe_range(d, range, sizeof range);
-    if (rc == SIM_ERR_SYNTAX) {
+    if (rc == FJA_ERR_SIM_SYNTAX) {
         set_err(err, err_len, "key '%s': '%s' is not a number", d->key, value);
         return rc;
     }
-    if (rc != SIM_OK || !in_range(d, v)) {
+    if (rc != FJA_OK || !in_range(d, v)) {
         set_err(err, err_len, "key '%s': value '%s' is not finite or outside %s", d->key, value,
                 range);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *(double *)(void *)((char *)p + d->offset) = v;
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static int set_uint(sim_params_t *p, const param_desc_t *d, const char *value, char *err,
@@ -399,36 +399,36 @@ static int set_uint(sim_params_t *p, const param_desc_t *d, const char *value, c
     const int rc = parse_uint(value, &v);
     char range[64];
     describe_range(d, range, sizeof range);
-    if (rc == SIM_ERR_SYNTAX) {
+    if (rc == FJA_ERR_SIM_SYNTAX) {
         set_err(err, err_len, "key '%s': '%s' is not a non-negative integer", d->key, value);
         return rc;
     }
-    if (rc != SIM_OK || (double)v < d->min || (double)v > d->max) {
+    if (rc != FJA_OK || (double)v < d->min || (double)v > d->max) {
         set_err(err, err_len, "key '%s': value '%s' is outside %s", d->key, value, range);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     if (d->type == PT_U32) {
         *(uint32_t *)(void *)((char *)p + d->offset) = (uint32_t)v;
     } else {
         *(uint64_t *)(void *)((char *)p + d->offset) = v;
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len)
 {
     if (p == NULL || key == NULL || value == NULL) {
         set_err(err, err_len, "internal: NULL argument");
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const param_desc_t *d = find_param(key);
     if (d == NULL) {
         set_err(err, err_len, "unknown key '%s' (fja_sim --help lists the keys)", key);
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     if (*value == '\0') {
         set_err(err, err_len, "key '%s': missing value", key);
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     if (d->type == PT_U32 || d->type == PT_U64) {
         return set_uint(p, d, value, err, err_len);
@@ -459,12 +459,12 @@ static int parse_line(sim_params_t *p, char *line, const char *name, unsigned li
     }
     char *s = trim(line);
     if (*s == '\0') {
-        return SIM_OK;
+        return FJA_OK;
     }
     char *eq = strchr(s, '=');
     if (eq == NULL) {
         set_err(err, err_len, "%s:%u: expected 'key = value', got '%s'", name, lineno, s);
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     *eq = '\0';
     char *key = trim(s);
@@ -473,11 +473,11 @@ static int parse_line(sim_params_t *p, char *line, const char *name, unsigned li
     if (d != NULL && seen[d - k_params] != 0u) {
         set_err(err, err_len, "%s:%u: key '%s' given again (first at line %u)", name, lineno, key,
                 seen[d - k_params]);
-        return SIM_ERR_SYNTAX;
+        return FJA_ERR_SIM_SYNTAX;
     }
     char msg[256];
     const int rc = sim_params_set(p, key, value, msg, sizeof msg);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         set_err(err, err_len, "%s:%u: %s", name, lineno, msg);
     } else {
         seen[d - k_params] = lineno;
@@ -489,7 +489,7 @@ int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *er
 {
     if (p == NULL || in == NULL || name == NULL) {
         set_err(err, err_len, "internal: NULL argument");
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     char line[512];
     unsigned lineno = 0u;
@@ -500,30 +500,30 @@ int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *er
         if (n == sizeof line - 1u && line[n - 1u] != '\n' && !feof(in)) {
             set_err(err, err_len, "%s:%u: line longer than %zu characters", name, lineno,
                     sizeof line - 2u);
-            return SIM_ERR_SYNTAX;
+            return FJA_ERR_SIM_SYNTAX;
         }
         const int rc = parse_line(p, line, name, lineno, seen, err, err_len);
-        if (rc != SIM_OK) {
+        if (rc != FJA_OK) {
             return rc;
         }
     }
     if (ferror(in)) {
         set_err(err, err_len, "%s: read error", name);
-        return SIM_ERR_IO;
+        return FJA_ERR_SIM_IO;
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 int sim_params_load_file(sim_params_t *p, const char *path, char *err, size_t err_len)
 {
     if (path == NULL) {
         set_err(err, err_len, "internal: NULL path");
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     FILE *f = fopen(path, "r");
     if (f == NULL) {
         set_err(err, err_len, "%s: cannot open: %s", path, strerror(errno));
-        return SIM_ERR_IO;
+        return FJA_ERR_SIM_IO;
     }
     const int rc = sim_params_load_stream(p, f, path, err, err_len);
     (void)fclose(f);
@@ -535,17 +535,17 @@ int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
     if (!(p->p3_f_min_hz < p->p3_f_max_hz)) {
         set_err(err, err_len, "p3_f_min_hz (%g) must be below p3_f_max_hz (%g)", p->p3_f_min_hz,
                 p->p3_f_max_hz);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     if (p->p2_average_s > p->p2_hold_s) {
         set_err(err, err_len, "p2_average_s (%g) must not exceed p2_hold_s (%g)", p->p2_average_s,
                 p->p2_hold_s);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     if (p->stable_hold_window_s > p->stable_hold_s) {
         set_err(err, err_len, "stable_hold_window_s (%g) must not exceed stable_hold_s (%g)",
                 p->stable_hold_window_s, p->stable_hold_s);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     const uint32_t extra = p->p5_delay_ticks > p->p6_max_delay_ticks ? p->p5_delay_ticks
                                                                      : p->p6_max_delay_ticks;
@@ -554,22 +554,22 @@ int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
                 "delay_ticks + ctrl_delay_ticks + the P5/P6 delays (%u) exceed %u ticks",
                 (unsigned)(p->delay_ticks + p->ctrl_delay_ticks + extra),
                 (unsigned)SIM_LOOP_MAX_DELAY);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     /* The grid is bounded (SIM_P3_MAX_POINTS in sim_protocols.h: 256). */
     const double n = ceil((double)p->p3_points_per_octave * log2(p->p3_f_max_hz / p->p3_f_min_hz));
     if (n + 1.0 > 256.0) {
         set_err(err, err_len, "P3 grid of %.0f points is too long (at most 256)", n + 1.0);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     /* The P3 sine must stay below the Nyquist frequency of the 1 kHz loop. */
     if (p->p3_f_max_hz > 250.0) {
         set_err(err, err_len,
                 "p3_f_max_hz (%g) must not exceed 250 Hz (a quarter of the tick rate)",
                 p->p3_f_max_hz);
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
-    return SIM_OK;
+    return FJA_OK;
 }
 
 static void print_value(FILE *out, const sim_params_t *p, const param_desc_t *d)

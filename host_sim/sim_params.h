@@ -42,7 +42,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "sim_err.h"
+#include "fja_err.h"
 #include "sim_plant.h"
 
 #ifdef __cplusplus
@@ -185,8 +185,8 @@ typedef struct {
 void sim_params_default(sim_params_t *p);
 
 /**
- * Set one key from its text value.  Returns SIM_OK, or SIM_ERR_SYNTAX
- * (unknown key, unparsable value) / SIM_ERR_RANGE (non-finite or out of
+ * Set one key from its text value.  Returns FJA_OK, or FJA_ERR_SIM_SYNTAX
+ * (unknown key, unparsable value) / FJA_ERR_RANGE (non-finite or out of
  * range) with a message in err (which may be NULL).  p is unchanged on error.
  */
 int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len);
@@ -197,11 +197,11 @@ bool sim_params_has_key(const char *key);
 /**
  * Read `key = value` lines from a stream; name is used in messages
  * ("name:line: ...").  Stops at the first bad line; the keys before it stay
- * applied.  Returns SIM_OK, SIM_ERR_SYNTAX or SIM_ERR_RANGE.
+ * applied.  Returns FJA_OK, FJA_ERR_SIM_SYNTAX or FJA_ERR_RANGE.
  */
 int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *err, size_t err_len);
 
-/** Open path and load it; SIM_ERR_IO when it cannot be opened. */
+/** Open path and load it; FJA_ERR_SIM_IO when it cannot be opened. */
 int sim_params_load_file(sim_params_t *p, const char *path, char *err, size_t err_len);
 
 /** Checks across keys (e.g. p3_f_min_hz < p3_f_max_hz). */

@@ -8,10 +8,10 @@
 int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg)
 {
     if (p == NULL || cfg == NULL) {
-        return SIM_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const int err = plant_check_cfg(cfg);
-    if (err != SIM_OK) {
+    if (err != FJA_OK) {
         return err;
     }
     *p = (sim_plant_t){.cfg = *cfg};
@@ -38,7 +38,7 @@ int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg)
     p->theta_m_rad = p->theta_h_rad;
     p->slip_dir = 1;
     sim_rng_seed(&p->rng, cfg->noise_seed);
-    return SIM_OK;
+    return FJA_OK;
 }
 
 void sim_plant_set_motor(sim_plant_t *p, double theta_m_rad, double omega_m_rad_s)

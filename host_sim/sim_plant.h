@@ -87,7 +87,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "sim_err.h"
+#include "fja_err.h"
 #include "sim_rng.h"
 
 #ifdef __cplusplus
@@ -252,7 +252,7 @@ void sim_plant_cfg_default(sim_plant_cfg_t *cfg);
 
 /**
  * Validate cfg and start the plant at rest: th_m = th_h = their value at
- * t = 0, zero current.  Returns SIM_OK, SIM_ERR_NULL or SIM_ERR_RANGE.
+ * t = 0, zero current.  Returns FJA_OK, FJA_ERR_NULL or FJA_ERR_RANGE.
  */
 int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg);
 

@@ -41,22 +41,22 @@ static bool finite_gt(double x, double lo)
 static int check_human(const sim_human_t *h)
 {
     if (!isfinite(h->theta0_rad)) {
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     switch (h->kind) {
     case SIM_HUMAN_GROUNDED:
-        return SIM_OK;
+        return FJA_OK;
     case SIM_HUMAN_SWING:
         return (finite_gt(h->inertia_kgm2, 0.0) && finite_ge(h->damping_nms_rad, 0.0) &&
                 finite_ge(h->mgl_nm, 0.0) && isfinite(h->torque_nm))
-                   ? SIM_OK
-                   : SIM_ERR_RANGE;
+                   ? FJA_OK
+                   : FJA_ERR_RANGE;
     case SIM_HUMAN_VELOCITY:
-        return isfinite(h->velocity_rad_s) ? SIM_OK : SIM_ERR_RANGE;
+        return isfinite(h->velocity_rad_s) ? FJA_OK : FJA_ERR_RANGE;
     case SIM_HUMAN_POSITION:
-        return (isfinite(h->amplitude_rad) && finite_ge(h->freq_hz, 0.0)) ? SIM_OK : SIM_ERR_RANGE;
+        return (isfinite(h->amplitude_rad) && finite_ge(h->freq_hz, 0.0)) ? FJA_OK : FJA_ERR_RANGE;
     default:
-        return SIM_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
 }
 
@@ -85,5 +85,5 @@ int plant_check_cfg(const sim_plant_cfg_t *c)
         joint_err_ok(c) && c->substeps >= 1u && c->substeps <= SIM_PLANT_MAX_SUBSTEPS &&
         (c->integrator == SIM_INTEGRATOR_EXACT || c->integrator == SIM_INTEGRATOR_RK4) &&
         finite_gt(c->tick_s, 0.0);
-    return ok ? check_human(&c->human) : SIM_ERR_RANGE;
+    return ok ? check_human(&c->human) : FJA_ERR_RANGE;
 }

@@ -106,13 +106,13 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
 {
     sim_loop_t l;
     int rc = sim_loop_init(&l, prm, human);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     sim_start_steady_motion(&l, control, sim_plant_source_theta_rad(human, 0.0),
                             sim_plant_source_omega_rad_s(human, 0.0));
     rc = sim_loop_enable(&l, control, FJA_MODE_ZERO_TORQUE);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const uint64_t n_discard = sim_ticks_for(&l, discard_s);
@@ -158,5 +158,5 @@ int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
                               .var_sum = var * (double)n_avg};
     sim_effort_start(&w->effort);
     sim_effort_merge(&w->effort, &one);
-    return SIM_OK;
+    return FJA_OK;
 }

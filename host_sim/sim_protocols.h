@@ -76,7 +76,7 @@
  *    P3 for the grounded joint and the male knee, P4 (p4_ratio =
  *    rms_full / rms_none) and the stability verdict of P5.
  *
- * Every function returns SIM_OK or a sim_err_t (SIM_ERR_FIRMWARE: the
+ * Every function returns FJA_OK or a fja_err_t (FJA_ERR_SIM_FIRMWARE: the
  * firmware refused its configuration or a command).  A latched fault during
  * a run is not an error: it is reported in the result's health.
  */
@@ -88,7 +88,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "sim_err.h"
+#include "fja_err.h"
 #include "sim_loop.h"
 #include "sim_params.h"
 #include "sim_plant.h"

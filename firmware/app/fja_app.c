@@ -117,7 +117,7 @@ FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     (void)fja_cal_init(&app->joint_cal, &cfg->joint_cal, cfg->joint_enc.modulus); /* checked */
     fja_enc_set_cal(&app->joint, &app->joint_cal);
     app->telemetry_countdown = cfg->telemetry_div;
-    app->tel.last_reject_reason = FJA_CAN_OK;
+    app->tel.last_reject_reason = FJA_CAN_REASON_NONE;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
     app->period_us = (uint32_t)(period_us + 0.5f);
     app->tel.warnings = (cfg->command_timeout_ticks == 0u ? FJA_APP_WARN_WATCHDOG_OFF : 0u) |
@@ -132,7 +132,7 @@ void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot)
     }
     app->boot_status = boot;
     app->tel.warnings |= FJA_APP_WARN_PARAMS_DEFAULT;
-    fja_app_trip(app, hal, FJA_APP_FAULT_PARAMS, (float)boot);
+    fja_app_trip(app, hal, FJA_FAULT_PARAMS, (float)boot);
 }
 
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app)
@@ -145,9 +145,9 @@ const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app)
 void fja_app_send_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f)
 {
     const int rc = fja_hal_can_send(hal, f);
-    if (rc == FJA_HAL_ERR_FULL) {
+    if (rc == FJA_ERR_HAL_FULL) {
         app->tel.can_tx_dropped++;
-    } else if (rc != FJA_HAL_OK) {
+    } else if (rc != FJA_OK) {
         app->tel.can_tx_dropped++;
         app->tel.hal_errors++;
     }
@@ -168,7 +168,7 @@ static void send_status(fja_app_t *app, fja_hal_t *hal)
     };
     app->telemetry_counter++;
     fja_hal_can_frame_t f;
-    if (fja_can_encode_status(app->cfg->can_node_id, &st, &f) == FJA_CAN_OK) {
+    if (fja_can_encode_status(app->cfg->can_node_id, &st, &f) == FJA_OK) {
         fja_app_send_frame(app, hal, &f);
     }
 }
@@ -198,7 +198,7 @@ static void send_ident_log(fja_app_t *app, fja_hal_t *hal)
         .current_a = app->tel.ident_current_a,
     };
     fja_hal_can_frame_t f;
-    if (fja_can_encode_ident_log(app->cfg->can_node_id, &lg, &f) == FJA_CAN_OK) {
+    if (fja_can_encode_ident_log(app->cfg->can_node_id, &lg, &f) == FJA_OK) {
         fja_app_send_frame(app, hal, &f);
     }
 }
@@ -226,7 +226,7 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
      * contract); force it here too rather than trust the backend. */
     fja_hal_encoder_t rm = {0}; /* initialisers, not newlib-nano's byte-wise memset */
     fja_hal_encoder_t rj = {0};
-    const bool readout_ok = fja_hal_read_encoders(hal, &rm, &rj) == FJA_HAL_OK;
+    const bool readout_ok = fja_hal_read_encoders(hal, &rm, &rj) == FJA_OK;
     if (!readout_ok) {
         tel->hal_errors++;
         rm.valid = false;
@@ -250,7 +250,7 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
      * many ticks does not notice, and it leaves the controller opaque. */
     if (cfg->command_timeout_ticks != 0u && app->since_command >= cfg->command_timeout_ticks &&
         (tel->ctrl.mode != FJA_MODE_DISABLED || fja_app_ident_running(app))) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_WATCHDOG, (float)app->since_command);
+        fja_app_trip(app, hal, FJA_FAULT_WATCHDOG, (float)app->since_command);
     }
     if (app->arm_left > 0u) {
         app->arm_left--;
@@ -298,12 +298,12 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         }
     }
     const int rc_current = fja_hal_set_current(hal, current_a);
-    if (rc_current != FJA_HAL_OK) {
+    if (rc_current != FJA_OK) {
         tel->hal_errors++;
         /* The power stage may not follow the command: latch, and disable it
          * now rather than at the next tick. */
-        fja_app_trip(app, hal, FJA_APP_FAULT_CURRENT_WRITE, (float)rc_current);
-        out->fault |= FJA_FAULT_EXTERNAL;
+        fja_app_trip(app, hal, FJA_FAULT_CURRENT_WRITE, (float)rc_current);
+        out->fault |= FJA_FAULT_BIT_EXTERNAL;
         out->status |= FJA_STATUS_FAULTED;
         fault_active = true;
     }

@@ -23,7 +23,7 @@
  * Sensor faults.  A reading is bad when the HAL readout failed, when the
  * backend marks it invalid, when its raw value is not below the modulus, or
  * when its seq has been unchanged for cfg.stale_ticks consecutive ticks.
- * A bad reading latches FJA_FAULT_SENSOR in the controller (zero current,
+ * A bad reading latches FJA_FAULT_BIT_SENSOR in the controller (zero current,
  * fault output on) and is never fed to it: the controller gets that
  * encoder's last good angle with sensors_ok = false.  The unwrapping resumes
  * from the last good raw value.  FJA_CMD_CLEAR_FAULT clears the latch; a
@@ -34,11 +34,11 @@
  * restarts the command watchdog: with cfg.command_timeout_ticks = T > 0
  * (default 100, 100 ms), T consecutive ticks without an accepted command
  * while the controller is in an active mode (not DISABLED), or while an
- * identification runs, latch FJA_APP_FAULT_WATCHDOG.  T = 0 turns it off,
+ * identification runs, latch FJA_FAULT_WATCHDOG.  T = 0 turns it off,
  * and that stands as FJA_APP_WARN_WATCHDOG_OFF in every STATUS frame.
  *
  * Supervision (fja_app_sup.c).  Every cause has its own code
- * (fja_app_fault_t), latched on the tick it is detected, with zero current
+ * (fja_fault_t), latched on the tick it is detected, with zero current
  * and the fault output on in that same tick (the controller's matching
  * fault bit: SENSOR for the encoders, EXTERNAL for the application's own
  * causes); one FAULT frame per cause goes out on its latching tick, the
@@ -72,7 +72,7 @@
  * silently and counted in can_rx_ignored.  A frame for this node (or the
  * broadcast node 0) that does not decode, or whose command the application
  * refuses, changes nothing, is counted in can_rx_rejected and is answered
- * by an ERROR frame naming the reason (fja_can_err_t).  A STATUS frame goes
+ * by an ERROR frame naming the reason (fja_can_reason_t).  A STATUS frame goes
  * out every cfg.telemetry_div ticks.  A transmit queue that is full drops
  * the frame (can_tx_dropped); it is not a fault.
  *
@@ -82,7 +82,7 @@
  * (cfg.joint_grounded), after an ARM_IDENT within cfg.arm_window_ticks (one
  * start per arming), with the joint moved by at most
  * FJA_APP_ARM_STILL_COUNTS since the arming, never from the broadcast node
- * (both frames: FJA_CAN_ERR_BROADCAST), and only while the controller is
+ * (both frames: FJA_ERR_CAN_BROADCAST), and only while the controller is
  * DISABLED, no fault is latched and no identification runs (else
  * FJA_ERR_STATE); its parameters
  * go through fja_ident_init with the tick period and the current limit of
@@ -137,7 +137,7 @@
  * SET_MODE is refused while it runs; the command timeout applies (the
  * mode is active).  Progress and outcome: tel.cal_*.
  *
- * HAL failures.  A failed current write latches FJA_FAULT_EXTERNAL and
+ * HAL failures.  A failed current write latches FJA_FAULT_BIT_EXTERNAL and
  * turns the fault output on the same tick; any HAL error other than an
  * empty receive queue is counted in hal_errors.
  *
@@ -205,31 +205,9 @@ typedef struct {
                                       joint_enc.counts_per_rev */
 } fja_app_cfg_t;
 
-/**
- * Fault causes (one code each; FAULT frame byte 0, fja_app_telemetry_t).
- * "value" is what the FAULT frame carries for the cause.
- */
-typedef enum {
-    FJA_APP_FAULT_NONE = 0,
-    FJA_APP_FAULT_DEFLECTION = 1,      /**< controller: spring deflection limit; value: rad */
-    FJA_APP_FAULT_VELOCITY = 2,        /**< controller: motor speed limit; value: motor step per
-                                            tick / period, rad/s */
-    FJA_APP_FAULT_SENSOR = 3,          /**< controller: a non-finite angle or output; value: 0 */
-    FJA_APP_FAULT_ENC_MOTOR = 4,       /**< motor encoder bad; value: fja_enc_bad_t (4: readout) */
-    FJA_APP_FAULT_ENC_JOINT = 5,       /**< joint encoder bad; value: as ENC_MOTOR */
-    FJA_APP_FAULT_WATCHDOG = 6,        /**< no command for command_timeout_ticks; value: ticks */
-    FJA_APP_FAULT_JOINT_JUMP = 7,      /**< joint moved faster than joint_speed_max; value: rad/s */
-    FJA_APP_FAULT_DEFLECTION_RATE = 8, /**< deflection changed faster than both encoders allow;
-                                            value: rad/s */
-    FJA_APP_FAULT_DOB = 9,       /**< |DOB estimate - k theta_h| above dob_max_nm; value: N m */
-    FJA_APP_FAULT_DEADLINE = 10, /**< repeated late or doubled ticks; value: last interval,
-                                      us */
-    FJA_APP_FAULT_CURRENT_WRITE = 11, /**< the HAL refused the current command; value: its code */
-    FJA_APP_FAULT_BUS_OFF = 12,       /**< the CAN port is bus-off or stopped; value: TEC */
-    FJA_APP_FAULT_PARAMS = 13,        /**< booted on defaults: no valid stored parameters;
-                                           value: fja_params_boot_t */
-    FJA_APP_FAULT_COUNT_ = 14
-} fja_app_fault_t;
+/* Fault causes: fja_fault_t, the table of firmware/control/fja_fault.h
+ * (FAULT frame byte 0, the counters of fja_app_telemetry_t, the controller
+ * bit each latches; "value" there is what the FAULT frame carries). */
 
 /** Warnings (STATUS byte 1 bit 6 while any is set; fja_app_telemetry_t.warnings). */
 enum {
@@ -351,8 +329,8 @@ typedef struct {
     uint32_t can_rx_rejected;    /**< frames for this node rejected (ERROR frame sent) */
     uint32_t can_rx_ignored;     /**< frames for other nodes */
     uint32_t can_tx_dropped;     /**< frames the transmit queue refused */
-    int32_t last_reject_reason;  /**< fja_can_err_t of the last rejected frame */
-    int32_t last_reject_app_err; /**< fja_err_t when that reason was FJA_CAN_ERR_REJECTED */
+    int32_t last_reject_reason;  /**< fja_can_reason_t of the last rejected frame */
+    int32_t last_reject_app_err; /**< fja_err_t when that reason was FJA_CAN_REASON_REJECTED */
     uint32_t hal_errors;
     float current_cmd_a; /**< current written to the HAL this tick (0 when faulted) */
     /* Identification (also updated when START_IDENT / STOP_IDENT is accepted). */
@@ -362,11 +340,11 @@ typedef struct {
     uint32_t ident_tick;         /**< IDENT ticks run so far in the present/last sequence */
     uint32_t ident_length_ticks; /**< length of the present/last sequence */
     /* Supervision. */
-    uint32_t fault_causes;      /**< latched causes, bit (1 << fja_app_fault_t) */
-    fja_app_fault_t fault_code; /**< first cause latched since the last clear, NONE if none */
+    uint32_t fault_causes;      /**< latched causes, bit (1 << fja_fault_t) */
+    fja_fault_t fault_code; /**< first cause latched since the last clear, NONE if none */
     uint32_t fault_tick;        /**< ticks at which it latched */
-    float fault_value;          /**< its value (see fja_app_fault_t) */
-    uint32_t fault_count[FJA_APP_FAULT_COUNT_]; /**< latchings per cause since init */
+    float fault_value;          /**< its value (see fja_fault_t) */
+    uint32_t fault_count[FJA_FAULT_COUNT_]; /**< latchings per cause since init */
     uint32_t warnings;                          /**< FJA_APP_WARN_* */
     uint32_t deadline_misses;         /**< tick intervals off by more than 50 % since init */
     uint32_t last_interval_us;        /**< time since the previous step */
@@ -439,6 +417,11 @@ typedef struct {
  * 2..2^32, counts_per_rev <= 0, direction not +-1, node id outside 1..63,
  * stale_ticks 0), FJA_ERR_NONFINITE (counts_per_rev), or the controller's
  * error; *app is untouched on error.  Thread context (solves the design).
+ * @retval FJA_OK initialised
+ * @retval FJA_ERR_NULL app or cfg is NULL
+ * @retval FJA_ERR_RANGE a value outside its range (see above)
+ * @retval FJA_ERR_NONFINITE a value is NaN or infinite
+ * @retval FJA_ERR_DESIGN the controller has no stable design for cfg.ctrl
  */
 int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg);
 
@@ -447,6 +430,7 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg);
  * no instance: 0 or its error.  For validating a stored configuration
  * without a whole fja_app_t on the stack (fja_params_decode).  Thread
  * context.
+ * @retval FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE, FJA_ERR_NONFINITE, FJA_ERR_DESIGN as fja_app_init
  */
 int fja_app_check_cfg(const fja_app_cfg_t *cfg);
 
@@ -466,13 +450,18 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal);
  * identification parameter fja_ident_init refuses), FJA_ERR_NONFINITE (a
  * NaN or infinite value).  Call it from the control interrupt or with it masked:
  * it is not reentrant with fja_app_step on the same instance.
+ * @retval FJA_OK applied
+ * @retval FJA_ERR_NULL app or cmd is NULL
+ * @retval FJA_ERR_STATE not allowed now (see above)
+ * @retval FJA_ERR_RANGE a value out of range (see above)
+ * @retval FJA_ERR_NONFINITE a NaN or infinite value
  */
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
 
 /**
  * Tell the application what the parameter store found at boot
  * (fja_params_boot_t of fja_params.h, 0 = stored).  Anything but a stored
- * record latches FJA_APP_FAULT_PARAMS (value: the boot code; a FAULT frame
+ * record latches FJA_FAULT_PARAMS (value: the boot code; a FAULT frame
  * goes out through hal when it is not NULL) and sets
  * FJA_APP_WARN_PARAMS_DEFAULT: a joint running on defaults instead of its
  * calibration does not drive until a host has seen that and sent
@@ -487,6 +476,9 @@ void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot);
  * copy of the running configuration.  PARAM_* commands are refused
  * (FJA_ERR_STATE) without it.  Edits apply at the next boot: the running
  * configuration never changes under the controller.  Thread context.
+ * @retval FJA_OK attached
+ * @retval FJA_ERR_NULL app, store or staged is NULL
+ * @retval FJA_ERR_STATE app not initialised
  */
 int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_app_cfg_t *staged);
 
@@ -494,6 +486,10 @@ int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_ap
  * Read a parameter by index (fja_params.h): the staged configuration's
  * 0 .. FJA_PARAMS_COUNT - 1 (FJA_ERR_STATE without a store), the fault
  * counters, the boot status and the warnings.  0 or FJA_ERR_RANGE / NULL.
+ * @retval FJA_OK *value set
+ * @retval FJA_ERR_NULL app or value is NULL
+ * @retval FJA_ERR_RANGE no such index
+ * @retval FJA_ERR_STATE a record index without a store
  */
 int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value);
 
@@ -519,6 +515,9 @@ bool fja_app_save_pending(const fja_app_t *app);
 /**
  * The last accepted calibration run's coefficients: 0 with *out set,
  * FJA_ERR_STATE when no run has been accepted since init, FJA_ERR_NULL.
+ * @retval FJA_OK *out set
+ * @retval FJA_ERR_NULL app or out is NULL
+ * @retval FJA_ERR_STATE no run accepted since init
  */
 int fja_app_cal_result(const fja_app_t *app, fja_cal_cfg_t *out);
 

@@ -117,7 +117,7 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value)
         return FJA_ERR_NULL;
     }
     if (index >= FJA_PARAMS_INDEX_FAULT_COUNT &&
-        index < FJA_PARAMS_INDEX_FAULT_COUNT + (uint16_t)FJA_APP_FAULT_COUNT_) {
+        index < FJA_PARAMS_INDEX_FAULT_COUNT + (uint16_t)FJA_FAULT_COUNT_) {
         *value = app->tel.fault_count[index - FJA_PARAMS_INDEX_FAULT_COUNT];
         return FJA_OK;
     }
@@ -315,20 +315,20 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
 
 /* ---- CAN receive ------------------------------------------------------------- */
 
-static void reject_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f, int reason,
+static void reject_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f, int err,
                          int app_err)
 {
     app->tel.can_rx_rejected++;
-    app->tel.last_reject_reason = reason;
+    app->tel.last_reject_reason = fja_can_reason_of(err);
     app->tel.last_reject_app_err = app_err;
     const fja_can_error_info_t e = {
-        .reason = (int8_t)reason,
+        .reason = (int8_t)fja_can_reason_of(err),
         .function = fja_can_function_of(f),
         .app_err = (int8_t)app_err,
         .reject_count = (uint8_t)(app->tel.can_rx_rejected & 0xFFu),
     };
     fja_hal_can_frame_t reply;
-    if (fja_can_encode_error(app->cfg->can_node_id, &e, &reply) == FJA_CAN_OK) {
+    if (fja_can_encode_error(app->cfg->can_node_id, &e, &reply) == FJA_OK) {
         fja_app_send_frame(app, hal, &reply);
     }
 }
@@ -353,23 +353,23 @@ static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
 {
     fja_cmd_t cmd;
     const int rc = fja_can_decode_cmd(f, app->cfg->can_node_id, &cmd);
-    if (rc == FJA_CAN_ERR_NODE) {
+    if (rc == FJA_ERR_CAN_NODE) {
         app->tel.can_rx_ignored++;
         return;
     }
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         reject_frame(app, hal, f, rc, FJA_OK);
         return;
     }
     /* Identification drives a joint by itself, and a parameter write or
      * save changes one joint's configuration: never from a broadcast. */
     if (!broadcast_allowed(cmd.kind) && (f->id & 0x3Fu) == FJA_CAN_NODE_BROADCAST) {
-        reject_frame(app, hal, f, FJA_CAN_ERR_BROADCAST, FJA_OK);
+        reject_frame(app, hal, f, FJA_ERR_CAN_BROADCAST, FJA_OK);
         return;
     }
     const int err = fja_app_command(app, &cmd);
     if (err != FJA_OK) {
-        reject_frame(app, hal, f, FJA_CAN_ERR_REJECTED, err);
+        reject_frame(app, hal, f, FJA_ERR_CAN_REJECTED, err);
         return;
     }
     app->tel.can_rx_ok++;
@@ -402,10 +402,10 @@ void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal)
     for (uint32_t n = 0; n < FJA_APP_MAX_RX_PER_TICK; ++n) {
         fja_hal_can_frame_t f;
         const int rc = fja_hal_can_receive(hal, &f);
-        if (rc == FJA_HAL_ERR_EMPTY) {
+        if (rc == FJA_ERR_HAL_EMPTY) {
             break;
         }
-        if (rc != FJA_HAL_OK) {
+        if (rc != FJA_OK) {
             app->tel.hal_errors++;
             break;
         }
@@ -416,7 +416,7 @@ void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal)
 void fja_app_send_param_value(fja_app_t *app, fja_hal_t *hal, const fja_can_param_value_t *pv)
 {
     fja_hal_can_frame_t r;
-    if (fja_can_encode_param_value(app->cfg->can_node_id, pv, &r) == FJA_CAN_OK) {
+    if (fja_can_encode_param_value(app->cfg->can_node_id, pv, &r) == FJA_OK) {
         fja_app_send_frame(app, hal, &r);
     }
 }

@@ -64,7 +64,7 @@ void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out);
  * and, the first time since the last clear, the counter, the first-cause
  * record and a FAULT frame.
  */
-void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float value);
+void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_fault_t code, float value);
 
 /** Forget the latched causes (CLEAR_FAULT); the counters stay. */
 void fja_app_sup_clear(fja_app_t *app);

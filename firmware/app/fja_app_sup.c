@@ -12,36 +12,17 @@
 #include "fja_app_internal.h"
 #include "fja_can_proto.h"
 
-/* Controller fault bit that stands for a cause: the encoder faults are
- * sensor faults, the controller's own are latched by it already, every
- * other cause is the application's (EXTERNAL). */
-static uint32_t ctrl_bit_of(fja_app_fault_t code)
-{
-    switch (code) {
-    case FJA_APP_FAULT_ENC_MOTOR:
-    case FJA_APP_FAULT_ENC_JOINT:
-    case FJA_APP_FAULT_SENSOR:
-        return FJA_FAULT_SENSOR;
-    case FJA_APP_FAULT_DEFLECTION:
-        return FJA_FAULT_DEFLECTION;
-    case FJA_APP_FAULT_VELOCITY:
-        return FJA_FAULT_VELOCITY;
-    default:
-        return FJA_FAULT_EXTERNAL;
-    }
-}
-
-void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float value)
+void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_fault_t code, float value)
 {
     fja_app_telemetry_t *tel = &app->tel;
-    fja_ctrl_raise_fault(&app->ctrl, ctrl_bit_of(code));
+    fja_ctrl_raise_fault(&app->ctrl, fja_fault_bit(code)); /* the table's bit */
     const uint32_t bit = 1u << (uint32_t)code;
     if ((tel->fault_causes & bit) != 0u) {
         return; /* latched already: one event per latching */
     }
     tel->fault_causes |= bit;
     tel->fault_count[code]++;
-    if (tel->fault_code == FJA_APP_FAULT_NONE) {
+    if (tel->fault_code == FJA_FAULT_NONE) {
         tel->fault_code = code;
         tel->fault_tick = tel->ticks;
         tel->fault_value = value;
@@ -52,7 +33,7 @@ void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float va
         .value = value,
     };
     fja_hal_can_frame_t f;
-    if (hal != NULL && fja_can_encode_fault(app->cfg->can_node_id, &ev, &f) == FJA_CAN_OK) {
+    if (hal != NULL && fja_can_encode_fault(app->cfg->can_node_id, &ev, &f) == FJA_OK) {
         fja_app_send_frame(app, hal, &f);
     }
 }
@@ -60,7 +41,7 @@ void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float va
 void fja_app_sup_clear(fja_app_t *app)
 {
     app->tel.fault_causes = 0u;
-    app->tel.fault_code = FJA_APP_FAULT_NONE;
+    app->tel.fault_code = FJA_FAULT_NONE;
     app->tel.fault_tick = 0u;
     app->tel.fault_value = 0.0f;
 }
@@ -98,7 +79,7 @@ void fja_app_sup_timing(fja_app_t *app, fja_hal_t *hal)
         const uint8_t limit = app->cfg->deadline_miss_limit;
         /* popcount >= limit >= 1 needs a bit set: most ticks skip the count */
         if (limit != 0u && app->miss_history != 0u && popcount32(app->miss_history) >= limit) {
-            fja_app_trip(app, hal, FJA_APP_FAULT_DEADLINE, (float)app->tel.last_interval_us);
+            fja_app_trip(app, hal, FJA_FAULT_DEADLINE, (float)app->tel.last_interval_us);
         }
     }
     app->prev_time_us = now_us;
@@ -109,12 +90,12 @@ void fja_app_sup_bus(fja_app_t *app, fja_hal_t *hal)
 {
     fja_hal_can_status_t st;
     const int rc = fja_hal_can_status(hal, &st);
-    if (rc != FJA_HAL_OK) {
+    if (rc != FJA_OK) {
         app->tel.hal_errors++;
         return; /* no state to judge; the watchdog covers a port that hears nothing */
     }
     if (st.state == FJA_HAL_CAN_BUS_OFF || st.state == FJA_HAL_CAN_STOPPED) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_BUS_OFF, (float)st.tx_errors);
+        fja_app_trip(app, hal, FJA_FAULT_BUS_OFF, (float)st.tx_errors);
     }
 }
 
@@ -129,11 +110,11 @@ void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool 
 {
     const fja_app_cfg_t *cfg = app->cfg;
     if (!motor_ok) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_ENC_MOTOR,
+        fja_app_trip(app, hal, FJA_FAULT_ENC_MOTOR,
                      readout_ok ? (float)fja_enc_bad_reason(&app->motor) : 4.0f);
     }
     if (!joint_ok) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_ENC_JOINT,
+        fja_app_trip(app, hal, FJA_FAULT_ENC_JOINT,
                      readout_ok ? (float)fja_enc_bad_reason(&app->joint) : 4.0f);
     }
     if (app->ticks_since_good < UINT32_MAX) {
@@ -172,11 +153,11 @@ void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool 
             app->tel.peak_deflection_rate_rad_s = d_rate;
         }
         if (fabsf(dj) > cfg->joint_speed_max_rad_s * t_s + qj) {
-            fja_app_trip(app, hal, FJA_APP_FAULT_JOINT_JUMP, j_rate);
+            fja_app_trip(app, hal, FJA_FAULT_JOINT_JUMP, j_rate);
         }
         if (fabsf(ddefl) >
             (cfg->joint_speed_max_rad_s + cfg->ctrl.velocity_max_rad_s) * t_s + qj + qm) {
-            fja_app_trip(app, hal, FJA_APP_FAULT_DEFLECTION_RATE, d_rate);
+            fja_app_trip(app, hal, FJA_FAULT_DEFLECTION_RATE, d_rate);
         }
     }
     app->prev_motor_count = m;
@@ -189,18 +170,18 @@ void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint3
 {
     const fja_app_cfg_t *cfg = app->cfg;
     const uint32_t fresh = out->fault & ~fault_before;
-    if ((fresh & FJA_FAULT_DEFLECTION) != 0u) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_DEFLECTION,
+    if ((fresh & FJA_FAULT_BIT_DEFLECTION) != 0u) {
+        fja_app_trip(app, hal, FJA_FAULT_DEFLECTION,
                      out->tau_a_nm / cfg->ctrl.design.stiffness_nm_rad);
     }
-    if ((fresh & FJA_FAULT_VELOCITY) != 0u) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_VELOCITY, app->motor_rate_rad_s);
+    if ((fresh & FJA_FAULT_BIT_VELOCITY) != 0u) {
+        fja_app_trip(app, hal, FJA_FAULT_VELOCITY, app->motor_rate_rad_s);
     }
-    if ((fresh & FJA_FAULT_SENSOR) != 0u) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_SENSOR, 0.0f);
+    if ((fresh & FJA_FAULT_BIT_SENSOR) != 0u) {
+        fja_app_trip(app, hal, FJA_FAULT_SENSOR, 0.0f);
     }
     if (out->fault == 0u && !isfinite(out->current_a)) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_SENSOR, 0.0f);
+        fja_app_trip(app, hal, FJA_FAULT_SENSOR, 0.0f);
     }
     /* The DOB's equivalent disturbance d = P_n^-1 theta_m - u holds the
      * spring's pull towards the joint, k theta_h (P_n springs the motor to
@@ -216,7 +197,7 @@ void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint3
         app->tel.peak_dob_nm = dob_rest;
     }
     if (dob_acts && !(dob_rest <= cfg->dob_max_nm)) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_DOB, dob_rest);
+        fja_app_trip(app, hal, FJA_FAULT_DOB, dob_rest);
     }
     /* A cause latched after the controller's step: the output of this
      * tick is already the safe one. */

@@ -173,9 +173,9 @@ _Static_assert(offsetof(fja_cmd_t, cal_speed_rad_s) == offsetof(fja_cmd_t, ident
 static int check_frame(const fja_hal_can_frame_t *f)
 {
     if (f->extended || f->id > FJA_CAN_ID_MAX) {
-        return FJA_CAN_ERR_EXTENDED;
+        return FJA_ERR_CAN_EXTENDED;
     }
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 /* 1 + the DLC of each command function; 0 for every other code (replies,
@@ -201,7 +201,7 @@ static const uint8_t command_dlc_plus1[32] = {
 
 uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame)
 {
-    if (frame == NULL || check_frame(frame) != FJA_CAN_OK) {
+    if (frame == NULL || check_frame(frame) != FJA_OK) {
         return FJA_CAN_FN_NONE;
     }
     return (uint8_t)((frame->id >> 6) & 0x1Fu);
@@ -213,60 +213,60 @@ static int check_payload(uint32_t fn, const uint8_t *d, uint8_t my_node)
 {
     switch (fn) {
     case FJA_CAN_FN_SET_MODE:
-        return d[0] < (uint8_t)FJA_MODE_COUNT_ ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+        return d[0] < (uint8_t)FJA_MODE_COUNT_ ? FJA_OK : FJA_ERR_RANGE;
     case FJA_CAN_FN_SET_TORQUE:
     case FJA_CAN_FN_START_CAL:
-        return f32_bits_finite(get_u32(d)) ? FJA_CAN_OK : FJA_CAN_ERR_NONFINITE;
+        return f32_bits_finite(get_u32(d)) ? FJA_OK : FJA_ERR_NONFINITE;
     case FJA_CAN_FN_ARM_IDENT:
         /* The key and this node's own id: a frame that arms by accident
          * (a stray DLC-2 frame, one meant for another node) is refused. */
-        return (d[0] == FJA_CAN_ARM_KEY && d[1] == my_node) ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+        return (d[0] == FJA_CAN_ARM_KEY && d[1] == my_node) ? FJA_OK : FJA_ERR_RANGE;
     case FJA_CAN_FN_PARAM_CMD:
-        return (d[0] >= 1u && d[0] <= 3u) ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+        return (d[0] >= 1u && d[0] <= 3u) ? FJA_OK : FJA_ERR_RANGE;
     case FJA_CAN_FN_START_IDENT:
-        return d[0] < (uint8_t)FJA_IDENT_KIND_COUNT_ ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+        return d[0] < (uint8_t)FJA_IDENT_KIND_COUNT_ ? FJA_OK : FJA_ERR_RANGE;
     case FJA_CAN_FN_SET_STRUCTURE:
-        return d[0] < (uint8_t)FJA_STRUCT_COUNT_ ? FJA_CAN_OK : FJA_CAN_ERR_RANGE;
+        return d[0] < (uint8_t)FJA_STRUCT_COUNT_ ? FJA_OK : FJA_ERR_RANGE;
     default: /* every bit pattern is valid */
-        return FJA_CAN_OK;
+        return FJA_OK;
     }
 }
 
 int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cmd_t *cmd)
 {
     if (frame == NULL || cmd == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (my_node == FJA_CAN_NODE_BROADCAST || my_node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     /* What is not one of this joint's commands is other devices' traffic
      * (a 29-bit frame, CANopen NMT, another node, a reply or drive-link
      * frame, an unassigned function): none of this node's business, so it
      * is reported as NODE, which the application drops silently. */
-    if (check_frame(frame) != FJA_CAN_OK) {
-        return FJA_CAN_ERR_NODE;
+    if (check_frame(frame) != FJA_OK) {
+        return FJA_ERR_CAN_NODE;
     }
     const uint32_t node = frame->id & 0x3Fu;
     if (node != my_node && node != FJA_CAN_NODE_BROADCAST) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     const uint32_t fn = (frame->id >> 6) & 0x1Fu;
     const uint8_t dlc_plus1 = command_dlc_plus1[fn];
     if (dlc_plus1 == 0u) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     if (frame->rtr) {
-        return FJA_CAN_ERR_RTR;
+        return FJA_ERR_CAN_RTR;
     }
     const uint8_t dlc_want = (uint8_t)(dlc_plus1 - 1u);
     if (frame->dlc != dlc_want) {
-        return FJA_CAN_ERR_DLC;
+        return FJA_ERR_CAN_DLC;
     }
 
     const uint8_t *d = frame->data;
     const int prc = check_payload(fn, d, my_node);
-    if (prc != FJA_CAN_OK) {
+    if (prc != FJA_OK) {
         return prc; /* *cmd untouched */
     }
     /* Nothing can fail from here: the command is written in place (a copy
@@ -348,29 +348,29 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
         c->structure = (fja_structure_t)d[0];
         break;
     }
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *frame)
 {
     if (cmd == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     fja_hal_can_frame_t f;
     switch (cmd->kind) {
     case FJA_CMD_SET_MODE:
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
-            return FJA_CAN_ERR_RANGE;
+            return FJA_ERR_RANGE;
         }
         frame_start(&f, FJA_CAN_FN_SET_MODE, node, 1u);
         f.data[0] = (uint8_t)cmd->mode;
         break;
     case FJA_CMD_SET_TORQUE:
         if (!isfinite(cmd->tau_des_nm)) {
-            return FJA_CAN_ERR_NONFINITE;
+            return FJA_ERR_NONFINITE;
         }
         frame_start(&f, FJA_CAN_FN_SET_TORQUE, node, 4u);
         put_f32(f.data, cmd->tau_des_nm);
@@ -378,7 +378,7 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
     case FJA_CMD_SET_IMPEDANCE: {
         if (!isfinite(cmd->imp_setpoint_rad) || !isfinite(cmd->imp_stiffness_nm_rad) ||
             !isfinite(cmd->imp_damping_nms) || !isfinite(cmd->imp_tau_offset_nm)) {
-            return FJA_CAN_ERR_NONFINITE;
+            return FJA_ERR_NONFINITE;
         }
         int32_t sp, k, b, off;
         if (!to_fixed(cmd->imp_setpoint_rad, 1.0f / FJA_CAN_IMP_SETPOINT_LSB_RAD, INT16_MIN,
@@ -389,7 +389,7 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
                       &b) ||
             !to_fixed(cmd->imp_tau_offset_nm, 1.0f / FJA_CAN_TORQUE_LSB_NM, INT16_MIN, INT16_MAX,
                       &off)) {
-            return FJA_CAN_ERR_RANGE;
+            return FJA_ERR_RANGE;
         }
         frame_start(&f, FJA_CAN_FN_SET_IMPEDANCE, node, 8u);
         put_i16(&f.data[0], (int16_t)sp);
@@ -403,7 +403,7 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         break;
     case FJA_CMD_SET_STRUCTURE:
         if ((unsigned)cmd->structure >= (unsigned)FJA_STRUCT_COUNT_) {
-            return FJA_CAN_ERR_RANGE;
+            return FJA_ERR_RANGE;
         }
         frame_start(&f, FJA_CAN_FN_SET_STRUCTURE, node, 1u);
         f.data[0] = (uint8_t)cmd->structure;
@@ -421,7 +421,7 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         break;
     case FJA_CMD_START_CAL:
         if (!isfinite(cmd->cal_speed_rad_s)) {
-            return FJA_CAN_ERR_NONFINITE;
+            return FJA_ERR_NONFINITE;
         }
         frame_start(&f, FJA_CAN_FN_START_CAL, node, 5u);
         put_f32(f.data, cmd->cal_speed_rad_s);
@@ -448,24 +448,24 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         if (!isfinite(cmd->ident_amplitude_a) || !isfinite(cmd->ident_duration_s) ||
             !isfinite(cmd->ident_bias_a) || !isfinite(cmd->ident_chirp_f0_hz) ||
             !isfinite(cmd->ident_chirp_f1_hz)) {
-            return FJA_CAN_ERR_NONFINITE;
+            return FJA_ERR_NONFINITE;
         }
         if ((unsigned)cmd->ident_kind >= (unsigned)FJA_IDENT_KIND_COUNT_) {
-            return FJA_CAN_ERR_RANGE;
+            return FJA_ERR_RANGE;
         }
         int32_t amp, dur, bias, shape;
         if (!to_fixed(cmd->ident_amplitude_a, FJA_CAN_IDENT_COUNTS_PER_A, 0, UINT16_MAX, &amp) ||
             !to_fixed(cmd->ident_duration_s, 1.0f / FJA_CAN_IDENT_DURATION_LSB_S, 0, UINT16_MAX,
                       &dur) ||
             !to_fixed(cmd->ident_bias_a, FJA_CAN_IDENT_COUNTS_PER_A, INT16_MIN, INT16_MAX, &bias)) {
-            return FJA_CAN_ERR_RANGE;
+            return FJA_ERR_RANGE;
         }
         if (cmd->ident_kind == FJA_IDENT_PRBS) {
             if ((cmd->ident_prbs_order != 0u &&
                  cmd->ident_prbs_order != FJA_APP_IDENT_PRBS_ORDER) ||
                 (cmd->ident_prbs_seed != 0u && cmd->ident_prbs_seed != FJA_APP_IDENT_PRBS_SEED) ||
                 cmd->ident_prbs_hold_ticks > 255u) {
-                return FJA_CAN_ERR_RANGE;
+                return FJA_ERR_RANGE;
             }
             shape = (int32_t)cmd->ident_prbs_hold_ticks;
         } else if (cmd->ident_chirp_f0_hz == 0.0f && cmd->ident_chirp_f1_hz == 0.0f) {
@@ -473,7 +473,7 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         } else {
             if (cmd->ident_chirp_f0_hz != FJA_APP_IDENT_CHIRP_F0_HZ ||
                 !to_fixed(cmd->ident_chirp_f1_hz, 1.0f, 1, 255, &shape)) {
-                return FJA_CAN_ERR_RANGE;
+                return FJA_ERR_RANGE;
             }
         }
         frame_start(&f, FJA_CAN_FN_START_IDENT, node, 8u);
@@ -485,19 +485,19 @@ int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *
         break;
     }
     default:
-        return FJA_CAN_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *frame = f;
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_encode_status(uint8_t node, const fja_can_status_t *st, fja_hal_can_frame_t *frame)
 {
     if (st == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     frame_start(frame, FJA_CAN_FN_STATUS, node, 8u);
     frame->data[0] = (uint8_t)st->mode;
@@ -506,7 +506,7 @@ int fja_can_encode_status(uint8_t node, const fja_can_status_t *st, fja_hal_can_
     frame->data[3] = st->counter;
     put_i16(&frame->data[4], torque_field(st->tau_a_nm));
     put_i16(&frame->data[6], torque_field(st->tau_des_nm));
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 /* Shared front of the reply decoders. */
@@ -514,31 +514,31 @@ static int check_reply(const fja_hal_can_frame_t *frame, uint32_t function, uint
                        uint8_t *node)
 {
     int rc = check_frame(frame);
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     if (frame->rtr) {
-        return FJA_CAN_ERR_RTR;
+        return FJA_ERR_CAN_RTR;
     }
     if (((frame->id >> 6) & 0x1Fu) != function) {
-        return FJA_CAN_ERR_FUNCTION;
+        return FJA_ERR_CAN_FUNCTION;
     }
     if (frame->dlc != dlc) {
-        return FJA_CAN_ERR_DLC;
+        return FJA_ERR_CAN_DLC;
     }
     if (node != NULL) {
         *node = (uint8_t)(frame->id & 0x3Fu);
     }
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_decode_status(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_status_t *st)
 {
     if (frame == NULL || st == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     int rc = check_reply(frame, FJA_CAN_FN_STATUS, 8u, node);
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     st->mode = (fja_mode_t)frame->data[0];
@@ -547,16 +547,16 @@ int fja_can_decode_status(const fja_hal_can_frame_t *frame, uint8_t *node, fja_c
     st->counter = frame->data[3];
     st->tau_a_nm = torque_value(get_i16(&frame->data[4]));
     st->tau_des_nm = torque_value(get_i16(&frame->data[6]));
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_encode_error(uint8_t node, const fja_can_error_info_t *e, fja_hal_can_frame_t *frame)
 {
     if (e == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     frame_start(frame, FJA_CAN_FN_ERROR, node, 4u);
     /* On the wire the reason is the positive code, so a bus dump reads 06
@@ -565,95 +565,91 @@ int fja_can_encode_error(uint8_t node, const fja_can_error_info_t *e, fja_hal_ca
     frame->data[1] = e->function;
     frame->data[2] = (uint8_t)e->app_err;
     frame->data[3] = e->reject_count;
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_decode_error(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_error_info_t *e)
 {
     if (frame == NULL || e == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     int rc = check_reply(frame, FJA_CAN_FN_ERROR, 4u, node);
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     e->reason = (int8_t)(-(int)frame->data[0]);
     e->function = frame->data[1];
     e->app_err = (int8_t)frame->data[2];
     e->reject_count = frame->data[3];
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_encode_ident_log(uint8_t node, const fja_can_ident_log_t *lg,
                              fja_hal_can_frame_t *frame)
 {
     if (lg == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     frame_start(frame, FJA_CAN_FN_IDENT_LOG, node, 8u);
     put_u32(&frame->data[0], (uint32_t)lg->motor_count);
     put_i16(&frame->data[4], lg->joint_count);
     put_i16(&frame->data[6], current_field(lg->current_a));
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_decode_ident_log(const fja_hal_can_frame_t *frame, uint8_t *node,
                              fja_can_ident_log_t *lg)
 {
     if (frame == NULL || lg == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     int rc = check_reply(frame, FJA_CAN_FN_IDENT_LOG, 8u, node);
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     lg->motor_count = i32_of_bits(get_u32(&frame->data[0]));
     lg->joint_count = get_i16(&frame->data[4]);
     const int16_t i_raw = get_i16(&frame->data[6]);
     lg->current_a = i_raw == FJA_CAN_CURRENT_NA ? NAN : (float)i_raw * FJA_CAN_IDENT_CURRENT_LSB_A;
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
-const char *fja_can_err_name(int err)
+fja_can_reason_t fja_can_reason_of(int err)
 {
     switch (err) {
-    case FJA_CAN_OK:
-        return "ok";
-    case FJA_CAN_ERR_NULL:
-        return "NULL argument";
-    case FJA_CAN_ERR_EXTENDED:
-        return "not an 11-bit identifier";
-    case FJA_CAN_ERR_RTR:
-        return "remote request";
-    case FJA_CAN_ERR_NODE:
-        return "wrong node";
-    case FJA_CAN_ERR_FUNCTION:
-        return "unknown function";
-    case FJA_CAN_ERR_DLC:
-        return "wrong DLC";
-    case FJA_CAN_ERR_NONFINITE:
-        return "non-finite value";
-    case FJA_CAN_ERR_RANGE:
-        return "value out of range";
-    case FJA_CAN_ERR_REJECTED:
-        return "refused by the application";
-    case FJA_CAN_ERR_BROADCAST:
-        return "not allowed by broadcast";
+#define FJA_CAN_REASON_X_(name, value, code)                                                       \
+    case (code):                                                                                   \
+        return FJA_CAN_REASON_##name;
+        FJA_CAN_REASON_LIST(FJA_CAN_REASON_X_)
+#undef FJA_CAN_REASON_X_
     default:
-        return "unknown";
+        return FJA_CAN_REASON_NONE;
+    }
+}
+
+int fja_can_reason_err(int reason)
+{
+    switch (reason) {
+#define FJA_CAN_REASON_X_(name, value, code)                                                       \
+    case (value):                                                                                  \
+        return (code);
+        FJA_CAN_REASON_LIST(FJA_CAN_REASON_X_)
+#undef FJA_CAN_REASON_X_
+    default:
+        return FJA_ERR_RANGE;
     }
 }
 
 int fja_can_encode_fault(uint8_t node, const fja_can_fault_t *ev, fja_hal_can_frame_t *frame)
 {
     if (ev == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     frame_start(frame, FJA_CAN_FN_FAULT, node, 8u);
     frame->data[0] = ev->code;
@@ -661,55 +657,55 @@ int fja_can_encode_fault(uint8_t node, const fja_can_fault_t *ev, fja_hal_can_fr
     frame->data[2] = (uint8_t)((ev->tick >> 8) & 0xFFu);
     frame->data[3] = (uint8_t)((ev->tick >> 16) & 0xFFu);
     put_f32(&frame->data[4], ev->value);
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_decode_fault(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_fault_t *ev)
 {
     if (frame == NULL || ev == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const int rc = check_reply(frame, FJA_CAN_FN_FAULT, 8u, node);
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     ev->code = frame->data[0];
     ev->tick = (uint32_t)frame->data[1] | ((uint32_t)frame->data[2] << 8) |
                ((uint32_t)frame->data[3] << 16);
     ev->value = f32_from_bits(get_u32(&frame->data[4]));
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_encode_param_value(uint8_t node, const fja_can_param_value_t *pv,
                                fja_hal_can_frame_t *frame)
 {
     if (pv == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST || node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     frame_start(frame, FJA_CAN_FN_PARAM_VALUE, node, 8u);
     put_u16(frame->data, pv->index);
     frame->data[2] = pv->op;
     frame->data[3] = (uint8_t)pv->result;
     put_u32(&frame->data[4], pv->value);
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_decode_param_value(const fja_hal_can_frame_t *frame, uint8_t *node,
                                fja_can_param_value_t *pv)
 {
     if (frame == NULL || pv == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const int rc = check_reply(frame, FJA_CAN_FN_PARAM_VALUE, 8u, node);
-    if (rc != FJA_CAN_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     pv->index = get_u16(frame->data);
     pv->op = frame->data[2];
     pv->result = (int8_t)frame->data[3];
     pv->value = get_u32(&frame->data[4]);
-    return FJA_CAN_OK;
+    return FJA_OK;
 }

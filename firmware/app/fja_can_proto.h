@@ -34,10 +34,10 @@
  *                                                    watchdog, changes nothing else
  *  0x0D      0x340 + node  host>  2    ARM_IDENT     [0] 0xA5 (FJA_CAN_ARM_KEY)
  *                                                    [1] the node id again (never 0)
- *  0x0E      0x380 + node  >host  8    FAULT         [0] cause, fja_app_fault_t (fja_app.h)
+ *  0x0E      0x380 + node  >host  8    FAULT         [0] cause, fja_fault_t (fja_app.h)
  *                                                    [1..3] tick counter, low 24 bits
  *                                                    [4..7] value float32 (per cause)
- *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_err_t negated,
+ *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_reason_t negated,
  *                                                        3 or 6..10 (e.g. 06 = wrong DLC)
  *                                                    [1] function code of the rejected
  *                                                        frame, 0xFF if it had none
@@ -84,7 +84,7 @@
  * HEARTBEAT keeps the command watchdog (fja_app_cfg_t.command_timeout_ticks,
  * 100 ms by default) from expiring while a host holds a mode with no other
  * command to send.  ARM_IDENT, START_IDENT, START_CAL, PARAM_WRITE and
- * PARAM_CMD are refused from the broadcast node (FJA_CAN_ERR_BROADCAST);
+ * PARAM_CMD are refused from the broadcast node (FJA_ERR_CAN_BROADCAST);
  * PARAM_READ is answered, each node with its own VALUE frame.
  *
  * Joint-encoder calibration (fja_app.h, "Joint-encoder calibration"): a
@@ -120,9 +120,9 @@
  * CANopen NMT frame (id 0), a frame for another node, and a frame whose
  * function is not a command (replies of other joints, the drive link of
  * fja_drive_link.h, unassigned codes) make fja_can_decode_cmd report
- * FJA_CAN_ERR_NODE, and the application drops them silently.  A command that
+ * FJA_ERR_CAN_NODE, and the application drops them silently.  A command that
  * decodes but that the controller refuses (a mode change while a fault is
- * latched) is answered with reason FJA_CAN_ERR_REJECTED and the fja_err_t.
+ * latched) is answered with reason FJA_CAN_REASON_REJECTED and the fja_err_t.
  *
  * Everything here is a pure function of its arguments: no state, no HAL
  * calls, bounded, safe in interrupt context and on the host (tools).
@@ -184,24 +184,57 @@ enum {
 #define FJA_CAN_IDENT_DURATION_LSB_S     0.1f
 #define FJA_CAN_CURRENT_NA               INT16_MIN /**< IDENT_LOG current: not finite */
 
-/** Every code a function of this module returns (0 is success). */
+/*
+ * Return codes.  The functions of this module return FJA_OK or a code of
+ * fja_err_t (fja_err.h): FJA_ERR_NULL (a NULL pointer argument, never on
+ * the wire), FJA_ERR_CAN_EXTENDED (not an 11-bit identifier: 29-bit frame,
+ * or id > 0x7FF; reply decoders, decode_cmd reports NODE), FJA_ERR_CAN_RTR
+ * (a remote request; the protocol uses none), FJA_ERR_CAN_NODE (decode_cmd:
+ * not this node's command, another node or device, see above, dropped
+ * silently; encode: node id out of range), FJA_ERR_CAN_FUNCTION (not the
+ * function decoded; reply decoders, decode_cmd reports NODE),
+ * FJA_ERR_CAN_DLC (data length differs from the one the function defines),
+ * FJA_ERR_NONFINITE (a float field is NaN or infinite), FJA_ERR_RANGE (a
+ * field is out of range: mode, structure; on encode: not representable).
+ * The application adds FJA_ERR_CAN_REJECTED (decoded, but refused: see its
+ * fja_err_t) and FJA_ERR_CAN_BROADCAST (ARM_IDENT, START_IDENT, START_CAL,
+ * PARAM_WRITE or PARAM_CMD sent to the broadcast node).
+ */
+
+/**
+ * ERROR frame reasons: a wire enumeration, values stable.  Byte 0 of the
+ * frame carries the value negated (3, 6..10); fja_can_error_info_t.reason
+ * holds it as here.  Rows: (name, value, the fja_err_t it reports).
+ */
+#define FJA_CAN_REASON_LIST(X)                                                                     \
+    X(RTR, -3, FJA_ERR_CAN_RTR)                                                                    \
+    X(DLC, -6, FJA_ERR_CAN_DLC)                                                                    \
+    X(NONFINITE, -7, FJA_ERR_NONFINITE)                                                            \
+    X(RANGE, -8, FJA_ERR_RANGE)                                                                    \
+    X(REJECTED, -9, FJA_ERR_CAN_REJECTED)                                                          \
+    X(BROADCAST, -10, FJA_ERR_CAN_BROADCAST)
+
 typedef enum {
-    FJA_CAN_OK = 0,
-    FJA_CAN_ERR_NULL = -1,     /**< a NULL pointer argument (never on the wire) */
-    FJA_CAN_ERR_EXTENDED = -2, /**< not an 11-bit identifier: 29-bit frame, or id > 0x7FF
-                                    (reply decoders; decode_cmd reports NODE) */
-    FJA_CAN_ERR_RTR = -3,      /**< a remote request; the protocol uses none */
-    FJA_CAN_ERR_NODE = -4, /**< decode_cmd: not this node's command (another node or device,
-                                see above), dropped silently; encode: node id out of range */
-    FJA_CAN_ERR_FUNCTION = -5,  /**< not the function decoded (reply decoders; decode_cmd
-                                     reports NODE) */
-    FJA_CAN_ERR_DLC = -6,       /**< data length differs from the one the function defines */
-    FJA_CAN_ERR_NONFINITE = -7, /**< a float field is NaN or infinite */
-    FJA_CAN_ERR_RANGE =
-        -8, /**< a field is out of range (mode, structure; on encode: not representable) */
-    FJA_CAN_ERR_REJECTED = -9,  /**< decoded, but the application refused it (see the fja_err_t) */
-    FJA_CAN_ERR_BROADCAST = -10 /**< ARM_IDENT, START_IDENT, START_CAL, PARAM_WRITE or PARAM_CMD sent to the broadcast node */
-} fja_can_err_t;
+    FJA_CAN_REASON_NONE = 0, /**< not a reason: a code no ERROR frame reports */
+#define FJA_CAN_REASON_X_(name, value, err) FJA_CAN_REASON_##name = (value),
+    FJA_CAN_REASON_LIST(FJA_CAN_REASON_X_)
+#undef FJA_CAN_REASON_X_
+} fja_can_reason_t;
+
+/**
+ * The ERROR reason that reports err (a code of decode_cmd or the
+ * application's REJECTED / BROADCAST).
+ * @retval FJA_CAN_REASON_* the reason of err's FJA_CAN_REASON_LIST row
+ * @retval FJA_CAN_REASON_NONE err has no row (FJA_OK, NULL, NODE, ...)
+ */
+fja_can_reason_t fja_can_reason_of(int err);
+
+/**
+ * The fja_err_t an ERROR reason reports (for messages: fja_err_name).
+ * @retval FJA_ERR_* the code of reason's FJA_CAN_REASON_LIST row
+ * @retval FJA_ERR_RANGE reason is not a reason of the list
+ */
+int fja_can_reason_err(int reason);
 
 /** Telemetry carried by a STATUS frame. */
 typedef struct {
@@ -215,7 +248,7 @@ typedef struct {
 
 /** What an ERROR frame reports. */
 typedef struct {
-    int8_t reason;        /**< fja_can_err_t, negative (FJA_CAN_ERR_EXTENDED..REJECTED) */
+    int8_t reason;        /**< fja_can_reason_t (negative, FJA_CAN_REASON_RTR..BROADCAST) */
     uint8_t function;     /**< function code of the rejected frame, FJA_CAN_FN_NONE if none */
     int8_t app_err;       /**< fja_err_t when reason is REJECTED, else 0 */
     uint8_t reject_count; /**< rejected frames so far, mod 256 */
@@ -245,7 +278,11 @@ enum {
 };
 #define FJA_CAN_PARAM_NO_INDEX 0xFFFFu
 
-/** Encode / decode a PARAM_VALUE frame (node 1..63); codes as the other replies. */
+/**
+ * Encode / decode a PARAM_VALUE frame (node 1..63); codes as the other replies.
+ * @retval FJA_OK / FJA_ERR_NULL / FJA_ERR_CAN_NODE (encode), as encode_status
+ * @retval FJA_OK / FJA_ERR_NULL / EXTENDED / RTR / FUNCTION / DLC (decode), as decode_status
+ */
 int fja_can_encode_param_value(uint8_t node, const fja_can_param_value_t *pv,
                                fja_hal_can_frame_t *frame);
 int fja_can_decode_param_value(const fja_hal_can_frame_t *frame, uint8_t *node,
@@ -253,9 +290,9 @@ int fja_can_decode_param_value(const fja_hal_can_frame_t *frame, uint8_t *node,
 
 /** What a FAULT frame carries (one latching cause). */
 typedef struct {
-    uint8_t code;  /**< fja_app_fault_t */
+    uint8_t code;  /**< fja_fault_t */
     uint32_t tick; /**< the application's tick counter when it latched (24 bits on the wire) */
-    float value;   /**< the figure that tripped it (fja_app_fault_t says which) */
+    float value;   /**< the figure that tripped it (fja_fault_t says which) */
 } fja_can_fault_t;
 
 /** Identifier of (function, node); no range check. */
@@ -269,68 +306,119 @@ uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame);
 
 /**
  * Decode a command frame for node my_node (1..63).  Checks, in this order:
- * NULL (FJA_CAN_ERR_NULL); other devices' traffic (NODE): a 29-bit or
+ * NULL (FJA_ERR_NULL); other devices' traffic (NODE): a 29-bit or
  * over-long id, a node that is neither my_node nor broadcast, a function
  * that is not a command; then not RTR (RTR), DLC (DLC), floats finite
  * (NONFINITE), enums in range (RANGE).  Returns 0 and
- * fills *cmd, or a negative fja_can_err_t with *cmd untouched.  Fields of
+ * fills *cmd, or a negative fja_err_t with *cmd untouched.  Fields of
  * *cmd that the command does not use are zero.  A my_node outside 1..63
- * returns FJA_CAN_ERR_NODE.
+ * returns FJA_ERR_CAN_NODE.
+ * @retval FJA_OK decoded, *cmd filled
+ * @retval FJA_ERR_NULL frame or cmd is NULL
+ * @retval FJA_ERR_CAN_NODE not this node's command (dropped silently), or my_node outside 1..63
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_DLC the wrong data length
+ * @retval FJA_ERR_NONFINITE a float field is NaN or infinite
+ * @retval FJA_ERR_RANGE an enum or key out of range
  */
 int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cmd_t *cmd);
 
 /**
  * Encode a command for node (0..63; 0 broadcasts), for the host and the
- * tests.  Returns 0, FJA_CAN_ERR_NULL, FJA_CAN_ERR_NODE, FJA_CAN_ERR_NONFINITE,
- * or FJA_CAN_ERR_RANGE (unknown kind, mode or structure; an impedance field
+ * tests.  Returns 0, FJA_ERR_NULL, FJA_ERR_CAN_NODE, FJA_ERR_NONFINITE,
+ * or FJA_ERR_RANGE (unknown kind, mode or structure; an impedance field
  * outside its representable range - rounded to the nearest LSB otherwise;
  * for START_IDENT, a field the frame cannot carry with a value other than
  * its default: PRBS order and seed, chirp f0, hold ticks or f1 above 255).
  * *frame is untouched on error.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL cmd or frame is NULL
+ * @retval FJA_ERR_CAN_NODE node above 63
+ * @retval FJA_ERR_NONFINITE a float field is NaN or infinite
+ * @retval FJA_ERR_RANGE a field the frame cannot carry (see above)
  */
 int fja_can_encode_cmd(uint8_t node, const fja_cmd_t *cmd, fja_hal_can_frame_t *frame);
 
-/** Encode a STATUS frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE. */
+/**
+ * Encode a STATUS frame from node (1..63).  Returns 0, FJA_ERR_NULL or FJA_ERR_CAN_NODE.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_NODE node 0 or above 63
+ */
 int fja_can_encode_status(uint8_t node, const fja_can_status_t *st, fja_hal_can_frame_t *frame);
 
 /**
  * Decode a STATUS frame (any node; *node receives it, may be NULL).  Returns
- * 0, FJA_CAN_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.  A torque field of
+ * 0, FJA_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.  A torque field of
  * FJA_CAN_TORQUE_NA decodes as NaN.
+ * @retval FJA_OK decoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_EXTENDED not an 11-bit identifier
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_FUNCTION not this function
+ * @retval FJA_ERR_CAN_DLC the wrong data length
  */
 int fja_can_decode_status(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_status_t *st);
 
-/** Encode an ERROR frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE. */
+/**
+ * Encode an ERROR frame from node (1..63).  Returns 0, FJA_ERR_NULL or FJA_ERR_CAN_NODE.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_NODE node 0 or above 63
+ */
 int fja_can_encode_error(uint8_t node, const fja_can_error_info_t *e, fja_hal_can_frame_t *frame);
 
-/** Decode an ERROR frame (any node).  Returns 0, FJA_CAN_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.
+/** Decode an ERROR frame (any node).  Returns 0, FJA_ERR_NULL, EXTENDED, RTR, FUNCTION or DLC.
+ * @retval FJA_OK decoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_EXTENDED not an 11-bit identifier
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_FUNCTION not this function
+ * @retval FJA_ERR_CAN_DLC the wrong data length
  */
 int fja_can_decode_error(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_error_info_t *e);
 
-/** Encode an IDENT_LOG frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE.
+/** Encode an IDENT_LOG frame from node (1..63).  Returns 0, FJA_ERR_NULL or FJA_ERR_CAN_NODE.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_NODE node 0 or above 63
  */
 int fja_can_encode_ident_log(uint8_t node, const fja_can_ident_log_t *lg,
                              fja_hal_can_frame_t *frame);
 
 /**
- * Decode an IDENT_LOG frame (any node).  Returns 0, FJA_CAN_ERR_NULL,
+ * Decode an IDENT_LOG frame (any node).  Returns 0, FJA_ERR_NULL,
  * EXTENDED, RTR, FUNCTION or DLC; *lg untouched on error.  A current field
  * of FJA_CAN_CURRENT_NA decodes as NaN.
+ * @retval FJA_OK decoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_EXTENDED not an 11-bit identifier
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_FUNCTION not this function
+ * @retval FJA_ERR_CAN_DLC the wrong data length
  */
 int fja_can_decode_ident_log(const fja_hal_can_frame_t *frame, uint8_t *node,
                              fja_can_ident_log_t *lg);
 
-/** Encode a FAULT frame from node (1..63).  Returns 0, FJA_CAN_ERR_NULL or FJA_CAN_ERR_NODE. */
+/**
+ * Encode a FAULT frame from node (1..63).  Returns 0, FJA_ERR_NULL or FJA_ERR_CAN_NODE.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_NODE node 0 or above 63
+ */
 int fja_can_encode_fault(uint8_t node, const fja_can_fault_t *ev, fja_hal_can_frame_t *frame);
 
 /**
- * Decode a FAULT frame (any node).  Returns 0, FJA_CAN_ERR_NULL, EXTENDED,
+ * Decode a FAULT frame (any node).  Returns 0, FJA_ERR_NULL, EXTENDED,
  * RTR, FUNCTION or DLC; *ev untouched on error.  tick has its low 24 bits.
+ * @retval FJA_OK decoded
+ * @retval FJA_ERR_NULL a NULL pointer argument
+ * @retval FJA_ERR_CAN_EXTENDED not an 11-bit identifier
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_FUNCTION not this function
+ * @retval FJA_ERR_CAN_DLC the wrong data length
  */
 int fja_can_decode_fault(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_fault_t *ev);
-
-/** Short name of a fja_can_err_t ("wrong DLC"), "unknown" for other values. */
-const char *fja_can_err_name(int err);
 
 #ifdef __cplusplus
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "fja_can_proto.h"
+#include "fja_drive_link.h"
 
 bool fja_can_is_get_version(const fja_hal_can_frame_t *frame, uint8_t node)
 {
@@ -18,26 +19,31 @@ bool fja_can_is_get_version(const fja_hal_can_frame_t *frame, uint8_t node)
            (to == node || to == FJA_CAN_NODE_BROADCAST);
 }
 
+uint8_t fja_can_version_link(bool link_started)
+{
+    return link_started ? (uint8_t)FJA_DL_VERSION : (uint8_t)FJA_CAN_VERSION_NO_LINK;
+}
+
 int fja_can_encode_get_version(uint8_t node, fja_hal_can_frame_t *frame)
 {
     if (frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     memset(frame, 0, sizeof *frame);
     frame->id = fja_can_id(FJA_CAN_FN_GET_VERSION, node);
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_encode_version(uint8_t node, const fja_can_version_t *v, fja_hal_can_frame_t *frame)
 {
     if (v == NULL || frame == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == 0u || node > FJA_CAN_NODE_MAX) {
-        return FJA_CAN_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     memset(frame, 0, sizeof *frame);
     frame->id = fja_can_id(FJA_CAN_FN_VERSION, node);
@@ -46,29 +52,29 @@ int fja_can_encode_version(uint8_t node, const fja_can_version_t *v, fja_hal_can
     frame->data[1] = v->minor;
     frame->data[2] = v->patch;
     frame->data[3] = v->link_version;
-    return FJA_CAN_OK;
+    return FJA_OK;
 }
 
 int fja_can_decode_version(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_version_t *v)
 {
     if (frame == NULL || v == NULL) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (frame->extended || frame->id > FJA_CAN_ID_MAX) {
-        return FJA_CAN_ERR_EXTENDED;
+        return FJA_ERR_CAN_EXTENDED;
     }
     if (frame->rtr) {
-        return FJA_CAN_ERR_RTR;
+        return FJA_ERR_CAN_RTR;
     }
     if ((frame->id >> 6) != FJA_CAN_FN_VERSION) {
-        return FJA_CAN_ERR_FUNCTION;
+        return FJA_ERR_CAN_FUNCTION;
     }
     if (frame->dlc != 4u) {
-        return FJA_CAN_ERR_DLC;
+        return FJA_ERR_CAN_DLC;
     }
     if (node != NULL) {
         *node = (uint8_t)(frame->id & 0x3Fu);
     }
     *v = (fja_can_version_t){frame->data[0], frame->data[1], frame->data[2], frame->data[3]};
-    return FJA_CAN_OK;
+    return FJA_OK;
 }

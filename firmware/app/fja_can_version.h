@@ -5,8 +5,8 @@
  *  --------  ------------  -----  ---  ------------------------------------
  *  0x0B      0x2C0 + node  host>  0    GET_VERSION  (node 0: every node)
  *  0x13      0x4C0 + node  >host  4    VERSION      [0] major [1] minor [2] patch
- *                                                   [3] drive-link version, 0 if
- *                                                       the node has no drive link
+ *                                                   [3] drive-link version, 0 while
+ *                                                       no drive has started the link
  *
  * Answered by the program that serves a joint (fja_node); the firmware
  * application (fja_app) treats GET_VERSION as another device's frame and
@@ -26,21 +26,28 @@ extern "C" {
 
 enum { FJA_CAN_FN_GET_VERSION = 0x0B, FJA_CAN_FN_VERSION = 0x13 };
 
+/** VERSION byte 3 while no drive has started the link (no START and no ENC seen). */
+#define FJA_CAN_VERSION_NO_LINK 0u
+
 typedef struct {
     uint8_t major, minor, patch;
-    uint8_t link_version;
+    uint8_t link_version; /**< FJA_DL_VERSION, or FJA_CAN_VERSION_NO_LINK */
 } fja_can_version_t;
+
+/** The link_version to report: FJA_DL_VERSION once a drive has started the link
+ * (link_started), else FJA_CAN_VERSION_NO_LINK. */
+uint8_t fja_can_version_link(bool link_started);
 
 /** Whether frame is a GET_VERSION for node (its own id or broadcast). */
 bool fja_can_is_get_version(const fja_hal_can_frame_t *frame, uint8_t node);
 
-/** GET_VERSION to node (0..63); 0 or FJA_CAN_ERR_NODE / NULL. */
+/** GET_VERSION to node (0..63); 0 or FJA_ERR_CAN_NODE / NULL. */
 int fja_can_encode_get_version(uint8_t node, fja_hal_can_frame_t *frame);
 
-/** VERSION from node (1..63); 0 or FJA_CAN_ERR_NODE / NULL. */
+/** VERSION from node (1..63); 0 or FJA_ERR_CAN_NODE / NULL. */
 int fja_can_encode_version(uint8_t node, const fja_can_version_t *v, fja_hal_can_frame_t *frame);
 
-/** Decode a VERSION (any node); 0, or FJA_CAN_ERR_NULL / EXTENDED / RTR / FUNCTION / DLC. */
+/** Decode a VERSION (any node); 0, or FJA_ERR_NULL / EXTENDED / RTR / FUNCTION / DLC. */
 int fja_can_decode_version(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_version_t *v);
 
 #ifdef __cplusplus

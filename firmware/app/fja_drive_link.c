@@ -50,24 +50,24 @@ static int check(const fja_hal_can_frame_t *frame, uint8_t node, uint32_t fn, ui
 {
     uint8_t n = 0u;
     if (fja_dl_kind(frame, &n) != fn) {
-        return FJA_DL_ERR_NOT_LINK;
+        return FJA_ERR_DL_NOT_LINK;
     }
     if (node == 0u || node > NODE_MAX || n != node) {
-        return FJA_DL_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     if (frame->rtr || frame->dlc != dlc) {
-        return FJA_DL_ERR_FORMAT;
+        return FJA_ERR_DL_FORMAT;
     }
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t *frame)
 {
     if (enc == NULL || frame == NULL) {
-        return FJA_DL_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == 0u || node > NODE_MAX) {
-        return FJA_DL_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     start_frame(frame, FJA_DL_FN_ENC, node, FJA_DL_ENC_DLC);
     put_u32(frame->data, enc->motor_raw);
@@ -77,22 +77,22 @@ int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t
     frame->data[7] = (uint8_t)((enc->motor_valid ? FJA_DL_ENC_MOTOR_OK : 0u) |
                                (enc->joint_valid ? FJA_DL_ENC_JOINT_OK : 0u) |
                                (enc->watchdog_fault ? FJA_DL_ENC_WATCHDOG : 0u));
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc_t *enc)
 {
     if (frame == NULL || enc == NULL) {
-        return FJA_DL_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const int rc = check(frame, node, FJA_DL_FN_ENC, FJA_DL_ENC_DLC);
-    if (rc != FJA_DL_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const uint8_t *d = frame->data;
     const uint8_t known = FJA_DL_ENC_MOTOR_OK | FJA_DL_ENC_JOINT_OK | FJA_DL_ENC_WATCHDOG;
     if ((d[7] & (uint8_t)~known) != 0u) {
-        return FJA_DL_ERR_FORMAT;
+        return FJA_ERR_DL_FORMAT;
     }
     enc->motor_raw = get_u32(d);
     enc->joint_raw = (uint16_t)(d[4] | (uint16_t)(d[5] << 8));
@@ -100,47 +100,47 @@ int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc
     enc->motor_valid = (d[7] & FJA_DL_ENC_MOTOR_OK) != 0u;
     enc->joint_valid = (d[7] & FJA_DL_ENC_JOINT_OK) != 0u;
     enc->watchdog_fault = (d[7] & FJA_DL_ENC_WATCHDOG) != 0u;
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t *frame)
 {
     if (cur == NULL || frame == NULL) {
-        return FJA_DL_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == 0u || node > NODE_MAX) {
-        return FJA_DL_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     uint32_t u;
     memcpy(&u, &cur->current_a, sizeof u);
     if ((u & 0x7F800000u) == 0x7F800000u) {
-        return FJA_DL_ERR_NONFINITE;
+        return FJA_ERR_NONFINITE;
     }
     start_frame(frame, FJA_DL_FN_CUR, node, FJA_DL_CUR_DLC);
     put_u32(frame->data, u);
     frame->data[4] = (uint8_t)((cur->seq & FJA_DL_CUR_SEQ_MASK) |
                                (cur->enable ? FJA_DL_CUR_ENABLE : 0u));
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur_t *cur)
 {
     if (frame == NULL || cur == NULL) {
-        return FJA_DL_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const int rc = check(frame, node, FJA_DL_FN_CUR, FJA_DL_CUR_DLC);
-    if (rc != FJA_DL_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const uint8_t *d = frame->data;
     const uint32_t u = get_u32(d);
     if ((u & 0x7F800000u) == 0x7F800000u) {
-        return FJA_DL_ERR_NONFINITE;
+        return FJA_ERR_NONFINITE;
     }
     memcpy(&cur->current_a, &u, sizeof u);
     cur->seq = (uint8_t)(d[4] & FJA_DL_CUR_SEQ_MASK);
     cur->enable = (d[4] & FJA_DL_CUR_ENABLE) != 0u;
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 static bool start_in_range(const fja_dl_start_t *st)
@@ -152,13 +152,13 @@ static bool start_in_range(const fja_dl_start_t *st)
 int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_frame_t *frame)
 {
     if (st == NULL || frame == NULL) {
-        return FJA_DL_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == 0u || node > NODE_MAX) {
-        return FJA_DL_ERR_NODE;
+        return FJA_ERR_CAN_NODE;
     }
     if (!start_in_range(st)) {
-        return FJA_DL_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     start_frame(frame, FJA_DL_FN_START, node, FJA_DL_START_DLC);
     frame->data[0] = FJA_DL_VERSION;
@@ -167,48 +167,48 @@ int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_fram
     frame->data[3] = st->lockstep ? FJA_DL_START_LOCKSTEP : 0u;
     frame->data[4] = (uint8_t)(st->tick_us & 0xFFu);
     frame->data[5] = (uint8_t)(st->tick_us >> 8);
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_start_t *st)
 {
     if (frame == NULL || st == NULL) {
-        return FJA_DL_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     const int rc = check(frame, node, FJA_DL_FN_START, FJA_DL_START_DLC);
-    if (rc != FJA_DL_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     const uint8_t *d = frame->data;
     if ((d[3] & (uint8_t)~FJA_DL_START_LOCKSTEP) != 0u) {
-        return FJA_DL_ERR_FORMAT;
+        return FJA_ERR_DL_FORMAT;
     }
     const fja_dl_start_t s = {.watchdog_ticks = d[1], .delay_ticks = d[2],
                               .lockstep = (d[3] & FJA_DL_START_LOCKSTEP) != 0u,
                               .tick_us = (uint16_t)(d[4] | (uint16_t)(d[5] << 8))};
     if (d[0] != FJA_DL_VERSION || !start_in_range(&s)) {
-        return FJA_DL_ERR_RANGE;
+        return FJA_ERR_RANGE;
     }
     *st = s;
-    return FJA_DL_OK;
+    return FJA_OK;
 }
 
 const char *fja_dl_err_name(int err)
 {
     switch (err) {
-    case FJA_DL_OK:
+    case FJA_OK:
         return "ok";
-    case FJA_DL_ERR_NULL:
+    case FJA_ERR_NULL:
         return "NULL argument";
-    case FJA_DL_ERR_NOT_LINK:
+    case FJA_ERR_DL_NOT_LINK:
         return "not a drive-link frame of this kind";
-    case FJA_DL_ERR_NODE:
+    case FJA_ERR_CAN_NODE:
         return "other node";
-    case FJA_DL_ERR_FORMAT:
+    case FJA_ERR_DL_FORMAT:
         return "malformed (RTR, DLC or reserved bit)";
-    case FJA_DL_ERR_NONFINITE:
+    case FJA_ERR_NONFINITE:
         return "non-finite current";
-    case FJA_DL_ERR_RANGE:
+    case FJA_ERR_RANGE:
         return "field out of range";
     default:
         return "unknown";

@@ -101,17 +101,15 @@ enum {
 #define FJA_DL_CUR_SEQ_MASK  0x7Fu
 #define FJA_DL_START_LOCKSTEP 0x01u
 
-/** Every code a function of this module returns (0 is success). */
-typedef enum {
-    FJA_DL_OK = 0,
-    FJA_DL_ERR_NULL = -1,     /**< a NULL pointer argument */
-    FJA_DL_ERR_NOT_LINK = -2, /**< not a drive-link frame of this kind (29-bit, other function) */
-    FJA_DL_ERR_NODE = -3,     /**< another node (decode), node outside 1..63 (encode) */
-    FJA_DL_ERR_FORMAT = -4,   /**< RTR, wrong DLC, or a reserved bit set */
-    FJA_DL_ERR_NONFINITE = -5,/**< CUR: the current is NaN or infinite */
-    FJA_DL_ERR_RANGE = -6     /**< START: version, watchdog, delay or tick out of range; encode: a
-                                   field that does not fit */
-} fja_dl_err_t;
+/*
+ * Return codes (fja_err.h): FJA_OK, FJA_ERR_NULL (a NULL pointer argument),
+ * FJA_ERR_DL_NOT_LINK (not a drive-link frame of this kind: 29-bit, other
+ * function), FJA_ERR_CAN_NODE (another node on decode, a node outside
+ * 1..63 on encode), FJA_ERR_DL_FORMAT (RTR, wrong DLC, or a reserved bit
+ * set), FJA_ERR_NONFINITE (CUR: the current is NaN or infinite),
+ * FJA_ERR_RANGE (START: version, watchdog, delay or tick out of range;
+ * encode: a field that does not fit).
+ */
 
 /** ENC: both encoders as the drive latched them. */
 typedef struct {
@@ -149,13 +147,13 @@ int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_fram
  * Decoders for node (1..63).  Checks in this order: NULL, 11-bit id and the
  * function (NOT_LINK), node (NODE), RTR / DLC / reserved bits (FORMAT),
  * then the values (NONFINITE, RANGE).  0 and *out filled, or a negative
- * fja_dl_err_t with *out untouched.
+ * fja_err_t with *out untouched.
  */
 int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc_t *enc);
 int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur_t *cur);
 int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_start_t *st);
 
-/** Short name of a fja_dl_err_t, "unknown" for other values. */
+/** Short name of a fja_err_t, "unknown" for other values. */
 const char *fja_dl_err_name(int err);
 
 #ifdef __cplusplus

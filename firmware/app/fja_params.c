@@ -206,7 +206,7 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
         return FJA_ERR_NULL;
     }
     if (len < FJA_PARAMS_HEADER || get_u32(&buf[0]) != FJA_PARAMS_MAGIC) {
-        return FJA_PARAMS_ERR_FORMAT;
+        return FJA_ERR_PARAMS_FORMAT;
     }
     /* The version decides how many parameters the payload holds. */
     const int version = buf[4] | (buf[5] << 8);
@@ -218,15 +218,15 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
     } else if (version == 1) {
         count = FJA_PARAMS_V1_COUNT;
     } else {
-        return FJA_PARAMS_ERR_FORMAT;
+        return FJA_ERR_PARAMS_FORMAT;
     }
     if ((buf[6] | (buf[7] << 8)) != (int)(4u * count) || len < FJA_PARAMS_HEADER + 4u * count) {
-        return FJA_PARAMS_ERR_FORMAT;
+        return FJA_ERR_PARAMS_FORMAT;
     }
     uint32_t crc = fja_params_crc32(0u, buf, 12u);
     crc = fja_params_crc32(crc, &buf[FJA_PARAMS_HEADER], 4u * count);
     if (crc != get_u32(&buf[12])) {
-        return FJA_PARAMS_ERR_FORMAT;
+        return FJA_ERR_PARAMS_FORMAT;
     }
     fja_app_cfg_t c;
     fja_app_cfg_default(&c); /* padding and anything not in the table or the version */
@@ -252,7 +252,7 @@ int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_
         return FJA_ERR_NULL;
     }
     fja_hal_flash_geometry_t g;
-    if (flash.api->geometry(flash.ctx, &g) != FJA_HAL_OK || page_a == page_b ||
+    if (flash.api->geometry(flash.ctx, &g) != FJA_OK || page_a == page_b ||
         page_a >= g.page_count || page_b >= g.page_count || g.page_size < FJA_PARAMS_RECORD ||
         g.word_size == 0u || FJA_PARAMS_RECORD % g.word_size != 0u) {
         return FJA_ERR_RANGE;
@@ -266,7 +266,7 @@ int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_
 static int read_page(const fja_params_store_t *st, uint32_t page, fja_app_cfg_t *cfg, uint32_t *seq)
 {
     uint8_t rec[FJA_PARAMS_RECORD];
-    if (st->flash.api->read(st->flash.ctx, page, 0u, rec, sizeof rec) != FJA_HAL_OK) {
+    if (st->flash.api->read(st->flash.ctx, page, 0u, rec, sizeof rec) != FJA_OK) {
         return 2;
     }
     bool blank = true;
@@ -325,14 +325,14 @@ FJA_NOINLINE int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cf
     }
     const uint32_t target = (st->newest_page == (int32_t)st->page_a) ? st->page_b : st->page_a;
     const fja_hal_flash_t *f = &st->flash;
-    if (f->api->erase(f->ctx, target) != FJA_HAL_OK ||
-        f->api->program(f->ctx, target, 0u, rec, sizeof rec) != FJA_HAL_OK) {
-        return FJA_PARAMS_ERR_FLASH;
+    if (f->api->erase(f->ctx, target) != FJA_OK ||
+        f->api->program(f->ctx, target, 0u, rec, sizeof rec) != FJA_OK) {
+        return FJA_ERR_PARAMS_FLASH;
     }
     uint8_t back[FJA_PARAMS_RECORD];
-    if (f->api->read(f->ctx, target, 0u, back, sizeof back) != FJA_HAL_OK ||
+    if (f->api->read(f->ctx, target, 0u, back, sizeof back) != FJA_OK ||
         memcmp(back, rec, sizeof rec) != 0) {
-        return FJA_PARAMS_ERR_FLASH;
+        return FJA_ERR_PARAMS_FLASH;
     }
     st->seq = seq;
     st->newest_page = (int32_t)target;

@@ -25,7 +25,7 @@
  *      their defaults, so a joint keeps its zero and its tuning across the
  *      update; the next save writes version 3.
  * Any other version or a length that is not its version's is refused
- * (FJA_PARAMS_ERR_FORMAT).
+ * (FJA_ERR_PARAMS_FORMAT).
  *
  * Saving writes the page that does NOT hold the newest valid record: erase,
  * program the record, read it back.  The page with the old record is not
@@ -66,18 +66,16 @@ extern "C" {
 #define FJA_PARAMS_V1_COUNT 50u
 #define FJA_PARAMS_RECORD  (FJA_PARAMS_HEADER + 4u * FJA_PARAMS_COUNT)
 
-/** What the boot found (fja_params_load; FAULT value of FJA_APP_FAULT_PARAMS). */
+/** What the boot found (fja_params_load; FAULT value of FJA_FAULT_PARAMS). */
 typedef enum {
     FJA_PARAMS_BOOT_STORED = 0,          /**< a valid record was loaded */
     FJA_PARAMS_BOOT_DEFAULTS_BLANK = 1,  /**< both pages erased: defaults */
     FJA_PARAMS_BOOT_DEFAULTS_CORRUPT = 2 /**< no valid record, something written: defaults */
 } fja_params_boot_t;
 
-/** Error codes of this module besides fja_err_t. */
-enum {
-    FJA_PARAMS_ERR_FLASH = -20, /**< the flash part failed (or a save did not verify) */
-    FJA_PARAMS_ERR_FORMAT = -21 /**< not a valid record (magic, version, length, CRC) */
-};
+/* Error codes of this module besides the common ones (fja_err.h):
+ * FJA_ERR_PARAMS_FLASH (the flash part failed, or a save did not verify),
+ * FJA_ERR_PARAMS_FORMAT (not a valid record: magic, version, length, CRC). */
 
 typedef struct fja_params_store {
     fja_hal_flash_t flash;
@@ -92,35 +90,54 @@ uint32_t fja_params_crc32(uint32_t crc, const uint8_t *data, size_t len);
 
 /**
  * Encode cfg as a record with sequence seq into buf (cap >= FJA_PARAMS_RECORD).
- * Returns the length, or FJA_ERR_NULL / FJA_ERR_RANGE (cap too small).
+ * @retval >0 the length of the record
+ * @retval FJA_ERR_NULL cfg or buf is NULL
+ * @retval FJA_ERR_RANGE cap too small
  */
 int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size_t cap);
 
 /**
  * Decode a record of len bytes: 0 with *cfg and *seq set, or
- * FJA_PARAMS_ERR_FORMAT, or the fja_err_t of fja_app_init's checks of the
+ * FJA_ERR_PARAMS_FORMAT, or the fja_err_t of fja_app_init's checks of the
  * decoded values (*cfg untouched on any error).  Any bytes are safe input.
+ * @retval FJA_OK decoded
+ * @retval FJA_ERR_NULL buf, cfg or seq is NULL
+ * @retval FJA_ERR_PARAMS_FORMAT not a valid record (magic, version, length, CRC)
+ * @retval FJA_ERR_RANGE, FJA_ERR_NONFINITE a decoded value fja_app_init refuses
  */
 int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq);
 
 /** Parameter indices beyond the record's 0 .. FJA_PARAMS_COUNT - 1 (read only). */
 #define FJA_PARAMS_INDEX_JOINT_ZERO  40u    /**< joint_enc.zero_counts (the calibration) */
 #define FJA_PARAMS_INDEX_NODE_ID     42u    /**< can_node_id */
-#define FJA_PARAMS_INDEX_FAULT_COUNT 0x100u /**< + fja_app_fault_t: latchings since boot */
+#define FJA_PARAMS_INDEX_FAULT_COUNT 0x100u /**< + fja_fault_t: latchings since boot */
 #define FJA_PARAMS_INDEX_BOOT        0x200u /**< fja_params_boot_t of this boot */
 #define FJA_PARAMS_INDEX_WARNINGS    0x201u /**< FJA_APP_WARN_* */
 #define FJA_PARAMS_INDEX_CAL_STATE   0x202u /**< fja_cal_state_t of the last START_CAL */
 
-/** A parameter's record bits; 0 or FJA_ERR_RANGE (index past the record). */
+/**
+ * A parameter's record bits.
+ * @retval FJA_OK *value set
+ * @retval FJA_ERR_NULL cfg or value is NULL
+ * @retval FJA_ERR_RANGE index past the record
+ */
 int fja_params_get(const fja_app_cfg_t *cfg, uint16_t index, uint32_t *value);
 
 /**
  * Set a parameter from its record bits: 0, FJA_ERR_RANGE (index, or a value
  * the field cannot hold); the configuration as a whole is checked on save.
+ * @retval FJA_OK set
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE index past the record, or a value the field cannot hold
  */
 int fja_params_set(fja_app_cfg_t *cfg, uint16_t index, uint32_t value);
 
-/** Bind a store to two pages of a flash part; 0 or FJA_ERR_NULL / FJA_ERR_RANGE. */
+/**
+ * Bind a store to two pages of a flash part.
+ * @retval FJA_OK bound
+ * @retval FJA_ERR_NULL st or the flash part's api is NULL
+ * @retval FJA_ERR_RANGE a page past the part, the two pages the same, or too small
+ */
 int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_t page_a,
                           uint32_t page_b);
 
@@ -132,8 +149,12 @@ fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg);
 
 /**
  * Save cfg as the next record (see the header comment): 0, or the fja_err_t
- * of its checks (nothing written), or FJA_PARAMS_ERR_FLASH (the old record
+ * of its checks (nothing written), or FJA_ERR_PARAMS_FLASH (the old record
  * stands).
+ * @retval FJA_OK saved and verified
+ * @retval FJA_ERR_NULL st or cfg is NULL
+ * @retval FJA_ERR_RANGE, FJA_ERR_NONFINITE cfg fails fja_app_init's checks
+ * @retval FJA_ERR_PARAMS_FLASH the flash failed or the save did not verify
  */
 int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cfg);
 

@@ -255,7 +255,7 @@ static float mode_target_nm(const fja_ctrl_t *c, float theta_h, float tau_a)
 
 /*
  * A first tick (since fja_ctrl_reset) without good angles: fja_ctrl_step has
- * latched FJA_FAULT_SENSOR.  There is no pose to start the filters at, so
+ * latched FJA_FAULT_BIT_SENSOR.  There is no pose to start the filters at, so
  * none is stepped (the first good tick's fja_zl_restart_before_step relies
  * on it): zero current, DISABLED, the fault reported.
  */
@@ -302,7 +302,7 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
         th_m = in->theta_m_rad;
         th_h = in->theta_h_rad;
     } else {
-        c->fault |= FJA_FAULT_SENSOR;
+        c->fault |= FJA_FAULT_BIT_SENSOR;
     }
     if (!c->have_prev) {
         if (!sensors_ok) {
@@ -335,10 +335,10 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
 
     if (sensors_ok) {
         if (fabsf(th_m - th_h) > cfg->deflection_max_rad) {
-            c->fault |= FJA_FAULT_DEFLECTION;
+            c->fault |= FJA_FAULT_BIT_DEFLECTION;
         }
         if (fabsf(step_m) > c->step_max_rad) { /* the velocity limit, over a tick */
-            c->fault |= FJA_FAULT_VELOCITY;
+            c->fault |= FJA_FAULT_BIT_VELOCITY;
         }
     }
     if (c->fault != 0u && c->mode != FJA_MODE_DISABLED) {
@@ -433,7 +433,7 @@ FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl
     if (!isfinite(u)) {
         /* Cannot happen with finite inputs and a validated design; if it
          * does, fail safe rather than pass NaN to the current loop. */
-        c->fault |= FJA_FAULT_SENSOR;
+        c->fault |= FJA_FAULT_BIT_SENSOR;
         u = 0.0f;
     }
     if (!active || c->fault != 0u) {

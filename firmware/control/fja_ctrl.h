@@ -54,7 +54,8 @@
 #include <stdint.h>
 
 #include "fja_design.h"
-#include "fja_err.h" /* fja_err_t, re-exported */
+#include "fja_err.h"   /* fja_err_t, re-exported */
+#include "fja_fault.h" /* FJA_FAULT_BIT_*, re-exported */
 #include "fja_filter.h"
 
 #ifdef __cplusplus
@@ -92,13 +93,7 @@ enum {
     FJA_STATUS_FAULTED = 1u << 5          /**< a fault is latched (see fault bits) */
 };
 
-/** Fault bits: latched until fja_ctrl_clear_fault; output is zero current. */
-enum {
-    FJA_FAULT_DEFLECTION = 1u << 0,  /**< |theta_m - theta_h| above cfg.deflection_max_rad */
-    FJA_FAULT_VELOCITY = 1u << 1,    /**< |motor velocity| above cfg.velocity_max_rad_s */
-    FJA_FAULT_SENSOR = 1u << 2,      /**< non-finite angle, or the caller flagged a bad encoder */
-    FJA_FAULT_EXTERNAL = 1u << 3     /**< raised by the application (fja_ctrl_raise_fault) */
-};
+/* Fault bits: FJA_FAULT_BIT_* of fja_fault.h (the table of fault causes). */
 
 /** Configuration: may live in flash; validated by fja_ctrl_init. */
 typedef struct {
@@ -187,26 +182,48 @@ typedef struct {
     float defl_lp_rad;             /* quiet joint path: low-passed deflection */
     bool have_prev;
     bool fuse_on;                  /* fuse_alpha > 0 (quiet joint path on) */
-    uint32_t fault;                /* latched FJA_FAULT_* */
+    uint32_t fault;                /* latched FJA_FAULT_BIT_* */
     uint32_t pending_status;       /* status raised between ticks (setpoint rejected) */
 } fja_ctrl_t;
 
-/** Validate cfg, solve the design, clear state.  Mode DISABLED, structure FULL. */
+/**
+ * Validate cfg, solve the design, clear state.  Mode DISABLED, structure FULL.
+ * @retval FJA_OK ready
+ * @retval FJA_ERR_NULL c or cfg is NULL
+ * @retval FJA_ERR_NONFINITE a parameter is NaN or infinite
+ * @retval FJA_ERR_RANGE a parameter outside its documented range
+ * @retval FJA_ERR_DESIGN no stable design for these parameters
+ */
 int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg);
 
 /** Clear filter state and faults; keeps cfg and design.  Mode DISABLED. */
 void fja_ctrl_reset(fja_ctrl_t *c);
 
-/** Change mode; bumpless.  FJA_ERR_STATE while a fault is latched (except DISABLED). */
+/**
+ * Change mode; bumpless.
+ * @retval FJA_OK changed
+ * @retval FJA_ERR_NULL c is NULL
+ * @retval FJA_ERR_RANGE not a mode
+ * @retval FJA_ERR_STATE a fault is latched (any mode but DISABLED)
+ */
 int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode);
 
-/** Select the control structure (comparison rows); bumpless like a mode change. */
+/**
+ * Select the control structure (comparison rows); bumpless like a mode change.
+ * @retval FJA_OK selected
+ * @retval FJA_ERR_NULL c is NULL
+ * @retval FJA_ERR_RANGE not a structure
+ */
 int fja_ctrl_set_structure(fja_ctrl_t *c, fja_structure_t s);
 
 /**
  * Update setpoints.  Rejects (FJA_ERR_NONFINITE / FJA_ERR_RANGE, state
  * unchanged) a non-finite value or a negative stiffness or damping; bounds
  * stiffness and damping to the configured maxima (status IMP_CLIPPED).
+ * @retval FJA_OK taken (perhaps bounded)
+ * @retval FJA_ERR_NULL c or sp is NULL
+ * @retval FJA_ERR_NONFINITE a value is NaN or infinite
+ * @retval FJA_ERR_RANGE a negative stiffness or damping
  */
 int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp);
 
@@ -215,13 +232,20 @@ int fja_ctrl_set_setpoint(fja_ctrl_t *c, const fja_ctrl_setpoint_t *sp);
  * same as fja_ctrl_set_setpoint with only tau_des_nm changed, without
  * re-checking the rest.  Rejects a non-finite value (FJA_ERR_NONFINITE,
  * status INPUT_REJECTED, state unchanged).
+ * @retval FJA_OK taken
+ * @retval FJA_ERR_NULL c is NULL
+ * @retval FJA_ERR_NONFINITE tau_des_nm is NaN or infinite
  */
 int fja_ctrl_set_torque(fja_ctrl_t *c, float tau_des_nm);
 
-/** Latch an application fault (e.g. lost CAN heartbeat); zero current. */
+/** Latch fault_bits (FJA_FAULT_BIT_*, e.g. fja_fault_bit of a cause); zero current. */
 void fja_ctrl_raise_fault(fja_ctrl_t *c, uint32_t fault_bits);
 
-/** Clear latched faults; mode becomes DISABLED.  FJA_ERR_STATE if c is NULL-state. */
+/**
+ * Clear latched faults; mode becomes DISABLED.
+ * @retval FJA_OK cleared
+ * @retval FJA_ERR_NULL c is NULL
+ */
 int fja_ctrl_clear_fault(fja_ctrl_t *c);
 
 /** One control tick; see the header comment.  Never fails. */

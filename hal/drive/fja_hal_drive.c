@@ -8,13 +8,13 @@
 int fja_hal_drive_init(fja_hal_drive_t *d, uint8_t node, fja_hal_can_t port)
 {
     if (d == NULL || node == 0u || node > 63u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     memset(d, 0, sizeof *d);
     d->node = node;
     d->port = port;
     d->start.watchdog_ticks = 1u;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame, uint64_t now_us)
@@ -32,7 +32,7 @@ int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame,
     if (kind == FJA_DL_FN_START) {
         fja_dl_start_t st;
         const int rc = fja_dl_decode_start(frame, d->node, &st);
-        if (rc != FJA_DL_OK) {
+        if (rc != FJA_OK) {
             d->frames_bad++;
             return rc;
         }
@@ -46,7 +46,7 @@ int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame,
     }
     fja_dl_enc_t enc;
     const int rc = fja_dl_decode_enc(frame, d->node, &enc);
-    if (rc != FJA_DL_OK) {
+    if (rc != FJA_OK) {
         d->frames_bad++;
         return rc;
     }
@@ -67,20 +67,20 @@ int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame,
 int fja_hal_drive_send_cur(fja_hal_drive_t *d)
 {
     if (d == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     const fja_dl_cur_t cur = {.current_a = d->current_a, .seq = d->enc.seq,
                               .enable = !d->fault_output};
     fja_hal_can_frame_t f;
-    if (fja_dl_encode_cur(d->node, &cur, &f) != FJA_DL_OK) {
-        return FJA_HAL_ERR_ARG; /* current_a is always finite: not reached */
+    if (fja_dl_encode_cur(d->node, &cur, &f) != FJA_OK) {
+        return FJA_ERR_HAL_ARG; /* current_a is always finite: not reached */
     }
     d->pending = false;
-    int rc = FJA_HAL_ERR_NOT_READY;
+    int rc = FJA_ERR_HAL_NOT_READY;
     if (d->port.api != NULL) {
         rc = d->port.api->send(d->port.ctx, &f);
     }
-    if (rc == FJA_HAL_OK) {
+    if (rc == FJA_OK) {
         d->cur_sent++;
     } else {
         d->cur_send_errors++;
@@ -110,7 +110,7 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     *joint = (fja_hal_encoder_t){.raw = d->enc.joint_raw, .seq = d->seq16,
                                  .valid = fresh && d->enc.joint_valid,
                                  .latch_us = d->enc_arrival_us};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int set_current(void *ctx, float current_a)
@@ -120,14 +120,14 @@ static int set_current(void *ctx, float current_a)
     memcpy(&u, &current_a, sizeof u);
     if ((u & 0x7F800000u) == 0x7F800000u) {
         d->current_a = 0.0f;
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (d->enc.watchdog_fault || d->conflict) {
         d->current_a = 0.0f; /* a refused command is not passed on */
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     d->current_a = current_a;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static void set_fault_output(void *ctx, bool active)

@@ -25,10 +25,10 @@
  * earlier).  A joint raw value is at most 16 bits.
  *
  * Current.  set_current stores the value for send_cur; it refuses it
- * (stores 0 and returns FJA_HAL_ERR_IO: the application latches
- * FJA_FAULT_EXTERNAL) while the drive reports its watchdog fault, or after
+ * (stores 0 and returns FJA_ERR_HAL_IO: the application latches
+ * FJA_FAULT_BIT_EXTERNAL) while the drive reports its watchdog fault, or after
  * fja_hal_drive_raise_conflict;
- * a non-finite value is refused (FJA_HAL_ERR_ARG) and 0 stored.
+ * a non-finite value is refused (FJA_ERR_HAL_ARG) and 0 stored.
  * set_fault_output stores the ENABLE bit of the next CUR (clear = active).
  *
  * State in fja_hal_drive_t, owned by the caller; no allocation, no
@@ -47,7 +47,7 @@
 extern "C" {
 #endif
 
-/** What fja_hal_drive_on_frame made of a frame (>= 0), or an fja_dl_err_t (< 0). */
+/** What fja_hal_drive_on_frame made of a frame (>= 0), or an fja_err_t (< 0). */
 enum {
     FJA_HAL_DRIVE_OTHER = 0, /**< not this drive's ENC or START (left to the caller) */
     FJA_HAL_DRIVE_TICK = 1,  /**< a valid ENC frame: step the joint */
@@ -76,21 +76,21 @@ typedef struct {
     uint32_t missed_reads;  /**< reads with no new ENC (deadline steps) */
     uint32_t cur_sent;
     uint32_t cur_send_errors;
-    int last_send_rc;       /**< fja_hal_err_t of the last failed send */
+    int last_send_rc;       /**< fja_err_t of the last failed send */
 } fja_hal_drive_t;
 
-/** Initialise for drive node (1..63) answering through port.  FJA_HAL_OK or FJA_HAL_ERR_ARG. */
+/** Initialise for drive node (1..63) answering through port.  FJA_OK or FJA_ERR_HAL_ARG. */
 int fja_hal_drive_init(fja_hal_drive_t *d, uint8_t node, fja_hal_can_t port);
 
 /**
  * Take one received frame; now_us on the program's clock.  Returns one of
- * the FJA_HAL_DRIVE_* values, or a negative fja_dl_err_t for an ENC/START
+ * the FJA_HAL_DRIVE_* values, or a negative fja_err_t for an ENC/START
  * of this drive that did not decode (ignored and counted in frames_bad).
  * An ENC that finds the previous one unanswered counts an overrun.
  */
 int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame, uint64_t now_us);
 
-/** Send the CUR frame that answers the last ENC; the port's fja_hal_err_t. */
+/** Send the CUR frame that answers the last ENC; the port's fja_err_t. */
 int fja_hal_drive_send_cur(fja_hal_drive_t *d);
 
 /** From now on refuse currents (node id conflict found by the program). */

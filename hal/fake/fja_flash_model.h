@@ -9,7 +9,7 @@
  * unit of the power budget: when it runs out the power is cut there, the
  * byte being written is torn (an erase leaves it as it was, a program
  * clears only the new zero bits of its low nibble), the call returns
- * FJA_HAL_ERR_IO and every later erase or program fails until
+ * FJA_ERR_HAL_IO and every later erase or program fails until
  * fja_flash_model_power_on.  Reads work while the power is off (the test
  * reads what a reboot would find).  A budget of FJA_FLASH_MODEL_NO_CUT
  * never cuts.
@@ -37,7 +37,7 @@ typedef struct {
     uint32_t programmed_bytes;
 } fja_flash_model_t;
 
-/** Bind mem (page_count * page_size bytes, erased to 0xFF here); 0 or FJA_HAL_ERR_ARG. */
+/** Bind mem (page_count * page_size bytes, erased to 0xFF here); 0 or FJA_ERR_HAL_ARG. */
 int fja_flash_model_init(fja_flash_model_t *m, uint8_t *mem, uint32_t page_size,
                          uint32_t page_count, uint32_t word_size);
 

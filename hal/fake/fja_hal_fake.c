@@ -35,14 +35,14 @@ void fja_hal_fake_set_encoders(fja_hal_fake_t *hal, uint32_t motor_raw, uint32_t
 int fja_hal_fake_queue_rx(fja_hal_fake_t *hal, const fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (hal->rx_count >= FJA_HAL_FAKE_RX_MAX) {
-        return FJA_HAL_ERR_FULL;
+        return FJA_ERR_HAL_FULL;
     }
     hal->rx[(hal->rx_head + hal->rx_count) % FJA_HAL_FAKE_RX_MAX] = *frame;
     hal->rx_count++;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 void fja_hal_fake_clear_tx(fja_hal_fake_t *hal)
@@ -68,10 +68,10 @@ static int fake_read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encod
 {
     fja_hal_fake_t *hal = ctx;
     if (hal == NULL || motor == NULL || joint == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     hal->read_calls++;
     *motor = hal->motor;
@@ -82,24 +82,24 @@ static int fake_read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encod
         joint->valid = false;
         return hal->read_rc;
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int fake_set_current(void *ctx, float current_a)
 {
     fja_hal_fake_t *hal = ctx;
     if (hal == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
-    int rc = FJA_HAL_OK;
+    int rc = FJA_OK;
     float applied = current_a;
     if (!isfinite(current_a)) {
         hal->current_rejected++;
         applied = 0.0f;
-        rc = FJA_HAL_ERR_ARG;
+        rc = FJA_ERR_HAL_ARG;
     } else if (hal->set_current_rc != 0) {
         applied = 0.0f;
         rc = hal->set_current_rc;
@@ -128,10 +128,10 @@ static int fake_can_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
     fja_hal_fake_t *hal = ctx;
     if (hal == NULL || frame == NULL || frame->dlc > 8u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     if (hal->send_rc != 0) {
         hal->tx_dropped++;
@@ -141,29 +141,29 @@ static int fake_can_send(void *ctx, const fja_hal_can_frame_t *frame)
         hal->tx[hal->tx_count] = *frame;
     }
     hal->tx_count++;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int fake_can_receive(void *ctx, fja_hal_can_frame_t *frame)
 {
     fja_hal_fake_t *hal = ctx;
     if (hal == NULL || frame == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     hal->receive_calls++;
     if (hal->receive_rc != 0) {
         return hal->receive_rc;
     }
     if (hal->rx_count == 0u) {
-        return FJA_HAL_ERR_EMPTY;
+        return FJA_ERR_HAL_EMPTY;
     }
     *frame = hal->rx[hal->rx_head];
     hal->rx_head = (hal->rx_head + 1u) % FJA_HAL_FAKE_RX_MAX;
     hal->rx_count--;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static void fake_set_fault_output(void *ctx, bool active)
@@ -183,14 +183,14 @@ static int fake_can_status(void *ctx, fja_hal_can_status_t *status)
 {
     fja_hal_fake_t *hal = ctx;
     if (hal == NULL || status == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     hal->status_calls++;
     if (hal->status_rc != 0) {
         return hal->status_rc;
     }
     *status = hal->can_status;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_sense_api_t sense_api = {

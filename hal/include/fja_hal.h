@@ -24,12 +24,12 @@
  *
  * Nothing in firmware/ knows which backend a part comes from: it calls the
  * inline dispatchers below.  A part whose api is NULL is absent: its
- * functions return FJA_HAL_ERR_NOT_READY (reads mark the encoders invalid,
+ * functions return FJA_ERR_HAL_NOT_READY (reads mark the encoders invalid,
  * the clock reads 0).
  *
  * Calling rules: every function is non-blocking, bounded in time and safe
  * to call from the 1 kHz control interrupt.  None allocates memory.
- * Return codes: 0 on success or one of the negative fja_hal_err_t values.
+ * Return codes: 0 on success or one of the negative fja_err_t values.
  */
 #ifndef FJA_HAL_H
 #define FJA_HAL_H
@@ -38,9 +38,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "fja_err.h"
 #include "fja_hal_can.h"
 #include "fja_hal_clock.h"
-#include "fja_hal_err.h"
 #include "fja_hal_sense.h"
 
 #ifdef __cplusplus
@@ -54,29 +54,41 @@ typedef struct {
     fja_hal_clock_t clock;
 } fja_hal_t;
 
-/** Read both encoders (fja_hal_sense_api_t.read_encoders). */
+/**
+ * Read both encoders (fja_hal_sense_api_t.read_encoders).
+ * @retval FJA_OK both read (each still has its own valid flag)
+ * @retval FJA_ERR_HAL_ARG hal, motor or joint is NULL
+ * @retval FJA_ERR_HAL_NOT_READY no sensing part (both marked invalid)
+ * @retval FJA_ERR_HAL_IO the backend's readout failed
+ */
 static inline int fja_hal_read_encoders(const fja_hal_t *hal, fja_hal_encoder_t *motor,
                                         fja_hal_encoder_t *joint)
 {
     if (hal == NULL || motor == NULL || joint == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (hal->sense.api == NULL) {
         motor->valid = false;
         joint->valid = false;
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return hal->sense.api->read_encoders(hal->sense.ctx, motor, joint);
 }
 
-/** Command the motor current (fja_hal_sense_api_t.set_current). */
+/**
+ * Command the motor current (fja_hal_sense_api_t.set_current).
+ * @retval FJA_OK commanded
+ * @retval FJA_ERR_HAL_ARG hal is NULL, or the backend refused the value
+ * @retval FJA_ERR_HAL_NOT_READY no sensing part
+ * @retval FJA_ERR_HAL_IO the driver or the link failed
+ */
 static inline int fja_hal_set_current(const fja_hal_t *hal, float current_a)
 {
     if (hal == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (hal->sense.api == NULL) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return hal->sense.api->set_current(hal->sense.ctx, current_a);
 }
@@ -98,39 +110,58 @@ static inline uint64_t fja_hal_time_us(const fja_hal_t *hal)
     return hal->clock.api->now_us(hal->clock.ctx);
 }
 
-/** Queue one frame (fja_hal_can_api_t.send). */
+/**
+ * Queue one frame (fja_hal_can_api_t.send).
+ * @retval FJA_OK queued
+ * @retval FJA_ERR_HAL_ARG hal or frame is NULL, or the frame is not valid
+ * @retval FJA_ERR_HAL_NOT_READY no CAN part, or the port is not open
+ * @retval FJA_ERR_HAL_FULL transmit queue full, frame dropped
+ * @retval FJA_ERR_HAL_IO the controller or the bus reported an error
+ */
 static inline int fja_hal_can_send(const fja_hal_t *hal, const fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (hal->can.api == NULL) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return hal->can.api->send(hal->can.ctx, frame);
 }
 
-/** Take one received frame (fja_hal_can_api_t.receive). */
+/**
+ * Take one received frame (fja_hal_can_api_t.receive).
+ * @retval FJA_OK *frame holds it
+ * @retval FJA_ERR_HAL_ARG hal or frame is NULL
+ * @retval FJA_ERR_HAL_NOT_READY no CAN part, or the port is not open
+ * @retval FJA_ERR_HAL_EMPTY no frame waiting
+ * @retval FJA_ERR_HAL_IO the controller or the bus reported an error
+ */
 static inline int fja_hal_can_receive(const fja_hal_t *hal, fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (hal->can.api == NULL) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return hal->can.api->receive(hal->can.ctx, frame);
 }
 
-/** Bus state and error counters (fja_hal_can_api_t.status). */
+/**
+ * Bus state and error counters (fja_hal_can_api_t.status).
+ * @retval FJA_OK *status filled
+ * @retval FJA_ERR_HAL_ARG hal or status is NULL
+ * @retval FJA_ERR_HAL_NOT_READY no CAN part (state STOPPED)
+ */
 static inline int fja_hal_can_status(const fja_hal_t *hal, fja_hal_can_status_t *status)
 {
     if (hal == NULL || status == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (hal->can.api == NULL) {
         status->state = FJA_HAL_CAN_STOPPED;
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return hal->can.api->status(hal->can.ctx, status);
 }

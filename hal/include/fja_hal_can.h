@@ -16,7 +16,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "fja_hal_err.h"
+#include "fja_err.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -49,11 +49,28 @@ typedef struct {
 } fja_hal_can_status_t;
 
 typedef struct {
-    /** Queue one frame for transmission; FJA_HAL_ERR_FULL when the queue is full. */
+    /**
+     * Queue one frame for transmission.
+     * @retval FJA_OK queued
+     * @retval FJA_ERR_HAL_ARG not a valid frame (dlc above 8, id too long)
+     * @retval FJA_ERR_HAL_FULL the queue is full, frame dropped
+     * @retval FJA_ERR_HAL_NOT_READY the port is not open
+     * @retval FJA_ERR_HAL_IO the controller or the bus reported an error
+     */
     int (*send)(void *ctx, const fja_hal_can_frame_t *frame);
-    /** Take one received frame, or FJA_HAL_ERR_EMPTY when none is waiting. */
+    /**
+     * Take one received frame.
+     * @retval FJA_OK *frame holds it
+     * @retval FJA_ERR_HAL_EMPTY none is waiting
+     * @retval FJA_ERR_HAL_NOT_READY the port is not open
+     * @retval FJA_ERR_HAL_IO the controller or the bus reported an error
+     */
     int (*receive)(void *ctx, fja_hal_can_frame_t *frame);
-    /** The bus state and counters; FJA_HAL_ERR_IO when they cannot be read. */
+    /**
+     * The bus state and counters.
+     * @retval FJA_OK *status filled
+     * @retval FJA_ERR_HAL_IO they cannot be read
+     */
     int (*status)(void *ctx, fja_hal_can_status_t *status);
 } fja_hal_can_api_t;
 

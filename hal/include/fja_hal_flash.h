@@ -10,14 +10,14 @@
  * Shape: as every HAL part, a const table of functions (may live in flash)
  * and the backend's context, bound in fja_hal_flash_t.  Thread context
  * only: an erase takes milliseconds to seconds and must never run in the
- * control interrupt.  Return codes are fja_hal_err_t.  No allocation.
+ * control interrupt.  Return codes are fja_err_t.  No allocation.
  */
 #ifndef FJA_HAL_FLASH_H
 #define FJA_HAL_FLASH_H
 
 #include <stdint.h>
 
-#include "fja_hal_err.h"
+#include "fja_err.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -31,17 +31,32 @@ typedef struct {
 } fja_hal_flash_geometry_t;
 
 typedef struct {
-    /** The geometry; FJA_HAL_OK. */
+    /**
+     * The geometry.
+     * @retval FJA_OK always
+     */
     int (*geometry)(void *ctx, fja_hal_flash_geometry_t *geometry);
-    /** Read len bytes at offset of page; FJA_HAL_ERR_ARG past the page end. */
+    /**
+     * Read len bytes at offset of page.
+     * @retval FJA_OK read
+     * @retval FJA_ERR_HAL_ARG past the page end, or a NULL buffer
+     */
     int (*read)(void *ctx, uint32_t page, uint32_t offset, void *buf, uint32_t len);
-    /** Erase a page to 0xFF; FJA_HAL_ERR_IO when it did not complete. */
+    /**
+     * Erase a page to 0xFF.
+     * @retval FJA_OK erased
+     * @retval FJA_ERR_HAL_ARG no such page
+     * @retval FJA_ERR_HAL_IO it did not complete
+     */
     int (*erase)(void *ctx, uint32_t page);
     /**
      * Program len bytes at offset (both multiples of word_size); each bit
-     * becomes old AND new.  FJA_HAL_ERR_ARG for a misaligned or out-of-page
-     * range, FJA_HAL_ERR_IO when it did not complete (a part of the range
+     * becomes old AND new.  FJA_ERR_HAL_ARG for a misaligned or out-of-page
+     * range, FJA_ERR_HAL_IO when it did not complete (a part of the range
      * may be programmed, a word partly).
+     * @retval FJA_OK programmed
+     * @retval FJA_ERR_HAL_ARG misaligned or out-of-page range
+     * @retval FJA_ERR_HAL_IO it did not complete
      */
     int (*program)(void *ctx, uint32_t page, uint32_t offset, const void *data, uint32_t len);
 } fja_hal_flash_api_t;

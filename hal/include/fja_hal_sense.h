@@ -12,7 +12,7 @@
  * may live in flash) and the backend's context, bound together in
  * fja_hal_sense_t.  Every function takes the context first.  All functions
  * are non-blocking, bounded and safe from the 1 kHz control interrupt; none
- * allocates.  Return codes are fja_hal_err_t.
+ * allocates.  Return codes are fja_err_t.
  */
 #ifndef FJA_HAL_SENSE_H
 #define FJA_HAL_SENSE_H
@@ -20,7 +20,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "fja_hal_err.h"
+#include "fja_err.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,9 +51,11 @@ typedef struct {
 
 typedef struct {
     /**
-     * Both encoders as latched at this tick.  FJA_HAL_OK, or FJA_HAL_ERR_IO
+     * Both encoders as latched at this tick.  FJA_OK, or FJA_ERR_HAL_IO
      * when the readout itself failed (both readings are then marked
      * invalid).  Cost: a few register reads or a copy.
+     * @retval FJA_OK read (each reading has its own valid flag)
+     * @retval FJA_ERR_HAL_IO the readout failed, both marked invalid
      */
     int (*read_encoders)(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint);
     /**
@@ -61,7 +63,10 @@ typedef struct {
      * positive), applied when the step ends and held until the next call
      * (zero-order hold).  The backend clamps to its own hardware limit; the
      * firmware has already clamped to its configured limit.  A non-finite
-     * value is rejected with FJA_HAL_ERR_ARG and the backend applies zero.
+     * value is rejected with FJA_ERR_HAL_ARG and the backend applies zero.
+     * @retval FJA_OK commanded
+     * @retval FJA_ERR_HAL_ARG not finite: zero applied
+     * @retval FJA_ERR_HAL_IO the driver or its link failed
      */
     int (*set_current)(void *ctx, float current_a);
     /**

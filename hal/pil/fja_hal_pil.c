@@ -33,7 +33,7 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     const fja_hal_pil_t *p = ctx;
     *motor = p->motor;
     *joint = p->joint;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int set_current(void *ctx, float current_a)
@@ -42,11 +42,11 @@ static int set_current(void *ctx, float current_a)
     if (!isfinite(current_a)) {
         p->current_a = 0.0f;
         p->current_rejected = true;
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     p->current_a = current_a;
     p->current_rejected = false;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static void set_fault_output(void *ctx, bool active)
@@ -60,20 +60,20 @@ static int can_send(void *ctx, const fja_hal_can_frame_t *frame)
     fja_hal_pil_t *p = ctx;
     (void)frame;
     p->tx_frames++;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int can_receive(void *ctx, fja_hal_can_frame_t *frame)
 {
     fja_hal_pil_t *p = ctx;
-    return fja_can_ring_pop(&p->rx, frame) ? FJA_HAL_OK : FJA_HAL_ERR_EMPTY;
+    return fja_can_ring_pop(&p->rx, frame) ? FJA_OK : FJA_ERR_HAL_EMPTY;
 }
 
 static int can_status(void *ctx, fja_hal_can_status_t *st)
 {
     const fja_hal_pil_t *p = ctx;
     *st = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE, .rx_overruns = p->rx.overruns};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static uint64_t now_us(void *ctx)

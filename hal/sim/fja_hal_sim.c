@@ -17,22 +17,22 @@ static int queue_push(fja_hal_sim_queue_t *q, const fja_hal_can_frame_t *f)
 {
     if (q->count >= FJA_HAL_SIM_CAN_QUEUE_LEN) {
         q->dropped++;
-        return FJA_HAL_ERR_FULL;
+        return FJA_ERR_HAL_FULL;
     }
     q->frames[(q->head + q->count) % FJA_HAL_SIM_CAN_QUEUE_LEN] = *f;
     q->count++;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int queue_pop(fja_hal_sim_queue_t *q, fja_hal_can_frame_t *f)
 {
     if (q->count == 0u) {
-        return FJA_HAL_ERR_EMPTY;
+        return FJA_ERR_HAL_EMPTY;
     }
     *f = q->frames[q->head];
     q->head = (q->head + 1u) % FJA_HAL_SIM_CAN_QUEUE_LEN;
     q->count--;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static bool frame_ok(const fja_hal_can_frame_t *f)
@@ -44,7 +44,7 @@ static bool frame_ok(const fja_hal_can_frame_t *f)
 int fja_hal_sim_init(fja_hal_sim_t *hal, sim_plant_t *plant, uint32_t tick_us)
 {
     if (hal == NULL || plant == NULL || tick_us == 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *hal = (fja_hal_sim_t){.plant = plant, .tick_us = tick_us};
     hal->can_status = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE};
@@ -56,7 +56,7 @@ int fja_hal_sim_init(fja_hal_sim_t *hal, sim_plant_t *plant, uint32_t tick_us)
     hal->motor = (fja_hal_encoder_t){.raw = m_raw, .seq = 0u, .valid = true};
     hal->joint = (fja_hal_encoder_t){.raw = j_raw, .seq = 0u, .valid = true};
     hal->ready = true;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static void latch_one(fja_hal_encoder_t *e, fja_hal_sim_enc_fault_t fault, uint32_t raw,
@@ -90,7 +90,7 @@ float fja_hal_sim_applied_current(const fja_hal_sim_t *hal)
 int fja_hal_sim_inject_rx(fja_hal_sim_t *hal, const fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL || !frame_ok(frame)) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     return queue_push(&hal->rx, frame);
 }
@@ -98,7 +98,7 @@ int fja_hal_sim_inject_rx(fja_hal_sim_t *hal, const fja_hal_can_frame_t *frame)
 int fja_hal_sim_take_tx(fja_hal_sim_t *hal, fja_hal_can_frame_t *frame)
 {
     if (hal == NULL || frame == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     return queue_pop(&hal->tx, frame);
 }
@@ -137,39 +137,39 @@ static int sim_read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encode
 {
     fja_hal_sim_t *hal = ctx;
     if (hal == NULL || motor == NULL || joint == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     *motor = hal->motor;
     *joint = hal->joint;
     if (hal->read_error) {
         motor->valid = false;
         joint->valid = false;
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int sim_set_current(void *ctx, float current_a)
 {
     fja_hal_sim_t *hal = ctx;
     if (hal == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     hal->set_current_calls++;
     if (!isfinite(current_a)) {
         hal->current_cmd_a = 0.0f;
         hal->set_current_rejected++;
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     /* The hardware limit is the plant's own clamp (sim_plant_step). */
     hal->current_cmd_a = current_a;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static uint64_t sim_now_us(void *ctx)
@@ -182,10 +182,10 @@ static int sim_can_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
     fja_hal_sim_t *hal = ctx;
     if (hal == NULL || frame == NULL || !frame_ok(frame)) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return queue_push(&hal->tx, frame);
 }
@@ -194,10 +194,10 @@ static int sim_can_receive(void *ctx, fja_hal_can_frame_t *frame)
 {
     fja_hal_sim_t *hal = ctx;
     if (hal == NULL || frame == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!hal->ready) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     return queue_pop(&hal->rx, frame);
 }
@@ -214,10 +214,10 @@ static int sim_can_status(void *ctx, fja_hal_can_status_t *status)
 {
     const fja_hal_sim_t *hal = ctx;
     if (hal == NULL || status == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *status = hal->can_status;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_sense_api_t sense_api = {

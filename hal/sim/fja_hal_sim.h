@@ -70,7 +70,7 @@ typedef struct fja_hal_sim {
     fja_hal_encoder_t joint;
     fja_hal_sim_enc_fault_t motor_fault;
     fja_hal_sim_enc_fault_t joint_fault;
-    bool read_error;     /**< fja_hal_read_encoders returns FJA_HAL_ERR_IO */
+    bool read_error;     /**< fja_hal_read_encoders returns FJA_ERR_HAL_IO */
     float current_cmd_a; /**< last fja_hal_set_current (0 after a rejected value) */
     uint32_t set_current_calls;
     uint32_t set_current_rejected;
@@ -83,7 +83,7 @@ typedef struct fja_hal_sim {
 /**
  * Bind the HAL to a plant; tick_us > 0 is the control period.  Latches the
  * encoders once (seq 0) so a reading is available before the first tick.
- * Returns FJA_HAL_OK or FJA_HAL_ERR_ARG.
+ * Returns FJA_OK or FJA_ERR_HAL_ARG.
  */
 int fja_hal_sim_init(fja_hal_sim_t *sim, sim_plant_t *plant, uint32_t tick_us);
 
@@ -107,10 +107,10 @@ void fja_hal_sim_set_can_status(fja_hal_sim_t *sim, const fja_hal_can_status_t *
 /** Current the power stage applies now: the command, or 0 while the fault output is active. */
 float fja_hal_sim_applied_current(const fja_hal_sim_t *sim);
 
-/** Put a frame in the receive ring (as if it came off the bus); FJA_HAL_ERR_FULL when full. */
+/** Put a frame in the receive ring (as if it came off the bus); FJA_ERR_HAL_FULL when full. */
 int fja_hal_sim_inject_rx(fja_hal_sim_t *sim, const fja_hal_can_frame_t *frame);
 
-/** Take the oldest frame the firmware sent; FJA_HAL_ERR_EMPTY when none. */
+/** Take the oldest frame the firmware sent; FJA_ERR_HAL_EMPTY when none. */
 int fja_hal_sim_take_tx(fja_hal_sim_t *sim, fja_hal_can_frame_t *frame);
 
 /** Drop every frame waiting in the transmit ring; returns how many. */
@@ -120,7 +120,7 @@ uint32_t fja_hal_sim_drain_tx(fja_hal_sim_t *sim);
 void fja_hal_sim_set_encoder_fault(fja_hal_sim_t *sim, fja_hal_sim_enc_t which,
                                    fja_hal_sim_enc_fault_t fault);
 
-/** Make fja_hal_read_encoders fail with FJA_HAL_ERR_IO (or stop failing). */
+/** Make fja_hal_read_encoders fail with FJA_ERR_HAL_IO (or stop failing). */
 void fja_hal_sim_set_read_error(fja_hal_sim_t *sim, bool fail);
 
 #ifdef __cplusplus

@@ -66,40 +66,40 @@ int fja_hal_sc_check_iface(const char *ifname, char *msg, size_t msg_len)
 {
     if (ifname == NULL || ifname[0] == '\0' || strlen(ifname) >= IFNAMSIZ) {
         say(msg, msg_len, "%s%s", "", "empty or too long an interface name");
-        return FJA_HAL_SC_ERR_NAME;
+        return FJA_ERR_HAL_SC_NAME;
     }
     if (if_nametoindex(ifname) == 0u) {
         say(msg, msg_len, "%s: %s", ifname, "no such interface");
-        return FJA_HAL_SC_ERR_NO_IFACE;
+        return FJA_ERR_HAL_SC_NO_IFACE;
     }
     short flags = 0;
     unsigned short hw = 0;
     int err = 0;
     if (iface_info(ifname, &flags, &hw, &err) != 0) {
         say(msg, msg_len, "%s: cannot read the interface flags: %s", ifname, strerror(err));
-        return FJA_HAL_SC_ERR_SOCKET;
+        return FJA_ERR_HAL_SC_SOCKET;
     }
     if (hw != ARPHRD_CAN) {
         say(msg, msg_len, "%s: %s", ifname, "not a CAN interface");
-        return FJA_HAL_SC_ERR_NOT_CAN;
+        return FJA_ERR_HAL_SC_NOT_CAN;
     }
     if ((flags & IFF_UP) == 0) {
         say(msg, msg_len, "%s: %s", ifname, "interface is down (ip link set it up)");
-        return FJA_HAL_SC_ERR_DOWN;
+        return FJA_ERR_HAL_SC_DOWN;
     }
-    return FJA_HAL_SC_OK;
+    return FJA_OK;
 }
 
 int fja_hal_sc_open(fja_hal_sc_t *sc, const char *ifname)
 {
     if (sc == NULL) {
-        return FJA_HAL_SC_ERR_NAME;
+        return FJA_ERR_HAL_SC_NAME;
     }
     memset(sc, 0, sizeof *sc);
     sc->fd = -1;
     sc->err_state = FJA_HAL_CAN_ERROR_ACTIVE;
     const int rc = fja_hal_sc_check_iface(ifname, sc->last_error, sizeof sc->last_error);
-    if (rc != FJA_HAL_SC_OK) {
+    if (rc != FJA_OK) {
         return rc;
     }
     strncpy(sc->ifname, ifname, sizeof sc->ifname - 1u);
@@ -107,25 +107,25 @@ int fja_hal_sc_open(fja_hal_sc_t *sc, const char *ifname)
 
     sc->fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
     if (sc->fd < 0) {
-        return fail(sc, FJA_HAL_SC_ERR_SOCKET, "socket(PF_CAN, SOCK_RAW, CAN_RAW)");
+        return fail(sc, FJA_ERR_HAL_SC_SOCKET, "socket(PF_CAN, SOCK_RAW, CAN_RAW)");
     }
     const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF |
                                     CAN_ERR_RESTARTED | CAN_ERR_ACK;
     if (setsockopt(sc->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
-        return fail(sc, FJA_HAL_SC_ERR_SOCKET, "setsockopt(CAN_RAW_ERR_FILTER)");
+        return fail(sc, FJA_ERR_HAL_SC_SOCKET, "setsockopt(CAN_RAW_ERR_FILTER)");
     }
     const int one = 1;
     if (setsockopt(sc->fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
-        return fail(sc, FJA_HAL_SC_ERR_SOCKET, "setsockopt(SO_RXQ_OVFL)");
+        return fail(sc, FJA_ERR_HAL_SC_SOCKET, "setsockopt(SO_RXQ_OVFL)");
     }
     struct sockaddr_can addr;
     memset(&addr, 0, sizeof addr);
     addr.can_family = AF_CAN;
     addr.can_ifindex = sc->ifindex;
     if (bind(sc->fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
-        return fail(sc, FJA_HAL_SC_ERR_SOCKET, "bind");
+        return fail(sc, FJA_ERR_HAL_SC_SOCKET, "bind");
     }
-    return FJA_HAL_SC_OK;
+    return FJA_OK;
 }
 
 void fja_hal_sc_close(fja_hal_sc_t *sc)
@@ -152,7 +152,7 @@ static int sc_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
     fja_hal_sc_t *sc = ctx;
     if (sc->fd < 0 || frame->dlc > 8u) {
-        return sc->fd < 0 ? FJA_HAL_ERR_NOT_READY : FJA_HAL_ERR_ARG;
+        return sc->fd < 0 ? FJA_ERR_HAL_NOT_READY : FJA_ERR_HAL_ARG;
     }
     struct can_frame cf;
     memset(&cf, 0, sizeof cf);
@@ -165,13 +165,13 @@ static int sc_send(void *ctx, const fja_hal_can_frame_t *frame)
     memcpy(cf.data, frame->data, frame->dlc);
     const ssize_t n = write(sc->fd, &cf, sizeof cf);
     if (n == (ssize_t)sizeof cf) {
-        return FJA_HAL_OK;
+        return FJA_OK;
     }
     if (n < 0 && (errno == ENOBUFS || errno == EAGAIN)) {
-        return FJA_HAL_ERR_FULL;
+        return FJA_ERR_HAL_FULL;
     }
     note(sc, n < 0 ? "write" : "short write");
-    return FJA_HAL_ERR_IO;
+    return FJA_ERR_HAL_IO;
 }
 
 /* Bus state from a kernel error frame. */
@@ -198,7 +198,7 @@ static int sc_receive(void *ctx, fja_hal_can_frame_t *frame)
 {
     fja_hal_sc_t *sc = ctx;
     if (sc->fd < 0) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     /* Error frames are taken here and not handed on: at most a few per
      * call, so the call stays bounded. */
@@ -211,10 +211,10 @@ static int sc_receive(void *ctx, fja_hal_can_frame_t *frame)
         const ssize_t n = recvmsg(sc->fd, &msg, MSG_DONTWAIT);
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK) {
-                return FJA_HAL_ERR_EMPTY;
+                return FJA_ERR_HAL_EMPTY;
             }
             note(sc, "recvmsg");
-            return FJA_HAL_ERR_IO;
+            return FJA_ERR_HAL_IO;
         }
         for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c != NULL; c = CMSG_NXTHDR(&msg, c)) {
             if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
@@ -234,9 +234,9 @@ static int sc_receive(void *ctx, fja_hal_can_frame_t *frame)
         frame->id = cf.can_id & (frame->extended ? CAN_EFF_MASK : CAN_SFF_MASK);
         frame->dlc = cf.len <= 8u ? cf.len : 8u;
         memcpy(frame->data, cf.data, frame->dlc);
-        return FJA_HAL_OK;
+        return FJA_OK;
     }
-    return FJA_HAL_ERR_EMPTY;
+    return FJA_ERR_HAL_EMPTY;
 }
 
 static int sc_status(void *ctx, fja_hal_can_status_t *st)
@@ -246,20 +246,20 @@ static int sc_status(void *ctx, fja_hal_can_status_t *st)
     st->rx_overruns = sc->rx_dropped;
     char msg[96];
     const int up = fja_hal_sc_check_iface(sc->ifname, msg, sizeof msg);
-    if (up == FJA_HAL_SC_ERR_DOWN) {
+    if (up == FJA_ERR_HAL_SC_DOWN) {
         st->state = FJA_HAL_CAN_STOPPED;
-        return FJA_HAL_OK;
+        return FJA_OK;
     }
-    if (up != FJA_HAL_SC_OK) {
+    if (up != FJA_OK) {
         st->state = FJA_HAL_CAN_STOPPED;
         snprintf(sc->last_error, sizeof sc->last_error, "%s", msg);
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     int state = 0;
     if (can_get_state(sc->ifname, &state) != 0) {
         /* No CAN netlink data (vcan): up means error-active. */
         st->state = FJA_HAL_CAN_ERROR_ACTIVE;
-        return FJA_HAL_OK;
+        return FJA_OK;
     }
     switch (state) {
     case CAN_STATE_ERROR_ACTIVE:
@@ -283,7 +283,7 @@ static int sc_status(void *ctx, fja_hal_can_status_t *st)
         st->tx_errors = bc.txerr;
         st->rx_errors = bc.rxerr;
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_can_api_t k_sc_can = {
@@ -320,40 +320,40 @@ fja_hal_clock_t fja_hal_sc_clock(void)
 int fja_hal_sc_get_bitrate(const char *ifname, uint32_t *bitrate, char *msg, size_t msg_len)
 {
     const int rc = fja_hal_sc_check_iface(ifname, msg, msg_len);
-    if (rc != FJA_HAL_SC_OK && rc != FJA_HAL_SC_ERR_DOWN) {
+    if (rc != FJA_OK && rc != FJA_ERR_HAL_SC_DOWN) {
         return rc;
     }
     struct can_bittiming bt;
     memset(&bt, 0, sizeof bt);
     if (can_get_bittiming(ifname, &bt) != 0 || bt.bitrate == 0u) {
         say(msg, msg_len, "%s: %s", ifname, "no bit timing (not a real CAN controller, e.g. vcan)");
-        return FJA_HAL_SC_ERR_NETLINK;
+        return FJA_ERR_HAL_SC_NETLINK;
     }
     *bitrate = bt.bitrate;
-    return FJA_HAL_SC_OK;
+    return FJA_OK;
 }
 
 int fja_hal_sc_set_bitrate(const char *ifname, uint32_t bitrate, char *msg, size_t msg_len)
 {
     const int rc = fja_hal_sc_check_iface(ifname, msg, msg_len);
-    if (rc == FJA_HAL_SC_OK) {
+    if (rc == FJA_OK) {
         say(msg, msg_len, "%s: %s", ifname, "is up: take it down to set the bit rate");
-        return FJA_HAL_SC_ERR_NETLINK;
+        return FJA_ERR_HAL_SC_NETLINK;
     }
-    if (rc != FJA_HAL_SC_ERR_DOWN) {
+    if (rc != FJA_ERR_HAL_SC_DOWN) {
         return rc;
     }
     errno = 0;
     if (can_set_bitrate(ifname, bitrate) != 0) {
         if (errno == EPERM || errno == EACCES) {
             say(msg, msg_len, "%s: setting the bit rate: %s", ifname, strerror(errno));
-            return FJA_HAL_SC_ERR_PERM;
+            return FJA_ERR_HAL_SC_PERM;
         }
         say(msg, msg_len, "%s: setting the bit rate failed: %s", ifname,
             errno != 0 ? strerror(errno) : "refused by the driver");
-        return FJA_HAL_SC_ERR_NETLINK;
+        return FJA_ERR_HAL_SC_NETLINK;
     }
-    return FJA_HAL_SC_OK;
+    return FJA_OK;
 }
 
 const char *fja_hal_can_state_name(fja_hal_can_state_t s)
@@ -377,21 +377,21 @@ const char *fja_hal_can_state_name(fja_hal_can_state_t s)
 const char *fja_hal_sc_err_name(int err)
 {
     switch (err) {
-    case FJA_HAL_SC_OK:
+    case FJA_OK:
         return "ok";
-    case FJA_HAL_SC_ERR_NAME:
+    case FJA_ERR_HAL_SC_NAME:
         return "bad interface name";
-    case FJA_HAL_SC_ERR_NO_IFACE:
+    case FJA_ERR_HAL_SC_NO_IFACE:
         return "no such interface";
-    case FJA_HAL_SC_ERR_NOT_CAN:
+    case FJA_ERR_HAL_SC_NOT_CAN:
         return "not a CAN interface";
-    case FJA_HAL_SC_ERR_DOWN:
+    case FJA_ERR_HAL_SC_DOWN:
         return "interface down";
-    case FJA_HAL_SC_ERR_SOCKET:
+    case FJA_ERR_HAL_SC_SOCKET:
         return "socket error";
-    case FJA_HAL_SC_ERR_PERM:
+    case FJA_ERR_HAL_SC_PERM:
         return "not permitted";
-    case FJA_HAL_SC_ERR_NETLINK:
+    case FJA_ERR_HAL_SC_NETLINK:
         return "netlink error";
     default:
         return "unknown";

@@ -6,7 +6,7 @@
  * the project sits in fja_hal_socketcan.c; this header needs none, so the
  * programs that use it (tools/node, tools/vdrive, tools/can) stay plain C.
  *
- * Opening checks, in order, and says which failed (fja_hal_sc_err_t and a
+ * Opening checks, in order, and says which failed (FJA_ERR_HAL_SC_* and a
  * message naming the interface and the errno text): the name (NAME), that
  * the interface exists (NO_IFACE), that it is a CAN interface (NOT_CAN),
  * that it is up (DOWN), the socket, its options and the bind (SOCKET).
@@ -41,17 +41,16 @@
 extern "C" {
 #endif
 
-/** Failures of opening or configuring an interface. */
-typedef enum {
-    FJA_HAL_SC_OK = 0,
-    FJA_HAL_SC_ERR_NAME = -1,     /**< empty or too long an interface name */
-    FJA_HAL_SC_ERR_NO_IFACE = -2, /**< no such interface */
-    FJA_HAL_SC_ERR_NOT_CAN = -3,  /**< the interface is not a CAN interface */
-    FJA_HAL_SC_ERR_DOWN = -4,     /**< the interface is down (ip link set IF up) */
-    FJA_HAL_SC_ERR_SOCKET = -5,   /**< socket, setsockopt or bind failed (see the message) */
-    FJA_HAL_SC_ERR_PERM = -6,     /**< not permitted (setting the bit rate needs CAP_NET_ADMIN) */
-    FJA_HAL_SC_ERR_NETLINK = -7   /**< libsocketcan could not read or set the interface */
-} fja_hal_sc_err_t;
+/*
+ * Failures of opening or configuring an interface (fja_err.h):
+ * FJA_ERR_HAL_SC_NAME (empty or too long an interface name),
+ * FJA_ERR_HAL_SC_NO_IFACE (no such interface), FJA_ERR_HAL_SC_NOT_CAN (the
+ * interface is not a CAN interface), FJA_ERR_HAL_SC_DOWN (the interface is
+ * down: ip link set IF up), FJA_ERR_HAL_SC_SOCKET (socket, setsockopt or
+ * bind failed, see the message), FJA_ERR_HAL_SC_PERM (not permitted:
+ * setting the bit rate needs CAP_NET_ADMIN), FJA_ERR_HAL_SC_NETLINK
+ * (libsocketcan could not read or set the interface).
+ */
 
 typedef struct {
     int fd;
@@ -65,8 +64,8 @@ typedef struct {
 } fja_hal_sc_t;
 
 /**
- * Open ifname (see the header comment).  Returns FJA_HAL_SC_OK or a
- * fja_hal_sc_err_t; the message is in sc->last_error either way it fails.
+ * Open ifname (see the header comment).  Returns FJA_OK or a
+ * FJA_ERR_HAL_SC_* code; the message is in sc->last_error either way it fails.
  * sc->fd is -1 on failure.
  */
 int fja_hal_sc_open(fja_hal_sc_t *sc, const char *ifname);
@@ -87,27 +86,27 @@ uint64_t fja_hal_sc_now_us(void);
 int fja_hal_sc_fd(const fja_hal_sc_t *sc);
 
 /**
- * Whether ifname exists and is up, without opening it: FJA_HAL_SC_OK,
+ * Whether ifname exists and is up, without opening it: FJA_OK,
  * NAME, NO_IFACE or DOWN; msg (may be NULL) gets the reason.
  */
 int fja_hal_sc_check_iface(const char *ifname, char *msg, size_t msg_len);
 
 /**
  * The interface's nominal bit rate (libsocketcan can_get_bittiming), in
- * bit/s; FJA_HAL_SC_ERR_NETLINK for interfaces without one (vcan).
+ * bit/s; FJA_ERR_HAL_SC_NETLINK for interfaces without one (vcan).
  */
 int fja_hal_sc_get_bitrate(const char *ifname, uint32_t *bitrate, char *msg, size_t msg_len);
 
 /**
  * Set the bit rate (libsocketcan can_set_bitrate; the interface must be
- * down, and the caller needs CAP_NET_ADMIN: FJA_HAL_SC_ERR_PERM otherwise).
+ * down, and the caller needs CAP_NET_ADMIN: FJA_ERR_HAL_SC_PERM otherwise).
  */
 int fja_hal_sc_set_bitrate(const char *ifname, uint32_t bitrate, char *msg, size_t msg_len);
 
 /** Words for a fja_hal_can_state_t ("error-active", "bus-off", ...). */
 const char *fja_hal_can_state_name(fja_hal_can_state_t s);
 
-/** Words for a fja_hal_sc_err_t. */
+/** Words for a FJA_ERR_HAL_SC_* code. */
 const char *fja_hal_sc_err_name(int err);
 
 #ifdef __cplusplus

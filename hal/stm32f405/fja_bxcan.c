@@ -18,7 +18,7 @@ int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_per
 {
     if (t == NULL || pclk_hz == 0u || bitrate_bps == 0u || sample_permille == 0u ||
         sample_permille >= 1000u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     bool found = false;
     uint32_t best_err = UINT32_MAX;
@@ -53,7 +53,7 @@ int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_per
             }
         }
     }
-    return found ? FJA_HAL_OK : FJA_HAL_ERR_ARG;
+    return found ? FJA_OK : FJA_ERR_HAL_ARG;
 }
 
 uint32_t fja_bxcan_btr(const fja_bxcan_timing_t *t)
@@ -81,10 +81,10 @@ static int wait_msr(const fja_bxcan_t *c, uint32_t mask, uint32_t want)
     for (uint32_t i = 0u; i < c->cfg.wait_loops; i++) {
         hook(c);
         if ((c->cfg.regs->MSR & mask) == want) {
-            return FJA_HAL_OK;
+            return FJA_OK;
         }
     }
-    return FJA_HAL_ERR_IO;
+    return FJA_ERR_HAL_IO;
 }
 
 /* Frames of one node (fja_can_proto.h: id = function << 6 | node): standard
@@ -115,11 +115,11 @@ int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
 {
     if (c == NULL || cfg == NULL || cfg->regs == NULL || cfg->wait_loops == 0u ||
         cfg->node_id == 0u || cfg->node_id > FJA_CAN_NODE_MAX) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     fja_bxcan_timing_t t;
-    if (fja_bxcan_timing(cfg->pclk_hz, cfg->bitrate_bps, 875u, &t) != FJA_HAL_OK) {
-        return FJA_HAL_ERR_ARG;
+    if (fja_bxcan_timing(cfg->pclk_hz, cfg->bitrate_bps, 875u, &t) != FJA_OK) {
+        return FJA_ERR_HAL_ARG;
     }
     c->cfg = *cfg;
     c->timing = t;
@@ -131,8 +131,8 @@ int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
 
     /* Leave sleep mode (its reset state), enter initialisation mode. */
     r->MCR = STM32_CAN_MCR_INRQ;
-    if (wait_msr(c, STM32_CAN_MSR_INAK | STM32_CAN_MSR_SLAK, STM32_CAN_MSR_INAK) != FJA_HAL_OK) {
-        return FJA_HAL_ERR_IO;
+    if (wait_msr(c, STM32_CAN_MSR_INAK | STM32_CAN_MSR_SLAK, STM32_CAN_MSR_INAK) != FJA_OK) {
+        return FJA_ERR_HAL_IO;
     }
     /* Automatic bus-off recovery, automatic retransmission, FIFO overrun
      * keeps the old frames (RFLM = 0 would overwrite: the oldest command
@@ -143,28 +143,28 @@ int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
     r->IER = STM32_CAN_IER_FMPIE0 | STM32_CAN_IER_FOVIE0 | STM32_CAN_IER_BOFIE |
              STM32_CAN_IER_ERRIE;
     r->MCR &= ~STM32_CAN_MCR_INRQ;
-    if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_HAL_OK) {
-        return FJA_HAL_ERR_IO;
+    if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_OK) {
+        return FJA_ERR_HAL_IO;
     }
     c->started = true;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 int fja_bxcan_restart(fja_bxcan_t *c)
 {
     stm32_can_t *r = c->cfg.regs;
     r->MCR |= STM32_CAN_MCR_INRQ;
-    if (wait_msr(c, STM32_CAN_MSR_INAK, STM32_CAN_MSR_INAK) != FJA_HAL_OK) {
+    if (wait_msr(c, STM32_CAN_MSR_INAK, STM32_CAN_MSR_INAK) != FJA_OK) {
         c->started = false;
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     r->MCR &= ~STM32_CAN_MCR_INRQ;
-    if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_HAL_OK) {
+    if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_OK) {
         c->started = false;
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     c->started = true;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 void fja_bxcan_rx_isr(fja_bxcan_t *c)
@@ -213,21 +213,21 @@ static int can_send(void *ctx, const fja_hal_can_frame_t *f)
     fja_bxcan_t *c = ctx;
     stm32_can_t *r = c->cfg.regs;
     if (!c->started) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     if (f->dlc > 8u || (!f->extended && f->id > 0x7FFu) || f->id > 0x1FFFFFFFu) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if ((r->ESR & STM32_CAN_ESR_BOFF) != 0u) {
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     const uint32_t tsr = r->TSR;
     if ((tsr & STM32_CAN_TSR_TME_MASK) == 0u) {
-        return FJA_HAL_ERR_FULL;
+        return FJA_ERR_HAL_FULL;
     }
     const uint32_t mb = (tsr >> STM32_CAN_TSR_CODE_SHIFT) & 3u; /* the next empty mailbox */
     if (mb > 2u) {
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     stm32_can_txmb_t *m = &r->TX[mb];
     uint32_t lo = 0u, hi = 0u;
@@ -243,13 +243,13 @@ static int can_send(void *ctx, const fja_hal_can_frame_t *f)
                         (f->rtr ? STM32_CAN_IR_RTR : 0u);
     m->TIR = ir | STM32_CAN_TIR_TXRQ;
     hook(c);
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int can_receive(void *ctx, fja_hal_can_frame_t *f)
 {
     fja_bxcan_t *c = ctx;
-    return fja_can_ring_pop(&c->rx, f) ? FJA_HAL_OK : FJA_HAL_ERR_EMPTY;
+    return fja_can_ring_pop(&c->rx, f) ? FJA_OK : FJA_ERR_HAL_EMPTY;
 }
 
 static int can_status(void *ctx, fja_hal_can_status_t *st)
@@ -270,7 +270,7 @@ static int can_status(void *ctx, fja_hal_can_status_t *st)
     } else {
         st->state = FJA_HAL_CAN_ERROR_ACTIVE;
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_can_api_t bxcan_api = {

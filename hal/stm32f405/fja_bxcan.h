@@ -13,8 +13,8 @@
  * fja_hal_can_status_t.rx_overruns.
  *
  * Transmission: into any of the three mailboxes that is empty, lowest id
- * first on the bus (TXFP = 0); none empty: FJA_HAL_ERR_FULL; bus-off:
- * FJA_HAL_ERR_IO.
+ * first on the bus (TXFP = 0); none empty: FJA_ERR_HAL_FULL; bus-off:
+ * FJA_ERR_HAL_IO.
  *
  * Bus state: from ESR (BOFF, EPVF, EWGF, TEC, REC).  Bus-off recovery is
  * automatic (MCR.ABOM): the controller rejoins after 128 x 11 recessive
@@ -28,7 +28,7 @@
  * 85.7 %; 500 kbit/s = prescaler 6, same segments.
  *
  * Every busy-wait on the peripheral (entering or leaving initialisation
- * or sleep mode) is bounded by cfg.wait_loops and ends in FJA_HAL_ERR_IO.
+ * or sleep mode) is bounded by cfg.wait_loops and ends in FJA_ERR_HAL_IO.
  * cfg.reg_hook, when not NULL, is called after each register write that
  * the hardware answers (mode requests, FIFO release, transmit request) and
  * in every wait: it lets a register-level model on the host react
@@ -58,7 +58,7 @@ typedef struct {
 
 /**
  * Prescaler and segments for bitrate_bps from pclk_hz with the sample point
- * nearest sample_permille (e.g. 875).  Returns 0, or FJA_HAL_ERR_ARG when no
+ * nearest sample_permille (e.g. 875).  Returns 0, or FJA_ERR_HAL_ARG when no
  * setting gives the bit rate exactly (or an argument is 0 or NULL).
  */
 int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_permille,
@@ -92,7 +92,7 @@ typedef struct {
 /**
  * Reset the controller, set bit timing, filters, automatic bus-off
  * recovery and the FIFO-0 interrupt enables, and join the bus.  Returns 0,
- * FJA_HAL_ERR_ARG (cfg, node id, bit rate), or FJA_HAL_ERR_IO (the
+ * FJA_ERR_HAL_ARG (cfg, node id, bit rate), or FJA_ERR_HAL_IO (the
  * controller did not acknowledge a mode change within cfg.wait_loops).
  * Thread context, interrupts of CAN1 not yet enabled in the NVIC.
  */
@@ -104,7 +104,7 @@ void fja_bxcan_rx_isr(fja_bxcan_t *c);
 /** CAN1_SCE interrupt: count bus-off entries, acknowledge the error interrupt. */
 void fja_bxcan_sce_isr(fja_bxcan_t *c);
 
-/** Leave and re-enter normal mode (bus-off recovery by software); 0 or FJA_HAL_ERR_IO. */
+/** Leave and re-enter normal mode (bus-off recovery by software); 0 or FJA_ERR_HAL_IO. */
 int fja_bxcan_restart(fja_bxcan_t *c);
 
 /** Bind the CAN part. */

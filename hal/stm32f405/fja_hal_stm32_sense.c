@@ -135,7 +135,7 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     }
     *joint = (fja_hal_encoder_t){.raw = angle, .seq = s->joint_seq, .valid = valid,
                                  .latch_us = t_us};
-    return ok ? FJA_HAL_OK : FJA_HAL_ERR_IO;
+    return ok ? FJA_OK : FJA_ERR_HAL_IO;
 }
 
 uint32_t fja_stm32_pwm_compare(const fja_stm32_sense_cfg_t *cfg, float current_a)
@@ -155,10 +155,10 @@ uint32_t fja_stm32_pwm_compare(const fja_stm32_sense_cfg_t *cfg, float current_a
 static int set_current(void *ctx, float current_a)
 {
     fja_stm32_sense_t *s = ctx;
-    int rc = FJA_HAL_OK;
+    int rc = FJA_OK;
     if (!isfinite(current_a)) {
         current_a = 0.0f;
-        rc = FJA_HAL_ERR_ARG;
+        rc = FJA_ERR_HAL_ARG;
     }
     s->cfg.pwm_tim->CCR1 = fja_stm32_pwm_compare(&s->cfg, current_a);
     s->current_a = current_a;
@@ -185,7 +185,7 @@ int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg)
         cfg->cs_pin > 15u || cfg->en_pin > 15u || cfg->pwm_period < 100u ||
         cfg->pwm_period > 65536u || !(cfg->current_full_scale_a > 0.0f) ||
         !isfinite(cfg->current_full_scale_a) || cfg->spi_wait_loops == 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *s = (fja_stm32_sense_t){.cfg = *cfg};
 
@@ -222,7 +222,7 @@ int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg)
     p->BDTR = STM32_TIM_BDTR_MOE;
     p->EGR = STM32_TIM_EGR_UG;
     p->CR1 = STM32_TIM_CR1_ARPE | STM32_TIM_CR1_CEN;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 void fja_stm32_sense_bind(fja_stm32_sense_t *s, fja_hal_sense_t *part)

@@ -17,7 +17,7 @@
  * the error flag (bit 14) is clear; raw is bits 0..13.  seq advances only
  * on a valid frame, so a sensor that keeps answering badly is also stale.
  * A frame that does not complete within cfg.spi_wait_loops marks the
- * reading invalid and read_encoders returns FJA_HAL_ERR_IO.
+ * reading invalid and read_encoders returns FJA_ERR_HAL_IO.
  *
  * latch_us: the clock part's time when the first SPI frame started (both
  * encoders are read within a few microseconds of it).
@@ -25,7 +25,7 @@
  * Current command: PWM set value to the external current amplifier on TIM1
  * CH1, 20 kHz, duty 50 % = 0 A, 10 % / 90 % = -/+ cfg.current_full_scale_a
  * (the amplifier's scaling); clamped there.  A non-finite value gives 0 A
- * and FJA_HAL_ERR_ARG.  Enable line (the fault output): a GPIO high enables
+ * and FJA_ERR_HAL_ARG.  Enable line (the fault output): a GPIO high enables
  * the amplifier; set_fault_output(true) drives it low.
  *
  * Clock part: TIM2, 32-bit, counting microseconds (PSC = 83 at the 84 MHz
@@ -101,7 +101,7 @@ typedef struct {
  * mode 1, 16 bit, /16, software chip select), the PWM timer at 0 A with its
  * output enabled, and the enable line in the fault state (amplifier off):
  * the application turns it on.  GPIO modes and clocks are the board's
- * (firmware/board/stm32f405).  Returns 0 or FJA_HAL_ERR_ARG.
+ * (firmware/board/stm32f405).  Returns 0 or FJA_ERR_HAL_ARG.
  */
 int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg);
 void fja_stm32_sense_bind(fja_stm32_sense_t *s, fja_hal_sense_t *part);

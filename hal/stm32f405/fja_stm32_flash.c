@@ -103,7 +103,7 @@ static int fail(fja_stm32_flash_t *f)
     f->last_sr = f->cfg.regs->SR & (STM32_FLASH_SR_ERRORS | STM32_FLASH_SR_BSY);
     clear_errors(f);
     lock(f);
-    return FJA_HAL_ERR_IO;
+    return FJA_ERR_HAL_IO;
 }
 
 static bool in_page(const fja_stm32_flash_t *f, uint32_t page, uint32_t offset, uint32_t len)
@@ -121,32 +121,32 @@ static int fl_geometry(void *ctx, fja_hal_flash_geometry_t *g)
 {
     const fja_stm32_flash_t *f = ctx;
     if (f == NULL || g == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *g = (fja_hal_flash_geometry_t){
         .page_size = f->cfg.sector_size, .page_count = f->cfg.sector_count, .word_size = WORD};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int fl_read(void *ctx, uint32_t page, uint32_t offset, void *buf, uint32_t len)
 {
     const fja_stm32_flash_t *f = ctx;
     if (f == NULL || buf == NULL || !in_page(f, page, offset, len)) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     const volatile uint8_t *src = (const volatile uint8_t *)addr_of(f, page, offset);
     uint8_t *dst = buf;
     for (uint32_t i = 0u; i < len; i++) {
         dst[i] = src[i];
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int fl_erase(void *ctx, uint32_t page)
 {
     fja_stm32_flash_t *f = ctx;
     if (f == NULL || page >= f->cfg.sector_count) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!begin(f)) {
         return fail(f);
@@ -163,7 +163,7 @@ static int fl_erase(void *ctx, uint32_t page)
     lock(f);
     flush_dcache(f);
     f->erases++;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static uint32_t bytes32(const uint8_t *p)
@@ -176,7 +176,7 @@ static int fl_program(void *ctx, uint32_t page, uint32_t offset, const void *dat
     fja_stm32_flash_t *f = ctx;
     if (f == NULL || data == NULL || !in_page(f, page, offset, len) || offset % WORD != 0u ||
         len % WORD != 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     if (!begin(f)) {
         return fail(f);
@@ -202,9 +202,9 @@ static int fl_program(void *ctx, uint32_t page, uint32_t offset, const void *dat
     flush_dcache(f);
     if (!verify_ok) {
         f->errors++;
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_flash_api_t stm32_flash_api = {
@@ -220,10 +220,10 @@ int fja_stm32_flash_init(fja_stm32_flash_t *f, const fja_stm32_flash_cfg_t *cfg)
         cfg->sector_count == 0u || cfg->first_sector >= STM32_FLASH_SECTORS ||
         cfg->sector_count > STM32_FLASH_SECTORS - cfg->first_sector ||
         cfg->sector_size == 0u || cfg->sector_size % WORD != 0u || cfg->wait_loops == 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *f = (fja_stm32_flash_t){.cfg = *cfg};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 fja_hal_flash_t fja_stm32_flash_part(fja_stm32_flash_t *f)

@@ -22,11 +22,11 @@
  * LOCK cleared.  CR.LOCK is set again at the end of every operation,
  * successful or not.  Error flags of SR (OPERR WRPERR PGAERR PGPERR PGSERR)
  * are cleared by writing 1, before an operation (left over) and after one
- * (raised by it: FJA_HAL_ERR_IO).  Every busy-wait on BSY is bounded by
- * cfg.wait_loops and ends in FJA_HAL_ERR_IO (the part stays locked).
+ * (raised by it: FJA_ERR_HAL_IO).  Every busy-wait on BSY is bounded by
+ * cfg.wait_loops and ends in FJA_ERR_HAL_IO (the part stays locked).
  *
- * Returns: FJA_HAL_OK; FJA_HAL_ERR_ARG (page, range, alignment, NULL);
- * FJA_HAL_ERR_IO (locked until reset, busy for ever, an error flag, or a
+ * Returns: FJA_OK; FJA_ERR_HAL_ARG (page, range, alignment, NULL);
+ * FJA_ERR_HAL_IO (locked until reset, busy for ever, an error flag, or a
  * read-back that differs).
  *
  * Physical fact that binds the caller: the F405 has a single flash bank,
@@ -70,11 +70,11 @@ typedef struct {
     fja_stm32_flash_cfg_t cfg;
     uint32_t erases;       /**< completed sector erases */
     uint32_t words;        /**< words programmed */
-    uint32_t errors;       /**< operations that ended in FJA_HAL_ERR_IO */
+    uint32_t errors;       /**< operations that ended in FJA_ERR_HAL_IO */
     uint32_t last_sr;      /**< SR (masked to its flags) when the last error was seen */
 } fja_stm32_flash_t;
 
-/** Check and keep cfg; 0 or FJA_HAL_ERR_ARG.  No register access. */
+/** Check and keep cfg; 0 or FJA_ERR_HAL_ARG.  No register access. */
 int fja_stm32_flash_init(fja_stm32_flash_t *f, const fja_stm32_flash_cfg_t *cfg);
 
 /** The part, bound to f. */

@@ -37,7 +37,7 @@ int failures = 0;
 void set(sim_params_t *p, const char *k, const char *v)
 {
     char err[200];
-    if (sim_params_set(p, k, v, err, sizeof err) != SIM_OK) {
+    if (sim_params_set(p, k, v, err, sizeof err) != FJA_OK) {
         std::fprintf(stderr, "set %s: %s\n", k, err);
         ++failures;
     }
@@ -71,7 +71,7 @@ Miss run_config(const char *label, const sim_params_t &prm, const sim_params_t &
     Miss worst;
     for (size_t i = 0; i < nc; ++i) {
         sim_p3_case_t res;
-        if (sim_p3_run_case(&prm, &cases[i], &res) != SIM_OK) {
+        if (sim_p3_run_case(&prm, &cases[i], &res) != FJA_OK) {
             std::fprintf(stderr, "%s: sim_p3_run_case failed\n", cases[i].name);
             ++failures;
             continue;

@@ -55,7 +55,7 @@ fja_ident::Result run_and_fit(const sim_params_t &prm, const fja_ident_cfg_t &ic
     sim_ident_result_t res;
     const int rc = sim_ident_write_csv(&prm, &icfg, 1.0, f, &res);
     std::fclose(f);
-    assert_int_equal(rc, SIM_OK);
+    assert_int_equal(rc, FJA_OK);
     if (res.fault != 0u) {
         fail_msg("a controller limit tripped during the experiment (fault 0x%x, max deflection "
                  "%.3f rad)", res.fault, res.max_abs_deflection_rad);
@@ -151,7 +151,7 @@ void test_ident_parameter_file_loads_into_the_simulator(void **state)
     sim_params_default(&loaded);
     char err[256] = "";
     const int rc = sim_params_load_file(&loaded, "ident_fit.params", err, sizeof err);
-    if (rc != SIM_OK) {
+    if (rc != FJA_OK) {
         fail_msg("%s", err);
     }
     assert_true(std::fabs(loaded.ctrl_inertia_kgm2 - r.value[fja_ident::I_M]) <= 1e-8);

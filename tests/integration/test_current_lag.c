@@ -31,7 +31,7 @@ static sim_stability_t verdict(double plant_s, double declared_s)
     prm.plant_current_tau_s = plant_s;
     prm.ctrl_current_tau_s = declared_s;
     sim_stability_t st;
-    assert_int_equal(sim_stability_run(&prm, &st), SIM_OK);
+    assert_int_equal(sim_stability_run(&prm, &st), FJA_OK);
     sim_stability_judge(&prm, &st);
     printf("  plant %.1f ms, declared %.1f ms: stable %d  hold %.4f N m (%llu ticks clipped)  "
            "P4 %.3f %% (clip %.4f)  fault 0x%x\n",

@@ -34,7 +34,7 @@ static int run_cal(void *buf)
     sim_params_t prm;
     sim_params_default(&prm);
     sim_cal_default_error(&prm);
-    return sim_cal_run(&prm, buf) == SIM_OK ? 0 : -1;
+    return sim_cal_run(&prm, buf) == FJA_OK ? 0 : -1;
 }
 
 static int setup(void **state)

@@ -77,7 +77,7 @@ static int wrapped_set_current(void *ctx, float current_a)
     const fja_hal_sense_t s = fja_hal_sim_sense(&rig->loop.backend);
     if (rig->fail_current) {
         (void)s.api->set_current(s.ctx, 0.0f); /* the stage does not follow: nothing flows */
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     return s.api->set_current(s.ctx, current_a);
 }
@@ -100,7 +100,7 @@ static int setup(void **state)
     sim_params_default(&prm);
     const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED,
                                 .theta0_rad = sim_params_ground_angle_rad(&prm)};
-    if (sim_loop_init(&rig->loop, &prm, &ground) != SIM_OK) {
+    if (sim_loop_init(&rig->loop, &prm, &ground) != FJA_OK) {
         return -1;
     }
     rig->hal = rig->loop.hal;
@@ -127,8 +127,8 @@ static const fja_app_telemetry_t *tel(void)
 static void send(const fja_cmd_t *c)
 {
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_can_encode_cmd(rig->loop.app_cfg.can_node_id, c, &f), FJA_CAN_OK);
-    assert_int_equal(fja_hal_sim_inject_rx(&rig->loop.backend, &f), FJA_HAL_OK);
+    assert_int_equal(fja_can_encode_cmd(rig->loop.app_cfg.can_node_id, c, &f), FJA_OK);
+    assert_int_equal(fja_hal_sim_inject_rx(&rig->loop.backend, &f), FJA_OK);
 }
 
 static uint32_t add_raw(uint32_t raw, int64_t d, uint64_t modulus)
@@ -168,9 +168,9 @@ static void tick(const inj_t *inj, uint32_t n, uint8_t want_code)
             rig->max_abs_current_a = fabsf(i);
         }
         fja_hal_can_frame_t f;
-        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_HAL_OK) {
+        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_OK) {
             fja_can_fault_t ev;
-            if (fja_can_decode_fault(&f, NULL, &ev) == FJA_CAN_OK && ev.code == want_code &&
+            if (fja_can_decode_fault(&f, NULL, &ev) == FJA_OK && ev.code == want_code &&
                 rig->latched_tick == 0u) {
                 rig->latched_tick = tel()->ticks;
                 assert_int_equal(ev.tick, tel()->ticks & 0xFFFFFFu);
@@ -201,7 +201,7 @@ static void run_up(void)
  * (ticks count from 1), zero current with the fault output on at most one
  * tick later, this cause first, still latched, and the current never above
  * the limit. */
-static void check_row(const char *name, fja_app_fault_t code)
+static void check_row(const char *name, fja_fault_t code)
 {
     const uint32_t first_injected = INJECT + 1u;
     printf("MATRIX %-28s code %2d injected %u latched %u zero %u (%u ticks to detect, %u to zero "
@@ -220,7 +220,7 @@ static void check_row(const char *name, fja_app_fault_t code)
 }
 
 /* Inject for `len` ticks, then run clean to HORIZON; check the row. */
-static void row(const char *name, const inj_t *inj, uint32_t len, fja_app_fault_t code)
+static void row(const char *name, const inj_t *inj, uint32_t len, fja_fault_t code)
 {
     if (inj->no_dob_bound) {
         /* The DOB sees a drifting reading too, and trips first; the
@@ -254,7 +254,7 @@ static void row(const char *name, const inj_t *inj, uint32_t len, fja_app_fault_
         row(#fn, &inj, len, code);             \
     }
 
-static void with_enc_fault(fja_hal_sim_enc_t which, fja_hal_sim_enc_fault_t f, fja_app_fault_t code,
+static void with_enc_fault(fja_hal_sim_enc_t which, fja_hal_sim_enc_fault_t f, fja_fault_t code,
                            const char *name)
 {
     run_up();
@@ -271,7 +271,7 @@ static void with_enc_fault(fja_hal_sim_enc_t which, fja_hal_sim_enc_fault_t f, f
     static void test_matrix_##fn(void **state)                                                 \
     {                                                                                          \
         (void)state;                                                                           \
-        with_enc_fault(FJA_HAL_SIM_ENC_##which, FJA_HAL_SIM_ENC_##fault, FJA_APP_FAULT_##code, \
+        with_enc_fault(FJA_HAL_SIM_ENC_##which, FJA_HAL_SIM_ENC_##fault, FJA_FAULT_##code, \
                        #fn);                                                                   \
     }
 
@@ -284,26 +284,26 @@ ENC_ROW(motor_encoder_invalid, MOTOR, INVALID, ENC_MOTOR)
 ENC_ROW(joint_encoder_invalid, JOINT, INVALID, ENC_JOINT)
 
 /* The case: 500 counts and stays there (below the deflection limit). */
-ROW(joint_encoder_jumps_500_counts, FJA_APP_FAULT_JOINT_JUMP, HORIZON, .joint_offset_counts = 500)
+ROW(joint_encoder_jumps_500_counts, FJA_FAULT_JOINT_JUMP, HORIZON, .joint_offset_counts = 500)
 /* 5000 motor counts (0.077 rad) in one tick, and stays. */
-ROW(motor_encoder_jumps_5000_counts, FJA_APP_FAULT_DEFLECTION_RATE, HORIZON,
+ROW(motor_encoder_jumps_5000_counts, FJA_FAULT_DEFLECTION_RATE, HORIZON,
     .motor_offset_counts = 5000)
 /* The joint reading drifts at 10 counts per tick (3.8 rad/s, a plausible
  * speed): the deflection grows to its limit. */
-ROW(deflection_limit, FJA_APP_FAULT_DEFLECTION, HORIZON, .joint_ramp_counts_tick = 10,
+ROW(deflection_limit, FJA_FAULT_DEFLECTION, HORIZON, .joint_ramp_counts_tick = 10,
     .no_dob_bound = true)
 /* The motor reading runs at 1000 counts per tick (15 rad/s at the output). */
-ROW(motor_speed_limit, FJA_APP_FAULT_VELOCITY, HORIZON, .motor_ramp_counts_tick = 1000)
+ROW(motor_speed_limit, FJA_FAULT_VELOCITY, HORIZON, .motor_ramp_counts_tick = 1000)
 /* Three ticks 2 ms apart. */
-ROW(late_steps, FJA_APP_FAULT_DEADLINE, 3u, .extra_us = 1000u)
+ROW(late_steps, FJA_FAULT_DEADLINE, 3u, .extra_us = 1000u)
 /* Three ticks run twice. */
-ROW(doubled_steps, FJA_APP_FAULT_DEADLINE, 3u, .doubled = true)
+ROW(doubled_steps, FJA_FAULT_DEADLINE, 3u, .doubled = true)
 /* The host stops sending. */
-ROW(command_silence, FJA_APP_FAULT_WATCHDOG, HORIZON, .silent = true)
+ROW(command_silence, FJA_FAULT_WATCHDOG, HORIZON, .silent = true)
 /* The power stage refuses the current command. */
-ROW(failed_current_write, FJA_APP_FAULT_CURRENT_WRITE, 5u, .fail_current = true)
+ROW(failed_current_write, FJA_FAULT_CURRENT_WRITE, 5u, .fail_current = true)
 /* The motor stops (jammed gear) while the controller pushes. */
-ROW(jammed_motor_dob_bound, FJA_APP_FAULT_DOB, HORIZON, .jam_motor = true, .tau_nm = 15.0f)
+ROW(jammed_motor_dob_bound, FJA_FAULT_DOB, HORIZON, .jam_motor = true, .tau_nm = 15.0f)
 
 static void test_matrix_can_bus_off(void **state)
 {
@@ -313,11 +313,11 @@ static void test_matrix_can_bus_off(void **state)
     const fja_hal_can_status_t ok = {.state = FJA_HAL_CAN_ERROR_ACTIVE};
     for (uint32_t n = INJECT; n < HORIZON; ++n) {
         fja_hal_sim_set_can_status(&rig->loop.backend, n < INJECT + 5u ? &off : &ok);
-        tick(NULL, n, (uint8_t)FJA_APP_FAULT_BUS_OFF);
+        tick(NULL, n, (uint8_t)FJA_FAULT_BUS_OFF);
     }
     /* The FAULT frame of the latching tick is queued while bus-off; it
      * leaves when the port recovers (the simulated ring keeps it). */
-    check_row("can_bus_off", FJA_APP_FAULT_BUS_OFF);
+    check_row("can_bus_off", FJA_FAULT_BUS_OFF);
     assert_true(rig->latched_tick == INJECT + 1u);
 }
 
@@ -330,12 +330,12 @@ static void test_matrix_nonfinite_and_out_of_range_commands(void **state)
     fja_hal_can_frame_t f;
     assert_int_equal(
         fja_can_encode_cmd(1u, &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0f}, &f),
-        FJA_CAN_OK);
+        FJA_OK);
     const float nan = NAN;
     memcpy(f.data, &nan, sizeof nan); /* little-endian host: the field's bytes */
-    assert_int_equal(fja_hal_sim_inject_rx(&rig->loop.backend, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_sim_inject_rx(&rig->loop.backend, &f), FJA_OK);
     tick(NULL, INJECT, 0u);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_NONFINITE);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_NONFINITE);
     assert_true(fabsf(tel()->ctrl.tau_des_nm - 5.0f) < 1e-4f);
     send(&(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1000.0f}); /* beyond 30 N m */
     for (uint32_t n = 0; n < 200u; ++n) {

@@ -52,9 +52,9 @@ static int run_one(const sim_params_t *prm, taps_run_t *r)
             ankle = &cases[i];
         }
     }
-    if (ankle == NULL || sim_p1_run_row(prm, SIM_CONTROL_FULL, &r->p1) != SIM_OK ||
-        sim_p3_run_case(prm, ankle, &r->ankle) != SIM_OK ||
-        sim_p4_run(prm, &r->p4, NULL) != SIM_OK) {
+    if (ankle == NULL || sim_p1_run_row(prm, SIM_CONTROL_FULL, &r->p1) != FJA_OK ||
+        sim_p3_run_case(prm, ankle, &r->ankle) != FJA_OK ||
+        sim_p4_run(prm, &r->p4, NULL) != FJA_OK) {
         return -1;
     }
     return 0;

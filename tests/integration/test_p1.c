@@ -73,10 +73,10 @@ static int run_rows(void *buf)
     fine.plant_joint_counts_per_rev = 16777216u;
     sim_params_t both_fine = fine;
     both_fine.plant_motor_counts_per_rev = FINE_MOTOR_COUNTS_PER_REV;
-    if (sim_p1_run_row(&prm, SIM_CONTROL_NONE, &r->none) != SIM_OK ||
-        sim_p1_run_row(&prm, SIM_CONTROL_FULL, &r->full) != SIM_OK ||
-        sim_p1_run_row(&fine, SIM_CONTROL_FULL, &r->full_24bit) != SIM_OK ||
-        sim_p1_run_row(&both_fine, SIM_CONTROL_FULL, &r->full_24bit_fine_motor) != SIM_OK) {
+    if (sim_p1_run_row(&prm, SIM_CONTROL_NONE, &r->none) != FJA_OK ||
+        sim_p1_run_row(&prm, SIM_CONTROL_FULL, &r->full) != FJA_OK ||
+        sim_p1_run_row(&fine, SIM_CONTROL_FULL, &r->full_24bit) != FJA_OK ||
+        sim_p1_run_row(&both_fine, SIM_CONTROL_FULL, &r->full_24bit_fine_motor) != FJA_OK) {
         return -1;
     }
     return 0;

@@ -26,7 +26,7 @@ static int setup(void **state)
     sim_params_t prm;
     sim_params_default(&prm);
     sim_p2_result_t *r = calloc(1u, sizeof *r);
-    if (r == NULL || sim_p2_run(&prm, r) != SIM_OK) {
+    if (r == NULL || sim_p2_run(&prm, r) != FJA_OK) {
         free(r);
         return -1;
     }

@@ -23,7 +23,7 @@ static int setup(void **state)
     sim_params_t prm;
     sim_params_default(&prm);
     sim_p4_result_t *r = calloc(1u, sizeof *r);
-    if (r == NULL || sim_p4_run(&prm, r, NULL) != SIM_OK) {
+    if (r == NULL || sim_p4_run(&prm, r, NULL) != FJA_OK) {
         free(r);
         return -1;
     }

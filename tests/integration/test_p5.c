@@ -36,7 +36,7 @@ static int run_p5(void *buf)
 {
     sim_params_t prm;
     sim_params_default(&prm);
-    return sim_p5_run(&prm, buf) == SIM_OK ? 0 : -1;
+    return sim_p5_run(&prm, buf) == FJA_OK ? 0 : -1;
 }
 
 static int run_all(void **state)

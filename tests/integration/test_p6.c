@@ -24,7 +24,7 @@ static int run_p6(void *buf)
 {
     sim_params_t prm;
     sim_params_default(&prm);
-    return sim_p6_run(&prm, buf) == SIM_OK ? 0 : -1;
+    return sim_p6_run(&prm, buf) == FJA_OK ? 0 : -1;
 }
 
 static int run_all(void **state)

@@ -31,7 +31,7 @@ static void test_impedance_fit_recovers_table_one(void **state)
         tau[i] = -1.509 + 0.9572 * (w[i] > 0 ? 1.0 : -1.0) + 0.1414 * w[i];
     }
     double a[3];
-    assert_int_equal(sim_fit_impedance(w, tau, 10, a), SIM_OK);
+    assert_int_equal(sim_fit_impedance(w, tau, 10, a), FJA_OK);
     ASSERT_NEAR(a[0], -1.509, 1e-12);
     ASSERT_NEAR(a[1], 0.9572, 1e-12);
     ASSERT_NEAR(a[2], 0.1414, 1e-12);
@@ -43,7 +43,7 @@ static void test_impedance_fit_needs_both_signs(void **state)
     const double w[3] = {0.1, 0.2, 0.5};
     const double tau[3] = {1, 2, 3};
     double a[3];
-    assert_int_equal(sim_fit_impedance(w, tau, 3, a), SIM_ERR_RANGE);
+    assert_int_equal(sim_fit_impedance(w, tau, 3, a), FJA_ERR_RANGE);
 }
 
 static void test_line_fit_gives_slope_offset_and_r2(void **state)
@@ -52,12 +52,12 @@ static void test_line_fit_gives_slope_offset_and_r2(void **state)
     const double x[5] = {-2, -1, 0, 1, 2};
     const double y[5] = {-3.9, -1.9, 0.1, 2.1, 4.1};
     double s, o, r2;
-    assert_int_equal(sim_fit_line(x, y, 5, &s, &o, &r2), SIM_OK);
+    assert_int_equal(sim_fit_line(x, y, 5, &s, &o, &r2), FJA_OK);
     ASSERT_NEAR(s, 2.0, 1e-12);
     ASSERT_NEAR(o, 0.1, 1e-12);
     ASSERT_NEAR(r2, 1.0, 1e-12);
     const double y2[5] = {0, 1, 0, 1, 0};
-    assert_int_equal(sim_fit_line(x, y2, 5, &s, &o, &r2), SIM_OK);
+    assert_int_equal(sim_fit_line(x, y2, 5, &s, &o, &r2), FJA_OK);
     ASSERT_NEAR(s, 0.0, 1e-12);
     ASSERT_NEAR(r2, 0.0, 1e-12);
 }

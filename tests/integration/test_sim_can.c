@@ -24,7 +24,7 @@ static int setup(void **state)
     sim_params_default(&prm);
     const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED,
                                 .theta0_rad = sim_params_ground_angle_rad(&prm)};
-    if (l == NULL || sim_loop_init(l, &prm, &ground) != SIM_OK) {
+    if (l == NULL || sim_loop_init(l, &prm, &ground) != FJA_OK) {
         free(l);
         return -1;
     }
@@ -42,8 +42,8 @@ static int teardown(void **state)
 static void send_cmd(sim_loop_t *l, const fja_cmd_t *cmd)
 {
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_can_encode_cmd(l->app_cfg.can_node_id, cmd, &f), FJA_CAN_OK);
-    assert_int_equal(fja_hal_sim_inject_rx(&l->backend, &f), FJA_HAL_OK);
+    assert_int_equal(fja_can_encode_cmd(l->app_cfg.can_node_id, cmd, &f), FJA_OK);
+    assert_int_equal(fja_hal_sim_inject_rx(&l->backend, &f), FJA_OK);
 }
 
 /* Run n ticks; count the frames of one function code, keep the last one. */
@@ -53,7 +53,7 @@ static uint32_t run(sim_loop_t *l, uint32_t n, uint8_t function, fja_hal_can_fra
     for (uint32_t i = 0; i < n; ++i) {
         sim_loop_tick(l, NULL);
         fja_hal_can_frame_t f;
-        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_HAL_OK) {
+        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_OK) {
             if (fja_can_function_of(&f) == function) {
                 ++count;
                 if (last != NULL) {
@@ -78,7 +78,7 @@ static void test_torque_commanded_over_can_appears_at_the_spring(void **state)
     }
     assert_true(n_status >= 1u);
     fja_can_status_t st;
-    assert_int_equal(fja_can_decode_status(&st_frame, NULL, &st), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_status(&st_frame, NULL, &st), FJA_OK);
     assert_int_equal(st.mode, FJA_MODE_TORQUE);
     assert_int_equal(st.fault, 0u);
     if (!(fabsf(st.tau_a_nm - 5.0f) < 0.1f)) {
@@ -93,14 +93,14 @@ static void test_malformed_frame_is_answered_with_an_error_frame(void **state)
     assert_int_equal(
         fja_can_encode_cmd(l->app_cfg.can_node_id,
                            &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0f}, &f),
-        FJA_CAN_OK);
+        FJA_OK);
     f.dlc = (uint8_t)(f.dlc == 8u ? 7u : f.dlc + 1u); /* wrong length for the function */
-    assert_int_equal(fja_hal_sim_inject_rx(&l->backend, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_sim_inject_rx(&l->backend, &f), FJA_OK);
     fja_hal_can_frame_t err_frame;
     assert_int_equal(run(l, 5u, FJA_CAN_FN_ERROR, &err_frame), 1u);
     fja_can_error_info_t e;
-    assert_int_equal(fja_can_decode_error(&err_frame, NULL, &e), FJA_CAN_OK);
-    assert_int_equal(e.reason, FJA_CAN_ERR_DLC);
+    assert_int_equal(fja_can_decode_error(&err_frame, NULL, &e), FJA_OK);
+    assert_int_equal(e.reason, FJA_CAN_REASON_DLC);
 }
 
 static void check_sensor_fault(sim_loop_t *l, fja_hal_sim_enc_t which, fja_hal_sim_enc_fault_t kind)
@@ -112,7 +112,7 @@ static void check_sensor_fault(sim_loop_t *l, fja_hal_sim_enc_t which, fja_hal_s
     fja_hal_sim_set_encoder_fault(&l->backend, which, kind);
     (void)run(l, (uint32_t)l->app_cfg.stale_ticks + 2u, FJA_CAN_FN_STATUS, NULL);
     const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
-    assert_true((tel->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_true((tel->ctrl.fault & FJA_FAULT_BIT_SENSOR) != 0u);
     assert_true(l->backend.fault_output);
     assert_true(fja_hal_sim_applied_current(&l->backend) == 0.0f);
 }
@@ -152,12 +152,12 @@ static void test_identification_over_can_logs_every_tick(void **state)
         const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
         uint32_t here = 0u;
         fja_hal_can_frame_t f;
-        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_HAL_OK) {
+        while (fja_hal_sim_take_tx(&l->backend, &f) == FJA_OK) {
             if (fja_can_function_of(&f) != FJA_CAN_FN_IDENT_LOG) {
                 continue;
             }
             fja_can_ident_log_t lg;
-            assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_CAN_OK);
+            assert_int_equal(fja_can_decode_ident_log(&f, NULL, &lg), FJA_OK);
             /* The host's unwrapping: modular differences of the low word. */
             motor = (logs == 0u)
                         ? lg.motor_count

@@ -46,7 +46,7 @@ static void test_defaults_are_the_reference_actuator_and_validate(void **state)
     assert_int_equal(p.plant_joint_counts_per_rev, 16384u);
     assert_true(isnan(p.ctrl_lq_r));
     char err[256] = "";
-    assert_int_equal(sim_params_validate(&p, err, sizeof err), SIM_OK);
+    assert_int_equal(sim_params_validate(&p, err, sizeof err), FJA_OK);
 }
 
 static void test_file_sets_keys_and_ignores_comments_and_blank_lines(void **state)
@@ -62,14 +62,14 @@ static void test_file_sets_keys_and_ignores_comments_and_blank_lines(void **stat
                        "noise_seed = 18446744073709551615\n"
                        "ctrl_q_hz = 25\n"
                        "ctrl_pr_hz = 30\n";
-    assert_int_equal(load_text(&p, text, err, sizeof err), SIM_OK);
+    assert_int_equal(load_text(&p, text, err, sizeof err), FJA_OK);
     assert_true(p.perturb_inertia == 0.3);
     assert_int_equal(p.delay_ticks, 2u);
     assert_true(p.noise_seed == UINT64_MAX);
     assert_true(p.ctrl_q_hz == 25.0);
     assert_true(p.ctrl_pr_hz == 30.0);
     /* a later file may unset what an earlier one set */
-    assert_int_equal(load_text(&p, "ctrl_q_hz = unset\n", err, sizeof err), SIM_OK);
+    assert_int_equal(load_text(&p, "ctrl_q_hz = unset\n", err, sizeof err), FJA_OK);
     assert_true(isnan(p.ctrl_q_hz));
 }
 
@@ -83,7 +83,7 @@ static void test_key_given_twice_in_one_file_names_both_lines(void **state)
                        "# the same key again\n"
                        "perturb_inertia = 0.1\n"
                        "delay_ticks = 3\n";
-    assert_int_equal(load_text(&p, text, err, sizeof err), SIM_ERR_SYNTAX);
+    assert_int_equal(load_text(&p, text, err, sizeof err), FJA_ERR_SIM_SYNTAX);
     assert_non_null(strstr(err, ":4: key 'delay_ticks' given again (first at line 1)"));
     assert_int_equal(p.delay_ticks, 1u); /* the second value was not taken */
 }
@@ -95,7 +95,7 @@ static void test_unknown_key_is_rejected_with_its_name_and_line(void **state)
     sim_params_default(&p);
     char err[256] = "";
     assert_int_equal(load_text(&p, "delay_ticks = 1\n\nplant_inertia = 0.2\n", err, sizeof err),
-                     SIM_ERR_SYNTAX);
+                     FJA_ERR_SIM_SYNTAX);
     assert_contains(err, "test.params:3:");
     assert_contains(err, "plant_inertia");
     assert_int_equal(p.delay_ticks, 1u); /* lines before the bad one stay applied */
@@ -110,7 +110,7 @@ static void test_non_finite_values_are_rejected(void **state)
         sim_params_default(&p);
         char err[256] = "";
         assert_int_equal(sim_params_set(&p, "plant_damping_nms_rad", bad[i], err, sizeof err),
-                         SIM_ERR_RANGE);
+                         FJA_ERR_RANGE);
         assert_contains(err, "plant_damping_nms_rad");
         assert_true(p.plant_damping_nms_rad == 0.1414);
     }
@@ -123,13 +123,13 @@ static void test_out_of_range_values_are_rejected(void **state)
     sim_params_default(&p);
     char err[256] = "";
     assert_int_equal(sim_params_set(&p, "plant_inertia_kgm2", "0", err, sizeof err),
-                     SIM_ERR_RANGE); /* open lower bound */
+                     FJA_ERR_RANGE); /* open lower bound */
     assert_contains(err, "(0,");
     assert_int_equal(sim_params_set(&p, "perturb_stiffness", "-0.95", err, sizeof err),
-                     SIM_ERR_RANGE);
-    assert_int_equal(sim_params_set(&p, "plant_substeps", "0", err, sizeof err), SIM_ERR_RANGE);
-    assert_int_equal(sim_params_set(&p, "plant_substeps", "65", err, sizeof err), SIM_ERR_RANGE);
-    assert_int_equal(load_text(&p, "p5_all_cases = 2\n", err, sizeof err), SIM_ERR_RANGE);
+                     FJA_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "plant_substeps", "0", err, sizeof err), FJA_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "plant_substeps", "65", err, sizeof err), FJA_ERR_RANGE);
+    assert_int_equal(load_text(&p, "p5_all_cases = 2\n", err, sizeof err), FJA_ERR_RANGE);
     assert_contains(err, "test.params:1:");
     assert_contains(err, "p5_all_cases");
 }
@@ -141,13 +141,13 @@ static void test_malformed_values_and_lines_are_rejected(void **state)
     sim_params_default(&p);
     char err[256] = "";
     assert_int_equal(sim_params_set(&p, "perturb_inertia", "0.3x", err, sizeof err),
-                     SIM_ERR_SYNTAX);
-    assert_int_equal(sim_params_set(&p, "delay_ticks", "1.5", err, sizeof err), SIM_ERR_SYNTAX);
-    assert_int_equal(sim_params_set(&p, "delay_ticks", "-1", err, sizeof err), SIM_ERR_SYNTAX);
-    assert_int_equal(sim_params_set(&p, "delay_ticks", "", err, sizeof err), SIM_ERR_SYNTAX);
+                     FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "delay_ticks", "1.5", err, sizeof err), FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "delay_ticks", "-1", err, sizeof err), FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "delay_ticks", "", err, sizeof err), FJA_ERR_SIM_SYNTAX);
     assert_int_equal(sim_params_set(&p, "plant_coulomb_nm", "unset", err, sizeof err),
-                     SIM_ERR_SYNTAX); /* only ctrl_* keys can be unset */
-    assert_int_equal(load_text(&p, "perturb_inertia 0.3\n", err, sizeof err), SIM_ERR_SYNTAX);
+                     FJA_ERR_SIM_SYNTAX); /* only ctrl_* keys can be unset */
+    assert_int_equal(load_text(&p, "perturb_inertia 0.3\n", err, sizeof err), FJA_ERR_SIM_SYNTAX);
     assert_contains(err, "test.params:1:");
 }
 
@@ -157,8 +157,8 @@ static void test_cross_checks_catch_an_inverted_frequency_range(void **state)
     sim_params_t p;
     sim_params_default(&p);
     char err[256] = "";
-    assert_int_equal(sim_params_set(&p, "p3_f_min_hz", "60", err, sizeof err), SIM_OK);
-    assert_int_equal(sim_params_validate(&p, err, sizeof err), SIM_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "p3_f_min_hz", "60", err, sizeof err), FJA_OK);
+    assert_int_equal(sim_params_validate(&p, err, sizeof err), FJA_ERR_RANGE);
     assert_contains(err, "p3_f_min_hz");
 }
 
@@ -185,14 +185,14 @@ static void test_joint_encoder_error_keys_are_bounded_and_reach_the_plant(void *
     sim_params_default(&p);
     char err[256] = "";
     assert_int_equal(sim_params_set(&p, "enc_err_h3_counts", "50.5", err, sizeof err),
-                     SIM_ERR_RANGE);
+                     FJA_ERR_RANGE);
     assert_contains(err, "enc_err_h3_counts");
     assert_int_equal(sim_params_set(&p, "enc_err_h8_counts", "nan", err, sizeof err),
-                     SIM_ERR_RANGE);
+                     FJA_ERR_RANGE);
     assert_int_equal(sim_params_set(&p, "enc_err_h9_counts", "1", err, sizeof err),
-                     SIM_ERR_SYNTAX);
-    assert_int_equal(sim_params_set(&p, "enc_err_h2_counts", "-1.5", err, sizeof err), SIM_OK);
-    assert_int_equal(sim_params_set(&p, "enc_err_h2_phase_deg", "90", err, sizeof err), SIM_OK);
+                     FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "enc_err_h2_counts", "-1.5", err, sizeof err), FJA_OK);
+    assert_int_equal(sim_params_set(&p, "enc_err_h2_phase_deg", "90", err, sizeof err), FJA_OK);
     const sim_human_t h = {.kind = SIM_HUMAN_GROUNDED};
     sim_plant_cfg_t c;
     sim_params_plant_cfg(&p, &h, &c);
@@ -219,7 +219,7 @@ static void test_help_and_dump_list_every_key(void **state)
     sim_params_default(&q);
     q.delay_ticks = 7u;
     char err[256] = "";
-    assert_int_equal(sim_params_load_stream(&q, f, "dump", err, sizeof err), SIM_OK);
+    assert_int_equal(sim_params_load_stream(&q, f, "dump", err, sizeof err), FJA_OK);
     assert_int_equal(q.delay_ticks, 0u);
     fclose(f);
     assert_true(sim_params_has_key("stable_tau_bound_nm"));

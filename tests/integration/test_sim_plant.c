@@ -42,7 +42,7 @@ static sim_plant_cfg_t lossless(sim_integrator_t integ)
 
 static void init_ok(sim_plant_t *p, const sim_plant_cfg_t *c)
 {
-    assert_int_equal(sim_plant_init(p, c), SIM_OK);
+    assert_int_equal(sim_plant_init(p, c), FJA_OK);
 }
 
 /* Damped free vibration th(t) = th0 e^{-z wn t} (cos wd t + z / sqrt(1 - z^2) sin wd t). */
@@ -302,9 +302,9 @@ static void test_joint_encoder_error_shifts_the_reading_by_its_harmonics(void **
     ASSERT_NEAR(cc[1], 0.0, 0.0);
     sim_plant_t p;
     c.joint_err_counts[3] = 50.5;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
     c.joint_err_counts[3] = NAN;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
 }
 
 static void test_current_follows_a_first_order_lag_and_is_clamped(void **state)
@@ -371,25 +371,25 @@ static void test_init_rejects_bad_parameters(void **state)
     sim_plant_cfg_t good;
     sim_plant_cfg_default(&good);
     sim_plant_t p;
-    assert_int_equal(sim_plant_init(NULL, &good), SIM_ERR_NULL);
+    assert_int_equal(sim_plant_init(NULL, &good), FJA_ERR_NULL);
     sim_plant_cfg_t c = good;
     c.inertia_kgm2 = -1.0;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
     c = good;
     c.substeps = 0u;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
     c = good;
     c.substeps = SIM_PLANT_MAX_SUBSTEPS + 1u;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
     c = good;
     c.stiffness_nm_rad = NAN;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
     c = good;
     c.stiction_ratio = 0.9;
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
     c = good;
     c.human = (sim_human_t){.kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.0};
-    assert_int_equal(sim_plant_init(&p, &c), SIM_ERR_RANGE);
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
 }
 
 /* Run the same command through the exact integrator and fine RK4; largest

@@ -25,12 +25,12 @@ static void run_case(const char *name, const sim_params_t *prm, const sim_human_
 {
     sim_loop_t *l = calloc(1u, sizeof *l);
     assert_non_null(l);
-    assert_int_equal(sim_loop_init(l, prm, h), SIM_OK);
-    assert_int_equal(sim_loop_enable(l, SIM_CONTROL_FULL, FJA_MODE_TORQUE), SIM_OK);
+    assert_int_equal(sim_loop_init(l, prm, h), FJA_OK);
+    assert_int_equal(sim_loop_enable(l, SIM_CONTROL_FULL, FJA_MODE_TORQUE), FJA_OK);
     for (uint32_t n = 0; n < 3000u; ++n) {
         const double t = (double)n * 1.0e-3;
         assert_int_equal(sim_loop_set_torque(l, 10.0 * sin(2.0 * 3.14159265358979 * 8.0 * t)),
-                         SIM_OK);
+                         FJA_OK);
         sim_loop_tick(l, NULL);
     }
     const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
@@ -74,17 +74,17 @@ static void test_no_protocol_latches_a_fault(void **state)
     static sim_p3_result_t p3;
     static sim_p4_result_t p4;
     static sim_p5_result_t p5;
-    assert_int_equal(sim_p1_run(&prm, &p1), SIM_OK);
+    assert_int_equal(sim_p1_run(&prm, &p1), FJA_OK);
     for (size_t i = 0; i < 3u; ++i) {
         assert_int_equal(p1.rows[i].health.fault, 0u);
     }
-    assert_int_equal(sim_p2_run(&prm, &p2), SIM_OK);
+    assert_int_equal(sim_p2_run(&prm, &p2), FJA_OK);
     assert_int_equal(p2.health.fault, 0u);
-    assert_int_equal(sim_p3_run(&prm, &p3), SIM_OK);
+    assert_int_equal(sim_p3_run(&prm, &p3), FJA_OK);
     for (size_t i = 0; i < p3.n_cases; ++i) {
         assert_int_equal(p3.cases[i].health.fault, 0u);
     }
-    assert_int_equal(sim_p4_run(&prm, &p4, NULL), SIM_OK);
+    assert_int_equal(sim_p4_run(&prm, &p4, NULL), FJA_OK);
     assert_int_equal(p4.health_none.fault, 0u);
     assert_int_equal(p4.health_full.fault, 0u);
     /* P5 as revised by issue 9 also runs loops that are meant to fail its
@@ -93,7 +93,7 @@ static void test_no_protocol_latches_a_fault(void **state)
      * are the ones that must not fault.  One noise seed instead of eight
      * keeps this test's cost (the eight are P5's own entries). */
     prm.p5_noise_seeds = 1u;
-    assert_int_equal(sim_p5_run(&prm, &p5), SIM_OK);
+    assert_int_equal(sim_p5_run(&prm, &p5), FJA_OK);
     for (size_t i = 0; i < p5.n_runs; ++i) {
         if (p5.runs[i].stable) {
             assert_int_equal(p5.runs[i].health.fault, 0u);

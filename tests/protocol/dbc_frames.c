@@ -81,7 +81,7 @@ int main(void)
     bad |= fja_can_encode_get_version(1, &f);
     put("GET_VERSION", &f, "");
     bad |= fja_can_encode_error(1,
-                                &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
+                                &(fja_can_error_info_t){.reason = FJA_CAN_REASON_REJECTED,
                                                         .function = FJA_CAN_FN_SET_MODE,
                                                         .app_err = -5, .reject_count = 17},
                                 &f);
@@ -99,7 +99,7 @@ int main(void)
                                     &f);
     put("IDENT_LOG", &f, "motor_count=-123456 joint_count=-321 current=2.345");
     bad |= fja_can_encode_fault(1,
-                                &(fja_can_fault_t){.code = FJA_APP_FAULT_JOINT_JUMP,
+                                &(fja_can_fault_t){.code = FJA_FAULT_JOINT_JUMP,
                                                    .tick = 0x00ABCDEFu, .value = -41.5f},
                                 &f);
     put("FAULT", &f, "code=7 tick=11259375 value=-41.5");

@@ -120,16 +120,16 @@ static void queue_cmd(fja_hal_fake_t *h, uint8_t node, fja_cmd_t c)
     fja_hal_can_frame_t f;
     if (c.kind == FJA_CMD_START_IDENT) { /* armed first, as a host must */
         const fja_cmd_t arm = {.kind = FJA_CMD_ARM_IDENT};
-        assert_int_equal(fja_can_encode_cmd(node, &arm, &f), FJA_CAN_OK);
-        assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
+        assert_int_equal(fja_can_encode_cmd(node, &arm, &f), FJA_OK);
+        assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_OK);
     }
-    assert_int_equal(fja_can_encode_cmd(node, &c, &f), FJA_CAN_OK);
-    assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_HAL_OK);
+    assert_int_equal(fja_can_encode_cmd(node, &c, &f), FJA_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(h, &f), FJA_OK);
 }
 
 static void queue_frame(const fja_hal_can_frame_t *f)
 {
-    assert_int_equal(fja_hal_fake_queue_rx(&fake, f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(&fake, f), FJA_OK);
 }
 
 static fja_hal_can_frame_t raw_frame(uint32_t function, uint32_t node, uint8_t dlc)
@@ -400,7 +400,7 @@ static void test_app_stale_motor_encoder_faults_and_commands_zero_current(void *
     }
     fake.joint.seq++;
     fja_app_step(&app, &hal);
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
     assert_false(tel()->sensors_ok);
 }
 
@@ -412,7 +412,7 @@ static void test_app_stale_joint_encoder_faults_and_commands_zero_current(void *
         fake.motor.seq++;
         fja_app_step(&app, &hal);
     }
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
 }
 
 static void test_app_stale_limit_of_one_faults_on_first_repeated_seq(void **state)
@@ -423,7 +423,7 @@ static void test_app_stale_limit_of_one_faults_on_first_repeated_seq(void **stat
     ticks(5);
     assert_int_equal(tel()->ctrl.fault, 0);
     fja_app_step(&app, &hal); /* same seq as last tick */
-    assert_true((tel()->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_true((tel()->ctrl.fault & FJA_FAULT_BIT_SENSOR) != 0u);
 }
 
 static void test_app_invalid_encoder_faults_and_keeps_last_good_angle(void **state)
@@ -439,7 +439,7 @@ static void test_app_invalid_encoder_faults_and_keeps_last_good_angle(void **sta
     fake.motor.valid = false;
     fake.joint.seq++;
     fja_app_step(&app, &hal);
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
     assert_true(tel()->theta_m_rad == good_m);
     assert_true(tel()->theta_h_rad == good_h);
     assert_int_equal(tel()->motor_count, 1000);
@@ -459,7 +459,7 @@ static void test_app_invalid_joint_encoder_faults(void **state)
     fake.joint.seq++;
     fake.joint.valid = false;
     fja_app_step(&app, &hal);
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
 }
 
 static void test_app_reading_outside_the_modulus_is_a_sensor_fault(void **state)
@@ -468,7 +468,7 @@ static void test_app_reading_outside_the_modulus_is_a_sensor_fault(void **state)
     run_torque_mode();
     const int64_t before = tel()->joint_count;
     tick_at(fake.motor.raw, 16384u);
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
     assert_int_equal(tel()->joint_count, before);
 }
 
@@ -477,9 +477,9 @@ static void test_app_failed_encoder_readout_faults_and_counts_hal_error(void **s
     (void)state;
     run_torque_mode();
     const float good_m = tel()->theta_m_rad;
-    fake.read_rc = FJA_HAL_ERR_IO;
+    fake.read_rc = FJA_ERR_HAL_IO;
     fja_app_step(&app, &hal);
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
     assert_int_equal(tel()->hal_errors, 1);
     assert_true(tel()->theta_m_rad == good_m);
 }
@@ -490,7 +490,7 @@ static void test_app_invalid_first_reading_faults_without_setting_reference(void
     fake.motor.valid = false;
     fake.motor.raw = 777u;
     fja_app_step(&app, &hal);
-    assert_true((tel()->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_true((tel()->ctrl.fault & FJA_FAULT_BIT_SENSOR) != 0u);
     assert_true(fake.last_current_a == 0.0f);
     tick_at(5u, 0u); /* the first good reading is the reference */
     assert_int_equal(tel()->motor_count, 5);
@@ -504,13 +504,13 @@ static void test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again(vo
         fake.joint.seq++;
         fja_app_step(&app, &hal);
     }
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
 
     /* Clearing while the motor encoder is still stale: latched again. */
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     fake.joint.seq++;
     fja_app_step(&app, &hal);
-    assert_faulted_safe(FJA_FAULT_SENSOR);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
 
     ticks(1); /* fresh samples again */
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
@@ -675,7 +675,7 @@ static void test_app_refuses_to_leave_disabled_while_a_fault_is_latched(void **s
 {
     (void)state;
     run_torque_mode();
-    fake.read_rc = FJA_HAL_ERR_IO;
+    fake.read_rc = FJA_ERR_HAL_IO;
     fja_app_step(&app, &hal);
     fake.read_rc = 0;
     ticks(1);
@@ -715,7 +715,7 @@ static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint
     const fja_hal_can_frame_t *e = last_tx(&fake, FJA_CAN_FN_ERROR);
     assert_int_equal(e->id, 0x400u + cfg.can_node_id);
     fja_can_error_info_t info;
-    assert_int_equal(fja_can_decode_error(e, NULL, &info), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_error(e, NULL, &info), FJA_OK);
     assert_int_equal(info.reason, reason);
     assert_int_equal(info.function, fn);
     assert_int_equal(info.reject_count, 1);
@@ -733,7 +733,7 @@ static void test_app_rejects_frame_with_wrong_dlc_and_keeps_torque(void **state)
     (void)state;
     fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 3);
     f.data[2] = 0x20; /* would be a plausible torque with one more byte */
-    expect_frame_rejected(&f, FJA_CAN_ERR_DLC, FJA_CAN_FN_SET_TORQUE);
+    expect_frame_rejected(&f, FJA_CAN_REASON_DLC, FJA_CAN_FN_SET_TORQUE);
 }
 
 /* In torque mode at 4 N m, feed one frame of another device's traffic: no
@@ -773,7 +773,7 @@ static void test_app_rejects_remote_request_and_keeps_torque(void **state)
     (void)state;
     fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 4);
     f.rtr = true;
-    expect_frame_rejected(&f, FJA_CAN_ERR_RTR, FJA_CAN_FN_SET_TORQUE);
+    expect_frame_rejected(&f, FJA_CAN_REASON_RTR, FJA_CAN_FN_SET_TORQUE);
 }
 
 static void test_app_stays_silent_on_drive_link_and_unassigned_functions(void **state)
@@ -792,7 +792,7 @@ static void test_app_rejects_nan_torque_frame_and_keeps_torque(void **state)
     fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_TORQUE, 1, 4);
     const uint8_t nan_le[] = {0x01, 0x00, 0xC0, 0x7F};
     memcpy(f.data, nan_le, 4);
-    expect_frame_rejected(&f, FJA_CAN_ERR_NONFINITE, FJA_CAN_FN_SET_TORQUE);
+    expect_frame_rejected(&f, FJA_CAN_REASON_NONFINITE, FJA_CAN_FN_SET_TORQUE);
 }
 
 static void test_app_rejects_mode_out_of_range_and_keeps_mode(void **state)
@@ -800,7 +800,7 @@ static void test_app_rejects_mode_out_of_range_and_keeps_mode(void **state)
     (void)state;
     fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_MODE, 1, 1);
     f.data[0] = 4;
-    expect_frame_rejected(&f, FJA_CAN_ERR_RANGE, FJA_CAN_FN_SET_MODE);
+    expect_frame_rejected(&f, FJA_CAN_REASON_RANGE, FJA_CAN_FN_SET_MODE);
 }
 
 static void test_app_rejects_structure_out_of_range_and_keeps_structure(void **state)
@@ -808,25 +808,25 @@ static void test_app_rejects_structure_out_of_range_and_keeps_structure(void **s
     (void)state;
     fja_hal_can_frame_t f = raw_frame(FJA_CAN_FN_SET_STRUCTURE, 1, 1);
     f.data[0] = 3;
-    expect_frame_rejected(&f, FJA_CAN_ERR_RANGE, FJA_CAN_FN_SET_STRUCTURE);
+    expect_frame_rejected(&f, FJA_CAN_REASON_RANGE, FJA_CAN_FN_SET_STRUCTURE);
 }
 
 static void test_app_answers_mode_change_while_faulted_with_rejected_error(void **state)
 {
     (void)state;
     ticks(1);
-    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
+    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_BIT_EXTERNAL);
     ticks(1);
     fja_hal_fake_clear_tx(&fake);
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(1);
     assert_int_equal(tel()->can_rx_rejected, 1);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_REJECTED);
     assert_int_equal(tel()->last_reject_app_err, FJA_ERR_STATE);
     fja_can_error_info_t info;
     assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &info),
-                     FJA_CAN_OK);
-    assert_int_equal(info.reason, FJA_CAN_ERR_REJECTED);
+                     FJA_OK);
+    assert_int_equal(info.reason, FJA_CAN_REASON_REJECTED);
     assert_int_equal(info.app_err, FJA_ERR_STATE);
     assert_int_equal(info.function, FJA_CAN_FN_SET_MODE);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
@@ -912,7 +912,7 @@ static void test_app_clear_fault_frame_clears_a_latched_fault(void **state)
 {
     (void)state;
     ticks(1);
-    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
+    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_BIT_EXTERNAL);
     ticks(1);
     assert_true(fake.last_fault_output);
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
@@ -941,7 +941,7 @@ static void test_app_counts_receive_error_and_stops_reading(void **state)
 {
     (void)state;
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
-    fake.receive_rc = FJA_HAL_ERR_IO;
+    fake.receive_rc = FJA_ERR_HAL_IO;
     ticks(1);
     assert_int_equal(tel()->hal_errors, 1);
     assert_int_equal(fake.receive_calls, 1);
@@ -963,7 +963,7 @@ static void test_app_command_timeout_faults_an_active_mode(void **state)
     assert_int_equal(tel()->ctrl.fault, 0);
     assert_false(fake.last_fault_output);
     ticks(1); /* the tenth tick without a command */
-    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
 }
 
 static void test_app_command_frames_keep_the_timeout_from_expiring(void **state)
@@ -994,7 +994,7 @@ static void test_app_rejected_frames_do_not_restart_the_timeout(void **state)
         queue_frame(&bad);
         ticks(1);
     }
-    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
 }
 
 static void test_app_command_timeout_is_not_armed_while_disabled(void **state)
@@ -1020,14 +1020,14 @@ static void test_app_command_watchdog_is_on_by_default_at_100_ticks(void **state
     ticks(98);
     assert_int_equal(tel()->fault_causes, 0u);
     ticks(1);
-    assert_int_equal(tel()->fault_code, FJA_APP_FAULT_WATCHDOG);
+    assert_int_equal(tel()->fault_code, FJA_FAULT_WATCHDOG);
     assert_true(tel()->fault_value == 100.0f);
-    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
     fja_can_fault_t ev;
-    assert_int_equal(fja_can_decode_fault(last_tx(&fake, FJA_CAN_FN_FAULT), NULL, &ev), FJA_CAN_OK);
-    assert_int_equal(ev.code, FJA_APP_FAULT_WATCHDOG);
+    assert_int_equal(fja_can_decode_fault(last_tx(&fake, FJA_CAN_FN_FAULT), NULL, &ev), FJA_OK);
+    assert_int_equal(ev.code, FJA_FAULT_WATCHDOG);
     assert_int_equal(ev.tick, tel()->ticks);
-    assert_int_equal(tel()->fault_count[FJA_APP_FAULT_WATCHDOG], 1u);
+    assert_int_equal(tel()->fault_count[FJA_FAULT_WATCHDOG], 1u);
     /* A HEARTBEAT frame is a command like any other. */
     command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     assert_int_equal(tel()->fault_causes, 0u);
@@ -1039,7 +1039,7 @@ static void test_app_command_watchdog_is_on_by_default_at_100_ticks(void **state
         queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
     }
     assert_int_equal(tel()->fault_causes, 0u);
-    assert_int_equal(tel()->fault_count[FJA_APP_FAULT_WATCHDOG], 1u);
+    assert_int_equal(tel()->fault_count[FJA_FAULT_WATCHDOG], 1u);
 }
 
 static void test_app_command_timeout_of_zero_is_off_with_a_status_warning(void **state)
@@ -1055,7 +1055,7 @@ static void test_app_command_timeout_of_zero_is_off_with_a_status_warning(void *
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
     fja_can_status_t st;
     assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                     FJA_CAN_OK);
+                     FJA_OK);
     assert_true((st.status & FJA_CAN_STATUS_WARN) != 0u);
 }
 
@@ -1104,14 +1104,14 @@ test_app_failed_current_write_latches_fault_and_drives_fault_output_at_once(void
 {
     (void)state;
     run_torque_mode();
-    fake.set_current_rc = FJA_HAL_ERR_IO;
+    fake.set_current_rc = FJA_ERR_HAL_IO;
     ticks(1);
     assert_true(fake.last_fault_output);
-    assert_true((tel()->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
+    assert_true((tel()->ctrl.fault & FJA_FAULT_BIT_EXTERNAL) != 0u);
     assert_int_equal(tel()->hal_errors, 1);
     fake.set_current_rc = 0;
     ticks(1);
-    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
 }
 
 static void test_app_sends_status_every_telemetry_div_ticks(void **state)
@@ -1127,7 +1127,7 @@ static void test_app_sends_status_every_telemetry_div_ticks(void **state)
         const fja_hal_can_frame_t *f = fja_hal_fake_tx(&fake, i);
         assert_int_equal(f->id, 0x440u + 1u);
         fja_can_status_t st;
-        assert_int_equal(fja_can_decode_status(f, NULL, &st), FJA_CAN_OK);
+        assert_int_equal(fja_can_decode_status(f, NULL, &st), FJA_OK);
         assert_int_equal(st.counter, i);
         assert_int_equal(st.mode, FJA_MODE_DISABLED);
     }
@@ -1141,7 +1141,7 @@ static void test_app_status_frame_reports_mode_fault_and_torque(void **state)
     ticks(cfg.telemetry_div);
     fja_can_status_t st;
     assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                     FJA_CAN_OK);
+                     FJA_OK);
     assert_int_equal(st.mode, FJA_MODE_TORQUE);
     assert_int_equal(st.fault, 0);
     assert_float_equal(st.tau_des_nm, 4.0f, 0.005f);
@@ -1151,8 +1151,8 @@ static void test_app_status_frame_reports_mode_fault_and_torque(void **state)
     fja_hal_fake_clear_tx(&fake);
     ticks(cfg.telemetry_div);
     assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                     FJA_CAN_OK);
-    assert_int_equal(st.fault, FJA_FAULT_SENSOR);
+                     FJA_OK);
+    assert_int_equal(st.fault, FJA_FAULT_BIT_SENSOR);
     assert_true((st.status & FJA_STATUS_FAULTED) != 0u);
 }
 
@@ -1168,7 +1168,7 @@ static void test_app_telemetry_div_zero_sends_nothing(void **state)
 static void test_app_counts_frames_the_tx_queue_refuses_without_faulting(void **state)
 {
     (void)state;
-    fake.send_rc = FJA_HAL_ERR_FULL;
+    fake.send_rc = FJA_ERR_HAL_FULL;
     ticks(30);
     assert_int_equal(tel()->can_tx_dropped, 3);
     assert_int_equal(fake.tx_dropped, 3);
@@ -1376,7 +1376,7 @@ static void test_app_ident_deflection_fault_aborts_with_zero_current_the_same_ti
         assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
         assert_true(n < 200u);
     }
-    assert_int_equal(tel()->ctrl.fault, FJA_FAULT_DEFLECTION);
+    assert_int_equal(tel()->ctrl.fault, FJA_FAULT_BIT_DEFLECTION);
     assert_true(fake.last_current_a == 0.0f); /* this very tick */
     assert_true(fake.last_fault_output);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
@@ -1409,14 +1409,14 @@ static void test_app_ident_sensor_fault_and_failed_write_abort_it(void **state)
     ticks(1);
     command_ok(ident_prbs(10.0f));
     ticks(10);
-    fake.set_current_rc = FJA_HAL_ERR_IO;
+    fake.set_current_rc = FJA_ERR_HAL_IO;
     ticks(1);
     assert_true(fake.last_fault_output);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
     assert_true(tel()->current_cmd_a == 0.0f);
     fake.set_current_rc = 0;
     ticks(1);
-    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
 }
 
 static void test_app_ident_ends_by_itself_and_returns_to_zero_current(void **state)
@@ -1471,7 +1471,7 @@ static void test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current(
         assert_int_equal(f->id, 0x480u + cfg.can_node_id);
         uint8_t node = 0;
         fja_can_ident_log_t lg;
-        assert_int_equal(fja_can_decode_ident_log(f, &node, &lg), FJA_CAN_OK);
+        assert_int_equal(fja_can_decode_ident_log(f, &node, &lg), FJA_OK);
         assert_int_equal(node, cfg.can_node_id);
         assert_int_equal(tel()->motor_count, -256 + 7 * (int64_t)n);
         assert_int_equal(lg.motor_count, -256 + 7 * (int32_t)n);
@@ -1484,7 +1484,7 @@ static void test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current(
         assert_int_equal(tel()->ident_tick, n + 1u);
         fja_can_status_t st;
         assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                         FJA_CAN_OK);
+                         FJA_OK);
         assert_int_equal((st.status & FJA_CAN_STATUS_IDENT) != 0u, n + 1u < 50u);
     }
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_COMPLETED);
@@ -1523,10 +1523,10 @@ static void test_app_ident_runs_and_stops_through_can_frames(void **state)
     big.ident_amplitude_a = 3.0f;
     queue_cmd(&fake, 1, big);
     ticks(1);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_REJECTED);
     assert_int_equal(tel()->last_reject_app_err, FJA_ERR_RANGE);
     fja_can_error_info_t e;
-    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_OK);
     assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
     /* Accepted: it runs from the tick the frame arrives. */
@@ -1576,7 +1576,7 @@ static void test_app_ident_needs_arm_to_the_node_within_the_window(void **state)
     f.data[1] = 2u; /* another node's id */
     queue_frame(&f);
     ticks(1);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_RANGE);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_RANGE);
     assert_int_equal(app.arm_left, 0u);
 }
 
@@ -1589,32 +1589,32 @@ static void test_app_ident_is_never_armed_or_started_by_broadcast(void **state)
     f.data[1] = 1u;
     queue_frame(&f);
     ticks(1);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_BROADCAST);
     assert_int_equal(app.arm_left, 0u);
     /* Armed properly, a broadcast START is still refused. */
     command_ok((fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
     fja_hal_can_frame_t s;
     const fja_cmd_t start = ident_prbs(1.0f);
-    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &start, &s), FJA_CAN_OK);
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &start, &s), FJA_OK);
     queue_frame(&s);
     ticks(1);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_BROADCAST);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_IDLE);
     fja_can_error_info_t e;
-    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
-    assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_OK);
+    assert_int_equal(e.reason, FJA_CAN_REASON_BROADCAST);
     assert_int_equal(e.function, FJA_CAN_FN_START_IDENT);
     /* nor a START_CAL (the arming still stands) */
     const fja_cmd_t cal = {.kind = FJA_CMD_START_CAL};
-    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cal, &s), FJA_CAN_OK);
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cal, &s), FJA_OK);
     queue_frame(&s);
     ticks(1);
-    assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_BROADCAST);
     assert_int_equal(tel()->cal_state, FJA_CAL_IDLE);
-    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &e), FJA_OK);
     assert_int_equal(e.function, FJA_CAN_FN_START_CAL);
     /* addressed, it starts */
-    assert_int_equal(fja_can_encode_cmd(1u, &cal, &s), FJA_CAN_OK);
+    assert_int_equal(fja_can_encode_cmd(1u, &cal, &s), FJA_OK);
     queue_frame(&s);
     ticks(1);
     assert_int_equal(tel()->cal_state, FJA_CAL_RUNNING);
@@ -1686,7 +1686,7 @@ static void test_app_command_timeout_aborts_an_identification(void **state)
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
     ticks(1);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
-    assert_faulted_safe(FJA_FAULT_EXTERNAL);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
 }
 
 /* ---- two joints ----------------------------------------------------------------------- */
@@ -1730,7 +1730,7 @@ static void test_app_two_instances_with_two_fakes_do_not_share_state(void **stat
     assert_true(fabsf(fake.last_current_a) > 0.0f);
 
     assert_int_equal(tb->ctrl.mode, FJA_MODE_DISABLED);
-    assert_true((tb->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_true((tb->ctrl.fault & FJA_FAULT_BIT_SENSOR) != 0u);
     assert_int_equal(tb->can_rx_ok, 0);
     assert_int_equal(tb->motor_count, 22600);
     assert_int_equal(tb->joint_count, 5000 - 4096);

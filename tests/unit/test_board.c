@@ -74,7 +74,7 @@ static int setup(void **state)
     fja_hal_fake_bind(&r.fake, &r.hw);
     const fja_board_cfg_t bc = {.cycles = cycles, .budget_cycles = 84000u,
                                 .watchdog_refresh = refresh, .overrun_limit = 3u};
-    assert_int_equal(fja_board_init(&r.board, &bc, &r.app, &r.hw), FJA_HAL_OK);
+    assert_int_equal(fja_board_init(&r.board, &bc, &r.app, &r.hw), FJA_OK);
     assert_int_equal(fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
                                                           .mode = FJA_MODE_ZERO_TORQUE}),
                      0);
@@ -88,7 +88,7 @@ static void test_ticks_on_time_refresh_the_watchdog_and_count_nothing(void **sta
         tick();
     }
     assert_int_equal(refreshes, 100u);
-    assert_int_equal(fja_app_telemetry(&r.app)->fault_code, FJA_APP_FAULT_NONE);
+    assert_int_equal(fja_app_telemetry(&r.app)->fault_code, FJA_FAULT_NONE);
     assert_int_equal(r.board.overruns, 0u);
     assert_false(r.board.overrun_fault);
     assert_int_equal(r.board.last_cycles, 1000u);
@@ -124,7 +124,7 @@ static void test_repeated_misses_latch_the_fault_and_zero_the_current(void **sta
     /* The application learns it through the failed current write. */
     step_cost = 1000u;
     tick();
-    assert_true(fja_app_telemetry(&r.app)->ctrl.fault & FJA_FAULT_EXTERNAL);
+    assert_true(fja_app_telemetry(&r.app)->ctrl.fault & FJA_FAULT_BIT_EXTERNAL);
     assert_true(r.fake.last_fault_output);
     /* A clear-fault command does not clear the board's latch. */
     (void)fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
@@ -142,13 +142,13 @@ static void test_board_init_rejects_bad_configuration(void **state)
     (void)state;
     fja_board_t b;
     fja_board_cfg_t bc = {.cycles = cycles, .budget_cycles = 0u, .overrun_limit = 3u};
-    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_ERR_HAL_ARG);
     bc.budget_cycles = 1u;
     bc.overrun_limit = 0u;
-    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_ERR_HAL_ARG);
     bc.overrun_limit = 1u;
     bc.cycles = NULL;
-    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_board_init(&b, &bc, &r.app, &r.hw), FJA_ERR_HAL_ARG);
 }
 
 /* ---- the clock tree against an RCC model ---------------------------------- */
@@ -197,7 +197,7 @@ static void test_clock_tree_gives_168_42_84_mhz(void **state)
 {
     (void)state;
     const fja_board_clock_cfg_t c = clk_cfg();
-    assert_int_equal(fja_board_clock_init(&c), FJA_BOARD_CLK_OK);
+    assert_int_equal(fja_board_clock_init(&c), FJA_OK);
     const uint32_t p = cm.rcc.PLLCFGR;
     const uint32_t pllm = p & 0x3Fu, plln = (p >> 6) & 0x1FFu;
     const uint32_t pllp = 2u * (((p >> 16) & 3u) + 1u), pllq = (p >> 24) & 0xFu;
@@ -222,7 +222,7 @@ static void test_a_crystal_that_does_not_start_is_the_hse_fault(void **state)
     (void)state;
     cm.crystal = false;
     const fja_board_clock_cfg_t c = clk_cfg();
-    assert_int_equal(fja_board_clock_init(&c), FJA_BOARD_CLK_ERR_HSE);
+    assert_int_equal(fja_board_clock_init(&c), FJA_ERR_BOARD_CLK_HSE);
     assert_false(cm.rcc.CR & STM32_RCC_CR_HSEON);   /* switched off again */
     assert_int_equal(cm.rcc.CFGR & 3u, 0u);          /* SYSCLK stays on the HSI */
     assert_int_equal(cm.rcc.PLLCFGR, STM32_RCC_PLLCFGR_RESET);
@@ -233,7 +233,7 @@ static void test_a_pll_that_does_not_lock_is_reported(void **state)
     (void)state;
     cm.pll_locks = false;
     const fja_board_clock_cfg_t c = clk_cfg();
-    assert_int_equal(fja_board_clock_init(&c), FJA_BOARD_CLK_ERR_PLL);
+    assert_int_equal(fja_board_clock_init(&c), FJA_ERR_BOARD_CLK_PLL);
     assert_int_equal(cm.rcc.CFGR & 3u, 0u);
 }
 
@@ -274,7 +274,7 @@ static void op_watchdog(void *arg, bool save)
 static void test_board_params_boot_on_defaults_then_on_the_stored_record(void **state)
 {
     (void)state;
-    assert_int_equal(fja_flash_model_init(&pmodel, pmem, PPAGE, 2u, 4u), FJA_HAL_OK);
+    assert_int_equal(fja_flash_model_init(&pmodel, pmem, PPAGE, 2u, 4u), FJA_OK);
     static fja_params_store_t st;
     static fja_app_cfg_t cfg;
     assert_int_equal(fja_board_params_load(&st, fja_flash_model_part(&pmodel), &cfg),
@@ -300,7 +300,7 @@ static void test_board_params_boot_on_defaults_then_on_the_stored_record(void **
 static void test_board_params_save_runs_masked_with_the_drive_off(void **state)
 {
     (void)state;
-    assert_int_equal(fja_flash_model_init(&pmodel, pmem, PPAGE, 2u, 4u), FJA_HAL_OK);
+    assert_int_equal(fja_flash_model_init(&pmodel, pmem, PPAGE, 2u, 4u), FJA_OK);
     static fja_params_store_t st;
     static fja_app_cfg_t staged;
     (void)fja_board_params_load(&st, fja_flash_model_part(&pmodel), &r.cfg);

@@ -137,7 +137,7 @@ static int setup(void **state)
     const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
                                  .node_id = 5u, .wait_loops = 100u, .reg_hook = hook,
                                  .hook_arg = &m};
-    assert_int_equal(fja_bxcan_init(&can, &cfg), FJA_HAL_OK);
+    assert_int_equal(fja_bxcan_init(&can, &cfg), FJA_OK);
     fja_bxcan_bind(&can, &part);
     return 0;
 }
@@ -146,7 +146,7 @@ static void test_bit_timing_1_mbit_at_42_mhz(void **state)
 {
     (void)state;
     fja_bxcan_timing_t t;
-    assert_int_equal(fja_bxcan_timing(42000000u, 1000000u, 875u, &t), FJA_HAL_OK);
+    assert_int_equal(fja_bxcan_timing(42000000u, 1000000u, 875u, &t), FJA_OK);
     const uint32_t tq = 1u + t.bs1_tq + t.bs2_tq;
     assert_int_equal(42000000u / (t.prescaler * tq), 1000000u);
     assert_int_equal(42000000u % (t.prescaler * tq), 0u);
@@ -161,14 +161,14 @@ static void test_bit_timing_500_kbit_and_impossible_rates(void **state)
 {
     (void)state;
     fja_bxcan_timing_t t;
-    assert_int_equal(fja_bxcan_timing(42000000u, 500000u, 875u, &t), FJA_HAL_OK);
+    assert_int_equal(fja_bxcan_timing(42000000u, 500000u, 875u, &t), FJA_OK);
     const uint32_t tq = 1u + t.bs1_tq + t.bs2_tq;
     assert_int_equal((uint64_t)t.prescaler * tq * 500000u, 42000000u);
     assert_in_range(fja_bxcan_sample_permille(&t), 850u, 880u);
     assert_true(t.bs1_tq <= 16u && t.bs2_tq <= 8u && t.bs2_tq >= 1u);
     /* 42 MHz / 1.1 Mbit/s has no exact setting; neither has 0. */
-    assert_int_equal(fja_bxcan_timing(42000000u, 1100000u, 875u, &t), FJA_HAL_ERR_ARG);
-    assert_int_equal(fja_bxcan_timing(42000000u, 0u, 875u, &t), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_bxcan_timing(42000000u, 1100000u, 875u, &t), FJA_ERR_HAL_ARG);
+    assert_int_equal(fja_bxcan_timing(42000000u, 0u, 875u, &t), FJA_ERR_HAL_ARG);
 }
 
 static void test_init_sets_filters_abom_and_leaves_init_mode(void **state)
@@ -180,7 +180,7 @@ static void test_init_sets_filters_abom_and_leaves_init_mode(void **state)
     assert_int_equal(m.r.FA1R, 3u);
     assert_true(m.r.IER & STM32_CAN_IER_FMPIE0);
     fja_hal_can_status_t st;
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_ERROR_ACTIVE);
 }
 
@@ -207,14 +207,14 @@ static void test_interrupt_moves_frames_into_the_ring(void **state)
     fja_bxcan_rx_isr(&can);
     assert_int_equal(m.fifo_n, 0u);
     fja_hal_can_frame_t f;
-    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_OK);
     assert_int_equal(f.id, 0x085u);
     assert_int_equal(f.dlc, 4u);
     assert_int_equal(f.data[3], 0x3Fu);
     assert_false(f.extended);
-    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_OK);
     assert_int_equal(f.id, 0x040u);
-    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_ERR_EMPTY);
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_ERR_HAL_EMPTY);
 }
 
 static void test_a_burst_longer_than_the_fifo_is_kept_by_the_ring(void **state)
@@ -229,11 +229,11 @@ static void test_a_burst_longer_than_the_fifo_is_kept_by_the_ring(void **state)
         }
     }
     fja_hal_can_status_t st;
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.rx_overruns, 0u);
     for (uint32_t i = 0u; i < 30u; i++) {
         fja_hal_can_frame_t f;
-        assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+        assert_int_equal(part.api->receive(part.ctx, &f), FJA_OK);
         assert_int_equal(f.data[0], i);
     }
 }
@@ -247,7 +247,7 @@ static void test_ring_and_fifo_overruns_are_counted(void **state)
         fja_bxcan_rx_isr(&can);
     }
     fja_hal_can_status_t st;
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.rx_overruns, 8u);
     /* A fourth frame before the interrupt runs: the FIFO overruns (FOVR0). */
     for (uint32_t i = 0u; i < 4u; i++) {
@@ -255,10 +255,10 @@ static void test_ring_and_fifo_overruns_are_counted(void **state)
     }
     fja_bxcan_rx_isr(&can);
     assert_int_equal(can.fifo_overruns, 1u);
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.rx_overruns, 8u + 3u + 1u); /* the 3 fresh ones hit the full ring too */
     fja_hal_can_frame_t f;
-    assert_int_equal(part.api->receive(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(part.api->receive(part.ctx, &f), FJA_OK);
     assert_int_equal(f.data[0], 0u); /* the oldest are the ones kept */
 }
 
@@ -267,17 +267,17 @@ static void test_send_fills_mailboxes_then_reports_full(void **state)
     (void)state;
     fja_hal_can_frame_t f = {.id = 0x445u, .dlc = 8u, .data = {1, 2, 3, 4, 5, 6, 7, 8}};
     m.r.TSR = STM32_CAN_TSR_TME0 | (0u << 24);
-    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_OK);
     assert_int_equal(m.sent, 1u);
     assert_int_equal(m.sent_tir[0] >> 21, 0x445u);
     assert_int_equal(m.r.TX[0].TDTR, 8u);
     assert_int_equal(m.r.TX[0].TDLR, 0x04030201u);
     assert_int_equal(m.r.TX[0].TDHR, 0x08070605u);
     m.r.TSR = 0u; /* no mailbox empty */
-    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_ERR_FULL);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_ERR_HAL_FULL);
     f.dlc = 9u;
     m.r.TSR = STM32_CAN_TSR_TME0;
-    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_ERR_ARG);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_ERR_HAL_ARG);
 }
 
 static void test_bus_states_and_bus_off_recovery(void **state)
@@ -285,26 +285,26 @@ static void test_bus_states_and_bus_off_recovery(void **state)
     (void)state;
     fja_hal_can_status_t st;
     m.r.ESR = (100u << 16) | STM32_CAN_ESR_EWGF;
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_ERROR_WARNING);
     assert_int_equal(st.tx_errors, 100u);
     m.r.ESR = (130u << 24) | STM32_CAN_ESR_EPVF | STM32_CAN_ESR_EWGF;
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_ERROR_PASSIVE);
     assert_int_equal(st.rx_errors, 130u);
     m.r.ESR = (255u << 16) | STM32_CAN_ESR_BOFF | STM32_CAN_ESR_EPVF | STM32_CAN_ESR_EWGF;
     fja_bxcan_sce_isr(&can);
     assert_int_equal(can.bus_off_events, 1u);
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_BUS_OFF);
     fja_hal_can_frame_t f = {.id = 0x445u, .dlc = 0u};
     m.r.TSR = STM32_CAN_TSR_TME0;
-    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_ERR_IO);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_ERR_HAL_IO);
     /* Recovery by software: through initialisation mode. */
-    assert_int_equal(fja_bxcan_restart(&can), FJA_HAL_OK);
-    assert_int_equal(part.api->status(part.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(fja_bxcan_restart(&can), FJA_OK);
+    assert_int_equal(part.api->status(part.ctx, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_ERROR_ACTIVE);
-    assert_int_equal(part.api->send(part.ctx, &f), FJA_HAL_OK);
+    assert_int_equal(part.api->send(part.ctx, &f), FJA_OK);
 }
 
 static void test_a_controller_that_never_acknowledges_is_an_io_error(void **state)
@@ -316,15 +316,15 @@ static void test_a_controller_that_never_acknowledges_is_an_io_error(void **stat
     const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
                                  .node_id = 5u, .wait_loops = 10u, .reg_hook = hook,
                                  .hook_arg = &m};
-    assert_int_equal(fja_bxcan_init(&c2, &cfg), FJA_HAL_ERR_IO);
+    assert_int_equal(fja_bxcan_init(&c2, &cfg), FJA_ERR_HAL_IO);
     fja_hal_can_t p2;
     fja_bxcan_bind(&c2, &p2);
     fja_hal_can_status_t st;
-    assert_int_equal(p2.api->status(p2.ctx, &st), FJA_HAL_OK);
+    assert_int_equal(p2.api->status(p2.ctx, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_STOPPED);
     fja_bxcan_cfg_t bad = cfg;
     bad.node_id = 0u;
-    assert_int_equal(fja_bxcan_init(&c2, &bad), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_bxcan_init(&c2, &bad), FJA_ERR_HAL_ARG);
 }
 
 int main(void)

@@ -185,10 +185,10 @@ static void test_note_applied_keeps_the_dob_on_the_real_plant_input(void **state
     assert_true(f->ctrl.u_prev_nm == tau_max);
     fja_ctrl_note_applied(&f->ctrl, NAN);
     assert_true(f->ctrl.u_prev_nm == 0.0f);
-    fja_ctrl_raise_fault(&f->ctrl, FJA_FAULT_EXTERNAL);
+    fja_ctrl_raise_fault(&f->ctrl, FJA_FAULT_BIT_EXTERNAL);
     fja_ctrl_note_applied(&f->ctrl, 2.0f);
     assert_true(f->ctrl.u_prev_nm == 0.0f);
-    assert_int_equal(fja_ctrl_fault(&f->ctrl), FJA_FAULT_EXTERNAL);
+    assert_int_equal(fja_ctrl_fault(&f->ctrl), FJA_FAULT_BIT_EXTERNAL);
     assert_int_equal(fja_ctrl_mode(&f->ctrl), FJA_MODE_DISABLED);
     fja_ctrl_note_applied(NULL, 1.0f); /* no effect, no crash */
     assert_int_equal(fja_ctrl_fault(NULL), 0);
@@ -557,7 +557,7 @@ static void test_non_finite_angle_faults_and_keeps_state_finite(void **state)
     assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
     run_grounded(&f->ctrl, &p, 200);
     fja_ctrl_out_t out = step(&f->ctrl, NAN, 0.0f);
-    assert_true(out.fault & FJA_FAULT_SENSOR);
+    assert_true(out.fault & FJA_FAULT_BIT_SENSOR);
     assert_true(out.tau_m_nm == 0.0f);
     assert_int_equal(out.mode, FJA_MODE_DISABLED);
     /* the bad sample never entered a filter */
@@ -565,7 +565,7 @@ static void test_non_finite_angle_faults_and_keeps_state_finite(void **state)
     assert_true(isfinite(f->ctrl.pr_st.g[0]) && isfinite(f->ctrl.q_meas_st.g[0]));
     assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_ERR_STATE);
     out = step(&f->ctrl, (float)p.th, 0.0f);
-    assert_true(out.fault & FJA_FAULT_SENSOR); /* latched */
+    assert_true(out.fault & FJA_FAULT_BIT_SENSOR); /* latched */
     assert_int_equal(fja_ctrl_clear_fault(&f->ctrl), FJA_OK);
     out = step(&f->ctrl, (float)p.th, 0.0f);
     assert_int_equal(out.fault, 0u);
@@ -578,7 +578,7 @@ static void test_flagged_bad_encoder_faults(void **state)
     const fja_ctrl_in_t in = {.theta_m_rad = 0.0f, .theta_h_rad = 0.0f, .sensors_ok = false};
     fja_ctrl_out_t out;
     fja_ctrl_step(&f->ctrl, &in, &out);
-    assert_true(out.fault & FJA_FAULT_SENSOR);
+    assert_true(out.fault & FJA_FAULT_BIT_SENSOR);
     assert_true(out.current_a == 0.0f);
 }
 
@@ -589,10 +589,10 @@ static void test_excess_deflection_latches_a_fault_and_drops_current(void **stat
     step(&f->ctrl, 0.0f, 0.0f);
     const float too_far = f->cfg.deflection_max_rad * 1.01f;
     fja_ctrl_out_t out = step(&f->ctrl, too_far, 0.0f);
-    assert_true(out.fault & FJA_FAULT_DEFLECTION);
+    assert_true(out.fault & FJA_FAULT_BIT_DEFLECTION);
     assert_true(out.tau_m_nm == 0.0f);
     out = step(&f->ctrl, 0.0f, 0.0f);
-    assert_true(out.fault & FJA_FAULT_DEFLECTION);
+    assert_true(out.fault & FJA_FAULT_BIT_DEFLECTION);
     assert_true(out.status & FJA_STATUS_FAULTED);
 }
 
@@ -603,7 +603,7 @@ static void test_excess_velocity_latches_a_fault(void **state)
     step(&f->ctrl, 0.0f, 0.0f);
     const float jump = f->cfg.velocity_max_rad_s * 1.1f * (float)T_TICK;
     const fja_ctrl_out_t out = step(&f->ctrl, jump, jump);
-    assert_true(out.fault & FJA_FAULT_VELOCITY);
+    assert_true(out.fault & FJA_FAULT_BIT_VELOCITY);
     assert_true(out.tau_m_nm == 0.0f);
 }
 
@@ -666,7 +666,7 @@ static void test_ticks_before_the_first_good_angles_leave_no_trace(void **state)
     const fja_ctrl_in_t bad = {.theta_m_rad = 0.3f, .theta_h_rad = 0.1f, .sensors_ok = false};
     fja_ctrl_out_t out;
     fja_ctrl_step(&f->ctrl, &bad, &out);
-    assert_true(out.fault & FJA_FAULT_SENSOR);
+    assert_true(out.fault & FJA_FAULT_BIT_SENSOR);
     assert_true(out.status & FJA_STATUS_FAULTED);
     assert_true(out.tau_m_nm == 0.0f && out.current_a == 0.0f);
     assert_int_equal(out.mode, FJA_MODE_DISABLED);
@@ -704,7 +704,7 @@ static void test_two_instances_do_not_share_state(void **state)
         const fja_ctrl_out_t oc = step(&b_alone, th, 0.2f * th);
         assert_true(ob.tau_m_nm == oc.tau_m_nm);
     }
-    fja_ctrl_raise_fault(&a, FJA_FAULT_EXTERNAL);
+    fja_ctrl_raise_fault(&a, FJA_FAULT_BIT_EXTERNAL);
     assert_int_equal(step(&b, 0.3f, 0.06f).fault, 0u);
 }
 

@@ -31,7 +31,7 @@ static void test_dl_enc_layout_matches_the_table(void **state)
     const fja_dl_enc_t e = {.motor_raw = 0x89ABCDEFu, .joint_raw = 0x3FFEu, .seq = 200u,
                             .motor_valid = true, .joint_valid = false, .watchdog_fault = true};
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_DL_OK);
+    assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_OK);
     const uint8_t want[] = {0xEF, 0xCD, 0xAB, 0x89, 0xFE, 0x3F, 200, 0x05};
     assert_int_equal(f.id, 0x183u);
     assert_false(f.extended);
@@ -39,7 +39,7 @@ static void test_dl_enc_layout_matches_the_table(void **state)
     assert_int_equal(f.dlc, 8);
     assert_memory_equal(f.data, want, 8);
     fja_dl_enc_t back;
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &back), FJA_DL_OK);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &back), FJA_OK);
     assert_int_equal(back.motor_raw, e.motor_raw);
     assert_int_equal(back.joint_raw, e.joint_raw);
     assert_int_equal(back.seq, 200);
@@ -53,19 +53,19 @@ static void test_dl_cur_layout_carries_the_float_bit_for_bit(void **state)
     (void)state;
     const fja_dl_cur_t c = {.current_a = -1.5f, .seq = 135u, .enable = true};
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_dl_encode_cur(NODE, &c, &f), FJA_DL_OK);
+    assert_int_equal(fja_dl_encode_cur(NODE, &c, &f), FJA_OK);
     const uint8_t want[] = {0x00, 0x00, 0xC0, 0xBF, 0x87}; /* seq 135 mod 128 = 7, ENABLE */
     assert_int_equal(f.id, 0x1C3u);
     assert_int_equal(f.dlc, 5);
     assert_memory_equal(f.data, want, 5);
     const float odd = 0.1234567f; /* a value with all mantissa bits in use */
     fja_dl_cur_t back;
-    assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = odd}, &f), FJA_DL_OK);
-    assert_int_equal(fja_dl_decode_cur(&f, NODE, &back), FJA_DL_OK);
+    assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = odd}, &f), FJA_OK);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &back), FJA_OK);
     assert_memory_equal(&back.current_a, &odd, sizeof odd);
     assert_false(back.enable);
     assert_int_equal(fja_dl_decode_cur((fja_hal_can_frame_t[]){raw(0x1C3u, 5, want)}, NODE, &back),
-                     FJA_DL_OK);
+                     FJA_OK);
     assert_int_equal(back.seq, 7);
     assert_true(back.enable);
 }
@@ -76,13 +76,13 @@ static void test_dl_start_layout_and_range(void **state)
     const fja_dl_start_t s = {.watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true,
                               .tick_us = 1000u};
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_dl_encode_start(NODE, &s, &f), FJA_DL_OK);
+    assert_int_equal(fja_dl_encode_start(NODE, &s, &f), FJA_OK);
     const uint8_t want[] = {1, 3, 1, 1, 0xE8, 0x03};
     assert_int_equal(f.id, 0x283u);
     assert_int_equal(f.dlc, 6);
     assert_memory_equal(f.data, want, 6);
     fja_dl_start_t back;
-    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_OK);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_OK);
     assert_int_equal(back.watchdog_ticks, 3);
     assert_int_equal(back.delay_ticks, 1);
     assert_true(back.lockstep);
@@ -90,26 +90,26 @@ static void test_dl_start_layout_and_range(void **state)
 
     assert_int_equal(
         fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 0u, .tick_us = 1000u}, &f),
-        FJA_DL_ERR_RANGE);
+        FJA_ERR_RANGE);
     assert_int_equal(fja_dl_encode_start(NODE,
                                          &(fja_dl_start_t){.watchdog_ticks = 1u,
                                                            .delay_ticks = 101u, .tick_us = 1000u},
                                          &f),
-                     FJA_DL_ERR_RANGE);
+                     FJA_ERR_RANGE);
     assert_int_equal(
         fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .tick_us = 99u}, &f),
-        FJA_DL_ERR_RANGE);
+        FJA_ERR_RANGE);
     const uint8_t v2[] = {2, 3, 0, 0, 0xE8, 0x03};
     f = raw(0x283u, 6, v2);
-    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_ERR_RANGE);
     const uint8_t wd0[] = {1, 0, 0, 0, 0xE8, 0x03};
     f = raw(0x283u, 6, wd0);
-    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_ERR_RANGE);
     const uint8_t slow[] = {1, 3, 0, 0, 0x61, 0xEA}; /* 60001 us */
     f = raw(0x283u, 6, slow);
-    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_RANGE);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_ERR_RANGE);
     f = raw(0x283u, 4, want);
-    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_DL_ERR_FORMAT);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_ERR_DL_FORMAT);
 }
 
 static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void **state)
@@ -120,21 +120,21 @@ static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void
     memset(&e, 0xA5, sizeof e);
     const fja_dl_enc_t poison = e;
     fja_hal_can_frame_t f = raw(0x183u, 7, d);
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_FORMAT);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_FORMAT);
     f = raw(0x183u, 8, d);
     f.rtr = true;
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_FORMAT);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_FORMAT);
     f = raw(0x183u, 8, d);
     f.data[7] = 0x08; /* reserved bit */
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_FORMAT);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_FORMAT);
     f = raw(0x184u, 8, d);
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_NODE);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_CAN_NODE);
     f = raw(0x183u, 8, d);
     f.extended = true;
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_NOT_LINK);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_NOT_LINK);
     f = raw(0x1C3u, 6, d); /* a CUR is not an ENC */
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_DL_ERR_NOT_LINK);
-    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d)}, 0u, &e), FJA_DL_ERR_NODE);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_NOT_LINK);
+    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d)}, 0u, &e), FJA_ERR_CAN_NODE);
     assert_memory_equal(&e, &poison, sizeof e);
 
     fja_dl_cur_t c;
@@ -142,17 +142,17 @@ static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void
     const fja_dl_cur_t cpoison = c;
     const uint8_t nan_cur[] = {0x00, 0x00, 0xC0, 0x7F, 0x81, 0};
     f = raw(0x1C3u, 5, nan_cur);
-    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_NONFINITE);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_ERR_NONFINITE);
     const uint8_t inf_cur[] = {0x00, 0x00, 0x80, 0xFF, 0x81, 0};
     f = raw(0x1C3u, 5, inf_cur);
-    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_NONFINITE);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_ERR_NONFINITE);
     f = raw(0x1C3u, 6, nan_cur); /* a sixth byte: not a CUR */
-    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_FORMAT);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_ERR_DL_FORMAT);
     f = raw(0x1C3u, 4, nan_cur);
-    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_DL_ERR_FORMAT);
+    assert_int_equal(fja_dl_decode_cur(&f, NODE, &c), FJA_ERR_DL_FORMAT);
     assert_memory_equal(&c, &cpoison, sizeof c);
     assert_int_equal(fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = NAN}, &f),
-                     FJA_DL_ERR_NONFINITE);
+                     FJA_ERR_NONFINITE);
 }
 
 static void test_dl_kind_names_only_link_frames(void **state)
@@ -177,11 +177,11 @@ static void test_dl_encoders_refuse_bad_nodes_and_nulls(void **state)
     (void)state;
     fja_hal_can_frame_t f;
     const fja_dl_enc_t e = {0};
-    assert_int_equal(fja_dl_encode_enc(0u, &e, &f), FJA_DL_ERR_NODE);
-    assert_int_equal(fja_dl_encode_enc(64u, &e, &f), FJA_DL_ERR_NODE);
-    assert_int_equal(fja_dl_encode_enc(NODE, NULL, &f), FJA_DL_ERR_NULL);
-    assert_int_equal(fja_dl_decode_cur(NULL, NODE, &(fja_dl_cur_t){0}), FJA_DL_ERR_NULL);
-    assert_string_equal(fja_dl_err_name(FJA_DL_ERR_NONFINITE), "non-finite current");
+    assert_int_equal(fja_dl_encode_enc(0u, &e, &f), FJA_ERR_CAN_NODE);
+    assert_int_equal(fja_dl_encode_enc(64u, &e, &f), FJA_ERR_CAN_NODE);
+    assert_int_equal(fja_dl_encode_enc(NODE, NULL, &f), FJA_ERR_NULL);
+    assert_int_equal(fja_dl_decode_cur(NULL, NODE, &(fja_dl_cur_t){0}), FJA_ERR_NULL);
+    assert_string_equal(fja_dl_err_name(FJA_ERR_NONFINITE), "non-finite current");
 }
 
 int main(void)

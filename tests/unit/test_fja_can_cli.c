@@ -100,7 +100,7 @@ static void test_known_indices_and_read_only_entries(void **state)
     assert_string_equal(fjc_param_by_index(FJA_PARAMS_INDEX_BOOT)->name, "boot");
     assert_string_equal(fjc_param_by_index(FJA_PARAMS_INDEX_WARNINGS)->name, "warnings");
     const fjc_param_t *wd =
-        fjc_param_by_index(FJA_PARAMS_INDEX_FAULT_COUNT + (uint32_t)FJA_APP_FAULT_WATCHDOG);
+        fjc_param_by_index(FJA_PARAMS_INDEX_FAULT_COUNT + (uint32_t)FJA_FAULT_WATCHDOG);
     assert_non_null(wd);
     assert_string_equal(wd->name, "fault_count.watchdog");
     assert_int_equal(wd->type, FJC_T_RO);
@@ -235,13 +235,13 @@ static void test_calibrate_arguments_and_frames(void **state)
     assert_true(fabs(fjc_cal_duration_s(&start) - (1.0 + (0.5 + 4.0 * 3.141592653589793) / 0.25)) <
                 1e-6);
     fja_hal_can_frame_t f[2];
-    assert_int_equal(fjc_ident_frames(node, &start, f), FJA_CAN_OK);
+    assert_int_equal(fjc_ident_frames(node, &start, f), FJA_OK);
     fja_cmd_t d;
-    assert_int_equal(fja_can_decode_cmd(&f[0], 3u, &d), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_cmd(&f[0], 3u, &d), FJA_OK);
     assert_int_equal(d.kind, FJA_CMD_ARM_IDENT);
-    assert_int_equal(fja_can_decode_cmd(&f[1], 3u, &d), FJA_CAN_OK);
+    assert_int_equal(fja_can_decode_cmd(&f[1], 3u, &d), FJA_OK);
     assert_int_equal(d.kind, FJA_CMD_START_CAL);
-    assert_int_equal(fjc_ident_frames(0u, &start, f), FJA_CAN_ERR_NODE); /* never broadcast */
+    assert_int_equal(fjc_ident_frames(0u, &start, f), FJA_ERR_CAN_NODE); /* never broadcast */
     static char *defaults[] = {"1"};
     assert_true(fjc_cal_args(1, defaults, &node, &start, err, sizeof err));
     assert_true(start.cal_speed_rad_s == 0.0f && start.cal_revolutions == 0u);
@@ -274,9 +274,9 @@ static void test_ident_sends_arm_ident_then_start_ident_addressed(void **state)
     assert_int_equal(c.kind, FJA_CMD_START_IDENT);
     assert_true(fabsf(c.ident_amplitude_a - 1.0f) < 1e-6f);
     /* Another node does not take them as its own. */
-    assert_int_equal(fja_can_decode_cmd(&f[0], 4u, &c), FJA_CAN_ERR_NODE);
+    assert_int_equal(fja_can_decode_cmd(&f[0], 4u, &c), FJA_ERR_CAN_NODE);
     /* Never broadcast, and only a START_IDENT. */
-    assert_int_equal(fjc_ident_frames(0u, &start, f), FJA_CAN_ERR_NODE);
+    assert_int_equal(fjc_ident_frames(0u, &start, f), FJA_ERR_CAN_NODE);
     assert_int_not_equal(fjc_ident_frames(3u, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, f), 0);
 }
 

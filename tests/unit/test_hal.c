@@ -20,17 +20,17 @@ static void test_hal_without_parts_reports_not_ready_and_invalid_encoders(void *
     const fja_hal_t none = {0};
     fja_hal_encoder_t m = {.valid = true};
     fja_hal_encoder_t j = {.valid = true};
-    assert_int_equal(fja_hal_read_encoders(&none, &m, &j), FJA_HAL_ERR_NOT_READY);
+    assert_int_equal(fja_hal_read_encoders(&none, &m, &j), FJA_ERR_HAL_NOT_READY);
     assert_false(m.valid);
     assert_false(j.valid);
-    assert_int_equal(fja_hal_set_current(&none, 1.0f), FJA_HAL_ERR_NOT_READY);
+    assert_int_equal(fja_hal_set_current(&none, 1.0f), FJA_ERR_HAL_NOT_READY);
     fja_hal_set_fault_output(&none, true); /* must not crash */
     assert_true(fja_hal_time_us(&none) == 0u);
     fja_hal_can_frame_t f = {.id = 1, .dlc = 0};
-    assert_int_equal(fja_hal_can_send(&none, &f), FJA_HAL_ERR_NOT_READY);
-    assert_int_equal(fja_hal_can_receive(&none, &f), FJA_HAL_ERR_NOT_READY);
+    assert_int_equal(fja_hal_can_send(&none, &f), FJA_ERR_HAL_NOT_READY);
+    assert_int_equal(fja_hal_can_receive(&none, &f), FJA_ERR_HAL_NOT_READY);
     fja_hal_can_status_t st = {.state = FJA_HAL_CAN_ERROR_ACTIVE};
-    assert_int_equal(fja_hal_can_status(&none, &st), FJA_HAL_ERR_NOT_READY);
+    assert_int_equal(fja_hal_can_status(&none, &st), FJA_ERR_HAL_NOT_READY);
     assert_int_equal(st.state, FJA_HAL_CAN_STOPPED);
 }
 
@@ -40,11 +40,11 @@ static void test_hal_null_arguments_are_rejected(void **state)
     fja_hal_encoder_t m;
     fja_hal_can_frame_t f;
     fja_hal_can_status_t st;
-    assert_int_equal(fja_hal_read_encoders(NULL, &m, &m), FJA_HAL_ERR_ARG);
-    assert_int_equal(fja_hal_set_current(NULL, 0.0f), FJA_HAL_ERR_ARG);
-    assert_int_equal(fja_hal_can_send(NULL, &f), FJA_HAL_ERR_ARG);
-    assert_int_equal(fja_hal_can_receive(NULL, &f), FJA_HAL_ERR_ARG);
-    assert_int_equal(fja_hal_can_status(NULL, &st), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_hal_read_encoders(NULL, &m, &m), FJA_ERR_HAL_ARG);
+    assert_int_equal(fja_hal_set_current(NULL, 0.0f), FJA_ERR_HAL_ARG);
+    assert_int_equal(fja_hal_can_send(NULL, &f), FJA_ERR_HAL_ARG);
+    assert_int_equal(fja_hal_can_receive(NULL, &f), FJA_ERR_HAL_ARG);
+    assert_int_equal(fja_hal_can_status(NULL, &st), FJA_ERR_HAL_ARG);
     fja_hal_set_fault_output(NULL, true);
     assert_true(fja_hal_time_us(NULL) == 0u);
 }
@@ -71,25 +71,25 @@ static void test_hal_parts_from_two_backends_reach_their_own_context(void **stat
 
     fja_hal_encoder_t m;
     fja_hal_encoder_t j;
-    assert_int_equal(fja_hal_read_encoders(&mixed, &m, &j), FJA_HAL_OK);
+    assert_int_equal(fja_hal_read_encoders(&mixed, &m, &j), FJA_OK);
     assert_int_equal(m.raw, 11u);
     assert_int_equal(j.raw, 22u);
     assert_true(j.latch_us == 777u);
-    assert_int_equal(fja_hal_set_current(&mixed, 1.5f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_set_current(&mixed, 1.5f), FJA_OK);
     assert_true(a.last_current_a == 1.5f);
     assert_int_equal(b.current_calls, 0u);
 
     const fja_hal_can_frame_t f = {.id = 0x123, .dlc = 1, .data = {9}};
-    assert_int_equal(fja_hal_can_send(&mixed, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_can_send(&mixed, &f), FJA_OK);
     assert_int_equal(b.tx_count, 1u);
     assert_int_equal(a.tx_count, 0u);
     assert_true(fja_hal_time_us(&mixed) == 4242u);
     fja_hal_can_status_t st;
-    assert_int_equal(fja_hal_can_status(&mixed, &st), FJA_HAL_OK);
+    assert_int_equal(fja_hal_can_status(&mixed, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_BUS_OFF);
     assert_int_equal(st.tx_errors, 256u);
-    b.status_rc = FJA_HAL_ERR_IO;
-    assert_int_equal(fja_hal_can_status(&mixed, &st), FJA_HAL_ERR_IO);
+    b.status_rc = FJA_ERR_HAL_IO;
+    assert_int_equal(fja_hal_can_status(&mixed, &st), FJA_ERR_HAL_IO);
 }
 
 static void test_hal_fake_non_finite_current_applies_zero(void **state)
@@ -99,8 +99,8 @@ static void test_hal_fake_non_finite_current_applies_zero(void **state)
     fja_hal_fake_init(&a);
     fja_hal_t h;
     fja_hal_fake_bind(&a, &h);
-    assert_int_equal(fja_hal_set_current(&h, 2.0f), FJA_HAL_OK);
-    assert_int_equal(fja_hal_set_current(&h, NAN), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_hal_set_current(&h, 2.0f), FJA_OK);
+    assert_int_equal(fja_hal_set_current(&h, NAN), FJA_ERR_HAL_ARG);
     assert_true(a.last_current_a == 0.0f);
     assert_int_equal(a.current_rejected, 1u);
 }

@@ -35,21 +35,21 @@ static int rec_send(void *ctx, const fja_hal_can_frame_t *f)
 {
     (void)ctx;
     g_sent[g_n_sent++ % 64u] = *f; /* the last 64 */
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int rec_receive(void *ctx, fja_hal_can_frame_t *f)
 {
     (void)ctx;
     (void)f;
-    return FJA_HAL_ERR_EMPTY;
+    return FJA_ERR_HAL_EMPTY;
 }
 
 static int rec_status(void *ctx, fja_hal_can_status_t *st)
 {
     (void)ctx;
     *st = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_can_api_t k_rec = {.send = rec_send, .receive = rec_receive,
@@ -98,10 +98,10 @@ static void tick(bool watchdog)
     fja_hal_can_frame_t f;
     const fja_dl_enc_t e = {.motor_raw = 100u, .joint_raw = 100u, .seq = ++g_seq,
                             .motor_valid = true, .joint_valid = true, .watchdog_fault = watchdog};
-    assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_DL_OK);
+    assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_OK);
     assert_int_equal(give(&f), NODE_JOINT_TICK);
     assert_true(node_joint_pending(&j));
-    assert_int_equal(node_joint_step(&j), FJA_HAL_OK);
+    assert_int_equal(node_joint_step(&j), FJA_OK);
     assert_false(node_joint_pending(&j));
 }
 
@@ -109,7 +109,7 @@ static fja_dl_cur_t last_cur(void)
 {
     for (unsigned i = g_n_sent; i-- > 0u && i + 64u >= g_n_sent;) {
         fja_dl_cur_t c;
-        if (fja_dl_decode_cur(&g_sent[i % 64u], NODE, &c) == FJA_DL_OK) {
+        if (fja_dl_decode_cur(&g_sent[i % 64u], NODE, &c) == FJA_OK) {
             return c;
         }
     }
@@ -120,7 +120,7 @@ static fja_dl_cur_t last_cur(void)
 static void command(fja_cmd_t c, uint8_t to)
 {
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_can_encode_cmd(to, &c, &f), FJA_CAN_OK);
+    assert_int_equal(fja_can_encode_cmd(to, &c, &f), FJA_OK);
     assert_int_equal(give(&f), NODE_JOINT_NONE);
 }
 
@@ -186,7 +186,7 @@ static void test_node_joint_faults_on_a_foreign_controller(void **state)
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
     assert_int_equal(give(&f), NODE_JOINT_NONE); /* reported once */
     tick(false);
-    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
+    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_BIT_EXTERNAL) != 0u);
     assert_false(last_cur().enable);
     /* a STATUS with our id that we did not send is the same conflict */
     setup(NULL);
@@ -200,7 +200,7 @@ static void test_node_joint_latches_external_fault_while_the_drive_reports_its_w
     command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
     tick(false);
     tick(true);
-    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_EXTERNAL) != 0u);
+    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_BIT_EXTERNAL) != 0u);
     const fja_dl_cur_t c = last_cur();
     assert_false(c.enable); /* this clears the drive's latch (fja_drive_link.h) */
     assert_true(c.current_a == 0.0f);
@@ -212,14 +212,14 @@ static void test_node_joint_missed_step_latches_a_sensor_fault(void **state)
     tick(false);
     const unsigned sent = g_n_sent;
     node_joint_step_missed(&j);
-    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_SENSOR) != 0u);
+    assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_BIT_SENSOR) != 0u);
     assert_int_equal(j.drv.missed_reads, 1);
     /* No CUR for a tick the drive did not start; the frames it did send are
      * the application's FAULT event (and nothing else). */
     assert_true(g_n_sent > sent);
     for (unsigned i = sent; i < g_n_sent; ++i) {
         fja_dl_cur_t c;
-        assert_int_not_equal(fja_dl_decode_cur(&g_sent[i % 64u], NODE, &c), FJA_DL_OK);
+        assert_int_not_equal(fja_dl_decode_cur(&g_sent[i % 64u], NODE, &c), FJA_OK);
         assert_int_equal(fja_can_function_of(&g_sent[i % 64u]), FJA_CAN_FN_FAULT);
     }
 }
@@ -258,7 +258,7 @@ static void test_node_joint_lockstep_deadline_runs_on_the_drive_ticks(void **sta
 {
     (void)state;
     run_slow_ticks(true);
-    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_NONE);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_NONE);
     assert_int_equal(fja_app_telemetry(&j.app)->last_interval_us, 1000u);
 }
 
@@ -266,7 +266,7 @@ static void test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too(void *
 {
     (void)state;
     run_slow_ticks(false);
-    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_NONE);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_NONE);
     assert_int_equal(fja_app_telemetry(&j.app)->deadline_misses, 0u);
     /* A lost ENC is a tick the drive counted: a late step for the check. */
     g_seq++;
@@ -295,7 +295,7 @@ static void test_node_joint_watchdog_off_is_reported_as_warn(void **state)
         for (unsigned i = 0u; i < g_n_sent; ++i) {
             fja_can_status_t st;
             uint8_t from = 0u;
-            if (fja_can_decode_status(&g_sent[i], &from, &st) == FJA_CAN_OK) {
+            if (fja_can_decode_status(&g_sent[i], &from, &st) == FJA_OK) {
                 seen = true;
                 assert_int_equal((st.status & FJA_CAN_STATUS_WARN) != 0u, timeout == 0u);
             }
@@ -308,7 +308,7 @@ static void test_node_joint_watchdog_off_is_reported_as_warn(void **state)
 static bool last_param_value(fja_can_param_value_t *pv)
 {
     for (unsigned i = g_n_sent; i-- > 0u && i + 64u >= g_n_sent;) {
-        if (fja_can_decode_param_value(&g_sent[i % 64u], NULL, pv) == FJA_CAN_OK) {
+        if (fja_can_decode_param_value(&g_sent[i % 64u], NULL, pv) == FJA_OK) {
             return true;
         }
     }
@@ -323,7 +323,7 @@ static void test_node_joint_keeps_its_parameter_store_across_a_start(void **stat
     assert_true(fd >= 0);
     (void)close(fd); /* empty: file_flash_open makes it an erased flash */
     static file_flash_t ff;
-    assert_int_equal(file_flash_open(&ff, path, 1024u, 128u), FJA_HAL_OK);
+    assert_int_equal(file_flash_open(&ff, path, 1024u, 128u), FJA_OK);
     static fja_params_store_t st;
     assert_int_equal(fja_params_store_init(&st, file_flash_part(&ff), 2u * NODE, 2u * NODE + 1u),
                      FJA_OK);
@@ -331,13 +331,13 @@ static void test_node_joint_keeps_its_parameter_store_across_a_start(void **stat
     const fja_params_boot_t boot = fja_params_load(&st, &cfg);
     assert_int_equal(boot, FJA_PARAMS_BOOT_DEFAULTS_BLANK);
     assert_int_equal(node_joint_use_params(&j, &st, (int)boot), FJA_OK);
-    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_PARAMS);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_PARAMS);
     /* A drive START re-initialises the application: the store is attached again
      * and the boot status given again (the joint starts afresh, as after a reboot). */
     fja_hal_can_frame_t f;
     (void)fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000}, &f);
     assert_int_equal(give(&f), NODE_JOINT_START);
-    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_APP_FAULT_PARAMS);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_PARAMS);
     command((fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO,
                         .param_value = 4321u},
             NODE);
@@ -355,7 +355,7 @@ static void test_node_joint_keeps_its_parameter_store_across_a_start(void **stat
     assert_int_equal(pv.result, 0);
     file_flash_close(&ff);
     /* The next start of the program finds it. */
-    assert_int_equal(file_flash_open(&ff, path, 1024u, 128u), FJA_HAL_OK);
+    assert_int_equal(file_flash_open(&ff, path, 1024u, 128u), FJA_OK);
     assert_int_equal(fja_params_store_init(&st, file_flash_part(&ff), 2u * NODE, 2u * NODE + 1u),
                      FJA_OK);
     assert_int_equal(fja_params_load(&st, &cfg), FJA_PARAMS_BOOT_STORED);

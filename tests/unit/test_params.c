@@ -30,7 +30,7 @@ static fja_params_store_t store;
 static int setup(void **state)
 {
     (void)state;
-    if (fja_flash_model_init(&model, mem, PAGE, 2u, 4u) != FJA_HAL_OK) {
+    if (fja_flash_model_init(&model, mem, PAGE, 2u, 4u) != FJA_OK) {
         return -1;
     }
     return fja_params_store_init(&store, fja_flash_model_part(&model), 0u, 1u);
@@ -137,7 +137,7 @@ static void test_params_current_tau_is_stored_and_version_2_records_migrate(void
     /* a version-2 header with version 3's length */
     v2[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
     v2[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
-    assert_int_equal(fja_params_decode(v2, sizeof v2, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    assert_int_equal(fja_params_decode(v2, sizeof v2, &d, &seq), FJA_ERR_PARAMS_FORMAT);
     /* beyond the design's bound, and negative: refused */
     c.ctrl.design.current_tau_s = 2.0f * FJA_DESIGN_MAX_CURRENT_TAU_S;
     (void)fja_params_encode(&c, 10u, rec, sizeof rec);
@@ -172,9 +172,9 @@ static void test_params_version_1_records_migrate_and_unknown_versions_are_refus
     /* a version-1 header with version 2's length, and an unknown version */
     v1[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
     v1[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
-    assert_int_equal(fja_params_decode(v1, sizeof v1, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    assert_int_equal(fja_params_decode(v1, sizeof v1, &d, &seq), FJA_ERR_PARAMS_FORMAT);
     rec[4] = (uint8_t)(FJA_PARAMS_VERSION + 1u);
-    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_PARAMS_FORMAT);
     /* a calibration out of range is a record the device refuses */
     c.joint_cal.sin_counts[3] = 60.0f;
     (void)fja_params_encode(&c, 6u, rec, sizeof rec);
@@ -197,7 +197,7 @@ static void test_params_decode_refuses_every_single_bit_flip(void **state)
     }
     assert_memory_equal(&d, &before, sizeof d);
     assert_int_equal(seq, 77u);
-    assert_int_equal(fja_params_decode(rec, sizeof rec - 1u, &d, &seq), FJA_PARAMS_ERR_FORMAT);
+    assert_int_equal(fja_params_decode(rec, sizeof rec - 1u, &d, &seq), FJA_ERR_PARAMS_FORMAT);
 }
 
 static void test_params_decode_refuses_a_valid_record_of_bad_values(void **state)
@@ -263,13 +263,13 @@ static void test_params_corrupt_pages_boot_on_defaults_with_a_latched_fault(void
     assert_int_equal(fja_app_init(&app, &cfg), FJA_OK);
     fja_app_params_status(&app, &hal, (int)boot);
     const fja_app_telemetry_t *tel = fja_app_telemetry(&app);
-    assert_int_equal(tel->fault_code, FJA_APP_FAULT_PARAMS);
+    assert_int_equal(tel->fault_code, FJA_FAULT_PARAMS);
     assert_true(tel->fault_value == (float)FJA_PARAMS_BOOT_DEFAULTS_CORRUPT);
     assert_true((tel->warnings & FJA_APP_WARN_PARAMS_DEFAULT) != 0u);
     /* The FAULT frame went out before the first tick. */
     fja_can_fault_t ev;
-    assert_int_equal(fja_can_decode_fault(fja_hal_fake_tx(&fake, 0u), NULL, &ev), FJA_CAN_OK);
-    assert_int_equal(ev.code, FJA_APP_FAULT_PARAMS);
+    assert_int_equal(fja_can_decode_fault(fja_hal_fake_tx(&fake, 0u), NULL, &ev), FJA_OK);
+    assert_int_equal(ev.code, FJA_FAULT_PARAMS);
     /* Zero current from the first tick, and no active mode until cleared. */
     fja_hal_fake_set_encoders(&fake, 0u, 0u);
     fja_app_step(&app, &hal);
@@ -300,7 +300,7 @@ static void power_cut_series(int32_t old_zero, int32_t new_zero, uint32_t *olds,
         store = st_snap;
         fja_flash_model_power_on(&model, cut);
         const int rc = fja_params_save(&store, &new_cfg);
-        assert_true(cut >= work || rc == FJA_PARAMS_ERR_FLASH);
+        assert_true(cut >= work || rc == FJA_ERR_PARAMS_FLASH);
         fja_app_cfg_t got;
         fja_params_boot_t boot;
         (void)reboot(&got, &boot);
@@ -384,8 +384,8 @@ static void test_params_read_write_and_save_over_can(void **state)
     do {                                                                  \
         fja_hal_can_frame_t f_;                                           \
         const fja_cmd_t c_ = c;                                           \
-        assert_int_equal(fja_can_encode_cmd(node, &c_, &f_), FJA_CAN_OK); \
-        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f_), FJA_HAL_OK);  \
+        assert_int_equal(fja_can_encode_cmd(node, &c_, &f_), FJA_OK); \
+        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f_), FJA_OK);  \
     } while (0)
     /* Answers come as PARAM_VALUE; the last one is what we look at. */
     fja_can_param_value_t pv;
@@ -396,14 +396,14 @@ static void test_params_read_write_and_save_over_can(void **state)
         fja_app_step(&ar.app, &ar.hal);                                                                  \
         bool found_ = false;                                                                       \
         for (uint32_t i_ = 0; fja_hal_fake_tx(&ar.fake, i_) != NULL; ++i_) {                          \
-            if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, i_), NULL, &pv) == FJA_CAN_OK) { \
+            if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, i_), NULL, &pv) == FJA_OK) { \
                 found_ = true;                                                                     \
             }                                                                                      \
         }                                                                                          \
         assert_true(found_);                                                                       \
     } while (0)
     SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_READ,
-                      .param_index = FJA_PARAMS_INDEX_FAULT_COUNT + FJA_APP_FAULT_PARAMS}));
+                      .param_index = FJA_PARAMS_INDEX_FAULT_COUNT + FJA_FAULT_PARAMS}));
     STEP_AND_ANSWER();
     assert_int_equal(pv.result, 0);
     assert_int_equal(pv.value, 1u); /* the boot's PARAMS fault */
@@ -469,18 +469,18 @@ static void test_params_write_and_save_are_refused_from_broadcast(void **state)
     const int32_t zero_before = ar.staged.joint_enc.zero_counts;
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; ++i) {
         fja_hal_can_frame_t f;
-        assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cmds[i], &f), FJA_CAN_OK);
+        assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &cmds[i], &f), FJA_OK);
         fja_hal_fake_clear_tx(&ar.fake);
-        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_HAL_OK);
+        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_OK);
         fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
         fja_app_step(&ar.app, &ar.hal);
         assert_false(fja_app_service(&ar.app)); /* no save was started */
-        assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_reason, FJA_CAN_ERR_BROADCAST);
+        assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_reason, FJA_CAN_REASON_BROADCAST);
         bool error_sent = false;
         for (uint32_t k = 0; fja_hal_fake_tx(&ar.fake, k) != NULL; ++k) {
             fja_can_error_info_t e;
-            if (fja_can_decode_error(fja_hal_fake_tx(&ar.fake, k), NULL, &e) == FJA_CAN_OK) {
-                assert_int_equal(e.reason, FJA_CAN_ERR_BROADCAST);
+            if (fja_can_decode_error(fja_hal_fake_tx(&ar.fake, k), NULL, &e) == FJA_OK) {
+                assert_int_equal(e.reason, FJA_CAN_REASON_BROADCAST);
                 error_sent = true;
             }
         }
@@ -491,15 +491,15 @@ static void test_params_write_and_save_are_refused_from_broadcast(void **state)
     /* A broadcast read is answered. */
     fja_hal_can_frame_t f;
     const fja_cmd_t rd = {.kind = FJA_CMD_PARAM_READ, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO};
-    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &rd, &f), FJA_CAN_OK);
+    assert_int_equal(fja_can_encode_cmd(FJA_CAN_NODE_BROADCAST, &rd, &f), FJA_OK);
     fja_hal_fake_clear_tx(&ar.fake);
-    assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_OK);
     fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
     fja_app_step(&ar.app, &ar.hal);
     bool answered = false;
     for (uint32_t k = 0; fja_hal_fake_tx(&ar.fake, k) != NULL; ++k) {
         fja_can_param_value_t pv;
-        if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, k), NULL, &pv) == FJA_CAN_OK) {
+        if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, k), NULL, &pv) == FJA_OK) {
             answered = pv.op == FJA_CAN_PARAM_OP_READ && pv.result == 0;
         }
     }
@@ -524,12 +524,12 @@ static void test_params_save_only_while_disabled(void **state)
     assert_int_equal(model.erases, 0u);
     /* Over CAN the refusal is an ERROR frame naming the state. */
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_can_encode_cmd(ar.running.can_node_id, &save, &f), FJA_CAN_OK);
-    assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_HAL_OK);
+    assert_int_equal(fja_can_encode_cmd(ar.running.can_node_id, &save, &f), FJA_OK);
+    assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f), FJA_OK);
     fja_hal_fake_clear_tx(&ar.fake);
     fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
     fja_app_step(&ar.app, &ar.hal);
-    assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_reason, FJA_CAN_ERR_REJECTED);
+    assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_reason, FJA_CAN_REASON_REJECTED);
     assert_int_equal(fja_app_telemetry(&ar.app)->last_reject_app_err, FJA_ERR_STATE);
 
     assert_int_equal(fja_app_command(&ar.app, &disabled), FJA_OK);
@@ -558,13 +558,13 @@ static void test_params_flash_model_tears_the_cut_word(void **state)
     const fja_hal_flash_t f = fja_flash_model_part(&model);
     const uint8_t zeros[4] = {0u, 0u, 0u, 0u};
     fja_flash_model_power_on(&model, 2u);
-    assert_int_equal(f.api->program(f.ctx, 0u, 0u, zeros, 4u), FJA_HAL_ERR_IO);
+    assert_int_equal(f.api->program(f.ctx, 0u, 0u, zeros, 4u), FJA_ERR_HAL_IO);
     assert_int_equal(mem[0], 0x00u);
     assert_int_equal(mem[1], 0x00u);
     assert_int_equal(mem[2], 0xF0u); /* torn */
     assert_int_equal(mem[3], 0xFFu);
-    assert_int_equal(f.api->erase(f.ctx, 0u), FJA_HAL_ERR_IO); /* off until power on */
-    assert_int_equal(f.api->program(f.ctx, 0u, 2u, zeros, 4u), FJA_HAL_ERR_ARG); /* misaligned */
+    assert_int_equal(f.api->erase(f.ctx, 0u), FJA_ERR_HAL_IO); /* off until power on */
+    assert_int_equal(f.api->program(f.ctx, 0u, 2u, zeros, 4u), FJA_ERR_HAL_ARG); /* misaligned */
 }
 
 int main(void)

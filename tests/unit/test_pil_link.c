@@ -117,25 +117,25 @@ static void test_pil_parts_hand_on_readings_frames_and_commands(void **state)
     const fja_pil_down_t d = sample_down();
     fja_hal_pil_load(&p, &d);
     fja_hal_encoder_t m, j;
-    assert_int_equal(fja_hal_read_encoders(&hal, &m, &j), FJA_HAL_OK);
+    assert_int_equal(fja_hal_read_encoders(&hal, &m, &j), FJA_OK);
     assert_int_equal(m.raw, 0xFFFFFFF0u);
     assert_true(m.valid);
     assert_false(j.valid);
     assert_int_equal(m.latch_us, 1000u);
     assert_int_equal(fja_hal_time_us(&hal), 1000u);
     fja_hal_can_frame_t f;
-    assert_int_equal(fja_hal_can_receive(&hal, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_can_receive(&hal, &f), FJA_OK);
     assert_int_equal(f.id, 0x081u);
-    assert_int_equal(fja_hal_can_receive(&hal, &f), FJA_HAL_OK);
-    assert_int_equal(fja_hal_can_receive(&hal, &f), FJA_HAL_ERR_EMPTY);
-    assert_int_equal(fja_hal_set_current(&hal, 1.5f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_can_receive(&hal, &f), FJA_OK);
+    assert_int_equal(fja_hal_can_receive(&hal, &f), FJA_ERR_HAL_EMPTY);
+    assert_int_equal(fja_hal_set_current(&hal, 1.5f), FJA_OK);
     assert_true(p.current_a == 1.5f);
-    assert_int_equal(fja_hal_set_current(&hal, (float)INFINITY), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_hal_set_current(&hal, (float)INFINITY), FJA_ERR_HAL_ARG);
     assert_true(p.current_a == 0.0f);
     assert_true(p.current_rejected);
     fja_hal_set_fault_output(&hal, false);
     assert_false(p.fault_output);
-    assert_int_equal(fja_hal_can_send(&hal, &f), FJA_HAL_OK);
+    assert_int_equal(fja_hal_can_send(&hal, &f), FJA_OK);
     assert_int_equal(p.tx_frames, 1u);
 }
 

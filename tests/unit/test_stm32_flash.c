@@ -206,7 +206,7 @@ static void driver_up(void)
                                        .wait_loops = 50u,
                                        .reg_hook = hook,
                                        .bus_write32 = bus_write32};
-    assert_int_equal(fja_stm32_flash_init(&drv, &cfg), FJA_HAL_OK);
+    assert_int_equal(fja_stm32_flash_init(&drv, &cfg), FJA_OK);
     part = fja_stm32_flash_part(&drv);
 }
 
@@ -235,19 +235,19 @@ static void test_flash_init_refuses_bad_geometry(void **state)
     fja_stm32_flash_t f;
     fja_stm32_flash_cfg_t cfg = drv.cfg;
     cfg.sector_count = 0u;
-    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_ERR_HAL_ARG);
     cfg = drv.cfg;
     cfg.first_sector = 11u;
     cfg.sector_count = 2u; /* sectors 11 and 12: there is no 12 */
-    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_ERR_HAL_ARG);
     cfg = drv.cfg;
     cfg.wait_loops = 0u;
-    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_ERR_HAL_ARG);
     cfg = drv.cfg;
     cfg.sector_size = 6u;
-    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_HAL_ERR_ARG);
+    assert_int_equal(fja_stm32_flash_init(&f, &cfg), FJA_ERR_HAL_ARG);
     fja_hal_flash_geometry_t g;
-    assert_int_equal(part.api->geometry(part.ctx, &g), FJA_HAL_OK);
+    assert_int_equal(part.api->geometry(part.ctx, &g), FJA_OK);
     assert_int_equal(g.page_size, SECT);
     assert_int_equal(g.page_count, 2u);
     assert_int_equal(g.word_size, 4u);
@@ -256,7 +256,7 @@ static void test_flash_init_refuses_bad_geometry(void **state)
 static void test_flash_erase_sets_the_sector_to_ff_and_locks_again(void **state)
 {
     (void)state;
-    assert_int_equal(part.api->erase(part.ctx, 1u), FJA_HAL_OK);
+    assert_int_equal(part.api->erase(part.ctx, 1u), FJA_OK);
     for (size_t i = 0; i < SECT; ++i) {
         assert_int_equal(m.mem[SECT + i], 0xFFu);
         assert_int_equal(m.mem[i], 0x5Au); /* the other sector untouched */
@@ -264,25 +264,25 @@ static void test_flash_erase_sets_the_sector_to_ff_and_locks_again(void **state)
     assert_int_equal(m.erases, 1u);
     assert_int_equal(m.unlocks, 1u);
     assert_locked_and_clean();
-    assert_int_equal(part.api->erase(part.ctx, 2u), FJA_HAL_ERR_ARG);
+    assert_int_equal(part.api->erase(part.ctx, 2u), FJA_ERR_HAL_ARG);
 }
 
 static void test_flash_program_only_clears_bits(void **state)
 {
     (void)state;
-    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_HAL_OK);
+    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_OK);
     const uint8_t a[8] = {0x0Fu, 0xF0u, 0x12u, 0x34u, 0xFFu, 0x00u, 0xAAu, 0x55u};
     const uint8_t b[8] = {0xFFu, 0x0Fu, 0xF0u, 0x34u, 0x00u, 0xFFu, 0x55u, 0x55u};
-    assert_int_equal(part.api->program(part.ctx, 0u, 8u, a, 8u), FJA_HAL_OK);
+    assert_int_equal(part.api->program(part.ctx, 0u, 8u, a, 8u), FJA_OK);
     assert_memory_equal(&m.mem[8], a, 8u);
     assert_locked_and_clean();
     /* Over programmed words: each bit is old AND new, a 0 never returns to 1. */
-    assert_int_equal(part.api->program(part.ctx, 0u, 8u, b, 8u), FJA_HAL_OK);
+    assert_int_equal(part.api->program(part.ctx, 0u, 8u, b, 8u), FJA_OK);
     for (size_t i = 0; i < 8u; ++i) {
         assert_int_equal(m.mem[8u + i], a[i] & b[i]);
     }
     uint8_t back[8];
-    assert_int_equal(part.api->read(part.ctx, 0u, 8u, back, 8u), FJA_HAL_OK);
+    assert_int_equal(part.api->read(part.ctx, 0u, 8u, back, 8u), FJA_OK);
     assert_memory_equal(back, &m.mem[8], 8u);
     assert_int_equal(m.words, 4u);
     assert_int_equal(m.unlocks, 3u);
@@ -293,12 +293,12 @@ static void test_flash_misaligned_or_outside_ranges_are_refused_untouched(void *
 {
     (void)state;
     const uint8_t z[4] = {0u, 0u, 0u, 0u};
-    assert_int_equal(part.api->program(part.ctx, 0u, 2u, z, 4u), FJA_HAL_ERR_ARG);
-    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 3u), FJA_HAL_ERR_ARG);
-    assert_int_equal(part.api->program(part.ctx, 0u, SECT - 2u, z, 4u), FJA_HAL_ERR_ARG);
-    assert_int_equal(part.api->program(part.ctx, 2u, 0u, z, 4u), FJA_HAL_ERR_ARG);
+    assert_int_equal(part.api->program(part.ctx, 0u, 2u, z, 4u), FJA_ERR_HAL_ARG);
+    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 3u), FJA_ERR_HAL_ARG);
+    assert_int_equal(part.api->program(part.ctx, 0u, SECT - 2u, z, 4u), FJA_ERR_HAL_ARG);
+    assert_int_equal(part.api->program(part.ctx, 2u, 0u, z, 4u), FJA_ERR_HAL_ARG);
     uint8_t buf[4];
-    assert_int_equal(part.api->read(part.ctx, 1u, SECT - 3u, buf, 4u), FJA_HAL_ERR_ARG);
+    assert_int_equal(part.api->read(part.ctx, 1u, SECT - 3u, buf, 4u), FJA_ERR_HAL_ARG);
     assert_int_equal(m.unlocks, 0u); /* refused before the hardware */
     assert_int_equal(m.words, 0u);
 }
@@ -327,7 +327,7 @@ static void test_flash_model_flags_psize_alignment_and_sequence_errors(void **st
     assert_int_equal(m.words, 0u);
     assert_int_equal(m.mem[0], 0x5Au);
     /* The flags are rc_w1: the driver's next operation clears them first. */
-    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_HAL_OK);
+    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_OK);
     assert_locked_and_clean();
 }
 
@@ -338,8 +338,8 @@ static void test_flash_wrong_key_locks_until_reset(void **state)
     hook(NULL);
     assert_int_equal(m.bus_errors, 1u);
     const uint8_t z[4] = {0u, 0u, 0u, 0u};
-    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_HAL_ERR_IO);
-    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_HAL_ERR_IO);
+    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_ERR_HAL_IO);
+    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_ERR_HAL_IO);
     assert_int_equal(m.mem[0], 0x5Au); /* nothing written */
     assert_int_equal(m.erases, 0u);
     assert_int_equal(drv.errors, 2u);
@@ -350,7 +350,7 @@ static void test_flash_wrong_key_locks_until_reset(void **state)
     assert_int_equal(m.bus_errors, 5u);
     model_reset(NO_CUT);
     m.bus_errors = 0u;
-    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_HAL_OK);
+    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_OK);
     assert_locked_and_clean();
 }
 
@@ -364,7 +364,7 @@ static void test_flash_keys_are_never_written_while_unlocked(void **state)
     m.r.KEYR = STM32_FLASH_KEY2;
     hook(NULL);
     assert_int_equal(m.cr & STM32_FLASH_CR_LOCK, 0u);
-    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_HAL_OK);
+    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_OK);
     assert_locked_and_clean();
 }
 
@@ -372,14 +372,14 @@ static void test_flash_busy_waits_are_bounded(void **state)
 {
     (void)state;
     m.busy_polls = 40u; /* within wait_loops = 50 */
-    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_HAL_OK);
+    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_OK);
     m.stuck_busy = true; /* never finishes */
     const uint8_t z[4] = {0u, 0u, 0u, 0u};
-    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_HAL_ERR_IO);
+    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_ERR_HAL_IO);
     assert_true((m.cr & STM32_FLASH_CR_LOCK) != 0u);
     m.stuck_busy = false;
     m.busy_polls = 0u;
-    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_HAL_OK);
+    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_OK);
     assert_int_equal(m.mem[0], 0u);
 }
 
@@ -387,16 +387,16 @@ static void test_flash_error_flags_end_in_io_and_are_cleared(void **state)
 {
     (void)state;
     m.wp_sectors = 1u << 2; /* sector 2 = page 1 write-protected */
-    assert_int_equal(part.api->erase(part.ctx, 1u), FJA_HAL_ERR_IO);
+    assert_int_equal(part.api->erase(part.ctx, 1u), FJA_ERR_HAL_IO);
     assert_int_equal(drv.last_sr & STM32_FLASH_SR_WRPERR, STM32_FLASH_SR_WRPERR);
     assert_locked_and_clean();
     const uint8_t z[4] = {0u, 0u, 0u, 0u};
-    assert_int_equal(part.api->program(part.ctx, 1u, 0u, z, 4u), FJA_HAL_ERR_IO);
+    assert_int_equal(part.api->program(part.ctx, 1u, 0u, z, 4u), FJA_ERR_HAL_IO);
     assert_locked_and_clean();
     assert_int_equal(m.mem[SECT], 0x5Au);
     /* Page 0 still works. */
-    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_HAL_OK);
-    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_HAL_OK);
+    assert_int_equal(part.api->erase(part.ctx, 0u), FJA_OK);
+    assert_int_equal(part.api->program(part.ctx, 0u, 0u, z, 4u), FJA_OK);
 }
 
 /* ---- the parameter store through driver and model ------------------------- */
@@ -439,7 +439,7 @@ static void test_flash_params_save_and_load_through_the_driver(void **state)
      * save fail cleanly, and the old record stands. */
     m.wp_sectors = 1u << 2;
     const fja_app_cfg_t c = calibrated(400);
-    assert_int_equal(fja_params_save(&store, &c), FJA_PARAMS_ERR_FLASH);
+    assert_int_equal(fja_params_save(&store, &c), FJA_ERR_PARAMS_FLASH);
     assert_int_equal(reboot(&cfg), FJA_PARAMS_BOOT_STORED);
     assert_int_equal(cfg.joint_enc.zero_counts, 300);
 }
@@ -460,7 +460,7 @@ static void cut_series(int32_t old_zero, int32_t new_zero, unsigned *olds, unsig
         store = st_snap;
         store.flash = part;
         const int rc = fja_params_save(&store, &new_cfg);
-        assert_int_equal(rc, cut >= ops ? FJA_OK : FJA_PARAMS_ERR_FLASH);
+        assert_int_equal(rc, cut >= ops ? FJA_OK : FJA_ERR_PARAMS_FLASH);
         fja_app_cfg_t got;
         assert_int_equal(reboot(&got), FJA_PARAMS_BOOT_STORED);
         if (got.joint_enc.zero_counts == old_zero) {

@@ -71,7 +71,7 @@ static int setup(void **state)
                                        .en_port = &portb, .en_pin = 0u,
                                        .current_full_scale_a = 10.0f, .spi_wait_loops = 20u,
                                        .clock = &c, .reg_hook = hook};
-    assert_int_equal(fja_stm32_sense_init(&s, &cfg), FJA_HAL_OK);
+    assert_int_equal(fja_stm32_sense_init(&s, &cfg), FJA_OK);
     fja_stm32_sense_bind(&s, &part);
     return 0;
 }
@@ -107,13 +107,13 @@ static void test_joint_reading_takes_the_second_frame(void **state)
     (void)state;
     fja_hal_encoder_t m, j;
     clk.CNT = 777u;
-    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_HAL_OK);
+    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_OK);
     assert_true(j.valid);
     assert_int_equal(j.raw, 1234u);
     assert_int_equal(j.seq, 1u);
     assert_int_equal(j.latch_us, 777u);
     angle_answer = (uint16_t)(with_parity(99u) ^ 0x8000u); /* bad parity */
-    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_HAL_OK);
+    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_OK);
     assert_false(j.valid);
     assert_int_equal(j.seq, 1u); /* a bad frame is not a new sample */
     assert_int_equal(s.spi_errors, 1u);
@@ -124,7 +124,7 @@ static void test_motor_counter_extends_to_32_bits_across_wraps(void **state)
     (void)state;
     fja_hal_encoder_t m, j;
     enc.CNT = 30000u;
-    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_HAL_OK);
+    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_OK);
     assert_int_equal(m.raw, 30000u);
     enc.CNT = 60000u; /* +30000 */
     (void)part.api->read_encoders(part.ctx, &m, &j);
@@ -148,20 +148,20 @@ static void test_spi_that_never_answers_marks_the_joint_invalid(void **state)
     (void)state;
     spi_dead = true;
     fja_hal_encoder_t m, j;
-    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_HAL_ERR_IO);
+    assert_int_equal(part.api->read_encoders(part.ctx, &m, &j), FJA_ERR_HAL_IO);
     assert_false(j.valid);
 }
 
 static void test_current_maps_to_duty_and_is_clamped(void **state)
 {
     (void)state;
-    assert_int_equal(part.api->set_current(part.ctx, 10.0f), FJA_HAL_OK);
+    assert_int_equal(part.api->set_current(part.ctx, 10.0f), FJA_OK);
     assert_int_equal(pwm.CCR1, 7560u); /* 90 % */
-    assert_int_equal(part.api->set_current(part.ctx, -5.0f), FJA_HAL_OK);
+    assert_int_equal(part.api->set_current(part.ctx, -5.0f), FJA_OK);
     assert_int_equal(pwm.CCR1, 2520u); /* 30 % */
-    assert_int_equal(part.api->set_current(part.ctx, -50.0f), FJA_HAL_OK);
+    assert_int_equal(part.api->set_current(part.ctx, -50.0f), FJA_OK);
     assert_int_equal(pwm.CCR1, 840u); /* clamped at 10 % */
-    assert_int_equal(part.api->set_current(part.ctx, (float)NAN), FJA_HAL_ERR_ARG);
+    assert_int_equal(part.api->set_current(part.ctx, (float)NAN), FJA_ERR_HAL_ARG);
     assert_int_equal(pwm.CCR1, 4200u); /* 0 A */
     part.api->set_fault_output(part.ctx, false);
     assert_int_equal(portb.BSRR, 1u << 0); /* amplifier on */

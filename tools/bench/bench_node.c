@@ -32,21 +32,21 @@ static int count_send(void *ctx, const fja_hal_can_frame_t *f)
     (void)ctx;
     (void)f;
     g_sent++;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int no_receive(void *ctx, fja_hal_can_frame_t *f)
 {
     (void)ctx;
     (void)f;
-    return FJA_HAL_ERR_EMPTY;
+    return FJA_ERR_HAL_EMPTY;
 }
 
 static int ok_status(void *ctx, fja_hal_can_status_t *st)
 {
     (void)ctx;
     *st = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static const fja_hal_can_api_t k_port = {.send = count_send, .receive = no_receive,

@@ -127,9 +127,10 @@ static int timed_run(const bench_opts_t *o, const sim_params_t *prm, const sim_c
                      double *elapsed, double *checksum, uint64_t *ticks)
 {
     static sim_loop_t loop; /* a program's own state, not library code */
-    if (sim_loop_init(&loop, prm, &c->human) != SIM_OK ||
-        sim_loop_enable(&loop, SIM_CONTROL_FULL, FJA_MODE_TORQUE) != SIM_OK) {
-        fprintf(stderr, "bench_sim: initialisation failed (firmware error %d)\n", loop.fw_err);
+    if (sim_loop_init(&loop, prm, &c->human) != FJA_OK ||
+        sim_loop_enable(&loop, SIM_CONTROL_FULL, FJA_MODE_TORQUE) != FJA_OK) {
+        fprintf(stderr, "bench_sim: initialisation failed (firmware error %d: %s)\n", loop.fw_err,
+                fja_err_name(loop.fw_err));
         return 1;
     }
     const uint64_t n = (uint64_t)llround(o->seconds / loop.plant.cfg.tick_s);

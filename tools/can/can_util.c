@@ -16,16 +16,16 @@
 int cu_open(fja_hal_sc_t *sc, const char *ifname, const char *prog)
 {
     const int rc = fja_hal_sc_open(sc, ifname);
-    if (rc == FJA_HAL_SC_OK) {
+    if (rc == FJA_OK) {
         return 0;
     }
     fprintf(stderr, "%s: %s\n", prog, sc->last_error);
     switch (rc) {
-    case FJA_HAL_SC_ERR_NO_IFACE:
-    case FJA_HAL_SC_ERR_NOT_CAN:
-    case FJA_HAL_SC_ERR_NAME:
+    case FJA_ERR_HAL_SC_NO_IFACE:
+    case FJA_ERR_HAL_SC_NOT_CAN:
+    case FJA_ERR_HAL_SC_NAME:
         return CU_EXIT_NO_IFACE;
-    case FJA_HAL_SC_ERR_DOWN:
+    case FJA_ERR_HAL_SC_DOWN:
         return CU_EXIT_DOWN;
     default:
         return CU_EXIT_FAIL;
@@ -38,10 +38,10 @@ int cu_wait(fja_hal_sc_t *sc, fja_hal_can_frame_t *f, int timeout_ms)
     const uint64_t end = fja_hal_sc_now_us() + (uint64_t)(timeout_ms > 0 ? timeout_ms : 0) * 1000u;
     for (;;) {
         const int rc = port.api->receive(port.ctx, f);
-        if (rc == FJA_HAL_OK) {
+        if (rc == FJA_OK) {
             return 1;
         }
-        if (rc != FJA_HAL_ERR_EMPTY) {
+        if (rc != FJA_ERR_HAL_EMPTY) {
             return rc;
         }
         const uint64_t now = fja_hal_sc_now_us();
@@ -53,12 +53,12 @@ int cu_wait(fja_hal_sc_t *sc, fja_hal_can_frame_t *f, int timeout_ms)
         if (poll(&p, 1, left_ms) < 0 && errno != EINTR) {
             snprintf(sc->last_error, sizeof sc->last_error, "%s: poll: %s", sc->ifname,
                      strerror(errno));
-            return FJA_HAL_ERR_IO;
+            return FJA_ERR_HAL_IO;
         }
         if ((p.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
             /* The next receive names the error. */
             const int rc2 = port.api->receive(port.ctx, f);
-            return rc2 == FJA_HAL_OK ? 1 : (rc2 == FJA_HAL_ERR_EMPTY ? FJA_HAL_ERR_IO : rc2);
+            return rc2 == FJA_OK ? 1 : (rc2 == FJA_ERR_HAL_EMPTY ? FJA_ERR_HAL_IO : rc2);
         }
     }
 }

@@ -35,7 +35,7 @@ int cu_open(fja_hal_sc_t *sc, const char *ifname, const char *prog);
 
 /**
  * Wait up to timeout_ms for one frame: 1 and *f filled, 0 on timeout, or a
- * negative fja_hal_err_t (the message in sc->last_error).
+ * negative fja_err_t (the message in sc->last_error).
  */
 int cu_wait(fja_hal_sc_t *sc, fja_hal_can_frame_t *f, int timeout_ms);
 

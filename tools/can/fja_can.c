@@ -130,7 +130,7 @@ static void print_status(uint8_t node, const fja_can_status_t *st)
 static int check_bus(tool_t *t)
 {
     fja_hal_can_status_t st;
-    if (t->port.api->status(t->port.ctx, &st) != FJA_HAL_OK) {
+    if (t->port.api->status(t->port.ctx, &st) != FJA_OK) {
         fprintf(stderr, "%s: %s\n", k_prog, t->sc.last_error);
         return CU_EXIT_FAIL;
     }
@@ -150,11 +150,11 @@ static int check_bus(tool_t *t)
 static int send(tool_t *t, const fja_hal_can_frame_t *f)
 {
     const int rc = t->port.api->send(t->port.ctx, f);
-    if (rc == FJA_HAL_OK) {
+    if (rc == FJA_OK) {
         return 0;
     }
     fprintf(stderr, "%s: send failed: %s\n", k_prog,
-            rc == FJA_HAL_ERR_FULL ? "transmit queue full (is anything acknowledging frames?)"
+            rc == FJA_ERR_HAL_FULL ? "transmit queue full (is anything acknowledging frames?)"
                                    : t->sc.last_error);
     const int bus = check_bus(t);
     return bus != 0 ? bus : CU_EXIT_FAIL;
@@ -190,11 +190,12 @@ static int wait_reply(tool_t *t, uint8_t node, int timeout_ms, const char *what,
         }
         uint8_t from = 0u;
         fja_can_error_info_t e;
-        if (fja_can_decode_error(&f, &from, &e) == FJA_CAN_OK && from == node) {
+        if (fja_can_decode_error(&f, &from, &e) == FJA_OK && from == node) {
             fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X",
-                    k_prog, (unsigned)node, fja_can_err_name(e.reason), (unsigned)e.function);
-            if (e.reason == FJA_CAN_ERR_REJECTED) {
-                fprintf(stderr, ", application error %d", (int)e.app_err);
+                    k_prog, (unsigned)node, fja_err_name(fja_can_reason_err(e.reason)), (unsigned)e.function);
+            if (e.reason == FJA_CAN_REASON_REJECTED) {
+                fprintf(stderr, ", application error %d: %s", (int)e.app_err,
+                        fja_err_name(e.app_err));
             }
             fprintf(stderr, ")\n");
             return CU_EXIT_ERROR_FRAME;
@@ -208,7 +209,7 @@ static int wait_reply(tool_t *t, uint8_t node, int timeout_ms, const char *what,
 static bool match_status(const fja_hal_can_frame_t *f, uint8_t node, void *ctx)
 {
     uint8_t from = 0u;
-    return fja_can_decode_status(f, &from, ctx) == FJA_CAN_OK && from == node;
+    return fja_can_decode_status(f, &from, ctx) == FJA_OK && from == node;
 }
 
 /* Wait for node's STATUS (and catch its ERROR frames).  0 with *st, or an exit code. */
@@ -251,7 +252,7 @@ static int command_frame(tool_t *t, uint8_t node, const fja_hal_can_frame_t *f)
 
 static int encode_failed(int erc)
 {
-    fprintf(stderr, "%s: the command cannot be sent: %s\n", k_prog, fja_can_err_name(erc));
+    fprintf(stderr, "%s: the command cannot be sent: %s\n", k_prog, fja_err_name(erc));
     return CU_EXIT_USAGE;
 }
 
@@ -260,7 +261,7 @@ static int command(tool_t *t, uint8_t node, const fja_cmd_t *cmd)
 {
     fja_hal_can_frame_t f;
     const int erc = fja_can_encode_cmd(node, cmd, &f);
-    return erc != FJA_CAN_OK ? encode_failed(erc) : command_frame(t, node, &f);
+    return erc != FJA_OK ? encode_failed(erc) : command_frame(t, node, &f);
 }
 
 /* ---- params ---------------------------------------------------------------- */
@@ -276,7 +277,7 @@ static bool match_param_value(const fja_hal_can_frame_t *f, uint8_t node, void *
     param_wait_t *w = ctx;
     uint8_t from = 0u;
     fja_can_param_value_t pv;
-    if (fja_can_decode_param_value(f, &from, &pv) != FJA_CAN_OK || from != node ||
+    if (fja_can_decode_param_value(f, &from, &pv) != FJA_OK || from != node ||
         pv.op != w->op || pv.index != w->index) {
         return false;
     }
@@ -290,7 +291,7 @@ static int param_exchange(tool_t *t, uint8_t node, const fja_cmd_t *cmd,
 {
     fja_hal_can_frame_t f;
     const int erc = fja_can_encode_cmd(node, cmd, &f);
-    if (erc != FJA_CAN_OK) {
+    if (erc != FJA_OK) {
         return encode_failed(erc);
     }
     param_wait_t w = {.index = FJA_CAN_PARAM_NO_INDEX};
@@ -317,9 +318,9 @@ static int param_exchange(tool_t *t, uint8_t node, const fja_cmd_t *cmd,
         return rc;
     }
     if (w.pv.result != 0) {
-        fprintf(stderr, "%s: node %u: parameter %s failed with code %d\n", k_prog,
+        fprintf(stderr, "%s: node %u: parameter %s failed with code %d: %s\n", k_prog,
                 (unsigned)node, cmd->kind == FJA_CMD_PARAM_SAVE ? "save" : "command",
-                (int)w.pv.result);
+                (int)w.pv.result, fja_err_name(w.pv.result));
         return CU_EXIT_FAIL;
     }
     *pv = w.pv;
@@ -409,7 +410,7 @@ static int cmd_scan(tool_t *t)
         }
         uint8_t node = 0u;
         fja_can_version_t v;
-        if (w == 1 && fja_can_decode_version(&f, &node, &v) == FJA_CAN_OK && node >= 1u &&
+        if (w == 1 && fja_can_decode_version(&f, &node, &v) == FJA_OK && node >= 1u &&
             !seen[node]) {
             seen[node] = true;
             found++;
@@ -454,9 +455,7 @@ typedef struct {
 /* A fault code's name, as the fault_count.<name> parameters spell it. */
 static const char *fault_name(uint8_t code)
 {
-    const fjc_param_t *p = fjc_param_by_index(FJA_PARAMS_INDEX_FAULT_COUNT + (uint32_t)code);
-    const char *dot = p != NULL ? strchr(p->name, '.') : NULL;
-    return dot != NULL ? dot + 1 : "unknown";
+    return fja_fault_name(code);
 }
 
 #define HEARTBEAT_MS 20u /* the default period: five per 100 ms command timeout */
@@ -473,14 +472,14 @@ static void heartbeat_due(tool_t *t, uint8_t node, uint64_t *next_us, uint32_t p
     fja_hal_can_frame_t f;
     (void)fja_can_encode_cmd(node, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &f);
     const int rc = t->port.api->send(t->port.ctx, &f);
-    if (rc != FJA_HAL_OK && !*failing) {
+    if (rc != FJA_OK && !*failing) {
         fprintf(stderr, "%s: heartbeat to node %u: send failed (%s); retrying\n", k_prog,
                 (unsigned)node,
-                rc == FJA_HAL_ERR_FULL ? "transmit queue full" : t->sc.last_error);
-    } else if (rc == FJA_HAL_OK && *failing) {
+                rc == FJA_ERR_HAL_FULL ? "transmit queue full" : t->sc.last_error);
+    } else if (rc == FJA_OK && *failing) {
         fprintf(stderr, "%s: heartbeat to node %u: sending again\n", k_prog, (unsigned)node);
     }
-    *failing = rc != FJA_HAL_OK;
+    *failing = rc != FJA_OK;
 }
 
 /* Capture STATUS, IDENT_LOG and FAULT of node (0: all) to out for
@@ -529,7 +528,7 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
         fja_can_status_t st;
         fja_can_ident_log_t lg;
         fja_can_fault_t ev;
-        if (fja_can_decode_fault(&f, &node, &ev) == FJA_CAN_OK &&
+        if (fja_can_decode_fault(&f, &node, &ev) == FJA_OK &&
             (node_filter == 0u || node == node_filter)) {
             cs->faults++;
             printf("node %u: FAULT code %u (%s) at tick %u, value %.6g\n", (unsigned)node,
@@ -540,7 +539,7 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
                 fprintf(out, "%.6f,%u,FAULT,,,%u,%u,,,,,%.6g\n", ts, (unsigned)node,
                         (unsigned)ev.code, (unsigned)ev.tick, (double)ev.value);
             }
-        } else if (fja_can_decode_status(&f, &node, &st) == FJA_CAN_OK &&
+        } else if (fja_can_decode_status(&f, &node, &st) == FJA_OK &&
             (node_filter == 0u || node == node_filter)) {
             cs->status++;
             if (cs->have_counter[node]) {
@@ -553,7 +552,7 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
                         (int)st.mode, (unsigned)st.status, (unsigned)st.fault,
                         (unsigned)st.counter, (double)st.tau_a_nm, (double)st.tau_des_nm);
             }
-        } else if (fja_can_decode_ident_log(&f, &node, &lg) == FJA_CAN_OK &&
+        } else if (fja_can_decode_ident_log(&f, &node, &lg) == FJA_OK &&
                    (node_filter == 0u || node == node_filter)) {
             cs->ident++;
             /* Unwrap the low bits (fja_can_proto.h: less than half their range per tick). */
@@ -748,7 +747,7 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
     /* The node refuses START_IDENT without an ARM_IDENT just before it. */
     fja_hal_can_frame_t frames[2];
     const int erc = fjc_ident_frames((uint8_t)node, &start, frames);
-    int rc = erc != FJA_CAN_OK ? encode_failed(erc) : command_frame(t, (uint8_t)node, &frames[0]);
+    int rc = erc != FJA_OK ? encode_failed(erc) : command_frame(t, (uint8_t)node, &frames[0]);
     if (rc == 0) {
         rc = command_frame(t, (uint8_t)node, &frames[1]);
     }
@@ -811,7 +810,7 @@ static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start)
 {
     fja_hal_can_frame_t frames[2];
     const int erc = fjc_ident_frames(node, start, frames);
-    int rc = erc != FJA_CAN_OK ? encode_failed(erc) : command_frame(t, node, &frames[0]);
+    int rc = erc != FJA_OK ? encode_failed(erc) : command_frame(t, node, &frames[0]);
     rc = rc != 0 ? rc : command_frame(t, node, &frames[1]);
     if (rc != 0) {
         return rc;

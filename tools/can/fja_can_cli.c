@@ -34,19 +34,9 @@
  * entries carry their own. */
 static const fjc_param_t table[] = {
     FJA_PARAMS_TABLE(ROW)
-    FC(FJA_APP_FAULT_DEFLECTION, "deflection"),
-    FC(FJA_APP_FAULT_VELOCITY, "velocity"),
-    FC(FJA_APP_FAULT_SENSOR, "sensor"),
-    FC(FJA_APP_FAULT_ENC_MOTOR, "enc_motor"),
-    FC(FJA_APP_FAULT_ENC_JOINT, "enc_joint"),
-    FC(FJA_APP_FAULT_WATCHDOG, "watchdog"),
-    FC(FJA_APP_FAULT_JOINT_JUMP, "joint_jump"),
-    FC(FJA_APP_FAULT_DEFLECTION_RATE, "deflection_rate"),
-    FC(FJA_APP_FAULT_DOB, "dob"),
-    FC(FJA_APP_FAULT_DEADLINE, "deadline"),
-    FC(FJA_APP_FAULT_CURRENT_WRITE, "current_write"),
-    FC(FJA_APP_FAULT_BUS_OFF, "bus_off"),
-    FC(FJA_APP_FAULT_PARAMS, "params"),
+#define FAULT_ROW(name, code, bit, str, value) FC(FJA_FAULT_##name, str),
+    FJA_FAULT_LIST(FAULT_ROW)
+#undef FAULT_ROW
     RO(FJA_PARAMS_INDEX_BOOT, "boot"),
     RO(FJA_PARAMS_INDEX_WARNINGS, "warnings"),
     RO(FJA_PARAMS_INDEX_CAL_STATE, "cal_state"),
@@ -262,17 +252,17 @@ int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t f
 {
     if (start == NULL || frames == NULL ||
         (start->kind != FJA_CMD_START_IDENT && start->kind != FJA_CMD_START_CAL)) {
-        return FJA_CAN_ERR_NULL;
+        return FJA_ERR_NULL;
     }
     if (node == FJA_CAN_NODE_BROADCAST) {
-        return FJA_CAN_ERR_NODE; /* identification is never broadcast */
+        return FJA_ERR_CAN_NODE; /* identification is never broadcast */
     }
     fja_hal_can_frame_t f[2];
     int rc = fja_can_encode_cmd(node, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f[0]);
-    if (rc == FJA_CAN_OK) {
+    if (rc == FJA_OK) {
         rc = fja_can_encode_cmd(node, start, &f[1]);
     }
-    if (rc == FJA_CAN_OK) {
+    if (rc == FJA_OK) {
         frames[0] = f[0];
         frames[1] = f[1];
     }

@@ -78,7 +78,7 @@ bool fjc_params_args(int argc, char **argv, fjc_params_req_t *req, char *err, si
 /**
  * The frames `fja_can ident` sends, in order: ARM_IDENT then START_IDENT
  * (the node refuses START_IDENT without an arming).  0, or the
- * fja_can_err_t of the encoder (node 0 is refused: FJA_CAN_ERR_NODE).
+ * fja_err_t of the encoder (node 0 is refused: FJA_ERR_CAN_NODE).
  */
 int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2]);
 

@@ -39,7 +39,7 @@ Setup setup_from_params(const sim_params_t &prm)
     Setup s;
     s.prm = prm;
     fja_app_cfg_t app;
-    if (sim_loop_app_cfg(&prm, &app) != SIM_OK) {
+    if (sim_loop_app_cfg(&prm, &app) != FJA_OK) {
         throw std::runtime_error("controller override out of range (filter orders and pole "
                                  "counts must be whole numbers)");
     }

@@ -21,6 +21,7 @@
 
 extern "C" {
 #include "fja_design.h"
+#include "fja_err.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
 }
@@ -69,7 +70,7 @@ int set_kv(sim_params_t *p, const std::string &key, const std::string &val)
             c = '_';
     }
     char err[320];
-    if (sim_params_set(p, k.c_str(), val.c_str(), err, sizeof err) != SIM_OK) {
+    if (sim_params_set(p, k.c_str(), val.c_str(), err, sizeof err) != FJA_OK) {
         std::fprintf(stderr, "fja_design: %s\n", err);
         return 2;
     }
@@ -103,7 +104,7 @@ int parse(int argc, char **argv, Args &a)
             const std::string v = argv[++i];
             if (s == "--params") {
                 char err[400];
-                if (sim_params_load_file(&a.prm, v.c_str(), err, sizeof err) != SIM_OK) {
+                if (sim_params_load_file(&a.prm, v.c_str(), err, sizeof err) != FJA_OK) {
                     std::fprintf(stderr, "fja_design: %s\n", err);
                     return 2;
                 }
@@ -155,7 +156,7 @@ int parse(int argc, char **argv, Args &a)
         return 2;
     }
     char err[320];
-    if (sim_params_validate(&a.prm, err, sizeof err) != SIM_OK) {
+    if (sim_params_validate(&a.prm, err, sizeof err) != FJA_OK) {
         std::fprintf(stderr, "fja_design: %s\n", err);
         return 2;
     }
@@ -290,10 +291,7 @@ int main(int argc, char **argv)
     bool all_stable = jp.stable, all_17 = true;
     std::string reason;
     if (dev_rc != 0) {
-        const char *why = dev_rc == -2   ? "FJA_ERR_RANGE: a parameter outside its documented range"
-                          : dev_rc == -3 ? "FJA_ERR_NONFINITE"
-                          : dev_rc == -4 ? "FJA_ERR_DESIGN: no stable LQ solution"
-                                         : "error";
+        const char *why = fja_err_name(dev_rc);
         reason += "the device's fja_design_solve refuses these parameters (" +
                   std::to_string(dev_rc) + ", " + why +
                   "), so the firmware would not start; the figures are the tool's "

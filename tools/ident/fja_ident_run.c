@@ -97,7 +97,7 @@ int main(int argc, char **argv)
             continue;
         }
         if (strcmp(o, "params") == 0) {
-            if (sim_params_load_file(&prm, v, err, sizeof err) != SIM_OK) {
+            if (sim_params_load_file(&prm, v, err, sizeof err) != FJA_OK) {
                 fprintf(stderr, "fja_ident_run: %s\n", err);
                 return 2;
             }
@@ -138,7 +138,7 @@ int main(int argc, char **argv)
             }
             continue;
         }
-        if (sim_params_set(&prm, o, v, err, sizeof err) != SIM_OK) {
+        if (sim_params_set(&prm, o, v, err, sizeof err) != FJA_OK) {
             fprintf(stderr, "fja_ident_run: %s\n", err);
             return 2;
         }
@@ -147,7 +147,7 @@ int main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
-    if (sim_params_validate(&prm, err, sizeof err) != SIM_OK) {
+    if (sim_params_validate(&prm, err, sizeof err) != FJA_OK) {
         fprintf(stderr, "fja_ident_run: %s\n", err);
         return 2;
     }
@@ -155,9 +155,9 @@ int main(int argc, char **argv)
     const int irc = fja_ident_init(&probe, &icfg);
     if (irc != FJA_OK) {
         fprintf(stderr,
-                "fja_ident_run: excitation rejected by fja_ident_init (%d): check amplitude "
+                "fja_ident_run: excitation rejected by fja_ident_init (%d, %s): check amplitude "
                 "(|bias| + amplitude <= %.3g A), duration, order, hold, f0 < f1 <= Nyquist\n",
-                irc, (double)(FJA_IDENT_MAX_FRACTION * icfg.current_limit_a));
+                irc, fja_err_name(irc), (double)(FJA_IDENT_MAX_FRACTION * icfg.current_limit_a));
         return 2;
     }
     FILE *out = fopen(out_path, "w");
@@ -167,8 +167,8 @@ int main(int argc, char **argv)
     }
     sim_ident_result_t res;
     const int rc = sim_ident_write_csv(&prm, &icfg, tail_s, out, &res);
-    if (fclose(out) != 0 || rc != SIM_OK) {
-        fprintf(stderr, "fja_ident_run: run or write failed (%d)\n", rc);
+    if (fclose(out) != 0 || rc != FJA_OK) {
+        fprintf(stderr, "fja_ident_run: run or write failed (%d: %s)\n", rc, fja_err_name(rc));
         return 1;
     }
     printf("fja_ident_run: %u ticks to %s; max |i| %.3f A, max deflection %.4f rad%s\n",

@@ -18,7 +18,7 @@
 static int io_error(file_flash_t *f, const char *what)
 {
     snprintf(f->last_error, sizeof f->last_error, "%s: %s", what, strerror(errno));
-    return FJA_HAL_ERR_IO;
+    return FJA_ERR_HAL_IO;
 }
 
 static bool full_pwrite(int fd, const uint8_t *p, size_t n, off_t at)
@@ -70,26 +70,26 @@ static int ff_geometry(void *ctx, fja_hal_flash_geometry_t *g)
 {
     const file_flash_t *f = ctx;
     if (f == NULL || g == NULL) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *g = f->geo;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int ff_read(void *ctx, uint32_t page, uint32_t offset, void *buf, uint32_t len)
 {
     file_flash_t *f = ctx;
     if (f == NULL || buf == NULL || !in_page(f, page, offset, len)) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
-    return full_pread(f->fd, buf, len, at(f, page, offset)) ? FJA_HAL_OK : io_error(f, "read");
+    return full_pread(f->fd, buf, len, at(f, page, offset)) ? FJA_OK : io_error(f, "read");
 }
 
 static int ff_erase(void *ctx, uint32_t page)
 {
     file_flash_t *f = ctx;
     if (f == NULL || page >= f->geo.page_count) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     uint8_t ff[256];
     memset(ff, 0xFF, sizeof ff);
@@ -99,7 +99,7 @@ static int ff_erase(void *ctx, uint32_t page)
             return io_error(f, "erase");
         }
     }
-    return fsync(f->fd) == 0 ? FJA_HAL_OK : io_error(f, "fsync after erase");
+    return fsync(f->fd) == 0 ? FJA_OK : io_error(f, "fsync after erase");
 }
 
 static int ff_program(void *ctx, uint32_t page, uint32_t offset, const void *data, uint32_t len)
@@ -107,7 +107,7 @@ static int ff_program(void *ctx, uint32_t page, uint32_t offset, const void *dat
     file_flash_t *f = ctx;
     if (f == NULL || data == NULL || !in_page(f, page, offset, len) || offset % WORD != 0u ||
         len % WORD != 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     const uint8_t *d = data;
     uint8_t buf[256];
@@ -123,7 +123,7 @@ static int ff_program(void *ctx, uint32_t page, uint32_t offset, const void *dat
             return io_error(f, "program");
         }
     }
-    return fsync(f->fd) == 0 ? FJA_HAL_OK : io_error(f, "fsync after program");
+    return fsync(f->fd) == 0 ? FJA_OK : io_error(f, "fsync after program");
 }
 
 static const fja_hal_flash_api_t file_flash_api = {
@@ -137,7 +137,7 @@ int file_flash_open(file_flash_t *f, const char *path, uint32_t page_size, uint3
 {
     if (f == NULL || path == NULL || page_size == 0u || page_size % WORD != 0u ||
         page_count == 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     memset(f, 0, sizeof *f);
     f->fd = -1;
@@ -173,9 +173,9 @@ int file_flash_open(file_flash_t *f, const char *path, uint32_t page_size, uint3
                  (unsigned)page_size);
         (void)close(f->fd);
         f->fd = -1;
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 void file_flash_close(file_flash_t *f)

@@ -10,7 +10,7 @@
  * process killed mid-save leaves a torn record, which the store's CRC
  * refuses (firmware/app/fja_params.h: the old copy stands).  A missing
  * file is created erased; a file of another size is refused (it is not
- * this layout).  Linux (POSIX) only; errors are FJA_HAL_ERR_IO with the
+ * this layout).  Linux (POSIX) only; errors are FJA_ERR_HAL_IO with the
  * reason in last_error.
  */
 #ifndef FILE_FLASH_H
@@ -32,7 +32,7 @@ typedef struct {
 
 /**
  * Open (or create, erased) path as page_count pages of page_size bytes.
- * Returns 0, FJA_HAL_ERR_ARG (geometry), or FJA_HAL_ERR_IO (open, size,
+ * Returns 0, FJA_ERR_HAL_ARG (geometry), or FJA_ERR_HAL_IO (open, size,
  * write; f->last_error says which).
  */
 int file_flash_open(file_flash_t *f, const char *path, uint32_t page_size, uint32_t page_count);

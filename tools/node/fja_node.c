@@ -122,9 +122,10 @@ static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_h
         return;
     }
     const fja_can_version_t v = {.major = FJA_VERSION_MAJOR, .minor = FJA_VERSION_MINOR,
-                                 .patch = FJA_VERSION_PATCH, .link_version = FJA_DL_VERSION};
+                                 .patch = FJA_VERSION_PATCH,
+                                 .link_version = fja_can_version_link(j->drv.started)};
     fja_hal_can_frame_t out;
-    if (fja_can_encode_version(j->node, &v, &out) == FJA_CAN_OK) {
+    if (fja_can_encode_version(j->node, &v, &out) == FJA_OK) {
         (void)bus.api->send(bus.ctx, &out);
     }
 }
@@ -187,7 +188,7 @@ int main(int argc, char **argv)
 
     static file_flash_t pfile;
     if (params_path != NULL &&
-        file_flash_open(&pfile, params_path, PARAMS_PAGE, PARAMS_PAGES) != FJA_HAL_OK) {
+        file_flash_open(&pfile, params_path, PARAMS_PAGE, PARAMS_PAGES) != FJA_OK) {
         fprintf(stderr, "%s: --params: %s\n", k_prog, pfile.last_error);
         return CU_EXIT_FAIL;
     }
@@ -228,8 +229,8 @@ int main(int argc, char **argv)
             rc = node_joint_use_params(&joints[k], &stores[k], (int)boot);
         }
         if (rc != 0) {
-            fprintf(stderr, "%s: joint %u: the application refused its configuration (%d)\n",
-                    k_prog, node, rc);
+            fprintf(stderr, "%s: joint %u: the application refused its configuration (%d: %s)\n",
+                    k_prog, node, rc, fja_err_name(rc));
             return CU_EXIT_FAIL;
         }
         if (joints[k].cfg.command_timeout_ticks == 0u) {
@@ -279,7 +280,7 @@ int main(int argc, char **argv)
         fja_hal_can_frame_t f;
         for (;;) {
             rc = bus.api->receive(bus.ctx, &f);
-            if (rc != FJA_HAL_OK) {
+            if (rc != FJA_OK) {
                 break;
             }
             rx_failing = false;
@@ -314,17 +315,17 @@ int main(int argc, char **argv)
                 }
             }
         }
-        if (rc != FJA_HAL_ERR_EMPTY && !rx_failing) {
+        if (rc != FJA_ERR_HAL_EMPTY && !rx_failing) {
             printf("%s: receive failed: %s\n", k_prog, sc.last_error);
             rx_failing = true;
         }
         /* Answer the joints whose ENC came. */
         for (size_t k = 0; k < n_joints; ++k) {
-            if (node_joint_pending(&joints[k]) && node_joint_step(&joints[k]) != FJA_HAL_OK &&
+            if (node_joint_pending(&joints[k]) && node_joint_step(&joints[k]) != FJA_OK &&
                 joints[k].drv.cur_send_errors == 1u) {
                 printf("%s: joint %u: a CUR frame could not be sent (%s); counted from here\n",
                        k_prog, (unsigned)joints[k].node,
-                       joints[k].drv.last_send_rc == FJA_HAL_ERR_FULL
+                       joints[k].drv.last_send_rc == FJA_ERR_HAL_FULL
                            ? "transmit queue full: raise txqueuelen"
                            : sc.last_error);
             }
@@ -370,7 +371,7 @@ int main(int argc, char **argv)
         if (now >= next_status_us) {
             next_status_us = now + 100000u;
             fja_hal_can_status_t st;
-            if (bus.api->status(bus.ctx, &st) != FJA_HAL_OK) {
+            if (bus.api->status(bus.ctx, &st) != FJA_OK) {
                 st.state = FJA_HAL_CAN_STOPPED;
             }
             if (st.state != state) {

@@ -11,7 +11,7 @@
 static int ring_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
     node_joint_t *j = ctx;
-    return j->bus.api != NULL ? j->bus.api->send(j->bus.ctx, frame) : FJA_HAL_ERR_NOT_READY;
+    return j->bus.api != NULL ? j->bus.api->send(j->bus.ctx, frame) : FJA_ERR_HAL_NOT_READY;
 }
 
 static int ring_receive(void *ctx, fja_hal_can_frame_t *frame)
@@ -19,19 +19,19 @@ static int ring_receive(void *ctx, fja_hal_can_frame_t *frame)
     node_joint_t *j = ctx;
     node_ring_t *r = &j->rx;
     if (r->count == 0u) {
-        return FJA_HAL_ERR_EMPTY;
+        return FJA_ERR_HAL_EMPTY;
     }
     *frame = r->frames[r->head];
     r->head = (r->head + 1u) % NODE_JOINT_RING;
     r->count--;
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 static int ring_status(void *ctx, fja_hal_can_status_t *status)
 {
     node_joint_t *j = ctx;
     if (j->bus.api == NULL) {
-        return FJA_HAL_ERR_NOT_READY;
+        return FJA_ERR_HAL_NOT_READY;
     }
     const int rc = j->bus.api->status(j->bus.ctx, status);
     status->rx_overruns += j->rx.dropped;

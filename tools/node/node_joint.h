@@ -92,7 +92,7 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
 /** Whether an ENC waits to be answered. */
 bool node_joint_pending(const node_joint_t *j);
 
-/** One application step and the CUR answer; returns the send's fja_hal_err_t. */
+/** One application step and the CUR answer; returns the send's fja_err_t. */
 int node_joint_step(node_joint_t *j);
 
 /**

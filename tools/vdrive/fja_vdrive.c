@@ -111,16 +111,16 @@ static int send_frame(vdrive_t *v, const fja_hal_can_frame_t *f)
     int rc = v->port.api->send(v->port.ctx, f);
     /* Lock-step has no deadline: a full transmit queue is waited out
      * (up to 100 ms) rather than losing a frame the run depends on. */
-    for (int tries = 0; v->lockstep && rc == FJA_HAL_ERR_FULL && tries < 1000; ++tries) {
+    for (int tries = 0; v->lockstep && rc == FJA_ERR_HAL_FULL && tries < 1000; ++tries) {
         struct timespec ts = {.tv_sec = 0, .tv_nsec = 100000};
         nanosleep(&ts, NULL);
         rc = v->port.api->send(v->port.ctx, f);
     }
-    if (rc != FJA_HAL_OK) {
+    if (rc != FJA_OK) {
         v->send_errors++;
         if (!v->send_failing) {
             vlog(v, "send failed: %s (tick %llu)",
-                 rc == FJA_HAL_ERR_FULL ? "transmit queue full" : v->sc.last_error, v->ticks);
+                 rc == FJA_ERR_HAL_FULL ? "transmit queue full" : v->sc.last_error, v->ticks);
         }
         v->send_failing = true;
     } else if (v->send_failing) {
@@ -136,8 +136,9 @@ static int vd_start(void *ctx)
     const fja_dl_start_t st = {.watchdog_ticks = v->watchdog_ticks, .delay_ticks = v->delay_ticks,
                                .lockstep = v->lockstep, .tick_us = (uint16_t)v->tick_us};
     fja_hal_can_frame_t f;
-    if (fja_dl_encode_start(v->node, &st, &f) != FJA_DL_OK) {
-        return -1;
+    const int rc = fja_dl_encode_start(v->node, &st, &f);
+    if (rc != FJA_OK) {
+        return rc;
     }
     v->seq = 0u;
     v->watchdog = false;
@@ -145,7 +146,7 @@ static int vd_start(void *ctx)
     v->held = (sim_remote_answer_t){.current_a = 0.0f, .enable = true};
     v->status = 0u;
     v->fault = 0u;
-    return send_frame(v, &f) == FJA_HAL_OK ? 0 : -1;
+    return send_frame(v, &f);
 }
 
 static int vd_command(void *ctx, const fja_cmd_t *cmd)
@@ -153,11 +154,11 @@ static int vd_command(void *ctx, const fja_cmd_t *cmd)
     vdrive_t *v = ctx;
     fja_hal_can_frame_t f;
     const int rc = fja_can_encode_cmd(v->node, cmd, &f);
-    if (rc != FJA_CAN_OK) {
-        fprintf(stderr, "%s: cannot encode a command: %s\n", k_prog, fja_can_err_name(rc));
-        return -1;
+    if (rc != FJA_OK) {
+        fprintf(stderr, "%s: cannot encode a command: %s\n", k_prog, fja_err_name(rc));
+        return rc;
     }
-    return send_frame(v, &f) == FJA_HAL_OK ? 0 : -1;
+    return send_frame(v, &f);
 }
 
 /* One received frame.  Returns 1 when it was the CUR answering this tick. */
@@ -168,7 +169,7 @@ static int take_frame(vdrive_t *v, const fja_hal_can_frame_t *f, fja_dl_cur_t *c
     if (kind == FJA_DL_FN_CUR && node == v->node) {
         fja_dl_cur_t c;
         const int rc = fja_dl_decode_cur(f, v->node, &c);
-        if (rc != FJA_DL_OK) {
+        if (rc != FJA_OK) {
             v->cur_bad++;
             return 0;
         }
@@ -188,15 +189,15 @@ static int take_frame(vdrive_t *v, const fja_hal_can_frame_t *f, fja_dl_cur_t *c
     }
     fja_can_status_t st;
     uint8_t from = 0u;
-    if (fja_can_decode_status(f, &from, &st) == FJA_CAN_OK && from == v->node) {
+    if (fja_can_decode_status(f, &from, &st) == FJA_OK && from == v->node) {
         v->status = st.status & (uint8_t)~FJA_CAN_STATUS_IDENT;
         v->fault = st.fault;
         return 0;
     }
     fja_can_error_info_t e;
-    if (fja_can_decode_error(f, &from, &e) == FJA_CAN_OK && from == v->node) {
+    if (fja_can_decode_error(f, &from, &e) == FJA_OK && from == v->node) {
         fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X)\n",
-                k_prog, (unsigned)from, fja_can_err_name(e.reason), (unsigned)e.function);
+                k_prog, (unsigned)from, fja_err_name(fja_can_reason_err(e.reason)), (unsigned)e.function);
         if (v->lockstep) {
             exit(CU_EXIT_ERROR_FRAME);
         }
@@ -458,7 +459,7 @@ int main(int argc, char **argv)
             if (ok) {
                 memcpy(key, val, (size_t)(eq - val));
                 key[eq - val] = '\0';
-                if (sim_params_set(&prm, key, eq + 1, err, sizeof err) != SIM_OK) {
+                if (sim_params_set(&prm, key, eq + 1, err, sizeof err) != FJA_OK) {
                     fprintf(stderr, "%s: %s\n", k_prog, err);
                     return CU_EXIT_USAGE;
                 }
@@ -475,7 +476,7 @@ int main(int argc, char **argv)
         ++i;
     }
     prm.delay_ticks = delay;
-    if (sim_params_validate(&prm, err, sizeof err) != SIM_OK) {
+    if (sim_params_validate(&prm, err, sizeof err) != FJA_OK) {
         fprintf(stderr, "%s: %s\n", k_prog, err);
         return CU_EXIT_USAGE;
     }
@@ -513,7 +514,7 @@ int main(int argc, char **argv)
         if (strcmp(protocol, "p1") == 0) {
             static sim_p1_row_t row;
             rc = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &row);
-            if (rc == SIM_OK) {
+            if (rc == FJA_OK) {
                 print_p1(&row);
             }
         } else {
@@ -521,12 +522,12 @@ int main(int argc, char **argv)
             (void)sim_p3_cases(&prm, cases);
             static sim_p3_case_t out;
             rc = sim_p3_run_case(&prm, &cases[0], &out);
-            if (rc == SIM_OK) {
+            if (rc == FJA_OK) {
                 print_p3(&out);
             }
         }
-        if (rc != SIM_OK) {
-            fprintf(stderr, "%s: the run failed (sim_err_t %d)\n", k_prog, rc);
+        if (rc != FJA_OK) {
+            fprintf(stderr, "%s: the run failed (%d: %s)\n", k_prog, rc, fja_err_name(rc));
             return CU_EXIT_FAIL;
         }
         printf("vdrive ticks %llu cur_late %llu cur_bad %llu\n", (unsigned long long)v.ticks,
@@ -542,7 +543,7 @@ int main(int argc, char **argv)
     }
     static sim_loop_t loop;
     v.next_us = fja_hal_sc_now_us();
-    if (sim_loop_init(&loop, &prm, &human) != SIM_OK) {
+    if (sim_loop_init(&loop, &prm, &human) != FJA_OK) {
         fprintf(stderr, "%s: cannot start the drive (START not sent: %s)\n", k_prog,
                 v.sc.last_error);
         return CU_EXIT_FAIL;

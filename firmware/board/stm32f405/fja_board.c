@@ -19,7 +19,7 @@ static int guard_set_current(void *ctx, float current_a)
     if (b->overrun_fault) {
         (void)b->inner.api->set_current(b->inner.ctx, 0.0f);
         b->inner.api->set_fault_output(b->inner.ctx, true);
-        return FJA_HAL_ERR_IO;
+        return FJA_ERR_HAL_IO;
     }
     return b->inner.api->set_current(b->inner.ctx, current_a);
 }
@@ -41,12 +41,12 @@ int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app,
 {
     if (b == NULL || cfg == NULL || app == NULL || hw == NULL || hw->sense.api == NULL ||
         cfg->cycles == NULL || cfg->budget_cycles == 0u || cfg->overrun_limit == 0u) {
-        return FJA_HAL_ERR_ARG;
+        return FJA_ERR_HAL_ARG;
     }
     *b = (fja_board_t){.cfg = *cfg, .app = app, .inner = hw->sense};
     b->hal = *hw;
     b->hal.sense = (fja_hal_sense_t){.api = &guard_api, .ctx = b};
-    return FJA_HAL_OK;
+    return FJA_OK;
 }
 
 void fja_board_tick(fja_board_t *b, uint32_t t_entry)

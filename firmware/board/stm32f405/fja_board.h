@@ -17,8 +17,8 @@
  * The guard.  The application sees the board's sensing/actuation part
  * through a wrapper: readings pass through; once the overrun fault is
  * latched every current write puts 0 A on the amplifier, drives the
- * enable line to its fault state and returns FJA_HAL_ERR_IO, which latches
- * FJA_FAULT_EXTERNAL in the application (fja_app.h: a failed current write),
+ * enable line to its fault state and returns FJA_ERR_HAL_IO, which latches
+ * FJA_FAULT_BIT_EXTERNAL in the application (fja_app.h: a failed current write),
  * so the fault shows in STATUS frames.  Only a reset clears the overrun
  * latch: a board that misses its deadlines is not fit to drive a person's
  * joint.
@@ -62,7 +62,7 @@ typedef struct {
 } fja_board_t;
 
 /** Bind the board around an initialised application and the board's HAL parts.
- *  Returns 0 or FJA_HAL_ERR_ARG. */
+ *  Returns 0 or FJA_ERR_HAL_ARG. */
 int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app,
                    const fja_hal_t *hw);
 

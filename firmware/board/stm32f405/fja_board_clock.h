@@ -8,7 +8,7 @@
  *   Flash: 5 wait states (2.7-3.6 V, 150-168 MHz), prefetch, I- and D-cache.
  *
  * Every wait (HSE ready, PLL lock, clock switch) is bounded; a crystal that
- * does not start is reported as FJA_BOARD_CLK_ERR_HSE, and the board then
+ * does not start is reported as FJA_ERR_BOARD_CLK_HSE, and the board then
  * parks in its safe state (fja_board_hw.h) instead of running the control
  * loop on a wrong clock.  reg_hook (NULL on the target) lets a register
  * model react on the host (tests/unit/test_board_clock.c).
@@ -18,6 +18,7 @@
 
 #include <stdint.h>
 
+#include "fja_err.h"
 #include "stm32f405_regs.h"
 
 #ifdef __cplusplus
@@ -36,12 +37,10 @@ extern "C" {
     (STM32_RCC_PLLCFGR_PLLM(8u) | STM32_RCC_PLLCFGR_PLLN(336u) | STM32_RCC_PLLCFGR_PLLP(2u) | \
      STM32_RCC_PLLCFGR_PLLSRC_HSE | STM32_RCC_PLLCFGR_PLLQ(7u))
 
-typedef enum {
-    FJA_BOARD_CLK_OK = 0,
-    FJA_BOARD_CLK_ERR_HSE = -1,    /**< the crystal did not start (HSERDY) */
-    FJA_BOARD_CLK_ERR_PLL = -2,    /**< the PLL did not lock (PLLRDY) */
-    FJA_BOARD_CLK_ERR_SWITCH = -3  /**< SYSCLK did not switch to the PLL (SWS) */
-} fja_board_clk_err_t;
+/* Failures of the clock bring-up (fja_err.h): FJA_ERR_BOARD_CLK_HSE (the
+ * crystal did not start, HSERDY), FJA_ERR_BOARD_CLK_PLL (the PLL did not
+ * lock, PLLRDY), FJA_ERR_BOARD_CLK_SWITCH (SYSCLK did not switch to the
+ * PLL, SWS). */
 
 typedef struct {
     stm32_rcc_t *rcc;

@@ -11,7 +11,7 @@
  * the newest valid record; when neither sector holds one it takes the
  * board's defaults (fja_board_params: the firmware's defaults,
  * firmware/control/fja_defaults.c, node 1, command timeout 100 ms) and the
- * application latches FJA_APP_FAULT_PARAMS until a host clears it
+ * application latches FJA_FAULT_PARAMS until a host clears it
  * (fja_app_params_status).  PARAM_WRITE / PARAM_SAVE over CAN edit and store
  * it; a stored configuration applies at the next boot.
  *

@@ -76,9 +76,9 @@ int main(void)
                                        .pwr = STM32_PWR,
                                        .wait_loops = 200000u};
     const int crc = fja_board_clock_init(&clk);
-    if (crc == FJA_BOARD_CLK_ERR_HSE) {
+    if (crc == FJA_ERR_BOARD_CLK_HSE) {
         fja_board_park(FJA_BOARD_FAIL_HSE, crc);
-    } else if (crc != FJA_BOARD_CLK_OK) {
+    } else if (crc != FJA_OK) {
         fja_board_park(FJA_BOARD_FAIL_PLL, crc);
     }
     fja_board_pins_init();
@@ -97,7 +97,7 @@ int main(void)
         .sector_size = STM32_FLASH_SECTOR_16K,
         .wait_loops = 24000000u,
     };
-    const bool flash_ok = fja_stm32_flash_init(&flash, &fcfg) == FJA_HAL_OK &&
+    const bool flash_ok = fja_stm32_flash_init(&flash, &fcfg) == FJA_OK &&
                           (uintptr_t)_fja_params_end - (uintptr_t)_fja_params_start ==
                               2u * STM32_FLASH_SECTOR_16K;
     const fja_params_boot_t boot =
@@ -125,7 +125,7 @@ int main(void)
         .clock = &clock_us,
     };
     const int src = fja_stm32_sense_init(&sense, &scfg);
-    if (src != FJA_HAL_OK) {
+    if (src != FJA_OK) {
         fja_board_park(FJA_BOARD_FAIL_SENSE, src);
     }
     fja_stm32_sense_bind(&sense, &hw.sense);
@@ -135,7 +135,7 @@ int main(void)
                                   .node_id = app_cfg.can_node_id,
                                   .wait_loops = 100000u};
     const int brc = fja_bxcan_init(&can, &ccfg);
-    if (brc != FJA_HAL_OK) {
+    if (brc != FJA_OK) {
         fja_board_park(FJA_BOARD_FAIL_CAN, brc);
     }
     fja_bxcan_bind(&can, &hw.can);

@@ -1,0 +1,114 @@
+/*
+ * fja_fault.h - the one table of fault causes.
+ *
+ * A fault is latched for one cause.  Each cause has one code, which is the
+ * FAULT frame's byte 0 (a wire value: stable), the index of its counter
+ * (fja_app_telemetry_t.fault_count, the fault_count.<name> parameters) and
+ * its bit in fja_app_telemetry_t.fault_causes (1 << code).  Each cause
+ * also maps to one of the controller's four fault bits, which are what the
+ * controller latches (fja_ctrl_fault) and what the STATUS frame carries in
+ * byte 2 (also wire values): the controller's own causes to their own
+ * bits, the encoders to SENSOR, the application's causes to EXTERNAL.
+ *
+ * FJA_FAULT_LIST is the table: (NAME, code, STATUS bit, name string,
+ * what the FAULT frame's value carries).  Every list, count and name below
+ * is generated from it; tests/unit/test_err.c checks it.
+ */
+#ifndef FJA_FAULT_H
+#define FJA_FAULT_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * The controller's fault bits (STATUS byte 2), (NAME, bit number); latched
+ * until fja_ctrl_clear_fault, output zero current while any is set.
+ *   DEFLECTION  |theta_m - theta_h| above cfg.deflection_max_rad
+ *   VELOCITY    |motor velocity| above cfg.velocity_max_rad_s
+ *   SENSOR      non-finite angle, or the caller flagged a bad encoder
+ *   EXTERNAL    raised by the application (fja_ctrl_raise_fault)
+ */
+#define FJA_FAULT_BIT_LIST(X) \
+    X(DEFLECTION, 0)          \
+    X(VELOCITY, 1)            \
+    X(SENSOR, 2)              \
+    X(EXTERNAL, 3)
+
+enum {
+#define FJA_FAULT_BIT_X_(name, bit) FJA_FAULT_BIT_##name = 1u << (bit),
+    FJA_FAULT_BIT_LIST(FJA_FAULT_BIT_X_)
+#undef FJA_FAULT_BIT_X_
+};
+
+/** The fault causes: (NAME, code, STATUS bit, name, FAULT value). */
+#define FJA_FAULT_LIST(X)                                                                      \
+    X(DEFLECTION, 1, FJA_FAULT_BIT_DEFLECTION, "deflection", "spring deflection, rad")         \
+    X(VELOCITY, 2, FJA_FAULT_BIT_VELOCITY, "velocity", "motor step per tick / period, rad/s")  \
+    X(SENSOR, 3, FJA_FAULT_BIT_SENSOR, "sensor", "0 (a non-finite angle or output)")           \
+    X(ENC_MOTOR, 4, FJA_FAULT_BIT_SENSOR, "enc_motor", "fja_enc_bad_t, 4: readout failed")     \
+    X(ENC_JOINT, 5, FJA_FAULT_BIT_SENSOR, "enc_joint", "as enc_motor")                         \
+    X(WATCHDOG, 6, FJA_FAULT_BIT_EXTERNAL, "watchdog", "ticks without a command")              \
+    X(JOINT_JUMP, 7, FJA_FAULT_BIT_EXTERNAL, "joint_jump", "joint speed, rad/s")               \
+    X(DEFLECTION_RATE, 8, FJA_FAULT_BIT_EXTERNAL, "deflection_rate", "deflection rate, rad/s") \
+    X(DOB, 9, FJA_FAULT_BIT_EXTERNAL, "dob", "|DOB estimate - k theta_h|, N m")                \
+    X(DEADLINE, 10, FJA_FAULT_BIT_EXTERNAL, "deadline", "last tick interval, us")              \
+    X(CURRENT_WRITE, 11, FJA_FAULT_BIT_EXTERNAL, "current_write", "the HAL's fja_err_t")       \
+    X(BUS_OFF, 12, FJA_FAULT_BIT_EXTERNAL, "bus_off", "transmit error counter")                \
+    X(PARAMS, 13, FJA_FAULT_BIT_EXTERNAL, "params", "fja_params_boot_t")
+
+/**
+ * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own
+ * (latched by fja_ctrl_step); ENC_MOTOR and ENC_JOINT an encoder reading
+ * that was bad; WATCHDOG no command for command_timeout_ticks; JOINT_JUMP
+ * the joint moved faster than joint_speed_max; DEFLECTION_RATE the
+ * deflection changed faster than both encoders allow; DOB |DOB estimate -
+ * k theta_h| above dob_max_nm; DEADLINE repeated late or doubled ticks;
+ * CURRENT_WRITE the HAL refused the current command; BUS_OFF the CAN port
+ * is bus-off or stopped; PARAMS booted on defaults, no valid stored
+ * parameters.  (fja_app.h says when each latches.)
+ */
+typedef enum {
+    FJA_FAULT_NONE = 0,
+#define FJA_FAULT_X_(name, code, bit, str, value) FJA_FAULT_##name = (code),
+    FJA_FAULT_LIST(FJA_FAULT_X_)
+#undef FJA_FAULT_X_
+        FJA_FAULT_COUNT_ /**< one more than the highest code: the counters */
+} fja_fault_t;
+
+/** The controller fault bit (STATUS byte 2) that cause latches; 0 for none. */
+static inline uint32_t fja_fault_bit(fja_fault_t cause)
+{
+    switch (cause) {
+#define FJA_FAULT_X_(name, code, bit, str, value) \
+    case FJA_FAULT_##name:                        \
+        return (uint32_t)(bit);
+        FJA_FAULT_LIST(FJA_FAULT_X_)
+#undef FJA_FAULT_X_
+    default:
+        return 0u;
+    }
+}
+
+/** The cause's name ("watchdog"), as the fault_count.<name> parameters spell it; "unknown"
+ * for a code that is not a cause.  Never NULL. */
+static inline const char *fja_fault_name(int cause)
+{
+    switch (cause) {
+#define FJA_FAULT_X_(name, code, bit, str, value) \
+    case (code):                                  \
+        return (str);
+        FJA_FAULT_LIST(FJA_FAULT_X_)
+#undef FJA_FAULT_X_
+    default:
+        return "unknown";
+    }
+}
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_FAULT_H */
