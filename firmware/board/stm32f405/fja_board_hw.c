@@ -215,8 +215,9 @@ void fja_board_bind_tick(fja_board_t *b, fja_app_t *app, const fja_hal_t *hw, bo
                                  .budget_cycles = FJA_BOARD_TIM_APB1_HZ / 1000u,
                                  .watchdog_refresh = watchdog ? fja_board_watchdog_refresh : NULL,
                                  .overrun_limit = 3u};
-    if (fja_board_init(b, &cfg, app, hw) != FJA_OK) {
-        fja_board_park(FJA_BOARD_FAIL_APP, -1);
+    const int rc = fja_board_init(b, &cfg, app, hw);
+    if (rc != FJA_OK) {
+        fja_board_park(FJA_BOARD_FAIL_APP, rc);
     }
     fja_board_active = b;
 }

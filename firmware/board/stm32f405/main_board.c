@@ -142,8 +142,10 @@ int main(void)
 
     fja_board_bind_tick(&board, &app, &hw, true);
     fja_app_params_status(&app, &board.hal, (int)boot); /* FAULT frame when on defaults */
-    if (store.flash.api != NULL && fja_app_attach_params(&app, &store, &staged) != FJA_OK) {
-        fja_board_park(FJA_BOARD_FAIL_APP, -2);
+    const int prc =
+        store.flash.api != NULL ? fja_app_attach_params(&app, &store, &staged) : FJA_OK;
+    if (prc != FJA_OK) {
+        fja_board_park(FJA_BOARD_FAIL_APP, prc);
     }
     const fja_board_save_ops_t save_ops = {.tick_mask = fja_board_tick_mask,
                                            .drive_off = drive_off,
