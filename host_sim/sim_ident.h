@@ -50,7 +50,7 @@ typedef struct {
     float theta_m_rad;   /**< motor angle as the firmware read it */
     float theta_h_rad;   /**< joint angle as the firmware read it */
     float current_cmd_a; /**< generator output sent to the drive at this tick */
-    uint32_t fault;      /**< latched controller faults (FJA_FAULT_*) */
+    uint32_t fault;      /**< latched controller faults (FJA_FAULT_BIT_*) */
 } sim_ident_sample_t;
 
 /** Called once per tick with its row; return nonzero to stop the run. */

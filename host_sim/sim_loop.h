@@ -67,7 +67,7 @@ typedef struct {
     double current_cmd_a;     /**< current the firmware commanded at this tick */
     double current_applied_a; /**< current that entered the plant (after the delay line) */
     uint32_t status;          /**< controller status flags (FJA_STATUS_*) of this tick */
-    uint32_t fault;           /**< latched controller faults (FJA_FAULT_*) */
+    uint32_t fault;           /**< latched controller faults (FJA_FAULT_BIT_*) */
 } sim_sample_t;
 
 /** What a remote firmware answered for one tick. */
@@ -75,7 +75,7 @@ typedef struct {
     float current_a;  /**< the current it wrote */
     bool enable;      /**< false: its fault output is active */
     uint32_t status;  /**< FJA_STATUS_* of the tick */
-    uint32_t fault;   /**< latched FJA_FAULT_* */
+    uint32_t fault;   /**< latched FJA_FAULT_BIT_* */
 } sim_remote_answer_t;
 
 /** A firmware elsewhere (see the header comment).  Each function returns 0 or a negative code. */

@@ -34,7 +34,7 @@
  *                                                    watchdog, changes nothing else
  *  0x0D      0x340 + node  host>  2    ARM_IDENT     [0] 0xA5 (FJA_CAN_ARM_KEY)
  *                                                    [1] the node id again (never 0)
- *  0x0E      0x380 + node  >host  8    FAULT         [0] cause, fja_fault_t (fja_app.h)
+ *  0x0E      0x380 + node  >host  8    FAULT         [0] cause, fja_fault_t (fja_fault.h)
  *                                                    [1..3] tick counter, low 24 bits
  *                                                    [4..7] value float32 (per cause)
  *  0x10      0x400 + node  >host  4    ERROR         [0] reason: the fja_can_reason_t negated,
@@ -47,7 +47,7 @@
  *  0x11      0x440 + node  >host  8    STATUS        [0] mode (fja_mode_t)
  *                                                    [1] FJA_STATUS_* bits 0..5, bit 6 WARN,
  *                                                        bit 7 IDENT
- *                                                    [2] FJA_FAULT_* bits 0..7
+ *                                                    [2] FJA_FAULT_BIT_* bits 0..7
  *                                                    [3] telemetry counter, mod 256
  *                                                    [4..5] tau_a  int16, 0.01 N m/LSB
  *                                                    [6..7] tau_des int16, 0.01 N m/LSB
@@ -240,7 +240,7 @@ int fja_can_reason_err(int reason);
 typedef struct {
     fja_mode_t mode;
     uint8_t status;   /**< FJA_STATUS_* bits 0..7 */
-    uint8_t fault;    /**< FJA_FAULT_* bits 0..7 */
+    uint8_t fault;    /**< FJA_FAULT_BIT_* bits 0..7 */
     uint8_t counter;  /**< telemetry frame counter, wraps */
     float tau_a_nm;   /**< measured spring torque, 0.01 N m resolution */
     float tau_des_nm; /**< desired torque used, 0.01 N m resolution */

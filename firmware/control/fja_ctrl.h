@@ -136,7 +136,7 @@ typedef struct {
     float tau_des_nm;    /**< desired torque actually used this tick */
     float dob_nm;        /**< DOB disturbance estimate (diagnostic) */
     uint32_t status;     /**< FJA_STATUS_* */
-    uint32_t fault;      /**< FJA_FAULT_* (latched) */
+    uint32_t fault;      /**< FJA_FAULT_BIT_* (latched) */
     fja_mode_t mode;
 } fja_ctrl_out_t;
 
@@ -268,7 +268,7 @@ void fja_ctrl_note_applied(fja_ctrl_t *c, float tau_nm);
 /** Present mode (after the last command or step); DISABLED for c NULL. */
 fja_mode_t fja_ctrl_mode(const fja_ctrl_t *c);
 
-/** Latched FJA_FAULT_* bits; 0 for c NULL. */
+/** Latched FJA_FAULT_BIT_* bits; 0 for c NULL. */
 uint32_t fja_ctrl_fault(const fja_ctrl_t *c);
 
 #ifdef __cplusplus

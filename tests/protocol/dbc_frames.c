@@ -83,7 +83,7 @@ int main(void)
     bad |= fja_can_encode_error(1,
                                 &(fja_can_error_info_t){.reason = FJA_CAN_REASON_REJECTED,
                                                         .function = FJA_CAN_FN_SET_MODE,
-                                                        .app_err = -5, .reject_count = 17},
+                                                        .app_err = FJA_ERR_STATE, .reject_count = 17},
                                 &f);
     put("ERROR", &f, "reason=9 function=1 app_err=-5 reject_count=17");
     bad |= fja_can_encode_status(1,
@@ -106,10 +106,10 @@ int main(void)
     bad |= fja_can_encode_param_value(1,
                                       &(fja_can_param_value_t){.index = 0x106u,
                                                                .op = FJA_CAN_PARAM_OP_READ,
-                                                               .result = -8,
+                                                               .result = FJA_ERR_PARAMS_FLASH,
                                                                .value = 0x87654321u},
                                       &f);
-    put("PARAM_VALUE", &f, "index=262 op=1 result=-8 value=2271560481");
+    put("PARAM_VALUE", &f, "index=262 op=1 result=-20 value=2271560481");
     bad |= fja_can_encode_version(1, &(fja_can_version_t){0, 1, 0, 1}, &f);
     put("VERSION", &f, "major=0 minor=1 patch=0 link_version=1");
     bad |= fja_dl_encode_enc(1,
