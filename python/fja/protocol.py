@@ -61,7 +61,7 @@ class IdentKind(enum.IntEnum):
 
 
 class FaultCause(enum.IntEnum):
-    """fja_app_fault_t (firmware/app/fja_app.h): FAULT byte 0."""
+    """fja_fault_t (firmware/control/fja_fault.h, FJA_FAULT_LIST): FAULT byte 0."""
 
     DEFLECTION = 1
     VELOCITY = 2
@@ -78,7 +78,7 @@ class FaultCause(enum.IntEnum):
     PARAMS = 13
 
 
-#: The unit of a FAULT frame's value, per cause (fja_app.h).
+#: The unit of a FAULT frame's value, per cause (fja_fault.h).
 FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
     FaultCause.DEFLECTION: "rad", FaultCause.VELOCITY: "rad/s", FaultCause.SENSOR: "",
     FaultCause.ENC_MOTOR: "fja_enc_bad_t", FaultCause.ENC_JOINT: "fja_enc_bad_t",
@@ -90,13 +90,10 @@ FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
 
 
 class CanError(enum.IntEnum):
-    """fja_can_err_t, negated as ERROR byte 0 carries it (6 = wrong DLC)."""
+    """fja_can_reason_t (fja_can_proto.h, FJA_CAN_REASON_LIST), negated as ERROR
+    byte 0 carries it (6 = wrong DLC)."""
 
-    NULL = 1
-    EXTENDED = 2
     RTR = 3
-    NODE = 4
-    FUNCTION = 5
     DLC = 6
     NONFINITE = 7
     RANGE = 8
@@ -105,7 +102,8 @@ class CanError(enum.IntEnum):
 
 
 class AppError(enum.IntEnum):
-    """Result codes: fja_err_t (fja_err.h) and fja_params.h's (ERROR byte 2, PARAM_VALUE byte 3)."""
+    """The fja_err_t codes (firmware/common/fja_err.h) of its common and parameter-store
+    layers, the ones ERROR byte 2 and PARAM_VALUE byte 3 carry."""
 
     OK = 0
     NULL = -1
@@ -113,8 +111,8 @@ class AppError(enum.IntEnum):
     NONFINITE = -3
     DESIGN = -4
     STATE = -5
-    FLASH = -20  #: fja_params.h FJA_PARAMS_ERR_FLASH
-    FORMAT = -21  #: FJA_PARAMS_ERR_FORMAT
+    PARAMS_FLASH = -20  #: FJA_ERR_PARAMS_FLASH
+    PARAMS_FORMAT = -21  #: FJA_ERR_PARAMS_FORMAT
 
 
 class CalState(enum.IntEnum):
@@ -160,7 +158,7 @@ class StatusBit(enum.IntFlag):
 
 
 class FaultBit(enum.IntFlag):
-    """STATUS byte 2: FJA_FAULT_* (the controller's latched fault bits)."""
+    """STATUS byte 2: FJA_FAULT_BIT_LIST (fja_fault.h), the controller's latched fault bits."""
 
     DEFLECTION = 1 << 0
     VELOCITY = 1 << 1

@@ -15,6 +15,19 @@ from conftest import REPO
 from fja import protocol as P
 
 
+def c_xlist(path, macro, prefix="", negate=False):
+    """The rows X(NAME, value, ...) of an X-macro table, as {NAME without prefix: value}."""
+    text = open(os.path.join(REPO, path), encoding="ascii").read()
+    body = text[text.index("#define " + macro + "(X)"):]
+    body = body[:body.index("\n\n")]
+    out = {}
+    for name, value in re.findall(r"\bX\((\w+),\s*(-?\d+)", body):
+        v = int(value)
+        out[name[len(prefix):] if name.startswith(prefix) else name] = -v if negate else v
+    assert out, f"no rows of {macro} in {path}"
+    return out
+
+
 def c_enum(path, prefix, negate=False, shift=False):
     text = open(os.path.join(REPO, path), encoding="ascii").read()
     if shift:
@@ -35,7 +48,6 @@ CASES = [
     (P.Mode, "firmware/control/fja_ctrl.h", "FJA_MODE_", {}),
     (P.Structure, "firmware/control/fja_ctrl.h", "FJA_STRUCT_", {}),
     (P.IdentKind, "firmware/control/fja_ident.h", "FJA_IDENT_", {}),
-    (P.FaultCause, "firmware/app/fja_app.h", "FJA_APP_FAULT_", {}),
     (P.CalState, "firmware/app/fja_cal.h", "FJA_CAL_", {}),
     (P.ParamOp, "firmware/app/fja_can_proto.h", "FJA_CAN_PARAM_OP_", {}),
 ]
@@ -52,16 +64,22 @@ def test_enum_matches_c(enum_cls, path, prefix, _):
     assert {m.name: m.value for m in enum_cls} == c
 
 
-def test_can_errors_are_the_negated_fja_can_err_t():
-    c = c_enum("firmware/app/fja_can_proto.h", "FJA_CAN_ERR_", negate=True)
+def test_fault_causes_are_the_fault_table():
+    c = c_xlist("firmware/control/fja_fault.h", "FJA_FAULT_LIST")
+    assert {m.name: m.value for m in P.FaultCause} == c
+
+
+def test_can_errors_are_the_negated_reasons():
+    c = c_xlist("firmware/app/fja_can_proto.h", "FJA_CAN_REASON_LIST", negate=True)
     assert {m.name: m.value for m in P.CanError} == c
 
 
-def test_app_errors_are_fja_err_t_and_the_params_codes():
-    c = {"OK": 0}
-    c.update(c_enum("firmware/common/fja_err.h", "FJA_ERR_"))
-    c.update({k: v for k, v in
-              c_enum("firmware/app/fja_params.h", "FJA_PARAMS_ERR_").items()})
+def test_app_errors_are_the_common_and_params_codes_of_fja_err_t():
+    text = open(os.path.join(REPO, "firmware/common/fja_err.h"), encoding="ascii").read()
+    rows = re.findall(r"\bX\((FJA_\w+),\s*(-?\d+),\s*(\w+),", text)
+    c = {name[len("FJA_ERR_"):] if name != "FJA_OK" else "OK": int(v)
+         for name, v, layer in rows if layer in ("OK", "COMMON", "PARAMS")}
+    assert len(c) >= 8
     assert {m.name: m.value for m in P.AppError} == c
 
 
@@ -72,7 +90,7 @@ def test_status_and_fault_bits_match_c():
     assert re.search(r"FJA_CAN_STATUS_IDENT 0x80u", text)
     assert re.search(r"FJA_CAN_STATUS_WARN 0x40u", text)
     assert {m.name: m.value for m in P.StatusBit} == s
-    f = c_enum("firmware/control/fja_ctrl.h", "FJA_FAULT_", shift=True)
+    f = {k: 1 << v for k, v in c_xlist("firmware/control/fja_fault.h", "FJA_FAULT_BIT_LIST").items()}
     assert {m.name: m.value for m in P.FaultBit} == f
 
 
@@ -90,8 +108,6 @@ def test_dbc_value_tables_agree_when_present(msg, sig, enum_cls):
     for value, label in choices.items():
         assert enum_cls(value).name == label, f"{msg}.{sig} {value}"
     members = {m.value for m in enum_cls}
-    if (msg, sig) == ("ERROR", "reason"):  # what a joint sends: not NULL, NODE, ...
-        members -= {P.CanError.NULL, P.CanError.EXTENDED, P.CanError.NODE, P.CanError.FUNCTION}
     if (msg, sig) == ("ERROR", "app_err"):  # fja_app_command's codes: fja_err_t
-        members = {m.value for m in P.AppError if m.name not in ("FLASH", "FORMAT")}
+        members = {m.value for m in P.AppError if not m.name.startswith("PARAMS_")}
     assert set(choices) == members

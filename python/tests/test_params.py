@@ -33,12 +33,14 @@ def test_record_count_is_fja_params_count():
 def test_read_only_entries_are_fja_cans():
     cli = open(os.path.join(REPO, "tools/can/fja_can_cli.c"), encoding="ascii").read()
     hdr = open(os.path.join(REPO, "firmware/app/fja_params.h"), encoding="ascii").read()
-    app = open(os.path.join(REPO, "firmware/app/fja_app.h"), encoding="ascii").read()
     idx = {k: int(v, 0) for k, v in re.findall(r"FJA_PARAMS_INDEX_(\w+)\s+(0x[0-9A-Fa-f]+|\d+)u",
                                                hdr)}
-    code = {k: int(v) for k, v in re.findall(r"FJA_APP_FAULT_(\w+) = (\d+)", app)}
-    want = {(idx["FAULT_COUNT"] + code[c], "fault_count." + n)
-            for c, n in re.findall(r'FC\(FJA_APP_FAULT_(\w+), "(\w+)"\)', cli)}
+    # fja_can_cli.c names a counter per row of the fault table (fja_fault.h):
+    # fault_count.<the row's name string>.
+    assert re.search(r"FJA_FAULT_LIST\(FAULT_ROW\)", cli)
+    fault = open(os.path.join(REPO, "firmware/control/fja_fault.h"), encoding="ascii").read()
+    want = {(idx["FAULT_COUNT"] + int(code), "fault_count." + n)
+            for code, n in re.findall(r'X\(\w+, (\d+), FJA_FAULT_BIT_\w+, "(\w+)"', fault)}
     want |= {(idx[i], n) for i, n in re.findall(r'RO\(FJA_PARAMS_INDEX_(\w+), "(\w+)"\)', cli)}
     assert len(want) == 16
     assert {(p.index, p.name) for p in P.TABLE if not p.writable} == want

@@ -115,9 +115,6 @@ def check_values(msgs, exe):
             want.setdefault((f[1], f[2]), {})[int(f[3])] = f[4]
         elif f[0] == "SPAN":
             spans.add((f[1], f[2]))
-        elif f[0] == "CANERR" and f[2] not in ("wire", "internal"):
-            errors.append(f"fja_can_err_t {f[1]} ({f[3]}): {f[2]}, neither an ERROR reason "
-                          "on the wire nor named as never sent (dbc_frames.c)")
     have_keys = set()
     for (msg, sig), values in sorted(want.items()):
         m = msgs.get(msg)

@@ -98,7 +98,7 @@ static int frames(void)
     bad |= fja_can_encode_get_version(1, &f);
     put("GET_VERSION", &f, "");
     bad |= fja_can_encode_error(1,
-                                &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
+                                &(fja_can_error_info_t){.reason = FJA_CAN_REASON_REJECTED,
                                                         .function = FJA_CAN_FN_SET_MODE,
                                                         .app_err = -5,
                                                         .reject_count = 17},
@@ -119,7 +119,7 @@ static int frames(void)
     put("IDENT_LOG", &f, "motor_count=-123456 joint_count=-321 current=2.345");
     bad |= fja_can_encode_fault(
         1,
-        &(fja_can_fault_t){.code = FJA_APP_FAULT_JOINT_JUMP, .tick = 0x00ABCDEFu, .value = -41.5f},
+        &(fja_can_fault_t){.code = FJA_FAULT_JOINT_JUMP, .tick = 0x00ABCDEFu, .value = -41.5f},
         &f);
     put("FAULT", &f, "code=7 tick=11259375 value=-41.5");
     bad |= fja_can_encode_param_value(
@@ -187,42 +187,20 @@ static const named_t k_kinds[] = {
 };
 _Static_assert(COUNT(k_kinds) == FJA_IDENT_KIND_COUNT_, "an excitation is missing here");
 
-/* FAULT frames carry every cause but NONE. */
-static const named_t k_faults[] = {
-    NAMED(FJA_APP_FAULT_DEFLECTION, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_VELOCITY, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_SENSOR, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_ENC_MOTOR, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_ENC_JOINT, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_WATCHDOG, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_JOINT_JUMP, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_DEFLECTION_RATE, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_DOB, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_DEADLINE, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_CURRENT_WRITE, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_BUS_OFF, "FJA_APP_FAULT_"),
-    NAMED(FJA_APP_FAULT_PARAMS, "FJA_APP_FAULT_"),
-};
-_Static_assert(COUNT(k_faults) == FJA_APP_FAULT_COUNT_ - 1, "a fault cause is missing here");
+/* FAULT frames carry every cause of fja_fault.h's table. */
+#define FAULT_ROW(name, code, bit, str, value) {FJA_FAULT_##name, #name},
+static const named_t k_faults[] = {FJA_FAULT_LIST(FAULT_ROW)};
+#undef FAULT_ROW
+_Static_assert(COUNT(k_faults) == FJA_FAULT_COUNT_ - 1, "a fault cause is missing here");
 
-/* The ERROR reasons a joint sends: fja_app_cmd.c rejects a frame with what
- * fja_can_decode_cmd returns (other than NODE), BROADCAST or REJECTED. */
-static const named_t k_reasons[] = {
-    NAMED(FJA_CAN_ERR_RTR, "FJA_CAN_ERR_"),       NAMED(FJA_CAN_ERR_DLC, "FJA_CAN_ERR_"),
-    NAMED(FJA_CAN_ERR_NONFINITE, "FJA_CAN_ERR_"), NAMED(FJA_CAN_ERR_RANGE, "FJA_CAN_ERR_"),
-    NAMED(FJA_CAN_ERR_REJECTED, "FJA_CAN_ERR_"),  NAMED(FJA_CAN_ERR_BROADCAST, "FJA_CAN_ERR_"),
-};
-/* The fja_can_err_t codes that never reach the wire: a NULL argument, and
- * what decode_cmd folds into NODE (another device's traffic, dropped). */
-static const named_t k_reasons_internal[] = {
-    NAMED(FJA_CAN_ERR_NULL, "FJA_CAN_ERR_"),
-    NAMED(FJA_CAN_ERR_EXTENDED, "FJA_CAN_ERR_"),
-    NAMED(FJA_CAN_ERR_NODE, "FJA_CAN_ERR_"),
-    NAMED(FJA_CAN_ERR_FUNCTION, "FJA_CAN_ERR_"),
-};
+/* The ERROR reasons a joint sends: fja_can_proto.h's wire table. */
+#define REASON_ROW(name, value, err) {FJA_CAN_REASON_##name, #name},
+static const named_t k_reasons[] = {FJA_CAN_REASON_LIST(REASON_ROW)};
+#undef REASON_ROW
 
 /* ERROR byte 2 (the application's refusal) and PARAM_VALUE's result: 0 or
- * an fja_err_t; a save's result may also be an fja_params code. */
+ * an fja_err_t of the common layer; a save's result may also be a code of
+ * the parameter store. */
 static const named_t k_app_errs[] = {
     NAMED(FJA_OK, "FJA_"),
     NAMED(FJA_ERR_NULL, "FJA_ERR_"),
@@ -232,8 +210,8 @@ static const named_t k_app_errs[] = {
     NAMED(FJA_ERR_STATE, "FJA_ERR_"),
 };
 static const named_t k_params_errs[] = {
-    NAMED(FJA_PARAMS_ERR_FLASH, "FJA_PARAMS_ERR_"),
-    NAMED(FJA_PARAMS_ERR_FORMAT, "FJA_PARAMS_ERR_"),
+    NAMED(FJA_ERR_PARAMS_FLASH, "FJA_ERR_"),
+    NAMED(FJA_ERR_PARAMS_FORMAT, "FJA_ERR_"),
 };
 
 static const named_t k_value_ops[] = {
@@ -313,7 +291,7 @@ static int values(void)
     printf("SPAN ERROR reason\n");
     for (size_t i = 0; i < COUNT(k_app_errs); ++i) {
         bad |= fja_can_encode_error(1,
-                                    &(fja_can_error_info_t){.reason = FJA_CAN_ERR_REJECTED,
+                                    &(fja_can_error_info_t){.reason = FJA_CAN_REASON_REJECTED,
                                                             .app_err = (int8_t)k_app_errs[i].value},
                                     &f);
         val("ERROR", "app_err", (int8_t)f.data[2], k_app_errs[i].name);
@@ -325,27 +303,6 @@ static int values(void)
         bad |= fja_can_encode_param_value(
             1, &(fja_can_param_value_t){.result = (int8_t)k_params_errs[i].value}, &f);
         val("PARAM_VALUE", "result", (int8_t)f.data[3], k_params_errs[i].name);
-    }
-    /* Every code fja_can_err_name knows is classified above, once. */
-    for (int code = -1; code >= -127; --code) {
-        if (strcmp(fja_can_err_name(code), "unknown") == 0) {
-            continue;
-        }
-        const char *where = NULL, *name = NULL;
-        for (size_t i = 0; i < COUNT(k_reasons); ++i) {
-            if (k_reasons[i].value == code) {
-                where = "wire";
-                name = k_reasons[i].name;
-            }
-        }
-        for (size_t i = 0; i < COUNT(k_reasons_internal); ++i) {
-            if (k_reasons_internal[i].value == code) {
-                where = where == NULL ? "internal" : "both";
-                name = k_reasons_internal[i].name;
-            }
-        }
-        printf("CANERR %d %s %s\n", -code, where == NULL ? "unclassified" : where,
-               name == NULL ? "-" : name);
     }
     return bad != 0 ? 1 : 0;
 }
