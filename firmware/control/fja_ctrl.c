@@ -472,3 +472,51 @@ uint32_t fja_ctrl_fault(const fja_ctrl_t *c)
 {
     return c == NULL ? 0u : c->fault;
 }
+
+fja_structure_t fja_ctrl_structure(const fja_ctrl_t *c)
+{
+    return c->structure;
+}
+
+const fja_ctrl_setpoint_t *fja_ctrl_setpoint(const fja_ctrl_t *c)
+{
+    return &c->sp;
+}
+
+const fja_design_t *fja_ctrl_design(const fja_ctrl_t *c)
+{
+    return &c->design;
+}
+
+float fja_ctrl_applied_nm(const fja_ctrl_t *c)
+{
+    return c->u_prev_nm;
+}
+
+float fja_ctrl_tau_des_used_nm(const fja_ctrl_t *c)
+{
+    return c->tau_des_prev_nm;
+}
+
+float fja_ctrl_dob_nm(const fja_ctrl_t *c)
+{
+    return c->dob_nm;
+}
+
+static bool zl_state_finite(const fja_zl_state_t *st)
+{
+    bool ok = isfinite(st->x_prev);
+    for (size_t i = 0; i < FJA_ZL_H_TAPS; ++i) {
+        ok = ok && isfinite(st->s[i]);
+    }
+    for (size_t i = 0; i < 3u; ++i) {
+        ok = ok && isfinite(st->g[i]);
+    }
+    return ok;
+}
+
+bool fja_ctrl_filters_finite(const fja_ctrl_t *c)
+{
+    return zl_state_finite(&c->pr_st) && zl_state_finite(&c->ph_st) &&
+           zl_state_finite(&c->q_meas_st) && zl_state_finite(&c->q_cmd_st);
+}

@@ -247,6 +247,43 @@ fja_mode_t fja_ctrl_mode(const fja_ctrl_t *c);
 /** Latched FJA_FAULT_* bits; 0 for c NULL. */
 uint32_t fja_ctrl_fault(const fja_ctrl_t *c);
 
+/*
+ * Read-only views of the instance, for tests and diagnostics (any context;
+ * c must not be NULL and initialised).
+ */
+
+/** The structure in force (fja_ctrl_set_structure). */
+fja_structure_t fja_ctrl_structure(const fja_ctrl_t *c);
+
+/** The last good set point (fja_ctrl_set_setpoint, fja_ctrl_set_torque). */
+const fja_ctrl_setpoint_t *fja_ctrl_setpoint(const fja_ctrl_t *c);
+
+/** The solved design (gains, filters, plant model) the controller runs. */
+const fja_design_t *fja_ctrl_design(const fja_ctrl_t *c);
+
+/**
+ * The motor torque at the output, N m, that the observer takes as applied
+ * last tick: the step's saturated command, or what fja_ctrl_note_applied
+ * gave it.
+ */
+float fja_ctrl_applied_nm(const fja_ctrl_t *c);
+
+/**
+ * The desired torque, N m, that the last step carried and a mode change
+ * blends from (while DISABLED: the spring's own torque).
+ */
+float fja_ctrl_tau_des_used_nm(const fja_ctrl_t *c);
+
+/** The DOB's disturbance estimate, N m, as the last step left it. */
+float fja_ctrl_dob_nm(const fja_ctrl_t *c);
+
+/**
+ * Every value in the states of the four filters (P_R on the desired torque
+ * and on theta_h, Q on theta_m and on the applied command) is finite: no
+ * bad sample has entered one.
+ */
+bool fja_ctrl_filters_finite(const fja_ctrl_t *c);
+
 #ifdef __cplusplus
 }
 #endif

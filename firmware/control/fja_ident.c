@@ -218,3 +218,8 @@ uint32_t fja_ident_length_ticks(const fja_ident_t *g)
 {
     return g == NULL ? 0u : g->n_ticks;
 }
+
+uint32_t fja_ident_prbs_register(const fja_ident_t *g)
+{
+    return g == NULL ? 0u : g->lfsr;
+}

@@ -143,6 +143,9 @@ void fja_ident_abort(fja_ident_t *g);
 /** Number of ticks of the whole sequence (0 for g NULL). */
 uint32_t fja_ident_length_ticks(const fja_ident_t *g);
 
+/** The PRBS shift register as the last step left it (0 for g NULL; diagnostics, tests). */
+uint32_t fja_ident_prbs_register(const fja_ident_t *g);
+
 #ifdef __cplusplus
 }
 #endif

@@ -270,12 +270,12 @@ static void test_ident_prbs_is_maximal_length(void **state)
         fja_ident_t g;
         assert_int_equal(fja_ident_init(&g, &c), FJA_OK);
         const uint32_t period = (1u << order) - 1u;
-        const uint32_t start = g.lfsr;
+        const uint32_t start = fja_ident_prbs_register(&g);
         uint32_t ones = 0u;
         uint32_t first_return = 0u;
         for (uint32_t k = 1u; k <= period; k++) {
             ones += fja_ident_step(&g) > 0.0f ? 1u : 0u;
-            if (g.lfsr == start && first_return == 0u) {
+            if (fja_ident_prbs_register(&g) == start && first_return == 0u) {
                 first_return = k;
             }
         }

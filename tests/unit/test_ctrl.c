@@ -182,12 +182,12 @@ static void test_note_applied_keeps_the_dob_on_the_real_plant_input(void **state
     /* Bounded to the torque limit; NaN and a latched fault mean nothing applied. */
     const float tau_max = f->cfg.gear_ratio * f->cfg.torque_constant_nm_a * f->cfg.current_max_a;
     fja_ctrl_note_applied(&f->ctrl, 1.0e6f);
-    assert_true(f->ctrl.u_prev_nm == tau_max);
+    assert_true(fja_ctrl_applied_nm(&f->ctrl) == tau_max);
     fja_ctrl_note_applied(&f->ctrl, NAN);
-    assert_true(f->ctrl.u_prev_nm == 0.0f);
+    assert_true(fja_ctrl_applied_nm(&f->ctrl) == 0.0f);
     fja_ctrl_raise_fault(&f->ctrl, FJA_FAULT_EXTERNAL);
     fja_ctrl_note_applied(&f->ctrl, 2.0f);
-    assert_true(f->ctrl.u_prev_nm == 0.0f);
+    assert_true(fja_ctrl_applied_nm(&f->ctrl) == 0.0f);
     assert_int_equal(fja_ctrl_fault(&f->ctrl), FJA_FAULT_EXTERNAL);
     assert_int_equal(fja_ctrl_mode(&f->ctrl), FJA_MODE_DISABLED);
     fja_ctrl_note_applied(NULL, 1.0f); /* no effect, no crash */
@@ -319,7 +319,7 @@ static int dob_mismatches(float declared_s)
     cfg.design.current_tau_s = declared_s;
     fja_ctrl_t c;
     assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
-    assert_int_equal(c.design.lag.on != 0u, declared_s > 0.0f);
+    assert_int_equal(fja_ctrl_design(&c)->lag.on != 0u, declared_s > 0.0f);
     plant_t p;
     plant_init(&p, 1.5);
     p.lag_s = 0.2e-3;
@@ -335,9 +335,9 @@ static int dob_mismatches(float declared_s)
             fja_zl_reset(&meas, th_m);
             fja_zl_reset(&cmd, 0.0f);
         }
-        fja_zl_step2(&c.design.q, &meas, th_m, &cmd, u_prev);
-        const float ref = fja_zl_out_inverse(&c.design.plant, &meas) -
-                          fja_zl_out_delayed(&c.design.plant, &cmd);
+        fja_zl_step2(&fja_ctrl_design(&c)->q, &meas, th_m, &cmd, u_prev);
+        const float ref = fja_zl_out_inverse(&fja_ctrl_design(&c)->plant, &meas) -
+                          fja_zl_out_delayed(&fja_ctrl_design(&c)->plant, &cmd);
         mismatches += (out.dob_nm != ref);
         u_prev = out.tau_m_nm;
         plant_tick(&p, (double)out.tau_m_nm, 0.0, 0.0);
@@ -362,7 +362,7 @@ static void test_without_dob_the_load_torque_remains_as_error(void **state)
     assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
     run_grounded(&f->ctrl, &p, 1000);
     /* PD alone leaves k d / (k + K_P) */
-    const double kp = (double)f->ctrl.design.kp_nm_rad;
+    const double kp = (double)fja_ctrl_design(&f->ctrl)->kp_nm_rad;
     const double expect = 5.0 - 1.5 * p.stiffness / (p.stiffness + kp);
     assert_true(fabs(p.stiffness * p.th - expect) < 1e-3);
 }
@@ -476,8 +476,7 @@ static void test_motor_command_is_clipped_to_the_current_limit(void **state)
     plant_init(&p, 0.0);
     set_torque(&f->ctrl, 25.0f);
     f->cfg.blend_s = 0.0f; /* a step, so the feedforward asks for more than the limit */
-    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK);
-    f->ctrl.blend_t_s = 0.0f;
+    assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_OK); /* blend restarts */
     bool seen = false;
     const float lim = f->cfg.gear_ratio * f->cfg.torque_constant_nm_a * f->cfg.current_max_a;
     for (int i = 0; i < 50; ++i) {
@@ -538,13 +537,15 @@ static void test_set_torque_changes_the_torque_alone_and_refuses_non_finite(void
                                     .imp_tau_offset_nm = 0.5f};
     assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &sp), FJA_OK);
     assert_int_equal(fja_ctrl_set_torque(&f->ctrl, 2.5f), FJA_OK);
-    assert_true(f->ctrl.sp.tau_des_nm == 2.5f && f->ctrl.sp.imp_setpoint_rad == 0.2f);
-    assert_true(f->ctrl.sp.imp_stiffness_nm_rad == 5.0f && f->ctrl.sp.imp_damping_nms == 0.1f);
-    assert_true(f->ctrl.sp.imp_tau_offset_nm == 0.5f);
+    assert_true(fja_ctrl_setpoint(&f->ctrl)->tau_des_nm == 2.5f &&
+                fja_ctrl_setpoint(&f->ctrl)->imp_setpoint_rad == 0.2f);
+    assert_true(fja_ctrl_setpoint(&f->ctrl)->imp_stiffness_nm_rad == 5.0f &&
+                fja_ctrl_setpoint(&f->ctrl)->imp_damping_nms == 0.1f);
+    assert_true(fja_ctrl_setpoint(&f->ctrl)->imp_tau_offset_nm == 0.5f);
     assert_int_equal(fja_ctrl_set_torque(&f->ctrl, NAN), FJA_ERR_NONFINITE);
     assert_int_equal(fja_ctrl_set_torque(&f->ctrl, -INFINITY), FJA_ERR_NONFINITE);
     assert_int_equal(fja_ctrl_set_torque(NULL, 1.0f), FJA_ERR_NULL);
-    assert_true(f->ctrl.sp.tau_des_nm == 2.5f);
+    assert_true(fja_ctrl_setpoint(&f->ctrl)->tau_des_nm == 2.5f);
     assert_refusal_reported_and_torque_kept(&f->ctrl, 2.5f);
 }
 
@@ -561,8 +562,8 @@ static void test_non_finite_angle_faults_and_keeps_state_finite(void **state)
     assert_true(out.tau_m_nm == 0.0f);
     assert_int_equal(out.mode, FJA_MODE_DISABLED);
     /* the bad sample never entered a filter */
-    assert_true(isfinite(f->ctrl.dob_nm));
-    assert_true(isfinite(f->ctrl.pr_st.g[0]) && isfinite(f->ctrl.q_meas_st.g[0]));
+    assert_true(isfinite(fja_ctrl_dob_nm(&f->ctrl)));
+    assert_true(fja_ctrl_filters_finite(&f->ctrl));
     assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_TORQUE), FJA_ERR_STATE);
     out = step(&f->ctrl, (float)p.th, 0.0f);
     assert_true(out.fault & FJA_FAULT_SENSOR); /* latched */
@@ -614,8 +615,10 @@ static void test_impedance_gains_are_bounded_for_passivity(void **state)
                                     .imp_stiffness_nm_rad = 10.0f * f->cfg.design.stiffness_nm_rad,
                                     .imp_damping_nms = 100.0f};
     assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &sp), FJA_OK);
-    assert_float_equal(f->ctrl.sp.imp_stiffness_nm_rad, f->cfg.imp_stiffness_max_nm_rad, 0.0f);
-    assert_float_equal(f->ctrl.sp.imp_damping_nms, f->cfg.imp_damping_max_nms, 0.0f);
+    assert_float_equal(fja_ctrl_setpoint(&f->ctrl)->imp_stiffness_nm_rad,
+                       f->cfg.imp_stiffness_max_nm_rad, 0.0f);
+    assert_float_equal(fja_ctrl_setpoint(&f->ctrl)->imp_damping_nms, f->cfg.imp_damping_max_nms,
+                       0.0f);
     assert_int_equal(fja_ctrl_set_mode(&f->ctrl, FJA_MODE_IMPEDANCE), FJA_OK);
     fja_ctrl_out_t out = step(&f->ctrl, 0.0f, 0.0f);
     assert_true(out.status & FJA_STATUS_IMP_CLIPPED);
@@ -640,7 +643,7 @@ static void test_mode_changes_are_bumpless(void **state)
      * the blend time */
     const fja_mode_t seq[] = {FJA_MODE_TORQUE, FJA_MODE_ZERO_TORQUE, FJA_MODE_IMPEDANCE,
                               FJA_MODE_TORQUE};
-    float prev = f->ctrl.tau_des_prev_nm;
+    float prev = fja_ctrl_tau_des_used_nm(&f->ctrl);
     const float max_step = 9.0f / f->cfg.blend_s * (float)T_TICK * 1.01f;
     for (size_t m = 0; m < sizeof seq / sizeof seq[0]; ++m) {
         assert_int_equal(fja_ctrl_set_mode(&f->ctrl, seq[m]), FJA_OK);
