@@ -1,7 +1,14 @@
 /*
  * fja_app.c - the application step (see fja_app.h): configuration, init,
  * and the tick that ties the encoder front ends (fja_enc.c), the command
- * handling (fja_app_cmd.c), the controller and the outputs together.
+ * handling (fja_app_cmd.c), the supervision (fja_app_sup.c), the controller
+ * and the outputs together.
+ *
+ * The tick's edges are here and nowhere else: read_inputs takes every input
+ * through the HAL at its start (clock, bus state, encoders, received
+ * frames), and write_drive and send_outbox write every output at its end
+ * (current, fault line, the frames the parts queued, in queueing order).
+ * In between the parts take and return data.
  */
 #include "fja_app.h"
 
@@ -116,13 +123,103 @@ FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     fja_defl_init(&app->defl, &cfg->motor_enc, &cfg->joint_enc);
     (void)fja_cal_init(&app->joint_cal, &cfg->joint_cal, cfg->joint_enc.modulus); /* checked */
     fja_enc_set_cal(&app->joint, &app->joint_cal);
-    app->telemetry_countdown = cfg->telemetry_div;
+    app->io.telemetry_countdown = cfg->telemetry_div;
     app->tel.last_reject_reason = FJA_CAN_OK;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
-    app->period_us = (uint32_t)(period_us + 0.5f);
+    fja_app_sup_init(&app->sup, (uint32_t)(period_us + 0.5f));
     app->tel.warnings = (cfg->command_timeout_ticks == 0u ? FJA_APP_WARN_WATCHDOG_OFF : 0u) |
                         (cfg->deadline_miss_limit == 0u ? FJA_APP_WARN_DEADLINE_OFF : 0u);
     return FJA_OK;
+}
+
+/* ---- the tick's edges: the only HAL calls ---------------------------------- */
+
+/* Output edge: send the queued frames in order; a refused frame is counted
+ * (can_tx_dropped, and hal_errors unless the queue was merely full). */
+static void send_outbox(fja_app_t *app, fja_hal_t *hal)
+{
+    fja_app_io_t *io = &app->io;
+    const uint32_t n = io->tx_count;
+    io->tx_count = 0u;
+    for (uint32_t i = 0; i < n; ++i) {
+        const int rc = fja_hal_can_send(hal, &io->tx[i]);
+        if (rc == FJA_HAL_ERR_FULL) {
+            app->tel.can_tx_dropped++;
+        } else if (rc != FJA_HAL_OK) {
+            app->tel.can_tx_dropped++;
+            app->tel.hal_errors++;
+        }
+    }
+}
+
+/* What the tick reads at its start, besides the frames (app->io.rx): the
+ * parts the HAL fills (their addresses go to it), and the rest. */
+typedef struct {
+    fja_hal_can_status_t can;
+    fja_hal_encoder_t motor;
+    fja_hal_encoder_t joint;
+} tick_readings_t;
+
+typedef struct {
+    uint64_t now_us;
+    bool can_ok;     /* r.can was read */
+    bool readout_ok; /* the encoders were read */
+} tick_inputs_t;
+
+/* Input edge: the clock, the bus state, both encoders, and at most
+ * FJA_APP_MAX_RX_PER_TICK waiting frames.  A failed readout marks both
+ * readings invalid (HAL contract); force it here too rather than trust the
+ * backend. */
+static tick_inputs_t read_inputs(fja_app_t *app, fja_hal_t *hal, tick_readings_t *r)
+{
+    tick_inputs_t in;
+    in.now_us = fja_hal_time_us(hal);
+    in.can_ok = fja_hal_can_status(hal, &r->can) == FJA_HAL_OK;
+    if (!in.can_ok) {
+        app->tel.hal_errors++;
+    }
+    r->motor = (fja_hal_encoder_t){0}; /* initialisers, not newlib-nano's byte-wise memset */
+    r->joint = (fja_hal_encoder_t){0};
+    in.readout_ok = fja_hal_read_encoders(hal, &r->motor, &r->joint) == FJA_HAL_OK;
+    if (!in.readout_ok) {
+        app->tel.hal_errors++;
+        r->motor.valid = false;
+        r->joint.valid = false;
+    }
+    fja_app_io_t *io = &app->io;
+    uint32_t n = 0u;
+    while (n < FJA_APP_MAX_RX_PER_TICK) {
+        const int rc = fja_hal_can_receive(hal, &io->rx[n]);
+        if (rc == FJA_HAL_ERR_EMPTY) {
+            break;
+        }
+        if (rc != FJA_HAL_OK) {
+            app->tel.hal_errors++;
+            break;
+        }
+        n++;
+    }
+    io->rx_count = n;
+    return in;
+}
+
+/* Output edge: the current and the fault line.  A refused current latches
+ * CURRENT_WRITE; returns whether the fault line is on. */
+static bool write_drive(fja_app_t *app, fja_hal_t *hal, float current_a, bool fault_active,
+                        fja_ctrl_out_t *out)
+{
+    const int rc_current = fja_hal_set_current(hal, current_a);
+    if (rc_current != FJA_HAL_OK) {
+        app->tel.hal_errors++;
+        /* The power stage may not follow the command: latch, and disable it
+         * now rather than at the next tick. */
+        fja_app_trip(app, FJA_APP_FAULT_CURRENT_WRITE, (float)rc_current);
+        out->fault |= FJA_FAULT_EXTERNAL;
+        out->status |= FJA_STATUS_FAULTED;
+        fault_active = true;
+    }
+    fja_hal_set_fault_output(hal, fault_active);
+    return fault_active;
 }
 
 void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot)
@@ -130,9 +227,14 @@ void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot)
     if (app == NULL || app->cfg == NULL || boot == 0) {
         return;
     }
-    app->boot_status = boot;
+    app->params.boot_status = boot;
     app->tel.warnings |= FJA_APP_WARN_PARAMS_DEFAULT;
-    fja_app_trip(app, hal, FJA_APP_FAULT_PARAMS, (float)boot);
+    fja_app_trip(app, FJA_APP_FAULT_PARAMS, (float)boot);
+    if (hal != NULL) {
+        send_outbox(app, hal);
+    } else {
+        app->io.tx_count = 0u; /* no port: the FAULT frame is not sent */
+    }
 }
 
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app)
@@ -140,20 +242,34 @@ const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app)
     return (app == NULL) ? NULL : &app->tel;
 }
 
-/* ---- the tick --------------------------------------------------------------- */
-
-void fja_app_send_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f)
+const fja_ctrl_t *fja_app_ctrl(const fja_app_t *app)
 {
-    const int rc = fja_hal_can_send(hal, f);
-    if (rc == FJA_HAL_ERR_FULL) {
-        app->tel.can_tx_dropped++;
-    } else if (rc != FJA_HAL_OK) {
-        app->tel.can_tx_dropped++;
-        app->tel.hal_errors++;
-    }
+    return &app->ctrl;
 }
 
-static void send_status(fja_app_t *app, fja_hal_t *hal)
+const fja_ctrl_setpoint_t *fja_app_setpoint(const fja_app_t *app)
+{
+    return &app->cmd.sp;
+}
+
+uint32_t fja_app_period_us(const fja_app_t *app)
+{
+    return app->sup.period_us;
+}
+
+uint32_t fja_app_arm_ticks_left(const fja_app_t *app)
+{
+    return app->cmd.arm_left;
+}
+
+bool fja_app_joint_cal_active(const fja_app_t *app)
+{
+    return app->joint_cal.active;
+}
+
+/* ---- the tick --------------------------------------------------------------- */
+
+static void queue_status(fja_app_t *app)
 {
     const fja_ctrl_out_t *o = &app->tel.ctrl;
     const fja_can_status_t st = {
@@ -162,14 +278,14 @@ static void send_status(fja_app_t *app, fja_hal_t *hal)
             (uint8_t)((o->status & 0x3Fu) | (app->tel.warnings != 0u ? FJA_CAN_STATUS_WARN : 0u) |
                       (fja_app_ident_running(app) ? FJA_CAN_STATUS_IDENT : 0u)),
         .fault = (uint8_t)(o->fault & 0xFFu),
-        .counter = app->telemetry_counter,
+        .counter = app->io.telemetry_counter,
         .tau_a_nm = o->tau_a_nm,
         .tau_des_nm = o->tau_des_nm,
     };
-    app->telemetry_counter++;
-    fja_hal_can_frame_t f;
-    if (fja_can_encode_status(app->cfg->can_node_id, &st, &f) == FJA_CAN_OK) {
-        fja_app_send_frame(app, hal, &f);
+    app->io.telemetry_counter++;
+    fja_hal_can_frame_t *f = fja_app_outbox_slot(app);
+    if (f != NULL && fja_can_encode_status(app->cfg->can_node_id, &st, f) == FJA_CAN_OK) {
+        fja_app_outbox_commit(app);
     }
 }
 
@@ -190,16 +306,16 @@ static int16_t low16(int64_t v)
     return (int16_t)((int32_t)u - 65536);
 }
 
-static void send_ident_log(fja_app_t *app, fja_hal_t *hal)
+static void queue_ident_log(fja_app_t *app)
 {
     const fja_can_ident_log_t lg = {
         .motor_count = low32(app->tel.motor_count),
         .joint_count = low16(app->tel.joint_count),
         .current_a = app->tel.ident_current_a,
     };
-    fja_hal_can_frame_t f;
-    if (fja_can_encode_ident_log(app->cfg->can_node_id, &lg, &f) == FJA_CAN_OK) {
-        fja_app_send_frame(app, hal, &f);
+    fja_hal_can_frame_t *f = fja_app_outbox_slot(app);
+    if (f != NULL && fja_can_encode_ident_log(app->cfg->can_node_id, &lg, f) == FJA_CAN_OK) {
+        fja_app_outbox_commit(app);
     }
 }
 
@@ -218,48 +334,30 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     fja_app_telemetry_t *tel = &app->tel;
     tel->ticks++;
 
-    /* 0. Timing and the bus, before anything depends on them. */
-    fja_app_sup_timing(app, hal);
-    fja_app_sup_bus(app, hal);
+    /* The input edge: every HAL read of the tick. */
+    tick_readings_t rd;
+    const tick_inputs_t inp = read_inputs(app, hal, &rd);
 
-    /* 1-2. Encoders.  A failed readout marks both readings invalid (HAL
-     * contract); force it here too rather than trust the backend. */
-    fja_hal_encoder_t rm = {0}; /* initialisers, not newlib-nano's byte-wise memset */
-    fja_hal_encoder_t rj = {0};
-    const bool readout_ok = fja_hal_read_encoders(hal, &rm, &rj) == FJA_HAL_OK;
-    if (!readout_ok) {
-        tel->hal_errors++;
-        rm.valid = false;
-        rj.valid = false;
-    }
-    const bool motor_ok = fja_enc_step(&app->motor, &rm, cfg->stale_ticks);
-    const bool joint_ok = fja_enc_step(&app->joint, &rj, cfg->stale_ticks);
+    /* 0. Timing and the bus, before anything depends on them. */
+    fja_app_sup_timing(app, inp.now_us);
+    fja_app_sup_bus(app, inp.can_ok ? &rd.can : NULL);
+
+    /* 1-2. Encoders. */
+    const bool motor_ok = fja_enc_step(&app->motor, &rd.motor, cfg->stale_ticks);
+    const bool joint_ok = fja_enc_step(&app->joint, &rd.joint, cfg->stale_ticks);
     const bool sensors_ok = motor_ok && joint_ok;
     if (!sensors_ok) {
         tel->sensor_bad_ticks++;
     }
-    fja_app_sup_encoders(app, hal, readout_ok, motor_ok, joint_ok);
+    fja_app_sup_encoders(app, inp.readout_ok, motor_ok, joint_ok);
 
-    /* 3. Commands.  The timeout counts first, so a command taken this tick
-     * restarts it at zero. */
-    if (app->since_command < UINT32_MAX) {
-        app->since_command++;
-    }
-    fja_app_receive_frames(app, hal);
-    /* The mode of the last tick's output: one tick late, which a timeout of
-     * many ticks does not notice, and it leaves the controller opaque. */
-    if (cfg->command_timeout_ticks != 0u && app->since_command >= cfg->command_timeout_ticks &&
-        (tel->ctrl.mode != FJA_MODE_DISABLED || fja_app_ident_running(app))) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_WATCHDOG, (float)app->since_command);
-    }
-    if (app->arm_left > 0u) {
-        app->arm_left--;
-    }
+    /* 3. Commands: the frames read at the start, the watchdog. */
+    fja_app_cmd_tick(app, app->io.rx, app->io.rx_count);
 
     /* 4. Control, on the last good angles when a reading is bad. */
     const bool cal_tick = (tel->cal_state == FJA_CAL_RUNNING); /* no call when none runs */
     if (cal_tick) {
-        fja_app_cal_before_ctrl(app, rj.raw, sensors_ok); /* the run's set point, sample */
+        fja_app_cal_before_ctrl(app, rd.joint.raw, sensors_ok); /* the run's set point, sample */
     }
     const fja_ctrl_in_t in = {
         /* the joint angle plus the deflection formed in whole counts, so
@@ -273,7 +371,7 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     fja_ctrl_out_t *const out = &tel->ctrl;
     const uint32_t fault_before = fja_ctrl_fault(&app->ctrl);
     fja_ctrl_step(&app->ctrl, &in, out);
-    fja_app_sup_ctrl(app, hal, out, fault_before);
+    fja_app_sup_ctrl(app, out, fault_before, app->cmd.structure);
     if (cal_tick) {
         fja_app_cal_after_ctrl(app, out);
     }
@@ -293,28 +391,19 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
         if (out->fault != 0u) {
             fja_app_end_ident(app, FJA_APP_IDENT_ABORTED);
         } else {
-            current_a = fja_ident_step(&app->ident);
+            current_a = fja_ident_step(&app->ident.gen);
             tel->ident_tick++;
         }
     }
-    const int rc_current = fja_hal_set_current(hal, current_a);
-    if (rc_current != FJA_HAL_OK) {
-        tel->hal_errors++;
-        /* The power stage may not follow the command: latch, and disable it
-         * now rather than at the next tick. */
-        fja_app_trip(app, hal, FJA_APP_FAULT_CURRENT_WRITE, (float)rc_current);
-        out->fault |= FJA_FAULT_EXTERNAL;
-        out->status |= FJA_STATUS_FAULTED;
-        fault_active = true;
-    }
-    fja_hal_set_fault_output(hal, fault_active);
+    /* The output edge: the drive first, the frames last. */
+    fault_active = write_drive(app, hal, current_a, fault_active, out);
     if (fault_active) {
         current_a = 0.0f; /* the drive is disabled: nothing was applied */
     }
     if (ident_tick) {
         if (fault_active) {
             fja_app_end_ident(app, FJA_APP_IDENT_ABORTED);
-        } else if (fja_ident_done(&app->ident)) {
+        } else if (fja_ident_done(&app->ident.gen)) {
             tel->ident_state = FJA_APP_IDENT_COMPLETED; /* this tick had the last sample */
         }
         /* The controller is DISABLED, so its step assumed a zero command for
@@ -339,23 +428,24 @@ FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     tel->ident_logged = ident_tick;
     tel->ident_current_a = ident_tick ? current_a : 0.0f;
     if (ident_tick) {
-        send_ident_log(app, hal);
+        queue_ident_log(app);
     }
 
-    if (app->save_done) {
-        app->save_done = false;
+    if (app->params.save_done) {
+        app->params.save_done = false;
         const fja_can_param_value_t pv = {.index = FJA_CAN_PARAM_NO_INDEX,
                                           .op = FJA_CAN_PARAM_OP_SAVE,
-                                          .result = (int8_t)app->save_result};
-        fja_app_send_param_value(app, hal, &pv);
+                                          .result = (int8_t)app->params.save_result};
+        fja_app_queue_param_value(app, &pv);
     }
 
     if (cfg->telemetry_div != 0u) {
-        if (app->telemetry_countdown <= 1u) {
-            app->telemetry_countdown = cfg->telemetry_div;
-            send_status(app, hal);
+        if (app->io.telemetry_countdown <= 1u) {
+            app->io.telemetry_countdown = cfg->telemetry_div;
+            queue_status(app);
         } else {
-            app->telemetry_countdown--;
+            app->io.telemetry_countdown--;
         }
     }
+    send_outbox(app, hal);
 }

@@ -2,23 +2,32 @@
  * fja_app.h - the application step that the 1 kHz control interrupt calls.
  *
  * One tick, in order:
- *   1. read both encoders through the HAL and pass each reading to its
- *      encoder front end (fja_enc.h), which unwraps the raw counter and
- *      rejects an invalid reading, or one whose sequence number has not
- *      moved for cfg.stale_ticks ticks (stale), as a sensor fault;
+ *   0. read every input through the HAL: the clock, the CAN port's state,
+ *      both encoders, and at most FJA_APP_MAX_RX_PER_TICK waiting frames;
+ *   1. pass each encoder reading to its front end (fja_enc.h), which
+ *      unwraps the raw counter and rejects an invalid reading, or one whose
+ *      sequence number has not moved for cfg.stale_ticks ticks (stale), as
+ *      a sensor fault;
  *   2. the front end converts counts to angles at the output, at the middle
  *      of the count (fja_enc.h states the unwrapping and the conversion);
- *   3. take every waiting CAN command frame (fja_can_proto.h), validate it
- *      and apply it through fja_app_command(); reply with an error frame
- *      naming the reason when a frame is rejected;
+ *   3. decode every frame taken (fja_can_proto.h), validate it and apply it
+ *      through fja_app_command(); queue an error frame naming the reason
+ *      when a frame is rejected;
  *   4. run the controller (firmware/control/fja_ctrl.h);
  *   5. write the motor current (the identification generator's while one
- *      runs, see below) and the fault output; send IDENT_LOG while
- *      identifying, and telemetry every cfg.telemetry_div ticks.
+ *      runs, see below) and the fault output; queue IDENT_LOG while
+ *      identifying, and telemetry every cfg.telemetry_div ticks; then send
+ *      every frame queued in the tick (FAULT events, replies, these), in
+ *      the order queued.
+ * Between 0 and 5 nothing calls the HAL: supervision, commands and the
+ * calibration take the inputs as data and queue the frames they want sent
+ * (an outbox of FJA_APP_OUTBOX_FRAMES in the instance).
  *
- * Files: fja_enc.c (the encoder front end), fja_app_cmd.c (commands, the
- * CAN receive path, the start and end of an identification), fja_app.c
- * (configuration, init, and the tick that ties them).
+ * Files: fja_enc.c (the encoder front end), fja_app_sup.c (supervision),
+ * fja_app_cmd.c (commands, the received frames, the start and end of an
+ * identification), fja_app_cal.c (the joint-encoder calibration run),
+ * fja_app.c (configuration, init, and the tick that ties them, with its
+ * two edges: the only HAL calls).  Each owns one part of fja_app_t.
  *
  * Sensor faults.  A reading is bad when the HAL readout failed, when the
  * backend marks it invalid, when its raw value is not below the modulus, or
@@ -384,52 +393,100 @@ typedef struct {
 
 struct fja_params_store;
 
-/** Instance (RAM); treat as opaque. */
+/**
+ * The frames one tick may queue, sent at its end in queueing order: one
+ * FAULT frame per cause but PARAMS (each cause is checked at one point of
+ * the tick, so it latches at most once in it; PARAMS is latched by
+ * fja_app_params_status, which sends its frame at once), one reply per
+ * received frame, IDENT_LOG, the PARAM_SAVE answer and STATUS: 19 frames,
+ * 304 B of the instance.
+ */
+#define FJA_APP_OUTBOX_FRAMES ((uint32_t)FJA_APP_FAULT_COUNT_ - 2u + FJA_APP_MAX_RX_PER_TICK + 3u)
+
+/*
+ * The instance's parts.  Each is written by the file named (the others may
+ * read it); fja_app.c alone calls the HAL, at the edges of the tick.
+ */
+
+/** Supervision's own state (fja_app_sup.c). */
 typedef struct {
-    const fja_app_cfg_t *cfg;
-    fja_ctrl_t ctrl;
-    fja_ctrl_setpoint_t sp; /**< last setpoint the controller accepted */
-    fja_enc_t motor;        /**< encoder front ends (fja_enc.h) */
-    fja_enc_t joint;
-    fja_defl_t defl;        /**< exact deflection from the two counts (fja_defl.h) */
-    uint32_t since_command;  /**< ticks since the last accepted command (saturates) */
-    uint32_t arm_left;       /**< ticks left of an ARM_IDENT window, 0 = not armed */
-    int64_t arm_joint_count; /**< joint count when armed (START_IDENT needs it still) */
-    uint64_t prev_time_us;   /**< clock at the previous step */
-    uint32_t miss_history;   /**< bit i: the interval i ticks ago was off by more than 50 % */
+    uint64_t prev_time_us; /**< clock at the previous step */
+    uint32_t miss_history; /**< bit i: the interval i ticks ago was off by more than 50 % */
     bool have_time;
     int64_t prev_motor_count; /**< counts of the previous tick with both readings good */
     int64_t prev_joint_count;
     uint32_t ticks_since_good; /**< ticks since that tick */
     bool have_prev_counts;
-    float motor_rate_rad_s;    /**< motor speed from the last two good ticks (FAULT value) */
-    uint32_t period_us;        /**< the tick, for the deadline check */
+    float motor_rate_rad_s; /**< motor speed from the last two good ticks (FAULT value) */
+    uint32_t period_us;     /**< the tick, for the deadline check */
+    uint16_t dob_settle;    /**< consecutive ticks with both readings good (saturates) */
+} fja_app_sup_t;
+
+/** Command state (fja_app_cmd.c; fja_app_cal.c sets the set point of its run). */
+typedef struct {
+    fja_ctrl_setpoint_t sp;    /**< last setpoint the controller accepted */
     fja_structure_t structure; /**< the controller's structure (the DOB bound applies to FULL) */
-    uint16_t dob_settle;       /**< consecutive ticks with both readings good (saturates) */
+    uint32_t since_command;    /**< ticks since the last accepted command (saturates) */
+    uint32_t arm_left;         /**< ticks left of an ARM_IDENT window, 0 = not armed */
+    int64_t arm_joint_count;   /**< joint count when armed (START_IDENT needs it still) */
+} fja_app_cmd_state_t;
+
+/** The parameter store's link (fja_app_cmd.c; fja_app.c records the boot status). */
+typedef struct {
     struct fja_params_store *store; /**< parameter store (fja_app_attach_params), or NULL */
     fja_app_cfg_t *staged;          /**< the configuration PARAM_WRITE edits */
     int boot_status;                /**< fja_params_boot_t given to fja_app_params_status */
     volatile bool save_pending;     /**< PARAM_SAVE accepted, fja_app_service to run it */
     volatile bool save_done;        /**< fja_app_service ran it; the step replies */
     int save_result;
+} fja_app_params_link_t;
+
+/** An identification (started and ended by fja_app_cmd.c, stepped by fja_app.c). */
+typedef struct {
+    fja_ident_cfg_t cfg; /**< the running identification's configuration */
+    fja_ident_t gen;     /**< its generator (points at cfg) */
+} fja_app_ident_run_t;
+
+/** A joint-encoder calibration run (fja_app_cal.c). */
+typedef struct {
+    float theta0_rad;    /**< set point at the start */
+    float step_rad;      /**< set-point travel per tick, signed */
+    float err_scale;     /**< deflection numerator to joint counts: -1 / (2 mult_h) */
+    uint32_t ramp_start; /**< run ticks: the ramp starts, the measurement starts, */
+    uint32_t meas_start; /**<   ends, the ramp ends */
+    uint32_t meas_end;
+    uint32_t ramp_end;
+    fja_cal_cfg_t result; /**< the last accepted fit */
+    fja_cal_acc_t acc;    /**< the run's measurement */
+} fja_app_cal_run_t;
+
+/** The tick's CAN frames (fja_app.c): taken at its start, queued to send at its end. */
+typedef struct {
+    fja_hal_can_frame_t rx[FJA_APP_MAX_RX_PER_TICK]; /**< frames taken this tick */
+    uint32_t rx_count;
+    fja_hal_can_frame_t tx[FJA_APP_OUTBOX_FRAMES]; /**< the outbox, in queueing order */
+    uint32_t tx_count;
     uint16_t telemetry_countdown;
     uint8_t telemetry_counter;
-    fja_ident_cfg_t ident_cfg; /**< the running identification's configuration */
-    fja_ident_t ident;         /**< its generator (points at ident_cfg) */
-    fja_app_telemetry_t tel;
-    /* Last, the calibration's large parts: the fields above stay within the
-     * short load offsets of the target (VLDR reaches 1020 bytes). */
-    /* A joint-encoder calibration run (fja_app_cal.c). */
-    float cal_theta0_rad;      /**< set point at the start */
-    float cal_step_rad;        /**< set-point travel per tick, signed */
-    float cal_err_scale;       /**< deflection numerator to joint counts: -1 / (2 mult_h) */
-    uint32_t cal_ramp_start;   /**< run ticks: the ramp starts, the measurement starts, */
-    uint32_t cal_meas_start;   /**<   ends, the ramp ends */
-    uint32_t cal_meas_end;
-    uint32_t cal_ramp_end;
-    fja_cal_cfg_t cal_result;  /**< the last accepted fit */
-    fja_cal_t joint_cal;       /**< the joint encoder's correction table (cfg.joint_cal) */
-    fja_cal_acc_t cal_acc;     /**< the run's measurement */
+} fja_app_io_t;
+
+/** Instance (RAM); treat as opaque (the accessors below read it). */
+typedef struct {
+    const fja_app_cfg_t *cfg;
+    fja_ctrl_t ctrl;
+    fja_enc_t motor; /**< encoder front ends (fja_enc.h) */
+    fja_enc_t joint;
+    fja_defl_t defl; /**< exact deflection from the two counts (fja_defl.h) */
+    fja_app_sup_t sup;
+    fja_app_cmd_state_t cmd;
+    fja_app_params_link_t params;
+    fja_app_ident_run_t ident;
+    fja_app_telemetry_t tel; /**< each part fills its own fields */
+    /* Last, the large parts: the fields above stay within the short load
+     * offsets of the target (VLDR reaches 1020 bytes). */
+    fja_app_cal_run_t cal;
+    fja_cal_t joint_cal; /**< the joint encoder's correction table (cfg.joint_cal) */
+    fja_app_io_t io;
 } fja_app_t;
 
 /**
@@ -524,6 +581,27 @@ int fja_app_cal_result(const fja_app_t *app, fja_cal_cfg_t *out);
 
 /** Last tick's telemetry. */
 const fja_app_telemetry_t *fja_app_telemetry(const fja_app_t *app);
+
+/*
+ * Read-only views of the instance, for tests and diagnostics (any context;
+ * app must not be NULL).  The controller's own accessors (fja_ctrl.h) apply
+ * to fja_app_ctrl's result.
+ */
+
+/** The application's controller. */
+const fja_ctrl_t *fja_app_ctrl(const fja_app_t *app);
+
+/** The set point the application last gave the controller. */
+const fja_ctrl_setpoint_t *fja_app_setpoint(const fja_app_t *app);
+
+/** The tick period, us (cfg.ctrl.design.period_s, rounded), that the deadline check uses. */
+uint32_t fja_app_period_us(const fja_app_t *app);
+
+/** Ticks left of an ARM_IDENT window; 0: not armed. */
+uint32_t fja_app_arm_ticks_left(const fja_app_t *app);
+
+/** A joint-encoder correction (cfg.joint_cal, non-zero) is applied to the joint readings. */
+bool fja_app_joint_cal_active(const fja_app_t *app);
 
 #ifdef __cplusplus
 }

@@ -18,6 +18,9 @@
 #include "fja_app.h"
 #include "fja_app_internal.h"
 
+/* It owns app->cal and the calibration fields of app->tel, and sets the
+ * set point of its run in app->cmd; it never calls the HAL. */
+
 #define TWO_PI_F 6.28318530717959f
 
 /* Speed dither: relative amplitude, and period in ticks (not a divisor of
@@ -53,7 +56,7 @@ int fja_app_cal_result(const fja_app_t *app, fja_cal_cfg_t *out)
     if (app->tel.cal_state != FJA_CAL_DONE) {
         return FJA_ERR_STATE;
     }
-    *out = app->cal_result;
+    *out = app->cal.result;
     return FJA_OK;
 }
 
@@ -83,7 +86,7 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
     }
     const float period_s = cfg->ctrl.design.period_s;
     const fja_ctrl_setpoint_t sp = {
-        .tau_des_nm = app->sp.tau_des_nm,
+        .tau_des_nm = app->cmd.sp.tau_des_nm,
         .imp_setpoint_rad = fja_enc_angle_rad(&app->joint),
         .imp_stiffness_nm_rad = FJA_APP_CAL_STIFFNESS_NM_RAD,
         .imp_damping_nms = FJA_APP_CAL_DAMPING_NMS,
@@ -94,27 +97,28 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
         err = fja_ctrl_set_mode(&app->ctrl, FJA_MODE_IMPEDANCE);
     }
     if (err != FJA_OK) {
-        (void)fja_ctrl_set_setpoint(&app->ctrl, &app->sp);
+        (void)fja_ctrl_set_setpoint(&app->ctrl, &app->cmd.sp);
         return err;
     }
-    app->sp = sp;
-    app->arm_left = 0u; /* one start per arming */
-    app->cal_theta0_rad = sp.imp_setpoint_rad;
-    app->cal_step_rad = v * period_s;
+    app->cmd.sp = sp;
+    app->cmd.arm_left = 0u; /* one start per arming */
+    fja_app_cal_run_t *run = &app->cal;
+    run->theta0_rad = sp.imp_setpoint_rad;
+    run->step_rad = v * period_s;
     /* mult_h = dir_h L / cpr_h: a joint count is 2 mult_h units of pi / L,
      * and reading - motor is minus the deflection */
-    app->cal_err_scale = -0.5f / fja_enc_count_to_float(app->defl.mult_h);
+    run->err_scale = -0.5f / fja_enc_count_to_float(app->defl.mult_h);
     const uint32_t hold = ticks_of(FJA_APP_CAL_HOLD_S, period_s);
     const uint32_t lead = ticks_of(FJA_APP_CAL_LEAD_RAD / av, period_s);
     const uint32_t rev = ticks_of((float)revs * TWO_PI_F / av, period_s);
-    app->cal_ramp_start = hold;
-    app->cal_meas_start = hold + lead;
-    app->cal_meas_end = hold + lead + rev;
-    app->cal_ramp_end = hold + lead + rev + lead;
-    fja_cal_acc_start(&app->cal_acc, app->cfg->joint_enc.modulus);
+    run->ramp_start = hold;
+    run->meas_start = hold + lead;
+    run->meas_end = hold + lead + rev;
+    run->ramp_end = hold + lead + rev + lead;
+    fja_cal_acc_start(&run->acc, app->cfg->joint_enc.modulus);
     app->tel.cal_state = FJA_CAL_RUNNING;
     app->tel.cal_tick = 0u;
-    app->tel.cal_length_ticks = app->cal_ramp_end + hold;
+    app->tel.cal_length_ticks = run->ramp_end + hold;
     app->tel.cal_residual_counts = 0.0f;
     app->tel.cal_max_dev_counts = 0.0f;
     app->tel.cal_staged = false;
@@ -134,10 +138,11 @@ void fja_app_cal_before_ctrl(fja_app_t *app, uint32_t joint_raw, bool sensors_ok
     if (!fja_app_cal_running(app)) {
         return;
     }
+    const fja_app_cal_run_t *run = &app->cal;
     const uint32_t n = app->tel.cal_tick;
     uint32_t m = 0u; /* ticks of ramp so far */
-    if (n > app->cal_ramp_start) {
-        m = (n < app->cal_ramp_end ? n : app->cal_ramp_end) - app->cal_ramp_start;
+    if (n > run->ramp_start) {
+        m = (n < run->ramp_end ? n : run->ramp_end) - run->ramp_start;
     }
     /* Speed dither: the speed is v (1 + FJA_APP_CAL_DITHER q / (P/4)), q a
      * triangle in [-P/4, P/4] of period P ticks, so the joint count's
@@ -152,13 +157,12 @@ void fja_app_cal_before_ctrl(fja_app_t *app, uint32_t joint_raw, bool sensors_ok
     const float q_int = (ph < half) ? 0.5f * ph * (ph - half)              /* <= 0 */
                                     : 0.5f * (ph - half) * ((float)p - ph); /* >= 0 */
     const float dither = FJA_APP_CAL_DITHER * q_int / (0.25f * (float)p);
-    app->sp.imp_setpoint_rad =
-        app->cal_theta0_rad + ((float)m + dither) * app->cal_step_rad;
-    (void)fja_ctrl_set_setpoint(&app->ctrl, &app->sp); /* finite: cannot be refused */
+    app->cmd.sp.imp_setpoint_rad = run->theta0_rad + ((float)m + dither) * run->step_rad;
+    (void)fja_ctrl_set_setpoint(&app->ctrl, &app->cmd.sp); /* finite: cannot be refused */
     int64_t num;
-    if (sensors_ok && n >= app->cal_meas_start && n < app->cal_meas_end &&
+    if (sensors_ok && n >= run->meas_start && n < run->meas_end &&
         fja_defl_numerator(&app->defl, &app->motor, &app->joint, &num)) {
-        fja_cal_acc_add(&app->cal_acc, joint_raw, fja_enc_count_to_float(num) * app->cal_err_scale);
+        fja_cal_acc_add(&app->cal.acc, joint_raw, fja_enc_count_to_float(num) * run->err_scale);
     }
 }
 
@@ -167,7 +171,7 @@ void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out)
     if (!fja_app_cal_running(app)) {
         return;
     }
-    app->tel.cal_max_dev_counts = app->cal_acc.max_dev_counts;
+    app->tel.cal_max_dev_counts = app->cal.acc.max_dev_counts;
     if (out->fault != 0u) {
         fja_app_end_cal(app, FJA_CAL_ABORTED);
         return;
@@ -179,12 +183,12 @@ void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out)
     /* The last tick: fit (a few thousand operations, once), DISABLED. */
     float rms = 0.0f;
     fja_cal_cfg_t c;
-    const fja_cal_state_t st = fja_cal_acc_fit(&app->cal_acc, &c, &rms);
+    const fja_cal_state_t st = fja_cal_acc_fit(&app->cal.acc, &c, &rms);
     app->tel.cal_residual_counts = rms;
     if (st == FJA_CAL_DONE) {
-        app->cal_result = c;
-        if (app->staged != NULL && !app->save_pending) {
-            app->staged->joint_cal = c;
+        app->cal.result = c;
+        if (app->params.staged != NULL && !app->params.save_pending) {
+            app->params.staged->joint_cal = c;
             app->tel.cal_staged = true;
         }
     }

@@ -1,7 +1,10 @@
 /*
  * fja_app_cmd.c - the application's command handling (see fja_app.h):
- * fja_app_command, the CAN receive path and its ERROR replies, and the
- * start and end of an identification.
+ * fja_app_command, the received frames and their ERROR replies, the
+ * command watchdog, and the start and end of an identification.  It owns
+ * app->cmd, app->ident and app->params and the command fields of app->tel;
+ * it takes the tick's received frames as data and queues its answers; it
+ * never calls the HAL.
  */
 #include <math.h>
 #include <stddef.h>
@@ -54,7 +57,7 @@ static bool ident_allowed(const fja_app_t *app)
 {
     return app->cfg->joint_grounded && fja_ctrl_mode(&app->ctrl) == FJA_MODE_DISABLED &&
            fja_ctrl_fault(&app->ctrl) == 0u && !fja_app_ident_running(app) &&
-           !fja_app_cal_running(app) && !app->save_pending;
+           !fja_app_cal_running(app) && !app->params.save_pending;
 }
 
 static int arm_ident(fja_app_t *app)
@@ -62,8 +65,8 @@ static int arm_ident(fja_app_t *app)
     if (!ident_allowed(app)) {
         return FJA_ERR_STATE;
     }
-    app->arm_left = app->cfg->arm_window_ticks;
-    app->arm_joint_count = fja_enc_count(&app->joint);
+    app->cmd.arm_left = app->cfg->arm_window_ticks;
+    app->cmd.arm_joint_count = fja_enc_count(&app->joint);
     return FJA_OK;
 }
 
@@ -71,8 +74,8 @@ bool fja_app_armed(const fja_app_t *app)
 {
     /* Armed, within the window, and the joint has not moved since (by more
      * than the encoder's own count of jitter): a grounded joint stays put. */
-    const int64_t moved = fja_enc_count(&app->joint) - app->arm_joint_count;
-    return ident_allowed(app) && app->arm_left != 0u && moved <= FJA_APP_ARM_STILL_COUNTS &&
+    const int64_t moved = fja_enc_count(&app->joint) - app->cmd.arm_joint_count;
+    return ident_allowed(app) && app->cmd.arm_left != 0u && moved <= FJA_APP_ARM_STILL_COUNTS &&
            moved >= -FJA_APP_ARM_STILL_COUNTS;
 }
 
@@ -88,23 +91,23 @@ static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
      * the configuration's home. */
     fja_ident_cfg_t ic;
     ident_cfg_of(app->cfg, cmd, &ic);
-    const int err = fja_ident_init(&app->ident, &ic);
+    const int err = fja_ident_init(&app->ident.gen, &ic);
     if (err != FJA_OK) {
         return err;
     }
-    app->arm_left = 0u; /* one start per arming */
-    app->ident_cfg = ic;
-    (void)fja_ident_init(&app->ident, &app->ident_cfg); /* same values: cannot fail */
+    app->cmd.arm_left = 0u; /* one start per arming */
+    app->ident.cfg = ic;
+    (void)fja_ident_init(&app->ident.gen, &app->ident.cfg); /* same values: cannot fail */
     app->tel.ident_state = FJA_APP_IDENT_RUNNING;
     app->tel.ident_tick = 0u;
-    app->tel.ident_length_ticks = fja_ident_length_ticks(&app->ident);
+    app->tel.ident_length_ticks = fja_ident_length_ticks(&app->ident.gen);
     return FJA_OK;
 }
 
 void fja_app_end_ident(fja_app_t *app, fja_app_ident_state_t how)
 {
     if (fja_app_ident_running(app)) {
-        fja_ident_abort(&app->ident);
+        fja_ident_abort(&app->ident.gen);
         app->tel.ident_state = how;
     }
 }
@@ -122,7 +125,7 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value)
         return FJA_OK;
     }
     if (index == FJA_PARAMS_INDEX_BOOT) {
-        *value = (uint32_t)app->boot_status;
+        *value = (uint32_t)app->params.boot_status;
         return FJA_OK;
     }
     if (index == FJA_PARAMS_INDEX_WARNINGS) {
@@ -133,10 +136,10 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value)
         *value = (uint32_t)app->tel.cal_state;
         return FJA_OK;
     }
-    if (app->staged == NULL) {
+    if (app->params.staged == NULL) {
         return FJA_ERR_STATE;
     }
-    return fja_params_get(app->staged, index, value);
+    return fja_params_get(app->params.staged, index, value);
 }
 
 int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_app_cfg_t *staged)
@@ -148,28 +151,29 @@ int fja_app_attach_params(fja_app_t *app, struct fja_params_store *store, fja_ap
         return FJA_ERR_STATE;
     }
     *staged = *app->cfg;
-    app->store = store;
-    app->staged = staged;
+    app->params.store = store;
+    app->params.staged = staged;
     return FJA_OK;
 }
 
 bool fja_app_service(fja_app_t *app)
 {
-    if (app == NULL || !app->save_pending || app->store == NULL) {
+    fja_app_params_link_t *pl = (app == NULL) ? NULL : &app->params;
+    if (pl == NULL || !pl->save_pending || pl->store == NULL) {
         return false;
     }
-    app->save_result = fja_params_save(app->store, app->staged);
+    pl->save_result = fja_params_save(pl->store, pl->staged);
     /* A save may stall the core (a flash erase on a single-bank part): the
      * next interval is not a tick's and is not checked. */
-    app->have_time = false;
-    app->save_pending = false;
-    app->save_done = true;
+    fja_app_sup_skip_interval(&app->sup);
+    pl->save_pending = false;
+    pl->save_done = true;
     return true;
 }
 
 bool fja_app_save_pending(const fja_app_t *app)
 {
-    return app != NULL && app->save_pending;
+    return app != NULL && app->params.save_pending;
 }
 
 /* The staged configuration may change unless a save is reading it. */
@@ -179,24 +183,25 @@ static int param_cmd(fja_app_t *app, const fja_cmd_t *cmd)
     if (cmd->kind == FJA_CMD_PARAM_READ) {
         return fja_app_param_read(app, cmd->param_index, &v);
     }
-    if (app->staged == NULL || app->store == NULL || app->save_pending) {
+    fja_app_params_link_t *pl = &app->params;
+    if (pl->staged == NULL || pl->store == NULL || pl->save_pending) {
         return FJA_ERR_STATE;
     }
     switch (cmd->kind) {
     case FJA_CMD_PARAM_WRITE:
-        return fja_params_set(app->staged, cmd->param_index, cmd->param_value);
+        return fja_params_set(pl->staged, cmd->param_index, cmd->param_value);
     case FJA_CMD_PARAM_SAVE:
         /* Only with the drive off: the save may stall the core (fja_app.h). */
         if (fja_ctrl_mode(&app->ctrl) != FJA_MODE_DISABLED || fja_app_ident_running(app)) {
             return FJA_ERR_STATE;
         }
-        app->save_pending = true;
+        pl->save_pending = true;
         return FJA_OK;
     case FJA_CMD_PARAM_RESTORE:
-        fja_app_cfg_default(app->staged);
+        fja_app_cfg_default(pl->staged);
         return FJA_OK;
     default: /* FJA_CMD_PARAM_REVERT */
-        *app->staged = *app->cfg;
+        *pl->staged = *app->cfg;
         return FJA_OK;
     }
 }
@@ -226,7 +231,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
             return FJA_ERR_RANGE;
         }
-        if ((fja_app_ident_running(app) || fja_app_cal_running(app) || app->save_pending) &&
+        if ((fja_app_ident_running(app) || fja_app_cal_running(app) || app->params.save_pending) &&
             cmd->mode != FJA_MODE_DISABLED) {
             return FJA_ERR_STATE; /* stop the identification or calibration first; a save
                                      keeps the drive off */
@@ -245,7 +250,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
          * were checked when they were set) */
         err = fja_ctrl_set_torque(&app->ctrl, cmd->tau_des_nm);
         if (err == FJA_OK) {
-            app->sp.tau_des_nm = cmd->tau_des_nm;
+            app->cmd.sp.tau_des_nm = cmd->tau_des_nm;
         }
         break;
     case FJA_CMD_SET_IMPEDANCE:
@@ -255,7 +260,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f) {
             return FJA_ERR_RANGE;
         }
-        sp = app->sp;
+        sp = app->cmd.sp;
         sp.imp_setpoint_rad = cmd->imp_setpoint_rad;
         sp.imp_stiffness_nm_rad = cmd->imp_stiffness_nm_rad;
         sp.imp_damping_nms = cmd->imp_damping_nms;
@@ -274,7 +279,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         }
         err = fja_ctrl_set_structure(&app->ctrl, cmd->structure);
         if (err == FJA_OK) {
-            app->structure = cmd->structure;
+            app->cmd.structure = cmd->structure;
         }
         break;
     case FJA_CMD_START_IDENT:
@@ -307,16 +312,15 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         return err;
     }
     if (cmd->kind == FJA_CMD_SET_IMPEDANCE) {
-        app->sp = sp;
+        app->cmd.sp = sp;
     }
-    app->since_command = 0u;
+    app->cmd.since_command = 0u;
     return FJA_OK;
 }
 
 /* ---- CAN receive ------------------------------------------------------------- */
 
-static void reject_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f, int reason,
-                         int app_err)
+static void reject_frame(fja_app_t *app, const fja_hal_can_frame_t *f, int reason, int app_err)
 {
     app->tel.can_rx_rejected++;
     app->tel.last_reject_reason = reason;
@@ -327,9 +331,9 @@ static void reject_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
         .app_err = (int8_t)app_err,
         .reject_count = (uint8_t)(app->tel.can_rx_rejected & 0xFFu),
     };
-    fja_hal_can_frame_t reply;
-    if (fja_can_encode_error(app->cfg->can_node_id, &e, &reply) == FJA_CAN_OK) {
-        fja_app_send_frame(app, hal, &reply);
+    fja_hal_can_frame_t *reply = fja_app_outbox_slot(app);
+    if (reply != NULL && fja_can_encode_error(app->cfg->can_node_id, &e, reply) == FJA_CAN_OK) {
+        fja_app_outbox_commit(app);
     }
 }
 
@@ -349,7 +353,7 @@ static bool broadcast_allowed(fja_cmd_kind_t kind)
     }
 }
 
-static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f)
+static void handle_frame(fja_app_t *app, const fja_hal_can_frame_t *f)
 {
     fja_cmd_t cmd;
     const int rc = fja_can_decode_cmd(f, app->cfg->can_node_id, &cmd);
@@ -358,18 +362,18 @@ static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
         return;
     }
     if (rc != FJA_CAN_OK) {
-        reject_frame(app, hal, f, rc, FJA_OK);
+        reject_frame(app, f, rc, FJA_OK);
         return;
     }
     /* Identification drives a joint by itself, and a parameter write or
      * save changes one joint's configuration: never from a broadcast. */
     if (!broadcast_allowed(cmd.kind) && (f->id & 0x3Fu) == FJA_CAN_NODE_BROADCAST) {
-        reject_frame(app, hal, f, FJA_CAN_ERR_BROADCAST, FJA_OK);
+        reject_frame(app, f, FJA_CAN_ERR_BROADCAST, FJA_OK);
         return;
     }
     const int err = fja_app_command(app, &cmd);
     if (err != FJA_OK) {
-        reject_frame(app, hal, f, FJA_CAN_ERR_REJECTED, err);
+        reject_frame(app, f, FJA_CAN_ERR_REJECTED, err);
         return;
     }
     app->tel.can_rx_ok++;
@@ -394,29 +398,40 @@ static void handle_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame
     default:
         return; /* SAVE answers when it is done (fja_app_service, then a step) */
     }
-    fja_app_send_param_value(app, hal, &pv);
+    fja_app_queue_param_value(app, &pv);
 }
 
-void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal)
+void fja_app_cmd_tick(fja_app_t *app, const fja_hal_can_frame_t *rx, uint32_t n)
 {
-    for (uint32_t n = 0; n < FJA_APP_MAX_RX_PER_TICK; ++n) {
-        fja_hal_can_frame_t f;
-        const int rc = fja_hal_can_receive(hal, &f);
-        if (rc == FJA_HAL_ERR_EMPTY) {
-            break;
-        }
-        if (rc != FJA_HAL_OK) {
-            app->tel.hal_errors++;
-            break;
-        }
-        handle_frame(app, hal, &f);
+    fja_app_cmd_state_t *cs = &app->cmd;
+    /* The timeout counts first, so a command taken this tick restarts it at
+     * zero. */
+    if (cs->since_command < UINT32_MAX) {
+        cs->since_command++;
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+        /* Decoded from a copy on the stack, which nothing else can reach:
+         * the compiler then keeps the decoded command in registers rather
+         * than ordering its stores against reads of the instance. */
+        const fja_hal_can_frame_t f = rx[i];
+        handle_frame(app, &f);
+    }
+    /* The mode of the last tick's output: one tick late, which a timeout of
+     * many ticks does not notice, and it leaves the controller opaque. */
+    const uint16_t timeout = app->cfg->command_timeout_ticks;
+    if (timeout != 0u && cs->since_command >= timeout &&
+        (app->tel.ctrl.mode != FJA_MODE_DISABLED || fja_app_ident_running(app))) {
+        fja_app_trip(app, FJA_APP_FAULT_WATCHDOG, (float)cs->since_command);
+    }
+    if (cs->arm_left > 0u) {
+        cs->arm_left--;
     }
 }
 
-void fja_app_send_param_value(fja_app_t *app, fja_hal_t *hal, const fja_can_param_value_t *pv)
+void fja_app_queue_param_value(fja_app_t *app, const fja_can_param_value_t *pv)
 {
-    fja_hal_can_frame_t r;
-    if (fja_can_encode_param_value(app->cfg->can_node_id, pv, &r) == FJA_CAN_OK) {
-        fja_app_send_frame(app, hal, &r);
+    fja_hal_can_frame_t *r = fja_app_outbox_slot(app);
+    if (r != NULL && fja_can_encode_param_value(app->cfg->can_node_id, pv, r) == FJA_CAN_OK) {
+        fja_app_outbox_commit(app);
     }
 }

@@ -1,7 +1,10 @@
 /*
  * fja_app_internal.h - what the application's own files share (fja_app.c,
- * fja_app_cmd.c); not part of the API.  Every function here runs in the
- * control interrupt's context, on an initialised instance.
+ * fja_app_sup.c, fja_app_cmd.c, fja_app_cal.c); not part of the API.  Every
+ * function here runs in the control interrupt's context, on an initialised
+ * instance.  None of them calls the HAL: they take the tick's inputs as
+ * data and queue the frames they want sent in the instance's outbox, which
+ * fja_app.c sends at the end of the tick.
  */
 #ifndef FJA_APP_INTERNAL_H
 #define FJA_APP_INTERNAL_H
@@ -17,14 +20,34 @@ bool fja_app_ident_running(const fja_app_t *app);
 /** End a running identification, recording how; no-op when none runs. */
 void fja_app_end_ident(fja_app_t *app, fja_app_ident_state_t how);
 
-/** Send one frame; a refused frame is counted (can_tx_dropped, hal_errors). */
-void fja_app_send_frame(fja_app_t *app, fja_hal_t *hal, const fja_hal_can_frame_t *f);
+/**
+ * The outbox's next free frame to encode into, or NULL when it is full (the
+ * frame is then counted in can_tx_dropped, as one the HAL's queue refuses);
+ * fja_app_outbox_commit queues it.
+ */
+static inline fja_hal_can_frame_t *fja_app_outbox_slot(fja_app_t *app)
+{
+    if (app->io.tx_count >= FJA_APP_OUTBOX_FRAMES) {
+        app->tel.can_tx_dropped++;
+        return NULL;
+    }
+    return &app->io.tx[app->io.tx_count];
+}
 
-/** Take at most FJA_APP_MAX_RX_PER_TICK waiting frames and apply them. */
-void fja_app_receive_frames(fja_app_t *app, fja_hal_t *hal);
+static inline void fja_app_outbox_commit(fja_app_t *app)
+{
+    app->io.tx_count++;
+}
 
-/** Send a PARAM_VALUE answer. */
-void fja_app_send_param_value(fja_app_t *app, fja_hal_t *hal, const fja_can_param_value_t *pv);
+/**
+ * The tick's commands: the command watchdog's count, the received frames
+ * (rx[0 .. n - 1], each applied and answered), the watchdog's check and the
+ * ARM_IDENT window's count.
+ */
+void fja_app_cmd_tick(fja_app_t *app, const fja_hal_can_frame_t *rx, uint32_t n);
+
+/** Queue a PARAM_VALUE answer. */
+void fja_app_queue_param_value(fja_app_t *app, const fja_can_param_value_t *pv);
 
 /* ---- joint-encoder calibration (fja_app_cal.c) ---- */
 
@@ -62,27 +85,37 @@ void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out);
  * Latch a cause: the controller's matching fault bit (zero current from its
  * next step; the caller zeroes this tick's output when the step has run),
  * and, the first time since the last clear, the counter, the first-cause
- * record and a FAULT frame.
+ * record and a queued FAULT frame.
  */
-void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float value);
+void fja_app_trip(fja_app_t *app, fja_app_fault_t code, float value);
 
 /** Forget the latched causes (CLEAR_FAULT); the counters stay. */
 void fja_app_sup_clear(fja_app_t *app);
 
-/** The interval since the previous step, from the HAL clock. */
-void fja_app_sup_timing(fja_app_t *app, fja_hal_t *hal);
+/** Supervision's state at init: the tick period for the deadline check. */
+void fja_app_sup_init(fja_app_sup_t *sup, uint32_t period_us);
 
-/** The CAN port's state: bus-off or stopped is a fault. */
-void fja_app_sup_bus(fja_app_t *app, fja_hal_t *hal);
+/** The next interval is not a tick's (the core may have stalled): do not check it. */
+void fja_app_sup_skip_interval(fja_app_sup_t *sup);
+
+/** The interval since the previous step, from the clock read at the tick's start. */
+void fja_app_sup_timing(fja_app_t *app, uint64_t now_us);
+
+/**
+ * The CAN port's state as read at the tick's start (NULL: it could not be
+ * read): bus-off or stopped is a fault.
+ */
+void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st);
 
 /** Encoder faults, then the joint-jump and deflection-rate bounds. */
-void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool motor_ok,
-                          bool joint_ok);
+void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool joint_ok);
 
 /**
  * After the controller's step: its own new faults as causes, a non-finite
- * command, the DOB bound; out is made to show what latched.
+ * command, the DOB bound (with the controller's structure); out is made to
+ * show what latched.
  */
-void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint32_t fault_before);
+void fja_app_sup_ctrl(fja_app_t *app, fja_ctrl_out_t *out, uint32_t fault_before,
+                      fja_structure_t structure);
 
 #endif /* FJA_APP_INTERNAL_H */

@@ -4,6 +4,8 @@
  * events, the deadline check, the bus state, the encoder faults and the
  * plausibility of the two encoders, and the checks on the controller's
  * output (its own faults, the DOB bound, a non-finite command).
+ * It owns app->sup and the supervision fields of app->tel, raises faults
+ * in the controller, and queues FAULT frames; it never calls the HAL.
  */
 #include <math.h>
 #include <stddef.h>
@@ -31,7 +33,7 @@ static uint32_t ctrl_bit_of(fja_app_fault_t code)
     }
 }
 
-void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float value)
+void fja_app_trip(fja_app_t *app, fja_app_fault_t code, float value)
 {
     fja_app_telemetry_t *tel = &app->tel;
     fja_ctrl_raise_fault(&app->ctrl, ctrl_bit_of(code));
@@ -51,9 +53,9 @@ void fja_app_trip(fja_app_t *app, fja_hal_t *hal, fja_app_fault_t code, float va
         .tick = tel->ticks,
         .value = value,
     };
-    fja_hal_can_frame_t f;
-    if (hal != NULL && fja_can_encode_fault(app->cfg->can_node_id, &ev, &f) == FJA_CAN_OK) {
-        fja_app_send_frame(app, hal, &f);
+    fja_hal_can_frame_t *f = fja_app_outbox_slot(app);
+    if (f != NULL && fja_can_encode_fault(app->cfg->can_node_id, &ev, f) == FJA_CAN_OK) {
+        fja_app_outbox_commit(app);
     }
 }
 
@@ -73,48 +75,55 @@ static uint32_t popcount32(uint32_t v)
     return (v * 0x01010101u) >> 24;
 }
 
-void fja_app_sup_timing(fja_app_t *app, fja_hal_t *hal)
+void fja_app_sup_init(fja_app_sup_t *sup, uint32_t period_us)
 {
-    const uint64_t now_us = fja_hal_time_us(hal);
-    if (app->have_time) {
+    sup->period_us = period_us;
+}
+
+void fja_app_sup_skip_interval(fja_app_sup_t *sup)
+{
+    sup->have_time = false;
+}
+
+void fja_app_sup_timing(fja_app_t *app, uint64_t now_us)
+{
+    fja_app_sup_t *sup = &app->sup;
+    if (sup->have_time) {
         /* A clock that went backwards reads as a huge interval: late. */
-        const uint64_t dt_us = now_us - app->prev_time_us;
+        const uint64_t dt_us = now_us - sup->prev_time_us;
         /* In 32 bits while the interval is below 2^31 us (period_us <= 1e6,
          * so 2 dt and 3 p fit); a longer one is late in any case. */
         bool miss = true;
         uint32_t dt32 = UINT32_MAX;
         if ((dt_us >> 31) == 0u) {
-            const uint32_t p = app->period_us;
+            const uint32_t p = sup->period_us;
             dt32 = (uint32_t)dt_us;
             miss = (2u * dt32 > 3u * p) || (2u * dt32 < p);
         } else if (dt_us <= UINT32_MAX) {
             dt32 = (uint32_t)dt_us;
         }
         app->tel.last_interval_us = dt32;
-        app->miss_history = (app->miss_history << 1) | (miss ? 1u : 0u);
+        sup->miss_history = (sup->miss_history << 1) | (miss ? 1u : 0u);
         if (miss) {
             app->tel.deadline_misses++;
         }
         const uint8_t limit = app->cfg->deadline_miss_limit;
         /* popcount >= limit >= 1 needs a bit set: most ticks skip the count */
-        if (limit != 0u && app->miss_history != 0u && popcount32(app->miss_history) >= limit) {
-            fja_app_trip(app, hal, FJA_APP_FAULT_DEADLINE, (float)app->tel.last_interval_us);
+        if (limit != 0u && sup->miss_history != 0u && popcount32(sup->miss_history) >= limit) {
+            fja_app_trip(app, FJA_APP_FAULT_DEADLINE, (float)app->tel.last_interval_us);
         }
     }
-    app->prev_time_us = now_us;
-    app->have_time = true;
+    sup->prev_time_us = now_us;
+    sup->have_time = true;
 }
 
-void fja_app_sup_bus(fja_app_t *app, fja_hal_t *hal)
+void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st)
 {
-    fja_hal_can_status_t st;
-    const int rc = fja_hal_can_status(hal, &st);
-    if (rc != FJA_HAL_OK) {
-        app->tel.hal_errors++;
+    if (st == NULL) {
         return; /* no state to judge; the watchdog covers a port that hears nothing */
     }
-    if (st.state == FJA_HAL_CAN_BUS_OFF || st.state == FJA_HAL_CAN_STOPPED) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_BUS_OFF, (float)st.tx_errors);
+    if (st->state == FJA_HAL_CAN_BUS_OFF || st->state == FJA_HAL_CAN_STOPPED) {
+        fja_app_trip(app, FJA_APP_FAULT_BUS_OFF, (float)st->tx_errors);
     }
 }
 
@@ -124,46 +133,46 @@ static float rad_per_count(const fja_enc_t *e)
     return 2.0f * e->half_count_rad;
 }
 
-void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool motor_ok,
-                          bool joint_ok)
+void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool joint_ok)
 {
     const fja_app_cfg_t *cfg = app->cfg;
+    fja_app_sup_t *sup = &app->sup;
     if (!motor_ok) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_ENC_MOTOR,
+        fja_app_trip(app, FJA_APP_FAULT_ENC_MOTOR,
                      readout_ok ? (float)fja_enc_bad_reason(&app->motor) : 4.0f);
     }
     if (!joint_ok) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_ENC_JOINT,
+        fja_app_trip(app, FJA_APP_FAULT_ENC_JOINT,
                      readout_ok ? (float)fja_enc_bad_reason(&app->joint) : 4.0f);
     }
-    if (app->ticks_since_good < UINT32_MAX) {
-        app->ticks_since_good++;
+    if (sup->ticks_since_good < UINT32_MAX) {
+        sup->ticks_since_good++;
     }
     if (!(motor_ok && joint_ok)) {
-        app->dob_settle = 0u;
+        sup->dob_settle = 0u;
         return;
     }
-    if (app->dob_settle < FJA_APP_DOB_SETTLE_TICKS) {
-        app->dob_settle++;
+    if (sup->dob_settle < FJA_APP_DOB_SETTLE_TICKS) {
+        sup->dob_settle++;
     }
     const int64_t m = fja_enc_count(&app->motor);
     const int64_t j = fja_enc_count(&app->joint);
-    if (app->have_prev_counts) {
+    if (sup->have_prev_counts) {
         /* Over n ticks since the last tick with both readings good, the
          * joint moves at most joint_speed_max n T, plus one count of
          * quantisation; the deflection changes at most by what both
          * encoders may move (the motor bounded by the controller's
          * velocity limit). */
-        const float t_s = (float)app->ticks_since_good * cfg->ctrl.design.period_s;
+        const float t_s = (float)sup->ticks_since_good * cfg->ctrl.design.period_s;
         const float qj = fabsf(rad_per_count(&app->joint));
         const float qm = fabsf(rad_per_count(&app->motor));
         const float dj =
-            fja_enc_count_to_float(j - app->prev_joint_count) * rad_per_count(&app->joint);
+            fja_enc_count_to_float(j - sup->prev_joint_count) * rad_per_count(&app->joint);
         const float dm =
-            fja_enc_count_to_float(m - app->prev_motor_count) * rad_per_count(&app->motor);
+            fja_enc_count_to_float(m - sup->prev_motor_count) * rad_per_count(&app->motor);
         const float ddefl = dm - dj;
         const float j_rate = fabsf(dj) / t_s;
-        app->motor_rate_rad_s = dm / t_s;
+        sup->motor_rate_rad_s = dm / t_s;
         const float d_rate = fabsf(ddefl) / t_s;
         if (j_rate > app->tel.peak_joint_rate_rad_s) {
             app->tel.peak_joint_rate_rad_s = j_rate;
@@ -172,35 +181,36 @@ void fja_app_sup_encoders(fja_app_t *app, fja_hal_t *hal, bool readout_ok, bool 
             app->tel.peak_deflection_rate_rad_s = d_rate;
         }
         if (fabsf(dj) > cfg->joint_speed_max_rad_s * t_s + qj) {
-            fja_app_trip(app, hal, FJA_APP_FAULT_JOINT_JUMP, j_rate);
+            fja_app_trip(app, FJA_APP_FAULT_JOINT_JUMP, j_rate);
         }
         if (fabsf(ddefl) >
             (cfg->joint_speed_max_rad_s + cfg->ctrl.velocity_max_rad_s) * t_s + qj + qm) {
-            fja_app_trip(app, hal, FJA_APP_FAULT_DEFLECTION_RATE, d_rate);
+            fja_app_trip(app, FJA_APP_FAULT_DEFLECTION_RATE, d_rate);
         }
     }
-    app->prev_motor_count = m;
-    app->prev_joint_count = j;
-    app->ticks_since_good = 0u;
-    app->have_prev_counts = true;
+    sup->prev_motor_count = m;
+    sup->prev_joint_count = j;
+    sup->ticks_since_good = 0u;
+    sup->have_prev_counts = true;
 }
 
-void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint32_t fault_before)
+void fja_app_sup_ctrl(fja_app_t *app, fja_ctrl_out_t *out, uint32_t fault_before,
+                      fja_structure_t structure)
 {
     const fja_app_cfg_t *cfg = app->cfg;
     const uint32_t fresh = out->fault & ~fault_before;
     if ((fresh & FJA_FAULT_DEFLECTION) != 0u) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_DEFLECTION,
+        fja_app_trip(app, FJA_APP_FAULT_DEFLECTION,
                      out->tau_a_nm / cfg->ctrl.design.stiffness_nm_rad);
     }
     if ((fresh & FJA_FAULT_VELOCITY) != 0u) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_VELOCITY, app->motor_rate_rad_s);
+        fja_app_trip(app, FJA_APP_FAULT_VELOCITY, app->sup.motor_rate_rad_s);
     }
     if ((fresh & FJA_FAULT_SENSOR) != 0u) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_SENSOR, 0.0f);
+        fja_app_trip(app, FJA_APP_FAULT_SENSOR, 0.0f);
     }
     if (out->fault == 0u && !isfinite(out->current_a)) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_SENSOR, 0.0f);
+        fja_app_trip(app, FJA_APP_FAULT_SENSOR, 0.0f);
     }
     /* The DOB's equivalent disturbance d = P_n^-1 theta_m - u holds the
      * spring's pull towards the joint, k theta_h (P_n springs the motor to
@@ -210,13 +220,13 @@ void fja_app_sup_ctrl(fja_app_t *app, fja_hal_t *hal, fja_ctrl_out_t *out, uint3
      * for FJA_APP_DOB_SETTLE_TICKS (its start-up transient is no fault). */
     const float dob_rest =
         fabsf(out->dob_nm - cfg->ctrl.design.stiffness_nm_rad * fja_enc_angle_rad(&app->joint));
-    const bool dob_acts = out->mode != FJA_MODE_DISABLED && app->structure == FJA_STRUCT_FULL &&
-                          app->dob_settle >= FJA_APP_DOB_SETTLE_TICKS;
+    const bool dob_acts = out->mode != FJA_MODE_DISABLED && structure == FJA_STRUCT_FULL &&
+                          app->sup.dob_settle >= FJA_APP_DOB_SETTLE_TICKS;
     if (dob_acts && isfinite(dob_rest) && dob_rest > app->tel.peak_dob_nm) {
         app->tel.peak_dob_nm = dob_rest;
     }
     if (dob_acts && !(dob_rest <= cfg->dob_max_nm)) {
-        fja_app_trip(app, hal, FJA_APP_FAULT_DOB, dob_rest);
+        fja_app_trip(app, FJA_APP_FAULT_DOB, dob_rest);
     }
     /* A cause latched after the controller's step: the output of this
      * tick is already the safe one. */

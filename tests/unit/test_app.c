@@ -531,7 +531,7 @@ static void test_app_rejects_non_finite_torque_and_keeps_last_good(void **state)
     assert_int_equal(fja_app_command(&app, &bad), FJA_ERR_NONFINITE);
     bad.tau_des_nm = -INFINITY;
     assert_int_equal(fja_app_command(&app, &bad), FJA_ERR_NONFINITE);
-    assert_true(app.sp.tau_des_nm == 3.0f);
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == 3.0f);
     ticks(20);
     assert_float_equal(tel()->ctrl.tau_des_nm, 3.0f, 1e-5f);
     assert_int_equal(tel()->ctrl.fault, 0);
@@ -567,10 +567,10 @@ static void test_app_cal_is_armed_like_identification(void **state)
     assert_int_equal(start_cal(-1.5f, 0u), FJA_ERR_RANGE);
     assert_int_equal(start_cal(0.0f, 17u), FJA_ERR_RANGE);
     assert_int_equal(tel()->cal_state, FJA_CAL_IDLE); /* refusals changed nothing */
-    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_DISABLED);
+    assert_int_equal(fja_ctrl_mode(fja_app_ctrl(&app)), FJA_MODE_DISABLED);
     assert_int_equal(start_cal(-0.5f, 1u), FJA_OK);
     assert_int_equal(tel()->cal_state, FJA_CAL_RUNNING);
-    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_IMPEDANCE);
+    assert_int_equal(fja_ctrl_mode(fja_app_ctrl(&app)), FJA_MODE_IMPEDANCE);
     /* one start per arming; no other mode while it runs; DISABLED stops it */
     assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE);
     assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
@@ -600,12 +600,12 @@ static void test_app_cal_of_a_joint_that_does_not_turn_is_refused(void **state)
     for (uint32_t i = 0; i < n && tel()->cal_state == FJA_CAL_RUNNING; ++i) {
         ticks(1u);
         if (i == n / 2u) {
-            sp_mid = app.sp.imp_setpoint_rad;
+            sp_mid = fja_app_setpoint(&app)->imp_setpoint_rad;
         }
     }
     assert_true(sp_mid > 2.0f && sp_mid < 4.5f); /* the set point ramped forward */
     assert_int_equal(tel()->cal_state, FJA_CAL_REJ_COVERAGE);
-    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_DISABLED);
+    assert_int_equal(fja_ctrl_mode(fja_app_ctrl(&app)), FJA_MODE_DISABLED);
     assert_false(tel()->cal_staged);
     uint32_t v = 99u;
     assert_int_equal(fja_app_param_read(&app, FJA_PARAMS_INDEX_CAL_STATE, &v), FJA_OK);
@@ -624,7 +624,7 @@ static void test_app_cal_aborts_on_a_fault(void **state)
     ticks(1u);
     assert_int_equal(tel()->cal_state, FJA_CAL_ABORTED);
     assert_true(tel()->current_cmd_a == 0.0f);
-    assert_int_equal(fja_ctrl_mode(&app.ctrl), FJA_MODE_DISABLED);
+    assert_int_equal(fja_ctrl_mode(fja_app_ctrl(&app)), FJA_MODE_DISABLED);
 }
 
 /* The configuration's calibration: refused when bad, or when the joint
@@ -642,7 +642,7 @@ static void test_app_init_checks_the_joint_calibration(void **state)
     assert_int_equal(fja_app_init(&other, &cfg), FJA_ERR_RANGE);
     cfg.joint_enc.counts_per_rev = 16384.0f;
     assert_int_equal(fja_app_init(&other, &cfg), FJA_OK);
-    assert_true(other.joint_cal.active);
+    assert_true(fja_app_joint_cal_active(&other));
 }
 
 static void test_app_rejects_bad_commands_with_state_unchanged(void **state)
@@ -703,8 +703,8 @@ static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint
 {
     run_torque_mode();
     fja_hal_fake_clear_tx(&fake);
-    const fja_ctrl_setpoint_t sp = app.sp;
-    const fja_structure_t structure = app.ctrl.structure;
+    const fja_ctrl_setpoint_t sp = *fja_app_setpoint(&app);
+    const fja_structure_t structure = fja_ctrl_structure(fja_app_ctrl(&app));
     queue_frame(f);
     ticks(1);
     assert_int_equal(tel()->can_rx_rejected, 1);
@@ -720,8 +720,8 @@ static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint
     assert_int_equal(info.function, fn);
     assert_int_equal(info.reject_count, 1);
 
-    assert_memory_equal(&app.sp, &sp, sizeof sp);
-    assert_int_equal(app.ctrl.structure, structure);
+    assert_memory_equal(fja_app_setpoint(&app), &sp, sizeof sp);
+    assert_int_equal(fja_ctrl_structure(fja_app_ctrl(&app)), structure);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
     assert_int_equal(tel()->ctrl.fault, 0);
     ticks(10);
@@ -748,7 +748,7 @@ static void expect_frame_ignored(const fja_hal_can_frame_t *f)
     assert_int_equal(tel()->can_rx_ignored, ignored + 1u);
     assert_int_equal(tel()->can_rx_rejected, 0);
     assert_int_equal(count_tx(&fake, FJA_CAN_FN_ERROR), 0);
-    assert_true(app.sp.tau_des_nm == 4.0f);
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == 4.0f);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
 }
 
@@ -815,8 +815,9 @@ static void test_app_answers_mode_change_while_faulted_with_rejected_error(void 
 {
     (void)state;
     ticks(1);
-    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
+    fake.set_current_rc = FJA_HAL_ERR_IO; /* a refused current write latches a fault */
     ticks(1);
+    fake.set_current_rc = 0;
     fja_hal_fake_clear_tx(&fake);
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
     ticks(1);
@@ -844,7 +845,7 @@ static void test_app_ignores_frame_for_another_node_without_reply(void **state)
     assert_int_equal(tel()->can_rx_ignored, 2);
     assert_int_equal(tel()->can_rx_rejected, 0);
     assert_int_equal(count_tx(&fake, FJA_CAN_FN_ERROR), 0);
-    assert_true(app.sp.tau_des_nm == 4.0f);
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == 4.0f);
 }
 
 /* ---- CAN: applied frames ---------------------------------------------------------------- */
@@ -888,10 +889,10 @@ static void test_app_applies_impedance_frame(void **state)
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_IMPEDANCE});
     ticks(100);
     assert_int_equal(tel()->can_rx_ok, 2);
-    assert_float_equal(app.sp.imp_setpoint_rad, 0.25f, 1e-4f);
-    assert_float_equal(app.sp.imp_stiffness_nm_rad, 40.0f, 1e-3f);
-    assert_float_equal(app.sp.imp_damping_nms, 1.5f, 1e-3f);
-    assert_float_equal(app.sp.imp_tau_offset_nm, -2.0f, 1e-3f);
+    assert_float_equal(fja_app_setpoint(&app)->imp_setpoint_rad, 0.25f, 1e-4f);
+    assert_float_equal(fja_app_setpoint(&app)->imp_stiffness_nm_rad, 40.0f, 1e-3f);
+    assert_float_equal(fja_app_setpoint(&app)->imp_damping_nms, 1.5f, 1e-3f);
+    assert_float_equal(fja_app_setpoint(&app)->imp_tau_offset_nm, -2.0f, 1e-3f);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_IMPEDANCE);
     /* The joint stands at ~0: K (0.25 - theta_h) - 2 = 8 N m. */
     assert_float_equal(tel()->ctrl.tau_des_nm, 8.0f, 0.02f);
@@ -905,15 +906,16 @@ static void test_app_applies_structure_frame(void **state)
               (fja_cmd_t){.kind = FJA_CMD_SET_STRUCTURE, .structure = FJA_STRUCT_PD_ONLY});
     ticks(1);
     assert_int_equal(tel()->can_rx_ok, 1);
-    assert_int_equal(app.ctrl.structure, FJA_STRUCT_PD_ONLY);
+    assert_int_equal(fja_ctrl_structure(fja_app_ctrl(&app)), FJA_STRUCT_PD_ONLY);
 }
 
 static void test_app_clear_fault_frame_clears_a_latched_fault(void **state)
 {
     (void)state;
     ticks(1);
-    fja_ctrl_raise_fault(&app.ctrl, FJA_FAULT_EXTERNAL);
+    fake.set_current_rc = FJA_HAL_ERR_IO; /* a refused current write latches a fault */
     ticks(1);
+    fake.set_current_rc = 0;
     assert_true(fake.last_fault_output);
     queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
     ticks(1);
@@ -931,10 +933,10 @@ static void test_app_takes_at_most_four_frames_per_tick(void **state)
     ticks(1);
     assert_int_equal(tel()->can_rx_ok, FJA_APP_MAX_RX_PER_TICK);
     assert_int_equal(fake.rx_count, 6 - FJA_APP_MAX_RX_PER_TICK);
-    assert_true(app.sp.tau_des_nm == 4.0f);
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == 4.0f);
     ticks(1);
     assert_int_equal(fake.rx_count, 0);
-    assert_true(app.sp.tau_des_nm == 6.0f);
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == 6.0f);
 }
 
 static void test_app_counts_receive_error_and_stops_reading(void **state)
@@ -1351,7 +1353,7 @@ static void test_app_ident_writes_the_generators_current_within_its_bound(void *
             assert_true(tel()->ident_current_a == want);
             assert_true(tel()->ctrl.current_a == 0.0f); /* the controller's own: DISABLED */
             /* The controller's DOB is told the command actually applied. */
-            assert_float_equal(app.ctrl.u_prev_nm, want * tau_per_a, 1e-6f);
+            assert_float_equal(fja_ctrl_applied_nm(fja_app_ctrl(&app)), want * tau_per_a, 1e-6f);
         }
         assert_int_equal(fake.current_calls, 300);
     }
@@ -1382,7 +1384,7 @@ static void test_app_ident_deflection_fault_aborts_with_zero_current_the_same_ti
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_ABORTED);
     assert_true(tel()->ident_logged); /* the abort tick is logged, with 0 A */
     assert_true(tel()->ident_current_a == 0.0f);
-    assert_true(app.ctrl.u_prev_nm == 0.0f);
+    assert_true(fja_ctrl_applied_nm(fja_app_ctrl(&app)) == 0.0f);
     const double defl = (motor + 0.5) * 2.0 * PI_D / MOTOR_CPR - 0.5 * 2.0 * PI_D / JOINT_CPR;
     assert_true(defl > (double)cfg.ctrl.deflection_max_rad);
     fja_hal_fake_clear_tx(&fake);
@@ -1577,7 +1579,7 @@ static void test_app_ident_needs_arm_to_the_node_within_the_window(void **state)
     queue_frame(&f);
     ticks(1);
     assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_RANGE);
-    assert_int_equal(app.arm_left, 0u);
+    assert_int_equal(fja_app_arm_ticks_left(&app), 0u);
 }
 
 static void test_app_ident_is_never_armed_or_started_by_broadcast(void **state)
@@ -1590,7 +1592,7 @@ static void test_app_ident_is_never_armed_or_started_by_broadcast(void **state)
     queue_frame(&f);
     ticks(1);
     assert_int_equal(tel()->last_reject_reason, FJA_CAN_ERR_BROADCAST);
-    assert_int_equal(app.arm_left, 0u);
+    assert_int_equal(fja_app_arm_ticks_left(&app), 0u);
     /* Armed properly, a broadcast START is still refused. */
     command_ok((fja_cmd_t){.kind = FJA_CMD_ARM_IDENT});
     fja_hal_can_frame_t s;

@@ -63,7 +63,8 @@ static void ring_put(node_ring_t *r, const fja_hal_can_frame_t *f)
 static uint64_t joint_now_us(void *ctx)
 {
     const node_joint_t *j = ctx;
-    const uint32_t tick_us = j->drv.start.tick_us != 0u ? j->drv.start.tick_us : j->app.period_us;
+    const uint32_t tick_us =
+        j->drv.start.tick_us != 0u ? j->drv.start.tick_us : fja_app_period_us(&j->app);
     return j->drive_ticks * (uint64_t)tick_us;
 }
 
