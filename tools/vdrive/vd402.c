@@ -117,6 +117,14 @@ static void fault(vd402_t *d, uint16_t code, uint8_t reg, vd402_out_t *out)
     emcy(d, code, d->error_register, out);
 }
 
+void vd402__inject(vd402_t *d, vd402_out_t *out)
+{
+    if (d->inject_fault != 0u) {
+        fault(d, d->inject_fault, FJA_CO_ERRREG_MANUFACTURER, out);
+    }
+    d->inject_fault = 0u;
+}
+
 static bool qs_ends_disabled(const vd402_t *d)
 {
     return d->quick_stop_option >= 0 && d->quick_stop_option <= 4;

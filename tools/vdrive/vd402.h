@@ -39,7 +39,9 @@
  * torque to zero at 0x6087 (per mille per second), then per 0x605A goes to
  * switch on disabled (1, 2) or stays in quick stop active (5, 6); 0x605A = 0
  * cuts the torque at once.  NMT leaving operational while the drive is in
- * operation enabled or quick stop active is a fault (EMCY 0x8100).
+ * operation enabled or quick stop active is a fault (EMCY 0x8100).  Writing
+ * a non-zero code to 0x2001 (write only) makes the drive fault with that
+ * EMCY code, for tests of a master's fault handling.
  *
  * Costs: every call is bounded (a frame at most, table searches over the
  * fixed object table); an instance belongs to one caller.
@@ -150,6 +152,7 @@ typedef struct {
     vd402_pdo_t rpdo;          /* 0x1400, 0x1600 */
     vd402_pdo_t tpdo[VD402_N_TPDO]; /* 0x1800/0x1A00, 0x1801/0x1A01 */
     char label[VD402_STRING_MAX + 1u]; /* 0x2000 */
+    uint16_t inject_fault;     /* 0x2001, write only: a fault of this EMCY code */
     /* device profile objects */
     uint16_t error_code;       /* 0x603F */
     uint16_t controlword;      /* 0x6040 */

@@ -51,6 +51,7 @@ const vd402_entry_t vd402_od[] = {
     MAPPING(0x1A00, tpdo[0], "TPDO1 mapping"),
     MAPPING(0x1A01, tpdo[1], "TPDO2 mapping"),
     E(0x2000, 0, VAR, VD402_T_STRING, VD402_RW, 0, label, "Device label"),
+    E(0x2001, 0, VAR, VD402_T_U16, VD402_WO, 0, inject_fault, "Inject fault"),
     E(0x603F, 0, VAR, VD402_T_U16, VD402_RO, PDO | LIVE, error_code, "Error code"),
     E(0x6040, 0, VAR, VD402_T_U16, VD402_RWW, PDO, controlword, "Controlword"),
     E(0x6041, 0, VAR, VD402_T_U16, VD402_RO, PDO | LIVE, statusword, "Statusword"),
@@ -349,6 +350,9 @@ uint32_t vd402_od_write(vd402_t *d, const vd402_entry_t *e, const uint8_t *buf, 
     case 0x1017u:
         vd402__heartbeat(d);
         break;
+    case 0x2001u:
+        vd402__inject(d, out);
+        break;
     case 0x6060u:
         d->mode_display = d->mode;
         break;
@@ -394,6 +398,7 @@ void vd402_od_defaults(vd402_t *d, bool profile)
     }
     d->error_register = 0u;
     d->label[0] = '\0';
+    d->inject_fault = 0u;
     d->error_code = 0u;
     d->controlword = 0u;
     d->statusword = 0u;

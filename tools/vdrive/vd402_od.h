@@ -14,8 +14,7 @@
  *   a mapping or mapping entry written outside pre-operational, while the
  *   PDO is valid, or (entries) while sub 0 is not 0
  *                                       FJA_CO_SDO_ABORT_DEVICE_STATE
- * Reads of a wo entry are refused with FJA_CO_SDO_ABORT_WRITE_ONLY (the
- * table has none today; the check stays for the day it does).
+ * Reads of a wo entry (0x2001) are refused with FJA_CO_SDO_ABORT_WRITE_ONLY.
  */
 #ifndef VD402_OD_H
 #define VD402_OD_H
@@ -108,6 +107,7 @@ void vd402_od_defaults(vd402_t *d, bool profile);
 /* Inside the core (vd402.c), for the write side effects. */
 void vd402__controlword(vd402_t *d, vd402_out_t *out);
 void vd402__heartbeat(vd402_t *d);
+void vd402__inject(vd402_t *d, vd402_out_t *out);
 void vd402__emit(vd402_out_t *out, const fja_co_frame_t *f);
 /* The SDO server (vd402_sdo.c): one request on 0x600 + n, its answer into out. */
 void vd402__sdo(vd402_t *d, const fja_co_frame_t *rx, vd402_out_t *out);

@@ -1,0 +1,130 @@
+/*
+ * vd402_test_util.h - a booted virtual CiA 402 drive (tools/vdrive/vd402.h)
+ * and the requests the tests of test_vd402*.c send it.
+ */
+#ifndef VD402_TEST_UTIL_H
+#define VD402_TEST_UTIL_H
+
+#include "co_test_util.h"
+#include "fja_co_402.h"
+#include "fja_co_nmt.h"
+#include "fja_co_sdo.h"
+#include "vd402.h"
+
+#define NODE 5u
+#define SDO_REQ (0x600u + NODE)
+#define SDO_RSP (0x580u + NODE)
+
+static vd402_t g_d;
+static vd402_out_t g_out;
+
+/* A drive of node NODE with the defaults, booted (pre-operational). */
+static inline void drive_boot_cfg(const vd402_cfg_t *cfg)
+{
+    assert_int_equal(vd402_init(&g_d, cfg), 0);
+    vd402_boot(&g_d, &g_out);
+    assert_int_equal(g_out.n, 1);
+    assert_co_frame(g_out.frame[0], 0x700u + NODE, 0x00);
+}
+
+static inline void drive_boot(void)
+{
+    vd402_cfg_t cfg;
+    vd402_cfg_default(&cfg, NODE);
+    drive_boot_cfg(&cfg);
+}
+
+/* Offer a frame; returns the VD402_EV_* bits (the answer in g_out). */
+static inline uint32_t offer(const fja_co_frame_t *f)
+{
+    return vd402_on_frame(&g_d, f, &g_out);
+}
+
+static inline void nmt(uint8_t cmd, uint8_t node)
+{
+    offer(CO_PFRAME(0x000, cmd, node));
+}
+
+/* The SDO answer: the last frame of g_out (an EMCY the request caused comes before it). */
+#define RSP g_out.frame[g_out.n - 1u]
+
+/* An SDO request of 8 bytes; the answer must be one frame, after any EMCY. */
+#define SDO(...)                                       \
+    do {                                               \
+        offer(CO_PFRAME(SDO_REQ, __VA_ARGS__));        \
+        assert_true(g_out.n >= 1u && g_out.n <= 2u);   \
+        assert_int_equal(RSP.id, SDO_RSP);             \
+        assert_int_equal(RSP.dlc, 8);                  \
+        if (g_out.n == 2u) {                           \
+            assert_int_equal(g_out.frame[0].id, 0x080u + NODE); \
+        }                                              \
+    } while (0)
+
+/* The abort code of the answer in g_out (0 when it is not an abort). */
+static inline uint32_t answer_abort(void)
+{
+    if (g_out.n == 0u || RSP.data[0] != 0x80u) {
+        return 0u;
+    }
+    return fja_co_get_u32(&RSP.data[4]);
+}
+
+/* Expedited download of len (1..4) bytes of v, size indicated; 0 or the abort code. */
+static inline uint32_t write_exp(uint16_t index, uint8_t sub, uint32_t v, uint8_t len)
+{
+    const uint8_t cmd = (uint8_t)(0x23u | ((4u - len) << 2));
+    SDO(cmd, (uint8_t)index, (uint8_t)(index >> 8), sub, (uint8_t)v, (uint8_t)(v >> 8),
+        (uint8_t)(v >> 16), (uint8_t)(v >> 24));
+    if (RSP.data[0] == 0x60u) {
+        assert_int_equal(fja_co_get_u16(&RSP.data[1]), index);
+        assert_int_equal(RSP.data[3], sub);
+        return 0u;
+    }
+    const uint32_t a = answer_abort();
+    assert_int_not_equal(a, 0u);
+    return a;
+}
+
+/* Expedited upload: the value (the answer must be expedited). */
+static inline uint32_t read_exp(uint16_t index, uint8_t sub)
+{
+    SDO(0x40, (uint8_t)index, (uint8_t)(index >> 8), sub, 0, 0, 0, 0);
+    assert_int_equal(RSP.data[0] & 0xE3u, 0x43u);
+    assert_int_equal(fja_co_get_u16(&RSP.data[1]), index);
+    return fja_co_get_u32(&RSP.data[4]);
+}
+
+/* An upload's abort code (0 when it succeeded). */
+static inline uint32_t read_abort(uint16_t index, uint8_t sub)
+{
+    SDO(0x40, (uint8_t)index, (uint8_t)(index >> 8), sub, 0, 0, 0, 0);
+    return answer_abort();
+}
+
+static inline void controlword(uint16_t cw)
+{
+    assert_int_equal(write_exp(0x6040, 0, cw, 2), 0u);
+}
+
+static inline vd402_state_t drive_state(void)
+{
+    return g_d.state;
+}
+
+/* The drive to operation enabled in CST (pre-operational, by SDO). */
+static inline void to_operation_enabled(void)
+{
+    assert_int_equal(write_exp(0x6060, 0, VD402_MODE_CST, 1), 0u);
+    controlword(FJA_CO_402_CW_SHUTDOWN);
+    controlword(FJA_CO_402_CW_SWITCH_ON);
+    controlword(FJA_CO_402_CW_ENABLE_OPERATION);
+    assert_int_equal(drive_state(), VD402_OPERATION_ENABLED);
+}
+
+/* One step of ms; the frames in g_out. */
+static inline void step(uint32_t ms)
+{
+    vd402_step(&g_d, ms, &g_out);
+}
+
+#endif /* VD402_TEST_UTIL_H */
