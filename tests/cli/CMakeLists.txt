@@ -2,7 +2,7 @@
 # 0, an unknown option names itself, usage errors exit 2, run-time
 # failures 1.  Label cli; a few seconds in all.
 set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.sh)
-foreach(_tool fja_sim bench_sim fja_design fja_ident_run)
+foreach(_tool fja_sim bench_sim fja_design fja_ident_run fja_vdrive)
   add_test(NAME cli.${_tool} COMMAND sh ${_check} ${_tool} $<TARGET_FILE:${_tool}>)
 endforeach()
 add_test(NAME cli.fja_ident_fit COMMAND sh ${_check} fja_ident_fit $<TARGET_FILE:fja_ident_fit>)

@@ -5,7 +5,8 @@
 # TOOL: fja_sim, bench_sim, fja_design, fja_ident_fit (PATH: the fit; the
 # log comes from fja_ident_run next to it in IDENT_RUN), fja_ident_run,
 # plot_results and trade_space (PATH: the script, PYTHON: the interpreter;
-# trade_space's design tool in DESIGN).
+# trade_space's design tool in DESIGN), fja_vdrive (its own messages; only
+# what needs no CAN interface).
 set -u
 tool=$1
 exe=$2
@@ -57,6 +58,20 @@ fja_sim)
     printf 'delay_ticks = 1\nnoise_seed = 3\n' >"$tmp/once.txt"
     expect 0 "delay_ticks = 1" "$exe" --params "$tmp/once.txt" --dump-params
     expect 1 "cannot create /proc/no/such/dir" "$exe" --protocol P1 --csv /proc/no/such/dir
+    ;;
+fja_vdrive)
+    expect 0 "usage: fja_vdrive" "$exe" --help
+    expect 0 "--profile cia402 a CiA 402 drive" "$exe" -h
+    expect 2 "bad or incomplete option '--profile canopen'" "$exe" --profile canopen
+    expect 2 "bad or incomplete option '--bogus 1'" "$exe" --bogus 1
+    expect 2 "--node 64: the drive link has nodes 1..63" "$exe" --iface none0 --node 64
+    expect 2 "bad or incomplete option '--node 128'" "$exe" --profile cia402 --iface none0 \
+        --node 128
+    expect 2 "--iface is required" "$exe" --profile cia402
+    expect 2 "--protocol and --in-process need --profile drive-link" \
+        "$exe" --profile cia402 --iface none0 --protocol p1
+    expect 2 "bad --human" "$exe" --profile cia402 --iface none0 --human sideways
+    expect 3 "nosuchcan0: no such interface" "$exe" --profile cia402 --iface nosuchcan0 --node 100
     ;;
 bench_sim)
     common bench_sim "$exe"

@@ -3,6 +3,7 @@
  * project's plant simulator (host_sim).
  *
  *   fja_vdrive --iface can1 [--node N] [--clock realtime|lockstep]
+ *              [--profile drive-link|cia402]
  *              [--human grounded|free|velocity:W|position:A:F] [--duration-s S]
  *              [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]
  *              [--protocol p1|p3 [--in-process]] [--set KEY=VALUE ...]
@@ -48,6 +49,13 @@
  * Every figure is printed with 17 significant digits, so two outputs are
  * equal exactly when the runs were bit-identical.
  *
+ * Profiles.  drive-link (the default) is all of the above.  cia402 is a
+ * CiA 402 drive in cyclic synchronous torque mode instead (vd402.h, the
+ * object dictionary of docs/cia402.eds), node 1..127, ticking the plant on
+ * each SYNC a master sends (vdrive_cia402.c); --human, --set and
+ * --duration-s (a number of 1 ms SYNC ticks) apply, the drive-link options
+ * and --protocol do not.
+ *
  * Exit: 0 done, 1 failure, 2 usage, 3 no such interface, 4 interface
  * down, 5 the controller went silent (lock-step), 7 the node answered a
  * command with an ERROR frame.
@@ -71,6 +79,7 @@
 #include "sim_params.h"
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
+#include "vdrive_cia402.h"
 
 static const char *k_prog = "fja_vdrive";
 
@@ -295,9 +304,16 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
         for (;;) {
             /* Whatever waits first, then sleep until a frame or the tick's end. */
             const uint64_t now = fja_hal_sc_now_us();
-            const int wait_ms =
-                now >= v->next_us || cu_stopping() ? 0 : (int)((v->next_us - now + 999u) / 1000u);
-            const int rc = cu_wait(&v->sc, &f, wait_ms);
+            /* Poll in whole milliseconds that never pass the deadline; the
+             * last fraction is slept with an absolute deadline, so ticks keep
+             * their period instead of drifting by the poll's rounding. */
+            const uint64_t left_us = now >= v->next_us || cu_stopping() ? 0u : v->next_us - now;
+            if (left_us > 0u && left_us < 1000u) {
+                const struct timespec dl = {.tv_sec = (time_t)(v->next_us / 1000000u),
+                                            .tv_nsec = (long)(v->next_us % 1000000u) * 1000L};
+                (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &dl, NULL);
+            }
+            const int rc = cu_wait(&v->sc, &f, (int)(left_us / 1000u));
             if (rc == 1) {
                 fja_dl_cur_t c;
                 if (take_frame(v, &f, &c) == 1) {
@@ -340,6 +356,7 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
 static void usage(FILE *out)
 {
     fputs("usage: fja_vdrive --iface IF [--node N] [--clock realtime|lockstep]\n"
+          "                  [--profile drive-link|cia402]\n"
           "                  [--human grounded|free|velocity:W|position:A:F] [--duration-s S]\n"
           "                  [--watchdog-ticks N] [--delay-ticks D] [--timeout-ms T]\n"
           "                  [--tick-us US]\n"
@@ -348,7 +365,10 @@ static void usage(FILE *out)
           "                   gravity): the bench of the joint-encoder calibration\n"
           "  --set KEY=VALUE  a simulator parameter (host_sim/sim_params.h), e.g. the joint\n"
           "                   encoder's periodic error: enc_err_hK_counts=A (K 1..8,\n"
-          "                   |A| <= 50 counts) and enc_err_hK_phase_deg=P\n",
+          "                   |A| <= 50 counts) and enc_err_hK_phase_deg=P\n"
+          "  --profile cia402 a CiA 402 drive in CST mode (docs/cia402.eds), node 1..127,\n"
+          "                   the plant ticking once per SYNC; --human, --set and\n"
+          "                   --duration-s (in SYNC ticks of 1 ms) apply\n",
           out);
 }
 
@@ -416,6 +436,7 @@ int main(int argc, char **argv)
     double duration_s = 0.0;
     uint32_t node = 1u, wd = 3u, delay = 0u, timeout_ms = 2000u, tick_us = 1000u;
     bool lockstep = false;
+    bool cia402 = false;
     char err[256];
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -432,7 +453,10 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--iface") == 0) {
             iface = val;
         } else if (strcmp(a, "--node") == 0) {
-            ok = cu_parse_u32(val, 1u, 63u, &node);
+            ok = cu_parse_u32(val, 1u, 127u, &node); /* drive-link: 1..63, checked below */
+        } else if (strcmp(a, "--profile") == 0) {
+            ok = strcmp(val, "cia402") == 0 || strcmp(val, "drive-link") == 0;
+            cia402 = strcmp(val, "cia402") == 0;
         } else if (strcmp(a, "--clock") == 0) {
             ok = strcmp(val, "lockstep") == 0 || strcmp(val, "realtime") == 0;
             lockstep = strcmp(val, "lockstep") == 0;
@@ -477,6 +501,26 @@ int main(int argc, char **argv)
     prm.delay_ticks = delay;
     if (sim_params_validate(&prm, err, sizeof err) != SIM_OK) {
         fprintf(stderr, "%s: %s\n", k_prog, err);
+        return CU_EXIT_USAGE;
+    }
+    if (cia402) {
+        sim_human_t h;
+        if (protocol != NULL || in_process) {
+            fprintf(stderr, "%s: --protocol and --in-process need --profile drive-link\n", k_prog);
+            return CU_EXIT_USAGE;
+        }
+        if (iface == NULL || !parse_human(human_s, &prm, &h)) {
+            fprintf(stderr, "%s: %s\n", k_prog,
+                    iface == NULL ? "--iface is required" : "bad --human");
+            return CU_EXIT_USAGE;
+        }
+        cu_catch_signals();
+        return vdrive_cia402_run(k_prog, iface, (uint8_t)node, &prm, &h,
+                                 (uint64_t)llround(duration_s * 1000.0));
+    }
+    if (node > 63u) {
+        fprintf(stderr, "%s: --node %u: the drive link has nodes 1..63\n", k_prog,
+                (unsigned)node);
         return CU_EXIT_USAGE;
     }
     if (protocol != NULL && !lockstep && !in_process) {

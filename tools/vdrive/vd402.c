@@ -473,9 +473,8 @@ void vd402_sync(vd402_t *d, int32_t motor_counts, int32_t joint_counts, vd402_ou
     }
 }
 
-void vd402_step(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
+static void step_drive(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
 {
-    out_clear(out);
     if (d->nmt == VD402_NMT_INIT) {
         return;
     }
@@ -483,10 +482,33 @@ void vd402_step(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
         d->state = VD402_FAULT; /* 14: the reaction (torque off) is done */
     }
     update_torque(d, elapsed_ms, out);
+}
+
+static void step_comm(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
+{
     fja_co_frame_t f;
-    if (fja_co_hb_producer_step(&d->hb, elapsed_ms, &f)) {
+    if (d->nmt != VD402_NMT_INIT && fja_co_hb_producer_step(&d->hb, elapsed_ms, &f)) {
         vd402__emit(out, &f);
     }
+}
+
+void vd402_step(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
+{
+    out_clear(out);
+    step_drive(d, elapsed_ms, out);
+    step_comm(d, elapsed_ms, out);
+}
+
+void vd402_step_drive(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
+{
+    out_clear(out);
+    step_drive(d, elapsed_ms, out);
+}
+
+void vd402_step_comm(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
+{
+    out_clear(out);
+    step_comm(d, elapsed_ms, out);
 }
 
 int16_t vd402_torque_permille(const vd402_t *d)

@@ -18,7 +18,8 @@
  *                                 encoders into 0x6064 and 0x60E4:1, sends the
  *                                 synchronous TPDOs
  *   vd402_step(d, elapsed_ms, out) heartbeat, quick-stop ramp, current-limit timer,
- *                                 fault reaction
+ *                                 fault reaction (or the two halves apart:
+ *                                 vd402_step_drive, vd402_step_comm)
  *   vd402_torque_permille(d)      the torque applied now, per mille of 0x6076
  *
  * CiA 301 behaviour: NMT slave (pre-operational 0x7F, operational 0x05,
@@ -204,8 +205,15 @@ uint32_t vd402_on_frame(vd402_t *d, const fja_co_frame_t *rx, vd402_out_t *out);
 /** The per-SYNC hook (see the header comment); out is cleared first. */
 void vd402_sync(vd402_t *d, int32_t motor_counts, int32_t joint_counts, vd402_out_t *out);
 
-/** Advance by elapsed_ms; out is cleared first. */
+/** Advance by elapsed_ms: vd402_step_drive then vd402_step_comm; out is cleared first. */
 void vd402_step(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out);
+
+/** The drive's clock only: fault reaction, quick-stop ramp, current-limit timer (a caller
+ *  in lock-step advances it by the SYNC period at each SYNC). */
+void vd402_step_drive(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out);
+
+/** The communication clock only: the heartbeat (a caller advances it on wall time). */
+void vd402_step_comm(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out);
 
 /** The torque applied now, per mille of 0x6076 (0 unless operation enabled or ramping). */
 int16_t vd402_torque_permille(const vd402_t *d);

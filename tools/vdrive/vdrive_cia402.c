@@ -1,0 +1,216 @@
+/*
+ * vdrive_cia402.c - fja_vdrive --profile cia402 (vdrive_cia402.h).
+ *
+ * The CANopen side is the pure core of vd402.h; this file moves frames
+ * between it and SocketCAN and couples it to host_sim's loop (sim_loop.h)
+ * through the remote-firmware hook, so the plant, the encoder sampling and
+ * the delay line are the simulator's own code.
+ *
+ * Clocks.  The plant ticks on SYNC (lock-step, the normal CST cycle): each
+ * SYNC is one 1 ms tick of the simulated plant.  At a SYNC the drive latches
+ * both encoders of the plant's present state into 0x6064 and 0x60E4:1,
+ * actualises the RPDO received since the previous SYNC (so a target torque
+ * acts one cycle after the TPDO it answers), sends the TPDOs, advances its
+ * drive clock (quick-stop ramp, current-limit timer) by 1 ms, and the plant
+ * integrates one tick with the torque applied.  Between SYNCs the plant
+ * holds: simulated time does not advance, so a slow or paused master sees
+ * the same run as a fast one.  The communication clock (heartbeat) runs on
+ * wall time: a deadline every 1 ms of CLOCK_MONOTONIC, absolute, waited in
+ * whole-millisecond polls that never pass it and the remainder with
+ * clock_nanosleep(TIMER_ABSTIME); SDO and NMT are answered whenever they
+ * arrive.  A deadline more than a period late restarts the phase (counted
+ * as behind_ticks).
+ *
+ * Torque to current: 0x6071 per mille of the rated torque 0x6076 is the
+ * same per mille of the rated current 0x6075; the plant gets
+ * torque_permille / 1000 x 0x6075 and its own torque constant makes the
+ * torque.  The power stage is enabled (the simulator's fault output off)
+ * in operation enabled and quick stop active only.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "vdrive_cia402.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "can_util.h"
+#include "fja_hal_socketcan.h"
+#include "sim_proto_util.h"
+#include "vd402.h"
+
+typedef struct {
+    const char *prog;
+    fja_hal_sc_t sc;
+    fja_hal_can_t port;
+    vd402_t d;
+    uint64_t next_us; /* the communication clock's next 1 ms deadline */
+    uint64_t syncs, behind_ticks, send_errors, frames_rx;
+    bool send_failing;
+} co_drive_t;
+
+static void send_out(co_drive_t *c, const vd402_out_t *o)
+{
+    for (uint8_t i = 0; i < o->n; ++i) {
+        fja_hal_can_frame_t f = {.id = o->frame[i].id, .extended = false,
+                                 .rtr = o->frame[i].rtr, .dlc = o->frame[i].dlc};
+        memcpy(f.data, o->frame[i].data, sizeof f.data);
+        const int rc = c->port.api->send(c->port.ctx, &f);
+        if (rc != FJA_HAL_OK) {
+            c->send_errors++;
+            if (!c->send_failing) {
+                fprintf(stderr, "%s: node %u: send failed: %s\n", c->prog,
+                        (unsigned)c->d.cfg.node_id,
+                        rc == FJA_HAL_ERR_FULL ? "transmit queue full" : c->sc.last_error);
+            }
+            c->send_failing = true;
+        } else {
+            c->send_failing = false;
+        }
+    }
+}
+
+/* One received frame to the core; true when it was a SYNC. */
+static bool take(co_drive_t *c, const fja_hal_can_frame_t *hf)
+{
+    if (hf->extended) {
+        return false; /* CANopen is 11-bit only */
+    }
+    fja_co_frame_t f = {.id = hf->id, .rtr = hf->rtr, .dlc = hf->dlc > 8u ? 8u : hf->dlc};
+    memcpy(f.data, hf->data, sizeof f.data);
+    vd402_out_t o;
+    c->frames_rx++;
+    const uint32_t ev = vd402_on_frame(&c->d, &f, &o);
+    send_out(c, &o);
+    return (ev & VD402_EV_SYNC) != 0u;
+}
+
+static void sleep_until_us(uint64_t t_us)
+{
+    const struct timespec ts = {.tv_sec = (time_t)(t_us / 1000000u),
+                                .tv_nsec = (long)(t_us % 1000000u) * 1000L};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) != 0 && !cu_stopping()) {
+    }
+}
+
+/* Serve the bus until a SYNC arrives (true) or a signal stops the run (false). */
+static bool wait_sync(co_drive_t *c)
+{
+    fja_hal_can_frame_t f;
+    while (!cu_stopping()) {
+        uint64_t now = fja_hal_sc_now_us();
+        if (now >= c->next_us) {
+            vd402_out_t o;
+            vd402_step_comm(&c->d, 1u, &o);
+            send_out(c, &o);
+            c->next_us += 1000u;
+            if (now > c->next_us + 1000u) {
+                c->behind_ticks++;
+                c->next_us = now + 1000u;
+            }
+            continue;
+        }
+        const uint64_t left_us = c->next_us - now;
+        int rc;
+        if (left_us >= 1000u) {
+            rc = cu_wait(&c->sc, &f, (int)(left_us / 1000u)); /* never past the deadline */
+        } else {
+            rc = cu_wait(&c->sc, &f, 0);
+            if (rc == 0) {
+                sleep_until_us(c->next_us);
+                continue;
+            }
+        }
+        if (rc == 1 && take(c, &f)) {
+            return true;
+        }
+        if (rc < 0) {
+            /* the interface went down: the master's heartbeat consumer will notice */
+            sleep_until_us(fja_hal_sc_now_us() + 200u);
+        }
+    }
+    return false;
+}
+
+static int co_start(void *ctx)
+{
+    (void)ctx;
+    return 0; /* the boot-up frame is the drive's own, sent once at start */
+}
+
+static int co_command(void *ctx, const fja_cmd_t *cmd)
+{
+    (void)ctx;
+    (void)cmd; /* no firmware in this process: the master commands over CANopen */
+    return 0;
+}
+
+static int co_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_encoder_t *joint,
+                   sim_remote_answer_t *ans)
+{
+    co_drive_t *c = ctx;
+    *ans = (sim_remote_answer_t){.current_a = 0.0f, .enable = false};
+    if (!wait_sync(c)) {
+        return 0;
+    }
+    c->syncs++;
+    vd402_out_t o;
+    vd402_sync(&c->d, (int32_t)motor->raw, (int32_t)joint->raw, &o);
+    send_out(c, &o);
+    vd402_step_drive(&c->d, 1u, &o);
+    send_out(c, &o);
+    const int32_t permille = vd402_torque_permille(&c->d);
+    ans->current_a = (float)permille * (float)c->d.rated_current_ma * 1.0e-6f;
+    ans->enable = c->d.state == VD402_OPERATION_ENABLED || c->d.state == VD402_QUICK_STOP_ACTIVE;
+    return 0;
+}
+
+int vdrive_cia402_run(const char *prog, const char *iface, uint8_t node_id, sim_params_t *prm,
+                      const sim_human_t *human, uint64_t n_syncs)
+{
+    static co_drive_t c;
+    c.prog = prog;
+    vd402_cfg_t cfg;
+    vd402_cfg_default(&cfg, node_id);
+    if (vd402_init(&c.d, &cfg) != 0) {
+        fprintf(stderr, "%s: the drive refused its configuration (node %u)\n", prog,
+                (unsigned)node_id);
+        return CU_EXIT_USAGE;
+    }
+    const int rc = cu_open(&c.sc, iface, prog);
+    if (rc != 0) {
+        return rc;
+    }
+    c.port = fja_hal_sc_port(&c.sc);
+    sim_remote_t remote = {.start = co_start, .command = co_command, .tick = co_tick, .ctx = &c};
+    prm->remote = &remote;
+    static sim_loop_t loop;
+    if (sim_loop_init(&loop, prm, human) != SIM_OK) {
+        fprintf(stderr, "%s: cannot start the plant simulator\n", prog);
+        fja_hal_sc_close(&c.sc);
+        return CU_EXIT_FAIL;
+    }
+    sim_start_steady_motion(&loop, SIM_CONTROL_FULL, sim_plant_source_theta_rad(human, 0.0),
+                            sim_plant_source_omega_rad_s(human, 0.0));
+    vd402_out_t o;
+    vd402_boot(&c.d, &o);
+    send_out(&c, &o);
+    printf("%s: CiA 402 drive, node %u on %s: boot-up sent; the plant ticks on SYNC (0x%03X)\n",
+           prog, (unsigned)node_id, iface, (unsigned)(c.d.sync_cob_id & 0x7FFu));
+    fflush(stdout);
+    c.next_us = fja_hal_sc_now_us() + 1000u;
+    sim_sample_t s = {0};
+    while (!cu_stopping() && (n_syncs == 0u || c.syncs < n_syncs)) {
+        sim_loop_tick(&loop, &s);
+    }
+    printf("vdrive cia402 node %u syncs %llu rpdo %u rpdo_bad %u tpdo %u behind_ticks %llu "
+           "send_errors %llu nmt 0x%02X state \"%s\" statusword 0x%04X torque_permille %d "
+           "tau_a_nm %.6g\n",
+           (unsigned)node_id, (unsigned long long)c.syncs, (unsigned)c.d.rpdo_rx,
+           (unsigned)c.d.rpdo_bad, (unsigned)c.d.tpdo_tx, (unsigned long long)c.behind_ticks,
+           (unsigned long long)c.send_errors, (unsigned)c.d.nmt, vd402_state_name(c.d.state),
+           (unsigned)c.d.statusword, (int)vd402_torque_permille(&c.d), s.tau_a_nm);
+    fja_hal_sc_close(&c.sc);
+    return CU_EXIT_OK;
+}
