@@ -3,3 +3,4 @@
 fja_unit_test(vd402_sdo LIBS fja_vd402)
 fja_unit_test(vd402 LIBS fja_vd402)
 fja_unit_test(vd402_master LIBS fja_vd402)
+fja_unit_test(vd402_plant LIBS fja_vdrive_cia402)

@@ -1,6 +1,11 @@
 # fja_vdrive: a virtual dual-encoder drive on SocketCAN, backed by the plant simulator.
-add_executable(fja_vdrive fja_vdrive.c vdrive_cia402.c)
-target_link_libraries(fja_vdrive PRIVATE fja_sim_core fja_can_util fja_drive_link fja_vd402)
+add_library(fja_vdrive_cia402 STATIC vdrive_cia402.c)
+target_include_directories(fja_vdrive_cia402 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_vdrive_cia402 PUBLIC fja_vd402 fja_sim_core fja_can_util)
+fja_warnings(fja_vdrive_cia402)
+add_executable(fja_vdrive fja_vdrive.c)
+target_link_libraries(fja_vdrive PRIVATE fja_sim_core fja_can_util fja_drive_link
+                      fja_vdrive_cia402)
 fja_warnings(fja_vdrive)
 
 # The drive side of CANopen (CiA 301 slave, CiA 402 CST): pure C, no OS

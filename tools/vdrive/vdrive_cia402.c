@@ -155,15 +155,23 @@ static int co_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
         return 0;
     }
     c->syncs++;
-    vd402_out_t o;
-    vd402_sync(&c->d, (int32_t)motor->raw, (int32_t)joint->raw, &o);
-    send_out(c, &o);
-    vd402_step_drive(&c->d, 1u, &o);
-    send_out(c, &o);
-    const int32_t permille = vd402_torque_permille(&c->d);
-    ans->current_a = (float)permille * (float)c->d.rated_current_ma * 1.0e-6f;
-    ans->enable = c->d.state == VD402_OPERATION_ENABLED || c->d.state == VD402_QUICK_STOP_ACTIVE;
+    vd402_out_t tpdo, other;
+    vdrive_cia402_on_sync(&c->d, motor, joint, &tpdo, &other, ans);
+    send_out(c, &tpdo);
+    send_out(c, &other);
     return 0;
+}
+
+void vdrive_cia402_on_sync(vd402_t *d, const fja_hal_encoder_t *motor,
+                           const fja_hal_encoder_t *joint, vd402_out_t *tpdo, vd402_out_t *other,
+                           sim_remote_answer_t *ans)
+{
+    vd402_sync(d, (int32_t)motor->raw, (int32_t)joint->raw, tpdo);
+    vd402_step_drive(d, 1u, other);
+    const int32_t permille = vd402_torque_permille(d);
+    *ans = (sim_remote_answer_t){
+        .current_a = (float)permille * (float)d->rated_current_ma * 1.0e-6f,
+        .enable = d->state == VD402_OPERATION_ENABLED || d->state == VD402_QUICK_STOP_ACTIVE};
 }
 
 int vdrive_cia402_run(const char *prog, const char *iface, uint8_t node_id, sim_params_t *prm,

@@ -9,6 +9,19 @@
 
 #include "sim_loop.h"
 #include "sim_params.h"
+#include "vd402.h"
+
+/**
+ * One SYNC between the drive core and the plant (pure; what the profile does
+ * at each SYNC): latch the encoders and actualise the RPDO (vd402_sync, the
+ * TPDOs into *tpdo), advance the drive clock by 1 ms (its frames into
+ * *other), and give the plant the current of the torque applied, per mille
+ * of 0x6075, with the power stage enabled in operation enabled and quick
+ * stop active only.
+ */
+void vdrive_cia402_on_sync(vd402_t *d, const fja_hal_encoder_t *motor,
+                           const fja_hal_encoder_t *joint, vd402_out_t *tpdo, vd402_out_t *other,
+                           sim_remote_answer_t *ans);
 
 /**
  * Run the drive as node node_id (1..127) on iface until a signal, or for
