@@ -67,7 +67,7 @@ static void test_vd402_boots_to_preoperational_and_follows_nmt(void **state)
     drive_boot();
     assert_int_equal(g_d.nmt, VD402_NMT_PREOPERATIONAL);
     assert_int_equal(drive_state(), VD402_SWITCH_ON_DISABLED); /* transition 1 */
-    nmt(FJA_CO_NMT_START, 6u);                            /* another node */
+    nmt(FJA_CO_NMT_START, 6u);                                 /* another node */
     assert_int_equal(g_d.nmt, VD402_NMT_PREOPERATIONAL);
     nmt(FJA_CO_NMT_START, NODE);
     assert_int_equal(g_d.nmt, VD402_NMT_OPERATIONAL);
@@ -147,7 +147,7 @@ static void test_vd402_every_device_transition(void **state)
     assert_int_equal(g_d.statusword, 0x0233u);
     controlword(FJA_CO_402_CW_ENABLE_OPERATION); /* 4 */
     assert_int_equal(drive_state(), VD402_OPERATION_ENABLED);
-    assert_int_equal(g_d.statusword, 0x0237u); /* mode 0: not following */
+    assert_int_equal(g_d.statusword, 0x0237u);    /* mode 0: not following */
     controlword(FJA_CO_402_CW_DISABLE_OPERATION); /* 5 */
     assert_int_equal(drive_state(), VD402_SWITCHED_ON);
     controlword(FJA_CO_402_CW_SHUTDOWN); /* 6 */
@@ -488,16 +488,16 @@ static void test_vd402_tpdo_mapping_reconfigured_by_the_standard_procedure(void 
     assert_int_equal(write_exp(0x1A00, 0, 0, 1), FJA_CO_SDO_ABORT_DEVICE_STATE);
     assert_int_equal(write_exp(0x1800, 1, 0x80000185u, 4), 0u); /* 1: not valid */
     assert_int_equal(write_exp(0x1A00, 1, 0x60770010u, 4), FJA_CO_SDO_ABORT_DEVICE_STATE);
-    assert_int_equal(write_exp(0x1A00, 0, 0, 1), 0u); /* 2: sub 0 = 0 */
+    assert_int_equal(write_exp(0x1A00, 0, 0, 1), 0u);           /* 2: sub 0 = 0 */
     assert_int_equal(write_exp(0x1A00, 1, 0x60410010u, 4), 0u); /* 3: entries */
     assert_int_equal(write_exp(0x1A00, 2, 0x60640020u, 4), 0u);
     assert_int_equal(write_exp(0x1A00, 3, 0x60E40120u, 4), 0u);
     assert_int_equal(write_exp(0x1A00, 0, 3, 1), FJA_CO_SDO_ABORT_MAP_LENGTH); /* 80 bits */
     assert_int_equal(read_exp(0x1A00, 0), 0u);
     assert_int_equal(write_exp(0x1A00, 3, 0x60770010u, 4), 0u);
-    assert_int_equal(write_exp(0x1A00, 0, 3, 1), 0u); /* 4: sub 0 = 3, 64 bits */
+    assert_int_equal(write_exp(0x1A00, 0, 3, 1), 0u);      /* 4: sub 0 = 3, 64 bits */
     assert_int_equal(write_exp(0x1800, 1, 0x185u, 4), 0u); /* 5: valid again */
-    assert_int_equal(write_exp(0x1801, 2, 2, 1), 0u);       /* TPDO2 every 2nd SYNC */
+    assert_int_equal(write_exp(0x1801, 2, 2, 1), 0u);      /* TPDO2 every 2nd SYNC */
     nmt(FJA_CO_NMT_START, NODE);
     /* in operational the mapping is refused */
     assert_int_equal(write_exp(0x1A01, 0, 0, 1), FJA_CO_SDO_ABORT_DEVICE_STATE);

@@ -18,7 +18,7 @@
 typedef struct {
     fja_co_402_master_t m;
     fja_co_402_out_t o;
-    int16_t torque; /* per mille the master sends while enabled */
+    int16_t torque;                        /* per mille the master sends while enabled */
     uint32_t latched_motor, latched_joint; /* what the simulator latched this tick */
     int32_t tpdo_motor, tpdo_joint;        /* what the TPDOs carried */
     float current_a;                       /* what the drive gave the plant */
@@ -72,8 +72,8 @@ static int bench_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_e
 }
 
 static sim_loop_t g_loop;
-static sim_remote_t g_remote = {.start = bench_start, .command = bench_command,
-                                .tick = bench_tick, .ctx = &g_b};
+static sim_remote_t g_remote = {
+    .start = bench_start, .command = bench_command, .tick = bench_tick, .ctx = &g_b};
 
 static void bench_init(void)
 {

@@ -31,8 +31,8 @@ static uint32_t upload_segmented(uint16_t index, uint8_t sub, uint8_t *buf)
     for (;;) {
         SDO((uint8_t)(0x60u | (t << 4)), 0, 0, 0, 0, 0, 0, 0);
         const uint8_t c = g_out.frame[0].data[0];
-        assert_int_equal(c >> 5, 0);                 /* upload segment response */
-        assert_int_equal((c >> 4) & 1u, t);          /* its toggle answers ours */
+        assert_int_equal(c >> 5, 0);        /* upload segment response */
+        assert_int_equal((c >> 4) & 1u, t); /* its toggle answers ours */
         const uint32_t n = 7u - ((c >> 1) & 7u);
         memcpy(buf + pos, &g_out.frame[0].data[1], n);
         for (uint32_t i = 1u + n; i < 8u; ++i) {

@@ -11,7 +11,7 @@
 #include "fja_co_sdo.h"
 #include "vd402.h"
 
-#define NODE 5u
+#define NODE    5u
 #define SDO_REQ (0x600u + NODE)
 #define SDO_RSP (0x580u + NODE)
 
@@ -49,15 +49,15 @@ static inline void nmt(uint8_t cmd, uint8_t node)
 #define RSP g_out.frame[g_out.n - 1u]
 
 /* An SDO request of 8 bytes; the answer must be one frame, after any EMCY. */
-#define SDO(...)                                       \
-    do {                                               \
-        offer(CO_PFRAME(SDO_REQ, __VA_ARGS__));        \
-        assert_true(g_out.n >= 1u && g_out.n <= 2u);   \
-        assert_int_equal(RSP.id, SDO_RSP);             \
-        assert_int_equal(RSP.dlc, 8);                  \
-        if (g_out.n == 2u) {                           \
+#define SDO(...)                                                \
+    do {                                                        \
+        offer(CO_PFRAME(SDO_REQ, __VA_ARGS__));                 \
+        assert_true(g_out.n >= 1u && g_out.n <= 2u);            \
+        assert_int_equal(RSP.id, SDO_RSP);                      \
+        assert_int_equal(RSP.dlc, 8);                           \
+        if (g_out.n == 2u) {                                    \
             assert_int_equal(g_out.frame[0].id, 0x080u + NODE); \
-        }                                              \
+        }                                                       \
     } while (0)
 
 /* The abort code of the answer in g_out (0 when it is not an abort). */

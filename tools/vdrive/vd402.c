@@ -10,7 +10,7 @@
 #include "fja_co_sdo.h"
 #include "vd402_od.h"
 
-#define PDO_INVALID       0x80000000u
+#define PDO_INVALID        0x80000000u
 #define EMCY_COMMUNICATION 0x8100u /* communication, generic: NMT left operational */
 #define EMCY_PDO_LENGTH    0x8210u /* PDO not processed due to length error */
 
@@ -23,7 +23,7 @@ void vd402_cfg_default(vd402_cfg_t *cfg, uint8_t node_id)
         .revision = 0x00010000u,
         .serial = 0x00000001u,
         .device_name = "fja virtual CiA 402 drive",
-        .rated_torque_mnm = 181u,   /* 3 A x 0.0603 N m/A, the plant's motor */
+        .rated_torque_mnm = 181u, /* 3 A x 0.0603 N m/A, the plant's motor */
         .rated_current_ma = 3000u,
         .max_torque_permille = 3000u,
         .max_current_permille = 2000u, /* 6 A, the plant's power stage */
@@ -72,7 +72,7 @@ uint16_t vd402_statusword(vd402_state_t s, bool limit_active, bool follows)
 const char *vd402_state_name(vd402_state_t s)
 {
     static const char *const k_names[] = {
-        "not ready to switch on", "switch on disabled", "ready to switch on", "switched on",
+        "not ready to switch on", "switch on disabled", "ready to switch on",    "switched on",
         "operation enabled",      "quick stop active",  "fault reaction active", "fault"};
     return (unsigned)s <= (unsigned)VD402_FAULT ? k_names[s] : "invalid";
 }
@@ -202,8 +202,7 @@ void vd402__controlword(vd402_t *d, vd402_out_t *out)
 
 void vd402__heartbeat(vd402_t *d)
 {
-    const fja_co_hb_producer_cfg_t hc = {.node_id = d->cfg.node_id,
-                                         .period_ms = d->heartbeat_ms};
+    const fja_co_hb_producer_cfg_t hc = {.node_id = d->cfg.node_id, .period_ms = d->heartbeat_ms};
     (void)fja_co_hb_producer_init(&d->hb, &hc);
     if (d->nmt != VD402_NMT_INIT) {
         (void)fja_co_hb_producer_set_state(&d->hb, (fja_co_nmt_state_t)d->nmt);
@@ -230,12 +229,12 @@ int vd402_init(vd402_t *d, const vd402_cfg_t *cfg)
         ++name_len;
     }
     if (cfg->node_id == 0u || cfg->node_id > FJA_CO_NODE_ID_MAX || name_len == 0u ||
-        name_len > VD402_STRING_MAX || cfg->rated_torque_mnm == 0u ||
-        cfg->rated_current_ma == 0u || cfg->overcurrent_ms == 0u) {
+        name_len > VD402_STRING_MAX || cfg->rated_torque_mnm == 0u || cfg->rated_current_ma == 0u ||
+        cfg->overcurrent_ms == 0u) {
         return -2;
     }
-    *d = (vd402_t){.cfg = *cfg, .nmt = VD402_NMT_INIT, .state = VD402_NOT_READY,
-                   .cw_edge_armed = true};
+    *d = (vd402_t){
+        .cfg = *cfg, .nmt = VD402_NMT_INIT, .state = VD402_NOT_READY, .cw_edge_armed = true};
     vd402_od_defaults(d, true);
     vd402__heartbeat(d);
     refresh_statusword(d);
@@ -336,8 +335,7 @@ static void take_rpdo(vd402_t *d, const fja_co_frame_t *rx, vd402_out_t *out)
 {
     if (rx->dlc < mapped_bytes(&d->rpdo)) {
         d->rpdo_bad++;
-        emcy(d, EMCY_PDO_LENGTH, (uint8_t)(d->error_register | FJA_CO_ERRREG_COMMUNICATION),
-             out);
+        emcy(d, EMCY_PDO_LENGTH, (uint8_t)(d->error_register | FJA_CO_ERRREG_COMMUNICATION), out);
         return;
     }
     for (uint32_t i = 0; i < 8u; ++i) {
@@ -412,8 +410,8 @@ static void update_torque(vd402_t *d, uint32_t elapsed_ms, vd402_out_t *out)
         }
     } else if (d->state == VD402_QUICK_STOP_ACTIVE) {
         /* torque_slope per mille per second x ms = thousandths of a per mille */
-        const uint64_t step = d->torque_slope == 0u ? UINT64_MAX
-                                                    : (uint64_t)d->torque_slope * elapsed_ms;
+        const uint64_t step =
+            d->torque_slope == 0u ? UINT64_MAX : (uint64_t)d->torque_slope * elapsed_ms;
         const int32_t a = d->applied_x1000;
         const uint64_t mag = (uint64_t)(a < 0 ? -(int64_t)a : (int64_t)a);
         d->applied_x1000 = mag <= step ? 0 : (a < 0 ? a + (int32_t)step : a - (int32_t)step);

@@ -65,7 +65,7 @@ extern "C" {
 #define VD402_STRING_MAX 100u /**< longest visible string (0x1008, 0x2000) */
 #define VD402_MAP_MAX    8u   /**< mapping entries per PDO */
 #define VD402_N_TPDO     2u
-#define VD402_MODE_CST   10   /**< 0x6060: cyclic synchronous torque */
+#define VD402_MODE_CST   10 /**< 0x6060: cyclic synchronous torque */
 
 /** vd402_on_frame results. */
 #define VD402_EV_SYNC 0x01u /**< a SYNC arrived: call vd402_sync with the encoders */
@@ -114,9 +114,9 @@ typedef enum {
 
 /** One PDO's communication and mapping parameters. */
 typedef struct {
-    uint32_t cob_id;  /**< sub 1; bit 31 set: PDO not valid */
-    uint8_t trans;    /**< sub 2, transmission type */
-    uint8_t n_map;    /**< mapping sub 0 */
+    uint32_t cob_id; /**< sub 1; bit 31 set: PDO not valid */
+    uint8_t trans;   /**< sub 2, transmission type */
+    uint8_t n_map;   /**< mapping sub 0 */
     uint32_t map[VD402_MAP_MAX];
 } vd402_pdo_t;
 
@@ -140,20 +140,20 @@ typedef struct {
     fja_co_hb_producer_t hb;
     vd402_sdo_t sdo;
     /* communication objects */
-    uint32_t device_type;      /* 0x1000 */
-    uint8_t error_register;    /* 0x1001 */
-    uint32_t sync_cob_id;      /* 0x1005 */
-    uint32_t cycle_period_us;  /* 0x1006 */
+    uint32_t device_type;                    /* 0x1000 */
+    uint8_t error_register;                  /* 0x1001 */
+    uint32_t sync_cob_id;                    /* 0x1005 */
+    uint32_t cycle_period_us;                /* 0x1006 */
     char device_name[VD402_STRING_MAX + 1u]; /* 0x1008 */
-    uint32_t emcy_cob_id;      /* 0x1014 */
-    uint16_t heartbeat_ms;     /* 0x1017 */
-    uint8_t identity_n;        /* 0x1018:0 */
-    uint32_t identity[4];      /* 0x1018:1..4 */
-    uint8_t rpdo_comm_n, tpdo_comm_n; /* 0x1400:0, 0x1800:0 */
-    vd402_pdo_t rpdo;          /* 0x1400, 0x1600 */
-    vd402_pdo_t tpdo[VD402_N_TPDO]; /* 0x1800/0x1A00, 0x1801/0x1A01 */
-    char label[VD402_STRING_MAX + 1u]; /* 0x2000 */
-    uint16_t inject_fault;     /* 0x2001, write only: a fault of this EMCY code */
+    uint32_t emcy_cob_id;                    /* 0x1014 */
+    uint16_t heartbeat_ms;                   /* 0x1017 */
+    uint8_t identity_n;                      /* 0x1018:0 */
+    uint32_t identity[4];                    /* 0x1018:1..4 */
+    uint8_t rpdo_comm_n, tpdo_comm_n;        /* 0x1400:0, 0x1800:0 */
+    vd402_pdo_t rpdo;                        /* 0x1400, 0x1600 */
+    vd402_pdo_t tpdo[VD402_N_TPDO];          /* 0x1800/0x1A00, 0x1801/0x1A01 */
+    char label[VD402_STRING_MAX + 1u];       /* 0x2000 */
+    uint16_t inject_fault;                   /* 0x2001, write only: a fault of this EMCY code */
     /* device profile objects */
     uint16_t error_code;       /* 0x603F */
     uint16_t controlword;      /* 0x6040 */
@@ -177,8 +177,8 @@ typedef struct {
     uint8_t rpdo_buf[8];
     bool rpdo_pending;
     uint32_t sync_count;
-    bool cw_edge_armed;        /* bit 7 was 0 at the last controlword */
-    int32_t applied_x1000;     /* applied torque, per mille x 1000 (ramp resolution) */
+    bool cw_edge_armed;    /* bit 7 was 0 at the last controlword */
+    int32_t applied_x1000; /* applied torque, per mille x 1000 (ramp resolution) */
     bool limit_active;
     uint32_t at_limit_ms;
     /* counters */

@@ -9,21 +9,21 @@
     {                                                                                          \
         (idx_), (sub_), (ot_), (t_), (acc_), (fl_), (uint16_t)offsetof(vd402_t, field_), name_ \
     }
-#define VAR VD402_OBJ_VAR
-#define ARR VD402_OBJ_ARRAY
-#define REC VD402_OBJ_RECORD
-#define PDO VD402_F_PDO
+#define VAR  VD402_OBJ_VAR
+#define ARR  VD402_OBJ_ARRAY
+#define REC  VD402_OBJ_RECORD
+#define PDO  VD402_F_PDO
 #define LIVE VD402_F_LIVE
 
-#define MAPPING(idx_, pdo_, name_)                                                           \
-    E(idx_, 0, REC, VD402_T_U8, VD402_RW, 0, pdo_.n_map, "Number of mapped objects"),        \
-        E(idx_, 1, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[0], name_ " entry 1"),           \
-        E(idx_, 2, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[1], name_ " entry 2"),           \
-        E(idx_, 3, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[2], name_ " entry 3"),           \
-        E(idx_, 4, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[3], name_ " entry 4"),           \
-        E(idx_, 5, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[4], name_ " entry 5"),           \
-        E(idx_, 6, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[5], name_ " entry 6"),           \
-        E(idx_, 7, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[6], name_ " entry 7"),           \
+#define MAPPING(idx_, pdo_, name_)                                                    \
+    E(idx_, 0, REC, VD402_T_U8, VD402_RW, 0, pdo_.n_map, "Number of mapped objects"), \
+        E(idx_, 1, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[0], name_ " entry 1"),     \
+        E(idx_, 2, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[1], name_ " entry 2"),     \
+        E(idx_, 3, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[2], name_ " entry 3"),     \
+        E(idx_, 4, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[3], name_ " entry 4"),     \
+        E(idx_, 5, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[4], name_ " entry 5"),     \
+        E(idx_, 6, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[5], name_ " entry 6"),     \
+        E(idx_, 7, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[6], name_ " entry 7"),     \
         E(idx_, 8, REC, VD402_T_U32, VD402_RW, 0, pdo_.map[7], name_ " entry 8")
 
 #define COMM(idx_, n_, pdo_, what_)                                                      \
@@ -57,8 +57,7 @@ const vd402_entry_t vd402_od[] = {
     E(0x6041, 0, VAR, VD402_T_U16, VD402_RO, PDO | LIVE, statusword, "Statusword"),
     E(0x605A, 0, VAR, VD402_T_I16, VD402_RW, 0, quick_stop_option, "Quick stop option code"),
     E(0x6060, 0, VAR, VD402_T_I8, VD402_RW, PDO, mode, "Modes of operation"),
-    E(0x6061, 0, VAR, VD402_T_I8, VD402_RO, PDO | LIVE, mode_display,
-      "Modes of operation display"),
+    E(0x6061, 0, VAR, VD402_T_I8, VD402_RO, PDO | LIVE, mode_display, "Modes of operation display"),
     E(0x6064, 0, VAR, VD402_T_I32, VD402_RO, PDO | LIVE, position, "Position actual value"),
     E(0x6071, 0, VAR, VD402_T_I16, VD402_RWW, PDO, target_torque, "Target torque"),
     E(0x6072, 0, VAR, VD402_T_U16, VD402_RW, PDO, max_torque, "Max torque"),
@@ -237,10 +236,9 @@ static uint32_t check_map_entry(uint32_t v, bool is_rpdo)
     if (t == NULL) {
         return abort;
     }
-    const bool dir_ok = is_rpdo ? (t->access == VD402_RW || t->access == VD402_RWW ||
-                                   t->access == VD402_WO)
-                                : (t->access == VD402_RO || t->access == VD402_CONST ||
-                                   t->access == VD402_RW);
+    const bool dir_ok =
+        is_rpdo ? (t->access == VD402_RW || t->access == VD402_RWW || t->access == VD402_WO)
+                : (t->access == VD402_RO || t->access == VD402_CONST || t->access == VD402_RW);
     if ((t->flags & VD402_F_PDO) == 0u || !dir_ok || (v & 0xFFu) != vd402_od_bits(t)) {
         return FJA_CO_SDO_ABORT_NOT_MAPPABLE;
     }
@@ -299,8 +297,7 @@ static uint32_t check(vd402_t *d, const vd402_entry_t *e, uint32_t v, bool from_
         return (int8_t)(uint8_t)v != VD402_MODE_CST ? FJA_CO_SDO_ABORT_VALUE_RANGE : 0u;
     case 0x605Au: {
         const int16_t q = (int16_t)(uint16_t)v;
-        return (q == 0 || q == 1 || q == 2 || q == 5 || q == 6) ? 0u
-                                                                : FJA_CO_SDO_ABORT_VALUE_RANGE;
+        return (q == 0 || q == 1 || q == 2 || q == 5 || q == 6) ? 0u : FJA_CO_SDO_ABORT_VALUE_RANGE;
     }
     case 0x6075u:
     case 0x6076u:
@@ -387,12 +384,12 @@ void vd402_od_defaults(vd402_t *d, bool profile)
     d->identity[3] = d->cfg.serial;
     d->rpdo_comm_n = 2u;
     d->tpdo_comm_n = 2u;
-    d->rpdo = (vd402_pdo_t){.cob_id = 0x200u + n, .trans = 1u, .n_map = 2u,
-                            .map = {0x60400010u, 0x60710010u}};
-    d->tpdo[0] = (vd402_pdo_t){.cob_id = 0x180u + n, .trans = 1u, .n_map = 2u,
-                               .map = {0x60410010u, 0x60640020u}};
-    d->tpdo[1] = (vd402_pdo_t){.cob_id = 0x280u + n, .trans = 1u, .n_map = 1u,
-                               .map = {0x60E40120u}};
+    d->rpdo = (vd402_pdo_t){
+        .cob_id = 0x200u + n, .trans = 1u, .n_map = 2u, .map = {0x60400010u, 0x60710010u}};
+    d->tpdo[0] = (vd402_pdo_t){
+        .cob_id = 0x180u + n, .trans = 1u, .n_map = 2u, .map = {0x60410010u, 0x60640020u}};
+    d->tpdo[1] =
+        (vd402_pdo_t){.cob_id = 0x280u + n, .trans = 1u, .n_map = 1u, .map = {0x60E40120u}};
     if (!profile) {
         return;
     }

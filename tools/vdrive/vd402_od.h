@@ -43,7 +43,7 @@ typedef enum {
     VD402_RO = 0, /**< read only, the device changes it */
     VD402_CONST,  /**< read only, never changes */
     VD402_RW,
-    VD402_RWW,    /**< read-write, written by RPDO (mappable to an RPDO) */
+    VD402_RWW, /**< read-write, written by RPDO (mappable to an RPDO) */
     VD402_WO
 } vd402_access_t;
 

@@ -88,8 +88,14 @@ static void initiate_download(vd402_t *d, const fja_co_frame_t *rx, vd402_out_t 
         abort_tx(d, out, index, sub, FJA_CO_SDO_ABORT_LENGTH_LOW);
         return;
     }
-    d->sdo = (vd402_sdo_t){.phase = DOWNLOAD, .index = index, .sub = sub, .toggle = 0u,
-                           .size_known = sized, .size = size, .pos = 0u, .len = cap};
+    d->sdo = (vd402_sdo_t){.phase = DOWNLOAD,
+                           .index = index,
+                           .sub = sub,
+                           .toggle = 0u,
+                           .size_known = sized,
+                           .size = size,
+                           .pos = 0u,
+                           .len = cap};
     uint8_t b[3];
     mux(d, b);
     answer(d, out, 0x60u, b, 3u);
@@ -118,9 +124,8 @@ static void download_segment(vd402_t *d, const fja_co_frame_t *rx, vd402_out_t *
             return;
         }
         const vd402_entry_t *e = vd402_od_find(d->sdo.index, d->sdo.sub, NULL);
-        const uint32_t abort =
-            e == NULL ? FJA_CO_SDO_ABORT_NO_OBJECT
-                      : vd402_od_write(d, e, d->sdo.buf, d->sdo.pos, false, out);
+        const uint32_t abort = e == NULL ? FJA_CO_SDO_ABORT_NO_OBJECT
+                                         : vd402_od_write(d, e, d->sdo.buf, d->sdo.pos, false, out);
         if (abort != 0u) {
             abort_tx(d, out, d->sdo.index, d->sdo.sub, abort);
             return;
@@ -222,8 +227,8 @@ void vd402__sdo(vd402_t *d, const fja_co_frame_t *rx, vd402_out_t *out)
     /* A segment carries no multiplexer: name the transfer's, or none. */
     const bool seg = cs == 0u || cs == 3u;
     const uint16_t index = d->sdo.phase != IDLE ? d->sdo.index
-                           : seg               ? 0u
-                                               : fja_co_get_u16(&rx->data[1]);
+                           : seg                ? 0u
+                                                : fja_co_get_u16(&rx->data[1]);
     const uint8_t sub = d->sdo.phase != IDLE ? d->sdo.sub : seg ? 0u : rx->data[3];
     abort_tx(d, out, index, sub, FJA_CO_SDO_ABORT_COMMAND);
 }

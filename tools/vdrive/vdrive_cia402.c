@@ -53,8 +53,10 @@ typedef struct {
 static void send_out(co_drive_t *c, const vd402_out_t *o)
 {
     for (uint8_t i = 0; i < o->n; ++i) {
-        fja_hal_can_frame_t f = {.id = o->frame[i].id, .extended = false,
-                                 .rtr = o->frame[i].rtr, .dlc = o->frame[i].dlc};
+        fja_hal_can_frame_t f = {.id = o->frame[i].id,
+                                 .extended = false,
+                                 .rtr = o->frame[i].rtr,
+                                 .dlc = o->frame[i].dlc};
         memcpy(f.data, o->frame[i].data, sizeof f.data);
         const int rc = c->port.api->send(c->port.ctx, &f);
         if (rc != FJA_HAL_OK) {
