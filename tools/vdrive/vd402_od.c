@@ -139,15 +139,15 @@ uint32_t vd402_od_get(const vd402_t *d, const vd402_entry_t *e)
     const void *p = cfield(d, e);
     switch (e->type) {
     case VD402_T_I8:
-        return (uint32_t)(int32_t) * (const int8_t *)p;
+        return (uint32_t)(int32_t)((const int8_t *)p)[0];
     case VD402_T_U8:
         return *(const uint8_t *)p;
     case VD402_T_I16:
-        return (uint32_t)(int32_t) * (const int16_t *)p;
+        return (uint32_t)(int32_t)((const int16_t *)p)[0];
     case VD402_T_U16:
         return *(const uint16_t *)p;
     case VD402_T_I32:
-        return (uint32_t) * (const int32_t *)p;
+        return (uint32_t)((const int32_t *)p)[0];
     case VD402_T_U32:
         return *(const uint32_t *)p;
     default:
