@@ -11,7 +11,8 @@ configparser, independently of the implementation and of eds2cfg.py, and
 must describe exactly the same entries: the same objects in the object
 lists, ObjectType, SubNumber, DataType, AccessType, PDOMapping, and a
 DefaultValue equal to the implementation's ($NODEID evaluated with the node
-id the dump used), absent for process values.  Any difference fails, named.
+id the dump used), absent for process values; [DeviceInfo]'s identity and
+PDO counts.  Any difference fails, named.
 The script then checks that it fails on edited copies of the EDS (each
 edit must be caught), so the comparison cannot pass vacuously.
 With --eds2cfg it instead runs tools/canopen/eds2cfg.py (the master's tool)
@@ -60,6 +61,18 @@ def compare(eds_text, rows, node):
     cp.read_string(eds_text)
     sec = {name.lower(): cp[name] for name in cp.sections()}
     errs = []
+    info = sec.get("deviceinfo")
+    if info is None:
+        errs.append("[DeviceInfo] missing")
+    else:
+        for key, want in (("vendornumber", rows.get((0x1018, 1), {}).get("default")),
+                          ("productnumber", rows.get((0x1018, 2), {}).get("default")),
+                          ("revisionnumber", rows.get((0x1018, 3), {}).get("default")),
+                          ("nrofrxpdo", len({i for i, _ in rows if 0x1400 <= i <= 0x15FF})),
+                          ("nroftxpdo", len({i for i, _ in rows if 0x1800 <= i <= 0x19FF}))):
+            got = info.get(key)
+            if got is None or eds_int(got, node) != want:
+                errs.append(f"[DeviceInfo] {key} = {got}, implementation {want}")
     listed = []
     for lst in ("mandatoryobjects", "optionalobjects", "manufacturerobjects"):
         s = sec.get(lst)
@@ -73,8 +86,9 @@ def compare(eds_text, rows, node):
         listed += got
     impl_index = sorted({i for i, _ in rows})
     if sorted(listed) != impl_index:
-        errs.append("object lists: EDS %s, implementation %s" % (
-            sorted(set(listed) ^ set(impl_index)), "differ"))
+        odd = ", ".join(f"0x{i:04X}" for i in sorted(set(listed) ^ set(impl_index)))
+        errs.append(f"object lists: {odd or 'an object listed twice'} listed in the EDS "
+                    "but not implemented, or implemented but not listed")
     eds_objects = {int(m.group(1), 16) for n in sec
                    if (m := re.fullmatch(r"([0-9a-f]{4})", n))}
     for extra in sorted(eds_objects - set(impl_index)):
@@ -155,6 +169,8 @@ EDITS = [  # (what, old, new): each must make the check fail
      "ParameterName=Identity object\nObjectType=0x9\nSubNumber=4"),
     ("the device name", "DefaultValue=fja virtual CiA 402 drive",
      "DefaultValue=fja virtual CiA 402 driv"),
+    ("the TPDO count", "NrOfTXPDO=2", "NrOfTXPDO=1"),
+    ("an object list", "SupportedObjects=2\n1=0x2000\n2=0x2001", "SupportedObjects=1\n1=0x2000"),
 ]
 
 
