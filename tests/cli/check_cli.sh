@@ -71,6 +71,8 @@ fja_vdrive)
     expect 2 "--protocol and --in-process need --profile drive-link" \
         "$exe" --profile cia402 --iface none0 --protocol p1
     expect 2 "bad --human" "$exe" --profile cia402 --iface none0 --human sideways
+    expect 2 "are drive-link options" "$exe" --profile cia402 --iface none0 --clock lockstep
+    expect 2 "are drive-link options" "$exe" --profile cia402 --iface none0 --tick-us 2000
     expect 3 "nosuchcan0: no such interface" "$exe" --profile cia402 --iface nosuchcan0 --node 100
     ;;
 bench_sim)

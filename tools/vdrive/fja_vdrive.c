@@ -509,6 +509,12 @@ int main(int argc, char **argv)
             fprintf(stderr, "%s: --protocol and --in-process need --profile drive-link\n", k_prog);
             return CU_EXIT_USAGE;
         }
+        if (lockstep || wd != 3u || delay != 0u || tick_us != 1000u || timeout_ms != 2000u) {
+            fprintf(stderr, "%s: --clock, --watchdog-ticks, --delay-ticks, --tick-us and "
+                            "--timeout-ms are drive-link options (cia402 ticks on SYNC)\n",
+                    k_prog);
+            return CU_EXIT_USAGE;
+        }
         if (iface == NULL || !parse_human(human_s, &prm, &h)) {
             fprintf(stderr, "%s: %s\n", k_prog,
                     iface == NULL ? "--iface is required" : "bad --human");
