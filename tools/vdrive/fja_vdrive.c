@@ -53,8 +53,9 @@
  * CiA 402 drive in cyclic synchronous torque mode instead (vd402.h, the
  * object dictionary of docs/cia402.eds), node 1..127, ticking the plant on
  * each SYNC a master sends (vdrive_cia402.c); --human, --set and
- * --duration-s (a number of 1 ms SYNC ticks) apply, the drive-link options
- * and --protocol do not.
+ * --duration-s (a number of 1 ms SYNC ticks) apply; the drive-link options
+ * (--clock, --watchdog-ticks, --delay-ticks, --tick-us, --timeout-ms) and
+ * --protocol are refused.
  *
  * Exit: 0 done, 1 failure, 2 usage, 3 no such interface, 4 interface
  * down, 5 the controller went silent (lock-step), 7 the node answered a
