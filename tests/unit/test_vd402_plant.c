@@ -89,7 +89,7 @@ static void bench_init(void)
     prm.remote = &g_remote;
     const sim_human_t human = {.kind = SIM_HUMAN_GROUNDED,
                                .theta0_rad = sim_params_ground_angle_rad(&prm)};
-    assert_int_equal(sim_loop_init(&g_loop, &prm, &human), SIM_OK);
+    assert_int_equal(sim_loop_init(&g_loop, &prm, &human), FJA_OK);
     sim_start_steady_motion(&g_loop, SIM_CONTROL_FULL, sim_plant_source_theta_rad(&human, 0.0),
                             sim_plant_source_omega_rad_s(&human, 0.0));
 }

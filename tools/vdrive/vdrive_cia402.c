@@ -59,12 +59,12 @@ static void send_out(co_drive_t *c, const vd402_out_t *o)
                                  .dlc = o->frame[i].dlc};
         memcpy(f.data, o->frame[i].data, sizeof f.data);
         const int rc = c->port.api->send(c->port.ctx, &f);
-        if (rc != FJA_HAL_OK) {
+        if (rc != FJA_OK) {
             c->send_errors++;
             if (!c->send_failing) {
                 fprintf(stderr, "%s: node %u: send failed: %s\n", c->prog,
                         (unsigned)c->d.cfg.node_id,
-                        rc == FJA_HAL_ERR_FULL ? "transmit queue full" : c->sc.last_error);
+                        rc == FJA_ERR_HAL_FULL ? "transmit queue full" : c->sc.last_error);
             }
             c->send_failing = true;
         } else {
@@ -196,7 +196,7 @@ int vdrive_cia402_run(const char *prog, const char *iface, uint8_t node_id, sim_
     sim_remote_t remote = {.start = co_start, .command = co_command, .tick = co_tick, .ctx = &c};
     prm->remote = &remote;
     static sim_loop_t loop;
-    if (sim_loop_init(&loop, prm, human) != SIM_OK) {
+    if (sim_loop_init(&loop, prm, human) != FJA_OK) {
         fprintf(stderr, "%s: cannot start the plant simulator\n", prog);
         fja_hal_sc_close(&c.sc);
         return CU_EXIT_FAIL;
