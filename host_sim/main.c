@@ -7,6 +7,8 @@
  *   fja_sim --protocol CAL       the joint-encoder calibration run, then P1/P4
  *                                with and without it (sim_cal.h; not in all)
  *   fja_sim --json               one JSON object per protocol per line
+ *   fja_sim --reference hires    the 19-bit joint encoder (default: the
+ *                                14-bit one); each JSON object names it
  *   fja_sim --csv DIR            CSV series for plotting, written into DIR
  *   fja_sim --params FILE        parameter file (key = value lines)
  *   fja_sim --KEY VALUE          any parameter key (see --help), e.g.
@@ -55,7 +57,8 @@ static const struct {
 static void usage(FILE *out)
 {
     fputs("usage: fja_sim [--protocol P1|P2|P3|P4|P5|P6|all|CAL] [--json] [--csv DIR]\n"
-          "               [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--dump-params]\n"
+          "               [--reference default|hires] [--params FILE] [--set KEY=VALUE]\n"
+          "               [--KEY VALUE] [--dump-params]\n"
           "\n"
           "Runs the evaluation protocols of docs/protocols.md against the plant simulator\n"
           "with the real firmware: P1 impedance (Table I), P2 linearity (Fig. 8),\n"
@@ -66,6 +69,10 @@ static void usage(FILE *out)
           "  --protocol X    run one protocol (default: all; CAL: the joint-encoder\n"
           "                  calibration run and P1/P4 with and without it, not in all)\n"
           "  --json          print one JSON object per protocol per line instead of tables\n"
+          "  --reference R   reference configuration: default (14-bit joint encoder,\n"
+          "                  16384 counts/rev) or hires (19-bit, 524288 counts/rev); sets\n"
+          "                  plant_joint_counts_per_rev (in command-line order with the\n"
+          "                  other settings); JSON objects carry \"reference\"\n"
           "  --csv DIR       write p1.csv, p2.csv, p3_<case>.csv, p4.csv into DIR\n"
           "  --params FILE   read parameters ('key = value' lines, '#' comments)\n"
           "  --set KEY=VALUE set one parameter; --KEY VALUE and --KEY=VALUE also work\n"
@@ -175,7 +182,8 @@ static int parse_fixed(cli_t *cli, int argc, char **argv, int i, int *used)
         return 0;
     }
     const bool takes = strcmp(a, "--protocol") == 0 || strcmp(a, "--csv") == 0 ||
-                       strcmp(a, "--params") == 0 || strcmp(a, "--set") == 0;
+                       strcmp(a, "--params") == 0 || strcmp(a, "--set") == 0 ||
+                       strcmp(a, "--reference") == 0;
     if (!takes) {
         *used = 0;
         return 0;
@@ -194,6 +202,14 @@ static int parse_fixed(cli_t *cli, int argc, char **argv, int i, int *used)
     }
     if (strcmp(a, "--set") == 0) {
         return set_assignment(cli, v, "--set");
+    }
+    if (strcmp(a, "--reference") == 0) {
+        char err[160];
+        if (sim_params_set_reference(&cli->prm, v, err, sizeof err) != SIM_OK) {
+            fprintf(stderr, "fja_sim: --reference: %s\n", err);
+            return 2;
+        }
+        return 0;
     }
     char err[400];
     if (sim_params_load_file(&cli->prm, v, err, sizeof err) != SIM_OK) {
@@ -296,7 +312,7 @@ static int run_p1(const cli_t *cli)
         return report_error("P1", rc);
     }
     if (cli->json) {
-        sim_report_p1_json(stdout, &r);
+        sim_report_p1_json(stdout, &r, &cli->prm);
     } else {
         sim_report_p1_text(stdout, &r);
     }
@@ -315,7 +331,7 @@ static int run_p2(const cli_t *cli)
         return report_error("P2", rc);
     }
     if (cli->json) {
-        sim_report_p2_json(stdout, &r);
+        sim_report_p2_json(stdout, &r, &cli->prm);
     } else {
         sim_report_p2_text(stdout, &r);
     }
@@ -338,7 +354,7 @@ static int run_p3(const cli_t *cli)
         return report_error("P3", rc);
     }
     if (cli->json) {
-        sim_report_p3_json(stdout, r);
+        sim_report_p3_json(stdout, r, &cli->prm);
     } else {
         sim_report_p3_text(stdout, r);
     }
@@ -371,7 +387,7 @@ static int run_p4(const cli_t *cli)
         return report_error("P4", rc);
     }
     if (cli->json) {
-        sim_report_p4_json(stdout, &r);
+        sim_report_p4_json(stdout, &r, &cli->prm);
     } else {
         sim_report_p4_text(stdout, &r);
     }
@@ -402,7 +418,7 @@ static int run_p6(const cli_t *cli)
     }
     const int rc = sim_p6_run(&cli->prm, r);
     if (rc == SIM_OK && cli->json) {
-        sim_report_p6_json(stdout, r);
+        sim_report_p6_json(stdout, r, &cli->prm);
     } else if (rc == SIM_OK) {
         sim_report_p6_text(stdout, r);
     }
@@ -418,7 +434,7 @@ static int run_cal(const cli_t *cli)
     }
     const int rc = sim_cal_run(&cli->prm, r);
     if (rc == SIM_OK && cli->json) {
-        sim_report_cal_json(stdout, r);
+        sim_report_cal_json(stdout, r, &cli->prm);
     } else if (rc == SIM_OK) {
         sim_report_cal_text(stdout, r);
     }
@@ -456,6 +472,10 @@ int main(int argc, char **argv)
     }
     const runner_fn runners[N_PROTOCOLS] = {run_p1, run_p2, run_p3, run_p4, run_p5, run_p6};
     int status = 0;
+    if (!cli.json) {
+        printf("reference configuration: %s (joint encoder %u counts per revolution)\n\n",
+               sim_params_reference_name(&cli.prm), (unsigned)cli.prm.plant_joint_counts_per_rev);
+    }
     for (int i = 0; i < N_PROTOCOLS; ++i) {
         if (cli.run[i]) {
             status |= runners[i](&cli);

@@ -14,6 +14,13 @@
 static const double k_velocities[SIM_P1_POINTS] = {-2.0, -1.0, -0.5, -0.2, -0.1,
                                                    0.1,  0.2,  0.5,  1.0,  2.0};
 
+sim_joint_class_t sim_effort_class(size_t i)
+{
+    static const sim_joint_class_t k_classes[SIM_EFFORT_CLASSES] = {SIM_CLASS_ANKLE, SIM_CLASS_KNEE,
+                                                                    SIM_CLASS_HIP};
+    return i < SIM_EFFORT_CLASSES ? k_classes[i] : SIM_CLASS_COUNT;
+}
+
 double sim_p1_velocity(size_t i)
 {
     return i < SIM_P1_POINTS ? k_velocities[i] : 0.0;
@@ -149,14 +156,34 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     return SIM_OK;
 }
 
-int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res)
+int sim_p1_run(const sim_params_t *base, sim_p1_result_t *res)
 {
-    if (prm == NULL || res == NULL) {
+    if (base == NULL || res == NULL) {
         return SIM_ERR_NULL;
     }
+    sim_params_t knee;
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
     const sim_control_t rows[3] = {SIM_CONTROL_NONE, SIM_CONTROL_PD, SIM_CONTROL_FULL};
     for (size_t r = 0; r < 3u; ++r) {
-        const int rc = sim_p1_run_row(prm, rows[r], &res->rows[r]);
+        const int rc = sim_p1_run_row(&knee, rows[r], &res->rows[r]);
+        if (rc != SIM_OK) {
+            return rc;
+        }
+    }
+    /* The full row with each class's design; the knee's is the row above. */
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
+        const sim_joint_class_t c = sim_effort_class(i);
+        if (c == SIM_CLASS_KNEE) {
+            res->class_effort[i] = res->rows[2].effort;
+            res->class_health[i] = res->rows[2].health;
+            continue;
+        }
+        sim_params_t prm;
+        sim_params_for_class(base, c, &prm);
+        sim_p1_row_t row;
+        const int rc = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &row);
+        res->class_effort[i] = row.effort;
+        res->class_health[i] = row.health;
         if (rc != SIM_OK) {
             return rc;
         }

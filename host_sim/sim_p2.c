@@ -88,11 +88,14 @@ static bool worse(double a, double b, bool larger_is_worse)
     return larger_is_worse ? a > b : a < b;
 }
 
-int sim_p2_run(const sim_params_t *prm, sim_p2_result_t *res)
+int sim_p2_run(const sim_params_t *base, sim_p2_result_t *res)
 {
-    if (prm == NULL || res == NULL) {
+    if (base == NULL || res == NULL) {
         return SIM_ERR_NULL;
     }
+    sim_params_t knee; /* P2 runs with the knee class's design */
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
+    const sim_params_t *prm = &knee;
     *res = (sim_p2_result_t){.n_places = prm->p2_places};
     if (res->n_places == 0u || res->n_places > SIM_P2_MAX_PLACES) {
         return SIM_ERR_RANGE;

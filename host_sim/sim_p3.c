@@ -18,25 +18,37 @@ size_t sim_p3_cases(const sim_params_t *prm, sim_case_t cases[SIM_P3_CASES])
     /* the human joints are parameters (sim_params.h, human_*) */
     const double tau_h = prm->human_torque_nm;
     cases[0] = (sim_case_t){
-        "grounded", {.kind = SIM_HUMAN_GROUNDED, .theta0_rad = sim_params_ground_angle_rad(prm)}};
+        "grounded",
+        {.kind = SIM_HUMAN_GROUNDED, .theta0_rad = sim_params_ground_angle_rad(prm)},
+        SIM_CLASS_GROUNDED};
     cases[1] = (sim_case_t){"ankle_f",
                             {.kind = SIM_HUMAN_SWING,
                              .inertia_kgm2 = prm->human_ankle_f_inertia_kgm2,
                              .damping_nms_rad = prm->human_ankle_f_damping_nms_rad,
                              .mgl_nm = prm->human_ankle_f_mgl_nm,
-                             .torque_nm = tau_h}};
+                             .torque_nm = tau_h},
+                            SIM_CLASS_ANKLE};
     cases[2] = (sim_case_t){"knee_f",
                             {.kind = SIM_HUMAN_SWING,
                              .inertia_kgm2 = prm->human_knee_f_inertia_kgm2,
                              .damping_nms_rad = prm->human_knee_f_damping_nms_rad,
                              .mgl_nm = prm->human_knee_f_mgl_nm,
-                             .torque_nm = tau_h}};
+                             .torque_nm = tau_h},
+                            SIM_CLASS_KNEE};
     cases[3] = (sim_case_t){"knee_m",
                             {.kind = SIM_HUMAN_SWING,
                              .inertia_kgm2 = prm->human_knee_m_inertia_kgm2,
                              .damping_nms_rad = prm->human_knee_m_damping_nms_rad,
                              .mgl_nm = prm->human_knee_m_mgl_nm,
-                             .torque_nm = tau_h}};
+                             .torque_nm = tau_h},
+                            SIM_CLASS_KNEE};
+    cases[4] = (sim_case_t){"hip_m",
+                            {.kind = SIM_HUMAN_SWING,
+                             .inertia_kgm2 = prm->human_hip_m_inertia_kgm2,
+                             .damping_nms_rad = prm->human_hip_m_damping_nms_rad,
+                             .mgl_nm = prm->human_hip_m_mgl_nm,
+                             .torque_nm = tau_h},
+                            SIM_CLASS_HIP};
     return SIM_P3_CASES;
 }
 
@@ -139,12 +151,15 @@ static void summarise(const sim_params_t *prm, const sim_plant_cfg_t *pc, sim_p3
         (FJA_TWO_PI);
 }
 
-int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t *out)
+int sim_p3_run_case(const sim_params_t *base, const sim_case_t *c, sim_p3_case_t *out)
 {
-    if (prm == NULL || c == NULL || out == NULL) {
+    if (base == NULL || c == NULL || out == NULL) {
         return SIM_ERR_NULL;
     }
-    *out = (sim_p3_case_t){.n_points = 0u};
+    sim_params_t class_prm;
+    sim_params_for_class(base, c->cls, &class_prm);
+    const sim_params_t *prm = &class_prm;
+    *out = (sim_p3_case_t){.n_points = 0u, .cls = c->cls};
     (void)snprintf(out->name, sizeof out->name, "%s", c->name);
     sim_health_start(&out->health);
     double f_nom[SIM_P3_MAX_POINTS];

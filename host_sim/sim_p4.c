@@ -1,9 +1,11 @@
 /*
  * sim_p4.c - P4, transparency while the joint moves (a knee swing), and the
- * stability verdict of P5 and P6 (a zero-torque hold and P4).
+ * stability verdict of P5 and P6 (a zero-torque hold, P4 and a friction-free
+ * ring-down).
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
@@ -26,7 +28,7 @@ static int run_row(const sim_params_t *prm, sim_control_t control, double *rms,
     return SIM_OK;
 }
 
-int sim_p4_run(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv)
+int sim_p4_run_rows(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv)
 {
     if (prm == NULL || res == NULL) {
         return SIM_ERR_NULL;
@@ -46,29 +48,153 @@ int sim_p4_run(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv)
     return rc;
 }
 
-int sim_stability_run(const sim_params_t *prm, sim_stability_t *stab)
+int sim_p4_run(const sim_params_t *base, sim_p4_result_t *res, FILE *csv)
 {
-    if (prm == NULL || stab == NULL) {
+    if (base == NULL || res == NULL) {
         return SIM_ERR_NULL;
     }
-    *stab = (sim_stability_t){.p4_ratio = NAN};
+    sim_params_t knee;
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
+    int rc = sim_p4_run_rows(&knee, res, csv);
+    /* The full row with each class's design; the knee's is the row above. */
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES && rc == SIM_OK; ++i) {
+        const sim_joint_class_t c = sim_effort_class(i);
+        res->class_rms_full[i] = res->rms_full;
+        res->class_effort_full[i] = res->effort_full;
+        res->class_health_full[i] = res->health_full;
+        if (c != SIM_CLASS_KNEE) {
+            sim_params_t prm;
+            sim_params_for_class(base, c, &prm);
+            sim_health_start(&res->class_health_full[i]);
+            rc = run_row(&prm, SIM_CONTROL_FULL, &res->class_rms_full[i],
+                         &res->class_effort_full[i], &res->class_health_full[i], NULL);
+        }
+    }
+    return rc;
+}
+
+int sim_ring_down_run(const sim_params_t *base, sim_ring_down_t *rd, sim_health_t *health)
+{
+    if (base == NULL || rd == NULL || health == NULL) {
+        return SIM_ERR_NULL;
+    }
+    *rd = (sim_ring_down_t){.settle_s = NAN, .tail_nm = NAN, .offset_nm = NAN};
+    /* Friction can hide a loop that rings (a motor in stiction holds
+     * still): the same plant without F_c and d_0. */
+    sim_params_t prm = *base;
+    prm.plant_coulomb_nm = 0.0;
+    prm.plant_load_torque_nm = 0.0;
+    const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED,
+                                .theta0_rad = sim_params_ground_angle_rad(&prm)};
+    sim_loop_t l;
+    int rc = sim_loop_init(&l, &prm, &ground);
+    if (rc == SIM_OK) {
+        rc = sim_loop_enable(&l, SIM_CONTROL_FULL, FJA_MODE_TORQUE);
+    }
+    if (rc == SIM_OK) {
+        rc = sim_loop_set_torque(&l, 0.0);
+    }
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    const uint64_t n_settle = sim_ticks_for(&l, prm.stable_ringdown_settle_s);
+    const uint64_t n_win = sim_ticks_for(&l, prm.stable_ringdown_window_s);
+    const uint64_t n_within = sim_ticks_for(&l, prm.stable_ringdown_within_s);
+    const double step = prm.stable_ringdown_step_nm;
+    sim_sample_t s;
+    for (uint64_t n = 0; n < n_settle; ++n) {
+        sim_loop_tick(&l, &s);
+        sim_health_add(health, &s);
+    }
+    rc = sim_loop_set_torque(&l, step);
+    if (rc != SIM_OK || n_win == 0u) {
+        return rc;
+    }
+    double *err = malloc((size_t)n_win * sizeof *err); /* host only: the window's e */
+    if (err == NULL) {
+        return SIM_ERR_IO; /* out of memory, as fja_sim reports it */
+    }
+    double sum = 0.0;
+    uint64_t n_sum = 0u;
+    for (uint64_t n = 0; n < n_win; ++n) {
+        sim_loop_tick(&l, &s);
+        sim_health_add(health, &s);
+        err[n] = s.tau_a_nm - step;
+        if (n >= n_within) {
+            sum += err[n];
+            n_sum++;
+        }
+    }
+    rd->offset_nm = n_sum > 0u ? sum / (double)n_sum : (double)NAN;
+    /* the band is about tau_des, or with stable_ringdown_about_final about
+     * the response's own settled value (a static gain error is no ringing) */
+    const double ref = prm.stable_ringdown_about_final != 0u ? rd->offset_nm : 0.0;
+    /* Settled from the sample after the last one outside the band; the
+     * first sample (the state the step has not yet acted on) is outside. */
+    uint64_t settled_at = 0u;
+    bool outside = true;
+    double tail = 0.0;
+    for (uint64_t n = 0; n < n_win; ++n) {
+        const double e = fabs(err[n] - ref);
+        outside = !(e < prm.stable_ringdown_band_nm); /* NAN is outside */
+        if (outside) {
+            settled_at = n + 1u;
+        }
+        if (n >= n_within) {
+            tail = (isnan(e) || isnan(tail)) ? (double)NAN : fmax(tail, e);
+        }
+    }
+    free(err);
+    rd->tail_nm = tail;
+    if (!outside) {
+        rd->settle_s = (double)settled_at * l.plant.cfg.tick_s;
+    }
+    return SIM_OK;
+}
+
+int sim_stability_run(const sim_params_t *base, sim_stability_t *stab)
+{
+    if (base == NULL || stab == NULL) {
+        return SIM_ERR_NULL;
+    }
+    sim_params_t knee;
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
+    const sim_params_t *prm = &knee;
+    *stab = (sim_stability_t){
+        .p4_ratio = NAN, .ring_down_s = NAN, .ring_down_tail_nm = NAN, .ring_down_offset_nm = NAN};
     sim_health_start(&stab->health);
     const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED,
                                 .theta0_rad = sim_params_ground_angle_rad(prm)};
     sim_window_t w;
+    sim_health_t hold_health;
+    sim_health_start(&hold_health);
     int rc = sim_run_zero_torque_window(prm, SIM_CONTROL_FULL, &ground,
                                         prm->stable_hold_s - prm->stable_hold_window_s,
-                                        prm->stable_hold_window_s, NULL, &w, &stab->health);
+                                        prm->stable_hold_window_s, NULL, &w, &hold_health);
     if (rc != SIM_OK) {
         return rc;
     }
+    stab->hold_fault = hold_health.fault;
+    sim_health_merge(&stab->health, &hold_health);
     stab->hold_ac_rms_nm = w.tau_a_ac_rms;
     stab->hold_clip_ticks = w.effort.clip_ticks;
     sim_p4_result_t p4;
-    rc = sim_p4_run(prm, &p4, NULL);
+    rc = sim_p4_run_rows(prm, &p4, NULL);
     if (rc != SIM_OK) {
         return rc;
     }
+    sim_ring_down_t rd;
+    sim_health_t rd_health;
+    sim_health_start(&rd_health);
+    rc = sim_ring_down_run(prm, &rd, &rd_health);
+    if (rc != SIM_OK) {
+        return rc;
+    }
+    stab->ring_down_fault = rd_health.fault;
+    sim_health_merge(&stab->health, &rd_health);
+    stab->ring_down_s = rd.settle_s;
+    stab->ring_down_tail_nm = rd.tail_nm;
+    stab->ring_down_offset_nm = rd.offset_nm;
     sim_health_merge(&stab->health, &p4.health_full);
     stab->p4_ratio = p4.rms_none > 0.0 ? p4.rms_full / p4.rms_none : (double)NAN;
     stab->p4_clip_frac = p4.effort_full.clip_frac;
@@ -81,5 +207,6 @@ void sim_stability_judge(const sim_params_t *prm, sim_stability_t *stab)
     /* the comparisons are written so that NAN fails them */
     stab->stable = sim_health_stable(&stab->health, prm->stable_tau_bound_nm) &&
                    stab->hold_ac_rms_nm <= prm->stable_ring_rms_nm && stab->hold_clip_ticks == 0u &&
-                   stab->p4_clip_frac <= prm->stable_p4_clip_frac;
+                   stab->p4_clip_frac <= prm->stable_p4_clip_frac &&
+                   stab->ring_down_s <= prm->stable_ringdown_within_s;
 }

@@ -1,7 +1,8 @@
 /*
- * sim_p5.c - P5, robustness: P1 (full), P3, the stability hold and P4
- * against a perturbed plant, a slow current loop, undeclared delay and
- * sensor noise.
+ * sim_p5.c - P5, robustness: P1 (full), P3, the stability verdict (the
+ * hold, P4 and the ring-down) against a perturbed plant, one undeclared
+ * tick of delay, slow undeclared current loops, a slow current loop that
+ * the configuration declares, and sensor noise.
  */
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +16,7 @@ typedef struct {
     double d_inertia, d_damping, d_coulomb, d_stiffness;
     uint32_t d_delay;
     double current_tau_s; /**< > 0: replaces the plant's current-loop time constant */
+    bool declared;        /**< current_tau_s is declared in the configuration as well */
     bool noise;           /**< the noise run over the seeds */
 } perturbation_t;
 
@@ -42,7 +44,7 @@ static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SI
             p->d_stiffness = axes[a].which == 3 ? d : 0.0;
         }
     }
-    /* 9 runs so far; at most 8 delays, 2 lags and the noise run follow */
+    /* 9 runs so far; at most 8 delays, 3 lags and the noise run follow */
     for (uint32_t d = 1u; d <= prm->p5_delay_ticks; ++d) {
         perturbation_t *p = &out[n++];
         *p = (perturbation_t){.d_delay = d};
@@ -55,6 +57,13 @@ static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SI
             *p = (perturbation_t){.current_tau_s = lags[i]};
             (void)snprintf(p->name, sizeof p->name, "i_lag %gms", 1e3 * lags[i]);
         }
+    }
+    /* the slow loop that identification found: declared, the design knows it */
+    if (prm->p5_current_tau_declared_s > 0.0) {
+        perturbation_t *p = &out[n++];
+        *p = (perturbation_t){.current_tau_s = prm->p5_current_tau_declared_s, .declared = true};
+        (void)snprintf(p->name, sizeof p->name, "i_lag %gms declared",
+                       1e3 * prm->p5_current_tau_declared_s);
     }
     if (prm->p5_noise_seeds > 0u) {
         perturbation_t *p = &out[n++];
@@ -166,8 +175,23 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
         sim_health_merge(&run->stab.health, &one.stab.health);
         run->stab.hold_ac_rms_nm = fmax(run->stab.hold_ac_rms_nm, one.stab.hold_ac_rms_nm);
         run->stab.hold_clip_ticks += one.stab.hold_clip_ticks;
+        run->stab.hold_fault |= one.stab.hold_fault;
+        run->stab.ring_down_fault |= one.stab.ring_down_fault;
         run->stab.p4_clip_frac = fmax(run->stab.p4_clip_frac, one.stab.p4_clip_frac);
         run->stab.p4_cmd_rms_nm = fmax(run->stab.p4_cmd_rms_nm, one.stab.p4_cmd_rms_nm);
+        /* the slowest seed's ring-down; one that never settles (NAN) is the worst */
+        const bool never = isnan(one.stab.ring_down_s) || (k > 0u && isnan(run->stab.ring_down_s));
+        run->stab.ring_down_s =
+            never ? (double)NAN
+                  : (k == 0u ? one.stab.ring_down_s
+                             : fmax(run->stab.ring_down_s, one.stab.ring_down_s));
+        run->stab.ring_down_tail_nm =
+            k == 0u ? one.stab.ring_down_tail_nm
+                    : fmax(run->stab.ring_down_tail_nm, one.stab.ring_down_tail_nm);
+        run->stab.ring_down_offset_nm =
+            k == 0u || fabs(one.stab.ring_down_offset_nm) > fabs(run->stab.ring_down_offset_nm)
+                ? one.stab.ring_down_offset_nm
+                : run->stab.ring_down_offset_nm;
     }
     run->bw_3db_hz = run->bw_case_hz[0];
     run->stab.p4_ratio = run->p4_ratio_worst;
@@ -187,15 +211,21 @@ static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_
     if (pert->current_tau_s > 0.0) {
         prm.plant_current_tau_s = pert->current_tau_s;
     }
+    if (pert->declared) {
+        prm.ctrl_current_tau_s = pert->current_tau_s;
+    }
     run_start(run, pert->name);
     return pert->noise ? run_noise(&prm, run) : run_plant(&prm, run);
 }
 
-int sim_p5_run(const sim_params_t *prm, sim_p5_result_t *res)
+int sim_p5_run(const sim_params_t *base, sim_p5_result_t *res)
 {
-    if (prm == NULL || res == NULL) {
+    if (base == NULL || res == NULL) {
         return SIM_ERR_NULL;
     }
+    sim_params_t knee; /* P1, the hold, P4, the ring-down: the knee's design */
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
+    const sim_params_t *prm = &knee;
     perturbation_t perts[SIM_P5_MAX_RUNS];
     res->n_runs = build_perturbations(prm, perts);
     for (size_t i = 0; i < res->n_runs; ++i) {

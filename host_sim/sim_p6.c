@@ -9,6 +9,7 @@
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
 
+/* base carries the knee class's design (sim_p6_run); P3's cases apply their own. */
 static int run_delay(const sim_params_t *base, uint32_t d, sim_p6_run_t *run)
 {
     sim_params_t prm = *base;
@@ -33,11 +34,14 @@ static int run_delay(const sim_params_t *base, uint32_t d, sim_p6_run_t *run)
     return SIM_OK;
 }
 
-int sim_p6_run(const sim_params_t *prm, sim_p6_result_t *res)
+int sim_p6_run(const sim_params_t *base, sim_p6_result_t *res)
 {
-    if (prm == NULL || res == NULL) {
+    if (base == NULL || res == NULL) {
         return SIM_ERR_NULL;
     }
+    sim_params_t knee;
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
+    const sim_params_t *prm = &knee;
     res->n_runs = prm->p6_max_delay_ticks;
     if (res->n_runs > SIM_P6_MAX_DELAY) {
         return SIM_ERR_RANGE;

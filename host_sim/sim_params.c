@@ -121,6 +121,10 @@ static const param_desc_t k_params[] = {
         "P3 knee_m (male shank and foot): I_H about the knee"),
     F64(human_knee_m_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "P3 knee_m: C_H"),
     F64(human_knee_m_mgl_nm, 0.0, 1000.0, false, "N m", "P3 knee_m: m g l of shank and foot"),
+    F64(human_hip_m_inertia_kgm2, 0.0, 100.0, true, "kg m^2",
+        "P3 hip_m (male whole leg, one segment): I_H about the hip"),
+    F64(human_hip_m_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "P3 hip_m: C_H (an estimate)"),
+    F64(human_hip_m_mgl_nm, 0.0, 1000.0, false, "N m", "P3 hip_m: m g l of the whole leg"),
     U32(p1_phases, 1.0, (double)SIM_P1_MAX_PHASES, "-",
         "P1: start angles (j + 1/2) / p1_phases joint counts, j = 0 .."),
     F64(p1_discard_s, 0.0, 100.0, false, "s", "P1: time discarded before averaging"),
@@ -150,6 +154,8 @@ static const param_desc_t k_params[] = {
     U32(p5_all_cases, 0.0, 1.0, "0/1", "P5: run P3 on all four cases (1) or grounded only (0)"),
     F64(p5_current_tau_1_s, 0.0, 0.1, false, "s", "P5: first slow current loop (0: no run)"),
     F64(p5_current_tau_2_s, 0.0, 0.1, false, "s", "P5: second slow current loop (0: no run)"),
+    F64(p5_current_tau_declared_s, 0.0, 0.01, false, "s",
+        "P5: slow current loop that the configuration declares (identified; 0: no run)"),
     F64(p5_noise_motor_rad, 0.0, 0.1, false, "rad", "P5: noise run, motor angle noise"),
     F64(p5_noise_joint_rad, 0.0, 0.1, false, "rad", "P5: noise run, joint angle noise"),
     U32(p5_noise_seeds, 0.0, (double)SIM_P5_MAX_SEEDS, "-",
@@ -166,6 +172,18 @@ static const param_desc_t k_params[] = {
         "stability verdict: largest AC RMS of tau_A in the hold"),
     F64(stable_p4_clip_frac, 0.0, 1.0, false, "-",
         "stability verdict: largest fraction of P4 ticks at the current limit"),
+    F64(stable_ringdown_step_nm, 0.0, 30.0, true, "N m",
+        "stability verdict, ring-down (no F_c, no d_0): step of tau_des on the grounded joint"),
+    F64(stable_ringdown_settle_s, 0.0, 100.0, false, "s",
+        "ring-down: zero-torque hold before the step"),
+    F64(stable_ringdown_band_nm, 0.0, 100.0, true, "N m",
+        "ring-down: |tau_A - tau_des| must fall below this and stay there"),
+    F64(stable_ringdown_within_s, 0.0, 100.0, true, "s",
+        "ring-down: ... within this time after the step"),
+    F64(stable_ringdown_window_s, 0.0, 100.0, true, "s",
+        "ring-down: observed for this long after the step ('stay there')"),
+    U32(stable_ringdown_about_final, 0.0, 1.0, "0/1",
+        "ring-down: the band about tau_des (0) or about the response's own settled value (1)"),
     OPT(ctrl_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "controller nominal I_M"),
     OPT(ctrl_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "controller nominal C_M"),
     OPT(ctrl_stiffness_nm_rad, 0.0, 1.0e5, true, "N m/rad", "controller nominal k"),
@@ -195,6 +213,53 @@ static const param_desc_t k_params[] = {
 };
 
 #define N_PARAMS (sizeof k_params / sizeof k_params[0])
+
+/*
+ * The hip case: a 50th-percentile male's whole leg (thigh, shank and foot)
+ * swinging as one straight segment from the hip.  Body: 85.0 kg, 1.738 m
+ * (NHANES 2017-2020 medians).  Winter 1990, Table 4.1 (segment mass / body
+ * mass; centre of mass from the proximal end and radius of gyration about
+ * the centre of mass, both / segment length) and Fig. 4.1 (lengths / height):
+ *
+ *   segment  mass    length             CoM     r_g (CoM)
+ *   thigh    0.100   0.245 H            0.433   0.323
+ *   shank    0.0465  0.246 H            0.433   0.302
+ *   foot     0.0145  0.152 H (length)   0.50    0.475
+ *
+ * The foot hangs below the ankle: its centre of mass is put on the leg's
+ * axis, half the ankle height (0.039 H, Fig. 4.1) below the ankle; its
+ * forward offset (a few cm) is left out.  About the hip, each segment adds
+ * m (r_g^2 + d^2) to I_H and m d to the first moment (parallel axes):
+ *
+ *   thigh: m 8.500 kg, L 0.4258 m, d 0.1844 m, r_g 0.1375 m -> I 0.4498
+ *   shank: m 3.953 kg, L 0.4275 m, d 0.4258 + 0.1851 = 0.6109 m,
+ *          r_g 0.1291 m -> I 1.5411
+ *   foot:  m 1.233 kg, L 0.2642 m, d 0.4258 + 0.4275 + 0.0339 = 0.8872 m,
+ *          r_g 0.1255 m -> I 0.9896
+ *   I_H = 2.98 kg m^2;  m g l = 9.80665 (1.567 + 2.415 + 1.094) = 49.8 N m.
+ */
+static void whole_leg_male(double *inertia_kgm2, double *mgl_nm)
+{
+    const double body_kg = 85.0, height_m = 1.738, g = 9.80665;
+    const struct {
+        double mass, length, com, rg;
+    } seg[3] = {{0.100, 0.245, 0.433, 0.323}, {0.0465, 0.246, 0.433, 0.302},
+                {0.0145, 0.152, 0.50, 0.475}};
+    const double ankle_height = 0.039 * height_m;
+    /* distance of each segment's centre of mass from the hip */
+    const double l_thigh = seg[0].length * height_m, l_shank = seg[1].length * height_m;
+    const double d[3] = {seg[0].com * l_thigh, l_thigh + seg[1].com * l_shank,
+                         l_thigh + l_shank + 0.5 * ankle_height};
+    double inertia = 0.0, moment = 0.0;
+    for (size_t i = 0; i < 3u; ++i) {
+        const double m = seg[i].mass * body_kg;
+        const double rg = seg[i].rg * seg[i].length * height_m;
+        inertia += m * (rg * rg + d[i] * d[i]);
+        moment += m * d[i];
+    }
+    *inertia_kgm2 = inertia;
+    *mgl_nm = g * moment;
+}
 
 void sim_params_default(sim_params_t *p)
 {
@@ -235,6 +300,8 @@ void sim_params_default(sim_params_t *p)
         .human_knee_m_inertia_kgm2 = 0.512,
         .human_knee_m_damping_nms_rad = 0.35,
         .human_knee_m_mgl_nm = 13.2,
+        /* I_H and m g l: whole_leg_male below; C_H is an estimate */
+        .human_hip_m_damping_nms_rad = 0.5,
         .p1_phases = 8u,
         .p1_discard_s = 2.0,
         .p1_average_s = 2.0,
@@ -257,10 +324,11 @@ void sim_params_default(sim_params_t *p)
         .p5_damping_frac = 0.3,
         .p5_coulomb_frac = 0.3,
         .p5_stiffness_frac = 0.1,
-        .p5_delay_ticks = 2u,
+        .p5_delay_ticks = 1u,
         .p5_all_cases = 1u,
         .p5_current_tau_1_s = 1.0e-3,
-        .p5_current_tau_2_s = 2.0e-3,
+        .p5_current_tau_2_s = 1.5e-3,
+        .p5_current_tau_declared_s = 2.0e-3,
         .p5_noise_motor_rad = 2.0e-5,
         .p5_noise_joint_rad = 1.0e-4,
         .p5_noise_seeds = 8u,
@@ -270,6 +338,11 @@ void sim_params_default(sim_params_t *p)
         .stable_hold_window_s = 3.0,
         .stable_ring_rms_nm = 0.05,
         .stable_p4_clip_frac = 0.01,
+        .stable_ringdown_step_nm = 1.0,
+        .stable_ringdown_settle_s = 1.0,
+        .stable_ringdown_band_nm = 0.05,
+        .stable_ringdown_within_s = 0.5,
+        .stable_ringdown_window_s = 1.5,
         .ctrl_inertia_kgm2 = NAN,
         .ctrl_damping_nms_rad = NAN,
         .ctrl_stiffness_nm_rad = NAN,
@@ -296,6 +369,13 @@ void sim_params_default(sim_params_t *p)
         .ctrl_joint_fuse_hz = NAN,
         .ctrl_current_tau_s = NAN,
     };
+    whole_leg_male(&p->human_hip_m_inertia_kgm2, &p->human_hip_m_mgl_nm);
+    p->design_class = SIM_CLASS_COUNT;
+    for (size_t c = 0; c < SIM_CLASS_COUNT; ++c) {
+        for (size_t k = 0; k < SIM_PARAMS_CTRL_SLOTS; ++k) {
+            p->class_ctrl[c][k] = NAN;
+        }
+    }
 }
 
 static void set_err(char *err, size_t len, const char *fmt, ...)
@@ -319,9 +399,131 @@ static const param_desc_t *find_param(const char *key)
     return NULL;
 }
 
+static const char *const k_class_names[SIM_CLASS_COUNT] = {"grounded", "ankle", "knee", "hip"};
+
+const char *sim_joint_class_name(sim_joint_class_t c)
+{
+    return (unsigned)c < SIM_CLASS_COUNT ? k_class_names[c] : "?";
+}
+
+/* Whether d is a design key a class may override: an optional ctrl_* key,
+ * except the declared current-loop lag (the actuator's, measured by
+ * identification, whatever joint it is mounted on). */
+static bool is_design_key(const param_desc_t *d)
+{
+    return d->type == PT_OPT_F64 && strncmp(d->key, "ctrl_", 5) == 0 &&
+           strcmp(d->key, "ctrl_current_tau_s") != 0;
+}
+
+/* The per-class slot of a design key, or -1. */
+static int ctrl_slot(const param_desc_t *d)
+{
+    if (!is_design_key(d)) {
+        return -1;
+    }
+    int slot = 0;
+    for (const param_desc_t *q = k_params; q < d; ++q) {
+        slot += is_design_key(q) ? 1 : 0;
+    }
+    return slot < (int)SIM_PARAMS_CTRL_SLOTS ? slot : -1;
+}
+
+size_t sim_params_design_keys(void)
+{
+    size_t n = 0u;
+    for (size_t i = 0; i < N_PARAMS; ++i) {
+        n += is_design_key(&k_params[i]) ? 1u : 0u;
+    }
+    return n;
+}
+
+/* "<class>_ctrl_..." -> its class and the ctrl_* key's entry; false if not one. */
+static bool find_class_key(const char *key, size_t *cls, const param_desc_t **d)
+{
+    for (size_t c = 0; c < SIM_CLASS_COUNT; ++c) {
+        const size_t n = strlen(k_class_names[c]);
+        if (strncmp(key, k_class_names[c], n) == 0 && key[n] == '_') {
+            const param_desc_t *q = find_param(key + n + 1u);
+            if (q != NULL && ctrl_slot(q) >= 0) {
+                *cls = c;
+                *d = q;
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+/* Keys are numbered for the duplicate check: the table's, then the class keys. */
+#define N_KEY_IDS (N_PARAMS + SIM_CLASS_COUNT * SIM_PARAMS_CTRL_SLOTS)
+
+static long key_id(const char *key)
+{
+    const param_desc_t *d = find_param(key);
+    if (d != NULL) {
+        return (long)(d - k_params);
+    }
+    size_t c = 0u;
+    if (find_class_key(key, &c, &d)) {
+        return (long)(N_PARAMS + c * SIM_PARAMS_CTRL_SLOTS + (size_t)ctrl_slot(d));
+    }
+    return -1;
+}
+
 bool sim_params_has_key(const char *key)
 {
-    return key != NULL && find_param(key) != NULL;
+    return key != NULL && key_id(key) >= 0;
+}
+
+void sim_params_for_class(const sim_params_t *p, sim_joint_class_t c, sim_params_t *out)
+{
+    if (out != p) {
+        *out = *p;
+    }
+    if ((unsigned)c >= SIM_CLASS_COUNT) {
+        return;
+    }
+    for (size_t i = 0; i < N_PARAMS; ++i) {
+        const int slot = ctrl_slot(&k_params[i]);
+        if (slot < 0) {
+            continue;
+        }
+        double *field = (double *)(void *)((char *)out + k_params[i].offset);
+        if (!out->class_applied) {
+            out->shared_ctrl[slot] = *field; /* the shared design, kept for the next class */
+        }
+        const double v = out->class_ctrl[c][slot];
+        *field = isnan(v) ? out->shared_ctrl[slot] : v;
+    }
+    out->class_applied = true;
+    out->design_class = c;
+}
+
+int sim_params_set_reference(sim_params_t *p, const char *name, char *err, size_t err_len)
+{
+    if (name != NULL && strcmp(name, "default") == 0) {
+        p->plant_joint_counts_per_rev = SIM_JOINT_COUNTS_DEFAULT;
+        return SIM_OK;
+    }
+    if (name != NULL && strcmp(name, "hires") == 0) {
+        p->plant_joint_counts_per_rev = SIM_JOINT_COUNTS_HIRES;
+        return SIM_OK;
+    }
+    set_err(err, err_len, "reference '%s' is not one of default, hires",
+            name != NULL ? name : "(null)");
+    return SIM_ERR_SYNTAX;
+}
+
+const char *sim_params_reference_name(const sim_params_t *p)
+{
+    switch (p->plant_joint_counts_per_rev) {
+    case SIM_JOINT_COUNTS_DEFAULT:
+        return "default";
+    case SIM_JOINT_COUNTS_HIRES:
+        return "hires";
+    default:
+        return "custom";
+    }
 }
 
 static bool in_range(const param_desc_t *d, double v)
@@ -368,11 +570,12 @@ static int parse_uint(const char *s, uint64_t *out)
     return SIM_OK;
 }
 
-static int set_double(sim_params_t *p, const param_desc_t *d, const char *value, char *err,
-                      size_t err_len)
+/* key: the name in messages (a class key's full name); dst: where it goes. */
+static int set_double(double *dst, const param_desc_t *d, const char *key, const char *value,
+                      char *err, size_t err_len)
 {
     if (d->type == PT_OPT_F64 && strcmp(value, "unset") == 0) {
-        *(double *)(void *)((char *)p + d->offset) = NAN;
+        *dst = NAN;
         return SIM_OK;
     }
     double v = 0.0;
@@ -380,15 +583,15 @@ static int set_double(sim_params_t *p, const param_desc_t *d, const char *value,
     char range[64];
     describe_range(d, range, sizeof range);
     if (rc == SIM_ERR_SYNTAX) {
-        set_err(err, err_len, "key '%s': '%s' is not a number", d->key, value);
+        set_err(err, err_len, "key '%s': '%s' is not a number", key, value);
         return rc;
     }
     if (rc != SIM_OK || !in_range(d, v)) {
-        set_err(err, err_len, "key '%s': value '%s' is not finite or outside %s", d->key, value,
+        set_err(err, err_len, "key '%s': value '%s' is not finite or outside %s", key, value,
                 range);
         return SIM_ERR_RANGE;
     }
-    *(double *)(void *)((char *)p + d->offset) = v;
+    *dst = v;
     return SIM_OK;
 }
 
@@ -422,6 +625,8 @@ int sim_params_set(sim_params_t *p, const char *key, const char *value, char *er
         return SIM_ERR_NULL;
     }
     const param_desc_t *d = find_param(key);
+    size_t cls = 0u;
+    const bool class_key = d == NULL && find_class_key(key, &cls, &d);
     if (d == NULL) {
         set_err(err, err_len, "unknown key '%s' (fja_sim --help lists the keys)", key);
         return SIM_ERR_SYNTAX;
@@ -430,10 +635,13 @@ int sim_params_set(sim_params_t *p, const char *key, const char *value, char *er
         set_err(err, err_len, "key '%s': missing value", key);
         return SIM_ERR_SYNTAX;
     }
+    if (class_key) {
+        return set_double(&p->class_ctrl[cls][ctrl_slot(d)], d, key, value, err, err_len);
+    }
     if (d->type == PT_U32 || d->type == PT_U64) {
         return set_uint(p, d, value, err, err_len);
     }
-    return set_double(p, d, value, err, err_len);
+    return set_double((double *)(void *)((char *)p + d->offset), d, key, value, err, err_len);
 }
 
 /* Trim leading and trailing white space in place; returns the new start. */
@@ -451,7 +659,7 @@ static char *trim(char *s)
 
 /* One line of a parameter file; seen[i]: the line that set key i (0: none yet). */
 static int parse_line(sim_params_t *p, char *line, const char *name, unsigned lineno,
-                      unsigned seen[N_PARAMS], char *err, size_t err_len)
+                      unsigned seen[N_KEY_IDS], char *err, size_t err_len)
 {
     char *hash = strchr(line, '#');
     if (hash != NULL) {
@@ -469,10 +677,10 @@ static int parse_line(sim_params_t *p, char *line, const char *name, unsigned li
     *eq = '\0';
     char *key = trim(s);
     char *value = trim(eq + 1);
-    const param_desc_t *d = find_param(key);
-    if (d != NULL && seen[d - k_params] != 0u) {
+    const long id = key_id(key);
+    if (id >= 0 && seen[id] != 0u) {
         set_err(err, err_len, "%s:%u: key '%s' given again (first at line %u)", name, lineno, key,
-                seen[d - k_params]);
+                seen[id]);
         return SIM_ERR_SYNTAX;
     }
     char msg[256];
@@ -480,7 +688,7 @@ static int parse_line(sim_params_t *p, char *line, const char *name, unsigned li
     if (rc != SIM_OK) {
         set_err(err, err_len, "%s:%u: %s", name, lineno, msg);
     } else {
-        seen[d - k_params] = lineno;
+        seen[id] = lineno;
     }
     return rc;
 }
@@ -493,7 +701,7 @@ int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *er
     }
     char line[512];
     unsigned lineno = 0u;
-    unsigned seen[N_PARAMS] = {0u};
+    unsigned seen[N_KEY_IDS] = {0u};
     while (fgets(line, sizeof line, in) != NULL) {
         ++lineno;
         const size_t n = strlen(line);
@@ -540,6 +748,12 @@ int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
     if (p->p2_average_s > p->p2_hold_s) {
         set_err(err, err_len, "p2_average_s (%g) must not exceed p2_hold_s (%g)", p->p2_average_s,
                 p->p2_hold_s);
+        return SIM_ERR_RANGE;
+    }
+    if (p->stable_ringdown_within_s > p->stable_ringdown_window_s) {
+        set_err(err, err_len,
+                "stable_ringdown_within_s (%g) must not exceed stable_ringdown_window_s (%g)",
+                p->stable_ringdown_within_s, p->stable_ringdown_window_s);
         return SIM_ERR_RANGE;
     }
     if (p->stable_hold_window_s > p->stable_hold_s) {
@@ -612,6 +826,13 @@ void sim_params_print_help(FILE *out)
         print_value(out, &def, d);
         fputc('\n', out);
     }
+    fputs("  <class>_ctrl_*               the design of one joint class: <class> is grounded,\n"
+          "                               ankle, knee or hip; ctrl_* any optional ctrl_ key above\n"
+          "                               but ctrl_current_tau_s (same unit and range); default\n"
+          "                               'unset' (the shared ctrl_* value).  P3 runs each case\n"
+          "                               with its class's design; P1, P2, P4, P5 and P6 with the\n"
+          "                               knee's, and P1 and P4 report every class's effort.\n",
+          out);
 }
 
 void sim_params_dump(const sim_params_t *p, FILE *out)
@@ -620,6 +841,16 @@ void sim_params_dump(const sim_params_t *p, FILE *out)
         fprintf(out, "%s = ", k_params[i].key);
         print_value(out, p, &k_params[i]);
         fputc('\n', out);
+    }
+    /* the per-class overrides that are set (the others are 'unset') */
+    for (size_t c = 0; c < SIM_CLASS_COUNT; ++c) {
+        for (size_t i = 0; i < N_PARAMS; ++i) {
+            const int slot = ctrl_slot(&k_params[i]);
+            if (slot >= 0 && !isnan(p->class_ctrl[c][slot])) {
+                fprintf(out, "%s_%s = %.9g\n", k_class_names[c], k_params[i].key,
+                        p->class_ctrl[c][slot]);
+            }
+        }
     }
 }
 

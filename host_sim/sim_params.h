@@ -28,11 +28,25 @@
  *   cal_*        the firmware's joint-encoder calibration (oracle, and the
  *                calibration run of protocol CAL)
  *   ground_*     where the grounded joint is held
- *   human_*      the swinging human joints of P3 (ankle_f, knee_f, knee_m:
- *                inertia, damping, m g l) and their constant muscle torque
+ *   human_*      the swinging human joints of P3 (ankle_f, knee_f, knee_m,
+ *                hip_m: inertia, damping, m g l) and their constant muscle torque
  *   p1_ .. p6_   protocol settings (docs/protocols.md values by default)
  *   ctrl_*       overrides of the firmware's default controller design
  *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
+ *   <class>_ctrl_*  the design of one joint class (grounded, ankle, knee,
+ *                hip): e.g. ankle_ctrl_ph_taps overrides ctrl_ph_taps for
+ *                the runs of the ankle class; "unset" (the default) keeps
+ *                the shared ctrl_* value, so every class runs the shared
+ *                design until its own is given.  Every optional ctrl_* key
+ *                has one such key per class (sim_params_for_class).
+ *
+ * Reference configurations (sim_params_set_reference, fja_sim --reference):
+ * "default" is the reference actuator with the 14-bit joint encoder
+ * (16,384 counts per revolution), "hires" the same actuator with the 19-bit
+ * one (524,288 counts per revolution).  They differ only in
+ * plant_joint_counts_per_rev; every angle given in joint counts (P1's start
+ * phases, P2's places, ground_offset_counts) is in counts of the configured
+ * encoder.
  */
 #ifndef SIM_PARAMS_H
 #define SIM_PARAMS_H
@@ -50,6 +64,22 @@ extern "C" {
 #endif
 
 struct sim_remote; /* sim_loop.h */
+
+/** The joint an actuator is mounted on; each class may carry its own design. */
+typedef enum {
+    SIM_CLASS_GROUNDED = 0, /**< the grounded bench (the paper's Case 2) */
+    SIM_CLASS_ANKLE = 1,
+    SIM_CLASS_KNEE = 2,
+    SIM_CLASS_HIP = 3,
+    SIM_CLASS_COUNT = 4
+} sim_joint_class_t;
+
+/** Slots of per-class design overrides: at least the optional ctrl_* keys. */
+#define SIM_PARAMS_CTRL_SLOTS 32u
+
+/** Joint-encoder counts per revolution of the two reference configurations. */
+#define SIM_JOINT_COUNTS_DEFAULT 16384u  /* 14-bit */
+#define SIM_JOINT_COUNTS_HIRES   524288u /* 19-bit */
 
 typedef struct {
     /* the true plant */
@@ -108,6 +138,9 @@ typedef struct {
     double human_knee_m_inertia_kgm2;
     double human_knee_m_damping_nms_rad;
     double human_knee_m_mgl_nm;
+    double human_hip_m_inertia_kgm2;
+    double human_hip_m_damping_nms_rad;
+    double human_hip_m_mgl_nm;
     /* P1 */
     uint32_t p1_phases;
     double p1_discard_s;
@@ -139,6 +172,7 @@ typedef struct {
     uint32_t p5_all_cases;
     double p5_current_tau_1_s;
     double p5_current_tau_2_s;
+    double p5_current_tau_declared_s;
     double p5_noise_motor_rad;
     double p5_noise_joint_rad;
     uint32_t p5_noise_seeds;
@@ -150,6 +184,12 @@ typedef struct {
     double stable_hold_window_s;
     double stable_ring_rms_nm;
     double stable_p4_clip_frac;
+    double stable_ringdown_step_nm;
+    double stable_ringdown_settle_s;
+    double stable_ringdown_band_nm;
+    double stable_ringdown_within_s;
+    double stable_ringdown_window_s;
+    uint32_t stable_ringdown_about_final;
     /* controller overrides; NAN = keep the firmware default */
     double ctrl_inertia_kgm2;
     double ctrl_damping_nms_rad;
@@ -176,6 +216,16 @@ typedef struct {
     double ctrl_blend_s;
     double ctrl_joint_fuse_hz;
     double ctrl_current_tau_s; /* declared current-loop lag; the plant's is plant_current_tau_s */
+    /* per-class design: class_ctrl[class][slot] overrides the slot-th
+     * optional ctrl_* key (table order) for that class; NAN = shared */
+    double class_ctrl[SIM_CLASS_COUNT][SIM_PARAMS_CTRL_SLOTS];
+    /* not keys: set by sim_params_for_class.  Once a class is applied the
+     * ctrl_* fields hold that class's design and shared_ctrl the shared one
+     * (so that another class can be applied from it); design_class names
+     * the class (SIM_CLASS_COUNT: none applied, the shared design). */
+    bool class_applied;
+    sim_joint_class_t design_class;
+    double shared_ctrl[SIM_PARAMS_CTRL_SLOTS];
     /* not a key: when set, every run's firmware is elsewhere (sim_loop.h,
      * sim_remote_t; fja_vdrive over CAN); NULL runs it in process */
     const struct sim_remote *remote;
@@ -221,6 +271,34 @@ void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_p
 
 /** The grounded joint's angle: ground_offset_counts joint counts. */
 double sim_params_ground_angle_rad(const sim_params_t *p);
+
+/** "grounded", "ankle", "knee", "hip" ("?" out of range). */
+const char *sim_joint_class_name(sim_joint_class_t c);
+
+/**
+ * The parameters of a run with class c's design: *out = *p with each design
+ * key (the optional ctrl_* keys but ctrl_current_tau_s) set to c's override
+ * (<class>_ctrl_*) where one is given, else to the shared value.  Applying
+ * another class to the result starts again from the shared design.  out may
+ * be p.
+ */
+void sim_params_for_class(const sim_params_t *p, sim_joint_class_t c, sim_params_t *out);
+
+/** How many keys a class may override (<= SIM_PARAMS_CTRL_SLOTS). */
+size_t sim_params_design_keys(void);
+
+/**
+ * Apply a reference configuration: "default" (14-bit joint encoder) or
+ * "hires" (19-bit).  Returns SIM_OK, or SIM_ERR_SYNTAX with a message in err
+ * (which may be NULL) for any other name; p is unchanged on error.
+ */
+int sim_params_set_reference(sim_params_t *p, const char *name, char *err, size_t err_len);
+
+/**
+ * The reference configuration p is on: "default" or "hires" by its joint
+ * encoder's counts per revolution, "custom" for any other encoder.
+ */
+const char *sim_params_reference_name(const sim_params_t *p);
 
 #ifdef __cplusplus
 }

@@ -102,11 +102,15 @@ extern "C" {
 #define SIM_P2_HOLDS      9u
 #define SIM_P2_MAX_PLACES 8u
 #define SIM_P3_MAX_POINTS 256u
-#define SIM_P3_CASES      4u
+#define SIM_P3_CASES      5u
 #define SIM_P5_MAX_RUNS   24u
 #define SIM_P5_MAX_SEEDS  16u
 #define SIM_P6_MAX_DELAY  8u
 #define SIM_P6_CASES      2u
+#define SIM_EFFORT_CLASSES 3u /* ankle, knee, hip: the classes P1 and P4 report effort for */
+
+/** The i-th class of the effort reports (ankle, knee, hip), i < SIM_EFFORT_CLASSES. */
+sim_joint_class_t sim_effort_class(size_t i);
 
 /** How a run went, for the stability verdict. */
 typedef struct {
@@ -173,13 +177,19 @@ typedef struct {
 } sim_p1_row_t;
 
 typedef struct {
-    sim_p1_row_t rows[3]; /**< none, pd, full */
+    sim_p1_row_t rows[3]; /**< none, pd, full (the knee class's design) */
+    /** the full row's effort with each class's design (sim_effort_class(i));
+     * the knee's is rows[2]'s, the same run */
+    sim_effort_t class_effort[SIM_EFFORT_CLASSES];
+    sim_health_t class_health[SIM_EFFORT_CLASSES];
 } sim_p1_result_t;
 
 /** The i-th of the ten P1 velocities (rad/s, ascending), i < SIM_P1_POINTS. */
 double sim_p1_velocity(size_t i);
 
+/** One row with prm's design as it is (no class applied). */
 int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row);
+/** The three rows with the knee class's design, and the full row's effort per class. */
 int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res);
 
 /* ---- P2 ---- */
@@ -204,11 +214,12 @@ int sim_p2_run(const sim_params_t *prm, sim_p2_result_t *res);
 
 /* ---- P3 ---- */
 typedef struct {
-    const char *name; /**< grounded, ankle_f, knee_f, knee_m */
+    const char *name; /**< grounded, ankle_f, knee_f, knee_m, hip_m */
     sim_human_t human;
+    sim_joint_class_t cls; /**< the class whose design the case runs */
 } sim_case_t;
 
-/** Fill the four cases of docs/protocols.md for prm; returns SIM_P3_CASES. */
+/** Fill the five cases of docs/protocols.md for prm; returns SIM_P3_CASES. */
 size_t sim_p3_cases(const sim_params_t *prm, sim_case_t cases[SIM_P3_CASES]);
 
 /** Fill the nominal frequency grid; returns the number of points. */
@@ -224,6 +235,7 @@ typedef struct {
 
 typedef struct {
     char name[16]; /**< the case's name (a copy: the result holds no pointers) */
+    sim_joint_class_t cls; /**< the class whose design it ran */
     size_t n_points;
     sim_p3_point_t points[SIM_P3_MAX_POINTS];
     double max_gain_db_8hz; /**< largest |gain dB| for f <= 8 Hz */
@@ -241,6 +253,7 @@ typedef struct {
     sim_p3_case_t cases[SIM_P3_CASES];
 } sim_p3_result_t;
 
+/** One case, with the design of its class (sim_params_for_class(prm, c->cls)). */
 int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t *out);
 int sim_p3_run(const sim_params_t *prm, sim_p3_result_t *res);
 
@@ -251,10 +264,22 @@ typedef struct {
     sim_effort_t effort_full; /**< cmd_rms_full, clip_frac_full */
     sim_health_t health_none;
     sim_health_t health_full;
+    /** the full row with each class's design (sim_effort_class(i)); the
+     * knee's is the full row's, the same run */
+    double class_rms_full[SIM_EFFORT_CLASSES];
+    sim_effort_t class_effort_full[SIM_EFFORT_CLASSES];
+    sim_health_t class_health_full[SIM_EFFORT_CLASSES];
 } sim_p4_result_t;
 
-/** csv may be NULL; else rows "control,t_s,theta_h_rad,tau_a_nm,cmd_nm" of the RMS windows. */
+/**
+ * The rows none and full with the knee class's design, and the full row
+ * with each class's.  csv may be NULL; else rows
+ * "control,t_s,theta_h_rad,tau_a_nm,cmd_nm" of the knee design's windows.
+ */
 int sim_p4_run(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv);
+
+/** The rows none and full with prm's design as it is (no class runs). */
+int sim_p4_run_rows(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv);
 
 /* ---- the stability verdict of P5 and P6 ---- */
 typedef struct {
@@ -264,15 +289,39 @@ typedef struct {
     double p4_clip_frac;    /**< fraction of P4 (full) ticks at the current limit */
     double p4_ratio;        /**< P4 rms_full / rms_none */
     double p4_cmd_rms_nm;   /**< P4 (full) command AC RMS */
+    /** the ring-down: time from the step until |tau_A - tau_des| stays
+     * below stable_ringdown_band_nm to the end of the window; NAN when it
+     * is still outside the band at the window's end (never settles) */
+    double ring_down_s;
+    double ring_down_tail_nm;   /**< largest |e - ref| after stable_ringdown_within_s */
+    double ring_down_offset_nm; /**< mean of tau_A - tau_des after stable_ringdown_within_s */
+    uint32_t hold_fault;        /**< faults latched in the hold alone */
+    uint32_t ring_down_fault;   /**< faults latched in the ring-down alone */
     bool stable;
 } sim_stability_t;
 
 /**
- * The hold and P4 of the verdict, for prm; stab->health starts from the
- * hold's and P4's own; the caller merges the health of any other run and
- * calls sim_stability_judge.
+ * The hold, P4 and the ring-down of the verdict, for prm with the knee
+ * class's design; stab->health starts from their own; the caller merges the
+ * health of any other run and calls sim_stability_judge.
  */
 int sim_stability_run(const sim_params_t *prm, sim_stability_t *stab);
+
+/** What the ring-down saw; e = tau_A - tau_des after the step. */
+typedef struct {
+    double settle_s;  /**< from the step until |e - ref| < band to the window's end; NAN: never */
+    double tail_nm;   /**< largest |e - ref| after stable_ringdown_within_s */
+    double offset_nm; /**< mean of e after stable_ringdown_within_s (a static error) */
+} sim_ring_down_t;
+
+/**
+ * The ring-down alone, with prm's design as it is: prm's plant without its
+ * Coulomb friction and d_0, the grounded joint, stable_ringdown_settle_s at
+ * tau_des = 0 (mode TORQUE), then a step to stable_ringdown_step_nm watched
+ * for stable_ringdown_window_s.  ref is 0 (the band is about tau_des), or
+ * offset_nm with stable_ringdown_about_final.  health gets the run's samples.
+ */
+int sim_ring_down_run(const sim_params_t *prm, sim_ring_down_t *rd, sim_health_t *health);
 
 /** Set stab->stable from its figures and prm's thresholds. */
 void sim_stability_judge(const sim_params_t *prm, sim_stability_t *stab);

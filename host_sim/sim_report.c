@@ -42,6 +42,24 @@ static void json_pairs(FILE *out, const char *kx, const double *x, const char *k
     fputc(']', out);
 }
 
+/* "key": {"ankle": v[0], "knee": v[1], "hip": v[2]}, and a comma. */
+static void json_by_class(FILE *out, const char *key, const double v[SIM_EFFORT_CLASSES])
+{
+    fprintf(out, "\"%s\": {", key);
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
+        fprintf(out, "%s\"%s\": ", i ? ", " : "", sim_joint_class_name(sim_effort_class(i)));
+        json_num(out, v[i]);
+    }
+    fputs("}, ", out);
+}
+
+/* The opening of every protocol's object. */
+static void json_open(FILE *out, const char *protocol, const sim_params_t *prm)
+{
+    fprintf(out, "{\"protocol\": \"%s\", \"reference\": \"%s\", ", protocol,
+            sim_params_reference_name(prm));
+}
+
 /* ---- text ---- */
 
 void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
@@ -78,6 +96,13 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
             "  full controller's motor torque command: AC RMS %.3f N m (worst window %.3f N m), "
             "at the current limit %.4f %% of the ticks\n",
             full->effort.cmd_rms_nm, full->effort.cmd_rms_worst_nm, 100.0 * full->effort.clip_frac);
+    fputs("  the same with each class's design:", out);
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
+        fprintf(out, "  %s %.3f N m (%.4f %% at the limit)",
+                sim_joint_class_name(sim_effort_class(i)), r->class_effort[i].cmd_rms_nm,
+                100.0 * r->class_effort[i].clip_frac);
+    }
+    fputc('\n', out);
     fputs("  mean tau_r [N m] per omega [rad/s] (mean over the phases):\n   omega  ", out);
     for (size_t k = 0; k < SIM_P1_POINTS; ++k) {
         fprintf(out, " % 10.2f", r->rows[0].omega_rad_s[k]);
@@ -123,7 +148,8 @@ void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
 
 static void p3_case_text(FILE *out, const sim_p3_case_t *c)
 {
-    fprintf(out, "  %-9s % 8.3f  % 8.2f  %7.2f%s  % 7.2f  ", c->name, c->max_gain_db_8hz,
+    fprintf(out, "  %-9s %-8s % 8.3f  % 8.2f  %7.2f%s  % 7.2f  ", c->name,
+            sim_joint_class_name(c->cls), c->max_gain_db_8hz,
             c->max_lag_deg_8hz, c->bw_3db_hz, c->bw_beyond_grid ? "+" : " ", c->peak_db);
     if (isnan(c->sat_limit_hz)) {
         fputs("   none ", out);
@@ -135,8 +161,8 @@ static void p3_case_text(FILE *out, const sim_p3_case_t *c)
 
 static void p3_header_text(FILE *out)
 {
-    fputs("  case      |g|<=8Hz  lag<=8Hz   bw-3dB    peak    sat_lim  sat_formula\n"
-          "            [dB]      [deg]      [Hz]      [dB]    [Hz]     [Hz]\n",
+    fputs("  case      class     |g|<=8Hz  lag<=8Hz   bw-3dB    peak    sat_lim  sat_formula\n"
+          "                      [dB]      [deg]      [Hz]      [dB]    [Hz]     [Hz]\n",
           out);
 }
 
@@ -160,28 +186,42 @@ void sim_report_p4_text(FILE *out, const sim_p4_result_t *r)
     fprintf(out, "  full controller's motor torque command: AC RMS %.3f N m, at the current limit "
                  "%.4f %% of the ticks\n",
             r->effort_full.cmd_rms_nm, 100.0 * r->effort_full.clip_frac);
+    fputs("  the same with each class's design:", out);
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
+        fprintf(out, "  %s %.3f N m (%.4f %% at the limit)",
+                sim_joint_class_name(sim_effort_class(i)), r->class_effort_full[i].cmd_rms_nm,
+                100.0 * r->class_effort_full[i].clip_frac);
+    }
+    fputc('\n', out);
 }
 
 static void stability_text(FILE *out, const sim_stability_t *st)
 {
-    fprintf(out, "%-3s hold %.3g N m%s  P4 clip %.2f %%  fault 0x%x  max|tau| %.3g",
-            st->stable ? "yes" : "NO", st->hold_ac_rms_nm,
-            st->hold_clip_ticks > 0u ? " clipped" : "", 100.0 * st->p4_clip_frac,
-            (unsigned)st->health.fault, st->health.max_abs_tau_nm);
+    fprintf(out, "%-3s hold %.3g N m%s  P4 clip %.2f %%  ", st->stable ? "yes" : "NO",
+            st->hold_ac_rms_nm, st->hold_clip_ticks > 0u ? " clipped" : "",
+            100.0 * st->p4_clip_frac);
+    if (isnan(st->ring_down_s)) {
+        fputs("ring-down never ", out);
+    } else {
+        fprintf(out, "ring-down %.3f s ", st->ring_down_s);
+    }
+    fprintf(out, "fault 0x%x  max|tau| %.3g", (unsigned)st->health.fault,
+            st->health.max_abs_tau_nm);
 }
 
 void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
 {
     fputs("P5 robustness: P1 (full), P3, a zero-torque hold and P4 with a perturbed plant\n", out);
     fputs("  perturbation        a2 [N m]     a3 [N m s/rad]  cmd_rms  P4 ratio  bw grounded  "
-          "bw ankle/knee_f/knee_m [Hz]  stable\n",
+          "bw ankle/knee_f/knee_m/hip_m [Hz]  stable\n",
           out);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
-        fprintf(out, "  %-18s % .3e  % .3e     %6.2f  %7.3f %%  %7.2f%s    %6.2f %6.2f %6.2f       ",
+        fprintf(out,
+                "  %-18s % .3e  % .3e     %6.2f  %7.3f %%  %7.2f%s    %6.2f %6.2f %6.2f %6.2f  ",
                 run->perturbation, run->a2, run->a3, run->cmd_rms_nm, 100.0 * run->p4_ratio,
                 run->bw_3db_hz, run->bw_beyond_grid ? "+" : " ", run->bw_case_hz[1],
-                run->bw_case_hz[2], run->bw_case_hz[3]);
+                run->bw_case_hz[2], run->bw_case_hz[3], run->bw_case_hz[4]);
         stability_text(out, &run->stab);
         fputc('\n', out);
         if (run->n_seeds > 1u) {
@@ -192,10 +232,14 @@ void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t 
     fprintf(out,
             "  (stable: no fault, tau_A finite and below %.3g N m, zero-torque hold on the grounded "
             "joint:\n   AC RMS of tau_A over its last %.3g s <= %.3g N m with no tick at the "
-            "current limit, P4 at the limit <= %.3g %%;\n   noise: mean over the seeds, stable if "
+            "current limit, P4 at the limit <= %.3g %%;\n   ring-down without F_c and d_0: a "
+            "%.3g N m step, |tau_A - tau_des| below %.3g N m within %.3g s and to the end of a "
+            "%.3g s window;\n   noise: mean over the seeds, stable if "
             "every seed is; '+': bandwidth beyond the grid)\n",
             prm->stable_tau_bound_nm, prm->stable_hold_window_s, prm->stable_ring_rms_nm,
-            100.0 * prm->stable_p4_clip_frac);
+            100.0 * prm->stable_p4_clip_frac, prm->stable_ringdown_step_nm,
+            prm->stable_ringdown_band_nm, prm->stable_ringdown_within_s,
+            prm->stable_ringdown_window_s);
 }
 
 void sim_report_p6_text(FILE *out, const sim_p6_result_t *r)
@@ -242,9 +286,10 @@ static void json_p1_fit(FILE *out, const char *key, const double *omega, const s
     fputs("}, ", out);
 }
 
-void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
+void sim_report_p1_json(FILE *out, const sim_p1_result_t *r, const sim_params_t *prm)
 {
-    fputs("{\"protocol\": \"P1\", \"rows\": [", out);
+    json_open(out, "P1", prm);
+    fputs("\"rows\": [", out);
     for (size_t i = 0; i < 3u; ++i) {
         const sim_p1_row_t *row = &r->rows[i];
         fprintf(out, "%s{\"control\": \"%s\", ", i ? ", " : "", sim_control_name(row->control));
@@ -278,13 +323,20 @@ void sim_report_p1_json(FILE *out, const sim_p1_result_t *r)
     json_p1_fit(out, "encoder_floor", full->omega_rad_s, &floor);
     json_p1_fit(out, "motor_encoder_floor", full->omega_rad_s, &full->motor_floor);
     json_p1_fit(out, "controller_own", full->omega_rad_s, &full->own);
+    double by_class[2][SIM_EFFORT_CLASSES];
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
+        by_class[0][i] = r->class_effort[i].cmd_rms_nm;
+        by_class[1][i] = r->class_effort[i].clip_frac;
+    }
+    json_by_class(out, "cmd_rms_by_class", by_class[0]);
+    json_by_class(out, "clip_frac_by_class", by_class[1]);
     json_effort(out, "", &full->effort);
     fputs("}\n", out);
 }
 
-void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
+void sim_report_p2_json(FILE *out, const sim_p2_result_t *r, const sim_params_t *prm)
 {
-    fputs("{\"protocol\": \"P2\", ", out);
+    json_open(out, "P2", prm);
     json_key_num(out, "slope", r->slope, true);
     json_key_num(out, "offset", r->offset, true);
     json_key_num(out, "max_dev", r->max_dev, true);
@@ -309,7 +361,7 @@ void sim_report_p2_json(FILE *out, const sim_p2_result_t *r)
 
 static void p3_case_json(FILE *out, const sim_p3_case_t *c)
 {
-    fprintf(out, "{\"case\": \"%s\", ", c->name);
+    fprintf(out, "{\"case\": \"%s\", \"class\": \"%s\", ", c->name, sim_joint_class_name(c->cls));
     json_key_num(out, "max_gain_db_8hz", c->max_gain_db_8hz, true);
     json_key_num(out, "max_lag_deg_8hz", c->max_lag_deg_8hz, true);
     json_key_num(out, "bw_3db_hz", c->bw_3db_hz, true);
@@ -330,9 +382,10 @@ static void p3_case_json(FILE *out, const sim_p3_case_t *c)
     fputs("]}", out);
 }
 
-void sim_report_p3_json(FILE *out, const sim_p3_result_t *r)
+void sim_report_p3_json(FILE *out, const sim_p3_result_t *r, const sim_params_t *prm)
 {
-    fputs("{\"protocol\": \"P3\", \"cases\": [", out);
+    json_open(out, "P3", prm);
+    fputs("\"cases\": [", out);
     for (size_t i = 0; i < r->n_cases; ++i) {
         if (i) {
             fputs(", ", out);
@@ -342,11 +395,20 @@ void sim_report_p3_json(FILE *out, const sim_p3_result_t *r)
     fputs("]}\n", out);
 }
 
-void sim_report_p4_json(FILE *out, const sim_p4_result_t *r)
+void sim_report_p4_json(FILE *out, const sim_p4_result_t *r, const sim_params_t *prm)
 {
-    fputs("{\"protocol\": \"P4\", ", out);
+    json_open(out, "P4", prm);
     json_key_num(out, "rms_none", r->rms_none, true);
     json_key_num(out, "rms_full", r->rms_full, true);
+    double by_class[3][SIM_EFFORT_CLASSES];
+    for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
+        by_class[0][i] = r->class_effort_full[i].cmd_rms_nm;
+        by_class[1][i] = r->class_effort_full[i].clip_frac;
+        by_class[2][i] = r->class_rms_full[i];
+    }
+    json_by_class(out, "cmd_rms_full_by_class", by_class[0]);
+    json_by_class(out, "clip_frac_full_by_class", by_class[1]);
+    json_by_class(out, "rms_full_by_class", by_class[2]);
     json_effort(out, "_full", &r->effort_full);
     fprintf(out, ", \"fault_none\": %u, \"fault_full\": %u}\n", (unsigned)r->health_none.fault,
             (unsigned)r->health_full.fault);
@@ -360,13 +422,18 @@ static void json_stability(FILE *out, const sim_stability_t *st)
     json_key_num(out, "hold_ac_rms", st->hold_ac_rms_nm, true);
     fprintf(out, "\"hold_clip_ticks\": %llu, ", (unsigned long long)st->hold_clip_ticks);
     json_key_num(out, "p4_clip_frac", st->p4_clip_frac, true);
+    json_key_num(out, "ring_down_s", st->ring_down_s, true);
+    json_key_num(out, "ring_down_tail", st->ring_down_tail_nm, true);
+    json_key_num(out, "ring_down_offset", st->ring_down_offset_nm, true);
     json_key_num(out, "p4_cmd_rms", st->p4_cmd_rms_nm, false);
 }
 
 void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
 {
-    static const char *const names[SIM_P3_CASES] = {"grounded", "ankle_f", "knee_f", "knee_m"};
-    fputs("{\"protocol\": \"P5\", \"runs\": [", out);
+    sim_case_t cases[SIM_P3_CASES];
+    (void)sim_p3_cases(prm, cases);
+    json_open(out, "P5", prm);
+    fputs("\"runs\": [", out);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         fprintf(out, "%s{\"perturbation\": \"%s\", ", i ? ", " : "", run->perturbation);
@@ -391,7 +458,7 @@ void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t 
             for (size_t m = 0; m < 3u; ++m) {
                 fprintf(out, ", \"%s\": {", per_case[m].key);
                 for (size_t k = 0; k < SIM_P3_CASES; ++k) {
-                    fprintf(out, "%s\"%s\": ", k ? ", " : "", names[k]);
+                    fprintf(out, "%s\"%s\": ", k ? ", " : "", cases[k].name);
                     json_num(out, per_case[m].v[k]);
                 }
                 fputc('}', out);
@@ -402,9 +469,10 @@ void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t 
     fputs("]}\n", out);
 }
 
-void sim_report_p6_json(FILE *out, const sim_p6_result_t *r)
+void sim_report_p6_json(FILE *out, const sim_p6_result_t *r, const sim_params_t *prm)
 {
-    fputs("{\"protocol\": \"P6\", \"runs\": [", out);
+    json_open(out, "P6", prm);
+    fputs("\"runs\": [", out);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p6_run_t *run = &r->runs[i];
         fprintf(out, "%s{\"delay_ticks\": %u, ", i ? ", " : "", (unsigned)run->delay_ticks);
@@ -481,9 +549,10 @@ void sim_report_cal_text(FILE *out, const sim_cal_result_t *r)
             r->ratio_a2, r->ratio_a2_worst, r->ratio_a3_worst, r->ratio_p4);
 }
 
-void sim_report_cal_json(FILE *out, const sim_cal_result_t *r)
+void sim_report_cal_json(FILE *out, const sim_cal_result_t *r, const sim_params_t *prm)
 {
-    fprintf(out, "{\"protocol\": \"CAL\", \"state\": \"%s\", ", sim_cal_state_name(r->state));
+    json_open(out, "CAL", prm);
+    fprintf(out, "\"state\": \"%s\", ", sim_cal_state_name(r->state));
     json_key_num(out, "duration_s", r->duration_s, true);
     json_key_num(out, "residual_counts", r->residual_counts, true);
     json_key_num(out, "max_dev_counts", r->max_dev_counts, true);

@@ -125,15 +125,20 @@ fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
         test_p4_command_never_reaches_the_current_limit
   SHORTFALL test_p4_command_rms_is_at_most_3nm)
 fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
-  TESTS test_p5_every_run_is_stable
+  TESTS test_p5_runs_are_the_revised_list
+        test_p5_every_run_is_stable
+        test_p5_ring_down_settles_within_half_a_second
+        test_p5_every_case_of_p3_ran
         test_p5_noise_friction_is_at_most_5e4
         test_p5_noise_damping_is_at_most_2e4
         test_p5_noise_transparency_is_within_1_5_percent
         test_p5_impedance_stays_within_10x_of_nominal
         test_p5_grounded_bandwidth_stays_above_20hz
-  SHORTFALL test_p5_every_run_is_stable)
+  SHORTFALL test_p5_every_run_is_stable
+            test_p5_ring_down_settles_within_half_a_second)
 fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
   TESTS test_p6_every_declared_delay_is_stable
+        test_p6_every_ring_down_settles_within_half_a_second
         test_p6_gain_is_within_1db_to_8hz
         test_p6_lag_is_within_5deg_plus_the_delay_to_8hz
         test_p6_grounded_bandwidth_is_at_least_25hz
@@ -147,7 +152,9 @@ fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
 # a 2 ms current loop, declared and undeclared.
 fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
   TESTS test_current_lag_declared_2ms_loop_is_stable
-        test_current_lag_undeclared_2ms_loop_is_not_stable)
+        test_current_lag_undeclared_2ms_loop_is_not_stable
+        test_current_lag_undeclared_2_5ms_loop_fails_the_ring_down
+        test_current_lag_declared_2_5ms_loop_passes_the_ring_down)
 # Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
 # then P1 and P4 against the error-free encoder).
 fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED

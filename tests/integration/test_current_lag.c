@@ -1,15 +1,24 @@
 /*
  * test_current_lag.c - the declared current-loop time constant (issue 9,
  * fja_design_cfg_t.current_tau_s) on the simulated actuator: the stability
- * verdict of P5 (the grounded zero-torque hold and P4, sim_stability_run)
- * with the plant's current loop slowed to P5's 2 ms.
+ * verdict of P5 (the grounded zero-torque hold, P4 and the friction-free
+ * ring-down, sim_stability_run) with the plant's current loop slowed to
+ * 2 ms and 2.5 ms.
  *
- * P5's "i_lag 2ms" run, the lag undeclared, is not stable (the design
- * tool: the undeclared design tolerates up to 1.6 ms).  Declared, the DOB
+ * A 2 ms loop left undeclared is not stable (the design tool: the
+ * undeclared design tolerates up to 1.6 ms); P5 runs it declared ("i_lag
+ * 2ms declared", what identification finds).  Declared, the DOB
  * compares the motor angle with the torque that acted through the lag, and
  * the same plant passes P5's stability test.  Both verdicts are checked, so
  * the entry fails if the declaration stops mattering as well as if it stops
  * helping.
+ *
+ * The ring-down (docs/protocols.md P5): with an undeclared 2.5 ms loop the
+ * friction-full zero-torque hold on the grounded joint reads stable (the
+ * motor sticks in stiction: measured 0.024 N m AC RMS, no tick at the
+ * limit, no fault), while the same plant without F_c and d_0 rings after a
+ * 1 N m step and never settles within the 1.5 s window.  The ring-down
+ * exists for this case; declared, the same 2.5 ms loop passes it.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -33,10 +42,12 @@ static sim_stability_t verdict(double plant_s, double declared_s)
     sim_stability_t st;
     assert_int_equal(sim_stability_run(&prm, &st), SIM_OK);
     sim_stability_judge(&prm, &st);
-    printf("  plant %.1f ms, declared %.1f ms: stable %d  hold %.4f N m (%llu ticks clipped)  "
-           "P4 %.3f %% (clip %.4f)  fault 0x%x\n",
+    printf("  plant %.1f ms, declared %.1f ms: stable %d  hold %.4f N m (%llu ticks clipped, "
+           "fault 0x%x)  P4 %.3f %% (clip %.4f)  ring-down %.3f s (tail %.4f N m, fault 0x%x)  "
+           "fault 0x%x\n",
            1e3 * plant_s, 1e3 * declared_s, st.stable, st.hold_ac_rms_nm,
-           (unsigned long long)st.hold_clip_ticks, 100.0 * st.p4_ratio, st.p4_clip_frac,
+           (unsigned long long)st.hold_clip_ticks, (unsigned)st.hold_fault, 100.0 * st.p4_ratio,
+           st.p4_clip_frac, st.ring_down_s, st.ring_down_tail_nm, (unsigned)st.ring_down_fault,
            (unsigned)st.health.fault);
     return st;
 }
@@ -64,11 +75,46 @@ static void test_current_lag_undeclared_2ms_loop_is_not_stable(void **state)
     expect_done();
 }
 
+/* The limits of docs/protocols.md's stability test, written out. */
+#define HOLD_RING_RMS_NM 0.05
+#define RING_DOWN_WITHIN_S 0.5
+
+static void test_current_lag_undeclared_2_5ms_loop_fails_the_ring_down(void **state)
+{
+    (void)state;
+    const sim_stability_t st = verdict(2.5e-3, 0.0);
+    /* the friction-full hold alone is fooled */
+    EXPECT_LE("undeclared 2.5 ms: hold AC RMS [N m]", st.hold_ac_rms_nm, HOLD_RING_RMS_NM);
+    expect_true_(EXPECT_TARGET_, st.hold_clip_ticks == 0u,
+                 "undeclared 2.5 ms: hold ticks at the current limit = %llu, must be 0",
+                 (unsigned long long)st.hold_clip_ticks);
+    EXPECT_NO_FAULT("undeclared 2.5 ms: hold", st.hold_fault);
+    /* the ring-down is not */
+    expect_true_(EXPECT_TARGET_, !(st.ring_down_s <= RING_DOWN_WITHIN_S),
+                 "undeclared 2.5 ms: ring-down settles in %.4g s (nan: never), must not within "
+                 "%.3g s",
+                 st.ring_down_s, RING_DOWN_WITHIN_S);
+    expect_true_(EXPECT_TARGET_, !st.stable, "undeclared 2.5 ms: the verdict is not stable");
+    expect_done();
+}
+
+static void test_current_lag_declared_2_5ms_loop_passes_the_ring_down(void **state)
+{
+    (void)state;
+    const sim_stability_t st = verdict(2.5e-3, 2.5e-3);
+    EXPECT_LE("declared 2.5 ms: ring-down settling time [s]", st.ring_down_s, RING_DOWN_WITHIN_S);
+    EXPECT_NO_FAULT("declared 2.5 ms", st.health.fault);
+    expect_true_(EXPECT_TARGET_, st.stable, "declared 2.5 ms: stable");
+    expect_done();
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_current_lag_declared_2ms_loop_is_stable),
         cmocka_unit_test(test_current_lag_undeclared_2ms_loop_is_not_stable),
+        cmocka_unit_test(test_current_lag_undeclared_2_5ms_loop_fails_the_ring_down),
+        cmocka_unit_test(test_current_lag_declared_2_5ms_loop_passes_the_ring_down),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, NULL, NULL);
 }

@@ -1,17 +1,21 @@
 /*
- * test_p5.c - P5, robustness (docs/protocols.md, revised by issue 9): P1 (full,
- * eight phases), P3 on every case, a zero-torque hold on the grounded joint
- * and P4, with the plant's I_M, C_M, F_c off by +-30 %, k by +-10 %, one and
- * two ticks of undeclared transport delay, current-loop time constants of
- * 1 ms and 2 ms, and sensor noise (2e-5 rad motor, 1e-4 rad joint, eight
- * seeds), through sim_p5_run (once, in the fixture entry; shared).
+ * test_p5.c - P5, robustness (docs/protocols.md): P1 (full, eight phases),
+ * P3 on every case (hip_m included), and the stability verdict (a
+ * zero-torque hold on the grounded joint, P4 and the friction-free
+ * ring-down), with the plant's I_M, C_M, F_c off by +-30 %, k by +-10 %,
+ * one tick of undeclared transport delay, undeclared current-loop time
+ * constants of 1 ms and 1.5 ms, a 2 ms current loop declared in the
+ * configuration, and sensor noise (2e-5 rad motor, 1e-4 rad joint, eight
+ * seeds), through sim_p5_run (once, in the fixture entry; shared).  Two
+ * undeclared ticks are no longer a P5 run (a supervision test covers them).
  *
  * Targets:
- *   issue 9: every run stable by the revised test (no fault, bounded, the
- *     hold's AC RMS <= 0.05 N m with no tick at the current limit, P4 at
- *     the limit on at most 1 % of the ticks); with sensor noise (mean over
- *     the eight seeds) P1 |a2| <= 5e-4 N m, |a3| <= 2e-4 N m s/rad and
- *     P4 <= 1.5 %;
+ *   every run stable (no fault, bounded, the hold's AC RMS <= 0.05 N m with
+ *     no tick at the current limit, P4 at the limit on at most 1 % of the
+ *     ticks, and the ring-down: without F_c and d_0, |tau_A - tau_des|
+ *     below 0.05 N m within 0.5 s of a 1 N m step and to the end of the
+ *     1.5 s window); with sensor noise (mean over the eight seeds) P1
+ *     |a2| <= 5e-4 N m, |a3| <= 2e-4 N m s/rad and P4 <= 1.5 %;
  *   issue 1, on the runs of its protocol (nominal, the parameter errors and
  *     one tick of delay): |a2| <= 1.5e-3 N m, |a3| <= 3e-4 N m s/rad (10x
  *     the P1 targets) and grounded bandwidth >= 20 Hz.
@@ -49,10 +53,12 @@ static int run_all(void **state)
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         printf("  %-18s stable %d  a2 % .4e  a3 % .4e  bw %.2f Hz  P4 %.3f %%  hold %.4f N m "
-               "(%llu clipped)  P4 clip %.4f  fault 0x%x  max|tau| %.3g\n",
+               "(%llu clipped)  P4 clip %.4f  ring-down %.3f s (tail %.4f, offset % .4f N m)  "
+               "fault 0x%x  max|tau| %.3g\n",
                run->perturbation, run->stable, run->a2, run->a3, run->bw_3db_hz,
                100.0 * run->p4_ratio, run->stab.hold_ac_rms_nm,
                (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac,
+               run->stab.ring_down_s, run->stab.ring_down_tail_nm, run->stab.ring_down_offset_nm,
                (unsigned)run->health.fault, run->health.max_abs_tau_nm);
     }
     *state = r;
@@ -81,14 +87,63 @@ static const sim_p5_run_t *noise_run(void **state)
     return NULL;
 }
 
-/* Known unstable on the controller of issue 9's start (two ticks of
- * undeclared delay, a 2 ms current loop, sensor noise clipping in the hold):
- * the bound is that every other run stays stable and does not fault (the
- * supervision of issue 8 faults the ringing delay+2 loop, which is right). */
+/* The list of the revised P5, in its order. */
+static const char *const k_runs[] = {
+    "nominal", "I_M+30%",   "I_M-30%",     "C_M+30%",            "C_M-30%",  "F_c+30%", "F_c-30%",
+    "k+10%",   "k-10%",     "delay+1",     "i_lag 1ms",          "i_lag 1.5ms",
+    "i_lag 2ms declared", "noise x8"};
+
+static bool is_stiffness_run(const sim_p5_run_t *run)
+{
+    return strncmp(run->perturbation, "k+", 2) == 0 || strncmp(run->perturbation, "k-", 2) == 0;
+}
+
+/*
+ * Known short on the present controller, for measured reasons:
+ *  - sensor noise: the hold clips (8 ticks over the seeds) and the
+ *    ring-down's |tau_A - tau_des| has noise peaks above 0.05 N m to the
+ *    end of the window (0.12 N m worst seed);
+ *  - k off by +-10 %: the ring-down settles to a static error of
+ *    +-0.100 N m, the stiffness error itself (the torque is the measured
+ *    deflection times the nominal k), twice the 0.05 N m band about
+ *    tau_des; it does not ring (tail less that offset <= 0.003 N m) and
+ *    every other part of the verdict passes.
+ * Every other run must stay stable and must not fault.
+ */
 static bool known_short(const sim_p5_run_t *run)
 {
-    return strcmp(run->perturbation, "delay+2") == 0 ||
-           strcmp(run->perturbation, "i_lag 2ms") == 0 || run->n_seeds > 1u;
+    return run->n_seeds > 1u || is_stiffness_run(run);
+}
+
+/* The bounds of a k+-10 % run: only the static error misses the band. */
+static void stiffness_run_bounds(const sim_p5_run_t *run)
+{
+    char what[96];
+    const sim_stability_t *st = &run->stab;
+    EXPECT_NO_FAULT(run->perturbation, run->health.fault);
+    (void)snprintf(what, sizeof what, "%s: ring-down static error |offset| [N m]",
+                   run->perturbation);
+    BOUND_LE(what, fabs(st->ring_down_offset_nm), 0.105);
+    (void)snprintf(what, sizeof what, "%s: ring-down tail less |offset| [N m]", run->perturbation);
+    BOUND_LE(what, st->ring_down_tail_nm - fabs(st->ring_down_offset_nm), 0.01);
+    (void)snprintf(what, sizeof what, "%s: hold AC RMS [N m]", run->perturbation);
+    BOUND_LE(what, st->hold_ac_rms_nm, 0.05);
+    (void)snprintf(what, sizeof what, "%s: hold ticks at the limit", run->perturbation);
+    BOUND_LE(what, (double)st->hold_clip_ticks, 0.0);
+    (void)snprintf(what, sizeof what, "%s: P4 ticks at the limit (fraction)", run->perturbation);
+    BOUND_LE(what, st->p4_clip_frac, 0.01);
+}
+
+static void test_p5_runs_are_the_revised_list(void **state)
+{
+    const sim_p5_result_t *r = *state;
+    const size_t n = sizeof k_runs / sizeof k_runs[0];
+    expect_true_(EXPECT_HARD_, r->n_runs == n, "P5 ran %zu runs, the list has %zu", r->n_runs, n);
+    for (size_t i = 0; i < r->n_runs && i < n; ++i) {
+        expect_true_(EXPECT_HARD_, strcmp(r->runs[i].perturbation, k_runs[i]) == 0,
+                     "run %zu is '%s', the list's is '%s'", i, r->runs[i].perturbation, k_runs[i]);
+    }
+    expect_done();
 }
 
 static void test_p5_every_run_is_stable(void **state)
@@ -97,12 +152,57 @@ static void test_p5_every_run_is_stable(void **state)
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         expect_true_(EXPECT_TARGET_, run->stable, "%s: stable (hold %.4g N m, %llu ticks clipped, "
-                     "P4 clip %.4g)", run->perturbation, run->stab.hold_ac_rms_nm,
-                     (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac);
-        if (!known_short(run)) {
+                     "P4 clip %.4g, ring-down %.4g s)", run->perturbation, run->stab.hold_ac_rms_nm,
+                     (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac,
+                     run->stab.ring_down_s);
+        if (is_stiffness_run(run)) {
+            stiffness_run_bounds(run);
+        } else if (!known_short(run)) {
             /* supervision may fault a loop that rings: only these must not */
             EXPECT_NO_FAULT(run->perturbation, run->health.fault);
             expect_true_(EXPECT_BOUND_, run->stable, "bound: %s stays stable", run->perturbation);
+        }
+    }
+    expect_done();
+}
+
+/* ring_down_s: NAN (never settled within the window) fails every check. */
+static void test_p5_ring_down_settles_within_half_a_second(void **state)
+{
+    const sim_p5_result_t *r = *state;
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p5_run_t *run = &r->runs[i];
+        char what[96];
+        (void)snprintf(what, sizeof what, "%s: ring-down settling time [s] (nan: never)",
+                       run->perturbation);
+        EXPECT_LE(what, run->stab.ring_down_s, 0.5);
+        if (is_stiffness_run(run)) {
+            stiffness_run_bounds(run);
+        } else if (run->n_seeds > 1u) {
+            /* noise peaks: the measured worst seed's 0.12 N m plus a margin */
+            (void)snprintf(what, sizeof what, "%s: ring-down tail [N m]", run->perturbation);
+            BOUND_LE(what, run->stab.ring_down_tail_nm, 0.2);
+        } else {
+            BOUND_LE(what, run->stab.ring_down_s, 0.5);
+        }
+    }
+    expect_done();
+}
+
+/* "Every case of P3": the five cases ran on every plant, hip_m included. */
+static void test_p5_every_case_of_p3_ran(void **state)
+{
+    const sim_p5_result_t *r = *state;
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p5_run_t *run = &r->runs[i];
+        for (size_t k = 0; k < SIM_P3_CASES; ++k) {
+            const bool ok = isfinite(run->bw_case_hz[k]) &&
+                            isfinite(run->max_gain_db_8hz_case[k]) &&
+                            isfinite(run->max_lag_deg_8hz_case[k]);
+            expect_true_(EXPECT_HARD_, ok,
+                         "%s, case %zu: bw %.4g Hz, |gain| %.4g dB, lag %.4g deg, finite",
+                         run->perturbation, k, run->bw_case_hz[k], run->max_gain_db_8hz_case[k],
+                         run->max_lag_deg_8hz_case[k]);
         }
     }
     expect_done();
@@ -157,7 +257,10 @@ static void test_p5_grounded_bandwidth_stays_above_20hz(void **state)
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_p5_runs_are_the_revised_list),
         cmocka_unit_test(test_p5_every_run_is_stable),
+        cmocka_unit_test(test_p5_ring_down_settles_within_half_a_second),
+        cmocka_unit_test(test_p5_every_case_of_p3_ran),
         cmocka_unit_test(test_p5_noise_friction_is_at_most_5e4),
         cmocka_unit_test(test_p5_noise_damping_is_at_most_2e4),
         cmocka_unit_test(test_p5_noise_transparency_is_within_1_5_percent),

@@ -4,7 +4,9 @@
  * P3 on the grounded joint and the male knee, P4 and the stability verdict
  * of P5, through sim_p6_run (once, in the fixture entry; shared).
  *
- * Targets, for every d: stable; grounded and male knee within +-1 dB up to
+ * Targets, for every d: stable (the verdict includes the friction-free
+ * ring-down: tau_A - tau_des within 0.05 N m of a 1 N m step within 0.5 s,
+ * and to the end of the 1.5 s window); grounded and male knee within +-1 dB up to
  * 8 Hz, with a lag up to 8 Hz of at most 5 deg plus the delay's own
  * 360 * 8 Hz * d * 1 ms; grounded -3 dB bandwidth >= 25 Hz; P4 <= 1.5 %.
  */
@@ -36,10 +38,11 @@ static int run_all(void **state)
     }
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p6_run_t *run = &r->runs[i];
-        printf("  d = %u: stable %d  P4 %.3f %%  hold %.4f N m (%llu clipped)  P4 clip %.4f\n",
+        printf("  d = %u: stable %d  P4 %.3f %%  hold %.4f N m (%llu clipped)  P4 clip %.4f  "
+               "ring-down %.3f s (tail %.4f N m)\n",
                (unsigned)run->delay_ticks, run->stable, 100.0 * run->p4_ratio,
                run->stab.hold_ac_rms_nm, (unsigned long long)run->stab.hold_clip_ticks,
-               run->stab.p4_clip_frac);
+               run->stab.p4_clip_frac, run->stab.ring_down_s, run->stab.ring_down_tail_nm);
         for (size_t k = 0; k < SIM_P6_CASES; ++k) {
             const sim_p3_case_t *c = &run->cases[k];
             printf("        %-8s |gain| %.3f dB  lag %.2f deg (<= 8 Hz)  bw %.2f Hz  peak %.2f dB\n",
@@ -71,6 +74,19 @@ static void test_p6_every_declared_delay_is_stable(void **state)
                      "d = %u: stable (hold %.4g N m, %llu ticks clipped, P4 clip %.4g)",
                      (unsigned)run->delay_ticks, run->stab.hold_ac_rms_nm,
                      (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac);
+    }
+    expect_done();
+}
+
+static void test_p6_every_ring_down_settles_within_half_a_second(void **state)
+{
+    const sim_p6_result_t *r = result(state);
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p6_run_t *run = &r->runs[i];
+        char what[64];
+        (void)snprintf(what, sizeof what, "d = %u: ring-down settling time [s] (nan: never)",
+                       (unsigned)run->delay_ticks);
+        EXPECT_LE(what, run->stab.ring_down_s, 0.5);
     }
     expect_done();
 }
@@ -122,6 +138,7 @@ int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p6_every_declared_delay_is_stable),
+        cmocka_unit_test(test_p6_every_ring_down_settles_within_half_a_second),
         cmocka_unit_test(test_p6_gain_is_within_1db_to_8hz),
         cmocka_unit_test(test_p6_lag_is_within_5deg_plus_the_delay_to_8hz),
         cmocka_unit_test(test_p6_grounded_bandwidth_is_at_least_25hz),
