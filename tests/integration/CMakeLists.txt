@@ -105,6 +105,9 @@ fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 600 SHARED
         test_p1_full_controller_adds_less_than_the_targets_to_the_floor
         test_p1_24bit_joint_controller_adds_little_to_the_two_floors
         test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder
+        test_p1_hires_start_phases_are_eighths_of_its_count
+        test_p1_hires_encoder_floor_is_far_below_the_14bit_floor
+        test_p1_hires_full_controller_meets_the_19bit_targets
   SHORTFALL test_p1_full_controller_worst_phase_damping
             test_p1_command_rms_is_at_most_3nm)
 fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300
@@ -118,12 +121,19 @@ fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900 SHARED
         test_p3_female_ankle_gain_is_within_1db_to_8hz
         test_p3_female_ankle_lags_at_most_10deg_to_8hz
         test_p3_female_knee_is_flat_to_8hz
-        test_p3_male_knee_is_flat_to_8hz)
+        test_p3_male_knee_is_flat_to_8hz
+        test_p3_male_hip_is_within_1db_and_10deg_to_8hz
+        test_p3_every_case_names_its_class
+        test_p3_hires_every_case_is_within_1db_to_8hz)
 fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
   TESTS test_p4_full_controller_removes_99_percent_of_the_torque
         test_p4_command_rms_is_at_most_3nm
         test_p4_command_never_reaches_the_current_limit
-  SHORTFALL test_p4_command_rms_is_at_most_3nm)
+        test_p4_every_class_design_is_run
+        test_p4_hires_full_controller_removes_99_percent_of_the_torque
+        test_p4_hires_command_rms_is_at_most_1_5nm
+  SHORTFALL test_p4_command_rms_is_at_most_3nm
+            test_p4_hires_command_rms_is_at_most_1_5nm)
 fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
   TESTS test_p5_runs_are_the_revised_list
         test_p5_every_run_is_stable

@@ -26,6 +26,12 @@
  * per phase) is 2e-6 to 5e-6, the float32 arithmetic of the controller.
  * Two tests pin this: the own part is small, and the whole residual goes
  * when only the motor encoder is made 64 times finer.
+ *
+ * The hires reference (sim_params_set_reference "hires", a 19-bit joint
+ * encoder of 524,288 counts per revolution): the start phases are eighths
+ * of its count, its floor is far below the 14-bit one, and the full row
+ * meets the 19-bit targets: cmd_rms <= 1.5 N m with no clipping, mean
+ * |a2| <= 5e-5 N m, worst-phase |a3| <= 5e-5 N m s/rad.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -44,6 +50,7 @@ typedef struct {
     sim_p1_row_t full;
     sim_p1_row_t full_24bit; /**< the full row with a 24-bit joint encoder */
     sim_p1_row_t full_24bit_fine_motor; /**< and a 64 times finer motor encoder */
+    sim_p1_row_t full_hires; /**< the full row on the hires reference (19-bit joint encoder) */
 } p1_runs_t;
 
 /* 409,600 x 64 counts per output turn: 25 x 2^20, so that the exact
@@ -73,6 +80,11 @@ static int run_rows(void *buf)
     fine.plant_joint_counts_per_rev = 16777216u;
     sim_params_t both_fine = fine;
     both_fine.plant_motor_counts_per_rev = FINE_MOTOR_COUNTS_PER_REV;
+    sim_params_t hires = prm;
+    if (sim_params_set_reference(&hires, "hires", NULL, 0u) != SIM_OK ||
+        sim_p1_run_row(&hires, SIM_CONTROL_FULL, &r->full_hires) != SIM_OK) {
+        return -1;
+    }
     if (sim_p1_run_row(&prm, SIM_CONTROL_NONE, &r->none) != SIM_OK ||
         sim_p1_run_row(&prm, SIM_CONTROL_FULL, &r->full) != SIM_OK ||
         sim_p1_run_row(&fine, SIM_CONTROL_FULL, &r->full_24bit) != SIM_OK ||
@@ -93,6 +105,7 @@ static int setup(void **state)
     print_row(&r->full, "full");
     print_row(&r->full_24bit, "full, 24-bit");
     print_row(&r->full_24bit_fine_motor, "24-bit, fine motor");
+    print_row(&r->full_hires, "full, hires");
     *state = r;
     return 0;
 }
@@ -229,6 +242,42 @@ static void test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder(void **
     expect_done();
 }
 
+static void test_p1_hires_start_phases_are_eighths_of_its_count(void **state)
+{
+    const sim_p1_row_t *f = &((const p1_runs_t *)*state)->full_hires;
+    const double count_rad = 2.0 * 3.14159265358979323846 / 524288.0;
+    expect_true_(EXPECT_HARD_, f->n_phases == 8u, "hires phases: %zu, expected 8", f->n_phases);
+    for (size_t j = 0; j < f->n_phases; ++j) {
+        const double want = ((double)j + 0.5) / 8.0 * count_rad;
+        expect_true_(EXPECT_HARD_, fabs(f->theta0_rad[j] - want) <= 1e-9 * want,
+                     "hires phase %zu: theta0 %.9g rad, expected %.9g", j, f->theta0_rad[j], want);
+    }
+    expect_done();
+}
+
+static void test_p1_hires_encoder_floor_is_far_below_the_14bit_floor(void **state)
+{
+    const p1_runs_t *r = *state;
+    /* counts 32 times finer: the floor falls by more than an order of
+     * magnitude (measured: 29 times in worst |a2|, 430 times in worst |a3|) */
+    EXPECT_LE("hires floor worst |a2| [N m]", r->full_hires.floor_a2_worst,
+              r->full.floor_a2_worst / 16.0);
+    EXPECT_LE("hires floor worst |a3| [N m s/rad]", r->full_hires.floor_a3_worst,
+              r->full.floor_a3_worst / 16.0);
+    expect_done();
+}
+
+static void test_p1_hires_full_controller_meets_the_19bit_targets(void **state)
+{
+    const sim_p1_row_t *f = &((const p1_runs_t *)*state)->full_hires;
+    EXPECT_NO_FAULT("full row, hires", f->health.fault);
+    EXPECT_LE("hires cmd_rms [N m]", f->effort.cmd_rms_nm, 1.5);
+    EXPECT_LE("hires clip_frac", f->effort.clip_frac, 0.0);
+    EXPECT_ABS_LE("hires mean a2 [N m]", f->a2, 5e-5);
+    EXPECT_LE("hires worst |a3| [N m s/rad]", f->a3_worst, 5e-5);
+    expect_done();
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -244,6 +293,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p1_full_controller_adds_less_than_the_targets_to_the_floor),
         cmocka_unit_test(test_p1_24bit_joint_controller_adds_little_to_the_two_floors),
         cmocka_unit_test(test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder),
+        cmocka_unit_test(test_p1_hires_start_phases_are_eighths_of_its_count),
+        cmocka_unit_test(test_p1_hires_encoder_floor_is_far_below_the_14bit_floor),
+        cmocka_unit_test(test_p1_hires_full_controller_meets_the_19bit_targets),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }
