@@ -114,7 +114,8 @@ fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300
   TESTS test_p2_slope_is_one
         test_p2_offset_is_within_the_half_count_floor
         test_p2_deviation_from_the_desired_torque_is_small
-        test_p2_torque_is_linear_in_the_desired_torque)
+        test_p2_torque_is_linear_in_the_desired_torque
+        test_p2_hires_meets_the_same_targets)
 fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900 SHARED
   TESTS test_p3_grounded_is_flat_to_8hz
         test_p3_grounded_bandwidth_is_at_least_30hz
@@ -158,6 +159,10 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
 fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
   TESTS test_joint_taps_seven_cut_the_command_noise
         test_joint_taps_eight_cut_more_but_the_ankle_lags)
+# The joint classes: each class's design reaches its own runs and no other.
+fja_protocol_test(test_joint_classes LABELS integration P1 P3 P4 TIMEOUT 600 SHARED
+  TESTS test_joint_classes_default_designs_are_the_shared_one
+        test_joint_classes_an_ankle_design_reaches_only_the_ankle)
 # Issue 9's declared current-loop time constant: P5's stability verdict on
 # a 2 ms current loop, declared and undeclared.
 fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
