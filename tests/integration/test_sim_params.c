@@ -226,6 +226,93 @@ static void test_help_and_dump_list_every_key(void **state)
     assert_false(sim_params_has_key("no_such_key"));
 }
 
+/* The hip case's I_H and m g l, worked by hand from Winter's fractions
+ * (sim_params.c, whole_leg_male): 2.98 kg m^2 and 49.8 N m. */
+static void test_hip_case_is_the_whole_leg_from_winters_fractions(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    assert_true(fabs(p.human_hip_m_inertia_kgm2 - 2.9805) < 1e-3);
+    assert_true(fabs(p.human_hip_m_mgl_nm - 49.773) < 1e-2);
+    assert_true(p.human_hip_m_damping_nms_rad == 0.5);
+    /* heavier and longer than the male knee case (shank and foot) */
+    assert_true(p.human_hip_m_inertia_kgm2 > p.human_knee_m_inertia_kgm2);
+    assert_true(p.human_hip_m_mgl_nm > p.human_knee_m_mgl_nm);
+}
+
+static void test_class_keys_override_one_class_and_default_to_the_shared_design(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_true(sim_params_design_keys() <= SIM_PARAMS_CTRL_SLOTS);
+    assert_true(sim_params_design_keys() >= 24u);
+    assert_int_equal(load_text(&p, "ctrl_ph_hz = 40\nankle_ctrl_ph_taps = 8\nhip_ctrl_q_hz = 20\n",
+                               err, sizeof err),
+                     SIM_OK);
+    sim_params_t a, k, h;
+    sim_params_for_class(&p, SIM_CLASS_ANKLE, &a);
+    sim_params_for_class(&p, SIM_CLASS_KNEE, &k);
+    sim_params_for_class(&a, SIM_CLASS_HIP, &h); /* from another class: starts from the shared */
+    assert_true(a.ctrl_ph_taps == 8.0 && a.ctrl_ph_hz == 40.0 && isnan(a.ctrl_q_hz));
+    assert_true(isnan(k.ctrl_ph_taps) && k.ctrl_ph_hz == 40.0 && isnan(k.ctrl_q_hz));
+    assert_true(isnan(h.ctrl_ph_taps) && h.ctrl_ph_hz == 40.0 && h.ctrl_q_hz == 20.0);
+    assert_int_equal(h.design_class, SIM_CLASS_HIP);
+    /* checked like the shared key, named in full */
+    assert_int_equal(sim_params_set(&p, "knee_ctrl_ph_taps", "9", err, sizeof err),
+                     SIM_ERR_RANGE);
+    assert_contains(err, "knee_ctrl_ph_taps");
+    sim_params_for_class(&p, SIM_CLASS_KNEE, &k);
+    assert_true(isnan(k.ctrl_ph_taps)); /* the bad value was not taken */
+    assert_int_equal(sim_params_set(&p, "elbow_ctrl_ph_taps", "8", err, sizeof err),
+                     SIM_ERR_SYNTAX);
+    /* the declared current lag is the actuator's, not a class's */
+    assert_false(sim_params_has_key("ankle_ctrl_current_tau_s"));
+    assert_true(sim_params_has_key("grounded_ctrl_lq_r"));
+    /* a class key given twice in one file names both lines */
+    sim_params_t q;
+    sim_params_default(&q);
+    assert_int_equal(load_text(&q, "ankle_ctrl_ph_taps = 8\nankle_ctrl_ph_taps = 7\n", err,
+                               sizeof err),
+                     SIM_ERR_SYNTAX);
+    assert_contains(err, ":2: key 'ankle_ctrl_ph_taps' given again (first at line 1)");
+    /* a dump carries the overrides and reads back */
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    sim_params_dump(&p, f);
+    rewind(f);
+    sim_params_t r;
+    sim_params_default(&r);
+    assert_int_equal(sim_params_load_stream(&r, f, "dump", err, sizeof err), SIM_OK);
+    fclose(f);
+    sim_params_t ra;
+    sim_params_for_class(&r, SIM_CLASS_ANKLE, &ra);
+    assert_true(ra.ctrl_ph_taps == 8.0);
+}
+
+static void test_reference_names_the_joint_encoder(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[128] = "";
+    assert_string_equal(sim_params_reference_name(&p), "default");
+    assert_int_equal(sim_params_set_reference(&p, "hires", err, sizeof err), SIM_OK);
+    assert_int_equal(p.plant_joint_counts_per_rev, 524288u);
+    assert_string_equal(sim_params_reference_name(&p), "hires");
+    assert_true(fabs(sim_params_ground_angle_rad(&p) - 0.5 * 6.283185307179586 / 524288.0) <
+                1e-15);
+    assert_int_equal(sim_params_set_reference(&p, "ultra", err, sizeof err), SIM_ERR_SYNTAX);
+    assert_contains(err, "ultra");
+    assert_int_equal(p.plant_joint_counts_per_rev, 524288u); /* kept */
+    assert_int_equal(sim_params_set_reference(&p, "default", err, sizeof err), SIM_OK);
+    assert_int_equal(p.plant_joint_counts_per_rev, 16384u);
+    p.plant_joint_counts_per_rev = 1u << 20;
+    assert_string_equal(sim_params_reference_name(&p), "custom");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -240,6 +327,9 @@ int main(void)
         cmocka_unit_test(test_perturbations_scale_the_plant_not_the_rest),
         cmocka_unit_test(test_joint_encoder_error_keys_are_bounded_and_reach_the_plant),
         cmocka_unit_test(test_help_and_dump_list_every_key),
+        cmocka_unit_test(test_hip_case_is_the_whole_leg_from_winters_fractions),
+        cmocka_unit_test(test_class_keys_override_one_class_and_default_to_the_shared_design),
+        cmocka_unit_test(test_reference_names_the_joint_encoder),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
