@@ -6,7 +6,14 @@
  * torque k (th_m - th_h) at each tick (the firmware's own estimate, from the
  * quantised encoders, is not used for the figures).  The motor torque
  * command is the current the firmware commanded, times N K_t of the plant
- * (N m at the output).  A tick is "at the current limit" when the
+ * (N m at the output).
+ *
+ * Joint classes (sim_params.h): each P3 case runs with the design of its
+ * class (sim_case_t.cls); P1, P2, P4, P5 and P6 run with the knee class's
+ * design; P1 and P4 also run their full row with the ankle's and the hip's
+ * design (the knee's is the full row itself) and report each class's
+ * effort.  The per-row functions (sim_p1_run_row, sim_p4_run_rows) run the
+ * design prm carries, as it is.  A tick is "at the current limit" when the
  * controller clipped its command (FJA_STATUS_TORQUE_CLIPPED) or the current
  * entering the plant is at the plant's limit.  Each run starts a fresh
  * plant and firmware instance.
@@ -44,8 +51,8 @@
  *    ticks; f is then moved to M / (N T) (a relative change below 1/(2N))
  *    so the window holds exactly M periods of the sampled sine.  Settle
  *    p3_settle_s, then the single-bin DFT of tau_A against tau_des.
- *    Cases: grounded, ankle_f, knee_f, knee_m (docs/protocols.md), the human
- *    joints starting at rest at th_h = 0 and swinging under gravity.
+ *    Cases: grounded, ankle_f, knee_f, knee_m, hip_m (docs/protocols.md), the
+ *    human joints starting at rest at th_h = 0 and swinging under gravity.
  *    Per case: max |gain dB| and max lag up to 8 Hz, -3 dB bandwidth
  *    (sim_bw_3db_hz), peak gain, the first frequency whose window saw the
  *    current limit, and the physical estimate sqrt(tau_max k / (I_M A)) /
@@ -55,11 +62,13 @@
  *    discard p4_discard_s, RMS of tau_A over p4_average_s; rows none, full;
  *    the full row's command effort as in P1.
  * P5 robustness: P1 (full row, every phase), P3 (every case; grounded only
- *    with p5_all_cases = 0), the stability hold and P4 (full) with the
- *    plant's I_M, C_M, F_c off by +-p5_*_frac and k by +-p5_stiffness_frac,
- *    with 1 .. p5_delay_ticks ticks of undeclared transport delay, with the
- *    current-loop time constants p5_current_tau_1_s and p5_current_tau_2_s,
- *    one at a time, plus the nominal run, and with sensor noise
+ *    with p5_all_cases = 0), the stability verdict (hold, P4, ring-down)
+ *    with the plant's I_M, C_M, F_c off by +-p5_*_frac and k by
+ *    +-p5_stiffness_frac, with 1 .. p5_delay_ticks (1) ticks of undeclared
+ *    transport delay, with the undeclared current-loop time constants
+ *    p5_current_tau_1_s and p5_current_tau_2_s (1 ms, 1.5 ms), with
+ *    p5_current_tau_declared_s (2 ms) in the plant and declared in the
+ *    configuration, one at a time, plus the nominal run, and with sensor noise
  *    (p5_noise_motor_rad, p5_noise_joint_rad) over p5_noise_seeds seeds
  *    (seeds noise_seed + 1 ..): its figures are the means over the seeds,
  *    its *_worst the worst seed, and it is stable only if every seed is.
@@ -69,7 +78,8 @@
  *    stable_hold_s zero-torque hold on the grounded joint, the AC RMS of
  *    tau_A over its last stable_hold_window_s is at most
  *    stable_ring_rms_nm and no tick is at the current limit, and in P4 at
- *    most stable_p4_clip_frac of the ticks are.
+ *    most stable_p4_clip_frac of the ticks are; and the ring-down
+ *    (sim_ring_down_run) settles within stable_ringdown_within_s.
  * P6 declared transport delay: for d = 1 .. p6_max_delay_ticks, the
  *    configuration declares d ticks (ctrl_delay_ticks) and the plant
  *    applies each command d ticks late (plus any undeclared delay_ticks);

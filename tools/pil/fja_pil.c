@@ -442,10 +442,10 @@ int main(int argc, char **argv)
     if (p4) {
         printf("P4 (knee swing, zero torque)\n");
         sim_p4_result_t host, pil;
-        rc_host = sim_p4_run(&prm, &host, NULL);
+        rc_host = sim_p4_run_rows(&prm, &host, NULL);
         g.remote = true;
         reset_counts();
-        rc_pil = sim_p4_run(&prm, &pil, NULL);
+        rc_pil = sim_p4_run_rows(&prm, &pil, NULL);
         g.remote = false;
         if (rc_host != 0 || rc_pil != 0) {
             fail("P4 run failed");
