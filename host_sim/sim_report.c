@@ -211,7 +211,9 @@ static void stability_text(FILE *out, const sim_stability_t *st)
 
 void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t *prm)
 {
-    fputs("P5 robustness: P1 (full), P3, a zero-torque hold and P4 with a perturbed plant\n", out);
+    fputs("P5 robustness: P1 (full), P3, the stability verdict (a zero-torque hold, P4, the "
+          "ring-down) with a perturbed plant\n",
+          out);
     fputs("  perturbation        a2 [N m]     a3 [N m s/rad]  cmd_rms  P4 ratio  bw grounded  "
           "bw ankle/knee_f/knee_m/hip_m [Hz]  stable\n",
           out);
