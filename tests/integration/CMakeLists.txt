@@ -105,35 +105,51 @@ fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 600 SHARED
         test_p1_full_controller_adds_less_than_the_targets_to_the_floor
         test_p1_24bit_joint_controller_adds_little_to_the_two_floors
         test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder
+        test_p1_hires_start_phases_are_eighths_of_its_count
+        test_p1_hires_encoder_floor_is_far_below_the_14bit_floor
+        test_p1_hires_full_controller_meets_the_19bit_targets
   SHORTFALL test_p1_full_controller_worst_phase_damping
             test_p1_command_rms_is_at_most_3nm)
 fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300
   TESTS test_p2_slope_is_one
         test_p2_offset_is_within_the_half_count_floor
         test_p2_deviation_from_the_desired_torque_is_small
-        test_p2_torque_is_linear_in_the_desired_torque)
+        test_p2_torque_is_linear_in_the_desired_torque
+        test_p2_hires_meets_the_same_targets)
 fja_protocol_test(test_p3 LABELS integration P3 TIMEOUT 900 SHARED
   TESTS test_p3_grounded_is_flat_to_8hz
         test_p3_grounded_bandwidth_is_at_least_30hz
         test_p3_female_ankle_gain_is_within_1db_to_8hz
         test_p3_female_ankle_lags_at_most_10deg_to_8hz
         test_p3_female_knee_is_flat_to_8hz
-        test_p3_male_knee_is_flat_to_8hz)
+        test_p3_male_knee_is_flat_to_8hz
+        test_p3_male_hip_is_within_1db_and_10deg_to_8hz
+        test_p3_every_case_names_its_class
+        test_p3_hires_every_case_is_within_1db_to_8hz)
 fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
   TESTS test_p4_full_controller_removes_99_percent_of_the_torque
         test_p4_command_rms_is_at_most_3nm
         test_p4_command_never_reaches_the_current_limit
-  SHORTFALL test_p4_command_rms_is_at_most_3nm)
+        test_p4_every_class_design_is_run
+        test_p4_hires_full_controller_removes_99_percent_of_the_torque
+        test_p4_hires_command_rms_is_at_most_1_5nm
+  SHORTFALL test_p4_command_rms_is_at_most_3nm
+            test_p4_hires_command_rms_is_at_most_1_5nm)
 fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
-  TESTS test_p5_every_run_is_stable
+  TESTS test_p5_runs_are_the_revised_list
+        test_p5_every_run_is_stable
+        test_p5_ring_down_settles_within_half_a_second
+        test_p5_every_case_of_p3_ran
         test_p5_noise_friction_is_at_most_5e4
         test_p5_noise_damping_is_at_most_2e4
         test_p5_noise_transparency_is_within_1_5_percent
         test_p5_impedance_stays_within_10x_of_nominal
         test_p5_grounded_bandwidth_stays_above_20hz
-  SHORTFALL test_p5_every_run_is_stable)
+  SHORTFALL test_p5_every_run_is_stable
+            test_p5_ring_down_settles_within_half_a_second)
 fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
   TESTS test_p6_every_declared_delay_is_stable
+        test_p6_every_ring_down_settles_within_half_a_second
         test_p6_gain_is_within_1db_to_8hz
         test_p6_lag_is_within_5deg_plus_the_delay_to_8hz
         test_p6_grounded_bandwidth_is_at_least_25hz
@@ -143,11 +159,17 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
 fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
   TESTS test_joint_taps_seven_cut_the_command_noise
         test_joint_taps_eight_cut_more_but_the_ankle_lags)
+# The joint classes: each class's design reaches its own runs and no other.
+fja_protocol_test(test_joint_classes LABELS integration P1 P3 P4 TIMEOUT 600 SHARED
+  TESTS test_joint_classes_default_designs_are_the_shared_one
+        test_joint_classes_an_ankle_design_reaches_only_the_ankle)
 # Issue 9's declared current-loop time constant: P5's stability verdict on
 # a 2 ms current loop, declared and undeclared.
 fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
   TESTS test_current_lag_declared_2ms_loop_is_stable
-        test_current_lag_undeclared_2ms_loop_is_not_stable)
+        test_current_lag_undeclared_2ms_loop_is_not_stable
+        test_current_lag_undeclared_2_5ms_loop_fails_the_ring_down
+        test_current_lag_declared_2_5ms_loop_passes_the_ring_down)
 # Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
 # then P1 and P4 against the error-free encoder).
 fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
