@@ -1,6 +1,6 @@
 # Cross toolchain for the target MCU: ARM Cortex-M4F, bare metal, newlib.
 #
-#   cmake --preset arm        (or: cmake -S . -B build/arm \
+#   cmake --preset stm32f405  (or: cmake -S . -B build/stm32f405 \
 #                               -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake)
 #
 # Debian packages: gcc-arm-none-eabi, binutils-arm-none-eabi, libnewlib-arm-none-eabi.
