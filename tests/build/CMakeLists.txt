@@ -1,17 +1,23 @@
 # Build checks, label `build`: they run with the normal ctest.
 #
-#   build.cross_arm    fresh arm-none-eabi build of firmware/ in <build>/cross-arm,
-#                      then check_arm_libs.sh on libfja_control.a and libfja_app.a
-#   build.sanitizers   fresh ASan+UBSan build of the host tree in <build>/asan-tree,
-#                      then its ctest, labels unit and integration
+#   build.cross_arm    the `stm32f405` preset's tree (build/stm32f405 of the source
+#                      directory) configured and built, then check_arm_libs.sh on
+#                      libfja_control.a and libfja_app.a and the images' layout
+#   build.sanitizers   the `asan` presets (build/asan): configure, build, and its
+#                      ctest, labels unit and integration
 #   build.cppcheck     cppcheck (warning, performance, portability) on firmware/ and hal/
 #   build.clang_tidy   clang-tidy (.clang-tidy: bugprone-*, clang-analyzer-*, cert-*) on
 #                      firmware/ and hal/, with this tree's compile commands
-#   build.fuzz         fresh clang tree with libFuzzer + ASan + UBSan (FJA_FUZZ=ON),
-#                      each target of tests/fuzz run 5000 times from its corpus
+#   build.fuzz         the `fuzz` preset's clang tree (build/fuzz: libFuzzer + ASan +
+#                      UBSan), each target of tests/fuzz run 5000 times from its corpus
 #
-# In the cross build itself (the `arm` preset) only build.arm_libs is defined:
-# the same library check on that tree's own libraries.
+# The three nested trees are the presets' own trees, shared with a developer
+# who builds those presets, and built incrementally: a full run builds each
+# once, and a second run only what changed.  They pass this tree's compiler
+# launcher (ccache) on.
+#
+# In the cross build itself (the `stm32f405` preset) only build.arm_libs is
+# defined: the same library check on that tree's own libraries.
 #
 # None of them is ever skipped: a missing tool fails the test and names the
 # Debian package to install (tools/setup.sh --deps-only installs them all).
@@ -38,15 +44,14 @@ endif()
 
 add_test(NAME build.cross_arm
   COMMAND bash ${_scripts}/cross_arm.sh
-          ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${PROJECT_SOURCE_DIR}
-          ${CMAKE_BINARY_DIR}/cross-arm)
+          ${CMAKE_COMMAND} ${PROJECT_SOURCE_DIR} "${CMAKE_C_COMPILER_LAUNCHER}")
 set_tests_properties(build.cross_arm PROPERTIES LABELS build TIMEOUT 900
                      FIXTURES_SETUP fja_arm_images)
 
 add_test(NAME build.sanitizers
   COMMAND bash ${_scripts}/sanitizers.sh
-          ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND} ${CMAKE_GENERATOR} ${CMAKE_C_COMPILER}
-          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/asan-tree)
+          ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND} ${CMAKE_C_COMPILER}
+          ${PROJECT_SOURCE_DIR} "${CMAKE_C_COMPILER_LAUNCHER}")
 # It builds the whole tree on every core: run it alone.
 set_tests_properties(build.sanitizers PROPERTIES LABELS build TIMEOUT 3000 RUN_SERIAL TRUE)
 
@@ -55,10 +60,11 @@ add_test(NAME build.cppcheck
 set_tests_properties(build.cppcheck PROPERTIES LABELS build TIMEOUT 900)
 
 add_test(NAME build.fuzz
-  COMMAND bash ${_scripts}/fuzz.sh ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${PROJECT_SOURCE_DIR}
-          ${CMAKE_BINARY_DIR}/fuzz-tree 5000)
+  COMMAND bash ${_scripts}/fuzz.sh ${CMAKE_COMMAND} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/fuzz-run 5000 0 "${CMAKE_C_COMPILER_LAUNCHER}")
 set_tests_properties(build.fuzz PROPERTIES LABELS build TIMEOUT 900)
 
 add_test(NAME build.clang_tidy
   COMMAND bash ${_scripts}/clang_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(build.clang_tidy PROPERTIES LABELS build TIMEOUT 900)
+

@@ -1,21 +1,27 @@
 #!/usr/bin/env bash
-# cross_arm.sh <cmake> <generator> <source-dir> <build-tree>
+# cross_arm.sh <cmake> <source-dir> [<compiler-launcher>]
 #
-# Configures and builds a fresh cross build of the repository with
-# cmake/arm-none-eabi.cmake (the same settings as the `arm` preset), then
-# checks the target libraries with check_arm_libs.sh and that every STM32F405
-# image (board, PIL, cost report) came out as .elf, .bin and .hex, with
-# nothing in the parameter sectors 1 and 2 (check_flash_layout.py).
+# Configures and builds the `stm32f405` preset (cmake/arm-none-eabi.cmake):
+#   cmake --preset stm32f405; cmake --build --preset stm32f405
+# in its tree build/stm32f405 of the source directory, incrementally, the
+# same tree a developer flashes from.  Then checks the target libraries with
+# check_arm_libs.sh and that every STM32F405 image (board, PIL, cost report)
+# came out as .elf, .bin and .hex, with nothing in the parameter sectors 1
+# and 2 (check_flash_layout.py).  The pil tests and build.arm_* run on these
+# images.  <compiler-launcher> (ccache, when the calling tree uses it) is
+# passed on to the cross tree.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source-path=SCRIPTDIR source=lib.sh
 . "$here/lib.sh"
 
-[ $# -eq 4 ] || fja_fail "usage: $0 <cmake> <generator> <source-dir> <build-tree>"
+if [ $# -lt 2 ] || [ $# -gt 3 ]; then
+    fja_fail "usage: $0 <cmake> <source-dir> [<compiler-launcher>]"
+fi
 cmake=$1
-generator=$2
-src=$3
-tree=$4
+src=$2
+launcher=${3:-}
+tree=$src/build/stm32f405 # the stm32f405 preset's binaryDir
 
 fja_need arm-none-eabi-gcc gcc-arm-none-eabi
 fja_need arm-none-eabi-ar binutils-arm-none-eabi
@@ -26,10 +32,14 @@ libc=$(arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=h
 [ -f "$libc" ] || fja_fail "newlib for Cortex-M4F not found; install the Debian package" \
     "'libnewlib-arm-none-eabi'"
 
-rm -rf "$tree"
-fja_step "configure the cross build" "$cmake" -G "$generator" -S "$src" -B "$tree" \
-    -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" -DCMAKE_BUILD_TYPE=RelWithDebInfo
-fja_step "build the cross build" "$cmake" --build "$tree" --parallel "$(fja_jobs)"
+cd "$src"
+extra=()
+if [ -n "$launcher" ]; then
+    extra+=(-DCMAKE_C_COMPILER_LAUNCHER="$launcher")
+fi
+fja_step "configure the cross tree" "$cmake" --preset stm32f405 "${extra[@]}"
+[ -f "$tree/CMakeCache.txt" ] || fja_fail "the stm32f405 preset did not configure $tree"
+fja_step "build the cross tree" "$cmake" --build --preset stm32f405 --parallel "$(fja_jobs)"
 fja_step "check the target libraries" bash "$here/check_arm_libs.sh" arm-none-eabi- "$tree" \
     fja_control fja_app
 

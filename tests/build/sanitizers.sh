@@ -1,22 +1,30 @@
 #!/usr/bin/env bash
-# sanitizers.sh <cmake> <ctest> <generator> <c-compiler> <source-dir> <build-tree>
+# sanitizers.sh <cmake> <ctest> <c-compiler> <source-dir> [<compiler-launcher>]
 #
-# Configures and builds a fresh host tree with AddressSanitizer and
-# UndefinedBehaviorSanitizer (FJA_SANITIZE=ON, as the `asan` preset) and runs
-# its unit and integration tests.  Any sanitizer report aborts the test
-# program (-fno-sanitize-recover=all, halt_on_error), so it fails the run.
+# The `asan` presets of CMakePresets.json, run as a developer runs them
+# (cmake --workflow --preset asan does the same three steps):
+#   cmake --preset asan; cmake --build --preset asan; ctest --preset asan
+# so this test and the developer share one sanitizer tree, build/asan of the
+# source directory, built incrementally.  FJA_SANITIZE=ON builds every target
+# with AddressSanitizer and UndefinedBehaviorSanitizer; the test preset runs
+# the unit and integration tests with its ASAN_OPTIONS and UBSAN_OPTIONS.
+# Any sanitizer report aborts the test program (-fno-sanitize-recover=all,
+# halt_on_error), so it fails the run.  <compiler-launcher> (ccache, when the
+# calling tree uses it) is passed on to the sanitizer tree.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source-path=SCRIPTDIR source=lib.sh
 . "$here/lib.sh"
 
-[ $# -eq 6 ] || fja_fail "usage: $0 <cmake> <ctest> <generator> <c-compiler> <source-dir> <build-tree>"
+if [ $# -lt 4 ] || [ $# -gt 5 ]; then
+    fja_fail "usage: $0 <cmake> <ctest> <c-compiler> <source-dir> [<compiler-launcher>]"
+fi
 cmake=$1
 ctest=$2
-generator=$3
-cc=$4
-src=$5
-tree=$6
+cc=$3
+src=$4
+launcher=${5:-}
+tree=$src/build/asan # the asan preset's binaryDir
 
 fja_need pkg-config pkg-config
 
@@ -30,18 +38,16 @@ if ! { "$cc" -fsanitize=address,undefined "$probe/probe.c" -o "$probe/probe" >/d
         "install the Debian package 'build-essential' (gcc with libasan and libubsan)"
 fi
 
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-
-rm -rf "$tree"
-fja_step "configure the sanitizer build" "$cmake" -G "$generator" -S "$src" -B "$tree" \
-    -DCMAKE_C_COMPILER="$cc" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DFJA_SANITIZE=ON -DFJA_BUILD_CHECKS=OFF
+cd "$src"
+extra=(-DCMAKE_C_COMPILER="$cc")
+if [ -n "$launcher" ]; then
+    extra+=(-DCMAKE_C_COMPILER_LAUNCHER="$launcher" -DCMAKE_CXX_COMPILER_LAUNCHER="$launcher")
+fi
+fja_step "configure the sanitizer tree" "$cmake" --preset asan "${extra[@]}"
+[ -f "$tree/CMakeCache.txt" ] || fja_fail "the asan preset did not configure $tree"
 grep -q -- '-fsanitize=address,undefined' "$tree/compile_commands.json" ||
     fja_fail "the sanitizer flags did not reach the compiler"
-fja_step "build the sanitizer build" "$cmake" --build "$tree" --parallel "$(fja_jobs)"
-# Labels are regular expressions; build is excluded so these checks never recurse.
-fja_step "unit and integration tests under ASan+UBSan" "$ctest" --test-dir "$tree" \
-    -L 'unit|integration' -LE '^build$' --no-tests=error --output-on-failure \
+fja_step "build the sanitizer tree" "$cmake" --build --preset asan --parallel "$(fja_jobs)"
+fja_step "unit and integration tests under ASan+UBSan" "$ctest" --preset asan \
     --parallel "$(fja_jobs)"
 echo "PASS: unit and integration tests are clean under ASan+UBSan"

@@ -1,6 +1,6 @@
 # libFuzzer targets (clang, ASan+UBSan): configured only in a tree built with
-# FJA_FUZZ=ON (tests/build/fuzz.sh makes one; tools/fuzz/fuzz_long.sh runs
-# them long).  Corpus seeds: corpus/<target>/.
+# FJA_FUZZ=ON (the `fuzz` preset, build/fuzz; tests/build/fuzz.sh runs them
+# short, tools/bench/fuzz_long.sh long).  Corpus seeds: corpus/<target>/.
 if(NOT FJA_FUZZ)
   return()
 endif()

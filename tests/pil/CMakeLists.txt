@@ -15,7 +15,8 @@
 #                    report: it fails only when the image does not run.
 find_program(FJA_QEMU_ARM qemu-system-arm)
 find_package(Python3 COMPONENTS Interpreter)
-set(_img ${CMAKE_BINARY_DIR}/cross-arm/firmware/board/stm32f405)
+# The images of build.cross_arm: the stm32f405 preset's tree.
+set(_img ${PROJECT_SOURCE_DIR}/build/stm32f405/firmware/board/stm32f405)
 if(NOT FJA_QEMU_ARM OR NOT Python3_FOUND)
   message(STATUS "pil tests: qemu-system-arm or python3 missing (tools/setup.sh installs them)")
   set(FJA_QEMU_ARM qemu-system-arm)
