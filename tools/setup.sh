@@ -22,6 +22,7 @@ packages=(
     clang                    # libFuzzer targets (build.fuzz, tools/bench/fuzz_long.sh)
     libclang-rt-14-dev       # libFuzzer and the sanitizer runtimes for clang
     clang-tidy               # static analysis (build.clang_tidy)
+    clang-format-14          # the source format (build.format, tools/format.sh): version 14 only
     libeigen3-dev            # design and reference-data tool
     qemu-system-arm          # the STM32F405 image in emulation (ctest -L pil)
     python3                  # plotting

@@ -29,10 +29,13 @@
 /* The joint encoder's periodic-error calibration (fja_cal.h): one array of
  * its coefficients (a: cos_counts, sin_counts), harmonics 1..8.  (Version 2.) */
 /* NOLINTBEGIN(bugprone-macro-parentheses) */
+/* clang-format 14 does not reach a fixed point on this macro: left as written. */
+/* clang-format off */
 #define FJA_PARAMS_CAL_(X, a)                                                              \
     X(F32, joint_cal.a[0]) X(F32, joint_cal.a[1]) X(F32, joint_cal.a[2])                   \
         X(F32, joint_cal.a[3]) X(F32, joint_cal.a[4]) X(F32, joint_cal.a[5])               \
             X(F32, joint_cal.a[6]) X(F32, joint_cal.a[7])
+/* clang-format on */
 /* NOLINTEND(bugprone-macro-parentheses) */
 
 #define FJA_PARAMS_TABLE(X)                                                                \

@@ -10,6 +10,9 @@
 #                      firmware/ and hal/, with this tree's compile commands
 #   build.fuzz         the `fuzz` preset's clang tree (build/fuzz: libFuzzer + ASan +
 #                      UBSan), each target of tests/fuzz run 5000 times from its corpus
+#   build.format       clang-format 14 --dry-run -Werror (.clang-format) on every C and
+#                      C++ source of firmware/, hal/, host_sim/, tools/ and tests/;
+#                      tools/format.sh fixes what it reports
 #
 # The three nested trees are the presets' own trees, shared with a developer
 # who builds those presets, and built incrementally: a full run builds each
@@ -68,3 +71,6 @@ add_test(NAME build.clang_tidy
   COMMAND bash ${_scripts}/clang_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(build.clang_tidy PROPERTIES LABELS build TIMEOUT 900)
 
+add_test(NAME build.format
+  COMMAND bash ${_scripts}/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(build.format PROPERTIES LABELS build TIMEOUT 300)
