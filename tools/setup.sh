@@ -27,7 +27,7 @@ packages=(
     qemu-system-arm          # the STM32F405 image in emulation (ctest -L pil)
     python3                  # plotting
     python3-matplotlib
-    libsocketcan-dev         # hal/socketcan: bus state and bit rate over netlink
+    libsocketcan-dev         # hal/socketcan: bus state and error counters over netlink
     can-utils                # candump in the qemu tests
     python3-can              # the qemu tests' STATUS decoder (tests/qemu/decode_status.py)
     iproute2                 # ip link set canX type can bitrate ... (busybox ip cannot)

@@ -21,13 +21,13 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
     }
     memset(cfg, 0, sizeof *cfg);
     fja_ctrl_cfg_default(&cfg->ctrl);
-    cfg->motor_enc = (fja_app_encoder_cfg_t){
+    cfg->motor_enc = (fja_enc_cfg_t){
         .modulus = FJA_ENC_MODULUS_MAX, /* free-running 32-bit quadrature counter */
         .counts_per_rev = 409600.0f,    /* 4096 per motor rev through 100:1 */
         .direction = 1,
         .zero_counts = 0,
     };
-    cfg->joint_enc = (fja_app_encoder_cfg_t){
+    cfg->joint_enc = (fja_enc_cfg_t){
         .modulus = 16384u, /* 14-bit absolute */
         .counts_per_rev = 16384.0f,
         .direction = 1,

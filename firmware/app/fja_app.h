@@ -177,14 +177,11 @@ extern "C" {
 /** The DOB bound applies after this many consecutive good ticks (Q settles in ~16 ms). */
 #define FJA_APP_DOB_SETTLE_TICKS 50u
 
-/** One encoder (fja_enc.h); the name the application has always used. */
-typedef fja_enc_cfg_t fja_app_encoder_cfg_t;
-
 /** Application configuration (may live in flash; must outlive the instance). */
 typedef struct {
     fja_ctrl_cfg_t ctrl;
-    fja_app_encoder_cfg_t motor_enc;
-    fja_app_encoder_cfg_t joint_enc;
+    fja_enc_cfg_t motor_enc;
+    fja_enc_cfg_t joint_enc;
     uint16_t stale_ticks;           /**< sensor fault when seq is unchanged this long, >= 1 */
     uint8_t can_node_id;            /**< 1..63 (fja_can_proto.h) */
     uint16_t telemetry_div;         /**< send telemetry every N ticks, 0 = never */

@@ -12,11 +12,6 @@ void fja_can_ring_reset(fja_can_ring_t *r)
     r->overruns = 0u;
 }
 
-uint32_t fja_can_ring_count(const fja_can_ring_t *r)
-{
-    return r->head - r->tail; /* wraps correctly in uint32_t */
-}
-
 bool fja_can_ring_push(fja_can_ring_t *r, const fja_hal_can_frame_t *f)
 {
     const uint32_t head = r->head;

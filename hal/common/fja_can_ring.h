@@ -40,9 +40,6 @@ bool fja_can_ring_push(fja_can_ring_t *r, const fja_hal_can_frame_t *f);
 /** Consumer: take the oldest frame; false when the ring is empty. */
 bool fja_can_ring_pop(fja_can_ring_t *r, fja_hal_can_frame_t *f);
 
-/** Frames waiting (either side). */
-uint32_t fja_can_ring_count(const fja_can_ring_t *r);
-
 #ifdef __cplusplus
 }
 #endif

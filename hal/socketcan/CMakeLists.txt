@@ -1,5 +1,5 @@
 # Linux SocketCAN: a CAN port (raw socket) and a CLOCK_MONOTONIC clock.
-# libsocketcan (Debian libsocketcan-dev) reads the bus state and bit rate.
+# libsocketcan (Debian libsocketcan-dev) reads the bus state and the error counters.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 add_library(fja_hal_socketcan STATIC fja_hal_socketcan.c)

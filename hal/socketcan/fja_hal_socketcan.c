@@ -317,45 +317,6 @@ fja_hal_clock_t fja_hal_sc_clock(void)
     return (fja_hal_clock_t){.api = &k_sc_clock, .ctx = NULL};
 }
 
-int fja_hal_sc_get_bitrate(const char *ifname, uint32_t *bitrate, char *msg, size_t msg_len)
-{
-    const int rc = fja_hal_sc_check_iface(ifname, msg, msg_len);
-    if (rc != FJA_HAL_SC_OK && rc != FJA_HAL_SC_ERR_DOWN) {
-        return rc;
-    }
-    struct can_bittiming bt;
-    memset(&bt, 0, sizeof bt);
-    if (can_get_bittiming(ifname, &bt) != 0 || bt.bitrate == 0u) {
-        say(msg, msg_len, "%s: %s", ifname, "no bit timing (not a real CAN controller, e.g. vcan)");
-        return FJA_HAL_SC_ERR_NETLINK;
-    }
-    *bitrate = bt.bitrate;
-    return FJA_HAL_SC_OK;
-}
-
-int fja_hal_sc_set_bitrate(const char *ifname, uint32_t bitrate, char *msg, size_t msg_len)
-{
-    const int rc = fja_hal_sc_check_iface(ifname, msg, msg_len);
-    if (rc == FJA_HAL_SC_OK) {
-        say(msg, msg_len, "%s: %s", ifname, "is up: take it down to set the bit rate");
-        return FJA_HAL_SC_ERR_NETLINK;
-    }
-    if (rc != FJA_HAL_SC_ERR_DOWN) {
-        return rc;
-    }
-    errno = 0;
-    if (can_set_bitrate(ifname, bitrate) != 0) {
-        if (errno == EPERM || errno == EACCES) {
-            say(msg, msg_len, "%s: setting the bit rate: %s", ifname, strerror(errno));
-            return FJA_HAL_SC_ERR_PERM;
-        }
-        say(msg, msg_len, "%s: setting the bit rate failed: %s", ifname,
-            errno != 0 ? strerror(errno) : "refused by the driver");
-        return FJA_HAL_SC_ERR_NETLINK;
-    }
-    return FJA_HAL_SC_OK;
-}
-
 const char *fja_hal_can_state_name(fja_hal_can_state_t s)
 {
     switch (s) {
@@ -369,30 +330,6 @@ const char *fja_hal_can_state_name(fja_hal_can_state_t s)
         return "bus-off";
     case FJA_HAL_CAN_STOPPED:
         return "stopped (interface down)";
-    default:
-        return "unknown";
-    }
-}
-
-const char *fja_hal_sc_err_name(int err)
-{
-    switch (err) {
-    case FJA_HAL_SC_OK:
-        return "ok";
-    case FJA_HAL_SC_ERR_NAME:
-        return "bad interface name";
-    case FJA_HAL_SC_ERR_NO_IFACE:
-        return "no such interface";
-    case FJA_HAL_SC_ERR_NOT_CAN:
-        return "not a CAN interface";
-    case FJA_HAL_SC_ERR_DOWN:
-        return "interface down";
-    case FJA_HAL_SC_ERR_SOCKET:
-        return "socket error";
-    case FJA_HAL_SC_ERR_PERM:
-        return "not permitted";
-    case FJA_HAL_SC_ERR_NETLINK:
-        return "netlink error";
     default:
         return "unknown";
     }

@@ -92,23 +92,8 @@ int fja_hal_sc_fd(const fja_hal_sc_t *sc);
  */
 int fja_hal_sc_check_iface(const char *ifname, char *msg, size_t msg_len);
 
-/**
- * The interface's nominal bit rate (libsocketcan can_get_bittiming), in
- * bit/s; FJA_HAL_SC_ERR_NETLINK for interfaces without one (vcan).
- */
-int fja_hal_sc_get_bitrate(const char *ifname, uint32_t *bitrate, char *msg, size_t msg_len);
-
-/**
- * Set the bit rate (libsocketcan can_set_bitrate; the interface must be
- * down, and the caller needs CAP_NET_ADMIN: FJA_HAL_SC_ERR_PERM otherwise).
- */
-int fja_hal_sc_set_bitrate(const char *ifname, uint32_t bitrate, char *msg, size_t msg_len);
-
 /** Words for a fja_hal_can_state_t ("error-active", "bus-off", ...). */
 const char *fja_hal_can_state_name(fja_hal_can_state_t s);
-
-/** Words for a fja_hal_sc_err_t. */
-const char *fja_hal_sc_err_name(int err);
 
 #ifdef __cplusplus
 }
