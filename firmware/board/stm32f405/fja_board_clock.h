@@ -11,7 +11,7 @@
  * does not start is reported as FJA_BOARD_CLK_ERR_HSE, and the board then
  * parks in its safe state (fja_board_hw.h) instead of running the control
  * loop on a wrong clock.  reg_hook (NULL on the target) lets a register
- * model react on the host (tests/unit/test_board_clock.c).
+ * model react on the host (tests/unit/test_board.c).
  */
 #ifndef FJA_BOARD_CLOCK_H
 #define FJA_BOARD_CLOCK_H

@@ -12,7 +12,7 @@
  *
  * What QEMU 7.2 does not model, and this variant therefore skips: the RCC
  * (its registers read as zero, so the HSE would never be ready: the clock
- * tree is proven by tests/unit/test_board_clock.c against a register model
+ * tree is proven by tests/unit/test_board.c against a register model
  * instead), bxCAN, timer encoder mode, the SPI sensor, and the IWDG (writes
  * are ignored).  The tick timer is not started: the host's frames set the
  * pace, lock-step.
