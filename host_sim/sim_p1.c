@@ -8,8 +8,7 @@
 #include "sim_analysis.h"
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
-
-#define SIM_PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 static const double k_velocities[SIM_P1_POINTS] = {-2.0, -1.0, -0.5, -0.2, -0.1,
                                                    0.1,  0.2,  0.5,  1.0,  2.0};
@@ -92,7 +91,7 @@ int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t 
     }
     sim_health_start(&row->health);
     sim_effort_start(&row->effort);
-    const double count_rad = 2.0 * SIM_PI / (double)prm->plant_joint_counts_per_rev;
+    const double count_rad = 2.0 * FJA_PI / (double)prm->plant_joint_counts_per_rev;
     double floor_a[SIM_P1_MAX_PHASES][3];
     double motor_floor_a[SIM_P1_MAX_PHASES][3];
     double own_a[SIM_P1_MAX_PHASES][3];

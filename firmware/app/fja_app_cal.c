@@ -17,8 +17,7 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
-
-#define TWO_PI_F 6.28318530717959f
+#include "fja_math.h"
 
 /* Speed dither: relative amplitude, and period in ticks (not a divisor of
  * anything in the plan). */
@@ -106,7 +105,7 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
     app->cal_err_scale = -0.5f / fja_enc_count_to_float(app->defl.mult_h);
     const uint32_t hold = ticks_of(FJA_APP_CAL_HOLD_S, period_s);
     const uint32_t lead = ticks_of(FJA_APP_CAL_LEAD_RAD / av, period_s);
-    const uint32_t rev = ticks_of((float)revs * TWO_PI_F / av, period_s);
+    const uint32_t rev = ticks_of((float)revs * FJA_TWO_PI_F / av, period_s);
     app->cal_ramp_start = hold;
     app->cal_meas_start = hold + lead;
     app->cal_meas_end = hold + lead + rev;

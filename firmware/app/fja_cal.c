@@ -10,8 +10,7 @@
 
 #include "fja_compiler.h"
 #include "fja_ctrl.h" /* fja_err_t */
-
-#define TWO_PI_F 6.28318530717959f
+#include "fja_math.h"
 
 int fja_cal_check_cfg(const fja_cal_cfg_t *cfg)
 {
@@ -46,10 +45,10 @@ bool fja_cal_cfg_is_zero(const fja_cal_cfg_t *cfg)
  * angle k i is reduced modulo N in integers, so every point is exact. */
 static float table_point(const fja_cal_cfg_t *cfg, uint32_t i)
 {
-    const float h = TWO_PI_F / (float)FJA_CAL_TABLE_N;
+    const float h = FJA_TWO_PI_F / (float)FJA_CAL_TABLE_N;
     float v = 0.0f;
     for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
-        const float th = TWO_PI_F * (float)((k * i) % FJA_CAL_TABLE_N) / (float)FJA_CAL_TABLE_N;
+        const float th = FJA_TWO_PI_F * (float)((k * i) % FJA_CAL_TABLE_N) / (float)FJA_CAL_TABLE_N;
         const float kh = (float)k * h;
         const float gain = 1.0f / (1.0f - kh * kh / 12.0f); /* the interpolant's cell mean */
         v += gain * (cfg->cos_counts[k - 1u] * cosf(th) + cfg->sin_counts[k - 1u] * sinf(th));
@@ -165,7 +164,7 @@ static void harmonic(const float *m, uint32_t k, float *ck, float *sk, float *fi
     }
     const float cd = c0 * c0 - s0 * s0;
     const float sd = 2.0f * s0 * c0;
-    const float x = (float)k * (TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
+    const float x = (float)k * (FJA_TWO_PI_F / 2.0f) / (float)FJA_CAL_BINS;
     if (fit == NULL) {
         float sc = 0.0f;
         float ss = 0.0f;

@@ -2,11 +2,10 @@
  * fja_defl.c - exact spring deflection from whole counts (fja_defl.h).
  */
 #include "fja_defl.h"
+#include "fja_math.h"
 
 #include <math.h>
 #include <stddef.h>
-
-#define PI_F 3.14159265358979f
 
 /* cpr as a whole number in 1 .. 2^32, or 0 when it is not one. */
 static uint64_t whole_cpr(float cpr)
@@ -42,7 +41,7 @@ void fja_defl_init(fja_defl_t *d, const fja_enc_cfg_t *motor, const fja_enc_cfg_
     d->exact = true;
     d->mult_m = (int64_t)(l / cm) * (int64_t)motor->direction;
     d->mult_h = (int64_t)(l / ch) * (int64_t)joint->direction;
-    d->scale_rad = PI_F / (float)l;
+    d->scale_rad = FJA_PI_F / (float)l;
 }
 
 /* Inline for the tick path; fja_defl_numerator gives it to the calibration. */

@@ -8,8 +8,7 @@
 #include <string.h>
 
 #include "fja_ctrl.h" /* fja_err_t */
-
-#define PI_F 3.14159265358979f
+#include "fja_math.h"
 
 int fja_enc_check_cfg(const fja_enc_cfg_t *cfg)
 {
@@ -44,7 +43,7 @@ int fja_enc_init(fja_enc_t *enc, const fja_enc_cfg_t *cfg)
     enc->modulus = cfg->modulus;
     const int64_t m = (int64_t)cfg->modulus;
     enc->zero = (uint64_t)((((int64_t)cfg->zero_counts % m) + m) % m);
-    enc->half_count_rad = (float)cfg->direction * PI_F / cfg->counts_per_rev;
+    enc->half_count_rad = (float)cfg->direction * FJA_PI_F / cfg->counts_per_rev;
     return FJA_OK;
 }
 

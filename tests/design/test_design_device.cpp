@@ -26,6 +26,7 @@ extern "C" {
 #include "fja_design.h"
 #include "fja_filter.h"
 #include "sim_params.h"
+#include "fja_math.h"
 }
 
 namespace
@@ -53,7 +54,7 @@ double f64(float x)
 /* Device X P_n^-1 in double from its float coefficients: A(z) G(z) / B(1). */
 fjad::cd device_inverse(const fja_zoh2_t &m, const fja_zl_coef_t &c, double f_hz, double T)
 {
-    const fjad::cd zi = std::exp(fjad::cd(0.0, -6.283185307179586 * f_hz * T));
+    const fjad::cd zi = std::exp(fjad::cd(0.0, -FJA_TWO_PI * f_hz * T));
     const fjad::Poly A = {1.0, f64(m.e1) - 2.0, 1.0 + f64(m.e2)};
     fjad::Poly C;
     for (int j = 0; j < c.n_taps; ++j)
@@ -204,7 +205,7 @@ void loop_algebra()
     double emax = 0.0;
     for (int i = 0; i <= 100; ++i) {
         const double f = 0.1 * std::pow(4990.0, i / 100.0);
-        const fjad::cd zi = std::exp(fjad::cd(0.0, -6.283185307179586 * f * T));
+        const fjad::cd zi = std::exp(fjad::cd(0.0, -FJA_TWO_PI * f * T));
         const fjad::cd P = fjad::plant_response(su.plants[0], su.cases[0], f, T);
         const fjad::cd Pn = fjad::nominal_response(d, f);
         const fjad::cd C = fjad::poly_eval(d.pd(), zi);
@@ -223,7 +224,7 @@ void loop_algebra()
         tp.current_tau_s = 0.0;
         double e = 0.0;
         for (double f = 0.2; f <= 2.0001; f += 0.1) {
-            const fjad::cd s(0.0, 6.283185307179586 * f);
+            const fjad::cd s(0.0, FJA_TWO_PI * f);
             const fjad::cd n = h.inertia * s * s + h.damping * s + h.mgl;
             const fjad::cd al = n / (n + tp.stiffness);
             const fjad::cd dc =

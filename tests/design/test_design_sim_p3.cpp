@@ -28,6 +28,7 @@
 extern "C" {
 #include "sim_params.h"
 #include "sim_protocols.h"
+#include "fja_math.h"
 }
 
 namespace
@@ -87,8 +88,7 @@ Miss run_config(const char *label, const sim_params_t &prm, const sim_params_t &
             }
             const fjad::cd z = fjad::loop_z_tau(l, pt.f_hz);
             const double e_db = std::fabs(20.0 * std::log10(std::abs(z)) - pt.gain_db);
-            const double e_deg =
-                std::fabs(wrap180(std::arg(z) * 180.0 / 3.14159265358979323846 - pt.phase_deg));
+            const double e_deg = std::fabs(wrap180(std::arg(z) * 180.0 / FJA_PI - pt.phase_deg));
             if (e_db > max_db) {
                 max_db = e_db;
                 f_db = pt.f_hz;

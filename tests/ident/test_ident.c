@@ -343,7 +343,7 @@ static void test_sin_turn_matches_the_sine_over_a_turn(void **state)
         const float p = (float)k / 400000.0f;
         const float v = fja_sin_turn(p);
         assert_true(v >= -1.0f && v <= 1.0f);
-        const double e = fabs((double)v - sin(2.0 * 3.14159265358979323846 * (double)p));
+        const double e = fabs((double)v - sin(FJA_TWO_PI * (double)p));
         worst = e > worst ? e : worst;
     }
     /* the quarter-turn boundaries, where the branch changes */
@@ -352,7 +352,7 @@ static void test_sin_turn_matches_the_sine_over_a_turn(void **state)
         const float around[3] = {nextafterf(b, 0.0f), b, nextafterf(b, 1.0f)};
         for (size_t i = 0u; i < 3u; ++i) {
             const float p = around[i];
-            const double e = fabs((double)fja_sin_turn(p) - sin(2.0 * 3.14159265358979323846 * (double)p));
+            const double e = fabs((double)fja_sin_turn(p) - sin(FJA_TWO_PI * (double)p));
             worst = e > worst ? e : worst;
         }
     }

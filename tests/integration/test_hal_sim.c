@@ -13,8 +13,7 @@
 #include <cmocka.h>
 
 #include "fja_hal_sim.h"
-
-#define PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 typedef struct {
     sim_plant_t plant;
@@ -27,7 +26,7 @@ static int setup(void **state)
     static fixture_t f; /* test fixture, one test at a time */
     sim_plant_cfg_t c;
     sim_plant_cfg_default(&c);
-    c.human.theta0_rad = 2.0 * PI * 10.5 / 16384.0; /* middle of joint count 10 */
+    c.human.theta0_rad = 2.0 * FJA_PI * 10.5 / 16384.0; /* middle of joint count 10 */
     if (sim_plant_init(&f.plant, &c) != SIM_OK ||
         fja_hal_sim_init(&f.backend, &f.plant, 1000u) != FJA_HAL_OK) {
         return -1;

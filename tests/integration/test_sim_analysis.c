@@ -11,8 +11,7 @@
 #include <cmocka.h>
 
 #include "sim_analysis.h"
-
-#define PI 3.14159265358979323846264338328
+#include "fja_math.h"
 
 #define ASSERT_NEAR(a, b, tol)                                                  \
     do {                                                                        \
@@ -71,8 +70,9 @@ static void test_dft_measures_gain_and_lag_of_a_delayed_sine(void **state)
     sim_dft_start(&d, f);
     for (int n = 0; n < 1428; ++n) {
         const double t = n * 1e-3;
-        const double ref = sin(2 * PI * f * t);
-        const double out = 0.5 * sin(2 * PI * f * t - PI / 6) + 0.3 + 0.1 * sin(4 * PI * f * t);
+        const double ref = sin(2 * FJA_PI * f * t);
+        const double out =
+            0.5 * sin(2 * FJA_PI * f * t - FJA_PI / 6) + 0.3 + 0.1 * sin(4 * FJA_PI * f * t);
         sim_dft_add(&d, t, out, ref);
     }
     double g, ph;

@@ -16,6 +16,7 @@
 #include "fja_can_proto.h"
 #include "sim_loop.h"
 #include "sim_params.h"
+#include "fja_math.h"
 
 static int setup(void **state)
 {
@@ -141,8 +142,7 @@ static void test_identification_over_can_logs_every_tick(void **state)
                              .ident_prbs_hold_ticks = 25u};
     send_cmd(l, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}); /* addressed to the node, then START */
     send_cmd(l, &start);
-    const double motor_rad_per_count =
-        2.0 * 3.14159265358979323846 / (double)l->app_cfg.motor_enc.counts_per_rev;
+    const double motor_rad_per_count = FJA_TWO_PI / (double)l->app_cfg.motor_enc.counts_per_rev;
     uint32_t logs = 0u;
     double max_defl = 0.0;
     int64_t motor = 0;

@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "sim_params.h"
+#include "fja_math.h"
 
 static int load_text(sim_params_t *p, const char *text, char *err, size_t len)
 {
@@ -197,7 +198,7 @@ static void test_joint_encoder_error_keys_are_bounded_and_reach_the_plant(void *
     sim_plant_cfg_t c;
     sim_params_plant_cfg(&p, &h, &c);
     assert_true(c.joint_err_counts[1] == -1.5);
-    assert_true(fabs(c.joint_err_phase_rad[1] - 1.5707963267948966) < 1e-15);
+    assert_true(fabs(c.joint_err_phase_rad[1] - FJA_PI / 2.0) < 1e-15);
     for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
         if (k != 1u) {
             assert_true(c.joint_err_counts[k] == 0.0);

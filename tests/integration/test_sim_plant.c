@@ -18,8 +18,6 @@
 #include "sim_plant.h"
 #include "sim_protocols.h"
 
-#define PI FJA_PI
-
 #define ASSERT_NEAR(a, b, tol)                                                           \
     do {                                                                                 \
         const double a_ = (a), b_ = (b), t_ = (tol);                                     \
@@ -202,15 +200,15 @@ static void test_encoders_truncate_and_wrap(void **state)
     sim_plant_encoders(&p, &m, &j);
     assert_int_equal(m, 0xFFFFFFFFu); /* count -1 of the free-running counter */
     assert_int_equal(j, 16383u);      /* 14-bit absolute: -1 mod 16384 */
-    sim_plant_set_motor(&p, 2.0 * PI * 5.7 / 409600.0, 0.0);
+    sim_plant_set_motor(&p, 2.0 * FJA_PI * 5.7 / 409600.0, 0.0);
     sim_plant_encoders(&p, &m, &j);
     assert_int_equal(m, 5u);
-    sim_plant_set_motor(&p, -2.0 * PI * 5.3 / 409600.0, 0.0);
+    sim_plant_set_motor(&p, -2.0 * FJA_PI * 5.3 / 409600.0, 0.0);
     sim_plant_encoders(&p, &m, &j);
     assert_int_equal(m, (uint32_t)(0u - 6u));
 
     sim_plant_cfg_t g = c;
-    g.human.theta0_rad = 2.0 * PI + 2.0 * PI * 100.7 / 16384.0; /* more than a turn */
+    g.human.theta0_rad = 2.0 * FJA_PI + 2.0 * FJA_PI * 100.7 / 16384.0; /* more than a turn */
     init_ok(&p, &g);
     sim_plant_encoders(&p, &m, &j);
     assert_int_equal(j, 100u);
@@ -220,7 +218,7 @@ static void test_encoders_truncate_and_wrap(void **state)
 static void test_joint_reading_error_is_centre_of_count_minus_angle(void **state)
 {
     (void)state;
-    const double cnt = 2.0 * PI / 16384.0;
+    const double cnt = 2.0 * FJA_PI / 16384.0;
     const struct {
         double counts; /* true angle in counts */
         double err;    /* expected error in counts */
@@ -242,7 +240,7 @@ static void test_joint_reading_error_is_centre_of_count_minus_angle(void **state
 static void test_motor_reading_error_is_centre_of_count_minus_angle(void **state)
 {
     (void)state;
-    const double cnt = 2.0 * PI / 409600.0;
+    const double cnt = 2.0 * FJA_PI / 409600.0;
     const struct {
         double counts; /* true motor angle in motor counts */
         double err;    /* expected error in counts */
@@ -250,7 +248,7 @@ static void test_motor_reading_error_is_centre_of_count_minus_angle(void **state
                  {409600.0 * 3.0 + 100.3, 0.2}, {-409600.0 * 2.0 - 7.6, 0.1}};
     sim_plant_cfg_t c;
     sim_plant_cfg_default(&c);
-    c.human.theta0_rad = 0.25 * 2.0 * PI / 16384.0; /* a quarter joint count */
+    c.human.theta0_rad = 0.25 * 2.0 * FJA_PI / 16384.0; /* a quarter joint count */
     sim_plant_t p;
     init_ok(&p, &c);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
@@ -258,12 +256,12 @@ static void test_motor_reading_error_is_centre_of_count_minus_angle(void **state
         const double e = sim_plant_motor_reading_error_rad(&p) / cnt;
         assert_true(fabs(e - cases[i].err) < 1e-6);
         /* the joint reading's error is its own: the joint did not move */
-        ASSERT_NEAR(sim_plant_joint_reading_error_rad(&p) / (2.0 * PI / 16384.0), 0.25, 1e-6);
+        ASSERT_NEAR(sim_plant_joint_reading_error_rad(&p) / (2.0 * FJA_PI / 16384.0), 0.25, 1e-6);
     }
     /* another resolution: the error stays within half of its count */
     c.motor_counts_per_rev = 26214400u;
     init_ok(&p, &c);
-    const double fine = 2.0 * PI / 26214400.0;
+    const double fine = 2.0 * FJA_PI / 26214400.0;
     sim_plant_set_motor(&p, 12345.9 * fine, 0.0);
     ASSERT_NEAR(sim_plant_motor_reading_error_rad(&p) / fine, -0.4, 1e-6);
 }
@@ -279,7 +277,7 @@ static void test_joint_encoder_error_shifts_the_reading_by_its_harmonics(void **
     c.joint_err_phase_rad[0] = 0.5;
     c.joint_err_counts[7] = -0.3;
     c.joint_err_phase_rad[7] = 2.0;
-    const double cnt = 2.0 * PI / 16384.0;
+    const double cnt = 2.0 * FJA_PI / 16384.0;
     const double angles_counts[] = {0.5, 1000.25, 5000.75, 12000.5, -300.5};
     for (size_t i = 0; i < sizeof angles_counts / sizeof angles_counts[0]; ++i) {
         const double th = angles_counts[i] * cnt;
@@ -341,7 +339,7 @@ static void test_noise_is_seeded_and_has_the_set_spread(void **state)
     c.noise_seed = 43u;
     sim_plant_t d;
     init_ok(&d, &c);
-    const double lsb = 2.0 * PI / 16384.0;
+    const double lsb = 2.0 * FJA_PI / 16384.0;
     double sum = 0.0;
     double sum_sq = 0.0;
     int differ = 0;
@@ -410,7 +408,7 @@ static double exact_vs_rk4(const sim_human_t *h, double amp_a, double f_hz)
     init_ok(&r, &c);
     double max_d = 0.0;
     for (int n = 0; n < 2000; ++n) {
-        const double i = amp_a * sin(2.0 * PI * f_hz * (double)n * c.tick_s) + 0.1;
+        const double i = amp_a * sin(2.0 * FJA_PI * f_hz * (double)n * c.tick_s) + 0.1;
         sim_plant_step(&e, i);
         sim_plant_step(&r, i);
         max_d = fmax(max_d, fabs(e.theta_m_rad - r.theta_m_rad));
@@ -477,7 +475,7 @@ static double swing_vs_rk4(const sim_human_t *h, double amp_a, double f_hz, doub
     init_ok(&r, &c);
     double max_d = 0.0;
     for (int n = 0; n < 5000; ++n) {
-        double i = amp_a * sin(2.0 * PI * f_hz * (double)n * c.tick_s) + bias_a;
+        double i = amp_a * sin(2.0 * FJA_PI * f_hz * (double)n * c.tick_s) + bias_a;
         if (steps && n % 13 == 0) {
             i += n % 26 == 0 ? -0.8 : 0.8;
         }
@@ -588,7 +586,7 @@ static void test_swing_exact_other_configurations(void **state)
         init_ok(&r, &c);
         double max_d = 0.0;
         for (int n = 0; n < 3000; ++n) {
-            const double i = 1.0 * sin(2.0 * PI * 5.0 * (double)n * c.tick_s) + 0.1;
+            const double i = 1.0 * sin(2.0 * FJA_PI * 5.0 * (double)n * c.tick_s) + 0.1;
             sim_plant_step(&e, i);
             sim_plant_step(&r, i);
             max_d = fmax(max_d, fmax(fabs(e.theta_m_rad - r.theta_m_rad),

@@ -20,6 +20,7 @@
 #include "sim_loop.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
+#include "fja_math.h"
 
 static void run_case(const char *name, const sim_params_t *prm, const sim_human_t *h)
 {
@@ -29,8 +30,7 @@ static void run_case(const char *name, const sim_params_t *prm, const sim_human_
     assert_int_equal(sim_loop_enable(l, SIM_CONTROL_FULL, FJA_MODE_TORQUE), SIM_OK);
     for (uint32_t n = 0; n < 3000u; ++n) {
         const double t = (double)n * 1.0e-3;
-        assert_int_equal(sim_loop_set_torque(l, 10.0 * sin(2.0 * 3.14159265358979 * 8.0 * t)),
-                         SIM_OK);
+        assert_int_equal(sim_loop_set_torque(l, 10.0 * sin(FJA_TWO_PI * 8.0 * t)), SIM_OK);
         sim_loop_tick(l, NULL);
     }
     const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);

@@ -19,8 +19,8 @@
 #include "fja_hal_fake.h"
 #include "fja_params.h"
 #include "fja_ident.h"
+#include "fja_math.h"
 
-#define PI_D      3.14159265358979323846
 #define MOTOR_CPR 409600.0
 #define JOINT_CPR 16384.0
 
@@ -93,7 +93,7 @@ static const fja_app_telemetry_t *tel(void)
 
 static double angle(int64_t count, double cpr, int dir)
 {
-    return dir * ((double)count + 0.5) * 2.0 * PI_D / cpr;
+    return dir * ((double)count + 0.5) * 2.0 * FJA_PI / cpr;
 }
 
 static void assert_angle(float got, double want)
@@ -255,8 +255,8 @@ static void test_app_first_reading_sets_reference_at_middle_of_count(void **stat
     tick_at(0u, 0u);
     assert_int_equal(tel()->motor_count, 0);
     assert_int_equal(tel()->joint_count, 0);
-    assert_angle(tel()->theta_m_rad, PI_D / MOTOR_CPR);
-    assert_angle(tel()->theta_h_rad, PI_D / JOINT_CPR);
+    assert_angle(tel()->theta_m_rad, FJA_PI / MOTOR_CPR);
+    assert_angle(tel()->theta_h_rad, FJA_PI / JOINT_CPR);
     assert_true(tel()->sensors_ok);
 }
 
@@ -268,8 +268,8 @@ static void test_app_count_just_below_zero_reads_minus_half_a_count(void **state
     tick_at(UINT32_MAX, 99u);
     assert_int_equal(tel()->motor_count, -1);
     assert_int_equal(tel()->joint_count, -1);
-    assert_angle(tel()->theta_m_rad, -PI_D / MOTOR_CPR);
-    assert_angle(tel()->theta_h_rad, -PI_D / JOINT_CPR);
+    assert_angle(tel()->theta_m_rad, -FJA_PI / MOTOR_CPR);
+    assert_angle(tel()->theta_h_rad, -FJA_PI / JOINT_CPR);
 }
 
 static void test_app_maps_absolute_joint_position_to_signed_half_turn_around_zero(void **state)
@@ -1383,7 +1383,7 @@ static void test_app_ident_deflection_fault_aborts_with_zero_current_the_same_ti
     assert_true(tel()->ident_logged); /* the abort tick is logged, with 0 A */
     assert_true(tel()->ident_current_a == 0.0f);
     assert_true(app.ctrl.u_prev_nm == 0.0f);
-    const double defl = (motor + 0.5) * 2.0 * PI_D / MOTOR_CPR - 0.5 * 2.0 * PI_D / JOINT_CPR;
+    const double defl = (motor + 0.5) * 2.0 * FJA_PI / MOTOR_CPR - 0.5 * 2.0 * FJA_PI / JOINT_CPR;
     assert_true(defl > (double)cfg.ctrl.deflection_max_rad);
     fja_hal_fake_clear_tx(&fake);
     ticks(20);

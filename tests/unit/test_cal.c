@@ -19,8 +19,8 @@
 #include "fja_ctrl.h" /* fja_err_t */
 #include "fja_defl.h"
 #include "fja_enc.h"
+#include "fja_math.h"
 
-#define PI_D 3.14159265358979323846
 #define CPR  16384u
 
 static const fja_cal_cfg_t SOME = {
@@ -52,7 +52,7 @@ static void test_table_reproduces_the_harmonics_to_a_thousandth_of_a_count(void 
         double sum_true = 0.0;
         const uint32_t w = CPR / FJA_CAL_TABLE_N;
         for (uint32_t r = cell * w; r < (cell + 1u) * w; ++r) {
-            const double th = 2.0 * PI_D * ((double)r + 0.5) / (double)CPR;
+            const double th = 2.0 * FJA_PI * ((double)r + 0.5) / (double)CPR;
             const double got = (double)fja_cal_error_counts(&cal, r);
             worst = fmax(worst, fabs(got - model(&SOME, th)));
             sum += got;
@@ -125,7 +125,7 @@ static void test_front_end_subtracts_the_error_and_the_deflection_adds_it_back(v
         assert_true(fja_enc_step(&j, &r, 3u));
         assert_true(fja_enc_step(&j_plain, &r, 3u));
         const double e = (double)fja_cal_error_counts(&cal, raws[i]);
-        const double cnt = 2.0 * PI_D / 16384.0;
+        const double cnt = 2.0 * FJA_PI / 16384.0;
         /* direction -1: the angle moves against the counts, so does e */
         assert_true(fabs((double)fja_enc_angle_rad(&j) -
                          ((double)fja_enc_angle_rad(&j_plain) + e * cnt)) < 2e-6);
@@ -152,7 +152,7 @@ static void feed(fja_cal_acc_t *acc, const fja_cal_cfg_t *truth, double revs, do
     const uint64_t n = (uint64_t)(revs * (double)CPR / step_counts);
     for (uint64_t i = 0; i < n; ++i) {
         const double phi = 100.3 + step_counts * (double)i; /* reading angle, counts */
-        const double th = 2.0 * PI_D * phi / (double)CPR;
+        const double th = 2.0 * FJA_PI * phi / (double)CPR;
         const double c = floor(phi);
         const uint32_t raw = (uint32_t)fmod(c, (double)CPR);
         const double sample = (c + 0.5) - (phi - model(truth, th)) + offset_counts;
@@ -217,7 +217,7 @@ static void test_an_error_beyond_the_model_is_refused(void **state)
     /* a 20th harmonic of 3 counts: the fit leaves it in the residual */
     fja_cal_acc_start(&acc, CPR);
     for (uint32_t r = 0; r < CPR; ++r) {
-        const double th = 2.0 * PI_D * ((double)r + 0.5) / (double)CPR;
+        const double th = 2.0 * FJA_PI * ((double)r + 0.5) / (double)CPR;
         for (int s = 0; s < 2; ++s) {
             fja_cal_acc_add(&acc, r, (float)(3.0 * sin(20.0 * th)));
         }
@@ -229,7 +229,7 @@ static void test_an_error_beyond_the_model_is_refused(void **state)
     /* and a first harmonic above the bound */
     fja_cal_acc_start(&acc, CPR);
     for (uint32_t r = 0; r < CPR; ++r) {
-        const double th = 2.0 * PI_D * ((double)r + 0.5) / (double)CPR;
+        const double th = 2.0 * FJA_PI * ((double)r + 0.5) / (double)CPR;
         fja_cal_acc_add(&acc, r, (float)(55.0 * cos(th)));
     }
     assert_int_equal(fja_cal_acc_fit(&acc, &fit, NULL), FJA_CAL_REJ_FIT);

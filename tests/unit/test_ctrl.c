@@ -14,6 +14,7 @@
 
 #include "fja_ctrl.h"
 #include "fja_defaults.h"
+#include "fja_math.h"
 
 #define T_TICK 1.0e-3
 
@@ -410,7 +411,7 @@ static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, uint8_t ph_tap
     plant_t p;
     plant_init(&p, 0.0);
     const double omega = 0.5;
-    const double q = 2.0 * 3.14159265358979 / 16384.0;
+    const double q = FJA_TWO_PI / 16384.0;
     p.om = omega;
     double sum = 0.0, sum2 = 0.0, tau = 0.0;
     int n = 0;

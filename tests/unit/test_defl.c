@@ -17,8 +17,7 @@
 #include "fja_ctrl.h" /* fja_err_t */
 #include "fja_defl.h"
 #include "fja_enc.h"
-
-#define PI_D 3.14159265358979323846
+#include "fja_math.h"
 
 static const fja_enc_cfg_t JOINT = {
     .modulus = 16384u, .counts_per_rev = 16384.0f, .direction = 1, .zero_counts = 0};
@@ -66,7 +65,7 @@ static void test_defl_gives_the_deflection_of_the_counts(void **state)
     fja_defl_init(&d, &MOTOR, &JOINT);
     const fja_enc_t j = at(&JOINT, 7000u);
     const fja_enc_t m = at(&MOTOR, 25u * 7000u + 12u + 40u); /* 40 motor counts ahead */
-    const double want = 40.0 * 2.0 * PI_D / 409600.0;
+    const double want = 40.0 * 2.0 * FJA_PI / 409600.0;
     const double got = (double)(fja_defl_motor_angle(&d, &m, &j) - fja_enc_angle_rad(&j));
     assert_true(fabs(got - want) <= 1e-6 * want + 3e-7); /* one rounding of the sum at 2.7 rad */
 }
@@ -82,7 +81,7 @@ static void test_defl_follows_the_directions(void **state)
     assert_true(d.exact);
     const fja_enc_t j = at(&jc, 100u);
     const fja_enc_t m = at(&mc, 25u * 100u + 12u + 4u);
-    const double want = -4.0 * 2.0 * PI_D / 409600.0;
+    const double want = -4.0 * 2.0 * FJA_PI / 409600.0;
     const double got = (double)(fja_defl_motor_angle(&d, &m, &j) - fja_enc_angle_rad(&j));
     assert_true(fabs(got - want) <= 1e-6 * fabs(want) + 1e-9);
 }
@@ -101,7 +100,7 @@ static void test_defl_is_exact_with_a_24_bit_joint_encoder(void **state)
      * of pi / L (a small angle, so that the sum rounds finely) */
     const fja_enc_t j = at(&jc, 512u);
     const fja_enc_t m = at(&MOTOR, 12u);
-    const double want = -25.0 * PI_D / (25.0 * 16777216.0);
+    const double want = -25.0 * FJA_PI / (25.0 * 16777216.0);
     const double got = (double)(fja_defl_motor_angle(&d, &m, &j) - fja_enc_angle_rad(&j));
     assert_true(fabs(got - want) <= 1e-5 * fabs(want));
 }

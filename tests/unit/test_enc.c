@@ -16,8 +16,7 @@
 
 #include "fja_ctrl.h" /* fja_err_t */
 #include "fja_enc.h"
-
-#define PI_D 3.14159265358979323846
+#include "fja_math.h"
 
 static const fja_enc_cfg_t JOINT = {
     .modulus = 16384u, .counts_per_rev = 16384.0f, .direction = 1, .zero_counts = 0};
@@ -96,7 +95,7 @@ static void test_enc_first_reading_is_taken_within_half_a_turn_of_zero(void **st
     r = rd(1000u + 8192u, 1u);
     assert_true(fja_enc_step(&e, &r, 3u));
     assert_int_equal(fja_enc_count(&e), -8192);
-    assert_angle(fja_enc_angle_rad(&e), (-8192.0 + 0.5) * 2.0 * PI_D / 16384.0);
+    assert_angle(fja_enc_angle_rad(&e), (-8192.0 + 0.5) * 2.0 * FJA_PI / 16384.0);
 }
 
 static void test_enc_unwraps_the_32_bit_counter_both_ways(void **state)
@@ -159,7 +158,7 @@ static void test_enc_negative_direction_negates_the_angle(void **state)
     fja_enc_t e = make(&c);
     fja_hal_encoder_t r = rd(10u, 1u);
     assert_true(fja_enc_step(&e, &r, 3u));
-    assert_angle(fja_enc_angle_rad(&e), -(10.5) * 2.0 * PI_D / 409600.0);
+    assert_angle(fja_enc_angle_rad(&e), -(10.5) * 2.0 * FJA_PI / 409600.0);
 }
 
 static void test_enc_invalid_and_out_of_range_readings_change_nothing(void **state)

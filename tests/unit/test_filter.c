@@ -20,12 +20,12 @@
 #include "fja_design.h"
 #include "fja_defaults.h"
 #include "fja_filter.h"
+#include "fja_math.h"
 
 #define I_REF 0.134
 #define C_REF 0.1414
 #define K_REF 200.0
 #define T_REF 1.0e-3
-#define TWO_PI 6.283185307179586
 
 static fja_zoh2_t reference_model(void)
 {
@@ -97,8 +97,8 @@ static fja_zl_coef_t design_taps(const fja_zoh2_t *m, uint8_t order, uint8_t tap
                                  float zeta, uint8_t extra, float extra_hz)
 {
     fja_zl_coef_t c;
-    assert_int_equal(fja_zl_design(m, order, taps, (float)TWO_PI * hz, zeta, extra,
-                                   (float)TWO_PI * extra_hz, (float)T_REF, &c),
+    assert_int_equal(fja_zl_design(m, order, taps, (float)FJA_TWO_PI * hz, zeta, extra,
+                                   (float)FJA_TWO_PI * extra_hz, (float)T_REF, &c),
                      FJA_OK);
     return c;
 }
@@ -200,7 +200,7 @@ static void test_nominal_inverse_drives_the_model_onto_the_filtered_reference(vo
     const double a1 = (double)m.e1 - 2.0, a2 = (double)m.e2 + 1.0;
     double worst = 0.0;
     for (int n = 0; n < 2000; ++n) {
-        const double x = 0.05 * sin(TWO_PI * 3.0 * n * T_REF) + 0.01 * (n > 500);
+        const double x = 0.05 * sin(FJA_TWO_PI * 3.0 * n * T_REF) + 0.01 * (n > 500);
         fja_zl_step(&c, &st, (float)x);
         /* model: theta[n] = -a1 theta[n-1] - a2 theta[n-2] + b1 tau[n-1] + b2 tau[n-2] */
         const double th_n = -a1 * th[0] - a2 * th[1] + (double)m.b1 * tau[0] +
@@ -243,7 +243,7 @@ static void test_frequency_response_matches_the_time_domain(void **state)
         double sr = 0.0, si = 0.0;
         const int settle = 1000, len = 1000; /* whole periods of every f above */
         for (int n = 0; n < settle + len; ++n) {
-            const double ph = TWO_PI * freqs[i] * n * T_REF;
+            const double ph = FJA_TWO_PI * freqs[i] * n * T_REF;
             fja_zl_step(&c, &st, (float)sin(ph));
             if (n >= settle) {
                 const double y = (double)fja_zl_out(&m, &st);

@@ -18,6 +18,7 @@
 #include "fja_can_cli.h"
 #include "fja_can_proto.h"
 #include "fja_params.h"
+#include "fja_math.h"
 
 static uint32_t f32_bits(float f)
 {
@@ -232,8 +233,7 @@ static void test_calibrate_arguments_and_frames(void **state)
     assert_true(start.cal_speed_rad_s == -0.25f);
     assert_int_equal(start.cal_revolutions, 2u);
     /* 2 holds of 0.5 s, 2 leads of 0.25 rad and 2 revolutions at 0.25 rad/s */
-    assert_true(fabs(fjc_cal_duration_s(&start) - (1.0 + (0.5 + 4.0 * 3.141592653589793) / 0.25)) <
-                1e-6);
+    assert_true(fabs(fjc_cal_duration_s(&start) - (1.0 + (0.5 + 2.0 * FJA_TWO_PI) / 0.25)) < 1e-6);
     fja_hal_can_frame_t f[2];
     assert_int_equal(fjc_ident_frames(node, &start, f), FJA_CAN_OK);
     fja_cmd_t d;

@@ -22,6 +22,7 @@
 #include "fja_can_proto.h"
 #include "fja_drive_link.h"
 #include "node_joint.h"
+#include "fja_math.h"
 
 #define MAX_JOINTS 8
 
@@ -92,9 +93,9 @@ int main(int argc, char **argv)
         const uint64_t t0 = now_ns();
         for (long n = 1; n <= n_ticks; ++n) {
             /* 2 Hz, +-0.05 rad at the joint; the spring deflects 1 N m / k. */
-            const double th = 0.05 * sin(2.0 * 3.141592653589793 * 2.0 * (double)n * 1e-3);
-            const uint32_t m = (uint32_t)(int32_t)lrint((th + 0.0011) * 409600.0 / 6.283185307179586);
-            const uint16_t jr = (uint16_t)((int32_t)lrint(th * 16384.0 / 6.283185307179586) & 0x3FFF);
+            const double th = 0.05 * sin(FJA_TWO_PI * 2.0 * (double)n * 1e-3);
+            const uint32_t m = (uint32_t)(int32_t)lrint((th + 0.0011) * 409600.0 / FJA_TWO_PI);
+            const uint16_t jr = (uint16_t)((int32_t)lrint(th * 16384.0 / FJA_TWO_PI) & 0x3FFF);
             for (long k = 0; k < n_joints; ++k) {
                 fja_hal_can_frame_t f;
                 const fja_dl_enc_t e = {.motor_raw = m, .joint_raw = jr, .seq = (uint8_t)n,

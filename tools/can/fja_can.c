@@ -63,6 +63,7 @@
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
 #include "fja_params.h"
+#include "fja_math.h"
 
 static const char *k_prog = "fja_can";
 
@@ -572,10 +573,9 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
                         (long long)motor, (long long)joint, (double)lg.current_a);
             }
             if (ident_csv != NULL) {
-                const double two_pi = 6.283185307179586;
                 fprintf(ident_csv, "%.6f,%.12g,%.12g,%.6g,0\n", (double)ident_ticks * 1e-3,
-                        ((double)motor + 0.5) * two_pi / motor_cpr,
-                        ((double)joint + 0.5) * two_pi / joint_cpr, (double)lg.current_a);
+                        ((double)motor + 0.5) * FJA_TWO_PI / motor_cpr,
+                        ((double)joint + 0.5) * FJA_TWO_PI / joint_cpr, (double)lg.current_a);
                 ident_ticks++;
             }
         }

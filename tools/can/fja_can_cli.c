@@ -16,6 +16,7 @@
 #include "fja_params.h"
 
 #include "fja_params_table.h"
+#include "fja_math.h"
 
 #define MEMBER_SIZE(m) ((uint8_t)sizeof(((fja_app_cfg_t *)0)->m))
 /* fja_params_table.h's types as fja_can reads them. */
@@ -317,7 +318,7 @@ double fjc_cal_duration_s(const fja_cmd_t *start)
     const double revs = start->cal_revolutions != 0u ? (double)start->cal_revolutions
                                                      : (double)FJA_APP_CAL_REVOLUTIONS;
     return 2.0 * (double)FJA_APP_CAL_HOLD_S +
-           (2.0 * (double)FJA_APP_CAL_LEAD_RAD + revs * 6.283185307179586) / v;
+           (2.0 * (double)FJA_APP_CAL_LEAD_RAD + revs * FJA_TWO_PI) / v;
 }
 
 const char *fjc_cal_state_name(uint32_t state)

@@ -10,6 +10,7 @@
 extern "C" {
 #include "sim_loop.h"
 #include "sim_protocols.h"
+#include "fja_math.h"
 }
 
 namespace fjad
@@ -17,7 +18,6 @@ namespace fjad
 
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 
 std::vector<double> logspace(double a, double b, int n)
 {
@@ -89,8 +89,8 @@ double qdelta_norm(const Design &d, const TruePlant &tp, const Human &h, double 
      * any fixed grid resolves): put grid points around each of them. */
     for (const cd &p : loop_poles(build_loop(d, tp, h, Structure::PdOnly))) {
         if (p.imag() > 0.0) {
-            const double fp = std::arg(p) / (2.0 * kPi * T);
-            const double bw = std::fmax(-std::log(std::abs(p)) / (2.0 * kPi * T), 1e-9);
+            const double fp = std::arg(p) / (2.0 * FJA_PI * T);
+            const double bw = std::fmax(-std::log(std::abs(p)) / (2.0 * FJA_PI * T), 1e-9);
             for (int i = -40; i <= 40; ++i) {
                 const double f = fp + bw * 0.1 * i;
                 if (f > 0.0 && f < fn) {
@@ -191,7 +191,7 @@ CaseResult analyse_case(const Design &d, const TruePlant &tp, const Human &h, do
     r.max_lag_deg_8hz = -1e300;
     for (double f : logspace(0.5, kHumanMotionHz, 400)) {
         const cd z = loop_z_tau(l, f);
-        double ph = std::arg(z) * 180.0 / kPi;
+        double ph = std::arg(z) * 180.0 / FJA_PI;
         if (!first) {
             while (ph - ph_prev > 180.0)
                 ph -= 360.0;
@@ -206,7 +206,7 @@ CaseResult analyse_case(const Design &d, const TruePlant &tp, const Human &h, do
     }
     const cd z8 = loop_z_tau(l, kHumanMotionHz);
     r.gain_db_8hz = db(z8);
-    r.phase_deg_8hz = std::arg(z8) * 180.0 / kPi;
+    r.phase_deg_8hz = std::arg(z8) * 180.0 / FJA_PI;
 
     /* bandwidth and peak up to Nyquist */
     const std::vector<double> g = logspace(0.05, 0.4999 / d.cfg.period_s, 3000);
@@ -241,18 +241,18 @@ CaseResult analyse_case(const Design &d, const TruePlant &tp, const Human &h, do
         const cd z = loop_z_tau(l, p.f_hz);
         const cd zd = loop_z_d(l, p.f_hz);
         p.gain_db = db(z);
-        p.phase_deg = std::arg(z) * 180.0 / kPi;
+        p.phase_deg = std::arg(z) * 180.0 / FJA_PI;
         while (i > 0 && p.phase_deg - prev > 180.0)
             p.phase_deg -= 360.0;
         while (i > 0 && p.phase_deg - prev < -180.0)
             p.phase_deg += 360.0;
         prev = p.phase_deg;
         p.zd_mag = std::abs(zd);
-        p.zd_phase_deg = std::arg(zd) * 180.0 / kPi;
+        p.zd_phase_deg = std::arg(zd) * 180.0 / FJA_PI;
         r.points.push_back(p);
     }
     r.sat_formula_hz =
-        std::sqrt(tau_max_nm * tp.stiffness / (tp.inertia * amplitude_nm)) / (2.0 * kPi);
+        std::sqrt(tau_max_nm * tp.stiffness / (tp.inertia * amplitude_nm)) / (2.0 * FJA_PI);
     return r;
 }
 
@@ -271,7 +271,7 @@ JointPathResult analyse_joint_path(const Design &d, const TruePlant &tp)
     const cd z1 = loop_z_h(l, 1.0);
     r.zh_1hz_re = z1.real();
     r.zh_1hz_im = z1.imag();
-    r.damping_equiv_nms = loop_z_h(l, 0.5).imag() / (2.0 * kPi * 0.5);
+    r.damping_equiv_nms = loop_z_h(l, 0.5).imag() / (2.0 * FJA_PI * 0.5);
     return r;
 }
 

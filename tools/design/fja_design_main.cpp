@@ -23,6 +23,7 @@ extern "C" {
 #include "fja_design.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
+#include "fja_math.h"
 }
 
 namespace
@@ -426,7 +427,7 @@ int main(int argc, char **argv)
                 d.lq.P(1, 1), d.lq.residual_rel);
     const cd s1 = d.lq.closed_loop_eigs(0);
     std::printf("  PD closed loop poles %.2f %+.2fj rad/s (|s| = %.2f Hz)\n", s1.real(),
-                std::fabs(s1.imag()), std::abs(s1) / (2.0 * 3.14159265358979));
+                std::fabs(s1.imag()), std::abs(s1) / FJA_TWO_PI);
     std::printf("ZOH model: A(z) = 1 %+.12f z^-1 %+.12f z^-2 (e1 = %.6e, e2 = %.6e)\n", d.plant.a1,
                 d.plant.a2, d.plant.e1, d.plant.e2);
     std::printf("           B(z) = %.9e z^-1 + %.9e z^-2, B(1) = %.9e\n", d.plant.b1, d.plant.b2,

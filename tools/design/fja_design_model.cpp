@@ -2,6 +2,7 @@
  * fja_design_model.cpp - see fja_design_model.hpp.
  */
 #include "fja_design_model.hpp"
+#include "fja_math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +13,10 @@ namespace fjad
 
 namespace
 {
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 cd zinv_at(double f_hz, double period_s)
 {
-    return std::exp(cd(0.0, -kTwoPi * f_hz * period_s));
+    return std::exp(cd(0.0, -FJA_TWO_PI * f_hz * period_s));
 }
 
 /* Phi and Gamma of x' = A x + b u with u held over T: exp([A b; 0 0] T). */
@@ -303,11 +303,11 @@ ZlFilter zl_design(const Zoh2 &m, const FilterSpec &s, double period_s)
     }
     ZlFilter f;
     f.spec = s;
-    const double w0 = kTwoPi * s.hz;
+    const double w0 = FJA_TWO_PI * s.hz;
     const double r = std::sqrt(s.zeta * s.zeta - 1.0);
     f.w_rad_s = {w0 * (s.zeta + r), w0 / (s.zeta + r)};
     for (int i = 0; i < s.n_extra; ++i) {
-        f.w_rad_s.push_back(kTwoPi * s.extra_hz);
+        f.w_rad_s.push_back(FJA_TWO_PI * s.extra_hz);
     }
     f.den = {1.0};
     for (double w : f.w_rad_s) {
@@ -615,7 +615,7 @@ namespace
 cd loop_response(const Loop &l, double f_hz, const Eigen::Vector2cd &s0, const Eigen::VectorXd &bc,
                  bool command = false)
 {
-    const double w = kTwoPi * f_hz;
+    const double w = FJA_TWO_PI * f_hz;
     const cd z = std::exp(cd(0.0, w * l.period_s));
     const Eigen::Index N = l.A.rows(), np = l.n_plant;
     Eigen::VectorXcd rhs = l.Bs.cast<cd>() * s0;

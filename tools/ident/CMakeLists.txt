@@ -9,7 +9,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(fja_ident_fitlib STATIC ident_fit.cpp)
 target_include_directories(fja_ident_fitlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_ident_fitlib PUBLIC Eigen3::Eigen)
+target_link_libraries(fja_ident_fitlib PUBLIC Eigen3::Eigen PRIVATE fja_common)
 target_compile_features(fja_ident_fitlib PUBLIC cxx_std_17)
 set_target_properties(fja_ident_fitlib PROPERTIES CXX_EXTENSIONS OFF)
 target_compile_options(fja_ident_fitlib PRIVATE -Wall -Wextra -Werror -Wshadow)

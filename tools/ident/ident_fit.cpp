@@ -1,5 +1,6 @@
 // ident_fit.cpp - see ident_fit.hpp for the method.
 #include "ident_fit.hpp"
+#include "fja_math.h"
 
 #include <Eigen/Dense>
 
@@ -455,7 +456,7 @@ void print_report(std::ostream &out, const Result &r, const Options &opt)
             << "\n";
     }
     const double wn = std::sqrt(r.value[K] / r.value[I_M]);
-    out << std::setprecision(6) << "  natural frequency sqrt(k / I_M) = " << wn / (2.0 * 3.14159265358979323846)
+    out << std::setprecision(6) << "  natural frequency sqrt(k / I_M) = " << wn / FJA_TWO_PI
         << " Hz, damping ratio " << r.value[C_M] / (2.0 * std::sqrt(r.value[K] * r.value[I_M]))
         << "; rms residual " << std::setprecision(3) << r.rms_residual_nm << " N m\n";
 }
