@@ -22,11 +22,12 @@ packages=(
     clang                    # libFuzzer targets (build.fuzz, tools/bench/fuzz_long.sh)
     libclang-rt-14-dev       # libFuzzer and the sanitizer runtimes for clang
     clang-tidy               # static analysis (build.clang_tidy)
+    clang-format-14          # the source format (build.format, tools/format.sh): version 14 only
     libeigen3-dev            # design and reference-data tool
     qemu-system-arm          # the STM32F405 image in emulation (ctest -L pil)
     python3                  # plotting
     python3-matplotlib
-    libsocketcan-dev         # hal/socketcan: bus state and bit rate over netlink
+    libsocketcan-dev         # hal/socketcan: bus state and error counters over netlink
     can-utils                # candump in the qemu tests
     python3-can              # the qemu tests' STATUS decoder (tests/qemu/decode_status.py), python/fja
     python3-pytest           # python/tests (ctest python.unit)

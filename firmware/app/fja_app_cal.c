@@ -17,11 +17,10 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
+#include "fja_math.h"
 
 /* It owns app->cal and the calibration fields of app->tel, and sets the
  * set point of its run in app->cmd; it never calls the HAL. */
-
-#define TWO_PI_F 6.28318530717959f
 
 /* Speed dither: relative amplitude, and period in ticks (not a divisor of
  * anything in the plan). */
@@ -110,7 +109,7 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
     run->err_scale = -0.5f / fja_enc_count_to_float(app->defl.mult_h);
     const uint32_t hold = ticks_of(FJA_APP_CAL_HOLD_S, period_s);
     const uint32_t lead = ticks_of(FJA_APP_CAL_LEAD_RAD / av, period_s);
-    const uint32_t rev = ticks_of((float)revs * TWO_PI_F / av, period_s);
+    const uint32_t rev = ticks_of((float)revs * FJA_TWO_PI_F / av, period_s);
     run->ramp_start = hold;
     run->meas_start = hold + lead;
     run->meas_end = hold + lead + rev;

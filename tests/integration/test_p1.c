@@ -42,6 +42,7 @@
 
 #include <cmocka.h>
 
+#include "fja_math.h"
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
@@ -245,7 +246,7 @@ static void test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder(void **
 static void test_p1_hires_start_phases_are_eighths_of_its_count(void **state)
 {
     const sim_p1_row_t *f = &((const p1_runs_t *)*state)->full_hires;
-    const double count_rad = 2.0 * 3.14159265358979323846 / 524288.0;
+    const double count_rad = 2.0 * FJA_PI / 524288.0;
     expect_true_(EXPECT_HARD_, f->n_phases == 8u, "hires phases: %zu, expected 8", f->n_phases);
     for (size_t j = 0; j < f->n_phases; ++j) {
         const double want = ((double)j + 0.5) / 8.0 * count_rad;

@@ -22,6 +22,7 @@
 
 #include <cmocka.h>
 
+#include "fja_math.h"
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
@@ -48,7 +49,7 @@ static int setup(void **state)
     print_places("default", &r[0]);
     print_places("hires", &r[1]);
     printf("  hires worst offset %.4e N m, its half-count floor k pi / 524288 = %.4e N m\n",
-           r[1].offset, 200.0 * 3.14159265358979 / 524288.0);
+           r[1].offset, 200.0 * FJA_PI / 524288.0);
     *state = r;
     return 0;
 }
