@@ -12,12 +12,6 @@ add_library(fja_control STATIC
   control/fja_ident.c)
 target_include_directories(fja_control PUBLIC control)
 fja_warnings(fja_control)
-if(CMAKE_CROSSCOMPILING)
-  # The controller step stays a native call that the cost image can wrap
-  # (firmware/board/stm32f405/CMakeLists.txt); its filters are inline
-  # functions of fja_filter.h, so it loses nothing to this.
-  set_source_files_properties(control/fja_ctrl.c PROPERTIES COMPILE_OPTIONS -fno-lto)
-endif()
 target_link_libraries(fja_control PUBLIC fja_common)
 if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(fja_control PUBLIC m)

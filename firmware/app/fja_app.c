@@ -203,7 +203,7 @@ static void send_ident_log(fja_app_t *app, fja_hal_t *hal)
     }
 }
 
-FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
+void fja_app_step(fja_app_t *app, fja_hal_t *hal)
 {
     if (hal == NULL) {
         return;

@@ -6,7 +6,6 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "fja_compiler.h"
 #include "fja_math.h"
 
 static float clampf(float x, float lim, bool *clipped)
@@ -284,7 +283,7 @@ static void first_tick_without_angles(fja_ctrl_t *c, uint32_t status, fja_ctrl_o
     write_out(c, 0.0f, tau_a, c->tau_des_prev_nm, status | FJA_STATUS_FAULTED, out);
 }
 
-FJA_MEASURED void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
+void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
 {
     const fja_ctrl_cfg_t *cfg = c->cfg;
     const fja_design_t *d = &c->design;
