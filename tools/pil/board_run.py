@@ -1,0 +1,504 @@
+"""board_run.py - run the board image itself on QEMU's netduinoplus2 and count its ticks.
+
+The image is the flashed one (fja_stm32f405.elf), not rebuilt and not
+patched.  QEMU does not model the RCC, the flash interface, bxCAN or the
+encoder sensors, so the peripherals the image polls are modelled here, at
+the register boundary, through the gdbstub: a watchpoint stops the core
+before each access to such a register; a load is single-stepped and its
+destination register given the modelled value, a store's source register
+updates the model.  Everything else (the code, RAM, the timers QEMU does
+model, the NVIC) is the emulator's.  Under -icount shift=0 QEMU advances
+its clock 1 ns per instruction and clocks the timers at 1 GHz, so TIM5, the
+board's own cycle counter (84 MHz on the board), counts instructions: the
+tick's own measurement, board.last_cycles, is read from RAM after every
+tick.
+
+Modelled registers:
+  RCC CR, CFGR      HSE and PLL ready, the PLL selected
+  FLASH ACR         5 wait states, caches and prefetch on
+  CAN1 MCR, MSR     INAK follows INRQ, SLAK follows SLEEP
+  CAN1 TSR          every transmit mailbox empty (a frame leaves at once)
+  CAN1 RF0R, RX[0]  the FIFO 0 of received frames the scenario injects;
+                    writes to mailbox 0 (TIR, TDTR) give the frames sent
+  TIM2 CNT          the microsecond clock: 1000 us per tick, whenever QEMU
+                    runs the tick (its STM32 timer model does not reload at
+                    the period, so TIM4 interrupts come at irregular times)
+  TIM3 CNT          the motor encoder's count
+  SPI1 DR           the joint sensor's (AS5047P) answer: the angle, even parity
+QEMU's gdbstub writes RAM but not device registers, so received frames go
+into the CAN part's receive ring in RAM (what its interrupt would push), and
+the ticks come from the image's own TIM4 at 1 kHz of emulated time.
+"""
+import math
+import re
+import socket
+import struct
+import subprocess
+
+from gdb_remote import Remote
+
+RCC_CR, RCC_CFGR = 0x40023800, 0x40023808
+FLASH_ACR = 0x40023C00
+CAN = 0x40006400
+CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R = CAN, CAN + 4, CAN + 8, CAN + 0xC
+CAN_TI0R, CAN_TDT0R, CAN_TDL0R = CAN + 0x180, CAN + 0x184, CAN + 0x188
+CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R = CAN + 0x1B0, CAN + 0x1B4, CAN + 0x1B8, CAN + 0x1BC
+TIM2_CNT = 0x40000024
+TIM3_CNT = 0x40000424
+TIM5_CNT = 0x40000C24
+SPI1_DR = 0x4001300C
+RING_LEN = 32  # FJA_CAN_RING_LEN
+
+READS = (RCC_CR, RCC_CFGR, FLASH_ACR, CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R, CAN_RI0R, CAN_RDT0R,
+         CAN_RDL0R, CAN_RDH0R, TIM2_CNT, TIM3_CNT, SPI1_DR)
+WRITES = (CAN_MCR, CAN_RF0R, CAN_TI0R, CAN_TDT0R, CAN_TDL0R)
+
+
+def as5047p_frame(angle):
+    v = angle & 0x3FFF
+    parity = bin(v).count("1") & 1
+    return v | (parity << 15)
+
+
+class Peripherals:
+    def __init__(self):
+        self.mcr = 0x00010002  # reset: SLEEP
+        self.rx = []           # (id, dlc, data bytes)
+        self.motor_cnt = 0
+        self.joint_angle = 0
+        self.now_us = 0
+        self.tx = []           # (id, dlc, first word) of the frames sent
+        self._tx = {}
+
+    def read(self, addr):
+        if addr == RCC_CR:
+            return (1 << 17) | (1 << 25) | (1 << 16) | (1 << 24)
+        if addr == RCC_CFGR:
+            return 0x940A
+        if addr == FLASH_ACR:
+            return 0x705
+        if addr == CAN_MCR:
+            return self.mcr
+        if addr == CAN_MSR:
+            return (self.mcr & 1) | (self.mcr & 2)
+        if addr == CAN_TSR:
+            return 0x1C000000
+        if addr == CAN_RF0R:
+            return min(len(self.rx), 3)
+        if addr in (CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R):
+            if not self.rx:
+                return 0
+            fid, dlc, data = self.rx[0]
+            d = bytes(data) + bytes(8 - len(data))
+            return {CAN_RI0R: fid << 21, CAN_RDT0R: dlc,
+                    CAN_RDL0R: struct.unpack("<I", d[:4])[0],
+                    CAN_RDH0R: struct.unpack("<I", d[4:])[0]}[addr]
+        if addr == TIM2_CNT:
+            return self.now_us & 0xFFFFFFFF
+        if addr == TIM3_CNT:
+            return self.motor_cnt & 0xFFFF
+        if addr == SPI1_DR:
+            return as5047p_frame(self.joint_angle)
+        raise KeyError(addr)
+
+    def write(self, addr, v):
+        if addr == CAN_MCR:
+            self.mcr = v
+        elif addr == CAN_RF0R and (v & (1 << 5)) and self.rx:
+            self.rx.pop(0)
+        elif addr == CAN_TI0R:
+            self._tx["id"] = (v >> 21) & 0x7FF
+            if v & 1:  # TXRQ: the frame is sent
+                self.tx.append((self._tx.get("id"), self._tx.get("dlc", 0),
+                                self._tx.get("lo", 0)))
+        elif addr == CAN_TDT0R:
+            self._tx["dlc"] = v & 0xF
+        elif addr == CAN_TDL0R:
+            self._tx["lo"] = v
+
+
+_REG = {"r%d" % i: i for i in range(13)}
+_REG.update({"sl": 10, "fp": 11, "ip": 12, "sp": 13, "lr": 14, "pc": 15})
+
+
+def instructions(tools, image):
+    """{address: (mnemonic, operands)} of the image's code."""
+    dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
+                         capture_output=True, text=True, check=True).stdout
+    out = {}
+    for line in dis.splitlines():
+        m = re.match(r"^ +([0-9a-f]+):\t(\S+)\t?([^@;]*)", line)
+        if m:
+            out[int(m.group(1), 16)] = (m.group(2), m.group(3).strip())
+    return out
+
+
+def symbol(tools, image, name):
+    syms = subprocess.run([tools + "nm", image], capture_output=True, text=True,
+                          check=True).stdout
+    for line in syms.splitlines():
+        f = line.split()
+        if len(f) == 3 and re.fullmatch(re.escape(name) + r"(\.lto_priv\.\d+)?", f[2]):
+            return int(f[0], 16)
+    raise SystemExit("board_run: no symbol %s in %s" % (name, image))
+
+
+def symbol_size(tools, image, name):
+    syms = subprocess.run([tools + "nm", "-S", image], capture_output=True, text=True,
+                          check=True).stdout
+    for line in syms.splitlines():
+        f = line.split()
+        if len(f) == 4 and re.fullmatch(re.escape(name) + r"(\.lto_priv\.\d+)?", f[3]):
+            return int(f[1], 16)
+    raise SystemExit("board_run: no symbol %s in %s" % (name, image))
+
+
+def function_range(tools, image, name):
+    syms = subprocess.run([tools + "nm", "-S", image], capture_output=True, text=True,
+                          check=True).stdout
+    for line in syms.splitlines():
+        f = line.split()
+        if len(f) == 4 and f[3] == name:
+            return int(f[0], 16), int(f[0], 16) + int(f[1], 16)
+    raise SystemExit("board_run: no function %s in %s" % (name, image))
+
+
+def _uleb(d, i):
+    r = sh = 0
+    while True:
+        b = d[i]
+        i += 1
+        r |= (b & 0x7F) << sh
+        sh += 7
+        if b < 0x80:
+            return r, i
+
+
+def _section(tools, image, name):
+    out = subprocess.run([tools + "readelf", "-S", "-W", image], capture_output=True, text=True,
+                         check=True).stdout
+    for line in out.splitlines():
+        f = line.replace("[ ", "[").split()
+        if len(f) > 5 and f[1] == name:
+            off, size = int(f[4], 16), int(f[5], 16)
+            with open(image, "rb") as fh:
+                fh.seek(off)
+                return fh.read(size)
+    raise SystemExit("board_run: no section %s in %s" % (name, image))
+
+
+def _rnglist(d, off):
+    """A DWARF 5 range list (.debug_rnglists at off): [(begin, end)]."""
+    out, base, i = [], 0, off
+    while True:
+        k = d[i]
+        i += 1
+        if k == 0:  # DW_RLE_end_of_list
+            return out
+        if k == 5:  # DW_RLE_base_address
+            base = struct.unpack_from("<I", d, i)[0]
+            i += 4
+        elif k == 4:  # DW_RLE_offset_pair
+            a, i = _uleb(d, i)
+            b, i = _uleb(d, i)
+            out.append((base + a, base + b))
+        elif k == 6:  # DW_RLE_start_end
+            a, b = struct.unpack_from("<II", d, i)
+            i += 8
+            out.append((a, b))
+        elif k == 7:  # DW_RLE_start_length
+            a = struct.unpack_from("<I", d, i)[0]
+            i += 4
+            n, i = _uleb(d, i)
+            out.append((a, a + n))
+        else:
+            raise SystemExit("board_run: range list entry kind %d not handled" % k)
+
+
+def code_ranges(tools, image, name):
+    """The addresses of the machine code of function name in the linked image:
+    its out-of-line copy and every place it is inlined (the debug information's
+    DW_TAG_inlined_subroutine entries and their ranges): [(begin, end)]."""
+    info = subprocess.run([tools + "readelf", "--debug-dump=info", image],
+                          capture_output=True, text=True, check=True).stdout
+    dies, cur = [], None
+    for line in info.splitlines():
+        m = re.match(r"^ <\d+><([0-9a-f]+)>: Abbrev Number: \d+ \((\w+)\)", line)
+        if m:
+            cur = {"off": int(m.group(1), 16), "tag": m.group(2)}
+            dies.append(cur)
+            continue
+        m = re.match(r"^\s+<[0-9a-f]+>\s+(DW_AT_\w+)\s*:\s*(.*)$", line)
+        if m and cur is not None:
+            cur[m.group(1)] = m.group(2).strip()
+    named = {d["off"] for d in dies if d["tag"] == "DW_TAG_subprogram" and
+             d.get("DW_AT_name", "").split(": ")[-1] == name}
+    rng = _section(tools, image, ".debug_rnglists")
+    out = []
+    for d in dies:
+        if d["tag"] not in ("DW_TAG_inlined_subroutine", "DW_TAG_subprogram"):
+            continue
+        m = re.match(r"<0x([0-9a-f]+)>", d.get("DW_AT_abstract_origin", ""))
+        if not m or int(m.group(1), 16) not in named:
+            continue
+        if "DW_AT_ranges" in d:
+            out += _rnglist(rng, int(d["DW_AT_ranges"].split()[0], 16))
+        elif "DW_AT_low_pc" in d:
+            lo = int(d["DW_AT_low_pc"], 16)
+            hi = d["DW_AT_high_pc"]
+            out.append((lo, lo + int(hi, 0) if not hi.startswith("0x8") else int(hi, 16)))
+    try:
+        out.append(function_range(tools, image, name))
+    except SystemExit:
+        pass
+    if not out:
+        raise SystemExit("board_run: no machine code of %s in %s" % (name, image))
+    return sorted(out)
+
+
+class Board:
+    """The board image on QEMU under the gdbstub, stopped at the entry of its first tick."""
+
+    def __init__(self, qemu, tools, image):
+        self.insn = instructions(tools, image)
+        a = sorted(self.insn)
+        self.next_insn = dict(zip(a, a[1:] + [a[-1] + 4]))
+        self.entry = function_range(tools, image, "TIM4_IRQHandler")[0]
+        self.board = symbol(tools, image, "board")
+        # fja_board_t ends with ticks, last_cycles, max_cycles (fja_board.h)
+        self.board_off = symbol_size(tools, image, "board") - 12
+        # fja_bxcan_t: cfg (28 B), timing (6 B), then the receive ring at 36:
+        # FJA_CAN_RING_LEN frames of 16 B, head, tail (fja_can_ring.h); the
+        # size of the object checks the layout.
+        self.can = symbol(tools, image, "can")
+        if symbol_size(tools, image, "can") != 36 + RING_LEN * 16 + 12 + 12:
+            raise SystemExit("board_run: fja_bxcan_t is not the layout this runner knows")
+        self.park = symbol(tools, image, "fja_board_park")
+        self.dev = Peripherals()
+        self.started = False
+        s = socket.socket()
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+        s.close()
+        self.cmdline = [qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none",
+                        "-icount", "shift=0,align=off,sleep=off", "-serial", "null",
+                        "-gdb", "tcp:127.0.0.1:%d" % port, "-S", "-kernel", image]
+        self.q = subprocess.Popen(self.cmdline, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL)
+        try:
+            self.r = Remote(port)
+            for a in READS:
+                self.r.insert(3, a, 4)
+            for a in WRITES:
+                self.r.insert(2, a, 4)
+            self.r.insert(0, self.entry)
+            self.r.insert(0, self.park)
+            self.run_to_tick()
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self):
+        try:
+            self.r.close()
+        except AttributeError:
+            pass
+        if self.q.poll() is None:
+            self.q.kill()
+        self.q.wait()
+
+    def _access(self, stop):
+        m = re.search(r"(r?watch|awatch):([0-9a-f]+);", stop)
+        addr = int(m.group(2), 16)
+        pc = self.r.pc()
+        op, args = self.insn[pc]
+        regs = re.findall(r"\b(r\d+|sl|fp|ip|lr)\b", args)
+        kind = 3 if m.group(1) == "rwatch" else 2
+        if kind == 3 and not op.startswith("ldr") or kind == 2 and not op.startswith("str"):
+            raise SystemExit("board_run: 0x%x: %s %s at a watched register 0x%x" %
+                             (pc, op, args, addr))
+        if kind == 2:
+            self.dev.write(addr, self.r.reg(_REG[regs[0]]))
+        self.r.remove(kind, addr, 4)
+        self.r.step()
+        self.r.insert(kind, addr, 4)
+        if kind == 3:
+            v = self.dev.read(addr)
+            if op.startswith("ldrh"):
+                v &= 0xFFFF
+            elif op.startswith("ldrb"):
+                v &= 0xFF
+            self.r.set_reg(_REG[regs[0]], v)
+
+    def run_to_tick(self):
+        """Run until the next entry of the tick interrupt (TIM4 at 1 kHz)."""
+        if self.started:
+            # off the breakpoint first: QEMU would stop on it again at once
+            self.r.remove(0, self.entry)
+            stop = self.r.step()
+            self.r.insert(0, self.entry)
+            if "watch" in stop:
+                self._access(stop)
+        self.started = True
+        while True:
+            stop = self.r.cont()
+            if "watch" in stop:
+                self._access(stop)
+                continue
+            pc = self.r.pc()
+            if pc == self.entry:
+                return
+            if pc == self.park:
+                raise SystemExit("board_run: the image parked (fja_board_park, reason %d, "
+                                 "code %d)" % (self.r.reg(0), self.r.reg(1)))
+            raise SystemExit("board_run: unexpected stop %r at 0x%x" % (stop, pc))
+
+    def own_count(self):
+        """(board.ticks, board.last_cycles): the image's own tick counter and its
+        count of the last tick (TIM5 read at the handler's entry to the end of
+        fja_board_tick)."""
+        return struct.unpack("<II", self.r.read(self.board + self.board_off, 8))
+
+    def step_interrupt(self, on_tick, attribute):
+        """Single-step the tick interrupt from its entry (where the core is
+        stopped) until the core is back in thread mode.  QEMU's clock runs on
+        while the core stops at a breakpoint, so a second tick may be pending
+        when the first returns and follow it at once (tail-chained): each
+        entry of the handler starts a tick, on_tick() is called there to give
+        it its inputs.  Returns one dict per tick: "tick", the instructions
+        retired from the handler's entry to the next entry or the return to
+        thread mode, and for each attribute[name] (a predicate of an address)
+        those at such an address, a call from such an address counting with
+        everything it runs until it returns; "own", the image's own count of
+        that tick (board.last_cycles); "stack", the bytes of the main stack the
+        interrupt used, its exception frame included; "trace", the (address, next address) of
+        every instruction retired."""
+        self.r.remove(0, self.entry)
+        ticks = []
+        frames = [frozenset()]  # the names each active call counts for
+        returns = [None]
+        pc = self.r.pc()
+        while True:
+            if pc == self.entry:
+                if ticks:
+                    ticks[-1]["own"] = self.own_count()[1]
+                on_tick()
+                ticks.append(dict.fromkeys(["tick"] + list(attribute), 0))
+                ticks[-1]["trace"] = []
+                regs = self.r.regs()
+                sp, lr = regs[13], regs[14]
+                # the exception frame below sp_top: 26 words with the FP
+                # context (EXC_RETURN bit 4 clear), else 8; 4 B more when the
+                # core aligned the frame (bit 9 of the stacked xPSR)
+                frame = 104 if lr & 0x10 == 0 else 32
+                if self.r.read32(sp + 28) & (1 << 9):
+                    frame += 4
+                sp_top, sp_min = sp + frame, sp
+            stop, npc, xpsr, sp = self.r.step_pc_xpsr_sp()
+            if "watch" in stop:
+                self._access(stop)
+                npc, xpsr, sp = self.r.pc_xpsr_sp()
+            sp_min = min(sp_min, sp)
+            ticks[-1]["stack"] = sp_top - sp_min
+            tags = frames[-1] | {n for n, f in attribute.items() if f(pc)}
+            ticks[-1]["tick"] += 1
+            ticks[-1]["trace"].append((pc, npc))
+            for n in tags:
+                ticks[-1][n] += 1
+            if self.insn[pc][0] in ("bl", "blx"):
+                frames.append(frozenset(tags))
+                returns.append(self.next_insn[pc])
+            while returns[-1] is not None and npc == returns[-1]:
+                frames.pop()
+                returns.pop()
+            pc = npc
+            if xpsr & 0x1FF == 0:  # thread mode: the interrupt returned
+                break
+        ticks[-1]["own"] = self.own_count()[1]
+        self.r.insert(0, self.entry)
+        self.started = False  # already off the breakpoint
+        return ticks
+
+    def receive(self, frames):
+        """Frames into the CAN part's receive ring, as its interrupt would push them."""
+        ring = self.can + 36
+        head, tail = struct.unpack("<II", self.r.read(ring + RING_LEN * 16, 8))
+        for fid, dlc, data in frames:
+            if head - tail >= RING_LEN:
+                raise SystemExit("board_run: the receive ring is full")
+            d = bytes(data) + bytes(8 - len(data))
+            self.r.write(ring + 16 * (head % RING_LEN),
+                         struct.pack("<IBBB8sx", fid, 0, 0, dlc, d))
+            head += 1
+        self.r.write32(ring + RING_LEN * 16, head)
+
+
+# ---- scenarios -------------------------------------------------------------
+
+NODE = 1  # fja_board_params: the board's node id
+MOTOR_CPR, JOINT_CPR = 409600.0, 16384.0  # fja_app_cfg_default
+STIFFNESS_NM_RAD = 200.0                  # fja_defaults.c
+FN = {"SET_MODE": 0x01, "SET_TORQUE": 0x02, "CLEAR_FAULT": 0x04, "SET_STRUCTURE": 0x05,
+      "STOP_IDENT": 0x08, "HEARTBEAT": 0x0C, "ERROR": 0x10, "STATUS": 0x11, "FAULT": 0x0E}
+SCENARIOS = ("zero_torque", "torque", "burst")
+
+
+def frame(fn, data=b"", node=NODE, dlc=None):
+    return ((FN[fn] << 6) | node, len(data) if dlc is None else dlc, data)
+
+
+def scenario_inputs(name, t):
+    """The encoder readings (motor count, joint angle) and the frames received
+    before tick t of scenario name (the board image's own configuration:
+    STATUS every 10th tick, node 1):
+      zero_torque  zero-torque mode, joint swinging 0.5 rad at 1 Hz, one
+                   SET_TORQUE 0 per tick
+      torque       torque mode, grounded joint, 1 N m at 5 Hz, one SET_TORQUE
+                   per tick
+      burst        zero-torque, four frames per tick (the most a tick takes from
+                   a 1 Mbit/s bus): one command, one for another node, one
+                   malformed (answered by an ERROR frame), one STOP_IDENT
+    Tick 0 clears the fault the image latches when it boots on its defaults
+    (empty parameter sectors) and sets the structure and the mode."""
+    f_hz = 5.0 if name == "torque" else 1.0
+    x = math.sin(2.0 * math.pi * f_hz * t / 1000.0)
+    if t == 0:
+        mode = 2 if name == "torque" else 1
+        return 0, 0, [frame("CLEAR_FAULT"), frame("SET_STRUCTURE", b"\0"),
+                      frame("SET_MODE", bytes([mode]))]
+    if name == "torque":
+        joint_rad, motor_rad = 0.0, x / STIFFNESS_NM_RAD
+        frames = [frame("SET_TORQUE", struct.pack("<f", x))]
+    else:
+        joint_rad = motor_rad = 0.5 * x
+        frames = [frame("SET_TORQUE", struct.pack("<f", 0.0))]
+    if name == "burst":
+        frames += [frame("SET_TORQUE", struct.pack("<f", 0.0), node=NODE + 1),
+                   frame("SET_TORQUE", b"\0\0\0", dlc=3), frame("STOP_IDENT")]
+    motor = int(round(motor_rad * MOTOR_CPR / (2.0 * math.pi)))
+    joint = int(round(joint_rad * JOINT_CPR / (2.0 * math.pi))) % 16384
+    return motor, joint, frames
+
+
+def run_scenario(qemu, tools, image, name, n_ticks, attribute):
+    """Boot the image, run n_ticks + 1 ticks of the scenario (tick 0 sets it up),
+    every one single-stepped.  Returns (per-tick counts of ticks 1.., frames sent)."""
+    b = Board(qemu, tools, image)
+    try:
+        t = [0]
+
+        def on_tick():
+            motor, joint, frames = scenario_inputs(name, t[0])
+            b.dev.motor_cnt, b.dev.joint_angle = motor, joint
+            b.dev.now_us = 1000 * (t[0] + 1)
+            b.receive(frames)
+            t[0] += 1
+
+        counts = []
+        while t[0] <= n_ticks:
+            counts += b.step_interrupt(on_tick, attribute)
+            if t[0] <= n_ticks:
+                b.run_to_tick()
+        return counts[1:], list(b.dev.tx)
+    finally:
+        b.close()
