@@ -34,7 +34,7 @@ fja_step "check the target libraries" bash "$here/check_arm_libs.sh" arm-none-ea
     fja_control fja_app
 
 img="$tree/firmware/board/stm32f405"
-for name in fja_stm32f405 fja_stm32f405_pil fja_stm32f405_cost; do
+for name in fja_stm32f405 fja_stm32f405_pil; do
     for ext in elf bin hex map; do
         [ -s "$img/$name.$ext" ] || fja_fail "image $img/$name.$ext missing or empty"
     done

@@ -10,9 +10,14 @@
 #   build.arm_stack  the board image's thread stack (static bound of main's
 #                    deepest path, both CAN interrupts nested on it) fits in
 #                    the stack the linker script reserves
-#   pil.cost_report  tools/pil/cost_report.py: instructions per tick, init,
-#                    stacks, flash/RAM split, helpers on the tick path.  A
-#                    report: it fails only when the image does not run.
+#   pil.cost_report  tools/pil/cost_report.py: the board image itself run on
+#                    QEMU under the gdbstub, instructions per tick of the
+#                    interrupt, the application step and the controller
+#                    (single-stepped), a cycle estimate, stacks, flash/RAM,
+#                    helpers on the tick path.  A report: it fails when a
+#                    scenario does not run as described or the image's own
+#                    tick count disagrees with the stepped count, not when a
+#                    target is missed (docs/compute.md).
 find_program(FJA_QEMU_ARM qemu-system-arm)
 find_package(Python3 COMPONENTS Interpreter)
 set(_img ${CMAKE_BINARY_DIR}/cross-arm/firmware/board/stm32f405)
@@ -30,7 +35,6 @@ set_tests_properties(pil.p1_p3_p4 PROPERTIES LABELS pil TIMEOUT 900
 add_test(NAME pil.cost_report
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
-          --cost-image ${_img}/fja_stm32f405_cost.elf
           --board-image ${_img}/fja_stm32f405.elf)
 set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 600
                      FIXTURES_REQUIRED fja_arm_images)

@@ -1,26 +1,32 @@
 #!/usr/bin/env python3
-"""cost_report.py - the firmware's cost on the emulated STM32F405 (a report, not a timed test).
+"""cost_report.py - the board image's cost, measured on the flashed image itself (a report).
 
     cost_report.py --qemu qemu-system-arm --tools arm-none-eabi- \
-        --cost-image fja_stm32f405_cost.elf --board-image fja_stm32f405.elf
+        --board-image fja_stm32f405.elf [--ticks 50]
 
-Prints, each with the issue's target beside it:
-  * instructions per tick (min/mean/max) of the whole application step, of
-    the controller step alone and of the interrupt (entry to end of the board
-    tick), per scenario, from the cost image under QEMU -icount shift=0,
-    where TIM5 at PSC=0 counts instructions (the image checks this on a loop
-    of known length: "loop_2000_instr");
-  * the cost of fja_app_init, and the deepest stack of the interrupt path
-    measured by stack painting on the cost image (the paths its scenarios
-    take, with its measuring wrappers);
+Prints, each with its target beside it (docs/compute.md):
+  * instructions per tick (min/mean/max) of the tick interrupt, of the
+    application step (fja_app_step) and of the controller step
+    (fja_ctrl_step), per scenario: the board image runs unmodified on QEMU's
+    netduinoplus2 under the gdbstub (board_run.py models the peripherals QEMU
+    lacks), every tick single-stepped from the handler's entry to its return.
+    Link-time optimisation inlines both steps into the handler, so each is
+    the machine code the debug information gives for it (its inlined
+    ranges), with everything called from there.  The image's own count of
+    each tick (board.last_cycles, TIM5, which QEMU's -icount shift=0 clocks
+    at one count per instruction) must differ from the stepped count by the
+    same few instructions on every tick, or the report fails;
+  * a cycle estimate for a real STM32F405 at 168 MHz with 5 wait states
+    (cycle_model.py) of every tick's trace, the share of a 1 ms tick it
+    takes, and the highest control rate at which it stays under 25 %;
   * a static bound of the interrupt stack of the board image: each
     function's frame from its prologue (push, vpush, sub sp) and the
     deepest path of the linked call graph, an indirect call taken as
     reaching every address-taken function (the HAL parts' tables), each
     exception frame 108 B (104 B with the FP context, 4 B of alignment);
-    this holds for every path, those no scenario takes included (the tick
-    that ends a calibration, a FAULT frame), but over-estimates where an
-    indirect call cannot reach a function (a flash driver from the tick);
+    this holds for every path, those no scenario takes included, but
+    over-estimates where an indirect call cannot reach a function (a flash
+    driver from the tick);
   * the same static bound of the thread stack (main: the boot's parameter
     load, the application's init, a parameter save) against the stack the
     linker script reserves;
@@ -31,17 +37,29 @@ Prints, each with the issue's target beside it:
     reaching every function of the HAL part objects): no double-precision or
     soft-float helper may be among them.
 Exit status: 0 when the report was produced (targets missed are printed as
-SHORT, they do not fail it), 1 when the image did not run or the output did
-not parse.
+SHORT, they do not fail it), 1 when the image did not run its scenarios as
+described or its own tick count disagrees with the stepped one.
 """
+
 import argparse
+import bisect
 import functools
+import os
 import re
 import subprocess
 import sys
 
-TARGETS = {"app_mean": 800, "app_max": 1000, "ctrl_max": 400, "flash_project": 32 * 1024,
-           "ram_total": 8 * 1024, "isr_stack": 512}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import board_run  # noqa: E402
+import cycle_model  # noqa: E402
+
+# Burst scenario, board image: instructions of the whole step and of the
+# controller, bytes otherwise (docs/compute.md).
+TARGETS = {"app_max": 1500, "ctrl_max": 440, "flash_project": 32 * 1024, "ram_total": 8 * 1024,
+           "isr_stack": 512}
+CPU_HZ = 168e6
+TICK_S = 1e-3
+CPU_SHARE_MAX = 0.25
 
 FORBIDDEN = re.compile(r"^(__aeabi_(d\w*|\w+2d|l2f|ul2f|f2lz|f2ulz|l2d|ul2d)|"
                        r"__(add|sub|mul|div|neg)(s|d)f3|__float(un)?(di|si)(s|d)f|__fix(uns)?(s|d)fdi|"
@@ -54,67 +72,98 @@ def verdict(value, limit):
     return "met" if value <= limit else "SHORT"
 
 
-def run_cost(qemu, image):
-    cmd = [qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none",
-           "-icount", "shift=0,align=off,sleep=off", "-serial", "stdio",
-           "-semihosting-config", "enable=on,target=native", "-kernel", image]
-    print("$ " + " ".join(cmd))
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    if p.returncode != 0 or "fja_cost: end" not in p.stdout:
-        sys.stderr.write(p.stdout + p.stderr)
-        raise SystemExit("cost_report: the cost image did not run to its end")
-    return p.stdout
+def _in(ranges):
+    starts = [a for a, _ in ranges]
+
+    def f(pc):
+        i = bisect.bisect_right(starts, pc) - 1
+        return i >= 0 and pc < ranges[i][1]
+    return f
 
 
-def kv(line):
-    return dict(re.findall(r"(\w+)=([0-9/]+)", line))
+def _mmm(xs):
+    return "%d/%d/%d" % (min(xs), round(sum(xs) / len(xs)), max(xs))
 
 
-def report_cost(out):
-    lines = out.splitlines()
-    cal = kv(next(l for l in lines if "loop_2000_instr" in l))
-    print("\nInstruction counter: a loop of 2000 instructions reads %s (counter read pair: %s)"
-          % (cal["loop_2000_instr"], cal["overhead"]))
-    if int(cal["loop_2000_instr"]) != 2001:
-        # 2000 + the first read's own instruction
-        raise SystemExit("cost_report: TIM5 does not count instructions (run with -icount shift=0)")
-    init = kv(next(l for l in lines if l.startswith("init:")))
-    print("fja_app_init: %s instructions" % init["fja_app_init_instr"])
-    print("\nInstructions per tick, min / mean / max (STATUS frame every tick; one command "
-          "frame per tick, four in burst)")
-    print("  %-12s %-18s %-18s %-18s" % ("scenario", "app step", "controller step",
-                                         "interrupt"))
-    worst = {"app_mean": 0, "app_max": 0, "ctrl_max": 0}
-    first = []
-    for l in lines:
-        if not l.startswith("scenario "):
-            continue
-        name = l.split()[1]
-        d = kv(l)
-        a = [int(x) for x in d["app_step"].split("/")]
-        c = [int(x) for x in d["ctrl_step"].split("/")]
-        t = [int(x) for x in d["tick_isr"].split("/")]
-        print("  %-12s %-18s %-18s %-18s fault=%s rx_ok=%s rx_rejected=%s" % (
-            name, "/".join(map(str, a)), "/".join(map(str, c)), "/".join(map(str, t)),
-            d["fault"], d["rx_ok"], d["rx_rejected"]))
-        if "ctrl_after_first" in d:
-            r = [int(x) for x in d["ctrl_after_first"].split("/")]
-            first.append("  %-12s first %-6s after it %s" % (name, d["ctrl_first"],
-                                                         "/".join(map(str, r))))
-            worst["ctrl_run_max"] = max(worst.get("ctrl_run_max", 0), r[2])
-        worst["app_mean"] = max(worst["app_mean"], a[1])
-        worst["app_max"] = max(worst["app_max"], a[2])
-        worst["ctrl_max"] = max(worst["ctrl_max"], c[2])
-    if first:
-        print("\nController step: its first call of a run (which starts every filter at the "
-              "present pose) and the calls after it, min / mean / max")
-        print("\n".join(first))
-    st = kv(next(l for l in lines if l.startswith("stack:")))
-    isr = int(st["handler_msp_bytes"]) + int(st["exception_frame_bytes"])
-    print("\nInterrupt stack: %s B in the handlers + %s B exception frame (FP context reserved) "
-          "= %d B; thread stack (boot, fja_app_init) %s B" % (
-              st["handler_msp_bytes"], st["exception_frame_bytes"], isr, st["thread_max_bytes"]))
-    return worst, isr, int(st["thread_max_bytes"])
+def print_profile(tools, image, traces, top):
+    """Instructions per function (exclusive of its callees) over the traces,
+    per tick."""
+    syms = []
+    for line in subprocess.run([tools + "nm", image], capture_output=True, text=True,
+                               check=True).stdout.splitlines():
+        f = line.split()
+        if len(f) == 3 and f[1] in "tTW":
+            syms.append((int(f[0], 16), f[2]))
+    syms.sort()
+    starts = [a for a, _ in syms]
+    per = {}
+    for tr in traces:
+        for pc, _ in tr:
+            name = syms[bisect.bisect_right(starts, pc) - 1][1]
+            per[name] = per.get(name, 0) + 1
+    print("\nBurst: instructions per tick by function of the linked image (exclusive; "
+          "inlined code counts in the function it was inlined into)")
+    for name, n in sorted(per.items(), key=lambda kv: -kv[1])[:top]:
+        print("  %8.1f  %s" % (n / len(traces), name))
+
+
+def report_ticks(qemu, tools, image, n_ticks, profile=0):
+    """Run the scenarios on the board image; print instructions and cycles per
+    tick.  Returns ({scenario: {"tick", "app", "ctrl": worst}}, worst cycles)."""
+    attribute = {"app": _in(board_run.code_ranges(tools, image, "fja_app_step")),
+                 "ctrl": _in(board_run.code_ranges(tools, image, "fja_ctrl_step"))}
+    insn = board_run.instructions(tools, image)
+    addrs = sorted(insn)
+    size = dict(zip(addrs, [b - a for a, b in zip(addrs, addrs[1:])] + [4]))
+    print("The board image on %s -M netduinoplus2 -icount shift=0, under its gdbstub; "
+          "%d ticks per scenario after the set-up tick, every one single-stepped" %
+          (qemu, n_ticks))
+    print("\nInstructions per tick, min / mean / max (STATUS every 10th tick, the image's "
+          "own setting; one command frame per tick, four in burst)")
+    print("  %-12s %-16s %-16s %-16s %-18s" % ("scenario", "interrupt", "app step",
+                                                 "controller step", "cycles (model)"))
+    worst, cyc_max, offsets = {}, 0, set()
+    for name in board_run.SCENARIOS:
+        ticks, tx = board_run.run_scenario(qemu, tools, image, name, n_ticks, attribute)
+        model = cycle_model.Model(insn)
+        cyc = [model.cycles(t["trace"], size.get) for t in ticks]
+        offsets |= {t["tick"] - t["own"] for t in ticks}
+        status = [(d, lo) for fid, d, lo in tx if fid == (board_run.FN["STATUS"] << 6 |
+                                                          board_run.NODE)]
+        errors = sum(1 for fid, _, _ in tx if fid >> 6 == board_run.FN["ERROR"])
+        faults = [lo & 0xFF for fid, _, lo in tx if fid >> 6 == board_run.FN["FAULT"]]
+        want_mode = 2 if name == "torque" else 1
+        print("  %-12s %-16s %-16s %-16s %-18s STATUS mode %s fault %s, ERROR frames %d, "
+              "FAULT causes %s" % (
+                  name, _mmm([t["tick"] for t in ticks]), _mmm([t["app"] for t in ticks]),
+                  _mmm([t["ctrl"] for t in ticks]), _mmm(cyc),
+                  status[-1][1] & 0xFF if status else "-",
+                  (status[-1][1] >> 16) & 0xFF if status else "-", errors, faults))
+        if not status or status[-1][1] & 0xFF != want_mode or (status[-1][1] >> 16) & 0xFF:
+            raise SystemExit("cost_report: scenario %s did not run in mode %d without a fault"
+                             % (name, want_mode))
+        if name == "burst" and errors != len(ticks):
+            raise SystemExit("cost_report: burst: %d ERROR frames for %d malformed frames" %
+                             (errors, len(ticks)))
+        worst[name] = {k: max(t[k] for t in ticks) for k in ("tick", "app", "ctrl", "stack")}
+        if name == "burst" and profile:
+            burst_traces = [t["trace"] for t in ticks]
+        cyc_max = max(cyc_max, max(cyc))
+    print("  main stack the tick interrupt used, its exception frame included, worst tick: %s" %
+          ", ".join("%s %d B" % (n, w["stack"]) for n, w in worst.items()))
+    if len(offsets) != 1:
+        raise SystemExit("cost_report: the image's own tick count (TIM5) differs from the "
+                         "stepped count by %s instructions: not one constant" % sorted(offsets))
+    print("  the image's own count of every tick (board.last_cycles) is the stepped count "
+          "less %d instructions (the handler's entry before its TIM5 read, its return)" %
+          offsets.pop())
+    print("\nA real STM32F405 at 168 MHz, 5 wait states (cycle_model.py): worst tick %d "
+          "cycles = %.1f us = %.2f %% of a 1 ms tick; the tick stays under %.0f %% of the CPU "
+          "up to %.1f kHz" % (cyc_max, cyc_max / CPU_HZ * 1e6, 100.0 * cyc_max / (CPU_HZ * TICK_S),
+                             100.0 * CPU_SHARE_MAX, CPU_SHARE_MAX * CPU_HZ / cyc_max / 1e3))
+    if profile:
+        print_profile(tools, image, burst_traces, profile)
+    return worst, cyc_max
 
 
 def parse_map(path):
@@ -356,7 +405,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--tools", default="arm-none-eabi-")
-    ap.add_argument("--cost-image")
+    ap.add_argument("--ticks", type=int, default=50,
+                    help="ticks per scenario after its set-up tick, each single-stepped "
+                         "(about a second each)")
+    ap.add_argument("--profile", type=int, default=0, metavar="N",
+                    help="also print the N functions that take the most instructions in "
+                         "the burst scenario")
     ap.add_argument("--board-image", required=True)
     ap.add_argument("--check-stack", action="store_true",
                     help="only the static stack bounds of the board image; exit 1 when the "
@@ -367,6 +421,8 @@ def main():
                     help="only the helper check of the board image's tick path; exit 1 when a "
                          "double-precision or soft-float helper is on it")
     a = ap.parse_args()
+    if a.ticks < 10:
+        ap.error("--ticks: at least 10, so that each scenario sends a STATUS frame to check")
     board_map = re.sub(r"\.elf$", ".map", a.board_image)
     if a.check_stack:
         _, _, stack_reserved = report_memory(board_map)
@@ -379,27 +435,27 @@ def main():
         return 0 if thread + can <= stack_reserved else 1
     if a.check_tick_path:
         return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
-    if a.cost_image is None:
-        ap.error("--cost-image is required for the report")
-    worst, isr, _ = report_cost(run_cost(a.qemu, a.cost_image))
+    worst, cyc_max = report_ticks(a.qemu, a.tools, a.board_image, a.ticks, a.profile)
     flash_project, ram_total, stack_reserved = report_memory(board_map)
     bad = call_graph_check(a.tools, a.board_image, board_map)
     isr_bound, isr_nested, thread_bound = report_stack_bound(a.tools, a.board_image)
-    print("\nTargets (issue 7)")
-    rows = [("whole step, mean of the worst scenario", worst["app_mean"], TARGETS["app_mean"], ""),
-            ("whole step, worst tick", worst["app_max"], TARGETS["app_max"], ""),
-            ("controller step, worst tick", worst["ctrl_max"], TARGETS["ctrl_max"], ""),
-            ("  the same after its first step", worst.get("ctrl_run_max", 0),
-             TARGETS["ctrl_max"], ""),
-            ("project code in flash [B]", flash_project, TARGETS["flash_project"], ""),
-            ("RAM in total with the stack [B]", ram_total, TARGETS["ram_total"], ""),
-            ("interrupt stack with the frame [B]", isr, TARGETS["isr_stack"], ""),
-            ("  static bound, board image", isr_bound, TARGETS["isr_stack"], ""),
-            ("  the same, CAN interrupts nested on it", isr_nested, TARGETS["isr_stack"], ""),
-            ("thread stack, static bound [B]", thread_bound, stack_reserved, "")]
-    for name, v, lim, _ in rows:
-        print("  %-40s %8d  (target <= %d)  %s" % (name, v, lim, verdict(v, lim)))
-    print("  %-40s %8s  (target none)  %s" % ("soft-float / double helpers in the tick",
+    print("\nTargets (board image; instructions in the burst scenario)")
+    rows = [("whole step, worst tick [instr]", worst["burst"]["app"], TARGETS["app_max"]),
+            ("controller step, worst tick [instr]", worst["burst"]["ctrl"], TARGETS["ctrl_max"]),
+            ("project code in flash [B]", flash_project, TARGETS["flash_project"]),
+            ("RAM in total with the stack [B]", ram_total, TARGETS["ram_total"]),
+            ("interrupt stack, deepest in the scenarios [B]",
+             max(w["stack"] for w in worst.values()), TARGETS["isr_stack"]),
+            ("  static bound, every path [B]", isr_bound, TARGETS["isr_stack"]),
+            ("  the same, CAN interrupts nested on it", isr_nested, TARGETS["isr_stack"]),
+            ("thread stack, static bound [B]", thread_bound, stack_reserved)]
+    for name, v, lim in rows:
+        print("  %-46s %8d  (target <= %d)  %s" % (name, v, lim, verdict(v, lim)))
+    share = cyc_max / (CPU_HZ * TICK_S)
+    print("  %-46s %7.1f%%  (target <= %.0f%%)  %s" % (
+        "worst tick's share of 1 ms at 168 MHz", 100.0 * share, 100.0 * CPU_SHARE_MAX,
+        "met" if share <= CPU_SHARE_MAX else "SHORT"))
+    print("  %-46s %8s  (target none)  %s" % ("soft-float / double helpers in the tick",
                                                len(bad), "met" if not bad else "SHORT"))
     return 0
 

@@ -5,9 +5,6 @@
 #                        their own, so they build for the host tests too
 #   fja_stm32f405        the board image                       (cross build)
 #   fja_stm32f405_pil    the processor-in-the-loop variant     (cross build)
-#   fja_stm32f405_cost   the cost-report variant               (cross build)
-#   fja_stm32f405_prof   the same, 50 ticks per scenario: for
-#                        tools/pil/profile.py (instructions per function)
 # Each image comes as .elf, .bin and .hex, with a link map.  Flash sectors 1
 # and 2 hold the parameters (stm32f405.ld): the .elf and .hex have nothing
 # there (a tool that flashes them leaves the parameters alone); the .bin
@@ -43,17 +40,3 @@ endfunction()
 
 fja_image(fja_stm32f405 SOURCES main_board.c LIBS fja_hal_stm32)
 fja_image(fja_stm32f405_pil SOURCES main_pil.c LIBS fja_hal_pil)
-fja_image(fja_stm32f405_cost SOURCES main_cost.c LIBS fja_hal_pil
-          LINK_OPTIONS -Wl,--wrap=fja_app_step -Wl,--wrap=fja_ctrl_step)
-fja_image(fja_stm32f405_prof SOURCES main_cost.c LIBS fja_hal_pil
-          LINK_OPTIONS -Wl,--wrap=fja_app_step -Wl,--wrap=fja_ctrl_step)
-target_compile_definitions(fja_stm32f405_prof PRIVATE FJA_COST_TICKS=50u)
-# The cost image times the application step and the controller step through
-# the linker's --wrap, which redirects only references between native
-# objects: a call that link-time optimisation sees from both ends is bound
-# inside the optimiser.  So the two callers across those boundaries,
-# fja_board.c (fja_board_tick -> fja_app_step) and fja_app's call of
-# fja_ctrl_step (fja_ctrl.c, firmware/CMakeLists.txt), are compiled without
-# LTO in every image, and so is the harness; everything else is optimised
-# as a whole.
-set_source_files_properties(main_cost.c fja_board.c PROPERTIES COMPILE_OPTIONS -fno-lto)
