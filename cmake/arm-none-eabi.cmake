@@ -36,9 +36,8 @@ set(FJA_ARM_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=har
 
 # Link-time optimisation: an image is optimised as a whole, so the tick's
 # many small calls across files (the application, its supervision, the
-# controller and its filters, the HAL parts) are inlined; that takes about a
-# fifth of the instructions of a tick and a third of its stack (the cost
-# report, README.md of firmware/board/stm32f405).  -ffat-lto-objects keeps
+# controller and its filters, the HAL parts) are inlined, which shortens the
+# tick and its stack (docs/compute.md measures the image).  -ffat-lto-objects keeps
 # machine code in every object too, so the static libraries stay ordinary
 # Cortex-M4F libraries (tests/build/check_arm_libs.sh reads them).  Floating
 # point is unchanged by it: -std=c11 keeps -ffp-contract=off, so no

@@ -83,8 +83,8 @@ static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
     }
     /* Validate on a copy of the configuration: fja_ident_init leaves its
      * instance alone on error, but the configuration it points at lives in
-     * *app.  The generator itself needs no copy (a probe instance cost the
-     * control interrupt 52 B of stack): on success it is started again on
+     * *app.  The generator itself needs no copy (a probe instance would
+     * sit on the control interrupt's stack): on success it is started again on
      * the configuration's home. */
     fja_ident_cfg_t ic;
     ident_cfg_of(app->cfg, cmd, &ic);

@@ -139,9 +139,9 @@ static void frame_start(fja_hal_can_frame_t *f, uint32_t function, uint8_t node,
     *f = (fja_hal_can_frame_t){.id = fja_can_id(function, node), .dlc = dlc};
 }
 
-/* Every field of a command zero, field by field: `fja_cmd_t c = {0}` is 64
- * bytes, which GCC turns into a call of newlib-nano's memset (about 60
- * instructions, once per received frame); these are 16 stores.  The union's
+/* Every field of a command zero, field by field: GCC turns `fja_cmd_t c =
+ * {0}` into a call of newlib-nano's byte-wise memset, once per received
+ * frame, where a store per field is shorter.  The union's
  * START_CAL fields lie within the START_IDENT ones it zeroes (checked). */
 static void cmd_clear(fja_cmd_t *c)
 {
@@ -269,8 +269,8 @@ int fja_can_decode_cmd(const fja_hal_can_frame_t *frame, uint8_t my_node, fja_cm
     if (prc != FJA_CAN_OK) {
         return prc; /* *cmd untouched */
     }
-    /* Nothing can fail from here: the command is written in place (a copy
-     * of the 64-byte fja_cmd_t per frame cost 40 instructions). */
+    /* Nothing can fail from here: the command is written in place, not
+     * built in a copy of the whole fja_cmd_t per frame. */
     fja_cmd_t *c = cmd;
     cmd_clear(c);
     switch (fn) {

@@ -153,8 +153,7 @@ static inline float fja_enc_angle_rad(const fja_enc_t *enc)
 
 /**
  * (float)v without the soft-float library: exact-as-(float) within +-2^31,
- * one extra rounding beyond (see fja_enc.c).  Interrupt-safe, a few
- * instructions.
+ * one extra rounding beyond (see fja_enc.c).  Interrupt-safe, no loop.
  */
 float fja_enc_count_to_float(int64_t v);
 

@@ -386,9 +386,9 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
     fja_zl_step2(&d->q, &c->q_meas_st, th_m, &c->q_cmd_st, command_aged(c, delay));
     float q_cmd = fja_zl_out_delayed(&d->plant, &c->q_cmd_st);
     if (d->lag.on != 0u) {
-        /* One test of the flag for both paths (each test costs the tick
-         * three instructions): the torque path's reference, as the motor
-         * follows it through the lag, and the DOB's command. */
+        /* One test of the flag for both paths, as it runs every tick: the
+         * torque path's reference, as the motor follows it through the lag,
+         * and the DOB's command. */
         theta_ref -= d->lag.nu1 * c->ref_lag_w[0] + d->lag.nu2 * c->ref_lag_w[1];
         c->ref_lag_w[1] = c->ref_lag_w[0];
         c->ref_lag_w[0] = d->lag.a * c->ref_lag_w[0] + (c->pr_st.g[0] - c->pr_st.g[1]);

@@ -55,7 +55,7 @@ void fja_board_watchdog_window(void *arg, bool save);
 /** Mask the TIM4 control tick; unmasking drops a tick that came due meanwhile. */
 void fja_board_tick_mask(void *arg, bool masked);
 
-/** USART1 (PA9 TX, PA10 RX): the PIL link and the cost report's output. */
+/** USART1 (PA9 TX, PA10 RX): the PIL link. */
 void fja_board_usart_init(uint32_t pclk_hz, uint32_t baud);
 void fja_board_usart_put(uint8_t byte);
 int fja_board_usart_get(void); /* -1 when nothing waits */
