@@ -158,7 +158,7 @@ static void test_p1_command_rms_is_at_most_3nm(void **state)
 {
     const sim_p1_row_t *r = full(state);
     EXPECT_LE("cmd_rms [N m]", r->effort.cmd_rms_nm, 3.0);
-    /* bound while short: 10.3 N m measured on the controller of issue 9's start */
+    /* bound while short of the 3 N m target above */
     BOUND_LE("cmd_rms [N m]", r->effort.cmd_rms_nm, 12.0);
     expect_done();
 }
@@ -197,9 +197,7 @@ static void test_p1_full_controller_adds_less_than_the_targets_to_the_floor(void
 
 /* With a 24-bit joint encoder the joint floor vanishes (above); what the
  * full row keeps is the motor encoder's floor.  Less both floors, phase by
- * phase, the controller adds at most 1e-5 (measured: mean 2.2e-6 in a2 and
- * -4.1e-6 in a3, worst phase 3.0e-6 and 5.4e-6; against the joint floor
- * alone it was 7.4e-5 and 8.9e-5). */
+ * phase, the controller adds at most 1e-5. */
 static void test_p1_24bit_joint_controller_adds_little_to_the_two_floors(void **state)
 {
     const p1_runs_t *r = *state;
@@ -215,8 +213,7 @@ static void test_p1_24bit_joint_controller_adds_little_to_the_two_floors(void **
 }
 
 /* The same, without any floor accounting: only the motor encoder is made
- * 64 times finer, and the full row itself falls from 7e-5 to a few 1e-6
- * (measured: worst phase 2.6e-6 in a2, 4.6e-6 in a3). */
+ * 64 times finer, and the full row itself falls to a few 1e-6. */
 static void test_p1_24bit_joint_residual_goes_with_a_finer_motor_encoder(void **state)
 {
     const p1_runs_t *r = *state;

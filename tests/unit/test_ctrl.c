@@ -451,10 +451,8 @@ static void assert_quieter(const char *what, float ph_hz, float fuse_a_hz, uint8
 static void test_quiet_joint_path_cuts_the_staircase_noise(void **state)
 {
     (void)state;
-    /* The motor encoder carries the fast part (measured here, with the
-     * default's seven taps and declared lag, 4.34 -> 2.57 N m; in the
-     * simulator's P1, with six taps, motor counts and friction, 7.20 ->
-     * 3.75 at this corner). */
+    /* The motor encoder carries the fast part: the joint path's quieter
+     * corner removes the staircase the joint encoder's steps leave. */
     assert_quieter("QUIET, fuse off -> 120 Hz:", 30.0f, 0.0f, 0u, 120.0f, 0u, 0.75);
 }
 
@@ -462,10 +460,7 @@ static void test_joint_path_taps_cut_the_staircase_noise(void **state)
 {
     (void)state;
     /* The lead spread over eight taps instead of six: smaller alternating
-     * coefficients on the staircase (measured here 7.17 -> 5.83 N m at one
-     * speed and an exact motor angle, with the default's declared lag; in
-     * the simulator's P1, over its ten speeds with the motor's counts and
-     * friction, 10.35 -> 4.87 before the lag was declared) */
+     * coefficients on the staircase. */
     assert_quieter("TAPS, 6 -> 8:", 50.0f, 0.0f, 6u, 0.0f, 8u, 0.9);
 }
 
