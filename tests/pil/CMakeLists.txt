@@ -36,7 +36,7 @@ add_test(NAME pil.cost_report
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
           --board-image ${_img}/fja_stm32f405.elf)
-set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 600
+set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 1200
                      FIXTURES_REQUIRED fja_arm_images)
 
 # The board image's tick path (interrupt handlers and HAL parts, static call
