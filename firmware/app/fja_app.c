@@ -319,7 +319,7 @@ static void queue_ident_log(fja_app_t *app)
     }
 }
 
-FJA_MEASURED void fja_app_step(fja_app_t *app, fja_hal_t *hal)
+void fja_app_step(fja_app_t *app, fja_hal_t *hal)
 {
     if (hal == NULL) {
         return;
