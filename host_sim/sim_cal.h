@@ -19,7 +19,7 @@
  * a3 means, a2_worst, a3_worst, cmd_rms) and P4's rms_full and
  * cmd_rms_full.  The ratio of a calibrated figure to the error-free one is
  * formed for |a2|, a2_worst, a3_worst and P4 rms_full (the figures the
- * issue's targets bound); |a1| and |a3|, means over the phases that are
+ * targets bound); |a1| and |a3|, means over the phases that are
  * near zero for an ideal encoder, are reported beside their absolute
  * targets instead.
  *
@@ -93,7 +93,7 @@ const char *sim_cal_state_name(int state);
  */
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
 
-/** The error the CAL protocol runs with unless given (README, "Joint-encoder calibration"). */
+/** The error the CAL protocol runs with unless given (docs/controller.md, "Joint-encoder calibration"). */
 void sim_cal_default_error(sim_params_t *prm);
 
 /** The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused). */

@@ -31,7 +31,7 @@
  *    (the same fit of -k (reading - theta_h)) is reported the same way, and
  *    so are the motor encoder's floor (k (motor reading - theta_m)) and the
  *    controller's own part (tau_r less both floors, fitted per phase).
- *    Effort (every row, the issue's figure is the full row's): cmd_rms is
+ *    Effort (every row, the figure is the full row's): cmd_rms is
  *    sqrt of the mean over all windows of the command's variance about the
  *    window's own mean, cmd_rms_worst the largest window's; clip_frac is
  *    the fraction of window ticks at the current limit.

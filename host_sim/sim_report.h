@@ -42,7 +42,7 @@ void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t 
 void sim_report_p6_text(FILE *out, const sim_p6_result_t *r);
 
 void sim_report_p1_json(FILE *out, const sim_p1_result_t *r, const sim_params_t *prm);
-/** Protocol CAL (sim_cal.h): a table, or one JSON object with the keys of README.md. */
+/** Protocol CAL (sim_cal.h): a table, or one JSON object with the keys of docs/protocols.md. */
 void sim_report_cal_text(FILE *out, const sim_cal_result_t *r);
 void sim_report_cal_json(FILE *out, const sim_cal_result_t *r, const sim_params_t *prm);
 void sim_report_p2_json(FILE *out, const sim_p2_result_t *r, const sim_params_t *prm);

@@ -75,7 +75,7 @@
  *     non-finite command become causes with their codes;
  *   - a failed current write latches CURRENT_WRITE;
  *   - fja_app_params_status: booting on defaults latches PARAMS.
- * How the default bounds were chosen: README.md, "Safety behaviour".
+ * How the default bounds were chosen: docs/safety.md.
  *
  * CAN (step 3).  A frame for another node is ordinary bus traffic: dropped
  * silently and counted in can_rx_ignored.  A frame for this node (or the

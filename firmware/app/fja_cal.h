@@ -43,7 +43,7 @@
  * than FJA_CAL_MAX_RESIDUAL_COUNTS RMS from the fitted curve).  A load
  * that pulls with the joint angle (gravity on an attached link) is a
  * first-harmonic deflection that this cannot tell from eccentricity: the
- * procedure requires nothing attached (README, "Joint-encoder calibration").
+ * procedure requires nothing attached (docs/controller.md, "Joint-encoder calibration").
  *
  * No globals, no allocation, float32.  fja_cal_error_counts and
  * fja_cal_acc_add are interrupt-safe and constant-time; fja_cal_init

@@ -115,7 +115,7 @@ typedef struct {
      * comes from the 25 times finer motor encoder; 0: the joint encoder
      * alone (the default).  At most 0.25 / period.  The trade-off (command
      * noise against transparency and delay robustness) is measured in the
-     * README; it is off by default because it narrows the margin to
+     * docs/controller.md; it is off by default because it narrows the margin to
      * undeclared delay and current-loop lag.
      */
     float joint_fuse_hz;

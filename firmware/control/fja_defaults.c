@@ -26,7 +26,7 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                  * so the corner is low and the lead is spread over seven
                  * numerator taps (fewer taps: larger, alternating ones that
                  * saturate the current on every count; more: the ankle
-                 * lags).  Seven at 54 Hz: README, "Defaults of issue 9" */
+                 * lags).  Seven at 54 Hz: docs/results.md */
                 .ph_order = 3u,
                 .ph_taps = 7u,
                 .ph_hz = 54.0f,

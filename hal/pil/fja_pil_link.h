@@ -23,7 +23,7 @@
  *   [0] 0x5A  [1] flags: bit 0 fault output, bit 1 board overrun fault,
  *   bit 2 the current write was refused  [2..5] current float32 bits
  *   [6..9] controller status u32  [10..13] controller fault u32
- *   [14..17] instructions of the tick (cycle counter, see the board README)
+ *   [14..17] instructions of the tick (cycle counter, see docs/board.md)
  *   [18..21] ticks since reset u32  then CRC-8.
  * CRC-8: polynomial 0x07, initial 0, over every byte before it.
  *

@@ -1,6 +1,6 @@
 /*
  * fja_hal_stm32_sense.h - HAL sensing/actuation and clock parts on the
- * STM32F405 board (pin map and clock tree: firmware/board/stm32f405/README.md).
+ * STM32F405 board (pin map and clock tree: docs/board.md).
  *
  * Motor encoder: quadrature on TIM3 in encoder mode 3 (x4), a 16-bit counter
  * extended in software to the 32-bit free-running count the application

@@ -1,4 +1,4 @@
-# System identification (issue 3), label `ident`:
+# System identification, label `ident`:
 #   ident.generator  unit tests of firmware/control/fja_ident (also label unit)
 #   ident.fit        the grounded-joint experiment on the simulated reference
 #                    actuator, its CSV log and the least-squares fit, against

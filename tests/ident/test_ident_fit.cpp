@@ -3,7 +3,7 @@
 // the real application reading the encoders, the current from fja_ident),
 // its CSV log, and the least-squares fit (tools/ident/ident_fit.hpp).
 //
-// Targets (issue 3): every parameter within 2 % on the clean simulator,
+// Targets: every parameter within 2 % on the clean simulator,
 // within 5 % with sensor noise of 1e-5 rad (motor) and 1e-4 rad (joint).
 // The truth is the plant's configuration; the fit sees only the log.
 #include <cmath>

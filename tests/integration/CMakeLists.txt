@@ -42,7 +42,7 @@ fja_sim_test(test_supervision_margins LIBS fja_sim_core LABELS integration TIMEO
 #                   [SHORTFALL <names...>] [SHARED])
 #
 # SHORTFALL lists targets the present controller is known to miss, for the
-# measured reasons given in README.md ("Where it falls short").  Such an
+# measured reasons given in docs/results.md.  Such an
 # entry runs with --shortfall and is labelled `shortfall`: it passes only if
 # its target is missed AND its figure is finite and within the bound the
 # test writes out (the floor plus a margin, or the measured figure plus a
@@ -154,7 +154,7 @@ fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
         test_p6_lag_is_within_5deg_plus_the_delay_to_8hz
         test_p6_grounded_bandwidth_is_at_least_25hz
         test_p6_transparency_is_within_1_5_percent)
-# Issue 9's joint-angle path: the default's seven numerator taps against six
+# joint-angle path: the default's seven numerator taps against six
 # (the command noise falls) and eight (less noise, but the ankle lags).
 fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
   TESTS test_joint_taps_seven_cut_the_command_noise
@@ -163,14 +163,14 @@ fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
 fja_protocol_test(test_joint_classes LABELS integration P1 P3 P4 TIMEOUT 600 SHARED
   TESTS test_joint_classes_default_designs_are_the_shared_one
         test_joint_classes_an_ankle_design_reaches_only_the_ankle)
-# Issue 9's declared current-loop time constant: P5's stability verdict on
+# declared current-loop time constant: P5's stability verdict on
 # a 2 ms current loop, declared and undeclared.
 fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300
   TESTS test_current_lag_declared_2ms_loop_is_stable
         test_current_lag_undeclared_2ms_loop_is_not_stable
         test_current_lag_undeclared_2_5ms_loop_fails_the_ring_down
         test_current_lag_declared_2_5ms_loop_passes_the_ring_down)
-# Issue 9's joint-encoder calibration: protocol CAL (the calibration run,
+# joint-encoder calibration: protocol CAL (the calibration run,
 # then P1 and P4 against the error-free encoder).
 fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
   TESTS test_encoder_cal_run_is_accepted

@@ -1,6 +1,6 @@
 /*
- * test_current_lag.c - the declared current-loop time constant (issue 9,
- * fja_design_cfg_t.current_tau_s) on the simulated actuator: the stability
+ * test_current_lag.c - the declared current-loop time constant
+ * (fja_design_cfg_t.current_tau_s) on the simulated actuator: the stability
  * verdict of P5 (the grounded zero-torque hold, P4 and the friction-free
  * ring-down, sim_stability_run) with the plant's current loop slowed to
  * 2 ms and 2.5 ms.

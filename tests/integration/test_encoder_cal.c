@@ -6,7 +6,7 @@
  * P4 with the fitted calibration against the error-free encoder.  Run once
  * (the fixture entry), shared by the entries.
  *
- * Targets (issue 9): the calibrated P1 and P4 within 1.5 times the figures
+ * Targets: the calibrated P1 and P4 within 1.5 times the figures
  * of an error-free encoder.  Read as the ratio of the calibrated figure to
  * the error-free one for P1's mean |a2|, worst |a2|, worst |a3| and P4's
  * rms_full; P1's mean a1 and a3, whose error-free values (2e-6 N m,

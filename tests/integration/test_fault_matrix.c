@@ -14,7 +14,7 @@
  *
  * A "tick" is one fja_app_step.  Rows print as
  *   MATRIX <case> code <n> injected <tick> latched <tick> zero <tick>
- * so the README's table is the output of this test.
+ * so docs/safety.md's table is the output of this test.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -283,7 +283,7 @@ ENC_ROW(motor_encoder_invalid, MOTOR, INVALID, ENC_MOTOR)
 
 ENC_ROW(joint_encoder_invalid, JOINT, INVALID, ENC_JOINT)
 
-/* The case: 500 counts and stays there (below the deflection limit). */
+/* The case: 500 counts and stays there (below the deflection limit). */
 ROW(joint_encoder_jumps_500_counts, FJA_FAULT_JOINT_JUMP, HORIZON, .joint_offset_counts = 500)
 /* 5000 motor counts (0.077 rad) in one tick, and stays. */
 ROW(motor_encoder_jumps_5000_counts, FJA_FAULT_DEFLECTION_RATE, HORIZON,

@@ -1,7 +1,6 @@
 /*
  * test_joint_taps.c - the joint-angle path's numerator taps against the
- * command noise (issue 9, "Command noise against transparency" and
- * "Defaults of issue 9's third pass" in README.md), through the same code
+ * command noise (docs/results.md, "Command noise"), through the same code
  * fja_sim runs: P1's full row, P3's female ankle and P4, with the firmware
  * default (seven taps at 54 Hz), with six taps at 50 Hz (the joint path of
  * the earlier default) and with eight taps at 54 Hz (ctrl_ph_taps,

@@ -19,7 +19,7 @@
  * reading exactly would miss it.  One test states that fact, and that the
  * floor vanishes with a 24-bit joint encoder.
  *
- * With a 24-bit joint encoder (issue 9, "exact angles") the full row is
+ * With a 24-bit joint encoder ("exact angles") the full row is
  * still about 7e-5 N m in a2 and 5e-5 in a3.  That is the 409,600-count
  * motor encoder's floor (sim_p1_row_t.motor_floor), 41 times coarser than a
  * 24-bit joint count; the controller's own part (the row less both floors,

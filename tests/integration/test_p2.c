@@ -3,7 +3,7 @@
  * (Fig. 8), at the four places within a joint count of docs/protocols.md,
  * through sim_p2_run (once, in the group setup).
  *
- * Targets (issue 9), the worst of the four places:
+ * Targets, the worst of the four places:
  *   slope 1 +- 1e-3; |offset| <= 0.04 N m (the half-count floor is
  *   k pi / 16384 = 0.038 N m: a grounded joint's angle is known only to
  *   within a count); max deviation from tau_A = tau_des <= 0.05 N m;

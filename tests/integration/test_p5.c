@@ -16,7 +16,7 @@
  *     below 0.05 N m within 0.5 s of a 1 N m step and to the end of the
  *     1.5 s window); with sensor noise (mean over the eight seeds) P1
  *     |a2| <= 5e-4 N m, |a3| <= 2e-4 N m s/rad and P4 <= 1.5 %;
- *   issue 1, on the runs of its protocol (nominal, the parameter errors and
+ *   the first targets, on the runs of the original protocol (nominal, the parameter errors and
  *     one tick of delay): |a2| <= 1.5e-3 N m, |a3| <= 3e-4 N m s/rad (10x
  *     the P1 targets) and grounded bandwidth >= 20 Hz.
  */
@@ -65,7 +65,7 @@ static int run_all(void **state)
     return 0;
 }
 
-/* The runs of issue 1's P5: nominal, the parameter errors, one tick of delay. */
+/* The runs of P5: nominal, the parameter errors, one tick of delay. */
 static bool in_issue1_protocol(const sim_p5_run_t *run)
 {
     const char *p = run->perturbation;

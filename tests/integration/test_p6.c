@@ -1,5 +1,5 @@
 /*
- * test_p6.c - P6, declared transport delay (docs/protocols.md, issue 9): with
+ * test_p6.c - P6, declared transport delay (docs/protocols.md): with
  * d = 1, 2, 3 ticks declared in the configuration and applied by the plant,
  * P3 on the grounded joint and the male knee, P4 and the stability verdict
  * of P5, through sim_p6_run (once, in the fixture entry; shared).

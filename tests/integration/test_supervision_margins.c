@@ -5,7 +5,7 @@
  * them on every human case of P3 driven as P3 drives it at its hardest
  * (a 10 N m torque sine at 8 Hz) and on a joint moved at P1's top speed.
  * Prints each case's peak joint speed, deflection rate and DOB residual
- * beside its bound ("MARGIN ..."): the README's justification of the bounds.
+ * beside its bound ("MARGIN ..."): docs/safety.md's justification of the bounds.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -87,7 +87,7 @@ static void test_no_protocol_latches_a_fault(void **state)
     assert_int_equal(sim_p4_run(&prm, &p4, NULL), FJA_OK);
     assert_int_equal(p4.health_none.fault, 0u);
     assert_int_equal(p4.health_full.fault, 0u);
-    /* P5 as revised by issue 9 also runs loops that are meant to fail its
+    /* P5 also runs loops that are meant to fail its
      * stability test (two ticks of undeclared delay, a 2 ms current loop);
      * supervision may and should fault a loop that rings, so the stable runs
      * are the ones that must not fault.  One noise seed instead of eight

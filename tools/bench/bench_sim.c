@@ -2,7 +2,7 @@
  * bench_sim.c - speed of the closed-loop simulation: the plant (the exact
  * integrator by default, plant_substeps per tick) plus the real firmware
  * application step, ticked for a fixed simulated time.  Prints simulated
- * seconds per wall-clock second (target >= 2000 on one core, issue 11), then one JSON
+ * seconds per wall-clock second (target >= 2000 on one core), then one JSON
  * line.  Not a test.
  *
  *   bench_sim [--seconds S] [--case grounded|ankle_f|knee_f|knee_m] [--substeps N]

@@ -1,4 +1,4 @@
-# System identification (issue 3): the grounded-joint experiment on the
+# System identification: the grounded-joint experiment on the
 # simulator and the least-squares fit of I_M, C_M, F_c, k.
 #
 #   fja_ident_fitlib  the fit (C++17, Eigen): CSV reader, regression, report

@@ -48,6 +48,7 @@ TIM3_CNT = 0x40000424
 TIM5_CNT = 0x40000C24
 SPI1_DR = 0x4001300C
 RING_LEN = 32  # FJA_CAN_RING_LEN
+RX_RING_OFF = 92  # offsetof(fja_bxcan_t, rx) on the target (fja_bxcan.h)
 
 READS = (RCC_CR, RCC_CFGR, FLASH_ACR, CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R, CAN_RI0R, CAN_RDT0R,
          CAN_RDL0R, CAN_RDH0R, TIM2_CNT, TIM3_CNT, SPI1_DR)
@@ -267,11 +268,12 @@ class Board:
         self.board = symbol(tools, image, "board")
         # fja_board_t ends with ticks, last_cycles, max_cycles (fja_board.h)
         self.board_off = symbol_size(tools, image, "board") - 12
-        # fja_bxcan_t: cfg (28 B), timing (6 B), then the receive ring at 36:
+        # fja_bxcan_t: cfg (84 B, with its 14 acceptance filters), timing
+        # (6 B), then the receive ring at RX_RING_OFF (92):
         # FJA_CAN_RING_LEN frames of 16 B, head, tail (fja_can_ring.h); the
         # size of the object checks the layout.
         self.can = symbol(tools, image, "can")
-        if symbol_size(tools, image, "can") != 36 + RING_LEN * 16 + 12 + 12:
+        if symbol_size(tools, image, "can") != RX_RING_OFF + RING_LEN * 16 + 12 + 12:
             raise SystemExit("board_run: fja_bxcan_t is not the layout this runner knows")
         self.park = symbol(tools, image, "fja_board_park")
         self.dev = Peripherals()
@@ -421,7 +423,7 @@ class Board:
 
     def receive(self, frames):
         """Frames into the CAN part's receive ring, as its interrupt would push them."""
-        ring = self.can + 36
+        ring = self.can + RX_RING_OFF
         head, tail = struct.unpack("<II", self.r.read(ring + RING_LEN * 16, 8))
         for fid, dlc, data in frames:
             if head - tail >= RING_LEN:

@@ -18,7 +18,7 @@
  * own build of fja_app_step, as fja_sim runs it) and PIL, and the figures
  * are printed side by side with their difference.  The exit status is 0
  * only when every PIL figure agrees with the in-process one within the
- * tolerance (see the README's PIL section for why the two can differ at
+ * tolerance (see docs/board.md, processor-in-the-loop, for why the two can differ at
  * all) and no exchange failed.
  *
  * How: this program is linked with --wrap for fja_app_init, fja_app_command

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Where issue 9's targets meet and where they conflict, over design points.
+"""Where the control targets meet and where they conflict, over design points.
 
 usage: trade_space.py margins [--grid JSON] [--design PATH]
        trade_space.py targets [--point K=V,K=V ...] [--cal] [--sim PATH]
@@ -17,7 +17,7 @@ margins: runs the design tool (build/host/tools/design/fja_design --json) on
 targets: runs the simulator (build/host/host_sim/fja_sim --protocol all
   --json, and with --cal also --protocol CAL with the README's encoder
   error) on each point and prints one markdown row per point: the targets
-  of issue 9 it misses, with the figure beside its target.  Each --point is
+  it misses, with the figure beside its target.  Each --point is
   a comma-separated list of fja_sim keys (empty: the defaults); about 25 s
   of one core per point, 60 s more with --cal.
 
@@ -154,7 +154,7 @@ def check(miss, name, value, limit, ok):
 
 
 def missed_targets(o, cal):
-    """Issue 9's targets (README "Results") that the figures of one point miss."""
+    """The control targets (docs/results.md) that the figures of one point miss."""
     miss = []
     p1 = o["P1"]
     full = next(r for r in p1["rows"] if r["control"] == "full")

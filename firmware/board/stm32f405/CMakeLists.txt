@@ -1,4 +1,4 @@
-# The STM32F405 reference board (README.md of this folder).
+# The STM32F405 reference board (docs/board.md).
 #
 #   fja_board            the control tick (guard, deadline, watchdog), the
 #                        clock tree and the parameters: no hardware access of

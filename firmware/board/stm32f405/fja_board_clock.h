@@ -1,5 +1,5 @@
 /*
- * fja_board_clock.h - the clock tree of the board (README.md of this folder):
+ * fja_board_clock.h - the clock tree of the board (docs/board.md):
  *
  *   HSE 8 MHz crystal -> PLL: /M 8 = 1 MHz, xN 336 = 336 MHz VCO,
  *   /P 2 = SYSCLK 168 MHz, /Q 7 = 48 MHz (USB/SDIO, unused)

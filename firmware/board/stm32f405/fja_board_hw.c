@@ -1,6 +1,6 @@
 /*
  * fja_board_hw.c - pins, timers, watchdog, USART and interrupts of the board
- * (see fja_board_hw.h and README.md).
+ * (see fja_board_hw.h and docs/board.md).
  */
 #include "fja_board_hw.h"
 

@@ -2,7 +2,7 @@
  * fja_board_hw.h - the board's peripherals outside the HAL parts (target
  * only): pins, the tick timer, the cycle counter, the watchdog, the safe
  * park, and the shared tick interrupt.  Pin map and clock tree:
- * README.md of this folder.
+ * docs/board.md.
  */
 #ifndef FJA_BOARD_HW_H
 #define FJA_BOARD_HW_H

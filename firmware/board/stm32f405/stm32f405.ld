@@ -22,7 +22,7 @@ ENTRY(Reset_Handler)
 /* 4 KiB less 64 B: the thread's static bound with both CAN interrupts
  * nested on it is 3728 B (build.arm_stack), and the 64 B keep .data, .bss
  * and the stack within the 8 KiB RAM target with the declared current
- * lag's state (issue 9). */
+ * lag's state. */
 FJA_STACK_SIZE = 4K - 64;
 
 MEMORY
