@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross toolchain for the target MCU: ARM Cortex-M4F, bare metal, newlib.
 #
 #   cmake --preset stm32f405  (or: cmake -S . -B build/stm32f405 \

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host builds without sanitizers (the simulator, its benchmark and the tests
 # that run it) are optimised across translation units: the 1 kHz loop calls
 # through firmware, HAL and plant once per tick, and link-time inlining of

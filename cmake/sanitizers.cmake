@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # FJA_SANITIZE=ON builds every target of the (host) tree with AddressSanitizer
 # and UndefinedBehaviorSanitizer; any report aborts the program, so a test that
 # triggers one fails.  Used by the `asan` preset and the build.sanitizers test.

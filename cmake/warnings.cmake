@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Strict warnings, as errors, for every target of the project.
 # fja_warnings(<target>) applies them.
 function(fja_warnings target)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * main.c - fja_sim: the paper's experiments (docs/protocols.md P1-P6) run
  * against the plant simulator with the real firmware application step.
@@ -300,7 +301,8 @@ static int close_csv(FILE *f, const char *name)
 static int report_error(const char *what, int rc)
 {
     fprintf(stderr, "fja_sim: %s failed (error %d, %s%s)\n", what, rc, fja_err_name(rc),
-            rc == FJA_ERR_SIM_FIRMWARE ? ": the firmware refused its configuration or a command" : "");
+            rc == FJA_ERR_SIM_FIRMWARE ? ": the firmware refused its configuration or a command"
+                                       : "");
     return 1;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_analysis.c - fits, DFT and bandwidth (see sim_analysis.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_analysis.h - the numerical analysis the protocols need: least-squares
  * fits, the single-bin DFT and the -3 dB crossing of a frequency response.

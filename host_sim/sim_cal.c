@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_cal.c - protocol CAL, the joint-encoder calibration (sim_cal.h).
  */
@@ -20,9 +21,9 @@ const char *sim_cal_case_name(sim_cal_case_t c)
 
 const char *sim_cal_state_name(int state)
 {
-    static const char *const names[] = {"idle",          "running",          "done",
-                                        "rejected_coverage", "rejected_deflection",
-                                        "rejected_fit",  "stopped",          "aborted"};
+    static const char *const names[] = {
+        "idle",         "running", "done",   "rejected_coverage", "rejected_deflection",
+        "rejected_fit", "stopped", "aborted"};
     return (state >= 0 && state < (int)(sizeof names / sizeof names[0])) ? names[state] : "?";
 }
 
@@ -56,8 +57,9 @@ int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res)
         sim_loop_tick(&l, &s);
     }
     const fja_cmd_t arm = {.kind = FJA_CMD_ARM_IDENT};
-    const fja_cmd_t start = {.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = (float)prm->cal_speed_rad_s,
-                           .cal_revolutions = (uint8_t)prm->cal_revolutions};
+    const fja_cmd_t start = {.kind = FJA_CMD_START_CAL,
+                             .cal_speed_rad_s = (float)prm->cal_speed_rad_s,
+                             .cal_revolutions = (uint8_t)prm->cal_revolutions};
     if (fja_app_command(&l.app, &arm) != 0 || fja_app_command(&l.app, &start) != 0) {
         return FJA_ERR_SIM_FIRMWARE;
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_cal.h - protocol CAL: the firmware's joint-encoder calibration run
  * (fja_app.h, "Joint-encoder calibration") against a plant whose joint
@@ -51,10 +52,10 @@ sim_human_t sim_cal_bench_link(const sim_params_t *prm);
 
 /** The encoder cases of the comparison. */
 typedef enum {
-    SIM_CAL_IDEAL = 0,     /**< no error */
-    SIM_CAL_UNCAL = 1,     /**< the error, no calibration */
-    SIM_CAL_ORACLE = 2,    /**< the error, the plant's true coefficients */
-    SIM_CAL_FITTED = 3,    /**< the error, the run's fit */
+    SIM_CAL_IDEAL = 0,  /**< no error */
+    SIM_CAL_UNCAL = 1,  /**< the error, no calibration */
+    SIM_CAL_ORACLE = 2, /**< the error, the plant's true coefficients */
+    SIM_CAL_FITTED = 3, /**< the error, the run's fit */
     SIM_CAL_CASES = 4
 } sim_cal_case_t;
 
@@ -67,18 +68,18 @@ typedef struct {
 
 typedef struct {
     /* the calibration run */
-    int state;                 /**< fja_cal_state_t at its end */
-    double duration_s;         /**< simulated time of the run */
-    double residual_counts;    /**< RMS of the bin means about the fit */
-    double max_dev_counts;     /**< largest sample's distance from the first */
-    double max_abs_tau_nm;     /**< largest |true spring torque| during the run */
+    int state;              /**< fja_cal_state_t at its end */
+    double duration_s;      /**< simulated time of the run */
+    double residual_counts; /**< RMS of the bin means about the fit */
+    double max_dev_counts;  /**< largest sample's distance from the first */
+    double max_abs_tau_nm;  /**< largest |true spring torque| during the run */
     double true_cos[SIM_PLANT_ENC_HARMONICS], true_sin[SIM_PLANT_ENC_HARMONICS];
     double fit_cos[SIM_PLANT_ENC_HARMONICS], fit_sin[SIM_PLANT_ENC_HARMONICS];
     double coef_err_max_counts; /**< largest |fit - true| of any coefficient */
     /* the comparison */
     sim_cal_figures_t fig[SIM_CAL_CASES];
     double ratio_a2, ratio_a2_worst, ratio_a3_worst, ratio_p4; /**< fitted / ideal */
-    double ratio_worst; /**< the largest of the four */
+    double ratio_worst;                                        /**< the largest of the four */
 } sim_cal_result_t;
 
 /** Name of a case: "ideal", "uncalibrated", "oracle", "calibrated". */
@@ -93,7 +94,8 @@ const char *sim_cal_state_name(int state);
  */
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
 
-/** The error the CAL protocol runs with unless given (docs/controller.md, "Joint-encoder calibration"). */
+/** The error the CAL protocol runs with unless given (docs/controller.md, "Joint-encoder
+ * calibration"). */
 void sim_cal_default_error(sim_params_t *prm);
 
 /** The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused). */

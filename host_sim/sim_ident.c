@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_ident.c - identification experiment on the simulated actuator (see sim_ident.h).
  */

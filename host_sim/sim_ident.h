@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_ident.h - the identification experiment on the simulated actuator:
  * the application's IDENT use of firmware/control/fja_ident.h, simulated.
@@ -57,8 +58,8 @@ typedef struct {
 typedef int (*sim_ident_sink_t)(void *user, const sim_ident_sample_t *s);
 
 typedef struct {
-    uint32_t ticks;       /**< rows produced */
-    uint32_t fault;       /**< faults latched during the run (0: clean) */
+    uint32_t ticks; /**< rows produced */
+    uint32_t fault; /**< faults latched during the run (0: clean) */
     double max_abs_current_a;
     double max_abs_deflection_rad; /**< true |th_m - th_h| of the plant */
 } sim_ident_result_t;

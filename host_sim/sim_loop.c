@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_loop.c - plant + simulator HAL + firmware application step (see sim_loop.h).
  */
@@ -134,8 +135,8 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
 
 static int command(sim_loop_t *l, const fja_cmd_t *cmd)
 {
-    const int rc = l->remote != NULL ? l->remote->command(l->remote->ctx, cmd)
-                                     : fja_app_command(&l->app, cmd);
+    const int rc =
+        l->remote != NULL ? l->remote->command(l->remote->ctx, cmd) : fja_app_command(&l->app, cmd);
     if (rc != 0) {
         l->fw_err = rc;
         return FJA_ERR_SIM_FIRMWARE;

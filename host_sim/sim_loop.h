@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_loop.h - one closed loop: the plant, the simulator HAL and the real
  * firmware application step (fja_app_step), ticked at 1 kHz.
@@ -72,10 +73,10 @@ typedef struct {
 
 /** What a remote firmware answered for one tick. */
 typedef struct {
-    float current_a;  /**< the current it wrote */
-    bool enable;      /**< false: its fault output is active */
-    uint32_t status;  /**< FJA_STATUS_* of the tick */
-    uint32_t fault;   /**< latched FJA_FAULT_BIT_* */
+    float current_a; /**< the current it wrote */
+    bool enable;     /**< false: its fault output is active */
+    uint32_t status; /**< FJA_STATUS_* of the tick */
+    uint32_t fault;  /**< latched FJA_FAULT_BIT_* */
 } sim_remote_answer_t;
 
 /** A firmware elsewhere (see the header comment).  Each function returns 0 or a negative code. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_p1.c - P1, impedance at zero desired torque (Table I, Fig. 7), over
  * the start phases within one joint count.
@@ -29,9 +30,9 @@ double sim_p1_velocity(size_t i)
  * joint reading's own error would give a motor that followed the reading
  * (-k times the mean reading error over the same window), and the part the
  * motor reading's error gives (+k times its mean error). */
-static int run_velocity(const sim_params_t *prm, sim_control_t control, double theta0,
-                        double omega, double *tau_r_mean, double *floor_tau_r,
-                        double *motor_floor_tau_r, sim_effort_t *effort, sim_health_t *health)
+static int run_velocity(const sim_params_t *prm, sim_control_t control, double theta0, double omega,
+                        double *tau_r_mean, double *floor_tau_r, double *motor_floor_tau_r,
+                        sim_effort_t *effort, sim_health_t *health)
 {
     const sim_human_t human = {
         .kind = SIM_HUMAN_VELOCITY, .theta0_rad = theta0, .velocity_rad_s = omega};

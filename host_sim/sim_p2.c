@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_p2.c - P2, linearity of the generated torque on a grounded joint (Fig. 8).
  */
@@ -35,8 +36,7 @@ static void summarise(sim_p2_place_t *pl)
     double slope = NAN;
     double offset = NAN;
     double r2 = NAN;
-    if (sim_fit_line(pl->tau_des_nm, pl->tau_a_nm, SIM_P2_HOLDS, &slope, &offset, &r2) !=
-        FJA_OK) {
+    if (sim_fit_line(pl->tau_des_nm, pl->tau_a_nm, SIM_P2_HOLDS, &slope, &offset, &r2) != FJA_OK) {
         slope = offset = r2 = NAN;
     }
     pl->slope = slope;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_p3.c - P3, frequency response of tau_A against tau_des (Fig. 9).
  */
@@ -17,10 +18,10 @@ size_t sim_p3_cases(const sim_params_t *prm, sim_case_t cases[SIM_P3_CASES])
 {
     /* the human joints are parameters (sim_params.h, human_*) */
     const double tau_h = prm->human_torque_nm;
-    cases[0] = (sim_case_t){
-        "grounded",
-        {.kind = SIM_HUMAN_GROUNDED, .theta0_rad = sim_params_ground_angle_rad(prm)},
-        SIM_CLASS_GROUNDED};
+    cases[0] =
+        (sim_case_t){"grounded",
+                     {.kind = SIM_HUMAN_GROUNDED, .theta0_rad = sim_params_ground_angle_rad(prm)},
+                     SIM_CLASS_GROUNDED};
     cases[1] = (sim_case_t){"ankle_f",
                             {.kind = SIM_HUMAN_SWING,
                              .inertia_kgm2 = prm->human_ankle_f_inertia_kgm2,

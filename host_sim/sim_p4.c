@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_p4.c - P4, transparency while the joint moves (a knee swing), and the
  * stability verdict of P5 and P6 (a zero-torque hold, P4 and a friction-free

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_p5.c - P5, robustness: P1 (full), P3, the stability verdict (the
  * hold, P4 and the ring-down) against a perturbed plant, one undeclared
@@ -162,7 +163,8 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
         run->a3_worst = fmax(run->a3_worst, one.a3_worst);
         run->p4_ratio_worst = fmax(run->p4_ratio_worst, one.p4_ratio);
         for (size_t i = 0; i < SIM_P3_CASES; ++i) {
-            run->bw_case_hz[i] = k == 0u ? one.bw_case_hz[i] : fmin(run->bw_case_hz[i], one.bw_case_hz[i]);
+            run->bw_case_hz[i] =
+                k == 0u ? one.bw_case_hz[i] : fmin(run->bw_case_hz[i], one.bw_case_hz[i]);
             run->max_gain_db_8hz_case[i] =
                 k == 0u ? one.max_gain_db_8hz_case[i]
                         : fmax(run->max_gain_db_8hz_case[i], one.max_gain_db_8hz_case[i]);
@@ -170,7 +172,8 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
                 k == 0u ? one.max_lag_deg_8hz_case[i]
                         : fmax(run->max_lag_deg_8hz_case[i], one.max_lag_deg_8hz_case[i]);
         }
-        run->bw_beyond_grid = k == 0u ? one.bw_beyond_grid : run->bw_beyond_grid && one.bw_beyond_grid;
+        run->bw_beyond_grid =
+            k == 0u ? one.bw_beyond_grid : run->bw_beyond_grid && one.bw_beyond_grid;
         run->stable = run->stable && one.stable;
         sim_health_merge(&run->stab.health, &one.stab.health);
         run->stab.hold_ac_rms_nm = fmax(run->stab.hold_ac_rms_nm, one.stab.hold_ac_rms_nm);
@@ -181,10 +184,10 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
         run->stab.p4_cmd_rms_nm = fmax(run->stab.p4_cmd_rms_nm, one.stab.p4_cmd_rms_nm);
         /* the slowest seed's ring-down; one that never settles (NAN) is the worst */
         const bool never = isnan(one.stab.ring_down_s) || (k > 0u && isnan(run->stab.ring_down_s));
-        run->stab.ring_down_s =
-            never ? (double)NAN
-                  : (k == 0u ? one.stab.ring_down_s
-                             : fmax(run->stab.ring_down_s, one.stab.ring_down_s));
+        run->stab.ring_down_s = never
+                                    ? (double)NAN
+                                    : (k == 0u ? one.stab.ring_down_s
+                                               : fmax(run->stab.ring_down_s, one.stab.ring_down_s));
         run->stab.ring_down_tail_nm =
             k == 0u ? one.stab.ring_down_tail_nm
                     : fmax(run->stab.ring_down_tail_nm, one.stab.ring_down_tail_nm);

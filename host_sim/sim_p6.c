@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_p6.c - P6, declared transport delay: P3 (grounded, male knee), P4 and
  * the stability verdict of P5 with d = 1 .. p6_max_delay_ticks ticks

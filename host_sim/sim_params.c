@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_params.c - parameter table, parser and help (see sim_params.h).
  */
@@ -75,36 +76,45 @@ static const param_desc_t k_params[] = {
     F64(noise_motor_rad, 0.0, 0.1, false, "rad", "std dev of noise on the motor angle"),
     F64(noise_joint_rad, 0.0, 0.1, false, "rad", "std dev of noise on the joint angle"),
     U64(noise_seed, 0.0, 1.8446744073709552e19, "-", "seed of the noise generator"),
-    F64(enc_err_h1_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 1 per revolution"),
-    F64(enc_err_h2_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 2 per revolution"),
-    F64(enc_err_h3_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 3 per revolution"),
-    F64(enc_err_h4_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 4 per revolution"),
-    F64(enc_err_h5_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 5 per revolution"),
-    F64(enc_err_h6_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 6 per revolution"),
-    F64(enc_err_h7_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 7 per revolution"),
-    F64(enc_err_h8_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false, "counts",
-        "joint encoder error: amplitude of harmonic 8 per revolution"),
-    F64(enc_err_h1_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 1"),
-    F64(enc_err_h2_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 2"),
-    F64(enc_err_h3_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 3"),
-    F64(enc_err_h4_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 4"),
-    F64(enc_err_h5_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 5"),
-    F64(enc_err_h6_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 6"),
-    F64(enc_err_h7_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 7"),
-    F64(enc_err_h8_phase_deg, -360.0, 360.0, false, "deg", "joint encoder error: phase of harmonic 8"),
+    F64(enc_err_h1_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 1 per revolution"),
+    F64(enc_err_h2_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 2 per revolution"),
+    F64(enc_err_h3_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 3 per revolution"),
+    F64(enc_err_h4_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 4 per revolution"),
+    F64(enc_err_h5_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 5 per revolution"),
+    F64(enc_err_h6_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 6 per revolution"),
+    F64(enc_err_h7_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 7 per revolution"),
+    F64(enc_err_h8_counts, -SIM_PLANT_ENC_ERR_MAX_COUNTS, SIM_PLANT_ENC_ERR_MAX_COUNTS, false,
+        "counts", "joint encoder error: amplitude of harmonic 8 per revolution"),
+    F64(enc_err_h1_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 1"),
+    F64(enc_err_h2_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 2"),
+    F64(enc_err_h3_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 3"),
+    F64(enc_err_h4_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 4"),
+    F64(enc_err_h5_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 5"),
+    F64(enc_err_h6_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 6"),
+    F64(enc_err_h7_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 7"),
+    F64(enc_err_h8_phase_deg, -360.0, 360.0, false, "deg",
+        "joint encoder error: phase of harmonic 8"),
     U32(cal_oracle, 0.0, 1.0, "0/1",
         "1: the firmware's joint-encoder calibration is the simulator's true error (enc_err_*)"),
     F64(cal_speed_rad_s, 0.0, 2.0, true, "rad/s", "CAL: rotation speed of the calibration run"),
     U32(cal_revolutions, 0.0, 16.0, "-", "CAL: revolutions measured (0: the firmware's default)"),
     F64(cal_link_inertia_kgm2, 0.0, 100.0, true, "kg m^2", "CAL: inertia of the bare output link"),
-    F64(cal_link_damping_nms_rad, 0.0, 100.0, false, "N m s/rad", "CAL: damping of the bare output link"),
+    F64(cal_link_damping_nms_rad, 0.0, 100.0, false, "N m s/rad",
+        "CAL: damping of the bare output link"),
     F64(ground_offset_counts, -1.0e6, 1.0e6, false, "counts",
         "grounded joint angle in joint-encoder counts (0.5: centre of count 0)"),
     F64(human_torque_nm, -100.0, 100.0, false, "N m",
@@ -194,22 +204,27 @@ static const param_desc_t k_params[] = {
     OPT(ctrl_q_zeta, 1.0, 100.0, false, "-", "Q damping"),
     OPT(ctrl_ph_hz, 0.0, 500.0, true, "Hz", "reference model P_R corner, joint-angle path"),
     OPT(ctrl_ph_zeta, 1.0, 100.0, false, "-", "P_R damping, joint-angle path"),
-    OPT(ctrl_pr_order, 2.0, 3.0, false, "-", "P_R, torque path: order of the zero of 1 - X at z = 1 (2 or 3)"),
+    OPT(ctrl_pr_order, 2.0, 3.0, false, "-",
+        "P_R, torque path: order of the zero of 1 - X at z = 1 (2 or 3)"),
     OPT(ctrl_pr_taps, 2.0, 8.0, false, "-", "P_R, torque path: numerator taps (order .. 8)"),
     OPT(ctrl_pr_extra_poles, 0.0, 2.0, false, "-", "P_R, torque path: number of roll-off poles"),
     OPT(ctrl_pr_extra_hz, 0.0, 500.0, true, "Hz", "P_R, torque path: roll-off pole frequency"),
-    OPT(ctrl_ph_order, 2.0, 3.0, false, "-", "P_R, joint-angle path: order of the zero of 1 - X at z = 1 (2 or 3)"),
+    OPT(ctrl_ph_order, 2.0, 3.0, false, "-",
+        "P_R, joint-angle path: order of the zero of 1 - X at z = 1 (2 or 3)"),
     OPT(ctrl_ph_taps, 2.0, 8.0, false, "-", "P_R, joint-angle path: numerator taps (order .. 8)"),
-    OPT(ctrl_ph_extra_poles, 0.0, 2.0, false, "-", "P_R, joint-angle path: number of roll-off poles"),
+    OPT(ctrl_ph_extra_poles, 0.0, 2.0, false, "-",
+        "P_R, joint-angle path: number of roll-off poles"),
     OPT(ctrl_ph_extra_hz, 0.0, 500.0, true, "Hz", "P_R, joint-angle path: roll-off pole frequency"),
     OPT(ctrl_q_order, 2.0, 3.0, false, "-", "Q: order of the zero of 1 - X at z = 1 (2 or 3)"),
     OPT(ctrl_q_taps, 2.0, 8.0, false, "-", "Q: numerator taps (order .. 8)"),
     OPT(ctrl_q_extra_poles, 0.0, 2.0, false, "-", "Q: number of roll-off poles"),
     OPT(ctrl_q_extra_hz, 0.0, 500.0, true, "Hz", "Q: roll-off pole frequency"),
     OPT(ctrl_blend_s, 0.0, 10.0, false, "s", "mode-change blend time"),
-    OPT(ctrl_joint_fuse_hz, 0.0, 250.0, false, "Hz", "quiet joint-angle path: deflection low-pass corner (0: off)"),
+    OPT(ctrl_joint_fuse_hz, 0.0, 250.0, false, "Hz",
+        "quiet joint-angle path: deflection low-pass corner (0: off)"),
     OPT(ctrl_current_tau_s, 0.0, 0.01, false, "s",
-        "current-loop time constant declared in the configuration (0: ideal; the plant's is plant_current_tau_s)"),
+        "current-loop time constant declared in the configuration (0: ideal; the plant's is "
+        "plant_current_tau_s)"),
 };
 
 #define N_PARAMS (sizeof k_params / sizeof k_params[0])
@@ -243,8 +258,8 @@ static void whole_leg_male(double *inertia_kgm2, double *mgl_nm)
     const double body_kg = 85.0, height_m = 1.738, g = 9.80665;
     const struct {
         double mass, length, com, rg;
-    } seg[3] = {{0.100, 0.245, 0.433, 0.323}, {0.0465, 0.246, 0.433, 0.302},
-                {0.0145, 0.152, 0.50, 0.475}};
+    } seg[3] = {
+        {0.100, 0.245, 0.433, 0.323}, {0.0465, 0.246, 0.433, 0.302}, {0.0145, 0.152, 0.50, 0.475}};
     const double ankle_height = 0.039 * height_m;
     /* distance of each segment's centre of mass from the hip */
     const double l_thigh = seg[0].length * height_m, l_shank = seg[1].length * height_m;
@@ -761,13 +776,12 @@ int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
                 p->stable_hold_window_s, p->stable_hold_s);
         return FJA_ERR_RANGE;
     }
-    const uint32_t extra = p->p5_delay_ticks > p->p6_max_delay_ticks ? p->p5_delay_ticks
-                                                                     : p->p6_max_delay_ticks;
+    const uint32_t extra =
+        p->p5_delay_ticks > p->p6_max_delay_ticks ? p->p5_delay_ticks : p->p6_max_delay_ticks;
     if (p->delay_ticks + p->ctrl_delay_ticks + extra > SIM_LOOP_MAX_DELAY) {
-        set_err(err, err_len,
-                "delay_ticks + ctrl_delay_ticks + the P5/P6 delays (%u) exceed %u ticks",
-                (unsigned)(p->delay_ticks + p->ctrl_delay_ticks + extra),
-                (unsigned)SIM_LOOP_MAX_DELAY);
+        set_err(
+            err, err_len, "delay_ticks + ctrl_delay_ticks + the P5/P6 delays (%u) exceed %u ticks",
+            (unsigned)(p->delay_ticks + p->ctrl_delay_ticks + extra), (unsigned)SIM_LOOP_MAX_DELAY);
         return FJA_ERR_RANGE;
     }
     /* The grid is bounded (SIM_P3_MAX_POINTS in sim_protocols.h: 256). */
@@ -880,10 +894,10 @@ void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_p
     const double amp[SIM_PLANT_ENC_HARMONICS] = {
         p->enc_err_h1_counts, p->enc_err_h2_counts, p->enc_err_h3_counts, p->enc_err_h4_counts,
         p->enc_err_h5_counts, p->enc_err_h6_counts, p->enc_err_h7_counts, p->enc_err_h8_counts};
-    const double ph[SIM_PLANT_ENC_HARMONICS] = {
-        p->enc_err_h1_phase_deg, p->enc_err_h2_phase_deg, p->enc_err_h3_phase_deg,
-        p->enc_err_h4_phase_deg, p->enc_err_h5_phase_deg, p->enc_err_h6_phase_deg,
-        p->enc_err_h7_phase_deg, p->enc_err_h8_phase_deg};
+    const double ph[SIM_PLANT_ENC_HARMONICS] = {p->enc_err_h1_phase_deg, p->enc_err_h2_phase_deg,
+                                                p->enc_err_h3_phase_deg, p->enc_err_h4_phase_deg,
+                                                p->enc_err_h5_phase_deg, p->enc_err_h6_phase_deg,
+                                                p->enc_err_h7_phase_deg, p->enc_err_h8_phase_deg};
     for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
         cfg->joint_err_counts[k] = amp[k];
         cfg->joint_err_phase_rad[k] = ph[k] * (FJA_TWO_PI / 360.0);

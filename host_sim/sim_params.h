@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_params.h - every setting of the simulation runner, from defaults, a
  * plain-text parameter file and the command line.
@@ -114,11 +115,12 @@ typedef struct {
     double enc_err_h5_counts, enc_err_h6_counts, enc_err_h7_counts, enc_err_h8_counts;
     double enc_err_h1_phase_deg, enc_err_h2_phase_deg, enc_err_h3_phase_deg, enc_err_h4_phase_deg;
     double enc_err_h5_phase_deg, enc_err_h6_phase_deg, enc_err_h7_phase_deg, enc_err_h8_phase_deg;
-    /* joint-encoder calibration of the firmware (docs/controller.md, "Joint-encoder calibration") */
-    uint32_t cal_oracle;   /* 1: the firmware is given the simulator's true error */
-    double cal_speed_rad_s; /* the calibration run's rotation speed (protocol CAL) */
-    uint32_t cal_revolutions; /* its measured revolutions (0: the firmware's default) */
-    double cal_link_inertia_kgm2;   /* the bare output link of the calibration run */
+    /* joint-encoder calibration of the firmware (docs/controller.md, "Joint-encoder calibration")
+     */
+    uint32_t cal_oracle;          /* 1: the firmware is given the simulator's true error */
+    double cal_speed_rad_s;       /* the calibration run's rotation speed (protocol CAL) */
+    uint32_t cal_revolutions;     /* its measured revolutions (0: the firmware's default) */
+    double cal_link_inertia_kgm2; /* the bare output link of the calibration run */
     double cal_link_damping_nms_rad;
     /* not keys: a calibration for the firmware (the CAL protocol's fitted
      * one); used when fw_cal_given, else cal_oracle decides */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_proto_util.c - helpers shared by the protocol modules.
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_proto_util.h - helpers shared by the protocol modules (internal to
  * host_sim; not part of the fja_sim_core interface).
@@ -33,12 +34,12 @@ void sim_start_steady_motion(sim_loop_t *l, sim_control_t control, double theta_
 
 /** Averages over the window of sim_run_zero_torque_window (0 when it is empty). */
 typedef struct {
-    double tau_a_mean;        /**< mean of tau_A */
-    double tau_a_mean_sq;     /**< mean of tau_A^2 */
-    double tau_a_ac_rms;      /**< RMS of tau_A about its mean */
-    double read_err_mean_rad; /**< mean of the joint reading's quantisation error */
+    double tau_a_mean;              /**< mean of tau_A */
+    double tau_a_mean_sq;           /**< mean of tau_A^2 */
+    double tau_a_ac_rms;            /**< RMS of tau_A about its mean */
+    double read_err_mean_rad;       /**< mean of the joint reading's quantisation error */
     double motor_read_err_mean_rad; /**< mean of the motor reading's quantisation error */
-    sim_effort_t effort;      /**< the motor torque command over the window */
+    sim_effort_t effort;            /**< the motor torque command over the window */
 } sim_window_t;
 
 /** Whether the tick of s was at the current limit (see sim_protocols.h). */

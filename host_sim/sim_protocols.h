@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_protocols.h - the evaluation protocols P1-P6 of docs/protocols.md, run
  * against the plant with the real firmware (sim_loop.h).
@@ -107,16 +108,16 @@
 extern "C" {
 #endif
 
-#define SIM_P1_POINTS     10u
-#define SIM_P1_MAX_PHASES 16u
-#define SIM_P2_HOLDS      9u
-#define SIM_P2_MAX_PLACES 8u
-#define SIM_P3_MAX_POINTS 256u
-#define SIM_P3_CASES      5u
-#define SIM_P5_MAX_RUNS   24u
-#define SIM_P5_MAX_SEEDS  16u
-#define SIM_P6_MAX_DELAY  8u
-#define SIM_P6_CASES      2u
+#define SIM_P1_POINTS      10u
+#define SIM_P1_MAX_PHASES  16u
+#define SIM_P2_HOLDS       9u
+#define SIM_P2_MAX_PLACES  8u
+#define SIM_P3_MAX_POINTS  256u
+#define SIM_P3_CASES       5u
+#define SIM_P5_MAX_RUNS    24u
+#define SIM_P5_MAX_SEEDS   16u
+#define SIM_P6_MAX_DELAY   8u
+#define SIM_P6_CASES       2u
 #define SIM_EFFORT_CLASSES 3u /* ankle, knee, hip: the classes P1 and P4 report effort for */
 
 /** The i-th class of the effort reports (ankle, knee, hip), i < SIM_EFFORT_CLASSES. */
@@ -139,7 +140,7 @@ typedef struct {
     double clip_frac;        /**< ticks at the current limit / window ticks */
     uint64_t clip_ticks;
     uint64_t ticks;
-    double var_sum;  /**< sum over windows of variance x ticks (for merging) */
+    double var_sum; /**< sum over windows of variance x ticks (for merging) */
 } sim_effort_t;
 
 /** Start an effort record (all zero). */
@@ -159,12 +160,12 @@ typedef struct {
 typedef struct {
     sim_control_t control;
     size_t n_phases;
-    double theta0_rad[SIM_P1_MAX_PHASES];   /**< start angle of each phase */
+    double theta0_rad[SIM_P1_MAX_PHASES]; /**< start angle of each phase */
     double omega_rad_s[SIM_P1_POINTS];
-    double tau_r_nm[SIM_P1_POINTS];         /**< mean resistive torque -tau_A, mean over phases */
-    double a1, a2, a3;                      /**< means of the per-phase fits */
-    double a2_worst, a3_worst;              /**< largest |a2|, |a3| over the phases (>= 0) */
-    double phase_a[SIM_P1_MAX_PHASES][3];   /**< each phase's fit */
+    double tau_r_nm[SIM_P1_POINTS];       /**< mean resistive torque -tau_A, mean over phases */
+    double a1, a2, a3;                    /**< means of the per-phase fits */
+    double a2_worst, a3_worst;            /**< largest |a2|, |a3| over the phases (>= 0) */
+    double phase_a[SIM_P1_MAX_PHASES][3]; /**< each phase's fit */
     /* The encoder floor: -k times the mean error of the joint reading over
      * each window, and its fit.  A motor that followed the reading exactly
      * (any controller whose joint path is a linear filter of unit DC gain)
@@ -244,7 +245,7 @@ typedef struct {
 } sim_p3_point_t;
 
 typedef struct {
-    char name[16]; /**< the case's name (a copy: the result holds no pointers) */
+    char name[16];         /**< the case's name (a copy: the result holds no pointers) */
     sim_joint_class_t cls; /**< the class whose design it ran */
     size_t n_points;
     sim_p3_point_t points[SIM_P3_MAX_POINTS];
@@ -293,12 +294,12 @@ int sim_p4_run_rows(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv);
 
 /* ---- the stability verdict of P5 and P6 ---- */
 typedef struct {
-    sim_health_t health;    /**< of every run the verdict covers */
-    double hold_ac_rms_nm;  /**< AC RMS of tau_A, last part of the grounded zero-torque hold */
+    sim_health_t health;      /**< of every run the verdict covers */
+    double hold_ac_rms_nm;    /**< AC RMS of tau_A, last part of the grounded zero-torque hold */
     uint64_t hold_clip_ticks; /**< ticks at the current limit in that window */
-    double p4_clip_frac;    /**< fraction of P4 (full) ticks at the current limit */
-    double p4_ratio;        /**< P4 rms_full / rms_none */
-    double p4_cmd_rms_nm;   /**< P4 (full) command AC RMS */
+    double p4_clip_frac;      /**< fraction of P4 (full) ticks at the current limit */
+    double p4_ratio;          /**< P4 rms_full / rms_none */
+    double p4_cmd_rms_nm;     /**< P4 (full) command AC RMS */
     /** the ring-down: time from the step until |tau_A - tau_des| stays
      * below stable_ringdown_band_nm to the end of the window; NAN when it
      * is still outside the band at the window's end (never settles) */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_report.c - text, JSON and CSV output of the protocol results.
  */
@@ -29,8 +30,8 @@ static void json_key_num(FILE *out, const char *key, double v, bool comma)
 }
 
 /* A JSON array of n objects {"<kx>": x[i], "<ky>": y[i]}. */
-static void json_pairs(FILE *out, const char *kx, const double *x, const char *ky,
-                       const double *y, size_t n)
+static void json_pairs(FILE *out, const char *kx, const double *x, const char *ky, const double *y,
+                       size_t n)
 {
     fputc('[', out);
     for (size_t i = 0; i < n; ++i) {
@@ -74,23 +75,26 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
           out);
     for (size_t i = 0; i < 3u; ++i) {
         const sim_p1_row_t *row = &r->rows[i];
-        fprintf(out,
-                "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | % .4e  % .4e  % .4e  fault 0x%x\n",
-                sim_control_name(row->control), row->a1, row->a2, row->a3, row->a2_worst,
-                row->a3_worst, k_paper_p1[i][0], k_paper_p1[i][1], k_paper_p1[i][2],
-                (unsigned)row->health.fault);
+        fprintf(
+            out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | % .4e  % .4e  % .4e  fault 0x%x\n",
+            sim_control_name(row->control), row->a1, row->a2, row->a3, row->a2_worst, row->a3_worst,
+            k_paper_p1[i][0], k_paper_p1[i][1], k_paper_p1[i][2], (unsigned)row->health.fault);
     }
-    fprintf(out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | the joint reading's own mean error,\n",
+    fprintf(out,
+            "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | the joint reading's own mean error,\n",
             "floor", full->floor_a1, full->floor_a2, full->floor_a3, full->floor_a2_worst,
             full->floor_a3_worst);
     fputs("                                                                               | "
           "-k <th_read - th_h>: a motor that followed the reading exactly shows this row\n",
           out);
     const sim_p1_fit_t *mf = &full->motor_floor, *own = &full->own;
-    fprintf(out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | the motor reading's, k <th_m,read - th_m>\n",
-            "mfloor", mf->a1, mf->a2, mf->a3, mf->a2_worst, mf->a3_worst);
-    fprintf(out, "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | full less both floors, per phase: "
-                 "the controller's own part\n",
+    fprintf(
+        out,
+        "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | the motor reading's, k <th_m,read - th_m>\n",
+        "mfloor", mf->a1, mf->a2, mf->a3, mf->a2_worst, mf->a3_worst);
+    fprintf(out,
+            "  %-8s % .4e  % .4e  % .4e    %.3e   %.3e  | full less both floors, per phase: "
+            "the controller's own part\n",
             "own", own->a1, own->a2, own->a3, own->a2_worst, own->a3_worst);
     fprintf(out,
             "  full controller's motor torque command: AC RMS %.3f N m (worst window %.3f N m), "
@@ -122,16 +126,19 @@ void sim_report_p1_text(FILE *out, const sim_p1_result_t *r)
 
 void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
 {
-    fprintf(out, "P2 linearity, grounded joint (Fig. 8): tau_A against tau_des, at %zu places "
-                 "within a joint count\n",
+    fprintf(out,
+            "P2 linearity, grounded joint (Fig. 8): tau_A against tau_des, at %zu places "
+            "within a joint count\n",
             r->n_places);
     for (size_t j = 0; j < r->n_places; ++j) {
         const sim_p2_place_t *pl = &r->places[j];
-        fprintf(out, "  at %6.3f counts: slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f\n",
+        fprintf(out,
+                "  at %6.3f counts: slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f\n",
                 pl->place_counts, pl->slope, pl->offset, pl->max_dev, pl->r2);
     }
-    fprintf(out, "  worst:           slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f  "
-                 "fault 0x%x\n",
+    fprintf(out,
+            "  worst:           slope %.6f  offset % .3e N m  max_dev %.3e N m  R^2 %.7f  "
+            "fault 0x%x\n",
             r->slope, r->offset, r->max_dev, r->r2, (unsigned)r->health.fault);
     fputs("  tau_des:", out);
     for (size_t i = 0; i < SIM_P2_HOLDS; ++i) {
@@ -149,8 +156,8 @@ void sim_report_p2_text(FILE *out, const sim_p2_result_t *r)
 static void p3_case_text(FILE *out, const sim_p3_case_t *c)
 {
     fprintf(out, "  %-9s %-8s % 8.3f  % 8.2f  %7.2f%s  % 7.2f  ", c->name,
-            sim_joint_class_name(c->cls), c->max_gain_db_8hz,
-            c->max_lag_deg_8hz, c->bw_3db_hz, c->bw_beyond_grid ? "+" : " ", c->peak_db);
+            sim_joint_class_name(c->cls), c->max_gain_db_8hz, c->max_lag_deg_8hz, c->bw_3db_hz,
+            c->bw_beyond_grid ? "+" : " ", c->peak_db);
     if (isnan(c->sat_limit_hz)) {
         fputs("   none ", out);
     } else {
@@ -183,8 +190,9 @@ void sim_report_p4_text(FILE *out, const sim_p4_result_t *r)
     fprintf(out, "  none %.4e N m   full %.4e N m   ratio %.3e   fault 0x%x/0x%x\n", r->rms_none,
             r->rms_full, r->rms_none > 0.0 ? r->rms_full / r->rms_none : (double)NAN,
             (unsigned)r->health_none.fault, (unsigned)r->health_full.fault);
-    fprintf(out, "  full controller's motor torque command: AC RMS %.3f N m, at the current limit "
-                 "%.4f %% of the ticks\n",
+    fprintf(out,
+            "  full controller's motor torque command: AC RMS %.3f N m, at the current limit "
+            "%.4f %% of the ticks\n",
             r->effort_full.cmd_rms_nm, 100.0 * r->effort_full.clip_frac);
     fputs("  the same with each class's design:", out);
     for (size_t i = 0; i < SIM_EFFORT_CLASSES; ++i) {
@@ -231,17 +239,17 @@ void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t 
                     run->a2_worst, run->a3_worst, 100.0 * run->p4_ratio_worst);
         }
     }
-    fprintf(out,
-            "  (stable: no fault, tau_A finite and below %.3g N m, zero-torque hold on the grounded "
-            "joint:\n   AC RMS of tau_A over its last %.3g s <= %.3g N m with no tick at the "
-            "current limit, P4 at the limit <= %.3g %%;\n   ring-down without F_c and d_0: a "
-            "%.3g N m step, |tau_A - tau_des| below %.3g N m within %.3g s and to the end of a "
-            "%.3g s window;\n   noise: mean over the seeds, stable if "
-            "every seed is; '+': bandwidth beyond the grid)\n",
-            prm->stable_tau_bound_nm, prm->stable_hold_window_s, prm->stable_ring_rms_nm,
-            100.0 * prm->stable_p4_clip_frac, prm->stable_ringdown_step_nm,
-            prm->stable_ringdown_band_nm, prm->stable_ringdown_within_s,
-            prm->stable_ringdown_window_s);
+    fprintf(
+        out,
+        "  (stable: no fault, tau_A finite and below %.3g N m, zero-torque hold on the grounded "
+        "joint:\n   AC RMS of tau_A over its last %.3g s <= %.3g N m with no tick at the "
+        "current limit, P4 at the limit <= %.3g %%;\n   ring-down without F_c and d_0: a "
+        "%.3g N m step, |tau_A - tau_des| below %.3g N m within %.3g s and to the end of a "
+        "%.3g s window;\n   noise: mean over the seeds, stable if "
+        "every seed is; '+': bandwidth beyond the grid)\n",
+        prm->stable_tau_bound_nm, prm->stable_hold_window_s, prm->stable_ring_rms_nm,
+        100.0 * prm->stable_p4_clip_frac, prm->stable_ringdown_step_nm,
+        prm->stable_ringdown_band_nm, prm->stable_ringdown_within_s, prm->stable_ringdown_window_s);
 }
 
 void sim_report_p6_text(FILE *out, const sim_p6_result_t *r)
@@ -528,10 +536,11 @@ void sim_report_p3_csv(FILE *out, const sim_p3_case_t *c)
 
 void sim_report_cal_text(FILE *out, const sim_cal_result_t *r)
 {
-    fprintf(out, "CAL  joint-encoder calibration: %s after %.1f s, residual %.4f counts RMS, "
-                 "largest coefficient error %.2e counts, largest |tau_A| %.3f N m\n",
-            sim_cal_state_name(r->state), r->duration_s, r->residual_counts,
-            r->coef_err_max_counts, r->max_abs_tau_nm);
+    fprintf(out,
+            "CAL  joint-encoder calibration: %s after %.1f s, residual %.4f counts RMS, "
+            "largest coefficient error %.2e counts, largest |tau_A| %.3f N m\n",
+            sim_cal_state_name(r->state), r->duration_s, r->residual_counts, r->coef_err_max_counts,
+            r->max_abs_tau_nm);
     fputs("  k   true cos   true sin    fit cos    fit sin  (counts)\n", out);
     for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
         fprintf(out, "  %zu %10.5f %10.5f %10.5f %10.5f\n", k + 1u, r->true_cos[k], r->true_sin[k],
@@ -543,11 +552,12 @@ void sim_report_cal_text(FILE *out, const sim_cal_result_t *r)
     for (int c = 0; c < (int)SIM_CAL_CASES; ++c) {
         const sim_cal_figures_t *f = &r->fig[c];
         fprintf(out, "  %-12s %11.3e %11.3e %11.3e %11.3e %11.3e %8.3f %12.5f\n",
-                sim_cal_case_name((sim_cal_case_t)c), f->a1, f->a2, f->a3, f->a2_worst,
-                f->a3_worst, f->cmd_rms, f->p4_rms_full);
+                sim_cal_case_name((sim_cal_case_t)c), f->a1, f->a2, f->a3, f->a2_worst, f->a3_worst,
+                f->cmd_rms, f->p4_rms_full);
     }
-    fprintf(out, "  calibrated / ideal: |a2| %.3f, a2_worst %.3f, a3_worst %.3f, P4 %.3f "
-                 "(target <= 1.5)\n",
+    fprintf(out,
+            "  calibrated / ideal: |a2| %.3f, a2_worst %.3f, a3_worst %.3f, P4 %.3f "
+            "(target <= 1.5)\n",
             r->ratio_a2, r->ratio_a2_worst, r->ratio_a3_worst, r->ratio_p4);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_report.h - printing the protocol results: a readable table with the
  * paper's figures beside ours, one JSON object per protocol per line (keys

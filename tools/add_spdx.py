@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """add_spdx.py [FILE...]: put the SPDX line on the project's source files that lack it.
 
 Without arguments, every file tests/build/check_spdx.sh checks.  The line goes

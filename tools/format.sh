@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # tools/format.sh [FILE...]: format the C and C++ sources in place with the
 # clang-format of tools/setup.sh (version 14) and .clang-format.  Without
 # arguments: every file that build.format checks (firmware/, hal/,

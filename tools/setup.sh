@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # tools/setup.sh: the first command of the quick start.
 #
 #   tools/setup.sh              install the Debian packages, build the host
@@ -40,7 +41,7 @@ packages=(
 )
 
 usage() {
-    sed -n '2,9s/^# \{0,1\}//p' "$0"
+    sed -n '3,10s/^# \{0,1\}//p' "$0"
 }
 
 say() { printf '== setup: %s\n' "$*"; }

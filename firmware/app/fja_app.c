@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_app.c - the application step (see fja_app.h): configuration, init,
  * and the tick that ties the encoder front ends (fja_enc.c), the command

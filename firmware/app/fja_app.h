@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_app.h - the application step that the 1 kHz control interrupt calls.
  *
@@ -272,8 +273,8 @@ typedef enum {
 #define FJA_APP_CAL_DAMPING_NMS      0.5f
 /** START_CAL: hold before and after the rotation, s; set-point travel before and after the
  * measured revolution, rad. */
-#define FJA_APP_CAL_HOLD_S     0.5f
-#define FJA_APP_CAL_LEAD_RAD   0.25f
+#define FJA_APP_CAL_HOLD_S   0.5f
+#define FJA_APP_CAL_LEAD_RAD 0.25f
 
 typedef struct {
     fja_cmd_kind_t kind;
@@ -290,11 +291,11 @@ typedef struct {
      * has one kind): fja_cmd_t is zeroed per decoded frame on the tick. */
     union {
         struct {
-            fja_ident_kind_t ident_kind;    /**< FJA_IDENT_PRBS or FJA_IDENT_CHIRP */
-            float ident_amplitude_a;        /**< > 0; |bias| + amplitude <= 50 % of the current limit */
-            float ident_duration_s;         /**< one tick .. 3600 s */
-            float ident_bias_a;             /**< constant offset (0: none) */
-            uint8_t ident_prbs_order;       /**< PRBS register bits 3..31 (0: default 11) */
+            fja_ident_kind_t ident_kind; /**< FJA_IDENT_PRBS or FJA_IDENT_CHIRP */
+            float ident_amplitude_a;  /**< > 0; |bias| + amplitude <= 50 % of the current limit */
+            float ident_duration_s;   /**< one tick .. 3600 s */
+            float ident_bias_a;       /**< constant offset (0: none) */
+            uint8_t ident_prbs_order; /**< PRBS register bits 3..31 (0: default 11) */
             uint16_t ident_prbs_hold_ticks; /**< PRBS ticks per bit (0: default 25) */
             uint32_t ident_prbs_seed;       /**< PRBS initial register (0: default 1) */
             float ident_chirp_f0_hz;        /**< CHIRP start; with f1 = 0 it must be 0 too */
@@ -308,8 +309,8 @@ typedef struct {
                                           (FJA_APP_CAL_REVOLUTIONS), at most 16 */
         };
     };
-    uint16_t param_index;           /**< PARAM_READ / PARAM_WRITE (fja_params.h indices) */
-    uint32_t param_value;           /**< PARAM_WRITE: the record bits; PARAM_READ: the answer */
+    uint16_t param_index; /**< PARAM_READ / PARAM_WRITE (fja_params.h indices) */
+    uint32_t param_value; /**< PARAM_WRITE: the record bits; PARAM_READ: the answer */
 } fja_cmd_t;
 
 /** Where an identification stands (telemetry). */
@@ -346,24 +347,24 @@ typedef struct {
     uint32_t ident_tick;         /**< IDENT ticks run so far in the present/last sequence */
     uint32_t ident_length_ticks; /**< length of the present/last sequence */
     /* Supervision. */
-    uint32_t fault_causes;      /**< latched causes, bit (1 << fja_fault_t) */
+    uint32_t fault_causes;  /**< latched causes, bit (1 << fja_fault_t) */
     fja_fault_t fault_code; /**< first cause latched since the last clear, NONE if none */
-    uint32_t fault_tick;        /**< ticks at which it latched */
-    float fault_value;          /**< its value (see fja_fault_t) */
+    uint32_t fault_tick;    /**< ticks at which it latched */
+    float fault_value;      /**< its value (see fja_fault_t) */
     uint32_t fault_count[FJA_FAULT_COUNT_]; /**< latchings per cause since init */
-    uint32_t warnings;                          /**< FJA_APP_WARN_* */
-    uint32_t deadline_misses;         /**< tick intervals off by more than 50 % since init */
-    uint32_t last_interval_us;        /**< time since the previous step */
-    float peak_joint_rate_rad_s;      /**< largest joint-jump figure since init (margins) */
-    float peak_deflection_rate_rad_s; /**< largest deflection-rate figure since init */
-    float peak_dob_nm;                /**< largest |DOB estimate - k theta_h| checked since init */
+    uint32_t warnings;                      /**< FJA_APP_WARN_* */
+    uint32_t deadline_misses;               /**< tick intervals off by more than 50 % since init */
+    uint32_t last_interval_us;              /**< time since the previous step */
+    float peak_joint_rate_rad_s;            /**< largest joint-jump figure since init (margins) */
+    float peak_deflection_rate_rad_s;       /**< largest deflection-rate figure since init */
+    float peak_dob_nm; /**< largest |DOB estimate - k theta_h| checked since init */
     /* Joint-encoder calibration (fja_app_cal_result has the coefficients). */
-    fja_cal_state_t cal_state;  /**< where the last START_CAL stands */
-    uint32_t cal_tick;          /**< ticks of the present/last run so far */
-    uint32_t cal_length_ticks;  /**< its planned length */
-    float cal_residual_counts;  /**< RMS of the bin means about the fit (FJA_CAL_DONE/REJ_FIT) */
-    float cal_max_dev_counts;   /**< largest sample's distance from the first */
-    bool cal_staged;            /**< the result was written to the staged configuration */
+    fja_cal_state_t cal_state; /**< where the last START_CAL stands */
+    uint32_t cal_tick;         /**< ticks of the present/last run so far */
+    uint32_t cal_length_ticks; /**< its planned length */
+    float cal_residual_counts; /**< RMS of the bin means about the fit (FJA_CAL_DONE/REJ_FIT) */
+    float cal_max_dev_counts;  /**< largest sample's distance from the first */
+    bool cal_staged;           /**< the result was written to the staged configuration */
 } fja_app_telemetry_t;
 
 struct fja_params_store;
@@ -556,9 +557,9 @@ int fja_app_param_read(const fja_app_t *app, uint16_t index, uint32_t *value);
  * START_IDENT are refused (FJA_ERR_STATE): on a single-bank flash (the
  * STM32F405) an erase stalls every instruction fetch, the control interrupt's
  * too, so the drive must be off for its whole length.  The interval after a
- * save is not checked against the deadline (the core may have stalled).  It must not run concurrently with itself; it may run between or
- * during ticks (it touches only the staged configuration and the store,
- * which the step does not, and the two flags).
+ * save is not checked against the deadline (the core may have stalled).  It must not run
+ * concurrently with itself; it may run between or during ticks (it touches only the staged
+ * configuration and the store, which the step does not, and the two flags).
  */
 bool fja_app_service(fja_app_t *app);
 

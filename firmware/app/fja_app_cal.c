@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_app_cal.c - the application's joint-encoder calibration run (see
  * fja_app.h, "Joint-encoder calibration"; the measurement and the fit are
@@ -78,8 +79,7 @@ int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
     const uint32_t revs =
         cmd->cal_revolutions != 0u ? cmd->cal_revolutions : FJA_APP_CAL_REVOLUTIONS;
     if (av < FJA_APP_CAL_SPEED_MIN_RAD_S || av > FJA_APP_CAL_SPEED_MAX_RAD_S ||
-        revs > FJA_APP_CAL_REVOLUTIONS_MAX ||
-        !app->defl.exact ||
+        revs > FJA_APP_CAL_REVOLUTIONS_MAX || !app->defl.exact ||
         fja_cal_u64_to_float(cfg->joint_enc.modulus) != cfg->joint_enc.counts_per_rev) {
         return FJA_ERR_RANGE;
     }
@@ -153,7 +153,7 @@ void fja_app_cal_before_ctrl(fja_app_t *app, uint32_t joint_raw, bool sensors_ok
     const uint32_t p = FJA_APP_CAL_DITHER_TICKS;
     const float ph = (float)(m % p);
     const float half = 0.5f * (float)p;
-    const float q_int = (ph < half) ? 0.5f * ph * (ph - half)              /* <= 0 */
+    const float q_int = (ph < half) ? 0.5f * ph * (ph - half)               /* <= 0 */
                                     : 0.5f * (ph - half) * ((float)p - ph); /* >= 0 */
     const float dither = FJA_APP_CAL_DITHER * q_int / (0.25f * (float)p);
     app->cmd.sp.imp_setpoint_rad = run->theta0_rad + ((float)m + dither) * run->step_rad;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_app_cmd.c - the application's command handling (see fja_app.h):
  * fja_app_command, the received frames and their ERROR replies, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_app_internal.h - what the application's own files share (fja_app.c,
  * fja_app_sup.c, fja_app_cmd.c, fja_app_cal.c); not part of the API.  Every

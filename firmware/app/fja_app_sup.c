@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_app_sup.c - the application's supervision (see fja_app.h,
  * "Supervision"): the fault latch with its codes, counters and FAULT
@@ -181,8 +182,7 @@ void fja_app_sup_ctrl(fja_app_t *app, fja_ctrl_out_t *out, uint32_t fault_before
     const fja_app_cfg_t *cfg = app->cfg;
     const uint32_t fresh = out->fault & ~fault_before;
     if ((fresh & FJA_FAULT_BIT_DEFLECTION) != 0u) {
-        fja_app_trip(app, FJA_FAULT_DEFLECTION,
-                     out->tau_a_nm / cfg->ctrl.design.stiffness_nm_rad);
+        fja_app_trip(app, FJA_FAULT_DEFLECTION, out->tau_a_nm / cfg->ctrl.design.stiffness_nm_rad);
     }
     if ((fresh & FJA_FAULT_BIT_VELOCITY) != 0u) {
         fja_app_trip(app, FJA_FAULT_VELOCITY, app->sup.motor_rate_rad_s);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_cal.c - joint-encoder calibration: the correction table and the
  * measurement's fit (see fja_cal.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_cal.h - the joint encoder's periodic-error calibration: applying it in
  * the angle conversion, and measuring it against the motor encoder.
@@ -135,23 +136,23 @@ static inline float fja_cal_error_counts(const fja_cal_t *cal, uint32_t raw)
 
 /** Where a measurement stands, and why it was refused (fja_cal_acc_fit). */
 typedef enum {
-    FJA_CAL_IDLE = 0,            /**< none since init */
-    FJA_CAL_RUNNING = 1,         /**< rotating and collecting */
-    FJA_CAL_DONE = 2,            /**< fitted and accepted */
-    FJA_CAL_REJ_COVERAGE = 3,    /**< a bin had too few samples: the revolution was not covered */
-    FJA_CAL_REJ_DEFLECTION = 4,  /**< a sample strayed too far: something attached or held */
-    FJA_CAL_REJ_FIT = 5,         /**< a harmonic too large, or the residual too large */
-    FJA_CAL_STOPPED = 6,         /**< stopped by a command */
-    FJA_CAL_ABORTED = 7          /**< a fault latched during the run */
+    FJA_CAL_IDLE = 0,           /**< none since init */
+    FJA_CAL_RUNNING = 1,        /**< rotating and collecting */
+    FJA_CAL_DONE = 2,           /**< fitted and accepted */
+    FJA_CAL_REJ_COVERAGE = 3,   /**< a bin had too few samples: the revolution was not covered */
+    FJA_CAL_REJ_DEFLECTION = 4, /**< a sample strayed too far: something attached or held */
+    FJA_CAL_REJ_FIT = 5,        /**< a harmonic too large, or the residual too large */
+    FJA_CAL_STOPPED = 6,        /**< stopped by a command */
+    FJA_CAL_ABORTED = 7         /**< a fault latched during the run */
 } fja_cal_state_t;
 
 /** A measurement in progress (RAM, ~660 bytes). */
 typedef struct {
-    float bin_scale;        /**< FJA_CAL_BINS / modulus */
-    float ref_counts;       /**< the first sample */
+    float bin_scale;  /**< FJA_CAL_BINS / modulus */
+    float ref_counts; /**< the first sample */
     bool have_ref;
-    bool strayed;           /**< some sample was further than FJA_CAL_MAX_DEV_COUNTS from ref */
-    float max_dev_counts;   /**< largest |sample - ref| */
+    bool strayed;         /**< some sample was further than FJA_CAL_MAX_DEV_COUNTS from ref */
+    float max_dev_counts; /**< largest |sample - ref| */
     float bin_ref[FJA_CAL_BINS]; /**< each bin's first sample - ref (keeps the sums small) */
     float sum[FJA_CAL_BINS];     /**< sum of (sample - ref - bin_ref) per bin */
     uint16_t n[FJA_CAL_BINS];    /**< samples per bin; a full bin takes no more (its mean is
@@ -175,8 +176,7 @@ void fja_cal_acc_add(fja_cal_acc_t *acc, uint32_t raw, float err_counts);
  * bin means and the fitted curve afterwards).  Interrupt-safe: no sin or
  * cos (rotations), about 3,000 float operations, no large locals.
  */
-fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *out,
-                                float *residual_rms_counts);
+fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *out, float *residual_rms_counts);
 
 #ifdef __cplusplus
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_proto.c - encode and decode the frames of fja_can_proto.h.
  *
@@ -182,18 +183,12 @@ static int check_frame(const fja_hal_can_frame_t *f)
  * drive-link frames, unassigned): one table look-up per received frame
  * instead of two switches. */
 static const uint8_t command_dlc_plus1[32] = {
-    [FJA_CAN_FN_SET_MODE] = 1u + 1u,
-    [FJA_CAN_FN_SET_TORQUE] = 1u + 4u,
-    [FJA_CAN_FN_SET_IMPEDANCE] = 1u + 8u,
-    [FJA_CAN_FN_CLEAR_FAULT] = 1u + 0u,
-    [FJA_CAN_FN_SET_STRUCTURE] = 1u + 1u,
-    [FJA_CAN_FN_STOP_IDENT] = 1u + 0u,
-    [FJA_CAN_FN_START_IDENT] = 1u + 8u,
-    [FJA_CAN_FN_HEARTBEAT] = 1u + 0u,
-    [FJA_CAN_FN_ARM_IDENT] = 1u + 2u,
-    [FJA_CAN_FN_PARAM_READ] = 1u + 2u,
-    [FJA_CAN_FN_PARAM_WRITE] = 1u + 6u,
-    [FJA_CAN_FN_PARAM_CMD] = 1u + 1u,
+    [FJA_CAN_FN_SET_MODE] = 1u + 1u,      [FJA_CAN_FN_SET_TORQUE] = 1u + 4u,
+    [FJA_CAN_FN_SET_IMPEDANCE] = 1u + 8u, [FJA_CAN_FN_CLEAR_FAULT] = 1u + 0u,
+    [FJA_CAN_FN_SET_STRUCTURE] = 1u + 1u, [FJA_CAN_FN_STOP_IDENT] = 1u + 0u,
+    [FJA_CAN_FN_START_IDENT] = 1u + 8u,   [FJA_CAN_FN_HEARTBEAT] = 1u + 0u,
+    [FJA_CAN_FN_ARM_IDENT] = 1u + 2u,     [FJA_CAN_FN_PARAM_READ] = 1u + 2u,
+    [FJA_CAN_FN_PARAM_WRITE] = 1u + 6u,   [FJA_CAN_FN_PARAM_CMD] = 1u + 1u,
     [FJA_CAN_FN_START_CAL] = 1u + 5u,
 };
 
@@ -620,8 +615,8 @@ int fja_can_decode_ident_log(const fja_hal_can_frame_t *frame, uint8_t *node,
 fja_can_reason_t fja_can_reason_of(int err)
 {
     switch (err) {
-#define FJA_CAN_REASON_X_(name, value, code)                                                       \
-    case (code):                                                                                   \
+#define FJA_CAN_REASON_X_(name, value, code) \
+    case (code):                             \
         return FJA_CAN_REASON_##name;
         FJA_CAN_REASON_LIST(FJA_CAN_REASON_X_)
 #undef FJA_CAN_REASON_X_
@@ -633,8 +628,8 @@ fja_can_reason_t fja_can_reason_of(int err)
 int fja_can_reason_err(int reason)
 {
     switch (reason) {
-#define FJA_CAN_REASON_X_(name, value, code)                                                       \
-    case (value):                                                                                  \
+#define FJA_CAN_REASON_X_(name, value, code) \
+    case (value):                            \
         return (code);
         FJA_CAN_REASON_LIST(FJA_CAN_REASON_X_)
 #undef FJA_CAN_REASON_X_

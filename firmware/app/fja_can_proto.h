@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_proto.h - the CAN protocol of one joint (classical CAN, 11-bit ids).
  *
@@ -207,12 +208,12 @@ enum {
  * frame carries the value negated (3, 6..10); fja_can_error_info_t.reason
  * holds it as here.  Rows: (name, value, the fja_err_t it reports).
  */
-#define FJA_CAN_REASON_LIST(X)                                                                     \
-    X(RTR, -3, FJA_ERR_CAN_RTR)                                                                    \
-    X(DLC, -6, FJA_ERR_CAN_DLC)                                                                    \
-    X(NONFINITE, -7, FJA_ERR_NONFINITE)                                                            \
-    X(RANGE, -8, FJA_ERR_RANGE)                                                                    \
-    X(REJECTED, -9, FJA_ERR_CAN_REJECTED)                                                          \
+#define FJA_CAN_REASON_LIST(X)            \
+    X(RTR, -3, FJA_ERR_CAN_RTR)           \
+    X(DLC, -6, FJA_ERR_CAN_DLC)           \
+    X(NONFINITE, -7, FJA_ERR_NONFINITE)   \
+    X(RANGE, -8, FJA_ERR_RANGE)           \
+    X(REJECTED, -9, FJA_ERR_CAN_REJECTED) \
     X(BROADCAST, -10, FJA_ERR_CAN_BROADCAST)
 
 typedef enum {

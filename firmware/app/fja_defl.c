@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_defl.c - exact spring deflection from whole counts (fja_defl.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_defl.h - the motor angle formed from the spring deflection in whole
  * counts, so that theta_m - theta_h carries no float32 cancellation.
@@ -40,10 +41,10 @@ extern "C" {
 
 /** Precomputed multipliers (RAM or flash). */
 typedef struct {
-    bool exact;        /**< the integer path applies */
-    int64_t mult_m;    /**< dir_m L / cpr_m */
-    int64_t mult_h;    /**< dir_h L / cpr_h */
-    float scale_rad;   /**< pi / L */
+    bool exact;      /**< the integer path applies */
+    int64_t mult_m;  /**< dir_m L / cpr_m */
+    int64_t mult_h;  /**< dir_h L / cpr_h */
+    float scale_rad; /**< pi / L */
 } fja_defl_t;
 
 /** Set up from the two encoder configurations (already checked); never fails. */

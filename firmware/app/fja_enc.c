@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_enc.c - the encoder front end (see fja_enc.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_enc.h - the encoder front end: one encoder's raw counter to an angle.
  *
@@ -81,12 +82,12 @@ typedef struct {
     int64_t count;        /* unwrapped count about zero */
     uint32_t raw_prev;    /* last good raw reading */
     uint16_t seq_prev;
-    uint16_t stale;  /* consecutive ticks with an unchanged seq */
-    bool have_prev;  /* a good reading has set the reference */
-    float angle_rad; /* angle of the last good reading */
-    float corr_rad;  /* the calibration's part of it (0 without one) */
+    uint16_t stale;       /* consecutive ticks with an unchanged seq */
+    bool have_prev;       /* a good reading has set the reference */
+    float angle_rad;      /* angle of the last good reading */
+    float corr_rad;       /* the calibration's part of it (0 without one) */
     const fja_cal_t *cal; /* periodic-error correction, or NULL */
-    uint8_t bad;     /* fja_enc_bad_t of the last reading */
+    uint8_t bad;          /* fja_enc_bad_t of the last reading */
 } fja_enc_t;
 
 /** Why the last reading was bad (fja_enc_bad_reason). */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_params.c - configuration records in two flash pages (see fja_params.h).
  */

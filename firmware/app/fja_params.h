@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_params.h - the application's configuration in flash: two pages (A/B),
  * each holding at most one record, the newest valid one wins.
@@ -64,7 +65,7 @@ extern "C" {
  * still read, the calibration taken as none and the other two at their
  * defaults. */
 #define FJA_PARAMS_V1_COUNT 50u
-#define FJA_PARAMS_RECORD  (FJA_PARAMS_HEADER + 4u * FJA_PARAMS_COUNT)
+#define FJA_PARAMS_RECORD   (FJA_PARAMS_HEADER + 4u * FJA_PARAMS_COUNT)
 
 /** What the boot found (fja_params_load; FAULT value of FJA_FAULT_PARAMS). */
 typedef enum {

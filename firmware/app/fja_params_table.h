@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_params_table.h - the parameters of a configuration record
  * (fja_params.h), once: their order is the record's and the index of
@@ -12,17 +13,16 @@
 #define FJA_PARAMS_TABLE_H
 
 /* A filter path of the controller design (p: pr, ph, q). */
-#define FJA_PARAMS_PATH_(X, p)                                                             \
-    X(U8, ctrl.design.p##_order)                                                           \
-    X(U8, ctrl.design.p##_taps)                                                            \
-    X(F32, ctrl.design.p##_hz)                                                             \
-    X(F32, ctrl.design.p##_zeta) X(U8, ctrl.design.p##_extra_poles)                        \
-        X(F32, ctrl.design.p##_extra_hz)
+#define FJA_PARAMS_PATH_(X, p)   \
+    X(U8, ctrl.design.p##_order) \
+    X(U8, ctrl.design.p##_taps)  \
+    X(F32, ctrl.design.p##_hz)   \
+    X(F32, ctrl.design.p##_zeta) X(U8, ctrl.design.p##_extra_poles) X(F32, ctrl.design.p##_extra_hz)
 
 /* An encoder's calibration (e: motor_enc, joint_enc); e names a member,
  * which offsetof cannot take parenthesised. */
 /* NOLINTBEGIN(bugprone-macro-parentheses) */
-#define FJA_PARAMS_ENC_(X, e)                                                              \
+#define FJA_PARAMS_ENC_(X, e) \
     X(MOD, e.modulus) X(F32, e.counts_per_rev) X(I8, e.direction) X(I32, e.zero_counts)
 /* NOLINTEND(bugprone-macro-parentheses) */
 
@@ -38,40 +38,40 @@
 /* clang-format on */
 /* NOLINTEND(bugprone-macro-parentheses) */
 
-#define FJA_PARAMS_TABLE(X)                                                                \
-    X(F32, ctrl.design.inertia_kgm2)                                                       \
-    X(F32, ctrl.design.damping_nms_rad)                                                    \
-    X(F32, ctrl.design.stiffness_nm_rad)                                                   \
-    X(F32, ctrl.design.lq_r)                                                               \
-    FJA_PARAMS_PATH_(X, pr)                                                                \
-    FJA_PARAMS_PATH_(X, ph)                                                                \
-    FJA_PARAMS_PATH_(X, q)                                                                 \
-    X(F32, ctrl.design.period_s)                                                           \
-    X(F32, ctrl.gear_ratio)                                                                \
-    X(F32, ctrl.torque_constant_nm_a)                                                      \
-    X(F32, ctrl.current_max_a)                                                             \
-    X(F32, ctrl.tau_des_max_nm)                                                            \
-    X(F32, ctrl.deflection_max_rad)                                                        \
-    X(F32, ctrl.velocity_max_rad_s)                                                        \
-    X(F32, ctrl.imp_stiffness_max_nm_rad)                                                  \
-    X(F32, ctrl.imp_damping_max_nms)                                                       \
-    X(F32, ctrl.blend_s)                                                                   \
-    X(F32, ctrl.velocity_filter_hz)                                                        \
-    FJA_PARAMS_ENC_(X, motor_enc)                                                          \
-    FJA_PARAMS_ENC_(X, joint_enc)                                                          \
-    X(U16, stale_ticks)                                                                    \
-    X(U8, can_node_id)                                                                     \
-    X(U16, telemetry_div)                                                                  \
-    X(U16, command_timeout_ticks)                                                          \
-    X(F32, joint_speed_max_rad_s)                                                          \
-    X(F32, dob_max_nm)                                                                     \
-    X(U8, deadline_miss_limit)                                                             \
-    X(U16, arm_window_ticks)                                                               \
-    X(BOOL, joint_grounded)                                                                \
-    FJA_PARAMS_CAL_(X, cos_counts)                                                         \
-    FJA_PARAMS_CAL_(X, sin_counts)                                                         \
-    X(U8, ctrl.design.delay_ticks)                                                         \
-    X(F32, ctrl.joint_fuse_hz)                                                             \
+#define FJA_PARAMS_TABLE(X)               \
+    X(F32, ctrl.design.inertia_kgm2)      \
+    X(F32, ctrl.design.damping_nms_rad)   \
+    X(F32, ctrl.design.stiffness_nm_rad)  \
+    X(F32, ctrl.design.lq_r)              \
+    FJA_PARAMS_PATH_(X, pr)               \
+    FJA_PARAMS_PATH_(X, ph)               \
+    FJA_PARAMS_PATH_(X, q)                \
+    X(F32, ctrl.design.period_s)          \
+    X(F32, ctrl.gear_ratio)               \
+    X(F32, ctrl.torque_constant_nm_a)     \
+    X(F32, ctrl.current_max_a)            \
+    X(F32, ctrl.tau_des_max_nm)           \
+    X(F32, ctrl.deflection_max_rad)       \
+    X(F32, ctrl.velocity_max_rad_s)       \
+    X(F32, ctrl.imp_stiffness_max_nm_rad) \
+    X(F32, ctrl.imp_damping_max_nms)      \
+    X(F32, ctrl.blend_s)                  \
+    X(F32, ctrl.velocity_filter_hz)       \
+    FJA_PARAMS_ENC_(X, motor_enc)         \
+    FJA_PARAMS_ENC_(X, joint_enc)         \
+    X(U16, stale_ticks)                   \
+    X(U8, can_node_id)                    \
+    X(U16, telemetry_div)                 \
+    X(U16, command_timeout_ticks)         \
+    X(F32, joint_speed_max_rad_s)         \
+    X(F32, dob_max_nm)                    \
+    X(U8, deadline_miss_limit)            \
+    X(U16, arm_window_ticks)              \
+    X(BOOL, joint_grounded)               \
+    FJA_PARAMS_CAL_(X, cos_counts)        \
+    FJA_PARAMS_CAL_(X, sin_counts)        \
+    X(U8, ctrl.design.delay_ticks)        \
+    X(F32, ctrl.joint_fuse_hz)            \
     X(F32, ctrl.design.current_tau_s) /* version 3 */
 
 #endif /* FJA_PARAMS_TABLE_H */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_402.c - CiA 402 power state machine, master side (fja_co_402.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_402.h - the CiA 402 power drive system state machine, master side:
  * the statusword (0x6041) decoded, the controlword (0x6040) commands, and a

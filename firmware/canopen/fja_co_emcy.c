@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_emcy.c - EMCY decoding and error-code names (fja_co_emcy.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_emcy.h - EMCY consumer: decoding a node's emergency frames and naming
  * their error codes (CiA 301 section 7.2.7, table of emergency error codes;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_frame.h - the CAN frame the CANopen master reads and writes, and the
  * little-endian field helpers every part uses.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_hb.h - heartbeat producer for this node and heartbeat consumer for a
  * remote node (the drive) (CiA 301, section 7.2.8.3.2.2; objects 0x1017 and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_nmt.c - NMT master commands and error-control frames (fja_co_nmt.h).
  */

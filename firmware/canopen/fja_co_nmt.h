@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_nmt.h - NMT master commands and the error-control frames (CiA 301,
  * sections 7.2.8.3.1 and 7.2.8.3.2).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_sdo.c - SDO client, expedited and segmented (fja_co_sdo.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_sdo.h - SDO client (CiA 301, section 7.2.4): expedited and segmented
  * upload and download to one SDO server (the drive), block transfer not
@@ -65,17 +66,17 @@ extern "C" {
 #define FJA_CO_SDO_ABORT_LENGTH        0x06070010u
 #define FJA_CO_SDO_ABORT_GENERAL       0x08000000u
 /* The codes an SDO server (a drive) answers with. */
-#define FJA_CO_SDO_ABORT_UNSUPPORTED    0x06010000u /**< unsupported access to an object */
-#define FJA_CO_SDO_ABORT_WRITE_ONLY     0x06010001u /**< read of a write-only object */
-#define FJA_CO_SDO_ABORT_READ_ONLY      0x06010002u /**< write of a read-only object */
-#define FJA_CO_SDO_ABORT_NO_OBJECT      0x06020000u /**< object not in the dictionary */
-#define FJA_CO_SDO_ABORT_NOT_MAPPABLE   0x06040041u /**< object cannot be mapped to the PDO */
-#define FJA_CO_SDO_ABORT_MAP_LENGTH     0x06040042u /**< mapping exceeds the PDO length */
-#define FJA_CO_SDO_ABORT_LENGTH_HIGH    0x06070012u /**< data type length too high */
-#define FJA_CO_SDO_ABORT_LENGTH_LOW     0x06070013u /**< data type length too low */
-#define FJA_CO_SDO_ABORT_NO_SUBINDEX    0x06090011u /**< subindex does not exist */
-#define FJA_CO_SDO_ABORT_VALUE_RANGE    0x06090030u /**< value range of parameter exceeded */
-#define FJA_CO_SDO_ABORT_DEVICE_STATE   0x08000022u /**< not in the present device state */
+#define FJA_CO_SDO_ABORT_UNSUPPORTED  0x06010000u /**< unsupported access to an object */
+#define FJA_CO_SDO_ABORT_WRITE_ONLY   0x06010001u /**< read of a write-only object */
+#define FJA_CO_SDO_ABORT_READ_ONLY    0x06010002u /**< write of a read-only object */
+#define FJA_CO_SDO_ABORT_NO_OBJECT    0x06020000u /**< object not in the dictionary */
+#define FJA_CO_SDO_ABORT_NOT_MAPPABLE 0x06040041u /**< object cannot be mapped to the PDO */
+#define FJA_CO_SDO_ABORT_MAP_LENGTH   0x06040042u /**< mapping exceeds the PDO length */
+#define FJA_CO_SDO_ABORT_LENGTH_HIGH  0x06070012u /**< data type length too high */
+#define FJA_CO_SDO_ABORT_LENGTH_LOW   0x06070013u /**< data type length too low */
+#define FJA_CO_SDO_ABORT_NO_SUBINDEX  0x06090011u /**< subindex does not exist */
+#define FJA_CO_SDO_ABORT_VALUE_RANGE  0x06090030u /**< value range of parameter exceeded */
+#define FJA_CO_SDO_ABORT_DEVICE_STATE 0x08000022u /**< not in the present device state */
 
 /** Client configuration. */
 typedef struct {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_co_sync.h - SYNC producer and consumer (CiA 301, section 7.2.5; objects
  * 0x1005 COB-ID SYNC, 0x1019 synchronous counter overflow value).

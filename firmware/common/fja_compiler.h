@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_compiler.h - the few compiler attributes the firmware uses, defined once.
  *

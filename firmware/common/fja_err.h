@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_err.h - the one set of result codes, below every layer.
  *
@@ -45,7 +46,6 @@ extern "C" {
     X(CO, -80, -99)           \
     X(SIM, -100, -119)        \
     X(TOOL, -120, -139)
-
 
 /** Every result code: (name, value, layer, what it means). */
 #define FJA_ERR_LIST(X)                                                                      \

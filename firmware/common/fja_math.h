@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_math.h - the mathematical constants of the project, defined once.
  *
@@ -39,9 +40,9 @@ static inline float fja_sin_turn(float p)
         v = 1.0f + x2 * (-1.0f / 2.0f +
                          x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f + x2 * (1.0f / 40320.0f))));
     } else {
-        v = x * (1.0f + x2 * (-1.0f / 6.0f +
-                              x2 * (1.0f / 120.0f +
-                                    x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f)))));
+        v = x *
+            (1.0f + x2 * (-1.0f / 6.0f +
+                          x2 * (1.0f / 120.0f + x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f)))));
     }
     return (n & 2u) != 0u ? -v : v;
 }

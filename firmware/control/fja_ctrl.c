@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_ctrl.c - the per-tick torque controller (see fja_ctrl.h).
  */
@@ -23,11 +24,16 @@ static float clampf(float x, float lim, bool *clipped)
 
 static int check_cfg(const fja_ctrl_cfg_t *cfg)
 {
-    const float v[] = {cfg->gear_ratio,          cfg->torque_constant_nm_a,
-                       cfg->current_max_a,       cfg->tau_des_max_nm,
-                       cfg->deflection_max_rad,  cfg->velocity_max_rad_s,
-                       cfg->imp_stiffness_max_nm_rad, cfg->imp_damping_max_nms,
-                       cfg->blend_s,             cfg->velocity_filter_hz,
+    const float v[] = {cfg->gear_ratio,
+                       cfg->torque_constant_nm_a,
+                       cfg->current_max_a,
+                       cfg->tau_des_max_nm,
+                       cfg->deflection_max_rad,
+                       cfg->velocity_max_rad_s,
+                       cfg->imp_stiffness_max_nm_rad,
+                       cfg->imp_damping_max_nms,
+                       cfg->blend_s,
+                       cfg->velocity_filter_hz,
                        cfg->joint_fuse_hz};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i) {
         if (!isfinite(v[i])) {

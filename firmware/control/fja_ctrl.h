@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_ctrl.h - torque controller of one flexible joint actuator (series
  * elastic actuator), after Kong, Bae and Tomizuka, "Impedance compensation of
@@ -97,17 +98,17 @@ enum {
 
 /** Configuration: may live in flash; validated by fja_ctrl_init. */
 typedef struct {
-    fja_design_cfg_t design;      /**< physical model, weights, cut-offs, period */
-    float gear_ratio;             /**< N, motor rev per output rev, > 0 */
-    float torque_constant_nm_a;   /**< K_t at the motor, > 0 */
-    float current_max_a;          /**< |i| limit, > 0; sets the torque limit N K_t i_max */
-    float tau_des_max_nm;         /**< |tau_des| limit, > 0 */
-    float deflection_max_rad;     /**< fault above this spring deflection, > 0 */
-    float velocity_max_rad_s;     /**< fault above this motor speed, > 0 */
+    fja_design_cfg_t design;        /**< physical model, weights, cut-offs, period */
+    float gear_ratio;               /**< N, motor rev per output rev, > 0 */
+    float torque_constant_nm_a;     /**< K_t at the motor, > 0 */
+    float current_max_a;            /**< |i| limit, > 0; sets the torque limit N K_t i_max */
+    float tau_des_max_nm;           /**< |tau_des| limit, > 0 */
+    float deflection_max_rad;       /**< fault above this spring deflection, > 0 */
+    float velocity_max_rad_s;       /**< fault above this motor speed, > 0 */
     float imp_stiffness_max_nm_rad; /**< rendered stiffness bound, 0 < . <= k (passivity) */
-    float imp_damping_max_nms;    /**< rendered damping bound, >= 0 */
-    float blend_s;                /**< mode-change blend time, >= 0 */
-    float velocity_filter_hz;     /**< joint velocity estimate cut-off (impedance damping), > 0 */
+    float imp_damping_max_nms;      /**< rendered damping bound, >= 0 */
+    float blend_s;                  /**< mode-change blend time, >= 0 */
+    float velocity_filter_hz;       /**< joint velocity estimate cut-off (impedance damping), > 0 */
     /**
      * Quiet joint-angle path: > 0 feeds the joint-angle path of P_R with
      * theta_m - LPF(theta_m - theta_h), a first-order low-pass of this
@@ -123,67 +124,67 @@ typedef struct {
 
 /** Per-tick inputs. */
 typedef struct {
-    float theta_m_rad;   /**< motor angle at the output */
-    float theta_h_rad;   /**< joint angle */
-    bool sensors_ok;     /**< false: the application saw a bad or stale encoder */
+    float theta_m_rad; /**< motor angle at the output */
+    float theta_h_rad; /**< joint angle */
+    bool sensors_ok;   /**< false: the application saw a bad or stale encoder */
 } fja_ctrl_in_t;
 
 /** Per-tick outputs. */
 typedef struct {
-    float tau_m_nm;      /**< motor torque command at the output (after limits) */
-    float current_a;     /**< tau_m / (N K_t) */
-    float tau_a_nm;      /**< measured spring torque k (theta_m - theta_h) */
-    float tau_des_nm;    /**< desired torque actually used this tick */
-    float dob_nm;        /**< DOB disturbance estimate (diagnostic) */
-    uint32_t status;     /**< FJA_STATUS_* */
-    uint32_t fault;      /**< FJA_FAULT_BIT_* (latched) */
+    float tau_m_nm;   /**< motor torque command at the output (after limits) */
+    float current_a;  /**< tau_m / (N K_t) */
+    float tau_a_nm;   /**< measured spring torque k (theta_m - theta_h) */
+    float tau_des_nm; /**< desired torque actually used this tick */
+    float dob_nm;     /**< DOB disturbance estimate (diagnostic) */
+    uint32_t status;  /**< FJA_STATUS_* */
+    uint32_t fault;   /**< FJA_FAULT_BIT_* (latched) */
     fja_mode_t mode;
 } fja_ctrl_out_t;
 
 /** Setpoints; written by the application from CAN or the simulator. */
 typedef struct {
-    float tau_des_nm;              /**< TORQUE mode */
-    float imp_setpoint_rad;        /**< IMPEDANCE mode: spring rest angle of the joint */
-    float imp_stiffness_nm_rad;    /**< IMPEDANCE mode: K_v */
-    float imp_damping_nms;         /**< IMPEDANCE mode: B_v */
-    float imp_tau_offset_nm;       /**< IMPEDANCE mode: added torque */
+    float tau_des_nm;           /**< TORQUE mode */
+    float imp_setpoint_rad;     /**< IMPEDANCE mode: spring rest angle of the joint */
+    float imp_stiffness_nm_rad; /**< IMPEDANCE mode: K_v */
+    float imp_damping_nms;      /**< IMPEDANCE mode: B_v */
+    float imp_tau_offset_nm;    /**< IMPEDANCE mode: added torque */
 } fja_ctrl_setpoint_t;
 
 /** Instance state (RAM).  Treat as opaque. */
 typedef struct {
     const fja_ctrl_cfg_t *cfg;
     fja_design_t design;
-    float nm_per_a;                /* N K_t: output torque per motor ampere */
-    float tau_max_nm;              /* N K_t i_max */
-    float step_max_rad;            /* velocity_max_rad_s * period: a larger motor step faults */
-    float vel_alpha;               /* joint velocity low-pass coefficient */
+    float nm_per_a;     /* N K_t: output torque per motor ampere */
+    float tau_max_nm;   /* N K_t i_max */
+    float step_max_rad; /* velocity_max_rad_s * period: a larger motor step faults */
+    float vel_alpha;    /* joint velocity low-pass coefficient */
     fja_structure_t structure;
     fja_mode_t mode;
-    fja_ctrl_setpoint_t sp;        /* last good setpoint */
-    float blend_from_nm;           /* desired torque when the blend started */
-    float blend_t_s;               /* time since; >= cfg.blend_s: not blending */
-    float tau_des_prev_nm;         /* desired torque used last tick */
-    fja_zl_state_t pr_st;          /* P_R on tau_des / k (gives theta_ref and tau_ff) */
-    fja_zl_state_t ph_st;          /* P_R on theta_h */
-    fja_zl_state_t q_meas_st;      /* Q on theta_m (gives Q P_n^-1 theta_m) */
-    fja_zl_state_t q_cmd_st;       /* Q on the applied command */
-    float q_lag_w;                 /* declared current lag, DOB: w[n-1] of fja_lag_t */
-    float ref_lag_w[2];            /* and the torque path's reference: w[n-1], w[n-2] */
-    float u_prev_nm;               /* command applied last tick (after saturation) */
+    fja_ctrl_setpoint_t sp;   /* last good setpoint */
+    float blend_from_nm;      /* desired torque when the blend started */
+    float blend_t_s;          /* time since; >= cfg.blend_s: not blending */
+    float tau_des_prev_nm;    /* desired torque used last tick */
+    fja_zl_state_t pr_st;     /* P_R on tau_des / k (gives theta_ref and tau_ff) */
+    fja_zl_state_t ph_st;     /* P_R on theta_h */
+    fja_zl_state_t q_meas_st; /* Q on theta_m (gives Q P_n^-1 theta_m) */
+    fja_zl_state_t q_cmd_st;  /* Q on the applied command */
+    float q_lag_w;            /* declared current lag, DOB: w[n-1] of fja_lag_t */
+    float ref_lag_w[2];       /* and the torque path's reference: w[n-1], w[n-2] */
+    float u_prev_nm;          /* command applied last tick (after saturation) */
     float u_hist_nm[FJA_DESIGN_MAX_DELAY + 1u]; /* the last commands, u_hist_nm[u_pos] newest */
     uint8_t u_pos;
-    float dob_nm;                  /* disturbance estimate */
-    float err_prev_rad;            /* PD error last tick */
+    float dob_nm;       /* disturbance estimate */
+    float err_prev_rad; /* PD error last tick */
     bool err_valid;
-    float theta_m_prev_rad;        /* last good angles */
+    float theta_m_prev_rad; /* last good angles */
     float theta_h_prev_rad;
-    float omega_h_rad_s;           /* filtered joint velocity */
-    float fuse_alpha;              /* quiet joint path: low-pass coefficient (0: off) */
-    float defl_lp_rad;             /* quiet joint path: low-passed deflection */
+    float omega_h_rad_s; /* filtered joint velocity */
+    float fuse_alpha;    /* quiet joint path: low-pass coefficient (0: off) */
+    float defl_lp_rad;   /* quiet joint path: low-passed deflection */
     bool have_prev;
-    bool fuse_on;                  /* fuse_alpha > 0 (quiet joint path on) */
-    uint32_t fault;                /* latched FJA_FAULT_BIT_* */
-    uint32_t pending_status;       /* status raised between ticks (setpoint rejected) */
+    bool fuse_on;            /* fuse_alpha > 0 (quiet joint path on) */
+    uint32_t fault;          /* latched FJA_FAULT_BIT_* */
+    uint32_t pending_status; /* status raised between ticks (setpoint rejected) */
 } fja_ctrl_t;
 
 /**

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_defaults.c - reference actuator (docs/protocols.md) and default tuning.
  */
@@ -11,7 +12,7 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 .inertia_kgm2 = 0.134f,     /* RE40-class rotor through 100:1 */
                 .damping_nms_rad = 0.1414f, /* Table I, no-control a3 */
                 .stiffness_nm_rad = 200.0f,
-                .lq_r = 1.0e-7f,            /* PD closed loop near 24 Hz */
+                .lq_r = 1.0e-7f, /* PD closed loop near 24 Hz */
                 /* torque path: exact setpoint, so no roll-off poles; a wide
                  * pair keeps the zero-lag overshoot under 1 dB */
                 .pr_order = 2u,
@@ -40,15 +41,15 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
                 .q_extra_poles = 2u,
                 .q_extra_hz = 150.0f,
                 .period_s = 1.0e-3f,
-                .delay_ticks = 0u, /* a drive on the board: no transport delay */
+                .delay_ticks = 0u,        /* a drive on the board: no transport delay */
                 .current_tau_s = 0.2e-3f, /* the reference drive's current loop */
             },
         .gear_ratio = 100.0f,
         .torque_constant_nm_a = 0.0603f,
         .current_max_a = 6.0f,
         .tau_des_max_nm = 30.0f,
-        .deflection_max_rad = 0.25f,    /* 50 N m of spring torque */
-        .velocity_max_rad_s = 12.0f,    /* about 11 500 rpm at the motor */
+        .deflection_max_rad = 0.25f, /* 50 N m of spring torque */
+        .velocity_max_rad_s = 12.0f, /* about 11 500 rpm at the motor */
         .imp_stiffness_max_nm_rad = 100.0f,
         .imp_damping_max_nms = 5.0f,
         .blend_s = 0.05f,

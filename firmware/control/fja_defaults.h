@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_defaults.h - the reference actuator of docs/protocols.md and the tuned
  * controller for it.  One place for the numbers; the simulator and the

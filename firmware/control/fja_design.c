@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design.c - LQ-optimal PD gains and the discrete filters (fja_design.h).
  */
@@ -9,8 +10,8 @@
 #include "fja_err.h"
 #include "fja_math.h"
 
-int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
-                    float *kp, float *kd, float p[3])
+int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r, float *kp, float *kd,
+                    float p[3])
 {
     if (kp == NULL || kd == NULL) {
         return FJA_ERR_NULL;
@@ -94,11 +95,11 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
     if (cfg == NULL || d == NULL) {
         return FJA_ERR_NULL;
     }
-    const float v[] = {cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad, cfg->lq_r,
-                       cfg->pr_hz,        cfg->pr_zeta,         cfg->q_hz,             cfg->q_zeta,
-                       cfg->period_s,     cfg->pr_extra_hz,     cfg->q_extra_hz,
-                       cfg->ph_hz,        cfg->ph_zeta,         cfg->ph_extra_hz,
-                       cfg->current_tau_s};
+    const float v[] = {cfg->inertia_kgm2, cfg->damping_nms_rad, cfg->stiffness_nm_rad,
+                       cfg->lq_r,         cfg->pr_hz,           cfg->pr_zeta,
+                       cfg->q_hz,         cfg->q_zeta,          cfg->period_s,
+                       cfg->pr_extra_hz,  cfg->q_extra_hz,      cfg->ph_hz,
+                       cfg->ph_zeta,      cfg->ph_extra_hz,     cfg->current_tau_s};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i) {
         if (!isfinite(v[i])) {
             return FJA_ERR_NONFINITE;
@@ -128,21 +129,20 @@ int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d)
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_zl_design(&r->plant, cfg->pr_order, cfg->pr_taps,
-                        FJA_TWO_PI_F * cfg->pr_hz, cfg->pr_zeta, cfg->pr_extra_poles,
-                        FJA_TWO_PI_F * cfg->pr_extra_hz, cfg->period_s, &r->pr);
+    err = fja_zl_design(&r->plant, cfg->pr_order, cfg->pr_taps, FJA_TWO_PI_F * cfg->pr_hz,
+                        cfg->pr_zeta, cfg->pr_extra_poles, FJA_TWO_PI_F * cfg->pr_extra_hz,
+                        cfg->period_s, &r->pr);
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_zl_design(&r->plant, cfg->ph_order, cfg->ph_taps,
-                        FJA_TWO_PI_F * cfg->ph_hz, cfg->ph_zeta,
-                        cfg->ph_extra_poles, FJA_TWO_PI_F * cfg->ph_extra_hz, cfg->period_s, &r->ph);
+    err = fja_zl_design(&r->plant, cfg->ph_order, cfg->ph_taps, FJA_TWO_PI_F * cfg->ph_hz,
+                        cfg->ph_zeta, cfg->ph_extra_poles, FJA_TWO_PI_F * cfg->ph_extra_hz,
+                        cfg->period_s, &r->ph);
     if (err != FJA_OK) {
         return err;
     }
-    err = fja_zl_design(&r->plant, cfg->q_order, cfg->q_taps,
-                        FJA_TWO_PI_F * cfg->q_hz, cfg->q_zeta, cfg->q_extra_poles,
-                        FJA_TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r->q);
+    err = fja_zl_design(&r->plant, cfg->q_order, cfg->q_taps, FJA_TWO_PI_F * cfg->q_hz, cfg->q_zeta,
+                        cfg->q_extra_poles, FJA_TWO_PI_F * cfg->q_extra_hz, cfg->period_s, &r->q);
     if (err != FJA_OK) {
         return err;
     }

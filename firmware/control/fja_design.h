@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design.h - the controller design, computed on the device at init from
  * physical parameters and cut-off frequencies (no desktop tool needed).
@@ -32,35 +33,35 @@ extern "C" {
 
 /** Design parameters; units in the names. */
 typedef struct {
-    float inertia_kgm2;        /**< I_M (reflected to the output), > 0 */
-    float damping_nms_rad;     /**< C_M, >= 0 */
-    float stiffness_nm_rad;    /**< k, > 0 */
-    float lq_r;                /**< R, input weight in (10), > 0 */
+    float inertia_kgm2;     /**< I_M (reflected to the output), > 0 */
+    float damping_nms_rad;  /**< C_M, >= 0 */
+    float stiffness_nm_rad; /**< k, > 0 */
+    float lq_r;             /**< R, input weight in (10), > 0 */
     /* P_R acts on theta_des = theta_h + tau_des / k.  It is realised as two
      * filters of the same form, one per term, because the terms differ in
      * noise by orders of magnitude: the joint angle carries the 14-bit
      * encoder's quantisation, which the nominal inverse (~ I s^2) would
      * amplify, while the setpoint is exact.  pr_* shapes the torque path
      * (Z_tau on a grounded joint), ph_* the joint-angle path (impedance). */
-    uint8_t pr_order;          /**< zero-lag order, torque path: 2 (ramps) or 3 (parabolas) */
-    uint8_t pr_taps;           /**< numerator taps, order .. FJA_ZL_MAX_TAPS (0: = order) */
-    float pr_hz;               /**< corner, torque path, > 0 */
-    float pr_zeta;             /**< pole damping, >= 1 (real poles) */
-    uint8_t pr_extra_poles;    /**< roll-off poles, 0..2 */
-    float pr_extra_hz;         /**< their corner, > 0 when used */
-    uint8_t ph_order;          /**< the same five for the joint-angle path */
+    uint8_t pr_order;       /**< zero-lag order, torque path: 2 (ramps) or 3 (parabolas) */
+    uint8_t pr_taps;        /**< numerator taps, order .. FJA_ZL_MAX_TAPS (0: = order) */
+    float pr_hz;            /**< corner, torque path, > 0 */
+    float pr_zeta;          /**< pole damping, >= 1 (real poles) */
+    uint8_t pr_extra_poles; /**< roll-off poles, 0..2 */
+    float pr_extra_hz;      /**< their corner, > 0 when used */
+    uint8_t ph_order;       /**< the same five for the joint-angle path */
     uint8_t ph_taps;
     float ph_hz;
     float ph_zeta;
     uint8_t ph_extra_poles;
     float ph_extra_hz;
-    uint8_t q_order;           /**< Q zero-lag order: 2 or 3 */
-    uint8_t q_taps;            /**< Q numerator taps, order .. FJA_ZL_MAX_TAPS (0: = order) */
-    float q_hz;                /**< DOB filter Q corner, > 0 */
-    float q_zeta;              /**< Q pole damping, >= 1 */
-    uint8_t q_extra_poles;     /**< Q roll-off poles, 0..2 */
-    float q_extra_hz;          /**< their corner, > 0 when used */
-    float period_s;            /**< control period, > 0 */
+    uint8_t q_order;       /**< Q zero-lag order: 2 or 3 */
+    uint8_t q_taps;        /**< Q numerator taps, order .. FJA_ZL_MAX_TAPS (0: = order) */
+    float q_hz;            /**< DOB filter Q corner, > 0 */
+    float q_zeta;          /**< Q pole damping, >= 1 */
+    uint8_t q_extra_poles; /**< Q roll-off poles, 0..2 */
+    float q_extra_hz;      /**< their corner, > 0 when used */
+    float period_s;        /**< control period, > 0 */
     /* Declared transport delay (docs/protocols.md's timing row): the command is
      * applied delay_ticks ticks after the encoders it was computed from
      * were latched (a drive reached over a bus).  The DOB then compares the
@@ -69,7 +70,7 @@ typedef struct {
      * estimate no longer feeds the command back: a DOB that compares with
      * the newest command closes a loop with the delay inside it (two
      * undeclared ticks ring near 54 Hz). */
-    uint8_t delay_ticks;       /**< declared transport delay, 0 .. FJA_DESIGN_MAX_DELAY */
+    uint8_t delay_ticks; /**< declared transport delay, 0 .. FJA_DESIGN_MAX_DELAY */
     /* Declared current-loop time constant: the torque that acts is the held
      * command through the first-order lag 1 / (tau s + 1).  The DOB then
      * compares the motor angle with that torque (fja_lag_t below), not with
@@ -81,7 +82,7 @@ typedef struct {
      * FJA_DESIGN_MAX_CURRENT_TAU_S (FJA_ERR_RANGE); FJA_ERR_DESIGN when the
      * lag's pole nearly meets a real pole of the nominal model (only an
      * over-damped one, C_M^2 > 2 k I_M, can: det(I + tau A) < 1/2). */
-    float current_tau_s;       /**< declared current-loop time constant, s */
+    float current_tau_s; /**< declared current-loop time constant, s */
 } fja_design_cfg_t;
 
 /** Largest declared transport delay, ticks. */
@@ -106,30 +107,30 @@ typedef struct {
  * never inverted.  At low frequency the term is a delay of tau.
  */
 typedef struct {
-    uint8_t on;    /**< 0: no declared lag (current_tau_s = 0) */
-    float a;       /**< exp(-T / tau) */
-    float nu1;     /**< n1 / B(1) */
-    float nu2;     /**< n2 / B(1) */
+    uint8_t on; /**< 0: no declared lag (current_tau_s = 0) */
+    float a;    /**< exp(-T / tau) */
+    float nu1;  /**< n1 / B(1) */
+    float nu2;  /**< n2 / B(1) */
 } fja_lag_t;
 
 /** Everything derived from the parameters. */
 typedef struct {
-    float kp_nm_rad;           /**< K_P */
-    float kd_nms_rad;          /**< K_D */
-    float riccati_p[3];        /**< p11, p12, p22 of the Riccati solution */
-    fja_zoh2_t plant;          /**< ZOH model of P_n */
-    fja_zl_coef_t pr;          /**< reference model P_R, torque path */
-    fja_zl_coef_t ph;          /**< reference model P_R, joint-angle path */
-    fja_zl_coef_t q;           /**< DOB filter Q */
-    fja_lag_t lag;             /**< the declared current-loop lag in the DOB */
+    float kp_nm_rad;    /**< K_P */
+    float kd_nms_rad;   /**< K_D */
+    float riccati_p[3]; /**< p11, p12, p22 of the Riccati solution */
+    fja_zoh2_t plant;   /**< ZOH model of P_n */
+    fja_zl_coef_t pr;   /**< reference model P_R, torque path */
+    fja_zl_coef_t ph;   /**< reference model P_R, joint-angle path */
+    fja_zl_coef_t q;    /**< DOB filter Q */
+    fja_lag_t lag;      /**< the declared current-loop lag in the DOB */
 } fja_design_t;
 
 /**
  * LQ gains of the nominal model for weight r.  Returns 0, FJA_ERR_RANGE or
  * FJA_ERR_NONFINITE.  p may be NULL.
  */
-int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r,
-                    float *kp, float *kd, float p[3]);
+int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r, float *kp, float *kd,
+                    float p[3]);
 
 /**
  * The DOB's lag term for the ZOH model m of the nominal plant (inertia,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_filter.c - ZOH model of the nominal plant and the zero-lag low-pass
  * (see fja_filter.h for the algorithm).
@@ -17,8 +18,8 @@
 _Static_assert(FJA_ZL_H_TAPS >= FJA_ZL_MAX_POLES && FJA_ZL_H_TAPS == FJA_ZL_MAX_TAPS - 1,
                "H holds (N - D)/(1 - z^-1) for the longest numerator and denominator");
 
-void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s,
-                        float phi[4], float gamma[2])
+void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s, float phi[4],
+                        float gamma[2])
 {
     /* A = [-C/I  -k/I; 1 0], B = [1/I; 0].  term_j = (A T)^j / j! and
      * Gamma = sum_j term_j T / (j + 1) B; Phi - I is accumulated apart from
@@ -99,8 +100,7 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_r
     if (m == NULL || c == NULL) {
         return FJA_ERR_NULL;
     }
-    if (!isfinite(w0_rad_s) || !isfinite(zeta) || !isfinite(period_s) ||
-        !isfinite(w_extra_rad_s)) {
+    if (!isfinite(w0_rad_s) || !isfinite(zeta) || !isfinite(period_s) || !isfinite(w_extra_rad_s)) {
         return FJA_ERR_NONFINITE;
     }
     if (n_taps == 0u) {
@@ -121,9 +121,9 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_r
     fja_zl_coef_t res = {0};
     res.n_poles = n;
     res.den[0] = 1.0f;
-    float dc = 1.0f;        /* D(1) = prod (1 - p_i) */
-    float mean_den = 0.0f;  /* DC group delay of 1/D: sum p_i / (1 - p_i) */
-    float var_den = 0.0f;   /* and its variance: sum p_i / (1 - p_i)^2 */
+    float dc = 1.0f;       /* D(1) = prod (1 - p_i) */
+    float mean_den = 0.0f; /* DC group delay of 1/D: sum p_i / (1 - p_i) */
+    float var_den = 0.0f;  /* and its variance: sum p_i / (1 - p_i)^2 */
     for (uint8_t i = 0; i < n; ++i) {
         if (!(w[i] > 0.0f) || w[i] * period_s > 3.0f) {
             return FJA_ERR_RANGE;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_filter.h - the discrete filters of the controller.
  *
@@ -76,11 +77,11 @@ int fja_zoh2_design(float inertia, float damping, float stiffness, float period_
  * (row-major 2x2; the identity is left out to keep the small entries exact)
  * and Gamma (2x1).  For cross-checks against an independent discretisation.
  */
-void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s,
-                        float phi[4], float gamma[2]);
+void fja_zoh2_phi_gamma(float inertia, float damping, float stiffness, float period_s, float phi[4],
+                        float gamma[2]);
 
 #define FJA_ZL_MAX_POLES 4
-#define FJA_ZL_MAX_TAPS 8
+#define FJA_ZL_MAX_TAPS  8
 /** Taps of H = (G - 1)/(1 - z^-1): max(FJA_ZL_MAX_TAPS - 1, FJA_ZL_MAX_POLES). */
 #define FJA_ZL_H_TAPS 7
 
@@ -109,9 +110,9 @@ int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_r
 
 /** Running state of G in increment form. */
 typedef struct {
-    float x_prev;            /**< last input */
-    float s[FJA_ZL_H_TAPS];  /**< DF2T state of H */
-    float g[3];              /**< g[n], g[n-1], g[n-2] */
+    float x_prev;           /**< last input */
+    float s[FJA_ZL_H_TAPS]; /**< DF2T state of H */
+    float g[3];             /**< g[n], g[n-1], g[n-2] */
 } fja_zl_state_t;
 
 /** Start in steady state at a constant input x0 (so the output is x0, no transient). */

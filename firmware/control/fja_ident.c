@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_ident.c - identification excitation generator (see fja_ident.h).
  */
@@ -14,7 +15,7 @@
  * Counters, and Long Pseudo-Random Sequence Generators", table 3).  The
  * unit test checks the period 2^n - 1 of every order up to 20.
  */
-#define T1(a) (1u << ((a) - 1u))
+#define T1(a) (1u << ((a)-1u))
 static const uint32_t k_taps[FJA_IDENT_PRBS_ORDER_MAX + 1u] = {
     [3] = T1(3) | T1(2),
     [4] = T1(4) | T1(3),

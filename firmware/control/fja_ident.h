@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_ident.h - excitation generator for the identification of the motor
  * side of the actuator (I_M, C_M, F_c, k, d_0; tools/ident fits them).
@@ -91,9 +92,9 @@ typedef struct {
     float bias_a;          /**< constant offset, finite */
     float duration_s;      /**< length of the sequence, at least one tick, <= 3600 s */
     /* PRBS */
-    uint8_t prbs_order;        /**< 3 .. 31 */
-    uint16_t prbs_hold_ticks;  /**< ticks per bit, >= 1 */
-    uint32_t prbs_seed;        /**< initial register; its low prbs_order bits must not be 0 */
+    uint8_t prbs_order;       /**< 3 .. 31 */
+    uint16_t prbs_hold_ticks; /**< ticks per bit, >= 1 */
+    uint32_t prbs_seed;       /**< initial register; its low prbs_order bits must not be 0 */
     /* CHIRP */
     float chirp_f0_hz; /**< start frequency, >= 0 */
     float chirp_f1_hz; /**< end frequency, f0 < f1 <= 0.5 / period_s */

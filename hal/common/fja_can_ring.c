@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_ring.c - single-producer single-consumer CAN frame ring (see the header).
  */

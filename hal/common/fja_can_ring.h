@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_ring.h - a single-producer single-consumer ring of CAN frames.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_drive_link.c - encode and decode the frames of fja_drive_link.h.
  *
@@ -118,8 +119,8 @@ int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t
     }
     start_frame(frame, FJA_DL_FN_CUR, node, FJA_DL_CUR_DLC);
     put_u32(frame->data, u);
-    frame->data[4] = (uint8_t)((cur->seq & FJA_DL_CUR_SEQ_MASK) |
-                               (cur->enable ? FJA_DL_CUR_ENABLE : 0u));
+    frame->data[4] =
+        (uint8_t)((cur->seq & FJA_DL_CUR_SEQ_MASK) | (cur->enable ? FJA_DL_CUR_ENABLE : 0u));
     return FJA_OK;
 }
 
@@ -183,7 +184,8 @@ int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_s
     if ((d[3] & (uint8_t)~FJA_DL_START_LOCKSTEP) != 0u) {
         return FJA_ERR_DL_FORMAT;
     }
-    const fja_dl_start_t s = {.watchdog_ticks = d[1], .delay_ticks = d[2],
+    const fja_dl_start_t s = {.watchdog_ticks = d[1],
+                              .delay_ticks = d[2],
                               .lockstep = (d[3] & FJA_DL_START_LOCKSTEP) != 0u,
                               .tick_us = (uint16_t)(d[4] | (uint16_t)(d[5] << 8))};
     if (d[0] != FJA_DL_VERSION || !start_in_range(&s)) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_drive_link.h - the drive link: the frames between a controller and a
  * dual-encoder drive (classical CAN, 11-bit ids, beside fja_can_proto.h).
@@ -80,17 +81,13 @@ extern "C" {
 #endif
 
 /** Function codes (bits 10..6 of the identifier). */
-enum {
-    FJA_DL_FN_ENC = 0x06,
-    FJA_DL_FN_CUR = 0x07,
-    FJA_DL_FN_START = 0x0A
-};
+enum { FJA_DL_FN_ENC = 0x06, FJA_DL_FN_CUR = 0x07, FJA_DL_FN_START = 0x0A };
 
 #define FJA_DL_ENC_DLC   8u
 #define FJA_DL_CUR_DLC   5u
 #define FJA_DL_START_DLC 6u
 
-#define FJA_DL_VERSION       1u
+#define FJA_DL_VERSION 1u
 
 /** The drive-link version a node reports (VERSION byte 3): FJA_DL_VERSION once
  * a drive has started the link (a START or an ENC seen), else 0, "no link". */
@@ -98,14 +95,14 @@ static inline uint8_t fja_dl_version_reported(bool link_started)
 {
     return link_started ? (uint8_t)FJA_DL_VERSION : 0u;
 }
-#define FJA_DL_MAX_DELAY     100u /**< largest declared delay, ticks */
-#define FJA_DL_MIN_TICK_US   100u
-#define FJA_DL_MAX_TICK_US   60000u
-#define FJA_DL_ENC_MOTOR_OK  0x01u
-#define FJA_DL_ENC_JOINT_OK  0x02u
-#define FJA_DL_ENC_WATCHDOG  0x04u
-#define FJA_DL_CUR_ENABLE    0x80u
-#define FJA_DL_CUR_SEQ_MASK  0x7Fu
+#define FJA_DL_MAX_DELAY      100u /**< largest declared delay, ticks */
+#define FJA_DL_MIN_TICK_US    100u
+#define FJA_DL_MAX_TICK_US    60000u
+#define FJA_DL_ENC_MOTOR_OK   0x01u
+#define FJA_DL_ENC_JOINT_OK   0x02u
+#define FJA_DL_ENC_WATCHDOG   0x04u
+#define FJA_DL_CUR_ENABLE     0x80u
+#define FJA_DL_CUR_SEQ_MASK   0x7Fu
 #define FJA_DL_START_LOCKSTEP 0x01u
 
 /*
@@ -131,8 +128,8 @@ typedef struct {
 /** CUR: the controller's answer to one ENC. */
 typedef struct {
     float current_a;
-    uint8_t seq;  /**< sequence number of the ENC answered (sent and decoded mod 128) */
-    bool enable;  /**< false: the controller's fault output is active */
+    uint8_t seq; /**< sequence number of the ENC answered (sent and decoded mod 128) */
+    bool enable; /**< false: the controller's fault output is active */
 } fja_dl_cur_t;
 
 /** START: the drive (re)starts its tick count. */
@@ -140,7 +137,7 @@ typedef struct {
     uint8_t watchdog_ticks; /**< 1..255 */
     uint8_t delay_ticks;    /**< 0..FJA_DL_MAX_DELAY */
     bool lockstep;
-    uint16_t tick_us;       /**< FJA_DL_MIN_TICK_US..FJA_DL_MAX_TICK_US */
+    uint16_t tick_us; /**< FJA_DL_MIN_TICK_US..FJA_DL_MAX_TICK_US */
 } fja_dl_start_t;
 
 /** Which drive-link frame a frame is, and from/to which node: FJA_DL_FN_* or 0 (none). */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_drive.c - sensing and actuation over the drive link (see fja_hal_drive.h).
  */
@@ -69,8 +70,8 @@ int fja_hal_drive_send_cur(fja_hal_drive_t *d)
     if (d == NULL) {
         return FJA_ERR_HAL_ARG;
     }
-    const fja_dl_cur_t cur = {.current_a = d->current_a, .seq = d->enc.seq,
-                              .enable = !d->fault_output};
+    const fja_dl_cur_t cur = {
+        .current_a = d->current_a, .seq = d->enc.seq, .enable = !d->fault_output};
     fja_hal_can_frame_t f;
     if (fja_dl_encode_cur(d->node, &cur, &f) != FJA_OK) {
         return FJA_ERR_HAL_ARG; /* current_a is always finite: not reached */
@@ -104,10 +105,12 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
         d->missed_reads++;
     }
     d->fresh = false;
-    *motor = (fja_hal_encoder_t){.raw = d->enc.motor_raw, .seq = d->seq16,
+    *motor = (fja_hal_encoder_t){.raw = d->enc.motor_raw,
+                                 .seq = d->seq16,
                                  .valid = fresh && d->enc.motor_valid,
                                  .latch_us = d->enc_arrival_us};
-    *joint = (fja_hal_encoder_t){.raw = d->enc.joint_raw, .seq = d->seq16,
+    *joint = (fja_hal_encoder_t){.raw = d->enc.joint_raw,
+                                 .seq = d->seq16,
                                  .valid = fresh && d->enc.joint_valid,
                                  .latch_us = d->enc_arrival_us};
     return FJA_OK;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_drive.h - HAL backend: sensing and actuation over the drive link.
  *
@@ -49,34 +50,34 @@ extern "C" {
 
 /** What fja_hal_drive_on_frame made of a frame (>= 0), or an fja_err_t (< 0). */
 enum {
-    FJA_HAL_DRIVE_OTHER = 0, /**< not this drive's ENC or START (left to the caller) */
-    FJA_HAL_DRIVE_TICK = 1,  /**< a valid ENC frame: step the joint */
-    FJA_HAL_DRIVE_START = 2, /**< a valid START: re-initialise the joint */
+    FJA_HAL_DRIVE_OTHER = 0,      /**< not this drive's ENC or START (left to the caller) */
+    FJA_HAL_DRIVE_TICK = 1,       /**< a valid ENC frame: step the joint */
+    FJA_HAL_DRIVE_START = 2,      /**< a valid START: re-initialise the joint */
     FJA_HAL_DRIVE_FOREIGN_CUR = 3 /**< a CUR for this drive from another controller: conflict */
 };
 
 typedef struct {
-    uint8_t node;           /**< the drive's (and the joint's) node id, 1..63 */
-    fja_hal_can_t port;     /**< where CUR frames go */
-    fja_dl_enc_t enc;       /**< last valid ENC */
-    fja_dl_start_t start;   /**< last START (lockstep, delay, watchdog) */
-    bool started;           /**< a START or an ENC has been seen */
-    bool fresh;             /**< enc not yet read by read_encoders */
-    bool pending;           /**< an ENC arrived that has not been answered */
-    uint16_t seq16;         /**< enc.seq unwrapped */
+    uint8_t node;         /**< the drive's (and the joint's) node id, 1..63 */
+    fja_hal_can_t port;   /**< where CUR frames go */
+    fja_dl_enc_t enc;     /**< last valid ENC */
+    fja_dl_start_t start; /**< last START (lockstep, delay, watchdog) */
+    bool started;         /**< a START or an ENC has been seen */
+    bool fresh;           /**< enc not yet read by read_encoders */
+    bool pending;         /**< an ENC arrived that has not been answered */
+    uint16_t seq16;       /**< enc.seq unwrapped */
     uint8_t seq_prev;
     uint64_t enc_arrival_us;
-    float current_a;        /**< last set_current (0 after a refused value) */
+    float current_a; /**< last set_current (0 after a refused value) */
     bool fault_output;
-    bool conflict;          /**< another controller answers this drive */
+    bool conflict; /**< another controller answers this drive */
     /* counters */
-    uint32_t enc_ok;        /**< valid ENC frames */
-    uint32_t frames_bad;    /**< ENC / START frames for this drive that did not decode */
-    uint32_t overruns;      /**< an ENC arrived before the previous one was answered */
-    uint32_t missed_reads;  /**< reads with no new ENC (deadline steps) */
+    uint32_t enc_ok;       /**< valid ENC frames */
+    uint32_t frames_bad;   /**< ENC / START frames for this drive that did not decode */
+    uint32_t overruns;     /**< an ENC arrived before the previous one was answered */
+    uint32_t missed_reads; /**< reads with no new ENC (deadline steps) */
     uint32_t cur_sent;
     uint32_t cur_send_errors;
-    int last_send_rc;       /**< fja_err_t of the last failed send */
+    int last_send_rc; /**< fja_err_t of the last failed send */
 } fja_hal_drive_t;
 
 /** Initialise for drive node (1..63) answering through port.  FJA_OK or FJA_ERR_HAL_ARG. */

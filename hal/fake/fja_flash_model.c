@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_flash_model.c - host flash model with power cuts (see fja_flash_model.h).
  */

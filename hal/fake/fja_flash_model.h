@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_flash_model.h - a host model of a page flash behind fja_hal_flash.h,
  * with power cuts.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_fake.c - the recording fake backend (see fja_hal_fake.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_fake.h - a recording fake of fja_hal.h for unit tests.
  *

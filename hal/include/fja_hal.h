@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal.h - the contract between the actuator firmware and the world.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_can.h - HAL part: a CAN port.
  *
@@ -43,8 +44,8 @@ typedef enum {
 /** Bus state and counters. */
 typedef struct {
     fja_hal_can_state_t state;
-    uint16_t tx_errors; /**< transmit error counter (TEC) */
-    uint16_t rx_errors; /**< receive error counter (REC) */
+    uint16_t tx_errors;   /**< transmit error counter (TEC) */
+    uint16_t rx_errors;   /**< receive error counter (REC) */
     uint32_t rx_overruns; /**< frames lost because the receive queue was full */
 } fja_hal_can_status_t;
 

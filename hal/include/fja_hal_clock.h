@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_clock.h - HAL part: a monotonic clock.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_flash.h - HAL part: non-volatile storage in erasable pages.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_sense.h - HAL part: sensing and actuation.
  *

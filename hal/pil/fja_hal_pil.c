@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_pil.c - sensing/actuation and CAN parts fed by the PIL link (see the header).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_pil.h - HAL sensing/actuation and CAN parts of the
  * processor-in-the-loop board variant (and of the cost-report image).

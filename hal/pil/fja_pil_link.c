@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_pil_link.c - processor-in-the-loop frame codec (see fja_pil_link.h).
  */
@@ -11,7 +12,8 @@ uint8_t fja_pil_crc8(const uint8_t *p, size_t n)
     for (size_t i = 0u; i < n; i++) {
         crc = (uint8_t)(crc ^ p[i]);
         for (unsigned b = 0u; b < 8u; b++) {
-            crc = (uint8_t)((crc & 0x80u) != 0u ? (uint8_t)(crc << 1) ^ 0x07u : (uint8_t)(crc << 1));
+            crc =
+                (uint8_t)((crc & 0x80u) != 0u ? (uint8_t)(crc << 1) ^ 0x07u : (uint8_t)(crc << 1));
         }
     }
     return crc;

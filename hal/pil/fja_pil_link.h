@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_pil_link.h - the processor-in-the-loop link: one frame each way per
  * control tick between the host (plant simulator) and the firmware on the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_sim.c - HAL backend of the host plant simulator (see fja_hal_sim.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_sim.h - the HAL backend of the host plant simulator.
  *
@@ -89,7 +90,8 @@ int fja_hal_sim_init(fja_hal_sim_t *sim, sim_plant_t *plant, uint32_t tick_us);
 
 /**
  * Tick boundary: advance time, latch both encoders from the plant's present
- * state at that time (latch_us), advance seq (unless frozen).  Call once per tick, before fja_app_step.
+ * state at that time (latch_us), advance seq (unless frozen).  Call once per tick, before
+ * fja_app_step.
  */
 void fja_hal_sim_latch(fja_hal_sim_t *sim);
 

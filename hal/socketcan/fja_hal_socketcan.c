@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_socketcan.c - the SocketCAN CAN port and the CLOCK_MONOTONIC
  * clock (see fja_hal_socketcan.h).  The only file that includes Linux
@@ -109,8 +110,8 @@ int fja_hal_sc_open(fja_hal_sc_t *sc, const char *ifname)
     if (sc->fd < 0) {
         return fail(sc, FJA_ERR_HAL_SC_SOCKET, "socket(PF_CAN, SOCK_RAW, CAN_RAW)");
     }
-    const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF |
-                                    CAN_ERR_RESTARTED | CAN_ERR_ACK;
+    const can_err_mask_t err_mask =
+        CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED | CAN_ERR_ACK;
     if (setsockopt(sc->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
         return fail(sc, FJA_ERR_HAL_SC_SOCKET, "setsockopt(CAN_RAW_ERR_FILTER)");
     }
@@ -156,8 +157,8 @@ static int sc_send(void *ctx, const fja_hal_can_frame_t *frame)
     }
     struct can_frame cf;
     memset(&cf, 0, sizeof cf);
-    cf.can_id = frame->extended ? ((frame->id & CAN_EFF_MASK) | CAN_EFF_FLAG)
-                                : (frame->id & CAN_SFF_MASK);
+    cf.can_id =
+        frame->extended ? ((frame->id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame->id & CAN_SFF_MASK);
     if (frame->rtr) {
         cf.can_id |= CAN_RTR_FLAG;
     }
@@ -206,8 +207,8 @@ static int sc_receive(void *ctx, fja_hal_can_frame_t *frame)
         struct can_frame cf;
         char ctrl[CMSG_SPACE(sizeof(uint32_t))];
         struct iovec iov = {.iov_base = &cf, .iov_len = sizeof cf};
-        struct msghdr msg = {.msg_iov = &iov, .msg_iovlen = 1, .msg_control = ctrl,
-                             .msg_controllen = sizeof ctrl};
+        struct msghdr msg = {
+            .msg_iov = &iov, .msg_iovlen = 1, .msg_control = ctrl, .msg_controllen = sizeof ctrl};
         const ssize_t n = recvmsg(sc->fd, &msg, MSG_DONTWAIT);
         if (n < 0) {
             if (errno == EAGAIN || errno == EWOULDBLOCK) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_socketcan.h - HAL backend: a CAN port and a clock on Linux.
  *

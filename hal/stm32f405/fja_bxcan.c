@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_bxcan.c - bxCAN driver behind the HAL CAN part (see fja_bxcan.h).
  */
@@ -5,12 +6,11 @@
 
 #include <stddef.h>
 
-
-#define TQ_MIN 8u
-#define TQ_MAX 25u
+#define TQ_MIN  8u
+#define TQ_MAX  25u
 #define BS1_MAX 16u
 #define BS2_MAX 8u
-#define SJW_TQ 1u
+#define SJW_TQ  1u
 
 int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_permille,
                      fja_bxcan_timing_t *t)
@@ -91,12 +91,12 @@ static int wait_msr(const fja_bxcan_t *c, uint32_t mask, uint32_t want)
 static void set_filters(stm32_can_t *r, const fja_bxcan_filter_t *flt, uint8_t n)
 {
     const uint32_t banks = (1u << n) - 1u;
-    r->FMR = (r->FMR & ~STM32_CAN_FMR_CAN2SB_MASK) | STM32_CAN_FMR_CAN2SB(14u) |
-             STM32_CAN_FMR_FINIT;
-    r->FA1R &= ~0x3FFFu;  /* CAN1's banks off while they change */
-    r->FM1R &= ~banks;    /* mask mode */
-    r->FS1R |= banks;     /* single 32-bit scale */
-    r->FFA1R &= ~banks;   /* all to FIFO 0 */
+    r->FMR =
+        (r->FMR & ~STM32_CAN_FMR_CAN2SB_MASK) | STM32_CAN_FMR_CAN2SB(14u) | STM32_CAN_FMR_FINIT;
+    r->FA1R &= ~0x3FFFu; /* CAN1's banks off while they change */
+    r->FM1R &= ~banks;   /* mask mode */
+    r->FS1R |= banks;    /* single 32-bit scale */
+    r->FFA1R &= ~banks;  /* all to FIFO 0 */
     for (uint8_t b = 0u; b < n; b++) {
         r->FB[b].FR1 = (uint32_t)flt[b].id << STM32_CAN_IR_STID_SHIFT;
         r->FB[b].FR2 = ((uint32_t)flt[b].mask << STM32_CAN_IR_STID_SHIFT) | STM32_CAN_IR_IDE |
@@ -148,8 +148,8 @@ int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg)
     r->MCR = STM32_CAN_MCR_INRQ | STM32_CAN_MCR_ABOM | STM32_CAN_MCR_RFLM;
     r->BTR = fja_bxcan_btr(&t);
     set_filters(r, cfg->filters, cfg->n_filters);
-    r->IER = STM32_CAN_IER_FMPIE0 | STM32_CAN_IER_FOVIE0 | STM32_CAN_IER_BOFIE |
-             STM32_CAN_IER_ERRIE;
+    r->IER =
+        STM32_CAN_IER_FMPIE0 | STM32_CAN_IER_FOVIE0 | STM32_CAN_IER_BOFIE | STM32_CAN_IER_ERRIE;
     r->MCR &= ~STM32_CAN_MCR_INRQ;
     if (wait_msr(c, STM32_CAN_MSR_INAK, 0u) != FJA_OK) {
         return FJA_ERR_HAL_IO;

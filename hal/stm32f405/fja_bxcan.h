@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_bxcan.h - HAL CAN part (fja_hal_can.h) on the STM32F405's bxCAN (CAN1).
  *
@@ -82,12 +83,12 @@ typedef struct {
 } fja_bxcan_filter_t;
 
 typedef struct {
-    stm32_can_t *regs;  /**< STM32_CAN1 on the target, a model on the host */
-    uint32_t pclk_hz;   /**< APB1 clock, 42 MHz on the board */
+    stm32_can_t *regs; /**< STM32_CAN1 on the target, a model on the host */
+    uint32_t pclk_hz;  /**< APB1 clock, 42 MHz on the board */
     uint32_t bitrate_bps;
     fja_bxcan_filter_t filters[FJA_BXCAN_MAX_FILTERS]; /**< the first n_filters are used */
-    uint8_t n_filters;  /**< 1..FJA_BXCAN_MAX_FILTERS */
-    uint32_t wait_loops; /**< bound of every busy-wait, > 0 */
+    uint8_t n_filters;                                 /**< 1..FJA_BXCAN_MAX_FILTERS */
+    uint32_t wait_loops;                               /**< bound of every busy-wait, > 0 */
     void (*reg_hook)(void *arg); /**< NULL on the target (see the header comment) */
     void *hook_arg;
 } fja_bxcan_cfg_t;

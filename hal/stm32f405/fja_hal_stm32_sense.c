@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_stm32_sense.c - encoders, current set value, enable line and the
  * microsecond clock on the STM32F405 board (see fja_hal_stm32_sense.h).
@@ -122,8 +123,8 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     s->motor_raw += (uint32_t)(int32_t)(int16_t)(uint16_t)(cnt - s->enc_last);
     s->enc_last = cnt;
     s->motor_seq++;
-    *motor = (fja_hal_encoder_t){.raw = s->motor_raw, .seq = s->motor_seq, .valid = true,
-                                 .latch_us = t_us};
+    *motor = (fja_hal_encoder_t){
+        .raw = s->motor_raw, .seq = s->motor_seq, .valid = true, .latch_us = t_us};
 
     uint16_t angle = s->joint_last;
     const bool valid = ok && fja_as5047p_decode(answer, &angle);
@@ -133,8 +134,8 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     } else {
         s->spi_errors++;
     }
-    *joint = (fja_hal_encoder_t){.raw = angle, .seq = s->joint_seq, .valid = valid,
-                                 .latch_us = t_us};
+    *joint =
+        (fja_hal_encoder_t){.raw = angle, .seq = s->joint_seq, .valid = valid, .latch_us = t_us};
     return ok ? FJA_OK : FJA_ERR_HAL_IO;
 }
 
@@ -181,10 +182,10 @@ static const fja_hal_sense_api_t sense_api = {
 int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg)
 {
     if (s == NULL || cfg == NULL || cfg->enc_tim == NULL || cfg->spi == NULL ||
-        cfg->cs_port == NULL || cfg->pwm_tim == NULL || cfg->en_port == NULL ||
-        cfg->cs_pin > 15u || cfg->en_pin > 15u || cfg->pwm_period < 100u ||
-        cfg->pwm_period > 65536u || !(cfg->current_full_scale_a > 0.0f) ||
-        !isfinite(cfg->current_full_scale_a) || cfg->spi_wait_loops == 0u) {
+        cfg->cs_port == NULL || cfg->pwm_tim == NULL || cfg->en_port == NULL || cfg->cs_pin > 15u ||
+        cfg->en_pin > 15u || cfg->pwm_period < 100u || cfg->pwm_period > 65536u ||
+        !(cfg->current_full_scale_a > 0.0f) || !isfinite(cfg->current_full_scale_a) ||
+        cfg->spi_wait_loops == 0u) {
         return FJA_ERR_HAL_ARG;
     }
     *s = (fja_stm32_sense_t){.cfg = *cfg};
@@ -208,8 +209,8 @@ int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg)
     stm32_spi_t *spi = cfg->spi;
     pin(cfg->cs_port, cfg->cs_pin, true);
     spi->CR1 = 0u;
-    spi->CR1 = STM32_SPI_CR1_CPHA | STM32_SPI_CR1_MSTR | STM32_SPI_CR1_BR(3u) |
-               STM32_SPI_CR1_SSM | STM32_SPI_CR1_SSI | STM32_SPI_CR1_DFF;
+    spi->CR1 = STM32_SPI_CR1_CPHA | STM32_SPI_CR1_MSTR | STM32_SPI_CR1_BR(3u) | STM32_SPI_CR1_SSM |
+               STM32_SPI_CR1_SSI | STM32_SPI_CR1_DFF;
     spi->CR1 |= STM32_SPI_CR1_SPE;
 
     stm32_tim_t *p = cfg->pwm_tim;

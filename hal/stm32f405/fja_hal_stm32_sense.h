@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_hal_stm32_sense.h - HAL sensing/actuation and clock parts on the
  * STM32F405 board (pin map and clock tree: docs/board.md).
@@ -69,14 +70,14 @@ void fja_stm32_clock_bind(fja_stm32_clock_t *c, fja_hal_clock_t *part);
 uint64_t fja_stm32_clock_now_us(fja_stm32_clock_t *c);
 
 typedef struct {
-    stm32_tim_t *enc_tim;   /**< STM32_TIM3: motor quadrature (encoder mode) */
-    stm32_spi_t *spi;       /**< STM32_SPI1: joint encoder */
-    stm32_gpio_t *cs_port;  /**< STM32_GPIOA: chip select */
-    uint8_t cs_pin;         /**< 4 */
-    stm32_tim_t *pwm_tim;   /**< STM32_TIM1: current set value, CH1 */
-    uint32_t pwm_period;    /**< ARR + 1 of the PWM timer (8 400 at 168 MHz, 20 kHz) */
-    stm32_gpio_t *en_port;  /**< STM32_GPIOB: amplifier enable */
-    uint8_t en_pin;         /**< 0 */
+    stm32_tim_t *enc_tim;       /**< STM32_TIM3: motor quadrature (encoder mode) */
+    stm32_spi_t *spi;           /**< STM32_SPI1: joint encoder */
+    stm32_gpio_t *cs_port;      /**< STM32_GPIOA: chip select */
+    uint8_t cs_pin;             /**< 4 */
+    stm32_tim_t *pwm_tim;       /**< STM32_TIM1: current set value, CH1 */
+    uint32_t pwm_period;        /**< ARR + 1 of the PWM timer (8 400 at 168 MHz, 20 kHz) */
+    stm32_gpio_t *en_port;      /**< STM32_GPIOB: amplifier enable */
+    uint8_t en_pin;             /**< 0 */
     float current_full_scale_a; /**< amplifier current at 90 % duty, > 0 */
     uint32_t spi_wait_loops;    /**< bound of each SPI wait, > 0 */
     fja_stm32_clock_t *clock;   /**< latch times; may be NULL (latch_us = 0) */
@@ -86,13 +87,13 @@ typedef struct {
 
 typedef struct {
     fja_stm32_sense_cfg_t cfg;
-    uint16_t enc_last;   /* last 16-bit counter value */
-    uint32_t motor_raw;  /* extended 32-bit count */
+    uint16_t enc_last;  /* last 16-bit counter value */
+    uint32_t motor_raw; /* extended 32-bit count */
     uint16_t motor_seq;
     uint16_t joint_seq;
     uint16_t joint_last; /* last valid angle */
     uint32_t spi_errors;
-    float current_a;     /* last applied set value */
+    float current_a; /* last applied set value */
     bool fault_output;
 } fja_stm32_sense_t;
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_stm32_flash.c - the STM32F405 flash as a HAL flash part (see fja_stm32_flash.h).
  */
@@ -218,8 +219,8 @@ int fja_stm32_flash_init(fja_stm32_flash_t *f, const fja_stm32_flash_cfg_t *cfg)
 {
     if (f == NULL || cfg == NULL || cfg->regs == NULL || cfg->base == 0u ||
         cfg->sector_count == 0u || cfg->first_sector >= STM32_FLASH_SECTORS ||
-        cfg->sector_count > STM32_FLASH_SECTORS - cfg->first_sector ||
-        cfg->sector_size == 0u || cfg->sector_size % WORD != 0u || cfg->wait_loops == 0u) {
+        cfg->sector_count > STM32_FLASH_SECTORS - cfg->first_sector || cfg->sector_size == 0u ||
+        cfg->sector_size % WORD != 0u || cfg->wait_loops == 0u) {
         return FJA_ERR_HAL_ARG;
     }
     *f = (fja_stm32_flash_t){.cfg = *cfg};

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_stm32_flash.h - HAL flash part (fja_hal_flash.h) on the STM32F405's
  * embedded flash, through the FLASH interface registers (RM0090 3.5-3.9).
@@ -55,23 +56,23 @@ extern "C" {
 #endif
 
 typedef struct {
-    stm32_flash_t *regs;   /**< STM32_FLASHIF on the target, a model on the host */
-    uintptr_t base;        /**< address of the first page's sector */
-    uint8_t first_sector;  /**< its sector number (SNB), 0..11 */
-    uint8_t sector_count;  /**< pages, >= 1; first_sector + count <= 12 */
-    uint32_t sector_size;  /**< bytes per sector, all equal, a multiple of 4 */
-    uint32_t wait_loops;   /**< bound of every busy-wait on BSY, > 0 */
-    void (*reg_hook)(void *arg);                                    /**< NULL on the target */
+    stm32_flash_t *regs;         /**< STM32_FLASHIF on the target, a model on the host */
+    uintptr_t base;              /**< address of the first page's sector */
+    uint8_t first_sector;        /**< its sector number (SNB), 0..11 */
+    uint8_t sector_count;        /**< pages, >= 1; first_sector + count <= 12 */
+    uint32_t sector_size;        /**< bytes per sector, all equal, a multiple of 4 */
+    uint32_t wait_loops;         /**< bound of every busy-wait on BSY, > 0 */
+    void (*reg_hook)(void *arg); /**< NULL on the target */
     void (*bus_write32)(void *arg, uintptr_t addr, uint32_t value); /**< NULL on the target */
     void *hook_arg;
 } fja_stm32_flash_cfg_t;
 
 typedef struct {
     fja_stm32_flash_cfg_t cfg;
-    uint32_t erases;       /**< completed sector erases */
-    uint32_t words;        /**< words programmed */
-    uint32_t errors;       /**< operations that ended in FJA_ERR_HAL_IO */
-    uint32_t last_sr;      /**< SR (masked to its flags) when the last error was seen */
+    uint32_t erases;  /**< completed sector erases */
+    uint32_t words;   /**< words programmed */
+    uint32_t errors;  /**< operations that ended in FJA_ERR_HAL_IO */
+    uint32_t last_sr; /**< SR (masked to its flags) when the last error was seen */
 } fja_stm32_flash_t;
 
 /** Check and keep cfg; 0 or FJA_ERR_HAL_ARG.  No register access. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * stm32f405_regs.h - register definitions of the STM32F405 peripherals this
  * board uses, written for this project from the reference manual RM0090
@@ -97,23 +98,23 @@ typedef struct {
 #define STM32_RCC_CR_PLLRDY (1u << 25)
 #define STM32_RCC_CIR_CSSC  (1u << 23)
 
-#define STM32_RCC_PLLCFGR_PLLM(m)   ((uint32_t)(m) << 0)  /* 2..63 */
-#define STM32_RCC_PLLCFGR_PLLN(n)   ((uint32_t)(n) << 6)  /* 50..432 */
-#define STM32_RCC_PLLCFGR_PLLP(p)   ((((uint32_t)(p) / 2u) - 1u) << 16) /* 2, 4, 6, 8 */
+#define STM32_RCC_PLLCFGR_PLLM(m)    ((uint32_t)(m) << 0)                /* 2..63 */
+#define STM32_RCC_PLLCFGR_PLLN(n)    ((uint32_t)(n) << 6)                /* 50..432 */
+#define STM32_RCC_PLLCFGR_PLLP(p)    ((((uint32_t)(p) / 2u) - 1u) << 16) /* 2, 4, 6, 8 */
 #define STM32_RCC_PLLCFGR_PLLSRC_HSE (1u << 22)
-#define STM32_RCC_PLLCFGR_PLLQ(q)   ((uint32_t)(q) << 24) /* 2..15 */
+#define STM32_RCC_PLLCFGR_PLLQ(q)    ((uint32_t)(q) << 24) /* 2..15 */
 
-#define STM32_RCC_CFGR_SW_MASK   (3u << 0)
-#define STM32_RCC_CFGR_SW_PLL    (2u << 0)
-#define STM32_RCC_CFGR_SWS_MASK  (3u << 2)
-#define STM32_RCC_CFGR_SWS_PLL   (2u << 2)
-#define STM32_RCC_CFGR_HPRE_DIV1 (0u << 4)
+#define STM32_RCC_CFGR_SW_MASK    (3u << 0)
+#define STM32_RCC_CFGR_SW_PLL     (2u << 0)
+#define STM32_RCC_CFGR_SWS_MASK   (3u << 2)
+#define STM32_RCC_CFGR_SWS_PLL    (2u << 2)
+#define STM32_RCC_CFGR_HPRE_DIV1  (0u << 4)
 #define STM32_RCC_CFGR_PPRE1_DIV4 (5u << 10)
 #define STM32_RCC_CFGR_PPRE2_DIV2 (4u << 13)
 
-#define STM32_RCC_AHB1ENR_GPIOAEN (1u << 0)
-#define STM32_RCC_AHB1ENR_GPIOBEN (1u << 1)
-#define STM32_RCC_AHB1ENR_GPIOCEN (1u << 2)
+#define STM32_RCC_AHB1ENR_GPIOAEN  (1u << 0)
+#define STM32_RCC_AHB1ENR_GPIOBEN  (1u << 1)
+#define STM32_RCC_AHB1ENR_GPIOCEN  (1u << 2)
 #define STM32_RCC_APB1ENR_TIM2EN   (1u << 0)
 #define STM32_RCC_APB1ENR_TIM3EN   (1u << 1)
 #define STM32_RCC_APB1ENR_TIM4EN   (1u << 2)
@@ -124,10 +125,10 @@ typedef struct {
 #define STM32_RCC_APB2ENR_TIM1EN   (1u << 0)
 #define STM32_RCC_APB2ENR_USART1EN (1u << 4)
 #define STM32_RCC_APB2ENR_SPI1EN   (1u << 12)
-#define STM32_RCC_CSR_LSION  (1u << 0)
-#define STM32_RCC_CSR_LSIRDY (1u << 1)
-#define STM32_RCC_CSR_IWDGRSTF (1u << 29)
-#define STM32_RCC_CSR_RMVF   (1u << 24)
+#define STM32_RCC_CSR_LSION        (1u << 0)
+#define STM32_RCC_CSR_LSIRDY       (1u << 1)
+#define STM32_RCC_CSR_IWDGRSTF     (1u << 29)
+#define STM32_RCC_CSR_RMVF         (1u << 24)
 
 /* ---- Flash interface (RM0090 3.9) ------------------------------------- */
 typedef struct {
@@ -139,44 +140,44 @@ typedef struct {
     STM32_RW OPTCR;   /* 0x14 */
 } stm32_flash_t;
 
-#define STM32_FLASH_ACR_RESET   0x00000000u
-#define STM32_FLASH_CR_RESET    0x80000000u /* LOCK */
-#define STM32_FLASH_OPTCR_RESET 0x0FFFAAEDu
-#define STM32_FLASH_ACR_LATENCY(ws) ((uint32_t)(ws) << 0)
+#define STM32_FLASH_ACR_RESET        0x00000000u
+#define STM32_FLASH_CR_RESET         0x80000000u /* LOCK */
+#define STM32_FLASH_OPTCR_RESET      0x0FFFAAEDu
+#define STM32_FLASH_ACR_LATENCY(ws)  ((uint32_t)(ws) << 0)
 #define STM32_FLASH_ACR_LATENCY_MASK 7u
-#define STM32_FLASH_ACR_PRFTEN (1u << 8)
-#define STM32_FLASH_ACR_ICEN   (1u << 9)
-#define STM32_FLASH_ACR_DCEN   (1u << 10)
-#define STM32_FLASH_ACR_ICRST  (1u << 11) /* write only while ICEN = 0 */
-#define STM32_FLASH_ACR_DCRST  (1u << 12) /* write only while DCEN = 0 */
+#define STM32_FLASH_ACR_PRFTEN       (1u << 8)
+#define STM32_FLASH_ACR_ICEN         (1u << 9)
+#define STM32_FLASH_ACR_DCEN         (1u << 10)
+#define STM32_FLASH_ACR_ICRST        (1u << 11) /* write only while ICEN = 0 */
+#define STM32_FLASH_ACR_DCRST        (1u << 12) /* write only while DCEN = 0 */
 /* Program / erase (RM0090 3.6, 3.9.3-3.9.5). */
-#define STM32_FLASH_SR_RESET   0x00000000u
-#define STM32_FLASH_KEY1       0x45670123u /* KEYR: KEY1 then KEY2 clears CR.LOCK */
-#define STM32_FLASH_KEY2       0xCDEF89ABu /* any other write locks CR until reset */
-#define STM32_FLASH_SR_EOP     (1u << 0)   /* rc_w1, set only with CR.EOPIE */
-#define STM32_FLASH_SR_OPERR   (1u << 1)   /* rc_w1, set only with CR.ERRIE */
-#define STM32_FLASH_SR_WRPERR  (1u << 4)   /* rc_w1: write-protected sector */
-#define STM32_FLASH_SR_PGAERR  (1u << 5)   /* rc_w1: alignment */
-#define STM32_FLASH_SR_PGPERR  (1u << 6)   /* rc_w1: access size differs from PSIZE */
-#define STM32_FLASH_SR_PGSERR  (1u << 7)   /* rc_w1: sequence (a write without PG) */
-#define STM32_FLASH_SR_BSY     (1u << 16)  /* read only */
-#define STM32_FLASH_SR_ERRORS                                                             \
-    (STM32_FLASH_SR_OPERR | STM32_FLASH_SR_WRPERR | STM32_FLASH_SR_PGAERR |               \
+#define STM32_FLASH_SR_RESET  0x00000000u
+#define STM32_FLASH_KEY1      0x45670123u /* KEYR: KEY1 then KEY2 clears CR.LOCK */
+#define STM32_FLASH_KEY2      0xCDEF89ABu /* any other write locks CR until reset */
+#define STM32_FLASH_SR_EOP    (1u << 0)   /* rc_w1, set only with CR.EOPIE */
+#define STM32_FLASH_SR_OPERR  (1u << 1)   /* rc_w1, set only with CR.ERRIE */
+#define STM32_FLASH_SR_WRPERR (1u << 4)   /* rc_w1: write-protected sector */
+#define STM32_FLASH_SR_PGAERR (1u << 5)   /* rc_w1: alignment */
+#define STM32_FLASH_SR_PGPERR (1u << 6)   /* rc_w1: access size differs from PSIZE */
+#define STM32_FLASH_SR_PGSERR (1u << 7)   /* rc_w1: sequence (a write without PG) */
+#define STM32_FLASH_SR_BSY    (1u << 16)  /* read only */
+#define STM32_FLASH_SR_ERRORS                                               \
+    (STM32_FLASH_SR_OPERR | STM32_FLASH_SR_WRPERR | STM32_FLASH_SR_PGAERR | \
      STM32_FLASH_SR_PGPERR | STM32_FLASH_SR_PGSERR)
-#define STM32_FLASH_CR_PG      (1u << 0)
-#define STM32_FLASH_CR_SER     (1u << 1)
-#define STM32_FLASH_CR_MER     (1u << 2)
-#define STM32_FLASH_CR_SNB(n)  (((uint32_t)(n) & 0xFu) << 3)
-#define STM32_FLASH_CR_SNB_MASK (0xFu << 3)
-#define STM32_FLASH_CR_PSIZE_X8  (0u << 8)
-#define STM32_FLASH_CR_PSIZE_X16 (1u << 8)
-#define STM32_FLASH_CR_PSIZE_X32 (2u << 8) /* 2.7 .. 3.6 V supply */
-#define STM32_FLASH_CR_PSIZE_X64 (3u << 8) /* needs VPP */
+#define STM32_FLASH_CR_PG         (1u << 0)
+#define STM32_FLASH_CR_SER        (1u << 1)
+#define STM32_FLASH_CR_MER        (1u << 2)
+#define STM32_FLASH_CR_SNB(n)     (((uint32_t)(n)&0xFu) << 3)
+#define STM32_FLASH_CR_SNB_MASK   (0xFu << 3)
+#define STM32_FLASH_CR_PSIZE_X8   (0u << 8)
+#define STM32_FLASH_CR_PSIZE_X16  (1u << 8)
+#define STM32_FLASH_CR_PSIZE_X32  (2u << 8) /* 2.7 .. 3.6 V supply */
+#define STM32_FLASH_CR_PSIZE_X64  (3u << 8) /* needs VPP */
 #define STM32_FLASH_CR_PSIZE_MASK (3u << 8)
-#define STM32_FLASH_CR_STRT    (1u << 16)
-#define STM32_FLASH_CR_EOPIE   (1u << 24)
-#define STM32_FLASH_CR_ERRIE   (1u << 25)
-#define STM32_FLASH_CR_LOCK    (1u << 31)
+#define STM32_FLASH_CR_STRT       (1u << 16)
+#define STM32_FLASH_CR_EOPIE      (1u << 24)
+#define STM32_FLASH_CR_ERRIE      (1u << 25)
+#define STM32_FLASH_CR_LOCK       (1u << 31)
 /* Main memory organisation (RM0090 3.3, Table 5): sectors 0-3 of 16 KiB,
  * 4 of 64 KiB, 5-11 of 128 KiB. */
 #define STM32_FLASH_SECTOR1_BASE 0x08004000u
@@ -213,9 +214,9 @@ typedef struct {
 #define STM32_GPIOB_MODER_RESET   0x00000280u /* PB3-4: debug port */
 #define STM32_GPIOB_OSPEEDR_RESET 0x000000C0u
 #define STM32_GPIOB_PUPDR_RESET   0x00000100u
-#define STM32_GPIO_MODE_IN  0u
-#define STM32_GPIO_MODE_OUT 1u
-#define STM32_GPIO_MODE_AF  2u
+#define STM32_GPIO_MODE_IN        0u
+#define STM32_GPIO_MODE_OUT       1u
+#define STM32_GPIO_MODE_AF        2u
 
 /* ---- Timers: TIM1 (RM0090 17.4) and TIM2-TIM5 (18.4) ------------------- */
 typedef struct {
@@ -242,23 +243,23 @@ typedef struct {
     STM32_RW OR;    /* 0x50: TIM2/TIM5 only */
 } stm32_tim_t;
 
-#define STM32_TIM_ARR_RESET_32 0xFFFFFFFFu /* TIM2, TIM5 */
-#define STM32_TIM_ARR_RESET_16 0x0000FFFFu /* TIM1, TIM3, TIM4 */
-#define STM32_TIM_CR1_CEN  (1u << 0)
-#define STM32_TIM_CR1_URS  (1u << 2)
-#define STM32_TIM_CR1_ARPE (1u << 7)
-#define STM32_TIM_DIER_UIE (1u << 0)
-#define STM32_TIM_SR_UIF   (1u << 0)
-#define STM32_TIM_EGR_UG   (1u << 0)
-#define STM32_TIM_SMCR_SMS_ENC3 (3u << 0) /* encoder mode 3: count on TI1 and TI2 edges */
-#define STM32_TIM_CCMR1_CC1S_TI1 (1u << 0)
-#define STM32_TIM_CCMR1_CC2S_TI2 (1u << 8)
-#define STM32_TIM_CCMR1_IC1F(f)  ((uint32_t)(f) << 4)
-#define STM32_TIM_CCMR1_IC2F(f)  ((uint32_t)(f) << 12)
+#define STM32_TIM_ARR_RESET_32    0xFFFFFFFFu /* TIM2, TIM5 */
+#define STM32_TIM_ARR_RESET_16    0x0000FFFFu /* TIM1, TIM3, TIM4 */
+#define STM32_TIM_CR1_CEN         (1u << 0)
+#define STM32_TIM_CR1_URS         (1u << 2)
+#define STM32_TIM_CR1_ARPE        (1u << 7)
+#define STM32_TIM_DIER_UIE        (1u << 0)
+#define STM32_TIM_SR_UIF          (1u << 0)
+#define STM32_TIM_EGR_UG          (1u << 0)
+#define STM32_TIM_SMCR_SMS_ENC3   (3u << 0) /* encoder mode 3: count on TI1 and TI2 edges */
+#define STM32_TIM_CCMR1_CC1S_TI1  (1u << 0)
+#define STM32_TIM_CCMR1_CC2S_TI2  (1u << 8)
+#define STM32_TIM_CCMR1_IC1F(f)   ((uint32_t)(f) << 4)
+#define STM32_TIM_CCMR1_IC2F(f)   ((uint32_t)(f) << 12)
 #define STM32_TIM_CCMR1_OC1M_PWM1 (6u << 4)
-#define STM32_TIM_CCMR1_OC1PE    (1u << 3)
-#define STM32_TIM_CCER_CC1E (1u << 0)
-#define STM32_TIM_BDTR_MOE  (1u << 15)
+#define STM32_TIM_CCMR1_OC1PE     (1u << 3)
+#define STM32_TIM_CCER_CC1E       (1u << 0)
+#define STM32_TIM_BDTR_MOE        (1u << 15)
 
 /* ---- SPI (RM0090 28.5) ------------------------------------------------ */
 typedef struct {
@@ -276,16 +277,16 @@ typedef struct {
 #define STM32_SPI_SR_RESET    0x00000002u /* TXE */
 #define STM32_SPI_CRCPR_RESET 0x00000007u
 #define STM32_SPI_I2SPR_RESET 0x00000002u
-#define STM32_SPI_CR1_CPHA (1u << 0)
-#define STM32_SPI_CR1_MSTR (1u << 2)
-#define STM32_SPI_CR1_BR(d) ((uint32_t)(d) << 3) /* fPCLK / 2^(d+1) */
-#define STM32_SPI_CR1_SPE  (1u << 6)
-#define STM32_SPI_CR1_SSI  (1u << 8)
-#define STM32_SPI_CR1_SSM  (1u << 9)
-#define STM32_SPI_CR1_DFF  (1u << 11) /* 16-bit frames */
-#define STM32_SPI_SR_RXNE  (1u << 0)
-#define STM32_SPI_SR_TXE   (1u << 1)
-#define STM32_SPI_SR_BSY   (1u << 7)
+#define STM32_SPI_CR1_CPHA    (1u << 0)
+#define STM32_SPI_CR1_MSTR    (1u << 2)
+#define STM32_SPI_CR1_BR(d)   ((uint32_t)(d) << 3) /* fPCLK / 2^(d+1) */
+#define STM32_SPI_CR1_SPE     (1u << 6)
+#define STM32_SPI_CR1_SSI     (1u << 8)
+#define STM32_SPI_CR1_SSM     (1u << 9)
+#define STM32_SPI_CR1_DFF     (1u << 11) /* 16-bit frames */
+#define STM32_SPI_SR_RXNE     (1u << 0)
+#define STM32_SPI_SR_TXE      (1u << 1)
+#define STM32_SPI_SR_BSY      (1u << 7)
 
 /* ---- USART (RM0090 30.6) ---------------------------------------------- */
 typedef struct {
@@ -298,14 +299,14 @@ typedef struct {
     STM32_RW GTPR; /* 0x18 */
 } stm32_usart_t;
 
-#define STM32_USART_SR_RESET 0x000000C0u /* TXE, TC */
-#define STM32_USART_SR_RXNE  (1u << 5)
-#define STM32_USART_SR_TC    (1u << 6)
-#define STM32_USART_SR_TXE   (1u << 7)
-#define STM32_USART_CR1_RE   (1u << 2)
-#define STM32_USART_CR1_TE   (1u << 3)
+#define STM32_USART_SR_RESET   0x000000C0u /* TXE, TC */
+#define STM32_USART_SR_RXNE    (1u << 5)
+#define STM32_USART_SR_TC      (1u << 6)
+#define STM32_USART_SR_TXE     (1u << 7)
+#define STM32_USART_CR1_RE     (1u << 2)
+#define STM32_USART_CR1_TE     (1u << 3)
 #define STM32_USART_CR1_RXNEIE (1u << 5)
-#define STM32_USART_CR1_UE   (1u << 13)
+#define STM32_USART_CR1_UE     (1u << 13)
 
 /* ---- IWDG (RM0090 21.4) ----------------------------------------------- */
 typedef struct {
@@ -315,13 +316,13 @@ typedef struct {
     STM32_RW SR;  /* 0x0C */
 } stm32_iwdg_t;
 
-#define STM32_IWDG_PR_RESET  0x00000000u
-#define STM32_IWDG_RLR_RESET 0x00000FFFu
+#define STM32_IWDG_PR_RESET    0x00000000u
+#define STM32_IWDG_RLR_RESET   0x00000FFFu
 #define STM32_IWDG_KEY_REFRESH 0xAAAAu
 #define STM32_IWDG_KEY_UNLOCK  0x5555u
 #define STM32_IWDG_KEY_START   0xCCCCu
-#define STM32_IWDG_SR_PVU (1u << 0)
-#define STM32_IWDG_SR_RVU (1u << 1)
+#define STM32_IWDG_SR_PVU      (1u << 0)
+#define STM32_IWDG_SR_RVU      (1u << 1)
 
 /* ---- bxCAN (RM0090 32.9) ---------------------------------------------- */
 typedef struct {
@@ -346,27 +347,27 @@ typedef struct {
 #define STM32_CAN_FILTER_BANKS 28u
 
 typedef struct {
-    STM32_RW MCR;                     /* 0x000 */
-    STM32_RW MSR;                     /* 0x004 */
-    STM32_RW TSR;                     /* 0x008 */
-    STM32_RW RF0R;                    /* 0x00C */
-    STM32_RW RF1R;                    /* 0x010 */
-    STM32_RW IER;                     /* 0x014 */
-    STM32_RW ESR;                     /* 0x018 */
-    STM32_RW BTR;                     /* 0x01C */
-    uint32_t rsvd0[88];               /* 0x020 */
-    stm32_can_txmb_t TX[3];           /* 0x180 */
-    stm32_can_rxmb_t RX[2];           /* 0x1B0 */
-    uint32_t rsvd1[12];               /* 0x1D0 */
-    STM32_RW FMR;                     /* 0x200 */
-    STM32_RW FM1R;                    /* 0x204 */
-    uint32_t rsvd2;                   /* 0x208 */
-    STM32_RW FS1R;                    /* 0x20C */
-    uint32_t rsvd3;                   /* 0x210 */
-    STM32_RW FFA1R;                   /* 0x214 */
-    uint32_t rsvd4;                   /* 0x218 */
-    STM32_RW FA1R;                    /* 0x21C */
-    uint32_t rsvd5[8];                /* 0x220 */
+    STM32_RW MCR;                                  /* 0x000 */
+    STM32_RW MSR;                                  /* 0x004 */
+    STM32_RW TSR;                                  /* 0x008 */
+    STM32_RW RF0R;                                 /* 0x00C */
+    STM32_RW RF1R;                                 /* 0x010 */
+    STM32_RW IER;                                  /* 0x014 */
+    STM32_RW ESR;                                  /* 0x018 */
+    STM32_RW BTR;                                  /* 0x01C */
+    uint32_t rsvd0[88];                            /* 0x020 */
+    stm32_can_txmb_t TX[3];                        /* 0x180 */
+    stm32_can_rxmb_t RX[2];                        /* 0x1B0 */
+    uint32_t rsvd1[12];                            /* 0x1D0 */
+    STM32_RW FMR;                                  /* 0x200 */
+    STM32_RW FM1R;                                 /* 0x204 */
+    uint32_t rsvd2;                                /* 0x208 */
+    STM32_RW FS1R;                                 /* 0x20C */
+    uint32_t rsvd3;                                /* 0x210 */
+    STM32_RW FFA1R;                                /* 0x214 */
+    uint32_t rsvd4;                                /* 0x218 */
+    STM32_RW FA1R;                                 /* 0x21C */
+    uint32_t rsvd5[8];                             /* 0x220 */
     stm32_can_filter_t FB[STM32_CAN_FILTER_BANKS]; /* 0x240 */
 } stm32_can_t;
 
@@ -376,43 +377,43 @@ typedef struct {
 #define STM32_CAN_BTR_RESET 0x01230000u
 #define STM32_CAN_FMR_RESET 0x2A1C0E01u /* CAN2SB = 14, FINIT */
 
-#define STM32_CAN_MCR_INRQ  (1u << 0)
-#define STM32_CAN_MCR_SLEEP (1u << 1)
-#define STM32_CAN_MCR_TXFP  (1u << 2)
-#define STM32_CAN_MCR_RFLM  (1u << 3)
-#define STM32_CAN_MCR_NART  (1u << 4)
-#define STM32_CAN_MCR_AWUM  (1u << 5)
-#define STM32_CAN_MCR_ABOM  (1u << 6)
-#define STM32_CAN_MCR_TTCM  (1u << 7)
-#define STM32_CAN_MCR_RESET_BIT (1u << 15)
-#define STM32_CAN_MCR_DBF   (1u << 16)
-#define STM32_CAN_MSR_INAK  (1u << 0)
-#define STM32_CAN_MSR_SLAK  (1u << 1)
-#define STM32_CAN_TSR_TME0  (1u << 26)
-#define STM32_CAN_TSR_TME_MASK (7u << 26)
-#define STM32_CAN_TSR_CODE_SHIFT 24
-#define STM32_CAN_RFR_FMP_MASK 3u
-#define STM32_CAN_RFR_FULL  (1u << 3)
-#define STM32_CAN_RFR_FOVR  (1u << 4)
-#define STM32_CAN_RFR_RFOM  (1u << 5)
-#define STM32_CAN_IER_FMPIE0 (1u << 1)
-#define STM32_CAN_IER_FOVIE0 (1u << 3)
-#define STM32_CAN_IER_FMPIE1 (1u << 4)
-#define STM32_CAN_IER_FOVIE1 (1u << 6)
-#define STM32_CAN_IER_BOFIE  (1u << 10)
-#define STM32_CAN_IER_ERRIE  (1u << 15)
-#define STM32_CAN_ESR_EWGF  (1u << 0)
-#define STM32_CAN_ESR_EPVF  (1u << 1)
-#define STM32_CAN_ESR_BOFF  (1u << 2)
-#define STM32_CAN_ESR_TEC(esr) (((esr) >> 16) & 0xFFu)
-#define STM32_CAN_ESR_REC(esr) (((esr) >> 24) & 0xFFu)
-#define STM32_CAN_TIR_TXRQ  (1u << 0)
-#define STM32_CAN_IR_RTR    (1u << 1)
-#define STM32_CAN_IR_IDE    (1u << 2)
-#define STM32_CAN_IR_STID_SHIFT 21
-#define STM32_CAN_IR_EXID_SHIFT 3
-#define STM32_CAN_FMR_FINIT (1u << 0)
-#define STM32_CAN_FMR_CAN2SB(n) ((uint32_t)(n) << 8)
+#define STM32_CAN_MCR_INRQ        (1u << 0)
+#define STM32_CAN_MCR_SLEEP       (1u << 1)
+#define STM32_CAN_MCR_TXFP        (1u << 2)
+#define STM32_CAN_MCR_RFLM        (1u << 3)
+#define STM32_CAN_MCR_NART        (1u << 4)
+#define STM32_CAN_MCR_AWUM        (1u << 5)
+#define STM32_CAN_MCR_ABOM        (1u << 6)
+#define STM32_CAN_MCR_TTCM        (1u << 7)
+#define STM32_CAN_MCR_RESET_BIT   (1u << 15)
+#define STM32_CAN_MCR_DBF         (1u << 16)
+#define STM32_CAN_MSR_INAK        (1u << 0)
+#define STM32_CAN_MSR_SLAK        (1u << 1)
+#define STM32_CAN_TSR_TME0        (1u << 26)
+#define STM32_CAN_TSR_TME_MASK    (7u << 26)
+#define STM32_CAN_TSR_CODE_SHIFT  24
+#define STM32_CAN_RFR_FMP_MASK    3u
+#define STM32_CAN_RFR_FULL        (1u << 3)
+#define STM32_CAN_RFR_FOVR        (1u << 4)
+#define STM32_CAN_RFR_RFOM        (1u << 5)
+#define STM32_CAN_IER_FMPIE0      (1u << 1)
+#define STM32_CAN_IER_FOVIE0      (1u << 3)
+#define STM32_CAN_IER_FMPIE1      (1u << 4)
+#define STM32_CAN_IER_FOVIE1      (1u << 6)
+#define STM32_CAN_IER_BOFIE       (1u << 10)
+#define STM32_CAN_IER_ERRIE       (1u << 15)
+#define STM32_CAN_ESR_EWGF        (1u << 0)
+#define STM32_CAN_ESR_EPVF        (1u << 1)
+#define STM32_CAN_ESR_BOFF        (1u << 2)
+#define STM32_CAN_ESR_TEC(esr)    (((esr) >> 16) & 0xFFu)
+#define STM32_CAN_ESR_REC(esr)    (((esr) >> 24) & 0xFFu)
+#define STM32_CAN_TIR_TXRQ        (1u << 0)
+#define STM32_CAN_IR_RTR          (1u << 1)
+#define STM32_CAN_IR_IDE          (1u << 2)
+#define STM32_CAN_IR_STID_SHIFT   21
+#define STM32_CAN_IR_EXID_SHIFT   3
+#define STM32_CAN_FMR_FINIT       (1u << 0)
+#define STM32_CAN_FMR_CAN2SB(n)   ((uint32_t)(n) << 8)
 #define STM32_CAN_FMR_CAN2SB_MASK (0x3Fu << 8)
 
 /* ---- DBGMCU (RM0090 38.16) -------------------------------------------- */
@@ -426,34 +427,34 @@ typedef struct {
 
 /* ---- Cortex-M4 SCB and NVIC (ARM DUI 0553, 4.2 and 4.3) ---------------- */
 typedef struct {
-    STM32_RO CPUID; /* 0x00 */
-    STM32_RW ICSR;  /* 0x04 */
-    STM32_RW VTOR;  /* 0x08 */
-    STM32_RW AIRCR; /* 0x0C */
-    STM32_RW SCR;   /* 0x10 */
-    STM32_RW CCR;   /* 0x14 */
+    STM32_RO CPUID;            /* 0x00 */
+    STM32_RW ICSR;             /* 0x04 */
+    STM32_RW VTOR;             /* 0x08 */
+    STM32_RW AIRCR;            /* 0x0C */
+    STM32_RW SCR;              /* 0x10 */
+    STM32_RW CCR;              /* 0x14 */
     volatile uint8_t SHPR[12]; /* 0x18 */
-    STM32_RW SHCSR; /* 0x24 */
-    STM32_RW CFSR;  /* 0x28 */
-    STM32_RW HFSR;  /* 0x2C */
+    STM32_RW SHCSR;            /* 0x24 */
+    STM32_RW CFSR;             /* 0x28 */
+    STM32_RW HFSR;             /* 0x2C */
 } stm32_scb_t;
 
 typedef struct {
-    STM32_RW ISER[8];       /* 0x000 */
+    STM32_RW ISER[8]; /* 0x000 */
     uint32_t rsvd0[24];
-    STM32_RW ICER[8];       /* 0x080 */
+    STM32_RW ICER[8]; /* 0x080 */
     uint32_t rsvd1[24];
-    STM32_RW ISPR[8];       /* 0x100 */
+    STM32_RW ISPR[8]; /* 0x100 */
     uint32_t rsvd2[24];
-    STM32_RW ICPR[8];       /* 0x180 */
+    STM32_RW ICPR[8]; /* 0x180 */
     uint32_t rsvd3[24];
-    STM32_RW IABR[8];       /* 0x200 */
+    STM32_RW IABR[8]; /* 0x200 */
     uint32_t rsvd4[56];
     volatile uint8_t IPR[240]; /* 0x300 */
 } stm32_nvic_t;
 
-#define STM32_AIRCR_VECTKEY     (0x05FAu << 16)
-#define STM32_AIRCR_SYSRESETREQ (1u << 2)
+#define STM32_AIRCR_VECTKEY        (0x05FAu << 16)
+#define STM32_AIRCR_SYSRESETREQ    (1u << 2)
 #define STM32_CPACR_CP10_CP11_FULL (0xFu << 20)
 
 /* ---- interrupt numbers (RM0090 12.2, Table 61) ------------------------- */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant.c - flexible joint actuator plant (see sim_plant.h): init, the set calls and the tick.
  */

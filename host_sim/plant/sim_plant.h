@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant.h - the flexible joint actuator and the human joint it drives,
  * in double precision, for closed-loop simulation on the host.
@@ -158,7 +159,7 @@ typedef struct {
     double w_bnd[SIM_SW_COLS][SIM_PLANT_MAX_SUBSTEPS];  /**< w_m of bnd[j], by column */
     double th_bnd[SIM_SW_COLS][SIM_PLANT_MAX_SUBSTEPS]; /**< th_h of bnd[j], by column */
     double th_node[SIM_SW_COLS][3]; /**< th_h at nodes 1, 2 and the tick end, by column */
-    double w_chord[SIM_SW_COLS]; /**< largest distance of w_bnd[col][j] from its chord */
+    double w_chord[SIM_SW_COLS];    /**< largest distance of w_bnd[col][j] from its chord */
     double dth[3][4]; /**< d th_h / d n_j at nodes 1, 2 and the tick end (n_j: node values) */
     double gsum;      /**< largest row sum of |dth| over n_1 .. n_3 */
     double rho;       /**< 2 mgl gsum: contraction bound of the gravity fixed point */
@@ -204,7 +205,7 @@ typedef struct {
      * (all zero: an ideal encoder, and the reading is not touched) */
     double joint_err_counts[SIM_PLANT_ENC_HARMONICS];
     double joint_err_phase_rad[SIM_PLANT_ENC_HARMONICS]; /**< its phase, finite */
-    uint32_t substeps;      /**< substeps per tick, 1..SIM_PLANT_MAX_SUBSTEPS */
+    uint32_t substeps; /**< substeps per tick, 1..SIM_PLANT_MAX_SUBSTEPS */
     sim_integrator_t integrator;
     double tick_s; /**< control period, > 0 */
     sim_human_t human;
@@ -233,7 +234,7 @@ typedef struct {
     bool exact;          /**< the exact substep transition applies to this human case */
     sim_motor_zoh_t zoh; /**< one substep */
     sim_motor_zoh_t zoh_tick[SIM_PLANT_MAX_SUBSTEPS]; /**< tick start to the end of substep j */
-    bool swing_exact; /**< SWING with SIM_INTEGRATOR_EXACT (and its conditions met) */
+    bool swing_exact;          /**< SWING with SIM_INTEGRATOR_EXACT (and its conditions met) */
     double swing_lag[4][4];    /**< Lagrange polynomials of the nodes: coefficient of sigma^k */
     double swing_extrap[3][4]; /**< the same at 1 + node 1..3 (the last tick's cubic carried on) */
     bool swing_nodes_ok;       /**< swing_nodes hold the last tick's gravity correction */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_cfg.c - the plant's default configuration and its checks.
  */

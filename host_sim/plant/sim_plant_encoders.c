@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_encoders.c - the motor and joint encoders of the plant.
  */
@@ -21,7 +22,8 @@ double sim_plant_joint_err_counts(const sim_plant_cfg_t *cfg, double th_rad)
     double e = 0.0;
     for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
         if (cfg->joint_err_counts[k] != 0.0) {
-            e += cfg->joint_err_counts[k] * sin((double)(k + 1u) * th_rad + cfg->joint_err_phase_rad[k]);
+            e += cfg->joint_err_counts[k] *
+                 sin((double)(k + 1u) * th_rad + cfg->joint_err_phase_rad[k]);
         }
     }
     return e;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_friction.c - friction: stick / slip, velocity reversals and breakaway inside a substep.
  */
@@ -147,7 +148,7 @@ SIM_COLD static void resolve_breakaway(sim_plant_t *p, const sim_tick_in_t *in, 
 
 /* After a substep from x0: a breakaway or a velocity sign change inside it. */
 void plant_end_substep(sim_plant_t *p, const sim_tick_in_t *in, const sim_x_t *x0, uint32_t j,
-                        sim_x_t *x1)
+                       sim_x_t *x1)
 {
     const double t0 = (double)j * p->h_s;
     if (p->cfg.coulomb_nm <= 0.0) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_human.c - the prescribed human joint: grounded, velocity and position sources.
  */

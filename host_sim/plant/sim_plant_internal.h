@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_internal.h - what the files of the plant model share (not an
  * API: only host_sim/plant/sim_plant*.c include it).  The model and the public
@@ -70,13 +71,13 @@ void plant_substep_exact(sim_plant_t *p, sim_x_t *x, const sim_tick_in_t *in, ui
 void plant_fill_exact_inputs(const sim_plant_t *p, sim_tick_in_t *in);
 void plant_fill_tick_inputs(const sim_plant_t *p, double i_cmd, sim_tick_in_t *in);
 bool plant_tick_exact_fast(sim_plant_t *p, const sim_tick_in_t *in, sim_x_t *x);
-void plant_rk4_span(const sim_plant_t *p, const sim_tick_in_t *in, sim_x_t *x, double t0,
-                     double dt, double fric);
+void plant_rk4_span(const sim_plant_t *p, const sim_tick_in_t *in, sim_x_t *x, double t0, double dt,
+                    double fric);
 void plant_substep_rk4(sim_plant_t *p, sim_x_t *x, const sim_tick_in_t *in, uint32_t j);
 void plant_update_stick(sim_plant_t *p, const sim_x_t *x, double tau_m, double th_src);
 double plant_friction(const sim_plant_t *p);
 void plant_end_substep(sim_plant_t *p, const sim_tick_in_t *in, const sim_x_t *x0, uint32_t j,
-                        sim_x_t *x1);
+                       sim_x_t *x1);
 #define PLANT_SW_SERIES_MAX 40 /* highest degree of the swinging joint's event series */
 
 /** Tables of the swinging joint's exact integrator; false when its

@@ -1,5 +1,7 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
- * sim_plant_motor.c - motor and current loop: the exact substep transition of the linear motor model.
+ * sim_plant_motor.c - motor and current loop: the exact substep transition of the linear motor
+ * model.
  */
 #include "sim_plant_internal.h"
 

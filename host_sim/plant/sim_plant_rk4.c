@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_rk4.c - the RK4 integrator of the plant (the reference method).
  */
@@ -50,8 +51,8 @@ static void rk4_combine(sim_x_t *x, double dt, const sim_x_t *k1, const sim_x_t 
 }
 
 /* One RK4 step of any length dt from local time t0 (inputs evaluated directly). */
-void plant_rk4_span(const sim_plant_t *p, const sim_tick_in_t *in, sim_x_t *x, double t0,
-                     double dt, double fric)
+void plant_rk4_span(const sim_plant_t *p, const sim_tick_in_t *in, sim_x_t *x, double t0, double dt,
+                    double fric)
 {
     const double tm[3] = {tau_m_at(p, in, t0), tau_m_at(p, in, t0 + 0.5 * dt),
                           tau_m_at(p, in, t0 + dt)};

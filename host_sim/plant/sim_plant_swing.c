@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_swing.c - the swinging human joint, exact integrator
  * (SIM_HUMAN_SWING with SIM_INTEGRATOR_EXACT; the model is in sim_plant.h).
@@ -11,15 +12,13 @@
  *   n(s)   = mgl (th_h - sin th_h)
  *
  * 1. Tables, at init (sim_plant_swing_init.c).  Take n as a cubic in
- *    sigma = s / L over a span of length L.  Then every input is a known function of time and the state
- *    at any instant of the span is a fixed linear combination of ten
- *    columns (sim_swing_col_t): the start state, the two motor torques
- *    (constant; exp(-s / T_i)) and the human torque's coefficients of
- *    sigma^0 .. sigma^3.  The combination is found by integrating the linear
- *    model once per column, with RK4 at SW_FINE steps per substep (exact to
- *    rounding), for the tick (at every substep end and at the two interior
- *    Lobatto nodes) and for one substep; for the slipping and the held
- *    motor.
+ *    sigma = s / L over a span of length L.  Then every input is a known function of time and the
+ * state at any instant of the span is a fixed linear combination of ten columns (sim_swing_col_t):
+ * the start state, the two motor torques (constant; exp(-s / T_i)) and the human torque's
+ * coefficients of sigma^0 .. sigma^3.  The combination is found by integrating the linear model
+ * once per column, with RK4 at SW_FINE steps per substep (exact to rounding), for the tick (at
+ * every substep end and at the two interior Lobatto nodes) and for one substep; for the slipping
+ * and the held motor.
  * 2. Gravity, per tick.  n is the cubic through its values n_0 .. n_3 at the
  *    Lobatto nodes 0, (5 -+ sqrt 5) / 10, 1 of the tick (Lobatto IIIA
  *    collocation, order 6).  n_0 comes from the start; n_1 .. n_3 solve
@@ -205,13 +204,17 @@ typedef struct {
     int deg;
 } sw_series_t;
 
-static const double inv_n1[PLANT_SW_SERIES_MAX] = { /* 1 / (n + 1) */
-    1.0,        1.0 / 2.0,  1.0 / 3.0,  1.0 / 4.0,  1.0 / 5.0,  1.0 / 6.0,  1.0 / 7.0,
-    1.0 / 8.0,  1.0 / 9.0,  1.0 / 10.0, 1.0 / 11.0, 1.0 / 12.0, 1.0 / 13.0, 1.0 / 14.0,
-    1.0 / 15.0, 1.0 / 16.0, 1.0 / 17.0, 1.0 / 18.0, 1.0 / 19.0, 1.0 / 20.0, 1.0 / 21.0,
-    1.0 / 22.0, 1.0 / 23.0, 1.0 / 24.0, 1.0 / 25.0, 1.0 / 26.0, 1.0 / 27.0, 1.0 / 28.0,
-    1.0 / 29.0, 1.0 / 30.0, 1.0 / 31.0, 1.0 / 32.0, 1.0 / 33.0, 1.0 / 34.0, 1.0 / 35.0,
-    1.0 / 36.0, 1.0 / 37.0, 1.0 / 38.0, 1.0 / 39.0, 1.0 / 40.0};
+static const double inv_n1[PLANT_SW_SERIES_MAX] = {/* 1 / (n + 1) */
+                                                   1.0,        1.0 / 2.0,  1.0 / 3.0,  1.0 / 4.0,
+                                                   1.0 / 5.0,  1.0 / 6.0,  1.0 / 7.0,  1.0 / 8.0,
+                                                   1.0 / 9.0,  1.0 / 10.0, 1.0 / 11.0, 1.0 / 12.0,
+                                                   1.0 / 13.0, 1.0 / 14.0, 1.0 / 15.0, 1.0 / 16.0,
+                                                   1.0 / 17.0, 1.0 / 18.0, 1.0 / 19.0, 1.0 / 20.0,
+                                                   1.0 / 21.0, 1.0 / 22.0, 1.0 / 23.0, 1.0 / 24.0,
+                                                   1.0 / 25.0, 1.0 / 26.0, 1.0 / 27.0, 1.0 / 28.0,
+                                                   1.0 / 29.0, 1.0 / 30.0, 1.0 / 31.0, 1.0 / 32.0,
+                                                   1.0 / 33.0, 1.0 / 34.0, 1.0 / 35.0, 1.0 / 36.0,
+                                                   1.0 / 37.0, 1.0 / 38.0, 1.0 / 39.0, 1.0 / 40.0};
 
 /*
  * The state over [t_a, t_a + len] of the tick as x(t_a + sg len) =
@@ -321,8 +324,7 @@ static double poly_root(const double *g, int deg)
 }
 
 /* The rest of substep [t0, t0 + h] from sg in the present regime (held: the motor stays). */
-static void series_rest(const sim_plant_t *p, const sw_in_t *in, double t0, double sg,
-                        sim_x_t *xs)
+static void series_rest(const sim_plant_t *p, const sw_in_t *in, double t0, double sg, sim_x_t *xs)
 {
     if (sg < 1.0) {
         const double h = p->h_s;
@@ -340,8 +342,8 @@ static void series_rest(const sim_plant_t *p, const sw_in_t *in, double t0, doub
 /* The velocity of the slipping motor changed sign inside the substep from
  * x0 at t0 (cf. resolve_reversal): the turning point, stick or slip there,
  * the rest of the substep in the new regime. */
-SIM_COLD static void swing_reversal(sim_plant_t *p, const sw_in_t *in, const sim_x_t *x0,
-                                    double t0, sim_x_t *x1)
+SIM_COLD static void swing_reversal(sim_plant_t *p, const sw_in_t *in, const sim_x_t *x0, double t0,
+                                    sim_x_t *x1)
 {
     sw_series_t s;
     swing_series(p, in, x0, t0, p->h_s, &s);
@@ -438,7 +440,10 @@ static void swing_substep(sim_plant_t *p, const sw_in_t *in, uint32_t j, sim_x_t
     plant_update_stick(p, x, tau_m_end(p, in, j), 0.0);
     const sim_x_t x0 = *x;
     const bool held = p->stuck;
-    double v[SIM_SW_COLS] = {x0.th_m, x0.w_m, x0.th_h, x0.w_h,
+    double v[SIM_SW_COLS] = {x0.th_m,
+                             x0.w_m,
+                             x0.th_h,
+                             x0.w_h,
                              p->torque_per_amp_nm * in->i_cmd - c->load_torque_nm -
                                  plant_friction(p),
                              p->torque_per_amp_nm * in->di * p->decay[2u * j]};
@@ -471,7 +476,10 @@ void plant_step_swing(sim_plant_t *p, double i_cmd, sim_x_t *x)
     plant_update_stick(p, x, tau_m_end(p, &in, 0u), 0.0);
     const bool held = p->stuck;
     const sim_swing_table_t *z = held ? &p->swing_held : &p->swing_slip;
-    double v[SIM_SW_COLS] = {x->th_m, x->w_m, x->th_h, x->w_h,
+    double v[SIM_SW_COLS] = {x->th_m,
+                             x->w_m,
+                             x->th_h,
+                             x->w_h,
                              p->torque_per_amp_nm * i_cmd - c->load_torque_nm - plant_friction(p),
                              p->torque_per_amp_nm * in.di};
     swing_gravity(p, z, &in, v);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_plant_swing_init.c - the swinging human joint, exact integrator: the
  * tables made at init (step 1 of sim_plant_swing.c's header comment) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_rng.c - xorshift64* and Box-Muller (see sim_rng.h).
  */

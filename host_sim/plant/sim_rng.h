@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_rng.h - a small deterministic pseudo-random generator for the plant's
  * sensor noise.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # check_arm_libs.sh <tool-prefix> <build-tree> <library>...
 #
 # Checks the target static libraries of a cross build (cmake/arm-none-eabi.cmake):

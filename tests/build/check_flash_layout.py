@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """check_flash_layout.py <readelf> <image-base>: the parameter sectors are empty.
 
 The board's flash sectors 1 and 2 (0x08004000 .. 0x0800C000) hold the

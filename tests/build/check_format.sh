@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # check_format.sh <source-dir>
 #
 # Every C and C++ source of firmware/, hal/, host_sim/, tools/ and tests/ is

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """check_layering.py - fail on an arrow that points up the layers.
 
     check_layering.py [--cmake=CMAKE] SOURCE_DIR [BUILD_DIR]

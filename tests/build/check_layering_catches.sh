@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # check_layering_catches.sh SOURCE_DIR WORK_DIR: the layering check must
 # fail on an upward include.  It copies the sources, adds to the socketcan
 # backend an include of the application's header (a HAL backend that knows

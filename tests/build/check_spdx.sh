@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # check_spdx.sh SOURCE_DIR: every source file of the project carries an SPDX
 # line naming its license (Apache-2.0, LICENSE) within its first five lines.
 # Source files: C, C++, Python, shell, CMake, linker scripts,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # clang_tidy.sh <source-dir> <build-tree> [<dir>...]
 #
 # clang-tidy, with the check set of the repository's .clang-tidy (bugprone-*,

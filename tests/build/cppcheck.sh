@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # cppcheck.sh <source-dir> <work-dir>
 #
 # Static analysis of the code that runs on, or stands in for, the target:

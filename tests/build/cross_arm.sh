@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # cross_arm.sh <cmake> <source-dir> [<compiler-launcher>]
 #
 # Configures and builds the `stm32f405` preset (cmake/arm-none-eabi.cmake):

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # fuzz.sh <cmake> <source-dir> <work-dir> <runs> [<seconds> [<compiler-launcher>]]
 #
 # Configures and builds the `fuzz` preset (clang, FJA_FUZZ=ON: libFuzzer +

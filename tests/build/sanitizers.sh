@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # sanitizers.sh <cmake> <ctest> <c-compiler> <source-dir> [<compiler-launcher>]
 #
 # The `asan` presets of CMakePresets.json, run as a developer runs them

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """docs/cia402.eds against the object dictionary of the virtual CiA 402 drive.
 
 usage: check_vd402_eds.py [--eds2cfg] DUMP_EXE [EDS]

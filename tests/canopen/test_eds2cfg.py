@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Tests of tools/canopen/eds2cfg.py on tests/canopen/data/cst_drive.eds.
 
 usage: test_eds2cfg.py   (ctest unit.co_eds2cfg; Python's unittest, no pytest)

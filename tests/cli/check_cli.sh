@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # check_cli.sh TOOL PATH [PYTHON] - every tool's command line behaves the
 # same way: -h/--help prints usage and exits 0, an unknown option names
 # itself, usage errors exit 2 and run-time failures 1 (each --help says so).

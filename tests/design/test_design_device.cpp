@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_design_device.cpp - the device's float32 design (firmware/control,
  * fja_design_solve on the configuration the simulator builds) against the

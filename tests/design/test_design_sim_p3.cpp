@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_design_sim_p3.cpp - the design tool's predicted Z_tau against the
  * simulator's measured P3 (the real float32 firmware on the plant), on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fuzz_can_app.c - libFuzzer target: the CAN receive path through the
  * application step.  The input is a script of operations between ticks on

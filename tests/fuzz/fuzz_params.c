@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fuzz_params.c - libFuzzer target: the parameter record decoder
  * (fja_params_decode).  The first byte says whether to patch the CRC of

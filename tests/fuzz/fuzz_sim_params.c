@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fuzz_sim_params.c - libFuzzer target: the simulator's parameter-file
  * parser (host_sim/sim_params.c, sim_params_load_stream, then
@@ -35,7 +36,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (rc == 0) {
         memset(err, 0x7F, sizeof err);
-        if (sim_params_validate(&p, err, sizeof err) != 0 && memchr(err, '\0', sizeof err) == NULL) {
+        if (sim_params_validate(&p, err, sizeof err) != 0 &&
+            memchr(err, '\0', sizeof err) == NULL) {
             abort();
         }
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_ident.c - the identification excitation generator (firmware/control/fja_ident.h).
  *
@@ -170,23 +171,23 @@ static void test_ident_rejects_bad_parameters(void **state)
         fja_ident_cfg_t c;
     } bad[24];
     size_t nb = 0;
-#define BAD(field, value)                                                                         \
-    do {                                                                                          \
-        bad[nb].c = ok;                                                                           \
-        bad[nb].c.field = (value);                                                                \
-        bad[nb].what = #field " = " #value;                                                       \
-        nb++;                                                                                     \
+#define BAD(field, value)                   \
+    do {                                    \
+        bad[nb].c = ok;                     \
+        bad[nb].c.field = (value);          \
+        bad[nb].what = #field " = " #value; \
+        nb++;                               \
     } while (0)
-    BAD(amplitude_a, 3.01f);          /* above 50 % of 6 A */
+    BAD(amplitude_a, 3.01f); /* above 50 % of 6 A */
     BAD(amplitude_a, 0.0f);
     BAD(amplitude_a, -1.0f);
-    BAD(bias_a, 2.5f);                /* 2.5 + 1 > 3 */
+    BAD(bias_a, 2.5f); /* 2.5 + 1 > 3 */
     BAD(bias_a, -2.5f);
     BAD(current_limit_a, 0.0f);
-    BAD(current_limit_a, 1.9f);       /* 1 A is then above 50 % */
+    BAD(current_limit_a, 1.9f); /* 1 A is then above 50 % */
     BAD(duration_s, 0.0f);
     BAD(duration_s, -1.0f);
-    BAD(duration_s, 0.0004f);         /* less than one tick */
+    BAD(duration_s, 0.0004f); /* less than one tick */
     BAD(duration_s, 3601.0f);
     BAD(period_s, 0.0f);
     BAD(period_s, 0.2f);
@@ -194,7 +195,7 @@ static void test_ident_rejects_bad_parameters(void **state)
     BAD(prbs_order, 32u);
     BAD(prbs_hold_ticks, 0u);
     BAD(prbs_seed, 0u);
-    BAD(prbs_seed, 0x800u);           /* low 11 bits all zero */
+    BAD(prbs_seed, 0x800u); /* low 11 bits all zero */
     BAD(kind, (fja_ident_kind_t)7);
 #undef BAD
     for (size_t j = 0; j < nb; j++) {

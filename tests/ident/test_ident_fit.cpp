@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_ident_fit.cpp - identification of the simulated reference actuator
 // (docs/protocols.md): the grounded-joint experiment (host_sim/sim_ident.h,
 // the real application reading the encoders, the current from fja_ident),
@@ -27,7 +28,8 @@ extern "C" {
 
 #include "ident_fit.hpp"
 
-namespace {
+namespace
+{
 
 struct Truth {
     double v[fja_ident::N_PARAMS];
@@ -58,7 +60,8 @@ fja_ident::Result run_and_fit(const sim_params_t &prm, const fja_ident_cfg_t &ic
     assert_int_equal(rc, FJA_OK);
     if (res.fault != 0u) {
         fail_msg("a controller limit tripped during the experiment (fault 0x%x, max deflection "
-                 "%.3f rad)", res.fault, res.max_abs_deflection_rad);
+                 "%.3f rad)",
+                 res.fault, res.max_abs_deflection_rad);
     }
     assert_true(res.max_abs_current_a <= double(std::fabs(icfg.bias_a) + icfg.amplitude_a));
     const fja_ident::Log log = fja_ident::read_csv_file(path);
@@ -173,8 +176,8 @@ void test_ident_current_lag_matters_for_the_damping(void **state)
     const fja_ident::Log log = fja_ident::read_csv_file("ident_lag.csv");
     opt.current_tau_s = 0.0;
     const auto r0 = fja_ident::fit(log, opt);
-    const double err = (r0.value[fja_ident::C_M] - prm.plant_damping_nms_rad) /
-                       prm.plant_damping_nms_rad;
+    const double err =
+        (r0.value[fja_ident::C_M] - prm.plant_damping_nms_rad) / prm.plant_damping_nms_rad;
     print_message("  without the lag model: C_M error %+.2f %%\n", 100.0 * err);
     assert_true(std::fabs(err) > 0.05);
 }
@@ -183,11 +186,11 @@ void test_ident_rejects_a_malformed_log(void **state)
 {
     (void)state;
     const char *bad[] = {
-        "t_s,theta_m_rad\n0,0\n",                                  // missing columns
-        "t_s,theta_m_rad,theta_h_rad,current_cmd_a\n0,0,0\n",      // short row
-        "t_s,theta_m_rad,theta_h_rad,current_cmd_a\n0,x,0,0\n",    // not a number
-        "t_s,theta_m_rad,theta_h_rad,current_cmd_a\n0,nan,0,0\n",  // not finite
-        "# only comments\n",                                       // no header
+        "t_s,theta_m_rad\n0,0\n",                                 // missing columns
+        "t_s,theta_m_rad,theta_h_rad,current_cmd_a\n0,0,0\n",     // short row
+        "t_s,theta_m_rad,theta_h_rad,current_cmd_a\n0,x,0,0\n",   // not a number
+        "t_s,theta_m_rad,theta_h_rad,current_cmd_a\n0,nan,0,0\n", // not finite
+        "# only comments\n",                                      // no header
     };
     for (const char *text : bad) {
         std::istringstream in(text);
@@ -218,7 +221,7 @@ void test_ident_rejects_a_malformed_log(void **state)
     assert_true(threw);
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {

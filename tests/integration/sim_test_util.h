@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * sim_test_util.h - assertions shared by the closed-loop protocol tests.
  *
@@ -31,18 +32,18 @@
  * list).
  */
 /* |value| <= limit */
-#define EXPECT_ABS_LE(what, value, limit)                                                 \
-    expect_true_(EXPECT_TARGET_, fabs(value) <= (limit), "%s = %.6g, |.| must be <= %.6g", \
-                 what, (double)(value), (double)(limit))
+#define EXPECT_ABS_LE(what, value, limit)                                                        \
+    expect_true_(EXPECT_TARGET_, fabs(value) <= (limit), "%s = %.6g, |.| must be <= %.6g", what, \
+                 (double)(value), (double)(limit))
 
 /* value <= limit */
-#define EXPECT_LE(what, value, limit)                                                              \
-    expect_true_(EXPECT_TARGET_, (value) <= (limit), "%s = %.6g, must be <= %.6g", what,           \
+#define EXPECT_LE(what, value, limit)                                                    \
+    expect_true_(EXPECT_TARGET_, (value) <= (limit), "%s = %.6g, must be <= %.6g", what, \
                  (double)(value), (double)(limit))
 
 /* value >= limit */
-#define EXPECT_GE(what, value, limit)                                                              \
-    expect_true_(EXPECT_TARGET_, (value) >= (limit), "%s = %.6g, must be >= %.6g", what,           \
+#define EXPECT_GE(what, value, limit)                                                    \
+    expect_true_(EXPECT_TARGET_, (value) >= (limit), "%s = %.6g, must be >= %.6g", what, \
                  (double)(value), (double)(limit))
 
 /* |value - ref| <= rel |ref| */
@@ -52,20 +53,20 @@
                  100.0 * (double)(rel), (double)(ref))
 
 /* A hard check: no latched fault. */
-#define EXPECT_NO_FAULT(what, fault_bits)                                                \
+#define EXPECT_NO_FAULT(what, fault_bits)                                                  \
     expect_true_(EXPECT_HARD_, (fault_bits) == 0u, "%s: fault bits 0x%x, must be 0", what, \
                  (unsigned)(fault_bits))
 
 /* The bound of a short target: value finite and value <= bound (hard). */
-#define BOUND_LE(what, value, bound)                                                             \
-    expect_true_(EXPECT_BOUND_, isfinite((double)(value)) && (value) <= (bound),                 \
-                 "bound: %s = %.6g, must be finite and <= %.6g", what, (double)(value),         \
+#define BOUND_LE(what, value, bound)                                                    \
+    expect_true_(EXPECT_BOUND_, isfinite((double)(value)) && (value) <= (bound),        \
+                 "bound: %s = %.6g, must be finite and <= %.6g", what, (double)(value), \
                  (double)(bound))
 
 /* The bound of a short target: value finite and value >= bound (hard). */
-#define BOUND_GE(what, value, bound)                                                             \
-    expect_true_(EXPECT_BOUND_, isfinite((double)(value)) && (value) >= (bound),                 \
-                 "bound: %s = %.6g, must be finite and >= %.6g", what, (double)(value),         \
+#define BOUND_GE(what, value, bound)                                                    \
+    expect_true_(EXPECT_BOUND_, isfinite((double)(value)) && (value) >= (bound),        \
+                 "bound: %s = %.6g, must be finite and >= %.6g", what, (double)(value), \
                  (double)(bound))
 
 typedef enum { EXPECT_TARGET_, EXPECT_HARD_, EXPECT_BOUND_ } expect_kind_t;
@@ -228,7 +229,7 @@ static int run_protocol_tests_(const char *group, const struct CMUnitTest *tests
     return _cmocka_run_group_tests(group, tests, n, setup, teardown);
 }
 
-#define RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown)                                  \
+#define RUN_PROTOCOL_TESTS(tests, argc, argv, setup, teardown)                                \
     run_protocol_tests_(#tests, tests, sizeof(tests) / sizeof((tests)[0]), argc, argv, setup, \
                         teardown)
 

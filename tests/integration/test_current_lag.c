@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_current_lag.c - the declared current-loop time constant
  * (fja_design_cfg_t.current_tau_s) on the simulated actuator: the stability
@@ -76,7 +77,7 @@ static void test_current_lag_undeclared_2ms_loop_is_not_stable(void **state)
 }
 
 /* The limits of docs/protocols.md's stability test, written out. */
-#define HOLD_RING_RMS_NM 0.05
+#define HOLD_RING_RMS_NM   0.05
 #define RING_DOWN_WITHIN_S 0.5
 
 static void test_current_lag_undeclared_2_5ms_loop_fails_the_ring_down(void **state)

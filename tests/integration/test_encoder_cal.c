@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_encoder_cal.c - protocol CAL (host_sim/sim_cal.h): the firmware's
  * joint-encoder calibration run against a plant whose 14-bit joint encoder

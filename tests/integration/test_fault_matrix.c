@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_fault_matrix.c - the fault-injection matrix: the real application
  * step on the simulated actuator (grounded, torque mode at 5 N m, current
@@ -267,12 +268,11 @@ static void with_enc_fault(fja_hal_sim_enc_t which, fja_hal_sim_enc_fault_t f, f
 }
 
 /* An encoder fault injected in the simulator's HAL for 20 ticks. */
-#define ENC_ROW(fn, which, fault, code)                                                        \
-    static void test_matrix_##fn(void **state)                                                 \
-    {                                                                                          \
-        (void)state;                                                                           \
-        with_enc_fault(FJA_HAL_SIM_ENC_##which, FJA_HAL_SIM_ENC_##fault, FJA_FAULT_##code, \
-                       #fn);                                                                   \
+#define ENC_ROW(fn, which, fault, code)                                                          \
+    static void test_matrix_##fn(void **state)                                                   \
+    {                                                                                            \
+        (void)state;                                                                             \
+        with_enc_fault(FJA_HAL_SIM_ENC_##which, FJA_HAL_SIM_ENC_##fault, FJA_FAULT_##code, #fn); \
     }
 
 ENC_ROW(motor_encoder_frozen, MOTOR, FROZEN, ENC_MOTOR)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_hal_sim.c - the simulator's HAL backend (hal/sim/fja_hal_sim.h):
  * latched encoder readings and their sequence numbers, the current command
@@ -69,7 +70,8 @@ static void test_can_status_is_error_active_until_a_test_sets_it(void **state)
     assert_int_equal(fja_hal_can_status(&f->hal, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_ERROR_ACTIVE);
     assert_int_equal(st.tx_errors, 0u);
-    const fja_hal_can_status_t off = {.state = FJA_HAL_CAN_BUS_OFF, .tx_errors = 256u, .rx_errors = 3u};
+    const fja_hal_can_status_t off = {
+        .state = FJA_HAL_CAN_BUS_OFF, .tx_errors = 256u, .rx_errors = 3u};
     fja_hal_sim_set_can_status(&f->backend, &off);
     assert_int_equal(fja_hal_can_status(&f->hal, &st), FJA_OK);
     assert_int_equal(st.state, FJA_HAL_CAN_BUS_OFF);

@@ -33,9 +33,9 @@
 enum { ANKLE = 0, KNEE = 1, HIP = 2 }; /* sim_effort_class order */
 
 typedef struct {
-    sim_p1_result_t p1_def;     /**< defaults */
-    sim_p1_result_t p1_ankle8;  /**< ankle_ctrl_ph_taps = 8 */
-    sim_p1_row_t p1_shared8;    /**< full row, ctrl_ph_taps = 8 for every class */
+    sim_p1_result_t p1_def;    /**< defaults */
+    sim_p1_result_t p1_ankle8; /**< ankle_ctrl_ph_taps = 8 */
+    sim_p1_row_t p1_shared8;   /**< full row, ctrl_ph_taps = 8 for every class */
     sim_p4_result_t p4_def;
     sim_p4_result_t p4_ankle8;
     sim_p4_result_t p4_shared8;
@@ -74,17 +74,17 @@ static int run_classes(void *buf)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    const bool ok =
-        sim_p1_run(&def, &r->p1_def) == FJA_OK && sim_p1_run(&ankle8, &r->p1_ankle8) == FJA_OK &&
-        sim_p1_run_row(&shared8, SIM_CONTROL_FULL, &r->p1_shared8) == FJA_OK &&
-        sim_p4_run(&def, &r->p4_def, NULL) == FJA_OK &&
-        sim_p4_run(&ankle8, &r->p4_ankle8, NULL) == FJA_OK &&
-        sim_p4_run_rows(&shared8, &r->p4_shared8, NULL) == FJA_OK &&
-        run_case(&def, "ankle_f", &r->ankle_def) == 0 &&
-        run_case(&ankle8, "ankle_f", &r->ankle_ankle8) == 0 &&
-        run_case(&shared8, "ankle_f", &r->ankle_shared8) == 0 &&
-        run_case(&def, "knee_m", &r->knee_def) == 0 &&
-        run_case(&ankle8, "knee_m", &r->knee_ankle8) == 0;
+    const bool ok = sim_p1_run(&def, &r->p1_def) == FJA_OK &&
+                    sim_p1_run(&ankle8, &r->p1_ankle8) == FJA_OK &&
+                    sim_p1_run_row(&shared8, SIM_CONTROL_FULL, &r->p1_shared8) == FJA_OK &&
+                    sim_p4_run(&def, &r->p4_def, NULL) == FJA_OK &&
+                    sim_p4_run(&ankle8, &r->p4_ankle8, NULL) == FJA_OK &&
+                    sim_p4_run_rows(&shared8, &r->p4_shared8, NULL) == FJA_OK &&
+                    run_case(&def, "ankle_f", &r->ankle_def) == 0 &&
+                    run_case(&ankle8, "ankle_f", &r->ankle_ankle8) == 0 &&
+                    run_case(&shared8, "ankle_f", &r->ankle_shared8) == 0 &&
+                    run_case(&def, "knee_m", &r->knee_def) == 0 &&
+                    run_case(&ankle8, "knee_m", &r->knee_ankle8) == 0;
     return ok ? 0 : -1;
 }
 
@@ -99,8 +99,7 @@ static int setup(void **state)
         printf("  P1 cmd_rms with the %-5s design: default %.4f N m, ankle_ctrl_ph_taps = 8: "
                "%.4f N m;  P4: %.4f / %.4f N m\n",
                sim_joint_class_name(sim_effort_class(i)), r->p1_def.class_effort[i].cmd_rms_nm,
-               r->p1_ankle8.class_effort[i].cmd_rms_nm,
-               r->p4_def.class_effort_full[i].cmd_rms_nm,
+               r->p1_ankle8.class_effort[i].cmd_rms_nm, r->p4_def.class_effort_full[i].cmd_rms_nm,
                r->p4_ankle8.class_effort_full[i].cmd_rms_nm);
     }
     printf("  ankle_f lag to 8 Hz: default %.3f deg, ankle design %.3f deg, shared 8 taps "
@@ -123,8 +122,8 @@ static void test_joint_classes_default_designs_are_the_shared_one(void **state)
                      "P1 %s design: cmd_rms %.6g N m over %llu ticks", name, e->cmd_rms_nm,
                      (unsigned long long)e->ticks);
         expect_true_(EXPECT_TARGET_, e->cmd_rms_nm == full,
-                     "P1 %s design, no override: cmd_rms %.9g N m equals the full row's %.9g",
-                     name, e->cmd_rms_nm, full);
+                     "P1 %s design, no override: cmd_rms %.9g N m equals the full row's %.9g", name,
+                     e->cmd_rms_nm, full);
         EXPECT_NO_FAULT(name, r->p1_def.class_health[i].fault);
     }
     expect_done();
@@ -147,12 +146,11 @@ static void test_joint_classes_an_ankle_design_reaches_only_the_ankle(void **sta
                  "P1 ankle effort: ankle design %.6g N m, 8 taps shared %.6g, default %.6g",
                  r->p1_ankle8.class_effort[ANKLE].cmd_rms_nm, r->p1_shared8.effort.cmd_rms_nm,
                  r->p1_def.class_effort[ANKLE].cmd_rms_nm);
-    expect_true_(EXPECT_TARGET_,
-                 r->p4_ankle8.class_effort_full[ANKLE].cmd_rms_nm ==
-                     r->p4_shared8.effort_full.cmd_rms_nm,
-                 "P4 ankle effort: ankle design %.6g N m, 8 taps shared %.6g",
-                 r->p4_ankle8.class_effort_full[ANKLE].cmd_rms_nm,
-                 r->p4_shared8.effort_full.cmd_rms_nm);
+    expect_true_(
+        EXPECT_TARGET_,
+        r->p4_ankle8.class_effort_full[ANKLE].cmd_rms_nm == r->p4_shared8.effort_full.cmd_rms_nm,
+        "P4 ankle effort: ankle design %.6g N m, 8 taps shared %.6g",
+        r->p4_ankle8.class_effort_full[ANKLE].cmd_rms_nm, r->p4_shared8.effort_full.cmd_rms_nm);
     /* nothing else moved */
     expect_true_(EXPECT_TARGET_, r->knee_ankle8.max_lag_deg_8hz == r->knee_def.max_lag_deg_8hz,
                  "P3 knee_m lag: %.6g deg with the ankle design set, %.6g by default",
@@ -160,16 +158,15 @@ static void test_joint_classes_an_ankle_design_reaches_only_the_ankle(void **sta
     const size_t others[2] = {KNEE, HIP};
     for (size_t k = 0; k < 2u; ++k) {
         const size_t i = others[k];
-        expect_true_(EXPECT_TARGET_,
-                     r->p1_ankle8.class_effort[i].cmd_rms_nm ==
-                             r->p1_def.class_effort[i].cmd_rms_nm &&
-                         r->p4_ankle8.class_effort_full[i].cmd_rms_nm ==
-                             r->p4_def.class_effort_full[i].cmd_rms_nm,
-                     "%s effort unchanged: P1 %.6g / %.6g N m, P4 %.6g / %.6g N m",
-                     sim_joint_class_name(sim_effort_class(i)),
-                     r->p1_ankle8.class_effort[i].cmd_rms_nm, r->p1_def.class_effort[i].cmd_rms_nm,
-                     r->p4_ankle8.class_effort_full[i].cmd_rms_nm,
-                     r->p4_def.class_effort_full[i].cmd_rms_nm);
+        expect_true_(
+            EXPECT_TARGET_,
+            r->p1_ankle8.class_effort[i].cmd_rms_nm == r->p1_def.class_effort[i].cmd_rms_nm &&
+                r->p4_ankle8.class_effort_full[i].cmd_rms_nm ==
+                    r->p4_def.class_effort_full[i].cmd_rms_nm,
+            "%s effort unchanged: P1 %.6g / %.6g N m, P4 %.6g / %.6g N m",
+            sim_joint_class_name(sim_effort_class(i)), r->p1_ankle8.class_effort[i].cmd_rms_nm,
+            r->p1_def.class_effort[i].cmd_rms_nm, r->p4_ankle8.class_effort_full[i].cmd_rms_nm,
+            r->p4_def.class_effort_full[i].cmd_rms_nm);
     }
     expect_true_(EXPECT_TARGET_,
                  r->p1_ankle8.rows[2].a3_worst == r->p1_def.rows[2].a3_worst &&

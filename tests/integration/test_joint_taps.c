@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_joint_taps.c - the joint-angle path's numerator taps against the
  * command noise (docs/results.md, "Command noise"), through the same code
@@ -114,10 +115,10 @@ static const taps_runs_t *runs(void **state)
 static void test_joint_taps_seven_cut_the_command_noise(void **state)
 {
     const taps_runs_t *r = runs(state);
-    EXPECT_LE("P1 cmd_rms, default / 6 taps", r->def.p1.effort.cmd_rms_nm /
-              r->six.p1.effort.cmd_rms_nm, 0.75);
-    EXPECT_LE("P4 cmd_rms_full, default / 6 taps", r->def.p4.effort_full.cmd_rms_nm /
-              r->six.p4.effort_full.cmd_rms_nm, 0.9);
+    EXPECT_LE("P1 cmd_rms, default / 6 taps",
+              r->def.p1.effort.cmd_rms_nm / r->six.p1.effort.cmd_rms_nm, 0.75);
+    EXPECT_LE("P4 cmd_rms_full, default / 6 taps",
+              r->def.p4.effort_full.cmd_rms_nm / r->six.p4.effort_full.cmd_rms_nm, 0.9);
     EXPECT_LE("P1 clip_frac, default", r->def.p1.effort.clip_frac, 0.0);
     EXPECT_LE("P4 clip_frac_full, default", r->def.p4.effort_full.clip_frac, 0.0);
     expect_done();
@@ -126,8 +127,8 @@ static void test_joint_taps_seven_cut_the_command_noise(void **state)
 static void test_joint_taps_eight_cut_more_but_the_ankle_lags(void **state)
 {
     const taps_runs_t *r = runs(state);
-    EXPECT_LE("P1 cmd_rms, 8 taps / default", r->eight.p1.effort.cmd_rms_nm /
-              r->def.p1.effort.cmd_rms_nm, 0.8);
+    EXPECT_LE("P1 cmd_rms, 8 taps / default",
+              r->eight.p1.effort.cmd_rms_nm / r->def.p1.effort.cmd_rms_nm, 0.8);
     EXPECT_LE("ankle_f lag to 8 Hz [deg], default", r->def.ankle.max_lag_deg_8hz, 10.0);
     EXPECT_GE("ankle_f lag to 8 Hz [deg], 8 taps (beyond P3's target)",
               r->eight.ankle.max_lag_deg_8hz, 10.0);

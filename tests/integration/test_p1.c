@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_p1.c - P1, impedance at zero desired torque (Table I), over the eight
  * start phases of docs/protocols.md, through the same code fja_sim runs
@@ -49,7 +50,7 @@
 typedef struct {
     sim_p1_row_t none;
     sim_p1_row_t full;
-    sim_p1_row_t full_24bit; /**< the full row with a 24-bit joint encoder */
+    sim_p1_row_t full_24bit;            /**< the full row with a 24-bit joint encoder */
     sim_p1_row_t full_24bit_fine_motor; /**< and a 64 times finer motor encoder */
     sim_p1_row_t full_hires; /**< the full row on the hires reference (19-bit joint encoder) */
 } p1_runs_t;

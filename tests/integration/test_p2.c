@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_p2.c - P2, linearity of the generated torque on a grounded joint
  * (Fig. 8), at the four places within a joint count of docs/protocols.md,

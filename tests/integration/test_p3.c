@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_p3.c - P3, frequency response of tau_A to tau_des (Fig. 9), through
  * sim_p3_run; all five cases run once in the group setup, on the default
@@ -153,8 +154,8 @@ static void test_p3_every_case_names_its_class(void **state)
                  r->def.n_cases, n);
     for (size_t i = 0; i < n && i < r->def.n_cases; ++i) {
         const sim_p3_case_t *c = &r->def.cases[i];
-        expect_true_(EXPECT_HARD_, strcmp(c->name, k_expected[i].name) == 0 &&
-                                       c->cls == k_expected[i].cls,
+        expect_true_(EXPECT_HARD_,
+                     strcmp(c->name, k_expected[i].name) == 0 && c->cls == k_expected[i].cls,
                      "case %zu: %s of class %s, expected %s of class %s", i, c->name,
                      sim_joint_class_name(c->cls), k_expected[i].name,
                      sim_joint_class_name(k_expected[i].cls));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_p4.c - P4, transparency during a 1 Hz, 0.5 rad knee swing from an ideal
  * position source, through sim_p4_run (once, in the group setup).
@@ -46,7 +47,8 @@ static int setup(void **state)
     sim_params_t hires = prm;
     p4_runs_t *r = calloc(1u, sizeof *r);
     if (r == NULL || sim_params_set_reference(&hires, "hires", NULL, 0u) != FJA_OK ||
-        sim_p4_run(&prm, &r->def, NULL) != FJA_OK || sim_p4_run(&hires, &r->hires, NULL) != FJA_OK) {
+        sim_p4_run(&prm, &r->def, NULL) != FJA_OK ||
+        sim_p4_run(&hires, &r->hires, NULL) != FJA_OK) {
         free(r);
         return -1;
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_p5.c - P5, robustness (docs/protocols.md): P1 (full, eight phases),
  * P3 on every case (hip_m included), and the stability verdict (a
@@ -88,10 +89,20 @@ static const sim_p5_run_t *noise_run(void **state)
 }
 
 /* The list of the revised P5, in its order. */
-static const char *const k_runs[] = {
-    "nominal", "I_M+30%",   "I_M-30%",     "C_M+30%",            "C_M-30%",  "F_c+30%", "F_c-30%",
-    "k+10%",   "k-10%",     "delay+1",     "i_lag 1ms",          "i_lag 1.5ms",
-    "i_lag 2ms declared", "noise x8"};
+static const char *const k_runs[] = {"nominal",
+                                     "I_M+30%",
+                                     "I_M-30%",
+                                     "C_M+30%",
+                                     "C_M-30%",
+                                     "F_c+30%",
+                                     "F_c-30%",
+                                     "k+10%",
+                                     "k-10%",
+                                     "delay+1",
+                                     "i_lag 1ms",
+                                     "i_lag 1.5ms",
+                                     "i_lag 2ms declared",
+                                     "noise x8"};
 
 static bool is_stiffness_run(const sim_p5_run_t *run)
 {
@@ -151,8 +162,10 @@ static void test_p5_every_run_is_stable(void **state)
     const sim_p5_result_t *r = *state;
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
-        expect_true_(EXPECT_TARGET_, run->stable, "%s: stable (hold %.4g N m, %llu ticks clipped, "
-                     "P4 clip %.4g, ring-down %.4g s)", run->perturbation, run->stab.hold_ac_rms_nm,
+        expect_true_(EXPECT_TARGET_, run->stable,
+                     "%s: stable (hold %.4g N m, %llu ticks clipped, "
+                     "P4 clip %.4g, ring-down %.4g s)",
+                     run->perturbation, run->stab.hold_ac_rms_nm,
                      (unsigned long long)run->stab.hold_clip_ticks, run->stab.p4_clip_frac,
                      run->stab.ring_down_s);
         if (is_stiffness_run(run)) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_p6.c - P6, declared transport delay (docs/protocols.md): with
  * d = 1, 2, 3 ticks declared in the configuration and applied by the plant,
@@ -45,8 +46,9 @@ static int run_all(void **state)
                run->stab.p4_clip_frac, run->stab.ring_down_s, run->stab.ring_down_tail_nm);
         for (size_t k = 0; k < SIM_P6_CASES; ++k) {
             const sim_p3_case_t *c = &run->cases[k];
-            printf("        %-8s |gain| %.3f dB  lag %.2f deg (<= 8 Hz)  bw %.2f Hz  peak %.2f dB\n",
-                   c->name, c->max_gain_db_8hz, c->max_lag_deg_8hz, c->bw_3db_hz, c->peak_db);
+            printf(
+                "        %-8s |gain| %.3f dB  lag %.2f deg (<= 8 Hz)  bw %.2f Hz  peak %.2f dB\n",
+                c->name, c->max_gain_db_8hz, c->max_lag_deg_8hz, c->bw_3db_hz, c->peak_db);
         }
     }
     *state = r;

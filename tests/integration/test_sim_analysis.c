@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_sim_analysis.c - the fits, the single-bin DFT and the bandwidth
  * interpolation that the protocols report, on data with known answers.

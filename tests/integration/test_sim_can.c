@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_sim_can.c - the real application step on the simulated actuator,
  * driven over CAN through the simulator HAL's rings, and its reaction to

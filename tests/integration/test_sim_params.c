@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_sim_params.c - the simulator's parameter keys: defaults, the
  * `key = value` file format, and the rejection of unknown keys, unparsable,
@@ -262,8 +263,7 @@ static void test_class_keys_override_one_class_and_default_to_the_shared_design(
     assert_true(isnan(h.ctrl_ph_taps) && h.ctrl_ph_hz == 40.0 && h.ctrl_q_hz == 20.0);
     assert_int_equal(h.design_class, SIM_CLASS_HIP);
     /* checked like the shared key, named in full */
-    assert_int_equal(sim_params_set(&p, "knee_ctrl_ph_taps", "9", err, sizeof err),
-                     FJA_ERR_RANGE);
+    assert_int_equal(sim_params_set(&p, "knee_ctrl_ph_taps", "9", err, sizeof err), FJA_ERR_RANGE);
     assert_contains(err, "knee_ctrl_ph_taps");
     sim_params_for_class(&p, SIM_CLASS_KNEE, &k);
     assert_true(isnan(k.ctrl_ph_taps)); /* the bad value was not taken */
@@ -275,9 +275,9 @@ static void test_class_keys_override_one_class_and_default_to_the_shared_design(
     /* a class key given twice in one file names both lines */
     sim_params_t q;
     sim_params_default(&q);
-    assert_int_equal(load_text(&q, "ankle_ctrl_ph_taps = 8\nankle_ctrl_ph_taps = 7\n", err,
-                               sizeof err),
-                     FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(
+        load_text(&q, "ankle_ctrl_ph_taps = 8\nankle_ctrl_ph_taps = 7\n", err, sizeof err),
+        FJA_ERR_SIM_SYNTAX);
     assert_contains(err, ":2: key 'ankle_ctrl_ph_taps' given again (first at line 1)");
     /* a dump carries the overrides and reads back */
     FILE *f = tmpfile();
@@ -303,8 +303,7 @@ static void test_reference_names_the_joint_encoder(void **state)
     assert_int_equal(sim_params_set_reference(&p, "hires", err, sizeof err), FJA_OK);
     assert_int_equal(p.plant_joint_counts_per_rev, 524288u);
     assert_string_equal(sim_params_reference_name(&p), "hires");
-    assert_true(fabs(sim_params_ground_angle_rad(&p) - 0.5 * 6.283185307179586 / 524288.0) <
-                1e-15);
+    assert_true(fabs(sim_params_ground_angle_rad(&p) - 0.5 * 6.283185307179586 / 524288.0) < 1e-15);
     assert_int_equal(sim_params_set_reference(&p, "ultra", err, sizeof err), FJA_ERR_SIM_SYNTAX);
     assert_contains(err, "ultra");
     assert_int_equal(p.plant_joint_counts_per_rev, 524288u); /* kept */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_sim_plant.c - the plant model alone (host_sim/plant/sim_plant.h), against
  * closed-form solutions: free vibration of the motor on the spring, steady
@@ -222,8 +223,8 @@ static void test_joint_reading_error_is_centre_of_count_minus_angle(void **state
     const struct {
         double counts; /* true angle in counts */
         double err;    /* expected error in counts */
-    } cases[] = {{0.25, 0.25}, {0.75, -0.25}, {0.5, 0.0}, {-0.25, -0.25}, {-1.9, 0.4},
-                 {16384.0 + 100.3, 0.2}};
+    } cases[] = {{0.25, 0.25},   {0.75, -0.25}, {0.5, 0.0},
+                 {-0.25, -0.25}, {-1.9, 0.4},   {16384.0 + 100.3, 0.2}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         sim_plant_cfg_t c;
         sim_plant_cfg_default(&c);
@@ -244,8 +245,13 @@ static void test_motor_reading_error_is_centre_of_count_minus_angle(void **state
     const struct {
         double counts; /* true motor angle in motor counts */
         double err;    /* expected error in counts */
-    } cases[] = {{0.25, 0.25}, {0.75, -0.25}, {0.5, 0.0}, {-0.25, -0.25}, {-1.9, 0.4},
-                 {409600.0 * 3.0 + 100.3, 0.2}, {-409600.0 * 2.0 - 7.6, 0.1}};
+    } cases[] = {{0.25, 0.25},
+                 {0.75, -0.25},
+                 {0.5, 0.0},
+                 {-0.25, -0.25},
+                 {-1.9, 0.4},
+                 {409600.0 * 3.0 + 100.3, 0.2},
+                 {-409600.0 * 2.0 - 7.6, 0.1}};
     sim_plant_cfg_t c;
     sim_plant_cfg_default(&c);
     c.human.theta0_rad = 0.25 * 2.0 * FJA_PI / 16384.0; /* a quarter joint count */
@@ -481,8 +487,8 @@ static double swing_vs_rk4(const sim_human_t *h, double amp_a, double f_hz, doub
         }
         sim_plant_step(&e, i);
         sim_plant_step(&r, i);
-        max_d = fmax(max_d, fmax(fabs(e.theta_m_rad - r.theta_m_rad),
-                                 fabs(e.theta_h_rad - r.theta_h_rad)));
+        max_d = fmax(
+            max_d, fmax(fabs(e.theta_m_rad - r.theta_m_rad), fabs(e.theta_h_rad - r.theta_h_rad)));
     }
     *stick_events = e.stick_events;
     assert_int_equal(e.stick_events, r.stick_events);
@@ -516,7 +522,8 @@ static void test_swing_exact_matches_fine_rk4(void **state)
     uint64_t sticks = 0;
     for (size_t k = 0; k < sizeof runs / sizeof runs[0]; ++k) {
         uint64_t st = 0;
-        const double d = swing_vs_rk4(runs[k].h, runs[k].amp, runs[k].f, runs[k].bias, false, 10u, &st);
+        const double d =
+            swing_vs_rk4(runs[k].h, runs[k].amp, runs[k].f, runs[k].bias, false, 10u, &st);
         if (!(d < 1e-9)) {
             fail_msg("swing run %zu: exact (10 substeps) vs RK4 (64): %.3g rad", k, d);
         }

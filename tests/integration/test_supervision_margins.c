@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_supervision_margins.c - the supervision's bounds against the
  * protocols and the human cases: no protocol P1-P5 latches any fault with

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Check docs/fja.dbc against the C encoders (tests/protocol/dbc_frames.c).
 
 usage: check_dbc.py FJA.dbc DBC_FRAMES_EXE

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Check the frame table of docs/can-protocol.md against the C headers.
 
 usage: check_frame_table.py CAN-PROTOCOL.md DBC_FRAMES_EXE SOURCE_DIR

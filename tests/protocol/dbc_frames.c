@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * dbc_frames.c - what the C code puts on the wire, for the checkers of
  * tests/protocol:
@@ -118,8 +119,7 @@ static int frames(void)
         &f);
     put("IDENT_LOG", &f, "motor_count=-123456 joint_count=-321 current=2.345");
     bad |= fja_can_encode_fault(
-        1,
-        &(fja_can_fault_t){.code = FJA_FAULT_JOINT_JUMP, .tick = 0x00ABCDEFu, .value = -41.5f},
+        1, &(fja_can_fault_t){.code = FJA_FAULT_JOINT_JUMP, .tick = 0x00ABCDEFu, .value = -41.5f},
         &f);
     put("FAULT", &f, "code=7 tick=11259375 value=-41.5");
     bad |= fja_can_encode_param_value(

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Generate docs/parameters.md from the parameter record, or check it.
 
 usage: params_doc.py --write|--check PARAMETERS.md DBC_FRAMES_EXE

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The joint-encoder calibration end to end: `fja_can calibrate` against
 # fja_node on can0, the virtual drive on can1 running the plant with a bare
 # output link (--human free) and a joint encoder with a periodic error of

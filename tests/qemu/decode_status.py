@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Decode the STATUS frames of one node from a candump -L log with python3-can.
 
 usage: decode_status.py CANDUMP.log NODE

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The node's interface taken down mid-run: the node reports the interface
 # down and faults the joint (no encoder frames); the drive's watchdog trips;
 # up again, frames flow and the fault stays latched until cleared.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A second node starts with joint id 1, already served: both see the other's
 # frames with their own id, report the conflict and fault the joint.
 . "$1/tests/qemu/lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The node killed mid-run: the drive's watchdog zeroes the current and
 # latches its fault after watchdog_ticks ticks without a command.
 . "$1/tests/qemu/lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The virtual drive killed mid-run: the node declares the missing encoder
 # frame within its deadline of 2 drive ticks and faults (zero current).
 . "$1/tests/qemu/lib.sh"

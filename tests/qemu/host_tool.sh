@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fja_can against a running node: scan, status, torque, capture, and its
 # error exits (no such interface 3, interface down 4, node silent 5,
 # usage 2, ERROR frame answered 7); the parameter store (fja_node --params):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/qemu/lib.sh - sourced by every qemu scenario, in the guest.
 # $1 = source dir, $2 = build dir (both on the host root, read-only).
 SRC=$1

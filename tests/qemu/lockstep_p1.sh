@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # P1 (full row, ten velocities) through fja_node on can0 + fja_vdrive on
 # can1 in lock-step, against the same run in process; delays 0 and 1.
 . "$1/tests/qemu/lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # P3, grounded joint, four frequencies (2, 4, 8, 16 Hz), through fja_node +
 # fja_vdrive in lock-step, against the same run in process.
 . "$1/tests/qemu/lib.sh"

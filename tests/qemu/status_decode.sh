@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # candump shows the frames; Debian's python3-can reads the candump log and
 # tests/qemu/decode_status.py decodes STATUS as docs/can-protocol.md says.
 . "$1/tests/qemu/lib.sh"

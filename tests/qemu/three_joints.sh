@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Three joints in one fja_node (nodes 1, 2, 3), three virtual drives, one
 # bus: each drive runs P1 in lock-step at the same time, each equal to the
 # in-process run.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The application step against the recording HAL fake, and the CAN protocol.
 fja_unit_test(app LIBS fja_app fja_hal_fake)
 # The encoder front end on its own.

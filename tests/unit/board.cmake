@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The STM32F405 board: register definitions against RM0090, the drivers
 # against register-level models (what QEMU does not emulate), the board tick,
 # the clock tree, the PIL link.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The CANopen master subset (firmware/canopen/), one executable per part, on
 # recorded byte sequences.
 fja_unit_test(co_nmt LIBS fja_canopen)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * co_test_util.h - frame helpers shared by the tests of firmware/canopen/.
  */

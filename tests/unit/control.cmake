@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of the control core (firmware/control).
 fja_unit_test(err LIBS fja_control)
 fja_unit_test(filter LIBS fja_control)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_app.c - the application step (fja_app.h) with the real controller,
  * against the recording HAL fake (hal/fake): encoder unwrapping and angle
@@ -542,8 +543,8 @@ static void test_app_rejects_non_finite_torque_and_keeps_last_good(void **state)
 static int start_cal(float speed, uint8_t revs)
 {
     return fja_app_command(
-        &app, &(fja_cmd_t){.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = speed,
-                           .cal_revolutions = revs});
+        &app,
+        &(fja_cmd_t){.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = speed, .cal_revolutions = revs});
 }
 
 static void test_app_cal_is_armed_like_identification(void **state)
@@ -555,8 +556,7 @@ static void test_app_cal_is_armed_like_identification(void **state)
     cfg.joint_grounded = false; /* a worn joint: never */
     reinit();
     tick_at(1000u, 40u);
-    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
-                     FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_ERR_STATE);
     assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE);
     cfg.joint_grounded = true;
     reinit();
@@ -573,14 +573,14 @@ static void test_app_cal_is_armed_like_identification(void **state)
     assert_int_equal(fja_ctrl_mode(fja_app_ctrl(&app)), FJA_MODE_IMPEDANCE);
     /* one start per arming; no other mode while it runs; DISABLED stops it */
     assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE);
-    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
-                                                        .mode = FJA_MODE_TORQUE}),
-                     FJA_ERR_STATE);
+    assert_int_equal(
+        fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}),
+        FJA_ERR_STATE);
     ticks(10u);
     assert_int_equal(tel()->cal_tick, 10u);
-    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
-                                                        .mode = FJA_MODE_DISABLED}),
-                     FJA_OK);
+    assert_int_equal(
+        fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED}),
+        FJA_OK);
     assert_int_equal(tel()->cal_state, FJA_CAL_STOPPED);
     fja_cal_cfg_t out;
     assert_int_equal(fja_app_cal_result(&app, &out), FJA_ERR_STATE);
@@ -825,8 +825,7 @@ static void test_app_answers_mode_change_while_faulted_with_rejected_error(void 
     assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_REJECTED);
     assert_int_equal(tel()->last_reject_app_err, FJA_ERR_STATE);
     fja_can_error_info_t info;
-    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &info),
-                     FJA_OK);
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &info), FJA_OK);
     assert_int_equal(info.reason, FJA_CAN_REASON_REJECTED);
     assert_int_equal(info.app_err, FJA_ERR_STATE);
     assert_int_equal(info.function, FJA_CAN_FN_SET_MODE);
@@ -1056,8 +1055,7 @@ static void test_app_command_timeout_of_zero_is_off_with_a_status_warning(void *
     assert_int_equal(tel()->ctrl.fault, 0);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
     fja_can_status_t st;
-    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                     FJA_OK);
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st), FJA_OK);
     assert_true((st.status & FJA_CAN_STATUS_WARN) != 0u);
 }
 
@@ -1142,8 +1140,7 @@ static void test_app_status_frame_reports_mode_fault_and_torque(void **state)
     fja_hal_fake_clear_tx(&fake);
     ticks(cfg.telemetry_div);
     fja_can_status_t st;
-    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                     FJA_OK);
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st), FJA_OK);
     assert_int_equal(st.mode, FJA_MODE_TORQUE);
     assert_int_equal(st.fault, 0);
     assert_float_equal(st.tau_des_nm, 4.0f, 0.005f);
@@ -1152,8 +1149,7 @@ static void test_app_status_frame_reports_mode_fault_and_torque(void **state)
     fake.joint.valid = false;
     fja_hal_fake_clear_tx(&fake);
     ticks(cfg.telemetry_div);
-    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st),
-                     FJA_OK);
+    assert_int_equal(fja_can_decode_status(last_tx(&fake, FJA_CAN_FN_STATUS), NULL, &st), FJA_OK);
     assert_int_equal(st.fault, FJA_FAULT_BIT_SENSOR);
     assert_true((st.status & FJA_STATUS_FAULTED) != 0u);
 }

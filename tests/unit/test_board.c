@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_board.c - the board's control tick (firmware/board/stm32f405/
  * fja_board.c: deadline, overrun fault, guard, watchdog) on the recording
@@ -72,8 +73,10 @@ static int setup(void **state)
     assert_int_equal(fja_app_init(&r.app, &r.cfg), 0);
     fja_hal_fake_init(&r.fake);
     fja_hal_fake_bind(&r.fake, &r.hw);
-    const fja_board_cfg_t bc = {.cycles = cycles, .budget_cycles = 84000u,
-                                .watchdog_refresh = refresh, .overrun_limit = 3u};
+    const fja_board_cfg_t bc = {.cycles = cycles,
+                                .budget_cycles = 84000u,
+                                .watchdog_refresh = refresh,
+                                .overrun_limit = 3u};
     assert_int_equal(fja_board_init(&r.board, &bc, &r.app, &r.hw), FJA_OK);
     assert_int_equal(fja_app_command(&r.app, &(fja_cmd_t){.kind = FJA_CMD_SET_MODE,
                                                           .mode = FJA_MODE_ZERO_TORQUE}),
@@ -189,8 +192,12 @@ static int clk_setup(void **state)
 
 static fja_board_clock_cfg_t clk_cfg(void)
 {
-    return (fja_board_clock_cfg_t){.rcc = &cm.rcc, .flash = &cm.flash, .pwr = &cm.pwr,
-                                   .wait_loops = 50u, .reg_hook = clk_hook, .hook_arg = &cm};
+    return (fja_board_clock_cfg_t){.rcc = &cm.rcc,
+                                   .flash = &cm.flash,
+                                   .pwr = &cm.pwr,
+                                   .wait_loops = 50u,
+                                   .reg_hook = clk_hook,
+                                   .hook_arg = &cm};
 }
 
 static void test_clock_tree_gives_168_42_84_mhz(void **state)
@@ -203,7 +210,7 @@ static void test_clock_tree_gives_168_42_84_mhz(void **state)
     const uint32_t pllp = 2u * (((p >> 16) & 3u) + 1u), pllq = (p >> 24) & 0xFu;
     assert_true(p & STM32_RCC_PLLCFGR_PLLSRC_HSE);
     const uint32_t vco_in = FJA_BOARD_HSE_HZ / pllm;
-    assert_in_range(vco_in, 1000000u, 2000000u);        /* RM0090: 1..2 MHz advised */
+    assert_in_range(vco_in, 1000000u, 2000000u); /* RM0090: 1..2 MHz advised */
     assert_in_range(vco_in * plln, 100000000u, 432000000u);
     assert_int_equal(vco_in * plln / pllp, FJA_BOARD_SYSCLK_HZ);
     assert_int_equal(vco_in * plln / pllq, 48000000u);
@@ -223,8 +230,8 @@ static void test_a_crystal_that_does_not_start_is_the_hse_fault(void **state)
     cm.crystal = false;
     const fja_board_clock_cfg_t c = clk_cfg();
     assert_int_equal(fja_board_clock_init(&c), FJA_ERR_BOARD_CLK_HSE);
-    assert_false(cm.rcc.CR & STM32_RCC_CR_HSEON);   /* switched off again */
-    assert_int_equal(cm.rcc.CFGR & 3u, 0u);          /* SYSCLK stays on the HSI */
+    assert_false(cm.rcc.CR & STM32_RCC_CR_HSEON); /* switched off again */
+    assert_int_equal(cm.rcc.CFGR & 3u, 0u);       /* SYSCLK stays on the HSI */
     assert_int_equal(cm.rcc.PLLCFGR, STM32_RCC_PLLCFGR_RESET);
 }
 
@@ -244,8 +251,8 @@ static uint8_t pmem[2u * PPAGE];
 static fja_flash_model_t pmodel;
 
 typedef struct {
-    char op;          /* 'M' mask, 'U' unmask, 'D' drive off, 'W' watchdog long, 'w' short */
-    uint32_t erases;  /* the flash's erases when it happened */
+    char op;         /* 'M' mask, 'U' unmask, 'D' drive off, 'W' watchdog long, 'w' short */
+    uint32_t erases; /* the flash's erases when it happened */
 } save_log_t;
 static save_log_t save_log[8];
 static unsigned save_n;
@@ -333,8 +340,7 @@ int main(void)
         cmocka_unit_test_setup(test_clock_tree_gives_168_42_84_mhz, clk_setup),
         cmocka_unit_test_setup(test_a_crystal_that_does_not_start_is_the_hse_fault, clk_setup),
         cmocka_unit_test_setup(test_a_pll_that_does_not_lock_is_reported, clk_setup),
-        cmocka_unit_test_setup(test_board_params_boot_on_defaults_then_on_the_stored_record,
-                               setup),
+        cmocka_unit_test_setup(test_board_params_boot_on_defaults_then_on_the_stored_record, setup),
         cmocka_unit_test_setup(test_board_params_save_runs_masked_with_the_drive_off, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

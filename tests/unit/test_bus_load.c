@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_bus_load.c - the worst-case bus load of can_bus_load.h: the frame
  * lengths against hand counts, and three joints on one 1 Mbit/s bus at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_bxcan.c - the bxCAN driver (hal/stm32f405/fja_bxcan.c) against a
  * register-level model of the peripheral, for what QEMU's STM32F405 does not
@@ -88,9 +89,9 @@ static bool model_accepts(uint32_t rir)
         if (!(m.r.FA1R & (1u << b))) {
             continue;
         }
-        assert_true(m.r.FS1R & (1u << b));    /* 32-bit */
-        assert_false(m.r.FM1R & (1u << b));   /* mask mode */
-        assert_false(m.r.FFA1R & (1u << b));  /* FIFO 0 */
+        assert_true(m.r.FS1R & (1u << b));   /* 32-bit */
+        assert_false(m.r.FM1R & (1u << b));  /* mask mode */
+        assert_false(m.r.FFA1R & (1u << b)); /* FIFO 0 */
         if (((rir ^ m.r.FB[b].FR1) & m.r.FB[b].FR2 & ~1u) == 0u) {
             return true;
         }
@@ -133,10 +134,15 @@ static int setup(void **state)
     m.r.FMR = STM32_CAN_FMR_RESET;
     m.ack_init = true;
     hook(&m);
-    const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
-                                 .filters = {{.id = 5u, .mask = 0x03Fu}, {.id = 0u, .mask = 0x03Fu}},
-                                 .n_filters = 2u, .wait_loops = 100u, .reg_hook = hook,
-                                 .hook_arg = &m};
+    const fja_bxcan_cfg_t cfg = {
+        .regs = &m.r,
+        .pclk_hz = 42000000u,
+        .bitrate_bps = 1000000u,
+        .filters = {{.id = 5u, .mask = 0x03Fu}, {.id = 0u, .mask = 0x03Fu}},
+        .n_filters = 2u,
+        .wait_loops = 100u,
+        .reg_hook = hook,
+        .hook_arg = &m};
     assert_int_equal(fja_bxcan_init(&can, &cfg), FJA_OK);
     fja_bxcan_bind(&can, &part);
     return 0;
@@ -313,9 +319,13 @@ static void test_a_controller_that_never_acknowledges_is_an_io_error(void **stat
     m.ack_init = false;
     m.r.MSR = STM32_CAN_MSR_SLAK; /* still asleep */
     fja_bxcan_t c2;
-    const fja_bxcan_cfg_t cfg = {.regs = &m.r, .pclk_hz = 42000000u, .bitrate_bps = 1000000u,
-                                 .filters = {{.id = 5u, .mask = 0x03Fu}}, .n_filters = 1u,
-                                 .wait_loops = 10u, .reg_hook = hook,
+    const fja_bxcan_cfg_t cfg = {.regs = &m.r,
+                                 .pclk_hz = 42000000u,
+                                 .bitrate_bps = 1000000u,
+                                 .filters = {{.id = 5u, .mask = 0x03Fu}},
+                                 .n_filters = 1u,
+                                 .wait_loops = 10u,
+                                 .reg_hook = hook,
                                  .hook_arg = &m};
     assert_int_equal(fja_bxcan_init(&c2, &cfg), FJA_ERR_HAL_IO);
     fja_hal_can_t p2;

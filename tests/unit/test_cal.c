@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_cal.c - the joint encoder's periodic-error calibration (fja_cal.h):
  * the correction table reproduces the harmonic sum it was built from; the
@@ -21,7 +22,7 @@
 #include "fja_enc.h"
 #include "fja_math.h"
 
-#define CPR  16384u
+#define CPR 16384u
 
 static const fja_cal_cfg_t SOME = {
     .cos_counts = {1.5f, 1.477f, 0.0f, -0.239f, 0.0f, 0.0f, 0.0f, -0.26f},
@@ -31,7 +32,8 @@ static double model(const fja_cal_cfg_t *c, double th)
 {
     double e = 0.0;
     for (int k = 1; k <= (int)FJA_CAL_HARMONICS; ++k) {
-        e += (double)c->cos_counts[k - 1] * cos(k * th) + (double)c->sin_counts[k - 1] * sin(k * th);
+        e +=
+            (double)c->cos_counts[k - 1] * cos(k * th) + (double)c->sin_counts[k - 1] * sin(k * th);
     }
     return e;
 }

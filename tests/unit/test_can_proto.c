@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_can_proto.c - the CAN protocol of fja_can_proto.h: byte layouts
  * against hand-written frames, every rejection reason, round trips.
@@ -261,8 +262,16 @@ static void test_can_rejects_own_node_id_outside_1_to_63(void **state)
 static void test_can_takes_unassigned_reply_and_drive_link_codes_for_another_device(void **state)
 {
     (void)state;
-    const uint32_t other[] = {0x00, 0x06, 0x07, 0x0A, 0x0F, FJA_CAN_FN_ERROR, FJA_CAN_FN_STATUS,
-                              FJA_CAN_FN_IDENT_LOG, FJA_CAN_FN_FAULT, FJA_CAN_FN_PARAM_VALUE,
+    const uint32_t other[] = {0x00,
+                              0x06,
+                              0x07,
+                              0x0A,
+                              0x0F,
+                              FJA_CAN_FN_ERROR,
+                              FJA_CAN_FN_STATUS,
+                              FJA_CAN_FN_IDENT_LOG,
+                              FJA_CAN_FN_FAULT,
+                              FJA_CAN_FN_PARAM_VALUE,
                               0x1F};
     for (size_t i = 0; i < sizeof other / sizeof other[0]; ++i) {
         fja_hal_can_frame_t f = frame(other[i], NODE, 0, NULL);
@@ -275,8 +284,7 @@ static void test_can_takes_unassigned_reply_and_drive_link_codes_for_another_dev
 static void test_can_fault_frame_round_trips_code_tick_and_value(void **state)
 {
     (void)state;
-    const fja_can_fault_t ev = {
-        .code = FJA_FAULT_JOINT_JUMP, .tick = 0x12345678u, .value = 191.5f};
+    const fja_can_fault_t ev = {.code = FJA_FAULT_JOINT_JUMP, .tick = 0x12345678u, .value = 191.5f};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_can_encode_fault(NODE, &ev, &f), FJA_OK);
     assert_int_equal(f.id, fja_can_id(FJA_CAN_FN_FAULT, NODE));
@@ -299,13 +307,11 @@ static void test_can_heartbeat_and_arm_frames_round_trip(void **state)
     (void)state;
     fja_hal_can_frame_t f;
     fja_cmd_t c;
-    assert_int_equal(fja_can_encode_cmd(NODE, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &f),
-                     FJA_OK);
+    assert_int_equal(fja_can_encode_cmd(NODE, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, &f), FJA_OK);
     assert_int_equal(f.dlc, 0u);
     assert_int_equal(fja_can_decode_cmd(&f, NODE, &c), FJA_OK);
     assert_int_equal(c.kind, FJA_CMD_HEARTBEAT);
-    assert_int_equal(fja_can_encode_cmd(NODE, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f),
-                     FJA_OK);
+    assert_int_equal(fja_can_encode_cmd(NODE, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}, &f), FJA_OK);
     assert_int_equal(f.dlc, 2u);
     assert_int_equal(f.data[0], FJA_CAN_ARM_KEY);
     assert_int_equal(f.data[1], NODE);
@@ -756,7 +762,8 @@ static void test_can_start_cal_round_trips_and_refuses_what_is_not_finite(void *
 {
     (void)state;
     fja_hal_can_frame_t f;
-    const fja_cmd_t c = {.kind = FJA_CMD_START_CAL, .cal_speed_rad_s = -0.2f, .cal_revolutions = 7u};
+    const fja_cmd_t c = {
+        .kind = FJA_CMD_START_CAL, .cal_speed_rad_s = -0.2f, .cal_revolutions = 7u};
     assert_int_equal(fja_can_encode_cmd(5u, &c, &f), FJA_OK);
     assert_int_equal(f.id, (uint32_t)((FJA_CAN_FN_START_CAL << 6) | 5u));
     assert_int_equal(f.dlc, 5u);
@@ -782,8 +789,8 @@ static void test_can_error_reasons_keep_their_wire_values(void **state)
     const struct {
         int err;
         uint8_t wire;
-    } want[] = {{FJA_ERR_CAN_RTR, 3u},      {FJA_ERR_CAN_DLC, 6u},      {FJA_ERR_NONFINITE, 7u},
-                {FJA_ERR_RANGE, 8u},        {FJA_ERR_CAN_REJECTED, 9u}, {FJA_ERR_CAN_BROADCAST, 10u}};
+    } want[] = {{FJA_ERR_CAN_RTR, 3u}, {FJA_ERR_CAN_DLC, 6u},      {FJA_ERR_NONFINITE, 7u},
+                {FJA_ERR_RANGE, 8u},   {FJA_ERR_CAN_REJECTED, 9u}, {FJA_ERR_CAN_BROADCAST, 10u}};
     for (size_t k = 0; k < sizeof want / sizeof want[0]; ++k) {
         const fja_can_reason_t r = fja_can_reason_of(want[k].err);
         const fja_can_error_info_t e = {.reason = (int8_t)r, .function = FJA_CAN_FN_NONE};
@@ -812,8 +819,8 @@ static void test_can_version_reports_no_link_until_a_drive_starts(void **state)
     assert_int_equal(FJA_CAN_VERSION_NO_LINK, 0u);
     assert_int_equal(fja_dl_version_reported(true), FJA_DL_VERSION);
     assert_int_not_equal(FJA_DL_VERSION, FJA_CAN_VERSION_NO_LINK);
-    const fja_can_version_t v = {.major = 0u, .minor = 1u, .patch = 2u,
-                                 .link_version = fja_dl_version_reported(false)};
+    const fja_can_version_t v = {
+        .major = 0u, .minor = 1u, .patch = 2u, .link_version = fja_dl_version_reported(false)};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_can_encode_version(NODE, &v, &f), FJA_OK);
     assert_int_equal(f.dlc, 4u);

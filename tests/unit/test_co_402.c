@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_co_402.c - the CiA 402 power state machine of fja_co_402.h: the
  * statusword decoded for every state, the controlword the master sends for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_co_emcy.c - EMCY decoding and error-code names of fja_co_emcy.h.
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_co_nmt.c - NMT master commands and error-control frames of
  * fja_co_nmt.h against recorded frames.

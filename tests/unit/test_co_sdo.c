@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_co_sdo.c - the SDO client of fja_co_sdo.h against recorded byte
  * sequences: expedited and segmented, upload and download, the client's own

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_co_sync.c - SYNC producer and consumer of fja_co_sync.h.
  */

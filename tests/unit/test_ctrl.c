@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_ctrl.c - the per-tick controller: modes, limits, faults, bad input,
  * and the closed-loop properties that define it (DOB rejects a load torque,
@@ -22,17 +23,21 @@
  * imposed (grounded or a velocity source).  No friction, no quantisation:
  * the properties tested here are those of the linear design. */
 typedef struct {
-    double th, om;   /* motor angle and speed at the output */
-    double load_nm;  /* constant torque opposing the motor */
+    double th, om;  /* motor angle and speed at the output */
+    double load_nm; /* constant torque opposing the motor */
     double inertia, damping, stiffness;
-    double lag_s;    /* current-loop time constant (0: the held command acts) */
-    double v_nm;     /* the torque acting, through that lag */
+    double lag_s; /* current-loop time constant (0: the held command acts) */
+    double v_nm;  /* the torque acting, through that lag */
 } plant_t;
 
 static void plant_init(plant_t *p, double load_nm)
 {
-    *p = (plant_t){.th = 0.0, .om = 0.0, .load_nm = load_nm,
-                   .inertia = 0.134, .damping = 0.1414, .stiffness = 200.0};
+    *p = (plant_t){.th = 0.0,
+                   .om = 0.0,
+                   .load_nm = load_nm,
+                   .inertia = 0.134,
+                   .damping = 0.1414,
+                   .stiffness = 200.0};
 }
 
 /* The torque acting at time t of the tick with the command tau held: the
@@ -395,8 +400,7 @@ static void test_zero_torque_follows_a_moving_joint_without_lag(void **state)
 /* Zero torque on a joint at constant speed read through a 14-bit encoder:
  * returns the AC RMS of the motor command over the last second, and the
  * mean spring torque there in *tau_mean. */
-static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, uint8_t ph_taps,
-                                      double *tau_mean)
+static double quantised_joint_cmd_rms(float ph_hz, float fuse_hz, uint8_t ph_taps, double *tau_mean)
 {
     static fja_ctrl_cfg_t cfg;
     static fja_ctrl_t c;
@@ -528,8 +532,10 @@ static void test_non_finite_setpoint_is_rejected_and_last_good_kept(void **state
 static void test_set_torque_changes_the_torque_alone_and_refuses_non_finite(void **state)
 {
     fixture_t *f = *state;
-    const fja_ctrl_setpoint_t sp = {.tau_des_nm = 1.0f, .imp_setpoint_rad = 0.2f,
-                                    .imp_stiffness_nm_rad = 5.0f, .imp_damping_nms = 0.1f,
+    const fja_ctrl_setpoint_t sp = {.tau_des_nm = 1.0f,
+                                    .imp_setpoint_rad = 0.2f,
+                                    .imp_stiffness_nm_rad = 5.0f,
+                                    .imp_damping_nms = 0.1f,
                                     .imp_tau_offset_nm = 0.5f};
     assert_int_equal(fja_ctrl_set_setpoint(&f->ctrl, &sp), FJA_OK);
     assert_int_equal(fja_ctrl_set_torque(&f->ctrl, 2.5f), FJA_OK);
@@ -723,7 +729,8 @@ int main(void)
         cmocka_unit_test_setup(test_motor_command_is_clipped_to_the_current_limit, setup),
         cmocka_unit_test_setup(test_desired_torque_is_clipped_with_a_flag, setup),
         cmocka_unit_test_setup(test_non_finite_setpoint_is_rejected_and_last_good_kept, setup),
-        cmocka_unit_test_setup(test_set_torque_changes_the_torque_alone_and_refuses_non_finite, setup),
+        cmocka_unit_test_setup(test_set_torque_changes_the_torque_alone_and_refuses_non_finite,
+                               setup),
         cmocka_unit_test_setup(test_non_finite_angle_faults_and_keeps_state_finite, setup),
         cmocka_unit_test_setup(test_flagged_bad_encoder_faults, setup),
         cmocka_unit_test_setup(test_excess_deflection_latches_a_fault_and_drops_current, setup),

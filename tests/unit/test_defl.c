@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_defl.c - the exact spring deflection (fja_defl.h): formed in whole
  * counts it is exactly zero where the two readings agree, at any angle,

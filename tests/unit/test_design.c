@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_design.c - LQ-optimal PD gains (9)-(12) and the design entry point.
  *
@@ -86,9 +87,9 @@ static void test_lq_gains_hold_a_position(void **state)
 {
     (void)state;
     float kp, kd;
-    assert_int_equal(fja_lq_pd_gains((float)I_REF, (float)C_REF, (float)K_REF, (float)R_REF, &kp,
-                                     &kd, NULL),
-                     FJA_OK);
+    assert_int_equal(
+        fja_lq_pd_gains((float)I_REF, (float)C_REF, (float)K_REF, (float)R_REF, &kp, &kd, NULL),
+        FJA_OK);
     assert_true(kp > 0.0f);
     assert_true(kd > 0.0f);
 }
@@ -114,9 +115,9 @@ static void test_lq_solution_satisfies_the_riccati_equation(void **state)
 {
     (void)state;
     float kp, kd, pf[3];
-    assert_int_equal(fja_lq_pd_gains((float)I_REF, (float)C_REF, (float)K_REF, (float)R_REF, &kp,
-                                     &kd, pf),
-                     FJA_OK);
+    assert_int_equal(
+        fja_lq_pd_gains((float)I_REF, (float)C_REF, (float)K_REF, (float)R_REF, &kp, &kd, pf),
+        FJA_OK);
     const double p[2][2] = {{pf[0], pf[1]}, {pf[1], pf[2]}};
     const double a[2][2] = {{-C_REF / I_REF, -K_REF / I_REF}, {1.0, 0.0}};
     const double b[2] = {1.0 / I_REF, 0.0};
@@ -177,7 +178,8 @@ static void test_design_solves_the_reference_actuator(void **state)
     assert_int_equal(fja_design_solve(&cfg.design, &d), FJA_OK);
     /* closed loop I s^2 + (C + K_D) s + (k + K_P): natural frequency from R */
     const double wn2 = (K_REF + (double)d.kp_nm_rad) / I_REF;
-    const double beta = sqrt(pow(K_REF / I_REF, 2.0) + 1.0 / ((double)cfg.design.lq_r * I_REF * I_REF));
+    const double beta =
+        sqrt(pow(K_REF / I_REF, 2.0) + 1.0 / ((double)cfg.design.lq_r * I_REF * I_REF));
     assert_true(fabs(wn2 - beta) <= 1e-4 * beta);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_drive_link.c - the drive link of fja_drive_link.h: byte layouts
  * against hand-written frames, every rejection, round trips.
@@ -28,8 +29,12 @@ static fja_hal_can_frame_t raw(uint32_t id, uint8_t dlc, const uint8_t *data)
 static void test_dl_enc_layout_matches_the_table(void **state)
 {
     (void)state;
-    const fja_dl_enc_t e = {.motor_raw = 0x89ABCDEFu, .joint_raw = 0x3FFEu, .seq = 200u,
-                            .motor_valid = true, .joint_valid = false, .watchdog_fault = true};
+    const fja_dl_enc_t e = {.motor_raw = 0x89ABCDEFu,
+                            .joint_raw = 0x3FFEu,
+                            .seq = 200u,
+                            .motor_valid = true,
+                            .joint_valid = false,
+                            .watchdog_fault = true};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_OK);
     const uint8_t want[] = {0xEF, 0xCD, 0xAB, 0x89, 0xFE, 0x3F, 200, 0x05};
@@ -73,8 +78,8 @@ static void test_dl_cur_layout_carries_the_float_bit_for_bit(void **state)
 static void test_dl_start_layout_and_range(void **state)
 {
     (void)state;
-    const fja_dl_start_t s = {.watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true,
-                              .tick_us = 1000u};
+    const fja_dl_start_t s = {
+        .watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true, .tick_us = 1000u};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_dl_encode_start(NODE, &s, &f), FJA_OK);
     const uint8_t want[] = {1, 3, 1, 1, 0xE8, 0x03};
@@ -91,11 +96,11 @@ static void test_dl_start_layout_and_range(void **state)
     assert_int_equal(
         fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 0u, .tick_us = 1000u}, &f),
         FJA_ERR_RANGE);
-    assert_int_equal(fja_dl_encode_start(NODE,
-                                         &(fja_dl_start_t){.watchdog_ticks = 1u,
-                                                           .delay_ticks = 101u, .tick_us = 1000u},
-                                         &f),
-                     FJA_ERR_RANGE);
+    assert_int_equal(
+        fja_dl_encode_start(
+            NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .delay_ticks = 101u, .tick_us = 1000u},
+            &f),
+        FJA_ERR_RANGE);
     assert_int_equal(
         fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .tick_us = 99u}, &f),
         FJA_ERR_RANGE);
@@ -134,7 +139,8 @@ static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void
     assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_NOT_LINK);
     f = raw(0x1C3u, 6, d); /* a CUR is not an ENC */
     assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_NOT_LINK);
-    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d)}, 0u, &e), FJA_ERR_CAN_NODE);
+    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d)}, 0u, &e),
+                     FJA_ERR_CAN_NODE);
     assert_memory_equal(&e, &poison, sizeof e);
 
     fja_dl_cur_t c;
@@ -163,7 +169,8 @@ static void test_dl_kind_names_only_link_frames(void **state)
     assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x18Au, 8, d)}, &node), FJA_DL_FN_ENC);
     assert_int_equal(node, 10);
     assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x1C1u, 6, d)}, NULL), FJA_DL_FN_CUR);
-    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x281u, 4, d)}, NULL), FJA_DL_FN_START);
+    assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x281u, 4, d)}, NULL),
+                     FJA_DL_FN_START);
     assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x441u, 8, d)}, NULL), 0); /* STATUS */
     assert_int_equal(fja_dl_kind((fja_hal_can_frame_t[]){raw(0x000u, 2, d)}, NULL), 0); /* NMT */
     fja_hal_can_frame_t x = raw(0x183u, 8, d);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_enc.c - the encoder front end (fja_enc.h) on its own: configuration
  * checks, the first reading's reference, unwrapping across the modulus both
@@ -246,13 +247,13 @@ static void test_enc_two_instances_are_independent(void **state)
 static void test_enc_count_to_float_matches_the_plain_conversion(void **state)
 {
     (void)state;
-    const int64_t exact[] = {0, 1, -1, 16777217, -16777217, 409601, INT32_MAX, INT32_MIN,
-                             123456789, -987654321};
+    const int64_t exact[] = {0,      1,         -1,        16777217,  -16777217,
+                             409601, INT32_MAX, INT32_MIN, 123456789, -987654321};
     for (size_t i = 0u; i < sizeof exact / sizeof exact[0]; i++) {
         assert_true(fja_enc_count_to_float(exact[i]) == (float)exact[i]);
     }
     const int64_t big[] = {(int64_t)INT32_MAX + 1, (int64_t)INT32_MIN - 1, 1099511627777LL,
-                           -1099511627777LL, 4294967295LL * 3, -4294967297LL * 5};
+                           -1099511627777LL,       4294967295LL * 3,       -4294967297LL * 5};
     for (size_t i = 0u; i < sizeof big / sizeof big[0]; i++) {
         const float ref = (float)big[i];
         const float got = fja_enc_count_to_float(big[i]);

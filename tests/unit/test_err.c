@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_err.c - the one error space (fja_err.h) and the one table of fault
  * causes (fja_fault.h): every code in its layer's range, no value with two

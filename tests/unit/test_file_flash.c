@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_file_flash.c - the file behind fja_node --params (tools/node/
  * file_flash.h) behaves as a flash: created erased, erase to 0xFF, program

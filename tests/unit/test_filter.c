@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_filter.c - ZOH model of the nominal plant and the zero-lag low-pass.
  *
@@ -103,8 +104,8 @@ static fja_zl_coef_t design_taps(const fja_zoh2_t *m, uint8_t order, uint8_t tap
     return c;
 }
 
-static fja_zl_coef_t design(const fja_zoh2_t *m, uint8_t order, float hz, float zeta,
-                            uint8_t extra, float extra_hz)
+static fja_zl_coef_t design(const fja_zoh2_t *m, uint8_t order, float hz, float zeta, uint8_t extra,
+                            float extra_hz)
 {
     return design_taps(m, order, 0u, hz, zeta, extra, extra_hz);
 }
@@ -203,8 +204,8 @@ static void test_nominal_inverse_drives_the_model_onto_the_filtered_reference(vo
         const double x = 0.05 * sin(FJA_TWO_PI * 3.0 * n * T_REF) + 0.01 * (n > 500);
         fja_zl_step(&c, &st, (float)x);
         /* model: theta[n] = -a1 theta[n-1] - a2 theta[n-2] + b1 tau[n-1] + b2 tau[n-2] */
-        const double th_n = -a1 * th[0] - a2 * th[1] + (double)m.b1 * tau[0] +
-                            (double)m.b2 * tau[1];
+        const double th_n =
+            -a1 * th[0] - a2 * th[1] + (double)m.b1 * tau[0] + (double)m.b2 * tau[1];
         th[2] = th[1];
         th[1] = th[0];
         th[0] = th_n;
@@ -299,8 +300,7 @@ static void test_filters_match_the_design_tool_reference_responses(void **state)
         assert_true(n >= 50); /* the tool gives 0 to 500 Hz */
         for (size_t i = 0; i < n; ++i) {
             float dr, di;
-            fja_zl_response(&d.plant, filters[k].coef, (float)f[i], cfg.design.period_s, &dr,
-                            &di);
+            fja_zl_response(&d.plant, filters[k].coef, (float)f[i], cfg.design.period_s, &dr, &di);
             const double err = hypot((double)dr - re[i], (double)di - im[i]);
             if (err > 1e-3) {
                 print_error("%s at %g Hz: device %g%+gj, tool %g%+gj\n", filters[k].name, f[i],
@@ -319,7 +319,8 @@ static void test_zero_lag_design_rejects_bad_arguments(void **state)
     c.n_poles = 9u;
     assert_int_equal(fja_zl_design(&m, 1u, 0u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
     assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 0.7f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_RANGE);
-    assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 1.0f, 3u, 1000.0f, 1e-3f, &c), FJA_ERR_RANGE);
+    assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 1.0f, 3u, 1000.0f, 1e-3f, &c),
+                     FJA_ERR_RANGE);
     assert_int_equal(fja_zl_design(&m, 2u, 0u, 100.0f, 1.0f, 1u, -5.0f, 1e-3f, &c), FJA_ERR_RANGE);
     assert_int_equal(fja_zl_design(&m, 2u, 0u, NAN, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_NONFINITE);
     assert_int_equal(fja_zl_design(NULL, 2u, 0u, 100.0f, 1.0f, 0u, 1.0f, 1e-3f, &c), FJA_ERR_NULL);

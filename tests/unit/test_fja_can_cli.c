@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_fja_can_cli.c - fja_can's parts that need no CAN interface: its
  * parameter table against the firmware's own record (which member each
@@ -164,8 +165,8 @@ static void test_params_arguments_build_the_frames_the_node_decodes(void **state
                                   0xFF, 0xFF, 0xFF, 0xFF});
     char *set_mod[] = {"1", "set", "motor_enc.modulus", "4294967296"};
     check_frame(4, set_mod, 0x541u, 6u,
-                (const uint8_t[]){(uint8_t)fjc_param_lookup("motor_enc.modulus")->index, 0x00,
-                                  0xFF, 0xFF, 0xFF, 0xFF});
+                (const uint8_t[]){(uint8_t)fjc_param_lookup("motor_enc.modulus")->index, 0x00, 0xFF,
+                                  0xFF, 0xFF, 0xFF});
     char *save[] = {"63", "save"};
     check_frame(2, save, 0x5BFu, 1u, (const uint8_t[]){1});
     char *restore[] = {"1", "restore"};
@@ -182,24 +183,24 @@ static void test_params_arguments_refused_with_a_reason(void **state)
 {
     (void)state;
     static char *bad[][4] = {
-        {"0", "get", "1", NULL},                      /* broadcast: never */
-        {"64", "get", "1", NULL},                     /* node out of range */
-        {"1", "get", NULL, NULL},                     /* no index */
-        {"1", "get", NULL, NULL},                     /* past the record: set below */
-        {"1", "frob", NULL, NULL},                    /* no such operation */
-        {"1", "save", "now", NULL},                   /* extra argument */
-        {"1", "set", "42", NULL},                     /* no value */
-        {"1", "set", "42", "256"},                    /* uint8 */
-        {"1", "set", "42", "-1"},                     /* unsigned */
-        {"1", "set", "42", "1.5"},                    /* integer */
-        {"1", "set", "joint_enc.direction", "-129"},  /* int8 */
-        {"1", "set", "ctrl.gear_ratio", "nan"},       /* not finite */
-        {"1", "set", "ctrl.gear_ratio", "1e39"},      /* beyond float32 */
-        {"1", "set", "ctrl.gear_ratio", "7x"},        /* not a number */
-        {"1", "set", "joint_grounded", "2"},          /* bool */
-        {"1", "set", "motor_enc.modulus", "1"},       /* modulus >= 2 */
-        {"1", "set", "warnings", "0"},                /* read only */
-        {"1", "set", "fault_count.watchdog", "0"},    /* read only */
+        {"0", "get", "1", NULL},                     /* broadcast: never */
+        {"64", "get", "1", NULL},                    /* node out of range */
+        {"1", "get", NULL, NULL},                    /* no index */
+        {"1", "get", NULL, NULL},                    /* past the record: set below */
+        {"1", "frob", NULL, NULL},                   /* no such operation */
+        {"1", "save", "now", NULL},                  /* extra argument */
+        {"1", "set", "42", NULL},                    /* no value */
+        {"1", "set", "42", "256"},                   /* uint8 */
+        {"1", "set", "42", "-1"},                    /* unsigned */
+        {"1", "set", "42", "1.5"},                   /* integer */
+        {"1", "set", "joint_enc.direction", "-129"}, /* int8 */
+        {"1", "set", "ctrl.gear_ratio", "nan"},      /* not finite */
+        {"1", "set", "ctrl.gear_ratio", "1e39"},     /* beyond float32 */
+        {"1", "set", "ctrl.gear_ratio", "7x"},       /* not a number */
+        {"1", "set", "joint_grounded", "2"},         /* bool */
+        {"1", "set", "motor_enc.modulus", "1"},      /* modulus >= 2 */
+        {"1", "set", "warnings", "0"},               /* read only */
+        {"1", "set", "fault_count.watchdog", "0"},   /* read only */
     };
     static char past[12];
     (void)snprintf(past, sizeof past, "%u", (unsigned)FJA_PARAMS_COUNT);
@@ -245,8 +246,8 @@ static void test_calibrate_arguments_and_frames(void **state)
     static char *defaults[] = {"1"};
     assert_true(fjc_cal_args(1, defaults, &node, &start, err, sizeof err));
     assert_true(start.cal_speed_rad_s == 0.0f && start.cal_revolutions == 0u);
-    static char *bad[][3] = {{"0", NULL, NULL},     {"64", NULL, NULL},  {"1", "0.001", NULL},
-                             {"1", "1.5", NULL},    {"1", "nan", NULL},  {"1", "0.1", "17"},
+    static char *bad[][3] = {{"0", NULL, NULL},  {"64", NULL, NULL}, {"1", "0.001", NULL},
+                             {"1", "1.5", NULL}, {"1", "nan", NULL}, {"1", "0.1", "17"},
                              {"1", "0.1", "-1"}};
     const int argcs[] = {1, 1, 2, 2, 2, 3, 3};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
@@ -262,8 +263,10 @@ static void test_calibrate_arguments_and_frames(void **state)
 static void test_ident_sends_arm_ident_then_start_ident_addressed(void **state)
 {
     (void)state;
-    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT, .ident_kind = FJA_IDENT_PRBS,
-                             .ident_amplitude_a = 1.0f, .ident_duration_s = 20.0f};
+    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT,
+                             .ident_kind = FJA_IDENT_PRBS,
+                             .ident_amplitude_a = 1.0f,
+                             .ident_duration_s = 20.0f};
     fja_hal_can_frame_t f[2];
     assert_int_equal(fjc_ident_frames(3u, &start, f), 0);
     fja_cmd_t c;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_hal.c - the composed HAL contract (hal/include/fja_hal.h): the inline
  * dispatchers route each call to its own part and context, and a missing

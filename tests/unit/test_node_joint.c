@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_node_joint.c - one joint of fja_node (tools/node/node_joint.h) and
  * the drive-link sensing part under it (hal/drive): frames in, steps, the
@@ -52,8 +53,8 @@ static int rec_status(void *ctx, fja_hal_can_status_t *st)
     return FJA_OK;
 }
 
-static const fja_hal_can_api_t k_rec = {.send = rec_send, .receive = rec_receive,
-                                        .status = rec_status};
+static const fja_hal_can_api_t k_rec = {
+    .send = rec_send, .receive = rec_receive, .status = rec_status};
 static node_joint_t j;
 static uint8_t g_seq;
 
@@ -96,8 +97,12 @@ static node_joint_event_t give(const fja_hal_can_frame_t *f)
 static void tick(bool watchdog)
 {
     fja_hal_can_frame_t f;
-    const fja_dl_enc_t e = {.motor_raw = 100u, .joint_raw = 100u, .seq = ++g_seq,
-                            .motor_valid = true, .joint_valid = true, .watchdog_fault = watchdog};
+    const fja_dl_enc_t e = {.motor_raw = 100u,
+                            .joint_raw = 100u,
+                            .seq = ++g_seq,
+                            .motor_valid = true,
+                            .joint_valid = true,
+                            .watchdog_fault = watchdog};
     assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_OK);
     assert_int_equal(give(&f), NODE_JOINT_TICK);
     assert_true(node_joint_pending(&j));
@@ -154,7 +159,8 @@ static void test_node_joint_filters_other_nodes_and_drive_traffic(void **state)
     f.extended = true;
     assert_int_equal(give(&f), NODE_JOINT_NONE);
     assert_int_equal(j.rx.count, 0); /* none of it reached the application's ring */
-    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE}, 0u); /* broadcast */
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE},
+            0u); /* broadcast */
     assert_int_equal(j.rx.count, 1);
     tick(false);
     assert_int_equal(fja_app_telemetry(&j.app)->ctrl.mode, FJA_MODE_ZERO_TORQUE);
@@ -194,7 +200,8 @@ static void test_node_joint_faults_on_a_foreign_controller(void **state)
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
 }
 
-static void test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog(void **state)
+static void
+test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog(void **state)
 {
     (void)state;
     command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
@@ -243,8 +250,8 @@ static void test_node_joint_counts_an_overrun(void **state)
 static void run_slow_ticks(bool lockstep)
 {
     fja_hal_can_frame_t f;
-    (void)fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000,
-                                                      .lockstep = lockstep}, &f);
+    (void)fja_dl_encode_start(
+        NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000, .lockstep = lockstep}, &f);
     assert_int_equal(give(&f), NODE_JOINT_START);
     g_seq = 0;
     g_wall_extra_us = 6000u; /* each tick takes 7 ms of the host's time */
@@ -338,7 +345,8 @@ static void test_node_joint_keeps_its_parameter_store_across_a_start(void **stat
     (void)fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 3, .tick_us = 1000}, &f);
     assert_int_equal(give(&f), NODE_JOINT_START);
     assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_PARAMS);
-    command((fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO,
+    command((fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE,
+                        .param_index = FJA_PARAMS_INDEX_JOINT_ZERO,
                         .param_value = 4321u},
             NODE);
     tick(false);
@@ -379,7 +387,8 @@ int main(void)
             test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog, setup),
         cmocka_unit_test_setup(test_node_joint_missed_step_latches_a_sensor_fault, setup),
         cmocka_unit_test_setup(test_node_joint_lockstep_deadline_runs_on_the_drive_ticks, setup),
-        cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too, setup),
+        cmocka_unit_test_setup(test_node_joint_realtime_deadline_runs_on_the_drive_ticks_too,
+                               setup),
         cmocka_unit_test_setup(test_node_joint_counts_an_overrun, setup),
         cmocka_unit_test_setup(test_node_joint_keeps_its_parameter_store_across_a_start, setup),
         cmocka_unit_test_setup(test_node_joint_watchdog_off_is_reported_as_warn, setup),

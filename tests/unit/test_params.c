@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_params.c - the parameter store (fja_params.h) on the host flash
  * model (hal/fake/fja_flash_model.h): the record round trip, the CRC,
@@ -380,27 +381,27 @@ static void test_params_read_write_and_save_over_can(void **state)
     (void)state;
     assert_int_equal(app_up(true), FJA_PARAMS_BOOT_DEFAULTS_BLANK);
     const uint8_t node = ar.running.can_node_id;
-#define SEND(c)                                                           \
-    do {                                                                  \
-        fja_hal_can_frame_t f_;                                           \
-        const fja_cmd_t c_ = c;                                           \
-        assert_int_equal(fja_can_encode_cmd(node, &c_, &f_), FJA_OK); \
-        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f_), FJA_OK);  \
+#define SEND(c)                                                         \
+    do {                                                                \
+        fja_hal_can_frame_t f_;                                         \
+        const fja_cmd_t c_ = c;                                         \
+        assert_int_equal(fja_can_encode_cmd(node, &c_, &f_), FJA_OK);   \
+        assert_int_equal(fja_hal_fake_queue_rx(&ar.fake, &f_), FJA_OK); \
     } while (0)
     /* Answers come as PARAM_VALUE; the last one is what we look at. */
     fja_can_param_value_t pv;
-#define STEP_AND_ANSWER()                                                                          \
-    do {                                                                                           \
-        fja_hal_fake_clear_tx(&ar.fake);                                                              \
-        fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);                                                  \
-        fja_app_step(&ar.app, &ar.hal);                                                                  \
-        bool found_ = false;                                                                       \
-        for (uint32_t i_ = 0; fja_hal_fake_tx(&ar.fake, i_) != NULL; ++i_) {                          \
+#define STEP_AND_ANSWER()                                                                         \
+    do {                                                                                          \
+        fja_hal_fake_clear_tx(&ar.fake);                                                          \
+        fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);                                              \
+        fja_app_step(&ar.app, &ar.hal);                                                           \
+        bool found_ = false;                                                                      \
+        for (uint32_t i_ = 0; fja_hal_fake_tx(&ar.fake, i_) != NULL; ++i_) {                      \
             if (fja_can_decode_param_value(fja_hal_fake_tx(&ar.fake, i_), NULL, &pv) == FJA_OK) { \
-                found_ = true;                                                                     \
-            }                                                                                      \
-        }                                                                                          \
-        assert_true(found_);                                                                       \
+                found_ = true;                                                                    \
+            }                                                                                     \
+        }                                                                                         \
+        assert_true(found_);                                                                      \
     } while (0)
     SEND(((fja_cmd_t){.kind = FJA_CMD_PARAM_READ,
                       .param_index = FJA_PARAMS_INDEX_FAULT_COUNT + FJA_FAULT_PARAMS}));
@@ -431,10 +432,10 @@ static void test_params_read_write_and_save_over_can(void **state)
     fja_hal_fake_set_encoders(&ar.fake, 0u, 0u);
     fja_app_step(&ar.app, &ar.hal);
     /* While the save is pending the ar.staged configuration is not edited. */
-    assert_int_equal(
-        fja_app_command(
-            &ar.app, &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE, .param_index = 0u, .param_value = 0u}),
-        FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&ar.app, &(fja_cmd_t){.kind = FJA_CMD_PARAM_WRITE,
+                                                           .param_index = 0u,
+                                                           .param_value = 0u}),
+                     FJA_ERR_STATE);
     assert_true(fja_app_service(&ar.app));
     assert_false(fja_app_service(&ar.app));
     STEP_AND_ANSWER();
@@ -461,7 +462,9 @@ static void test_params_write_and_save_are_refused_from_broadcast(void **state)
     (void)state;
     (void)app_up(true);
     const fja_cmd_t cmds[] = {
-        {.kind = FJA_CMD_PARAM_WRITE, .param_index = FJA_PARAMS_INDEX_JOINT_ZERO, .param_value = 99u},
+        {.kind = FJA_CMD_PARAM_WRITE,
+         .param_index = FJA_PARAMS_INDEX_JOINT_ZERO,
+         .param_value = 99u},
         {.kind = FJA_CMD_PARAM_SAVE},
         {.kind = FJA_CMD_PARAM_RESTORE},
         {.kind = FJA_CMD_PARAM_REVERT},

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_pil_link.c - the processor-in-the-loop link (hal/pil/fja_pil_link.c)
  * and the PIL HAL parts (fja_hal_pil.c): frames survive the round trip
@@ -18,8 +19,12 @@
 
 static fja_pil_down_t sample_down(void)
 {
-    fja_pil_down_t d = {.flags = FJA_PIL_DOWN_MOTOR_VALID, .motor_raw = 0xFFFFFFF0u,
-                        .joint_raw = 16383u, .motor_seq = 7u, .joint_seq = 9u, .n_can = 2u};
+    fja_pil_down_t d = {.flags = FJA_PIL_DOWN_MOTOR_VALID,
+                        .motor_raw = 0xFFFFFFF0u,
+                        .joint_raw = 16383u,
+                        .motor_seq = 7u,
+                        .joint_seq = 9u,
+                        .n_can = 2u};
     d.can[0] = (fja_hal_can_frame_t){.id = 0x081u, .dlc = 4u, .data = {1, 2, 3, 4}};
     d.can[1] = (fja_hal_can_frame_t){.id = 0x7FFu, .dlc = 8u, .data = {9, 8, 7, 6, 5, 4, 3, 2}};
     return d;
@@ -62,8 +67,11 @@ static void test_down_frame_round_trip(void **state)
 static void test_up_frame_round_trip_keeps_float_bits(void **state)
 {
     (void)state;
-    const fja_pil_up_t u = {.flags = FJA_PIL_UP_FAULT_OUTPUT, .current_a = -1.2345678e-7f,
-                            .status = 0x55u, .fault = 0x80000001u, .tick_instr = 1234u,
+    const fja_pil_up_t u = {.flags = FJA_PIL_UP_FAULT_OUTPUT,
+                            .current_a = -1.2345678e-7f,
+                            .status = 0x55u,
+                            .fault = 0x80000001u,
+                            .tick_instr = 1234u,
                             .ticks = 99u};
     uint8_t buf[FJA_PIL_UP_LEN];
     assert_int_equal(fja_pil_encode_up(&u, buf), FJA_PIL_UP_LEN);

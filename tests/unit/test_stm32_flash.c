@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_stm32_flash.c - the STM32F405 flash driver (hal/stm32f405/
  * fja_stm32_flash.c) against a register-level model of the FLASH interface,
@@ -40,8 +41,8 @@
 typedef struct {
     stm32_flash_t r;
     uint8_t mem[2u * SECT];
-    uint32_t cr;  /* CR as the hardware holds it */
-    uint32_t sr;  /* SR flags (without BSY) */
+    uint32_t cr; /* CR as the hardware holds it */
+    uint32_t sr; /* SR flags (without BSY) */
     bool key1_seen;
     bool locked_until_reset;
     unsigned bus_errors;

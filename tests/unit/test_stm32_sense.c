@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_stm32_sense.c - encoders, current set value and enable line of the
  * STM32F405 board (hal/stm32f405/fja_hal_stm32_sense.c) against register
@@ -66,11 +67,18 @@ static int setup(void **state)
     dr_set = 0u;
     angle_answer = with_parity(1234u);
     fja_stm32_clock_init(&c, &clk, 84000000u);
-    const fja_stm32_sense_cfg_t cfg = {.enc_tim = &enc, .spi = &spi, .cs_port = &porta,
-                                       .cs_pin = 4u, .pwm_tim = &pwm, .pwm_period = 8400u,
-                                       .en_port = &portb, .en_pin = 0u,
-                                       .current_full_scale_a = 10.0f, .spi_wait_loops = 20u,
-                                       .clock = &c, .reg_hook = hook};
+    const fja_stm32_sense_cfg_t cfg = {.enc_tim = &enc,
+                                       .spi = &spi,
+                                       .cs_port = &porta,
+                                       .cs_pin = 4u,
+                                       .pwm_tim = &pwm,
+                                       .pwm_period = 8400u,
+                                       .en_port = &portb,
+                                       .en_pin = 0u,
+                                       .current_full_scale_a = 10.0f,
+                                       .spi_wait_loops = 20u,
+                                       .clock = &c,
+                                       .reg_hook = hook};
     assert_int_equal(fja_stm32_sense_init(&s, &cfg), FJA_OK);
     fja_stm32_sense_bind(&s, &part);
     return 0;
@@ -84,7 +92,7 @@ static void test_as5047p_frames_need_even_parity_and_no_error_flag(void **state)
     assert_int_equal(a, 0x1ABCu);
     assert_false(fja_as5047p_decode((uint16_t)(with_parity(0x1ABCu) ^ 0x8000u), &a)); /* parity */
     assert_false(fja_as5047p_decode((uint16_t)(with_parity(0x1ABCu) ^ 0x0001u), &a)); /* a bit */
-    assert_false(fja_as5047p_decode(with_parity(0x4000u | 0x0123u), &a));            /* EF */
+    assert_false(fja_as5047p_decode(with_parity(0x4000u | 0x0123u), &a));             /* EF */
     assert_int_equal(a, 0x1ABCu); /* untouched by a bad frame */
 }
 
@@ -128,7 +136,7 @@ static void test_motor_counter_extends_to_32_bits_across_wraps(void **state)
     assert_int_equal(m.raw, 30000u);
     enc.CNT = 60000u; /* +30000 */
     (void)part.api->read_encoders(part.ctx, &m, &j);
-    enc.CNT = 5000u;  /* +10536 through the wrap */
+    enc.CNT = 5000u; /* +10536 through the wrap */
     (void)part.api->read_encoders(part.ctx, &m, &j);
     assert_int_equal(m.raw, 70536u);
     enc.CNT = 60000u; /* -10536 back through it */

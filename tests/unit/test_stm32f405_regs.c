@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_stm32f405_regs.c - the register definitions (hal/stm32f405/
  * stm32f405_regs.h) against the reference manual RM0090 (DocID018909):

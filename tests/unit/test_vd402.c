@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_vd402.c - the virtual CiA 402 drive (tools/vdrive/vd402.c): NMT slave,
  * heartbeat, EMCY, PDO mapping, SYNC latching and the one-cycle application

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_vd402_master.c - the CANopen master core (firmware/canopen/: SDO
  * client, NMT, CiA 402 master, EMCY and heartbeat consumers) against the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_vd402_plant.c - the cia402 profile's coupling of the drive core to the
  * plant simulator (tools/vdrive/vdrive_cia402.c, vdrive_cia402_on_sync), with

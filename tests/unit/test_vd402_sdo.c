@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * test_vd402_sdo.c - the SDO server of the virtual CiA 402 drive
  * (tools/vdrive/vd402_sdo.c, vd402_od.c) on recorded byte sequences:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vd402_test_util.h - a booted virtual CiA 402 drive (tools/vdrive/vd402.h)
  * and the requests the tests of test_vd402*.c send it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * bench_node.c - fja_node's cost per joint-tick, without the bus.
  *
@@ -50,8 +51,8 @@ static int ok_status(void *ctx, fja_hal_can_status_t *st)
     return FJA_OK;
 }
 
-static const fja_hal_can_api_t k_port = {.send = count_send, .receive = no_receive,
-                                         .status = ok_status};
+static const fja_hal_can_api_t k_port = {
+    .send = count_send, .receive = no_receive, .status = ok_status};
 
 static uint64_t now_ns(void)
 {
@@ -75,19 +76,18 @@ int main(int argc, char **argv)
     double best = INFINITY;
     for (int run = 0; run < 5; ++run) {
         for (long k = 0; k < n_joints; ++k) {
-            if (node_joint_init(&joints[k], (uint8_t)(k + 1), &cfg, bus,
-                                (fja_hal_clock_t){0}) != 0) {
+            if (node_joint_init(&joints[k], (uint8_t)(k + 1), &cfg, bus, (fja_hal_clock_t){0}) !=
+                0) {
                 fprintf(stderr, "bench_node: node_joint_init failed\n");
                 return 1;
             }
             fja_hal_can_frame_t f;
-            (void)fja_can_encode_cmd((uint8_t)(k + 1),
-                                     &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0f},
-                                     &f);
+            (void)fja_can_encode_cmd(
+                (uint8_t)(k + 1), &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0f}, &f);
             (void)node_joint_frame(&joints[k], &f, 0u);
-            (void)fja_can_encode_cmd((uint8_t)(k + 1),
-                                     &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE},
-                                     &f);
+            (void)fja_can_encode_cmd(
+                (uint8_t)(k + 1), &(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE},
+                &f);
             (void)node_joint_frame(&joints[k], &f, 0u);
         }
         const uint64_t t0 = now_ns();
@@ -98,8 +98,11 @@ int main(int argc, char **argv)
             const uint16_t jr = (uint16_t)((int32_t)lrint(th * 16384.0 / FJA_TWO_PI) & 0x3FFF);
             for (long k = 0; k < n_joints; ++k) {
                 fja_hal_can_frame_t f;
-                const fja_dl_enc_t e = {.motor_raw = m, .joint_raw = jr, .seq = (uint8_t)n,
-                                        .motor_valid = true, .joint_valid = true};
+                const fja_dl_enc_t e = {.motor_raw = m,
+                                        .joint_raw = jr,
+                                        .seq = (uint8_t)n,
+                                        .motor_valid = true,
+                                        .joint_valid = true};
                 (void)fja_dl_encode_enc((uint8_t)(k + 1), &e, &f);
                 if (node_joint_frame(&joints[k], &f, (uint64_t)n * 1000u) == NODE_JOINT_TICK) {
                     (void)node_joint_step(&joints[k]);
@@ -110,8 +113,10 @@ int main(int argc, char **argv)
         best = ns < best ? ns : best;
         for (long k = 0; k < n_joints; ++k) {
             if (fja_app_telemetry(&joints[k].app)->ctrl.fault != 0u) {
-                fprintf(stderr, "bench_node: joint %ld faulted: the figure would not be a "
-                                "controller's\n", k + 1);
+                fprintf(stderr,
+                        "bench_node: joint %ld faulted: the figure would not be a "
+                        "controller's\n",
+                        k + 1);
                 return 1;
             }
         }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * bench_sim.c - speed of the closed-loop simulation: the plant (the exact
  * integrator by default, plant_substeps per tick) plus the real firmware
@@ -166,8 +167,8 @@ static int bench_case(const bench_opts_t *o, const sim_params_t *prm, const sim_
             return 1;
         }
         if (r > 0 && sum != checksum) {
-            fprintf(stderr, "bench_sim: %s: run %ld gave checksum %.17g, run 0 %.17g\n", c->name,
-                    r, sum, checksum);
+            fprintf(stderr, "bench_sim: %s: run %ld gave checksum %.17g, run 0 %.17g\n", c->name, r,
+                    sum, checksum);
             return 1;
         }
         checksum = sum;

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # fuzz_long.sh [<runs> [<seconds>]] - the fuzz targets run long (a benchmark,
 # not a test): builds the clang fuzz tree (preset `fuzz`, build/fuzz, the one
 # build.fuzz uses) and runs each target for <runs> executions (default 10^7),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * can_bus_load.c - see can_bus_load.h.
  */
@@ -34,9 +35,9 @@ static double frame_s(uint32_t n, int kind)
 
 static double load(int kind, uint32_t joints, double tick_hz, double status_hz, double cmd_hz)
 {
-    const double per_joint = tick_hz * (frame_s(FJA_DL_ENC_DLC, kind) + frame_s(FJA_DL_CUR_DLC, kind)) +
-                             status_hz * frame_s(STATUS_DLC, kind) +
-                             cmd_hz * frame_s(SET_TORQUE_DLC, kind);
+    const double per_joint =
+        tick_hz * (frame_s(FJA_DL_ENC_DLC, kind) + frame_s(FJA_DL_CUR_DLC, kind)) +
+        status_hz * frame_s(STATUS_DLC, kind) + cmd_hz * frame_s(SET_TORQUE_DLC, kind);
     return joints * per_joint;
 }
 
@@ -49,8 +50,9 @@ cbl_load_t cbl_joints_load(uint32_t joints, double tick_hz, double status_hz, do
 
 void cbl_print_table(FILE *out)
 {
-    fprintf(out, "| frame | DLC | classical, bits | classical at 1 Mbit/s, us | FD 1/2 Mbit/s, us | "
-                 "FD 1/5 Mbit/s, us |\n|---|---|---|---|---|---|\n");
+    fprintf(out,
+            "| frame | DLC | classical, bits | classical at 1 Mbit/s, us | FD 1/2 Mbit/s, us | "
+            "FD 1/5 Mbit/s, us |\n|---|---|---|---|---|---|\n");
     const struct {
         const char *name;
         uint32_t dlc;
@@ -64,8 +66,9 @@ void cbl_print_table(FILE *out)
                 frame_s(frames[i].dlc, 0) * 1e6, frame_s(frames[i].dlc, 1) * 1e6,
                 frame_s(frames[i].dlc, 2) * 1e6);
     }
-    fprintf(out, "\n| traffic at 1 kHz | classical 1 Mbit/s | CAN FD 1/2 Mbit/s | CAN FD 1/5 Mbit/s |\n"
-                 "|---|---|---|---|\n");
+    fprintf(out,
+            "\n| traffic at 1 kHz | classical 1 Mbit/s | CAN FD 1/2 Mbit/s | CAN FD 1/5 Mbit/s |\n"
+            "|---|---|---|---|\n");
     for (uint32_t j = 1u; j <= 4u; ++j) {
         const cbl_load_t a = cbl_joints_load(j, 1000.0, 100.0, 0.0);
         fprintf(out, "| %u joint%s: ENC + CUR + 100 Hz STATUS | %.1f %% | %.1f %% | %.1f %% |\n",

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * can_bus_load.h - worst-case bus load of the joints' traffic, from the
  * frame lengths of fja_drive_link.h and fja_can_proto.h.
@@ -38,9 +39,9 @@ double cbl_fd_time_s(uint32_t n, double nominal_bit_s, double data_bit_s);
 
 /** Load of `joints` joints: ENC + CUR every tick, STATUS at status_hz, commands at cmd_hz. */
 typedef struct {
-    double classical;   /**< fraction of a 1 Mbit/s classical bus */
-    double fd_2m;       /**< CAN FD, 1 Mbit/s nominal, 2 Mbit/s data */
-    double fd_5m;       /**< CAN FD, 1 Mbit/s nominal, 5 Mbit/s data */
+    double classical; /**< fraction of a 1 Mbit/s classical bus */
+    double fd_2m;     /**< CAN FD, 1 Mbit/s nominal, 2 Mbit/s data */
+    double fd_5m;     /**< CAN FD, 1 Mbit/s nominal, 5 Mbit/s data */
 } cbl_load_t;
 
 cbl_load_t cbl_joints_load(uint32_t joints, double tick_hz, double status_hz, double cmd_hz);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * can_util.h - what the CAN programs (fja_can, fja_node, fja_vdrive) share:
  * opening an interface with a clear message, waiting for a frame, parsing

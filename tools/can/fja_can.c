@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can.c - the host tool: command and watch joints over SocketCAN with
  * the project's own frame encoders and decoders (fja_can_proto.h,
@@ -114,10 +115,11 @@ static void flag_names(char *buf, size_t len, uint8_t bits, const char *const *n
 
 static void print_status(uint8_t node, const fja_can_status_t *st)
 {
-    static const char *const sn[] = {"TORQUE_CLIPPED", "TAU_DES_CLIPPED", "INPUT_REJECTED",
-                                     "IMP_CLIPPED", "BLENDING", "FAULTED", "WARN", "IDENT"};
+    static const char *const sn[] = {
+        "TORQUE_CLIPPED", "TAU_DES_CLIPPED", "INPUT_REJECTED", "IMP_CLIPPED",
+        "BLENDING",       "FAULTED",         "WARN",           "IDENT"};
     static const char *const fn[] = {"DEFLECTION", "VELOCITY", "SENSOR", "EXTERNAL",
-                                     "bit4", "bit5", "bit6", "bit7"};
+                                     "bit4",       "bit5",     "bit6",   "bit7"};
     char s[160], f[96];
     flag_names(s, sizeof s, st->status, sn, 8);
     flag_names(f, sizeof f, st->fault, fn, 8);
@@ -140,9 +142,11 @@ static int check_bus(tool_t *t)
         return CU_EXIT_DOWN;
     }
     if (st.state == FJA_HAL_CAN_BUS_OFF || st.state == FJA_HAL_CAN_ERROR_PASSIVE) {
-        fprintf(stderr, "%s: %s: controller is %s (tx errors %u, rx errors %u): no node can be "
-                "reached\n", k_prog, t->sc.ifname, fja_hal_can_state_name(st.state),
-                (unsigned)st.tx_errors, (unsigned)st.rx_errors);
+        fprintf(stderr,
+                "%s: %s: controller is %s (tx errors %u, rx errors %u): no node can be "
+                "reached\n",
+                k_prog, t->sc.ifname, fja_hal_can_state_name(st.state), (unsigned)st.tx_errors,
+                (unsigned)st.rx_errors);
         return CU_EXIT_BUS_OFF;
     }
     return 0;
@@ -192,8 +196,9 @@ static int wait_reply(tool_t *t, uint8_t node, int timeout_ms, const char *what,
         uint8_t from = 0u;
         fja_can_error_info_t e;
         if (fja_can_decode_error(&f, &from, &e) == FJA_OK && from == node) {
-            fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X",
-                    k_prog, (unsigned)node, fja_err_name(fja_can_reason_err(e.reason)), (unsigned)e.function);
+            fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X", k_prog,
+                    (unsigned)node, fja_err_name(fja_can_reason_err(e.reason)),
+                    (unsigned)e.function);
             if (e.reason == FJA_CAN_REASON_REJECTED) {
                 fprintf(stderr, ", application error %d: %s", (int)e.app_err,
                         fja_err_name(e.app_err));
@@ -278,8 +283,8 @@ static bool match_param_value(const fja_hal_can_frame_t *f, uint8_t node, void *
     param_wait_t *w = ctx;
     uint8_t from = 0u;
     fja_can_param_value_t pv;
-    if (fja_can_decode_param_value(f, &from, &pv) != FJA_OK || from != node ||
-        pv.op != w->op || pv.index != w->index) {
+    if (fja_can_decode_param_value(f, &from, &pv) != FJA_OK || from != node || pv.op != w->op ||
+        pv.index != w->index) {
         return false;
     }
     w->pv = pv;
@@ -287,8 +292,7 @@ static bool match_param_value(const fja_hal_can_frame_t *f, uint8_t node, void *
 }
 
 /* Send one PARAM_* command and wait for its PARAM_VALUE: 0 with *pv, or an exit code. */
-static int param_exchange(tool_t *t, uint8_t node, const fja_cmd_t *cmd,
-                          fja_can_param_value_t *pv)
+static int param_exchange(tool_t *t, uint8_t node, const fja_cmd_t *cmd, fja_can_param_value_t *pv)
 {
     fja_hal_can_frame_t f;
     const int erc = fja_can_encode_cmd(node, cmd, &f);
@@ -415,9 +419,8 @@ static int cmd_scan(tool_t *t)
             !seen[node]) {
             seen[node] = true;
             found++;
-            printf("node %u: firmware %u.%u.%u, drive link %u\n", (unsigned)node,
-                   (unsigned)v.major, (unsigned)v.minor, (unsigned)v.patch,
-                   (unsigned)v.link_version);
+            printf("node %u: firmware %u.%u.%u, drive link %u\n", (unsigned)node, (unsigned)v.major,
+                   (unsigned)v.minor, (unsigned)v.patch, (unsigned)v.link_version);
         }
     }
     if (found == 0u) {
@@ -475,8 +478,7 @@ static void heartbeat_due(tool_t *t, uint8_t node, uint64_t *next_us, uint32_t p
     const int rc = t->port.api->send(t->port.ctx, &f);
     if (rc != FJA_OK && !*failing) {
         fprintf(stderr, "%s: heartbeat to node %u: send failed (%s); retrying\n", k_prog,
-                (unsigned)node,
-                rc == FJA_ERR_HAL_FULL ? "transmit queue full" : t->sc.last_error);
+                (unsigned)node, rc == FJA_ERR_HAL_FULL ? "transmit queue full" : t->sc.last_error);
     } else if (rc == FJA_OK && *failing) {
         fprintf(stderr, "%s: heartbeat to node %u: sending again\n", k_prog, (unsigned)node);
     }
@@ -533,15 +535,14 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
             (node_filter == 0u || node == node_filter)) {
             cs->faults++;
             printf("node %u: FAULT code %u (%s) at tick %u, value %.6g\n", (unsigned)node,
-                   (unsigned)ev.code, fault_name(ev.code), (unsigned)ev.tick,
-                   (double)ev.value);
+                   (unsigned)ev.code, fault_name(ev.code), (unsigned)ev.tick, (double)ev.value);
             fflush(stdout);
             if (out != NULL) {
                 fprintf(out, "%.6f,%u,FAULT,,,%u,%u,,,,,%.6g\n", ts, (unsigned)node,
                         (unsigned)ev.code, (unsigned)ev.tick, (double)ev.value);
             }
         } else if (fja_can_decode_status(&f, &node, &st) == FJA_OK &&
-            (node_filter == 0u || node == node_filter)) {
+                   (node_filter == 0u || node == node_filter)) {
             cs->status++;
             if (cs->have_counter[node]) {
                 cs->lost += (uint8_t)(st.counter - cs->counter[node] - 1u);
@@ -550,8 +551,8 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
             cs->counter[node] = st.counter;
             if (out != NULL) {
                 fprintf(out, "%.6f,%u,STATUS,%d,%u,%u,%u,%.2f,%.2f,,,\n", ts, (unsigned)node,
-                        (int)st.mode, (unsigned)st.status, (unsigned)st.fault,
-                        (unsigned)st.counter, (double)st.tau_a_nm, (double)st.tau_des_nm);
+                        (int)st.mode, (unsigned)st.status, (unsigned)st.fault, (unsigned)st.counter,
+                        (double)st.tau_a_nm, (double)st.tau_des_nm);
             }
         } else if (fja_can_decode_ident_log(&f, &node, &lg) == FJA_OK &&
                    (node_filter == 0u || node == node_filter)) {
@@ -736,12 +737,14 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
      * which fja_ident_fit reads from the log's comment lines. */
     fja_app_cfg_t acfg;
     fja_app_cfg_default(&acfg);
-    fprintf(log, "# fja_ident log: grounded joint, captured over CAN by fja_can (IDENT_LOG)\n"
-                 "# gear_ratio = %.9g\n# torque_constant_nm_a = %.9g\n# period_s = %.9g\n"
-                 "t_s,theta_m_rad,theta_h_rad,current_cmd_a,fault\n",
+    fprintf(log,
+            "# fja_ident log: grounded joint, captured over CAN by fja_can (IDENT_LOG)\n"
+            "# gear_ratio = %.9g\n# torque_constant_nm_a = %.9g\n# period_s = %.9g\n"
+            "t_s,theta_m_rad,theta_h_rad,current_cmd_a,fault\n",
             (double)acfg.ctrl.gear_ratio, (double)acfg.ctrl.torque_constant_nm_a,
             (double)acfg.ctrl.design.period_s);
-    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT, .ident_kind = kind,
+    const fja_cmd_t start = {.kind = FJA_CMD_START_IDENT,
+                             .ident_kind = kind,
                              .ident_amplitude_a = (float)amplitude,
                              .ident_duration_s = (float)duration};
     /* The node refuses START_IDENT without an ARM_IDENT just before it. */
@@ -783,8 +786,7 @@ static int cmd_ident(tool_t *t, const char *argv0, int argc, char **argv)
         _exit(127);
     }
     int status = 0;
-    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) ||
-        WEXITSTATUS(status) != 0) {
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         fprintf(stderr, "%s: fja_ident_fit failed on %s\n", k_prog, log_path);
         return CU_EXIT_FAIL;
     }
@@ -909,9 +911,9 @@ int main(int argc, char **argv)
     const char *cmd = argv[i++];
     const int nargs = argc - i;
     char **args = argv + i;
-    static const char *const known[] = {"scan", "status", "mode", "torque", "impedance",
-                                        "clear", "stop", "capture", "ident", "arm", "params",
-                                        "heartbeat", "calibrate"};
+    static const char *const known[] = {"scan",   "status",    "mode",     "torque", "impedance",
+                                        "clear",  "stop",      "capture",  "ident",  "arm",
+                                        "params", "heartbeat", "calibrate"};
     bool is_known = false;
     for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) {
         is_known = is_known || strcmp(cmd, known[k]) == 0;

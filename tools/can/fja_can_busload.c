@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_busload.c - print the worst-case bus-load table of
  * docs/can-protocol.md (can_bus_load.h).

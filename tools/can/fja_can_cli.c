@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_cli.c - fja_can's parameter table, value text and argument
  * parsing (fja_can_cli.h).  The table is fja_params_table.h's, the one the
@@ -28,7 +29,10 @@
 #define FJC_TYPE_MOD  FJC_T_MOD
 #define FJC_TYPE_BOOL FJC_T_BOOL
 #define ROW(t, m)     {0u, #m, FJC_TYPE_##t, (uint16_t)offsetof(fja_app_cfg_t, m), MEMBER_SIZE(m)},
-#define RO(i, n) {(i), (n), FJC_T_RO, 0u, 0u}
+#define RO(i, n)                   \
+    {                              \
+        (i), (n), FJC_T_RO, 0u, 0u \
+    }
 #define FC(code, n) RO(FJA_PARAMS_INDEX_FAULT_COUNT + (code), "fault_count." n)
 
 /* Indices 0.. of the record are the position in this table; the read-only
@@ -36,9 +40,9 @@
 static const fjc_param_t table[] = {
     FJA_PARAMS_TABLE(ROW)
 #define FAULT_ROW(name, code, bit, str, value) FC(FJA_FAULT_##name, str),
-    FJA_FAULT_LIST(FAULT_ROW)
+        FJA_FAULT_LIST(FAULT_ROW)
 #undef FAULT_ROW
-    RO(FJA_PARAMS_INDEX_BOOT, "boot"),
+            RO(FJA_PARAMS_INDEX_BOOT, "boot"),
     RO(FJA_PARAMS_INDEX_WARNINGS, "warnings"),
     RO(FJA_PARAMS_INDEX_CAL_STATE, "cal_state"),
 };
@@ -202,8 +206,7 @@ bool fjc_params_args(int argc, char **argv, fjc_params_req_t *req, char *err, si
         op = strcmp(argv[1], ops[k]) == 0 ? k : op;
     }
     if (op < 0 || argc != nargs[op]) {
-        snprintf(err, errlen,
-                 "params NODE get INDEX | set INDEX VALUE | save | dump | restore");
+        snprintf(err, errlen, "params NODE get INDEX | set INDEX VALUE | save | dump | restore");
         return false;
     }
     req->node = (uint8_t)node;
@@ -270,8 +273,7 @@ int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t f
     return rc;
 }
 
-bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *err,
-                  size_t errlen)
+bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *err, size_t errlen)
 {
     uint32_t n = 0u;
     double speed = 0.0;
@@ -280,18 +282,17 @@ bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *
         (void)snprintf(err, errlen, "calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]: NODE 1..63");
         return false;
     }
-    if (argc >= 2 &&
-        (!cu_parse_f64(argv[1], -(double)FJA_APP_CAL_SPEED_MAX_RAD_S,
-                       (double)FJA_APP_CAL_SPEED_MAX_RAD_S, &speed) ||
-         (speed != 0.0 && fabs(speed) < (double)FJA_APP_CAL_SPEED_MIN_RAD_S))) {
+    if (argc >= 2 && (!cu_parse_f64(argv[1], -(double)FJA_APP_CAL_SPEED_MAX_RAD_S,
+                                    (double)FJA_APP_CAL_SPEED_MAX_RAD_S, &speed) ||
+                      (speed != 0.0 && fabs(speed) < (double)FJA_APP_CAL_SPEED_MIN_RAD_S))) {
         (void)snprintf(err, errlen, "calibrate: speed '%s' is not 0 (default) or %g..%g rad/s",
                        argv[1], (double)FJA_APP_CAL_SPEED_MIN_RAD_S,
                        (double)FJA_APP_CAL_SPEED_MAX_RAD_S);
         return false;
     }
     if (argc == 3 && !cu_parse_u32(argv[2], 0u, FJA_APP_CAL_REVOLUTIONS_MAX, &revs)) {
-        (void)snprintf(err, errlen, "calibrate: revolutions '%s' is not 0 (default) .. %u",
-                       argv[2], (unsigned)FJA_APP_CAL_REVOLUTIONS_MAX);
+        (void)snprintf(err, errlen, "calibrate: revolutions '%s' is not 0 (default) .. %u", argv[2],
+                       (unsigned)FJA_APP_CAL_REVOLUTIONS_MAX);
         return false;
     }
     *node = (uint8_t)n;
@@ -313,11 +314,13 @@ double fjc_cal_duration_s(const fja_cmd_t *start)
 
 const char *fjc_cal_state_name(uint32_t state)
 {
-    static const char *const names[] = {
-        "idle", "running", "done",
-        "refused: the revolution was not covered",
-        "refused: too much deflection (something attached or held)",
-        "refused: not a periodic error of harmonics 1..8",
-        "stopped", "aborted by a fault"};
+    static const char *const names[] = {"idle",
+                                        "running",
+                                        "done",
+                                        "refused: the revolution was not covered",
+                                        "refused: too much deflection (something attached or held)",
+                                        "refused: not a periodic error of harmonics 1..8",
+                                        "stopped",
+                                        "aborted by a fault"};
     return state < sizeof names / sizeof names[0] ? names[state] : "?";
 }

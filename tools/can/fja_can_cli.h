@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_can_cli.h - the parts of fja_can that need no CAN interface, so the
  * unit tests can reach them: the parameter table by name (fja_params.h's
@@ -65,7 +66,7 @@ typedef struct {
     fjc_params_op_t op;
     uint8_t node;
     const fjc_param_t *param; /**< GET, SET */
-    fja_cmd_t cmd;            /**< the command to send (DUMP: a PARAM_READ, index filled per read) */
+    fja_cmd_t cmd; /**< the command to send (DUMP: a PARAM_READ, index filled per read) */
 } fjc_params_req_t;
 
 /**
@@ -87,8 +88,7 @@ int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t f
  * command (0 = the firmware's default for either); false with a message in
  * err when an argument is out of its range.
  */
-bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *err,
-                  size_t errlen);
+bool fjc_cal_args(int argc, char **argv, uint8_t *node, fja_cmd_t *start, char *err, size_t errlen);
 
 /** How long the run of START_CAL start takes, s (the firmware's plan, fja_app.h). */
 double fjc_cal_duration_s(const fja_cmd_t *start);

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Turn a CiA 306 EDS (or DCF) file of a CiA 402 drive into the compact drive
 configuration for cyclic synchronous torque mode.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design_analysis.cpp - see fja_design_analysis.hpp.
  */

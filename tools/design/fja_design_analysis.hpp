@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design_analysis.hpp - the figures of the design report, per human case
  * (see fja_design_model.hpp for the model; tools/design/README.md for the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design_main.cpp - the design report (README.md in this folder).
  *
@@ -205,10 +206,10 @@ std::string str(const std::string &v)
 std::string filter_json(const fjad::Zoh2 &m, const fjad::ZlFilter &f, double T)
 {
     std::ostringstream o;
-    o << "{\"order\": " << f.spec.order << ", \"taps\": " << f.c.size() << ", \"hz\": " << num(f.spec.hz)
-      << ", \"zeta\": " << num(f.spec.zeta) << ", \"extra_poles\": " << f.spec.n_extra
-      << ", \"extra_hz\": " << num(f.spec.extra_hz) << ", \"poles\": " << arr(f.p)
-      << ", \"c\": " << arr(f.c) << ", \"den\": " << arr(f.den)
+    o << "{\"order\": " << f.spec.order << ", \"taps\": " << f.c.size()
+      << ", \"hz\": " << num(f.spec.hz) << ", \"zeta\": " << num(f.spec.zeta)
+      << ", \"extra_poles\": " << f.spec.n_extra << ", \"extra_hz\": " << num(f.spec.extra_hz)
+      << ", \"poles\": " << arr(f.p) << ", \"c\": " << arr(f.c) << ", \"den\": " << arr(f.den)
       << ", \"h\": " << arr(f.h) << ", \"x_num\": " << arr(fjad::poly_mul(m.Bn(), f.C()));
     const double fs[] = {1.0, 8.0, 50.0};
     o << ", \"response\": [";
@@ -495,9 +496,10 @@ int main(int argc, char **argv)
     std::printf("\nMargins per case (linear loop): extra undeclared delay and the slowest current "
                 "loop that stay stable\n");
     for (const fjad::CaseResult &r : res) {
-        std::printf("  %-9s undeclared delay: %s%d ticks   current-loop time constant: up to %s%.3g ms\n",
-                    r.name.c_str(), r.delay_margin_ticks >= 8 ? ">= " : "", r.delay_margin_ticks,
-                    r.current_tau_max_s >= 20e-3 ? ">= " : "", 1e3 * r.current_tau_max_s);
+        std::printf(
+            "  %-9s undeclared delay: %s%d ticks   current-loop time constant: up to %s%.3g ms\n",
+            r.name.c_str(), r.delay_margin_ticks >= 8 ? ">= " : "", r.delay_margin_ticks,
+            r.current_tau_max_s >= 20e-3 ? ">= " : "", 1e3 * r.current_tau_max_s);
     }
     std::printf(
         "  (Linear: the bandwidth ignores the current limit; sat_pred is where the command for a\n"

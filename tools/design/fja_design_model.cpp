@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design_model.cpp - see fja_design_model.hpp.
  */
@@ -371,11 +372,23 @@ DesignCfg design_cfg_from(const fja_design_cfg_t &c)
     d.stiffness = static_cast<double>(c.stiffness_nm_rad);
     d.lq_r = static_cast<double>(c.lq_r);
     d.period_s = static_cast<double>(c.period_s);
-    d.pr = {c.pr_order, c.pr_taps, static_cast<double>(c.pr_hz), static_cast<double>(c.pr_zeta),
-            c.pr_extra_poles, static_cast<double>(c.pr_extra_hz)};
-    d.ph = {c.ph_order, c.ph_taps, static_cast<double>(c.ph_hz), static_cast<double>(c.ph_zeta),
-            c.ph_extra_poles, static_cast<double>(c.ph_extra_hz)};
-    d.q = {c.q_order, c.q_taps, static_cast<double>(c.q_hz), static_cast<double>(c.q_zeta), c.q_extra_poles,
+    d.pr = {c.pr_order,
+            c.pr_taps,
+            static_cast<double>(c.pr_hz),
+            static_cast<double>(c.pr_zeta),
+            c.pr_extra_poles,
+            static_cast<double>(c.pr_extra_hz)};
+    d.ph = {c.ph_order,
+            c.ph_taps,
+            static_cast<double>(c.ph_hz),
+            static_cast<double>(c.ph_zeta),
+            c.ph_extra_poles,
+            static_cast<double>(c.ph_extra_hz)};
+    d.q = {c.q_order,
+           c.q_taps,
+           static_cast<double>(c.q_hz),
+           static_cast<double>(c.q_zeta),
+           c.q_extra_poles,
            static_cast<double>(c.q_extra_hz)};
     d.delay_ticks = c.delay_ticks;
     d.current_tau_s = static_cast<double>(c.current_tau_s);
@@ -517,8 +530,7 @@ Loop build_loop(const Design &d, const TruePlant &tp, const Human &h, Structure 
         nu.insert(nu.end(), bq.begin(), bq.end());
         blocks.push_back(realise(poly_mul(d.pr.den, lag_den), {nr, {}, {}, {}}));
         blocks.push_back(realise(d.ph.den, {{}, nh, {}, {}}));
-        blocks.push_back(
-            realise(poly_mul(d.q.den, lag_den), {{}, {}, poly_mul(nm, lag_den), nu}));
+        blocks.push_back(realise(poly_mul(d.q.den, lag_den), {{}, {}, poly_mul(nm, lag_den), nu}));
     } else {
         blocks.push_back(realise({1.0}, {{}, {}, poly_scale(pd, -1.0), {}}));
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_design_model.hpp - the double-precision design and analysis model of
  * the host design tool (fja_design), independent of the device's float32

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fja_ident_fit - fit I_M, C_M, F_c, k (and d_0) from a grounded-joint
 // identification log (ident_fit.hpp gives the method).
 //
@@ -21,12 +22,14 @@
 
 #include "ident_fit.hpp"
 
-namespace {
+namespace
+{
 
 void usage(std::ostream &out)
 {
     out << "usage: fja_ident_fit LOG.csv [--out PARAMS] [--gear-ratio N] [--kt NM_PER_A]\n"
-           "                     [--current-tau S] [--delay TICKS] [--kernel TICKS] [--vmin RAD_S]\n"
+           "                     [--current-tau S] [--delay TICKS] [--kernel TICKS] [--vmin "
+           "RAD_S]\n"
            "                     [--skip-faulted]\n"
            "Fits I th'' + C th' + F_c sgn(th') + d_0 + k (th - th_h) = N K_t i to a\n"
            "grounded-joint log; prints each parameter with its 95 % interval and\n"
@@ -45,7 +48,7 @@ bool number(const char *s, double &v)
     return end != s && *end == '\0';
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {
@@ -119,8 +122,8 @@ int main(int argc, char **argv)
         if (first < log.t_s.size()) {
             if (!skip_faulted) {
                 std::cerr << "fja_ident_fit: " << log_path << ": " << fja_ident::faulted_rows(log)
-                          << " of " << log.t_s.size() << " rows are faulted (first at t = "
-                          << log.t_s[first]
+                          << " of " << log.t_s.size()
+                          << " rows are faulted (first at t = " << log.t_s[first]
                           << " s); refusing to fit (--skip-faulted fits the rows before it)\n";
                 return 1;
             }
@@ -131,12 +134,18 @@ int main(int argc, char **argv)
         }
         fja_ident::Options opt;
         opt.from_meta(log);
-        if (ov[0].set) opt.gear_ratio = ov[0].value;
-        if (ov[1].set) opt.torque_constant_nm_a = ov[1].value;
-        if (ov[2].set) opt.current_tau_s = ov[2].value;
-        if (ov[3].set) opt.delay_ticks = static_cast<unsigned>(ov[3].value < 0 ? 0 : ov[3].value);
-        if (ov[4].set) opt.kernel_half_ticks = static_cast<unsigned>(ov[4].value < 0 ? 0 : ov[4].value);
-        if (ov[5].set) opt.velocity_min_rad_s = ov[5].value;
+        if (ov[0].set)
+            opt.gear_ratio = ov[0].value;
+        if (ov[1].set)
+            opt.torque_constant_nm_a = ov[1].value;
+        if (ov[2].set)
+            opt.current_tau_s = ov[2].value;
+        if (ov[3].set)
+            opt.delay_ticks = static_cast<unsigned>(ov[3].value < 0 ? 0 : ov[3].value);
+        if (ov[4].set)
+            opt.kernel_half_ticks = static_cast<unsigned>(ov[4].value < 0 ? 0 : ov[4].value);
+        if (ov[5].set)
+            opt.velocity_min_rad_s = ov[5].value;
         const fja_ident::Result r = fja_ident::fit(log, opt);
         fja_ident::print_report(std::cout, r, opt);
         if (!out_path.empty()) {

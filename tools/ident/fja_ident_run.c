@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_ident_run.c - run the identification experiment on the simulated
  * actuator (host_sim/sim_ident.h) and write its log as CSV.
@@ -36,8 +37,8 @@ static void usage(FILE *out)
           out);
 }
 
-static const char *const ident_keys[] = {"amplitude", "bias", "duration", "tail",
-                                         "order", "hold", "prbs-seed", "f0", "f1"};
+static const char *const ident_keys[] = {"amplitude", "bias",      "duration", "tail", "order",
+                                         "hold",      "prbs-seed", "f0",       "f1"};
 
 /* An option of this tool (without its "--"), or a simulator key. */
 static bool known_option(const char *o)
@@ -126,15 +127,33 @@ int main(int argc, char **argv)
                 return 2;
             }
             switch (which) {
-            case 0: icfg.amplitude_a = (float)x; break;
-            case 1: icfg.bias_a = (float)x; break;
-            case 2: icfg.duration_s = (float)x; break;
-            case 3: tail_s = x; break;
-            case 4: icfg.prbs_order = (uint8_t)(x >= 0.0 && x <= 255.0 ? x : 0.0); break;
-            case 5: icfg.prbs_hold_ticks = (uint16_t)(x >= 0.0 && x <= 65535.0 ? x : 0.0); break;
-            case 6: icfg.prbs_seed = (uint32_t)(x >= 0.0 && x <= 4294967295.0 ? x : 0.0); break;
-            case 7: icfg.chirp_f0_hz = (float)x; break;
-            default: icfg.chirp_f1_hz = (float)x; break;
+            case 0:
+                icfg.amplitude_a = (float)x;
+                break;
+            case 1:
+                icfg.bias_a = (float)x;
+                break;
+            case 2:
+                icfg.duration_s = (float)x;
+                break;
+            case 3:
+                tail_s = x;
+                break;
+            case 4:
+                icfg.prbs_order = (uint8_t)(x >= 0.0 && x <= 255.0 ? x : 0.0);
+                break;
+            case 5:
+                icfg.prbs_hold_ticks = (uint16_t)(x >= 0.0 && x <= 65535.0 ? x : 0.0);
+                break;
+            case 6:
+                icfg.prbs_seed = (uint32_t)(x >= 0.0 && x <= 4294967295.0 ? x : 0.0);
+                break;
+            case 7:
+                icfg.chirp_f0_hz = (float)x;
+                break;
+            default:
+                icfg.chirp_f1_hz = (float)x;
+                break;
             }
             continue;
         }

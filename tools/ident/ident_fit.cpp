@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ident_fit.cpp - see ident_fit.hpp for the method.
 #include "ident_fit.hpp"
 #include "fja_math.h"
@@ -13,11 +14,13 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace fja_ident {
+namespace fja_ident
+{
 
-namespace {
+namespace
+{
 
-constexpr int kKernelPower = 6;  // g = (1 - u^2)^6
+constexpr int kKernelPower = 6; // g = (1 - u^2)^6
 
 std::string trim(const std::string &s)
 {
@@ -87,29 +90,41 @@ template <typename F> double simpson(F f, double a, double b, int n)
     return s * h / 3.0;
 }
 
-}  // namespace
+} // namespace
 
 const char *param_name(Param p)
 {
     switch (p) {
-    case I_M: return "I_M";
-    case C_M: return "C_M";
-    case F_C: return "F_c";
-    case D_0: return "d_0";
-    case K: return "k";
-    default: return "?";
+    case I_M:
+        return "I_M";
+    case C_M:
+        return "C_M";
+    case F_C:
+        return "F_c";
+    case D_0:
+        return "d_0";
+    case K:
+        return "k";
+    default:
+        return "?";
     }
 }
 
 const char *param_unit(Param p)
 {
     switch (p) {
-    case I_M: return "kg m^2";
-    case C_M: return "N m s/rad";
-    case F_C: return "N m";
-    case D_0: return "N m";
-    case K: return "N m/rad";
-    default: return "";
+    case I_M:
+        return "kg m^2";
+    case C_M:
+        return "N m s/rad";
+    case F_C:
+        return "N m";
+    case D_0:
+        return "N m";
+    case K:
+        return "N m/rad";
+    default:
+        return "";
     }
 }
 
@@ -144,11 +159,16 @@ Log read_csv(std::istream &in, const std::string &name)
         if (!header) {
             for (std::size_t c = 0; c < f.size(); ++c) {
                 const int ci = static_cast<int>(c);
-                if (f[c] == "t_s") col_t = ci;
-                if (f[c] == "theta_m_rad") col_m = ci;
-                if (f[c] == "theta_h_rad") col_h = ci;
-                if (f[c] == "current_cmd_a") col_i = ci;
-                if (f[c] == "fault") col_f = ci;
+                if (f[c] == "t_s")
+                    col_t = ci;
+                if (f[c] == "theta_m_rad")
+                    col_m = ci;
+                if (f[c] == "theta_h_rad")
+                    col_h = ci;
+                if (f[c] == "current_cmd_a")
+                    col_i = ci;
+                if (f[c] == "fault")
+                    col_f = ci;
             }
             if (col_t < 0 || col_m < 0 || col_h < 0 || col_i < 0) {
                 throw std::runtime_error(
@@ -303,10 +323,10 @@ Result fit(const Log &log, const Options &opt)
     for (int d = -W; d <= W + 1; ++d) {
         const auto idx = static_cast<std::size_t>(d + W);
         kg[idx] = c * simpson([&](double s) { return g0(d * T - s, L); }, 0.0, T, 256);
-        ke[idx] = Ti > 0.0 ? c * simpson([&](double s) { return g0(d * T - s, L) *
-                                                              std::exp(-s / Ti); },
-                                         0.0, T, 256)
-                           : 0.0;
+        ke[idx] = Ti > 0.0
+                      ? c * simpson([&](double s) { return g0(d * T - s, L) * std::exp(-s / Ti); },
+                                    0.0, T, 256)
+                      : 0.0;
     }
 
     // Actual current at each tick start, and the command held over the tick.
@@ -320,14 +340,14 @@ Result fit(const Log &log, const Options &opt)
     }
 
     // Local velocity (central difference over +-2 ticks) for the sgn term.
-    std::vector<int> sgn(n, 0);  // +1 / -1 when clearly moving, 0 otherwise
+    std::vector<int> sgn(n, 0); // +1 / -1 when clearly moving, 0 otherwise
     for (std::size_t m = 2; m + 2 < n; ++m) {
         const double v = (log.theta_m_rad[m + 2] - log.theta_m_rad[m - 2]) / (4.0 * T);
         if (std::fabs(v) >= opt.velocity_min_rad_s && v != 0.0) {
             sgn[m] = v > 0.0 ? 1 : -1;
         }
     }
-    std::vector<int> pos(n + 1, 0), neg(n + 1, 0);  // prefix counts
+    std::vector<int> pos(n + 1, 0), neg(n + 1, 0); // prefix counts
     for (std::size_t m = 0; m < n; ++m) {
         pos[m + 1] = pos[m] + (sgn[m] > 0 ? 1 : 0);
         neg[m + 1] = neg[m] + (sgn[m] < 0 ? 1 : 0);
@@ -344,10 +364,10 @@ Result fit(const Log &log, const Options &opt)
     std::vector<std::array<double, N_PARAMS>> rows;
     std::vector<double> ys;
     std::vector<std::size_t> at;
-    for (std::size_t r = static_cast<std::size_t>(guard); r + static_cast<std::size_t>(guard) + 1 < n;
-         ++r) {
+    for (std::size_t r = static_cast<std::size_t>(guard);
+         r + static_cast<std::size_t>(guard) + 1 < n; ++r) {
         const std::size_t lo = r - static_cast<std::size_t>(guard);
-        const std::size_t hi = r + static_cast<std::size_t>(guard) + 1;  // exclusive
+        const std::size_t hi = r + static_cast<std::size_t>(guard) + 1; // exclusive
         const int span = static_cast<int>(hi - lo);
         int s = 0;
         if (pos[hi] - pos[lo] == span) {
@@ -392,7 +412,8 @@ Result fit(const Log &log, const Options &opt)
     Eigen::VectorXd scale = X.colwise().norm().transpose();
     for (int p = 0; p < N_PARAMS; ++p) {
         if (!(scale(p) > 0.0)) {
-            throw std::runtime_error(std::string("regressor of ") + param_name(static_cast<Param>(p)) +
+            throw std::runtime_error(std::string("regressor of ") +
+                                     param_name(static_cast<Param>(p)) +
                                      " is zero: the excitation is too poor");
         }
     }
@@ -417,7 +438,8 @@ Result fit(const Log &log, const Options &opt)
         const double er = e(static_cast<Eigen::Index>(r));
         S += er * er * xr * xr.transpose();
         for (std::size_t q = r + 1; q < nr && at[q] - at[r] <= lag; ++q) {
-            const double w = 1.0 - static_cast<double>(at[q] - at[r]) / static_cast<double>(lag + 1);
+            const double w =
+                1.0 - static_cast<double>(at[q] - at[r]) / static_cast<double>(lag + 1);
             const Eigen::VectorXd xq = Xs.row(static_cast<Eigen::Index>(q)).transpose();
             const Eigen::MatrixXd xxt = xr * xq.transpose();
             S += w * er * e(static_cast<Eigen::Index>(q)) * (xxt + xxt.transpose());
@@ -428,7 +450,8 @@ Result fit(const Log &log, const Options &opt)
     Result res;
     for (int p = 0; p < N_PARAMS; ++p) {
         res.value[static_cast<std::size_t>(p)] = b(p);
-        res.ci95[static_cast<std::size_t>(p)] = 1.96 * std::sqrt(std::max(0.0, cov_s(p, p))) / scale(p);
+        res.ci95[static_cast<std::size_t>(p)] =
+            1.96 * std::sqrt(std::max(0.0, cov_s(p, p))) / scale(p);
     }
     res.rows = nr;
     res.samples = n;
@@ -443,8 +466,8 @@ void print_report(std::ostream &out, const Result &r, const Options &opt)
         << " samples used (kernel half-width " << opt.kernel_half_ticks
         << " ticks, |velocity| >= " << opt.velocity_min_rad_s << " rad/s)\n";
     out << "  known: N = " << opt.gear_ratio << ", K_t = " << opt.torque_constant_nm_a
-        << " N m/A, current loop T_i = " << opt.current_tau_s << " s, delay "
-        << opt.delay_ticks << " ticks\n";
+        << " N m/A, current loop T_i = " << opt.current_tau_s << " s, delay " << opt.delay_ticks
+        << " ticks\n";
     for (int p = 0; p < N_PARAMS; ++p) {
         const auto i = static_cast<std::size_t>(p);
         const double rel = r.value[i] != 0.0 ? 100.0 * r.ci95[i] / std::fabs(r.value[i]) : 0.0;
@@ -470,7 +493,8 @@ void write_params(std::ostream &out, const Result &r, const std::string &source)
     out << "ctrl_inertia_kgm2 = " << r.value[I_M] << "  # +- " << r.ci95[I_M] << "\n";
     out << "ctrl_damping_nms_rad = " << r.value[C_M] << "  # +- " << r.ci95[C_M] << "\n";
     out << "ctrl_stiffness_nm_rad = " << r.value[K] << "  # +- " << r.ci95[K] << "\n";
-    out << "# plant side (not used by the controller design; uncomment to simulate this actuator)\n";
+    out << "# plant side (not used by the controller design; uncomment to simulate this "
+           "actuator)\n";
     out << "# plant_coulomb_nm = " << r.value[F_C] << "  # +- " << r.ci95[F_C] << "\n";
     out << "# plant_load_torque_nm = " << r.value[D_0] << "  # +- " << r.ci95[D_0] << "\n";
     out << "# plant_inertia_kgm2 = " << r.value[I_M] << "\n";
@@ -478,4 +502,4 @@ void write_params(std::ostream &out, const Result &r, const std::string &source)
     out << "# plant_stiffness_nm_rad = " << r.value[K] << "\n";
 }
 
-}  // namespace fja_ident
+} // namespace fja_ident

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ident_fit.hpp - least-squares identification of the motor side of the
 // actuator from a grounded-joint log (host_sim/sim_ident.h writes one;
 // a board's IDENT log has the same columns).
@@ -56,7 +57,8 @@
 #include <string>
 #include <vector>
 
-namespace fja_ident {
+namespace fja_ident
+{
 
 // One grounded-joint log.
 struct Log {
@@ -64,8 +66,8 @@ struct Log {
     std::vector<double> theta_m_rad;
     std::vector<double> theta_h_rad;
     std::vector<double> current_cmd_a;
-    std::vector<std::uint32_t> fault;         // latched fault bits (0 if no fault column)
-    std::map<std::string, std::string> meta;  // the "# key = value" lines
+    std::vector<std::uint32_t> fault;        // latched fault bits (0 if no fault column)
+    std::map<std::string, std::string> meta; // the "# key = value" lines
 };
 
 // The first row with a fault bit set (the log's length if none), how many
@@ -95,9 +97,9 @@ enum Param { I_M = 0, C_M = 1, F_C = 2, D_0 = 3, K = 4, N_PARAMS = 5 };
 
 struct Result {
     std::array<double, N_PARAMS> value{};
-    std::array<double, N_PARAMS> ci95{};  // half-width of the 95 % interval
-    std::size_t rows = 0;                 // regression rows used
-    std::size_t samples = 0;              // log length
+    std::array<double, N_PARAMS> ci95{}; // half-width of the 95 % interval
+    std::size_t rows = 0;                // regression rows used
+    std::size_t samples = 0;             // log length
     double rms_residual_nm = 0.0;
     double theta_h_mean_rad = 0.0;
 };
@@ -116,6 +118,6 @@ void print_report(std::ostream &out, const Result &r, const Options &opt);
 // plant-side figures as comments.
 void write_params(std::ostream &out, const Result &r, const std::string &source);
 
-}  // namespace fja_ident
+} // namespace fja_ident
 
-#endif  // FJA_IDENT_FIT_HPP
+#endif // FJA_IDENT_FIT_HPP

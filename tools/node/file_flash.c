@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * file_flash.c - a file as a page flash (see file_flash.h).
  */
@@ -168,9 +169,8 @@ int file_flash_open(file_flash_t *f, const char *path, uint32_t page_size, uint3
         }
     } else if (st.st_size != size) {
         snprintf(f->last_error, sizeof f->last_error,
-                 "%s: %lld bytes, not the %lld of %u pages of %u bytes: not a parameter file",
-                 path, (long long)st.st_size, (long long)size, (unsigned)page_count,
-                 (unsigned)page_size);
+                 "%s: %lld bytes, not the %lld of %u pages of %u bytes: not a parameter file", path,
+                 (long long)st.st_size, (long long)size, (unsigned)page_count, (unsigned)page_size);
         (void)close(f->fd);
         f->fd = -1;
         return FJA_ERR_HAL_IO;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * file_flash.h - a HAL flash part (fja_hal_flash.h) backed by a file, for
  * fja_node's parameter store (--params FILE).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_node.c - the application as a Linux process: one or more joints,
  * each with its own dual-encoder drive on the drive link and its own node
@@ -76,10 +77,10 @@
 #include "file_flash.h"
 #include "node_joint.h"
 
-#define MAX_JOINTS  8
-#define TICK_US     1000u
-#define PARAMS_PAGE 1024u /* bytes per page of the parameter file (a record is 216) */
-#define PARAMS_PAGES 128u /* two per node id 0..63 */
+#define MAX_JOINTS   8
+#define TICK_US      1000u
+#define PARAMS_PAGE  1024u /* bytes per page of the parameter file (a record is 216) */
+#define PARAMS_PAGES 128u  /* two per node id 0..63 */
 
 static const char *k_prog = "fja_node";
 
@@ -121,7 +122,8 @@ static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_h
     if (!fja_can_is_get_version(f, j->node)) {
         return;
     }
-    const fja_can_version_t v = {.major = FJA_VERSION_MAJOR, .minor = FJA_VERSION_MINOR,
+    const fja_can_version_t v = {.major = FJA_VERSION_MAJOR,
+                                 .minor = FJA_VERSION_MINOR,
                                  .patch = FJA_VERSION_PATCH,
                                  .link_version = fja_dl_version_reported(j->drv.started)};
     fja_hal_can_frame_t out;
@@ -257,7 +259,8 @@ int main(int argc, char **argv)
     bool rx_failing = false;
     bool missing[MAX_JOINTS] = {false};
     uint64_t frames = 0;
-    while (!cu_stopping() && (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
+    while (!cu_stopping() &&
+           (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
         /* Sleep until a frame or the nearest deadline. */
         uint64_t now = fja_hal_sc_now_us();
         uint64_t wake = now + 100000u;
@@ -293,16 +296,19 @@ int main(int argc, char **argv)
                 case NODE_JOINT_TICK:
                     if (missing[k]) {
                         printf("%s: joint %u: encoder frames again (fault stays latched until "
-                               "CLEAR_FAULT)\n", k_prog, (unsigned)j->node);
+                               "CLEAR_FAULT)\n",
+                               k_prog, (unsigned)j->node);
                         missing[k] = false;
                     }
                     break;
                 case NODE_JOINT_START:
-                    printf("%s: joint %u: drive started (%s clock, tick %u us, delay %u, watchdog %u "
-                           "ticks): application re-initialised\n",
-                           k_prog, (unsigned)j->node, j->drv.start.lockstep ? "lock-step" : "real-time",
-                           (unsigned)j->drv.start.tick_us, (unsigned)j->drv.start.delay_ticks,
-                           (unsigned)j->drv.start.watchdog_ticks);
+                    printf(
+                        "%s: joint %u: drive started (%s clock, tick %u us, delay %u, watchdog %u "
+                        "ticks): application re-initialised\n",
+                        k_prog, (unsigned)j->node,
+                        j->drv.start.lockstep ? "lock-step" : "real-time",
+                        (unsigned)j->drv.start.tick_us, (unsigned)j->drv.start.delay_ticks,
+                        (unsigned)j->drv.start.watchdog_ticks);
                     missing[k] = false;
                     break;
                 case NODE_JOINT_CONFLICT:
@@ -337,8 +343,9 @@ int main(int argc, char **argv)
             if (fja_app_service(&joints[k].app)) {
                 if (stores[k].seq != seq) {
                     printf("%s: joint %u: parameters stored as record %u (page %d; in effect at "
-                           "the next start)\n", k_prog, (unsigned)joints[k].node,
-                           (unsigned)stores[k].seq, (int)stores[k].newest_page);
+                           "the next start)\n",
+                           k_prog, (unsigned)joints[k].node, (unsigned)stores[k].seq,
+                           (int)stores[k].newest_page);
                 } else {
                     printf("%s: joint %u: parameter save refused or failed%s%s\n", k_prog,
                            (unsigned)joints[k].node, pfile.last_error[0] != '\0' ? ": " : "",

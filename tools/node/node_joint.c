@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * node_joint.c - see node_joint.h.
  */
@@ -135,8 +136,7 @@ static bool may_be_command(const node_joint_t *j, const fja_hal_can_frame_t *f)
     return to == j->node || to == FJA_CAN_NODE_BROADCAST;
 }
 
-node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f,
-                                    uint64_t now_us)
+node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f, uint64_t now_us)
 {
     const int rc = fja_hal_drive_on_frame(&j->drv, f, now_us);
     switch (rc) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * node_joint.h - one joint served by fja_node: the application, its drive
  * on the drive link, and a command port fed from the shared bus.
@@ -50,11 +51,11 @@ typedef struct {
     fja_app_t app;
     fja_hal_drive_t drv;
     node_ring_t rx;
-    fja_hal_can_t bus;   /**< the program's bus port: sends go straight there */
+    fja_hal_can_t bus; /**< the program's bus port: sends go straight there */
     fja_hal_t hal;
     bool conflict;
-    bool armed;           /**< an ENC came since the last START: the deadline runs */
-    uint64_t last_enc_us; /**< arrival of the last ENC */
+    bool armed;            /**< an ENC came since the last START: the deadline runs */
+    uint64_t last_enc_us;  /**< arrival of the last ENC */
     fja_hal_clock_t clock; /**< the program's clock (CLOCK_MONOTONIC) */
     uint64_t drive_ticks;  /**< drive ticks since the last START (from ENC seq): its time */
     uint16_t drive_seq16;  /**< the drive's seq at the last ENC */
@@ -86,8 +87,7 @@ int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja
 int node_joint_use_params(node_joint_t *j, struct fja_params_store *store, int boot);
 
 /** Hand one bus frame to the joint (see the header comment). */
-node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f,
-                                    uint64_t now_us);
+node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f, uint64_t now_us);
 
 /** Whether an ENC waits to be answered. */
 bool node_joint_pending(const node_joint_t *j);

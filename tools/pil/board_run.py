@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """board_run.py - run the board image itself on QEMU's netduinoplus2 and count its ticks.
 
 The image is the flashed one (fja_stm32f405.elf), not rebuilt and not

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """cost_report.py - the board image's cost, measured on the flashed image itself (a report).
 
     cost_report.py --qemu qemu-system-arm --tools arm-none-eabi- \

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """cycle_model.py - cycles of an instruction trace on an STM32F405 at 168 MHz, 5 wait states.
 
 A model, not a measurement (QEMU has no cycle model).  Per instruction, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_pil.c - processor-in-the-loop runs: the host's plant simulator
  * (host_sim) against the firmware image running on QEMU's emulated STM32F405
@@ -259,9 +260,9 @@ static bool start_qemu(const char *qemu, const char *image, unsigned shift)
     snprintf(icount, sizeof icount, "shift=%u,align=off,sleep=off", shift);
     g.qemu = fork();
     if (g.qemu == 0) {
-        execlp(qemu, qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none",
-               "-icount", icount, "-chardev", chardev, "-serial", "chardev:pil", "-kernel",
-               image, (char *)NULL);
+        execlp(qemu, qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none", "-icount",
+               icount, "-chardev", chardev, "-serial", "chardev:pil", "-kernel", image,
+               (char *)NULL);
         fprintf(stderr, "fja_pil: cannot run %s: %s\n", qemu, strerror(errno));
         _exit(127);
     }
@@ -308,8 +309,8 @@ static void compare(const char *what, double host, double pil, double floor_)
     const double d = fabs(pil - host);
     const double lim = tol_rel * fmax(fabs(host), floor_);
     const bool ok = isfinite(host) && isfinite(pil) && d <= lim;
-    printf("  %-28s in-process %14.7g   PIL %14.7g   |diff| %9.3g  (limit %8.3g) %s\n", what,
-           host, pil, d, lim, ok ? "ok" : "DIFFERS");
+    printf("  %-28s in-process %14.7g   PIL %14.7g   |diff| %9.3g  (limit %8.3g) %s\n", what, host,
+           pil, d, lim, ok ? "ok" : "DIFFERS");
     if (!ok) {
         mismatches++;
     }

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """gdb_remote.py - a small client of QEMU's gdbstub (the GDB remote serial protocol over TCP).
 
 Only what the cost report needs: read and write memory and registers,

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The declared current-loop time constant: what declaring it does.
 
 For each pair (the plant's current-loop time constant, the one declared in

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Figures from the design tool's report (tools/design, `fja_design --json`).
 
   fig5_poles_zeros.png     Fig. 5: poles and zeros of the continuous open loop tau_M -> E

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Plot the simulator's protocol results (P1-P5 of docs/protocols.md) as PNG figures.
 
 Runs build/host/host_sim/fja_sim (build/dev/... when build/host does not exist)

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The quiet joint-angle path's trade-off: command noise against transparency.
 
 Runs build/host/host_sim/fja_sim's P1, P3 and P4 (and with --robust P5 and

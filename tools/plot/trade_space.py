@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Where the control targets meet and where they conflict, over design points.
 
 usage: trade_space.py margins [--grid JSON] [--design PATH]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * all_double.h - forced include (-include) of the precision experiment
  * (p1_precision.sh): every `float` of the project becomes a `double`.

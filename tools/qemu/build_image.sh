@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # tools/qemu/build_image.sh CACHE_DIR
 #
 # The cached build step of the qemu tests: Debian's own kernel (the package

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # /init of the qemu tests' initramfs (tools/qemu/build_image.sh): load the
 # CAN and 9p modules, mount the host's root read-only at /host and the job
 # directory (read-write) inside it, run the job's run.sh there, report its

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # tools/qemu/run_in_qemu.sh CACHE_DIR JOB_DIR SCRIPT [ARGS...]
 #
 # Boot Debian's kernel (build_image.sh) under qemu-system-x86_64 with TCG:

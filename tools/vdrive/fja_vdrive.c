@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_vdrive.c - a virtual dual-encoder drive on SocketCAN, backed by the
  * project's plant simulator (host_sim).
@@ -91,15 +92,15 @@ typedef struct {
     fja_hal_can_t port;
     uint8_t node;
     bool lockstep;
-    bool host;              /* running a protocol: the host too, so it sends HEARTBEAT */
+    bool host; /* running a protocol: the host too, so it sends HEARTBEAT */
     uint8_t watchdog_ticks;
     uint8_t delay_ticks;
     int timeout_ms;
     uint32_t tick_us;
-    uint64_t next_us;       /* real time: start of the next tick */
-    uint8_t seq;            /* of the ENC sent last */
-    bool watchdog;          /* latched */
-    uint32_t missing;       /* consecutive ticks without a valid CUR */
+    uint64_t next_us;         /* real time: start of the next tick */
+    uint8_t seq;              /* of the ENC sent last */
+    bool watchdog;            /* latched */
+    uint32_t missing;         /* consecutive ticks without a valid CUR */
     sim_remote_answer_t held; /* the command applied (held between CURs) */
     uint32_t status, fault;   /* from the node's last STATUS */
     /* counters */
@@ -143,8 +144,10 @@ static int send_frame(vdrive_t *v, const fja_hal_can_frame_t *f)
 static int vd_start(void *ctx)
 {
     vdrive_t *v = ctx;
-    const fja_dl_start_t st = {.watchdog_ticks = v->watchdog_ticks, .delay_ticks = v->delay_ticks,
-                               .lockstep = v->lockstep, .tick_us = (uint16_t)v->tick_us};
+    const fja_dl_start_t st = {.watchdog_ticks = v->watchdog_ticks,
+                               .delay_ticks = v->delay_ticks,
+                               .lockstep = v->lockstep,
+                               .tick_us = (uint16_t)v->tick_us};
     fja_hal_can_frame_t f;
     const int rc = fja_dl_encode_start(v->node, &st, &f);
     if (rc != FJA_OK) {
@@ -192,8 +195,7 @@ static int take_frame(vdrive_t *v, const fja_hal_can_frame_t *f, fja_dl_cur_t *c
     }
     if (kind == FJA_DL_FN_ENC && node == v->node) {
         if (v->foreign_enc++ == 0u) {
-            vlog(v, "%snode id conflict: another drive sends ENC frames as node %llu", "",
-                 v->node);
+            vlog(v, "%snode id conflict: another drive sends ENC frames as node %llu", "", v->node);
         }
         return 0;
     }
@@ -206,8 +208,8 @@ static int take_frame(vdrive_t *v, const fja_hal_can_frame_t *f, fja_dl_cur_t *c
     }
     fja_can_error_info_t e;
     if (fja_can_decode_error(f, &from, &e) == FJA_OK && from == v->node) {
-        fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X)\n",
-                k_prog, (unsigned)from, fja_err_name(fja_can_reason_err(e.reason)), (unsigned)e.function);
+        fprintf(stderr, "%s: node %u answered with an ERROR frame: %s (function 0x%02X)\n", k_prog,
+                (unsigned)from, fja_err_name(fja_can_reason_err(e.reason)), (unsigned)e.function);
         if (v->lockstep) {
             exit(CU_EXIT_ERROR_FRAME);
         }
@@ -261,9 +263,12 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     if (v->host && v->ticks % HEARTBEAT_TICKS == 1u) {
         (void)vd_command(v, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
     }
-    const fja_dl_enc_t enc = {.motor_raw = motor->raw, .joint_raw = (uint16_t)joint->raw,
-                              .seq = v->seq, .motor_valid = motor->valid,
-                              .joint_valid = joint->valid, .watchdog_fault = v->watchdog};
+    const fja_dl_enc_t enc = {.motor_raw = motor->raw,
+                              .joint_raw = (uint16_t)joint->raw,
+                              .seq = v->seq,
+                              .motor_valid = motor->valid,
+                              .joint_valid = joint->valid,
+                              .watchdog_fault = v->watchdog};
     fja_hal_can_frame_t f;
     (void)fja_dl_encode_enc(v->node, &enc, &f);
     (void)send_frame(v, &f);
@@ -376,8 +381,7 @@ static void usage(FILE *out)
 
 static bool parse_human(const char *s, const sim_params_t *prm, sim_human_t *h)
 {
-    *h = (sim_human_t){.kind = SIM_HUMAN_GROUNDED,
-                       .theta0_rad = sim_params_ground_angle_rad(prm)};
+    *h = (sim_human_t){.kind = SIM_HUMAN_GROUNDED, .theta0_rad = sim_params_ground_angle_rad(prm)};
     if (strcmp(s, "grounded") == 0) {
         return true;
     }
@@ -512,8 +516,9 @@ int main(int argc, char **argv)
             return CU_EXIT_USAGE;
         }
         if (lockstep || wd != 3u || delay != 0u || tick_us != 1000u || timeout_ms != 2000u) {
-            fprintf(stderr, "%s: --clock, --watchdog-ticks, --delay-ticks, --tick-us and "
-                            "--timeout-ms are drive-link options (cia402 ticks on SYNC)\n",
+            fprintf(stderr,
+                    "%s: --clock, --watchdog-ticks, --delay-ticks, --tick-us and "
+                    "--timeout-ms are drive-link options (cia402 ticks on SYNC)\n",
                     k_prog);
             return CU_EXIT_USAGE;
         }
@@ -527,8 +532,7 @@ int main(int argc, char **argv)
                                  (uint64_t)llround(duration_s * 1000.0));
     }
     if (node > 63u) {
-        fprintf(stderr, "%s: --node %u: the drive link has nodes 1..63\n", k_prog,
-                (unsigned)node);
+        fprintf(stderr, "%s: --node %u: the drive link has nodes 1..63\n", k_prog, (unsigned)node);
         return CU_EXIT_USAGE;
     }
     if (protocol != NULL && !lockstep && !in_process) {
@@ -615,11 +619,11 @@ int main(int argc, char **argv)
            "cur_dup %llu watchdog_trips %llu watchdog %d send_errors %llu applied_current_a %.6g "
            "tau_a_nm %.6g\n",
            (unsigned)node, (unsigned long long)v.ticks, (unsigned long long)v.behind_ticks,
-           (unsigned long long)v.cur_ok,
-           (unsigned long long)v.cur_late, (unsigned long long)v.cur_bad,
-           (unsigned long long)v.cur_dup, (unsigned long long)v.watchdog_trips,
-           v.watchdog ? 1 : 0, (unsigned long long)v.send_errors,
-           (double)fja_hal_sim_applied_current(&loop.backend), s.tau_a_nm);
+           (unsigned long long)v.cur_ok, (unsigned long long)v.cur_late,
+           (unsigned long long)v.cur_bad, (unsigned long long)v.cur_dup,
+           (unsigned long long)v.watchdog_trips, v.watchdog ? 1 : 0,
+           (unsigned long long)v.send_errors, (double)fja_hal_sim_applied_current(&loop.backend),
+           s.tau_a_nm);
     fja_hal_sc_close(&v.sc);
     return 0;
 }

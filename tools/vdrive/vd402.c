@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vd402.c - NMT slave, heartbeat and EMCY producers, PDOs, the CiA 402
  * device state machine and CST of the virtual drive (vd402.h).

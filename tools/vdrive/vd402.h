@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vd402.h - the drive (server) side of CANopen: a virtual CiA 402 drive in
  * cyclic synchronous torque mode (CST, 0x6060 = 10) with two encoders.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vd402_od.c - the object dictionary of the virtual CiA 402 drive (vd402_od.h).
  */

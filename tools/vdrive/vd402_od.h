@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vd402_od.h - the object dictionary of the virtual CiA 402 drive (vd402.h):
  * one constant table of entries, each naming where its value lives in the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vd402_sdo.c - the SDO server of the virtual CiA 402 drive: expedited and
  * segmented upload and download (CiA 301 section 7.2.4; the frame layout is

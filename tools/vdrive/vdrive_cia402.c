@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vdrive_cia402.c - fja_vdrive --profile cia402 (vdrive_cia402.h).
  *

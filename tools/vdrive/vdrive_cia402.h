@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * vdrive_cia402.h - fja_vdrive --profile cia402: the virtual CiA 402 drive
  * (vd402.h) on SocketCAN, in front of the plant simulator.

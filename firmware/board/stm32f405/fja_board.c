@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board.c - the board's control tick: guard, deadline, watchdog (see fja_board.h).
  */
@@ -36,8 +37,7 @@ static const fja_hal_sense_api_t guard_api = {
     .set_fault_output = guard_set_fault_output,
 };
 
-int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app,
-                   const fja_hal_t *hw)
+int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, const fja_hal_t *hw)
 {
     if (b == NULL || cfg == NULL || app == NULL || hw == NULL || hw->sense.api == NULL ||
         cfg->cycles == NULL || cfg->budget_cycles == 0u || cfg->overrun_limit == 0u) {

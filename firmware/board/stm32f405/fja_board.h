@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board.h - the control tick of the board, around fja_app_step.
  *
@@ -40,12 +41,12 @@ extern "C" {
 #endif
 
 typedef struct {
-    uint32_t (*cycles)(void *arg);        /**< free-running 32-bit cycle counter */
+    uint32_t (*cycles)(void *arg); /**< free-running 32-bit cycle counter */
     void *cycles_arg;
-    uint32_t budget_cycles;               /**< one tick, > 0 */
-    void (*watchdog_refresh)(void *arg);  /**< may be NULL (no watchdog) */
+    uint32_t budget_cycles;              /**< one tick, > 0 */
+    void (*watchdog_refresh)(void *arg); /**< may be NULL (no watchdog) */
     void *watchdog_arg;
-    uint16_t overrun_limit;               /**< misses within ~1 s that latch the fault, >= 1 */
+    uint16_t overrun_limit; /**< misses within ~1 s that latch the fault, >= 1 */
 } fja_board_cfg_t;
 
 typedef struct {
@@ -55,16 +56,15 @@ typedef struct {
     fja_hal_t hal;         /* what the application sees: guard + CAN + clock */
     bool overrun_fault;
     uint32_t score;
-    uint32_t overruns;     /**< missed deadlines since init */
+    uint32_t overruns; /**< missed deadlines since init */
     uint32_t ticks;
-    uint32_t last_cycles;  /**< duration of the last tick */
-    uint32_t max_cycles;   /**< longest tick since init */
+    uint32_t last_cycles; /**< duration of the last tick */
+    uint32_t max_cycles;  /**< longest tick since init */
 } fja_board_t;
 
 /** Bind the board around an initialised application and the board's HAL parts.
  *  Returns 0 or FJA_ERR_HAL_ARG. */
-int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app,
-                   const fja_hal_t *hw);
+int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, const fja_hal_t *hw);
 
 /** One tick (interrupt context); t_entry is cfg.cycles() read at interrupt entry. */
 void fja_board_tick(fja_board_t *b, uint32_t t_entry);

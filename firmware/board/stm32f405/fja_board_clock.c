@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board_clock.c - HSE -> PLL -> 168 MHz (see fja_board_clock.h).
  */
@@ -40,8 +41,8 @@ int fja_board_clock_init(const fja_board_clock_cfg_t *c)
         return FJA_ERR_BOARD_CLK_PLL;
     }
     /* Flash wait states before the clock goes up. */
-    c->flash->ACR = STM32_FLASH_ACR_LATENCY(5u) | STM32_FLASH_ACR_PRFTEN |
-                    STM32_FLASH_ACR_ICEN | STM32_FLASH_ACR_DCEN;
+    c->flash->ACR = STM32_FLASH_ACR_LATENCY(5u) | STM32_FLASH_ACR_PRFTEN | STM32_FLASH_ACR_ICEN |
+                    STM32_FLASH_ACR_DCEN;
     if (!wait_set(c, &c->flash->ACR, STM32_FLASH_ACR_LATENCY_MASK, 5u)) {
         return FJA_ERR_BOARD_CLK_SWITCH;
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board_clock.h - the clock tree of the board (docs/board.md):
  *
@@ -25,15 +26,15 @@
 extern "C" {
 #endif
 
-#define FJA_BOARD_HSE_HZ    8000000u
-#define FJA_BOARD_SYSCLK_HZ 168000000u
-#define FJA_BOARD_APB1_HZ   42000000u
-#define FJA_BOARD_APB2_HZ   84000000u
+#define FJA_BOARD_HSE_HZ      8000000u
+#define FJA_BOARD_SYSCLK_HZ   168000000u
+#define FJA_BOARD_APB1_HZ     42000000u
+#define FJA_BOARD_APB2_HZ     84000000u
 #define FJA_BOARD_TIM_APB1_HZ 84000000u /* TIM2-5: twice APB1 since APB1 is divided */
 #define FJA_BOARD_TIM_APB2_HZ 168000000u
 
 /** The PLLCFGR value of the tree above. */
-#define FJA_BOARD_PLLCFGR                                                                   \
+#define FJA_BOARD_PLLCFGR                                                                     \
     (STM32_RCC_PLLCFGR_PLLM(8u) | STM32_RCC_PLLCFGR_PLLN(336u) | STM32_RCC_PLLCFGR_PLLP(2u) | \
      STM32_RCC_PLLCFGR_PLLSRC_HSE | STM32_RCC_PLLCFGR_PLLQ(7u))
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board_hw.c - pins, timers, watchdog, USART and interrupts of the board
  * (see fja_board_hw.h and docs/board.md).
@@ -24,8 +25,8 @@ void fja_board_park(fja_board_fail_t reason, int32_t code)
      * the time the MCU is in reset), PWM at its 0 A set value left as is. */
     STM32_RCC->AHB1ENR |= STM32_RCC_AHB1ENR_GPIOBEN;
     EN_PORT->BSRR = 1u << (EN_PIN + 16u);
-    EN_PORT->MODER = (EN_PORT->MODER & ~(3u << (2u * EN_PIN))) |
-                     (STM32_GPIO_MODE_OUT << (2u * EN_PIN));
+    EN_PORT->MODER =
+        (EN_PORT->MODER & ~(3u << (2u * EN_PIN))) | (STM32_GPIO_MODE_OUT << (2u * EN_PIN));
     for (;;) {
         __asm__ volatile("wfi");
     }
@@ -45,13 +46,12 @@ static void pin_mode(stm32_gpio_t *g, unsigned pin, uint32_t mode, uint32_t af)
 void fja_board_pins_init(void)
 {
     stm32_rcc_t *rcc = STM32_RCC;
-    rcc->AHB1ENR |= STM32_RCC_AHB1ENR_GPIOAEN | STM32_RCC_AHB1ENR_GPIOBEN |
-                    STM32_RCC_AHB1ENR_GPIOCEN;
-    rcc->APB1ENR |= STM32_RCC_APB1ENR_TIM2EN | STM32_RCC_APB1ENR_TIM3EN |
-                    STM32_RCC_APB1ENR_TIM4EN | STM32_RCC_APB1ENR_TIM5EN |
-                    STM32_RCC_APB1ENR_CAN1EN;
-    rcc->APB2ENR |= STM32_RCC_APB2ENR_TIM1EN | STM32_RCC_APB2ENR_SPI1EN |
-                    STM32_RCC_APB2ENR_USART1EN;
+    rcc->AHB1ENR |=
+        STM32_RCC_AHB1ENR_GPIOAEN | STM32_RCC_AHB1ENR_GPIOBEN | STM32_RCC_AHB1ENR_GPIOCEN;
+    rcc->APB1ENR |= STM32_RCC_APB1ENR_TIM2EN | STM32_RCC_APB1ENR_TIM3EN | STM32_RCC_APB1ENR_TIM4EN |
+                    STM32_RCC_APB1ENR_TIM5EN | STM32_RCC_APB1ENR_CAN1EN;
+    rcc->APB2ENR |=
+        STM32_RCC_APB2ENR_TIM1EN | STM32_RCC_APB2ENR_SPI1EN | STM32_RCC_APB2ENR_USART1EN;
     stm32_gpio_t *a = STM32_GPIOA, *b = STM32_GPIOB;
     stm32_gpio_t *c = (stm32_gpio_t *)STM32_GPIOC_BASE;
     /* Enable line first, low: amplifier off. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board_hw.h - the board's peripherals outside the HAL parts (target
  * only): pins, the tick timer, the cycle counter, the watchdog, the safe

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board_params.c - the board's configuration and its store (see fja_board_params.h).
  */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * fja_board_params.h - where the board's parameters live, and how a save
  * runs on it.
@@ -63,9 +64,10 @@ fja_params_boot_t fja_board_params_load(fja_params_store_t *st, fja_hal_flash_t 
 
 /** What the board does around a save (see the header comment). */
 typedef struct {
-    void (*tick_mask)(void *arg, bool masked);      /**< true: mask; false: drop a due tick, unmask */
-    void (*drive_off)(void *arg);                   /**< 0 A and the enable line off, on the power stage */
-    void (*watchdog_window)(void *arg, bool save);  /**< true: long timeout; false: the tick's again */
+    void (*tick_mask)(void *arg, bool masked); /**< true: mask; false: drop a due tick, unmask */
+    void (*drive_off)(void *arg); /**< 0 A and the enable line off, on the power stage */
+    void (*watchdog_window)(void *arg,
+                            bool save); /**< true: long timeout; false: the tick's again */
     void *arg;
 } fja_board_save_ops_t;
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * main_board.c - the flashed image of the reference board.
  *
@@ -72,10 +73,8 @@ void NMI_Handler(void)
 
 int main(void)
 {
-    const fja_board_clock_cfg_t clk = {.rcc = STM32_RCC,
-                                       .flash = STM32_FLASHIF,
-                                       .pwr = STM32_PWR,
-                                       .wait_loops = 200000u};
+    const fja_board_clock_cfg_t clk = {
+        .rcc = STM32_RCC, .flash = STM32_FLASHIF, .pwr = STM32_PWR, .wait_loops = 200000u};
     const int crc = fja_board_clock_init(&clk);
     if (crc == FJA_ERR_BOARD_CLK_HSE) {
         fja_board_park(FJA_BOARD_FAIL_HSE, crc);
@@ -98,9 +97,9 @@ int main(void)
         .sector_size = STM32_FLASH_SECTOR_16K,
         .wait_loops = 24000000u,
     };
-    const bool flash_ok = fja_stm32_flash_init(&flash, &fcfg) == FJA_OK &&
-                          (uintptr_t)_fja_params_end - (uintptr_t)_fja_params_start ==
-                              2u * STM32_FLASH_SECTOR_16K;
+    const bool flash_ok =
+        fja_stm32_flash_init(&flash, &fcfg) == FJA_OK &&
+        (uintptr_t)_fja_params_end - (uintptr_t)_fja_params_start == 2u * STM32_FLASH_SECTOR_16K;
     const fja_params_boot_t boot =
         flash_ok ? fja_board_params_load(&store, fja_stm32_flash_part(&flash), &app_cfg)
                  : fja_board_params_load(&store, (fja_hal_flash_t){0}, &app_cfg);
@@ -130,17 +129,16 @@ int main(void)
         fja_board_park(FJA_BOARD_FAIL_SENSE, src);
     }
     fja_stm32_sense_bind(&sense, &hw.sense);
-    const fja_bxcan_cfg_t ccfg = {.regs = STM32_CAN1,
-                                  .pclk_hz = FJA_BOARD_APB1_HZ,
-                                  .bitrate_bps = FJA_BOARD_CAN_BPS,
-                                  /* this node's frames and the broadcast node's,
-                                   * any function (fja_can_proto.h) */
-                                  .filters = {{.id = app_cfg.can_node_id,
-                                               .mask = FJA_CAN_NODE_MASK},
-                                              {.id = FJA_CAN_NODE_BROADCAST,
-                                               .mask = FJA_CAN_NODE_MASK}},
-                                  .n_filters = 2u,
-                                  .wait_loops = 100000u};
+    const fja_bxcan_cfg_t ccfg = {
+        .regs = STM32_CAN1,
+        .pclk_hz = FJA_BOARD_APB1_HZ,
+        .bitrate_bps = FJA_BOARD_CAN_BPS,
+        /* this node's frames and the broadcast node's,
+         * any function (fja_can_proto.h) */
+        .filters = {{.id = app_cfg.can_node_id, .mask = FJA_CAN_NODE_MASK},
+                    {.id = FJA_CAN_NODE_BROADCAST, .mask = FJA_CAN_NODE_MASK}},
+        .n_filters = 2u,
+        .wait_loops = 100000u};
     const int brc = fja_bxcan_init(&can, &ccfg);
     if (brc != FJA_OK) {
         fja_board_park(FJA_BOARD_FAIL_CAN, brc);
@@ -149,8 +147,7 @@ int main(void)
 
     fja_board_bind_tick(&board, &app, &hw, true);
     fja_app_params_status(&app, &board.hal, (int)boot); /* FAULT frame when on defaults */
-    const int prc =
-        store.flash.api != NULL ? fja_app_attach_params(&app, &store, &staged) : FJA_OK;
+    const int prc = store.flash.api != NULL ? fja_app_attach_params(&app, &store, &staged) : FJA_OK;
     if (prc != FJA_OK) {
         fja_board_park(FJA_BOARD_FAIL_APP, prc);
     }

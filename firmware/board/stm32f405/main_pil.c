@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /*
  * main_pil.c - the processor-in-the-loop variant of the board image, for
  * QEMU's netduinoplus2 (an STM32F405).

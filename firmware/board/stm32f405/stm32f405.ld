@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /*
  * stm32f405.ld - memory layout of the STM32F405RG/VG/ZG (RM0090 2.3):
  * 1 MiB flash at 0x08000000; 128 KiB SRAM (SRAM1 112 KiB + SRAM2 16 KiB,
