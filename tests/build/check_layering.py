@@ -46,7 +46,7 @@ LAYERS = {
     "hal/common": {"hal/include", "firmware/common"},
     "firmware/canopen": {"hal/include", "firmware/common"},
     "host_sim/plant": {"firmware/common"},
-    "hal/backend": {"hal/include", "hal/common", "firmware/common"},
+    "hal/backend": {"hal/include", "hal/common", "firmware/canopen", "firmware/common"},
     "hal/sim": {"hal/include", "hal/common", "firmware/common", "host_sim/plant"},
     "firmware/app": {"firmware/control", "firmware/canopen", "hal/include", "firmware/common"},
     "firmware/board": {"firmware/app", "firmware/control", "firmware/canopen", "hal/include",

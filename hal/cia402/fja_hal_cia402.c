@@ -1,0 +1,668 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * fja_hal_cia402.c - sensing and actuation over a CiA 402 drive in CST
+ * (see fja_hal_cia402.h).
+ */
+#include "fja_hal_cia402.h"
+
+#include <string.h>
+
+#include "fja_co_emcy.h"
+#include "fja_co_nmt.h"
+#include "fja_co_sync.h"
+
+#define PDO_NOT_VALID 0x80000000u
+#define TWO_PI_F      6.28318530718f
+
+/* Kinds of start-up steps. */
+enum {
+    OP_RESET_COMM = 1, /* NMT reset communication, then wait for the boot-up frame */
+    OP_CHECK,          /* upload, compare with value (len bytes) */
+    OP_WRITE,          /* download value (len bytes) */
+    OP_START           /* NMT start: RUNNING */
+};
+
+static void add_op(fja_hal_cia402_t *d, uint8_t kind, uint16_t index, uint8_t sub, uint32_t value,
+                   uint8_t len)
+{
+    if (d->n_ops < FJA_HAL_CIA402_MAX_OPS) {
+        d->ops[d->n_ops++] =
+            (fja_hal_cia402_op_t){.kind = kind, .index = index, .subindex = sub, .value = value,
+                                  .len = len};
+    }
+}
+
+/* The standard mapping procedure for one PDO: not valid, transmission type,
+ * mapping cleared, entries, count, valid. */
+static void add_pdo(fja_hal_cia402_t *d, uint16_t comm, uint16_t map, uint32_t cob_id,
+                    const uint32_t *entries, uint8_t n)
+{
+    add_op(d, OP_WRITE, comm, 1u, cob_id | PDO_NOT_VALID, 4u);
+    add_op(d, OP_WRITE, comm, 2u, 1u, 1u);
+    add_op(d, OP_WRITE, map, 0u, 0u, 1u);
+    for (uint8_t i = 0; i < n; ++i) {
+        add_op(d, OP_WRITE, map, (uint8_t)(i + 1u), entries[i], 4u);
+    }
+    add_op(d, OP_WRITE, map, 0u, n, 1u);
+    add_op(d, OP_WRITE, comm, 1u, cob_id, 4u);
+}
+
+static void build_ops(fja_hal_cia402_t *d)
+{
+    const fja_hal_cia402_cfg_t *c = &d->cfg;
+    const uint32_t n = c->node_id;
+    static const uint32_t k_rpdo1[] = {0x60400010u, 0x60710010u};
+    static const uint32_t k_tpdo1[] = {0x60410010u, 0x60640020u};
+    static const uint32_t k_tpdo2[] = {0x60E40120u};
+    d->n_ops = 0u;
+    add_op(d, OP_RESET_COMM, 0u, 0u, 0u, 0u);
+    add_op(d, OP_CHECK, 0x1018u, 1u, c->vendor_id, 4u);
+    add_op(d, OP_CHECK, 0x1018u, 2u, c->product_code, 4u);
+    add_op(d, OP_CHECK, 0x1018u, 3u, c->revision, 4u);
+    add_pdo(d, 0x1400u, 0x1600u, 0x200u + n, k_rpdo1, 2u);
+    add_pdo(d, 0x1800u, 0x1A00u, 0x180u + n, k_tpdo1, 2u);
+    add_pdo(d, 0x1801u, 0x1A01u, 0x280u + n, k_tpdo2, 1u);
+    add_op(d, OP_WRITE, 0x1006u, 0u, c->sync_period_us, 4u);
+    add_op(d, OP_WRITE, 0x1017u, 0u, c->heartbeat_producer_ms, 2u);
+    add_op(d, OP_WRITE, 0x6060u, 0u, (uint32_t)FJA_HAL_CIA402_MODE_CST, 1u);
+    add_op(d, OP_CHECK, 0x6061u, 0u, (uint32_t)FJA_HAL_CIA402_MODE_CST, 1u);
+    add_op(d, OP_WRITE, 0x6072u, 0u, c->max_torque_permille, 2u);
+    add_op(d, OP_START, 0u, 0u, 0u, 0u);
+}
+
+static bool finite_pos(float x)
+{
+    return x > 0.0f && x < 3.0e38f;
+}
+
+int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fja_hal_can_t port)
+{
+    if (d == NULL || cfg == NULL) {
+        return FJA_ERR_HAL_ARG;
+    }
+    const bool ok = cfg->node_id >= 1u && cfg->node_id <= FJA_CO_NODE_ID_MAX &&
+                    cfg->motor_cpr > 0u && cfg->joint_cpr > 0u &&
+                    (cfg->motor_sign == 1 || cfg->motor_sign == -1) &&
+                    (cfg->joint_sign == 1 || cfg->joint_sign == -1) &&
+                    finite_pos(cfg->gear_ratio) && cfg->rated_torque_mnm > 0u &&
+                    finite_pos(cfg->torque_constant_nm_per_a) &&
+                    cfg->max_torque_permille >= 1u && cfg->max_torque_permille <= 32767u &&
+                    cfg->sync_period_us > 0u && cfg->heartbeat_producer_ms > 0u &&
+                    cfg->heartbeat_consumer_ms > cfg->heartbeat_producer_ms &&
+                    cfg->sdo_timeout_ms > 0u && cfg->boot_timeout_ms > 0u &&
+                    cfg->transition_timeout_ms > 0u;
+    if (!ok) {
+        return FJA_ERR_HAL_ARG;
+    }
+    memset(d, 0, sizeof *d);
+    d->cfg = *cfg;
+    d->port = port;
+    const fja_co_sdo_cfg_t sc = {.node_id = cfg->node_id, .timeout_ms = cfg->sdo_timeout_ms};
+    const fja_co_hb_consumer_cfg_t hc = {.node_id = cfg->node_id,
+                                         .time_ms = cfg->heartbeat_consumer_ms};
+    const fja_co_402_cfg_t mc = {.hold = FJA_CO_402_READY_TO_SWITCH_ON,
+                                 .transition_timeout_ms = cfg->transition_timeout_ms};
+    if (fja_co_sdo_init(&d->sdo, &sc) != FJA_OK || fja_co_hb_consumer_init(&d->hb, &hc) != FJA_OK ||
+        fja_co_402_init(&d->sm, &mc) != FJA_OK) {
+        return FJA_ERR_HAL_ARG; /* ranges checked above: not reached */
+    }
+    d->fault_output = true;
+    d->phase = FJA_HAL_CIA402_IDLE;
+    build_ops(d);
+    return FJA_OK;
+}
+
+static int send(fja_hal_cia402_t *d, const fja_co_frame_t *f)
+{
+    fja_hal_can_frame_t h = {.id = f->id, .extended = false, .rtr = false, .dlc = f->dlc};
+    memcpy(h.data, f->data, sizeof h.data);
+    int rc = FJA_ERR_HAL_NOT_READY;
+    if (d->port.api != NULL && d->port.api->send != NULL) {
+        rc = d->port.api->send(d->port.ctx, &h);
+    }
+    if (rc != FJA_OK) {
+        d->send_errors++;
+        d->last_send_rc = rc;
+    }
+    return rc;
+}
+
+static void fail(fja_hal_cia402_t *d, fja_hal_cia402_err_t err, uint32_t expected, uint32_t got,
+                 int result)
+{
+    const fja_hal_cia402_op_t *op = &d->ops[d->op];
+    d->error = (fja_hal_cia402_error_t){.err = err,
+                                        .index = op->index,
+                                        .subindex = op->subindex,
+                                        .expected = expected,
+                                        .got = got,
+                                        .abort_code = fja_co_sdo_abort_code(&d->sdo),
+                                        .result = result};
+    if (err != FJA_HAL_CIA402_ERR_SDO) {
+        d->error.abort_code = 0u;
+    }
+    d->phase = FJA_HAL_CIA402_FAILED;
+}
+
+/* Send the request of the running step (or finish). */
+static void begin_op(fja_hal_cia402_t *d)
+{
+    if (d->op >= d->n_ops) {
+        d->phase = FJA_HAL_CIA402_RUNNING;
+        return;
+    }
+    const fja_hal_cia402_op_t *op = &d->ops[d->op];
+    fja_co_frame_t f;
+    int rc = FJA_OK;
+    d->op_ms = 0u;
+    d->op_started = true;
+    switch (op->kind) {
+    case OP_RESET_COMM:
+        (void)fja_co_nmt_command(&f, FJA_CO_NMT_RESET_COMM, d->cfg.node_id);
+        rc = send(d, &f);
+        break;
+    case OP_START:
+        (void)fja_co_nmt_command(&f, FJA_CO_NMT_START, d->cfg.node_id);
+        rc = send(d, &f);
+        if (rc == FJA_OK) {
+            d->op++;
+            d->phase = FJA_HAL_CIA402_RUNNING;
+            d->run_ms = 0u;
+            d->nmt_ok = false;
+        }
+        break;
+    case OP_CHECK:
+        memset(d->up_buf, 0, sizeof d->up_buf);
+        rc = fja_co_sdo_upload_start(&d->sdo, op->index, op->subindex, d->up_buf,
+                                     sizeof d->up_buf, &f);
+        if (rc == FJA_OK) {
+            rc = send(d, &f);
+        }
+        break;
+    case OP_WRITE:
+    default:
+        fja_co_put_u32(d->down_buf, op->value);
+        rc = fja_co_sdo_download_start(&d->sdo, op->index, op->subindex, d->down_buf, op->len,
+                                       FJA_CO_SDO_AUTO, &f);
+        if (rc == FJA_OK) {
+            rc = send(d, &f);
+        }
+        break;
+    }
+    if (rc != FJA_OK) {
+        fail(d, FJA_HAL_CIA402_ERR_SEND, 0u, 0u, rc);
+    }
+}
+
+int fja_hal_cia402_start(fja_hal_cia402_t *d)
+{
+    if (d == NULL) {
+        return FJA_ERR_HAL_ARG;
+    }
+    d->phase = FJA_HAL_CIA402_STARTING;
+    d->error = (fja_hal_cia402_error_t){.err = FJA_HAL_CIA402_ERR_NONE};
+    d->op = 0u;
+    d->cycle_open = false;
+    d->reached_enabled = false;
+    d->fault = (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_NONE};
+    const fja_co_hb_consumer_cfg_t hc = d->hb.cfg;
+    (void)fja_co_hb_consumer_init(&d->hb, &hc);
+    const fja_co_402_cfg_t mc = d->sm.cfg;
+    (void)fja_co_402_init(&d->sm, &mc);
+    d->controlword = 0u;
+    fja_hal_cia402_quant_reset(&d->quant);
+    begin_op(d);
+    return d->phase == FJA_HAL_CIA402_FAILED ? d->error.result : FJA_OK;
+}
+
+/* The running SDO step has ended: check it and go on. */
+static void sdo_done(fja_hal_cia402_t *d)
+{
+    const fja_hal_cia402_op_t *op = &d->ops[d->op];
+    const int rc = fja_co_sdo_result(&d->sdo);
+    if (rc != FJA_OK) {
+        fail(d, FJA_HAL_CIA402_ERR_SDO, 0u, 0u, rc);
+        return;
+    }
+    if (op->kind == OP_CHECK) {
+        uint32_t got = fja_co_get_u32(d->up_buf);
+        uint32_t want = op->value;
+        if (op->len < 4u) {
+            const uint32_t mask = (1u << (8u * op->len)) - 1u;
+            got &= mask;
+            want &= mask;
+        }
+        if (got != want || fja_co_sdo_size(&d->sdo) != op->len) {
+            fail(d,
+                 op->index == 0x1018u ? FJA_HAL_CIA402_ERR_IDENTITY : FJA_HAL_CIA402_ERR_MODE,
+                 want, got, FJA_OK);
+            return;
+        }
+    }
+    d->op++;
+    begin_op(d);
+}
+
+/* count times sign, without the overflow of -INT32_MIN */
+static int32_t signed_count(uint32_t raw, int8_t sign)
+{
+    return (int32_t)(sign < 0 ? 0u - raw : raw);
+}
+
+static void latch(fja_hal_cia402_t *d, fja_hal_cia402_fault_t f)
+{
+    if (d->fault.cause == FJA_HAL_CIA402_FAULT_NONE) {
+        d->fault = f;
+    }
+}
+
+static void on_hb(fja_hal_cia402_t *d, const fja_co_frame_t *f)
+{
+    const uint32_t ev = fja_co_hb_consumer_on_frame(&d->hb, f);
+    if ((ev & FJA_CO_HB_EV_BOOTUP) == 0u) {
+        return;
+    }
+    if (d->phase == FJA_HAL_CIA402_STARTING && d->op < d->n_ops &&
+        d->ops[d->op].kind == OP_RESET_COMM) {
+        d->op++;
+        begin_op(d);
+    } else if (d->phase == FJA_HAL_CIA402_RUNNING) {
+        latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_REBOOT});
+    }
+}
+
+int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *frame)
+{
+    if (d == NULL || frame == NULL || frame->extended || frame->rtr || frame->dlc > 8u) {
+        return FJA_HAL_CIA402_FRAME_OTHER;
+    }
+    fja_co_frame_t f = {.id = frame->id, .rtr = false, .dlc = frame->dlc};
+    memcpy(f.data, frame->data, sizeof f.data);
+    const uint32_t n = d->cfg.node_id;
+    if (f.id == FJA_CO_SDO_RX_BASE + n) {
+        if (d->phase == FJA_HAL_CIA402_STARTING && fja_co_sdo_status(&d->sdo) == FJA_CO_SDO_BUSY) {
+            fja_co_frame_t tx;
+            if (fja_co_sdo_on_frame(&d->sdo, &f, &tx)) {
+                (void)send(d, &tx);
+            }
+            if (fja_co_sdo_status(&d->sdo) != FJA_CO_SDO_BUSY) {
+                sdo_done(d);
+            }
+        }
+        return FJA_HAL_CIA402_FRAME_TAKEN;
+    }
+    if (f.id == FJA_CO_NMT_EC_BASE + n) {
+        on_hb(d, &f);
+        return FJA_HAL_CIA402_FRAME_TAKEN;
+    }
+    if (f.id == FJA_CO_EMCY_BASE + n) {
+        fja_co_emcy_t e;
+        if (fja_co_emcy_decode(&f, (uint8_t)n, &e) == FJA_OK && !fja_co_emcy_is_reset(&e)) {
+            d->emcys++;
+            latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_EMCY,
+                                              .emcy_code = e.code,
+                                              .emcy_register = e.error_register});
+        }
+        return FJA_HAL_CIA402_FRAME_TAKEN;
+    }
+    if (f.id == 0x180u + n || f.id == 0x280u + n) {
+        if (d->phase != FJA_HAL_CIA402_RUNNING || !d->cycle_open) {
+            return FJA_HAL_CIA402_FRAME_TAKEN; /* outside a cycle: not this tick's sample */
+        }
+        if (f.id == 0x180u + n) {
+            if (f.dlc != FJA_HAL_CIA402_TPDO1_DLC) {
+                d->bad_tpdo = true;
+                d->tpdo_bad++;
+            } else {
+                d->statusword = fja_co_get_u16(f.data);
+                d->motor_count = signed_count(fja_co_get_u32(&f.data[2]), d->cfg.motor_sign);
+                d->got_tpdo1 = true;
+            }
+        } else {
+            if (f.dlc != FJA_HAL_CIA402_TPDO2_DLC) {
+                d->bad_tpdo = true;
+                d->tpdo_bad++;
+            } else {
+                d->joint_count = signed_count(fja_co_get_u32(f.data), d->cfg.joint_sign);
+                d->got_tpdo2 = true;
+            }
+        }
+        return FJA_HAL_CIA402_FRAME_TAKEN;
+    }
+    return FJA_HAL_CIA402_FRAME_OTHER;
+}
+
+fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed_ms)
+{
+    if (d == NULL) {
+        return FJA_HAL_CIA402_FAILED;
+    }
+    if (d->phase == FJA_HAL_CIA402_STARTING && d->op < d->n_ops) {
+        const fja_hal_cia402_op_t *op = &d->ops[d->op];
+        if (op->kind == OP_RESET_COMM) {
+            d->op_ms += elapsed_ms;
+            if (d->op_ms > d->cfg.boot_timeout_ms) {
+                fail(d, FJA_HAL_CIA402_ERR_BOOT_TIMEOUT, 0u, 0u, FJA_OK);
+            }
+        } else if (op->kind == OP_CHECK || op->kind == OP_WRITE) {
+            fja_co_frame_t tx;
+            if (fja_co_sdo_step(&d->sdo, elapsed_ms, &tx)) {
+                (void)send(d, &tx);
+                sdo_done(d);
+            }
+        }
+    } else if (d->phase == FJA_HAL_CIA402_RUNNING) {
+        d->run_ms = d->run_ms > UINT32_MAX - elapsed_ms ? UINT32_MAX : d->run_ms + elapsed_ms;
+        const uint32_t ev = fja_co_hb_consumer_step(&d->hb, elapsed_ms);
+        const bool never = !d->hb.monitoring && !d->hb.lost &&
+                           d->run_ms > d->cfg.heartbeat_consumer_ms;
+        if ((ev & FJA_CO_HB_EV_TIMEOUT) != 0u || d->hb.lost || never) {
+            latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST});
+        }
+        if (d->hb.monitoring && d->hb.state == FJA_CO_NMT_OPERATIONAL) {
+            d->nmt_ok = true;
+        }
+        /* Heartbeats of the start-up said pre-operational: a state other than
+         * operational is a fault once operational was seen, or when it is not
+         * seen within the consumer time of NMT start. */
+        const bool late = !d->nmt_ok && d->run_ms > d->cfg.heartbeat_consumer_ms;
+        if (d->hb.monitoring && d->hb.state != FJA_CO_NMT_OPERATIONAL && (d->nmt_ok || late)) {
+            latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_NMT_STATE,
+                                              .nmt = d->hb.state});
+        }
+    }
+    return d->phase;
+}
+
+int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us)
+{
+    if (d == NULL) {
+        return FJA_ERR_HAL_ARG;
+    }
+    if (d->phase != FJA_HAL_CIA402_RUNNING) {
+        return FJA_ERR_STATE;
+    }
+    fja_co_frame_t f;
+    fja_co_frame_clear(&f, FJA_CO_SYNC_ID, 0u);
+    d->cycle_open = true;
+    d->got_tpdo1 = false;
+    d->got_tpdo2 = false;
+    d->bad_tpdo = false;
+    d->sw_fresh = false;
+    d->sync_us = now_us;
+    const int rc = send(d, &f);
+    if (rc == FJA_OK) {
+        d->syncs++;
+    }
+    return rc;
+}
+
+/* The cycle's reading: both TPDOs of this SYNC, of their length, and the
+ * drive still operation enabled once it got there. */
+static bool take_cycle(fja_hal_cia402_t *d)
+{
+    if (!d->cycle_open) {
+        return false;
+    }
+    d->cycle_open = false;
+    const bool frames = d->got_tpdo1 && d->got_tpdo2 && !d->bad_tpdo;
+    d->sw_fresh = d->got_tpdo1 && !d->bad_tpdo;
+    if (!frames) {
+        return false;
+    }
+    if (d->reached_enabled &&
+        fja_co_402_decode(d->statusword) != FJA_CO_402_OPERATION_ENABLED) {
+        return false;
+    }
+    return true;
+}
+
+int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d)
+{
+    if (d == NULL) {
+        return FJA_ERR_HAL_ARG;
+    }
+    if (d->phase != FJA_HAL_CIA402_RUNNING) {
+        return FJA_ERR_STATE;
+    }
+    if (d->cycle_open) {
+        (void)take_cycle(d); /* nobody read this cycle: its statusword still steps */
+    }
+    const bool faulted = d->fault.cause != FJA_HAL_CIA402_FAULT_NONE;
+    const fja_co_402_goal_t goal =
+        (faulted || d->fault_output) ? FJA_CO_402_GOAL_DISABLE : FJA_CO_402_GOAL_ENABLE;
+    (void)fja_co_402_set_goal(&d->sm, goal); /* ENABLE refused while the master holds a fault */
+    if (goal != FJA_CO_402_GOAL_ENABLE) {
+        d->reached_enabled = false;
+    }
+    bool enabled = false;
+    if (d->sw_fresh) {
+        d->sw_fresh = false;
+        fja_co_402_out_t o;
+        const uint32_t ms = d->cfg.sync_period_us / 1000u;
+        fja_co_402_step(&d->sm, d->statusword, ms == 0u ? 1u : ms, &o);
+        d->controlword = o.controlword;
+        enabled = o.enabled;
+        if (o.enabled) {
+            d->reached_enabled = true;
+        }
+        if (o.fault_event) {
+            latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_DRIVE_STATE,
+                                              .sm_fault = o.fault});
+            d->reached_enabled = false;
+        }
+    }
+    int16_t permille = 0;
+    if (enabled && d->fault.cause == FJA_HAL_CIA402_FAULT_NONE && !d->fault_output) {
+        permille = fja_hal_cia402_quant_step(
+            &d->quant, fja_hal_cia402_current_to_permille(&d->cfg, d->current_a),
+            d->cfg.max_torque_permille);
+    } else {
+        fja_hal_cia402_quant_reset(&d->quant);
+    }
+    d->last_permille = permille;
+    fja_co_frame_t f;
+    fja_co_frame_clear(&f, 0x200u + d->cfg.node_id, FJA_HAL_CIA402_RPDO1_DLC);
+    fja_co_put_u16(f.data, d->controlword);
+    fja_co_put_u16(&f.data[2], (uint16_t)permille);
+    const int rc = send(d, &f);
+    if (rc == FJA_OK) {
+        d->rpdos++;
+    }
+    return rc;
+}
+
+int fja_hal_cia402_clear_fault(fja_hal_cia402_t *d)
+{
+    if (d == NULL) {
+        return FJA_ERR_HAL_ARG;
+    }
+    d->fault = (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_NONE};
+    (void)fja_co_402_clear_fault(&d->sm);
+    return FJA_OK;
+}
+
+fja_hal_cia402_phase_t fja_hal_cia402_phase(const fja_hal_cia402_t *d)
+{
+    return d == NULL ? FJA_HAL_CIA402_FAILED : d->phase;
+}
+
+fja_hal_cia402_error_t fja_hal_cia402_error(const fja_hal_cia402_t *d)
+{
+    if (d == NULL) {
+        return (fja_hal_cia402_error_t){.err = FJA_HAL_CIA402_ERR_NONE};
+    }
+    return d->error;
+}
+
+fja_hal_cia402_fault_t fja_hal_cia402_fault(const fja_hal_cia402_t *d)
+{
+    if (d == NULL) {
+        return (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_NONE};
+    }
+    return d->fault;
+}
+
+const char *fja_hal_cia402_error_name(fja_hal_cia402_err_t err)
+{
+    switch (err) {
+    case FJA_HAL_CIA402_ERR_NONE:
+        return "none";
+    case FJA_HAL_CIA402_ERR_BOOT_TIMEOUT:
+        return "no boot-up after reset communication";
+    case FJA_HAL_CIA402_ERR_IDENTITY:
+        return "identity 0x1018 differs from the configuration";
+    case FJA_HAL_CIA402_ERR_SDO:
+        return "SDO transfer failed";
+    case FJA_HAL_CIA402_ERR_MODE:
+        return "0x6061 does not show cyclic synchronous torque";
+    case FJA_HAL_CIA402_ERR_SEND:
+        return "the CAN port refused a frame";
+    default:
+        return "invalid";
+    }
+}
+
+const char *fja_hal_cia402_fault_name(fja_hal_cia402_fault_cause_t cause)
+{
+    switch (cause) {
+    case FJA_HAL_CIA402_FAULT_NONE:
+        return "none";
+    case FJA_HAL_CIA402_FAULT_EMCY:
+        return "drive emergency";
+    case FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST:
+        return "drive heartbeat lost";
+    case FJA_HAL_CIA402_FAULT_NMT_STATE:
+        return "drive not operational";
+    case FJA_HAL_CIA402_FAULT_REBOOT:
+        return "drive restarted";
+    case FJA_HAL_CIA402_FAULT_DRIVE_STATE:
+        return "drive state machine fault";
+    default:
+        return "invalid";
+    }
+}
+
+uint32_t fja_hal_cia402_delay_ticks(void)
+{
+    return 1u;
+}
+
+/* counts * 2 pi / per_rev, exact in whole turns so that a large count keeps
+ * its fraction (a float holds 24 bits). */
+static float counts_to_rad(int32_t counts, float per_rev)
+{
+    const float c = (float)counts;
+    const float turns = (float)(int32_t)(c / per_rev);
+    const float rest = c - turns * per_rev;
+    return turns * TWO_PI_F + rest * (TWO_PI_F / per_rev);
+}
+
+float fja_hal_cia402_motor_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts)
+{
+    return counts_to_rad(counts, (float)cfg->motor_cpr * cfg->gear_ratio);
+}
+
+float fja_hal_cia402_joint_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts)
+{
+    return counts_to_rad(counts, (float)cfg->joint_cpr);
+}
+
+float fja_hal_cia402_current_to_permille(const fja_hal_cia402_cfg_t *cfg, float current_a)
+{
+    return current_a * cfg->torque_constant_nm_per_a * 1.0e6f / (float)cfg->rated_torque_mnm;
+}
+
+static float clipf(float x, float lim)
+{
+    return x > lim ? lim : (x < -lim ? -lim : x);
+}
+
+/* Nearest integer of a value already within +-32767, halves away from zero. */
+static int16_t nearest(float x)
+{
+    return (int16_t)(x >= 0.0f ? (int32_t)(x + 0.5f) : -(int32_t)(-x + 0.5f));
+}
+
+int16_t fja_hal_cia402_round_permille(float x_permille, uint16_t limit)
+{
+    if (!(x_permille == x_permille)) {
+        return 0;
+    }
+    return nearest(clipf(x_permille, (float)limit));
+}
+
+void fja_hal_cia402_quant_reset(fja_hal_cia402_quant_t *q)
+{
+    if (q != NULL) {
+        q->residual = 0.0f;
+    }
+}
+
+int16_t fja_hal_cia402_quant_step(fja_hal_cia402_quant_t *q, float x_permille, uint16_t limit)
+{
+    if (!(x_permille == x_permille)) {
+        q->residual = 0.0f;
+        return 0;
+    }
+    const float lim = (float)limit;
+    const float x = clipf(x_permille, lim);
+    const float u = x + q->residual;
+    const int16_t out = nearest(clipf(u, lim));
+    q->residual = clipf(u - (float)out, 0.5f);
+    return out;
+}
+
+static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
+{
+    fja_hal_cia402_t *d = ctx;
+    const bool valid = d->phase == FJA_HAL_CIA402_RUNNING && take_cycle(d);
+    if (valid) {
+        d->seq++;
+    } else {
+        d->cycles_invalid++;
+    }
+    *motor = (fja_hal_encoder_t){.raw = (uint32_t)d->motor_count,
+                                 .seq = d->seq,
+                                 .valid = valid,
+                                 .latch_us = d->sync_us};
+    *joint = (fja_hal_encoder_t){.raw = (uint32_t)d->joint_count,
+                                 .seq = d->seq,
+                                 .valid = valid,
+                                 .latch_us = d->sync_us};
+    return FJA_OK;
+}
+
+static int set_current(void *ctx, float current_a)
+{
+    fja_hal_cia402_t *d = ctx;
+    uint32_t u;
+    memcpy(&u, &current_a, sizeof u);
+    if ((u & 0x7F800000u) == 0x7F800000u) {
+        d->current_a = 0.0f;
+        return FJA_ERR_HAL_ARG;
+    }
+    if (d->phase != FJA_HAL_CIA402_RUNNING || d->fault.cause != FJA_HAL_CIA402_FAULT_NONE) {
+        d->current_a = 0.0f; /* a refused command is not passed on */
+        return FJA_ERR_HAL_IO;
+    }
+    d->current_a = current_a;
+    return FJA_OK;
+}
+
+static void set_fault_output(void *ctx, bool active)
+{
+    fja_hal_cia402_t *d = ctx;
+    d->fault_output = active;
+}
+
+static const fja_hal_sense_api_t k_cia402_sense = {
+    .read_encoders = read_encoders,
+    .set_current = set_current,
+    .set_fault_output = set_fault_output,
+};
+
+fja_hal_sense_t fja_hal_cia402_sense(fja_hal_cia402_t *d)
+{
+    return (fja_hal_sense_t){.api = &k_cia402_sense, .ctx = d};
+}

@@ -1,0 +1,293 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * fja_hal_cia402.h - HAL backend: sensing and actuation over a CANopen
+ * CiA 402 drive in cyclic synchronous torque mode (CST, 0x6060 = 10).
+ *
+ * The part is the CANopen master of one drive (the master core is
+ * firmware/canopen/).  It sends through a bound CAN port and is fed the
+ * frames the program receives; it includes no OS or hardware header and
+ * allocates nothing.  Beside hal/drive (the project's own drive link), it is
+ * the way to a commercial dual-encoder servo drive.
+ *
+ * Start-up (fja_hal_cia402_start, then fja_hal_cia402_step every tick and
+ * fja_hal_cia402_on_frame for every frame, until fja_hal_cia402_phase says
+ * RUNNING or FAILED), one SDO transfer at a time:
+ *   1. NMT reset communication of the node; wait for its boot-up frame
+ *      (boot_timeout_ms);
+ *   2. upload 0x1018:1..3 and compare with the configured identity;
+ *   3. RPDO1 0x1400/0x1600 = controlword 0x6040, target torque 0x6071;
+ *      TPDO1 0x1800/0x1A00 = statusword 0x6041, position 0x6064;
+ *      TPDO2 0x1801/0x1A01 = additional position 0x60E4:1; each: COB-ID with
+ *      bit 31 (not valid), transmission type 1 (every SYNC), mapping sub 0 = 0,
+ *      the entries, sub 0 = n, COB-ID without bit 31;
+ *   4. 0x1006 = sync_period_us, 0x1017 = heartbeat_producer_ms,
+ *      0x6060 = 10 and 0x6061 read back (must be 10), 0x6072 = max torque;
+ *   5. NMT start.
+ * Any failure ends the start-up FAILED with a named error
+ * (fja_hal_cia402_error_t): no boot-up, an identity mismatch (which
+ * subindex, the value expected and the one read), an SDO abort (the code,
+ * fja_co_sdo_abort_name gives its name, and the object), a mode not taken,
+ * or a send that failed.
+ *
+ * One control tick while RUNNING (this node is the SYNC producer, the time
+ * master):
+ *
+ *   fja_hal_cia402_sync(&d, now_us);     SYNC out; the cycle's TPDOs expected
+ *   ... fja_hal_cia402_on_frame(&d, &f)  for every frame received (the TPDOs)
+ *   fja_app_step(&app, &hal);            read_encoders, set_current, fault output
+ *   fja_hal_cia402_send_rpdo(&d);        power state machine step, RPDO1 out
+ *   fja_hal_cia402_step(&d, tick_ms);    heartbeat supervision, timers
+ *
+ * Readings.  read_encoders gives this cycle's 0x6064 (motor) and 0x60E4:1
+ * (joint), each times its configured sign, as raw = (uint32_t)count: the
+ * application's encoder modulus is 2^32 for both.  Both are valid only when
+ * both TPDOs of this SYNC arrived with their mapped length (6 and 4 bytes)
+ * and, once the drive has reached operation enabled under the enable line,
+ * the statusword still says operation enabled.  A read with no SYNC since the
+ * last one, or of an invalid cycle, delivers both invalid with seq unchanged:
+ * the application faults as for a missing ENC frame.  seq counts valid
+ * cycles; latch_us is the time given to fja_hal_cia402_sync (the drive
+ * latches at SYNC).  fja_hal_cia402_motor_rad / _joint_rad give the angles
+ * at the output: theta_m = counts * 2 pi / (cpr_motor * N),
+ * theta_j = counts * 2 pi / cpr_joint.
+ *
+ * Command.  set_current (A, motor side) becomes the target torque 0x6071 in
+ * per mille of the rated torque 0x6076:
+ *   x = current_a * torque_constant_nm_per_a * 1e6 / rated_torque_mnm,
+ * quantised by error feedback (fja_hal_cia402_quant_t) so that the mean of
+ * the integers sent equals the mean of x, and clipped to +-max_torque_permille.
+ * The synchronous RPDO is applied by the drive at the next SYNC: the transport
+ * delay is fja_hal_cia402_delay_ticks() = 1 tick, which the configuration
+ * declares to the controller.  The torque sent is 0 unless the drive is in
+ * operation enabled, the enable line is inactive and no fault is latched.
+ * set_current refuses (stores 0, returns FJA_ERR_HAL_IO: the application
+ * latches FJA_FAULT_BIT_EXTERNAL) while a fault is latched or the part is not
+ * RUNNING; a non-finite value is refused with FJA_ERR_HAL_ARG and 0 stored.
+ *
+ * Enable line.  set_fault_output(active) sets the power state machine's goal:
+ * active -> DISABLE (the hold state ready to switch on, never operation
+ * enabled), inactive -> ENABLE.  A latched fault forces DISABLE.
+ *
+ * Faults (latched, the first one named; only fja_hal_cia402_clear_fault
+ * clears them, and a cause still present latches again at the next tick):
+ *   EMCY from the drive (its error code and error register kept; an error
+ *   reset EMCY 0x0000 is not a fault); the drive's heartbeat lost (none for
+ *   heartbeat_consumer_ms, also when none comes at all after NMT start); a
+ *   heartbeat reporting the drive not operational (NMT stop); a boot-up frame
+ *   while running; a fault of the CiA 402 master (drive in fault, leaving
+ *   operation enabled, a transition not made in time; fja_co_402_fault_t).
+ *
+ * Costs: every call is bounded (one frame conversion, a table step); no call
+ * blocks; an instance belongs to one caller (the tick, or one thread).
+ */
+#ifndef FJA_HAL_CIA402_H
+#define FJA_HAL_CIA402_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fja_co_402.h"
+#include "fja_co_frame.h"
+#include "fja_co_hb.h"
+#include "fja_co_sdo.h"
+#include "fja_hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FJA_HAL_CIA402_MODE_CST  10 /**< 0x6060: cyclic synchronous torque */
+#define FJA_HAL_CIA402_TPDO1_DLC 6u /**< statusword (16) + 0x6064 (32) */
+#define FJA_HAL_CIA402_TPDO2_DLC 4u /**< 0x60E4:1 (32) */
+#define FJA_HAL_CIA402_RPDO1_DLC 4u /**< controlword (16) + 0x6071 (16) */
+#define FJA_HAL_CIA402_MAX_OPS   32u
+
+/** Configuration (may live in flash). */
+typedef struct {
+    uint8_t node_id;       /**< the drive's node id, 1..127 */
+    uint32_t vendor_id;    /**< expected 0x1018:1 */
+    uint32_t product_code; /**< expected 0x1018:2 */
+    uint32_t revision;     /**< expected 0x1018:3 */
+    uint32_t motor_cpr;    /**< motor encoder increments per motor revolution, > 0 */
+    int8_t motor_sign;     /**< +1 or -1: 0x6064 counts times this rise with the output angle */
+    uint32_t joint_cpr;    /**< joint encoder increments per joint revolution, > 0 */
+    int8_t joint_sign;     /**< +1 or -1, as motor_sign for 0x60E4:1 */
+    float gear_ratio;      /**< N, motor revolutions per output revolution, > 0 */
+    uint32_t rated_torque_mnm;      /**< 0x6076, motor rated torque, mN m, > 0 */
+    float torque_constant_nm_per_a; /**< motor side, N m per A, > 0 */
+    uint16_t max_torque_permille;   /**< 0x6072, written at start-up and clipped to, 1..32767 */
+    uint32_t sync_period_us;        /**< 0x1006, the control tick, > 0 */
+    uint16_t heartbeat_producer_ms; /**< the drive's 0x1017, > 0 */
+    uint16_t heartbeat_consumer_ms; /**< this node's time for it, > heartbeat_producer_ms */
+    uint32_t sdo_timeout_ms;        /**< each SDO answer, > 0 */
+    uint32_t boot_timeout_ms;       /**< boot-up after reset communication, > 0 */
+    uint32_t transition_timeout_ms; /**< CiA 402 state changes, > 0 */
+} fja_hal_cia402_cfg_t;
+
+typedef enum {
+    FJA_HAL_CIA402_IDLE = 0,  /**< initialised, start-up not begun */
+    FJA_HAL_CIA402_STARTING,  /**< the start-up sequence runs */
+    FJA_HAL_CIA402_RUNNING,   /**< configured and started: the cyclic exchange */
+    FJA_HAL_CIA402_FAILED     /**< the start-up failed (fja_hal_cia402_error) */
+} fja_hal_cia402_phase_t;
+
+/** Why the start-up failed. */
+typedef enum {
+    FJA_HAL_CIA402_ERR_NONE = 0,
+    FJA_HAL_CIA402_ERR_BOOT_TIMEOUT, /**< no boot-up frame after reset communication */
+    FJA_HAL_CIA402_ERR_IDENTITY,     /**< 0x1018:sub is not the configured value */
+    FJA_HAL_CIA402_ERR_SDO,          /**< an SDO transfer failed (abort_code, result) */
+    FJA_HAL_CIA402_ERR_MODE,         /**< 0x6061 does not read back 10 */
+    FJA_HAL_CIA402_ERR_SEND          /**< the CAN port refused a frame (result) */
+} fja_hal_cia402_err_t;
+
+/** The start-up error, with what it is about. */
+typedef struct {
+    fja_hal_cia402_err_t err;
+    uint16_t index;      /**< the object of the failed step (0 for NMT) */
+    uint8_t subindex;
+    uint32_t expected;   /**< IDENTITY, MODE: the value configured */
+    uint32_t got;        /**< IDENTITY, MODE: the value read */
+    uint32_t abort_code; /**< SDO: the abort code sent or received */
+    int result;          /**< SDO, SEND: the fja_err_t */
+} fja_hal_cia402_error_t;
+
+/** Latched fault causes. */
+typedef enum {
+    FJA_HAL_CIA402_FAULT_NONE = 0,
+    FJA_HAL_CIA402_FAULT_EMCY,           /**< the drive sent an EMCY (code, register) */
+    FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST, /**< no heartbeat in heartbeat_consumer_ms */
+    FJA_HAL_CIA402_FAULT_NMT_STATE,      /**< the drive reports a state other than operational */
+    FJA_HAL_CIA402_FAULT_REBOOT,         /**< the drive sent a boot-up frame while running */
+    FJA_HAL_CIA402_FAULT_DRIVE_STATE     /**< the CiA 402 master latched a fault (sm_fault) */
+} fja_hal_cia402_fault_cause_t;
+
+typedef struct {
+    fja_hal_cia402_fault_cause_t cause;
+    uint16_t emcy_code;          /**< EMCY: emergency error code */
+    uint8_t emcy_register;       /**< EMCY: error register 0x1001 */
+    fja_co_nmt_state_t nmt;      /**< NMT_STATE: the state reported */
+    fja_co_402_fault_t sm_fault; /**< DRIVE_STATE: the master's fault */
+} fja_hal_cia402_fault_t;
+
+/** Error-feedback (first-order sigma-delta) quantiser to integer per mille. */
+typedef struct {
+    float residual; /**< x - q carried to the next tick, |residual| <= 0.5 */
+} fja_hal_cia402_quant_t;
+
+/** One step of the start-up sequence (internal). */
+typedef struct {
+    uint8_t kind;
+    uint8_t subindex;
+    uint8_t len;
+    uint16_t index;
+    uint32_t value;
+} fja_hal_cia402_op_t;
+
+/** The part's state (caller-owned; never copied while in use). */
+typedef struct {
+    fja_hal_cia402_cfg_t cfg;
+    fja_hal_can_t port;
+    fja_hal_cia402_phase_t phase;
+    fja_hal_cia402_error_t error;
+    fja_co_sdo_t sdo;
+    fja_co_hb_consumer_t hb;
+    fja_co_402_master_t sm;
+    fja_hal_cia402_op_t ops[FJA_HAL_CIA402_MAX_OPS];
+    uint8_t n_ops;
+    uint8_t op;          /**< the running step */
+    bool op_started;     /**< its request has gone out */
+    uint32_t op_ms;      /**< time in this step (boot-up wait) */
+    uint8_t up_buf[4];   /**< upload data */
+    uint8_t down_buf[4]; /**< download data */
+    /* cyclic */
+    bool cycle_open;   /**< a SYNC went out, its reading not yet taken */
+    bool got_tpdo1, got_tpdo2, bad_tpdo;
+    uint16_t statusword;
+    int32_t motor_count; /**< signed by the configuration */
+    int32_t joint_count;
+    bool cycle_valid;    /**< the last read cycle was valid (statusword usable) */
+    bool sw_fresh;       /**< statusword of this cycle not yet stepped */
+    bool reached_enabled; /**< operation enabled reached under ENABLE */
+    uint16_t seq;
+    uint64_t sync_us;
+    uint16_t controlword;
+    bool fault_output;
+    float current_a;
+    fja_hal_cia402_quant_t quant;
+    int16_t last_permille; /**< the target torque of the last RPDO */
+    fja_hal_cia402_fault_t fault;
+    uint32_t run_ms;       /**< time since NMT start */
+    bool nmt_ok;           /**< a heartbeat said operational since NMT start */
+    /* counters */
+    uint32_t syncs, rpdos, tpdo_bad, cycles_invalid, emcys, send_errors;
+    int last_send_rc;
+} fja_hal_cia402_t;
+
+/** The values fja_hal_cia402_on_frame returns (>= 0). */
+enum {
+    FJA_HAL_CIA402_FRAME_OTHER = 0, /**< not this drive's: left to the caller */
+    FJA_HAL_CIA402_FRAME_TAKEN = 1  /**< this drive's frame, taken */
+};
+
+/**
+ * @retval FJA_OK          ready, IDLE
+ * @retval FJA_ERR_HAL_ARG d or cfg NULL, or a field out of its range (see the struct)
+ */
+int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fja_hal_can_t port);
+
+/** Begin (or restart) the start-up: sends NMT reset communication.  FJA_OK, FJA_ERR_HAL_ARG,
+ *  or the port's error (then FAILED with ERR_SEND). */
+int fja_hal_cia402_start(fja_hal_cia402_t *d);
+
+/** Take one received frame (extended frames are left to the caller). */
+int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *frame);
+
+/** Advance by elapsed_ms: start-up timeouts, heartbeat supervision.  Returns the phase. */
+fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed_ms);
+
+/** Start of a tick's exchange while RUNNING: send SYNC.  FJA_OK, FJA_ERR_STATE when not
+ *  RUNNING, or the port's error. */
+int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us);
+
+/** End of a tick's exchange: the CiA 402 master's step on this cycle's statusword, then
+ *  RPDO1 (controlword, quantised target torque).  FJA_OK, FJA_ERR_STATE, or the port's error. */
+int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d);
+
+/** Clear the latched fault (and reset the drive if it is in fault).  FJA_OK or FJA_ERR_HAL_ARG. */
+int fja_hal_cia402_clear_fault(fja_hal_cia402_t *d);
+
+fja_hal_cia402_phase_t fja_hal_cia402_phase(const fja_hal_cia402_t *d);
+/** The start-up error (err NONE unless FAILED). */
+fja_hal_cia402_error_t fja_hal_cia402_error(const fja_hal_cia402_t *d);
+/** The latched fault (cause NONE when clear). */
+fja_hal_cia402_fault_t fja_hal_cia402_fault(const fja_hal_cia402_t *d);
+
+const char *fja_hal_cia402_error_name(fja_hal_cia402_err_t err);
+const char *fja_hal_cia402_fault_name(fja_hal_cia402_fault_cause_t cause);
+
+/** The transport delay of the command, in ticks: synchronous PDOs apply at the next SYNC. */
+uint32_t fja_hal_cia402_delay_ticks(void);
+
+/** Signed counts to the motor angle at the output, rad. */
+float fja_hal_cia402_motor_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts);
+/** Signed counts to the joint angle, rad. */
+float fja_hal_cia402_joint_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts);
+/** Motor current (A) to the unquantised target torque, per mille of 0x6076. */
+float fja_hal_cia402_current_to_permille(const fja_hal_cia402_cfg_t *cfg, float current_a);
+
+/** Plain rounding to the nearest integer per mille, clipped to +-limit. */
+int16_t fja_hal_cia402_round_permille(float x_permille, uint16_t limit);
+void fja_hal_cia402_quant_reset(fja_hal_cia402_quant_t *q);
+/** One error-feedback step: q = round(x + residual) clipped to +-limit, residual = x + r - q
+ *  (kept within +-0.5 also when clipped, so that a clip does not wind up). */
+int16_t fja_hal_cia402_quant_step(fja_hal_cia402_quant_t *q, float x_permille, uint16_t limit);
+
+/** The sensing/actuation part bound to d. */
+fja_hal_sense_t fja_hal_cia402_sense(fja_hal_cia402_t *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_HAL_CIA402_H */
