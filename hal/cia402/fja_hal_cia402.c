@@ -26,9 +26,8 @@ static void add_op(fja_hal_cia402_t *d, uint8_t kind, uint16_t index, uint8_t su
                    uint8_t len)
 {
     if (d->n_ops < FJA_HAL_CIA402_MAX_OPS) {
-        d->ops[d->n_ops++] =
-            (fja_hal_cia402_op_t){.kind = kind, .index = index, .subindex = sub, .value = value,
-                                  .len = len};
+        d->ops[d->n_ops++] = (fja_hal_cia402_op_t){
+            .kind = kind, .index = index, .subindex = sub, .value = value, .len = len};
     }
 }
 
@@ -59,6 +58,7 @@ static void build_ops(fja_hal_cia402_t *d)
     add_op(d, OP_CHECK, 0x1018u, 1u, c->vendor_id, 4u);
     add_op(d, OP_CHECK, 0x1018u, 2u, c->product_code, 4u);
     add_op(d, OP_CHECK, 0x1018u, 3u, c->revision, 4u);
+    add_op(d, OP_CHECK, 0x6076u, 0u, c->rated_torque_mnm, 4u);
     add_pdo(d, 0x1400u, 0x1600u, 0x200u + n, k_rpdo1, 2u);
     add_pdo(d, 0x1800u, 0x1A00u, 0x180u + n, k_tpdo1, 2u);
     add_pdo(d, 0x1801u, 0x1A01u, 0x280u + n, k_tpdo2, 1u);
@@ -80,17 +80,15 @@ int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fj
     if (d == NULL || cfg == NULL) {
         return FJA_ERR_HAL_ARG;
     }
-    const bool ok = cfg->node_id >= 1u && cfg->node_id <= FJA_CO_NODE_ID_MAX &&
-                    cfg->motor_cpr > 0u && cfg->joint_cpr > 0u &&
-                    (cfg->motor_sign == 1 || cfg->motor_sign == -1) &&
-                    (cfg->joint_sign == 1 || cfg->joint_sign == -1) &&
-                    finite_pos(cfg->gear_ratio) && cfg->rated_torque_mnm > 0u &&
-                    finite_pos(cfg->torque_constant_nm_per_a) &&
-                    cfg->max_torque_permille >= 1u && cfg->max_torque_permille <= 32767u &&
-                    cfg->sync_period_us > 0u && cfg->heartbeat_producer_ms > 0u &&
-                    cfg->heartbeat_consumer_ms > cfg->heartbeat_producer_ms &&
-                    cfg->sdo_timeout_ms > 0u && cfg->boot_timeout_ms > 0u &&
-                    cfg->transition_timeout_ms > 0u;
+    const bool ok =
+        cfg->node_id >= 1u && cfg->node_id <= FJA_CO_NODE_ID_MAX && cfg->motor_cpr > 0u &&
+        cfg->joint_cpr > 0u && (cfg->motor_sign == 1 || cfg->motor_sign == -1) &&
+        (cfg->joint_sign == 1 || cfg->joint_sign == -1) && finite_pos(cfg->gear_ratio) &&
+        cfg->rated_torque_mnm > 0u && finite_pos(cfg->torque_constant_nm_per_a) &&
+        cfg->max_torque_permille >= 1u && cfg->max_torque_permille <= 32767u &&
+        cfg->sync_period_us > 0u && cfg->heartbeat_producer_ms > 0u &&
+        cfg->heartbeat_consumer_ms > cfg->heartbeat_producer_ms && cfg->sdo_timeout_ms > 0u &&
+        cfg->boot_timeout_ms > 0u && cfg->transition_timeout_ms > 0u;
     if (!ok) {
         return FJA_ERR_HAL_ARG;
     }
@@ -173,8 +171,8 @@ static void begin_op(fja_hal_cia402_t *d)
         break;
     case OP_CHECK:
         memset(d->up_buf, 0, sizeof d->up_buf);
-        rc = fja_co_sdo_upload_start(&d->sdo, op->index, op->subindex, d->up_buf,
-                                     sizeof d->up_buf, &f);
+        rc = fja_co_sdo_upload_start(&d->sdo, op->index, op->subindex, d->up_buf, sizeof d->up_buf,
+                                     &f);
         if (rc == FJA_OK) {
             rc = send(d, &f);
         }
@@ -233,9 +231,10 @@ static void sdo_done(fja_hal_cia402_t *d)
             want &= mask;
         }
         if (got != want || fja_co_sdo_size(&d->sdo) != op->len) {
-            fail(d,
-                 op->index == 0x1018u ? FJA_HAL_CIA402_ERR_IDENTITY : FJA_HAL_CIA402_ERR_MODE,
-                 want, got, FJA_OK);
+            const fja_hal_cia402_err_t e = op->index == 0x1018u   ? FJA_HAL_CIA402_ERR_IDENTITY
+                                           : op->index == 0x6076u ? FJA_HAL_CIA402_ERR_RATED_TORQUE
+                                                                  : FJA_HAL_CIA402_ERR_MODE;
+            fail(d, e, want, got, FJA_OK);
             return;
         }
     }
@@ -354,8 +353,8 @@ fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed
     } else if (d->phase == FJA_HAL_CIA402_RUNNING) {
         d->run_ms = d->run_ms > UINT32_MAX - elapsed_ms ? UINT32_MAX : d->run_ms + elapsed_ms;
         const uint32_t ev = fja_co_hb_consumer_step(&d->hb, elapsed_ms);
-        const bool never = !d->hb.monitoring && !d->hb.lost &&
-                           d->run_ms > d->cfg.heartbeat_consumer_ms;
+        const bool never =
+            !d->hb.monitoring && !d->hb.lost && d->run_ms > d->cfg.heartbeat_consumer_ms;
         if ((ev & FJA_CO_HB_EV_TIMEOUT) != 0u || d->hb.lost || never) {
             latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST});
         }
@@ -410,8 +409,7 @@ static bool take_cycle(fja_hal_cia402_t *d)
     if (!frames) {
         return false;
     }
-    if (d->reached_enabled &&
-        fja_co_402_decode(d->statusword) != FJA_CO_402_OPERATION_ENABLED) {
+    if (d->reached_enabled && fja_co_402_decode(d->statusword) != FJA_CO_402_OPERATION_ENABLED) {
         return false;
     }
     return true;
@@ -518,6 +516,8 @@ const char *fja_hal_cia402_error_name(fja_hal_cia402_err_t err)
         return "0x6061 does not show cyclic synchronous torque";
     case FJA_HAL_CIA402_ERR_SEND:
         return "the CAN port refused a frame";
+    case FJA_HAL_CIA402_ERR_RATED_TORQUE:
+        return "rated torque 0x6076 differs from the configuration";
     default:
         return "invalid";
     }
@@ -548,14 +548,19 @@ uint32_t fja_hal_cia402_delay_ticks(void)
     return 1u;
 }
 
-/* counts * 2 pi / per_rev, exact in whole turns so that a large count keeps
- * its fraction (a float holds 24 bits). */
+/* counts * 2 pi / per_rev.  Where per_rev is a whole number (integer gear
+ * ratios), whole turns are split off in integers so that a large count keeps
+ * its fraction (a float holds 24 bits); else in float. */
 static float counts_to_rad(int32_t counts, float per_rev)
 {
-    const float c = (float)counts;
-    const float turns = (float)(int32_t)(c / per_rev);
-    const float rest = c - turns * per_rev;
-    return turns * TWO_PI_F + rest * (TWO_PI_F / per_rev);
+    const int64_t per_rev_i = (int64_t)(per_rev + 0.5f);
+    const float off = per_rev - (float)per_rev_i;
+    if (per_rev_i > 0 && off > -1.0e-3f && off < 1.0e-3f) {
+        const int64_t turns = (int64_t)counts / per_rev_i;
+        const int64_t rest = (int64_t)counts - turns * per_rev_i;
+        return (float)turns * TWO_PI_F + (float)rest * (TWO_PI_F / per_rev);
+    }
+    return (float)counts * (TWO_PI_F / per_rev);
 }
 
 float fja_hal_cia402_motor_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts)
@@ -595,22 +600,36 @@ int16_t fja_hal_cia402_round_permille(float x_permille, uint16_t limit)
 void fja_hal_cia402_quant_reset(fja_hal_cia402_quant_t *q)
 {
     if (q != NULL) {
-        q->residual = 0.0f;
+        q->residual = 0;
     }
+}
+
+/* Nearest integer of v / 2^16, halves away from zero. */
+static int64_t div_one_nearest(int64_t v)
+{
+    const int64_t half = FJA_HAL_CIA402_QUANT_ONE / 2;
+    return v >= 0 ? (v + half) / FJA_HAL_CIA402_QUANT_ONE
+                  : -((-v + half) / FJA_HAL_CIA402_QUANT_ONE);
 }
 
 int16_t fja_hal_cia402_quant_step(fja_hal_cia402_quant_t *q, float x_permille, uint16_t limit)
 {
     if (!(x_permille == x_permille)) {
-        q->residual = 0.0f;
+        q->residual = 0;
         return 0;
     }
-    const float lim = (float)limit;
-    const float x = clipf(x_permille, lim);
-    const float u = x + q->residual;
-    const int16_t out = nearest(clipf(u, lim));
-    q->residual = clipf(u - (float)out, 0.5f);
-    return out;
+    const int64_t lim = limit > 32767u ? 32767 : (int64_t)limit;
+    /* |x| <= 32767: x * 2^16 is exact in float and fits an int32 */
+    const float x = clipf(x_permille, (float)lim) * (float)FJA_HAL_CIA402_QUANT_ONE;
+    const int64_t x_fx = x >= 0.0f ? (int64_t)(x + 0.5f) : -(int64_t)(-x + 0.5f);
+    const int64_t u = x_fx + q->residual;
+    int64_t out = div_one_nearest(u);
+    out = out > lim ? lim : (out < -lim ? -lim : out);
+    int64_t r = u - out * FJA_HAL_CIA402_QUANT_ONE;
+    const int64_t rmax = FJA_HAL_CIA402_QUANT_ONE / 2;
+    r = r > rmax ? rmax : (r < -rmax ? -rmax : r);
+    q->residual = (int32_t)r;
+    return (int16_t)out;
 }
 
 static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
@@ -622,14 +641,10 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     } else {
         d->cycles_invalid++;
     }
-    *motor = (fja_hal_encoder_t){.raw = (uint32_t)d->motor_count,
-                                 .seq = d->seq,
-                                 .valid = valid,
-                                 .latch_us = d->sync_us};
-    *joint = (fja_hal_encoder_t){.raw = (uint32_t)d->joint_count,
-                                 .seq = d->seq,
-                                 .valid = valid,
-                                 .latch_us = d->sync_us};
+    *motor = (fja_hal_encoder_t){
+        .raw = (uint32_t)d->motor_count, .seq = d->seq, .valid = valid, .latch_us = d->sync_us};
+    *joint = (fja_hal_encoder_t){
+        .raw = (uint32_t)d->joint_count, .seq = d->seq, .valid = valid, .latch_us = d->sync_us};
     return FJA_OK;
 }
 

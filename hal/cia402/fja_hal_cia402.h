@@ -14,7 +14,8 @@
  * RUNNING or FAILED), one SDO transfer at a time:
  *   1. NMT reset communication of the node; wait for its boot-up frame
  *      (boot_timeout_ms);
- *   2. upload 0x1018:1..3 and compare with the configured identity;
+ *   2. upload 0x1018:1..3 and compare with the configured identity, and
+ *      0x6076 with the configured rated torque (the unit of 0x6071);
  *   3. RPDO1 0x1400/0x1600 = controlword 0x6040, target torque 0x6071;
  *      TPDO1 0x1800/0x1A00 = statusword 0x6041, position 0x6064;
  *      TPDO2 0x1801/0x1A01 = additional position 0x60E4:1; each: COB-ID with
@@ -104,16 +105,16 @@ extern "C" {
 
 /** Configuration (may live in flash). */
 typedef struct {
-    uint8_t node_id;       /**< the drive's node id, 1..127 */
-    uint32_t vendor_id;    /**< expected 0x1018:1 */
-    uint32_t product_code; /**< expected 0x1018:2 */
-    uint32_t revision;     /**< expected 0x1018:3 */
-    uint32_t motor_cpr;    /**< motor encoder increments per motor revolution, > 0 */
-    int8_t motor_sign;     /**< +1 or -1: 0x6064 counts times this rise with the output angle */
-    uint32_t joint_cpr;    /**< joint encoder increments per joint revolution, > 0 */
-    int8_t joint_sign;     /**< +1 or -1, as motor_sign for 0x60E4:1 */
-    float gear_ratio;      /**< N, motor revolutions per output revolution, > 0 */
-    uint32_t rated_torque_mnm;      /**< 0x6076, motor rated torque, mN m, > 0 */
+    uint8_t node_id;           /**< the drive's node id, 1..127 */
+    uint32_t vendor_id;        /**< expected 0x1018:1 */
+    uint32_t product_code;     /**< expected 0x1018:2 */
+    uint32_t revision;         /**< expected 0x1018:3 */
+    uint32_t motor_cpr;        /**< motor encoder increments per motor revolution, > 0 */
+    int8_t motor_sign;         /**< +1 or -1: 0x6064 counts times this rise with the output angle */
+    uint32_t joint_cpr;        /**< joint encoder increments per joint revolution, > 0 */
+    int8_t joint_sign;         /**< +1 or -1, as motor_sign for 0x60E4:1 */
+    float gear_ratio;          /**< N, motor revolutions per output revolution, > 0 */
+    uint32_t rated_torque_mnm; /**< 0x6076, motor rated torque, mN m, > 0 (checked) */
     float torque_constant_nm_per_a; /**< motor side, N m per A, > 0 */
     uint16_t max_torque_permille;   /**< 0x6072, written at start-up and clipped to, 1..32767 */
     uint32_t sync_period_us;        /**< 0x1006, the control tick, > 0 */
@@ -125,10 +126,10 @@ typedef struct {
 } fja_hal_cia402_cfg_t;
 
 typedef enum {
-    FJA_HAL_CIA402_IDLE = 0,  /**< initialised, start-up not begun */
-    FJA_HAL_CIA402_STARTING,  /**< the start-up sequence runs */
-    FJA_HAL_CIA402_RUNNING,   /**< configured and started: the cyclic exchange */
-    FJA_HAL_CIA402_FAILED     /**< the start-up failed (fja_hal_cia402_error) */
+    FJA_HAL_CIA402_IDLE = 0, /**< initialised, start-up not begun */
+    FJA_HAL_CIA402_STARTING, /**< the start-up sequence runs */
+    FJA_HAL_CIA402_RUNNING,  /**< configured and started: the cyclic exchange */
+    FJA_HAL_CIA402_FAILED    /**< the start-up failed (fja_hal_cia402_error) */
 } fja_hal_cia402_phase_t;
 
 /** Why the start-up failed. */
@@ -138,13 +139,15 @@ typedef enum {
     FJA_HAL_CIA402_ERR_IDENTITY,     /**< 0x1018:sub is not the configured value */
     FJA_HAL_CIA402_ERR_SDO,          /**< an SDO transfer failed (abort_code, result) */
     FJA_HAL_CIA402_ERR_MODE,         /**< 0x6061 does not read back 10 */
-    FJA_HAL_CIA402_ERR_SEND          /**< the CAN port refused a frame (result) */
+    FJA_HAL_CIA402_ERR_SEND,         /**< the CAN port refused a frame (result) */
+    FJA_HAL_CIA402_ERR_RATED_TORQUE  /**< 0x6076 is not rated_torque_mnm (the per mille
+                                          conversion would be wrong) */
 } fja_hal_cia402_err_t;
 
 /** The start-up error, with what it is about. */
 typedef struct {
     fja_hal_cia402_err_t err;
-    uint16_t index;      /**< the object of the failed step (0 for NMT) */
+    uint16_t index; /**< the object of the failed step (0 for NMT) */
     uint8_t subindex;
     uint32_t expected;   /**< IDENTITY, MODE: the value configured */
     uint32_t got;        /**< IDENTITY, MODE: the value read */
@@ -170,10 +173,20 @@ typedef struct {
     fja_co_402_fault_t sm_fault; /**< DRIVE_STATE: the master's fault */
 } fja_hal_cia402_fault_t;
 
-/** Error-feedback (first-order sigma-delta) quantiser to integer per mille. */
+/**
+ * Error-feedback (first-order sigma-delta) quantiser to integer per mille.
+ * The command is taken in fixed point, x_fx = round(x * 2^16), and
+ *   u = x_fx + r,  q = round(u / 2^16) clipped to +-limit,  r = u - q * 2^16
+ * in integers, so sum(q) * 2^16 = N x_fx + r_0 - r_N exactly: the mean of
+ * N outputs is within 0.5/N + 2^-17 of x, hence within 1/N for N <= 65536.
+ * Each output is within 1 per mille of x; plain rounding is within 0.5 but
+ * its error does not average out.
+ */
 typedef struct {
-    float residual; /**< x - q carried to the next tick, |residual| <= 0.5 */
+    int32_t residual; /**< r, in 2^-16 per mille, |r| <= 2^15 */
 } fja_hal_cia402_quant_t;
+
+#define FJA_HAL_CIA402_QUANT_ONE 65536 /**< one per mille in the quantiser's fixed point */
 
 /** One step of the start-up sequence (internal). */
 typedef struct {
@@ -201,13 +214,13 @@ typedef struct {
     uint8_t up_buf[4];   /**< upload data */
     uint8_t down_buf[4]; /**< download data */
     /* cyclic */
-    bool cycle_open;   /**< a SYNC went out, its reading not yet taken */
+    bool cycle_open; /**< a SYNC went out, its reading not yet taken */
     bool got_tpdo1, got_tpdo2, bad_tpdo;
     uint16_t statusword;
     int32_t motor_count; /**< signed by the configuration */
     int32_t joint_count;
-    bool cycle_valid;    /**< the last read cycle was valid (statusword usable) */
-    bool sw_fresh;       /**< statusword of this cycle not yet stepped */
+    bool cycle_valid;     /**< the last read cycle was valid (statusword usable) */
+    bool sw_fresh;        /**< statusword of this cycle not yet stepped */
     bool reached_enabled; /**< operation enabled reached under ENABLE */
     uint16_t seq;
     uint64_t sync_us;
@@ -217,8 +230,8 @@ typedef struct {
     fja_hal_cia402_quant_t quant;
     int16_t last_permille; /**< the target torque of the last RPDO */
     fja_hal_cia402_fault_t fault;
-    uint32_t run_ms;       /**< time since NMT start */
-    bool nmt_ok;           /**< a heartbeat said operational since NMT start */
+    uint32_t run_ms; /**< time since NMT start */
+    bool nmt_ok;     /**< a heartbeat said operational since NMT start */
     /* counters */
     uint32_t syncs, rpdos, tpdo_bad, cycles_invalid, emcys, send_errors;
     int last_send_rc;
@@ -279,8 +292,9 @@ float fja_hal_cia402_current_to_permille(const fja_hal_cia402_cfg_t *cfg, float 
 /** Plain rounding to the nearest integer per mille, clipped to +-limit. */
 int16_t fja_hal_cia402_round_permille(float x_permille, uint16_t limit);
 void fja_hal_cia402_quant_reset(fja_hal_cia402_quant_t *q);
-/** One error-feedback step: q = round(x + residual) clipped to +-limit, residual = x + r - q
- *  (kept within +-0.5 also when clipped, so that a clip does not wind up). */
+/** One error-feedback step (see fja_hal_cia402_quant_t); x is clipped to +-limit (1..32767)
+ *  first and r kept within +-2^15 also when q is clipped, so that a clip does not wind up.
+ *  A NaN gives 0 and clears r. */
 int16_t fja_hal_cia402_quant_step(fja_hal_cia402_quant_t *q, float x_permille, uint16_t limit);
 
 /** The sensing/actuation part bound to d. */

@@ -17,3 +17,6 @@ include(app.cmake)
 include(board.cmake)
 include(canopen.cmake)
 include(vdrive.cmake)
+
+# The CiA 402 sensing/actuation part (hal/cia402/) against the virtual drive's core.
+fja_unit_test(hal_cia402 LIBS fja_hal_cia402 fja_vd402)

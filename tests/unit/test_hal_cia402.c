@@ -1,0 +1,646 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * test_hal_cia402.c - the CiA 402 sensing/actuation part (hal/cia402/)
+ * against the virtual drive's core (tools/vdrive/vd402*.c), in process: the
+ * test carries every frame between the two (no OS), gives the drive its
+ * encoder counts at each SYNC, and reads back the torque the drive applies.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fja_co_emcy.h"
+#include "fja_err.h"
+#include "fja_hal_cia402.h"
+#include "vd402_test_util.h"
+
+#define QMAX 256u
+
+typedef struct {
+    fja_hal_can_frame_t f[QMAX];
+    unsigned n;
+} queue_t;
+
+static queue_t g_q;          /* frames the part sent, not yet carried */
+static fja_hal_cia402_t g_p; /* the part */
+static fja_hal_cia402_cfg_t g_cfg;
+static int32_t g_motor_counts, g_joint_counts; /* what the drive latches at SYNC */
+static uint32_t g_drop_id;  /* a drive > part identifier the bus loses (0: none) */
+static uint8_t g_tpdo2_dlc; /* 0, or the length TPDO2 is cut to on its way */
+static uint64_t g_now_us;
+
+/* The downloads the part asked for, in order. */
+typedef struct {
+    uint16_t index;
+    uint8_t sub;
+    uint32_t value;
+} req_t;
+static req_t g_req[64];
+static unsigned g_n_req;
+/* Replace the value of a download to this object on its way (0: none). */
+static uint16_t g_mangle_index;
+static uint32_t g_mangle_value;
+
+static int q_send(void *ctx, const fja_hal_can_frame_t *f)
+{
+    queue_t *q = ctx;
+    if (q->n >= QMAX) {
+        return FJA_ERR_HAL_FULL;
+    }
+    q->f[q->n++] = *f;
+    return FJA_OK;
+}
+
+static const fja_hal_can_api_t k_port = {.send = q_send};
+
+/* The drive's frames to the part. */
+static void to_part(const vd402_out_t *o)
+{
+    for (uint8_t i = 0; i < o->n; ++i) {
+        fja_hal_can_frame_t h = {.id = o->frame[i].id, .dlc = o->frame[i].dlc};
+        memcpy(h.data, o->frame[i].data, 8u);
+        if (g_drop_id != 0u && h.id == g_drop_id) {
+            continue;
+        }
+        if (g_tpdo2_dlc != 0u && h.id == 0x280u + NODE) {
+            h.dlc = g_tpdo2_dlc;
+        }
+        (void)fja_hal_cia402_on_frame(&g_p, &h);
+    }
+}
+
+/* Carry frames both ways until the part has nothing more to send. */
+static void pump(void)
+{
+    for (int guard = 0; guard < 200 && g_q.n > 0u; ++guard) {
+        queue_t q = g_q;
+        g_q.n = 0u;
+        for (unsigned i = 0; i < q.n; ++i) {
+            fja_co_frame_t f = {.id = q.f[i].id, .dlc = q.f[i].dlc};
+            memcpy(f.data, q.f[i].data, 8u);
+            if (f.id == SDO_REQ && (f.data[0] & 0xE0u) == 0x20u) {
+                const uint16_t index = fja_co_get_u16(&f.data[1]);
+                if (g_n_req < 64u) {
+                    g_req[g_n_req++] = (req_t){
+                        .index = index, .sub = f.data[3], .value = fja_co_get_u32(&f.data[4])};
+                }
+                if (g_mangle_index != 0u && index == g_mangle_index) {
+                    fja_co_put_u32(&f.data[4], g_mangle_value);
+                }
+            }
+            const uint32_t ev = vd402_on_frame(&g_d, &f, &g_out);
+            to_part(&g_out);
+            if ((ev & VD402_EV_SYNC) != 0u) {
+                vd402_sync(&g_d, g_motor_counts, g_joint_counts, &g_out);
+                to_part(&g_out);
+            }
+        }
+    }
+    assert_int_equal(g_q.n, 0);
+}
+
+/* The configuration the tests use: the virtual drive's identity, a motor of
+ * 0.1 N m/A rated at 200 mN m (1 A = 500 per mille), 4096-count motor
+ * encoder (reversed) behind 100:1, a 16384-count joint encoder. */
+static void cfg_default(fja_hal_cia402_cfg_t *c)
+{
+    vd402_cfg_t dc;
+    vd402_cfg_default(&dc, NODE);
+    *c = (fja_hal_cia402_cfg_t){.node_id = NODE,
+                                .vendor_id = dc.vendor_id,
+                                .product_code = dc.product_code,
+                                .revision = dc.revision,
+                                .motor_cpr = 4096u,
+                                .motor_sign = -1,
+                                .joint_cpr = 16384u,
+                                .joint_sign = 1,
+                                .gear_ratio = 100.0f,
+                                .rated_torque_mnm = 200u,
+                                .torque_constant_nm_per_a = 0.1f,
+                                .max_torque_permille = 3000u,
+                                .sync_period_us = 1000u,
+                                .heartbeat_producer_ms = 10u,
+                                .heartbeat_consumer_ms = 30u,
+                                .sdo_timeout_ms = 50u,
+                                .boot_timeout_ms = 100u,
+                                .transition_timeout_ms = 50u};
+}
+
+/* A drive of rated torque 200 mN m, booted; the part initialised, not started. */
+static void setup_with(const fja_hal_cia402_cfg_t *c)
+{
+    vd402_cfg_t dc;
+    vd402_cfg_default(&dc, NODE);
+    dc.rated_torque_mnm = 200u;
+    drive_boot_cfg(&dc);
+    g_q.n = 0u;
+    g_n_req = 0u;
+    g_drop_id = 0u;
+    g_tpdo2_dlc = 0u;
+    g_mangle_index = 0u;
+    g_motor_counts = 0;
+    g_joint_counts = 0;
+    g_now_us = 0u;
+    g_cfg = *c;
+    assert_int_equal(
+        fja_hal_cia402_init(&g_p, &g_cfg, (fja_hal_can_t){.api = &k_port, .ctx = &g_q}), FJA_OK);
+}
+
+static void start_up(void)
+{
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    setup_with(&c);
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    pump();
+    assert_int_equal(fja_hal_cia402_phase(&g_p), FJA_HAL_CIA402_RUNNING);
+}
+
+typedef struct {
+    fja_hal_encoder_t motor, joint;
+    int set_rc;
+} tick_t;
+
+/* One control tick of 1 ms as a program runs it: the drive's clock, SYNC and
+ * the TPDOs, the application's reads and writes, the RPDO, the part's step. */
+static tick_t tick(float current_a, bool fault_output)
+{
+    tick_t t;
+    vd402_step(&g_d, 1u, &g_out);
+    to_part(&g_out);
+    g_now_us += 1000u;
+    assert_int_equal(fja_hal_cia402_sync(&g_p, g_now_us), FJA_OK);
+    pump();
+    const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
+    assert_int_equal(s.api->read_encoders(s.ctx, &t.motor, &t.joint), FJA_OK);
+    s.api->set_fault_output(s.ctx, fault_output);
+    t.set_rc = s.api->set_current(s.ctx, current_a);
+    assert_int_equal(fja_hal_cia402_send_rpdo(&g_p), FJA_OK);
+    pump();
+    (void)fja_hal_cia402_step(&g_p, 1u);
+    return t;
+}
+
+/* Ticks with the enable line inactive until the drive is operation enabled. */
+static void enable(void)
+{
+    int n = 0;
+    while (drive_state() != VD402_OPERATION_ENABLED && n < 20) {
+        (void)tick(0.0f, false);
+        ++n;
+    }
+    assert_int_equal(drive_state(), VD402_OPERATION_ENABLED);
+    (void)tick(0.0f, false); /* the part sees the statusword of operation enabled */
+}
+
+/* Where the sequence of downloads (index, sub, value) begins in the log, or -1. */
+static int find_seq(const req_t *want, unsigned n)
+{
+    for (unsigned i = 0; i + n <= g_n_req; ++i) {
+        bool all = true;
+        for (unsigned k = 0; k < n && all; ++k) {
+            all = g_req[i + k].index == want[k].index && g_req[i + k].sub == want[k].sub &&
+                  g_req[i + k].value == want[k].value;
+        }
+        if (all) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+static void test_hal_cia402_start_up_configures_and_starts_the_drive(void **state)
+{
+    (void)state;
+    start_up();
+    assert_int_equal(fja_hal_cia402_error(&g_p).err, FJA_HAL_CIA402_ERR_NONE);
+    assert_int_equal(g_d.nmt, VD402_NMT_OPERATIONAL);
+    assert_int_equal(g_d.mode_display, VD402_MODE_CST);
+    assert_int_equal(g_d.cycle_period_us, 1000);
+    assert_int_equal(g_d.heartbeat_ms, 10);
+    assert_int_equal(g_d.max_torque, 3000);
+    assert_int_equal(g_d.rpdo.cob_id, 0x200u + NODE);
+    assert_int_equal(g_d.rpdo.trans, 1);
+    assert_int_equal(g_d.rpdo.n_map, 2);
+    assert_int_equal(g_d.rpdo.map[0], 0x60400010u);
+    assert_int_equal(g_d.rpdo.map[1], 0x60710010u);
+    assert_int_equal(g_d.tpdo[0].cob_id, 0x180u + NODE);
+    assert_int_equal(g_d.tpdo[0].n_map, 2);
+    assert_int_equal(g_d.tpdo[0].map[1], 0x60640020u);
+    assert_int_equal(g_d.tpdo[1].cob_id, 0x280u + NODE);
+    assert_int_equal(g_d.tpdo[1].trans, 1);
+    assert_int_equal(g_d.tpdo[1].n_map, 1);
+    assert_int_equal(g_d.tpdo[1].map[0], 0x60E40120u);
+    /* the standard mapping procedure, in this order */
+    const req_t tpdo2[] = {
+        {0x1801, 1, 0x80000280u + NODE}, {0x1801, 2, 1u}, {0x1A01, 0, 0u},
+        {0x1A01, 1, 0x60E40120u},        {0x1A01, 0, 1u}, {0x1801, 1, 0x280u + NODE}};
+    assert_true(find_seq(tpdo2, 6u) >= 0);
+    const req_t rpdo1[] = {
+        {0x1400, 1, 0x80000200u + NODE}, {0x1400, 2, 1u},          {0x1600, 0, 0u},
+        {0x1600, 1, 0x60400010u},        {0x1600, 2, 0x60710010u}, {0x1600, 0, 2u},
+        {0x1400, 1, 0x200u + NODE}};
+    assert_true(find_seq(rpdo1, 7u) >= 0);
+    assert_int_equal(fja_hal_cia402_delay_ticks(), 1);
+}
+
+static void test_hal_cia402_refuses_another_identity(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    c.product_code = 0x00000403u;
+    setup_with(&c);
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    pump();
+    assert_int_equal(fja_hal_cia402_phase(&g_p), FJA_HAL_CIA402_FAILED);
+    const fja_hal_cia402_error_t e = fja_hal_cia402_error(&g_p);
+    assert_int_equal(e.err, FJA_HAL_CIA402_ERR_IDENTITY);
+    assert_int_equal(e.index, 0x1018);
+    assert_int_equal(e.subindex, 2);
+    assert_int_equal(e.expected, 0x403u);
+    assert_int_equal(e.got, 0x402u);
+    assert_string_equal(fja_hal_cia402_error_name(e.err),
+                        "identity 0x1018 differs from the configuration");
+    /* nothing configured, nothing started */
+    assert_int_equal(g_n_req, 0);
+    assert_int_equal(g_d.nmt, VD402_NMT_PREOPERATIONAL);
+    assert_int_equal(fja_hal_cia402_sync(&g_p, 0u), FJA_ERR_STATE);
+    const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
+    assert_int_equal(s.api->set_current(s.ctx, 1.0f), FJA_ERR_HAL_IO);
+}
+
+static void test_hal_cia402_refuses_another_rated_torque(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    c.rated_torque_mnm = 181u;
+    setup_with(&c);
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    pump();
+    const fja_hal_cia402_error_t e = fja_hal_cia402_error(&g_p);
+    assert_int_equal(e.err, FJA_HAL_CIA402_ERR_RATED_TORQUE);
+    assert_int_equal(e.expected, 181u);
+    assert_int_equal(e.got, 200u);
+    assert_int_equal(g_d.nmt, VD402_NMT_PREOPERATIONAL);
+}
+
+static void test_hal_cia402_reports_an_sdo_abort_by_name(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    setup_with(&c);
+    /* the mode on its way becomes 9, which the drive lacks */
+    g_mangle_index = 0x6060u;
+    g_mangle_value = 9u;
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    pump();
+    assert_int_equal(fja_hal_cia402_phase(&g_p), FJA_HAL_CIA402_FAILED);
+    const fja_hal_cia402_error_t e = fja_hal_cia402_error(&g_p);
+    assert_int_equal(e.err, FJA_HAL_CIA402_ERR_SDO);
+    assert_int_equal(e.result, FJA_ERR_CO_ABORT);
+    assert_int_equal(e.index, 0x6060);
+    assert_int_equal(e.abort_code, FJA_CO_SDO_ABORT_VALUE_RANGE);
+    assert_string_equal(fja_co_sdo_abort_name(e.abort_code),
+                        fja_co_sdo_abort_name(FJA_CO_SDO_ABORT_VALUE_RANGE));
+    assert_string_not_equal(fja_co_sdo_abort_name(e.abort_code), "unknown abort code");
+    assert_int_equal(g_d.nmt, VD402_NMT_PREOPERATIONAL);
+}
+
+static void test_hal_cia402_boot_up_missing_fails_in_time(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    setup_with(&c);
+    g_drop_id = 0x700u + NODE;
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    pump();
+    int ms = 0;
+    while (fja_hal_cia402_step(&g_p, 1u) == FJA_HAL_CIA402_STARTING && ms < 1000) {
+        ++ms;
+    }
+    assert_int_equal(fja_hal_cia402_error(&g_p).err, FJA_HAL_CIA402_ERR_BOOT_TIMEOUT);
+    assert_int_equal(ms, 100); /* the step that passes boot_timeout_ms */
+}
+
+static void test_hal_cia402_encoders_in_radians_with_signs_and_gear(void **state)
+{
+    (void)state;
+    start_up();
+    g_motor_counts = 102400; /* a quarter output turn of the motor, sign -1 */
+    g_joint_counts = 4096;   /* a quarter turn of the joint */
+    const tick_t t = tick(0.0f, true);
+    assert_true(t.motor.valid);
+    assert_true(t.joint.valid);
+    assert_int_equal(t.motor.raw, (uint32_t)-102400);
+    assert_int_equal(t.joint.raw, 4096u);
+    assert_int_equal(t.motor.latch_us, g_now_us);
+    assert_float_equal(fja_hal_cia402_motor_rad(&g_cfg, (int32_t)t.motor.raw), -1.5707963f, 1e-6f);
+    assert_float_equal(fja_hal_cia402_joint_rad(&g_cfg, (int32_t)t.joint.raw), 1.5707963f, 1e-6f);
+    /* the conversions take signed counts; 1000 output turns and a quarter */
+    assert_float_equal(fja_hal_cia402_motor_rad(&g_cfg, 409600 * 1000 + 102400),
+                       1000.0f * 6.2831853f + 1.5707963f, 1e-3f);
+    assert_float_equal(fja_hal_cia402_motor_rad(&g_cfg, -409600 * 1000 - 102400),
+                       -(1000.0f * 6.2831853f + 1.5707963f), 1e-3f);
+    /* a new sample each cycle */
+    const tick_t u = tick(0.0f, true);
+    assert_int_equal(u.motor.seq, (uint16_t)(t.motor.seq + 1u));
+}
+
+static void test_hal_cia402_command_reaches_the_drive_one_sync_later(void **state)
+{
+    (void)state;
+    start_up();
+    /* enable line active: the drive stays in the hold state, no torque */
+    for (int i = 0; i < 5; ++i) {
+        (void)tick(0.5f, true);
+    }
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+    assert_int_equal(vd402_torque_permille(&g_d), 0);
+    enable();
+    tick_t t = tick(0.5f, false); /* 0.5 A x 0.1 N m/A = 50 mN m = 250 per mille */
+    assert_int_equal(t.set_rc, FJA_OK);
+    assert_int_equal(g_p.last_permille, 250);
+    assert_int_equal(vd402_torque_permille(&g_d), 0); /* sent, not yet applied */
+    t = tick(-0.2f, false);
+    assert_int_equal(vd402_torque_permille(&g_d), 250); /* applied at this SYNC */
+    assert_int_equal(g_p.last_permille, -100);
+    t = tick(0.0f, false);
+    assert_int_equal(vd402_torque_permille(&g_d), -100);
+    /* the enable line disables: the drive leaves operation enabled, no fault */
+    for (int i = 0; i < 4; ++i) {
+        t = tick(0.5f, true);
+    }
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+    assert_int_equal(vd402_torque_permille(&g_d), 0);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+    assert_true(t.motor.valid);
+}
+
+static void test_hal_cia402_fractional_command_is_exact_on_average_at_the_drive(void **state)
+{
+    (void)state;
+    start_up();
+    enable();
+    /* 0.0007 A = 0.35 per mille: the drive must see 0s and 1s averaging 0.35 */
+    long sum = 0;
+    const int n = 200;
+    (void)tick(0.0007f, false);
+    for (int i = 0; i < n; ++i) {
+        (void)tick(0.0007f, false);
+        const int16_t tq = vd402_torque_permille(&g_d);
+        assert_true(tq == 0 || tq == 1);
+        sum += tq;
+    }
+    assert_true(fabs((double)sum / n - 0.35) <= 1.0 / n);
+}
+
+static void test_hal_cia402_tpdo_of_wrong_length_invalidates_the_reading(void **state)
+{
+    (void)state;
+    start_up();
+    assert_true(tick(0.0f, true).motor.valid);
+    g_tpdo2_dlc = 3u;
+    const tick_t t = tick(0.0f, true);
+    assert_false(t.motor.valid);
+    assert_false(t.joint.valid);
+    assert_int_equal(g_p.tpdo_bad, 1);
+    g_tpdo2_dlc = 0u;
+    const tick_t u = tick(0.0f, true);
+    assert_true(u.motor.valid);
+    assert_int_equal(u.motor.seq, (uint16_t)(t.motor.seq + 1u)); /* the bad cycle not counted */
+    /* a TPDO missing altogether */
+    g_drop_id = 0x180u + NODE;
+    assert_false(tick(0.0f, true).joint.valid);
+    g_drop_id = 0u;
+    /* a read without a SYNC since the last read */
+    fja_hal_encoder_t m, j;
+    const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
+    assert_int_equal(s.api->read_encoders(s.ctx, &m, &j), FJA_OK);
+    assert_false(m.valid);
+}
+
+static void test_hal_cia402_emcy_over_current_latches_a_named_fault(void **state)
+{
+    (void)state;
+    start_up();
+    enable();
+    /* 5 A = 2500 per mille, above the drive's current limit 0x6073 = 2000 */
+    tick_t t;
+    int n = 0;
+    do {
+        t = tick(5.0f, false);
+        ++n;
+    } while (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_NONE && n < 1000);
+    assert_true(n > 500 && n < 520);
+    const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_p);
+    assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_EMCY);
+    assert_int_equal(f.emcy_code, FJA_CO_EMCY_OVER_CURRENT);
+    assert_int_equal(f.emcy_register, FJA_CO_ERRREG_GENERIC | FJA_CO_ERRREG_CURRENT);
+    assert_string_equal(fja_hal_cia402_fault_name(f.cause), "drive emergency");
+    t = tick(5.0f, false);
+    assert_int_equal(t.set_rc, FJA_ERR_HAL_IO);
+    assert_int_equal(g_p.last_permille, 0);
+    /* latched: still there many ticks later, until the explicit clear */
+    for (int i = 0; i < 10; ++i) {
+        t = tick(0.0f, true);
+    }
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_EMCY);
+    assert_int_equal(drive_state(), VD402_FAULT);
+    assert_int_equal(fja_hal_cia402_clear_fault(&g_p), FJA_OK);
+    for (int i = 0; i < 6; ++i) {
+        t = tick(0.0f, true);
+    }
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+    assert_int_equal(t.set_rc, FJA_OK);
+}
+
+static void test_hal_cia402_heartbeat_lost_is_a_fault(void **state)
+{
+    (void)state;
+    start_up();
+    for (int i = 0; i < 50; ++i) {
+        (void)tick(0.0f, true);
+    }
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+    g_drop_id = 0x700u + NODE;
+    int n = 0;
+    while (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_NONE && n < 100) {
+        (void)tick(0.0f, true);
+        ++n;
+    }
+    /* the last heartbeat came at most 10 ms before the loss, 30 ms of consumer time */
+    assert_true(n > 20 && n <= 31);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST);
+    /* a clear with the heartbeat still missing latches it again */
+    assert_int_equal(fja_hal_cia402_clear_fault(&g_p), FJA_OK);
+    (void)tick(0.0f, true);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST);
+}
+
+static void test_hal_cia402_nmt_stop_of_the_drive_is_a_fault(void **state)
+{
+    (void)state;
+    start_up();
+    for (int i = 0; i < 20; ++i) {
+        (void)tick(0.0f, true);
+    }
+    nmt(FJA_CO_NMT_STOP, NODE);   /* another master, or the bench */
+    assert_int_equal(g_out.n, 0); /* not enabled: no EMCY */
+    const tick_t t = tick(0.0f, true);
+    assert_false(t.motor.valid); /* stopped: no TPDOs */
+    int n = 0;
+    while (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_NONE && n < 20) {
+        (void)tick(0.0f, true);
+        ++n;
+    }
+    const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_p);
+    assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_NMT_STATE);
+    assert_int_equal(f.nmt, FJA_CO_NMT_STOPPED);
+    assert_true(n <= 10); /* the next heartbeat */
+}
+
+static void test_hal_cia402_nmt_stop_while_enabled_is_a_fault(void **state)
+{
+    (void)state;
+    start_up();
+    enable();
+    (void)tick(0.1f, false);
+    nmt(FJA_CO_NMT_STOP, NODE);
+    to_part(&g_out); /* the drive's EMCY of leaving operational while enabled */
+    const tick_t t = tick(0.1f, false);
+    assert_false(t.motor.valid);
+    assert_int_equal(t.set_rc, FJA_ERR_HAL_IO);
+    const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_p);
+    assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_EMCY);
+    assert_int_equal(f.emcy_code & 0xFF00u, 0x8100u); /* communication */
+    assert_int_equal(vd402_torque_permille(&g_d), 0);
+    assert_int_equal(g_p.last_permille, 0);
+}
+
+static void test_hal_cia402_drive_entering_fault_is_a_fault(void **state)
+{
+    (void)state;
+    start_up();
+    enable();
+    /* the EMCY of the fault is lost on the bus: the statusword alone must do */
+    g_drop_id = 0x080u + NODE;
+    offer(CO_PFRAME(SDO_REQ, 0x2B, 0x01, 0x20, 0x00, 0x00, 0x50, 0x00, 0x00)); /* 0x2001 = 0x5000 */
+    to_part(&g_out);
+    tick_t t = tick(0.2f, false);
+    assert_false(t.motor.valid); /* statusword no longer operation enabled */
+    int n = 0;
+    while (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_NONE && n < 5) {
+        t = tick(0.2f, false);
+        ++n;
+    }
+    const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_p);
+    assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_DRIVE_STATE);
+    assert_true(f.sm_fault == FJA_CO_402_FAULT_DRIVE);
+    assert_int_equal(tick(0.2f, false).set_rc, FJA_ERR_HAL_IO);
+    assert_int_equal(g_p.last_permille, 0);
+    /* with the EMCY delivered, the fault is named by it */
+    start_up();
+    enable();
+    offer(CO_PFRAME(SDO_REQ, 0x2B, 0x01, 0x20, 0x00, 0x00, 0x50, 0x00, 0x00));
+    to_part(&g_out);
+    (void)tick(0.2f, false);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_EMCY);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).emcy_code, 0x5000);
+}
+
+static void test_hal_cia402_quantiser_mean_is_exact_within_one_over_n(void **state)
+{
+    (void)state;
+    static const float k_x[] = {0.3f, -0.3f, 0.5f, 12.37f, -7.91f, 0.01f, 2999.6f};
+    static const int k_n[] = {10, 100, 1000, 10000};
+    for (size_t i = 0; i < sizeof k_x / sizeof k_x[0]; ++i) {
+        for (size_t k = 0; k < sizeof k_n / sizeof k_n[0]; ++k) {
+            fja_hal_cia402_quant_t q;
+            fja_hal_cia402_quant_reset(&q);
+            long sum = 0;
+            for (int t = 0; t < k_n[k]; ++t) {
+                const int16_t o = fja_hal_cia402_quant_step(&q, k_x[i], 3000u);
+                /* each output within one step of the command, the carried error within half */
+                assert_true(fabsf((float)o - k_x[i]) <= 1.0f + 1e-3f);
+                assert_true(labs((long)q.residual) <= FJA_HAL_CIA402_QUANT_ONE / 2);
+                sum += o;
+            }
+            const double x = k_x[i] > 3000.0f ? 3000.0 : (double)k_x[i];
+            assert_true(fabs((double)sum / k_n[k] - x) <= 1.0 / k_n[k]);
+        }
+    }
+    /* plain rounding: error at most 0.5 per tick, and its mean is biased */
+    for (float x = -20.0f; x <= 20.0f; x += 0.0137f) {
+        const int16_t o = fja_hal_cia402_round_permille(x, 3000u);
+        assert_true(fabsf((float)o - x) <= 0.5f + 1e-6f);
+    }
+    assert_int_equal(fja_hal_cia402_round_permille(0.3f, 3000u), 0);
+    /* clipped, and a clip does not wind the residual up */
+    fja_hal_cia402_quant_t q;
+    fja_hal_cia402_quant_reset(&q);
+    for (int t = 0; t < 100; ++t) {
+        assert_int_equal(fja_hal_cia402_quant_step(&q, 5000.0f, 3000u), 3000);
+    }
+    assert_int_equal(fja_hal_cia402_quant_step(&q, 10.0f, 3000u), 10);
+    assert_int_equal(fja_hal_cia402_round_permille(-5000.0f, 3000u), -3000);
+    assert_int_equal(fja_hal_cia402_quant_step(&q, NAN, 3000u), 0);
+}
+
+static void test_hal_cia402_current_to_permille_and_bad_input(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    assert_float_equal(fja_hal_cia402_current_to_permille(&c, 1.0f), 500.0f, 1e-3f);
+    assert_float_equal(fja_hal_cia402_current_to_permille(&c, -0.002f), -1.0f, 1e-4f);
+    fja_hal_cia402_t p;
+    const fja_hal_can_t port = {.api = &k_port, .ctx = &g_q};
+    assert_int_equal(fja_hal_cia402_init(&p, NULL, port), FJA_ERR_HAL_ARG);
+    fja_hal_cia402_cfg_t b = c;
+    b.heartbeat_consumer_ms = b.heartbeat_producer_ms;
+    assert_int_equal(fja_hal_cia402_init(&p, &b, port), FJA_ERR_HAL_ARG);
+    b = c;
+    b.motor_sign = 0;
+    assert_int_equal(fja_hal_cia402_init(&p, &b, port), FJA_ERR_HAL_ARG);
+    b = c;
+    b.gear_ratio = NAN;
+    assert_int_equal(fja_hal_cia402_init(&p, &b, port), FJA_ERR_HAL_ARG);
+    b = c;
+    b.node_id = 128u;
+    assert_int_equal(fja_hal_cia402_init(&p, &b, port), FJA_ERR_HAL_ARG);
+    /* a non-finite current is refused and zero sent */
+    start_up();
+    enable();
+    const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
+    assert_int_equal(s.api->set_current(s.ctx, INFINITY), FJA_ERR_HAL_ARG);
+    assert_int_equal(fja_hal_cia402_send_rpdo(&g_p), FJA_OK);
+    assert_int_equal(g_p.last_permille, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hal_cia402_start_up_configures_and_starts_the_drive),
+        cmocka_unit_test(test_hal_cia402_refuses_another_identity),
+        cmocka_unit_test(test_hal_cia402_refuses_another_rated_torque),
+        cmocka_unit_test(test_hal_cia402_reports_an_sdo_abort_by_name),
+        cmocka_unit_test(test_hal_cia402_boot_up_missing_fails_in_time),
+        cmocka_unit_test(test_hal_cia402_encoders_in_radians_with_signs_and_gear),
+        cmocka_unit_test(test_hal_cia402_command_reaches_the_drive_one_sync_later),
+        cmocka_unit_test(test_hal_cia402_fractional_command_is_exact_on_average_at_the_drive),
+        cmocka_unit_test(test_hal_cia402_tpdo_of_wrong_length_invalidates_the_reading),
+        cmocka_unit_test(test_hal_cia402_emcy_over_current_latches_a_named_fault),
+        cmocka_unit_test(test_hal_cia402_heartbeat_lost_is_a_fault),
+        cmocka_unit_test(test_hal_cia402_nmt_stop_of_the_drive_is_a_fault),
+        cmocka_unit_test(test_hal_cia402_nmt_stop_while_enabled_is_a_fault),
+        cmocka_unit_test(test_hal_cia402_drive_entering_fault_is_a_fault),
+        cmocka_unit_test(test_hal_cia402_quantiser_mean_is_exact_within_one_over_n),
+        cmocka_unit_test(test_hal_cia402_current_to_permille_and_bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
