@@ -643,8 +643,12 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
     }
     *motor = (fja_hal_encoder_t){
         .raw = (uint32_t)d->motor_count, .seq = d->seq, .valid = valid, .latch_us = d->sync_us};
+    /* the joint as a single-turn absolute encoder: the count modulo its
+     * increments per revolution, in [0, joint_cpr) */
+    const int64_t cpr = (int64_t)d->cfg.joint_cpr;
+    const int64_t jr = (((int64_t)d->joint_count % cpr) + cpr) % cpr;
     *joint = (fja_hal_encoder_t){
-        .raw = (uint32_t)d->joint_count, .seq = d->seq, .valid = valid, .latch_us = d->sync_us};
+        .raw = (uint32_t)jr, .seq = d->seq, .valid = valid, .latch_us = d->sync_us};
     return FJA_OK;
 }
 

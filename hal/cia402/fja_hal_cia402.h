@@ -40,8 +40,10 @@
  *   fja_hal_cia402_step(&d, tick_ms);    heartbeat supervision, timers
  *
  * Readings.  read_encoders gives this cycle's 0x6064 (motor) and 0x60E4:1
- * (joint), each times its configured sign, as raw = (uint32_t)count: the
- * application's encoder modulus is 2^32 for both.  Both are valid only when
+ * (joint), each times its configured sign: the motor as raw =
+ * (uint32_t)count (the application's modulus 2^32), the joint as a
+ * single-turn absolute encoder, raw = count modulo joint_cpr in
+ * [0, joint_cpr) (the application's modulus joint_cpr).  Both are valid only when
  * both TPDOs of this SYNC arrived with their mapped length (6 and 4 bytes)
  * and, once the drive has reached operation enabled under the enable line,
  * the statusword still says operation enabled.  A read with no SYNC since the

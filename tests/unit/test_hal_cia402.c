@@ -348,6 +348,11 @@ static void test_hal_cia402_encoders_in_radians_with_signs_and_gear(void **state
     /* a new sample each cycle */
     const tick_t u = tick(0.0f, true);
     assert_int_equal(u.motor.seq, (uint16_t)(t.motor.seq + 1u));
+    /* the joint reads as a single-turn encoder: modulo its 16384 counts */
+    g_joint_counts = -1;
+    assert_int_equal(tick(0.0f, true).joint.raw, 16383u);
+    g_joint_counts = 16384 * 3 + 5;
+    assert_int_equal(tick(0.0f, true).joint.raw, 5u);
 }
 
 static void test_hal_cia402_command_reaches_the_drive_one_sync_later(void **state)
