@@ -105,6 +105,7 @@ int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fj
         return FJA_ERR_HAL_ARG; /* ranges checked above: not reached */
     }
     d->fault_output = true;
+    d->allow_enable = true;
     d->phase = FJA_HAL_CIA402_IDLE;
     build_ops(d);
     return FJA_OK;
@@ -427,8 +428,9 @@ int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d)
         (void)take_cycle(d); /* nobody read this cycle: its statusword still steps */
     }
     const bool faulted = d->fault.cause != FJA_HAL_CIA402_FAULT_NONE;
-    const fja_co_402_goal_t goal =
-        (faulted || d->fault_output) ? FJA_CO_402_GOAL_DISABLE : FJA_CO_402_GOAL_ENABLE;
+    const fja_co_402_goal_t goal = (faulted || d->fault_output || !d->allow_enable)
+                                       ? FJA_CO_402_GOAL_DISABLE
+                                       : FJA_CO_402_GOAL_ENABLE;
     (void)fja_co_402_set_goal(&d->sm, goal); /* ENABLE refused while the master holds a fault */
     if (goal != FJA_CO_402_GOAL_ENABLE) {
         d->reached_enabled = false;
@@ -451,7 +453,7 @@ int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d)
         }
     }
     int16_t permille = 0;
-    if (enabled && d->fault.cause == FJA_HAL_CIA402_FAULT_NONE && !d->fault_output) {
+    if (enabled && goal == FJA_CO_402_GOAL_ENABLE && d->fault.cause == FJA_HAL_CIA402_FAULT_NONE) {
         permille = fja_hal_cia402_quant_step(
             &d->quant, fja_hal_cia402_current_to_permille(&d->cfg, d->current_a),
             d->cfg.max_torque_permille);
@@ -468,6 +470,13 @@ int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d)
         d->rpdos++;
     }
     return rc;
+}
+
+void fja_hal_cia402_allow_enable(fja_hal_cia402_t *d, bool allow)
+{
+    if (d != NULL) {
+        d->allow_enable = allow;
+    }
 }
 
 int fja_hal_cia402_clear_fault(fja_hal_cia402_t *d)

@@ -69,7 +69,10 @@
  *
  * Enable line.  set_fault_output(active) sets the power state machine's goal:
  * active -> DISABLE (the hold state ready to switch on, never operation
- * enabled), inactive -> ENABLE.  A latched fault forces DISABLE.
+ * enabled), inactive -> ENABLE.  A latched fault forces DISABLE, and so does
+ * fja_hal_cia402_allow_enable(d, false): a program that knows the
+ * application's mode passes mode != DISABLED there, so that DISABLED means
+ * the drive is not in operation enabled.
  *
  * Faults (latched, the first one named; only fja_hal_cia402_clear_fault
  * clears them, and a cause still present latches again at the next tick):
@@ -228,6 +231,7 @@ typedef struct {
     uint64_t sync_us;
     uint16_t controlword;
     bool fault_output;
+    bool allow_enable; /**< fja_hal_cia402_allow_enable */
     float current_a;
     fja_hal_cia402_quant_t quant;
     int16_t last_permille; /**< the target torque of the last RPDO */
@@ -268,6 +272,9 @@ int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us);
 /** End of a tick's exchange: the CiA 402 master's step on this cycle's statusword, then
  *  RPDO1 (controlword, quantised target torque).  FJA_OK, FJA_ERR_STATE, or the port's error. */
 int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d);
+
+/** Whether the drive may be enabled besides the enable line (true after init). */
+void fja_hal_cia402_allow_enable(fja_hal_cia402_t *d, bool allow);
 
 /** Clear the latched fault (and reset the drive if it is in fault).  FJA_OK or FJA_ERR_HAL_ARG. */
 int fja_hal_cia402_clear_fault(fja_hal_cia402_t *d);

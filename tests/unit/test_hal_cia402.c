@@ -383,6 +383,19 @@ static void test_hal_cia402_command_reaches_the_drive_one_sync_later(void **stat
     assert_int_equal(vd402_torque_permille(&g_d), 0);
     assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
     assert_true(t.motor.valid);
+    /* not allowed (the application DISABLED): held with the enable line inactive too */
+    fja_hal_cia402_allow_enable(&g_p, false);
+    for (int i = 0; i < 6; ++i) {
+        t = tick(0.5f, false);
+    }
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+    assert_int_equal(g_p.last_permille, 0);
+    fja_hal_cia402_allow_enable(&g_p, true);
+    for (int i = 0; i < 6; ++i) {
+        t = tick(0.5f, false);
+    }
+    assert_int_equal(drive_state(), VD402_OPERATION_ENABLED);
+    assert_int_equal(vd402_torque_permille(&g_d), 250);
 }
 
 static void test_hal_cia402_fractional_command_is_exact_on_average_at_the_drive(void **state)
