@@ -20,3 +20,5 @@ include(vdrive.cmake)
 
 # The CiA 402 sensing/actuation part (hal/cia402/) against the virtual drive's core.
 fja_unit_test(hal_cia402 LIBS fja_hal_cia402 fja_vd402)
+# One fja_node joint served by a CiA 402 drive (tools/node, hal/cia402) against the same core.
+fja_unit_test(node_joint_cia402 LIBS fja_node_joint fja_vd402)

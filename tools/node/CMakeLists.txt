@@ -1,7 +1,7 @@
 # fja_node: the application as a Linux process, joints on the drive link.
 add_library(fja_node_joint STATIC node_joint.c)
 target_include_directories(fja_node_joint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_node_joint PUBLIC fja_app fja_hal_drive)
+target_link_libraries(fja_node_joint PUBLIC fja_app fja_hal_drive fja_hal_cia402)
 fja_warnings(fja_node_joint)
 
 # The file-backed flash of --params (Linux).

@@ -64,8 +64,11 @@ static void ring_put(node_ring_t *r, const fja_hal_can_frame_t *f)
 static uint64_t joint_now_us(void *ctx)
 {
     const node_joint_t *j = ctx;
-    const uint32_t tick_us =
+    uint32_t tick_us =
         j->drv.start.tick_us != 0u ? j->drv.start.tick_us : fja_app_period_us(&j->app);
+    if (j->cia402) {
+        tick_us = j->cia.cfg.sync_period_us; /* this node is the time master */
+    }
     return j->drive_ticks * (uint64_t)tick_us;
 }
 
@@ -136,8 +139,38 @@ static bool may_be_command(const node_joint_t *j, const fja_hal_can_frame_t *f)
     return to == j->node || to == FJA_CAN_NODE_BROADCAST;
 }
 
+/* A command frame this joint takes, or CLEAR_FAULT for it. */
+static bool is_clear_fault(const node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    const uint32_t to = f->id & 0x3Fu;
+    return !f->extended && !f->rtr && (f->id >> 6) == FJA_CAN_FN_CLEAR_FAULT &&
+           (to == j->node || to == FJA_CAN_NODE_BROADCAST);
+}
+
+/* The command bus of a joint whose drive is on CANopen: commands only. */
+static node_joint_event_t cia402_command_frame(node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (from_same_node(j, f)) {
+        if (j->conflict) {
+            return NODE_JOINT_NONE;
+        }
+        j->conflict = true;
+        return NODE_JOINT_CONFLICT;
+    }
+    if (may_be_command(j, f)) {
+        if (is_clear_fault(j, f)) {
+            (void)fja_hal_cia402_clear_fault(&j->cia);
+        }
+        ring_put(&j->rx, f);
+    }
+    return NODE_JOINT_NONE;
+}
+
 node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f, uint64_t now_us)
 {
+    if (j->cia402) {
+        return cia402_command_frame(j, f);
+    }
     const int rc = fja_hal_drive_on_frame(&j->drv, f, now_us);
     switch (rc) {
     case FJA_HAL_DRIVE_TICK:
@@ -198,4 +231,67 @@ void node_joint_step_missed(node_joint_t *j)
     fja_app_step(&j->app, &j->hal);
     j->steps++;
     j->deadline_steps++;
+}
+
+int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg,
+                           fja_hal_can_t bus, fja_hal_clock_t clock,
+                           const fja_hal_cia402_cfg_t *dcfg, fja_hal_can_t drive_port)
+{
+    memset(j, 0, sizeof *j);
+    j->node = node;
+    j->cfg = *cfg;
+    j->cfg.can_node_id = node;
+    j->cfg.motor_enc = (fja_enc_cfg_t){.modulus = FJA_ENC_MODULUS_MAX,
+                                       .counts_per_rev = (float)dcfg->motor_cpr * dcfg->gear_ratio,
+                                       .direction = 1,
+                                       .zero_counts = cfg->motor_enc.zero_counts};
+    j->cfg.joint_enc = (fja_enc_cfg_t){.modulus = dcfg->joint_cpr,
+                                       .counts_per_rev = (float)dcfg->joint_cpr,
+                                       .direction = 1,
+                                       .zero_counts = cfg->joint_enc.zero_counts};
+    j->cfg.ctrl.design.delay_ticks = (uint8_t)fja_hal_cia402_delay_ticks();
+    j->bus = bus;
+    j->cia402 = true;
+    j->init_err = fja_hal_cia402_init(&j->cia, dcfg, drive_port);
+    if (j->init_err != 0) {
+        return j->init_err;
+    }
+    j->hal.sense = fja_hal_cia402_sense(&j->cia);
+    j->hal.can = (fja_hal_can_t){.api = &k_ring_api, .ctx = j};
+    j->clock = clock;
+    j->hal.clock = (fja_hal_clock_t){.api = &k_joint_clock, .ctx = j};
+    j->init_err = fja_app_init(&j->app, &j->cfg);
+    if (j->init_err != 0) {
+        return j->init_err;
+    }
+    return fja_hal_cia402_start(&j->cia);
+}
+
+void node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (j->cia402) {
+        (void)fja_hal_cia402_on_frame(&j->cia, f);
+    }
+}
+
+int node_joint_cia402_sync(node_joint_t *j, uint64_t now_us)
+{
+    if (!j->cia402 || fja_hal_cia402_phase(&j->cia) != FJA_HAL_CIA402_RUNNING) {
+        return FJA_OK;
+    }
+    return fja_hal_cia402_sync(&j->cia, now_us);
+}
+
+fja_hal_cia402_phase_t node_joint_cia402_finish(node_joint_t *j, uint32_t tick_ms)
+{
+    if (j->cia402 && fja_hal_cia402_phase(&j->cia) == FJA_HAL_CIA402_RUNNING) {
+        j->drive_ticks++;
+        fja_app_step(&j->app, &j->hal);
+        j->steps++;
+        /* DISABLED means the drive is not in operation enabled */
+        fja_hal_cia402_allow_enable(&j->cia,
+                                    fja_app_telemetry(&j->app)->ctrl.mode != FJA_MODE_DISABLED);
+        (void)fja_hal_cia402_send_rpdo(&j->cia);
+    }
+    return fja_hal_cia402_step(&j->cia, tick_ms);
 }

@@ -23,6 +23,7 @@
 
 #include "fja_app.h"
 #include "fja_hal.h"
+#include "fja_hal_cia402.h"
 #include "fja_hal_drive.h"
 
 #ifdef __cplusplus
@@ -65,6 +66,8 @@ typedef struct {
     struct fja_params_store *store; /**< node_joint_use_params, or NULL */
     int params_boot;                /**< its fja_params_boot_t */
     fja_app_cfg_t staged;           /**< what PARAM_WRITE edits */
+    bool cia402;                    /**< served by a CiA 402 drive (node_joint_init_cia402) */
+    fja_hal_cia402_t cia;           /**< its part, when cia402 */
 } node_joint_t;
 
 /**
@@ -100,6 +103,38 @@ int node_joint_step(node_joint_t *j);
  * reads both encoders invalid and latches a sensor fault; no CUR is sent.
  */
 void node_joint_step_missed(node_joint_t *j);
+
+/**
+ * Set up joint j for node id (1..63) served by a CiA 402 drive (hal/cia402)
+ * reached through drive_port, instead of the drive link.  The application's
+ * encoders are set from dcfg (motor: modulus 2^32, cpr_motor N counts per
+ * output revolution; joint: modulus and counts cpr_joint; both direction +1,
+ * the part applies the signs; the joint calibration off) and its declared
+ * delay is fja_hal_cia402_delay_ticks().  The drive's start-up begins at
+ * once.  This node is the time master: the program calls
+ * node_joint_cia402_sync at the start of each tick, hands the drive's frames
+ * to node_joint_drive_frame, and ends the tick with node_joint_cia402_finish.
+ * A CLEAR_FAULT for the joint also clears the part's latched fault; the
+ * drive is enabled only while the application's mode is not DISABLED (and
+ * its enable line inactive).
+ * Returns 0, the part's or fja_app_init's fja_err_t.
+ */
+int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg,
+                           fja_hal_can_t bus, fja_hal_clock_t clock,
+                           const fja_hal_cia402_cfg_t *dcfg, fja_hal_can_t drive_port);
+
+/** A frame from the drive's bus (CiA 402 joints). */
+void node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f);
+
+/** Start of a tick (CiA 402 joints): SYNC when the drive runs.  The part's fja_err_t. */
+int node_joint_cia402_sync(node_joint_t *j, uint64_t now_us);
+
+/**
+ * End of a tick (CiA 402 joints): while the drive runs, one application
+ * step on the cycle's reading and the RPDO; then the part's timers by
+ * tick_ms.  Returns the part's phase.
+ */
+fja_hal_cia402_phase_t node_joint_cia402_finish(node_joint_t *j, uint32_t tick_ms);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,243 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * test_node_joint_cia402.c - one joint of fja_node served by a CiA 402 drive
+ * (node_joint_init_cia402, hal/cia402) against the virtual drive's core
+ * (tools/vdrive/vd402*.c), in process: the application steps on the TPDOs of
+ * each SYNC, DISABLED holds the drive out of operation enabled, a torque
+ * command reaches the drive as per mille one SYNC later, a drive EMCY
+ * faults the application, and CLEAR_FAULT clears it.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "fja_can_proto.h"
+#include "node_joint.h"
+#include "vd402_test_util.h"
+
+/* the joint's node id on the command bus (1..63) */
+#define JOINT 3u
+#define QMAX  256u
+
+typedef struct {
+    fja_hal_can_frame_t f[QMAX];
+    unsigned n;
+} queue_t;
+
+static queue_t g_drive_q; /* the part's frames to the drive */
+static unsigned g_cmd_sent;
+static node_joint_t g_j;
+static int32_t g_motor_counts, g_joint_counts;
+
+static int q_send(void *ctx, const fja_hal_can_frame_t *f)
+{
+    queue_t *q = ctx;
+    if (q->n >= QMAX) {
+        return FJA_ERR_HAL_FULL;
+    }
+    q->f[q->n++] = *f;
+    return FJA_OK;
+}
+
+static int bus_send(void *ctx, const fja_hal_can_frame_t *f)
+{
+    (void)ctx;
+    (void)f;
+    g_cmd_sent++;
+    return FJA_OK;
+}
+
+static int bus_status(void *ctx, fja_hal_can_status_t *st)
+{
+    (void)ctx;
+    *st = (fja_hal_can_status_t){.state = FJA_HAL_CAN_ERROR_ACTIVE};
+    return FJA_OK;
+}
+
+static const fja_hal_can_api_t k_drive_port = {.send = q_send};
+static const fja_hal_can_api_t k_bus = {.send = bus_send, .status = bus_status};
+
+static uint64_t clock_now(void *ctx)
+{
+    (void)ctx;
+    return 0u;
+}
+static const fja_hal_clock_api_t k_clock = {.now_us = clock_now};
+
+static void to_joint(const vd402_out_t *o)
+{
+    for (uint8_t i = 0; i < o->n; ++i) {
+        fja_hal_can_frame_t h = {.id = o->frame[i].id, .dlc = o->frame[i].dlc};
+        memcpy(h.data, o->frame[i].data, 8u);
+        node_joint_drive_frame(&g_j, &h);
+    }
+}
+
+static void pump(void)
+{
+    for (int guard = 0; guard < 200 && g_drive_q.n > 0u; ++guard) {
+        queue_t q = g_drive_q;
+        g_drive_q.n = 0u;
+        for (unsigned i = 0; i < q.n; ++i) {
+            fja_co_frame_t f = {.id = q.f[i].id, .dlc = q.f[i].dlc};
+            memcpy(f.data, q.f[i].data, 8u);
+            const uint32_t ev = vd402_on_frame(&g_d, &f, &g_out);
+            to_joint(&g_out);
+            if ((ev & VD402_EV_SYNC) != 0u) {
+                vd402_sync(&g_d, g_motor_counts, g_joint_counts, &g_out);
+                to_joint(&g_out);
+            }
+        }
+    }
+    assert_int_equal(g_drive_q.n, 0);
+}
+
+static void command(const fja_cmd_t *c)
+{
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_cmd(JOINT, c, &f), FJA_OK);
+    assert_int_equal(node_joint_frame(&g_j, &f, 0u), NODE_JOINT_NONE);
+}
+
+static void tick(void)
+{
+    vd402_step(&g_d, 1u, &g_out);
+    to_joint(&g_out);
+    assert_int_equal(node_joint_cia402_sync(&g_j, 0u), FJA_OK);
+    pump();
+    (void)node_joint_cia402_finish(&g_j, 1u);
+    pump();
+}
+
+static void setup(void)
+{
+    vd402_cfg_t dc;
+    vd402_cfg_default(&dc, NODE);
+    drive_boot_cfg(&dc);
+    g_drive_q.n = 0u;
+    g_motor_counts = 0;
+    g_joint_counts = 0;
+    const fja_hal_cia402_cfg_t c = {.node_id = NODE,
+                                    .vendor_id = dc.vendor_id,
+                                    .product_code = dc.product_code,
+                                    .revision = dc.revision,
+                                    .motor_cpr = 4096u,
+                                    .motor_sign = 1,
+                                    .joint_cpr = 16384u,
+                                    .joint_sign = 1,
+                                    .gear_ratio = 100.0f,
+                                    .rated_torque_mnm = dc.rated_torque_mnm,
+                                    .torque_constant_nm_per_a = 0.0603f,
+                                    .max_torque_permille = 3000u,
+                                    .sync_period_us = 1000u,
+                                    .heartbeat_producer_ms = 10u,
+                                    .heartbeat_consumer_ms = 30u,
+                                    .sdo_timeout_ms = 50u,
+                                    .boot_timeout_ms = 100u,
+                                    .transition_timeout_ms = 50u};
+    fja_app_cfg_t app;
+    fja_app_cfg_default(&app);
+    assert_int_equal(
+        node_joint_init_cia402(&g_j, JOINT, &app, (fja_hal_can_t){.api = &k_bus},
+                               (fja_hal_clock_t){.api = &k_clock}, &c,
+                               (fja_hal_can_t){.api = &k_drive_port, .ctx = &g_drive_q}),
+        FJA_OK);
+    pump();
+    assert_int_equal(fja_hal_cia402_phase(&g_j.cia), FJA_HAL_CIA402_RUNNING);
+}
+
+static void test_node_joint_cia402_declares_the_delay_and_the_encoders(void **state)
+{
+    (void)state;
+    setup();
+    assert_int_equal(g_j.cfg.ctrl.design.delay_ticks, 1);
+    assert_int_equal(g_j.cfg.motor_enc.modulus, UINT64_C(1) << 32);
+    assert_float_equal(g_j.cfg.motor_enc.counts_per_rev, 409600.0f, 0.0f);
+    assert_int_equal(g_j.cfg.joint_enc.modulus, 16384u);
+}
+
+static void test_node_joint_cia402_disabled_holds_the_drive_and_steps_clean(void **state)
+{
+    (void)state;
+    setup();
+    for (int i = 0; i < 50; ++i) {
+        g_motor_counts += 10;
+        g_joint_counts += 1;
+        tick();
+    }
+    assert_int_equal(g_j.steps, 50);
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+    assert_int_equal(vd402_torque_permille(&g_d), 0);
+    assert_true(g_cmd_sent > 0u); /* telemetry goes out on the command bus */
+}
+
+static void test_node_joint_cia402_torque_mode_reaches_the_drive(void **state)
+{
+    (void)state;
+    setup();
+    for (int i = 0; i < 5; ++i) {
+        tick();
+    }
+    const fja_cmd_t torque = {.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 0.0f};
+    command(&torque);
+    const fja_cmd_t mode = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
+    command(&mode);
+    int n = 0;
+    while (drive_state() != VD402_OPERATION_ENABLED && n < 20) {
+        tick();
+        ++n;
+    }
+    assert_int_equal(drive_state(), VD402_OPERATION_ENABLED);
+    for (int i = 0; i < 20; ++i) {
+        tick();
+    }
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.mode, FJA_MODE_TORQUE);
+    /* the torque at the drive is the part's last RPDO of the tick before */
+    const int16_t sent = g_j.cia.last_permille;
+    tick();
+    assert_int_equal(vd402_torque_permille(&g_d), sent);
+    /* DISABLED again: the drive leaves operation enabled, no fault */
+    const fja_cmd_t off = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_DISABLED};
+    command(&off);
+    for (int i = 0; i < 5; ++i) {
+        tick();
+    }
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_NONE);
+}
+
+static void test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears(void **state)
+{
+    (void)state;
+    setup();
+    for (int i = 0; i < 5; ++i) {
+        tick();
+    }
+    /* 0x2001 = 0x7300 (sensor): the drive faults with that EMCY */
+    offer(CO_PFRAME(SDO_REQ, 0x2B, 0x01, 0x20, 0x00, 0x00, 0x73, 0x00, 0x00));
+    to_joint(&g_out);
+    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).emcy_code, 0x7300);
+    tick();
+    assert_int_not_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    const fja_cmd_t clear = {.kind = FJA_CMD_CLEAR_FAULT};
+    command(&clear);
+    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_NONE);
+    for (int i = 0; i < 10; ++i) {
+        tick();
+    }
+    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_NONE);
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_node_joint_cia402_declares_the_delay_and_the_encoders),
+        cmocka_unit_test(test_node_joint_cia402_disabled_holds_the_drive_and_steps_clean),
+        cmocka_unit_test(test_node_joint_cia402_torque_mode_reaches_the_drive),
+        cmocka_unit_test(test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
