@@ -6,7 +6,23 @@
  *
  *   fja_node --iface can0 [--joint N ...] [--telemetry-div N]
  *            [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]
- *            [--rt-priority P] [--params FILE]
+ *            [--rt-priority P] [--params FILE] [--drive cia402:IFACE:NODE ...]
+ *
+ * CiA 402 drives (--drive cia402:IFACE:NODE, one per --joint, in the same
+ * order; then every joint has one): the joint is served by a CANopen drive
+ * of node id NODE (1..127) in cyclic synchronous torque mode on interface
+ * IFACE (hal/cia402, docs/cia402.md), which must differ from --iface and
+ * from the other drives' (SYNC, 0x080, is a broadcast command on the command
+ * bus, and one SYNC producer per bus).  This program is then the time
+ * master: every 1 ms (absolute deadlines, clock_nanosleep TIMER_ABSTIME) it
+ * sends SYNC on each drive bus, waits up to 500 us for the TPDOs of that
+ * SYNC, steps each joint and sends its RPDO.  At start each drive is reset,
+ * its identity checked and it is configured by SDO; a failure is named and
+ * ends the program (exit 1).  A latched drive fault is printed with its
+ * cause; CLEAR_FAULT clears it.  The drive's configuration is that of the
+ * virtual drive (fja_vdrive --profile cia402: identity 0/0x402/0x10000,
+ * 0x6076 181 mN m, 0.0603 N m/A, 4096 counts x 100:1 motor, 16384 counts
+ * joint, heartbeat 10 ms watched at 30 ms); --timeout-ticks does not apply.
  *
  * Command watchdog: on by default, 100 ticks (the application's default):
  * a host keeps a mode alive with HEARTBEAT (fja_can heartbeat), and a
@@ -72,6 +88,9 @@
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
 #include "fja_drive_link.h"
+#include "fja_co_emcy.h"
+#include "fja_co_nmt.h"
+#include "fja_hal_cia402.h"
 #include "fja_hal_socketcan.h"
 #include "fja_params.h"
 #include "file_flash.h"
@@ -88,9 +107,11 @@ static void usage(FILE *out)
 {
     fputs("usage: fja_node --iface IF [--joint N ...] [--telemetry-div N]\n"
           "                [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]\n"
-          "                [--rt-priority P] [--params FILE]\n"
+          "                [--rt-priority P] [--params FILE] [--drive cia402:IFACE:NODE ...]\n"
           "  --command-timeout-ticks N  command watchdog (default 100; 0 = off, STATUS WARN)\n"
-          "  --params FILE              parameter store in FILE (created erased if missing)\n",
+          "  --params FILE              parameter store in FILE (created erased if missing)\n"
+          "  --drive cia402:IFACE:NODE  the joint's drive: CiA 402 node NODE on IFACE (one per\n"
+          "                             --joint, in order; IFACE not --iface's)\n",
           out);
 }
 
@@ -132,6 +153,226 @@ static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_h
     }
 }
 
+/* --drive cia402:IFACE:NODE */
+typedef struct {
+    char iface[32];
+    uint32_t node;
+} drive_spec_t;
+
+static bool parse_drive(const char *v, drive_spec_t *d)
+{
+    static const char k_kind[] = "cia402:";
+    if (strncmp(v, k_kind, sizeof k_kind - 1u) != 0) {
+        return false;
+    }
+    const char *name = v + sizeof k_kind - 1u;
+    const char *colon = strrchr(name, ':');
+    if (colon == NULL || colon == name || (size_t)(colon - name) >= sizeof d->iface) {
+        return false;
+    }
+    memcpy(d->iface, name, (size_t)(colon - name));
+    d->iface[colon - name] = '\0';
+    return cu_parse_u32(colon + 1, 1u, 127u, &d->node);
+}
+
+/* The virtual drive's configuration (fja_vdrive --profile cia402). */
+static void drive_cfg_default(fja_hal_cia402_cfg_t *c, uint32_t node)
+{
+    *c = (fja_hal_cia402_cfg_t){.node_id = (uint8_t)node,
+                                .vendor_id = 0x00000000u,
+                                .product_code = 0x00000402u,
+                                .revision = 0x00010000u,
+                                .motor_cpr = 4096u,
+                                .motor_sign = 1,
+                                .joint_cpr = 16384u,
+                                .joint_sign = 1,
+                                .gear_ratio = 100.0f,
+                                .rated_torque_mnm = 181u,
+                                .torque_constant_nm_per_a = 0.0603f,
+                                .max_torque_permille = 3000u,
+                                .sync_period_us = TICK_US,
+                                .heartbeat_producer_ms = 10u,
+                                .heartbeat_consumer_ms = 30u,
+                                .sdo_timeout_ms = 100u,
+                                .boot_timeout_ms = 1000u,
+                                .transition_timeout_ms = 100u};
+}
+
+static void sleep_until_us(uint64_t t_us)
+{
+    const struct timespec ts = {.tv_sec = (time_t)(t_us / 1000000u),
+                                .tv_nsec = (long)(t_us % 1000000u) * 1000L};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR && !cu_stopping()) {
+    }
+}
+
+static void drain_drive(fja_hal_sc_t *dsc, node_joint_t *j)
+{
+    const fja_hal_can_t port = fja_hal_sc_port(dsc);
+    fja_hal_can_frame_t f;
+    while (port.api->receive(port.ctx, &f) == FJA_OK) {
+        node_joint_drive_frame(j, &f);
+    }
+}
+
+/* Whether every running drive has sent both TPDOs of this SYNC. */
+static bool all_tpdos(const node_joint_t *joints, size_t n)
+{
+    for (size_t k = 0; k < n; ++k) {
+        const fja_hal_cia402_t *c = &joints[k].cia;
+        if (c->phase == FJA_HAL_CIA402_RUNNING && c->cycle_open &&
+            !(c->got_tpdo1 && c->got_tpdo2) && !c->bad_tpdo) {
+            return false;
+        }
+    }
+    return true;
+}
+
+static void report_fault(const node_joint_t *j, const fja_hal_cia402_fault_t *f)
+{
+    printf("%s: joint %u: drive %u fault: %s", k_prog, (unsigned)j->node,
+           (unsigned)j->cia.cfg.node_id, fja_hal_cia402_fault_name(f->cause));
+    if (f->cause == FJA_HAL_CIA402_FAULT_EMCY) {
+        printf(" 0x%04X (%s), error register 0x%02X", (unsigned)f->emcy_code,
+               fja_co_emcy_name(f->emcy_code), (unsigned)f->emcy_register);
+    } else if (f->cause == FJA_HAL_CIA402_FAULT_NMT_STATE) {
+        printf(" (%s)", fja_co_nmt_state_name(f->nmt));
+    } else if (f->cause == FJA_HAL_CIA402_FAULT_DRIVE_STATE) {
+        printf(" (%s)", fja_co_402_fault_name(f->sm_fault));
+    }
+    printf(": current zero until CLEAR_FAULT\n");
+}
+
+static void report_start_error(const node_joint_t *j)
+{
+    const fja_hal_cia402_error_t e = fja_hal_cia402_error(&j->cia);
+    fprintf(stderr, "%s: joint %u: drive %u start-up failed: %s", k_prog, (unsigned)j->node,
+            (unsigned)j->cia.cfg.node_id, fja_hal_cia402_error_name(e.err));
+    if (e.index != 0u) {
+        fprintf(stderr, " at 0x%04X:%u", (unsigned)e.index, (unsigned)e.subindex);
+    }
+    if (e.err == FJA_HAL_CIA402_ERR_SDO) {
+        fprintf(stderr, ": abort 0x%08X (%s), %s", (unsigned)e.abort_code,
+                fja_co_sdo_abort_name(e.abort_code), fja_err_name(e.result));
+    } else if (e.err == FJA_HAL_CIA402_ERR_IDENTITY || e.err == FJA_HAL_CIA402_ERR_MODE ||
+               e.err == FJA_HAL_CIA402_ERR_RATED_TORQUE) {
+        fprintf(stderr, ": expected 0x%08X, read 0x%08X", (unsigned)e.expected, (unsigned)e.got);
+    } else if (e.err == FJA_HAL_CIA402_ERR_SEND) {
+        fprintf(stderr, ": %s", fja_err_name(e.result));
+    }
+    fprintf(stderr, "\n");
+}
+
+/* The loop of CiA 402 joints: this program is the time master (see the header comment). */
+static int run_cia402(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_sc,
+                      node_joint_t *joints, fja_params_store_t *stores, file_flash_t *pfile,
+                      size_t n, double duration_s)
+{
+    fja_hal_cia402_phase_t phase[MAX_JOINTS];
+    fja_hal_cia402_fault_cause_t fault[MAX_JOINTS];
+    for (size_t k = 0; k < n; ++k) {
+        phase[k] = fja_hal_cia402_phase(&joints[k].cia);
+        fault[k] = FJA_HAL_CIA402_FAULT_NONE;
+    }
+    const uint64_t t0 = fja_hal_sc_now_us();
+    uint64_t t_tick = t0;
+    uint64_t ticks = 0, late_ticks = 0, frames = 0;
+    while (!cu_stopping() && (duration_s <= 0.0 || t_tick - t0 < (uint64_t)(duration_s * 1e6))) {
+        t_tick += TICK_US;
+        sleep_until_us(t_tick);
+        uint64_t now = fja_hal_sc_now_us();
+        if (now > t_tick + TICK_US / 2u) {
+            late_ticks++;
+        }
+        ticks++;
+        /* The command bus. */
+        fja_hal_can_frame_t f;
+        while (bus.api->receive(bus.ctx, &f) == FJA_OK) {
+            frames++;
+            for (size_t k = 0; k < n; ++k) {
+                answer_version(bus, &joints[k], &f);
+                if (node_joint_frame(&joints[k], &f, now) == NODE_JOINT_CONFLICT) {
+                    printf("%s: joint %u: node id conflict: another controller uses node id %u "
+                           "(frame 0x%03X)\n",
+                           k_prog, (unsigned)joints[k].node, (unsigned)joints[k].node,
+                           (unsigned)f.id);
+                }
+            }
+        }
+        /* SYNC on each drive bus, then the TPDOs of that SYNC, 500 us at most. */
+        for (size_t k = 0; k < n; ++k) {
+            drain_drive(&drive_sc[k], &joints[k]);
+            (void)node_joint_cia402_sync(&joints[k], now);
+        }
+        const uint64_t wait_end = t_tick + TICK_US / 2u;
+        for (;;) {
+            for (size_t k = 0; k < n; ++k) {
+                drain_drive(&drive_sc[k], &joints[k]);
+            }
+            now = fja_hal_sc_now_us();
+            if (all_tpdos(joints, n) || now >= wait_end) {
+                break;
+            }
+            struct pollfd p[MAX_JOINTS];
+            for (size_t k = 0; k < n; ++k) {
+                p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
+            }
+            const uint64_t dt = wait_end - now;
+            const struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)dt * 1000L};
+            (void)ppoll(p, (nfds_t)n, &ts, NULL);
+        }
+        /* Step, RPDO, timers; report what changed. */
+        for (size_t k = 0; k < n; ++k) {
+            node_joint_t *j = &joints[k];
+            const fja_hal_cia402_phase_t ph = node_joint_cia402_finish(j, TICK_US / 1000u);
+            if (ph != phase[k]) {
+                phase[k] = ph;
+                if (ph == FJA_HAL_CIA402_RUNNING) {
+                    printf("%s: joint %u: drive %u configured (identity checked, CST, PDOs "
+                           "synchronous) and started\n",
+                           k_prog, (unsigned)j->node, (unsigned)j->cia.cfg.node_id);
+                } else if (ph == FJA_HAL_CIA402_FAILED) {
+                    report_start_error(j);
+                    return CU_EXIT_FAIL;
+                }
+            }
+            const fja_hal_cia402_fault_t fl = fja_hal_cia402_fault(&j->cia);
+            if (fl.cause != fault[k]) {
+                if (fl.cause != FJA_HAL_CIA402_FAULT_NONE) {
+                    report_fault(j, &fl);
+                } else {
+                    printf("%s: joint %u: drive fault cleared\n", k_prog, (unsigned)j->node);
+                }
+                fault[k] = fl.cause;
+            }
+            const uint32_t seq = stores[k].seq;
+            pfile->last_error[0] = '\0';
+            if (fja_app_service(&j->app)) {
+                printf("%s: joint %u: parameter save %s\n", k_prog, (unsigned)j->node,
+                       stores[k].seq != seq ? "stored (in effect at the next start)"
+                                            : "refused or failed");
+            }
+        }
+        fflush(stdout);
+    }
+    (void)sc;
+    for (size_t k = 0; k < n; ++k) {
+        const node_joint_t *j = &joints[k];
+        const fja_hal_cia402_t *c = &j->cia;
+        const fja_app_telemetry_t *t = fja_app_telemetry(&j->app);
+        printf("node joint %u drive %u steps %llu syncs %u rpdos %u tpdo_bad %u cycles_invalid "
+               "%u emcys %u send_errors %u mode %d fault 0x%02X drive_fault %s\n",
+               (unsigned)j->node, (unsigned)c->cfg.node_id, (unsigned long long)j->steps,
+               (unsigned)c->syncs, (unsigned)c->rpdos, (unsigned)c->tpdo_bad,
+               (unsigned)c->cycles_invalid, (unsigned)c->emcys, (unsigned)c->send_errors,
+               (int)t->ctrl.mode, (unsigned)t->ctrl.fault,
+               fja_hal_cia402_fault_name(c->fault.cause));
+    }
+    printf("node ticks %llu late_ticks %llu frames %llu\n", (unsigned long long)ticks,
+           (unsigned long long)late_ticks, (unsigned long long)frames);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *iface = NULL;
@@ -140,6 +381,8 @@ int main(int argc, char **argv)
     uint32_t telemetry_div = 10u, cmd_timeout = 100u, timeout_ticks = 2u, prio = 80u;
     double duration_s = 0.0;
     const char *params_path = NULL;
+    drive_spec_t drives[MAX_JOINTS];
+    size_t n_drives = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -168,11 +411,16 @@ int main(int argc, char **argv)
             ok = cu_parse_u32(val, 1u, 99u, &prio);
         } else if (strcmp(a, "--params") == 0) {
             params_path = val;
+        } else if (strcmp(a, "--drive") == 0) {
+            ok = n_drives < MAX_JOINTS && parse_drive(val, &drives[n_drives]);
+            n_drives += ok ? 1u : 0u;
         } else {
             ok = false;
         }
         if (!ok) {
-            fprintf(stderr, "%s: bad or incomplete option '%s%s%s' (joint ids 1..63, distinct)\n",
+            fprintf(stderr,
+                    "%s: bad or incomplete option '%s%s%s' (joint ids 1..63, distinct; --drive "
+                    "cia402:IFACE:NODE, NODE 1..127)\n",
                     k_prog, a, val != NULL ? " " : "", val != NULL ? val : "");
             usage(stderr);
             return CU_EXIT_USAGE;
@@ -187,6 +435,24 @@ int main(int argc, char **argv)
     if (n_joints == 0u) {
         nodes[n_joints++] = 1u;
     }
+    if (n_drives != 0u && n_drives != n_joints) {
+        fprintf(stderr, "%s: %zu --drive for %zu joint(s): give one per --joint\n", k_prog,
+                n_drives, n_joints);
+        return CU_EXIT_USAGE;
+    }
+    for (size_t k = 0; k < n_drives; ++k) {
+        bool clash = strcmp(drives[k].iface, iface) == 0;
+        for (size_t m = 0; m < k; ++m) {
+            clash = clash || strcmp(drives[k].iface, drives[m].iface) == 0;
+        }
+        if (clash) {
+            fprintf(stderr,
+                    "%s: --drive cia402:%s:%u: each drive needs an interface of its own, not "
+                    "--iface's (SYNC 0x080 is a broadcast command there)\n",
+                    k_prog, drives[k].iface, (unsigned)drives[k].node);
+            return CU_EXIT_USAGE;
+        }
+    }
 
     static file_flash_t pfile;
     if (params_path != NULL &&
@@ -200,6 +466,13 @@ int main(int argc, char **argv)
         return rc;
     }
     const fja_hal_can_t bus = fja_hal_sc_port(&sc);
+    static fja_hal_sc_t drive_sc[MAX_JOINTS];
+    for (size_t k = 0; k < n_drives; ++k) {
+        rc = cu_open(&drive_sc[k], drives[k].iface, k_prog);
+        if (rc != 0) {
+            return rc;
+        }
+    }
     static node_joint_t joints[MAX_JOINTS];
     static fja_params_store_t stores[MAX_JOINTS];
     fja_app_cfg_t defaults;
@@ -226,7 +499,14 @@ int main(int argc, char **argv)
                        boot == FJA_PARAMS_BOOT_DEFAULTS_BLANK ? "blank" : "corrupt");
             }
         }
-        rc = node_joint_init(&joints[k], (uint8_t)node, &cfg, bus, fja_hal_sc_clock());
+        if (n_drives != 0u) {
+            fja_hal_cia402_cfg_t dcfg;
+            drive_cfg_default(&dcfg, drives[k].node);
+            rc = node_joint_init_cia402(&joints[k], (uint8_t)node, &cfg, bus, fja_hal_sc_clock(),
+                                        &dcfg, fja_hal_sc_port(&drive_sc[k]));
+        } else {
+            rc = node_joint_init(&joints[k], (uint8_t)node, &cfg, bus, fja_hal_sc_clock());
+        }
         if (rc == 0 && params_path != NULL) {
             rc = node_joint_use_params(&joints[k], &stores[k], (int)boot);
         }
@@ -249,6 +529,23 @@ int main(int argc, char **argv)
     printf("%s: %s, %zu joint(s):", k_prog, iface, n_joints);
     for (size_t k = 0; k < n_joints; ++k) {
         printf(" %u", (unsigned)nodes[k]);
+    }
+    if (n_drives != 0u) {
+        printf(", CiA 402 drives:");
+        for (size_t k = 0; k < n_drives; ++k) {
+            printf(" %s:%u", drives[k].iface, (unsigned)drives[k].node);
+        }
+        printf(", SYNC every %u us\n", (unsigned)TICK_US);
+        fflush(stdout);
+        rc = run_cia402(bus, &sc, drive_sc, joints, stores, &pfile, n_joints, duration_s);
+        for (size_t k = 0; k < n_drives; ++k) {
+            fja_hal_sc_close(&drive_sc[k]);
+        }
+        fja_hal_sc_close(&sc);
+        if (params_path != NULL) {
+            file_flash_close(&pfile);
+        }
+        return rc;
     }
     printf(", encoder deadline %u ticks\n", (unsigned)timeout_ticks);
     fflush(stdout);
