@@ -307,7 +307,8 @@ int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *fram
     }
     if (f.id == 0x180u + n || f.id == 0x280u + n) {
         if (d->phase != FJA_HAL_CIA402_RUNNING || !d->cycle_open) {
-            return FJA_HAL_CIA402_FRAME_TAKEN; /* outside a cycle: not this tick's sample */
+            d->tpdo_late++; /* outside a cycle: not this tick's sample */
+            return FJA_HAL_CIA402_FRAME_TAKEN;
         }
         if (f.id == 0x180u + n) {
             if (f.dlc != FJA_HAL_CIA402_TPDO1_DLC) {

@@ -82,6 +82,13 @@
  *   heartbeat reporting the drive not operational (NMT stop); a boot-up frame
  *   while running; a fault of the CiA 402 master (drive in fault, leaving
  *   operation enabled, a transition not made in time; fja_co_402_fault_t).
+ * When each acts: a TPDO missing or short, or a statusword out of operation
+ * enabled, invalidates that tick's reading and zeroes that tick's command;
+ * the drive in fault (or leaving operation enabled) latches on the tick its
+ * statusword shows it; an EMCY latches on arrival and the current is refused
+ * from the next set_current; a lost heartbeat latches heartbeat_consumer_ms
+ * after the last one (at the next step); NMT stop stops the TPDOs at once
+ * and latches at the drive's next heartbeat.
  *
  * Costs: every call is bounded (one frame conversion, a table step); no call
  * blocks; an instance belongs to one caller (the tick, or one thread).
@@ -240,6 +247,7 @@ typedef struct {
     bool nmt_ok;     /**< a heartbeat said operational since NMT start */
     /* counters */
     uint32_t syncs, rpdos, tpdo_bad, cycles_invalid, emcys, send_errors;
+    uint32_t tpdo_late; /**< TPDOs outside a cycle (after the reading was taken) */
     int last_send_rc;
 } fja_hal_cia402_t;
 

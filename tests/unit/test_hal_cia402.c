@@ -549,13 +549,10 @@ static void test_hal_cia402_drive_entering_fault_is_a_fault(void **state)
     g_drop_id = 0x080u + NODE;
     offer(CO_PFRAME(SDO_REQ, 0x2B, 0x01, 0x20, 0x00, 0x00, 0x50, 0x00, 0x00)); /* 0x2001 = 0x5000 */
     to_part(&g_out);
-    tick_t t = tick(0.2f, false);
+    /* the first cycle that shows it: reading invalid, zero sent, fault latched */
+    const tick_t t = tick(0.2f, false);
     assert_false(t.motor.valid); /* statusword no longer operation enabled */
-    int n = 0;
-    while (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_NONE && n < 5) {
-        t = tick(0.2f, false);
-        ++n;
-    }
+    assert_int_equal(g_p.last_permille, 0);
     const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_p);
     assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_DRIVE_STATE);
     assert_true(f.sm_fault == FJA_CO_402_FAULT_DRIVE);
