@@ -342,7 +342,7 @@ fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed
         const fja_hal_cia402_op_t *op = &d->ops[d->op];
         if (op->kind == OP_RESET_COMM) {
             d->op_ms += elapsed_ms;
-            if (d->op_ms > d->cfg.boot_timeout_ms) {
+            if (d->op_ms >= d->cfg.boot_timeout_ms) {
                 fail(d, FJA_HAL_CIA402_ERR_BOOT_TIMEOUT, 0u, 0u, FJA_OK);
             }
         } else if (op->kind == OP_CHECK || op->kind == OP_WRITE) {

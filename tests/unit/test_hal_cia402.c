@@ -323,7 +323,30 @@ static void test_hal_cia402_boot_up_missing_fails_in_time(void **state)
         ++ms;
     }
     assert_int_equal(fja_hal_cia402_error(&g_p).err, FJA_HAL_CIA402_ERR_BOOT_TIMEOUT);
-    assert_int_equal(ms, 100); /* the step that passes boot_timeout_ms */
+    assert_int_equal(ms + 1, 100); /* failed on the step that reaches boot_timeout_ms */
+}
+
+static void test_hal_cia402_sdo_without_answer_times_out_by_name(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    setup_with(&c);
+    g_drop_id = SDO_RSP;
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    pump();
+    int ms = 0;
+    while (fja_hal_cia402_step(&g_p, 1u) == FJA_HAL_CIA402_STARTING && ms < 1000) {
+        pump();
+        ++ms;
+    }
+    const fja_hal_cia402_error_t e = fja_hal_cia402_error(&g_p);
+    assert_int_equal(e.err, FJA_HAL_CIA402_ERR_SDO);
+    assert_int_equal(e.result, FJA_ERR_CO_TIMEOUT);
+    assert_int_equal(e.abort_code, FJA_CO_SDO_ABORT_TIMEOUT);
+    assert_int_equal(e.index, 0x1018);
+    assert_int_equal(e.subindex, 1);
+    assert_int_equal(ms + 1, 50); /* failed on the step that reaches sdo_timeout_ms */
 }
 
 static void test_hal_cia402_encoders_in_radians_with_signs_and_gear(void **state)
@@ -645,6 +668,7 @@ int main(void)
         cmocka_unit_test(test_hal_cia402_refuses_another_rated_torque),
         cmocka_unit_test(test_hal_cia402_reports_an_sdo_abort_by_name),
         cmocka_unit_test(test_hal_cia402_boot_up_missing_fails_in_time),
+        cmocka_unit_test(test_hal_cia402_sdo_without_answer_times_out_by_name),
         cmocka_unit_test(test_hal_cia402_encoders_in_radians_with_signs_and_gear),
         cmocka_unit_test(test_hal_cia402_command_reaches_the_drive_one_sync_later),
         cmocka_unit_test(test_hal_cia402_fractional_command_is_exact_on_average_at_the_drive),
