@@ -82,14 +82,19 @@ typedef enum {
 /** The controller fault bit (STATUS byte 2) that cause latches; 0 for none. */
 static inline uint32_t fja_fault_bit(fja_fault_t cause)
 {
-    /* Several causes share a bit (the encoder causes are SENSOR): a table,
-     * indexed by the code, rather than a switch of identical branches. */
-    static const uint32_t bits[FJA_FAULT_COUNT_] = {
-#define FJA_FAULT_X_(name, code, bit, str, value) [code] = (uint32_t)(bit),
+    /* Several causes share a bit (the encoder causes are SENSOR): the
+     * table's rows make identical branches by design. */
+    // NOLINTBEGIN(bugprone-branch-clone)
+    switch (cause) {
+#define FJA_FAULT_X_(name, code, bit, str, value) \
+    case FJA_FAULT_##name:                        \
+        return (uint32_t)(bit);
         FJA_FAULT_LIST(FJA_FAULT_X_)
 #undef FJA_FAULT_X_
-    };
-    return (uint32_t)cause < (uint32_t)FJA_FAULT_COUNT_ ? bits[cause] : 0u;
+    default:
+        return 0u;
+    }
+    // NOLINTEND(bugprone-branch-clone)
 }
 
 /** The cause's name ("watchdog"), as the fault_count.<name> parameters spell it; "unknown"
