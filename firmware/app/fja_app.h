@@ -417,13 +417,15 @@ typedef struct {
     int save_result;
 } fja_app_params_link_t;
 
-/** An identification (started and ended by fja_app_cmd.c, stepped by fja_app.c). */
+/** An identification (started and ended by fja_app_cmd.c, stepped by fja_app.c);
+ *  it shares its memory with a calibration run (fja_app_t). */
 typedef struct {
     fja_ident_cfg_t cfg; /**< the running identification's configuration */
     fja_ident_t gen;     /**< its generator (points at cfg) */
 } fja_app_ident_run_t;
 
-/** A joint-encoder calibration run (fja_app_cal.c). */
+/** A joint-encoder calibration run (fja_app_cal.c); its accepted fit is kept
+ *  aside (fja_app_t.cal_result), since the run's memory is shared. */
 typedef struct {
     float theta0_rad;    /**< set point at the start */
     float step_rad;      /**< set-point travel per tick, signed */
@@ -432,7 +434,6 @@ typedef struct {
     uint32_t meas_start; /**<   ends, the ramp ends */
     uint32_t meas_end;
     uint32_t ramp_end;
-    fja_cal_cfg_t result; /**< the last accepted fit */
     fja_cal_acc_t acc;    /**< the run's measurement */
 } fja_app_cal_run_t;
 
@@ -456,11 +457,18 @@ typedef struct {
     fja_app_sup_t sup;
     fja_app_cmd_state_t cmd;
     fja_app_params_link_t params;
-    fja_app_ident_run_t ident;
     fja_app_telemetry_t tel; /**< each part fills its own fields */
     /* Last, the large parts: the fields above stay within the short load
      * offsets of the target (VLDR reaches 1020 bytes). */
-    fja_app_cal_run_t cal;
+    fja_cal_cfg_t cal_result; /**< the last accepted calibration fit (fja_app_cal.c) */
+    /* An identification and a calibration run never run together: each
+     * start requires the other idle (fja_app_armed) and the state field of
+     * each (tel.ident_state, tel.cal_state) says which one the memory
+     * holds; neither run's memory is read after its run ends. */
+    union {
+        fja_app_ident_run_t ident;
+        fja_app_cal_run_t cal;
+    };
     fja_cal_t joint_cal; /**< the joint encoder's correction table (cfg.joint_cal) */
     fja_app_io_t io;
 } fja_app_t;

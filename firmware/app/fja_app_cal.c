@@ -56,7 +56,7 @@ int fja_app_cal_result(const fja_app_t *app, fja_cal_cfg_t *out)
     if (app->tel.cal_state != FJA_CAL_DONE) {
         return FJA_ERR_STATE;
     }
-    *out = app->cal.result;
+    *out = app->cal_result;
     return FJA_OK;
 }
 
@@ -185,7 +185,7 @@ void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out)
     const fja_cal_state_t st = fja_cal_acc_fit(&app->cal.acc, &c, &rms);
     app->tel.cal_residual_counts = rms;
     if (st == FJA_CAL_DONE) {
-        app->cal.result = c;
+        app->cal_result = c;
         if (app->params.staged != NULL && !app->params.save_pending) {
             app->params.staged->joint_cal = c;
             app->tel.cal_staged = true;

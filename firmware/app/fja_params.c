@@ -12,6 +12,9 @@
 
 #define PAYLOAD_BYTES ((size_t)4u * FJA_PARAMS_COUNT)
 
+/* Bytes read back at a time after programming a record. */
+#define FJA_PARAMS_READBACK 32u
+
 typedef enum { P_F32, P_U8, P_U16, P_I8, P_I32, P_MOD, P_BOOL } ptype_t;
 
 typedef struct {
@@ -201,11 +204,11 @@ _Static_assert(FJA_PARAMS_V1_COUNT <= FJA_PARAMS_V2_COUNT &&
                    FJA_PARAMS_V2_COUNT <= FJA_PARAMS_COUNT,
                "each older version is a prefix");
 
-int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq)
+/* The decode proper, straight into *cfg: on error *cfg holds a partial
+ * result, so only callers that overwrite it then (or discard it) use it.
+ * One configuration on the stack fewer than a decode into a copy. */
+static int decode_into(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq)
 {
-    if (buf == NULL || cfg == NULL || seq == NULL) {
-        return FJA_ERR_NULL;
-    }
     if (len < FJA_PARAMS_HEADER || get_u32(&buf[0]) != FJA_PARAMS_MAGIC) {
         return FJA_ERR_PARAMS_FORMAT;
     }
@@ -229,20 +232,34 @@ int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32
     if (crc != get_u32(&buf[12])) {
         return FJA_ERR_PARAMS_FORMAT;
     }
-    fja_app_cfg_t c;
-    fja_app_cfg_default(&c); /* padding and anything not in the table or the version */
+    fja_app_cfg_default(cfg); /* padding and anything not in the table or the version */
     for (size_t i = 0; i < count; ++i) {
-        if (!field_set(&c, &table[i], get_u32(&buf[FJA_PARAMS_HEADER + 4u * i]))) {
+        if (!field_set(cfg, &table[i], get_u32(&buf[FJA_PARAMS_HEADER + 4u * i]))) {
             return FJA_ERR_RANGE;
         }
     }
     /* The values must be a configuration the application accepts. */
-    const int err = fja_app_check_cfg(&c);
+    const int err = fja_app_check_cfg(cfg);
+    if (err != FJA_OK) {
+        return err;
+    }
+    *seq = get_u32(&buf[8]);
+    return FJA_OK;
+}
+
+int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq)
+{
+    if (buf == NULL || cfg == NULL || seq == NULL) {
+        return FJA_ERR_NULL;
+    }
+    fja_app_cfg_t c; /* *cfg and *seq are written only when the record is valid */
+    uint32_t s = 0u;
+    const int err = decode_into(buf, len, &c, &s);
     if (err != FJA_OK) {
         return err;
     }
     *cfg = c;
-    *seq = get_u32(&buf[8]);
+    *seq = s;
     return FJA_OK;
 }
 
@@ -263,7 +280,8 @@ int fja_params_store_init(fja_params_store_t *st, fja_hal_flash_t flash, uint32_
     return FJA_OK;
 }
 
-/* Read a page's record; 0 (valid), 1 (blank), 2 (corrupt). */
+/* Read a page's record; 0 (valid), 1 (blank), 2 (corrupt: *cfg then holds
+ * anything, and fja_params_load overwrites it or sets it aside). */
 static int read_page(const fja_params_store_t *st, uint32_t page, fja_app_cfg_t *cfg, uint32_t *seq)
 {
     uint8_t rec[FJA_PARAMS_RECORD];
@@ -277,16 +295,16 @@ static int read_page(const fja_params_store_t *st, uint32_t page, fja_app_cfg_t 
     if (blank) {
         return 1;
     }
-    return fja_params_decode(rec, sizeof rec, cfg, seq) == FJA_OK ? 0 : 2;
+    return decode_into(rec, sizeof rec, cfg, seq) == FJA_OK ? 0 : 2;
 }
 
 fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg)
 {
-    /* Page A decodes straight into *cfg (a decode writes it only when the
-     * record is valid); page B into one copy aside, taken when it is the
-     * newer.  One configuration on the stack, not two: this runs at boot
-     * under a controller's trial initialisation per record (the thread
-     * stack's deepest path). */
+    /* Page A decodes straight into *cfg (which every outcome below
+     * overwrites unless that record is valid); page B into one copy aside,
+     * taken when it is the newer.  One configuration on the stack, not
+     * two: this runs at boot under a controller's trial initialisation per
+     * record. */
     fja_app_cfg_t cb;
     uint32_t sa = 0u;
     uint32_t sb = 0u;
@@ -318,9 +336,9 @@ FJA_NOINLINE int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cf
     }
     uint8_t rec[FJA_PARAMS_RECORD];
     (void)fja_params_encode(cfg, st->seq + 1u, rec, sizeof rec);
-    fja_app_cfg_t check;
-    uint32_t seq;
-    const int err = fja_params_decode(rec, sizeof rec, &check, &seq);
+    fja_app_cfg_t check; /* the record as the boot will read it, discarded */
+    uint32_t seq = 0u;
+    const int err = decode_into(rec, sizeof rec, &check, &seq);
     if (err != FJA_OK) {
         return err; /* a configuration the device would refuse at boot */
     }
@@ -330,10 +348,14 @@ FJA_NOINLINE int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cf
         f->api->program(f->ctx, target, 0u, rec, sizeof rec) != FJA_OK) {
         return FJA_ERR_PARAMS_FLASH;
     }
-    uint8_t back[FJA_PARAMS_RECORD];
-    if (f->api->read(f->ctx, target, 0u, back, sizeof back) != FJA_OK ||
-        memcmp(back, rec, sizeof rec) != 0) {
-        return FJA_ERR_PARAMS_FLASH;
+    /* Read back and compare in pieces (not a second record on the stack). */
+    uint8_t back[FJA_PARAMS_READBACK];
+    for (uint32_t at = 0u; at < (uint32_t)sizeof rec; at += (uint32_t)sizeof back) {
+        const uint32_t rest = (uint32_t)sizeof rec - at;
+        const uint32_t n = rest < (uint32_t)sizeof back ? rest : (uint32_t)sizeof back;
+        if (f->api->read(f->ctx, target, at, back, n) != FJA_OK || memcmp(back, &rec[at], n) != 0) {
+            return FJA_ERR_PARAMS_FLASH;
+        }
     }
     st->seq = seq;
     st->newest_page = (int32_t)target;

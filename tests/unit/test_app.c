@@ -1448,6 +1448,49 @@ static void test_app_ident_ends_by_itself_and_returns_to_zero_current(void **sta
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_ZERO_TORQUE);
 }
 
+/* An identification and a calibration run share the instance's memory:
+ * neither starts while the other runs, and the refusal leaves the running
+ * one as it was (the generator's current follows its reference on). */
+static void test_app_ident_and_cal_never_run_together(void **state)
+{
+    (void)state;
+    tick_at(1000u, 40u);
+    const fja_cmd_t c = ident_prbs(1.0f);
+    command_ok(c);
+    static fja_ident_t ref;
+    static fja_ident_cfg_t ref_cfg;
+    ident_reference(&ref, &ref_cfg, &c);
+    for (uint32_t n = 0; n < 20u; ++n) {
+        if (n == 10u) {
+            assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+                             FJA_ERR_STATE);
+            assert_int_equal(start_cal(0.0f, 0u), FJA_ERR_STATE);
+            assert_int_equal(tel()->cal_state, FJA_CAL_IDLE);
+            assert_int_equal(fja_ctrl_mode(fja_app_ctrl(&app)), FJA_MODE_DISABLED);
+        }
+        ticks(1u);
+        assert_true(tel()->ident_current_a == fja_ident_step(&ref));
+    }
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_RUNNING);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_STOP_IDENT});
+    /* The other way round: a calibration runs, START_IDENT is refused. */
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_OK);
+    assert_int_equal(start_cal(0.5f, 1u), FJA_OK);
+    ticks(10u);
+    const float sp = fja_app_setpoint(&app)->imp_setpoint_rad;
+    const uint32_t length = tel()->cal_length_ticks;
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
+                     FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &c), FJA_ERR_STATE);
+    assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
+    assert_int_equal(tel()->cal_state, FJA_CAL_RUNNING);
+    assert_int_equal(tel()->cal_length_ticks, length);
+    assert_true(fja_app_setpoint(&app)->imp_setpoint_rad == sp);
+    ticks(1u);
+    assert_int_equal(tel()->cal_tick, 11u);
+    assert_false(tel()->ident_logged);
+}
+
 static void test_app_ident_sends_one_log_frame_per_tick_with_counts_and_current(void **state)
 {
     (void)state;
@@ -1769,6 +1812,7 @@ int main(void)
         T(test_app_cal_is_armed_like_identification),
         T(test_app_cal_of_a_joint_that_does_not_turn_is_refused),
         T(test_app_cal_aborts_on_a_fault),
+        T(test_app_ident_and_cal_never_run_together),
         T(test_app_init_checks_the_joint_calibration),
         T(test_app_rejects_bad_commands_with_state_unchanged),
         T(test_app_refuses_to_leave_disabled_while_a_fault_is_latched),

@@ -20,11 +20,15 @@
  */
 ENTRY(Reset_Handler)
 
-/* 4 KiB less 64 B: the thread's static bound with both CAN interrupts
- * nested on it is 3728 B (build.arm_stack), and the 64 B keep .data, .bss
- * and the stack within the 8 KiB RAM target with the declared current
- * lag's state. */
-FJA_STACK_SIZE = 4K - 64;
+/* The main stack, sized from its static bound (cost_report.py, checked by
+ * build.arm_stack): the thread's deepest path, the boot's parameter load
+ * (2672 B; the tick is not started yet, and a parameter save masks it),
+ * with both CAN interrupts nested on it (544 B), is 3216 B.  The reserve
+ * is that and a margin of 368 B (11 %), for a compiler or a change that
+ * deepens a frame before the check is run.  The tick's path with both
+ * CAN interrupts nested on it (1108 B), on the idle loop's frames, stays
+ * well below that. */
+FJA_STACK_SIZE = 3584;
 
 MEMORY
 {
