@@ -18,6 +18,7 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
+#include "fja_compiler.h"
 #include "fja_math.h"
 
 /* It owns app->cal and the calibration fields of app->tel, and sets the
@@ -65,7 +66,9 @@ static uint32_t ticks_of(float t_s, float period_s)
     return (uint32_t)(t_s / period_s + 0.5f);
 }
 
-int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
+/* Out of line: a rare command, whose set point would otherwise sit in the
+ * control interrupt's frame on every tick. */
+FJA_NOINLINE int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd)
 {
     const fja_app_cfg_t *cfg = app->cfg;
     if (!fja_app_armed(app)) {
@@ -181,13 +184,13 @@ void fja_app_cal_after_ctrl(fja_app_t *app, const fja_ctrl_out_t *out)
     }
     /* The last tick: fit (a few thousand operations, once), DISABLED. */
     float rms = 0.0f;
-    fja_cal_cfg_t c;
-    const fja_cal_state_t st = fja_cal_acc_fit(&app->cal.acc, &c, &rms);
+    /* The fit writes the result only when it accepts it (no copy of it in
+     * the control interrupt's frame). */
+    const fja_cal_state_t st = fja_cal_acc_fit(&app->cal.acc, &app->cal_result, &rms);
     app->tel.cal_residual_counts = rms;
     if (st == FJA_CAL_DONE) {
-        app->cal_result = c;
         if (app->params.staged != NULL && !app->params.save_pending) {
-            app->params.staged->joint_cal = c;
+            app->params.staged->joint_cal = app->cal_result;
             app->tel.cal_staged = true;
         }
     }

@@ -12,6 +12,7 @@
 
 #include "fja_app.h"
 #include "fja_app_internal.h"
+#include "fja_compiler.h"
 #include "fja_can_proto.h"
 #include "fja_params.h"
 
@@ -80,7 +81,9 @@ bool fja_app_armed(const fja_app_t *app)
            moved >= -FJA_APP_ARM_STILL_COUNTS;
 }
 
-static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
+/* Out of line: a rare command, whose generator configuration would
+ * otherwise sit in the control interrupt's frame on every tick. */
+FJA_NOINLINE static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
 {
     if (!fja_app_armed(app)) {
         return FJA_ERR_STATE;
@@ -215,6 +218,29 @@ static bool finite_imp(const fja_cmd_t *cmd)
            isfinite(cmd->imp_damping_nms) && isfinite(cmd->imp_tau_offset_nm);
 }
 
+/* SET_IMPEDANCE: the new set point is formed aside and kept only when the
+ * controller takes it.  Out of line, so that the copy has its own frame
+ * rather than a slot in the control interrupt's on every tick. */
+FJA_NOINLINE static int set_impedance(fja_app_t *app, const fja_cmd_t *cmd)
+{
+    if (!finite_imp(cmd)) {
+        return FJA_ERR_NONFINITE;
+    }
+    if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f) {
+        return FJA_ERR_RANGE;
+    }
+    fja_ctrl_setpoint_t sp = app->cmd.sp;
+    sp.imp_setpoint_rad = cmd->imp_setpoint_rad;
+    sp.imp_stiffness_nm_rad = cmd->imp_stiffness_nm_rad;
+    sp.imp_damping_nms = cmd->imp_damping_nms;
+    sp.imp_tau_offset_nm = cmd->imp_tau_offset_nm;
+    const int err = fja_ctrl_set_setpoint(&app->ctrl, &sp);
+    if (err == FJA_OK) {
+        app->cmd.sp = sp;
+    }
+    return err;
+}
+
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
 {
     if (app == NULL || cmd == NULL) {
@@ -226,7 +252,6 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     /* Validate here as well as in the controller: the application promises
      * "state unchanged on error" whatever the controller does. */
     int err;
-    fja_ctrl_setpoint_t sp;
     switch (cmd->kind) {
     case FJA_CMD_SET_MODE:
         if ((unsigned)cmd->mode >= (unsigned)FJA_MODE_COUNT_) {
@@ -255,18 +280,7 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
         }
         break;
     case FJA_CMD_SET_IMPEDANCE:
-        if (!finite_imp(cmd)) {
-            return FJA_ERR_NONFINITE;
-        }
-        if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f) {
-            return FJA_ERR_RANGE;
-        }
-        sp = app->cmd.sp;
-        sp.imp_setpoint_rad = cmd->imp_setpoint_rad;
-        sp.imp_stiffness_nm_rad = cmd->imp_stiffness_nm_rad;
-        sp.imp_damping_nms = cmd->imp_damping_nms;
-        sp.imp_tau_offset_nm = cmd->imp_tau_offset_nm;
-        err = fja_ctrl_set_setpoint(&app->ctrl, &sp);
+        err = set_impedance(app, cmd);
         break;
     case FJA_CMD_CLEAR_FAULT:
         err = fja_ctrl_clear_fault(&app->ctrl);
@@ -311,9 +325,6 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     }
     if (err != FJA_OK) {
         return err;
-    }
-    if (cmd->kind == FJA_CMD_SET_IMPEDANCE) {
-        app->cmd.sp = sp;
     }
     app->cmd.since_command = 0u;
     return FJA_OK;
@@ -411,11 +422,7 @@ void fja_app_cmd_tick(fja_app_t *app, const fja_hal_can_frame_t *rx, uint32_t n)
         cs->since_command++;
     }
     for (uint32_t i = 0; i < n; ++i) {
-        /* Decoded from a copy on the stack, which nothing else can reach:
-         * the compiler then keeps the decoded command in registers rather
-         * than ordering its stores against reads of the instance. */
-        const fja_hal_can_frame_t f = rx[i];
-        handle_frame(app, &f);
+        handle_frame(app, &rx[i]);
     }
     /* The mode of the last tick's output: one tick late, which a timeout of
      * many ticks does not notice, and it leaves the controller opaque. */

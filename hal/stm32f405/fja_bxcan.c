@@ -5,6 +5,15 @@
 #include "fja_bxcan.h"
 
 #include <stddef.h>
+#include <string.h>
+
+/* The mailbox data registers hold data[0] in their low byte: on the
+ * Cortex-M4 (little-endian) a frame's data bytes are those registers'
+ * memory image, moved by one word access each (memcpy; the core allows
+ * unaligned word accesses), not assembled byte by byte. */
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "fja_bxcan.c: the data registers are copied as little-endian words"
+#endif
 
 #define TQ_MIN  8u
 #define TQ_MAX  25u
@@ -193,10 +202,8 @@ void fja_bxcan_rx_isr(fja_bxcan_t *c)
         f.id = f.extended ? (ir >> STM32_CAN_IR_EXID_SHIFT) & 0x1FFFFFFFu
                           : (ir >> STM32_CAN_IR_STID_SHIFT) & 0x7FFu;
         f.dlc = (uint8_t)(dt & 0xFu);
-        for (unsigned i = 0u; i < 4u; i++) {
-            f.data[i] = (uint8_t)(lo >> (8u * i));
-            f.data[4u + i] = (uint8_t)(hi >> (8u * i));
-        }
+        memcpy(&f.data[0], &lo, sizeof lo);
+        memcpy(&f.data[4], &hi, sizeof hi);
         (void)fja_can_ring_push(&c->rx, &f); /* a full ring counts the loss */
     }
     if ((r->RF0R & STM32_CAN_RFR_FOVR) != 0u) {
@@ -238,11 +245,9 @@ static int can_send(void *ctx, const fja_hal_can_frame_t *f)
         return FJA_ERR_HAL_IO;
     }
     stm32_can_txmb_t *m = &r->TX[mb];
-    uint32_t lo = 0u, hi = 0u;
-    for (unsigned i = 0u; i < 4u; i++) {
-        lo |= (uint32_t)f->data[i] << (8u * i);
-        hi |= (uint32_t)f->data[4u + i] << (8u * i);
-    }
+    uint32_t lo, hi;
+    memcpy(&lo, &f->data[0], sizeof lo);
+    memcpy(&hi, &f->data[4], sizeof hi);
     m->TDTR = f->dlc;
     m->TDLR = lo;
     m->TDHR = hi;

@@ -77,14 +77,16 @@ static void pin(stm32_gpio_t *port, uint8_t n, bool high)
     port->BSRR = high ? (1u << n) : (1u << (n + 16u));
 }
 
-/* One 16-bit frame; false when the peripheral does not answer in time. */
-static bool spi_frame(const fja_stm32_sense_t *s, uint16_t out, uint16_t *in)
+/* One 16-bit frame: the word received, or -1 when the peripheral does not
+ * answer in time (a value, not a store through a pointer: the caller then
+ * keeps no answer on its stack). */
+static int32_t spi_frame(const fja_stm32_sense_t *s, uint16_t out)
 {
     stm32_spi_t *spi = s->cfg.spi;
     uint32_t i = 0u;
     while ((spi->SR & STM32_SPI_SR_TXE) == 0u) {
         if (++i > s->cfg.spi_wait_loops) {
-            return false;
+            return -1;
         }
         hook(s);
     }
@@ -93,12 +95,11 @@ static bool spi_frame(const fja_stm32_sense_t *s, uint16_t out, uint16_t *in)
     i = 0u;
     while ((spi->SR & STM32_SPI_SR_RXNE) == 0u) {
         if (++i > s->cfg.spi_wait_loops) {
-            return false;
+            return -1;
         }
         hook(s);
     }
-    *in = (uint16_t)spi->DR;
-    return true;
+    return (int32_t)(uint16_t)spi->DR;
 }
 
 static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
@@ -108,14 +109,16 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
 
     /* Joint: two frames, chip select released between them (t_CSn >= 350 ns:
      * the GPIO writes and the SR polls take longer). */
-    uint16_t ignored = 0u, answer = 0u;
+    uint16_t answer = 0u;
     pin(s->cfg.cs_port, s->cfg.cs_pin, false);
-    bool ok = spi_frame(s, FJA_AS5047P_CMD_READ_ANGLE, &ignored);
+    bool ok = spi_frame(s, FJA_AS5047P_CMD_READ_ANGLE) >= 0; /* its answer is the last command's */
     pin(s->cfg.cs_port, s->cfg.cs_pin, true);
     if (ok) {
         pin(s->cfg.cs_port, s->cfg.cs_pin, false);
-        ok = spi_frame(s, FJA_AS5047P_CMD_NOP, &answer);
+        const int32_t w = spi_frame(s, FJA_AS5047P_CMD_NOP);
         pin(s->cfg.cs_port, s->cfg.cs_pin, true);
+        ok = w >= 0;
+        answer = ok ? (uint16_t)w : 0u;
     }
 
     /* Motor: counter sampled right after the joint's first frame. */
