@@ -334,11 +334,12 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
 
 static void reject_frame(fja_app_t *app, const fja_hal_can_frame_t *f, int err, int app_err)
 {
+    const fja_can_reason_t reason = fja_can_reason_of(err);
     app->tel.can_rx_rejected++;
-    app->tel.last_reject_reason = fja_can_reason_of(err);
+    app->tel.last_reject_reason = reason;
     app->tel.last_reject_app_err = app_err;
     const fja_can_error_info_t e = {
-        .reason = (int8_t)fja_can_reason_of(err),
+        .reason = (int8_t)reason,
         .function = fja_can_function_of(f),
         .app_err = (int8_t)app_err,
         .reject_count = (uint8_t)(app->tel.can_rx_rejected & 0xFFu),
