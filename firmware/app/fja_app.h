@@ -434,7 +434,7 @@ typedef struct {
     uint32_t meas_start; /**<   ends, the ramp ends */
     uint32_t meas_end;
     uint32_t ramp_end;
-    fja_cal_acc_t acc;    /**< the run's measurement */
+    fja_cal_acc_t acc; /**< the run's measurement */
 } fja_app_cal_run_t;
 
 /** The tick's CAN frames (fja_app.c): taken at its start, queued to send at its end. */

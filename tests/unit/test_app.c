@@ -1479,8 +1479,7 @@ static void test_app_ident_and_cal_never_run_together(void **state)
     ticks(10u);
     const float sp = fja_app_setpoint(&app)->imp_setpoint_rad;
     const uint32_t length = tel()->cal_length_ticks;
-    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}),
-                     FJA_ERR_STATE);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_ARM_IDENT}), FJA_ERR_STATE);
     assert_int_equal(fja_app_command(&app, &c), FJA_ERR_STATE);
     assert_int_equal(tel()->ident_state, FJA_APP_IDENT_STOPPED);
     assert_int_equal(tel()->cal_state, FJA_CAL_RUNNING);
