@@ -53,7 +53,10 @@ static inline bool numerator(const fja_defl_t *d, const fja_enc_t *motor, const 
     const int64_t ch = fja_enc_count(joint);
     /* |2 c + 1| <= 2^31 + 1 times a multiplier <= 2^31: within int64 */
     const int64_t lim = INT64_C(1) << 30;
-    if (!d->exact || cm >= lim || cm <= -lim || ch >= lim || ch <= -lim) {
+    /* -lim < c < lim, as one unsigned comparison per count */
+    const uint64_t span = (uint64_t)(2 * lim - 1);
+    if (!d->exact || (uint64_t)cm + (uint64_t)(lim - 1) >= span ||
+        (uint64_t)ch + (uint64_t)(lim - 1) >= span) {
         return false;
     }
     *num = (2 * cm + 1) * d->mult_m - (2 * ch + 1) * d->mult_h;

@@ -67,7 +67,9 @@ static int64_t wrap_delta(uint64_t a, uint64_t b, uint64_t m)
  * rounding), still without a library call. */
 float fja_enc_count_to_float(int64_t v)
 {
-    if (v >= INT32_MIN && v <= INT32_MAX) {
+    /* v in [INT32_MIN, INT32_MAX] as one unsigned comparison (one word
+     * test on the target rather than two signed 64-bit ones). */
+    if ((uint64_t)v + UINT64_C(0x80000000) <= UINT64_C(0xFFFFFFFF)) {
         return (float)(int32_t)v;
     }
     const int32_t hi = (int32_t)(v / 4294967296LL - (v % 4294967296LL < 0 ? 1 : 0));

@@ -119,6 +119,41 @@ static void test_defl_falls_back_to_the_motor_angle(void **state)
     assert_true(fja_defl_motor_angle(&d, &m, &j) == fja_enc_angle_rad(&m));
 }
 
+/* The exact path holds while both counts lie strictly within +-2^30 (the
+ * numerator then fits int64); at 2^30 either way it is refused. */
+static void test_defl_numerator_refuses_counts_from_2_30_on(void **state)
+{
+    (void)state;
+    fja_defl_t d;
+    fja_defl_init(&d, &MOTOR, &JOINT);
+    const fja_enc_t j = at(&JOINT, 0u);
+    const uint32_t lim = 1u << 30;
+    const struct {
+        uint32_t raw;
+        int64_t count;
+        bool ok;
+    } cases[] = {
+        {lim - 1u, (int64_t)lim - 1, true},
+        {lim, (int64_t)lim, false},
+        {0u - (lim - 1u), -((int64_t)lim - 1), true},
+        {0u - lim, -(int64_t)lim, false},
+    };
+    for (size_t i = 0u; i < sizeof cases / sizeof cases[0]; i++) {
+        const fja_enc_t m = at(&MOTOR, cases[i].raw);
+        assert_true(fja_enc_count(&m) == cases[i].count);
+        int64_t num = 0;
+        assert_int_equal(fja_defl_numerator(&d, &m, &j, &num), cases[i].ok);
+        if (cases[i].ok) {
+            assert_true(num == (2 * cases[i].count + 1) * d.mult_m - d.mult_h);
+        }
+        /* the same limit on the joint's count (a joint at the motor's
+         * count, with the motor at zero) */
+        int64_t num2 = 0;
+        const fja_enc_t m0 = at(&MOTOR, 0u);
+        assert_int_equal(fja_defl_numerator(&d, &m0, &m, &num2), cases[i].ok);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -127,6 +162,7 @@ int main(void)
         cmocka_unit_test(test_defl_follows_the_directions),
         cmocka_unit_test(test_defl_is_exact_with_a_24_bit_joint_encoder),
         cmocka_unit_test(test_defl_falls_back_to_the_motor_angle),
+        cmocka_unit_test(test_defl_numerator_refuses_counts_from_2_30_on),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
