@@ -354,6 +354,9 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
 
     /* 3. Commands: the frames read at the start, the watchdog. */
     fja_app_cmd_tick(app, app->io.rx, app->io.rx_count);
+    /* After the commands: a CLEAR_FAULT in this tick does not hold while
+     * another device sends this node's frames. */
+    fja_app_sup_conflict(app);
 
     /* 4. Control, on the last good angles when a reading is bad. */
     const bool cal_tick = (tel->cal_state == FJA_CAL_RUNNING); /* no call when none runs */

@@ -75,7 +75,9 @@
  *   - the controller's own faults (DEFLECTION, VELOCITY, SENSOR) and a
  *     non-finite command become causes with their codes;
  *   - a failed current write latches CURRENT_WRITE;
- *   - fja_app_params_status: booting on defaults latches PARAMS.
+ *   - fja_app_params_status: booting on defaults latches PARAMS;
+ *   - fja_app_node_conflict: another device sending this node's frames
+ *     latches NODE_CONFLICT on the next step.
  * How the default bounds were chosen: docs/safety.md.
  *
  * CAN (step 3).  A frame for another node is ordinary bus traffic: dropped
@@ -374,8 +376,8 @@ struct fja_params_store;
  * FAULT frame per cause but PARAMS (each cause is checked at one point of
  * the tick, so it latches at most once in it; PARAMS is latched by
  * fja_app_params_status, which sends its frame at once), one reply per
- * received frame, IDENT_LOG, the PARAM_SAVE answer and STATUS: 19 frames,
- * 304 B of the instance.
+ * received frame, IDENT_LOG, the PARAM_SAVE answer and STATUS: 20 frames,
+ * 320 B of the instance.
  */
 #define FJA_APP_OUTBOX_FRAMES ((uint32_t)FJA_FAULT_COUNT_ - 2u + FJA_APP_MAX_RX_PER_TICK + 3u)
 
@@ -396,6 +398,8 @@ typedef struct {
     float motor_rate_rad_s; /**< motor speed from the last two good ticks (FAULT value) */
     uint32_t period_us;     /**< the tick, for the deadline check */
     uint16_t dob_settle;    /**< consecutive ticks with both readings good (saturates) */
+    bool conflict_seen;     /**< fja_app_node_conflict since the last step */
+    uint32_t conflict_id;   /**< its identifier */
 } fja_app_sup_t;
 
 /** Command state (fja_app_cmd.c; fja_app_cal.c sets the set point of its run). */
@@ -532,6 +536,16 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
  * first step.
  */
 void fja_app_params_status(fja_app_t *app, fja_hal_t *hal, int boot);
+
+/**
+ * Evidence, found outside the application, that another device transmits
+ * this node's frames: a data frame on identifier id that this node did not
+ * send.  The next fja_app_step latches FJA_FAULT_NODE_CONFLICT (value: id;
+ * zero current, fault output on).  The caller reports it before every step
+ * while the evidence lasts, so a CLEAR_FAULT holds only once it has stopped
+ * (the cause latches again on the next step).
+ */
+void fja_app_node_conflict(fja_app_t *app, uint32_t id);
 
 /**
  * Give the application its parameter store and a configuration to stage

@@ -108,6 +108,9 @@ void fja_app_sup_timing(fja_app_t *app, uint64_t now_us);
  */
 void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st);
 
+/** Latch NODE_CONFLICT when fja_app_node_conflict reported one since the last step. */
+void fja_app_sup_conflict(fja_app_t *app);
+
 /** Encoder faults, then the joint-jump and deflection-rate bounds. */
 void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool joint_ok);
 

@@ -99,6 +99,22 @@ void fja_app_sup_timing(fja_app_t *app, uint64_t now_us)
     sup->have_time = true;
 }
 
+void fja_app_node_conflict(fja_app_t *app, uint32_t id)
+{
+    if (app != NULL) {
+        app->sup.conflict_seen = true;
+        app->sup.conflict_id = id;
+    }
+}
+
+void fja_app_sup_conflict(fja_app_t *app)
+{
+    if (app->sup.conflict_seen) {
+        app->sup.conflict_seen = false;
+        fja_app_trip(app, FJA_FAULT_NODE_CONFLICT, (float)app->sup.conflict_id);
+    }
+}
+
 void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st)
 {
     if (st == NULL) {

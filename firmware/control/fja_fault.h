@@ -58,7 +58,8 @@ enum {
     X(DEADLINE, 10, FJA_FAULT_BIT_EXTERNAL, "deadline", "last tick interval, us")              \
     X(CURRENT_WRITE, 11, FJA_FAULT_BIT_EXTERNAL, "current_write", "the HAL's fja_err_t")       \
     X(BUS_OFF, 12, FJA_FAULT_BIT_EXTERNAL, "bus_off", "transmit error counter")                \
-    X(PARAMS, 13, FJA_FAULT_BIT_EXTERNAL, "params", "fja_params_boot_t")
+    X(PARAMS, 13, FJA_FAULT_BIT_EXTERNAL, "params", "fja_params_boot_t")                       \
+    X(NODE_CONFLICT, 14, FJA_FAULT_BIT_EXTERNAL, "node_conflict", "the identifier")
 
 /**
  * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own

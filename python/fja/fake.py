@@ -400,7 +400,7 @@ class FakeJoint:
     def _param(self, name: str, f: Dict[str, float]) -> int:
         if name == "PARAM_READ":
             i = int(f["index"])
-            if P.INDEX_FAULT_COUNT < i < P.INDEX_FAULT_COUNT + 14:
+            if i - P.INDEX_FAULT_COUNT in self.fault_count:  # one per FaultCause
                 v = self.fault_count[i - P.INDEX_FAULT_COUNT]
             elif i == P.INDEX_FAULT_COUNT:
                 v = 0  # FJA_APP_FAULT_NONE's counter

@@ -76,6 +76,7 @@ class FaultCause(enum.IntEnum):
     CURRENT_WRITE = 11
     BUS_OFF = 12
     PARAMS = 13
+    NODE_CONFLICT = 14
 
 
 #: The unit of a FAULT frame's value, per cause (fja_fault.h).
@@ -85,7 +86,7 @@ FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
     FaultCause.WATCHDOG: "ticks", FaultCause.JOINT_JUMP: "rad/s",
     FaultCause.DEFLECTION_RATE: "rad/s", FaultCause.DOB: "N m", FaultCause.DEADLINE: "us",
     FaultCause.CURRENT_WRITE: "HAL code", FaultCause.BUS_OFF: "TEC",
-    FaultCause.PARAMS: "fja_params_boot_t",
+    FaultCause.PARAMS: "fja_params_boot_t", FaultCause.NODE_CONFLICT: "identifier",
 }
 
 
