@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # A second node starts with joint id 1, already served: both see the other's
-# frames with their own id, report the conflict and fault the joint.
+# STATUS frames (different content on their own identifier), report the
+# conflict and latch NODE_CONFLICT on the joint.
 . "$1/tests/qemu/lib.sh"
 NODE_LOG=node_a.log start_rig
 na=$np
@@ -16,6 +17,10 @@ wait $nb
 $FJA_CAN --iface can0 --timeout-ms 3000 status 1 >st.txt || fail "status"
 cat st.txt
 grep -q 'EXTERNAL' st.txt || fail "the joint does not report the conflict as a fault"
+# Its own cause (NODE_CONFLICT, 14: index 0x100 + 14), not a failed current write.
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get fault_count.node_conflict
+grep -Eq '^270 +fault_count\.node_conflict +[1-9][0-9]*$' out.txt ||
+    fail "the conflict is not counted as NODE_CONFLICT"
 kill $vp $na
 wait $vp
 wait $na

@@ -200,6 +200,115 @@ static void test_node_joint_faults_on_a_foreign_controller(void **state)
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
 }
 
+static fja_hal_can_frame_t status_frame(void)
+{
+    fja_hal_can_frame_t f;
+    assert_int_equal(fja_can_encode_status(NODE, &(fja_can_status_t){0}, &f), FJA_OK);
+    return f;
+}
+
+/* The joint runs: SET_MODE TORQUE is taken and no fault stands. */
+static void assert_enables(void)
+{
+    command((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT}, NODE);
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+    command((fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, NODE);
+    tick(false);
+    const fja_app_telemetry_t *t = fja_app_telemetry(&j.app);
+    assert_int_equal(t->fault_causes, 0u);
+    assert_int_equal(t->ctrl.mode, FJA_MODE_TORQUE);
+    assert_true(last_cur().enable);
+}
+
+static void test_node_joint_ignores_a_remote_request_on_its_status_id(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f = status_frame();
+    f.rtr = true; /* a CANopen master or a bus analyser asking */
+    f.dlc = 0u;
+    assert_int_equal(give(&f), NODE_JOINT_NONE);
+    tick(false);
+    assert_false(j.conflict);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_causes, 0u);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_count[FJA_FAULT_NODE_CONFLICT], 0u);
+    assert_enables();
+}
+
+static void test_node_joint_foreign_status_latches_node_conflict_until_it_stops(void **state)
+{
+    (void)state;
+    assert_int_equal(FJA_FAULT_NODE_CONFLICT, 14);
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+    command((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f}, NODE);
+    tick(false);
+    assert_true(last_cur().enable);
+    const fja_hal_can_frame_t f = status_frame();
+    assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
+    tick(false);
+    const fja_app_telemetry_t *t = fja_app_telemetry(&j.app);
+    assert_true((t->fault_causes & (1u << FJA_FAULT_NODE_CONFLICT)) != 0u);
+    assert_int_equal(t->fault_code, FJA_FAULT_NODE_CONFLICT);
+    assert_true(t->fault_value == (float)f.id);
+    assert_true((t->fault_causes & (1u << FJA_FAULT_CURRENT_WRITE)) == 0u);
+    assert_false(last_cur().enable);
+    assert_true(last_cur().current_a == 0.0f);
+    /* While the foreign frames keep coming, a CLEAR_FAULT does not hold. */
+    for (unsigned i = 0; i < NODE_JOINT_CONFLICT_QUIET - 2u; ++i) {
+        if (i % 10u == 0u) {
+            assert_int_equal(give(&f), NODE_JOINT_NONE); /* reported once */
+        }
+        command((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT}, NODE);
+        command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+        tick(false);
+        assert_true((t->fault_causes & (1u << FJA_FAULT_NODE_CONFLICT)) != 0u);
+        assert_false(last_cur().enable);
+    }
+    /* They stop: NODE_JOINT_CONFLICT_QUIET steps later the joint runs again. */
+    for (unsigned i = 0; i < NODE_JOINT_CONFLICT_QUIET; ++i) {
+        tick(false);
+    }
+    assert_false(j.conflict);
+    assert_enables();
+    /* A new foreign frame is reported again. */
+    assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
+    tick(false);
+    assert_true((t->fault_causes & (1u << FJA_FAULT_NODE_CONFLICT)) != 0u);
+}
+
+static void test_node_joint_detects_a_second_node_with_its_id(void **state)
+{
+    (void)state;
+    fja_app_cfg_t cfg;
+    fja_app_cfg_default(&cfg);
+    cfg.telemetry_div = 1u; /* STATUS every tick */
+    cfg.dob_max_nm = 1.0e6f;
+    assert_int_equal(node_joint_init(&j, NODE, &cfg, (fja_hal_can_t){.api = &k_rec},
+                                     (fja_hal_clock_t){.api = &k_clock}),
+                     FJA_OK);
+    tick(false);
+    const uint32_t status_id = (FJA_CAN_FN_STATUS << 6) | NODE;
+    const fja_hal_can_frame_t *own = NULL;
+    for (unsigned i = g_n_sent; i-- > 0u && i + 64u >= g_n_sent;) {
+        if (g_sent[i % 64u].id == status_id) {
+            own = &g_sent[i % 64u];
+            break;
+        }
+    }
+    assert_non_null(own);
+    /* The same content as this node sent (an echo) is not evidence. */
+    fja_hal_can_frame_t f = *own;
+    assert_int_equal(give(&f), NODE_JOINT_NONE);
+    tick(false);
+    assert_false(j.conflict);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_causes, 0u);
+    /* The other node's STATUS differs (its own state and tick). */
+    f = *own;
+    f.data[f.dlc - 1u] ^= 0x5Au;
+    assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
+    tick(false);
+    assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_NODE_CONFLICT);
+}
+
 static void
 test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog(void **state)
 {
@@ -383,6 +492,10 @@ int main(void)
         cmocka_unit_test_setup(test_node_joint_filters_other_nodes_and_drive_traffic, setup),
         cmocka_unit_test_setup(test_node_joint_start_reinitialises_the_application, setup),
         cmocka_unit_test_setup(test_node_joint_faults_on_a_foreign_controller, setup),
+        cmocka_unit_test_setup(test_node_joint_ignores_a_remote_request_on_its_status_id, setup),
+        cmocka_unit_test_setup(test_node_joint_foreign_status_latches_node_conflict_until_it_stops,
+                               setup),
+        cmocka_unit_test_setup(test_node_joint_detects_a_second_node_with_its_id, setup),
         cmocka_unit_test_setup(
             test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog, setup),
         cmocka_unit_test_setup(test_node_joint_missed_step_latches_a_sensor_fault, setup),

@@ -61,10 +61,12 @@
  * link frames go to that joint's receive ring (node_joint.h: an
  * acceptance filter); the application takes its commands from there and
  * stays silent on the rest.
- * GET_VERSION (fja_can_version.h) is answered here.  A STATUS, ERROR or
- * VERSION frame carrying a joint's node id, or a CUR for its drive, that
- * this process did not send is a node id conflict: the joint faults
- * (EXTERNAL) and the message names it.
+ * GET_VERSION (fja_can_version.h) is answered here.  A data frame (not a
+ * remote request) on a STATUS, ERROR, IDENT_LOG or VERSION identifier of a
+ * joint's node id, or a CUR for its drive, that differs from what this
+ * process last sent there is a node id conflict: the joint latches the
+ * NODE_CONFLICT fault while such frames keep coming (node_joint.h) and the
+ * message names it.
  *
  * Real time: SCHED_FIFO at --rt-priority (default 80) and mlockall when
  * permitted; it says which it got.  The bus state is checked every 100 ms
@@ -138,7 +140,7 @@ static uint64_t tick_of(const node_joint_t *j)
     return j->drv.start.tick_us != 0u ? j->drv.start.tick_us : TICK_US;
 }
 
-static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_hal_can_frame_t *f)
+static void answer_version(fja_hal_can_t bus, node_joint_t *j, const fja_hal_can_frame_t *f)
 {
     if (!fja_can_is_get_version(f, j->node)) {
         return;
@@ -150,6 +152,7 @@ static void answer_version(fja_hal_can_t bus, const node_joint_t *j, const fja_h
     fja_hal_can_frame_t out;
     if (fja_can_encode_version(j->node, &v, &out) == FJA_OK) {
         (void)bus.api->send(bus.ctx, &out);
+        node_joint_sent(j, &out);
     }
 }
 

@@ -9,9 +9,48 @@
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
 
+/* Which of the kept transmit functions frame f's identifier is, for this
+ * node, or -1. */
+static int tx_slot(const node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (f->extended || f->id > FJA_CAN_ID_MAX || (f->id & 0x3Fu) != j->node) {
+        return -1;
+    }
+    switch (f->id >> 6) {
+    case FJA_CAN_FN_STATUS:
+        return 0;
+    case FJA_CAN_FN_ERROR:
+        return 1;
+    case FJA_CAN_FN_IDENT_LOG:
+        return 2;
+    case FJA_CAN_FN_VERSION:
+        return 3;
+    default:
+        return -1;
+    }
+}
+
+static bool same_frame(const fja_hal_can_frame_t *a, const fja_hal_can_frame_t *b)
+{
+    return a->id == b->id && a->extended == b->extended && a->rtr == b->rtr && a->dlc == b->dlc &&
+           memcmp(a->data, b->data, a->dlc <= 8u ? a->dlc : 8u) == 0;
+}
+
+/* Every frame of the joint's own goes through here (fja_node answers
+ * GET_VERSION itself: node_joint_sent). */
+void node_joint_sent(node_joint_t *j, const fja_hal_can_frame_t *frame)
+{
+    const int k = tx_slot(j, frame);
+    if (k >= 0) {
+        j->sent[k] = *frame;
+        j->sent_valid[k] = true;
+    }
+}
+
 static int ring_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
     node_joint_t *j = ctx;
+    node_joint_sent(j, frame);
     return j->bus.api != NULL ? j->bus.api->send(j->bus.ctx, frame) : FJA_ERR_HAL_NOT_READY;
 }
 
@@ -113,16 +152,48 @@ int node_joint_use_params(node_joint_t *j, struct fja_params_store *store, int b
     return attach_params(j);
 }
 
-/* A reply-type frame carrying this joint's node id that this program did
- * not send (its own frames are not looped back to it). */
-static bool from_same_node(const node_joint_t *j, const fja_hal_can_frame_t *f)
+/* A frame on one of this joint's transmit identifiers. */
+static bool on_own_id(const node_joint_t *j, const fja_hal_can_frame_t *f)
 {
-    if (f->extended || f->id > FJA_CAN_ID_MAX || (f->id & 0x3Fu) != j->node) {
+    return tx_slot(j, f) >= 0;
+}
+
+/* Whether a frame on an own identifier is evidence of another device
+ * sending this node's frames (node_joint.h): a data frame that differs
+ * from the last one this node sent there. */
+static bool foreign(const node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    if (f->rtr) {
         return false;
     }
-    const uint32_t fn = f->id >> 6;
-    return fn == FJA_CAN_FN_STATUS || fn == FJA_CAN_FN_ERROR || fn == FJA_CAN_FN_IDENT_LOG ||
-           fn == FJA_CAN_FN_VERSION;
+    const int k = tx_slot(j, f);
+    return k < 0 || !j->sent_valid[k] || !same_frame(&j->sent[k], f);
+}
+
+/* Record evidence; NODE_JOINT_CONFLICT when it is the first after a quiet
+ * spell. */
+static node_joint_event_t evidence(node_joint_t *j, const fja_hal_can_frame_t *f)
+{
+    j->conflict_id = f->id;
+    j->conflict_step = j->steps;
+    if (j->conflict) {
+        return NODE_JOINT_NONE;
+    }
+    j->conflict = true;
+    return NODE_JOINT_CONFLICT;
+}
+
+/* Before a step: report the evidence to the application while it lasts. */
+static void report_conflict(node_joint_t *j)
+{
+    if (!j->conflict) {
+        return;
+    }
+    if (j->steps - j->conflict_step >= NODE_JOINT_CONFLICT_QUIET) {
+        j->conflict = false;
+        return;
+    }
+    fja_app_node_conflict(&j->app, j->conflict_id);
 }
 
 /* The acceptance filter a CAN controller would apply: 11-bit frames for
@@ -150,12 +221,8 @@ static bool is_clear_fault(const node_joint_t *j, const fja_hal_can_frame_t *f)
 /* The command bus of a joint whose drive is on CANopen: commands only. */
 static node_joint_event_t cia402_command_frame(node_joint_t *j, const fja_hal_can_frame_t *f)
 {
-    if (from_same_node(j, f)) {
-        if (j->conflict) {
-            return NODE_JOINT_NONE;
-        }
-        j->conflict = true;
-        return NODE_JOINT_CONFLICT;
+    if (on_own_id(j, f)) {
+        return foreign(j, f) ? evidence(j, f) : NODE_JOINT_NONE;
     }
     if (may_be_command(j, f)) {
         if (is_clear_fault(j, f)) {
@@ -188,30 +255,22 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
         /* The deadline starts with the first ENC: a drive may take its time
          * between START and its first tick (it sets up its plant). */
         j->armed = false;
-        if (j->conflict) {
-            fja_hal_drive_raise_conflict(&j->drv);
-        }
         return NODE_JOINT_START;
     case FJA_HAL_DRIVE_FOREIGN_CUR:
-        break;
+        /* A CUR for this drive: this program's own are not looped back to
+         * it, so a data frame is another controller's. */
+        return f->rtr ? NODE_JOINT_NONE : evidence(j, f);
     case FJA_HAL_DRIVE_OTHER:
-        if (!from_same_node(j, f)) {
-            if (may_be_command(j, f)) {
-                ring_put(&j->rx, f);
-            }
-            return NODE_JOINT_NONE;
+        if (on_own_id(j, f)) {
+            return foreign(j, f) ? evidence(j, f) : NODE_JOINT_NONE;
         }
-        break;
+        if (may_be_command(j, f)) {
+            ring_put(&j->rx, f);
+        }
+        return NODE_JOINT_NONE;
     default:
         return NODE_JOINT_BAD;
     }
-    /* Another controller answers this drive, or reports with this node id. */
-    fja_hal_drive_raise_conflict(&j->drv);
-    if (j->conflict) {
-        return NODE_JOINT_NONE;
-    }
-    j->conflict = true;
-    return NODE_JOINT_CONFLICT;
 }
 
 bool node_joint_pending(const node_joint_t *j)
@@ -221,6 +280,7 @@ bool node_joint_pending(const node_joint_t *j)
 
 int node_joint_step(node_joint_t *j)
 {
+    report_conflict(j);
     fja_app_step(&j->app, &j->hal);
     j->steps++;
     return fja_hal_drive_send_cur(&j->drv);
@@ -228,6 +288,7 @@ int node_joint_step(node_joint_t *j)
 
 void node_joint_step_missed(node_joint_t *j)
 {
+    report_conflict(j);
     fja_app_step(&j->app, &j->hal);
     j->steps++;
     j->deadline_steps++;
@@ -286,6 +347,7 @@ fja_hal_cia402_phase_t node_joint_cia402_finish(node_joint_t *j, uint32_t tick_m
 {
     if (j->cia402 && fja_hal_cia402_phase(&j->cia) == FJA_HAL_CIA402_RUNNING) {
         j->drive_ticks++;
+        report_conflict(j);
         fja_app_step(&j->app, &j->hal);
         j->steps++;
         /* DISABLED means the drive is not in operation enabled */

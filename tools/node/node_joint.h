@@ -32,12 +32,30 @@ extern "C" {
 
 #define NODE_JOINT_RING 32u
 
+/** Transmit functions whose last frame the joint keeps (STATUS, ERROR, IDENT_LOG, VERSION). */
+#define NODE_JOINT_TX_FNS 4u
+
+/**
+ * Node id conflict.  Evidence is a data frame (never a remote request) on
+ * one of this node's transmit identifiers (STATUS, ERROR, IDENT_LOG,
+ * VERSION with its node id, or a CUR for its drive) whose content differs
+ * from the last frame this node sent on it.  Own frames are not looped
+ * back to the program's socket, so an identical frame is taken as an echo
+ * and ignored, as is every remote request.  While there is evidence, every
+ * step reports it (fja_app_node_conflict): the application latches
+ * FJA_FAULT_NODE_CONFLICT (value: the identifier) and a CLEAR_FAULT holds
+ * for at most one step.  The evidence stops after NODE_JOINT_CONFLICT_QUIET
+ * steps without a foreign frame; from then on CLEAR_FAULT and SET_MODE work
+ * again.
+ */
+#define NODE_JOINT_CONFLICT_QUIET 100u
+
 /** What a frame meant to a joint. */
 typedef enum {
     NODE_JOINT_NONE = 0,     /**< queued (possible command) or not this joint's */
     NODE_JOINT_TICK = 1,     /**< its ENC: a step is due */
     NODE_JOINT_START = 2,    /**< its drive (re)started: the application was re-initialised */
-    NODE_JOINT_CONFLICT = 3, /**< another controller serves this node id (first time) */
+    NODE_JOINT_CONFLICT = 3, /**< another device sends this node's frames (first after quiet) */
     NODE_JOINT_BAD = 4       /**< its ENC/START did not decode (counted, ignored) */
 } node_joint_event_t;
 
@@ -54,7 +72,11 @@ typedef struct {
     node_ring_t rx;
     fja_hal_can_t bus; /**< the program's bus port: sends go straight there */
     fja_hal_t hal;
-    bool conflict;
+    bool conflict;          /**< evidence of a node id conflict in the last QUIET steps */
+    uint32_t conflict_id;   /**< the identifier of the last foreign frame */
+    uint64_t conflict_step; /**< steps at the last foreign frame */
+    fja_hal_can_frame_t sent[NODE_JOINT_TX_FNS]; /**< the last frame sent per transmit function */
+    bool sent_valid[NODE_JOINT_TX_FNS];
     bool armed;            /**< an ENC came since the last START: the deadline runs */
     uint64_t last_enc_us;  /**< arrival of the last ENC */
     fja_hal_clock_t clock; /**< the program's clock (CLOCK_MONOTONIC) */
@@ -91,6 +113,13 @@ int node_joint_use_params(node_joint_t *j, struct fja_params_store *store, int b
 
 /** Hand one bus frame to the joint (see the header comment). */
 node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *f, uint64_t now_us);
+
+/**
+ * Note a frame the program sent for the joint itself (not through the
+ * joint's port, e.g. its VERSION answer), so that its echo is not taken
+ * as another device's.
+ */
+void node_joint_sent(node_joint_t *j, const fja_hal_can_frame_t *frame);
 
 /** Whether an ENC waits to be answered. */
 bool node_joint_pending(const node_joint_t *j);
