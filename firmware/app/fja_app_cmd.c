@@ -226,7 +226,13 @@ FJA_NOINLINE static int set_impedance(fja_app_t *app, const fja_cmd_t *cmd)
     if (!finite_imp(cmd)) {
         return FJA_ERR_NONFINITE;
     }
-    if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f) {
+    /* Beyond the configured bounds is refused, not clipped: the offset has
+     * the bound of a torque set point. */
+    const fja_ctrl_cfg_t *cc = &app->cfg->ctrl;
+    if (cmd->imp_stiffness_nm_rad < 0.0f || cmd->imp_damping_nms < 0.0f ||
+        cmd->imp_stiffness_nm_rad > cc->imp_stiffness_max_nm_rad ||
+        cmd->imp_damping_nms > cc->imp_damping_max_nms ||
+        fabsf(cmd->imp_tau_offset_nm) > cc->tau_des_max_nm) {
         return FJA_ERR_RANGE;
     }
     fja_ctrl_setpoint_t sp = app->cmd.sp;
@@ -271,6 +277,9 @@ int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd)
     case FJA_CMD_SET_TORQUE:
         if (!isfinite(cmd->tau_des_nm)) {
             return FJA_ERR_NONFINITE;
+        }
+        if (fabsf(cmd->tau_des_nm) > app->cfg->ctrl.tau_des_max_nm) {
+            return FJA_ERR_RANGE; /* refused, not clipped: the last good one stays */
         }
         /* The most frequent command: the torque alone (the other set points
          * were checked when they were set) */
@@ -366,6 +375,13 @@ static bool broadcast_allowed(fja_cmd_kind_t kind)
     }
 }
 
+/* The set-point commands, whose refusal for a value is answered with the
+ * value's reason (RANGE, NONFINITE) rather than REJECTED. */
+static bool value_cmd(fja_cmd_kind_t kind)
+{
+    return kind == FJA_CMD_SET_TORQUE || kind == FJA_CMD_SET_IMPEDANCE;
+}
+
 static void handle_frame(fja_app_t *app, const fja_hal_can_frame_t *f)
 {
     fja_cmd_t cmd;
@@ -386,7 +402,14 @@ static void handle_frame(fja_app_t *app, const fja_hal_can_frame_t *f)
     }
     const int err = fja_app_command(app, &cmd);
     if (err != FJA_OK) {
-        reject_frame(app, f, FJA_ERR_CAN_REJECTED, err);
+        /* A set point or parameter value out of range or not finite is
+         * named by the reason itself; any other refusal is REJECTED with
+         * the fja_err_t. */
+        if (value_cmd(cmd.kind) && (err == FJA_ERR_RANGE || err == FJA_ERR_NONFINITE)) {
+            reject_frame(app, f, err, FJA_OK);
+        } else {
+            reject_frame(app, f, FJA_ERR_CAN_REJECTED, err);
+        }
         return;
     }
     app->tel.can_rx_ok++;

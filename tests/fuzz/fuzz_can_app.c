@@ -15,7 +15,10 @@
  * The first byte chooses the configuration (grounded joint, watchdog on or
  * off).  After every tick, whatever came before:
  *   - the current written is finite and within the configured limit;
- *   - it is zero, with the fault output on, while a fault is latched.
+ *   - it is zero, with the fault output on, while a fault is latched;
+ *   - the set points taken are within the configured bounds (|tau_des| and
+ *     |offset| <= tau_des_max_nm, stiffness and damping within theirs):
+ *     a command beyond them is refused, never applied clipped.
  * A violation aborts (a finding).
  */
 #include <math.h>
@@ -44,6 +47,16 @@ static void check(void)
     }
     if ((tel->ctrl.fault != 0u || tel->fault_causes != 0u) &&
         (i != 0.0f || !fake.last_fault_output)) {
+        abort();
+    }
+    const fja_ctrl_setpoint_t *sp = fja_app_setpoint(&app);
+    const fja_ctrl_cfg_t *cc = &cfg.ctrl;
+    if (!(fabsf(sp->tau_des_nm) <= cc->tau_des_max_nm) ||
+        !(fabsf(sp->imp_tau_offset_nm) <= cc->tau_des_max_nm) ||
+        !(sp->imp_stiffness_nm_rad >= 0.0f &&
+          sp->imp_stiffness_nm_rad <= cc->imp_stiffness_max_nm_rad) ||
+        !(sp->imp_damping_nms >= 0.0f && sp->imp_damping_nms <= cc->imp_damping_max_nms) ||
+        !isfinite(sp->imp_setpoint_rad)) {
         abort();
     }
 }

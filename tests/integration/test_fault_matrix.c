@@ -321,8 +321,9 @@ static void test_matrix_can_bus_off(void **state)
     assert_true(rig->latched_tick == INJECT + 1u);
 }
 
-/* Bad commands are refused (non-finite) or clipped (out of range): never a
- * latched fault, the last good torque kept, the current within the limit. */
+/* Bad commands are refused (non-finite, or beyond the configured limit):
+ * never a latched fault, the last good torque kept, the current within the
+ * limit. */
 static void test_matrix_nonfinite_and_out_of_range_commands(void **state)
 {
     (void)state;
@@ -337,16 +338,17 @@ static void test_matrix_nonfinite_and_out_of_range_commands(void **state)
     tick(NULL, INJECT, 0u);
     assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_NONFINITE);
     assert_true(fabsf(tel()->ctrl.tau_des_nm - 5.0f) < 1e-4f);
-    send(&(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1000.0f}); /* beyond 30 N m */
+    send(&(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0e6f}); /* beyond 30 N m */
     for (uint32_t n = 0; n < 200u; ++n) {
         tick(NULL, INJECT + 1u + n, 0u);
     }
-    assert_true((tel()->ctrl.status & FJA_STATUS_TAU_DES_CLIPPED) != 0u);
-    assert_true(tel()->ctrl.tau_des_nm <= rig->loop.app_cfg.ctrl.tau_des_max_nm);
+    assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_RANGE);
+    assert_true((tel()->ctrl.status & FJA_STATUS_TAU_DES_CLIPPED) == 0u);
+    assert_true(fabsf(tel()->ctrl.tau_des_nm - 5.0f) < 1e-4f);
     assert_int_equal(tel()->fault_causes, 0u);
     assert_true(rig->max_abs_current_a <= rig->loop.app_cfg.ctrl.current_max_a);
-    printf("MATRIX %-28s refused (NaN: ERROR frame NONFINITE) / clipped (1000 N m -> %.1f N m), "
-           "no latch, max |i| %.3f A\n",
+    printf("MATRIX %-28s refused (NaN: ERROR NONFINITE; 1e6 N m: ERROR RANGE, tau_des kept "
+           "%.1f N m), no latch, max |i| %.3f A\n",
            "nonfinite_out_of_range_cmd", (double)tel()->ctrl.tau_des_nm,
            (double)rig->max_abs_current_a);
 }

@@ -6,6 +6,7 @@
  * with every rejection reason, the command timeout, telemetry, outputs and
  * the independence of two instances.
  */
+#include <float.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -538,6 +539,60 @@ static void test_app_rejects_non_finite_torque_and_keeps_last_good(void **state)
     assert_int_equal(tel()->ctrl.fault, 0);
 }
 
+/* A torque beyond the configured |tau_des| limit is refused, not clipped:
+ * the last good one stays applied. */
+static void test_app_refuses_torque_beyond_limit_and_keeps_last_good(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 3.0f});
+    const float lim = cfg.ctrl.tau_des_max_nm;
+    const float bad[] = {1.0e6f, FLT_MAX, -FLT_MAX, nextafterf(lim, INFINITY),
+                         -nextafterf(lim, INFINITY)};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const fja_cmd_t c = {.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = bad[i]};
+        assert_int_equal(fja_app_command(&app, &c), FJA_ERR_RANGE);
+    }
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == 3.0f);
+    ticks(20);
+    assert_float_equal(tel()->ctrl.tau_des_nm, 3.0f, 1e-5f);
+    assert_int_equal(tel()->ctrl.status & FJA_STATUS_TAU_DES_CLIPPED, 0);
+    /* The limit itself is a torque the joint takes. */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = -lim});
+    assert_true(fja_app_setpoint(&app)->tau_des_nm == -lim);
+}
+
+/* SET_IMPEDANCE beyond the configured stiffness, damping or offset bound
+ * is refused with the application state unchanged; at the bounds it is
+ * taken. */
+static void test_app_refuses_impedance_beyond_bounds_with_state_unchanged(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    const fja_ctrl_cfg_t *cc = &cfg.ctrl;
+    const fja_cmd_t good = {.kind = FJA_CMD_SET_IMPEDANCE,
+                            .imp_setpoint_rad = 0.1f,
+                            .imp_stiffness_nm_rad = cc->imp_stiffness_max_nm_rad,
+                            .imp_damping_nms = cc->imp_damping_max_nms,
+                            .imp_tau_offset_nm = -cc->tau_des_max_nm};
+    command_ok(good);
+    static fja_app_t before;
+    fja_cmd_t bad[4];
+    for (size_t i = 0; i < 4u; ++i) {
+        bad[i] = good;
+    }
+    bad[0].imp_stiffness_nm_rad = nextafterf(cc->imp_stiffness_max_nm_rad, INFINITY);
+    bad[1].imp_damping_nms = nextafterf(cc->imp_damping_max_nms, INFINITY);
+    bad[2].imp_tau_offset_nm = -327.68f; /* the wire's most negative offset */
+    bad[3].imp_tau_offset_nm = nextafterf(cc->tau_des_max_nm, INFINITY);
+    for (size_t i = 0; i < 4u; ++i) {
+        memcpy(&before, &app, sizeof app);
+        assert_int_equal(fja_app_command(&app, &bad[i]), FJA_ERR_RANGE);
+        assert_memory_equal(&before, &app, sizeof app);
+    }
+    assert_true(fja_app_setpoint(&app)->imp_tau_offset_nm == -cc->tau_des_max_nm);
+}
+
 /* ---- joint-encoder calibration (START_CAL) ---- */
 
 static int start_cal(float speed, uint8_t revs)
@@ -728,6 +783,14 @@ static void expect_frame_rejected(const fja_hal_can_frame_t *f, int reason, uint
     assert_float_equal(tel()->ctrl.tau_des_nm, 4.0f, 1e-5f);
 }
 
+/* The application error of the last ERROR frame sent. */
+static int last_tx_error_app_err(void)
+{
+    fja_can_error_info_t info;
+    assert_int_equal(fja_can_decode_error(last_tx(&fake, FJA_CAN_FN_ERROR), NULL, &info), FJA_OK);
+    return info.app_err;
+}
+
 static void test_app_rejects_frame_with_wrong_dlc_and_keeps_torque(void **state)
 {
     (void)state;
@@ -784,6 +847,27 @@ static void test_app_stays_silent_on_drive_link_and_unassigned_functions(void **
         const fja_hal_can_frame_t f = raw_frame(fns[i], 1, 4);
         expect_frame_ignored(&f);
     }
+}
+
+/* Over CAN the refusal is an ERROR frame with reason RANGE. */
+static void test_app_rejects_torque_frame_beyond_limit_and_keeps_torque(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    const fja_cmd_t c = {.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 1.0e6f};
+    assert_int_equal(fja_can_encode_cmd(cfg.can_node_id, &c, &f), FJA_OK);
+    expect_frame_rejected(&f, FJA_CAN_REASON_RANGE, FJA_CAN_FN_SET_TORQUE);
+    assert_int_equal(last_tx_error_app_err(), FJA_OK); /* the reason names it */
+}
+
+static void test_app_rejects_impedance_frame_beyond_bounds_and_keeps_torque(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    const fja_cmd_t c = {.kind = FJA_CMD_SET_IMPEDANCE, .imp_tau_offset_nm = -327.68f};
+    assert_int_equal(fja_can_encode_cmd(cfg.can_node_id, &c, &f), FJA_OK);
+    expect_frame_rejected(&f, FJA_CAN_REASON_RANGE, FJA_CAN_FN_SET_IMPEDANCE);
+    assert_int_equal(last_tx_error_app_err(), FJA_OK); /* the reason names it */
 }
 
 static void test_app_rejects_nan_torque_frame_and_keeps_torque(void **state)
@@ -1808,6 +1892,8 @@ int main(void)
         T(test_app_invalid_first_reading_faults_without_setting_reference),
         T(test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again),
         T(test_app_rejects_non_finite_torque_and_keeps_last_good),
+        T(test_app_refuses_torque_beyond_limit_and_keeps_last_good),
+        T(test_app_refuses_impedance_beyond_bounds_with_state_unchanged),
         T(test_app_cal_is_armed_like_identification),
         T(test_app_cal_of_a_joint_that_does_not_turn_is_refused),
         T(test_app_cal_aborts_on_a_fault),
@@ -1822,6 +1908,8 @@ int main(void)
         T(test_app_rejects_remote_request_and_keeps_torque),
         T(test_app_stays_silent_on_drive_link_and_unassigned_functions),
         T(test_app_rejects_nan_torque_frame_and_keeps_torque),
+        T(test_app_rejects_torque_frame_beyond_limit_and_keeps_torque),
+        T(test_app_rejects_impedance_frame_beyond_bounds_and_keeps_torque),
         T(test_app_rejects_mode_out_of_range_and_keeps_mode),
         T(test_app_rejects_structure_out_of_range_and_keeps_structure),
         T(test_app_answers_mode_change_while_faulted_with_rejected_error),
