@@ -4,6 +4,9 @@
  * d = 1, 2, 3 ticks declared in the configuration and applied by the plant,
  * P3 on the grounded joint and the male knee, P4 and the stability verdict
  * of P5, through sim_p6_run (once, in the fixture entry; shared).
+ * test_p6_cia402.c builds this file with P6_CIA402 defined: the same runs
+ * and targets under the cia402 actuation (sim_params.h), its tests named
+ * test_p6_cia402_*.
  *
  * Targets, for every d: stable (the verdict includes the friction-free
  * ring-down: tau_A - tau_des within 0.05 N m of a 1 N m step within 0.5 s,
@@ -23,10 +26,28 @@
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
+#ifdef P6_CIA402
+#define P6_TEST(what) test_p6_cia402_##what
+#define P6_LABEL      "cia402, "
+#else
+#define P6_TEST(what) test_p6_##what
+#define P6_LABEL      ""
+#endif
+#define P6_STR_(x) #x
+#define P6_STR(x)  P6_STR_(x)
+/* cmocka_unit_test for a name P6_TEST builds (cmocka's macro would name it "P6_TEST(...)"). */
+#define P6_UNIT(what)                                          \
+    {                                                          \
+        P6_STR(P6_TEST(what)), P6_TEST(what), NULL, NULL, NULL \
+    }
+
 static int run_p6(void *buf)
 {
     sim_params_t prm;
     sim_params_default(&prm);
+#ifdef P6_CIA402
+    prm.actuation = SIM_ACTUATION_CIA402;
+#endif
     return sim_p6_run(&prm, buf) == FJA_OK ? 0 : -1;
 }
 
@@ -39,7 +60,8 @@ static int run_all(void **state)
     }
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p6_run_t *run = &r->runs[i];
-        printf("  d = %u: stable %d  P4 %.3f %%  hold %.4f N m (%llu clipped)  P4 clip %.4f  "
+        printf("  " P6_LABEL
+               "d = %u: stable %d  P4 %.3f %%  hold %.4f N m (%llu clipped)  P4 clip %.4f  "
                "ring-down %.3f s (tail %.4f N m)\n",
                (unsigned)run->delay_ticks, run->stable, 100.0 * run->p4_ratio,
                run->stab.hold_ac_rms_nm, (unsigned long long)run->stab.hold_clip_ticks,
@@ -63,11 +85,17 @@ static const sim_p6_result_t *result(void **state)
     }
     for (size_t i = 0; i < r->n_runs; ++i) {
         EXPECT_NO_FAULT("P6", r->runs[i].stab.health.fault);
+#ifdef P6_CIA402
+        if (r->runs[i].delay_ticks != i + 1u) {
+            fail_msg("P6 run %zu declared %u ticks, expected %zu (the PDO's and %zu more)", i,
+                     (unsigned)r->runs[i].delay_ticks, i + 1u, i);
+        }
+#endif
     }
     return r;
 }
 
-static void test_p6_every_declared_delay_is_stable(void **state)
+static void P6_TEST(every_declared_delay_is_stable)(void **state)
 {
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
@@ -80,7 +108,7 @@ static void test_p6_every_declared_delay_is_stable(void **state)
     expect_done();
 }
 
-static void test_p6_every_ring_down_settles_within_half_a_second(void **state)
+static void P6_TEST(every_ring_down_settles_within_half_a_second)(void **state)
 {
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
@@ -93,7 +121,7 @@ static void test_p6_every_ring_down_settles_within_half_a_second(void **state)
     expect_done();
 }
 
-static void test_p6_gain_is_within_1db_to_8hz(void **state)
+static void P6_TEST(gain_is_within_1db_to_8hz)(void **state)
 {
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
@@ -105,7 +133,7 @@ static void test_p6_gain_is_within_1db_to_8hz(void **state)
     expect_done();
 }
 
-static void test_p6_lag_is_within_5deg_plus_the_delay_to_8hz(void **state)
+static void P6_TEST(lag_is_within_5deg_plus_the_delay_to_8hz)(void **state)
 {
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
@@ -118,7 +146,7 @@ static void test_p6_lag_is_within_5deg_plus_the_delay_to_8hz(void **state)
     expect_done();
 }
 
-static void test_p6_grounded_bandwidth_is_at_least_25hz(void **state)
+static void P6_TEST(grounded_bandwidth_is_at_least_25hz)(void **state)
 {
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
@@ -127,7 +155,7 @@ static void test_p6_grounded_bandwidth_is_at_least_25hz(void **state)
     expect_done();
 }
 
-static void test_p6_transparency_is_within_1_5_percent(void **state)
+static void P6_TEST(transparency_is_within_1_5_percent)(void **state)
 {
     const sim_p6_result_t *r = result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
@@ -139,12 +167,12 @@ static void test_p6_transparency_is_within_1_5_percent(void **state)
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_p6_every_declared_delay_is_stable),
-        cmocka_unit_test(test_p6_every_ring_down_settles_within_half_a_second),
-        cmocka_unit_test(test_p6_gain_is_within_1db_to_8hz),
-        cmocka_unit_test(test_p6_lag_is_within_5deg_plus_the_delay_to_8hz),
-        cmocka_unit_test(test_p6_grounded_bandwidth_is_at_least_25hz),
-        cmocka_unit_test(test_p6_transparency_is_within_1_5_percent),
+        P6_UNIT(every_declared_delay_is_stable),
+        P6_UNIT(every_ring_down_settles_within_half_a_second),
+        P6_UNIT(gain_is_within_1db_to_8hz),
+        P6_UNIT(lag_is_within_5deg_plus_the_delay_to_8hz),
+        P6_UNIT(grounded_bandwidth_is_at_least_25hz),
+        P6_UNIT(transparency_is_within_1_5_percent),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, run_all, free_state_);
 }
