@@ -16,7 +16,7 @@ set_tests_properties(qemu.image PROPERTIES LABELS qemu FIXTURES_SETUP qemu_image
 
 foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool calibrate
                  fault_vdrive_killed fault_node_killed fault_iface_down fault_node_conflict
-                 python_stream python_host python_view)
+                 foreign_frames python_stream python_host python_view)
   add_test(NAME qemu.${scenario}
            COMMAND ${_qemu}/run_in_qemu.sh ${FJA_QEMU_CACHE}
                    ${CMAKE_CURRENT_BINARY_DIR}/${scenario}
@@ -25,7 +25,7 @@ foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool ca
   set_tests_properties(qemu.${scenario} PROPERTIES
     LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 700
     FAIL_REGULAR_EXPRESSION "FAIL: ")
-  if(scenario MATCHES "^python_")
+  if(scenario MATCHES "^python_|^foreign_frames")
     # Python (and matplotlib) in the emulated guest: more time than the others.
     set_tests_properties(qemu.${scenario} PROPERTIES TIMEOUT 1300
                          ENVIRONMENT "FJA_QEMU_TIMEOUT_S=1200")

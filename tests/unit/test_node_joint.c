@@ -18,6 +18,7 @@
 #include <cmocka.h>
 
 #include "fja_can_proto.h"
+#include "fja_can_version.h"
 #include "fja_drive_link.h"
 #include "fja_params.h"
 #include "file_flash.h"
@@ -285,14 +286,20 @@ static void test_node_joint_faults_on_a_foreign_controller(void **state)
     tick(false);
     fja_hal_can_frame_t f;
     (void)fja_dl_encode_cur(NODE, &(fja_dl_cur_t){.current_a = 1.0f, .seq = g_seq}, &f);
+    for (unsigned i = 1u; i < NODE_JOINT_CONFLICT_FRAMES; ++i) {
+        assert_int_equal(give(&f), NODE_JOINT_NONE); /* not yet evidence */
+    }
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
     assert_int_equal(give(&f), NODE_JOINT_NONE); /* reported once */
     tick(false);
     assert_true((fja_app_telemetry(&j.app)->ctrl.fault & FJA_FAULT_BIT_EXTERNAL) != 0u);
     assert_false(last_cur().enable);
-    /* a STATUS with our id that we did not send is the same conflict */
+    /* STATUS frames with our id that we did not send are the same conflict */
     setup(NULL);
     (void)fja_can_encode_status(NODE, &(fja_can_status_t){0}, &f);
+    for (unsigned i = 1u; i < NODE_JOINT_CONFLICT_FRAMES; ++i) {
+        assert_int_equal(give(&f), NODE_JOINT_NONE);
+    }
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
 }
 
@@ -341,6 +348,9 @@ static void test_node_joint_foreign_status_latches_node_conflict_until_it_stops(
     tick(false);
     assert_true(last_cur().enable);
     const fja_hal_can_frame_t f = status_frame();
+    for (unsigned i = 1u; i < NODE_JOINT_CONFLICT_FRAMES; ++i) {
+        assert_int_equal(give(&f), NODE_JOINT_NONE);
+    }
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
     tick(false);
     const fja_app_telemetry_t *t = fja_app_telemetry(&j.app);
@@ -367,7 +377,10 @@ static void test_node_joint_foreign_status_latches_node_conflict_until_it_stops(
     }
     assert_false(j.conflict);
     assert_enables();
-    /* A new foreign frame is reported again. */
+    /* New foreign frames are counted afresh, then reported again. */
+    for (unsigned i = 1u; i < NODE_JOINT_CONFLICT_FRAMES; ++i) {
+        assert_int_equal(give(&f), NODE_JOINT_NONE);
+    }
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
     tick(false);
     assert_true((t->fault_causes & (1u << FJA_FAULT_NODE_CONFLICT)) != 0u);
@@ -399,12 +412,95 @@ static void test_node_joint_detects_a_second_node_with_its_id(void **state)
     tick(false);
     assert_false(j.conflict);
     assert_int_equal(fja_app_telemetry(&j.app)->fault_causes, 0u);
-    /* The other node's STATUS differs (its own state and tick). */
+    /* The other node's STATUS differs (its own state and tick), and it
+     * comes every 10 ticks: the third is evidence. */
     f = *own;
-    f.data[f.dlc - 1u] ^= 0x5Au;
+    for (unsigned i = 1u; i < NODE_JOINT_CONFLICT_FRAMES; ++i) {
+        f.data[f.dlc - 1u] = (uint8_t)(f.data[f.dlc - 1u] ^ 0x5Au);
+        assert_int_equal(give(&f), NODE_JOINT_NONE);
+        for (unsigned k = 0; k < 10u; ++k) {
+            tick(false);
+        }
+        assert_false(j.conflict);
+        assert_int_equal(fja_app_telemetry(&j.app)->fault_causes, 0u);
+    }
+    f.data[f.dlc - 1u] = (uint8_t)(f.data[f.dlc - 1u] ^ 0x5Au);
     assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
     tick(false);
     assert_int_equal(fja_app_telemetry(&j.app)->fault_code, FJA_FAULT_NODE_CONFLICT);
+}
+
+/* Every identifier the joint sends on: its command-protocol functions and
+ * its drive's CUR. */
+static const uint32_t k_own_ids[] = {
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_FAULT << 6) | NODE,
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_ERROR << 6) | NODE,
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_STATUS << 6) | NODE,
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_IDENT_LOG << 6) | NODE,
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_VERSION << 6) | NODE,
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_PARAM_VALUE << 6) | NODE,
+    FJA_CAN_CMD_PREFIX | ((uint32_t)FJA_CAN_FN_STATE << 6) | NODE,
+    FJA_DL_PREFIX | ((uint32_t)FJA_DL_FN_CUR << 6) | NODE,
+};
+
+/* Frames the joint sent since index from, on id. */
+static unsigned sent_on(unsigned from, uint32_t id)
+{
+    unsigned n = 0u;
+    for (unsigned i = from; i < g_n_sent; ++i) {
+        n += g_sent[i % 64u].id == id ? 1u : 0u;
+    }
+    return n;
+}
+
+static void test_node_joint_runs_on_through_single_frames_on_its_own_ids(void **state)
+{
+    (void)state;
+    command((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE}, NODE);
+    command((fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f}, NODE);
+    tick(false);
+    assert_true(last_cur().enable);
+    const unsigned from = g_n_sent;
+    /* Twice: NODE_JOINT_CONFLICT_QUIET ticks apart, single frames never add up. */
+    for (unsigned round = 0; round < 2u; ++round) {
+        for (size_t k = 0; k < sizeof k_own_ids / sizeof k_own_ids[0]; ++k) {
+            /* Remote requests, with and without the length asked for. */
+            fja_hal_can_frame_t f = {.id = k_own_ids[k], .extended = true, .rtr = true};
+            assert_int_equal(give(&f), NODE_JOINT_NONE);
+            f.dlc = 8u;
+            assert_int_equal(give(&f), NODE_JOINT_NONE);
+            f = (fja_hal_can_frame_t){.id = k_own_ids[k], .extended = true, .dlc = 8u};
+            memset(f.data, 0xA5, sizeof f.data); /* nothing this node sent */
+            f.data[0] = (uint8_t)(round + 1u);
+            assert_int_equal(give(&f), NODE_JOINT_NONE);
+            command((fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, NODE);
+            tick(false);
+        }
+        for (unsigned i = 0; i < NODE_JOINT_CONFLICT_QUIET; ++i) {
+            command((fja_cmd_t){.kind = FJA_CMD_HEARTBEAT}, NODE);
+            tick(false);
+            assert_false(j.conflict);
+        }
+    }
+    const fja_app_telemetry_t *t = fja_app_telemetry(&j.app);
+    assert_int_equal(t->fault_causes, 0u);
+    assert_int_equal(t->fault_count[FJA_FAULT_NODE_CONFLICT], 0u);
+    assert_int_equal(t->ctrl.mode, FJA_MODE_TORQUE);
+    assert_true(last_cur().enable);
+    assert_int_equal(sent_on(from, k_own_ids[0]), 0u); /* no FAULT */
+    assert_int_equal(sent_on(from, k_own_ids[1]), 0u); /* no ERROR */
+    /* A device that keeps sending on one of them is evidence: the STATE id. */
+    fja_hal_can_frame_t f = {.id = k_own_ids[6], .extended = true, .dlc = 8u};
+    for (unsigned i = 1u; i < NODE_JOINT_CONFLICT_FRAMES; ++i) {
+        f.data[7] = (uint8_t)i;
+        assert_int_equal(give(&f), NODE_JOINT_NONE);
+        tick(false);
+    }
+    assert_int_equal(give(&f), NODE_JOINT_CONFLICT);
+    tick(false);
+    assert_int_equal(t->fault_code, FJA_FAULT_NODE_CONFLICT);
+    assert_true(t->fault_value == (float)(k_own_ids[6] & FJA_CAN_ID_MAX));
+    assert_false(last_cur().enable);
 }
 
 static void
@@ -599,6 +695,7 @@ int main(void)
         cmocka_unit_test_setup(test_node_joint_foreign_status_latches_node_conflict_until_it_stops,
                                setup),
         cmocka_unit_test_setup(test_node_joint_detects_a_second_node_with_its_id, setup),
+        cmocka_unit_test_setup(test_node_joint_runs_on_through_single_frames_on_its_own_ids, setup),
         cmocka_unit_test_setup(
             test_node_joint_latches_external_fault_while_the_drive_reports_its_watchdog, setup),
         cmocka_unit_test_setup(test_node_joint_missed_step_latches_a_sensor_fault, setup),

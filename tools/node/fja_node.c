@@ -75,12 +75,13 @@
  * link frames go to that joint's receive ring (node_joint.h: an
  * acceptance filter); the application takes its commands from there and
  * stays silent on the rest.
- * GET_VERSION (fja_can_version.h) is answered here.  A data frame (not a
- * remote request) on a STATUS, ERROR, IDENT_LOG or VERSION identifier of a
- * joint's node id, or a CUR for its drive, that differs from what this
- * process last sent there is a node id conflict: the joint latches the
- * NODE_CONFLICT fault while such frames keep coming (node_joint.h) and the
- * message names it.
+ * GET_VERSION (fja_can_version.h) is answered here.  Data frames (not
+ * remote requests) on one of a joint's transmit identifiers (FAULT, ERROR,
+ * STATUS, IDENT_LOG, VERSION, PARAM_VALUE, STATE of its node id, or a CUR
+ * for its drive) that differ from what this process last sent there, 3 on
+ * one identifier within 100 ticks of each other, are a node id conflict:
+ * the joint latches the NODE_CONFLICT fault while such frames keep coming
+ * (node_joint.h) and the message names it.  A single such frame is not.
  *
  * Real time: SCHED_FIFO at --rt-priority (default 80) and mlockall when
  * permitted; it says which it got.  The bus state is checked every 100 ms

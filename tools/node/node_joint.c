@@ -25,6 +25,12 @@ static int tx_slot(const node_joint_t *j, const fja_hal_can_frame_t *f)
         return 2;
     case FJA_CAN_FN_VERSION:
         return 3;
+    case FJA_CAN_FN_FAULT:
+        return 4;
+    case FJA_CAN_FN_PARAM_VALUE:
+        return 5;
+    case FJA_CAN_FN_STATE:
+        return 6;
     default:
         return -1;
     }
@@ -176,10 +182,23 @@ static bool foreign(const node_joint_t *j, const fja_hal_can_frame_t *f)
     return k < 0 || !j->sent_valid[k] || !same_frame(&j->sent[k], f);
 }
 
-/* Record evidence; NODE_JOINT_CONFLICT when it is the first after a quiet
- * spell. */
-static node_joint_event_t evidence(node_joint_t *j, const fja_hal_can_frame_t *f)
+/* The evidence slot of the drive's CUR, after the transmit functions'. */
+#define CUR_SLOT NODE_JOINT_TX_FNS
+
+/* Count a foreign frame on identifier slot k; NODE_JOINT_CONFLICT when it
+ * makes evidence (node_joint.h) for the first time after a quiet spell. */
+static node_joint_event_t evidence(node_joint_t *j, unsigned k, const fja_hal_can_frame_t *f)
 {
+    if (j->steps - j->foreign_step[k] >= NODE_JOINT_CONFLICT_QUIET) {
+        j->foreign_n[k] = 0u; /* the last one was too long ago to be the same device's */
+    }
+    j->foreign_step[k] = j->steps;
+    if (j->foreign_n[k] < NODE_JOINT_CONFLICT_FRAMES) {
+        j->foreign_n[k]++;
+    }
+    if (j->foreign_n[k] < NODE_JOINT_CONFLICT_FRAMES) {
+        return NODE_JOINT_NONE;
+    }
     j->conflict_id = f->id & FJA_CAN_ID_MAX; /* the FAULT value, a float32: the low 11 bits */
     j->conflict_step = j->steps;
     if (j->conflict) {
@@ -229,7 +248,7 @@ static bool is_clear_fault(const node_joint_t *j, const fja_hal_can_frame_t *f)
 static node_joint_event_t cia402_command_frame(node_joint_t *j, const fja_hal_can_frame_t *f)
 {
     if (on_own_id(j, f)) {
-        return foreign(j, f) ? evidence(j, f) : NODE_JOINT_NONE;
+        return foreign(j, f) ? evidence(j, (unsigned)tx_slot(j, f), f) : NODE_JOINT_NONE;
     }
     if (may_be_command(j, f)) {
         if (is_clear_fault(j, f)) {
@@ -266,10 +285,10 @@ node_joint_event_t node_joint_frame(node_joint_t *j, const fja_hal_can_frame_t *
     case FJA_HAL_DRIVE_FOREIGN_CUR:
         /* A CUR for this drive: this program's own are not looped back to
          * it, so a data frame is another controller's. */
-        return f->rtr ? NODE_JOINT_NONE : evidence(j, f);
+        return f->rtr ? NODE_JOINT_NONE : evidence(j, CUR_SLOT, f);
     case FJA_HAL_DRIVE_OTHER:
         if (on_own_id(j, f)) {
-            return foreign(j, f) ? evidence(j, f) : NODE_JOINT_NONE;
+            return foreign(j, f) ? evidence(j, (unsigned)tx_slot(j, f), f) : NODE_JOINT_NONE;
         }
         if (may_be_command(j, f)) {
             ring_put(j, f);

@@ -41,23 +41,42 @@ extern "C" {
 
 #define NODE_JOINT_RING 32u
 
-/** Transmit functions whose last frame the joint keeps (STATUS, ERROR, IDENT_LOG, VERSION). */
-#define NODE_JOINT_TX_FNS 4u
+/**
+ * Transmit functions whose last frame the joint keeps (STATUS, ERROR,
+ * IDENT_LOG, VERSION, FAULT, PARAM_VALUE, STATE): every command-protocol
+ * identifier a joint sends on.
+ */
+#define NODE_JOINT_TX_FNS 7u
+
+/** Identifiers whose foreign frames are counted: the transmit functions and the drive's CUR. */
+#define NODE_JOINT_EVIDENCE_IDS (NODE_JOINT_TX_FNS + 1u)
 
 /**
- * Node id conflict.  Evidence is a data frame (never a remote request) on
- * one of this node's transmit identifiers (STATUS, ERROR, IDENT_LOG,
- * VERSION with its node id, or a CUR for its drive) whose content differs
- * from the last frame this node sent on it.  Own frames are not looped
- * back to the program's socket, so an identical frame is taken as an echo
- * and ignored, as is every remote request.  While there is evidence, every
- * step reports it (fja_app_node_conflict): the application latches
- * FJA_FAULT_NODE_CONFLICT (value: the identifier) and a CLEAR_FAULT holds
- * for at most one step.  The evidence stops after NODE_JOINT_CONFLICT_QUIET
- * steps without a foreign frame; from then on CLEAR_FAULT and SET_MODE work
- * again.
+ * Node id conflict.  A foreign frame is a data frame (never a remote
+ * request) on one of this node's transmit identifiers (the
+ * NODE_JOINT_TX_FNS functions with its node id, or a CUR for its drive)
+ * whose content differs from the last frame this node sent on it.  Own
+ * frames are not looped back to the program's socket, so an identical
+ * frame is taken as an echo and ignored, as is every remote request.
+ *
+ * Evidence that another device transmits this node's frames is
+ * NODE_JOINT_CONFLICT_FRAMES foreign frames on one identifier, each within
+ * NODE_JOINT_CONFLICT_QUIET steps of the one before: a device that sends
+ * as this node repeats itself (a second node's STATUS every 10 ms, its CUR
+ * every tick), while a single frame put on the identifier by a bus
+ * analyser, a test tool or a CANopen master's probe does not.  A second
+ * node is so declared within 2 of its periods (20 ms at the default STATUS
+ * rate; 2 ticks by its CURs).
+ *
+ * While there is evidence, every step reports it (fja_app_node_conflict):
+ * the application latches FJA_FAULT_NODE_CONFLICT (value: the identifier)
+ * and a CLEAR_FAULT holds for at most one step.  The evidence stops after
+ * NODE_JOINT_CONFLICT_QUIET steps without a foreign frame; from then on
+ * CLEAR_FAULT and SET_MODE work again.
  */
 #define NODE_JOINT_CONFLICT_QUIET 100u
+/** Foreign frames on one identifier that make evidence (see above). */
+#define NODE_JOINT_CONFLICT_FRAMES 3u
 
 /** What a frame meant to a joint. */
 typedef enum {
@@ -83,7 +102,9 @@ typedef struct {
     fja_hal_t hal;
     bool conflict;          /**< evidence of a node id conflict in the last QUIET steps */
     uint32_t conflict_id;   /**< the identifier of the last foreign frame */
-    uint64_t conflict_step; /**< steps at the last foreign frame */
+    uint64_t conflict_step; /**< steps at the last foreign frame that was evidence */
+    uint8_t foreign_n[NODE_JOINT_EVIDENCE_IDS];     /**< foreign frames in a row, per identifier */
+    uint64_t foreign_step[NODE_JOINT_EVIDENCE_IDS]; /**< steps at the last one */
     fja_hal_can_frame_t sent[NODE_JOINT_TX_FNS]; /**< the last frame sent per transmit function */
     bool sent_valid[NODE_JOINT_TX_FNS];
     bool armed;            /**< an ENC came since the last START: the deadline runs */
