@@ -5,6 +5,14 @@
 #                        their own, so they build for the host tests too
 #   fja_stm32f405        the board image                       (cross build)
 #   fja_stm32f405_pil    the processor-in-the-loop variant     (cross build)
+#   fja_board_cia402     sensing/actuation over a CiA 402 drive (hal/cia402)
+#                        on the board's CAN bus, and the drive configuration
+#                        linked in (eds2cfg.py of docs/cia402.eds with
+#                        FJA_BOARD_DRIVE_CFG_ARGS): host and target
+#   fja_stm32f405_cia402 the board image with the CiA 402 drive in place of
+#                        the local encoders and PWM            (cross build)
+#   fja_stm32f405_pil402 its processor-in-the-loop variant: the bus over the
+#                        PIL link                              (cross build)
 # Each image comes as .elf, .bin and .hex, with a link map.  Flash sectors 1
 # and 2 hold the parameters (stm32f405.ld): the .elf and .hex have nothing
 # there (a tool that flashes them leaves the parameters alone); the .bin
@@ -15,6 +23,29 @@ target_include_directories(fja_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/hal/stm32f405)
 target_link_libraries(fja_board PUBLIC fja_app)
 fja_warnings(fja_board)
+
+# The drive configuration linked into the CiA 402 images (docs/cia402.md):
+# docs/cia402.eds through eds2cfg.py, the virtual drive's node 5 and its
+# motor (4096 counts x 100:1, 0.0603 N m/A), a joint encoder of 16384.
+set(FJA_BOARD_DRIVE_CFG_ARGS --node 5 --motor-cpr 4096 --joint-cpr 16384 --gear-ratio 100
+    --torque-constant 0.0603 --heartbeat-ms 10 --consumer-ms 30)
+find_program(FJA_PYTHON3 python3 REQUIRED)
+set(_dcfg ${CMAKE_CURRENT_BINARY_DIR}/fja_board_drive.cfg)
+set(_dcfg_c ${CMAKE_CURRENT_BINARY_DIR}/fja_board_drive_cfg.c)
+add_custom_command(OUTPUT ${_dcfg}
+  COMMAND ${FJA_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/canopen/eds2cfg.py
+          ${PROJECT_SOURCE_DIR}/docs/cia402.eds ${FJA_BOARD_DRIVE_CFG_ARGS} -o ${_dcfg}
+  DEPENDS ${PROJECT_SOURCE_DIR}/tools/canopen/eds2cfg.py ${PROJECT_SOURCE_DIR}/docs/cia402.eds
+  VERBATIM)
+add_custom_command(OUTPUT ${_dcfg_c}
+  COMMAND ${CMAKE_COMMAND} -DIN=${_dcfg} -DOUT=${_dcfg_c} -DNAME=fja_board_drive_cfg
+          -DHEADER=fja_board_drive_cfg.h -P ${PROJECT_SOURCE_DIR}/cmake/fja_bin2c.cmake
+  DEPENDS ${_dcfg} ${PROJECT_SOURCE_DIR}/cmake/fja_bin2c.cmake
+  VERBATIM)
+add_library(fja_board_cia402 STATIC fja_board_cia402.c ${_dcfg_c})
+target_include_directories(fja_board_cia402 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fja_board_cia402 PUBLIC fja_app fja_hal_cia402 fja_can_ring)
+fja_warnings(fja_board_cia402)
 
 if(NOT CMAKE_CROSSCOMPILING)
   return()
@@ -40,3 +71,5 @@ endfunction()
 
 fja_image(fja_stm32f405 SOURCES main_board.c LIBS fja_hal_stm32)
 fja_image(fja_stm32f405_pil SOURCES main_pil.c LIBS fja_hal_pil)
+fja_image(fja_stm32f405_cia402 SOURCES main_cia402.c LIBS fja_board_cia402 fja_hal_stm32)
+fja_image(fja_stm32f405_pil402 SOURCES main_pil402.c LIBS fja_board_cia402 fja_hal_pil)
