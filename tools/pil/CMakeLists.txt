@@ -25,3 +25,12 @@ set_target_properties(fja_pil PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 target_link_options(fja_pil PRIVATE -Wl,--wrap=fja_app_init -Wl,--wrap=fja_app_command
                     -Wl,--wrap=fja_app_step)
 fja_warnings(fja_pil)
+
+# fja_pil402: the CiA 402 image's processor-in-the-loop runner: the virtual
+# drive (vd402) and the plant here, hal/cia402 on the MCU, the bus over the
+# link; compared with fja_vdrive --in-process's run (no --wrap: both are
+# the simulator's remote firmware).
+add_executable(fja_pil402 fja_pil402.c)
+target_link_libraries(fja_pil402 PRIVATE fja_vdrive_cia402 fja_board_cia402 fja_hal_pil fja_sim_core
+                      m)
+fja_warnings(fja_pil402)
