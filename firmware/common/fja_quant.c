@@ -61,7 +61,10 @@ int fja_quant_step(fja_quant_t *q, float x, int16_t *out)
     const float xc = clipf(x, (float)lim);
     /* |xc| <= 32767: xc * 2^16 is exact in float32 and fits an int32 */
     const float x_fx_f = xc * (float)FJA_QUANT_ONE;
-    const int64_t x_fx = x_fx_f >= 0.0f ? (int64_t)(x_fx_f + 0.5f) : -(int64_t)(-x_fx_f + 0.5f);
+    /* through int32 (one VCVT on the target; a float to int64 conversion is a
+     * double-precision library call there) */
+    const int64_t x_fx =
+        x_fx_f >= 0.0f ? (int64_t)(int32_t)(x_fx_f + 0.5f) : -(int64_t)(int32_t)(-x_fx_f + 0.5f);
     const int64_t u = x_fx + q->residual;
     int64_t o = div_one_nearest(u);
     o = o > lim ? lim : (o < -lim ? -lim : o);
