@@ -56,6 +56,7 @@ static fja_stm32_flash_t flash;
 static fja_params_store_t store;
 static fja_app_cfg_t staged;
 static fja_hal_cia402_cfg_t dcfg;
+static fja_bxcan_cfg_t ccfg;
 
 /* The save window's power stage: the drive, disabled by one RPDO and the
  * SYNC that applies it (the tick is masked during the save). */
@@ -126,23 +127,24 @@ int main(void)
     }
     fja_board_cia402_app_cfg(&app_cfg, &dcfg, app_cfg.can_node_id);
 
-    const fja_bxcan_cfg_t ccfg = {
-        .regs = STM32_CAN1,
-        .pclk_hz = FJA_BOARD_APB1_HZ,
-        .bitrate_bps = FJA_BOARD_CAN_BPS,
-        /* the command protocol (29-bit) for this node and the broadcast node;
-         * CANopen (11-bit): every function code of the drive's node */
-        .filters = {{.id = FJA_CAN_CMD_PREFIX | app_cfg.can_node_id,
-                     .mask = FJA_CAN_PREFIX_MASK | FJA_CAN_NODE_MASK,
-                     .extended = true},
-                    {.id = FJA_CAN_CMD_PREFIX | FJA_CAN_NODE_BROADCAST,
-                     .mask = FJA_CAN_PREFIX_MASK | FJA_CAN_NODE_MASK,
-                     .extended = true},
-                    {.id = dcfg.node_id, .mask = 0x07Fu, .extended = false}},
-        .n_filters = 3u,
-        .wait_loops = 100000u,
-        .urgent = fja_board_can_urgent,
-        .urgent_arg = &app_cfg};
+    /* the controller's configuration, static and set field by field: off
+     * the thread stack, whose deepest path is this function's boot */
+    ccfg.regs = STM32_CAN1;
+    ccfg.pclk_hz = FJA_BOARD_APB1_HZ;
+    ccfg.bitrate_bps = FJA_BOARD_CAN_BPS;
+    /* the command protocol (29-bit) for this node and the broadcast node;
+     * CANopen (11-bit): every function code of the drive's node */
+    ccfg.filters[0] = (fja_bxcan_filter_t){.id = FJA_CAN_CMD_PREFIX | app_cfg.can_node_id,
+                                           .mask = FJA_CAN_PREFIX_MASK | FJA_CAN_NODE_MASK,
+                                           .extended = true};
+    ccfg.filters[1] = (fja_bxcan_filter_t){.id = FJA_CAN_CMD_PREFIX | FJA_CAN_NODE_BROADCAST,
+                                           .mask = FJA_CAN_PREFIX_MASK | FJA_CAN_NODE_MASK,
+                                           .extended = true};
+    ccfg.filters[2] = (fja_bxcan_filter_t){.id = dcfg.node_id, .mask = 0x07Fu, .extended = false};
+    ccfg.n_filters = 3u;
+    ccfg.wait_loops = 100000u;
+    ccfg.urgent = fja_board_can_urgent;
+    ccfg.urgent_arg = &app_cfg;
     int rc = fja_bxcan_init(&can, &ccfg);
     if (rc == FJA_OK) {
         /* transmit in request order: the RPDO before the SYNC */
