@@ -7,7 +7,8 @@
 # in its tree build/stm32f405 of the source directory, incrementally, the
 # same tree a developer flashes from.  Then checks the target libraries with
 # check_arm_libs.sh and that every STM32F405 image (board, PIL, cost report)
-# came out as .elf, .bin and .hex, with nothing in the parameter sectors 1
+# came out as .elf, .bin and .hex (the CiA 402 image and its PIL variant
+# among them), with nothing in the parameter sectors 1
 # and 2 (check_flash_layout.py).  The pil tests and build.arm_* run on these
 # images.  <compiler-launcher> (ccache, when the calling tree uses it) is
 # passed on to the cross tree.
@@ -42,10 +43,10 @@ fja_step "configure the cross tree" "$cmake" --preset stm32f405 "${extra[@]}"
 [ -f "$tree/CMakeCache.txt" ] || fja_fail "the stm32f405 preset did not configure $tree"
 fja_step "build the cross tree" "$cmake" --build --preset stm32f405 --parallel "$(fja_jobs)"
 fja_step "check the target libraries" bash "$here/check_arm_libs.sh" arm-none-eabi- "$tree" \
-    fja_control fja_app fja_canopen
+    fja_control fja_app fja_canopen fja_hal_cia402 fja_board_cia402
 
 img="$tree/firmware/board/stm32f405"
-for name in fja_stm32f405 fja_stm32f405_pil; do
+for name in fja_stm32f405 fja_stm32f405_pil fja_stm32f405_cia402 fja_stm32f405_pil402; do
     for ext in elf bin hex map; do
         [ -s "$img/$name.$ext" ] || fja_fail "image $img/$name.$ext missing or empty"
     done

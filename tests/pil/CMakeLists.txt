@@ -6,6 +6,15 @@
 #                    grounded joint (2, 4, 8 Hz) and P4, in-process against
 #                    PIL; fails when a figure differs by more than the
 #                    tolerance or the link breaks
+#   pil.cia402_p1    tools/pil/fja_pil402 --p1 --short: the CiA 402 image's
+#                    PIL variant (hal/cia402 on the MCU, the virtual drive
+#                    and the plant on the host, the bus over the link), P1
+#                    (ten velocities and the fit, 0.2 s + 0.2 s windows):
+#                    every figure bit-identical to fja_vdrive --in-process's
+#                    run; about 45 s (32000 ticks)
+#   pil.cia402_p3    the same, P3 on the grounded joint at 2, 4, 8 and 16 Hz,
+#                    the protocol's own windows; about 60 s
+#   pil.cia402_p4    the same, P4 both rows (1 s + 1 s); about 20 s
 #   build.arm_tick_path  no double/soft-float helper on the board image's tick path
 #   build.arm_stack  the board image's thread stack (static bound of main's
 #                    deepest path, both CAN interrupts nested on it) fits in
@@ -33,6 +42,18 @@ add_test(NAME pil.p1_p3_p4
 set_tests_properties(pil.p1_p3_p4 PROPERTIES LABELS pil TIMEOUT 900
                      FIXTURES_REQUIRED fja_arm_images)
 
+foreach(_p p1 p3 p4)
+  set(_short --short)
+  if(_p STREQUAL p3)
+    set(_short)
+  endif()
+  add_test(NAME pil.cia402_${_p}
+    COMMAND fja_pil402 --qemu ${FJA_QEMU_ARM} --image ${_img}/fja_stm32f405_pil402.elf
+            --${_p} ${_short})
+  set_tests_properties(pil.cia402_${_p} PROPERTIES LABELS pil TIMEOUT 600
+                       FIXTURES_REQUIRED fja_arm_images)
+endforeach()
+
 add_test(NAME pil.cost_report
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
@@ -55,4 +76,19 @@ add_test(NAME build.arm_stack
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack)
 set_tests_properties(build.arm_stack PROPERTIES LABELS build TIMEOUT 120
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The same two checks on the CiA 402 board image (fja_stm32f405_cia402): its
+# tick path (the step hooks, hal/cia402, the quantiser) calls no
+# double-precision or soft-float helper, and its thread stack with the CAN
+# interrupts nested fits.
+add_test(NAME build.arm_cia402_tick_path
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405_cia402.elf --check-tick-path)
+set_tests_properties(build.arm_cia402_tick_path PROPERTIES LABELS build TIMEOUT 120
+                     FIXTURES_REQUIRED fja_arm_images)
+add_test(NAME build.arm_cia402_stack
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405_cia402.elf --check-stack)
+set_tests_properties(build.arm_cia402_stack PROPERTIES LABELS build TIMEOUT 120
                      FIXTURES_REQUIRED fja_arm_images)
