@@ -2,7 +2,8 @@
 #
 #   build.cross_arm    the `stm32f405` preset's tree (build/stm32f405 of the source
 #                      directory) configured and built, then check_arm_libs.sh on
-#                      libfja_control.a, libfja_app.a, libfja_canopen.a and the images' layout
+#                      libfja_control.a, libfja_app.a, libfja_canopen.a, libfja_hal_cia402.a,
+#                      libfja_board_cia402.a and the images' layout
 #   build.sanitizers   the `asan` presets (build/asan): configure, build, and its
 #                      ctest, labels unit and integration
 #   build.cppcheck     cppcheck (warning, performance, portability) on firmware/ and hal/
