@@ -28,7 +28,7 @@ static bool put_frames(uint8_t *out, uint8_t n, const fja_hal_can_frame_t *fr)
         if (f->rtr || f->id > (f->extended ? 0x1FFFFFFFu : 0x7FFu) || f->dlc > 8u) {
             return false;
         }
-        uint8_t *q = out + i * FJA_PIL402_FRAME_LEN;
+        uint8_t *q = out + (size_t)i * FJA_PIL402_FRAME_LEN;
         put32(q, f->id | (f->extended ? 0x80000000u : 0u));
         q[4] = f->dlc;
         memcpy(q + 5, f->data, 8u);
@@ -39,7 +39,7 @@ static bool put_frames(uint8_t *out, uint8_t n, const fja_hal_can_frame_t *fr)
 static bool get_frames(const uint8_t *in, uint8_t n, fja_hal_can_frame_t *fr)
 {
     for (unsigned i = 0u; i < n; i++) {
-        const uint8_t *q = in + i * FJA_PIL402_FRAME_LEN;
+        const uint8_t *q = in + (size_t)i * FJA_PIL402_FRAME_LEN;
         const uint32_t id = get32(q);
         const bool ext = (id & 0x80000000u) != 0u;
         const uint32_t raw = id & 0x7FFFFFFFu;

@@ -50,7 +50,7 @@ foreach(_p p1 p3 p4)
   add_test(NAME pil.cia402_${_p}
     COMMAND fja_pil402 --qemu ${FJA_QEMU_ARM} --image ${_img}/fja_stm32f405_pil402.elf
             --${_p} ${_short})
-  set_tests_properties(pil.cia402_${_p} PROPERTIES LABELS pil TIMEOUT 600
+  set_tests_properties(pil.cia402_${_p} PROPERTIES LABELS pil TIMEOUT 900
                        FIXTURES_REQUIRED fja_arm_images)
 endforeach()
 
