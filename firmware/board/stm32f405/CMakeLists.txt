@@ -27,15 +27,20 @@ fja_warnings(fja_board)
 # The drive configuration linked into the CiA 402 images (docs/cia402.md):
 # docs/cia402.eds through eds2cfg.py, the virtual drive's node 5 and its
 # motor (4096 counts x 100:1, 0.0603 N m/A), a joint encoder of 16384.
+# A real drive: configure with -DFJA_BOARD_DRIVE_EDS=<its EDS or DCF> and
+# -DFJA_BOARD_DRIVE_CFG_ARGS="--node;N;--motor-cpr;...". (docs/cia402.md).
+set(FJA_BOARD_DRIVE_EDS ${PROJECT_SOURCE_DIR}/docs/cia402.eds CACHE FILEPATH
+    "the drive's EDS or DCF linked into the CiA 402 images")
 set(FJA_BOARD_DRIVE_CFG_ARGS --node 5 --motor-cpr 4096 --joint-cpr 16384 --gear-ratio 100
-    --torque-constant 0.0603 --heartbeat-ms 10 --consumer-ms 30)
+    --torque-constant 0.0603 --heartbeat-ms 10 --consumer-ms 30 CACHE STRING
+    "eds2cfg.py options of the drive configuration linked into the CiA 402 images")
 find_program(FJA_PYTHON3 python3 REQUIRED)
 set(_dcfg ${CMAKE_CURRENT_BINARY_DIR}/fja_board_drive.cfg)
 set(_dcfg_c ${CMAKE_CURRENT_BINARY_DIR}/fja_board_drive_cfg.c)
 add_custom_command(OUTPUT ${_dcfg}
   COMMAND ${FJA_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/canopen/eds2cfg.py
-          ${PROJECT_SOURCE_DIR}/docs/cia402.eds ${FJA_BOARD_DRIVE_CFG_ARGS} -o ${_dcfg}
-  DEPENDS ${PROJECT_SOURCE_DIR}/tools/canopen/eds2cfg.py ${PROJECT_SOURCE_DIR}/docs/cia402.eds
+          ${FJA_BOARD_DRIVE_EDS} ${FJA_BOARD_DRIVE_CFG_ARGS} -o ${_dcfg}
+  DEPENDS ${PROJECT_SOURCE_DIR}/tools/canopen/eds2cfg.py ${FJA_BOARD_DRIVE_EDS}
   VERBATIM)
 add_custom_command(OUTPUT ${_dcfg_c}
   COMMAND ${CMAKE_COMMAND} -DIN=${_dcfg} -DOUT=${_dcfg_c} -DNAME=fja_board_drive_cfg
