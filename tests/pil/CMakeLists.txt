@@ -11,10 +11,10 @@
 #                    and the plant on the host, the bus over the link), P1
 #                    (ten velocities and the fit, 0.2 s + 0.2 s windows):
 #                    every figure bit-identical to fja_vdrive --in-process's
-#                    run; about 45 s (32000 ticks)
+#                    run; 32000 ticks, 45 s (300 s on a loaded machine)
 #   pil.cia402_p3    the same, P3 on the grounded joint at 2, 4, 8 and 16 Hz,
-#                    the protocol's own windows; about 60 s
-#   pil.cia402_p4    the same, P4 both rows (1 s + 1 s); about 20 s
+#                    the protocol's own windows; 13750 ticks, 62 s (200 s)
+#   pil.cia402_p4    the same, P4 both rows (1 s + 1 s); 4000 ticks, 20 s (35 s)
 #   build.arm_tick_path  no double/soft-float helper on the board image's tick path
 #   build.arm_stack  the board image's thread stack (static bound of main's
 #                    deepest path, both CAN interrupts nested on it) fits in
