@@ -8,5 +8,5 @@ fja_warnings(fja_drive_link)
 
 add_library(fja_hal_drive STATIC fja_hal_drive.c)
 target_include_directories(fja_hal_drive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fja_hal_drive PUBLIC fja_hal_api fja_drive_link)
+target_link_libraries(fja_hal_drive PUBLIC fja_hal_api fja_drive_link PRIVATE fja_hal_link)
 fja_warnings(fja_hal_drive)

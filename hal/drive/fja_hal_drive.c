@@ -6,6 +6,8 @@
 
 #include <string.h>
 
+#include "fja_hal_link.h"
+
 int fja_hal_drive_init(fja_hal_drive_t *d, uint8_t node, fja_hal_can_t port)
 {
     if (d == NULL || node == 0u || node > 63u) {
@@ -119,18 +121,7 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
 static int set_current(void *ctx, float current_a)
 {
     fja_hal_drive_t *d = ctx;
-    uint32_t u;
-    memcpy(&u, &current_a, sizeof u);
-    if ((u & 0x7F800000u) == 0x7F800000u) {
-        d->current_a = 0.0f;
-        return FJA_ERR_HAL_ARG;
-    }
-    if (d->enc.watchdog_fault || d->conflict) {
-        d->current_a = 0.0f; /* a refused command is not passed on */
-        return FJA_ERR_HAL_IO;
-    }
-    d->current_a = current_a;
-    return FJA_OK;
+    return fja_hal_link_current(&d->current_a, current_a, d->enc.watchdog_fault || d->conflict);
 }
 
 static void set_fault_output(void *ctx, bool active)
