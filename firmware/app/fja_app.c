@@ -200,15 +200,18 @@ typedef struct {
     fja_hal_can_status_t can;
     fja_hal_encoder_t motor;
     fja_hal_encoder_t joint;
+    fja_hal_sense_fault_t sense_fault;
 } tick_readings_t;
 
 typedef struct {
     uint64_t now_us;
-    bool can_ok;     /* r.can was read */
-    bool readout_ok; /* the encoders were read */
+    bool can_ok;      /* r.can was read */
+    bool readout_ok;  /* the encoders were read */
+    bool sense_fault; /* the sensing part names a fault (r.sense_fault) */
 } tick_inputs_t;
 
-/* Input edge: the clock, the bus state, both encoders, and at most
+/* Input edge: the clock, the bus state, both encoders, the sensing part's
+ * named fault, and at most
  * FJA_APP_MAX_RX_PER_TICK waiting frames.  A failed readout marks both
  * readings invalid (HAL contract); force it here too rather than trust the
  * backend. */
@@ -228,6 +231,7 @@ static tick_inputs_t read_inputs(fja_app_t *app, fja_hal_t *hal, tick_readings_t
         r->motor.valid = false;
         r->joint.valid = false;
     }
+    in.sense_fault = fja_hal_sense_fault(hal, &r->sense_fault);
     fja_app_io_t *io = &app->io;
     uint32_t n = 0u;
     while (n < FJA_APP_MAX_RX_PER_TICK) {
@@ -421,6 +425,11 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     /* 0. Timing and the bus, before anything depends on them. */
     fja_app_sup_timing(app, inp.now_us);
     fja_app_sup_bus(app, inp.can_ok ? &rd.can : NULL);
+    /* The sensing part's own fault, before the readings it may explain. */
+    app->sup.sense_cause = 0u;
+    if (inp.sense_fault) {
+        fja_app_sup_sense(app, &rd.sense_fault);
+    }
 
     /* 1-2. Encoders. */
     const bool motor_ok = fja_enc_step(&app->motor, &rd.motor, cfg->stale_ticks);

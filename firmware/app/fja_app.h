@@ -59,7 +59,8 @@
  * CAUSE_PERSISTS, app_err the fja_fault_t of the cause) while a persistent
  * condition is present: the bus bus-off, stopped or error-passive
  * (BUS_OFF), another device's frames (NODE_CONFLICT), a deadline miss
- * within the last 32 intervals (DEADLINE), a bad motor or joint reading on
+ * within the last 32 intervals (DEADLINE), a fault the sensing part names
+ * on this tick (its cause, e.g. DRIVE_EMCY), a bad motor or joint reading on
  * this tick (ENC_MOTOR, ENC_JOINT), a motor that has not moved by more
  * than 2 counts since DOB latched (DOB: held, jammed), a parameter save
  * pending (PARAMS).  Taken, it clears the causes and the controller on
@@ -78,6 +79,11 @@
  *   - bus: a CAN port bus-off or stopped latches BUS_OFF; error-warning
  *     or error-passive raises FJA_APP_WARN_BUS_ERRORS (no fault), and the
  *     port's count of dropped receive frames is kept (can_rx_dropped);
+ *   - the sensing part's own fault (fja_hal_sense.h, fault: a drive's
+ *     EMCY, heartbeat, state, or process data, DRIVE_*): latched as the
+ *     cause it names with its value, on the tick the part reports it and
+ *     before the encoder checks (so it is the first cause when it explains
+ *     invalid readings, which latch ENC_MOTOR / ENC_JOINT after it);
  *   - encoders: a bad reading latches ENC_MOTOR / ENC_JOINT (value: why);
  *   - joint jump: over the n ticks since the last tick with both readings
  *     good, |delta theta_h| > joint_speed_max_rad_s n T + one count latches
@@ -91,7 +97,8 @@
  *     k theta_h; the rest is friction, load and model error);
  *   - the controller's own faults (DEFLECTION, VELOCITY, SENSOR) and a
  *     non-finite command become causes with their codes;
- *   - a failed current write latches CURRENT_WRITE;
+ *   - a failed current write (the part refused the command) latches
+ *     CURRENT_WRITE, value the fja_err_t;
  *   - fja_app_params_status: booting on anything but the record last
  *     saved (defaults, a fallback, a migrated record) latches PARAMS;
  *   - fja_app_node_conflict: another device sending this node's frames
@@ -476,6 +483,7 @@ typedef struct {
     uint32_t conflict_id;   /**< its identifier */
     /* What CLEAR_FAULT re-checks (fja_app_sup_persisting): */
     uint8_t bus_state;      /**< fja_hal_can_state_t read this tick (ERROR_ACTIVE if unread) */
+    uint8_t sense_cause;    /**< the sensing part's named fault this tick, 0 for none */
     bool motor_ok;          /**< the motor reading was good this tick */
     bool joint_ok;          /**< the joint reading was good this tick */
     bool dob_jam;           /**< DOB latched: the motor must move before a clear */

@@ -112,7 +112,8 @@ void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st);
  * The first persistent condition present, as the cause it names, or
  * FJA_FAULT_NONE: the bus bus-off, stopped or error-passive (BUS_OFF),
  * another device's frames since the last step (NODE_CONFLICT), a
- * deadline miss within the last 32 intervals (DEADLINE), a bad motor or
+ * deadline miss within the last 32 intervals (DEADLINE), the sensing
+ * part's named fault this tick (its cause), a bad motor or
  * joint reading this tick (ENC_MOTOR, ENC_JOINT), a motor that has not
  * moved since the DOB latched (DOB), a parameter save pending (PARAMS).
  */
@@ -126,6 +127,13 @@ void fja_app_sup_pending_clear(fja_app_t *app);
 
 /** Latch NODE_CONFLICT when fja_app_node_conflict reported one since the last step. */
 void fja_app_sup_conflict(fja_app_t *app);
+
+/**
+ * The fault the sensing part named at this tick's input edge: latched as its
+ * cause (a code that is no cause: SENSOR, value the code), kept for
+ * fja_app_sup_persisting.
+ */
+void fja_app_sup_sense(fja_app_t *app, const fja_hal_sense_fault_t *fault);
 
 /** Encoder faults, then the joint-jump and deflection-rate bounds. */
 void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool joint_ok);

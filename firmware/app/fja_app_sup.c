@@ -155,6 +155,18 @@ void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st)
     }
 }
 
+void fja_app_sup_sense(fja_app_t *app, const fja_hal_sense_fault_t *fault)
+{
+    if (fault->cause > (uint8_t)FJA_FAULT_NONE && fault->cause < (uint8_t)FJA_FAULT_COUNT_) {
+        app->sup.sense_cause = fault->cause;
+        fja_app_trip(app, (fja_fault_t)fault->cause, fault->value);
+    } else {
+        /* not a cause of the table: the part is wrong, its readings too */
+        app->sup.sense_cause = (uint8_t)FJA_FAULT_SENSOR;
+        fja_app_trip(app, FJA_FAULT_SENSOR, (float)fault->cause);
+    }
+}
+
 /* rad per tick of one count of an encoder (signed like the angle). */
 static float rad_per_count(const fja_enc_t *e)
 {
@@ -311,6 +323,9 @@ fja_fault_t fja_app_sup_persisting(const fja_app_t *app)
     }
     if (app->cfg->deadline_miss_limit != 0u && sup->miss_history != 0u) {
         return FJA_FAULT_DEADLINE; /* a miss within the last 32 intervals */
+    }
+    if (sup->sense_cause != 0u) {
+        return (fja_fault_t)sup->sense_cause;
     }
     if (!sup->motor_ok) {
         return FJA_FAULT_ENC_MOTOR;

@@ -44,6 +44,24 @@ enum {
 #undef FJA_FAULT_BIT_X_
 };
 
+/** DRIVE_PDO's value, bits 0..3: what was wrong with the PDO. */
+enum {
+    FJA_FAULT_PDO_MISSING = 1, /**< not received by the reading (lost, or later than its window) */
+    FJA_FAULT_PDO_LENGTH = 2   /**< received with another length than its mapping's */
+};
+
+/** DRIVE_PDO's value for TPDO number pdo (1..15), what (FJA_FAULT_PDO_*), dlc (LENGTH). */
+static inline float fja_fault_pdo_value(uint32_t pdo, uint32_t what, uint32_t dlc)
+{
+    return (float)(((dlc & 0xFu) << 8) | ((pdo & 0xFu) << 4) | (what & 0xFu));
+}
+
+/** DRIVE_EMCY's value: the EMCY's error code and error register (exact: below 2^24). */
+static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
+{
+    return (float)(((uint32_t)code << 8) | error_register);
+}
+
 /** The fault causes: (NAME, code, STATUS bit, name, FAULT value). */
 #define FJA_FAULT_LIST(X)                                                                      \
     X(DEFLECTION, 1, FJA_FAULT_BIT_DEFLECTION, "deflection", "spring deflection, rad")         \
@@ -64,7 +82,11 @@ enum {
     X(CLOCK_JUMP, 16, FJA_FAULT_BIT_EXTERNAL, "clock_jump", "the interval, us")                \
     X(JOINT_FROZEN, 17, FJA_FAULT_BIT_SENSOR, "joint_frozen", "|r - r_ref|, N m")              \
     X(MOTOR_FROZEN, 18, FJA_FAULT_BIT_SENSOR, "motor_frozen", "|u - k deflection|, N m")       \
-    X(ENC_DISAGREE, 19, FJA_FAULT_BIT_SENSOR, "enc_disagree", "|low-passed r|, N m")
+    X(ENC_DISAGREE, 19, FJA_FAULT_BIT_SENSOR, "enc_disagree", "|low-passed r|, N m")           \
+    X(DRIVE_EMCY, 20, FJA_FAULT_BIT_EXTERNAL, "drive_emcy", "EMCY code << 8 | register")       \
+    X(DRIVE_HEARTBEAT, 21, FJA_FAULT_BIT_EXTERNAL, "drive_heartbeat", "NMT state, -1: none")   \
+    X(DRIVE_STATE, 22, FJA_FAULT_BIT_EXTERNAL, "drive_state", "the statusword")                \
+    X(DRIVE_PDO, 23, FJA_FAULT_BIT_SENSOR, "drive_pdo", "DLC << 8 | TPDO << 4 | what")
 
 /**
  * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own
@@ -79,7 +101,17 @@ enum {
  * tick; CLOCK_JUMP one interval of at least deadline_miss_limit + 1
  * periods; JOINT_FROZEN, MOTOR_FROZEN and ENC_DISAGREE an encoder
  * that the plant model contradicts (fja_sensor_mon.h; r there is the DOB
- * estimate minus k theta_h).  (fja_app.h says when each latches.)
+ * estimate minus k theta_h).  DRIVE_EMCY, DRIVE_HEARTBEAT, DRIVE_STATE and
+ * DRIVE_PDO are a remote drive's faults, named by the sensing part
+ * (fja_hal_sense.h, fault): an EMCY (value: its error code times 256 plus
+ * its error register, exact in float32), its heartbeat lost or reporting
+ * another NMT state than operational (value: that state, 0 boot-up,
+ * 4 stopped, 127 pre-operational; -1 when none came within the consumer
+ * time), its CiA 402 state machine out of operation enabled or in fault
+ * (value: the statusword), and a process data object of the cycle wrong
+ * (value: bits 0..3 what, FJA_FAULT_PDO_MISSING or FJA_FAULT_PDO_LENGTH;
+ * bits 4..7 the TPDO's number; bits 8..11 the length received, for
+ * LENGTH).  (fja_app.h says when each latches.)
  */
 typedef enum {
     FJA_FAULT_NONE = 0,

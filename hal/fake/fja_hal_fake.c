@@ -194,10 +194,26 @@ static int fake_can_status(void *ctx, fja_hal_can_status_t *status)
     return FJA_OK;
 }
 
+static bool fake_sense_fault(void *ctx, fja_hal_sense_fault_t *fault)
+{
+    fja_hal_fake_t *hal = ctx;
+    if (hal == NULL || fault == NULL) {
+        return false;
+    }
+    hal->sense_fault_calls++;
+    hal->sense_fault_after = hal->read_calls;
+    if (!hal->sense_fault_on) {
+        return false;
+    }
+    *fault = hal->sense_fault;
+    return true;
+}
+
 static const fja_hal_sense_api_t sense_api = {
     .read_encoders = fake_read_encoders,
     .set_current = fake_set_current,
     .set_fault_output = fake_set_fault_output,
+    .fault = fake_sense_fault,
 };
 static const fja_hal_can_api_t can_api = {
     .send = fake_can_send,

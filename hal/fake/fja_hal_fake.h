@@ -53,6 +53,13 @@ typedef struct fja_hal_fake {
     float last_current_a;      /**< applied by the last call (0 for a rejected value) */
     uint32_t current_rejected; /**< calls with a non-finite value (ERR_ARG) */
 
+    /* The sensing part's named fault (the test sets it): reported by every
+     * fault query while sense_fault_on. */
+    bool sense_fault_on;
+    fja_hal_sense_fault_t sense_fault;
+    uint32_t sense_fault_calls; /**< fault queries */
+    uint32_t sense_fault_after; /**< read_calls at the last fault query */
+
     /* Fault output (recorded). */
     bool fault_output[FJA_HAL_FAKE_LOG_MAX];
     uint32_t fault_output_calls;

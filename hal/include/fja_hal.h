@@ -22,6 +22,8 @@
  *   hal/socketcan  Linux: a SocketCAN CAN port and a CLOCK_MONOTONIC clock
  *   hal/drive      sensing and actuation over the drive link
  *                  (hal/drive/fja_drive_link.h) through any bound CAN port
+ *   hal/cia402     sensing and actuation over a CANopen CiA 402 drive
+ *                  through any bound CAN port
  *
  * Nothing in firmware/ knows which backend a part comes from: it calls the
  * inline dispatchers below.  A part whose api is NULL is absent: its
@@ -100,6 +102,19 @@ static inline void fja_hal_set_fault_output(const fja_hal_t *hal, bool active)
     if (hal != NULL && hal->sense.api != NULL) {
         hal->sense.api->set_fault_output(hal->sense.ctx, active);
     }
+}
+
+/**
+ * The fault the sensing part names at this tick (fja_hal_sense_api_t.fault).
+ * true and *fault filled while one stands; false when none does, or the part
+ * names none (no sensing part, or its fault is NULL), or hal or fault is NULL.
+ */
+static inline bool fja_hal_sense_fault(const fja_hal_t *hal, fja_hal_sense_fault_t *fault)
+{
+    if (hal == NULL || fault == NULL || hal->sense.api == NULL || hal->sense.api->fault == NULL) {
+        return false;
+    }
+    return hal->sense.api->fault(hal->sense.ctx, fault);
 }
 
 /** Monotonic time in microseconds (fja_hal_clock_api_t.now_us); 0 without a clock. */

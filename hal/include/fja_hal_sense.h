@@ -50,6 +50,25 @@ typedef struct {
     uint64_t latch_us;
 } fja_hal_encoder_t;
 
+/**
+ * A fault the sensing part names itself (fja_hal_sense_api_t.fault): what a
+ * part that reaches its power stage over a link knows better than "the
+ * readings are invalid" or "the current was refused", such as a drive's own
+ * emergency or its link's loss.
+ *
+ * cause: a fault cause code of firmware/control/fja_fault.h (the FAULT
+ *        frame's byte 0), in practice the drive causes FJA_FAULT_DRIVE_*
+ *        (20..23); the application latches exactly that cause.  A code
+ *        that is no cause there is latched as FJA_FAULT_SENSOR with the
+ *        code as its value.
+ * value: the FAULT frame's value for that cause, as fja_fault.h's table
+ *        defines it (for example an EMCY's code << 8 | error register).
+ */
+typedef struct {
+    uint8_t cause;
+    float value;
+} fja_hal_sense_fault_t;
+
 typedef struct {
     /**
      * Both encoders as latched at this tick.  FJA_OK, or FJA_ERR_HAL_IO
@@ -75,6 +94,19 @@ typedef struct {
      * disables the power stage independently of the current command.
      */
     void (*set_fault_output)(void *ctx, bool active);
+    /**
+     * Optional: NULL for a part that names no faults of its own (its
+     * problems show as invalid readings or a refused current).  The fault
+     * that stands at this tick, if any: true and *fault filled while one
+     * stands (latched in the part until its own clear, or found in this
+     * tick's reading), false and *fault untouched while none does.  The
+     * application calls it once per tick, right after read_encoders, and
+     * latches fault->cause on that tick with zero current (fja_app.h,
+     * "Supervision"); while the part keeps reporting it, CLEAR_FAULT does
+     * not clear it.  When several stand the part reports one (its first).
+     * Cost: a copy.
+     */
+    bool (*fault)(void *ctx, fja_hal_sense_fault_t *fault);
 } fja_hal_sense_api_t;
 
 /** A bound sensing/actuation part: its functions and its context. */

@@ -1423,6 +1423,94 @@ test_app_failed_current_write_latches_fault_and_drives_fault_output_at_once(void
     assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
 }
 
+/* ---- the sensing part's named faults ------------------------------------------ */
+
+static void test_app_drive_fault_named_by_the_part_latches_that_cause_on_its_tick(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    fja_hal_fake_clear_tx(&fake);
+    const uint32_t tick = tel()->ticks + 1u;
+    fake.sense_fault_on = true;
+    fake.sense_fault =
+        (fja_hal_sense_fault_t){.cause = (uint8_t)FJA_FAULT_DRIVE_EMCY, .value = (float)0x231003};
+    ticks(1);
+    /* that tick: the cause the part named, its value, zero current, fault line on */
+    assert_int_equal(tel()->fault_code, FJA_FAULT_DRIVE_EMCY);
+    assert_int_equal(tel()->fault_tick, tick);
+    assert_float_equal(tel()->fault_value, (float)0x231003, 0.0f);
+    assert_int_equal(tel()->fault_count[FJA_FAULT_DRIVE_EMCY], 1);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
+    /* the zero was written and taken: no write failure, no encoder fault */
+    assert_int_equal(tel()->fault_causes, 1u << FJA_FAULT_DRIVE_EMCY);
+    fja_can_fault_t ev;
+    assert_non_null(fault_frame_of((uint8_t)FJA_FAULT_DRIVE_EMCY, &ev));
+    assert_int_equal(ev.tick, tick & 0xFFFFFFu);
+    assert_int_equal((uint32_t)ev.value, 0x231003u);
+    /* asked once per tick, right after the encoders were read */
+    assert_int_equal(fake.sense_fault_calls, tel()->ticks);
+    assert_int_equal(fake.sense_fault_after, fake.read_calls);
+    /* one event per latching while the part keeps naming it */
+    ticks(5);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_FAULT), 1);
+    assert_int_equal(tel()->fault_count[FJA_FAULT_DRIVE_EMCY], 1);
+}
+
+static void test_app_drive_fault_persists_while_the_part_names_it(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    fake.sense_fault_on = true;
+    fake.sense_fault =
+        (fja_hal_sense_fault_t){.cause = (uint8_t)FJA_FAULT_DRIVE_HEARTBEAT, .value = -1.0f};
+    ticks(2);
+    assert_int_equal(tel()->fault_code, FJA_FAULT_DRIVE_HEARTBEAT);
+    assert_float_equal(tel()->fault_value, -1.0f, 0.0f);
+    assert_int_equal(fja_app_command(&app, &(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT}),
+                     FJA_ERR_CAN_CAUSE_PERSISTS);
+    ticks(2);
+    assert_faulted_safe(FJA_FAULT_BIT_EXTERNAL);
+    fake.sense_fault_on = false; /* the drive's heartbeat back, its fault cleared */
+    ticks(1);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    ticks(1);
+    assert_int_equal(tel()->ctrl.fault, 0u);
+    assert_int_equal(tel()->fault_code, FJA_FAULT_NONE);
+}
+
+static void test_app_drive_pdo_fault_comes_before_the_encoder_faults_it_explains(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    fja_hal_fake_clear_tx(&fake);
+    fake.sense_fault_on = true;
+    fake.sense_fault =
+        (fja_hal_sense_fault_t){.cause = (uint8_t)FJA_FAULT_DRIVE_PDO, .value = (float)0x612};
+    fake.motor.valid = false;
+    fake.joint.valid = false;
+    ticks(1);
+    assert_int_equal(tel()->fault_code, FJA_FAULT_DRIVE_PDO);
+    assert_float_equal(tel()->fault_value, (float)0x612, 0.0f);
+    assert_true((tel()->fault_causes & (1u << FJA_FAULT_ENC_MOTOR)) != 0u);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
+    /* the drive's cause is the first FAULT frame of the tick */
+    fja_can_fault_t ev;
+    assert_int_equal(fja_can_decode_fault(&fake.tx[0], NULL, &ev), FJA_OK);
+    assert_int_equal(ev.code, FJA_FAULT_DRIVE_PDO);
+}
+
+static void test_app_sensing_part_naming_no_cause_latches_sensor(void **state)
+{
+    (void)state;
+    run_torque_mode();
+    fake.sense_fault_on = true;
+    fake.sense_fault = (fja_hal_sense_fault_t){.cause = 200u, .value = 1.0f};
+    ticks(1);
+    assert_int_equal(tel()->fault_code, FJA_FAULT_SENSOR);
+    assert_float_equal(tel()->fault_value, 200.0f, 0.0f);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
+}
+
 static void test_app_sends_status_every_telemetry_div_ticks(void **state)
 {
     (void)state;
@@ -2400,6 +2488,10 @@ int main(void)
         T(test_app_drives_fault_output_only_while_faulted),
         T(test_app_follows_the_controller_current_in_torque_mode),
         T(test_app_failed_current_write_latches_fault_and_drives_fault_output_at_once),
+        T(test_app_drive_fault_named_by_the_part_latches_that_cause_on_its_tick),
+        T(test_app_drive_fault_persists_while_the_part_names_it),
+        T(test_app_drive_pdo_fault_comes_before_the_encoder_faults_it_explains),
+        T(test_app_sensing_part_naming_no_cause_latches_sensor),
         T(test_app_sends_status_every_telemetry_div_ticks),
         T(test_app_status_frame_reports_mode_fault_and_torque),
         T(test_app_clip_bits_are_sticky_until_the_next_status),

@@ -33,6 +33,35 @@ static void test_hal_without_parts_reports_not_ready_and_invalid_encoders(void *
     fja_hal_can_status_t st = {.state = FJA_HAL_CAN_ERROR_ACTIVE};
     assert_int_equal(fja_hal_can_status(&none, &st), FJA_ERR_HAL_NOT_READY);
     assert_int_equal(st.state, FJA_HAL_CAN_STOPPED);
+    fja_hal_sense_fault_t sf = {.cause = 7u};
+    assert_false(fja_hal_sense_fault(&none, &sf));
+    assert_int_equal(sf.cause, 7u); /* untouched */
+}
+
+/* A sensing part without a fault query names none; one with it, what it says. */
+static void test_hal_sense_fault_is_optional(void **state)
+{
+    (void)state;
+    static fja_hal_fake_t a;
+    fja_hal_fake_init(&a);
+    fja_hal_t h;
+    fja_hal_fake_bind(&a, &h);
+    fja_hal_sense_fault_t sf = {.cause = 0u};
+    assert_false(fja_hal_sense_fault(&h, &sf));
+    a.sense_fault_on = true;
+    a.sense_fault = (fja_hal_sense_fault_t){.cause = 22u, .value = 8.0f};
+    assert_true(fja_hal_sense_fault(&h, &sf));
+    assert_int_equal(sf.cause, 22u);
+    assert_float_equal(sf.value, 8.0f, 0.0f);
+    /* the same part with no fault function */
+    fja_hal_sense_api_t bare = *h.sense.api;
+    bare.fault = NULL;
+    h.sense.api = &bare;
+    sf.cause = 0u;
+    assert_false(fja_hal_sense_fault(&h, &sf));
+    assert_int_equal(sf.cause, 0u);
+    assert_false(fja_hal_sense_fault(NULL, &sf));
+    assert_false(fja_hal_sense_fault(&h, NULL));
 }
 
 static void test_hal_null_arguments_are_rejected(void **state)
@@ -110,6 +139,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hal_without_parts_reports_not_ready_and_invalid_encoders),
+        cmocka_unit_test(test_hal_sense_fault_is_optional),
         cmocka_unit_test(test_hal_null_arguments_are_rejected),
         cmocka_unit_test(test_hal_parts_from_two_backends_reach_their_own_context),
         cmocka_unit_test(test_hal_fake_non_finite_current_applies_zero),
