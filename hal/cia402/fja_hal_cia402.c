@@ -10,6 +10,8 @@
 #include "fja_co_emcy.h"
 #include "fja_co_nmt.h"
 #include "fja_co_sync.h"
+#include "fja_fault.h"
+#include "fja_hal_link.h"
 
 #define PDO_NOT_VALID 0x80000000u
 #define TWO_PI_F      6.28318530718f
@@ -177,6 +179,7 @@ static void begin_op(fja_hal_cia402_t *d)
             d->run_ms = 0u;
             d->nmt_ok = false;
             d->have_sw = false;
+            d->sw_bad_dlc = 0u;
             d->sw_ms = 0u;
         }
         break;
@@ -321,11 +324,13 @@ int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *fram
             d->tpdo_late++;
         } else if (f.dlc != FJA_HAL_CIA402_TPDO2_DLC) {
             d->tpdo_bad++;
-            d->bad_tpdo = d->cycle_open; /* this cycle's reading, if one is open */
-            d->have_sw = false;          /* unknown until a good one */
+            d->bad_tpdo = d->bad_tpdo || d->cycle_open; /* this cycle's reading, if one is open */
+            d->have_sw = false;                         /* unknown until a good one */
+            d->sw_bad_dlc = (uint8_t)(f.dlc + 1u);
         } else {
             d->statusword = fja_co_get_u16(f.data);
             d->have_sw = true;
+            d->sw_bad_dlc = 0u;
             d->sw_ms = 0u;
         }
         return FJA_HAL_CIA402_FRAME_TAKEN;
@@ -335,6 +340,7 @@ int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *fram
             d->tpdo_late++; /* outside a cycle: not this tick's sample */
         } else if (f.dlc != FJA_HAL_CIA402_TPDO1_DLC) {
             d->bad_tpdo = true;
+            d->tpdo1_bad_dlc = (uint8_t)(f.dlc + 1u);
             d->tpdo_bad++;
         } else {
             d->motor_count = signed_count(fja_co_get_u32(f.data), d->cfg.motor_sign);
@@ -406,6 +412,7 @@ int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us)
     d->cycle_open = true;
     d->got_tpdo1 = false;
     d->bad_tpdo = false;
+    d->tpdo1_bad_dlc = 0u;
     d->sync_us = now_us;
     const int rc = send(d, &f);
     if (rc == FJA_OK) {
@@ -414,22 +421,47 @@ int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us)
     return rc;
 }
 
-/* The cycle's reading: TPDO1 of this SYNC, no TPDO of a wrong length, a
- * statusword known and, once the drive got there, operation enabled. */
-static bool take_cycle(fja_hal_cia402_t *d)
+static fja_hal_sense_fault_t pdo_fault(uint32_t pdo, uint32_t what, uint32_t dlc)
+{
+    return (fja_hal_sense_fault_t){.cause = (uint8_t)FJA_FAULT_DRIVE_PDO,
+                                   .value = fja_fault_pdo_value(pdo, what, dlc)};
+}
+
+/* What is wrong with the cycle's reading, or cause 0: TPDO1 of this SYNC
+ * with its length, no TPDO of a wrong length, a statusword known and, once
+ * the drive got there, operation enabled.  The wrong length first (it
+ * names the cause of a missing one), TPDO1 before TPDO2. */
+static fja_hal_sense_fault_t cycle_fault(const fja_hal_cia402_t *d)
 {
     if (!d->cycle_open) {
-        return false;
+        return pdo_fault(1u, FJA_FAULT_PDO_MISSING, 0u); /* no SYNC since the last reading */
     }
-    d->cycle_open = false;
-    const bool frames = d->got_tpdo1 && !d->bad_tpdo && d->have_sw;
-    if (!frames) {
-        return false;
+    if (d->tpdo1_bad_dlc != 0u) {
+        return pdo_fault(1u, FJA_FAULT_PDO_LENGTH, d->tpdo1_bad_dlc - 1u);
+    }
+    if (d->sw_bad_dlc != 0u) {
+        return pdo_fault(2u, FJA_FAULT_PDO_LENGTH, d->sw_bad_dlc - 1u);
+    }
+    if (!d->got_tpdo1) {
+        return pdo_fault(1u, FJA_FAULT_PDO_MISSING, 0u);
+    }
+    if (!d->have_sw) {
+        return pdo_fault(2u, FJA_FAULT_PDO_MISSING, 0u);
     }
     if (d->reached_enabled && fja_co_402_decode(d->statusword) != FJA_CO_402_OPERATION_ENABLED) {
-        return false;
+        return (fja_hal_sense_fault_t){.cause = (uint8_t)FJA_FAULT_DRIVE_STATE,
+                                       .value = (float)d->statusword};
     }
-    return true;
+    return (fja_hal_sense_fault_t){.cause = 0u};
+}
+
+/* Take the cycle's reading: whether it is valid; what is wrong with it in
+ * d->reading_fault. */
+static bool take_cycle(fja_hal_cia402_t *d)
+{
+    d->reading_fault = cycle_fault(d);
+    d->cycle_open = false;
+    return d->reading_fault.cause == 0u;
 }
 
 int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d)
@@ -464,7 +496,8 @@ int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d)
         }
         if (o.fault_event) {
             latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_DRIVE_STATE,
-                                              .sm_fault = o.fault});
+                                              .sm_fault = o.fault,
+                                              .statusword = d->statusword});
             d->reached_enabled = false;
         }
     }
@@ -608,6 +641,7 @@ float fja_hal_cia402_current_to_permille(const fja_hal_cia402_cfg_t *cfg, float 
 static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t *joint)
 {
     fja_hal_cia402_t *d = ctx;
+    d->reading_fault = (fja_hal_sense_fault_t){.cause = 0u}; /* not RUNNING: no PDOs to judge */
     const bool valid = d->phase == FJA_HAL_CIA402_RUNNING && take_cycle(d);
     if (valid) {
         d->seq++;
@@ -628,18 +662,62 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
 static int set_current(void *ctx, float current_a)
 {
     fja_hal_cia402_t *d = ctx;
-    uint32_t u;
-    memcpy(&u, &current_a, sizeof u);
-    if ((u & 0x7F800000u) == 0x7F800000u) {
-        d->current_a = 0.0f;
-        return FJA_ERR_HAL_ARG;
+    /* Zero is what a faulted part sends anyway: only a current is refused. */
+    const bool cannot =
+        d->phase != FJA_HAL_CIA402_RUNNING || d->fault.cause != FJA_HAL_CIA402_FAULT_NONE;
+    return fja_hal_link_current(&d->current_a, current_a, cannot && current_a != 0.0f);
+}
+
+fja_hal_sense_fault_t fja_hal_cia402_fault_as_cause(const fja_hal_cia402_fault_t *f)
+{
+    fja_hal_sense_fault_t s = {.cause = 0u};
+    if (f == NULL) {
+        return s;
     }
-    if (d->phase != FJA_HAL_CIA402_RUNNING || d->fault.cause != FJA_HAL_CIA402_FAULT_NONE) {
-        d->current_a = 0.0f; /* a refused command is not passed on */
-        return FJA_ERR_HAL_IO;
+    switch (f->cause) {
+    case FJA_HAL_CIA402_FAULT_EMCY:
+        s.cause = (uint8_t)FJA_FAULT_DRIVE_EMCY;
+        s.value = fja_fault_emcy_value(f->emcy_code, f->emcy_register);
+        break;
+    case FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST:
+        s.cause = (uint8_t)FJA_FAULT_DRIVE_HEARTBEAT;
+        s.value = -1.0f; /* none within the consumer time */
+        break;
+    case FJA_HAL_CIA402_FAULT_NMT_STATE:
+        s.cause = (uint8_t)FJA_FAULT_DRIVE_HEARTBEAT;
+        s.value = (float)f->nmt;
+        break;
+    case FJA_HAL_CIA402_FAULT_REBOOT:
+        s.cause = (uint8_t)FJA_FAULT_DRIVE_HEARTBEAT;
+        s.value = 0.0f; /* the boot-up frame's state */
+        break;
+    case FJA_HAL_CIA402_FAULT_DRIVE_STATE:
+        s.cause = (uint8_t)FJA_FAULT_DRIVE_STATE;
+        s.value = (float)f->statusword;
+        break;
+    case FJA_HAL_CIA402_FAULT_STATUS_LOST:
+        s = pdo_fault(2u, FJA_FAULT_PDO_MISSING, 0u);
+        break;
+    case FJA_HAL_CIA402_FAULT_NONE:
+    default:
+        break;
     }
-    d->current_a = current_a;
-    return FJA_OK;
+    return s;
+}
+
+/* The latched fault first (it stands until cleared), else this tick's reading's. */
+static bool sense_fault(void *ctx, fja_hal_sense_fault_t *fault)
+{
+    const fja_hal_cia402_t *d = ctx;
+    if (d->fault.cause != FJA_HAL_CIA402_FAULT_NONE) {
+        *fault = fja_hal_cia402_fault_as_cause(&d->fault);
+        return true;
+    }
+    if (d->reading_fault.cause != 0u) {
+        *fault = d->reading_fault;
+        return true;
+    }
+    return false;
 }
 
 static void set_fault_output(void *ctx, bool active)
@@ -652,6 +730,7 @@ static const fja_hal_sense_api_t k_cia402_sense = {
     .read_encoders = read_encoders,
     .set_current = set_current,
     .set_fault_output = set_fault_output,
+    .fault = sense_fault,
 };
 
 fja_hal_sense_t fja_hal_cia402_sense(fja_hal_cia402_t *d)

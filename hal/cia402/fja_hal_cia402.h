@@ -73,9 +73,11 @@
  * delay is fja_hal_cia402_delay_ticks() = 1 tick, which the configuration
  * declares to the controller.  The torque sent is 0 unless the drive is in
  * operation enabled, the enable line is inactive and no fault is latched.
- * set_current refuses (stores 0, returns FJA_ERR_HAL_IO: the application
- * latches FJA_FAULT_BIT_EXTERNAL) while a fault is latched or the part is not
- * RUNNING; a non-finite value is refused with FJA_ERR_HAL_ARG and 0 stored.
+ * set_current refuses a current other than 0 (stores 0, returns
+ * FJA_ERR_HAL_IO: the application latches CURRENT_WRITE) while a fault is
+ * latched or the part is not RUNNING; 0 is always taken (a faulted part
+ * sends 0 anyway); a non-finite value is refused with FJA_ERR_HAL_ARG and 0
+ * stored (hal/common/fja_hal_link.h).
  *
  * Enable line.  set_fault_output(active) sets the power state machine's goal:
  * active -> DISABLE (the hold state ready to switch on, never operation
@@ -94,6 +96,17 @@
  *   operation enabled, a transition not made in time; fja_co_402_fault_t);
  *   no statusword (TPDO2) for more than 2 x status_event_ms, also when none
  *   comes at all after NMT start (its keep-alive lost).
+ * Named faults (the sensing part's fault, fja_hal_sense.h): while a fault
+ * is latched, its cause (fja_hal_cia402_fault_as_cause: DRIVE_EMCY,
+ * DRIVE_HEARTBEAT, DRIVE_STATE or DRIVE_PDO of firmware/control/fja_fault.h,
+ * with its value); else, when the tick's reading was invalid, what was wrong
+ * with it: DRIVE_PDO, value DLC << 8 | TPDO << 4 | what (what 1: missing,
+ * not in by the reading, lost or later than the program's window, or no
+ * SYNC since the last reading; 2: of a wrong length, the DLC received), a
+ * wrong length first, TPDO1 before TPDO2; or DRIVE_STATE, value the
+ * statusword, when the drive left operation enabled.  The application
+ * latches it on the tick of that reading, with zero current.  Not RUNNING
+ * (start-up), none is named: the readings are invalid.
  * When each acts: a TPDO missing or short, or a statusword out of operation
  * enabled, invalidates that tick's reading and zeroes that tick's command;
  * the drive in fault (or leaving operation enabled) latches on the tick its
@@ -200,6 +213,7 @@ typedef struct {
     uint8_t emcy_register;       /**< EMCY: error register 0x1001 */
     fja_co_nmt_state_t nmt;      /**< NMT_STATE: the state reported */
     fja_co_402_fault_t sm_fault; /**< DRIVE_STATE: the master's fault */
+    uint16_t statusword;         /**< DRIVE_STATE: the statusword that showed it */
 } fja_hal_cia402_fault_t;
 
 /** One step of the start-up sequence (internal). */
@@ -230,8 +244,12 @@ typedef struct {
     /* cyclic */
     bool cycle_open; /**< a SYNC went out, its reading not yet taken */
     bool got_tpdo1, bad_tpdo;
-    bool have_sw;   /**< a statusword of the right length received, none bad since */
-    uint32_t sw_ms; /**< time since the last statusword (or NMT start) */
+    uint8_t tpdo1_bad_dlc; /**< this cycle: a TPDO1 of a wrong length came, its DLC + 1 */
+    uint8_t sw_bad_dlc;    /**< the last TPDO2 had a wrong length: its DLC + 1 (else 0) */
+    fja_hal_sense_fault_t
+        reading_fault; /**< what was wrong with the last reading (cause 0: none) */
+    bool have_sw;      /**< a statusword of the right length received, none bad since */
+    uint32_t sw_ms;    /**< time since the last statusword (or NMT start) */
     uint16_t statusword;
     int32_t motor_count; /**< signed by the configuration */
     int32_t joint_count;
@@ -312,7 +330,17 @@ float fja_hal_cia402_joint_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts);
 /** Motor current (A) to the unquantised target torque, per mille of 0x6076. */
 float fja_hal_cia402_current_to_permille(const fja_hal_cia402_cfg_t *cfg, float current_a);
 
-/** The sensing/actuation part bound to d. */
+/**
+ * A latched fault as the application's cause and FAULT value (what the
+ * sensing part's fault reports while it is latched): EMCY -> DRIVE_EMCY,
+ * code << 8 | register; HEARTBEAT_LOST -> DRIVE_HEARTBEAT, -1; NMT_STATE ->
+ * DRIVE_HEARTBEAT, the state (4 stopped, 127 pre-operational); REBOOT ->
+ * DRIVE_HEARTBEAT, 0 (boot-up); DRIVE_STATE -> DRIVE_STATE, the statusword;
+ * STATUS_LOST -> DRIVE_PDO, TPDO2 missing (0x21).  Cause 0 for NONE or NULL.
+ */
+fja_hal_sense_fault_t fja_hal_cia402_fault_as_cause(const fja_hal_cia402_fault_t *f);
+
+/** The sensing/actuation part bound to d (with its fault query). */
 fja_hal_sense_t fja_hal_cia402_sense(fja_hal_cia402_t *d);
 
 #ifdef __cplusplus

@@ -19,7 +19,7 @@ include(canopen.cmake)
 include(vdrive.cmake)
 
 # The CiA 402 sensing/actuation part (hal/cia402/) against the virtual drive's core.
-fja_unit_test(hal_cia402 LIBS fja_hal_cia402 fja_vd402)
+fja_unit_test(hal_cia402 LIBS fja_hal_cia402 fja_vd402 fja_control)
 # One fja_node joint served by a CiA 402 drive (tools/node, hal/cia402) against the same core.
 fja_unit_test(node_joint_cia402 LIBS fja_node_joint fja_vd402)
 # The binary drive configuration (hal/cia402/fja_hal_cia402_cfg.c) on the file

@@ -11,6 +11,7 @@
 
 #include "fja_co_emcy.h"
 #include "fja_err.h"
+#include "fja_fault.h"
 #include "fja_hal_cia402.h"
 #include "vd402_test_util.h"
 
@@ -163,6 +164,8 @@ static void start_up(void)
 typedef struct {
     fja_hal_encoder_t motor, joint;
     int set_rc;
+    bool named;                  /* the part named a fault right after the reading */
+    fja_hal_sense_fault_t fault; /* which (cause 0 when none) */
 } tick_t;
 
 /* One control tick of 1 ms as a program runs it: the drive's clock, SYNC and
@@ -180,12 +183,22 @@ static tick_t tick(float current_a, bool fault_output)
     }
     const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
     assert_int_equal(s.api->read_encoders(s.ctx, &t.motor, &t.joint), FJA_OK);
+    t.fault = (fja_hal_sense_fault_t){.cause = 0u};
+    t.named = s.api->fault(s.ctx, &t.fault);
     s.api->set_fault_output(s.ctx, fault_output);
     t.set_rc = s.api->set_current(s.ctx, current_a);
     assert_int_equal(fja_hal_cia402_send_rpdo(&g_p), FJA_OK);
     pump();
     (void)fja_hal_cia402_step(&g_p, 1u);
     return t;
+}
+
+/* The tick named cause with value. */
+static void assert_named(const tick_t *t, fja_fault_t cause, float value)
+{
+    assert_true(t->named);
+    assert_int_equal(t->fault.cause, cause);
+    assert_float_equal(t->fault.value, value, 0.0f);
 }
 
 /* Ticks with the enable line inactive until the drive is operation enabled. */
@@ -462,36 +475,52 @@ static void test_hal_cia402_tpdo_of_wrong_length_invalidates_the_reading(void **
 {
     (void)state;
     start_up();
-    assert_true(tick(0.0f, true).motor.valid);
+    const tick_t good = tick(0.0f, true);
+    assert_true(good.motor.valid);
+    assert_false(good.named); /* a good reading names nothing */
     g_cut_id = 0x180u + NODE; /* TPDO1 of 6 bytes */
     g_cut_dlc = 6u;
     const tick_t t = tick(0.0f, true);
     assert_false(t.motor.valid);
     assert_false(t.joint.valid);
     assert_int_equal(g_p.tpdo_bad, 1);
+    /* named on that tick: DRIVE_PDO, DLC 6 << 8 | TPDO1 << 4 | LENGTH */
+    assert_named(&t, FJA_FAULT_DRIVE_PDO, (float)(0x600 | 0x10 | FJA_FAULT_PDO_LENGTH));
+    assert_int_equal(g_p.fault.cause, FJA_HAL_CIA402_FAULT_NONE); /* of the tick, not latched */
     g_cut_id = 0u;
     const tick_t u = tick(0.0f, true);
     assert_true(u.motor.valid);
+    assert_false(u.named);
     assert_int_equal(u.motor.seq, (uint16_t)(t.motor.seq + 1u)); /* the bad cycle not counted */
     /* a TPDO2 of 3 bytes: this reading invalid, and the statusword unknown until a good one */
     g_inject = (fja_hal_can_frame_t){.id = 0x280u + NODE, .dlc = 3u, .data = {0x37, 0x02, 0}};
-    assert_false(tick(0.0f, true).motor.valid);
+    tick_t v = tick(0.0f, true);
+    assert_false(v.motor.valid);
+    assert_named(&v, FJA_FAULT_DRIVE_PDO, (float)(0x300 | 0x20 | FJA_FAULT_PDO_LENGTH));
     g_inject.id = 0u;
     assert_int_equal(g_p.tpdo_bad, 2);
-    assert_false(tick(0.0f, true).motor.valid);
+    v = tick(0.0f, true);
+    assert_false(v.motor.valid);
+    assert_named(&v, FJA_FAULT_DRIVE_PDO, (float)(0x300 | 0x20 | FJA_FAULT_PDO_LENGTH));
     g_inject = (fja_hal_can_frame_t){.id = 0x280u + NODE, .dlc = 2u, .data = {0x40, 0x02}};
     assert_true(tick(0.0f, true).motor.valid);
     g_inject.id = 0u;
-    assert_true(tick(0.0f, true).motor.valid);
-    /* a TPDO missing altogether */
+    assert_false(tick(0.0f, true).named);
+    /* a TPDO missing altogether: TPDO1 << 4 | MISSING */
     g_drop_id = 0x180u + NODE;
-    assert_false(tick(0.0f, true).joint.valid);
+    v = tick(0.0f, true);
+    assert_false(v.joint.valid);
+    assert_named(&v, FJA_FAULT_DRIVE_PDO, (float)(0x10 | FJA_FAULT_PDO_MISSING));
     g_drop_id = 0u;
-    /* a read without a SYNC since the last read */
+    /* a read without a SYNC since the last read: TPDO1 missing too */
     fja_hal_encoder_t m, j;
     const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
     assert_int_equal(s.api->read_encoders(s.ctx, &m, &j), FJA_OK);
     assert_false(m.valid);
+    fja_hal_sense_fault_t f = {.cause = 0u};
+    assert_true(s.api->fault(s.ctx, &f));
+    assert_int_equal(f.cause, FJA_FAULT_DRIVE_PDO);
+    assert_float_equal(f.value, (float)(0x10 | FJA_FAULT_PDO_MISSING), 0.0f);
 }
 
 static void test_hal_cia402_statusword_lost_latches_a_named_fault(void **state)
@@ -519,6 +548,8 @@ static void test_hal_cia402_statusword_lost_latches_a_named_fault(void **state)
     assert_false(t.motor.valid);
     assert_int_equal(t.set_rc, FJA_ERR_HAL_IO);
     assert_int_equal(g_p.last_permille, 0);
+    /* named: its process data object missing, TPDO2 << 4 | MISSING */
+    assert_named(&t, FJA_FAULT_DRIVE_PDO, (float)(0x20 | FJA_FAULT_PDO_MISSING));
 }
 
 static void test_hal_cia402_emcy_over_current_latches_a_named_fault(void **state)
@@ -540,11 +571,19 @@ static void test_hal_cia402_emcy_over_current_latches_a_named_fault(void **state
     assert_int_equal(f.emcy_register, FJA_CO_ERRREG_GENERIC | FJA_CO_ERRREG_CURRENT);
     assert_string_equal(fja_hal_cia402_fault_name(f.cause), "drive emergency");
     t = tick(5.0f, false);
-    assert_int_equal(t.set_rc, FJA_ERR_HAL_IO);
+    assert_int_equal(t.set_rc, FJA_ERR_HAL_IO); /* a current, with a fault latched */
     assert_int_equal(g_p.last_permille, 0);
-    /* latched: still there many ticks later, until the explicit clear */
+    /* named as DRIVE_EMCY, value the code << 8 | the error register */
+    const uint32_t want = ((uint32_t)FJA_CO_EMCY_OVER_CURRENT << 8) |
+                          (uint32_t)(FJA_CO_ERRREG_GENERIC | FJA_CO_ERRREG_CURRENT);
+    assert_named(&t, FJA_FAULT_DRIVE_EMCY, (float)want);
+    assert_int_equal((uint32_t)t.fault.value, 0x231003u); /* exact in float32 */
+    /* latched: still there many ticks later, until the explicit clear; the
+     * zero that a faulted application commands is taken (no write failure) */
     for (int i = 0; i < 10; ++i) {
         t = tick(0.0f, true);
+        assert_int_equal(t.set_rc, FJA_OK);
+        assert_named(&t, FJA_FAULT_DRIVE_EMCY, (float)want);
     }
     assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_EMCY);
     assert_int_equal(drive_state(), VD402_FAULT);
@@ -555,6 +594,7 @@ static void test_hal_cia402_emcy_over_current_latches_a_named_fault(void **state
     assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
     assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
     assert_int_equal(t.set_rc, FJA_OK);
+    assert_false(t.named); /* cleared, and the reading good */
 }
 
 static void test_hal_cia402_heartbeat_lost_is_a_fault(void **state)
@@ -574,10 +614,15 @@ static void test_hal_cia402_heartbeat_lost_is_a_fault(void **state)
     /* the last heartbeat came at most 10 ms before the loss, 30 ms of consumer time */
     assert_true(n > 20 && n <= 31);
     assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST);
+    /* named DRIVE_HEARTBEAT, value -1: no heartbeat at all */
+    tick_t t = tick(0.0f, true);
+    assert_named(&t, FJA_FAULT_DRIVE_HEARTBEAT, -1.0f);
     /* a clear with the heartbeat still missing latches it again */
     assert_int_equal(fja_hal_cia402_clear_fault(&g_p), FJA_OK);
-    (void)tick(0.0f, true);
+    t = tick(0.0f, true);
     assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_HEARTBEAT_LOST);
+    t = tick(0.0f, true);
+    assert_named(&t, FJA_FAULT_DRIVE_HEARTBEAT, -1.0f);
 }
 
 static void test_hal_cia402_nmt_stop_of_the_drive_is_a_fault(void **state)
@@ -591,6 +636,7 @@ static void test_hal_cia402_nmt_stop_of_the_drive_is_a_fault(void **state)
     assert_int_equal(g_out.n, 0); /* not enabled: no EMCY */
     const tick_t t = tick(0.0f, true);
     assert_false(t.motor.valid); /* stopped: no TPDOs */
+    assert_named(&t, FJA_FAULT_DRIVE_PDO, (float)(0x10 | FJA_FAULT_PDO_MISSING)); /* that tick */
     int n = 0;
     while (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_NONE && n < 20) {
         (void)tick(0.0f, true);
@@ -600,6 +646,9 @@ static void test_hal_cia402_nmt_stop_of_the_drive_is_a_fault(void **state)
     assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_NMT_STATE);
     assert_int_equal(f.nmt, FJA_CO_NMT_STOPPED);
     assert_true(n <= 10); /* the next heartbeat */
+    /* latched, named DRIVE_HEARTBEAT with the state its heartbeat reports */
+    const tick_t u = tick(0.0f, true);
+    assert_named(&u, FJA_FAULT_DRIVE_HEARTBEAT, (float)FJA_CO_NMT_STOPPED);
 }
 
 static void test_hal_cia402_nmt_stop_while_enabled_is_a_fault(void **state)
@@ -633,10 +682,17 @@ static void test_hal_cia402_drive_entering_fault_is_a_fault(void **state)
     const tick_t t = tick(0.2f, false);
     assert_false(t.motor.valid); /* statusword no longer operation enabled */
     assert_int_equal(g_p.last_permille, 0);
+    /* named on the tick of that reading: DRIVE_STATE, value the statusword */
+    const uint16_t sw = g_p.statusword;
+    assert_int_not_equal(fja_co_402_decode(sw), FJA_CO_402_OPERATION_ENABLED);
+    assert_named(&t, FJA_FAULT_DRIVE_STATE, (float)sw);
     const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_p);
     assert_int_equal(f.cause, FJA_HAL_CIA402_FAULT_DRIVE_STATE);
     assert_true(f.sm_fault == FJA_CO_402_FAULT_DRIVE);
-    assert_int_equal(tick(0.2f, false).set_rc, FJA_ERR_HAL_IO);
+    assert_int_equal(f.statusword, sw);
+    const tick_t u = tick(0.2f, false);
+    assert_int_equal(u.set_rc, FJA_ERR_HAL_IO);
+    assert_named(&u, FJA_FAULT_DRIVE_STATE, (float)sw); /* latched: the statusword that showed it */
     assert_int_equal(g_p.last_permille, 0);
     /* with the EMCY delivered, the fault is named by it */
     start_up();
@@ -646,6 +702,59 @@ static void test_hal_cia402_drive_entering_fault_is_a_fault(void **state)
     (void)tick(0.2f, false);
     assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_EMCY);
     assert_int_equal(fja_hal_cia402_fault(&g_p).emcy_code, 0x5000);
+    const tick_t v = tick(0.0f, false);
+    assert_true(v.named);
+    assert_int_equal(v.fault.cause, FJA_FAULT_DRIVE_EMCY);
+    assert_int_equal((uint32_t)v.fault.value >> 8, 0x5000u);
+}
+
+static void test_hal_cia402_latched_faults_map_to_named_causes(void **state)
+{
+    (void)state;
+    const fja_hal_cia402_fault_t reboot = {.cause = FJA_HAL_CIA402_FAULT_REBOOT};
+    fja_hal_sense_fault_t s = fja_hal_cia402_fault_as_cause(&reboot);
+    assert_int_equal(s.cause, FJA_FAULT_DRIVE_HEARTBEAT);
+    assert_float_equal(s.value, 0.0f, 0.0f); /* the boot-up state */
+    const fja_hal_cia402_fault_t pre = {.cause = FJA_HAL_CIA402_FAULT_NMT_STATE,
+                                        .nmt = FJA_CO_NMT_PREOPERATIONAL};
+    s = fja_hal_cia402_fault_as_cause(&pre);
+    assert_int_equal(s.cause, FJA_FAULT_DRIVE_HEARTBEAT);
+    assert_float_equal(s.value, 127.0f, 0.0f);
+    /* the largest EMCY value stays exact */
+    const fja_hal_cia402_fault_t e = {
+        .cause = FJA_HAL_CIA402_FAULT_EMCY, .emcy_code = 0xFFFFu, .emcy_register = 0xFFu};
+    s = fja_hal_cia402_fault_as_cause(&e);
+    assert_int_equal(s.cause, FJA_FAULT_DRIVE_EMCY);
+    assert_int_equal((uint32_t)s.value, 0xFFFFFFu);
+    const fja_hal_cia402_fault_t none = {.cause = FJA_HAL_CIA402_FAULT_NONE};
+    assert_int_equal(fja_hal_cia402_fault_as_cause(&none).cause, 0);
+    assert_int_equal(fja_hal_cia402_fault_as_cause(NULL).cause, 0);
+}
+
+static void test_hal_cia402_zero_current_is_taken_while_a_current_is_refused(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    setup_with(&c); /* not started */
+    const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
+    assert_int_equal(s.api->set_current(s.ctx, 0.0f), FJA_OK);
+    assert_int_equal(s.api->set_current(s.ctx, 0.5f), FJA_ERR_HAL_IO);
+    assert_float_equal(g_p.current_a, 0.0f, 0.0f);
+    /* not RUNNING: the invalid readings name nothing */
+    fja_hal_encoder_t m, j;
+    assert_int_equal(s.api->read_encoders(s.ctx, &m, &j), FJA_OK);
+    assert_false(m.valid);
+    fja_hal_sense_fault_t f = {.cause = 0u};
+    assert_false(s.api->fault(s.ctx, &f));
+    assert_int_equal(f.cause, 0);
+    /* running, enabled: a current is taken; a NaN is refused with zero stored */
+    start_up();
+    enable();
+    assert_int_equal(s.api->set_current(s.ctx, 0.5f), FJA_OK);
+    assert_float_equal(g_p.current_a, 0.5f, 0.0f);
+    assert_int_equal(s.api->set_current(s.ctx, NAN), FJA_ERR_HAL_ARG);
+    assert_float_equal(g_p.current_a, 0.0f, 0.0f);
 }
 
 static void test_hal_cia402_rpdo_carries_the_error_feedback_sequence(void **state)
@@ -718,6 +827,8 @@ int main(void)
         cmocka_unit_test(test_hal_cia402_command_reaches_the_drive_one_sync_later),
         cmocka_unit_test(test_hal_cia402_fractional_command_is_exact_on_average_at_the_drive),
         cmocka_unit_test(test_hal_cia402_tpdo_of_wrong_length_invalidates_the_reading),
+        cmocka_unit_test(test_hal_cia402_latched_faults_map_to_named_causes),
+        cmocka_unit_test(test_hal_cia402_zero_current_is_taken_while_a_current_is_refused),
         cmocka_unit_test(test_hal_cia402_statusword_lost_latches_a_named_fault),
         cmocka_unit_test(test_hal_cia402_emcy_over_current_latches_a_named_fault),
         cmocka_unit_test(test_hal_cia402_heartbeat_lost_is_a_fault),
