@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from typing import Optional
 
-from .protocol import AppError, CanError, FaultCause, FAULT_VALUE_UNIT, database, name_of
+from .protocol import (AppError, CanError, FaultCause, FAULT_VALUE_UNIT, database,
+                       fault_value_text, name_of)
 
 __all__ = ["FjaError", "BusError", "NodeSilent", "NodeError", "JointFault", "ParamError",
            "CalibrationError"]
@@ -84,8 +85,11 @@ class JointFault(FjaError):
         self.value_unit = FAULT_VALUE_UNIT.get(self.cause, "") if isinstance(
             self.cause, FaultCause) else ""
         self.host_time_s = host_time_s
+        self.value_text = fault_value_text(code, value)  # "EMCY 0x2310, ..." or ""
+        shown = self.value_text or (
+            f"value {value:.6g}{' ' + self.value_unit if self.value_unit else ''}")
         super().__init__(f"node {node} latched fault {self.cause_name} at tick {tick} "
-                         f"(value {value:.6g}{' ' + self.value_unit if self.value_unit else ''})")
+                         f"({shown})")
 
 
 class ParamError(FjaError):

@@ -73,7 +73,8 @@ _ENUM_MAX = {("SET_MODE", "mode"): 3, ("SET_STRUCTURE", "structure"): 2,
 
 
 def _ctrl_bit(cause: FaultCause) -> FaultBit:
-    if cause in (FaultCause.ENC_MOTOR, FaultCause.ENC_JOINT, FaultCause.SENSOR):
+    if cause in (FaultCause.ENC_MOTOR, FaultCause.ENC_JOINT, FaultCause.SENSOR,
+                 FaultCause.DRIVE_PDO):
         return FaultBit.SENSOR
     if cause == FaultCause.DEFLECTION:
         return FaultBit.DEFLECTION

@@ -82,6 +82,10 @@ class FaultCause(enum.IntEnum):
     JOINT_FROZEN = 17
     MOTOR_FROZEN = 18
     ENC_DISAGREE = 19
+    DRIVE_EMCY = 20
+    DRIVE_HEARTBEAT = 21
+    DRIVE_STATE = 22
+    DRIVE_PDO = 23
 
 
 #: The unit of a FAULT frame's value, per cause (fja_fault.h).
@@ -95,6 +99,9 @@ FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
     FaultCause.CLOCK_BACK: "us", FaultCause.CLOCK_JUMP: "us",
     FaultCause.JOINT_FROZEN: "N m", FaultCause.MOTOR_FROZEN: "N m",
     FaultCause.ENC_DISAGREE: "N m",
+    FaultCause.DRIVE_EMCY: "EMCY code << 8 | error register",
+    FaultCause.DRIVE_HEARTBEAT: "NMT state (-1: none)", FaultCause.DRIVE_STATE: "statusword",
+    FaultCause.DRIVE_PDO: "DLC << 8 | TPDO << 4 | what (1 missing, 2 length)",
 }
 
 
@@ -174,6 +181,30 @@ class FaultBit(enum.IntFlag):
     VELOCITY = 1 << 1
     SENSOR = 1 << 2
     EXTERNAL = 1 << 3
+
+
+def fault_value_text(cause: int, value: float) -> str:
+    """A FAULT value decoded for the causes that pack fields into it
+    (fja_fault.h; as fja_can prints it): "EMCY 0x2310, error register 0x81",
+    "NMT state 4" / "no heartbeat", "statusword 0x0218", "TPDO1 missing" /
+    "TPDO1 length 6"; "" for any other cause or a value that is no packing."""
+    if cause == FaultCause.DRIVE_HEARTBEAT and value == -1.0:
+        return "no heartbeat"
+    if not (0.0 <= value < 16777216.0) or value != int(value):
+        return ""
+    v = int(value)
+    if cause == FaultCause.DRIVE_EMCY:
+        return f"EMCY 0x{v >> 8:04X}, error register 0x{v & 0xFF:02X}"
+    if cause == FaultCause.DRIVE_HEARTBEAT:
+        return f"NMT state {v}"
+    if cause == FaultCause.DRIVE_STATE and v <= 0xFFFF:
+        return f"statusword 0x{v:04X}"
+    if cause == FaultCause.DRIVE_PDO:
+        if v & 0xF == 1 and v >> 8 == 0:
+            return f"TPDO{(v >> 4) & 0xF} missing"
+        if v & 0xF == 2 and v <= 0xFFF:
+            return f"TPDO{(v >> 4) & 0xF} length {v >> 8}"
+    return ""
 
 
 def name_of(enum_cls: type, value: int) -> str:

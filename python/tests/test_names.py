@@ -69,6 +69,21 @@ def test_fault_causes_are_the_fault_table():
     assert {m.name: m.value for m in P.FaultCause} == c
 
 
+def test_drive_fault_values_are_decoded_as_fja_can_does():
+    t = P.fault_value_text
+    assert t(P.FaultCause.DRIVE_EMCY, float(0x231081)) == "EMCY 0x2310, error register 0x81"
+    assert t(P.FaultCause.DRIVE_HEARTBEAT, -1.0) == "no heartbeat"
+    assert t(P.FaultCause.DRIVE_HEARTBEAT, 4.0) == "NMT state 4"
+    assert t(P.FaultCause.DRIVE_STATE, float(0x0218)) == "statusword 0x0218"
+    assert t(P.FaultCause.DRIVE_PDO, float(0x11)) == "TPDO1 missing"
+    assert t(P.FaultCause.DRIVE_PDO, float(0x612)) == "TPDO1 length 6"
+    assert t(P.FaultCause.DRIVE_EMCY, 1.5) == ""
+    assert t(P.FaultCause.WATCHDOG, 100.0) == ""
+    from fja.errors import JointFault
+    assert "EMCY 0x2310, error register 0x81" in str(JointFault(1, 20, 5, float(0x231081)))
+    assert "value 100 ticks" in str(JointFault(1, 6, 5, 100.0))
+
+
 def test_can_errors_are_the_negated_reasons():
     c = c_xlist("firmware/app/fja_can_proto.h", "FJA_CAN_REASON_LIST", negate=True)
     assert {m.name: m.value for m in P.CanError} == c

@@ -427,10 +427,46 @@ static void test_params_file_takes_old_names_with_a_warning_and_refuses_bad_line
     assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err), -1);
 }
 
+static void test_drive_fault_values_are_decoded_by_their_packing(void **state)
+{
+    (void)state;
+    char b[64];
+    fjc_fault_value_format(FJA_FAULT_DRIVE_EMCY, (float)0x231081, b, sizeof b);
+    assert_string_equal(b, "EMCY 0x2310, error register 0x81");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_EMCY, (float)0xFFFFFF, b, sizeof b);
+    assert_string_equal(b, "EMCY 0xFFFF, error register 0xFF");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_HEARTBEAT, -1.0f, b, sizeof b);
+    assert_string_equal(b, "no heartbeat");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_HEARTBEAT, 4.0f, b, sizeof b);
+    assert_string_equal(b, "NMT state 4");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_STATE, (float)0x0218, b, sizeof b);
+    assert_string_equal(b, "statusword 0x0218");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_PDO, (float)0x11, b, sizeof b);
+    assert_string_equal(b, "TPDO1 missing");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_PDO, (float)0x612, b, sizeof b);
+    assert_string_equal(b, "TPDO1 length 6");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_PDO, (float)0x21, b, sizeof b);
+    assert_string_equal(b, "TPDO2 missing");
+    /* not a packing, or another cause: nothing */
+    fjc_fault_value_format(FJA_FAULT_DRIVE_EMCY, 1.5f, b, sizeof b);
+    assert_string_equal(b, "");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_STATE, -3.0f, b, sizeof b);
+    assert_string_equal(b, "");
+    fjc_fault_value_format(FJA_FAULT_DRIVE_PDO, (float)0x13, b, sizeof b);
+    assert_string_equal(b, "");
+    fjc_fault_value_format(FJA_FAULT_WATCHDOG, 100.0f, b, sizeof b);
+    assert_string_equal(b, "");
+    /* a short buffer is cut, terminated */
+    char s[8];
+    fjc_fault_value_format(FJA_FAULT_DRIVE_EMCY, (float)0x231081, s, sizeof s);
+    assert_string_equal(s, "EMCY 0x");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_record_index_names_the_member_the_firmware_writes),
+        cmocka_unit_test(test_drive_fault_values_are_decoded_by_their_packing),
         cmocka_unit_test(test_known_indices_and_read_only_entries),
         cmocka_unit_test(test_params_arguments_build_the_frames_the_node_decodes),
         cmocka_unit_test(test_params_arguments_refused_with_a_reason),

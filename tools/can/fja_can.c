@@ -602,8 +602,11 @@ static int capture(tool_t *t, uint8_t node_filter, double duration_s, FILE *out,
         } else if (fja_can_decode_fault(&f, &node, &ev) == FJA_OK &&
                    (node_filter == 0u || node == node_filter)) {
             cs->faults++;
-            printf("node %u: FAULT code %u (%s) at tick %u, value %.6g\n", (unsigned)node,
-                   (unsigned)ev.code, fault_name(ev.code), (unsigned)ev.tick, (double)ev.value);
+            char what[64];
+            fjc_fault_value_format(ev.code, ev.value, what, sizeof what);
+            printf("node %u: FAULT code %u (%s) at tick %u, value %.6g%s%s%s\n", (unsigned)node,
+                   (unsigned)ev.code, fault_name(ev.code), (unsigned)ev.tick, (double)ev.value,
+                   what[0] != '\0' ? " (" : "", what, what[0] != '\0' ? ")" : "");
             fflush(stdout);
             if (out != NULL) {
                 fprintf(out, "%.6f,%u,FAULT,,,%u,%u,,,,,%.6g,,\n", ts, (unsigned)node,

@@ -508,6 +508,47 @@ double fjc_cal_duration_s(const fja_cmd_t *start)
            (2.0 * (double)FJA_APP_CAL_LEAD_RAD + revs * FJA_TWO_PI) / v;
 }
 
+void fjc_fault_value_format(int cause, float value, char *buf, size_t len)
+{
+    if (buf == NULL || len == 0u) {
+        return;
+    }
+    buf[0] = '\0';
+    if (cause == FJA_FAULT_DRIVE_HEARTBEAT && value == -1.0f) {
+        (void)snprintf(buf, len, "no heartbeat");
+        return;
+    }
+    /* the others pack unsigned integers below 2^24 */
+    if (!(value >= 0.0f && value < 16777216.0f) || value != (float)(uint32_t)value) {
+        return;
+    }
+    const uint32_t v = (uint32_t)value;
+    switch (cause) {
+    case FJA_FAULT_DRIVE_EMCY:
+        (void)snprintf(buf, len, "EMCY 0x%04X, error register 0x%02X", (unsigned)(v >> 8),
+                       (unsigned)(v & 0xFFu));
+        break;
+    case FJA_FAULT_DRIVE_HEARTBEAT:
+        (void)snprintf(buf, len, "NMT state %u", (unsigned)v);
+        break;
+    case FJA_FAULT_DRIVE_STATE:
+        if (v <= 0xFFFFu) {
+            (void)snprintf(buf, len, "statusword 0x%04X", (unsigned)v);
+        }
+        break;
+    case FJA_FAULT_DRIVE_PDO:
+        if ((v & 0xFu) == FJA_FAULT_PDO_MISSING && (v >> 8) == 0u) {
+            (void)snprintf(buf, len, "TPDO%u missing", (unsigned)((v >> 4) & 0xFu));
+        } else if ((v & 0xFu) == FJA_FAULT_PDO_LENGTH && v <= 0xFFFu) {
+            (void)snprintf(buf, len, "TPDO%u length %u", (unsigned)((v >> 4) & 0xFu),
+                           (unsigned)(v >> 8));
+        }
+        break;
+    default:
+        break;
+    }
+}
+
 const char *fjc_cal_state_name(uint32_t state)
 {
     static const char *const names[] = {"idle",

@@ -132,6 +132,16 @@ double fjc_cal_duration_s(const fja_cmd_t *start);
 /** A fja_cal_state_t as the tool prints it. */
 const char *fjc_cal_state_name(uint32_t state);
 
+/**
+ * A FAULT frame's value, decoded for the causes that pack fields into it
+ * (fja_fault.h): DRIVE_EMCY "EMCY 0x2310, error register 0x81",
+ * DRIVE_HEARTBEAT "NMT state 4" or "no heartbeat", DRIVE_STATE
+ * "statusword 0x0218", DRIVE_PDO "TPDO1 missing" or "TPDO1 length 6".
+ * Writes "" for every other cause, and for a value that is not such a
+ * packing (negative, fractional, too large).  Always terminates buf (len > 0).
+ */
+void fjc_fault_value_format(int cause, float value, char *buf, size_t len);
+
 #ifdef __cplusplus
 }
 #endif
