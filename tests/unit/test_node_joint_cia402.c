@@ -27,6 +27,8 @@ static queue_t g_drive_q; /* the part's frames to the drive */
 static unsigned g_cmd_sent;
 static node_joint_t g_j;
 static int32_t g_motor_counts, g_joint_counts;
+static uint32_t g_cut_id; /* a drive > joint identifier cut to g_cut_dlc on its way (0: none) */
+static uint8_t g_cut_dlc;
 
 static int q_send(void *ctx, const fja_hal_can_frame_t *f)
 {
@@ -68,6 +70,9 @@ static void to_joint(const vd402_out_t *o)
     for (uint8_t i = 0; i < o->n; ++i) {
         fja_hal_can_frame_t h = {.id = o->frame[i].id, .dlc = o->frame[i].dlc};
         memcpy(h.data, o->frame[i].data, 8u);
+        if (g_cut_id != 0u && h.id == g_cut_id) {
+            h.dlc = g_cut_dlc;
+        }
         node_joint_drive_frame(&g_j, &h);
     }
 }
@@ -114,6 +119,7 @@ static void setup(void)
     vd402_cfg_default(&dc, NODE);
     drive_boot_cfg(&dc);
     g_drive_q.n = 0u;
+    g_cut_id = 0u;
     g_motor_counts = 0;
     g_joint_counts = 0;
     const fja_hal_cia402_cfg_t c = {.node_id = NODE,
@@ -137,6 +143,13 @@ static void setup(void)
                                     .transition_timeout_ms = 50u};
     fja_app_cfg_t app;
     fja_app_cfg_default(&app);
+    /* The encoders here stand still whatever torque flows: to the DOB and the
+     * model's checks a jammed joint (their own tests run against the plant).
+     * These tests are about the drive. */
+    app.dob_max_nm = 1000.0f;
+    app.sensor_mon.joint_frozen_nm = 1.0e6f;
+    app.sensor_mon.motor_frozen_nm = 1.0e6f;
+    app.sensor_mon.disagree_nm = 1.0e6f;
     assert_int_equal(
         node_joint_init_cia402(&g_j, JOINT, &app, (fja_hal_can_t){.api = &k_bus},
                                (fja_hal_clock_t){.api = &k_clock}, &c,
@@ -232,9 +245,17 @@ static void test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears(void
     /* 0x2001 = 0x7300 (sensor): the drive faults with that EMCY */
     offer(CO_PFRAME(SDO_REQ, 0x2B, 0x01, 0x20, 0x00, 0x00, 0x73, 0x00, 0x00));
     to_joint(&g_out);
-    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).emcy_code, 0x7300);
+    const fja_hal_cia402_fault_t f = fja_hal_cia402_fault(&g_j.cia);
+    assert_int_equal(f.emcy_code, 0x7300);
+    const fja_app_telemetry_t *t = fja_app_telemetry(&g_j.app);
+    const uint32_t tick_before = t->ticks;
     tick();
-    assert_int_not_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_not_equal(t->ctrl.fault, 0u);
+    /* the application's own cause, named: DRIVE_EMCY, code << 8 | register, that tick */
+    assert_int_equal(t->fault_code, FJA_FAULT_DRIVE_EMCY);
+    assert_int_equal(t->fault_tick, tick_before + 1u);
+    assert_int_equal((uint32_t)t->fault_value, (0x7300u << 8) | f.emcy_register);
+    assert_int_equal(t->fault_causes & (1u << FJA_FAULT_CURRENT_WRITE), 0u); /* zero was taken */
     const fja_cmd_t clear = {.kind = FJA_CMD_CLEAR_FAULT};
     command(&clear);
     assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_NONE);
@@ -246,6 +267,61 @@ static void test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears(void
     assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
 }
 
+/* TORQUE at 2 N m, the drive enabled and the torque flowing. */
+static void run_torque(void)
+{
+    for (int i = 0; i < 5; ++i) {
+        tick();
+    }
+    command(&(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f});
+    command(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    for (int i = 0; i < 100; ++i) {
+        command(&(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
+        tick();
+    }
+    assert_int_equal(drive_state(), VD402_OPERATION_ENABLED);
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_not_equal(g_j.cia.last_permille, 0);
+}
+
+static void test_node_joint_cia402_short_tpdo_is_a_named_drive_pdo_fault(void **state)
+{
+    (void)state;
+    setup();
+    run_torque();
+    const fja_app_telemetry_t *t = fja_app_telemetry(&g_j.app);
+    const uint32_t tick_before = t->ticks;
+    g_cut_id = 0x180u + NODE; /* TPDO1 of 6 bytes */
+    g_cut_dlc = 6u;
+    tick();
+    /* that tick: DRIVE_PDO first (DLC 6, TPDO1, length), zero in its RPDO1 */
+    assert_int_equal(t->fault_code, FJA_FAULT_DRIVE_PDO);
+    assert_int_equal(t->fault_tick, tick_before + 1u);
+    assert_int_equal((uint32_t)t->fault_value, 0x612u);
+    assert_int_equal(g_j.cia.last_permille, 0);
+    assert_true((t->fault_causes & (1u << FJA_FAULT_ENC_MOTOR)) != 0u); /* its readings invalid */
+    assert_int_equal(t->fault_causes & (1u << FJA_FAULT_CURRENT_WRITE), 0u);
+}
+
+static void test_node_joint_cia402_drive_leaving_operation_is_a_named_state_fault(void **state)
+{
+    (void)state;
+    setup();
+    run_torque();
+    const fja_app_telemetry_t *t = fja_app_telemetry(&g_j.app);
+    /* the drive faults (0x2001 = 0x5000) and its EMCY is lost: the statusword alone */
+    offer(CO_PFRAME(SDO_REQ, 0x2B, 0x01, 0x20, 0x00, 0x00, 0x50, 0x00, 0x00));
+    const uint32_t tick_before = t->ticks;
+    tick();
+    assert_int_equal(t->fault_code, FJA_FAULT_DRIVE_STATE);
+    assert_int_equal(t->fault_tick, tick_before + 1u);
+    const uint16_t sw = (uint16_t)t->fault_value;
+    assert_float_equal(t->fault_value, (float)sw, 0.0f); /* a whole statusword */
+    assert_int_not_equal(fja_co_402_decode(sw), FJA_CO_402_OPERATION_ENABLED);
+    assert_int_equal(g_j.cia.last_permille, 0);
+    assert_int_equal(t->fault_causes & (1u << FJA_FAULT_CURRENT_WRITE), 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -254,6 +330,8 @@ int main(void)
         cmocka_unit_test(test_node_joint_cia402_torque_mode_reaches_the_drive),
         cmocka_unit_test(test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears),
         cmocka_unit_test(test_node_joint_cia402_tick_without_sync_does_not_step),
+        cmocka_unit_test(test_node_joint_cia402_short_tpdo_is_a_named_drive_pdo_fault),
+        cmocka_unit_test(test_node_joint_cia402_drive_leaving_operation_is_a_named_state_fault),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
