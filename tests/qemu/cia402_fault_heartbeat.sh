@@ -5,11 +5,13 @@
 # heartbeat, and the next RPDO1 carries target torque 0.  Counted from the
 # heartbeat frame on the wire: up to 1 tick until the node reads the drive
 # bus (once per tick, after its SYNC), 31 steps, 1 tick to the next RPDO1:
-# at most 32 SYNCs.
+# at most 32 SYNCs.  The joint's first FAULT is cause 21 DRIVE_HEARTBEAT,
+# value -1 (no heartbeat).
 . "$1/tests/qemu/lib.sh"
 cia402_rig --mute-heartbeat 3
 grep -q "drive 5 configured" node.log || { cat node.log; fail "not started"; }
 cia402_torque 1.0
+cia402_faults
 wait_for node.log "drive 5 fault" 10 || { cat node.log; fail "no drive fault reported"; }
 sleep 0.3
 cia402_stop
@@ -22,4 +24,8 @@ echo "$r"
 echo "$r" | grep -q "nonzero_before 1" || fail "no nonzero torque before the heartbeat stopped"
 t=$(echo "$r" | sed -n 's/ticks //p')
 [ "$t" != none ] && [ "$t" -le 32 ] || fail "zero command $t SYNCs after the last heartbeat (at most 32)"
-ok "heartbeat lost: zero command $t SYNCs after the last heartbeat (consumer 30 ms)"
+cat faults.txt
+ff=$(first_fault)
+echo "$ff" | grep -q "FAULT code 21 (drive_heartbeat) at tick [0-9]*, value -1 (no heartbeat)" ||
+    fail "the first FAULT is not DRIVE_HEARTBEAT -1: '$ff'"
+ok "heartbeat lost: zero command $t SYNCs after the last heartbeat (consumer 30 ms); $ff"

@@ -145,8 +145,20 @@ cia402_torque() {
     $FJA_CAN --iface can1 --timeout-ms 3000 mode 1 torque || fail "fja_can mode 1 torque"
     $FJA_CAN --iface can1 --timeout-ms 3000 torque 1 "$1" || fail "fja_can torque 1 $1"
 }
-# cia402_stop: end the node, the drive, the heartbeat and candump.
+# cia402_faults: the host on can1 records joint 1's FAULT frames from now on
+# (fja_can capture, its lines in faults.txt; pid $fcp; cia402_stop ends it):
+# after cia402_torque, so that the start-up's sensor faults are cleared.
+cia402_faults() {
+    $FJA_CAN --iface can1 capture --duration-s 60 --out faults.csv 1 >faults.txt 2>&1 &
+    fcp=$!
+    sleep 0.2 # its socket bound before the event
+}
+# first_fault: the first FAULT line of faults.txt ("node 1: FAULT code N (name)
+# at tick T, value V (decoded)"), empty when there is none.
+first_fault() { grep -m 1 "FAULT code" faults.txt; }
+# cia402_stop: end the node, the drive, the heartbeat, the FAULT capture and candump.
 cia402_stop() {
+    [ -n "${fcp:-}" ] && { kill "$fcp" 2>/dev/null; wait "$fcp" 2>/dev/null; fcp=; }
     [ -n "${hbp:-}" ] && hb_stop
     kill $np 2>/dev/null
     wait $np 2>/dev/null
