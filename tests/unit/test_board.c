@@ -141,6 +141,36 @@ static void test_repeated_misses_latch_the_fault_and_zero_the_current(void **sta
     assert_int_equal(refreshes, 2014u); /* the steps still complete */
 }
 
+static void test_the_guard_passes_the_parts_named_fault_through(void **state)
+{
+    (void)state;
+    for (int i = 0; i < 5; i++) {
+        tick();
+    }
+    assert_int_equal(fja_app_telemetry(&r.app)->fault_code, FJA_FAULT_NONE);
+    r.fake.sense_fault_on = true;
+    r.fake.sense_fault =
+        (fja_hal_sense_fault_t){.cause = (uint8_t)FJA_FAULT_DRIVE_STATE, .value = 520.0f};
+    tick();
+    assert_int_equal(fja_app_telemetry(&r.app)->fault_code, FJA_FAULT_DRIVE_STATE);
+    assert_float_equal(fja_app_telemetry(&r.app)->fault_value, 520.0f, 0.0f);
+    assert_true(r.fake.last_fault_output);
+    assert_true(r.fake.last_current_a == 0.0f);
+    /* a part without the query: the guard asks nothing */
+    static fja_hal_sense_api_t bare;
+    bare = *r.hw.sense.api;
+    bare.fault = NULL;
+    r.hw.sense.api = &bare;
+    fja_board_t b2;
+    const fja_board_cfg_t bc = {.cycles = cycles,
+                                .budget_cycles = 84000u,
+                                .watchdog_refresh = refresh,
+                                .overrun_limit = 3u};
+    assert_int_equal(fja_board_init(&b2, &bc, &r.app, &r.hw), FJA_OK);
+    assert_null(b2.hal.sense.api->fault);
+    assert_non_null(r.board.hal.sense.api->fault);
+}
+
 static void test_board_init_rejects_bad_configuration(void **state)
 {
     (void)state;
@@ -360,6 +390,7 @@ int main(void)
         cmocka_unit_test_setup(test_ticks_on_time_refresh_the_watchdog_and_count_nothing, setup),
         cmocka_unit_test_setup(test_isolated_misses_are_counted_but_do_not_fault, setup),
         cmocka_unit_test_setup(test_repeated_misses_latch_the_fault_and_zero_the_current, setup),
+        cmocka_unit_test_setup(test_the_guard_passes_the_parts_named_fault_through, setup),
         cmocka_unit_test_setup(test_board_init_rejects_bad_configuration, setup),
         cmocka_unit_test_setup(test_clock_tree_gives_168_42_84_mhz, clk_setup),
         cmocka_unit_test_setup(test_a_crystal_that_does_not_start_is_the_hse_fault, clk_setup),

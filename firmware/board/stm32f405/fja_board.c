@@ -33,10 +33,23 @@ static void guard_set_fault_output(void *ctx, bool active)
     b->inner.api->set_fault_output(b->inner.ctx, active || b->overrun_fault);
 }
 
+static bool guard_fault(void *ctx, fja_hal_sense_fault_t *fault)
+{
+    const fja_board_t *b = ctx;
+    return b->inner.api->fault(b->inner.ctx, fault);
+}
+
+/* Two tables: a part that names no faults costs the tick no call. */
 static const fja_hal_sense_api_t guard_api = {
     .read_encoders = guard_read,
     .set_current = guard_set_current,
     .set_fault_output = guard_set_fault_output,
+};
+static const fja_hal_sense_api_t guard_api_faults = {
+    .read_encoders = guard_read,
+    .set_current = guard_set_current,
+    .set_fault_output = guard_set_fault_output,
+    .fault = guard_fault,
 };
 
 int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, const fja_hal_t *hw)
@@ -47,7 +60,8 @@ int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, c
     }
     *b = (fja_board_t){.cfg = *cfg, .app = app, .inner = hw->sense};
     b->hal = *hw;
-    b->hal.sense = (fja_hal_sense_t){.api = &guard_api, .ctx = b};
+    b->hal.sense = (fja_hal_sense_t){
+        .api = hw->sense.api->fault != NULL ? &guard_api_faults : &guard_api, .ctx = b};
     return FJA_OK;
 }
 

@@ -16,7 +16,8 @@
  *      lets the IWDG reset the MCU.
  *
  * The guard.  The application sees the board's sensing/actuation part
- * through a wrapper: readings pass through; once the overrun fault is
+ * through a wrapper: readings and the part's named faults (fja_hal_sense.h,
+ * fault, when the part has it) pass through; once the overrun fault is
  * latched every current write puts 0 A on the amplifier, drives the
  * enable line to its fault state and returns FJA_ERR_HAL_IO, which latches
  * FJA_FAULT_BIT_EXTERNAL in the application (fja_app.h: a failed current write),
