@@ -29,8 +29,13 @@
  * (stores 0 and returns FJA_ERR_HAL_IO: the application latches
  * FJA_FAULT_BIT_EXTERNAL) while the drive reports its watchdog fault, or after
  * fja_hal_drive_raise_conflict;
- * a non-finite value is refused (FJA_ERR_HAL_ARG) and 0 stored.
+ * a non-finite value is refused (FJA_ERR_HAL_ARG) and 0 stored
+ * (hal/common/fja_hal_link.h, shared with hal/cia402).
  * set_fault_output stores the ENABLE bit of the next CUR (clear = active).
+ * The part names no faults of its own (fja_hal_sense_api_t.fault is NULL):
+ * the drive link carries no cause, so a lost link shows as invalid readings
+ * (ENC_MOTOR, ENC_JOINT) and the drive's watchdog fault as a refused current
+ * (CURRENT_WRITE).
  *
  * State in fja_hal_drive_t, owned by the caller; no allocation, no
  * globals; every function bounded and interrupt-safe.
