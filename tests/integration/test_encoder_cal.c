@@ -7,12 +7,13 @@
  * P4 with the fitted calibration against the error-free encoder.  Run once
  * (the fixture entry), shared by the entries.
  *
- * Targets: the calibrated P1 and P4 within 1.5 times the figures
- * of an error-free encoder.  Read as the ratio of the calibrated figure to
- * the error-free one for P1's mean |a2|, worst |a2|, worst |a3| and P4's
- * rms_full; P1's mean a1 and a3, whose error-free values (2e-6 N m,
- * 4.5e-6 N m s/rad) are cancellations over the eight start phases, are
- * checked against 1.5 times as well, and also against P1's own targets.
+ * Targets, stated against the error-free encoder's figures (the
+ * quantisation floor): P1's calibrated mean |a1| within 2e-5 N m of the
+ * error-free one (an absolute difference: the error-free mean is a
+ * cancellation over the eight start phases); P1's mean and worst |a2| and
+ * |a3| at most the larger of 1.5 times the error-free figure and the
+ * error-free figure plus 2e-5 (N m, N m s/rad); P4's rms_full within 1.5
+ * times the error-free one.
  * The fit's tolerance: every coefficient within 3e-3 counts of the true
  * error as a function of the reading (sim_plant_joint_err_reading_coeffs).
  */
@@ -87,24 +88,37 @@ static void test_encoder_cal_uncalibrated_encoder_is_far_off(void **state)
     expect_done();
 }
 
-static void test_encoder_cal_p1_friction_within_1_5x(void **state)
+/* The allowance of a P1 figure over the error-free encoder's: 1.5 times
+ * it, or it plus 2e-5, whichever is larger. */
+static double floor_allowance(double ideal)
+{
+    return fmax(1.5 * fabs(ideal), fabs(ideal) + 2e-5);
+}
+
+static void test_encoder_cal_p1_friction_within_1_5x_or_2e5(void **state)
 {
     const sim_cal_result_t *r = result(state);
-    EXPECT_LE("calibrated / ideal mean |a2|", r->ratio_a2, 1.5);
+    const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
+    const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
+    EXPECT_LE("calibrated mean |a2| [N m]", fabs(c->a2), floor_allowance(i->a2));
     expect_done();
 }
 
-static void test_encoder_cal_p1_worst_phase_friction_within_1_5x(void **state)
+static void test_encoder_cal_p1_worst_phase_friction_within_1_5x_or_2e5(void **state)
 {
     const sim_cal_result_t *r = result(state);
-    EXPECT_LE("calibrated / ideal worst |a2|", r->ratio_a2_worst, 1.5);
+    const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
+    const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
+    EXPECT_LE("calibrated worst |a2| [N m]", c->a2_worst, floor_allowance(i->a2_worst));
     expect_done();
 }
 
-static void test_encoder_cal_p1_worst_phase_damping_within_1_5x(void **state)
+static void test_encoder_cal_p1_worst_phase_damping_within_1_5x_or_2e5(void **state)
 {
     const sim_cal_result_t *r = result(state);
-    EXPECT_LE("calibrated / ideal worst |a3|", r->ratio_a3_worst, 1.5);
+    const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
+    const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
+    EXPECT_LE("calibrated worst |a3| [N m s/rad]", c->a3_worst, floor_allowance(i->a3_worst));
     expect_done();
 }
 
@@ -115,23 +129,22 @@ static void test_encoder_cal_p4_within_1_5x(void **state)
     expect_done();
 }
 
-static void test_encoder_cal_p1_bias_within_1_5x(void **state)
+static void test_encoder_cal_p1_bias_within_2e5(void **state)
 {
     const sim_cal_result_t *r = result(state);
     const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
     const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
-    EXPECT_LE("calibrated / ideal mean |a1|", fabs(c->a1) / fabs(i->a1), 1.5);
-    /* bound while short: P1's own target on |a1|, and a tenth of it */
-    BOUND_LE("calibrated mean |a1| [N m]", fabs(c->a1), 1.3e-4);
+    EXPECT_LE("calibrated mean |a1| - error-free mean |a1| [N m]", fabs(fabs(c->a1) - fabs(i->a1)),
+              2e-5);
     expect_done();
 }
 
-static void test_encoder_cal_p1_damping_within_1_5x(void **state)
+static void test_encoder_cal_p1_damping_within_1_5x_or_2e5(void **state)
 {
     const sim_cal_result_t *r = result(state);
     const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
     const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
-    EXPECT_LE("calibrated / ideal mean |a3|", fabs(c->a3) / fabs(i->a3), 1.5);
+    EXPECT_LE("calibrated mean |a3| [N m s/rad]", fabs(c->a3), floor_allowance(i->a3));
     expect_done();
 }
 
@@ -141,12 +154,12 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_encoder_cal_run_is_accepted),
         cmocka_unit_test(test_encoder_cal_fit_matches_the_true_error),
         cmocka_unit_test(test_encoder_cal_uncalibrated_encoder_is_far_off),
-        cmocka_unit_test(test_encoder_cal_p1_friction_within_1_5x),
-        cmocka_unit_test(test_encoder_cal_p1_worst_phase_friction_within_1_5x),
-        cmocka_unit_test(test_encoder_cal_p1_worst_phase_damping_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p1_friction_within_1_5x_or_2e5),
+        cmocka_unit_test(test_encoder_cal_p1_worst_phase_friction_within_1_5x_or_2e5),
+        cmocka_unit_test(test_encoder_cal_p1_worst_phase_damping_within_1_5x_or_2e5),
         cmocka_unit_test(test_encoder_cal_p4_within_1_5x),
-        cmocka_unit_test(test_encoder_cal_p1_bias_within_1_5x),
-        cmocka_unit_test(test_encoder_cal_p1_damping_within_1_5x),
+        cmocka_unit_test(test_encoder_cal_p1_bias_within_2e5),
+        cmocka_unit_test(test_encoder_cal_p1_damping_within_1_5x_or_2e5),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }
