@@ -14,7 +14,8 @@ add_library(fja_control STATIC
   control/fja_ctrl.c
   control/fja_defaults.c
   control/fja_ident.c
-  control/fja_sensor_mon.c)
+  control/fja_sensor_mon.c
+  control/fja_osc_mon.c)
 target_include_directories(fja_control PUBLIC control)
 fja_warnings(fja_control)
 target_link_libraries(fja_control PUBLIC fja_common)

@@ -63,6 +63,12 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
         .disagree_hz = 1.0f,
         .activity_rel = 1.5f,
     };
+    /* A loop ringing against the current limit: docs/safety.md, "Oscillation". */
+    cfg->osc_mon = (fja_osc_mon_cfg_t){
+        .episodes = 4u,
+        .half_period_max_ticks = 30u,
+        .ref_band_nm = 0.5f,
+    };
 }
 
 /* ---- init ------------------------------------------------------------------ */
@@ -95,7 +101,11 @@ static int check_app_fields(const fja_app_cfg_t *cfg)
     if (!(period_us >= 1.0f && period_us <= 1.0e6f)) {
         return isfinite(period_us) ? FJA_ERR_RANGE : FJA_ERR_NONFINITE;
     }
-    return fja_sensor_mon_check_cfg(&cfg->sensor_mon, cfg->ctrl.design.period_s);
+    err = fja_sensor_mon_check_cfg(&cfg->sensor_mon, cfg->ctrl.design.period_s);
+    if (err != FJA_OK) {
+        return err;
+    }
+    return fja_osc_mon_check_cfg(&cfg->osc_mon);
 }
 
 int fja_app_check_cfg(const fja_app_cfg_t *cfg)
@@ -145,6 +155,7 @@ FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     fja_app_sup_init(&app->sup, (uint32_t)(period_us + 0.5f));
     (void)fja_sensor_mon_init(&app->sup.mon, &cfg->sensor_mon, fja_ctrl_design(&app->ctrl),
                               cfg->ctrl.design.stiffness_nm_rad, cfg->ctrl.design.period_s);
+    (void)fja_osc_mon_init(&app->sup.osc, &cfg->osc_mon); /* checked above */
     app->tel.warnings = (cfg->command_timeout_ticks == 0u ? FJA_APP_WARN_WATCHDOG_OFF : 0u) |
                         (cfg->deadline_miss_limit == 0u ? FJA_APP_WARN_DEADLINE_OFF : 0u);
     return FJA_OK;

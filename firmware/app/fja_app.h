@@ -200,6 +200,7 @@
 #include "fja_enc.h"
 #include "fja_hal.h"
 #include "fja_ident.h"
+#include "fja_osc_mon.h"
 #include "fja_sensor_mon.h"
 
 #ifdef __cplusplus
@@ -254,6 +255,7 @@ typedef struct {
     bool state_reply;            /**< answer each accepted SET_TORQUE / SET_IMPEDANCE with STATE
                                       at the end of the tick (one frame when state_div is due too) */
     fja_sensor_mon_cfg_t sensor_mon; /**< the encoders against the model (fja_sensor_mon.h) */
+    fja_osc_mon_cfg_t osc_mon;       /**< the loop against oscillation (fja_osc_mon.h) */
 } fja_app_cfg_t;
 
 /* Fault causes: fja_fault_t, the table of firmware/control/fja_fault.h
@@ -483,6 +485,7 @@ typedef struct {
     bool clear_pending;     /**< CLEAR_FAULT taken: clear on the next tick if nothing persists */
     bool tripped_this_tick; /**< a cause tripped (or tripped again) in this tick */
     fja_sensor_mon_t mon;   /**< the encoders against the model (its peak_* are the margins) */
+    fja_osc_mon_t osc;      /**< the loop against oscillation (its peak_count is the margin) */
 } fja_app_sup_t;
 
 /** Command state (fja_app_cmd.c; fja_app_cal.c sets the set point of its run). */

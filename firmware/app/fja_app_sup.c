@@ -252,6 +252,22 @@ static void sup_sensor_mon(fja_app_t *app, const fja_ctrl_out_t *out)
     }
 }
 
+/* The loop against oscillation (fja_osc_mon.h): in an active mode while
+ * nothing is latched (identification drives the current open loop). */
+static void sup_osc_mon(fja_app_t *app, const fja_ctrl_out_t *out)
+{
+    const fja_osc_mon_in_t in = {
+        .armed = out->mode != FJA_MODE_DISABLED && out->fault == 0u,
+        .at_limit = (out->status & FJA_STATUS_TORQUE_CLIPPED) != 0u,
+        .tau_m_nm = out->tau_m_nm,
+        .tau_des_nm = out->tau_des_nm,
+    };
+    float half_period = 0.0f;
+    if (fja_osc_mon_step(&app->sup.osc, &in, &half_period)) {
+        fja_app_trip(app, FJA_FAULT_OSCILLATION, half_period);
+    }
+}
+
 void fja_app_sup_ctrl(fja_app_t *app, fja_ctrl_out_t *out, uint32_t fault_before,
                       fja_structure_t structure)
 {
@@ -275,6 +291,8 @@ void fja_app_sup_ctrl(fja_app_t *app, fja_ctrl_out_t *out, uint32_t fault_before
      * the rest.  It acts on the current only in an active mode with the
      * full structure, and only once the observer has tracked good readings
      * for FJA_APP_DOB_SETTLE_TICKS (its start-up transient is no fault). */
+    /* before the DOB bound: a ringing loop also drives the DOB's residual */
+    sup_osc_mon(app, out);
     const float dob_rest =
         fabsf(out->dob_nm - cfg->ctrl.design.stiffness_nm_rad * fja_enc_angle_rad(&app->joint));
     const bool dob_acts = out->mode != FJA_MODE_DISABLED && structure == FJA_STRUCT_FULL &&

@@ -64,7 +64,8 @@ enum {
     X(CLOCK_JUMP, 16, FJA_FAULT_BIT_EXTERNAL, "clock_jump", "the interval, us")                \
     X(JOINT_FROZEN, 17, FJA_FAULT_BIT_SENSOR, "joint_frozen", "|r - r_ref|, N m")              \
     X(MOTOR_FROZEN, 18, FJA_FAULT_BIT_SENSOR, "motor_frozen", "|u - k deflection|, N m")       \
-    X(ENC_DISAGREE, 19, FJA_FAULT_BIT_SENSOR, "enc_disagree", "|low-passed r|, N m")
+    X(ENC_DISAGREE, 19, FJA_FAULT_BIT_SENSOR, "enc_disagree", "|low-passed r|, N m")           \
+    X(OSCILLATION, 24, FJA_FAULT_BIT_EXTERNAL, "oscillation", "mean half period, ticks")
 
 /**
  * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own
@@ -79,7 +80,9 @@ enum {
  * tick; CLOCK_JUMP one interval of at least deadline_miss_limit + 1
  * periods; JOINT_FROZEN, MOTOR_FROZEN and ENC_DISAGREE an encoder
  * that the plant model contradicts (fja_sensor_mon.h; r there is the DOB
- * estimate minus k theta_h).  (fja_app.h says when each latches.)
+ * estimate minus k theta_h); OSCILLATION the command saturating one way,
+ * then the other, every half period (fja_osc_mon.h).  (fja_app.h says when
+ * each latches.)
  */
 typedef enum {
     FJA_FAULT_NONE = 0,

@@ -82,6 +82,7 @@ class FaultCause(enum.IntEnum):
     JOINT_FROZEN = 17
     MOTOR_FROZEN = 18
     ENC_DISAGREE = 19
+    OSCILLATION = 24
 
 
 #: The unit of a FAULT frame's value, per cause (fja_fault.h).
@@ -94,7 +95,7 @@ FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
     FaultCause.PARAMS: "fja_params_boot_t", FaultCause.NODE_CONFLICT: "identifier",
     FaultCause.CLOCK_BACK: "us", FaultCause.CLOCK_JUMP: "us",
     FaultCause.JOINT_FROZEN: "N m", FaultCause.MOTOR_FROZEN: "N m",
-    FaultCause.ENC_DISAGREE: "N m",
+    FaultCause.ENC_DISAGREE: "N m", FaultCause.OSCILLATION: "ticks",
 }
 
 

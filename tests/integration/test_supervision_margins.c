@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 /*
  * test_supervision_margins.c - the supervision's bounds against the
- * protocols and the human cases: no protocol P1-P5 latches any fault with
+ * protocols and the human cases: no protocol P1-P6 latches any fault with
  * the default bounds, and the figures the bounds judge stay well inside
  * them on every human case of P3 driven as P3 drives it at its hardest
  * (a 10 N m torque sine at 8 Hz) and on a joint moved at P1's top speed.
  * Prints each case's peak joint speed, deflection rate and DOB residual
  * beside its bound, and the figures the sensor-consistency checks judge
- * (fja_sensor_mon.h) beside theirs ("MARGIN ..."): docs/safety.md's
- * justification of the bounds.
+ * (fja_sensor_mon.h) and the oscillation check's longest chain
+ * (fja_osc_mon.h, at most half its bound) beside theirs ("MARGIN ..."):
+ * docs/safety.md's justification of the bounds.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -50,6 +51,10 @@ static void run_case(const char *name, const sim_params_t *prm, const sim_human_
            "disagreement %.2f of %.1f N m\n",
            name, (double)m->peak_joint_nm, (double)mc->joint_frozen_nm, (double)m->peak_motor_nm,
            (double)mc->motor_frozen_nm, (double)m->peak_disagree_nm, (double)mc->disagree_nm);
+    const fja_osc_mon_t *om = &l->app.sup.osc;
+    printf("MARGIN %-16s oscillation: longest chain %u of %u episodes\n", name,
+           (unsigned)om->peak_count, (unsigned)c->osc_mon.episodes);
+    assert_true(2u * om->peak_count <= c->osc_mon.episodes);
     assert_true(m->peak_joint_nm < 0.5f * mc->joint_frozen_nm);
     assert_true(m->peak_motor_nm < 0.5f * mc->motor_frozen_nm);
     assert_true(m->peak_disagree_nm < 0.5f * mc->disagree_nm);
@@ -99,20 +104,27 @@ static void test_no_protocol_latches_a_fault(void **state)
     assert_int_equal(sim_p4_run(&prm, &p4, NULL), FJA_OK);
     assert_int_equal(p4.health_none.fault, 0u);
     assert_int_equal(p4.health_full.fault, 0u);
-    /* P5 also runs loops that are meant to fail its
-     * stability test (two ticks of undeclared delay, a 2 ms current loop);
-     * supervision may and should fault a loop that rings, so the stable runs
-     * are the ones that must not fault.  One noise seed instead of eight
-     * keeps this test's cost (the eight are P5's own entries). */
+    /* P5's list holds no loop that rings (two undeclared ticks are the
+     * supervision's case, test_osc_supervision.c): no run may fault, the
+     * runs whose verdict misses for a static stiffness error or noise peaks
+     * included.  One noise seed instead of eight keeps this test's cost
+     * (the eight are P5's own entries). */
     prm.p5_noise_seeds = 1u;
     assert_int_equal(sim_p5_run(&prm, &p5), FJA_OK);
     for (size_t i = 0; i < p5.n_runs; ++i) {
-        /* The encoders are sound in every run, ringing or not: a sensor
-         * cause (the encoders, the model checks) is a false trip, and it
-         * would also turn a stable run's verdict. */
-        assert_int_equal(p5.runs[i].health.fault & FJA_FAULT_BIT_SENSOR, 0u);
-        if (p5.runs[i].stable) {
-            assert_int_equal(p5.runs[i].health.fault, 0u);
+        printf("P5 %-20s fault 0x%x\n", p5.runs[i].perturbation, (unsigned)p5.runs[i].health.fault);
+        assert_int_equal(p5.runs[i].health.fault, 0u);
+    }
+    /* P6: one to three ticks, declared */
+    static sim_p6_result_t p6;
+    sim_params_default(&prm);
+    assert_int_equal(sim_p6_run(&prm, &p6), FJA_OK);
+    for (size_t i = 0; i < p6.n_runs; ++i) {
+        printf("P6 d = %u fault 0x%x\n", (unsigned)p6.runs[i].delay_ticks,
+               (unsigned)p6.runs[i].stab.health.fault);
+        assert_int_equal(p6.runs[i].stab.health.fault, 0u);
+        for (size_t k = 0; k < SIM_P6_CASES; ++k) {
+            assert_int_equal(p6.runs[i].cases[k].health.fault, 0u);
         }
     }
 }

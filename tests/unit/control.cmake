@@ -6,6 +6,7 @@ fja_unit_test(filter LIBS fja_control)
 fja_unit_test(design LIBS fja_control)
 fja_unit_test(ctrl LIBS fja_control)
 fja_unit_test(sensor_mon LIBS fja_control)
+fja_unit_test(osc_mon LIBS fja_control)
 
 # The filters' reference responses come from the design tool (double
 # precision, its own discretisation: tools/design), generated at build time

@@ -176,6 +176,42 @@ static void test_params_state_options_are_stored_and_version_3_records_migrate(v
     assert_int_equal(fja_params_decode(v3, sizeof v3, &d, &seq), FJA_ERR_PARAMS_FORMAT);
 }
 
+/* Version 5 adds the oscillation check's bounds: stored, checked, and a
+ * version-4 record boots with them at their defaults. */
+static void test_params_osc_bounds_are_stored_and_version_4_records_migrate(void **state)
+{
+    (void)state;
+    fja_app_cfg_t c = calibrated(-9);
+    c.osc_mon.episodes = 7u;
+    c.osc_mon.half_period_max_ticks = 40u;
+    c.osc_mon.ref_band_nm = 0.75f;
+    uint8_t rec[FJA_PARAMS_RECORD];
+    assert_int_equal(fja_params_encode(&c, 4u, rec, sizeof rec), (int)FJA_PARAMS_RECORD);
+    fja_app_cfg_t d;
+    uint32_t seq = 0u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    assert_int_equal(d.osc_mon.episodes, 7u);
+    assert_int_equal(d.osc_mon.half_period_max_ticks, 40u);
+    assert_true(d.osc_mon.ref_band_nm == 0.75f);
+    uint8_t v4[FJA_PARAMS_HEADER + 4u * FJA_PARAMS_V4_COUNT];
+    as_older_version(rec, 4u, FJA_PARAMS_V4_COUNT, v4);
+    assert_int_equal(fja_params_decode(v4, sizeof v4, &d, &seq), FJA_OK);
+    fja_app_cfg_t def;
+    fja_app_cfg_default(&def);
+    assert_int_equal(d.osc_mon.episodes, def.osc_mon.episodes);
+    assert_int_equal(d.osc_mon.half_period_max_ticks, def.osc_mon.half_period_max_ticks);
+    assert_true(d.osc_mon.ref_band_nm == def.osc_mon.ref_band_nm);
+    assert_int_equal(d.joint_enc.zero_counts, -9);
+    /* a version-4 header with version 5's length */
+    v4[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
+    v4[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
+    assert_int_equal(fja_params_decode(v4, sizeof v4, &d, &seq), FJA_ERR_PARAMS_FORMAT);
+    /* a bound the check refuses: the record is refused */
+    c.osc_mon.episodes = 1u;
+    (void)fja_params_encode(&c, 5u, rec, sizeof rec);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+}
+
 static void test_params_version_1_records_migrate_and_unknown_versions_are_refused(void **state)
 {
     (void)state;
@@ -782,6 +818,7 @@ int main(void)
         T(test_params_version_1_records_migrate_and_unknown_versions_are_refused),
         T(test_params_current_tau_is_stored_and_version_2_records_migrate),
         T(test_params_state_options_are_stored_and_version_3_records_migrate),
+        T(test_params_osc_bounds_are_stored_and_version_4_records_migrate),
         T(test_params_decode_refuses_every_single_bit_flip),
         T(test_params_decode_refuses_a_valid_record_of_bad_values),
         T(test_params_boot_loads_the_newest_of_two_pages),

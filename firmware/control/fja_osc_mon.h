@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * fja_osc_mon.h - a loop that oscillates against the current limit.
+ *
+ * A loop whose delay or current lag exceeds what its design declares rings
+ * near its crossover (about 50 Hz for the reference design with two
+ * undeclared ticks) and grows until the motor command saturates, one way,
+ * then the other, every half period.  Friction can hide the ringing in the
+ * spring torque (a motor in stiction holds still), and bounded states and
+ * the other checks may let it run; the command's saturation does not.
+ *
+ * The check, each tick while armed (fja_osc_mon_in_t.armed):
+ *   an episode is a run of at least FJA_OSC_MON_MIN_WIDTH consecutive ticks
+ *   at the current limit with one sign (the quantisation's spikes reach the
+ *   limit for single ticks, and so does the first tick after a step);
+ *   consecutive episodes of alternating sign, each starting at most
+ *   half_period_max_ticks after the previous one and with the desired
+ *   torque within ref_band_nm of its value at the previous one, form a
+ *   chain (a desired torque that itself swings fast, as P3 drives above
+ *   35 Hz, saturates the command by right, and moves by twice its
+ *   amplitude from one half period to the next: the chain restarts);
+ *   a chain of `episodes` episodes is an OSCILLATION.
+ * A chain that begins within FJA_OSC_MON_SETTLE_TICKS of arming (an
+ * enable's transient) needs FJA_OSC_MON_EARLY_EXTRA episodes more.
+ * Disarmed, the check restarts from the next armed tick.
+ *
+ * What it does not see: an oscillation that never reaches the current limit
+ * (docs/safety.md, "Oscillation").
+ *
+ * Instances: the caller owns the configuration and the state; no globals,
+ * no allocation.  fja_osc_mon_step is for the control interrupt: a dozen
+ * comparisons and one subtraction, no loop, never fails.
+ */
+#ifndef FJA_OSC_MON_H
+#define FJA_OSC_MON_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Ticks at the limit with one sign that make an episode. */
+#define FJA_OSC_MON_MIN_WIDTH 2u
+
+/** The transient of an enable (the mode blend's 50 ms) may touch the limit
+ * both ways four times with one tick of undeclared delay and still die
+ * away: a chain whose first episode comes within this many armed ticks
+ * needs FJA_OSC_MON_EARLY_EXTRA more episodes. */
+#define FJA_OSC_MON_SETTLE_TICKS 50u
+#define FJA_OSC_MON_EARLY_EXTRA  2u
+
+/** Configuration (the bounds; docs/safety.md says how they were chosen). */
+typedef struct {
+    uint8_t episodes; /**< alternating episodes that trip, 2 .. 64; 0: the check is off */
+    uint16_t half_period_max_ticks; /**< longest start-to-start gap of two episodes, >= 2 */
+    float ref_band_nm;              /**< the desired torque's largest move over a chain, > 0 */
+} fja_osc_mon_cfg_t;
+
+/** Per-tick inputs. */
+typedef struct {
+    bool armed;       /**< current may flow and nothing is latched */
+    bool at_limit;    /**< the motor command was clipped at the current limit this tick */
+    float tau_m_nm;   /**< the motor command (its sign is the episode's) */
+    float tau_des_nm; /**< the desired torque the controller used this tick */
+} fja_osc_mon_in_t;
+
+/** State. */
+typedef struct {
+    const fja_osc_mon_cfg_t *cfg;
+    int8_t run_sign;      /**< sign of the present run at the limit, 0: none */
+    uint16_t run_len;     /**< its ticks (saturates) */
+    int8_t last_sign;     /**< sign of the chain's last episode */
+    uint8_t count;        /**< episodes in the chain, 0: no chain */
+    uint16_t since;       /**< ticks since the chain's last episode started (saturates) */
+    uint32_t chain_ticks; /**< ticks from the chain's first episode to its last */
+    float tau_ref_nm;     /**< the desired torque at the chain's first episode */
+    uint8_t peak_count;   /**< longest chain seen (the margin: docs/safety.md) */
+    uint16_t armed_ticks; /**< armed ticks so far, up to FJA_OSC_MON_SETTLE_TICKS */
+    bool chain_early;     /**< the chain began within FJA_OSC_MON_SETTLE_TICKS of arming */
+} fja_osc_mon_t;
+
+/** FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE or FJA_ERR_NONFINITE for cfg. */
+int fja_osc_mon_check_cfg(const fja_osc_mon_cfg_t *cfg);
+
+/** Initialise m on cfg (checked first; m untouched on an error). */
+int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg);
+
+/**
+ * One tick.  Returns true when the chain reached cfg->episodes (the
+ * caller latches OSCILLATION); *half_period_ticks is then the chain's mean
+ * half period in ticks.  Never fails; a NULL argument returns false.
+ */
+bool fja_osc_mon_step(fja_osc_mon_t *m, const fja_osc_mon_in_t *in, float *half_period_ticks);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FJA_OSC_MON_H */
