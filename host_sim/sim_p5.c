@@ -3,12 +3,15 @@
  * sim_p5.c - P5, robustness: P1 (full), P3, the stability verdict (the
  * hold, P4 and the ring-down) against a perturbed plant, one undeclared
  * tick of delay, slow undeclared current loops, a slow current loop that
- * the configuration declares, and sensor noise.
+ * the configuration declares, and sensor noise; and the supervision cases:
+ * two undeclared ticks, which the oscillation check must catch.
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "fja_math.h"
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
 
@@ -221,6 +224,110 @@ static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_
     return pert->noise ? run_noise(&prm, run) : run_plant(&prm, run);
 }
 
+static const char *const k_sup_names[SIM_SUP_CASES] = {"ring_down", "ring_down_friction",
+                                                       "knee_swing", "knee_m"};
+
+/* The plant, the human and the mode of supervision case c. */
+static void sup_setup(const sim_params_t *knee, sim_sup_case_t c, sim_params_t *prm, sim_human_t *h)
+{
+    *prm = *knee;
+    *h = (sim_human_t){.kind = SIM_HUMAN_GROUNDED};
+    if (c == SIM_SUP_RING_DOWN) {
+        prm->plant_coulomb_nm = 0.0;
+        prm->plant_load_torque_nm = 0.0;
+    }
+    if (c == SIM_SUP_RING_DOWN || c == SIM_SUP_RING_DOWN_FRICTION) {
+        h->theta0_rad = sim_params_ground_angle_rad(prm);
+    } else if (c == SIM_SUP_KNEE_SWING) {
+        *h = (sim_human_t){.kind = SIM_HUMAN_POSITION,
+                           .amplitude_rad = prm->p4_amplitude_rad,
+                           .freq_hz = prm->p4_freq_hz};
+    } else {
+        sim_case_t cases[SIM_P3_CASES];
+        (void)sim_p3_cases(prm, cases);
+        *h = cases[3].human; /* knee_m */
+    }
+}
+
+/* The loop of one supervision case, already initialised and enabled. */
+static int sup_watch(sim_loop_t *l, const sim_params_t *prm, sim_sup_case_t c,
+                     sim_sup_result_t *out)
+{
+    const bool step = c == SIM_SUP_RING_DOWN || c == SIM_SUP_RING_DOWN_FRICTION;
+    const uint64_t n_settle = step ? sim_ticks_for(l, prm->stable_ringdown_settle_s) : 0u;
+    const uint64_t n_all = n_settle + sim_ticks_for(l, prm->stable_ringdown_window_s);
+    const double t_s = l->plant.cfg.tick_s;
+    uint64_t onset = fja_app_telemetry(&l->app)->ticks;
+    for (uint64_t n = 0; n < n_all; ++n) {
+        int rc = FJA_OK;
+        if (step && n == n_settle) {
+            rc = sim_loop_set_torque(l, prm->stable_ringdown_step_nm);
+            onset = fja_app_telemetry(&l->app)->ticks;
+        } else if (c == SIM_SUP_KNEE_M) {
+            rc = sim_loop_set_torque(l, sin(FJA_TWO_PI * 2.0 * t_s * (double)n));
+        }
+        if (rc != FJA_OK) {
+            return rc;
+        }
+        sim_sample_t s;
+        sim_loop_tick(l, &s);
+        const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
+        if (tel->fault_code != FJA_FAULT_NONE && isnan(out->trip_s)) {
+            out->first_cause = (uint32_t)tel->fault_code;
+            out->trip_s = (double)(tel->fault_tick - onset) * t_s;
+            out->fault_value = (double)tel->fault_value;
+        }
+        if (!isnan(out->trip_s) && s.current_cmd_a != 0.0) {
+            out->nonzero_after_trip++;
+        }
+    }
+    out->causes = fja_app_telemetry(&l->app)->fault_causes;
+    out->osc_peak_count = l->app.sup.osc.peak_count;
+    return FJA_OK;
+}
+
+int sim_p5_supervision_case(const sim_params_t *base, sim_sup_case_t c, uint32_t undeclared,
+                            uint32_t declared, sim_sup_result_t *out)
+{
+    if (base == NULL || out == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if ((unsigned)c >= (unsigned)SIM_SUP_CASES) {
+        return FJA_ERR_RANGE;
+    }
+    sim_params_t knee;
+    sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
+    knee.delay_ticks = undeclared;
+    knee.ctrl_delay_ticks = declared;
+    sim_params_t prm;
+    sim_human_t h;
+    sup_setup(&knee, c, &prm, &h);
+    *out = (sim_sup_result_t){.undeclared_ticks = undeclared,
+                              .declared_ticks = declared,
+                              .trip_s = NAN,
+                              .fault_value = NAN};
+    (void)snprintf(out->name, sizeof out->name, "%s", k_sup_names[c]);
+    sim_loop_t *l = malloc(sizeof *l); /* host only: the loop is large */
+    if (l == NULL) {
+        return FJA_ERR_SIM_IO;
+    }
+    int rc = sim_loop_init(l, &prm, &h);
+    const bool zero_torque = c == SIM_SUP_KNEE_SWING;
+    if (rc == FJA_OK && zero_torque) {
+        sim_start_steady_motion(l, SIM_CONTROL_FULL, sim_plant_source_theta_rad(&h, 0.0),
+                                sim_plant_source_omega_rad_s(&h, 0.0));
+    }
+    if (rc == FJA_OK) {
+        rc = sim_loop_enable(l, SIM_CONTROL_FULL,
+                             zero_torque ? FJA_MODE_ZERO_TORQUE : FJA_MODE_TORQUE);
+    }
+    if (rc == FJA_OK) {
+        rc = sup_watch(l, &prm, c, out);
+    }
+    free(l);
+    return rc;
+}
+
 int sim_p5_run(const sim_params_t *base, sim_p5_result_t *res)
 {
     if (base == NULL || res == NULL) {
@@ -233,6 +340,13 @@ int sim_p5_run(const sim_params_t *base, sim_p5_result_t *res)
     res->n_runs = build_perturbations(prm, perts);
     for (size_t i = 0; i < res->n_runs; ++i) {
         const int rc = run_one(prm, &perts[i], &res->runs[i]);
+        if (rc != FJA_OK) {
+            return rc;
+        }
+    }
+    for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
+        const int rc = sim_p5_supervision_case(base, (sim_sup_case_t)c, base->p5_supervision_ticks,
+                                               base->ctrl_delay_ticks, &res->supervision[c]);
         if (rc != FJA_OK) {
             return rc;
         }

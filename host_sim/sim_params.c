@@ -168,6 +168,8 @@ static const param_desc_t k_params[] = {
     F64(p5_stiffness_frac, 0.0, 0.9, false, "-", "P5: +- relative error of k"),
     U32(p5_delay_ticks, 0.0, 8.0, "ticks",
         "P5: undeclared delay runs of 1 .. p5_delay_ticks ticks"),
+    U32(p5_supervision_ticks, 0.0, 8.0, "ticks",
+        "P5: undeclared delay of the supervision cases (OSCILLATION within 100 ms)"),
     U32(p5_all_cases, 0.0, 1.0, "0/1", "P5: run P3 on all four cases (1) or grounded only (0)"),
     F64(p5_current_tau_1_s, 0.0, 0.1, false, "s", "P5: first slow current loop (0: no run)"),
     F64(p5_current_tau_2_s, 0.0, 0.1, false, "s", "P5: second slow current loop (0: no run)"),
@@ -347,6 +349,7 @@ void sim_params_default(sim_params_t *p)
         .p5_coulomb_frac = 0.3,
         .p5_stiffness_frac = 0.1,
         .p5_delay_ticks = 1u,
+        .p5_supervision_ticks = 2u,
         .p5_all_cases = 1u,
         .p5_current_tau_1_s = 1.0e-3,
         .p5_current_tau_2_s = 1.5e-3,
@@ -786,8 +789,11 @@ int sim_params_validate(const sim_params_t *p, char *err, size_t err_len)
                 p->stable_hold_window_s, p->stable_hold_s);
         return FJA_ERR_RANGE;
     }
-    const uint32_t extra =
+    uint32_t extra =
         p->p5_delay_ticks > p->p6_max_delay_ticks ? p->p5_delay_ticks : p->p6_max_delay_ticks;
+    if (p->p5_supervision_ticks > extra) {
+        extra = p->p5_supervision_ticks;
+    }
     if (p->delay_ticks + sim_params_declared_delay(p) + extra > SIM_LOOP_MAX_DELAY) {
         set_err(err, err_len,
                 "delay_ticks + the declared delay + the P5/P6 delays (%u) exceed %u ticks",

@@ -193,6 +193,7 @@ typedef struct {
     double p5_coulomb_frac;
     double p5_stiffness_frac;
     uint32_t p5_delay_ticks;
+    uint32_t p5_supervision_ticks;
     uint32_t p5_all_cases;
     double p5_current_tau_1_s;
     double p5_current_tau_2_s;

@@ -355,9 +355,44 @@ typedef struct {
     sim_health_t health;
 } sim_p5_run_t;
 
+/** The supervision cases of P5 (sim_p5_supervision_case). */
+typedef enum {
+    SIM_SUP_RING_DOWN = 0,          /**< grounded, no F_c or d_0, a step after the settling */
+    SIM_SUP_RING_DOWN_FRICTION = 1, /**< the same on the full plant */
+    SIM_SUP_KNEE_SWING = 2,         /**< P4's position source, zero torque, from steady motion */
+    SIM_SUP_KNEE_M = 3,             /**< the male knee swinging, a 1 N m, 2 Hz torque sine */
+    SIM_SUP_CASES = 4
+} sim_sup_case_t;
+
+/** What the supervision did in one case. */
+typedef struct {
+    char name[24]; /**< ring_down, ring_down_friction, knee_swing, knee_m (a copy: no pointers) */
+    uint32_t undeclared_ticks;   /**< transport delay the configuration does not declare */
+    uint32_t declared_ticks;     /**< transport delay it declares */
+    uint32_t first_cause;        /**< fja_fault_t first latched, 0: none */
+    uint32_t causes;             /**< every latched cause, bit (1 << code) */
+    double trip_s;               /**< from the onset to the latching tick; NAN: none */
+    double fault_value;          /**< the first cause's FAULT value */
+    uint32_t nonzero_after_trip; /**< ticks from the latching on with a nonzero command */
+    uint32_t osc_peak_count;     /**< the oscillation check's longest chain */
+} sim_sup_result_t;
+
+/**
+ * One supervision case with the knee class's design and prm's plant: the
+ * plant applies undeclared + declared ticks late, the configuration
+ * declares `declared`.  Onset: the step (ring-downs: tau_des 0 for
+ * stable_ringdown_settle_s, then stable_ringdown_step_nm) or the enable
+ * (the swings); watched for stable_ringdown_window_s after it.
+ */
+int sim_p5_supervision_case(const sim_params_t *prm, sim_sup_case_t c, uint32_t undeclared,
+                            uint32_t declared, sim_sup_result_t *out);
+
 typedef struct {
     size_t n_runs;
     sim_p5_run_t runs[SIM_P5_MAX_RUNS]; /**< runs[0] is the nominal plant */
+    /** each supervision case with p5_supervision_ticks undeclared ticks
+     * (two by default): OSCILLATION must latch first, within 100 ms */
+    sim_sup_result_t supervision[SIM_SUP_CASES];
 } sim_p5_result_t;
 
 int sim_p5_run(const sim_params_t *prm, sim_p5_result_t *res);

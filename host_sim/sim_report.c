@@ -7,6 +7,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "fja_fault.h"
+
 /* Paper, Table I: none, PD, proposed. */
 static const double k_paper_p1[3][3] = {
     {-1.509, 0.9572, 0.1414}, {-9.534e-2, 1.040e-1, 1.614e-2}, {1.311e-2, 1.464e-3, -2.941e-4}};
@@ -253,6 +255,19 @@ void sim_report_p5_text(FILE *out, const sim_p5_result_t *r, const sim_params_t 
         prm->stable_tau_bound_nm, prm->stable_hold_window_s, prm->stable_ring_rms_nm,
         100.0 * prm->stable_p4_clip_frac, prm->stable_ringdown_step_nm,
         prm->stable_ringdown_band_nm, prm->stable_ringdown_within_s, prm->stable_ringdown_window_s);
+    fputs("  supervision, with undeclared ticks of delay: the first cause latched, and when\n",
+          out);
+    for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
+        const sim_sup_result_t *sup = &r->supervision[c];
+        fprintf(out, "  %-18s +%u ticks: ", sup->name, (unsigned)sup->undeclared_ticks);
+        if (sup->first_cause == 0u) {
+            fputs("nothing latched\n", out);
+        } else {
+            fprintf(out, "%u %s after %.3f s (value %.3g), current %s after it\n",
+                    (unsigned)sup->first_cause, fja_fault_name((int)sup->first_cause), sup->trip_s,
+                    sup->fault_value, sup->nonzero_after_trip == 0u ? "zero" : "NOT zero");
+        }
+    }
 }
 
 void sim_report_p6_text(FILE *out, const sim_p6_result_t *r)
@@ -478,6 +493,20 @@ void sim_report_p5_json(FILE *out, const sim_p5_result_t *r, const sim_params_t 
             }
         }
         fputc('}', out);
+    }
+    fputs("], \"supervision\": [", out);
+    for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
+        const sim_sup_result_t *sup = &r->supervision[c];
+        fprintf(out,
+                "%s{\"case\": \"%s\", \"undeclared_ticks\": %u, \"declared_ticks\": %u, "
+                "\"cause\": %u, \"cause_name\": \"%s\", \"causes\": %u, ",
+                c ? ", " : "", sup->name, (unsigned)sup->undeclared_ticks,
+                (unsigned)sup->declared_ticks, (unsigned)sup->first_cause,
+                sup->first_cause != 0u ? fja_fault_name((int)sup->first_cause) : "none",
+                (unsigned)sup->causes);
+        json_key_num(out, "trip_s", sup->trip_s, true);
+        json_key_num(out, "fault_value", sup->fault_value, true);
+        fprintf(out, "\"current_after_trip_ticks\": %u}", (unsigned)sup->nonzero_after_trip);
     }
     fputs("]}\n", out);
 }

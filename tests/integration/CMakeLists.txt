@@ -38,6 +38,8 @@ fja_sim_test(test_enable_kick LIBS fja_sim_core LABELS integration TIMEOUT 300)
 fja_sim_test(test_supervision_margins LIBS fja_sim_core LABELS integration TIMEOUT 600)
 # The encoders against the plant model: frozen readings caught, and no trip where none belongs.
 fja_sim_test(test_sensor_frozen LIBS fja_sim_core LABELS integration TIMEOUT 600)
+# Two undeclared ticks: the supervision latches OSCILLATION within 100 ms.
+fja_sim_test(test_osc_supervision LIBS fja_sim_core LABELS integration TIMEOUT 300)
 
 # The protocols, with the targets of the issues: one ctest entry per target
 # (the executable runs the one test named on its command line).
@@ -141,6 +143,9 @@ fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
 fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
   TESTS test_p5_runs_are_the_revised_list
         test_p5_every_run_is_stable
+        test_p5_hires_every_run_is_stable
+        test_p5_two_undeclared_ticks_latch_oscillation_within_100ms
+        test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms
         test_p5_ring_down_settles_within_half_a_second
         test_p5_every_case_of_p3_ran
         test_p5_noise_friction_is_at_most_5e4
@@ -149,6 +154,8 @@ fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
         test_p5_impedance_stays_within_10x_of_nominal
         test_p5_grounded_bandwidth_stays_above_20hz
   SHORTFALL test_p5_every_run_is_stable
+            test_p5_hires_every_run_is_stable
+            test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms
             test_p5_ring_down_settles_within_half_a_second)
 fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
   TESTS test_p6_every_declared_delay_is_stable

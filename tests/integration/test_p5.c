@@ -7,8 +7,11 @@
  * one tick of undeclared transport delay, undeclared current-loop time
  * constants of 1 ms and 1.5 ms, a 2 ms current loop declared in the
  * configuration, and sensor noise (2e-5 rad motor, 1e-4 rad joint, eight
- * seeds), through sim_p5_run (once, in the fixture entry; shared).  Two
- * undeclared ticks are no longer a P5 run (a supervision test covers them).
+ * seeds), through sim_p5_run (once, in the fixture entry; shared), on the
+ * default reference and on the hires one (19-bit joint encoder).  Two
+ * undeclared ticks are no P5 run: they are P5's supervision cases
+ * (sim_p5_supervision_case), which must latch OSCILLATION first within
+ * 100 ms and zero the current.
  *
  * Targets:
  *   every run stable (no fault, bounded, the hold's AC RMS <= 0.05 N m with
@@ -17,6 +20,7 @@
  *     below 0.05 N m within 0.5 s of a 1 N m step and to the end of the
  *     1.5 s window); with sensor noise (mean over the eight seeds) P1
  *     |a2| <= 5e-4 N m, |a3| <= 2e-4 N m s/rad and P4 <= 1.5 %;
+ *   19-bit: every run stable, with the bounds of the 14-bit runs;
  *   the first targets, on the runs of the original protocol (nominal, the parameter errors and
  *     one tick of delay): |a2| <= 1.5e-3 N m, |a3| <= 3e-4 N m s/rad (10x
  *     the P1 targets) and grounded bandwidth >= 20 Hz.
@@ -31,26 +35,34 @@
 
 #include <cmocka.h>
 
+#include "fja_fault.h"
 #include "sim_protocols.h"
 #include "sim_test_util.h"
 
 #define P1_FULL_A2_NM  1.5e-4
 #define P1_FULL_A3_NMS 3e-5
 
+/* The default reference (14-bit joint encoder), then the hires one (19-bit). */
+typedef struct {
+    sim_p5_result_t def;
+    sim_p5_result_t hires;
+} p5_both_t;
+
 static int run_p5(void *buf)
 {
+    p5_both_t *b = buf;
     sim_params_t prm;
     sim_params_default(&prm);
-    return sim_p5_run(&prm, buf) == FJA_OK ? 0 : -1;
-}
-
-static int run_all(void **state)
-{
-    sim_p5_result_t *r = calloc(1u, sizeof *r);
-    if (r == NULL || cached_run_(r, sizeof *r, run_p5) != 0) {
-        free(r);
+    sim_params_t hires = prm;
+    if (sim_params_set_reference(&hires, "hires", NULL, 0u) != FJA_OK) {
         return -1;
     }
+    return sim_p5_run(&prm, &b->def) == FJA_OK && sim_p5_run(&hires, &b->hires) == FJA_OK ? 0 : -1;
+}
+
+static void print_runs(const char *ref, const sim_p5_result_t *r)
+{
+    printf("  %s:\n", ref);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         printf("  %-18s stable %d  a2 % .4e  a3 % .4e  bw %.2f Hz  P4 %.3f %%  hold %.4f N m "
@@ -62,8 +74,32 @@ static int run_all(void **state)
                run->stab.ring_down_s, run->stab.ring_down_tail_nm, run->stab.ring_down_offset_nm,
                (unsigned)run->health.fault, run->health.max_abs_tau_nm);
     }
-    *state = r;
+    for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
+        const sim_sup_result_t *sup = &r->supervision[c];
+        printf("  supervision %-18s +%u ticks: first cause %u after %.3f s, value %.3g, "
+               "%u ticks of current after it\n",
+               sup->name, (unsigned)sup->undeclared_ticks, (unsigned)sup->first_cause, sup->trip_s,
+               sup->fault_value, (unsigned)sup->nonzero_after_trip);
+    }
+}
+
+static int run_all(void **state)
+{
+    p5_both_t *b = calloc(1u, sizeof *b);
+    if (b == NULL || cached_run_(b, sizeof *b, run_p5) != 0) {
+        free(b);
+        return -1;
+    }
+    print_runs("default (14-bit joint encoder)", &b->def);
+    print_runs("hires (19-bit joint encoder)", &b->hires);
+    *state = b;
     return 0;
+}
+
+/* The tests below read the default reference's result; the hires entries name theirs. */
+static const sim_p5_result_t *def_result(void **state)
+{
+    return &((const p5_both_t *)*state)->def;
 }
 
 /* The runs of P5: nominal, the parameter errors, one tick of delay. */
@@ -78,7 +114,7 @@ static bool in_issue1_protocol(const sim_p5_run_t *run)
 
 static const sim_p5_run_t *noise_run(void **state)
 {
-    const sim_p5_result_t *r = *state;
+    const sim_p5_result_t *r = def_result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         if (r->runs[i].n_seeds > 1u) {
             return &r->runs[i];
@@ -147,7 +183,7 @@ static void stiffness_run_bounds(const sim_p5_run_t *run)
 
 static void test_p5_runs_are_the_revised_list(void **state)
 {
-    const sim_p5_result_t *r = *state;
+    const sim_p5_result_t *r = def_result(state);
     const size_t n = sizeof k_runs / sizeof k_runs[0];
     expect_true_(EXPECT_HARD_, r->n_runs == n, "P5 ran %zu runs, the list has %zu", r->n_runs, n);
     for (size_t i = 0; i < r->n_runs && i < n; ++i) {
@@ -157,9 +193,8 @@ static void test_p5_runs_are_the_revised_list(void **state)
     expect_done();
 }
 
-static void test_p5_every_run_is_stable(void **state)
+static void every_run_is_stable(const sim_p5_result_t *r)
 {
-    const sim_p5_result_t *r = *state;
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         expect_true_(EXPECT_TARGET_, run->stable,
@@ -179,10 +214,58 @@ static void test_p5_every_run_is_stable(void **state)
     expect_done();
 }
 
-/* ring_down_s: NAN (never settled within the window) fails every check. */
+static void test_p5_every_run_is_stable(void **state)
+{
+    every_run_is_stable(def_result(state));
+}
+
+/* The 19-bit target: every run stable, the same list and bounds. */
+static void test_p5_hires_every_run_is_stable(void **state)
+{
+    every_run_is_stable(&((const p5_both_t *)*state)->hires);
+}
+
+/* Two undeclared ticks: the supervision latches OSCILLATION first, within
+ * 100 ms of the onset, and the current stays zero from then on. */
+static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool bound_while_short)
+{
+    for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
+        const sim_sup_result_t *sup = &r->supervision[c];
+        char what[96];
+        expect_true_(EXPECT_HARD_, sup->undeclared_ticks == 2u, "%s: %u undeclared ticks",
+                     sup->name, (unsigned)sup->undeclared_ticks);
+        expect_true_(EXPECT_HARD_, sup->first_cause == FJA_FAULT_OSCILLATION,
+                     "%s%s: first cause %u, OSCILLATION is %u", ref, sup->name,
+                     (unsigned)sup->first_cause, (unsigned)FJA_FAULT_OSCILLATION);
+        (void)snprintf(what, sizeof what, "%s%s: latched after the onset [s] (nan: never)", ref,
+                       sup->name);
+        EXPECT_LE(what, sup->trip_s, 0.1);
+        if (bound_while_short) {
+            /* the slower growth from a finer encoder's excitation: the
+             * measured 0.106 s plus a margin */
+            BOUND_LE(what, sup->trip_s, 0.15);
+        }
+        (void)snprintf(what, sizeof what, "%s%s: ticks of current after the latching", ref,
+                       sup->name);
+        expect_true_(EXPECT_HARD_, sup->nonzero_after_trip == 0u, "%s: %u", what,
+                     (unsigned)sup->nonzero_after_trip);
+    }
+    expect_done();
+}
+
+static void test_p5_two_undeclared_ticks_latch_oscillation_within_100ms(void **state)
+{
+    supervision_targets(def_result(state), "", false);
+}
+
+static void test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms(void **state)
+{
+    supervision_targets(&((const p5_both_t *)*state)->hires, "hires ", true);
+}
+
 static void test_p5_ring_down_settles_within_half_a_second(void **state)
 {
-    const sim_p5_result_t *r = *state;
+    const sim_p5_result_t *r = def_result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         char what[96];
@@ -205,7 +288,7 @@ static void test_p5_ring_down_settles_within_half_a_second(void **state)
 /* "Every case of P3": the five cases ran on every plant, hip_m included. */
 static void test_p5_every_case_of_p3_ran(void **state)
 {
-    const sim_p5_result_t *r = *state;
+    const sim_p5_result_t *r = def_result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         for (size_t k = 0; k < SIM_P3_CASES; ++k) {
@@ -244,7 +327,7 @@ static void test_p5_noise_transparency_is_within_1_5_percent(void **state)
 
 static void test_p5_impedance_stays_within_10x_of_nominal(void **state)
 {
-    const sim_p5_result_t *r = *state;
+    const sim_p5_result_t *r = def_result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         const sim_p5_run_t *run = &r->runs[i];
         if (!in_issue1_protocol(run)) {
@@ -258,7 +341,7 @@ static void test_p5_impedance_stays_within_10x_of_nominal(void **state)
 
 static void test_p5_grounded_bandwidth_stays_above_20hz(void **state)
 {
-    const sim_p5_result_t *r = *state;
+    const sim_p5_result_t *r = def_result(state);
     for (size_t i = 0; i < r->n_runs; ++i) {
         if (in_issue1_protocol(&r->runs[i])) {
             EXPECT_GE(r->runs[i].perturbation, r->runs[i].bw_3db_hz, 20.0);
@@ -272,6 +355,9 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p5_runs_are_the_revised_list),
         cmocka_unit_test(test_p5_every_run_is_stable),
+        cmocka_unit_test(test_p5_hires_every_run_is_stable),
+        cmocka_unit_test(test_p5_two_undeclared_ticks_latch_oscillation_within_100ms),
+        cmocka_unit_test(test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms),
         cmocka_unit_test(test_p5_ring_down_settles_within_half_a_second),
         cmocka_unit_test(test_p5_every_case_of_p3_ran),
         cmocka_unit_test(test_p5_noise_friction_is_at_most_5e4),
