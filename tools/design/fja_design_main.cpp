@@ -44,7 +44,7 @@ void usage(FILE *out)
 {
     std::fputs(
         "usage: fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json] [--sweep N]\n"
-        "                  [--responses]\n"
+        "                  [--reference default|hires] [--responses]\n"
         "\n"
         "Design report of the torque controller for one parameter set (the simulator's\n"
         "file format: 'key = value' lines, '#' comments; `fja_sim --help` lists the keys).\n"
@@ -52,6 +52,8 @@ void usage(FILE *out)
         "true plant the loop is analysed on.\n"
         "\n"
         "  --params FILE  read parameters\n"
+        "  --reference R  reference configuration, as for fja_sim: default (14-bit joint\n"
+        "                 encoder) or hires (19-bit, 524288 counts/rev); in command-line order\n"
         "  --set K=V      set one parameter; --K V and --K=V also work\n"
         "  --json         one JSON object instead of the text report\n"
         "  --sweep N      points of the I_H sweep (Fig. 5), default 13, 0 to skip\n"
@@ -98,7 +100,7 @@ int parse(int argc, char **argv, Args &a)
             continue;
         }
         const bool has_next = i + 1 < argc;
-        if (s == "--params" || s == "--sweep" || s == "--set") {
+        if (s == "--params" || s == "--sweep" || s == "--set" || s == "--reference") {
             if (!has_next) {
                 std::fprintf(stderr, "fja_design: %s needs a value\n", s.c_str());
                 return 2;
@@ -107,6 +109,12 @@ int parse(int argc, char **argv, Args &a)
             if (s == "--params") {
                 char err[400];
                 if (sim_params_load_file(&a.prm, v.c_str(), err, sizeof err) != FJA_OK) {
+                    std::fprintf(stderr, "fja_design: %s\n", err);
+                    return 2;
+                }
+            } else if (s == "--reference") {
+                char err[200];
+                if (sim_params_set_reference(&a.prm, v.c_str(), err, sizeof err) != FJA_OK) {
                     std::fprintf(stderr, "fja_design: %s\n", err);
                     return 2;
                 }
@@ -347,8 +355,9 @@ int main(int argc, char **argv)
 
     if (a.json) {
         std::ostringstream o;
-        o << "{\"tool\": \"fja_design\", \"verdict\": " << str(verdict)
-          << ", \"reason\": " << str(reason) << ", \"note_17\": "
+        o << "{\"tool\": \"fja_design\", \"reference\": " << str(sim_params_reference_name(&a.prm))
+          << ", \"verdict\": " << str(verdict) << ", \"reason\": " << str(reason)
+          << ", \"note_17\": "
           << str("(17) is sufficient, not necessary: with the PD loop on the true plant stable it "
                  "guarantees stability; the exact test is max_pole_mag < 1")
           << ", \"period_s\": " << num(T);
@@ -425,8 +434,10 @@ int main(int argc, char **argv)
         return rc;
     }
 
-    std::printf(
-        "fja_design: design report (double precision; device = firmware float32 design)\n\n");
+    std::printf("fja_design: design report (double precision; device = firmware float32 design)\n");
+    std::printf("reference configuration: %s (joint encoder %u counts per revolution)\n\n",
+                sim_params_reference_name(&a.prm),
+                static_cast<unsigned>(a.prm.plant_joint_counts_per_rev));
     std::printf(
         "Nominal model P_n (8): I_M = %g kg m^2, C_M = %g N m s/rad, k = %g N m/rad, T = %g s\n",
         d.cfg.inertia, d.cfg.damping, d.cfg.stiffness, T);
