@@ -86,7 +86,8 @@ static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
     X(DRIVE_EMCY, 20, FJA_FAULT_BIT_EXTERNAL, "drive_emcy", "EMCY code << 8 | register")       \
     X(DRIVE_HEARTBEAT, 21, FJA_FAULT_BIT_EXTERNAL, "drive_heartbeat", "NMT state, -1: none")   \
     X(DRIVE_STATE, 22, FJA_FAULT_BIT_EXTERNAL, "drive_state", "the statusword")                \
-    X(DRIVE_PDO, 23, FJA_FAULT_BIT_SENSOR, "drive_pdo", "DLC << 8 | TPDO << 4 | what")
+    X(DRIVE_PDO, 23, FJA_FAULT_BIT_SENSOR, "drive_pdo", "DLC << 8 | TPDO << 4 | what")         \
+    X(OSCILLATION, 24, FJA_FAULT_BIT_EXTERNAL, "oscillation", "mean half period, ticks")
 
 /**
  * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own
@@ -111,7 +112,9 @@ static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
  * (value: the statusword), and a process data object of the cycle wrong
  * (value: bits 0..3 what, FJA_FAULT_PDO_MISSING or FJA_FAULT_PDO_LENGTH;
  * bits 4..7 the TPDO's number; bits 8..11 the length received, for
- * LENGTH).  (fja_app.h says when each latches.)
+ * LENGTH).  OSCILLATION is the command saturating one way, then the
+ * other, every half period (fja_osc_mon.h).  (fja_app.h says when each
+ * latches.)
  */
 typedef enum {
     FJA_FAULT_NONE = 0,
