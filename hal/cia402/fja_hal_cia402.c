@@ -108,8 +108,14 @@ int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fj
     const fja_co_402_cfg_t mc = {.hold = FJA_CO_402_READY_TO_SWITCH_ON,
                                  .transition_timeout_ms = cfg->transition_timeout_ms};
     const fja_quant_cfg_t qc = {.limit = cfg->max_torque_permille};
+    /* SYNC_LOST_PERIODS periods, rounded up to whole ms (the step's unit) */
+    const uint64_t lost_us = (uint64_t)FJA_HAL_CIA402_SYNC_LOST_PERIODS * cfg->sync_period_us;
+    const fja_co_sync_consumer_cfg_t yc = {.cob_id = FJA_CO_SYNC_ID,
+                                           .overflow = 0u,
+                                           .timeout_ms = (uint32_t)((lost_us + 999u) / 1000u)};
     if (fja_co_sdo_init(&d->sdo, &sc) != FJA_OK || fja_co_hb_consumer_init(&d->hb, &hc) != FJA_OK ||
-        fja_co_402_init(&d->sm, &mc) != FJA_OK || fja_quant_init(&d->quant, &qc) != FJA_OK) {
+        fja_co_402_init(&d->sm, &mc) != FJA_OK || fja_quant_init(&d->quant, &qc) != FJA_OK ||
+        fja_co_sync_consumer_init(&d->sync_rx, &yc) != FJA_OK) {
         return FJA_ERR_HAL_ARG; /* ranges checked above: not reached */
     }
     d->fault_output = true;
@@ -178,6 +184,11 @@ static void begin_op(fja_hal_cia402_t *d)
             d->nmt_ok = false;
             d->have_sw = false;
             d->sw_ms = 0u;
+            /* SYNC supervision begins with the first SYNC after NMT start:
+             * before it the drive applies no RPDO, so there is no command
+             * to zero */
+            const fja_co_sync_consumer_cfg_t yc = d->sync_rx.cfg;
+            (void)fja_co_sync_consumer_init(&d->sync_rx, &yc);
         }
         break;
     case OP_CHECK:
@@ -266,6 +277,34 @@ static void latch(fja_hal_cia402_t *d, fja_hal_cia402_fault_t f)
     }
 }
 
+/* A SYNC received.  Consumer: the start of a tick's exchange, as
+ * fja_hal_cia402_sync is for the producer.  Producer: a second SYNC producer
+ * on the bus, counted. */
+static int on_sync(fja_hal_cia402_t *d, const fja_co_frame_t *f)
+{
+    if (!d->cfg.sync_consumer) {
+        d->syncs_foreign++;
+        return FJA_HAL_CIA402_FRAME_OTHER;
+    }
+    const uint32_t ev = fja_co_sync_consumer_on_frame(&d->sync_rx, f, NULL);
+    if ((ev & FJA_CO_SYNC_EV_SYNC) == 0u || d->phase != FJA_HAL_CIA402_RUNNING) {
+        return FJA_HAL_CIA402_FRAME_TAKEN;
+    }
+    if ((ev & FJA_CO_SYNC_EV_LENGTH) != 0u) {
+        d->sync_bad++;
+    }
+    if (d->cycle_open) {
+        d->sync_overruns++; /* the previous cycle was never stepped */
+    }
+    d->syncs++;
+    d->cycle_open = true;
+    d->got_tpdo1 = false;
+    d->bad_tpdo = false;
+    /* the latch instant in the producer's time base: SYNCs received times the period */
+    d->sync_us = (uint64_t)d->syncs * d->cfg.sync_period_us;
+    return FJA_HAL_CIA402_FRAME_SYNC;
+}
+
 static void on_hb(fja_hal_cia402_t *d, const fja_co_frame_t *f)
 {
     const uint32_t ev = fja_co_hb_consumer_on_frame(&d->hb, f);
@@ -289,6 +328,9 @@ int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *fram
     fja_co_frame_t f = {.id = frame->id, .rtr = false, .dlc = frame->dlc};
     memcpy(f.data, frame->data, sizeof f.data);
     const uint32_t n = d->cfg.node_id;
+    if (f.id == FJA_CO_SYNC_ID) {
+        return on_sync(d, &f);
+    }
     if (f.id == FJA_CO_SDO_RX_BASE + n) {
         if (d->phase == FJA_HAL_CIA402_STARTING && fja_co_sdo_status(&d->sdo) == FJA_CO_SDO_BUSY) {
             fja_co_frame_t tx;
@@ -378,6 +420,11 @@ fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed
             d->have_sw = false;
             latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_STATUS_LOST});
         }
+        if (d->cfg.sync_consumer &&
+            ((fja_co_sync_consumer_step(&d->sync_rx, elapsed_ms) & FJA_CO_SYNC_EV_TIMEOUT) != 0u ||
+             d->sync_rx.lost)) {
+            latch(d, (fja_hal_cia402_fault_t){.cause = FJA_HAL_CIA402_FAULT_SYNC_LOST});
+        }
         if (d->hb.monitoring && d->hb.state == FJA_CO_NMT_OPERATIONAL) {
             d->nmt_ok = true;
         }
@@ -398,7 +445,7 @@ int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us)
     if (d == NULL) {
         return FJA_ERR_HAL_ARG;
     }
-    if (d->phase != FJA_HAL_CIA402_RUNNING) {
+    if (d->phase != FJA_HAL_CIA402_RUNNING || d->cfg.sync_consumer) {
         return FJA_ERR_STATE;
     }
     fja_co_frame_t f;
@@ -565,6 +612,8 @@ const char *fja_hal_cia402_fault_name(fja_hal_cia402_fault_cause_t cause)
         return "drive state machine fault";
     case FJA_HAL_CIA402_FAULT_STATUS_LOST:
         return "drive statusword lost";
+    case FJA_HAL_CIA402_FAULT_SYNC_LOST:
+        return "SYNC lost";
     default:
         return "invalid";
     }

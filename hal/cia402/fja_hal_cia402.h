@@ -43,6 +43,32 @@
  *   fja_hal_cia402_send_rpdo(&d);        power state machine step, RPDO1 out
  *   fja_hal_cia402_step(&d, tick_ms);    heartbeat supervision, timers
  *
+ * SYNC consumer (cfg.sync_consumer: another node of the bus, one joint, is
+ * the SYNC producer and this node is not): fja_hal_cia402_sync is refused
+ * (FJA_ERR_STATE) and the tick is driven by the bus.  A SYNC (0x080, DLC 0;
+ * another length is counted in sync_bad and still taken) received while
+ * RUNNING opens the cycle as fja_hal_cia402_sync does and on_frame returns
+ * FJA_HAL_CIA402_FRAME_SYNC; the program then waits for the drive's TPDO1 of
+ * that SYNC (or its window), steps the application and sends RPDO1, and
+ * calls fja_hal_cia402_step on its own clock (every 1 ms), SYNC or not.
+ * latch_us is then the number of SYNCs received times sync_period_us (the
+ * producer's time base).  A SYNC while the previous cycle is still open is
+ * counted in sync_overruns and opens the new one.  SYNC lost: after the first
+ * SYNC that follows NMT start, no SYNC for more than
+ * FJA_HAL_CIA402_SYNC_LOST_PERIODS x sync_period_us (rounded up to whole ms)
+ * latches FJA_HAL_CIA402_FAULT_SYNC_LOST at that step: with 1 ms steps and
+ * a 1 ms period (the step of the last SYNC's tick is the 1st), at the 3rd
+ * consecutive tick without a SYNC, whose RPDO1 carries zero torque.
+ * From then set_current is refused and every RPDO1 carries 0; the program
+ * keeps stepping the application and sending RPDO1 on its own clock, so
+ * the RPDO the drive holds is a zero torque with the controlword of the
+ * hold state, and the first SYNC that comes back applies it (a synchronous
+ * RPDO acts only at a SYNC: while SYNC is absent the drive's own SYNC
+ * supervision decides).  Before the first SYNC the drive applies no RPDO.
+ * A consumer sends NMT commands only to its own drive (node-addressed,
+ * never to node 0).  A producer counts a SYNC it receives in syncs_foreign
+ * (a second SYNC producer on the bus).
+ *
  * Readings.  read_encoders gives this cycle's 0x6064 (motor) and 0x60E4:1
  * (joint), each times its configured sign: the motor as raw =
  * (uint32_t)count (the application's modulus 2^32), the joint as a
@@ -116,6 +142,7 @@
 #include "fja_co_frame.h"
 #include "fja_co_hb.h"
 #include "fja_co_sdo.h"
+#include "fja_co_sync.h"
 #include "fja_hal.h"
 #include "fja_quant.h"
 
@@ -129,6 +156,9 @@ extern "C" {
 #define FJA_HAL_CIA402_TPDO2_TRANS 255u /**< TPDO2 transmission type: event-driven */
 #define FJA_HAL_CIA402_RPDO1_DLC   4u   /**< controlword (16) + 0x6071 (16) */
 #define FJA_HAL_CIA402_MAX_OPS     32u
+/** SYNC consumer: SYNC_LOST latches when no SYNC came for more than this many
+ *  SYNC periods (rounded up to whole ms) after the first one. */
+#define FJA_HAL_CIA402_SYNC_LOST_PERIODS 3u
 
 /** Configuration (may live in flash). */
 typedef struct {
@@ -151,6 +181,8 @@ typedef struct {
     uint32_t sdo_timeout_ms;        /**< each SDO answer, > 0 */
     uint32_t boot_timeout_ms;       /**< boot-up after reset communication, > 0 */
     uint32_t transition_timeout_ms; /**< CiA 402 state changes, > 0 */
+    bool sync_consumer; /**< false: this node produces SYNC (the time master of the bus);
+                             true: it consumes the SYNC another node produces */
 } fja_hal_cia402_cfg_t;
 
 typedef enum {
@@ -191,7 +223,9 @@ typedef enum {
     FJA_HAL_CIA402_FAULT_NMT_STATE,      /**< the drive reports a state other than operational */
     FJA_HAL_CIA402_FAULT_REBOOT,         /**< the drive sent a boot-up frame while running */
     FJA_HAL_CIA402_FAULT_DRIVE_STATE,    /**< the CiA 402 master latched a fault (sm_fault) */
-    FJA_HAL_CIA402_FAULT_STATUS_LOST     /**< no statusword (TPDO2) within its keep-alive time */
+    FJA_HAL_CIA402_FAULT_STATUS_LOST,    /**< no statusword (TPDO2) within its keep-alive time */
+    FJA_HAL_CIA402_FAULT_SYNC_LOST       /**< SYNC consumer: no SYNC for more than
+                                              FJA_HAL_CIA402_SYNC_LOST_PERIODS periods */
 } fja_hal_cia402_fault_cause_t;
 
 typedef struct {
@@ -220,6 +254,7 @@ typedef struct {
     fja_co_sdo_t sdo;
     fja_co_hb_consumer_t hb;
     fja_co_402_master_t sm;
+    fja_co_sync_consumer_t sync_rx; /**< SYNC consumer (cfg.sync_consumer) */
     fja_hal_cia402_op_t ops[FJA_HAL_CIA402_MAX_OPS];
     uint8_t n_ops;
     uint8_t op;          /**< the running step */
@@ -250,14 +285,18 @@ typedef struct {
     bool nmt_ok;     /**< a heartbeat said operational since NMT start */
     /* counters */
     uint32_t syncs, rpdos, tpdo_bad, cycles_invalid, emcys, send_errors;
-    uint32_t tpdo_late; /**< TPDOs outside a cycle (after the reading was taken) */
+    uint32_t tpdo_late;     /**< TPDOs outside a cycle (after the reading was taken) */
+    uint32_t sync_overruns; /**< consumer: a SYNC came while its previous cycle was open */
+    uint32_t sync_bad;      /**< consumer: SYNCs of a wrong length (still a SYNC) */
+    uint32_t syncs_foreign; /**< producer: SYNCs received (another SYNC producer on the bus) */
     int last_send_rc;
 } fja_hal_cia402_t;
 
 /** The values fja_hal_cia402_on_frame returns (>= 0). */
 enum {
     FJA_HAL_CIA402_FRAME_OTHER = 0, /**< not this drive's: left to the caller */
-    FJA_HAL_CIA402_FRAME_TAKEN = 1  /**< this drive's frame, taken */
+    FJA_HAL_CIA402_FRAME_TAKEN = 1, /**< this drive's frame, taken */
+    FJA_HAL_CIA402_FRAME_SYNC = 2   /**< consumer, RUNNING: a SYNC, this tick's cycle opened */
 };
 
 /** Whether every field of cfg is within its range (see the struct); false for NULL. */
@@ -273,14 +312,15 @@ int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fj
  *  or the port's error (then FAILED with ERR_SEND). */
 int fja_hal_cia402_start(fja_hal_cia402_t *d);
 
-/** Take one received frame (extended frames are left to the caller). */
+/** Take one received frame (extended frames are left to the caller).  Returns
+ *  FJA_HAL_CIA402_FRAME_OTHER, _TAKEN, or _SYNC (a consumer's cycle opened). */
 int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *frame);
 
 /** Advance by elapsed_ms: start-up timeouts, heartbeat supervision.  Returns the phase. */
 fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed_ms);
 
 /** Start of a tick's exchange while RUNNING: send SYNC.  FJA_OK, FJA_ERR_STATE when not
- *  RUNNING, or the port's error. */
+ *  RUNNING or a SYNC consumer (its cycle opens on the SYNC received), or the port's error. */
 int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us);
 
 /** End of a tick's exchange: the CiA 402 master's step on this cycle's statusword, then

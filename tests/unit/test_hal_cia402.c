@@ -71,12 +71,12 @@ static void to_part(const vd402_out_t *o)
     }
 }
 
-/* Carry frames both ways until the part has nothing more to send. */
-static void pump(void)
+/* Carry the part's frames once (the drive's answers to the part). */
+static void pump_once(void)
 {
-    for (int guard = 0; guard < 200 && g_q.n > 0u; ++guard) {
-        queue_t q = g_q;
-        g_q.n = 0u;
+    queue_t q = g_q;
+    g_q.n = 0u;
+    {
         for (unsigned i = 0; i < q.n; ++i) {
             fja_co_frame_t f = {.id = q.f[i].id, .dlc = q.f[i].dlc};
             memcpy(f.data, q.f[i].data, 8u);
@@ -97,6 +97,14 @@ static void pump(void)
                 to_part(&g_out);
             }
         }
+    }
+}
+
+/* Carry frames both ways until the part has nothing more to send. */
+static void pump(void)
+{
+    for (int guard = 0; guard < 200 && g_q.n > 0u; ++guard) {
+        pump_once();
     }
     assert_int_equal(g_q.n, 0);
 }
@@ -150,14 +158,20 @@ static void setup_with(const fja_hal_cia402_cfg_t *c)
         fja_hal_cia402_init(&g_p, &g_cfg, (fja_hal_can_t){.api = &k_port, .ctx = &g_q}), FJA_OK);
 }
 
-static void start_up(void)
+static void start_up_as(bool sync_consumer)
 {
     fja_hal_cia402_cfg_t c;
     cfg_default(&c);
+    c.sync_consumer = sync_consumer;
     setup_with(&c);
     assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
     pump();
     assert_int_equal(fja_hal_cia402_phase(&g_p), FJA_HAL_CIA402_RUNNING);
+}
+
+static void start_up(void)
+{
+    start_up_as(false);
 }
 
 typedef struct {
@@ -165,15 +179,35 @@ typedef struct {
     int set_rc;
 } tick_t;
 
+/* Another node's SYNC on the bus: to the part (a consumer) and the drive,
+ * then the drive's TPDOs of it. */
+static void bus_sync(void)
+{
+    const fja_hal_can_frame_t sync = {.id = 0x080u, .dlc = 0u};
+    assert_int_equal(fja_hal_cia402_on_frame(&g_p, &sync), FJA_HAL_CIA402_FRAME_SYNC);
+    const fja_co_frame_t f = {.id = 0x080u, .dlc = 0u};
+    assert_true((vd402_on_frame(&g_d, &f, &g_out) & VD402_EV_SYNC) != 0u);
+    to_part(&g_out);
+    vd402_sync(&g_d, g_motor_counts, g_joint_counts, &g_out);
+    to_part(&g_out);
+}
+
 /* One control tick of 1 ms as a program runs it: the drive's clock, SYNC and
- * the TPDOs, the application's reads and writes, the RPDO, the part's step. */
+ * the TPDOs (a producer sends the SYNC; a consumer gets another node's),
+ * the application's reads and writes, the RPDO, the part's step. */
 static tick_t tick(float current_a, bool fault_output)
 {
     tick_t t;
     vd402_step(&g_d, 1u, &g_out);
     to_part(&g_out);
     g_now_us += 1000u;
-    assert_int_equal(fja_hal_cia402_sync(&g_p, g_now_us), FJA_OK);
+    if (g_cfg.sync_consumer) {
+        assert_int_equal(fja_hal_cia402_sync(&g_p, g_now_us), FJA_ERR_STATE);
+        assert_int_equal(g_q.n, 0); /* a consumer sends no SYNC */
+        bus_sync();
+    } else {
+        assert_int_equal(fja_hal_cia402_sync(&g_p, g_now_us), FJA_OK);
+    }
     pump();
     if (g_inject.id != 0u) {
         (void)fja_hal_cia402_on_frame(&g_p, &g_inject);
@@ -674,6 +708,142 @@ static void test_hal_cia402_rpdo_carries_the_error_feedback_sequence(void **stat
     assert_int_equal(g_p.last_permille, (int16_t)g_p.cfg.max_torque_permille);
 }
 
+/* The NMT commands the part sent (in the log of g_q's frames). */
+static unsigned g_nmt_seen, g_nmt_not_own;
+static void count_nmt(void)
+{
+    for (unsigned i = 0; i < g_q.n; ++i) {
+        if (g_q.f[i].id == 0x000u) {
+            g_nmt_seen++;
+            g_nmt_not_own += g_q.f[i].dlc != 2u || g_q.f[i].data[1] != NODE ? 1u : 0u;
+        }
+    }
+}
+
+static void test_hal_cia402_sync_consumer_starts_its_own_drive_only(void **state)
+{
+    (void)state;
+    fja_hal_cia402_cfg_t c;
+    cfg_default(&c);
+    c.sync_consumer = true;
+    setup_with(&c);
+    g_nmt_seen = 0u;
+    g_nmt_not_own = 0u;
+    assert_int_equal(fja_hal_cia402_start(&g_p), FJA_OK);
+    for (int guard = 0; guard < 200 && g_q.n > 0u; ++guard) {
+        count_nmt(); /* before pump() carries and clears them */
+        pump_once();
+    }
+    assert_int_equal(fja_hal_cia402_phase(&g_p), FJA_HAL_CIA402_RUNNING);
+    assert_int_equal(g_nmt_seen, 2); /* reset communication, start */
+    assert_int_equal(g_nmt_not_own, 0);
+    assert_int_equal(g_d.nmt, VD402_NMT_OPERATIONAL);
+}
+
+static void test_hal_cia402_sync_consumer_ticks_on_the_bus_sync(void **state)
+{
+    (void)state;
+    start_up_as(true);
+    g_motor_counts = -4096;
+    g_joint_counts = 100;
+    enable(); /* every tick: the SYNC another node sent (asserted in tick) */
+    tick_t t = tick(0.5f, false);
+    assert_true(t.motor.valid && t.joint.valid);
+    assert_int_equal((int32_t)t.motor.raw, 4096); /* motor_sign -1 */
+    assert_int_equal(t.joint.raw, 100u);
+    /* latched at the SYNC: the count of SYNCs received times the period */
+    assert_int_equal(t.motor.latch_us, (uint64_t)g_p.syncs * 1000u);
+    assert_int_equal(g_p.last_permille, 250);
+    t = tick(0.0f, false);
+    assert_int_equal(vd402_torque_permille(&g_d), 250); /* applied at the next SYNC */
+    assert_int_equal(g_p.sync_overruns, 0);
+    assert_int_equal(g_p.syncs_foreign, 0);
+    /* a second SYNC before the cycle was stepped: an overrun, the new cycle open */
+    const fja_hal_can_frame_t sync = {.id = 0x080u, .dlc = 0u};
+    assert_int_equal(fja_hal_cia402_on_frame(&g_p, &sync), FJA_HAL_CIA402_FRAME_SYNC);
+    assert_int_equal(fja_hal_cia402_on_frame(&g_p, &sync), FJA_HAL_CIA402_FRAME_SYNC);
+    assert_int_equal(g_p.sync_overruns, 1);
+    /* a SYNC of a wrong length is counted, and still a SYNC */
+    const fja_hal_can_frame_t sync3 = {.id = 0x080u, .dlc = 3u};
+    assert_int_equal(fja_hal_cia402_on_frame(&g_p, &sync3), FJA_HAL_CIA402_FRAME_SYNC);
+    assert_int_equal(g_p.sync_bad, 1);
+}
+
+static void test_hal_cia402_producer_counts_a_second_sync_producer(void **state)
+{
+    (void)state;
+    start_up();
+    const fja_hal_can_frame_t sync = {.id = 0x080u, .dlc = 0u};
+    assert_int_equal(fja_hal_cia402_on_frame(&g_p, &sync), FJA_HAL_CIA402_FRAME_OTHER);
+    assert_int_equal(g_p.syncs_foreign, 1);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+}
+
+/* A consumer's tick on its own clock with no SYNC on the bus: the timers and,
+ * once SYNC_LOST is latched, the application's step (no reading) and RPDO1. */
+static tick_t tick_no_sync(float current_a)
+{
+    tick_t t = {.set_rc = FJA_OK};
+    vd402_step(&g_d, 1u, &g_out);
+    to_part(&g_out);
+    (void)fja_hal_cia402_step(&g_p, 1u);
+    if (fja_hal_cia402_fault(&g_p).cause == FJA_HAL_CIA402_FAULT_SYNC_LOST) {
+        const fja_hal_sense_t s = fja_hal_cia402_sense(&g_p);
+        assert_int_equal(s.api->read_encoders(s.ctx, &t.motor, &t.joint), FJA_OK);
+        t.set_rc = s.api->set_current(s.ctx, current_a);
+        assert_int_equal(fja_hal_cia402_send_rpdo(&g_p), FJA_OK);
+        pump();
+    }
+    return t;
+}
+
+static void test_hal_cia402_sync_lost_zeroes_the_command_at_the_3rd_missing_sync(void **state)
+{
+    (void)state;
+    start_up_as(true);
+    /* no SYNC yet after NMT start: the drive applies nothing, nothing to supervise */
+    for (int i = 0; i < 20; ++i) {
+        (void)tick_no_sync(0.5f);
+    }
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+    enable();
+    (void)tick(0.5f, false);
+    (void)tick(0.5f, false);
+    assert_int_equal(vd402_torque_permille(&g_d), 250);
+    /* the producer goes silent: the 1st and 2nd ticks without SYNC keep the command
+     * (the tick of the last SYNC stepped 1 ms already) */
+    for (int k = 1; k <= 2; ++k) {
+        const tick_t t = tick_no_sync(0.5f);
+        assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+        assert_int_equal(t.set_rc, FJA_OK);
+    }
+    const uint32_t rpdos = g_p.rpdos;
+    /* the 3rd: SYNC_LOST, the current refused, an RPDO1 of zero torque out */
+    tick_t t = tick_no_sync(0.5f);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_SYNC_LOST);
+    assert_string_equal(fja_hal_cia402_fault_name(FJA_HAL_CIA402_FAULT_SYNC_LOST), "SYNC lost");
+    assert_int_equal(t.set_rc, FJA_ERR_HAL_IO);
+    assert_false(t.motor.valid);
+    assert_int_equal(g_p.rpdos, rpdos + 1u);
+    assert_int_equal(g_p.last_permille, 0);
+    /* the RPDO the drive holds: zero torque, to be applied at the next SYNC;
+     * until then it keeps the torque of the last SYNC (a synchronous RPDO) */
+    assert_true(g_d.rpdo_pending);
+    assert_int_equal(fja_co_get_u16(&g_d.rpdo_buf[2]), 0);
+    assert_int_equal(vd402_torque_permille(&g_d), 250);
+    /* the SYNC comes back: the drive applies zero; the fault stays latched */
+    for (int i = 0; i < 3; ++i) {
+        t = tick(0.5f, false);
+        assert_int_equal(t.set_rc, FJA_ERR_HAL_IO);
+        assert_int_equal(vd402_torque_permille(&g_d), 0);
+    }
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_SYNC_LOST);
+    /* CLEAR_FAULT with the SYNC back clears it */
+    assert_int_equal(fja_hal_cia402_clear_fault(&g_p), FJA_OK);
+    (void)tick(0.0f, false);
+    assert_int_equal(fja_hal_cia402_fault(&g_p).cause, FJA_HAL_CIA402_FAULT_NONE);
+}
+
 static void test_hal_cia402_current_to_permille_and_bad_input(void **state)
 {
     (void)state;
@@ -725,6 +895,10 @@ int main(void)
         cmocka_unit_test(test_hal_cia402_nmt_stop_while_enabled_is_a_fault),
         cmocka_unit_test(test_hal_cia402_drive_entering_fault_is_a_fault),
         cmocka_unit_test(test_hal_cia402_rpdo_carries_the_error_feedback_sequence),
+        cmocka_unit_test(test_hal_cia402_sync_consumer_starts_its_own_drive_only),
+        cmocka_unit_test(test_hal_cia402_sync_consumer_ticks_on_the_bus_sync),
+        cmocka_unit_test(test_hal_cia402_producer_counts_a_second_sync_producer),
+        cmocka_unit_test(test_hal_cia402_sync_lost_zeroes_the_command_at_the_3rd_missing_sync),
         cmocka_unit_test(test_hal_cia402_current_to_permille_and_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
