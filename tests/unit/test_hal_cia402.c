@@ -14,15 +14,8 @@
 #include "fja_hal_cia402.h"
 #include "vd402_test_util.h"
 
-#define QMAX 256u
-
-typedef struct {
-    fja_hal_can_frame_t f[QMAX];
-    unsigned n;
-} queue_t;
-
-static queue_t g_q;          /* frames the part sent, not yet carried */
-static fja_hal_cia402_t g_p; /* the part */
+static vd402_test_queue_t g_q; /* frames the part sent, not yet carried */
+static fja_hal_cia402_t g_p;   /* the part */
 static fja_hal_cia402_cfg_t g_cfg;
 static int32_t g_motor_counts, g_joint_counts; /* what the drive latches at SYNC */
 static uint32_t g_drop_id; /* a drive > part identifier the bus loses (0: none) */
@@ -43,17 +36,7 @@ static unsigned g_n_req;
 static uint16_t g_mangle_index;
 static uint32_t g_mangle_value;
 
-static int q_send(void *ctx, const fja_hal_can_frame_t *f)
-{
-    queue_t *q = ctx;
-    if (q->n >= QMAX) {
-        return FJA_ERR_HAL_FULL;
-    }
-    q->f[q->n++] = *f;
-    return FJA_OK;
-}
-
-static const fja_hal_can_api_t k_port = {.send = q_send};
+static const fja_hal_can_api_t k_port = {.send = vd402_test_q_send};
 
 /* The drive's frames to the part. */
 static void to_part(const vd402_out_t *o)
@@ -71,42 +54,32 @@ static void to_part(const vd402_out_t *o)
     }
 }
 
-/* Carry the part's frames once (the drive's answers to the part). */
-static void pump_once(void)
+/* The part's downloads logged (and one mangled) on their way to the drive. */
+static void see_tx(fja_co_frame_t *f)
 {
-    queue_t q = g_q;
-    g_q.n = 0u;
-    {
-        for (unsigned i = 0; i < q.n; ++i) {
-            fja_co_frame_t f = {.id = q.f[i].id, .dlc = q.f[i].dlc};
-            memcpy(f.data, q.f[i].data, 8u);
-            if (f.id == SDO_REQ && (f.data[0] & 0xE0u) == 0x20u) {
-                const uint16_t index = fja_co_get_u16(&f.data[1]);
-                if (g_n_req < 64u) {
-                    g_req[g_n_req++] = (req_t){
-                        .index = index, .sub = f.data[3], .value = fja_co_get_u32(&f.data[4])};
-                }
-                if (g_mangle_index != 0u && index == g_mangle_index) {
-                    fja_co_put_u32(&f.data[4], g_mangle_value);
-                }
-            }
-            const uint32_t ev = vd402_on_frame(&g_d, &f, &g_out);
-            to_part(&g_out);
-            if ((ev & VD402_EV_SYNC) != 0u) {
-                vd402_sync(&g_d, g_motor_counts, g_joint_counts, &g_out);
-                to_part(&g_out);
-            }
+    if (f->id == SDO_REQ && (f->data[0] & 0xE0u) == 0x20u) {
+        const uint16_t index = fja_co_get_u16(&f->data[1]);
+        if (g_n_req < 64u) {
+            g_req[g_n_req++] =
+                (req_t){.index = index, .sub = f->data[3], .value = fja_co_get_u32(&f->data[4])};
+        }
+        if (g_mangle_index != 0u && index == g_mangle_index) {
+            fja_co_put_u32(&f->data[4], g_mangle_value);
         }
     }
 }
 
-/* Carry frames both ways until the part has nothing more to send. */
+static const vd402_test_pump_t k_pump = {
+    .see_tx = see_tx, .deliver = to_part, .motor = &g_motor_counts, .joint = &g_joint_counts};
+
+static void pump_once(void)
+{
+    vd402_test_pump_once(&g_q, &k_pump);
+}
+
 static void pump(void)
 {
-    for (int guard = 0; guard < 200 && g_q.n > 0u; ++guard) {
-        pump_once();
-    }
-    assert_int_equal(g_q.n, 0);
+    vd402_test_pump(&g_q, &k_pump);
 }
 
 /* The configuration the tests use: the virtual drive's identity, a motor of

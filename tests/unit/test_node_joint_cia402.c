@@ -16,27 +16,10 @@
 
 /* the joint's node id on the command bus (1..63) */
 #define JOINT 3u
-#define QMAX  256u
-
-typedef struct {
-    fja_hal_can_frame_t f[QMAX];
-    unsigned n;
-} queue_t;
-
-static queue_t g_drive_q; /* the part's frames to the drive */
+static vd402_test_queue_t g_drive_q; /* the part's frames to the drive */
 static unsigned g_cmd_sent;
 static node_joint_t g_j;
 static int32_t g_motor_counts, g_joint_counts;
-
-static int q_send(void *ctx, const fja_hal_can_frame_t *f)
-{
-    queue_t *q = ctx;
-    if (q->n >= QMAX) {
-        return FJA_ERR_HAL_FULL;
-    }
-    q->f[q->n++] = *f;
-    return FJA_OK;
-}
 
 static int bus_send(void *ctx, const fja_hal_can_frame_t *f)
 {
@@ -53,7 +36,7 @@ static int bus_status(void *ctx, fja_hal_can_status_t *st)
     return FJA_OK;
 }
 
-static const fja_hal_can_api_t k_drive_port = {.send = q_send};
+static const fja_hal_can_api_t k_drive_port = {.send = vd402_test_q_send};
 static const fja_hal_can_api_t k_bus = {.send = bus_send, .status = bus_status};
 
 static uint64_t clock_now(void *ctx)
@@ -72,23 +55,12 @@ static void to_joint(const vd402_out_t *o)
     }
 }
 
+static const vd402_test_pump_t k_pump = {
+    .deliver = to_joint, .motor = &g_motor_counts, .joint = &g_joint_counts};
+
 static void pump(void)
 {
-    for (int guard = 0; guard < 200 && g_drive_q.n > 0u; ++guard) {
-        queue_t q = g_drive_q;
-        g_drive_q.n = 0u;
-        for (unsigned i = 0; i < q.n; ++i) {
-            fja_co_frame_t f = {.id = q.f[i].id, .dlc = q.f[i].dlc};
-            memcpy(f.data, q.f[i].data, 8u);
-            const uint32_t ev = vd402_on_frame(&g_d, &f, &g_out);
-            to_joint(&g_out);
-            if ((ev & VD402_EV_SYNC) != 0u) {
-                vd402_sync(&g_d, g_motor_counts, g_joint_counts, &g_out);
-                to_joint(&g_out);
-            }
-        }
-    }
-    assert_int_equal(g_drive_q.n, 0);
+    vd402_test_pump(&g_drive_q, &k_pump);
 }
 
 static void command(const fja_cmd_t *c)
@@ -108,7 +80,7 @@ static void tick(void)
     pump();
 }
 
-static void setup(void)
+static void setup_as(bool sync_consumer)
 {
     vd402_cfg_t dc;
     vd402_cfg_default(&dc, NODE);
@@ -134,7 +106,8 @@ static void setup(void)
                                     .status_event_ms = 100u,
                                     .sdo_timeout_ms = 50u,
                                     .boot_timeout_ms = 100u,
-                                    .transition_timeout_ms = 50u};
+                                    .transition_timeout_ms = 50u,
+                                    .sync_consumer = sync_consumer};
     fja_app_cfg_t app;
     fja_app_cfg_default(&app);
     assert_int_equal(
@@ -144,6 +117,41 @@ static void setup(void)
         FJA_OK);
     pump();
     assert_int_equal(fja_hal_cia402_phase(&g_j.cia), FJA_HAL_CIA402_RUNNING);
+}
+
+static void setup(void)
+{
+    setup_as(false);
+}
+
+/* A SYNC consumer's tick: another node's SYNC to the joint and the drive,
+ * the drive's TPDOs, the step and RPDO1, then the joint's own clock. */
+static void tick_bus_sync(void)
+{
+    vd402_step(&g_d, 1u, &g_out);
+    to_joint(&g_out);
+    const fja_hal_can_frame_t sync = {.id = 0x080u, .dlc = 0u};
+    assert_true(node_joint_drive_frame(&g_j, &sync));
+    const fja_co_frame_t f = {.id = 0x080u, .dlc = 0u};
+    assert_true((vd402_on_frame(&g_d, &f, &g_out) & VD402_EV_SYNC) != 0u);
+    to_joint(&g_out);
+    vd402_sync(&g_d, g_motor_counts, g_joint_counts, &g_out);
+    to_joint(&g_out);
+    assert_int_equal(node_joint_cia402_sync(&g_j, 0u), FJA_OK); /* sends nothing */
+    assert_int_equal(g_drive_q.n, 0);
+    (void)node_joint_cia402_finish(&g_j, 0u);
+    pump();
+    (void)node_joint_cia402_idle(&g_j, 1u);
+    pump();
+}
+
+/* A SYNC consumer's own 1 ms with no SYNC on the bus. */
+static void tick_no_sync(void)
+{
+    vd402_step(&g_d, 1u, &g_out);
+    to_joint(&g_out);
+    (void)node_joint_cia402_idle(&g_j, 1u);
+    pump();
 }
 
 static void test_node_joint_cia402_declares_the_delay_and_the_encoders(void **state)
@@ -246,6 +254,55 @@ static void test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears(void
     assert_int_equal(drive_state(), VD402_READY_TO_SWITCH_ON);
 }
 
+static void test_node_joint_cia402_sync_consumer_steps_on_the_bus_sync(void **state)
+{
+    (void)state;
+    setup_as(true);
+    for (int i = 0; i < 5; ++i) {
+        tick_bus_sync();
+    }
+    assert_int_equal(g_j.steps, 5);
+    assert_int_equal(g_d.sync_rx, 5); /* the bus's SYNCs only: the joint sent none */
+    const fja_cmd_t torque = {.kind = FJA_CMD_SET_TORQUE, .tau_des_nm = 2.0f};
+    command(&torque);
+    const fja_cmd_t mode = {.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE};
+    command(&mode);
+    int n = 0;
+    while (drive_state() != VD402_OPERATION_ENABLED && n < 20) {
+        tick_bus_sync();
+        ++n;
+    }
+    for (int i = 0; i < 10; ++i) {
+        tick_bus_sync();
+    }
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_equal(fja_app_telemetry(&g_j.app)->ctrl.mode, FJA_MODE_TORQUE);
+    assert_int_not_equal(g_j.cia.last_permille, 0); /* a torque is commanded */
+    const int16_t sent = g_j.cia.last_permille;
+    tick_bus_sync();
+    assert_int_equal(vd402_torque_permille(&g_d), sent);
+    /* the SYNC producer stops: no step on the 1st and 2nd ticks without SYNC */
+    const uint64_t steps = g_j.steps;
+    tick_no_sync();
+    tick_no_sync();
+    assert_int_equal(g_j.steps, steps);
+    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_NONE);
+    /* the 3rd: SYNC lost, a step without reading, the application faults, zero out */
+    tick_no_sync();
+    assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_SYNC_LOST);
+    assert_int_equal(g_j.steps, steps + 1u);
+    assert_int_not_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_equal(g_j.cia.last_permille, 0);
+    assert_true(g_d.rpdo_pending);
+    assert_int_equal(fja_co_get_u16(&g_d.rpdo_buf[2]), 0); /* applied at the first SYNC back */
+    /* and one step per tick while it stays lost */
+    tick_no_sync();
+    assert_int_equal(g_j.steps, steps + 2u);
+    tick_bus_sync();
+    assert_int_equal(vd402_torque_permille(&g_d), 0);
+    assert_int_equal(g_j.steps, steps + 3u); /* the SYNC's step; its own clock no extra one */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -254,6 +311,7 @@ int main(void)
         cmocka_unit_test(test_node_joint_cia402_torque_mode_reaches_the_drive),
         cmocka_unit_test(test_node_joint_cia402_drive_emcy_faults_and_clear_fault_clears),
         cmocka_unit_test(test_node_joint_cia402_tick_without_sync_does_not_step),
+        cmocka_unit_test(test_node_joint_cia402_sync_consumer_steps_on_the_bus_sync),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 /*
- * vd402_test_util.h - a booted virtual CiA 402 drive (tools/vdrive/vd402.h)
- * and the requests the tests of test_vd402*.c send it.
+ * vd402_test_util.h - a booted virtual CiA 402 drive (tools/vdrive/vd402.h),
+ * the requests the tests of test_vd402*.c send it, and the frame pump that
+ * carries a master's frames (a CAN port into a queue) to it and its answers
+ * back (test_hal_cia402.c, test_node_joint_cia402.c).
  */
 #ifndef VD402_TEST_UTIL_H
 #define VD402_TEST_UTIL_H
+
+#include <string.h>
 
 #include "co_test_util.h"
 #include "fja_co_402.h"
 #include "fja_co_nmt.h"
 #include "fja_co_sdo.h"
+#include "fja_err.h"
+#include "fja_hal.h"
 #include "vd402.h"
 
 #define NODE    5u
@@ -140,6 +146,62 @@ static inline void to_operation_enabled(void)
 static inline void step(uint32_t ms)
 {
     vd402_step(&g_d, ms, &g_out);
+}
+
+/* The frames a master sent through its CAN port, not yet carried. */
+#define VD402_TEST_QMAX 256u
+typedef struct {
+    fja_hal_can_frame_t f[VD402_TEST_QMAX];
+    unsigned n;
+} vd402_test_queue_t;
+
+/* A CAN port's send into a queue (ctx: the vd402_test_queue_t). */
+static inline int vd402_test_q_send(void *ctx, const fja_hal_can_frame_t *f)
+{
+    vd402_test_queue_t *q = ctx;
+    if (q->n >= VD402_TEST_QMAX) {
+        return FJA_ERR_HAL_FULL;
+    }
+    q->f[q->n++] = *f;
+    return FJA_OK;
+}
+
+/* How the pump reaches the test: see_tx (may be NULL) sees, and may change,
+ * each frame of the master on its way to the drive; deliver takes the
+ * drive's frames to the master; at a SYNC the drive latches motor, joint. */
+typedef struct {
+    void (*see_tx)(fja_co_frame_t *f);
+    void (*deliver)(const vd402_out_t *o);
+    const int32_t *motor, *joint;
+} vd402_test_pump_t;
+
+/* Carry the queued frames to the drive once, and its answers back. */
+static inline void vd402_test_pump_once(vd402_test_queue_t *queue, const vd402_test_pump_t *p)
+{
+    const vd402_test_queue_t q = *queue;
+    queue->n = 0u;
+    for (unsigned i = 0; i < q.n; ++i) {
+        fja_co_frame_t f = {.id = q.f[i].id, .dlc = q.f[i].dlc};
+        memcpy(f.data, q.f[i].data, 8u);
+        if (p->see_tx != NULL) {
+            p->see_tx(&f);
+        }
+        const uint32_t ev = vd402_on_frame(&g_d, &f, &g_out);
+        p->deliver(&g_out);
+        if ((ev & VD402_EV_SYNC) != 0u) {
+            vd402_sync(&g_d, *p->motor, *p->joint, &g_out);
+            p->deliver(&g_out);
+        }
+    }
+}
+
+/* Carry frames both ways until the master has nothing more to send. */
+static inline void vd402_test_pump(vd402_test_queue_t *queue, const vd402_test_pump_t *p)
+{
+    for (int guard = 0; guard < 200 && queue->n > 0u; ++guard) {
+        vd402_test_pump_once(queue, p);
+    }
+    assert_int_equal(queue->n, 0);
 }
 
 #endif /* VD402_TEST_UTIL_H */

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # The virtual CiA 402 drive's core (tools/vdrive/vd402*.c): the SDO server,
 # NMT, PDOs and the device state machine, and the master core against it.
-fja_unit_test(vd402_sdo LIBS fja_vd402)
-fja_unit_test(vd402 LIBS fja_vd402)
-fja_unit_test(vd402_master LIBS fja_vd402)
+fja_unit_test(vd402_sdo LIBS fja_vd402 fja_hal_api)
+fja_unit_test(vd402 LIBS fja_vd402 fja_hal_api)
+fja_unit_test(vd402_master LIBS fja_vd402 fja_hal_api)
 fja_unit_test(vd402_plant LIBS fja_vdrive_cia402)

@@ -335,16 +335,15 @@ int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *c
     return fja_hal_cia402_start(&j->cia);
 }
 
-void node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f)
+bool node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f)
 {
-    if (j->cia402) {
-        (void)fja_hal_cia402_on_frame(&j->cia, f);
-    }
+    return j->cia402 && fja_hal_cia402_on_frame(&j->cia, f) == FJA_HAL_CIA402_FRAME_SYNC;
 }
 
 int node_joint_cia402_sync(node_joint_t *j, uint64_t now_us)
 {
-    if (!j->cia402 || fja_hal_cia402_phase(&j->cia) != FJA_HAL_CIA402_RUNNING) {
+    if (!j->cia402 || fja_hal_cia402_phase(&j->cia) != FJA_HAL_CIA402_RUNNING ||
+        j->cia.cfg.sync_consumer) {
         return FJA_OK;
     }
     return fja_hal_cia402_sync(&j->cia, now_us);
@@ -365,4 +364,26 @@ fja_hal_cia402_phase_t node_joint_cia402_finish(node_joint_t *j, uint32_t tick_m
         (void)fja_hal_cia402_send_rpdo(&j->cia);
     }
     return fja_hal_cia402_step(&j->cia, tick_ms);
+}
+
+fja_hal_cia402_phase_t node_joint_cia402_idle(node_joint_t *j, uint32_t elapsed_ms)
+{
+    if (!j->cia402) {
+        return FJA_HAL_CIA402_FAILED;
+    }
+    const fja_hal_cia402_phase_t ph = fja_hal_cia402_step(&j->cia, elapsed_ms);
+    if (ph == FJA_HAL_CIA402_RUNNING && j->cia.cfg.sync_consumer && j->cia.sync_rx.lost &&
+        !j->cia.cycle_open) {
+        /* no SYNC: a step without a reading, and RPDO1 (zero torque: the
+         * fault is latched) for the drive to apply at the first SYNC back */
+        j->drive_ticks++; /* the application's clock: this node's ticks */
+        report_conflict(j);
+        fja_app_step(&j->app, &j->hal);
+        j->steps++;
+        j->deadline_steps++;
+        fja_hal_cia402_allow_enable(&j->cia,
+                                    fja_app_telemetry(&j->app)->ctrl.mode != FJA_MODE_DISABLED);
+        (void)fja_hal_cia402_send_rpdo(&j->cia);
+    }
+    return ph;
 }

@@ -149,9 +149,14 @@ void node_joint_step_missed(node_joint_t *j);
  * output revolution; joint: modulus and counts cpr_joint; both direction +1,
  * the part applies the signs; the joint calibration off) and its declared
  * delay is fja_hal_cia402_delay_ticks().  The drive's start-up begins at
- * once.  This node is the time master: the program calls
- * node_joint_cia402_sync at the start of each tick, hands the drive's frames
- * to node_joint_drive_frame, and ends the tick with node_joint_cia402_finish.
+ * once.  A SYNC producer (dcfg->sync_consumer false) is the time master:
+ * the program calls node_joint_cia402_sync at the start of each tick, hands
+ * the drive's frames to node_joint_drive_frame, and ends the tick with
+ * node_joint_cia402_finish.  A SYNC consumer's tick is the SYNC another node
+ * sends: node_joint_drive_frame opens the cycle (it returns true for the
+ * SYNC), the program waits for the drive's TPDO1 of it and ends the tick with
+ * node_joint_cia402_finish(j, 0); on its own 1 ms clock it calls
+ * node_joint_cia402_idle, SYNC or not.
  * A CLEAR_FAULT for the joint also clears the part's latched fault; the
  * drive is enabled only while the application's mode is not DISABLED (and
  * its enable line inactive).
@@ -161,10 +166,12 @@ int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *c
                            fja_hal_can_t bus, fja_hal_clock_t clock,
                            const fja_hal_cia402_cfg_t *dcfg, fja_hal_can_t drive_port);
 
-/** A frame from the drive's bus (CiA 402 joints). */
-void node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f);
+/** A frame from the drive's bus (CiA 402 joints).  True when it is a SYNC that
+ *  opened a SYNC consumer's cycle. */
+bool node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f);
 
-/** Start of a tick (CiA 402 joints): SYNC when the drive runs.  The part's fja_err_t. */
+/** Start of a tick (CiA 402 joints): SYNC when the drive runs, nothing for a SYNC
+ *  consumer.  The part's fja_err_t. */
 int node_joint_cia402_sync(node_joint_t *j, uint64_t now_us);
 
 /**
@@ -174,6 +181,16 @@ int node_joint_cia402_sync(node_joint_t *j, uint64_t now_us);
  * Returns the part's phase.
  */
 fja_hal_cia402_phase_t node_joint_cia402_finish(node_joint_t *j, uint32_t tick_ms);
+
+/**
+ * A SYNC consumer's own clock (CiA 402 joints), every elapsed_ms: the part's
+ * timers (SYNC, heartbeat and statusword supervision, the start-up).  While
+ * the SYNC stays lost (FJA_HAL_CIA402_FAULT_SYNC_LOST latched and no SYNC
+ * since) each call is also a step without a reading and an RPDO1 of zero
+ * torque: the application latches its fault and keeps reporting, and the
+ * first SYNC back applies zero.  Returns the part's phase.
+ */
+fja_hal_cia402_phase_t node_joint_cia402_idle(node_joint_t *j, uint32_t elapsed_ms);
 
 #ifdef __cplusplus
 }
