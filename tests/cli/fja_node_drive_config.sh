@@ -53,4 +53,37 @@ if [ "$rc" -ne 2 ] || ! printf '%s' "$out" | grep -q "1 --drive-config for 2 --d
 else
     echo "ok: one --drive-config for two drives: usage error"
 fi
+
+# --drive-sync: the bus's SYNC role; usage errors (exit 2), named, before any interface opens.
+# usage_error MESSAGE ARGS...
+usage_error() {
+    want_msg=$1
+    shift
+    out=$("$node" "$@" 2>&1)
+    rc=$?
+    if [ "$rc" -ne 2 ] || ! printf '%s' "$out" | grep -q -- "$want_msg"; then
+        echo "FAIL: $*: exit $rc, want 2 and '$want_msg': $out"
+        fail=1
+    else
+        echo "ok: $*: usage error"
+    fi
+}
+usage_error "bad or incomplete option '--drive-sync both'" --iface x --drive cia402:x:5 \
+    --drive-sync both
+usage_error "not with --drive-sync consumer" --iface x --drive cia402:x:5 --drive-sync consumer \
+    --drive-lockstep
+usage_error "each drive needs an interface of its own" --iface x --joint 1 --joint 2 \
+    --drive cia402:y:5 --drive cia402:y:6
+usage_error "two drives of one bus on one node id" --iface x --joint 1 --joint 2 \
+    --drive cia402:y:5 --drive cia402:y:5 --drive-sync consumer
+# one bus for both protocols: accepted, then the interface does not exist (exit 3)
+out=$("$node" --iface fja_no_such_if0 --joint 2 --drive cia402:fja_no_such_if0:18 \
+    --drive-sync consumer 2>&1)
+rc=$?
+if [ "$rc" -ne 3 ]; then
+    echo "FAIL: a consumer drive on --iface's bus: exit $rc, want 3: $out"
+    fail=1
+else
+    echo "ok: a consumer drive on --iface's bus: accepted"
+fi
 exit $fail

@@ -8,18 +8,28 @@
  *            [--state-reply 0|1] [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]
  *            [--rt-priority P] [--params FILE] [--drive cia402:IFACE:NODE ...]
  *            [--drive-config FILE ...] [--drive-lockstep] [--drive-window-us US]
+ *            [--drive-sync producer|consumer]
  *
  * CiA 402 drives (--drive cia402:IFACE:NODE, one per --joint, in the same
  * order; then every joint has one): the joint is served by a CANopen drive
  * of node id NODE (1..127) in cyclic synchronous torque mode on interface
- * IFACE (hal/cia402, docs/cia402.md), which must differ from --iface and
- * from the other drives' (this program serves each drive on a socket of its
- * own and produces SYNC on each; one SYNC producer per bus).  The identifier
- * plan (docs/can-protocol.md) lets the command protocol share a bus with
- * CANopen devices: SYNC is not a command.  This program is then the time
- * master: every 1 ms (absolute deadlines, clock_nanosleep TIMER_ABSTIME) it
- * sends SYNC on each drive bus, waits up to 500 us (--drive-window-us,
- * 100..900) for the TPDOs of that SYNC, steps each joint and sends its RPDO.  At start each drive
+ * IFACE (hal/cia402, docs/cia402.md).  This program serves each drive on a
+ * socket of its own; IFACE may be --iface's: the identifier plan
+ * (docs/can-protocol.md) lets the command protocol share a bus with CANopen
+ * devices, SYNC is not a command.  --drive-sync producer (the default): this
+ * program is the time master of each drive bus, so the drives' interfaces
+ * differ from each other (one SYNC producer per bus): every 1 ms (absolute
+ * deadlines, clock_nanosleep TIMER_ABSTIME) it sends SYNC on each drive bus,
+ * waits up to 500 us (--drive-window-us, 100..900) for the TPDOs of that
+ * SYNC, steps each joint and sends its RPDO.  --drive-sync consumer: another
+ * node of the bus (one joint) produces SYNC; each SYNC received is a tick:
+ * this program waits up to --drive-window-us after it for the drive's TPDOs,
+ * steps the joint and sends its RPDO; its own 1 ms clock runs the timers,
+ * and a SYNC missing for 3 periods latches the drive fault "SYNC lost" (zero
+ * command; the joint then steps every 1 ms without a reading until SYNC comes
+ * back).  Either way it sends NMT commands only to its own drives, by node id,
+ * never to all nodes.  A producer that receives a SYNC counts it
+ * (syncs_foreign at exit: a second producer on the bus).  At start each drive
  * is reset, its identity checked and it is configured by SDO; a failure is named and ends the
  * program (exit 1).  A latched drive fault is printed with its cause; CLEAR_FAULT clears it.
  * --drive-config FILE (one per --drive, in the same order, or none) gives a drive's configuration
@@ -129,17 +139,20 @@ static void usage(FILE *out)
           "[--duration-s S]\n"
           "                [--rt-priority P] [--params FILE] [--drive cia402:IFACE:NODE ...]\n"
           "                [--drive-config FILE ...] [--drive-lockstep] [--drive-window-us US]\n"
+          "                [--drive-sync producer|consumer]\n"
           "  --state-div N              STATE frame every N ticks (default 0 = off)\n"
           "  --state-reply 0|1          STATE after each SET_TORQUE / SET_IMPEDANCE (default 0)\n"
           "  --command-timeout-ticks N  command watchdog (default 100; 0 = off, STATUS WARN)\n"
           "  --params FILE              parameter store in FILE (created erased if missing)\n"
           "  --drive cia402:IFACE:NODE  the joint's drive: CiA 402 node NODE on IFACE (one per\n"
-          "                             --joint, in order; IFACE not --iface's)\n"
+          "                             --joint, in order; IFACE may be --iface's)\n"
           "  --drive-config FILE        that drive's configuration from its EDS (eds2cfg.py -o;\n"
           "                             one per --drive, in order)\n"
           "  --drive-lockstep           each cycle waits for the drives' TPDO1 (tests)\n"
           "  --drive-window-us US       wait for a cycle's TPDO1 this long after SYNC\n"
-          "                             (100..900, default 500)\n",
+          "                             (100..900, default 500)\n"
+          "  --drive-sync producer|consumer  this program sends SYNC on each drive bus (default),\n"
+          "                             or ticks on the SYNC another node sends\n",
           out);
 }
 
@@ -280,13 +293,17 @@ static void sleep_until_us(uint64_t t_us)
     }
 }
 
-static void drain_drive(fja_hal_sc_t *dsc, node_joint_t *j)
+/* The drive bus's waiting frames to joint j; true when one was a SYNC that
+ * opened a consumer's cycle. */
+static bool drain_drive(fja_hal_sc_t *dsc, node_joint_t *j)
 {
     const fja_hal_can_t port = fja_hal_sc_port(dsc);
     fja_hal_can_frame_t f;
+    bool sync = false;
     while (port.api->receive(port.ctx, &f) == FJA_OK) {
-        node_joint_drive_frame(j, &f);
+        sync = node_joint_drive_frame(j, &f) || sync;
     }
+    return sync;
 }
 
 /* Whether every running drive has sent TPDO1 of this SYNC (an event-driven
@@ -352,6 +369,64 @@ static uint64_t drain_commands(fja_hal_can_t bus, node_joint_t *joints, size_t n
     return frames;
 }
 
+/* After a joint's step or timers: report what changed (the phase, the drive's
+ * fault, a parameter save).  -1 when the start-up failed. */
+static int report_changes(node_joint_t *j, fja_hal_cia402_phase_t ph, fja_hal_cia402_phase_t *phase,
+                          fja_hal_cia402_fault_cause_t *fault, fja_params_store_t *store,
+                          file_flash_t *pfile)
+{
+    if (ph != *phase) {
+        *phase = ph;
+        if (ph == FJA_HAL_CIA402_RUNNING) {
+            printf("%s: joint %u: drive %u configured (identity checked, CST, PDOs "
+                   "synchronous) and started\n",
+                   k_prog, (unsigned)j->node, (unsigned)j->cia.cfg.node_id);
+        } else if (ph == FJA_HAL_CIA402_FAILED) {
+            report_start_error(j);
+            return -1;
+        }
+    }
+    const fja_hal_cia402_fault_t fl = fja_hal_cia402_fault(&j->cia);
+    if (fl.cause != *fault) {
+        if (fl.cause != FJA_HAL_CIA402_FAULT_NONE) {
+            report_fault(j, &fl);
+        } else {
+            printf("%s: joint %u: drive fault cleared\n", k_prog, (unsigned)j->node);
+        }
+        *fault = fl.cause;
+    }
+    const uint32_t seq = store->seq;
+    pfile->last_error[0] = '\0';
+    if (fja_app_service(&j->app)) {
+        printf("%s: joint %u: parameter save %s\n", k_prog, (unsigned)j->node,
+               store->seq != seq ? "stored (in effect at the next start)" : "refused or failed");
+    }
+    return 0;
+}
+
+/* The counters at exit, one line per joint, then its SYNC figures. */
+static void print_counters(const node_joint_t *joints, size_t n)
+{
+    for (size_t k = 0; k < n; ++k) {
+        const node_joint_t *j = &joints[k];
+        const fja_hal_cia402_t *c = &j->cia;
+        const fja_app_telemetry_t *t = fja_app_telemetry(&j->app);
+        printf("node joint %u drive %u steps %llu syncs %u rpdos %u tpdo_bad %u cycles_invalid "
+               "%u emcys %u send_errors %u mode %d fault 0x%02X drive_fault %s\n",
+               (unsigned)j->node, (unsigned)c->cfg.node_id, (unsigned long long)j->steps,
+               (unsigned)c->syncs, (unsigned)c->rpdos, (unsigned)c->tpdo_bad,
+               (unsigned)c->cycles_invalid, (unsigned)c->emcys, (unsigned)c->send_errors,
+               (int)t->ctrl.mode, (unsigned)t->ctrl.fault,
+               fja_hal_cia402_fault_name(c->fault.cause));
+        printf("node joint %u drive %u sync %s sync_overruns %u sync_bad %u syncs_foreign %u "
+               "missed_steps %llu\n",
+               (unsigned)j->node, (unsigned)c->cfg.node_id,
+               c->cfg.sync_consumer ? "consumer" : "producer", (unsigned)c->sync_overruns,
+               (unsigned)c->sync_bad, (unsigned)c->syncs_foreign,
+               (unsigned long long)j->deadline_steps);
+    }
+}
+
 /* --drive-lockstep: the cycle waits for the drives instead of the clock (see
  * the header comment).  Joint k restarts when its drive reboots. */
 static int run_cia402_lockstep(fja_hal_can_t bus, fja_hal_sc_t *drive_sc, node_joint_t *joints,
@@ -378,7 +453,7 @@ static int run_cia402_lockstep(fja_hal_can_t bus, fja_hal_sc_t *drive_sc, node_j
         const uint64_t wait_end = fja_hal_sc_now_us() + (all_running ? 10000000u : 1000u);
         for (;;) {
             for (size_t k = 0; k < n; ++k) {
-                drain_drive(&drive_sc[k], &joints[k]);
+                (void)drain_drive(&drive_sc[k], &joints[k]);
             }
             const uint64_t now = fja_hal_sc_now_us();
             bool reboot = false;
@@ -490,13 +565,13 @@ static int run_cia402(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_s
         }
         /* SYNC on each drive bus, then the TPDOs of that SYNC, 500 us at most. */
         for (size_t k = 0; k < n; ++k) {
-            drain_drive(&drive_sc[k], &joints[k]);
+            (void)drain_drive(&drive_sc[k], &joints[k]);
             (void)node_joint_cia402_sync(&joints[k], now);
         }
         const uint64_t wait_end = t_tick + g_drive_window_us;
         for (;;) {
             for (size_t k = 0; k < n; ++k) {
-                drain_drive(&drive_sc[k], &joints[k]);
+                (void)drain_drive(&drive_sc[k], &joints[k]);
             }
             now = fja_hal_sc_now_us();
             if (all_tpdos(joints, n) || now >= wait_end) {
@@ -512,53 +587,113 @@ static int run_cia402(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_s
         }
         /* Step, RPDO, timers; report what changed. */
         for (size_t k = 0; k < n; ++k) {
-            node_joint_t *j = &joints[k];
-            const fja_hal_cia402_phase_t ph = node_joint_cia402_finish(j, TICK_US / 1000u);
-            if (ph != phase[k]) {
-                phase[k] = ph;
-                if (ph == FJA_HAL_CIA402_RUNNING) {
-                    printf("%s: joint %u: drive %u configured (identity checked, CST, PDOs "
-                           "synchronous) and started\n",
-                           k_prog, (unsigned)j->node, (unsigned)j->cia.cfg.node_id);
-                } else if (ph == FJA_HAL_CIA402_FAILED) {
-                    report_start_error(j);
-                    return CU_EXIT_FAIL;
-                }
-            }
-            const fja_hal_cia402_fault_t fl = fja_hal_cia402_fault(&j->cia);
-            if (fl.cause != fault[k]) {
-                if (fl.cause != FJA_HAL_CIA402_FAULT_NONE) {
-                    report_fault(j, &fl);
-                } else {
-                    printf("%s: joint %u: drive fault cleared\n", k_prog, (unsigned)j->node);
-                }
-                fault[k] = fl.cause;
-            }
-            const uint32_t seq = stores[k].seq;
-            pfile->last_error[0] = '\0';
-            if (fja_app_service(&j->app)) {
-                printf("%s: joint %u: parameter save %s\n", k_prog, (unsigned)j->node,
-                       stores[k].seq != seq ? "stored (in effect at the next start)"
-                                            : "refused or failed");
+            const fja_hal_cia402_phase_t ph = node_joint_cia402_finish(&joints[k], TICK_US / 1000u);
+            if (report_changes(&joints[k], ph, &phase[k], &fault[k], &stores[k], pfile) != 0) {
+                return CU_EXIT_FAIL;
             }
         }
         fflush(stdout);
     }
     (void)sc;
-    for (size_t k = 0; k < n; ++k) {
-        const node_joint_t *j = &joints[k];
-        const fja_hal_cia402_t *c = &j->cia;
-        const fja_app_telemetry_t *t = fja_app_telemetry(&j->app);
-        printf("node joint %u drive %u steps %llu syncs %u rpdos %u tpdo_bad %u cycles_invalid "
-               "%u emcys %u send_errors %u mode %d fault 0x%02X drive_fault %s\n",
-               (unsigned)j->node, (unsigned)c->cfg.node_id, (unsigned long long)j->steps,
-               (unsigned)c->syncs, (unsigned)c->rpdos, (unsigned)c->tpdo_bad,
-               (unsigned)c->cycles_invalid, (unsigned)c->emcys, (unsigned)c->send_errors,
-               (int)t->ctrl.mode, (unsigned)t->ctrl.fault,
-               fja_hal_cia402_fault_name(c->fault.cause));
-    }
+    print_counters(joints, n);
     printf("node ticks %llu late_ticks %llu frames %llu\n", (unsigned long long)ticks,
            (unsigned long long)late_ticks, (unsigned long long)frames);
+    return 0;
+}
+
+/* Whether any joint's cycle is open and still waits for its TPDO1. */
+static bool any_open(const node_joint_t *joints, size_t n)
+{
+    for (size_t k = 0; k < n; ++k) {
+        if (joints[k].cia.phase == FJA_HAL_CIA402_RUNNING && joints[k].cia.cycle_open) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* --drive-sync consumer: each SYNC another node sends is a tick (see the
+ * header comment); the timers run on this program's own 1 ms clock. */
+static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_sc,
+                               node_joint_t *joints, fja_params_store_t *stores,
+                               file_flash_t *pfile, size_t n, double duration_s)
+{
+    fja_hal_cia402_phase_t phase[MAX_JOINTS];
+    fja_hal_cia402_fault_cause_t fault[MAX_JOINTS];
+    for (size_t k = 0; k < n; ++k) {
+        phase[k] = fja_hal_cia402_phase(&joints[k].cia);
+        fault[k] = FJA_HAL_CIA402_FAULT_NONE;
+    }
+    const uint64_t t0 = fja_hal_sc_now_us();
+    uint64_t t_clock = t0; /* the own clock's last 1 ms mark */
+    uint64_t cycles = 0, late_cycles = 0, frames = 0;
+    while (!cu_stopping() &&
+           (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
+        /* Sleep until a frame (a SYNC, the command bus) or the own clock's next mark. */
+        uint64_t now = fja_hal_sc_now_us();
+        const uint64_t mark = t_clock + TICK_US;
+        if (mark > now) {
+            struct pollfd p[MAX_JOINTS + 1];
+            for (size_t k = 0; k < n; ++k) {
+                p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
+            }
+            p[n] = (struct pollfd){.fd = fja_hal_sc_fd(sc), .events = POLLIN};
+            const uint64_t dt = mark - now;
+            const struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)dt * 1000L};
+            (void)ppoll(p, (nfds_t)(n + 1u), &ts, NULL);
+        }
+        frames += drain_commands(bus, joints, n, fja_hal_sc_now_us());
+        bool sync = false;
+        for (size_t k = 0; k < n; ++k) {
+            sync = drain_drive(&drive_sc[k], &joints[k]) || sync;
+        }
+        if (sync) {
+            /* the TPDOs of this SYNC, --drive-window-us at most from now */
+            const uint64_t wait_end = fja_hal_sc_now_us() + g_drive_window_us;
+            for (;;) {
+                for (size_t k = 0; k < n; ++k) {
+                    (void)drain_drive(&drive_sc[k], &joints[k]);
+                }
+                now = fja_hal_sc_now_us();
+                if (all_tpdos(joints, n) || now >= wait_end) {
+                    break;
+                }
+                struct pollfd p[MAX_JOINTS];
+                for (size_t k = 0; k < n; ++k) {
+                    p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
+                }
+                const uint64_t dt = wait_end - now;
+                const struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)dt * 1000L};
+                (void)ppoll(p, (nfds_t)n, &ts, NULL);
+            }
+            late_cycles += all_tpdos(joints, n) ? 0u : 1u;
+            cycles += any_open(joints, n) ? 1u : 0u;
+            /* the commands that came while waiting apply in this step */
+            frames += drain_commands(bus, joints, n, fja_hal_sc_now_us());
+            for (size_t k = 0; k < n; ++k) {
+                const fja_hal_cia402_phase_t ph = node_joint_cia402_finish(&joints[k], 0u);
+                if (report_changes(&joints[k], ph, &phase[k], &fault[k], &stores[k], pfile) != 0) {
+                    return CU_EXIT_FAIL;
+                }
+            }
+        }
+        /* The own clock: the timers, every whole 1 ms passed. */
+        now = fja_hal_sc_now_us();
+        while (now >= t_clock + TICK_US) {
+            t_clock += TICK_US;
+            for (size_t k = 0; k < n; ++k) {
+                const fja_hal_cia402_phase_t ph =
+                    node_joint_cia402_idle(&joints[k], TICK_US / 1000u);
+                if (report_changes(&joints[k], ph, &phase[k], &fault[k], &stores[k], pfile) != 0) {
+                    return CU_EXIT_FAIL;
+                }
+            }
+        }
+        fflush(stdout);
+    }
+    print_counters(joints, n);
+    printf("node sync consumer cycles %llu late_cycles %llu frames %llu\n",
+           (unsigned long long)cycles, (unsigned long long)late_cycles, (unsigned long long)frames);
     return 0;
 }
 
@@ -576,6 +711,7 @@ int main(int argc, char **argv)
     const char *drive_cfgs[MAX_JOINTS];
     size_t n_drive_cfgs = 0;
     bool drive_lockstep = false;
+    bool sync_consumer = false;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -616,6 +752,9 @@ int main(int argc, char **argv)
             n_drives += ok ? 1u : 0u;
         } else if (strcmp(a, "--drive-window-us") == 0) {
             ok = cu_parse_u32(val, 100u, TICK_US - 100u, &g_drive_window_us);
+        } else if (strcmp(a, "--drive-sync") == 0) {
+            ok = strcmp(val, "producer") == 0 || strcmp(val, "consumer") == 0;
+            sync_consumer = strcmp(val, "consumer") == 0;
         } else if (strcmp(a, "--drive-config") == 0) {
             ok = n_drive_cfgs < MAX_JOINTS;
             if (ok) {
@@ -652,17 +791,23 @@ int main(int argc, char **argv)
                 k_prog, n_drive_cfgs, n_drives);
         return CU_EXIT_USAGE;
     }
+    if (sync_consumer && drive_lockstep) {
+        fprintf(stderr, "%s: --drive-lockstep sends the SYNC: not with --drive-sync consumer\n",
+                k_prog);
+        return CU_EXIT_USAGE;
+    }
     for (size_t k = 0; k < n_drives; ++k) {
-        bool clash = strcmp(drives[k].iface, iface) == 0;
         for (size_t m = 0; m < k; ++m) {
-            clash = clash || strcmp(drives[k].iface, drives[m].iface) == 0;
-        }
-        if (clash) {
-            fprintf(stderr,
-                    "%s: --drive cia402:%s:%u: each drive needs an interface of its own, not "
-                    "--iface's (this program produces SYNC on each drive's bus)\n",
-                    k_prog, drives[k].iface, (unsigned)drives[k].node);
-            return CU_EXIT_USAGE;
+            const bool same_bus = strcmp(drives[k].iface, drives[m].iface) == 0;
+            const bool same_node = same_bus && drives[k].node == drives[m].node;
+            if (same_node || (same_bus && !sync_consumer)) {
+                fprintf(stderr, "%s: --drive cia402:%s:%u: %s\n", k_prog, drives[k].iface,
+                        (unsigned)drives[k].node,
+                        same_node ? "two drives of one bus on one node id"
+                                  : "each drive needs an interface of its own (this program "
+                                    "produces SYNC on each drive's bus; one producer per bus)");
+                return CU_EXIT_USAGE;
+            }
         }
     }
 
@@ -676,6 +821,7 @@ int main(int argc, char **argv)
                 return rc0;
             }
         }
+        dcfgs[k].sync_consumer = sync_consumer; /* the bus's choice, not the drive's */
     }
     static file_flash_t pfile;
     if (params_path != NULL &&
@@ -765,12 +911,21 @@ int main(int argc, char **argv)
         for (size_t k = 0; k < n_drives; ++k) {
             printf(" %s:%u", drives[k].iface, (unsigned)drives[k].node);
         }
-        printf(", SYNC every %u us%s\n", (unsigned)TICK_US,
-               drive_lockstep ? " of the drives' time (lock-step)" : "");
+        if (sync_consumer) {
+            printf(", SYNC consumer: a tick on each SYNC received\n");
+        } else {
+            printf(", SYNC every %u us%s\n", (unsigned)TICK_US,
+                   drive_lockstep ? " of the drives' time (lock-step)" : "");
+        }
         fflush(stdout);
-        rc = drive_lockstep
-                 ? run_cia402_lockstep(bus, drive_sc, joints, cfgs, dcfgs, n_joints, duration_s)
-                 : run_cia402(bus, &sc, drive_sc, joints, stores, &pfile, n_joints, duration_s);
+        if (sync_consumer) {
+            rc = run_cia402_consumer(bus, &sc, drive_sc, joints, stores, &pfile, n_joints,
+                                     duration_s);
+        } else if (drive_lockstep) {
+            rc = run_cia402_lockstep(bus, drive_sc, joints, cfgs, dcfgs, n_joints, duration_s);
+        } else {
+            rc = run_cia402(bus, &sc, drive_sc, joints, stores, &pfile, n_joints, duration_s);
+        }
         for (size_t k = 0; k < n_drives; ++k) {
             fja_hal_sc_close(&drive_sc[k]);
         }
