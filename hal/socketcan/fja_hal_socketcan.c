@@ -137,6 +137,26 @@ void fja_hal_sc_close(fja_hal_sc_t *sc)
     }
 }
 
+int fja_hal_sc_set_filters(fja_hal_sc_t *sc, const fja_hal_sc_filter_t *f, size_t n)
+{
+    if (sc == NULL || f == NULL || n == 0u || n > FJA_HAL_SC_MAX_FILTERS) {
+        return FJA_ERR_HAL_ARG;
+    }
+    struct can_filter rf[FJA_HAL_SC_MAX_FILTERS];
+    for (size_t i = 0; i < n; ++i) {
+        const canid_t m = f[i].extended ? CAN_EFF_MASK : CAN_SFF_MASK;
+        rf[i].can_id = (f[i].extended ? CAN_EFF_FLAG : 0u) | (f[i].id & m);
+        rf[i].can_mask = CAN_EFF_FLAG | (f[i].mask & m);
+    }
+    if (setsockopt(sc->fd, SOL_CAN_RAW, CAN_RAW_FILTER, rf, (socklen_t)(n * sizeof rf[0])) != 0) {
+        sc->last_errno = errno;
+        snprintf(sc->last_error, sizeof sc->last_error, "%s: setsockopt(CAN_RAW_FILTER): %s",
+                 sc->ifname, strerror(errno));
+        return FJA_ERR_HAL_SC_SOCKET;
+    }
+    return FJA_OK;
+}
+
 int fja_hal_sc_fd(const fja_hal_sc_t *sc)
 {
     return sc != NULL ? sc->fd : -1;

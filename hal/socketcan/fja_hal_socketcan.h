@@ -86,6 +86,28 @@ uint64_t fja_hal_sc_now_us(void);
 /** The descriptor to poll for frames. */
 int fja_hal_sc_fd(const fja_hal_sc_t *sc);
 
+/** An acceptance filter: a frame of the format `extended` passes when
+ *  (its id & mask) == (id & mask); remote frames pass as data frames do. */
+typedef struct {
+    uint32_t id;
+    uint32_t mask;
+    bool extended;
+} fja_hal_sc_filter_t;
+
+#define FJA_HAL_SC_MAX_FILTERS 8u
+
+/**
+ * Replace the open socket's acceptance filters by f[0..n-1] (CAN_RAW_FILTER,
+ * the kernel's): from then only the frames that pass one of them are
+ * received (error frames as before).  A bus shared by many devices then
+ * wakes this program only for its own traffic.
+ * @retval FJA_OK
+ * @retval FJA_ERR_HAL_ARG      sc or f NULL, n 0 or above FJA_HAL_SC_MAX_FILTERS
+ * @retval FJA_ERR_HAL_SC_SOCKET setsockopt failed (sc->last_error); the port stays
+ *                               open with its filters as before
+ */
+int fja_hal_sc_set_filters(fja_hal_sc_t *sc, const fja_hal_sc_filter_t *f, size_t n);
+
 /**
  * Whether ifname exists and is up, without opening it: FJA_OK,
  * NAME, NO_IFACE or DOWN; msg (may be NULL) gets the reason.

@@ -263,6 +263,21 @@ static int co_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     return 0;
 }
 
+/* The acceptance filter of a drive on a shared bus: the 11-bit identifiers
+ * of node id 0 (NMT 0x000, SYNC 0x080 and any SYNC COB-ID 0x1005 may give
+ * with node bits 0) and of this node (its RPDO, SDO requests). */
+static int accept_own(fja_hal_sc_t *sc, uint8_t node_id, const char *prog)
+{
+    const fja_hal_sc_filter_t f[] = {{.id = 0x000u, .mask = 0x07Fu},
+                                     {.id = node_id, .mask = 0x07Fu}};
+    if (fja_hal_sc_set_filters(sc, f, 2u) != FJA_OK) {
+        fprintf(stderr, "%s: acceptance filter: %s\n", prog, sc->last_error);
+        fja_hal_sc_close(sc);
+        return -1;
+    }
+    return 0;
+}
+
 void vdrive_cia402_on_sync(vd402_t *d, const fja_hal_encoder_t *motor,
                            const fja_hal_encoder_t *joint, vd402_out_t *tpdo, vd402_out_t *other,
                            sim_remote_answer_t *ans)
@@ -300,6 +315,9 @@ int vdrive_cia402_run(const char *prog, const char *iface, uint8_t node_id, sim_
     const int rc = cu_open(&c.sc, iface, prog);
     if (rc != 0) {
         return rc;
+    }
+    if (accept_own(&c.sc, node_id, prog) != 0) {
+        return CU_EXIT_FAIL;
     }
     c.port = fja_hal_sc_port(&c.sc);
     sim_remote_t remote = {.start = co_start, .command = co_command, .tick = co_tick, .ctx = &c};
