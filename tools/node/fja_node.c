@@ -330,6 +330,9 @@ static void report_fault(const node_joint_t *j, const fja_hal_cia402_fault_t *f)
         printf(" (%s)", fja_co_nmt_state_name(f->nmt));
     } else if (f->cause == FJA_HAL_CIA402_FAULT_DRIVE_STATE) {
         printf(" (%s)", fja_co_402_fault_name(f->sm_fault));
+    } else if (f->cause == FJA_HAL_CIA402_FAULT_SYNC_LOST) {
+        printf(" (none for %u ms, after %u SYNCs)", (unsigned)j->cia.sync_rx.since_ms,
+               (unsigned)j->cia.syncs);
     }
     printf(": current zero until CLEAR_FAULT\n");
 }
@@ -626,7 +629,7 @@ static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t
     }
     const uint64_t t0 = fja_hal_sc_now_us();
     uint64_t t_clock = t0; /* the own clock's last 1 ms mark */
-    uint64_t cycles = 0, late_cycles = 0, frames = 0;
+    uint64_t cycles = 0, late_cycles = 0, frames = 0, late_ms = 0;
     while (!cu_stopping() &&
            (duration_s <= 0.0 || fja_hal_sc_now_us() - t0 < (uint64_t)(duration_s * 1e6))) {
         /* Sleep until a frame (a SYNC, the command bus) or the own clock's next mark. */
@@ -677,8 +680,15 @@ static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t
                 }
             }
         }
-        /* The own clock: the timers, every whole 1 ms passed. */
+        /* The own clock: the timers, every whole 1 ms passed.  Marks this
+         * program slept through are dropped, not caught up: the SYNCs that
+         * waited in the socket meanwhile were taken just now, and stepping
+         * the time before them after them would read as a lost SYNC. */
         now = fja_hal_sc_now_us();
+        if (now >= t_clock + 2u * TICK_US) {
+            late_ms += (now - t_clock) / TICK_US - 1u;
+            t_clock = now - TICK_US;
+        }
         while (now >= t_clock + TICK_US) {
             t_clock += TICK_US;
             for (size_t k = 0; k < n; ++k) {
@@ -692,8 +702,9 @@ static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t
         fflush(stdout);
     }
     print_counters(joints, n);
-    printf("node sync consumer cycles %llu late_cycles %llu frames %llu\n",
-           (unsigned long long)cycles, (unsigned long long)late_cycles, (unsigned long long)frames);
+    printf("node sync consumer cycles %llu late_cycles %llu clock_ms_dropped %llu frames %llu\n",
+           (unsigned long long)cycles, (unsigned long long)late_cycles, (unsigned long long)late_ms,
+           (unsigned long long)frames);
     return 0;
 }
 
@@ -840,6 +851,24 @@ int main(int argc, char **argv)
         rc = cu_open(&drive_sc[k], drives[k].iface, k_prog);
         if (rc != 0) {
             return rc;
+        }
+    }
+    if (n_drives != 0u) {
+        /* The acceptance filters of a controller on a shared bus: the command
+         * socket takes the command protocol, each drive socket SYNC and its
+         * drive's 11-bit identifiers (function code + node id). */
+        const fja_hal_sc_filter_t cmd = {
+            .id = FJA_CAN_CMD_PREFIX, .mask = FJA_CAN_PREFIX_MASK, .extended = true};
+        bool filtered = fja_hal_sc_set_filters(&sc, &cmd, 1u) == FJA_OK;
+        for (size_t k = 0; k < n_drives && filtered; ++k) {
+            const fja_hal_sc_filter_t co[] = {{.id = 0x080u, .mask = 0x7FFu},
+                                              {.id = drives[k].node, .mask = 0x07Fu}};
+            filtered = fja_hal_sc_set_filters(&drive_sc[k], co, 2u) == FJA_OK;
+        }
+        if (!filtered) {
+            fprintf(stderr, "%s: acceptance filters: %s%s\n", k_prog, sc.last_error,
+                    drive_sc[0].last_error);
+            return CU_EXIT_FAIL;
         }
     }
     static node_joint_t joints[MAX_JOINTS];
