@@ -16,7 +16,7 @@ set_tests_properties(qemu.image PROPERTIES LABELS qemu FIXTURES_SETUP qemu_image
 
 foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool calibrate
                  fault_vdrive_killed fault_node_killed fault_iface_down fault_node_conflict
-                 python_stream python_host python_view)
+                 python_stream python_host python_view cia402_one_bus)
   add_test(NAME qemu.${scenario}
            COMMAND ${_qemu}/run_in_qemu.sh ${FJA_QEMU_CACHE}
                    ${CMAKE_CURRENT_BINARY_DIR}/${scenario}
@@ -29,6 +29,13 @@ foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool ca
     # Python (and matplotlib) in the emulated guest: more time than the others.
     set_tests_properties(qemu.${scenario} PROPERTIES TIMEOUT 1300
                          ENVIRONMENT "FJA_QEMU_TIMEOUT_S=1200")
+  endif()
+  if(scenario STREQUAL "cia402_one_bus")
+    # Seven real-time programs in the guest's one CPU: a program started
+    # beside them (fja_can) must not hold it in the kernel for a millisecond.
+    # Its set-up (many fja_can runs in the emulated guest) takes minutes.
+    set_tests_properties(qemu.${scenario} PROPERTIES TIMEOUT 1300
+                         ENVIRONMENT "FJA_QEMU_APPEND=preempt=full;FJA_QEMU_TIMEOUT_S=1200")
   endif()
   if(scenario MATCHES "^lockstep|^three_joints")
     # Lock-step runs keep no time: plain TCG, which is faster than -icount.

@@ -10,7 +10,9 @@
 # in JOB_DIR/args).  The guest's console goes to JOB_DIR/console.log and to
 # stdout; the exit status is the script's.  FJA_QEMU_BUSES=2 adds a second
 # virtual bus with two more controllers, can2 and can3 (a drive bus of its
-# own beside the command bus).
+# own beside the command bus).  FJA_QEMU_APPEND adds to the kernel's command
+# line (preempt=full: a real-time task preempts the kernel work of a program
+# being started, as on a PREEMPT kernel).
 set -euo pipefail
 cache=${1:?}; job=${2:?}; script=${3:?}; shift 3
 die() { printf 'qemu: error: %s\n' "$*" >&2; exit 1; }
@@ -42,7 +44,7 @@ timeout --foreground "$timeout_s" qemu-system-x86_64 \
     -machine pc -accel tcg -m 768 -smp 1 -nographic -no-reboot \
     ${icount:+-icount "$icount"} \
     -kernel "$cache/vmlinuz" -initrd "$cache/initramfs.img" \
-    -append "console=ttyS0 quiet loglevel=3 panic=-1" \
+    -append "console=ttyS0 quiet loglevel=3 panic=-1${FJA_QEMU_APPEND:+ $FJA_QEMU_APPEND}" \
     -object can-bus,id=bus0 \
     -device kvaser_pci,canbus=bus0 -device kvaser_pci,canbus=bus0 \
     "${bus1[@]}" \
