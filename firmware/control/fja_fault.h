@@ -87,7 +87,8 @@ static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
     X(DRIVE_HEARTBEAT, 21, FJA_FAULT_BIT_EXTERNAL, "drive_heartbeat", "NMT state, -1: none")   \
     X(DRIVE_STATE, 22, FJA_FAULT_BIT_EXTERNAL, "drive_state", "the statusword")                \
     X(DRIVE_PDO, 23, FJA_FAULT_BIT_SENSOR, "drive_pdo", "DLC << 8 | TPDO << 4 | what")         \
-    X(OSCILLATION, 24, FJA_FAULT_BIT_EXTERNAL, "oscillation", "mean half period, ticks")
+    X(OSCILLATION, 24, FJA_FAULT_BIT_EXTERNAL, "oscillation", "mean half period, ticks")       \
+    X(SYNC_LOST, 25, FJA_FAULT_BIT_EXTERNAL, "sync_lost", "SYNC periods without a SYNC")
 
 /**
  * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own
@@ -113,8 +114,9 @@ static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
  * (value: bits 0..3 what, FJA_FAULT_PDO_MISSING or FJA_FAULT_PDO_LENGTH;
  * bits 4..7 the TPDO's number; bits 8..11 the length received, for
  * LENGTH).  OSCILLATION is the command saturating one way, then the
- * other, every half period (fja_osc_mon.h).  (fja_app.h says when each
- * latches.)
+ * other, every half period (fja_osc_mon.h).  SYNC_LOST: a SYNC-consuming
+ * drive part saw no SYNC for the periods the value gives (its time master
+ * stopped).  (fja_app.h says when each latches.)
  */
 typedef enum {
     FJA_FAULT_NONE = 0,

@@ -747,6 +747,10 @@ fja_hal_sense_fault_t fja_hal_cia402_fault_as_cause(const fja_hal_cia402_fault_t
     case FJA_HAL_CIA402_FAULT_STATUS_LOST:
         s = pdo_fault(2u, FJA_FAULT_PDO_MISSING, 0u);
         break;
+    case FJA_HAL_CIA402_FAULT_SYNC_LOST:
+        s.cause = (uint8_t)FJA_FAULT_SYNC_LOST;
+        s.value = (float)FJA_HAL_CIA402_SYNC_LOST_PERIODS;
+        break;
     case FJA_HAL_CIA402_FAULT_NONE:
     default:
         break;

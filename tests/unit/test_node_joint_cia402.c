@@ -328,6 +328,7 @@ static void test_node_joint_cia402_drive_leaving_operation_is_a_named_state_faul
     assert_int_not_equal(fja_co_402_decode(sw), FJA_CO_402_OPERATION_ENABLED);
     assert_int_equal(g_j.cia.last_permille, 0);
     assert_int_equal(t->fault_causes & (1u << FJA_FAULT_CURRENT_WRITE), 0u);
+}
 
 static void test_node_joint_cia402_sync_consumer_steps_on_the_bus_sync(void **state)
 {
@@ -367,6 +368,10 @@ static void test_node_joint_cia402_sync_consumer_steps_on_the_bus_sync(void **st
     assert_int_equal(fja_hal_cia402_fault(&g_j.cia).cause, FJA_HAL_CIA402_FAULT_SYNC_LOST);
     assert_int_equal(g_j.steps, steps + 1u);
     assert_int_not_equal(fja_app_telemetry(&g_j.app)->ctrl.fault, 0u);
+    assert_int_equal(fja_app_telemetry(&g_j.app)->fault_code,
+                     FJA_FAULT_SYNC_LOST); /* named first */
+    assert_float_equal(fja_app_telemetry(&g_j.app)->fault_value,
+                       (float)FJA_HAL_CIA402_SYNC_LOST_PERIODS, 0.0f);
     assert_int_equal(g_j.cia.last_permille, 0);
     assert_true(g_d.rpdo_pending);
     assert_int_equal(fja_co_get_u16(&g_d.rpdo_buf[2]), 0); /* applied at the first SYNC back */
