@@ -107,8 +107,7 @@ int fja_app_check_cfg(const fja_app_cfg_t *cfg)
     if (err != FJA_OK) {
         return err;
     }
-    fja_ctrl_t ctrl; /* 0.7 KiB: far less stack than a whole fja_app_t */
-    return fja_ctrl_init(&ctrl, &cfg->ctrl);
+    return fja_ctrl_check_cfg(&cfg->ctrl); /* no trial instance on the stack */
 }
 
 FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
@@ -121,17 +120,16 @@ FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
         return err;
     }
     const float period_us = cfg->ctrl.design.period_s * 1.0e6f;
-    /* Initialise the controller aside, so that *app stays untouched if its
-     * configuration is refused.  (Copying is safe: fja_ctrl_t points only at
-     * its configuration, never into itself.) */
-    fja_ctrl_t ctrl;
-    err = fja_ctrl_init(&ctrl, &cfg->ctrl);
+    /* The controller's checks before anything is written, so that *app
+     * stays untouched if its configuration is refused (and no trial
+     * instance takes the stack). */
+    err = fja_ctrl_check_cfg(&cfg->ctrl);
     if (err != FJA_OK) {
         return err;
     }
     memset(app, 0, sizeof *app);
     app->cfg = cfg;
-    app->ctrl = ctrl;
+    (void)fja_ctrl_init(&app->ctrl, &cfg->ctrl);      /* checked above */
     (void)fja_enc_init(&app->motor, &cfg->motor_enc); /* checked above */
     (void)fja_enc_init(&app->joint, &cfg->joint_enc);
     fja_defl_init(&app->defl, &cfg->motor_enc, &cfg->joint_enc);

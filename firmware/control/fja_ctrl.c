@@ -70,6 +70,16 @@ static int check_cfg(const fja_ctrl_cfg_t *cfg)
     return FJA_OK;
 }
 
+int fja_ctrl_check_cfg(const fja_ctrl_cfg_t *cfg)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    fja_design_t d; /* the same order of checks as fja_ctrl_init */
+    const int err = fja_design_solve(&cfg->design, &d);
+    return err != FJA_OK ? err : check_cfg(cfg);
+}
+
 int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
 {
     if (c == NULL || cfg == NULL) {

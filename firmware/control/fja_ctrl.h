@@ -207,6 +207,18 @@ typedef struct {
  */
 int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg);
 
+/**
+ * The checks of fja_ctrl_init alone: the result it would return for cfg,
+ * with no instance written (the design is solved and discarded).  Thread
+ * context; the stack of one design, not of a whole fja_ctrl_t.
+ * @retval FJA_OK fja_ctrl_init would accept cfg
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_NONFINITE a parameter is NaN or infinite
+ * @retval FJA_ERR_RANGE a parameter outside its documented range
+ * @retval FJA_ERR_DESIGN no stable design for these parameters
+ */
+int fja_ctrl_check_cfg(const fja_ctrl_cfg_t *cfg);
+
 /** Clear filter state and faults; keeps cfg and design.  Mode DISABLED. */
 void fja_ctrl_reset(fja_ctrl_t *c);
 

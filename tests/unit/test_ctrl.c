@@ -116,35 +116,46 @@ static fja_ctrl_out_t run_grounded(fja_ctrl_t *c, plant_t *p, int n)
     return out;
 }
 
+/* fja_ctrl_init's result, which fja_ctrl_check_cfg must give for the same
+ * configuration without an instance. */
+static int init_checked(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
+{
+    const int rc = fja_ctrl_init(c, cfg);
+    assert_int_equal(fja_ctrl_check_cfg(cfg), rc);
+    return rc;
+}
+
 static void test_init_rejects_bad_configuration(void **state)
 {
     fixture_t *f = *state;
     fja_ctrl_t c;
     fja_ctrl_cfg_t cfg = f->cfg;
     cfg.current_max_a = -1.0f;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg = f->cfg;
     cfg.tau_des_max_nm = NAN;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_NONFINITE);
     cfg = f->cfg;
     cfg.imp_stiffness_max_nm_rad = 2.0f * cfg.design.stiffness_nm_rad; /* not passive */
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg = f->cfg;
     cfg.design.lq_r = 0.0f;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg = f->cfg;
     cfg.joint_fuse_hz = -1.0f;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg.joint_fuse_hz = 0.26f / cfg.design.period_s; /* beyond a quarter of the tick rate */
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg.joint_fuse_hz = NAN;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_NONFINITE);
     cfg = f->cfg;
     cfg.design.current_tau_s = -1e-4f;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg.design.current_tau_s = NAN;
-    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_ERR_NONFINITE);
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_NONFINITE);
     assert_int_equal(fja_ctrl_init(NULL, &cfg), FJA_ERR_NULL);
+    assert_int_equal(fja_ctrl_check_cfg(NULL), FJA_ERR_NULL);
+    assert_int_equal(init_checked(&c, &f->cfg), FJA_OK);
 }
 
 static void test_disabled_mode_commands_zero_current(void **state)

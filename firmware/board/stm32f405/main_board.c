@@ -25,6 +25,7 @@
 #include "fja_board_joint.h"
 #include "fja_board_params.h"
 #include "fja_can_proto.h"
+#include "fja_compiler.h"
 #include "fja_bxcan.h"
 #include "fja_hal_stm32_sense.h"
 #include "fja_params.h"
@@ -73,19 +74,12 @@ void NMI_Handler(void)
     fja_board_park(FJA_BOARD_FAIL_HSE_LOST, 0);
 }
 
-int main(void)
+/* The configuration from the parameter sectors (a latched PARAMS fault
+ * follows when on defaults).  Its own frame: the deepest path of the boot
+ * (a record decoded under a trial design) does not run on main's set-up
+ * locals, which start_parts holds only after it. */
+static FJA_NOINLINE fja_params_boot_t load_config(void)
 {
-    const fja_board_clock_cfg_t clk = {
-        .rcc = STM32_RCC, .flash = STM32_FLASHIF, .pwr = STM32_PWR, .wait_loops = 200000u};
-    const int crc = fja_board_clock_init(&clk);
-    if (crc == FJA_ERR_BOARD_CLK_HSE) {
-        fja_board_park(FJA_BOARD_FAIL_HSE, crc);
-    } else if (crc != FJA_OK) {
-        fja_board_park(FJA_BOARD_FAIL_PLL, crc);
-    }
-    fja_board_pins_init();
-    fja_board_cycles_init();
-
     /* A program or an erase waits on BSY for at most this many polls: the
      * poll loop may run from the ART cache while an erase proceeds, so it
      * must outlast the 16 KiB erase (datasheet: up to 0.5 s at x32, 3.3 V);
@@ -102,14 +96,15 @@ int main(void)
     const bool flash_ok =
         fja_stm32_flash_init(&flash, &fcfg) == FJA_OK &&
         (uintptr_t)_fja_params_end - (uintptr_t)_fja_params_start == 2u * STM32_FLASH_SECTOR_16K;
-    const fja_params_boot_t boot =
-        flash_ok ? fja_board_params_load(&store, fja_stm32_flash_part(&flash), &app_cfg)
-                 : fja_board_params_load(&store, (fja_hal_flash_t){0}, &app_cfg);
-    const int arc = fja_app_init(&app, &app_cfg);
-    if (arc != 0) {
-        fja_board_park(FJA_BOARD_FAIL_APP, arc);
-    }
+    return flash_ok ? fja_board_params_load(&store, fja_stm32_flash_part(&flash), &app_cfg)
+                    : fja_board_params_load(&store, (fja_hal_flash_t){0}, &app_cfg);
+}
 
+/* The HAL parts on the application's configuration, and the board tick
+ * over them; its locals (the parts' configurations, the bxCAN filter
+ * table) live only while it runs. */
+static FJA_NOINLINE void start_parts(void)
+{
     fja_hal_t hw;
     fja_stm32_clock_init(&clock_us, STM32_TIM2, FJA_BOARD_TIM_APB1_HZ);
     fja_stm32_clock_bind(&clock_us, &hw.clock);
@@ -157,8 +152,27 @@ int main(void)
         fja_board_park(FJA_BOARD_FAIL_CAN, brc);
     }
     fja_bxcan_bind(&can, &hw.can);
-
     fja_board_bind_tick(&board, &app, &hw, true);
+}
+
+int main(void)
+{
+    const fja_board_clock_cfg_t clk = {
+        .rcc = STM32_RCC, .flash = STM32_FLASHIF, .pwr = STM32_PWR, .wait_loops = 200000u};
+    const int crc = fja_board_clock_init(&clk);
+    if (crc == FJA_ERR_BOARD_CLK_HSE) {
+        fja_board_park(FJA_BOARD_FAIL_HSE, crc);
+    } else if (crc != FJA_OK) {
+        fja_board_park(FJA_BOARD_FAIL_PLL, crc);
+    }
+    fja_board_pins_init();
+    fja_board_cycles_init();
+    const fja_params_boot_t boot = load_config();
+    const int arc = fja_app_init(&app, &app_cfg);
+    if (arc != 0) {
+        fja_board_park(FJA_BOARD_FAIL_APP, arc);
+    }
+    start_parts();
     fja_app_params_status(&app, &board.hal, (int)boot); /* FAULT frame when on defaults */
     const int prc = store.flash.api != NULL ? fja_app_attach_params(&app, &store, &staged) : FJA_OK;
     if (prc != FJA_OK) {
