@@ -9,7 +9,11 @@
 #   build.arm_tick_path  no double/soft-float helper on the board image's tick path
 #   build.arm_stack  the board image's thread stack (static bound of main's
 #                    deepest path, both CAN interrupts nested on it) fits in
-#                    the stack the linker script reserves
+#                    the stack the linker script reserves, and the tick
+#                    interrupt's static bound is within its 512 B target
+#   build.arm_stack_catches_deeper  the same check with a deeper function
+#                    assumed stored in the CAN part's send member: must find
+#                    the tick over its target
 #   pil.cost_report  tools/pil/cost_report.py: the board image itself run on
 #                    QEMU under the gdbstub, instructions per tick of the
 #                    interrupt, the application step and the controller
@@ -55,4 +59,15 @@ add_test(NAME build.arm_stack
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack)
 set_tests_properties(build.arm_stack PROPERTIES LABELS build TIMEOUT 120
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The indirect calls of that bound reach what the sources store in the member
+# they call through: one more function of 200 B in the CAN part's `send`
+# (called from the tick's send_outbox) must take the tick over its target.
+add_test(NAME build.arm_stack_catches_deeper
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack
+          --assume-member send:200)
+set_tests_properties(build.arm_stack_catches_deeper PROPERTIES LABELS build TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "tick interrupt [0-9]+ B with its frame, target 512 B: SHORT"
                      FIXTURES_REQUIRED fja_arm_images)

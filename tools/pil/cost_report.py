@@ -22,12 +22,12 @@ Prints, each with its target beside it (docs/compute.md):
     takes, and the highest control rate at which it stays under 25 %;
   * a static bound of the interrupt stack of the board image: each
     function's frame from its prologue (push, vpush, sub sp) and the
-    deepest path of the linked call graph, an indirect call taken as
-    reaching every address-taken function (the HAL parts' tables), each
-    exception frame 108 B (104 B with the FP context, 4 B of alignment);
-    this holds for every path, those no scenario takes included, but
-    over-estimates where an indirect call cannot reach a function (a flash
-    driver from the tick);
+    deepest path of the linked call graph, each exception frame 108 B
+    (104 B with the FP context, 4 B of alignment); an indirect call reaches
+    the functions the image's sources store in the member it calls through
+    (`.send = can_send`), and every function whose address escapes
+    otherwise; this holds for every path, those no scenario takes
+    included;
   * the same static bound of the thread stack (main: the boot's parameter
     load, the application's init, a parameter save) against the stack the
     linker script reserves;
@@ -265,10 +265,11 @@ def disassembly(tools, image):
     frames: bytes each function's stack-lowering instructions take (push,
     stmdb sp!, vpush, sub sp, str pre-indexed); calls: the functions each one
     reaches by bl or a branch to another function; indirect: the functions
-    that call through a register (blx/bx other than bx lr)."""
+    that call through a register (blx/bx other than bx lr), each with the
+    addresses of those calls."""
     dis = subprocess.run([tools + "objdump", "-d", "--no-show-raw-insn", image],
                          capture_output=True, text=True, check=True).stdout
-    frames, calls, indirect, cur = {}, {}, set(), None
+    frames, calls, indirect, cur = {}, {}, {}, None
     for line in dis.splitlines():
         m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
         if m:
@@ -294,7 +295,7 @@ def disassembly(tools, image):
             calls[cur].add(t.group(1))
         if (op.startswith("blx") or (op.startswith("bx") and not args.startswith("lr"))) \
                 and "<" not in args:
-            indirect.add(cur)
+            indirect.setdefault(cur, []).append(int(line.split(":")[0], 16))
     return frames, calls, indirect
 
 
@@ -352,44 +353,190 @@ def _count_regs(reglist):
     return n
 
 
+SOURCE_DIRS = ("firmware", "hal")
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MEMBER_CALL = re.compile(r"(?:->|\.)\s*(\w+)\s*\(")
+MEMBER_SET = re.compile(r"(?:->|\.)\s*(\w+)\s*=(?!=)\s*([^;,}]*)")
+IDENT = re.compile(r"[A-Za-z_]\w*")
+
+
+def _base(name):
+    """A function's source name: GCC's clone suffixes (.constprop.0, .isra.0,
+    .part.0, .lto_priv.0) dropped."""
+    return name.split(".")[0]
+
+
 @functools.lru_cache(maxsize=None)
-def stack_bound(tools, image):
+def image_sources(map_path):
+    """The project sources linked into the image: the .c file of every
+    object its link map names (found under firmware/ and hal/), and every
+    header those include, transitively."""
+    by_name = {}
+    for top in SOURCE_DIRS:
+        for root, _, files in os.walk(os.path.join(REPO, top)):
+            for fname in files:
+                if fname.endswith((".c", ".h")):
+                    by_name.setdefault(fname, []).append(os.path.join(root, fname))
+    with open(map_path) as f:
+        objs = set(re.findall(r"(\w+\.c)\.obj", f.read()))
+    todo = [p for o in sorted(objs) for p in by_name.get(o, [])]
+    seen = set()
+    while todo:
+        p = todo.pop()
+        if p in seen:
+            continue
+        seen.add(p)
+        with open(p, errors="replace") as f:
+            for inc in re.findall(r'^\s*#\s*include\s*"([^"]+)"', f.read(), re.M):
+                todo.extend(by_name.get(os.path.basename(inc), []))
+    return tuple(sorted(seen))
+
+
+@functools.lru_cache(maxsize=None)
+def pointer_targets(names, sources):
+    """Which of the address-taken functions `names` (source names) each
+    function-pointer member may hold, from the image's sources: a function
+    named on the right of `.member =` or `->member =` (a designated
+    initialiser, an assignment, a choice between it and NULL) goes to that
+    member.  Returns ({member: {function}}, escaping): a named function
+    used any other way (passed as an argument, stored in a variable, a
+    positional initialiser) escapes, and every indirect call may reach it."""
+    names = set(names)
+    members, escaping = {}, set()
+    for path in sources:
+        if True:
+            if True:
+                with open(path, errors="replace") as f:
+                    text = re.sub(r"/\*.*?\*/|//[^\n]*", " ", f.read(), flags=re.S)
+                stored = []
+                for m in MEMBER_SET.finditer(text):
+                    for ident in IDENT.findall(m.group(2)):
+                        if ident in names:
+                            members.setdefault(m.group(1), set()).add(ident)
+                            stored.append((m.start(2), ident))
+                for m in re.finditer(r"\b(%s)\b" % "|".join(sorted(names)), text):
+                    after = text[m.end():m.end() + 40].lstrip()
+                    before = text[max(0, m.start() - 2):m.start()]
+                    # a call or a definition, a member's name, a pointer's
+                    # declarator (*name), or the function a member store names
+                    if after.startswith("(") or before.endswith((".", "->", "*")) or any(
+                            ident == m.group(1) and st <= m.start() <= st + 200
+                            for st, ident in stored):
+                        continue
+                    escaping.add(m.group(1))
+    return members, escaping
+
+
+@functools.lru_cache(maxsize=None)
+def indirect_targets(tools, image):
+    """The functions each function's indirect calls may reach: {function:
+    (set of function names, how resolved)}.  Each call's source line (the
+    innermost inlined one the debug information gives for its address)
+    names the member it calls through (`api->send(`, `cfg->urgent(`); the
+    call may reach what pointer_targets says that member holds, and every
+    escaping function (a member nothing is stored in holds NULL or an
+    escaping function: a function's address reaches memory only through a
+    store that names it or by escaping).  A call whose line names no member
+    may reach every address-taken function."""
+    _, _, indirect = disassembly(tools, image)
+    taken = address_taken_functions(tools, image)
+    by_base = {}
+    for f in taken:
+        by_base.setdefault(_base(f), set()).add(f)
+    members, escaping = pointer_targets(
+        frozenset(by_base), image_sources(re.sub(r"\.elf$", ".map", image)))
+    sites = sorted(a for addrs in indirect.values() for a in addrs)
+    lines = {}
+    if sites:
+        out = subprocess.run([tools + "addr2line", "-a", "-i", "-e", image] +
+                             ["%x" % a for a in sites], capture_output=True, text=True,
+                             check=True).stdout.splitlines()
+        cur = None
+        for line in out:
+            if line.startswith("0x"):
+                cur = int(line, 16)
+            elif cur is not None and cur not in lines:
+                lines[cur] = line.split(" ")[0]  # the innermost location comes first
+    cache = {}
+
+    def source_line(loc):
+        path, _, num = loc.rpartition(":")
+        if not num.isdigit():
+            return None
+        if path not in cache:
+            try:
+                with open(path, errors="replace") as f:
+                    cache[path] = f.read().splitlines()
+            except OSError:
+                cache[path] = []
+        text = cache[path]
+        n = int(num)
+        return text[n - 1] if 0 < n <= len(text) else None
+
+    result = {}
+    for fn, addrs in indirect.items():
+        reach, how = set(), []
+        for a in addrs:
+            src = source_line(lines.get(a, "?"))
+            called = MEMBER_CALL.findall(src) if src else []
+            if not called:
+                reach |= taken
+                how.append("any")
+                continue
+            held = set().union(*(members.get(m, set()) for m in called))
+            for b in held | escaping:
+                reach |= by_base[b]
+            how.append("/".join(sorted(set(called))))
+        result[fn] = (reach, how)
+    return result
+
+
+@functools.lru_cache(maxsize=None)
+def stack_bound(tools, image, extra=None):
     """Static worst-case stack of each interrupt handler of the image, in bytes
     without the exception frame: {handler: (bytes, path)}.  A function's frame
     is the sum of every stack-lowering instruction in it (push, stmdb sp!,
     vpush, sub sp, str lr pre-indexed), an over-estimate where a function
     pushes on two paths.  Calls are bl and branches to another function; an
-    indirect call (blx/bx through a register) may reach any address-taken
-    function, to two levels (the board's guard calls the sense part); a cycle
-    closed only through such an assumed call is not followed (no HAL part
-    calls back into itself), a cycle of direct calls is an error."""
-    frames, calls, indirect = disassembly(tools, image)
-    taken = sorted(address_taken_functions(tools, image))
+    indirect call (blx/bx through a register) may reach the functions that
+    indirect_targets resolves for it from the sources' stores into the
+    member it calls through; a cycle closed only through an indirect call
+    is not followed (no HAL part calls back into itself), a cycle of direct
+    calls is an error.  extra: (member, bytes), a function of that frame
+    assumed stored in that member (the check that a deeper path is found)."""
+    frames, calls, _ = disassembly(tools, image)
+    targets = dict(indirect_targets(tools, image))
+    if extra is not None:
+        member, size = extra
+        frames = dict(frames, **{"<assumed %s>" % member: size})
+        for fn in list(targets):
+            reach, how = targets[fn]
+            if member in "/".join(how).split("/") or "any" in how:
+                targets[fn] = (reach | {"<assumed %s>" % member}, how)
 
-    def deepest(fn, level, path):
+    def deepest(fn, path):
         # path: ((caller, its call was indirect), ...) from the handler down
         names = [f for f, _ in path]
         if fn in names:
             if any(ind for _, ind in path[names.index(fn):]):
-                return 0, []  # a cycle only through the indirect approximation
+                return 0, []  # a cycle only through an indirect call
             raise SystemExit("cost_report: recursion through %s: no static stack bound" % fn)
         best, trail = 0, []
         for c in calls.get(fn, ()):
-            d, p = deepest(c, level, path + ((fn, False),))
+            d, p = deepest(c, path + ((fn, False),))
             if d > best:
                 best, trail = d, p
-        if fn in indirect and level < 2:
-            for c in taken:
-                d, p = deepest(c, level + 1, path + ((fn, True),))
-                if d > best:
-                    best, trail = d, ["*"] + p
+        for c in sorted(targets.get(fn, (set(), []))[0]):
+            d, p = deepest(c, path + ((fn, True),))
+            if d > best:
+                best, trail = d, ["*"] + p
         return frames.get(fn, 0) + best, ["%s %d" % (fn, frames.get(fn, 0))] + trail
 
-    return {h: deepest(h, 0, ()) for h in [h for h, _ in HANDLERS] + [THREAD]}
+    return {h: deepest(h, ()) for h in [h for h, _ in HANDLERS] + [THREAD]}
 
 
-def report_stack_bound(tools, image):
-    b = stack_bound(tools, image)
+def report_stack_bound(tools, image, extra=None):
+    b = stack_bound(tools, image, extra)
     print("\nInterrupt stack of the board image, static bound (every path; an exception "
           "frame is %d B):" % EXC_FRAME_BYTES)
     for h, prio in HANDLERS:
@@ -417,7 +564,12 @@ def main():
                     help="only the static stack bounds of the board image; exit 1 when the "
                          "thread's deepest path with both CAN interrupts nested on it (the "
                          "tick is masked in a parameter save and not started at boot) does "
-                         "not fit in the stack the linker script reserves")
+                         "not fit in the stack the linker script reserves, or when the tick "
+                         "interrupt's bound with its exception frame is over its target")
+    ap.add_argument("--assume-member", metavar="MEMBER:BYTES",
+                    help="with --check-stack: assume a function of a BYTES frame stored in "
+                         "the function-pointer member MEMBER (a deeper path the check must "
+                         "find, e.g. send:200)")
     ap.add_argument("--check-tick-path", action="store_true",
                     help="only the helper check of the board image's tick path; exit 1 when a "
                          "double-precision or soft-float helper is on it")
@@ -426,14 +578,20 @@ def main():
         ap.error("--ticks: at least 10, so that each scenario sends a STATUS frame to check")
     board_map = re.sub(r"\.elf$", ".map", a.board_image)
     if a.check_stack:
+        extra = None
+        if a.assume_member:
+            member, _, size = a.assume_member.partition(":")
+            extra = (member, int(size))
         _, _, stack_reserved = report_memory(board_map)
-        _, _, thread = report_stack_bound(a.tools, a.board_image)
-        b = stack_bound(a.tools, a.board_image)  # cached: computed once
+        tick, _, thread = report_stack_bound(a.tools, a.board_image, extra)
+        b = stack_bound(a.tools, a.board_image, extra)  # cached: computed once
         can = sum(b[h][0] + EXC_FRAME_BYTES for h, _ in HANDLERS if h != "TIM4_IRQHandler")
+        fits = thread + can <= stack_reserved
         print("thread %d B + CAN interrupts nested %d B = %d B, reserved %d B: %s" % (
-            thread, can, thread + can, stack_reserved,
-            "fits" if thread + can <= stack_reserved else "DOES NOT FIT"))
-        return 0 if thread + can <= stack_reserved else 1
+            thread, can, thread + can, stack_reserved, "fits" if fits else "DOES NOT FIT"))
+        print("tick interrupt %d B with its frame, target %d B: %s" % (
+            tick, TARGETS["isr_stack"], verdict(tick, TARGETS["isr_stack"])))
+        return 0 if fits and tick <= TARGETS["isr_stack"] else 1
     if a.check_tick_path:
         return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
     worst, cyc_max = report_ticks(a.qemu, a.tools, a.board_image, a.ticks, a.profile)
