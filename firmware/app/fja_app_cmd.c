@@ -374,7 +374,9 @@ static void reject_frame(fja_app_t *app, const fja_hal_can_frame_t *f, int err, 
     app->tel.last_reject_app_err = app_err;
     const fja_can_error_info_t e = {
         .reason = (int8_t)reason,
-        .function = fja_can_function_of(f),
+        /* every refused frame passed the decoder's identifier check: a
+         * command of this protocol, its function in bits 6..10 */
+        .function = (uint8_t)((f->id >> 6) & 0x1Fu),
         .app_err = (int8_t)app_err,
         .reject_count = (uint8_t)(app->tel.can_rx_rejected & 0xFFu),
     };
@@ -384,20 +386,18 @@ static void reject_frame(fja_app_t *app, const fja_hal_can_frame_t *f, int err, 
     }
 }
 
+/* The commands a broadcast may not carry, as a mask of their kinds (one
+ * test per frame, not a chain of compares). */
+#define CMD_BIT(k) (1u << (unsigned)(k))
+#define NOT_BROADCAST                                                                              \
+    (CMD_BIT(FJA_CMD_ARM_IDENT) | CMD_BIT(FJA_CMD_START_IDENT) | CMD_BIT(FJA_CMD_START_CAL) |      \
+     CMD_BIT(FJA_CMD_PARAM_WRITE) | CMD_BIT(FJA_CMD_PARAM_SAVE) | CMD_BIT(FJA_CMD_PARAM_RESTORE) | \
+     CMD_BIT(FJA_CMD_PARAM_REVERT))
+_Static_assert(FJA_CMD_START_CAL < 32, "every command kind has a bit of the mask");
+
 static bool broadcast_allowed(fja_cmd_kind_t kind)
 {
-    switch (kind) {
-    case FJA_CMD_ARM_IDENT:
-    case FJA_CMD_START_IDENT:
-    case FJA_CMD_START_CAL:
-    case FJA_CMD_PARAM_WRITE:
-    case FJA_CMD_PARAM_SAVE:
-    case FJA_CMD_PARAM_RESTORE:
-    case FJA_CMD_PARAM_REVERT:
-        return false;
-    default:
-        return true;
-    }
+    return (CMD_BIT(kind) & NOT_BROADCAST) == 0u; /* kind < 32: a decoded command's */
 }
 
 /* The set-point commands and PARAM_WRITE, whose refusal for a value is

@@ -140,35 +140,15 @@ static void frame_start(fja_hal_can_frame_t *f, uint32_t function, uint8_t node,
     *f = (fja_hal_can_frame_t){.id = fja_can_cmd_id(function, node), .extended = true, .dlc = dlc};
 }
 
-/* Every field of a command zero, field by field: GCC turns `fja_cmd_t c =
- * {0}` into a call of newlib-nano's byte-wise memset, once per received
- * frame, where a store per field is shorter.  The union's
- * START_CAL fields lie within the START_IDENT ones it zeroes (checked). */
+/* Every field of a command zero: a copy of a zero command, which GCC makes
+ * with a few multiple-register loads and stores (`fja_cmd_t c = {0}` is a
+ * call of newlib-nano's byte-wise memset, once per received frame). */
+static const fja_cmd_t cmd_zero;
+
 static void cmd_clear(fja_cmd_t *c)
 {
-    c->kind = (fja_cmd_kind_t)0;
-    c->mode = (fja_mode_t)0;
-    c->structure = (fja_structure_t)0;
-    c->tau_des_nm = 0.0f;
-    c->imp_setpoint_rad = 0.0f;
-    c->imp_stiffness_nm_rad = 0.0f;
-    c->imp_damping_nms = 0.0f;
-    c->imp_tau_offset_nm = 0.0f;
-    c->ident_kind = (fja_ident_kind_t)0;
-    c->ident_amplitude_a = 0.0f;
-    c->ident_duration_s = 0.0f;
-    c->ident_bias_a = 0.0f;
-    c->ident_prbs_order = 0u;
-    c->ident_prbs_hold_ticks = 0u;
-    c->ident_prbs_seed = 0u;
-    c->ident_chirp_f0_hz = 0.0f;
-    c->ident_chirp_f1_hz = 0.0f;
-    c->param_index = 0u;
-    c->param_value = 0u;
+    *c = cmd_zero;
 }
-_Static_assert(offsetof(fja_cmd_t, cal_speed_rad_s) == offsetof(fja_cmd_t, ident_kind) &&
-                   offsetof(fja_cmd_t, cal_revolutions) == offsetof(fja_cmd_t, ident_amplitude_a),
-               "cmd_clear zeroes START_CAL's fields through START_IDENT's");
 
 /* The check shared by every decoder: an identifier of this protocol. */
 static int check_frame(const fja_hal_can_frame_t *f)
@@ -191,10 +171,14 @@ static const uint8_t command_dlc_plus1[32] = {
 
 /* ---- public --------------------------------------------------------------- */
 
+/* An identifier of at most 29 bits with the prefix, in one test: the
+ * prefix has no bit above 29, so the mask takes those bits too. */
+_Static_assert((FJA_CAN_CMD_PREFIX & ~FJA_CAN_EXT_ID_MAX) == 0u, "a 29-bit prefix");
+
 bool fja_can_is_proto_id(const fja_hal_can_frame_t *frame)
 {
-    return frame != NULL && frame->extended && frame->id <= FJA_CAN_EXT_ID_MAX &&
-           (frame->id & FJA_CAN_PREFIX_MASK) == FJA_CAN_CMD_PREFIX;
+    return frame != NULL && frame->extended &&
+           (frame->id & (FJA_CAN_PREFIX_MASK | ~FJA_CAN_EXT_ID_MAX)) == FJA_CAN_CMD_PREFIX;
 }
 
 uint8_t fja_can_function_of(const fja_hal_can_frame_t *frame)

@@ -114,6 +114,58 @@ static void test_enc_unwraps_the_32_bit_counter_both_ways(void **state)
     assert_int_equal(fja_enc_count(&e), -16);
 }
 
+/* The shortest way round in 64-bit arithmetic, as the representative in
+ * [-(m/2), m - m/2 - 1]: the reference the unwrapping must match. */
+static int64_t ref_delta(uint64_t a, uint64_t b, uint64_t m)
+{
+    const uint64_t d = (a + m - b) % m;
+    return d >= m - m / 2u ? (int64_t)d - (int64_t)m : (int64_t)d;
+}
+
+static void test_enc_unwrapping_matches_64_bit_arithmetic_for_any_modulus(void **state)
+{
+    (void)state;
+    /* even and odd, small, 2^31 + 1 (half above 2^30), 2^32 - 1, 2^32 */
+    const uint64_t moduli[] = {
+        2u, 3u, 16384u, 16385u, 0x80000001u, 0xFFFFFFFFu, FJA_ENC_MODULUS_MAX};
+    for (size_t k = 0; k < sizeof moduli / sizeof moduli[0]; ++k) {
+        const uint64_t m = moduli[k];
+        fja_enc_cfg_t c = MOTOR;
+        c.modulus = m;
+        c.zero_counts = -7;
+        fja_enc_t e = make(&c);
+        const uint64_t zero = (uint64_t)((-7 % (int64_t)m + (int64_t)m) % (int64_t)m);
+        uint32_t x = 0x9E3779B9u; /* xorshift32 */
+        uint64_t prev = 0u;
+        int64_t want = 0;
+        for (uint16_t i = 1u; i <= 2000u; ++i) {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            /* every third reading next to the half-turn boundary or wrapping */
+            uint64_t raw = (uint64_t)x % m;
+            if (i % 3u == 0u) {
+                raw = (prev + m / 2u + (uint64_t)(x & 3u) - 1u) % m;
+            }
+            want = (i == 1u) ? ref_delta(raw, zero, m) : want + ref_delta(raw, prev, m);
+            fja_hal_encoder_t r = rd((uint32_t)raw, i);
+            assert_true(fja_enc_step(&e, &r, 3u));
+            if (fja_enc_count(&e) != want) {
+                fail_msg("modulus %llu step %u: count %lld, want %lld", (unsigned long long)m,
+                         (unsigned)i, (long long)fja_enc_count(&e), (long long)want);
+            }
+            prev = raw;
+        }
+        fja_hal_encoder_t r = rd((uint32_t)(m - 1u), 2001u); /* the largest reading: taken */
+        assert_true(fja_enc_step(&e, &r, 3u));
+        if (m <= UINT32_MAX) {
+            r = rd((uint32_t)m, 2002u); /* the modulus itself: out of range */
+            assert_false(fja_enc_step(&e, &r, 3u));
+            assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_BAD_RANGE);
+        }
+    }
+}
+
 static void test_enc_a_step_of_half_the_modulus_is_taken_backwards(void **state)
 {
     (void)state;
@@ -268,6 +320,7 @@ int main(void)
         cmocka_unit_test(test_enc_init_leaves_the_instance_alone_on_error),
         cmocka_unit_test(test_enc_first_reading_is_taken_within_half_a_turn_of_zero),
         cmocka_unit_test(test_enc_unwraps_the_32_bit_counter_both_ways),
+        cmocka_unit_test(test_enc_unwrapping_matches_64_bit_arithmetic_for_any_modulus),
         cmocka_unit_test(test_enc_a_step_of_half_the_modulus_is_taken_backwards),
         cmocka_unit_test(test_enc_returning_to_a_count_returns_bit_for_bit_to_its_angle),
         cmocka_unit_test(test_enc_negative_direction_negates_the_angle),
