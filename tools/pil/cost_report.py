@@ -404,26 +404,23 @@ def pointer_targets(names, sources):
     names = set(names)
     members, escaping = {}, set()
     for path in sources:
-        if True:
-            if True:
-                with open(path, errors="replace") as f:
-                    text = re.sub(r"/\*.*?\*/|//[^\n]*", " ", f.read(), flags=re.S)
-                stored = []
-                for m in MEMBER_SET.finditer(text):
-                    for ident in IDENT.findall(m.group(2)):
-                        if ident in names:
-                            members.setdefault(m.group(1), set()).add(ident)
-                            stored.append((m.start(2), ident))
-                for m in re.finditer(r"\b(%s)\b" % "|".join(sorted(names)), text):
-                    after = text[m.end():m.end() + 40].lstrip()
-                    before = text[max(0, m.start() - 2):m.start()]
-                    # a call or a definition, a member's name, a pointer's
-                    # declarator (*name), or the function a member store names
-                    if after.startswith("(") or before.endswith((".", "->", "*")) or any(
-                            ident == m.group(1) and st <= m.start() <= st + 200
-                            for st, ident in stored):
-                        continue
-                    escaping.add(m.group(1))
+        with open(path, errors="replace") as f:
+            text = re.sub(r"/\*.*?\*/|//[^\n]*", " ", f.read(), flags=re.S)
+        stored = set()  # where a member store names a function
+        for m in MEMBER_SET.finditer(text):
+            for im in IDENT.finditer(m.group(2)):
+                if im.group(0) in names:
+                    members.setdefault(m.group(1), set()).add(im.group(0))
+                    stored.add(m.start(2) + im.start())
+        for m in re.finditer(r"\b(%s)\b" % "|".join(sorted(names)), text):
+            after = text[m.end():m.end() + 40].lstrip()
+            before = text[max(0, m.start() - 2):m.start()]
+            # a call or a definition, a member's name, a pointer's
+            # declarator (*name), or the function a member store names
+            if after.startswith("(") or before.endswith((".", "->", "*")) or \
+                    m.start() in stored:
+                continue
+            escaping.add(m.group(1))
     return members, escaping
 
 

@@ -23,12 +23,12 @@ ENTRY(Reset_Handler)
 /* The main stack, sized from its static bound (cost_report.py, checked by
  * build.arm_stack): the thread's deepest path, the boot's parameter load
  * (1744 B; the tick is not started yet, and a parameter save masks it),
- * with both CAN interrupts nested on it (360 B), is 2104 B.  The reserve
+ * with both CAN interrupts nested on it (368 B), is 2112 B.  The reserve
  * is that and a margin of 400 B (19 %), for a compiler or a change that
  * deepens a frame before the check is run.  The tick's path with both
- * CAN interrupts nested on it (852 B), on the idle loop's frames, stays
+ * CAN interrupts nested on it (860 B), on the idle loop's frames, stays
  * well below that. */
-FJA_STACK_SIZE = 2504;
+FJA_STACK_SIZE = 2512;
 
 MEMORY
 {
