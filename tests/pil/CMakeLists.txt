@@ -93,7 +93,8 @@ set_tests_properties(build.arm_cia402_tick_path PROPERTIES LABELS build TIMEOUT 
                      FIXTURES_REQUIRED fja_arm_images)
 add_test(NAME build.arm_cia402_stack
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
-          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405_cia402.elf --check-stack)
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405_cia402.elf --check-stack
+          --fit-only)
 set_tests_properties(build.arm_cia402_stack PROPERTIES LABELS build TIMEOUT 120
                      FIXTURES_REQUIRED fja_arm_images)
 # The indirect calls of that bound reach what the sources store in the member

@@ -305,8 +305,7 @@ static void test_board_cia402_hooks_run_in_the_board_tick(void **state)
     static fja_board_t board;
     const fja_board_cfg_t bc = {.cycles = fake_cycles, .budget_cycles = 1000u, .overrun_limit = 3u};
     assert_int_equal(fja_board_init(&board, &bc, &g_app, &g_b.hal), FJA_OK);
-    fja_board_set_step_hooks(&board, fja_board_cia402_before_step, fja_board_cia402_after_step,
-                             &g_b);
+    fja_board_set_step_hooks(&board, &fja_board_cia402_hooks, &g_b);
     (void)to_drive();
     const uint32_t t0 = fja_app_telemetry(&g_app)->ticks;
     fja_board_tick(&board, 0u);
@@ -315,14 +314,16 @@ static void test_board_cia402_hooks_run_in_the_board_tick(void **state)
     assert_int_equal(g_b.part.rpdos, 1u);
     assert_true(g_b.part.cycle_open); /* the next SYNC went out */
     /* a before_step that says no: the step is skipped, after_step still runs */
-    fja_board_set_step_hooks(&board, never_step, fja_board_cia402_after_step, &g_b);
+    static const fja_board_step_hooks_t never = {.before_step = never_step,
+                                                 .after_step = fja_board_cia402_after_step};
+    fja_board_set_step_hooks(&board, &never, &g_b);
     const uint32_t syncs = g_b.part.syncs;
     fja_board_tick(&board, 0u);
     assert_int_equal(fja_app_telemetry(&g_app)->ticks, t0 + 1u);
     assert_int_equal(board.ticks, 2u);
     assert_true(g_b.part.syncs >= syncs);
     /* without hooks the tick is the plain step */
-    fja_board_set_step_hooks(&board, NULL, NULL, NULL);
+    fja_board_set_step_hooks(&board, NULL, NULL);
     fja_board_tick(&board, 0u);
     assert_int_equal(fja_app_telemetry(&g_app)->ticks, t0 + 2u);
 }

@@ -563,6 +563,10 @@ def main():
                          "tick is masked in a parameter save and not started at boot) does "
                          "not fit in the stack the linker script reserves, or when the tick "
                          "interrupt's bound with its exception frame is over its target")
+    ap.add_argument("--fit-only", action="store_true",
+                    help="with --check-stack: exit 1 only when the stack does not fit; the "
+                         "tick interrupt's bound is printed against the board image's target "
+                         "but not enforced (an image with other targets: the CiA 402 image)")
     ap.add_argument("--assume-member", metavar="MEMBER:BYTES",
                     help="with --check-stack: assume a function of a BYTES frame stored in "
                          "the function-pointer member MEMBER (a deeper path the check must "
@@ -588,7 +592,7 @@ def main():
             thread, can, thread + can, stack_reserved, "fits" if fits else "DOES NOT FIT"))
         print("tick interrupt %d B with its frame, target %d B: %s" % (
             tick, TARGETS["isr_stack"], verdict(tick, TARGETS["isr_stack"])))
-        return 0 if fits and tick <= TARGETS["isr_stack"] else 1
+        return 0 if fits and (a.fit_only or tick <= TARGETS["isr_stack"]) else 1
     if a.check_tick_path:
         return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
     worst, cyc_max = report_ticks(a.qemu, a.tools, a.board_image, a.ticks, a.profile)

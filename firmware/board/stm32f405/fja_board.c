@@ -65,21 +65,20 @@ int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, c
     return FJA_OK;
 }
 
-void fja_board_set_step_hooks(fja_board_t *b, bool (*before_step)(void *arg),
-                              void (*after_step)(void *arg), void *arg)
+void fja_board_set_step_hooks(fja_board_t *b, const fja_board_step_hooks_t *hooks, void *arg)
 {
-    b->before_step = before_step;
-    b->after_step = after_step;
+    b->hooks = hooks;
     b->step_arg = arg;
 }
 
 void fja_board_tick(fja_board_t *b, uint32_t t_entry)
 {
-    if (b->before_step == NULL || b->before_step(b->step_arg)) {
+    const fja_board_step_hooks_t *h = b->hooks;
+    if (h == NULL || h->before_step == NULL || h->before_step(b->step_arg)) {
         fja_app_step(b->app, &b->hal);
     }
-    if (b->after_step != NULL) {
-        b->after_step(b->step_arg);
+    if (h != NULL && h->after_step != NULL) {
+        h->after_step(b->step_arg);
     }
 
     const uint32_t d = b->cfg.cycles(b->cfg.cycles_arg) - t_entry; /* modulo 2^32 */

@@ -25,7 +25,8 @@
  * latch: a board that misses its deadlines is not fit to drive a person's
  * joint.
  *
- * Step hooks (fja_board_set_step_hooks, optional): a board whose sensing
+ * Step hooks (fja_board_set_step_hooks, optional; a constant table, as the
+ * HAL's parts are): a board whose sensing
  * and actuation is a CAN exchange (the CiA 402 image, fja_board_cia402.h)
  * runs its part of the exchange inside the tick, on its measured time:
  * before_step ahead of fja_app_step (returning false skips the step, the
@@ -57,6 +58,12 @@ typedef struct {
     uint16_t overrun_limit; /**< misses within ~1 s that latch the fault, >= 1 */
 } fja_board_cfg_t;
 
+/** The step hooks; either may be NULL. */
+typedef struct fja_board_step_hooks {
+    bool (*before_step)(void *arg); /**< ahead of the step; false: no step */
+    void (*after_step)(void *arg);  /**< behind the step */
+} fja_board_step_hooks_t;
+
 typedef struct {
     fja_board_cfg_t cfg;
     fja_app_t *app;
@@ -66,10 +73,9 @@ typedef struct {
     uint32_t score;
     uint32_t overruns; /**< missed deadlines since init */
     uint32_t ticks;
-    uint32_t last_cycles;           /**< duration of the last tick */
-    uint32_t max_cycles;            /**< longest tick since init */
-    bool (*before_step)(void *arg); /**< NULL, or ahead of the step; false: no step */
-    void (*after_step)(void *arg);  /**< NULL, or behind the step */
+    uint32_t last_cycles;                /**< duration of the last tick */
+    uint32_t max_cycles;                 /**< longest tick since init */
+    const fja_board_step_hooks_t *hooks; /**< NULL, or the step hooks (see above) */
     void *step_arg;
 } fja_board_t;
 
@@ -77,10 +83,9 @@ typedef struct {
  *  Returns 0 or FJA_ERR_HAL_ARG. */
 int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, const fja_hal_t *hw);
 
-/** Set (or clear, with NULLs) the step hooks of an initialised board (see above);
- *  call before the tick interrupt is enabled. */
-void fja_board_set_step_hooks(fja_board_t *b, bool (*before_step)(void *arg),
-                              void (*after_step)(void *arg), void *arg);
+/** Set (or clear, with NULL) the step hooks of an initialised board (see above);
+ *  call before the tick interrupt is enabled.  hooks must outlive the board. */
+void fja_board_set_step_hooks(fja_board_t *b, const fja_board_step_hooks_t *hooks, void *arg);
 
 /** One tick (interrupt context); t_entry is cfg.cycles() read at interrupt entry. */
 void fja_board_tick(fja_board_t *b, uint32_t t_entry);

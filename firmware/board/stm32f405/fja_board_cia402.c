@@ -165,6 +165,11 @@ void fja_board_cia402_after_step(void *arg)
     next_sync(b);
 }
 
+const fja_board_step_hooks_t fja_board_cia402_hooks = {
+    .before_step = fja_board_cia402_before_step,
+    .after_step = fja_board_cia402_after_step,
+};
+
 fja_hal_cia402_phase_t fja_board_cia402_service(fja_board_cia402_t *b, uint32_t elapsed_ms)
 {
     fja_board_cia402_take_frames(b);

@@ -49,6 +49,7 @@
 #include <stdint.h>
 
 #include "fja_app.h"
+#include "fja_board.h"
 #include "fja_can_ring.h"
 #include "fja_hal.h"
 #include "fja_hal_cia402.h"
@@ -119,6 +120,9 @@ bool fja_board_cia402_before_step(void *arg);
  * the next cycle while RUNNING.  Interrupt context (the tick).
  */
 void fja_board_cia402_after_step(void *arg);
+
+/** The two above as the board's step hooks (fja_board_set_step_hooks). */
+extern const fja_board_step_hooks_t fja_board_cia402_hooks;
 
 /**
  * Outside the ticks (the PIL's start-up exchanges): take the frames,

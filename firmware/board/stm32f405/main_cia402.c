@@ -167,8 +167,7 @@ int main(void)
     fja_board_cia402_attach(&drive, &app);
 
     fja_board_bind_tick(&board, &app, &drive.hal, true);
-    fja_board_set_step_hooks(&board, fja_board_cia402_before_step, fja_board_cia402_after_step,
-                             &drive);
+    fja_board_set_step_hooks(&board, &fja_board_cia402_hooks, &drive);
     fja_app_params_status(&app, &board.hal, (int)boot); /* FAULT frame when on defaults */
     const int prc = store.flash.api != NULL ? fja_app_attach_params(&app, &store, &staged) : FJA_OK;
     if (prc != FJA_OK) {

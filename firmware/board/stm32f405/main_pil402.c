@@ -91,8 +91,7 @@ static void start(void)
     }
     fja_board_cia402_attach(&drive, &app);
     fja_board_bind_tick(&board, &app, &drive.hal, true);
-    fja_board_set_step_hooks(&board, fja_board_cia402_before_step, fja_board_cia402_after_step,
-                             &drive);
+    fja_board_set_step_hooks(&board, &fja_board_cia402_hooks, &drive);
     (void)fja_board_cia402_start(&drive); /* a refused send shows as phase FAILED */
 }
 
