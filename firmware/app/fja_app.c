@@ -63,6 +63,28 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
         .disagree_hz = 1.0f,
         .activity_rel = 1.5f,
     };
+    cfg->joint_class = (uint8_t)FJA_JOINT_GROUNDED; /* fja_ctrl_cfg_default's design */
+}
+
+int fja_app_cfg_set_class(fja_app_cfg_t *cfg, unsigned joint_class)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    fja_ctrl_cfg_t ctrl;
+    const int err = fja_ctrl_cfg_default_class(&ctrl, joint_class);
+    if (err != FJA_OK) {
+        return err;
+    }
+    /* A fine joint encoder's steps need no filtering beyond the shared
+     * design's: every class keeps it (docs/controller.md, "A design per
+     * joint"). */
+    if (cfg->joint_enc.counts_per_rev >= FJA_JOINT_CLASS_FINE_COUNTS) {
+        fja_ctrl_cfg_default(&ctrl);
+    }
+    cfg->ctrl.design = ctrl.design;
+    cfg->joint_class = (uint8_t)joint_class;
+    return FJA_OK;
 }
 
 /* ---- init ------------------------------------------------------------------ */
@@ -78,7 +100,8 @@ static int check_app_fields(const fja_app_cfg_t *cfg)
         return err;
     }
     if (cfg->can_node_id < 1u || cfg->can_node_id > FJA_CAN_NODE_MAX || cfg->stale_ticks < 1u ||
-        cfg->deadline_miss_limit > 32u || cfg->arm_window_ticks < 1u) {
+        cfg->deadline_miss_limit > 32u || cfg->arm_window_ticks < 1u ||
+        cfg->joint_class >= (uint8_t)FJA_JOINT_CLASS_COUNT) {
         return FJA_ERR_RANGE;
     }
     err = fja_app_check_joint_cal(cfg);

@@ -254,6 +254,10 @@ typedef struct {
     bool state_reply;            /**< answer each accepted SET_TORQUE / SET_IMPEDANCE with STATE
                                       at the end of the tick (one frame when state_div is due too) */
     fja_sensor_mon_cfg_t sensor_mon; /**< the encoders against the model (fja_sensor_mon.h) */
+    uint8_t joint_class;             /**< the joint the actuator is mounted on, fja_joint_class_t
+                                          (fja_defaults.h): 0 grounded bench (the default), 1 ankle,
+                                          2 knee, 3 hip; < FJA_JOINT_CLASS_COUNT.  It names the class
+                                          whose design ctrl.design holds (fja_app_cfg_set_class) */
 } fja_app_cfg_t;
 
 /* Fault causes: fja_fault_t, the table of firmware/control/fja_fault.h
@@ -283,6 +287,22 @@ enum {
  * controller from fja_ctrl_cfg_default().
  */
 void fja_app_cfg_default(fja_app_cfg_t *cfg);
+
+/** Joint-encoder counts per revolution from which every class keeps the
+ * shared default design (2^18: the 19-bit reference configuration and finer). */
+#define FJA_JOINT_CLASS_FINE_COUNTS 262144.0f
+
+/**
+ * Mount cfg on joint class joint_class (fja_joint_class_t): set
+ * cfg->joint_class and replace cfg->ctrl.design by that class's default
+ * design (fja_ctrl_cfg_default_class) for the 14-bit class of joint encoder;
+ * with cfg->joint_enc.counts_per_rev >= FJA_JOINT_CLASS_FINE_COUNTS by the
+ * shared default design (fja_ctrl_cfg_default), whose 19-bit figures need no
+ * more filtering.  Set the joint encoder first.  Every other member is kept.  Returns
+ * FJA_OK, FJA_ERR_NULL, or FJA_ERR_RANGE for a class >= FJA_JOINT_CLASS_COUNT
+ * (cfg unchanged).  Thread context, before fja_app_init.
+ */
+int fja_app_cfg_set_class(fja_app_cfg_t *cfg, unsigned joint_class);
 
 /** A command, from CAN or from the simulator; the one entry both use. */
 typedef enum {

@@ -325,7 +325,8 @@ int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size
 
 _Static_assert(FJA_PARAMS_V1_COUNT <= FJA_PARAMS_V2_COUNT &&
                    FJA_PARAMS_V2_COUNT <= FJA_PARAMS_V3_COUNT &&
-                   FJA_PARAMS_V3_COUNT <= FJA_PARAMS_COUNT,
+                   FJA_PARAMS_V3_COUNT <= FJA_PARAMS_V4_COUNT &&
+                   FJA_PARAMS_V4_COUNT <= FJA_PARAMS_COUNT,
                "each older version is a prefix");
 
 /* The decode proper, straight into *cfg: on error *cfg holds a partial
@@ -341,6 +342,8 @@ static int decode_into(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint3
     size_t count;
     if (version == (int)FJA_PARAMS_VERSION) {
         count = FJA_PARAMS_COUNT;
+    } else if (version == 4) {
+        count = FJA_PARAMS_V4_COUNT;
     } else if (version == 3) {
         count = FJA_PARAMS_V3_COUNT;
     } else if (version == 2) {

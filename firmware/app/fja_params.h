@@ -57,9 +57,12 @@ extern "C" {
 #endif
 
 #define FJA_PARAMS_MAGIC   0x50414A46u
-#define FJA_PARAMS_VERSION 4u
+#define FJA_PARAMS_VERSION 5u
 #define FJA_PARAMS_HEADER  16u
-#define FJA_PARAMS_COUNT   78u
+#define FJA_PARAMS_COUNT   79u
+/** Version 4 records (before the joint class) held the first 78; they are
+ * still read, the class the grounded bench (the default). */
+#define FJA_PARAMS_V4_COUNT 78u
 /** Version 3 records (before STATE's rate and reply option and the
  * sensor-consistency bounds, sensor_mon.*) held the first 69; they are
  * still read, STATE off and the bounds at their defaults. */

@@ -8,7 +8,7 @@
  * fja_app_cfg_t member.  fja_params.c builds the record from it, the host
  * tool fja_can its parameter names.  Append only, and bump
  * FJA_PARAMS_VERSION.  Version 3 ended at ctrl.design.current_tau_s;
- * version 4 adds the sensor_mon.* bounds.
+ * version 4 adds the sensor_mon.* bounds, version 5 the joint class.
  */
 #ifndef FJA_PARAMS_TABLE_H
 #define FJA_PARAMS_TABLE_H
@@ -82,6 +82,7 @@
     X(F32, sensor_mon.disagree_nm)                    \
     X(F32, sensor_mon.disagree_rel)                   \
     X(F32, sensor_mon.disagree_hz)                    \
-    X(F32, sensor_mon.activity_rel) /* version 4 */
+    X(F32, sensor_mon.activity_rel) /* version 4 */   \
+    X(U8, joint_class)              /* version 5 */
 
 #endif /* FJA_PARAMS_TABLE_H */

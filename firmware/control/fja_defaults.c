@@ -4,6 +4,8 @@
  */
 #include "fja_defaults.h"
 
+#include <stddef.h>
+
 void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
 {
     *cfg = (fja_ctrl_cfg_t){
@@ -56,4 +58,43 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
         .velocity_filter_hz = 20.0f,
         .joint_fuse_hz = 0.0f,
     };
+}
+
+/* The joint-angle path of each class (fja_design_cfg_t's ph_* members), as
+ * `fja_design --choose-classes` chose it: over its stated grid, the design
+ * with the least P1 / P4 command noise whose P3 cases of the class meet the
+ * class's targets (docs/controller.md, "A design per joint"). */
+typedef struct {
+    uint8_t order;
+    uint8_t taps;
+    float hz;
+    float zeta;
+    uint8_t extra_poles;
+    float extra_hz;
+} ph_path_t;
+
+static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
+    [FJA_JOINT_GROUNDED] = {3u, 7u, 54.0f, 1.0f, 1u, 150.0f}, /* the shared default */
+    [FJA_JOINT_ANKLE] = {3u, 8u, 80.0f, 1.0f, 1u, 60.0f},
+    [FJA_JOINT_KNEE] = {3u, 8u, 22.0f, 1.0f, 2u, 45.0f},
+    [FJA_JOINT_HIP] = {2u, 8u, 20.0f, 1.0f, 2u, 45.0f},
+};
+
+int fja_ctrl_cfg_default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class)
+{
+    if (cfg == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if (joint_class >= (unsigned)FJA_JOINT_CLASS_COUNT) {
+        return FJA_ERR_RANGE;
+    }
+    fja_ctrl_cfg_default(cfg);
+    const ph_path_t *ph = &k_class_ph[joint_class];
+    cfg->design.ph_order = ph->order;
+    cfg->design.ph_taps = ph->taps;
+    cfg->design.ph_hz = ph->hz;
+    cfg->design.ph_zeta = ph->zeta;
+    cfg->design.ph_extra_poles = ph->extra_poles;
+    cfg->design.ph_extra_hz = ph->extra_hz;
+    return FJA_OK;
 }

@@ -13,8 +13,33 @@
 extern "C" {
 #endif
 
-/** Fill cfg with the reference actuator and the default tuning. */
+/**
+ * The joint an actuator is mounted on (fja_app_cfg_t.joint_class, the
+ * stored parameter joint_class).  Each class has its own default design:
+ * the heavier the joint the more the joint-angle path of P_R may filter the
+ * joint encoder's steps before the lag shows (docs/controller.md, "A design
+ * per joint").
+ */
+typedef enum {
+    FJA_JOINT_GROUNDED = 0, /**< a grounded test bench: the shared default design */
+    FJA_JOINT_ANKLE = 1,    /**< an ankle: the lightest joint */
+    FJA_JOINT_KNEE = 2,     /**< a knee */
+    FJA_JOINT_HIP = 3,      /**< a hip: the whole leg swings from it */
+    FJA_JOINT_CLASS_COUNT = 4
+} fja_joint_class_t;
+
+/** Fill cfg with the reference actuator and the default tuning (the grounded bench's). */
 void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg);
+
+/**
+ * Fill cfg with the reference actuator and joint class joint_class's default
+ * design: fja_ctrl_cfg_default with that class's joint-angle path
+ * (ctrl.design.ph_*), chosen by the design tool (tools/design,
+ * `fja_design --choose-classes`).  Returns FJA_OK, or FJA_ERR_RANGE for a
+ * class >= FJA_JOINT_CLASS_COUNT (cfg unchanged), FJA_ERR_NULL for a NULL cfg.  Thread context;
+ * bounded.
+ */
+int fja_ctrl_cfg_default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class);
 
 #ifdef __cplusplus
 }

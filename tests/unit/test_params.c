@@ -18,6 +18,7 @@
 #include <cmocka.h>
 
 #include "fja_can_proto.h"
+#include "fja_defaults.h"
 #include "fja_flash_model.h"
 #include "fja_hal_fake.h"
 #include "fja_params.h"
@@ -174,6 +175,44 @@ static void test_params_state_options_are_stored_and_version_3_records_migrate(v
     v3[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
     v3[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
     assert_int_equal(fja_params_decode(v3, sizeof v3, &d, &seq), FJA_ERR_PARAMS_FORMAT);
+}
+
+/* Version 5 adds the joint class: stored with its design, a version-4 record
+ * boots as the grounded bench, and a class beyond the hip is refused. */
+static void test_params_joint_class_is_stored_and_version_4_records_migrate(void **state)
+{
+    (void)state;
+    fja_app_cfg_t c = calibrated(-5);
+    assert_int_equal(fja_app_cfg_set_class(&c, FJA_JOINT_HIP), FJA_OK);
+    fja_ctrl_cfg_t hip;
+    assert_int_equal(fja_ctrl_cfg_default_class(&hip, FJA_JOINT_HIP), FJA_OK);
+    uint8_t rec[FJA_PARAMS_RECORD];
+    assert_int_equal(fja_params_encode(&c, 6u, rec, sizeof rec), (int)FJA_PARAMS_RECORD);
+    fja_app_cfg_t d;
+    uint32_t seq = 0u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    assert_int_equal(d.joint_class, FJA_JOINT_HIP);
+    assert_int_equal(d.ctrl.design.ph_order, hip.design.ph_order);
+    assert_true(d.ctrl.design.ph_hz == hip.design.ph_hz);
+    assert_int_equal(d.joint_enc.zero_counts, -5);
+    uint8_t v4[FJA_PARAMS_HEADER + 4u * FJA_PARAMS_V4_COUNT];
+    as_older_version(rec, 4u, FJA_PARAMS_V4_COUNT, v4);
+    assert_int_equal(fja_params_decode(v4, sizeof v4, &d, &seq), FJA_OK);
+    assert_int_equal(d.joint_class, FJA_JOINT_GROUNDED);
+    assert_true(d.ctrl.design.ph_hz == hip.design.ph_hz); /* the design as stored */
+    /* a version-4 header with version 5's length */
+    v4[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
+    v4[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
+    assert_int_equal(fja_params_decode(v4, sizeof v4, &d, &seq), FJA_ERR_PARAMS_FORMAT);
+    /* no class beyond the hip: refused by the record and by the setter */
+    c.joint_class = (uint8_t)FJA_JOINT_CLASS_COUNT;
+    (void)fja_params_encode(&c, 7u, rec, sizeof rec);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+    assert_int_equal(seq, 6u);
+    fja_app_cfg_t e = calibrated(-5);
+    const fja_app_cfg_t before = e;
+    assert_int_equal(fja_app_cfg_set_class(&e, FJA_JOINT_CLASS_COUNT), FJA_ERR_RANGE);
+    assert_memory_equal(&e, &before, sizeof e);
 }
 
 static void test_params_version_1_records_migrate_and_unknown_versions_are_refused(void **state)
@@ -782,6 +821,7 @@ int main(void)
         T(test_params_version_1_records_migrate_and_unknown_versions_are_refused),
         T(test_params_current_tau_is_stored_and_version_2_records_migrate),
         T(test_params_state_options_are_stored_and_version_3_records_migrate),
+        T(test_params_joint_class_is_stored_and_version_4_records_migrate),
         T(test_params_decode_refuses_every_single_bit_flip),
         T(test_params_decode_refuses_a_valid_record_of_bad_values),
         T(test_params_boot_loads_the_newest_of_two_pages),
