@@ -7,6 +7,8 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "fja_defaults.h"
+
 static void override_f(float *dst, double v)
 {
     if (!isnan(v)) {
@@ -29,6 +31,12 @@ static bool override_u8(uint8_t *dst, double v)
 }
 
 _Static_assert(FJA_CAL_HARMONICS == SIM_PLANT_ENC_HARMONICS, "one harmonic count");
+_Static_assert((int)SIM_CLASS_GROUNDED == (int)FJA_JOINT_GROUNDED &&
+                   (int)SIM_CLASS_ANKLE == (int)FJA_JOINT_ANKLE &&
+                   (int)SIM_CLASS_KNEE == (int)FJA_JOINT_KNEE &&
+                   (int)SIM_CLASS_HIP == (int)FJA_JOINT_HIP &&
+                   (int)SIM_CLASS_COUNT == (int)FJA_JOINT_CLASS_COUNT,
+               "the simulator's joint classes are the firmware's");
 
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
 {
@@ -36,6 +44,11 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     cfg->motor_enc.counts_per_rev = (float)prm->plant_motor_counts_per_rev;
     cfg->joint_enc.counts_per_rev = (float)prm->plant_joint_counts_per_rev;
     cfg->joint_enc.modulus = prm->plant_joint_counts_per_rev;
+    /* the class's firmware design (for this joint encoder), then the keys on top */
+    if (prm->class_designs != 0u && (unsigned)prm->design_class < SIM_CLASS_COUNT &&
+        fja_app_cfg_set_class(cfg, (unsigned)prm->design_class) != FJA_OK) {
+        return FJA_ERR_RANGE;
+    }
     fja_design_cfg_t *d = &cfg->ctrl.design;
     override_f(&d->inertia_kgm2, prm->ctrl_inertia_kgm2);
     override_f(&d->damping_nms_rad, prm->ctrl_damping_nms_rad);

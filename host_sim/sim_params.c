@@ -232,6 +232,9 @@ static const param_desc_t k_params[] = {
     OPT(ctrl_current_tau_s, 0.0, 0.01, false, "s",
         "current-loop time constant declared in the configuration (0: ideal; the plant's is "
         "plant_current_tau_s)"),
+    U32(class_designs, 0.0, 1.0, "0/1",
+        "1: each joint class runs the firmware's design for it (joint_class), then the ctrl_* "
+        "and <class>_ctrl_* keys; 0: every class starts from the shared default design"),
 };
 
 #define N_PARAMS (sizeof k_params / sizeof k_params[0])
@@ -393,6 +396,7 @@ void sim_params_default(sim_params_t *p)
         .ctrl_blend_s = NAN,
         .ctrl_joint_fuse_hz = NAN,
         .ctrl_current_tau_s = NAN,
+        .class_designs = 1u,
     };
     whole_leg_male(&p->human_hip_m_inertia_kgm2, &p->human_hip_m_mgl_nm);
     p->design_class = SIM_CLASS_COUNT;

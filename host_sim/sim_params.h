@@ -43,12 +43,18 @@
  *   p1_ .. p6_   protocol settings (docs/protocols.md values by default)
  *   ctrl_*       overrides of the firmware's default controller design
  *                (fja_ctrl_cfg_default); "unset" keeps the firmware value
+ *   class_designs  1 (the default): each joint class's runs start from the
+ *                firmware's design for that class (fja_ctrl_cfg_default_class,
+ *                the firmware's joint_class parameter); 0: every class
+ *                starts from the shared default design (fja_ctrl_cfg_default)
  *   <class>_ctrl_*  the design of one joint class (grounded, ankle, knee,
  *                hip): e.g. ankle_ctrl_ph_taps overrides ctrl_ph_taps for
  *                the runs of the ankle class; "unset" (the default) keeps
- *                the shared ctrl_* value, so every class runs the shared
- *                design until its own is given.  Every optional ctrl_* key
- *                has one such key per class (sim_params_for_class).
+ *                the shared ctrl_* value, and where that is unset too, the
+ *                class's firmware design (class_designs).  Every optional
+ *                ctrl_* key has one such key per class (sim_params_for_class).
+ *                A run outside any class (design_class SIM_CLASS_COUNT)
+ *                starts from the shared default design.
  *
  * Reference configurations (sim_params_set_reference, fja_sim --reference):
  * "default" is the reference actuator with the 14-bit joint encoder
@@ -240,6 +246,10 @@ typedef struct {
     double ctrl_blend_s;
     double ctrl_joint_fuse_hz;
     double ctrl_current_tau_s; /* declared current-loop lag; the plant's is plant_current_tau_s */
+    /* 1: each class's runs start from the firmware's design for that class
+     * (fja_ctrl_cfg_default_class); 0: every class from the shared default
+     * (fja_ctrl_cfg_default).  The ctrl_* and <class>_ctrl_* keys apply on top. */
+    uint32_t class_designs;
     /* per-class design: class_ctrl[class][slot] overrides the slot-th
      * optional ctrl_* key (table order) for that class; NAN = shared */
     double class_ctrl[SIM_CLASS_COUNT][SIM_PARAMS_CTRL_SLOTS];
