@@ -23,6 +23,6 @@ target_include_directories(fja_design_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_design_model PUBLIC Eigen3::Eigen fja_sim_core fja_control)
 fja_cxx_warnings(fja_design_model)
 
-add_executable(fja_design fja_design_main.cpp)
+add_executable(fja_design fja_design_main.cpp fja_design_classes.cpp)
 target_link_libraries(fja_design PRIVATE fja_design_model)
 fja_cxx_warnings(fja_design)

@@ -3,7 +3,8 @@
  * fja_design_main.cpp - the design report (README.md in this folder).
  *
  *   fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json]
- *              [--sweep N] [--responses] [--help]
+ *              [--sweep N] [--responses] [--class NAME] [--choose-classes]
+ *              [--help]
  *
  * Exit status: 0 every case stable and (17) holds; 3 every case stable but
  * (17) fails for one at least (stability then rests on the exact test
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "fja_design_analysis.hpp"
+#include "fja_design_classes.hpp"
 #include "fja_design_model.hpp"
 
 extern "C" {
@@ -37,6 +39,8 @@ struct Args {
     sim_params_t prm;
     bool json = false;
     bool responses = false;
+    bool choose_classes = false;
+    int design_class = -1; /* --class: SIM_CLASS_*, -1 the shared design */
     int sweep = 13;
 };
 
@@ -44,7 +48,7 @@ void usage(FILE *out)
 {
     std::fputs(
         "usage: fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json] [--sweep N]\n"
-        "                  [--responses]\n"
+        "                  [--responses] [--class NAME] [--choose-classes]\n"
         "\n"
         "Design report of the torque controller for one parameter set (the simulator's\n"
         "file format: 'key = value' lines, '#' comments; `fja_sim --help` lists the keys).\n"
@@ -57,6 +61,12 @@ void usage(FILE *out)
         "  --sweep N      points of the I_H sweep (Fig. 5), default 13, 0 to skip\n"
         "  --responses    instead of the report: CSV reference responses of the filters\n"
         "                 (filter,f_hz,re,im for pr, ph, q, and q_pn_inv = Q P_n^-1), 0..500 Hz\n"
+        "  --class NAME   analyse joint class NAME's design (grounded, ankle, knee, hip: the\n"
+        "                 firmware's design for it, then the ctrl_* and NAME_ctrl_* keys)\n"
+        "  --choose-classes  instead of the report: run the simulator's P1, P3 and P4 on a\n"
+        "                 grid of joint-angle paths and print, per class, the design that\n"
+        "                 meets the class's targets with the least command noise and the\n"
+        "                 frontier of noise against lag (README.md; minutes of one core)\n"
         "\n"
         "exit: 0 stable and (17) holds for every case; 3 stable but (17) fails somewhere;\n"
         "4 a case is unstable; 1 no design; 2 usage error (unknown option, missing or bad\n"
@@ -95,6 +105,25 @@ int parse(int argc, char **argv, Args &a)
         }
         if (s == "--responses") {
             a.responses = true;
+            continue;
+        }
+        if (s == "--choose-classes") {
+            a.choose_classes = true;
+            continue;
+        }
+        if (s == "--class") {
+            a.design_class = -2;
+            for (int c = 0; c < (int)SIM_CLASS_COUNT; ++c) {
+                if (i + 1 < argc &&
+                    std::strcmp(argv[i + 1], sim_joint_class_name((sim_joint_class_t)c)) == 0) {
+                    a.design_class = c;
+                }
+            }
+            if (a.design_class < 0) {
+                std::fprintf(stderr, "fja_design: --class takes grounded, ankle, knee or hip\n");
+                return 2;
+            }
+            ++i;
             continue;
         }
         const bool has_next = i + 1 < argc;
@@ -222,6 +251,92 @@ std::string filter_json(const fjad::Zoh2 &m, const fjad::ZlFilter &f, double T)
     return o.str();
 }
 
+std::string point_json(const fjad::ClassPoint &p)
+{
+    std::ostringstream o;
+    o << "{\"ph_order\": " << num(p.ph_order) << ", \"ph_taps\": " << num(p.ph_taps)
+      << ", \"ph_hz\": " << num(p.ph_hz) << ", \"ph_extra_poles\": " << num(p.ph_extra_poles)
+      << ", \"ph_extra_hz\": " << num(p.ph_extra_hz) << ", \"ran\": " << (p.ran ? "true" : "false")
+      << ", \"fault\": " << (p.fault ? "true" : "false")
+      << ", \"p1_cmd_rms\": " << num(p.p1_cmd_rms) << ", \"p1_clip_frac\": " << num(p.p1_clip)
+      << ", \"p4_cmd_rms_full\": " << num(p.p4_cmd_rms)
+      << ", \"p4_clip_frac_full\": " << num(p.p4_clip) << ", \"p4_ratio\": " << num(p.p4_ratio)
+      << ", \"a1\": " << num(p.a1) << ", \"a2\": " << num(p.a2) << ", \"a3\": " << num(p.a3)
+      << ", \"a2_worst\": " << num(p.a2_worst) << ", \"a3_worst\": " << num(p.a3_worst)
+      << ", \"noise\": " << num(p.noise()) << ", \"cases\": {";
+    const char *names[4] = {"ankle_f", "knee_f", "knee_m", "hip_m"};
+    for (size_t k = 0; k < 4u; ++k) {
+        o << (k ? ", " : "") << "\"" << names[k]
+          << "\": {\"max_gain_db_8hz\": " << num(p.p3[k].gain_db)
+          << ", \"max_lag_deg_8hz\": " << num(p.p3[k].lag_deg)
+          << ", \"peak_db\": " << num(p.p3[k].peak_db) << "}";
+    }
+    o << "}}";
+    return o.str();
+}
+
+/* --choose-classes: 0 every class but the grounded bench has a design, 1 not. */
+int choose_classes(const sim_params_t &prm, bool json)
+{
+    std::vector<fjad::ClassPoint> grid = fjad::class_grid();
+    fjad::run_class_grid(&prm, grid, stderr);
+    bool all = true;
+    const sim_joint_class_t classes[3] = {SIM_CLASS_ANKLE, SIM_CLASS_KNEE, SIM_CLASS_HIP};
+    int chosen[3];
+    for (size_t k = 0; k < 3u; ++k) {
+        chosen[k] = fjad::choose_class(grid, classes[k]);
+    }
+    if (json) {
+        for (const fjad::ClassPoint &p : grid) {
+            std::printf("{\"tool\": \"fja_design\", \"mode\": \"choose_classes\", \"point\": %s}\n",
+                        point_json(p).c_str());
+        }
+    }
+    for (size_t k = 0; k < 3u; ++k) {
+        const sim_joint_class_t c = classes[k];
+        const int best = chosen[k];
+        const std::vector<size_t> front = fjad::class_frontier(grid, c);
+        all = all && best >= 0;
+        if (json) {
+            std::ostringstream o;
+            o << "{\"tool\": \"fja_design\", \"mode\": \"choose_classes\", \"class\": \""
+              << sim_joint_class_name(c) << "\", \"points\": " << grid.size()
+              << ", \"chosen\": " << (best >= 0 ? point_json(grid[(size_t)best]) : "null")
+              << ", \"frontier\": [";
+            for (size_t i = 0; i < front.size(); ++i) {
+                o << (i ? ", " : "") << "{\"noise\": " << num(grid[front[i]].noise())
+                  << ", \"lag_deg\": " << num(grid[front[i]].lag(c))
+                  << ", \"meets\": " << (grid[front[i]].meets(c) ? "true" : "false")
+                  << ", \"point\": " << point_json(grid[front[i]]) << "}";
+            }
+            o << "]}";
+            std::printf("%s\n", o.str().c_str());
+            continue;
+        }
+        std::printf("class %s: ", sim_joint_class_name(c));
+        if (best < 0) {
+            std::printf("no point of the %zu meets its targets\n", grid.size());
+        } else {
+            const fjad::ClassPoint &p = grid[(size_t)best];
+            std::printf("ph_order %g, ph_taps %g, ph_hz %g, ph_extra_poles %g, ph_extra_hz %g: "
+                        "P1 cmd_rms %.3f N m, P4 cmd_rms_full %.3f N m, lag %.2f deg\n",
+                        p.ph_order, p.ph_taps, p.ph_hz, p.ph_extra_poles, p.ph_extra_hz,
+                        p.p1_cmd_rms, p.p4_cmd_rms, p.lag(c));
+        }
+        std::printf("  frontier (noise N m, lag deg, meets the targets):\n");
+        for (size_t i : front) {
+            const fjad::ClassPoint &p = grid[i];
+            std::printf("    %7.3f %7.2f %s  (order %g, taps %g, %g Hz, %g poles at %g Hz)\n",
+                        p.noise(), p.lag(c), p.meets(c) ? "yes" : "no ", p.ph_order, p.ph_taps,
+                        p.ph_hz, p.ph_extra_poles, p.ph_extra_hz);
+        }
+    }
+    std::printf(json ? ""
+                     : "class grounded: the shared default design (a held joint's reading "
+                       "does not move)\n");
+    return all ? 0 : 1;
+}
+
 std::vector<cd> top(const std::vector<cd> &v, size_t n)
 {
     return std::vector<cd>(v.begin(), v.begin() + static_cast<long>(std::min(n, v.size())));
@@ -235,6 +350,10 @@ int main(int argc, char **argv)
     const int pr = parse(argc, argv, a);
     if (pr != 0)
         return pr == 1 ? 0 : 2;
+    if (a.choose_classes)
+        return choose_classes(a.prm, a.json);
+    if (a.design_class >= 0)
+        sim_params_for_class(&a.prm, (sim_joint_class_t)a.design_class, &a.prm);
 
     const fjad::Setup su = fjad::setup_from_params(a.prm);
     fja_design_t dev;

@@ -1,0 +1,237 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * fja_design_classes.cpp - a design per joint class (fja_design_classes.hpp).
+ *
+ * Each point of the grid is the shared default design (class_designs = 0)
+ * with the point's joint-angle path; the simulator's own protocol code
+ * (fja_sim_core) runs P1's full row, P4 and the four swinging cases of P3
+ * on it, so that the figures are those fja_sim prints for that design.
+ */
+#include "fja_design_classes.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "fja_err.h"
+#include "sim_params.h"
+#include "sim_protocols.h"
+}
+
+namespace fjad
+{
+namespace
+{
+
+/* The stated grid (README.md, "A design per joint class"). */
+const double k_orders[] = {2.0, 3.0};
+const double k_taps[] = {7.0, 8.0};
+const double k_hz[] = {10.0, 15.0, 18.0, 20.0, 22.0, 25.0, 30.0, 40.0, 54.0, 62.0, 70.0, 80.0};
+const double k_extra_poles[] = {1.0, 2.0};
+const double k_extra_hz[] = {45.0, 60.0, 80.0, 150.0};
+
+/* The swinging cases of P3, in this order in ClassPoint::p3. */
+const char *const k_cases[4] = {"ankle_f", "knee_f", "knee_m", "hip_m"};
+
+int set_num(sim_params_t *p, const char *key, double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return sim_params_set(p, key, buf, nullptr, 0u);
+}
+
+int point_params(const sim_params_t *base, const ClassPoint &pt, sim_params_t &prm)
+{
+    prm = *base;
+    if (sim_params_set(&prm, "class_designs", "0", nullptr, 0u) != FJA_OK ||
+        set_num(&prm, "ctrl_ph_order", pt.ph_order) != FJA_OK ||
+        set_num(&prm, "ctrl_ph_taps", pt.ph_taps) != FJA_OK ||
+        set_num(&prm, "ctrl_ph_hz", pt.ph_hz) != FJA_OK ||
+        set_num(&prm, "ctrl_ph_extra_poles", pt.ph_extra_poles) != FJA_OK ||
+        set_num(&prm, "ctrl_ph_extra_hz", pt.ph_extra_hz) != FJA_OK) {
+        return FJA_ERR_RANGE;
+    }
+    return FJA_OK;
+}
+
+int run_point(const sim_params_t *base, ClassPoint &pt)
+{
+    sim_params_t prm;
+    if (point_params(base, pt, prm) != FJA_OK) {
+        return FJA_ERR_RANGE;
+    }
+    static sim_p1_row_t p1; /* large; one run at a time */
+    int rc = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &p1);
+    if (rc != FJA_OK) {
+        return rc;
+    }
+    pt.p1_cmd_rms = p1.effort.cmd_rms_nm;
+    pt.p1_clip = p1.effort.clip_frac;
+    pt.a1 = p1.a1;
+    pt.a2 = p1.a2;
+    pt.a3 = p1.a3;
+    pt.a2_worst = p1.a2_worst;
+    pt.a3_worst = p1.a3_worst;
+    pt.floor_a3 = p1.floor_a3;
+    pt.floor_a3_worst = p1.floor_a3_worst;
+    bool fault = p1.health.fault != 0u;
+    static sim_p4_result_t p4; /* large; one run at a time */
+    rc = sim_p4_run_rows(&prm, &p4, nullptr);
+    if (rc != FJA_OK) {
+        return rc;
+    }
+    pt.p4_cmd_rms = p4.effort_full.cmd_rms_nm;
+    pt.p4_clip = p4.effort_full.clip_frac;
+    pt.p4_ratio = p4.rms_full / p4.rms_none;
+    fault = fault || p4.health_full.fault != 0u;
+    sim_case_t cases[SIM_P3_CASES];
+    const size_t n = sim_p3_cases(&prm, cases);
+    for (size_t k = 0; k < 4u; ++k) {
+        const sim_case_t *c = nullptr;
+        for (size_t i = 0; i < n; ++i) {
+            if (std::strcmp(cases[i].name, k_cases[k]) == 0) {
+                c = &cases[i];
+            }
+        }
+        static sim_p3_case_t out;
+        if (c == nullptr || sim_p3_run_case(&prm, c, &out) != FJA_OK) {
+            return FJA_ERR_RANGE;
+        }
+        pt.p3[k] = {out.max_gain_db_8hz, out.max_lag_deg_8hz, out.peak_db};
+        fault = fault || out.health.fault != 0u;
+    }
+    pt.fault = fault;
+    return FJA_OK;
+}
+
+/* The P3 cases of a class (indices into ClassPoint::p3). */
+std::vector<size_t> class_cases(sim_joint_class_t c)
+{
+    switch (c) {
+    case SIM_CLASS_ANKLE:
+        return {0u};
+    case SIM_CLASS_KNEE:
+        return {1u, 2u};
+    case SIM_CLASS_HIP:
+        return {3u};
+    default:
+        return {};
+    }
+}
+
+} // namespace
+
+double ClassPoint::noise() const
+{
+    return p1_cmd_rms > p4_cmd_rms ? p1_cmd_rms : p4_cmd_rms;
+}
+
+double ClassPoint::lag(sim_joint_class_t c) const
+{
+    double lag = 0.0;
+    for (size_t k : class_cases(c)) {
+        lag = p3[k].lag_deg > lag ? p3[k].lag_deg : lag;
+    }
+    return lag;
+}
+
+bool ClassPoint::meets(sim_joint_class_t c) const
+{
+    if (fault || !(p1_clip <= 0.0) || !(p4_clip <= 0.0) || !std::isfinite(noise())) {
+        return false;
+    }
+    /* The class's P3 targets: within 1 dB and 10 degrees to 8 Hz.  The knee's
+     * design also carries P1, P2, P4, P5 and P6 (docs/protocols.md), so its
+     * cases keep the grounded-like targets (0.5 dB, 5 degrees, peak 1 dB) and
+     * its P1 and P4 rows their targets. */
+    const bool knee = c == SIM_CLASS_KNEE;
+    for (size_t k : class_cases(c)) {
+        const double gain_db = knee ? 0.5 : 1.0, lag_deg = knee ? 5.0 : 10.0;
+        if (!(std::fabs(p3[k].gain_db) <= gain_db && p3[k].lag_deg <= lag_deg) ||
+            (knee && !(p3[k].peak_db <= 1.0))) {
+            return false;
+        }
+    }
+    if (knee) {
+        return p4_ratio <= 0.01 && std::fabs(a1) <= 1.3e-3 && std::fabs(a2) <= 1.5e-4 &&
+               std::fabs(a3) <= std::fabs(floor_a3) + 2e-5 && a2_worst <= 3e-4 &&
+               a3_worst <= floor_a3_worst + 5e-5;
+    }
+    return !class_cases(c).empty();
+}
+
+std::vector<ClassPoint> class_grid()
+{
+    std::vector<ClassPoint> g;
+    for (double o : k_orders)
+        for (double t : k_taps)
+            for (double hz : k_hz)
+                for (double ep : k_extra_poles)
+                    for (double ehz : k_extra_hz) {
+                        ClassPoint p;
+                        p.ph_order = o;
+                        p.ph_taps = t;
+                        p.ph_hz = hz;
+                        p.ph_extra_poles = ep;
+                        p.ph_extra_hz = ehz;
+                        g.push_back(p);
+                    }
+    return g;
+}
+
+int run_class_grid(const sim_params_t *base, std::vector<ClassPoint> &grid, FILE *progress)
+{
+    size_t i = 0u;
+    for (ClassPoint &p : grid) {
+        const int rc = run_point(base, p);
+        p.ran = rc == FJA_OK;
+        if (progress != nullptr && (++i % 40u == 0u || i == grid.size())) {
+            std::fprintf(progress, "fja_design: %zu of %zu design points\n", i, grid.size());
+        }
+    }
+    return FJA_OK;
+}
+
+int choose_class(const std::vector<ClassPoint> &grid, sim_joint_class_t c)
+{
+    int best = -1;
+    for (size_t i = 0; i < grid.size(); ++i) {
+        const ClassPoint &p = grid[i];
+        if (p.ran && p.meets(c) && (best < 0 || p.noise() < grid[(size_t)best].noise())) {
+            best = (int)i;
+        }
+    }
+    return best;
+}
+
+std::vector<size_t> class_frontier(const std::vector<ClassPoint> &grid, sim_joint_class_t c)
+{
+    /* Pareto set of (noise, lag): no other point has both less or equal,
+     * one of them less.  Points with a fault or at the current limit are
+     * left out: their figures are not a design's. */
+    std::vector<size_t> f;
+    for (size_t i = 0; i < grid.size(); ++i) {
+        const ClassPoint &p = grid[i];
+        if (!p.ran || p.fault || p.p1_clip > 0.0 || p.p4_clip > 0.0) {
+            continue;
+        }
+        bool dominated = false;
+        for (size_t j = 0; j < grid.size() && !dominated; ++j) {
+            const ClassPoint &q = grid[j];
+            if (j == i || !q.ran || q.fault || q.p1_clip > 0.0 || q.p4_clip > 0.0) {
+                continue;
+            }
+            dominated = q.noise() <= p.noise() && q.lag(c) <= p.lag(c) &&
+                        (q.noise() < p.noise() || q.lag(c) < p.lag(c));
+        }
+        if (!dominated) {
+            f.push_back(i);
+        }
+    }
+    return f;
+}
+
+} // namespace fjad

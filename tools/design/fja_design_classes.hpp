@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: Apache-2.0
+/*
+ * fja_design_classes.hpp - a design per joint class: a search over a stated
+ * grid of the joint-angle path of P_R (order, numerator taps, corner,
+ * roll-off poles and their corner), each point run through the simulator's
+ * protocol code (P1's full row, P4, P3's four swinging cases), and for each
+ * class the point that meets the class's targets with the least command
+ * noise (the larger of P1's cmd_rms and P4's cmd_rms_full).
+ *
+ * A class's targets (ClassPoint::meets): no fault and no tick at the
+ * current limit in P1 or P4; its P3 cases (ankle: ankle_f; knee: knee_f and
+ * knee_m; hip: hip_m) within 1 dB and 10 degrees up to 8 Hz.  The knee's
+ * design also runs P1, P2, P4, P5 and P6, so the knee keeps its cases
+ * within 0.5 dB, 5 degrees and a 1 dB peak, P4's ratio at most 1 %, and
+ * P1's means and worst phases within their targets.  The grid runs on the
+ * given configuration's joint encoder (the 14-bit reference by default): the
+ * designs are for that encoder's steps.  The grounded bench
+ * keeps the shared default: a held joint's reading does not move, so the
+ * joint-angle path carries none of the encoder's steps.
+ *
+ * Cost: about half a second of one core per point (384 points).
+ */
+#ifndef FJA_DESIGN_CLASSES_HPP
+#define FJA_DESIGN_CLASSES_HPP
+
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <vector>
+
+extern "C" {
+#include "sim_params.h"
+}
+
+namespace fjad
+{
+
+struct ClassCase {
+    double gain_db = NAN; /**< largest |gain| to 8 Hz */
+    double lag_deg = NAN; /**< largest lag to 8 Hz */
+    double peak_db = NAN;
+};
+
+struct ClassPoint {
+    /* the point: ctrl_ph_* keys */
+    double ph_order = 3.0, ph_taps = 7.0, ph_hz = 54.0, ph_extra_poles = 1.0, ph_extra_hz = 150.0;
+    /* its figures */
+    bool ran = false;
+    bool fault = false;
+    double p1_cmd_rms = NAN, p1_clip = NAN;
+    double a1 = NAN, a2 = NAN, a3 = NAN, a2_worst = NAN, a3_worst = NAN;
+    double floor_a3 = NAN, floor_a3_worst = NAN;
+    double p4_cmd_rms = NAN, p4_clip = NAN, p4_ratio = NAN;
+    ClassCase p3[4]; /**< ankle_f, knee_f, knee_m, hip_m */
+
+    /** The command noise: the larger of P1 cmd_rms and P4 cmd_rms_full, N m. */
+    double noise() const;
+    /** The class's lag: the largest of its P3 cases' lag to 8 Hz, degrees. */
+    double lag(sim_joint_class_t c) const;
+    /** Whether the point meets class c's targets (the header comment). */
+    bool meets(sim_joint_class_t c) const;
+};
+
+/** The stated grid (README.md). */
+std::vector<ClassPoint> class_grid();
+
+/** Run every point on base's plant; progress (may be NULL) gets a line now and then. */
+int run_class_grid(const sim_params_t *base, std::vector<ClassPoint> &grid, FILE *progress);
+
+/** Index of class c's chosen point (the least noise among the points that
+ * meet its targets), or -1 when none does. */
+int choose_class(const std::vector<ClassPoint> &grid, sim_joint_class_t c);
+
+/** Indices of the points on class c's frontier of noise against lag. */
+std::vector<size_t> class_frontier(const std::vector<ClassPoint> &grid, sim_joint_class_t c);
+
+} // namespace fjad
+
+#endif /* FJA_DESIGN_CLASSES_HPP */
