@@ -112,8 +112,7 @@ fja_protocol_test(test_p1 LABELS integration P1 TIMEOUT 600 SHARED
         test_p1_hires_start_phases_are_eighths_of_its_count
         test_p1_hires_encoder_floor_is_far_below_the_14bit_floor
         test_p1_hires_full_controller_meets_the_19bit_targets
-  SHORTFALL test_p1_full_controller_worst_phase_damping
-            test_p1_command_rms_is_at_most_3nm)
+  SHORTFALL test_p1_full_controller_worst_phase_damping)
 fja_protocol_test(test_p2 LABELS integration P2 TIMEOUT 300
   TESTS test_p2_slope_is_one
         test_p2_offset_is_within_the_half_count_floor
@@ -137,8 +136,7 @@ fja_protocol_test(test_p4 LABELS integration P4 TIMEOUT 300
         test_p4_every_class_design_is_run
         test_p4_hires_full_controller_removes_99_percent_of_the_torque
         test_p4_hires_command_rms_is_at_most_1_5nm
-  SHORTFALL test_p4_command_rms_is_at_most_3nm
-            test_p4_hires_command_rms_is_at_most_1_5nm)
+  SHORTFALL test_p4_hires_command_rms_is_at_most_1_5nm)
 fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
   TESTS test_p5_runs_are_the_revised_list
         test_p5_every_run_is_stable
@@ -176,6 +174,14 @@ fja_protocol_test(test_joint_taps LABELS integration P1 P3 P4 TIMEOUT 300 SHARED
 fja_protocol_test(test_joint_classes LABELS integration P1 P3 P4 TIMEOUT 600 SHARED
   TESTS test_joint_classes_default_designs_are_the_shared_one
         test_joint_classes_an_ankle_design_reaches_only_the_ankle)
+# The firmware's design per joint class against the class targets.
+fja_protocol_test(test_class_designs LABELS integration P1 P3 P4 TIMEOUT 600 SHARED
+  TESTS test_class_designs_knee_command_is_at_most_3nm
+        test_class_designs_knees_are_within_1db_and_10deg_to_8hz
+        test_class_designs_hip_command_is_at_most_3nm
+        test_class_designs_hip_is_within_1db_and_10deg_to_8hz
+        test_class_designs_ankle_command_is_below_the_shared_design
+        test_class_designs_each_class_runs_its_firmware_design)
 # declared current-loop time constant: P5's stability verdict on
 # a 2 ms current loop, declared and undeclared.
 fja_protocol_test(test_current_lag LABELS integration P5 TIMEOUT 300

@@ -7,7 +7,10 @@
  * .class_effort_full; JSON cmd_rms_by_class, cmd_rms_full_by_class).
  *
  * A class's design is the shared ctrl_* design with the class's overrides
- * (<class>_ctrl_* keys, sim_params_for_class).  The checks:
+ * (<class>_ctrl_* keys, sim_params_for_class).  These runs set
+ * class_designs = 0, so that every class starts from the shared default
+ * design rather than the firmware's design for it (test_class_designs.c
+ * checks those).  The checks:
  *   - with no override every class runs the shared design: each class's
  *     P1 effort is its own run and equals the full row's (the simulation is
  *     deterministic);
@@ -66,6 +69,7 @@ static int run_classes(void *buf)
     class_runs_t *r = buf;
     sim_params_t def;
     sim_params_default(&def);
+    def.class_designs = 0u; /* every class starts from the shared default design */
     sim_params_t ankle8 = def;
     sim_params_t shared8 = def;
     shared8.ctrl_ph_taps = 8.0;

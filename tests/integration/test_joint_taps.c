@@ -6,7 +6,8 @@
  * default (seven taps at 54 Hz), with six taps at 50 Hz (the joint path of
  * the earlier default) and with eight taps at 54 Hz (ctrl_ph_taps,
  * ctrl_ph_hz; ctrl.design.ph_taps and ph_hz in the stored record), each with
- * the default's declared 0.2 ms current loop.  The runs happen once, in the
+ * the default's declared 0.2 ms current loop, in every run (class_designs =
+ * 0: not the firmware's per-class designs).  The runs happen once, in the
  * group setup (a SHARED fixture).
  *
  * Measured: P1 cmd_rms 10.49 (six) -> 7.19 (seven) -> 5.10 N m (eight), P4
@@ -65,6 +66,7 @@ static int run_all(void *buf)
     taps_runs_t *r = buf;
     sim_params_t prm;
     sim_params_default(&prm);
+    prm.class_designs = 0u; /* the shared default design in every run */
     sim_params_t six = prm;
     six.ctrl_ph_taps = 6.0;
     six.ctrl_ph_hz = 50.0;

@@ -78,6 +78,8 @@ static int run_rows(void *buf)
     p1_runs_t *r = buf;
     sim_params_t prm;
     sim_params_default(&prm);
+    /* P1 runs with the knee class's design, as fja_sim's P1 does */
+    sim_params_for_class(&prm, SIM_CLASS_KNEE, &prm);
     sim_params_t fine = prm;
     fine.plant_joint_counts_per_rev = 16777216u;
     sim_params_t both_fine = fine;
@@ -173,8 +175,6 @@ static void test_p1_command_rms_is_at_most_3nm(void **state)
 {
     const sim_p1_row_t *r = full(state);
     EXPECT_LE("cmd_rms [N m]", r->effort.cmd_rms_nm, 3.0);
-    /* bound while short of the 3 N m target above */
-    BOUND_LE("cmd_rms [N m]", r->effort.cmd_rms_nm, 12.0);
     expect_done();
 }
 

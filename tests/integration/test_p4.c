@@ -84,8 +84,6 @@ static void test_p4_command_rms_is_at_most_3nm(void **state)
 {
     const sim_p4_result_t *r = result(state);
     EXPECT_LE("cmd_rms_full [N m]", r->effort_full.cmd_rms_nm, 3.0);
-    /* bound while short of the 3 N m target above */
-    BOUND_LE("cmd_rms_full [N m]", r->effort_full.cmd_rms_nm, 14.0);
     expect_done();
 }
 
