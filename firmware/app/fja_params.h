@@ -59,9 +59,10 @@ extern "C" {
 #define FJA_PARAMS_MAGIC   0x50414A46u
 #define FJA_PARAMS_VERSION 5u
 #define FJA_PARAMS_HEADER  16u
-#define FJA_PARAMS_COUNT   81u
-/** Version 4 records (before the oscillation check's bounds, osc_mon.*)
- * held the first 78; they are still read, the bounds at their defaults. */
+#define FJA_PARAMS_COUNT   82u
+/** Version 4 records (before the oscillation check's bounds, osc_mon.*,
+ * and the joint class) held the first 78; they are still read, the bounds
+ * at their defaults and the class the grounded bench (the default). */
 #define FJA_PARAMS_V4_COUNT 78u
 /** Version 3 records (before STATE's rate and reply option and the
  * sensor-consistency bounds, sensor_mon.*) held the first 69; they are
