@@ -4,6 +4,7 @@ import os
 import re
 import shutil
 import subprocess
+import warnings
 
 import pytest
 
@@ -156,8 +157,9 @@ def test_an_identification_result_loads_into_a_node(tmp_path):
                    capture_output=True, timeout=120)
     fja.fit(log, out, exe=fit_exe)
     text = out.read_text()
-    assert "ctrl_inertia_kgm2 = " in text
-    with pytest.warns(P.OldParamNameWarning):
+    assert "ctrl.design.inertia_kgm2 = " in text
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", P.OldParamNameWarning)  # the fit writes the CAN names
         want = P.read_file(out)
     assert set(want) == {"ctrl.design.inertia_kgm2", "ctrl.design.damping_nms_rad",
                          "ctrl.design.stiffness_nm_rad", "ctrl.design.current_tau_s"}
@@ -165,7 +167,8 @@ def test_an_identification_result_loads_into_a_node(tmp_path):
     with FakeJoint(channel, node=1) as fake, fja.Bus(channel, interface="virtual") as bus:
         j = bus.joint(1)
         j.wait_state(timeout_s=1.0)
-        with pytest.warns(P.OldParamNameWarning):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", P.OldParamNameWarning)
             j.params.load(out)
         for name, bits in want.items():
             assert fake.staged[P.by_name(name).index] == bits

@@ -13,7 +13,7 @@
 // N, K_t and the delay come from the log's comment lines when present,
 // else from the defaults of the reference actuator; the options override both.
 // The current-loop time constant T_i is fitted, unless --current-tau fixes it;
-// the parameter file declares it (ctrl_current_tau_s).
+// the parameter file declares it (ctrl.design.current_tau_s).
 // Exit status: 0 done, 1 the fit or a file failed, 2 bad arguments.
 #include <cstdlib>
 #include <cstring>
@@ -36,8 +36,8 @@ void usage(std::ostream &out)
            "Fits I th'' + C th' + F_c sgn(th') + d_0 + k (th - th_h) = N K_t i to a\n"
            "grounded-joint log, with i the command through the current loop\n"
            "T_i i' = u - i (T_i fitted; --current-tau S fixes it instead); prints each\n"
-           "parameter with its 95 % interval and writes a parameter file (ctrl_* keys,\n"
-           "ctrl_current_tau_s the current loop to declare) with --out.  A log with faulted rows\n"
+           "parameter with its 95 % interval and writes a parameter file (the firmware's\n"
+           "ctrl.design.* names, current_tau_s the loop to declare) with --out.  A log with faulted rows\n"
            "(fault column non-zero) is refused; --skip-faulted fits the rows before\n"
            "the first faulted one instead, with a warning.\n"
            "Exit status: 0 done; 1 the log or the fit failed (unreadable or malformed\n"

@@ -594,14 +594,15 @@ void write_params(std::ostream &out, const Result &r, const std::string &source)
     out << std::setprecision(9);
     out << "# fja_ident_fit: identified from " << source << " (" << r.rows
         << " regression rows); 95 % half-widths after each value\n";
-    out << "# controller design (fja_sim --params, the firmware's design inputs)\n";
-    out << "ctrl_inertia_kgm2 = " << r.value[I_M] << "  # +- " << r.ci95[I_M] << "\n";
-    out << "ctrl_damping_nms_rad = " << r.value[C_M] << "  # +- " << r.ci95[C_M] << "\n";
-    out << "ctrl_stiffness_nm_rad = " << r.value[K] << "  # +- " << r.ci95[K] << "\n";
-    out << "ctrl_current_tau_s = " << r.current_tau_s
+    out << "# controller design: the firmware's parameters (fja_node --params, fja_can params "
+           "load, fja_sim --params)\n";
+    out << "ctrl.design.inertia_kgm2 = " << r.value[I_M] << "  # +- " << r.ci95[I_M] << "\n";
+    out << "ctrl.design.damping_nms_rad = " << r.value[C_M] << "  # +- " << r.ci95[C_M] << "\n";
+    out << "ctrl.design.stiffness_nm_rad = " << r.value[K] << "  # +- " << r.ci95[K] << "\n";
+    out << "ctrl.design.current_tau_s = " << r.current_tau_s
         << (r.current_tau_fitted ? "  # fitted" : "  # given, not fitted") << "\n";
-    out << "# plant side (not used by the controller design; uncomment to simulate this "
-           "actuator)\n";
+    out << "# plant side, the simulator's plant_* keys (not firmware parameters; uncomment "
+           "to simulate this actuator)\n";
     out << "# plant_coulomb_nm = " << r.value[F_C] << "  # +- " << r.ci95[F_C] << "\n";
     out << "# plant_load_torque_nm = " << r.value[D_0] << "  # +- " << r.ci95[D_0] << "\n";
     out << "# plant_inertia_kgm2 = " << r.value[I_M] << "\n";

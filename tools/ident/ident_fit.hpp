@@ -129,7 +129,7 @@ Result fit(const Log &log, const Options &opt);
 void print_report(std::ostream &out, const Result &r, const Options &opt);
 
 // The parameter file (fja_sim --params): the controller keys (with
-// ctrl_current_tau_s, the current loop declared in the design), and the
+// ctrl.design.current_tau_s, the current loop declared in the design), and the
 // plant-side figures as comments.
 void write_params(std::ostream &out, const Result &r, const std::string &source);
 
