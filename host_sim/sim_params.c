@@ -12,7 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fja_cal.h"
 #include "fja_math.h"
+#include "fja_params_table.h"
 
 typedef enum { PT_F64, PT_U32, PT_U64, PT_OPT_F64 } param_type_t;
 
@@ -414,14 +416,76 @@ static void set_err(char *err, size_t len, const char *fmt, ...)
     va_end(ap);
 }
 
-static const param_desc_t *find_param(const char *key)
+/*
+ * One name per parameter.  A key that stands for a firmware parameter
+ * (firmware/app/fja_params_table.h) is spelt as the firmware names it, the
+ * name of CAN, fja_can, fja_node and the Python library: ctrl.design.ph_taps.
+ * The table above keeps the simulator's member names (ctrl_ph_taps), which
+ * still load as old names, with a warning.  The firmware name of ctrl_X is
+ * ctrl.design.X, else ctrl.X, whichever the firmware's table holds.  A key
+ * with no firmware parameter (plant_*, perturb_*, p1_* .. p6_*, stable_*,
+ * ...) is the simulator's own and keeps its name, which has no dot.
+ */
+#define FW_NAME_(type, member) #member,
+static const char *const k_fw_names[] = {FJA_PARAMS_TABLE(FW_NAME_)};
+#undef FW_NAME_
+#define N_FW_NAMES (sizeof k_fw_names / sizeof k_fw_names[0])
+
+/* The firmware name that is prefix + rest, or NULL. */
+static const char *fw_lookup(const char *prefix, const char *rest)
+{
+    const size_t n = strlen(prefix);
+    for (size_t i = 0; i < N_FW_NAMES; ++i) {
+        if (strncmp(k_fw_names[i], prefix, n) == 0 && strcmp(k_fw_names[i] + n, rest) == 0) {
+            return k_fw_names[i];
+        }
+    }
+    return NULL;
+}
+
+/* The firmware name of a key, or NULL (a simulator key). */
+static const char *fw_name(const param_desc_t *d)
+{
+    if (strncmp(d->key, "ctrl_", 5) != 0) {
+        return NULL;
+    }
+    const char *n = fw_lookup("ctrl.design.", d->key + 5);
+    return n != NULL ? n : fw_lookup("ctrl.", d->key + 5);
+}
+
+/* A key's one name: its firmware name, else its own. */
+static const char *key_name(const param_desc_t *d)
+{
+    const char *n = fw_name(d);
+    return n != NULL ? n : d->key;
+}
+
+/* The entry a key names: by its name, or by its old name (*old set; may be NULL). */
+static const param_desc_t *lookup_param(const char *key, bool *old)
 {
     for (size_t i = 0; i < N_PARAMS; ++i) {
-        if (strcmp(k_params[i].key, key) == 0) {
+        if (strcmp(key_name(&k_params[i]), key) == 0) {
+            if (old != NULL) {
+                *old = false;
+            }
+            return &k_params[i];
+        }
+    }
+    for (size_t i = 0; i < N_PARAMS; ++i) {
+        if (fw_name(&k_params[i]) != NULL && strcmp(k_params[i].key, key) == 0) {
+            if (old != NULL) {
+                *old = true;
+            }
             return &k_params[i];
         }
     }
     return NULL;
+}
+
+const char *sim_params_key_name(const char *key)
+{
+    const param_desc_t *d = key != NULL ? lookup_param(key, NULL) : NULL;
+    return d != NULL ? key_name(d) : NULL;
 }
 
 static const char *const k_class_names[SIM_CLASS_COUNT] = {"grounded", "ankle", "knee", "hip"};
@@ -462,16 +526,21 @@ size_t sim_params_design_keys(void)
     return n;
 }
 
-/* "<class>_ctrl_..." -> its class and the ctrl_* key's entry; false if not one. */
-static bool find_class_key(const char *key, size_t *cls, const param_desc_t **d)
+/* "<class>.ctrl.design.X" (old: "<class>_ctrl_X") -> its class and the
+ * design key's entry; false if not one.  *old (may be NULL): an old spelling. */
+static bool find_class_key(const char *key, size_t *cls, const param_desc_t **d, bool *old)
 {
     for (size_t c = 0; c < SIM_CLASS_COUNT; ++c) {
         const size_t n = strlen(k_class_names[c]);
-        if (strncmp(key, k_class_names[c], n) == 0 && key[n] == '_') {
-            const param_desc_t *q = find_param(key + n + 1u);
+        if (strncmp(key, k_class_names[c], n) == 0 && (key[n] == '.' || key[n] == '_')) {
+            bool old_rest = false;
+            const param_desc_t *q = lookup_param(key + n + 1u, &old_rest);
             if (q != NULL && ctrl_slot(q) >= 0) {
                 *cls = c;
                 *d = q;
+                if (old != NULL) {
+                    *old = old_rest || key[n] == '_';
+                }
                 return true;
             }
         }
@@ -479,18 +548,42 @@ static bool find_class_key(const char *key, size_t *cls, const param_desc_t **d)
     return false;
 }
 
-/* Keys are numbered for the duplicate check: the table's, then the class keys. */
-#define N_KEY_IDS (N_PARAMS + SIM_CLASS_COUNT * SIM_PARAMS_CTRL_SLOTS)
+/* The firmware's joint-encoder calibration, joint_cal.cos_counts[K] and
+ * joint_cal.sin_counts[K] (K 0..7): *which 0 (cos) or 1 (sin), *k. */
+static bool find_cal_key(const char *key, size_t *which, size_t *k)
+{
+    static const char *const prefix[2] = {"joint_cal.cos_counts[", "joint_cal.sin_counts["};
+    for (size_t w = 0; w < 2u; ++w) {
+        const size_t n = strlen(prefix[w]);
+        if (strncmp(key, prefix[w], n) == 0 && key[n] >= '0' &&
+            key[n] < (char)('0' + SIM_PLANT_ENC_HARMONICS) && key[n + 1u] == ']' &&
+            key[n + 2u] == '\0') {
+            *which = w;
+            *k = (size_t)(key[n] - '0');
+            return true;
+        }
+    }
+    return false;
+}
+
+/* Keys are numbered for the duplicate check (a key and its old name are
+ * one key): the table's, then the class keys, then the calibration's. */
+#define N_CLASS_KEY_IDS (SIM_CLASS_COUNT * SIM_PARAMS_CTRL_SLOTS)
+#define N_KEY_IDS       (N_PARAMS + N_CLASS_KEY_IDS + 2u * SIM_PLANT_ENC_HARMONICS)
 
 static long key_id(const char *key)
 {
-    const param_desc_t *d = find_param(key);
+    const param_desc_t *d = lookup_param(key, NULL);
     if (d != NULL) {
         return (long)(d - k_params);
     }
     size_t c = 0u;
-    if (find_class_key(key, &c, &d)) {
+    if (find_class_key(key, &c, &d, NULL)) {
         return (long)(N_PARAMS + c * SIM_PARAMS_CTRL_SLOTS + (size_t)ctrl_slot(d));
+    }
+    size_t k = 0u;
+    if (find_cal_key(key, &c, &k)) {
+        return (long)(N_PARAMS + N_CLASS_KEY_IDS + c * SIM_PLANT_ENC_HARMONICS + k);
     }
     return -1;
 }
@@ -643,15 +736,42 @@ static int set_uint(sim_params_t *p, const param_desc_t *d, const char *value, c
     return FJA_OK;
 }
 
-int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len)
+/* A calibration coefficient (find_cal_key): finite, within the firmware's bound. */
+static int set_cal(sim_params_t *p, size_t which, size_t k, const char *key, const char *value,
+                   char *err, size_t err_len)
 {
-    if (p == NULL || key == NULL || value == NULL) {
-        set_err(err, err_len, "internal: NULL argument");
-        return FJA_ERR_NULL;
+    double v = 0.0;
+    const int rc = parse_double(value, &v);
+    if (rc == FJA_ERR_SIM_SYNTAX) {
+        set_err(err, err_len, "key '%s': '%s' is not a number", key, value);
+        return rc;
     }
-    const param_desc_t *d = find_param(key);
+    if (rc != FJA_OK || fabs(v) > (double)FJA_CAL_MAX_COUNTS) {
+        set_err(err, err_len, "key '%s': value '%s' is not finite or outside [-%g, %g]", key, value,
+                (double)FJA_CAL_MAX_COUNTS, (double)FJA_CAL_MAX_COUNTS);
+        return FJA_ERR_RANGE;
+    }
+    (which == 0u ? p->fw_cal_cos_counts : p->fw_cal_sin_counts)[k] = v;
+    p->fw_cal_given = true;
+    return FJA_OK;
+}
+
+/* sim_params_set; where: the place an old name is reported at (NULL: none given). */
+static int set_key(sim_params_t *p, const char *key, const char *value, const char *where,
+                   char *err, size_t err_len)
+{
+    bool old = false;
+    const param_desc_t *d = lookup_param(key, &old);
     size_t cls = 0u;
-    const bool class_key = d == NULL && find_class_key(key, &cls, &d);
+    const bool class_key = d == NULL && find_class_key(key, &cls, &d, &old);
+    size_t k = 0u;
+    if (d == NULL && find_cal_key(key, &cls, &k)) {
+        if (*value == '\0') {
+            set_err(err, err_len, "key '%s': missing value", key);
+            return FJA_ERR_SIM_SYNTAX;
+        }
+        return set_cal(p, cls, k, key, value, err, err_len);
+    }
     if (d == NULL) {
         set_err(err, err_len, "unknown key '%s' (fja_sim --help lists the keys)", key);
         return FJA_ERR_SIM_SYNTAX;
@@ -660,13 +780,35 @@ int sim_params_set(sim_params_t *p, const char *key, const char *value, char *er
         set_err(err, err_len, "key '%s': missing value", key);
         return FJA_ERR_SIM_SYNTAX;
     }
+    int rc = FJA_OK;
     if (class_key) {
-        return set_double(&p->class_ctrl[cls][ctrl_slot(d)], d, key, value, err, err_len);
+        rc = set_double(&p->class_ctrl[cls][ctrl_slot(d)], d, key, value, err, err_len);
+    } else if (d->type == PT_U32 || d->type == PT_U64) {
+        rc = set_uint(p, d, value, err, err_len);
+    } else {
+        rc = set_double((double *)(void *)((char *)p + d->offset), d, key, value, err, err_len);
     }
-    if (d->type == PT_U32 || d->type == PT_U64) {
-        return set_uint(p, d, value, err, err_len);
+    if (rc == FJA_OK && old) {
+        if (class_key) {
+            fprintf(stderr, "%s%swarning: %s is the old name of %s.%s: loaded as %s.%s\n",
+                    where != NULL ? where : "", where != NULL ? ": " : "", key, k_class_names[cls],
+                    key_name(d), k_class_names[cls], key_name(d));
+        } else {
+            fprintf(stderr, "%s%swarning: %s is the old name of %s: loaded as %s\n",
+                    where != NULL ? where : "", where != NULL ? ": " : "", key, key_name(d),
+                    key_name(d));
+        }
     }
-    return set_double((double *)(void *)((char *)p + d->offset), d, key, value, err, err_len);
+    return rc;
+}
+
+int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len)
+{
+    if (p == NULL || key == NULL || value == NULL) {
+        set_err(err, err_len, "internal: NULL argument");
+        return FJA_ERR_NULL;
+    }
+    return set_key(p, key, value, NULL, err, err_len);
 }
 
 /* Trim leading and trailing white space in place; returns the new start. */
@@ -709,7 +851,9 @@ static int parse_line(sim_params_t *p, char *line, const char *name, unsigned li
         return FJA_ERR_SIM_SYNTAX;
     }
     char msg[256];
-    const int rc = sim_params_set(p, key, value, msg, sizeof msg);
+    char where[160];
+    (void)snprintf(where, sizeof where, "%s:%u", name, lineno);
+    const int rc = set_key(p, key, value, where, msg, sizeof msg);
     if (rc != FJA_OK) {
         set_err(err, err_len, "%s:%u: %s", name, lineno, msg);
     } else {
@@ -846,24 +990,37 @@ void sim_params_print_help(FILE *out)
         const param_desc_t *d = &k_params[i];
         char range[64];
         describe_range(d, range, sizeof range);
-        fprintf(out, "  %-28s %s [%s] range %s%s, default ", d->key, d->help, d->unit, range,
+        fprintf(out, "  %-28s %s [%s] range %s%s, default ", key_name(d), d->help, d->unit, range,
                 d->type == PT_OPT_F64 ? " or 'unset' (firmware default)" : "");
         print_value(out, &def, d);
         fputc('\n', out);
     }
-    fputs("  <class>_ctrl_*               the design of one joint class: <class> is grounded,\n"
-          "                               ankle, knee or hip; ctrl_* any optional ctrl_ key above\n"
-          "                               but ctrl_current_tau_s (same unit and range); default\n"
-          "                               'unset' (the shared ctrl_* value).  P3 runs each case\n"
-          "                               with its class's design; P1, P2, P4, P5 and P6 with the\n"
-          "                               knee's, and P1 and P4 report every class's effort.\n",
+    fputs(
+        "  <class>.ctrl.*               the design of one joint class: <class> is grounded,\n"
+        "                               ankle, knee or hip; ctrl.* any optional ctrl. key above\n"
+        "                               but ctrl.design.current_tau_s (same unit and range);\n"
+        "                               default 'unset' (the shared ctrl.* value).  P3 runs each\n"
+        "                               case with its class's design; P1, P2, P4, P5 and P6 with\n"
+        "                               the knee's, and P1 and P4 report every class's effort.\n",
+        out);
+    fprintf(out,
+            "  joint_cal.cos_counts[K], joint_cal.sin_counts[K]  (K 0..%u) the firmware's\n"
+            "                               joint-encoder calibration [counts] range [-%g, %g],\n"
+            "                               default none (0); any one given sets it, and it\n"
+            "                               replaces cal_oracle's\n",
+            (unsigned)(SIM_PLANT_ENC_HARMONICS - 1u), (double)FJA_CAL_MAX_COUNTS,
+            (double)FJA_CAL_MAX_COUNTS);
+    fputs("Keys that are firmware parameters carry the firmware's names (docs/parameters.md);\n"
+          "their old spelling (ctrl_ph_taps for ctrl.design.ph_taps, ankle_ctrl_ph_taps for\n"
+          "ankle.ctrl.design.ph_taps) still loads, with a warning.  The other keys are the\n"
+          "simulator's own.\n",
           out);
 }
 
 void sim_params_dump(const sim_params_t *p, FILE *out)
 {
     for (size_t i = 0; i < N_PARAMS; ++i) {
-        fprintf(out, "%s = ", k_params[i].key);
+        fprintf(out, "%s = ", key_name(&k_params[i]));
         print_value(out, p, &k_params[i]);
         fputc('\n', out);
     }
@@ -872,9 +1029,18 @@ void sim_params_dump(const sim_params_t *p, FILE *out)
         for (size_t i = 0; i < N_PARAMS; ++i) {
             const int slot = ctrl_slot(&k_params[i]);
             if (slot >= 0 && !isnan(p->class_ctrl[c][slot])) {
-                fprintf(out, "%s_%s = %.9g\n", k_class_names[c], k_params[i].key,
+                fprintf(out, "%s.%s = %.9g\n", k_class_names[c], key_name(&k_params[i]),
                         p->class_ctrl[c][slot]);
             }
+        }
+    }
+    /* a calibration for the firmware, when one is given */
+    if (p->fw_cal_given) {
+        for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+            fprintf(out, "joint_cal.cos_counts[%zu] = %.9g\n", k, p->fw_cal_cos_counts[k]);
+        }
+        for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+            fprintf(out, "joint_cal.sin_counts[%zu] = %.9g\n", k, p->fw_cal_sin_counts[k]);
         }
     }
 }

@@ -50,6 +50,17 @@
  *                design until its own is given.  Every optional ctrl_* key
  *                has one such key per class (sim_params_for_class).
  *
+ * Names: a key that is a firmware parameter (the ctrl_* keys, and the
+ * calibration joint_cal.cos_counts[K], joint_cal.sin_counts[K], K 0..7) is
+ * spelt as firmware/app/fja_params_table.h names it, the name CAN and
+ * fja_can use: ctrl.design.ph_taps, ctrl.blend_s; a class override is
+ * <class>.NAME (ankle.ctrl.design.ph_taps).  The member names of this
+ * struct (ctrl_ph_taps, ankle_ctrl_ph_taps) are the old names: they still
+ * load, with a warning.  The other keys (plant_*, perturb_*, p1_* .. p6_*,
+ * ...) are the simulator's own, and have no dot; --help, --dump-params and
+ * the messages use each key's one name.  The group list below gives the
+ * member names.
+ *
  * Reference configurations (sim_params_set_reference, fja_sim --reference):
  * "default" is the reference actuator with the 14-bit joint encoder
  * (16,384 counts per revolution), "hires" the same actuator with the 19-bit
@@ -262,11 +273,18 @@ void sim_params_default(sim_params_t *p);
  * Set one key from its text value.  Returns FJA_OK, or FJA_ERR_SIM_SYNTAX
  * (unknown key, unparsable value) / FJA_ERR_RANGE (non-finite or out of
  * range) with a message in err (which may be NULL).  p is unchanged on error.
+ * A key's old name (see "Names" above) is set as the key, with the line
+ * "warning: OLD is the old name of NEW: loaded as NEW" on stderr (from a
+ * file, "FILE:LINE: " before it).
  */
 int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len);
 
-/** Whether key names a parameter. */
+/** Whether key names a parameter (by its name or its old name). */
 bool sim_params_has_key(const char *key);
+
+/** The one name of the table key that key (a name or an old name) names;
+ *  NULL for a class key, a calibration key or no key. */
+const char *sim_params_key_name(const char *key);
 
 /**
  * Read `key = value` lines from a stream; name is used in messages
