@@ -92,7 +92,7 @@ class FakeJoint:
     """One fake node on a python-can channel (see the module text).
 
     node: 1..63; channel / interface: where (python-can virtual by default);
-    has_store: whether PARAM_* of the record work (fja_node --params) or are
+    has_store: whether PARAM_* of the record work (fja_node --flash) or are
     refused with STATE; grounded: joint_grounded (identification and
     calibration may be armed); telemetry_div, command_timeout_ticks,
     state_div, state_reply: the running configuration's (a timeout of 0

@@ -37,7 +37,7 @@ grep -q "calibrate: speed '1.5' is not 0 (default) or 0.01..1 rad/s" out.txt || 
 ok "bad error value, broadcast and too fast refused (exit 2)"
 
 # shellcheck disable=SC2086
-NODE_ARGS="--params $PWD/params.bin" start_rig --human free $ERR
+NODE_ARGS="--flash $PWD/params.bin" start_rig --human free $ERR
 # A first start: defaults (joint_grounded 0) and the PARAMS fault.
 expect 7 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 1
 grep -q 'node 1 answered with an ERROR frame: .*(function 0x0D, application error' out.txt ||
@@ -48,7 +48,7 @@ expect 0 $FJA_CAN --iface can0 --timeout-ms 5000 params 1 save
 wait_for node.log "parameters stored as record 1" 5 || fail "the node did not store record 1"
 stop_node_drive
 # shellcheck disable=SC2086
-NODE_ARGS="--params $PWD/params.bin" NODE_LOG=node2.log start_node_drive --human free $ERR
+NODE_ARGS="--flash $PWD/params.bin" NODE_LOG=node2.log start_node_drive --human free $ERR
 cat vd.log
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1
 grep -q 'mode DISABLED, faults none' out.txt || fail "the bench joint is not DISABLED without faults"
@@ -95,7 +95,7 @@ wait_for node2.log "parameters stored as record 2" 5 || fail "the node did not s
 stop_node_drive
 cat vd.log
 # shellcheck disable=SC2086
-NODE_ARGS="--params $PWD/params.bin" NODE_LOG=node3.log start_node_drive --human free $ERR
+NODE_ARGS="--flash $PWD/params.bin" NODE_LOG=node3.log start_node_drive --human free $ERR
 grep -q 'parameters: stored record 2' node3.log || fail "the restarted node did not load record 2"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.cos_counts[0]'
 near "$(awk '{print $3}' out.txt)" "$(fit_of 1 2)" || fail "joint_cal.cos_counts[0] after the restart is not the fit"

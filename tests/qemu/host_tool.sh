@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: Apache-2.0
 # fja_can against a running node: scan, status, torque, capture, and its
 # error exits (no such interface 3, interface down 4, node silent 5,
-# usage 2, ERROR frame answered 7); the parameter store (fja_node --params):
+# usage 2, ERROR frame answered 7); the parameter store (fja_node --flash):
 # a first start on a blank file boots on defaults with the PARAMS fault,
 # params set / save, node and drive restarted, the value loaded; the command
 # watchdog on by default (no WARN; a torque command, then silence: WATCHDOG
 # fault code 6 and its FAULT frame at the host over the bus).
 . "$1/tests/qemu/lib.sh"
 rm -f params.bin
-NODE_ARGS="--params $PWD/params.bin" start_rig
+NODE_ARGS="--flash $PWD/params.bin" start_rig
 grep -q 'command watchdog 100 ticks' node.log || fail "the command watchdog is not on by default"
 grep -q 'parameters: no valid record in .* (blank)' node.log || fail "no blank-store message"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 1000 scan
@@ -25,7 +25,7 @@ grep -q 'saved to flash' out.txt || fail "params save"
 wait_for node.log "parameters stored as record 1" 5 || fail "the node did not store record 1"
 od -A x -t x1 -j 2048 -N 16 params.bin | head -n 1 # joint 1, page A: the record's header
 stop_node_drive
-NODE_ARGS="--params $PWD/params.bin" NODE_LOG=node2.log start_node_drive
+NODE_ARGS="--flash $PWD/params.bin" NODE_LOG=node2.log start_node_drive
 cat node2.log
 grep -q 'parameters: stored record 1' node2.log || fail "the restarted node did not load record 1"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get ctrl.current_max_a

@@ -11,7 +11,7 @@
 PY=/usr/bin/python3
 rm -f params.bin
 can_up
-NODE_ARGS="--params $PWD/params.bin" start_node_drive --human position:0.3:0.5
+NODE_ARGS="--flash $PWD/params.bin" start_node_drive --human position:0.3:0.5
 # the boot on a blank store latches PARAMS: clear it first
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 clear 1
 for what in "heartbeat 1 2" "context 1" "params 1 $PWD"; do
@@ -37,9 +37,13 @@ $BLD/tools/ident/fja_ident_run --out ident.csv --duration 4 >/dev/null || fail "
 $BLD/tools/ident/fja_ident_fit ident.csv --out ident.params >fit.txt || fail "fja_ident_fit"
 cat ident.params
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 load ident.params
+! grep -q 'old name' out.txt || fail "fja_ident_fit wrote an old name"
+# the same file in the old names loads too, each line warned
+sed 's/^ctrl\.design\./ctrl_/' ident.params >ident_old.params
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 load ident_old.params
 grep -q 'ctrl_inertia_kgm2 is the old name of ctrl.design.inertia_kgm2' out.txt ||
     fail "no warning for the old name"
-k=$(sed -n 's/^ctrl_stiffness_nm_rad = \([^ ]*\).*/\1/p' ident.params)
+k=$(sed -n 's/^ctrl\.design\.stiffness_nm_rad = \([^ ]*\).*/\1/p' ident.params)
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get ctrl.design.stiffness_nm_rad
 got=$(awk '{print $3}' out.txt)
 # the same float32, however each program prints it

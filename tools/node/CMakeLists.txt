@@ -11,7 +11,7 @@ target_link_libraries(fja_file_flash PUBLIC fja_hal_api)
 fja_warnings(fja_file_flash)
 
 add_executable(fja_node fja_node.c)
-target_link_libraries(fja_node PRIVATE fja_node_joint fja_file_flash fja_can_util)
+target_link_libraries(fja_node PRIVATE fja_node_joint fja_file_flash fja_can_cli fja_can_util)
 target_compile_definitions(fja_node PRIVATE
   FJA_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
   FJA_VERSION_MINOR=${PROJECT_VERSION_MINOR}

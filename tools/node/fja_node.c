@@ -6,8 +6,9 @@
  *
  *   fja_node --iface can0 [--joint N ...] [--telemetry-div N] [--state-div N]
  *            [--state-reply 0|1] [--command-timeout-ticks N] [--timeout-ticks N] [--duration-s S]
- *            [--rt-priority P] [--params FILE] [--drive cia402:IFACE:NODE ...]
- *            [--drive-config FILE ...] [--drive-lockstep] [--drive-window-us US]
+ *            [--rt-priority P] [--flash FILE] [--params FILE ...]
+ *            [--drive cia402:IFACE:NODE ...] [--drive-config FILE ...] [--drive-lockstep]
+ *            [--drive-window-us US]
  *
  * CiA 402 drives (--drive cia402:IFACE:NODE, one per --joint, in the same
  * order; then every joint has one): the joint is served by a CANopen drive
@@ -44,7 +45,7 @@
  * turns it off, explicitly: the program says so and every STATUS carries
  * WARN.
  *
- * Parameters (--params FILE): each joint's configuration is stored in FILE
+ * Parameter store (--flash FILE): each joint's configuration is stored in FILE
  * as the firmware stores it in flash (fja_params.h: A/B records, CRC,
  * newest valid wins), FILE behaving as a flash (file_flash.h: page erase,
  * word program, fsync); joint N uses pages 2N and 2N + 1.  At start the
@@ -56,8 +57,22 @@
  * node id, which --joint gives.  PARAM_READ / WRITE / SAVE over CAN
  * (fja_can params) work on it; a save runs between steps, only with the
  * joint DISABLED, and takes effect at the next start of this program.
- * Without --params the PARAM_* commands other than the counters' reads
+ * Without --flash the PARAM_* commands other than the counters' reads
  * are refused (no store).
+ *
+ * Parameter files (--params FILE: one for every joint, or one per --joint
+ * in order): `name = value` lines of the parameter names
+ * (docs/parameters.md; fja_can params dump, fja_ident_fit --out and
+ * fja_can calibrate --out write them; old names load with a warning),
+ * applied at start to the joint's configuration (the stored record, or the
+ * defaults) as PARAM_WRITEs would be: each value through fja_params_set's
+ * checks of its field, then the whole configuration through
+ * fja_app_check_cfg.  A value or a configuration refused ends the program
+ * (exit 1) before any bus is opened, naming the file, the parameter and the
+ * reason.  The values are in effect from the first tick; they are stored
+ * only by a PARAM_SAVE (with --flash).  --params given a flash image (a NUL
+ * or a byte above 0x7F in its first 4 KiB) is taken as --flash, with a
+ * warning: that spelling is deprecated.
  *
  * Each joint's tick starts when its drive's ENC frame arrives: the frame is
  * read, fja_app_step runs (commands that arrived before it are applied in
@@ -101,6 +116,8 @@
 #include <time.h>
 
 #include "can_util.h"
+#include "fja_app.h"
+#include "fja_can_cli.h"
 #include "fja_can_proto.h"
 #include "fja_can_version.h"
 #include "fja_drive_link.h"
@@ -127,12 +144,16 @@ static void usage(FILE *out)
     fputs("usage: fja_node --iface IF [--joint N ...] [--telemetry-div N] [--state-div N]\n"
           "                [--state-reply 0|1] [--command-timeout-ticks N] [--timeout-ticks N] "
           "[--duration-s S]\n"
-          "                [--rt-priority P] [--params FILE] [--drive cia402:IFACE:NODE ...]\n"
-          "                [--drive-config FILE ...] [--drive-lockstep] [--drive-window-us US]\n"
+          "                [--rt-priority P] [--flash FILE] [--params FILE ...]\n"
+          "                [--drive cia402:IFACE:NODE ...] [--drive-config FILE ...]\n"
+          "                [--drive-lockstep] [--drive-window-us US]\n"
           "  --state-div N              STATE frame every N ticks (default 0 = off)\n"
           "  --state-reply 0|1          STATE after each SET_TORQUE / SET_IMPEDANCE (default 0)\n"
           "  --command-timeout-ticks N  command watchdog (default 100; 0 = off, STATUS WARN)\n"
-          "  --params FILE              parameter store in FILE (created erased if missing)\n"
+          "  --flash FILE               parameter store (flash image) in FILE (created erased\n"
+          "                             if missing)\n"
+          "  --params FILE              parameter file (name = value lines) applied at start,\n"
+          "                             checked as PARAM_WRITEs; one for all, or one per --joint\n"
           "  --drive cia402:IFACE:NODE  the joint's drive: CiA 402 node NODE on IFACE (one per\n"
           "                             --joint, in order; IFACE not --iface's)\n"
           "  --drive-config FILE        that drive's configuration from its EDS (eds2cfg.py -o;\n"
@@ -562,6 +583,68 @@ static int run_cia402(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_s
     return 0;
 }
 
+/* Whether path holds a flash image rather than a parameter file of names:
+ * a NUL or a byte above 0x7F in its first 4 KiB (an erased page is 0xFF).
+ * False when it cannot be read. */
+static bool is_flash_image(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return false;
+    }
+    unsigned char buf[4096];
+    const size_t n = fread(buf, 1u, sizeof buf, f);
+    (void)fclose(f);
+    for (size_t i = 0; i < n; ++i) {
+        if (buf[i] == 0u || buf[i] > 0x7Fu) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* --params FILE: its values applied to *cfg as PARAM_WRITEs (fja_params_set,
+ * each field's own checks), then the whole configuration checked
+ * (fja_app_check_cfg) with the joint's node id.  0 with *cfg updated, or -1
+ * with the reason printed and *cfg as it was. */
+static int apply_param_file(const char *path, unsigned node, fja_app_cfg_t *cfg)
+{
+    static fjc_file_value_t vals[FJA_PARAMS_COUNT];
+    size_t n = 0;
+    char err[200];
+    if (fjc_params_read_file(path, vals, FJA_PARAMS_COUNT, &n, stderr, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: --params: %s (a parameter file of names; a flash image is --flash)\n",
+                k_prog, err);
+        return -1;
+    }
+    fja_app_cfg_t next = *cfg;
+    bool node_id = false;
+    for (size_t i = 0; i < n; ++i) {
+        const int rc = fja_params_set(&next, vals[i].param->index, vals[i].bits);
+        if (rc != FJA_OK) {
+            char text[48];
+            fjc_param_format(vals[i].param, vals[i].bits, text, sizeof text);
+            fprintf(stderr, "%s: --params %s: joint %u: %s = %s refused (%s); nothing applied\n",
+                    k_prog, path, node, vals[i].param->name, text, fja_err_name(rc));
+            return -1;
+        }
+        node_id = node_id || strcmp(vals[i].param->name, "can_node_id") == 0;
+    }
+    next.can_node_id = (uint8_t)node;
+    const int rc = fja_app_check_cfg(&next);
+    if (rc != FJA_OK) {
+        fprintf(stderr,
+                "%s: --params %s: joint %u: the configuration with its values is refused (%s: a "
+                "bound that couples fields); nothing applied\n",
+                k_prog, path, node, fja_err_name(rc));
+        return -1;
+    }
+    *cfg = next;
+    printf("%s: joint %u: %zu parameter(s) applied from %s%s\n", k_prog, node, n, path,
+           node_id ? "; its can_node_id is replaced by --joint's" : "");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *iface = NULL;
@@ -570,7 +653,9 @@ int main(int argc, char **argv)
     uint32_t telemetry_div = 10u, cmd_timeout = 100u, timeout_ticks = 2u, prio = 80u;
     uint32_t state_div = 0u, state_reply = 0u;
     double duration_s = 0.0;
-    const char *params_path = NULL;
+    const char *flash_path = NULL;
+    const char *texts[MAX_JOINTS]; /* --params: parameter files of names */
+    size_t n_texts = 0;
     drive_spec_t drives[MAX_JOINTS];
     size_t n_drives = 0;
     const char *drive_cfgs[MAX_JOINTS];
@@ -609,8 +694,13 @@ int main(int argc, char **argv)
             ok = cu_parse_f64(val, 0.0, 1.0e7, &duration_s);
         } else if (strcmp(a, "--rt-priority") == 0) {
             ok = cu_parse_u32(val, 1u, 99u, &prio);
+        } else if (strcmp(a, "--flash") == 0) {
+            flash_path = val;
         } else if (strcmp(a, "--params") == 0) {
-            params_path = val;
+            ok = n_texts < MAX_JOINTS;
+            if (ok) {
+                texts[n_texts++] = val;
+            }
         } else if (strcmp(a, "--drive") == 0) {
             ok = n_drives < MAX_JOINTS && parse_drive(val, &drives[n_drives]);
             n_drives += ok ? 1u : 0u;
@@ -647,6 +737,22 @@ int main(int argc, char **argv)
                 n_drives, n_joints);
         return CU_EXIT_USAGE;
     }
+    /* --params given a flash image: the option's old meaning, kept for a while. */
+    for (size_t k = 0; k < n_texts; ++k) {
+        if (flash_path == NULL && is_flash_image(texts[k])) {
+            fprintf(stderr,
+                    "%s: warning: --params %s: a flash image; the option is --flash FILE "
+                    "(--params for a flash image is deprecated)\n",
+                    k_prog, texts[k]);
+            flash_path = texts[k];
+            texts[k--] = texts[--n_texts];
+        }
+    }
+    if (n_texts > 1u && n_texts != n_joints) {
+        fprintf(stderr, "%s: %zu --params for %zu joint(s): give one for all, or one per --joint\n",
+                k_prog, n_texts, n_joints);
+        return CU_EXIT_USAGE;
+    }
     if (n_drive_cfgs != 0u && n_drive_cfgs != n_drives) {
         fprintf(stderr, "%s: %zu --drive-config for %zu --drive: give one per --drive, or none\n",
                 k_prog, n_drive_cfgs, n_drives);
@@ -678,10 +784,55 @@ int main(int argc, char **argv)
         }
     }
     static file_flash_t pfile;
-    if (params_path != NULL &&
-        file_flash_open(&pfile, params_path, PARAMS_PAGE, PARAMS_PAGES) != FJA_OK) {
-        fprintf(stderr, "%s: --params: %s\n", k_prog, pfile.last_error);
+    if (flash_path != NULL &&
+        file_flash_open(&pfile, flash_path, PARAMS_PAGE, PARAMS_PAGES) != FJA_OK) {
+        fprintf(stderr, "%s: --flash: %s\n", k_prog, pfile.last_error);
         return CU_EXIT_FAIL;
+    }
+    /* Each joint's configuration, before any bus is opened: the stored
+     * record or the defaults, then its --params file. */
+    static fja_params_store_t stores[MAX_JOINTS];
+    static fja_app_cfg_t cfgs[MAX_JOINTS];
+    fja_params_boot_t boots[MAX_JOINTS];
+    fja_app_cfg_t defaults;
+    fja_app_cfg_default(&defaults);
+    defaults.telemetry_div = (uint16_t)telemetry_div;
+    defaults.command_timeout_ticks = (uint16_t)cmd_timeout;
+    defaults.state_div = (uint16_t)state_div;
+    defaults.state_reply = state_reply != 0u;
+    for (size_t k = 0; k < n_joints; ++k) {
+        const unsigned node = (unsigned)nodes[k];
+        fja_app_cfg_t cfg = defaults;
+        fja_params_boot_t boot = FJA_PARAMS_BOOT_STORED;
+        if (flash_path != NULL) {
+            (void)fja_params_store_init(&stores[k], file_flash_part(&pfile), 2u * node,
+                                        2u * node + 1u); /* the file's geometry: cannot fail */
+            boot = fja_params_load(&stores[k], &cfg);
+            if (fja_params_boot_loaded(boot)) {
+                printf("%s: joint %u: parameters: %s record %u (page %d of %s)%s\n", k_prog, node,
+                       boot == FJA_PARAMS_BOOT_STORED
+                           ? "stored"
+                           : (boot == FJA_PARAMS_BOOT_FALLBACK
+                                  ? "the other page corrupt, PARAMS fault latched; fallback"
+                                  : "older version, PARAMS fault latched; migrated"),
+                       (unsigned)stores[k].seq, (int)stores[k].newest_page, flash_path,
+                       cfg.can_node_id != node ? "; its node id is replaced by --joint's" : "");
+            } else {
+                cfg = defaults;
+                printf("%s: joint %u: parameters: no valid record in %s (%s): defaults, PARAMS "
+                       "fault latched until CLEAR_FAULT\n",
+                       k_prog, node, flash_path,
+                       boot == FJA_PARAMS_BOOT_DEFAULTS_BLANK ? "blank" : "corrupt");
+            }
+        }
+        if (n_texts != 0u && apply_param_file(texts[n_texts == 1u ? 0u : k], node, &cfg) != 0) {
+            if (flash_path != NULL) {
+                file_flash_close(&pfile);
+            }
+            return CU_EXIT_FAIL;
+        }
+        cfgs[k] = cfg;
+        boots[k] = boot;
     }
     static fja_hal_sc_t sc;
     int rc = cu_open(&sc, iface, k_prog);
@@ -697,47 +848,17 @@ int main(int argc, char **argv)
         }
     }
     static node_joint_t joints[MAX_JOINTS];
-    static fja_params_store_t stores[MAX_JOINTS];
-    static fja_app_cfg_t cfgs[MAX_JOINTS];
-    fja_app_cfg_t defaults;
-    fja_app_cfg_default(&defaults);
-    defaults.telemetry_div = (uint16_t)telemetry_div;
-    defaults.command_timeout_ticks = (uint16_t)cmd_timeout;
-    defaults.state_div = (uint16_t)state_div;
-    defaults.state_reply = state_reply != 0u;
     for (size_t k = 0; k < n_joints; ++k) {
         const unsigned node = (unsigned)nodes[k];
-        fja_app_cfg_t cfg = defaults;
-        fja_params_boot_t boot = FJA_PARAMS_BOOT_STORED;
-        if (params_path != NULL) {
-            (void)fja_params_store_init(&stores[k], file_flash_part(&pfile), 2u * node,
-                                        2u * node + 1u); /* the file's geometry: cannot fail */
-            boot = fja_params_load(&stores[k], &cfg);
-            if (fja_params_boot_loaded(boot)) {
-                printf("%s: joint %u: parameters: %s record %u (page %d of %s)%s\n", k_prog, node,
-                       boot == FJA_PARAMS_BOOT_STORED
-                           ? "stored"
-                           : (boot == FJA_PARAMS_BOOT_FALLBACK
-                                  ? "the other page corrupt, PARAMS fault latched; fallback"
-                                  : "older version, PARAMS fault latched; migrated"),
-                       (unsigned)stores[k].seq, (int)stores[k].newest_page, params_path,
-                       cfg.can_node_id != node ? "; its node id is replaced by --joint's" : "");
-            } else {
-                cfg = defaults;
-                printf("%s: joint %u: parameters: no valid record in %s (%s): defaults, PARAMS "
-                       "fault latched until CLEAR_FAULT\n",
-                       k_prog, node, params_path,
-                       boot == FJA_PARAMS_BOOT_DEFAULTS_BLANK ? "blank" : "corrupt");
-            }
-        }
-        cfgs[k] = cfg;
+        fja_app_cfg_t cfg = cfgs[k];
+        const fja_params_boot_t boot = boots[k];
         if (n_drives != 0u) {
             rc = node_joint_init_cia402(&joints[k], (uint8_t)node, &cfg, bus, fja_hal_sc_clock(),
                                         &dcfgs[k], fja_hal_sc_port(&drive_sc[k]));
         } else {
             rc = node_joint_init(&joints[k], (uint8_t)node, &cfg, bus, fja_hal_sc_clock());
         }
-        if (rc == 0 && params_path != NULL) {
+        if (rc == 0 && flash_path != NULL) {
             rc = node_joint_use_params(&joints[k], &stores[k], (int)boot);
         }
         if (rc != 0) {
@@ -775,7 +896,7 @@ int main(int argc, char **argv)
             fja_hal_sc_close(&drive_sc[k]);
         }
         fja_hal_sc_close(&sc);
-        if (params_path != NULL) {
+        if (flash_path != NULL) {
             file_flash_close(&pfile);
         }
         return rc;
@@ -938,7 +1059,7 @@ int main(int argc, char **argv)
     }
     printf("node frames %llu\n", (unsigned long long)frames);
     fja_hal_sc_close(&sc);
-    if (params_path != NULL) {
+    if (flash_path != NULL) {
         file_flash_close(&pfile);
     }
     return 0;
