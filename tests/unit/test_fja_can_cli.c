@@ -371,7 +371,7 @@ static void test_params_file_takes_old_names_with_a_warning_and_refuses_bad_line
     assert_null(fjc_param_of_file_name("plant_coulomb_nm", &old));
     assert_null(fjc_param_of_file_name("boot", &old)); /* read only */
 
-    /* fja_ident_fit's output, as it writes it (tools/ident/ident_fit.cpp write_params) */
+    /* a parameter file in the old names (what fja_ident_fit wrote before it wrote the CAN names) */
     const char *path = "test_fja_can_cli_old.params";
     write_text(path, "# fja_ident_fit: identified from x.csv\n"
                      "ctrl_inertia_kgm2 = 0.000123  # +- 1e-06\n"
@@ -427,6 +427,44 @@ static void test_params_file_takes_old_names_with_a_warning_and_refuses_bad_line
     assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err), -1);
 }
 
+static void test_calibration_file_loads_back_bit_for_bit_without_a_warning(void **state)
+{
+    (void)state;
+    uint32_t c[FJA_CAL_HARMONICS];
+    uint32_t s[FJA_CAL_HARMONICS];
+    for (unsigned k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        const float fc = 0.1f * (float)(k + 1u) - 0.37f; /* not round in binary */
+        const float fs = -1.0f / (float)(k + 3u);
+        memcpy(&c[k], &fc, sizeof fc);
+        memcpy(&s[k], &fs, sizeof fs);
+    }
+    const char *path = "test_fja_can_cli_cal.params";
+    assert_int_equal(fjc_cal_write_file(path, c, s, "a calibration"), 0);
+    fjc_file_value_t vals[2u * FJA_CAL_HARMONICS + 1u];
+    size_t n = 0;
+    char err[256] = "";
+    FILE *warn = tmpfile();
+    assert_non_null(warn);
+    assert_int_equal(
+        fjc_params_read_file(path, vals, sizeof vals / sizeof vals[0], &n, warn, err, sizeof err),
+        0);
+    assert_int_equal(n, 2u * FJA_CAL_HARMONICS);
+    const fjc_param_t *pc = fjc_param_lookup("joint_cal.cos_counts[0]");
+    const fjc_param_t *ps = fjc_param_lookup("joint_cal.sin_counts[0]");
+    assert_non_null(pc);
+    assert_non_null(ps);
+    for (unsigned k = 0; k < FJA_CAL_HARMONICS; ++k) {
+        assert_int_equal(vals[k].param->index, pc->index + k);
+        assert_int_equal(vals[k].bits, c[k]);
+        assert_int_equal(vals[FJA_CAL_HARMONICS + k].param->index, ps->index + k);
+        assert_int_equal(vals[FJA_CAL_HARMONICS + k].bits, s[k]);
+    }
+    assert_int_equal(ftell(warn), 0); /* the names are the table's: no old-name warning */
+    fclose(warn);
+    remove(path);
+    assert_int_equal(fjc_cal_write_file("/nonexistent-dir/x.params", c, s, NULL), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -438,6 +476,7 @@ int main(void)
         cmocka_unit_test(test_calibrate_arguments_and_frames),
         cmocka_unit_test(test_params_file_round_trips_the_record_bit_for_bit),
         cmocka_unit_test(test_params_file_takes_old_names_with_a_warning_and_refuses_bad_lines),
+        cmocka_unit_test(test_calibration_file_loads_back_bit_for_bit_without_a_warning),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -26,12 +26,13 @@
  *                                  identification: ARM_IDENT, START_IDENT, its log
  *                                  captured, fja_ident_fit run on it, the parameter
  *                                  file written
- *     calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]
+ *     calibrate NODE [SPEED_RAD_S [REVOLUTIONS]] [--out FILE]
  *                                  joint-encoder calibration of a bench joint with
  *                                  NOTHING attached: ARM_IDENT, START_CAL, HEARTBEATs
  *                                  while it runs (about 4 min at the defaults), then
  *                                  the outcome and the fitted coefficients; they are
- *                                  staged: `params NODE save` stores them
+ *                                  staged: `params NODE save` stores them; --out
+ *                                  writes them as a parameter file (joint_cal.*)
  *     params NODE get INDEX | set INDEX VALUE | save | dump [FILE] | restore | load FILE
  *                                  the node's staged parameters (fja_params.h): INDEX
  *                                  is a number or a name (as dump prints them); save
@@ -86,8 +87,9 @@ static void usage(FILE *out)
           "  heartbeat NODE [--period-ms P] [--duration-s S]   (holds a mode: run beside)\n"
           "  arm NODE | ident NODE --out PARAMS [--duration-s S] [--amplitude-a A]\n"
           "    [--kind prbs|chirp]   (ident sends ARM_IDENT, then START_IDENT)\n"
-          "  calibrate NODE [SPEED_RAD_S [REVOLUTIONS]]   (joint-encoder calibration: bench\n"
-          "    joint, nothing attached; the result is staged, params NODE save stores it)\n"
+          "  calibrate NODE [SPEED_RAD_S [REVOLUTIONS]] [--out FILE]   (joint-encoder\n"
+          "    calibration: bench joint, nothing attached; the result is staged, params NODE\n"
+          "    save stores it; --out FILE writes it as a parameter file)\n"
           "  params NODE get INDEX | params NODE set INDEX VALUE | params NODE save\n"
           "  params NODE dump [FILE] | params NODE restore | params NODE load FILE\n"
           "    (INDEX: number or name, see dump; save stores the staged parameters in\n"
@@ -877,7 +879,8 @@ static int read_param(tool_t *t, uint8_t node, uint16_t index, uint32_t *value)
     return rc;
 }
 
-static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start)
+/* out: the parameter file the coefficients are written to (NULL: none). */
+static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start, const char *out)
 {
     fja_hal_can_frame_t frames[2];
     const int erc = fjc_ident_frames(node, start, frames);
@@ -930,6 +933,8 @@ static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start)
         return CU_EXIT_FAIL;
     }
     printf("  k    cos_counts    sin_counts\n");
+    uint32_t cos_bits[FJA_CAL_HARMONICS];
+    uint32_t sin_bits[FJA_CAL_HARMONICS];
     for (uint16_t k = 0; k < FJA_CAL_HARMONICS && rc == 0; ++k) {
         uint32_t c = 0u;
         uint32_t s = 0u;
@@ -942,6 +947,18 @@ static int cmd_calibrate(tool_t *t, uint8_t node, const fja_cmd_t *start)
         if (rc == 0) {
             printf("  %u %13.5f %13.5f\n", (unsigned)(k + 1u), (double)fc, (double)fs);
         }
+        cos_bits[k] = c;
+        sin_bits[k] = s;
+    }
+    if (rc == 0 && out != NULL) {
+        char header[96];
+        (void)snprintf(header, sizeof header,
+                       "fja_can calibrate: node %u, joint-encoder calibration", (unsigned)node);
+        if (fjc_cal_write_file(out, cos_bits, sin_bits, header) != 0) {
+            fprintf(stderr, "%s: %s: cannot be written\n", k_prog, out);
+            return CU_EXIT_FAIL;
+        }
+        printf("calibration written to %s (fja_node --params, fja_can params NODE load)\n", out);
     }
     if (rc == 0) {
         printf("staged; `fja_can params %u save` stores them (in effect at the next boot)\n",
@@ -995,9 +1012,27 @@ int main(int argc, char **argv)
     /* params, calibrate: arguments checked before the interface is opened. */
     fja_cmd_t cal_start;
     uint8_t cal_node = 0u;
+    const char *cal_out = NULL;
     if (strcmp(cmd, "calibrate") == 0) {
         char err[160];
-        if (!fjc_cal_args(nargs, args, &cal_node, &cal_start, err, sizeof err)) {
+        char *cal_args[3];
+        int n_cal = 0;
+        for (int k = 0; k < nargs; ++k) {
+            if (strcmp(args[k], "--out") == 0 && k + 1 < nargs && cal_out == NULL) {
+                cal_out = args[++k];
+            } else if (n_cal < 3) {
+                cal_args[n_cal++] = args[k];
+            } else {
+                n_cal = 4; /* too many: fjc_cal_args says so */
+                break;
+            }
+        }
+        if (n_cal > 3 || (nargs > 0 && strcmp(args[nargs - 1], "--out") == 0 && cal_out == NULL)) {
+            fprintf(stderr, "%s: calibrate NODE [SPEED_RAD_S [REVOLUTIONS]] [--out FILE]\n",
+                    k_prog);
+            return CU_EXIT_USAGE;
+        }
+        if (!fjc_cal_args(n_cal, cal_args, &cal_node, &cal_start, err, sizeof err)) {
             fprintf(stderr, "%s: %s\n", k_prog, err);
             return CU_EXIT_USAGE;
         }
@@ -1021,7 +1056,7 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(&t, &preq);
     } else if (strcmp(cmd, "calibrate") == 0) {
-        rc = cmd_calibrate(&t, cal_node, &cal_start);
+        rc = cmd_calibrate(&t, cal_node, &cal_start, cal_out);
     } else if (strcmp(cmd, "scan") == 0) {
         rc = cmd_scan(&t);
     } else if (strcmp(cmd, "stop") == 0) {

@@ -448,6 +448,32 @@ int fjc_params_write_file(const char *path, const uint32_t *bits, const char *he
     return (fclose(f) != 0 || bad) ? -1 : 0;
 }
 
+int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONICS],
+                       const uint32_t sin_bits[FJA_CAL_HARMONICS], const char *header)
+{
+    const fjc_param_t *pc = fjc_param_lookup("joint_cal.cos_counts[0]");
+    const fjc_param_t *ps = fjc_param_lookup("joint_cal.sin_counts[0]");
+    FILE *f = path != NULL && cos_bits != NULL && sin_bits != NULL && pc != NULL && ps != NULL
+                  ? fopen(path, "w")
+                  : NULL;
+    if (f == NULL) {
+        return -1;
+    }
+    if (header != NULL) {
+        fprintf(f, "# %s\n", header);
+    }
+    for (uint32_t w = 0; w < 2u; ++w) {
+        for (uint16_t k = 0; k < FJA_CAL_HARMONICS; ++k) {
+            const fjc_param_t *p = fjc_param_by_index((uint32_t)(w == 0u ? pc : ps)->index + k);
+            char buf[48];
+            fjc_param_format(p, (w == 0u ? cos_bits : sin_bits)[k], buf, sizeof buf);
+            fprintf(f, "%s = %s\n", p->name, buf);
+        }
+    }
+    const bool bad = ferror(f) != 0;
+    return (fclose(f) != 0 || bad) ? -1 : 0;
+}
+
 int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2])
 {
     if (start == NULL || frames == NULL ||

@@ -113,6 +113,17 @@ int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, si
 int fjc_params_write_file(const char *path, const uint32_t *bits, const char *header);
 
 /**
+ * Write a joint-encoder calibration (the record bits of
+ * joint_cal.cos_counts[0..7] and joint_cal.sin_counts[0..7], what
+ * `fja_can calibrate` reads back) as a parameter file: a `#` header line
+ * (header may be NULL), then `joint_cal.cos_counts[K] = value` lines, the
+ * sine's after the cosine's.  fja_node --params and `params load` read it.
+ * 0, or -1 when the file cannot be written.
+ */
+int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONICS],
+                       const uint32_t sin_bits[FJA_CAL_HARMONICS], const char *header);
+
+/**
  * The frames `fja_can ident` sends, in order: ARM_IDENT then START_IDENT
  * (the node refuses START_IDENT without an arming).  0, or the
  * fja_err_t of the encoder (node 0 is refused: FJA_ERR_CAN_NODE).
