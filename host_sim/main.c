@@ -16,6 +16,10 @@
  *                                --delay-ticks 1 --noise-motor-rad 2e-5
  *   fja_sim --set KEY=VALUE      the same
  *   fja_sim --dump-params        print the effective parameters and exit
+ *   fja_sim --protocol CAL --cal-out FILE
+ *                                the fitted calibration written as a parameter
+ *                                file (joint_cal.* names: fja_node --params,
+ *                                fja_can params load, fja_sim --params)
  *
  * Files and settings apply in command-line order.  Exit status: 0 success,
  * 1 a run or an output file failed, 2 bad arguments or parameters.
@@ -42,6 +46,7 @@ typedef struct {
     bool json;
     bool dump;
     const char *csv_dir;
+    const char *cal_out; /* --cal-out: CAL's fitted calibration as a parameter file */
     sim_params_t prm;
 } cli_t;
 
@@ -79,6 +84,8 @@ static void usage(FILE *out)
           "  --set KEY=VALUE set one parameter; --KEY VALUE and --KEY=VALUE also work\n"
           "  --delay N, --noise-motor RAD, --noise-joint RAD, --seed N: short forms\n"
           "  --dump-params   print the effective parameters (file format) and exit\n"
+          "  --cal-out FILE  with CAL: write the fitted calibration as a parameter file\n"
+          "                  (joint_cal.cos_counts[K], joint_cal.sin_counts[K])\n"
           "  -h, --help      this text\n"
           "\n"
           "Exit status: 0 done; 1 a protocol run failed or a CSV file could not be\n"
@@ -184,7 +191,7 @@ static int parse_fixed(cli_t *cli, int argc, char **argv, int i, int *used)
     }
     const bool takes = strcmp(a, "--protocol") == 0 || strcmp(a, "--csv") == 0 ||
                        strcmp(a, "--params") == 0 || strcmp(a, "--set") == 0 ||
-                       strcmp(a, "--reference") == 0;
+                       strcmp(a, "--reference") == 0 || strcmp(a, "--cal-out") == 0;
     if (!takes) {
         *used = 0;
         return 0;
@@ -199,6 +206,10 @@ static int parse_fixed(cli_t *cli, int argc, char **argv, int i, int *used)
     }
     if (strcmp(a, "--csv") == 0) {
         cli->csv_dir = v;
+        return 0;
+    }
+    if (strcmp(a, "--cal-out") == 0) {
+        cli->cal_out = v;
         return 0;
     }
     if (strcmp(a, "--set") == 0) {
@@ -428,6 +439,36 @@ static int run_p6(const cli_t *cli)
     return rc == FJA_OK ? 0 : report_error("P6", rc);
 }
 
+/* --cal-out: the fit as the firmware holds it (float32, 9 digits: the same
+ * bits when read back), in the firmware's parameter names.  1 when the run
+ * was refused (nothing to write) or the file cannot be written. */
+static int write_cal(const char *path, const sim_cal_result_t *r)
+{
+    if (r->state != FJA_CAL_DONE) {
+        fprintf(stderr, "fja_sim: --cal-out %s: the calibration was %s: nothing written\n", path,
+                sim_cal_state_name(r->state));
+        return 1;
+    }
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        fprintf(stderr, "fja_sim: --cal-out %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    fprintf(f, "# fja_sim --protocol CAL: the firmware's joint-encoder calibration, fitted\n");
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        fprintf(f, "joint_cal.cos_counts[%zu] = %.9g\n", k, (double)(float)r->fit_cos[k]);
+    }
+    for (size_t k = 0; k < SIM_PLANT_ENC_HARMONICS; ++k) {
+        fprintf(f, "joint_cal.sin_counts[%zu] = %.9g\n", k, (double)(float)r->fit_sin[k]);
+    }
+    const bool bad = ferror(f) != 0;
+    if (fclose(f) != 0 || bad) {
+        fprintf(stderr, "fja_sim: --cal-out %s: write failed\n", path);
+        return 1;
+    }
+    return 0;
+}
+
 static int run_cal(const cli_t *cli)
 {
     sim_cal_result_t *r = calloc(1u, sizeof *r);
@@ -440,8 +481,12 @@ static int run_cal(const cli_t *cli)
     } else if (rc == FJA_OK) {
         sim_report_cal_text(stdout, r);
     }
+    int out_rc = 0;
+    if (rc == FJA_OK && cli->cal_out != NULL) {
+        out_rc = write_cal(cli->cal_out, r);
+    }
     free(r);
-    return rc == FJA_OK ? 0 : report_error("CAL", rc);
+    return rc == FJA_OK ? out_rc : report_error("CAL", rc);
 }
 
 typedef int (*runner_fn)(const cli_t *cli);
@@ -468,6 +513,10 @@ int main(int argc, char **argv)
     if (cli.dump) {
         sim_params_dump(&cli.prm, stdout);
         return 0;
+    }
+    if (cli.cal_out != NULL && !cli.run_cal) {
+        fprintf(stderr, "fja_sim: --cal-out needs --protocol CAL\n");
+        return 2;
     }
     if (cli.csv_dir != NULL && make_dir(cli.csv_dir) != 0) {
         return 1;

@@ -229,6 +229,104 @@ static void test_help_and_dump_list_every_key(void **state)
     assert_false(sim_params_has_key("no_such_key"));
 }
 
+/* One name per parameter: a firmware parameter is keyed by its CAN name
+ * (fja_params_table.h); its old spelling loads as the same key. */
+static void test_firmware_parameters_take_their_can_names_and_old_names_still_load(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "ctrl.design.ph_taps", "8", err, sizeof err), FJA_OK);
+    assert_true(p.ctrl_ph_taps == 8.0);
+    assert_int_equal(sim_params_set(&p, "ctrl_ph_taps", "7", err, sizeof err), FJA_OK);
+    assert_true(p.ctrl_ph_taps == 7.0);
+    assert_int_equal(sim_params_set(&p, "ctrl.blend_s", "0.25", err, sizeof err), FJA_OK);
+    assert_true(p.ctrl_blend_s == 0.25);
+    assert_int_equal(sim_params_set(&p, "ctrl.design.delay_ticks", "2", err, sizeof err), FJA_OK);
+    assert_int_equal(p.ctrl_delay_ticks, 2u);
+    assert_string_equal(sim_params_key_name("ctrl_blend_s"), "ctrl.blend_s");
+    assert_string_equal(sim_params_key_name("ctrl_delay_ticks"), "ctrl.design.delay_ticks");
+    assert_string_equal(sim_params_key_name("ctrl.design.q_hz"), "ctrl.design.q_hz");
+    assert_string_equal(sim_params_key_name("plant_coulomb_nm"), "plant_coulomb_nm");
+    assert_null(sim_params_key_name("ctrl.q_hz")); /* not a name the table gives */
+    assert_int_equal(sim_params_set(&p, "ctrl.q_hz", "20", err, sizeof err), FJA_ERR_SIM_SYNTAX);
+    assert_contains(err, "unknown key 'ctrl.q_hz'");
+
+    /* a key and its old name are one key in a file */
+    sim_params_t q;
+    sim_params_default(&q);
+    assert_int_equal(load_text(&q, "ctrl.design.q_hz = 20\nctrl_q_hz = 20\n", err, sizeof err),
+                     FJA_ERR_SIM_SYNTAX);
+    assert_contains(err, ":2: key 'ctrl_q_hz' given again (first at line 1)");
+
+    /* a class's design: <class>.NAME */
+    sim_params_default(&q);
+    assert_int_equal(load_text(&q, "ankle.ctrl.design.ph_taps = 8\n", err, sizeof err), FJA_OK);
+    sim_params_t a;
+    sim_params_for_class(&q, SIM_CLASS_ANKLE, &a);
+    assert_true(a.ctrl_ph_taps == 8.0);
+    assert_int_equal(sim_params_set(&q, "ankle.ctrl.design.current_tau_s", "0", err, sizeof err),
+                     FJA_ERR_SIM_SYNTAX); /* the actuator's, not a class's */
+
+    /* the dump spells every firmware parameter by its name */
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    sim_params_dump(&q, f);
+    rewind(f);
+    char line[160];
+    bool class_line = false;
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (strncmp(line, "ctrl_", 5) == 0 || strstr(line, "_ctrl_") != NULL) {
+            fail_msg("the dump writes an old name: %s", line);
+        }
+        class_line = class_line || strcmp(line, "ankle.ctrl.design.ph_taps = 8\n") == 0;
+    }
+    fclose(f);
+    assert_true(class_line);
+}
+
+/* The firmware's joint-encoder calibration, joint_cal.cos_counts[K] and
+ * joint_cal.sin_counts[K], what a calibration writes: it replaces the oracle's. */
+static void test_calibration_keys_give_the_firmware_its_calibration(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    assert_false(p.fw_cal_given);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "joint_cal.cos_counts[0]", "1e3", err, sizeof err),
+                     FJA_ERR_RANGE);
+    assert_contains(err, "joint_cal.cos_counts[0]");
+    assert_false(p.fw_cal_given); /* the bad value was not taken */
+    assert_int_equal(sim_params_set(&p, "joint_cal.cos_counts[8]", "1", err, sizeof err),
+                     FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(sim_params_set(&p, "joint_cal.sin_counts[]", "1", err, sizeof err),
+                     FJA_ERR_SIM_SYNTAX);
+    assert_int_equal(load_text(&p,
+                               "joint_cal.sin_counts[3] = -1.25\njoint_cal.cos_counts[7] = 0.5\n",
+                               err, sizeof err),
+                     FJA_OK);
+    assert_true(p.fw_cal_given);
+    assert_true(p.fw_cal_sin_counts[3] == -1.25 && p.fw_cal_cos_counts[7] == 0.5);
+    assert_true(p.fw_cal_cos_counts[0] == 0.0);
+    sim_params_t q;
+    sim_params_default(&q);
+    assert_int_equal(load_text(&q, "joint_cal.sin_counts[3] = 1\njoint_cal.sin_counts[3] = 2\n",
+                               err, sizeof err),
+                     FJA_ERR_SIM_SYNTAX);
+    assert_contains(err, "given again");
+    /* the dump carries it, and reads back */
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    sim_params_dump(&p, f);
+    rewind(f);
+    sim_params_default(&q);
+    assert_int_equal(sim_params_load_stream(&q, f, "dump", err, sizeof err), FJA_OK);
+    fclose(f);
+    assert_true(q.fw_cal_given && q.fw_cal_sin_counts[3] == -1.25 && q.fw_cal_cos_counts[7] == 0.5);
+}
+
 /* The hip case's I_H and m g l, worked by hand from Winter's fractions
  * (sim_params.c, whole_leg_male): 2.98 kg m^2 and 49.8 N m. */
 static void test_hip_case_is_the_whole_leg_from_winters_fractions(void **state)
@@ -388,6 +486,8 @@ int main(void)
         cmocka_unit_test(test_perturbations_scale_the_plant_not_the_rest),
         cmocka_unit_test(test_joint_encoder_error_keys_are_bounded_and_reach_the_plant),
         cmocka_unit_test(test_help_and_dump_list_every_key),
+        cmocka_unit_test(test_firmware_parameters_take_their_can_names_and_old_names_still_load),
+        cmocka_unit_test(test_calibration_keys_give_the_firmware_its_calibration),
         cmocka_unit_test(test_hip_case_is_the_whole_leg_from_winters_fractions),
         cmocka_unit_test(test_class_keys_override_one_class_and_default_to_the_shared_design),
         cmocka_unit_test(test_reference_names_the_joint_encoder),
