@@ -22,6 +22,20 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:fja_node> ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/tools/canopen/eds2cfg.py
                    ${PROJECT_SOURCE_DIR}/docs/cia402.eds)
+  # One name per parameter: fja_ident_fit's and the calibration's output files load into
+  # fja_node (--params) and fja_sim by the table's names; nothing writes a name it does not know.
+  # The table comes from the fja package (python/fja/params.py), which needs python3-can:
+  # Debian's python3, as for python.unit (tests/python).
+  if(EXISTS /usr/bin/python3)
+    set(_names_python /usr/bin/python3)
+  else()
+    set(_names_python ${Python3_EXECUTABLE})
+  endif()
+  add_test(NAME cli.param_names
+           COMMAND ${_names_python} ${CMAKE_CURRENT_SOURCE_DIR}/param_names.py
+                   $<TARGET_FILE:fja_sim> $<TARGET_FILE:fja_node> $<TARGET_FILE:fja_ident_run>
+                   $<TARGET_FILE:fja_ident_fit> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.param_names PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()
 get_property(_cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_cli_tests} PROPERTIES LABELS cli TIMEOUT 120)
