@@ -65,6 +65,39 @@ build/host/tests/protocol/dbc_frames`, and the ctest entry
 """
 
 
+TAIL = """
+## One name per parameter
+
+- The names above are the parameters' only names: on CAN (`fja_can params
+  NODE get NAME`), in parameter files (`name = value` lines; `#` starts a
+  comment), in the Python library (`fja.params`) and in the simulator's
+  parameter files and `--set` (`fja_sim`, `fja_design`, `fja_ident_run`).
+  `fja_can params NODE dump FILE`, `fja_ident_fit --out`, `fja_can
+  calibrate NODE --out FILE`, `fja_sim --protocol CAL --cal-out FILE` and
+  `fja_sim --dump-params` write them; `fja_can params NODE load FILE`,
+  `fja_node --params FILE` and `fja_sim --params FILE` read them. The ctest
+  entry `cli.param_names` fails when a tool writes a name this table does
+  not know.
+- The old names, the name with `ctrl.design.` and `ctrl.` written `ctrl_`
+  and every other `.` written `_` (`ctrl_ph_taps` for
+  `ctrl.design.ph_taps`, `joint_enc_zero_counts` for
+  `joint_enc.zero_counts`), still load everywhere, each with a warning on
+  stderr (in Python an `fja.params.OldParamNameWarning`).
+- The simulator's own keys, for what has no firmware parameter (the plant
+  and its perturbations, noise and encoder error, the human side, the
+  protocols P1 to P6 and the stability verdict), keep the simulator's
+  names: no dot, none in this table (`plant_inertia_kgm2`, `p3_f_max_hz`;
+  `fja_sim --help` lists them). `fja_can` and `fja_node` refuse them. A
+  joint class's design in the simulator is `CLASS.NAME` (CLASS one of
+  grounded, ankle, knee, hip: `ankle.ctrl.design.ph_taps`).
+- The simulator takes, of this table, the design inputs (`ctrl.design.*`,
+  `ctrl.blend_s`, `ctrl.joint_fuse_hz`) and the joint-encoder calibration
+  (`joint_cal.*`); the rest run at their defaults there. Its
+  `ctrl.design.delay_ticks` is the delay the configuration declares; under
+  its cia402 actuation the firmware is given one tick more (the PDO's).
+"""
+
+
 def f32(bits):
     return struct.unpack("<f", struct.pack("<I", bits))[0]
 
@@ -146,7 +179,7 @@ def generate(exe):
         rows.append(f"| {index} | `{name}` | {t} | {unit(name)} | {human(t, d)} | {acc} |")
     if len(rows) != count:
         raise SystemExit(f"params_doc: {len(rows)} parameters listed, FJA_PARAMS_COUNT {count}")
-    return HEAD + "\n".join(rows) + "\n"
+    return HEAD + "\n".join(rows) + "\n" + TAIL
 
 
 def main():

@@ -35,7 +35,7 @@ from plot_results import PlotError, parse_json_lines  # noqa: E402  (the simulat
 
 
 def keys(plant_ms, decl_ms):
-    return ["--plant_current_tau_s", repr(plant_ms * 1e-3), "--ctrl_current_tau_s", repr(decl_ms * 1e-3)]
+    return ["--plant_current_tau_s", repr(plant_ms * 1e-3), "--ctrl.design.current_tau_s", repr(decl_ms * 1e-3)]
 
 
 def run_sim(sim, extra, protocol="all"):

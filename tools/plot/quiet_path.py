@@ -45,9 +45,9 @@ def run(sim, protocol, extra):
 
 
 def point(sim, taps, ph, fuse, robust):
-    extra = ["--ctrl_ph_hz", str(ph), "--ctrl_joint_fuse_hz", str(fuse)]
+    extra = ["--ctrl.design.ph_hz", str(ph), "--ctrl.joint_fuse_hz", str(fuse)]
     if taps > 0:
-        extra += ["--ctrl_ph_taps", str(taps)]
+        extra += ["--ctrl.design.ph_taps", str(taps)]
     p1 = next(r for r in run(sim, "P1", extra)["rows"] if r["control"] == "full")
     p3 = {c["case"]: c for c in run(sim, "P3", extra)["cases"]}
     p4 = run(sim, "P4", extra)

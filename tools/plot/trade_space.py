@@ -23,7 +23,7 @@ targets: runs the simulator (build/host/host_sim/fja_sim --protocol all
   of one core per point, 60 s more with --cal.
 
   tools/plot/trade_space.py margins
-  tools/plot/trade_space.py targets --point "" --point ctrl_current_tau_s=2e-4 --cal
+  tools/plot/trade_space.py targets --point "" --point ctrl.design.current_tau_s=2e-4 --cal
 
 Exit status: 0 done; 1 a tool failed or printed no result; 2 bad arguments
 or no tool.
@@ -44,12 +44,12 @@ if HERE not in sys.path:
 from current_lag import run_design, run_sim  # noqa: E402  (the tools' JSON readers)
 
 DEFAULT_GRID = {
-    "ctrl_lq_r": [1e-7, 2e-7, 4e-7],
-    "ctrl_q_hz": [20, 25, 30, 35, 40],
-    "ctrl_q_extra_poles": [0, 1, 2],
-    "ctrl_ph_hz": [50, 60, 80, 100],
-    "ctrl_ph_taps": [6, 8],
-    "ctrl_current_tau_s": [0, 2e-4],
+    "ctrl.design.lq_r": [1e-7, 2e-7, 4e-7],
+    "ctrl.design.q_hz": [20, 25, 30, 35, 40],
+    "ctrl.design.q_extra_poles": [0, 1, 2],
+    "ctrl.design.ph_hz": [50, 60, 80, 100],
+    "ctrl.design.ph_taps": [6, 8],
+    "ctrl.design.current_tau_s": [0, 2e-4],
 }
 
 # The README's joint-encoder error for --protocol CAL ("Joint-encoder calibration").
@@ -84,7 +84,12 @@ def p3_linear_ok(cases):
 
 
 def point_label(point):
-    return ", ".join(f"{k[5:] if k.startswith('ctrl_') else k} {v:g}" for k, v in point.items())
+    def short(k):
+        for prefix in ("ctrl.design.", "ctrl.", "ctrl_"):
+            if k.startswith(prefix):
+                return k[len(prefix):]
+        return k
+    return ", ".join(f"{short(k)} {v:g}" for k, v in point.items())
 
 
 def margins(a):
