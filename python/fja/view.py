@@ -14,16 +14,20 @@ velocity come from the STATE frame: run the joints with ``state_div``
     python3 -m fja.view --replay run.csv --png v.png  a snapshot, headless (Agg)
     python3 -m fja.view --iface can0 1 --png v.png --duration-s 3
     python3 -m fja.view --replay run.csv --bench 200  frames per second of the drawing
+    python3 -m fja.view --iface can0 1 2 3 --bench 100  the same, live (receiving included)
 
-How it keeps up: the receive thread only appends each State to a
-per-joint list (fja.Joint.on_state); the drawing loop takes what came,
-keeps the window in NumPy arrays, plots at most ``MAX_POINTS`` points per
-line (a stream of 1 kHz over 5 s is decimated, min and max kept per bucket
-so spikes stay visible), and redraws only the lines onto a saved
-background (blitting): the x axis is "seconds before now", so the axes do
-not move while the data scroll.  The y limits follow the data and are
-re-set (a full redraw) only when the data leave them.  matplotlib from
-Debian (python3-matplotlib).
+How it keeps up: the decoding is the receive thread's (fja.Joint.on_state),
+which only appends each State to a per-joint list; the drawing loop takes
+what came as one NumPy array per frame into a per-joint window of rows (no
+Python lists rebuilt), decimates each line to two points per pixel column
+of its axes (a bucket's min and max, so spikes stay visible; at most
+``MAX_POINTS``), and redraws only the 12 lines and the fault markers,
+unantialiased, onto a saved background (blitting): the x axis is "seconds
+before now", so the axes do not move while the data scroll.  The y limits
+follow the data in whole round steps and move (a full redraw) only when the
+data leave them; the titles (mode, faults) are in the background and redraw
+it when they change.  ``--bench N`` prints what a frame costs, from a
+replay or live.  matplotlib from Debian (python3-matplotlib).
 """
 from __future__ import annotations
 
@@ -47,13 +51,23 @@ _YLABELS = ("torque, N m", "angle, rad", "velocity, rad/s")
 
 
 class _Track:
-    """One joint's samples: appended by the receive thread, taken by the drawing loop."""
+    """One joint's samples: appended by the receive thread, taken by the drawing loop.
 
-    def __init__(self) -> None:
+    The receive thread only appends a tuple (``add``); the drawing loop turns
+    what came into rows of one NumPy array per frame (``take``), so the
+    window is never rebuilt from Python lists."""
+
+    # columns of rows: host time, then the series of _SERIES in order
+    _COLS = ("t",) + tuple(k for _, k, _ in _SERIES)
+
+    def __init__(self, np) -> None:
+        self.np = np
         self.lock = threading.Lock()
         self.pending: List[Tuple[float, float, float, float, float, int, int]] = []
-        self.t: List[float] = []
-        self.cols: Dict[str, List[float]] = {k: [] for _, k, _ in _SERIES}
+        self.rows = np.empty((4096, len(self._COLS)))
+        self.lo = 0  # rows[lo:n] is the window
+        self.n = 0
+        self.taken = 0  # samples taken since the start
         self.mode = 0
         self.faults = 0
         self.fault_times: List[float] = []
@@ -69,25 +83,37 @@ class _Track:
             self.fault_times.append(t)
 
     def take(self, keep_from: float) -> None:
+        np = self.np
         with self.lock:
             new, self.pending = self.pending, []
-        for t, tau_des, tau_a, ang, vel, mode, faults in new:
-            if faults and not self.faults:
-                self.fault_times.append(t)
-            self.mode, self.faults = mode, faults
-            self.t.append(t)
-            self.cols["tau_des_nm"].append(tau_des)
-            self.cols["tau_a_nm"].append(tau_a)
-            self.cols["angle_rad"].append(ang)
-            self.cols["velocity_rad_s"].append(vel)
-        # drop what scrolled out (in blocks, so the lists are not cut every frame)
-        if self.t and self.t[0] < keep_from - 1.0:
-            k = next((i for i, v in enumerate(self.t) if v >= keep_from), len(self.t))
-            del self.t[:k]
-            for c in self.cols.values():
-                del c[:k]
+        self.taken += len(new)
+        if new:
+            a = np.array(new, dtype=float)
+            faults = a[:, 6]
+            before = np.concatenate(([float(self.faults)], faults[:-1]))
+            on = np.flatnonzero((faults != 0) & (before == 0))
+            with self.lock:
+                self.fault_times.extend(float(x) for x in a[on, 0])
+            self.mode, self.faults = int(a[-1, 5]), int(a[-1, 6])
+            k = len(a)
+            if self.n + k > len(self.rows):
+                live = self.rows[self.lo:self.n]
+                cap = len(self.rows)
+                while len(live) + k > cap // 2:
+                    cap *= 2
+                rows = np.empty((cap, len(self._COLS))) if cap != len(self.rows) else self.rows
+                rows[:len(live)] = live
+                self.rows, self.n, self.lo = rows, len(live), 0
+            self.rows[self.n:self.n + k] = a[:, :5]
+            self.n += k
+        # what scrolled out
+        self.lo += int(np.searchsorted(self.rows[self.lo:self.n, 0], keep_from))
         with self.lock:
             self.fault_times = [f for f in self.fault_times if f >= keep_from]
+
+    def column(self, key: str):
+        """The window's samples of one column (a view, not a copy)."""
+        return self.rows[self.lo:self.n, self._COLS.index(key)]
 
 
 def _decimate(np, t, y, n_max: int):
@@ -129,7 +155,7 @@ class View:
         self.plt = plt
         self.nodes = list(nodes)
         self.window_s = window_s
-        self.tracks: Dict[int, _Track] = {n: _Track() for n in self.nodes}
+        self.tracks: Dict[int, _Track] = {n: _Track(np) for n in self.nodes}
         rows = len(self.nodes)
         self.fig, axes = plt.subplots(rows, 3, figsize=(13, 2.6 * rows + 0.6), squeeze=False,
                                       sharex=True)
@@ -150,15 +176,19 @@ class View:
                 if r == rows - 1:
                     ax.set_xlabel("s before now", fontsize=8)
             for c, key, label in _SERIES:
+                # no antialiasing while live: the blitted lines are most of a
+                # frame's cost (save_png draws them antialiased)
                 (ln,) = axes[r][c].plot([], [], lw=1.0, color=colors[key], label=label,
-                                        animated=True)
+                                        animated=True, antialiased=False)
                 self.lines[(node, key)] = ln
             axes[r][0].legend(loc="upper left", fontsize=7)
-            self.titles[node] = axes[r][1].set_title(f"joint {node}", fontsize=9,
-                                                     animated=True)
+            # the titles are in the background: a change (mode, faults) redraws it
+            self.titles[node] = axes[r][1].set_title(f"joint {node}", fontsize=9)
         self.fig.tight_layout()
         self._bg = None
         self._ylim: Dict[Tuple[int, int], Tuple[float, float]] = {}
+        self._title_text: Dict[int, Tuple[str, str]] = {}
+        self._points: Dict[Tuple[int, int], int] = {}  # points per line, per axes
         self.frames = 0
         self.full_draws = 0  #: frames that redrew the whole figure (a y range moved)
         self.fig.canvas.mpl_connect("draw_event", self._on_draw)
@@ -182,6 +212,9 @@ class View:
         self._bg = self.fig.canvas.copy_from_bbox(self.fig.bbox)
 
     def _limits_for(self, ys) -> Optional[Tuple[float, float]]:
+        """The y limits for the data: their range, 10 % more each side, then out to whole
+        steps of a round size (1, 2 or 5 times a power of ten, about a fifth of the span),
+        so that data wandering inside a step do not move them (each move is a full redraw)."""
         np = self.np
         vals = [y[np.isfinite(y)] for y in ys if len(y)]
         vals = [v for v in vals if len(v)]
@@ -190,22 +223,41 @@ class View:
         lo = min(float(v.min()) for v in vals)
         hi = max(float(v.max()) for v in vals)
         span = max(hi - lo, 0.05)
-        return lo - 0.1 * span, hi + 0.1 * span
+        lo, hi = lo - 0.1 * span, hi + 0.1 * span
+        raw = (hi - lo) / 5.0
+        mag = 10.0 ** math.floor(math.log10(raw))
+        step = next(m * mag for m in (1.0, 2.0, 5.0, 10.0) if m * mag >= raw)
+        return math.floor(lo / step) * step, math.ceil(hi / step) * step
+
+    def _points_for(self, r: int, c: int) -> int:
+        """Points per line of an axes: two per pixel column (a bucket's min and max), at
+        most MAX_POINTS; set at each full redraw (the axes' size is known then)."""
+        n = self._points.get((r, c))
+        if n is None:
+            width = self.axes[r][c].bbox.width
+            n = max(16, min(MAX_POINTS, 2 * int(width)))
+            self._points[(r, c)] = n
+        return n
 
     def update(self, now: float) -> None:
-        """Take what arrived, set the lines, draw (blitting unless the limits moved)."""
+        """Take what arrived, set the lines, draw (blitting unless the background changed:
+        a y range, a title)."""
         np = self.np
         relimit = self._bg is None
-        data = {}
         for r, node in enumerate(self.nodes):
             tr = self.tracks[node]
             tr.take(now - self.window_s)
-            t = np.asarray(tr.t) - now
-            cols = {k: np.asarray(v, dtype=float) for k, v in tr.cols.items()}
-            data[node] = (t, cols)
+            t = tr.column("t") - now
             for c in range(3):
-                keys = [k for cc, k, _ in _SERIES if cc == c]
-                lim = self._limits_for([cols[k] for k in keys])
+                ys = []
+                n_max = self._points_for(r, c)
+                for cc, key, _ in _SERIES:
+                    if cc == c:
+                        tt, yy = _decimate(np, t, tr.column(key), n_max)
+                        self.lines[(node, key)].set_data(tt, yy)
+                        ys.append(yy)
+                # the decimated lines keep every bucket's min and max: the same limits
+                lim = self._limits_for(ys)
                 old = self._ylim.get((r, c))
                 if lim is not None and (old is None or lim[0] < old[0] or lim[1] > old[1]
                                         or (lim[1] - lim[0]) < 0.3 * (old[1] - old[0])):
@@ -226,13 +278,13 @@ class View:
                 else:
                     m.set_visible(False)
             fault = f", faults 0x{tr.faults:02X}" if tr.faults else ""
-            self.titles[node].set_text(
-                f"joint {node}: {_MODE_NAMES.get(tr.mode, tr.mode)}{fault}")
-            self.titles[node].set_color("red" if tr.faults else "black")
-        for node, (t, cols) in data.items():
-            for _, key, _ in _SERIES:
-                tt, yy = _decimate(np, t, cols[key], MAX_POINTS)
-                self.lines[(node, key)].set_data(tt, yy)
+            title = (f"joint {node}: {_MODE_NAMES.get(tr.mode, tr.mode)}{fault}",
+                     "red" if tr.faults else "black")
+            if self._title_text.get(node) != title:
+                self._title_text[node] = title
+                self.titles[node].set_text(title[0])
+                self.titles[node].set_color(title[1])
+                relimit = True
         canvas = self.fig.canvas
         if relimit or self._bg is None:
             canvas.draw()  # the background (without the animated artists); _on_draw saves it
@@ -241,22 +293,28 @@ class View:
         for ln in self.lines.values():
             self.fig.draw_artist(ln)
         for node in self.nodes:
-            self.fig.draw_artist(self.titles[node])
             for m in self.markers[node]:
-                self.fig.draw_artist(m)
+                if m.get_visible():
+                    self.fig.draw_artist(m)
         canvas.blit(self.fig.bbox)
         self.frames += 1
 
     def save_png(self, path: str) -> None:
         """Write the figure as it stands, every artist drawn (not only the background)."""
-        for a in list(self.lines.values()) + list(self.titles.values()):
+        for a in self.lines.values():
             a.set_animated(False)
+            a.set_antialiased(True)
         for ms in self.markers.values():
             for m in ms:
                 m.set_animated(False)
         self.fig.savefig(path, dpi=90)
-        for a in list(self.lines.values()) + list(self.titles.values()):
+        for a in self.lines.values():
             a.set_animated(True)
+            a.set_antialiased(False)
+        for ms in self.markers.values():
+            for m in ms:
+                m.set_animated(True)
+        self._bg = None  # the next frame redraws the background
 
 
 # -- sources ----------------------------------------------------------------------------------
@@ -308,7 +366,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--duration-s", type=float, default=None,
                     help="live with --png: listen this long first (default 2 s)")
     ap.add_argument("--bench", type=int, default=0,
-                    help="draw this many frames headless from --replay, print frames per second")
+                    help="draw this many frames headless (from --replay, or live as fast as they "
+                         "draw), print frames per second")
     ap.add_argument("--fps", type=float, default=30.0, help="drawing rate asked for")
     a = ap.parse_args(argv)
     if (a.iface is None) == (a.replay is None):
@@ -373,11 +432,27 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         for j in joints:
             j.on_state(view.add_state)
             j.on_fault(view.add_fault)
+        if a.bench:
+            # live: frames drawn back to back while the joints stream (the receive
+            # thread's decoding shares the process, so it is in the figures)
+            time.sleep(1.0)
+            view.update(time.monotonic())
+            got0 = {n: view.tracks[n].taken for n in nodes}
+            w0, c0 = time.perf_counter(), time.process_time()
+            for _ in range(a.bench):
+                view.update(time.monotonic())
+            dt, cpu = time.perf_counter() - w0, time.process_time() - c0
+            rate = sum(view.tracks[n].taken - got0[n] for n in nodes) / dt
+            print(f"{a.bench} frames in {dt:.3f} s: {a.bench / dt:.1f} frames per second "
+                  f"({a.bench / cpu:.1f} per CPU second, receiving included; {len(nodes)} "
+                  f"joints, {rate:.0f} states per second received; {view.full_draws} full "
+                  f"redraws)")
+            return 0 if rate > 0 else 1
         if a.png:
             time.sleep(2.0 if a.duration_s is None else a.duration_s)
             view.update(time.monotonic())
             view.save_png(a.png)
-            got = {n: len(view.tracks[n].t) for n in nodes}
+            got = {n: len(view.tracks[n].column("t")) for n in nodes}
             print(f"{a.png}: states in the window per joint {got}")
             return 0 if all(got.values()) else 1
         view.plt.show(block=False)
