@@ -74,6 +74,27 @@ def test_view_bench_prints_its_frame_rate(capture):
     assert float(m.group(1)) > 0.0 and float(m.group(2)) >= float(m.group(1))
 
 
+def test_view_bench_live_receives_while_it_draws(capsys):
+    """--bench live: three fake joints streaming STATE every tick; frames drawn back to
+    back, the rate and the states received printed."""
+    pytest.importorskip("matplotlib")
+    from fja import view as V
+    channel = f"fja-view-live-{os.getpid()}-{time.monotonic_ns()}"
+    fakes = [FakeJoint(channel, node=n, state_div=1) for n in (1, 2, 3)]
+    try:
+        rc = V.main(["--iface", channel, "--interface", "virtual", "1", "2", "3",
+                     "--bench", "5"])
+    finally:
+        for f in fakes:
+            f.close()
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    m = re.search(r"5 frames in [\d.]+ s: ([\d.]+) frames per second \(([\d.]+) per CPU "
+                  r"second, receiving included; 3 joints, (\d+) states per second", out)
+    assert m, out
+    assert float(m.group(1)) > 0.0 and int(m.group(3)) > 0
+
+
 def test_view_needs_a_source():
     r = view("--png", "x.png")
     assert r.returncode == 2 and "--iface" in r.stderr
