@@ -37,9 +37,9 @@ void usage(std::ostream &out)
            "grounded-joint log, with i the command through the current loop\n"
            "T_i i' = u - i (T_i fitted; --current-tau S fixes it instead); prints each\n"
            "parameter with its 95 % interval and writes a parameter file (the firmware's\n"
-           "ctrl.design.* names, current_tau_s the loop to declare) with --out.  A log with faulted rows\n"
-           "(fault column non-zero) is refused; --skip-faulted fits the rows before\n"
-           "the first faulted one instead, with a warning.\n"
+           "ctrl.design.* names, current_tau_s the loop to declare) with --out.  A log\n"
+           "with faulted rows (fault column non-zero) is refused; --skip-faulted fits\n"
+           "the rows before the first faulted one instead, with a warning.\n"
            "Exit status: 0 done; 1 the log or the fit failed (unreadable or malformed\n"
            "log, faulted rows, too short or singular), or --out could not be written;\n"
            "2 usage error (unknown option, missing or bad value, no log).\n";
