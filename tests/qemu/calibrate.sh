@@ -15,7 +15,8 @@
 # the fitted harmonics 1 and 2 within TOL counts of the simulated ones in
 # amplitude and in each coefficient (so in phase too), harmonics 3..8 below
 # TOL; the staged values read back with `params get`, saved, and loaded at
-# the next start.
+# the next start.  The file `calibrate --out` writes: loaded by `params load`
+# into the running node and by fja_node --params at a start, bit for bit.
 . "$1/tests/qemu/lib.sh"
 # Tolerance, counts.  fja_sim --protocol CAL at the same speed and
 # revolutions (with d_0) fits harmonics 1 and 2 to within 0.015 counts per
@@ -57,7 +58,7 @@ grep -Eq '^514 +cal_state +0$' out.txt || fail "cal_state is not 0 (idle) before
 ok "calibrate refused off the bench (ERROR frame to ARM_IDENT, exit 7)"
 # The link is at rest (the drive started it so): the arming wants a still joint.
 t0=$(date +%s)
-expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 1
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 calibrate 1 1 1 --out $PWD/cal.params
 t1=$(date +%s)
 echo "calibrate: $((t1 - t0)) s of guest time"
 grep -q '^node 1: calibrating, about 8 s' out.txt || fail "no start message"
@@ -100,6 +101,40 @@ grep -q 'parameters: stored record 2' node3.log || fail "the restarted node did 
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.cos_counts[0]'
 near "$(awk '{print $3}' out.txt)" "$(fit_of 1 2)" || fail "joint_cal.cos_counts[0] after the restart is not the fit"
 ok "the calibration saved and loaded at the next start"
+# The calibration's parameter file (calibrate --out): the 16 coefficients by
+# their names, the staged bits exactly; it loads into a running node
+# (params load, after the defaults are staged) and into a starting one
+# (fja_node --params, on a blank store).
+cat cal.params
+[ "$(grep -c '^joint_cal\.\(cos\|sin\)_counts\[[0-7]\] = ' cal.params)" = 16 ] ||
+    fail "calibrate --out: not the 16 joint_cal coefficients"
+file_of() { sed -n "s/^joint_cal\.$1_counts\[$2\] = //p" cal.params; }
+same_f32() { /usr/bin/python3 -c 'import struct, sys
+f = lambda v: struct.pack("<f", float(v))
+sys.exit(0 if f(sys.argv[1]) == f(sys.argv[2]) else 1)' "$1" "$2"; }
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 restore
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.sin_counts[1]'
+same_f32 "$(awk '{print $3}' out.txt)" 0 || fail "restore did not stage the default calibration"
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 load $PWD/cal.params
+grep -q 'old name' out.txt && fail "calibrate --out wrote an old name"
+for c in "cos 0" "sin 1" "cos 7"; do
+    set -- $c
+    expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get "joint_cal.$1_counts[$2]"
+    same_f32 "$(awk '{print $3}' out.txt)" "$(file_of $1 $2)" ||
+        fail "params load: joint_cal.$1_counts[$2] is not the file's"
+done
+stop_node_drive
+# At start, over the stored record (record 2, this calibration): the same
+# names with every coefficient negated, so what is read is the file's.
+awk -F' = ' '/^joint_cal/ { printf "%s = %.9g\n", $1, -$2 }' cal.params >neg.params
+# shellcheck disable=SC2086
+NODE_ARGS="--flash $PWD/params.bin --params $PWD/neg.params" NODE_LOG=node4.log start_node_drive --human free $ERR
+grep -q 'joint 1: 16 parameter(s) applied from' node4.log || fail "fja_node --params did not apply the 16"
+neg_s1=$(sed -n 's/^joint_cal\.sin_counts\[1\] = //p' neg.params)
+expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 params 1 get 'joint_cal.sin_counts[1]'
+same_f32 "$(awk '{print $3}' out.txt)" "$neg_s1" ||
+    fail "fja_node --params: joint_cal.sin_counts[1] is not the file's $neg_s1"
+ok "calibrate --out: the file loads by params load and by fja_node --params, bit for bit"
 # Not DISABLED: refused, and the last outcome stays.  (Last: a torque
 # command sets the free link turning for seconds, and the arming needs it still.)
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 mode 1 torque
