@@ -95,6 +95,36 @@ def test_view_bench_live_receives_while_it_draws(capsys):
     assert float(m.group(1)) > 0.0 and int(m.group(3)) > 0
 
 
+def test_track_keeps_exactly_the_window_across_compactions():
+    """The per-joint window of rows: after 20 s of 1 kHz samples taken in uneven chunks
+    (the buffer compacted and grown on the way), it holds exactly the samples of the last
+    window, in order, and the moments the fault bits turned on within it."""
+    np = pytest.importorskip("numpy")
+    from fja.view import _Track
+    tr = _Track(np)
+    t = np.arange(20000) * 1e-3
+    faults = np.zeros(len(t), dtype=int)
+    faults[3000:3500] = 4     # on at 3.0 s: scrolled out by the end
+    faults[17000:] = 1        # on at 17.0 s: in the last 5 s
+    i, chunk = 0, 1
+    while i < len(t):
+        for k in range(i, min(i + chunk, len(t))):
+            tr.add(float(t[k]), 0.5 * t[k], t[k], float(k), None if k % 7 == 0 else -t[k],
+                   2, int(faults[k]))
+        i += chunk
+        tr.take(float(t[min(i, len(t)) - 1]) - 5.0)
+        chunk = chunk * 3 % 997 + 1
+    keep = t >= t[-1] - 5.0
+    assert np.array_equal(tr.column("t"), t[keep])
+    assert np.array_equal(tr.column("angle_rad"), np.arange(len(t))[keep].astype(float))
+    vel = tr.column("velocity_rad_s")
+    idx = np.arange(len(t))[keep]
+    assert np.all(np.isnan(vel[idx % 7 == 0])) and np.array_equal(vel[idx % 7 != 0],
+                                                                   -t[keep][idx % 7 != 0])
+    assert tr.fault_times == [17.0] and tr.faults == 1 and tr.mode == 2
+    assert tr.taken == len(t)
+
+
 def test_view_needs_a_source():
     r = view("--png", "x.png")
     assert r.returncode == 2 and "--iface" in r.stderr
