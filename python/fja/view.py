@@ -364,7 +364,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--png", help="write one snapshot (headless, Agg) and exit")
     ap.add_argument("--window-s", type=float, default=5.0)
     ap.add_argument("--duration-s", type=float, default=None,
-                    help="live with --png: listen this long first (default 2 s)")
+                    help="live with --png: listen this long first (default 2 s); with "
+                         "--bench: draw for at most this long")
     ap.add_argument("--bench", type=int, default=0,
                     help="draw this many frames headless (from --replay, or live as fast as they "
                          "draw), print frames per second")
@@ -438,13 +439,17 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             time.sleep(1.0)
             view.update(time.monotonic())
             got0 = {n: view.tracks[n].taken for n in nodes}
+            # (--duration-s bounds it: N frames or that long, whichever ends first)
             w0, c0 = time.perf_counter(), time.process_time()
-            for _ in range(a.bench):
+            frames = 0
+            while frames < a.bench and (a.duration_s is None or frames == 0
+                                        or time.perf_counter() - w0 < a.duration_s):
                 view.update(time.monotonic())
+                frames += 1
             dt, cpu = time.perf_counter() - w0, time.process_time() - c0
             rate = sum(view.tracks[n].taken - got0[n] for n in nodes) / dt
-            print(f"{a.bench} frames in {dt:.3f} s: {a.bench / dt:.1f} frames per second "
-                  f"({a.bench / cpu:.1f} per CPU second, receiving included; {len(nodes)} "
+            print(f"{frames} frames in {dt:.3f} s: {frames / dt:.1f} frames per second "
+                  f"({frames / cpu:.1f} per CPU second, receiving included; {len(nodes)} "
                   f"joints, {rate:.0f} states per second received; {view.full_draws} full "
                   f"redraws)")
             return 0 if rate > 0 else 1
