@@ -29,7 +29,7 @@ wait $vp1 $vp2 $vp3 $np
 head -c 8 view.png | od -A n -t x1 | grep -q '89 50 4e 47' || fail "view.png is not a PNG"
 ok "fja.view --png drew the three joints from the live bus ($(wc -c <view.png) bytes)"
 # The frame rate with the three joints streaming STATE every tick (1 kHz each):
-# fja.view --bench draws frames back to back for 20 s while it receives, and
+# fja.view --bench draws frames back to back for 10 s while it receives, and
 # prints the rate (the emulated guest's, far below a real machine's; reported,
 # not bounded).
 $NODE --iface can0 --joint 1 --joint 2 --joint 3 --state-div 1 >node2.log 2>&1 &
@@ -44,7 +44,7 @@ for n in 1 2 3; do
     wait_for node2.log "joint $n: drive started" 10 || fail "joint $n: the node never saw its drive's START"
 done
 MPLBACKEND=Agg PYTHONPATH=$SRC/python $PY -m fja.view --iface can0 1 2 3 --bench 200 \
-    --duration-s 20 >bench.txt 2>&1
+    --duration-s 10 >bench.txt 2>    --duration-s 20 >bench.txt 2>&11
 rc=$?
 cat bench.txt
 kill $vp1 $vp2 $vp3 $np
