@@ -44,7 +44,7 @@ for n in 1 2 3; do
     wait_for node2.log "joint $n: drive started" 10 || fail "joint $n: the node never saw its drive's START"
 done
 MPLBACKEND=Agg PYTHONPATH=$SRC/python $PY -m fja.view --iface can0 1 2 3 --bench 200 \
-    --duration-s 10 >bench.txt 2>    --duration-s 20 >bench.txt 2>&11
+    --duration-s 10 >bench.txt 2>&1
 rc=$?
 cat bench.txt
 kill $vp1 $vp2 $vp3 $np
