@@ -269,7 +269,7 @@ typedef struct {
                                           whose design ctrl.design holds (fja_app_cfg_set_class) */
 } fja_app_cfg_t;
 
-/* Fault causes: fja_fault_t, the table of firmware/control/fja_fault.h
+/* Fault causes: fja_fault_t, the table of firmware/common/fja_fault.h
  * (FAULT frame byte 0, the counters of fja_app_telemetry_t, the controller
  * bit each latches; "value" there is what the FAULT frame carries). */
 

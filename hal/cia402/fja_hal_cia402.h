@@ -124,7 +124,7 @@
  *   comes at all after NMT start (its keep-alive lost).
  * Named faults (the sensing part's fault, fja_hal_sense.h): while a fault
  * is latched, its cause (fja_hal_cia402_fault_as_cause: DRIVE_EMCY,
- * DRIVE_HEARTBEAT, DRIVE_STATE or DRIVE_PDO of firmware/control/fja_fault.h,
+ * DRIVE_HEARTBEAT, DRIVE_STATE or DRIVE_PDO of firmware/common/fja_fault.h,
  * with its value); else, when the tick's reading was invalid, what was wrong
  * with it: DRIVE_PDO, value DLC << 8 | TPDO << 4 | what (what 1: missing,
  * not in by the reading, lost or later than the program's window, or no

@@ -56,7 +56,7 @@ typedef struct {
  * readings are invalid" or "the current was refused", such as a drive's own
  * emergency or its link's loss.
  *
- * cause: a fault cause code of firmware/control/fja_fault.h (the FAULT
+ * cause: a fault cause code of firmware/common/fja_fault.h (the FAULT
  *        frame's byte 0), in practice the drive causes FJA_FAULT_DRIVE_*
  *        (20..23); the application latches exactly that cause.  A code
  *        that is no cause there is latched as FJA_FAULT_SENSOR with the

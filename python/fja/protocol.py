@@ -61,7 +61,7 @@ class IdentKind(enum.IntEnum):
 
 
 class FaultCause(enum.IntEnum):
-    """fja_fault_t (firmware/control/fja_fault.h, FJA_FAULT_LIST): FAULT byte 0."""
+    """fja_fault_t (firmware/common/fja_fault.h, FJA_FAULT_LIST): FAULT byte 0."""
 
     DEFLECTION = 1
     VELOCITY = 2

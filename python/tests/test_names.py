@@ -65,7 +65,7 @@ def test_enum_matches_c(enum_cls, path, prefix, _):
 
 
 def test_fault_causes_are_the_fault_table():
-    c = c_xlist("firmware/control/fja_fault.h", "FJA_FAULT_LIST")
+    c = c_xlist("firmware/common/fja_fault.h", "FJA_FAULT_LIST")
     assert {m.name: m.value for m in P.FaultCause} == c
 
 
@@ -105,7 +105,7 @@ def test_status_and_fault_bits_match_c():
     assert re.search(r"FJA_CAN_STATUS_IDENT 0x80u", text)
     assert re.search(r"FJA_CAN_STATUS_WARN 0x40u", text)
     assert {m.name: m.value for m in P.StatusBit} == s
-    f = {k: 1 << v for k, v in c_xlist("firmware/control/fja_fault.h", "FJA_FAULT_BIT_LIST").items()}
+    f = {k: 1 << v for k, v in c_xlist("firmware/common/fja_fault.h", "FJA_FAULT_BIT_LIST").items()}
     assert {m.name: m.value for m in P.FaultBit} == f
 
 

@@ -41,7 +41,7 @@ def test_read_only_entries_are_fja_cans():
     # fja_can_cli.c names a counter per row of the fault table (fja_fault.h):
     # fault_count.<the row's name string>.
     assert re.search(r"FJA_FAULT_LIST\(FAULT_ROW\)", cli)
-    fault = open(os.path.join(REPO, "firmware/control/fja_fault.h"), encoding="ascii").read()
+    fault = open(os.path.join(REPO, "firmware/common/fja_fault.h"), encoding="ascii").read()
     want = {(idx["FAULT_COUNT"] + int(code), "fault_count." + n)
             for code, n in re.findall(r'X\(\w+, (\d+), FJA_FAULT_BIT_\w+, "(\w+)"', fault)}
     want |= {(idx[i], n) for i, n in re.findall(r'RO\(FJA_PARAMS_INDEX_(\w+), "(\w+)"\)', cli)}
