@@ -47,6 +47,16 @@ target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)
 fja_warnings(fja_app)
 
+# On the MCU, the code that runs at boot and on a parameter change, never in
+# the tick (the LQ design, the parameter store's records, the defaults and the
+# class designs), is built for size: flash is the scarcer resource there, and
+# with -std=c11 (no FP contraction) and no fast-math its float results are
+# the same at any -O level.
+if(CMAKE_CROSSCOMPILING)
+  set_source_files_properties(control/fja_design.c control/fja_defaults.c app/fja_params.c
+                              PROPERTIES COMPILE_OPTIONS -Os)
+endif()
+
 # The CANopen master subset (CiA 301 NMT, SDO client, SYNC, heartbeat, EMCY;
 # the CiA 402 power state machine): pure C, no OS or HAL includes, no
 # allocation, no floating point.  The caller moves frames in and out.

@@ -67,16 +67,18 @@ typedef struct fja_board_step_hooks {
 typedef struct {
     fja_board_cfg_t cfg;
     fja_app_t *app;
-    fja_hal_sense_t inner; /* the board's real sensing/actuation part */
-    fja_hal_t hal;         /* what the application sees: guard + CAN + clock */
+    fja_hal_sense_t inner;               /* the board's real sensing/actuation part */
+    fja_hal_t hal;                       /* what the application sees: guard + CAN + clock */
+    const fja_board_step_hooks_t *hooks; /**< NULL, or the step hooks (see above) */
+    void *step_arg;
     bool overrun_fault;
     uint32_t score;
     uint32_t overruns; /**< missed deadlines since init */
+    /* The last three fields, in this order: tools/pil/board_run.py reads
+     * ticks and last_cycles at the end of the instance. */
     uint32_t ticks;
-    uint32_t last_cycles;                /**< duration of the last tick */
-    uint32_t max_cycles;                 /**< longest tick since init */
-    const fja_board_step_hooks_t *hooks; /**< NULL, or the step hooks (see above) */
-    void *step_arg;
+    uint32_t last_cycles; /**< duration of the last tick */
+    uint32_t max_cycles;  /**< longest tick since init */
 } fja_board_t;
 
 /** Bind the board around an initialised application and the board's HAL parts.
