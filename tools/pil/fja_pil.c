@@ -380,6 +380,10 @@ int main(int argc, char **argv)
 
     sim_params_t prm;
     sim_params_default(&prm);
+    /* The PIL image holds one design, the grounded bench's shared default
+     * (fja_board_params_pil): every joint class runs it here, so the host
+     * and the image step the same configuration (checked at each reset). */
+    prm.class_designs = 0u;
     if (quick) {
         prm.p1_discard_s = 0.5;
         prm.p1_average_s = 0.5;
