@@ -72,6 +72,10 @@ int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t
     if (node == 0u || node > NODE_MAX) {
         return FJA_ERR_CAN_NODE;
     }
+    if (enc->applied && enc->age_ticks > FJA_DL_AGE_MAX) {
+        return FJA_ERR_RANGE;
+    }
+    const uint8_t a = enc->applied ? (uint8_t)(enc->age_ticks + 1u) : 0u;
     start_frame(frame, FJA_DL_FN_ENC, node, FJA_DL_ENC_DLC);
     put_u32(frame->data, enc->motor_raw);
     frame->data[4] = (uint8_t)(enc->joint_raw & 0xFFu);
@@ -79,7 +83,8 @@ int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t
     frame->data[6] = enc->seq;
     frame->data[7] = (uint8_t)((enc->motor_valid ? FJA_DL_ENC_MOTOR_OK : 0u) |
                                (enc->joint_valid ? FJA_DL_ENC_JOINT_OK : 0u) |
-                               (enc->watchdog_fault ? FJA_DL_ENC_WATCHDOG : 0u));
+                               (enc->watchdog_fault ? FJA_DL_ENC_WATCHDOG : 0u) |
+                               (uint8_t)(a << FJA_DL_ENC_APPLIED_SHIFT));
     return FJA_OK;
 }
 
@@ -92,17 +97,17 @@ int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc
     if (rc != FJA_OK) {
         return rc;
     }
+    /* every bit of byte 7 has a meaning: the flags and A */
     const uint8_t *d = frame->data;
-    const uint8_t known = FJA_DL_ENC_MOTOR_OK | FJA_DL_ENC_JOINT_OK | FJA_DL_ENC_WATCHDOG;
-    if ((d[7] & (uint8_t)~known) != 0u) {
-        return FJA_ERR_DL_FORMAT;
-    }
+    const uint8_t a = (uint8_t)((d[7] & FJA_DL_ENC_APPLIED_MASK) >> FJA_DL_ENC_APPLIED_SHIFT);
     enc->motor_raw = get_u32(d);
     enc->joint_raw = (uint16_t)(d[4] | (uint16_t)(d[5] << 8));
     enc->seq = d[6];
     enc->motor_valid = (d[7] & FJA_DL_ENC_MOTOR_OK) != 0u;
     enc->joint_valid = (d[7] & FJA_DL_ENC_JOINT_OK) != 0u;
     enc->watchdog_fault = (d[7] & FJA_DL_ENC_WATCHDOG) != 0u;
+    enc->applied = a != 0u;
+    enc->age_ticks = a != 0u ? (uint8_t)(a - 1u) : 0u;
     return FJA_OK;
 }
 
@@ -186,11 +191,12 @@ int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_s
     if ((d[3] & (uint8_t)~FJA_DL_START_LOCKSTEP) != 0u) {
         return FJA_ERR_DL_FORMAT;
     }
-    const fja_dl_start_t s = {.watchdog_ticks = d[1],
+    const fja_dl_start_t s = {.version = d[0],
+                              .watchdog_ticks = d[1],
                               .delay_ticks = d[2],
                               .lockstep = (d[3] & FJA_DL_START_LOCKSTEP) != 0u,
                               .tick_us = (uint16_t)(d[4] | (uint16_t)(d[5] << 8))};
-    if (d[0] != FJA_DL_VERSION || !start_in_range(&s)) {
+    if (d[0] < FJA_DL_VERSION_MIN || d[0] > FJA_DL_VERSION || !start_in_range(&s)) {
         return FJA_ERR_RANGE;
     }
     *st = s;

@@ -8,7 +8,9 @@
  * its step on that reading and answers with one CUR frame carrying the
  * current for that sequence number.  The drive applies a CUR as soon as it
  * arrives, or, when it has declared a delay of D ticks (START frame), at
- * the tick D after the one it answers.  Its own watchdog: no valid CUR for
+ * the tick D after the one it answers, and reports in each ENC how old the
+ * reading was that the CUR it applied last answered (below).  Its own
+ * watchdog: no valid CUR for
  * watchdog_ticks consecutive ticks means zero current and a latched
  * WATCHDOG fault, reported in every later ENC frame; the drive clears it
  * only on a valid CUR whose ENABLE bit is clear (the controller has seen
@@ -36,19 +38,35 @@
  *                                                [7] flags: bit 0 motor valid,
  *                                                    bit 1 joint valid, bit 2 WATCHDOG
  *                                                    fault latched (current is zero),
- *                                                    bits 3..7 zero
+ *                                                    bits 3..7 APPLIED (below)
  *  0x07      0x1C0 + node  >drive   5    CUR    [0..3] current, float32, A (motor side)
  *                                                [4] bits 0..6: sequence number of the
  *                                                    ENC answered, mod 128; bit 7
  *                                                    ENABLE (power stage on; clear =
  *                                                    the controller's fault output)
- *  0x0A      0x280 + node  drive>   6    START  [0] link version (1)
+ *  0x0A      0x280 + node  drive>   6    START  [0] link version (2; 1 accepted)
  *                                                [1] watchdog_ticks, 1..255
  *                                                [2] declared delay D, ticks, 0..100
  *                                                [3] flags: bit 0 LOCKSTEP (the drive
  *                                                    waits for each CUR), bits 1..7 zero
  *                                                [4..5] tick period, uint16, us,
  *                                                    100..60000 (1000: 1 kHz)
+ *
+ * APPLIED (version 2): what the drive applied between the previous latch
+ * n - 1 and this latch n.  A = bits 3..7 of byte 7:
+ *
+ *     A = 0       no CUR was applied in that interval (none arrived, the
+ *                 watchdog holds zero, or the CUR applied answered an ENC
+ *                 more than FJA_DL_AGE_MAX ticks before latch n - 1)
+ *     A = 1..31   the last CUR applied in it answered the ENC of latch
+ *                 n - A: it took effect A - 1 ticks after the latch it
+ *                 answered, its transport delay in ticks (0..30)
+ *
+ * A drive that applies each CUR at the tick D after the ENC it answers
+ * reports A = D + 1 on every tick that a CUR reached it in time, whatever
+ * it declared in START: the controller compares it with the delay its
+ * design declares (fja_hal_sense.h, delay).  A version-1 drive sends
+ * bits 3..7 zero, which reads as "none applied": its delay is not known.
  *
  * START is sent once when the drive starts (and again whenever it restarts
  * its tick count): the controller starts that joint afresh (its encoders
@@ -101,7 +119,10 @@ enum { FJA_DL_FN_ENC = 0x06, FJA_DL_FN_CUR = 0x07, FJA_DL_FN_START = 0x0A };
 #define FJA_DL_CUR_DLC   5u
 #define FJA_DL_START_DLC 6u
 
-#define FJA_DL_VERSION 1u
+/** The link version this code sends in START; decoding also accepts version 1
+ * (whose ENC frames report no APPLIED field: the delay is then not known). */
+#define FJA_DL_VERSION     2u
+#define FJA_DL_VERSION_MIN 1u
 
 /** The drive-link version a node reports (VERSION byte 3): FJA_DL_VERSION once
  * a drive has started the link (a START or an ENC seen), else 0, "no link". */
@@ -109,15 +130,18 @@ static inline uint8_t fja_dl_version_reported(bool link_started)
 {
     return link_started ? (uint8_t)FJA_DL_VERSION : 0u;
 }
-#define FJA_DL_MAX_DELAY      100u /**< largest declared delay, ticks */
-#define FJA_DL_MIN_TICK_US    100u
-#define FJA_DL_MAX_TICK_US    60000u
-#define FJA_DL_ENC_MOTOR_OK   0x01u
-#define FJA_DL_ENC_JOINT_OK   0x02u
-#define FJA_DL_ENC_WATCHDOG   0x04u
-#define FJA_DL_CUR_ENABLE     0x80u
-#define FJA_DL_CUR_SEQ_MASK   0x7Fu
-#define FJA_DL_START_LOCKSTEP 0x01u
+#define FJA_DL_MAX_DELAY         100u /**< largest declared delay, ticks */
+#define FJA_DL_MIN_TICK_US       100u
+#define FJA_DL_MAX_TICK_US       60000u
+#define FJA_DL_ENC_MOTOR_OK      0x01u
+#define FJA_DL_ENC_JOINT_OK      0x02u
+#define FJA_DL_ENC_WATCHDOG      0x04u
+#define FJA_DL_ENC_APPLIED_SHIFT 3u
+#define FJA_DL_ENC_APPLIED_MASK  0xF8u /**< bits 3..7: A, the APPLIED field */
+#define FJA_DL_AGE_MAX           30u   /**< the largest delay A can report, ticks */
+#define FJA_DL_CUR_ENABLE        0x80u
+#define FJA_DL_CUR_SEQ_MASK      0x7Fu
+#define FJA_DL_START_LOCKSTEP    0x01u
 
 /*
  * Return codes (fja_err.h): FJA_OK, FJA_ERR_NULL (a NULL pointer argument),
@@ -126,7 +150,7 @@ static inline uint8_t fja_dl_version_reported(bool link_started)
  * 1..63 on encode), FJA_ERR_DL_FORMAT (RTR, wrong DLC, or a reserved bit
  * set), FJA_ERR_NONFINITE (CUR: the current is NaN or infinite),
  * FJA_ERR_RANGE (START: version, watchdog, delay or tick out of range;
- * encode: a field that does not fit).
+ * encode: a field that does not fit, an ENC age above FJA_DL_AGE_MAX).
  */
 
 /** ENC: both encoders as the drive latched them. */
@@ -137,6 +161,9 @@ typedef struct {
     bool motor_valid;
     bool joint_valid;
     bool watchdog_fault; /**< the drive's watchdog fault is latched: its current is zero */
+    bool applied;        /**< APPLIED: a CUR was applied since the previous latch (A > 0) */
+    uint8_t age_ticks;   /**< then its delay: ticks from the latch it answered to the
+                              previous latch, 0..FJA_DL_AGE_MAX (A - 1); else 0 */
 } fja_dl_enc_t;
 
 /** CUR: the controller's answer to one ENC. */
@@ -148,6 +175,7 @@ typedef struct {
 
 /** START: the drive (re)starts its tick count. */
 typedef struct {
+    uint8_t version;        /**< decode: the link version, 1..2; encode sends FJA_DL_VERSION */
     uint8_t watchdog_ticks; /**< 1..255 */
     uint8_t delay_ticks;    /**< 0..FJA_DL_MAX_DELAY */
     bool lockstep;

@@ -342,7 +342,7 @@ class FakeJoint:
         if node not in (self.node, 0) or m is None or (ident & ~0x7FF) != m.prefix:
             return  # another device's traffic: silence
         if m.name == "GET_VERSION":
-            self._send("VERSION", major=0, minor=1, patch=0, link_version=1)
+            self._send("VERSION", major=0, minor=1, patch=0, link_version=2)
             return
         self.received.append(msg)
         try:

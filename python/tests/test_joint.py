@@ -30,8 +30,8 @@ def next_error(joint, n_before, timeout_s=1.0):
 def test_scan_lists_the_nodes_that_answer(channel, bus):
     with FakeJoint(channel, node=3), FakeJoint(channel, node=7):
         found = bus.scan(timeout_s=0.2)
-    assert [(n.node, n.version, n.link_version) for n in found] == [(3, (0, 1, 0), 1),
-                                                                   (7, (0, 1, 0), 1)]
+    assert [(n.node, n.version, n.link_version) for n in found] == [(3, (0, 1, 0), 2),
+                                                                   (7, (0, 1, 0), 2)]
 
 
 def test_scan_of_an_empty_bus_is_empty(bus):
@@ -483,7 +483,7 @@ def test_state_reply_answers_each_torque_command(channel, bus):
 def test_a_bus_receives_no_drive_link_frames(channel, bus):
     with can.Bus(channel=channel, interface="virtual") as other:
         enc = protocol.encode("DRIVE_ENC", 1, motor_raw=1, joint_raw=2, seq=3, motor_valid=1,
-                              joint_valid=1, watchdog=0)
+                              joint_valid=1, watchdog=0, applied=1)
         st = protocol.encode("STATE", 1, angle=0.5, velocity=0, tau_a=0, current=0, counter=0)
         for _ in range(5):
             other.send(enc)

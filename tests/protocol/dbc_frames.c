@@ -136,18 +136,22 @@ static int frames(void)
             .index = 0x106u, .op = FJA_CAN_PARAM_OP_READ, .result = -8, .value = 0x87654321u},
         &f);
     put("PARAM_VALUE", &f, "index=262 op=1 result=-8 value=2271560481");
-    bad |= fja_can_encode_version(1, &(fja_can_version_t){0, 1, 0, 1}, &f);
-    put("VERSION", &f, "major=0 minor=1 patch=0 link_version=1");
+    bad |=
+        fja_can_encode_version(1, &(fja_can_version_t){0, 1, 0, fja_dl_version_reported(true)}, &f);
+    put("VERSION", &f, "major=0 minor=1 patch=0 link_version=2");
     bad |= fja_dl_encode_enc(1,
                              &(fja_dl_enc_t){.motor_raw = 4000000000u,
                                              .joint_raw = 16383u,
                                              .seq = 77u,
                                              .motor_valid = true,
                                              .joint_valid = false,
-                                             .watchdog_fault = true},
+                                             .watchdog_fault = true,
+                                             .applied = true,
+                                             .age_ticks = 2u},
                              &f);
     put("DRIVE_ENC", &f,
-        "motor_raw=4000000000 joint_raw=16383 seq=77 motor_valid=1 joint_valid=0 watchdog=1");
+        "motor_raw=4000000000 joint_raw=16383 seq=77 motor_valid=1 joint_valid=0 watchdog=1 "
+        "applied=3");
     bad |=
         fja_dl_encode_cur(1, &(fja_dl_cur_t){.current_a = -7.125f, .seq = 99u, .enable = true}, &f);
     put("DRIVE_CUR", &f, "current=-7.125 seq=99 enable=1");
@@ -156,7 +160,7 @@ static int frames(void)
         &(fja_dl_start_t){
             .watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true, .tick_us = 40000u},
         &f);
-    put("DRIVE_START", &f, "version=1 watchdog_ticks=3 delay_ticks=1 lockstep=1 tick_us=40000");
+    put("DRIVE_START", &f, "version=2 watchdog_ticks=3 delay_ticks=1 lockstep=1 tick_us=40000");
     return bad != 0 ? 1 : 0;
 }
 

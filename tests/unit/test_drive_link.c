@@ -55,6 +55,50 @@ static void test_dl_enc_layout_matches_the_table(void **state)
     assert_true(back.watchdog_fault);
 }
 
+/* APPLIED, bits 3..7 of byte 7: 0 none, A = delay + 1 for delays 0..30. */
+static void test_dl_enc_applied_field_carries_the_delay_exactly(void **state)
+{
+    (void)state;
+    fja_hal_can_frame_t f;
+    fja_dl_enc_t back;
+    for (uint8_t age = 0u; age <= FJA_DL_AGE_MAX; ++age) {
+        const fja_dl_enc_t e = {.seq = 9u, .motor_valid = true, .applied = true, .age_ticks = age};
+        assert_int_equal(fja_dl_encode_enc(NODE, &e, &f), FJA_OK);
+        assert_int_equal(f.data[7], (uint8_t)(((age + 1u) << 3) | 0x01u));
+        memset(&back, 0xA5, sizeof back);
+        assert_int_equal(fja_dl_decode_enc(&f, NODE, &back), FJA_OK);
+        assert_true(back.applied);
+        assert_int_equal(back.age_ticks, age);
+        assert_true(back.motor_valid);
+        assert_false(back.joint_valid);
+    }
+    /* none applied: the field is 0, whatever age the struct holds */
+    assert_int_equal(
+        fja_dl_encode_enc(NODE, &(fja_dl_enc_t){.applied = false, .age_ticks = 5u}, &f), FJA_OK);
+    assert_int_equal(f.data[7], 0x00);
+    assert_int_equal(fja_dl_decode_enc(&f, NODE, &back), FJA_OK);
+    assert_false(back.applied);
+    assert_int_equal(back.age_ticks, 0);
+    /* hand-written: 0x08 is A = 1, a delay of 0; 0xFF every flag and A = 31 (30 ticks) */
+    const uint8_t d0[8] = {0, 0, 0, 0, 0, 0, 1, 0x08};
+    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d0)}, NODE, &back),
+                     FJA_OK);
+    assert_true(back.applied);
+    assert_int_equal(back.age_ticks, 0);
+    const uint8_t d30[8] = {0, 0, 0, 0, 0, 0, 1, 0xFF};
+    assert_int_equal(fja_dl_decode_enc((fja_hal_can_frame_t[]){raw(0x183u, 8, d30)}, NODE, &back),
+                     FJA_OK);
+    assert_true(back.applied && back.watchdog_fault && back.motor_valid && back.joint_valid);
+    assert_int_equal(back.age_ticks, 30);
+    /* a delay the field cannot carry is refused, the frame untouched */
+    memset(&f, 0x5A, sizeof f);
+    const fja_hal_can_frame_t before = f;
+    assert_int_equal(
+        fja_dl_encode_enc(NODE, &(fja_dl_enc_t){.applied = true, .age_ticks = 31u}, &f),
+        FJA_ERR_RANGE);
+    assert_memory_equal(&f, &before, sizeof f);
+}
+
 static void test_dl_cur_layout_carries_the_float_bit_for_bit(void **state)
 {
     (void)state;
@@ -84,12 +128,13 @@ static void test_dl_start_layout_and_range(void **state)
         .watchdog_ticks = 3u, .delay_ticks = 1u, .lockstep = true, .tick_us = 1000u};
     fja_hal_can_frame_t f;
     assert_int_equal(fja_dl_encode_start(NODE, &s, &f), FJA_OK);
-    const uint8_t want[] = {1, 3, 1, 1, 0xE8, 0x03};
+    const uint8_t want[] = {2, 3, 1, 1, 0xE8, 0x03}; /* version 2 */
     assert_int_equal(f.id, 0x16000283u);
     assert_int_equal(f.dlc, 6);
     assert_memory_equal(f.data, want, 6);
     fja_dl_start_t back;
     assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_OK);
+    assert_int_equal(back.version, 2);
     assert_int_equal(back.watchdog_ticks, 3);
     assert_int_equal(back.delay_ticks, 1);
     assert_true(back.lockstep);
@@ -106,8 +151,16 @@ static void test_dl_start_layout_and_range(void **state)
     assert_int_equal(
         fja_dl_encode_start(NODE, &(fja_dl_start_t){.watchdog_ticks = 1u, .tick_us = 99u}, &f),
         FJA_ERR_RANGE);
-    const uint8_t v2[] = {2, 3, 0, 0, 0xE8, 0x03};
-    f = raw(0x283u, 6, v2);
+    const uint8_t v1[] = {1, 3, 2, 0, 0xE8, 0x03}; /* a version-1 drive is still understood */
+    f = raw(0x283u, 6, v1);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_OK);
+    assert_int_equal(back.version, 1);
+    assert_int_equal(back.delay_ticks, 2);
+    const uint8_t v3[] = {3, 3, 0, 0, 0xE8, 0x03};
+    f = raw(0x283u, 6, v3);
+    assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_ERR_RANGE);
+    const uint8_t v0[] = {0, 3, 0, 0, 0xE8, 0x03};
+    f = raw(0x283u, 6, v0);
     assert_int_equal(fja_dl_decode_start(&f, NODE, &back), FJA_ERR_RANGE);
     const uint8_t wd0[] = {1, 0, 0, 0, 0xE8, 0x03};
     f = raw(0x283u, 6, wd0);
@@ -130,9 +183,6 @@ static void test_dl_decoders_reject_malformed_frames_and_leave_output_alone(void
     assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_FORMAT);
     f = raw(0x183u, 8, d);
     f.rtr = true;
-    assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_FORMAT);
-    f = raw(0x183u, 8, d);
-    f.data[7] = 0x08; /* reserved bit */
     assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_DL_FORMAT);
     f = raw(0x184u, 8, d);
     assert_int_equal(fja_dl_decode_enc(&f, NODE, &e), FJA_ERR_CAN_NODE);
@@ -208,6 +258,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dl_enc_layout_matches_the_table),
+        cmocka_unit_test(test_dl_enc_applied_field_carries_the_delay_exactly),
         cmocka_unit_test(test_dl_cur_layout_carries_the_float_bit_for_bit),
         cmocka_unit_test(test_dl_start_layout_and_range),
         cmocka_unit_test(test_dl_decoders_reject_malformed_frames_and_leave_output_alone),
