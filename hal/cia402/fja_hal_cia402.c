@@ -779,11 +779,21 @@ static void set_fault_output(void *ctx, bool active)
     d->fault_output = active;
 }
 
+/* Not measured but fixed by the protocol: a synchronous RPDO takes effect
+ * at the SYNC after the one whose TPDOs it answers. */
+static bool sense_delay(void *ctx, uint8_t *ticks)
+{
+    (void)ctx;
+    *ticks = (uint8_t)fja_hal_cia402_delay_ticks();
+    return true;
+}
+
 static const fja_hal_sense_api_t k_cia402_sense = {
     .read_encoders = read_encoders,
     .set_current = set_current,
     .set_fault_output = set_fault_output,
     .fault = sense_fault,
+    .delay = sense_delay,
 };
 
 fja_hal_sense_t fja_hal_cia402_sense(fja_hal_cia402_t *d)

@@ -97,7 +97,9 @@
  * sent equals the mean of x, and clipped to +-max_torque_permille.
  * The synchronous RPDO is applied by the drive at the next SYNC: the transport
  * delay is fja_hal_cia402_delay_ticks() = 1 tick, which the configuration
- * declares to the controller.  The torque sent is 0 unless the drive is in
+ * declares to the controller; the part's delay query (fja_hal_sense.h,
+ * delay) reports it on every tick, so a configuration that declares another
+ * latches DELAY_MISMATCH.  The torque sent is 0 unless the drive is in
  * operation enabled, the enable line is inactive and no fault is latched.
  * set_current refuses a current other than 0 (stores 0, returns
  * FJA_ERR_HAL_IO: the application latches CURRENT_WRITE) while a fault is

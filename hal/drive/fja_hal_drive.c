@@ -107,6 +107,7 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
         d->missed_reads++;
     }
     d->fresh = false;
+    d->delay_known = fresh && d->enc.applied;
     *motor = (fja_hal_encoder_t){.raw = d->enc.motor_raw,
                                  .seq = d->seq16,
                                  .valid = fresh && d->enc.motor_valid,
@@ -116,6 +117,18 @@ static int read_encoders(void *ctx, fja_hal_encoder_t *motor, fja_hal_encoder_t 
                                  .valid = fresh && d->enc.joint_valid,
                                  .latch_us = d->enc_arrival_us};
     return FJA_OK;
+}
+
+/* The delay the drive reports in the ENC read at this tick (its APPLIED
+ * field): known only on a fresh reading that says a CUR was applied. */
+static bool delay(void *ctx, uint8_t *ticks)
+{
+    const fja_hal_drive_t *d = ctx;
+    if (!d->delay_known) {
+        return false;
+    }
+    *ticks = d->enc.age_ticks;
+    return true;
 }
 
 static int set_current(void *ctx, float current_a)
@@ -134,6 +147,7 @@ static const fja_hal_sense_api_t k_drive_sense = {
     .read_encoders = read_encoders,
     .set_current = set_current,
     .set_fault_output = set_fault_output,
+    .delay = delay,
 };
 
 fja_hal_sense_t fja_hal_drive_sense(fja_hal_drive_t *d)

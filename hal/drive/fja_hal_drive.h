@@ -32,6 +32,12 @@
  * a non-finite value is refused (FJA_ERR_HAL_ARG) and 0 stored
  * (hal/common/fja_hal_link.h, shared with hal/cia402).
  * set_fault_output stores the ENABLE bit of the next CUR (clear = active).
+ * Delay.  The delay query (fja_hal_sense_api_t.delay) reports the
+ * APPLIED field of the ENC that read_encoders delivered at this tick: the
+ * ticks from the latch that the CUR the drive applied last answered to the
+ * latch before this one.  Not known on a read without a new ENC, when the
+ * drive applied no CUR in that interval, and from a version-1 drive (which
+ * does not report it).
  * The part names no faults of its own (fja_hal_sense_api_t.fault is NULL):
  * the drive link carries no cause, so a lost link shows as invalid readings
  * (ENC_MOTOR, ENC_JOINT) and the drive's watchdog fault as a refused current
@@ -68,6 +74,7 @@ typedef struct {
     fja_dl_start_t start; /**< last START (lockstep, delay, watchdog) */
     bool started;         /**< a START or an ENC has been seen */
     bool fresh;           /**< enc not yet read by read_encoders */
+    bool delay_known;     /**< the reading of this tick reports the delay (enc.age_ticks) */
     bool pending;         /**< an ENC arrived that has not been answered */
     uint16_t seq16;       /**< enc.seq unwrapped */
     uint8_t seq_prev;

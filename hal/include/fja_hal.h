@@ -117,6 +117,20 @@ static inline bool fja_hal_sense_fault(const fja_hal_t *hal, fja_hal_sense_fault
     return hal->sense.api->fault(hal->sense.ctx, fault);
 }
 
+/**
+ * The transport delay the sensing part measured at this tick, in ticks
+ * (fja_hal_sense_api_t.delay).  true and *ticks filled when known; false
+ * when not known at this tick, or the part measures none (no sensing part,
+ * or its delay is NULL), or hal or ticks is NULL.
+ */
+static inline bool fja_hal_sense_delay(const fja_hal_t *hal, uint8_t *ticks)
+{
+    if (hal == NULL || ticks == NULL || hal->sense.api == NULL || hal->sense.api->delay == NULL) {
+        return false;
+    }
+    return hal->sense.api->delay(hal->sense.ctx, ticks);
+}
+
 /** Monotonic time in microseconds (fja_hal_clock_api_t.now_us); 0 without a clock. */
 static inline uint64_t fja_hal_time_us(const fja_hal_t *hal)
 {

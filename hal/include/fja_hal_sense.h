@@ -107,6 +107,25 @@ typedef struct {
      * Cost: a copy.
      */
     bool (*fault)(void *ctx, fja_hal_sense_fault_t *fault);
+    /**
+     * Optional: NULL for a part whose transport delay is not measured.
+     * The transport delay of the current command as measured at this
+     * tick, in ticks: a command computed from the readings latched at tick
+     * n took effect at tick n + *ticks (0: within the tick of the readings
+     * it answered).  True and *ticks filled when this tick's reading says
+     * it (a link that reports which latch the command it applied answered,
+     * or a protocol that fixes the delay), false and *ticks untouched when
+     * it is not known at this tick (nothing was applied since the previous
+     * latch, no new reading).  The application calls it once per tick,
+     * after read_encoders, and compares it with the delay its design
+     * declares (ctrl.design.delay_ticks): a mismatch on
+     * FJA_APP_DELAY_MISMATCH_TICKS consecutive known ticks latches
+     * DELAY_MISMATCH (fja_app.h, "Supervision").  The board leaves it NULL
+     * (its current is written in the tick that computed it: zero by
+     * construction), and so does the simulator (its delay is the one the
+     * plant models, measured by nothing).  Cost: a copy.
+     */
+    bool (*delay)(void *ctx, uint8_t *ticks);
 } fja_hal_sense_api_t;
 
 /** A bound sensing/actuation part: its functions and its context. */

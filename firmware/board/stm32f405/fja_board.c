@@ -39,7 +39,15 @@ static bool guard_fault(void *ctx, fja_hal_sense_fault_t *fault)
     return b->inner.api->fault(b->inner.ctx, fault);
 }
 
-/* Two tables: a part that names no faults costs the tick no call. */
+/* The part's delay, where it measures one (a CiA 402 drive's, fixed by SYNC). */
+static bool guard_delay(void *ctx, uint8_t *ticks)
+{
+    const fja_board_t *b = ctx;
+    return b->inner.api->delay != NULL && b->inner.api->delay(b->inner.ctx, ticks);
+}
+
+/* Two tables: a part that names no faults costs the tick no call (the
+ * board's own part, which measures no delay either: zero by construction). */
 static const fja_hal_sense_api_t guard_api = {
     .read_encoders = guard_read,
     .set_current = guard_set_current,
@@ -50,6 +58,7 @@ static const fja_hal_sense_api_t guard_api_faults = {
     .set_current = guard_set_current,
     .set_fault_output = guard_set_fault_output,
     .fault = guard_fault,
+    .delay = guard_delay,
 };
 
 int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, const fja_hal_t *hw)
