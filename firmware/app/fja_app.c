@@ -173,6 +173,7 @@ FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     app->io.state_countdown = cfg->state_div;
     app->tel.last_reject_reason = FJA_CAN_REASON_NONE;
     app->tel.ctrl.mode = FJA_MODE_DISABLED;
+    app->tel.delay_measured_ticks = FJA_APP_DELAY_UNKNOWN;
     fja_app_sup_init(&app->sup, (uint32_t)(period_us + 0.5f));
     (void)fja_sensor_mon_init(&app->sup.mon, &cfg->sensor_mon, fja_ctrl_design(&app->ctrl),
                               cfg->ctrl.design.stiffness_nm_rad, cfg->ctrl.design.period_s);
@@ -233,6 +234,7 @@ typedef struct {
     fja_hal_encoder_t motor;
     fja_hal_encoder_t joint;
     fja_hal_sense_fault_t sense_fault;
+    uint8_t delay_ticks;
 } tick_readings_t;
 
 typedef struct {
@@ -240,10 +242,11 @@ typedef struct {
     bool can_ok;      /* r.can was read */
     bool readout_ok;  /* the encoders were read */
     bool sense_fault; /* the sensing part names a fault (r.sense_fault) */
+    bool delay_known; /* the sensing part measured the delay (r.delay_ticks) */
 } tick_inputs_t;
 
 /* Input edge: the clock, the bus state, both encoders, the sensing part's
- * named fault, and at most
+ * named fault and measured delay, and at most
  * FJA_APP_MAX_RX_PER_TICK waiting frames.  A failed readout marks both
  * readings invalid (HAL contract); force it here too rather than trust the
  * backend. */
@@ -264,6 +267,7 @@ static tick_inputs_t read_inputs(fja_app_t *app, fja_hal_t *hal, tick_readings_t
         r->joint.valid = false;
     }
     in.sense_fault = fja_hal_sense_fault(hal, &r->sense_fault);
+    in.delay_known = fja_hal_sense_delay(hal, &r->delay_ticks);
     fja_app_io_t *io = &app->io;
     uint32_t n = 0u;
     while (n < FJA_APP_MAX_RX_PER_TICK) {
@@ -461,6 +465,9 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal)
     app->sup.sense_cause = 0u;
     if (inp.sense_fault) {
         fja_app_sup_sense(app, &rd.sense_fault);
+    }
+    if (inp.delay_known) {
+        fja_app_sup_delay(app, rd.delay_ticks);
     }
 
     /* 1-2. Encoders. */

@@ -60,7 +60,9 @@
  * condition is present: the bus bus-off, stopped or error-passive
  * (BUS_OFF), another device's frames (NODE_CONFLICT), a deadline miss
  * within the last 32 intervals (DEADLINE), a fault the sensing part names
- * on this tick (its cause, e.g. DRIVE_EMCY), a bad motor or joint reading on
+ * on this tick (its cause, e.g. DRIVE_EMCY), a measured transport delay
+ * other than the declared one (DELAY_MISMATCH: the last one the part
+ * measured), a bad motor or joint reading on
  * this tick (ENC_MOTOR, ENC_JOINT), a motor that has not moved by more
  * than 2 counts since DOB latched (DOB: held, jammed), a parameter save
  * pending (PARAMS).  Taken, it clears the causes and the controller on
@@ -84,6 +86,12 @@
  *     cause it names with its value, on the tick the part reports it and
  *     before the encoder checks (so it is the first cause when it explains
  *     invalid readings, which latch ENC_MOTOR / ENC_JOINT after it);
+ *   - transport delay: the sensing part's measured delay (fja_hal_sense.h,
+ *     delay), where it measures one, differing from ctrl.design.delay_ticks
+ *     on FJA_APP_DELAY_MISMATCH_TICKS consecutive ticks that it is known
+ *     latches DELAY_MISMATCH, value the measured delay (a tick on which it
+ *     is not known neither counts nor resets the run; one that matches
+ *     resets it);
  *   - encoders: a bad reading latches ENC_MOTOR / ENC_JOINT (value: why);
  *   - joint jump: over the n ticks since the last tick with both readings
  *     good, |delta theta_h| > joint_speed_max_rad_s n T + one count latches
@@ -402,6 +410,18 @@ typedef enum {
     FJA_APP_IDENT_ABORTED = 4    /**< the last one was aborted by a fault */
 } fja_app_ident_state_t;
 
+/**
+ * Consecutive ticks with a measured transport delay other than the declared
+ * one that latch DELAY_MISMATCH.  A drive that applies a late CUR reports
+ * an odd delay on the one tick it applied it (a drive-link drive ignores a
+ * CUR that comes after the next ENC, so it reports none on that tick): one
+ * late frame, or two in a row, do not trip; a real mismatch reports on every
+ * tick and trips within 3 ms of the drive's first report.
+ */
+#define FJA_APP_DELAY_MISMATCH_TICKS 3u
+/** fja_app_telemetry_t.delay_measured_ticks while no delay was measured. */
+#define FJA_APP_DELAY_UNKNOWN 0xFFu
+
 /** Counters and last tick's figures (telemetry). */
 typedef struct {
     fja_ctrl_out_t ctrl; /**< last controller output */
@@ -441,6 +461,8 @@ typedef struct {
     float peak_joint_rate_rad_s;      /**< largest joint-jump figure since init (margins) */
     float peak_deflection_rate_rad_s; /**< largest deflection-rate figure since init */
     float peak_dob_nm;                /**< largest |DOB estimate - k theta_h| checked since init */
+    uint8_t delay_measured_ticks;     /**< the sensing part's last measured transport delay,
+                                           FJA_APP_DELAY_UNKNOWN while none was measured */
     /* Clipping by the loop itself (set points beyond the limits are refused instead). */
     uint32_t torque_clip_ticks;  /**< ticks with FJA_STATUS_TORQUE_CLIPPED since init */
     uint32_t tau_des_clip_ticks; /**< ticks with FJA_STATUS_TAU_DES_CLIPPED since init */
@@ -506,6 +528,8 @@ typedef struct {
     /* What CLEAR_FAULT re-checks (fja_app_sup_persisting): */
     uint8_t bus_state;      /**< fja_hal_can_state_t read this tick (ERROR_ACTIVE if unread) */
     uint8_t sense_cause;    /**< the sensing part's named fault this tick, 0 for none */
+    bool delay_mismatch;    /**< the last delay the part measured is not the declared one */
+    uint8_t delay_run;      /**< consecutive known ticks with a mismatched delay (saturates) */
     bool motor_ok;          /**< the motor reading was good this tick */
     bool joint_ok;          /**< the joint reading was good this tick */
     bool dob_jam;           /**< DOB latched: the motor must move before a clear */

@@ -135,6 +135,13 @@ void fja_app_sup_conflict(fja_app_t *app);
  */
 void fja_app_sup_sense(fja_app_t *app, const fja_hal_sense_fault_t *fault);
 
+/**
+ * A transport delay the sensing part measured at this tick against the
+ * declared one: DELAY_MISMATCH on the FJA_APP_DELAY_MISMATCH_TICKS-th
+ * consecutive mismatch, kept for fja_app_sup_persisting.
+ */
+void fja_app_sup_delay(fja_app_t *app, uint8_t measured_ticks);
+
 /** Encoder faults, then the joint-jump and deflection-rate bounds. */
 void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool joint_ok);
 

@@ -2,7 +2,8 @@
 /*
  * fja_app_sup.c - the application's supervision (see fja_app.h,
  * "Supervision"): the fault latch with its codes, counters and FAULT
- * events, the deadline check, the bus state, the encoder faults and the
+ * events, the deadline check, the bus state, the measured transport delay
+ * against the declared one, the encoder faults and the
  * plausibility of the two encoders, and the checks on the controller's
  * output (its own faults, the DOB bound, a non-finite command).
  * It owns app->sup and the supervision fields of app->tel, raises faults
@@ -164,6 +165,23 @@ void fja_app_sup_sense(fja_app_t *app, const fja_hal_sense_fault_t *fault)
         /* not a cause of the table: the part is wrong, its readings too */
         app->sup.sense_cause = (uint8_t)FJA_FAULT_SENSOR;
         fja_app_trip(app, FJA_FAULT_SENSOR, (float)fault->cause);
+    }
+}
+
+void fja_app_sup_delay(fja_app_t *app, uint8_t measured_ticks)
+{
+    fja_app_sup_t *sup = &app->sup;
+    app->tel.delay_measured_ticks = measured_ticks;
+    sup->delay_mismatch = measured_ticks != app->cfg->ctrl.design.delay_ticks;
+    if (!sup->delay_mismatch) {
+        sup->delay_run = 0u;
+        return;
+    }
+    if (sup->delay_run < FJA_APP_DELAY_MISMATCH_TICKS) {
+        sup->delay_run++;
+    }
+    if (sup->delay_run >= FJA_APP_DELAY_MISMATCH_TICKS) {
+        fja_app_trip(app, FJA_FAULT_DELAY_MISMATCH, (float)measured_ticks);
     }
 }
 
@@ -344,6 +362,9 @@ fja_fault_t fja_app_sup_persisting(const fja_app_t *app)
     }
     if (sup->sense_cause != 0u) {
         return (fja_fault_t)sup->sense_cause;
+    }
+    if (sup->delay_mismatch) {
+        return FJA_FAULT_DELAY_MISMATCH;
     }
     if (!sup->motor_ok) {
         return FJA_FAULT_ENC_MOTOR;

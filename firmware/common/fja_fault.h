@@ -88,7 +88,8 @@ static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
     X(DRIVE_STATE, 22, FJA_FAULT_BIT_EXTERNAL, "drive_state", "the statusword")                \
     X(DRIVE_PDO, 23, FJA_FAULT_BIT_SENSOR, "drive_pdo", "DLC << 8 | TPDO << 4 | what")         \
     X(OSCILLATION, 24, FJA_FAULT_BIT_EXTERNAL, "oscillation", "mean half period, ticks")       \
-    X(SYNC_LOST, 25, FJA_FAULT_BIT_EXTERNAL, "sync_lost", "SYNC periods without a SYNC")
+    X(SYNC_LOST, 25, FJA_FAULT_BIT_EXTERNAL, "sync_lost", "SYNC periods without a SYNC")       \
+    X(DELAY_MISMATCH, 26, FJA_FAULT_BIT_EXTERNAL, "delay_mismatch", "measured delay, ticks")
 
 /**
  * Fault causes.  DEFLECTION, VELOCITY and SENSOR are the controller's own
@@ -116,7 +117,10 @@ static inline float fja_fault_emcy_value(uint16_t code, uint8_t error_register)
  * LENGTH).  OSCILLATION is the command saturating one way, then the
  * other, every half period (fja_osc_mon.h).  SYNC_LOST: a SYNC-consuming
  * drive part saw no SYNC for the periods the value gives (its time master
- * stopped).  (fja_app.h says when each latches.)
+ * stopped).  DELAY_MISMATCH: the transport delay the sensing part
+ * measures (fja_hal_sense.h, delay) differs from the one the design
+ * declares (value: the measured delay, ticks).  (fja_app.h says when each
+ * latches.)
  */
 typedef enum {
     FJA_FAULT_NONE = 0,

@@ -88,6 +88,7 @@ class FaultCause(enum.IntEnum):
     DRIVE_PDO = 23
     OSCILLATION = 24
     SYNC_LOST = 25
+    DELAY_MISMATCH = 26
 
 
 #: The unit of a FAULT frame's value, per cause (fja_fault.h).
@@ -101,7 +102,7 @@ FAULT_VALUE_UNIT: Dict[FaultCause, str] = {
     FaultCause.CLOCK_BACK: "us", FaultCause.CLOCK_JUMP: "us",
     FaultCause.JOINT_FROZEN: "N m", FaultCause.MOTOR_FROZEN: "N m",
     FaultCause.ENC_DISAGREE: "N m", FaultCause.OSCILLATION: "ticks",
-    FaultCause.SYNC_LOST: "SYNC periods",
+    FaultCause.SYNC_LOST: "SYNC periods", FaultCause.DELAY_MISMATCH: "ticks (measured delay)",
     FaultCause.DRIVE_EMCY: "EMCY code << 8 | error register",
     FaultCause.DRIVE_HEARTBEAT: "NMT state (-1: none)", FaultCause.DRIVE_STATE: "statusword",
     FaultCause.DRIVE_PDO: "DLC << 8 | TPDO << 4 | what (1 missing, 2 length)",

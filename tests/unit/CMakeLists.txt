@@ -20,6 +20,8 @@ include(vdrive.cmake)
 
 # The current command the link parts share (hal/common/fja_hal_link), and hal/drive's use of it.
 fja_unit_test(hal_link LIBS fja_hal_link fja_hal_drive)
+# hal/drive under the application against a fake drive: the measured delay, DELAY_MISMATCH.
+fja_unit_test(hal_drive LIBS fja_hal_drive fja_app)
 # The CiA 402 sensing/actuation part (hal/cia402/) against the virtual drive's core.
 fja_unit_test(hal_cia402 LIBS fja_hal_cia402 fja_vd402 fja_control)
 # One fja_node joint served by a CiA 402 drive (tools/node, hal/cia402) against the same core.
