@@ -229,10 +229,17 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         i_sent = (float)q / l->permille_per_amp;
     }
     float i_apply = i_sent;
+    uint32_t tag = l->remote != NULL ? l->remote_ans.tag : 0u;
     if (l->delay_ticks > 0u) {
         i_apply = l->delay_line[l->delay_pos];
         l->delay_line[l->delay_pos] = i_sent;
+        const uint32_t tag_apply = l->tag_line[l->delay_pos];
+        l->tag_line[l->delay_pos] = tag;
+        tag = tag_apply;
         l->delay_pos = (l->delay_pos + 1u) % l->delay_ticks;
+    }
+    if (l->remote != NULL && l->remote->applied != NULL) {
+        l->remote->applied(l->remote->ctx, tag);
     }
     sim_plant_step(p, (double)i_apply);
     l->ticks++;

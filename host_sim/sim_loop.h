@@ -31,7 +31,8 @@
  * plant.  sim_loop_init calls start (a fresh firmware), the setpoints go
  * through command, and step 3 becomes tick: the latched readings go out,
  * the answer (current, enable, status and fault bits) comes back and is
- * applied as the simulator HAL applies fja_app_step's writes.  Everything
+ * applied as the simulator HAL applies fja_app_step's writes (its tag goes
+ * through the delay line beside it, back to applied).  Everything
  * else (sampling, the delay line, the plant) is the same code, so a remote
  * firmware that computes what fja_app_step computes gives the same run,
  * bit for bit.
@@ -85,6 +86,8 @@ typedef struct {
     bool enable;     /**< false: its fault output is active */
     uint32_t status; /**< FJA_STATUS_* of the tick */
     uint32_t fault;  /**< latched FJA_FAULT_BIT_* */
+    uint32_t tag;    /**< the remote's label of this answer, carried with it through the
+                          delay line to `applied` (0: none) */
 } sim_remote_answer_t;
 
 /** A firmware elsewhere (see the header comment).  Each function returns 0 or a negative code. */
@@ -93,6 +96,9 @@ typedef struct sim_remote {
     int (*command)(void *ctx, const fja_cmd_t *cmd);
     int (*tick)(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_encoder_t *joint,
                 sim_remote_answer_t *ans);
+    /** Optional (NULL: not called): after each tick's delay line, the tag of the answer whose
+     * current enters the plant for this tick (0 while the line still holds its start). */
+    void (*applied)(void *ctx, uint32_t tag);
     void *ctx;
 } sim_remote_t;
 
@@ -103,6 +109,7 @@ typedef struct {
     fja_app_cfg_t app_cfg;
     fja_app_t app;
     float delay_line[SIM_LOOP_MAX_DELAY];
+    uint32_t tag_line[SIM_LOOP_MAX_DELAY]; /**< the remote answers' tags beside delay_line */
     uint32_t delay_ticks;
     uint32_t delay_pos;
     bool cia402;            /**< the cia402 actuation (see the header comment) */

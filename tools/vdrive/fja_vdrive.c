@@ -17,6 +17,14 @@
  * replaced by the link (sim_remote_t), so the plant, the sampling and the
  * delay line are the in-process simulator's own code.
  *
+ * Delay.  The plant takes each CUR --delay-ticks D ticks after the ENC it
+ * answers (plus a ctrl.design.delay_ticks given with --set: the delay the
+ * in-process firmware would declare), through the simulator's delay line;
+ * START declares that sum.  Each CUR goes down the line with its tick, and
+ * each ENC reports (APPLIED, fja_drive_link.h) the tick of the CUR that
+ * came out of it for the last tick: what the plant really took, D + 1 once
+ * the line has filled, none after a missed CUR or under the watchdog.
+ *
  * Clocks.  realtime: a tick every 1 ms of CLOCK_MONOTONIC (absolute
  * sleeps); the CUR that answers tick n, if it arrives before tick n + 1
  * starts, is applied over [t_n, t_n+1] (the simulated power stage takes it
@@ -111,6 +119,8 @@ typedef struct {
     uint32_t missing;         /* consecutive ticks without a valid CUR */
     sim_remote_answer_t held; /* the command applied (held between CURs) */
     uint32_t status, fault;   /* from the node's last STATUS */
+    uint32_t applied_tag;     /* the tick whose CUR the plant took last (0: none) */
+    uint64_t applied_tick;    /* the tick it took it in */
     /* counters */
     uint64_t ticks, cur_ok, cur_late, cur_bad, cur_dup, watchdog_trips, send_errors, foreign_enc;
     uint64_t behind_ticks; /* real time: ticks started late by more than a period */
@@ -167,6 +177,7 @@ static int vd_start(void *ctx)
     v->held = (sim_remote_answer_t){.current_a = 0.0f, .enable = true};
     v->status = 0u;
     v->fault = 0u;
+    v->applied_tag = 0u;
     return send_frame(v, &f);
 }
 
@@ -258,6 +269,14 @@ static void miss_tick(vdrive_t *v)
     }
 }
 
+/* The delay line's output for this tick's plant step (sim_remote_t.applied). */
+static void vd_applied(void *ctx, uint32_t tag)
+{
+    vdrive_t *v = ctx;
+    v->applied_tag = tag;
+    v->applied_tick = v->ticks;
+}
+
 static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_encoder_t *joint,
                    sim_remote_answer_t *ans)
 {
@@ -271,12 +290,19 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     if (v->host && v->ticks % HEARTBEAT_TICKS == 1u) {
         (void)vd_command(v, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
     }
+    /* APPLIED: over the last tick (ticks - 1) the plant took the CUR that
+     * answered tick applied_tag, from the delay line itself. */
+    const uint64_t age = v->applied_tick - v->applied_tag;
+    const bool applied = v->applied_tag != 0u && v->applied_tick + 1u == v->ticks &&
+                         v->applied_tick >= v->applied_tag && age <= FJA_DL_AGE_MAX;
     const fja_dl_enc_t enc = {.motor_raw = motor->raw,
                               .joint_raw = (uint16_t)joint->raw,
                               .seq = v->seq,
                               .motor_valid = motor->valid,
                               .joint_valid = joint->valid,
-                              .watchdog_fault = v->watchdog};
+                              .watchdog_fault = v->watchdog,
+                              .applied = applied,
+                              .age_ticks = applied ? (uint8_t)age : 0u};
     fja_hal_can_frame_t f;
     (void)fja_dl_encode_enc(v->node, &enc, &f);
     (void)send_frame(v, &f);
@@ -354,6 +380,8 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
             }
         }
     }
+    /* a CUR taken while the watchdog holds zero is not applied */
+    const bool takes = got && !v->watchdog;
     if (got) {
         accept_cur(v, &cur);
     } else {
@@ -363,6 +391,8 @@ static int vd_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     if (v->watchdog) {
         *ans = (sim_remote_answer_t){.current_a = 0.0f, .enable = false};
     }
+    /* This tick's CUR, labelled with its tick, goes down the delay line. */
+    ans->tag = takes ? (uint32_t)v->ticks : 0u;
     ans->status = v->status;
     ans->fault = v->fault;
     return 0;
@@ -706,7 +736,11 @@ int main(int argc, char **argv)
     }
 
     static vdrive_t v;
-    sim_remote_t remote = {.start = vd_start, .command = vd_command, .tick = vd_tick, .ctx = &v};
+    sim_remote_t remote = {.start = vd_start,
+                           .command = vd_command,
+                           .tick = vd_tick,
+                           .applied = vd_applied,
+                           .ctx = &v};
     if (!in_process) {
         if (iface == NULL) {
             fprintf(stderr, "%s: --iface is required\n", k_prog);
@@ -721,7 +755,9 @@ int main(int argc, char **argv)
         v.node = (uint8_t)node;
         v.lockstep = lockstep;
         v.watchdog_ticks = (uint8_t)wd;
-        v.delay_ticks = (uint8_t)delay;
+        /* START declares the delay the plant applies: --delay-ticks and a
+         * declared ctrl.design.delay_ticks (--set) alike */
+        v.delay_ticks = (uint8_t)(delay + sim_params_declared_delay(&prm));
         v.timeout_ms = (int)timeout_ms;
         v.tick_us = tick_us;
         v.host = protocol != NULL;
@@ -772,7 +808,7 @@ int main(int argc, char **argv)
                             sim_plant_source_omega_rad_s(&human, 0.0));
     printf("%s: node %u on %s, %s clock, tick %u us, watchdog %u ticks, delay %u ticks\n", k_prog,
            (unsigned)node, iface, lockstep ? "lock-step" : "real-time", (unsigned)tick_us,
-           (unsigned)wd, (unsigned)delay);
+           (unsigned)wd, (unsigned)v.delay_ticks);
     fflush(stdout);
     v.next_us = fja_hal_sc_now_us();
     const uint64_t n_ticks = (uint64_t)llround(duration_s * 1000.0);
