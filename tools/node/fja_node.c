@@ -1232,14 +1232,17 @@ int main(int argc, char **argv)
         const node_joint_t *j = &joints[k];
         const fja_app_telemetry_t *t = fja_app_telemetry(&j->app);
         printf("node joint %u steps %llu enc_ok %u overruns %u deadline_steps %llu frames_bad %u "
-               "cur_sent %u cur_send_errors %u conflict %d mode %d fault 0x%02X can_rx_ok %u "
-               "can_rx_rejected %u can_rx_ignored %u ring_dropped %u can_tx_dropped %u\n",
+               "cur_sent %u cur_send_errors %u conflict %d mode %d fault 0x%02X fault_code %u "
+               "delay_measured %d can_rx_ok %u can_rx_rejected %u can_rx_ignored %u "
+               "ring_dropped %u can_tx_dropped %u\n",
                (unsigned)j->node, (unsigned long long)j->steps, (unsigned)j->drv.enc_ok,
                (unsigned)j->drv.overruns, (unsigned long long)j->deadline_steps,
                (unsigned)j->drv.frames_bad, (unsigned)j->drv.cur_sent,
                (unsigned)j->drv.cur_send_errors, j->conflict ? 1 : 0, (int)t->ctrl.mode,
-               (unsigned)t->ctrl.fault, (unsigned)t->can_rx_ok, (unsigned)t->can_rx_rejected,
-               (unsigned)t->can_rx_ignored, (unsigned)j->rx.dropped, (unsigned)t->can_tx_dropped);
+               (unsigned)t->ctrl.fault, (unsigned)t->fault_code,
+               t->delay_measured_ticks == FJA_APP_DELAY_UNKNOWN ? -1 : (int)t->delay_measured_ticks,
+               (unsigned)t->can_rx_ok, (unsigned)t->can_rx_rejected, (unsigned)t->can_rx_ignored,
+               (unsigned)j->rx.dropped, (unsigned)t->can_tx_dropped);
     }
     printf("node frames %llu\n", (unsigned long long)frames);
     fja_hal_sc_close(&sc);
