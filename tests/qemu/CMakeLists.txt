@@ -14,7 +14,7 @@ add_custom_target(qemu_image COMMAND ${_qemu}/build_image.sh ${FJA_QEMU_CACHE} V
 add_test(NAME qemu.image COMMAND ${_qemu}/build_image.sh ${FJA_QEMU_CACHE})
 set_tests_properties(qemu.image PROPERTIES LABELS qemu FIXTURES_SETUP qemu_image TIMEOUT 600)
 
-foreach(scenario lockstep_p1 lockstep_p3 three_joints status_decode host_tool calibrate
+foreach(scenario lockstep_p1 lockstep_p3 three_joints delay_measured status_decode host_tool calibrate
                  fault_vdrive_killed fault_node_killed fault_iface_down fault_node_conflict
                  foreign_frames python_stream python_host python_view cia402_one_bus)
   add_test(NAME qemu.${scenario}
