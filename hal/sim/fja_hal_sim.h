@@ -25,6 +25,11 @@
  *     frozen (raw and seq stop moving), the whole readout failing (IO), and
  *     the CAN port's reported bus state (fja_hal_sim_set_can_status).
  *
+ * The sensing part measures no transport delay (its delay query is NULL):
+ * the delay the simulator applies (sim_loop.h's delay line, P5's undeclared
+ * ticks among them) is the plant's, which nothing in the firmware sees, as
+ * on a drive that reports none.
+ *
  * The HAL functions themselves are cheap and never block.  The sim-side
  * functions below are for the host loop and tests only (thread context).
  */
