@@ -12,7 +12,7 @@ NODE_ARGS="--flash $PWD/params.bin" start_rig
 grep -q 'command watchdog 100 ticks' node.log || fail "the command watchdog is not on by default"
 grep -q 'parameters: no valid record in .* (blank)' node.log || fail "no blank-store message"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 1000 scan
-grep -q '^node 1: firmware 0.1.0, drive link 1' out.txt || fail "scan did not list node 1"
+grep -q '^node 1: firmware 0.1.0, drive link 2' out.txt || fail "scan did not list node 1"
 expect 0 $FJA_CAN --iface can0 --timeout-ms 3000 status 1
 grep -q 'mode DISABLED' out.txt || fail "status: not DISABLED at start"
 grep -q 'FAULTED' out.txt || fail "a boot on defaults did not latch the PARAMS fault"
