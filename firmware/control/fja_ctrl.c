@@ -67,6 +67,12 @@ static int check_cfg(const fja_ctrl_cfg_t *cfg)
         cfg->joint_fuse_hz * cfg->design.period_s > 0.25f) {
         return FJA_ERR_RANGE;
     }
+    /* Alignment extrapolates over at most two periods. */
+    const int32_t age_diff_us = (int32_t)cfg->motor_age_us - (int32_t)cfg->joint_age_us;
+    if (cfg->motor_age_us > FJA_CTRL_AGE_MAX_US || cfg->joint_age_us > FJA_CTRL_AGE_MAX_US ||
+        fabsf((float)age_diff_us) * 1.0e-6f > 2.0f * cfg->design.period_s) {
+        return FJA_ERR_RANGE;
+    }
     return FJA_OK;
 }
 
@@ -102,6 +108,10 @@ int fja_ctrl_init(fja_ctrl_t *c, const fja_ctrl_cfg_t *cfg)
     c->vel_alpha = -expm1f(-FJA_TWO_PI_F * cfg->velocity_filter_hz * cfg->design.period_s);
     c->fuse_alpha = -expm1f(-FJA_TWO_PI_F * cfg->joint_fuse_hz * cfg->design.period_s);
     c->fuse_on = c->fuse_alpha > 0.0f; /* a byte's test in the tick, not a float compare */
+    const int32_t age_diff_us = (int32_t)cfg->motor_age_us - (int32_t)cfg->joint_age_us;
+    c->align_on = age_diff_us != 0;
+    c->align_motor = age_diff_us > 0;
+    c->align_ratio = fabsf((float)age_diff_us) * 1.0e-6f / cfg->design.period_s;
     c->sp = (fja_ctrl_setpoint_t){0};
     c->structure = FJA_STRUCT_FULL;
     fja_ctrl_reset(c);
@@ -150,6 +160,8 @@ void fja_ctrl_reset(fja_ctrl_t *c)
     c->theta_h_prev_rad = 0.0f;
     c->omega_h_rad_s = 0.0f;
     c->defl_lp_rad = 0.0f;
+    c->align_prev_rad = 0.0f;
+    c->align_prev_ok = false;
     c->have_prev = false;
     c->fault = 0u;
     c->pending_status = 0u;
@@ -332,6 +344,18 @@ static void first_tick_without_angles(fja_ctrl_t *c, uint32_t status, fja_ctrl_o
     write_out(c, 0.0f, tau_a, c->tau_des_prev_nm, status | FJA_STATUS_FAULTED, out);
 }
 
+/* Alignment (fja_ctrl.h): the older encoder's good angle, as read, carried
+ * to the newer one's instant along its own last step.  Inlined: out of line,
+ * the call would keep the angles in callee-saved registers on every step
+ * (two more instructions with equal ages, on the board). */
+static float align_older(fja_ctrl_t *c, float now)
+{
+    const float step = c->align_prev_ok ? now - c->align_prev_rad : 0.0f;
+    c->align_prev_rad = now;
+    c->align_prev_ok = true;
+    return now + c->align_ratio * step;
+}
+
 void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
 {
     const fja_ctrl_cfg_t *cfg = c->cfg;
@@ -349,8 +373,16 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
     if (sensors_ok) {
         th_m = in->theta_m_rad;
         th_h = in->theta_h_rad;
+        if (c->align_on) { /* the sample ages differ */
+            if (c->align_motor) {
+                th_m = align_older(c, th_m);
+            } else {
+                th_h = align_older(c, th_h);
+            }
+        }
     } else {
         c->fault |= FJA_FAULT_BIT_SENSOR;
+        c->align_prev_ok = false; /* the next good reading's step is not one tick's */
     }
     if (!c->have_prev) {
         if (!sensors_ok) {

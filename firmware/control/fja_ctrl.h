@@ -40,6 +40,19 @@
  *      flag); a deflection, velocity or sensor violation latches a fault
  *      and the output drops to zero current.
  *
+ * Alignment (before step 1, good readings only): every step takes both
+ * angles to be of one instant.  When cfg.motor_age_us and cfg.joint_age_us
+ * differ by a = |motor - joint| us, the older angle x is carried to the
+ * newer one's instant along its own last step,
+ *     x_aligned[n] = x[n] + (a / T) (x[n] - x[n-1]),
+ * x[n-1] the older encoder's reading of the last tick (as read; a first
+ * good tick, or one after a bad reading, takes a step of zero).  This is
+ * exact for a constant velocity and off by (a (a + T) / 2) times the
+ * acceleration otherwise; it multiplies that encoder's quantisation steps
+ * by up to 1 + a / T.  Every later use (the deflection, the filters, the
+ * limits, tau_a_nm) sees the aligned angle.  Equal ages cost one byte's
+ * test.
+ *
  * Discretisation: P_n is the exact zero-order-hold model of
  * 1/(I_M s^2 + C_M s + k) at the tick.  Its numerator B(z) is never
  * inverted: P_R and Q both carry B(z)/B(1) as a factor, times a low-pass
@@ -128,7 +141,20 @@ typedef struct {
      * undeclared delay and current-loop lag.
      */
     float joint_fuse_hz;
+    /**
+     * Sample ages, us, each 0..FJA_CTRL_AGE_MAX_US: how long before the
+     * tick's instant each encoder latched the sample the tick gets (0: at
+     * the tick, the default; fja_hal_sense.h, "Sample age", says who fills
+     * them in).  When they differ the step aligns the two angles (see
+     * "Alignment" below); their difference is at most two periods.  The
+     * part they share is a latency like any other, not compensated here.
+     */
+    uint16_t motor_age_us;
+    uint16_t joint_age_us;
 } fja_ctrl_cfg_t;
+
+/** Largest sample age of either encoder, us (fja_ctrl_cfg_t.motor_age_us). */
+#define FJA_CTRL_AGE_MAX_US 2000u
 
 /** Per-tick inputs. */
 typedef struct {
@@ -193,6 +219,11 @@ typedef struct {
     float defl_lp_rad;   /* quiet joint path: low-passed deflection */
     bool have_prev;
     bool fuse_on;            /* fuse_alpha > 0 (quiet joint path on) */
+    bool align_on;           /* the sample ages differ (Alignment) */
+    bool align_motor;        /* the motor's sample is the older */
+    bool align_prev_ok;      /* align_prev_rad is the last tick's reading */
+    float align_ratio;       /* age difference / period */
+    float align_prev_rad;    /* the older encoder's last good angle, as read */
     uint32_t fault;          /* latched FJA_FAULT_BIT_* */
     uint32_t pending_status; /* status raised between ticks (setpoint rejected) */
 } fja_ctrl_t;

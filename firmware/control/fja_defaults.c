@@ -57,6 +57,8 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
         .blend_s = 0.05f,
         .velocity_filter_hz = 20.0f,
         .joint_fuse_hz = 0.0f,
+        .motor_age_us = 0u, /* both encoders latched at the tick */
+        .joint_age_us = 0u,
     };
 }
 

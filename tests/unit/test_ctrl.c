@@ -26,8 +26,9 @@ typedef struct {
     double th, om;  /* motor angle and speed at the output */
     double load_nm; /* constant torque opposing the motor */
     double inertia, damping, stiffness;
-    double lag_s; /* current-loop time constant (0: the held command acts) */
-    double v_nm;  /* the torque acting, through that lag */
+    double lag_s;      /* current-loop time constant (0: the held command acts) */
+    double v_nm;       /* the torque acting, through that lag */
+    double th_sub[11]; /* the last tick's motor angle at its substep boundaries, 0.1 ms apart */
 } plant_t;
 
 static void plant_init(plant_t *p, double load_nm)
@@ -58,6 +59,7 @@ static void plant_tick(plant_t *p, double tau, double th_h0, double omega_h)
     const int sub = 10;
     const double h = T_TICK / sub;
     for (int i = 0; i < sub; ++i) {
+        p->th_sub[i] = p->th;
         const double t0 = i * h;
         const double u0 = plant_torque(p, tau, t0);
         const double um = plant_torque(p, tau, t0 + 0.5 * h);
@@ -72,6 +74,7 @@ static void plant_tick(plant_t *p, double tau, double th_h0, double omega_h)
         p->th += h * p->om + h * h / 6.0 * (a1 + a2 + a3);
         p->om += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
     }
+    p->th_sub[sub] = p->th;
     p->v_nm = plant_torque(p, tau, T_TICK);
 }
 
@@ -153,6 +156,18 @@ static void test_init_rejects_bad_configuration(void **state)
     assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
     cfg.design.current_tau_s = NAN;
     assert_int_equal(init_checked(&c, &cfg), FJA_ERR_NONFINITE);
+    cfg = f->cfg;
+    cfg.motor_age_us = FJA_CTRL_AGE_MAX_US + 1u;
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
+    cfg.motor_age_us = 0u;
+    cfg.joint_age_us = FJA_CTRL_AGE_MAX_US + 1u;
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
+    cfg.joint_age_us = FJA_CTRL_AGE_MAX_US; /* two periods: the most it extrapolates */
+    assert_int_equal(init_checked(&c, &cfg), FJA_OK);
+    cfg.design.period_s = 0.5e-3f; /* the same ages are four periods apart */
+    assert_int_equal(init_checked(&c, &cfg), FJA_ERR_RANGE);
+    cfg.motor_age_us = FJA_CTRL_AGE_MAX_US - 1000u; /* two periods again */
+    assert_int_equal(init_checked(&c, &cfg), FJA_OK);
     assert_int_equal(fja_ctrl_init(NULL, &cfg), FJA_ERR_NULL);
     assert_int_equal(fja_ctrl_check_cfg(NULL), FJA_ERR_NULL);
     assert_int_equal(init_checked(&c, &f->cfg), FJA_OK);
@@ -406,6 +421,116 @@ static void test_zero_torque_follows_a_moving_joint_without_lag(void **state)
     /* a plain low-pass reference would leave ~ k 2/w_R omega = 1.6 N m;
      * a ZOH half-tick lag k T/2 omega = 0.15 N m */
     assert_true(fabs(sum / n) < 1e-4);
+}
+
+/*
+ * Zero torque on a joint at constant speed, one encoder's reading taken
+ * age_us before the tick (a multiple of 0.1 ms up to 1 ms: the plant's own
+ * angle at that substep boundary; the joint's from its constant speed),
+ * with declared_us declared for it; motor_old says which encoder is old.
+ * Returns the mean spring torque over the last second.
+ */
+static double aged_follow(bool motor_old, unsigned age_us, uint16_t declared_us)
+{
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_cfg_default(&cfg);
+    if (motor_old) {
+        cfg.motor_age_us = declared_us;
+    } else {
+        cfg.joint_age_us = declared_us;
+    }
+    fja_ctrl_t c;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&c, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    plant_t p;
+    plant_init(&p, -1.0);
+    const double omega = 1.5;
+    const double age_s = (double)age_us * 1.0e-6;
+    p.om = omega;
+    double th_m_read = motor_old ? p.th - omega * age_s : p.th; /* in steady motion before */
+    double sum = 0.0;
+    int n = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const double th_h = omega * i * T_TICK;
+        const double th_h_read = motor_old ? th_h : th_h - omega * age_s;
+        const fja_ctrl_out_t out = step(&c, (float)th_m_read, (float)th_h_read);
+        plant_tick(&p, (double)out.tau_m_nm, th_h, omega);
+        th_m_read = motor_old ? p.th_sub[10u - age_us / 100u] : p.th;
+        if (i >= 2000) {
+            sum += p.stiffness * (p.th - omega * (i + 1) * T_TICK);
+            ++n;
+        }
+    }
+    return sum / n;
+}
+
+/* An encoder read older than the other shows the speed as a spring torque,
+ * k omega a (0.15 N m at 1.5 rad/s and 0.5 ms), which the controller then
+ * holds; declared, the older angle is carried to the newer one's instant
+ * and the joint is followed as with both read at the tick (the bound of
+ * test_zero_torque_follows_a_moving_joint_without_lag). */
+static void test_declared_sample_age_aligns_the_two_angles(void **state)
+{
+    (void)state;
+    const double k_omega_a = 200.0 * 1.5 * 0.5e-3;
+    assert_true(fabs(aged_follow(true, 0u, 0u)) < 1e-4);
+    const double undeclared_m = aged_follow(true, 500u, 0u);
+    assert_true(fabs(undeclared_m - k_omega_a) < 0.1 * k_omega_a);
+    assert_true(fabs(aged_follow(true, 500u, 500u)) < 1e-4);
+    assert_true(fabs(aged_follow(true, 1000u, 1000u)) < 1e-4);
+    const double undeclared_h = aged_follow(false, 500u, 0u);
+    assert_true(fabs(undeclared_h + k_omega_a) < 0.1 * k_omega_a);
+    assert_true(fabs(aged_follow(false, 500u, 500u)) < 1e-4);
+    /* declared wrong (half of it): half the error is left */
+    const double half = aged_follow(true, 1000u, 500u);
+    assert_true(fabs(half - k_omega_a) < 0.1 * k_omega_a);
+}
+
+/* Equal ages are one instant: the step is bit for bit that of zero ages. */
+static void test_equal_sample_ages_change_nothing(void **state)
+{
+    (void)state;
+    fja_ctrl_cfg_t a;
+    fja_ctrl_cfg_default(&a);
+    fja_ctrl_cfg_t b = a;
+    b.motor_age_us = 700u;
+    b.joint_age_us = 700u;
+    fja_ctrl_t ca;
+    fja_ctrl_t cb;
+    assert_int_equal(fja_ctrl_init(&ca, &a), FJA_OK);
+    assert_int_equal(fja_ctrl_init(&cb, &b), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&ca, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    assert_int_equal(fja_ctrl_set_mode(&cb, FJA_MODE_ZERO_TORQUE), FJA_OK);
+    for (int i = 0; i < 500; ++i) {
+        const float th_h = 0.3f * sinf(0.02f * (float)i);
+        const float th_m = th_h + 0.01f * cosf(0.05f * (float)i);
+        const fja_ctrl_out_t oa = step(&ca, th_m, th_h);
+        const fja_ctrl_out_t ob = step(&cb, th_m, th_h);
+        assert_memory_equal(&oa, &ob, sizeof oa);
+    }
+}
+
+/* The older angle's step is one tick's: after a bad reading the next good
+ * one is not extrapolated along the gap, and from the tick after it is. */
+static void test_alignment_restarts_after_a_bad_reading(void **state)
+{
+    (void)state;
+    fja_ctrl_cfg_t cfg;
+    fja_ctrl_cfg_default(&cfg);
+    cfg.motor_age_us = 1000u; /* one period: the motor carried one more step */
+    fja_ctrl_t c;
+    assert_int_equal(fja_ctrl_init(&c, &cfg), FJA_OK);
+    const float k = cfg.design.stiffness_nm_rad;
+    fja_ctrl_out_t out = step(&c, 0.010f, 0.0f); /* first tick: no step yet */
+    assert_float_equal(out.tau_a_nm, k * 0.010f, 1e-4f);
+    out = step(&c, 0.011f, 0.0f); /* +1 mrad: carried to 12 mrad */
+    assert_float_equal(out.tau_a_nm, k * 0.012f, 1e-4f);
+    const fja_ctrl_in_t bad = {.theta_m_rad = 0.5f, .theta_h_rad = 0.0f, .sensors_ok = false};
+    fja_ctrl_step(&c, &bad, &out);
+    out = step(&c, 0.014f, 0.0f); /* after the gap: taken as read */
+    assert_float_equal(out.tau_a_nm, k * 0.014f, 1e-4f);
+    out = step(&c, 0.015f, 0.0f);
+    assert_float_equal(out.tau_a_nm, k * 0.016f, 1e-4f);
 }
 
 /* Zero torque on a joint at constant speed read through a 14-bit encoder:
@@ -735,6 +860,9 @@ int main(void)
         cmocka_unit_test_setup(test_dob_rejects_constant_load_torque, setup),
         cmocka_unit_test_setup(test_without_dob_the_load_torque_remains_as_error, setup),
         cmocka_unit_test_setup(test_zero_torque_follows_a_moving_joint_without_lag, setup),
+        cmocka_unit_test(test_declared_sample_age_aligns_the_two_angles),
+        cmocka_unit_test(test_equal_sample_ages_change_nothing),
+        cmocka_unit_test(test_alignment_restarts_after_a_bad_reading),
         cmocka_unit_test(test_quiet_joint_path_cuts_the_staircase_noise),
         cmocka_unit_test(test_joint_path_taps_cut_the_staircase_noise),
         cmocka_unit_test_setup(test_motor_command_is_clipped_to_the_current_limit, setup),
