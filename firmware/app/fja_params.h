@@ -14,6 +14,11 @@
  *            order, as 4 bytes (float32 bits, or the integer zero-extended)
  * A record is valid when magic, version, length and CRC match and the
  * configuration it decodes to passes fja_app_init's checks.  Versions:
+ *   6  84 parameters: version 5's, then the encoders' sample ages
+ *      (ctrl.motor_age_us, ctrl.joint_age_us)
+ *   5  82 parameters: version 4's, then the oscillation check's bounds
+ *      (osc_mon.*) and the joint class.  Still decoded (migrated): both
+ *      sample ages 0; the next save writes 6
  *   4  71 parameters: version 3's, then the STATE frame's rate and reply
  *      option (state_div, state_reply)
  *   3  69 parameters: version 2's, then the declared current-loop time
@@ -57,9 +62,13 @@ extern "C" {
 #endif
 
 #define FJA_PARAMS_MAGIC   0x50414A46u
-#define FJA_PARAMS_VERSION 5u
+#define FJA_PARAMS_VERSION 6u
 #define FJA_PARAMS_HEADER  16u
-#define FJA_PARAMS_COUNT   82u
+#define FJA_PARAMS_COUNT   84u
+/** Version 5 records (before the encoders' sample ages, ctrl.motor_age_us
+ * and ctrl.joint_age_us) held the first 82; they are still read, both ages
+ * 0 (the default). */
+#define FJA_PARAMS_V5_COUNT 82u
 /** Version 4 records (before the oscillation check's bounds, osc_mon.*,
  * and the joint class) held the first 78; they are still read, the bounds
  * at their defaults and the class the grounded bench (the default). */

@@ -21,7 +21,7 @@ FLT_MAX_BITS = 0x7F7FFFFF
 SUFFIX_UNITS = [
     ("_kgm2", "kg m^2"), ("_nms_rad", "N m s/rad"), ("_nm_rad", "N m/rad"), ("_nm_a", "N m/A"),
     ("_rad_s", "rad/s"), ("_nms", "N m s/rad"), ("_nm", "N m"), ("_rad", "rad"), ("_hz", "Hz"),
-    ("_s", "s"), ("_a", "A"), ("_ticks", "ticks"), ("_counts", "counts"),
+    ("_us", "us"), ("_s", "s"), ("_a", "A"), ("_ticks", "ticks"), ("_counts", "counts"),
     ("counts_per_rev", "counts/rev"), (".modulus", "counts"), ("telemetry_div", "ticks"),
     ("state_div", "ticks"),
 ]
@@ -91,10 +91,13 @@ TAIL = """
   joint class's design in the simulator is `CLASS.NAME` (CLASS one of
   grounded, ankle, knee, hip: `ankle.ctrl.design.ph_taps`).
 - The simulator takes, of this table, the design inputs (`ctrl.design.*`,
-  `ctrl.blend_s`, `ctrl.joint_fuse_hz`) and the joint-encoder calibration
-  (`joint_cal.*`); the rest run at their defaults there. Its
+  `ctrl.blend_s`, `ctrl.joint_fuse_hz`), the declared sample ages
+  (`ctrl.motor_age_us`, `ctrl.joint_age_us`) and the joint-encoder
+  calibration (`joint_cal.*`); the rest run at their defaults there. Its
   `ctrl.design.delay_ticks` is the delay the configuration declares; under
-  its cia402 actuation the firmware is given one tick more (the PDO's).
+  its cia402 actuation the firmware is given one tick more (the PDO's). Its
+  sample ages are the ages the configuration declares; the plant's own are
+  `plant_motor_age_us` and `plant_joint_age_us`.
 """
 
 

@@ -251,6 +251,50 @@ static void test_params_joint_class_is_stored_and_version_4_records_migrate(void
     assert_memory_equal(&e, &before, sizeof e);
 }
 
+/* Version 6 adds the encoders' sample ages (indices 82 and 83): stored,
+ * written by index within 0 .. 2000 us, and a version-5 record boots with
+ * both at 0. */
+static void test_params_sample_ages_are_stored_and_version_5_records_migrate(void **state)
+{
+    (void)state;
+    const uint16_t motor_age = FJA_PARAMS_V5_COUNT;
+    const uint16_t joint_age = FJA_PARAMS_V5_COUNT + 1u;
+    fja_app_cfg_t c = calibrated(-7);
+    assert_int_equal(fja_params_set(&c, motor_age, 500u), FJA_OK);
+    assert_int_equal(fja_params_set(&c, joint_age, 120u), FJA_OK);
+    assert_int_equal(c.ctrl.motor_age_us, 500u);
+    assert_int_equal(c.ctrl.joint_age_us, 120u);
+    const fja_app_cfg_t before = c;
+    assert_int_equal(fja_params_set(&c, motor_age, 2001u), FJA_ERR_RANGE);
+    assert_int_equal(fja_params_set(&c, joint_age, 65535u), FJA_ERR_RANGE);
+    assert_int_equal(fja_params_set(&c, joint_age, 65536u), FJA_ERR_RANGE); /* not a U16 */
+    assert_memory_equal(&c, &before, sizeof c);
+    assert_int_equal(fja_params_set(&c, motor_age, 2000u), FJA_OK);
+    assert_int_equal(fja_params_set(&c, motor_age, 500u), FJA_OK);
+    uint8_t rec[FJA_PARAMS_RECORD];
+    assert_int_equal(fja_params_encode(&c, 8u, rec, sizeof rec), (int)FJA_PARAMS_RECORD);
+    fja_app_cfg_t d;
+    uint32_t seq = 0u;
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_OK);
+    assert_int_equal(d.ctrl.motor_age_us, 500u);
+    assert_int_equal(d.ctrl.joint_age_us, 120u);
+    uint8_t v5[FJA_PARAMS_HEADER + 4u * FJA_PARAMS_V5_COUNT];
+    as_older_version(rec, 5u, FJA_PARAMS_V5_COUNT, v5);
+    assert_int_equal(fja_params_decode(v5, sizeof v5, &d, &seq), FJA_OK);
+    assert_int_equal(d.ctrl.motor_age_us, 0u);
+    assert_int_equal(d.ctrl.joint_age_us, 0u);
+    assert_int_equal(d.joint_enc.zero_counts, -7);
+    /* a version-5 header with version 6's length */
+    v5[6] = (uint8_t)((4u * FJA_PARAMS_COUNT) & 0xFFu);
+    v5[7] = (uint8_t)((4u * FJA_PARAMS_COUNT) >> 8);
+    assert_int_equal(fja_params_decode(v5, sizeof v5, &d, &seq), FJA_ERR_PARAMS_FORMAT);
+    /* an age beyond the bound in a record: the record is refused */
+    c.ctrl.joint_age_us = 2001u;
+    (void)fja_params_encode(&c, 9u, rec, sizeof rec);
+    assert_int_equal(fja_params_decode(rec, sizeof rec, &d, &seq), FJA_ERR_RANGE);
+    assert_int_equal(seq, 8u);
+}
+
 static void test_params_version_1_records_migrate_and_unknown_versions_are_refused(void **state)
 {
     (void)state;
@@ -859,6 +903,7 @@ int main(void)
         T(test_params_state_options_are_stored_and_version_3_records_migrate),
         T(test_params_osc_bounds_are_stored_and_version_4_records_migrate),
         T(test_params_joint_class_is_stored_and_version_4_records_migrate),
+        T(test_params_sample_ages_are_stored_and_version_5_records_migrate),
         T(test_params_decode_refuses_every_single_bit_flip),
         T(test_params_decode_refuses_a_valid_record_of_bad_values),
         T(test_params_boot_loads_the_newest_of_two_pages),
