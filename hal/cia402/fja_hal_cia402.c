@@ -657,6 +657,13 @@ uint32_t fja_hal_cia402_delay_ticks(void)
     return 1u;
 }
 
+void fja_hal_cia402_sample_ages(uint16_t *motor_us, uint16_t *joint_us)
+{
+    /* 0x6064 and 0x60E4:1 of one synchronous TPDO1: sampled at its SYNC */
+    *motor_us = 0u;
+    *joint_us = 0u;
+}
+
 /* counts * 2 pi / per_rev.  Where per_rev is a whole number (integer gear
  * ratios), whole turns are split off in integers so that a large count keeps
  * its fraction (a float holds 24 bits); else in float. */

@@ -363,6 +363,14 @@ const char *fja_hal_cia402_fault_name(fja_hal_cia402_fault_cause_t cause);
 /** The transport delay of the command, in ticks: synchronous PDOs apply at the next SYNC. */
 uint32_t fja_hal_cia402_delay_ticks(void);
 
+/**
+ * The encoders' sample ages before the tick, us (fja_hal_sense.h, "Sample
+ * age"), which the configuration declares (ctrl.motor_age_us,
+ * ctrl.joint_age_us): both positions travel in TPDO1 and the drive latches
+ * them at the SYNC that opens the tick, so both are 0.
+ */
+void fja_hal_cia402_sample_ages(uint16_t *motor_us, uint16_t *joint_us);
+
 /** Signed counts to the motor angle at the output, rad. */
 float fja_hal_cia402_motor_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts);
 /** Signed counts to the joint angle, rad. */

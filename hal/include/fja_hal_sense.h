@@ -42,6 +42,29 @@ extern "C" {
  *      (fja_hal_clock.h), so a latency from latch to command can be seen.
  *      A backend whose sample comes from elsewhere (a drive over CAN)
  *      reports the time its frame arrived.
+ *
+ * Sample age.  The controller takes both readings of a tick to be of one
+ * instant.  Where a transport latches the two encoders at different
+ * instants, the difference is declared, not measured per tick: each
+ * encoder's age before the tick's instant, in us, is a parameter of the
+ * controller's configuration (ctrl.motor_age_us, ctrl.joint_age_us:
+ * fja_ctrl.h, docs/parameters.md), 0 by default, and fja_ctrl_step
+ * carries the older angle to the newer one's instant.  A program that
+ * composes a part whose ages are fixed by its transport writes them into
+ * the configuration before fja_app_init, as it writes the transport delay
+ * (ctrl.design.delay_ticks); for a part that cannot know them (a drive
+ * whose two encoders latch at instants its datasheet gives) the stored
+ * parameters stand.  The parts here:
+ *   - the board (hal/stm32f405): both read one after the other at the
+ *     start of the tick, a few us apart: 0 and 0;
+ *   - the drive link (hal/drive): the drive latches both encoders of one
+ *     ENC frame at once: equal ages, 0 and 0 (tools/node writes them);
+ *   - CiA 402 (hal/cia402): both positions travel in TPDO1, latched by the
+ *     drive at the SYNC that opens the tick: 0 and 0
+ *     (fja_hal_cia402_sample_ages; tools/node writes them);
+ *   - the simulator (hal/sim): both at the tick, unless the plant is told
+ *     to latch one older (host_sim's plant_motor_age_us,
+ *     plant_joint_age_us), the case the parameters are there for.
  */
 typedef struct {
     uint32_t raw;

@@ -89,8 +89,19 @@ static int setup(void **state)
     cfg.sensor_mon.joint_frozen_nm = 1.0e6f;
     cfg.sensor_mon.motor_frozen_nm = 1.0e6f;
     cfg.sensor_mon.disagree_nm = 1.0e6f;
+    cfg.ctrl.motor_age_us = 300u; /* a stored age the drive link's own replaces */
+    cfg.ctrl.joint_age_us = 100u;
     return node_joint_init(&j, NODE, &cfg, (fja_hal_can_t){.api = &k_rec},
                            (fja_hal_clock_t){.api = &k_clock});
+}
+
+/* One ENC frame carries both encoders, latched by the drive at once: the
+ * joint runs with equal sample ages, 0, whatever the configuration said. */
+static void test_node_joint_declares_the_drive_links_sample_ages(void **state)
+{
+    (void)state;
+    assert_int_equal(j.cfg.ctrl.motor_age_us, 0u);
+    assert_int_equal(j.cfg.ctrl.joint_age_us, 0u);
 }
 
 static node_joint_event_t give(const fja_hal_can_frame_t *f)
@@ -682,6 +693,7 @@ static void test_node_joint_keeps_its_parameter_store_across_a_start(void **stat
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_node_joint_declares_the_drive_links_sample_ages, setup),
         cmocka_unit_test_setup(test_node_joint_answers_each_enc_with_a_cur_for_its_seq, setup),
         cmocka_unit_test_setup(test_node_joint_filters_other_nodes_and_drive_traffic, setup),
         cmocka_unit_test_setup(

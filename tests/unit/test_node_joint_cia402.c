@@ -123,6 +123,7 @@ static void setup_as(bool sync_consumer)
     app.sensor_mon.joint_frozen_nm = 1.0e6f;
     app.sensor_mon.motor_frozen_nm = 1.0e6f;
     app.sensor_mon.disagree_nm = 1.0e6f;
+    app.ctrl.motor_age_us = 300u; /* a stored age the transport's own replaces */
     assert_int_equal(
         node_joint_init_cia402(&g_j, JOINT, &app, (fja_hal_can_t){.api = &k_bus},
                                (fja_hal_clock_t){.api = &k_clock}, &c,
@@ -172,6 +173,9 @@ static void test_node_joint_cia402_declares_the_delay_and_the_encoders(void **st
     (void)state;
     setup();
     assert_int_equal(g_j.cfg.ctrl.design.delay_ticks, 1);
+    /* both positions of one TPDO1, latched at its SYNC: equal ages, 0 */
+    assert_int_equal(g_j.cfg.ctrl.motor_age_us, 0u);
+    assert_int_equal(g_j.cfg.ctrl.joint_age_us, 0u);
     assert_int_equal(g_j.cfg.motor_enc.modulus, UINT64_C(1) << 32);
     assert_float_equal(g_j.cfg.motor_enc.counts_per_rev, 409600.0f, 0.0f);
     assert_int_equal(g_j.cfg.joint_enc.modulus, 16384u);

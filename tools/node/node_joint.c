@@ -132,6 +132,9 @@ int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja
     j->node = node;
     j->cfg = *cfg;
     j->cfg.can_node_id = node;
+    /* one ENC frame: both encoders latched by the drive at once */
+    j->cfg.ctrl.motor_age_us = 0u;
+    j->cfg.ctrl.joint_age_us = 0u;
     j->bus = bus;
     j->init_err = fja_hal_drive_init(&j->drv, node, bus);
     if (j->init_err != 0) {
@@ -337,6 +340,7 @@ int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *c
                                        .direction = 1,
                                        .zero_counts = cfg->joint_enc.zero_counts};
     j->cfg.ctrl.design.delay_ticks = (uint8_t)fja_hal_cia402_delay_ticks();
+    fja_hal_cia402_sample_ages(&j->cfg.ctrl.motor_age_us, &j->cfg.ctrl.joint_age_us);
     j->bus = bus;
     j->cia402 = true;
     j->init_err = fja_hal_cia402_init(&j->cia, dcfg, drive_port);
