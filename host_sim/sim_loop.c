@@ -69,6 +69,10 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
     /* ctrl_delay_ticks <= 4 (sim_params), + 1 under cia402; the design refuses
      * more than FJA_DESIGN_MAX_DELAY */
     d->delay_ticks = (uint8_t)sim_params_declared_delay(prm);
+    /* the sample ages the configuration declares (the plant's own are
+     * plant_*_age_us); 0 .. 2000 us, which the controller accepts */
+    cfg->ctrl.motor_age_us = (uint16_t)prm->ctrl_motor_age_us;
+    cfg->ctrl.joint_age_us = (uint16_t)prm->ctrl_joint_age_us;
     /* The joint-encoder calibration: a given one (protocol CAL's fit), or
      * with cal_oracle the plant's true error, else none. */
     if (prm->fw_cal_given || prm->cal_oracle != 0u) {

@@ -67,6 +67,12 @@ static const param_desc_t k_params[] = {
         "integration substeps per 1 ms tick"),
     U32(plant_integrator, 0.0, 1.0, "0/1",
         "0: exact substep transitions where the plant is linear, RK4 elsewhere; 1: RK4 everywhere"),
+    U32(plant_motor_age_us, 0.0, 2000.0, "us",
+        "the motor encoder latches its angle this long before the tick (undeclared unless "
+        "ctrl.motor_age_us says it)"),
+    U32(plant_joint_age_us, 0.0, 2000.0, "us",
+        "the joint encoder latches its angle this long before the tick (undeclared unless "
+        "ctrl.joint_age_us says it)"),
     F64(perturb_inertia, -0.9, 2.0, false, "-", "relative error of the plant's I_M"),
     F64(perturb_damping, -1.0, 10.0, false, "-", "relative error of the plant's C_M"),
     F64(perturb_coulomb, -1.0, 10.0, false, "-", "relative error of the plant's F_c"),
@@ -75,6 +81,12 @@ static const param_desc_t k_params[] = {
         "transport delay of the current command the configuration does not declare"),
     U32(ctrl_delay_ticks, 0.0, 4.0, "ticks",
         "transport delay declared in the configuration (the plant applies it as well)"),
+    U32(ctrl_motor_age_us, 0.0, 2000.0, "us",
+        "motor encoder's sample age declared in the configuration (the plant's is "
+        "plant_motor_age_us)"),
+    U32(ctrl_joint_age_us, 0.0, 2000.0, "us",
+        "joint encoder's sample age declared in the configuration (the plant's is "
+        "plant_joint_age_us)"),
     U32(actuation, 0.0, 1.0, "0/1",
         "0: ideal current command; 1: cia402, per mille of cia402_rated_torque_mnm by error "
         "feedback, one tick later (declared)"),
@@ -1089,6 +1101,8 @@ void sim_params_plant_cfg(const sim_params_t *p, const sim_human_t *human, sim_p
         cfg->joint_err_counts[k] = amp[k];
         cfg->joint_err_phase_rad[k] = ph[k] * (FJA_TWO_PI / 360.0);
     }
+    cfg->motor_age_s = (double)p->plant_motor_age_us * 1.0e-6;
+    cfg->joint_age_s = (double)p->plant_joint_age_us * 1.0e-6;
     cfg->substeps = p->plant_substeps;
     cfg->integrator = p->plant_integrator != 0u ? SIM_INTEGRATOR_RK4 : SIM_INTEGRATOR_EXACT;
     cfg->human = *human;

@@ -30,6 +30,10 @@
  *                one tick later (the synchronous RPDO applies at the next
  *                SYNC), a delay the configuration declares: the declared
  *                delay is ctrl_delay_ticks + 1 (sim_params_declared_delay)
+ *   plant_motor_age_us, plant_joint_age_us  the plant's encoders latch
+ *                that long before the tick (0..2000 us); ctrl_motor_age_us,
+ *                ctrl_joint_age_us are the ages the configuration declares
+ *                (0 by default), which the controller aligns
  *   ctrl_current_tau_s  current-loop time constant declared in the
  *                configuration (unset: the firmware default); the plant's
  *                own is plant_current_tau_s, whatever is declared
@@ -132,14 +136,18 @@ typedef struct {
     uint32_t plant_motor_counts_per_rev;
     uint32_t plant_joint_counts_per_rev;
     uint32_t plant_substeps;
-    uint32_t plant_integrator; /* sim_integrator_t: 0 exact where linear, 1 RK4 */
+    uint32_t plant_integrator;   /* sim_integrator_t: 0 exact where linear, 1 RK4 */
+    uint32_t plant_motor_age_us; /* the motor encoder latches this long before the tick */
+    uint32_t plant_joint_age_us; /* the joint encoder likewise (sim_plant.h, "Sample age") */
     /* perturbations and delay */
     double perturb_inertia;
     double perturb_damping;
     double perturb_coulomb;
     double perturb_stiffness;
-    uint32_t delay_ticks;      /* undeclared: the controller does not know of it */
-    uint32_t ctrl_delay_ticks; /* declared in the configuration; the plant applies it too */
+    uint32_t delay_ticks;       /* undeclared: the controller does not know of it */
+    uint32_t ctrl_delay_ticks;  /* declared in the configuration; the plant applies it too */
+    uint32_t ctrl_motor_age_us; /* sample ages declared in the configuration (ctrl.motor_age_us, */
+    uint32_t ctrl_joint_age_us; /* ctrl.joint_age_us); the plant's are plant_*_age_us */
     /* actuation (SIM_ACTUATION_*) and the CiA 402 drive's units */
     uint32_t actuation;
     double cia402_rated_torque_mnm;      /* 0x6076, motor side, mN m */

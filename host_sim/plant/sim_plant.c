@@ -6,6 +6,19 @@
 
 #include "sim_plant_internal.h"
 
+/* The sample ages' history: the present state, and before it the state
+ * carried back at its own velocity. */
+static void past_reset(sim_plant_t *p)
+{
+    const double T = p->cfg.tick_s;
+    for (size_t k = 0; k < 3u; ++k) {
+        p->past[k][0] = p->theta_m_rad - (double)k * T * p->omega_m_rad_s;
+        p->past[k][1] = p->omega_m_rad_s;
+        p->past[k][2] = p->theta_h_rad - (double)k * T * p->omega_h_rad_s;
+        p->past[k][3] = p->omega_h_rad_s;
+    }
+}
+
 int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg)
 {
     if (p == NULL || cfg == NULL) {
@@ -39,6 +52,7 @@ int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg)
     p->theta_m_rad = p->theta_h_rad;
     p->slip_dir = 1;
     sim_rng_seed(&p->rng, cfg->noise_seed);
+    past_reset(p);
     return FJA_OK;
 }
 
@@ -50,6 +64,7 @@ void sim_plant_set_motor(sim_plant_t *p, double theta_m_rad, double omega_m_rad_
     if (omega_m_rad_s != 0.0) {
         p->slip_dir = omega_m_rad_s > 0.0 ? 1 : -1;
     }
+    past_reset(p);
 }
 
 void sim_plant_set_human(sim_plant_t *p, double theta_h_rad, double omega_h_rad_s)
@@ -57,6 +72,7 @@ void sim_plant_set_human(sim_plant_t *p, double theta_h_rad, double omega_h_rad_
     if (p->cfg.human.kind == SIM_HUMAN_SWING) {
         p->theta_h_rad = theta_h_rad;
         p->omega_h_rad_s = omega_h_rad_s;
+        past_reset(p);
     }
 }
 
@@ -107,6 +123,15 @@ void sim_plant_step(sim_plant_t *p, double current_cmd_a)
         p->theta_h_rad = sim_plant_source_theta_rad(&c->human, p->t_s);
         p->omega_h_rad_s = sim_plant_source_omega_rad_s(&c->human, p->t_s);
     }
+    for (size_t k = 2u; k > 0u; --k) {
+        for (size_t v = 0; v < 4u; ++v) {
+            p->past[k][v] = p->past[k - 1u][v];
+        }
+    }
+    p->past[0][0] = p->theta_m_rad;
+    p->past[0][1] = p->omega_m_rad_s;
+    p->past[0][2] = p->theta_h_rad;
+    p->past[0][3] = p->omega_h_rad_s;
 }
 
 double sim_plant_spring_torque_nm(const sim_plant_t *p)

@@ -80,6 +80,16 @@
  * s_k = A_k cos(phi_k) (sim_plant_joint_err_coeffs: what an exact
  * calibration holds).
  *
+ * Sample age: by default both encoders latch the present state.  With
+ * cfg.motor_age_s (cfg.joint_age_s) > 0 the motor (joint) encoder latches
+ * its angle of that long before, up to two ticks: what a transport that
+ * latches one encoder earlier than the other delivers.  The past angle is
+ * the cubic through the angle and velocity at the two ends of the tick that
+ * holds that instant (kept for the last two ticks); a prescribed joint
+ * (grounded, the sources) is taken at that instant exactly.  The cubic's
+ * error within a tick is of order T^4 / 384 times the angle's fourth
+ * derivative: for the reference actuator a small fraction of a motor count.
+ *
  * All state is in the caller's sim_plant_t; no globals, no allocation.
  */
 #ifndef SIM_PLANT_H
@@ -205,7 +215,9 @@ typedef struct {
      * (all zero: an ideal encoder, and the reading is not touched) */
     double joint_err_counts[SIM_PLANT_ENC_HARMONICS];
     double joint_err_phase_rad[SIM_PLANT_ENC_HARMONICS]; /**< its phase, finite */
-    uint32_t substeps; /**< substeps per tick, 1..SIM_PLANT_MAX_SUBSTEPS */
+    double motor_age_s; /**< the motor encoder latches this long before the present, 0..2 ticks */
+    double joint_age_s; /**< the same for the joint encoder (see "Sample age" above) */
+    uint32_t substeps;  /**< substeps per tick, 1..SIM_PLANT_MAX_SUBSTEPS */
     sim_integrator_t integrator;
     double tick_s; /**< control period, > 0 */
     sim_human_t human;
@@ -224,6 +236,10 @@ typedef struct {
     int8_t slip_dir;       /**< direction of the last slip (+1 / -1) */
     uint64_t stick_events; /**< transitions into the stuck state (diagnostic) */
     sim_rng_t rng;
+    /** [th_m, w_m, th_h, w_h] at the end of the last three ticks, [0] the
+     * present (kept for the sample ages; before the first ticks, the state
+     * carried back at its velocity) */
+    double past[3][4];
     /* precomputed at init */
     double h_s; /**< substep */
     double inv_inertia;

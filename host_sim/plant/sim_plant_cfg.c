@@ -85,6 +85,8 @@ int plant_check_cfg(const sim_plant_cfg_t *c)
         finite_ge(c->motor_noise_rad, 0.0) && finite_ge(c->joint_noise_rad, 0.0) &&
         joint_err_ok(c) && c->substeps >= 1u && c->substeps <= SIM_PLANT_MAX_SUBSTEPS &&
         (c->integrator == SIM_INTEGRATOR_EXACT || c->integrator == SIM_INTEGRATOR_RK4) &&
-        finite_gt(c->tick_s, 0.0);
+        finite_gt(c->tick_s, 0.0) && finite_ge(c->motor_age_s, 0.0) &&
+        c->motor_age_s <= 2.0 * c->tick_s && finite_ge(c->joint_age_s, 0.0) &&
+        c->joint_age_s <= 2.0 * c->tick_s;
     return ok ? check_human(&c->human) : FJA_ERR_RANGE;
 }

@@ -65,14 +65,42 @@ static bool has_joint_err(const sim_plant_cfg_t *cfg)
     return false;
 }
 
+/* Angle v (0 motor, 2 joint: columns of p->past) age_s before the
+ * present, 0 < age_s <= 2 ticks: the cubic Hermite interpolant over the
+ * tick that holds that instant (sim_plant.h, "Sample age"). */
+static double past_angle(const sim_plant_t *p, size_t v, double age_s)
+{
+    const double T = p->cfg.tick_s;
+    size_t k = (size_t)floor(age_s / T); /* that tick ends k ticks ago */
+    if (k >= 2u) {
+        return p->past[2][v]; /* exactly two ticks */
+    }
+    const double *x1 = p->past[k];      /* its end */
+    const double *x0 = p->past[k + 1u]; /* its start */
+    const double s = 1.0 - (age_s - (double)k * T) / T;
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    return (2.0 * s3 - 3.0 * s2 + 1.0) * x0[v] + (s3 - 2.0 * s2 + s) * T * x0[v + 1u] +
+           (3.0 * s2 - 2.0 * s3) * x1[v] + (s3 - s2) * T * x1[v + 1u];
+}
+
 void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw)
 {
     const sim_plant_cfg_t *c = &p->cfg;
     double th_m = p->theta_m_rad;
     double th_h = p->theta_h_rad;
-    if (has_joint_err(c)) { /* skipped when ideal: the reading stays bit for bit */
-        th_h += sim_plant_joint_err_counts(c, p->theta_h_rad) *
-                (FJA_TWO_PI / (double)c->joint_counts_per_rev);
+    if (c->motor_age_s > 0.0) {
+        th_m = past_angle(p, 0u, c->motor_age_s);
+    }
+    if (c->joint_age_s > 0.0) {
+        th_h = c->human.kind == SIM_HUMAN_SWING
+                   ? past_angle(p, 2u, c->joint_age_s)
+                   : sim_plant_source_theta_rad(&c->human, p->t_s - c->joint_age_s);
+    }
+    const double th_disc = th_h; /* the angle the joint encoder's disc stands at */
+    if (has_joint_err(c)) {      /* skipped when ideal: the reading stays bit for bit */
+        th_h +=
+            sim_plant_joint_err_counts(c, th_disc) * (FJA_TWO_PI / (double)c->joint_counts_per_rev);
     }
     if (c->motor_noise_rad > 0.0) {
         th_m += c->motor_noise_rad * sim_rng_gauss(&p->rng);

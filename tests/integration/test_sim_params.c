@@ -435,6 +435,40 @@ static void test_cia402_actuation_keys_are_checked_and_off_by_default(void **sta
     assert_int_equal(sim_params_validate(&p, NULL, 0), FJA_OK);
 }
 
+/* The sample ages: the plant's keys (its own names, us) and the declared
+ * ones (the firmware's names), checked, and each where it belongs: the
+ * plant latches with the first, the configuration declares the second. */
+static void test_sample_age_keys_reach_the_plant_and_the_configuration(void **state)
+{
+    (void)state;
+    sim_params_t p;
+    sim_params_default(&p);
+    assert_int_equal(p.plant_motor_age_us, 0u);
+    assert_int_equal(p.ctrl_motor_age_us, 0u);
+    char err[256] = "";
+    assert_int_equal(sim_params_set(&p, "plant_motor_age_us", "2001", err, sizeof err),
+                     FJA_ERR_RANGE);
+    assert_contains(err, "plant_motor_age_us");
+    assert_int_equal(sim_params_set(&p, "ctrl.joint_age_us", "2001", NULL, 0), FJA_ERR_RANGE);
+    assert_int_equal(p.ctrl_joint_age_us, 0u); /* unchanged on error */
+    assert_int_equal(sim_params_set(&p, "plant_motor_age_us", "500", NULL, 0), FJA_OK);
+    assert_int_equal(sim_params_set(&p, "plant_joint_age_us", "100", NULL, 0), FJA_OK);
+    assert_int_equal(sim_params_set(&p, "ctrl.motor_age_us", "400", NULL, 0), FJA_OK);
+    assert_int_equal(sim_params_set(&p, "ctrl.joint_age_us", "100", NULL, 0), FJA_OK);
+    assert_string_equal(sim_params_key_name("ctrl_motor_age_us"), "ctrl.motor_age_us");
+    assert_string_equal(sim_params_key_name("plant_joint_age_us"), "plant_joint_age_us");
+    sim_plant_cfg_t pc;
+    const sim_human_t grounded = {.kind = SIM_HUMAN_GROUNDED};
+    sim_params_plant_cfg(&p, &grounded, &pc);
+    assert_true(fabs(pc.motor_age_s - 500e-6) < 1e-12);
+    assert_true(fabs(pc.joint_age_s - 100e-6) < 1e-12);
+    fja_app_cfg_t cfg;
+    assert_int_equal(sim_loop_app_cfg(&p, &cfg), FJA_OK);
+    assert_int_equal(cfg.ctrl.motor_age_us, 400u);
+    assert_int_equal(cfg.ctrl.joint_age_us, 100u);
+    assert_int_equal(fja_app_check_cfg(&cfg), FJA_OK);
+}
+
 static void test_cia402_actuation_sends_whole_units_one_tick_later(void **state)
 {
     (void)state;
@@ -493,6 +527,7 @@ int main(void)
         cmocka_unit_test(test_reference_names_the_joint_encoder),
         cmocka_unit_test(test_cia402_actuation_keys_are_checked_and_off_by_default),
         cmocka_unit_test(test_cia402_actuation_sends_whole_units_one_tick_later),
+        cmocka_unit_test(test_sample_age_keys_reach_the_plant_and_the_configuration),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

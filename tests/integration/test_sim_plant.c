@@ -394,6 +394,70 @@ static void test_init_rejects_bad_parameters(void **state)
     c = good;
     c.human = (sim_human_t){.kind = SIM_HUMAN_SWING, .inertia_kgm2 = 0.0};
     assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
+    c = good;
+    c.motor_age_s = 2.0 * c.tick_s + 1e-9; /* more than two ticks of history */
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
+    c = good;
+    c.joint_age_s = -1e-6;
+    assert_int_equal(sim_plant_init(&p, &c), FJA_ERR_RANGE);
+    c.joint_age_s = 2.0 * c.tick_s;
+    assert_int_equal(sim_plant_init(&p, &c), FJA_OK);
+}
+
+/* A motor reading in counts of a free-running counter, as a signed angle. */
+static double motor_angle(uint32_t raw, uint32_t cpr)
+{
+    return (double)(int32_t)raw * (2.0 * FJA_PI / (double)cpr);
+}
+
+/* The sample age: a motor encoder latched 0.5 ms old reads the plant's angle
+ * of 0.5 ms before, which a twin plant stepped in half ticks with the same
+ * held command passes through; to a tenth of the reference motor count
+ * (1.5e-6 rad; 1.8e-7 measured) under a 5 Hz current of 1 A and a joint at
+ * 1 rad/s, where the present angle is up to 2.7e-3 rad away.  A joint latched old reads the
+ * velocity source at that instant. */
+static void test_sample_age_reads_the_angle_of_that_instant(void **state)
+{
+    (void)state;
+    sim_plant_cfg_t c;
+    sim_plant_cfg_default(&c);
+    c.motor_counts_per_rev = 2147483648u; /* a fine counter: the angle to 3e-9 rad */
+    c.human = (sim_human_t){.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = 1.0};
+    sim_plant_cfg_t half = c;
+    half.tick_s = 0.5e-3;
+    half.substeps = 5u; /* the same 0.1 ms substep */
+    c.motor_age_s = 0.5e-3;
+    c.joint_age_s = 0.3e-3;
+    sim_plant_t a;
+    sim_plant_t b;
+    init_ok(&a, &c);
+    init_ok(&b, &half);
+    double max_d = 0.0;
+    double max_present = 0.0;
+    double max_joint = 0.0;
+    double th_mid = b.theta_m_rad;
+    for (int n = 0; n < 400; ++n) {
+        if (n > 2) { /* after the history's start */
+            uint32_t m = 0u;
+            uint32_t j = 0u;
+            sim_plant_encoders(&a, &m, &j);
+            max_d = fmax(max_d, fabs(motor_angle(m, c.motor_counts_per_rev) - th_mid));
+            max_present = fmax(max_present, fabs(a.theta_m_rad - th_mid));
+            const double th_j = (double)j * (2.0 * FJA_PI / (double)c.joint_counts_per_rev);
+            const double src = sim_plant_source_theta_rad(&c.human, a.t_s - c.joint_age_s);
+            max_joint = fmax(max_joint, fabs(th_j - (src - fmod(src, 2.0 * FJA_PI / 16384.0))));
+        }
+        const double i = sin(2.0 * FJA_PI * 5.0 * (double)n * c.tick_s);
+        sim_plant_step(&a, i);
+        sim_plant_step(&b, i);
+        th_mid = b.theta_m_rad;
+        sim_plant_step(&b, i);
+    }
+    if (!(max_d < 1.5e-6 && max_present > 2e-4 && max_joint < 1e-12)) {
+        fail_msg("aged motor reading off by %.3g rad (the present angle: %.3g rad), the joint's "
+                 "by %.3g rad",
+                 max_d, max_present, max_joint);
+    }
 }
 
 /* Run the same command through the exact integrator and fine RK4; largest
@@ -633,6 +697,7 @@ int main(void)
         cmocka_unit_test(test_swing_exact_matches_fine_rk4),
         cmocka_unit_test(test_swing_exact_matches_rk4_under_current_steps),
         cmocka_unit_test(test_swing_exact_other_configurations),
+        cmocka_unit_test(test_sample_age_reads_the_angle_of_that_instant),
     };
     return cmocka_run_group_tests(tests, load_joints, NULL);
 }
