@@ -21,6 +21,7 @@
 #include "fja_compiler.h"
 #include "fja_can_proto.h"
 #include "fja_defaults.h"
+#include "fja_math.h"
 #include "fja_params.h"
 
 void fja_app_cfg_default(fja_app_cfg_t *cfg)
@@ -176,7 +177,9 @@ FJA_NOINLINE int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg)
     fja_app_sup_init(&app->sup, (uint32_t)(period_us + 0.5f));
     (void)fja_sensor_mon_init(&app->sup.mon, &cfg->sensor_mon, fja_ctrl_design(&app->ctrl),
                               cfg->ctrl.design.stiffness_nm_rad, cfg->ctrl.design.period_s);
-    (void)fja_osc_mon_init(&app->sup.osc, &cfg->osc_mon); /* checked above */
+    /* checked above; the growth check's floor follows the joint encoder's count */
+    (void)fja_osc_mon_init(&app->sup.osc, &cfg->osc_mon,
+                           FJA_TWO_PI_F / cfg->joint_enc.counts_per_rev);
     app->tel.warnings = (cfg->command_timeout_ticks == 0u ? FJA_APP_WARN_WATCHDOG_OFF : 0u) |
                         (cfg->deadline_miss_limit == 0u ? FJA_APP_WARN_DEADLINE_OFF : 0u);
     return FJA_OK;

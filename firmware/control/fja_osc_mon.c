@@ -28,7 +28,7 @@ int fja_osc_mon_check_cfg(const fja_osc_mon_cfg_t *cfg)
     return FJA_OK;
 }
 
-int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg)
+int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg, float joint_count_rad)
 {
     if (m == NULL) {
         return FJA_ERR_NULL;
@@ -37,7 +37,14 @@ int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg)
     if (err != FJA_OK) {
         return err;
     }
-    *m = (fja_osc_mon_t){.cfg = cfg};
+    if (!isfinite(joint_count_rad)) {
+        return FJA_ERR_NONFINITE;
+    }
+    if (!(joint_count_rad > 0.0f)) {
+        return FJA_ERR_RANGE;
+    }
+    *m = (fja_osc_mon_t){.cfg = cfg,
+                         .grow_floor_nm = FJA_OSC_MON_GROW_FLOOR_NM_RAD * joint_count_rad};
     return FJA_OK;
 }
 
@@ -46,6 +53,85 @@ static void restart(fja_osc_mon_t *m)
     m->run_sign = 0;
     m->run_len = 0u;
     m->count = 0u;
+    m->lp_started = false;
+    m->lobe_sign = 0;
+    m->lobe_len = 0u;
+    m->prev_peak_nm = 0.0f;
+    m->grow_count = 0u;
+}
+
+/* The lobe that just ended: does it grow the chain, start one, or end it? */
+static void lobe_ended(fja_osc_mon_t *m, const fja_osc_mon_in_t *in)
+{
+    const bool counts =
+        m->lobe_len >= FJA_OSC_MON_LOBE_MIN_TICKS && m->lobe_len <= m->cfg->half_period_max_ticks;
+    if (counts && m->grow_count > 0u && m->prev_peak_nm >= m->grow_floor_nm &&
+        m->lobe_peak_nm >= FJA_OSC_MON_GROWTH * m->prev_peak_nm) {
+        m->grow_count++;
+        m->grow_ticks += m->lobe_len;
+    } else {
+        /* a new chain starts from this lobe (or none, if it does not count) */
+        m->grow_count = counts ? 1u : 0u;
+        m->grow_ticks = counts ? m->lobe_len : 0u;
+        m->grow_tau_min_nm = in->tau_des_nm;
+        m->grow_tau_max_nm = in->tau_des_nm;
+    }
+    if (m->grow_count > m->peak_grow) {
+        m->peak_grow = m->grow_count;
+    }
+    m->prev_peak_nm = counts ? m->lobe_peak_nm : 0.0f;
+}
+
+/* The growth check's tick (fja_osc_mon.h); true: the growing chain is complete. */
+static bool grow_step(fja_osc_mon_t *m, const fja_osc_mon_in_t *in, float *half_period_ticks)
+{
+    if (!m->lp_started) {
+        m->lp_nm = in->tau_m_nm;
+        m->lp_started = true;
+    }
+    const float h = in->tau_m_nm - m->lp_nm;
+    m->lp_nm += FJA_OSC_MON_HPF_ALPHA * h;
+    const int8_t sign = h >= 0.0f ? (int8_t)1 : (int8_t)-1;
+    if (sign != m->lobe_sign) {
+        if (m->lobe_sign != 0) {
+            lobe_ended(m, in);
+        }
+        m->lobe_sign = sign;
+        m->lobe_len = 0u;
+        m->lobe_peak_nm = 0.0f;
+    }
+    if (m->lobe_len < UINT16_MAX) {
+        m->lobe_len++;
+    }
+    /* a desired torque that moves over the chain drives the swing: the chain ends */
+    if (m->grow_count > 0u) {
+        if (in->tau_des_nm < m->grow_tau_min_nm) {
+            m->grow_tau_min_nm = in->tau_des_nm;
+        }
+        if (in->tau_des_nm > m->grow_tau_max_nm) {
+            m->grow_tau_max_nm = in->tau_des_nm;
+        }
+        if (m->grow_tau_max_nm - m->grow_tau_min_nm > m->cfg->ref_band_nm) {
+            m->grow_count = 0u;
+            m->prev_peak_nm = 0.0f;
+        }
+    }
+    if (fabsf(h) > m->lobe_peak_nm) {
+        m->lobe_peak_nm = fabsf(h);
+    }
+    /* the last lobe of the chain: it need not end, only grow and last */
+    if (m->grow_count + 1u < FJA_OSC_MON_GROW_LOBES || m->lobe_len < FJA_OSC_MON_LOBE_MIN_TICKS ||
+        m->lobe_len > m->cfg->half_period_max_ticks ||
+        m->lobe_peak_nm < FJA_OSC_MON_GROWTH * m->prev_peak_nm) {
+        return false;
+    }
+    if (FJA_OSC_MON_GROW_LOBES > m->peak_grow) {
+        m->peak_grow = (uint8_t)FJA_OSC_MON_GROW_LOBES;
+    }
+    *half_period_ticks = (float)m->grow_ticks / (float)m->grow_count; /* the ended lobes */
+    m->grow_count = 0u;
+    m->prev_peak_nm = 0.0f;
+    return true;
 }
 
 bool fja_osc_mon_step(fja_osc_mon_t *m, const fja_osc_mon_in_t *in, float *half_period_ticks)
@@ -62,6 +148,10 @@ bool fja_osc_mon_step(fja_osc_mon_t *m, const fja_osc_mon_in_t *in, float *half_
     }
     if (m->armed_ticks < FJA_OSC_MON_SETTLE_TICKS) {
         m->armed_ticks++;
+    }
+    if (grow_step(m, in, half_period_ticks)) {
+        restart(m);
+        return true;
     }
     if (m->since < UINT16_MAX) {
         m->since++;

@@ -22,14 +22,37 @@
  *   a chain of `episodes` episodes is an OSCILLATION.
  * A chain that begins within FJA_OSC_MON_SETTLE_TICKS of arming (an
  * enable's transient) needs FJA_OSC_MON_EARLY_EXTRA episodes more.
- * Disarmed, the check restarts from the next armed tick.
  *
- * What it does not see: an oscillation that never reaches the current limit
- * (docs/safety.md, "Oscillation").
+ * The growth, each armed tick as well: before the ringing reaches the
+ * limit it grows by a fixed factor every half period (about 1.8 for the
+ * reference design with two undeclared ticks), where a stable loop's
+ * transient decays and noise has no order.  The command less its own
+ * low-pass (h = tau_m - LPF(tau_m), FJA_OSC_MON_HPF_ALPHA per tick, about
+ * 10 Hz at 1 kHz, so that a slow swing's command does not hide the sign)
+ * is cut into lobes, maximal runs of one sign of h; a lobe counts when it
+ * lasts FJA_OSC_MON_LOBE_MIN_TICKS to half_period_max_ticks ticks.
+ * Consecutive counted lobes whose peaks |h| each reach
+ * FJA_OSC_MON_GROWTH times the previous one's, the previous at least the
+ * floor, with the desired torque within a range of ref_band_nm over the
+ * whole chain, form a growing chain; one of
+ * FJA_OSC_MON_GROW_LOBES lobes is an OSCILLATION as well, latched in the
+ * last lobe as soon as its peak has grown enough and it has lasted
+ * FJA_OSC_MON_LOBE_MIN_TICKS.  Noise's lobes last a tick or three; a loop
+ * that follows a swinging desired torque moves it beyond the band, or its
+ * lobes last longer than half_period_max_ticks.  The floor follows the
+ * joint encoder's resolution: FJA_OSC_MON_GROW_FLOOR_NM_RAD times one
+ * joint count (rad), because the joint encoder's staircase, through the
+ * joint-angle path, makes slow lobes of a size that scales with its count
+ * which may by chance grow for a few lobes.
+ * Disarmed, both checks restart from the next armed tick.
+ *
+ * What it does not see: an oscillation that neither grows nor reaches the
+ * current limit (docs/safety.md, "Oscillation").
  *
  * Instances: the caller owns the configuration and the state; no globals,
- * no allocation.  fja_osc_mon_step is for the control interrupt: a dozen
- * comparisons and one subtraction, no loop, never fails.
+ * no allocation.  fja_osc_mon_step is for the control interrupt: a few
+ * dozen comparisons, two multiplications and a low-pass, no loop, never
+ * fails.
  */
 #ifndef FJA_OSC_MON_H
 #define FJA_OSC_MON_H
@@ -50,6 +73,19 @@ extern "C" {
  * needs FJA_OSC_MON_EARLY_EXTRA more episodes. */
 #define FJA_OSC_MON_SETTLE_TICKS 50u
 #define FJA_OSC_MON_EARLY_EXTRA  2u
+
+/** The growth check (docs/safety.md, "Oscillation", says how they were
+ * chosen): lobes in a growing chain that trip, the least growth of a lobe's
+ * peak over the previous one's, the shortest lobe that counts, the least
+ * peak a chain grows from per radian of one joint count (N m/rad: 0.96 N m
+ * at 19 bits, 31 N m at 14 bits, where no lobe within the current limit
+ * can grow from it and the check at the limit acts alone), and the
+ * low-pass's coefficient per tick. */
+#define FJA_OSC_MON_GROW_LOBES        4u
+#define FJA_OSC_MON_GROWTH            1.3f
+#define FJA_OSC_MON_LOBE_MIN_TICKS    5u
+#define FJA_OSC_MON_GROW_FLOOR_NM_RAD 8.0e4f
+#define FJA_OSC_MON_HPF_ALPHA         0.0625f
 
 /** Configuration (the bounds; docs/safety.md says how they were chosen). */
 typedef struct {
@@ -79,18 +115,41 @@ typedef struct {
     uint8_t peak_count;   /**< longest chain seen (the margin: docs/safety.md) */
     uint16_t armed_ticks; /**< armed ticks so far, up to FJA_OSC_MON_SETTLE_TICKS */
     bool chain_early;     /**< the chain began within FJA_OSC_MON_SETTLE_TICKS of arming */
+    /* the growth check */
+    float grow_floor_nm;   /**< FJA_OSC_MON_GROW_FLOOR_NM_RAD times one joint count */
+    float lp_nm;           /**< the command's low-pass */
+    bool lp_started;       /**< lp_nm holds a command (false: the first armed tick sets it) */
+    int8_t lobe_sign;      /**< sign of the present lobe, 0: none */
+    uint16_t lobe_len;     /**< its ticks (saturates) */
+    float lobe_peak_nm;    /**< its largest |h| so far */
+    float prev_peak_nm;    /**< the last counted lobe's peak, 0: none */
+    float grow_tau_min_nm; /**< the desired torque's least value over the growing chain */
+    float grow_tau_max_nm; /**< and its largest */
+    uint8_t grow_count;    /**< counted lobes in the growing chain, 0: none */
+    uint32_t grow_ticks;   /**< their ticks */
+    uint8_t peak_grow;     /**< longest growing chain seen (the margin: docs/safety.md) */
 } fja_osc_mon_t;
 
 /** FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE or FJA_ERR_NONFINITE for cfg. */
 int fja_osc_mon_check_cfg(const fja_osc_mon_cfg_t *cfg);
 
-/** Initialise m on cfg (checked first; m untouched on an error). */
-int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg);
+/**
+ * Initialise m on cfg for a joint encoder whose count is joint_count_rad
+ * (2 pi / counts per revolution; it sets the growth check's floor).
+ * Checked first; m untouched on an error.
+ * @retval FJA_OK
+ * @retval FJA_ERR_NULL m or cfg NULL
+ * @retval FJA_ERR_RANGE a bound of cfg out of range, or joint_count_rad not > 0
+ * @retval FJA_ERR_NONFINITE cfg->ref_band_nm or joint_count_rad not finite
+ */
+int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg, float joint_count_rad);
 
 /**
- * One tick.  Returns true when the chain reached cfg->episodes (the
+ * One tick.  Returns true when the chain at the limit reached
+ * cfg->episodes, or the growing chain FJA_OSC_MON_GROW_LOBES lobes (the
  * caller latches OSCILLATION); *half_period_ticks is then the chain's mean
- * half period in ticks.  Never fails; a NULL argument returns false.
+ * half period in ticks (of its ended lobes for the growing chain).  Never fails; a NULL argument
+ * returns false.
  */
 bool fja_osc_mon_step(fja_osc_mon_t *m, const fja_osc_mon_in_t *in, float *half_period_ticks);
 
