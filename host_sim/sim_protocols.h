@@ -375,6 +375,7 @@ typedef struct {
     double fault_value;          /**< the first cause's FAULT value */
     uint32_t nonzero_after_trip; /**< ticks from the latching on with a nonzero command */
     uint32_t osc_peak_count;     /**< the oscillation check's longest chain */
+    uint32_t osc_peak_grow;      /**< its longest growing chain (fja_osc_mon.h) */
 } sim_sup_result_t;
 
 /**

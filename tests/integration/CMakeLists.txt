@@ -153,7 +153,6 @@ fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
         test_p5_grounded_bandwidth_stays_above_20hz
   SHORTFALL test_p5_every_run_is_stable
             test_p5_hires_every_run_is_stable
-            test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms
             test_p5_ring_down_settles_within_half_a_second)
 fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
   TESTS test_p6_every_declared_delay_is_stable

@@ -205,6 +205,9 @@ static void every_run_is_stable(const sim_p5_result_t *r)
                      run->stab.ring_down_s);
         if (is_stiffness_run(run)) {
             stiffness_run_bounds(run);
+        } else if (run->n_seeds > 1u) {
+            /* short for its noise peaks, but no seed may latch a fault */
+            EXPECT_NO_FAULT(run->perturbation, run->health.fault);
         } else if (!known_short(run)) {
             /* supervision may fault a loop that rings: only these must not */
             EXPECT_NO_FAULT(run->perturbation, run->health.fault);
@@ -227,7 +230,7 @@ static void test_p5_hires_every_run_is_stable(void **state)
 
 /* Two undeclared ticks: the supervision latches OSCILLATION first, within
  * 100 ms of the onset, and the current stays zero from then on. */
-static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool bound_while_short)
+static void supervision_targets(const sim_p5_result_t *r, const char *ref)
 {
     for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
         const sim_sup_result_t *sup = &r->supervision[c];
@@ -240,11 +243,6 @@ static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool 
         (void)snprintf(what, sizeof what, "%s%s: latched after the onset [s] (nan: never)", ref,
                        sup->name);
         EXPECT_LE(what, sup->trip_s, 0.1);
-        if (bound_while_short) {
-            /* the slower growth from a finer encoder's excitation: the
-             * measured 0.106 s plus a margin */
-            BOUND_LE(what, sup->trip_s, 0.15);
-        }
         (void)snprintf(what, sizeof what, "%s%s: ticks of current after the latching", ref,
                        sup->name);
         expect_true_(EXPECT_HARD_, sup->nonzero_after_trip == 0u, "%s: %u", what,
@@ -255,12 +253,12 @@ static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool 
 
 static void test_p5_two_undeclared_ticks_latch_oscillation_within_100ms(void **state)
 {
-    supervision_targets(def_result(state), "", false);
+    supervision_targets(def_result(state), "");
 }
 
 static void test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms(void **state)
 {
-    supervision_targets(&((const p5_both_t *)*state)->hires, "hires ", true);
+    supervision_targets(&((const p5_both_t *)*state)->hires, "hires ");
 }
 
 static void test_p5_ring_down_settles_within_half_a_second(void **state)

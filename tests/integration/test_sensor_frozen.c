@@ -264,31 +264,41 @@ static void test_p6_stable_runs_latch_no_fault(void **state)
     }
 }
 
+/* Both joint encoders: the default 14-bit one and the 19-bit one. */
+static const char *const k_references[] = {"default", "hires"};
+
 static void test_calibration_run_latches_no_fault(void **state)
 {
     (void)state;
-    sim_params_t prm;
-    sim_params_default(&prm);
-    sim_cal_default_error(&prm);
-    static sim_cal_result_t res;
-    assert_int_equal(sim_cal_procedure(&prm, &res), FJA_OK);
-    printf("CAL state %s after %.1f s\n", sim_cal_state_name(res.state), res.duration_s);
-    assert_int_equal(res.state, FJA_CAL_DONE);
+    for (size_t r = 0; r < 2u; ++r) {
+        sim_params_t prm;
+        sim_params_default(&prm);
+        assert_int_equal(sim_params_set_reference(&prm, k_references[r], NULL, 0u), FJA_OK);
+        sim_cal_default_error(&prm);
+        static sim_cal_result_t res;
+        assert_int_equal(sim_cal_procedure(&prm, &res), FJA_OK);
+        printf("CAL %s: state %s after %.1f s\n", k_references[r], sim_cal_state_name(res.state),
+               res.duration_s);
+        assert_int_equal(res.state, FJA_CAL_DONE);
+    }
 }
 
 static void test_identification_latches_no_fault(void **state)
 {
     (void)state;
-    sim_params_t prm;
-    sim_params_default(&prm);
-    fja_ident_cfg_t icfg;
-    sim_ident_cfg_default(&icfg);
-    sim_ident_result_t res;
-    assert_int_equal(sim_ident_run(&prm, &icfg, 0.5, NULL, NULL, &res), FJA_OK);
-    printf("IDENT %u ticks, fault %u, max |i| %.2f A\n", res.ticks, (unsigned)res.fault,
-           res.max_abs_current_a);
-    assert_true(res.ticks > 1000u);
-    assert_int_equal(res.fault, 0u);
+    for (size_t r = 0; r < 2u; ++r) {
+        sim_params_t prm;
+        sim_params_default(&prm);
+        assert_int_equal(sim_params_set_reference(&prm, k_references[r], NULL, 0u), FJA_OK);
+        fja_ident_cfg_t icfg;
+        sim_ident_cfg_default(&icfg);
+        sim_ident_result_t res;
+        assert_int_equal(sim_ident_run(&prm, &icfg, 0.5, NULL, NULL, &res), FJA_OK);
+        printf("IDENT %s: %u ticks, fault %u, max |i| %.2f A\n", k_references[r], res.ticks,
+               (unsigned)res.fault, res.max_abs_current_a);
+        assert_true(res.ticks > 1000u);
+        assert_int_equal(res.fault, 0u);
+    }
 }
 
 int main(void)

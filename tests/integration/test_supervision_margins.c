@@ -8,8 +8,9 @@
  * Prints each case's peak joint speed, deflection rate and DOB residual
  * beside its bound, and the figures the sensor-consistency checks judge
  * (fja_sensor_mon.h) and the oscillation check's longest chain
- * (fja_osc_mon.h, at most half its bound) beside theirs ("MARGIN ..."):
- * docs/safety.md's justification of the bounds.
+ * (fja_osc_mon.h, at most half its bound), at the limit and growing,
+ * beside theirs ("MARGIN ..."): docs/safety.md's justification of the
+ * bounds.  Both joint encoders: the default 14-bit and the 19-bit one.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -52,9 +53,12 @@ static void run_case(const char *name, const sim_params_t *prm, const sim_human_
            name, (double)m->peak_joint_nm, (double)mc->joint_frozen_nm, (double)m->peak_motor_nm,
            (double)mc->motor_frozen_nm, (double)m->peak_disagree_nm, (double)mc->disagree_nm);
     const fja_osc_mon_t *om = &l->app.sup.osc;
-    printf("MARGIN %-16s oscillation: longest chain %u of %u episodes\n", name,
-           (unsigned)om->peak_count, (unsigned)c->osc_mon.episodes);
+    printf("MARGIN %-16s oscillation: longest chain %u of %u episodes, longest growing chain %u "
+           "of %u lobes (floor %.2f N m)\n",
+           name, (unsigned)om->peak_count, (unsigned)c->osc_mon.episodes, (unsigned)om->peak_grow,
+           (unsigned)FJA_OSC_MON_GROW_LOBES, (double)om->grow_floor_nm);
     assert_true(2u * om->peak_count <= c->osc_mon.episodes);
+    assert_true(2u * om->peak_grow <= FJA_OSC_MON_GROW_LOBES);
     assert_true(m->peak_joint_nm < 0.5f * mc->joint_frozen_nm);
     assert_true(m->peak_motor_nm < 0.5f * mc->motor_frozen_nm);
     assert_true(m->peak_disagree_nm < 0.5f * mc->disagree_nm);
@@ -67,11 +71,12 @@ static void run_case(const char *name, const sim_params_t *prm, const sim_human_
     free(l);
 }
 
-static void test_human_cases_stay_within_half_of_every_bound(void **state)
+static void human_cases(const char *reference)
 {
-    (void)state;
     sim_params_t prm;
     sim_params_default(&prm);
+    assert_int_equal(sim_params_set_reference(&prm, reference, NULL, 0u), FJA_OK);
+    printf("MARGIN reference %s\n", reference);
     sim_case_t cases[SIM_P3_CASES];
     const size_t n = sim_p3_cases(&prm, cases);
     for (size_t i = 0; i < n; ++i) {
@@ -81,11 +86,25 @@ static void test_human_cases_stay_within_half_of_every_bound(void **state)
     run_case("velocity 4 rad/s", &prm, &moving);
 }
 
-static void test_no_protocol_latches_a_fault(void **state)
+static void test_human_cases_stay_within_half_of_every_bound(void **state)
 {
     (void)state;
+    human_cases("default");
+}
+
+/* The same on the 19-bit joint encoder, where the growth check's floor is 0.96 N m. */
+static void test_hires_human_cases_stay_within_half_of_every_bound(void **state)
+{
+    (void)state;
+    human_cases("hires");
+}
+
+static void no_protocol_latches_a_fault(const char *reference)
+{
     sim_params_t prm;
     sim_params_default(&prm);
+    assert_int_equal(sim_params_set_reference(&prm, reference, NULL, 0u), FJA_OK);
+    printf("reference %s\n", reference);
     static sim_p1_result_t p1;
     static sim_p2_result_t p2;
     static sim_p3_result_t p3;
@@ -118,6 +137,7 @@ static void test_no_protocol_latches_a_fault(void **state)
     /* P6: one to three ticks, declared */
     static sim_p6_result_t p6;
     sim_params_default(&prm);
+    assert_int_equal(sim_params_set_reference(&prm, reference, NULL, 0u), FJA_OK);
     assert_int_equal(sim_p6_run(&prm, &p6), FJA_OK);
     for (size_t i = 0; i < p6.n_runs; ++i) {
         printf("P6 d = %u fault 0x%x\n", (unsigned)p6.runs[i].delay_ticks,
@@ -129,11 +149,26 @@ static void test_no_protocol_latches_a_fault(void **state)
     }
 }
 
+static void test_no_protocol_latches_a_fault(void **state)
+{
+    (void)state;
+    no_protocol_latches_a_fault("default");
+}
+
+/* Every run of P1-P6 on the 19-bit joint encoder as well. */
+static void test_hires_no_protocol_latches_a_fault(void **state)
+{
+    (void)state;
+    no_protocol_latches_a_fault("hires");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_human_cases_stay_within_half_of_every_bound),
+        cmocka_unit_test(test_hires_human_cases_stay_within_half_of_every_bound),
         cmocka_unit_test(test_no_protocol_latches_a_fault),
+        cmocka_unit_test(test_hires_no_protocol_latches_a_fault),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
