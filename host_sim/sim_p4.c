@@ -79,7 +79,11 @@ int sim_ring_down_run(const sim_params_t *base, sim_ring_down_t *rd, sim_health_
     if (base == NULL || rd == NULL || health == NULL) {
         return FJA_ERR_NULL;
     }
-    *rd = (sim_ring_down_t){.settle_s = NAN, .tail_nm = NAN, .offset_nm = NAN};
+    *rd = (sim_ring_down_t){.settle_s = NAN,
+                            .tail_nm = NAN,
+                            .offset_nm = NAN,
+                            .floor_offset_nm = NAN,
+                            .floor_tail_nm = NAN};
     /* Friction can hide a loop that rings (a motor in stiction holds
      * still): the same plant without F_c and d_0. */
     sim_params_t prm = *base;
@@ -111,22 +115,35 @@ int sim_ring_down_run(const sim_params_t *base, sim_ring_down_t *rd, sim_health_
     if (rc != FJA_OK || n_win == 0u) {
         return rc;
     }
-    double *err = malloc((size_t)n_win * sizeof *err); /* host only: the window's e */
+    /* host only: the window's e, and the ideal loop's (sim_ring_down_t) */
+    double *err = malloc(2u * (size_t)n_win * sizeof *err);
     if (err == NULL) {
         return FJA_ERR_SIM_IO; /* out of memory, as fja_sim reports it */
     }
+    double *ideal = err + n_win;
+    const double k_true = l.plant.cfg.stiffness_nm_rad;
+    const double k_nom = (double)l.app_cfg.ctrl.design.stiffness_nm_rad;
     double sum = 0.0;
+    double sum_ideal = 0.0;
     uint64_t n_sum = 0u;
     for (uint64_t n = 0; n < n_win; ++n) {
         sim_loop_tick(&l, &s);
         sim_health_add(health, &s);
         err[n] = s.tau_a_nm - step;
+        /* the readings' deflection error at this tick's latch (s is the
+         * plant at the latch; the controller's tau_a is k_nom times the
+         * deflection it read) */
+        const double eps = (double)fja_app_telemetry(&l.app)->ctrl.tau_a_nm / k_nom -
+                           (s.theta_m_rad - s.theta_h_rad);
+        ideal[n] = (k_true / k_nom - 1.0) * step - k_true * eps;
         if (n >= n_within) {
             sum += err[n];
+            sum_ideal += ideal[n];
             n_sum++;
         }
     }
     rd->offset_nm = n_sum > 0u ? sum / (double)n_sum : (double)NAN;
+    rd->floor_offset_nm = n_sum > 0u ? sum_ideal / (double)n_sum : (double)NAN;
     /* the band is about tau_des, or with stable_ringdown_about_final about
      * the response's own settled value (a static gain error is no ringing) */
     const double ref = prm.stable_ringdown_about_final != 0u ? rd->offset_nm : 0.0;
@@ -134,7 +151,9 @@ int sim_ring_down_run(const sim_params_t *base, sim_ring_down_t *rd, sim_health_
      * first sample (the state the step has not yet acted on) is outside. */
     uint64_t settled_at = 0u;
     bool outside = true;
+    const double ref_ideal = prm.stable_ringdown_about_final != 0u ? rd->floor_offset_nm : 0.0;
     double tail = 0.0;
+    double tail_ideal = 0.0;
     for (uint64_t n = 0; n < n_win; ++n) {
         const double e = fabs(err[n] - ref);
         outside = !(e < prm.stable_ringdown_band_nm); /* NAN is outside */
@@ -143,10 +162,13 @@ int sim_ring_down_run(const sim_params_t *base, sim_ring_down_t *rd, sim_health_
         }
         if (n >= n_within) {
             tail = (isnan(e) || isnan(tail)) ? (double)NAN : fmax(tail, e);
+            const double ei = fabs(ideal[n] - ref_ideal);
+            tail_ideal = (isnan(ei) || isnan(tail_ideal)) ? (double)NAN : fmax(tail_ideal, ei);
         }
     }
     free(err);
     rd->tail_nm = tail;
+    rd->floor_tail_nm = tail_ideal;
     if (!outside) {
         rd->settle_s = (double)settled_at * l.plant.cfg.tick_s;
     }
@@ -161,8 +183,12 @@ int sim_stability_run(const sim_params_t *base, sim_stability_t *stab)
     sim_params_t knee;
     sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
     const sim_params_t *prm = &knee;
-    *stab = (sim_stability_t){
-        .p4_ratio = NAN, .ring_down_s = NAN, .ring_down_tail_nm = NAN, .ring_down_offset_nm = NAN};
+    *stab = (sim_stability_t){.p4_ratio = NAN,
+                              .ring_down_s = NAN,
+                              .ring_down_tail_nm = NAN,
+                              .ring_down_offset_nm = NAN,
+                              .ring_down_floor_offset_nm = NAN,
+                              .ring_down_floor_tail_nm = NAN};
     sim_health_start(&stab->health);
     const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED,
                                 .theta0_rad = sim_params_ground_angle_rad(prm)};
@@ -196,6 +222,8 @@ int sim_stability_run(const sim_params_t *base, sim_stability_t *stab)
     stab->ring_down_s = rd.settle_s;
     stab->ring_down_tail_nm = rd.tail_nm;
     stab->ring_down_offset_nm = rd.offset_nm;
+    stab->ring_down_floor_offset_nm = rd.floor_offset_nm;
+    stab->ring_down_floor_tail_nm = rd.floor_tail_nm;
     sim_health_merge(&stab->health, &p4.health_full);
     stab->p4_ratio = p4.rms_none > 0.0 ? p4.rms_full / p4.rms_none : (double)NAN;
     stab->p4_clip_frac = p4.effort_full.clip_frac;

@@ -198,6 +198,15 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
             k == 0u || fabs(one.stab.ring_down_offset_nm) > fabs(run->stab.ring_down_offset_nm)
                 ? one.stab.ring_down_offset_nm
                 : run->stab.ring_down_offset_nm;
+        /* the floor: the worst seed's as well */
+        run->stab.ring_down_floor_tail_nm =
+            k == 0u ? one.stab.ring_down_floor_tail_nm
+                    : fmax(run->stab.ring_down_floor_tail_nm, one.stab.ring_down_floor_tail_nm);
+        run->stab.ring_down_floor_offset_nm =
+            k == 0u || fabs(one.stab.ring_down_floor_offset_nm) >
+                           fabs(run->stab.ring_down_floor_offset_nm)
+                ? one.stab.ring_down_floor_offset_nm
+                : run->stab.ring_down_floor_offset_nm;
     }
     run->bw_3db_hz = run->bw_case_hz[0];
     run->stab.p4_ratio = run->p4_ratio_worst;

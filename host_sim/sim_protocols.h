@@ -304,10 +304,12 @@ typedef struct {
      * below stable_ringdown_band_nm to the end of the window; NAN when it
      * is still outside the band at the window's end (never settles) */
     double ring_down_s;
-    double ring_down_tail_nm;   /**< largest |e - ref| after stable_ringdown_within_s */
-    double ring_down_offset_nm; /**< mean of tau_A - tau_des after stable_ringdown_within_s */
-    uint32_t hold_fault;        /**< faults latched in the hold alone */
-    uint32_t ring_down_fault;   /**< faults latched in the ring-down alone */
+    double ring_down_tail_nm;         /**< largest |e - ref| after stable_ringdown_within_s */
+    double ring_down_offset_nm;       /**< mean of tau_A - tau_des after stable_ringdown_within_s */
+    double ring_down_floor_offset_nm; /**< the ideal loop's offset (sim_ring_down_t) */
+    double ring_down_floor_tail_nm;   /**< the ideal loop's tail (sim_ring_down_t) */
+    uint32_t hold_fault;              /**< faults latched in the hold alone */
+    uint32_t ring_down_fault;         /**< faults latched in the ring-down alone */
     bool stable;
 } sim_stability_t;
 
@@ -323,6 +325,19 @@ typedef struct {
     double settle_s;  /**< from the step until |e - ref| < band to the window's end; NAN: never */
     double tail_nm;   /**< largest |e - ref| after stable_ringdown_within_s */
     double offset_nm; /**< mean of e after stable_ringdown_within_s (a static error) */
+    /**
+     * The floor: what an ideal loop, one whose measured spring torque
+     * k_nom (reading_m - reading_h) equals tau_des at every tick, would
+     * leave on the same readings: e_ideal = (k_true / k_nom - 1) tau_des -
+     * k_true (eps_m - eps_h), eps each reading's error (noise and
+     * quantisation) at its latch.  floor_offset_nm is its mean after
+     * stable_ringdown_within_s ((k_true / k_nom - 1) times the step plus
+     * the readings' mean error through k_true), floor_tail_nm its largest
+     * |e_ideal - ref| there (with sensor noise: the noise's own peak
+     * through the spring).
+     */
+    double floor_offset_nm;
+    double floor_tail_nm;
 } sim_ring_down_t;
 
 /**

@@ -453,6 +453,8 @@ static void json_stability(FILE *out, const sim_stability_t *st)
     json_key_num(out, "ring_down_s", st->ring_down_s, true);
     json_key_num(out, "ring_down_tail", st->ring_down_tail_nm, true);
     json_key_num(out, "ring_down_offset", st->ring_down_offset_nm, true);
+    json_key_num(out, "ring_down_floor_offset", st->ring_down_floor_offset_nm, true);
+    json_key_num(out, "ring_down_floor_tail", st->ring_down_floor_tail_nm, true);
     json_key_num(out, "p4_cmd_rms", st->p4_cmd_rms_nm, false);
 }
 

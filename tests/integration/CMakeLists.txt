@@ -145,6 +145,7 @@ fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
         test_p5_two_undeclared_ticks_latch_oscillation_within_100ms
         test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms
         test_p5_ring_down_settles_within_half_a_second
+        test_p5_ring_down_floors_explain_the_short_runs
         test_p5_every_case_of_p3_ran
         test_p5_noise_friction_is_at_most_5e4
         test_p5_noise_damping_is_at_most_2e4

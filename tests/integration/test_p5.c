@@ -283,6 +283,45 @@ static void test_p5_ring_down_settles_within_half_a_second(void **state)
     expect_done();
 }
 
+/* The floor of the runs that miss the ring-down, on both encoders: what an
+ * ideal loop (its measured torque equal to tau_des at every tick) would
+ * leave on the same readings.  k +-10 %: the static error is the floor's,
+ * (k_true / k_nom - 1) times the 1 N m step to within the readings' mean
+ * error; the loop adds nothing to it.  Noise: the ideal loop's own tail is
+ * beyond the 0.05 N m band. */
+static void ring_down_floors(const sim_p5_result_t *r, const char *ref)
+{
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p5_run_t *run = &r->runs[i];
+        const sim_stability_t *st = &run->stab;
+        char what[112];
+        if (is_stiffness_run(run)) {
+            const double d_k = run->perturbation[1] == '+' ? 0.1 : -0.1;
+            printf("%s%s: offset %.6f, floor offset %.6f, (k_true/k_nom - 1) x step %.6f N m\n",
+                   ref, run->perturbation, st->ring_down_offset_nm, st->ring_down_floor_offset_nm,
+                   d_k);
+            (void)snprintf(what, sizeof what, "%s%s: |offset - floor offset| [N m]", ref,
+                           run->perturbation);
+            EXPECT_ABS_LE(what, st->ring_down_offset_nm - st->ring_down_floor_offset_nm, 2e-5);
+            (void)snprintf(what, sizeof what, "%s%s: |floor offset - (k_true/k_nom - 1) step|", ref,
+                           run->perturbation);
+            EXPECT_ABS_LE(what, st->ring_down_floor_offset_nm - d_k, 5e-4);
+        } else if (run->n_seeds > 1u) {
+            printf("%s%s: tail %.4f, floor tail %.4f N m (worst seeds)\n", ref, run->perturbation,
+                   st->ring_down_tail_nm, st->ring_down_floor_tail_nm);
+            (void)snprintf(what, sizeof what, "%s%s: floor tail [N m]", ref, run->perturbation);
+            EXPECT_GE(what, st->ring_down_floor_tail_nm, 0.05);
+        }
+    }
+}
+
+static void test_p5_ring_down_floors_explain_the_short_runs(void **state)
+{
+    ring_down_floors(def_result(state), "");
+    ring_down_floors(&((const p5_both_t *)*state)->hires, "hires ");
+    expect_done();
+}
+
 /* "Every case of P3": the five cases ran on every plant, hip_m included. */
 static void test_p5_every_case_of_p3_ran(void **state)
 {
@@ -357,6 +396,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p5_two_undeclared_ticks_latch_oscillation_within_100ms),
         cmocka_unit_test(test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms),
         cmocka_unit_test(test_p5_ring_down_settles_within_half_a_second),
+        cmocka_unit_test(test_p5_ring_down_floors_explain_the_short_runs),
         cmocka_unit_test(test_p5_every_case_of_p3_ran),
         cmocka_unit_test(test_p5_noise_friction_is_at_most_5e4),
         cmocka_unit_test(test_p5_noise_damping_is_at_most_2e4),
