@@ -78,9 +78,10 @@ extern "C" {
  * chosen): lobes in a growing chain that trip, the least growth of a lobe's
  * peak over the previous one's, the shortest lobe that counts, the least
  * peak a chain grows from per radian of one joint count (N m/rad: 0.96 N m
- * at 19 bits, 31 N m at 14 bits, where no lobe within the current limit
- * can grow from it and the check at the limit acts alone), and the
- * low-pass's coefficient per tick. */
+ * at 19 bits; 31 N m at 14 bits, near the reference current limit of
+ * 36 N m, where only lobes that swing from one limit to the other can
+ * grow from it and the check at the limit acts first), and the low-pass's
+ * coefficient per tick. */
 #define FJA_OSC_MON_GROW_LOBES        4u
 #define FJA_OSC_MON_GROWTH            1.3f
 #define FJA_OSC_MON_LOBE_MIN_TICKS    5u
