@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 /*
- * fja_osc_mon.c - a loop that oscillates against the current limit
- * (fja_osc_mon.h).
+ * fja_osc_mon.c - a loop that oscillates: against the current limit, or
+ * growing below it (fja_osc_mon.h).
  */
 #include "fja_osc_mon.h"
 

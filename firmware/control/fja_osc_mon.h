@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 /*
- * fja_osc_mon.h - a loop that oscillates against the current limit.
+ * fja_osc_mon.h - a loop that oscillates: against the current limit, or
+ * growing below it.
  *
  * A loop whose delay or current lag exceeds what its design declares rings
  * near its crossover (about 50 Hz for the reference design with two
