@@ -198,6 +198,15 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
             k == 0u || fabs(one.stab.ring_down_offset_nm) > fabs(run->stab.ring_down_offset_nm)
                 ? one.stab.ring_down_offset_nm
                 : run->stab.ring_down_offset_nm;
+        /* the floor: the worst seed's as well */
+        run->stab.ring_down_floor_tail_nm =
+            k == 0u ? one.stab.ring_down_floor_tail_nm
+                    : fmax(run->stab.ring_down_floor_tail_nm, one.stab.ring_down_floor_tail_nm);
+        run->stab.ring_down_floor_offset_nm =
+            k == 0u || fabs(one.stab.ring_down_floor_offset_nm) >
+                           fabs(run->stab.ring_down_floor_offset_nm)
+                ? one.stab.ring_down_floor_offset_nm
+                : run->stab.ring_down_floor_offset_nm;
     }
     run->bw_3db_hz = run->bw_case_hz[0];
     run->stab.p4_ratio = run->p4_ratio_worst;
@@ -283,6 +292,7 @@ static int sup_watch(sim_loop_t *l, const sim_params_t *prm, sim_sup_case_t c,
     }
     out->causes = fja_app_telemetry(&l->app)->fault_causes;
     out->osc_peak_count = l->app.sup.osc.peak_count;
+    out->osc_peak_grow = l->app.sup.osc.peak_grow;
     return FJA_OK;
 }
 

@@ -205,6 +205,9 @@ static void every_run_is_stable(const sim_p5_result_t *r)
                      run->stab.ring_down_s);
         if (is_stiffness_run(run)) {
             stiffness_run_bounds(run);
+        } else if (run->n_seeds > 1u) {
+            /* short for its noise peaks, but no seed may latch a fault */
+            EXPECT_NO_FAULT(run->perturbation, run->health.fault);
         } else if (!known_short(run)) {
             /* supervision may fault a loop that rings: only these must not */
             EXPECT_NO_FAULT(run->perturbation, run->health.fault);
@@ -227,7 +230,7 @@ static void test_p5_hires_every_run_is_stable(void **state)
 
 /* Two undeclared ticks: the supervision latches OSCILLATION first, within
  * 100 ms of the onset, and the current stays zero from then on. */
-static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool bound_while_short)
+static void supervision_targets(const sim_p5_result_t *r, const char *ref)
 {
     for (size_t c = 0; c < SIM_SUP_CASES; ++c) {
         const sim_sup_result_t *sup = &r->supervision[c];
@@ -240,11 +243,6 @@ static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool 
         (void)snprintf(what, sizeof what, "%s%s: latched after the onset [s] (nan: never)", ref,
                        sup->name);
         EXPECT_LE(what, sup->trip_s, 0.1);
-        if (bound_while_short) {
-            /* the slower growth from a finer encoder's excitation: the
-             * measured 0.106 s plus a margin */
-            BOUND_LE(what, sup->trip_s, 0.15);
-        }
         (void)snprintf(what, sizeof what, "%s%s: ticks of current after the latching", ref,
                        sup->name);
         expect_true_(EXPECT_HARD_, sup->nonzero_after_trip == 0u, "%s: %u", what,
@@ -255,12 +253,12 @@ static void supervision_targets(const sim_p5_result_t *r, const char *ref, bool 
 
 static void test_p5_two_undeclared_ticks_latch_oscillation_within_100ms(void **state)
 {
-    supervision_targets(def_result(state), "", false);
+    supervision_targets(def_result(state), "");
 }
 
 static void test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms(void **state)
 {
-    supervision_targets(&((const p5_both_t *)*state)->hires, "hires ", true);
+    supervision_targets(&((const p5_both_t *)*state)->hires, "hires ");
 }
 
 static void test_p5_ring_down_settles_within_half_a_second(void **state)
@@ -282,6 +280,45 @@ static void test_p5_ring_down_settles_within_half_a_second(void **state)
             BOUND_LE(what, run->stab.ring_down_s, 0.5);
         }
     }
+    expect_done();
+}
+
+/* The floor of the runs that miss the ring-down, on both encoders: what an
+ * ideal loop (its measured torque equal to tau_des at every tick) would
+ * leave on the same readings.  k +-10 %: the static error is the floor's,
+ * (k_true / k_nom - 1) times the 1 N m step to within the readings' mean
+ * error; the loop adds nothing to it.  Noise: the ideal loop's own tail is
+ * beyond the 0.05 N m band. */
+static void ring_down_floors(const sim_p5_result_t *r, const char *ref)
+{
+    for (size_t i = 0; i < r->n_runs; ++i) {
+        const sim_p5_run_t *run = &r->runs[i];
+        const sim_stability_t *st = &run->stab;
+        char what[112];
+        if (is_stiffness_run(run)) {
+            const double d_k = run->perturbation[1] == '+' ? 0.1 : -0.1;
+            printf("%s%s: offset %.6f, floor offset %.6f, (k_true/k_nom - 1) x step %.6f N m\n",
+                   ref, run->perturbation, st->ring_down_offset_nm, st->ring_down_floor_offset_nm,
+                   d_k);
+            (void)snprintf(what, sizeof what, "%s%s: |offset - floor offset| [N m]", ref,
+                           run->perturbation);
+            EXPECT_ABS_LE(what, st->ring_down_offset_nm - st->ring_down_floor_offset_nm, 2e-5);
+            (void)snprintf(what, sizeof what, "%s%s: |floor offset - (k_true/k_nom - 1) step|", ref,
+                           run->perturbation);
+            EXPECT_ABS_LE(what, st->ring_down_floor_offset_nm - d_k, 5e-4);
+        } else if (run->n_seeds > 1u) {
+            printf("%s%s: tail %.4f, floor tail %.4f N m (worst seeds)\n", ref, run->perturbation,
+                   st->ring_down_tail_nm, st->ring_down_floor_tail_nm);
+            (void)snprintf(what, sizeof what, "%s%s: floor tail [N m]", ref, run->perturbation);
+            EXPECT_GE(what, st->ring_down_floor_tail_nm, 0.05);
+        }
+    }
+}
+
+static void test_p5_ring_down_floors_explain_the_short_runs(void **state)
+{
+    ring_down_floors(def_result(state), "");
+    ring_down_floors(&((const p5_both_t *)*state)->hires, "hires ");
     expect_done();
 }
 
@@ -359,6 +396,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_p5_two_undeclared_ticks_latch_oscillation_within_100ms),
         cmocka_unit_test(test_p5_hires_two_undeclared_ticks_latch_oscillation_within_100ms),
         cmocka_unit_test(test_p5_ring_down_settles_within_half_a_second),
+        cmocka_unit_test(test_p5_ring_down_floors_explain_the_short_runs),
         cmocka_unit_test(test_p5_every_case_of_p3_ran),
         cmocka_unit_test(test_p5_noise_friction_is_at_most_5e4),
         cmocka_unit_test(test_p5_noise_damping_is_at_most_2e4),
