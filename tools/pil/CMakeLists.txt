@@ -1,3 +1,6 @@
+# pil_host.c: what both runners share (QEMU, the link's bytes, the figures,
+# the P1/P3/P4 drivers), compiled into each against its own simulator.
+#
 # fja_pil: the processor-in-the-loop runner (tests/pil runs it against the
 # PIL image built by the cross build).  The protocols are host_sim's own; the
 # application entries are wrapped at link time (see fja_pil.c).  --wrap only
@@ -12,7 +15,7 @@ foreach(lib fja_sim_core fja_sim_plant fja_hal_sim fja_app fja_control)
     list(APPEND _pil_sources ${_dir}/${s})
   endforeach()
 endforeach()
-add_executable(fja_pil fja_pil.c ${_pil_sources}
+add_executable(fja_pil fja_pil.c pil_host.c ${_pil_sources}
   ${PROJECT_SOURCE_DIR}/firmware/board/stm32f405/fja_board_params.c)
 target_include_directories(fja_pil PRIVATE
   $<TARGET_PROPERTY:fja_sim_core,INCLUDE_DIRECTORIES>
@@ -30,7 +33,7 @@ fja_warnings(fja_pil)
 # drive (vd402) and the plant here, hal/cia402 on the MCU, the bus over the
 # link; compared with fja_vdrive --in-process's run (no --wrap: both are
 # the simulator's remote firmware).
-add_executable(fja_pil402 fja_pil402.c)
+add_executable(fja_pil402 fja_pil402.c pil_host.c)
 target_link_libraries(fja_pil402 PRIVATE fja_vdrive_cia402 fja_board_cia402 fja_hal_pil fja_sim_core
                       m)
 fja_warnings(fja_pil402)

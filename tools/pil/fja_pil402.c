@@ -42,17 +42,10 @@
  * sends RPDO n and SYNC n+1, and answers with them and its figures.
  */
 #define _POSIX_C_SOURCE 200809L
-#include <errno.h>
-#include <math.h>
 #include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "fja_app.h"
 #include "fja_board_cia402.h"
@@ -63,6 +56,7 @@
 #include "fja_hal_cia402_cfg.h"
 #include "fja_pil402_link.h"
 #include "node_joint.h"
+#include "pil_host.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
 #include "vd402.h"
@@ -77,30 +71,22 @@ typedef struct {
 } queue_t;
 
 typedef struct {
-    int fd;
-    pid_t qemu;
+    pil_host_t h;
     fja_hal_cia402_cfg_t dcfg;
     vd402_t d;
     queue_t held;   /* the MCU's 11-bit frames, not yet given to the drive */
     queue_t to_mcu; /* the drive's frames for the next DOWN */
     queue_t cmds;   /* command frames for the next DOWN */
     bool comm_due;  /* a tick ended: the drive's clock advances before the next SYNC */
-    uint64_t ticks, instr_sum;
-    uint32_t instr_min, instr_max, mcu_ticks;
+    uint32_t mcu_ticks;
     uint8_t last_phase, last_cause;
-    bool failed;
-    char why[200];
 } pil_t;
 
-static pil_t g = {.fd = -1, .instr_min = UINT32_MAX};
+static pil_t g = {.h = PIL_HOST_INIT};
 
 static void fail(const char *what)
 {
-    if (!g.failed) {
-        g.failed = true;
-        snprintf(g.why, sizeof g.why, "%s", what);
-        fprintf(stderr, "fja_pil402: %s\n", what);
-    }
+    pil_host_fail(&g.h, what);
 }
 
 static void q_put(queue_t *q, const fja_hal_can_frame_t *f)
@@ -114,62 +100,35 @@ static void q_put(queue_t *q, const fja_hal_can_frame_t *f)
 
 /* ---- the link ----------------------------------------------------------- */
 
-static bool send_all(const uint8_t *p, size_t n)
+/* This link's receiver for pil_host_receive: one UP frame, decoded into *u. */
+typedef struct {
+    fja_pil402_rx_t rx;
+    fja_pil402_up_t *u;
+} up_rx_t;
+
+static pil_host_rx_t feed_up(void *arg, uint8_t byte)
 {
-    while (n > 0u) {
-        const ssize_t w = write(g.fd, p, n);
-        if (w < 0 && errno == EINTR) {
-            continue;
-        }
-        if (w <= 0) {
-            fail("write to the QEMU socket failed");
-            return false;
-        }
-        p += w;
-        n -= (size_t)w;
+    up_rx_t *r = arg;
+    if (!fja_pil402_rx_feed(&r->rx, byte)) {
+        return PIL_HOST_RX_MORE;
     }
-    return true;
+    return fja_pil402_decode_up(r->rx.buf, r->rx.need, r->u) ? PIL_HOST_RX_FRAME
+                                                             : PIL_HOST_RX_MALFORMED;
 }
 
 static bool receive_up(fja_pil402_up_t *u)
 {
-    static fja_pil402_rx_t rx;
-    fja_pil402_rx_init(&rx, FJA_PIL402_SYNC_UP);
-    for (;;) {
-        uint8_t in[256];
-        const ssize_t r = read(g.fd, in, sizeof in);
-        if (r < 0 && errno == EINTR) {
-            continue;
-        }
-        if (r <= 0) {
-            fail("the firmware stopped answering (QEMU socket closed)");
-            return false;
-        }
-        for (ssize_t i = 0; i < r; i++) {
-            if (fja_pil402_rx_feed(&rx, in[i])) {
-                if (i + 1 != r) {
-                    fail("bytes after an UP frame: the link is out of step");
-                    return false;
-                }
-                if (!fja_pil402_decode_up(rx.buf, rx.need, u)) {
-                    fail("malformed UP frame");
-                    return false;
-                }
-                return true;
-            }
-        }
-        if (rx.crc_errors != 0u) {
-            fail("UP frame with a bad CRC");
-            return false;
-        }
-    }
+    static up_rx_t r;
+    r.u = u;
+    fja_pil402_rx_init(&r.rx, FJA_PIL402_SYNC_UP);
+    return pil_host_receive(&g.h, feed_up, &r, &r.rx.crc_errors);
 }
 
 /* One exchange: kind, the command frames then the drive's; the answer's
  * 11-bit frames into held. */
 static bool exchange(uint8_t kind, fja_pil402_up_t *u)
 {
-    if (g.failed) {
+    if (g.h.failed) {
         return false;
     }
     static fja_pil402_down_t d;
@@ -192,7 +151,7 @@ static bool exchange(uint8_t kind, fja_pil402_up_t *u)
         fail("a DOWN frame could not be encoded");
         return false;
     }
-    if (!send_all(buf, n) || !receive_up(u)) {
+    if (!pil_host_send(&g.h, buf, n) || !receive_up(u)) {
         return false;
     }
     if ((u->flags & FJA_PIL402_UP_DROPPED) != 0u) {
@@ -330,11 +289,8 @@ static int pil_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enc
     g.comm_due = true;
     ans->status = u.status;
     ans->fault = u.fault;
-    g.ticks++;
     g.mcu_ticks = u.ticks;
-    g.instr_sum += u.tick_instr;
-    g.instr_min = u.tick_instr < g.instr_min ? u.tick_instr : g.instr_min;
-    g.instr_max = u.tick_instr > g.instr_max ? u.tick_instr : g.instr_max;
+    pil_host_count(&g.h, u.tick_instr);
     return sync ? 0 : FJA_ERR_STATE;
 }
 
@@ -369,109 +325,14 @@ static int ip_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_enco
     return rc;
 }
 
-/* ---- QEMU ---------------------------------------------------------------- */
+/* ---- the runs ----------------------------------------------------------- */
 
-static bool start_qemu(const char *qemu, const char *image, unsigned shift)
+static sim_remote_t host_remote, pil_remote;
+
+static void use(pil_host_t *h, sim_params_t *prm, bool pil)
 {
-    char dir[] = "/tmp/fja_pil402.XXXXXX";
-    if (mkdtemp(dir) == NULL) {
-        fail("mkdtemp failed");
-        return false;
-    }
-    char path[sizeof dir + 16];
-    snprintf(path, sizeof path, "%s/link", dir);
-    const int ls = socket(AF_UNIX, SOCK_STREAM, 0);
-    struct sockaddr_un sa = {.sun_family = AF_UNIX};
-    snprintf(sa.sun_path, sizeof sa.sun_path, "%s", path);
-    if (ls < 0 || bind(ls, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(ls, 1) != 0) {
-        fail("cannot listen on the link socket");
-        return false;
-    }
-    char chardev[sizeof path + 48];
-    snprintf(chardev, sizeof chardev, "socket,id=pil,path=%s", path);
-    char icount[32];
-    snprintf(icount, sizeof icount, "shift=%u,align=off,sleep=off", shift);
-    g.qemu = fork();
-    if (g.qemu == 0) {
-        execlp(qemu, qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none", "-icount",
-               icount, "-chardev", chardev, "-serial", "chardev:pil", "-kernel", image,
-               (char *)NULL);
-        fprintf(stderr, "fja_pil402: cannot run %s: %s\n", qemu, strerror(errno));
-        _exit(127);
-    }
-    if (g.qemu < 0) {
-        fail("fork failed");
-        return false;
-    }
-    g.fd = accept(ls, NULL, NULL);
-    close(ls);
-    unlink(path);
-    rmdir(dir);
-    if (g.fd < 0) {
-        fail("QEMU did not connect to the link socket");
-        return false;
-    }
-    fja_pil402_up_t hello;
-    if (!receive_up(&hello) || hello.ticks != 0u) {
-        fail("the firmware did not say hello");
-        return false;
-    }
-    g.held.n = 0u; /* the hello's frames: a start-up that the host's RESET begins again */
-    return true;
-}
-
-static void stop_qemu(void)
-{
-    if (g.fd >= 0) {
-        close(g.fd);
-    }
-    if (g.qemu > 0) {
-        kill(g.qemu, SIGTERM);
-        (void)waitpid(g.qemu, NULL, 0);
-    }
-}
-
-/* ---- comparison ----------------------------------------------------------- */
-
-static int mismatches;
-
-/* Equal bit for bit (both NaN counts as equal: the same computation). */
-static void same(const char *what, double host, double pil)
-{
-    const bool ok = memcmp(&host, &pil, sizeof host) == 0;
-    printf("  %-30s in-process %-24.17g PIL %-24.17g %s\n", what, host, pil,
-           ok ? "identical" : "DIFFERS");
-    if (!ok) {
-        mismatches++;
-    }
-}
-
-static void same_u(const char *what, unsigned long host, unsigned long pil)
-{
-    const bool ok = host == pil;
-    printf("  %-30s in-process %-24lu PIL %-24lu %s\n", what, host, pil,
-           ok ? "identical" : "DIFFERS");
-    if (!ok) {
-        mismatches++;
-    }
-}
-
-static void reset_counts(void)
-{
-    g.ticks = 0u;
-    g.instr_sum = 0u;
-    g.instr_min = UINT32_MAX;
-    g.instr_max = 0u;
-}
-
-static void print_counts(const char *name)
-{
-    if (g.ticks > 0u) {
-        printf("  %s: %llu PIL ticks; instructions per tick (interrupt entry to the SYNC out) "
-               "min %u mean %.0f max %u\n",
-               name, (unsigned long long)g.ticks, g.instr_min,
-               (double)g.instr_sum / (double)g.ticks, g.instr_max);
-    }
+    (void)h;
+    prm->remote = pil ? &pil_remote : &host_remote;
 }
 
 static int usage(void)
@@ -481,43 +342,18 @@ static int usage(void)
     return 2;
 }
 
-static sim_remote_t host_remote, pil_remote;
-
-static void use(sim_params_t *prm, bool pil)
-{
-    prm->remote = pil ? &pil_remote : &host_remote;
-    if (pil) {
-        reset_counts();
-    }
-}
-
 int main(int argc, char **argv)
 {
-    const char *qemu = "qemu-system-arm", *image = NULL;
-    unsigned shift = 0u;
-    bool p1 = false, p3 = false, p4 = false, quick = false;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--qemu") == 0 && i + 1 < argc) {
-            qemu = argv[++i];
-        } else if (strcmp(argv[i], "--image") == 0 && i + 1 < argc) {
-            image = argv[++i];
-        } else if (strcmp(argv[i], "--shift") == 0 && i + 1 < argc) {
-            shift = (unsigned)strtoul(argv[++i], NULL, 10);
-        } else if (strcmp(argv[i], "--p1") == 0) {
-            p1 = true;
-        } else if (strcmp(argv[i], "--p3") == 0) {
-            p3 = true;
-        } else if (strcmp(argv[i], "--p4") == 0) {
-            p4 = true;
-        } else if (strcmp(argv[i], "--short") == 0) {
-            quick = true;
-        } else {
-            return usage();
-        }
-    }
-    if (image == NULL || (!p1 && !p3 && !p4)) {
+    pil_host_args_t a = {.qemu = "qemu-system-arm"};
+    if (!pil_host_parse(argc, argv, false, &a)) {
         return usage();
     }
+    g.h.prog = "fja_pil402";
+    g.h.instr_span = "interrupt entry to the SYNC out";
+    g.h.over = " over CiA 402";
+    g.h.tol_rel = -1.0; /* bit for bit */
+    g.h.exact_counts = true;
+    g.h.use = use;
     fja_hal_cia402_cfg_err_t why = FJA_HAL_CIA402_CFG_OK;
     if (fja_hal_cia402_cfg_parse(fja_board_drive_cfg, sizeof fja_board_drive_cfg, &g.dcfg, &why) !=
         FJA_OK) {
@@ -540,17 +376,22 @@ int main(int argc, char **argv)
     pil_remote = (sim_remote_t){.start = pil_start, .command = pil_command, .tick = pil_tick};
 
     signal(SIGPIPE, SIG_IGN);
-    if (!start_qemu(qemu, image, shift)) {
-        stop_qemu();
+    static fja_pil402_up_t hello;
+    if (!pil_host_start_qemu(&g.h, a.qemu, a.image, a.shift) || !receive_up(&hello) ||
+        hello.ticks != 0u) {
+        fail("the firmware did not say hello");
+        pil_host_stop_qemu(&g.h);
         return 1;
     }
+    /* the hello's frames: a start-up that the host's RESET begins again */
+    g.held.n = 0u;
     printf("fja_pil402: %s on %s -M netduinoplus2 -icount shift=%u; drive node %u; figures "
            "must be bit-identical\n",
-           image, qemu, shift, (unsigned)g.dcfg.node_id);
+           a.image, a.qemu, a.shift, (unsigned)g.dcfg.node_id);
 
     sim_params_t prm;
     sim_params_default(&prm);
-    if (quick) {
+    if (a.quick) {
         prm.p1_discard_s = 0.2;
         prm.p1_average_s = 0.2;
         prm.p3_settle_s = 0.2;
@@ -559,77 +400,16 @@ int main(int argc, char **argv)
         prm.p4_discard_s = 1.0;
         prm.p4_average_s = 1.0;
     }
-    int rc_host = 0, rc_pil = 0;
-    if (p1) {
-        printf("P1 (full controller, zero torque, velocity source) over CiA 402\n");
-        static sim_p1_row_t host, pil;
-        use(&prm, false);
-        rc_host = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &host);
-        use(&prm, true);
-        rc_pil = sim_p1_run_row(&prm, SIM_CONTROL_FULL, &pil);
-        if (rc_host != 0 || rc_pil != 0) {
-            fail("P1 run failed");
-        }
-        for (unsigned i = 0u; i < SIM_P1_POINTS; i++) {
-            char name[64];
-            snprintf(name, sizeof name, "tau_r at %+.3f rad/s [N m]", host.omega_rad_s[i]);
-            same(name, host.tau_r_nm[i], pil.tau_r_nm[i]);
-        }
-        same("a1 [N m]", host.a1, pil.a1);
-        same("a2 [N m]", host.a2, pil.a2);
-        same("a3 [N m s/rad]", host.a3, pil.a3);
-        print_counts("P1");
+    if (a.p1) {
+        pil_host_p1(&g.h, &prm);
     }
-    if (p3) {
-        printf("P3 (grounded joint, 1 N m sine) over CiA 402\n");
-        sim_params_t q = prm;
-        q.p3_f_min_hz = 2.0;
-        q.p3_f_max_hz = 16.0;
-        q.p3_points_per_octave = 1u;
-        sim_case_t cases[SIM_P3_CASES];
-        (void)sim_p3_cases(&q, cases);
-        static sim_p3_case_t host, pil;
-        use(&q, false);
-        rc_host = sim_p3_run_case(&q, &cases[0], &host);
-        use(&q, true);
-        rc_pil = sim_p3_run_case(&q, &cases[0], &pil);
-        if (rc_host != 0 || rc_pil != 0 || host.n_points != pil.n_points) {
-            fail("P3 run failed");
-        }
-        for (size_t i = 0u; i < host.n_points && i < pil.n_points; i++) {
-            char name[64];
-            snprintf(name, sizeof name, "gain at %.2f Hz [dB]", host.points[i].f_hz);
-            same(name, host.points[i].gain_db, pil.points[i].gain_db);
-            snprintf(name, sizeof name, "phase at %.2f Hz [deg]", host.points[i].f_hz);
-            same(name, host.points[i].phase_deg, pil.points[i].phase_deg);
-            snprintf(name, sizeof name, "clipped at %.2f Hz", host.points[i].f_hz);
-            same_u(name, host.points[i].clipped, pil.points[i].clipped);
-        }
-        print_counts("P3");
+    if (a.p3) {
+        pil_host_p3(&g.h, &prm, 2.0, 16.0);
     }
-    if (p4) {
-        printf("P4 (knee swing, zero torque) over CiA 402\n");
-        static sim_p4_result_t host, pil;
-        use(&prm, false);
-        rc_host = sim_p4_run_rows(&prm, &host, NULL);
-        use(&prm, true);
-        rc_pil = sim_p4_run_rows(&prm, &pil, NULL);
-        if (rc_host != 0 || rc_pil != 0) {
-            fail("P4 run failed");
-        }
-        same("RMS torque, full [N m]", host.rms_full, pil.rms_full);
-        same("RMS torque, none [N m]", host.rms_none, pil.rms_none);
-        same_u("faults seen, full", host.health_full.fault, pil.health_full.fault);
-        same_u("faults seen, none", host.health_none.fault, pil.health_none.fault);
-        print_counts("P4");
+    if (a.p4) {
+        pil_host_p4(&g.h, &prm);
     }
     printf("  MCU ticks of the last run %u; drive part phase %u, fault cause %u\n", g.mcu_ticks,
            (unsigned)g.last_phase, (unsigned)g.last_cause);
-    stop_qemu();
-    if (g.failed) {
-        printf("FAIL: %s\n", g.why);
-        return 1;
-    }
-    printf("%s: %d figure(s) differ\n", mismatches == 0 ? "PASS" : "FAIL", mismatches);
-    return mismatches == 0 ? 0 : 1;
+    return pil_host_finish(&g.h);
 }
