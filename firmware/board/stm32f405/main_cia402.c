@@ -33,6 +33,7 @@
 
 #include "fja_app.h"
 #include "fja_board.h"
+#include "fja_board_boot.h"
 #include "fja_board_cia402.h"
 #include "fja_board_clock.h"
 #include "fja_board_drive_cfg.h"
@@ -43,9 +44,6 @@
 #include "fja_hal_cia402_cfg.h"
 #include "fja_params.h"
 #include "fja_stm32_flash.h"
-
-/* Linker-script symbols (stm32f405.ld): the parameter sectors. */
-extern const uint32_t _fja_params_start[], _fja_params_end[];
 
 static fja_app_cfg_t app_cfg;
 static fja_app_t app;
@@ -84,41 +82,10 @@ void CAN1_SCE_IRQHandler(void)
     fja_bxcan_sce_isr(&can);
 }
 
-void NMI_Handler(void);
-void NMI_Handler(void)
-{
-    STM32_RCC->CIR = STM32_RCC_CIR_CSSC;
-    fja_board_park(FJA_BOARD_FAIL_HSE_LOST, 0);
-}
-
 int main(void)
 {
-    const fja_board_clock_cfg_t clk = {
-        .rcc = STM32_RCC, .flash = STM32_FLASHIF, .pwr = STM32_PWR, .wait_loops = 200000u};
-    const int crc = fja_board_clock_init(&clk);
-    if (crc == FJA_ERR_BOARD_CLK_HSE) {
-        fja_board_park(FJA_BOARD_FAIL_HSE, crc);
-    } else if (crc != FJA_OK) {
-        fja_board_park(FJA_BOARD_FAIL_PLL, crc);
-    }
-    fja_board_pins_init();
-    fja_board_cycles_init();
-
-    /* the flash geometry and wait loops of main_board.c */
-    const fja_stm32_flash_cfg_t fcfg = {
-        .regs = STM32_FLASHIF,
-        .base = (uintptr_t)_fja_params_start,
-        .first_sector = 1u,
-        .sector_count = 2u,
-        .sector_size = STM32_FLASH_SECTOR_16K,
-        .wait_loops = 24000000u,
-    };
-    const bool flash_ok =
-        fja_stm32_flash_init(&flash, &fcfg) == FJA_OK &&
-        (uintptr_t)_fja_params_end - (uintptr_t)_fja_params_start == 2u * STM32_FLASH_SECTOR_16K;
-    const fja_params_boot_t boot =
-        flash_ok ? fja_board_params_load(&store, fja_stm32_flash_part(&flash), &app_cfg)
-                 : fja_board_params_load(&store, (fja_hal_flash_t){0}, &app_cfg);
+    fja_board_boot();
+    const fja_params_boot_t boot = fja_board_boot_params(&flash, &store, &app_cfg);
 
     fja_hal_cia402_cfg_err_t why = FJA_HAL_CIA402_CFG_OK;
     if (fja_hal_cia402_cfg_parse(fja_board_drive_cfg, sizeof fja_board_drive_cfg, &dcfg, &why) !=
@@ -168,22 +135,10 @@ int main(void)
 
     fja_board_bind_tick(&board, &app, &drive.hal, true);
     fja_board_set_step_hooks(&board, &fja_board_cia402_hooks, &drive);
-    fja_app_params_status(&app, &board.hal, (int)boot); /* FAULT frame when on defaults */
-    const int prc = store.flash.api != NULL ? fja_app_attach_params(&app, &store, &staged) : FJA_OK;
-    if (prc != FJA_OK) {
-        fja_board_park(FJA_BOARD_FAIL_APP, prc);
-    }
-    const fja_board_save_ops_t save_ops = {.tick_mask = fja_board_tick_mask,
-                                           .drive_off = drive_off,
-                                           .watchdog_window = fja_board_watchdog_window,
-                                           .arg = &drive};
+    fja_board_boot_attach(&app, &board, boot, &store, &staged);
+    const fja_board_save_ops_t save_ops = fja_board_save_ops(drive_off, &drive);
     (void)fja_board_cia402_start(&drive); /* a refused send shows as phase FAILED */
-    fja_board_watchdog_start();
-    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
-    fja_board_irq_enable(STM32_IRQ_CAN1_RX0, 0u);
-    fja_board_irq_enable(STM32_IRQ_CAN1_SCE, 1u);
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
-    fja_board_tick_timer_start();
+    fja_board_start_tick();
     for (;;) {
         if (!fja_board_params_service(&app, &save_ops)) {
             __asm__ volatile("wfi");
