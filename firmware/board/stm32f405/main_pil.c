@@ -34,40 +34,6 @@ static fja_hal_pil_t pil;
 static fja_board_t board;
 static fja_pil_rx_t rx;
 
-/* Received bytes, from the USART1 interrupt to the main loop.  While it
- * waits the core sleeps (WFI), so QEMU's I/O thread delivers the next byte
- * at once instead of when a busy-polling vCPU next yields. */
-#define RX_LEN 128u
-static volatile uint8_t rx_ring[RX_LEN];
-static volatile uint32_t rx_head, rx_tail;
-
-void USART1_IRQHandler(void);
-void USART1_IRQHandler(void)
-{
-    int c;
-    while ((c = fja_board_usart_get()) >= 0) {
-        if (rx_head - rx_tail < RX_LEN) {
-            rx_ring[rx_head % RX_LEN] = (uint8_t)c;
-            rx_head = rx_head + 1u;
-        }
-    }
-}
-
-static uint8_t next_byte(void)
-{
-    for (;;) {
-        __asm__ volatile("cpsid i" ::: "memory");
-        if (rx_head != rx_tail) {
-            __asm__ volatile("cpsie i" ::: "memory");
-            break;
-        }
-        __asm__ volatile("wfi\n\tcpsie i" ::: "memory"); /* wakes on the pending interrupt */
-    }
-    const uint8_t c = rx_ring[rx_tail % RX_LEN];
-    rx_tail = rx_tail + 1u;
-    return c;
-}
-
 static void start(bool grounded)
 {
     fja_board_active = NULL;
@@ -117,7 +83,7 @@ int main(void)
      * arrive before the receiver is enabled). */
     reply();
     for (;;) {
-        if (!fja_pil_rx_feed(&rx, next_byte())) {
+        if (!fja_pil_rx_feed(&rx, fja_board_usart_next())) {
             continue;
         }
         fja_pil_down_t d;
