@@ -340,6 +340,39 @@ static bool all_tpdos(const node_joint_t *joints, size_t n)
     return true;
 }
 
+/* Sleep until a frame on one of the n drive buses (or on cmd, when not NULL:
+ * the command bus) or for dt_us at most. */
+static void poll_buses(fja_hal_sc_t *drive_sc, size_t n, fja_hal_sc_t *cmd, uint64_t dt_us)
+{
+    struct pollfd p[MAX_JOINTS + 1];
+    for (size_t k = 0; k < n; ++k) {
+        p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
+    }
+    nfds_t np = (nfds_t)n;
+    if (cmd != NULL) {
+        p[np++] = (struct pollfd){.fd = fja_hal_sc_fd(cmd), .events = POLLIN};
+    }
+    const struct timespec ts = {.tv_sec = (time_t)(dt_us / 1000000u),
+                                .tv_nsec = (long)(dt_us % 1000000u) * 1000L};
+    (void)ppoll(p, np, &ts, NULL);
+}
+
+/* The TPDOs of the SYNC just sent or seen: the drive buses' frames to their
+ * joints until every running drive's TPDO1 is in, or until wait_end. */
+static void wait_tpdos(fja_hal_sc_t *drive_sc, node_joint_t *joints, size_t n, uint64_t wait_end)
+{
+    for (;;) {
+        for (size_t k = 0; k < n; ++k) {
+            (void)drain_drive(&drive_sc[k], &joints[k]);
+        }
+        const uint64_t now = fja_hal_sc_now_us();
+        if (all_tpdos(joints, n) || now >= wait_end) {
+            return;
+        }
+        poll_buses(drive_sc, n, NULL, wait_end - now);
+    }
+}
+
 static void report_fault(const node_joint_t *j, const fja_hal_cia402_fault_t *f)
 {
     printf("%s: joint %u: drive %u fault: %s", k_prog, (unsigned)j->node,
@@ -378,8 +411,10 @@ static void report_start_error(const node_joint_t *j)
     fprintf(stderr, "\n");
 }
 
-/* Carry the command bus's waiting frames to every joint. */
-static uint64_t drain_commands(fja_hal_can_t bus, node_joint_t *joints, size_t n, uint64_t now)
+/* Carry the command bus's waiting frames to every joint, printing a node id
+ * conflict when conflicts is true; the count of frames. */
+static uint64_t drain_commands(fja_hal_can_t bus, node_joint_t *joints, size_t n, uint64_t now,
+                               bool conflicts)
 {
     uint64_t frames = 0;
     fja_hal_can_frame_t f;
@@ -387,7 +422,11 @@ static uint64_t drain_commands(fja_hal_can_t bus, node_joint_t *joints, size_t n
         frames++;
         for (size_t k = 0; k < n; ++k) {
             answer_version(bus, &joints[k], &f);
-            (void)node_joint_frame(&joints[k], &f, now);
+            if (node_joint_frame(&joints[k], &f, now) == NODE_JOINT_CONFLICT && conflicts) {
+                printf("%s: joint %u: node id conflict: another controller uses node id %u "
+                       "(frame 0x%03X)\n",
+                       k_prog, (unsigned)joints[k].node, (unsigned)joints[k].node, (unsigned)f.id);
+            }
         }
     }
     return frames;
@@ -424,6 +463,36 @@ static int report_changes(node_joint_t *j, fja_hal_cia402_phase_t ph, fja_hal_ci
     if (fja_app_service(&j->app)) {
         printf("%s: joint %u: parameter save %s\n", k_prog, (unsigned)j->node,
                store->seq != seq ? "stored (in effect at the next start)" : "refused or failed");
+    }
+    return 0;
+}
+
+/* What the CiA 402 loops last reported of each joint (report_changes). */
+typedef struct {
+    fja_hal_cia402_phase_t phase[MAX_JOINTS];
+    fja_hal_cia402_fault_cause_t fault[MAX_JOINTS];
+} reported_t;
+
+static void reported_init(reported_t *r, const node_joint_t *joints, size_t n)
+{
+    for (size_t k = 0; k < n; ++k) {
+        r->phase[k] = fja_hal_cia402_phase(&joints[k].cia);
+        r->fault[k] = FJA_HAL_CIA402_FAULT_NONE;
+    }
+}
+
+/* Every joint's step, RPDO and timers (node_joint_cia402_finish), or its
+ * timers alone when idle (node_joint_cia402_idle), elapsed_ms on; then what
+ * changed reported.  -1 when a start-up failed. */
+static int finish_joints(node_joint_t *joints, size_t n, bool idle, uint32_t elapsed_ms,
+                         reported_t *r, fja_params_store_t *stores, file_flash_t *pfile)
+{
+    for (size_t k = 0; k < n; ++k) {
+        const fja_hal_cia402_phase_t ph = idle ? node_joint_cia402_idle(&joints[k], elapsed_ms)
+                                               : node_joint_cia402_finish(&joints[k], elapsed_ms);
+        if (report_changes(&joints[k], ph, &r->phase[k], &r->fault[k], &stores[k], pfile) != 0) {
+            return -1;
+        }
     }
     return 0;
 }
@@ -493,17 +562,10 @@ static int run_cia402_lockstep(fja_hal_can_t bus, fja_hal_sc_t *drive_sc, node_j
                     all_running && now >= wait_end && !all_tpdos(joints, n) ? 1u : 0u;
                 break;
             }
-            struct pollfd p[MAX_JOINTS];
-            for (size_t k = 0; k < n; ++k) {
-                p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
-            }
-            const uint64_t dt = wait_end - now;
-            const struct timespec ts = {.tv_sec = (time_t)(dt / 1000000u),
-                                        .tv_nsec = (long)(dt % 1000000u) * 1000L};
-            (void)ppoll(p, (nfds_t)n, &ts, NULL);
+            poll_buses(drive_sc, n, NULL, wait_end - now);
         }
         /* the host sends a tick's commands before the drive answers its SYNC */
-        (void)drain_commands(bus, joints, n, cycles * TICK_US);
+        (void)drain_commands(bus, joints, n, cycles * TICK_US, false);
         const uint64_t now = fja_hal_sc_now_us();
         const uint32_t wall_ms = (uint32_t)((now - last) / 1000u);
         last += (uint64_t)wall_ms * 1000u;
@@ -556,12 +618,8 @@ static int run_cia402(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_s
                       node_joint_t *joints, fja_params_store_t *stores, file_flash_t *pfile,
                       size_t n, double duration_s)
 {
-    fja_hal_cia402_phase_t phase[MAX_JOINTS];
-    fja_hal_cia402_fault_cause_t fault[MAX_JOINTS];
-    for (size_t k = 0; k < n; ++k) {
-        phase[k] = fja_hal_cia402_phase(&joints[k].cia);
-        fault[k] = FJA_HAL_CIA402_FAULT_NONE;
-    }
+    reported_t rep;
+    reported_init(&rep, joints, n);
     const uint64_t t0 = fja_hal_sc_now_us();
     uint64_t t_tick = t0;
     uint64_t ticks = 0, late_ticks = 0, frames = 0;
@@ -573,48 +631,16 @@ static int run_cia402(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t *drive_s
             late_ticks++;
         }
         ticks++;
-        /* The command bus. */
-        fja_hal_can_frame_t f;
-        while (bus.api->receive(bus.ctx, &f) == FJA_OK) {
-            frames++;
-            for (size_t k = 0; k < n; ++k) {
-                answer_version(bus, &joints[k], &f);
-                if (node_joint_frame(&joints[k], &f, now) == NODE_JOINT_CONFLICT) {
-                    printf("%s: joint %u: node id conflict: another controller uses node id %u "
-                           "(frame 0x%03X)\n",
-                           k_prog, (unsigned)joints[k].node, (unsigned)joints[k].node,
-                           (unsigned)f.id);
-                }
-            }
-        }
+        frames += drain_commands(bus, joints, n, now, true); /* the command bus */
         /* SYNC on each drive bus, then the TPDOs of that SYNC, 500 us at most. */
         for (size_t k = 0; k < n; ++k) {
             (void)drain_drive(&drive_sc[k], &joints[k]);
             (void)node_joint_cia402_sync(&joints[k], now);
         }
-        const uint64_t wait_end = t_tick + g_drive_window_us;
-        for (;;) {
-            for (size_t k = 0; k < n; ++k) {
-                (void)drain_drive(&drive_sc[k], &joints[k]);
-            }
-            now = fja_hal_sc_now_us();
-            if (all_tpdos(joints, n) || now >= wait_end) {
-                break;
-            }
-            struct pollfd p[MAX_JOINTS];
-            for (size_t k = 0; k < n; ++k) {
-                p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
-            }
-            const uint64_t dt = wait_end - now;
-            const struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)dt * 1000L};
-            (void)ppoll(p, (nfds_t)n, &ts, NULL);
-        }
+        wait_tpdos(drive_sc, joints, n, t_tick + g_drive_window_us);
         /* Step, RPDO, timers; report what changed. */
-        for (size_t k = 0; k < n; ++k) {
-            const fja_hal_cia402_phase_t ph = node_joint_cia402_finish(&joints[k], TICK_US / 1000u);
-            if (report_changes(&joints[k], ph, &phase[k], &fault[k], &stores[k], pfile) != 0) {
-                return CU_EXIT_FAIL;
-            }
+        if (finish_joints(joints, n, false, TICK_US / 1000u, &rep, stores, pfile) != 0) {
+            return CU_EXIT_FAIL;
         }
         fflush(stdout);
     }
@@ -662,12 +688,8 @@ static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t
                                node_joint_t *joints, fja_params_store_t *stores,
                                file_flash_t *pfile, size_t n, double duration_s)
 {
-    fja_hal_cia402_phase_t phase[MAX_JOINTS];
-    fja_hal_cia402_fault_cause_t fault[MAX_JOINTS];
-    for (size_t k = 0; k < n; ++k) {
-        phase[k] = fja_hal_cia402_phase(&joints[k].cia);
-        fault[k] = FJA_HAL_CIA402_FAULT_NONE;
-    }
+    reported_t rep;
+    reported_init(&rep, joints, n);
     const uint64_t t0 = fja_hal_sc_now_us();
     uint64_t t_clock = t0; /* the own clock's last 1 ms mark */
     uint64_t cycles = 0, late_cycles = 0, frames = 0, late_ms = 0;
@@ -677,48 +699,22 @@ static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t
         uint64_t now = fja_hal_sc_now_us();
         const uint64_t mark = t_clock + TICK_US;
         if (mark > now) {
-            struct pollfd p[MAX_JOINTS + 1];
-            for (size_t k = 0; k < n; ++k) {
-                p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
-            }
-            p[n] = (struct pollfd){.fd = fja_hal_sc_fd(sc), .events = POLLIN};
-            const uint64_t dt = mark - now;
-            const struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)dt * 1000L};
-            (void)ppoll(p, (nfds_t)(n + 1u), &ts, NULL);
+            poll_buses(drive_sc, n, sc, mark - now);
         }
-        frames += drain_commands(bus, joints, n, fja_hal_sc_now_us());
+        frames += drain_commands(bus, joints, n, fja_hal_sc_now_us(), false);
         bool sync = false;
         for (size_t k = 0; k < n; ++k) {
             sync = drain_drive(&drive_sc[k], &joints[k]) || sync;
         }
         if (sync) {
             /* the TPDOs of this SYNC, --drive-window-us at most from now */
-            const uint64_t wait_end = fja_hal_sc_now_us() + g_drive_window_us;
-            for (;;) {
-                for (size_t k = 0; k < n; ++k) {
-                    (void)drain_drive(&drive_sc[k], &joints[k]);
-                }
-                now = fja_hal_sc_now_us();
-                if (all_tpdos(joints, n) || now >= wait_end) {
-                    break;
-                }
-                struct pollfd p[MAX_JOINTS];
-                for (size_t k = 0; k < n; ++k) {
-                    p[k] = (struct pollfd){.fd = fja_hal_sc_fd(&drive_sc[k]), .events = POLLIN};
-                }
-                const uint64_t dt = wait_end - now;
-                const struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)dt * 1000L};
-                (void)ppoll(p, (nfds_t)n, &ts, NULL);
-            }
+            wait_tpdos(drive_sc, joints, n, fja_hal_sc_now_us() + g_drive_window_us);
             late_cycles += all_tpdos(joints, n) ? 0u : 1u;
             cycles += any_open(joints, n) ? 1u : 0u;
             /* the commands that came while waiting apply in this step */
-            frames += drain_commands(bus, joints, n, fja_hal_sc_now_us());
-            for (size_t k = 0; k < n; ++k) {
-                const fja_hal_cia402_phase_t ph = node_joint_cia402_finish(&joints[k], 0u);
-                if (report_changes(&joints[k], ph, &phase[k], &fault[k], &stores[k], pfile) != 0) {
-                    return CU_EXIT_FAIL;
-                }
+            frames += drain_commands(bus, joints, n, fja_hal_sc_now_us(), false);
+            if (finish_joints(joints, n, false, 0u, &rep, stores, pfile) != 0) {
+                return CU_EXIT_FAIL;
             }
         }
         /* The own clock: the timers, every whole 1 ms passed.  Marks this
@@ -732,12 +728,8 @@ static int run_cia402_consumer(fja_hal_can_t bus, fja_hal_sc_t *sc, fja_hal_sc_t
         }
         while (now >= t_clock + TICK_US) {
             t_clock += TICK_US;
-            for (size_t k = 0; k < n; ++k) {
-                const fja_hal_cia402_phase_t ph =
-                    node_joint_cia402_idle(&joints[k], TICK_US / 1000u);
-                if (report_changes(&joints[k], ph, &phase[k], &fault[k], &stores[k], pfile) != 0) {
-                    return CU_EXIT_FAIL;
-                }
+            if (finish_joints(joints, n, true, TICK_US / 1000u, &rep, stores, pfile) != 0) {
+                return CU_EXIT_FAIL;
             }
         }
         fflush(stdout);
