@@ -75,6 +75,6 @@ function(fja_image name)
 endfunction()
 
 fja_image(fja_stm32f405 SOURCES main_board.c fja_board_boot.c LIBS fja_hal_stm32)
-fja_image(fja_stm32f405_pil SOURCES main_pil.c fja_board_usart_rx.c LIBS fja_hal_pil)
+fja_image(fja_stm32f405_pil SOURCES main_pil.c fja_board_pil.c LIBS fja_hal_pil)
 fja_image(fja_stm32f405_cia402 SOURCES main_cia402.c fja_board_boot.c LIBS fja_board_cia402 fja_hal_stm32)
-fja_image(fja_stm32f405_pil402 SOURCES main_pil402.c fja_board_usart_rx.c LIBS fja_board_cia402 fja_hal_pil)
+fja_image(fja_stm32f405_pil402 SOURCES main_pil402.c fja_board_pil.c LIBS fja_board_cia402 fja_hal_pil)

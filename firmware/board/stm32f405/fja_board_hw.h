@@ -62,11 +62,6 @@ void fja_board_usart_put(uint8_t byte);
 int fja_board_usart_get(void); /* -1 when nothing waits */
 void fja_board_usart_write(const char *s);
 
-/** The next byte USART1 received, waiting (WFI) until one comes; thread
- *  context.  The PIL images only: fja_board_usart_rx.c, which also holds
- *  the USART1 interrupt (enable RXNEIE and the interrupt to receive). */
-uint8_t fja_board_usart_next(void);
-
 void fja_board_irq_enable(int irq, uint8_t priority);
 void fja_board_irq_pend(int irq);
 

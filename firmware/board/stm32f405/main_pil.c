@@ -22,8 +22,8 @@
 
 #include "fja_app.h"
 #include "fja_board.h"
-#include "fja_board_clock.h"
 #include "fja_board_hw.h"
+#include "fja_board_pil.h"
 #include "fja_board_params.h"
 #include "fja_hal_pil.h"
 #include "fja_pil_link.h"
@@ -63,27 +63,20 @@ static void reply(void)
     };
     uint8_t buf[FJA_PIL_UP_LEN];
     const size_t n = fja_pil_encode_up(&up, buf);
-    for (size_t i = 0u; i < n; i++) {
-        fja_board_usart_put(buf[i]);
-    }
+    fja_board_pil_send(buf, n);
 }
 
 int main(void)
 {
-    fja_board_pins_init();
-    fja_board_cycles_init();
-    fja_board_usart_init(FJA_BOARD_APB2_HZ, 115200u);
-    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
+    fja_board_pil_boot();
     fja_pil_rx_init(&rx, FJA_PIL_SYNC_DOWN);
     start(false);
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
-    STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
-    fja_board_irq_enable(STM32_IRQ_USART1, 3u);
+    fja_board_pil_listen();
     /* Hello: the host sends nothing before this frame (QEMU drops bytes that
      * arrive before the receiver is enabled). */
     reply();
     for (;;) {
-        if (!fja_pil_rx_feed(&rx, fja_board_usart_next())) {
+        if (!fja_pil_rx_feed(&rx, fja_board_pil_next())) {
             continue;
         }
         fja_pil_down_t d;

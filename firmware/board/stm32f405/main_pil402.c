@@ -25,9 +25,9 @@
 #include "fja_app.h"
 #include "fja_board.h"
 #include "fja_board_cia402.h"
-#include "fja_board_clock.h"
 #include "fja_board_drive_cfg.h"
 #include "fja_board_hw.h"
+#include "fja_board_pil.h"
 #include "fja_hal_cia402_cfg.h"
 #include "fja_hal_pil402.h"
 #include "fja_pil402_link.h"
@@ -82,17 +82,12 @@ static void reply(void)
     fja_hal_pil402_take(&port, &up);
     static uint8_t buf[FJA_PIL402_MAX_LEN];
     const size_t n = fja_pil402_encode_up(&up, buf);
-    for (size_t i = 0u; i < n; i++) {
-        fja_board_usart_put(buf[i]);
-    }
+    fja_board_pil_send(buf, n);
 }
 
 int main(void)
 {
-    fja_board_pins_init();
-    fja_board_cycles_init();
-    fja_board_usart_init(FJA_BOARD_APB2_HZ, 115200u);
-    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
+    fja_board_pil_boot();
     fja_hal_cia402_cfg_err_t why = FJA_HAL_CIA402_CFG_OK;
     const int crc =
         fja_hal_cia402_cfg_parse(fja_board_drive_cfg, sizeof fja_board_drive_cfg, &dcfg, &why);
@@ -101,14 +96,12 @@ int main(void)
     }
     fja_pil402_rx_init(&rx, FJA_PIL402_SYNC_DOWN);
     start();
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
-    STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
-    fja_board_irq_enable(STM32_IRQ_USART1, 3u);
+    fja_board_pil_listen();
     /* Hello: the host sends nothing before this frame (main_pil.c). */
     reply();
     static fja_pil402_down_t d;
     for (;;) {
-        if (!fja_pil402_rx_feed(&rx, fja_board_usart_next())) {
+        if (!fja_pil402_rx_feed(&rx, fja_board_pil_next())) {
             continue;
         }
         if (!fja_pil402_decode_down(rx.buf, rx.need, &d)) {

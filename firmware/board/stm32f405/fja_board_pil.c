@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 /*
- * fja_board_usart_rx.c - the PIL images' receive side of USART1 (see
- * fja_board_hw.h, fja_board_usart_next): the USART1 interrupt moves the
- * received bytes into a ring, the main loop takes them.  While it waits the
- * core sleeps (WFI), so QEMU's I/O thread delivers the next byte at once
- * instead of when a busy-polling vCPU next yields.
+ * fja_board_pil.c - the board side of the PIL images' link on USART1 (see
+ * fja_board_pil.h).
  */
+#include "fja_board_pil.h"
+
+#include "fja_board_clock.h"
 #include "fja_board_hw.h"
 #include "fja_pil402_link.h"
 #include "fja_pil_link.h"
@@ -19,6 +19,28 @@ _Static_assert(RX_LEN >= FJA_PIL_DOWN_MAX && RX_LEN >= FJA_PIL402_MAX_LEN,
 static volatile uint8_t rx_ring[RX_LEN];
 static volatile uint32_t rx_head, rx_tail;
 
+void fja_board_pil_boot(void)
+{
+    fja_board_pins_init();
+    fja_board_cycles_init();
+    fja_board_usart_init(FJA_BOARD_APB2_HZ, 115200u);
+    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
+}
+
+void fja_board_pil_listen(void)
+{
+    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
+    STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
+    fja_board_irq_enable(STM32_IRQ_USART1, 3u);
+}
+
+void fja_board_pil_send(const uint8_t *p, size_t n)
+{
+    for (size_t i = 0u; i < n; i++) {
+        fja_board_usart_put(p[i]);
+    }
+}
+
 void USART1_IRQHandler(void);
 void USART1_IRQHandler(void)
 {
@@ -31,7 +53,7 @@ void USART1_IRQHandler(void)
     }
 }
 
-uint8_t fja_board_usart_next(void)
+uint8_t fja_board_pil_next(void)
 {
     for (;;) {
         __asm__ volatile("cpsid i" ::: "memory");
