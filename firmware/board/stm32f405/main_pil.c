@@ -22,8 +22,8 @@
 
 #include "fja_app.h"
 #include "fja_board.h"
-#include "fja_board_clock.h"
 #include "fja_board_hw.h"
+#include "fja_board_pil.h"
 #include "fja_board_params.h"
 #include "fja_hal_pil.h"
 #include "fja_pil_link.h"
@@ -33,40 +33,6 @@ static fja_app_t app;
 static fja_hal_pil_t pil;
 static fja_board_t board;
 static fja_pil_rx_t rx;
-
-/* Received bytes, from the USART1 interrupt to the main loop.  While it
- * waits the core sleeps (WFI), so QEMU's I/O thread delivers the next byte
- * at once instead of when a busy-polling vCPU next yields. */
-#define RX_LEN 128u
-static volatile uint8_t rx_ring[RX_LEN];
-static volatile uint32_t rx_head, rx_tail;
-
-void USART1_IRQHandler(void);
-void USART1_IRQHandler(void)
-{
-    int c;
-    while ((c = fja_board_usart_get()) >= 0) {
-        if (rx_head - rx_tail < RX_LEN) {
-            rx_ring[rx_head % RX_LEN] = (uint8_t)c;
-            rx_head = rx_head + 1u;
-        }
-    }
-}
-
-static uint8_t next_byte(void)
-{
-    for (;;) {
-        __asm__ volatile("cpsid i" ::: "memory");
-        if (rx_head != rx_tail) {
-            __asm__ volatile("cpsie i" ::: "memory");
-            break;
-        }
-        __asm__ volatile("wfi\n\tcpsie i" ::: "memory"); /* wakes on the pending interrupt */
-    }
-    const uint8_t c = rx_ring[rx_tail % RX_LEN];
-    rx_tail = rx_tail + 1u;
-    return c;
-}
 
 static void start(bool grounded)
 {
@@ -97,27 +63,20 @@ static void reply(void)
     };
     uint8_t buf[FJA_PIL_UP_LEN];
     const size_t n = fja_pil_encode_up(&up, buf);
-    for (size_t i = 0u; i < n; i++) {
-        fja_board_usart_put(buf[i]);
-    }
+    fja_board_pil_send(buf, n);
 }
 
 int main(void)
 {
-    fja_board_pins_init();
-    fja_board_cycles_init();
-    fja_board_usart_init(FJA_BOARD_APB2_HZ, 115200u);
-    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
+    fja_board_pil_boot();
     fja_pil_rx_init(&rx, FJA_PIL_SYNC_DOWN);
     start(false);
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
-    STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
-    fja_board_irq_enable(STM32_IRQ_USART1, 3u);
+    fja_board_pil_listen();
     /* Hello: the host sends nothing before this frame (QEMU drops bytes that
      * arrive before the receiver is enabled). */
     reply();
     for (;;) {
-        if (!fja_pil_rx_feed(&rx, next_byte())) {
+        if (!fja_pil_rx_feed(&rx, fja_board_pil_next())) {
             continue;
         }
         fja_pil_down_t d;

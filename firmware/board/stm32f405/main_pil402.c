@@ -25,9 +25,9 @@
 #include "fja_app.h"
 #include "fja_board.h"
 #include "fja_board_cia402.h"
-#include "fja_board_clock.h"
 #include "fja_board_drive_cfg.h"
 #include "fja_board_hw.h"
+#include "fja_board_pil.h"
 #include "fja_hal_cia402_cfg.h"
 #include "fja_hal_pil402.h"
 #include "fja_pil402_link.h"
@@ -42,38 +42,6 @@ static fja_board_cia402_t drive;
 static fja_board_t board;
 static fja_pil402_rx_t rx;
 static fja_hal_cia402_cfg_t dcfg;
-
-/* Received bytes, from the USART1 interrupt to the main loop (main_pil.c). */
-#define RX_LEN 512u
-static volatile uint8_t rx_ring[RX_LEN];
-static volatile uint32_t rx_head, rx_tail;
-
-void USART1_IRQHandler(void);
-void USART1_IRQHandler(void)
-{
-    int c;
-    while ((c = fja_board_usart_get()) >= 0) {
-        if (rx_head - rx_tail < RX_LEN) {
-            rx_ring[rx_head % RX_LEN] = (uint8_t)c;
-            rx_head = rx_head + 1u;
-        }
-    }
-}
-
-static uint8_t next_byte(void)
-{
-    for (;;) {
-        __asm__ volatile("cpsid i" ::: "memory");
-        if (rx_head != rx_tail) {
-            __asm__ volatile("cpsie i" ::: "memory");
-            break;
-        }
-        __asm__ volatile("wfi\n\tcpsie i" ::: "memory"); /* wakes on the pending interrupt */
-    }
-    const uint8_t c = rx_ring[rx_tail % RX_LEN];
-    rx_tail = rx_tail + 1u;
-    return c;
-}
 
 static void start(void)
 {
@@ -114,17 +82,12 @@ static void reply(void)
     fja_hal_pil402_take(&port, &up);
     static uint8_t buf[FJA_PIL402_MAX_LEN];
     const size_t n = fja_pil402_encode_up(&up, buf);
-    for (size_t i = 0u; i < n; i++) {
-        fja_board_usart_put(buf[i]);
-    }
+    fja_board_pil_send(buf, n);
 }
 
 int main(void)
 {
-    fja_board_pins_init();
-    fja_board_cycles_init();
-    fja_board_usart_init(FJA_BOARD_APB2_HZ, 115200u);
-    fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
+    fja_board_pil_boot();
     fja_hal_cia402_cfg_err_t why = FJA_HAL_CIA402_CFG_OK;
     const int crc =
         fja_hal_cia402_cfg_parse(fja_board_drive_cfg, sizeof fja_board_drive_cfg, &dcfg, &why);
@@ -133,14 +96,12 @@ int main(void)
     }
     fja_pil402_rx_init(&rx, FJA_PIL402_SYNC_DOWN);
     start();
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
-    STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
-    fja_board_irq_enable(STM32_IRQ_USART1, 3u);
+    fja_board_pil_listen();
     /* Hello: the host sends nothing before this frame (main_pil.c). */
     reply();
     static fja_pil402_down_t d;
     for (;;) {
-        if (!fja_pil402_rx_feed(&rx, next_byte())) {
+        if (!fja_pil402_rx_feed(&rx, fja_board_pil_next())) {
             continue;
         }
         if (!fja_pil402_decode_down(rx.buf, rx.need, &d)) {
