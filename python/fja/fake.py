@@ -36,6 +36,7 @@ defaults except those listed in FAKE_DEFAULTS (the others read 0).
 from __future__ import annotations
 
 import math
+import sys
 import threading
 import time
 from typing import Callable, Dict, List, Optional
@@ -47,7 +48,7 @@ from . import protocol
 from .protocol import (AppError, CalState, CanError, FaultBit, FaultCause, Mode, StatusBit,
                        database)
 
-__all__ = ["FakeJoint", "FAKE_DEFAULTS"]
+__all__ = ["FakeJoint", "FAKE_DEFAULTS", "stream", "main"]
 
 TICK_S = 0.001
 
@@ -98,7 +99,9 @@ class FakeJoint:
     calibration may be armed); telemetry_div, command_timeout_ticks,
     state_div, state_reply: the running configuration's (a timeout of 0
     turns the watchdog off, with STATUS WARN);
-    cal_s: how long a calibration takes here, s; wearer_angle: t -> rad.
+    cal_s: how long a calibration takes here, s; wearer_angle: t -> rad;
+    can_bus: an open python-can bus to send on instead of opening channel (not
+    shut down by close()); start: False leaves the tick to the caller (tick()).
     """
 
     def __init__(self, channel: str = "fja-fake", node: int = 1, *,
@@ -107,11 +110,12 @@ class FakeJoint:
                  state_div: int = 0, state_reply: bool = False,
                  cal_s: float = 0.2,
                  wearer_angle: Optional[Callable[[float], float]] = None,
-                 start: bool = True) -> None:
+                 can_bus: Optional[can.BusABC] = None, start: bool = True) -> None:
         if not 1 <= node <= 63:
             raise ValueError("node is 1..63")
         self.node = node
-        self.bus = can.Bus(channel=channel, interface=interface)
+        self._own_bus = can_bus is None
+        self.bus = can.Bus(channel=channel, interface=interface) if can_bus is None else can_bus
         self.has_store = has_store
         self.cal_s = cal_s
         self.wearer_angle = wearer_angle or (lambda t: 0.4 * math.sin(2 * math.pi * 0.5 * t))
@@ -188,7 +192,8 @@ class FakeJoint:
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=2.0)
-        self.bus.shutdown()
+        if self._own_bus:
+            self.bus.shutdown()
 
     def __enter__(self) -> "FakeJoint":
         return self
@@ -236,6 +241,11 @@ class FakeJoint:
             self._send("FAULT", code=cause.value, tick=self.ticks & 0xFFFFFF, value=value)
 
     # -- one tick ----------------------------------------------------------------------
+    def tick(self) -> None:
+        """One 1 kHz tick, for a caller that runs the clock (start=False)."""
+        with self._lock:
+            self._tick()
+
     def _tick(self) -> None:
         self.ticks += 1
         self.since_command += 1
@@ -488,3 +498,63 @@ class FakeJoint:
 def _i32(v: int) -> int:
     v &= 0xFFFFFFFF
     return v - (1 << 32) if v >> 31 else v
+
+
+def stream(can_bus: can.BusABC, nodes: List[int], duration_s: float, *, state_div: int = 1,
+           telemetry_div: int = 10) -> List[FakeJoint]:
+    """Fake joints streaming on can_bus for duration_s: each ticks at 1 kHz on the host
+    clock (late ticks are caught up at once), sending STATUS every telemetry_div ticks
+    and STATE every state_div ticks; nothing is read (no commands).  Returns the
+    fakes, whose ``sent`` holds every frame."""
+    fakes = [FakeJoint(node=n, can_bus=can_bus, state_div=state_div,
+                       telemetry_div=telemetry_div, start=False) for n in nodes]
+    t0 = time.monotonic()
+    ticks = 0
+    end = int(round(duration_s / TICK_S))
+    while ticks < end:
+        due = min(end, int((time.monotonic() - t0) / TICK_S))
+        while ticks < due:
+            for f in fakes:
+                f.tick()
+            ticks += 1
+        time.sleep(TICK_S / 4)
+    return fakes
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """``python3 -m fja.fake``: fake joints streaming (the sending side of a view's bench)."""
+    import argparse
+    ap = argparse.ArgumentParser(prog="python3 -m fja.fake", description=main.__doc__)
+    ap.add_argument("nodes", nargs="+", type=int, help="node ids 1..63")
+    ap.add_argument("--iface", required=True, help="python-can channel (udp_multicast: the group)")
+    ap.add_argument("--interface", default="udp_multicast", help="python-can interface type")
+    ap.add_argument("--port", type=int, default=None, help="udp_multicast: the UDP port")
+    ap.add_argument("--duration-s", type=float, default=10.0)
+    ap.add_argument("--state-div", type=int, default=1, help="STATE every N ticks")
+    ap.add_argument("--telemetry-div", type=int, default=10, help="STATUS every N ticks")
+    a = ap.parse_args(argv)
+    kw = {} if a.port is None else {"port": a.port}
+    try:
+        bus = can.Bus(channel=a.iface, interface=a.interface, **kw)
+    except (can.CanError, OSError, ValueError, ImportError) as e:
+        print(f"fja.fake: cannot open {a.interface} interface {a.iface!r}: {e}", file=sys.stderr)
+        return 1
+    try:
+        w0 = time.monotonic()
+        fakes = stream(bus, a.nodes, a.duration_s, state_div=a.state_div,
+                       telemetry_div=a.telemetry_div)
+        dt = time.monotonic() - w0
+    finally:
+        bus.shutdown()
+    total = 0
+    for f in fakes:
+        names = [database.by_function((m.arbitration_id >> 6) & 0x1F).name for m in f.sent]
+        total += len(names)
+        print(f"node {f.node}: sent STATE {names.count('STATE')} STATUS "
+              f"{names.count('STATUS')} in {f.ticks} ticks")
+    print(f"{total} frames in {dt:.3f} s: {total / dt:.0f} frames per second sent")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

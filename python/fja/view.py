@@ -14,20 +14,26 @@ velocity come from the STATE frame: run the joints with ``state_div``
     python3 -m fja.view --replay run.csv --png v.png  a snapshot, headless (Agg)
     python3 -m fja.view --iface can0 1 --png v.png --duration-s 3
     python3 -m fja.view --replay run.csv --bench 200  frames per second of the drawing
-    python3 -m fja.view --iface can0 1 2 3 --bench 100  the same, live (receiving included)
+    python3 -m fja.view --iface can0 1 2 3 --bench 100  the same, live, and the receiver's counts
+    python3 -m fja.view --interface udp_multicast --iface 239.74.163.2 --port 43113 1 2 3
+                                            live over python-can's UDP multicast bus
 
-How it keeps up: the decoding is the receive thread's (fja.Joint.on_state),
-which only appends each State to a per-joint list; the drawing loop takes
-what came as one NumPy array per frame into a per-joint window of rows (no
-Python lists rebuilt), decimates each line to two points per pixel column
-of its axes (a bucket's min and max, so spikes stay visible; at most
-``MAX_POINTS``), and redraws only the 12 lines and the fault markers,
-unantialiased, onto a saved background (blitting): the x axis is "seconds
-before now", so the axes do not move while the data scroll.  The y limits
-follow the data in whole round steps and move (a full redraw) only when the
-data leave them; the titles (mode, faults) are in the background and redraw
-it when they change.  ``--bench N`` prints what a frame costs, from a
-replay or live.  matplotlib from Debian (python3-matplotlib).
+How it keeps up: live, a process of its own (fja.receiver.Receiver) reads the
+bus and decodes every STATE, STATUS and FAULT frame into NumPy ring buffers
+in shared memory, one row per state, with a sequence counter per ring; this
+process only draws.  Each frame it copies the rows that came (a consistent
+slice) into a per-joint window of rows (no Python lists rebuilt),
+decimates each line to two points per pixel column of its axes (a bucket's
+min and max, so spikes stay visible; at most ``MAX_POINTS``), and redraws
+only the 12 lines and the fault markers, unantialiased, onto a saved
+background (blitting): the x axis is "seconds before now", so the axes do
+not move while the data scroll.  The y limits follow the data in whole
+round steps and move (a full redraw) only when the data leave them; the
+titles (mode, faults) are in the background and redraw it when they
+change.  ``--bench N`` prints what a frame costs, from a replay or live, and
+live the receiver's counts: frames decoded, frames lost (the joints'
+counters), the socket's drops.  A replay (and a View fed through
+add_state) needs no receiver.  matplotlib from Debian (python3-matplotlib).
 """
 from __future__ import annotations
 
@@ -51,11 +57,11 @@ _YLABELS = ("torque, N m", "angle, rad", "velocity, rad/s")
 
 
 class _Track:
-    """One joint's samples: appended by the receive thread, taken by the drawing loop.
+    """One joint's samples: given to it (``add`` a sample from any thread, ``put`` a
+    block of rows of the receiver's rings), taken by the drawing loop.
 
-    The receive thread only appends a tuple (``add``); the drawing loop turns
-    what came into rows of one NumPy array per frame (``take``), so the
-    window is never rebuilt from Python lists."""
+    The drawing loop turns what came into rows of one NumPy array per frame
+    (``take``), so the window is never rebuilt from Python lists."""
 
     # columns of rows: host time, then the series of _SERIES in order
     _COLS = ("t",) + tuple(k for _, k, _ in _SERIES)
@@ -64,6 +70,7 @@ class _Track:
         self.np = np
         self.lock = threading.Lock()
         self.pending: List[Tuple[float, float, float, float, float, int, int]] = []
+        self.blocks: List[object] = []  # (n, 7) arrays, the receiver's ROW_COLUMNS
         self.rows = np.empty((4096, len(self._COLS)))
         self.lo = 0  # rows[lo:n] is the window
         self.n = 0
@@ -78,6 +85,12 @@ class _Track:
             self.pending.append((t, tau_des, tau_a, math.nan if angle is None else angle,
                                  math.nan if vel is None else vel, mode, faults))
 
+    def put(self, rows) -> None:
+        """A block of rows, columns as fja.receiver.ROW_COLUMNS (drawing thread)."""
+        if len(rows):
+            with self.lock:
+                self.blocks.append(rows)
+
     def mark_fault(self, t: float) -> None:
         with self.lock:
             self.fault_times.append(t)
@@ -86,9 +99,12 @@ class _Track:
         np = self.np
         with self.lock:
             new, self.pending = self.pending, []
-        self.taken += len(new)
+            blocks, self.blocks = self.blocks, []
         if new:
-            a = np.array(new, dtype=float)
+            blocks.append(np.array(new, dtype=float))
+        a = blocks[0] if len(blocks) == 1 else (np.concatenate(blocks) if blocks else None)
+        if a is not None:
+            self.taken += len(a)
             faults = a[:, 6]
             before = np.concatenate(([float(self.faults)], faults[:-1]))
             on = np.flatnonzero((faults != 0) & (before == 0))
@@ -145,7 +161,11 @@ def _decimate(np, t, y, n_max: int):
 class View:
     """The figure: one row per node, torque / angle / velocity, scrolling over window_s."""
 
-    def __init__(self, nodes: Sequence[int], window_s: float = 5.0, *, headless: bool = False):
+    def __init__(self, nodes: Sequence[int], window_s: float = 5.0, *, headless: bool = False,
+                 source=None):
+        """nodes: one row each; window_s: seconds shown; headless: Agg, no window;
+        source: a started fja.receiver.Receiver whose rings each update() reads (else
+        the samples come through add_state / add_fault)."""
         import matplotlib
         if headless:
             matplotlib.use("Agg")
@@ -155,6 +175,7 @@ class View:
         self.plt = plt
         self.nodes = list(nodes)
         self.window_s = window_s
+        self.source = source
         self.tracks: Dict[int, _Track] = {n: _Track(np) for n in self.nodes}
         rows = len(self.nodes)
         self.fig, axes = plt.subplots(rows, 3, figsize=(13, 2.6 * rows + 0.6), squeeze=False,
@@ -244,6 +265,12 @@ class View:
         a y range, a title)."""
         np = self.np
         relimit = self._bg is None
+        if self.source is not None:
+            for node in self.nodes:
+                self.tracks[node].put(self.source.take_rows(node))
+            for t, node, _code in self.source.take_faults():
+                if node in self.tracks:
+                    self.tracks[node].mark_fault(t)
         for r, node in enumerate(self.nodes):
             tr = self.tracks[node]
             tr.take(now - self.window_s)
@@ -358,8 +385,12 @@ def _replay_into(view: View, states, until: float) -> int:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="python3 -m fja.view", description=__doc__.split("\n")[0])
     ap.add_argument("nodes", nargs="*", type=int, help="node ids (default: those of the replay)")
-    ap.add_argument("--iface", help="SocketCAN interface (live)")
-    ap.add_argument("--interface", default="socketcan", help="python-can interface type")
+    ap.add_argument("--iface", help="SocketCAN interface, or python-can channel (live)")
+    ap.add_argument("--interface", default="socketcan",
+                    help="python-can interface type (socketcan; udp_multicast: --iface is the "
+                         "multicast group)")
+    ap.add_argument("--port", type=int, default=None,
+                    help="udp_multicast: the UDP port (python-can's default 43113)")
     ap.add_argument("--replay", help="a capture CSV (fja.Recorder.to_csv) to play")
     ap.add_argument("--png", help="write one snapshot (headless, Agg) and exit")
     ap.add_argument("--window-s", type=float, default=5.0)
@@ -425,40 +456,29 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 i = 0
         return 0
 
-    from .bus import Bus
+    from .errors import BusError
+    from .receiver import Receiver
     nodes = a.nodes or [1]
-    view = View(nodes, a.window_s, headless=headless)
-    with Bus(a.iface, interface=a.interface) as bus:
-        joints = [bus.joint(n) for n in nodes]
-        for j in joints:
-            j.on_state(view.add_state)
-            j.on_fault(view.add_fault)
+    kw = {} if a.port is None else {"port": a.port}
+    rx = Receiver(nodes, a.iface, a.interface, window_s=a.window_s, bus_kwargs=kw)
+    try:
+        rx.start()
+    except (BusError, ValueError) as e:
+        print(f"fja.view: {e}", file=sys.stderr)
+        return 1
+    try:
+        # the receiver listens (and keeps what comes) while the figure is made
+        view = View(nodes, a.window_s, headless=headless, source=rx)
+        print(f"listening on {a.interface} {a.iface}", file=sys.stderr, flush=True)
         if a.bench:
-            # live: frames drawn back to back while the joints stream (the receive
-            # thread's decoding shares the process, so it is in the figures)
-            time.sleep(1.0)
-            view.update(time.monotonic())
-            got0 = {n: view.tracks[n].taken for n in nodes}
-            # (--duration-s bounds it: N frames or that long, whichever ends first)
-            w0, c0 = time.perf_counter(), time.process_time()
-            frames = 0
-            while frames < a.bench and (a.duration_s is None or frames == 0
-                                        or time.perf_counter() - w0 < a.duration_s):
-                view.update(time.monotonic())
-                frames += 1
-            dt, cpu = time.perf_counter() - w0, time.process_time() - c0
-            rate = sum(view.tracks[n].taken - got0[n] for n in nodes) / dt
-            print(f"{frames} frames in {dt:.3f} s: {frames / dt:.1f} frames per second "
-                  f"({frames / cpu:.1f} per CPU second, receiving included; {len(nodes)} "
-                  f"joints, {rate:.0f} states per second received; {view.full_draws} full "
-                  f"redraws)")
-            return 0 if rate > 0 else 1
+            return _bench_live(view, rx, nodes, a.bench, a.duration_s)
         if a.png:
             time.sleep(2.0 if a.duration_s is None else a.duration_s)
             view.update(time.monotonic())
             view.save_png(a.png)
             got = {n: len(view.tracks[n].column("t")) for n in nodes}
             print(f"{a.png}: states in the window per joint {got}")
+            print(_receiver_line(rx.stats(), None))
             return 0 if all(got.values()) else 1
         view.plt.show(block=False)
         end = None if a.duration_s is None else time.monotonic() + a.duration_s
@@ -470,7 +490,51 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 print(f"{(view.frames - f0) / (time.monotonic() - w0):.1f} frames per second",
                       file=sys.stderr)
                 w0, f0 = time.monotonic(), view.frames
-    return 0
+        return 0
+    finally:
+        rx.stop()
+
+
+def _receiver_line(st: dict, dt: Optional[float]) -> str:
+    """The receiver's counters as one line (rates over dt seconds when given)."""
+    per = st["nodes"]
+    state = sum(p["state"] for p in per.values())
+    lost = sum(p["state_lost"] + p["status_lost"] for p in per.values())
+    rate = f" ({st['decoded'] / dt:.0f} per second)" if dt else ""
+    drops = "unknown" if st["socket_drops"] < 0 else str(st["socket_drops"])
+    return (f"receiver: {st['decoded']} frames decoded{rate}, {state} STATE; lost {lost} "
+            f"(counter gaps), socket drops {drops}; its CPU {st['cpu_s']:.2f} s")
+
+
+def _bench_live(view: "View", rx, nodes: Sequence[int], frames_max: int,
+                duration_s: Optional[float]) -> int:
+    """Frames drawn back to back while the joints stream (--bench N, live): from the
+    first state (waited for up to 30 s) plus 1 s, N frames or duration_s, whichever
+    ends first; the rate, and the receiver's counters."""
+    end = time.monotonic() + 30.0
+    while rx.stats()["decoded"] == 0 and time.monotonic() < end:
+        time.sleep(0.05)
+    time.sleep(1.0)
+    view.update(time.monotonic())  # the first, full draw
+    s0 = rx.stats()
+    w0, c0 = time.perf_counter(), time.process_time()
+    frames = 0
+    while frames < frames_max and (duration_s is None or frames == 0
+                                   or time.perf_counter() - w0 < duration_s):
+        view.update(time.monotonic())
+        frames += 1
+    dt, cpu = time.perf_counter() - w0, time.process_time() - c0
+    s1 = rx.stats()
+    rate = sum(s1["nodes"][n]["rows"] - s0["nodes"][n]["rows"] for n in nodes) / dt
+    print(f"{frames} frames in {dt:.3f} s: {frames / dt:.1f} frames per second "
+          f"({frames / max(cpu, 1e-9):.1f} per CPU second of the drawing process; "
+          f"{len(nodes)} joints, {rate:.0f} states per second received; {view.full_draws} "
+          f"full redraws)")
+    s1 = dict(s1, decoded=s1["decoded"] - s0["decoded"], cpu_s=s1["cpu_s"] - s0["cpu_s"])
+    s1["nodes"] = {n: {k: v - s0["nodes"][n][k] for k, v in p.items()}
+                   for n, p in s1["nodes"].items()}
+    print(_receiver_line(s1, dt))
+    return 0 if rate > 0 else 1
 
 
 if __name__ == "__main__":

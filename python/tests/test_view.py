@@ -74,25 +74,123 @@ def test_view_bench_prints_its_frame_rate(capture):
     assert float(m.group(1)) > 0.0 and float(m.group(2)) >= float(m.group(1))
 
 
-def test_view_bench_live_receives_while_it_draws(capsys):
-    """--bench live: three fake joints streaming STATE every tick; frames drawn back to
-    back, the rate and the states received printed."""
-    pytest.importorskip("matplotlib")
-    from fja import view as V
-    channel = f"fja-view-live-{os.getpid()}-{time.monotonic_ns()}"
-    fakes = [FakeJoint(channel, node=n, state_div=1) for n in (1, 2, 3)]
+GROUP = "239.74.163.2"  # python-can's IPv4 multicast group
+
+
+@pytest.fixture
+def udp_port():
+    """A UDP port for python-can's udp_multicast (a real socket between processes);
+    skip where the host cannot loop multicast back to itself."""
+    import random
+    import can
+    port = random.randrange(20000, 60000)
     try:
-        rc = V.main(["--iface", channel, "--interface", "virtual", "1", "2", "3",
-                     "--bench", "5"])
+        b = can.Bus(channel=GROUP, interface="udp_multicast", port=port)
+    except Exception as e:  # noqa: BLE001 - no msgpack, no multicast route, ...
+        pytest.skip(f"udp_multicast unavailable: {e}")
+    try:
+        b.send(can.Message(arbitration_id=0x7FF, is_extended_id=False, data=b""))
+        if b.recv(1.0) is None:
+            pytest.skip("udp_multicast: the host does not loop multicast back")
+    except can.CanError as e:
+        pytest.skip(f"udp_multicast: {e}")
     finally:
-        for f in fakes:
-            f.close()
-    out = capsys.readouterr().out
-    assert rc == 0, out
-    m = re.search(r"5 frames in [\d.]+ s: ([\d.]+) frames per second \(([\d.]+) per CPU "
-                  r"second, receiving included; 3 joints, (\d+) states per second", out)
+        b.shutdown()
+    return port
+
+
+def streamer(port, duration_s, *nodes):
+    """python3 -m fja.fake in a process of its own: the joints stream STATE every tick."""
+    env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
+    return subprocess.Popen([sys.executable, "-m", "fja.fake", "--iface", GROUP, "--port",
+                             str(port), "--duration-s", str(duration_s),
+                             *[str(n) for n in nodes]],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+
+def sent_counts(out):
+    """{node: (STATE, STATUS)} from the streamer's output."""
+    return {int(n): (int(a), int(b))
+            for n, a, b in re.findall(r"node (\d+): sent STATE (\d+) STATUS (\d+)", out)}
+
+
+def test_live_pipeline_decodes_every_frame_of_three_joints_at_1khz(udp_port):
+    """The receiving process and the drawing, live: three joints streaming STATE every
+    tick from another process for 3 s over a real socket; the view draws meanwhile.
+    Every frame each joint sent is decoded (STATE and STATUS, node by node), the
+    counters show none lost, the socket dropped none, and every row reached the view."""
+    pytest.importorskip("matplotlib")
+    from fja.receiver import Receiver
+    from fja.view import View
+    with Receiver([1, 2, 3], GROUP, "udp_multicast", bus_kwargs={"port": udp_port}) as rx:
+        view = View([1, 2, 3], 5.0, headless=True, source=rx)
+        p = streamer(udp_port, 3.0, 1, 2, 3)
+        while p.poll() is None:
+            view.update(time.monotonic())
+        out, err = p.communicate()
+        assert p.returncode == 0, err
+        sent = sent_counts(out)
+        assert sorted(sent) == [1, 2, 3], out
+        # the last frames in flight: wait until the counts stand still
+        last, end = None, time.monotonic() + 5.0
+        while time.monotonic() < end:
+            time.sleep(0.2)
+            now = rx.stats()["decoded"]
+            if now == last:
+                break
+            last = now
+        view.update(time.monotonic())
+        st = rx.stats()
+    assert view.frames > 0
+    for n in (1, 2, 3):
+        got = st["nodes"][n]
+        assert (got["state"], got["status"]) == sent[n], (n, got, sent[n])
+        assert got["state_lost"] == 0 and got["status_lost"] == 0, (n, got)
+        assert view.tracks[n].taken == sum(sent[n]), n
+    assert st["socket_drops"] == 0
+    assert st["decoded"] == sum(sum(v) for v in sent.values())
+    assert rx.overrun == 0
+
+
+def test_view_bench_live_prints_the_rate_and_the_receivers_counts(udp_port):
+    """--bench live: the view draws while a streamer sends; the rate, the states
+    received and the receiver's counters printed."""
+    pytest.importorskip("matplotlib")
+    env = dict(os.environ, PYTHONPATH=PYTHON_DIR, MPLBACKEND="Agg")
+    v = subprocess.Popen([sys.executable, "-m", "fja.view", "--iface", GROUP, "--interface",
+                          "udp_multicast", "--port", str(udp_port), "1", "2", "3", "--bench",
+                          "100000", "--duration-s", "2"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        line = v.stderr.readline()
+        assert line.startswith("listening on udp_multicast"), line
+        p = streamer(udp_port, 4.0, 1, 2, 3)
+        out, err = v.communicate(timeout=60)
+        p.communicate(timeout=60)
+    finally:
+        v.kill()
+    assert v.returncode == 0, out + err
+    m = re.search(r"(\d+) frames in [\d.]+ s: ([\d.]+) frames per second \(([\d.]+) per CPU "
+                  r"second of the drawing process; 3 joints, (\d+) states per second", out)
     assert m, out
-    assert float(m.group(1)) > 0.0 and int(m.group(3)) > 0
+    assert int(m.group(1)) > 0 and float(m.group(2)) > 0.0 and int(m.group(4)) > 0
+    m = re.search(r"receiver: (\d+) frames decoded \((\d+) per second\), (\d+) STATE; lost "
+                  r"(\d+) \(counter gaps\), socket drops (\d+)", out)
+    assert m, out
+    assert int(m.group(1)) > 0 and int(m.group(3)) > 0
+
+
+def test_receiver_refuses_the_in_process_virtual_bus():
+    from fja.receiver import Receiver
+    with pytest.raises(ValueError, match="virtual"):
+        Receiver([1], "x", "virtual")
+
+
+def test_receiver_says_why_it_cannot_open_the_bus():
+    from fja.errors import BusError
+    from fja.receiver import Receiver
+    with pytest.raises(BusError, match="cannot open socketcan interface 'nosuchcan9'"):
+        Receiver([1], "nosuchcan9", "socketcan").start()
 
 
 def test_track_keeps_exactly_the_window_across_compactions():
