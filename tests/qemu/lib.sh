@@ -89,6 +89,31 @@ stop_node_drive() {
     wait $vp
     wait $np
 }
+# three_joints_start STATE_DIV [LOG]: fja_node on can0 with joints 1, 2, 3
+# and STATE every STATE_DIV ticks (its output in LOG, default node.log; pid
+# $np), three virtual drives in real time on can1 with a wearer moving each
+# joint (vd_N.log; pids $vp1 $vp2 $vp3); returns once the node has seen each
+# drive's START.  three_joints_stop ends the four.
+three_joints_start() {
+    log=${2:-node.log}
+    $NODE --iface can0 --joint 1 --joint 2 --joint 3 --state-div "$1" >"$log" 2>&1 &
+    np=$!
+    # The drives' START goes out once: the node must be listening first.
+    wait_for "$log" "joint(s):" 10 || fail "the node did not start"
+    for n in 1 2 3; do
+        $VDRIVE --iface can1 --node $n --tick-us $TICK_US --watchdog-ticks 3 \
+            --human position:0.3:0.$((n + 2)) >vd_$n.log 2>&1 &
+        eval vp$n=$!
+    done
+    for n in 1 2 3; do
+        wait_for "$log" "joint $n: drive started" 10 ||
+            fail "joint $n: the node never saw its drive's START"
+    done
+}
+three_joints_stop() {
+    kill $vp1 $vp2 $vp3 $np
+    wait $vp1 $vp2 $vp3 $np
+}
 # --- CiA 402 (FJA_QEMU_BUSES=2: the drive bus can2 - can3 beside can0 - can1) ---
 # cia402_rig [VDRIVE OPTIONS...]: every interface up; drive5.cfg from
 # docs/cia402.eds (eds2cfg.py); candump of can3 into dump.log ($cdp); the

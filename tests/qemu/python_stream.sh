@@ -14,20 +14,9 @@ rm -f stopped
 $PY "$SRC/tests/qemu/python_host.py" can0 stream 1,2,3 120 stopped >stream.txt 2>&1 &
 pyp=$!
 wait_for stream.txt "listening" 60 || fail "python_host.py did not start"
-$NODE --iface can0 --joint 1 --joint 2 --joint 3 --state-div 1 >node.log 2>&1 &
-np=$!
-wait_for node.log "joint(s):" 10 || fail "the node did not start"
-for n in 1 2 3; do
-    $VDRIVE --iface can1 --node $n --tick-us $TICK_US --watchdog-ticks 3 \
-        --human position:0.3:0.$((n + 2)) >vd_$n.log 2>&1 &
-    eval vp$n=$!
-done
-for n in 1 2 3; do
-    wait_for node.log "joint $n: drive started" 10 || fail "joint $n: the node never saw its drive's START"
-done
+three_joints_start 1
 sleep 10
-kill $vp1 $vp2 $vp3 $np
-wait $vp1 $vp2 $vp3 $np
+three_joints_stop
 touch stopped
 wait $pyp
 rc=$?

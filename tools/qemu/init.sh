@@ -20,6 +20,10 @@ fi
 mount -t proc proc /host/proc
 mount -t sysfs sys /host/sys
 mount -t devtmpfs dev /host/dev
+# POSIX shared memory (shm_open: Python's multiprocessing.shared_memory), as on
+# any Debian system.
+mkdir -p /host/dev/shm
+mount -t tmpfs shm /host/dev/shm
 # The guest's /tmp is a fresh tmpfs (the host root is read-only), but the
 # project or its build tree may live under the host's /tmp (a clone there):
 # keep every directory of the host's /tmp visible, read-only, at its path.

@@ -12,7 +12,8 @@
 # virtual bus with two more controllers, can2 and can3 (a drive bus of its
 # own beside the command bus).  FJA_QEMU_APPEND adds to the kernel's command
 # line (preempt=full: a real-time task preempts the kernel work of a program
-# being started, as on a PREEMPT kernel).
+# being started, as on a PREEMPT kernel).  FJA_QEMU_SMP sets the guest's
+# CPUs (default 1).
 set -euo pipefail
 cache=${1:?}; job=${2:?}; script=${3:?}; shift 3
 die() { printf 'qemu: error: %s\n' "$*" >&2; exit 1; }
@@ -41,7 +42,7 @@ if [ "${FJA_QEMU_BUSES:-1}" = 2 ]; then
 fi
 set +e
 timeout --foreground "$timeout_s" qemu-system-x86_64 \
-    -machine pc -accel tcg -m 768 -smp 1 -nographic -no-reboot \
+    -machine pc -accel tcg -m 768 -smp "${FJA_QEMU_SMP:-1}" -nographic -no-reboot \
     ${icount:+-icount "$icount"} \
     -kernel "$cache/vmlinuz" -initrd "$cache/initramfs.img" \
     -append "console=ttyS0 quiet loglevel=3 panic=-1${FJA_QEMU_APPEND:+ $FJA_QEMU_APPEND}" \
