@@ -144,9 +144,10 @@ class Receiver:
         self.final: Optional[Dict[str, object]] = None  #: stats() as stop() left them
 
     # -- life cycle ------------------------------------------------------------------
-    def start(self, timeout_s: float = 30.0) -> "Receiver":
+    def start(self, timeout_s: float = 120.0) -> "Receiver":
         """Make the rings, start the process, wait until it listens (BusError if it
-        cannot open the bus, or does not say so within timeout_s)."""
+        cannot open the bus, or does not say so within timeout_s: long, because a slow
+        or emulated machine takes tens of seconds to import NumPy and python-can)."""
         from .errors import BusError
         size = _Layout.size(len(self.nodes), self.capacity)
         self._shm = shared_memory.SharedMemory(create=True, size=size)

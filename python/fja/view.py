@@ -502,8 +502,10 @@ def _receiver_line(st: dict, dt: Optional[float]) -> str:
     lost = sum(p["state_lost"] + p["status_lost"] for p in per.values())
     rate = f" ({st['decoded'] / dt:.0f} per second)" if dt else ""
     drops = "unknown" if st["socket_drops"] < 0 else str(st["socket_drops"])
+    per_frame = (f", {st['cpu_s'] / st['decoded'] * 1e6:.0f} us a frame"
+                 if st["decoded"] else "")
     return (f"receiver: {st['decoded']} frames decoded{rate}, {state} STATE; lost {lost} "
-            f"(counter gaps), socket drops {drops}; its CPU {st['cpu_s']:.2f} s")
+            f"(counter gaps), socket drops {drops}; its CPU {st['cpu_s']:.2f} s{per_frame}")
 
 
 def _bench_live(view: "View", rx, nodes: Sequence[int], frames_max: int,
