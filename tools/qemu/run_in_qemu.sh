@@ -13,7 +13,10 @@
 # own beside the command bus).  FJA_QEMU_APPEND adds to the kernel's command
 # line (preempt=full: a real-time task preempts the kernel work of a program
 # being started, as on a PREEMPT kernel).  FJA_QEMU_SMP sets the guest's
-# CPUs (default 1).
+# CPUs (default 1).  Under -icount QEMU runs every vCPU in one host thread,
+# so a second one adds no speed: qemu.python_view with two did not reach its
+# 9p mount in 99 s of host CPU, where with one the scenario is running its
+# programs after 28 s.
 set -euo pipefail
 cache=${1:?}; job=${2:?}; script=${3:?}; shift 3
 die() { printf 'qemu: error: %s\n' "$*" >&2; exit 1; }
