@@ -136,6 +136,7 @@ void fja_ctrl_reset(fja_ctrl_t *c)
     c->blend_t_s = 0.0f;
     c->blend_len_s = 0.0f; /* not blending */
     c->blend_smooth = false;
+    c->entry_pending = false;
     c->tau_des_prev_nm = 0.0f;
     fja_zl_reset(&c->pr_st, 0.0f);
     fja_zl_reset(&c->ph_st, 0.0f);
@@ -181,6 +182,34 @@ static float smootherstep(float w)
     return w * w * w * (w * (w * 6.0f - 15.0f) + 10.0f);
 }
 
+/*
+ * The entry into an active mode after DISABLED ticks, on the first active
+ * step, before its filters are stepped: the loop is put where it would be
+ * had it held the blend's starting torque all along.  While DISABLED the
+ * torque path of the reference followed the measured spring torque, the
+ * joint encoder's counts and all (mode_target_nm), and its nominal inverse
+ * would carry that history into the first commands; the same history sits
+ * in the declared lag's reference states and in the PD error of the last
+ * tick.  Only the torque path is touched: the joint-angle path, the DOB and
+ * the velocity estimate do not depend on the mode, so they already hold
+ * what the moving plant needs (the DOB took the zero command as applied).
+ * th_m_last_rad is the last tick's motor angle.  Runs once per entry, never
+ * in the steady tick.
+ */
+static void enter(fja_ctrl_t *c, float th_m_last_rad)
+{
+    const fja_design_t *d = &c->design;
+    const float ref_rad = c->blend_from_nm / c->cfg->design.stiffness_nm_rad;
+    fja_zl_reset(&c->pr_st, ref_rad);
+    c->ref_lag_w[0] = 0.0f;
+    c->ref_lag_w[1] = 0.0f;
+    if (c->structure != FJA_STRUCT_PD_ONLY) {
+        /* the last tick's error against that reference, so that the
+         * derivative sees the joint's motion and not the restart */
+        c->err_prev_rad = ref_rad + fja_zl_out(&d->plant, &c->ph_st) - th_m_last_rad;
+    }
+}
+
 int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
 {
     if (c == NULL) {
@@ -193,6 +222,10 @@ int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
         return FJA_ERR_STATE;
     }
     if (mode != c->mode) {
+        /* Only after a step: before the first one every filter starts in
+         * steady state at the first pose anyway. */
+        c->entry_pending = mode != FJA_MODE_DISABLED &&
+                           (c->entry_pending || (c->have_prev && c->mode == FJA_MODE_DISABLED));
         c->mode = mode;
         start_blend(c);
     }
@@ -276,6 +309,7 @@ int fja_ctrl_clear_fault(fja_ctrl_t *c)
         return FJA_ERR_NULL;
     }
     c->fault = 0u;
+    c->entry_pending = false;
     if (c->mode != FJA_MODE_DISABLED) {
         c->mode = FJA_MODE_DISABLED;
         start_blend(c);
@@ -405,6 +439,10 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
         }
     }
     if (c->blend_len_s < 0.0f) {
+        if (c->entry_pending && active) {
+            enter(c, th_m - step_m);
+        }
+        c->entry_pending = false;
         const float d_nm = target - c->blend_from_nm;
         c->blend_len_s = blend_length_s(c, d_nm);
         /* A linear ramp starts its motion within a tick: d / (k T) of
@@ -559,6 +597,12 @@ float fja_ctrl_tau_des_used_nm(const fja_ctrl_t *c)
 float fja_ctrl_dob_nm(const fja_ctrl_t *c)
 {
     return c->dob_nm;
+}
+
+void fja_ctrl_last_angles(const fja_ctrl_t *c, float *theta_m_rad, float *theta_h_rad)
+{
+    *theta_m_rad = c->theta_m_prev_rad;
+    *theta_h_rad = c->theta_h_prev_rad;
 }
 
 static bool zl_state_finite(const fja_zl_state_t *st)

@@ -21,7 +21,12 @@
  *      the torque limit (a 5 N m change: 104 ms, 30 N m: 254 ms with the
  *      reference actuator); a change small enough that a linear ramp's
  *      start already keeps within that share ramps linearly; cfg.blend_s =
- *      0: no blend;
+ *      0: no blend.  An entry into an active mode after DISABLED ticks
+ *      (enable, or resume after a fault) also puts the torque path of steps
+ *      3-4 where it would be had it held the blend's starting torque all
+ *      along, so the first commands are those of the running loop on the
+ *      same motion (the joint-angle path and the DOB do not depend on the
+ *      mode and are left as they are);
  *   2. desired motor angle  theta_des = theta_h + tau_des / k     (sec. 2.3)
  *   3. feedforward P_F = P_n,closed^-1 P_R                         (18)
  *      realised as  theta_ref = P_R theta_des   (the reference model) and
@@ -71,7 +76,10 @@
 extern "C" {
 #endif
 
-/** Operating modes.  Every change is bumpless (blended: step 1 of the header comment). */
+/**
+ * Operating modes.  Every change is bumpless (blended: step 1 of the header
+ * comment); an entry from DISABLED starts from the running loop's command.
+ */
 typedef enum {
     FJA_MODE_DISABLED = 0,    /**< zero current; observers keep tracking */
     FJA_MODE_ZERO_TORQUE = 1, /**< transparent: follow the human, tau_des = 0 */
@@ -173,6 +181,8 @@ typedef struct {
     float blend_t_s;          /* time since; >= blend_len_s: not blending */
     float blend_len_s;        /* this blend's length (< 0: sized by the next step) */
     bool blend_smooth;        /* this blend follows the smootherstep (else linear) */
+    bool entry_pending;       /* an entry into an active mode from DISABLED ticks: the next
+                               * step starts the loop from the plant (fja_ctrl.c, enter) */
     float tau_des_prev_nm;    /* desired torque used last tick */
     fja_zl_state_t pr_st;     /* P_R on tau_des / k (gives theta_ref and tau_ff) */
     fja_zl_state_t ph_st;     /* P_R on theta_h */
@@ -323,6 +333,13 @@ float fja_ctrl_tau_des_used_nm(const fja_ctrl_t *c);
 
 /** The DOB's disturbance estimate, N m, as the last step left it. */
 float fja_ctrl_dob_nm(const fja_ctrl_t *c);
+
+/**
+ * The angles, rad, of the last step with good readings, as it took them
+ * (theta_m_rad, theta_h_rad of its fja_ctrl_in_t); zero before the first.
+ * A second instance stepped on them sees what this one saw.
+ */
+void fja_ctrl_last_angles(const fja_ctrl_t *c, float *theta_m_rad, float *theta_h_rad);
 
 /**
  * Every value in the states of the four filters (P_R on the desired torque

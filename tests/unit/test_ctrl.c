@@ -10,6 +10,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include <cmocka.h>
 
@@ -668,6 +669,74 @@ static void test_mode_changes_are_bumpless(void **state)
     }
 }
 
+/* A joint swinging through the 14-bit joint encoder's counts, the motor
+ * about it through the motor encoder's, at tick i (both quantised). */
+static void swinging_angles(int i, float *th_m, float *th_h)
+{
+    const double t = (double)i * T_TICK;
+    const double joint_q = FJA_TWO_PI / 16384.0;
+    const double motor_q = FJA_TWO_PI / 409600.0;
+    const double h = 0.3 + 0.2 * sin(FJA_TWO_PI * 1.1 * t);
+    const double defl = 0.002 + 0.004 * sin(FJA_TWO_PI * 3.0 * t);
+    const double h_q = floor(h / joint_q) * joint_q;
+    *th_h = (float)h_q;
+    *th_m = (float)(h_q + floor(defl / motor_q) * motor_q);
+}
+
+/* An entry into an active mode after DISABLED ticks commands what the same
+ * controller would had it held the blend's starting torque all along (the
+ * twin: same angles, told the same applied command, in TORQUE mode from the
+ * start): while DISABLED the torque path followed the measured spring
+ * torque, counts and all, and without the entry's restart its nominal
+ * inverse put tens of N m into the first commands. */
+static void test_entry_after_disabled_ticks_commands_what_a_running_loop_does(void **state)
+{
+    fixture_t *f = *state;
+    const int disabled_ticks = 300;
+    const fja_structure_t structures[] = {FJA_STRUCT_FULL, FJA_STRUCT_NO_DOB, FJA_STRUCT_PD_ONLY};
+    const fja_mode_t modes[] = {FJA_MODE_ZERO_TORQUE, FJA_MODE_TORQUE};
+    for (size_t s = 0; s < 3u; ++s) {
+        for (size_t m = 0; m < 2u; ++m) {
+            fja_ctrl_t real;
+            fja_ctrl_t twin;
+            fja_ctrl_t probe; /* the starting torque: the spring's, on the last DISABLED tick */
+            assert_int_equal(fja_ctrl_init(&real, &f->cfg), FJA_OK);
+            assert_int_equal(fja_ctrl_init(&twin, &f->cfg), FJA_OK);
+            assert_int_equal(fja_ctrl_init(&probe, &f->cfg), FJA_OK);
+            float th_m;
+            float th_h;
+            for (int i = 0; i < disabled_ticks; ++i) {
+                swinging_angles(i, &th_m, &th_h);
+                (void)step(&probe, th_m, th_h);
+            }
+            const float tau0 = fja_ctrl_tau_des_used_nm(&probe);
+            assert_int_equal(fja_ctrl_set_structure(&real, structures[s]), FJA_OK);
+            assert_int_equal(fja_ctrl_set_structure(&twin, structures[s]), FJA_OK);
+            assert_int_equal(fja_ctrl_set_mode(&twin, FJA_MODE_TORQUE), FJA_OK);
+            set_torque(&real, 2.0f);
+            float worst = 0.0f;
+            for (int i = 0; i < disabled_ticks + 100; ++i) {
+                if (i == disabled_ticks) {
+                    assert_int_equal(fja_ctrl_set_mode(&real, modes[m]), FJA_OK);
+                }
+                swinging_angles(i, &th_m, &th_h);
+                const fja_ctrl_out_t a = step(&real, th_m, th_h);
+                assert_int_equal(
+                    fja_ctrl_set_torque(&twin, i < disabled_ticks ? tau0 : a.tau_des_nm), FJA_OK);
+                const fja_ctrl_out_t b = step(&twin, th_m, th_h);
+                fja_ctrl_note_applied(&twin, a.tau_m_nm);
+                if (i >= disabled_ticks) {
+                    worst = fmaxf(worst, fabsf(a.tau_m_nm - b.tau_m_nm));
+                }
+                assert_int_equal(a.fault | b.fault, 0u);
+            }
+            printf("entry: structure %u mode %u: largest |u - u_twin| %.2e N m\n",
+                   (unsigned)structures[s], (unsigned)modes[m], (double)worst);
+            assert_true(worst <= 1.0e-3f);
+        }
+    }
+}
+
 /* A first tick without good angles, and a fja_ctrl_note_applied before any
  * good tick, leave the controller as a fresh one: its first good tick starts
  * every filter at that pose (fja_zl_restart_before_step relies on nothing
@@ -748,6 +817,8 @@ int main(void)
         cmocka_unit_test_setup(test_excess_velocity_latches_a_fault, setup),
         cmocka_unit_test_setup(test_impedance_gains_are_bounded_for_passivity, setup),
         cmocka_unit_test_setup(test_mode_changes_are_bumpless, setup),
+        cmocka_unit_test_setup(test_entry_after_disabled_ticks_commands_what_a_running_loop_does,
+                               setup),
         cmocka_unit_test_setup(test_two_instances_do_not_share_state, setup),
         cmocka_unit_test_setup(test_ticks_before_the_first_good_angles_leave_no_trace, setup),
         cmocka_unit_test_setup(test_note_applied_keeps_the_dob_on_the_real_plant_input, setup),
