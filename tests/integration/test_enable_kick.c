@@ -4,21 +4,26 @@
  * the real application step, every mode and every structure, three human
  * sides (grounded, a swinging knee, the bare link of the calibration bench),
  * entered from DISABLED and on resume after a fault (CLEAR_FAULT, then
- * SET_MODE).  Each case measures the largest |current| of the first 50 ms
- * after the SET_MODE against the steady current, and asserts
- *     peak <= steady + 10 % of the current limit.
- * The steady current is the largest |current| of a 50 ms window of steady
- * running (250 .. 300 ms after the SET_MODE): on a link that moves, the
- * joint encoder's counts pass through the nominal inverse as a current that
- * alternates tick by tick, and its largest tick, not its mean, is what
- * steady running gives (the mean prints too).  The bare link is not run
- * under a torque set point (it has no steady state: it turns until the
- * velocity limit), nor in the NO_DOB structure (the feedforward alone does
- * not hold it: it runs away in steady state too).  Rows print as
- *   KICK <human> <structure> <mode> <entry> peak <A> steady <A> allowed <A>
- * The assertion holds the grounded joint's rows; the swinging sides' rows
- * are measured and printed, and some exceed it (docs/safety.md says which
- * and why).
+ * SET_MODE).  Each case asserts, on every tick of the first 50 ms after the
+ * SET_MODE,
+ *     |i| <= |i_twin| + 10 % of the current limit,
+ * where i_twin, the steady current of that tick, is what a twin controller
+ * commands: the same loop on the same angles and applied commands, never
+ * entered (twin_tick says how; docs/safety.md "The steady current").  Each
+ * case is run twice: the first run gives the desired torque the entry
+ * starts from, which the twin holds while the application is DISABLED.
+ * The largest |i| of a window of steady running (250 .. 300 ms after the
+ * SET_MODE) prints too, with its mean, and the grounded joint's first
+ * 50 ms stay within it plus 10 % of the limit (asserted): on a link that
+ * moves, the joint encoder's counts pass through the nominal inverse as a
+ * current that depends on the link's speed, so that window is no measure
+ * of a swinging side's first ticks, and some exceed it (docs/safety.md says
+ * which and why).  The bare link is not run under a torque set point (it
+ * has no steady state: it turns until the velocity limit), nor in the
+ * NO_DOB structure (the feedforward alone does not hold it: it runs away in
+ * steady state too).  Rows print as
+ *   KICK <human> <structure> <mode> <entry> peak <A> | worst tick <n>: <A>,
+ *   steady <A>, allowed <A>, twin peak <A> | window steady <A> ... | fault
  */
 #include <math.h>
 #include <setjmp.h>
@@ -121,54 +126,116 @@ static void set_case(const mode_case_t *mc, fja_structure_t s)
 }
 
 typedef struct {
-    float peak_a;
+    float peak_a;        /* largest |i| of the first 50 ms */
     float steady_a;      /* largest |i| of the steady window */
     float steady_mean_a; /* its mean */
     float limit_a;
+    float excess_a; /* largest |i| - |i_twin| of the first 50 ms */
+    float at_a;     /* |i| at that tick */
+    float twin_a;   /* |i_twin| at that tick: the steady current there */
+    uint32_t at_tick;
+    float twin_peak_a; /* largest |i_twin| of the first 50 ms */
+    float tau0_nm;     /* the desired torque the entry starts from */
     uint32_t fault;
+    uint32_t early_fault; /* latched within the first 50 ms */
 } kick_t;
 
-/* One case: settle, (run and fault, clear), enable, measure. */
-static kick_t run_case(human_t h, fja_structure_t s, const mode_case_t *mc, bool resume)
+/*
+ * The twin: a second controller with the same configuration and the
+ * case's structure, in TORQUE mode from power-up, stepped on every tick
+ * after the application's with the angles the application's controller
+ * took and told the command that controller applied (zero while DISABLED),
+ * so its DOB, joint-angle path and velocity estimate are the application's.
+ * Its desired torque is the application's whenever that controller is
+ * active, and the entry's starting torque tau0 whenever it is DISABLED: it
+ * is the same loop on the same motion, never entered.
+ */
+static fja_ctrl_t twin;
+
+static void twin_tick(const fja_ctrl_t *real, float tau0_nm, fja_ctrl_out_t *out)
+{
+    const fja_app_telemetry_t *tel = fja_app_telemetry(&loop->app);
+    assert_true(tel->sensors_ok); /* the last good angles below are this tick's */
+    const float tau_nm = tel->ctrl.mode == FJA_MODE_DISABLED ? tau0_nm : tel->ctrl.tau_des_nm;
+    assert_int_equal(fja_ctrl_set_torque(&twin, tau_nm), FJA_OK);
+    fja_ctrl_in_t in = {.sensors_ok = true};
+    fja_ctrl_last_angles(real, &in.theta_m_rad, &in.theta_h_rad);
+    fja_ctrl_step(&twin, &in, out);
+    fja_ctrl_note_applied(&twin, fja_ctrl_applied_nm(real));
+}
+
+/* One case: settle, (run and fault, clear), enable, measure.  tau0_nm is
+ * the entry's starting torque (from a first run of the same case; NAN:
+ * that first run, no twin). */
+static kick_t run_case(human_t h, fja_structure_t s, const mode_case_t *mc, bool resume,
+                       float tau0_nm)
 {
     sim_params_t prm;
     sim_params_default(&prm);
     const sim_human_t hum = human_of(h, &prm);
     assert_int_equal(sim_loop_init(loop, &prm, &hum), FJA_OK);
+    const bool with_twin = !isnan(tau0_nm);
+    if (with_twin) {
+        assert_int_equal(fja_ctrl_init(&twin, &loop->app_cfg.ctrl), FJA_OK);
+        assert_int_equal(fja_ctrl_set_structure(&twin, s), FJA_OK);
+        assert_int_equal(fja_ctrl_set_mode(&twin, FJA_MODE_TORQUE), FJA_OK);
+    }
+    const fja_ctrl_t *real = fja_app_ctrl(&loop->app);
+    fja_ctrl_out_t tw = {0};
     set_case(mc, s);
     sim_sample_t smp;
+#define TICK()                             \
+    do {                                   \
+        sim_loop_tick(loop, &smp);         \
+        if (with_twin) {                   \
+            twin_tick(real, tau0_nm, &tw); \
+        }                                  \
+    } while (0)
     if (resume) {
         /* Run in the case's own mode, then a bus-off for one tick latches
          * BUS_OFF; the port recovers, CLEAR_FAULT. */
         cmd(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = mc->mode});
         for (uint32_t n = 0; n < SETTLE_TICKS; ++n) {
-            sim_loop_tick(loop, &smp);
+            TICK();
         }
         const fja_hal_can_status_t off = {.state = FJA_HAL_CAN_BUS_OFF, .tx_errors = 256u};
         const fja_hal_can_status_t ok = {.state = FJA_HAL_CAN_ERROR_ACTIVE};
         fja_hal_sim_set_can_status(&loop->backend, &off);
-        sim_loop_tick(loop, &smp);
+        TICK();
         fja_hal_sim_set_can_status(&loop->backend, &ok);
         assert_true(fja_app_telemetry(&loop->app)->fault_causes != 0u);
         for (uint32_t n = 0; n < SETTLE_TICKS; ++n) {
-            sim_loop_tick(loop, &smp);
+            TICK();
         }
         cmd(&(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
-        sim_loop_tick(loop, &smp);
+        TICK();
     } else {
         for (uint32_t n = 0; n < SETTLE_TICKS; ++n) {
-            sim_loop_tick(loop, &smp);
+            TICK();
         }
     }
     set_case(mc, s); /* the impedance set point about the joint's angle now */
+    kick_t k = {.limit_a = loop->app_cfg.ctrl.current_max_a,
+                .excess_a = -1.0e9f,
+                .tau0_nm = fja_ctrl_tau_des_used_nm(real)};
+    if (with_twin) {
+        assert_true(k.tau0_nm == tau0_nm); /* the run repeats the first one */
+    }
     cmd(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = mc->mode});
-    kick_t k = {.limit_a = loop->app_cfg.ctrl.current_max_a};
     double steady_sum = 0.0;
     for (uint32_t n = 0; n < STEADY_TO; ++n) {
-        sim_loop_tick(loop, &smp);
+        TICK();
         const float i = fabsf((float)smp.current_cmd_a);
-        if (n < KICK_TICKS && i > k.peak_a) {
-            k.peak_a = i;
+        if (n < KICK_TICKS) {
+            k.peak_a = fmaxf(k.peak_a, i);
+            k.early_fault |= smp.fault;
+            k.twin_peak_a = fmaxf(k.twin_peak_a, fabsf(tw.current_a));
+            if (with_twin && i - fabsf(tw.current_a) > k.excess_a) {
+                k.excess_a = i - fabsf(tw.current_a);
+                k.at_a = i;
+                k.twin_a = fabsf(tw.current_a);
+                k.at_tick = n;
+            }
         }
         if (n >= STEADY_FROM) {
             steady_sum += (double)i;
@@ -178,6 +245,7 @@ static kick_t run_case(human_t h, fja_structure_t s, const mode_case_t *mc, bool
         }
         k.fault |= smp.fault;
     }
+#undef TICK
     k.steady_mean_a = (float)(steady_sum / (double)(STEADY_TO - STEADY_FROM));
     return k;
 }
@@ -185,8 +253,12 @@ static kick_t run_case(human_t h, fja_structure_t s, const mode_case_t *mc, bool
 static void test_enable_and_resume_are_bumpless(void **state)
 {
     (void)state;
-    unsigned bad = 0u;
-    float worst_excess = -1.0e9f;
+    unsigned cases = 0u;
+    unsigned bad = 0u;         /* over the bound against the twin */
+    unsigned bad_window = 0u;  /* grounded, over the bound against the window */
+    unsigned over_window = 0u; /* swinging, over the bound against the window */
+    float worst = -1.0e9f;
+    float worst_window = -1.0e9f;
     for (int h = 0; h < HUMAN_COUNT_; ++h) {
         for (int s = 0; s < FJA_STRUCT_COUNT_; ++s) {
             for (size_t m = 0; m < sizeof modes / sizeof modes[0]; ++m) {
@@ -195,31 +267,49 @@ static void test_enable_and_resume_are_bumpless(void **state)
                     continue; /* no steady state (the header comment) */
                 }
                 for (int r = 0; r < 2; ++r) {
-                    const kick_t k = run_case((human_t)h, (fja_structure_t)s, &modes[m], r != 0);
-                    const float allowed = k.steady_a + 0.1f * k.limit_a;
-                    const bool ok = k.peak_a <= allowed && k.fault == 0u;
-                    printf("KICK %-9s %-7s %-11s %-7s peak %6.3f A steady %6.3f A (mean %6.3f) "
-                           "allowed %6.3f A fault 0x%x%s\n",
+                    const kick_t first =
+                        run_case((human_t)h, (fja_structure_t)s, &modes[m], r != 0, NAN);
+                    const kick_t k =
+                        run_case((human_t)h, (fja_structure_t)s, &modes[m], r != 0, first.tau0_nm);
+                    cases++;
+                    const float margin = 0.1f * k.limit_a;
+                    const bool ok = k.excess_a <= margin && k.fault == 0u;
+                    const float allowed = k.steady_a + margin;
+                    const bool window_ok = k.peak_a <= allowed;
+                    printf("KICK %-9s %-7s %-11s %-7s peak %6.3f A | worst tick %2u: %6.3f A, "
+                           "steady %6.3f A, allowed %6.3f A, twin peak %6.3f A | window steady "
+                           "%6.3f A (mean %6.3f) allowed %6.3f A | fault 0x%x%s%s\n",
                            human_name((human_t)h), structure_name((fja_structure_t)s),
                            modes[m].name, r != 0 ? "resume" : "enable", (double)k.peak_a,
-                           (double)k.steady_a, (double)k.steady_mean_a, (double)allowed,
-                           (unsigned)k.fault,
-                           ok                    ? ""
-                           : h == HUMAN_GROUNDED ? "  <-- FAIL"
-                                                 : "  <-- over (swinging side: not judged)");
-                    if (!ok && h == HUMAN_GROUNDED) {
-                        bad++;
+                           (unsigned)k.at_tick, (double)k.at_a, (double)k.twin_a,
+                           (double)(k.twin_a + margin), (double)k.twin_peak_a, (double)k.steady_a,
+                           (double)k.steady_mean_a, (double)allowed, (unsigned)k.fault,
+                           ok ? "" : "  <-- FAIL",
+                           window_ok             ? ""
+                           : h == HUMAN_GROUNDED ? "  <-- FAIL (window)"
+                                                 : "  <-- over the window");
+                    bad += ok ? 0u : 1u;
+                    worst = fmaxf(worst, k.excess_a);
+                    if (!window_ok) {
+                        if (h == HUMAN_GROUNDED) {
+                            bad_window++;
+                        } else {
+                            over_window++;
+                        }
                     }
-                    if (k.peak_a - allowed > worst_excess) {
-                        worst_excess = k.peak_a - allowed;
-                    }
+                    worst_window = fmaxf(worst_window, k.peak_a - allowed);
                 }
             }
         }
     }
-    printf("KICK grounded cases failing: %u; worst peak - allowed: %.3f A\n", bad,
-           (double)worst_excess);
+    printf("KICK %u cases; over steady + 10 %% of the limit at some tick: %u; worst |i| - "
+           "|i_twin|: %.3f A\n",
+           cases, bad, (double)worst);
+    printf("KICK against the steady window: grounded over: %u, swinging over: %u; worst peak - "
+           "allowed: %.3f A\n",
+           bad_window, over_window, (double)worst_window);
     assert_int_equal(bad, 0u);
+    assert_int_equal(bad_window, 0u);
 }
 
 int main(void)
