@@ -210,7 +210,7 @@ static void enter(fja_ctrl_t *c, float th_m_last_rad)
     }
 }
 
-int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
+static int set_mode(fja_ctrl_t *c, fja_mode_t mode, bool entry)
 {
     if (c == NULL) {
         return FJA_ERR_NULL;
@@ -224,12 +224,22 @@ int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
     if (mode != c->mode) {
         /* Only after a step: before the first one every filter starts in
          * steady state at the first pose anyway. */
-        c->entry_pending = mode != FJA_MODE_DISABLED &&
+        c->entry_pending = entry && mode != FJA_MODE_DISABLED &&
                            (c->entry_pending || (c->have_prev && c->mode == FJA_MODE_DISABLED));
         c->mode = mode;
         start_blend(c);
     }
     return FJA_OK;
+}
+
+int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
+{
+    return set_mode(c, mode, true);
+}
+
+int fja_ctrl_set_mode_keep_history(fja_ctrl_t *c, fja_mode_t mode)
+{
+    return set_mode(c, mode, false);
 }
 
 int fja_ctrl_set_structure(fja_ctrl_t *c, fja_structure_t s)
