@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "fja_compiler.h"
 #include "fja_math.h"
 
 /*
@@ -194,12 +195,13 @@ static float smootherstep(float w)
  * the velocity estimate do not depend on the mode, so they already hold
  * what the moving plant needs (the DOB took the zero command as applied).
  * th_m_last_rad is the last tick's motor angle.  Runs once per entry, never
- * in the steady tick.
+ * in the steady tick: kept out of it, so the tick's code stays as it was.
  */
-static void enter(fja_ctrl_t *c, float th_m_last_rad)
+FJA_NOINLINE static void enter(fja_ctrl_t *c, float th_m_last_rad)
 {
     const fja_design_t *d = &c->design;
-    const float ref_rad = c->blend_from_nm / c->cfg->design.stiffness_nm_rad;
+    /* the path's last input, tau_des / k of the last tick: the blend's start */
+    const float ref_rad = c->pr_st.x_prev;
     fja_zl_reset(&c->pr_st, ref_rad);
     c->ref_lag_w[0] = 0.0f;
     c->ref_lag_w[1] = 0.0f;
@@ -210,7 +212,7 @@ static void enter(fja_ctrl_t *c, float th_m_last_rad)
     }
 }
 
-static int set_mode(fja_ctrl_t *c, fja_mode_t mode, bool entry)
+FJA_NOINLINE static int set_mode(fja_ctrl_t *c, fja_mode_t mode, bool entry)
 {
     if (c == NULL) {
         return FJA_ERR_NULL;
@@ -319,7 +321,6 @@ int fja_ctrl_clear_fault(fja_ctrl_t *c)
         return FJA_ERR_NULL;
     }
     c->fault = 0u;
-    c->entry_pending = false;
     if (c->mode != FJA_MODE_DISABLED) {
         c->mode = FJA_MODE_DISABLED;
         start_blend(c);
