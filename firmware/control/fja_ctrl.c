@@ -212,6 +212,8 @@ FJA_NOINLINE static void enter(fja_ctrl_t *c, float th_m_last_rad)
     }
 }
 
+/* entry false: fja_ctrl_set_mode_keep_history.  Out of line: the tick's
+ * command path and the calibration's start share one copy (board flash). */
 FJA_NOINLINE static int set_mode(fja_ctrl_t *c, fja_mode_t mode, bool entry)
 {
     if (c == NULL) {
