@@ -137,7 +137,6 @@ void fja_ctrl_reset(fja_ctrl_t *c)
     c->blend_t_s = 0.0f;
     c->blend_len_s = 0.0f; /* not blending */
     c->blend_smooth = false;
-    c->entry_pending = false;
     c->tau_des_prev_nm = 0.0f;
     fja_zl_reset(&c->pr_st, 0.0f);
     fja_zl_reset(&c->ph_st, 0.0f);
@@ -184,37 +183,34 @@ static float smootherstep(float w)
 }
 
 /*
- * The entry into an active mode after DISABLED ticks, on the first active
- * step, before its filters are stepped: the loop is put where it would be
- * had it held the blend's starting torque all along.  While DISABLED the
- * torque path of the reference followed the measured spring torque, the
- * joint encoder's counts and all (mode_target_nm), and its nominal inverse
- * would carry that history into the first commands; the same history sits
- * in the declared lag's reference states and in the PD error of the last
- * tick.  Only the torque path is touched: the joint-angle path, the DOB and
- * the velocity estimate do not depend on the mode, so they already hold
- * what the moving plant needs (the DOB took the zero command as applied).
- * th_m_last_rad is the last tick's motor angle.  Runs once per entry, never
- * in the steady tick: kept out of it, so the tick's code stays as it was.
+ * The entry into an active mode after DISABLED steps, from fja_ctrl_set_mode
+ * between two steps: the loop is put where it would be had it held the
+ * blend's starting torque all along.  While DISABLED the torque path of the
+ * reference followed the measured spring torque, the joint encoder's counts
+ * and all (mode_target_nm), and its nominal inverse would carry that
+ * history into the first commands; the same history sits in the declared
+ * lag's reference states and in the PD error of the last step.  Only the
+ * torque path is touched: the joint-angle path, the DOB and the velocity
+ * estimate do not depend on the mode, so they already hold what the moving
+ * plant needs (the DOB took the zero command as applied).  Out of line: it
+ * runs once per entry, never in the tick's control step.
  */
-FJA_NOINLINE static void enter(fja_ctrl_t *c, float th_m_last_rad)
+FJA_NOINLINE static void enter(fja_ctrl_t *c)
 {
     const fja_design_t *d = &c->design;
-    /* the path's last input, tau_des / k of the last tick: the blend's start */
+    /* the path's last input, tau_des / k of the last step: the blend's start */
     const float ref_rad = c->pr_st.x_prev;
     fja_zl_reset(&c->pr_st, ref_rad);
     c->ref_lag_w[0] = 0.0f;
     c->ref_lag_w[1] = 0.0f;
     if (c->structure != FJA_STRUCT_PD_ONLY) {
-        /* the last tick's error against that reference, so that the
+        /* the last step's error against that reference, so that the
          * derivative sees the joint's motion and not the restart */
-        c->err_prev_rad = ref_rad + fja_zl_out(&d->plant, &c->ph_st) - th_m_last_rad;
+        c->err_prev_rad = ref_rad + fja_zl_out(&d->plant, &c->ph_st) - c->theta_m_prev_rad;
     }
 }
 
-/* entry false: fja_ctrl_set_mode_keep_history.  Out of line: the tick's
- * command path and the calibration's start share one copy (board flash). */
-FJA_NOINLINE static int set_mode(fja_ctrl_t *c, fja_mode_t mode, bool entry)
+int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
 {
     if (c == NULL) {
         return FJA_ERR_NULL;
@@ -228,22 +224,31 @@ FJA_NOINLINE static int set_mode(fja_ctrl_t *c, fja_mode_t mode, bool entry)
     if (mode != c->mode) {
         /* Only after a step: before the first one every filter starts in
          * steady state at the first pose anyway. */
-        c->entry_pending = entry && mode != FJA_MODE_DISABLED &&
-                           (c->entry_pending || (c->have_prev && c->mode == FJA_MODE_DISABLED));
+        if (c->mode == FJA_MODE_DISABLED && c->have_prev) {
+            enter(c);
+        }
         c->mode = mode;
         start_blend(c);
     }
     return FJA_OK;
 }
 
-int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
-{
-    return set_mode(c, mode, true);
-}
-
 int fja_ctrl_set_mode_keep_history(fja_ctrl_t *c, fja_mode_t mode)
 {
-    return set_mode(c, mode, false);
+    if (c == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if ((unsigned)mode >= (unsigned)FJA_MODE_COUNT_) {
+        return FJA_ERR_RANGE;
+    }
+    if (c->fault != 0u && mode != FJA_MODE_DISABLED) {
+        return FJA_ERR_STATE;
+    }
+    if (mode != c->mode) {
+        c->mode = mode;
+        start_blend(c);
+    }
+    return FJA_OK;
 }
 
 int fja_ctrl_set_structure(fja_ctrl_t *c, fja_structure_t s)
@@ -452,10 +457,6 @@ void fja_ctrl_step(fja_ctrl_t *c, const fja_ctrl_in_t *in, fja_ctrl_out_t *out)
         }
     }
     if (c->blend_len_s < 0.0f) {
-        if (c->entry_pending && active) {
-            enter(c, th_m - step_m);
-        }
-        c->entry_pending = false;
         const float d_nm = target - c->blend_from_nm;
         c->blend_len_s = blend_length_s(c, d_nm);
         /* A linear ramp starts its motion within a tick: d / (k T) of

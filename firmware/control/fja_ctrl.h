@@ -181,8 +181,6 @@ typedef struct {
     float blend_t_s;          /* time since; >= blend_len_s: not blending */
     float blend_len_s;        /* this blend's length (< 0: sized by the next step) */
     bool blend_smooth;        /* this blend follows the smootherstep (else linear) */
-    bool entry_pending;       /* an entry into an active mode from DISABLED ticks: the next
-                               * step starts the loop from the plant (fja_ctrl.c, enter) */
     float tau_des_prev_nm;    /* desired torque used last tick */
     fja_zl_state_t pr_st;     /* P_R on tau_des / k (gives theta_ref and tau_ff) */
     fja_zl_state_t ph_st;     /* P_R on theta_h */
@@ -233,7 +231,9 @@ int fja_ctrl_check_cfg(const fja_ctrl_cfg_t *cfg);
 void fja_ctrl_reset(fja_ctrl_t *c);
 
 /**
- * Change mode; bumpless.
+ * Change mode; bumpless.  From DISABLED, after a step, into an active mode:
+ * also the entry of step 1 of the header comment (about 30 instructions,
+ * once per entry; none in fja_ctrl_step).
  * @retval FJA_OK changed
  * @retval FJA_ERR_NULL c is NULL
  * @retval FJA_ERR_RANGE not a mode
