@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "fja_compiler.h"
 #include "fja_math.h"
 
 /*
@@ -193,7 +194,58 @@ static float smootherstep(float w)
     return w * w * w * (w * (w * 6.0f - 15.0f) + 10.0f);
 }
 
+/*
+ * The entry into an active mode after DISABLED steps, from fja_ctrl_set_mode
+ * between two steps: the loop is put where it would be had it held the
+ * blend's starting torque all along.  While DISABLED the torque path of the
+ * reference followed the measured spring torque, the joint encoder's counts
+ * and all (mode_target_nm), and its nominal inverse would carry that
+ * history into the first commands; the same history sits in the declared
+ * lag's reference states and in the PD error of the last step.  Only the
+ * torque path is touched: the joint-angle path, the DOB and the velocity
+ * estimate do not depend on the mode, so they already hold what the moving
+ * plant needs (the DOB took the zero command as applied).  Out of line: it
+ * runs once per entry, never in the tick's control step.
+ */
+FJA_NOINLINE static void enter(fja_ctrl_t *c)
+{
+    const fja_design_t *d = &c->design;
+    /* the path's last input, tau_des / k of the last step: the blend's start */
+    const float ref_rad = c->pr_st.x_prev;
+    fja_zl_reset(&c->pr_st, ref_rad);
+    c->ref_lag_w[0] = 0.0f;
+    c->ref_lag_w[1] = 0.0f;
+    if (c->structure != FJA_STRUCT_PD_ONLY) {
+        /* the last step's error against that reference, so that the
+         * derivative sees the joint's motion and not the restart */
+        c->err_prev_rad = ref_rad + fja_zl_out(&d->plant, &c->ph_st) - c->theta_m_prev_rad;
+    }
+}
+
 int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode)
+{
+    if (c == NULL) {
+        return FJA_ERR_NULL;
+    }
+    if ((unsigned)mode >= (unsigned)FJA_MODE_COUNT_) {
+        return FJA_ERR_RANGE;
+    }
+    if (c->fault != 0u && mode != FJA_MODE_DISABLED) {
+        return FJA_ERR_STATE;
+    }
+    if (mode != c->mode) {
+        /* Only after a step: before the first one every filter starts in
+         * steady state at the first pose anyway. */
+        if (c->mode == FJA_MODE_DISABLED && c->have_prev) {
+            enter(c);
+        }
+        c->mode = mode;
+        start_blend(c);
+    }
+    return FJA_OK;
+}
+
+int fja_ctrl_set_mode_keep_history(fja_ctrl_t *c, fja_mode_t mode)
 {
     if (c == NULL) {
         return FJA_ERR_NULL;
@@ -591,6 +643,12 @@ float fja_ctrl_tau_des_used_nm(const fja_ctrl_t *c)
 float fja_ctrl_dob_nm(const fja_ctrl_t *c)
 {
     return c->dob_nm;
+}
+
+void fja_ctrl_last_angles(const fja_ctrl_t *c, float *theta_m_rad, float *theta_h_rad)
+{
+    *theta_m_rad = c->theta_m_prev_rad;
+    *theta_h_rad = c->theta_h_prev_rad;
 }
 
 static bool zl_state_finite(const fja_zl_state_t *st)

@@ -21,7 +21,12 @@
  *      the torque limit (a 5 N m change: 104 ms, 30 N m: 254 ms with the
  *      reference actuator); a change small enough that a linear ramp's
  *      start already keeps within that share ramps linearly; cfg.blend_s =
- *      0: no blend;
+ *      0: no blend.  An entry into an active mode after DISABLED ticks
+ *      (enable, or resume after a fault) also puts the torque path of steps
+ *      3-4 where it would be had it held the blend's starting torque all
+ *      along, so the first commands are those of the running loop on the
+ *      same motion (the joint-angle path and the DOB do not depend on the
+ *      mode and are left as they are);
  *   2. desired motor angle  theta_des = theta_h + tau_des / k     (sec. 2.3)
  *   3. feedforward P_F = P_n,closed^-1 P_R                         (18)
  *      realised as  theta_ref = P_R theta_des   (the reference model) and
@@ -84,7 +89,10 @@
 extern "C" {
 #endif
 
-/** Operating modes.  Every change is bumpless (blended: step 1 of the header comment). */
+/**
+ * Operating modes.  Every change is bumpless (blended: step 1 of the header
+ * comment); an entry from DISABLED starts from the running loop's command.
+ */
 typedef enum {
     FJA_MODE_DISABLED = 0,    /**< zero current; observers keep tracking */
     FJA_MODE_ZERO_TORQUE = 1, /**< transparent: follow the human, tau_des = 0 */
@@ -254,13 +262,29 @@ int fja_ctrl_check_cfg(const fja_ctrl_cfg_t *cfg);
 void fja_ctrl_reset(fja_ctrl_t *c);
 
 /**
- * Change mode; bumpless.
+ * Change mode; bumpless.  From DISABLED, after a step, into an active mode:
+ * also the entry of step 1 of the header comment (about 30 instructions,
+ * once per entry; none in fja_ctrl_step).
  * @retval FJA_OK changed
  * @retval FJA_ERR_NULL c is NULL
  * @retval FJA_ERR_RANGE not a mode
  * @retval FJA_ERR_STATE a fault is latched (any mode but DISABLED)
  */
 int fja_ctrl_set_mode(fja_ctrl_t *c, fja_mode_t mode);
+
+/**
+ * fja_ctrl_set_mode without the entry's restart: an entry from DISABLED
+ * keeps the torque path's DISABLED history, which its nominal inverse then
+ * carries into the first commands (up to the current limit when the
+ * deflection moved by a count in the last ticks).  For the joint-encoder
+ * calibration (fja_app_cal.c) alone, on a bench link held still by its
+ * preconditions; docs/safety.md gives the figures.
+ * @retval FJA_OK changed
+ * @retval FJA_ERR_NULL c is NULL
+ * @retval FJA_ERR_RANGE not a mode
+ * @retval FJA_ERR_STATE a fault is latched (any mode but DISABLED)
+ */
+int fja_ctrl_set_mode_keep_history(fja_ctrl_t *c, fja_mode_t mode);
 
 /**
  * Select the control structure (comparison rows); bumpless like a mode change.
@@ -354,6 +378,13 @@ float fja_ctrl_tau_des_used_nm(const fja_ctrl_t *c);
 
 /** The DOB's disturbance estimate, N m, as the last step left it. */
 float fja_ctrl_dob_nm(const fja_ctrl_t *c);
+
+/**
+ * The angles, rad, of the last step with good readings, as it took them
+ * (theta_m_rad, theta_h_rad of its fja_ctrl_in_t); zero before the first.
+ * A second instance stepped on them sees what this one saw.
+ */
+void fja_ctrl_last_angles(const fja_ctrl_t *c, float *theta_m_rad, float *theta_h_rad);
 
 /**
  * Every value in the states of the four filters (P_R on the desired torque
