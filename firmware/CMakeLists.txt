@@ -34,6 +34,7 @@ endif()
 # through hal/include/fja_hal.h.
 add_library(fja_app STATIC
   app/fja_app.c
+  app/fja_app_cfg.c
   app/fja_app_cmd.c
   app/fja_app_sup.c
   app/fja_params.c
@@ -47,13 +48,17 @@ target_include_directories(fja_app PUBLIC app ${PROJECT_SOURCE_DIR}/hal/include)
 target_link_libraries(fja_app PUBLIC fja_control)
 fja_warnings(fja_app)
 
-# On the MCU, the code that runs at boot and on a parameter change, never in
-# the tick (the LQ design, the parameter store's records, the defaults and the
-# class designs), is built for size: flash is the scarcer resource there, and
-# with -std=c11 (no FP contraction) and no fast-math its float results are
-# the same at any -O level.
+# On the MCU, the code that never runs in an operating tick is built for
+# size: the LQ design, the parameter store's records, the defaults and the
+# class designs, the application's configuration and init (boot, a
+# parameter change), and the commissioning runs (calibration and
+# identification: their ticks are slower, and far below the period).  Flash
+# is the scarcer resource there, and with -std=c11 (no FP contraction) and no
+# fast-math the float results are the same at any -O level.
 if(CMAKE_CROSSCOMPILING)
   set_source_files_properties(control/fja_design.c control/fja_defaults.c app/fja_params.c
+                              app/fja_app_cfg.c app/fja_cal.c app/fja_app_cal.c
+                              control/fja_ident.c
                               PROPERTIES COMPILE_OPTIONS -Os)
 endif()
 

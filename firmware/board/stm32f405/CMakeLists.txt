@@ -74,6 +74,13 @@ function(fja_image name)
     VERBATIM)
 endfunction()
 
+# The flashed images' boot (clock, the parts' set-up, configuration load, the
+# save window's operations) and their thread loop never run in the tick:
+# built for size, as firmware/'s boot code.  The CAN interrupts' handlers in
+# the main files only hand the frame on (fja_board.c, built for speed).
+set_source_files_properties(fja_board_boot.c
+                            PROPERTIES COMPILE_OPTIONS -Os)
+
 fja_image(fja_stm32f405 SOURCES main_board.c fja_board_boot.c LIBS fja_hal_stm32)
 fja_image(fja_stm32f405_pil SOURCES main_pil.c fja_board_pil.c LIBS fja_hal_pil)
 fja_image(fja_stm32f405_cia402 SOURCES main_cia402.c fja_board_boot.c LIBS fja_board_cia402 fja_hal_stm32)
