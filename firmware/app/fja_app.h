@@ -562,8 +562,9 @@ typedef struct {
 /** An identification (started and ended by fja_app_cmd.c, stepped by fja_app.c);
  *  it shares its memory with a calibration run (fja_app_t). */
 typedef struct {
-    fja_ident_cfg_t cfg; /**< the running identification's configuration */
-    fja_ident_t gen;     /**< its generator (points at cfg) */
+    fja_ident_cfg_t cfg;   /**< the running identification's configuration */
+    fja_ident_cfg_t trial; /**< a requested one, checked here, not on the tick's stack */
+    fja_ident_t gen;       /**< its generator (points at cfg) */
 } fja_app_ident_run_t;
 
 /** A joint-encoder calibration run (fja_app_cal.c); its accepted fit is kept

@@ -90,17 +90,17 @@ FJA_NOINLINE static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
     }
     /* Validate on a copy of the configuration: fja_ident_init leaves its
      * instance alone on error, but the configuration it points at lives in
-     * *app.  The generator itself needs no copy (a probe instance would
-     * sit on the control interrupt's stack): on success it is started again on
-     * the configuration's home. */
-    fja_ident_cfg_t ic;
-    ident_cfg_of(app->cfg, cmd, &ic);
-    const int err = fja_ident_init(&app->ident.gen, &ic);
+     * *app.  The copy lives in *app too, not in the control interrupt's
+     * frame; the generator needs none (fja_ident_init leaves it alone on
+     * error): on success it is started again on the configuration's home. */
+    fja_ident_cfg_t *const ic = &app->ident.trial;
+    ident_cfg_of(app->cfg, cmd, ic);
+    const int err = fja_ident_init(&app->ident.gen, ic);
     if (err != FJA_OK) {
         return err;
     }
     app->cmd.arm_left = 0u; /* one start per arming */
-    app->ident.cfg = ic;
+    app->ident.cfg = *ic;
     (void)fja_ident_init(&app->ident.gen, &app->ident.cfg); /* same values: cannot fail */
     app->tel.ident_state = FJA_APP_IDENT_RUNNING;
     app->tel.ident_tick = 0u;

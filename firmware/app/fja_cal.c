@@ -222,10 +222,10 @@ FJA_NOINLINE fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *
         mean[b] -= dc;
         fit[b] = 0.0f;
     }
-    fja_cal_cfg_t c;
+    fja_cal_cfg_t *const c = &acc->fit;
     for (uint32_t k = 1u; k <= FJA_CAL_HARMONICS; ++k) {
-        harmonic(mean, k, &c.cos_counts[k - 1u], &c.sin_counts[k - 1u], NULL);
-        harmonic(mean, k, &c.cos_counts[k - 1u], &c.sin_counts[k - 1u], fit);
+        harmonic(mean, k, &c->cos_counts[k - 1u], &c->sin_counts[k - 1u], NULL);
+        harmonic(mean, k, &c->cos_counts[k - 1u], &c->sin_counts[k - 1u], fit);
     }
     float r2 = 0.0f;
     for (uint32_t b = 0; b < FJA_CAL_BINS; ++b) {
@@ -236,9 +236,9 @@ FJA_NOINLINE fja_cal_state_t fja_cal_acc_fit(fja_cal_acc_t *acc, fja_cal_cfg_t *
     if (residual_rms_counts != NULL) {
         *residual_rms_counts = rms;
     }
-    if (!(rms <= FJA_CAL_MAX_RESIDUAL_COUNTS) || fja_cal_check_cfg(&c) != FJA_OK) {
+    if (!(rms <= FJA_CAL_MAX_RESIDUAL_COUNTS) || fja_cal_check_cfg(c) != FJA_OK) {
         return FJA_CAL_REJ_FIT;
     }
-    *out = c;
+    *out = *c;
     return FJA_CAL_DONE;
 }

@@ -146,7 +146,7 @@ typedef enum {
     FJA_CAL_ABORTED = 7         /**< a fault latched during the run */
 } fja_cal_state_t;
 
-/** A measurement in progress (RAM, ~660 bytes). */
+/** A measurement in progress (RAM, ~720 bytes). */
 typedef struct {
     float bin_scale;  /**< FJA_CAL_BINS / modulus */
     float ref_counts; /**< the first sample */
@@ -157,6 +157,7 @@ typedef struct {
     float sum[FJA_CAL_BINS];     /**< sum of (sample - ref - bin_ref) per bin */
     uint16_t n[FJA_CAL_BINS];    /**< samples per bin; a full bin takes no more (its mean is
                                       settled: a revolution at 0.1 rad/s gives about 1000) */
+    fja_cal_cfg_t fit;           /**< the fit being formed (here, not on the tick's stack) */
 } fja_cal_acc_t;
 
 /** Start a measurement for an encoder of the given modulus (2 .. 2^32). */
