@@ -43,8 +43,9 @@ int fja_osc_mon_init(fja_osc_mon_t *m, const fja_osc_mon_cfg_t *cfg, float joint
     if (!(joint_count_rad > 0.0f)) {
         return FJA_ERR_RANGE;
     }
-    *m = (fja_osc_mon_t){.cfg = cfg,
-                         .grow_floor_nm = FJA_OSC_MON_GROW_FLOOR_NM_RAD * joint_count_rad};
+    const float floor_nm = FJA_OSC_MON_GROW_FLOOR_NM_RAD * joint_count_rad;
+    *m = (fja_osc_mon_t){
+        .cfg = cfg, .grow_floor_nm = floor_nm, .grow_band_nm = fminf(cfg->ref_band_nm, floor_nm)};
     return FJA_OK;
 }
 
@@ -111,7 +112,7 @@ static bool grow_step(fja_osc_mon_t *m, const fja_osc_mon_in_t *in, float *half_
         if (in->tau_des_nm > m->grow_tau_max_nm) {
             m->grow_tau_max_nm = in->tau_des_nm;
         }
-        if (m->grow_tau_max_nm - m->grow_tau_min_nm > m->cfg->ref_band_nm) {
+        if (m->grow_tau_max_nm - m->grow_tau_min_nm > m->grow_band_nm) {
             m->grow_count = 0u;
             m->prev_peak_nm = 0.0f;
         }

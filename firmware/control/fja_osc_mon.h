@@ -34,8 +34,10 @@
  * lasts FJA_OSC_MON_LOBE_MIN_TICKS to half_period_max_ticks ticks.
  * Consecutive counted lobes whose peaks |h| each reach
  * FJA_OSC_MON_GROWTH times the previous one's, the previous at least the
- * floor, with the desired torque within a range of ref_band_nm over the
- * whole chain, form a growing chain; one of
+ * floor, with the desired torque within a range of ref_band_nm, and of
+ * the floor where that is smaller, over the whole chain, form a growing
+ * chain (a desired torque that moves by more than the floor explains lobes
+ * of the floor's size: the onset of a small sine is such a chain); one of
  * FJA_OSC_MON_GROW_LOBES lobes is an OSCILLATION as well, latched in the
  * last lobe as soon as its peak has grown enough and it has lasted
  * FJA_OSC_MON_LOBE_MIN_TICKS.  Noise's lobes last a tick or three; a loop
@@ -119,6 +121,8 @@ typedef struct {
     bool chain_early;     /**< the chain began within FJA_OSC_MON_SETTLE_TICKS of arming */
     /* the growth check */
     float grow_floor_nm;   /**< FJA_OSC_MON_GROW_FLOOR_NM_RAD times one joint count */
+    float grow_band_nm;    /**< the desired torque's largest move over a chain: the
+                                smaller of ref_band_nm and grow_floor_nm */
     float lp_nm;           /**< the command's low-pass */
     bool lp_started;       /**< lp_nm holds a command (false: the first armed tick sets it) */
     int8_t lobe_sign;      /**< sign of the present lobe, 0: none */
