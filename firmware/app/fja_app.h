@@ -563,7 +563,8 @@ typedef struct {
  *  it shares its memory with a calibration run (fja_app_t). */
 typedef struct {
     fja_ident_cfg_t cfg;   /**< the running identification's configuration */
-    fja_ident_cfg_t trial; /**< a requested one, checked here, not on the tick's stack */
+    fja_ident_cfg_t trial; /**< a requested one, checked here, not on the tick's stack;
+                                zero between commands */
     fja_ident_t gen;       /**< its generator (points at cfg) */
 } fja_app_ident_run_t;
 

@@ -96,11 +96,14 @@ FJA_NOINLINE static int start_ident(fja_app_t *app, const fja_cmd_t *cmd)
     fja_ident_cfg_t *const ic = &app->ident.trial;
     ident_cfg_of(app->cfg, cmd, ic);
     const int err = fja_ident_init(&app->ident.gen, ic);
+    if (err == FJA_OK) {
+        app->ident.cfg = *ic;
+    }
+    *ic = (fja_ident_cfg_t){0}; /* zero between commands: a refusal leaves *app as it was */
     if (err != FJA_OK) {
         return err;
     }
-    app->cmd.arm_left = 0u; /* one start per arming */
-    app->ident.cfg = *ic;
+    app->cmd.arm_left = 0u;                                 /* one start per arming */
     (void)fja_ident_init(&app->ident.gen, &app->ident.cfg); /* same values: cannot fail */
     app->tel.ident_state = FJA_APP_IDENT_RUNNING;
     app->tel.ident_tick = 0u;
