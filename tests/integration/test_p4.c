@@ -3,7 +3,7 @@
  * test_p4.c - P4, transparency during a 1 Hz, 0.5 rad knee swing from an ideal
  * position source, through sim_p4_run (once, in the group setup).
  *
- * Targets (issues 1 and 9): rms_full <= 1 % of rms_none; the full
+ * Targets: rms_full <= 1 % of rms_none; the full
  * controller's motor torque command: cmd_rms_full <= 3 N m, clip_frac_full
  * = 0.  No fault.  The full row is also run with each class's design
  * (cmd_rms_full_by_class: ankle, knee, hip), each finite and without a

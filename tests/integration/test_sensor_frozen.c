@@ -267,24 +267,15 @@ static void test_frozen_motor_is_caught(void **state)
 /* Both joint encoders: the default 14-bit one and the 19-bit one. */
 static const char *const k_references[] = {"default", "hires"};
 
-/* The joint encoder's noise in these runs and the bound the check runs
- * with.  The simulated loop takes joint noise up to about 2e-4 rad (at
- * 3e-4 rad it latches OSCILLATION, on either encoder).  On the 19-bit
- * encoder 1e-4 rad (P5's noise-run figure) is 8.3 counts rms, and the
- * board's bound (16) holds.  On the 14-bit one 2e-4 rad is 0.52 counts,
- * too little noise for 16: a healthy still joint repeats a value up to
- * 39 times in 10 h of such noise; 48 is that with a margin, and it is
- * 48 ms (docs/safety.md, "Stuck encoders"). */
-static const double k_noise_rad[] = {2.0e-4, 1.0e-4};
-static const uint16_t k_stuck_bound[] = {48u, FJA_APP_STUCK_JOINT_READINGS};
+/* The noise and the stuck bound of these runs: sim_test_runs.h. */
 
 static void noisy_params(sim_params_t *prm, size_t reference)
 {
     sim_params_default(prm);
     assert_int_equal(sim_params_set_reference(prm, k_references[reference], NULL, 0u), FJA_OK);
-    prm->noise_joint_rad = k_noise_rad[reference];
-    prm->p5_noise_joint_rad = k_noise_rad[reference];
-    prm->joint_stuck_readings = k_stuck_bound[reference];
+    prm->noise_joint_rad = sim_test_joint_noise_rad[reference];
+    prm->p5_noise_joint_rad = sim_test_joint_noise_rad[reference];
+    prm->joint_stuck_readings = sim_test_joint_stuck_bound[reference];
 }
 
 /* The joint moving at v (zero-torque mode) freezes; ticks to the latch. */
@@ -302,7 +293,7 @@ static uint32_t stuck_joint_moving(size_t reference, double v_rad_s)
     start_freeze(r, FREEZE_JOINT);
     const uint32_t n = ticks_to_latch(r, 2000u);
     printf("STUCK %-7s bound %2u, joint at %.1f rad/s%-12s cause %-13s after %3u ms\n",
-           k_references[reference], (unsigned)k_stuck_bound[reference], v_rad_s, "",
+           k_references[reference], (unsigned)sim_test_joint_stuck_bound[reference], v_rad_s, "",
            fja_fault_name((int)tel_of(r)->fault_code), n);
     assert_true(tel_of(r)->fault_code == FJA_FAULT_JOINT_STUCK ||
                 tel_of(r)->fault_code == FJA_FAULT_JOINT_FROZEN);
@@ -325,7 +316,7 @@ static void test_stuck_joint_at_1_and_0_2_rad_s_is_caught(void **state)
     fast = stuck_joint_moving(0u, 1.0);
     assert_true(fast >= 1u && fast <= 20u);
     slow = stuck_joint_moving(0u, 0.2);
-    assert_true(slow > 20u && slow <= k_stuck_bound[0] + 2u);
+    assert_true(slow > 20u && slow <= sim_test_joint_stuck_bound[0] + 2u);
 }
 
 /* A joint held still (grounded; a swinging link at rest) in torque mode;
@@ -359,7 +350,7 @@ static void test_stuck_joint_held_still_under_a_torque_step_is_caught_within_100
             const int64_t moved = fja_enc_count(&r->loop.app.motor) - motor_before;
             printf("STUCK %-7s bound %2u, %-8s still, 5 N m step cause %-13s after %3u ms (motor "
                    "moved %lld counts)\n",
-                   k_references[ref], (unsigned)k_stuck_bound[ref], cases[i].name,
+                   k_references[ref], (unsigned)sim_test_joint_stuck_bound[ref], cases[i].name,
                    fja_fault_name((int)tel_of(r)->fault_code), n, (long long)moved);
             assert_int_equal(tel_of(r)->fault_code, FJA_FAULT_JOINT_STUCK);
             assert_true(n >= 1u && n <= 100u);

@@ -34,15 +34,13 @@
 #include "sim_test_runs.h"
 #include "fja_math.h"
 
-/* The noise and bound of test_sensor_frozen.c's noisy runs (docs/safety.md,
- * "Stuck encoders"): 14-bit 2e-4 rad and 48, 19-bit 1e-4 rad and the
- * board's 16. */
+/* The noise and bound of the noisy supervision runs (sim_test_runs.h). */
 static void set_noise(sim_params_t *prm, const char *reference)
 {
-    const bool hires = strcmp(reference, "hires") == 0;
-    prm->noise_joint_rad = hires ? 1.0e-4 : 2.0e-4;
+    const size_t r = strcmp(reference, "hires") == 0 ? 1u : 0u;
+    prm->noise_joint_rad = sim_test_joint_noise_rad[r];
     prm->p5_noise_joint_rad = prm->noise_joint_rad;
-    prm->joint_stuck_readings = hires ? FJA_APP_STUCK_JOINT_READINGS : 48u;
+    prm->joint_stuck_readings = sim_test_joint_stuck_bound[r];
 }
 
 /* 3 s of the 10 N m, 8 Hz desired torque on case h; the caller frees it. */

@@ -17,11 +17,8 @@ fail() {
     # What latched, for the log: node 1's non-zero fault counters, while
     # its node still answers (a scenario may have stopped it on purpose).
     if [ -n "${np:-}" ] && kill -0 "$np" 2>/dev/null; then
-        for c in $(sed -n 's/^ *X(\([A-Z_0-9]*\), [0-9]*, FJA_FAULT_BIT.*/\1/p' \
-            "$SRC/firmware/common/fja_fault.h" | tr 'A-Z' 'a-z'); do
-            $FJA_CAN --iface can0 --timeout-ms 500 params 1 get "fault_count.$c" 2>&1 |
-                grep -v ' 0$'
-        done
+        $FJA_CAN --iface can0 --timeout-ms 500 params 1 dump 2>&1 |
+            awk '$2 ~ /^fault_count\./ && $3 != "0"'
     fi
     exit 1
 }

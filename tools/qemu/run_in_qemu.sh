@@ -7,8 +7,9 @@
 # sja1000/kvaser_pci drivers) on one virtual CAN bus, so the guest has can0
 # and can1 on one bus; the host's root read-only over 9p; JOB_DIR read-write
 # at /tmp/job.  SCRIPT runs in the guest (as run.sh, with ARGS) in a tmpfs
-# of its own, /tmp/work, whose files are copied to JOB_DIR when it ends.  The guest's console goes to JOB_DIR/console.log and to
-# stdout; the exit status is the script's.  FJA_QEMU_BUSES=2 adds a second
+# of its own, /tmp/work, whose files are copied to JOB_DIR when it ends.
+# The guest's console goes to JOB_DIR/console.log and to stdout; the exit
+# status is the script's.  FJA_QEMU_BUSES=2 adds a second
 # virtual bus with two more controllers, can2 and can3 (a drive bus of its
 # own beside the command bus).  FJA_QEMU_APPEND adds to the kernel's command
 # line (preempt=full: a real-time task preempts the kernel work of a program

@@ -580,6 +580,16 @@ static void print_p3(const sim_p3_case_t *c)
            c->max_gain_db_8hz, c->max_lag_deg_8hz, c->peak_db, (unsigned)c->health.fault);
 }
 
+/* Both loops (drive link, CiA 402) print from the tick: detach the log
+ * first (rt_log.h); when that fails the loop still runs, with the waits. */
+static void detach_log(void)
+{
+    if (cu_log_detach() != 0) {
+        fprintf(stderr, "%s: output written from the loop (%s): a slow log delays ticks\n", k_prog,
+                strerror(errno));
+    }
+}
+
 int main(int argc, char **argv)
 {
     sim_params_t prm;
@@ -716,10 +726,7 @@ int main(int argc, char **argv)
                     iface == NULL ? "--iface is required" : "bad --human");
             return CU_EXIT_USAGE;
         }
-        if (cu_log_detach() != 0) { /* as the drive-link loop below */
-            fprintf(stderr, "%s: output written from the loop (%s): a slow log delays ticks\n",
-                    k_prog, strerror(errno));
-        }
+        detach_log();
         cu_catch_signals();
         return vdrive_cia402_run(k_prog, iface, (uint8_t)node, &prm, &h,
                                  (uint64_t)llround(duration_s * 1000.0), &mis);
@@ -769,10 +776,7 @@ int main(int argc, char **argv)
         prm.remote = &remote;
         /* A message from the tick loop must not wait on the log file and
          * make an ENC frame late (rt_log.h). */
-        if (cu_log_detach() != 0) {
-            fprintf(stderr, "%s: output written from the loop (%s): a slow log delays ticks\n",
-                    k_prog, strerror(errno));
-        }
+        detach_log();
     }
     cu_catch_signals();
 
