@@ -23,6 +23,9 @@
  *   - the set points taken are within the configured bounds (|tau_des| and
  *     |offset| <= tau_des_max_nm, stiffness and damping within theirs):
  *     a command beyond them is refused, never applied clipped;
+ *   - a tick whose frames hold no command but refused set points (and no
+ *     calibration running) leaves the set point as it was, bit for bit:
+ *     the last good command stays;
  *   - every staged parameter passes its field's check (fja_params_set):
  *     a PARAM_WRITE of a NaN, an infinity or a value outside the field's
  *     range is refused, never staged;
@@ -33,6 +36,7 @@
  * A violation aborts (a finding).
  */
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -125,11 +129,57 @@ static void check(void)
     }
 }
 
+/* A set point command the application must refuse: non-finite, or beyond
+ * the configured bounds (refused, never clipped). */
+static bool refused_set_point(const fja_cmd_t *c)
+{
+    const fja_ctrl_cfg_t *cc = &cfg.ctrl;
+    if (c->kind == FJA_CMD_SET_TORQUE) {
+        return !(fabsf(c->tau_des_nm) <= cc->tau_des_max_nm);
+    }
+    if (c->kind == FJA_CMD_SET_IMPEDANCE) {
+        return !isfinite(c->imp_setpoint_rad) ||
+               !(c->imp_stiffness_nm_rad >= 0.0f &&
+                 c->imp_stiffness_nm_rad <= cc->imp_stiffness_max_nm_rad) ||
+               !(c->imp_damping_nms >= 0.0f && c->imp_damping_nms <= cc->imp_damping_max_nms) ||
+               !(fabsf(c->imp_tau_offset_nm) <= cc->tau_des_max_nm);
+    }
+    return false;
+}
+
+/* Whether this tick may change the set point: one of the frames it will
+ * take is a command that decodes and is not a refused set point, or a
+ * calibration runs (it moves the impedance set point itself). */
+static bool set_point_may_change(void)
+{
+    if (fja_app_joint_cal_active(&app)) {
+        return true;
+    }
+    const uint32_t n =
+        fake.rx_count < FJA_APP_MAX_RX_PER_TICK ? fake.rx_count : FJA_APP_MAX_RX_PER_TICK;
+    for (uint32_t k = 0u; k < n; ++k) {
+        const fja_hal_can_frame_t *f = &fake.rx[(fake.rx_head + k) % FJA_HAL_FAKE_RX_MAX];
+        fja_cmd_t c;
+        if (fja_can_decode_cmd(f, cfg.can_node_id, &c) == FJA_OK && !refused_set_point(&c)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 static void tick(void)
 {
     fake.motor.seq++;
     fake.joint.seq++;
+    const bool may_change = set_point_may_change();
+    const fja_ctrl_setpoint_t before = *fja_app_setpoint(&app);
     fja_app_step(&app, &hal);
+    /* A refused set point leaves the last good one as it was: a clipped
+     * and stored command would pass the bounds below, not this. */
+    if (!may_change && !fja_app_joint_cal_active(&app) &&
+        memcmp(&before, fja_app_setpoint(&app), sizeof before) != 0) {
+        abort();
+    }
     /* The bits this tick's STATUS must carry, if it sent one, or the next. */
     const uint32_t sent_before = sticky_seen;
     sticky_seen = sent_before | (fja_app_telemetry(&app)->ctrl.status & FJA_APP_STICKY_STATUS);
