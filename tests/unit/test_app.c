@@ -910,7 +910,8 @@ static void test_app_enable_and_resume_start_from_what_the_plant_needs(void **st
             assert_true(tel()->fault_causes != 0u);
             /* The motor rings on the spring after the fault (no friction
              * here, damping ratio 0.014): 20 s let it come to rest first.
-             * A resume while it still moves is not bounded (docs/safety.md). */
+             * A resume while the joint moves is bounded against a twin
+             * loop in tests/integration/test_enable_kick.c. */
             for (uint32_t n = 0; n < 20000u; ++n) {
                 plant_tick(&m);
             }
