@@ -159,6 +159,17 @@ fja_protocol_test(test_p5 LABELS integration P5 TIMEOUT 1800 SHARED
   SHORTFALL test_p5_every_run_is_stable
             test_p5_hires_every_run_is_stable
             test_p5_ring_down_settles_within_half_a_second)
+# The ankle class's design on the free ankle, one tick late and with the
+# slow current loops: P5's hold, not only its grounded one (docs/results.md).
+fja_protocol_test(test_ankle_ringing LABELS integration P5 TIMEOUT 300
+  TESTS test_ankle_ringing_free_ankle_hold_is_quiet
+        test_ankle_ringing_free_ankle_hold_one_late_tick_is_quiet
+        test_ankle_ringing_free_ankle_hold_1ms_loop_is_quiet
+        test_ankle_ringing_free_ankle_hold_1_5ms_loop_is_quiet
+        test_ankle_ringing_one_late_tick_is_quiet_without_friction
+  SHORTFALL test_ankle_ringing_free_ankle_hold_one_late_tick_is_quiet
+            test_ankle_ringing_free_ankle_hold_1ms_loop_is_quiet
+            test_ankle_ringing_free_ankle_hold_1_5ms_loop_is_quiet)
 fja_protocol_test(test_p6 LABELS integration P6 TIMEOUT 900 SHARED
   TESTS test_p6_every_declared_delay_is_stable
         test_p6_every_ring_down_settles_within_half_a_second
