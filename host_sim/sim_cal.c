@@ -111,7 +111,11 @@ static int figures(const sim_params_t *prm, sim_cal_figures_t *f)
     if (row == NULL) {
         return FJA_ERR_SIM_IO;
     }
-    int rc = sim_p1_run_row(prm, SIM_CONTROL_FULL, row);
+    /* P1 with the knee class's design, as the protocol runs it (sim_p1_run;
+     * sim_p4_run takes the knee's design itself). */
+    sim_params_t knee;
+    sim_params_for_class(prm, SIM_CLASS_KNEE, &knee);
+    int rc = sim_p1_run_row(&knee, SIM_CONTROL_FULL, row);
     if (rc == FJA_OK) {
         *f = (sim_cal_figures_t){.a1 = row->a1,
                                  .a2 = row->a2,

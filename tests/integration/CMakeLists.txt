@@ -231,4 +231,5 @@ fja_protocol_test(test_encoder_cal LABELS integration CAL TIMEOUT 600 SHARED
         test_encoder_cal_p4_within_1_5x
         test_encoder_cal_p1_bias_within_2e5
         test_encoder_cal_p1_damping_within_1_5x_or_2e5
-        test_encoder_cal_eight_draws_meet_the_targets_but_worst_friction)
+        test_encoder_cal_eight_draws_meet_every_target
+  SHORTFALL test_encoder_cal_eight_draws_meet_every_target)

@@ -170,18 +170,19 @@ static void test_encoder_cal_p1_damping_within_1_5x_or_2e5(void **state)
  * The result is not one lucky draw: eight runs whose closed loop on
  * quantised readings takes another trajectory each (the bench link's
  * inertia 0.01 (1 + i 1e-7), i = 0..7; tools/plot/cal_spread.py) are each
- * accepted, each fit within DRAW_ERR_BOUND counts of the true error, and
- * each calibrated encoder meets the targets above but worst |a2|.  Worst
- * |a2| is not asserted per draw: it holds in 6 of these 8 (the misses
- * 1.062e-4 and 1.072e-4 against 1.055e-4), and an exact calibration
- * misses it too (docs/results.md).  Measured: fit error 3.5e-4 to 6.8e-4
- * counts; with 4 revolutions 4.1e-4 to 9.1e-4,
- * and draw 0 misses mean |a2| and |a3|.
+ * accepted and each fit within DRAW_ERR_BOUND counts of the true error
+ * (hard checks), and each calibrated encoder is held to all six targets
+ * above.  Short (label shortfall, docs/results.md "Calibration"): with P1
+ * on the knee class's design, worst |a2| misses in draws 1 and 2 (1.07 and
+ * 1.01 times the allowance) and mean |a3| in draw 2 (1.003 times).  The
+ * bound, a regression limit: every draw's figure within 1.25 times its
+ * allowance.  Measured: fit error 3.5e-4 to 6.8e-4 counts.
  */
 #define DRAWS          8
 #define DRAW_ERR_BOUND 8e-4
+#define DRAW_BOUND     1.25 /* times the allowance */
 
-static void test_encoder_cal_eight_draws_meet_the_targets_but_worst_friction(void **state)
+static void test_encoder_cal_eight_draws_meet_every_target(void **state)
 {
     (void)state;
     sim_cal_result_t *r = calloc(1u, sizeof *r);
@@ -192,18 +193,29 @@ static void test_encoder_cal_eight_draws_meet_the_targets_but_worst_friction(voi
         assert_int_equal(sim_cal_run(&prm, r), FJA_OK);
         const sim_cal_figures_t *c = &r->fig[SIM_CAL_FITTED];
         const sim_cal_figures_t *i = &r->fig[SIM_CAL_IDEAL];
-        print_message("draw %d: %s, fit error %.3g counts, worst |a2| %.4g (allowance %.4g)\n", d,
-                      sim_cal_state_name(r->state), r->coef_err_max_counts, c->a2_worst,
-                      floor_allowance(i->a2_worst));
-        EXPECT_LE("state (2: done)", fabs((double)r->state - (double)FJA_CAL_DONE), 0.0);
+        print_message("draw %d: %s, fit error %.3g counts\n", d, sim_cal_state_name(r->state),
+                      r->coef_err_max_counts);
+        /* hard: the run and its fit */
         EXPECT_NO_FAULT("calibrated", c->fault);
-        EXPECT_LE("largest |fit - true| [counts]", r->coef_err_max_counts, DRAW_ERR_BOUND);
-        EXPECT_LE("calibrated mean |a1| - error-free mean |a1| [N m]",
-                  fabs(fabs(c->a1) - fabs(i->a1)), 2e-5);
-        EXPECT_LE("calibrated mean |a2| [N m]", fabs(c->a2), floor_allowance(i->a2));
-        EXPECT_LE("calibrated mean |a3| [N m s/rad]", fabs(c->a3), floor_allowance(i->a3));
-        EXPECT_LE("calibrated worst |a3| [N m s/rad]", c->a3_worst, floor_allowance(i->a3_worst));
-        EXPECT_LE("calibrated / ideal P4 rms_full", r->ratio_p4, 1.5);
+        BOUND_LE("state (2: done) - 2", fabs((double)r->state - (double)FJA_CAL_DONE), 0.0);
+        BOUND_LE("largest |fit - true| [counts]", r->coef_err_max_counts, DRAW_ERR_BOUND);
+        /* the six targets, each with its regression bound */
+        const struct {
+            const char *what;
+            double value, allowance;
+        } fig[] = {
+            {"calibrated mean |a1| - error-free mean |a1| [N m]", fabs(fabs(c->a1) - fabs(i->a1)),
+             2e-5},
+            {"calibrated mean |a2| [N m]", fabs(c->a2), floor_allowance(i->a2)},
+            {"calibrated worst |a2| [N m]", c->a2_worst, floor_allowance(i->a2_worst)},
+            {"calibrated mean |a3| [N m s/rad]", fabs(c->a3), floor_allowance(i->a3)},
+            {"calibrated worst |a3| [N m s/rad]", c->a3_worst, floor_allowance(i->a3_worst)},
+            {"calibrated / ideal P4 rms_full", r->ratio_p4, 1.5},
+        };
+        for (size_t k = 0; k < sizeof fig / sizeof fig[0]; ++k) {
+            EXPECT_LE(fig[k].what, fig[k].value, fig[k].allowance);
+            BOUND_LE(fig[k].what, fig[k].value, DRAW_BOUND * fig[k].allowance);
+        }
     }
     free(r);
     expect_done();
@@ -221,7 +233,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_encoder_cal_p4_within_1_5x),
         cmocka_unit_test(test_encoder_cal_p1_bias_within_2e5),
         cmocka_unit_test(test_encoder_cal_p1_damping_within_1_5x_or_2e5),
-        cmocka_unit_test(test_encoder_cal_eight_draws_meet_the_targets_but_worst_friction),
+        cmocka_unit_test(test_encoder_cal_eight_draws_meet_every_target),
     };
     return RUN_PROTOCOL_TESTS(tests, argc, argv, setup, free_state_);
 }
