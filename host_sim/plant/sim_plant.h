@@ -235,6 +235,10 @@ typedef struct {
     bool stuck;            /**< motor held by stiction */
     int8_t slip_dir;       /**< direction of the last slip (+1 / -1) */
     uint64_t stick_events; /**< transitions into the stuck state (diagnostic) */
+    /** A reading fault (sim_plant_set_reading_fault): added to each encoder's
+     * angle before it is quantised, [0] motor, [1] joint, rad; 0: none */
+    double read_offset_rad[2];
+    double read_drift_rad[2]; /**< what the offset moves by at each latch, rad */
     sim_rng_t rng;
     /** [th_m, w_m, th_h, w_h] at the end of the last three ticks, [0] the
      * present (kept for the sample ages; before the first ticks, the state
@@ -290,6 +294,16 @@ void sim_plant_step(sim_plant_t *p, double current_cmd_a);
 
 /** Latch both encoders now (quantised raw counters; draws noise if enabled). */
 void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw);
+
+/**
+ * Inject a reading fault for tests: from the next latch on, the motor's
+ * (joint false) or the joint's (joint true) reading is the true angle plus
+ * offset_rad (a slipped magnet or disc), and that offset moves by
+ * drift_rad_per_tick at every latch after (a reading that drifts away from
+ * the truth).  Both 0 clear it.  The sample counter moves as before.
+ */
+void sim_plant_set_reading_fault(sim_plant_t *p, bool joint, double offset_rad,
+                                 double drift_rad_per_tick);
 
 /**
  * The error of the joint angle the firmware forms from the count the joint

@@ -97,6 +97,12 @@ void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw
                    ? past_angle(p, 2u, c->joint_age_s)
                    : sim_plant_source_theta_rad(&c->human, p->t_s - c->joint_age_s);
     }
+    /* an injected reading fault: the part's disc or magnet stands off the
+     * shaft's angle (sim_plant_set_reading_fault) */
+    th_m += p->read_offset_rad[0];
+    th_h += p->read_offset_rad[1];
+    p->read_offset_rad[0] += p->read_drift_rad[0];
+    p->read_offset_rad[1] += p->read_drift_rad[1];
     const double th_disc = th_h; /* the angle the joint encoder's disc stands at */
     if (has_joint_err(c)) {      /* skipped when ideal: the reading stays bit for bit */
         th_h +=
@@ -116,6 +122,14 @@ void sim_plant_encoders(sim_plant_t *p, uint32_t *motor_raw, uint32_t *joint_raw
         jc += mod;
     }
     *joint_raw = (uint32_t)jc;
+}
+
+void sim_plant_set_reading_fault(sim_plant_t *p, bool joint, double offset_rad,
+                                 double drift_rad_per_tick)
+{
+    const size_t i = joint ? 1u : 0u;
+    p->read_offset_rad[i] = offset_rad;
+    p->read_drift_rad[i] = drift_rad_per_tick;
 }
 
 /* The centre of the count an ideal encoder of n counts per revolution gives
