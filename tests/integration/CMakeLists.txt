@@ -38,6 +38,8 @@ fja_sim_test(test_enable_kick LIBS fja_sim_core LABELS integration TIMEOUT 300)
 fja_sim_test(test_supervision_margins LIBS fja_sim_core LABELS integration TIMEOUT 600)
 # The encoders against the plant model: frozen readings caught, and no trip where none belongs.
 fja_sim_test(test_sensor_frozen LIBS fja_sim_core LABELS integration TIMEOUT 600)
+# Drifting and slipped encoder readings: which cause stops them, when, at what torque error.
+fja_sim_test(test_sensor_drift LIBS fja_sim_core LABELS integration TIMEOUT 300)
 # Two undeclared ticks: the supervision latches OSCILLATION within 100 ms.
 fja_sim_test(test_osc_supervision LIBS fja_sim_core LABELS integration TIMEOUT 300)
 # The same check under the 14-bit joint encoder's reading noise: no false trip, the true ones stay.
