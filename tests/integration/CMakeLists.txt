@@ -42,6 +42,8 @@ fja_sim_test(test_sensor_frozen LIBS fja_sim_core LABELS integration TIMEOUT 600
 fja_sim_test(test_osc_supervision LIBS fja_sim_core LABELS integration TIMEOUT 300)
 # The same check under the 14-bit joint encoder's reading noise: no false trip, the true ones stay.
 fja_sim_test(test_osc_noise LIBS fja_sim_core LABELS integration TIMEOUT 600)
+# White joint-encoder noise each joint class's design tolerates on its own case.
+fja_sim_test(test_noise_tolerance LIBS fja_sim_core LABELS integration TIMEOUT 600)
 # One encoder latched older than the other, undeclared and declared: P1 and P4.
 fja_sim_test(test_sample_age LIBS fja_sim_core LABELS integration TIMEOUT 300)
 
