@@ -69,7 +69,9 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
         .half_period_max_ticks = 30u,
         .ref_band_nm = 0.5f,
     };
-    cfg->joint_class = (uint8_t)FJA_JOINT_GROUNDED; /* fja_ctrl_cfg_default's design */
+    /* the shared design (fja_ctrl_cfg_default), not the grounded class's own:
+     * fja_app_cfg_set_class mounts that */
+    cfg->joint_class = (uint8_t)FJA_JOINT_GROUNDED;
 }
 
 int fja_app_cfg_set_class(fja_app_cfg_t *cfg, unsigned joint_class)

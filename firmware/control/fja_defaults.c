@@ -76,9 +76,14 @@ typedef struct {
     uint8_t extra_poles;
 } ph_path_t;
 
-/* The 14-bit joint encoder's (the reference actuator). */
+/* The 14-bit joint encoder's (the reference actuator).  The grounded bench's
+ * joint does not move, so its path carries only the reading's noise: the
+ * grid's quietest point (order 2, 10 Hz, two poles at 45 Hz), which keeps a
+ * held joint off the current limit under 4e-4 rad of joint noise where the
+ * shared default sits there on 29 % of the ticks (docs/results.md, "Reading
+ * noise each class tolerates"). */
 static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
-    [FJA_JOINT_GROUNDED] = {54.0f, 1.0f, 150.0f, 3u, 7u, 1u}, /* the shared default */
+    [FJA_JOINT_GROUNDED] = {10.0f, 1.0f, 45.0f, 2u, 8u, 2u},
     [FJA_JOINT_ANKLE] = {80.0f, 1.0f, 60.0f, 3u, 8u, 1u},
     [FJA_JOINT_KNEE] = {22.0f, 1.0f, 45.0f, 3u, 8u, 2u},
     [FJA_JOINT_HIP] = {20.0f, 1.0f, 45.0f, 2u, 8u, 2u},
