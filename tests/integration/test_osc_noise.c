@@ -4,9 +4,10 @@
  * encoder's reading noise (docs/safety.md, "Oscillation", "Reading noise").
  *
  * With 2e-4 rad of white noise on the joint angle (0.52 counts at 14 bits),
- * the grounded and ankle classes' designs pass the noise to the motor
- * command at 100-170 Hz, up to the current limit for two ticks one way and
- * then the other: a stable loop whose torque tracks as it does noise-free.
+ * the ankle class's design (and the shared default design; the grounded
+ * class's own path hardly) pass the noise to the motor command at
+ * 100-170 Hz, up to the current limit for two ticks one way and then the
+ * other: a stable loop whose torque tracks as it does noise-free.
  * The oscillation check (fja_osc_mon.h) must not take that for ringing, and
  * must still latch on a loop that rings:
  *   - P6 (the knee class's design, 1..3 declared ticks; P3's grounded and

@@ -20,9 +20,11 @@
  * P1's cmd_rms <= 1.5 N m, mean |a2| and worst |a3| <= 5e-5, the class's P3
  * cases within 1 dB and 10 degrees (the knee: 5 degrees, a 1 dB peak and
  * P4's ratio at most 1 %) and without a fault with one undeclared tick
- * (P5's delay+1 runs them).  The grounded bench
- * keeps the shared default: a held joint's reading does not move, so the
- * joint-angle path carries none of the encoder's steps.
+ * (P5's delay+1 runs them).  The grounded bench is not among the
+ * classes: a held joint does not move, so its P3 case does not depend on
+ * the joint-angle path, which carries only the reading's noise
+ * (fja_defaults.c gives it the grid's quietest point; docs/results.md,
+ * "Reading noise each class tolerates").
  *
  * Cost: about half a second of one core per point (384 points); on the
  * 19-bit grid about 1.3 s (192 points).
