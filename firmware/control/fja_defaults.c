@@ -78,7 +78,8 @@ typedef struct {
 
 /* The 14-bit joint encoder's (the reference actuator).  The grounded bench's
  * joint does not move, so its path carries only the reading's noise: the
- * grid's quietest point (order 2, 10 Hz, two poles at 45 Hz), which keeps a
+ * quietest of the grid's points run on a held joint (order 2, 10 Hz, two
+ * poles at 45 Hz), which keeps a
  * held joint off the current limit under 4e-4 rad of joint noise where the
  * shared default sits there on 29 % of the ticks (docs/results.md, "Reading
  * noise each class tolerates"). */

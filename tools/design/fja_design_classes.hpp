@@ -23,7 +23,7 @@
  * (P5's delay+1 runs them).  The grounded bench is not among the
  * classes: a held joint does not move, so its P3 case does not depend on
  * the joint-angle path, which carries only the reading's noise
- * (fja_defaults.c gives it the grid's quietest point; docs/results.md,
+ * (fja_defaults.c gives it the quietest grid point run on a held joint; docs/results.md,
  * "Reading noise each class tolerates").
  *
  * Cost: about half a second of one core per point (384 points); on the
