@@ -4,26 +4,25 @@
  * encoder each joint class's design tolerates (docs/results.md, "Reading
  * noise each class tolerates").
  *
- * Each class's design runs its own case at zero torque: the grounded bench
- * held (P3's grounded joint), the ankle, the knees and the hip free under
- * gravity (P3's ankle_f, knee_f, knee_m, hip_m), and for the swinging
- * classes P1's slow drive as well (the joint an ideal velocity source at
- * 0.5 rad/s).  Joint noise 0 to 4e-4 rad std (a count is 3.83e-4 rad),
- * motor noise 2e-5 rad (P5's), TOL_SEEDS seeds.  Per run: the motor
- * command's AC RMS at the output over the window (the ticks before any
- * fault), the fraction of the window's ticks at the current limit, and the
- * first fault cause latched and when (from the enable).  Prints one row per
- * class, case and noise ("NOISETOL ...").
+ * Each class's design runs its own case at zero torque ("hold": the
+ * grounded bench held, P3's grounded joint; the ankle, the knees and the
+ * hip free under gravity, P3's ankle_f, knee_f, knee_m, hip_m), the same
+ * case tracking 1 N m at 1 Hz ("sine", mode TORQUE), and for the swinging
+ * classes P1's slow drive ("drive", the joint an ideal velocity source at
+ * 0.5 rad/s, zero torque); 3 s from the enable, the window the last 2.5 s.  Joint noise 0 to 4e-4
+ * rad std (a count is 3.83e-4 rad), motor noise 2e-5 rad (P5's), TOL_SEEDS seeds.  Per run: the
+ * motor command's AC RMS at the output over the window (the ticks before any fault), the fraction
+ * of the window's ticks at the current limit, and the first fault cause latched and when (from the
+ * enable).  Prints one row per class, case and noise ("NOISETOL ...").
  *
  * Checks:
  *   - the grounded class, 4e-4 rad of joint noise (1.04 counts), grounded
  *     hold: no fault, no tick at the current limit, and the command's RMS
  *     at most GROUNDED_RMS_MAX_NM, the project's command-noise target for
  *     P1 and P4 (docs/results.md: <= 3 N m).  Measured 1.75 N m (the motor
- *     encoder's 2e-5 rad alone gives 1.61); the shared default design, the
- *     grounded class's earlier one, gives 25.1 N m and 29 % of the ticks at
- *     the limit;
- *   - each class whose design this page pins (grounded, knee, hip) runs its
+ *     encoder's 2e-5 rad alone gives 1.61); the shared default design
+ *     (order 3, 54 Hz) gives 25.1 N m and 29 % of the ticks at the limit;
+ *   - each class whose design this file pins (grounded, knee, hip) runs its
  *     own case clean, no fault and no tick at the limit, in every run kind
  *     over the whole range, as docs/results.md states.  The ankle's rows are
  *     printed, not checked here: at 1e-4 rad its design is already at the
