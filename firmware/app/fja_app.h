@@ -644,8 +644,9 @@ typedef struct {
     fja_app_cmd_state_t cmd;
     fja_app_params_link_t params;
     fja_app_telemetry_t tel; /**< each part fills its own fields */
-    /* Last, the large parts: the fields above stay within the short load
-     * offsets of the target (VLDR reaches 1020 bytes). */
+    /* Last, the large parts: the fields above, which the tick reads, stay
+     * within the short immediate offsets of the target's float loads, so
+     * each is one load from the instance's base. */
     fja_cal_cfg_t cal_result; /**< the last accepted calibration fit (fja_app_cal.c) */
     /* An identification and a calibration run never run together: each
      * start requires the other idle (fja_app_armed) and the state field of

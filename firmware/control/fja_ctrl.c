@@ -254,8 +254,8 @@ static void first_tick_without_angles(fja_ctrl_t *c, uint32_t status, fja_ctrl_o
 
 /* Alignment (fja_ctrl.h): the older encoder's good angle, as read, carried
  * to the newer one's instant along its own last step.  Inlined: out of line,
- * the call would keep the angles in callee-saved registers on every step
- * (two more instructions with equal ages, on the board). */
+ * the call would keep the angles in callee-saved registers on every step,
+ * even with equal ages, when there is nothing to align. */
 static float align_older(fja_ctrl_t *c, float now)
 {
     const float step = c->align_prev_ok ? now - c->align_prev_rad : 0.0f;

@@ -263,8 +263,8 @@ void fja_ctrl_reset(fja_ctrl_t *c);
 
 /**
  * Change mode; bumpless.  From DISABLED, after a step, into an active mode:
- * also the entry of step 1 of the header comment (about 30 instructions,
- * once per entry; none in fja_ctrl_step).
+ * also the entry of step 1 of the header comment, done here once per entry
+ * so that fja_ctrl_step carries none of it.
  * @retval FJA_OK changed
  * @retval FJA_ERR_NULL c is NULL
  * @retval FJA_ERR_RANGE not a mode

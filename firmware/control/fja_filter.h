@@ -67,8 +67,12 @@ typedef struct {
 
 /**
  * Discretise.  inertia > 0, damping >= 0, stiffness >= 0, period > 0,
- * max(C/I, sqrt(k/I), 1) * T <= 0.5.  Returns 0 or FJA_ERR_RANGE /
- * FJA_ERR_NONFINITE (fja_ctrl.h), m untouched on error.
+ * max(C/I, sqrt(k/I), 1) * T <= 0.5; m untouched on error (the codes:
+ * fja_err.h).
+ * @retval FJA_OK m written
+ * @retval FJA_ERR_NULL m is NULL
+ * @retval FJA_ERR_NONFINITE an input is NaN or infinite
+ * @retval FJA_ERR_RANGE an input outside its range, or B(1) <= 0
  */
 int fja_zoh2_design(float inertia, float damping, float stiffness, float period_s, fja_zoh2_t *m);
 
