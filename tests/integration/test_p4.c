@@ -123,7 +123,8 @@ static void test_p4_hires_command_rms_is_at_most_1_5nm(void **state)
     const sim_p4_result_t *r = hires_result(state);
     EXPECT_LE("hires cmd_rms_full [N m]", r->effort_full.cmd_rms_nm, 1.5);
     EXPECT_LE("hires clip_frac_full", r->effort_full.clip_frac, 0.0);
-    /* bound while short: 2.31 N m measured, most of it the swing's own command */
+    /* bound while short, most of the command the swing's own; each check
+     * prints its measured value (ctest -R p4.hires_command -V) */
     BOUND_LE("hires cmd_rms_full [N m]", r->effort_full.cmd_rms_nm, 2.6);
     expect_done();
 }

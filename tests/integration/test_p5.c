@@ -273,7 +273,8 @@ static void test_p5_ring_down_settles_within_half_a_second(void **state)
         if (is_stiffness_run(run)) {
             stiffness_run_bounds(run);
         } else if (run->n_seeds > 1u) {
-            /* noise peaks: the measured worst seed's 0.12 N m plus a margin */
+            /* noise peaks: the worst seed's tail, which this check prints
+             * (ctest -R p5.ring_down -V), plus a margin */
             (void)snprintf(what, sizeof what, "%s: ring-down tail [N m]", run->perturbation);
             BOUND_LE(what, run->stab.ring_down_tail_nm, 0.2);
         } else {
