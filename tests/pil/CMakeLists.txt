@@ -20,6 +20,9 @@
 #                    deepest path, both CAN interrupts nested on it) fits in
 #                    the stack the linker script reserves, and the tick
 #                    interrupt's static bound is within its 512 B target
+#   build.arm_memory  the board image's project code in flash is at most
+#                    32,768 B and its RAM, the reserved stack included, at
+#                    most 8,192 B (from its link map)
 #   build.arm_stack_catches_deeper  the same check with a deeper function
 #                    assumed stored in the CAN part's send member: must find
 #                    the tick over its target
@@ -80,6 +83,14 @@ add_test(NAME build.arm_stack
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack)
 set_tests_properties(build.arm_stack PROPERTIES LABELS build TIMEOUT 120
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The board image's project code in flash and its RAM in total (the reserved
+# stack included) are within their budgets, from the link map.
+add_test(NAME build.arm_memory
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-memory)
+set_tests_properties(build.arm_memory PROPERTIES LABELS build TIMEOUT 120
                      FIXTURES_REQUIRED fja_arm_images)
 
 # The same two checks on the CiA 402 board image (fja_stm32f405_cia402): its

@@ -33,6 +33,8 @@ Prints, each with its target beside it (docs/compute.md):
     linker script reserves;
   * flash and RAM of the board image, from its link map, split into project
     code (firmware/, hal/, board) and library code (newlib, libgcc);
+  * with --check-memory only that, against the budgets (32,768 B of project
+    code in flash, 8,192 B of RAM in total): exit 1 when either is over;
   * the helpers reachable from the board image's interrupt handlers and HAL
     parts (static call graph of the linked image, indirect HAL calls taken as
     reaching every function of the HAL part objects): no double-precision or
@@ -640,6 +642,15 @@ def main():
                     help="with --check-stack: assume a function of a BYTES frame stored in "
                          "the function-pointer member MEMBER (a deeper path the check must "
                          "find, e.g. send:200)")
+    ap.add_argument("--check-memory", action="store_true",
+                    help="only the board image's memory from its link map; exit 1 when its "
+                         "project code in flash is over --flash-limit or its RAM in total "
+                         "(the reserved stack included) is over --ram-limit")
+    ap.add_argument("--flash-limit", type=int, default=TARGETS["flash_project"], metavar="B",
+                    help="with --check-memory: the project code's flash budget (default "
+                         "%(default)s B)")
+    ap.add_argument("--ram-limit", type=int, default=TARGETS["ram_total"], metavar="B",
+                    help="with --check-memory: the RAM budget (default %(default)s B)")
     ap.add_argument("--check-tick-path", action="store_true",
                     help="only the helper check of the board image's tick path; exit 1 when a "
                          "double-precision or soft-float helper is on it")
@@ -665,6 +676,14 @@ def main():
         print("tick interrupt %d B with its frame, target %d B: %s" % (
             tick, TARGETS["isr_stack"], verdict(tick, TARGETS["isr_stack"])))
         return 0 if fits and (a.fit_only or tick <= TARGETS["isr_stack"]) else 1
+    if a.check_memory:
+        flash_project, ram_total, _ = report_memory(board_map)
+        ok = True
+        for name, v, lim in (("project code in flash", flash_project, a.flash_limit),
+                             ("RAM in total with the stack", ram_total, a.ram_limit)):
+            print("%s %d B, budget %d B: %s" % (name, v, lim, verdict(v, lim)))
+            ok = ok and v <= lim
+        return 0 if ok else 1
     if a.check_tick_path:
         return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
     worst, cyc_max = report_ticks(a.qemu, a.tools, a.board_image, a.ticks, a.profile,
