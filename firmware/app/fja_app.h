@@ -537,11 +537,15 @@ typedef struct {
 } fja_app_fault_event_t;
 
 /*
- * The instance's parts.  Each is written by the file named (the others may
- * read it); fja_app.c alone calls the HAL, at the edges of the tick.
+ * The instance's parts.  Each is written by the file named, and by another
+ * file only where its comment names the field (the others may read it);
+ * fja_app_init (fja_app_cfg.c) sets every part's first state.  fja_app.c
+ * alone calls the HAL, at the edges of the tick.
  */
 
-/** Supervision's own state (fja_app_sup.c). */
+/** Supervision's own state (fja_app_sup.c; fja_app.c clears tripped_this_tick
+ * and sense_cause at the start of a tick, fja_app_cmd.c sets clear_pending
+ * on a CLEAR_FAULT). */
 typedef struct {
     uint64_t prev_time_us; /**< clock at the previous step */
     uint32_t miss_history; /**< bit i: the interval i ticks ago was off by more than 50 % */
@@ -573,7 +577,8 @@ typedef struct {
     fja_osc_mon_t osc;      /**< the loop against oscillation (its peak_count is the margin) */
 } fja_app_sup_t;
 
-/** Command state (fja_app_cmd.c; fja_app_cal.c sets the set point of its run). */
+/** Command state (fja_app_cmd.c; fja_app_cal.c sets the set point of its run,
+ * sp, and spends the arming, arm_left). */
 typedef struct {
     fja_ctrl_setpoint_t sp;    /**< last setpoint the controller accepted */
     fja_structure_t structure; /**< the controller's structure (the DOB bound applies to FULL) */
@@ -582,7 +587,8 @@ typedef struct {
     int64_t arm_joint_count;   /**< joint count when armed (START_IDENT needs it still) */
 } fja_app_cmd_state_t;
 
-/** The parameter store's link (fja_app_cmd.c; fja_app.c records the boot status). */
+/** The parameter store's link (fja_app_cmd.c; fja_app.c records the boot
+ * status, boot_status, and clears save_done when the step replies). */
 typedef struct {
     struct fja_params_store *store; /**< parameter store (fja_app_attach_params), or NULL */
     fja_app_cfg_t *staged;          /**< the configuration PARAM_WRITE edits */
@@ -614,7 +620,8 @@ typedef struct {
     fja_cal_acc_t acc; /**< the run's measurement */
 } fja_app_cal_run_t;
 
-/** The tick's CAN frames (fja_app.c): taken at its start, queued to send at its end. */
+/** The tick's CAN frames (fja_app.c; fja_app_cmd.c sets state_due, the STATE
+ * reply to a set point): taken at its start, queued to send at its end. */
 typedef struct {
     fja_hal_can_frame_t rx[FJA_APP_MAX_RX_PER_TICK]; /**< frames taken this tick */
     uint32_t rx_count;
