@@ -15,7 +15,10 @@ write (node 1, extended) and their DLC, and nothing else; the codes it
 calls unassigned, and those the headers call unassigned, must be assigned
 to nothing.  The FAULT events table names every cause the C code sends
 (code and name), and the ERROR row lists exactly the reasons a joint
-sends (both from DBC_FRAMES_EXE --values).  Exit 0, or 1 with a list.
+sends (both from DBC_FRAMES_EXE --values).  The Parameters section's
+"Indices 0..N" and "FJA_PARAMS_COUNT = M" and its examples (index and
+`name`) agree with the record (DBC_FRAMES_EXE --params).  Exit 0, or 1
+with a list.
 """
 import os
 import re
@@ -33,6 +36,9 @@ HEADERS = ("firmware/app/fja_can_proto.h", "firmware/app/fja_can_version.h",
            "hal/drive/fja_drive_link.h")
 FAULT_ROW = re.compile(r'^\|\s*(\d+)\s*\|\s*([A-Z_]+):')
 REASONS = re.compile(r'\[0\] reason \(([^;]*?)\);')
+PARAM_RANGE = re.compile(r'Indices\s+0\.\.(\d+)\s+are\s+the\s+record\'s\s+parameters\s+'
+                         r'\(FJA_PARAMS_COUNT\s+=\s+(\d+),(.*?)\)', re.S)
+PARAM_EXAMPLE = re.compile(r'(\d+)\s+`([\w.]+)`')
 
 
 def c_functions(src_dir):
@@ -94,6 +100,37 @@ def check_values(doc, exe):
     return errors
 
 
+def check_params(doc, exe):
+    """The prose of the Parameters section against the record's table."""
+    out = subprocess.run([exe, "--params"], check=True, capture_output=True, text=True).stdout
+    lines = out.splitlines()
+    count = int(lines[0].split()[1])
+    names = {}
+    for line in lines[1:]:
+        f = line.split()
+        names[int(f[1])] = f[2]
+    m = PARAM_RANGE.search(doc)
+    if not m:
+        return ["the document does not say \"Indices 0..N are the record's parameters "
+                "(FJA_PARAMS_COUNT = M, ...)\""]
+    errors = []
+    last, said = int(m.group(1)), int(m.group(2))
+    if last != count - 1 or said != count:
+        errors.append(f"parameters: the document says indices 0..{last}, FJA_PARAMS_COUNT = "
+                      f"{said}; the record has {count} (0..{count - 1})")
+    examples = PARAM_EXAMPLE.findall(m.group(3))
+    if not examples:
+        errors.append("parameters: the document gives no example (index `name`)")
+    for index, name in examples:
+        if names.get(int(index)) != name:
+            errors.append(f"parameters: the document gives {index} `{name}`, the record "
+                          f"{index} `{names.get(int(index))}`")
+    if not errors:
+        print(f"ok parameters 0..{count - 1}, FJA_PARAMS_COUNT {count}, "
+              + ", ".join(f"{i} {n}" for i, n in examples))
+    return errors
+
+
 def main():
     doc_path, exe, src_dir = sys.argv[1:4]
     fns, prefix = c_functions(src_dir)
@@ -145,6 +182,7 @@ def main():
     for code in sorted(set(range(0x20)) - set(fns) - free_doc):
         errors.append(f"0x{code:02X}: neither assigned nor listed as unassigned in the document")
     errors += check_values(doc, exe)
+    errors += check_params(doc, exe)
     for e in errors:
         print("FAIL:", e)
     return 1 if errors else 0
