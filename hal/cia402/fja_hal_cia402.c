@@ -12,9 +12,9 @@
 #include "fja_co_sync.h"
 #include "fja_fault.h"
 #include "fja_hal_link.h"
+#include "fja_math.h"
 
 #define PDO_NOT_VALID 0x80000000u
-#define TWO_PI_F      6.28318530718f
 
 /* Kinds of start-up steps. */
 enum {
@@ -674,9 +674,9 @@ static float counts_to_rad(int32_t counts, float per_rev)
     if (per_rev_i > 0 && off > -1.0e-3f && off < 1.0e-3f) {
         const int64_t turns = (int64_t)counts / per_rev_i;
         const int64_t rest = (int64_t)counts - turns * per_rev_i;
-        return (float)turns * TWO_PI_F + (float)rest * (TWO_PI_F / per_rev);
+        return (float)turns * FJA_TWO_PI_F + (float)rest * (FJA_TWO_PI_F / per_rev);
     }
-    return (float)counts * (TWO_PI_F / per_rev);
+    return (float)counts * (FJA_TWO_PI_F / per_rev);
 }
 
 float fja_hal_cia402_motor_rad(const fja_hal_cia402_cfg_t *cfg, int32_t counts)

@@ -598,10 +598,10 @@ int main(int argc, char **argv)
             std::printf(" %.9g", x);
         std::printf("\n  X(8 Hz) = %s, X(50 Hz) = %s\n",
                     (num(std::abs(fjad::zl_response(d.plant, f, 8.0, T))) + " /_ " +
-                     num(std::arg(fjad::zl_response(d.plant, f, 8.0, T)) * 57.29577951))
+                     num(std::arg(fjad::zl_response(d.plant, f, 8.0, T)) * (180.0 / FJA_PI)))
                         .c_str(),
                     (num(std::abs(fjad::zl_response(d.plant, f, 50.0, T))) + " /_ " +
-                     num(std::arg(fjad::zl_response(d.plant, f, 50.0, T)) * 57.29577951))
+                     num(std::arg(fjad::zl_response(d.plant, f, 50.0, T)) * (180.0 / FJA_PI)))
                         .c_str());
     }
     {
