@@ -58,16 +58,16 @@ static void test_vd402_init_refuses_bad_configuration(void **state)
     (void)state;
     vd402_cfg_t cfg;
     vd402_cfg_default(&cfg, 0u);
-    assert_int_equal(vd402_init(&g_d, &cfg), -2);
+    assert_int_equal(vd402_init(&g_d, &cfg), FJA_ERR_RANGE);
     vd402_cfg_default(&cfg, 128u);
-    assert_int_equal(vd402_init(&g_d, &cfg), -2);
+    assert_int_equal(vd402_init(&g_d, &cfg), FJA_ERR_RANGE);
     vd402_cfg_default(&cfg, 1u);
     cfg.device_name = "";
-    assert_int_equal(vd402_init(&g_d, &cfg), -2);
+    assert_int_equal(vd402_init(&g_d, &cfg), FJA_ERR_RANGE);
     vd402_cfg_default(&cfg, 1u);
     cfg.rated_torque_mnm = 0u;
-    assert_int_equal(vd402_init(&g_d, &cfg), -2);
-    assert_int_equal(vd402_init(NULL, &cfg), -1);
+    assert_int_equal(vd402_init(&g_d, &cfg), FJA_ERR_RANGE);
+    assert_int_equal(vd402_init(NULL, &cfg), FJA_ERR_NULL);
 }
 
 static void test_vd402_boots_to_preoperational_and_follows_nmt(void **state)

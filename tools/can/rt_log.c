@@ -3,6 +3,8 @@
 #define _GNU_SOURCE
 #include "rt_log.h"
 
+#include "fja_err.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
@@ -77,7 +79,7 @@ static int detach_one(int fd, rt_stream_t *s)
 {
     int p[2];
     if (pipe2(p, O_CLOEXEC) != 0) {
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
     (void)fcntl(p[1], F_SETPIPE_SZ, RT_LOG_PIPE_BYTES); /* a smaller pipe still works */
     s->target = fcntl(fd, F_DUPFD_CLOEXEC, 3);
@@ -101,36 +103,36 @@ static int detach_one(int fd, rt_stream_t *s)
         (void)close(p[0]);
         (void)close(p[1]);
         errno = e;
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
     s->running = true;
     (void)dup2(p[1], fd);
     (void)close(p[1]);
-    return 0;
+    return FJA_OK;
 }
 
 int cu_log_detach(void)
 {
     static bool registered;
     if (streams[0].running) {
-        return 0;
+        return FJA_OK;
     }
     if (!registered) {
         if (atexit(reattach) != 0) {
-            return -1;
+            return FJA_ERR_TOOL_SYSTEM;
         }
         registered = true;
     }
     (void)fflush(stdout);
     (void)fflush(stderr);
     if (detach_one(STDOUT_FILENO, &streams[0]) != 0) {
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
     if (detach_one(STDERR_FILENO, &streams[1]) != 0) {
         const int e = errno;
         reattach();
         errno = e;
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
-    return 0;
+    return FJA_OK;
 }

@@ -27,9 +27,10 @@ extern "C" {
  * Detach stdout and stderr from their files, as above; their stdio
  * buffering stays what it was.  Call before the loop (before or after SCHED_FIFO: the
  * writers are created with SCHED_OTHER explicitly).
- * @retval 0 detached
- * @retval -1 not detached (no pipe or thread): the streams are unchanged and
- *         still work, with the waits on the file as before; errno says why
+ * @retval FJA_OK detached (the codes: fja_err.h)
+ * @retval FJA_ERR_TOOL_SYSTEM not detached (no pipe or thread): the streams
+ *         are unchanged and still work, with the waits on the file as
+ *         before; errno says why
  */
 int cu_log_detach(void);
 

@@ -6,6 +6,7 @@
 #include "vd402.h"
 
 #include "fja_co_402.h"
+#include "fja_err.h"
 #include "fja_co_emcy.h"
 #include "fja_co_nmt.h"
 #include "fja_co_sdo.h"
@@ -227,7 +228,7 @@ static void set_nmt(vd402_t *d, vd402_nmt_t s)
 int vd402_init(vd402_t *d, const vd402_cfg_t *cfg)
 {
     if (d == NULL || cfg == NULL) {
-        return -1;
+        return FJA_ERR_NULL;
     }
     uint32_t name_len = 0u;
     while (cfg->device_name != NULL && name_len <= VD402_STRING_MAX &&
@@ -237,7 +238,7 @@ int vd402_init(vd402_t *d, const vd402_cfg_t *cfg)
     if (cfg->node_id == 0u || cfg->node_id > FJA_CO_NODE_ID_MAX || name_len == 0u ||
         name_len > VD402_STRING_MAX || cfg->rated_torque_mnm == 0u || cfg->rated_current_ma == 0u ||
         cfg->overcurrent_ms == 0u) {
-        return -2;
+        return FJA_ERR_RANGE;
     }
     *d = (vd402_t){
         .cfg = *cfg, .nmt = VD402_NMT_INIT, .state = VD402_NOT_READY, .cw_edge_armed = true};

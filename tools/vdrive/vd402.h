@@ -205,10 +205,10 @@ typedef struct {
 void vd402_cfg_default(vd402_cfg_t *cfg, uint8_t node_id);
 
 /**
- * @retval 0  ready (NMT INIT: call vd402_boot)
- * @retval -1 d or cfg NULL
- * @retval -2 a field out of range (node id, empty or long name, zero rated
- *            values or overcurrent_ms)
+ * @retval FJA_OK ready (NMT INIT: call vd402_boot)
+ * @retval FJA_ERR_NULL d or cfg NULL
+ * @retval FJA_ERR_RANGE a field out of range (node id, empty or long name,
+ *         zero rated values or overcurrent_ms)
  */
 int vd402_init(vd402_t *d, const vd402_cfg_t *cfg);
 
