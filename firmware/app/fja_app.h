@@ -65,7 +65,10 @@
  * measured), a bad motor or joint reading on
  * this tick (ENC_MOTOR, ENC_JOINT), an encoder whose value still stands
  * (JOINT_STUCK, MOTOR_STUCK: its run of unchanged readings at or above
- * its bound), a motor that has not moved by more
+ * its bound), a reading the model found frozen that has not changed
+ * since (JOINT_FROZEN, MOTOR_FROZEN), after a model cause the spring
+ * torque measured with no current above cfg.sensor_mon.disagree_nm
+ * (ENC_DISAGREE), a motor that has not moved by more
  * than 2 counts since DOB latched (DOB: held, jammed), a parameter save
  * pending (PARAMS).  Taken, it clears the causes and the controller on
  * the next tick, after that tick's input checks, if none tripped and none
@@ -567,6 +570,11 @@ typedef struct {
     bool joint_stuck;       /**< the joint's likewise */
     bool dob_jam;           /**< DOB latched: the motor must move before a clear */
     int64_t dob_jam_count;  /**< the motor count when it latched */
+    uint8_t model;          /**< the model's cause latched (fja_sensor_mon_verdict_t) while
+                                 the reading it found frozen stands, DISAGREE once it moves
+                                 or for ENC_DISAGREE; 0 for none */
+    int64_t model_m_count;  /**< the motor count when it latched */
+    int64_t model_j_count;  /**< the joint count likewise */
     bool clear_pending;     /**< CLEAR_FAULT taken: clear on the next tick if nothing persists */
     bool tripped_this_tick; /**< a cause tripped (or tripped again) in this tick */
     fja_sensor_mon_t mon;   /**< the encoders against the model (its peak_* are the margins) */

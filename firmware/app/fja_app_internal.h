@@ -114,8 +114,11 @@ void fja_app_sup_bus(fja_app_t *app, const fja_hal_can_status_t *st);
  * another device's frames since the last step (NODE_CONFLICT), a
  * deadline miss within the last 32 intervals (DEADLINE), the sensing
  * part's named fault this tick (its cause), a bad motor or
- * joint reading this tick (ENC_MOTOR, ENC_JOINT), a motor that has not
- * moved since the DOB latched (DOB), a parameter save pending (PARAMS).
+ * joint reading this tick (ENC_MOTOR, ENC_JOINT), a model cause's frozen
+ * reading or disagreement at rest (JOINT_FROZEN, MOTOR_FROZEN,
+ * ENC_DISAGREE), a stuck-value run (MOTOR_STUCK, JOINT_STUCK), a motor
+ * that has not moved since the DOB latched (DOB), a parameter save
+ * pending (PARAMS).
  */
 fja_fault_t fja_app_sup_persisting(const fja_app_t *app);
 

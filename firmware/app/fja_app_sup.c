@@ -49,6 +49,7 @@ void fja_app_trip(fja_app_t *app, fja_fault_t code, float value)
 void fja_app_sup_clear(fja_app_t *app)
 {
     app->sup.dob_jam = false;
+    app->sup.model = (uint8_t)FJA_SENSOR_MON_OK;
     app->tel.fault_causes = 0u;
     app->tel.fault_code = FJA_FAULT_NONE;
     app->tel.fault_tick = 0u;
@@ -234,6 +235,11 @@ void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool j
     }
     const int64_t m = fja_enc_count(&app->motor);
     const int64_t j = fja_enc_count(&app->joint);
+    /* A reading the model found frozen that moves again is alive. */
+    if ((sup->model == (uint8_t)FJA_SENSOR_MON_JOINT_FROZEN && j != sup->model_j_count) ||
+        (sup->model == (uint8_t)FJA_SENSOR_MON_MOTOR_FROZEN && m != sup->model_m_count)) {
+        sup->model = (uint8_t)FJA_SENSOR_MON_DISAGREE;
+    }
     if (sup->have_prev_counts) {
         /* Over n ticks since the last tick with both readings good, the
          * joint moves at most joint_speed_max n T, plus one count of
@@ -271,6 +277,9 @@ void fja_app_sup_encoders(fja_app_t *app, bool readout_ok, bool motor_ok, bool j
     sup->have_prev_counts = true;
 }
 
+static const fja_fault_t model_cause[] = {FJA_FAULT_NONE, FJA_FAULT_JOINT_FROZEN,
+                                          FJA_FAULT_MOTOR_FROZEN, FJA_FAULT_ENC_DISAGREE};
+
 /* The encoders against the model (fja_sensor_mon.h): while current may
  * flow and nothing is latched, once the DOB has tracked good readings for
  * FJA_APP_DOB_SETTLE_TICKS (its estimate holds in every structure: it is
@@ -290,12 +299,14 @@ static void sup_sensor_mon(fja_app_t *app, const fja_ctrl_out_t *out)
         .armed =
             current_flows && out->fault == 0u && app->sup.dob_settle >= FJA_APP_DOB_SETTLE_TICKS,
     };
-    static const fja_fault_t cause[] = {FJA_FAULT_NONE, FJA_FAULT_JOINT_FROZEN,
-                                        FJA_FAULT_MOTOR_FROZEN, FJA_FAULT_ENC_DISAGREE};
     float value = 0.0f;
     const fja_sensor_mon_verdict_t v = fja_sensor_mon_step(&app->sup.mon, &in, &value);
     if (v != FJA_SENSOR_MON_OK) {
-        fja_app_trip(app, cause[v], value);
+        fja_app_trip(app, model_cause[v], value);
+        /* armed only while nothing is latched: once per latching */
+        app->sup.model = (uint8_t)v;
+        app->sup.model_m_count = in.motor_count;
+        app->sup.model_j_count = in.joint_count;
     }
 }
 
@@ -388,6 +399,15 @@ fja_fault_t fja_app_sup_persisting(const fja_app_t *app)
     }
     if (!sup->joint_ok) {
         return FJA_FAULT_ENC_JOINT;
+    }
+    /* The model's cause: the reading it found frozen still at its value of
+     * the latch; then (and for ENC_DISAGREE) the spring torque measured
+     * with no current beyond the disagreement bound: a free motor's
+     * friction holds far less. */
+    if (sup->model != (uint8_t)FJA_SENSOR_MON_OK &&
+        (sup->model != (uint8_t)FJA_SENSOR_MON_DISAGREE ||
+         !(fabsf(app->tel.ctrl.tau_a_nm) <= app->cfg->sensor_mon.disagree_nm))) {
+        return model_cause[sup->model];
     }
     if (sup->motor_stuck) {
         return FJA_FAULT_MOTOR_STUCK;
