@@ -46,6 +46,7 @@ typedef struct {
     bool silent;       /* no heartbeat */
     bool fail_current; /* the current write fails */
     bool jam_motor;    /* the motor reading stays, seq moving */
+    bool jam_joint;    /* the joint reading likewise */
     float tau_nm;      /* != 0: a new torque command at injection */
     bool no_dob_bound; /* this row is about another bound */
 } inj_t;
@@ -56,12 +57,14 @@ typedef struct {
     fja_hal_sense_api_t sense_api;
     bool fail_current;
     uint32_t jam_raw;
+    uint32_t jam_joint_raw;
     /* record */
     uint32_t latched_tick; /* tick of the first FAULT frame with the code, 0: none */
     uint32_t zero_tick;    /* first tick at or after it with zero current and fault output */
     float max_abs_current_a;
     uint32_t persists_errors; /* ERROR frames with reason CAUSE_PERSISTS */
     int8_t persists_cause;    /* the last one's app_err */
+    float attempt_peak_a;     /* the largest |current| during the attempts */
 } rig_t;
 
 static rig_t *rig; /* one at a time; large, so on the heap */
@@ -92,6 +95,20 @@ static void wrapped_fault_output(void *ctx, bool active)
     s.api->set_fault_output(s.ctx, active);
 }
 
+/* The loop on prm and the human h, its sense part wrapped. */
+static int rig_init(const sim_params_t *prm, const sim_human_t *h)
+{
+    if (sim_loop_init(&rig->loop, prm, h) != FJA_OK) {
+        return -1;
+    }
+    rig->hal = rig->loop.hal;
+    rig->sense_api = (fja_hal_sense_api_t){.read_encoders = wrapped_read,
+                                           .set_current = wrapped_set_current,
+                                           .set_fault_output = wrapped_fault_output};
+    rig->hal.sense = (fja_hal_sense_t){.api = &rig->sense_api, .ctx = rig};
+    return 0;
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -103,15 +120,7 @@ static int setup(void **state)
     sim_params_default(&prm);
     const sim_human_t ground = {.kind = SIM_HUMAN_GROUNDED,
                                 .theta0_rad = sim_params_ground_angle_rad(&prm)};
-    if (sim_loop_init(&rig->loop, &prm, &ground) != FJA_OK) {
-        return -1;
-    }
-    rig->hal = rig->loop.hal;
-    rig->sense_api = (fja_hal_sense_api_t){.read_encoders = wrapped_read,
-                                           .set_current = wrapped_set_current,
-                                           .set_fault_output = wrapped_fault_output};
-    rig->hal.sense = (fja_hal_sense_t){.api = &rig->sense_api, .ctx = rig};
-    return 0;
+    return rig_init(&prm, &ground);
 }
 
 static int teardown(void **state)
@@ -154,10 +163,14 @@ static void tick(const inj_t *inj, uint32_t n, uint8_t want_code)
         if (inj->jam_motor) {
             l->backend.motor.raw = rig->jam_raw;
         }
+        if (inj->jam_joint) {
+            l->backend.joint.raw = rig->jam_joint_raw;
+        }
         l->backend.time_us += inj->extra_us;
         rig->fail_current = inj->fail_current;
     } else {
         rig->jam_raw = l->backend.motor.raw;
+        rig->jam_joint_raw = l->backend.joint.raw;
         rig->fail_current = false;
     }
     const int steps = (inj != NULL && inj->doubled) ? 2 : 1;
@@ -355,6 +368,39 @@ static void hold(hold_t h, bool on)
     }
 }
 
+/* 50 attempts from tick *n on, the injection held; the ticks of them
+ * that drive current. */
+static uint32_t clear_attempts(const inj_t *inj, uint32_t *n, fja_fault_t code)
+{
+    uint32_t current_ticks = 0u;
+    for (int a = 0; a < 50; ++a) {
+        send(&(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+        send(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+        for (int k = 0; k < 3; ++k) {
+            if (k > 0) {
+                send(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+            }
+            tick(inj, (*n)++, (uint8_t)code);
+            const float i = fabsf(rig->loop.backend.current_cmd_a);
+            if (i != 0.0f) {
+                current_ticks++;
+            }
+            if (i > rig->attempt_peak_a) {
+                rig->attempt_peak_a = i;
+            }
+        }
+    }
+    return current_ticks;
+}
+
+static void print_persist(const char *name, uint32_t current_ticks)
+{
+    printf("PERSIST %-22s 50 CLEAR_FAULT + SET_MODE attempts: %u ticks with current (peak %.2f A), "
+           "%u refused (CAUSE_PERSISTS, cause %d)\n",
+           name, current_ticks, (double)rig->attempt_peak_a, rig->persists_errors,
+           (int)rig->persists_cause);
+}
+
 static void persist_row(const char *name, hold_t h, fja_fault_t code, fja_fault_t named)
 {
     const inj_t late = {.extra_us = 1000u};
@@ -370,23 +416,8 @@ static void persist_row(const char *name, hold_t h, fja_fault_t code, fja_fault_
         tick(inj, n, (uint8_t)code);
     }
     assert_true((tel()->fault_causes & (1u << (uint32_t)code)) != 0u);
-    uint32_t current_ticks = 0u;
-    for (int a = 0; a < 50; ++a) {
-        send(&(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
-        send(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
-        for (int k = 0; k < 3; ++k) {
-            if (k > 0) {
-                send(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
-            }
-            tick(inj, n++, (uint8_t)code);
-            if (rig->loop.backend.current_cmd_a != 0.0f) {
-                current_ticks++;
-            }
-        }
-    }
-    printf("PERSIST %-22s 50 CLEAR_FAULT + SET_MODE attempts: %u ticks with current, %u refused "
-           "(CAUSE_PERSISTS, cause %d)\n",
-           name, current_ticks, rig->persists_errors, (int)rig->persists_cause);
+    const uint32_t current_ticks = clear_attempts(inj, &n, code);
+    print_persist(name, current_ticks);
     assert_int_equal(current_ticks, 0u);
     assert_int_equal(rig->persists_errors, 50u);
     assert_int_equal(rig->persists_cause, (int)named);
@@ -431,6 +462,89 @@ static void test_matrix_clear_refused_while_an_encoder_is_invalid(void **state)
     (void)state;
     persist_row("joint_encoder_invalid", HOLD_ENC_INVALID, FJA_FAULT_ENC_JOINT,
                 FJA_FAULT_ENC_JOINT);
+}
+
+/*
+ * CLEAR_FAULT while a reading the model found frozen stays frozen: the
+ * wearer moves the joint at v (zero-torque mode), the joint or the motor
+ * reading freezes (its seq moving) until the model's check latches the
+ * cause; from the next tick on the 50 attempts above (the first before
+ * the stuck-value check, where it is on, has seen its bound), the reading
+ * still frozen, each
+ * refused naming the cause, no tick driving current.  Then the reading
+ * follows the joint again: it moves (its first tick latches a jump, which
+ * does not persist); 200 ticks later, past the filters' transient of that
+ * jump, CLEAR_FAULT is taken and SET_MODE drives.
+ */
+static void frozen_row(const char *name, const sim_params_t *prm, bool motor, double v_rad_s,
+                       fja_fault_t code)
+{
+    const sim_human_t h = {.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = v_rad_s};
+    assert_int_equal(rig_init(prm, &h), 0);
+    send(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_ZERO_TORQUE});
+    uint32_t n = 0u;
+    for (; n < INJECT; ++n) {
+        tick(NULL, n, 0u);
+    }
+    assert_int_equal(tel()->fault_causes, 0u);
+    const inj_t inj = {.jam_motor = motor, .jam_joint = !motor};
+    while (tel()->fault_code == FJA_FAULT_NONE && n < INJECT + 100u) {
+        tick(&inj, n++, (uint8_t)code);
+    }
+    assert_int_equal(tel()->fault_code, code);
+    printf("PERSIST %-22s latched %s %u ticks after the freeze\n", name, fja_fault_name((int)code),
+           n - INJECT);
+    const uint32_t current_ticks = clear_attempts(&inj, &n, code);
+    print_persist(name, current_ticks);
+    assert_int_equal(current_ticks, 0u);
+    assert_int_equal(rig->persists_errors, 50u);
+    assert_int_equal(rig->persists_cause, (int)code);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
+    /* The reading moves again: the clear is taken, and the joint drives. */
+    for (uint32_t k = 0u; k < 200u; ++k) {
+        tick(NULL, n++, 0u);
+    }
+    send(&(fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    tick(NULL, n++, 0u);
+    tick(NULL, n++, 0u);
+    assert_int_equal(rig->persists_errors, 50u);
+    assert_int_equal(tel()->fault_causes, 0u);
+    send(&(fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    tick(NULL, n++, 0u);
+    assert_int_equal(tel()->ctrl.mode, FJA_MODE_TORQUE);
+    assert_true(rig->loop.backend.current_cmd_a != 0.0f);
+}
+
+/* The joint reading, the stuck-value check off (the simulator's default,
+ * as on a CiA 402 joint): JOINT_FROZEN at 1 rad/s. */
+static void test_matrix_clear_refused_while_the_joint_reading_is_frozen(void **state)
+{
+    (void)state;
+    sim_params_t prm;
+    sim_params_default(&prm);
+    frozen_row("joint_reading_frozen", &prm, false, 1.0, FJA_FAULT_JOINT_FROZEN);
+}
+
+/* The same with the 14-bit joint's reading noise and its stuck-value bound
+ * (test_sensor_frozen.c: 2e-4 rad, 48 readings): JOINT_FROZEN latches
+ * first, and the clear is refused before the stuck run reaches its bound. */
+static void test_matrix_clear_refused_while_the_noisy_joint_reading_is_frozen(void **state)
+{
+    (void)state;
+    sim_params_t prm;
+    sim_params_default(&prm);
+    prm.noise_joint_rad = 2.0e-4;
+    prm.joint_stuck_readings = 48u;
+    frozen_row("noisy_joint_frozen", &prm, false, 1.0, FJA_FAULT_JOINT_FROZEN);
+}
+
+/* The motor reading, the joint at 0.2 rad/s: MOTOR_FROZEN. */
+static void test_matrix_clear_refused_while_the_motor_reading_is_frozen(void **state)
+{
+    (void)state;
+    sim_params_t prm;
+    sim_params_default(&prm);
+    frozen_row("motor_reading_frozen", &prm, true, 0.2, FJA_FAULT_MOTOR_FROZEN);
 }
 
 /* Bad commands are refused (non-finite, or beyond the configured limit):
@@ -488,6 +602,9 @@ int main(void)
         T(test_matrix_clear_refused_while_steps_are_late),
         T(test_matrix_clear_refused_while_the_motor_is_jammed),
         T(test_matrix_clear_refused_while_an_encoder_is_invalid),
+        T(test_matrix_clear_refused_while_the_joint_reading_is_frozen),
+        T(test_matrix_clear_refused_while_the_noisy_joint_reading_is_frozen),
+        T(test_matrix_clear_refused_while_the_motor_reading_is_frozen),
         T(test_matrix_nonfinite_and_out_of_range_commands),
     };
 #undef T

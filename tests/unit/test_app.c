@@ -597,6 +597,121 @@ static void test_app_motor_value_that_stands_latches_motor_stuck_and_0_is_off(vo
                      FJA_ERR_CAN_CAUSE_PERSISTS);
 }
 
+/* CLEAR_FAULT through CAN on a tick at these readings: refused naming
+ * `named`, or taken (named 0; the clear then holds on the next tick). */
+static void clear_at(uint32_t motor_raw, uint32_t joint_raw, fja_fault_t named)
+{
+    const uint32_t rejected = tel()->can_rx_rejected;
+    queue_cmd(&fake, 1, (fja_cmd_t){.kind = FJA_CMD_CLEAR_FAULT});
+    tick_at(motor_raw, joint_raw);
+    if (named == FJA_FAULT_NONE) {
+        assert_int_equal(tel()->can_rx_rejected, rejected);
+        tick_at(motor_raw, joint_raw);
+        assert_int_equal(tel()->fault_causes, 0u);
+        assert_int_equal(tel()->ctrl.fault, 0u);
+    } else {
+        assert_int_equal(tel()->can_rx_rejected, rejected + 1u);
+        assert_int_equal(tel()->last_reject_reason, FJA_CAN_REASON_CAUSE_PERSISTS);
+        assert_int_equal(tel()->last_reject_app_err, (int)named);
+        assert_true(tel()->fault_causes != 0u);
+    }
+}
+
+/* JOINT_FROZEN (its bound lowered to 0.1 N m: the fake has no plant, the
+ * motor runs at 10 counts a tick, the joint with it, then the joint's
+ * value stands): CLEAR_FAULT refused while the joint's value is the one
+ * of the latch, however long; taken once it has moved, even back to that
+ * value (it was alive). */
+static void test_app_clear_refused_while_a_frozen_joint_value_stands(void **state)
+{
+    (void)state;
+    cfg.sensor_mon.joint_frozen_nm = 0.1f;
+    reinit();
+    tick_at(0u, 0u);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    uint32_t n = 1u;
+    for (; n < 400u; ++n) {
+        tick_at(10u * n, (10u * n) / 25u); /* 409600 / 16384 = 25 motor counts a joint count */
+    }
+    assert_int_equal(tel()->fault_causes, 0u);
+    const uint32_t j = (10u * n) / 25u;
+    for (; n < 800u && tel()->fault_code == FJA_FAULT_NONE; ++n) {
+        tick_at(10u * n, j);
+    }
+    assert_int_equal(tel()->fault_code, FJA_FAULT_JOINT_FROZEN);
+    const uint32_t m = 10u * n;
+    tick_at(m, j);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
+    for (uint32_t k = 0u; k < 1000u; ++k) {
+        tick_at(m, j);
+    }
+    clear_at(m, j, FJA_FAULT_JOINT_FROZEN);
+    clear_at(m, j, FJA_FAULT_JOINT_FROZEN);
+    tick_at(m, j + 1u); /* a count: the reading is alive */
+    tick_at(m, j);
+    clear_at(m, j, FJA_FAULT_NONE);
+}
+
+/* MOTOR_FROZEN likewise (its bound lowered to 1 N m): the joint runs at a
+ * count a tick, the motor with it, then the motor's value stands. */
+static void test_app_clear_refused_while_a_frozen_motor_value_stands(void **state)
+{
+    (void)state;
+    cfg.sensor_mon.motor_frozen_nm = 1.0f;
+    reinit();
+    tick_at(0u, 0u);
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    uint32_t n = 1u;
+    for (; n < 400u; ++n) {
+        tick_at(25u * n, n);
+    }
+    assert_int_equal(tel()->fault_causes, 0u);
+    const uint32_t m = 25u * n;
+    for (; n < 800u && tel()->fault_code == FJA_FAULT_NONE; ++n) {
+        tick_at(m, n);
+    }
+    assert_int_equal(tel()->fault_code, FJA_FAULT_MOTOR_FROZEN);
+    const uint32_t j = n; /* the joint stops: a count off the motor's, 0.4 N m */
+    tick_at(m, j);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
+    for (uint32_t k = 0u; k < 1000u; ++k) {
+        tick_at(m, j);
+    }
+    clear_at(m, j, FJA_FAULT_MOTOR_FROZEN);
+    tick_at(m + 1u, j);
+    clear_at(m + 1u, j, FJA_FAULT_NONE);
+}
+
+/* ENC_DISAGREE (its bound 10 N m; the fake's readings stand, the current
+ * cannot move them): CLEAR_FAULT refused while the spring torque the
+ * encoders measure with no current is above the bound, taken below it. */
+static void test_app_clear_refused_while_the_encoders_disagree_at_rest(void **state)
+{
+    (void)state;
+    cfg.sensor_mon.disagree_nm = 10.0f;
+    reinit();
+    tick_at(0u, 300u);
+    const float per_count = tel()->ctrl.tau_a_nm / 300.5f; /* k 2 pi / 16384, negative */
+    command_ok((fja_cmd_t){.kind = FJA_CMD_SET_MODE, .mode = FJA_MODE_TORQUE});
+    for (uint32_t n = 0u; n < 200u && tel()->fault_code == FJA_FAULT_NONE; ++n) {
+        tick_at(0u, 300u);
+    }
+    assert_int_equal(tel()->fault_code, FJA_FAULT_ENC_DISAGREE);
+    tick_at(0u, 300u);
+    assert_faulted_safe(FJA_FAULT_BIT_SENSOR);
+    clear_at(0u, 300u, FJA_FAULT_ENC_DISAGREE); /* 23 N m with no current */
+    /* the joint reading towards the motor's, 20 counts a tick (no jump) */
+    for (uint32_t j = 280u; j >= 140u; j -= 20u) {
+        tick_at(0u, j);
+    }
+    assert_true(fabsf(tel()->ctrl.tau_a_nm) > 10.0f); /* 140.5 counts: 10.8 N m */
+    assert_float_equal(tel()->ctrl.tau_a_nm, per_count * 140.5f, 1e-3f);
+    clear_at(0u, 140u, FJA_FAULT_ENC_DISAGREE);
+    tick_at(0u, 125u);
+    assert_true(fabsf(tel()->ctrl.tau_a_nm) < 10.0f); /* 125.5 counts: 9.6 N m */
+    clear_at(0u, 125u, FJA_FAULT_NONE);
+}
+
 /* A bound beyond FJA_APP_STUCK_MAX_READINGS is refused at init. */
 static void test_app_stuck_bound_beyond_its_maximum_is_refused(void **state)
 {
@@ -2518,6 +2633,9 @@ int main(void)
         T(test_app_sensor_fault_clears_only_once_the_encoder_is_fresh_again),
         T(test_app_joint_value_that_stands_latches_joint_stuck),
         T(test_app_motor_value_that_stands_latches_motor_stuck_and_0_is_off),
+        T(test_app_clear_refused_while_a_frozen_joint_value_stands),
+        T(test_app_clear_refused_while_a_frozen_motor_value_stands),
+        T(test_app_clear_refused_while_the_encoders_disagree_at_rest),
         T(test_app_stuck_bound_beyond_its_maximum_is_refused),
         T(test_app_rejects_non_finite_torque_and_keeps_last_good),
         T(test_app_refuses_torque_beyond_limit_and_keeps_last_good),
