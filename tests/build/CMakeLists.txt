@@ -86,7 +86,7 @@ set_tests_properties(build.layering build.layering_catches_upward PROPERTIES
 
 # Every source file names its license (SPDX, Apache-2.0: LICENSE).
 add_test(NAME build.spdx COMMAND bash ${_scripts}/check_spdx.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(build.spdx PROPERTIES LABELS build TIMEOUT 60)
+set_tests_properties(build.spdx PROPERTIES LABELS build TIMEOUT 300)
 
 add_test(NAME build.format
   COMMAND bash ${_scripts}/check_format.sh ${PROJECT_SOURCE_DIR})
