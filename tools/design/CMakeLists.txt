@@ -3,8 +3,8 @@
 # through fja_sim_core, so the tool, the simulator and the firmware share one
 # format and one set of defaults.
 #
-#   fja_design_model  the model library (Riccati, ZOH, filters, the loop);
-#                     tests/design links it
+#   fja_design_model  the model library (Riccati, ZOH, filters, the loop, the
+#                     per-class design search); tests/design links it
 #   fja_design        the command-line report
 enable_language(CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -18,11 +18,12 @@ endfunction()
 
 add_library(fja_design_model STATIC
   fja_design_model.cpp
-  fja_design_analysis.cpp)
+  fja_design_analysis.cpp
+  fja_design_classes.cpp)
 target_include_directories(fja_design_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fja_design_model PUBLIC Eigen3::Eigen fja_sim_core fja_control)
 fja_cxx_warnings(fja_design_model)
 
-add_executable(fja_design fja_design_main.cpp fja_design_classes.cpp)
+add_executable(fja_design fja_design_main.cpp)
 target_link_libraries(fja_design PRIVATE fja_design_model)
 fja_cxx_warnings(fja_design)

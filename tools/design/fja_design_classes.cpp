@@ -9,12 +9,16 @@
  */
 #include "fja_design_classes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "fja_design_analysis.hpp"
+#include "fja_design_model.hpp"
 
 extern "C" {
 #include "fja_err.h"
@@ -39,6 +43,13 @@ const double k_extra_hz[] = {45.0, 60.0, 80.0, 150.0};
  * at 150 Hz) is a point of it. */
 const double k_fine_hz[] = {20.0, 30.0, 40.0, 54.0, 70.0, 80.0, 100.0, 120.0};
 const double k_fine_extra_hz[] = {60.0, 80.0, 150.0};
+/* Stage 2 (README.md): Q's corner around the shared 40 Hz (below 25 Hz the
+ * DOB's estimate lags the friction it cancels; the design refuses corners
+ * above a third of Nyquist, 167 Hz, and above 50 Hz Q passes more of the
+ * motor encoder's steps), and R over a factor of 16 around the shared
+ * 1e-7 (the PD loop's corner moves as R^-1/4: about 17 to 34 Hz). */
+const std::vector<double> k_stage2_q_hz = {25.0, 32.0, 40.0, 50.0};
+const std::vector<double> k_stage2_r_scale = {0.25, 0.5, 1.0, 2.0, 4.0};
 
 /* The swinging cases of P3, in this order in ClassPoint::p3. */
 const char *const k_cases[4] = {"ankle_f", "knee_f", "knee_m", "hip_m"};
@@ -72,7 +83,58 @@ int point_params(const sim_params_t *base, const ClassPoint &pt, sim_params_t &p
         set_num(&prm, "ctrl.design.ph_extra_hz", pt.ph_extra_hz) != FJA_OK) {
         return FJA_ERR_RANGE;
     }
+    if ((std::isfinite(pt.q_hz) && set_num(&prm, "ctrl.design.q_hz", pt.q_hz) != FJA_OK) ||
+        (std::isfinite(pt.lq_r) && set_num(&prm, "ctrl.design.lq_r", pt.lq_r) != FJA_OK)) {
+        return FJA_ERR_RANGE;
+    }
     return FJA_OK;
+}
+
+std::vector<size_t> class_cases(sim_joint_class_t c);
+
+/* The design tool's linear margins of the point (the report's figures) on
+ * the cases class c's design runs: the grounded bench (P1, P2, P4 to P6)
+ * and the class's P3 cases; ran false when the tool or the device refuses
+ * the design. */
+void run_margins(const sim_params_t *base, ClassPoint &pt, sim_joint_class_t c)
+{
+    pt.margins = Margins{};
+    sim_params_t prm;
+    if (point_params(base, pt, prm) != FJA_OK) {
+        return;
+    }
+    try {
+        const Setup su = setup_from_params(prm);
+        fja_design_t dev;
+        if (fja_design_solve(&su.dev_cfg, &dev) != FJA_OK) {
+            return;
+        }
+        const Design d = design_solve(design_cfg_from(su.dev_cfg));
+        std::vector<double> grid(SIM_P3_MAX_POINTS);
+        grid.resize(sim_p3_grid(&prm, grid.data()));
+        Margins m;
+        m.ran = true;
+        m.stable = true;
+        m.delay_ticks = 8;
+        m.current_tau_s = 1.0;
+        std::vector<std::string> names = {"grounded"};
+        for (size_t k : class_cases(c)) {
+            names.push_back(k_cases[k]);
+        }
+        for (size_t i = 0; i < su.cases.size(); ++i) {
+            if (std::find(names.begin(), names.end(), su.cases[i].name) == names.end()) {
+                continue;
+            }
+            const CaseResult r = analyse_case(d, su.plants[i], su.cases[i], su.tau_max_nm,
+                                              prm.p3_amplitude_nm, grid);
+            m.stable = m.stable && r.stable;
+            m.delay_ticks = std::min(m.delay_ticks, r.delay_margin_ticks);
+            m.current_tau_s = std::min(m.current_tau_s, r.current_tau_max_s);
+        }
+        pt.margins = m;
+    } catch (const std::exception &) {
+        pt.margins = Margins{};
+    }
 }
 
 int run_point(const sim_params_t *base, ClassPoint &pt)
@@ -150,6 +212,11 @@ std::vector<size_t> class_cases(sim_joint_class_t c)
 }
 
 } // namespace
+
+bool Margins::ok() const
+{
+    return ran && stable && delay_ticks >= 1 && current_tau_s >= k_margin_current_tau_s;
+}
 
 double ClassPoint::noise() const
 {
@@ -260,6 +327,72 @@ int choose_class(const std::vector<ClassPoint> &grid, sim_joint_class_t c)
     for (size_t i = 0; i < grid.size(); ++i) {
         const ClassPoint &p = grid[i];
         if (p.ran && p.meets(c) && (best < 0 || p.noise() < grid[(size_t)best].noise())) {
+            best = (int)i;
+        }
+    }
+    return best;
+}
+
+const std::vector<double> &class_stage2_q_hz()
+{
+    return k_stage2_q_hz;
+}
+
+const std::vector<double> &class_stage2_r_scale()
+{
+    return k_stage2_r_scale;
+}
+
+std::vector<ClassPoint> class_stage2_grid(const ClassPoint &s1, double q0, double r0)
+{
+    std::vector<ClassPoint> g;
+    ClassPoint centre = s1;
+    centre.q_hz = q0;
+    centre.lq_r = r0;
+    g.push_back(centre);
+    for (double q : k_stage2_q_hz) {
+        for (double rs : k_stage2_r_scale) {
+            if (q == q0 && rs == 1.0) {
+                continue; /* stage 1's point, element 0 */
+            }
+            ClassPoint p; /* the point without stage 1's figures */
+            p.ph_order = s1.ph_order;
+            p.ph_taps = s1.ph_taps;
+            p.ph_hz = s1.ph_hz;
+            p.ph_extra_poles = s1.ph_extra_poles;
+            p.ph_extra_hz = s1.ph_extra_hz;
+            p.fine = s1.fine;
+            p.q_hz = q;
+            p.lq_r = r0 * rs;
+            g.push_back(p);
+        }
+    }
+    return g;
+}
+
+int run_class_stage2(const sim_params_t *base, std::vector<ClassPoint> &grid, sim_joint_class_t c,
+                     FILE *progress)
+{
+    for (size_t i = 0; i < grid.size(); ++i) {
+        ClassPoint &p = grid[i];
+        if (i > 0u) {
+            p.ran = run_point(base, p) == FJA_OK;
+        }
+        run_margins(base, p, c);
+        if (progress != nullptr && ((i + 1u) % 10u == 0u || i + 1u == grid.size())) {
+            std::fprintf(progress, "fja_design: stage 2, %zu of %zu points\n", i + 1u, grid.size());
+        }
+    }
+    return FJA_OK;
+}
+
+int choose_class_stage2(const std::vector<ClassPoint> &grid, sim_joint_class_t c)
+{
+    int best = -1;
+    for (size_t i = 0; i < grid.size(); ++i) {
+        const ClassPoint &p = grid[i];
+        if (p.ran && p.meets(c) && p.margins.ok() &&
+            (best < 0 || p.noise() < grid[(size_t)best].noise())) {
             best = (int)i;
         }
     }

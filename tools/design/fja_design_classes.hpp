@@ -24,8 +24,18 @@
  * keeps the shared default: a held joint's reading does not move, so the
  * joint-angle path carries none of the encoder's steps.
  *
+ * Stage 2: around each class's stage-1 point, Q's corner and the LQ
+ * weight R on a stated grid (class_stage2_grid: q_hz 25, 32, 40, 50 Hz
+ * times R at 0.25, 0.5, 1, 2, 4 times the configuration's, 20 points with
+ * stage 1's own), the same runs, targets and figure of merit, and besides
+ * the design tool's linear margins on the grounded bench and the class's
+ * cases (Margins::ok: stable, one undeclared tick and an undeclared 1.5 ms
+ * current loop, P5's list): Q and R move the margins, which the joint-angle
+ * path does not.  The quietest point that meets both is the class's design.
+ *
  * Cost: about half a second of one core per point (384 points); on the
- * 19-bit grid about 1.3 s (192 points).
+ * 19-bit grid about 1.3 s (192 points); stage 2 about a second a point
+ * (57 new points).
  */
 #ifndef FJA_DESIGN_CLASSES_HPP
 #define FJA_DESIGN_CLASSES_HPP
@@ -48,9 +58,28 @@ struct ClassCase {
     double peak_db = NAN;
 };
 
+/** The design tool's linear margins on the grounded bench and a class's cases
+ * (fja_design_analysis.hpp's CaseResult, the worst case). */
+struct Margins {
+    bool ran = false;
+    bool stable = false;        /**< every case's closed loop */
+    int delay_ticks = -1;       /**< fewest undeclared ticks a case stays stable with */
+    double current_tau_s = 0.0; /**< smallest undeclared current-loop lag a case tolerates */
+    /** Stable with one undeclared tick and an undeclared 1.5 ms current
+     * loop (P5's list). */
+    bool ok() const;
+};
+
+/** The smallest undeclared current loop Margins::ok asks for, s. */
+constexpr double k_margin_current_tau_s = 1.5e-3;
+
 struct ClassPoint {
     /* the point: ctrl_ph_* keys */
     double ph_order = 3.0, ph_taps = 7.0, ph_hz = 54.0, ph_extra_poles = 1.0, ph_extra_hz = 150.0;
+    /* stage 2: ctrl.design.q_hz and ctrl.design.lq_r; NAN keeps the
+     * configuration's */
+    double q_hz = NAN, lq_r = NAN;
+    Margins margins; /**< stage 2 only */
     /** The targets: false the 14-bit ones, true the 19-bit ones (a joint
      * encoder of 2^18 counts or more). */
     bool fine = false;
@@ -88,6 +117,24 @@ int run_class_grid(const sim_params_t *base, std::vector<ClassPoint> &grid, FILE
 /** Index of class c's chosen point (the least noise among the points that
  * meet its targets), or -1 when none does. */
 int choose_class(const std::vector<ClassPoint> &grid, sim_joint_class_t c);
+
+/** Stage 2's grid around stage 1's point s1 (q0, r0: the configuration's
+ * Q corner and LQ weight): element 0 is s1 itself with q0 and r0 filled
+ * in (its figures kept), then the other 19 points, not yet run. */
+std::vector<ClassPoint> class_stage2_grid(const ClassPoint &s1, double q0, double r0);
+
+/** Run stage 2's grid for class c: every point but element 0 through the
+ * simulator, and every point's margins on the grounded bench and c's cases. */
+int run_class_stage2(const sim_params_t *base, std::vector<ClassPoint> &grid, sim_joint_class_t c,
+                     FILE *progress);
+
+/** Index of stage 2's choice for class c: the least noise among the points
+ * that meet its targets and whose margins are ok, or -1 when none does. */
+int choose_class_stage2(const std::vector<ClassPoint> &grid, sim_joint_class_t c);
+
+/** The stated stage-2 factors (README.md): Q corners in Hz, R multipliers. */
+const std::vector<double> &class_stage2_q_hz();
+const std::vector<double> &class_stage2_r_scale();
 
 /** Indices of the points on class c's frontier of noise against lag. */
 std::vector<size_t> class_frontier(const std::vector<ClassPoint> &grid, sim_joint_class_t c);

@@ -4,7 +4,7 @@
  *
  *   fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json]
  *              [--sweep N] [--responses] [--class NAME] [--choose-classes]
- *              [--help]
+ *              [--stage1-from-table] [--help]
  *
  * Exit status: 0 every case stable and (17) holds; 3 every case stable but
  * (17) fails for one at least (stability then rests on the exact test
@@ -23,8 +23,10 @@
 #include "fja_design_model.hpp"
 
 extern "C" {
+#include "fja_defaults.h"
 #include "fja_design.h"
 #include "fja_err.h"
+#include "sim_loop.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
 #include "fja_math.h"
@@ -40,6 +42,7 @@ struct Args {
     bool json = false;
     bool responses = false;
     bool choose_classes = false;
+    bool stage1_from_table = false;
     int design_class = -1; /* --class: SIM_CLASS_*, -1 the shared design */
     int sweep = 13;
 };
@@ -49,7 +52,7 @@ void usage(FILE *out)
     std::fputs(
         "usage: fja_design [--params FILE] [--set KEY=VALUE] [--KEY VALUE] [--json] [--sweep N]\n"
         "                  [--reference default|hires] [--responses] [--class NAME]\n"
-        "                  [--choose-classes]\n"
+        "                  [--choose-classes [--stage1-from-table]]\n"
         "\n"
         "Design report of the torque controller for one parameter set (the simulator's\n"
         "file format: 'key = value' lines, '#' comments; `fja_sim --help` lists the keys).\n"
@@ -70,7 +73,11 @@ void usage(FILE *out)
         "                 grid of joint-angle paths and print, per class, the design that\n"
         "                 meets the class's targets with the least command noise and the\n"
         "                 frontier of noise against lag (README.md; minutes of one core);\n"
-        "                 with --reference hires the 19-bit grid and targets\n"
+        "                 with --reference hires the 19-bit grid and targets; then stage 2:\n"
+        "                 around each class's point, Q's corner and the LQ weight R on a\n"
+        "                 grid of 20, and the quietest that also keeps the linear margins\n"
+        "  --stage1-from-table  with --choose-classes: stage 1's points are the firmware's\n"
+        "                 class designs (fja_ctrl_cfg_default_class), not the grid's\n"
         "\n"
         "exit: 0 stable and (17) holds for every case; 3 stable but (17) fails somewhere;\n"
         "4 a case is unstable; 1 no design; 2 usage error (unknown option, missing or bad\n"
@@ -113,6 +120,10 @@ int parse(int argc, char **argv, Args &a)
         }
         if (s == "--choose-classes") {
             a.choose_classes = true;
+            continue;
+        }
+        if (s == "--stage1-from-table") {
+            a.stage1_from_table = true;
             continue;
         }
         if (s == "--class") {
@@ -266,7 +277,8 @@ std::string point_json(const fjad::ClassPoint &p)
     std::ostringstream o;
     o << "{\"ph_order\": " << num(p.ph_order) << ", \"ph_taps\": " << num(p.ph_taps)
       << ", \"ph_hz\": " << num(p.ph_hz) << ", \"ph_extra_poles\": " << num(p.ph_extra_poles)
-      << ", \"ph_extra_hz\": " << num(p.ph_extra_hz) << ", \"ran\": " << (p.ran ? "true" : "false")
+      << ", \"ph_extra_hz\": " << num(p.ph_extra_hz) << ", \"q_hz\": " << num(p.q_hz)
+      << ", \"lq_r\": " << num(p.lq_r) << ", \"ran\": " << (p.ran ? "true" : "false")
       << ", \"fault\": " << (p.fault ? "true" : "false")
       << ", \"p1_cmd_rms\": " << num(p.p1_cmd_rms) << ", \"p1_clip_frac\": " << num(p.p1_clip)
       << ", \"p4_cmd_rms_full\": " << num(p.p4_cmd_rms)
@@ -283,21 +295,110 @@ std::string point_json(const fjad::ClassPoint &p)
           << ", \"peak_db\": " << num(p.p3[k].peak_db)
           << ", \"fault_one_late_tick\": " << (p.late_fault[k] ? "true" : "false") << "}";
     }
-    o << "}}";
+    o << "}";
+    if (p.margins.ran) {
+        o << ", \"margins\": {\"stable\": " << (p.margins.stable ? "true" : "false")
+          << ", \"delay_ticks\": " << p.margins.delay_ticks
+          << ", \"current_tau_max_s\": " << num(p.margins.current_tau_s)
+          << ", \"ok\": " << (p.margins.ok() ? "true" : "false") << "}";
+    }
+    o << "}";
     return o.str();
 }
 
+/* Stage 2 of class c around its stage-1 point: its JSON object (json) or
+ * its readable lines. */
+void class_stage2(const sim_params_t &prm, sim_joint_class_t c, const fjad::ClassPoint &s1,
+                  bool json, std::ostringstream &o)
+{
+    fja_app_cfg_t app;
+    if (sim_loop_app_cfg(&prm, &app) != FJA_OK) {
+        o << (json ? "null" : "  stage 2: the configuration is refused\n");
+        return;
+    }
+    const double q0 = (double)app.ctrl.design.q_hz, r0 = (double)app.ctrl.design.lq_r;
+    std::vector<fjad::ClassPoint> g = fjad::class_stage2_grid(s1, q0, r0);
+    fjad::run_class_stage2(&prm, g, c, stderr);
+    const int best = fjad::choose_class_stage2(g, c);
+    if (json) {
+        o << "{\"q_hz\": [";
+        const std::vector<double> &qs = fjad::class_stage2_q_hz();
+        for (size_t i = 0; i < qs.size(); ++i) {
+            o << (i ? ", " : "") << num(qs[i]);
+        }
+        o << "], \"lq_r_scale\": [";
+        const std::vector<double> &rs = fjad::class_stage2_r_scale();
+        for (size_t i = 0; i < rs.size(); ++i) {
+            o << (i ? ", " : "") << num(rs[i]);
+        }
+        o << "], \"lq_r_base\": " << num(r0) << ", \"q_hz_base\": " << num(q0)
+          << ", \"margin_current_tau_s\": " << num(fjad::k_margin_current_tau_s)
+          << ", \"stage1_margins_ok\": " << (g[0].margins.ok() ? "true" : "false")
+          << ", \"chosen\": " << (best >= 0 ? point_json(g[(size_t)best]) : "null")
+          << ", \"chosen_is_stage1\": " << (best == 0 ? "true" : "false") << ", \"points\": [";
+        for (size_t i = 0; i < g.size(); ++i) {
+            o << (i ? ", " : "") << "{\"meets\": " << (g[i].meets(c) ? "true" : "false")
+              << ", \"lag_deg\": " << num(g[i].lag(c)) << ", \"point\": " << point_json(g[i])
+              << "}";
+        }
+        o << "]}";
+        return;
+    }
+    char b[256];
+    if (best < 0) {
+        o << "  stage 2: no point meets the targets and keeps the margins\n";
+    } else {
+        const fjad::ClassPoint &p = g[(size_t)best];
+        std::snprintf(b, sizeof b,
+                      "  stage 2: q_hz %g, lq_r %g%s: P1 cmd_rms %.3f N m, P4 cmd_rms_full "
+                      "%.3f N m, lag %.2f deg\n",
+                      p.q_hz, p.lq_r, best == 0 ? " (stage 1's)" : "", p.p1_cmd_rms, p.p4_cmd_rms,
+                      p.lag(c));
+        o << b;
+    }
+    o << "  stage 2 points (q_hz, lq_r, noise N m, lag deg, meets, margins: delay ticks, "
+         "current ms):\n";
+    for (const fjad::ClassPoint &p : g) {
+        std::snprintf(b, sizeof b, "    %4g %8.3g %7.3f %7.2f %s %d %6.3f %s\n", p.q_hz, p.lq_r,
+                      p.noise(), p.lag(c), p.meets(c) ? "yes" : "no ", p.margins.delay_ticks,
+                      p.margins.current_tau_s * 1e3, p.margins.ok() ? "ok" : "short");
+        o << b;
+    }
+}
+
 /* --choose-classes: 0 every class but the grounded bench has a design, 1 not. */
-int choose_classes(const sim_params_t &prm, bool json)
+int choose_classes(const sim_params_t &prm, bool json, bool from_table)
 {
     const bool fine = (double)prm.plant_joint_counts_per_rev >= fjad::k_class_fine_counts;
-    std::vector<fjad::ClassPoint> grid = fjad::class_grid(fine);
+    const sim_joint_class_t classes[3] = {SIM_CLASS_ANKLE, SIM_CLASS_KNEE, SIM_CLASS_HIP};
+    std::vector<fjad::ClassPoint> grid;
+    if (from_table) {
+        /* stage 1's points: the firmware's class designs, one per class */
+        for (sim_joint_class_t c : classes) {
+            fja_ctrl_cfg_t cfg;
+            const int rc = fine ? fja_ctrl_cfg_default_class_fine(&cfg, (unsigned)c)
+                                : fja_ctrl_cfg_default_class(&cfg, (unsigned)c);
+            if (rc != FJA_OK) {
+                return 1;
+            }
+            fjad::ClassPoint p;
+            p.fine = fine;
+            p.ph_order = cfg.design.ph_order;
+            p.ph_taps = cfg.design.ph_taps;
+            p.ph_hz = cfg.design.ph_hz;
+            p.ph_extra_poles = cfg.design.ph_extra_poles;
+            p.ph_extra_hz = cfg.design.ph_extra_hz;
+            grid.push_back(p);
+        }
+    } else {
+        grid = fjad::class_grid(fine);
+    }
     fjad::run_class_grid(&prm, grid, stderr);
     bool all = true;
-    const sim_joint_class_t classes[3] = {SIM_CLASS_ANKLE, SIM_CLASS_KNEE, SIM_CLASS_HIP};
     int chosen[3];
     for (size_t k = 0; k < 3u; ++k) {
-        chosen[k] = fjad::choose_class(grid, classes[k]);
+        /* from the table, class k's stage-1 point is its own entry */
+        chosen[k] = from_table ? (int)k : fjad::choose_class(grid, classes[k]);
     }
     if (json) {
         for (const fjad::ClassPoint &p : grid) {
@@ -309,12 +410,15 @@ int choose_classes(const sim_params_t &prm, bool json)
         const sim_joint_class_t c = classes[k];
         const int best = chosen[k];
         const std::vector<size_t> front = fjad::class_frontier(grid, c);
-        all = all && best >= 0;
+        all = all && best >= 0 && grid[(size_t)best].meets(c);
         if (json) {
             std::ostringstream o;
             o << "{\"tool\": \"fja_design\", \"mode\": \"choose_classes\", \"class\": \""
               << sim_joint_class_name(c) << "\", \"points\": " << grid.size()
+              << ", \"stage1_from\": \"" << (from_table ? "table" : "grid") << "\""
               << ", \"chosen\": " << (best >= 0 ? point_json(grid[(size_t)best]) : "null")
+              << ", \"chosen_meets\": "
+              << (best >= 0 && grid[(size_t)best].meets(c) ? "true" : "false")
               << ", \"frontier\": [";
             for (size_t i = 0; i < front.size(); ++i) {
                 o << (i ? ", " : "") << "{\"noise\": " << num(grid[front[i]].noise())
@@ -322,7 +426,13 @@ int choose_classes(const sim_params_t &prm, bool json)
                   << ", \"meets\": " << (grid[front[i]].meets(c) ? "true" : "false")
                   << ", \"point\": " << point_json(grid[front[i]]) << "}";
             }
-            o << "]}";
+            o << "], \"stage2\": ";
+            if (best >= 0) {
+                class_stage2(prm, c, grid[(size_t)best], true, o);
+            } else {
+                o << "null";
+            }
+            o << "}";
             std::printf("%s\n", o.str().c_str());
             continue;
         }
@@ -332,9 +442,13 @@ int choose_classes(const sim_params_t &prm, bool json)
         } else {
             const fjad::ClassPoint &p = grid[(size_t)best];
             std::printf("ph_order %g, ph_taps %g, ph_hz %g, ph_extra_poles %g, ph_extra_hz %g: "
-                        "P1 cmd_rms %.3f N m, P4 cmd_rms_full %.3f N m, lag %.2f deg\n",
+                        "P1 cmd_rms %.3f N m, P4 cmd_rms_full %.3f N m, lag %.2f deg%s\n",
                         p.ph_order, p.ph_taps, p.ph_hz, p.ph_extra_poles, p.ph_extra_hz,
-                        p.p1_cmd_rms, p.p4_cmd_rms, p.lag(c));
+                        p.p1_cmd_rms, p.p4_cmd_rms, p.lag(c),
+                        p.meets(c) ? "" : " (misses its targets)");
+            std::ostringstream o;
+            class_stage2(prm, c, p, false, o);
+            std::fputs(o.str().c_str(), stdout);
         }
         std::printf("  frontier (noise N m, lag deg, meets the targets):\n");
         for (size_t i : front) {
@@ -364,7 +478,7 @@ int main(int argc, char **argv)
     if (pr != 0)
         return pr == 1 ? 0 : 2;
     if (a.choose_classes)
-        return choose_classes(a.prm, a.json);
+        return choose_classes(a.prm, a.json, a.stage1_from_table);
     if (a.design_class >= 0)
         sim_params_for_class(&a.prm, (sim_joint_class_t)a.design_class, &a.prm);
 
