@@ -6,6 +6,8 @@
 #                        on linear plant settings (0.1 dB, 1 degree, to 50 Hz)
 #   test_design_quant    the tool's predicted RMS of tau_A from the CiA 402
 #                        per-mille command against the simulator's (15 %)
+#   test_design_classes  stage 2 of the per-class search (Q's corner, the LQ
+#                        weight): the grid, the choice's targets, one real run
 enable_language(CXX)
 
 function(fja_design_test name)
@@ -22,3 +24,4 @@ endfunction()
 fja_design_test(test_design_device)
 fja_design_test(test_design_sim_p3)
 fja_design_test(test_design_quant)
+fja_design_test(test_design_classes)
