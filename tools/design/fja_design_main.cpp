@@ -292,8 +292,11 @@ std::string point_json(const fjad::ClassPoint &p)
         o << (k ? ", " : "") << "\"" << names[k]
           << "\": {\"max_gain_db_8hz\": " << num(p.p3[k].gain_db)
           << ", \"max_lag_deg_8hz\": " << num(p.p3[k].lag_deg)
-          << ", \"peak_db\": " << num(p.p3[k].peak_db)
-          << ", \"fault_one_late_tick\": " << (p.late_fault[k] ? "true" : "false") << "}";
+          << ", \"peak_db\": " << num(p.p3[k].peak_db) << ", \"fault_one_late_tick\": "
+          << (!p.fine           ? "null"
+              : p.late_fault[k] ? "true"
+                                : "false")
+          << "}"; /* run at 19 bits only */
     }
     o << "}";
     if (p.margins.ran) {
