@@ -206,8 +206,21 @@ static void every_run_is_stable(const sim_p5_result_t *r)
         if (is_stiffness_run(run)) {
             stiffness_run_bounds(run);
         } else if (run->n_seeds > 1u) {
-            /* short for its noise peaks, but no seed may latch a fault */
+            /* short for the noise peaks of its ring-down only: no seed
+             * latches a fault, the hold and P4 keep their limits, and the
+             * worst seed's tail is no larger than an ideal loop's on the
+             * same readings (ring_down_floor_tail_nm, docs/results.md) */
             EXPECT_NO_FAULT(run->perturbation, run->health.fault);
+            char what[96];
+            (void)snprintf(what, sizeof what, "%s: hold AC RMS [N m]", run->perturbation);
+            BOUND_LE(what, run->stab.hold_ac_rms_nm, 0.05);
+            (void)snprintf(what, sizeof what, "%s: hold ticks at the limit", run->perturbation);
+            BOUND_LE(what, (double)run->stab.hold_clip_ticks, 0.0);
+            (void)snprintf(what, sizeof what, "%s: P4 ticks at the limit (fraction)",
+                           run->perturbation);
+            BOUND_LE(what, run->stab.p4_clip_frac, 0.01);
+            (void)snprintf(what, sizeof what, "%s: ring-down tail [N m]", run->perturbation);
+            BOUND_LE(what, run->stab.ring_down_tail_nm, run->stab.ring_down_floor_tail_nm);
         } else if (!known_short(run)) {
             /* supervision may fault a loop that rings: only these must not */
             EXPECT_NO_FAULT(run->perturbation, run->health.fault);
