@@ -147,12 +147,20 @@ static bool refused_set_point(const fja_cmd_t *c)
     return false;
 }
 
+/* A START_CAL run is in progress: it moves the impedance set point itself
+ * on every tick.  (Not fja_app_joint_cal_active: that says a stored
+ * joint-encoder correction is applied, run or no run.) */
+static bool cal_running(void)
+{
+    return fja_app_telemetry(&app)->cal_state == FJA_CAL_RUNNING;
+}
+
 /* Whether this tick may change the set point: one of the frames it will
  * take is a command that decodes and is not a refused set point, or a
- * calibration runs (it moves the impedance set point itself). */
+ * calibration runs. */
 static bool set_point_may_change(void)
 {
-    if (fja_app_joint_cal_active(&app)) {
+    if (cal_running()) {
         return true;
     }
     const uint32_t n =
@@ -176,7 +184,7 @@ static void tick(void)
     fja_app_step(&app, &hal);
     /* A refused set point leaves the last good one as it was: a clipped
      * and stored command would pass the bounds below, not this. */
-    if (!may_change && !fja_app_joint_cal_active(&app) &&
+    if (!may_change && !cal_running() &&
         memcmp(&before, fja_app_setpoint(&app), sizeof before) != 0) {
         abort();
     }
