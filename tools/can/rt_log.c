@@ -12,6 +12,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #define RT_LOG_PIPE_BYTES  (1 << 20)
@@ -135,4 +137,35 @@ int cu_log_detach(void)
         return FJA_ERR_TOOL_SYSTEM;
     }
     return FJA_OK;
+}
+
+int cu_realtime(const char *prog, unsigned prio)
+{
+    int rc = FJA_OK;
+    /* The loop's messages must not wait on the log file. */
+    if (cu_log_detach() == FJA_OK) {
+        printf("%s: output: through a writer thread (the loop never waits on the log)\n", prog);
+    } else {
+        printf("%s: output: written from the loop (%s): a slow log file delays ticks\n", prog,
+               strerror(errno));
+        rc = FJA_ERR_TOOL_SYSTEM;
+    }
+    if (prio != 0u) {
+        const struct sched_param sp = {.sched_priority = (int)prio};
+        if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+            printf("%s: real-time: SCHED_FIFO priority %u\n", prog, prio);
+        } else {
+            printf("%s: real-time: SCHED_FIFO not permitted (%s): running SCHED_OTHER\n", prog,
+                   strerror(errno));
+            rc = FJA_ERR_TOOL_SYSTEM;
+        }
+    }
+    /* After the writers exist: their stacks are locked too. */
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+        printf("%s: memory: locked (mlockall)\n", prog);
+    } else {
+        printf("%s: memory: mlockall not permitted (%s): pages may fault\n", prog, strerror(errno));
+        rc = FJA_ERR_TOOL_SYSTEM;
+    }
+    return rc;
 }

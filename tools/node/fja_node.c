@@ -123,11 +123,9 @@
 
 #include <errno.h>
 #include <poll.h>
-#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <time.h>
 
 #include "can_util.h"
@@ -186,30 +184,6 @@ static void usage(FILE *out)
           "  --drive-sync producer|consumer  this program sends SYNC on each drive bus (default),\n"
           "                             or ticks on the SYNC another node sends\n",
           out);
-}
-
-static void realtime(uint32_t prio)
-{
-    /* The loop's messages must not wait on the log file (rt_log.h). */
-    if (cu_log_detach() == 0) {
-        printf("%s: output: through a writer thread (the loop never waits on the log)\n", k_prog);
-    } else {
-        printf("%s: output: written from the loop (%s): a slow log file delays ticks\n", k_prog,
-               strerror(errno));
-    }
-    struct sched_param sp = {.sched_priority = (int)prio};
-    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
-        printf("%s: real-time: SCHED_FIFO priority %u\n", k_prog, (unsigned)prio);
-    } else {
-        printf("%s: real-time: SCHED_FIFO not permitted (%s): running SCHED_OTHER\n", k_prog,
-               strerror(errno));
-    }
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-        printf("%s: memory: locked (mlockall)\n", k_prog);
-    } else {
-        printf("%s: memory: mlockall not permitted (%s): pages may fault\n", k_prog,
-               strerror(errno));
-    }
 }
 
 /* The drive's declared tick period (1 ms until its START says otherwise). */
@@ -1061,7 +1035,7 @@ int main(int argc, char **argv)
         }
     }
     cu_catch_signals();
-    realtime(prio);
+    (void)cu_realtime(k_prog, (unsigned)prio);
     printf("%s: %s, %zu joint(s):", k_prog, iface, n_joints);
     for (size_t k = 0; k < n_joints; ++k) {
         printf(" %u", (unsigned)nodes[k]);

@@ -39,6 +39,10 @@
  * once the CUR for tick n has arrived, so a run is deterministic; no CUR
  * within --timeout-ms is the watchdog (message, exit 5).
  *
+ * Real time: its output goes through a writer thread and its memory is
+ * locked (mlockall) when permitted (rt_log.h; it prints what it got); the
+ * scheduling is the caller's (the tests run it under chrt -f 70).
+ *
  * The plant is the simulator's (host_sim/sim_params.h), any key of which
  * --set gives; a bad key or value is a usage error (exit 2) with the
  * simulator's message.  Among them the joint encoder's periodic error,
@@ -582,14 +586,6 @@ static void print_p3(const sim_p3_case_t *c)
 
 /* Both loops (drive link, CiA 402) print from the tick: detach the log
  * first (rt_log.h); when that fails the loop still runs, with the waits. */
-static void detach_log(void)
-{
-    if (cu_log_detach() != 0) {
-        fprintf(stderr, "%s: output written from the loop (%s): a slow log delays ticks\n", k_prog,
-                strerror(errno));
-    }
-}
-
 int main(int argc, char **argv)
 {
     sim_params_t prm;
@@ -726,7 +722,7 @@ int main(int argc, char **argv)
                     iface == NULL ? "--iface is required" : "bad --human");
             return CU_EXIT_USAGE;
         }
-        detach_log();
+        (void)cu_realtime(k_prog, 0u); /* as the drive link's, below */
         cu_catch_signals();
         return vdrive_cia402_run(k_prog, iface, (uint8_t)node, &prm, &h,
                                  (uint64_t)llround(duration_s * 1000.0), &mis);
@@ -774,9 +770,10 @@ int main(int argc, char **argv)
         v.tick_us = tick_us;
         v.host = protocol != NULL;
         prm.remote = &remote;
-        /* A message from the tick loop must not wait on the log file and
-         * make an ENC frame late (rt_log.h). */
-        detach_log();
+        /* Neither a message from the tick loop waiting on the log file nor
+         * a page fault may make an ENC frame late (rt_log.h); the priority
+         * is the caller's (chrt), as a drive's own would be. */
+        (void)cu_realtime(k_prog, 0u);
     }
     cu_catch_signals();
 
