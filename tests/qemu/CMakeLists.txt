@@ -26,9 +26,14 @@ foreach(scenario lockstep_p1 lockstep_p3 three_joints delay_measured status_deco
     LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 700
     FAIL_REGULAR_EXPRESSION "FAIL: ")
   if(scenario MATCHES "^python_|^foreign_frames")
-    # Python (and matplotlib) in the emulated guest: more time than the others.
+    # Python (and matplotlib) in the emulated guest: more time than the
+    # others.  The interpreter's start (exec, imports read over 9p) beside
+    # the node and the drive must not hold the guest's one CPU in the
+    # kernel for the three ticks that make an encoder stale: a PREEMPT
+    # kernel, as cia402_one_bus.  Without it qemu.python_host once latched
+    # ENC_MOTOR and ENC_JOINT during the script's start on a loaded host.
     set_tests_properties(qemu.${scenario} PROPERTIES TIMEOUT 1300
-                         ENVIRONMENT "FJA_QEMU_TIMEOUT_S=1200")
+                         ENVIRONMENT "FJA_QEMU_APPEND=preempt=full;FJA_QEMU_TIMEOUT_S=1200")
   endif()
   if(scenario STREQUAL "cia402_one_bus")
     # Seven real-time programs in the guest's one CPU: a program started

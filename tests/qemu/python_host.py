@@ -83,7 +83,14 @@ def stream(bus, nodes, max_s, stop_file):
 def heartbeat(bus, node, seconds):
     j = bus.joint(node)
     j.wait_state(timeout_s=2.0)
-    j.set_mode("torque")
+    try:
+        j.set_mode("torque")
+    except fja.NodeError as e:
+        # what latched since the clear, for the log (a stale encoder under
+        # a stalled drive has been one cause)
+        for ev in j.faults:
+            print(f"FAULT frame: {ev.cause_name} at tick {ev.tick}, value {ev.value:g}")
+        fail(f"SET_MODE torque refused: {e}")
     j.torque(0.5)
     if not j.heartbeat_running:
         fail("no heartbeat while TORQUE is held")
