@@ -11,6 +11,9 @@
 #                      firmware/ and hal/, with this tree's compile commands
 #   build.fuzz         the `fuzz` preset's clang tree (build/fuzz: libFuzzer + ASan +
 #                      UBSan), each target of tests/fuzz run 5000 times from its corpus
+#   build.commit_subjects  every commit subject since commit_subjects_since is
+#                      72 characters or fewer with an area prefix (CONTRIBUTING.md);
+#                      build.commit_subjects_catches feeds it subjects that break it
 #   build.format       clang-format 14 --dry-run -Werror (.clang-format) on every C and
 #                      C++ source of firmware/, hal/, host_sim/, tools/ and tests/;
 #                      tools/format.sh fixes what it reports
@@ -87,6 +90,14 @@ set_tests_properties(build.layering build.layering_catches_upward PROPERTIES
 # Every source file names its license (SPDX, Apache-2.0: LICENSE).
 add_test(NAME build.spdx COMMAND bash ${_scripts}/check_spdx.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(build.spdx PROPERTIES LABELS build TIMEOUT 300)
+
+# Commit subjects since tests/build/commit_subjects_since (CONTRIBUTING.md).
+add_test(NAME build.commit_subjects
+  COMMAND bash ${_scripts}/check_commits.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME build.commit_subjects_catches
+  COMMAND bash ${_scripts}/check_commits_catches.sh)
+set_tests_properties(build.commit_subjects build.commit_subjects_catches PROPERTIES
+                     LABELS build TIMEOUT 120)
 
 add_test(NAME build.format
   COMMAND bash ${_scripts}/check_format.sh ${PROJECT_SOURCE_DIR})
