@@ -77,12 +77,13 @@ typedef struct {
 } ph_path_t;
 
 /* The 14-bit joint encoder's (the reference actuator).  The grounded bench's
- * joint does not move, so its path carries only the reading's noise: the
- * quietest of the grid's points run on a held joint (order 2, 10 Hz, two
- * poles at 45 Hz), which keeps a
- * held joint off the current limit under 4e-4 rad of joint noise where the
- * shared default sits there on 29 % of the ticks (docs/results.md, "Reading
- * noise each class tolerates"). */
+ * joint does not move, so its path need only follow the joint's slow drift
+ * and should pass as little of the reading's noise as it can: the quietest
+ * of the design grid's points on a held joint (order 2, 10 Hz, two poles at
+ * 45 Hz).  The shared path, built to follow a moving joint, passes enough
+ * noise to put a held joint at the current limit under 4e-4 rad of joint
+ * noise; this one keeps it off (docs/results.md, "Reading noise each class
+ * tolerates", has the measured tick fractions). */
 static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
     [FJA_JOINT_GROUNDED] = {10.0f, 1.0f, 45.0f, 2u, 8u, 2u},
     [FJA_JOINT_ANKLE] = {80.0f, 1.0f, 60.0f, 3u, 8u, 1u},

@@ -57,6 +57,11 @@
     expect_true_(EXPECT_HARD_, (fault_bits) == 0u, "%s: fault bits 0x%x, must be 0", what, \
                  (unsigned)(fault_bits))
 
+/* A hard check: an enumerated result is the one wanted (printed by name). */
+#define EXPECT_STATE(what, got, want, name_of)                                            \
+    expect_true_(EXPECT_HARD_, (got) == (want), "%s: %s, must be %s", what, name_of(got), \
+                 name_of(want))
+
 /* The bound of a short target: value finite and value <= bound (hard). */
 #define BOUND_LE(what, value, bound)                                                    \
     expect_true_(EXPECT_BOUND_, isfinite((double)(value)) && (value) <= (bound),        \

@@ -197,7 +197,7 @@ static void test_encoder_cal_eight_draws_meet_every_target(void **state)
                       r->coef_err_max_counts);
         /* hard: the run and its fit */
         EXPECT_NO_FAULT("calibrated", c->fault);
-        BOUND_LE("state (2: done) - 2", fabs((double)r->state - (double)FJA_CAL_DONE), 0.0);
+        EXPECT_STATE("calibration", r->state, FJA_CAL_DONE, sim_cal_state_name);
         BOUND_LE("largest |fit - true| [counts]", r->coef_err_max_counts, DRAW_ERR_BOUND);
         /* the six targets, each with its regression bound */
         const struct {
