@@ -337,6 +337,9 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg);
  * encoder first.  Every other member is kept.  Returns
  * FJA_OK, FJA_ERR_NULL, or FJA_ERR_RANGE for a class >= FJA_JOINT_CLASS_COUNT
  * (cfg unchanged).  Thread context, before fja_app_init.
+ * @retval FJA_OK mounted
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE joint_class >= FJA_JOINT_CLASS_COUNT (cfg unchanged)
  */
 int fja_app_cfg_set_class(fja_app_cfg_t *cfg, unsigned joint_class);
 

@@ -52,7 +52,13 @@ void fja_app_queue_param_value(fja_app_t *app, const fja_can_param_value_t *pv);
 
 /* ---- joint-encoder calibration (fja_app_cal.c) ---- */
 
-/** The configuration's joint_cal against its joint encoder: 0 or a fja_err_t. */
+/**
+ * The configuration's joint_cal against its joint encoder: 0 or a fja_err_t.
+ * @retval FJA_OK the calibration fits the joint encoder
+ * @retval FJA_ERR_NONFINITE a coefficient is NaN or infinite
+ * @retval FJA_ERR_RANGE a coefficient above FJA_CAL_MAX_COUNTS, or a non-zero table on an encoder
+ * whose modulus is not its counts per revolution
+ */
 int fja_app_check_joint_cal(const fja_app_cfg_t *cfg);
 
 /**
@@ -65,7 +71,14 @@ bool fja_app_armed(const fja_app_t *app);
 /** A calibration run is in progress. */
 bool fja_app_cal_running(const fja_app_t *app);
 
-/** START_CAL (see fja_app.h): 0 or a fja_err_t, state unchanged on error. */
+/**
+ * START_CAL (see fja_app.h): 0 or a fja_err_t, state unchanged on error.
+ * @retval FJA_OK the run started
+ * @retval FJA_ERR_STATE no ARM_IDENT window is open (fja_app_armed)
+ * @retval FJA_ERR_NONFINITE the speed is NaN or infinite
+ * @retval FJA_ERR_RANGE speed or revolutions out of range, or a joint encoder the run cannot
+ * measure
+ */
 int fja_app_start_cal(fja_app_t *app, const fja_cmd_t *cmd);
 
 /** End a running calibration, recording how (STOPPED, ABORTED); no-op when none runs. */

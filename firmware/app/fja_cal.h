@@ -103,6 +103,10 @@ typedef struct {
 /**
  * Check a calibration: 0, FJA_ERR_NULL, FJA_ERR_NONFINITE (a coefficient)
  * or FJA_ERR_RANGE (|coefficient| > FJA_CAL_MAX_COUNTS).
+ * @retval FJA_OK valid
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_NONFINITE a coefficient is NaN or infinite
+ * @retval FJA_ERR_RANGE |coefficient| > FJA_CAL_MAX_COUNTS
  */
 int fja_cal_check_cfg(const fja_cal_cfg_t *cfg);
 
@@ -114,6 +118,10 @@ bool fja_cal_cfg_is_zero(const fja_cal_cfg_t *cfg);
  * [0, modulus) once per revolution (modulus 2 .. 2^32).  Returns as
  * fja_cal_check_cfg, or FJA_ERR_RANGE for the modulus; *cal is untouched on
  * error.  Thread context (sinf, cosf).
+ * @retval FJA_OK built (inactive when every coefficient is zero)
+ * @retval FJA_ERR_NULL cal or cfg is NULL
+ * @retval FJA_ERR_NONFINITE a coefficient is NaN or infinite
+ * @retval FJA_ERR_RANGE |coefficient| > FJA_CAL_MAX_COUNTS, or modulus outside 2 .. 2^32
  */
 int fja_cal_init(fja_cal_t *cal, const fja_cal_cfg_t *cfg, uint64_t modulus);
 

@@ -40,13 +40,31 @@ typedef struct {
 /** Whether frame is a GET_VERSION for node (its own id or broadcast). */
 bool fja_can_is_get_version(const fja_hal_can_frame_t *frame, uint8_t node);
 
-/** GET_VERSION to node (0..63); 0 or FJA_ERR_CAN_NODE / NULL. */
+/**
+ * GET_VERSION to node (0..63); 0 or FJA_ERR_CAN_NODE / NULL.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL frame is NULL
+ * @retval FJA_ERR_CAN_NODE node > 63
+ */
 int fja_can_encode_get_version(uint8_t node, fja_hal_can_frame_t *frame);
 
-/** VERSION from node (1..63); 0 or FJA_ERR_CAN_NODE / NULL. */
+/**
+ * VERSION from node (1..63); 0 or FJA_ERR_CAN_NODE / NULL.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL v or frame is NULL
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63
+ */
 int fja_can_encode_version(uint8_t node, const fja_can_version_t *v, fja_hal_can_frame_t *frame);
 
-/** Decode a VERSION (any node); 0, or FJA_ERR_NULL / EXTENDED / RTR / FUNCTION / DLC. */
+/**
+ * Decode a VERSION (any node); 0, or FJA_ERR_NULL / EXTENDED / RTR / FUNCTION / DLC.
+ * @retval FJA_OK decoded (node may be NULL)
+ * @retval FJA_ERR_NULL frame or v is NULL
+ * @retval FJA_ERR_CAN_EXTENDED not an identifier of this protocol
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_FUNCTION not a VERSION
+ * @retval FJA_ERR_CAN_DLC DLC not 4
+ */
 int fja_can_decode_version(const fja_hal_can_frame_t *frame, uint8_t *node, fja_can_version_t *v);
 
 #ifdef __cplusplus

@@ -117,6 +117,10 @@ typedef enum {
  * Check an encoder configuration: 0, FJA_ERR_NULL, FJA_ERR_RANGE (modulus
  * outside 2..2^32, counts_per_rev <= 0, direction not +-1) or
  * FJA_ERR_NONFINITE (counts_per_rev).  (Codes of fja_err_t, fja_ctrl.h.)
+ * @retval FJA_OK valid
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_NONFINITE counts_per_rev is NaN or infinite
+ * @retval FJA_ERR_RANGE modulus outside 2..2^32, counts_per_rev <= 0 or direction not +-1
  */
 int fja_enc_check_cfg(const fja_enc_cfg_t *cfg);
 
@@ -124,6 +128,10 @@ int fja_enc_check_cfg(const fja_enc_cfg_t *cfg);
  * Check cfg and initialise: no reference reading yet, count 0, angle 0.
  * Returns as fja_enc_check_cfg; *enc is untouched on error.  The
  * configuration is copied: it need not outlive the instance.
+ * @retval FJA_OK initialised
+ * @retval FJA_ERR_NULL enc or cfg is NULL
+ * @retval FJA_ERR_NONFINITE counts_per_rev is NaN or infinite
+ * @retval FJA_ERR_RANGE modulus outside 2..2^32, counts_per_rev <= 0 or direction not +-1
  */
 int fja_enc_init(fja_enc_t *enc, const fja_enc_cfg_t *cfg);
 

@@ -169,7 +169,15 @@ bool fja_co_sdo_abort(fja_co_sdo_t *s, uint32_t code, fja_co_frame_t *tx);
 fja_co_sdo_status_t fja_co_sdo_status(const fja_co_sdo_t *s);
 
 /** FJA_OK after a DONE transfer, the FJA_ERR_CO_* code after a FAILED one, FJA_ERR_STATE
- *  while IDLE or BUSY, FJA_ERR_NULL for NULL. */
+ *  while IDLE or BUSY, FJA_ERR_NULL for NULL.
+ *  @retval FJA_OK the last transfer is DONE
+ *  @retval FJA_ERR_NULL s is NULL
+ *  @retval FJA_ERR_STATE IDLE or BUSY: no result yet
+ *  @retval FJA_ERR_CO_TIMEOUT FAILED: the server did not answer in time
+ *  @retval FJA_ERR_CO_ABORT FAILED: aborted, by the server or by fja_co_sdo_abort
+ *  @retval FJA_ERR_CO_PROTOCOL FAILED: a malformed or unexpected answer
+ *  @retval FJA_ERR_CO_OVERFLOW FAILED: the upload did not fit the buffer
+ */
 int fja_co_sdo_result(const fja_co_sdo_t *s);
 
 /** The abort code sent or received by the last transfer, 0 when none. */

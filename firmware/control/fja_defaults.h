@@ -38,6 +38,9 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg);
  * tool (tools/design, `fja_design --choose-classes`).  Returns FJA_OK, or FJA_ERR_RANGE for a
  * class >= FJA_JOINT_CLASS_COUNT (cfg unchanged), FJA_ERR_NULL for a NULL cfg.  Thread context;
  * bounded.
+ * @retval FJA_OK filled
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE joint_class >= FJA_JOINT_CLASS_COUNT (cfg unchanged)
  */
 int fja_ctrl_cfg_default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class);
 
@@ -46,6 +49,9 @@ int fja_ctrl_cfg_default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class);
  * of 2^18 counts per revolution or more (the 19-bit reference configuration;
  * `fja_design --reference hires --choose-classes`, on the 19-bit targets).
  * Same returns; thread context; bounded.
+ * @retval FJA_OK filled
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE joint_class >= FJA_JOINT_CLASS_COUNT (cfg unchanged)
  */
 int fja_ctrl_cfg_default_class_fine(fja_ctrl_cfg_t *cfg, unsigned joint_class);
 

@@ -128,6 +128,12 @@ typedef struct {
 /**
  * LQ gains of the nominal model for weight r.  Returns 0, FJA_ERR_RANGE or
  * FJA_ERR_NONFINITE.  p may be NULL.
+ * @retval FJA_OK *kp, *kd (and p) written
+ * @retval FJA_ERR_NULL kp or kd is NULL
+ * @retval FJA_ERR_NONFINITE an argument is NaN or infinite
+ * @retval FJA_ERR_RANGE inertia, stiffness or r not > 0, damping < 0, or 1 / (r inertia^2)
+ * overflows
+ * @retval FJA_ERR_DESIGN the gains are not finite and positive
  */
 int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r, float *kp, float *kd,
                     float p[3]);
@@ -137,12 +143,23 @@ int fja_lq_pd_gains(float inertia, float damping, float stiffness, float r, floa
  * damping, stiffness, period as m was made) and tau_s >= 0 (0: off).
  * Returns 0, FJA_ERR_NONFINITE, FJA_ERR_RANGE or FJA_ERR_DESIGN (see
  * fja_design_cfg_t.current_tau_s); lag untouched on error.
+ * @retval FJA_OK *lag written (off for tau_s 0)
+ * @retval FJA_ERR_NULL m or lag is NULL
+ * @retval FJA_ERR_NONFINITE tau_s is NaN or infinite
+ * @retval FJA_ERR_RANGE tau_s < 0 or above FJA_DESIGN_MAX_CURRENT_TAU_S
+ * @retval FJA_ERR_DESIGN the lag is too long for the plant, or its terms are not finite
  */
 int fja_lag_design(const fja_zoh2_t *m, float inertia, float damping, float stiffness,
                    float period_s, float tau_s, fja_lag_t *lag);
 
 /** Validate cfg and compute the whole design into d (on error d is left
- * partly written: pass a scratch design, as fja_ctrl_init does). */
+ * partly written: pass a scratch design, as fja_ctrl_init does).
+ * @retval FJA_OK solved
+ * @retval FJA_ERR_NULL cfg or d is NULL
+ * @retval FJA_ERR_NONFINITE a parameter is NaN or infinite
+ * @retval FJA_ERR_RANGE a parameter outside its documented range
+ * @retval FJA_ERR_DESIGN no stable design for these parameters
+ */
 int fja_design_solve(const fja_design_cfg_t *cfg, fja_design_t *d);
 
 #ifdef __cplusplus

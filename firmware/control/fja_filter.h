@@ -108,6 +108,11 @@ typedef struct {
  * Returns 0 or FJA_ERR_RANGE (a pole with w T outside (0, 3], zeta < 1,
  * n_extra too large, order not 2 or 3, n_taps outside order ..
  * FJA_ZL_MAX_TAPS), FJA_ERR_NONFINITE.
+ * @retval FJA_OK designed
+ * @retval FJA_ERR_NULL m or c is NULL
+ * @retval FJA_ERR_NONFINITE an argument is NaN or infinite
+ * @retval FJA_ERR_RANGE a pole with w T outside (0, 3], zeta < 1, n_extra too large, order not 2 or
+ * 3, n_taps outside order .. FJA_ZL_MAX_TAPS
  */
 int fja_zl_design(const fja_zoh2_t *m, uint8_t order, uint8_t n_taps, float w0_rad_s, float zeta,
                   uint8_t n_extra, float w_extra_rad_s, float period_s, fja_zl_coef_t *c);

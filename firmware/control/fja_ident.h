@@ -122,6 +122,10 @@ typedef struct {
  * FJA_ERR_NULL, FJA_ERR_NONFINITE (a NaN or infinite float) or
  * FJA_ERR_RANGE (any value outside the range given above, an unknown kind,
  * a zero seed).  *g is untouched on error.
+ * @retval FJA_OK started at tick 0
+ * @retval FJA_ERR_NULL g or cfg is NULL
+ * @retval FJA_ERR_NONFINITE a float of cfg is NaN or infinite
+ * @retval FJA_ERR_RANGE a value outside its range, an unknown kind, a zero seed
  */
 int fja_ident_init(fja_ident_t *g, const fja_ident_cfg_t *cfg);
 

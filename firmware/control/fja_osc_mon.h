@@ -147,7 +147,13 @@ typedef struct {
     uint8_t peak_grow;     /**< longest growing chain seen (the margin: docs/safety.md) */
 } fja_osc_mon_t;
 
-/** FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE or FJA_ERR_NONFINITE for cfg. */
+/**
+ * FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE or FJA_ERR_NONFINITE for cfg.
+ * @retval FJA_OK valid (or off: episodes 0)
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_NONFINITE ref_band_nm is NaN or infinite
+ * @retval FJA_ERR_RANGE episodes outside 2..64, half_period_max_ticks < 2 or ref_band_nm not > 0
+ */
 int fja_osc_mon_check_cfg(const fja_osc_mon_cfg_t *cfg);
 
 /**

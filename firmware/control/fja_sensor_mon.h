@@ -152,7 +152,7 @@ typedef struct {
  * Check cfg and clear state; design the controller's solved design (its Q
  * and plant model; it must outlive s), stiffness_nm_rad its k, period_s the
  * tick (thread context: one expf).
- * @retval 0 ready
+ * @retval FJA_OK ready
  * @retval FJA_ERR_NULL s, cfg or design is NULL
  * @retval FJA_ERR_NONFINITE a bound, k or the period is NaN or infinite
  * @retval FJA_ERR_RANGE a bound outside its range, k or the period not > 0
@@ -160,7 +160,13 @@ typedef struct {
 int fja_sensor_mon_init(fja_sensor_mon_t *s, const fja_sensor_mon_cfg_t *cfg,
                         const fja_design_t *design, float stiffness_nm_rad, float period_s);
 
-/** The checks of fja_sensor_mon_init alone: 0 or its error. */
+/**
+ * The checks of fja_sensor_mon_init alone: 0 or its error.
+ * @retval FJA_OK valid
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_NONFINITE a bound or period_s is NaN or infinite
+ * @retval FJA_ERR_RANGE a bound outside its range, or period_s not > 0
+ */
 int fja_sensor_mon_check_cfg(const fja_sensor_mon_cfg_t *cfg, float period_s);
 
 /** Forget the references and Q's state (the peaks stay). */

@@ -329,7 +329,12 @@ bool fja_hal_cia402_cfg_valid(const fja_hal_cia402_cfg_t *cfg);
 int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fja_hal_can_t port);
 
 /** Begin (or restart) the start-up: sends NMT reset communication.  FJA_OK, FJA_ERR_HAL_ARG,
- *  or the port's error (then FAILED with ERR_SEND). */
+ *  or the port's error (then FAILED with ERR_SEND).
+ *  @retval FJA_OK started (STARTING)
+ *  @retval FJA_ERR_HAL_ARG d is NULL
+ *  @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port's send failed (then
+ * FAILED with ERR_SEND)
+ */
 int fja_hal_cia402_start(fja_hal_cia402_t *d);
 
 /** Take one received frame (extended frames are left to the caller).  Returns
@@ -340,17 +345,31 @@ int fja_hal_cia402_on_frame(fja_hal_cia402_t *d, const fja_hal_can_frame_t *fram
 fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed_ms);
 
 /** Start of a tick's exchange while RUNNING: send SYNC.  FJA_OK, FJA_ERR_STATE when not
- *  RUNNING or a SYNC consumer (its cycle opens on the SYNC received), or the port's error. */
+ *  RUNNING or a SYNC consumer (its cycle opens on the SYNC received), or the port's error.
+ *  @retval FJA_OK SYNC sent, the cycle open
+ *  @retval FJA_ERR_HAL_ARG d is NULL
+ *  @retval FJA_ERR_STATE not RUNNING, or a SYNC consumer
+ *  @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port's send failed
+ */
 int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us);
 
 /** End of a tick's exchange: the CiA 402 master's step on this cycle's statusword, then
- *  RPDO1 (controlword, quantised target torque).  FJA_OK, FJA_ERR_STATE, or the port's error. */
+ *  RPDO1 (controlword, quantised target torque).  FJA_OK, FJA_ERR_STATE, or the port's error.
+ *  @retval FJA_OK RPDO1 sent
+ *  @retval FJA_ERR_HAL_ARG d is NULL
+ *  @retval FJA_ERR_STATE not RUNNING
+ *  @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port's send failed
+ */
 int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d);
 
 /** Whether the drive may be enabled besides the enable line (true after init). */
 void fja_hal_cia402_allow_enable(fja_hal_cia402_t *d, bool allow);
 
-/** Clear the latched fault (and reset the drive if it is in fault).  FJA_OK or FJA_ERR_HAL_ARG. */
+/**
+ * Clear the latched fault (and reset the drive if it is in fault).  FJA_OK or FJA_ERR_HAL_ARG.
+ * @retval FJA_OK cleared
+ * @retval FJA_ERR_HAL_ARG d is NULL
+ */
 int fja_hal_cia402_clear_fault(fja_hal_cia402_t *d);
 
 fja_hal_cia402_phase_t fja_hal_cia402_phase(const fja_hal_cia402_t *d);

@@ -185,18 +185,70 @@ typedef struct {
 /** Which drive-link frame a frame is, and from/to which node: FJA_DL_FN_* or 0 (none). */
 uint8_t fja_dl_kind(const fja_hal_can_frame_t *frame, uint8_t *node);
 
+/**
+ * ENC for node (1..63).
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL enc or frame is NULL
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63
+ * @retval FJA_ERR_RANGE applied with age_ticks > FJA_DL_AGE_MAX
+ */
 int fja_dl_encode_enc(uint8_t node, const fja_dl_enc_t *enc, fja_hal_can_frame_t *frame);
-int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t *frame);
-int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_frame_t *frame);
 
 /**
+ * CUR for node (1..63).
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL cur or frame is NULL
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63
+ * @retval FJA_ERR_NONFINITE current_a is NaN or infinite
+ */
+int fja_dl_encode_cur(uint8_t node, const fja_dl_cur_t *cur, fja_hal_can_frame_t *frame);
+
+/**
+ * START for node (1..63), with this side's FJA_DL_VERSION.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL st or frame is NULL
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63
+ * @retval FJA_ERR_RANGE watchdog_ticks, delay_ticks or tick_us out of range
+ */
+int fja_dl_encode_start(uint8_t node, const fja_dl_start_t *st, fja_hal_can_frame_t *frame);
+
+/*
  * Decoders for node (1..63).  Checks in this order: NULL, 11-bit id and the
  * function (NOT_LINK), node (NODE), RTR / DLC / reserved bits (FORMAT),
  * then the values (NONFINITE, RANGE).  0 and *out filled, or a negative
  * fja_err_t with *out untouched.
  */
+
+/**
+ * Decode an ENC for node (every bit of its payload has a meaning).
+ * @retval FJA_OK *enc filled
+ * @retval FJA_ERR_NULL frame or enc is NULL
+ * @retval FJA_ERR_DL_NOT_LINK not an ENC of the drive link
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63, or the frame is another node's
+ * @retval FJA_ERR_DL_FORMAT RTR or wrong DLC
+ */
 int fja_dl_decode_enc(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_enc_t *enc);
+
+/**
+ * Decode a CUR for node.
+ * @retval FJA_OK *cur filled
+ * @retval FJA_ERR_NULL frame or cur is NULL
+ * @retval FJA_ERR_DL_NOT_LINK not a CUR of the drive link
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63, or the frame is another node's
+ * @retval FJA_ERR_DL_FORMAT RTR or wrong DLC
+ * @retval FJA_ERR_NONFINITE the current is NaN or infinite
+ */
 int fja_dl_decode_cur(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_cur_t *cur);
+
+/**
+ * Decode a START for node.
+ * @retval FJA_OK *st filled
+ * @retval FJA_ERR_NULL frame or st is NULL
+ * @retval FJA_ERR_DL_NOT_LINK not a START of the drive link
+ * @retval FJA_ERR_CAN_NODE node 0 or > 63, or the frame is another node's
+ * @retval FJA_ERR_DL_FORMAT RTR, wrong DLC or a reserved flag bit set
+ * @retval FJA_ERR_RANGE a version this side does not speak, or a value out of range
+ */
 int fja_dl_decode_start(const fja_hal_can_frame_t *frame, uint8_t node, fja_dl_start_t *st);
 
 /** Short name of a fja_err_t, "unknown" for other values. */

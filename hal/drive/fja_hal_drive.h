@@ -107,7 +107,11 @@ typedef struct {
     uint8_t unsent_tries;       /**< retries left for it; 0: none waits */
 } fja_hal_drive_t;
 
-/** Initialise for drive node (1..63) answering through port.  FJA_OK or FJA_ERR_HAL_ARG. */
+/**
+ * Initialise for drive node (1..63) answering through port.  FJA_OK or FJA_ERR_HAL_ARG.
+ * @retval FJA_OK ready
+ * @retval FJA_ERR_HAL_ARG d is NULL or node outside 1..63
+ */
 int fja_hal_drive_init(fja_hal_drive_t *d, uint8_t node, fja_hal_can_t port);
 
 /**
@@ -115,12 +119,20 @@ int fja_hal_drive_init(fja_hal_drive_t *d, uint8_t node, fja_hal_can_t port);
  * the FJA_HAL_DRIVE_* values, or a negative fja_err_t for an ENC/START
  * of this drive that did not decode (ignored and counted in frames_bad).
  * An ENC that finds the previous one unanswered counts an overrun.
+ * @retval >=0 one of the FJA_HAL_DRIVE_* values (OTHER for a NULL d or frame)
+ * @retval FJA_ERR_DL_FORMAT an ENC or START of this drive with RTR, a wrong DLC or a reserved bit
+ * set
+ * @retval FJA_ERR_RANGE a START with a version or a value out of range
  */
 int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame, uint64_t now_us);
 
 /**
  * Send the CUR frame that answers the last ENC; the port's fja_err_t.  A
  * refused one is kept for fja_hal_drive_retry_cur.
+ * @retval FJA_OK the port took it
+ * @retval FJA_ERR_HAL_ARG d is NULL
+ * @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port refused it (kept for a
+ * retry)
  */
 int fja_hal_drive_send_cur(fja_hal_drive_t *d);
 
@@ -131,6 +143,9 @@ bool fja_hal_drive_cur_unsent(const fja_hal_drive_t *d);
  * Send the refused CUR again, unchanged: FJA_OK when the port took it,
  * FJA_ERR_HAL_EMPTY when none waits, or the port's fja_err_t (it still
  * waits while retries are left; after the last one it is dropped).
+ * @retval FJA_OK the port took it
+ * @retval FJA_ERR_HAL_EMPTY no refused CUR waits (or d is NULL)
+ * @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port refused it again
  */
 int fja_hal_drive_retry_cur(fja_hal_drive_t *d);
 

@@ -38,7 +38,12 @@ typedef struct {
     uint32_t programmed_bytes;
 } fja_flash_model_t;
 
-/** Bind mem (page_count * page_size bytes, erased to 0xFF here); 0 or FJA_ERR_HAL_ARG. */
+/**
+ * Bind mem (page_count * page_size bytes, erased to 0xFF here); 0 or FJA_ERR_HAL_ARG.
+ * @retval FJA_OK bound, no cut
+ * @retval FJA_ERR_HAL_ARG m or mem NULL, no pages, a word size not 1, 2, 4 or 8, or a page size not
+ * a multiple of it
+ */
 int fja_flash_model_init(fja_flash_model_t *m, uint8_t *mem, uint32_t page_size,
                          uint32_t page_count, uint32_t word_size);
 

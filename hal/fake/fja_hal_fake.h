@@ -101,7 +101,12 @@ void fja_hal_fake_bind(fja_hal_fake_t *fake, fja_hal_t *hal);
 /** Report new samples: set both raws, mark them valid and advance both seqs. */
 void fja_hal_fake_set_encoders(fja_hal_fake_t *fake, uint32_t motor_raw, uint32_t joint_raw);
 
-/** Queue one received frame; 0 or FJA_ERR_HAL_FULL. */
+/**
+ * Queue one received frame; 0 or FJA_ERR_HAL_FULL.
+ * @retval FJA_OK queued
+ * @retval FJA_ERR_HAL_ARG fake or frame is NULL
+ * @retval FJA_ERR_HAL_FULL FJA_HAL_FAKE_RX_MAX frames wait already
+ */
 int fja_hal_fake_queue_rx(fja_hal_fake_t *fake, const fja_hal_can_frame_t *frame);
 
 /** Forget the recorded tx frames (keeps everything else). */

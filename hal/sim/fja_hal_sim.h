@@ -90,6 +90,8 @@ typedef struct fja_hal_sim {
  * Bind the HAL to a plant; tick_us > 0 is the control period.  Latches the
  * encoders once (seq 0) so a reading is available before the first tick.
  * Returns FJA_OK or FJA_ERR_HAL_ARG.
+ * @retval FJA_OK bound, encoders latched
+ * @retval FJA_ERR_HAL_ARG sim or plant is NULL, or tick_us is 0
  */
 int fja_hal_sim_init(fja_hal_sim_t *sim, sim_plant_t *plant, uint32_t tick_us);
 
@@ -114,10 +116,20 @@ void fja_hal_sim_set_can_status(fja_hal_sim_t *sim, const fja_hal_can_status_t *
 /** Current the power stage applies now: the command, or 0 while the fault output is active. */
 float fja_hal_sim_applied_current(const fja_hal_sim_t *sim);
 
-/** Put a frame in the receive ring (as if it came off the bus); FJA_ERR_HAL_FULL when full. */
+/**
+ * Put a frame in the receive ring (as if it came off the bus); FJA_ERR_HAL_FULL when full.
+ * @retval FJA_OK queued
+ * @retval FJA_ERR_HAL_ARG sim or frame is NULL, or not a valid frame (dlc above 8, id too long)
+ * @retval FJA_ERR_HAL_FULL the receive ring is full
+ */
 int fja_hal_sim_inject_rx(fja_hal_sim_t *sim, const fja_hal_can_frame_t *frame);
 
-/** Take the oldest frame the firmware sent; FJA_ERR_HAL_EMPTY when none. */
+/**
+ * Take the oldest frame the firmware sent; FJA_ERR_HAL_EMPTY when none.
+ * @retval FJA_OK *frame holds it
+ * @retval FJA_ERR_HAL_ARG sim or frame is NULL
+ * @retval FJA_ERR_HAL_EMPTY no frame waits
+ */
 int fja_hal_sim_take_tx(fja_hal_sim_t *sim, fja_hal_can_frame_t *frame);
 
 /** Drop every frame waiting in the transmit ring; returns how many. */

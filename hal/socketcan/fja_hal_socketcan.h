@@ -68,6 +68,12 @@ typedef struct {
  * Open ifname (see the header comment).  Returns FJA_OK or a
  * FJA_ERR_HAL_SC_* code; the message is in sc->last_error either way it fails.
  * sc->fd is -1 on failure.
+ * @retval FJA_OK open and bound
+ * @retval FJA_ERR_HAL_SC_NAME sc is NULL, or ifname NULL, empty or too long
+ * @retval FJA_ERR_HAL_SC_NO_IFACE no such interface
+ * @retval FJA_ERR_HAL_SC_NOT_CAN not a CAN interface
+ * @retval FJA_ERR_HAL_SC_DOWN the interface is down
+ * @retval FJA_ERR_HAL_SC_SOCKET its flags could not be read, or socket, setsockopt or bind failed
  */
 int fja_hal_sc_open(fja_hal_sc_t *sc, const char *ifname);
 
@@ -109,8 +115,14 @@ typedef struct {
 int fja_hal_sc_set_filters(fja_hal_sc_t *sc, const fja_hal_sc_filter_t *f, size_t n);
 
 /**
- * Whether ifname exists and is up, without opening it: FJA_OK,
- * NAME, NO_IFACE or DOWN; msg (may be NULL) gets the reason.
+ * Whether ifname exists, is a CAN interface and is up, without opening it;
+ * msg (may be NULL) gets the reason.
+ * @retval FJA_OK it exists, is CAN and is up
+ * @retval FJA_ERR_HAL_SC_NAME ifname NULL, empty or too long
+ * @retval FJA_ERR_HAL_SC_NO_IFACE no such interface
+ * @retval FJA_ERR_HAL_SC_SOCKET its flags could not be read
+ * @retval FJA_ERR_HAL_SC_NOT_CAN not a CAN interface
+ * @retval FJA_ERR_HAL_SC_DOWN the interface is down
  */
 int fja_hal_sc_check_iface(const char *ifname, char *msg, size_t msg_len);
 

@@ -75,6 +75,8 @@ typedef struct {
  * Prescaler and segments for bitrate_bps from pclk_hz with the sample point
  * nearest sample_permille (e.g. 875).  Returns 0, or FJA_ERR_HAL_ARG when no
  * setting gives the bit rate exactly (or an argument is 0 or NULL).
+ * @retval FJA_OK *t set
+ * @retval FJA_ERR_HAL_ARG t NULL, an argument 0, or no setting gives the bit rate exactly
  */
 int fja_bxcan_timing(uint32_t pclk_hz, uint32_t bitrate_bps, uint16_t sample_permille,
                      fja_bxcan_timing_t *t);
@@ -143,6 +145,10 @@ typedef struct {
  * FJA_ERR_HAL_ARG (cfg, filters, bit rate), or FJA_ERR_HAL_IO (the
  * controller did not acknowledge a mode change within cfg.wait_loops).
  * Thread context, interrupts of CAN1 not yet enabled in the NVIC.
+ * @retval FJA_OK on the bus
+ * @retval FJA_ERR_HAL_ARG c, cfg or regs NULL, wait_loops 0, filters out of range, or no timing for
+ * the bit rate
+ * @retval FJA_ERR_HAL_IO the controller did not acknowledge a mode change within cfg.wait_loops
  */
 int fja_bxcan_init(fja_bxcan_t *c, const fja_bxcan_cfg_t *cfg);
 
@@ -152,7 +158,11 @@ void fja_bxcan_rx_isr(fja_bxcan_t *c);
 /** CAN1_SCE interrupt: count bus-off entries, acknowledge the error interrupt. */
 void fja_bxcan_sce_isr(fja_bxcan_t *c);
 
-/** Leave and re-enter normal mode (bus-off recovery by software); 0 or FJA_ERR_HAL_IO. */
+/**
+ * Leave and re-enter normal mode (bus-off recovery by software); 0 or FJA_ERR_HAL_IO.
+ * @retval FJA_OK back in normal mode
+ * @retval FJA_ERR_HAL_IO the controller did not acknowledge a mode change within cfg.wait_loops
+ */
 int fja_bxcan_restart(fja_bxcan_t *c);
 
 /** Bind the CAN part. */

@@ -144,6 +144,9 @@ typedef struct {
  * and clocks are the board's (firmware/board/stm32f405).  Returns 0 or
  * FJA_ERR_HAL_ARG (also for an unknown joint_kind, or BiSS-C bits out of
  * range).
+ * @retval FJA_OK configured, the amplifier off
+ * @retval FJA_ERR_HAL_ARG s, cfg or a peripheral NULL, a pin, the PWM period or the full scale out
+ * of range, an unknown joint_kind, BiSS-C bits out of range
  */
 int fja_stm32_sense_init(fja_stm32_sense_t *s, const fja_stm32_sense_cfg_t *cfg);
 void fja_stm32_sense_bind(fja_stm32_sense_t *s, fja_hal_sense_t *part);

@@ -75,7 +75,12 @@ typedef struct {
     uint32_t last_sr; /**< SR (masked to its flags) when the last error was seen */
 } fja_stm32_flash_t;
 
-/** Check and keep cfg; 0 or FJA_ERR_HAL_ARG.  No register access. */
+/**
+ * Check and keep cfg; 0 or FJA_ERR_HAL_ARG.  No register access.
+ * @retval FJA_OK kept
+ * @retval FJA_ERR_HAL_ARG f, cfg or regs NULL, no base, sectors outside the part, a sector size 0
+ * or not whole words, wait_loops 0
+ */
 int fja_stm32_flash_init(fja_stm32_flash_t *f, const fja_stm32_flash_cfg_t *cfg);
 
 /** The part, bound to f. */

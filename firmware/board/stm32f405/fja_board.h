@@ -82,7 +82,11 @@ typedef struct {
 } fja_board_t;
 
 /** Bind the board around an initialised application and the board's HAL parts.
- *  Returns 0 or FJA_ERR_HAL_ARG. */
+ *  Returns 0 or FJA_ERR_HAL_ARG.
+ *  @retval FJA_OK bound
+ *  @retval FJA_ERR_HAL_ARG a NULL argument or sensing part, no cycles(), a zero budget_cycles or
+ * overrun_limit
+ */
 int fja_board_init(fja_board_t *b, const fja_board_cfg_t *cfg, fja_app_t *app, const fja_hal_t *hw);
 
 /** Set (or clear, with NULL) the step hooks of an initialised board (see above);

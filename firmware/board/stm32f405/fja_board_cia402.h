@@ -96,6 +96,8 @@ void fja_board_cia402_pil_params(fja_app_cfg_t *cfg);
  * configuration and give it b->hal, then fja_board_cia402_attach and
  * fja_board_cia402_start.  FJA_OK or FJA_ERR_HAL_ARG (NULL, dcfg refused).
  * b holds pointers into itself: do not copy it.
+ * @retval FJA_OK bound, the part IDLE
+ * @retval FJA_ERR_HAL_ARG b, dcfg or a port function NULL, or dcfg refused (fja_hal_cia402_init)
  */
 int fja_board_cia402_init(fja_board_cia402_t *b, const fja_hal_cia402_cfg_t *dcfg,
                           fja_hal_can_t bus, uint8_t node);
@@ -103,7 +105,12 @@ int fja_board_cia402_init(fja_board_cia402_t *b, const fja_hal_cia402_cfg_t *dcf
 /** The application the enable rule reads (its mode). */
 void fja_board_cia402_attach(fja_board_cia402_t *b, fja_app_t *app);
 
-/** Begin the drive's start-up (NMT reset communication out).  The part's result. */
+/**
+ * Begin the drive's start-up (NMT reset communication out).  The part's result.
+ * @retval FJA_OK the NMT reset communication is out
+ * @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the bus port's send failed (the
+ * part FAILED)
+ */
 int fja_board_cia402_start(fja_board_cia402_t *b);
 
 /** Take every frame waiting on the bus port (see the header comment). */

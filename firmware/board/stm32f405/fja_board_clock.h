@@ -52,7 +52,13 @@ typedef struct {
     void *hook_arg;
 } fja_board_clock_cfg_t;
 
-/** Set up the tree; on error SYSCLK stays on the 16 MHz HSI. */
+/**
+ * Set up the tree; on error SYSCLK stays on the 16 MHz HSI.
+ * @retval FJA_OK SYSCLK runs on the PLL
+ * @retval FJA_ERR_BOARD_CLK_HSE the crystal did not start within wait_loops
+ * @retval FJA_ERR_BOARD_CLK_PLL the PLL did not lock
+ * @retval FJA_ERR_BOARD_CLK_SWITCH the flash wait states or the switch to the PLL did not take
+ */
 int fja_board_clock_init(const fja_board_clock_cfg_t *cfg);
 
 #ifdef __cplusplus
