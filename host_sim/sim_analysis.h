@@ -31,10 +31,16 @@ extern "C" {
 /**
  * Fit a1 + a2 sgn(w) + a3 w to n >= 3 points (with both signs of w present).
  * Returns FJA_OK, or FJA_ERR_RANGE when the normal equations are singular.
+ * @retval FJA_OK a[] written
+ * @retval FJA_ERR_RANGE n < 3, or the normal equations are singular
  */
 int sim_fit_impedance(const double *omega, const double *tau, size_t n, double a[3]);
 
-/** Fit y = slope x + offset to n >= 2 points; r2 may be NULL.  FJA_ERR_RANGE if x is constant. */
+/**
+ * Fit y = slope x + offset to n >= 2 points; r2 may be NULL.  FJA_ERR_RANGE if x is constant.
+ * @retval FJA_OK slope, offset (and r2) written
+ * @retval FJA_ERR_RANGE n < 2, or x is constant
+ */
 int sim_fit_line(const double *x, const double *y, size_t n, double *slope, double *offset,
                  double *r2);
 

@@ -91,6 +91,10 @@ const char *sim_cal_state_name(int state);
 /**
  * The calibration run alone (see the header comment): fills the run's part
  * of *res.  FJA_OK (whatever the run's outcome: res->state), or a fja_err_t.
+ * @retval FJA_OK the run ended (its outcome in res->state)
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a remote firmware (prm->remote), or the plant or delay parameters
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration, ARM_IDENT or START_CAL
  */
 int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
 
@@ -98,7 +102,14 @@ int sim_cal_procedure(const sim_params_t *prm, sim_cal_result_t *res);
  * calibration"). */
 void sim_cal_default_error(sim_params_t *prm);
 
-/** The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused). */
+/**
+ * The whole protocol: the run, then the comparison (skipped, NAN, if the run was refused).
+ * @retval FJA_OK the run and, when it was accepted, the comparison ran
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE as sim_cal_procedure, or a P1 or P4 parameter of a comparison run
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused a configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for a comparison run
+ */
 int sim_cal_run(const sim_params_t *prm, sim_cal_result_t *res);
 
 /* Its reports: sim_report.h. */

@@ -76,6 +76,11 @@ typedef struct {
  * an amplitude above 50 % of the limit); a sink that stopped the run gives
  * FJA_ERR_SIM_IO.  A fault during the run is not
  * an error: it is reported in res->fault, and the log stops being excited.
+ * @retval FJA_OK the run completed (a fault during it is in res->fault)
+ * @retval FJA_ERR_NULL prm, icfg or res is NULL
+ * @retval FJA_ERR_RANGE tail_s, plant, delay, period or current limit
+ * @retval FJA_ERR_SIM_FIRMWARE fja_app_init or the START_IDENT command refused
+ * @retval FJA_ERR_SIM_IO the sink stopped the run
  */
 int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
                   sim_ident_sink_t sink, void *user, sim_ident_result_t *res);
@@ -83,6 +88,11 @@ int sim_ident_run(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double t
 /**
  * The same run, written to out as CSV (see the header comment).  Returns as
  * sim_ident_run; FJA_ERR_SIM_IO when writing fails.
+ * @retval FJA_OK the run completed and its rows are written
+ * @retval FJA_ERR_NULL prm, icfg, out or res is NULL
+ * @retval FJA_ERR_RANGE as sim_ident_run
+ * @retval FJA_ERR_SIM_FIRMWARE as sim_ident_run
+ * @retval FJA_ERR_SIM_IO writing failed
  */
 int sim_ident_write_csv(const sim_params_t *prm, const fja_ident_cfg_t *icfg, double tail_s,
                         FILE *out, sim_ident_result_t *res);

@@ -126,6 +126,8 @@ typedef struct {
  * Build the firmware configuration a run uses (see the header comment).
  * Returns FJA_OK, or FJA_ERR_RANGE when an integer override (a filter order
  * or pole count) is not a whole number.
+ * @retval FJA_OK *cfg built
+ * @retval FJA_ERR_RANGE an integer override is not a whole number, or the class cannot be mounted
  */
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg);
 
@@ -133,6 +135,11 @@ int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg);
  * Initialise plant (from prm and human), HAL and firmware.  Returns FJA_OK,
  * FJA_ERR_RANGE (plant parameters, delay) or FJA_ERR_SIM_FIRMWARE (fja_app_init
  * refused; its code in l->fw_err).
+ * @retval FJA_OK ready
+ * @retval FJA_ERR_NULL l, prm or human is NULL
+ * @retval FJA_ERR_RANGE plant parameters, delay, actuation or its CiA 402 scaling
+ * @retval FJA_ERR_SIM_FIRMWARE fja_app_init (or the remote firmware's start) refused; its code in
+ * l->fw_err
  */
 int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *human);
 
@@ -140,10 +147,16 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
  * Select the controller and mode through fja_app_command: NONE keeps mode
  * DISABLED; PD and FULL set the structure, then the mode.  Returns FJA_OK or
  * FJA_ERR_SIM_FIRMWARE.
+ * @retval FJA_OK selected
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused a command; its code in l->fw_err
  */
 int sim_loop_enable(sim_loop_t *l, sim_control_t control, fja_mode_t mode);
 
-/** Send FJA_CMD_SET_TORQUE.  Returns FJA_OK or FJA_ERR_SIM_FIRMWARE. */
+/**
+ * Send FJA_CMD_SET_TORQUE.  Returns FJA_OK or FJA_ERR_SIM_FIRMWARE.
+ * @retval FJA_OK sent
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused it; its code in l->fw_err
+ */
 int sim_loop_set_torque(sim_loop_t *l, double tau_des_nm);
 
 /** One tick (see the header comment); s may be NULL. */

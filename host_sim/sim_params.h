@@ -298,6 +298,10 @@ void sim_params_default(sim_params_t *p);
  * A key's old name (see "Names" above) is set as the key, with the line
  * "warning: OLD is the old name of NEW: loaded as NEW" on stderr (from a
  * file, "FILE:LINE: " before it).
+ * @retval FJA_OK set
+ * @retval FJA_ERR_NULL p, key or value is NULL
+ * @retval FJA_ERR_SIM_SYNTAX unknown key, missing or unparsable value
+ * @retval FJA_ERR_RANGE non-finite or out of range
  */
 int sim_params_set(sim_params_t *p, const char *key, const char *value, char *err, size_t err_len);
 
@@ -312,13 +316,28 @@ const char *sim_params_key_name(const char *key);
  * Read `key = value` lines from a stream; name is used in messages
  * ("name:line: ...").  Stops at the first bad line; the keys before it stay
  * applied.  Returns FJA_OK, FJA_ERR_SIM_SYNTAX or FJA_ERR_RANGE.
+ * @retval FJA_OK every line applied
+ * @retval FJA_ERR_NULL p, in or name is NULL
+ * @retval FJA_ERR_SIM_SYNTAX a line that does not parse, a key given twice, a line too long
+ * @retval FJA_ERR_RANGE a value non-finite or out of range
+ * @retval FJA_ERR_SIM_IO the stream reported a read error
  */
 int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *err, size_t err_len);
 
-/** Open path and load it; FJA_ERR_SIM_IO when it cannot be opened. */
+/**
+ * Open path and load it; FJA_ERR_SIM_IO when it cannot be opened.
+ * @retval FJA_OK every line applied
+ * @retval FJA_ERR_NULL p or path is NULL
+ * @retval FJA_ERR_SIM_IO path cannot be opened or read
+ * @retval FJA_ERR_SIM_SYNTAX, FJA_ERR_RANGE a bad line, as sim_params_load_stream
+ */
 int sim_params_load_file(sim_params_t *p, const char *path, char *err, size_t err_len);
 
-/** Checks across keys (e.g. p3_f_min_hz < p3_f_max_hz). */
+/**
+ * Checks across keys (e.g. p3_f_min_hz < p3_f_max_hz).
+ * @retval FJA_OK consistent
+ * @retval FJA_ERR_RANGE two keys disagree (a message in err, which may be NULL)
+ */
 int sim_params_validate(const sim_params_t *p, char *err, size_t err_len);
 
 /** List every key with its unit, range, default and meaning. */
@@ -364,6 +383,8 @@ size_t sim_params_design_keys(void);
  * Apply a reference configuration: "default" (14-bit joint encoder) or
  * "hires" (19-bit).  Returns FJA_OK, or FJA_ERR_SIM_SYNTAX with a message in err
  * (which may be NULL) for any other name; p is unchanged on error.
+ * @retval FJA_OK applied
+ * @retval FJA_ERR_SIM_SYNTAX name is NULL or not "default" or "hires"
  */
 int sim_params_set_reference(sim_params_t *p, const char *name, char *err, size_t err_len);
 

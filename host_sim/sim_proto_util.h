@@ -51,6 +51,10 @@ bool sim_sample_at_limit(const sim_loop_t *l, const sim_sample_t *s);
  * discard_s, the samples of the next average_s are averaged into *w.  With
  * csv set, each sample of the window is written as
  * `control,t_s,theta_h_rad,tau_a_nm,cmd_nm`.
+ * @retval FJA_OK *w filled
+ * @retval FJA_ERR_NULL prm or human is NULL
+ * @retval FJA_ERR_RANGE a plant or delay parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
  */
 int sim_run_zero_torque_window(const sim_params_t *prm, sim_control_t control,
                                const sim_human_t *human, double discard_s, double average_s,

@@ -198,9 +198,21 @@ typedef struct {
 /** The i-th of the ten P1 velocities (rad/s, ascending), i < SIM_P1_POINTS. */
 double sim_p1_velocity(size_t i);
 
-/** One row with prm's design as it is (no class applied). */
+/**
+ * One row with prm's design as it is (no class applied).
+ * @retval FJA_OK run (a latched fault is in its health)
+ * @retval FJA_ERR_NULL prm or row is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ */
 int sim_p1_run_row(const sim_params_t *prm, sim_control_t control, sim_p1_row_t *row);
-/** The three rows with the knee class's design, and the full row's effort per class. */
+/**
+ * The three rows with the knee class's design, and the full row's effort per class.
+ * @retval FJA_OK run (a latched fault is in its health)
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ */
 int sim_p1_run(const sim_params_t *prm, sim_p1_result_t *res);
 
 /* ---- P2 ---- */
@@ -221,6 +233,14 @@ typedef struct {
     sim_health_t health;
 } sim_p2_result_t;
 
+/**
+ * P2 with the knee class's design: each place's holds, the fit of tau_A
+ * against tau_des.
+ * @retval FJA_OK run (a latched fault is in res->health)
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a P2, plant or delay parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ */
 int sim_p2_run(const sim_params_t *prm, sim_p2_result_t *res);
 
 /* ---- P3 ---- */
@@ -264,8 +284,21 @@ typedef struct {
     sim_p3_case_t cases[SIM_P3_CASES];
 } sim_p3_result_t;
 
-/** One case, with the design of its class (sim_params_for_class(prm, c->cls)). */
+/**
+ * One case, with the design of its class (sim_params_for_class(prm, c->cls)).
+ * @retval FJA_OK run (a latched fault is in its health)
+ * @retval FJA_ERR_NULL prm, c or out is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ */
 int sim_p3_run_case(const sim_params_t *prm, const sim_case_t *c, sim_p3_case_t *out);
+/**
+ * Every case of P3 (sim_p3_cases), each with the design of its class.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a plant or delay parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ */
 int sim_p3_run(const sim_params_t *prm, sim_p3_result_t *res);
 
 /* ---- P4 ---- */
@@ -286,10 +319,20 @@ typedef struct {
  * The rows none and full with the knee class's design, and the full row
  * with each class's.  csv may be NULL; else rows
  * "control,t_s,theta_h_rad,tau_a_nm,cmd_nm" of the knee design's windows.
+ * @retval FJA_OK run (a latched fault is in its health)
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
  */
 int sim_p4_run(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv);
 
-/** The rows none and full with prm's design as it is (no class runs). */
+/**
+ * The rows none and full with prm's design as it is (no class runs).
+ * @retval FJA_OK run (a latched fault is in its health)
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ */
 int sim_p4_run_rows(const sim_params_t *prm, sim_p4_result_t *res, FILE *csv);
 
 /* ---- the stability verdict of P5 and P6 ---- */
@@ -317,6 +360,11 @@ typedef struct {
  * The hold, P4 and the ring-down of the verdict, for prm with the knee
  * class's design; stab->health starts from their own; the caller merges the
  * health of any other run and calls sim_stability_judge.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL prm or stab is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for the ring-down
  */
 int sim_stability_run(const sim_params_t *prm, sim_stability_t *stab);
 
@@ -346,6 +394,11 @@ typedef struct {
  * tau_des = 0 (mode TORQUE), then a step to stable_ringdown_step_nm watched
  * for stable_ringdown_window_s.  ref is 0 (the band is about tau_des), or
  * offset_nm with stable_ringdown_about_final.  health gets the run's samples.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL prm, rd or health is NULL
+ * @retval FJA_ERR_RANGE a plant, delay or protocol parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for the window
  */
 int sim_ring_down_run(const sim_params_t *prm, sim_ring_down_t *rd, sim_health_t *health);
 
@@ -399,6 +452,11 @@ typedef struct {
  * declares `declared`.  Onset: the step (ring-downs: tau_des 0 for
  * stable_ringdown_settle_s, then stable_ringdown_step_nm) or the enable
  * (the swings); watched for stable_ringdown_window_s after it.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL prm or out is NULL
+ * @retval FJA_ERR_RANGE not a case, or a plant or delay parameter out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for the loop
  */
 int sim_p5_supervision_case(const sim_params_t *prm, sim_sup_case_t c, uint32_t undeclared,
                             uint32_t declared, sim_sup_result_t *out);
@@ -411,6 +469,15 @@ typedef struct {
     sim_sup_result_t supervision[SIM_SUP_CASES];
 } sim_p5_result_t;
 
+/**
+ * P5: P1, P3 and the stability verdict on the nominal and each perturbed
+ * plant, then each supervision case.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE a parameter of a run out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for a run
+ */
 int sim_p5_run(const sim_params_t *prm, sim_p5_result_t *res);
 
 /* ---- P6 ---- */
@@ -427,6 +494,16 @@ typedef struct {
     sim_p6_run_t runs[SIM_P6_MAX_DELAY];
 } sim_p6_result_t;
 
+/**
+ * P6 with the knee class's design: for each declared delay of 1 ..
+ * p6_max_delay_ticks ticks, the stability verdict and
+ * P3's cases.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL prm or res is NULL
+ * @retval FJA_ERR_RANGE the delay count or a parameter of a run out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for a run
+ */
 int sim_p6_run(const sim_params_t *prm, sim_p6_result_t *res);
 
 #ifdef __cplusplus

@@ -274,6 +274,9 @@ void sim_plant_cfg_default(sim_plant_cfg_t *cfg);
 /**
  * Validate cfg and start the plant at rest: th_m = th_h = their value at
  * t = 0, zero current.  Returns FJA_OK, FJA_ERR_NULL or FJA_ERR_RANGE.
+ * @retval FJA_OK started
+ * @retval FJA_ERR_NULL p or cfg is NULL
+ * @retval FJA_ERR_RANGE a parameter outside its range, NaN or infinite
  */
 int sim_plant_init(sim_plant_t *p, const sim_plant_cfg_t *cfg);
 
