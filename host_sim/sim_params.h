@@ -329,7 +329,8 @@ int sim_params_load_stream(sim_params_t *p, FILE *in, const char *name, char *er
  * @retval FJA_OK every line applied
  * @retval FJA_ERR_NULL p or path is NULL
  * @retval FJA_ERR_SIM_IO path cannot be opened or read
- * @retval FJA_ERR_SIM_SYNTAX, FJA_ERR_RANGE a bad line, as sim_params_load_stream
+ * @retval FJA_ERR_SIM_SYNTAX a line that does not parse, as sim_params_load_stream
+ * @retval FJA_ERR_RANGE a value non-finite or out of range
  */
 int sim_params_load_file(sim_params_t *p, const char *path, char *err, size_t err_len);
 

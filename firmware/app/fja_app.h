@@ -698,7 +698,11 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg);
  * no instance: 0 or its error.  For validating a stored configuration
  * without a whole fja_app_t on the stack (fja_params_decode).  Thread
  * context.
- * @retval FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE, FJA_ERR_NONFINITE, FJA_ERR_DESIGN as fja_app_init
+ * @retval FJA_OK fja_app_init would accept cfg
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE a value outside its range, as fja_app_init
+ * @retval FJA_ERR_NONFINITE a value is NaN or infinite
+ * @retval FJA_ERR_DESIGN the controller has no stable design for cfg.ctrl
  */
 int fja_app_check_cfg(const fja_app_cfg_t *cfg);
 

@@ -290,8 +290,13 @@ fja_can_reason_t fja_can_reason_of(int err);
 
 /**
  * The fja_err_t an ERROR reason reports (for messages: fja_err_name).
- * @retval FJA_ERR_* the code of reason's FJA_CAN_REASON_LIST row
- * @retval FJA_ERR_RANGE reason is not a reason of the list
+ * @retval FJA_ERR_CAN_RTR reason RTR
+ * @retval FJA_ERR_CAN_DLC reason DLC
+ * @retval FJA_ERR_NONFINITE reason NONFINITE
+ * @retval FJA_ERR_RANGE reason RANGE, or reason is not a reason of the list
+ * @retval FJA_ERR_CAN_REJECTED reason REJECTED
+ * @retval FJA_ERR_CAN_BROADCAST reason BROADCAST
+ * @retval FJA_ERR_CAN_CAUSE_PERSISTS reason CAUSE_PERSISTS
  */
 int fja_can_reason_err(int reason);
 
@@ -348,12 +353,22 @@ enum {
 #define FJA_CAN_PARAM_NO_INDEX 0xFFFFu
 
 /**
- * Encode / decode a PARAM_VALUE frame (node 1..63); codes as the other replies.
- * @retval FJA_OK / FJA_ERR_NULL / FJA_ERR_CAN_NODE (encode), as encode_status
- * @retval FJA_OK / FJA_ERR_NULL / EXTENDED / RTR / FUNCTION / DLC (decode), as decode_status
+ * Encode a PARAM_VALUE frame (node 1..63); codes as the other replies.
+ * @retval FJA_OK encoded
+ * @retval FJA_ERR_NULL pv or frame is NULL
+ * @retval FJA_ERR_CAN_NODE node 0 or above 63
  */
 int fja_can_encode_param_value(uint8_t node, const fja_can_param_value_t *pv,
                                fja_hal_can_frame_t *frame);
+/**
+ * Decode a PARAM_VALUE frame (any node); codes as the other replies.
+ * @retval FJA_OK decoded
+ * @retval FJA_ERR_NULL frame or pv is NULL
+ * @retval FJA_ERR_CAN_EXTENDED not an identifier of this protocol
+ * @retval FJA_ERR_CAN_RTR a remote request
+ * @retval FJA_ERR_CAN_FUNCTION not a PARAM_VALUE
+ * @retval FJA_ERR_CAN_DLC the wrong data length
+ */
 int fja_can_decode_param_value(const fja_hal_can_frame_t *frame, uint8_t *node,
                                fja_can_param_value_t *pv);
 

@@ -332,8 +332,10 @@ int fja_hal_cia402_init(fja_hal_cia402_t *d, const fja_hal_cia402_cfg_t *cfg, fj
  *  or the port's error (then FAILED with ERR_SEND).
  *  @retval FJA_OK started (STARTING)
  *  @retval FJA_ERR_HAL_ARG d is NULL
- *  @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port's send failed (then
- * FAILED with ERR_SEND)
+ *  @retval FJA_ERR_HAL_FULL the port's send failed: queue full (then FAILED with ERR_SEND)
+ *  @retval FJA_ERR_HAL_NOT_READY the port's send failed: not open (then FAILED with ERR_SEND)
+ *  @retval FJA_ERR_HAL_IO the port's send failed: a controller or bus error (then FAILED with
+ * ERR_SEND)
  */
 int fja_hal_cia402_start(fja_hal_cia402_t *d);
 
@@ -349,7 +351,9 @@ fja_hal_cia402_phase_t fja_hal_cia402_step(fja_hal_cia402_t *d, uint32_t elapsed
  *  @retval FJA_OK SYNC sent, the cycle open
  *  @retval FJA_ERR_HAL_ARG d is NULL
  *  @retval FJA_ERR_STATE not RUNNING, or a SYNC consumer
- *  @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port's send failed
+ *  @retval FJA_ERR_HAL_FULL the port's send failed: queue full
+ *  @retval FJA_ERR_HAL_NOT_READY the port's send failed: not open
+ *  @retval FJA_ERR_HAL_IO the port's send failed: a controller or bus error
  */
 int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us);
 
@@ -358,7 +362,9 @@ int fja_hal_cia402_sync(fja_hal_cia402_t *d, uint64_t now_us);
  *  @retval FJA_OK RPDO1 sent
  *  @retval FJA_ERR_HAL_ARG d is NULL
  *  @retval FJA_ERR_STATE not RUNNING
- *  @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port's send failed
+ *  @retval FJA_ERR_HAL_FULL the port's send failed: queue full
+ *  @retval FJA_ERR_HAL_NOT_READY the port's send failed: not open
+ *  @retval FJA_ERR_HAL_IO the port's send failed: a controller or bus error
  */
 int fja_hal_cia402_send_rpdo(fja_hal_cia402_t *d);
 

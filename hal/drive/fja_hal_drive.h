@@ -131,8 +131,9 @@ int fja_hal_drive_on_frame(fja_hal_drive_t *d, const fja_hal_can_frame_t *frame,
  * refused one is kept for fja_hal_drive_retry_cur.
  * @retval FJA_OK the port took it
  * @retval FJA_ERR_HAL_ARG d is NULL
- * @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port refused it (kept for a
- * retry)
+ * @retval FJA_ERR_HAL_FULL the port refused it: queue full (kept for a retry)
+ * @retval FJA_ERR_HAL_NOT_READY the port refused it: not open (kept for a retry)
+ * @retval FJA_ERR_HAL_IO the port refused it: a controller or bus error (kept for a retry)
  */
 int fja_hal_drive_send_cur(fja_hal_drive_t *d);
 
@@ -145,7 +146,9 @@ bool fja_hal_drive_cur_unsent(const fja_hal_drive_t *d);
  * waits while retries are left; after the last one it is dropped).
  * @retval FJA_OK the port took it
  * @retval FJA_ERR_HAL_EMPTY no refused CUR waits (or d is NULL)
- * @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the port refused it again
+ * @retval FJA_ERR_HAL_FULL the port refused it again: queue full
+ * @retval FJA_ERR_HAL_NOT_READY the port refused it again: not open
+ * @retval FJA_ERR_HAL_IO the port refused it again: a controller or bus error
  */
 int fja_hal_drive_retry_cur(fja_hal_drive_t *d);
 

@@ -37,6 +37,10 @@ int cu_open(fja_hal_sc_t *sc, const char *ifname, const char *prog);
 /**
  * Wait up to timeout_ms for one frame: 1 and *f filled, 0 on timeout, or a
  * negative fja_err_t (the message in sc->last_error).
+ * @retval 1 *f holds a frame
+ * @retval 0 timeout_ms passed with none
+ * @retval FJA_ERR_HAL_NOT_READY the port is not open
+ * @retval FJA_ERR_HAL_IO poll or the socket reported an error
  */
 int cu_wait(fja_hal_sc_t *sc, fja_hal_can_frame_t *f, int timeout_ms);
 

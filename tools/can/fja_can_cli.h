@@ -127,6 +127,11 @@ int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONI
  * The frames `fja_can ident` sends, in order: ARM_IDENT then START_IDENT
  * (the node refuses START_IDENT without an arming).  0, or the
  * fja_err_t of the encoder (node 0 is refused: FJA_ERR_CAN_NODE).
+ * @retval FJA_OK frames[0..1] filled
+ * @retval FJA_ERR_NULL start or frames is NULL, or start is not a START_IDENT or START_CAL
+ * @retval FJA_ERR_CAN_NODE node 0 (broadcast) or above 63
+ * @retval FJA_ERR_NONFINITE a float field of start is NaN or infinite
+ * @retval FJA_ERR_RANGE a field of start the frame cannot carry
  */
 int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2]);
 

@@ -113,7 +113,10 @@ constexpr double k_class_fine_counts = 262144.0;
 /** The stated grid (README.md): the 14-bit one, or with fine the 19-bit one. */
 std::vector<ClassPoint> class_grid(bool fine);
 
-/** Run every point on base's plant; progress (may be NULL) gets a line now and then. */
+/**
+ * Run every point on base's plant; progress (may be NULL) gets a line now and then.
+ * @retval FJA_OK always: a point whose runs fail is kept with ran false
+ */
 int run_class_grid(const sim_params_t *base, std::vector<ClassPoint> &grid, FILE *progress);
 
 /** Index of class c's chosen point (the least noise among the points that
@@ -126,7 +129,9 @@ int choose_class(const std::vector<ClassPoint> &grid, sim_joint_class_t c);
 std::vector<ClassPoint> class_stage2_grid(const ClassPoint &s1, double q0, double r0);
 
 /** Run stage 2's grid for class c: every point but element 0 through the
- * simulator, and every point's margins on the grounded bench and c's cases. */
+ * simulator, and every point's margins on the grounded bench and c's cases.
+ * @retval FJA_OK always: a point whose runs fail is kept with ran false
+ */
 int run_class_stage2(const sim_params_t *base, std::vector<ClassPoint> &grid, sim_joint_class_t c,
                      FILE *progress);
 

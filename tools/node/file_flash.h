@@ -35,6 +35,10 @@ typedef struct {
  * Open (or create, erased) path as page_count pages of page_size bytes.
  * Returns 0, FJA_ERR_HAL_ARG (geometry), or FJA_ERR_HAL_IO (open, size,
  * write; f->last_error says which).
+ * @retval FJA_OK open, its size the geometry's
+ * @retval FJA_ERR_HAL_ARG f or path NULL, or a geometry the file cannot hold (page size 0 or not
+ * whole words, no pages)
+ * @retval FJA_ERR_HAL_IO open, fstat, the erase or fsync failed, or the file has another size
  */
 int file_flash_open(file_flash_t *f, const char *path, uint32_t page_size, uint32_t page_count);
 

@@ -126,6 +126,11 @@ typedef struct {
  * Set up joint j for node id (1..63) with cfg (can_node_id is set to node),
  * sending through bus and timing with clock.  Returns 0 or the fja_err_t of
  * fja_app_init.  j holds pointers into itself: do not copy it.
+ * @retval FJA_OK ready
+ * @retval FJA_ERR_HAL_ARG node outside 1..63 (fja_hal_drive_init)
+ * @retval FJA_ERR_RANGE fja_app_init: a value of cfg outside its range
+ * @retval FJA_ERR_NONFINITE fja_app_init: a value of cfg is NaN or infinite
+ * @retval FJA_ERR_DESIGN fja_app_init: no stable design for cfg.ctrl
  */
 int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja_hal_can_t bus,
                     fja_hal_clock_t clock);
@@ -138,6 +143,8 @@ int node_joint_init(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg, fja
  * fault and sends its FAULT frame).  The program runs pending saves with
  * fja_app_service between steps.  Returns 0 or the fja_err_t of
  * fja_app_attach_params.
+ * @retval FJA_OK attached; also when store is NULL or j's set-up failed (nothing attached)
+ * @retval FJA_ERR_STATE j was never set up (node_joint_init)
  */
 int node_joint_use_params(node_joint_t *j, struct fja_params_store *store, int boot);
 
@@ -154,7 +161,13 @@ void node_joint_sent(node_joint_t *j, const fja_hal_can_frame_t *frame);
 /** Whether an ENC waits to be answered. */
 bool node_joint_pending(const node_joint_t *j);
 
-/** One application step and the CUR answer; returns the send's fja_err_t. */
+/**
+ * One application step and the CUR answer; returns the send's fja_err_t.
+ * @retval FJA_OK the CUR is sent
+ * @retval FJA_ERR_HAL_FULL the bus refused it: queue full (kept for a retry)
+ * @retval FJA_ERR_HAL_NOT_READY the bus refused it: not open (kept for a retry)
+ * @retval FJA_ERR_HAL_IO the bus refused it: a controller or bus error (kept for a retry)
+ */
 int node_joint_step(node_joint_t *j);
 
 /**
@@ -163,6 +176,11 @@ int node_joint_step(node_joint_t *j);
  * retry of that CUR (fja_hal_drive_retry_cur: never after a newer ENC, at
  * most FJA_HAL_DRIVE_CUR_RETRIES).  The send's fja_err_t, or
  * FJA_ERR_HAL_EMPTY when nothing was due.
+ * @retval FJA_OK a CUR (new or retried) is sent
+ * @retval FJA_ERR_HAL_EMPTY nothing was due
+ * @retval FJA_ERR_HAL_FULL the bus refused it: queue full
+ * @retval FJA_ERR_HAL_NOT_READY the bus refused it: not open
+ * @retval FJA_ERR_HAL_IO the bus refused it: a controller or bus error
  */
 int node_joint_answer(node_joint_t *j);
 
@@ -191,6 +209,14 @@ void node_joint_step_missed(node_joint_t *j);
  * drive is enabled only while the application's mode is not DISABLED (and
  * its enable line inactive).
  * Returns 0, the part's or fja_app_init's fja_err_t.
+ * @retval FJA_OK ready, the drive's start-up begun
+ * @retval FJA_ERR_HAL_ARG dcfg refused (fja_hal_cia402_init)
+ * @retval FJA_ERR_RANGE fja_app_init: a value of the configuration outside its range
+ * @retval FJA_ERR_NONFINITE fja_app_init: a value of the configuration is NaN or infinite
+ * @retval FJA_ERR_DESIGN fja_app_init: no stable design for the configuration
+ * @retval FJA_ERR_HAL_FULL the drive port refused the first frame: queue full
+ * @retval FJA_ERR_HAL_NOT_READY the drive port refused the first frame: not open
+ * @retval FJA_ERR_HAL_IO the drive port refused the first frame: a controller or bus error
  */
 int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *cfg,
                            fja_hal_can_t bus, fja_hal_clock_t clock,
@@ -201,7 +227,12 @@ int node_joint_init_cia402(node_joint_t *j, uint8_t node, const fja_app_cfg_t *c
 bool node_joint_drive_frame(node_joint_t *j, const fja_hal_can_frame_t *f);
 
 /** Start of a tick (CiA 402 joints): SYNC when the drive runs, nothing for a SYNC
- *  consumer.  The part's fja_err_t. */
+ *  consumer.  The part's fja_err_t.
+ *  @retval FJA_OK SYNC sent, or none due (not RUNNING, a SYNC consumer, not a CiA 402 joint)
+ *  @retval FJA_ERR_HAL_FULL the drive port refused it: queue full
+ *  @retval FJA_ERR_HAL_NOT_READY the drive port refused it: not open
+ *  @retval FJA_ERR_HAL_IO the drive port refused it: a controller or bus error
+ */
 int node_joint_cia402_sync(node_joint_t *j, uint64_t now_us);
 
 /**

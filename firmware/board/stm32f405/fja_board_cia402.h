@@ -108,8 +108,9 @@ void fja_board_cia402_attach(fja_board_cia402_t *b, fja_app_t *app);
 /**
  * Begin the drive's start-up (NMT reset communication out).  The part's result.
  * @retval FJA_OK the NMT reset communication is out
- * @retval FJA_ERR_HAL_FULL, FJA_ERR_HAL_NOT_READY, FJA_ERR_HAL_IO the bus port's send failed (the
- * part FAILED)
+ * @retval FJA_ERR_HAL_FULL the bus port's send failed: queue full (the part FAILED)
+ * @retval FJA_ERR_HAL_NOT_READY the bus port's send failed: not open (the part FAILED)
+ * @retval FJA_ERR_HAL_IO the bus port's send failed: a controller or bus error (the part FAILED)
  */
 int fja_board_cia402_start(fja_board_cia402_t *b);
 
