@@ -14,6 +14,8 @@
 #   build.format       clang-format 14 --dry-run -Werror (.clang-format) on every C and
 #                      C++ source of firmware/, hal/, host_sim/, tools/ and tests/;
 #                      tools/format.sh fixes what it reports
+#   build.retval       check_retval.py: every function of the headers that returns a
+#                      result code has an @retval line per code, each defined in fja_err.h
 #
 # The three nested trees are the presets' own trees, shared with a developer
 # who builds those presets, and built incrementally: a full run builds each
@@ -83,6 +85,16 @@ add_test(NAME build.layering_catches_upward
           ${CMAKE_BINARY_DIR}/layering-upward)
 set_tests_properties(build.layering build.layering_catches_upward PROPERTIES
                      LABELS build TIMEOUT 120)
+
+# Every function of firmware/, hal/, host_sim/ and tools/ that returns a
+# result code lists its codes, one @retval line each, each a code of
+# fja_err.h (check_retval.py states the rule); the second test runs the
+# check on a header that breaks each rule once.
+add_test(NAME build.retval
+  COMMAND python3 ${_scripts}/check_retval.py ${PROJECT_SOURCE_DIR})
+add_test(NAME build.retval_catches
+  COMMAND python3 ${_scripts}/check_retval.py --self-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(build.retval build.retval_catches PROPERTIES LABELS build TIMEOUT 120)
 
 # Every source file names its license (SPDX, Apache-2.0: LICENSE).
 add_test(NAME build.spdx COMMAND bash ${_scripts}/check_spdx.sh ${PROJECT_SOURCE_DIR})
