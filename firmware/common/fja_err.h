@@ -28,6 +28,11 @@
  * FJA_ERR_LIST is the table all of this is generated from: one row per
  * code, (name, value, layer, text).  tests/unit/test_err.c checks every
  * row against its layer's range and that no value or text repeats.
+ *
+ * Each function that returns a code lists, in its header's doc comment,
+ * FJA_OK and every code it can return, one "@retval CODE meaning" line per
+ * code; build.retval (tests/build/check_retval.py) fails on a function
+ * without them or on a name this table does not define.
  */
 #ifndef FJA_ERR_H
 #define FJA_ERR_H
