@@ -147,6 +147,7 @@ int fja_params_encode(const fja_app_cfg_t *cfg, uint32_t seq, uint8_t *buf, size
  * @retval FJA_ERR_PARAMS_FORMAT not a valid record (magic, version, length, CRC)
  * @retval FJA_ERR_RANGE a decoded value outside the range fja_app_init accepts
  * @retval FJA_ERR_NONFINITE a decoded value is NaN or infinite
+ * @retval FJA_ERR_DESIGN the decoded controller configuration has no stable design
  */
 int fja_params_decode(const uint8_t *buf, size_t len, fja_app_cfg_t *cfg, uint32_t *seq);
 
@@ -218,6 +219,7 @@ fja_params_boot_t fja_params_load(fja_params_store_t *st, fja_app_cfg_t *cfg);
  * @retval FJA_ERR_NULL st or cfg is NULL
  * @retval FJA_ERR_RANGE a value of cfg outside the range fja_app_init accepts
  * @retval FJA_ERR_NONFINITE a value of cfg is NaN or infinite
+ * @retval FJA_ERR_DESIGN cfg's controller configuration has no stable design
  * @retval FJA_ERR_PARAMS_FLASH the flash failed or the save did not verify
  */
 int fja_params_save(fja_params_store_t *st, const fja_app_cfg_t *cfg);
