@@ -727,6 +727,7 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal);
  * @retval FJA_ERR_STATE not allowed now (see above)
  * @retval FJA_ERR_RANGE a value out of range (see above)
  * @retval FJA_ERR_NONFINITE a NaN or infinite value
+ * @retval FJA_ERR_CAN_CAUSE_PERSISTS CLEAR_FAULT while a latched fault's cause is still present
  */
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
 
