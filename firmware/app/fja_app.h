@@ -337,6 +337,9 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg);
  * encoder first.  Every other member is kept.  Returns
  * FJA_OK, FJA_ERR_NULL, or FJA_ERR_RANGE for a class >= FJA_JOINT_CLASS_COUNT
  * (cfg unchanged).  Thread context, before fja_app_init.
+ * @retval FJA_OK mounted
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE joint_class >= FJA_JOINT_CLASS_COUNT (cfg unchanged)
  */
 int fja_app_cfg_set_class(fja_app_cfg_t *cfg, unsigned joint_class);
 
@@ -695,7 +698,11 @@ int fja_app_init(fja_app_t *app, const fja_app_cfg_t *cfg);
  * no instance: 0 or its error.  For validating a stored configuration
  * without a whole fja_app_t on the stack (fja_params_decode).  Thread
  * context.
- * @retval FJA_OK, FJA_ERR_NULL, FJA_ERR_RANGE, FJA_ERR_NONFINITE, FJA_ERR_DESIGN as fja_app_init
+ * @retval FJA_OK fja_app_init would accept cfg
+ * @retval FJA_ERR_NULL cfg is NULL
+ * @retval FJA_ERR_RANGE a value outside its range, as fja_app_init
+ * @retval FJA_ERR_NONFINITE a value is NaN or infinite
+ * @retval FJA_ERR_DESIGN the controller has no stable design for cfg.ctrl
  */
 int fja_app_check_cfg(const fja_app_cfg_t *cfg);
 
@@ -720,6 +727,7 @@ void fja_app_step(fja_app_t *app, fja_hal_t *hal);
  * @retval FJA_ERR_STATE not allowed now (see above)
  * @retval FJA_ERR_RANGE a value out of range (see above)
  * @retval FJA_ERR_NONFINITE a NaN or infinite value
+ * @retval FJA_ERR_CAN_CAUSE_PERSISTS CLEAR_FAULT while a latched fault's cause is still present
  */
 int fja_app_command(fja_app_t *app, const fja_cmd_t *cmd);
 
