@@ -102,7 +102,8 @@ extern "C" {
     X(FJA_ERR_SIM_IO, -101, SIM, "simulator: a file could not be read or written")            \
     X(FJA_ERR_SIM_SYNTAX, -102, SIM, "simulator: a parameter file or argument did not parse") \
     /* host tools */                                                                          \
-    X(FJA_ERR_TOOL_SYSTEM, -120, TOOL, "tool: a system call failed (errno says why)")
+    X(FJA_ERR_TOOL_SYSTEM, -120, TOOL, "tool: a system call failed (errno says why)")         \
+    X(FJA_ERR_TOOL_SYNTAX, -121, TOOL, "tool: a file's line did not parse or held a bad value")
 
 /** Every result code (0 is success); see FJA_ERR_LIST. */
 typedef enum {

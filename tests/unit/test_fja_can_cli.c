@@ -386,7 +386,8 @@ static void test_params_file_takes_old_names_with_a_warning_and_refuses_bad_line
     FILE *warn = tmpfile();
     assert_non_null(warn);
     /* index 61 is not state_div: refused, naming the line */
-    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, warn, err, sizeof err), -1);
+    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, warn, err, sizeof err),
+                     FJA_ERR_TOOL_SYNTAX);
     assert_non_null(strstr(err, ":6: 61 state_div"));
     char line[32];
     snprintf(line, sizeof line, "%u     state_div 5\n",
@@ -415,16 +416,21 @@ static void test_params_file_takes_old_names_with_a_warning_and_refuses_bad_line
 
     /* the same parameter twice (old and new name), a bad value, an unknown name */
     write_text(path, "ctrl.design.ph_taps = 5\nctrl_ph_taps = 5\n");
-    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err), -1);
+    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err),
+                     FJA_ERR_TOOL_SYNTAX);
     assert_non_null(strstr(err, ":2: ctrl.design.ph_taps is given twice"));
     write_text(path, "ctrl.design.ph_taps = 500\n");
-    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err), -1);
+    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err),
+                     FJA_ERR_TOOL_SYNTAX);
     assert_non_null(strstr(err, ":1: '500' is not a value of ctrl.design.ph_taps"));
     write_text(path, "plant_coulomb_nm = 0.1\n");
-    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err), -1);
+    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err),
+                     FJA_ERR_TOOL_SYNTAX);
     assert_non_null(strstr(err, "'plant_coulomb_nm' is not a parameter"));
     remove(path);
-    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err), -1);
+    /* a file that is not there: the system refuses it, not the syntax */
+    assert_int_equal(fjc_params_read_file(path, vals, 8, &n, NULL, err, sizeof err),
+                     FJA_ERR_TOOL_SYSTEM);
 }
 
 static void test_drive_fault_values_are_decoded_by_their_packing(void **state)
@@ -497,7 +503,8 @@ static void test_calibration_file_loads_back_bit_for_bit_without_a_warning(void 
     assert_int_equal(ftell(warn), 0); /* the names are the table's: no old-name warning */
     fclose(warn);
     remove(path);
-    assert_int_equal(fjc_cal_write_file("/nonexistent-dir/x.params", c, s, NULL), -1);
+    assert_int_equal(fjc_cal_write_file("/nonexistent-dir/x.params", c, s, NULL),
+                     FJA_ERR_TOOL_SYSTEM);
 }
 
 int main(void)

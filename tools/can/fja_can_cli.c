@@ -337,12 +337,12 @@ int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, si
     FILE *f = path != NULL ? fopen(path, "r") : NULL;
     if (f == NULL) {
         snprintf(err, errlen, "%s: cannot be read", path != NULL ? path : "(null)");
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
     size_t count = 0;
     unsigned line_no = 0;
     char line[256];
-    int rc = 0;
+    int rc = FJA_OK;
     while (rc == 0 && fgets(line, sizeof line, f) != NULL) {
         ++line_no;
         char *hash = strchr(line, '#');
@@ -365,7 +365,7 @@ int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, si
             p = fjc_param_of_file_name(name, &old);
             if (p == NULL) {
                 snprintf(err, errlen, "%s:%u: '%s' is not a parameter", path, line_no, name);
-                rc = -1;
+                rc = FJA_ERR_TOOL_SYNTAX;
                 break;
             }
         } else { /* INDEX NAME VALUE, as dump prints it */
@@ -377,14 +377,14 @@ int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, si
                 !cu_parse_u32(idx, 0u, 0xFFFFu, &index)) {
                 snprintf(err, errlen, "%s:%u: not 'name = value' nor 'INDEX NAME VALUE'", path,
                          line_no);
-                rc = -1;
+                rc = FJA_ERR_TOOL_SYNTAX;
                 break;
             }
             const fjc_param_t *q = fjc_param_lookup(name);
             if (q == NULL || q->index != index) {
                 snprintf(err, errlen, "%s:%u: %s %s: not a parameter of that index", path, line_no,
                          idx, name);
-                rc = -1;
+                rc = FJA_ERR_TOOL_SYNTAX;
                 break;
             }
             if (q->type == FJC_T_RO) {
@@ -396,18 +396,18 @@ int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, si
         if (!fjc_param_parse(p, value, &bits)) {
             snprintf(err, errlen, "%s:%u: '%s' is not a value of %s", path, line_no, value,
                      p->name);
-            rc = -1;
+            rc = FJA_ERR_TOOL_SYNTAX;
             break;
         }
         for (size_t k = 0; k < count; ++k) {
             if (out[k].param == p) {
                 snprintf(err, errlen, "%s:%u: %s is given twice", path, line_no, p->name);
-                rc = -1;
+                rc = FJA_ERR_TOOL_SYNTAX;
             }
         }
         if (rc == 0 && count >= cap) {
             snprintf(err, errlen, "%s:%u: more than %zu parameters", path, line_no, cap);
-            rc = -1;
+            rc = FJA_ERR_TOOL_SYNTAX;
         }
         if (rc != 0) {
             break;
@@ -422,7 +422,7 @@ int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, si
     }
     if (rc == 0 && ferror(f)) {
         snprintf(err, errlen, "%s: read error", path);
-        rc = -1;
+        rc = FJA_ERR_TOOL_SYSTEM;
     }
     fclose(f);
     if (rc == 0 && n != NULL) {
@@ -435,7 +435,7 @@ int fjc_params_write_file(const char *path, const uint32_t *bits, const char *he
 {
     FILE *f = path != NULL && bits != NULL ? fopen(path, "w") : NULL;
     if (f == NULL) {
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
     if (header != NULL) {
         fprintf(f, "# %s\n", header);
@@ -447,7 +447,7 @@ int fjc_params_write_file(const char *path, const uint32_t *bits, const char *he
         fprintf(f, "%s = %s\n", p->name, buf);
     }
     const bool bad = ferror(f) != 0;
-    return (fclose(f) != 0 || bad) ? -1 : 0;
+    return (fclose(f) != 0 || bad) ? FJA_ERR_TOOL_SYSTEM : FJA_OK;
 }
 
 int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONICS],
@@ -459,7 +459,7 @@ int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONI
                   ? fopen(path, "w")
                   : NULL;
     if (f == NULL) {
-        return -1;
+        return FJA_ERR_TOOL_SYSTEM;
     }
     if (header != NULL) {
         fprintf(f, "# %s\n", header);
@@ -473,7 +473,7 @@ int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONI
         }
     }
     const bool bad = ferror(f) != 0;
-    return (fclose(f) != 0 || bad) ? -1 : 0;
+    return (fclose(f) != 0 || bad) ? FJA_ERR_TOOL_SYSTEM : FJA_OK;
 }
 
 int fjc_ident_frames(uint8_t node, const fja_cmd_t *start, fja_hal_can_frame_t frames[2])

@@ -99,17 +99,23 @@ typedef struct {
  * Read a parameter file: `name = value` lines (fjc_param_of_file_name's
  * names; `#` starts a comment) or the `INDEX NAME VALUE` lines of `dump`
  * (a read-only entry, or a "(refused)" line, is skipped).  The whole file
- * is checked before anything is returned: 0 with out[0..*n-1] in file order;
- * -1 with a one-line reason naming FILE:LINE in err (not a parameter, a
- * value it cannot hold, a parameter given twice, more than cap lines, a
- * file that cannot be read).  Each old name is reported on warn (may be
+ * is checked before anything is returned; on error, err holds a one-line
+ * reason naming FILE:LINE.  Each old name is reported on warn (may be
  * NULL) as "FILE:LINE: OLD is the old name of NEW".
+ * @retval FJA_OK out[0..*n-1] in file order
+ * @retval FJA_ERR_TOOL_SYNTAX a line is not a parameter, holds a value it
+ *         cannot hold, gives a parameter twice, or is one more than cap
+ * @retval FJA_ERR_TOOL_SYSTEM the file cannot be opened or read
  */
 int fjc_params_read_file(const char *path, fjc_file_value_t *out, size_t cap, size_t *n, FILE *warn,
                          char *err, size_t errlen);
 
-/** Write the record parameters of bits[0..FJA_PARAMS_COUNT-1] as `name = value` lines,
- *  a `#` header line first.  0, or -1 when the file cannot be written. */
+/**
+ * Write the record parameters of bits[0..FJA_PARAMS_COUNT-1] as `name = value` lines,
+ * a `#` header line first.
+ * @retval FJA_OK written
+ * @retval FJA_ERR_TOOL_SYSTEM the file cannot be written (errno says why)
+ */
 int fjc_params_write_file(const char *path, const uint32_t *bits, const char *header);
 
 /**
@@ -118,7 +124,8 @@ int fjc_params_write_file(const char *path, const uint32_t *bits, const char *he
  * `fja_can calibrate` reads back) as a parameter file: a `#` header line
  * (header may be NULL), then `joint_cal.cos_counts[K] = value` lines, the
  * sine's after the cosine's.  fja_node --params and `params load` read it.
- * 0, or -1 when the file cannot be written.
+ * @retval FJA_OK written
+ * @retval FJA_ERR_TOOL_SYSTEM the file cannot be written (errno says why)
  */
 int fjc_cal_write_file(const char *path, const uint32_t cos_bits[FJA_CAL_HARMONICS],
                        const uint32_t sin_bits[FJA_CAL_HARMONICS], const char *header);
