@@ -37,3 +37,12 @@ add_executable(fja_pil402 fja_pil402.c pil_host.c)
 target_link_libraries(fja_pil402 PRIVATE fja_vdrive_cia402 fja_board_cia402 fja_hal_pil fja_sim_core
                       m)
 fja_warnings(fja_pil402)
+
+# fja_pil_record: the parameter record of the board's defaults with a given
+# joint encoder (cost_report.py --joint writes it into the emulated
+# parameter sector, so the unmodified board image boots on it).
+add_executable(fja_pil_record pil_record.c
+  ${PROJECT_SOURCE_DIR}/firmware/board/stm32f405/fja_board_params.c)
+target_include_directories(fja_pil_record PRIVATE ${PROJECT_SOURCE_DIR}/firmware/board/stm32f405)
+target_link_libraries(fja_pil_record PRIVATE fja_app)
+fja_warnings(fja_pil_record)
