@@ -26,10 +26,17 @@ Modelled registers:
                     the period, so TIM4 interrupts come at irregular times)
   TIM3 CNT          the motor encoder's count
   SPI1 DR           the joint sensor's (AS5047P) answer: the angle, even parity
+  or, with a BiSS-C joint (Board(..., joint=StoredJoint(bits, record))):
+  SPI1 SR, DR       the SPI's transmit buffer, shift register, receive buffer
+                    and OVR, and the sensor's frame on SL (BissSensor): Ack,
+                    Start, CDS, the position, nE, nW, the CRC-6, the timeout
+  flash, sectors 1-2  a parameter record (the board's stored configuration),
+                    written into the emulated flash before the core starts
 QEMU's gdbstub writes RAM but not device registers, so received frames go
 into the CAN part's receive ring in RAM (what its interrupt would push), and
 the ticks come from the image's own TIM4 at 1 kHz of emulated time.
 """
+import functools
 import math
 import re
 import socket
@@ -47,7 +54,8 @@ CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R = CAN + 0x1B0, CAN + 0x1B4, CAN + 0x1B
 TIM2_CNT = 0x40000024
 TIM3_CNT = 0x40000424
 TIM5_CNT = 0x40000C24
-SPI1_DR = 0x4001300C
+SPI1_SR, SPI1_DR = 0x40013008, 0x4001300C
+SPI_SR_RXNE, SPI_SR_TXE, SPI_SR_OVR, SPI_SR_BSY = 1 << 0, 1 << 1, 1 << 6, 1 << 7
 RING_LEN = 32  # FJA_CAN_RING_LEN
 RX_RING_OFF = 212  # offsetof(fja_bxcan_t, rx) on the target (fja_bxcan.h)
 URGENT_LEN = 4  # FJA_BXCAN_URGENT_LEN
@@ -63,8 +71,120 @@ def as5047p_frame(angle):
     return v | (parity << 15)
 
 
+def biss_crc6(data, n_bits):
+    """The BiSS-C CRC of the n_bits low bits of data: the remainder of data
+    times x^6 divided by x^6 + x + 1 (0x43), start value 0, inverted
+    (long division, written apart from the image's shift register)."""
+    r = (data & ((1 << n_bits) - 1)) << 6
+    for i in range(n_bits + 5, 5, -1):
+        if (r >> i) & 1:
+            r ^= 0x43 << (i - 6)
+    return ~r & 0x3F
+
+
+class BissSensor:
+    """A BiSS-C single-cycle sensor of `bits` single-turn bits on SL, one bit
+    per MA clock (fja_stm32_biss.h): idle high at the first clock, one more
+    high for the line's delay, Ack low for LEAD_ACK clocks, Start, CDS 0,
+    the position latched at the request's first clock (MSB first), nE and
+    nW high, the CRC-6 over position, nE and nW, then the timeout's low.
+    A frame ends when MA stays high past the timeout: at the next tick
+    (idle()).  crc_error: the CRC's lowest bit sent flipped."""
+
+    LEAD_HIGH, LEAD_ACK = 2, 2
+
+    def __init__(self, bits):
+        self.bits = bits
+        self.position = 0
+        self.crc_error = False
+        self.frames = []  # (position, CRC sent) of every frame begun
+        self.idle()
+
+    def idle(self):
+        self._stream = None
+
+    def clock16(self):
+        """The 16 bits SL gives during one 16-bit word of MA clocks, the first the MSB."""
+        if self._stream is None:
+            p = self.position & ((1 << self.bits) - 1)
+            data = (p << 2) | 0b11  # nE, nW high: no error, no warning
+            crc = biss_crc6(data, self.bits + 2) ^ (1 if self.crc_error else 0)
+            self.frames.append((p, crc))
+            bits = "1" * self.LEAD_HIGH + "0" * self.LEAD_ACK + "10"  # Start, CDS
+            bits += format(data, "0%db" % (self.bits + 2)) + format(crc, "06b")
+            self._stream = [int(c) for c in bits]
+        w = 0
+        for _ in range(16):
+            w = (w << 1) | (self._stream.pop(0) if self._stream else 0)  # timeout: low
+        return w
+
+
+class BissSpi:
+    """SPI1 as the BiSS-C master uses it, at the register boundary: a write
+    of DR goes into the transmit buffer, which moves into the shift register
+    when that is free; a word shifted (16 MA clocks, the sensor's 16 SL bits
+    received) goes into the receive buffer, or sets OVR when that is still
+    full.  The peripheral takes no time of its own: a word in the shift
+    register completes when SR is read while the CPU could be waiting on it
+    (RXNE clear, or TXE clear).  A DR read then an SR read clears OVR."""
+
+    def __init__(self, sensor):
+        self.sensor = sensor
+        self.tx = self.shift = self.rx = None
+        self.last = 0
+        self.ovr = False
+        self.dr_read = False
+        self.lost = 0  # writes of DR with TXE clear (a word lost)
+
+    def _complete(self):
+        w = self.sensor.clock16()
+        if self.rx is not None:
+            self.ovr = True
+        else:
+            self.rx = w
+        self.shift, self.tx = self.tx, None
+
+    def write_dr(self, v):
+        if self.tx is not None:
+            self.lost += 1
+        self.tx = v & 0xFFFF
+        if self.shift is None:
+            self.shift, self.tx = self.tx, None
+
+    def read_sr(self):
+        if self.shift is not None and (self.rx is None or self.tx is not None):
+            self._complete()
+        v = ((SPI_SR_TXE if self.tx is None else 0) | (SPI_SR_RXNE if self.rx is not None else 0) |
+             (SPI_SR_OVR if self.ovr else 0) | (SPI_SR_BSY if self.shift is not None else 0))
+        if self.dr_read:
+            self.ovr = False
+        self.dr_read = False
+        return v
+
+    def read_dr(self):
+        if self.rx is not None:
+            self.last, self.rx = self.rx, None
+        self.dr_read = True
+        return self.last
+
+
+class StoredJoint:
+    """A joint encoder of `bits` bits and the board's stored parameter record
+    for it (record: the bytes written into parameter sector 1, sector 2
+    erased): 14 the AS5047P (modelled as without a record), any other a
+    BiSS-C sensor (BissSensor on BissSpi).  crc_error_from: the tick from
+    which the BiSS-C sensor's CRC is broken, None never."""
+
+    def __init__(self, bits, record, crc_error_from=None):
+        self.bits = bits
+        self.record = record
+        self.crc_error_from = crc_error_from
+        self.biss = bits != 14
+
+
 class Peripherals:
-    def __init__(self):
+    def __init__(self, biss=None):
+        self.biss = BissSpi(BissSensor(biss)) if biss else None
         self.mcr = 0x00010002  # reset: SLEEP
         self.rx = []           # (id, dlc, data bytes)
         self.motor_cnt = 0
@@ -101,7 +221,11 @@ class Peripherals:
         if addr == TIM3_CNT:
             return self.motor_cnt & 0xFFFF
         if addr == SPI1_DR:
+            if self.biss:
+                return self.biss.read_dr()
             return as5047p_frame(self.joint_angle)
+        if addr == SPI1_SR and self.biss:
+            return self.biss.read_sr()
         raise KeyError(addr)
 
     def write(self, addr, v):
@@ -119,6 +243,8 @@ class Peripherals:
             self._tx["dlc"] = v & 0xF
         elif addr == CAN_TDL0R:
             self._tx["lo"] = v
+        elif addr == SPI1_DR and self.biss:
+            self.biss.write_dr(v)
 
 
 _REG = {"r%d" % i: i for i in range(13)}
@@ -219,6 +345,44 @@ def _rnglist(d, off):
             raise SystemExit("board_run: range list entry kind %d not handled" % k)
 
 
+@functools.lru_cache(maxsize=None)
+def member_offsets(tools, image, typedef):
+    """{member: byte offset} of the structure the typedef names, and its size,
+    from the image's debug information (the target's own layout)."""
+    info = subprocess.run([tools + "readelf", "--debug-dump=info", image],
+                          capture_output=True, text=True, check=True).stdout
+    dies, cur = {}, None
+    order = []
+    for line in info.splitlines():
+        m = re.match(r"^ <(\d+)><([0-9a-f]+)>: Abbrev Number: \d+ \((\w+)\)", line)
+        if m:
+            cur = {"depth": int(m.group(1)), "tag": m.group(3)}
+            dies[int(m.group(2), 16)] = cur
+            order.append(int(m.group(2), 16))
+            continue
+        m = re.match(r"^\s+<[0-9a-f]+>\s+(DW_AT_\w+)\s*:\s*(.*)$", line)
+        if m and cur is not None:
+            cur[m.group(1)] = m.group(2).strip()
+    for off in order:
+        d = dies[off]
+        if d["tag"] != "DW_TAG_typedef" or d.get("DW_AT_name", "").split(": ")[-1] != typedef:
+            continue
+        t = re.match(r"<0x([0-9a-f]+)>", d.get("DW_AT_type", ""))
+        st = int(t.group(1), 16) if t else None
+        if st not in dies or dies[st]["tag"] != "DW_TAG_structure_type":
+            continue
+        out = {}
+        for o in order[order.index(st) + 1:]:
+            m = dies[o]
+            if m["depth"] <= dies[st]["depth"]:
+                break
+            if m["depth"] == dies[st]["depth"] + 1 and m["tag"] == "DW_TAG_member" and \
+                    "DW_AT_name" in m:
+                out[m["DW_AT_name"].split(": ")[-1]] = int(m["DW_AT_data_member_location"], 0)
+        return out, int(dies[st]["DW_AT_byte_size"], 0)
+    raise SystemExit("board_run: no structure %s in the debug information of %s" % (typedef, image))
+
+
 def code_ranges(tools, image, name):
     """The addresses of the machine code of function name in the linked image:
     its out-of-line copy and every place it is inlined (the debug information's
@@ -263,7 +427,9 @@ def code_ranges(tools, image, name):
 class Board:
     """The board image on QEMU under the gdbstub, stopped at the entry of its first tick."""
 
-    def __init__(self, qemu, tools, image):
+    def __init__(self, qemu, tools, image, joint=None):
+        """joint: None, the AS5047P on the image's defaults (empty parameter
+        sectors); or a BissJoint, its sensor modelled and its record stored."""
         self.insn = instructions(tools, image)
         a = sorted(self.insn)
         self.next_insn = dict(zip(a, a[1:] + [a[-1] + 4]))
@@ -284,7 +450,8 @@ class Board:
                                                 URGENT_LEN * 20 + 24):
             raise SystemExit("board_run: fja_bxcan_t is not the layout this runner knows")
         self.park = symbol(tools, image, "fja_board_park")
-        self.dev = Peripherals()
+        biss = joint is not None and joint.biss
+        self.dev = Peripherals(joint.bits if biss else None)
         self.started = False
         s = socket.socket()
         s.bind(("127.0.0.1", 0))
@@ -297,16 +464,30 @@ class Board:
                                   stderr=subprocess.DEVNULL)
         try:
             self.r = Remote(port)
-            for a in READS:
+            for a in READS + ((SPI1_SR,) if biss else ()):
                 self.r.insert(3, a, 4)
-            for a in WRITES:
+            for a in WRITES + ((SPI1_DR,) if biss else ()):
                 self.r.insert(2, a, 4)
+            if joint:
+                self.store_record(tools, image, joint.record)
             self.r.insert(0, self.entry)
             self.r.insert(0, self.park)
             self.run_to_tick()
         except BaseException:
             self.close()
             raise
+
+    def store_record(self, tools, image, record):
+        """The parameter sectors as a board that stored record has them: the
+        record at the start of sector 1 (page A), the rest of both sectors
+        erased (0xFF).  QEMU's gdbstub writes its flash (a ROM to the core)."""
+        start = symbol(tools, image, "_fja_params_start")
+        end = symbol(tools, image, "_fja_params_end")
+        data = bytes(record) + b"\xff" * (end - start - len(record))
+        for off in range(0, len(data), 1024):
+            self.r.write(start + off, data[off:off + 1024])
+        if self.r.read(start, len(record)) != bytes(record):
+            raise SystemExit("board_run: the parameter record did not go into the emulated flash")
 
     def close(self):
         try:
@@ -429,6 +610,26 @@ class Board:
         self.started = False  # already off the breakpoint
         return ticks
 
+    def boot_status(self, tools, image):
+        """The fja_params_boot_t the image booted with (app.params.boot_status)."""
+        app, _ = member_offsets(tools, image, "fja_app_t")
+        link, _ = member_offsets(tools, image, "fja_app_params_link_t")
+        return struct.unpack("<i", self.r.read(symbol(tools, image, "app") + app["params"] +
+                                               link["boot_status"], 4))[0]
+
+    def biss_state(self, tools, image):
+        """The image's own record of its BiSS-C reads (fja_stm32_sense_t of the
+        board's sensing part, `sense`): {"counts": verdicts by
+        fja_biss_status_t, "pos": the last decoded position, "errors": joint
+        readings not valid}."""
+        off, size = member_offsets(tools, image, "fja_stm32_sense_t")
+        if symbol_size(tools, image, "sense") != size:
+            raise SystemExit("board_run: `sense` is not an fja_stm32_sense_t")
+        base = symbol(tools, image, "sense")
+        counts = struct.unpack("<7I", self.r.read(base + off["biss_counts"], 28))
+        return {"counts": counts, "pos": self.r.read32(base + off["biss_pos"]),
+                "errors": self.r.read32(base + off["spi_errors"])}
+
     def receive(self, frames):
         """Frames into the CAN part's receive ring, as its interrupt would push them."""
         ring = self.can + RX_RING_OFF
@@ -447,6 +648,8 @@ class Board:
 
 NODE = 1  # fja_board_params: the board's node id
 MOTOR_CPR, JOINT_CPR = 409600.0, 16384.0  # fja_app_cfg_default
+# fja_biss_status_t, in its order
+BISS_VERDICTS = ("OK", "WARNING", "ERROR", "CRC", "STALE", "NO_ACK", "NO_START")
 STIFFNESS_NM_RAD = 200.0                  # fja_defaults.c
 FN = {"SET_MODE": 0x01, "SET_TORQUE": 0x02, "CLEAR_FAULT": 0x04, "SET_STRUCTURE": 0x05,
       "STOP_IDENT": 0x08, "HEARTBEAT": 0x0C, "ERROR": 0x10, "STATUS": 0x11, "FAULT": 0x0E}
@@ -468,7 +671,7 @@ def function_of(fid):
 SETUP_TICKS = 2  # scenario_inputs: the clear, then the mode
 
 
-def scenario_inputs(name, t):
+def scenario_inputs(name, t, joint_cpr=16384):
     """The encoder readings (motor count, joint angle) and the frames received
     before tick t of scenario name (the board image's own configuration:
     STATUS every 10th tick, node 1):
@@ -483,9 +686,11 @@ def scenario_inputs(name, t):
                    set-up (within the command timeout of 100 ticks): the
                    tick's cost without the frame path
     Tick 0 clears the fault the image latches when it boots on its defaults
-    (empty parameter sectors) and sets the structure; tick 1 sets the mode (a
-    clear acts after the next tick's checks, and a SET_MODE in the tick of
-    the clear is refused: fja_app.h)."""
+    (empty parameter sectors; none with a stored record) and sets the
+    structure; tick 1 sets the mode (a clear acts after the next tick's
+    checks, and a SET_MODE in the tick of the clear is refused: fja_app.h).
+    joint_cpr: the joint encoder's counts per revolution (2^14 the AS5047P,
+    2^bits a BiSS-C one)."""
     f_hz = 5.0 if name == "torque" else 1.0
     x = math.sin(2.0 * math.pi * f_hz * t / 1000.0)
     if t == 0:
@@ -505,29 +710,38 @@ def scenario_inputs(name, t):
         frames += [frame("SET_TORQUE", struct.pack("<f", 0.0), node=NODE + 1),
                    frame("SET_TORQUE", b"\0\0\0", dlc=3), frame("STOP_IDENT")]
     motor = int(round(motor_rad * MOTOR_CPR / (2.0 * math.pi)))
-    joint = (int(round(joint_rad * JOINT_CPR / (2.0 * math.pi))) + joint_noise(t)) % 16384
+    joint = (int(round(joint_rad * joint_cpr / (2.0 * math.pi))) + joint_noise(t)) % joint_cpr
     return motor, joint, frames
 
 
 def joint_noise(t):
-    """The AS5047P's reading noise, deterministic: -2..2 counts (1.4 counts
-    rms) from a multiplicative hash of the tick.  A real part's reading moves
+    """The joint encoder's reading noise, deterministic: -2..2 counts (1.4
+    counts rms; the AS5047P's, and at 19 bits about an AksIM-2 class part's)
+    from a multiplicative hash of the tick.  A real part's reading moves
     by a count or more on every sample, and the board image's stuck-value
     check (JOINT_STUCK, docs/safety.md) trips on one that stands."""
     return ((t * 2654435761) >> 16) % 5 - 2
 
 
-def run_scenario(qemu, tools, image, name, n_ticks, attribute):
+def run_scenario(qemu, tools, image, name, n_ticks, attribute, joint=None):
     """Boot the image, run n_ticks + SETUP_TICKS ticks of the scenario (ticks 0
-    and 1 set it up), every one single-stepped.  Returns (per-tick counts of
-    ticks 2.., frames sent)."""
-    b = Board(qemu, tools, image)
+    and 1 set it up), every one single-stepped.  joint: None (the AS5047P)
+    or a BissJoint.  Returns (per-tick counts of ticks 2.., frames sent,
+    with a BiSS-C joint the image's record of its reads (Board.biss_state)
+    and the positions the sensor sent, else None and [])."""
+    b = Board(qemu, tools, image, joint)
     try:
         t = [0]
 
         def on_tick():
-            motor, joint, frames = scenario_inputs(name, t[0])
-            b.dev.motor_cnt, b.dev.joint_angle = motor, joint
+            cpr = 1 << joint.bits if joint else 16384
+            motor, angle, frames = scenario_inputs(name, t[0], cpr)
+            b.dev.motor_cnt, b.dev.joint_angle = motor, angle
+            if b.dev.biss:
+                sensor = b.dev.biss.sensor
+                sensor.idle()  # MA high since the last request: the timeout is over
+                sensor.position = angle
+                sensor.crc_error = joint.crc_error_from is not None and t[0] >= joint.crc_error_from
             b.dev.now_us = 1000 * (t[0] + 1)
             b.receive(frames)
             t[0] += 1
@@ -537,6 +751,14 @@ def run_scenario(qemu, tools, image, name, n_ticks, attribute):
             counts += b.step_interrupt(on_tick, attribute)
             if t[0] < n_ticks + SETUP_TICKS:
                 b.run_to_tick()
-        return counts[SETUP_TICKS:], list(b.dev.tx)
+        if joint is None:
+            return counts[SETUP_TICKS:], list(b.dev.tx), None, []
+        state = {"boot": b.boot_status(tools, image)}
+        if not b.dev.biss:
+            return counts[SETUP_TICKS:], list(b.dev.tx), state, []
+        if b.dev.biss.lost:
+            raise SystemExit("board_run: %d SPI words written with TXE clear" % b.dev.biss.lost)
+        state.update(b.biss_state(tools, image))
+        return counts[SETUP_TICKS:], list(b.dev.tx), state, list(b.dev.biss.sensor.frames)
     finally:
         b.close()
