@@ -4,6 +4,8 @@
 
     cost_report.py --qemu qemu-system-arm --tools arm-none-eabi- \
         --board-image fja_stm32f405.elf [--ticks 50] [--profile N] [--profile-inline N]
+    cost_report.py ... --board-image fja_stm32f405.elf --joint biss19 \
+        [--record-tool build/host/tools/pil/fja_pil_record] [--scenarios a,b] [--biss-crc-error]
 
 Prints, each with its target beside it (docs/compute.md):
   * instructions per tick (min/mean/max) of the tick interrupt, of the
@@ -33,6 +35,16 @@ Prints, each with its target beside it (docs/compute.md):
     linker script reserves;
   * flash and RAM of the board image, from its link map, split into project
     code (firmware/, hal/, board) and library code (newlib, libgcc);
+  * with --joint biss19 only the tick figures, for the 19-bit BiSS-C joint
+    encoder beside the AS5047P: each run boots the unmodified image on a
+    stored parameter record of the board's defaults with that encoder
+    (fja_pil_record, written into the emulated parameter sector), the
+    BiSS-C sensor's frames and the SPI modelled (board_run.py); the rows of
+    both, their difference per scenario (worst tick, mean per tick) and the
+    cycle estimates with each request's time on the wire.  It fails unless
+    the image booted on the record, and read one frame a tick, every one
+    decoded good, the last position the one sent; --biss-crc-error breaks
+    the sensor's CRC from the first measured tick, which must fault it;
   * with --check-memory only that, against the budgets (32,768 B of project
     code in flash, 8,192 B of RAM in total): exit 1 when either is over;
   * the helpers reachable from the board image's interrupt handlers and HAL
@@ -173,24 +185,29 @@ def print_profile_inline(tools, image, traces, top):
                 print("    %8.1f %6d  %s" % (total[fn] / len(per), per[worst].get(fn, 0), fn))
 
 
-def report_ticks(qemu, tools, image, n_ticks, profile=0, profile_inline=0):
-    """Run the scenarios on the board image; print instructions and cycles per
-    tick.  Returns ({scenario: {"tick", "app", "ctrl": worst}}, worst cycles)."""
+def _tick_model(tools, image):
     attribute = {"app": _in(board_run.code_ranges(tools, image, "fja_app_step")),
                  "ctrl": _in(board_run.code_ranges(tools, image, "fja_ctrl_step"))}
     insn = board_run.instructions(tools, image)
     addrs = sorted(insn)
     size = dict(zip(addrs, [b - a for a, b in zip(addrs, addrs[1:])] + [4]))
-    print("The board image on %s -M netduinoplus2 -icount shift=0, under its gdbstub; "
-          "%d ticks per scenario after the two set-up ticks, every one single-stepped" %
-          (qemu, n_ticks))
-    print("\nInstructions per tick, min / mean / max (STATUS every 10th tick, the image's "
-          "own setting; one command frame per tick, four in burst, none in quiet)")
+    return attribute, insn, size
+
+
+def run_scenarios(qemu, tools, image, n_ticks, joint=None, scenarios=board_run.SCENARIOS):
+    """Run the scenarios on the board image (joint: None, the AS5047P on the
+    image's defaults, or a board_run.StoredJoint) and print one row per
+    scenario; fail (SystemExit) when one does not run as described.  Returns
+    {scenario: {"tick", "app", "ctrl", "stack", "cycles": the worst tick's,
+    "mean": {the same: mean per tick}, "trace": each tick's trace}}."""
+    attribute, insn, size = _tick_model(tools, image)
     print("  %-12s %-16s %-16s %-16s %-18s" % ("scenario", "interrupt", "app step",
                                                  "controller step", "cycles (model)"))
-    worst, cyc_max, offsets, traces = {}, 0, set(), {}
-    for name in board_run.SCENARIOS:
-        ticks, tx = board_run.run_scenario(qemu, tools, image, name, n_ticks, attribute)
+    out, offsets = {}, set()
+    for name in scenarios:
+        ticks, tx, state, sent = board_run.run_scenario(qemu, tools, image, name, n_ticks,
+                                                        attribute, joint)
+        biss = state if state is not None and "counts" in state else None
         model = cycle_model.Model(insn)
         cyc = [model.cycles(t["trace"], size.get) for t in ticks]
         offsets |= {t["tick"] - t["own"] for t in ticks}
@@ -205,32 +222,128 @@ def report_ticks(qemu, tools, image, n_ticks, profile=0, profile_inline=0):
                   _mmm([t["ctrl"] for t in ticks]), _mmm(cyc),
                   status[-1][1] & 0xFF if status else "-",
                   (status[-1][1] >> 16) & 0xFF if status else "-", errors, faults))
+        if state is not None:
+            print("  %-12s booted on %s" % ("", "the stored record" if state["boot"] == 0 else
+                                            "boot status %d, not the stored record" %
+                                            state["boot"]))
+        if biss is not None:
+            print("  %-12s BiSS-C: %d requests; the image counted %s; the last position it "
+                  "decoded %d, the sensor sent %d" % (
+                      "", len(sent), ", ".join("%s %d" % (v, n) for v, n in
+                                               zip(board_run.BISS_VERDICTS, biss["counts"]) if n)
+                      or "no verdict", biss["pos"], sent[-1][0] if sent else -1))
         if not status or status[-1][1] & 0xFF != want_mode or (status[-1][1] >> 16) & 0xFF:
             raise SystemExit("cost_report: scenario %s did not run in mode %d without a fault"
                              % (name, want_mode))
         if name == "burst" and errors != len(ticks):
             raise SystemExit("cost_report: burst: %d ERROR frames for %d malformed frames" %
                              (errors, len(ticks)))
-        worst[name] = {k: max(t[k] for t in ticks) for k in ("tick", "app", "ctrl", "stack")}
-        traces[name] = [t["trace"] for t in ticks]
-        cyc_max = max(cyc_max, max(cyc))
+        if state is not None and state["boot"] != 0:  # FJA_PARAMS_BOOT_STORED
+            raise SystemExit("cost_report: scenario %s: the image did not boot on the stored "
+                             "parameter record" % name)
+        if biss is not None:
+            # one request a tick, every one decoded good, the position the one sent
+            if len(sent) != len(ticks) + board_run.SETUP_TICKS or \
+                    biss["counts"][0] != len(sent) or sum(biss["counts"]) != len(sent) or \
+                    biss["errors"] != 0 or biss["pos"] != sent[-1][0]:
+                raise SystemExit("cost_report: scenario %s: the image did not read every BiSS-C "
+                                 "frame as the sensor sent it" % name)
+        out[name] = {k: max(t[k] for t in ticks) for k in ("tick", "app", "ctrl", "stack")}
+        out[name]["cycles"] = max(cyc)
+        out[name]["mean"] = {k: sum(t[k] for t in ticks) / len(ticks)
+                             for k in ("tick", "app", "ctrl")}
+        out[name]["mean"]["cycles"] = sum(cyc) / len(cyc)
+        out[name]["trace"] = [t["trace"] for t in ticks]
     print("  main stack the tick interrupt used, its exception frame included, worst tick: %s" %
-          ", ".join("%s %d B" % (n, w["stack"]) for n, w in worst.items()))
+          ", ".join("%s %d B" % (n, w["stack"]) for n, w in out.items()))
     if len(offsets) != 1:
         raise SystemExit("cost_report: the image's own tick count (TIM5) differs from the "
                          "stepped count by %s instructions: not one constant" % sorted(offsets))
     print("  the image's own count of every tick (board.last_cycles) is the stepped count "
           "less %d instructions (the handler's entry before its TIM5 read, its return)" %
           offsets.pop())
+    return out
+
+
+def print_cycles(cyc_max):
     print("\nA real STM32F405 at 168 MHz, 5 wait states (cycle_model.py): worst tick %d "
           "cycles = %.1f us = %.2f %% of a 1 ms tick; the tick stays under %.0f %% of the CPU "
           "up to %.1f kHz" % (cyc_max, cyc_max / CPU_HZ * 1e6, 100.0 * cyc_max / (CPU_HZ * TICK_S),
                              100.0 * CPU_SHARE_MAX, CPU_SHARE_MAX * CPU_HZ / cyc_max / 1e3))
+
+
+def report_ticks(qemu, tools, image, n_ticks, profile=0, profile_inline=0):
+    """Run the scenarios on the board image; print instructions and cycles per
+    tick.  Returns ({scenario: {"tick", "app", "ctrl": worst}}, worst cycles)."""
+    print("The board image on %s -M netduinoplus2 -icount shift=0, under its gdbstub; "
+          "%d ticks per scenario after the two set-up ticks, every one single-stepped" %
+          (qemu, n_ticks))
+    print("\nInstructions per tick, min / mean / max (STATUS every 10th tick, the image's "
+          "own setting; one command frame per tick, four in burst, none in quiet)")
+    worst = run_scenarios(qemu, tools, image, n_ticks)
+    traces = {n: w["trace"] for n, w in worst.items()}
+    cyc_max = max(w["cycles"] for w in worst.values())
+    print_cycles(cyc_max)
     if profile:
         print_profile(tools, image, traces["burst"], profile)
     if profile_inline:
         print_profile_inline(tools, image, traces, profile_inline)
     return worst, cyc_max
+
+
+BISS_BITS = 19
+SPI_WIRE_US = {"AS5047P": 2 * 16 / 5.25, "BiSS-C": 3 * 16 / 2.625}  # frames x bits / MHz
+
+
+def make_record(record_tool, bits, path):
+    subprocess.run([record_tool, "--joint-bits", str(bits), "--out", path], check=True)
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def report_joint(qemu, tools, image, n_ticks, record_tool, scenarios, crc_error=False):
+    """The board image with the 19-bit BiSS-C joint encoder beside the
+    AS5047P: each on a stored parameter record of the board's defaults with
+    that encoder (fja_pil_record), so the two runs differ in the joint
+    encoder alone.  crc_error: the BiSS-C run only, its sensor's CRC broken
+    from the first measured tick (the image must fault)."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        rec = {b: make_record(record_tool, b, os.path.join(tmp, "rec%d.bin" % b))
+               for b in (14, BISS_BITS)}
+    print("The board image on %s -M netduinoplus2 -icount shift=0, under its gdbstub; "
+          "%d ticks per scenario after the two set-up ticks, every one single-stepped; "
+          "each run on a stored parameter record (%s) of the board's defaults with its "
+          "joint encoder" % (qemu, n_ticks, os.path.basename(record_tool)))
+    runs = [("BiSS-C", board_run.StoredJoint(
+        BISS_BITS, rec[BISS_BITS], board_run.SETUP_TICKS if crc_error else None))]
+    if not crc_error:
+        runs.insert(0, ("AS5047P", board_run.StoredJoint(14, rec[14])))
+    res = {}
+    for label, joint in runs:
+        print("\n%s, %d-bit joint encoder%s: instructions per tick, min / mean / max" % (
+            label, joint.bits, ", its CRC broken from the first measured tick" if crc_error
+            else ""))
+        res[label] = run_scenarios(qemu, tools, image, n_ticks, joint, scenarios)
+    if crc_error:
+        raise SystemExit("cost_report: the image ran with a broken BiSS-C CRC and no fault")
+    a, b = res["AS5047P"], res["BiSS-C"]
+    print("\nBiSS-C %d-bit less AS5047P, worst tick / mean per tick" % BISS_BITS)
+    print("  %-12s %-16s %-16s %-16s %-18s" % ("scenario", "interrupt", "app step",
+                                                 "controller step", "cycles (model)"))
+    for name in scenarios:
+        print("  %-12s %s" % (name, " ".join(
+            "%-16s" % ("%+d / %+.1f" % (b[name][k] - a[name][k],
+                                         b[name]["mean"][k] - a[name]["mean"][k]))
+            for k in ("tick", "app", "ctrl", "cycles"))))
+    for label in ("AS5047P", "BiSS-C"):
+        cyc = max(w["cycles"] for w in res[label].values())
+        wire = SPI_WIRE_US[label]
+        print("%s: worst tick %d cycles = %.1f us at 168 MHz (the SPI taking no time); with "
+              "the %.1f us its request takes on the wire, polled in the tick, at most %.1f us "
+              "= %.2f %% of a 1 ms tick" % (label, cyc, cyc / CPU_HZ * 1e6, wire,
+                                             cyc / CPU_HZ * 1e6 + wire,
+                                             (cyc / CPU_HZ * 1e6 + wire) / 10.0))
 
 
 def parse_map(path):
@@ -654,6 +767,21 @@ def main():
     ap.add_argument("--check-tick-path", action="store_true",
                     help="only the helper check of the board image's tick path; exit 1 when a "
                          "double-precision or soft-float helper is on it")
+    ap.add_argument("--joint", choices=("as5047p", "biss19"), default="as5047p",
+                    help="biss19: the scenarios with the 19-bit BiSS-C joint encoder beside "
+                         "the AS5047P, each on a stored parameter record with its encoder "
+                         "(board_run.py models the BiSS-C sensor and the SPI), and their "
+                         "difference per tick; the tick figures only")
+    ap.add_argument("--record-tool", default=os.path.join(REPO, "build", "host", "tools", "pil",
+                                                          "fja_pil_record"),
+                    help="with --joint biss19: the host program that writes the parameter "
+                         "record (default: %(default)s)")
+    ap.add_argument("--biss-crc-error", action="store_true",
+                    help="with --joint biss19: the BiSS-C run only, the sensor's CRC broken "
+                         "from the first measured tick: the image must fault (the report "
+                         "then fails)")
+    ap.add_argument("--scenarios", default=",".join(board_run.SCENARIOS),
+                    help="with --joint biss19: the scenarios to run, comma-separated")
     a = ap.parse_args()
     if a.ticks < 10:
         ap.error("--ticks: at least 10, so that each scenario sends a STATUS frame to check")
@@ -661,6 +789,13 @@ def main():
         ap.error("--ticks: at most 90, so that the quiet scenario ends within the command "
                  "timeout (100 ticks) of its set-up")
     board_map = re.sub(r"\.elf$", ".map", a.board_image)
+    if a.joint == "biss19":
+        scen = tuple(a.scenarios.split(","))
+        if not scen or any(n not in board_run.SCENARIOS for n in scen):
+            ap.error("--scenarios: a comma-separated choice of %s" % ", ".join(board_run.SCENARIOS))
+        report_joint(a.qemu, a.tools, a.board_image, a.ticks, a.record_tool, scen,
+                     a.biss_crc_error)
+        return 0
     if a.check_stack:
         extra = None
         if a.assume_member:
