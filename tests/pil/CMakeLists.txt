@@ -34,6 +34,17 @@
 #                    scenario does not run as described or the image's own
 #                    tick count disagrees with the stepped count, not when a
 #                    target is missed (docs/compute.md).
+#   pil.cost_report_biss19  cost_report.py --joint biss19: the same scenarios
+#                    with the 19-bit BiSS-C joint encoder beside the AS5047P,
+#                    each on a stored parameter record (fja_pil_record), the
+#                    BiSS-C sensor and the SPI modelled; fails when the image
+#                    faults, does not run a scenario, or does not decode every
+#                    frame the sensor sent as it was sent (no timing figure
+#                    asserted)
+#   pil.cost_report_biss19_catches_crc  the same, one scenario, the sensor's
+#                    CRC broken from the first measured tick: the image must
+#                    count every such frame as CRC and latch ENC_JOINT (5), so
+#                    that the report fails
 find_program(FJA_QEMU_ARM qemu-system-arm)
 find_package(Python3 COMPONENTS Interpreter)
 # The images of build.cross_arm: the stm32f405 preset's tree.
@@ -66,6 +77,26 @@ add_test(NAME pil.cost_report
           --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
           --board-image ${_img}/fja_stm32f405.elf)
 set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 1200
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The BiSS-C 19-bit joint encoder's cost beside the AS5047P's (tick figures only).
+add_test(NAME pil.cost_report_biss19
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --board-image ${_img}/fja_stm32f405.elf --joint biss19
+          --record-tool $<TARGET_FILE:fja_pil_record>)
+set_tests_properties(pil.cost_report_biss19 PROPERTIES LABELS pil TIMEOUT 2400
+                     FIXTURES_REQUIRED fja_arm_images)
+# Its frames are checked by the image: a broken CRC on every frame from the
+# first measured tick (10 ticks) is counted as CRC each time and faults it.
+add_test(NAME pil.cost_report_biss19_catches_crc
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --board-image ${_img}/fja_stm32f405.elf --joint biss19
+          --record-tool $<TARGET_FILE:fja_pil_record>
+          --ticks 10 --scenarios zero_torque --biss-crc-error)
+set_tests_properties(pil.cost_report_biss19_catches_crc PROPERTIES LABELS pil TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "FAULT causes \\[5\\].*the image counted OK 2, CRC 10;.*zero_torque did not run in mode 1 without a fault"
                      FIXTURES_REQUIRED fja_arm_images)
 
 # The board image's tick path (interrupt handlers and HAL parts, static call
