@@ -79,13 +79,14 @@ add_test(NAME pil.cost_report
 set_tests_properties(pil.cost_report PROPERTIES LABELS pil TIMEOUT 1200
                      FIXTURES_REQUIRED fja_arm_images)
 
-# The BiSS-C 19-bit joint encoder's cost beside the AS5047P's (tick figures only).
+# The BiSS-C 19-bit joint encoder's cost beside the AS5047P's (tick figures only):
+# eight runs of 32 ticks: 15 min on a shared 2-core machine, 27 min at a load of 13.
 add_test(NAME pil.cost_report_biss19
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
           --board-image ${_img}/fja_stm32f405.elf --joint biss19
           --record-tool $<TARGET_FILE:fja_pil_record>)
-set_tests_properties(pil.cost_report_biss19 PROPERTIES LABELS pil TIMEOUT 2400
+set_tests_properties(pil.cost_report_biss19 PROPERTIES LABELS pil TIMEOUT 3600
                      FIXTURES_REQUIRED fja_arm_images)
 # Its frames are checked by the image: a broken CRC on every frame from the
 # first measured tick (10 ticks) is counted as CRC each time and faults it.
