@@ -85,8 +85,11 @@ add_test(NAME pil.cost_report_biss19
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
           --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
           --board-image ${_img}/fja_stm32f405.elf --joint biss19
-          --record-tool $<TARGET_FILE:fja_pil_record>)
-set_tests_properties(pil.cost_report_biss19 PROPERTIES LABELS pil TIMEOUT 3600
+          --record-tool $<TARGET_FILE:fja_pil_record> --ticks 10)
+# 10 ticks per scenario, the least that checks a STATUS frame: each scenario
+# runs twice (AS5047P, BiSS-C), every tick single-stepped; docs/compute.md's
+# figures are the 30-tick run.
+set_tests_properties(pil.cost_report_biss19 PROPERTIES LABELS pil TIMEOUT 1800
                      FIXTURES_REQUIRED fja_arm_images)
 # Its frames are checked by the image: a broken CRC on every frame from the
 # first measured tick (10 ticks) is counted as CRC each time and faults it.
