@@ -191,6 +191,31 @@ bool fja_app_joint_cal_active(const fja_app_t *app)
     return app->joint_cal.active;
 }
 
+const fja_enc_t *fja_app_motor_enc(const fja_app_t *app)
+{
+    return &app->motor;
+}
+
+const fja_enc_t *fja_app_joint_enc(const fja_app_t *app)
+{
+    return &app->joint;
+}
+
+const fja_sensor_mon_t *fja_app_sensor_mon(const fja_app_t *app)
+{
+    return &app->sup.mon;
+}
+
+const fja_osc_mon_t *fja_app_osc_mon(const fja_app_t *app)
+{
+    return &app->sup.osc;
+}
+
+uint32_t fja_app_faults_queued(const fja_app_t *app)
+{
+    return app->io.fault_count;
+}
+
 /* ---- the tick --------------------------------------------------------------- */
 
 static void queue_status(fja_app_t *app)

@@ -822,6 +822,29 @@ uint32_t fja_app_arm_ticks_left(const fja_app_t *app);
 /** A joint-encoder correction (cfg.joint_cal, non-zero) is applied to the joint readings. */
 bool fja_app_joint_cal_active(const fja_app_t *app);
 
+/*
+ * The application's parts, read-only (as above: any context, app not NULL).
+ */
+
+/** The motor encoder's front end; fja_enc.h's accessors apply to it. */
+const fja_enc_t *fja_app_motor_enc(const fja_app_t *app);
+
+/** The joint encoder's front end (its readings corrected while
+ *  fja_app_joint_cal_active); fja_enc.h's accessors apply to it. */
+const fja_enc_t *fja_app_joint_enc(const fja_app_t *app);
+
+/** The encoders-against-the-model monitor; its peak_* fields are the
+ *  check's margins since init (docs/safety.md). */
+const fja_sensor_mon_t *fja_app_sensor_mon(const fja_app_t *app);
+
+/** The oscillation monitor; its peak_count and peak_grow are the check's
+ *  margins since init (docs/safety.md). */
+const fja_osc_mon_t *fja_app_osc_mon(const fja_app_t *app);
+
+/** FAULT events queued and not yet taken by the port, 0 ..
+ *  FJA_APP_FAULT_QUEUE (see FJA_APP_FAULT_QUEUE). */
+uint32_t fja_app_faults_queued(const fja_app_t *app);
+
 #ifdef __cplusplus
 }
 #endif

@@ -501,6 +501,11 @@ float fja_ctrl_dob_nm(const fja_ctrl_t *c)
     return c->dob_nm;
 }
 
+float fja_ctrl_joint_velocity_rad_s(const fja_ctrl_t *c)
+{
+    return c->omega_h_rad_s;
+}
+
 void fja_ctrl_last_angles(const fja_ctrl_t *c, float *theta_m_rad, float *theta_h_rad)
 {
     *theta_m_rad = c->theta_m_prev_rad;

@@ -379,6 +379,13 @@ void fja_ctrl_last_angles(const fja_ctrl_t *c, float *theta_m_rad, float *theta_
  */
 bool fja_ctrl_filters_finite(const fja_ctrl_t *c);
 
+/**
+ * The filtered joint velocity, rad/s, as the last step left it: the
+ * velocity IMPEDANCE mode damps and a STATE frame carries (0 after
+ * fja_ctrl_init and fja_ctrl_reset).
+ */
+float fja_ctrl_joint_velocity_rad_s(const fja_ctrl_t *c);
+
 #ifdef __cplusplus
 }
 #endif
