@@ -124,7 +124,7 @@ static void check(void)
         staged_checked = staged;
     }
     check_sent();
-    if (latchings(tel) != fault_frames + app.io.fault_count + tel->fault_lost) {
+    if (latchings(tel) != fault_frames + fja_app_faults_queued(&app) + tel->fault_lost) {
         abort();
     }
 }

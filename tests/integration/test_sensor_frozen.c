@@ -341,13 +341,13 @@ static void test_stuck_joint_held_still_under_a_torque_step_is_caught_within_100
                 tick(r);
             }
             assert_int_equal(tel_of(r)->fault_causes, 0u);
-            const int64_t motor_before = fja_enc_count(&r->loop.app.motor);
+            const int64_t motor_before = fja_enc_count(fja_app_motor_enc(&r->loop.app));
             start_freeze(r, FREEZE_JOINT);
             assert_int_equal(fja_app_command(&r->loop.app, &(fja_cmd_t){.kind = FJA_CMD_SET_TORQUE,
                                                                         .tau_des_nm = 5.0f}),
                              FJA_OK);
             const uint32_t n = ticks_to_latch(r, 2000u);
-            const int64_t moved = fja_enc_count(&r->loop.app.motor) - motor_before;
+            const int64_t moved = fja_enc_count(fja_app_motor_enc(&r->loop.app)) - motor_before;
             printf("STUCK %-7s bound %2u, %-8s still, 5 N m step cause %-13s after %3u ms (motor "
                    "moved %lld counts)\n",
                    k_references[ref], (unsigned)sim_test_joint_stuck_bound[ref], cases[i].name,
@@ -558,10 +558,11 @@ static runs_t healthy_runs(const sim_params_t *prm, const sim_human_t *h, double
     for (; o.ticks < n && !(to_fault && tel_of(r)->fault_causes != 0u); ++o.ticks) {
         const double t = (double)o.ticks * 1.0e-3;
         assert_int_equal(sim_loop_set_torque(l, amp_nm * sin(FJA_TWO_PI * 8.0 * t)), FJA_OK);
-        const float w = l->app.ctrl.omega_h_rad_s; /* as it stood before this tick's reading */
+        /* the velocity as it stood before this tick's reading */
+        const float w = fja_ctrl_joint_velocity_rad_s(fja_app_ctrl(&l->app));
         sim_loop_tick(l, NULL);
-        const uint16_t same = fja_enc_same_readings(&l->app.joint);
-        const int64_t m = fja_enc_count(&l->app.motor);
+        const uint16_t same = fja_enc_same_readings(fja_app_joint_enc(&l->app));
+        const int64_t m = fja_enc_count(fja_app_motor_enc(&l->app));
         if (same == 1u) {
             m_start = m;
             travel = 0;
@@ -604,13 +605,13 @@ static void test_no_gate_gives_the_14_bit_joint_20_ms(void **state)
     for (uint32_t n = 0; n < 500u; ++n) {
         tick(r);
     }
-    const float w_freeze = r->loop.app.ctrl.omega_h_rad_s;
-    const int64_t m0 = fja_enc_count(&r->loop.app.motor);
+    const float w_freeze = fja_ctrl_joint_velocity_rad_s(fja_app_ctrl(&r->loop.app));
+    const int64_t m0 = fja_enc_count(fja_app_motor_enc(&r->loop.app));
     start_freeze(r, FREEZE_JOINT);
     int64_t travel = 0;
     for (uint32_t n = 0; n < 20u; ++n) {
         tick(r);
-        const int64_t d = fja_enc_count(&r->loop.app.motor) - m0;
+        const int64_t d = fja_enc_count(fja_app_motor_enc(&r->loop.app)) - m0;
         travel = d > travel ? d : (-d > travel ? -d : travel);
     }
     printf("GATE frozen joint at 0.2 rad/s: velocity %.3f rad/s at the freeze, motor travel "

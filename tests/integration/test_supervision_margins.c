@@ -84,13 +84,13 @@ static void run_case(const char *name, const sim_params_t *prm, const sim_human_
            (double)tel->peak_deflection_rate_rad_s,
            (double)(c->joint_speed_max_rad_s + c->ctrl.velocity_max_rad_s),
            (double)tel->peak_dob_nm, (double)c->dob_max_nm);
-    const fja_sensor_mon_t *m = &l->app.sup.mon;
+    const fja_sensor_mon_t *m = fja_app_sensor_mon(&l->app);
     const fja_sensor_mon_cfg_t *mc = &c->sensor_mon;
     printf("MARGIN %-16s frozen joint %.2f of %.1f N m, frozen motor %.2f of %.1f N m, "
            "disagreement %.2f of %.1f N m\n",
            name, (double)m->peak_joint_nm, (double)mc->joint_frozen_nm, (double)m->peak_motor_nm,
            (double)mc->motor_frozen_nm, (double)m->peak_disagree_nm, (double)mc->disagree_nm);
-    const fja_osc_mon_t *om = &l->app.sup.osc;
+    const fja_osc_mon_t *om = fja_app_osc_mon(&l->app);
     printf("MARGIN %-16s oscillation: longest chain %u of %u episodes, longest growing chain %u "
            "of %u lobes (floor %.2f N m)\n",
            name, (unsigned)om->peak_count, (unsigned)c->osc_mon.episodes, (unsigned)om->peak_grow,

@@ -1940,7 +1940,8 @@ static void test_app_sends_state_every_state_div_ticks_with_the_joint_figures(vo
     assert_int_equal(node, cfg.can_node_id);
     assert_int_equal(st.counter, 300u & 0x0Fu); /* the 301st frame */
     assert_float_equal(st.angle_rad, tel()->theta_h_rad, 0.5e-4f);
-    assert_float_equal(st.velocity_rad_s, app.ctrl.omega_h_rad_s, 0.5e-3f);
+    assert_float_equal(st.velocity_rad_s, fja_ctrl_joint_velocity_rad_s(fja_app_ctrl(&app)),
+                       0.5e-3f);
     assert_float_equal(st.tau_a_nm, tel()->ctrl.tau_a_nm, 0.005f);
     assert_float_equal(st.current_a, tel()->current_cmd_a, 0.005f);
     assert_true(fabsf(st.current_a) > 0.01f);

@@ -49,6 +49,17 @@ static void assert_angle(float got, double want)
     }
 }
 
+/* Every figure the accessors give but the reason is a's as b's, bit for bit. */
+static void assert_same_readings(const fja_enc_t *a, const fja_enc_t *b)
+{
+    assert_int_equal(fja_enc_count(a), fja_enc_count(b));
+    const float angle[2] = {fja_enc_angle_rad(a), fja_enc_angle_rad(b)};
+    const float corr[2] = {fja_enc_corr_rad(a), fja_enc_corr_rad(b)};
+    assert_memory_equal(&angle[0], &angle[1], sizeof angle[0]);
+    assert_memory_equal(&corr[0], &corr[1], sizeof corr[0]);
+    assert_int_equal(fja_enc_same_readings(a), fja_enc_same_readings(b));
+}
+
 static void test_enc_check_cfg_refuses_each_bad_field(void **state)
 {
     (void)state;
@@ -200,7 +211,8 @@ static void test_enc_returning_to_a_count_returns_bit_for_bit_to_its_angle(void 
     }
     assert_int_equal(raw, 123u);
     assert_int_equal(fja_enc_count(&e), 123);
-    assert_memory_equal(&a0, &e.angle_rad, sizeof a0);
+    const float a1 = fja_enc_angle_rad(&e);
+    assert_memory_equal(&a0, &a1, sizeof a0);
 }
 
 static void test_enc_negative_direction_negates_the_angle(void **state)
@@ -220,17 +232,22 @@ static void test_enc_invalid_and_out_of_range_readings_change_nothing(void **sta
     fja_enc_t e = make(&JOINT);
     fja_hal_encoder_t r = rd(100u, 1u);
     assert_true(fja_enc_step(&e, &r, 3u));
-    fja_enc_t good = e;
+    fja_enc_t good = e; /* a twin that never sees the bad readings */
     r = rd(9000u, 2u);
     r.valid = false;
     assert_false(fja_enc_step(&e, &r, 3u));
     assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_BAD_INVALID);
-    good.bad = e.bad; /* the reason is the one thing that changes */
-    assert_memory_equal(&e, &good, sizeof e);
-    r = rd(16384u, 3u); /* not below the modulus */
+    assert_same_readings(&e, &good); /* the reason is the one thing that changes */
+    r = rd(16384u, 3u);              /* not below the modulus */
     assert_false(fja_enc_step(&e, &r, 3u));
     assert_int_equal(fja_enc_bad_reason(&e), FJA_ENC_BAD_RANGE);
-    good.bad = e.bad;
+    assert_same_readings(&e, &good);
+    /* Both take the last good reading again (a repeat, stale 1 of 3, which
+     * every part of the state bears on) and end byte for byte alike: the
+     * bad readings left no trace but the reason, which a good one clears. */
+    r = rd(100u, 1u);
+    assert_true(fja_enc_step(&e, &r, 3u));
+    assert_true(fja_enc_step(&good, &r, 3u));
     assert_memory_equal(&e, &good, sizeof e);
     /* The next good reading continues from the last good raw value. */
     r = rd(90u, 4u);
