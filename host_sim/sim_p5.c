@@ -291,8 +291,8 @@ static int sup_watch(sim_loop_t *l, const sim_params_t *prm, sim_sup_case_t c,
         }
     }
     out->causes = fja_app_telemetry(&l->app)->fault_causes;
-    out->osc_peak_count = l->app.sup.osc.peak_count;
-    out->osc_peak_grow = l->app.sup.osc.peak_grow;
+    out->osc_peak_count = fja_app_osc_mon(&l->app)->peak_count;
+    out->osc_peak_grow = fja_app_osc_mon(&l->app)->peak_grow;
     return FJA_OK;
 }
 
