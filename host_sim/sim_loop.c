@@ -41,6 +41,9 @@ _Static_assert((int)SIM_CLASS_GROUNDED == (int)FJA_JOINT_GROUNDED &&
 int sim_loop_app_cfg(const sim_params_t *prm, fja_app_cfg_t *cfg)
 {
     fja_app_cfg_default(cfg);
+    /* outside a class the shared default design (sim_params.h); the default
+     * configuration carries the grounded bench's */
+    fja_ctrl_cfg_default(&cfg->ctrl);
     cfg->motor_enc.counts_per_rev = (float)prm->plant_motor_counts_per_rev;
     cfg->joint_enc.counts_per_rev = (float)prm->plant_joint_counts_per_rev;
     cfg->joint_enc.modulus = prm->plant_joint_counts_per_rev;

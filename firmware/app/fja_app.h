@@ -318,8 +318,8 @@ enum {
  * (modulus 2^32, 409 600 counts per output rev), the 14-bit joint encoder
  * (16 384 counts), both +1 and zero at count 0; stale after 3 ticks; node 1;
  * telemetry every 10 ticks (100 Hz); command timeout off (the simulator
- * commands once per experiment; on a real bus set it, e.g. 100 ticks); the
- * controller from fja_ctrl_cfg_default().
+ * commands once per experiment; on a real bus set it, e.g. 100 ticks); joint
+ * class 0, the grounded bench, and its design (fja_app_cfg_set_class).
  */
 void fja_app_cfg_default(fja_app_cfg_t *cfg);
 

@@ -25,7 +25,10 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
         return;
     }
     memset(cfg, 0, sizeof *cfg);
-    fja_ctrl_cfg_default(&cfg->ctrl);
+    /* the class it names carries its design: the grounded bench's, for the
+     * 14-bit joint encoder below (what fja_app_cfg_set_class mounts); in
+     * place, since PARAM_RESTORE runs this in the tick */
+    (void)fja_ctrl_cfg_default_class(&cfg->ctrl, (unsigned)FJA_JOINT_GROUNDED); /* a valid class */
     cfg->motor_enc = (fja_enc_cfg_t){
         .modulus = FJA_ENC_MODULUS_MAX, /* free-running 32-bit quadrature counter */
         .counts_per_rev = 409600.0f,    /* 4096 per motor rev through 100:1 */
@@ -69,8 +72,6 @@ void fja_app_cfg_default(fja_app_cfg_t *cfg)
         .half_period_max_ticks = 30u,
         .ref_band_nm = 0.5f,
     };
-    /* the shared design (fja_ctrl_cfg_default), not the grounded class's own:
-     * fja_app_cfg_set_class mounts that */
     cfg->joint_class = (uint8_t)FJA_JOINT_GROUNDED;
 }
 

@@ -19,6 +19,7 @@
 
 #include "fja_app.h"
 #include "fja_can_proto.h"
+#include "fja_defaults.h"
 #include "fja_hal_fake.h"
 #include "fja_params.h"
 #include "fja_ident.h"
@@ -208,6 +209,32 @@ static void test_app_init_accepts_the_reference_configuration(void **state)
     assert_int_equal(fja_app_init(&app, &cfg), FJA_OK);
     assert_int_equal(tel()->ctrl.mode, FJA_MODE_DISABLED);
     assert_int_equal(tel()->ticks, 0);
+}
+
+/* The default configuration (a joint on a blank store) carries the design of
+ * the class it names: the grounded bench's, which fja_app_cfg_set_class
+ * mounts, not the shared default's. */
+static void test_app_default_configuration_carries_the_design_of_its_class(void **state)
+{
+    (void)state;
+    fja_app_cfg_t d;
+    fja_app_cfg_default(&d);
+    assert_int_equal(d.joint_class, FJA_JOINT_GROUNDED);
+    fja_app_cfg_t m = d;
+    assert_int_equal(fja_app_cfg_set_class(&m, d.joint_class), FJA_OK);
+    const fja_design_cfg_t *a = &d.ctrl.design;
+    const fja_design_cfg_t *b = &m.ctrl.design;
+    assert_int_equal(a->ph_order, b->ph_order);
+    assert_int_equal(a->ph_taps, b->ph_taps);
+    assert_int_equal(a->ph_extra_poles, b->ph_extra_poles);
+    assert_true(a->ph_hz == b->ph_hz && a->ph_zeta == b->ph_zeta &&
+                a->ph_extra_hz == b->ph_extra_hz);
+    assert_true(a->q_hz == b->q_hz && a->lq_r == b->lq_r);
+    assert_true(a->pr_hz == b->pr_hz && a->inertia_kgm2 == b->inertia_kgm2);
+    /* and that design is not the shared one (docs/controller.md) */
+    fja_ctrl_cfg_t shared;
+    fja_ctrl_cfg_default(&shared);
+    assert_true(a->ph_order != shared.design.ph_order || a->ph_hz != shared.design.ph_hz);
 }
 
 static void test_app_init_rejects_bad_configuration_and_leaves_app_untouched(void **state)
@@ -621,10 +648,13 @@ static void clear_at(uint32_t motor_raw, uint32_t joint_raw, fja_fault_t named)
  * motor runs at 10 counts a tick, the joint with it, then the joint's
  * value stands): CLEAR_FAULT refused while the joint's value is the one
  * of the latch, however long; taken once it has moved, even back to that
- * value (it was alive). */
+ * value (it was alive).  On the shared design, which the bound and the
+ * ramp were sized on: with the grounded class's 10 Hz joint-angle path the
+ * latch does not come within the 400 ticks the test waits. */
 static void test_app_clear_refused_while_a_frozen_joint_value_stands(void **state)
 {
     (void)state;
+    fja_ctrl_cfg_default(&cfg.ctrl);
     cfg.sensor_mon.joint_frozen_nm = 0.1f;
     reinit();
     tick_at(0u, 0u);
@@ -2612,6 +2642,7 @@ int main(void)
 #define T(name) cmocka_unit_test_setup(name, setup)
     const struct CMUnitTest tests[] = {
         T(test_app_init_accepts_the_reference_configuration),
+        T(test_app_default_configuration_carries_the_design_of_its_class),
         T(test_app_init_rejects_bad_configuration_and_leaves_app_untouched),
         T(test_app_init_accepts_smallest_modulus_and_negative_zero),
         T(test_app_first_reading_sets_reference_at_middle_of_count),
