@@ -62,19 +62,26 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
     };
 }
 
-/* The joint-angle path of each class (fja_design_cfg_t's ph_* members), as
- * `fja_design --choose-classes` chose it: over its stated grid, the design
- * with the least P1 / P4 command noise whose P3 cases of the class meet the
- * class's targets (docs/controller.md, "A design per joint").  Floats first:
- * 16 bytes a class. */
+/* The design of each class: the joint-angle path (fja_design_cfg_t's ph_*
+ * members) as `fja_design --choose-classes` chose it: over its stated grid,
+ * the design with the least P1 / P4 command noise whose P3 cases of the
+ * class meet the class's targets (docs/controller.md, "A design per joint");
+ * and Q's corner and the LQ weight (q_hz, lq_r) as its second stage chose
+ * them around that path (`--choose-classes --stage1-from-table`; the shared
+ * 40 Hz and 1e-7 where it kept them, and for the grounded bench, which it
+ * does not search).  tests/design/test_design_class_table.cpp runs that
+ * stage and checks q_hz and lq_r here against its choice.  Floats first:
+ * 24 bytes a class. */
 typedef struct {
     float hz;
     float zeta;
     float extra_hz;
+    float q_hz;
+    float lq_r;
     uint8_t order;
     uint8_t taps;
     uint8_t extra_poles;
-} ph_path_t;
+} class_design_t;
 
 /* The 14-bit joint encoder's (the reference actuator).  The grounded bench's
  * joint does not move, so its path carries only the reading's noise: the
@@ -82,12 +89,14 @@ typedef struct {
  * poles at 45 Hz), which keeps a
  * held joint off the current limit under 4e-4 rad of joint noise where the
  * shared default sits there on 29 % of the ticks (docs/results.md, "Reading
- * noise each class tolerates"). */
-static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
-    [FJA_JOINT_GROUNDED] = {10.0f, 1.0f, 45.0f, 2u, 8u, 2u},
-    [FJA_JOINT_ANKLE] = {80.0f, 1.0f, 60.0f, 3u, 8u, 1u},
-    [FJA_JOINT_KNEE] = {22.0f, 1.0f, 45.0f, 3u, 8u, 2u},
-    [FJA_JOINT_HIP] = {20.0f, 1.0f, 45.0f, 2u, 8u, 2u},
+ * noise each class tolerates").  The hip's second stage takes 32 Hz and
+ * 4e-7 (P1's command 0.396 to 0.302 N m); the ankle and the knee keep the
+ * shared values. */
+static const class_design_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
+    [FJA_JOINT_GROUNDED] = {10.0f, 1.0f, 45.0f, 40.0f, 1.0e-7f, 2u, 8u, 2u},
+    [FJA_JOINT_ANKLE] = {80.0f, 1.0f, 60.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
+    [FJA_JOINT_KNEE] = {22.0f, 1.0f, 45.0f, 40.0f, 1.0e-7f, 3u, 8u, 2u},
+    [FJA_JOINT_HIP] = {20.0f, 1.0f, 45.0f, 32.0f, 4.0e-7f, 2u, 8u, 2u},
 };
 
 /* A joint encoder of 2^18 counts or more (the 19-bit reference
@@ -95,15 +104,17 @@ static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
  * 19-bit targets, then P5 (which the tool does not run): per class the
  * quietest of its points that keeps P5 as the shared design keeps it, no
  * fault in the noise run (docs/results.md, "Command noise per joint
- * class"). */
-static const ph_path_t k_class_ph_fine[FJA_JOINT_CLASS_COUNT] = {
-    [FJA_JOINT_GROUNDED] = {54.0f, 1.0f, 150.0f, 3u, 7u, 1u}, /* the shared default */
-    [FJA_JOINT_ANKLE] = {70.0f, 1.0f, 80.0f, 3u, 8u, 1u},
-    [FJA_JOINT_KNEE] = {30.0f, 1.0f, 150.0f, 3u, 8u, 1u},
-    [FJA_JOINT_HIP] = {30.0f, 1.0f, 150.0f, 3u, 8u, 1u},
+ * class").  The second stage keeps the shared q_hz and lq_r for every
+ * class: each quieter point misses a 19-bit target or a margin. */
+static const class_design_t k_class_ph_fine[FJA_JOINT_CLASS_COUNT] = {
+    /* the shared default */
+    [FJA_JOINT_GROUNDED] = {54.0f, 1.0f, 150.0f, 40.0f, 1.0e-7f, 3u, 7u, 1u},
+    [FJA_JOINT_ANKLE] = {70.0f, 1.0f, 80.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
+    [FJA_JOINT_KNEE] = {30.0f, 1.0f, 150.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
+    [FJA_JOINT_HIP] = {30.0f, 1.0f, 150.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
 };
 
-static int default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class, const ph_path_t *table)
+static int default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class, const class_design_t *table)
 {
     if (cfg == NULL) {
         return FJA_ERR_NULL;
@@ -112,13 +123,15 @@ static int default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class, const ph_pat
         return FJA_ERR_RANGE;
     }
     fja_ctrl_cfg_default(cfg);
-    const ph_path_t *ph = &table[joint_class];
-    cfg->design.ph_order = ph->order;
-    cfg->design.ph_taps = ph->taps;
-    cfg->design.ph_hz = ph->hz;
-    cfg->design.ph_zeta = ph->zeta;
-    cfg->design.ph_extra_poles = ph->extra_poles;
-    cfg->design.ph_extra_hz = ph->extra_hz;
+    const class_design_t *d = &table[joint_class];
+    cfg->design.ph_order = d->order;
+    cfg->design.ph_taps = d->taps;
+    cfg->design.ph_hz = d->hz;
+    cfg->design.ph_zeta = d->zeta;
+    cfg->design.ph_extra_poles = d->extra_poles;
+    cfg->design.ph_extra_hz = d->extra_hz;
+    cfg->design.q_hz = d->q_hz;
+    cfg->design.lq_r = d->lq_r;
     return FJA_OK;
 }
 

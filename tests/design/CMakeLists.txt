@@ -8,6 +8,9 @@
 #                        per-mille command against the simulator's (15 %)
 #   test_design_classes  stage 2 of the per-class search (Q's corner, the LQ
 #                        weight): the grid, the choice's targets, one real run
+#   test_design_class_table  the firmware's class designs (fja_defaults.c)
+#                        against the tool's stage 2 run on them: its chosen
+#                        q_hz and lq_r are the table's (14-bit; _hires 19-bit)
 enable_language(CXX)
 
 function(fja_design_test name)
@@ -25,3 +28,7 @@ fja_design_test(test_design_device)
 fja_design_test(test_design_sim_p3)
 fja_design_test(test_design_quant)
 fja_design_test(test_design_classes)
+fja_design_test(test_design_class_table)
+set_tests_properties(design.design_class_table PROPERTIES TIMEOUT 900)
+add_test(NAME design.design_class_table_hires COMMAND test_design_class_table hires)
+set_tests_properties(design.design_class_table_hires PROPERTIES LABELS design TIMEOUT 900)

@@ -21,6 +21,7 @@
 #include "fja_design_model.hpp"
 
 extern "C" {
+#include "fja_defaults.h"
 #include "fja_err.h"
 #include "sim_params.h"
 #include "sim_protocols.h"
@@ -305,6 +306,29 @@ std::vector<ClassPoint> class_grid(bool fine)
                         p.ph_extra_hz = ehz;
                         g.push_back(p);
                     }
+    return g;
+}
+
+std::vector<ClassPoint> class_table_points(bool fine)
+{
+    const sim_joint_class_t classes[3] = {SIM_CLASS_ANKLE, SIM_CLASS_KNEE, SIM_CLASS_HIP};
+    std::vector<ClassPoint> g;
+    for (sim_joint_class_t c : classes) {
+        fja_ctrl_cfg_t cfg;
+        const int rc = fine ? fja_ctrl_cfg_default_class_fine(&cfg, (unsigned)c)
+                            : fja_ctrl_cfg_default_class(&cfg, (unsigned)c);
+        if (rc != FJA_OK) {
+            return {};
+        }
+        ClassPoint p; /* the path only: q_hz and lq_r stay the configuration's */
+        p.fine = fine;
+        p.ph_order = cfg.design.ph_order;
+        p.ph_taps = cfg.design.ph_taps;
+        p.ph_hz = cfg.design.ph_hz;
+        p.ph_extra_poles = cfg.design.ph_extra_poles;
+        p.ph_extra_hz = cfg.design.ph_extra_hz;
+        g.push_back(p);
+    }
     return g;
 }
 

@@ -113,6 +113,12 @@ constexpr double k_class_fine_counts = 262144.0;
 /** The stated grid (README.md): the 14-bit one, or with fine the 19-bit one. */
 std::vector<ClassPoint> class_grid(bool fine);
 
+/** Stage 1's points from the firmware's class designs (`--stage1-from-table`):
+ * the joint-angle path of fja_ctrl_cfg_default_class (with fine
+ * fja_ctrl_cfg_default_class_fine) for the ankle, the knee and the hip, in
+ * that order, not yet run; empty when the firmware refuses a class. */
+std::vector<ClassPoint> class_table_points(bool fine);
+
 /** Run every point on base's plant; progress (may be NULL) gets a line now and then. */
 int run_class_grid(const sim_params_t *base, std::vector<ClassPoint> &grid, FILE *progress);
 

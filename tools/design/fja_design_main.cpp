@@ -377,21 +377,9 @@ int choose_classes(const sim_params_t &prm, bool json, bool from_table)
     std::vector<fjad::ClassPoint> grid;
     if (from_table) {
         /* stage 1's points: the firmware's class designs, one per class */
-        for (sim_joint_class_t c : classes) {
-            fja_ctrl_cfg_t cfg;
-            const int rc = fine ? fja_ctrl_cfg_default_class_fine(&cfg, (unsigned)c)
-                                : fja_ctrl_cfg_default_class(&cfg, (unsigned)c);
-            if (rc != FJA_OK) {
-                return 1;
-            }
-            fjad::ClassPoint p;
-            p.fine = fine;
-            p.ph_order = cfg.design.ph_order;
-            p.ph_taps = cfg.design.ph_taps;
-            p.ph_hz = cfg.design.ph_hz;
-            p.ph_extra_poles = cfg.design.ph_extra_poles;
-            p.ph_extra_hz = cfg.design.ph_extra_hz;
-            grid.push_back(p);
+        grid = fjad::class_table_points(fine);
+        if (grid.size() != 3u) {
+            return 1;
         }
     } else {
         grid = fjad::class_grid(fine);
