@@ -62,19 +62,26 @@ void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg)
     };
 }
 
-/* The joint-angle path of each class (fja_design_cfg_t's ph_* members), as
- * `fja_design --choose-classes` chose it: over its stated grid, the design
- * with the least P1 / P4 command noise whose P3 cases of the class meet the
- * class's targets (docs/controller.md, "A design per joint").  Floats first:
- * 16 bytes a class. */
+/* The design of each class: the joint-angle path (fja_design_cfg_t's ph_*
+ * members) as `fja_design --choose-classes` chose it: over its stated grid,
+ * the design with the least P1 / P4 command noise whose P3 cases of the
+ * class meet the class's targets (docs/controller.md, "A design per joint");
+ * and Q's corner and the LQ weight (q_hz, lq_r) as its second stage chose
+ * them around that path (`--choose-classes --stage1-from-table`; the shared
+ * 40 Hz and 1e-7 where it kept them, and for the grounded bench, which it
+ * does not search).  tests/design/test_design_class_table.cpp runs that
+ * stage and checks q_hz and lq_r here against its choice.  Floats first:
+ * 24 bytes a class. */
 typedef struct {
     float hz;
     float zeta;
     float extra_hz;
+    float q_hz;
+    float lq_r;
     uint8_t order;
     uint8_t taps;
     uint8_t extra_poles;
-} ph_path_t;
+} class_design_t;
 
 /* The 14-bit joint encoder's (the reference actuator).  The grounded bench's
  * joint does not move, so its path need only follow the joint's slow drift
@@ -83,12 +90,15 @@ typedef struct {
  * 45 Hz).  The shared path, built to follow a moving joint, passes enough
  * noise to put a held joint at the current limit under 4e-4 rad of joint
  * noise; this one keeps it off (docs/results.md, "Reading noise each class
- * tolerates", has the measured tick fractions). */
-static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
-    [FJA_JOINT_GROUNDED] = {10.0f, 1.0f, 45.0f, 2u, 8u, 2u},
-    [FJA_JOINT_ANKLE] = {80.0f, 1.0f, 60.0f, 3u, 8u, 1u},
-    [FJA_JOINT_KNEE] = {22.0f, 1.0f, 45.0f, 3u, 8u, 2u},
-    [FJA_JOINT_HIP] = {20.0f, 1.0f, 45.0f, 2u, 8u, 2u},
+ * tolerates", has the measured tick fractions).  Q's corner and the LQ
+ * weight are the design tool's second stage around each path: the hip's
+ * differ from the shared values, the ankle's and the knee's do not (the
+ * grounded bench is not searched: the shared values). */
+static const class_design_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
+    [FJA_JOINT_GROUNDED] = {10.0f, 1.0f, 45.0f, 40.0f, 1.0e-7f, 2u, 8u, 2u},
+    [FJA_JOINT_ANKLE] = {80.0f, 1.0f, 60.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
+    [FJA_JOINT_KNEE] = {22.0f, 1.0f, 45.0f, 40.0f, 1.0e-7f, 3u, 8u, 2u},
+    [FJA_JOINT_HIP] = {20.0f, 1.0f, 45.0f, 32.0f, 4.0e-7f, 2u, 8u, 2u},
 };
 
 /* A joint encoder of 2^18 counts or more (the 19-bit reference
@@ -96,15 +106,17 @@ static const ph_path_t k_class_ph[FJA_JOINT_CLASS_COUNT] = {
  * 19-bit targets, then P5 (which the tool does not run): per class the
  * quietest of its points that keeps P5 as the shared design keeps it, no
  * fault in the noise run (docs/results.md, "Command noise per joint
- * class"). */
-static const ph_path_t k_class_ph_fine[FJA_JOINT_CLASS_COUNT] = {
-    [FJA_JOINT_GROUNDED] = {54.0f, 1.0f, 150.0f, 3u, 7u, 1u}, /* the shared default */
-    [FJA_JOINT_ANKLE] = {70.0f, 1.0f, 80.0f, 3u, 8u, 1u},
-    [FJA_JOINT_KNEE] = {30.0f, 1.0f, 150.0f, 3u, 8u, 1u},
-    [FJA_JOINT_HIP] = {30.0f, 1.0f, 150.0f, 3u, 8u, 1u},
+ * class").  The second stage keeps the shared q_hz and lq_r for every
+ * class: each quieter point misses a 19-bit target or a margin. */
+static const class_design_t k_class_ph_fine[FJA_JOINT_CLASS_COUNT] = {
+    /* the shared default */
+    [FJA_JOINT_GROUNDED] = {54.0f, 1.0f, 150.0f, 40.0f, 1.0e-7f, 3u, 7u, 1u},
+    [FJA_JOINT_ANKLE] = {70.0f, 1.0f, 80.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
+    [FJA_JOINT_KNEE] = {30.0f, 1.0f, 150.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
+    [FJA_JOINT_HIP] = {30.0f, 1.0f, 150.0f, 40.0f, 1.0e-7f, 3u, 8u, 1u},
 };
 
-static int default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class, const ph_path_t *table)
+static int default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class, const class_design_t *table)
 {
     if (cfg == NULL) {
         return FJA_ERR_NULL;
@@ -113,13 +125,15 @@ static int default_class(fja_ctrl_cfg_t *cfg, unsigned joint_class, const ph_pat
         return FJA_ERR_RANGE;
     }
     fja_ctrl_cfg_default(cfg);
-    const ph_path_t *ph = &table[joint_class];
-    cfg->design.ph_order = ph->order;
-    cfg->design.ph_taps = ph->taps;
-    cfg->design.ph_hz = ph->hz;
-    cfg->design.ph_zeta = ph->zeta;
-    cfg->design.ph_extra_poles = ph->extra_poles;
-    cfg->design.ph_extra_hz = ph->extra_hz;
+    const class_design_t *d = &table[joint_class];
+    cfg->design.ph_order = d->order;
+    cfg->design.ph_taps = d->taps;
+    cfg->design.ph_hz = d->hz;
+    cfg->design.ph_zeta = d->zeta;
+    cfg->design.ph_extra_poles = d->extra_poles;
+    cfg->design.ph_extra_hz = d->extra_hz;
+    cfg->design.q_hz = d->q_hz;
+    cfg->design.lq_r = d->lq_r;
     return FJA_OK;
 }
 

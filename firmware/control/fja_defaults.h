@@ -21,23 +21,23 @@ extern "C" {
  * per joint").
  */
 typedef enum {
-    FJA_JOINT_GROUNDED = 0, /**< a grounded test bench: the shared default design */
+    FJA_JOINT_GROUNDED = 0, /**< a grounded test bench: the joint held, the quietest path */
     FJA_JOINT_ANKLE = 1,    /**< an ankle: the lightest joint */
     FJA_JOINT_KNEE = 2,     /**< a knee */
     FJA_JOINT_HIP = 3,      /**< a hip: the whole leg swings from it */
     FJA_JOINT_CLASS_COUNT = 4
 } fja_joint_class_t;
 
-/** Fill cfg with the reference actuator and the default tuning (the grounded bench's). */
+/** Fill cfg with the reference actuator and the shared design, the one of no class
+ *  (fja_app_cfg_default carries the grounded class's instead). */
 void fja_ctrl_cfg_default(fja_ctrl_cfg_t *cfg);
 
 /**
  * Fill cfg with the reference actuator and joint class joint_class's default
  * design: fja_ctrl_cfg_default with that class's joint-angle path
- * (ctrl.design.ph_*) for the 14-bit joint encoder, chosen by the design
- * tool (tools/design, `fja_design --choose-classes`).  Returns FJA_OK, or FJA_ERR_RANGE for a
- * class >= FJA_JOINT_CLASS_COUNT (cfg unchanged), FJA_ERR_NULL for a NULL cfg.  Thread context;
- * bounded.
+ * (ctrl.design.ph_*) and Q corner and LQ weight (q_hz, lq_r) for the 14-bit
+ * joint encoder, as the design tool's two stages chose them (tools/design,
+ * `fja_design --choose-classes`).  Thread context; bounded.
  * @retval FJA_OK filled
  * @retval FJA_ERR_NULL cfg is NULL
  * @retval FJA_ERR_RANGE joint_class >= FJA_JOINT_CLASS_COUNT (cfg unchanged)
