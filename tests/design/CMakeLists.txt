@@ -29,6 +29,10 @@ fja_design_test(test_design_sim_p3)
 fja_design_test(test_design_quant)
 fja_design_test(test_design_classes)
 fja_design_test(test_design_class_table)
-set_tests_properties(design.design_class_table PROPERTIES TIMEOUT 900)
 add_test(NAME design.design_class_table_hires COMMAND test_design_class_table hires)
-set_tests_properties(design.design_class_table_hires PROPERTIES LABELS design TIMEOUT 900)
+# Label design_table, not design: a minute or more each (the tool's second
+# stage run on every class), so the fast loop (ctest --preset quick) leaves
+# them to the full suite; run them after a change to fja_defaults.c's tables
+# with ctest -L design_table.
+set_tests_properties(design.design_class_table design.design_class_table_hires PROPERTIES
+                     LABELS design_table TIMEOUT 900)
