@@ -23,6 +23,22 @@ fail() {
     exit 1
 }
 ok() { echo "ok: $*"; }
+# shared_design_params FILE: append to the node's parameter file FILE the
+# joint-angle path of the shared design (fja_ctrl_cfg_default), which the
+# simulator's runs outside a joint class use, so that the node (booting on
+# its defaults, the grounded class's design) runs what `fja_vdrive
+# --in-process --protocol p1` runs.  Should fja_ctrl_cfg_default change,
+# the bit-for-bit comparison fails, not passes.
+shared_design_params() {
+    cat >>"$1" <<'PARAMS'
+ctrl.design.ph_order = 3
+ctrl.design.ph_taps = 7
+ctrl.design.ph_hz = 54
+ctrl.design.ph_zeta = 1
+ctrl.design.ph_extra_poles = 1
+ctrl.design.ph_extra_hz = 150
+PARAMS
+}
 # expect RC COMMAND...: run COMMAND, its output (stdout and stderr) in
 # out.txt and printed; fail unless it exits RC.
 expect() {

@@ -2,12 +2,14 @@
 # P1 (full row, ten velocities) through fja_node on can0 + fja_vdrive on
 # can1 in lock-step, against the same run in process; delays 0 and 1, each
 # declared by the design (the node's parameter file, the in-process
-# firmware's ctrl.design.delay_ticks) and applied by the drive.
+# firmware's ctrl.design.delay_ticks) and applied by the drive.  P1 runs
+# outside a joint class, on the shared design: the node's file gives it.
 . "$1/tests/qemu/lib.sh"
 can_up
 P="--set p1_discard_s=0.05 --set p1_average_s=0.05"
 for d in 0 1; do
     echo "ctrl.design.delay_ticks = $d" >params_d$d.txt
+    shared_design_params params_d$d.txt
     $NODE --iface can0 --telemetry-div 1 --params params_d$d.txt >node_d$d.log 2>&1 &
     np=$!
     sleep 0.3

@@ -4,7 +4,10 @@
 # in-process run.
 . "$1/tests/qemu/lib.sh"
 can_up
-$NODE --iface can0 --joint 1 --joint 2 --joint 3 --telemetry-div 1 >node.log 2>&1 &
+: >shared.params
+shared_design_params shared.params # P1 outside a class: the shared design
+$NODE --iface can0 --joint 1 --joint 2 --joint 3 --telemetry-div 1 --params shared.params \
+    >node.log 2>&1 &
 np=$!
 sleep 0.3
 P="--set p1_discard_s=0.02 --set p1_average_s=0.03"
