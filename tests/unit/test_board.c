@@ -20,6 +20,7 @@
 #include "fja_board_clock.h"
 #include "fja_board_joint.h"
 #include "fja_board_params.h"
+#include "fja_defaults.h"
 #include "fja_flash_model.h"
 #include "fja_hal_fake.h"
 
@@ -349,6 +350,11 @@ static void test_board_params_turn_the_joint_stuck_check_on(void **state)
     fja_board_params_pil(&cfg, true);
     assert_int_equal(cfg.joint_stuck_readings, 0u);
     assert_int_equal(cfg.motor_stuck_readings, 0u);
+    /* the PIL image steps the simulator's design of no class, the shared one */
+    fja_ctrl_cfg_t shared;
+    memset(&shared, 0, sizeof shared); /* its padding, as in a zeroed configuration */
+    fja_ctrl_cfg_default(&shared);
+    assert_memory_equal(&cfg.ctrl, &shared, sizeof shared);
 }
 
 static void test_board_joint_encoder_follows_the_joint_modulus(void **state)

@@ -225,7 +225,7 @@ int main(int argc, char **argv)
 
     sim_params_t prm;
     sim_params_default(&prm);
-    /* The PIL image holds one design, the grounded bench's shared default
+    /* The PIL image holds one design, the shared one of no class
      * (fja_board_params_pil): every joint class runs it here, so the host
      * and the image step the same configuration (checked at each reset). */
     prm.class_designs = 0u;

@@ -4,6 +4,8 @@
  */
 #include "fja_board_params.h"
 
+#include "fja_defaults.h"
+
 #include <stddef.h>
 
 void fja_board_params(fja_app_cfg_t *cfg)
@@ -48,5 +50,7 @@ bool fja_board_params_service(fja_app_t *app, const fja_board_save_ops_t *ops)
 void fja_board_params_pil(fja_app_cfg_t *cfg, bool joint_grounded)
 {
     fja_app_cfg_default(cfg);
+    /* outside a class the simulator runs the shared design (sim_loop.c) */
+    fja_ctrl_cfg_default(&cfg->ctrl);
     cfg->joint_grounded = joint_grounded;
 }

@@ -78,9 +78,11 @@ typedef struct {
 bool fja_board_params_service(fja_app_t *app, const fja_board_save_ops_t *ops);
 
 /**
- * The PIL and cost variants': the defaults, as the simulator's loop runs them
- * (host_sim/sim_loop.c), with joint_grounded as the run says (the simulated
- * bench: identification may be armed on a held joint).  No flash.
+ * The PIL variant's: the defaults as the simulator's loop runs them outside a
+ * joint class (host_sim/sim_loop.c: the shared design, fja_ctrl_cfg_default,
+ * where the board's defaults carry the grounded class's), with
+ * joint_grounded as the run says (the simulated bench: identification may
+ * be armed on a held joint).  No flash.
  */
 void fja_board_params_pil(fja_app_cfg_t *cfg, bool joint_grounded);
 
