@@ -17,15 +17,19 @@
 #   pil.cia402_p4    the same, P4 both rows (1 s + 1 s); 4000 ticks, 20 s (35 s)
 #   build.arm_tick_path  no double/soft-float helper on the board image's tick path
 #   build.arm_stack  the board image's thread stack (static bound of main's
-#                    deepest path, both CAN interrupts nested on it) fits in
-#                    the stack the linker script reserves, and the tick
-#                    interrupt's static bound is within its 512 B target
+#                    deepest path, the CAN interrupts nested on it) fits in
+#                    the stack the linker script reserves, and the
+#                    interrupts' static bound, nested as their priorities in
+#                    fja_board_hw.h allow, is within its 512 B target
 #   build.arm_memory  the board image's project code in flash is at most
 #                    32,768 B and its RAM, the reserved stack included, at
 #                    most 8,192 B (from its link map)
 #   build.arm_stack_catches_deeper  the same check with a deeper function
 #                    assumed stored in the CAN part's send member: must find
 #                    the tick over its target
+#   build.arm_stack_catches_nesting  the same check with the CAN interrupts
+#                    assumed above the tick (priorities 0 and 1): must find
+#                    the nesting over its target
 #   pil.cost_report  tools/pil/cost_report.py: the board image itself run on
 #                    QEMU under the gdbstub, instructions per tick of the
 #                    interrupt, the application step and the controller
@@ -151,5 +155,15 @@ add_test(NAME build.arm_stack_catches_deeper
           --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack
           --assume-member send:200)
 set_tests_properties(build.arm_stack_catches_deeper PROPERTIES LABELS build TIMEOUT 120
-                     PASS_REGULAR_EXPRESSION "tick interrupt [0-9]+ B with its frame, target 512 B: SHORT"
+                     PASS_REGULAR_EXPRESSION "interrupt stack [0-9]+ B, the interrupts nested with their frames, target 512 B: SHORT"
+                     FIXTURES_REQUIRED fja_arm_images)
+# The bound nests the interrupts as their priorities allow: with both CAN
+# interrupts above the tick (each preempting the ones below it), the nesting
+# of the three must be found over the target.
+add_test(NAME build.arm_stack_catches_nesting
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --tools arm-none-eabi- --board-image ${_img}/fja_stm32f405.elf --check-stack
+          --assume-priorities CAN1_RX0_IRQHandler=0,CAN1_SCE_IRQHandler=1)
+set_tests_properties(build.arm_stack_catches_nesting PROPERTIES LABELS build TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "\\(TIM4_IRQHandler < CAN1_SCE_IRQHandler < CAN1_RX0_IRQHandler\\).*interrupt stack [0-9]+ B, the interrupts nested with their frames, target 512 B: SHORT"
                      FIXTURES_REQUIRED fja_arm_images)

@@ -48,6 +48,7 @@ from gdb_remote import Remote
 RCC_CR, RCC_CFGR = 0x40023800, 0x40023808
 FLASH_ACR = 0x40023C00
 CAN = 0x40006400
+NVIC_IPR = 0xE000E400  # interrupt priority registers, a byte per interrupt
 CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R = CAN, CAN + 4, CAN + 8, CAN + 0xC
 CAN_TI0R, CAN_TDT0R, CAN_TDL0R = CAN + 0x180, CAN + 0x184, CAN + 0x188
 CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R = CAN + 0x1B0, CAN + 0x1B4, CAN + 0x1B8, CAN + 0x1BC
@@ -721,6 +722,17 @@ def joint_noise(t):
     by a count or more on every sample, and the board image's stuck-value
     check (JOINT_STUCK, docs/safety.md) trips on one that stands."""
     return ((t * 2654435761) >> 16) % 5 - 2
+
+
+def nvic_priorities(qemu, tools, image, irqs):
+    """Boot the image to the entry of its first tick and read the priority
+    of each interrupt number in irqs off its NVIC (IPR, 4 bits implemented,
+    the byte's upper half): {irq: priority}."""
+    b = Board(qemu, tools, image)
+    try:
+        return {irq: b.r.read(NVIC_IPR + irq, 1)[0] >> 4 for irq in irqs}
+    finally:
+        b.close()
 
 
 def run_scenario(qemu, tools, image, name, n_ticks, attribute, joint=None):

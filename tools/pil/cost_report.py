@@ -25,14 +25,18 @@ Prints, each with its target beside it (docs/compute.md):
   * a static bound of the interrupt stack of the board image: each
     function's frame from its prologue (push, vpush, sub sp) and the
     deepest path of the linked call graph, each exception frame 108 B
-    (104 B with the FP context, 4 B of alignment); an indirect call reaches
+    (104 B with the FP context, 4 B of alignment), the handlers nested as
+    their priorities allow (fja_board_hw.h's FJA_BOARD_PRIO_*, checked
+    against the running image's NVIC: the report fails when they differ);
+    an indirect call reaches
     the functions the image's sources store in the member it calls through
     (`.send = can_send`), and every function whose address escapes
     otherwise; this holds for every path, those no scenario takes
     included;
   * the same static bound of the thread stack (main: the boot's parameter
-    load, the application's init, a parameter save) against the stack the
-    linker script reserves;
+    load, the application's init, a parameter save), with the CAN
+    interrupts' nesting on top, against the stack the linker script
+    reserves;
   * flash and RAM of the board image, from its link map, split into project
     code (firmware/, hal/, board) and library code (newlib, libgcc);
   * with --joint biss19 only the tick figures, for the 19-bit BiSS-C joint
@@ -520,8 +524,60 @@ def call_graph_check(tools, image, map_path):
 
 
 EXC_FRAME_BYTES = 104 + 4  # 26 words with the FP context, 4 B of 8-byte alignment
-HANDLERS = (("TIM4_IRQHandler", 2), ("CAN1_SCE_IRQHandler", 1), ("CAN1_RX0_IRQHandler", 0))
+# Each interrupt handler of the board image, the name of its priority in
+# fja_board_hw.h (FJA_BOARD_PRIO_<name>) and its NVIC interrupt number.
+HANDLERS = (("TIM4_IRQHandler", "TICK", 30), ("CAN1_SCE_IRQHandler", "CAN_SCE", 22),
+            ("CAN1_RX0_IRQHandler", "CAN_RX0", 20))
 THREAD = "main"
+
+
+def handler_priorities(override=None):
+    """{handler: NVIC priority}: the FJA_BOARD_PRIO_* lines of fja_board_hw.h,
+    which fja_board_start_tick sets (check_priorities compares them with the
+    running image's NVIC); override: {handler: priority} on top of them."""
+    with open(PRIO_HEADER) as f:
+        text = f.read()
+    prios = {}
+    for h, name, _ in HANDLERS:
+        m = re.search(r"^#define FJA_BOARD_PRIO_%s\s+(\d+)u?\s*$" % name, text, re.M)
+        if not m:
+            raise SystemExit("cost_report: %s defines no FJA_BOARD_PRIO_%s" % (PRIO_HEADER, name))
+        prios[h] = int(m.group(1))
+    prios.update(override or {})
+    return prios
+
+
+def check_priorities(qemu, tools, image):
+    """Boot the image to its first tick and read each handler's priority off
+    its NVIC; fail (SystemExit) unless it is what fja_board_hw.h says, which
+    the stack bound assumes."""
+    want = handler_priorities()
+    got = board_run.nvic_priorities(qemu, tools, image, [irq for _, _, irq in HANDLERS])
+    got = {h: got[irq] for h, _, irq in HANDLERS}
+    print("\nNVIC priorities of the running image: %s" %
+          ", ".join("%s %d" % (h.replace("_IRQHandler", ""), got[h]) for h, _, _ in HANDLERS))
+    if got != want:
+        raise SystemExit("cost_report: the image's NVIC priorities %s are not fja_board_hw.h's %s"
+                         % (got, want))
+    print("  as fja_board_hw.h says (FJA_BOARD_PRIO_*), which the stack bound assumes")
+
+
+def interrupt_nesting(bound, prios, without=()):
+    """The deepest the interrupts can stack: an interrupt preempts only those
+    of a lower priority (a higher number), so the deepest handler of each
+    priority level, with its exception frame, stacks on the level below.
+    bound: stack_bound's; prios: {handler: priority}; without: handlers
+    left out.  Returns (bytes, the chain's handlers, the lowest priority
+    first)."""
+    levels = {}
+    for h, _, _ in HANDLERS:
+        if h in without:
+            continue
+        d = bound[h][0] + EXC_FRAME_BYTES
+        if prios[h] not in levels or d > levels[prios[h]][0]:
+            levels[prios[h]] = (d, h)
+    chain = [levels[p] for p in sorted(levels, reverse=True)]
+    return sum(d for d, _ in chain), [h for _, h in chain]
 
 
 def _count_regs(reglist):
@@ -534,6 +590,7 @@ def _count_regs(reglist):
 
 SOURCE_DIRS = ("firmware", "hal")
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PRIO_HEADER = os.path.join(REPO, "firmware", "board", "stm32f405", "fja_board_hw.h")
 MEMBER_CALL = re.compile(r"(?:->|\.)\s*(\w+)\s*\(")
 MEMBER_SET = re.compile(r"(?:->|\.)\s*(\w+)\s*=(?!=)\s*([^;,}]*)")
 IDENT = re.compile(r"[A-Za-z_]\w*")
@@ -708,19 +765,24 @@ def stack_bound(tools, image, extra=None):
                 best, trail = d, ["*"] + p
         return frames.get(fn, 0) + best, ["%s %d" % (fn, frames.get(fn, 0))] + trail
 
-    return {h: deepest(h, ()) for h in [h for h, _ in HANDLERS] + [THREAD]}
+    return {h: deepest(h, ()) for h in [h for h, _, _ in HANDLERS] + [THREAD]}
 
 
-def report_stack_bound(tools, image, extra=None):
+def report_stack_bound(tools, image, extra=None, prios=None):
+    """Print the static stack bounds; prios: {handler: priority}
+    (handler_priorities).  Returns (the tick interrupt with its frame, the
+    interrupts' deepest nesting at their priorities, the thread)."""
     b = stack_bound(tools, image, extra)
+    prios = prios or handler_priorities()
     print("\nInterrupt stack of the board image, static bound (every path; an exception "
           "frame is %d B):" % EXC_FRAME_BYTES)
-    for h, prio in HANDLERS:
-        print("  %-20s priority %d: %4d B  %s" % (h, prio, b[h][0], " > ".join(b[h][1])))
+    for h, _, _ in HANDLERS:
+        print("  %-20s priority %d: %4d B  %s" % (h, prios[h], b[h][0], " > ".join(b[h][1])))
     tick = b["TIM4_IRQHandler"][0] + EXC_FRAME_BYTES
-    nested = sum(b[h][0] + EXC_FRAME_BYTES for h, _ in HANDLERS)
-    print("  the control interrupt with its frame: %d B; with both CAN interrupts nested on "
-          "it (each preempts the lower priorities): %d B" % (tick, nested))
+    nested, chain = interrupt_nesting(b, prios)
+    print("  the control interrupt with its frame: %d B; the interrupts nested as their "
+          "priorities allow (each preempts only lower priorities), each with its frame: %d B "
+          "(%s)" % (tick, nested, " < ".join(chain)))
     print("  thread (%s): %d B  %s" % (THREAD, b[THREAD][0], " > ".join(b[THREAD][1])))
     return tick, nested, b[THREAD][0]
 
@@ -743,14 +805,21 @@ def main():
     ap.add_argument("--board-image", required=True)
     ap.add_argument("--check-stack", action="store_true",
                     help="only the static stack bounds of the board image; exit 1 when the "
-                         "thread's deepest path with both CAN interrupts nested on it (the "
-                         "tick is masked in a parameter save and not started at boot) does "
-                         "not fit in the stack the linker script reserves, or when the tick "
-                         "interrupt's bound with its exception frame is over its target")
+                         "thread's deepest path with the CAN interrupts nested on it as their "
+                         "priorities allow (fja_board_hw.h; the tick is masked in a parameter "
+                         "save and not started at boot) does not fit in the stack the linker "
+                         "script reserves, or when the interrupts nested as their priorities "
+                         "allow, each with its exception frame, are over the interrupt "
+                         "stack's target")
     ap.add_argument("--fit-only", action="store_true",
                     help="with --check-stack: exit 1 only when the stack does not fit; the "
-                         "tick interrupt's bound is printed against the board image's target "
-                         "but not enforced (an image with other targets: the CiA 402 image)")
+                         "interrupts' bound is printed against the board image's target but "
+                         "not enforced (an image with other targets: the CiA 402 image)")
+    ap.add_argument("--assume-priorities", metavar="HANDLER=P[,HANDLER=P]",
+                    help="with --check-stack: take these NVIC priorities instead of "
+                         "fja_board_hw.h's (e.g. CAN1_RX0_IRQHandler=0,CAN1_SCE_IRQHandler=1: "
+                         "both CAN interrupts preempting the tick, a nesting the check must "
+                         "find over its target)")
     ap.add_argument("--assume-member", metavar="MEMBER:BYTES",
                     help="with --check-stack: assume a function of a BYTES frame stored in "
                          "the function-pointer member MEMBER (a deeper path the check must "
@@ -801,16 +870,27 @@ def main():
         if a.assume_member:
             member, _, size = a.assume_member.partition(":")
             extra = (member, int(size))
+        override = {}
+        for item in (a.assume_priorities or "").split(","):
+            if item:
+                h, _, p = item.partition("=")
+                if h not in {n for n, _, _ in HANDLERS} or not p.isdigit():
+                    ap.error("--assume-priorities: HANDLER=P with HANDLER one of %s" %
+                             ", ".join(n for n, _, _ in HANDLERS))
+                override[h] = int(p)
         _, _, stack_reserved = report_memory(board_map)
-        tick, _, thread = report_stack_bound(a.tools, a.board_image, extra)
-        b = stack_bound(a.tools, a.board_image, extra)  # cached: computed once
-        can = sum(b[h][0] + EXC_FRAME_BYTES for h, _ in HANDLERS if h != "TIM4_IRQHandler")
+        prios = handler_priorities(override)
+        _, nested, thread = report_stack_bound(a.tools, a.board_image, extra, prios)
+        # the thread's deepest path is the boot's parameter load (the tick
+        # not started) or a save (the tick masked): the other interrupts on it
+        can = interrupt_nesting(stack_bound(a.tools, a.board_image, extra), prios,
+                                without=("TIM4_IRQHandler",))[0]
         fits = thread + can <= stack_reserved
         print("thread %d B + CAN interrupts nested %d B = %d B, reserved %d B: %s" % (
             thread, can, thread + can, stack_reserved, "fits" if fits else "DOES NOT FIT"))
-        print("tick interrupt %d B with its frame, target %d B: %s" % (
-            tick, TARGETS["isr_stack"], verdict(tick, TARGETS["isr_stack"])))
-        return 0 if fits and (a.fit_only or tick <= TARGETS["isr_stack"]) else 1
+        print("interrupt stack %d B, the interrupts nested with their frames, target %d B: %s" % (
+            nested, TARGETS["isr_stack"], verdict(nested, TARGETS["isr_stack"])))
+        return 0 if fits and (a.fit_only or nested <= TARGETS["isr_stack"]) else 1
     if a.check_memory:
         flash_project, ram_total, _ = report_memory(board_map)
         ok = True
@@ -823,6 +903,7 @@ def main():
         return 1 if call_graph_check(a.tools, a.board_image, board_map) else 0
     worst, cyc_max = report_ticks(a.qemu, a.tools, a.board_image, a.ticks, a.profile,
                                   a.profile_inline)
+    check_priorities(a.qemu, a.tools, a.board_image)
     flash_project, ram_total, stack_reserved = report_memory(board_map)
     bad = call_graph_check(a.tools, a.board_image, board_map)
     isr_bound, isr_nested, thread_bound = report_stack_bound(a.tools, a.board_image)
@@ -833,8 +914,8 @@ def main():
             ("RAM in total with the stack [B]", ram_total, TARGETS["ram_total"]),
             ("interrupt stack, deepest in the scenarios [B]",
              max(w["stack"] for w in worst.values()), TARGETS["isr_stack"]),
-            ("  static bound, every path [B]", isr_bound, TARGETS["isr_stack"]),
-            ("  the same, CAN interrupts nested on it", isr_nested, TARGETS["isr_stack"]),
+            ("  static bound of the tick, every path [B]", isr_bound, TARGETS["isr_stack"]),
+            ("  the interrupts nested at their priorities", isr_nested, TARGETS["isr_stack"]),
             ("thread stack, static bound [B]", thread_bound, stack_reserved)]
     for name, v, lim in rows:
         print("  %-46s %8d  (target <= %d)  %s" % (name, v, lim, verdict(v, lim)))

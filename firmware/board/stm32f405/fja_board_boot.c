@@ -81,8 +81,8 @@ void fja_board_start_tick(void)
 {
     fja_board_watchdog_start();
     fja_board_tick_timer_init(FJA_BOARD_TIM_APB1_HZ, 1000u);
-    fja_board_irq_enable(STM32_IRQ_CAN1_RX0, 0u);
-    fja_board_irq_enable(STM32_IRQ_CAN1_SCE, 1u);
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
+    fja_board_irq_enable(STM32_IRQ_CAN1_RX0, FJA_BOARD_PRIO_CAN_RX0);
+    fja_board_irq_enable(STM32_IRQ_CAN1_SCE, FJA_BOARD_PRIO_CAN_SCE);
+    fja_board_irq_enable(STM32_IRQ_TIM4, FJA_BOARD_PRIO_TICK);
     fja_board_tick_timer_start();
 }

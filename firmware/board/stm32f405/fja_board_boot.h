@@ -14,9 +14,9 @@
  *      FAULT frame when on defaults) and the parameter store attached for
  *      PARAM_SAVE;
  *   5. fja_board_start_tick: the watchdog, the 1 kHz TIM4 tick and the
- *      interrupt priorities (CAN1 RX0 0 above the error interrupt 1 above
- *      the tick 2, so frames are taken off the 3-deep FIFO even while a
- *      tick runs), the tick timer started.
+ *      interrupt priorities (CAN1 RX0, its error interrupt and the tick on
+ *      one level, none preempting another: fja_board_hw.h), the tick timer
+ *      started.
  *
  * The save window's operations (fja_board_save_ops) are the board's tick
  * mask and watchdog window around the image's own drive_off.  This file

@@ -62,6 +62,29 @@ void fja_board_usart_put(uint8_t byte);
 int fja_board_usart_get(void); /* -1 when nothing waits */
 void fja_board_usart_write(const char *s);
 
+/*
+ * Interrupt priorities (NVIC: 4 bits, 0 the highest; PRIGROUP 0 from reset,
+ * so all four bits preempt).  The CAN interrupts and the tick share one
+ * level, so none preempts another and the interrupt stack is the deepest of
+ * them alone, not their sum.  A frame that completes while a tick runs waits
+ * in bxCAN's 3-deep receive FIFO 0 until the tick returns.  The shortest
+ * frame at 1 Mbit/s takes 47 us on the bus, so a tick would have to last
+ * 141 us for a fourth frame to overrun the FIFO; the longest measured tick
+ * is about 34 us (docs/compute.md), and an overrun would be counted
+ * (rx_overruns, read as rx_dropped).  A stop taken off the FIFO goes into
+ * the urgent lane, which the next tick reads first, as it did when the
+ * receive interrupt preempted the tick.  Of interrupts pending together the
+ * lowest number goes first: CAN1 RX0 (20), SCE (22), then TIM4 (30).
+ * tools/pil/cost_report.py reads these lines for its stack bound and checks
+ * them against the NVIC of the running image.
+ */
+#define FJA_BOARD_PRIO_CAN_RX0 2u
+#define FJA_BOARD_PRIO_CAN_SCE 2u
+#define FJA_BOARD_PRIO_TICK    2u
+/** The PIL link's receive interrupt (PIL images), below the tick. */
+#define FJA_BOARD_PRIO_USART 3u
+
+/** Enable interrupt irq at priority (0 .. 15, one of the above). */
 void fja_board_irq_enable(int irq, uint8_t priority);
 void fja_board_irq_pend(int irq);
 

@@ -29,9 +29,9 @@ void fja_board_pil_boot(void)
 
 void fja_board_pil_listen(void)
 {
-    fja_board_irq_enable(STM32_IRQ_TIM4, 2u);
+    fja_board_irq_enable(STM32_IRQ_TIM4, FJA_BOARD_PRIO_TICK);
     STM32_USART1->CR1 |= STM32_USART_CR1_RXNEIE;
-    fja_board_irq_enable(STM32_IRQ_USART1, 3u);
+    fja_board_irq_enable(STM32_IRQ_USART1, FJA_BOARD_PRIO_USART);
 }
 
 void fja_board_pil_send(const uint8_t *p, size_t n)

@@ -18,7 +18,7 @@
  *  the host's frames set the pace, each pends the tick). */
 void fja_board_pil_boot(void);
 
-/** The tick interrupt (priority 2) and USART1's receive interrupt (3) on. */
+/** The tick interrupt and, below it, USART1's receive interrupt on (fja_board_hw.h). */
 void fja_board_pil_listen(void);
 
 /** Send n bytes on USART1, waiting for each. */

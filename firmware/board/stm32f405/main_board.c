@@ -10,11 +10,10 @@
  * AS5047P or BiSS-C as joint_enc.modulus says,
  * TIM1 PWM current set value, PB0 enable line, bxCAN at 1 Mbit/s, TIM2
  * microsecond clock), the board tick, the watchdog, then the 1 kHz TIM4
- * interrupt.  Interrupt priorities: CAN1 RX0 (0) above the error
- * interrupt (1) above the tick (2), so frames are taken off the 3-deep FIFO
- * even while a tick runs.  Thread mode sleeps, and runs a pending
- * PARAM_SAVE in the save window of fja_board_params_service (tick masked,
- * drive off, watchdog stretched).
+ * interrupt.  CAN1 RX0, its error interrupt and the tick share one
+ * priority, none preempting another (fja_board_hw.h).  Thread mode sleeps,
+ * and runs a pending PARAM_SAVE in the save window of
+ * fja_board_params_service (tick masked, drive off, watchdog stretched).
  */
 #include <stddef.h>
 
