@@ -5,7 +5,8 @@
     cost_report.py --qemu qemu-system-arm --tools arm-none-eabi- \
         --board-image fja_stm32f405.elf [--ticks 50] [--profile N] [--profile-inline N]
     cost_report.py ... --board-image fja_stm32f405.elf --joint biss19 \
-        [--record-tool build/host/tools/pil/fja_pil_record] [--scenarios a,b] [--biss-crc-error]
+        [--record-tool build/host/tools/pil/fja_pil_record] [--scenarios a,b] [--biss-crc-error] \
+        [--profile-inline N]
 
 Prints, each with its target beside it (docs/compute.md):
   * instructions per tick (min/mean/max) of the tick interrupt, of the
@@ -45,7 +46,9 @@ Prints, each with its target beside it (docs/compute.md):
     (fja_pil_record, written into the emulated parameter sector), the
     BiSS-C sensor's frames and the SPI modelled (board_run.py); the rows of
     both, their difference per scenario (worst tick, mean per tick) and the
-    cycle estimates with each request's time on the wire.  It fails unless
+    cycle estimates with each request's time on the wire, and with
+    --profile-inline the source functions whose instructions differ most
+    between the two.  It fails unless
     the image booted on the record, and read one frame a tick, every one
     decoded good, the last position the one sent; --biss-crc-error breaks
     the sensor's CRC from the first measured tick, which must fault it;
@@ -144,18 +147,20 @@ def inline_chains(tools, image, pcs):
     return chains
 
 
-def print_profile_inline(tools, image, traces, top):
+def inline_profile(tools, image, traces):
     """Instructions per tick by source function, through inlining: each
     address goes to the innermost source function its debug information
     names (exclusive), and counts for every function of its inline chain and
     of the chains of the calls it runs under (inclusive: a function with all
-    it inlines and calls).  traces: {scenario: [trace of each tick]}; the
-    worst tick is the one with the most instructions."""
+    it inlines and calls).  traces: {scenario: [trace of each tick]}.
+    Returns {scenario: (exclusive, inclusive)}, each a list of one
+    {function: instructions} per tick."""
     insn = board_run.instructions(tools, image)
     addrs = sorted(insn)
     next_insn = dict(zip(addrs, addrs[1:] + [addrs[-1] + 4]))
     chains = inline_chains(tools, image, {pc for trs in traces.values() for tr in trs
                                           for pc, _ in tr})
+    out = {}
     for name, trs in traces.items():
         excl, incl = [], []
         for tr in trs:
@@ -175,18 +180,57 @@ def print_profile_inline(tools, image, traces, top):
                     returns.pop()
             excl.append(ex)
             incl.append(inc)
+        out[name] = (excl, incl)
+    return out
+
+
+PROFILE_TITLES = ("exclusive (the innermost function)", "inclusive (with what it inlines and calls)")
+
+
+def _mean(per):
+    total = {}
+    for d in per:
+        for fn, n in d.items():
+            total[fn] = total.get(fn, 0) + n
+    return {fn: n / len(per) for fn, n in total.items()}
+
+
+def print_profile_inline(tools, image, traces, top):
+    """inline_profile's figures, per scenario: the top functions of its worst
+    tick (the one with the most instructions), mean over the ticks and in
+    that tick."""
+    prof = inline_profile(tools, image, traces)
+    for name, trs in traces.items():
         worst = max(range(len(trs)), key=lambda k: len(trs[k]))
         print("\n%s: instructions per tick by source function through inlining, mean over "
               "%d ticks / the worst tick (%d instructions)" % (name, len(trs), len(trs[worst])))
-        for title, per in (("exclusive (the innermost function)", excl),
-                           ("inclusive (with what it inlines and calls)", incl)):
-            total = {}
-            for d in per:
-                for fn, n in d.items():
-                    total[fn] = total.get(fn, 0) + n
+        for title, per in zip(PROFILE_TITLES, prof[name]):
+            mean = _mean(per)
             print("  %s" % title)
-            for fn in sorted(total, key=lambda f: (-per[worst].get(f, 0), -total[f]))[:top]:
-                print("    %8.1f %6d  %s" % (total[fn] / len(per), per[worst].get(fn, 0), fn))
+            for fn in sorted(mean, key=lambda f: (-per[worst].get(f, 0), -mean[f]))[:top]:
+                print("    %8.1f %6d  %s" % (mean[fn], per[worst].get(fn, 0), fn))
+
+
+def print_profile_difference(tools, image, base, other, labels, top):
+    """Per scenario, the source functions (through inlining) whose mean
+    instructions per tick differ most between two runs of the same image:
+    base and other {scenario: [trace of each tick]}, labels (base's, other's)."""
+    pa = inline_profile(tools, image, base)
+    pb = inline_profile(tools, image, other)
+    for name in base:
+        n_a = sum(len(t) for t in base[name]) / len(base[name])
+        n_b = sum(len(t) for t in other[name]) / len(other[name])
+        print("\n%s: %s less %s by source function through inlining, mean per tick "
+              "(%+.1f instructions in all)" % (name, labels[1], labels[0], n_b - n_a))
+        for title, per_a, per_b in zip(PROFILE_TITLES, pa[name], pb[name]):
+            ma, mb = _mean(per_a), _mean(per_b)
+            diff = {fn: mb.get(fn, 0.0) - ma.get(fn, 0.0) for fn in set(ma) | set(mb)}
+            print("  %s: %s / %s / difference" % (title, labels[0], labels[1]))
+            for fn in sorted(diff, key=lambda f: (-abs(diff[f]), f))[:top]:
+                if abs(diff[fn]) < 0.05:
+                    break
+                print("    %8.1f %8.1f %+8.1f  %s" % (ma.get(fn, 0.0), mb.get(fn, 0.0), diff[fn],
+                                                       fn))
 
 
 def _tick_model(tools, image):
@@ -305,12 +349,14 @@ def make_record(record_tool, bits, path):
         return f.read()
 
 
-def report_joint(qemu, tools, image, n_ticks, record_tool, scenarios, crc_error=False):
+def report_joint(qemu, tools, image, n_ticks, record_tool, scenarios, crc_error=False,
+                 profile_inline=0):
     """The board image with the 19-bit BiSS-C joint encoder beside the
     AS5047P: each on a stored parameter record of the board's defaults with
     that encoder (fja_pil_record), so the two runs differ in the joint
     encoder alone.  crc_error: the BiSS-C run only, its sensor's CRC broken
-    from the first measured tick (the image must fault)."""
+    from the first measured tick (the image must fault).  profile_inline: N,
+    also the N source functions whose instructions differ most."""
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
         rec = {b: make_record(record_tool, b, os.path.join(tmp, "rec%d.bin" % b))
@@ -348,6 +394,10 @@ def report_joint(qemu, tools, image, n_ticks, record_tool, scenarios, crc_error=
               "= %.2f %% of a 1 ms tick" % (label, cyc, cyc / CPU_HZ * 1e6, wire,
                                              cyc / CPU_HZ * 1e6 + wire,
                                              (cyc / CPU_HZ * 1e6 + wire) / 10.0))
+    if profile_inline:
+        print_profile_difference(tools, image, {n: a[n]["trace"] for n in scenarios},
+                                 {n: b[n]["trace"] for n in scenarios}, ("AS5047P", "BiSS-C"),
+                                 profile_inline)
 
 
 def parse_map(path):
@@ -801,7 +851,9 @@ def main():
                     help="also print, per scenario, the N source functions that take the most "
                          "instructions in its worst tick, through inlining (addr2line -i): "
                          "exclusive (the innermost function of each address) and inclusive "
-                         "(with what each inlines and calls), mean per tick and worst tick")
+                         "(with what each inlines and calls), mean per tick and worst tick; "
+                         "with --joint biss19 the N whose mean differs most between the two "
+                         "encoders")
     ap.add_argument("--board-image", required=True)
     ap.add_argument("--check-stack", action="store_true",
                     help="only the static stack bounds of the board image; exit 1 when the "
@@ -863,7 +915,7 @@ def main():
         if not scen or any(n not in board_run.SCENARIOS for n in scen):
             ap.error("--scenarios: a comma-separated choice of %s" % ", ".join(board_run.SCENARIOS))
         report_joint(a.qemu, a.tools, a.board_image, a.ticks, a.record_tool, scen,
-                     a.biss_crc_error)
+                     a.biss_crc_error, a.profile_inline)
         return 0
     if a.check_stack:
         extra = None
