@@ -7,29 +7,33 @@
 
 #include <stddef.h>
 
-uint8_t fja_biss_crc6(uint64_t data, uint32_t n_bits)
+/* The division by x^6 + x + 1 four bits a step, from the top: the four
+ * bits leaving the register, XORed with the data's, each add x + 1 where
+ * they leave, f (x + 1) in all, and what that adds does not reach the top
+ * within the four steps.  Zeros above the data leave the register at 0, so
+ * the data may start on a whole nibble: data has no bit set above n_bits. */
+static uint8_t crc6(uint64_t data, uint32_t n_bits)
 {
-    /* Shift register of the division by x^6 + x + 1: the bit leaving at the
-     * top, XORed with the data bit entering, feeds back into x^1 and x^0. */
     uint32_t r = 0u;
-    for (uint32_t i = n_bits; i-- > 0u;) {
-        const uint32_t fb = ((r >> 5) ^ (uint32_t)(data >> i)) & 1u;
-        r = (r << 1) & 0x3Fu;
-        if (fb != 0u) {
-            r ^= FJA_BISS_CRC_POLY & 0x3Fu;
-        }
+    for (uint32_t i = (n_bits + 3u) & ~3u; i > 0u;) {
+        i -= 4u;
+        const uint32_t f = ((r >> 2) ^ (uint32_t)(data >> i)) & 0xFu;
+        r = ((r << 4) & 0x3Fu) ^ f ^ (f << 1);
     }
     return (uint8_t)(~r & 0x3Fu);
+}
+
+uint8_t fja_biss_crc6(uint64_t data, uint32_t n_bits)
+{
+    if (n_bits < 64u) {
+        data &= ((uint64_t)1u << n_bits) - 1u;
+    }
+    return crc6(data, n_bits);
 }
 
 uint32_t fja_biss_words(uint32_t pos_bits)
 {
     return (pos_bits + FJA_BISS_FRAME_BITS + FJA_BISS_LEAD_BITS_MAX + 15u) / 16u;
-}
-
-static uint32_t bit_at(const uint16_t *w, uint32_t k)
-{
-    return ((uint32_t)w[k / 16u] >> (15u - k % 16u)) & 1u;
 }
 
 /* Not inlined: the control interrupt's stack bound (docs/compute.md) is
@@ -43,38 +47,43 @@ __attribute__((noinline)) fja_biss_status_t fja_biss_decode(const uint16_t *word
         n_words > FJA_BISS_WORDS_MAX) {
         return FJA_BISS_NO_START;
     }
+    /* The request's bits in one word, the first sampled at the top
+     * (FJA_BISS_WORDS_MAX words of 16 bits are 64; fja_biss_words is 3 at
+     * least). */
+    const uint32_t hi = ((uint32_t)words[0] << 16) | words[1];
+    const uint32_t lo = ((uint32_t)words[2] << 16) | (n_words > 3u ? words[3] : 0u);
+    const uint64_t bits = ((uint64_t)hi << 32) | lo;
     /* The first sample is taken before the sensor can answer: low there
      * means it is still in the timeout of an earlier frame. */
-    if (bit_at(words, 0u) == 0u) {
+    if ((bits >> 63) == 0u) {
         return FJA_BISS_STALE;
     }
-    uint32_t k = 1u;
-    while (k < FJA_BISS_LEAD_BITS_MAX && bit_at(words, k) != 0u) {
-        k++;
-    }
-    if (k == FJA_BISS_LEAD_BITS_MAX) {
+    /* Ack: the first low bit after it; Start: the first high bit after
+     * that; each before FJA_BISS_LEAD_BITS_MAX. */
+    const uint64_t low = ~bits << 1; /* bit 1 on at the top */
+    if (low == 0u) {
         return FJA_BISS_NO_ACK;
     }
-    while (k < FJA_BISS_LEAD_BITS_MAX && bit_at(words, k) == 0u) {
-        k++;
+    uint32_t k = 1u + (uint32_t)__builtin_clzll(low);
+    if (k >= FJA_BISS_LEAD_BITS_MAX) {
+        return FJA_BISS_NO_ACK;
     }
-    if (k == FJA_BISS_LEAD_BITS_MAX) {
+    const uint64_t high = bits << k;
+    if (high == 0u) {
+        return FJA_BISS_NO_START;
+    }
+    k += (uint32_t)__builtin_clzll(high);
+    if (k >= FJA_BISS_LEAD_BITS_MAX) {
         return FJA_BISS_NO_START;
     }
     /* k: Start.  fja_biss_words leaves room for the rest after any Start
-     * before FJA_BISS_LEAD_BITS_MAX. */
+     * before FJA_BISS_LEAD_BITS_MAX: Start, CDS, the position, nE, nW and
+     * the CRC, at most 2 + 34 + 6 bits from k <= 15. */
     k += 2u; /* Start, CDS */
     const uint32_t n_data = pos_bits + 2u;
-    uint64_t data = 0u;
-    for (uint32_t i = 0u; i < n_data; i++) {
-        data = (data << 1) | bit_at(words, k + i);
-    }
-    k += n_data;
-    uint32_t crc = 0u;
-    for (uint32_t i = 0u; i < 6u; i++) {
-        crc = (crc << 1) | bit_at(words, k + i);
-    }
-    if (crc != fja_biss_crc6(data, n_data)) {
+    const uint64_t field = (bits << k) >> (64u - (n_data + 6u));
+    const uint64_t data = field >> 6;
+    if ((uint32_t)(field & 0x3Fu) != crc6(data, n_data)) {
         return FJA_BISS_CRC;
     }
     const bool error = (data & 2u) == 0u;   /* nE */

@@ -465,6 +465,32 @@ static void test_biss_no_ack_and_no_start_are_invalid(void **state)
     assert_int_equal(s.biss_counts[FJA_BISS_NO_START], 1u);
 }
 
+/* Ack and Start each within the first FJA_BISS_LEAD_BITS_MAX samples, and
+ * not one later: the edges of the lead room. */
+static void test_biss_ack_and_start_at_the_lead_rooms_edges(void **state)
+{
+    (void)state;
+    const unsigned last = FJA_BISS_LEAD_BITS_MAX - 1u; /* the last sample they may take */
+    const struct {
+        unsigned lead, ack;
+        fja_biss_status_t want;
+    } cases[] = {
+        {1u, last - 1u, FJA_BISS_OK},     /* Start on the last sample */
+        {last - 1u, 1u, FJA_BISS_OK},     /* the same after a long lead */
+        {1u, last, FJA_BISS_NO_START},    /* Start one sample late */
+        {last, 1u, FJA_BISS_NO_START},    /* Ack on the last sample, Start late */
+        {last + 1u, 1u, FJA_BISS_NO_ACK}, /* Ack one sample late */
+    };
+    for (size_t i = 0u; i < sizeof cases / sizeof cases[0]; i++) {
+        frame_t f = frame(0x5A5A5u);
+        f.lead = cases[i].lead;
+        f.ack = cases[i].ack;
+        uint32_t p = 7u;
+        assert_int_equal(decode(&f, &p), cases[i].want);
+        assert_int_equal(p, cases[i].want == FJA_BISS_OK ? 0x5A5A5u : 7u);
+    }
+}
+
 static void test_biss_timeout_marks_the_reading_invalid(void **state)
 {
     (void)state;
@@ -548,6 +574,7 @@ int main(void)
         cmocka_unit_test_setup(test_biss_warning_bit_is_invalid_unless_accepted, setup),
         cmocka_unit_test_setup(test_biss_stale_reading_is_invalid_and_no_new_sample, setup),
         cmocka_unit_test_setup(test_biss_no_ack_and_no_start_are_invalid, setup),
+        cmocka_unit_test_setup(test_biss_ack_and_start_at_the_lead_rooms_edges, setup),
         cmocka_unit_test_setup(test_biss_timeout_marks_the_reading_invalid, setup),
         cmocka_unit_test_setup(test_biss_overrun_is_an_error_and_the_next_request_recovers, setup),
         cmocka_unit_test_setup(test_no_joint_encoder_gives_invalid_readings, setup),

@@ -69,8 +69,8 @@ void fja_board_usart_write(const char *s);
  * them alone, not their sum.  A frame that completes while a tick runs waits
  * in bxCAN's 3-deep receive FIFO 0 until the tick returns.  The shortest
  * frame at 1 Mbit/s takes 47 us on the bus, so a tick would have to last
- * 141 us for a fourth frame to overrun the FIFO; the longest measured tick
- * is about 34 us (docs/compute.md), and an overrun would be counted
+ * 141 us for a fourth frame to overrun the FIFO; the longest tick is at
+ * most 48 us (docs/compute.md), and an overrun would be counted
  * (rx_overruns, read as rx_dropped).  A stop taken off the FIFO goes into
  * the urgent lane, which the next tick reads first, as it did when the
  * receive interrupt preempted the tick.  Of interrupts pending together the
