@@ -27,6 +27,13 @@
 #   build.arm_stack_catches_deeper  the same check with a deeper function
 #                    assumed stored in the CAN part's send member: must find
 #                    the tick over its target
+#   pil.stop_in_tick  tools/pil/stop_in_tick.py: the board image on QEMU, a
+#                    stop for the node received while a tick runs: the
+#                    receive interrupt must run after the tick returns (on
+#                    its stack frame, the tick counted) and the stop act on
+#                    the next tick; about 20 s
+#   pil.stop_in_tick_catches_nesting  the same with the CAN interrupts set
+#                    above the tick first: must find the tick preempted
 #   build.arm_stack_catches_nesting  the same check with the CAN interrupts
 #                    assumed above the tick (priorities 0 and 1): must find
 #                    the nesting over its target
@@ -94,6 +101,22 @@ add_test(NAME pil.cost_report_biss19
 # runs twice (AS5047P, BiSS-C), every tick single-stepped; docs/compute.md's
 # figures are the 30-tick run.
 set_tests_properties(pil.cost_report_biss19 PROPERTIES LABELS pil TIMEOUT 1800
+                     FIXTURES_REQUIRED fja_arm_images)
+# A stop received during a tick: taken after the tick, acted on in the next.
+add_test(NAME pil.stop_in_tick
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/stop_in_tick.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --board-image ${_img}/fja_stm32f405.elf)
+set_tests_properties(pil.stop_in_tick PROPERTIES LABELS pil TIMEOUT 300
+                     FIXTURES_REQUIRED fja_arm_images)
+# With the CAN interrupts above the tick the receive interrupt preempts it:
+# the check must see that.
+add_test(NAME pil.stop_in_tick_catches_nesting
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/stop_in_tick.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --board-image ${_img}/fja_stm32f405.elf --can-above-tick)
+set_tests_properties(pil.stop_in_tick_catches_nesting PROPERTIES LABELS pil TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "nested: the receive interrupt preempted the tick"
                      FIXTURES_REQUIRED fja_arm_images)
 # Its frames are checked by the image: a broken CRC on every frame from the
 # first measured tick (10 ticks) is counted as CRC each time and faults it.

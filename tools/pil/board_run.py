@@ -34,7 +34,10 @@ Modelled registers:
                     written into the emulated flash before the core starts
 QEMU's gdbstub writes RAM but not device registers, so received frames go
 into the CAN part's receive ring in RAM (what its interrupt would push), and
-the ticks come from the image's own TIM4 at 1 kHz of emulated time.
+the ticks come from the image's own TIM4 at 1 kHz of emulated time.  Where
+the receive interrupt itself is under test (stop_during_tick), the frame
+goes into the modelled FIFO and the core is made to pend CAN1_RX0 by one
+of the image's own store instructions (Board.core_store).
 """
 import functools
 import math
@@ -49,6 +52,8 @@ RCC_CR, RCC_CFGR = 0x40023800, 0x40023808
 FLASH_ACR = 0x40023C00
 CAN = 0x40006400
 NVIC_IPR = 0xE000E400  # interrupt priority registers, a byte per interrupt
+NVIC_ISPR0 = 0xE000E200  # set-pending, interrupts 0..31
+IRQ_CAN1_RX0, IRQ_CAN1_SCE = 20, 22
 CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R = CAN, CAN + 4, CAN + 8, CAN + 0xC
 CAN_TI0R, CAN_TDT0R, CAN_TDL0R = CAN + 0x180, CAN + 0x184, CAN + 0x188
 CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R = CAN + 0x1B0, CAN + 0x1B4, CAN + 0x1B8, CAN + 0x1BC
@@ -214,7 +219,9 @@ class Peripherals:
                 return 0
             fid, dlc, data = self.rx[0]
             d = bytes(data) + bytes(8 - len(data))
-            return {CAN_RI0R: fid << 21, CAN_RDT0R: dlc,
+            # RIR: a 29-bit identifier in bits 31..3 with IDE (bit 2), else 11 bits in 31..21
+            rir = (fid << 3) | 4 if fid > 0x7FF else fid << 21
+            return {CAN_RI0R: rir, CAN_RDT0R: dlc,
                     CAN_RDL0R: struct.unpack("<I", d[:4])[0],
                     CAN_RDH0R: struct.unpack("<I", d[4:])[0]}[addr]
         if addr == TIM2_CNT:
@@ -545,6 +552,32 @@ class Board:
                                  "code %d)" % (self.r.reg(0), self.r.reg(1)))
             raise SystemExit("board_run: unexpected stop %r at 0x%x" % (stop, pc))
 
+    def core_store(self, addr, value, byte=False):
+        """Have the core store value at addr (a word, or with byte its low
+        byte) by one of the image's own store instructions: QEMU's gdbstub
+        writes RAM but not device registers (the NVIC among them), the core
+        does.  The instruction's two registers and the pc are set, the one
+        instruction stepped, and the three put back."""
+        op = "strb" if byte else "str"
+        for site in sorted(self.insn):
+            m = re.match(r"(r[0-7]), \[(r[0-7])(?:, #0)?\]$", self.insn[site][1])
+            if self.insn[site][0] == op and m and m.group(1) != m.group(2):
+                break
+        else:
+            raise SystemExit("board_run: no `%s rA, [rB]` in the image" % op)
+        ra, rb = _REG[m.group(1)], _REG[m.group(2)]
+        saved = {n: self.r.reg(n) for n in (ra, rb, 15)}
+        self.r.set_reg(ra, value)
+        self.r.set_reg(rb, addr)
+        self.r.set_reg(15, site)
+        self.r.step()
+        after = self.r.pc()
+        for n, v in saved.items():
+            self.r.set_reg(n, v)
+        if after != self.next_insn[site]:
+            raise SystemExit("board_run: the store at 0x%x went on to 0x%x, not the next "
+                             "instruction" % (site, after))
+
     def own_count(self):
         """(board.ticks, board.last_cycles): the image's own tick counter and its
         count of the last tick (TIM5 read at the handler's entry to the end of
@@ -731,6 +764,92 @@ def nvic_priorities(qemu, tools, image, irqs):
     b = Board(qemu, tools, image)
     try:
         return {irq: b.r.read(NVIC_IPR + irq, 1)[0] >> 4 for irq in irqs}
+    finally:
+        b.close()
+
+
+def stop_during_tick(qemu, tools, image, can_above_tick=False, at_tick=12):
+    """A stop for the node that arrives while a tick runs, on the image.
+    Boots it and runs the zero_torque scenario's set-up and ticks up to
+    at_tick, every tick single-stepped (as the cost report runs them, so
+    that the image's own deadline sees each tick's instructions only); at
+    the entry of tick at_tick puts SET_MODE DISABLED for node 1 into the
+    modelled receive FIFO and pends CAN1_RX0, as bxCAN does when a frame
+    arrives, and runs on (at full speed: QEMU takes no interrupt while it
+    single-steps) to the receive interrupt's entry: its stack pointer there
+    against the tick's at its entry, and the image's own tick count
+    (board.ticks).  The next tick gets no frame.  The controller's
+    mode (app.ctrl.mode) is read at the entry of ticks at_tick, at_tick + 1
+    and at_tick + 2.  can_above_tick: CAN1_RX0 and CAN1_SCE set above the
+    tick first (priorities 0 and 1, as the board once had them).  Returns
+    {"nested": the receive interrupt preempted the tick, "sp_tick",
+    "sp_rx", "ticks_at_entry", "ticks_at_rx", "modes", "fifo": frames the
+    FIFO still held at the next tick's entry}."""
+    b = Board(qemu, tools, image)
+    try:
+        app_off, _ = member_offsets(tools, image, "fja_app_t")
+        ctrl_off, _ = member_offsets(tools, image, "fja_ctrl_t")
+        mode_at = symbol(tools, image, "app") + app_off["ctrl"] + ctrl_off["mode"]
+        rx_entry = function_range(tools, image, "CAN1_RX0_IRQHandler")[0]
+
+        def mode():
+            return struct.unpack("<i", b.r.read(mode_at, 4))[0]
+
+        t = [0]
+
+        def on_tick(frames=True):
+            motor, angle, fr = scenario_inputs("zero_torque", t[0])
+            b.dev.motor_cnt, b.dev.joint_angle = motor, angle
+            b.dev.now_us = 1000 * (t[0] + 1)
+            if frames:
+                b.receive(fr)
+            t[0] += 1
+
+        if can_above_tick:
+            b.core_store(NVIC_IPR + IRQ_CAN1_RX0, 0 << 4, byte=True)
+            b.core_store(NVIC_IPR + IRQ_CAN1_SCE, 1 << 4, byte=True)
+        while t[0] < at_tick:
+            b.step_interrupt(on_tick, {})
+            b.run_to_tick()
+        if t[0] != at_tick:
+            raise SystemExit("board_run: tick %d followed the one before it at once; "
+                             "run again" % at_tick)
+        out = {"modes": [mode()]}
+        on_tick()
+        out["sp_tick"] = b.r.regs()[13]
+        out["ticks_at_entry"] = b.own_count()[0]
+        b.dev.rx.append(frame("SET_MODE", bytes([0])))
+        b.core_store(NVIC_ISPR0, 1 << IRQ_CAN1_RX0)
+        # on from the tick's entry to the receive interrupt's, at full speed:
+        # QEMU takes no interrupt while it single-steps
+        b.r.remove(0, b.entry)
+        b.r.insert(0, rx_entry)
+        while True:
+            stop = b.r.cont()
+            if "watch" in stop:
+                b._access(stop)
+                continue
+            pc = b.r.pc()
+            if pc == rx_entry:
+                break
+            raise SystemExit("board_run: unexpected stop %r at 0x%x before the receive "
+                             "interrupt" % (stop, pc))
+        out["sp_rx"] = b.r.regs()[13]
+        out["ticks_at_rx"] = b.own_count()[0]
+        out["nested"] = out["ticks_at_rx"] == out["ticks_at_entry"] or \
+            out["sp_rx"] != out["sp_tick"]
+        if out["nested"]:
+            return out  # the rest would run on the preempted tick's frame
+        b.r.remove(0, rx_entry)
+        b.r.insert(0, b.entry)
+        b.started = False
+        b.run_to_tick()  # the receive interrupt, on to the next tick's entry
+        out["fifo"] = len(b.dev.rx)
+        out["modes"].append(mode())
+        b.step_interrupt(lambda: on_tick(frames=False), {})
+        b.run_to_tick()
+        out["modes"].append(mode())
+        return out
     finally:
         b.close()
 
