@@ -7,3 +7,12 @@ fja_warnings(bench_sim)
 add_executable(bench_node bench_node.c)
 target_link_libraries(bench_node PRIVATE fja_node_joint fja_sim_core m)
 fja_warnings(bench_node)
+
+# The figures of docs/safety.md's frozen-joint argument and its reading
+# noise (not a test: prints figures; the entry fails only when the probe
+# cannot produce them).  About a minute: label tools, outside the quick loop.
+add_executable(fja_frozen_probe frozen_probe.c)
+target_link_libraries(fja_frozen_probe PRIVATE fja_sim_core m)
+fja_warnings(fja_frozen_probe)
+add_test(NAME tools.frozen_probe COMMAND fja_frozen_probe)
+set_tests_properties(tools.frozen_probe PROPERTIES LABELS tools TIMEOUT 900)
