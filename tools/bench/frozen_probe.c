@@ -50,7 +50,8 @@
  *    over the run's loops).  "Stable" is P5's verdict; the summary lines
  *    take P5's stable runs, and every run above but P5's unstable ones.
  *    The probe checks that its P5 runs give sim_p5_run's verdicts and
- *    figures bit for bit.
+ *    figures bit for bit, and the observed P2 and P6 the unobserved
+ *    runs' figures.
  * 3. Held still ("FIG held ..."): a check that would judge a standing
  *    joint count with no window: on every tick where the monitor is armed
  *    past its first tick, dr as above (the change of r_fast since the joint
@@ -931,6 +932,16 @@ static void protocol_section(void)
     }
     hook_into(NULL);
     acc_print("P2", "-", p2.health.fault, &a2);
+    {
+        /* P2 and P6 unobserved: the observed runs must give the same figures */
+        sim_params_t plain = prm;
+        plain.remote = NULL;
+        static sim_p2_result_t q2;
+        if (sim_p2_run(&plain, &q2) != FJA_OK || q2.slope != p2.slope || q2.offset != p2.offset ||
+            q2.max_dev != p2.max_dev) {
+            fail("P2: the observed run differs from the simulator's");
+        }
+    }
     best_fold(&g_must_not_trip, &a2, "P2");
     hook_into(&a3);
     if (sim_p3_run(&prm, &p3) != FJA_OK || p3.n_cases != SIM_P3_CASES) {
@@ -967,6 +978,23 @@ static void protocol_section(void)
         }
     }
     acc_print("P6", "-", fault, &a6);
+    {
+        sim_params_t plain = prm;
+        plain.remote = NULL;
+        static sim_p6_result_t q6;
+        if (sim_p6_run(&plain, &q6) != FJA_OK || q6.n_runs != p6.n_runs) {
+            fail("P6: the unobserved run did not run");
+        }
+        for (size_t i = 0; i < q6.n_runs && i < p6.n_runs; ++i) {
+            if (q6.runs[i].stable != p6.runs[i].stable ||
+                !same_d(q6.runs[i].p4_ratio, p6.runs[i].p4_ratio) ||
+                !same_d(q6.runs[i].stab.hold_ac_rms_nm, p6.runs[i].stab.hold_ac_rms_nm) ||
+                !same_d(q6.runs[i].cases[1].bw_3db_hz, p6.runs[i].cases[1].bw_3db_hz)) {
+                fail("P6 d = %u: the observed run differs from the simulator's",
+                     (unsigned)p6.runs[i].delay_ticks);
+            }
+        }
+    }
     best_fold(&g_must_not_trip, &a6, "P6");
     stand_print("P2", &a2);
     stand_print("P3 grounded", &a3);
