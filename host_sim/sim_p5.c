@@ -15,19 +15,10 @@
 #include "sim_proto_util.h"
 #include "sim_protocols.h"
 
-typedef struct {
-    char name[32];
-    double d_inertia, d_damping, d_coulomb, d_stiffness;
-    uint32_t d_delay;
-    double current_tau_s; /**< > 0: replaces the plant's current-loop time constant */
-    bool declared;        /**< current_tau_s is declared in the configuration as well */
-    bool noise;           /**< the noise run over the seeds */
-} perturbation_t;
-
-static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SIM_P5_MAX_RUNS])
+size_t sim_p5_perturbations(const sim_params_t *prm, sim_p5_perturbation_t out[SIM_P5_MAX_RUNS])
 {
     size_t n = 0u;
-    out[n++] = (perturbation_t){.name = "nominal"};
+    out[n++] = (sim_p5_perturbation_t){.name = "nominal"};
     const struct {
         const char *sym;
         double frac;
@@ -38,8 +29,8 @@ static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SI
                  {"k", prm->p5_stiffness_frac, 3}};
     for (size_t a = 0; a < 4u; ++a) {
         for (int sign = 1; sign >= -1; sign -= 2) {
-            perturbation_t *p = &out[n++];
-            *p = (perturbation_t){.d_delay = 0u};
+            sim_p5_perturbation_t *p = &out[n++];
+            *p = (sim_p5_perturbation_t){.d_delay = 0u};
             const double d = (double)sign * axes[a].frac;
             (void)snprintf(p->name, sizeof p->name, "%s%+.0f%%", axes[a].sym, 100.0 * d);
             p->d_inertia = axes[a].which == 0 ? d : 0.0;
@@ -50,28 +41,29 @@ static size_t build_perturbations(const sim_params_t *prm, perturbation_t out[SI
     }
     /* 9 runs so far; at most 8 delays, 3 lags and the noise run follow */
     for (uint32_t d = 1u; d <= prm->p5_delay_ticks; ++d) {
-        perturbation_t *p = &out[n++];
-        *p = (perturbation_t){.d_delay = d};
+        sim_p5_perturbation_t *p = &out[n++];
+        *p = (sim_p5_perturbation_t){.d_delay = d};
         (void)snprintf(p->name, sizeof p->name, "delay+%u", (unsigned)d);
     }
     const double lags[2] = {prm->p5_current_tau_1_s, prm->p5_current_tau_2_s};
     for (size_t i = 0; i < 2u; ++i) {
         if (lags[i] > 0.0) {
-            perturbation_t *p = &out[n++];
-            *p = (perturbation_t){.current_tau_s = lags[i]};
+            sim_p5_perturbation_t *p = &out[n++];
+            *p = (sim_p5_perturbation_t){.current_tau_s = lags[i]};
             (void)snprintf(p->name, sizeof p->name, "i_lag %gms", 1e3 * lags[i]);
         }
     }
     /* the slow loop that identification found: declared, the design knows it */
     if (prm->p5_current_tau_declared_s > 0.0) {
-        perturbation_t *p = &out[n++];
-        *p = (perturbation_t){.current_tau_s = prm->p5_current_tau_declared_s, .declared = true};
+        sim_p5_perturbation_t *p = &out[n++];
+        *p = (sim_p5_perturbation_t){.current_tau_s = prm->p5_current_tau_declared_s,
+                                     .declared = true};
         (void)snprintf(p->name, sizeof p->name, "i_lag %gms declared",
                        1e3 * prm->p5_current_tau_declared_s);
     }
     if (prm->p5_noise_seeds > 0u) {
-        perturbation_t *p = &out[n++];
-        *p = (perturbation_t){.noise = true};
+        sim_p5_perturbation_t *p = &out[n++];
+        *p = (sim_p5_perturbation_t){.noise = true};
         (void)snprintf(p->name, sizeof p->name, "noise x%u", (unsigned)prm->p5_noise_seeds);
     }
     return n;
@@ -215,8 +207,11 @@ static int run_noise(const sim_params_t *base, sim_p5_run_t *run)
     return FJA_OK;
 }
 
-static int run_one(const sim_params_t *base, const perturbation_t *pert, sim_p5_run_t *run)
+int sim_p5_run_one(const sim_params_t *base, const sim_p5_perturbation_t *pert, sim_p5_run_t *run)
 {
+    if (base == NULL || pert == NULL || run == NULL) {
+        return FJA_ERR_NULL;
+    }
     sim_params_t prm = *base;
     prm.perturb_inertia += pert->d_inertia;
     prm.perturb_damping += pert->d_damping;
@@ -346,10 +341,10 @@ int sim_p5_run(const sim_params_t *base, sim_p5_result_t *res)
     sim_params_t knee; /* P1, the hold, P4, the ring-down: the knee's design */
     sim_params_for_class(base, SIM_CLASS_KNEE, &knee);
     const sim_params_t *prm = &knee;
-    perturbation_t perts[SIM_P5_MAX_RUNS];
-    res->n_runs = build_perturbations(prm, perts);
+    sim_p5_perturbation_t perts[SIM_P5_MAX_RUNS];
+    res->n_runs = sim_p5_perturbations(prm, perts);
     for (size_t i = 0; i < res->n_runs; ++i) {
-        const int rc = run_one(prm, &perts[i], &res->runs[i]);
+        const int rc = sim_p5_run_one(prm, &perts[i], &res->runs[i]);
         if (rc != FJA_OK) {
             return rc;
         }

@@ -469,6 +469,34 @@ typedef struct {
     sim_sup_result_t supervision[SIM_SUP_CASES];
 } sim_p5_result_t;
 
+/** One run of P5's list: how its plant and configuration differ from the nominal ones. */
+typedef struct {
+    char name[32];                                       /**< as sim_p5_run_t.perturbation */
+    double d_inertia, d_damping, d_coulomb, d_stiffness; /**< added to perturb_* (fractions) */
+    uint32_t d_delay;     /**< ticks added to the plant's undeclared delay */
+    double current_tau_s; /**< > 0: replaces the plant's current-loop time constant */
+    bool declared;        /**< current_tau_s is declared in the configuration as well */
+    bool noise;           /**< the noise run over p5_noise_seeds seeds */
+} sim_p5_perturbation_t;
+
+/** P5's list for prm (sim_p5_run gives it the knee class's parameters), in
+ * its order, the nominal plant first; returns the count, at most
+ * SIM_P5_MAX_RUNS. */
+size_t sim_p5_perturbations(const sim_params_t *prm, sim_p5_perturbation_t out[SIM_P5_MAX_RUNS]);
+
+/**
+ * One run of P5's list on prm: P1 full, P3 (every case, or the grounded
+ * one, p5_all_cases) and the stability verdict; for the noise run each
+ * seed, the figures as sim_p5_run_t says.  sim_p5_run runs each of the
+ * list's with the knee class's parameters.
+ * @retval FJA_OK run
+ * @retval FJA_ERR_NULL an argument is NULL
+ * @retval FJA_ERR_RANGE a parameter of the run out of range
+ * @retval FJA_ERR_SIM_FIRMWARE the firmware refused its configuration or a command
+ * @retval FJA_ERR_SIM_IO out of memory for a run
+ */
+int sim_p5_run_one(const sim_params_t *prm, const sim_p5_perturbation_t *p, sim_p5_run_t *run);
+
 /**
  * P5: P1, P3 and the stability verdict on the nominal and each perturbed
  * plant, then each supervision case.

@@ -36,11 +36,11 @@
  *    the 20th tick from the freeze, and over the judged ticks among those
  *    20 the largest dr, the largest dr - 1.5 act_ref and the bound.
  * 2. The runs' judged windows ("FIG p5 ...", "FIG P1" .. "FIG P6", "FIG
- *    drive ..."): P5's list (as sim_p5_run builds it: nominal, I_M, C_M,
+ *    drive ..."): P5's list (sim_p5_perturbations: nominal, I_M, C_M,
  *    F_c +-30 %, k +-10 %, one undeclared tick, the 1 and 1.5 ms
  *    undeclared current lags, the declared 2 ms lag, the noise run over 8
- *    seeds), each run as P5 runs it (P1's full row, P3's five cases, the
- *    hold, P4 and the ring-down); P1, P2, P3, P4 and P6 as fja_sim runs
+ *    seeds), each run by sim_p5_run_one (P1's full row, P3's five cases,
+ *    the hold, P4 and the ring-down); P1, P2, P3, P4 and P6 as fja_sim runs
  *    them; each P3 case driven as P3 drives it at its hardest (10 N m at
  *    8 Hz, 3 s, its class's design) and the joint moved at 4 rad/s (zero
  *    torque, the knee's design), as test_supervision_margins drives them.
@@ -633,112 +633,6 @@ static best_t g_must_not_trip; /* every run but P5's unstable ones */
 
 /* ---- 2, 3 and 4: P5 as sim_p5_run runs it, observed ---- */
 
-typedef struct {
-    char name[32];
-    double d_inertia, d_damping, d_coulomb, d_stiffness;
-    uint32_t d_delay;
-    double lag_s;
-    bool declared, noise;
-} pert_t;
-
-/* sim_p5.c's list, in its order. */
-static size_t p5_list(const sim_params_t *prm, pert_t out[SIM_P5_MAX_RUNS])
-{
-    size_t n = 0u;
-    out[n++] = (pert_t){.name = "nominal"};
-    const char *const sym[4] = {"I_M", "C_M", "F_c", "k"};
-    const double frac[4] = {prm->p5_inertia_frac, prm->p5_damping_frac, prm->p5_coulomb_frac,
-                            prm->p5_stiffness_frac};
-    for (int a = 0; a < 4; ++a) {
-        for (int sign = 1; sign >= -1; sign -= 2) {
-            pert_t *p = &out[n++];
-            *p = (pert_t){.d_delay = 0u};
-            const double d = (double)sign * frac[a];
-            (void)snprintf(p->name, sizeof p->name, "%s%+.0f%%", sym[a], 100.0 * d);
-            p->d_inertia = a == 0 ? d : 0.0;
-            p->d_damping = a == 1 ? d : 0.0;
-            p->d_coulomb = a == 2 ? d : 0.0;
-            p->d_stiffness = a == 3 ? d : 0.0;
-        }
-    }
-    for (uint32_t d = 1u; d <= prm->p5_delay_ticks; ++d) {
-        pert_t *p = &out[n++];
-        *p = (pert_t){.d_delay = d};
-        (void)snprintf(p->name, sizeof p->name, "delay+%u", (unsigned)d);
-    }
-    const double lags[2] = {prm->p5_current_tau_1_s, prm->p5_current_tau_2_s};
-    for (size_t i = 0; i < 2u; ++i) {
-        if (lags[i] > 0.0) {
-            pert_t *p = &out[n++];
-            *p = (pert_t){.lag_s = lags[i]};
-            (void)snprintf(p->name, sizeof p->name, "i_lag %gms", 1e3 * lags[i]);
-        }
-    }
-    if (prm->p5_current_tau_declared_s > 0.0) {
-        pert_t *p = &out[n++];
-        *p = (pert_t){.lag_s = prm->p5_current_tau_declared_s, .declared = true};
-        (void)snprintf(p->name, sizeof p->name, "i_lag %gms declared",
-                       1e3 * prm->p5_current_tau_declared_s);
-    }
-    if (prm->p5_noise_seeds > 0u) {
-        pert_t *p = &out[n++];
-        *p = (pert_t){.noise = true};
-        (void)snprintf(p->name, sizeof p->name, "noise x%u", (unsigned)prm->p5_noise_seeds);
-    }
-    return n;
-}
-
-typedef struct {
-    bool stable;
-    uint32_t fault;
-    double a2, a3, cmd_rms, hold_rms, p4_ratio, tail;
-    double bw[SIM_P3_CASES];
-} plant_fig_t;
-
-/* sim_p5.c's run_plant: P1 full, P3's cases, the stability verdict. */
-static int p5_plant(const sim_params_t *prm, plant_fig_t *f)
-{
-    static sim_p1_row_t row;
-    int rc = sim_p1_run_row(prm, SIM_CONTROL_FULL, &row);
-    if (rc != FJA_OK) {
-        return rc;
-    }
-    sim_health_t health;
-    sim_health_start(&health);
-    sim_health_merge(&health, &row.health);
-    f->a2 = row.a2;
-    f->a3 = row.a3;
-    f->cmd_rms = row.effort.cmd_rms_nm;
-    sim_case_t cases[SIM_P3_CASES];
-    const size_t n_all = sim_p3_cases(prm, cases);
-    const size_t n_cases = prm->p5_all_cases != 0u ? n_all : 1u;
-    for (size_t i = 0; i < SIM_P3_CASES; ++i) {
-        f->bw[i] = NAN;
-    }
-    for (size_t i = 0; i < n_cases; ++i) {
-        static sim_p3_case_t pc;
-        rc = sim_p3_run_case(prm, &cases[i], &pc);
-        if (rc != FJA_OK) {
-            return rc;
-        }
-        f->bw[i] = pc.bw_3db_hz;
-        sim_health_merge(&health, &pc.health);
-    }
-    sim_stability_t stab;
-    rc = sim_stability_run(prm, &stab);
-    if (rc != FJA_OK) {
-        return rc;
-    }
-    sim_health_merge(&stab.health, &health);
-    sim_stability_judge(prm, &stab);
-    f->stable = stab.stable;
-    f->fault = stab.health.fault;
-    f->hold_rms = stab.hold_ac_rms_nm;
-    f->p4_ratio = stab.p4_ratio;
-    f->tail = stab.ring_down_tail_nm;
-    return FJA_OK;
-}
-
 static bool same_d(double a, double b)
 {
     return (isnan(a) && isnan(b)) || a == b;
@@ -757,8 +651,8 @@ static void p5_section(void)
     sim_params_t knee;
     sim_params_for_class(&base, SIM_CLASS_KNEE, &knee);
     knee.remote = &g_hook.remote;
-    pert_t perts[SIM_P5_MAX_RUNS];
-    const size_t n = p5_list(&knee, perts);
+    sim_p5_perturbation_t perts[SIM_P5_MAX_RUNS];
+    const size_t n = sim_p5_perturbations(&knee, perts);
     if (n != ref.n_runs) {
         fail("p5: %zu runs, sim_p5_run %zu", n, ref.n_runs);
         return;
@@ -768,49 +662,24 @@ static void p5_section(void)
     static acc_t noise_acc;
     acc_t clean_stand = {0};
     for (size_t i = 0; i < n; ++i) {
-        const pert_t *p = &perts[i];
+        const sim_p5_perturbation_t *p = &perts[i];
         (void)snprintf(names[i], sizeof names[i], "P5 %s", p->name);
-        sim_params_t prm = knee;
-        prm.perturb_inertia += p->d_inertia;
-        prm.perturb_damping += p->d_damping;
-        prm.perturb_coulomb += p->d_coulomb;
-        prm.perturb_stiffness += p->d_stiffness;
-        prm.delay_ticks += p->d_delay;
-        if (p->lag_s > 0.0) {
-            prm.plant_current_tau_s = p->lag_s;
-        }
-        if (p->declared) {
-            prm.ctrl_current_tau_s = p->lag_s;
-        }
         acc_t a = {0};
         hook_into(&a);
-        plant_fig_t f = {0};
-        bool ok = true;
-        if (!p->noise) {
-            ok = p5_plant(&prm, &f) == FJA_OK;
-        } else {
-            prm.noise_motor_rad = prm.p5_noise_motor_rad;
-            prm.noise_joint_rad = prm.p5_noise_joint_rad;
-            f.stable = true;
-            for (uint32_t k = 0; k < prm.p5_noise_seeds && ok; ++k) {
-                prm.noise_seed = knee.noise_seed + 1u + k;
-                plant_fig_t one = {0};
-                ok = p5_plant(&prm, &one) == FJA_OK;
-                f.stable = f.stable && one.stable;
-                f.fault |= one.fault;
-                f.hold_rms = fmax(f.hold_rms, one.hold_rms);
-            }
-        }
+        static sim_p5_run_t run;
+        const bool ok = sim_p5_run_one(&knee, p, &run) == FJA_OK;
         hook_into(NULL);
         const sim_p5_run_t *r = &ref.runs[i];
-        if (!ok || strcmp(r->perturbation, p->name) != 0 || f.stable != r->stable ||
-            f.fault != r->health.fault || !same_d(f.hold_rms, r->stab.hold_ac_rms_nm)) {
+        if (!ok || strcmp(r->perturbation, run.perturbation) != 0 || run.stable != r->stable ||
+            run.health.fault != r->health.fault ||
+            !same_d(run.stab.hold_ac_rms_nm, r->stab.hold_ac_rms_nm)) {
             fail("p5 %s: the observed run differs from sim_p5_run's", p->name);
         }
-        if (!p->noise &&
-            !(same_d(f.a2, r->a2) && same_d(f.a3, r->a3) && same_d(f.cmd_rms, r->cmd_rms_nm) &&
-              same_d(f.p4_ratio, r->p4_ratio) && same_d(f.tail, r->stab.ring_down_tail_nm) &&
-              same_d(f.bw[0], r->bw_case_hz[0]) && same_d(f.bw[4], r->bw_case_hz[4]))) {
+        if (!(same_d(run.a2, r->a2) && same_d(run.a3, r->a3) &&
+              same_d(run.cmd_rms_nm, r->cmd_rms_nm) && same_d(run.p4_ratio, r->p4_ratio) &&
+              same_d(run.stab.ring_down_tail_nm, r->stab.ring_down_tail_nm) &&
+              same_d(run.bw_case_hz[0], r->bw_case_hz[0]) &&
+              same_d(run.bw_case_hz[4], r->bw_case_hz[4]))) {
             fail("p5 %s: the observed run's figures differ from sim_p5_run's", p->name);
         }
         if (a.judged == 0u || a.g_ticks == 0u) {
@@ -819,7 +688,7 @@ static void p5_section(void)
         }
         char what[48];
         (void)snprintf(what, sizeof what, "p5 %s", p->name);
-        acc_print(what, f.stable ? "stable" : "unstable", f.fault, &a);
+        acc_print(what, run.stable ? "stable" : "unstable", run.health.fault, &a);
         if (p->noise) {
             noise_acc = a;
         } else {
@@ -834,7 +703,7 @@ static void p5_section(void)
             }
             s->stands += o->stands;
         }
-        if (!f.stable) {
+        if (!run.stable) {
             continue;
         }
         best_fold(&best, &a, names[i]);
