@@ -53,7 +53,7 @@ FLASH_ACR = 0x40023C00
 CAN = 0x40006400
 NVIC_IPR = 0xE000E400  # interrupt priority registers, a byte per interrupt
 NVIC_ISPR0 = 0xE000E200  # set-pending, interrupts 0..31
-IRQ_CAN1_RX0, IRQ_CAN1_SCE = 20, 22
+IRQ_CAN1_RX0, IRQ_CAN1_SCE, IRQ_TIM4 = 20, 22, 30  # NVIC interrupt numbers (RM0090)
 CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R = CAN, CAN + 4, CAN + 8, CAN + 0xC
 CAN_TI0R, CAN_TDT0R, CAN_TDL0R = CAN + 0x180, CAN + 0x184, CAN + 0x188
 CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R = CAN + 0x1B0, CAN + 0x1B4, CAN + 0x1B8, CAN + 0x1BC
@@ -539,13 +539,19 @@ class Board:
             if "watch" in stop:
                 self._access(stop)
         self.started = True
+        self.run_to(self.entry)
+
+    def run_to(self, target):
+        """Continue, serving the modelled registers, until the core stops at
+        the breakpoint at target (one the caller inserted); fail on any other
+        stop, the image parking among them."""
         while True:
             stop = self.r.cont()
             if "watch" in stop:
                 self._access(stop)
                 continue
             pc = self.r.pc()
-            if pc == self.entry:
+            if pc == target:
                 return
             if pc == self.park:
                 raise SystemExit("board_run: the image parked (fja_board_park, reason %d, "
@@ -824,16 +830,7 @@ def stop_during_tick(qemu, tools, image, can_above_tick=False, at_tick=12):
         # QEMU takes no interrupt while it single-steps
         b.r.remove(0, b.entry)
         b.r.insert(0, rx_entry)
-        while True:
-            stop = b.r.cont()
-            if "watch" in stop:
-                b._access(stop)
-                continue
-            pc = b.r.pc()
-            if pc == rx_entry:
-                break
-            raise SystemExit("board_run: unexpected stop %r at 0x%x before the receive "
-                             "interrupt" % (stop, pc))
+        b.run_to(rx_entry)
         out["sp_rx"] = b.r.regs()[13]
         out["ticks_at_rx"] = b.own_count()[0]
         out["nested"] = out["ticks_at_rx"] == out["ticks_at_entry"] or \

@@ -576,8 +576,9 @@ def call_graph_check(tools, image, map_path):
 EXC_FRAME_BYTES = 104 + 4  # 26 words with the FP context, 4 B of 8-byte alignment
 # Each interrupt handler of the board image, the name of its priority in
 # fja_board_hw.h (FJA_BOARD_PRIO_<name>) and its NVIC interrupt number.
-HANDLERS = (("TIM4_IRQHandler", "TICK", 30), ("CAN1_SCE_IRQHandler", "CAN_SCE", 22),
-            ("CAN1_RX0_IRQHandler", "CAN_RX0", 20))
+HANDLERS = (("TIM4_IRQHandler", "TICK", board_run.IRQ_TIM4),
+            ("CAN1_SCE_IRQHandler", "CAN_SCE", board_run.IRQ_CAN1_SCE),
+            ("CAN1_RX0_IRQHandler", "CAN_RX0", board_run.IRQ_CAN1_RX0))
 THREAD = "main"
 
 
