@@ -166,6 +166,10 @@ int sim_loop_init(sim_loop_t *l, const sim_params_t *prm, const sim_human_t *hum
         l->fw_err = rc;
         return FJA_ERR_SIM_FIRMWARE;
     }
+    l->observer = prm->observer;
+    if (l->observer != NULL && l->observer->started != NULL) {
+        l->observer->started(l->observer->ctx, l);
+    }
     return FJA_OK;
 }
 
@@ -208,6 +212,10 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
         s->theta_h_rad = p->theta_h_rad;
     }
     fja_hal_sim_latch(&l->backend);
+    const sim_observer_t *obs = l->observer;
+    if (obs != NULL && obs->latched != NULL) {
+        obs->latched(obs->ctx, l);
+    }
     if (l->remote != NULL) {
         /* The firmware's writes, as the sim HAL would have taken them.  The
          * remote node's command watchdog is its own configuration
@@ -223,6 +231,9 @@ void sim_loop_tick(sim_loop_t *l, sim_sample_t *s)
          * so without it the command watchdog would stop them. */
         (void)fja_app_command(&l->app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
         fja_app_step(&l->app, &l->hal);
+    }
+    if (obs != NULL && obs->stepped != NULL) {
+        obs->stepped(obs->ctx, l);
     }
     if (!l->keep_tx) {
         (void)fja_hal_sim_drain_tx(&l->backend);

@@ -37,6 +37,12 @@
  * firmware that computes what fja_app_step computes gives the same run,
  * bit for bit.
  *
+ * Observer (prm->observer, sim_observer_t): a program that watches every
+ * tick of the protocols' own runs (tools/bench/frozen_probe.c) without
+ * re-doing the loop.  It is called when a run starts, after each latch
+ * (where it may change the latched readings: a fault injected) and after
+ * each firmware step; a run it leaves alone is the same, bit for bit.
+ *
  * sim_loop_t holds pointers into itself (app -> app_cfg, backend -> plant,
  * hal -> backend):
  * initialise it where it will stay and never copy it.
@@ -102,7 +108,22 @@ typedef struct sim_remote {
     void *ctx;
 } sim_remote_t;
 
-typedef struct {
+struct sim_loop;
+
+/** Watches a run tick by tick (see the header comment); NULL members are not called. */
+typedef struct sim_observer {
+    /** sim_loop_init, once the firmware has started: a new run on l. */
+    void (*started)(void *ctx, const struct sim_loop *l);
+    /** Each tick, after both encoders are latched and before the firmware reads them
+     * (l->backend.motor, l->backend.joint may be changed). */
+    void (*latched)(void *ctx, struct sim_loop *l);
+    /** Each tick, after the firmware's step (in process: l->app has stepped; with a
+     * remote, l->remote_ans holds its answer) and before the plant moves on. */
+    void (*stepped)(void *ctx, const struct sim_loop *l);
+    void *ctx;
+} sim_observer_t;
+
+typedef struct sim_loop {
     sim_plant_t plant;
     fja_hal_sim_t backend; /* the simulated hardware */
     fja_hal_t hal;         /* its three parts, bound for the application */
@@ -120,6 +141,7 @@ typedef struct {
     int fw_err;   /**< fja_err_t of the last failed firmware call, 0 if none */
     const sim_remote_t *remote;     /**< prm->remote: the firmware elsewhere, or NULL */
     sim_remote_answer_t remote_ans; /**< its last answer */
+    const sim_observer_t *observer; /**< prm->observer, or NULL */
 } sim_loop_t;
 
 /**

@@ -94,7 +94,8 @@
 extern "C" {
 #endif
 
-struct sim_remote; /* sim_loop.h */
+struct sim_remote;   /* sim_loop.h */
+struct sim_observer; /* sim_loop.h */
 
 /** The joint an actuator is mounted on; each class may carry its own design. */
 typedef enum {
@@ -286,6 +287,9 @@ typedef struct {
     /* not a key: when set, every run's firmware is elsewhere (sim_loop.h,
      * sim_remote_t; fja_vdrive over CAN); NULL runs it in process */
     const struct sim_remote *remote;
+    /* not a key: when set, called on every run's start and ticks (sim_loop.h,
+     * sim_observer_t; a bench program's figures); NULL: none */
+    const struct sim_observer *observer;
 } sim_params_t;
 
 /** The defaults (reference actuator, docs/protocols.md protocols). */

@@ -277,24 +277,16 @@ static void observe(const sim_loop_t *l, track_t *t, acc_t *a)
 
 /* ---- the hook: the simulator's own runs, observed on every tick ----
  *
- * sim_loop.h's remote firmware interface, answered in process by the
- * loop's own application: tick runs exactly what sim_loop_tick runs without
- * a remote (the heartbeat, fja_app_step on the loop's HAL) and answers with
- * what that step wrote, so the run is the same bit for bit (checked against
- * sim_p5_run below).  The loop is found from the encoder readings the
- * interface hands over, &l->backend.motor; the commands given before the
- * loop's first tick are applied on it, before the step, as they would have
- * been applied in between. */
-
-#define HOOK_QUEUE 16u
+ * sim_loop.h's observer, set in the runs' parameters: sim_loop_init calls
+ * hook_started with each new loop, and sim_loop_tick calls hook_stepped
+ * after each firmware step.  The runs are the simulator's own, unchanged
+ * (checked against the unobserved runs below). */
 
 typedef struct {
-    sim_remote_t remote;
+    sim_observer_t obs;
     acc_t *acc;
     track_t track;
-    sim_loop_t *cur;
-    fja_cmd_t queue[HOOK_QUEUE];
-    size_t n_queue;
+    const sim_loop_t *cur;
     uint64_t loops;
     unsigned errors;
 } hook_t;
@@ -306,66 +298,26 @@ static void hook_flush(hook_t *h)
     }
 }
 
-static int hook_start(void *ctx)
+static void hook_started(void *ctx, const sim_loop_t *l)
 {
     hook_t *h = ctx;
     hook_flush(h);
-    h->cur = NULL;
-    h->n_queue = 0u;
-    h->track = (track_t){.my_peak = 0.0f};
+    h->cur = l;
+    h->track = (track_t){.grounded = l->plant.cfg.human.kind == SIM_HUMAN_GROUNDED};
     h->loops++;
-    return 0;
 }
 
-static int hook_command(void *ctx, const fja_cmd_t *cmd)
+static void hook_stepped(void *ctx, const sim_loop_t *l)
 {
     hook_t *h = ctx;
-    if (h->cur != NULL) {
-        return fja_app_command(&h->cur->app, cmd);
+    if (l != h->cur || l->remote != NULL) {
+        h->errors++; /* a loop that did not start observed, or a firmware elsewhere */
+        return;
     }
-    if (h->n_queue >= HOOK_QUEUE) {
-        h->errors++;
-        return FJA_ERR_RANGE;
-    }
-    h->queue[h->n_queue++] = *cmd;
-    return 0;
-}
-
-static int hook_tick(void *ctx, const fja_hal_encoder_t *motor, const fja_hal_encoder_t *joint,
-                     sim_remote_answer_t *ans)
-{
-    hook_t *h = ctx;
-    sim_loop_t *l = (sim_loop_t *)((uintptr_t)motor - offsetof(sim_loop_t, backend.motor));
-    if (&l->backend.joint != joint || l->remote != &h->remote) {
-        h->errors++;
-        return -1;
-    }
-    if (h->cur == NULL) {
-        h->cur = l;
-        h->track.grounded = l->plant.cfg.human.kind == SIM_HUMAN_GROUNDED;
-        for (size_t i = 0; i < h->n_queue; ++i) {
-            if (fja_app_command(&l->app, &h->queue[i]) != FJA_OK) {
-                h->errors++;
-            }
-        }
-        h->n_queue = 0u;
-    } else if (h->cur != l) {
-        h->errors++;
-        return -1;
-    }
-    (void)fja_app_command(&l->app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
-    fja_app_step(&l->app, &l->hal);
     observe(l, &h->track, h->acc);
-    const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
-    *ans = (sim_remote_answer_t){.current_a = l->backend.current_cmd_a,
-                                 .enable = !l->backend.fault_output,
-                                 .status = tel->ctrl.status,
-                                 .fault = tel->ctrl.fault};
-    return 0;
 }
 
-static hook_t g_hook = {
-    .remote = {.start = hook_start, .command = hook_command, .tick = hook_tick, .ctx = &g_hook}};
+static hook_t g_hook = {.obs = {.started = hook_started, .stepped = hook_stepped, .ctx = &g_hook}};
 
 /* Observe the runs that follow into acc (NULL: stop observing). */
 static void hook_into(acc_t *acc)
@@ -387,22 +339,24 @@ static void default_params(sim_params_t *prm)
 
 typedef struct {
     sim_loop_t loop;
+    sim_observer_t obs;
     bool frozen;
     uint32_t raw;
 } rig_t;
 
-/* sim_loop_tick with the joint reading held (delay 0, ideal actuation). */
-static void rig_tick(rig_t *r)
+/* The rig's observer: the joint reading held once frozen (value held, the
+ * sample counter moving). */
+static void rig_latched(void *ctx, sim_loop_t *l)
 {
-    sim_loop_t *l = &r->loop;
-    fja_hal_sim_latch(&l->backend);
+    const rig_t *r = ctx;
     if (r->frozen) {
         l->backend.joint.raw = r->raw;
     }
-    (void)fja_app_command(&l->app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
-    fja_app_step(&l->app, &l->hal);
-    (void)fja_hal_sim_drain_tx(&l->backend);
-    sim_plant_step(&l->plant, (double)fja_hal_sim_applied_current(&l->backend));
+}
+
+static void rig_tick(rig_t *r)
+{
+    sim_loop_tick(&r->loop, NULL);
 }
 
 static void rig_freeze(rig_t *r)
@@ -415,8 +369,14 @@ static void rig_freeze(rig_t *r)
 static rig_t *rig_new(const sim_params_t *prm, const sim_human_t *h, fja_mode_t mode)
 {
     rig_t *r = calloc(1u, sizeof *r);
-    if (r == NULL || sim_loop_init(&r->loop, prm, h) != FJA_OK || prm->delay_ticks != 0u ||
-        sim_params_declared_delay(prm) != 0u ||
+    if (r == NULL) {
+        fail("a rig did not start");
+        return NULL;
+    }
+    r->obs = (sim_observer_t){.latched = rig_latched, .ctx = r};
+    sim_params_t own = *prm;
+    own.observer = &r->obs;
+    if (sim_loop_init(&r->loop, &own, h) != FJA_OK ||
         sim_loop_enable(&r->loop, SIM_CONTROL_FULL, mode) != FJA_OK) {
         fail("a rig did not start");
         free(r);
@@ -650,7 +610,7 @@ static void p5_section(void)
     }
     sim_params_t knee;
     sim_params_for_class(&base, SIM_CLASS_KNEE, &knee);
-    knee.remote = &g_hook.remote;
+    knee.observer = &g_hook.obs;
     sim_p5_perturbation_t perts[SIM_P5_MAX_RUNS];
     const size_t n = sim_p5_perturbations(&knee, perts);
     if (n != ref.n_runs) {
@@ -774,7 +734,7 @@ static void protocol_section(void)
 {
     sim_params_t prm;
     default_params(&prm);
-    prm.remote = &g_hook.remote;
+    prm.observer = &g_hook.obs;
     static acc_t a1, a2, a3, a4, a6;
     static sim_p1_result_t p1;
     static sim_p2_result_t p2;
@@ -804,7 +764,7 @@ static void protocol_section(void)
     {
         /* P2 and P6 unobserved: the observed runs must give the same figures */
         sim_params_t plain = prm;
-        plain.remote = NULL;
+        plain.observer = NULL;
         static sim_p2_result_t q2;
         if (sim_p2_run(&plain, &q2) != FJA_OK || q2.slope != p2.slope || q2.offset != p2.offset ||
             q2.max_dev != p2.max_dev) {
@@ -849,7 +809,7 @@ static void protocol_section(void)
     acc_print("P6", "-", fault, &a6);
     {
         sim_params_t plain = prm;
-        plain.remote = NULL;
+        plain.observer = NULL;
         static sim_p6_result_t q6;
         if (sim_p6_run(&plain, &q6) != FJA_OK || q6.n_runs != p6.n_runs) {
             fail("P6: the unobserved run did not run");
