@@ -45,16 +45,44 @@ typedef enum { FREEZE_NONE = 0, FREEZE_JOINT = 1, FREEZE_MOTOR = 2 } freeze_t;
 
 typedef struct {
     sim_loop_t loop;
+    sim_observer_t obs;
     freeze_t freeze;
     uint32_t frozen_raw;
     double peak_err_nm; /* since the freeze, while current flows */
 } rig_t;
 
+/* The rig's observer (sim_loop.h): the frozen value in place of the
+ * latched one, and the torque error measured after each step. */
+static void rig_latched(void *ctx, sim_loop_t *l)
+{
+    const rig_t *r = ctx;
+    if (r->freeze == FREEZE_JOINT) {
+        l->backend.joint.raw = r->frozen_raw;
+    } else if (r->freeze == FREEZE_MOTOR) {
+        l->backend.motor.raw = r->frozen_raw;
+    }
+}
+
+static void rig_stepped(void *ctx, const sim_loop_t *l)
+{
+    rig_t *r = ctx;
+    if (r->freeze != FREEZE_NONE && l->backend.current_cmd_a != 0.0f) {
+        const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
+        const double err = fabs(sim_plant_spring_torque_nm(&l->plant) - (double)tel->ctrl.tau_a_nm);
+        if (err > r->peak_err_nm) {
+            r->peak_err_nm = err;
+        }
+    }
+}
+
 static rig_t *new_rig_with(const sim_params_t *prm, const sim_human_t *h)
 {
     rig_t *r = calloc(1u, sizeof *r);
     assert_non_null(r);
-    assert_int_equal(sim_loop_init(&r->loop, prm, h), FJA_OK);
+    r->obs = (sim_observer_t){.latched = rig_latched, .stepped = rig_stepped, .ctx = r};
+    sim_params_t own = *prm;
+    own.observer = &r->obs;
+    assert_int_equal(sim_loop_init(&r->loop, &own, h), FJA_OK);
     return r;
 }
 
@@ -65,27 +93,10 @@ static rig_t *new_rig(const sim_human_t *h)
     return new_rig_with(&prm, h);
 }
 
-/* One tick: latch, freeze, step, plant (sim_loop_tick with the freeze). */
+/* One tick: sim_loop_tick, the freeze applied by the rig's observer. */
 static void tick(rig_t *r)
 {
-    sim_loop_t *l = &r->loop;
-    fja_hal_sim_latch(&l->backend);
-    if (r->freeze == FREEZE_JOINT) {
-        l->backend.joint.raw = r->frozen_raw;
-    } else if (r->freeze == FREEZE_MOTOR) {
-        l->backend.motor.raw = r->frozen_raw;
-    }
-    (void)fja_app_command(&l->app, &(fja_cmd_t){.kind = FJA_CMD_HEARTBEAT});
-    fja_app_step(&l->app, &l->hal);
-    (void)fja_hal_sim_drain_tx(&l->backend);
-    if (r->freeze != FREEZE_NONE && l->backend.current_cmd_a != 0.0f) {
-        const fja_app_telemetry_t *tel = fja_app_telemetry(&l->app);
-        const double err = fabs(sim_plant_spring_torque_nm(&l->plant) - (double)tel->ctrl.tau_a_nm);
-        if (err > r->peak_err_nm) {
-            r->peak_err_nm = err;
-        }
-    }
-    sim_plant_step(&l->plant, (double)fja_hal_sim_applied_current(&l->backend));
+    sim_loop_tick(&r->loop, NULL);
 }
 
 static const fja_app_telemetry_t *tel_of(const rig_t *r)
