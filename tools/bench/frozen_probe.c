@@ -43,7 +43,9 @@
  *    the hold, P4 and the ring-down); P1, P2, P3, P4 and P6 as fja_sim runs
  *    them; each P3 case driven as P3 drives it at its hardest (10 N m at
  *    8 Hz, 3 s, its class's design) and the joint moved at 4 rad/s (zero
- *    torque, the knee's design), as test_supervision_margins drives them.
+ *    torque, the knee's design), as test_supervision_margins drives them;
+ *    the calibration run and an identification ("FIG calibration run",
+ *    "FIG identification"), as test_sensor_frozen runs them.
  *    The firmware is observed on every tick: the largest dr on judged
  *    ticks and the largest dr - 1.5 act_ref (peak_joint_nm), and the other
  *    two checks' margins (peak_motor_nm, peak_disagree_nm: the largest
@@ -105,6 +107,8 @@
 #include "fja_fault.h"
 #include "fja_math.h"
 #include "fja_sensor_mon.h"
+#include "sim_cal.h"
+#include "sim_ident.h"
 #include "sim_loop.h"
 #include "sim_params.h"
 #include "sim_proto_util.h"
@@ -1047,6 +1051,39 @@ static void noise_section(void)
     }
 }
 
+/* The commissioning runs, observed: the joint-encoder calibration (the CAL
+ * protocol's run, its default error, on the bench link) and an
+ * identification (its default excitation, 0.5 s of tail), as
+ * test_sensor_frozen runs them. */
+static void commissioning_section(void)
+{
+    sim_params_t prm;
+    default_params(&prm);
+    sim_cal_default_error(&prm);
+    prm.observer = &g_hook.obs;
+    static acc_t ac, ai;
+    static sim_cal_result_t cal;
+    hook_into(&ac);
+    if (sim_cal_procedure(&prm, &cal) != FJA_OK || cal.state != FJA_CAL_DONE) {
+        fail("the calibration run did not run to its end");
+    }
+    hook_into(NULL);
+    acc_print("calibration run", "-", 0u, &ac);
+    best_fold(&g_must_not_trip, &ac, "calibration run");
+    default_params(&prm);
+    prm.observer = &g_hook.obs;
+    fja_ident_cfg_t icfg;
+    sim_ident_cfg_default(&icfg);
+    static sim_ident_result_t id;
+    hook_into(&ai);
+    if (sim_ident_run(&prm, &icfg, 0.5, NULL, NULL, &id) != FJA_OK || id.ticks <= 1000u) {
+        fail("the identification did not run");
+    }
+    hook_into(NULL);
+    acc_print("identification", "-", id.fault, &ai);
+    best_fold(&g_must_not_trip, &ai, "identification");
+}
+
 int main(int argc, char **argv)
 {
     (void)argv;
@@ -1058,6 +1095,7 @@ int main(int argc, char **argv)
     held_section();
     p5_section();
     protocol_section();
+    commissioning_section();
     best_print("every run above but P5's unstable ones", &g_must_not_trip);
     noise_section();
     if (g_hook.errors != 0u) {
