@@ -86,6 +86,15 @@ static rig_t *new_rig_with(const sim_params_t *prm, const sim_human_t *h)
     return r;
 }
 
+/* A rig on one of P3's cases, with that case's class's design: the
+ * firmware of an actuator mounted on that joint. */
+static rig_t *new_case_rig(const sim_params_t *prm, const sim_case_t *c)
+{
+    sim_params_t own;
+    sim_params_for_class(prm, c->cls, &own);
+    return new_rig_with(&own, &c->human);
+}
+
 static rig_t *new_rig(const sim_human_t *h)
 {
     sim_params_t prm;
@@ -200,7 +209,7 @@ static void test_frozen_joint_held_still_then_torque_step(void **state)
         if (cases[i].human.kind != SIM_HUMAN_SWING) {
             continue;
         }
-        rig_t *r = new_rig(&cases[i].human);
+        rig_t *r = new_case_rig(&prm, &cases[i]);
         assert_int_equal(sim_loop_enable(&r->loop, SIM_CONTROL_FULL, FJA_MODE_TORQUE), FJA_OK);
         for (uint32_t n = 0; n < 1000u; ++n) {
             tick(r);
@@ -346,7 +355,7 @@ static void test_stuck_joint_held_still_under_a_torque_step_is_caught_within_100
                 cases[i].human.kind != SIM_HUMAN_SWING) {
                 continue;
             }
-            rig_t *r = new_rig_with(&prm, &cases[i].human);
+            rig_t *r = new_case_rig(&prm, &cases[i]);
             assert_int_equal(sim_loop_enable(&r->loop, SIM_CONTROL_FULL, FJA_MODE_TORQUE), FJA_OK);
             for (uint32_t n = 0; n < 1000u; ++n) {
                 tick(r);
@@ -676,13 +685,16 @@ static void motor_noisy_params(sim_params_t *prm, size_t reference)
     prm->motor_stuck_readings = k_motor_stuck_bound;
 }
 
-/* The frozen motor reading on case h in mode, after settle ticks with
- * tau_des; ticks to the latch (0: none in 2 s).  The rig is freed. */
+/* The frozen motor reading on human h with class cls's design in mode,
+ * after settle ticks with tau_des; ticks to the latch (0: none in 2 s).
+ * The rig is freed. */
 static uint32_t stuck_motor(size_t reference, const char *name, const sim_human_t *h,
-                            fja_mode_t mode, float tau_des_nm, fja_fault_t *cause)
+                            sim_joint_class_t cls, fja_mode_t mode, float tau_des_nm,
+                            fja_fault_t *cause)
 {
     sim_params_t prm;
     motor_noisy_params(&prm, reference);
+    sim_params_for_class(&prm, cls, &prm);
     rig_t *r = new_rig_with(&prm, h);
     assert_int_equal(sim_loop_enable(&r->loop, SIM_CONTROL_FULL, mode), FJA_OK);
     if (mode == FJA_MODE_TORQUE) {
@@ -733,8 +745,8 @@ static void test_stuck_motor_is_caught_at_its_bound(void **state)
             (void)snprintf(name, sizeof name, "%s still, %s", cases[i].name,
                            grounded ? "5 N m" : "0 N m");
             fja_fault_t cause = FJA_FAULT_NONE;
-            const uint32_t n = stuck_motor(ref, name, &cases[i].human, FJA_MODE_TORQUE,
-                                           grounded ? 5.0f : 0.0f, &cause);
+            const uint32_t n = stuck_motor(ref, name, &cases[i].human, cases[i].cls,
+                                           FJA_MODE_TORQUE, grounded ? 5.0f : 0.0f, &cause);
             if (grounded) {
                 assert_int_equal(cause, FJA_FAULT_MOTOR_STUCK);
                 assert_true(n >= k_motor_stuck_bound && n <= k_motor_stuck_bound + 1u);
@@ -745,8 +757,8 @@ static void test_stuck_motor_is_caught_at_its_bound(void **state)
         }
         const sim_human_t moving = {.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = 0.2};
         fja_fault_t cause = FJA_FAULT_NONE;
-        const uint32_t n =
-            stuck_motor(ref, "joint at 0.2 rad/s", &moving, FJA_MODE_ZERO_TORQUE, 0.0f, &cause);
+        const uint32_t n = stuck_motor(ref, "joint at 0.2 rad/s", &moving, SIM_CLASS_KNEE,
+                                       FJA_MODE_ZERO_TORQUE, 0.0f, &cause);
         assert_true(cause == FJA_FAULT_MOTOR_STUCK || cause == FJA_FAULT_MOTOR_FROZEN);
         assert_true(n >= 1u && n <= k_motor_stuck_bound + 1u);
     }
@@ -784,11 +796,14 @@ static void test_protocols_and_human_cases_with_motor_noise_latch_no_fault(void 
         motor_noisy_params(&prm, ref);
         sim_case_t cases[SIM_P3_CASES];
         const size_t nc = sim_p3_cases(&prm, cases);
+        sim_params_t c; /* each case on its class's design, the moved joint on the knee's */
         for (size_t i = 0; i < nc; ++i) {
-            motor_noisy_drive(&prm, cases[i].name, &cases[i].human);
+            sim_params_for_class(&prm, cases[i].cls, &c);
+            motor_noisy_drive(&c, cases[i].name, &cases[i].human);
         }
         const sim_human_t fast = {.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = 4.0};
-        motor_noisy_drive(&prm, "velocity 4 rad/s", &fast);
+        sim_params_for_class(&prm, SIM_CLASS_KNEE, &c);
+        motor_noisy_drive(&c, "velocity 4 rad/s", &fast);
         static sim_p5_result_t p5;
         sim_test_p1_to_p4_latch_no(&prm, UINT32_MAX);
         /* P5: no SENSOR-bit cause, and each run latches what it latches

@@ -120,11 +120,16 @@ static void human_cases(const char *reference, bool noisy)
     printf("MARGIN reference %s\n", reference);
     sim_case_t cases[SIM_P3_CASES];
     const size_t n = sim_p3_cases(&prm, cases);
+    /* Each case on its class's design, as P3 runs it and as the firmware of
+     * an actuator mounted on that joint runs; the moved joint on the knee's. */
+    sim_params_t c;
     for (size_t i = 0; i < n; ++i) {
-        (noisy ? run_noisy_case : run_case)(cases[i].name, &prm, &cases[i].human);
+        sim_params_for_class(&prm, cases[i].cls, &c);
+        (noisy ? run_noisy_case : run_case)(cases[i].name, &c, &cases[i].human);
     }
     const sim_human_t moving = {.kind = SIM_HUMAN_VELOCITY, .velocity_rad_s = 4.0};
-    (noisy ? run_noisy_case : run_case)("velocity 4 rad/s", &prm, &moving);
+    sim_params_for_class(&prm, SIM_CLASS_KNEE, &c);
+    (noisy ? run_noisy_case : run_case)("velocity 4 rad/s", &c, &moving);
 }
 
 static void test_human_cases_stay_within_half_of_every_bound(void **state)
