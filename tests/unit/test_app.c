@@ -1963,13 +1963,22 @@ static void test_app_sends_state_every_state_div_ticks_with_the_joint_figures(vo
     cfg.state_div = 1u;
     reinit();
     run_torque_mode(); /* 301 ticks */
-    assert_int_equal(count_tx(&fake, FJA_CAN_FN_STATE), 301);
+    /* then the joint turning, one joint count a tick (0.38 rad/s) with the
+     * motor beside it, so that the frame's velocity is not a zero */
+    const uint32_t motor_per_joint =
+        (uint32_t)(cfg.motor_enc.counts_per_rev / cfg.joint_enc.counts_per_rev);
+    for (uint32_t k = 1u; k <= 20u; ++k) {
+        tick_at(fake.motor.raw + motor_per_joint, fake.joint.raw + 1u);
+    }
+    assert_int_equal(tel()->fault_causes, 0u);
+    assert_int_equal(count_tx(&fake, FJA_CAN_FN_STATE), 321);
     fja_can_state_t st;
     uint8_t node = 0;
     assert_int_equal(fja_can_decode_state(last_tx(&fake, FJA_CAN_FN_STATE), &node, &st), FJA_OK);
     assert_int_equal(node, cfg.can_node_id);
-    assert_int_equal(st.counter, 300u & 0x0Fu); /* the 301st frame */
+    assert_int_equal(st.counter, 320u & 0x0Fu); /* the 321st frame */
     assert_float_equal(st.angle_rad, tel()->theta_h_rad, 0.5e-4f);
+    assert_true(st.velocity_rad_s > 0.1f);
     assert_float_equal(st.velocity_rad_s, fja_ctrl_joint_velocity_rad_s(fja_app_ctrl(&app)),
                        0.5e-3f);
     assert_float_equal(st.tau_a_nm, tel()->ctrl.tau_a_nm, 0.005f);
