@@ -67,8 +67,9 @@ typedef struct {
 
 /**
  * Discretise.  inertia > 0, damping >= 0, stiffness >= 0, period > 0,
- * max(C/I, sqrt(k/I), 1) * T <= 0.5; m untouched on error (the codes:
- * fja_err.h).
+ * C/I * T <= 0.5 and sqrt(k/I) * T <= 0.5 (the exponential's series
+ * converges in these; T alone enters each entry of it linearly); m
+ * untouched on error (the codes: fja_err.h).
  * @retval FJA_OK m written
  * @retval FJA_ERR_NULL m is NULL
  * @retval FJA_ERR_NONFINITE an input is NaN or infinite
