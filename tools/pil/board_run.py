@@ -18,9 +18,13 @@ Modelled registers:
   RCC CR, CFGR      HSE and PLL ready, the PLL selected
   FLASH ACR         5 wait states, caches and prefetch on
   CAN1 MCR, MSR     INAK follows INRQ, SLAK follows SLEEP
-  CAN1 TSR          every transmit mailbox empty (a frame leaves at once)
+  CAN1 TSR          every transmit mailbox empty (a frame leaves at once), or
+                    with Board(..., hold_tx=True) each mailbox full from its
+                    TXRQ until the bus is next idle (Peripherals.bus_idle:
+                    the frames leave in the order MCR.TXFP gives)
   CAN1 RF0R, RX[0]  the FIFO 0 of received frames the scenario injects;
-                    writes to mailbox 0 (TIR, TDTR) give the frames sent
+  CAN1 TX[0..2]     writes to the mailboxes (TIR, TDTR, TDLR, TDHR) give the
+                    frames sent
   TIM2 CNT          the microsecond clock: 1000 us per tick, whenever QEMU
                     runs the tick (its STM32 timer model does not reload at
                     the period, so TIM4 interrupts come at irregular times)
@@ -56,6 +60,9 @@ NVIC_ISPR0 = 0xE000E200  # set-pending, interrupts 0..31
 IRQ_CAN1_RX0, IRQ_CAN1_SCE, IRQ_TIM4 = 20, 22, 30  # NVIC interrupt numbers (RM0090)
 CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R = CAN, CAN + 4, CAN + 8, CAN + 0xC
 CAN_TI0R, CAN_TDT0R, CAN_TDL0R = CAN + 0x180, CAN + 0x184, CAN + 0x188
+CAN_MAILBOXES = 3  # transmit mailboxes: TIR, TDTR, TDLR, TDHR at CAN + 0x180 + 16 * n
+CAN_TX_REGS = tuple(CAN_TI0R + 16 * n + 4 * k for n in range(CAN_MAILBOXES) for k in range(4))
+CAN_MCR_TXFP = 1 << 2  # transmit in request order, else by identifier
 CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R = CAN + 0x1B0, CAN + 0x1B4, CAN + 0x1B8, CAN + 0x1BC
 TIM2_CNT = 0x40000024
 TIM3_CNT = 0x40000424
@@ -68,7 +75,7 @@ URGENT_LEN = 4  # FJA_BXCAN_URGENT_LEN
 
 READS = (RCC_CR, RCC_CFGR, FLASH_ACR, CAN_MCR, CAN_MSR, CAN_TSR, CAN_RF0R, CAN_RI0R, CAN_RDT0R,
          CAN_RDL0R, CAN_RDH0R, TIM2_CNT, TIM3_CNT, SPI1_DR)
-WRITES = (CAN_MCR, CAN_RF0R, CAN_TI0R, CAN_TDT0R, CAN_TDL0R)
+WRITES = (CAN_MCR, CAN_RF0R) + CAN_TX_REGS
 
 
 def as5047p_frame(angle):
@@ -189,15 +196,28 @@ class StoredJoint:
 
 
 class Peripherals:
-    def __init__(self, biss=None):
+    def __init__(self, biss=None, hold_tx=False):
         self.biss = BissSpi(BissSensor(biss)) if biss else None
+        self.hold_tx = hold_tx
         self.mcr = 0x00010002  # reset: SLEEP
         self.rx = []           # (id, dlc, data bytes)
         self.motor_cnt = 0
         self.joint_angle = 0
         self.now_us = 0
         self.tx = []           # (id, dlc, first word) of the frames sent
-        self._tx = {}
+        self.bus = []          # (id, dlc, data bytes) of the frames on the bus, in its order
+        self._tx = [{} for _ in range(CAN_MAILBOXES)]  # each mailbox's registers
+        self._held = []        # (mailbox, request number, frame) of the full mailboxes
+        self._requests = 0
+        self.tx_full = []      # (the frames requested so far, held) at each TSR read with none empty
+
+    def bus_idle(self):
+        """The frames held in the transmit mailboxes go onto the bus (in the
+        order of their requests with MCR.TXFP, else the lowest identifier
+        first) and the mailboxes are empty.  Nothing held without hold_tx."""
+        key = (lambda h: h[1]) if self.mcr & CAN_MCR_TXFP else (lambda h: (h[2][0], h[1]))
+        self.bus += [h[2] for h in sorted(self._held, key=key)]
+        self._held = []
 
     def read(self, addr):
         if addr == RCC_CR:
@@ -211,7 +231,11 @@ class Peripherals:
         if addr == CAN_MSR:
             return (self.mcr & 1) | (self.mcr & 2)
         if addr == CAN_TSR:
-            return 0x1C000000
+            # TME2..0 (bits 28..26) of the empty mailboxes, CODE (25..24) the lowest
+            free = [n for n in range(CAN_MAILBOXES) if n not in {h[0] for h in self._held}]
+            if not free:
+                self.tx_full.append((self._requests, [h[2][0] for h in self._held]))
+            return sum(1 << (26 + n) for n in free) | ((free[0] if free else 0) << 24)
         if addr == CAN_RF0R:
             return min(len(self.rx), 3)
         if addr in (CAN_RI0R, CAN_RDT0R, CAN_RDL0R, CAN_RDH0R):
@@ -241,16 +265,24 @@ class Peripherals:
             self.mcr = v
         elif addr == CAN_RF0R and (v & (1 << 5)) and self.rx:
             self.rx.pop(0)
-        elif addr == CAN_TI0R:
-            # IDE (bit 2): a 29-bit identifier in bits 31..3, else 11 bits in 31..21
-            self._tx["id"] = (v >> 3) & 0x1FFFFFFF if v & 4 else (v >> 21) & 0x7FF
-            if v & 1:  # TXRQ: the frame is sent
-                self.tx.append((self._tx.get("id"), self._tx.get("dlc", 0),
-                                self._tx.get("lo", 0)))
-        elif addr == CAN_TDT0R:
-            self._tx["dlc"] = v & 0xF
-        elif addr == CAN_TDL0R:
-            self._tx["lo"] = v
+        elif addr in CAN_TX_REGS:
+            mb, off = divmod(addr - CAN_TI0R, 16)
+            reg = off // 4  # TIR, TDTR, TDLR, TDHR
+            m = self._tx[mb]
+            if reg == 0:  # TIR
+                # IDE (bit 2): a 29-bit identifier in bits 31..3, else 11 bits in 31..21
+                m["id"] = (v >> 3) & 0x1FFFFFFF if v & 4 else (v >> 21) & 0x7FF
+                if v & 1:  # TXRQ: the frame is sent
+                    dlc = m.get("dlc", 0)
+                    self.tx.append((m["id"], dlc, m.get("lo", 0)))
+                    f = (m["id"], dlc, struct.pack("<II", m.get("lo", 0), m.get("hi", 0))[:dlc])
+                    if self.hold_tx:
+                        self._held.append((mb, self._requests, f))
+                        self._requests += 1
+                    else:
+                        self.bus.append(f)
+            else:
+                m[("dlc", "lo", "hi")[reg - 1]] = v & 0xF if reg == 1 else v
         elif addr == SPI1_DR and self.biss:
             self.biss.write_dr(v)
 
@@ -435,9 +467,11 @@ def code_ranges(tools, image, name):
 class Board:
     """The board image on QEMU under the gdbstub, stopped at the entry of its first tick."""
 
-    def __init__(self, qemu, tools, image, joint=None):
+    def __init__(self, qemu, tools, image, joint=None, hold_tx=False):
         """joint: None, the AS5047P on the image's defaults (empty parameter
-        sectors); or a BissJoint, its sensor modelled and its record stored."""
+        sectors); or a BissJoint, its sensor modelled and its record stored.
+        hold_tx: the transmit mailboxes hold their frames until
+        Peripherals.bus_idle (else a frame leaves at once)."""
         self.insn = instructions(tools, image)
         a = sorted(self.insn)
         self.next_insn = dict(zip(a, a[1:] + [a[-1] + 4]))
@@ -459,7 +493,7 @@ class Board:
             raise SystemExit("board_run: fja_bxcan_t is not the layout this runner knows")
         self.park = symbol(tools, image, "fja_board_park")
         biss = joint is not None and joint.biss
-        self.dev = Peripherals(joint.bits if biss else None)
+        self.dev = Peripherals(joint.bits if biss else None, hold_tx)
         self.started = False
         s = socket.socket()
         s.bind(("127.0.0.1", 0))
@@ -650,6 +684,13 @@ class Board:
         self.started = False  # already off the breakpoint
         return ticks
 
+    def read_members(self, tools, image, addr, typedef, fields):
+        """Members of the structure the typedef names at addr, from the image's
+        debug information: fields {member: struct format of it}."""
+        off, _ = member_offsets(tools, image, typedef)
+        return {n: struct.unpack("<" + f, self.r.read(addr + off[n], struct.calcsize(f)))[0]
+                for n, f in fields.items()}
+
     def boot_status(self, tools, image):
         """The fja_params_boot_t the image booted with (app.params.boot_status)."""
         app, _ = member_offsets(tools, image, "fja_app_t")
@@ -671,15 +712,17 @@ class Board:
                 "errors": self.r.read32(base + off["spi_errors"])}
 
     def receive(self, frames):
-        """Frames into the CAN part's receive ring, as its interrupt would push them."""
+        """Frames into the CAN part's receive ring, as its interrupt would push
+        every frame that is not a stop (the urgent lane's): an identifier
+        above 0x7FF as a 29-bit frame, else an 11-bit one."""
         ring = self.can + RX_RING_OFF
         head, tail = struct.unpack("<II", self.r.read(ring + RING_LEN * 16, 8))
         for fid, dlc, data in frames:
             if head - tail >= RING_LEN:
                 raise SystemExit("board_run: the receive ring is full")
             d = bytes(data) + bytes(8 - len(data))
-            self.r.write(ring + 16 * (head % RING_LEN),  # fja_hal_can_frame_t, extended
-                         struct.pack("<IBBB8sx", fid, 1, 0, dlc, d))
+            self.r.write(ring + 16 * (head % RING_LEN),  # fja_hal_can_frame_t
+                         struct.pack("<IBBB8sx", fid, int(fid > 0x7FF), 0, dlc, d))
             head += 1
         self.r.write32(ring + RING_LEN * 16, head)
 
@@ -711,7 +754,7 @@ def function_of(fid):
 SETUP_TICKS = 2  # scenario_inputs: the clear, then the mode
 
 
-def scenario_inputs(name, t, joint_cpr=16384):
+def scenario_inputs(name, t, joint_cpr=16384, motor_cpr=MOTOR_CPR):
     """The encoder readings (motor count, joint angle) and the frames received
     before tick t of scenario name (the board image's own configuration:
     STATUS every 10th tick, node 1):
@@ -730,7 +773,8 @@ def scenario_inputs(name, t, joint_cpr=16384):
     structure; tick 1 sets the mode (a clear acts after the next tick's
     checks, and a SET_MODE in the tick of the clear is refused: fja_app.h).
     joint_cpr: the joint encoder's counts per revolution (2^14 the AS5047P,
-    2^bits a BiSS-C one)."""
+    2^bits a BiSS-C one); motor_cpr: the motor encoder's counts per output
+    revolution."""
     f_hz = 5.0 if name == "torque" else 1.0
     x = math.sin(2.0 * math.pi * f_hz * t / 1000.0)
     if t == 0:
@@ -749,7 +793,7 @@ def scenario_inputs(name, t, joint_cpr=16384):
     if name == "burst":
         frames += [frame("SET_TORQUE", struct.pack("<f", 0.0), node=NODE + 1),
                    frame("SET_TORQUE", b"\0\0\0", dlc=3), frame("STOP_IDENT")]
-    motor = int(round(motor_rad * MOTOR_CPR / (2.0 * math.pi)))
+    motor = int(round(motor_rad * motor_cpr / (2.0 * math.pi)))
     joint = (int(round(joint_rad * joint_cpr / (2.0 * math.pi))) + joint_noise(t)) % joint_cpr
     return motor, joint, frames
 
