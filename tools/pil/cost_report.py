@@ -73,6 +73,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import board_run  # noqa: E402
+import cia402_drive  # noqa: E402
 import cycle_model  # noqa: E402
 
 # Burst scenario, board image: instructions of the whole step and of the
@@ -242,19 +243,22 @@ def _tick_model(tools, image):
     return attribute, insn, size
 
 
-def run_scenarios(qemu, tools, image, n_ticks, joint=None, scenarios=board_run.SCENARIOS):
+def run_scenarios(qemu, tools, image, n_ticks, joint=None, scenarios=board_run.SCENARIOS,
+                  runner=None):
     """Run the scenarios on the board image (joint: None, the AS5047P on the
     image's defaults, or a board_run.StoredJoint) and print one row per
-    scenario; fail (SystemExit) when one does not run as described.  Returns
+    scenario; fail (SystemExit) when one does not run as described.  runner:
+    runner(name=, n_ticks=, attribute=) runs one scenario as
+    board_run.run_scenario does (default: that, on the image).  Returns
     {scenario: {"tick", "app", "ctrl", "stack", "cycles": the worst tick's,
     "mean": {the same: mean per tick}, "trace": each tick's trace}}."""
     attribute, insn, size = _tick_model(tools, image)
     print("  %-12s %-16s %-16s %-16s %-18s" % ("scenario", "interrupt", "app step",
                                                  "controller step", "cycles (model)"))
     out, offsets = {}, set()
+    run = runner or functools.partial(board_run.run_scenario, qemu, tools, image, joint=joint)
     for name in scenarios:
-        ticks, tx, state, sent = board_run.run_scenario(qemu, tools, image, name, n_ticks,
-                                                        attribute, joint)
+        ticks, tx, state, sent = run(name=name, n_ticks=n_ticks, attribute=attribute)
         biss = state if state is not None and "counts" in state else None
         model = cycle_model.Model(insn)
         cyc = [model.cycles(t["trace"], size.get) for t in ticks]
@@ -337,6 +341,36 @@ def report_ticks(qemu, tools, image, n_ticks, profile=0, profile_inline=0):
     if profile_inline:
         print_profile_inline(tools, image, traces, profile_inline)
     return worst, cyc_max
+
+
+CIA402_SCENARIOS = ("zero_torque", "torque")
+
+
+def report_cia402(qemu, tools, image, n_ticks, scenarios=CIA402_SCENARIOS, identity_error=False,
+                  profile_inline=0):
+    """The CiA 402 board image's tick, on the image: each scenario boots it
+    with a CiA 402 drive modelled on its bus (cia402_drive.py), runs the
+    drive's start-up and the scenario's set-up at full speed, and
+    single-steps n_ticks with the drive in operation enabled.
+    identity_error: the drive answers a wrong vendor id (0x1018:1), so that
+    the start-up must fail."""
+    print("The CiA 402 board image on %s -M netduinoplus2 -icount shift=0, under its gdbstub, "
+          "a CiA 402 drive modelled on its bus (cia402_drive.py%s); every tick single-stepped "
+          "from the drive's start-up on (hal/cia402's SDO steps, then the scenario's set-up "
+          "and the power state machine to operation enabled), then %d ticks per scenario "
+          "counted" % (qemu, ", answering a wrong vendor id 0x1018:1" if identity_error
+                       else "", n_ticks))
+    print("\nInstructions per tick, min / mean / max (STATUS every 10th tick; one command frame "
+          "per tick; every tick takes the drive's TPDO1, its heartbeat every 0x1017 ms and "
+          "TPDO2 on a change or its event timer, and sends RPDO1 and SYNC through the bxCAN "
+          "mailboxes)")
+    worst = run_scenarios(qemu, tools, image, n_ticks, scenarios=scenarios,
+                          runner=functools.partial(cia402_drive.run_scenario, qemu, tools, image,
+                                                   identity_error=identity_error))
+    print_cycles(max(w["cycles"] for w in worst.values()))
+    if profile_inline:
+        print_profile_inline(tools, image, {n: w["trace"] for n, w in worst.items()},
+                             profile_inline)
 
 
 BISS_BITS = 19
@@ -855,7 +889,17 @@ def main():
                          "(with what each inlines and calls), mean per tick and worst tick; "
                          "with --joint biss19 the N whose mean differs most between the two "
                          "encoders")
-    ap.add_argument("--board-image", required=True)
+    ap.add_argument("--board-image")
+    ap.add_argument("--cia402-image", metavar="ELF",
+                    help="instead of the board image's report: the tick figures of the CiA 402 "
+                         "board image (fja_stm32f405_cia402.elf), a CiA 402 drive modelled on its "
+                         "bus (cia402_drive.py), for --scenarios (default zero_torque,torque); "
+                         "exit 1 when the drive's start-up does not end RUNNING, the drive does "
+                         "not reach operation enabled, or a scenario does not run in its mode "
+                         "without a fault")
+    ap.add_argument("--drive-identity-error", action="store_true",
+                    help="with --cia402-image: the modelled drive answers a wrong vendor id "
+                         "(0x1018:1): the image's start-up must fail (the report then fails)")
     ap.add_argument("--check-stack", action="store_true",
                     help="only the static stack bounds of the board image; exit 1 when the "
                          "thread's deepest path with the CAN interrupts nested on it as their "
@@ -902,19 +946,27 @@ def main():
                     help="with --joint biss19: the BiSS-C run only, the sensor's CRC broken "
                          "from the first measured tick: the image must fault (the report "
                          "then fails)")
-    ap.add_argument("--scenarios", default=",".join(board_run.SCENARIOS),
-                    help="with --joint biss19: the scenarios to run, comma-separated")
+    ap.add_argument("--scenarios",
+                    help="with --joint biss19 (default: all four) or --cia402-image: the "
+                         "scenarios to run, comma-separated")
     a = ap.parse_args()
     if a.ticks < 10:
         ap.error("--ticks: at least 10, so that each scenario sends a STATUS frame to check")
     if a.ticks > 90:
         ap.error("--ticks: at most 90, so that the quiet scenario ends within the command "
                  "timeout (100 ticks) of its set-up")
+    scen = tuple(a.scenarios.split(",")) if a.scenarios else \
+        CIA402_SCENARIOS if a.cia402_image else board_run.SCENARIOS
+    if not scen or any(n not in board_run.SCENARIOS for n in scen):
+        ap.error("--scenarios: a comma-separated choice of %s" % ", ".join(board_run.SCENARIOS))
+    if a.cia402_image:
+        report_cia402(a.qemu, a.tools, a.cia402_image, a.ticks, scen, a.drive_identity_error,
+                      a.profile_inline)
+        return 0
+    if not a.board_image:
+        ap.error("--board-image or --cia402-image is required")
     board_map = re.sub(r"\.elf$", ".map", a.board_image)
     if a.joint == "biss19":
-        scen = tuple(a.scenarios.split(","))
-        if not scen or any(n not in board_run.SCENARIOS for n in scen):
-            ap.error("--scenarios: a comma-separated choice of %s" % ", ".join(board_run.SCENARIOS))
         report_joint(a.qemu, a.tools, a.board_image, a.ticks, a.record_tool, scen,
                      a.biss_crc_error, a.profile_inline)
         return 0
