@@ -56,6 +56,18 @@
 #                    CRC broken from the first measured tick: the image must
 #                    count every such frame as CRC and latch ENC_JOINT (5), so
 #                    that the report fails
+#   pil.cost_report_cia402  cost_report.py --cia402-image: the CiA 402 board
+#                    image (fja_stm32f405_cia402.elf) itself, a CiA 402 drive
+#                    modelled on its bus (tools/pil/cia402_drive.py: NMT,
+#                    SDO server, heartbeat, PDOs, the power state machine),
+#                    the bxCAN mailboxes holding their frames until the next
+#                    tick; zero_torque and torque, 10 ticks each; fails when
+#                    the start-up does not end RUNNING, the drive does not
+#                    reach operation enabled, or the image does not run in
+#                    the mode without a fault (no timing figure asserted)
+#   pil.cost_report_cia402_catches_identity  the same, the drive answering a
+#                    wrong vendor id (0x1018:1): the image's start-up must end
+#                    FAILED with ERR_IDENTITY, so that the report fails
 find_program(FJA_QEMU_ARM qemu-system-arm)
 find_package(Python3 COMPONENTS Interpreter)
 # The images of build.cross_arm: the stm32f405 preset's tree.
@@ -128,6 +140,26 @@ add_test(NAME pil.cost_report_biss19_catches_crc
           --ticks 10 --scenarios zero_torque --biss-crc-error)
 set_tests_properties(pil.cost_report_biss19_catches_crc PROPERTIES LABELS pil TIMEOUT 600
                      PASS_REGULAR_EXPRESSION "FAULT causes \\[5\\].*the image counted OK 2, CRC 10;.*zero_torque did not run in mode 1 without a fault"
+                     FIXTURES_REQUIRED fja_arm_images)
+
+# The CiA 402 board image's tick on the image, the drive modelled on the bus:
+# every tick single-stepped from the start-up on (about 35 ticks of SDO steps
+# and enabling, then 10 counted per scenario).
+add_test(NAME pil.cost_report_cia402
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --cia402-image ${_img}/fja_stm32f405_cia402.elf --ticks 10)
+set_tests_properties(pil.cost_report_cia402 PROPERTIES LABELS pil TIMEOUT 900
+                     FIXTURES_REQUIRED fja_arm_images)
+# The start-up checks the drive's identity: a drive answering another vendor
+# id must leave it FAILED (ERR_IDENTITY at 0x1018:1), and the report must fail.
+add_test(NAME pil.cost_report_cia402_catches_identity
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pil/cost_report.py
+          --qemu ${FJA_QEMU_ARM} --tools arm-none-eabi-
+          --cia402-image ${_img}/fja_stm32f405_cia402.elf --ticks 10
+          --scenarios zero_torque --drive-identity-error)
+set_tests_properties(pil.cost_report_cia402_catches_identity PROPERTIES LABELS pil TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "start-up FAILED at tick [0-9]+: ERR_IDENTITY \\(0x1018:1, expected 0x[0-9A-F]+, read 0x[0-9A-F]+,"
                      FIXTURES_REQUIRED fja_arm_images)
 
 # The board image's tick path (interrupt handlers and HAL parts, static call
