@@ -7,6 +7,8 @@
     cost_report.py ... --board-image fja_stm32f405.elf --joint biss19 \
         [--record-tool build/host/tools/pil/fja_pil_record] [--scenarios a,b] [--biss-crc-error] \
         [--profile-inline N]
+    cost_report.py ... --cia402-image fja_stm32f405_cia402.elf [--ticks 30] [--scenarios a,b] \
+        [--drive-identity-error] [--profile-inline N]
 
 Prints, each with its target beside it (docs/compute.md):
   * instructions per tick (min/mean/max) of the tick interrupt, of the
@@ -52,6 +54,16 @@ Prints, each with its target beside it (docs/compute.md):
     the image booted on the record, and read one frame a tick, every one
     decoded good, the last position the one sent; --biss-crc-error breaks
     the sensor's CRC from the first measured tick, which must fault it;
+  * with --cia402-image only the tick figures of the CiA 402 board image,
+    zero_torque and torque by default: the image as built, a CiA 402 drive
+    modelled on its bus (cia402_drive.py: its start-up by NMT and SDO, the
+    heartbeat, the PDOs, the power state machine), the bxCAN transmit
+    mailboxes holding their frames until the next tick; every tick
+    single-stepped from the start-up on, the last --ticks counted.  It
+    fails unless the start-up ends RUNNING, the drive reaches and stays in
+    operation enabled, no send finds the mailboxes full and the scenario
+    runs in its mode without a fault; --drive-identity-error has the drive
+    answer a wrong vendor id, which must end the start-up FAILED;
   * with --check-memory only that, against the budgets (32,768 B of project
     code in flash, 8,192 B of RAM in total): exit 1 when either is over;
   * the helpers reachable from the board image's interrupt handlers and HAL
