@@ -202,6 +202,48 @@ static void test_board_cia402_tick_sends_the_rpdo_before_the_next_sync(void **st
     assert_int_equal(g_b.hal.clock.api->now_us(g_b.hal.clock.ctx), 1000u);
 }
 
+/* A tick whose application has three frames to send (three PARAM_READ
+ * answers): its share goes out, the rest is refused FULL and counted, and
+ * the RPDO1 and the SYNC still follow it: three frames in all, what the
+ * board's three transmit mailboxes hold. */
+static void test_board_cia402_application_frames_leave_room_for_rpdo_and_sync(void **state)
+{
+    (void)state;
+    setup();
+    assert_true(tick());
+    for (int k = 0; k < 3; ++k) {
+        command(&(fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = (uint8_t)k});
+    }
+    const uint32_t dropped = fja_app_telemetry(&g_app)->can_tx_dropped;
+    assert_true(tick());
+    unsigned app = 0u, rpdo = QMAX, sync = QMAX, last_app = 0u;
+    for (unsigned i = 0u; i < g_tx.n; ++i) {
+        if (g_tx.f[i].extended) {
+            app++;
+            last_app = i;
+        } else if (g_tx.f[i].id == 0x200u + g_dcfg.node_id) {
+            rpdo = i;
+        } else if (g_tx.f[i].id == FJA_CO_SYNC_ID) {
+            sync = i;
+        }
+    }
+    assert_int_equal(app, FJA_BOARD_CIA402_APP_FRAMES);
+    assert_int_equal(g_tx.n, FJA_BOARD_CIA402_APP_FRAMES + 2u);
+    assert_true(last_app < rpdo);
+    assert_true(rpdo < sync && sync < QMAX);
+    assert_int_equal(g_b.app_refused, 3u - FJA_BOARD_CIA402_APP_FRAMES);
+    assert_int_equal(fja_app_telemetry(&g_app)->can_tx_dropped - dropped,
+                     3u - FJA_BOARD_CIA402_APP_FRAMES);
+    /* the next tick has its share again */
+    command(&(fja_cmd_t){.kind = FJA_CMD_PARAM_READ, .param_index = 0u});
+    assert_true(tick());
+    app = 0u;
+    for (unsigned i = 0u; i < g_tx.n; ++i) {
+        app += g_tx.f[i].extended ? 1u : 0u;
+    }
+    assert_int_equal(app, 1u);
+}
+
 static void test_board_cia402_no_step_without_a_cycle(void **state)
 {
     (void)state;
@@ -349,6 +391,7 @@ int main(void)
         cmocka_unit_test(test_board_cia402_app_cfg_turns_the_joint_stuck_check_off),
         cmocka_unit_test(test_board_cia402_first_sync_goes_out_when_running),
         cmocka_unit_test(test_board_cia402_tick_sends_the_rpdo_before_the_next_sync),
+        cmocka_unit_test(test_board_cia402_application_frames_leave_room_for_rpdo_and_sync),
         cmocka_unit_test(test_board_cia402_no_step_without_a_cycle),
         cmocka_unit_test(test_board_cia402_enables_the_drive_only_outside_disabled),
         cmocka_unit_test(test_board_cia402_splits_frames_by_format_and_node),

@@ -10,11 +10,22 @@
 #include "fja_can_proto.h"
 
 /* The application's receive side: the command ring; sends and the bus
- * state are the board's port's. */
+ * state are the board's port's, sends within the tick's share
+ * (FJA_BOARD_CIA402_APP_FRAMES): a further one is refused FULL, as a port
+ * whose queue is full refuses it, so that the RPDO1 and SYNC sent after the
+ * step find room. */
 static int cmd_send(void *ctx, const fja_hal_can_frame_t *frame)
 {
-    const fja_board_cia402_t *b = ctx;
-    return b->bus.api->send(b->bus.ctx, frame);
+    fja_board_cia402_t *b = ctx;
+    if (b->app_frames >= FJA_BOARD_CIA402_APP_FRAMES) {
+        b->app_refused++;
+        return FJA_ERR_HAL_FULL;
+    }
+    const int rc = b->bus.api->send(b->bus.ctx, frame);
+    if (rc == FJA_OK) {
+        b->app_frames++;
+    }
+    return rc;
 }
 
 static int cmd_receive(void *ctx, fja_hal_can_frame_t *frame)
@@ -135,6 +146,7 @@ void fja_board_cia402_take_frames(fja_board_cia402_t *b)
 bool fja_board_cia402_before_step(void *arg)
 {
     fja_board_cia402_t *b = arg;
+    b->app_frames = 0u; /* the last tick's frames have left (header comment) */
     fja_board_cia402_take_frames(b);
     const fja_hal_cia402_phase_t ph = fja_hal_cia402_phase(&b->part);
     b->stepped = ph == FJA_HAL_CIA402_RUNNING && b->part.cycle_open;

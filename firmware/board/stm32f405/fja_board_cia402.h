@@ -25,6 +25,16 @@
  *                                                         command n, latches
  *   (the drive answers with TPDO1/TPDO2 during the rest of the period)
  *
+ * The application's frames of a tick go out first (its step sends them),
+ * and at most FJA_BOARD_CIA402_APP_FRAMES of them: bxCAN has three
+ * transmit mailboxes and no queue behind them, and the RPDO1 and the SYNC
+ * of the tick need two.  A further frame of the application is refused
+ * FULL, as a full port refuses it: the application keeps a FAULT event and
+ * the STATUS bits for its next tick and counts the refusal
+ * (can_tx_dropped; app_refused here).  The share assumes the mailboxes
+ * empty at the tick's start: the last tick's three frames take at most
+ * about 450 us at 1 Mbit/s.
+ *
  * The bus sees SYNC, TPDOs, RPDO, SYNC, ... as in the Linux node's tick;
  * only the point where the MCU's tick starts is drawn after the TPDOs
  * instead of before the SYNC, so no tick waits for a frame.  The reading is
@@ -58,6 +68,10 @@
 extern "C" {
 #endif
 
+/** The application's frames a tick sends at most: bxCAN's three transmit
+ * mailboxes, less RPDO1 and SYNC (see the header comment). */
+#define FJA_BOARD_CIA402_APP_FRAMES 1u
+
 typedef struct {
     fja_hal_cia402_t part;
     fja_hal_can_t bus;    /**< the board's CAN port: both protocols */
@@ -69,6 +83,8 @@ typedef struct {
     bool stepped;         /**< the current tick stepped the application on a cycle */
     uint32_t cmd_dropped; /**< command frames a full ring refused or a stop superseded */
     uint32_t drive_frames, other_frames; /**< standard frames taken / not the drive's */
+    uint8_t app_frames;                  /**< the application's frames sent this tick */
+    uint32_t app_refused;                /**< the application's frames refused beyond its share */
 } fja_board_cia402_t;
 
 /**
