@@ -291,7 +291,6 @@ typedef struct {
     acc_t *acc;
     track_t track;
     const sim_loop_t *cur;
-    uint64_t loops;
     unsigned errors;
 } hook_t;
 
@@ -308,7 +307,6 @@ static void hook_started(void *ctx, const sim_loop_t *l)
     hook_flush(h);
     h->cur = l;
     h->track = (track_t){.grounded = l->plant.cfg.human.kind == SIM_HUMAN_GROUNDED};
-    h->loops++;
 }
 
 static void hook_stepped(void *ctx, const sim_loop_t *l)
