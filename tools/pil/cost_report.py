@@ -362,8 +362,9 @@ def report_cia402(qemu, tools, image, n_ticks, scenarios=CIA402_SCENARIOS, ident
                   profile_inline=0):
     """The CiA 402 board image's tick, on the image: each scenario boots it
     with a CiA 402 drive modelled on its bus (cia402_drive.py), runs the
-    drive's start-up and the scenario's set-up at full speed, and
-    single-steps n_ticks with the drive in operation enabled.
+    drive's start-up and the scenario's set-up, and counts n_ticks with the
+    drive in operation enabled, every tick single-stepped (cia402_drive.py's
+    run_scenario says why).
     identity_error: the drive answers a wrong vendor id (0x1018:1), so that
     the start-up must fail."""
     print("The CiA 402 board image on %s -M netduinoplus2 -icount shift=0, under its gdbstub, "
